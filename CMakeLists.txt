@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.25)
+project(finray VERSION 0.1.0 DESCRIPTION "Swimming fish by control-axis FFD, path traced" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra)
+
+option(FINRAY_BUILD_TESTS "Build the tests" ON)
+option(FINRAY_BUILD_BENCH "Build the benchmarks" ON)
+
+# Every dependency is a Debian 12 package (scripts/install-deps installs them).
+find_package(embree 3 REQUIRED)            # libembree-dev
+# OpenImageIO and OpenEXR through pkg-config: Debian 12's CMake config of
+# OpenImageIO names /usr/include/opencv4, which exists only with libopencv-dev,
+# and Imath's names a Python module that is not installed.
+find_package(PkgConfig REQUIRED)           # pkg-config
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)  # libopenimageio-dev
+pkg_check_modules(OpenEXR REQUIRED IMPORTED_TARGET OpenEXR)          # libopenexr-dev (EXR through OpenImageIO)
+find_package(TBB REQUIRED)                 # libtbb-dev (oneTBB)
+find_package(TinyGLTF REQUIRED)            # libtinygltf-dev
+find_package(nlohmann_json 3.10 REQUIRED)  # nlohmann-json3-dev
+find_package(CLI11 REQUIRED)               # libcli11-dev
+
+# Layers, bottom up: core (value types) <- deform, renderer, fish <- app <- finray.
+add_subdirectory(core)
+add_subdirectory(deform)
+add_subdirectory(renderer)
+add_subdirectory(fish)
+add_subdirectory(app)
+
+if(FINRAY_BUILD_TESTS)
+  find_package(GTest REQUIRED)             # libgtest-dev
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FINRAY_BUILD_BENCH)
+  find_package(benchmark REQUIRED)         # libbenchmark-dev
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,56 @@
+#include "app/fish_rig.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "deform/body_wave.h"
+#include "deform/distance.h"
+#include "fish/tuna.h"
+
+namespace finray::app {
+
+FishRig make_fish_rig(const FishDesc& desc) {
+  FishRig rig;
+  rig.desc = desc;
+  rig.model = fish::make_tuna({desc.length, desc.rings, desc.ring_vertices});
+
+  // Place the fish in the world: turn by the heading about +y, then move.
+  const float h = radians(desc.heading_deg), c = std::cos(h), s = std::sin(h);
+  auto place = [&](Vec3f p) { return Vec3f{c * p.x + s * p.z, p.y, -s * p.x + c * p.z} + desc.position; };
+  auto turn = [&](Vec3f n) { return Vec3f{c * n.x + s * n.z, n.y, -s * n.x + c * n.z}; };
+  for (Vec3f& p : rig.model.mesh.positions) p = place(p);
+  for (Vec3f& n : rig.model.mesh.normals) n = turn(n);
+  rig.model.axis_start = place(rig.model.axis_start);
+  rig.model.axis_end = place(rig.model.axis_end);
+
+  // Collinear control points at the Greville abscissae: a straight axis with
+  // uniform speed, so t is proportional to the distance from the snout.
+  rig.axis_options.degree = desc.degree;
+  rig.axis_options.up = to_double(rig.model.up);
+  const auto basis = deform::make_bspline_basis(desc.control_points, desc.degree);
+  std::vector<Vec3d> points;
+  for (double g : deform::greville_abscissae(basis))
+    points.push_back(lerp(to_double(rig.model.axis_start), to_double(rig.model.axis_end), g));
+  rig.rest_axis = deform::make_control_axis(std::move(points), rig.axis_options);
+  rig.binding = deform::bind_to_axis(rig.rest_axis, rig.model.mesh.positions, rig.model.mesh.normals);
+  return rig;
+}
+
+double swim_phase(const FishDesc& desc, int frame, double frame_rate) {
+  double phase = 0;
+  const double dt = 1.0 / frame_rate;
+  for (int k = 0; k < frame; ++k) phase += 2 * std::numbers::pi * desc.wave.frequency * dt;
+  return phase;
+}
+
+FishPose pose_fish(const FishRig& rig, double phase) {
+  std::vector<Vec3d> targets = deform::body_wave_targets(rig.rest_axis, rig.desc.wave, phase, rig.desc.length);
+  if (rig.desc.preserve_length) targets = deform::preserve_distances(rig.rest_axis.points, targets, 0);
+  FishPose pose;
+  pose.axis = deform::remake_control_axis(rig.rest_axis, std::move(targets), rig.axis_options);
+  deform::deform_mesh(pose.axis, rig.binding, rig.model.mesh.positions, rig.model.mesh.normals, pose.positions,
+                      pose.normals);
+  return pose;
+}
+
+}  // namespace finray::app

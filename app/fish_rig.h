@@ -1,0 +1,38 @@
+// A fish ready to swim: its rest mesh bound to a body control axis
+// (method.md §4), and the per-frame pose from the gait.
+#pragma once
+
+#include <vector>
+
+#include "app/scene_file.h"
+#include "deform/bind.h"
+#include "deform/control_axis.h"
+#include "fish/fish_model.h"
+
+namespace finray::app {
+
+struct FishRig {
+  fish::FishModel model;        // rest mesh and materials, in world space
+  deform::AxisOptions axis_options;
+  deform::ControlAxis rest_axis;  // straight, from in front of the snout to the caudal tip
+  deform::Binding binding;
+  FishDesc desc;
+};
+
+FishRig make_fish_rig(const FishDesc& desc);
+
+struct FishPose {
+  deform::ControlAxis axis;       // the moved body axis
+  std::vector<Vec3f> positions;   // deformed mesh
+  std::vector<Vec3f> normals;
+};
+
+// Wave phase at a frame, accumulated frame by frame (phase += 2π f dt) so a
+// gait whose frequency changes never runs backwards (references.md).
+double swim_phase(const FishDesc& desc, int frame, double frame_rate);
+
+// The body wave moves the control points laterally; distance preservation
+// then restores every control-polygon edge, walking from the head.
+FishPose pose_fish(const FishRig& rig, double phase);
+
+}  // namespace finray::app

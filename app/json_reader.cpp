@@ -1,0 +1,281 @@
+#include "app/json_reader.h"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace finray::app {
+namespace {
+
+std::string format_error(const std::filesystem::path& path, SourceLocation at, const std::string& what) {
+  std::ostringstream out;  // (not string concatenation: GCC 12 bug 105651 warns falsely on it)
+  out << path.string();
+  if (at.line > 0) out << ':' << at.line << ':' << at.column;
+  out << ": error: " << what;
+  return out.str();
+}
+
+// RFC 6901 escaping of one pointer segment.
+std::string escape_pointer(const std::string& key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') out += "~0";
+    else if (c == '/') out += "~1";
+    else out += c;
+  }
+  return out;
+}
+
+// Walks text that nlohmann has already accepted, recording where every value
+// and every object key starts. Handles comments the way nlohmann does.
+class LocationScanner {
+ public:
+  LocationScanner(const std::string& text, std::map<std::string, SourceLocation>& out) : s_(text), out_(out) {}
+  void run() {
+    skip();
+    value("");
+  }
+
+ private:
+  SourceLocation here() const { return {line_, col_}; }
+  void advance() {
+    if (s_[i_] == '\n') ++line_, col_ = 1;
+    else if ((static_cast<unsigned char>(s_[i_]) & 0xC0) != 0x80) ++col_;  // count UTF-8 code points
+    ++i_;
+  }
+  void skip() {
+    while (i_ < s_.size()) {
+      const char c = s_[i_];
+      if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+        advance();
+      } else if (c == '/' && i_ + 1 < s_.size() && s_[i_ + 1] == '/') {
+        while (i_ < s_.size() && s_[i_] != '\n') advance();
+      } else if (c == '/' && i_ + 1 < s_.size() && s_[i_ + 1] == '*') {
+        advance(), advance();
+        while (i_ + 1 < s_.size() && !(s_[i_] == '*' && s_[i_ + 1] == '/')) advance();
+        if (i_ + 1 < s_.size()) advance(), advance();
+      } else {
+        break;
+      }
+    }
+  }
+  std::string string_token() {
+    advance();  // opening quote
+    std::string raw;
+    while (i_ < s_.size() && s_[i_] != '"') {
+      if (s_[i_] == '\\') raw += s_[i_], advance();
+      raw += s_[i_];
+      advance();
+    }
+    advance();  // closing quote
+    // Decode escapes through nlohmann so keys compare equal to the parsed ones.
+    return nlohmann::json::parse("\"" + raw + "\"").get<std::string>();
+  }
+  void value(const std::string& pointer) {
+    out_.emplace(pointer, here());
+    const char c = s_[i_];
+    if (c == '{') {
+      advance(), skip();
+      while (s_[i_] != '}') {
+        const SourceLocation key_at = here();
+        const std::string key = string_token();
+        const std::string child = pointer + "/" + escape_pointer(key);
+        skip(), advance(), skip();  // ':'
+        value(child);
+        out_[child] = key_at;  // errors about a member point at its key
+        skip();
+        if (s_[i_] == ',') advance(), skip();
+      }
+      advance();
+    } else if (c == '[') {
+      advance(), skip();
+      for (int k = 0; s_[i_] != ']'; ++k) {
+        value(pointer + "/" + std::to_string(k));
+        skip();
+        if (s_[i_] == ',') advance(), skip();
+      }
+      advance();
+    } else if (c == '"') {
+      string_token();
+    } else {
+      while (i_ < s_.size() && std::string_view(",]} \t\r\n/").find(s_[i_]) == std::string_view::npos) advance();
+    }
+  }
+
+  const std::string& s_;
+  std::map<std::string, SourceLocation>& out_;
+  std::size_t i_ = 0;
+  int line_ = 1, col_ = 1;
+};
+
+SourceLocation location_of_byte(const std::string& text, std::size_t byte) {
+  SourceLocation at{1, 1};
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') ++at.line, at.column = 1;
+    else if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) ++at.column;
+  }
+  return at;
+}
+
+const char* type_name(const nlohmann::json& v) {
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_boolean()) return "true/false";
+  if (v.is_array()) return "an array";
+  if (v.is_object()) return "an object";
+  return "null";
+}
+
+}  // namespace
+
+JsonDocument parse_json(const std::string& text, const std::filesystem::path& path) {
+  JsonDocument doc;
+  doc.path = path;
+  try {
+    doc.root = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::parse_error& e) {
+    // nlohmann's byte is one past the offending character.
+    std::string what = e.what();
+    if (const auto p = what.find("syntax error"); p != std::string::npos) what = what.substr(p);
+    throw SceneError(format_error(path, location_of_byte(text, e.byte > 0 ? e.byte - 1 : 0), what));
+  }
+  LocationScanner(text, doc.locations).run();
+  return doc;
+}
+
+JsonDocument load_json(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(format_error(path, {}, "cannot open the file"));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_json(text.str(), path);
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+JsonReader::JsonReader(const JsonDocument& doc, std::string pointer) : doc_(&doc), pointer_(std::move(pointer)) {
+  node_ = &doc.root.at(nlohmann::json::json_pointer(pointer_));
+  if (!node_->is_object()) fail("", std::string("expected an object, found ") + type_name(*node_));
+}
+
+std::string JsonReader::child(const std::string& key) const { return pointer_ + "/" + escape_pointer(key); }
+
+void JsonReader::fail(const std::string& key, const std::string& what) const {
+  const std::string ptr = key.empty() ? pointer_ : child(key);
+  const auto it = doc_->locations.find(ptr);
+  throw SceneError(format_error(doc_->path, it == doc_->locations.end() ? SourceLocation{} : it->second, what));
+}
+
+bool JsonReader::has(const std::string& key) const { return node_->contains(key); }
+
+const nlohmann::json* JsonReader::value(const std::string& key) {
+  known_.insert(key);
+  const auto it = node_->find(key);
+  return it == node_->end() ? nullptr : &*it;
+}
+
+double JsonReader::number(const std::string& key, double fallback, double lo, double hi) {
+  const nlohmann::json* v = value(key);
+  if (!v) return fallback;
+  if (!v->is_number()) fail(key, "\"" + key + "\" must be a number, not " + type_name(*v));
+  const double d = v->get<double>();
+  if (!(d >= lo && d <= hi)) {
+    std::ostringstream range;
+    range << "\"" << key << "\" = " << d << " is out of range [" << lo << ", " << hi << "]";
+    fail(key, range.str());
+  }
+  return d;
+}
+
+int JsonReader::integer(const std::string& key, int fallback, int lo, int hi) {
+  const nlohmann::json* v = value(key);
+  if (!v) return fallback;
+  if (!v->is_number_integer()) fail(key, "\"" + key + "\" must be a whole number, not " + v->dump());
+  const auto i = v->get<long long>();
+  if (i < lo || i > hi)
+    fail(key, "\"" + key + "\" = " + std::to_string(i) + " is out of range [" + std::to_string(lo) + ", " +
+                  std::to_string(hi) + "]");
+  return int(i);
+}
+
+bool JsonReader::boolean(const std::string& key, bool fallback) {
+  const nlohmann::json* v = value(key);
+  if (!v) return fallback;
+  if (!v->is_boolean()) fail(key, "\"" + key + "\" must be true or false, not " + type_name(*v));
+  return v->get<bool>();
+}
+
+std::string JsonReader::string(const std::string& key, const std::string& fallback) {
+  const nlohmann::json* v = value(key);
+  if (!v) return fallback;
+  if (!v->is_string()) fail(key, "\"" + key + "\" must be a string, not " + type_name(*v));
+  return v->get<std::string>();
+}
+
+std::string JsonReader::choice(const std::string& key, const std::string& fallback,
+                               std::initializer_list<const char*> choices) {
+  const std::string s = string(key, fallback);
+  std::string list;
+  for (const char* c : choices) {
+    if (s == c) return s;
+    list += std::string(list.empty() ? "" : ", ") + "\"" + c + "\"";
+  }
+  fail(key, "\"" + key + "\" must be one of " + list + ", not \"" + s + "\"");
+}
+
+std::array<double, 3> JsonReader::array3(const std::string& key, std::array<double, 3> fallback) {
+  const nlohmann::json* v = value(key);
+  if (!v) return fallback;
+  if (!v->is_array() || v->size() != 3 || !std::all_of(v->begin(), v->end(), [](auto& e) { return e.is_number(); }))
+    fail(key, "\"" + key + "\" must be an array of 3 numbers, not " + v->dump());
+  return {(*v)[0].get<double>(), (*v)[1].get<double>(), (*v)[2].get<double>()};
+}
+
+Vec3f JsonReader::vec3(const std::string& key, Vec3f fallback) {
+  const auto a = array3(key, {fallback.x, fallback.y, fallback.z});
+  return {float(a[0]), float(a[1]), float(a[2])};
+}
+
+JsonReader JsonReader::object(const std::string& key) {
+  const nlohmann::json* v = value(key);
+  if (!v) {
+    // An absent section reads as {}: every value takes its default.
+    JsonReader r = *this;
+    r.pointer_ = child(key);
+    r.empty_ = std::make_shared<const nlohmann::json>(nlohmann::json::object());
+    r.node_ = r.empty_.get();
+    r.known_.clear();
+    return r;
+  }
+  if (!v->is_object()) fail(key, "\"" + key + "\" must be an object, not " + type_name(*v));
+  return JsonReader(*doc_, child(key));
+}
+
+void JsonReader::finish() const {
+  for (const auto& [key, unused] : node_->items()) {
+    if (known_.count(key)) continue;
+    std::string best;
+    std::size_t best_d = 3;  // suggest only close spellings
+    for (const std::string& k : known_) {
+      const std::size_t d = edit_distance(key, k);
+      if (d < best_d) best_d = d, best = k;
+    }
+    fail(key, "unknown key \"" + key + "\"" + (best.empty() ? "" : " (did you mean \"" + best + "\"?)"));
+  }
+}
+
+}  // namespace finray::app

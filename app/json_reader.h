@@ -1,0 +1,85 @@
+// Reading a JSON scene file so that every error names its place:
+//   scenes/shot.json:12:7: error: unknown key "ampltude" (did you mean "amplitude"?)
+//
+// nlohmann-json parses and validates (comments allowed); a second pass over
+// the text records where each value starts, keyed by JSON pointer, because
+// nlohmann does not keep positions. JsonReader then reads an object key by key,
+// checks types and ranges, and reports every key it was never asked for.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/vecmath.h"
+
+namespace finray::app {
+
+// A scene or usage error the user can fix; what() is the full message.
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SourceLocation {
+  int line = 0;    // 1-based; 0 = unknown
+  int column = 0;  // 1-based
+};
+
+struct JsonDocument {
+  std::filesystem::path path;                      // as given, for messages
+  nlohmann::json root;
+  std::map<std::string, SourceLocation> locations; // JSON pointer -> where its value (or key) starts
+};
+
+// Throws SceneError "PATH:LINE:COL: error: ..." for a missing file or bad JSON.
+JsonDocument load_json(const std::filesystem::path& path);
+// The same from text in memory (`path` is only used in messages).
+JsonDocument parse_json(const std::string& text, const std::filesystem::path& path);
+
+// Edit distance, for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b);
+
+class JsonReader {
+ public:
+  // Reads the object at `pointer` ("" = the root); it must be an object.
+  JsonReader(const JsonDocument& doc, std::string pointer = "");
+
+  bool has(const std::string& key) const;
+  // Optional values: the default when the key is absent; a SceneError when it
+  // is present with the wrong type or outside [lo, hi].
+  double number(const std::string& key, double fallback, double lo = -1e300, double hi = 1e300);
+  int integer(const std::string& key, int fallback, int lo = -2147483647, int hi = 2147483647);
+  bool boolean(const std::string& key, bool fallback);
+  std::string string(const std::string& key, const std::string& fallback);
+  // A string that must be one of `choices`.
+  std::string choice(const std::string& key, const std::string& fallback, std::initializer_list<const char*> choices);
+  Vec3f vec3(const std::string& key, Vec3f fallback);
+  std::array<double, 3> array3(const std::string& key, std::array<double, 3> fallback);
+  // A nested object; absent keys read as an empty object.
+  JsonReader object(const std::string& key);
+
+  // Throws for the first key never read, suggesting the nearest known key.
+  void finish() const;
+
+  // "PATH:LINE:COL: error: what", at `key` (or at this object when empty).
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+
+ private:
+  const nlohmann::json* value(const std::string& key);
+  std::string child(const std::string& key) const;
+
+  const JsonDocument* doc_;
+  std::string pointer_;
+  const nlohmann::json* node_;
+  std::shared_ptr<const nlohmann::json> empty_;  // stands in for an absent object
+  std::set<std::string> known_;                  // every key asked for
+};
+
+}  // namespace finray::app

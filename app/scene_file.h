@@ -1,0 +1,46 @@
+// The scene file: one JSON document describing a shot (see docs/scene-format.md).
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "deform/body_wave.h"
+#include "renderer/scene.h"
+#include "renderer/world.h"
+
+namespace finray::app {
+
+enum class OutputFormat { png, exr, both };
+
+struct FishDesc {
+  std::string species = "tuna";   // procedural species
+  float length = 1.0f;            // metres, snout to caudal tip
+  int rings = 160;                // body cross-sections
+  int ring_vertices = 64;         // vertices per cross-section
+  Vec3f position = {0, 0, 0};     // centre of the fish in the world, metres
+  float heading_deg = 0;          // turn about +y; 0 swims toward -x
+  int control_points = 5;         // body axis control points (method.md §4)
+  int degree = 3;                 // body axis B-spline degree
+  deform::BodyWave wave;          // the travelling body wave
+  bool preserve_length = true;    // control-point distance preservation (method.md §3)
+};
+
+struct Scene {
+  std::filesystem::path path;        // the scene file, for messages
+  int frame_count = 48;              // frames in the shot
+  double frame_rate = 24;            // frames per second
+  render::RenderSettings settings;   // size, samples, depth, seed
+  float exposure = 0;                // stops, applied before tonemapping PNGs
+  std::filesystem::path output_dir;  // resolved against the scene file's folder
+  OutputFormat format = OutputFormat::png;
+  render::Camera camera;
+  render::Lights lights;
+  FishDesc fish;
+};
+
+// Throws SceneError naming file, line and column for anything wrong:
+// bad JSON, an unknown key, a wrong type, a value out of range.
+Scene load_scene(const std::filesystem::path& path);
+Scene parse_scene(const std::string& text, const std::filesystem::path& path);
+
+}  // namespace finray::app

@@ -1,0 +1,2 @@
+add_library(finray_core mesh.cpp)
+target_include_directories(finray_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,21 @@
+// Surface description shared by the model sources (procedural fish, files)
+// and the renderer.
+#pragma once
+
+#include <string>
+
+#include "core/vecmath.h"
+
+namespace finray {
+
+// glTF-style metallic-roughness material: a Lambertian base under a GGX
+// specular layer (see renderer/bsdf.h).
+struct Material {
+  std::string name;                       // for messages and reports
+  Vec3f base_color = {0.8f, 0.8f, 0.8f};  // linear albedo, multiplied by vertex colours
+  float metallic = 0;                     // 0 dielectric .. 1 metal
+  float roughness = 0.5f;                 // perceptual roughness; GGX alpha = roughness^2
+  float specular = 0.5f;                  // dielectric reflectance scale: F0 = 0.08 * specular (0.5 -> 4 %)
+};
+
+}  // namespace finray

@@ -1,0 +1,51 @@
+// A triangle mesh with named parts: the one geometry type that the fish
+// generator, the deformation and the renderer all speak.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/vecmath.h"
+
+namespace finray {
+
+// A named group of triangles drawn with one material (a glTF primitive, a fin).
+struct MeshPart {
+  std::string name;           // e.g. "body", "pectoral_fin_left"
+  std::uint32_t material = 0; // index into the scene's material list
+};
+
+struct Mesh {
+  std::vector<Vec3f> positions;             // metres
+  std::vector<Vec3f> normals;               // unit, one per position
+  std::vector<Vec3f> colors;                // linear RGB per vertex, multiplies the material colour; may be empty
+  std::vector<std::uint32_t> indices;       // three per triangle, counter-clockwise seen from outside
+  std::vector<std::uint32_t> triangle_part; // part index of each triangle
+  std::vector<MeshPart> parts;              // at least one
+};
+
+inline std::size_t triangle_count(const Mesh& m) { return m.indices.size() / 3; }
+
+// Throws std::invalid_argument naming the first problem: sizes that disagree,
+// an index out of range, a non-finite position, a part index out of range.
+void validate_mesh(const Mesh& mesh);
+
+// Area-weighted vertex normals from the triangles. A vertex no non-degenerate
+// triangle touches gets +y, so the result is always finite and unit length.
+std::vector<Vec3f> compute_normals(const std::vector<Vec3f>& positions,
+                                   const std::vector<std::uint32_t>& indices);
+
+// Appends the vertices and triangles of `other` to `mesh`, offsetting its
+// indices. Its triangle part ids are kept: they refer to `mesh.parts`, and
+// `other.parts` is ignored.
+void append_geometry(Mesh& mesh, const Mesh& other);
+
+// Axis-aligned bounds of the positions.
+struct Bounds3f {
+  Vec3f lo = {1e30f, 1e30f, 1e30f};
+  Vec3f hi = {-1e30f, -1e30f, -1e30f};
+};
+Bounds3f compute_bounds(const std::vector<Vec3f>& positions);
+
+}  // namespace finray

@@ -1,0 +1,87 @@
+#include "renderer/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <unistd.h>
+
+#include "renderer/tonemap.h"
+
+namespace finray::render {
+namespace fs = std::filesystem;
+namespace {
+
+// Writes `pixels` of type `type` to a temporary file beside `path`, then renames it.
+void write_atomically(const fs::path& path, const Image& image, OIIO::TypeDesc file_type, const char* format,
+                      OIIO::TypeDesc pixel_type, const void* pixels) {
+  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  // Hidden, unique per process, same extension. (Built by appending: GCC 12
+  // bug 105651 warns falsely on `"." + std::string`.)
+  std::string name = ".";
+  name.append(path.stem().string()).append(".tmp").append(std::to_string(::getpid())).append(path.extension().string());
+  const fs::path tmp = dir / name;
+  auto out = OIIO::ImageOutput::create(format);
+  if (!out) throw std::runtime_error("cannot write " + path.string() + ": no " + format + " writer in OpenImageIO");
+  OIIO::ImageSpec spec(image.width, image.height, 3, file_type);
+  spec.attribute("Software", "finray");
+  if (std::string(format) == "openexr") spec.attribute("compression", "zip");
+  const bool ok = out->open(tmp.string(), spec) && out->write_image(pixel_type, pixels) && out->close();
+  if (!ok) {
+    const std::string why = out->geterror();
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw std::runtime_error("cannot write " + path.string() + ": " + why);
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw std::runtime_error("cannot write " + path.string() + ": " + ec.message());
+  }
+}
+
+void check_size(const fs::path& path, const Image& image) {
+  if (image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != std::size_t(image.width) * std::size_t(image.height))
+    throw std::invalid_argument("cannot write " + path.string() + ": the image is empty or its size is wrong");
+}
+
+}  // namespace
+
+void write_png(const fs::path& path, const Image& image, float exposure_stops) {
+  check_size(path, image);
+  std::vector<std::uint8_t> bytes(image.pixels.size() * 3);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    const Vec3f c = tonemap(image.pixels[i], exposure_stops);
+    for (int k = 0; k < 3; ++k) bytes[3 * i + std::size_t(k)] = std::uint8_t(std::lround(c[k] * 255.0f));
+  }
+  write_atomically(path, image, OIIO::TypeDesc::UINT8, "png", OIIO::TypeDesc::UINT8, bytes.data());
+}
+
+void write_exr(const fs::path& path, const Image& image) {
+  check_size(path, image);
+  write_atomically(path, image, OIIO::TypeDesc::HALF, "openexr", OIIO::TypeDesc::FLOAT, image.pixels.data());
+}
+
+Image read_image(const fs::path& path) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
+    throw std::runtime_error("cannot read " + path.string() + ": " + in->geterror());
+  const bool srgb = spec.get_string_attribute("oiio:ColorSpace") == "sRGB" ||
+                    spec.format == OIIO::TypeDesc::UINT8;
+  Image image = make_image(spec.width, spec.height);
+  for (std::size_t i = 0; i < image.pixels.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      float v = data[i * std::size_t(spec.nchannels) + std::size_t(std::min(k, spec.nchannels - 1))];
+      if (srgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+      image.pixels[i][k] = v;
+    }
+  return image;
+}
+
+}  // namespace finray::render

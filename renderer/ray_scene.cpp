@@ -1,0 +1,129 @@
+#include "renderer/ray_scene.h"
+
+#include <embree3/rtcore.h>
+
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace finray::render {
+
+struct RayScene::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  std::vector<RTCGeometry> geometries;
+  std::vector<std::size_t> vertex_counts;
+  std::string error;  // set by the device error callback, thrown by check()
+
+  void check(const char* what) {
+    if (error.empty()) return;
+    std::string message = std::string("Embree: ") + what + ": " + error;
+    error.clear();
+    throw std::runtime_error(message);
+  }
+};
+
+namespace {
+
+// Registered once per device (Embree tutorials/minimal). It must not throw
+// through Embree's C frames, so it records the message for Impl::check.
+void on_embree_error(void* user, RTCError code, const char* message) {
+  auto* impl = static_cast<RayScene::Impl*>(user);
+  impl->error = "error " + std::to_string(int(code)) + (message ? std::string(": ") + message : std::string());
+}
+
+}  // namespace
+
+RayScene::RayScene(int threads) : impl_(std::make_unique<Impl>()) {
+  const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : std::string();
+  impl_->device = rtcNewDevice(config.c_str());
+  if (!impl_->device)
+    throw std::runtime_error("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+  rtcSetDeviceErrorFunction(impl_->device, on_embree_error, impl_.get());
+  impl_->scene = rtcNewScene(impl_->device);
+  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_DYNAMIC);
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_LOW);
+  impl_->check("creating the scene");
+}
+
+RayScene::~RayScene() {
+  for (RTCGeometry g : impl_->geometries) rtcReleaseGeometry(g);
+  if (impl_->scene) rtcReleaseScene(impl_->scene);
+  if (impl_->device) rtcReleaseDevice(impl_->device);
+}
+
+std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
+                                 bool deformable) {
+  if (positions.empty() || indices.empty() || indices.size() % 3 != 0)
+    throw std::invalid_argument("Embree: a mesh needs vertices and a multiple of 3 indices");
+  RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                        3 * sizeof(float), positions.size()));
+  auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                           3 * sizeof(unsigned), indices.size() / 3));
+  impl_->check("allocating mesh buffers");
+  std::memcpy(v, positions.data(), positions.size_bytes());
+  std::memcpy(i, indices.data(), indices.size_bytes());
+  if (deformable) rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);
+  rtcCommitGeometry(g);
+  const unsigned id = rtcAttachGeometry(impl_->scene, g);
+  impl_->check("adding a mesh");
+  if (id != impl_->geometries.size()) throw std::logic_error("Embree: unexpected geometry id");
+  impl_->geometries.push_back(g);
+  impl_->vertex_counts.push_back(positions.size());
+  return id;
+}
+
+void RayScene::update_positions(std::uint32_t geometry, std::span<const Vec3f> positions) {
+  if (geometry >= impl_->geometries.size() || positions.size() != impl_->vertex_counts[geometry])
+    throw std::invalid_argument("Embree: update_positions with the wrong geometry or vertex count");
+  RTCGeometry g = impl_->geometries[geometry];
+  auto* v = static_cast<float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0));
+  std::memcpy(v, positions.data(), positions.size_bytes());
+  rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+  rtcCommitGeometry(g);
+  impl_->check("updating a mesh");
+}
+
+void RayScene::commit() {
+  rtcCommitScene(impl_->scene);
+  impl_->check("building the BVH");
+}
+
+bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, Hit& hit) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh{};
+  rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
+  rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
+  rh.ray.tnear = tmin;
+  rh.ray.tfar = tmax;
+  rh.ray.mask = std::numeric_limits<unsigned>::max();
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  hit.t = rh.ray.tfar;
+  hit.geometry = rh.hit.geomID;
+  hit.primitive = rh.hit.primID;
+  hit.u = rh.hit.u;
+  hit.v = rh.hit.v;
+  hit.ng = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+  return true;
+}
+
+bool RayScene::occluded(Vec3f o, Vec3f d, float tmin, float tmax) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay ray{};
+  ray.org_x = o.x, ray.org_y = o.y, ray.org_z = o.z;
+  ray.dir_x = d.x, ray.dir_y = d.y, ray.dir_z = d.z;
+  ray.tnear = tmin;
+  ray.tfar = tmax;
+  ray.mask = std::numeric_limits<unsigned>::max();
+  rtcOccluded1(impl_->scene, &context, &ray);
+  return ray.tfar < 0;  // Embree sets tfar to -inf on a hit
+}
+
+}  // namespace finray::render

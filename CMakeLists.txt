@@ -7,7 +7,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-add_compile_options(-Wall -Wextra)
+# -Wextra's missing-field-initializers also fires on C++20 designated
+# initializers in GCC 12, where leaving members at their defaults is the point.
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
 option(FINRAY_BUILD_TESTS "Build the tests" ON)
 option(FINRAY_BUILD_BENCH "Build the benchmarks" ON)

@@ -1,6 +1,7 @@
 // finray: render a scene file of a swimming fish to frames.
 //   finray render SCENE [--frames A-B] [--size WxH] [--spp N] [--out DIR]
 //                       [--format png|exr|both] [--threads N]
+//                       [--video OUT.mp4]
 // Exit status: 0 done, 1 runtime error, 2 usage or scene error.
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
@@ -15,6 +16,7 @@
 #include "app/json_reader.h"
 #include "app/render_job.h"
 #include "app/scene_file.h"
+#include "app/video.h"
 
 namespace {
 
@@ -29,6 +31,7 @@ struct RenderArgs {
   std::string out;
   std::string format;
   int threads = 0;
+  std::string video;
 };
 
 void apply_overrides(const RenderArgs& a, Scene& scene) {
@@ -90,6 +93,12 @@ int run_render(const RenderArgs& args) {
   Progress progress(frames.size());
   render_frames(scene, frames, args.threads, [&](const FrameReport& r) { progress.frame(r); });
   std::fprintf(stderr, "finray: done, %zu frame(s) in %.1f s\n", frames.size(), progress.elapsed());
+  if (!args.video.empty()) {
+    if (frames.back() - frames.front() + 1 != int(frames.size()) || scene.format == OutputFormat::exr)
+      throw SceneError("--video needs a contiguous range of PNG frames");
+    make_video(scene.output_dir, frames.front(), int(frames.size()), scene.frame_rate, args.video);
+    std::fprintf(stderr, "finray: wrote %s\n", args.video.c_str());
+  }
   return 0;
 }
 
@@ -109,6 +118,7 @@ int main(int argc, char** argv) {
   render->add_option("--out", args.out, "Output folder (default: the scene's)");
   render->add_option("--format", args.format, "png, exr or both (default: the scene's)")
       ->check(CLI::IsMember({"png", "exr", "both"}));
+  render->add_option("--video", args.video, "Also encode the PNG frames to this mp4 with ffmpeg");
   render->add_option("--threads", args.threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
 
   try {

@@ -7,9 +7,13 @@ namespace {
 
 float luminance(Vec3f c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
 
+// Schlick's Fresnel, with the grazing value f90 faded out for reflectances
+// below 2 % (Filament's f90 = saturate(50 f0)), so that specular = 0 means
+// no specular lobe at all: a pure Lambertian surface.
 Vec3f fresnel_schlick(Vec3f f0, float cos_theta) {
   const float m = std::pow(1 - clamp(cos_theta, 0.0f, 1.0f), 5.0f);
-  return f0 + (Vec3f{1, 1, 1} - f0) * m;
+  const float f90 = clamp(50.0f * max_component(f0), 0.0f, 1.0f);
+  return f0 + (Vec3f{f90, f90, f90} - f0) * m;
 }
 
 float ggx_d(float alpha, float cos_h) {
@@ -30,7 +34,8 @@ float smith_visibility(float alpha, float cos_o, float cos_i) {
 float specular_probability(const SurfaceParams& s, float cos_o) {
   const float spec = luminance(fresnel_schlick(s.f0, cos_o));
   const float diff = luminance(s.diffuse);
-  if (spec + diff <= 0) return 0.5f;
+  if (spec <= 0) return diff > 0 ? 0.0f : 0.5f;
+  if (diff <= 0) return 1.0f;
   return clamp(spec / (spec + diff), 0.1f, 0.9f);
 }
 

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 
+#include "core/atomic_file.h"
 #include "renderer/tonemap.h"
 
 namespace finray::render {
@@ -16,12 +16,7 @@ namespace {
 // Writes `pixels` of type `type` to a temporary file beside `path`, then renames it.
 void write_atomically(const fs::path& path, const Image& image, OIIO::TypeDesc file_type, const char* format,
                       OIIO::TypeDesc pixel_type, const void* pixels) {
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  // Hidden, unique per process, same extension. (Built by appending: GCC 12
-  // bug 105651 warns falsely on `"." + std::string`.)
-  std::string name = ".";
-  name.append(path.stem().string()).append(".tmp").append(std::to_string(::getpid())).append(path.extension().string());
-  const fs::path tmp = dir / name;
+  const fs::path tmp = temporary_path_for(path);
   auto out = OIIO::ImageOutput::create(format);
   if (!out) throw std::runtime_error("cannot write " + path.string() + ": no " + format + " writer in OpenImageIO");
   OIIO::ImageSpec spec(image.width, image.height, 3, file_type);
@@ -30,16 +25,10 @@ void write_atomically(const fs::path& path, const Image& image, OIIO::TypeDesc f
   const bool ok = out->open(tmp.string(), spec) && out->write_image(pixel_type, pixels) && out->close();
   if (!ok) {
     const std::string why = out->geterror();
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
+    discard_temporary(tmp);
     throw std::runtime_error("cannot write " + path.string() + ": " + why);
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw std::runtime_error("cannot write " + path.string() + ": " + ec.message());
-  }
+  commit_temporary(tmp, path);
 }
 
 void check_size(const fs::path& path, const Image& image) {

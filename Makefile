@@ -1,0 +1,28 @@
+# The two commands of the quick start, and their parts.
+#   make demo   install deps, build, render the default scene to out/ (frames + mp4)
+#   make test   install deps, build, run every test
+BUILD ?= build
+JOBS ?= $(shell nproc)
+FINRAY = $(BUILD)/app/finray
+
+.PHONY: all deps build demo test bench clean
+all: build
+
+deps:
+	scripts/install-deps
+
+build: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD) -j$(JOBS)
+
+demo: build
+	$(FINRAY) render scenes/tuna_swim.json --out out/tuna_swim --video out/tuna_swim.mp4
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+bench: build
+	bench/run $(BUILD)
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,72 @@
+#include "app/fish_rig.h"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+namespace finray::app {
+namespace {
+
+FishDesc coarse() {
+  FishDesc d;
+  d.rings = 48;
+  d.ring_vertices = 16;
+  return d;
+}
+
+// Lateral (z) excursion of the vertices near a station x, over a swim cycle.
+double sweep_near(const FishRig& rig, const std::vector<FishPose>& poses, float x) {
+  double lo = 1e9, hi = -1e9;
+  for (const FishPose& p : poses)
+    for (std::size_t i = 0; i < p.positions.size(); ++i)
+      if (std::abs(rig.model.mesh.positions[i].x - x) < 0.02f && std::abs(rig.model.mesh.positions[i].z) < 0.01f) {
+        lo = std::min(lo, double(p.positions[i].z));
+        hi = std::max(hi, double(p.positions[i].z));
+      }
+  return hi - lo;
+}
+
+TEST(FishRig, BindsEveryVertexInsideTheAxis) {
+  const FishRig rig = make_fish_rig(coarse());
+  EXPECT_EQ(rig.binding.outside_count, 0u);
+  EXPECT_EQ(rig.rest_axis.points.size(), 5u);
+  EXPECT_NEAR(axis_length(rig.rest_axis), 1.02, 1e-6);  // snout lead 0.02 L + body 1 L (float model)
+}
+
+TEST(FishRig, TailSweepsMoreThanHeadAndBodyKeepsItsLength) {
+  const FishRig rig = make_fish_rig(coarse());
+  std::vector<FishPose> poses;
+  for (int k = 0; k < 16; ++k) poses.push_back(pose_fish(rig, 2 * std::numbers::pi * k / 16));
+  const double head = sweep_near(rig, poses, -0.45f), tail = sweep_near(rig, poses, 0.45f);
+  EXPECT_GT(tail, 3 * head);
+  EXPECT_GT(tail, 0.1);  // peak-to-peak ~0.2 L at the tail
+  const double rest = axis_length(rig.rest_axis);
+  for (const FishPose& p : poses) {
+    for (std::size_t j = 0; j + 1 < p.axis.points.size(); ++j)
+      EXPECT_NEAR(distance(p.axis.points[j], p.axis.points[j + 1]) /
+                      distance(rig.rest_axis.points[j], rig.rest_axis.points[j + 1]),
+                  1, 1e-6);
+    EXPECT_NEAR(axis_length(p.axis) / rest, 1, 0.02);
+  }
+}
+
+TEST(FishRig, PhaseAccumulatesPerFrame) {
+  FishDesc d = coarse();
+  d.wave.frequency = 2;
+  EXPECT_DOUBLE_EQ(swim_phase(d, 0, 24), 0);
+  EXPECT_NEAR(swim_phase(d, 12, 24), 2 * std::numbers::pi, 1e-12);  // half a second at 2 Hz: one cycle
+}
+
+TEST(FishRig, HeadingTurnsTheFish) {
+  FishDesc d = coarse();
+  d.heading_deg = 90;
+  d.position = {1, 2, 3};
+  const FishRig rig = make_fish_rig(d);
+  // Heading 90 turns the -x swimming direction to +z... the snout end of the axis.
+  EXPECT_NEAR(rig.rest_axis.points.front().x, 1, 1e-5);
+  EXPECT_NEAR(std::abs(rig.rest_axis.points.front().z - 3), 0.52, 1e-5);
+  EXPECT_NEAR(rig.rest_axis.points.front().y, 2, 1e-6);
+}
+
+}  // namespace
+}  // namespace finray::app

@@ -1,0 +1,54 @@
+// Two tiny frames of the default scene through the real Embree and OpenImageIO.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "app/render_job.h"
+#include "app/video.h"
+#include "renderer/image_io.h"
+
+namespace finray::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(RenderSmoke, TwoFramesOfTheDefaultSceneShowAMovingFish) {
+  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json");
+  scene.settings.width = 96;
+  scene.settings.height = 54;
+  scene.settings.spp = 2;
+  scene.format = OutputFormat::both;
+  scene.output_dir = fs::temp_directory_path() / "finray_smoke";
+  fs::remove_all(scene.output_dir);
+  std::vector<FrameReport> reports;
+  render_frames(scene, {0, 6}, 0, [&](const FrameReport& r) { reports.push_back(r); });
+  ASSERT_EQ(reports.size(), 2u);
+
+  render::Image frames[2];
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_TRUE(fs::exists(frame_path(scene.output_dir, k * 6, "png")));
+    frames[k] = render::read_image(frame_path(scene.output_dir, k * 6, "exr"));
+    ASSERT_EQ(frames[k].width, 96);
+    ASSERT_EQ(frames[k].height, 54);
+    float lo = 1e9f, hi = -1e9f;
+    for (const Vec3f& p : frames[k].pixels) {
+      ASSERT_TRUE(isfinite(p));
+      lo = std::min(lo, p.y);
+      hi = std::max(hi, p.y);
+    }
+    EXPECT_GT(hi - lo, 0.05f) << "frame " << k * 6 << " is flat: no fish?";
+  }
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < frames[0].pixels.size(); ++i)
+    changed += distance(frames[0].pixels[i], frames[1].pixels[i]) > 0.02f;
+  EXPECT_GT(changed, frames[0].pixels.size() / 100) << "the fish did not move between frames";
+
+  // And the video: real ffmpeg, two frames.
+  const fs::path video = scene.output_dir / "clip.mp4";
+  make_video(scene.output_dir, 0, 1, scene.frame_rate, video);
+  EXPECT_GT(fs::file_size(video), 0u);
+  fs::remove_all(scene.output_dir);
+}
+
+}  // namespace
+}  // namespace finray::app

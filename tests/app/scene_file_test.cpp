@@ -1,0 +1,82 @@
+#include "app/scene_file.h"
+
+#include <gtest/gtest.h>
+
+#include "app/json_reader.h"
+
+namespace finray::app {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scene(text, "scenes/shot.json");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SceneFile, DefaultSceneLoads) {
+  const Scene s = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json");
+  EXPECT_EQ(s.frame_count, 48);
+  EXPECT_EQ(s.frame_rate, 24);
+  EXPECT_EQ(s.fish.control_points, 5);
+  EXPECT_EQ(s.fish.degree, 3);
+  EXPECT_EQ(s.lights.suns.size(), 1u);
+  EXPECT_EQ(s.output_dir.lexically_normal().filename(), "tuna_swim");
+}
+
+TEST(SceneFile, EmptyObjectTakesEveryDefault) {
+  const Scene s = parse_scene("{}", "x/shot.json");
+  EXPECT_EQ(s.fish.species, "tuna");
+  EXPECT_TRUE(s.lights.suns.empty());
+  EXPECT_EQ(s.output_dir, std::filesystem::path("x/out/shot"));
+}
+
+TEST(SceneFile, UnknownKeyNamesFileLineColumnAndSuggests) {
+  const std::string text = "{\n  \"fish\": {\n    \"gait\": {\n      \"tail_amplitde\": 0.1\n    }\n  }\n}\n";
+  EXPECT_EQ(error_of(text),
+            "scenes/shot.json:4:7: error: unknown key \"tail_amplitde\" (did you mean \"tail_amplitude\"?)");
+  EXPECT_EQ(error_of("{\"zzz\": 1}"), "scenes/shot.json:1:2: error: unknown key \"zzz\"");
+}
+
+TEST(SceneFile, WrongTypesAndRangesNameTheKey) {
+  EXPECT_EQ(error_of("{\"image\": {\"width\": \"wide\"}}"),
+            "scenes/shot.json:1:12: error: \"width\" must be a whole number, not \"wide\"");
+  EXPECT_EQ(error_of("{\"image\": {\"spp\": 0}}"), "scenes/shot.json:1:12: error: \"spp\" = 0 is out of range [1, 1048576]");
+  EXPECT_NE(error_of("{\"camera\": {\"fov\": [1]}}").find("\"fov\" must be a number"), std::string::npos);
+  EXPECT_NE(error_of("{\"camera\": {\"position\": [1, 2]}}").find("array of 3 numbers"), std::string::npos);
+  EXPECT_NE(error_of("{\"output\": {\"format\": \"jpg\"}}").find("must be one of \"png\", \"exr\", \"both\""),
+            std::string::npos);
+  EXPECT_NE(error_of("{\"fish\": {\"axis\": {\"control_points\": 3}}}").find("at least 4 control points"),
+            std::string::npos);
+  EXPECT_NE(error_of("{\"frames\": 3}").find("1:2: error: \"frames\" must be an object"), std::string::npos);
+}
+
+TEST(SceneFile, MalformedJsonGivesLineAndColumn) {
+  const std::string e = error_of("{\n  \"frames\": { \"count\": 4,, }\n}");
+  EXPECT_EQ(e.rfind("scenes/shot.json:2:", 0), 0u) << e;
+  EXPECT_NE(e.find("syntax error"), std::string::npos) << e;
+}
+
+TEST(SceneFile, CommentsAreAllowed) {
+  EXPECT_NO_THROW(parse_scene("// shot\n{ /* size */ \"image\": {\"width\": 8} // w\n}", "c.json"));
+}
+
+TEST(SceneFile, MissingFileIsNamed) {
+  try {
+    load_scene("no/such/scene.json");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()), "no/such/scene.json: error: cannot open the file");
+  }
+}
+
+TEST(JsonReader, EditDistance) {
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(edit_distance("same", "same"), 0u);
+}
+
+}  // namespace
+}  // namespace finray::app

@@ -16,7 +16,7 @@ finray_test(deform_tests
           deform/body_wave_test.cpp
   LIBS finray_deform finray_fish)
 finray_test(renderer_tests
-  SOURCES renderer/analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp
+  SOURCES renderer/analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp renderer/sampler_test.cpp
   LIBS finray_render TBB::tbb)
 finray_test(fish_tests SOURCES fish/tuna_test.cpp LIBS finray_fish)
 finray_test(app_tests

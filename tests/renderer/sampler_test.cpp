@@ -1,0 +1,51 @@
+#include "renderer/sampler.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace finray::render {
+namespace {
+
+TEST(Sampler, DeterministicPerPixelSampleAndDimension) {
+  Sampler a(1, 2, 3, 4), b(1, 2, 3, 4), c(1, 2, 3, 5), d(1, 2, 4, 4), e(2, 2, 3, 4);
+  const Vec2f va = a.next2(), vb = b.next2();
+  EXPECT_EQ(va.x, vb.x);
+  EXPECT_EQ(va.y, vb.y);
+  EXPECT_NE(va.x, c.next2().x);
+  EXPECT_NE(va.x, d.next2().x);
+  EXPECT_NE(va.x, e.next2().x);
+  EXPECT_NE(a.next2().x, va.x);  // the next dimension differs
+}
+
+TEST(Sampler, SamplesOfAPixelAreStratified) {
+  // (0,2)-sequence: 16 samples put exactly one point in each 4x4 cell and in
+  // each 1x16 and 16x1 elementary interval, in every dimension pair.
+  for (std::uint32_t pixel : {0u, 17u, 12345u})
+    for (int dim = 0; dim < 4; ++dim) {
+      std::set<int> cells, rows, cols;
+      for (std::uint32_t s = 0; s < 16; ++s) {
+        Sampler sm(7, 1, pixel, s);
+        Vec2f u;
+        for (int k = 0; k <= dim; ++k) u = sm.next2();
+        ASSERT_GE(u.x, 0.0f);
+        ASSERT_LT(u.x, 1.0f);
+        cells.insert(int(u.x * 4) * 4 + int(u.y * 4));
+        rows.insert(int(u.y * 16));
+        cols.insert(int(u.x * 16));
+      }
+      EXPECT_EQ(cells.size(), 16u);
+      EXPECT_EQ(rows.size(), 16u);
+      EXPECT_EQ(cols.size(), 16u);
+    }
+}
+
+TEST(Sampler, MeanIsUniform) {
+  double sum = 0;
+  const int n = 1 << 14;
+  for (int p = 0; p < n; ++p) sum += Sampler(3, 0, std::uint32_t(p), 0).next();
+  EXPECT_NEAR(sum / n, 0.5, 0.01);
+}
+
+}  // namespace
+}  // namespace finray::render

@@ -1,0 +1,59 @@
+// Throughput of binding and deforming the procedural tuna, by mesh size.
+#include <benchmark/benchmark.h>
+
+#include <numbers>
+
+#include "deform/bind.h"
+#include "deform/body_wave.h"
+#include "deform/distance.h"
+#include "fish/tuna.h"
+
+namespace {
+
+using namespace finray;
+
+struct Rig {
+  fish::FishModel model;
+  deform::ControlAxis axis;
+};
+
+Rig make_rig(int rings) {
+  Rig r{fish::make_tuna({1.0f, rings, rings / 2}), {}};
+  const auto basis = deform::make_bspline_basis(5, 3);
+  std::vector<Vec3d> pts;
+  for (double g : deform::greville_abscissae(basis))
+    pts.push_back(lerp(to_double(r.model.axis_start), to_double(r.model.axis_end), g));
+  r.axis = deform::make_control_axis(pts);
+  return r;
+}
+
+void BM_Bind(benchmark::State& state) {
+  const Rig r = make_rig(int(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(deform::bind_to_axis(r.axis, r.model.mesh.positions, r.model.mesh.normals));
+  state.SetItemsProcessed(state.iterations() * std::int64_t(r.model.mesh.positions.size()));
+  state.counters["vertices"] = double(r.model.mesh.positions.size());
+}
+
+void BM_Deform(benchmark::State& state) {
+  const Rig r = make_rig(int(state.range(0)));
+  const deform::Binding b = deform::bind_to_axis(r.axis, r.model.mesh.positions, r.model.mesh.normals);
+  std::vector<Vec3f> p, n;
+  double phase = 0;
+  for (auto _ : state) {
+    phase += 0.1;
+    auto targets = deform::body_wave_targets(r.axis, {}, phase, 1.0);
+    targets = deform::preserve_distances(r.axis.points, targets, 0);
+    const auto moved = deform::remake_control_axis(r.axis, targets);
+    deform::deform_mesh(moved, b, r.model.mesh.positions, r.model.mesh.normals, p, n);
+    benchmark::DoNotOptimize(p.data());
+  }
+  state.SetItemsProcessed(state.iterations() * std::int64_t(r.model.mesh.positions.size()));
+  state.counters["vertices"] = double(r.model.mesh.positions.size());
+}
+
+BENCHMARK(BM_Bind)->Arg(40)->Arg(160)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Deform)->Arg(40)->Arg(160)->Arg(640)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -32,7 +32,10 @@ FishRig make_fish_rig(const FishDesc& desc) {
   for (double g : deform::greville_abscissae(basis))
     points.push_back(lerp(to_double(rig.model.axis_start), to_double(rig.model.axis_end), g));
   rig.rest_axis = deform::make_control_axis(std::move(points), rig.axis_options);
-  rig.binding = deform::bind_to_axis(rig.rest_axis, rig.model.mesh.positions, rig.model.mesh.normals);
+  const bool by_length = desc.preserve_length == LengthPreservation::arc_length;
+  rig.rest_samples = deform::sample_axis(
+      rig.rest_axis, {.stations = by_length ? deform::Stations::arc_length : deform::Stations::parameter});
+  rig.binding = deform::bind_to_axis(rig.rest_samples, rig.model.mesh.positions);
   return rig;
 }
 
@@ -45,11 +48,16 @@ double swim_phase(const FishDesc& desc, int frame, double frame_rate) {
 
 FishPose pose_fish(const FishRig& rig, double phase) {
   std::vector<Vec3d> targets = deform::body_wave_targets(rig.rest_axis, rig.desc.wave, phase, rig.desc.length);
-  if (rig.desc.preserve_length) targets = deform::preserve_distances(rig.rest_axis.points, targets, 0);
+  if (rig.desc.preserve_length != LengthPreservation::none)
+    targets = deform::preserve_distances(rig.rest_axis.points, targets, 0);
   FishPose pose;
   pose.axis = deform::remake_control_axis(rig.rest_axis, std::move(targets), rig.axis_options);
-  deform::deform_mesh(pose.axis, rig.binding, rig.model.mesh.positions, rig.model.mesh.normals, pose.positions,
-                      pose.normals);
+  pose.samples = deform::sample_axis_like(rig.rest_samples, pose.axis);
+  const Mesh& rest = rig.model.mesh;
+  pose.positions.resize(rest.positions.size());
+  pose.normals.resize(rest.normals.size());
+  deform::deform_positions(pose.samples, rig.binding, rest.positions, pose.positions);
+  deform::deform_normals(rig.rest_samples, pose.samples, rig.binding, rest.normals, pose.normals);
   return pose;
 }
 

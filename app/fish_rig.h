@@ -7,14 +7,16 @@
 #include "app/scene_file.h"
 #include "deform/bind.h"
 #include "deform/control_axis.h"
+#include "deform/sampled_axis.h"
 #include "fish/fish_model.h"
 
 namespace finray::app {
 
 struct FishRig {
-  fish::FishModel model;        // rest mesh and materials, in world space
-  deform::AxisOptions axis_options;
-  deform::ControlAxis rest_axis;  // straight, from in front of the snout to the caudal tip
+  fish::FishModel model;              // rest mesh and materials, in world space
+  deform::AxisOptions axis_options;   // degree and up direction of the body axis
+  deform::ControlAxis rest_axis;      // straight, from in front of the snout to the caudal tip
+  deform::SampledAxis rest_samples;   // rest_axis sampled for binding
   deform::Binding binding;
   FishDesc desc;
 };
@@ -22,8 +24,9 @@ struct FishRig {
 FishRig make_fish_rig(const FishDesc& desc);
 
 struct FishPose {
-  deform::ControlAxis axis;       // the moved body axis
-  std::vector<Vec3f> positions;   // deformed mesh
+  deform::ControlAxis axis;          // the moved body axis
+  deform::SampledAxis samples;       // and sampled at the rest stations
+  std::vector<Vec3f> positions;      // deformed mesh
   std::vector<Vec3f> normals;
 };
 

@@ -74,7 +74,10 @@ Scene read_scene(const JsonDocument& doc) {
   if (f.control_points < f.degree + 1)
     axis.fail("control_points", "a degree-" + std::to_string(f.degree) + " axis needs at least " +
                                     std::to_string(f.degree + 1) + " control points");
-  f.preserve_length = axis.boolean("preserve_length", f.preserve_length);
+  const std::string keep = axis.choice("preserve_length", "arc_length", {"arc_length", "control_edges", "none"});
+  f.preserve_length = keep == "none" ? LengthPreservation::none
+                      : keep == "control_edges" ? LengthPreservation::control_edges
+                                                : LengthPreservation::arc_length;
   axis.finish();
   JsonReader gait = fish.object("gait");
   deform::BodyWave& w = f.wave;

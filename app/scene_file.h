@@ -12,6 +12,13 @@ namespace finray::app {
 
 enum class OutputFormat { png, exr, both };
 
+// How the swimming body keeps its length (method.md §3 and beyond).
+enum class LengthPreservation {
+  none,           // control points go where the gait puts them; the body stretches (Fig. 3.6)
+  control_edges,  // the thesis: every control-polygon edge keeps its rest length (Fig. 3.7)
+  arc_length,     // control edges, and vertices keep their arc length along the spine (default)
+};
+
 struct FishDesc {
   std::string species = "tuna";   // procedural species
   float length = 1.0f;            // metres, snout to caudal tip
@@ -22,7 +29,7 @@ struct FishDesc {
   int control_points = 5;         // body axis control points (method.md §4)
   int degree = 3;                 // body axis B-spline degree
   deform::BodyWave wave;          // the travelling body wave
-  bool preserve_length = true;    // control-point distance preservation (method.md §3)
+  LengthPreservation preserve_length = LengthPreservation::arc_length;
 };
 
 struct Scene {

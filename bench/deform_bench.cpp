@@ -6,6 +6,7 @@
 #include "deform/bind.h"
 #include "deform/body_wave.h"
 #include "deform/distance.h"
+#include "deform/sampled_axis.h"
 #include "fish/tuna.h"
 
 namespace {
@@ -15,6 +16,7 @@ using namespace finray;
 struct Rig {
   fish::FishModel model;
   deform::ControlAxis axis;
+  deform::SampledAxis samples;
 };
 
 Rig make_rig(int rings) {
@@ -24,27 +26,31 @@ Rig make_rig(int rings) {
   for (double g : deform::greville_abscissae(basis))
     pts.push_back(lerp(to_double(r.model.axis_start), to_double(r.model.axis_end), g));
   r.axis = deform::make_control_axis(pts);
+  r.samples = deform::sample_axis(r.axis);
   return r;
 }
 
 void BM_Bind(benchmark::State& state) {
   const Rig r = make_rig(int(state.range(0)));
-  for (auto _ : state) benchmark::DoNotOptimize(deform::bind_to_axis(r.axis, r.model.mesh.positions, r.model.mesh.normals));
+  for (auto _ : state) benchmark::DoNotOptimize(deform::bind_to_axis(r.samples, r.model.mesh.positions));
   state.SetItemsProcessed(state.iterations() * std::int64_t(r.model.mesh.positions.size()));
   state.counters["vertices"] = double(r.model.mesh.positions.size());
 }
 
 void BM_Deform(benchmark::State& state) {
   const Rig r = make_rig(int(state.range(0)));
-  const deform::Binding b = deform::bind_to_axis(r.axis, r.model.mesh.positions, r.model.mesh.normals);
-  std::vector<Vec3f> p, n;
+  const deform::Binding b = deform::bind_to_axis(r.samples, r.model.mesh.positions);
+  const Mesh& m = r.model.mesh;
+  std::vector<Vec3f> p(m.positions.size()), n(m.positions.size());
   double phase = 0;
   for (auto _ : state) {
     phase += 0.1;
     auto targets = deform::body_wave_targets(r.axis, {}, phase, 1.0);
     targets = deform::preserve_distances(r.axis.points, targets, 0);
     const auto moved = deform::remake_control_axis(r.axis, targets);
-    deform::deform_mesh(moved, b, r.model.mesh.positions, r.model.mesh.normals, p, n);
+    const auto moved_samples = deform::sample_axis_like(r.samples, moved);
+    deform::deform_positions(moved_samples, b, m.positions, p);
+    deform::deform_normals(r.samples, moved_samples, b, m.normals, n);
     benchmark::DoNotOptimize(p.data());
   }
   state.SetItemsProcessed(state.iterations() * std::int64_t(r.model.mesh.positions.size()));

@@ -1,5 +1,8 @@
 #include "deform/bind.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -8,130 +11,177 @@
 namespace finray::deform {
 namespace {
 
-constexpr int kSearchSamplesPerSpan = 32;
+constexpr std::size_t kCoarseStride = 64;  // samples between coarse search points
+constexpr std::size_t kGrain = 4096;       // vertices per parallel task
 
-// Dense samples of the curve for the global search.
-struct CurveSamples {
-  std::vector<double> t;
-  std::vector<Vec3d> p;
-};
-
-CurveSamples sample_curve(const ControlAxis& axis) {
-  CurveSamples s;
-  const auto& U = axis.basis.knots;
-  for (std::size_t k = std::size_t(axis.basis.degree); k + 1 < U.size() - std::size_t(axis.basis.degree); ++k) {
-    if (!(U[k + 1] > U[k])) continue;
-    for (int i = 0; i < kSearchSamplesPerSpan; ++i) s.t.push_back(lerp(U[k], U[k + 1], double(i) / kSearchSamplesPerSpan));
-  }
-  s.t.push_back(1.0);
-  for (double t : s.t) s.p.push_back(eval_point(axis, t));
-  return s;
+void check_count(std::size_t got, std::size_t want, const char* what) {
+  if (got != want)
+    throw std::invalid_argument(std::string("deform: ") + std::to_string(got) + " " + what + " for a binding of " +
+                                std::to_string(want) + " vertices");
 }
 
-double closest_parameter(const ControlAxis& axis, const CurveSamples& s, Vec3d p) {
+// The sample positions as structure-of-arrays, for vectorised distance loops.
+struct SamplePoints {
+  std::vector<float> x, y, z;
+  explicit SamplePoints(const SampledAxis& a) {
+    for (const AxisSample& s : a.samples) x.push_back(s.origin.x), y.push_back(s.origin.y), z.push_back(s.origin.z);
+  }
+  Vec3f at(std::size_t k) const { return {x[k], y[k], z[k]}; }
+};
+
+// Index of the nearest of samples first, first + stride, ... up to last (the first on a tie).
+std::size_t nearest_sample(const SamplePoints& s, Vec3f p, std::size_t first, std::size_t last, std::size_t stride,
+                           float* d2) {
+  const std::size_t n = (last - first) / stride + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = first + i * stride;
+    const float dx = s.x[k] - p.x, dy = s.y[k] - p.y, dz = s.z[k] - p.z;
+    d2[i] = dx * dx + dy * dy + dz * dz;
+  }
   std::size_t best = 0;
-  double best_d2 = dot(s.p[0] - p, s.p[0] - p);
-  for (std::size_t i = 1; i < s.p.size(); ++i) {
-    const double d2 = dot(s.p[i] - p, s.p[i] - p);
-    if (d2 < best_d2) best_d2 = d2, best = i;  // strict: the first of equal samples wins
-  }
-  auto g = [&](double u, double& dg) {
-    const CurvePoint c = eval_curve(axis.basis, axis.points, u);
-    const Vec3d r = c.position - p;
-    dg = dot(c.d1, c.d1) + dot(r, c.d2);
-    return dot(r, c.d1);  // half the derivative of |C(u) - p|^2
-  };
-  // The minimum lies on the side of the best sample where the distance falls,
-  // between it and that neighbour; at a curve end it may be the end itself.
-  double t = s.t[best], dg;
-  const double gt = g(t, dg);
-  if (gt == 0) return t;
-  const bool ahead = gt < 0;
-  if (ahead ? best + 1 == s.t.size() : best == 0) return t;
-  double lo = ahead ? t : s.t[best - 1], hi = ahead ? s.t[best + 1] : t;
-  if ((ahead ? g(hi, dg) : -g(lo, dg)) <= 0) return t;  // no sign change: keep the sample
-  for (int iter = 0; iter < 60 && hi - lo > 1e-15; ++iter) {
-    const double gu = g(t, dg);
-    if (gu == 0) break;
-    (gu < 0 ? lo : hi) = t;
-    double next = dg > 0 ? t - gu / dg : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // Newton left the bracket: bisect
-    const bool converged = std::abs(next - t) < 1e-15;
-    t = next;
-    if (converged) break;
-  }
-  return std::clamp(t, 0.0, 1.0);
+  for (std::size_t i = 1; i < n; ++i)
+    if (d2[i] < d2[best]) best = i;
+  return first + best * stride;
+}
+
+struct Projection {
+  float along = 0;  // segment parameter, clamped to [0, 1]
+  float d2 = 0;     // squared distance
+  bool before = false, after = false;  // the unclamped parameter fell before 0 or after 1
+};
+
+Projection project(Vec3f p, Vec3f a, Vec3f b) {
+  const Vec3f ab = b - a;
+  const float len2 = dot(ab, ab);
+  const float raw = len2 > 0 ? dot(p - a, ab) / len2 : 0.0f;
+  Projection r;
+  r.before = raw < 0;
+  r.after = raw > 1;
+  r.along = clamp(raw, 0.0f, 1.0f);
+  const Vec3f q = a + ab * r.along - p;
+  r.d2 = dot(q, q);
+  return r;
 }
 
 }  // namespace
 
-double closest_parameter(const ControlAxis& axis, Vec3d p) { return closest_parameter(axis, sample_curve(axis), p); }
+Binding bind_to_axis(const SampledAxis& axis, std::span<const Vec3f> positions, OutsidePolicy policy) {
+  const std::size_t last = axis.samples.size() - 1;
+  const SamplePoints pts(axis);
+  // Coarse points: every kCoarseStride-th sample, and the last one.
+  const std::size_t stride = std::max<std::size_t>(1, std::min(kCoarseStride, last / 8));
+  const std::size_t coarse_last = last / stride * stride;
 
-Binding bind_to_axis(const ControlAxis& axis, std::span<const Vec3f> positions, std::span<const Vec3f> normals,
-                     OutsidePolicy policy) {
-  if (!normals.empty() && normals.size() != positions.size())
-    throw std::invalid_argument("bind: " + std::to_string(normals.size()) + " normals for " +
-                                std::to_string(positions.size()) + " positions");
-  const CurveSamples samples = sample_curve(axis);
   Binding b;
   b.policy = policy;
   b.vertices.resize(positions.size());
-  for (std::size_t i = 0; i < positions.size(); ++i) {
-    const Vec3d p = to_double(positions[i]);
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      throw std::invalid_argument("bind: vertex " + std::to_string(i) + " is not finite");
-    BoundVertex& v = b.vertices[i];
-    v.t = closest_parameter(axis, samples, p);
-    const Frame f = eval_frame(axis, v.t);
-    v.local = to_local(f, p - eval_point(axis, v.t));
-    if (!normals.empty()) v.local_normal = to_local(f, to_double(normals[i]));
-    // Beyond an end: the offset points out of the curve along its end tangent.
-    v.outside = (v.t <= 0 && v.local.x < -1e-9) || (v.t >= 1 && v.local.x > 1e-9);
-    if (v.outside) {
-      ++b.outside_count;
-    } else {
-      b.t_min = std::min(b.t_min, v.t);
-      b.t_max = std::max(b.t_max, v.t);
+  std::vector<std::uint8_t> outside(positions.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, positions.size(), kGrain), [&](const auto& range) {
+    std::vector<float> scratch(std::max(coarse_last / stride + 2, 2 * stride + 2));
+    for (std::size_t i = range.begin(); i < range.end(); ++i) {
+      const Vec3f p = positions[i];
+      if (!isfinite(p)) throw std::invalid_argument("bind: vertex " + std::to_string(i) + " is not finite");
+      std::size_t c = nearest_sample(pts, p, 0, coarse_last, stride, scratch.data());
+      if (coarse_last != last) {  // the tail beyond the last coarse point
+        const Vec3f q = pts.at(last) - p;
+        const Vec3f r = pts.at(c) - p;
+        if (dot(q, q) < dot(r, r)) c = last;
+      }
+      const std::size_t lo = c > stride ? c - stride : 0, hi = std::min(last, c + stride);
+      const std::size_t m = nearest_sample(pts, p, lo, hi, 1, scratch.data());
+      // The closest point lies on one of the two segments at the nearest sample.
+      std::size_t seg = m > 0 ? m - 1 : 0;
+      Projection best = project(p, pts.at(seg), pts.at(seg + 1));
+      if (m > 0 && m < last) {
+        const Projection next = project(p, pts.at(m), pts.at(m + 1));
+        if (next.d2 < best.d2) best = next, seg = m;
+      }
+      const double station = (double(seg) + best.along) * axis.step;
+      const AxisSample f = eval_sampled(axis, station);
+      const Vec3f d = p - f.origin;
+      b.vertices[i] = {float(station), dot(d, f.e1), dot(d, f.e2), dot(d, f.e3)};
+      outside[i] = (seg == 0 && best.before) || (seg + 1 == last && best.after);
     }
+  });
+  b.station_min = axis.last_station();
+  b.station_max = 0;
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    if (outside[i]) {
+      b.outside.push_back(std::uint32_t(i));
+      continue;
+    }
+    b.station_min = std::min(b.station_min, double(b.vertices[i].station));
+    b.station_max = std::max(b.station_max, double(b.vertices[i].station));
   }
+  if (b.station_max < b.station_min) b.station_min = b.station_max = 0;  // nothing inside
   return b;
 }
 
-namespace {
-
-template <bool kNormals>
-void reconstruct(const ControlAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
-                 std::span<const Vec3f> rest_normals, std::vector<Vec3f>& positions, std::vector<Vec3f>& normals) {
+void deform_positions(const SampledAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
+                      std::span<Vec3f> positions, std::span<const float> weights) {
   const std::size_t n = binding.vertices.size();
-  if (rest_positions.size() != n || (kNormals && rest_normals.size() != n))
-    throw std::invalid_argument("deform: the mesh has " + std::to_string(rest_positions.size()) +
-                                " vertices but the binding " + std::to_string(n));
-  positions.resize(n);
-  if constexpr (kNormals) normals.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const BoundVertex& v = binding.vertices[i];
-    if (v.outside && binding.policy == OutsidePolicy::exclude) {
-      positions[i] = rest_positions[i];
-      if constexpr (kNormals) normals[i] = rest_normals[i];
-      continue;
+  check_count(rest_positions.size(), n, "rest positions");
+  check_count(positions.size(), n, "output positions");
+  if (!weights.empty()) check_count(weights.size(), n, "weights");
+  const AxisSample* samples = deformed.samples.data();
+  const float inv_step = float(1.0 / deformed.step);
+  const auto last = int(deformed.samples.size()) - 2;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& range) {
+    for (std::size_t i = range.begin(); i < range.end(); ++i) {
+      const BoundVertex v = binding.vertices[i];
+      const float x = v.station * inv_step;
+      const int k = std::min(int(x), last);
+      const float t = x - float(k);
+      const AxisSample &a = samples[k], &c = samples[k + 1];
+      // (3.2): P' = M' + w e1' + u e2' + v e3', with M' and Σ' interpolated.
+      Vec3f p = lerp(a.origin, c.origin, t) + lerp(a.e1, c.e1, t) * v.w + lerp(a.e2, c.e2, t) * v.u +
+                lerp(a.e3, c.e3, t) * v.v;
+      if (!weights.empty()) p = lerp(rest_positions[i], p, weights[i]);
+      positions[i] = p;
     }
-    const Frame f = eval_frame(deformed, v.t);
-    positions[i] = to_float(eval_point(deformed, v.t) + from_local(f, v.local));  // (3.2)
-    if constexpr (kNormals) normals[i] = to_float(from_local(f, v.local_normal));
+  });
+  if (binding.policy == OutsidePolicy::exclude)
+    for (std::uint32_t i : binding.outside) positions[i] = rest_positions[i];
+}
+
+void deform_normals(const SampledAxis& rest, const SampledAxis& deformed, const Binding& binding,
+                    std::span<const Vec3f> rest_normals, std::span<Vec3f> normals, std::span<const float> weights) {
+  const std::size_t n = binding.vertices.size();
+  check_count(rest_normals.size(), n, "rest normals");
+  check_count(normals.size(), n, "output normals");
+  if (!weights.empty()) check_count(weights.size(), n, "weights");
+  if (rest.samples.size() != deformed.samples.size() || rest.step != deformed.step)
+    throw std::invalid_argument("deform: the rest and deformed axes are sampled differently");
+  // Per sample, the rotation Q = Σ' Σ^T (columns e1, e2, e3), stored as rows.
+  struct Rotation {
+    Vec3f r0, r1, r2;
+  };
+  std::vector<Rotation> q(rest.samples.size());
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    const AxisSample &s = rest.samples[k], &d = deformed.samples[k];
+    auto row = [&](int r) {
+      return Vec3f{d.e1[r] * s.e1.x + d.e2[r] * s.e2.x + d.e3[r] * s.e3.x,
+                   d.e1[r] * s.e1.y + d.e2[r] * s.e2.y + d.e3[r] * s.e3.y,
+                   d.e1[r] * s.e1.z + d.e2[r] * s.e2.z + d.e3[r] * s.e3.z};
+    };
+    q[k] = {row(0), row(1), row(2)};
   }
-}
-
-}  // namespace
-
-void deform_positions(const ControlAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
-                      std::vector<Vec3f>& positions) {
-  std::vector<Vec3f> unused;
-  reconstruct<false>(deformed, binding, rest_positions, {}, positions, unused);
-}
-
-void deform_mesh(const ControlAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
-                 std::span<const Vec3f> rest_normals, std::vector<Vec3f>& positions, std::vector<Vec3f>& normals) {
-  reconstruct<true>(deformed, binding, rest_positions, rest_normals, positions, normals);
+  const float inv_step = float(1.0 / rest.step);
+  const auto last = int(q.size()) - 2;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& range) {
+    for (std::size_t i = range.begin(); i < range.end(); ++i) {
+      const float x = binding.vertices[i].station * inv_step;
+      const int k = std::min(int(x), last);
+      const float t = x - float(k);
+      const Rotation &a = q[std::size_t(k)], &c = q[std::size_t(k) + 1];
+      const Vec3f m = rest_normals[i];
+      Vec3f nn{dot(lerp(a.r0, c.r0, t), m), dot(lerp(a.r1, c.r1, t), m), dot(lerp(a.r2, c.r2, t), m)};
+      if (!weights.empty()) nn = lerp(m, nn, weights[i]);
+      normals[i] = normalize(nn);
+    }
+  });
+  if (binding.policy == OutsidePolicy::exclude)
+    for (std::uint32_t i : binding.outside) normals[i] = rest_normals[i];
 }
 
 }  // namespace finray::deform

@@ -1,15 +1,22 @@
 // Binding a mesh to a control axis (method.md §2, eq. 3.1) and reconstructing
-// it from a changed axis (eq. 3.2).
+// it from a changed axis (eq. 3.2), on the sampled axis of sampled_axis.h.
 //
-// Each vertex P is stored as its parameter t of the closest curve point M(t)
-// and its coordinates in the frame there. For t inside (0, 1) the closest
-// point makes MP perpendicular to e1, so the e1 coordinate w is zero up to the
-// solver's tolerance and P = M(t) + u e2 + v e3 (3.1); keeping w as well makes
-// an unchanged axis reproduce every vertex exactly.
+// Each vertex P is stored as the station of its closest spine point M and its
+// coordinates (w, u, v) along (e1, e2, e3) of the frame there: 16 bytes. At
+// the closest point MP is perpendicular to e1, so w is zero up to the
+// sampling (P = M + u e2 + v e3, eq. 3.1); keeping w as well makes an
+// unchanged axis reproduce every vertex exactly, and lets vertices beyond the
+// ends ride on the end frames.
 //
-// A vertex whose closest point is an end of the curve with P beyond it (its
-// orthogonal projection would fall outside [0, 1]) is "outside". The thesis
-// excludes such vertices; finray by default carries them rigidly with the end
+// The closest point is found globally: a coarse search over every 64th
+// sample, then an exhaustive search of the samples between the best coarse
+// sample's neighbours, then a projection onto the two polyline segments at
+// the best sample. Ties go to the smaller station, so results are
+// deterministic and independent of the thread count.
+//
+// A vertex whose closest point is an end of the spine with P beyond it is
+// "outside" (its orthogonal projection would fall outside [0, 1]). The thesis
+// excludes such vertices; by default finray carries them rigidly with the end
 // frame, P' = M'(end) + w e1' + u e2' + v e3', so that nothing tears.
 #pragma once
 
@@ -18,7 +25,7 @@
 #include <vector>
 
 #include "core/vecmath.h"
-#include "deform/control_axis.h"
+#include "deform/sampled_axis.h"
 
 namespace finray::deform {
 
@@ -28,35 +35,33 @@ enum class OutsidePolicy {
 };
 
 struct BoundVertex {
-  double t = 0;         // curve parameter of the closest point M(t)
-  Vec3d local;          // (w, u, v): coordinates along e1, e2, e3 of the frame at t
-  Vec3d local_normal;   // the vertex normal in the same frame
-  bool outside = false; // its projection fell outside [0, 1]
+  float station = 0;      // where along the spine (SampledAxis::stations)
+  float w = 0, u = 0, v = 0;  // coordinates along e1, e2, e3 of the frame there
 };
+static_assert(sizeof(BoundVertex) == 16);
 
 struct Binding {
   std::vector<BoundVertex> vertices;
+  std::vector<std::uint32_t> outside;  // vertices beyond either end of the spine, ascending
   OutsidePolicy policy = OutsidePolicy::carry_rigidly;
-  std::size_t outside_count = 0;  // vertices beyond either end of the curve
-  double t_min = 1, t_max = 0;    // parameter range of the vertices that are inside
+  double station_min = 0, station_max = 0;  // station range of the vertices inside
 };
 
-// Globally closest point of the curve to p: a dense search over samples, then
-// safeguarded Newton on (C(t) - p)·C'(t) = 0 inside the bracket around the
-// best sample. Ties go to the smaller t, so the result is deterministic.
-double closest_parameter(const ControlAxis& axis, Vec3d p);
-
-// `normals` may be empty (then deform_normals is not available).
-Binding bind_to_axis(const ControlAxis& axis, std::span<const Vec3f> positions, std::span<const Vec3f> normals = {},
+// Throws std::invalid_argument for a non-finite position.
+Binding bind_to_axis(const SampledAxis& axis, std::span<const Vec3f> positions,
                      OutsidePolicy policy = OutsidePolicy::carry_rigidly);
 
-// Reconstruction (3.2). `rest_positions` supplies the unmoved positions of
-// excluded vertices. Outputs are resized to the vertex count.
-void deform_positions(const ControlAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
-                      std::vector<Vec3f>& positions);
-// Positions and normals together; each normal is turned by the same frame
-// rotation as its vertex (exact for the rigid part of the motion).
-void deform_mesh(const ControlAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
-                 std::span<const Vec3f> rest_normals, std::vector<Vec3f>& positions, std::vector<Vec3f>& normals);
+// Reconstruction (3.2) on the deformed axis, sampled like the rest axis
+// (sample_axis_like). `rest_positions` supplies excluded vertices, and the
+// rest end of the optional per-vertex `weights` blend: P = rest + w (P' - rest),
+// w in [0, 1] (1 = fully deformed; for masks and fin roots).
+void deform_positions(const SampledAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
+                      std::span<Vec3f> positions, std::span<const float> weights = {});
+
+// Normals turned by the rotation that takes each vertex's rest frame to its
+// deformed frame (exact for the rigid part of the motion), blended by the
+// same weights and renormalised.
+void deform_normals(const SampledAxis& rest, const SampledAxis& deformed, const Binding& binding,
+                    std::span<const Vec3f> rest_normals, std::span<Vec3f> normals, std::span<const float> weights = {});
 
 }  // namespace finray::deform

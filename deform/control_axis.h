@@ -51,6 +51,12 @@ Vec3d eval_point(const ControlAxis& axis, double t);
 // Frame Σ(M(t); e1, e2, e3) at t, as described above.
 Frame eval_frame(const ControlAxis& axis, double t);
 
+// Globally closest point of the curve to p, exactly: a dense search over
+// samples, then safeguarded Newton on (C(t) - p)·C'(t) = 0 inside the bracket
+// around the best sample. Ties go to the smaller t. (Binding many vertices
+// uses the faster sampled search of bind.h; this is its reference.)
+double closest_parameter(const ControlAxis& axis, Vec3d p);
+
 // Arc length of the control curve between t0 and t1.
 double axis_length(const ControlAxis& axis, double t0 = 0, double t1 = 1);
 

@@ -28,7 +28,7 @@ double sweep_near(const FishRig& rig, const std::vector<FishPose>& poses, float 
 
 TEST(FishRig, BindsEveryVertexInsideTheAxis) {
   const FishRig rig = make_fish_rig(coarse());
-  EXPECT_EQ(rig.binding.outside_count, 0u);
+  EXPECT_TRUE(rig.binding.outside.empty());
   EXPECT_EQ(rig.rest_axis.points.size(), 5u);
   EXPECT_NEAR(axis_length(rig.rest_axis), 1.02, 1e-6);  // snout lead 0.02 L + body 1 L (float model)
 }

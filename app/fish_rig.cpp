@@ -46,18 +46,22 @@ double swim_phase(const FishDesc& desc, int frame, double frame_rate) {
   return phase;
 }
 
-FishPose pose_fish(const FishRig& rig, double phase) {
+void pose_fish(const FishRig& rig, double phase, FishPose& pose) {
   std::vector<Vec3d> targets = deform::body_wave_targets(rig.rest_axis, rig.desc.wave, phase, rig.desc.length);
   if (rig.desc.preserve_length != LengthPreservation::none)
     targets = deform::preserve_distances(rig.rest_axis.points, targets, 0);
-  FishPose pose;
   pose.axis = deform::remake_control_axis(rig.rest_axis, std::move(targets), rig.axis_options);
   pose.samples = deform::sample_axis_like(rig.rest_samples, pose.axis);
   const Mesh& rest = rig.model.mesh;
   pose.positions.resize(rest.positions.size());
   pose.normals.resize(rest.normals.size());
-  deform::deform_positions(pose.samples, rig.binding, rest.positions, pose.positions);
-  deform::deform_normals(rig.rest_samples, pose.samples, rig.binding, rest.normals, pose.normals);
+  deform::deform_mesh(rig.rest_samples, pose.samples, rig.binding, rest.positions, rest.normals, pose.positions,
+                      pose.normals);
+}
+
+FishPose pose_fish(const FishRig& rig, double phase) {
+  FishPose pose;
+  pose_fish(rig, phase, pose);
   return pose;
 }
 

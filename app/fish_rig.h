@@ -35,7 +35,9 @@ struct FishPose {
 double swim_phase(const FishDesc& desc, int frame, double frame_rate);
 
 // The body wave moves the control points laterally; distance preservation
-// then restores every control-polygon edge, walking from the head.
+// then restores every control-polygon edge, walking from the head. Reuses
+// the storage of `pose` (a render loop poses into the same one every frame).
+void pose_fish(const FishRig& rig, double phase, FishPose& pose);
 FishPose pose_fish(const FishRig& rig, double phase);
 
 }  // namespace finray::app

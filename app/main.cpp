@@ -1,125 +1,51 @@
-// finray: render a scene file of a swimming fish to frames.
+// finray: swimming fish by control-axis FFD, rendered with an Embree path tracer.
 //   finray render SCENE [--frames A-B] [--size WxH] [--spp N] [--out DIR]
-//                       [--format png|exr|both] [--threads N]
-//                       [--video OUT.mp4]
+//                       [--format png|exr|both] [--threads N] [--video OUT.mp4]
+//   finray stats SCENE [--frames A-B] [--json]
+//   finray bench deform [--vertices N] [--repeats R] [--threads N] [--json]
 // Exit status: 0 done, 1 runtime error, 2 usage or scene error.
 #include <CLI/CLI.hpp>
-#include <tbb/global_control.h>
-#include <unistd.h>
 
-#include <cstdio>
 #include <exception>
 #include <iostream>
-#include <memory>
-#include <optional>
 
+#include "app/commands.h"
 #include "app/json_reader.h"
-#include "app/render_job.h"
-#include "app/scene_file.h"
-#include "app/video.h"
-
-namespace {
-
-using namespace finray;
-using namespace finray::app;
-
-struct RenderArgs {
-  std::string scene;
-  std::string frames;
-  std::string size;
-  int spp = 0;
-  std::string out;
-  std::string format;
-  int threads = 0;
-  std::string video;
-};
-
-void apply_overrides(const RenderArgs& a, Scene& scene) {
-  if (!a.size.empty()) {
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(a.size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 ||
-        w > 16384 || h > 16384)
-      throw SceneError("--size \"" + a.size + "\": expected WIDTHxHEIGHT, e.g. 640x360");
-    scene.settings.width = w;
-    scene.settings.height = h;
-  }
-  if (a.spp > 0) scene.settings.spp = a.spp;
-  if (!a.out.empty()) scene.output_dir = a.out;
-  if (!a.format.empty())
-    scene.format = a.format == "png" ? OutputFormat::png : (a.format == "exr" ? OutputFormat::exr : OutputFormat::both);
-}
-
-// One line per frame; on a terminal the line is rewritten in place.
-class Progress {
- public:
-  explicit Progress(std::size_t total) : total_(total), tty_(::isatty(STDERR_FILENO)) {}
-  void frame(const FrameReport& r) {
-    ++done_;
-    const double seconds = (r.deform_ms + r.bvh_ms + r.render_ms + r.write_ms) / 1000;
-    elapsed_ += seconds;
-    const double eta = elapsed_ / double(done_) * double(total_ - done_);
-    const double msps = double(r.stats.camera_paths) / (r.render_ms * 1e3);
-    std::fprintf(stderr, "%sframe %4d  %zu/%zu  %.2f s (deform %.0f ms, bvh %.0f ms, render %.0f ms, write %.0f ms)"
-                         "  %.2f Msamples/s  eta %.0f s%s",
-                 tty_ ? "\r\033[K" : "", r.frame, done_, total_, seconds, r.deform_ms, r.bvh_ms, r.render_ms,
-                 r.write_ms, msps, eta, tty_ && done_ < total_ ? "" : "\n");
-    std::fflush(stderr);
-  }
-  double elapsed() const { return elapsed_; }
-
- private:
-  std::size_t total_, done_ = 0;
-  bool tty_;
-  double elapsed_ = 0;
-};
-
-int run_render(const RenderArgs& args) {
-  Scene scene = load_scene(args.scene);
-  apply_overrides(args, scene);
-  std::vector<int> frames;
-  if (args.frames.empty())
-    for (int f = 0; f < scene.frame_count; ++f) frames.push_back(f);
-  else
-    frames = parse_frame_list(args.frames, scene.frame_count);
-
-  std::unique_ptr<tbb::global_control> limit;
-  if (args.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
-
-  std::fprintf(stderr, "finray: rendering %zu frame(s) of %s at %dx%d, %d spp, to %s\n", frames.size(),
-               args.scene.c_str(), scene.settings.width, scene.settings.height, scene.settings.spp,
-               scene.output_dir.string().c_str());
-  Progress progress(frames.size());
-  render_frames(scene, frames, args.threads, [&](const FrameReport& r) { progress.frame(r); });
-  std::fprintf(stderr, "finray: done, %zu frame(s) in %.1f s\n", frames.size(), progress.elapsed());
-  if (!args.video.empty()) {
-    if (frames.back() - frames.front() + 1 != int(frames.size()) || scene.format == OutputFormat::exr)
-      throw SceneError("--video needs a contiguous range of PNG frames");
-    make_video(scene.output_dir, frames.front(), int(frames.size()), scene.frame_rate, args.video);
-    std::fprintf(stderr, "finray: wrote %s\n", args.video.c_str());
-  }
-  return 0;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
+  using namespace finray::app;
   CLI::App cli{"finray: swimming fish by control-axis FFD, rendered with an Embree path tracer"};
   cli.set_version_flag("--version", std::string("finray ") + FINRAY_VERSION);
   cli.require_subcommand(1);
 
-  RenderArgs args;
-  CLI::App* render = cli.add_subcommand("render", "Render a scene file to frames");
-  render->add_option("scene", args.scene, "Scene file (JSON)")->required();
-  render->add_option("--frames", args.frames, "Frames to render: 12, 0-47, 0-47:2, 0,4,8 (default: all)");
-  render->add_option("--size", args.size, "Image size WIDTHxHEIGHT (default: the scene's)");
-  render->add_option("--spp", args.spp, "Samples per pixel (default: the scene's)")->check(CLI::PositiveNumber);
-  render->add_option("--out", args.out, "Output folder (default: the scene's)");
-  render->add_option("--format", args.format, "png, exr or both (default: the scene's)")
+  RenderArgs render;
+  CLI::App* render_cmd = cli.add_subcommand("render", "Render a scene file to frames");
+  render_cmd->add_option("scene", render.scene, "Scene file (JSON)")->required();
+  render_cmd->add_option("--frames", render.frames, "Frames to render: 12, 0-47, 0-47:2, 0,4,8 (default: all)");
+  render_cmd->add_option("--size", render.size, "Image size WIDTHxHEIGHT (default: the scene's)");
+  render_cmd->add_option("--spp", render.spp, "Samples per pixel (default: the scene's)")->check(CLI::PositiveNumber);
+  render_cmd->add_option("--out", render.out, "Output folder (default: the scene's)");
+  render_cmd->add_option("--format", render.format, "png, exr or both (default: the scene's)")
       ->check(CLI::IsMember({"png", "exr", "both"}));
-  render->add_option("--video", args.video, "Also encode the PNG frames to this mp4 with ffmpeg");
-  render->add_option("--threads", args.threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  render_cmd->add_option("--threads", render.threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  render_cmd->add_option("--video", render.video, "Also encode the PNG frames to this mp4 with ffmpeg");
+
+  StatsArgs stats;
+  CLI::App* stats_cmd = cli.add_subcommand("stats", "Measure body length and stretch of the swimming fish per frame");
+  stats_cmd->add_option("scene", stats.scene, "Scene file (JSON)")->required();
+  stats_cmd->add_option("--frames", stats.frames, "Frames to measure (default: all)");
+  stats_cmd->add_flag("--json", stats.json, "Print JSON");
+
+  BenchDeformArgs bench;
+  CLI::App* bench_cmd = cli.add_subcommand("bench", "Benchmarks");
+  bench_cmd->require_subcommand(1);
+  CLI::App* bench_deform = bench_cmd->add_subcommand("deform", "Bind and deform throughput on a procedural fish");
+  bench_deform->add_option("--vertices", bench.vertices, "Approximate vertex count (default 1000000)");
+  bench_deform->add_option("--repeats", bench.repeats, "Timed runs, median reported (default 9)");
+  bench_deform->add_option("--threads", bench.threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  bench_deform->add_flag("--json", bench.json, "Print JSON");
 
   try {
     cli.parse(argc, argv);
@@ -127,7 +53,9 @@ int main(int argc, char** argv) {
     return cli.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*render) return run_render(args);
+    if (*render_cmd) return run_render(render);
+    if (*stats_cmd) return run_stats(stats);
+    if (*bench_deform) return run_bench_deform(bench);
   } catch (const SceneError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -31,11 +31,12 @@ void render_frames(const Scene& scene, const std::vector<int>& frames, int threa
   const std::uint32_t fish = renderer.add_mesh(rig.model.mesh, /*deformable=*/true);
   std::filesystem::create_directories(scene.output_dir);
 
+  FishPose pose;
   for (int frame : frames) {
     FrameReport report;
     report.frame = frame;
     auto t = std::chrono::steady_clock::now();
-    const FishPose pose = pose_fish(rig, swim_phase(scene.fish, frame, scene.frame_rate));
+    pose_fish(rig, swim_phase(scene.fish, frame, scene.frame_rate), pose);
     report.deform_ms = ms_since(t);
 
     t = std::chrono::steady_clock::now();
@@ -102,6 +103,13 @@ std::vector<int> parse_frame_list(const std::string& spec, int frame_count) {
   std::sort(frames.begin(), frames.end());
   frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
   return frames;
+}
+
+std::vector<int> frames_to_render(const std::string& spec, int frame_count) {
+  if (!spec.empty()) return parse_frame_list(spec, frame_count);
+  std::vector<int> all(std::size_t(std::max(0, frame_count)));
+  for (int f = 0; f < frame_count; ++f) all[std::size_t(f)] = f;
+  return all;
 }
 
 }  // namespace finray::app

@@ -38,4 +38,7 @@ namespace finray::app {
 // is sorted without repeats. Throws SceneError for anything else.
 std::vector<int> parse_frame_list(const std::string& spec, int frame_count);
 
+// All frames of the shot when `spec` is empty, else parse_frame_list.
+std::vector<int> frames_to_render(const std::string& spec, int frame_count);
+
 }  // namespace finray::app

@@ -49,8 +49,7 @@ void BM_Deform(benchmark::State& state) {
     targets = deform::preserve_distances(r.axis.points, targets, 0);
     const auto moved = deform::remake_control_axis(r.axis, targets);
     const auto moved_samples = deform::sample_axis_like(r.samples, moved);
-    deform::deform_positions(moved_samples, b, m.positions, p);
-    deform::deform_normals(r.samples, moved_samples, b, m.normals, n);
+    deform::deform_mesh(r.samples, moved_samples, b, m.positions, m.normals, p, n);
     benchmark::DoNotOptimize(p.data());
   }
   state.SetItemsProcessed(state.iterations() * std::int64_t(r.model.mesh.positions.size()));

@@ -12,6 +12,7 @@ namespace finray::deform {
 namespace {
 
 constexpr std::size_t kCoarseStride = 64;  // samples between coarse search points
+constexpr std::size_t kFineStride = 8;     // samples between the points of the second search
 constexpr std::size_t kGrain = 4096;       // vertices per parallel task
 
 void check_count(std::size_t got, std::size_t want, const char* what) {
@@ -87,8 +88,16 @@ Binding bind_to_axis(const SampledAxis& axis, std::span<const Vec3f> positions, 
         const Vec3f r = pts.at(c) - p;
         if (dot(q, q) < dot(r, r)) c = last;
       }
-      const std::size_t lo = c > stride ? c - stride : 0, hi = std::min(last, c + stride);
-      const std::size_t m = nearest_sample(pts, p, lo, hi, 1, scratch.data());
+      // Between the coarse neighbours: every 8th sample, then every sample around the best.
+      std::size_t lo = c > stride ? c - stride : 0, hi = std::min(last, c + stride);
+      std::size_t m = nearest_sample(pts, p, lo, hi, kFineStride, scratch.data());
+      if (const std::size_t tail = lo + (hi - lo) / kFineStride * kFineStride; tail != hi) {
+        const Vec3f q = pts.at(hi) - p, r = pts.at(m) - p;
+        if (dot(q, q) < dot(r, r)) m = hi;
+      }
+      lo = m > kFineStride ? m - kFineStride : 0;
+      hi = std::min(last, m + kFineStride);
+      m = nearest_sample(pts, p, lo, hi, 1, scratch.data());
       // The closest point lies on one of the two segments at the nearest sample.
       std::size_t seg = m > 0 ? m - 1 : 0;
       Projection best = project(p, pts.at(seg), pts.at(seg + 1));
@@ -117,71 +126,82 @@ Binding bind_to_axis(const SampledAxis& axis, std::span<const Vec3f> positions, 
   return b;
 }
 
-void deform_positions(const SampledAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
-                      std::span<Vec3f> positions, std::span<const float> weights) {
+namespace {
+
+// Per sample, the rotation Q = Σ' Σ^T (columns e1, e2, e3) as rows.
+struct Rotation {
+  Vec3f r0, r1, r2;
+};
+
+std::vector<Rotation> frame_rotations(const SampledAxis& rest, const SampledAxis& deformed) {
+  if (rest.samples.size() != deformed.samples.size() || rest.step != deformed.step)
+    throw std::invalid_argument("deform: the rest and deformed axes are sampled differently");
+  std::vector<Rotation> q(rest.samples.size());
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    const AxisSample &s = rest.samples[k], &d = deformed.samples[k];
+    auto row = [&](int r) { return s.e1 * d.e1[r] + s.e2 * d.e2[r] + s.e3 * d.e3[r]; };
+    q[k] = {row(0), row(1), row(2)};
+  }
+  return q;
+}
+
+// Reconstruction (3.2) of positions and, when `rotations` is given, normals:
+// P' = M' + w e1' + u e2' + v e3', with M', Σ' (and Q) interpolated between samples.
+void reconstruct(const SampledAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
+                 std::span<Vec3f> positions, std::span<const float> weights, const Rotation* rotations,
+                 std::span<const Vec3f> rest_normals, std::span<Vec3f> normals) {
   const std::size_t n = binding.vertices.size();
   check_count(rest_positions.size(), n, "rest positions");
   check_count(positions.size(), n, "output positions");
   if (!weights.empty()) check_count(weights.size(), n, "weights");
+  if (rotations) {
+    check_count(rest_normals.size(), n, "rest normals");
+    check_count(normals.size(), n, "output normals");
+  }
   const AxisSample* samples = deformed.samples.data();
+  const BoundVertex* bound = binding.vertices.data();
   const float inv_step = float(1.0 / deformed.step);
   const auto last = int(deformed.samples.size()) - 2;
+  const bool weighted = !weights.empty();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& range) {
     for (std::size_t i = range.begin(); i < range.end(); ++i) {
-      const BoundVertex v = binding.vertices[i];
+      const BoundVertex v = bound[i];
       const float x = v.station * inv_step;
       const int k = std::min(int(x), last);
       const float t = x - float(k);
       const AxisSample &a = samples[k], &c = samples[k + 1];
-      // (3.2): P' = M' + w e1' + u e2' + v e3', with M' and Σ' interpolated.
       Vec3f p = lerp(a.origin, c.origin, t) + lerp(a.e1, c.e1, t) * v.w + lerp(a.e2, c.e2, t) * v.u +
                 lerp(a.e3, c.e3, t) * v.v;
-      if (!weights.empty()) p = lerp(rest_positions[i], p, weights[i]);
+      if (weighted) p = lerp(rest_positions[i], p, weights[i]);
       positions[i] = p;
+      if (rotations) {
+        const Rotation &qa = rotations[k], &qc = rotations[k + 1];
+        const Vec3f m = rest_normals[i];
+        Vec3f nn{dot(lerp(qa.r0, qc.r0, t), m), dot(lerp(qa.r1, qc.r1, t), m), dot(lerp(qa.r2, qc.r2, t), m)};
+        if (weighted) nn = lerp(m, nn, weights[i]);
+        normals[i] = normalize(nn);
+      }
     }
   });
   if (binding.policy == OutsidePolicy::exclude)
-    for (std::uint32_t i : binding.outside) positions[i] = rest_positions[i];
+    for (std::uint32_t i : binding.outside) {
+      positions[i] = rest_positions[i];
+      if (rotations) normals[i] = rest_normals[i];
+    }
 }
 
-void deform_normals(const SampledAxis& rest, const SampledAxis& deformed, const Binding& binding,
-                    std::span<const Vec3f> rest_normals, std::span<Vec3f> normals, std::span<const float> weights) {
-  const std::size_t n = binding.vertices.size();
-  check_count(rest_normals.size(), n, "rest normals");
-  check_count(normals.size(), n, "output normals");
-  if (!weights.empty()) check_count(weights.size(), n, "weights");
-  if (rest.samples.size() != deformed.samples.size() || rest.step != deformed.step)
-    throw std::invalid_argument("deform: the rest and deformed axes are sampled differently");
-  // Per sample, the rotation Q = Σ' Σ^T (columns e1, e2, e3), stored as rows.
-  struct Rotation {
-    Vec3f r0, r1, r2;
-  };
-  std::vector<Rotation> q(rest.samples.size());
-  for (std::size_t k = 0; k < q.size(); ++k) {
-    const AxisSample &s = rest.samples[k], &d = deformed.samples[k];
-    auto row = [&](int r) {
-      return Vec3f{d.e1[r] * s.e1.x + d.e2[r] * s.e2.x + d.e3[r] * s.e3.x,
-                   d.e1[r] * s.e1.y + d.e2[r] * s.e2.y + d.e3[r] * s.e3.y,
-                   d.e1[r] * s.e1.z + d.e2[r] * s.e2.z + d.e3[r] * s.e3.z};
-    };
-    q[k] = {row(0), row(1), row(2)};
-  }
-  const float inv_step = float(1.0 / rest.step);
-  const auto last = int(q.size()) - 2;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& range) {
-    for (std::size_t i = range.begin(); i < range.end(); ++i) {
-      const float x = binding.vertices[i].station * inv_step;
-      const int k = std::min(int(x), last);
-      const float t = x - float(k);
-      const Rotation &a = q[std::size_t(k)], &c = q[std::size_t(k) + 1];
-      const Vec3f m = rest_normals[i];
-      Vec3f nn{dot(lerp(a.r0, c.r0, t), m), dot(lerp(a.r1, c.r1, t), m), dot(lerp(a.r2, c.r2, t), m)};
-      if (!weights.empty()) nn = lerp(m, nn, weights[i]);
-      normals[i] = normalize(nn);
-    }
-  });
-  if (binding.policy == OutsidePolicy::exclude)
-    for (std::uint32_t i : binding.outside) normals[i] = rest_normals[i];
+}  // namespace
+
+void deform_positions(const SampledAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
+                      std::span<Vec3f> positions, std::span<const float> weights) {
+  reconstruct(deformed, binding, rest_positions, positions, weights, nullptr, {}, {});
+}
+
+void deform_mesh(const SampledAxis& rest, const SampledAxis& deformed, const Binding& binding,
+                 std::span<const Vec3f> rest_positions, std::span<const Vec3f> rest_normals,
+                 std::span<Vec3f> positions, std::span<Vec3f> normals, std::span<const float> weights) {
+  const std::vector<Rotation> q = frame_rotations(rest, deformed);
+  reconstruct(deformed, binding, rest_positions, positions, weights, q.data(), rest_normals, normals);
 }
 
 }  // namespace finray::deform

@@ -8,10 +8,10 @@
 // unchanged axis reproduce every vertex exactly, and lets vertices beyond the
 // ends ride on the end frames.
 //
-// The closest point is found globally: a coarse search over every 64th
-// sample, then an exhaustive search of the samples between the best coarse
-// sample's neighbours, then a projection onto the two polyline segments at
-// the best sample. Ties go to the smaller station, so results are
+// The closest point is found globally: a search over every 64th sample, then
+// over every 8th between the best one's neighbours, then over every sample
+// between the best 8th's neighbours, then a projection onto the two polyline
+// segments at the best sample. Ties go to the smaller station, so results are
 // deterministic and independent of the thread count.
 //
 // A vertex whose closest point is an end of the spine with P beyond it is
@@ -58,10 +58,12 @@ Binding bind_to_axis(const SampledAxis& axis, std::span<const Vec3f> positions,
 void deform_positions(const SampledAxis& deformed, const Binding& binding, std::span<const Vec3f> rest_positions,
                       std::span<Vec3f> positions, std::span<const float> weights = {});
 
-// Normals turned by the rotation that takes each vertex's rest frame to its
-// deformed frame (exact for the rigid part of the motion), blended by the
-// same weights and renormalised.
-void deform_normals(const SampledAxis& rest, const SampledAxis& deformed, const Binding& binding,
-                    std::span<const Vec3f> rest_normals, std::span<Vec3f> normals, std::span<const float> weights = {});
+// Positions as deform_positions, and normals turned by the rotation that
+// takes each vertex's rest frame to its deformed frame (exact for the rigid
+// part of the motion), blended by the same weights and renormalised. One pass
+// over the binding.
+void deform_mesh(const SampledAxis& rest, const SampledAxis& deformed, const Binding& binding,
+                 std::span<const Vec3f> rest_positions, std::span<const Vec3f> rest_normals,
+                 std::span<Vec3f> positions, std::span<Vec3f> normals, std::span<const float> weights = {});
 
 }  // namespace finray::deform

@@ -22,8 +22,7 @@ struct Deformed {
 Deformed deform(const SampledAxis& rest, const SampledAxis& moved, const Binding& b,
                 const finray::testing::NamedPoints& set) {
   Deformed d{std::vector<Vec3f>(set.positions.size()), std::vector<Vec3f>(set.positions.size())};
-  deform_positions(moved, b, set.positions, d.positions);
-  deform_normals(rest, moved, b, set.normals, d.normals);
+  deform_mesh(rest, moved, b, set.positions, set.normals, d.positions, d.normals);
   return d;
 }
 

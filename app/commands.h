@@ -1,0 +1,37 @@
+// The finray subcommands. Each returns the exit status; errors are thrown
+// (SceneError for the user's input, anything else for runtime failures) and
+// turned into messages and statuses by main().
+#pragma once
+
+#include <string>
+
+namespace finray::app {
+
+struct RenderArgs {
+  std::string scene;   // scene file
+  std::string frames;  // frame list ("" = all)
+  std::string size;    // "WxH" ("" = the scene's)
+  int spp = 0;         // 0 = the scene's
+  std::string out;     // output folder ("" = the scene's)
+  std::string format;  // png, exr, both ("" = the scene's)
+  int threads = 0;     // 0 = all cores
+  std::string video;   // mp4 to encode the frames into ("" = none)
+};
+int run_render(const RenderArgs& args);
+
+struct StatsArgs {
+  std::string scene;
+  std::string frames;
+  bool json = false;
+};
+int run_stats(const StatsArgs& args);
+
+struct BenchDeformArgs {
+  int vertices = 1000000;  // approximate vertex count of the procedural fish
+  int repeats = 9;         // timed runs; the median is reported
+  int threads = 0;
+  bool json = false;
+};
+int run_bench_deform(const BenchDeformArgs& args);
+
+}  // namespace finray::app

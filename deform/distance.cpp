@@ -1,5 +1,6 @@
 #include "deform/distance.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -14,6 +15,12 @@ std::vector<Vec3d> preserve_distances(std::span<const Vec3d> rest, std::span<con
   if (anchor >= n)
     throw std::invalid_argument("distance preservation: anchor " + std::to_string(anchor) + " of " +
                                 std::to_string(n) + " control points");
+  for (std::size_t j = 0; j < n; ++j) {
+    const Vec3d& t = targets[j];
+    const Vec3d& r = rest[j];
+    if (!std::isfinite(t.x + t.y + t.z) || !std::isfinite(r.x + r.y + r.z))
+      throw std::invalid_argument("distance preservation: control point " + std::to_string(j) + " is not finite");
+  }
   std::vector<Vec3d> out(targets.begin(), targets.end());
   // Places out[j] at the rest distance |rest[j] - rest[k]| from the already placed out[k].
   auto place = [&](std::size_t j, std::size_t k) {

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <numbers>
+
+#include "app/stats.h"
 
 namespace finray::app {
 namespace {
@@ -48,6 +52,55 @@ TEST(FishRig, TailSweepsMoreThanHeadAndBodyKeepsItsLength) {
                   1, 1e-6);
     EXPECT_NEAR(axis_length(p.axis) / rest, 1, 0.02);
   }
+}
+
+// Length of the body's dorsal ridge (the body vertices on the midplane above
+// the spine, snout to peduncle), measured on the mesh itself.
+double ridge_length(const FishRig& rig, const std::vector<Vec3f>& positions) {
+  const Mesh& m = rig.model.mesh;
+  std::vector<std::pair<float, std::uint32_t>> ridge;
+  for (std::size_t t = 0; t < m.triangle_part.size(); ++t)
+    if (m.parts[m.triangle_part[t]].name == "body")
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t i = m.indices[3 * t + std::size_t(k)];
+        if (std::abs(m.positions[i].z) < 1e-6f && m.positions[i].y > 0) ridge.emplace_back(m.positions[i].x, i);
+      }
+  std::sort(ridge.begin(), ridge.end());
+  ridge.erase(std::unique(ridge.begin(), ridge.end()), ridge.end());
+  double length = 0;
+  for (std::size_t k = 1; k < ridge.size(); ++k)
+    length += distance(positions[ridge[k].second], positions[ridge[k - 1].second]);
+  return length;
+}
+
+// Issue 3: with arc-length preservation the tuna keeps its length within
+// 0.5 % over a whole swim cycle, measured on the spine and on the mesh.
+TEST(FishRig, BodyLengthOverASwimCycleByPreservationMode) {
+  double worst[3] = {0, 0, 0};
+  const LengthPreservation modes[3] = {LengthPreservation::arc_length, LengthPreservation::control_edges,
+                                       LengthPreservation::none};
+  for (int m = 0; m < 3; ++m) {
+    FishDesc d = coarse();
+    d.preserve_length = modes[m];
+    const FishRig rig = make_fish_rig(d);
+    const double rest_ridge = ridge_length(rig, rig.model.mesh.positions);
+    const auto edges = unique_edges(rig.model.mesh);
+    for (int k = 0; k < 16; ++k) {
+      const FishPose pose = pose_fish(rig, 2 * std::numbers::pi * k / 16);
+      const PoseStats s = measure_pose(rig, pose, edges);
+      const double spine = s.body_length / s.rest_body_length - 1;
+      const double ridge = ridge_length(rig, pose.positions) / rest_ridge - 1;
+      if (modes[m] != LengthPreservation::none) {
+        EXPECT_LT(s.control_edge_error_max, 1e-6);
+      }
+      worst[m] = std::max({worst[m], std::abs(spine), std::abs(ridge)});
+    }
+  }
+  EXPECT_LT(worst[0], 0.005);      // arc length: within 0.5 %
+  EXPECT_GT(worst[1], worst[0]);   // the thesis' control edges alone: about 1 % short
+  EXPECT_GT(worst[2], 0.01);       // no preservation: more than 1 % long
+  std::printf("body length change, worst over a cycle: arc_length %.3f%%, control_edges %.3f%%, none %.3f%%\n",
+              100 * worst[0], 100 * worst[1], 100 * worst[2]);
 }
 
 TEST(FishRig, PhaseAccumulatesPerFrame) {

@@ -5,6 +5,8 @@
 #include <numbers>
 
 #include "deform/axis_fixtures.h"
+#include "deform/body_wave.h"
+#include "deform/distance.h"
 
 namespace finray::deform {
 namespace {
@@ -47,6 +49,24 @@ TEST(ControlAxis, PlanarBendKeepsUpPerpendicularToThePlane) {
   std::vector<Vec3d> pts = {{0, 0, 0}, {1, 0, 0.2}, {2, 0, -0.4}, {3, 0, 0.5}, {4, 0, 0}};
   const ControlAxis axis = make_control_axis(pts);
   for (int k = 0; k <= 100; ++k) EXPECT_NEAR(eval_frame(axis, k / 100.0).e2.y, 1, 1e-9);
+}
+
+// A swimming spine has an inflection every half wavelength, where a Frenet
+// frame would flip; the transported sub-axes must not.
+TEST(ControlAxis, FramesDoNotFlipAtInflectionsOfASwimmingSpine) {
+  const ControlAxis rest = make_control_axis(test_axes()[0].points);
+  const BodyWave wave{.tail_amplitude = 0.15, .wavelength = 0.7};  // two inflections along the body
+  for (int k = 0; k < 16; ++k) {
+    const auto targets = body_wave_targets(rest, wave, 2 * std::numbers::pi * k / 16, 1.0);
+    const ControlAxis swim = remake_control_axis(rest, preserve_distances(rest.points, targets, 0));
+    Frame prev = eval_frame(swim, 0);
+    for (int j = 0; j <= 2000; ++j) {
+      const Frame f = eval_frame(swim, j / 2000.0);
+      EXPECT_GT(f.e2.y, 0.999) << "phase " << k << " t " << j / 2000.0;  // up stays up
+      EXPECT_LT(distance(f.e3, prev.e3), 0.01);
+      prev = f;
+    }
+  }
 }
 
 TEST(ControlAxis, RigidMotionMovesFramesRigidly) {

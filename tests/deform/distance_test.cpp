@@ -83,6 +83,7 @@ TEST(DistancePreservation, BadInputIsAnError) {
   EXPECT_THROW(preserve_distances(rest, std::vector<Vec3d>{{0, 0, 0}}, 0), std::invalid_argument);
   EXPECT_THROW(preserve_distances(rest, rest, 2), std::invalid_argument);
   EXPECT_THROW(move_point_preserving_distances(rest, 5, {}), std::invalid_argument);
+  EXPECT_THROW(move_point_preserving_distances(rest, 1, {std::nan(""), 0, 0}), std::invalid_argument);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "app/commands.h"
 #include "app/fish_rig.h"
 #include "app/json_reader.h"
+#include "app/ply.h"
 
 namespace finray::app {
 namespace {
@@ -45,6 +46,7 @@ int run_bench_deform(const BenchDeformArgs& args) {
   FishRig rig = make_fish_rig(desc);
   const Mesh& mesh = rig.model.mesh;
   const double n = double(mesh.positions.size());
+  if (!args.write_mesh.empty()) write_ply(args.write_mesh, mesh);
 
   const double bind_s = median_seconds(args.repeats, [&](int) {
     rig.binding = deform::bind_to_axis(rig.rest_samples, mesh.positions);

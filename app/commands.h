@@ -31,6 +31,7 @@ struct BenchDeformArgs {
   int repeats = 9;         // timed runs; the median is reported
   int threads = 0;
   bool json = false;
+  std::string write_mesh;  // also write the fish's rest mesh here as PLY ("" = no)
 };
 int run_bench_deform(const BenchDeformArgs& args);
 

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   bench_deform->add_option("--threads", bench.threads, "Worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   bench_deform->add_flag("--json", bench.json, "Print JSON");
+  bench_deform->add_option("--write-mesh", bench.write_mesh, "Also write the rest mesh as binary PLY (for peers)");
 
   try {
     cli.parse(argc, argv);

@@ -178,8 +178,10 @@ void reconstruct(const SampledAxis& deformed, const Binding& binding, std::span<
         const Rotation &qa = rotations[k], &qc = rotations[k + 1];
         const Vec3f m = rest_normals[i];
         Vec3f nn{dot(lerp(qa.r0, qc.r0, t), m), dot(lerp(qa.r1, qc.r1, t), m), dot(lerp(qa.r2, qc.r2, t), m)};
-        if (weighted) nn = lerp(m, nn, weights[i]);
-        normals[i] = normalize(nn);
+        // Q is a rotation (interpolated between neighbouring rotations that
+        // differ by ~1e-3 rad, so off by ~1e-7): a unit normal stays unit, and
+        // only a blend with the rest normal needs renormalising.
+        normals[i] = weighted ? normalize(lerp(m, nn, weights[i])) : nn;
       }
     }
   });

@@ -60,8 +60,8 @@ void deform_positions(const SampledAxis& deformed, const Binding& binding, std::
 
 // Positions as deform_positions, and normals turned by the rotation that
 // takes each vertex's rest frame to its deformed frame (exact for the rigid
-// part of the motion), blended by the same weights and renormalised. One pass
-// over the binding.
+// part of the motion). A normal keeps its length (unit stays unit to 1e-6);
+// blended by weights it is renormalised. One pass over the binding.
 void deform_mesh(const SampledAxis& rest, const SampledAxis& deformed, const Binding& binding,
                  std::span<const Vec3f> rest_positions, std::span<const Vec3f> rest_normals,
                  std::span<Vec3f> positions, std::span<Vec3f> normals, std::span<const float> weights = {});

@@ -16,7 +16,7 @@ build: deps
 	cmake --build $(BUILD) -j$(JOBS)
 
 demo: build
-	$(FINRAY) render scenes/tuna_swim.json --out out/tuna_swim --video out/tuna_swim.mp4
+	$(FINRAY) render scenes/tuna_swim.json --out out/tuna_swim --video out/tuna_swim.mp4 --overwrite
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)

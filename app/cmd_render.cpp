@@ -2,8 +2,13 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
+#include <string>
 
 #include "app/commands.h"
 #include "app/json_reader.h"
@@ -25,57 +30,106 @@ void apply_overrides(const RenderArgs& a, Scene& scene) {
     scene.settings.height = h;
   }
   if (a.spp > 0) scene.settings.spp = a.spp;
+  if (a.seed >= 0) scene.settings.seed = std::uint64_t(a.seed);
   if (!a.out.empty()) scene.output_dir = a.out;
   if (!a.format.empty())
     scene.format = a.format == "png" ? OutputFormat::png : (a.format == "exr" ? OutputFormat::exr : OutputFormat::both);
 }
 
-// One line per frame; on a terminal the line is rewritten in place.
+// On a terminal: one status line, rewritten in place, with a bar and ETA.
+// Otherwise: one log line per frame.
 class Progress {
  public:
-  explicit Progress(std::size_t total) : total_(total), tty_(::isatty(STDERR_FILENO)) {}
+  Progress(std::size_t total, bool quiet) : total_(total), quiet_(quiet), tty_(::isatty(STDERR_FILENO)) {}
   void frame(const FrameReport& r) {
     ++done_;
+    if (r.outcome != FrameOutcome::rendered) {
+      ++skipped_;
+      if (!quiet_ && !tty_)
+        std::fprintf(stderr, "frame %4d  %s\n", r.frame,
+                     r.outcome == FrameOutcome::existed ? "exists, kept" : "claimed by another process, skipped");
+      return;
+    }
     const double seconds = (r.deform_ms + r.bvh_ms + r.render_ms + r.write_ms) / 1000;
     elapsed_ += seconds;
-    const double eta = elapsed_ / double(done_) * double(total_ - done_);
+    ++rendered_;
+    if (quiet_) return;
+    const double eta = elapsed_ / double(rendered_) * double(total_ - done_);
     const double msps = double(r.stats.camera_paths) / (r.render_ms * 1e3);
-    std::fprintf(stderr, "%sframe %4d  %zu/%zu  %.2f s (deform %.0f ms, bvh %.0f ms, render %.0f ms, write %.0f ms)"
-                         "  %.2f Msamples/s  eta %.0f s%s",
-                 tty_ ? "\r\033[K" : "", r.frame, done_, total_, seconds, r.deform_ms, r.bvh_ms, r.render_ms,
-                 r.write_ms, msps, eta, tty_ && done_ < total_ ? "" : "\n");
+    if (tty_) {
+      constexpr int kWidth = 24;
+      const int filled = int(kWidth * done_ / std::max<std::size_t>(1, total_));
+      std::fprintf(stderr, "\r\033[K[%s%s] %zu/%zu  frame %d in %.2f s  %.1f Msamples/s  eta %d:%02d",
+                   std::string(std::size_t(filled), '#').c_str(), std::string(std::size_t(kWidth - filled), '.').c_str(),
+                   done_, total_, r.frame, seconds, msps, int(eta) / 60, int(eta) % 60);
+      if (done_ == total_) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "frame %4d  %zu/%zu  %.2f s (deform %.0f ms, bvh %.0f ms, render %.0f ms, write %.0f ms)"
+                           "  %.2f Msamples/s  eta %.0f s\n",
+                   r.frame, done_, total_, seconds, r.deform_ms, r.bvh_ms, r.render_ms, r.write_ms, msps, eta);
+    }
     std::fflush(stderr);
   }
-  double elapsed() const { return elapsed_; }
+  void finish(bool complete) const {
+    if (tty_ && !quiet_ && done_ < total_) std::fprintf(stderr, "\n");
+    if (!quiet_)
+      std::fprintf(stderr, "finray: %s, %zu frame(s) rendered in %.1f s, %zu skipped\n",
+                   complete ? "done" : "stopped", rendered_, elapsed_, skipped_);
+  }
 
  private:
-  std::size_t total_, done_ = 0;
-  bool tty_;
+  std::size_t total_, done_ = 0, rendered_ = 0, skipped_ = 0;
+  bool quiet_, tty_;
   double elapsed_ = 0;
 };
+
+// Ctrl-C (or SIGTERM) once: finish the frame in flight, then stop. Twice: stop
+// now; the frame in flight is dropped, so no file is left half-written.
+std::atomic<bool> g_stop{false}, g_abort{false};
+extern "C" void on_interrupt(int) {
+  if (g_stop.exchange(true)) g_abort.store(true);
+}
 
 }  // namespace
 
 int run_render(const RenderArgs& args) {
   Scene scene = load_scene(args.scene);
   apply_overrides(args, scene);
-  const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
+  const Shard shard = resolve_shard(args.shard, [](const char* name) { return std::getenv(name); });
+  const std::vector<int> frames = shard_frames(frames_to_render(args.frames, scene.frame_count), shard);
+  if (args.skip_existing && args.overwrite) throw SceneError("--skip-existing and --overwrite exclude each other");
+  if (!args.video.empty() && shard.count > 1) throw SceneError("--video needs the whole shot, not a shard");
 
   std::unique_ptr<tbb::global_control> limit;
   if (args.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
 
-  std::fprintf(stderr, "finray: rendering %zu frame(s) of %s at %dx%d, %d spp, to %s\n", frames.size(),
-               args.scene.c_str(), scene.settings.width, scene.settings.height, scene.settings.spp,
-               scene.output_dir.string().c_str());
-  Progress progress(frames.size());
-  render_frames(scene, frames, args.threads, [&](const FrameReport& r) { progress.frame(r); });
-  std::fprintf(stderr, "finray: done, %zu frame(s) in %.1f s\n", frames.size(), progress.elapsed());
+  if (!args.quiet)
+    std::fprintf(stderr, "finray: rendering %zu frame(s) of %s at %dx%d, %d spp, to %s%s\n", frames.size(),
+                 args.scene.c_str(), scene.settings.width, scene.settings.height, scene.settings.spp,
+                 scene.output_dir.string().c_str(),
+                 shard.count > 1 ? (" (shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + ")").c_str()
+                                 : "");
+  Progress progress(frames.size(), args.quiet);
+  const JobOptions options{.threads = args.threads,
+                           .skip_existing = args.skip_existing,
+                           .overwrite = args.overwrite,
+                           .stale_claim_s = args.claim_timeout_s,
+                           .stop = &g_stop,
+                           .abort = &g_abort};
+  const bool complete = frames.empty() || render_frames(scene, frames, options, [&](const FrameReport& r) {
+    progress.frame(r);
+  });
+  progress.finish(complete);
+  if (!complete) return 130;  // 128 + SIGINT, as shells report an interrupted command
   if (!args.video.empty()) {
-    if (frames.back() - frames.front() + 1 != int(frames.size()) || scene.format == OutputFormat::exr)
+    if (frames.empty() || frames.back() - frames.front() + 1 != int(frames.size()) ||
+        scene.format == OutputFormat::exr)
       throw SceneError("--video needs a contiguous range of PNG frames");
     make_video(scene.output_dir, frames.front(), int(frames.size()), scene.frame_rate, args.video);
-    std::fprintf(stderr, "finray: wrote %s\n", args.video.c_str());
+    if (!args.quiet) std::fprintf(stderr, "finray: wrote %s\n", args.video.c_str());
   }
   return 0;
 }

@@ -16,8 +16,20 @@ struct RenderArgs {
   std::string format;  // png, exr, both ("" = the scene's)
   int threads = 0;     // 0 = all cores
   std::string video;   // mp4 to encode the frames into ("" = none)
+  long long seed = -1; // -1 = the scene's
+  bool quiet = false;  // no progress output
+  bool skip_existing = false;
+  bool overwrite = false;
+  std::string shard;   // "I/N" ("" = from the array-job environment, else all)
+  double claim_timeout_s = 6 * 3600;
 };
 int run_render(const RenderArgs& args);
+
+// finray validate: load and rig the scene, render nothing.
+int run_validate(const std::string& scene);
+
+// finray info: the rig as bound, in words or JSON.
+int run_info(const std::string& scene, bool json);
 
 struct StatsArgs {
   std::string scene;

@@ -31,14 +31,15 @@ std::string escape_pointer(const std::string& key) {
 // and every object key starts. Handles comments the way nlohmann does.
 class LocationScanner {
  public:
-  LocationScanner(const std::string& text, std::map<std::string, SourceLocation>& out) : s_(text), out_(out) {}
+  LocationScanner(const std::string& text, int file, std::map<std::string, SourceLocation>& out)
+      : s_(text), file_(file), out_(out) {}
   void run() {
     skip();
     value("");
   }
 
  private:
-  SourceLocation here() const { return {line_, col_}; }
+  SourceLocation here() const { return {file_, line_, col_}; }
   void advance() {
     if (s_[i_] == '\n') ++line_, col_ = 1;
     else if ((static_cast<unsigned char>(s_[i_]) & 0xC0) != 0x80) ++col_;  // count UTF-8 code points
@@ -104,13 +105,14 @@ class LocationScanner {
   }
 
   const std::string& s_;
+  int file_;
   std::map<std::string, SourceLocation>& out_;
   std::size_t i_ = 0;
   int line_ = 1, col_ = 1;
 };
 
 SourceLocation location_of_byte(const std::string& text, std::size_t byte) {
-  SourceLocation at{1, 1};
+  SourceLocation at{0, 1, 1};
   for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
     if (text[i] == '\n') ++at.line, at.column = 1;
     else if ((static_cast<unsigned char>(text[i]) & 0xC0) != 0x80) ++at.column;
@@ -129,9 +131,22 @@ const char* type_name(const nlohmann::json& v) {
 
 }  // namespace
 
-JsonDocument parse_json(const std::string& text, const std::filesystem::path& path) {
-  JsonDocument doc;
-  doc.path = path;
+namespace {
+
+constexpr int kMaxExtendsDepth = 16;
+
+std::string read_file(const std::filesystem::path& path, const std::filesystem::path& named_by,
+                      SourceLocation named_at) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(format_error(named_by, named_at, "cannot open " + path.string()));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Parses one file (no extends) into doc.files[file].
+void parse_one(const std::string& text, JsonDocument& doc, int file) {
+  const std::filesystem::path& path = doc.files[std::size_t(file)];
   try {
     doc.root = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/true);
   } catch (const nlohmann::json::parse_error& e) {
@@ -140,8 +155,60 @@ JsonDocument parse_json(const std::string& text, const std::filesystem::path& pa
     if (const auto p = what.find("syntax error"); p != std::string::npos) what = what.substr(p);
     throw SceneError(format_error(path, location_of_byte(text, e.byte > 0 ? e.byte - 1 : 0), what));
   }
-  LocationScanner(text, doc.locations).run();
-  return doc;
+  LocationScanner(text, file, doc.locations).run();
+}
+
+// Merges `over` into `base`: objects key by key, recursively; anything else replaces.
+void merge(nlohmann::json& base, const nlohmann::json& over) {
+  if (!base.is_object() || !over.is_object()) {
+    base = over;
+    return;
+  }
+  for (const auto& [key, value] : over.items()) {
+    auto it = base.find(key);
+    if (it == base.end())
+      base[key] = value;
+    else
+      merge(*it, value);
+  }
+}
+
+JsonDocument parse_chain(const std::string& text, const std::filesystem::path& path, int depth) {
+  JsonDocument doc;
+  doc.path = path;
+  doc.files = {path};
+  parse_one(text, doc, 0);
+  if (!doc.root.is_object() || !doc.root.contains("extends")) return doc;
+  const SourceLocation at = doc.locations["/extends"];
+  const nlohmann::json& ext = doc.root["extends"];
+  if (!ext.is_string()) throw SceneError(format_error(path, at, "\"extends\" must be a file name (a string)"));
+  if (depth >= kMaxExtendsDepth)
+    throw SceneError(format_error(path, at, "\"extends\" nests deeper than " + std::to_string(kMaxExtendsDepth) +
+                                                " files (a cycle?)"));
+  const std::filesystem::path base_path = path.parent_path() / ext.get<std::string>();
+  JsonDocument base = parse_chain(read_file(base_path, path, at), base_path, depth + 1);
+  if (!base.root.is_object())
+    throw SceneError(format_error(base_path, {0, 1, 1}, "a scene that is extended must be a JSON object"));
+  // The merged document: this file first, then the files of the base's chain.
+  JsonDocument merged;
+  merged.path = path;
+  merged.files = {path};
+  merged.files.insert(merged.files.end(), base.files.begin(), base.files.end());
+  for (auto [pointer, loc] : base.locations) {
+    loc.file += 1;
+    merged.locations[pointer] = loc;
+  }
+  for (const auto& [pointer, loc] : doc.locations) merged.locations[pointer] = loc;
+  merged.root = std::move(base.root);
+  doc.root.erase("extends");
+  merge(merged.root, doc.root);
+  return merged;
+}
+
+}  // namespace
+
+JsonDocument parse_json(const std::string& text, const std::filesystem::path& path) {
+  return parse_chain(text, path, 0);
 }
 
 JsonDocument load_json(const std::filesystem::path& path) {
@@ -177,7 +244,8 @@ std::string JsonReader::child(const std::string& key) const { return pointer_ + 
 void JsonReader::fail(const std::string& key, const std::string& what) const {
   const std::string ptr = key.empty() ? pointer_ : child(key);
   const auto it = doc_->locations.find(ptr);
-  throw SceneError(format_error(doc_->path, it == doc_->locations.end() ? SourceLocation{} : it->second, what));
+  if (it == doc_->locations.end()) throw SceneError(format_error(doc_->path, {}, what));
+  throw SceneError(format_error(doc_->files[std::size_t(it->second.file)], it->second, what));
 }
 
 bool JsonReader::has(const std::string& key) const { return node_->contains(key); }
@@ -224,6 +292,17 @@ std::string JsonReader::string(const std::string& key, const std::string& fallba
   if (!v) return fallback;
   if (!v->is_string()) fail(key, "\"" + key + "\" must be a string, not " + type_name(*v));
   return v->get<std::string>();
+}
+
+std::filesystem::path JsonReader::path(const std::string& key, const std::filesystem::path& fallback) {
+  const bool given = has(key);
+  const std::filesystem::path p = string(key, fallback.string());
+  if (p.is_absolute()) return p;
+  std::filesystem::path from = doc_->path;
+  if (given)
+    if (const auto it = doc_->locations.find(child(key)); it != doc_->locations.end())
+      from = doc_->files[std::size_t(it->second.file)];
+  return from.parent_path() / p;
 }
 
 std::string JsonReader::choice(const std::string& key, const std::string& fallback,

@@ -3,8 +3,12 @@
 //
 // nlohmann-json parses and validates (comments allowed); a second pass over
 // the text records where each value starts, keyed by JSON pointer, because
-// nlohmann does not keep positions. JsonReader then reads an object key by key,
-// checks types and ranges, and reports every key it was never asked for.
+// nlohmann does not keep positions. A document may extend another
+// ("extends": "base.json", relative to the file that says it): the base is
+// loaded first and the extending file's values replace its values key by key,
+// objects merging recursively; every value keeps the file it came from.
+// JsonReader then reads an object key by key, checks types and ranges, and
+// reports every key it was never asked for.
 #pragma once
 
 #include <array>
@@ -14,6 +18,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -28,13 +33,15 @@ class SceneError : public std::runtime_error {
 };
 
 struct SourceLocation {
+  int file = 0;    // index into JsonDocument::files
   int line = 0;    // 1-based; 0 = unknown
   int column = 0;  // 1-based
 };
 
 struct JsonDocument {
-  std::filesystem::path path;                      // as given, for messages
-  nlohmann::json root;
+  std::filesystem::path path;                      // the file as given, for messages
+  std::vector<std::filesystem::path> files;        // files[0] = path, then the files it extends
+  nlohmann::json root;                             // merged, without "extends"
   std::map<std::string, SourceLocation> locations; // JSON pointer -> where its value (or key) starts
 };
 
@@ -58,6 +65,9 @@ class JsonReader {
   int integer(const std::string& key, int fallback, int lo = -2147483647, int hi = 2147483647);
   bool boolean(const std::string& key, bool fallback);
   std::string string(const std::string& key, const std::string& fallback);
+  // A file path, resolved against the folder of the file that gave it (or of
+  // the scene file, for the fallback).
+  std::filesystem::path path(const std::string& key, const std::filesystem::path& fallback);
   // A string that must be one of `choices`.
   std::string choice(const std::string& key, const std::string& fallback, std::initializer_list<const char*> choices);
   Vec3f vec3(const std::string& key, Vec3f fallback);

@@ -1,6 +1,9 @@
 // finray: swimming fish by control-axis FFD, rendered with an Embree path tracer.
 //   finray render SCENE [--frames A-B] [--size WxH] [--spp N] [--out DIR]
-//                       [--format png|exr|both] [--threads N] [--video OUT.mp4]
+//                       [--format png|exr|both] [--threads N] [--seed S] [--video OUT.mp4]
+//                       [--skip-existing | --overwrite] [--shard I/N] [--quiet]
+//   finray validate SCENE
+//   finray info SCENE [--json]
 //   finray stats SCENE [--frames A-B] [--json]
 //   finray bench deform [--vertices N] [--repeats R] [--threads N] [--json]
 // Exit status: 0 done, 1 runtime error, 2 usage or scene error.
@@ -30,6 +33,26 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--threads", render.threads, "Worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   render_cmd->add_option("--video", render.video, "Also encode the PNG frames to this mp4 with ffmpeg");
+  render_cmd->add_option("--seed", render.seed, "Sampler seed (default: the scene's)")->check(CLI::NonNegativeNumber);
+  render_cmd->add_flag("--quiet", render.quiet, "No progress output");
+  render_cmd->add_flag("--skip-existing", render.skip_existing, "Keep frames that are already complete (resume)");
+  render_cmd->add_flag("--overwrite", render.overwrite, "Replace frames that are already complete");
+  render_cmd->add_option("--shard", render.shard,
+                         "Render every N-th frame starting at the I-th (0-based); default: from "
+                         "SLURM_ARRAY_TASK_ID/_COUNT or JOB_COMPLETION_INDEX with FINRAY_SHARD_COUNT");
+  render_cmd->add_option("--claim-timeout", render.claim_timeout_s,
+                         "Seconds after which another process' claim on a frame is stale (default 21600)")
+      ->check(CLI::PositiveNumber);
+
+  std::string validate_scene;
+  CLI::App* validate_cmd = cli.add_subcommand("validate", "Check a scene file (and rig its fish) without rendering");
+  validate_cmd->add_option("scene", validate_scene, "Scene file (JSON)")->required();
+
+  std::string info_scene;
+  bool info_json = false;
+  CLI::App* info_cmd = cli.add_subcommand("info", "Describe the fish rig as bound");
+  info_cmd->add_option("scene", info_scene, "Scene file (JSON)")->required();
+  info_cmd->add_flag("--json", info_json, "Print JSON");
 
   StatsArgs stats;
   CLI::App* stats_cmd = cli.add_subcommand("stats", "Measure body length and stretch of the swimming fish per frame");
@@ -55,6 +78,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*render_cmd) return run_render(render);
+    if (*validate_cmd) return run_validate(validate_scene);
+    if (*info_cmd) return run_info(info_scene, info_json);
     if (*stats_cmd) return run_stats(stats);
     if (*bench_deform) return run_bench_deform(bench);
   } catch (const SceneError& e) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "app/fish_rig.h"
+#include "app/frame_claim.h"
 #include "app/json_reader.h"
 #include "renderer/image_io.h"
 
@@ -23,18 +24,52 @@ std::filesystem::path frame_path(const std::filesystem::path& dir, int frame, co
   return dir / name;
 }
 
-void render_frames(const Scene& scene, const std::vector<int>& frames, int threads,
+std::vector<std::filesystem::path> frame_outputs(const Scene& scene, int frame) {
+  std::vector<std::filesystem::path> out;
+  if (scene.format != OutputFormat::exr) out.push_back(frame_path(scene.output_dir, frame, "png"));
+  if (scene.format != OutputFormat::png) out.push_back(frame_path(scene.output_dir, frame, "exr"));
+  return out;
+}
+
+bool render_frames(const Scene& scene, const std::vector<int>& frames, const JobOptions& options,
                    const std::function<void(const FrameReport&)>& on_frame) {
+  auto complete = [&](int frame) {
+    for (const auto& p : frame_outputs(scene, frame))
+      if (!std::filesystem::exists(p)) return false;
+    return true;
+  };
+  if (!options.skip_existing && !options.overwrite)
+    for (int frame : frames)
+      for (const auto& p : frame_outputs(scene, frame))
+        if (std::filesystem::exists(p))
+          throw SceneError(p.string() + " already exists: pass --overwrite to replace it or --skip-existing to keep it");
+  std::error_code ec;
+  std::filesystem::create_directories(scene.output_dir, ec);
+  if (ec) throw std::runtime_error("cannot create the output folder " + scene.output_dir.string() + ": " + ec.message());
+
   const FishRig rig = make_fish_rig(scene.fish);
-  render::Renderer renderer(threads);
+  render::Renderer renderer(options.threads);
   renderer.set_materials(rig.model.materials);
   const std::uint32_t fish = renderer.add_mesh(rig.model.mesh, /*deformable=*/true);
-  std::filesystem::create_directories(scene.output_dir);
+  auto raised = [](const std::atomic<bool>* flag) { return flag && flag->load(); };
 
   FishPose pose;
   for (int frame : frames) {
+    if (raised(options.stop) || raised(options.abort)) return false;
     FrameReport report;
     report.frame = frame;
+    if (options.skip_existing && complete(frame)) {
+      report.outcome = FrameOutcome::existed;
+      on_frame(report);
+      continue;
+    }
+    const auto claim = FrameClaim::acquire(scene.output_dir, frame, options.stale_claim_s);
+    // Another process finished it while we waited for the claim, or holds it now.
+    if (!claim || (options.skip_existing && complete(frame))) {
+      report.outcome = claim ? FrameOutcome::existed : FrameOutcome::claimed_elsewhere;
+      on_frame(report);
+      continue;
+    }
     auto t = std::chrono::steady_clock::now();
     pose_fish(rig, swim_phase(scene.fish, frame, scene.frame_rate), pose);
     report.deform_ms = ms_since(t);
@@ -45,22 +80,27 @@ void render_frames(const Scene& scene, const std::vector<int>& frames, int threa
     report.bvh_ms = ms_since(t);
 
     t = std::chrono::steady_clock::now();
-    const render::Image image =
-        renderer.render(scene.camera, scene.lights, scene.settings, std::uint32_t(frame), &report.stats);
+    render::Image image;
+    try {
+      image = renderer.render(scene.camera, scene.lights, scene.settings, std::uint32_t(frame), &report.stats,
+                              options.abort);
+    } catch (const render::Cancelled&) {
+      return false;
+    }
     report.render_ms = ms_since(t);
 
     t = std::chrono::steady_clock::now();
-    if (scene.format != OutputFormat::exr) {
-      report.files.push_back(frame_path(scene.output_dir, frame, "png"));
-      render::write_png(report.files.back(), image, scene.exposure);
-    }
-    if (scene.format != OutputFormat::png) {
-      report.files.push_back(frame_path(scene.output_dir, frame, "exr"));
-      render::write_exr(report.files.back(), image);
+    report.files = frame_outputs(scene, frame);
+    for (const auto& path : report.files) {
+      if (path.extension() == ".png")
+        render::write_png(path, image, scene.exposure);
+      else
+        render::write_exr(path, image);
     }
     report.write_ms = ms_since(t);
     on_frame(report);
   }
+  return true;
 }
 
 }  // namespace finray::app
@@ -110,6 +150,51 @@ std::vector<int> frames_to_render(const std::string& spec, int frame_count) {
   std::vector<int> all(std::size_t(std::max(0, frame_count)));
   for (int f = 0; f < frame_count; ++f) all[std::size_t(f)] = f;
   return all;
+}
+
+Shard resolve_shard(const std::string& spec, const std::function<const char*(const char*)>& getenv) {
+  auto number = [](const char* what, const std::string& s) {
+    if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos)
+      throw SceneError(std::string(what) + ": \"" + s + "\" is not a whole number");
+    return std::stoi(s);
+  };
+  Shard shard;
+  if (!spec.empty()) {
+    const auto slash = spec.find('/');
+    if (slash == std::string::npos) throw SceneError("--shard \"" + spec + "\": expected INDEX/COUNT, e.g. 0/4");
+    shard = {number("--shard", spec.substr(0, slash)), number("--shard", spec.substr(slash + 1))};
+    if (shard.count < 1 || shard.index >= shard.count)
+      throw SceneError("--shard \"" + spec + "\": the index must be in 0 .. COUNT-1");
+    return shard;
+  }
+  auto env = [&](const char* name) -> std::string {
+    const char* v = getenv(name);
+    return v ? v : "";
+  };
+  if (const std::string id = env("SLURM_ARRAY_TASK_ID"); !id.empty()) {
+    const std::string lo = env("SLURM_ARRAY_TASK_MIN"), count = env("SLURM_ARRAY_TASK_COUNT");
+    if (count.empty()) throw SceneError("SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not");
+    shard = {number("SLURM_ARRAY_TASK_ID", id) - (lo.empty() ? 0 : number("SLURM_ARRAY_TASK_MIN", lo)),
+             number("SLURM_ARRAY_TASK_COUNT", count)};
+  } else if (const std::string index = env("JOB_COMPLETION_INDEX"); !index.empty()) {
+    const std::string count = env("FINRAY_SHARD_COUNT");
+    if (count.empty())
+      throw SceneError("JOB_COMPLETION_INDEX is set but FINRAY_SHARD_COUNT (the Job's completions) is not");
+    shard = {number("JOB_COMPLETION_INDEX", index), number("FINRAY_SHARD_COUNT", count)};
+  } else {
+    return shard;
+  }
+  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count)
+    throw SceneError("array job index " + std::to_string(shard.index) + " is outside 0 .. " +
+                     std::to_string(shard.count - 1));
+  return shard;
+}
+
+std::vector<int> shard_frames(const std::vector<int>& frames, Shard shard) {
+  std::vector<int> mine;
+  for (std::size_t k = std::size_t(shard.index); k < frames.size(); k += std::size_t(shard.count))
+    mine.push_back(frames[k]);
+  return mine;
 }
 
 }  // namespace finray::app

@@ -1,6 +1,7 @@
 // Rendering a shot: for each frame, pose the fish, refit the BVH, trace, write.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -11,8 +12,15 @@
 
 namespace finray::app {
 
+enum class FrameOutcome {
+  rendered,           // rendered and written
+  existed,            // already complete, kept (--skip-existing)
+  claimed_elsewhere,  // another live process is rendering it
+};
+
 struct FrameReport {
   int frame = 0;                   // frame number in the shot
+  FrameOutcome outcome = FrameOutcome::rendered;
   double deform_ms = 0;            // posing the fish
   double bvh_ms = 0;               // updating the mesh and refitting the BVH
   double render_ms = 0;            // path tracing
@@ -21,17 +29,29 @@ struct FrameReport {
   std::vector<std::filesystem::path> files;  // what was written
 };
 
+struct JobOptions {
+  int threads = 0;                           // 0: all cores
+  bool skip_existing = false;                // keep frames that are complete
+  bool overwrite = false;                    // replace frames that are complete
+  double stale_claim_s = 6 * 3600;           // a claim older than this is taken over
+  const std::atomic<bool>* stop = nullptr;   // raised: finish the frame in flight, then stop
+  const std::atomic<bool>* abort = nullptr;  // raised: stop at once, writing nothing more
+};
+
 // DIR/frame_NNNN.EXT
 std::filesystem::path frame_path(const std::filesystem::path& dir, int frame, const char* extension);
 
+// Every file a frame writes in the scene's format.
+std::vector<std::filesystem::path> frame_outputs(const Scene& scene, int frame);
+
 // Renders `frames` (each in [0, scene.frame_count)) into scene.output_dir,
-// creating it; calls on_frame after each one. threads = 0: all cores.
-void render_frames(const Scene& scene, const std::vector<int>& frames, int threads,
+// creating it; calls on_frame after each one. Without skip_existing or
+// overwrite, a frame that already exists is a SceneError raised before
+// anything is rendered. Each frame is claimed (frame_claim.h) while it
+// renders, so that processes sharing the folder never render one twice.
+// Returns false when stopped early by options.stop or options.abort.
+bool render_frames(const Scene& scene, const std::vector<int>& frames, const JobOptions& options,
                    const std::function<void(const FrameReport&)>& on_frame);
-
-}  // namespace finray::app
-
-namespace finray::app {
 
 // Parses a frame list: "12", "0-47", "0-47:2" (every 2nd), or several joined
 // by commas ("0,4,8-10"). Each frame must be in [0, frame_count). The result
@@ -40,5 +60,18 @@ std::vector<int> parse_frame_list(const std::string& spec, int frame_count);
 
 // All frames of the shot when `spec` is empty, else parse_frame_list.
 std::vector<int> frames_to_render(const std::string& spec, int frame_count);
+
+struct Shard {
+  int index = 0;  // 0-based
+  int count = 1;
+};
+// The shard from "--shard I/N" (I 0-based), or when `spec` is empty from the
+// environment of an array job: SLURM_ARRAY_TASK_ID (less SLURM_ARRAY_TASK_MIN)
+// of SLURM_ARRAY_TASK_COUNT, or Kubernetes' JOB_COMPLETION_INDEX of
+// FINRAY_SHARD_COUNT (the Job's completions, passed in by its spec).
+// `getenv` is a parameter so tests can supply an environment.
+Shard resolve_shard(const std::string& spec, const std::function<const char*(const char*)>& getenv);
+// Every count-th frame of the list, starting at the index-th.
+std::vector<int> shard_frames(const std::vector<int>& frames, Shard shard);
 
 }  // namespace finray::app

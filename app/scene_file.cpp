@@ -26,8 +26,7 @@ Scene read_scene(const JsonDocument& doc) {
   s.seed = std::uint64_t(root.integer("seed", int(s.seed), 0));
 
   JsonReader output = root.object("output");
-  const std::filesystem::path dir = output.string("dir", "out/" + doc.path.stem().string());
-  scene.output_dir = dir.is_absolute() ? dir : doc.path.parent_path() / dir;
+  scene.output_dir = output.path("dir", "out/" + doc.path.stem().string());
   const std::string format = output.choice("format", "png", {"png", "exr", "both"});
   scene.format = format == "png" ? OutputFormat::png : (format == "exr" ? OutputFormat::exr : OutputFormat::both);
   output.finish();

@@ -46,7 +46,7 @@ void Renderer::commit() {
 }
 
 Image Renderer::render(const Camera& camera, const Lights& lights, const RenderSettings& settings,
-                       std::uint32_t frame, RenderStats* stats) const {
+                       std::uint32_t frame, RenderStats* stats, const std::atomic<bool>* cancel) const {
   if (!committed_) throw std::logic_error("Renderer::render before commit()");
   if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 || settings.max_depth < 0)
     throw std::invalid_argument("render settings need a positive size and sample count");
@@ -65,6 +65,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   tbb::parallel_for(
       tbb::blocked_range2d<int>(0, settings.height, kTile, 0, settings.width, kTile),
       [&](const tbb::blocked_range2d<int>& tile) {
+        if (cancel && cancel->load(std::memory_order_relaxed)) return;
         std::uint64_t rays = 0;
         for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
           for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
@@ -84,6 +85,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
         total_rays += rays;
       });
 
+  if (cancel && cancel->load()) throw Cancelled();
   if (stats) {
     stats->camera_paths = std::uint64_t(settings.width) * std::uint64_t(settings.height) * std::uint64_t(settings.spp);
     stats->rays = total_rays;

@@ -1,9 +1,11 @@
 // The renderer's front door: meshes and materials in, images out.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "core/mesh.h"
@@ -17,6 +19,11 @@ struct RenderStats {
   std::uint64_t camera_paths = 0;  // pixels x spp
   std::uint64_t rays = 0;          // closest-hit and shadow rays
   double seconds = 0;              // wall time of render()
+};
+
+// Thrown by Renderer::render when its cancel flag is raised.
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("render cancelled") {}
 };
 
 class Renderer {
@@ -35,8 +42,10 @@ class Renderer {
   void commit();
 
   // Renders one frame. `frame` seeds the sampler together with settings.seed.
+  // When `cancel` becomes true, the tiles not yet started are skipped and
+  // Cancelled is thrown.
   Image render(const Camera& camera, const Lights& lights, const RenderSettings& settings, std::uint32_t frame,
-               RenderStats* stats = nullptr) const;
+               RenderStats* stats = nullptr, const std::atomic<bool>* cancel = nullptr) const;
 
  private:
   std::unique_ptr<World> world_;

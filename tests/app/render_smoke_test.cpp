@@ -21,7 +21,7 @@ TEST(RenderSmoke, TwoFramesOfTheDefaultSceneShowAMovingFish) {
   scene.output_dir = fs::temp_directory_path() / "finray_smoke";
   fs::remove_all(scene.output_dir);
   std::vector<FrameReport> reports;
-  render_frames(scene, {0, 6}, 0, [&](const FrameReport& r) { reports.push_back(r); });
+  EXPECT_TRUE(render_frames(scene, {0, 6}, {}, [&](const FrameReport& r) { reports.push_back(r); }));
   ASSERT_EQ(reports.size(), 2u);
 
   render::Image frames[2];

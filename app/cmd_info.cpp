@@ -1,0 +1,70 @@
+// finray validate and finray info: the scene and its rig, without rendering.
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "app/commands.h"
+#include "app/fish_rig.h"
+#include "app/scene_file.h"
+
+namespace finray::app {
+
+int run_validate(const std::string& path) {
+  const Scene scene = load_scene(path);
+  const FishRig rig = make_fish_rig(scene.fish);  // binds the mesh: catches what only the rig can see
+  std::printf("%s: ok: %d frames at %g fps, %dx%d, %d spp, a %s of %zu vertices\n", path.c_str(), scene.frame_count,
+              scene.frame_rate, scene.settings.width, scene.settings.height, scene.settings.spp,
+              scene.fish.species.c_str(), rig.model.mesh.positions.size());
+  return 0;
+}
+
+int run_info(const std::string& path, bool json) {
+  const Scene scene = load_scene(path);
+  const FishRig rig = make_fish_rig(scene.fish);
+  const Mesh& mesh = rig.model.mesh;
+  const std::size_t n = mesh.positions.size();
+  std::vector<std::size_t> part_triangles(mesh.parts.size(), 0);
+  for (std::uint32_t p : mesh.triangle_part) ++part_triangles[p];
+  // Per frame: deformed positions and normals (24 bytes a vertex), and the
+  // float RGB image; the binding (16 bytes a vertex) and rest mesh are held once.
+  const std::size_t frame_bytes = n * 2 * sizeof(Vec3f) +
+                                  std::size_t(scene.settings.width) * std::size_t(scene.settings.height) * sizeof(Vec3f);
+  const bool excluded = rig.binding.policy == deform::OutsidePolicy::exclude;
+  nlohmann::json parts = nlohmann::json::array();
+  for (std::size_t p = 0; p < mesh.parts.size(); ++p)
+    parts.push_back({{"name", mesh.parts[p].name}, {"triangles", part_triangles[p]}});
+  const nlohmann::json out = {
+      {"scene", path},
+      {"species", scene.fish.species},
+      {"vertices", n},
+      {"triangles", triangle_count(mesh)},
+      {"parts", parts},
+      {"outside_vertices", rig.binding.outside.size()},
+      {"excluded_vertices", excluded ? rig.binding.outside.size() : 0},
+      {"axis_control_points", rig.rest_axis.points.size()},
+      {"axis_degree", rig.rest_axis.basis.degree},
+      {"axis_length_m", deform::axis_length(rig.rest_axis)},
+      {"body_length_m", rig.model.length},
+      {"binding_bytes", n * sizeof(deform::BoundVertex)},
+      {"frame_bytes", frame_bytes},
+  };
+  if (json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%s: a %.2f m %s, %zu vertices, %zu triangles\n", path.c_str(), rig.model.length,
+              scene.fish.species.c_str(), n, triangle_count(mesh));
+  std::printf("  body axis: %zu control points, degree %d, %.3f m from in front of the snout to the caudal tip\n",
+              rig.rest_axis.points.size(), rig.rest_axis.basis.degree, deform::axis_length(rig.rest_axis));
+  std::printf("  bound: %zu vertices, %zu beyond the axis ends (%s)\n", n, rig.binding.outside.size(),
+              excluded ? "excluded, left unmoved" : "carried rigidly by the end frames");
+  std::printf("  parts:");
+  for (std::size_t p = 0; p < mesh.parts.size(); ++p)
+    std::printf("%s %s (%zu)", p ? "," : "", mesh.parts[p].name.c_str(), part_triangles[p]);
+  std::printf("\n  memory: binding %.1f MB, %.1f MB a frame (deformed mesh and image)\n",
+              double(n * sizeof(deform::BoundVertex)) / 1e6, double(frame_bytes) / 1e6);
+  return 0;
+}
+
+}  // namespace finray::app

@@ -1,0 +1,98 @@
+#include "app/frame_claim.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace finray::app {
+namespace {
+
+std::string host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "unknown";
+  return name;
+}
+
+std::filesystem::path claim_path(const std::filesystem::path& dir, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof name, ".frame_%04d.claim", frame);
+  return dir / name;
+}
+
+std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Whether the claim text names a process that is gone or a claim too old.
+bool is_stale(const std::string& stamp, double stale_after_s) {
+  std::istringstream in(stamp);
+  std::string host;
+  long long pid = 0, when = 0;
+  if (!(in >> host >> pid >> when)) return true;  // unreadable or half-written by a killed process
+  if (double(std::time(nullptr) - when) > stale_after_s) return true;
+  return host == host_name() && pid > 0 && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH;
+}
+
+// Removes the temporary files of the claim's process for this frame (".frame_NNNN.tmpPID.*").
+void remove_leftovers(const std::filesystem::path& dir, int frame, const std::string& stamp) {
+  std::istringstream in(stamp);
+  std::string host;
+  long long pid = 0;
+  if (!(in >> host >> pid) || host != host_name()) return;
+  char prefix[48];
+  std::snprintf(prefix, sizeof prefix, ".frame_%04d.tmp%lld.", frame, pid);
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().filename().string().rfind(prefix, 0) == 0) std::filesystem::remove(e.path(), ec);
+}
+
+}  // namespace
+
+std::string claim_stamp() {
+  return host_name() + " " + std::to_string(::getpid()) + " " + std::to_string(std::time(nullptr)) + "\n";
+}
+
+std::optional<FrameClaim> FrameClaim::acquire(const std::filesystem::path& dir, int frame, double stale_after_s) {
+  const std::filesystem::path path = claim_path(dir, frame);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd >= 0) {
+      const std::string stamp = claim_stamp();
+      const bool ok = ::write(fd, stamp.data(), stamp.size()) == ssize_t(stamp.size());
+      ::close(fd);
+      if (!ok) {
+        ::unlink(path.c_str());
+        throw std::runtime_error("cannot write the claim " + path.string());
+      }
+      return FrameClaim(path);
+    }
+    if (errno != EEXIST)
+      throw std::runtime_error("cannot claim a frame in " + dir.string() + ": " + std::strerror(errno));
+    // Held: by a live process (skip the frame), or stale (take it over once).
+    const std::string stamp = read_all(path);
+    if (attempt > 0 || !is_stale(stamp, stale_after_s)) return std::nullopt;
+    if (read_all(path) != stamp) return std::nullopt;  // somebody else just took it over
+    remove_leftovers(dir, frame, stamp);
+    ::unlink(path.c_str());
+  }
+  return std::nullopt;
+}
+
+FrameClaim::FrameClaim(FrameClaim&& other) noexcept : path_(std::move(other.path_)) { other.path_.clear(); }
+
+FrameClaim::~FrameClaim() {
+  if (!path_.empty()) ::unlink(path_.c_str());
+}
+
+}  // namespace finray::app

@@ -1,0 +1,33 @@
+// Claims that let several processes, on one machine or many, render one shot
+// into one shared folder: before rendering frame N a process creates
+// DIR/.frame_NNNN.claim exclusively (O_CREAT | O_EXCL, atomic on local
+// filesystems and on NFSv3+), holding "host pid unix-time". A claim whose
+// process is gone (same host, no such pid) or that is older than a limit is
+// stale and is taken over, with the dead process' temporary files.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace finray::app {
+
+class FrameClaim {
+ public:
+  // The claim on `frame` in `dir`, or nothing when a live process holds it.
+  // Throws std::runtime_error when the folder is not writable.
+  static std::optional<FrameClaim> acquire(const std::filesystem::path& dir, int frame, double stale_after_s);
+
+  FrameClaim(FrameClaim&& other) noexcept;
+  FrameClaim& operator=(FrameClaim&&) = delete;
+  ~FrameClaim();  // releases: removes the claim file
+
+ private:
+  explicit FrameClaim(std::filesystem::path path) : path_(std::move(path)) {}
+  std::filesystem::path path_;
+};
+
+// "host pid unix-time" of this process, now.
+std::string claim_stamp();
+
+}  // namespace finray::app

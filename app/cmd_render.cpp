@@ -106,6 +106,13 @@ int run_render(const RenderArgs& args) {
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
 
+  const JobOptions options{.threads = args.threads,
+                           .skip_existing = args.skip_existing,
+                           .overwrite = args.overwrite,
+                           .stale_claim_s = args.claim_timeout_s,
+                           .stop = &g_stop,
+                           .abort = &g_abort};
+  prepare_output(scene, frames, options);  // refuse before saying anything else
   if (!args.quiet)
     std::fprintf(stderr, "finray: rendering %zu frame(s) of %s at %dx%d, %d spp, to %s%s\n", frames.size(),
                  args.scene.c_str(), scene.settings.width, scene.settings.height, scene.settings.spp,
@@ -113,12 +120,7 @@ int run_render(const RenderArgs& args) {
                  shard.count > 1 ? (" (shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + ")").c_str()
                                  : "");
   Progress progress(frames.size(), args.quiet);
-  const JobOptions options{.threads = args.threads,
-                           .skip_existing = args.skip_existing,
-                           .overwrite = args.overwrite,
-                           .stale_claim_s = args.claim_timeout_s,
-                           .stop = &g_stop,
-                           .abort = &g_abort};
+
   const bool complete = frames.empty() || render_frames(scene, frames, options, [&](const FrameReport& r) {
     progress.frame(r);
   });

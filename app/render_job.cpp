@@ -31,13 +31,7 @@ std::vector<std::filesystem::path> frame_outputs(const Scene& scene, int frame) 
   return out;
 }
 
-bool render_frames(const Scene& scene, const std::vector<int>& frames, const JobOptions& options,
-                   const std::function<void(const FrameReport&)>& on_frame) {
-  auto complete = [&](int frame) {
-    for (const auto& p : frame_outputs(scene, frame))
-      if (!std::filesystem::exists(p)) return false;
-    return true;
-  };
+void prepare_output(const Scene& scene, const std::vector<int>& frames, const JobOptions& options) {
   if (!options.skip_existing && !options.overwrite)
     for (int frame : frames)
       for (const auto& p : frame_outputs(scene, frame))
@@ -46,6 +40,16 @@ bool render_frames(const Scene& scene, const std::vector<int>& frames, const Job
   std::error_code ec;
   std::filesystem::create_directories(scene.output_dir, ec);
   if (ec) throw std::runtime_error("cannot create the output folder " + scene.output_dir.string() + ": " + ec.message());
+}
+
+bool render_frames(const Scene& scene, const std::vector<int>& frames, const JobOptions& options,
+                   const std::function<void(const FrameReport&)>& on_frame) {
+  auto complete = [&](int frame) {
+    for (const auto& p : frame_outputs(scene, frame))
+      if (!std::filesystem::exists(p)) return false;
+    return true;
+  };
+  prepare_output(scene, frames, options);
 
   const FishRig rig = make_fish_rig(scene.fish);
   render::Renderer renderer(options.threads);

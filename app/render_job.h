@@ -44,10 +44,13 @@ std::filesystem::path frame_path(const std::filesystem::path& dir, int frame, co
 // Every file a frame writes in the scene's format.
 std::vector<std::filesystem::path> frame_outputs(const Scene& scene, int frame);
 
+// Checks that the frames may be written and creates the output folder:
+// without skip_existing or overwrite, a frame that already exists is a
+// SceneError; a folder that cannot be created is a runtime error.
+void prepare_output(const Scene& scene, const std::vector<int>& frames, const JobOptions& options);
+
 // Renders `frames` (each in [0, scene.frame_count)) into scene.output_dir,
-// creating it; calls on_frame after each one. Without skip_existing or
-// overwrite, a frame that already exists is a SceneError raised before
-// anything is rendered. Each frame is claimed (frame_claim.h) while it
+// after prepare_output; calls on_frame after each one. Each frame is claimed (frame_claim.h) while it
 // renders, so that processes sharing the folder never render one twice.
 // Returns false when stopped early by options.stop or options.abort.
 bool render_frames(const Scene& scene, const std::vector<int>& frames, const JobOptions& options,

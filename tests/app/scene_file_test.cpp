@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "app/json_reader.h"
 
 namespace finray::app {
@@ -70,6 +73,33 @@ TEST(SceneFile, MissingFileIsNamed) {
   } catch (const SceneError& e) {
     EXPECT_EQ(std::string(e.what()), "no/such/scene.json: error: cannot open the file");
   }
+}
+
+TEST(SceneFile, ExtendsMergesAndKeepsEachValuesFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "finray_extends_test";
+  std::filesystem::create_directories(dir / "sets");
+  std::ofstream(dir / "sets" / "base.json") << "{\n  \"image\": { \"width\": 100, \"height\": 50 },\n"
+                                                "  \"output\": { \"dir\": \"renders\" },\n  \"seed\": 7\n}\n";
+  std::ofstream(dir / "shot.json") << "{ \"extends\": \"sets/base.json\", \"image\": { \"width\": 20 } }";
+  const Scene s = load_scene(dir / "shot.json");
+  EXPECT_EQ(s.settings.width, 20);   // the shot's own value
+  EXPECT_EQ(s.settings.height, 50);  // merged from the base
+  EXPECT_EQ(s.settings.seed, 7u);
+  EXPECT_EQ(s.output_dir, dir / "sets" / "renders");  // relative to the file that says it
+
+  // An error in the base names the base, at its own line.
+  std::ofstream(dir / "sets" / "base.json") << "{\n  \"image\": { \"widht\": 100 }\n}\n";
+  try {
+    load_scene(dir / "shot.json");
+    FAIL();
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()), (dir / "sets" / "base.json").string() +
+                                         ":2:14: error: unknown key \"widht\" (did you mean \"width\"?)");
+  }
+  // A cycle is an error, not a hang.
+  std::ofstream(dir / "sets" / "base.json") << "{ \"extends\": \"../shot.json\" }";
+  EXPECT_THROW(load_scene(dir / "shot.json"), SceneError);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(JsonReader, EditDistance) {

@@ -1,0 +1,255 @@
+// The finray command line as a user meets it: the real binary, real files.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("finray_cli_" + name + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
+
+// A running finray; stderr goes to a file.
+struct Process {
+  pid_t pid = -1;
+  fs::path err;
+  int wait() {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  std::string stderr_text() const { return slurp(err); }
+};
+
+Process start(const std::vector<std::string>& args, const fs::path& err) {
+  std::vector<std::string> all = {FINRAY_EXE};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  Process p;
+  p.err = err;
+  EXPECT_EQ(posix_spawn(&p.pid, FINRAY_EXE, &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+  return p;
+}
+
+struct Result {
+  int status;
+  std::string err;
+};
+Result run(const std::vector<std::string>& args, const fs::path& dir) {
+  Process p = start(args, dir / "stderr.txt");
+  const int status = p.wait();
+  return {status, p.stderr_text()};
+}
+
+// A tiny shot that extends the default scene: 6 frames of 64x36.
+fs::path tiny_scene(const fs::path& dir, int spp = 2) {
+  const fs::path scene = dir / "tiny.json";
+  write(scene, "{ \"extends\": \"" + std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json\",\n"
+               "  \"frames\": { \"count\": 6 },\n"
+               "  \"image\": { \"width\": 64, \"height\": 36, \"spp\": " + std::to_string(spp) + " },\n"
+               "  \"fish\": { \"rings\": 32, \"ring_vertices\": 16 } }\n");
+  return scene;
+}
+
+std::size_t lines(const std::string& s) { return std::size_t(std::count(s.begin(), s.end(), '\n')); }
+
+// What the folder holds, name -> content.
+std::map<std::string, std::string> folder(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::directory_iterator(dir)) m[e.path().filename().string()] = slurp(e.path());
+  return m;
+}
+
+void expect_one_line_error(const Result& r, int status, const std::string& contains) {
+  EXPECT_EQ(r.status, status) << r.err;
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  EXPECT_NE(r.err.find(contains), std::string::npos) << r.err;
+}
+
+TEST(Cli, BadScenesGiveOneLineErrorsAndStatus2) {
+  TempDir dir("bad");
+  const std::string out = (dir.path / "frames").string();
+  const std::pair<std::string, std::string> cases[] = {
+      {"{ \"image\": { \"width\": 8, } ", "bad.json:1:"},                                // malformed JSON
+      {"{ \"image\": { \"width\": \"8\" } }", "bad.json:1:14: error: \"width\" must be a whole number"},
+      {"{ \"imag\": {} }", "bad.json:1:3: error: unknown key \"imag\" (did you mean \"image\"?)"},
+      {"{ \"image\": { \"max_depth\": 99 } }", "bad.json:1:14: error: \"max_depth\" = 99 is out of range"},
+      {"{ \"image\": { \"spp\": -3 } }", "bad.json:1:14: error: \"spp\" = -3 is out of range"},
+      {"{ \"extends\": \"missing.json\" }", "bad.json:1:3: error: cannot open"},
+  };
+  for (const auto& [text, message] : cases) {
+    write(dir.path / "bad.json", text);
+    expect_one_line_error(run({"render", (dir.path / "bad.json").string(), "--out", out}, dir.path), 2, message);
+    EXPECT_EQ(run({"validate", (dir.path / "bad.json").string()}, dir.path).status, 2);
+    EXPECT_FALSE(fs::exists(out)) << "nothing may be written for a bad scene";
+  }
+}
+
+TEST(Cli, BadArgumentsGiveStatus2) {
+  TempDir dir("args");
+  const std::string scene = tiny_scene(dir.path).string(), out = (dir.path / "frames").string();
+  expect_one_line_error(run({"render", scene, "--out", out, "--frames", "5-3"}, dir.path), 2, "runs backwards");
+  expect_one_line_error(run({"render", scene, "--out", out, "--frames", "9"}, dir.path), 2, "past the shot's last");
+  expect_one_line_error(run({"render", scene, "--out", out, "--size", "64by36"}, dir.path), 2, "WIDTHxHEIGHT");
+  expect_one_line_error(run({"render", scene, "--out", out, "--shard", "3/3"}, dir.path), 2, "--shard");
+  EXPECT_EQ(run({"render", scene, "--out", out, "--spp", "-3"}, dir.path).status, 2);
+  EXPECT_EQ(run({"render"}, dir.path).status, 2);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run({"--version"}, dir.path).status, 0);
+}
+
+TEST(Cli, UnwritableOutputFolderIsARuntimeError) {
+  TempDir dir("unwritable");
+  write(dir.path / "file", "not a folder");
+  // Root may write anywhere, so make the folder impossible instead: below a plain file.
+  expect_one_line_error(run({"render", tiny_scene(dir.path).string(), "--out", (dir.path / "file" / "frames").string()},
+                            dir.path),
+                        1, "cannot create the output folder");
+  EXPECT_EQ(slurp(dir.path / "file"), "not a folder");
+}
+
+TEST(Cli, ExistingFrameIsNeverOverwrittenWithoutBeingAsked) {
+  TempDir dir("exists");
+  const fs::path out = dir.path / "frames";
+  fs::create_directories(out);
+  write(out / "frame_0002.png", "precious");
+  const std::string scene = tiny_scene(dir.path).string();
+  expect_one_line_error(run({"render", scene, "--out", out.string()}, dir.path), 2,
+                        "frame_0002.png already exists: pass --overwrite");
+  EXPECT_EQ(folder(out).size(), 1u);  // nothing rendered
+  EXPECT_EQ(slurp(out / "frame_0002.png"), "precious");
+  // --skip-existing keeps it and renders the rest.
+  EXPECT_EQ(run({"render", scene, "--out", out.string(), "--skip-existing", "--quiet"}, dir.path).status, 0);
+  EXPECT_EQ(slurp(out / "frame_0002.png"), "precious");
+  EXPECT_EQ(folder(out).size(), 6u);
+  // --overwrite replaces it.
+  EXPECT_EQ(run({"render", scene, "--out", out.string(), "--overwrite", "--quiet", "--frames", "2"}, dir.path).status, 0);
+  EXPECT_NE(slurp(out / "frame_0002.png"), "precious");
+}
+
+TEST(Cli, KilledRenderLeavesOnlyCompleteFramesAndResumesIdentically) {
+  TempDir dir("kill");
+  const std::string scene = tiny_scene(dir.path, 256).string();  // slow enough to be killed mid-frame
+  const fs::path ref = dir.path / "ref", out = dir.path / "out";
+  ASSERT_EQ(run({"render", scene, "--out", ref.string(), "--quiet"}, dir.path).status, 0);
+  const auto expected = folder(ref);
+  ASSERT_EQ(expected.size(), 6u);
+
+  Process p = start({"render", scene, "--out", out.string()}, dir.path / "kill.txt");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(out / "frame_0001.png") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(p.pid, SIGKILL);
+  p.wait();
+  // Only complete frames carry a frame's name, and each equals the uninterrupted render.
+  std::size_t frames = 0;
+  for (const auto& [name, content] : folder(out))
+    if (name.rfind("frame_", 0) == 0) {
+      ++frames;
+      EXPECT_EQ(content, expected.at(name)) << name;
+    }
+  EXPECT_GE(frames, 2u);
+  EXPECT_LT(frames, 6u) << "the kill came too late to test anything";
+
+  ASSERT_EQ(run({"render", scene, "--out", out.string(), "--skip-existing", "--quiet"}, dir.path).status, 0);
+  EXPECT_EQ(folder(out), expected);  // complete, identical, and no claim or temporary left behind
+}
+
+TEST(Cli, CtrlCStopsAfterTheFrameInFlight) {
+  TempDir dir("sigint");
+  const fs::path out = dir.path / "out";
+  Process p = start({"render", tiny_scene(dir.path, 256).string(), "--out", out.string()}, dir.path / "int.txt");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(out / "frame_0000.png") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(p.pid, SIGINT);
+  EXPECT_EQ(p.wait(), 130);
+  const auto left = folder(out);
+  for (const auto& [name, content] : left) EXPECT_EQ(name.rfind("frame_", 0), 0u) << name << " left behind";
+  EXPECT_LT(left.size(), 6u);
+  EXPECT_NE(p.stderr_text().find("finray: stopped"), std::string::npos) << p.stderr_text();
+}
+
+// How many times each frame was rendered, from the processes' logs.
+std::map<int, int> rendered_counts(const std::vector<std::string>& logs) {
+  std::map<int, int> count;
+  const std::regex line(R"(frame +(\d+) +\d+/\d+ +[0-9.]+ s)");
+  for (const std::string& log : logs)
+    for (std::sregex_iterator it(log.begin(), log.end(), line), end; it != end; ++it) ++count[std::stoi((*it)[1])];
+  return count;
+}
+
+TEST(Cli, ThreeProcessesShareOneFolderAndRenderEveryFrameOnce) {
+  TempDir dir("share");
+  const std::string scene = tiny_scene(dir.path, 16).string();
+  const fs::path ref = dir.path / "ref";
+  ASSERT_EQ(run({"render", scene, "--out", ref.string(), "--quiet"}, dir.path).status, 0);
+  const auto expected = folder(ref);
+  for (const bool sharded : {true, false}) {
+    const fs::path out = dir.path / (sharded ? "sharded" : "claimed");
+    std::vector<Process> procs;
+    for (int i = 0; i < 3; ++i) {
+      std::vector<std::string> args = {"render", scene, "--out", out.string(), "--threads", "1"};
+      if (sharded) args.insert(args.end(), {"--shard", std::to_string(i) + "/3"});
+      else args.push_back("--skip-existing");  // unsharded: the claims alone share the work
+      procs.push_back(start(args, dir.path / ("log" + std::to_string(i) + ".txt")));
+    }
+    std::vector<std::string> logs;
+    for (Process& p : procs) {
+      EXPECT_EQ(p.wait(), 0);
+      logs.push_back(p.stderr_text());
+    }
+    const auto counts = rendered_counts(logs);
+    EXPECT_EQ(counts.size(), 6u) << (sharded ? "sharded" : "claimed");
+    for (const auto& [frame, n] : counts) EXPECT_EQ(n, 1) << "frame " << frame << " rendered " << n << " times";
+    EXPECT_EQ(folder(out), expected);
+  }
+}
+
+TEST(Cli, InfoAndValidate) {
+  TempDir dir("info");
+  const std::string scene = tiny_scene(dir.path).string();
+  const Result v = run({"validate", scene}, dir.path);
+  EXPECT_EQ(v.status, 0) << v.err;
+  EXPECT_EQ(run({"info", scene, "--json"}, dir.path).status, 0);
+}
+
+}  // namespace

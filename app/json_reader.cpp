@@ -51,7 +51,7 @@ class LocationScanner {
       if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
         advance();
       } else if (c == '/' && i_ + 1 < s_.size() && s_[i_ + 1] == '/') {
-        while (i_ < s_.size() && s_[i_] != '\n') advance();
+        while (i_ < s_.size() && s_[i_] != '\n' && s_[i_] != '\r') advance();  // as nlohmann ends it
       } else if (c == '/' && i_ + 1 < s_.size() && s_[i_ + 1] == '*') {
         advance(), advance();
         while (i_ + 1 < s_.size() && !(s_[i_] == '*' && s_[i_ + 1] == '/')) advance();
@@ -137,6 +137,9 @@ constexpr int kMaxExtendsDepth = 16;
 
 std::string read_file(const std::filesystem::path& path, const std::filesystem::path& named_by,
                       SourceLocation named_at) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw SceneError(format_error(named_by, named_at, path.string() + " is not a regular file"));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(format_error(named_by, named_at, "cannot open " + path.string()));
   std::ostringstream text;
@@ -147,6 +150,9 @@ std::string read_file(const std::filesystem::path& path, const std::filesystem::
 // Parses one file (no extends) into doc.files[file].
 void parse_one(const std::string& text, JsonDocument& doc, int file) {
   const std::filesystem::path& path = doc.files[std::size_t(file)];
+  // nlohmann stops reading at a NUL byte as if the text ended there; a scene is text.
+  if (const auto nul = text.find('\0'); nul != std::string::npos)
+    throw SceneError(format_error(path, location_of_byte(text, nul), "a NUL byte: this is not a text file"));
   try {
     doc.root = nlohmann::json::parse(text, nullptr, true, /*ignore_comments=*/true);
   } catch (const nlohmann::json::parse_error& e) {
@@ -154,6 +160,16 @@ void parse_one(const std::string& text, JsonDocument& doc, int file) {
     std::string what = e.what();
     if (const auto p = what.find("syntax error"); p != std::string::npos) what = what.substr(p);
     throw SceneError(format_error(path, location_of_byte(text, e.byte > 0 ? e.byte - 1 : 0), what));
+  } catch (const nlohmann::json::exception& e) {
+    // A number too large for a double: nlohmann names the literal but not its place.
+    std::string what = e.what();
+    if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    SourceLocation at{};
+    const auto q0 = what.find('\''), q1 = what.rfind('\'');
+    if (q0 != std::string::npos && q1 > q0)
+      if (const auto byte = text.find(what.substr(q0 + 1, q1 - q0 - 1)); byte != std::string::npos)
+        at = location_of_byte(text, byte);
+    throw SceneError(format_error(path, at, what));
   }
   LocationScanner(text, file, doc.locations).run();
 }
@@ -212,6 +228,9 @@ JsonDocument parse_json(const std::string& text, const std::filesystem::path& pa
 }
 
 JsonDocument load_json(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw SceneError(format_error(path, {}, "not a regular file"));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(format_error(path, {}, "cannot open the file"));
   std::ostringstream text;

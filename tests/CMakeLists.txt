@@ -25,3 +25,13 @@ finray_test(app_tests
   LIBS finray_app)
 target_compile_definitions(app_tests PRIVATE FINRAY_EXE="$<TARGET_FILE:finray>")
 add_dependencies(app_tests finray)
+
+# The scene parser under fuzzing: a short deterministic pass with any compiler,
+# and libFuzzer with sanitizers where clang is installed (skipped otherwise).
+add_executable(scene_fuzz_replay fuzz/scene_fuzz.cpp fuzz/replay_main.cpp)
+target_link_libraries(scene_fuzz_replay PRIVATE finray_app)
+add_test(NAME fuzz.scene_replay
+         COMMAND scene_fuzz_replay 200000 ${PROJECT_SOURCE_DIR}/scenes ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus)
+add_test(NAME fuzz.scene_libfuzzer
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/fuzz/run_libfuzzer ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/fuzz 20)
+set_tests_properties(fuzz.scene_libfuzzer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -62,6 +62,14 @@ TEST(SceneFile, MalformedJsonGivesLineAndColumn) {
   EXPECT_NE(e.find("syntax error"), std::string::npos) << e;
 }
 
+TEST(SceneFile, NumberTooLargeIsAnErrorAtItsPlace) {
+  EXPECT_EQ(error_of("{\n  \"seed\": 1e999\n}"), "scenes/shot.json:2:11: error: number overflow parsing '1e999'");
+}
+
+TEST(SceneFile, NulByteIsAnError) {
+  EXPECT_EQ(error_of(std::string("{\n  // x\0y\n}", 12)), "scenes/shot.json:2:7: error: a NUL byte: this is not a text file");
+}
+
 TEST(SceneFile, CommentsAreAllowed) {
   EXPECT_NO_THROW(parse_scene("// shot\n{ /* size */ \"image\": {\"width\": 8} // w\n}", "c.json"));
 }

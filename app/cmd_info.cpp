@@ -13,9 +13,10 @@ namespace finray::app {
 int run_validate(const std::string& path) {
   const Scene scene = load_scene(path);
   const FishRig rig = make_fish_rig(scene.fish);  // binds the mesh: catches what only the rig can see
+  for (const std::string& w : rig.warnings) std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
   std::printf("%s: ok: %d frames at %g fps, %dx%d, %d spp, a %s of %zu vertices\n", path.c_str(), scene.frame_count,
               scene.frame_rate, scene.settings.width, scene.settings.height, scene.settings.spp,
-              scene.fish.species.c_str(), rig.model.mesh.positions.size());
+              fish_name(scene.fish).c_str(), rig.model.mesh.positions.size());
   return 0;
 }
 
@@ -36,7 +37,7 @@ int run_info(const std::string& path, bool json) {
     parts.push_back({{"name", mesh.parts[p].name}, {"triangles", part_triangles[p]}});
   const nlohmann::json out = {
       {"scene", path},
-      {"species", scene.fish.species},
+      {"fish", fish_name(scene.fish)},
       {"vertices", n},
       {"triangles", triangle_count(mesh)},
       {"parts", parts},
@@ -46,6 +47,7 @@ int run_info(const std::string& path, bool json) {
       {"axis_degree", rig.rest_axis.basis.degree},
       {"axis_length_m", deform::axis_length(rig.rest_axis)},
       {"body_length_m", rig.model.length},
+      {"warnings", rig.warnings},
       {"binding_bytes", n * sizeof(deform::BoundVertex)},
       {"frame_bytes", frame_bytes},
   };
@@ -54,7 +56,7 @@ int run_info(const std::string& path, bool json) {
     return 0;
   }
   std::printf("%s: a %.2f m %s, %zu vertices, %zu triangles\n", path.c_str(), rig.model.length,
-              scene.fish.species.c_str(), n, triangle_count(mesh));
+              fish_name(scene.fish).c_str(), n, triangle_count(mesh));
   std::printf("  body axis: %zu control points, degree %d, %.3f m from in front of the snout to the caudal tip\n",
               rig.rest_axis.points.size(), rig.rest_axis.basis.degree, deform::axis_length(rig.rest_axis));
   std::printf("  bound: %zu vertices, %zu beyond the axis ends (%s)\n", n, rig.binding.outside.size(),

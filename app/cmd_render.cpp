@@ -112,7 +112,10 @@ int run_render(const RenderArgs& args) {
                            .stale_claim_s = args.claim_timeout_s,
                            .stop = &g_stop,
                            .abort = &g_abort};
-  prepare_output(scene, frames, options);  // refuse before saying anything else
+  // Everything that can be wrong with the input is found before anything is written.
+  const FishRig rig = make_fish_rig(scene.fish);
+  prepare_output(scene, frames, options);
+  for (const std::string& w : rig.warnings) std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w.c_str());
   if (!args.quiet)
     std::fprintf(stderr, "finray: rendering %zu frame(s) of %s at %dx%d, %d spp, to %s%s\n", frames.size(),
                  args.scene.c_str(), scene.settings.width, scene.settings.height, scene.settings.spp,
@@ -121,7 +124,7 @@ int run_render(const RenderArgs& args) {
                                  : "");
   Progress progress(frames.size(), args.quiet);
 
-  const bool complete = frames.empty() || render_frames(scene, frames, options, [&](const FrameReport& r) {
+  const bool complete = frames.empty() || render_frames(scene, rig, frames, options, [&](const FrameReport& r) {
     progress.frame(r);
   });
   progress.finish(complete);

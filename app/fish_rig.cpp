@@ -5,14 +5,72 @@
 
 #include "deform/body_wave.h"
 #include "deform/distance.h"
+#include "app/json_reader.h"
+#include "fish/gltf_model.h"
 #include "fish/tuna.h"
+#include "renderer/image_io.h"
 
 namespace finray::app {
+namespace {
+
+// Bilinear sample of a linear image at glTF texture coordinates (origin top
+// left, wrapping).
+Vec3f sample(const render::Image& img, Vec2f uv) {
+  const float x = (uv.x - std::floor(uv.x)) * float(img.width) - 0.5f;
+  const float y = (uv.y - std::floor(uv.y)) * float(img.height) - 0.5f;
+  const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+  const float fx = x - float(x0), fy = y - float(y0);
+  auto at = [&](int i, int j) {
+    return img.at(((i % img.width) + img.width) % img.width, ((j % img.height) + img.height) % img.height);
+  };
+  return lerp(lerp(at(x0, y0), at(x0 + 1, y0), fx), lerp(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx), fy);
+}
+
+// Each vertex of a textured material takes the texture's colour at its UV:
+// the renderer shades with vertex colours, so this keeps a model's pattern.
+std::vector<std::string> bake_base_color(fish::GltfFish& f) {
+  std::vector<std::string> warnings;
+  Mesh& mesh = f.model.mesh;
+  for (std::size_t m = 0; m < f.base_color_textures.size(); ++m) {
+    const std::filesystem::path& tex = f.base_color_textures[m];
+    if (tex.empty()) continue;
+    if (mesh.uvs.empty()) {
+      warnings.push_back("material \"" + f.model.materials[m].name + "\": a texture but no TEXCOORD_0, not used");
+      continue;
+    }
+    if (!std::filesystem::is_regular_file(tex)) {
+      warnings.push_back("texture " + tex.string() + " is missing: using the base colour factor");
+      continue;
+    }
+    const render::Image img = render::read_image(tex);
+    if (mesh.colors.empty()) mesh.colors.assign(mesh.positions.size(), {1, 1, 1});
+    for (std::size_t t = 0; t < mesh.triangle_part.size(); ++t)
+      if (mesh.parts[mesh.triangle_part[t]].material == m)
+        for (int k = 0; k < 3; ++k) {
+          const std::uint32_t i = mesh.indices[3 * t + std::size_t(k)];
+          mesh.colors[i] = sample(img, mesh.uvs[i]);
+        }
+  }
+  return warnings;
+}
+
+}  // namespace
 
 FishRig make_fish_rig(const FishDesc& desc) {
   FishRig rig;
   rig.desc = desc;
-  rig.model = fish::make_tuna({desc.length, desc.rings, desc.ring_vertices});
+  if (desc.model.empty()) {
+    rig.model = fish::make_tuna({desc.length, desc.rings, desc.ring_vertices});
+  } else {
+    try {
+      fish::GltfFish loaded = fish::load_gltf_fish(desc.model, {desc.mesh, desc.head, desc.up});
+      rig.warnings = bake_base_color(loaded);
+      rig.warnings.insert(rig.warnings.begin(), loaded.warnings.begin(), loaded.warnings.end());
+      rig.model = std::move(loaded.model);
+    } catch (const std::runtime_error& e) {
+      throw SceneError(e.what());
+    }
+  }
 
   // Place the fish in the world: turn by the heading about +y, then move.
   const float h = radians(desc.heading_deg), c = std::cos(h), s = std::sin(h);
@@ -47,7 +105,7 @@ double swim_phase(const FishDesc& desc, int frame, double frame_rate) {
 }
 
 void pose_fish(const FishRig& rig, double phase, FishPose& pose) {
-  std::vector<Vec3d> targets = deform::body_wave_targets(rig.rest_axis, rig.desc.wave, phase, rig.desc.length);
+  std::vector<Vec3d> targets = deform::body_wave_targets(rig.rest_axis, rig.desc.wave, phase, rig.model.length);
   if (rig.desc.preserve_length != LengthPreservation::none)
     targets = deform::preserve_distances(rig.rest_axis.points, targets, 0);
   pose.axis = deform::remake_control_axis(rig.rest_axis, std::move(targets), rig.axis_options);

@@ -19,8 +19,11 @@ struct FishRig {
   deform::SampledAxis rest_samples;   // rest_axis sampled for binding
   deform::Binding binding;
   FishDesc desc;
+  std::vector<std::string> warnings;  // what a model file had that finray did not honour
 };
 
+// The procedural species, or the model file (errors in it are SceneErrors
+// naming the file); base colour textures are baked into vertex colours.
 FishRig make_fish_rig(const FishDesc& desc);
 
 struct FishPose {

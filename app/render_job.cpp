@@ -42,7 +42,7 @@ void prepare_output(const Scene& scene, const std::vector<int>& frames, const Jo
   if (ec) throw std::runtime_error("cannot create the output folder " + scene.output_dir.string() + ": " + ec.message());
 }
 
-bool render_frames(const Scene& scene, const std::vector<int>& frames, const JobOptions& options,
+bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int>& frames, const JobOptions& options,
                    const std::function<void(const FrameReport&)>& on_frame) {
   auto complete = [&](int frame) {
     for (const auto& p : frame_outputs(scene, frame))
@@ -51,7 +51,6 @@ bool render_frames(const Scene& scene, const std::vector<int>& frames, const Job
   };
   prepare_output(scene, frames, options);
 
-  const FishRig rig = make_fish_rig(scene.fish);
   render::Renderer renderer(options.threads);
   renderer.set_materials(rig.model.materials);
   const std::uint32_t fish = renderer.add_mesh(rig.model.mesh, /*deformable=*/true);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/fish_rig.h"
 #include "app/scene_file.h"
 #include "renderer/renderer.h"
 
@@ -53,7 +54,9 @@ void prepare_output(const Scene& scene, const std::vector<int>& frames, const Jo
 // after prepare_output; calls on_frame after each one. Each frame is claimed (frame_claim.h) while it
 // renders, so that processes sharing the folder never render one twice.
 // Returns false when stopped early by options.stop or options.abort.
-bool render_frames(const Scene& scene, const std::vector<int>& frames, const JobOptions& options,
+// `rig` is make_fish_rig(scene.fish), built by the caller so that a bad model
+// is reported before anything is written.
+bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int>& frames, const JobOptions& options,
                    const std::function<void(const FrameReport&)>& on_frame);
 
 // Parses a frame list: "12", "0-47", "0-47:2" (every 2nd), or several joined

@@ -61,7 +61,19 @@ Scene read_scene(const JsonDocument& doc) {
 
   JsonReader fish = root.object("fish");
   FishDesc& f = scene.fish;
-  f.species = fish.choice("species", f.species, {"tuna"});
+  if (fish.has("model")) {
+    if (fish.has("species")) fish.fail("species", "give either \"species\" or \"model\", not both");
+    f.model = fish.path("model", "");
+    if (!std::filesystem::is_regular_file(f.model))
+      fish.fail("model", "model file " + f.model.string() + " does not exist");
+    f.mesh = fish.string("mesh", "");
+    if (fish.has("head")) f.head = fish.vec3("head", {});
+    if (fish.has("up")) f.up = fish.vec3("up", {});
+    if ((f.head && length(*f.head) == 0) || (f.up && length(*f.up) == 0))
+      fish.fail(f.head && length(*f.head) == 0 ? "head" : "up", "a direction must not be zero");
+  } else {
+    f.species = fish.choice("species", f.species, {"tuna"});
+  }
   f.length = float(fish.number("length", f.length, 1e-3, 100));
   f.rings = fish.integer("rings", f.rings, 8, 100000);
   f.ring_vertices = fish.integer("ring_vertices", f.ring_vertices, 8, 100000);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "deform/body_wave.h"
@@ -20,7 +21,11 @@ enum class LengthPreservation {
 };
 
 struct FishDesc {
-  std::string species = "tuna";   // procedural species
+  std::string species = "tuna";   // procedural species, when no model is given
+  std::filesystem::path model;    // a glTF 2.0 file (.gltf or .glb) instead of a species
+  std::string mesh;               // only this mesh or node of the model ("" = all)
+  std::optional<Vec3f> head;      // model: direction toward the head in file coordinates (default: found)
+  std::optional<Vec3f> up;        // model: dorsal direction in file coordinates (default: +Y)
   float length = 1.0f;            // metres, snout to caudal tip
   int rings = 160;                // body cross-sections
   int ring_vertices = 64;         // vertices per cross-section
@@ -44,6 +49,9 @@ struct Scene {
   render::Lights lights;
   FishDesc fish;
 };
+
+// "tuna", or the model's file name, for messages.
+inline std::string fish_name(const FishDesc& f) { return f.model.empty() ? f.species : f.model.filename().string(); }
 
 // Throws SceneError naming file, line and column for anything wrong:
 // bad JSON, an unknown key, a wrong type, a value out of range.

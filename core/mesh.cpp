@@ -15,6 +15,8 @@ void validate_mesh(const Mesh& mesh) {
     fail(std::to_string(mesh.normals.size()) + " normals for " + std::to_string(nv) + " vertices");
   if (!mesh.colors.empty() && mesh.colors.size() != nv)
     fail(std::to_string(mesh.colors.size()) + " colours for " + std::to_string(nv) + " vertices");
+  if (!mesh.uvs.empty() && mesh.uvs.size() != nv)
+    fail(std::to_string(mesh.uvs.size()) + " texture coordinates for " + std::to_string(nv) + " vertices");
   if (mesh.triangle_part.size() != triangle_count(mesh))
     fail(std::to_string(mesh.triangle_part.size()) + " triangle part ids for " +
          std::to_string(triangle_count(mesh)) + " triangles");
@@ -57,6 +59,13 @@ void append_geometry(Mesh& mesh, const Mesh& other) {
       mesh.colors.resize(mesh.positions.size(), {1, 1, 1});
     else
       mesh.colors.insert(mesh.colors.end(), other.colors.begin(), other.colors.end());
+  }
+  if (!mesh.uvs.empty() || !other.uvs.empty()) {
+    mesh.uvs.resize(vertex_offset, Vec2f{});
+    if (other.uvs.empty())
+      mesh.uvs.resize(mesh.positions.size(), Vec2f{});
+    else
+      mesh.uvs.insert(mesh.uvs.end(), other.uvs.begin(), other.uvs.end());
   }
   for (std::uint32_t i : other.indices) mesh.indices.push_back(i + vertex_offset);
   mesh.triangle_part.insert(mesh.triangle_part.end(), other.triangle_part.begin(), other.triangle_part.end());

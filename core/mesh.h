@@ -20,6 +20,7 @@ struct Mesh {
   std::vector<Vec3f> positions;             // metres
   std::vector<Vec3f> normals;               // unit, one per position
   std::vector<Vec3f> colors;                // linear RGB per vertex, multiplies the material colour; may be empty
+  std::vector<Vec2f> uvs;                   // texture coordinates per vertex; may be empty
   std::vector<std::uint32_t> indices;       // three per triangle, counter-clockwise seen from outside
   std::vector<std::uint32_t> triangle_part; // part index of each triangle
   std::vector<MeshPart> parts;              // at least one

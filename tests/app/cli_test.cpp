@@ -114,7 +114,10 @@ TEST(Cli, BadScenesGiveOneLineErrorsAndStatus2) {
       {"{ \"image\": { \"max_depth\": 99 } }", "bad.json:1:14: error: \"max_depth\" = 99 is out of range"},
       {"{ \"image\": { \"spp\": -3 } }", "bad.json:1:14: error: \"spp\" = -3 is out of range"},
       {"{ \"extends\": \"missing.json\" }", "bad.json:1:3: error: cannot open"},
+      {"{ \"fish\": { \"model\": \"nowhere.gltf\" } }", "bad.json:1:13: error: model file"},  // missing mesh
+      {"{ \"fish\": { \"model\": \"junk.gltf\" } }", "junk.gltf: not a readable glTF 2.0 file"},
   };
+  write(dir.path / "junk.gltf", "{ \"asset\": 7 ]");
   for (const auto& [text, message] : cases) {
     write(dir.path / "bad.json", text);
     expect_one_line_error(run({"render", (dir.path / "bad.json").string(), "--out", out}, dir.path), 2, message);

@@ -21,7 +21,8 @@ TEST(RenderSmoke, TwoFramesOfTheDefaultSceneShowAMovingFish) {
   scene.output_dir = fs::temp_directory_path() / "finray_smoke";
   fs::remove_all(scene.output_dir);
   std::vector<FrameReport> reports;
-  EXPECT_TRUE(render_frames(scene, {0, 6}, {}, [&](const FrameReport& r) { reports.push_back(r); }));
+  const FishRig rig = make_fish_rig(scene.fish);
+  EXPECT_TRUE(render_frames(scene, rig, {0, 6}, {}, [&](const FrameReport& r) { reports.push_back(r); }));
   ASSERT_EQ(reports.size(), 2u);
 
   render::Image frames[2];

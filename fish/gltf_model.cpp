@@ -1,0 +1,358 @@
+#include "fish/gltf_model.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <stdexcept>
+
+namespace finray::fish {
+namespace {
+
+using Mat4 = std::array<double, 16>;  // column-major, as glTF stores it
+
+Mat4 identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
+
+Mat4 multiply(const Mat4& a, const Mat4& b) {
+  Mat4 m{};
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      for (int k = 0; k < 4; ++k) m[std::size_t(c * 4 + r)] += a[std::size_t(k * 4 + r)] * b[std::size_t(c * 4 + k)];
+  return m;
+}
+
+// The node's local transform: its matrix, or T * R * S.
+Mat4 local_transform(const tinygltf::Node& n) {
+  if (n.matrix.size() == 16) {
+    Mat4 m;
+    std::copy(n.matrix.begin(), n.matrix.end(), m.begin());
+    return m;
+  }
+  Mat4 t = identity(), r = identity(), s = identity();
+  if (n.translation.size() == 3) t[12] = n.translation[0], t[13] = n.translation[1], t[14] = n.translation[2];
+  if (n.rotation.size() == 4) {
+    const double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
+    r = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),     0,
+         2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),     0,
+         2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y), 0,
+         0, 0, 0, 1};
+  }
+  if (n.scale.size() == 3) s[0] = n.scale[0], s[5] = n.scale[1], s[10] = n.scale[2];
+  return multiply(t, multiply(r, s));
+}
+
+Vec3d transform_point(const Mat4& m, Vec3d p) {
+  return {m[0] * p.x + m[4] * p.y + m[8] * p.z + m[12], m[1] * p.x + m[5] * p.y + m[9] * p.z + m[13],
+          m[2] * p.x + m[6] * p.y + m[10] * p.z + m[14]};
+}
+
+// Normals transform by the inverse transpose of the upper 3x3: its cofactor matrix up to scale.
+Vec3d transform_normal(const Mat4& m, Vec3d n) {
+  const Vec3d c0{m[0], m[1], m[2]}, c1{m[4], m[5], m[6]}, c2{m[8], m[9], m[10]};
+  const Vec3d r0 = cross(c1, c2), r1 = cross(c2, c0), r2 = cross(c0, c1);
+  return normalize(r0 * n.x + r1 * n.y + r2 * n.z);
+}
+
+struct Reader {
+  const tinygltf::Model& gltf;
+  std::string file;
+
+  [[noreturn]] void fail(const std::string& what) const { throw std::runtime_error(file + ": " + what); }
+
+  // Every element of an accessor as up to 4 floats (normalised integers mapped to [0, 1]).
+  std::vector<std::array<float, 4>> read(int index, const std::string& what) const {
+    if (index < 0 || std::size_t(index) >= gltf.accessors.size()) fail(what + ": no accessor " + std::to_string(index));
+    const tinygltf::Accessor& a = gltf.accessors[std::size_t(index)];
+    if (a.sparse.isSparse) fail(what + ": sparse accessors are not supported");
+    if (a.bufferView < 0) fail(what + ": accessor " + std::to_string(index) + " has no buffer view");
+    const tinygltf::BufferView& view = gltf.bufferViews.at(std::size_t(a.bufferView));
+    const tinygltf::Buffer& buffer = gltf.buffers.at(std::size_t(view.buffer));
+    const int components = tinygltf::GetNumComponentsInType(std::uint32_t(a.type));
+    const int size = tinygltf::GetComponentSizeInBytes(std::uint32_t(a.componentType));
+    const int stride = a.ByteStride(view);
+    if (components < 1 || components > 4 || size < 1 || stride < 1) fail(what + ": unsupported accessor layout");
+    const std::size_t start = view.byteOffset + a.byteOffset;
+    if (a.count > 0 && start + std::size_t(stride) * (a.count - 1) + std::size_t(components * size) > buffer.data.size())
+      fail(what + ": accessor " + std::to_string(index) + " runs past the end of its buffer");
+    std::vector<std::array<float, 4>> out(a.count, std::array<float, 4>{0, 0, 0, 1});
+    for (std::size_t i = 0; i < a.count; ++i) {
+      const unsigned char* p = buffer.data.data() + start + i * std::size_t(stride);
+      for (int c = 0; c < components; ++c) {
+        const unsigned char* q = p + c * size;
+        float v = 0;
+        switch (a.componentType) {
+          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, q, 4); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = float(*q) / (a.normalized ? 255.0f : 1.0f); break;
+          case TINYGLTF_COMPONENT_TYPE_BYTE: v = std::max(-1.0f, float(std::int8_t(*q)) / (a.normalized ? 127.0f : 1.0f)); break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            std::uint16_t u;
+            std::memcpy(&u, q, 2);
+            v = float(u) / (a.normalized ? 65535.0f : 1.0f);
+            break;
+          }
+          case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            std::int16_t u;
+            std::memcpy(&u, q, 2);
+            v = std::max(-1.0f, float(u) / (a.normalized ? 32767.0f : 1.0f));
+            break;
+          }
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+            std::uint32_t u;
+            std::memcpy(&u, q, 4);
+            v = float(u);
+            break;
+          }
+          default: fail(what + ": unsupported component type " + std::to_string(a.componentType));
+        }
+        out[i][std::size_t(c)] = v;
+      }
+    }
+    return out;
+  }
+
+  std::vector<std::uint32_t> read_indices(int index, const std::string& what) const {
+    const tinygltf::Accessor& a = gltf.accessors.at(std::size_t(index));
+    if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+        a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      fail(what + ": indices must be unsigned integers");
+    std::vector<std::uint32_t> out;
+    const tinygltf::BufferView& view = gltf.bufferViews.at(std::size_t(a.bufferView < 0 ? 0 : a.bufferView));
+    const tinygltf::Buffer& buffer = gltf.buffers.at(std::size_t(view.buffer));
+    const int size = tinygltf::GetComponentSizeInBytes(std::uint32_t(a.componentType));
+    const int stride = a.ByteStride(view);
+    const std::size_t start = view.byteOffset + a.byteOffset;
+    if (a.sparse.isSparse || a.bufferView < 0) fail(what + ": unsupported index accessor");
+    if (a.count > 0 && start + std::size_t(stride) * (a.count - 1) + std::size_t(size) > buffer.data.size())
+      fail(what + ": indices run past the end of their buffer");
+    for (std::size_t i = 0; i < a.count; ++i) {
+      std::uint32_t v = 0;
+      std::memcpy(&v, buffer.data.data() + start + i * std::size_t(stride), std::size_t(size));  // little-endian
+      out.push_back(v);
+    }
+    return out;
+  }
+};
+
+// Image loading is left to the caller (OpenImageIO): accept the bytes, decode nothing.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+
+Material make_material(const tinygltf::Material& m) {
+  Material out;
+  out.name = m.name;
+  const auto& pbr = m.pbrMetallicRoughness;
+  if (pbr.baseColorFactor.size() >= 3)
+    out.base_color = {float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2])};
+  out.metallic = float(pbr.metallicFactor);
+  out.roughness = float(pbr.roughnessFactor);
+  return out;
+}
+
+// Principal axes of the points (eigenvectors of the covariance, by Jacobi rotations), largest first.
+std::array<Vec3d, 3> principal_axes(const std::vector<Vec3f>& pts, Vec3d centre) {
+  double c[3][3] = {};
+  for (const Vec3f& p : pts) {
+    const Vec3d d = to_double(p) - centre;
+    const double v[3] = {d.x, d.y, d.z};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) c[i][j] += v[i] * v[j];
+  }
+  double e[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (int sweep = 0; sweep < 50; ++sweep)
+    for (int p = 0; p < 2; ++p)
+      for (int q = p + 1; q < 3; ++q) {
+        if (std::abs(c[p][q]) < 1e-18) continue;
+        const double theta = 0.5 * std::atan2(2 * c[p][q], c[q][q] - c[p][p]);
+        const double cs = std::cos(theta), sn = std::sin(theta);
+        for (int k = 0; k < 3; ++k) {  // C <- J^T C J
+          const double a = c[k][p], b = c[k][q];
+          c[k][p] = cs * a - sn * b, c[k][q] = sn * a + cs * b;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double a = c[p][k], b = c[q][k];
+          c[p][k] = cs * a - sn * b, c[q][k] = sn * a + cs * b;
+        }
+        for (int k = 0; k < 3; ++k) {
+          const double a = e[k][p], b = e[k][q];
+          e[k][p] = cs * a - sn * b, e[k][q] = sn * a + cs * b;
+        }
+      }
+  int order[3] = {0, 1, 2};
+  std::sort(order, order + 3, [&](int a, int b) { return c[a][a] > c[b][b]; });
+  std::array<Vec3d, 3> axes;
+  for (int i = 0; i < 3; ++i) axes[std::size_t(i)] = {e[0][order[i]], e[1][order[i]], e[2][order[i]]};
+  return axes;
+}
+
+}  // namespace
+
+GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& options) {
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(skip_image, nullptr);
+  tinygltf::Model gltf;
+  std::string err, warn;
+  const std::string file = path.string();
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(file + ": cannot open the file");
+  const bool binary = path.extension() == ".glb";
+  const bool ok = binary ? loader.LoadBinaryFromFile(&gltf, &err, &warn, file)
+                         : loader.LoadASCIIFromFile(&gltf, &err, &warn, file);
+  if (!ok) throw std::runtime_error(file + ": not a readable glTF 2.0 file: " + (err.empty() ? warn : err));
+  for (const std::string& ext : gltf.extensionsRequired)
+    throw std::runtime_error(file + ": requires the extension " + ext +
+                             (ext == "KHR_draco_mesh_compression" ? " (Draco compression), which finray cannot decode"
+                                                                  : ", which finray does not support"));
+  GltfFish out;
+  if (!warn.empty()) out.warnings.push_back(warn);
+  const Reader reader{gltf, file};
+  Mesh& mesh = out.model.mesh;
+  std::vector<int> material_of_gltf(gltf.materials.size(), -1);
+  int default_material = -1;
+  auto material_index = [&](int m) -> std::uint32_t {
+    int& slot = m >= 0 && std::size_t(m) < gltf.materials.size() ? material_of_gltf[std::size_t(m)] : default_material;
+    if (slot < 0) {
+      slot = int(out.model.materials.size());
+      if (m >= 0 && std::size_t(m) < gltf.materials.size()) {
+        const tinygltf::Material& gm = gltf.materials[std::size_t(m)];
+        out.model.materials.push_back(make_material(gm));
+        const int tex = gm.pbrMetallicRoughness.baseColorTexture.index;
+        std::filesystem::path texture;
+        if (tex >= 0 && std::size_t(tex) < gltf.textures.size()) {
+          const int image = gltf.textures[std::size_t(tex)].source;
+          if (image >= 0 && std::size_t(image) < gltf.images.size() && !gltf.images[std::size_t(image)].uri.empty())
+            texture = path.parent_path() / gltf.images[std::size_t(image)].uri;
+          else
+            out.warnings.push_back("material \"" + gm.name + "\": an embedded base colour texture is not used");
+        }
+        out.base_color_textures.push_back(texture);
+      } else {
+        out.model.materials.push_back(Material{.name = "default"});
+        out.base_color_textures.emplace_back();
+      }
+    }
+    return std::uint32_t(slot);
+  };
+
+  bool matched = options.mesh.empty();
+  std::function<void(int, const Mat4&, bool)> visit = [&](int node_index, const Mat4& parent, bool selected) {
+    const tinygltf::Node& node = gltf.nodes.at(std::size_t(node_index));
+    const Mat4 world = multiply(parent, local_transform(node));
+    selected = selected || node.name == options.mesh;
+    if (node.mesh >= 0) {
+      const tinygltf::Mesh& gm = gltf.meshes.at(std::size_t(node.mesh));
+      if (options.mesh.empty() || selected || gm.name == options.mesh) {
+        matched = true;
+        for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
+          const tinygltf::Primitive& prim = gm.primitives[pi];
+          const std::string what = "mesh \"" + gm.name + "\" primitive " + std::to_string(pi);
+          if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
+            out.warnings.push_back(what + ": not triangles (mode " + std::to_string(prim.mode) + "), skipped");
+            continue;
+          }
+          const auto pos_it = prim.attributes.find("POSITION");
+          if (pos_it == prim.attributes.end()) reader.fail(what + " has no POSITION");
+          Mesh piece;
+          for (const auto& p : reader.read(pos_it->second, what + " POSITION"))
+            piece.positions.push_back(to_float(transform_point(world, {p[0], p[1], p[2]})));
+          if (const auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end())
+            for (const auto& n : reader.read(it->second, what + " NORMAL"))
+              piece.normals.push_back(to_float(transform_normal(world, {n[0], n[1], n[2]})));
+          if (const auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end())
+            for (const auto& c : reader.read(it->second, what + " COLOR_0")) piece.colors.push_back({c[0], c[1], c[2]});
+          if (const auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end())
+            for (const auto& t : reader.read(it->second, what + " TEXCOORD_0")) piece.uvs.push_back({t[0], t[1]});
+          if (prim.indices >= 0) {
+            piece.indices = reader.read_indices(prim.indices, what + " indices");
+          } else {
+            for (std::uint32_t i = 0; i < piece.positions.size(); ++i) piece.indices.push_back(i);
+          }
+          piece.indices.resize(piece.indices.size() / 3 * 3);
+          for (std::uint32_t i : piece.indices)
+            if (i >= piece.positions.size()) reader.fail(what + ": index " + std::to_string(i) + " out of range");
+          if (piece.normals.size() != piece.positions.size()) piece.normals = compute_normals(piece.positions, piece.indices);
+          if (!piece.colors.empty() && piece.colors.size() != piece.positions.size()) piece.colors.clear();
+          if (!piece.uvs.empty() && piece.uvs.size() != piece.positions.size()) piece.uvs.clear();
+          const auto part = std::uint32_t(mesh.parts.size());
+          mesh.parts.push_back({gm.primitives.size() == 1 ? gm.name : gm.name + "/" + std::to_string(pi),
+                                material_index(prim.material)});
+          piece.triangle_part.assign(piece.indices.size() / 3, part);
+          append_geometry(mesh, piece);
+        }
+      }
+    }
+    for (int child : node.children) visit(child, world, selected);
+  };
+  const int scene = gltf.defaultScene >= 0 ? gltf.defaultScene : 0;
+  if (gltf.scenes.empty()) {
+    for (std::size_t n = 0; n < gltf.nodes.size(); ++n) visit(int(n), identity(), false);
+  } else {
+    for (int n : gltf.scenes.at(std::size_t(scene)).nodes) visit(n, identity(), false);
+  }
+  if (!matched) throw std::runtime_error(file + ": no mesh or node named \"" + options.mesh + "\"");
+  if (mesh.indices.empty()) throw std::runtime_error(file + ": no triangles to swim with");
+  if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size()) mesh.colors.clear();
+  validate_mesh(mesh);
+
+  // Rig: principal axis, head end, up; then into fish space.
+  Vec3d centre;
+  for (const Vec3f& p : mesh.positions) centre += to_double(p);
+  centre = centre / double(mesh.positions.size());
+  const auto axes = principal_axes(mesh.positions, centre);
+  Vec3d along = axes[0];
+  if (options.head) along = normalize(to_double(*options.head));
+  double lo = 1e300, hi = -1e300;
+  for (const Vec3f& p : mesh.positions) {
+    const double s = dot(to_double(p) - centre, along);
+    lo = std::min(lo, s), hi = std::max(hi, s);
+  }
+  const double extent = hi - lo;
+  if (!(extent > 0)) throw std::runtime_error(file + ": the mesh has no extent");
+  Vec3d up = options.up ? to_double(*options.up) : Vec3d{0, 1, 0};
+  if (!options.up && std::abs(dot(up, along)) > 0.9) up = axes[1];
+  up = normalize(up - along * dot(up, along));
+  if (!(length(up) > 0.5)) throw std::runtime_error(file + ": the up direction is along the body axis");
+  if (!options.head) {
+    // Width (across the body, where median fins add nothing) 15-30 % in from
+    // each end: the head's is the larger, the tail narrows to its peduncle.
+    const Vec3d lateral = cross(along, up);
+    double wide[2] = {0, 0};
+    int count[2] = {0, 0};
+    for (const Vec3f& p : mesh.positions) {
+      const Vec3d d = to_double(p) - centre;
+      const double s = dot(d, along), w = dot(d, lateral);
+      const double from_hi = (hi - s) / extent, from_lo = (s - lo) / extent;
+      if (from_hi > 0.15 && from_hi < 0.3) wide[0] += w * w, ++count[0];
+      if (from_lo > 0.15 && from_lo < 0.3) wide[1] += w * w, ++count[1];
+    }
+    if ((count[1] ? wide[1] / count[1] : 0) > (count[0] ? wide[0] / count[0] : 0)) {
+      along = -along;
+      std::swap(lo, hi);
+      lo = -lo, hi = -hi;
+    }
+  }
+  // `along` now points to the head; the head end is at s = hi.
+  // Fish space: e_x = -along (head toward -x), e_y = up, origin at the axis midpoint.
+  const Vec3d ex = -along, ey = up, ez = cross(ex, ey);
+  const Vec3d origin = centre + along * (0.5 * (lo + hi));
+  auto to_fish = [&](Vec3d p) {
+    const Vec3d d = p - origin;
+    return to_float(Vec3d{dot(d, ex), dot(d, ey), dot(d, ez)});
+  };
+  for (Vec3f& p : mesh.positions) p = to_fish(to_double(p));
+  for (Vec3f& n : mesh.normals) {
+    const Vec3d d = to_double(n);
+    n = to_float(normalize(Vec3d{dot(d, ex), dot(d, ey), dot(d, ez)}));
+  }
+  const float half = float(0.5 * extent);
+  out.model.length = float(extent);
+  out.model.axis_start = {-half - 0.02f * float(extent), 0, 0};
+  out.model.axis_end = {half, 0, 0};
+  out.model.up = {0, 1, 0};
+  return out;
+}
+
+}  // namespace finray::fish

@@ -1,0 +1,156 @@
+#include "fish/gltf_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+namespace finray::fish {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("finray_gltf_test_" + std::to_string(::getpid()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+};
+
+std::string base64(const std::string& in) {
+  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < in.size(); i += 3) {
+    const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8 | (unsigned char)in[i + 2];
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
+  }
+  if (i + 1 == in.size()) {
+    const unsigned v = (unsigned char)in[i] << 16;
+    out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
+  } else if (i + 2 == in.size()) {
+    const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8;
+    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
+  }
+  return out;
+}
+
+// A spindle along the file's z axis, wide near z = -0.3 (its "head") and
+// narrow near z = +0.3 (its "tail"), as one indexed primitive with an
+// embedded buffer and no normals; the node moves it by (1, 2, 3).
+fs::path write_spindle(const fs::path& dir) {
+  std::vector<float> pos;
+  std::vector<std::uint32_t> idx;
+  const int rings = 20, around = 12;
+  for (int i = 0; i <= rings; ++i) {
+    const float s = float(i) / rings, z = -0.5f + s;
+    const float r = 0.02f + 0.12f * std::sin(3.14159f * s) * (1.2f - s);  // fat front, thin back
+    for (int j = 0; j < around; ++j) {
+      const float a = 2 * 3.14159f * float(j) / around;
+      pos.insert(pos.end(), {0.6f * r * std::cos(a), r * std::sin(a), z});
+    }
+  }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < around; ++j) {
+      const std::uint32_t a = std::uint32_t(i * around + j), b = std::uint32_t(i * around + (j + 1) % around);
+      idx.insert(idx.end(), {a, b, b + around, a, b + around, a + around});
+    }
+  std::string bin(pos.size() * 4 + idx.size() * 4, '\0');
+  std::memcpy(bin.data(), pos.data(), pos.size() * 4);
+  std::memcpy(bin.data() + pos.size() * 4, idx.data(), idx.size() * 4);
+  const std::size_t n = pos.size() / 3;
+  const std::string json = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
+    "nodes":[{"name":"spindle","mesh":0,"translation":[1,2,3]}],
+    "meshes":[{"name":"body","primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],
+    "materials":[{"name":"grey","pbrMetallicRoughness":{"baseColorFactor":[0.5,0.4,0.3,1],"metallicFactor":0,"roughnessFactor":0.7}}],
+    "buffers":[{"byteLength":)" + std::to_string(bin.size()) + R"(,"uri":"data:application/octet-stream;base64,)" +
+                           base64(bin) + R"("}],
+    "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":)" + std::to_string(pos.size() * 4) + R"(},
+                   {"buffer":0,"byteOffset":)" + std::to_string(pos.size() * 4) + R"(,"byteLength":)" +
+                           std::to_string(idx.size() * 4) + R"(}],
+    "accessors":[{"bufferView":0,"componentType":5126,"count":)" + std::to_string(n) +
+                           R"(,"type":"VEC3","min":[-1,-1,-1],"max":[1,1,1]},
+                 {"bufferView":1,"componentType":5125,"count":)" + std::to_string(idx.size()) + R"(,"type":"SCALAR"}]})";
+  const fs::path file = dir / "spindle.gltf";
+  std::ofstream(file) << json;
+  return file;
+}
+
+TEST(Gltf, LoadsAndRigsASpindle) {
+  TempDir dir;
+  const GltfFish f = load_gltf_fish(write_spindle(dir.path));
+  const Mesh& m = f.model.mesh;
+  EXPECT_EQ(m.positions.size(), 21u * 12u);
+  EXPECT_EQ(triangle_count(m), 20u * 12u * 2u);
+  ASSERT_EQ(m.parts.size(), 1u);
+  EXPECT_EQ(m.parts[0].name, "body");
+  ASSERT_EQ(f.model.materials.size(), 1u);
+  EXPECT_FLOAT_EQ(f.model.materials[0].base_color.y, 0.4f);
+  EXPECT_FLOAT_EQ(f.model.materials[0].roughness, 0.7f);
+  EXPECT_NEAR(f.model.length, 1.0f, 1e-4f);
+  for (const Vec3f& n : m.normals) EXPECT_NEAR(length(n), 1.0f, 1e-4f);  // computed
+  // Fish space: centred (the node's translation is gone), along x, the wide end (head) toward -x.
+  const Bounds3f b = compute_bounds(m.positions);
+  EXPECT_NEAR(b.lo.x, -0.5f, 1e-4f);
+  EXPECT_NEAR(b.hi.x, 0.5f, 1e-4f);
+  float front = 0, back = 0;
+  for (const Vec3f& p : m.positions) (p.x < 0 ? front : back) = std::max(p.x < 0 ? front : back, std::abs(p.z));
+  EXPECT_GT(front, back);
+  EXPECT_LT(f.model.axis_start.x, b.lo.x);
+  EXPECT_NEAR(f.model.axis_end.x, b.hi.x, 1e-4f);
+  // The head can also be given: the narrow end, this time.
+  const GltfFish g = load_gltf_fish(dir.path / "spindle.gltf", {.head = Vec3f{0, 0, 1}});
+  float gfront = 0;
+  for (const Vec3f& p : g.model.mesh.positions)
+    if (p.x < 0) gfront = std::max(gfront, std::abs(p.z));
+  EXPECT_LT(gfront, front);
+}
+
+std::string error_of(const fs::path& file, const GltfOptions& o = {}) {
+  try {
+    load_gltf_fish(file, o);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Gltf, BadFilesAreClearErrors) {
+  TempDir dir;
+  EXPECT_NE(error_of(dir.path / "none.gltf").find("cannot open"), std::string::npos);
+  std::ofstream(dir.path / "junk.gltf") << "{ this is not json";
+  EXPECT_NE(error_of(dir.path / "junk.gltf").find("not a readable glTF"), std::string::npos);
+  std::ofstream(dir.path / "draco.gltf")
+      << R"({"asset":{"version":"2.0"},"extensionsUsed":["KHR_draco_mesh_compression"],"extensionsRequired":["KHR_draco_mesh_compression"]})";
+  const std::string draco = error_of(dir.path / "draco.gltf");
+  EXPECT_NE(draco.find("Draco"), std::string::npos) << draco;
+  std::ofstream(dir.path / "empty.gltf") << R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[]}]})";
+  EXPECT_NE(error_of(dir.path / "empty.gltf").find("no triangles"), std::string::npos);
+  EXPECT_NE(error_of(write_spindle(dir.path), {.mesh = "fin"}).find("no mesh or node named \"fin\""), std::string::npos);
+  for (const char* f : {"none.gltf", "junk.gltf", "draco.gltf"})
+    EXPECT_EQ(error_of(dir.path / f).rfind((dir.path / f).string(), 0), 0u) << "the message starts with the file";
+}
+
+// The real model from outside the project (../shared/models, CC0).
+TEST(Gltf, BarramundiFish) {
+  const fs::path file = fs::path(FINRAY_SOURCE_DIR) / "../shared/models/BarramundiFish/BarramundiFish.gltf";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " is not here";
+  const GltfFish f = load_gltf_fish(file);
+  EXPECT_EQ(f.model.mesh.positions.size(), 2188u);
+  EXPECT_EQ(triangle_count(f.model.mesh), 3864u);
+  EXPECT_NEAR(f.model.length, 0.64f, 0.02f);
+  ASSERT_EQ(f.base_color_textures.size(), 1u);
+  EXPECT_EQ(f.base_color_textures[0].filename(), "BarramundiFish_baseColor.jpg");
+  EXPECT_EQ(f.model.mesh.uvs.size(), 2188u);
+  // The head is toward -x: the snout end is the wider 15-30 % band.
+  auto band_width = [&](float from, float to) {
+    float w = 0;
+    for (const Vec3f& p : f.model.mesh.positions)
+      if (p.x / f.model.length > from && p.x / f.model.length < to) w = std::max(w, std::abs(p.z));
+    return w;
+  };
+  EXPECT_GT(band_width(-0.35f, -0.2f), band_width(0.2f, 0.35f));
+}
+
+}  // namespace
+}  // namespace finray::fish

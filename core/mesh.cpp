@@ -1,5 +1,6 @@
 #include "core/mesh.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace finray {
@@ -69,6 +70,25 @@ void append_geometry(Mesh& mesh, const Mesh& other) {
   }
   for (std::uint32_t i : other.indices) mesh.indices.push_back(i + vertex_offset);
   mesh.triangle_part.insert(mesh.triangle_part.end(), other.triangle_part.begin(), other.triangle_part.end());
+}
+
+Mesh make_uv_sphere(Vec3f centre, float radius, int rings, std::uint32_t part) {
+  Mesh m;
+  const int segs = 2 * rings;
+  for (int i = 0; i <= rings; ++i)
+    for (int j = 0; j <= segs; ++j) {
+      const float th = kPi * float(i) / float(rings), ph = 2 * kPi * float(j) / float(segs);
+      const Vec3f n = {std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)};
+      m.positions.push_back(centre + n * radius);
+      m.normals.push_back(n);
+    }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segs; ++j) {
+      const auto v = std::uint32_t(i * (segs + 1) + j), w = v + std::uint32_t(segs + 1);
+      m.indices.insert(m.indices.end(), {v, v + 1, w + 1, v, w + 1, w});
+    }
+  m.triangle_part.assign(m.indices.size() / 3, part);
+  return m;
 }
 
 Bounds3f compute_bounds(const std::vector<Vec3f>& positions) {

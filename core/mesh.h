@@ -42,6 +42,10 @@ std::vector<Vec3f> compute_normals(const std::vector<Vec3f>& positions,
 // `other.parts` is ignored.
 void append_geometry(Mesh& mesh, const Mesh& other);
 
+// A latitude-longitude sphere of `rings` rings and 2 * rings segments, its
+// triangles in part `part` (the caller supplies the parts list).
+Mesh make_uv_sphere(Vec3f centre, float radius, int rings, std::uint32_t part);
+
 // Axis-aligned bounds of the positions.
 struct Bounds3f {
   Vec3f lo = {1e30f, 1e30f, 1e30f};

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 namespace finray {
 
@@ -12,43 +13,54 @@ struct Vec2f {
   float x = 0, y = 0;
 };
 
-struct Vec3f {
-  float x = 0, y = 0, z = 0;
+// Three-component vector. Vec3f (float) is the mesh and rendering type;
+// Vec3d (double) carries the geometry that must hold 1e-6 relative accuracy
+// (curve evaluation, closest points, distance preservation).
+template <class T>
+struct Vec3 {
+  T x = 0, y = 0, z = 0;
 
-  constexpr float& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
-  constexpr float operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
+  constexpr T& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
+  constexpr T operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
 };
+using Vec3f = Vec3<float>;
+using Vec3d = Vec3<double>;
 
-constexpr Vec3f operator+(Vec3f a, Vec3f b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-constexpr Vec3f operator-(Vec3f a, Vec3f b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-constexpr Vec3f operator-(Vec3f a) { return {-a.x, -a.y, -a.z}; }
-constexpr Vec3f operator*(Vec3f a, Vec3f b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
-constexpr Vec3f operator*(Vec3f a, float s) { return {a.x * s, a.y * s, a.z * s}; }
-constexpr Vec3f operator*(float s, Vec3f a) { return a * s; }
-constexpr Vec3f operator/(Vec3f a, float s) { return a * (1.0f / s); }
-constexpr Vec3f& operator+=(Vec3f& a, Vec3f b) { return a = a + b; }
-constexpr Vec3f& operator-=(Vec3f& a, Vec3f b) { return a = a - b; }
-constexpr Vec3f& operator*=(Vec3f& a, Vec3f b) { return a = a * b; }
-constexpr Vec3f& operator*=(Vec3f& a, float s) { return a = a * s; }
-constexpr bool operator==(Vec3f a, Vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+// The scalar parameters take std::type_identity_t so that `v * 2` or
+// `v * 0.5` deduce T from the vector alone.
+template <class T> using Scalar = std::type_identity_t<T>;
 
-constexpr float dot(Vec3f a, Vec3f b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-constexpr Vec3f cross(Vec3f a, Vec3f b) {
+template <class T> constexpr Vec3<T> operator+(Vec3<T> a, Vec3<T> b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+template <class T> constexpr Vec3<T> operator-(Vec3<T> a, Vec3<T> b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+template <class T> constexpr Vec3<T> operator-(Vec3<T> a) { return {-a.x, -a.y, -a.z}; }
+template <class T> constexpr Vec3<T> operator*(Vec3<T> a, Vec3<T> b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+template <class T> constexpr Vec3<T> operator*(Vec3<T> a, Scalar<T> s) { return {a.x * s, a.y * s, a.z * s}; }
+template <class T> constexpr Vec3<T> operator*(Scalar<T> s, Vec3<T> a) { return a * s; }
+template <class T> constexpr Vec3<T> operator/(Vec3<T> a, Scalar<T> s) { return a * (T(1) / s); }
+template <class T> constexpr Vec3<T>& operator+=(Vec3<T>& a, Vec3<T> b) { return a = a + b; }
+template <class T> constexpr Vec3<T>& operator-=(Vec3<T>& a, Vec3<T> b) { return a = a - b; }
+template <class T> constexpr Vec3<T>& operator*=(Vec3<T>& a, Vec3<T> b) { return a = a * b; }
+template <class T> constexpr Vec3<T>& operator*=(Vec3<T>& a, Scalar<T> s) { return a = a * s; }
+template <class T> constexpr bool operator==(Vec3<T> a, Vec3<T> b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+template <class T> constexpr T dot(Vec3<T> a, Vec3<T> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class T> constexpr Vec3<T> cross(Vec3<T> a, Vec3<T> b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline float length(Vec3f a) { return std::sqrt(dot(a, a)); }
-inline float distance(Vec3f a, Vec3f b) { return length(a - b); }
+template <class T> T length(Vec3<T> a) { return std::sqrt(dot(a, a)); }
+template <class T> T distance(Vec3<T> a, Vec3<T> b) { return length(a - b); }
 // Unit vector along a; the zero vector stays zero rather than becoming NaN.
-inline Vec3f normalize(Vec3f a) {
-  float l = length(a);
-  return l > 0 ? a / l : Vec3f{};
+template <class T> Vec3<T> normalize(Vec3<T> a) {
+  const T l = length(a);
+  return l > 0 ? a / l : Vec3<T>{};
 }
-constexpr Vec3f lerp(Vec3f a, Vec3f b, float t) { return a * (1 - t) + b * t; }
+template <class T> constexpr Vec3<T> lerp(Vec3<T> a, Vec3<T> b, Scalar<T> t) { return a * (1 - t) + b * t; }
 constexpr float lerp(float a, float b, float t) { return a * (1 - t) + b * t; }
-inline Vec3f min(Vec3f a, Vec3f b) { return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)}; }
-inline Vec3f max(Vec3f a, Vec3f b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
-constexpr float max_component(Vec3f a) { return std::max(a.x, std::max(a.y, a.z)); }
-inline bool isfinite(Vec3f a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
+constexpr double lerp(double a, double b, double t) { return a * (1 - t) + b * t; }
+template <class T> Vec3<T> min(Vec3<T> a, Vec3<T> b) { return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)}; }
+template <class T> Vec3<T> max(Vec3<T> a, Vec3<T> b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
+template <class T> constexpr T max_component(Vec3<T> a) { return std::max(a.x, std::max(a.y, a.z)); }
+template <class T> bool isfinite(Vec3<T> a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 constexpr float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 constexpr float smoothstep(float e0, float e1, float x) {
   float t = clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
@@ -58,29 +70,6 @@ constexpr float smoothstep(float e0, float e1, float x) {
 inline constexpr float kPi = 3.14159265358979323846f;
 constexpr float radians(float deg) { return deg * (kPi / 180.0f); }
 
-// Double-precision vector, for the geometry that must hold 1e-6 relative
-// accuracy (curve evaluation, closest points, distance preservation).
-struct Vec3d {
-  double x = 0, y = 0, z = 0;
-};
-constexpr Vec3d operator+(Vec3d a, Vec3d b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-constexpr Vec3d operator-(Vec3d a, Vec3d b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-constexpr Vec3d operator-(Vec3d a) { return {-a.x, -a.y, -a.z}; }
-constexpr Vec3d operator*(Vec3d a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-constexpr Vec3d operator*(double s, Vec3d a) { return a * s; }
-constexpr Vec3d operator/(Vec3d a, double s) { return a * (1.0 / s); }
-constexpr Vec3d& operator+=(Vec3d& a, Vec3d b) { return a = a + b; }
-constexpr double dot(Vec3d a, Vec3d b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-constexpr Vec3d cross(Vec3d a, Vec3d b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-inline double length(Vec3d a) { return std::sqrt(dot(a, a)); }
-inline double distance(Vec3d a, Vec3d b) { return length(a - b); }
-inline Vec3d normalize(Vec3d a) {
-  double l = length(a);
-  return l > 0 ? a / l : Vec3d{};
-}
-constexpr Vec3d lerp(Vec3d a, Vec3d b, double t) { return a * (1 - t) + b * t; }
 constexpr Vec3d to_double(Vec3f a) { return {a.x, a.y, a.z}; }
 constexpr Vec3f to_float(Vec3d a) { return {float(a.x), float(a.y), float(a.z)}; }
 

@@ -161,24 +161,12 @@ Mesh make_eye(std::uint32_t part, float side, int res) {
   const float x = 0.075f, y = 0.014f, r = 0.017f;
   const Vec3f centre = {x, y, side * (surface_z(x, y) - 0.35f * r)};
   const Vec3f outward = normalize(Vec3f{-0.25f, 0.05f, side});
-  Mesh m;
-  const int rings = res, segs = 2 * res;
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j <= segs; ++j) {
-      const float th = kPi * float(i) / float(rings), ph = 2 * kPi * float(j) / float(segs);
-      const Vec3f n = {std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)};
-      m.positions.push_back(centre + n * r);
-      m.normals.push_back(n);
-      const float facing = dot(n, outward);
-      m.colors.push_back(facing > 0.8f ? Vec3f{0.004f, 0.004f, 0.005f}
-                                       : (facing > 0.55f ? Vec3f{0.45f, 0.38f, 0.18f} : Vec3f{0.3f, 0.32f, 0.34f}));
-    }
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segs; ++j) {
-      const auto v = std::uint32_t(i * (segs + 1) + j), w = v + std::uint32_t(segs + 1);
-      m.indices.insert(m.indices.end(), {v, v + 1, w + 1, v, w + 1, w});
-    }
-  m.triangle_part.assign(m.indices.size() / 3, part);
+  Mesh m = make_uv_sphere(centre, r, res, part);
+  for (const Vec3f& n : m.normals) {
+    const float facing = dot(n, outward);
+    m.colors.push_back(facing > 0.8f ? Vec3f{0.004f, 0.004f, 0.005f}
+                                     : (facing > 0.55f ? Vec3f{0.45f, 0.38f, 0.18f} : Vec3f{0.3f, 0.32f, 0.34f}));
+  }
   return m;
 }
 

@@ -8,21 +8,7 @@
 namespace finray::render::testing {
 
 inline Mesh make_sphere(Vec3f centre, float radius, int rings, std::uint32_t material = 0) {
-  Mesh m;
-  const int segs = 2 * rings;
-  for (int i = 0; i <= rings; ++i)
-    for (int j = 0; j <= segs; ++j) {
-      const float th = kPi * float(i) / float(rings), ph = 2 * kPi * float(j) / float(segs);
-      const Vec3f n = {std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)};
-      m.positions.push_back(centre + n * radius);
-      m.normals.push_back(n);
-    }
-  for (int i = 0; i < rings; ++i)
-    for (int j = 0; j < segs; ++j) {
-      const auto v = std::uint32_t(i * (segs + 1) + j), w = v + std::uint32_t(segs + 1);
-      m.indices.insert(m.indices.end(), {v, v + 1, w + 1, v, w + 1, w});
-    }
-  m.triangle_part.assign(m.indices.size() / 3, 0);
+  Mesh m = make_uv_sphere(centre, radius, rings, 0);
   m.parts = {{"sphere", material}};
   return m;
 }

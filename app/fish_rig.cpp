@@ -1,6 +1,7 @@
 #include "app/fish_rig.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <numbers>
 
 #include "deform/body_wave.h"
@@ -54,6 +55,50 @@ std::vector<std::string> bake_base_color(fish::GltfFish& f) {
   return warnings;
 }
 
+// Fractions of the root-to-tip distance at which the fin axis' control points
+// sit: three clustered at the root and held (Figs. 4.2/4.3), two outside them.
+constexpr double kFinStations[5] = {0.0, 0.06, 0.12, 0.55, 1.0};
+constexpr std::size_t kFixedFinPoints = 3;
+
+FinRig make_fin_rig(const Mesh& mesh, const fish::FinAxis& axis) {
+  FinRig fin;
+  fin.axis = axis;
+  std::uint32_t part = 0;
+  while (part < mesh.parts.size() && mesh.parts[part].name != axis.part) ++part;
+  if (part == mesh.parts.size()) throw std::invalid_argument("no fin part \"" + axis.part + "\"");
+  std::vector<bool> in(mesh.positions.size(), false);
+  for (std::size_t t = 0; t < mesh.triangle_part.size(); ++t)
+    if (mesh.triangle_part[t] == part)
+      for (int k = 0; k < 3; ++k) in[mesh.indices[3 * t + std::size_t(k)]] = true;
+  for (std::uint32_t i = 0; i < in.size(); ++i)
+    if (in[i]) {
+      fin.vertices.push_back(i);
+      fin.rest_positions.push_back(mesh.positions[i]);
+      fin.rest_normals.push_back(mesh.normals[i]);
+    }
+  std::vector<Vec3d> points;
+  for (double s : kFinStations) points.push_back(lerp(to_double(axis.root), to_double(axis.tip), s));
+  // The frame comes from V (method.md §5): e2 is V's part across the axis.
+  fin.rest_axis = deform::make_control_axis(std::move(points), {.up = to_double(axis.reference)});
+  // On a straight axis the closest point is the projection (4.1); arc-length
+  // stations make the station |AB| t.
+  fin.rest_samples = deform::sample_axis(fin.rest_axis, {.stations = deform::Stations::arc_length, .samples = 256});
+  fin.binding = deform::bind_to_axis(fin.rest_samples, fin.rest_positions);
+  return fin;
+}
+
+// Rowing: the outer control points turned about the joint (method.md §5).
+deform::ControlAxis row_fin(const FinRig& fin, double angle) {
+  std::vector<Vec3d> points = fin.rest_axis.points;
+  const Vec3d k = normalize(to_double(fin.axis.hinge)), joint = to_double(fin.axis.root);
+  const double c = std::cos(angle), s = std::sin(angle);
+  for (std::size_t i = kFixedFinPoints; i < points.size(); ++i) {
+    const Vec3d v = points[i] - joint;
+    points[i] = joint + v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c));  // Rodrigues
+  }
+  return deform::remake_control_axis(fin.rest_axis, std::move(points), {.up = to_double(fin.axis.reference)});
+}
+
 }  // namespace
 
 FishRig make_fish_rig(const FishDesc& desc) {
@@ -78,6 +123,10 @@ FishRig make_fish_rig(const FishDesc& desc) {
   auto turn = [&](Vec3f n) { return Vec3f{c * n.x + s * n.z, n.y, -s * n.x + c * n.z}; };
   for (Vec3f& p : rig.model.mesh.positions) p = place(p);
   for (Vec3f& n : rig.model.mesh.normals) n = turn(n);
+  for (fish::FinAxis& fin : rig.model.fins) {
+    fin.root = place(fin.root), fin.tip = place(fin.tip);
+    fin.reference = turn(fin.reference), fin.hinge = turn(fin.hinge);
+  }
   rig.model.axis_start = place(rig.model.axis_start);
   rig.model.axis_end = place(rig.model.axis_end);
 
@@ -94,6 +143,8 @@ FishRig make_fish_rig(const FishDesc& desc) {
   rig.rest_samples = deform::sample_axis(
       rig.rest_axis, {.stations = by_length ? deform::Stations::arc_length : deform::Stations::parameter});
   rig.binding = deform::bind_to_axis(rig.rest_samples, rig.model.mesh.positions);
+  if (desc.pectoral_amplitude_deg > 0)
+    for (const fish::FinAxis& fin : rig.model.fins) rig.fins.push_back(make_fin_rig(rig.model.mesh, fin));
   return rig;
 }
 
@@ -113,8 +164,35 @@ void pose_fish(const FishRig& rig, double phase, FishPose& pose) {
   const Mesh& rest = rig.model.mesh;
   pose.positions.resize(rest.positions.size());
   pose.normals.resize(rest.normals.size());
-  deform::deform_mesh(rig.rest_samples, pose.samples, rig.binding, rest.positions, rest.normals, pose.positions,
-                      pose.normals);
+  if (rig.fins.empty()) {
+    deform::deform_mesh(rig.rest_samples, pose.samples, rig.binding, rest.positions, rest.normals, pose.positions,
+                        pose.normals);
+    return;
+  }
+  // Fins first, in rest space, on their own axes; then the body axis carries
+  // them (method.md §5): a fin's root, which its fixed control points hold
+  // still, moves exactly with the body, so the fin never separates from it.
+  if (pose.finned_positions.empty()) {
+    pose.finned_positions = rest.positions;
+    pose.finned_normals = rest.normals;
+    pose.finned_binding = rig.binding;
+  }
+  const double amplitude = radians(float(rig.desc.pectoral_amplitude_deg));
+  const double beat = std::sin(phase + radians(float(rig.desc.pectoral_phase_deg)));
+  std::vector<Vec3f> p, n;
+  for (const FinRig& fin : rig.fins) {
+    const deform::SampledAxis moved = deform::sample_axis_like(fin.rest_samples, row_fin(fin, fin.axis.side * amplitude * beat));
+    p.resize(fin.vertices.size());
+    n.resize(fin.vertices.size());
+    deform::deform_mesh(fin.rest_samples, moved, fin.binding, fin.rest_positions, fin.rest_normals, p, n);
+    for (std::size_t j = 0; j < fin.vertices.size(); ++j) {
+      pose.finned_positions[fin.vertices[j]] = p[j];
+      pose.finned_normals[fin.vertices[j]] = n[j];
+    }
+    deform::rebind_at_stations(rig.rest_samples, pose.finned_binding, fin.vertices, pose.finned_positions);
+  }
+  deform::deform_mesh(rig.rest_samples, pose.samples, pose.finned_binding, pose.finned_positions, pose.finned_normals,
+                      pose.positions, pose.normals);
 }
 
 FishPose pose_fish(const FishRig& rig, double phase) {

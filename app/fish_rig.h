@@ -12,12 +12,26 @@
 
 namespace finray::app {
 
+// A fin on its own control axis (method.md §5): 5 control points from the
+// root to the tip, the 3 nearest the root clustered and fixed, the outer 2
+// turned about the joint; the fin's vertices bound to it by projection (4.1).
+struct FinRig {
+  fish::FinAxis axis;
+  std::vector<std::uint32_t> vertices;  // the fin part's vertices in the fish mesh
+  std::vector<Vec3f> rest_positions;    // theirs, in the same order
+  std::vector<Vec3f> rest_normals;
+  deform::ControlAxis rest_axis;
+  deform::SampledAxis rest_samples;
+  deform::Binding binding;
+};
+
 struct FishRig {
   fish::FishModel model;              // rest mesh and materials, in world space
   deform::AxisOptions axis_options;   // degree and up direction of the body axis
   deform::ControlAxis rest_axis;      // straight, from in front of the snout to the caudal tip
   deform::SampledAxis rest_samples;   // rest_axis sampled for binding
   deform::Binding binding;
+  std::vector<FinRig> fins;           // fins that move on their own
   FishDesc desc;
   std::vector<std::string> warnings;  // what a model file had that finray did not honour
 };
@@ -31,6 +45,11 @@ struct FishPose {
   deform::SampledAxis samples;       // and sampled at the rest stations
   std::vector<Vec3f> positions;      // deformed mesh
   std::vector<Vec3f> normals;
+  // With moving fins: the rest mesh with the fins deformed in place, and the
+  // body binding re-expressed for them (kept between frames: only the fin
+  // vertices change).
+  std::vector<Vec3f> finned_positions, finned_normals;
+  deform::Binding finned_binding;
 };
 
 // Wave phase at a frame, accumulated frame by frame (phase += 2π f dt) so a

@@ -96,6 +96,8 @@ Scene read_scene(const JsonDocument& doc) {
   w.wavelength = gait.number("wavelength", w.wavelength, 0.05, 100);
   w.frequency = gait.number("frequency", w.frequency, 0, 100);
   w.envelope = gait.array3("envelope", w.envelope);
+  f.pectoral_amplitude_deg = gait.number("pectoral_amplitude", f.pectoral_amplitude_deg, 0, 80);
+  f.pectoral_phase_deg = gait.number("pectoral_phase", f.pectoral_phase_deg, -360, 360);
   if (w.envelope[0] + w.envelope[1] + w.envelope[2] == 0)
     gait.fail("envelope", "the envelope is zero at the tail, so it cannot be scaled to \"tail_amplitude\"");
   gait.finish();

@@ -126,6 +126,17 @@ Binding bind_to_axis(const SampledAxis& axis, std::span<const Vec3f> positions, 
   return b;
 }
 
+void rebind_at_stations(const SampledAxis& rest, Binding& binding, std::span<const std::uint32_t> vertices,
+                        std::span<const Vec3f> positions) {
+  check_count(positions.size(), binding.vertices.size(), "positions");
+  for (std::uint32_t i : vertices) {
+    BoundVertex& v = binding.vertices.at(i);
+    const AxisSample f = eval_sampled(rest, v.station);
+    const Vec3f d = positions[i] - f.origin;
+    v.w = dot(d, f.e1), v.u = dot(d, f.e2), v.v = dot(d, f.e3);
+  }
+}
+
 namespace {
 
 // Per sample, the rotation Q = Σ' Σ^T (columns e1, e2, e3) as rows.

@@ -51,6 +51,15 @@ struct Binding {
 Binding bind_to_axis(const SampledAxis& axis, std::span<const Vec3f> positions,
                      OutsidePolicy policy = OutsidePolicy::carry_rigidly);
 
+// Re-expresses the listed vertices at their bound stations: (w, u, v) become
+// the coordinates of positions[i] in the rest frame at vertex i's station.
+// For a local deformation done first in rest space (a fin on its own axis):
+// the vertices keep their place along the spine, and the spine then carries
+// them, so a fin root that the fin deformation leaves still moves exactly
+// with the body.
+void rebind_at_stations(const SampledAxis& rest, Binding& binding, std::span<const std::uint32_t> vertices,
+                        std::span<const Vec3f> positions);
+
 // Reconstruction (3.2) on the deformed axis, sampled like the rest axis
 // (sample_axis_like). `rest_positions` supplies excluded vertices, and the
 // rest end of the optional per-vertex `weights` blend: P = rest + w (P' - rest),

@@ -136,8 +136,9 @@ Mesh make_caudal_fin(int na, int nb, Vec3f color) {
 
 // Pectoral fin on the left (side = +1, +z) or right flank: a short sickle
 // whose root is an oblique chord on the body surface behind the gill cover,
-// lying back along the body and opened 25 degrees away from it.
-Mesh make_pectoral_fin(std::uint32_t part, float side, int na, int nb) {
+// lying back along the body and opened 25 degrees away from it. `axis`
+// receives where its fin axis runs.
+Mesh make_pectoral_fin(std::uint32_t part, float side, int na, int nb, FinAxis& axis) {
   const float xa = 0.235f, ya = 0.008f, xb = 0.258f, yb = -0.022f;
   const Vec3f r0 = {xa, ya, side * 0.97f * surface_z(xa, ya)}, r1 = {xb, yb, side * 0.97f * surface_z(xb, yb)};
   const Vec3f chord = normalize(r1 - r0);
@@ -147,6 +148,12 @@ Mesh make_pectoral_fin(std::uint32_t part, float side, int na, int nb) {
   const float lr = distance(r0, r1);
   const std::vector<Vec2f> edge = resample_outline(
       {{0, 0}, {-0.006f, 0.045f}, {0.0f, 0.11f}, {0.012f, 0.155f}, {0.024f, 0.11f}, {lr, 0.03f}, {lr, 0}}, na);
+  const Vec3f root = lerp(r0, r1, 0.5f);
+  axis.root = root;
+  axis.tip = r0 + chord * 0.012f + span * 0.155f;  // the outline's tip
+  axis.reference = chord;
+  axis.hinge = {0, 1, 0};
+  axis.side = side;
   return make_sheet(
       part, na, nb,
       [&](float a, float b) {
@@ -244,12 +251,18 @@ FishModel make_tuna(const TunaParams& params) {
                         {{x0, 0}, {x0 + 0.012f, hgt}, {x0 + 0.02f, hgt * 0.8f}, {x0 + 0.012f, 0}}, 4, 2, yellow));
   }
   add(make_caudal_fin(2 * fin_res, fin_res / 2, dark_fin));
-  add(make_pectoral_fin(kPectoralLeft, 1, fin_res, fin_res / 2));
-  add(make_pectoral_fin(kPectoralRight, -1, fin_res, fin_res / 2));
+  FinAxis left{.part = names[kPectoralLeft]}, right{.part = names[kPectoralRight]};
+  add(make_pectoral_fin(kPectoralLeft, 1, fin_res, fin_res / 2, left));
+  add(make_pectoral_fin(kPectoralRight, -1, fin_res, fin_res / 2, right));
 
   // Fish space: centre the body on the origin, scale to the requested length.
   const float L = params.length;
   for (Vec3f& p : mesh.positions) p = Vec3f{p.x - 0.5f, p.y, p.z} * L;
+  for (FinAxis* fin : {&left, &right}) {
+    fin->root = Vec3f{fin->root.x - 0.5f, fin->root.y, fin->root.z} * L;
+    fin->tip = Vec3f{fin->tip.x - 0.5f, fin->tip.y, fin->tip.z} * L;
+    model.fins.push_back(*fin);
+  }
   model.axis_start = Vec3f{-kAxisLead - 0.5f, 0, 0} * L;
   model.axis_end = Vec3f{0.5f, 0, 0} * L;
   model.length = L;

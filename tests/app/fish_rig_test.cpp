@@ -103,6 +103,42 @@ TEST(FishRig, BodyLengthOverASwimCycleByPreservationMode) {
               100 * worst[0], 100 * worst[1], 100 * worst[2]);
 }
 
+// method.md §5: the fin deforms on its own axis, and its root, held by the
+// fixed control points, moves exactly with the body: the fin never tears off.
+TEST(FishRig, PectoralFinsRowWithoutLeavingTheBody) {
+  FishDesc still = coarse(), rowing = coarse();
+  rowing.pectoral_amplitude_deg = 20;
+  const FishRig a = make_fish_rig(still), b = make_fish_rig(rowing);
+  ASSERT_EQ(b.fins.size(), 2u);
+  EXPECT_TRUE(a.fins.empty());
+  FishPose pose_b;  // reused across phases, as a render loop does
+  for (int k = 0; k < 8; ++k) {
+    const double phase = 2 * std::numbers::pi * k / 8;
+    const FishPose pa = pose_fish(a, phase);
+    pose_fish(b, phase, pose_b);
+    for (const FinRig& fin : b.fins) {
+      const double fin_length = distance(fin.axis.root, fin.axis.tip);
+      std::size_t roots = 0;
+      double tip_move = 0;
+      for (std::size_t j = 0; j < fin.vertices.size(); ++j) {
+        const std::uint32_t i = fin.vertices[j];
+        const double d = distance(pa.positions[i], pose_b.positions[i]);
+        if (fin.binding.vertices[j].station < 1e-3 * fin_length) {
+          ++roots;
+          EXPECT_LT(d, 1e-5) << fin.axis.part << " root vertex " << i << " moved off the body";
+        }
+        tip_move = std::max(tip_move, d);
+      }
+      EXPECT_GT(roots, 2u);
+      // Away from the beat's zero crossings the tip is well away from where the still fin is.
+      if (std::abs(std::sin(phase + std::numbers::pi / 2)) > 0.5) {
+        EXPECT_GT(tip_move, 0.2 * fin_length * std::sin(20 * std::numbers::pi / 180));
+      }
+    }
+    for (const Vec3f& p : pose_b.positions) ASSERT_TRUE(isfinite(p));
+  }
+}
+
 TEST(FishRig, PhaseAccumulatesPerFrame) {
   FishDesc d = coarse();
   d.wave.frequency = 2;

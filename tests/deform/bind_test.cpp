@@ -147,6 +147,24 @@ TEST(Bind, WeightsBlendRestAndDeformed) {
   for (std::size_t i = 0; i < 3; ++i) EXPECT_NEAR(out[i].y, pts[i].y + w[i], 1e-6f);
 }
 
+TEST(Bind, RebindAtStationsKeepsStationsAndTakesNewPositions) {
+  const ControlAxis axis = make_control_axis(test_axes()[1].points);
+  const SampledAxis rest = sample_axis(axis);
+  const auto set = test_point_sets()[2];
+  Binding b = bind_to_axis(rest, set.positions);
+  std::vector<Vec3f> moved = set.positions;
+  const std::vector<std::uint32_t> some = {3, 10, 200};
+  for (std::uint32_t i : some) moved[i] += Vec3f{0.01f, -0.02f, 0.015f};
+  const Binding before = b;
+  rebind_at_stations(rest, b, some, moved);
+  std::vector<Vec3f> out(moved.size());
+  deform_positions(rest, b, moved, out);  // unchanged axis: reproduces the moved positions
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    EXPECT_EQ(b.vertices[i].station, before.vertices[i].station);
+    EXPECT_NEAR(distance(out[i], moved[i]), 0, 1e-6f) << i;
+  }
+}
+
 TEST(Bind, DeterministicWhateverTheThreadCount) {
   const SampledAxis axis = sample_axis(make_control_axis(test_axes()[2].points));
   const fish::FishModel tuna = fish::make_tuna({1.0f, 160, 64});

@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 FINRAY = $(BUILD)/app/finray
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build demo test bench goldens clean
 all: build
 
 deps:
@@ -20,6 +20,11 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+
+# Regenerates the golden-image references after a deliberate change; review
+# them as an image diff before committing.
+goldens: build
+	$(BUILD)/tests/golden_tool
 
 bench: build
 	bench/run $(BUILD)

@@ -31,6 +31,30 @@ std::vector<std::filesystem::path> frame_outputs(const Scene& scene, int frame) 
   return out;
 }
 
+FrameRenderer::FrameRenderer(const Scene& scene, const FishRig& rig, int threads)
+    : scene_(scene), rig_(rig), renderer_(threads) {
+  renderer_.set_materials(rig.model.materials);
+  fish_ = renderer_.add_mesh(rig.model.mesh, /*deformable=*/true);
+}
+
+render::Image FrameRenderer::render(int frame, const render::RenderSettings& settings, FrameReport& report,
+                                    const std::atomic<bool>* cancel, render::Image* variance) {
+  auto t = std::chrono::steady_clock::now();
+  pose_fish(rig_, swim_phase(scene_.fish, frame, scene_.frame_rate), pose_);
+  report.deform_ms = ms_since(t);
+
+  t = std::chrono::steady_clock::now();
+  renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
+  renderer_.commit();
+  report.bvh_ms = ms_since(t);
+
+  t = std::chrono::steady_clock::now();
+  render::Image image =
+      renderer_.render(scene_.camera, scene_.lights, settings, std::uint32_t(frame), &report.stats, cancel, variance);
+  report.render_ms = ms_since(t);
+  return image;
+}
+
 void prepare_output(const Scene& scene, const std::vector<int>& frames, const JobOptions& options) {
   if (!options.skip_existing && !options.overwrite)
     for (int frame : frames)
@@ -51,12 +75,9 @@ bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int
   };
   prepare_output(scene, frames, options);
 
-  render::Renderer renderer(options.threads);
-  renderer.set_materials(rig.model.materials);
-  const std::uint32_t fish = renderer.add_mesh(rig.model.mesh, /*deformable=*/true);
+  FrameRenderer renderer(scene, rig, options.threads);
   auto raised = [](const std::atomic<bool>* flag) { return flag && flag->load(); };
 
-  FishPose pose;
   for (int frame : frames) {
     if (raised(options.stop) || raised(options.abort)) return false;
     FrameReport report;
@@ -73,26 +94,14 @@ bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int
       on_frame(report);
       continue;
     }
-    auto t = std::chrono::steady_clock::now();
-    pose_fish(rig, swim_phase(scene.fish, frame, scene.frame_rate), pose);
-    report.deform_ms = ms_since(t);
-
-    t = std::chrono::steady_clock::now();
-    renderer.update_mesh(fish, pose.positions, pose.normals);
-    renderer.commit();
-    report.bvh_ms = ms_since(t);
-
-    t = std::chrono::steady_clock::now();
     render::Image image;
     try {
-      image = renderer.render(scene.camera, scene.lights, scene.settings, std::uint32_t(frame), &report.stats,
-                              options.abort);
+      image = renderer.render(frame, scene.settings, report, options.abort);
     } catch (const render::Cancelled&) {
       return false;
     }
-    report.render_ms = ms_since(t);
 
-    t = std::chrono::steady_clock::now();
+    const auto t = std::chrono::steady_clock::now();
     report.files = frame_outputs(scene, frame);
     for (const auto& path : report.files) {
       if (path.extension() == ".png")

@@ -39,6 +39,22 @@ struct JobOptions {
   const std::atomic<bool>* abort = nullptr;  // raised: stop at once, writing nothing more
 };
 
+// The renderer with the scene's fish in it: poses the fish for a frame,
+// refits the BVH and traces, filling the report's timings and statistics.
+class FrameRenderer {
+ public:
+  FrameRenderer(const Scene& scene, const FishRig& rig, int threads);
+  render::Image render(int frame, const render::RenderSettings& settings, FrameReport& report,
+                       const std::atomic<bool>* cancel = nullptr, render::Image* variance = nullptr);
+
+ private:
+  const Scene& scene_;
+  const FishRig& rig_;
+  render::Renderer renderer_;
+  std::uint32_t fish_ = 0;
+  FishPose pose_;
+};
+
 // DIR/frame_NNNN.EXT
 std::filesystem::path frame_path(const std::filesystem::path& dir, int frame, const char* extension);
 

@@ -49,9 +49,10 @@ void write_png(const fs::path& path, const Image& image, float exposure_stops) {
   write_atomically(path, image, OIIO::TypeDesc::UINT8, "png", OIIO::TypeDesc::UINT8, bytes.data());
 }
 
-void write_exr(const fs::path& path, const Image& image) {
+void write_exr(const fs::path& path, const Image& image, ExrPrecision precision) {
   check_size(path, image);
-  write_atomically(path, image, OIIO::TypeDesc::HALF, "openexr", OIIO::TypeDesc::FLOAT, image.pixels.data());
+  write_atomically(path, image, precision == ExrPrecision::half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT,
+                   "openexr", OIIO::TypeDesc::FLOAT, image.pixels.data());
 }
 
 Image read_image(const fs::path& path) {

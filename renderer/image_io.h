@@ -13,8 +13,10 @@ namespace finray::render {
 
 // 8-bit sRGB PNG through tonemap() with the given exposure (stops).
 void write_png(const std::filesystem::path& path, const Image& image, float exposure_stops = 0);
-// Linear half-float RGB OpenEXR.
-void write_exr(const std::filesystem::path& path, const Image& image);
+// Linear RGB OpenEXR, half float (frames) or full float (references, where
+// half's 3 significant digits would hide differences).
+enum class ExrPrecision { half, full };
+void write_exr(const std::filesystem::path& path, const Image& image, ExrPrecision precision = ExrPrecision::half);
 // Any format OpenImageIO reads, as linear float RGB (PNG/JPEG are decoded from sRGB).
 Image read_image(const std::filesystem::path& path);
 

@@ -46,12 +46,14 @@ void Renderer::commit() {
 }
 
 Image Renderer::render(const Camera& camera, const Lights& lights, const RenderSettings& settings,
-                       std::uint32_t frame, RenderStats* stats, const std::atomic<bool>* cancel) const {
+                       std::uint32_t frame, RenderStats* stats, const std::atomic<bool>* cancel,
+                       Image* variance) const {
   if (!committed_) throw std::logic_error("Renderer::render before commit()");
   if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 || settings.max_depth < 0)
     throw std::invalid_argument("render settings need a positive size and sample count");
   const auto start = std::chrono::steady_clock::now();
   Image image = make_image(settings.width, settings.height);
+  if (variance) *variance = make_image(settings.width, settings.height);
 
   // Pinhole camera; the image plane at distance 1 spans tan(fov/2) vertically.
   const Vec3f forward = normalize(camera.look_at - camera.position);
@@ -70,7 +72,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
         for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
           for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
             const auto pixel = std::uint32_t(y * settings.width + x);
-            Vec3f sum;
+            Vec3f sum, sum2;
             for (int s = 0; s < settings.spp; ++s) {
               Sampler sampler(settings.seed, frame, pixel, std::uint32_t(s));
               const Vec2f jitter = sampler.next2();  // box filter over the pixel
@@ -78,9 +80,15 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
               const float py = (1 - 2 * (float(y) + jitter.y) / float(settings.height)) * half_h;
               const Vec3f dir = normalize(forward + right * px + up * py);
               const Vec3f l = trace_radiance(*world_, lights, camera.position, dir, settings.max_depth, sampler, rays);
-              if (isfinite(l)) sum += l;  // a NaN or inf sample is dropped rather than poisoning the pixel
+              if (isfinite(l)) sum += l, sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel
             }
-            image.at(x, y) = sum / float(settings.spp);
+            const float n = float(settings.spp);
+            image.at(x, y) = sum / n;
+            if (variance) {
+              const Vec3f mean = sum / n;
+              const Vec3f s2 = settings.spp > 1 ? (sum2 - mean * mean * n) / (n - 1) : Vec3f{};
+              variance->at(x, y) = max(s2, Vec3f{}) / n;
+            }
           }
         total_rays += rays;
       });

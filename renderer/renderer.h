@@ -43,9 +43,12 @@ class Renderer {
 
   // Renders one frame. `frame` seeds the sampler together with settings.seed.
   // When `cancel` becomes true, the tiles not yet started are skipped and
-  // Cancelled is thrown.
+  // Cancelled is thrown. `variance`, when given, receives each pixel's
+  // variance of the mean, s^2 / spp from the sample variance s^2 (an upper
+  // bound for stratified samples): what a statistical image test needs.
   Image render(const Camera& camera, const Lights& lights, const RenderSettings& settings, std::uint32_t frame,
-               RenderStats* stats = nullptr, const std::atomic<bool>* cancel = nullptr) const;
+               RenderStats* stats = nullptr, const std::atomic<bool>* cancel = nullptr,
+               Image* variance = nullptr) const;
 
  private:
   std::unique_ptr<World> world_;

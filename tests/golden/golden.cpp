@@ -1,0 +1,106 @@
+#include "golden.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "app/fish_rig.h"
+#include "app/render_job.h"
+#include "app/scene_file.h"
+#include "renderer/image_io.h"
+
+namespace finray::golden {
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kSource = FINRAY_SOURCE_DIR;
+}
+
+std::vector<Case> cases() {
+  const fs::path scenes = kSource / "tests/golden/scenes";
+  return {
+      {"tuna_swim", scenes / "tuna.json", 5, false},
+      {"fin_closeup", scenes / "fin_closeup.json", 8, false},
+      {"barramundi", scenes / "barramundi.json", 5, true},
+  };
+}
+
+Render render_case(const Case& c, int spp, std::uint64_t seed_offset) {
+  const app::Scene scene = app::load_scene(c.scene);
+  const app::FishRig rig = app::make_fish_rig(scene.fish);
+  app::FrameRenderer renderer(scene, rig, 0);
+  render::RenderSettings settings = scene.settings;
+  settings.spp = spp;
+  settings.seed += seed_offset;
+  app::FrameReport report;
+  Render r;
+  r.mean = renderer.render(c.frame, settings, report, nullptr, &r.variance);
+  return r;
+}
+
+fs::path reference_path(const Case& c, bool variance) {
+  return kSource / "tests/golden" / (c.name + (variance ? ".var.exr" : ".exr"));
+}
+
+Render read_reference(const Case& c) {
+  return {render::read_image(reference_path(c, false)), render::read_image(reference_path(c, true))};
+}
+
+void write_reference(const Case& c, const Render& r) {
+  render::write_exr(reference_path(c, false), r.mean, render::ExrPrecision::full);
+  render::write_exr(reference_path(c, true), r.variance, render::ExrPrecision::full);
+}
+
+ZTest z_test(const Render& test, const Render& reference, double alpha) {
+  if (test.mean.pixels.size() != reference.mean.pixels.size() ||
+      reference.variance.pixels.size() != reference.mean.pixels.size())
+    throw std::invalid_argument("golden: the render and the reference differ in size");
+  const std::size_t n = test.mean.pixels.size();
+  // Šidák: the per-test alpha that keeps the family-wise rate at alpha over 3n tests.
+  const double per_test = 1 - std::pow(1 - alpha, 1.0 / double(3 * n));
+  // Two-sided normal quantile by bisection on erfc (no table needed).
+  double lo = 0, hi = 40;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (std::erfc(mid / std::sqrt(2.0)) > per_test ? lo : hi) = mid;
+  }
+  ZTest out;
+  out.z_critical = hi;
+  std::size_t passing = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    bool ok = true;
+    for (int k = 0; k < 3; ++k) {
+      const double d = double(test.mean.pixels[i][k]) - double(reference.mean.pixels[i][k]);
+      const double v = double(test.variance.pixels[i][k]) + double(reference.variance.pixels[i][k]);
+      // A floor for pixels of (almost) no variance, such as open water: 1e-4 relative.
+      const double floor = 1e-4 * (1e-3 + std::abs(double(reference.mean.pixels[i][k])));
+      ok &= std::abs(d) <= out.z_critical * std::sqrt(v) + floor;
+    }
+    passing += ok;
+  }
+  out.passing = double(passing) / double(n);
+  return out;
+}
+
+double fraction_within(const render::Image& test, const render::Image& reference, double tolerance) {
+  std::size_t ok = 0, n = 0;
+  for (std::size_t i = 0; i < test.pixels.size() && i < reference.pixels.size(); ++i)
+    for (int k = 0; k < 3; ++k, ++n) {
+      const double r = reference.pixels[i][k];
+      ok += std::abs(double(test.pixels[i][k]) - r) <= tolerance * std::abs(r) + 1e-4;
+    }
+  return n ? double(ok) / double(n) : 0;
+}
+
+fs::path write_failure(const Case& c, const Render& test, const Render& reference) {
+  const fs::path dir = kSource / "out/test-failures";
+  fs::create_directories(dir);
+  render::Image diff = render::make_image(test.mean.width, test.mean.height);
+  for (std::size_t i = 0; i < diff.pixels.size() && i < reference.mean.pixels.size(); ++i)
+    for (int k = 0; k < 3; ++k) diff.pixels[i][k] = std::abs(test.mean.pixels[i][k] - reference.mean.pixels[i][k]);
+  render::write_exr(dir / (c.name + "_render.exr"), test.mean, render::ExrPrecision::full);
+  render::write_exr(dir / (c.name + "_reference.exr"), reference.mean, render::ExrPrecision::full);
+  render::write_exr(dir / (c.name + "_difference.exr"), diff, render::ExrPrecision::full);
+  return dir;
+}
+
+}  // namespace finray::golden

@@ -1,0 +1,52 @@
+// Golden-image tests: the default shot, a fin close-up and the BarramundiFish
+// glTF against their references (see golden.h for the statistics).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "golden.h"
+
+namespace finray::golden {
+namespace {
+
+class Golden : public ::testing::TestWithParam<Case> {};
+
+TEST_P(Golden, MatchesTheReference) {
+  const Case& c = GetParam();
+  if (c.needs_shared && !std::filesystem::exists(std::filesystem::path(FINRAY_SOURCE_DIR) / "../shared/models"))
+    GTEST_SKIP() << "../shared/models is not here";
+  ASSERT_TRUE(std::filesystem::exists(reference_path(c, false)))
+      << reference_path(c, false) << " is missing: run `make goldens`";
+  const Render reference = read_reference(c);
+
+  // Same build and seed: the same image, up to floating point across CPUs.
+  const Render same = render_case(c, kReferenceSpp, 0);
+  const double within = fraction_within(same.mean, reference.mean, 1e-3);
+  // Another seed: a statistical test against the reference's mean and variance.
+  const Render other = render_case(c, kTestSpp, 1000);
+  const ZTest z = z_test(other, reference);
+  std::printf("%s: same seed %.3f %% of channels within 1e-3, other seed %.3f %% of pixels pass |z| <= %.2f\n",
+              c.name.c_str(), 100 * within, 100 * z.passing, z.z_critical);
+  if (within < 0.995 || z.passing < 0.9975)
+    ADD_FAILURE() << c.name << ": " << 100 * within << " % of channels match the reference at the same seed, "
+                  << 100 * z.passing << " % of pixels pass the z-test (|z| <= " << z.z_critical
+                  << "); render, reference and difference written to " << write_failure(c, other, reference)
+                  << ". After a deliberate change, run `make goldens` and review the image diff.";
+}
+
+INSTANTIATE_TEST_SUITE_P(References, Golden, ::testing::ValuesIn(cases()),
+                         [](const auto& info) { return info.param.name; });
+
+// The test must be able to fail: a visibly different image does not pass.
+TEST(GoldenStatistics, RejectsADifferentImage) {
+  const Case c = cases()[0];
+  if (!std::filesystem::exists(reference_path(c, false))) GTEST_SKIP() << "no reference";
+  const Render reference = read_reference(c);
+  Render brighter = render_case(c, kTestSpp, 1000);
+  for (Vec3f& p : brighter.mean.pixels) p *= 1.05f;  // 5 % brighter
+  EXPECT_LT(z_test(brighter, reference).passing, 0.9975);
+  EXPECT_LT(fraction_within(brighter.mean, reference.mean, 1e-3), 0.995);
+}
+
+}  // namespace
+}  // namespace finray::golden

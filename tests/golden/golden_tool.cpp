@@ -1,0 +1,22 @@
+// Regenerates the golden references (`make goldens`): after a deliberate
+// change to what finray renders, run it, then review the new references as an
+// image diff (e.g. `idiff tests/golden/NAME.exr out/test-failures/NAME_render.exr`)
+// before committing them.
+#include <cstdio>
+#include <filesystem>
+
+#include "golden.h"
+
+int main() {
+  using namespace finray::golden;
+  for (const Case& c : cases()) {
+    if (c.needs_shared && !std::filesystem::exists(std::filesystem::path(FINRAY_SOURCE_DIR) / "../shared/models")) {
+      std::printf("skipped %s: ../shared/models is not here\n", c.name.c_str());
+      continue;
+    }
+    write_reference(c, render_case(c, kReferenceSpp, 0));
+    std::printf("regenerated %s and %s (%d spp)\n", reference_path(c, false).c_str(), reference_path(c, true).c_str(),
+                kReferenceSpp);
+  }
+  return 0;
+}

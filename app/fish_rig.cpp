@@ -1,12 +1,12 @@
 #include "app/fish_rig.h"
 
 #include <cmath>
-#include <stdexcept>
 #include <numbers>
+#include <stdexcept>
 
+#include "app/json_reader.h"
 #include "deform/body_wave.h"
 #include "deform/distance.h"
-#include "app/json_reader.h"
 #include "fish/gltf_model.h"
 #include "fish/tuna.h"
 #include "renderer/image_io.h"
@@ -27,8 +27,9 @@ Vec3f sample(const render::Image& img, Vec2f uv) {
   return lerp(lerp(at(x0, y0), at(x0 + 1, y0), fx), lerp(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx), fy);
 }
 
-// Each vertex of a textured material takes the texture's colour at its UV:
-// the renderer shades with vertex colours, so this keeps a model's pattern.
+// Each vertex of a textured material takes the texture's colour at its UV,
+// times its COLOR_0 if it has one (glTF multiplies the two): the renderer
+// shades with vertex colours, so this keeps a model's pattern.
 std::vector<std::string> bake_base_color(fish::GltfFish& f) {
   std::vector<std::string> warnings;
   Mesh& mesh = f.model.mesh;
@@ -45,11 +46,12 @@ std::vector<std::string> bake_base_color(fish::GltfFish& f) {
     }
     const render::Image img = render::read_image(tex);
     if (mesh.colors.empty()) mesh.colors.assign(mesh.positions.size(), {1, 1, 1});
+    std::vector<bool> done(mesh.positions.size(), false);
     for (std::size_t t = 0; t < mesh.triangle_part.size(); ++t)
       if (mesh.parts[mesh.triangle_part[t]].material == m)
         for (int k = 0; k < 3; ++k) {
           const std::uint32_t i = mesh.indices[3 * t + std::size_t(k)];
-          mesh.colors[i] = sample(img, mesh.uvs[i]);
+          if (!done[i]) mesh.colors[i] *= sample(img, mesh.uvs[i]), done[i] = true;
         }
   }
   return warnings;
@@ -112,7 +114,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
       rig.warnings = bake_base_color(loaded);
       rig.warnings.insert(rig.warnings.begin(), loaded.warnings.begin(), loaded.warnings.end());
       rig.model = std::move(loaded.model);
-    } catch (const std::runtime_error& e) {
+    } catch (const std::exception& e) {  // the loader's messages name the file
       throw SceneError(e.what());
     }
   }

@@ -115,10 +115,6 @@ bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int
   return true;
 }
 
-}  // namespace finray::app
-
-namespace finray::app {
-
 std::vector<int> parse_frame_list(const std::string& spec, int frame_count) {
   auto fail = [&](const std::string& why) -> void {
     throw SceneError("--frames \"" + spec + "\": " + why);

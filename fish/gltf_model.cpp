@@ -64,12 +64,9 @@ struct Reader {
 
   // Every element of an accessor as up to 4 floats (normalised integers mapped to [0, 1]).
   std::vector<std::array<float, 4>> read(int index, const std::string& what) const {
-    if (index < 0 || std::size_t(index) >= gltf.accessors.size()) fail(what + ": no accessor " + std::to_string(index));
-    const tinygltf::Accessor& a = gltf.accessors[std::size_t(index)];
-    if (a.sparse.isSparse) fail(what + ": sparse accessors are not supported");
-    if (a.bufferView < 0) fail(what + ": accessor " + std::to_string(index) + " has no buffer view");
-    const tinygltf::BufferView& view = gltf.bufferViews.at(std::size_t(a.bufferView));
-    const tinygltf::Buffer& buffer = gltf.buffers.at(std::size_t(view.buffer));
+    const tinygltf::Accessor& a = accessor(index, what);
+    const tinygltf::BufferView& view = view_of(a);
+    const tinygltf::Buffer& buffer = buffer_of(a);
     const int components = tinygltf::GetNumComponentsInType(std::uint32_t(a.type));
     const int size = tinygltf::GetComponentSizeInBytes(std::uint32_t(a.componentType));
     const int stride = a.ByteStride(view);
@@ -113,19 +110,35 @@ struct Reader {
     return out;
   }
 
+  // The accessor, its buffer view and its buffer, each checked to exist.
+  const tinygltf::Accessor& accessor(int index, const std::string& what) const {
+    if (index < 0 || std::size_t(index) >= gltf.accessors.size()) fail(what + ": no accessor " + std::to_string(index));
+    const tinygltf::Accessor& a = gltf.accessors[std::size_t(index)];
+    if (a.sparse.isSparse) fail(what + ": sparse accessors are not supported");
+    if (a.bufferView < 0 || std::size_t(a.bufferView) >= gltf.bufferViews.size())
+      fail(what + ": accessor " + std::to_string(index) + " has no buffer view");
+    const tinygltf::BufferView& view = gltf.bufferViews[std::size_t(a.bufferView)];
+    if (view.buffer < 0 || std::size_t(view.buffer) >= gltf.buffers.size())
+      fail(what + ": buffer view " + std::to_string(a.bufferView) + " has no buffer");
+    return a;
+  }
+  const tinygltf::BufferView& view_of(const tinygltf::Accessor& a) const { return gltf.bufferViews[std::size_t(a.bufferView)]; }
+  const tinygltf::Buffer& buffer_of(const tinygltf::Accessor& a) const {
+    return gltf.buffers[std::size_t(view_of(a).buffer)];
+  }
+
   std::vector<std::uint32_t> read_indices(int index, const std::string& what) const {
-    const tinygltf::Accessor& a = gltf.accessors.at(std::size_t(index));
+    const tinygltf::Accessor& a = accessor(index, what);
     if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
         a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
         a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
       fail(what + ": indices must be unsigned integers");
     std::vector<std::uint32_t> out;
-    const tinygltf::BufferView& view = gltf.bufferViews.at(std::size_t(a.bufferView < 0 ? 0 : a.bufferView));
-    const tinygltf::Buffer& buffer = gltf.buffers.at(std::size_t(view.buffer));
+    const tinygltf::BufferView& view = view_of(a);
+    const tinygltf::Buffer& buffer = buffer_of(a);
     const int size = tinygltf::GetComponentSizeInBytes(std::uint32_t(a.componentType));
     const int stride = a.ByteStride(view);
     const std::size_t start = view.byteOffset + a.byteOffset;
-    if (a.sparse.isSparse || a.bufferView < 0) fail(what + ": unsupported index accessor");
     if (a.count > 0 && start + std::size_t(stride) * (a.count - 1) + std::size_t(size) > buffer.data.size())
       fail(what + ": indices run past the end of their buffer");
     for (std::size_t i = 0; i < a.count; ++i) {
@@ -238,12 +251,17 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
   };
 
   bool matched = options.mesh.empty();
+  int depth_guard = 0;  // nodes visited: more than a tree can have means a cycle
   std::function<void(int, const Mat4&, bool)> visit = [&](int node_index, const Mat4& parent, bool selected) {
-    const tinygltf::Node& node = gltf.nodes.at(std::size_t(node_index));
+    if (node_index < 0 || std::size_t(node_index) >= gltf.nodes.size())
+      reader.fail("no node " + std::to_string(node_index));
+    if (++depth_guard > int(gltf.nodes.size()) * 4 + 64) reader.fail("the node hierarchy has a cycle");
+    const tinygltf::Node& node = gltf.nodes[std::size_t(node_index)];
     const Mat4 world = multiply(parent, local_transform(node));
     selected = selected || node.name == options.mesh;
+    if (node.mesh >= std::int64_t(gltf.meshes.size())) reader.fail("node \"" + node.name + "\" has no mesh " + std::to_string(node.mesh));
     if (node.mesh >= 0) {
-      const tinygltf::Mesh& gm = gltf.meshes.at(std::size_t(node.mesh));
+      const tinygltf::Mesh& gm = gltf.meshes[std::size_t(node.mesh)];
       if (options.mesh.empty() || selected || gm.name == options.mesh) {
         matched = true;
         for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
@@ -290,7 +308,8 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
   if (gltf.scenes.empty()) {
     for (std::size_t n = 0; n < gltf.nodes.size(); ++n) visit(int(n), identity(), false);
   } else {
-    for (int n : gltf.scenes.at(std::size_t(scene)).nodes) visit(n, identity(), false);
+    if (std::size_t(scene) >= gltf.scenes.size()) reader.fail("no scene " + std::to_string(scene));
+    for (int n : gltf.scenes[std::size_t(scene)].nodes) visit(n, identity(), false);
   }
   if (!matched) throw std::runtime_error(file + ": no mesh or node named \"" + options.mesh + "\"");
   if (mesh.indices.empty()) throw std::runtime_error(file + ": no triangles to swim with");

@@ -158,10 +158,13 @@ double swim_phase(const FishDesc& desc, int frame, double frame_rate) {
 }
 
 void pose_fish(const FishRig& rig, double phase, FishPose& pose) {
-  std::vector<Vec3d> targets = deform::body_wave_targets(rig.rest_axis, rig.desc.wave, phase, rig.model.length);
-  if (rig.desc.preserve_length != LengthPreservation::none)
-    targets = deform::preserve_distances(rig.rest_axis.points, targets, 0);
-  pose.axis = deform::remake_control_axis(rig.rest_axis, std::move(targets), rig.axis_options);
+  pose.axis = deform::remake_control_axis(
+      rig.rest_axis,
+      deform::swim_axis_points(rig.rest_axis, rig.desc.wave, phase, rig.model.length,
+                               rig.desc.preserve_length == LengthPreservation::none            ? deform::AxisWalk::none
+                               : rig.desc.preserve_length == LengthPreservation::control_edges ? deform::AxisWalk::thesis
+                                                                                               : deform::AxisWalk::reach_tail),
+      rig.axis_options);
   pose.samples = deform::sample_axis_like(rig.rest_samples, pose.axis);
   const Mesh& rest = rig.model.mesh;
   pose.positions.resize(rest.positions.size());

@@ -39,22 +39,26 @@ bool is_stale(const std::string& stamp, double stale_after_s) {
   std::istringstream in(stamp);
   std::string host;
   long long pid = 0, when = 0;
-  if (!(in >> host >> pid >> when)) return true;  // unreadable or half-written by a killed process
+  if (!(in >> host >> pid >> when)) return true;  // unreadable: not a claim finray wrote
   if (double(std::time(nullptr) - when) > stale_after_s) return true;
   return host == host_name() && pid > 0 && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH;
 }
 
-// Removes the temporary files of the claim's process for this frame (".frame_NNNN.tmpPID.*").
+// Removes the temporary files of the claim's process for this frame: its
+// half-written images (".frame_NNNN.tmpPID.*") and its claim stamp.
 void remove_leftovers(const std::filesystem::path& dir, int frame, const std::string& stamp) {
   std::istringstream in(stamp);
   std::string host;
   long long pid = 0;
   if (!(in >> host >> pid) || host != host_name()) return;
-  char prefix[48];
-  std::snprintf(prefix, sizeof prefix, ".frame_%04d.tmp%lld.", frame, pid);
+  char image[48], stamp_file[48];
+  std::snprintf(image, sizeof image, ".frame_%04d.tmp%lld.", frame, pid);
+  std::snprintf(stamp_file, sizeof stamp_file, ".frame_%04d.claim.tmp%lld", frame, pid);
   std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-    if (e.path().filename().string().rfind(prefix, 0) == 0) std::filesystem::remove(e.path(), ec);
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(image, 0) == 0 || name == stamp_file) std::filesystem::remove(e.path(), ec);
+  }
 }
 
 }  // namespace
@@ -65,18 +69,27 @@ std::string claim_stamp() {
 
 std::optional<FrameClaim> FrameClaim::acquire(const std::filesystem::path& dir, int frame, double stale_after_s) {
   const std::filesystem::path path = claim_path(dir, frame);
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
-    if (fd >= 0) {
-      const std::string stamp = claim_stamp();
-      const bool ok = ::write(fd, stamp.data(), stamp.size()) == ssize_t(stamp.size());
-      ::close(fd);
-      if (!ok) {
-        ::unlink(path.c_str());
-        throw std::runtime_error("cannot write the claim " + path.string());
-      }
-      return FrameClaim(path);
+  // The stamp is written to a private file first and then linked to the
+  // claim's name: link() fails if the name exists, atomically, so a claim is
+  // never seen empty or half-written by another process.
+  const std::filesystem::path mine = path.string() + ".tmp" + std::to_string(::getpid());
+  {
+    const int fd = ::open(mine.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) throw std::runtime_error("cannot claim a frame in " + dir.string() + ": " + std::strerror(errno));
+    const std::string stamp = claim_stamp();
+    const bool ok = ::write(fd, stamp.data(), stamp.size()) == ssize_t(stamp.size());
+    ::close(fd);
+    if (!ok) {
+      ::unlink(mine.c_str());
+      throw std::runtime_error("cannot write the claim " + path.string());
     }
+  }
+  struct Cleanup {
+    const std::filesystem::path& p;
+    ~Cleanup() { ::unlink(p.c_str()); }
+  } cleanup{mine};
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    if (::link(mine.c_str(), path.c_str()) == 0) return FrameClaim(path);
     if (errno != EEXIST)
       throw std::runtime_error("cannot claim a frame in " + dir.string() + ": " + std::strerror(errno));
     // Held: by a live process (skip the frame), or stale (take it over once).

@@ -1,7 +1,8 @@
 // Claims that let several processes, on one machine or many, render one shot
 // into one shared folder: before rendering frame N a process creates
-// DIR/.frame_NNNN.claim exclusively (O_CREAT | O_EXCL, atomic on local
-// filesystems and on NFSv3+), holding "host pid unix-time". A claim whose
+// DIR/.frame_NNNN.claim exclusively, holding "host pid unix-time" (written to
+// a private file, then hard-linked to the claim's name: link() is atomic and
+// fails when the name exists, on local filesystems and on NFS). A claim whose
 // process is gone (same host, no such pid) or that is older than a limit is
 // stale and is taken over, with the dead process' temporary files.
 #pragma once

@@ -269,6 +269,12 @@ void JsonReader::fail(const std::string& key, const std::string& what) const {
 
 bool JsonReader::has(const std::string& key) const { return node_->contains(key); }
 
+int JsonReader::file_of(const std::string& key) const {
+  if (!has(key)) return -1;
+  const auto it = doc_->locations.find(child(key));
+  return it == doc_->locations.end() ? 0 : it->second.file;
+}
+
 const nlohmann::json* JsonReader::value(const std::string& key) {
   known_.insert(key);
   const auto it = node_->find(key);

@@ -75,6 +75,10 @@ class JsonReader {
   // A nested object; absent keys read as an empty object.
   JsonReader object(const std::string& key);
 
+  // Which file gave the key: 0 for the scene itself, higher for the files it
+  // extends (farther down the chain), -1 when absent.
+  int file_of(const std::string& key) const;
+
   // Throws for the first key never read, suggesting the nearest known key.
   void finish() const;
 

@@ -1,5 +1,8 @@
 #include "app/scene_file.h"
 
+#include <algorithm>
+#include <iterator>
+
 #include "app/json_reader.h"
 
 namespace finray::app {
@@ -92,13 +95,61 @@ Scene read_scene(const JsonDocument& doc) {
   axis.finish();
   JsonReader gait = fish.object("gait");
   deform::BodyWave& w = f.wave;
-  w.tail_amplitude = gait.number("tail_amplitude", w.tail_amplitude, 0, 1);
-  w.wavelength = gait.number("wavelength", w.wavelength, 0.05, 100);
-  w.frequency = gait.number("frequency", w.frequency, 0, 100);
-  w.envelope = gait.array3("envelope", w.envelope);
-  f.pectoral_amplitude_deg = gait.number("pectoral_amplitude", f.pectoral_amplitude_deg, 0, 80);
+  // A mode sets every default; keys given beside it, or in files that extend
+  // the one that names it, change them one by one. Keys from a base that the
+  // mode's file extends are superseded by the mode (they are still checked).
+  const char* modes[] = {"anguilliform", "subcarangiform", "carangiform", "thunniform",
+                         "ostraciiform", "balistiform",   "labriform",   "dorsoventral"};
+  deform::GaitPreset preset{.wave = w, .pectoral_amplitude_deg = f.pectoral_amplitude_deg};
+  const int mode_file = gait.file_of("mode");
+  if (mode_file >= 0) {
+    const std::string mode = gait.choice("mode", "", {modes[0], modes[1], modes[2], modes[3], modes[4], modes[5],
+                                                      modes[6], modes[7]});
+    const auto at = std::find(std::begin(modes), std::end(modes), mode) - std::begin(modes);
+    preset = deform::gait_preset(deform::SwimMode(at));
+    w = preset.wave;
+    f.pectoral_amplitude_deg = preset.pectoral_amplitude_deg;
+  }
+  auto applies = [&](const char* key) {
+    return gait.has(key) && (mode_file < 0 || gait.file_of(key) <= mode_file);
+  };
+  auto number = [&](const char* key, double& value, double lo, double hi) {
+    const double v = gait.number(key, value, lo, hi);
+    if (applies(key)) value = v;
+  };
+  number("tail_amplitude", w.tail_amplitude, 0, 1);
+  preset.wave.tail_amplitude = w.tail_amplitude;
+  number("wavelength", w.wavelength, 0.05, 100);
+  // Speed or frequency: the one given nearest the scene file wins; both in one file is an error.
+  const int speed_file = applies("speed") ? gait.file_of("speed") : -1;
+  const int frequency_file = applies("frequency") ? gait.file_of("frequency") : -1;
+  if (speed_file >= 0 && speed_file == frequency_file)
+    gait.fail("frequency", "give either \"speed\" (the frequency follows from it) or \"frequency\", not both");
+  const double speed = gait.number("speed", 1, 0, 100), frequency = gait.number("frequency", w.frequency, 0, 100);
+  if (speed_file >= 0 && (frequency_file < 0 || speed_file < frequency_file))
+    w.frequency = deform::frequency_for_speed(preset, speed);
+  else if (frequency_file >= 0)
+    w.frequency = frequency;
+  else if (mode_file >= 0)
+    w.frequency = deform::frequency_for_speed(preset, 1.0);  // a mode alone cruises at 1 body length/s
+  if (applies("envelope") && applies("envelope_rate") && gait.file_of("envelope") == gait.file_of("envelope_rate"))
+    gait.fail("envelope_rate", "give either \"envelope\" (quadratic) or \"envelope_rate\" (exponential), not both");
+  const auto envelope = gait.array3("envelope", w.envelope);
+  const double rate = gait.number("envelope_rate", w.rate, 0, 100);
+  const bool quadratic = applies("envelope") && (!applies("envelope_rate") || gait.file_of("envelope") < gait.file_of("envelope_rate"));
+  if (quadratic) {
+    w.shape = deform::EnvelopeShape::quadratic;
+    w.envelope = envelope;
+  } else if (applies("envelope_rate")) {
+    w.shape = deform::EnvelopeShape::exponential;
+    w.rate = rate;
+  }
+  const std::string plane = gait.choice("plane", "lateral", {"lateral", "dorsoventral"});
+  if (applies("plane")) w.plane = plane == "lateral" ? deform::WavePlane::lateral : deform::WavePlane::dorsoventral;
+  const double pectoral = gait.number("pectoral_amplitude", f.pectoral_amplitude_deg, 0, 80);
+  if (applies("pectoral_amplitude")) f.pectoral_amplitude_deg = pectoral;
   f.pectoral_phase_deg = gait.number("pectoral_phase", f.pectoral_phase_deg, -360, 360);
-  if (w.envelope[0] + w.envelope[1] + w.envelope[2] == 0)
+  if (w.shape == deform::EnvelopeShape::quadratic && w.envelope[0] + w.envelope[1] + w.envelope[2] == 0)
     gait.fail("envelope", "the envelope is zero at the tail, so it cannot be scaled to \"tail_amplitude\"");
   gait.finish();
   fish.finish();

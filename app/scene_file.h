@@ -17,7 +17,8 @@ enum class OutputFormat { png, exr, both };
 enum class LengthPreservation {
   none,           // control points go where the gait puts them; the body stretches (Fig. 3.6)
   control_edges,  // the thesis: every control-polygon edge keeps its rest length (Fig. 3.7)
-  arc_length,     // control edges, and vertices keep their arc length along the spine (default)
+  arc_length,     // control edges with the tail reaching its amplitude, and vertices keeping their
+                  // arc length along the spine (default)
 };
 
 struct FishDesc {

@@ -40,9 +40,13 @@ struct RenderSettings {
   std::uint64_t seed = 1;     // sampler seed; with the frame index it fixes every random number
 };
 
+// The quadratic in the direction's y through nadir (-1), horizon (0) and
+// zenith (+1): smooth everywhere, so open water shows no horizon line.
 inline Vec3f eval_sky(const Sky& sky, Vec3f dir) {
   const float y = clamp(dir.y, -1.0f, 1.0f);
-  return y >= 0 ? lerp(sky.horizon, sky.zenith, std::sqrt(y)) : lerp(sky.horizon, sky.nadir, std::sqrt(-y));
+  const Vec3f c = sky.horizon + (sky.zenith - sky.nadir) * (0.5f * y) +
+                  ((sky.zenith + sky.nadir) * 0.5f - sky.horizon) * (y * y);
+  return max(c, Vec3f{});
 }
 
 }  // namespace finray::render

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "app/stats.h"
+#include "deform/body_wave.h"
 
 namespace finray::app {
 namespace {
@@ -50,7 +51,7 @@ TEST(FishRig, TailSweepsMoreThanHeadAndBodyKeepsItsLength) {
       EXPECT_NEAR(distance(p.axis.points[j], p.axis.points[j + 1]) /
                       distance(rig.rest_axis.points[j], rig.rest_axis.points[j + 1]),
                   1, 1e-6);
-    EXPECT_NEAR(axis_length(p.axis) / rest, 1, 0.02);
+    EXPECT_LT(axis_length(p.axis) / rest, 1 + 1e-3);  // a curve is never longer than its kept polygon
   }
 }
 
@@ -136,6 +137,27 @@ TEST(FishRig, PectoralFinsRowWithoutLeavingTheBody) {
       }
     }
     for (const Vec3f& p : pose_b.positions) ASSERT_TRUE(isfinite(p));
+  }
+}
+
+// Issue 4: each preset's measured tail amplitude (the tail tip's excursion
+// over a cycle, in the wave's plane) is within 5 % of the preset's, with the
+// default length preservation (AxisWalk::reach_tail).
+TEST(FishRig, PresetTailAmplitudeIsMeasuredOnTheSwimmingSpine) {
+  for (int m = 0; m <= int(deform::SwimMode::dorsoventral); ++m) {
+    const deform::GaitPreset g = deform::gait_preset(deform::SwimMode(m));
+    if (g.wave.tail_amplitude == 0) continue;  // labriform: the fins swim
+    FishDesc d = coarse();
+    d.wave = g.wave;
+    const FishRig rig = make_fish_rig(d);
+    double lo = 1e9, hi = -1e9;
+    for (int k = 0; k < 32; ++k) {
+      const FishPose pose = pose_fish(rig, 2 * std::numbers::pi * k / 32);
+      const Vec3d tip = pose.axis.points.back();
+      const double v = g.wave.plane == deform::WavePlane::lateral ? tip.z : tip.y;
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    EXPECT_NEAR(0.5 * (hi - lo) / rig.model.length, g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << "mode " << m;
   }
 }
 

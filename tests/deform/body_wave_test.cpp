@@ -49,6 +49,39 @@ TEST(BodyWave, TargetsMoveLaterallyOnly) {
   EXPECT_NEAR(s.back(), 1, 1e-12);
 }
 
+TEST(BodyWave, PresetsForEveryMode) {
+  for (int m = 0; m <= int(SwimMode::dorsoventral); ++m) {
+    const GaitPreset g = gait_preset(SwimMode(m));
+    EXPECT_NEAR(wave_envelope(g.wave, 1), g.wave.tail_amplitude, 1e-12) << m;
+    EXPECT_GT(g.wave.wavelength, 0.5) << m;
+    EXPECT_GE(g.strouhal, 0.2) << m;  // cruising fish: St 0.2-0.4 (Saadat et al. 2017)
+    EXPECT_LE(g.strouhal, 0.4) << m;
+    // The frequency for 1 body length/s gives back the preset's Strouhal number.
+    const double f = frequency_for_speed(g, 1.0);
+    const double stroke = g.wave.tail_amplitude > 0 ? 2 * g.wave.tail_amplitude : g.fin_stroke;
+    EXPECT_NEAR(f * stroke / 1.0, g.strouhal, 1e-12) << m;
+    EXPECT_NEAR(frequency_for_speed(g, 2.0), 2 * f, 1e-12) << m;  // faster: beats faster
+  }
+  auto ratio = [](SwimMode m, double s) {
+    const GaitPreset g = gait_preset(m);
+    return wave_envelope(g.wave, s) / g.wave.tail_amplitude;
+  };
+  EXPECT_GT(ratio(SwimMode::anguilliform, 0.0), 0.3);   // the whole body undulates
+  EXPECT_LT(ratio(SwimMode::thunniform, 2.0 / 3), 0.15);  // motion in the rear third
+  EXPECT_LT(ratio(SwimMode::ostraciiform, 0.9), 0.1);   // only the tail
+  EXPECT_EQ(gait_preset(SwimMode::labriform).wave.tail_amplitude, 0.0);  // the fins swim
+  EXPECT_GT(gait_preset(SwimMode::labriform).pectoral_amplitude_deg, 0.0);
+  EXPECT_EQ(gait_preset(SwimMode::dorsoventral).wave.plane, WavePlane::dorsoventral);
+}
+
+TEST(BodyWave, DorsoventralPlaneMovesAlongE2) {
+  const ControlAxis axis = make_control_axis(testing::test_axes()[0].points);  // e2 = +y
+  BodyWave w = gait_preset(SwimMode::dorsoventral).wave;
+  const auto targets = body_wave_targets(axis, w, 0.7, 1.0);
+  for (std::size_t i = 0; i < targets.size(); ++i) EXPECT_NEAR(targets[i].z, axis.points[i].z, 1e-15);
+  EXPECT_GT(std::abs(targets.back().y), 0.01);
+}
+
 // The thesis' claim (Figs. 3.6/3.7): with distance preservation the swimming
 // body does not grow; without it, it does. (Kept edges do not keep the curve's
 // arc length exactly: a bent control polygon's curve cuts its corners, so the

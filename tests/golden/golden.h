@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct Case {
   bool needs_shared = false;      // uses ../shared/models
 };
 std::vector<Case> cases();
+inline void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }  // for gtest's messages
 
 struct Render {
   render::Image mean, variance;

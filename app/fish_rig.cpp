@@ -57,12 +57,16 @@ std::vector<std::string> bake_base_color(fish::GltfFish& f) {
   return warnings;
 }
 
+}  // namespace
+
 // Fractions of the root-to-tip distance at which the fin axis' control points
-// sit: three clustered at the root and held (Figs. 4.2/4.3), two outside them.
-constexpr double kFinStations[5] = {0.0, 0.06, 0.12, 0.55, 1.0};
+// sit: three clustered at the root and held, two outside them; or evenly, the
+// layout of Fig. 4.2 that deforms too little of the fin (Fig. 4.3).
+constexpr double kClusteredFinStations[5] = {0.0, 0.06, 0.12, 0.55, 1.0};
+constexpr double kEvenFinStations[5] = {0.0, 0.25, 0.5, 0.75, 1.0};
 constexpr std::size_t kFixedFinPoints = 3;
 
-FinRig make_fin_rig(const Mesh& mesh, const fish::FinAxis& axis) {
+FinRig make_fin_rig(const Mesh& mesh, const fish::FinAxis& axis, FinSpacing spacing) {
   FinRig fin;
   fin.axis = axis;
   std::uint32_t part = 0;
@@ -79,7 +83,8 @@ FinRig make_fin_rig(const Mesh& mesh, const fish::FinAxis& axis) {
       fin.rest_normals.push_back(mesh.normals[i]);
     }
   std::vector<Vec3d> points;
-  for (double s : kFinStations) points.push_back(lerp(to_double(axis.root), to_double(axis.tip), s));
+  for (double s : spacing == FinSpacing::clustered ? kClusteredFinStations : kEvenFinStations)
+    points.push_back(lerp(to_double(axis.root), to_double(axis.tip), s));
   // The frame comes from V (method.md §5): e2 is V's part across the axis.
   fin.rest_axis = deform::make_control_axis(std::move(points), {.up = to_double(axis.reference)});
   // On a straight axis the closest point is the projection (4.1); arc-length
@@ -89,7 +94,6 @@ FinRig make_fin_rig(const Mesh& mesh, const fish::FinAxis& axis) {
   return fin;
 }
 
-// Rowing: the outer control points turned about the joint (method.md §5).
 deform::ControlAxis row_fin(const FinRig& fin, double angle) {
   std::vector<Vec3d> points = fin.rest_axis.points;
   const Vec3d k = normalize(to_double(fin.axis.hinge)), joint = to_double(fin.axis.root);
@@ -100,8 +104,6 @@ deform::ControlAxis row_fin(const FinRig& fin, double angle) {
   }
   return deform::remake_control_axis(fin.rest_axis, std::move(points), {.up = to_double(fin.axis.reference)});
 }
-
-}  // namespace
 
 FishRig make_fish_rig(const FishDesc& desc) {
   FishRig rig;
@@ -163,7 +165,9 @@ void pose_fish(const FishRig& rig, double phase, FishPose& pose) {
       deform::swim_axis_points(rig.rest_axis, rig.desc.wave, phase, rig.model.length,
                                rig.desc.preserve_length == LengthPreservation::none            ? deform::AxisWalk::none
                                : rig.desc.preserve_length == LengthPreservation::control_edges ? deform::AxisWalk::thesis
-                                                                                               : deform::AxisWalk::reach_tail),
+                                                                                               : deform::AxisWalk::reach_tail,
+                               rig.rest_samples.stations == deform::Stations::arc_length ? rig.rest_samples.last_station()
+                                                                                          : 0.0),
       rig.axis_options);
   pose.samples = deform::sample_axis_like(rig.rest_samples, pose.axis);
   const Mesh& rest = rig.model.mesh;

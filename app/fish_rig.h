@@ -25,6 +25,17 @@ struct FinRig {
   deform::Binding binding;
 };
 
+enum class FinSpacing {
+  clustered,  // the 3 control points nearest the root close together (method.md §5, the default)
+  even,       // evenly spaced, as in Fig. 4.2: too little of the fin deforms (Fig. 4.3)
+};
+
+// The rig of one fin of the mesh.
+FinRig make_fin_rig(const Mesh& mesh, const fish::FinAxis& axis, FinSpacing spacing = FinSpacing::clustered);
+// Rowing: the fin axis with its outer control points turned by `angle`
+// radians about the hinge through the root (method.md §5).
+deform::ControlAxis row_fin(const FinRig& fin, double angle);
+
 struct FishRig {
   fish::FishModel model;              // rest mesh and materials, in world space
   deform::AxisOptions axis_options;   // degree and up direction of the body axis

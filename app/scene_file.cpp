@@ -126,12 +126,14 @@ Scene read_scene(const JsonDocument& doc) {
   if (speed_file >= 0 && speed_file == frequency_file)
     gait.fail("frequency", "give either \"speed\" (the frequency follows from it) or \"frequency\", not both");
   const double speed = gait.number("speed", 1, 0, 100), frequency = gait.number("frequency", w.frequency, 0, 100);
-  if (speed_file >= 0 && (frequency_file < 0 || speed_file < frequency_file))
+  if (speed_file >= 0 && (frequency_file < 0 || speed_file < frequency_file)) {
     w.frequency = deform::frequency_for_speed(preset, speed);
+    f.speed = speed;
+  }
   else if (frequency_file >= 0)
     w.frequency = frequency;
   else if (mode_file >= 0)
-    w.frequency = deform::frequency_for_speed(preset, 1.0);  // a mode alone cruises at 1 body length/s
+    w.frequency = deform::frequency_for_speed(preset, f.speed = 1.0);  // a mode alone cruises at 1 body length/s
   if (applies("envelope") && applies("envelope_rate") && gait.file_of("envelope") == gait.file_of("envelope_rate"))
     gait.fail("envelope_rate", "give either \"envelope\" (quadratic) or \"envelope_rate\" (exponential), not both");
   const auto envelope = gait.array3("envelope", w.envelope);

@@ -35,6 +35,7 @@ struct FishDesc {
   int control_points = 5;         // body axis control points (method.md §4)
   int degree = 3;                 // body axis B-spline degree
   deform::BodyWave wave;          // the travelling body wave
+  double speed = 0;               // body lengths per second, when the scene gives it (0: not given)
   double pectoral_amplitude_deg = 0;  // fore-aft rowing of the pectoral fins about their joints (method.md §5)
   double pectoral_phase_deg = 90;     // rowing phase relative to the body wave; the fins beat at its frequency
   LengthPreservation preserve_length = LengthPreservation::arc_length;

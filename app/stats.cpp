@@ -55,8 +55,35 @@ PoseStats measure_pose(const FishRig& rig, const FishPose& pose,
     s.control_edge_error_max =
         std::max(s.control_edge_error_max, std::abs(distance(p1[j], p1[j + 1]) / distance(p0[j], p0[j + 1]) - 1));
 
+  // Offsets of the spine's ends across the body, in the wave's plane, as the rest frames there see them.
+  auto offset = [&](double station) {
+    const deform::AxisSample r = deform::eval_sampled(rig.rest_samples, station);
+    const Vec3f across = rig.desc.wave.plane == deform::WavePlane::lateral ? r.e3 : r.e2;
+    return dot(deform::eval_sampled(pose.samples, station).origin - r.origin, across) / rig.model.length;
+  };
+  s.head_offset = offset(b.station_min);
+  s.tail_offset = offset(b.station_max);
+
   s.excluded_vertices = b.policy == deform::OutsidePolicy::exclude ? b.outside.size() : 0;
   s.bound_vertices = b.vertices.size() - s.excluded_vertices;
+  return s;
+}
+
+FinStats measure_fins(const FishRig& rig, const FishPose& pose, const FishPose& still) {
+  FinStats s;
+  std::size_t moved = 0, total = 0;
+  for (const FinRig& fin : rig.fins) {
+    const double length = distance(fin.axis.root, fin.axis.tip);
+    for (std::size_t j = 0; j < fin.vertices.size(); ++j) {
+      const std::uint32_t i = fin.vertices[j];
+      const double d = distance(pose.positions[i], still.positions[i]);
+      if (fin.binding.vertices[j].station < 1e-3 * length)
+        s.fin_root_max_displacement = std::max(s.fin_root_max_displacement, d);
+      moved += d > 0.01 * length;
+      ++total;
+    }
+  }
+  s.fin_deformed_fraction = total ? double(moved) / double(total) : 0;
   return s;
 }
 

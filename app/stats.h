@@ -18,6 +18,13 @@ struct PoseStats {
   double control_edge_error_max = 0;  // max of | |P'_j - P'_j+1| / |P_j - P_j+1| - 1 |
   std::size_t excluded_vertices = 0;  // left unmoved (outside the axis, exclude policy)
   std::size_t bound_vertices = 0;     // moved by the axis
+  double head_offset = 0;             // the spine's offset at the snout, in the wave's plane, body lengths
+  double tail_offset = 0;             // the same at the caudal tip
+};
+
+struct FinStats {
+  double fin_root_max_displacement = 0;  // metres: largest motion of fin-root vertices relative to the body
+  double fin_deformed_fraction = 0;      // fraction of fin vertices moved more than 1 % of their fin's length
 };
 
 // Every edge of the mesh's triangles once, as (smaller, larger) vertex index.
@@ -28,5 +35,10 @@ double spine_length(const deform::SampledAxis& axis, double from, double to);
 
 PoseStats measure_pose(const FishRig& rig, const FishPose& pose,
                        const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges);
+
+// The fins' own motion: `pose` against `still`, the same frame posed by a rig
+// whose fins do not move (the body alone carries them). Root vertices are
+// those bound within 0.1 % of the fin's length of its root.
+FinStats measure_fins(const FishRig& rig, const FishPose& pose, const FishPose& still);
 
 }  // namespace finray::app

@@ -106,7 +106,7 @@ std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const BodyWave& wa
 }
 
 std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const BodyWave& wave, double phase, double body_length,
-                                    AxisWalk mode) {
+                                    AxisWalk mode, double tail_arc_length) {
   const std::vector<Vec3d> targets = body_wave_targets(rest, wave, phase, body_length);
   if (mode == AxisWalk::none) return targets;
   if (mode == AxisWalk::thesis) return preserve_distances(rest.points, targets, 0);
@@ -119,12 +119,28 @@ std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const BodyWave& wav
     for (std::size_t i = 0; i < scaled.size(); ++i) scaled[i] = rest.points[i] + (targets[i] - rest.points[i]) * c;
     return preserve_distances(rest.points, scaled, 0);
   };
-  auto miss = [&](const std::vector<Vec3d>& p) { return dot(p[last] - rest.points[last], across) - want; };
+  // The tail: the curve's end, or the point tail_arc_length along it (straight on past its end).
+  auto tail = [&](const std::vector<Vec3d>& p) {
+    if (tail_arc_length <= 0) return p[last];
+    const double length = arc_length(rest.basis, p);
+    if (tail_arc_length >= length) {
+      const CurvePoint end = eval_curve(rest.basis, p, 1.0);
+      return end.position + normalize(end.d1) * (tail_arc_length - length);
+    }
+    double lo = 0, hi = 1;
+    for (int i = 0; i < 50; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (arc_length(rest.basis, p, 0, mid) < tail_arc_length ? lo : hi) = mid;
+    }
+    return eval_curve(rest.basis, p, lo).position;
+  };
+  const Vec3d rest_tail = tail(rest.points);
+  auto miss = [&](const std::vector<Vec3d>& p) { return dot(tail(p) - rest_tail, across) - want; };
   std::vector<Vec3d> best = walk(1.0);
   if (std::abs(want) < 1e-12 * body_length) return best;
   // Secant on c: the tip's offset grows smoothly and monotonically with c.
   double c0 = 1.0, f0 = miss(best), c1 = 1.0 - f0 / want;
-  for (int iter = 0; iter < 20 && std::abs(f0) > 1e-9 * body_length; ++iter) {
+  for (int iter = 0; iter < 12 && std::abs(f0) > 1e-7 * body_length; ++iter) {
     std::vector<Vec3d> p = walk(c1);
     const double f1 = miss(p);
     if (std::abs(f1) < std::abs(f0)) best = p;

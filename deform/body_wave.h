@@ -82,11 +82,14 @@ enum class AxisWalk {
 };
 
 // The control points of the swimming axis. With reach_tail the scale c is
-// found by secant iteration (to 1e-9 of the body length) so that the tail
-// tip's offset is h(1, phase): the thesis' walk alone pulls the tail in, by
-// 6-12 % of its amplitude for the presets, so this keeps the measured tail
-// amplitude the gait's while every control edge keeps its rest length.
+// found by secant iteration (to 1e-7 of the body length) so that the tail's
+// offset is h(1, phase): the thesis' walk alone pulls the tail in, by 6-12 %
+// of its amplitude for the presets, so this keeps the measured tail amplitude
+// the gait's while every control edge keeps its rest length. The tail is the
+// curve's end, or with `tail_arc_length` > 0 the point that far along the
+// curve (continued straight past its end): where the tail of a body bound by
+// arc length (Stations::arc_length) is.
 std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const BodyWave& wave, double phase, double body_length,
-                                    AxisWalk walk);
+                                    AxisWalk walk, double tail_arc_length = 0);
 
 }  // namespace finray::deform

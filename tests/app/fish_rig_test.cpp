@@ -140,24 +140,23 @@ TEST(FishRig, PectoralFinsRowWithoutLeavingTheBody) {
   }
 }
 
-// Issue 4: each preset's measured tail amplitude (the tail tip's excursion
-// over a cycle, in the wave's plane) is within 5 % of the preset's, with the
-// default length preservation (AxisWalk::reach_tail).
-TEST(FishRig, PresetTailAmplitudeIsMeasuredOnTheSwimmingSpine) {
+// Issue 4: each preset's measured tail amplitude (the body's tail over a
+// cycle, in the wave's plane: PoseStats::tail_offset) is within 5 % of the
+// preset's, with the default length preservation (AxisWalk::reach_tail).
+TEST(FishRig, PresetTailAmplitudeIsMeasuredOnTheSwimmingBody) {
   for (int m = 0; m <= int(deform::SwimMode::dorsoventral); ++m) {
     const deform::GaitPreset g = deform::gait_preset(deform::SwimMode(m));
     if (g.wave.tail_amplitude == 0) continue;  // labriform: the fins swim
     FishDesc d = coarse();
     d.wave = g.wave;
     const FishRig rig = make_fish_rig(d);
+    const auto edges = unique_edges(rig.model.mesh);
     double lo = 1e9, hi = -1e9;
     for (int k = 0; k < 32; ++k) {
-      const FishPose pose = pose_fish(rig, 2 * std::numbers::pi * k / 32);
-      const Vec3d tip = pose.axis.points.back();
-      const double v = g.wave.plane == deform::WavePlane::lateral ? tip.z : tip.y;
-      lo = std::min(lo, v), hi = std::max(hi, v);
+      const PoseStats s = measure_pose(rig, pose_fish(rig, 2 * std::numbers::pi * k / 32), edges);
+      lo = std::min(lo, s.tail_offset), hi = std::max(hi, s.tail_offset);
     }
-    EXPECT_NEAR(0.5 * (hi - lo) / rig.model.length, g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << "mode " << m;
+    EXPECT_NEAR(0.5 * (hi - lo), g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << "mode " << m;
   }
 }
 

@@ -160,6 +160,26 @@ TEST(FishRig, PresetTailAmplitudeIsMeasuredOnTheSwimmingBody) {
   }
 }
 
+// method.md Figs. 4.2/4.3: with the same motion of the outer control points,
+// clustered root points let more of the fin deform than even spacing.
+TEST(FishRig, ClusteredRootPointsDeformMoreOfTheFin) {
+  const FishRig rig = make_fish_rig(coarse());
+  const fish::FinAxis& axis = rig.model.fins.at(0);
+  double fraction[2];
+  for (int k = 0; k < 2; ++k) {
+    const FinRig fin = make_fin_rig(rig.model.mesh, axis, k == 0 ? FinSpacing::clustered : FinSpacing::even);
+    const deform::SampledAxis moved = deform::sample_axis_like(fin.rest_samples, row_fin(fin, 0.35));
+    std::vector<Vec3f> p(fin.vertices.size());
+    deform::deform_positions(moved, fin.binding, fin.rest_positions, p);
+    const double length = distance(axis.root, axis.tip);
+    std::size_t n = 0;
+    for (std::size_t j = 0; j < p.size(); ++j) n += distance(p[j], fin.rest_positions[j]) > 0.01 * length;
+    fraction[k] = double(n) / double(p.size());
+  }
+  std::printf("fin_deformed_fraction: clustered %.3f, even %.3f\n", fraction[0], fraction[1]);
+  EXPECT_GT(fraction[0], fraction[1]);
+}
+
 TEST(FishRig, PhaseAccumulatesPerFrame) {
   FishDesc d = coarse();
   d.wave.frequency = 2;

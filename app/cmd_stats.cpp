@@ -74,8 +74,9 @@ int run_stats(const StatsArgs& args) {
                     {"head_amplitude", head_amplitude},
                     {"tail_beat_hz", f},
                     {"fin_root_max_displacement", worst_root}};
-  // St = f A_pp / U, when the scene gives the speed.
-  if (scene.fish.speed > 0) out["summary"]["strouhal"] = f * 2 * tail_amplitude / scene.fish.speed;
+  // St = f A_pp / U of the tail, when the scene gives the speed and the tail beats.
+  if (scene.fish.speed > 0 && tail_amplitude > 0)
+    out["summary"]["strouhal"] = f * 2 * tail_amplitude / scene.fish.speed;
   if (args.json)
     std::cout << out.dump(2) << "\n";
   else

@@ -62,6 +62,7 @@ GaitPreset gait_preset(SwimMode mode) {
       // barely moves; the median-fin waves are the fins' part.
       w = {.tail_amplitude = 0.01, .shape = EnvelopeShape::exponential, .rate = 10.0, .wavelength = 1.0};
       g.strouhal = 0.3;
+      g.fin_stroke = 0.1;  // the median fins' wave sets the beat; its amplitude is our assumption, uncited
       break;
     case SwimMode::labriform:
       // Wrasse, porcupinefish: mainly the pectoral fins, rowing or flapping (Walker &
@@ -83,7 +84,7 @@ GaitPreset gait_preset(SwimMode mode) {
 }
 
 double frequency_for_speed(const GaitPreset& g, double speed) {
-  const double stroke = g.wave.tail_amplitude > 0 ? 2 * g.wave.tail_amplitude : g.fin_stroke;
+  const double stroke = g.fin_stroke > 0 ? g.fin_stroke : 2 * g.wave.tail_amplitude;
   return stroke > 0 ? g.strouhal * speed / stroke : 0.0;
 }
 

@@ -47,7 +47,7 @@ struct GaitPreset {
   BodyWave wave;                      // the body's part (its frequency is set from the speed)
   double strouhal = 0.25;             // St = f A_pp / U while cruising, sets f from the speed
   double pectoral_amplitude_deg = 0;  // fore-aft rowing of the pectoral fins
-  double fin_stroke = 0;              // peak-to-peak fin-tip excursion, body lengths, where the fins propel
+  double fin_stroke = 0;              // peak-to-peak excursion of the propelling fins, body lengths (0: the tail propels)
 };
 
 // Envelope, wavelength and amplitude of each mode from references.md; the
@@ -56,8 +56,8 @@ GaitPreset gait_preset(SwimMode mode);
 
 // Beat frequency for a speed in body lengths per second, from the Strouhal
 // number St = f A_pp / U (Triantafyllou; Saadat et al. 2017, Phys. Rev.
-// Fluids 2:083102: cruising fish swim at St 0.2-0.4), with A_pp the tail's
-// 2 A(1), or for a fin swimmer whose body does not beat, the fin stroke.
+// Fluids 2:083102: cruising fish swim at St 0.2-0.4), with A_pp the fins'
+// stroke for a fin swimmer, else the tail's 2 A(1).
 double frequency_for_speed(const GaitPreset& gait, double speed_bl_per_s);
 
 // A(s) in body lengths.

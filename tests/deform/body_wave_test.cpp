@@ -58,7 +58,7 @@ TEST(BodyWave, PresetsForEveryMode) {
     EXPECT_LE(g.strouhal, 0.4) << m;
     // The frequency for 1 body length/s gives back the preset's Strouhal number.
     const double f = frequency_for_speed(g, 1.0);
-    const double stroke = g.wave.tail_amplitude > 0 ? 2 * g.wave.tail_amplitude : g.fin_stroke;
+    const double stroke = g.fin_stroke > 0 ? g.fin_stroke : 2 * g.wave.tail_amplitude;
     EXPECT_NEAR(f * stroke / 1.0, g.strouhal, 1e-12) << m;
     EXPECT_NEAR(frequency_for_speed(g, 2.0), 2 * f, 1e-12) << m;  // faster: beats faster
   }

@@ -7,7 +7,6 @@
 
 #include "deform/body_wave.h"
 #include "renderer/scene.h"
-#include "renderer/world.h"
 
 namespace finray::app {
 

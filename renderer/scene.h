@@ -32,6 +32,11 @@ struct Sky {
   Vec3f nadir = {0.01f, 0.05f, 0.09f};    // straight down
 };
 
+struct Lights {
+  std::vector<Sun> suns;  // distant disc lights, sampled by next-event estimation
+  Sky sky;                // radiance of escaping rays
+};
+
 struct RenderSettings {
   int width = 640;            // pixels
   int height = 360;           // pixels

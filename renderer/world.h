@@ -10,11 +10,6 @@
 
 namespace finray::render {
 
-struct Lights {
-  std::vector<Sun> suns;  // distant disc lights, sampled by next-event estimation
-  Sky sky;                // radiance of escaping rays
-};
-
 struct World {
   RayScene rays;
   std::vector<Mesh> meshes;         // indexed by RayScene geometry id

@@ -152,6 +152,14 @@ FishRig make_fish_rig(const FishDesc& desc) {
   return rig;
 }
 
+Vec3f swim_offset(const FishDesc& desc, int frame, double frame_rate, float body_length) {
+  if (!desc.travel) return {};
+  double distance = 0;
+  for (int k = 0; k < frame; ++k) distance += desc.speed * body_length / frame_rate;
+  const float h = radians(desc.heading_deg);
+  return Vec3f{-std::cos(h), 0, std::sin(h)} * float(distance);  // heading 0 swims toward -x
+}
+
 double swim_phase(const FishDesc& desc, int frame, double frame_rate) {
   double phase = 0;
   const double dt = 1.0 / frame_rate;

@@ -63,6 +63,10 @@ struct FishPose {
   deform::Binding finned_binding;
 };
 
+// How far a travelling fish has swum at a frame: its heading times the
+// distance, accumulated frame by frame like the phase (zero unless desc.travel).
+Vec3f swim_offset(const FishDesc& desc, int frame, double frame_rate, float body_length);
+
 // Wave phase at a frame, accumulated frame by frame (phase += 2π f dt) so a
 // gait whose frequency changes never runs backwards (references.md).
 double swim_phase(const FishDesc& desc, int frame, double frame_rate);

@@ -43,6 +43,13 @@ render::Image FrameRenderer::render(int frame, const render::RenderSettings& set
   pose_fish(rig_, swim_phase(scene_.fish, frame, scene_.frame_rate), pose_);
   report.deform_ms = ms_since(t);
 
+  // A travelling fish is moved bodily; a following camera moves with it.
+  const Vec3f offset = swim_offset(scene_.fish, frame, scene_.frame_rate, rig_.model.length);
+  if (!(offset == Vec3f{}))
+    for (Vec3f& p : pose_.positions) p += offset;
+  render::Camera camera = scene_.camera;
+  if (scene_.camera_follows) camera.position += offset, camera.look_at += offset;
+
   t = std::chrono::steady_clock::now();
   renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
   renderer_.commit();
@@ -50,7 +57,7 @@ render::Image FrameRenderer::render(int frame, const render::RenderSettings& set
 
   t = std::chrono::steady_clock::now();
   render::Image image =
-      renderer_.render(scene_.camera, scene_.lights, settings, std::uint32_t(frame), &report.stats, cancel, variance);
+      renderer_.render(camera, scene_.lights, settings, std::uint32_t(frame), &report.stats, cancel, variance);
   report.render_ms = ms_since(t);
   return image;
 }

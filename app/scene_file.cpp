@@ -40,6 +40,7 @@ Scene read_scene(const JsonDocument& doc) {
   c.look_at = camera.vec3("look_at", c.look_at);
   c.up = camera.vec3("up", c.up);
   c.fov_deg = float(camera.number("fov", c.fov_deg, 0.1, 179));
+  scene.camera_follows = camera.boolean("follow", false);
   if (length(cross(c.look_at - c.position, c.up)) == 0)
     camera.fail("up", "the camera's \"up\" is parallel to its view direction (or position equals look_at)");
   camera.finish();
@@ -148,6 +149,8 @@ Scene read_scene(const JsonDocument& doc) {
   }
   const std::string plane = gait.choice("plane", "lateral", {"lateral", "dorsoventral"});
   if (applies("plane")) w.plane = plane == "lateral" ? deform::WavePlane::lateral : deform::WavePlane::dorsoventral;
+  f.travel = gait.boolean("travel", false);
+  if (f.travel && !(f.speed > 0)) gait.fail("travel", "a fish that travels needs a \"speed\"");
   const double pectoral = gait.number("pectoral_amplitude", f.pectoral_amplitude_deg, 0, 80);
   if (applies("pectoral_amplitude")) f.pectoral_amplitude_deg = pectoral;
   f.pectoral_phase_deg = gait.number("pectoral_phase", f.pectoral_phase_deg, -360, 360);

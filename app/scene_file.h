@@ -35,6 +35,7 @@ struct FishDesc {
   int degree = 3;                 // body axis B-spline degree
   deform::BodyWave wave;          // the travelling body wave
   double speed = 0;               // body lengths per second, when the scene gives it (0: not given)
+  bool travel = false;            // the fish moves forward at `speed` along its heading
   double pectoral_amplitude_deg = 0;  // fore-aft rowing of the pectoral fins about their joints (method.md §5)
   double pectoral_phase_deg = 90;     // rowing phase relative to the body wave; the fins beat at its frequency
   LengthPreservation preserve_length = LengthPreservation::arc_length;
@@ -49,6 +50,7 @@ struct Scene {
   std::filesystem::path output_dir;  // resolved against the scene file's folder
   OutputFormat format = OutputFormat::png;
   render::Camera camera;
+  bool camera_follows = false;       // the camera moves with the fish as it travels
   render::Lights lights;
   FishDesc fish;
 };

@@ -53,3 +53,42 @@ TEST(RenderSmoke, TwoFramesOfTheDefaultSceneShowAMovingFish) {
 
 }  // namespace
 }  // namespace finray::app
+
+namespace finray::app {
+namespace {
+
+// A travelling fish with a following camera looks as if it swam in place
+// (the light is distant and the water uniform); without the follow, it has
+// left the middle of the picture.
+TEST(RenderSmoke, TravellingFishAndFollowingCamera) {
+  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json");
+  scene.settings.width = 64;
+  scene.settings.height = 36;
+  scene.settings.spp = 4;
+  scene.fish.rings = 48;
+  scene.fish.ring_vertices = 16;
+  const FishRig rig = make_fish_rig(scene.fish);
+  auto render = [&](bool travel, bool follow) {
+    Scene s = scene;
+    s.fish.travel = travel;
+    s.fish.speed = 1.0;
+    s.camera_follows = follow;
+    FrameRenderer r(s, rig, 0);
+    FrameReport report;
+    return r.render(12, s.settings, report);
+  };
+  EXPECT_NEAR(distance(swim_offset({.speed = 1.0, .travel = true}, 12, 24, 1.0f), Vec3f{-0.5f, 0, 0}), 0, 1e-6f);
+  const render::Image still = render(false, false), followed = render(true, true), left = render(true, false);
+  double follow_diff = 0, left_diff = 0;
+  for (std::size_t i = 0; i < still.pixels.size(); ++i) {
+    follow_diff += distance(still.pixels[i], followed.pixels[i]);
+    left_diff += distance(still.pixels[i], left.pixels[i]);
+  }
+  follow_diff /= double(still.pixels.size());
+  left_diff /= double(still.pixels.size());
+  EXPECT_LT(follow_diff, 0.1 * left_diff);
+  EXPECT_GT(left_diff, 0.01);
+}
+
+}  // namespace
+}  // namespace finray::app

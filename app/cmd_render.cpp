@@ -33,7 +33,7 @@ void apply_overrides(const RenderArgs& a, Scene& scene) {
   if (a.seed >= 0) scene.settings.seed = std::uint64_t(a.seed);
   if (!a.out.empty()) scene.output_dir = a.out;
   if (!a.format.empty())
-    scene.format = a.format == "png" ? OutputFormat::png : (a.format == "exr" ? OutputFormat::exr : OutputFormat::both);
+    scene.format = output_format(a.format);
 }
 
 // On a terminal: one status line, rewritten in place, with a bar and ETA.

@@ -17,10 +17,7 @@ int run_stats(const StatsArgs& args) {
   const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
   const FishRig rig = make_fish_rig(scene.fish);
   const auto edges = unique_edges(rig.model.mesh);
-  const char* mode = scene.fish.preserve_length == LengthPreservation::none            ? "none"
-                     : scene.fish.preserve_length == LengthPreservation::control_edges ? "control_edges"
-                                                                                       : "arc_length";
-  nlohmann::json out = {{"scene", args.scene}, {"preserve_length", mode}, {"frames", nlohmann::json::array()}};
+  nlohmann::json out = {{"scene", args.scene}, {"preserve_length", name_of(scene.fish.preserve_length)}, {"frames", nlohmann::json::array()}};
   double worst_length = 0, worst_stretch = 0, worst_edge = 0, worst_root = 0;
   double tail_lo = 1e9, tail_hi = -1e9, head_lo = 1e9, head_hi = -1e9;
   // The body alone carries the fins in this rig: the reference for the fins' own motion.

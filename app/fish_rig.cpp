@@ -57,6 +57,20 @@ std::vector<std::string> bake_base_color(fish::GltfFish& f) {
   return warnings;
 }
 
+// v turned about +y by the fish's heading.
+Vec3f turn_by_heading(Vec3f v, float heading_deg) {
+  const float h = radians(heading_deg), c = std::cos(h), s = std::sin(h);
+  return {c * v.x + s * v.z, v.y, -s * v.x + c * v.z};
+}
+
+// What a rate (per second) adds up to by a frame, summed frame by frame: the
+// way a rate that changes during the shot must be integrated (references.md).
+double accumulate_over_frames(int frame, double frame_rate, double per_second) {
+  double total = 0;
+  for (int k = 0; k < frame; ++k) total += per_second / frame_rate;
+  return total;
+}
+
 }  // namespace
 
 // Fractions of the root-to-tip distance at which the fin axis' control points
@@ -122,9 +136,8 @@ FishRig make_fish_rig(const FishDesc& desc) {
   }
 
   // Place the fish in the world: turn by the heading about +y, then move.
-  const float h = radians(desc.heading_deg), c = std::cos(h), s = std::sin(h);
-  auto place = [&](Vec3f p) { return Vec3f{c * p.x + s * p.z, p.y, -s * p.x + c * p.z} + desc.position; };
-  auto turn = [&](Vec3f n) { return Vec3f{c * n.x + s * n.z, n.y, -s * n.x + c * n.z}; };
+  auto turn = [&](Vec3f v) { return turn_by_heading(v, desc.heading_deg); };
+  auto place = [&](Vec3f p) { return turn(p) + desc.position; };
   for (Vec3f& p : rig.model.mesh.positions) p = place(p);
   for (Vec3f& n : rig.model.mesh.normals) n = turn(n);
   for (fish::FinAxis& fin : rig.model.fins) {
@@ -147,6 +160,11 @@ FishRig make_fish_rig(const FishDesc& desc) {
   rig.rest_samples = deform::sample_axis(
       rig.rest_axis, {.stations = by_length ? deform::Stations::arc_length : deform::Stations::parameter});
   rig.binding = deform::bind_to_axis(rig.rest_samples, rig.model.mesh.positions);
+  rig.walk = desc.preserve_length == LengthPreservation::none            ? deform::AxisWalk::none
+             : desc.preserve_length == LengthPreservation::control_edges ? deform::AxisWalk::thesis
+                                                                         : deform::AxisWalk::reach_tail;
+  // A body bound by arc length has its tail where the rest spine ends, however the deformed curve's length varies.
+  rig.tail_arc_length = by_length ? rig.rest_samples.last_station() : 0.0;
   if (desc.pectoral_amplitude_deg > 0)
     for (const fish::FinAxis& fin : rig.model.fins) rig.fins.push_back(make_fin_rig(rig.model.mesh, fin));
   return rig;
@@ -154,28 +172,18 @@ FishRig make_fish_rig(const FishDesc& desc) {
 
 Vec3f swim_offset(const FishDesc& desc, int frame, double frame_rate, float body_length) {
   if (!desc.travel) return {};
-  double distance = 0;
-  for (int k = 0; k < frame; ++k) distance += desc.speed * body_length / frame_rate;
-  const float h = radians(desc.heading_deg);
-  return Vec3f{-std::cos(h), 0, std::sin(h)} * float(distance);  // heading 0 swims toward -x
+  const double distance = accumulate_over_frames(frame, frame_rate, desc.speed * body_length);
+  return turn_by_heading(Vec3f{-1, 0, 0}, desc.heading_deg) * float(distance);  // heading 0 swims toward -x
 }
 
 double swim_phase(const FishDesc& desc, int frame, double frame_rate) {
-  double phase = 0;
-  const double dt = 1.0 / frame_rate;
-  for (int k = 0; k < frame; ++k) phase += 2 * std::numbers::pi * desc.wave.frequency * dt;
-  return phase;
+  return accumulate_over_frames(frame, frame_rate, 2 * std::numbers::pi * desc.wave.frequency);
 }
 
 void pose_fish(const FishRig& rig, double phase, FishPose& pose) {
   pose.axis = deform::remake_control_axis(
       rig.rest_axis,
-      deform::swim_axis_points(rig.rest_axis, rig.desc.wave, phase, rig.model.length,
-                               rig.desc.preserve_length == LengthPreservation::none            ? deform::AxisWalk::none
-                               : rig.desc.preserve_length == LengthPreservation::control_edges ? deform::AxisWalk::thesis
-                                                                                               : deform::AxisWalk::reach_tail,
-                               rig.rest_samples.stations == deform::Stations::arc_length ? rig.rest_samples.last_station()
-                                                                                          : 0.0),
+      deform::swim_axis_points(rig.rest_axis, rig.desc.wave, phase, rig.model.length, rig.walk, rig.tail_arc_length),
       rig.axis_options);
   pose.samples = deform::sample_axis_like(rig.rest_samples, pose.axis);
   const Mesh& rest = rig.model.mesh;

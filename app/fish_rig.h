@@ -39,6 +39,8 @@ deform::ControlAxis row_fin(const FinRig& fin, double angle);
 struct FishRig {
   fish::FishModel model;              // rest mesh and materials, in world space
   deform::AxisOptions axis_options;   // degree and up direction of the body axis
+  deform::AxisWalk walk = deform::AxisWalk::reach_tail;  // how the control points follow the gait (desc.preserve_length)
+  double tail_arc_length = 0;         // where the tail is along the spine for AxisWalk::reach_tail (0: the curve's end)
   deform::ControlAxis rest_axis;      // straight, from in front of the snout to the caudal tip
   deform::SampledAxis rest_samples;   // rest_axis sampled for binding
   deform::Binding binding;

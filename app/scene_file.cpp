@@ -31,7 +31,7 @@ Scene read_scene(const JsonDocument& doc) {
   JsonReader output = root.object("output");
   scene.output_dir = output.path("dir", "out/" + doc.path.stem().string());
   const std::string format = output.choice("format", "png", {"png", "exr", "both"});
-  scene.format = format == "png" ? OutputFormat::png : (format == "exr" ? OutputFormat::exr : OutputFormat::both);
+  scene.format = output_format(format);
   output.finish();
 
   JsonReader camera = root.object("camera");

@@ -55,6 +55,16 @@ struct Scene {
   FishDesc fish;
 };
 
+// "png", "exr" or "both" (as the scene file and --format spell them).
+inline OutputFormat output_format(const std::string& name) {
+  return name == "png" ? OutputFormat::png : (name == "exr" ? OutputFormat::exr : OutputFormat::both);
+}
+
+// The scene file's spelling of a length preservation mode.
+inline const char* name_of(LengthPreservation p) {
+  return p == LengthPreservation::none ? "none" : (p == LengthPreservation::control_edges ? "control_edges" : "arc_length");
+}
+
 // "tuna", or the model's file name, for messages.
 inline std::string fish_name(const FishDesc& f) { return f.model.empty() ? f.species : f.model.filename().string(); }
 

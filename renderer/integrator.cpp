@@ -53,7 +53,14 @@ Vec3f offset_origin(const SurfacePoint& sp, Vec3f toward) {
 
 }  // namespace
 
-Vec3f trace_radiance(const World& world, const Lights& lights, Vec3f origin, Vec3f dir, int max_depth,
+PreparedLights prepare_lights(const Lights& lights) {
+  PreparedLights out{{}, lights.sky};
+  for (const Sun& sun : lights.suns)
+    out.suns.push_back({normalize(sun.direction), std::cos(0.5f * radians(sun.angular_diameter_deg)), sun.irradiance});
+  return out;
+}
+
+Vec3f trace_radiance(const World& world, const PreparedLights& lights, Vec3f origin, Vec3f dir, int max_depth,
                      Sampler& sampler, std::uint64_t& rays) {
   Vec3f radiance, throughput{1, 1, 1};
   for (int depth = 0;; ++depth) {
@@ -72,9 +79,8 @@ Vec3f trace_radiance(const World& world, const Lights& lights, Vec3f origin, Vec
     const Vec3f wo = to_local(-dir);
     const SurfaceParams surface = make_surface(*sp.material, sp.color);
 
-    for (const Sun& sun : lights.suns) {
-      const float cos_max = std::cos(0.5f * radians(sun.angular_diameter_deg));
-      const Vec3f wi = sample_cone(normalize(sun.direction), cos_max, sampler.next2());
+    for (const SunCone& sun : lights.suns) {
+      const Vec3f wi = sample_cone(sun.axis, sun.cos_max, sampler.next2());
       if (dot(wi, sp.ng) <= 0) continue;
       const Vec3f f = eval_bsdf(surface, wo, to_local(wi));
       if (max_component(f) <= 0) continue;

@@ -62,6 +62,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   const float half_h = std::tan(0.5f * radians(camera.fov_deg));
   const float half_w = half_h * float(settings.width) / float(settings.height);
 
+  const PreparedLights prepared = prepare_lights(lights);
   std::atomic<std::uint64_t> total_rays{0};
   constexpr int kTile = 16;
   tbb::parallel_for(
@@ -79,7 +80,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
               const float px = (2 * (float(x) + jitter.x) / float(settings.width) - 1) * half_w;
               const float py = (1 - 2 * (float(y) + jitter.y) / float(settings.height)) * half_h;
               const Vec3f dir = normalize(forward + right * px + up * py);
-              const Vec3f l = trace_radiance(*world_, lights, camera.position, dir, settings.max_depth, sampler, rays);
+              const Vec3f l = trace_radiance(*world_, prepared, camera.position, dir, settings.max_depth, sampler, rays);
               if (isfinite(l)) sum += l, sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel
             }
             const float n = float(settings.spp);

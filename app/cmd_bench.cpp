@@ -52,8 +52,8 @@ int run_bench_deform(const BenchDeformArgs& args) {
     rig.binding = deform::bind_to_axis(rig.rest_samples, mesh.positions);
   });
   FishPose pose;
-  pose_fish(rig, 0, pose);  // warm: allocate the output once, as a render loop does
-  const double deform_s = median_seconds(args.repeats, [&](int r) { pose_fish(rig, 0.4 * (r + 1), pose); });
+  pose_fish(rig, steady_state(desc, 0), pose);  // warm: allocate the output once, as a render loop does
+  const double deform_s = median_seconds(args.repeats, [&](int r) { pose_fish(rig, steady_state(desc, 0.4 * (r + 1)), pose); });
 
   // Positions alone, on the last pose's axis: the kernel without the normals' share.
   const double positions_s = median_seconds(args.repeats, [&](int) {

@@ -1,12 +1,14 @@
 // finray validate and finray info: the scene and its rig, without rendering.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include "app/commands.h"
 #include "app/fish_rig.h"
 #include "app/scene_file.h"
+#include "fish/fins.h"
 
 namespace finray::app {
 
@@ -35,12 +37,21 @@ int run_info(const std::string& path, bool json) {
   nlohmann::json parts = nlohmann::json::array();
   for (std::size_t p = 0; p < mesh.parts.size(); ++p)
     parts.push_back({{"name", mesh.parts[p].name}, {"triangles", part_triangles[p]}});
+  nlohmann::json fins = nlohmann::json::array();
+  for (const fish::FinAxis& f : rig.fin_axes) {
+    bool moves = false;
+    for (const FinRig& r : rig.fins) moves = moves || r.axis.part == f.part;
+    const std::size_t count = f.vertices.empty() ? fish::part_vertices(mesh, f.part).size() : f.vertices.size();
+    fins.push_back({{"name", f.part}, {"kind", fish::name_of(f.kind)}, {"side", f.side}, {"vertices", count},
+                    {"root", {f.root.x, f.root.y, f.root.z}}, {"tip", {f.tip.x, f.tip.y, f.tip.z}}, {"moves", moves}});
+  }
   const nlohmann::json out = {
       {"scene", path},
       {"fish", fish_name(scene.fish)},
       {"vertices", n},
       {"triangles", triangle_count(mesh)},
       {"parts", parts},
+      {"fins", fins},
       {"outside_vertices", rig.binding.outside.size()},
       {"excluded_vertices", excluded ? rig.binding.outside.size() : 0},
       {"axis_control_points", rig.rest_axis.points.size()},
@@ -64,6 +75,15 @@ int run_info(const std::string& path, bool json) {
   std::printf("  parts:");
   for (std::size_t p = 0; p < mesh.parts.size(); ++p)
     std::printf("%s %s (%zu)", p ? "," : "", mesh.parts[p].name.c_str(), part_triangles[p]);
+  std::printf("\n  fins (%s):", scene.fish.fin_source == FinSource::automatic || (scene.fish.fin_source == FinSource::model && !scene.fish.model.empty()) ? "found automatically" : "named");
+  for (const auto& f : fins)
+    std::printf("\n    %-22s %-9s %5zu vertices, root %+.3f %+.3f %+.3f, %.3f m long%s", f["name"].get<std::string>().c_str(),
+                f["kind"].get<std::string>().c_str(), f["vertices"].get<std::size_t>(), f["root"][0].get<double>(),
+                f["root"][1].get<double>(), f["root"][2].get<double>(),
+                std::hypot(f["tip"][0].get<double>() - f["root"][0].get<double>(), f["tip"][1].get<double>() - f["root"][1].get<double>(),
+                           f["tip"][2].get<double>() - f["root"][2].get<double>()),
+                f["moves"].get<bool>() ? ", moves" : "");
+  if (fins.empty()) std::printf(" none");
   std::printf("\n  memory: binding %.1f MB, %.1f MB a frame (deformed mesh and image)\n",
               double(n * sizeof(deform::BoundVertex)) / 1e6, double(frame_bytes) / 1e6);
   return 0;

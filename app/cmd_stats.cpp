@@ -1,4 +1,5 @@
-// finray stats: how well the swimming body keeps its shape, frame by frame.
+// finray stats: how the swimming body keeps its shape, and what its gait
+// measures, frame by frame.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -18,22 +19,27 @@ int run_stats(const StatsArgs& args) {
   const FishRig rig = make_fish_rig(scene.fish);
   const auto edges = unique_edges(rig.model.mesh);
   nlohmann::json out = {{"scene", args.scene}, {"preserve_length", name_of(scene.fish.preserve_length)}, {"frames", nlohmann::json::array()}};
-  double worst_length = 0, worst_stretch = 0, worst_edge = 0, worst_root = 0;
-  double tail_lo = 1e9, tail_hi = -1e9, head_lo = 1e9, head_hi = -1e9;
+  double worst_length = 0, worst_stretch = 0, worst_edge = 0, worst_root = 0, last_phase = -1e300;
+  bool phase_monotonic = true;
   // The body alone carries the fins in this rig: the reference for the fins' own motion.
   FishRig still = rig;
   still.fins.clear();
   if (!args.json)
-    std::printf("%6s %12s %12s %9s %14s %14s %9s %11s %11s\n", "frame", "rest_length", "body_length", "change",
-                "edge_stretch", "control_edge", "excluded", "tail_offset", "fin_root");
+    std::printf("%6s %9s %12s %9s %12s %11s %9s %9s %9s %7s %6s %11s %8s\n", "frame", "phase", "body_length", "change",
+                "edge_stretch", "control_edg", "tail_amp", "head_amp", "wavelen", "beat_hz", "St", "fin_root", "fin_frac");
   FishPose pose, still_pose;
+  GaitStats first;
   for (int frame : frames) {
-    const double phase = swim_phase(scene.fish, frame, scene.frame_rate);
-    pose_fish(rig, phase, pose);
+    const SwimState state = swim_state(scene.fish, frame, scene.frame_rate);
+    phase_monotonic = phase_monotonic && state.phase >= last_phase;
+    last_phase = state.phase;
+    pose_fish(rig, state, pose);
     const PoseStats s = measure_pose(rig, pose, edges);
+    const GaitStats g = measure_gait(rig, state);
+    if (frame == frames.front()) first = g;
     FinStats f;
     if (!rig.fins.empty()) {
-      pose_fish(still, phase, still_pose);
+      pose_fish(still, state, still_pose);
       f = measure_fins(rig, pose, still_pose);
     }
     const double change = s.body_length / s.rest_body_length - 1;
@@ -41,45 +47,52 @@ int run_stats(const StatsArgs& args) {
     worst_stretch = std::max(worst_stretch, s.edge_stretch_rms);
     worst_edge = std::max(worst_edge, s.control_edge_error_max);
     worst_root = std::max(worst_root, f.fin_root_max_displacement);
-    tail_lo = std::min(tail_lo, s.tail_offset), tail_hi = std::max(tail_hi, s.tail_offset);
-    head_lo = std::min(head_lo, s.head_offset), head_hi = std::max(head_hi, s.head_offset);
     if (args.json) {
-      out["frames"].push_back({{"frame", frame},
-                               {"rest_body_length", s.rest_body_length},
-                               {"body_length", s.body_length},
-                               {"edge_stretch_rms", s.edge_stretch_rms},
-                               {"control_edge_error_max", s.control_edge_error_max},
-                               {"excluded_vertices", s.excluded_vertices},
-                               {"bound_vertices", s.bound_vertices},
-                               {"head_offset", s.head_offset},
-                               {"tail_offset", s.tail_offset},
-                               {"fin_root_max_displacement", f.fin_root_max_displacement},
-                               {"fin_deformed_fraction", f.fin_deformed_fraction}});
+      nlohmann::json row = {{"frame", frame},
+                            {"time", state.time},
+                            {"phase", state.phase},
+                            {"speed", state.speed},
+                            {"rest_body_length", s.rest_body_length},
+                            {"body_length", s.body_length},
+                            {"edge_stretch_rms", s.edge_stretch_rms},
+                            {"control_edge_error_max", s.control_edge_error_max},
+                            {"excluded_vertices", s.excluded_vertices},
+                            {"bound_vertices", s.bound_vertices},
+                            {"tail_amplitude", g.tail_amplitude},
+                            {"head_amplitude", g.head_amplitude},
+                            {"wavelength", g.wavelength},
+                            {"tail_beat_hz", g.tail_beat_hz},
+                            {"strouhal", g.strouhal},
+                            {"fin_root_max_displacement", f.fin_root_max_displacement},
+                            {"fin_deformed_fraction", f.fin_deformed_fraction}};
+      // Offsets from the rest pose mean something only for a fish that stays put.
+      if (!rig.path) row["head_offset"] = s.head_offset, row["tail_offset"] = s.tail_offset;
+      out["frames"].push_back(row);
     } else {
-      std::printf("%6d %12.6f %12.6f %+8.3f%% %14.3e %14.3e %9zu %+11.4f %11.2e\n", frame, s.rest_body_length,
-                  s.body_length, 100 * change, s.edge_stretch_rms, s.control_edge_error_max, s.excluded_vertices,
-                  s.tail_offset, f.fin_root_max_displacement);
+      std::printf("%6d %9.4f %12.6f %+8.3f%% %12.3e %11.3e %9.4f %9.4f %9.3f %7.3f %6.3f %11.2e %8.3f\n", frame,
+                  state.phase, s.body_length, 100 * change, s.edge_stretch_rms, s.control_edge_error_max,
+                  g.tail_amplitude, g.head_amplitude, g.wavelength, g.tail_beat_hz, g.strouhal,
+                  f.fin_root_max_displacement, f.fin_deformed_fraction);
     }
   }
-  // Amplitudes over the frames measured: a whole cycle when they span one.
-  const double tail_amplitude = 0.5 * (tail_hi - tail_lo), head_amplitude = 0.5 * (head_hi - head_lo);
-  const double f = scene.fish.wave.frequency;
   out["summary"] = {{"body_length_change_max", worst_length},
                     {"edge_stretch_rms_max", worst_stretch},
                     {"control_edge_error_max", worst_edge},
-                    {"tail_amplitude", tail_amplitude},
-                    {"head_amplitude", head_amplitude},
-                    {"tail_beat_hz", f},
-                    {"fin_root_max_displacement", worst_root}};
-  // St = f A_pp / U of the tail, when the scene gives the speed and the tail beats.
-  if (scene.fish.speed > 0 && tail_amplitude > 0)
-    out["summary"]["strouhal"] = f * 2 * tail_amplitude / scene.fish.speed;
+                    {"tail_amplitude", first.tail_amplitude},
+                    {"head_amplitude", first.head_amplitude},
+                    {"wavelength", first.wavelength},
+                    {"tail_beat_hz", first.tail_beat_hz},
+                    {"strouhal", first.strouhal},
+                    {"fin_root_max_displacement", worst_root},
+                    {"phase_never_decreases", phase_monotonic}};
   if (args.json)
     std::cout << out.dump(2) << "\n";
   else
     std::printf("max |body length change| %.3f%%, max edge stretch RMS %.3e, max control edge error %.3e\n"
-                "tail amplitude %.4f L, head amplitude %.4f L, tail beat %.3f Hz, fin roots moved at most %.2e m\n",
-                100 * worst_length, worst_stretch, worst_edge, tail_amplitude, head_amplitude, f, worst_root);
+                "first frame's gait: tail amplitude %.4f L, head amplitude %.4f L, wavelength %.3f L, tail beat "
+                "%.3f Hz, Strouhal %.3f; fin roots moved at most %.2e m\n",
+                100 * worst_length, worst_stretch, worst_edge, first.tail_amplitude, first.head_amplitude,
+                first.wavelength, first.tail_beat_hz, first.strouhal, worst_root);
   return 0;
 }
 

@@ -261,7 +261,10 @@ JsonReader::JsonReader(const JsonDocument& doc, std::string pointer) : doc_(&doc
 std::string JsonReader::child(const std::string& key) const { return pointer_ + "/" + escape_pointer(key); }
 
 void JsonReader::fail(const std::string& key, const std::string& what) const {
-  const std::string ptr = key.empty() ? pointer_ : child(key);
+  fail_at(key.empty() ? pointer_ : child(key), what);
+}
+
+void JsonReader::fail_at(const std::string& ptr, const std::string& what) const {
   const auto it = doc_->locations.find(ptr);
   if (it == doc_->locations.end()) throw SceneError(format_error(doc_->path, {}, what));
   throw SceneError(format_error(doc_->files[std::size_t(it->second.file)], it->second, what));
@@ -367,6 +370,44 @@ JsonReader JsonReader::object(const std::string& key) {
   }
   if (!v->is_object()) fail(key, "\"" + key + "\" must be an object, not " + type_name(*v));
   return JsonReader(*doc_, child(key));
+}
+
+const nlohmann::json* JsonReader::array(const std::string& key) {
+  const nlohmann::json* v = value(key);
+  if (v && !v->is_array()) fail(key, "\"" + key + "\" must be an array, not " + type_name(*v));
+  return v;
+}
+
+std::vector<JsonReader> JsonReader::objects(const std::string& key) {
+  std::vector<JsonReader> out;
+  if (const nlohmann::json* v = array(key))
+    for (std::size_t i = 0; i < v->size(); ++i) out.emplace_back(*doc_, child(key) + "/" + std::to_string(i));
+  return out;
+}
+
+std::vector<Vec3f> JsonReader::vec3_list(const std::string& key) {
+  std::vector<Vec3f> out;
+  if (const nlohmann::json* v = array(key))
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const nlohmann::json& e = (*v)[i];
+      if (!e.is_array() || e.size() != 3 || !std::all_of(e.begin(), e.end(), [](auto& x) { return x.is_number(); }))
+        fail_at(child(key) + "/" + std::to_string(i),
+                "\"" + key + "\" must hold arrays of 3 numbers, not " + e.dump());
+      out.push_back({e[0].get<float>(), e[1].get<float>(), e[2].get<float>()});
+    }
+  return out;
+}
+
+std::vector<std::uint32_t> JsonReader::index_list(const std::string& key) {
+  std::vector<std::uint32_t> out;
+  if (const nlohmann::json* v = array(key))
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const nlohmann::json& e = (*v)[i];
+      if (!e.is_number_unsigned() || e.get<unsigned long long>() > 0xFFFFFFFEull)
+        fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold vertex indices, not " + e.dump());
+      out.push_back(e.get<std::uint32_t>());
+    }
+  return out;
 }
 
 void JsonReader::finish() const {

@@ -74,6 +74,10 @@ class JsonReader {
   std::array<double, 3> array3(const std::string& key, std::array<double, 3> fallback);
   // A nested object; absent keys read as an empty object.
   JsonReader object(const std::string& key);
+  // Arrays (absent: empty): of objects, of 3-vectors, of vertex indices.
+  std::vector<JsonReader> objects(const std::string& key);
+  std::vector<Vec3f> vec3_list(const std::string& key);
+  std::vector<std::uint32_t> index_list(const std::string& key);
 
   // Which file gave the key: 0 for the scene itself, higher for the files it
   // extends (farther down the chain), -1 when absent.
@@ -87,6 +91,8 @@ class JsonReader {
 
  private:
   const nlohmann::json* value(const std::string& key);
+  const nlohmann::json* array(const std::string& key);  // nullptr when absent; fails if not an array
+  [[noreturn]] void fail_at(const std::string& pointer, const std::string& what) const;
   std::string child(const std::string& key) const;
 
   const JsonDocument* doc_;

@@ -40,15 +40,16 @@ FrameRenderer::FrameRenderer(const Scene& scene, const FishRig& rig, int threads
 render::Image FrameRenderer::render(int frame, const render::RenderSettings& settings, FrameReport& report,
                                     const std::atomic<bool>* cancel, render::Image* variance) {
   auto t = std::chrono::steady_clock::now();
-  pose_fish(rig_, swim_phase(scene_.fish, frame, scene_.frame_rate), pose_);
+  const SwimState state = swim_state(scene_.fish, frame, scene_.frame_rate);
+  pose_fish(rig_, state, pose_);
   report.deform_ms = ms_since(t);
 
-  // A travelling fish is moved bodily; a following camera moves with it.
-  const Vec3f offset = swim_offset(scene_.fish, frame, scene_.frame_rate, rig_.model.length);
-  if (!(offset == Vec3f{}))
-    for (Vec3f& p : pose_.positions) p += offset;
+  // A following camera moves with a travelling fish.
   render::Camera camera = scene_.camera;
-  if (scene_.camera_follows) camera.position += offset, camera.look_at += offset;
+  if (scene_.camera_follows) {
+    const Vec3f offset = follow_offset(rig_, state);
+    camera.position += offset, camera.look_at += offset;
+  }
 
   t = std::chrono::steady_clock::now();
   renderer_.update_mesh(fish_, pose_.positions, pose_.normals);

@@ -4,9 +4,18 @@
 #include <iterator>
 
 #include "app/json_reader.h"
+#include "deform/swim_path.h"
 
 namespace finray::app {
 namespace {
+
+deform::SwimMode read_mode(JsonReader& r) {
+  const char* modes[] = {"anguilliform", "subcarangiform", "carangiform", "thunniform",
+                         "ostraciiform", "balistiform",   "labriform",   "dorsoventral"};
+  const std::string mode = r.choice("mode", "", {modes[0], modes[1], modes[2], modes[3], modes[4], modes[5],
+                                                 modes[6], modes[7]});
+  return deform::SwimMode(std::find(std::begin(modes), std::end(modes), mode) - std::begin(modes));
+}
 
 Scene read_scene(const JsonDocument& doc) {
   Scene scene;
@@ -95,22 +104,13 @@ Scene read_scene(const JsonDocument& doc) {
                                                 : LengthPreservation::arc_length;
   axis.finish();
   JsonReader gait = fish.object("gait");
-  deform::BodyWave& w = f.wave;
+  deform::GaitPreset& g = f.gait;
+  deform::BodyWave& w = g.wave;
   // A mode sets every default; keys given beside it, or in files that extend
   // the one that names it, change them one by one. Keys from a base that the
   // mode's file extends are superseded by the mode (they are still checked).
-  const char* modes[] = {"anguilliform", "subcarangiform", "carangiform", "thunniform",
-                         "ostraciiform", "balistiform",   "labriform",   "dorsoventral"};
-  deform::GaitPreset preset{.wave = w, .pectoral_amplitude_deg = f.pectoral_amplitude_deg};
   const int mode_file = gait.file_of("mode");
-  if (mode_file >= 0) {
-    const std::string mode = gait.choice("mode", "", {modes[0], modes[1], modes[2], modes[3], modes[4], modes[5],
-                                                      modes[6], modes[7]});
-    const auto at = std::find(std::begin(modes), std::end(modes), mode) - std::begin(modes);
-    preset = deform::gait_preset(deform::SwimMode(at));
-    w = preset.wave;
-    f.pectoral_amplitude_deg = preset.pectoral_amplitude_deg;
-  }
+  if (mode_file >= 0) g = deform::gait_preset(read_mode(gait));
   auto applies = [&](const char* key) {
     return gait.has(key) && (mode_file < 0 || gait.file_of(key) <= mode_file);
   };
@@ -119,22 +119,7 @@ Scene read_scene(const JsonDocument& doc) {
     if (applies(key)) value = v;
   };
   number("tail_amplitude", w.tail_amplitude, 0, 1);
-  preset.wave.tail_amplitude = w.tail_amplitude;
   number("wavelength", w.wavelength, 0.05, 100);
-  // Speed or frequency: the one given nearest the scene file wins; both in one file is an error.
-  const int speed_file = applies("speed") ? gait.file_of("speed") : -1;
-  const int frequency_file = applies("frequency") ? gait.file_of("frequency") : -1;
-  if (speed_file >= 0 && speed_file == frequency_file)
-    gait.fail("frequency", "give either \"speed\" (the frequency follows from it) or \"frequency\", not both");
-  const double speed = gait.number("speed", 1, 0, 100), frequency = gait.number("frequency", w.frequency, 0, 100);
-  if (speed_file >= 0 && (frequency_file < 0 || speed_file < frequency_file)) {
-    w.frequency = deform::frequency_for_speed(preset, speed);
-    f.speed = speed;
-  }
-  else if (frequency_file >= 0)
-    w.frequency = frequency;
-  else if (mode_file >= 0)
-    w.frequency = deform::frequency_for_speed(preset, f.speed = 1.0);  // a mode alone cruises at 1 body length/s
   if (applies("envelope") && applies("envelope_rate") && gait.file_of("envelope") == gait.file_of("envelope_rate"))
     gait.fail("envelope_rate", "give either \"envelope\" (quadratic) or \"envelope_rate\" (exponential), not both");
   const auto envelope = gait.array3("envelope", w.envelope);
@@ -149,14 +134,128 @@ Scene read_scene(const JsonDocument& doc) {
   }
   const std::string plane = gait.choice("plane", "lateral", {"lateral", "dorsoventral"});
   if (applies("plane")) w.plane = plane == "lateral" ? deform::WavePlane::lateral : deform::WavePlane::dorsoventral;
-  f.travel = gait.boolean("travel", false);
-  if (f.travel && !(f.speed > 0)) gait.fail("travel", "a fish that travels needs a \"speed\"");
-  const double pectoral = gait.number("pectoral_amplitude", f.pectoral_amplitude_deg, 0, 80);
-  if (applies("pectoral_amplitude")) f.pectoral_amplitude_deg = pectoral;
-  f.pectoral_phase_deg = gait.number("pectoral_phase", f.pectoral_phase_deg, -360, 360);
   if (w.shape == deform::EnvelopeShape::quadratic && w.envelope[0] + w.envelope[1] + w.envelope[2] == 0)
     gait.fail("envelope", "the envelope is zero at the tail, so it cannot be scaled to \"tail_amplitude\"");
+  deform::FinGait& fins = g.fins;
+  number("pectoral_amplitude", fins.row_deg, 0, 80);
+  number("pectoral_flap", fins.flap_deg, 0, 80);
+  number("pectoral_feather", fins.feather_deg, -90, 90);
+  number("pectoral_phase", fins.phase_deg, -360, 360);
+  number("fin_ratio", fins.ratio, 0.05, 20);
+  number("median_wave", fins.median_wave_deg, 0, 80);
+  number("median_wavelength", fins.median_wavelength, 0.1, 10);
+  number("caudal_flex", fins.caudal_flex_deg, 0, 60);
+  number("fin_spread", fins.spread, 0.05, 1);
+  number("recruit_from", g.recruit_from, 0, 100);
+  number("recruit_to", g.recruit_to, 0, 100);
+  if (g.recruit_to > 0 && g.recruit_to <= g.recruit_from)
+    gait.fail("recruit_to", "\"recruit_to\" must be above \"recruit_from\" (the speeds over which the body joins in)");
+  // Speed or frequency: the one given nearest the scene file wins; both in one file is an error.
+  const int speed_file = applies("speed") ? gait.file_of("speed") : -1;
+  const int frequency_file = applies("frequency") ? gait.file_of("frequency") : -1;
+  if (speed_file >= 0 && speed_file == frequency_file)
+    gait.fail("frequency", "give either \"speed\" (the frequency follows from it) or \"frequency\", not both");
+  const double speed = gait.number("speed", 1, 0, 100), frequency = gait.number("frequency", w.frequency, 0, 100);
+  if (speed_file >= 0 && (frequency_file < 0 || speed_file < frequency_file)) {
+    w.frequency = deform::frequency_for_speed(g, speed);
+    f.speed = speed;
+  }
+  else if (frequency_file >= 0)
+    w.frequency = frequency;
+  else if (mode_file >= 0)
+    w.frequency = deform::frequency_for_speed(g, f.speed = 1.0);  // a mode alone cruises at 1 body length/s
+  f.recoil = gait.boolean("recoil", false);
+  f.travel = gait.boolean("travel", false);
+
+  // Changes of speed or mode during the shot.
+  double free_from = 0;  // when the previous change's blend is over
+  for (JsonReader change : gait.objects("changes")) {
+    GaitChange c;
+    const deform::GaitPreset& before = f.changes.empty() ? f.gait : f.changes.back().gait;
+    c.time = change.number("time", 0, 0, 1e6);
+    c.blend = change.number("blend", c.blend, 0, 1e3);
+    if (!change.has("time")) change.fail("", "a gait change needs a \"time\" (seconds)");
+    if (c.time < free_from)
+      change.fail("time", "this change starts before the one before it has finished blending (at " +
+                              std::to_string(free_from) + " s)");
+    free_from = c.time + c.blend;
+    c.gait = change.has("mode") ? deform::gait_preset(read_mode(change)) : before;
+    if (c.gait.wave.plane != f.gait.wave.plane)
+      change.fail("mode", "a gait cannot change between the lateral and the dorsoventral plane");
+    if (!change.has("speed") && !change.has("mode")) change.fail("", "a gait change needs a \"speed\" or a \"mode\"");
+    const double previous = f.changes.empty() ? f.speed : f.changes.back().speed;
+    if (!(previous > 0) && !change.has("speed"))
+      change.fail("", "give this change a \"speed\": the gait before it has none");
+    c.speed = change.number("speed", previous, 0, 100);
+    if (!(f.speed > 0)) gait.fail("changes", "gait changes need the gait's \"speed\" to start from");
+    c.frequency = deform::frequency_for_speed(c.gait, c.speed);
+    change.finish();
+    f.changes.push_back(c);
+  }
+  if (f.travel && !(f.speed > 0)) gait.fail("travel", "a fish that travels needs a \"speed\"");
   gait.finish();
+
+  if (fish.has("path")) {
+    JsonReader path = fish.object("path");
+    for (Vec3f p : path.vec3_list("points")) f.path.push_back(to_double(p));
+    f.path_closed = path.boolean("closed", false);
+    if (f.path.size() < (f.path_closed ? 3u : 2u))
+      path.fail("points", std::string("a") + (f.path_closed ? " closed" : "n open") + " path needs at least " +
+                              (f.path_closed ? "3" : "2") + " points");
+    try {
+      deform::SwimPath check(f.path, f.path_closed);
+    } catch (const std::invalid_argument& e) {
+      path.fail("points", e.what());
+    }
+    for (const char* key : {"position", "heading"})
+      if (fish.has(key)) fish.fail(key, std::string("a fish on a path starts at its first point: drop \"") + key + "\"");
+    if (!(f.speed > 0)) path.fail("", "a fish on a path travels along it: give the gait a \"speed\"");
+    f.travel = true;
+    path.finish();
+  }
+
+  JsonReader fins_section = fish.object("fins");
+  const std::string find = fins_section.choice("find", "model", {"model", "auto", "regions", "none"});
+  f.fin_source = find == "model" ? FinSource::model
+                 : find == "auto" ? FinSource::automatic
+                 : find == "regions" ? FinSource::regions : FinSource::none;
+  for (JsonReader region : fins_section.objects("regions")) {
+    FinRegion r;
+    r.name = region.string("name", "");
+    if (r.name.empty()) region.fail("", "a fin region needs a \"name\"");
+    const std::string kind = region.choice("kind", "pectoral", {"pectoral", "pelvic", "dorsal", "anal", "caudal"});
+    for (fish::FinKind k : {fish::FinKind::pectoral, fish::FinKind::pelvic, fish::FinKind::dorsal,
+                            fish::FinKind::anal, fish::FinKind::caudal})
+      if (kind == fish::name_of(k)) r.kind = k;
+    if (region.has("side")) r.side = region.choice("side", "left", {"left", "right"}) == "left" ? 1.0f : -1.0f;
+    r.part = region.string("part", "");
+    r.vertices = region.index_list("vertices");
+    if (region.has("box")) {
+      JsonReader box = region.object("box");
+      r.box = std::pair{box.vec3("min", {}), box.vec3("max", {})};
+      if (!box.has("min") || !box.has("max")) box.fail("", "a box needs \"min\" and \"max\"");
+      box.finish();
+    }
+    if (region.has("sphere")) {
+      JsonReader sphere = region.object("sphere");
+      r.sphere = std::pair{sphere.vec3("center", {}), float(sphere.number("radius", 0, 0, 1e6))};
+      if (!sphere.has("center") || !sphere.has("radius")) sphere.fail("", "a sphere needs \"center\" and \"radius\"");
+      sphere.finish();
+    }
+    if (region.has("half_space")) {
+      JsonReader half = region.object("half_space");
+      r.half_space = std::pair{half.vec3("point", {}), half.vec3("normal", {})};
+      if (!half.has("point") || length(r.half_space->second) == 0)
+        half.fail("", "a half space needs a \"point\" and a non-zero \"normal\"");
+      half.finish();
+    }
+    if (r.part.empty() && r.vertices.empty() && !r.box && !r.sphere && !r.half_space)
+      region.fail("", "a fin region needs a selector: \"part\", \"vertices\", \"box\", \"sphere\" or \"half_space\"");
+    region.finish();
+    f.fin_regions.push_back(std::move(r));
+  }
+  f.highlight_fins = fins_section.boolean("highlight", false);
+  fins_section.finish();
   fish.finish();
 
   root.finish();

@@ -4,8 +4,11 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "deform/body_wave.h"
+#include "fish/fish_model.h"
 #include "renderer/scene.h"
 
 namespace finray::app {
@@ -18,6 +21,37 @@ enum class LengthPreservation {
   control_edges,  // the thesis: every control-polygon edge keeps its rest length (Fig. 3.7)
   arc_length,     // control edges with the tail reaching its amplitude, and vertices keeping their
                   // arc length along the spine (default)
+};
+
+// A change of gait during the shot: from `time` on, over `blend` seconds,
+// the fish goes smoothly from the gait before to this one.
+struct GaitChange {
+  double time = 0;                 // seconds from the first frame
+  double blend = 0.5;              // seconds
+  deform::GaitPreset gait;         // the new gait (the one before, unless the change names a mode)
+  double speed = 0;                // body lengths per second (0: not given)
+  double frequency = 0;            // tail beats per second, from the speed or given
+};
+
+// Where a fin is, when the scene says (else the model's own fins, or found).
+// Every selector given must hold for a vertex to be in the fin.
+struct FinRegion {
+  std::string name;
+  fish::FinKind kind = fish::FinKind::pectoral;
+  float side = 0;                         // paired fins: +1 left, -1 right, 0 found from where it is
+  std::string part;                       // a mesh part (glTF "MESH" or "MESH/INDEX")
+  std::vector<std::uint32_t> vertices;    // explicit vertex indices
+  std::optional<std::pair<Vec3f, Vec3f>> box;         // lo, hi, in fish coordinates
+  std::optional<std::pair<Vec3f, float>> sphere;      // centre, radius
+  std::optional<std::pair<Vec3f, Vec3f>> half_space;  // a point and the normal pointing into the region
+};
+
+// Which fins move on their own.
+enum class FinSource {
+  model,       // the procedural fish's named fins (a glTF model has none: found automatically)
+  automatic,   // found as thin sheets standing off the body (fish/fins.h)
+  regions,     // only the scene's fin regions
+  none,
 };
 
 struct FishDesc {
@@ -33,11 +67,16 @@ struct FishDesc {
   float heading_deg = 0;          // turn about +y; 0 swims toward -x
   int control_points = 5;         // body axis control points (method.md §4)
   int degree = 3;                 // body axis B-spline degree
-  deform::BodyWave wave;          // the travelling body wave
+  deform::GaitPreset gait;        // body wave (its frequency the beat's), fins, recruitment
   double speed = 0;               // body lengths per second, when the scene gives it (0: not given)
-  bool travel = false;            // the fish moves forward at `speed` along its heading
-  double pectoral_amplitude_deg = 0;  // fore-aft rowing of the pectoral fins about their joints (method.md §5)
-  double pectoral_phase_deg = 90;     // rowing phase relative to the body wave; the fins beat at its frequency
+  bool travel = false;            // the fish moves forward at `speed`, along `path` or its heading
+  bool recoil = false;            // the body recoils against the wave (deform::body_wave_targets)
+  std::vector<GaitChange> changes;  // in time order, each blend over before the next begins
+  std::vector<Vec3d> path;        // points of the path swum (empty: straight along the heading)
+  bool path_closed = false;
+  FinSource fin_source = FinSource::model;
+  std::vector<FinRegion> fin_regions;
+  bool highlight_fins = false;    // paint the chosen fins in flat colours by kind, to check what was found
   LengthPreservation preserve_length = LengthPreservation::arc_length;
 };
 

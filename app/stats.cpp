@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace finray::app {
 
@@ -58,7 +59,7 @@ PoseStats measure_pose(const FishRig& rig, const FishPose& pose,
   // Offsets of the spine's ends across the body, in the wave's plane, as the rest frames there see them.
   auto offset = [&](double station) {
     const deform::AxisSample r = deform::eval_sampled(rig.rest_samples, station);
-    const Vec3f across = rig.desc.wave.plane == deform::WavePlane::lateral ? r.e3 : r.e2;
+    const Vec3f across = rig.desc.gait.wave.plane == deform::WavePlane::lateral ? r.e3 : r.e2;
     return dot(deform::eval_sampled(pose.samples, station).origin - r.origin, across) / rig.model.length;
   };
   s.head_offset = offset(b.station_min);
@@ -74,17 +75,76 @@ FinStats measure_fins(const FishRig& rig, const FishPose& pose, const FishPose& 
   std::size_t moved = 0, total = 0;
   for (const FinRig& fin : rig.fins) {
     const double length = distance(fin.axis.root, fin.axis.tip);
-    for (std::size_t j = 0; j < fin.vertices.size(); ++j) {
-      const std::uint32_t i = fin.vertices[j];
-      const double d = distance(pose.positions[i], still.positions[i]);
-      if (fin.binding.vertices[j].station < 1e-3 * length)
-        s.fin_root_max_displacement = std::max(s.fin_root_max_displacement, d);
-      moved += d > 0.01 * length;
+    for (std::uint32_t j : fin.roots)
+      s.fin_root_max_displacement = std::max(
+          s.fin_root_max_displacement, double(distance(pose.positions[fin.vertices[j]], still.positions[fin.vertices[j]])));
+    for (std::uint32_t i : fin.vertices) {
+      moved += distance(pose.positions[i], still.positions[i]) > 0.01 * length;
       ++total;
     }
   }
   s.fin_deformed_fraction = total ? double(moved) / double(total) : 0;
   return s;
+}
+
+GaitStats measure_gait(const FishRig& rig, const SwimState& state) {
+  constexpr int kPhases = 32, kStations = 64;
+  const deform::Binding& b = rig.binding;
+  const bool lateral = rig.desc.gait.wave.plane == deform::WavePlane::lateral;
+  std::vector<deform::AxisSample> rest(kStations);
+  std::vector<double> x(kStations);  // body lengths from the snout's station, along the rest spine
+  std::vector<double> lo(kStations, 1e300), hi(kStations, -1e300), re(kStations, 0), im(kStations, 0);
+  for (int j = 0; j < kStations; ++j)
+  {
+    rest[std::size_t(j)] = deform::eval_sampled(rig.rest_samples, lerp(b.station_min, b.station_max, double(j) / (kStations - 1)));
+    x[std::size_t(j)] = distance(rest[std::size_t(j)].origin, rest[0].origin) / rig.model.length;
+  }
+  for (int k = 0; k < kPhases; ++k) {
+    const double step = 2 * std::numbers::pi * k / kPhases;
+    const deform::ControlAxis axis = deform::remake_control_axis(
+        rig.rest_axis,
+        deform::swim_axis_points(rig.rest_axis, state.wave, state.phase + step, rig.model.length, rig.walk,
+                                 rig.tail_arc_length, rig.recoil_mass),
+        rig.axis_options);
+    const deform::SampledAxis samples = deform::sample_axis_like(rig.rest_samples, axis);
+    for (int j = 0; j < kStations; ++j) {
+      const deform::AxisSample& r = rest[std::size_t(j)];
+      const double h = dot(deform::eval_sampled(samples, lerp(b.station_min, b.station_max, double(j) / (kStations - 1))).origin -
+                               r.origin,
+                           lateral ? r.e3 : r.e2) / rig.model.length;
+      lo[std::size_t(j)] = std::min(lo[std::size_t(j)], h), hi[std::size_t(j)] = std::max(hi[std::size_t(j)], h);
+      re[std::size_t(j)] += h * std::cos(step), im[std::size_t(j)] += h * std::sin(step);
+    }
+  }
+  GaitStats g;
+  g.tail_beat_hz = state.frequency;
+  g.head_amplitude = 0.5 * (hi.front() - lo.front());
+  g.tail_amplitude = 0.5 * (hi.back() - lo.back());
+  // Wavelength: the slope of the beat's phase along the body, fitted where the
+  // body moves (amplitude at least a fifth of the largest), weighted by amplitude.
+  double amax = 0;
+  for (int j = 0; j < kStations; ++j) amax = std::max(amax, std::hypot(re[std::size_t(j)], im[std::size_t(j)]));
+  if (amax > 1e-6 * kPhases) {
+    double unwrapped = 0, prev = 0, sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    bool first = true;
+    for (int j = 0; j < kStations; ++j) {
+      const double a = std::hypot(re[std::size_t(j)], im[std::size_t(j)]);
+      if (a < 0.2 * amax) { first = true; continue; }
+      const double phi = std::atan2(im[std::size_t(j)], re[std::size_t(j)]);
+      if (first) unwrapped = phi;
+      else unwrapped += std::remainder(phi - prev, 2 * std::numbers::pi);
+      prev = phi, first = false;
+      const double xj = x[std::size_t(j)];
+      sw += a, sx += a * xj, sy += a * unwrapped, sxx += a * xj * xj, sxy += a * xj * unwrapped;
+    }
+    const double den = sw * sxx - sx * sx;
+    if (den > 0) {
+      const double slope = (sw * sxy - sx * sy) / den;
+      if (std::abs(slope) > 1e-9) g.wavelength = 2 * std::numbers::pi / std::abs(slope);
+    }
+  }
+  if (state.speed > 0 && g.tail_amplitude > 0) g.strouhal = g.tail_beat_hz * 2 * g.tail_amplitude / state.speed;
+  return g;
 }
 
 }  // namespace finray::app

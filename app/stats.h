@@ -27,6 +27,18 @@ struct FinStats {
   double fin_deformed_fraction = 0;      // fraction of fin vertices moved more than 1 % of their fin's length
 };
 
+// The gait's kinematics over one beat cycle of the spine, in place (not
+// travelling), at the gait of `state`: offsets in the wave's plane at 64
+// stations from snout to tail over 32 phases.
+struct GaitStats {
+  double tail_amplitude = 0;  // half the peak-to-peak offset at the caudal tip, body lengths
+  double head_amplitude = 0;  // the same at the snout
+  double wavelength = 0;      // body lengths, from the beat's phase along the body (0: the body does not move)
+  double tail_beat_hz = 0;
+  double strouhal = 0;        // f 2 A / U (0: no speed or no tail beat)
+};
+GaitStats measure_gait(const FishRig& rig, const SwimState& state);
+
 // Every edge of the mesh's triangles once, as (smaller, larger) vertex index.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> unique_edges(const Mesh& mesh);
 
@@ -38,7 +50,7 @@ PoseStats measure_pose(const FishRig& rig, const FishPose& pose,
 
 // The fins' own motion: `pose` against `still`, the same frame posed by a rig
 // whose fins do not move (the body alone carries them). Root vertices are
-// those bound within 0.1 % of the fin's length of its root.
+// FinRig::roots.
 FinStats measure_fins(const FishRig& rig, const FishPose& pose, const FishPose& still);
 
 }  // namespace finray::app

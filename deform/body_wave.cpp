@@ -20,6 +20,19 @@ double wave_offset(const BodyWave& w, double s, double phase) {
   return wave_envelope(w, s) * std::sin(2 * std::numbers::pi * s / w.wavelength - phase);
 }
 
+double wave_offset(const WaveMix& m, double s, double phase) {
+  double h = 0;
+  if (m.weight < 1) h += (1 - m.weight) * m.gain_from * wave_offset(m.from, s, phase);
+  if (m.weight > 0) h += m.weight * m.gain_to * wave_offset(m.to, s, phase);
+  return h;
+}
+
+double body_recruitment(const GaitPreset& g, double speed) {
+  if (g.recruit_to <= 0) return 1;
+  const double x = std::clamp((speed - g.recruit_from) / std::max(g.recruit_to - g.recruit_from, 1e-9), 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
 GaitPreset gait_preset(SwimMode mode) {
   GaitPreset g;
   BodyWave& w = g.wave;
@@ -43,34 +56,49 @@ GaitPreset gait_preset(SwimMode mode) {
       // (Borazjani & Sotiropoulos 2008, J. Exp. Biol. 211:1541); St ≈ 0.25 (Saadat et al. 2017).
       w = {.tail_amplitude = 0.1, .envelope = {0.02, -0.0825, 0.1625}, .wavelength = 1.0};
       g.strouhal = 0.25;
+      g.fins.caudal_flex_deg = 12;  // the caudal fin's lag behind the peduncle: our assumption, uncited
       break;
     case SwimMode::thunniform:
       // Tuna: motion confined to the rear third, tail amplitude ≈ 0.1 L, λ > 1 L (1.2-2):
       // IBAMR guide. exp(6 (s - 1)) is 0.14 of the tail's at s = 2/3.
       w = {.tail_amplitude = 0.1, .shape = EnvelopeShape::exponential, .rate = 6.0, .wavelength = 1.5};
       g.strouhal = 0.25;
+      g.fins.caudal_flex_deg = 8;  // a stiff lunate tail bends little: our assumption, uncited
       break;
     case SwimMode::ostraciiform:
       // Boxfish: the body rigid, only the caudal fin oscillates (Hove et al. 2001, J. Exp.
       // Biol. 204:1459): exp(25 (s - 1)) is under 0.1 of the tail's ahead of the last 10 %.
       w = {.tail_amplitude = 0.08, .shape = EnvelopeShape::exponential, .rate = 25.0, .wavelength = 1.0};
       g.strouhal = 0.3;
+      g.fins.caudal_flex_deg = 20;  // the caudal fin is the propulsor; its flex is our assumption, uncited
+      g.fins.row_deg = 15;          // boxfish steady with their paired fins (same source)
       break;
     case SwimMode::balistiform:
       // Filefish: a wave along the dorsal and anal fins alone up to 1.5 L/s, the tail
-      // joining above 3.5 L/s (Korsmeyer et al. 2002, J. Exp. Biol. 205:1253). The body
-      // barely moves; the median-fin waves are the fins' part.
-      w = {.tail_amplitude = 0.01, .shape = EnvelopeShape::exponential, .rate = 10.0, .wavelength = 1.0};
+      // joining above 3.5 L/s (Korsmeyer et al. 2002, J. Exp. Biol. 205:1253): the body
+      // wave is recruited between the two. Its tail-beat shape once recruited follows the
+      // ostraciiform caudal beat; the median-fin wave's 30 degrees and one wave per fin
+      // base are our assumption, uncited.
+      w = {.tail_amplitude = 0.08, .shape = EnvelopeShape::exponential, .rate = 10.0, .wavelength = 1.0};
       g.strouhal = 0.3;
-      g.fin_stroke = 0.1;  // the median fins' wave sets the beat; its amplitude is our assumption, uncited
+      g.fin_stroke = 0.1;  // the median fins' wave sets the beat
+      g.fins.median_wave_deg = 30;
+      g.fins.median_wavelength = 1.0;
+      g.recruit_from = 1.5, g.recruit_to = 3.5;
       break;
     case SwimMode::labriform:
-      // Wrasse, porcupinefish: mainly the pectoral fins, rowing or flapping (Walker &
-      // Westneat 2002, J. Exp. Biol. 205:177); the body rigid.
-      w = {.tail_amplitude = 0.0, .shape = EnvelopeShape::exponential, .rate = 10.0, .wavelength = 1.0};
+      // Wrasse, surfperch: the pectoral fins alone, rowing or flapping (Walker & Westneat
+      // 2002, J. Exp. Biol. 205:177), feathered on the recovery stroke; the body rigid
+      // until the pectoral-caudal gait transition, near 3 L/s in surfperches (Drucker &
+      // Jensen 1996, J. Exp. Biol. 199:2235), above which the body and tail join
+      // (recruited over 2.5-3.5 L/s; the recruited wave is the carangiform one).
+      w = {.tail_amplitude = 0.1, .envelope = {0.02, -0.0825, 0.1625}, .wavelength = 1.0};
       g.strouhal = 0.3;
-      g.pectoral_amplitude_deg = 35;
+      g.fins.row_deg = 35;
+      g.fins.flap_deg = 15;
+      g.fins.feather_deg = 50;
       g.fin_stroke = 0.375;  // amplitude plateaus at 0.35-0.40 standard lengths (same source)
+      g.recruit_from = 2.5, g.recruit_to = 3.5;
       break;
     case SwimMode::dorsoventral:
       // Dolphin, whale: thunniform kinematics turned into the vertical plane (method.md
@@ -96,24 +124,41 @@ std::vector<double> control_point_stations(const ControlAxis& axis) {
   return s;
 }
 
-std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const BodyWave& wave, double phase,
-                                     double body_length) {
+std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const WaveMix& wave, double phase,
+                                     double body_length, std::span<const double> recoil_mass) {
   const std::vector<double> s = control_point_stations(rest);
+  std::vector<double> h(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) h[i] = wave_offset(wave, s[i], phase);
+  if (recoil_mass.size() == s.size()) {
+    // Weighted least-squares line a + b (s - s_mean) through the offsets, removed.
+    double m = 0, ms = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) m += recoil_mass[i], ms += recoil_mass[i] * s[i];
+    if (m > 0) {
+      const double s_mean = ms / m;
+      double mh = 0, msh = 0, mss = 0;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        const double ds = s[i] - s_mean;
+        mh += recoil_mass[i] * h[i], msh += recoil_mass[i] * ds * h[i], mss += recoil_mass[i] * ds * ds;
+      }
+      const double a = mh / m, b = mss > 0 ? msh / mss : 0;
+      for (std::size_t i = 0; i < s.size(); ++i) h[i] -= a + b * (s[i] - s_mean);
+    }
+  }
   std::vector<Vec3d> targets(rest.points.size());
   for (std::size_t i = 0; i < targets.size(); ++i)
-    targets[i] = rest.points[i] + (wave.plane == WavePlane::lateral ? rest.sub_axes[i].e3 : rest.sub_axes[i].e2) *
-                                      (body_length * wave_offset(wave, s[i], phase));
+    targets[i] = rest.points[i] + (wave.plane() == WavePlane::lateral ? rest.sub_axes[i].e3 : rest.sub_axes[i].e2) *
+                                      (body_length * h[i]);
   return targets;
 }
 
-std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const BodyWave& wave, double phase, double body_length,
-                                    AxisWalk mode, double tail_arc_length) {
-  const std::vector<Vec3d> targets = body_wave_targets(rest, wave, phase, body_length);
+std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const WaveMix& wave, double phase, double body_length,
+                                    AxisWalk mode, double tail_arc_length, std::span<const double> recoil_mass) {
+  const std::vector<Vec3d> targets = body_wave_targets(rest, wave, phase, body_length, recoil_mass);
   if (mode == AxisWalk::none) return targets;
   if (mode == AxisWalk::thesis) return preserve_distances(rest.points, targets, 0);
   const std::size_t last = targets.size() - 1;
   const Frame& end = rest.sub_axes[last];
-  const Vec3d across = wave.plane == WavePlane::lateral ? end.e3 : end.e2;
+  const Vec3d across = wave.plane() == WavePlane::lateral ? end.e3 : end.e2;
   const double want = dot(targets[last] - rest.points[last], across);
   auto walk = [&](double c) {
     std::vector<Vec3d> scaled(targets.size());

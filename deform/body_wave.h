@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <vector>
 
 #include "core/vecmath.h"
@@ -43,11 +44,33 @@ enum class SwimMode {
   anguilliform, subcarangiform, carangiform, thunniform, ostraciiform, balistiform, labriform, dorsoventral,
 };
 
+// How the fins move with a gait: angles in degrees, each fin beating at
+// `ratio` times the body wave's frequency, `phase_deg` after it.
+struct FinGait {
+  // Paired fins (pectoral, pelvic), about their root (method.md §5):
+  double row_deg = 0;        // fore-aft rowing about the hinge through the root (the thesis)
+  double flap_deg = 0;       // up-down flapping about the body's long axis (the thesis' future work)
+  double feather_deg = 0;    // twist about the fin's own axis, edge-on on the recovery stroke and
+                             // broadside on the power stroke; negative swaps the strokes (swims backward)
+  double phase_deg = 90;     // paired fins' phase after the body wave
+  // Median fins (dorsal, anal): a wave of the fin rays' angle running back along the fin base.
+  double median_wave_deg = 0;
+  double median_wavelength = 1;  // in lengths of the fin's base
+  // Caudal fin: its lobes lag the peduncle's motion, more at the tips (cupping).
+  double caudal_flex_deg = 0;
+  double ratio = 1;          // fin beats per body wave cycle
+  double spread = 1;         // fins' extent across their axis: 1 spread, toward 0 folded
+};
+
 struct GaitPreset {
   BodyWave wave;                      // the body's part (its frequency is set from the speed)
   double strouhal = 0.25;             // St = f A_pp / U while cruising, sets f from the speed
-  double pectoral_amplitude_deg = 0;  // fore-aft rowing of the pectoral fins
   double fin_stroke = 0;              // peak-to-peak excursion of the propelling fins, body lengths (0: the tail propels)
+  FinGait fins;
+  // Speed-dependent recruitment (body lengths/s): below recruit_from the body
+  // wave is off and the fins alone swim; it grows smoothly to full at
+  // recruit_to. Both 0: always on.
+  double recruit_from = 0, recruit_to = 0;
 };
 
 // Envelope, wavelength and amplitude of each mode from references.md; the
@@ -60,10 +83,28 @@ GaitPreset gait_preset(SwimMode mode);
 // stroke for a fin swimmer, else the tail's 2 A(1).
 double frequency_for_speed(const GaitPreset& gait, double speed_bl_per_s);
 
+// How much of the body wave a speed recruits, in [0, 1] (smoothstep between
+// recruit_from and recruit_to).
+double body_recruitment(const GaitPreset& gait, double speed_bl_per_s);
+
+// A gait blending into another (a change of mode or speed, over a blend
+// time), each wave scaled by its recruitment:
+//   h(s) = (1 - weight) gain_from h_from(s) + weight gain_to h_to(s).
+// Both waves must be in the same plane.
+struct WaveMix {
+  BodyWave from, to;
+  double weight = 0;
+  double gain_from = 1, gain_to = 1;
+  WaveMix() = default;
+  WaveMix(const BodyWave& w) : from(w), to(w) {}  // NOLINT: a single wave is a mix of one
+  WavePlane plane() const { return from.plane; }
+};
+
 // A(s) in body lengths.
 double wave_envelope(const BodyWave& wave, double s);
 // h(s, phase) in body lengths.
 double wave_offset(const BodyWave& wave, double s, double phase);
+double wave_offset(const WaveMix& mix, double s, double phase);
 
 // Arc-length fraction of each control point's Greville abscissa along the axis.
 std::vector<double> control_point_stations(const ControlAxis& axis);
@@ -71,8 +112,14 @@ std::vector<double> control_point_stations(const ControlAxis& axis);
 // Where the gait puts each control point: moved along its sub-axis e3 (the
 // fish's lateral direction) or e2 (dorsoventral) by body_length · h(s_i, phase). Feed the result
 // to preserve_distances to keep the body from stretching.
-std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const BodyWave& wave, double phase,
-                                     double body_length);
+//
+// With `recoil_mass` (one weight per control point, the body's mass each
+// carries), the offsets lose their mass-weighted mean and first moment along
+// the body: the rigid sideways shift and yaw with which a free-swimming body
+// keeps its momentum and angular momentum (Lighthill's recoil), so the head
+// yaws against the tail. Measured envelopes (the presets') already include it.
+std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const WaveMix& wave, double phase,
+                                     double body_length, std::span<const double> recoil_mass = {});
 
 // How the swimming axis' control points follow the gait's targets.
 enum class AxisWalk {
@@ -89,7 +136,8 @@ enum class AxisWalk {
 // curve's end, or with `tail_arc_length` > 0 the point that far along the
 // curve (continued straight past its end): where the tail of a body bound by
 // arc length (Stations::arc_length) is.
-std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const BodyWave& wave, double phase, double body_length,
-                                    AxisWalk walk, double tail_arc_length = 0);
+std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const WaveMix& wave, double phase, double body_length,
+                                    AxisWalk walk, double tail_arc_length = 0,
+                                    std::span<const double> recoil_mass = {});
 
 }  // namespace finray::deform

@@ -10,16 +10,31 @@
 
 namespace finray::fish {
 
-// Where a fin's own control axis runs (method.md §5): a straight axis from
-// the middle of the fin's root to its tip.
+enum class FinKind { pectoral, pelvic, dorsal, anal, caudal };
+
+// A fin that moves on its own control axis (method.md §5), and where that
+// axis runs. Paired fins (pectoral, pelvic) have a straight axis from the
+// middle of their root on the body to their tip, rowed about `hinge` and
+// flapped about the body's long axis. Median fins (dorsal, anal) have theirs
+// along the base, front to back, and caudal fins along the span, bottom to
+// top, through the fin's root; their rays turn about it.
 struct FinAxis {
-  std::string part;         // the mesh part that is the fin
-  Vec3f root;               // on the body, where the fin joins it
-  Vec3f tip;                // the far end of the fin
+  std::string part;         // name: the mesh part, or what found the fin ("pectoral_left", ...)
+  FinKind kind = FinKind::pectoral;
+  std::vector<std::uint32_t> vertices;  // the fin's vertices in the mesh (empty: the part's)
+  std::vector<std::uint32_t> roots;     // those where it joins the body (empty: found by the rig)
+  Vec3f root;               // paired: on the body, where the fin joins it; else the axis' first end
+  Vec3f tip;                // paired: the far end of the fin; else the axis' other end
   Vec3f reference;          // V, not parallel to tip - root: the fin axis' e2 is its part across the axis
-  Vec3f hinge = {0, 1, 0};  // unit axis through the root that fore-aft rowing turns the fin about
-  float side = 1;           // +1 left, -1 right: mirrored fins row with mirrored angles
+  Vec3f hinge = {0, 1, 0};  // unit axis through the root that fore-aft rowing turns a paired fin about
+  float side = 1;           // +1 left, -1 right, 0 on the midline: mirrored fins move with mirrored angles
 };
+
+// "pectoral", "pelvic", "dorsal", "anal", "caudal": the scene file's spelling.
+inline const char* name_of(FinKind kind) {
+  constexpr const char* names[] = {"pectoral", "pelvic", "dorsal", "anal", "caudal"};
+  return names[int(kind)];
+}
 
 struct FishModel {
   Mesh mesh;                        // rest pose, metres

@@ -1,5 +1,7 @@
 #include "fish/tuna.h"
 
+#include "fish/fins.h"
+
 #include <cmath>
 #include <functional>
 #include <stdexcept>
@@ -251,7 +253,8 @@ FishModel make_tuna(const TunaParams& params) {
                         {{x0, 0}, {x0 + 0.012f, hgt}, {x0 + 0.02f, hgt * 0.8f}, {x0 + 0.012f, 0}}, 4, 2, yellow));
   }
   add(make_caudal_fin(2 * fin_res, fin_res / 2, dark_fin));
-  FinAxis left{.part = names[kPectoralLeft]}, right{.part = names[kPectoralRight]};
+  FinAxis left{.part = names[kPectoralLeft], .kind = FinKind::pectoral},
+      right{.part = names[kPectoralRight], .kind = FinKind::pectoral};
   add(make_pectoral_fin(kPectoralLeft, 1, fin_res, fin_res / 2, left));
   add(make_pectoral_fin(kPectoralRight, -1, fin_res, fin_res / 2, right));
 
@@ -266,6 +269,11 @@ FishModel make_tuna(const TunaParams& params) {
   model.axis_start = Vec3f{-kAxisLead - 0.5f, 0, 0} * L;
   model.axis_end = Vec3f{0.5f, 0, 0} * L;
   model.length = L;
+  for (FinAxis& fin : model.fins) fin.vertices = part_vertices(mesh, fin.part);
+  // The median fins and the tail get their axes fitted (the finlets ride on the body).
+  for (auto [part, kind] : {std::pair{kDorsal1, FinKind::dorsal}, {kDorsal2, FinKind::dorsal}, {kAnal, FinKind::anal},
+                            {kCaudal, FinKind::caudal}})
+    model.fins.push_back(fit_fin_axis(model, kind, part_vertices(mesh, names[part]), names[part]));
   model.materials = {
       {"skin", {1, 1, 1}, 0.0f, 0.3f, 0.75f},  // wet skin: fairly glossy
       {"fin", {1, 1, 1}, 0.0f, 0.55f, 0.4f},

@@ -108,7 +108,7 @@ TEST(FishRig, BodyLengthOverASwimCycleByPreservationMode) {
 // fixed control points, moves exactly with the body: the fin never tears off.
 TEST(FishRig, PectoralFinsRowWithoutLeavingTheBody) {
   FishDesc still = coarse(), rowing = coarse();
-  rowing.pectoral_amplitude_deg = 20;
+  rowing.gait.fins.row_deg = 20;
   const FishRig a = make_fish_rig(still), b = make_fish_rig(rowing);
   ASSERT_EQ(b.fins.size(), 2u);
   EXPECT_TRUE(a.fins.empty());
@@ -116,7 +116,7 @@ TEST(FishRig, PectoralFinsRowWithoutLeavingTheBody) {
   for (int k = 0; k < 8; ++k) {
     const double phase = 2 * std::numbers::pi * k / 8;
     const FishPose pa = pose_fish(a, phase);
-    pose_fish(b, phase, pose_b);
+    pose_fish(b, steady_state(b.desc, phase), pose_b);
     for (const FinRig& fin : b.fins) {
       const double fin_length = distance(fin.axis.root, fin.axis.tip);
       std::size_t roots = 0;
@@ -146,9 +146,9 @@ TEST(FishRig, PectoralFinsRowWithoutLeavingTheBody) {
 TEST(FishRig, PresetTailAmplitudeIsMeasuredOnTheSwimmingBody) {
   for (int m = 0; m <= int(deform::SwimMode::dorsoventral); ++m) {
     const deform::GaitPreset g = deform::gait_preset(deform::SwimMode(m));
-    if (g.wave.tail_amplitude == 0) continue;  // labriform: the fins swim
     FishDesc d = coarse();
-    d.wave = g.wave;
+    d.gait = g;
+    d.speed = std::max(1.0, g.recruit_to);  // fin swimmers' bodies join in above their transition
     const FishRig rig = make_fish_rig(d);
     const auto edges = unique_edges(rig.model.mesh);
     double lo = 1e9, hi = -1e9;
@@ -167,7 +167,7 @@ TEST(FishRig, ClusteredRootPointsDeformMoreOfTheFin) {
   const fish::FinAxis& axis = rig.model.fins.at(0);
   double fraction[2];
   for (int k = 0; k < 2; ++k) {
-    const FinRig fin = make_fin_rig(rig.model.mesh, axis, k == 0 ? FinSpacing::clustered : FinSpacing::even);
+    const FinRig fin = make_fin_rig(rig.model.mesh, axis, {1, 0, 0}, k == 0 ? FinSpacing::clustered : FinSpacing::even);
     const deform::SampledAxis moved = deform::sample_axis_like(fin.rest_samples, row_fin(fin, 0.35));
     std::vector<Vec3f> p(fin.vertices.size());
     deform::deform_positions(moved, fin.binding, fin.rest_positions, p);
@@ -182,9 +182,9 @@ TEST(FishRig, ClusteredRootPointsDeformMoreOfTheFin) {
 
 TEST(FishRig, PhaseAccumulatesPerFrame) {
   FishDesc d = coarse();
-  d.wave.frequency = 2;
-  EXPECT_DOUBLE_EQ(swim_phase(d, 0, 24), 0);
-  EXPECT_NEAR(swim_phase(d, 12, 24), 2 * std::numbers::pi, 1e-12);  // half a second at 2 Hz: one cycle
+  d.gait.wave.frequency = 2;
+  EXPECT_DOUBLE_EQ(swim_state(d, 0, 24).phase, 0);
+  EXPECT_NEAR(swim_state(d, 12, 24).phase, 2 * std::numbers::pi, 1e-12);  // half a second at 2 Hz: one cycle
 }
 
 TEST(FishRig, HeadingTurnsTheFish) {

@@ -67,17 +67,19 @@ TEST(RenderSmoke, TravellingFishAndFollowingCamera) {
   scene.settings.spp = 4;
   scene.fish.rings = 48;
   scene.fish.ring_vertices = 16;
-  const FishRig rig = make_fish_rig(scene.fish);
   auto render = [&](bool travel, bool follow) {
     Scene s = scene;
     s.fish.travel = travel;
     s.fish.speed = 1.0;
     s.camera_follows = follow;
+    const FishRig rig = make_fish_rig(s.fish);
     FrameRenderer r(s, rig, 0);
     FrameReport report;
     return r.render(12, s.settings, report);
   };
-  EXPECT_NEAR(distance(swim_offset({.speed = 1.0, .travel = true}, 12, 24, 1.0f), Vec3f{-0.5f, 0, 0}), 0, 1e-6f);
+  FishDesc travelling{.speed = 1.0, .travel = true};
+  EXPECT_NEAR(distance(follow_offset(make_fish_rig(travelling), swim_state(travelling, 12, 24)), Vec3f{-0.5f, 0, 0}),
+              0, 1e-6f);
   const render::Image still = render(false, false), followed = render(true, true), left = render(true, false);
   double follow_diff = 0, left_diff = 0;
   for (std::size_t i = 0; i < still.pixels.size(); ++i) {

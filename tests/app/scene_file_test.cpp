@@ -119,11 +119,11 @@ TEST(SceneFile, GaitModeSetsDefaultsThatNearerKeysChange) {
   std::ofstream(dir / "eel2.json") << R"({ "extends": "eel.json", "fish": { "gait": { "tail_amplitude": 0.05 } } })";
   const Scene eel = load_scene(dir / "eel.json");
   const deform::GaitPreset g = deform::gait_preset(deform::SwimMode::anguilliform);
-  EXPECT_EQ(eel.fish.wave.tail_amplitude, g.wave.tail_amplitude);  // the base's 0.3 is superseded by the mode
-  EXPECT_EQ(eel.fish.wave.shape, deform::EnvelopeShape::exponential);
-  EXPECT_NEAR(eel.fish.wave.frequency, deform::frequency_for_speed(g, 2), 1e-12);  // speed beats the base's frequency
+  EXPECT_EQ(eel.fish.gait.wave.tail_amplitude, g.wave.tail_amplitude);  // the base's 0.3 is superseded by the mode
+  EXPECT_EQ(eel.fish.gait.wave.shape, deform::EnvelopeShape::exponential);
+  EXPECT_NEAR(eel.fish.gait.wave.frequency, deform::frequency_for_speed(g, 2), 1e-12);  // speed beats the base's frequency
   const Scene eel2 = load_scene(dir / "eel2.json");
-  EXPECT_EQ(eel2.fish.wave.tail_amplitude, 0.05);  // a nearer file changes the mode's value
+  EXPECT_EQ(eel2.fish.gait.wave.tail_amplitude, 0.05);  // a nearer file changes the mode's value
   EXPECT_NE(error_of(R"({ "fish": { "gait": { "speed": 1, "frequency": 2 } } })").find("not both"), std::string::npos);
   EXPECT_NE(error_of(R"({ "fish": { "gait": { "mode": "eel" } } })").find("must be one of"), std::string::npos);
   std::filesystem::remove_all(dir);

@@ -69,9 +69,49 @@ TEST(BodyWave, PresetsForEveryMode) {
   EXPECT_GT(ratio(SwimMode::anguilliform, 0.0), 0.3);   // the whole body undulates
   EXPECT_LT(ratio(SwimMode::thunniform, 2.0 / 3), 0.15);  // motion in the rear third
   EXPECT_LT(ratio(SwimMode::ostraciiform, 0.9), 0.1);   // only the tail
-  EXPECT_EQ(gait_preset(SwimMode::labriform).wave.tail_amplitude, 0.0);  // the fins swim
-  EXPECT_GT(gait_preset(SwimMode::labriform).pectoral_amplitude_deg, 0.0);
+  // Fin swimmers: the fins alone at cruising speed, the body recruited above a transition speed.
+  for (SwimMode m : {SwimMode::labriform, SwimMode::balistiform}) {
+    const GaitPreset g = gait_preset(m);
+    EXPECT_EQ(body_recruitment(g, 1.0), 0.0) << int(m);
+    EXPECT_EQ(body_recruitment(g, g.recruit_to), 1.0) << int(m);
+    const double mid = body_recruitment(g, 0.5 * (g.recruit_from + g.recruit_to));
+    EXPECT_NEAR(mid, 0.5, 1e-12) << int(m);
+  }
+  EXPECT_GT(gait_preset(SwimMode::labriform).fins.row_deg, 0.0);
+  EXPECT_GT(gait_preset(SwimMode::balistiform).fins.median_wave_deg, 0.0);
+  EXPECT_EQ(body_recruitment(gait_preset(SwimMode::carangiform), 0.1), 1.0);  // body-caudal swimmers always
   EXPECT_EQ(gait_preset(SwimMode::dorsoventral).wave.plane, WavePlane::dorsoventral);
+}
+
+// A blend is linear in its waves, and a single wave is a mix of one.
+TEST(BodyWave, WaveMixBlendsTwoGaits) {
+  const BodyWave a = gait_preset(SwimMode::carangiform).wave, b = gait_preset(SwimMode::anguilliform).wave;
+  WaveMix m;
+  m.from = a, m.to = b, m.weight = 0.3, m.gain_from = 0.5, m.gain_to = 1;
+  for (double s : {0.0, 0.4, 1.0}) {
+    EXPECT_NEAR(wave_offset(m, s, 1.1), 0.7 * 0.5 * wave_offset(a, s, 1.1) + 0.3 * wave_offset(b, s, 1.1), 1e-15);
+    EXPECT_EQ(wave_offset(WaveMix(a), s, 1.1), wave_offset(a, s, 1.1));
+  }
+}
+
+// Recoil removes the offsets' mass-weighted mean and first moment: the body
+// keeps its sideways momentum and its angular momentum about its middle.
+TEST(BodyWave, RecoilConservesMomentum) {
+  const ControlAxis axis = make_control_axis(testing::test_axes()[0].points);
+  const std::vector<double> mass = {0.5, 2.0, 3.0, 1.5, 0.3};
+  ASSERT_EQ(axis.points.size(), mass.size());
+  const BodyWave w = gait_preset(SwimMode::carangiform).wave;
+  const std::vector<double> s = control_point_stations(axis);
+  for (double phase : {0.0, 0.8, 2.5}) {
+    const auto targets = body_wave_targets(axis, w, phase, 1.0, mass);
+    double m = 0, ms = 0, mh = 0, msh = 0;
+    for (std::size_t i = 0; i < mass.size(); ++i) {
+      const double h = dot(targets[i] - axis.points[i], axis.sub_axes[i].e3);
+      m += mass[i], ms += mass[i] * s[i], mh += mass[i] * h, msh += mass[i] * s[i] * h;
+    }
+    EXPECT_NEAR(mh, 0, 1e-12);
+    EXPECT_NEAR(msh - ms / m * mh, 0, 1e-12);
+  }
 }
 
 TEST(BodyWave, DorsoventralPlaneMovesAlongE2) {

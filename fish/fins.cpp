@@ -1,0 +1,254 @@
+#include "fish/fins.h"
+
+#include <algorithm>
+#include <cstring>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "renderer/ray_scene.h"
+
+namespace finray::fish {
+
+namespace {
+
+// The body's frame: d from snout to tail, y dorsal, z = d x y to the left.
+struct BodyFrame {
+  Vec3f start, d, y, z;
+  float length;
+  explicit BodyFrame(const FishModel& m) : start(m.axis_start) {
+    length = distance(m.axis_start, m.axis_end);
+    d = normalize(m.axis_end - m.axis_start);
+    y = normalize(m.up - d * dot(m.up, d));
+    z = cross(d, y);
+  }
+  Vec3f local(Vec3f p) const { const Vec3f r = p - start; return {dot(r, d), dot(r, y), dot(r, z)}; }
+  float radial(Vec3f p) const { const Vec3f l = local(p); return std::hypot(l.y, l.z); }
+};
+
+// Largest eigenvector of a symmetric 3x3 matrix, by power iteration.
+Vec3f principal_direction(const float (&m)[3][3], Vec3f guess) {
+  Vec3f v = guess;
+  for (int it = 0; it < 64; ++it) {
+    const Vec3f w = {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+                     m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+    if (length(w) < 1e-20f) return guess;
+    v = normalize(w);
+  }
+  return v;
+}
+
+// Union-find with path halving.
+struct Components {
+  std::vector<std::uint32_t> parent;
+  explicit Components(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  }
+  void join(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
+};
+
+// Vertices at the same place (UV and normal seams split them) join.
+void join_coincident(const Mesh& mesh, Components& c) {
+  std::unordered_map<std::uint64_t, std::uint32_t> seen;
+  for (std::uint32_t i = 0; i < mesh.positions.size(); ++i) {
+    const Vec3f p = mesh.positions[i];
+    std::uint32_t bits[3];
+    std::memcpy(bits, &p, sizeof bits);
+    const std::uint64_t key = (std::uint64_t(bits[0]) * 0x9E3779B97F4A7C15ull) ^ (std::uint64_t(bits[1]) << 21) ^
+                              (std::uint64_t(bits[2]) * 0xC2B2AE3D27D4EB4Full);
+    auto [it, fresh] = seen.emplace(key, i);
+    if (!fresh && mesh.positions[it->second] == p) c.join(i, it->second);
+  }
+}
+
+}  // namespace
+
+std::vector<std::uint32_t> part_vertices(const Mesh& mesh, std::string_view name) {
+  std::uint32_t part = 0;
+  while (part < mesh.parts.size() && mesh.parts[part].name != name) ++part;
+  if (part == mesh.parts.size()) return {};
+  std::vector<bool> in(mesh.positions.size(), false);
+  for (std::size_t t = 0; t < mesh.triangle_part.size(); ++t)
+    if (mesh.triangle_part[t] == part)
+      for (int k = 0; k < 3; ++k) in[mesh.indices[3 * t + std::size_t(k)]] = true;
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t i = 0; i < in.size(); ++i)
+    if (in[i]) out.push_back(i);
+  return out;
+}
+
+FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint32_t> vertices, std::string name,
+                     float side) {
+  if (vertices.size() < 3) throw std::invalid_argument("fin \"" + name + "\" has fewer than 3 vertices");
+  const Mesh& mesh = model.mesh;
+  const BodyFrame body(model);
+  std::sort(vertices.begin(), vertices.end());
+  std::vector<bool> in(mesh.positions.size(), false);
+  for (std::uint32_t i : vertices) in[i] = true;
+
+  // Root: fin vertices sharing an edge with the rest of the mesh...
+  std::vector<bool> root(mesh.positions.size(), false);
+  for (std::size_t t = 0; t < mesh.indices.size(); t += 3)
+    for (int a = 0; a < 3; ++a) {
+      const std::uint32_t i = mesh.indices[t + std::size_t(a)], j = mesh.indices[t + std::size_t((a + 1) % 3)];
+      if (in[i] != in[j]) root[in[i] ? i : j] = true;
+    }
+  std::vector<std::uint32_t> roots;
+  for (std::uint32_t i : vertices)
+    if (root[i]) roots.push_back(i);
+  // ...or, for a separate sheet, the tenth of them nearest the body.
+  if (roots.size() < 2) {
+    auto nearness = [&](std::uint32_t i) {
+      const Vec3f l = body.local(mesh.positions[i]);
+      switch (kind) {
+        case FinKind::dorsal: return l.y;
+        case FinKind::anal: return -l.y;
+        case FinKind::caudal: return l.x;
+        default: return std::hypot(l.y, l.z);
+      }
+    };
+    roots = vertices;
+    const std::size_t keep = std::max<std::size_t>(2, roots.size() / 10);
+    std::nth_element(roots.begin(), roots.begin() + std::ptrdiff_t(keep - 1), roots.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return nearness(a) < nearness(b); });
+    roots.resize(keep);
+  }
+  Vec3f c{}, centroid{};
+  for (std::uint32_t i : roots) c += mesh.positions[i];
+  c = c / float(roots.size());
+  for (std::uint32_t i : vertices) centroid += mesh.positions[i];
+  centroid = centroid / float(vertices.size());
+
+  FinAxis fin{.part = std::move(name), .kind = kind, .vertices = std::move(vertices), .roots = roots};
+  fin.hinge = body.y;
+  const float margin = 0.005f * body.length;
+  if (kind == FinKind::pectoral || kind == FinKind::pelvic) {
+    float far = 0;
+    Vec3f tip = c;
+    for (std::uint32_t i : fin.vertices)
+      if (distance(mesh.positions[i], c) > far) far = distance(mesh.positions[i], c), tip = mesh.positions[i];
+    if (far < 1e-6f * body.length) throw std::invalid_argument("fin \"" + fin.part + "\" has no extent");
+    const Vec3f a = normalize(tip - c);
+    // V: the fin's widest direction across its axis.
+    float m[3][3] = {};
+    for (std::uint32_t i : fin.vertices) {
+      Vec3f r = mesh.positions[i] - c;
+      r = r - a * dot(r, a);
+      const float v[3] = {r.x, r.y, r.z};
+      for (int p = 0; p < 3; ++p)
+        for (int q = 0; q < 3; ++q) m[p][q] += v[p] * v[q];
+    }
+    Vec3f guess = body.d - a * dot(body.d, a);
+    if (length(guess) < 1e-3f) guess = body.y - a * dot(body.y, a);
+    fin.reference = principal_direction(m, normalize(guess));
+    fin.root = c;
+    fin.tip = tip + a * margin;
+    fin.side = side != 0 ? side : (dot(centroid - body.start, body.z) >= 0 ? 1.0f : -1.0f);
+    return fin;
+  }
+  // Median and caudal fins: the axis runs through the root along the body
+  // (median) or across it, dorsal to ventral (caudal), over the fin's extent.
+  const Vec3f along = kind == FinKind::caudal ? body.y : body.d;
+  float lo = 1e30f, hi = -1e30f;
+  for (std::uint32_t i : fin.vertices) {
+    const float p = dot(mesh.positions[i] - c, along);
+    lo = std::min(lo, p), hi = std::max(hi, p);
+  }
+  if (hi - lo < 1e-6f * body.length) throw std::invalid_argument("fin \"" + fin.part + "\" has no extent");
+  fin.root = c + along * (lo - margin);
+  fin.tip = c + along * (hi + margin);
+  Vec3f out = kind == FinKind::caudal ? body.d : centroid - c;
+  out = out - along * dot(out, along);
+  if (length(out) < 1e-6f * body.length) out = kind == FinKind::anal ? body.y * -1.0f : body.y;
+  fin.reference = normalize(out);
+  fin.side = 0;
+  return fin;
+}
+
+std::vector<FoundFin> find_fins(const FishModel& model, const FinSearch& search) {
+  const Mesh& mesh = model.mesh;
+  const BodyFrame body(model);
+  const std::size_t n = mesh.positions.size();
+  const std::vector<Vec3f> normals = compute_normals(mesh.positions, mesh.indices);
+
+  render::RayScene rays(1);
+  rays.add_mesh(mesh.positions, mesh.indices, false);
+  rays.commit();
+  const float eps = 1e-5f * body.length;
+  std::vector<float> thickness(n, 0);
+  std::vector<bool> thin(n, false), fin_like(n, false);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Vec3f inward = normals[i] * -1.0f;
+    render::Hit hit;
+    if (rays.intersect(mesh.positions[i] + inward * eps, inward, 0, 10 * body.length, hit)) thickness[i] = hit.t + eps;
+    const float limit = std::min(search.max_thickness * body.length, search.thin_ratio * body.radial(mesh.positions[i]));
+    // Hysteresis: sheets are seeded where clearly thin and grow through
+    // vertices up to twice as thick, so that a fin's thickening base joins it.
+    thin[i] = thickness[i] < 2 * limit;
+    fin_like[i] = thickness[i] < limit;
+  }
+
+  Components comp(n);
+  for (std::size_t t = 0; t < mesh.indices.size(); t += 3)
+    for (int a = 0; a < 3; ++a) {
+      const std::uint32_t i = mesh.indices[t + std::size_t(a)], j = mesh.indices[t + std::size_t((a + 1) % 3)];
+      if (thin[i] && thin[j]) comp.join(i, j);
+    }
+  {
+    Components same(n);
+    join_coincident(mesh, same);
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (thin[i] && thin[same.find(i)]) comp.join(i, same.find(i));
+  }
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> sheets;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (thin[i]) sheets[comp.find(i)].push_back(i);
+
+  const std::size_t min_size = std::max<std::size_t>(8, std::size_t(search.min_fraction * float(n)));
+  std::vector<FoundFin> found;
+  for (auto& [key, verts] : sheets) {
+    if (std::size_t(std::count_if(verts.begin(), verts.end(), [&](std::uint32_t i) { return fin_like[i]; })) < min_size)
+      continue;
+    Vec3f centre{};
+    float ylo = 1e30f, yhi = -1e30f;
+    for (std::uint32_t i : verts) {
+      const Vec3f l = body.local(mesh.positions[i]);
+      centre += l, ylo = std::min(ylo, l.y), yhi = std::max(yhi, l.y);
+    }
+    centre = centre / float(verts.size());
+    const float s = centre.x / body.length, span = 0.03f * body.length;
+    FinKind kind;
+    if (s > 0.75f && ylo < -span && yhi > span)
+      kind = FinKind::caudal;
+    else if (std::abs(centre.z) >= std::abs(centre.y))
+      kind = FinKind::pectoral;
+    else if (centre.y > 0)
+      kind = FinKind::dorsal;
+    else
+      kind = s < 0.5f ? FinKind::pelvic : FinKind::anal;
+    std::vector<float> t;
+    for (std::uint32_t i : verts) t.push_back(thickness[i]);
+    std::nth_element(t.begin(), t.begin() + std::ptrdiff_t(t.size() / 2), t.end());
+    const bool paired = kind == FinKind::pectoral || kind == FinKind::pelvic;
+    const float side = paired ? (centre.z >= 0 ? 1.0f : -1.0f) : 0.0f;
+    std::string name = name_of(kind);
+    if (paired) name += side > 0 ? "_left" : "_right";
+    found.push_back({fit_fin_axis(model, kind, std::move(verts), name, side), t[t.size() / 2], s});
+  }
+  // Head to tail; then left before right, so names and order are deterministic.
+  std::sort(found.begin(), found.end(), [](const FoundFin& a, const FoundFin& b) {
+    return a.station != b.station ? a.station < b.station : a.fin.side > b.fin.side;
+  });
+  // Two sheets of one kind and side are told apart by number.
+  std::unordered_map<std::string, int> count;
+  for (const FoundFin& f : found) ++count[f.fin.part];
+  std::unordered_map<std::string, int> seen;
+  for (FoundFin& f : found)
+    if (count[f.fin.part] > 1) f.fin.part += "_" + std::to_string(++seen[f.fin.part]);
+  return found;
+}
+
+}  // namespace finray::fish

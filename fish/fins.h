@@ -1,0 +1,49 @@
+// Finding a fish's fins and fitting their control axes (method.md §5): by
+// part name, by an explicit selection, or automatically, as thin sheets
+// standing off the body (the thesis' open problem).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fish/fish_model.h"
+
+namespace finray::fish {
+
+// The vertices of the mesh's part `name`, ascending; empty when it has none.
+std::vector<std::uint32_t> part_vertices(const Mesh& mesh, std::string_view name);
+
+// The fin axis of a fin of `kind` made of `vertices` (see FinAxis). Its root
+// is the fin's vertices that share an edge with the rest of the mesh; a fin
+// that is a separate sheet has as root its vertices nearest the body: for a
+// paired fin those nearest the body axis, for a dorsal fin its lowest, an
+// anal fin its highest, a caudal fin its foremost. `side` is +1 or -1 for a
+// paired fin (0: found from where it is). Throws std::invalid_argument for
+// fewer than 3 vertices or a fin with no extent.
+FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint32_t> vertices, std::string name,
+                     float side = 0);
+
+struct FinSearch {
+  float max_thickness = 0.02f;  // a fin is thinner than this, in body lengths...
+  float thin_ratio = 0.35f;     // ...and than this fraction of its distance from the body axis
+  float min_fraction = 0.002f;  // of the mesh's vertices, for a sheet to count as a fin
+};
+
+struct FoundFin {
+  FinAxis fin;
+  float thickness = 0;          // median local thickness of its vertices, metres
+  float station = 0;            // where along the body it sits (0 snout, 1 caudal tip)
+};
+
+// Automatic extraction: every vertex's local thickness is the distance to
+// the surface behind it along its inward normal (Embree rays; none: an open
+// sheet, thickness 0). Vertices thinner than both limits of `search` form
+// connected sheets (over the mesh's edges, and between vertices at the same
+// place); each large enough is a fin, named by where it is in the body's
+// frame: caudal at the tail spanning both sides of the axis, pectoral on the
+// flank, dorsal above, pelvic below the front half, anal below the back half.
+std::vector<FoundFin> find_fins(const FishModel& model, const FinSearch& search = {});
+
+}  // namespace finray::fish

@@ -50,6 +50,7 @@ GaitPreset gait_preset(SwimMode mode) {
       // between the anguilliform 0.65 and carangiform 0.95 L of the same table.
       w = {.tail_amplitude = 0.06, .envelope = {0.008, -0.02, 0.072}, .wavelength = 0.8};
       g.strouhal = 0.25;
+      g.fins.caudal_flex_deg = 12;  // as carangiform: our assumption, uncited
       break;
     case SwimMode::carangiform:
       // Mackerel: 0.02 - 0.0825 s + 0.1625 s^2, A(1) 0.1 L, λ ≈ 0.95-1.0 L
@@ -184,14 +185,14 @@ std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const WaveMix& wave
   auto miss = [&](const std::vector<Vec3d>& p) { return dot(tail(p) - rest_tail, across) - want; };
   std::vector<Vec3d> best = walk(1.0);
   if (std::abs(want) < 1e-12 * body_length) return best;
-  // Secant on c: the tip's offset grows smoothly and monotonically with c.
-  double c0 = 1.0, f0 = miss(best), c1 = 1.0 - f0 / want;
-  for (int iter = 0; iter < 12 && std::abs(f0) > 1e-7 * body_length; ++iter) {
+  // Secant on c: the tip's offset grows smoothly with c.
+  double c0 = 1.0, f0 = miss(best), c1 = 1.0 - f0 / want, best_miss = std::abs(f0);
+  for (int iter = 0; iter < 24 && best_miss > 1e-7 * body_length; ++iter) {
     std::vector<Vec3d> p = walk(c1);
     const double f1 = miss(p);
-    if (std::abs(f1) < std::abs(f0)) best = p;
+    if (std::abs(f1) < best_miss) best = p, best_miss = std::abs(f1);
     if (f1 == f0) break;
-    const double c2 = std::clamp(c1 - f1 * (c1 - c0) / (f1 - f0), 0.5, 2.0);
+    const double c2 = std::clamp(c1 - f1 * (c1 - c0) / (f1 - f0), 0.25, 4.0);
     c0 = c1, f0 = f1, c1 = c2;
   }
   return best;

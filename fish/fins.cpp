@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <numbers>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -39,6 +40,34 @@ Vec3f principal_direction(const float (&m)[3][3], Vec3f guess) {
   return v;
 }
 
+// sqrt(smallest / largest) eigenvalue of the points' covariance: 0 for a plane, 1 for a ball.
+float flatness(const Mesh& mesh, const std::vector<std::uint32_t>& verts) {
+  Vec3f mean{};
+  for (std::uint32_t i : verts) mean += mesh.positions[i];
+  mean = mean / float(verts.size());
+  float m[3][3] = {};
+  for (std::uint32_t i : verts) {
+    const Vec3f r = mesh.positions[i] - mean;
+    const float v[3] = {r.x, r.y, r.z};
+    for (int p = 0; p < 3; ++p)
+      for (int q = 0; q < 3; ++q) m[p][q] += v[p] * v[q];
+  }
+  // Eigenvalues of the symmetric 3x3 matrix in closed form (Smith 1961).
+  const double q = (double(m[0][0]) + m[1][1] + m[2][2]) / 3;
+  const double p1 = double(m[0][1]) * m[0][1] + double(m[0][2]) * m[0][2] + double(m[1][2]) * m[1][2];
+  const double p2 = (m[0][0] - q) * (m[0][0] - q) + (m[1][1] - q) * (m[1][1] - q) + (m[2][2] - q) * (m[2][2] - q) + 2 * p1;
+  const double p = std::sqrt(p2 / 6);
+  if (p <= 0) return 1.0f;  // isotropic
+  double b[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) b[i][j] = (m[i][j] - (i == j ? q : 0)) / p;
+  const double det = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
+                     b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
+  const double phi = std::acos(std::clamp(det / 2, -1.0, 1.0)) / 3;
+  const double largest = q + 2 * p * std::cos(phi), smallest = q + 2 * p * std::cos(phi + 2 * std::numbers::pi / 3);
+  return largest > 0 ? float(std::sqrt(std::max(0.0, smallest) / largest)) : 1.0f;
+}
+
 // Union-find with path halving.
 struct Components {
   std::vector<std::uint32_t> parent;
@@ -62,6 +91,24 @@ void join_coincident(const Mesh& mesh, Components& c) {
     auto [it, fresh] = seen.emplace(key, i);
     if (!fresh && mesh.positions[it->second] == p) c.join(i, it->second);
   }
+}
+
+// Whether each vertex is on a connected surface with a boundary (an edge of one triangle).
+std::vector<bool> on_open_surface(const Mesh& mesh) {
+  const std::size_t n = mesh.positions.size();
+  std::unordered_map<std::uint64_t, int> edges;
+  Components c(n);
+  for (std::size_t t = 0; t < mesh.indices.size(); t += 3)
+    for (int a = 0; a < 3; ++a) {
+      const std::uint32_t i = mesh.indices[t + std::size_t(a)], j = mesh.indices[t + std::size_t((a + 1) % 3)];
+      c.join(i, j);
+      ++edges[(std::uint64_t(std::min(i, j)) << 32) | std::max(i, j)];
+    }
+  std::vector<bool> open_root(n, false), open(n, false);
+  for (const auto& [key, count] : edges)
+    if (count == 1) open_root[c.find(std::uint32_t(key >> 32))] = true;
+  for (std::uint32_t i = 0; i < n; ++i) open[i] = open_root[c.find(i)];
+  return open;
 }
 
 }  // namespace
@@ -172,18 +219,28 @@ std::vector<FoundFin> find_fins(const FishModel& model, const FinSearch& search)
   const Mesh& mesh = model.mesh;
   const BodyFrame body(model);
   const std::size_t n = mesh.positions.size();
-  const std::vector<Vec3f> normals = compute_normals(mesh.positions, mesh.indices);
+  // Normals from the triangles, turned outward where the model's own normals
+  // say the winding is the other way round.
+  std::vector<Vec3f> normals = compute_normals(mesh.positions, mesh.indices);
+  if (mesh.normals.size() == n)
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (dot(normals[i], mesh.normals[i]) < 0) normals[i] = normals[i] * -1.0f;
 
   render::RayScene rays(1);
   rays.add_mesh(mesh.positions, mesh.indices, false);
   rays.commit();
   const float eps = 1e-5f * body.length;
+  const std::vector<bool> open = on_open_surface(mesh);
   std::vector<float> thickness(n, 0);
   std::vector<bool> thin(n, false), fin_like(n, false);
   for (std::uint32_t i = 0; i < n; ++i) {
     const Vec3f inward = normals[i] * -1.0f;
     render::Hit hit;
-    if (rays.intersect(mesh.positions[i] + inward * eps, inward, 0, 10 * body.length, hit)) thickness[i] = hit.t + eps;
+    // From an open sheet (a fin made as one surface) a ray that enters
+    // something else (the body the fin lies along) finds no thickness.
+    if (rays.intersect(mesh.positions[i] + inward * eps, inward, 0, 10 * body.length, hit) &&
+        !(open[i] && dot(hit.ng, inward) < 0))
+      thickness[i] = hit.t + eps;
     const float limit = std::min(search.max_thickness * body.length, search.thin_ratio * body.radial(mesh.positions[i]));
     // Hysteresis: sheets are seeded where clearly thin and grow through
     // vertices up to twice as thick, so that a fin's thickening base joins it.
@@ -209,19 +266,26 @@ std::vector<FoundFin> find_fins(const FishModel& model, const FinSearch& search)
 
   const std::size_t min_size = std::max<std::size_t>(8, std::size_t(search.min_fraction * float(n)));
   std::vector<FoundFin> found;
+  std::vector<std::uint32_t> caudal;  // a tail's lobes may be separate sheets: one fin
+  float caudal_thickness = 0;
   for (auto& [key, verts] : sheets) {
     if (std::size_t(std::count_if(verts.begin(), verts.end(), [&](std::uint32_t i) { return fin_like[i]; })) < min_size)
       continue;
-    Vec3f centre{};
-    float ylo = 1e30f, yhi = -1e30f;
+    Vec3f centre{}, lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
     for (std::uint32_t i : verts) {
       const Vec3f l = body.local(mesh.positions[i]);
-      centre += l, ylo = std::min(ylo, l.y), yhi = std::max(yhi, l.y);
+      centre += l, lo = min(lo, l), hi = max(hi, l);
     }
     centre = centre / float(verts.size());
+    std::vector<float> t;
+    for (std::uint32_t i : verts) t.push_back(thickness[i]);
+    std::nth_element(t.begin(), t.begin() + std::ptrdiff_t(t.size() / 2), t.end());
+    const float median = t[t.size() / 2];
+    // A sheet is much wider than it is thick, and flat (an eye, say, is neither).
+    if (length(hi - lo) < search.min_aspect * median || flatness(mesh, verts) > search.max_flatness) continue;
     const float s = centre.x / body.length, span = 0.03f * body.length;
     FinKind kind;
-    if (s > 0.75f && ylo < -span && yhi > span)
+    if (s > 0.75f && ((lo.y < -span && hi.y > span) || hi.x > 0.95f * body.length))
       kind = FinKind::caudal;
     else if (std::abs(centre.z) >= std::abs(centre.y))
       kind = FinKind::pectoral;
@@ -229,14 +293,22 @@ std::vector<FoundFin> find_fins(const FishModel& model, const FinSearch& search)
       kind = FinKind::dorsal;
     else
       kind = s < 0.5f ? FinKind::pelvic : FinKind::anal;
-    std::vector<float> t;
-    for (std::uint32_t i : verts) t.push_back(thickness[i]);
-    std::nth_element(t.begin(), t.begin() + std::ptrdiff_t(t.size() / 2), t.end());
+    if (kind == FinKind::caudal) {
+      caudal.insert(caudal.end(), verts.begin(), verts.end());
+      caudal_thickness = std::max(caudal_thickness, median);
+      continue;
+    }
     const bool paired = kind == FinKind::pectoral || kind == FinKind::pelvic;
     const float side = paired ? (centre.z >= 0 ? 1.0f : -1.0f) : 0.0f;
     std::string name = name_of(kind);
     if (paired) name += side > 0 ? "_left" : "_right";
-    found.push_back({fit_fin_axis(model, kind, std::move(verts), name, side), t[t.size() / 2], s});
+    found.push_back({fit_fin_axis(model, kind, std::move(verts), name, side), median, s});
+  }
+  if (!caudal.empty()) {
+    float x = 0;
+    for (std::uint32_t i : caudal) x += body.local(mesh.positions[i]).x;
+    const float s = x / float(caudal.size()) / body.length;
+    found.push_back({fit_fin_axis(model, FinKind::caudal, std::move(caudal), "caudal"), caudal_thickness, s});
   }
   // Head to tail; then left before right, so names and order are deterministic.
   std::sort(found.begin(), found.end(), [](const FoundFin& a, const FoundFin& b) {

@@ -29,6 +29,8 @@ struct FinSearch {
   float max_thickness = 0.02f;  // a fin is thinner than this, in body lengths...
   float thin_ratio = 0.35f;     // ...and than this fraction of its distance from the body axis
   float min_fraction = 0.002f;  // of the mesh's vertices, for a sheet to count as a fin
+  float min_aspect = 4;         // and it must be this many times wider than it is thick,
+  float max_flatness = 0.3f;    // and flat: sqrt of its least over its largest principal variance
 };
 
 struct FoundFin {
@@ -38,11 +40,12 @@ struct FoundFin {
 };
 
 // Automatic extraction: every vertex's local thickness is the distance to
-// the surface behind it along its inward normal (Embree rays; none: an open
-// sheet, thickness 0). Vertices thinner than both limits of `search` form
+// the surface behind it along its inward normal where the ray leaves a solid
+// there (Embree rays; otherwise it was on an open sheet: thickness 0). Vertices thinner than both limits of `search` form
 // connected sheets (over the mesh's edges, and between vertices at the same
 // place); each large enough is a fin, named by where it is in the body's
-// frame: caudal at the tail spanning both sides of the axis, pectoral on the
+// frame: caudal at the tail spanning both sides of the axis or reaching its
+// end (every such sheet one caudal fin: lobes may be apart), pectoral on the
 // flank, dorsal above, pelvic below the front half, anal below the back half.
 std::vector<FoundFin> find_fins(const FishModel& model, const FinSearch& search = {});
 

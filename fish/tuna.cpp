@@ -194,12 +194,14 @@ Mesh make_body(int rings, int around) {
   m.positions.push_back({kPeduncle + 0.004f, 0, 0});  // tail cap, inside the caudal fin root
   const auto tail = std::uint32_t(m.positions.size() - 1);
   auto ring = [&](int i, int j) { return std::uint32_t(1 + (i - 1) * around + (j % around)); };
-  for (int j = 0; j < around; ++j) m.indices.insert(m.indices.end(), {0, ring(1, j + 1), ring(1, j)});
+  // Counter-clockwise seen from outside (x runs from the snout to the tail,
+  // the angle from +z toward +y).
+  for (int j = 0; j < around; ++j) m.indices.insert(m.indices.end(), {0, ring(1, j), ring(1, j + 1)});
   for (int i = 1; i < rings; ++i)
     for (int j = 0; j < around; ++j)
-      m.indices.insert(m.indices.end(), {ring(i, j), ring(i, j + 1), ring(i + 1, j + 1), ring(i, j),
-                                         ring(i + 1, j + 1), ring(i + 1, j)});
-  for (int j = 0; j < around; ++j) m.indices.insert(m.indices.end(), {tail, ring(rings, j), ring(rings, j + 1)});
+      m.indices.insert(m.indices.end(), {ring(i, j), ring(i + 1, j + 1), ring(i, j + 1), ring(i, j),
+                                         ring(i + 1, j), ring(i + 1, j + 1)});
+  for (int j = 0; j < around; ++j) m.indices.insert(m.indices.end(), {tail, ring(rings, j + 1), ring(rings, j)});
   m.normals = compute_normals(m.positions, m.indices);
   for (const Vec3f& p : m.positions) {
     const float h = std::max(half_depth(p.x), 1e-4f);

@@ -1,5 +1,7 @@
 #include "fish/tuna.h"
 
+#include "fish/fins.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -85,6 +87,24 @@ TEST(Tuna, PectoralFinsAreAttachedToTheBody) {
       return p;
     }());
     EXPECT_GT(std::max(std::abs(b.lo.z), std::abs(b.hi.z)), 0.05f) << fin << " stands off the midline";
+  }
+}
+
+// Triangles wind counter-clockwise seen from outside (core/mesh.h), so the
+// normals from the winding point out of the body, away from its axis, as the
+// model's own normals do.
+TEST(Tuna, BodyNormalsPointOutward) {
+  const FishModel tuna = make_tuna({1.0f, 48, 16});
+  const std::vector<Vec3f> from_winding = compute_normals(tuna.mesh.positions, tuna.mesh.indices);
+  const std::vector<std::uint32_t> body = part_vertices(tuna.mesh, "body");
+  ASSERT_FALSE(body.empty());
+  for (std::uint32_t i : body) {
+    const Vec3f p = tuna.mesh.positions[i];
+    if (p.x < -0.45f || p.x > 0.45f) continue;  // the pointed ends: "away from the axis" is ill-defined
+    const Vec3f out = {0, p.y, p.z};
+    if (length(out) < 1e-4f) continue;
+    EXPECT_GT(dot(from_winding[i], out), 0) << "vertex " << i;
+    EXPECT_GT(dot(tuna.mesh.normals[i], out), 0) << "vertex " << i;
   }
 }
 

@@ -1,0 +1,229 @@
+// Issue 4's measurements: gaits mode by mode, fins, speed changes, paths.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "app/fish_rig.h"
+#include "app/json_reader.h"
+#include "app/stats.h"
+#include "deform/body_wave.h"
+#include "fish/fins.h"
+
+namespace finray::app {
+namespace {
+
+const char* kModes[] = {"anguilliform", "subcarangiform", "carangiform", "thunniform",
+                        "ostraciiform", "balistiform",   "labriform",   "dorsoventral"};
+
+Scene mode_scene(int m) {
+  Scene s = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/modes/" + kModes[m] + ".json");
+  s.fish.rings = 48;
+  s.fish.ring_vertices = 16;
+  return s;
+}
+
+// Each mode's scene, measured on its swimming spine: the tail amplitude
+// within 5 % and the wavelength within 10 % of the preset's, and cruising
+// fish at Strouhal 0.2-0.4. Fin swimmers are measured above their
+// transition speed, where the body has joined in. Ostraciiform (and
+// balistiform once recruited) beat only the last tenth of the body: it
+// pivots, and no wavelength can be fitted to so short a stretch.
+TEST(Gait, EveryModeMeasuresAsItsPreset) {
+  for (int m = 0; m < 8; ++m) {
+    Scene scene = mode_scene(m);
+    const deform::GaitPreset g = deform::gait_preset(deform::SwimMode(m));
+    if (g.recruit_to > 0) {
+      scene.fish.speed = g.recruit_to + 0.5;
+      scene.fish.gait.wave.frequency = deform::frequency_for_speed(g, scene.fish.speed);
+    }
+    const FishRig rig = make_fish_rig(scene.fish);
+    const GaitStats s = measure_gait(rig, swim_state(scene.fish, 0, scene.frame_rate));
+    std::printf("%-15s tail %.4f L (preset %.4f), wavelength %.3f L (preset %.3f), St %.3f\n", kModes[m],
+                s.tail_amplitude, g.wave.tail_amplitude, s.wavelength, g.wave.wavelength, s.strouhal);
+    EXPECT_NEAR(s.tail_amplitude, g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << kModes[m];
+    const bool pivots = m == int(deform::SwimMode::ostraciiform) || m == int(deform::SwimMode::balistiform);
+    if (!pivots) EXPECT_NEAR(s.wavelength, g.wave.wavelength, 0.1 * g.wave.wavelength) << kModes[m];
+    if (g.fin_stroke == 0) {  // the tail propels: a cruising Strouhal number
+      EXPECT_GE(s.strouhal, 0.2) << kModes[m];
+      EXPECT_LE(s.strouhal, 0.4) << kModes[m];
+    }
+  }
+}
+
+// Fins first, then the body carries them: fin roots stay on the body (to
+// float rounding, far under 1e-6 of the body length) while the fins move.
+TEST(Gait, FinRootsStayOnTheBodyInEveryMode) {
+  for (int m = 0; m < 8; ++m) {
+    const Scene scene = mode_scene(m);
+    const FishRig rig = make_fish_rig(scene.fish);
+    FishRig still = rig;
+    still.fins.clear();
+    double moved = 0;
+    for (int frame = 0; frame < 24; frame += 3) {
+      const SwimState state = swim_state(scene.fish, frame, scene.frame_rate);
+      const FinStats f = measure_fins(rig, pose_fish(rig, state), pose_fish(still, state));
+      EXPECT_LT(f.fin_root_max_displacement, 1e-6 * rig.model.length) << kModes[m] << " frame " << frame;
+      moved = std::max(moved, f.fin_deformed_fraction);
+    }
+    // Eels and dolphins' presets leave the fins to the body; every other mode moves some.
+    if (m == int(deform::SwimMode::anguilliform) || m == int(deform::SwimMode::dorsoventral)) continue;
+    EXPECT_FALSE(rig.fins.empty()) << kModes[m];
+    EXPECT_GT(moved, 0.2) << kModes[m] << ": its fins should move";
+  }
+}
+
+// A speed change mid-shot: the phase never decreases, and no frame jumps
+// further than the steady swims on either side of the change move in a frame.
+TEST(Gait, SpeedChangeBlendsWithoutJumps) {
+  Scene scene = mode_scene(int(deform::SwimMode::carangiform));
+  GaitChange burst;
+  burst.time = 1.0, burst.blend = 0.5, burst.gait = scene.fish.gait, burst.speed = 3.0;
+  burst.frequency = deform::frequency_for_speed(burst.gait, burst.speed);
+  scene.fish.changes = {burst};
+  const FishRig rig = make_fish_rig(scene.fish);
+  std::vector<double> jump;
+  double last_phase = -1;
+  FishPose prev = pose_fish(rig, swim_state(scene.fish, 0, 24));
+  for (int frame = 1; frame <= 72; ++frame) {
+    const SwimState s = swim_state(scene.fish, frame, 24);
+    EXPECT_GT(s.phase, last_phase);
+    last_phase = s.phase;
+    const FishPose pose = pose_fish(rig, s);
+    double d = 0;
+    for (std::size_t i = 0; i < pose.positions.size(); ++i) d = std::max(d, double(distance(pose.positions[i], prev.positions[i])));
+    jump.push_back(d);
+    prev = pose;
+  }
+  EXPECT_NEAR(swim_state(scene.fish, 72, 24).frequency, burst.frequency, 1e-12);
+  const double before = *std::max_element(jump.begin(), jump.begin() + 23);  // frames 1-23: 1 L/s
+  const double after = *std::max_element(jump.begin() + 36, jump.end());     // from 1.5 s: 3 L/s
+  EXPECT_GT(after, 1.5 * before);  // the faster swim moves more per frame...
+  for (std::size_t k = 23; k < 36; ++k) EXPECT_LE(jump[k], 1.05 * after) << "frame " << k + 1;  // ...and the blend never more
+}
+
+// A fish on a closed circular path: its snout on the path, its body bent
+// into the turn (the spine on the circle), its length kept.
+TEST(Gait, FollowsACurvedPathBentIntoTheTurn) {
+  Scene scene = mode_scene(int(deform::SwimMode::carangiform));
+  FishDesc& d = scene.fish;
+  d.gait.wave.tail_amplitude = 0;  // no body wave: the bend is the path's alone
+  const double radius = 1.5;
+  for (int k = 0; k < 12; ++k)
+    d.path.push_back({radius * std::cos(2 * std::numbers::pi * k / 12), 0, radius * std::sin(2 * std::numbers::pi * k / 12)});
+  d.path_closed = true;
+  d.travel = true;
+  const FishRig rig = make_fish_rig(d);
+  const auto edges = unique_edges(rig.model.mesh);
+  for (int frame : {0, 30, 100}) {
+    const SwimState s = swim_state(d, frame, 24);
+    EXPECT_NEAR(s.distance, frame / 24.0 * d.speed * d.length, 1e-9);
+    const FishPose pose = pose_fish(rig, s);
+    const PoseStats st = measure_pose(rig, pose, edges);
+    EXPECT_LT(std::abs(st.body_length / st.rest_body_length - 1), 0.005) << frame;
+    // The spine lies on the circle, front to back, within 1 % of the radius.
+    for (double t : {0.1, 0.5, 0.9}) {
+      const Vec3f p = deform::eval_sampled(pose.samples, t * pose.samples.last_station()).origin;
+      EXPECT_NEAR(std::hypot(p.x, p.z), radius, 0.01 * radius) << "frame " << frame << " at " << t;
+    }
+    EXPECT_NEAR(distance(to_double(deform::eval_sampled(pose.samples, 0).origin), rig.path->position(s.distance)), 0,
+                0.01 * d.length);
+  }
+}
+
+// Feathering: broadside (untwisted) at mid-power stroke, edge-on at mid-recovery; a negative amplitude swaps them.
+TEST(Gait, FeatheringTurnsThePectoralFinOnTheRecoveryStroke) {
+  FishDesc d;
+  d.rings = 48, d.ring_vertices = 16;
+  d.gait.fins.feather_deg = 60;
+  const FishRig rig = make_fish_rig(d);
+  ASSERT_FALSE(rig.fins.empty());
+  const FinRig& fin = rig.fins.front();
+  auto twist = [&](double feather, double psi) {
+    deform::FinGait g;
+    g.feather_deg = feather;
+    const deform::ControlAxis a = move_fin(fin, g, psi, 0);
+    const Vec3d e2 = a.sub_axes.back().e2, r2 = fin.rest_axis.sub_axes.back().e2;
+    return std::acos(std::clamp(dot(e2, r2), -1.0, 1.0)) * 180 / std::numbers::pi;
+  };
+  EXPECT_NEAR(twist(60, 0), 0, 1e-4);                  // mid-power: broadside
+  EXPECT_NEAR(twist(60, std::numbers::pi), 60, 1e-4);  // mid-recovery: turned
+  EXPECT_NEAR(twist(-60, 0), 60, 1e-4);                // reversed: swims backward
+  EXPECT_NEAR(twist(-60, std::numbers::pi), 0, 1e-4);
+}
+
+// The median fins' wave runs back along the base as the phase grows.
+TEST(Gait, MedianFinWaveTravelsTowardTheTail) {
+  FishDesc d;
+  d.rings = 48, d.ring_vertices = 16;
+  d.gait.fins.median_wave_deg = 30;
+  d.gait.fins.median_wavelength = 0.5;
+  const FishRig rig = make_fish_rig(d);
+  const FinRig* dorsal = nullptr;
+  for (const FinRig& f : rig.fins)
+    if (f.axis.kind == fish::FinKind::dorsal) dorsal = &f;
+  ASSERT_NE(dorsal, nullptr);
+  auto crest = [&](double psi) {  // where along the base the rays lean furthest
+    const deform::ControlAxis a = move_fin(*dorsal, rig.desc.gait.fins, psi, 0);
+    std::size_t best = 0;
+    double lean = -2;
+    for (std::size_t i = 0; i < a.sub_axes.size(); ++i) {
+      const double l = dot(a.sub_axes[i].e2, dorsal->rest_axis.sub_axes[i].e3);
+      if (l > lean) lean = l, best = i;
+    }
+    return best;
+  };
+  EXPECT_LT(crest(0.0), crest(1.2));
+}
+
+// The caudal fin's trailing edge lags the tail: bent against the way the tail moves.
+TEST(Gait, CaudalFinFlexesAgainstTheTailsMotion) {
+  FishDesc d;
+  d.rings = 48, d.ring_vertices = 16;
+  d.gait.fins.caudal_flex_deg = 20;
+  FishDesc stiff = d;
+  stiff.gait.fins.caudal_flex_deg = 0;
+  stiff.fin_source = FinSource::none;
+  const FishRig rig = make_fish_rig(d), rigid = make_fish_rig(stiff);
+  const double tail_phase = 2 * std::numbers::pi / d.gait.wave.wavelength;
+  for (double phase : {0.3, 1.9, 4.0}) {
+    // The tail tip's lateral velocity: h(1) = A sin(2π/λ - phase).
+    const double velocity = -std::cos(tail_phase - phase);
+    if (std::abs(velocity) < 0.3) continue;
+    const FishPose a = pose_fish(rig, phase), b = pose_fish(rigid, phase);
+    const std::vector<std::uint32_t> caudal = fish::part_vertices(rig.model.mesh, "caudal_fin");
+    std::uint32_t trailing = caudal.front();
+    for (std::uint32_t i : caudal)
+      if (rig.model.mesh.positions[i].x > rig.model.mesh.positions[trailing].x) trailing = i;
+    const double bend = a.positions[trailing].z - b.positions[trailing].z;
+    EXPECT_LT(bend * velocity, 0) << "phase " << phase;
+  }
+}
+
+TEST(Gait, FinRegionsSelectByPartBoxSphereAndHalfSpace) {
+  FishDesc d;
+  d.rings = 48, d.ring_vertices = 16;
+  d.fin_source = FinSource::regions;
+  d.gait.fins.row_deg = 20;
+  FinRegion left{.name = "left", .kind = fish::FinKind::pectoral, .part = "pectoral_fin_left"};
+  FinRegion box{.name = "box", .kind = fish::FinKind::pectoral, .part = "pectoral_fin_right"};
+  box.box = std::pair{Vec3f{-1, -1, -1}, Vec3f{1, 1, 0}};
+  FinRegion half = box;
+  half.name = "half", half.box.reset();
+  half.half_space = std::pair{Vec3f{0, 0, 0}, Vec3f{0, 0, -1}};
+  d.fin_regions = {left, box, half};
+  const FishRig rig = make_fish_rig(d);
+  ASSERT_EQ(rig.fin_axes.size(), 3u);
+  EXPECT_EQ(rig.fin_axes[0].side, 1.0f);
+  EXPECT_EQ(rig.fin_axes[1].side, -1.0f);
+  EXPECT_EQ(rig.fin_axes[1].vertices, rig.fin_axes[2].vertices);  // the right fin either way
+  FinRegion nothing{.name = "nothing"};
+  nothing.sphere = std::pair{Vec3f{5, 5, 5}, 0.1f};
+  d.fin_regions = {nothing};
+  EXPECT_THROW(make_fish_rig(d), SceneError);
+}
+
+}  // namespace
+}  // namespace finray::app

@@ -125,15 +125,16 @@ GaitStats measure_gait(const FishRig& rig, const SwimState& state) {
   double amax = 0;
   for (int j = 0; j < kStations; ++j) amax = std::max(amax, std::hypot(re[std::size_t(j)], im[std::size_t(j)]));
   if (amax > 1e-6 * kPhases) {
+    // Unwrapped along the whole body (phase steps between stations are small), fitted where it moves.
     double unwrapped = 0, prev = 0, sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
     bool first = true;
     for (int j = 0; j < kStations; ++j) {
       const double a = std::hypot(re[std::size_t(j)], im[std::size_t(j)]);
-      if (a < 0.2 * amax) { first = true; continue; }
+      if (a < 1e-9 * amax) continue;
       const double phi = std::atan2(im[std::size_t(j)], re[std::size_t(j)]);
-      if (first) unwrapped = phi;
-      else unwrapped += std::remainder(phi - prev, 2 * std::numbers::pi);
+      unwrapped = first ? phi : unwrapped + std::remainder(phi - prev, 2 * std::numbers::pi);
       prev = phi, first = false;
+      if (a < 0.2 * amax) continue;
       const double xj = x[std::size_t(j)];
       sw += a, sx += a * xj, sy += a * unwrapped, sxx += a * xj * xj, sxy += a * xj * unwrapped;
     }

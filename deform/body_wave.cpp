@@ -192,7 +192,7 @@ std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const WaveMix& wave
     const double f1 = miss(p);
     if (std::abs(f1) < best_miss) best = p, best_miss = std::abs(f1);
     if (f1 == f0) break;
-    const double c2 = std::clamp(c1 - f1 * (c1 - c0) / (f1 - f0), 0.25, 4.0);
+    const double c2 = std::clamp(c1 - f1 * (c1 - c0) / (f1 - f0), 0.5, 2.0);
     c0 = c1, f0 = f1, c1 = c2;
   }
   return best;

@@ -130,7 +130,7 @@ enum class AxisWalk {
 
 // The control points of the swimming axis. With reach_tail the scale c is
 // found by secant iteration (to 1e-7 of the body length) so that the tail's
-// offset is h(1, phase) (searched over c in [0.25, 4]; where no c reaches it,
+// offset is h(1, phase) (searched over c in [0.5, 2]; where no c reaches it,
 // as for a body of more than a wavelength on an axis of 11 or more points,
 // the nearest is kept): the thesis' walk alone pulls the tail in, by 6-12 %
 // of its amplitude for the presets, so this keeps the measured tail amplitude

@@ -1,6 +1,7 @@
 #include "app/scene_file.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <iterator>
 
 #include "app/json_reader.h"
@@ -8,6 +9,12 @@
 
 namespace finray::app {
 namespace {
+
+std::string format_seconds(double t) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%g s", t);
+  return s;
+}
 
 deform::SwimMode read_mode(JsonReader& r) {
   const char* modes[] = {"anguilliform", "subcarangiform", "carangiform", "thunniform",
@@ -177,7 +184,7 @@ Scene read_scene(const JsonDocument& doc) {
     if (!change.has("time")) change.fail("", "a gait change needs a \"time\" (seconds)");
     if (c.time < free_from)
       change.fail("time", "this change starts before the one before it has finished blending (at " +
-                              std::to_string(free_from) + " s)");
+                              format_seconds(free_from) + ")");
     free_from = c.time + c.blend;
     c.gait = change.has("mode") ? deform::gait_preset(read_mode(change)) : before;
     if (c.gait.wave.plane != f.gait.wave.plane)

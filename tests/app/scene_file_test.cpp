@@ -135,5 +135,42 @@ TEST(JsonReader, EditDistance) {
   EXPECT_EQ(edit_distance("same", "same"), 0u);
 }
 
+// Gait changes, paths and fin regions: what they mean, and their errors at the place they are.
+TEST(SceneFile, GaitChangesPathsAndFinRegions) {
+  const Scene s = parse_scene(R"({"fish": {"gait": {"mode": "carangiform", "speed": 1,
+      "changes": [{"time": 1, "speed": 3}, {"time": 2, "mode": "anguilliform", "blend": 1}]},
+      "path": {"points": [[0, 0, 0], [-1, 0, 0.5], [-2, 0, 0]]},
+      "fins": {"find": "regions", "regions": [{"name": "l", "part": "pectoral_fin_left", "side": "left",
+                                               "box": {"min": [-1, -1, 0], "max": [1, 1, 1]}}]}}})",
+                              "scenes/shot.json");
+  ASSERT_EQ(s.fish.changes.size(), 2u);
+  EXPECT_EQ(s.fish.changes[0].speed, 3);
+  EXPECT_EQ(s.fish.changes[1].speed, 3);  // kept from the change before
+  EXPECT_EQ(s.fish.changes[1].gait.wave.shape, deform::EnvelopeShape::exponential);
+  EXPECT_NEAR(s.fish.changes[0].frequency, deform::frequency_for_speed(s.fish.gait, 3), 1e-12);
+  EXPECT_TRUE(s.fish.travel);  // a path is travelled
+  EXPECT_EQ(s.fish.path.size(), 3u);
+  ASSERT_EQ(s.fish.fin_regions.size(), 1u);
+  EXPECT_EQ(s.fish.fin_regions[0].side, 1.0f);
+  EXPECT_TRUE(s.fish.fin_regions[0].box.has_value());
+
+  EXPECT_NE(error_of(R"({"fish": {"gait": {"speed": 1, "changes": [{"time": 1, "speed": 2, "blend": 2}, {"time": 2, "speed": 1}]}}})")
+                .find("1:82: error: this change starts before the one before it has finished blending"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"fish": {"gait": {"frequency": 1, "changes": [{"time": 1, "speed": 2}]}}})")
+                .find("gait changes need the gait's \"speed\""),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"fish": {"gait": {"speed": 1}, "heading": 30, "path": {"points": [[0,0,0],[1,0,0]]}}})")
+                .find("a fish on a path starts at its first point: drop \"heading\""),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"fish": {"gait": {"speed": 1}, "path": {"points": [[0,0,0],[0,0,0]]}}})").find("are the same point"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"fish": {"fins": {"regions": [{"name": "x"}]}}})").find("a fin region needs a selector"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"fish": {"fins": {"regions": [{"name": "x", "vertices": [1, -2]}]}}})")
+                .find("\"vertices\" must hold vertex indices, not -2"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace finray::app

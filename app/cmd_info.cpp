@@ -8,7 +8,6 @@
 #include "app/commands.h"
 #include "app/fish_rig.h"
 #include "app/scene_file.h"
-#include "fish/fins.h"
 
 namespace finray::app {
 
@@ -41,8 +40,7 @@ int run_info(const std::string& path, bool json) {
   for (const fish::FinAxis& f : rig.fin_axes) {
     bool moves = false;
     for (const FinRig& r : rig.fins) moves = moves || r.axis.part == f.part;
-    const std::size_t count = f.vertices.empty() ? fish::part_vertices(mesh, f.part).size() : f.vertices.size();
-    fins.push_back({{"name", f.part}, {"kind", fish::name_of(f.kind)}, {"side", f.side}, {"vertices", count},
+    fins.push_back({{"name", f.part}, {"kind", fish::name_of(f.kind)}, {"side", f.side}, {"vertices", f.vertices.size()},
                     {"root", {f.root.x, f.root.y, f.root.z}}, {"tip", {f.tip.x, f.tip.y, f.tip.z}}, {"moves", moves}});
   }
   const nlohmann::json out = {
@@ -75,7 +73,7 @@ int run_info(const std::string& path, bool json) {
   std::printf("  parts:");
   for (std::size_t p = 0; p < mesh.parts.size(); ++p)
     std::printf("%s %s (%zu)", p ? "," : "", mesh.parts[p].name.c_str(), part_triangles[p]);
-  std::printf("\n  fins (%s):", scene.fish.fin_source == FinSource::automatic || (scene.fish.fin_source == FinSource::model && !scene.fish.model.empty()) ? "found automatically" : "named");
+  std::printf("\n  fins (%s):", fin_source(scene.fish) == FinSource::automatic ? "found automatically" : "named");
   for (const auto& f : fins)
     std::printf("\n    %-22s %-9s %5zu vertices, root %+.3f %+.3f %+.3f, %.3f m long%s", f["name"].get<std::string>().c_str(),
                 f["kind"].get<std::string>().c_str(), f["vertices"].get<std::size_t>(), f["root"][0].get<double>(),

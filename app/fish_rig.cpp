@@ -71,11 +71,6 @@ Vec3d rotate(Vec3d v, Vec3d k, double angle) {
   return v * c + cross(k, v) * s + k * (dot(k, v) * (1 - c));
 }
 
-double smoothstep01(double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  return x * x * (3 - 2 * x);
-}
-
 deform::FinGait mix(const deform::FinGait& a, const deform::FinGait& b, double w) {
   auto m = [w](double x, double y) { return x + (y - x) * w; };
   return {m(a.row_deg, b.row_deg),         m(a.flap_deg, b.flap_deg),
@@ -87,7 +82,7 @@ deform::FinGait mix(const deform::FinGait& a, const deform::FinGait& b, double w
 // The gait at time t, without what it accumulates: the change under way (or
 // the last one) blended from the gait before it.
 struct Moment {
-  double speed, frequency, ratio;
+  double speed, frequency;
   deform::WaveMix wave;
   deform::FinGait fins;
 };
@@ -102,7 +97,7 @@ Moment moment_at(const FishDesc& d, double t) {
     speed_from = i == 0 ? d.speed : d.changes[i - 1].speed;
     f_from = i == 0 ? d.gait.wave.frequency : d.changes[i - 1].frequency;
     to = &c.gait, speed_to = c.speed, f_to = c.frequency;
-    w = c.blend > 0 ? smoothstep01((t - c.time) / c.blend) : 1.0;
+    w = c.blend > 0 ? smoothstep(c.time, c.time + c.blend, t) : 1.0;
   }
   Moment m;
   m.speed = speed_from + (speed_to - speed_from) * w;
@@ -111,7 +106,6 @@ Moment moment_at(const FishDesc& d, double t) {
   m.wave.gain_from = deform::body_recruitment(*from, m.speed);
   m.wave.gain_to = deform::body_recruitment(*to, m.speed);
   m.fins = mix(from->fins, to->fins, w);
-  m.ratio = m.fins.ratio;
   return m;
 }
 
@@ -129,9 +123,9 @@ FinRig make_fin_rig(const Mesh& mesh, const fish::FinAxis& axis, Vec3d long_axis
   FinRig fin;
   fin.axis = axis;
   fin.long_axis = normalize(long_axis);
-  fin.vertices = axis.vertices.empty() ? fish::part_vertices(mesh, axis.part) : axis.vertices;
+  fin.vertices = axis.vertices;
   std::sort(fin.vertices.begin(), fin.vertices.end());
-  if (fin.vertices.empty()) throw std::invalid_argument("no fin part \"" + axis.part + "\"");
+  if (fin.vertices.empty()) throw std::invalid_argument("fin \"" + axis.part + "\" has no vertices");
   for (std::uint32_t i : fin.vertices) {
     fin.rest_positions.push_back(mesh.positions[i]);
     fin.rest_normals.push_back(mesh.normals[i]);
@@ -174,8 +168,7 @@ FinRig make_fin_rig(const Mesh& mesh, const fish::FinAxis& axis, Vec3d long_axis
   for (std::size_t j = 0; j < fin.vertices.size(); ++j) {
     double nearest = 1e300;
     for (std::uint32_t r : fin.roots) nearest = std::min(nearest, double(distance(fin.rest_positions[j], fin.rest_positions[r])));
-    const double x = std::clamp(nearest / (0.1 * length), 0.0, 1.0);
-    fin.weights[j] = float(x * x * (3 - 2 * x));
+    fin.weights[j] = float(smoothstep(0.0, 0.1 * length, nearest));
   }
   fin.lateral_sign = dot(fin.rest_axis.sub_axes[0].e3, cross(fin.long_axis, to_double(axis.hinge))) >= 0 ? 1.0 : -1.0;
   return fin;
@@ -292,8 +285,7 @@ std::vector<std::uint32_t> select(const fish::FishModel& model, const FinRegion&
 // The fins that move on their own, in fish coordinates.
 std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, const fish::FishModel& model) {
   std::vector<fish::FinAxis> fins;
-  FinSource source = desc.fin_source;
-  if (source == FinSource::model && !desc.model.empty()) source = FinSource::automatic;
+  const FinSource source = fin_source(desc);
   if (source == FinSource::model) fins = model.fins;
   if (source == FinSource::automatic)
     for (const fish::FoundFin& f : fish::find_fins(model)) fins.push_back(f.fin);
@@ -356,8 +348,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
     Mesh& mesh = rig.model.mesh;
     mesh.colors.assign(mesh.positions.size(), {0.5f, 0.5f, 0.5f});
     for (const fish::FinAxis& fin : rig.fin_axes)
-      for (std::uint32_t i : fin.vertices.empty() ? fish::part_vertices(mesh, fin.part) : fin.vertices)
-        mesh.colors[i] = kColours[int(fin.kind)];
+      for (std::uint32_t i : fin.vertices) mesh.colors[i] = kColours[int(fin.kind)];
   }
 
   // Place the fish in the world: turn by the heading about +y, then move.
@@ -365,7 +356,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
   Vec3f position = desc.position;
   float heading = desc.heading_deg;
   if (!desc.path.empty()) {
-    const deform::SwimPath path(desc.path, desc.path_closed);
+    const deform::SwimPath& path = rig.path.emplace(desc.path, desc.path_closed);
     const Vec3d t = path.tangent(0);
     heading = float(std::atan2(t.z, -t.x) * 180 / std::numbers::pi);
     const Vec3f front = turn_by_heading(rig.model.axis_start, heading);
@@ -402,9 +393,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
   // A body bound by arc length has its tail where the rest spine ends, however the deformed curve's length varies.
   rig.tail_arc_length = by_length ? rig.rest_samples.last_station() : 0.0;
   if (desc.recoil) rig.recoil_mass = control_point_mass(rig);
-  if (!desc.path.empty())
-    rig.path.emplace(desc.path, desc.path_closed);
-  else if (desc.travel)  // straight ahead along the heading
+  if (desc.travel && !rig.path)  // straight ahead along the heading
     rig.path.emplace(std::vector<Vec3d>{rig.rest_axis.points.front(),
                                         rig.rest_axis.points.front() - normalize(to_double(rig.model.axis_end - rig.model.axis_start))},
                      false);
@@ -420,7 +409,7 @@ SwimState swim_state(const FishDesc& desc, int frame, double frame_rate) {
   for (int k = 0; k < frame; ++k) {
     const double dt = 1 / frame_rate;
     s.phase += 2 * std::numbers::pi * m.frequency * dt;
-    s.fin_phase += 2 * std::numbers::pi * m.frequency * m.ratio * dt;
+    s.fin_phase += 2 * std::numbers::pi * m.frequency * m.fins.ratio * dt;
     if (desc.travel) s.distance += m.speed * desc.length * dt;
     m = moment_at(desc, double(k + 1) / frame_rate);
   }

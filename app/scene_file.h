@@ -104,6 +104,11 @@ inline const char* name_of(LengthPreservation p) {
   return p == LengthPreservation::none ? "none" : (p == LengthPreservation::control_edges ? "control_edges" : "arc_length");
 }
 
+// Which fins a fish's rig takes: FinSource::model means found ones for a glTF model, which names none.
+inline FinSource fin_source(const FishDesc& f) {
+  return f.fin_source == FinSource::model && !f.model.empty() ? FinSource::automatic : f.fin_source;
+}
+
 // "tuna", or the model's file name, for messages.
 inline std::string fish_name(const FishDesc& f) { return f.model.empty() ? f.species : f.model.filename().string(); }
 

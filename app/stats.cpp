@@ -92,11 +92,12 @@ GaitStats measure_gait(const FishRig& rig, const SwimState& state) {
   const deform::Binding& b = rig.binding;
   const bool lateral = rig.desc.gait.wave.plane == deform::WavePlane::lateral;
   std::vector<deform::AxisSample> rest(kStations);
-  std::vector<double> x(kStations);  // body lengths from the snout's station, along the rest spine
+  std::vector<double> station(kStations), x(kStations);  // x: body lengths from the snout's station, along the rest spine
   std::vector<double> lo(kStations, 1e300), hi(kStations, -1e300), re(kStations, 0), im(kStations, 0);
   for (int j = 0; j < kStations; ++j)
   {
-    rest[std::size_t(j)] = deform::eval_sampled(rig.rest_samples, lerp(b.station_min, b.station_max, double(j) / (kStations - 1)));
+    station[std::size_t(j)] = lerp(b.station_min, b.station_max, double(j) / (kStations - 1));
+    rest[std::size_t(j)] = deform::eval_sampled(rig.rest_samples, station[std::size_t(j)]);
     x[std::size_t(j)] = distance(rest[std::size_t(j)].origin, rest[0].origin) / rig.model.length;
   }
   for (int k = 0; k < kPhases; ++k) {
@@ -109,9 +110,9 @@ GaitStats measure_gait(const FishRig& rig, const SwimState& state) {
     const deform::SampledAxis samples = deform::sample_axis_like(rig.rest_samples, axis);
     for (int j = 0; j < kStations; ++j) {
       const deform::AxisSample& r = rest[std::size_t(j)];
-      const double h = dot(deform::eval_sampled(samples, lerp(b.station_min, b.station_max, double(j) / (kStations - 1))).origin -
-                               r.origin,
-                           lateral ? r.e3 : r.e2) / rig.model.length;
+      const double h =
+          dot(deform::eval_sampled(samples, station[std::size_t(j)]).origin - r.origin, lateral ? r.e3 : r.e2) /
+          rig.model.length;
       lo[std::size_t(j)] = std::min(lo[std::size_t(j)], h), hi[std::size_t(j)] = std::max(hi[std::size_t(j)], h);
       re[std::size_t(j)] += h * std::cos(step), im[std::size_t(j)] += h * std::sin(step);
     }

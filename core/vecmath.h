@@ -62,8 +62,8 @@ template <class T> Vec3<T> max(Vec3<T> a, Vec3<T> b) { return {std::max(a.x, b.x
 template <class T> constexpr T max_component(Vec3<T> a) { return std::max(a.x, std::max(a.y, a.z)); }
 template <class T> bool isfinite(Vec3<T> a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
 constexpr float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
-constexpr float smoothstep(float e0, float e1, float x) {
-  float t = clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+template <class T> constexpr T smoothstep(T e0, T e1, T x) {
+  const T t = std::clamp((x - e0) / (e1 - e0), T(0), T(1));
   return t * t * (3 - 2 * t);
 }
 

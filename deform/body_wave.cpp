@@ -29,8 +29,7 @@ double wave_offset(const WaveMix& m, double s, double phase) {
 
 double body_recruitment(const GaitPreset& g, double speed) {
   if (g.recruit_to <= 0) return 1;
-  const double x = std::clamp((speed - g.recruit_from) / std::max(g.recruit_to - g.recruit_from, 1e-9), 0.0, 1.0);
-  return x * x * (3 - 2 * x);
+  return smoothstep(g.recruit_from, g.recruit_to, speed);
 }
 
 GaitPreset gait_preset(SwimMode mode) {

@@ -21,7 +21,7 @@ enum class FinKind { pectoral, pelvic, dorsal, anal, caudal };
 struct FinAxis {
   std::string part;         // name: the mesh part, or what found the fin ("pectoral_left", ...)
   FinKind kind = FinKind::pectoral;
-  std::vector<std::uint32_t> vertices;  // the fin's vertices in the mesh (empty: the part's)
+  std::vector<std::uint32_t> vertices;  // the fin's vertices in the mesh
   std::vector<std::uint32_t> roots;     // those where it joins the body (empty: found by the rig)
   Vec3f root;               // paired: on the body, where the fin joins it; else the axis' first end
   Vec3f tip;                // paired: the far end of the fin; else the axis' other end

@@ -45,7 +45,9 @@ TEST(Gait, EveryModeMeasuresAsItsPreset) {
                 s.tail_amplitude, g.wave.tail_amplitude, s.wavelength, g.wave.wavelength, s.strouhal);
     EXPECT_NEAR(s.tail_amplitude, g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << kModes[m];
     const bool pivots = m == int(deform::SwimMode::ostraciiform) || m == int(deform::SwimMode::balistiform);
-    if (!pivots) EXPECT_NEAR(s.wavelength, g.wave.wavelength, 0.1 * g.wave.wavelength) << kModes[m];
+    if (!pivots) {
+      EXPECT_NEAR(s.wavelength, g.wave.wavelength, 0.1 * g.wave.wavelength) << kModes[m];
+    }
     if (g.fin_stroke == 0) {  // the tail propels: a cruising Strouhal number
       EXPECT_GE(s.strouhal, 0.2) << kModes[m];
       EXPECT_LE(s.strouhal, 0.4) << kModes[m];

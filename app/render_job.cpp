@@ -91,6 +91,9 @@ bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int
     FrameReport report;
     report.frame = frame;
     if (options.skip_existing && complete(frame)) {
+      // A process killed after writing the frame but before releasing its
+      // claim left the claim behind: taking it over (and dropping it) clears it.
+      FrameClaim::acquire(scene.output_dir, frame, options.stale_claim_s);
       report.outcome = FrameOutcome::existed;
       on_frame(report);
       continue;

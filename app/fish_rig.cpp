@@ -403,15 +403,16 @@ FishRig make_fish_rig(const FishDesc& desc) {
   return rig;
 }
 
-SwimState swim_state(const FishDesc& desc, int frame, double frame_rate) {
+SwimState swim_state(const FishDesc& desc, double frame, double frame_rate) {
   SwimState s;
   Moment m = moment_at(desc, 0);
-  for (int k = 0; k < frame; ++k) {
-    const double dt = 1 / frame_rate;
+  // Whole frames, then the fraction of one (a shutter time between frames).
+  for (int k = 0; k < int(std::ceil(frame)); ++k) {
+    const double dt = std::min(1.0, frame - k) / frame_rate;
     s.phase += 2 * std::numbers::pi * m.frequency * dt;
     s.fin_phase += 2 * std::numbers::pi * m.frequency * m.fins.ratio * dt;
     if (desc.travel) s.distance += m.speed * desc.length * dt;
-    m = moment_at(desc, double(k + 1) / frame_rate);
+    m = moment_at(desc, (k + dt * frame_rate) / frame_rate);
   }
   s.time = frame / frame_rate;
   s.speed = m.speed, s.frequency = m.frequency;

@@ -87,7 +87,7 @@ struct SwimState {
 // The state at a frame: rates summed frame by frame (phase += 2π f dt; the
 // way a rate that changes during the shot must be integrated, references.md),
 // so that a speed change never runs the wave backwards.
-SwimState swim_state(const FishDesc& desc, int frame, double frame_rate);
+SwimState swim_state(const FishDesc& desc, double frame, double frame_rate);
 // The steady gait of `desc` (its changes ignored) at the given phase, not travelling.
 SwimState steady_state(const FishDesc& desc, double phase);
 

@@ -7,6 +7,7 @@
 #include "app/fish_rig.h"
 #include "app/frame_claim.h"
 #include "app/json_reader.h"
+#include "app/props.h"
 #include "renderer/image_io.h"
 
 namespace finray::app {
@@ -33,15 +34,29 @@ std::vector<std::filesystem::path> frame_outputs(const Scene& scene, int frame) 
 
 FrameRenderer::FrameRenderer(const Scene& scene, const FishRig& rig, int threads)
     : scene_(scene), rig_(rig), renderer_(threads) {
-  renderer_.set_materials(rig.model.materials);
-  fish_ = renderer_.add_mesh(rig.model.mesh, /*deformable=*/true);
+  std::vector<Material> materials = rig.model.materials;
+  if (scene.floor) materials.push_back(floor_material(scene.floor->kind));
+  renderer_.set_materials(materials);
+  renderer_.set_medium(scene.water);
+  fish_ = renderer_.add_mesh(rig.model.mesh, /*deformable=*/true, /*moving=*/scene.shutter > 0);
+  if (scene.floor) {
+    const Vec3f under = to_float(rig.path ? rig.path->position(0) : to_double(scene.fish.position));
+    renderer_.add_mesh(make_floor_mesh(*scene.floor, under, std::uint32_t(materials.size() - 1)), false);
+  }
 }
 
 render::Image FrameRenderer::render(int frame, const render::RenderSettings& settings, FrameReport& report,
-                                    const std::atomic<bool>* cancel, render::Image* variance) {
+                                    const std::atomic<bool>* cancel, render::Image* variance,
+                                    render::Layers* layers) {
   auto t = std::chrono::steady_clock::now();
   const SwimState state = swim_state(scene_.fish, frame, scene_.frame_rate);
   pose_fish(rig_, state, pose_);
+  // Motion blur: the fish again where it is when the shutter closes.
+  std::optional<SwimState> close;
+  if (scene_.shutter > 0) {
+    close = swim_state(scene_.fish, frame + double(scene_.shutter), scene_.frame_rate);
+    pose_fish(rig_, *close, pose_close_);
+  }
   report.deform_ms = ms_since(t);
 
   // A following camera moves with a travelling fish.
@@ -49,18 +64,49 @@ render::Image FrameRenderer::render(int frame, const render::RenderSettings& set
   if (scene_.camera_follows) {
     const Vec3f offset = follow_offset(rig_, state);
     camera.position += offset, camera.look_at += offset;
+    if (close) camera.shutter_travel = follow_offset(rig_, *close) - offset;
   }
+  render::Lights lights = scene_.lights;
+  lights.time = float(state.time);
 
   t = std::chrono::steady_clock::now();
-  renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
+  if (close)
+    renderer_.update_mesh(fish_, pose_.positions, pose_.normals, pose_close_.positions, pose_close_.normals);
+  else
+    renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
   renderer_.commit();
   report.bvh_ms = ms_since(t);
 
   t = std::chrono::steady_clock::now();
   render::Image image =
-      renderer_.render(camera, scene_.lights, settings, std::uint32_t(frame), &report.stats, cancel, variance);
+      renderer_.render(camera, lights, settings, std::uint32_t(frame), &report.stats, cancel, variance, layers);
   report.render_ms = ms_since(t);
   return image;
+}
+
+std::vector<render::ExrAttribute> exr_attributes(const Scene& scene, const render::Renderer& renderer,
+                                                 const FrameReport& report) {
+  std::string parts;
+  const std::vector<std::string> names = renderer.part_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i) parts += ';';
+    parts += std::to_string(i);
+    parts += '=';
+    parts += names[i];
+  }
+  const double seconds = report.render_ms * 1e-3;
+  return {{"finray:scene", scene.path.string()},
+          {"finray:frame", report.frame},
+          {"finray:spp", scene.settings.spp},
+          {"finray:max_depth", scene.settings.max_depth},
+          {"finray:seed", int(scene.settings.seed)},
+          {"finray:parts", parts},
+          {"finray:deform_ms", float(report.deform_ms)},
+          {"finray:bvh_ms", float(report.bvh_ms)},
+          {"finray:render_ms", float(report.render_ms)},
+          {"finray:rays", float(report.stats.rays)},
+          {"finray:msamples_per_s", float(seconds > 0 ? double(report.stats.camera_paths) / seconds / 1e6 : 0)},
+          {"finray:mrays_per_s", float(seconds > 0 ? double(report.stats.rays) / seconds / 1e6 : 0)}};
 }
 
 void prepare_output(const Scene& scene, const std::vector<int>& frames, const JobOptions& options) {
@@ -106,8 +152,10 @@ bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int
       continue;
     }
     render::Image image;
+    render::Layers layers;
+    const bool exr = scene.format != OutputFormat::png;
     try {
-      image = renderer.render(frame, scene.settings, report, options.abort);
+      image = renderer.render(frame, scene.settings, report, options.abort, nullptr, exr ? &layers : nullptr);
     } catch (const render::Cancelled&) {
       return false;
     }
@@ -116,9 +164,9 @@ bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int
     report.files = frame_outputs(scene, frame);
     for (const auto& path : report.files) {
       if (path.extension() == ".png")
-        render::write_png(path, image, scene.exposure);
+        render::write_png(path, image, scene.exposure, scene.png_bits);
       else
-        render::write_exr(path, image);
+        render::write_exr_layers(path, image, layers, exr_attributes(scene, renderer.renderer(), report));
     }
     report.write_ms = ms_since(t);
     on_frame(report);

@@ -9,6 +9,7 @@
 
 #include "app/fish_rig.h"
 #include "app/scene_file.h"
+#include "renderer/image_io.h"
 #include "renderer/renderer.h"
 
 namespace finray::app {
@@ -44,16 +45,23 @@ struct JobOptions {
 class FrameRenderer {
  public:
   FrameRenderer(const Scene& scene, const FishRig& rig, int threads);
+  // `layers`, when given, receives the extra layers (render::Layers).
   render::Image render(int frame, const render::RenderSettings& settings, FrameReport& report,
-                       const std::atomic<bool>* cancel = nullptr, render::Image* variance = nullptr);
+                       const std::atomic<bool>* cancel = nullptr, render::Image* variance = nullptr,
+                       render::Layers* layers = nullptr);
+  const render::Renderer& renderer() const { return renderer_; }
 
  private:
   const Scene& scene_;
   const FishRig& rig_;
   render::Renderer renderer_;
   std::uint32_t fish_ = 0;
-  FishPose pose_;
+  FishPose pose_, pose_close_;
 };
+
+// The header of a frame's EXR: what rendered it and how fast.
+std::vector<render::ExrAttribute> exr_attributes(const Scene& scene, const render::Renderer& renderer,
+                                                 const FrameReport& report);
 
 // DIR/frame_NNNN.EXT
 std::filesystem::path frame_path(const std::filesystem::path& dir, int frame, const char* extension);

@@ -6,6 +6,7 @@
 
 #include "app/json_reader.h"
 #include "deform/swim_path.h"
+#include "renderer/image_io.h"
 
 namespace finray::app {
 namespace {
@@ -41,6 +42,13 @@ Scene read_scene(const JsonDocument& doc) {
   s.spp = image.integer("spp", s.spp, 1, 1 << 20);
   s.max_depth = image.integer("max_depth", s.max_depth, 0, 64);
   scene.exposure = float(image.number("exposure", scene.exposure, -20, 20));
+  s.filter = image.choice("filter", "gaussian", {"gaussian", "box"}) == "box" ? render::PixelFilter::box
+                                                                             : render::PixelFilter::gaussian;
+  s.clamp_indirect = float(image.number("clamp_indirect", 0, 0, 1e6));
+  const std::string sampling = image.choice("light_sampling", "mis", {"mis", "lights", "bsdf"});
+  s.light_sampling = sampling == "mis"      ? render::LightSampling::mis
+                     : sampling == "lights" ? render::LightSampling::lights_only
+                                            : render::LightSampling::bsdf_only;
   image.finish();
   s.seed = std::uint64_t(root.integer("seed", int(s.seed), 0));
 
@@ -48,6 +56,8 @@ Scene read_scene(const JsonDocument& doc) {
   scene.output_dir = output.path("dir", "out/" + doc.path.stem().string());
   const std::string format = output.choice("format", "png", {"png", "exr", "both"});
   scene.format = output_format(format);
+  scene.png_bits = output.integer("png_bits", 8, 8, 16);
+  if (scene.png_bits != 8 && scene.png_bits != 16) output.fail("png_bits", "PNG frames are 8 or 16 bit");
   output.finish();
 
   JsonReader camera = root.object("camera");
@@ -57,9 +67,60 @@ Scene read_scene(const JsonDocument& doc) {
   c.up = camera.vec3("up", c.up);
   c.fov_deg = float(camera.number("fov", c.fov_deg, 0.1, 179));
   scene.camera_follows = camera.boolean("follow", false);
+  const std::string projection = camera.choice("projection", "perspective", {"perspective", "orthographic"});
+  c.projection = projection == "perspective" ? render::Projection::perspective : render::Projection::orthographic;
+  c.ortho_height = float(camera.number("height", c.ortho_height, 1e-4, 1e4));
+  c.aperture_radius = float(camera.number("aperture_radius", 0, 0, 10));
+  c.focus_distance = float(camera.number("focus_distance", 0, 0, 1e5));
+  if (c.projection == render::Projection::orthographic)
+    for (const char* key : {"fov", "aperture_radius", "focus_distance"})
+      if (camera.has(key)) camera.fail(key, std::string("an orthographic camera has no \"") + key + "\": give its \"height\"");
+  scene.shutter = float(camera.number("shutter", 0, 0, 1));
   if (length(cross(c.look_at - c.position, c.up)) == 0)
     camera.fail("up", "the camera's \"up\" is parallel to its view direction (or position equals look_at)");
   camera.finish();
+
+  std::optional<float> water_surface;
+  if (root.has("water")) {
+    JsonReader water = root.object("water");
+    const std::string preset =
+        water.choice("preset", "jerlov_I", {"pure", "jerlov_I", "jerlov_III", "coastal_1", "coastal_9"});
+    render::Medium m = *water_preset(preset);
+    m.absorption = water.vec3("absorption", m.absorption);
+    m.scattering = water.vec3("scattering", m.scattering);
+    for (const char* key : {"absorption", "scattering"}) {
+      const Vec3f v = water.vec3(key, {});
+      if (std::min({v.x, v.y, v.z}) < 0) water.fail(key, std::string("\"") + key + "\" must not be negative");
+    }
+    m.anisotropy = float(water.number("anisotropy", m.anisotropy, -0.99, 0.99));
+    if (water.has("surface")) {
+      water_surface = float(water.number("surface", 0, -1e4, 1e4));
+      m.region.hi.y = *water_surface;
+    }
+    if (water.has("box")) {
+      JsonReader box = water.object("box");
+      if (!box.has("min") || !box.has("max")) box.fail("", "a box needs \"min\" and \"max\"");
+      m.region = {box.vec3("min", {}), box.vec3("max", {})};
+      if (!(m.region.lo.x < m.region.hi.x && m.region.lo.y < m.region.hi.y && m.region.lo.z < m.region.hi.z))
+        box.fail("max", "the box's \"max\" must be above its \"min\" on every axis");
+      box.finish();
+      if (water_surface) water.fail("surface", "give either \"surface\" or \"box\" (whose top is the surface), not both");
+      water_surface = m.region.hi.y;
+    }
+    water.finish();
+    scene.water = m;
+  }
+
+  if (root.has("floor")) {
+    JsonReader floor = root.object("floor");
+    FloorDesc d;
+    d.height = float(floor.number("height", d.height, -1e4, 1e4));
+    d.size = float(floor.number("size", d.size, 0.01, 1e4));
+    d.kind = floor.choice("kind", "sand", {"sand", "rock"}) == "sand" ? FloorKind::sand : FloorKind::rock;
+    d.resolution = floor.integer("resolution", d.resolution, 2, 4096);
+    floor.finish();
+    scene.floor = d;
+  }
 
   if (root.has("sun")) {
     JsonReader sun = root.object("sun");
@@ -68,8 +129,36 @@ Scene read_scene(const JsonDocument& doc) {
     if (length(light.direction) == 0) sun.fail("direction", "the sun's direction must not be zero");
     light.irradiance = sun.vec3("irradiance", light.irradiance);
     light.angular_diameter_deg = float(sun.number("angular_diameter", light.angular_diameter_deg, 0.01, 90));
+    if (sun.has("caustics")) {
+      JsonReader caustics = sun.object("caustics");
+      render::Caustics k;
+      k.surface_height = float(caustics.number("surface", water_surface.value_or(k.surface_height), -1e4, 1e4));
+      k.wave_height = float(caustics.number("wave_height", k.wave_height, 0, 10));
+      k.wavelength = float(caustics.number("wavelength", k.wavelength, 0.01, 100));
+      k.focus_depth = float(caustics.number("focus_depth", k.focus_depth, 0.01, 1000));
+      k.strength = float(caustics.number("strength", k.strength, 0, 1));
+      caustics.finish();
+      light.caustics = k;
+    }
     sun.finish();
     scene.lights.suns.push_back(light);
+  }
+
+  if (root.has("environment")) {
+    JsonReader env = root.object("environment");
+    render::EnvironmentMap map;
+    const std::filesystem::path file = env.path("map", "");
+    if (file.empty()) env.fail("", "an environment needs a \"map\" (a latitude-longitude image)");
+    try {
+      map.radiance = std::make_shared<const render::Image>(render::read_image(file));
+    } catch (const std::exception& e) {
+      env.fail("map", e.what());
+    }
+    map.scale = float(env.number("scale", map.scale, 0, 1e6));
+    map.rotation_deg = float(env.number("rotation", map.rotation_deg, -360, 360));
+    env.finish();
+    scene.lights.environment = map;
+    if (root.has("sky")) root.fail("sky", "give either \"sky\" or \"environment\", not both");
   }
 
   JsonReader sky = root.object("sky");
@@ -270,6 +359,24 @@ Scene read_scene(const JsonDocument& doc) {
 }
 
 }  // namespace
+
+std::optional<render::Medium> water_preset(const std::string& name) {
+  // Absorption: pure water from Pope & Fry 1997 in linear-sRGB channels; the
+  // Jerlov types' diffuse attenuation Kd at 650 / 550 / 450 nm (red, green,
+  // blue), which for forward-scattering water is close to absorption.
+  // Scattering: Morel 1974 for pure water; for the Jerlov types an
+  // illustrative particle scattering that grows with turbidity (to be
+  // replaced by Solonenko & Mobley 2015's per-type values, which this
+  // repository does not hold).
+  render::Medium m;
+  if (name == "pure") m.absorption = {0.30f, 0.06f, 0.01f}, m.scattering = {0.002f, 0.002f, 0.002f};
+  else if (name == "jerlov_I") m.absorption = {0.36f, 0.063f, 0.019f}, m.scattering = {0.03f, 0.03f, 0.03f};
+  else if (name == "jerlov_III") m.absorption = {0.445f, 0.12f, 0.135f}, m.scattering = {0.2f, 0.2f, 0.2f};
+  else if (name == "coastal_1") m.absorption = {0.45f, 0.12f, 0.25f}, m.scattering = {0.4f, 0.4f, 0.4f};
+  else if (name == "coastal_9") m.absorption = {0.76f, 0.63f, 1.6f}, m.scattering = {1.5f, 1.5f, 1.5f};
+  else return std::nullopt;
+  return m;
+}
 
 Scene load_scene(const std::filesystem::path& path) { return read_scene(load_json(path)); }
 Scene parse_scene(const std::string& text, const std::filesystem::path& path) {

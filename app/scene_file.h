@@ -80,6 +80,15 @@ struct FishDesc {
   LengthPreservation preserve_length = LengthPreservation::arc_length;
 };
 
+// A sea floor under the fish: a displaced grid with its own material (app/props.h).
+enum class FloorKind { sand, rock };
+struct FloorDesc {
+  float height = -0.5f;   // y of the mean floor, metres
+  float size = 8;         // side of the square, metres, centred under the fish's start
+  FloorKind kind = FloorKind::sand;
+  int resolution = 320;   // grid vertices per side
+};
+
 struct Scene {
   std::filesystem::path path;        // the scene file, for messages
   int frame_count = 48;              // frames in the shot
@@ -91,8 +100,15 @@ struct Scene {
   render::Camera camera;
   bool camera_follows = false;       // the camera moves with the fish as it travels
   render::Lights lights;
+  std::optional<render::Medium> water;  // the participating medium, if any
+  std::optional<FloorDesc> floor;
+  float shutter = 0;                 // open fraction of each frame interval (0: no motion blur; 0.5: a 180° shutter)
+  int png_bits = 8;                  // 8 or 16
   FishDesc fish;
 };
+
+// The water presets: absorption and scattering in linear-sRGB channels (docs/scene-format.md).
+std::optional<render::Medium> water_preset(const std::string& name);
 
 // "png", "exr" or "both" (as the scene file and --format spell them).
 inline OutputFormat output_format(const std::string& name) {

@@ -9,13 +9,19 @@
 namespace finray {
 
 // glTF-style metallic-roughness material: a Lambertian base under a GGX
-// specular layer (see renderer/bsdf.h).
+// specular layer (see renderer/bsdf.h), with the extensions a fish needs.
 struct Material {
   std::string name;                       // for messages and reports
   Vec3f base_color = {0.8f, 0.8f, 0.8f};  // linear albedo, multiplied by vertex colours
   float metallic = 0;                     // 0 dielectric .. 1 metal
   float roughness = 0.5f;                 // perceptual roughness; GGX alpha = roughness^2
   float specular = 0.5f;                  // dielectric reflectance scale: F0 = 0.08 * specular (0.5 -> 4 %)
+  // Share of the diffuse base passed through to the other side of a thin
+  // sheet (a fin) instead of reflected: diffuse transmission, 0 .. 1.
+  float transmission = 0;
+  float coat = 0;                         // weight of a clear GGX coat over everything (wet skin), 0 .. 1
+  float coat_roughness = 0.05f;           // perceptual roughness of the coat
+  Vec3f emission = {};                    // emitted radiance, W/(m^2 sr), from both sides
 };
 
 }  // namespace finray

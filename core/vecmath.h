@@ -67,6 +67,9 @@ template <class T> constexpr T smoothstep(T e0, T e1, T x) {
   return t * t * (3 - 2 * t);
 }
 
+// Rec. 709 luminance of a linear RGB colour.
+constexpr float luminance(Vec3f c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+
 inline constexpr float kPi = 3.14159265358979323846f;
 constexpr float radians(float deg) { return deg * (kPi / 180.0f); }
 

@@ -238,7 +238,7 @@ std::vector<FoundFin> find_fins(const FishModel& model, const FinSearch& search)
     render::Hit hit;
     // From an open sheet (a fin made as one surface) a ray that enters
     // something else (the body the fin lies along) finds no thickness.
-    if (rays.intersect(mesh.positions[i] + inward * eps, inward, 0, 10 * body.length, hit) &&
+    if (rays.intersect(mesh.positions[i] + inward * eps, inward, 0, 10 * body.length, 0, hit) &&
         !(open[i] && dot(hit.ng, inward) < 0))
       thickness[i] = hit.t + eps;
     const float limit = std::min(search.max_thickness * body.length, search.thin_ratio * body.radial(mesh.positions[i]));

@@ -1,11 +1,12 @@
 #include "renderer/bsdf.h"
 
+#include <array>
 #include <cmath>
 
 namespace finray::render {
 namespace {
 
-float luminance(Vec3f c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; }
+constexpr float kCoatF0 = 0.04f;  // a clear layer of index 1.5
 
 // Schlick's Fresnel, with the grazing value f90 faded out for reflectances
 // below 2 % (Filament's f90 = saturate(50 f0)), so that specular = 0 means
@@ -15,6 +16,7 @@ Vec3f fresnel_schlick(Vec3f f0, float cos_theta) {
   const float f90 = clamp(50.0f * max_component(f0), 0.0f, 1.0f);
   return f0 + (Vec3f{f90, f90, f90} - f0) * m;
 }
+float coat_fresnel(float cos_theta) { return fresnel_schlick({kCoatF0, kCoatF0, kCoatF0}, cos_theta).x; }
 
 float ggx_d(float alpha, float cos_h) {
   const float a2 = alpha * alpha;
@@ -30,13 +32,49 @@ float smith_visibility(float alpha, float cos_o, float cos_i) {
   return 0.5f / (lo + li);
 }
 
-// Probability of choosing the specular lobe for this wo.
-float specular_probability(const SurfaceParams& s, float cos_o) {
+// Density of reflecting wo into wi by GGX-distributed normals.
+float ggx_reflection_pdf(float alpha, Vec3f wo, Vec3f wi) {
+  const Vec3f h = normalize(wo + wi);
+  return ggx_d(alpha, h.z) * h.z / (4 * dot(wo, h));
+}
+
+// GGX distribution of normals: cos^2 theta_h = (1 - u) / (1 + (a^2 - 1) u) (Walter et al. 2007, eq. 35).
+Vec3f sample_ggx_reflection(float alpha, Vec3f wo, Vec2f u) {
+  const float a2 = alpha * alpha;
+  const float cos_h = std::sqrt((1 - u.x) / (1 + (a2 - 1) * u.x));
+  const float sin_h = std::sqrt(std::max(0.0f, 1 - cos_h * cos_h));
+  const float phi = 2 * kPi * u.y;
+  const Vec3f h = {sin_h * std::cos(phi), sin_h * std::sin(phi), cos_h};
+  return h * (2 * dot(wo, h)) - wo;
+}
+
+// Cosine-weighted hemisphere about +z (Malley's method).
+Vec3f sample_cosine(Vec2f u) {
+  const float r = std::sqrt(u.x), phi = 2 * kPi * u.y;
+  return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1 - u.x))};
+}
+
+enum Lobe { kCoat, kSpecular, kDiffuse, kTransmit, kLobes };
+
+// Share of the light that reaches the base under the coat, seen from cos_o.
+float under_coat(const SurfaceParams& s, float cos_o) { return 1 - s.coat * coat_fresnel(cos_o); }
+
+// Probability of choosing each lobe for this wo: its estimated albedo, with
+// every lobe that exists chosen at least 5 % of the time.
+std::array<float, kLobes> lobe_probabilities(const SurfaceParams& s, float cos_o) {
+  const float base = under_coat(s, cos_o);
   const float spec = luminance(fresnel_schlick(s.f0, cos_o));
-  const float diff = luminance(s.diffuse);
-  if (spec <= 0) return diff > 0 ? 0.0f : 0.5f;
-  if (diff <= 0) return 1.0f;
-  return clamp(spec / (spec + diff), 0.1f, 0.9f);
+  const float through = 1 - max_component(fresnel_schlick(s.f0, cos_o));
+  std::array<float, kLobes> p = {s.coat * coat_fresnel(cos_o), base * spec, base * through * luminance(s.diffuse),
+                                 base * through * luminance(s.transmit)};
+  float sum = 0;
+  for (float& v : p) sum += v;
+  if (!(sum > 0)) return {0, 0, 1, 0};  // a black surface: sample something harmless
+  for (float& v : p) v = v > 0 ? std::max(v / sum, 0.05f) : 0;
+  sum = 0;
+  for (float v : p) sum += v;
+  for (float& v : p) v /= sum;
+  return p;
 }
 
 }  // namespace
@@ -44,53 +82,64 @@ float specular_probability(const SurfaceParams& s, float cos_o) {
 SurfaceParams make_surface(const Material& m, Vec3f vertex_color) {
   const Vec3f base = m.base_color * vertex_color;
   const float metallic = clamp(m.metallic, 0.0f, 1.0f);
+  const float transmission = clamp(m.transmission, 0.0f, 1.0f);
   const float dielectric_f0 = 0.08f * clamp(m.specular, 0.0f, 1.0f);
   SurfaceParams s;
-  s.diffuse = base * (1 - metallic);
+  s.diffuse = base * ((1 - metallic) * (1 - transmission));
+  s.transmit = base * ((1 - metallic) * transmission);
   s.f0 = lerp(Vec3f{dielectric_f0, dielectric_f0, dielectric_f0}, base, metallic);
   const float r = clamp(m.roughness, 0.03f, 1.0f);
   s.alpha = r * r;
+  s.coat = clamp(m.coat, 0.0f, 1.0f);
+  const float rc = clamp(m.coat_roughness, 0.03f, 1.0f);
+  s.coat_alpha = rc * rc;
   return s;
 }
 
 Vec3f eval_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi) {
-  if (wo.z <= 0 || wi.z <= 0) return {};
-  const Vec3f h = normalize(wo + wi);
-  const Vec3f F = fresnel_schlick(s.f0, dot(wi, h));
-  const Vec3f spec = F * (ggx_d(s.alpha, h.z) * smith_visibility(s.alpha, wo.z, wi.z));
-  // The diffuse base sees what the coating's Fresnel lets through.
+  if (wo.z <= 0 || wi.z == 0) return {};
+  const float base = under_coat(s, wo.z);
+  // The diffuse base sees what the specular layer's Fresnel lets through.
   const float through = 1 - max_component(fresnel_schlick(s.f0, wo.z));
-  return s.diffuse * (through / kPi) + spec;
+  if (wi.z < 0) return s.transmit * (base * through / kPi);
+  const Vec3f h = normalize(wo + wi);
+  const Vec3f spec = fresnel_schlick(s.f0, dot(wi, h)) * (ggx_d(s.alpha, h.z) * smith_visibility(s.alpha, wo.z, wi.z));
+  Vec3f f = (s.diffuse * (through / kPi) + spec) * base;
+  if (s.coat > 0) {
+    const float c = s.coat * coat_fresnel(dot(wi, h)) * ggx_d(s.coat_alpha, h.z) *
+                    smith_visibility(s.coat_alpha, wo.z, wi.z);
+    f += Vec3f{c, c, c};
+  }
+  return f;
 }
 
 float pdf_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi) {
-  if (wo.z <= 0 || wi.z <= 0) return 0;
-  const Vec3f h = normalize(wo + wi);
-  const float p_spec = specular_probability(s, wo.z);
-  const float spec = ggx_d(s.alpha, h.z) * h.z / (4 * dot(wo, h));
-  return p_spec * spec + (1 - p_spec) * wi.z / kPi;
+  if (wo.z <= 0 || wi.z == 0) return 0;
+  const std::array<float, kLobes> p = lobe_probabilities(s, wo.z);
+  if (wi.z < 0) return p[kTransmit] * -wi.z / kPi;
+  float pdf = p[kDiffuse] * wi.z / kPi;
+  if (p[kSpecular] > 0) pdf += p[kSpecular] * ggx_reflection_pdf(s.alpha, wo, wi);
+  if (p[kCoat] > 0) pdf += p[kCoat] * ggx_reflection_pdf(s.coat_alpha, wo, wi);
+  return pdf;
 }
 
 BsdfSample sample_bsdf(const SurfaceParams& s, Vec3f wo, float u_lobe, Vec2f u) {
   BsdfSample out;
   if (wo.z <= 0) return out;
-  if (u_lobe < specular_probability(s, wo.z)) {
-    // GGX distribution of normals: cos^2 theta_h = (1 - u) / (1 + (a^2 - 1) u) (Walter et al. 2007, eq. 35).
-    const float a2 = s.alpha * s.alpha;
-    const float cos_h = std::sqrt((1 - u.x) / (1 + (a2 - 1) * u.x));
-    const float sin_h = std::sqrt(std::max(0.0f, 1 - cos_h * cos_h));
-    const float phi = 2 * kPi * u.y;
-    const Vec3f h = {sin_h * std::cos(phi), sin_h * std::sin(phi), cos_h};
-    out.wi = h * (2 * dot(wo, h)) - wo;
+  const std::array<float, kLobes> p = lobe_probabilities(s, wo.z);
+  if (u_lobe < p[kCoat] + p[kSpecular]) {
+    out.wi = sample_ggx_reflection(u_lobe < p[kCoat] ? s.coat_alpha : s.alpha, wo, u);
+    if (out.wi.z <= 0) return out;  // a microfacet reflection below the surface
+  } else if (u_lobe < p[kCoat] + p[kSpecular] + p[kDiffuse]) {
+    out.wi = sample_cosine(u);
   } else {
-    // Cosine-weighted hemisphere (Malley's method).
-    const float r = std::sqrt(u.x), phi = 2 * kPi * u.y;
-    out.wi = {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1 - u.x))};
+    out.wi = sample_cosine(u);
+    out.wi.z = -out.wi.z;
   }
-  if (out.wi.z <= 0) return out;
+  if (out.wi.z == 0) return out;
   out.pdf = pdf_bsdf(s, wo, out.wi);
   if (!(out.pdf > 0)) return out;
-  out.weight = eval_bsdf(s, wo, out.wi) * (out.wi.z / out.pdf);
+  out.weight = eval_bsdf(s, wo, out.wi) * (std::abs(out.wi.z) / out.pdf);
   return out;
 }
 

@@ -1,10 +1,13 @@
 // The surface model: Lambertian diffuse plus GGX microfacet specular with
 // height-correlated Smith masking and Schlick's Fresnel (Heitz 2014, "Understanding
 // the Masking-Shadowing Function", JCGT 3(2); Walter et al. 2007; Karis 2013,
-// "Real Shading in Unreal Engine 4"), metallic-roughness parameterised as in glTF.
+// "Real Shading in Unreal Engine 4"), metallic-roughness parameterised as in
+// glTF; under an optional clear GGX coat (Kulla & Conty 2017's layering,
+// simplified: the base sees what the coat's Fresnel lets through); with
+// diffuse transmission through thin sheets such as fins.
 //
-// All directions are in the local shading frame, with the normal along +z and
-// both wo and wi pointing away from the surface.
+// All directions are in the local shading frame, with the normal along +z on
+// the side of wo (wo.z > 0); wi.z < 0 is transmission to the other side.
 #pragma once
 
 #include "core/vecmath.h"
@@ -13,9 +16,12 @@
 namespace finray::render {
 
 struct SurfaceParams {
-  Vec3f diffuse;   // Lambertian albedo (already zero for metals)
+  Vec3f diffuse;   // Lambertian albedo reflected (already zero for metals)
+  Vec3f transmit;  // Lambertian albedo passed to the other side
   Vec3f f0;        // specular reflectance at normal incidence
   float alpha;     // GGX roughness alpha, clamped away from zero
+  float coat;      // clear coat weight
+  float coat_alpha;
 };
 
 SurfaceParams make_surface(const Material& m, Vec3f vertex_color);
@@ -27,10 +33,11 @@ float pdf_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi);
 
 struct BsdfSample {
   Vec3f wi;
-  Vec3f weight;  // f * cos / pdf
+  Vec3f weight;  // f * |cos| / pdf
   float pdf = 0; // zero: no sample
 };
-// Picks the diffuse or the specular lobe by their estimated albedo, then samples it.
+// Picks a lobe (coat, specular, diffuse, transmission) by its estimated
+// albedo, then samples it.
 BsdfSample sample_bsdf(const SurfaceParams& s, Vec3f wo, float u_lobe, Vec2f u);
 
 }  // namespace finray::render

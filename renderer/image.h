@@ -20,4 +20,14 @@ inline Image make_image(int width, int height) {
   return {width, height, std::vector<Vec3f>(std::size_t(width) * std::size_t(height))};
 }
 
+// The layers beside the beauty image, each from the first surface the camera
+// paths meet (the water in front of it is ignored), averaged over the paths.
+struct Layers {
+  std::vector<float> alpha;   // fraction of a pixel's paths that met a surface
+  Image albedo;               // base colour, over the paths that met a surface
+  Image normal;               // shading normal, world space; unit only where alpha is 1
+  std::vector<float> depth;   // metres along the view axis to the nearest surface met; 0 where none
+  std::vector<float> part;    // scene-wide part id of that surface (Renderer::part_names); -1 where none
+};
+
 }  // namespace finray::render

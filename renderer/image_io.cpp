@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -13,13 +14,13 @@ namespace finray::render {
 namespace fs = std::filesystem;
 namespace {
 
-// Writes `pixels` of type `type` to a temporary file beside `path`, then renames it.
-void write_atomically(const fs::path& path, const Image& image, OIIO::TypeDesc file_type, const char* format,
-                      OIIO::TypeDesc pixel_type, const void* pixels) {
+// Writes `pixels` of type `pixel_type` under `spec` to a temporary file
+// beside `path`, then renames it.
+void write_atomically(const fs::path& path, OIIO::ImageSpec spec, const char* format, OIIO::TypeDesc pixel_type,
+                      const void* pixels) {
   const fs::path tmp = temporary_path_for(path);
   auto out = OIIO::ImageOutput::create(format);
   if (!out) throw std::runtime_error("cannot write " + path.string() + ": no " + format + " writer in OpenImageIO");
-  OIIO::ImageSpec spec(image.width, image.height, 3, file_type);
   spec.attribute("Software", "finray");
   if (std::string(format) == "openexr") spec.attribute("compression", "zip");
   const bool ok = out->open(tmp.string(), spec) && out->write_image(pixel_type, pixels) && out->close();
@@ -39,20 +40,62 @@ void check_size(const fs::path& path, const Image& image) {
 
 }  // namespace
 
-void write_png(const fs::path& path, const Image& image, float exposure_stops) {
+void write_png(const fs::path& path, const Image& image, float exposure_stops, int bits) {
   check_size(path, image);
-  std::vector<std::uint8_t> bytes(image.pixels.size() * 3);
+  if (bits != 8 && bits != 16) throw std::invalid_argument("cannot write " + path.string() + ": PNG is 8 or 16 bit");
+  const float top = bits == 8 ? 255.0f : 65535.0f;
+  std::vector<std::uint16_t> wide(image.pixels.size() * 3);
   for (std::size_t i = 0; i < image.pixels.size(); ++i) {
     const Vec3f c = tonemap(image.pixels[i], exposure_stops);
-    for (int k = 0; k < 3; ++k) bytes[3 * i + std::size_t(k)] = std::uint8_t(std::lround(c[k] * 255.0f));
+    for (int k = 0; k < 3; ++k) wide[3 * i + std::size_t(k)] = std::uint16_t(std::lround(c[k] * top));
   }
-  write_atomically(path, image, OIIO::TypeDesc::UINT8, "png", OIIO::TypeDesc::UINT8, bytes.data());
+  const OIIO::TypeDesc type = bits == 8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16;
+  const OIIO::ImageSpec spec(image.width, image.height, 3, type);
+  if (bits == 16) {
+    write_atomically(path, spec, "png", OIIO::TypeDesc::UINT16, wide.data());
+    return;
+  }
+  const std::vector<std::uint8_t> bytes(wide.begin(), wide.end());
+  write_atomically(path, spec, "png", OIIO::TypeDesc::UINT8, bytes.data());
 }
 
 void write_exr(const fs::path& path, const Image& image, ExrPrecision precision) {
   check_size(path, image);
-  write_atomically(path, image, precision == ExrPrecision::half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT,
-                   "openexr", OIIO::TypeDesc::FLOAT, image.pixels.data());
+  const OIIO::ImageSpec spec(image.width, image.height, 3,
+                             precision == ExrPrecision::half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+  write_atomically(path, spec, "openexr", OIIO::TypeDesc::FLOAT, image.pixels.data());
+}
+
+void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& layers,
+                      const std::vector<ExrAttribute>& attributes) {
+  check_size(path, beauty);
+  const std::size_t n = beauty.pixels.size();
+  if (layers.alpha.size() != n || layers.albedo.pixels.size() != n || layers.normal.pixels.size() != n ||
+      layers.depth.size() != n || layers.part.size() != n)
+    throw std::invalid_argument("cannot write " + path.string() + ": the layers and the image differ in size");
+  const std::vector<std::string> names = {"R",       "G",       "B",   "A",   "albedo.R", "albedo.G",
+                                          "albedo.B", "N.X",    "N.Y", "N.Z", "Z",        "id"};
+  const std::size_t c = names.size();
+  std::vector<float> pixels(n * c);
+  for (std::size_t i = 0; i < n; ++i) {
+    float* p = &pixels[i * c];
+    const Vec3f b = beauty.pixels[i], a = layers.albedo.pixels[i], nn = layers.normal.pixels[i];
+    const float values[] = {b.x, b.y, b.z, layers.alpha[i], a.x, a.y, a.z, nn.x, nn.y, nn.z, layers.depth[i],
+                            layers.part[i]};
+    std::copy(std::begin(values), std::end(values), p);
+  }
+  OIIO::ImageSpec spec(beauty.width, beauty.height, int(c), OIIO::TypeDesc::HALF);
+  spec.channelnames = names;
+  spec.alpha_channel = 3;
+  spec.z_channel = 10;
+  spec.channelformats.assign(c, OIIO::TypeDesc::HALF);
+  spec.channelformats[10] = spec.channelformats[11] = OIIO::TypeDesc::FLOAT;  // depth and ids need 24 bits
+  for (const auto& [key, value] : attributes) {
+    if (const int* i = std::get_if<int>(&value)) spec.attribute(key, *i);
+    else if (const float* f = std::get_if<float>(&value)) spec.attribute(key, *f);
+    else spec.attribute(key, std::get<std::string>(value));
+  }
+  write_atomically(path, spec, "openexr", OIIO::TypeDesc::FLOAT, pixels.data());
 }
 
 Image read_image(const fs::path& path) {
@@ -63,7 +106,7 @@ Image read_image(const fs::path& path) {
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
     throw std::runtime_error("cannot read " + path.string() + ": " + in->geterror());
   const bool srgb = spec.get_string_attribute("oiio:ColorSpace") == "sRGB" ||
-                    spec.format == OIIO::TypeDesc::UINT8;
+                    spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16;
   Image image = make_image(spec.width, spec.height);
   for (std::size_t i = 0; i < image.pixels.size(); ++i)
     for (int k = 0; k < 3; ++k) {
@@ -72,6 +115,26 @@ Image read_image(const fs::path& path) {
       image.pixels[i][k] = v;
     }
   return image;
+}
+
+int ImageChannels::find(const std::string& name) const {
+  const auto it = std::find(names.begin(), names.end(), name);
+  return it == names.end() ? -1 : int(it - names.begin());
+}
+
+ImageChannels read_channels(const fs::path& path) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  ImageChannels out;
+  out.width = spec.width, out.height = spec.height;
+  out.names = spec.channelnames;
+  out.values.resize(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out.values.data()))
+    throw std::runtime_error("cannot read " + path.string() + ": " + in->geterror());
+  for (const OIIO::ParamValue& p : spec.extra_attribs)
+    out.attributes.emplace_back(p.name().string(), p.get_string());
+  return out;
 }
 
 }  // namespace finray::render

@@ -6,18 +6,46 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
 
 #include "renderer/image.h"
 
 namespace finray::render {
 
-// 8-bit sRGB PNG through tonemap() with the given exposure (stops).
-void write_png(const std::filesystem::path& path, const Image& image, float exposure_stops = 0);
+// sRGB PNG through tonemap() with the given exposure (stops), 8 or 16 bits per channel.
+void write_png(const std::filesystem::path& path, const Image& image, float exposure_stops = 0, int bits = 8);
 // Linear RGB OpenEXR, half float (frames) or full float (references, where
 // half's 3 significant digits would hide differences).
 enum class ExrPrecision { half, full };
 void write_exr(const std::filesystem::path& path, const Image& image, ExrPrecision precision = ExrPrecision::half);
+
+// Header attributes of an EXR, e.g. {"finray:spp", 64}.
+using ExrAttribute = std::pair<std::string, std::variant<int, float, std::string>>;
+
+// One multi-layer OpenEXR per frame, in one part: R, G, B (half) and A (the
+// coverage) for the beauty, albedo.{R,G,B} and N.{X,Y,Z} (half), Z (depth)
+// and id (part id; float, exact for ids below 2^24); `attributes` go in the header.
+void write_exr_layers(const std::filesystem::path& path, const Image& beauty, const Layers& layers,
+                      const std::vector<ExrAttribute>& attributes);
+
 // Any format OpenImageIO reads, as linear float RGB (PNG/JPEG are decoded from sRGB).
 Image read_image(const std::filesystem::path& path);
+
+// Every channel of a file by name, for tests and tools.
+struct ImageChannels {
+  int width = 0, height = 0;
+  std::vector<std::string> names;
+  std::vector<float> values;                              // interleaved, names.size() per pixel
+  std::vector<std::pair<std::string, std::string>> attributes;  // the header, as text
+  // The index of a channel, or -1.
+  int find(const std::string& name) const;
+  float at(int x, int y, int channel) const {
+    return values[(std::size_t(y) * std::size_t(width) + std::size_t(x)) * names.size() + std::size_t(channel)];
+  }
+};
+ImageChannels read_channels(const std::filesystem::path& path);
 
 }  // namespace finray::render

@@ -1,11 +1,15 @@
 #include "renderer/integrator.h"
 
 #include <cmath>
+#include <limits>
 
 #include "renderer/bsdf.h"
+#include "renderer/medium.h"
 
 namespace finray::render {
 namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 // Where the ray hit, ready for shading.
 struct SurfacePoint {
@@ -14,24 +18,28 @@ struct SurfacePoint {
   Vec3f ns;       // unit shading normal, on the same side as ng
   Vec3f color;    // interpolated vertex colour
   const Material* material = nullptr;
+  std::uint32_t part = 0;  // scene-wide part id
 };
 
-SurfacePoint make_surface_point(const World& world, Vec3f origin, Vec3f dir, const Hit& hit) {
+SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& hit) {
   const Mesh& mesh = world.meshes[hit.geometry];
   const std::size_t tri = hit.primitive;
   const std::uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
   const float w0 = 1 - hit.u - hit.v;
   SurfacePoint sp;
-  sp.p = origin + dir * hit.t;
+  sp.p = ray.origin + ray.dir * hit.t;
   sp.ng = normalize(hit.ng);
-  sp.ns = normalize(mesh.normals[i0] * w0 + mesh.normals[i1] * hit.u + mesh.normals[i2] * hit.v);
+  auto normal = [&](const std::vector<Vec3f>& n) { return n[i0] * w0 + n[i1] * hit.u + n[i2] * hit.v; };
+  const std::vector<Vec3f>& close = world.normals_close[hit.geometry];
+  sp.ns = normalize(close.empty() ? normal(mesh.normals) : lerp(normal(mesh.normals), normal(close), ray.time));
   // Every surface is treated as two-sided: thin fins are single sheets.
-  if (dot(sp.ng, dir) > 0) sp.ng = -sp.ng;
+  if (dot(sp.ng, ray.dir) > 0) sp.ng = -sp.ng;
   if (dot(sp.ns, sp.ng) < 0) sp.ns = -sp.ns;
   if (!isfinite(sp.ns) || length(sp.ns) == 0) sp.ns = sp.ng;
-  sp.color = mesh.colors.empty() ? Vec3f{1, 1, 1}
-                                 : mesh.colors[i0] * w0 + mesh.colors[i1] * hit.u + mesh.colors[i2] * hit.v;
-  sp.material = &world.materials[mesh.parts[mesh.triangle_part[tri]].material];
+  sp.color = mesh.colors.empty() ? Vec3f{1, 1, 1} : normal(mesh.colors);
+  const std::uint32_t part = mesh.triangle_part[tri];
+  sp.material = &world.materials[mesh.parts[part].material];
+  sp.part = world.first_part[hit.geometry] + part;
   return sp;
 }
 
@@ -45,67 +53,312 @@ Vec3f sample_cone(Vec3f axis, float cos_max, Vec2f u) {
   return normalize(t * (sin_t * std::cos(phi)) + b * (sin_t * std::sin(phi)) + axis * cos_t);
 }
 
-// Offset along the geometric normal that escapes self-intersection at this scale.
-Vec3f offset_origin(const SurfacePoint& sp, Vec3f toward) {
-  const float eps = 1e-4f * (1 + max_component(Vec3f{std::abs(sp.p.x), std::abs(sp.p.y), std::abs(sp.p.z)}));
-  return sp.p + sp.ng * (dot(toward, sp.ng) > 0 ? eps : -eps);
+float power_heuristic(float pdf_a, float pdf_b) {
+  const float a = pdf_a * pdf_a, b = pdf_b * pdf_b;
+  return a + b > 0 ? a / (a + b) : 0;
+}
+
+float mean(Vec3f v) { return (v.x + v.y + v.z) / 3; }
+
+// What a path vertex does to light: a surface's BSDF or the medium's phase
+// function, as f |cos| (or the phase) and the density of sampling it.
+class Vertex {
+ public:
+  // A surface vertex, seen along `dir`.
+  Vertex(const SurfacePoint& sp, Vec3f dir) : p_(sp.p), ng_(sp.ng), n_(sp.ns), surface_(make_surface(*sp.material, sp.color)) {
+    make_basis(n_, t_, b_);
+    wo_ = local(-dir);
+    const float scale = 1 + max_component(Vec3f{std::abs(p_.x), std::abs(p_.y), std::abs(p_.z)});
+    eps_ = 1e-4f * scale;
+  }
+  // A medium vertex at p, reached travelling along `dir`.
+  Vertex(Vec3f p, Vec3f dir, float g) : p_(p), dir_(dir), g_(g), in_medium_(true) {}
+
+  Vec3f p() const { return p_; }
+
+  Vec3f value(Vec3f wi) const {
+    if (in_medium_) {
+      const float f = hg_phase(g_, dot(dir_, wi));
+      return {f, f, f};
+    }
+    const Vec3f l = local(wi);
+    if (!consistent(wi, l)) return {};
+    return eval_bsdf(surface_, wo_, l) * std::abs(l.z);
+  }
+  float pdf(Vec3f wi) const {
+    if (in_medium_) return hg_phase(g_, dot(dir_, wi));
+    const Vec3f l = local(wi);
+    return consistent(wi, l) ? pdf_bsdf(surface_, wo_, l) : 0.0f;
+  }
+  // A new direction, its weight value / pdf, and its pdf (zero: none).
+  Vec3f sample(Sampler& sampler, Vec3f& weight, float& pdf) const {
+    if (in_medium_) {
+      const Vec3f wi = sample_hg(g_, dir_, sampler.next2());
+      weight = {1, 1, 1};
+      pdf = hg_phase(g_, dot(dir_, wi));
+      return wi;
+    }
+    const float u_lobe = sampler.next();
+    const BsdfSample bs = sample_bsdf(surface_, wo_, u_lobe, sampler.next2());
+    const Vec3f wi = t_ * bs.wi.x + b_ * bs.wi.y + n_ * bs.wi.z;
+    pdf = bs.pdf > 0 && consistent(wi, bs.wi) ? bs.pdf : 0.0f;
+    weight = bs.weight;
+    return wi;
+  }
+  // Where a ray leaving toward wi starts: off the surface on wi's side.
+  Vec3f origin_toward(Vec3f wi) const {
+    if (in_medium_) return p_;
+    return p_ + ng_ * (dot(wi, ng_) > 0 ? eps_ : -eps_);
+  }
+
+ private:
+  Vec3f local(Vec3f v) const { return {dot(v, t_), dot(v, b_), dot(v, n_)}; }
+  // The shading and the geometric normal agree on which side wi leaves:
+  // where they disagree (a shading-normal artefact) nothing is scattered.
+  bool consistent(Vec3f wi, Vec3f l) const { return (dot(wi, ng_) > 0) == (l.z > 0) && l.z != 0; }
+
+  Vec3f p_, ng_, n_, t_, b_, wo_, dir_;
+  SurfaceParams surface_{};
+  float g_ = 0, eps_ = 0;
+  bool in_medium_ = false;
+};
+
+class PathTracer {
+ public:
+  PathTracer(const World& world, const PreparedLights& lights, const RenderSettings& settings, Sampler& sampler,
+             std::uint64_t& rays)
+      : world_(world), lights_(lights), settings_(settings), sampler_(sampler), rays_(rays),
+        medium_(world.medium ? &*world.medium : nullptr) {}
+
+  Vec3f trace(Ray ray, FirstSurface* first) {
+    const Light l = walk({ray, {1, 1, 1}, 0, false, 0}, first, true);
+    const float limit = settings_.clamp_indirect, peak = max_component(l.indirect);
+    return l.direct + (limit > 0 && peak > limit ? l.indirect * (limit / peak) : l.indirect);
+  }
+
+ private:
+  // Light arriving from the sun along a direction within its disc, at p.
+  Vec3f sun_radiance(const SunCone& sun, Vec3f p) const {
+    const float c = sun.caustics ? sun.caustics->at(p) : 1.0f;
+    return sun.irradiance * (c / sun.solid_angle);
+  }
+  // What reaches `origin` from infinitely far along wi: zero when blocked,
+  // else the medium's transmittance.
+  Vec3f visibility(Vec3f origin, Vec3f wi, float time) {
+    ++rays_;
+    if (world_.rays.occluded(origin, wi, 0.0f, kInfinity, time)) return {};
+    if (!medium_) return {1, 1, 1};
+    return transmittance(*medium_, length_in_medium(*medium_, origin, wi, kInfinity));
+  }
+  // A path in progress.
+  struct Path {
+    Ray ray;                // the segment about to be traced
+    Vec3f throughput;
+    int depth;              // scattering events so far
+    bool after_vertex;      // the ray leaves a scattering vertex (not the camera)
+    float scatter_pdf;      // the density with which that vertex chose the ray
+  };
+  // Light a path brings back, by how many scattering vertices it passed.
+  struct Light {
+    Vec3f direct;    // at most one vertex: light seen directly or reflected once
+    Vec3f indirect;  // two or more
+    void add(Vec3f c, int vertices) { (vertices <= 1 ? direct : indirect) += c; }
+  };
+  // Follows the path to its end; `first` receives its first surface; `split`
+  // splits its first segment through the medium (see there).
+  Light walk(Path path, FirstSurface* first, bool split);
+  // Next-event estimation at v, then a new direction from it. False: the path ends.
+  bool scatter(Path& path, const Vertex& v, Light& light);
+  // A distance in [t0, t1] from the channel-averaged density of the first
+  // scattering, truncated to the segment; pdf = 0 when there is none.
+  float sample_segment(Vec3f sigma_t, float t0, float t1, float& pdf) {
+    int positive = 0;
+    for (int c = 0; c < 3; ++c) positive += sigma_t[c] > 0;
+    pdf = 0;
+    if (positive == 0) return t0;
+    int pick = std::min(positive - 1, int(sampler_.next() * float(positive)));
+    const float u = sampler_.next();
+    int channel = 0;
+    for (int c = 0; c < 3; ++c)
+      if (sigma_t[c] > 0 && pick-- == 0) channel = c;
+    auto mass = [&](int c) { return -std::expm1(-sigma_t[c] * (t1 - t0)); };  // 1 - exp(-sigma L)
+    const float t = t0 - std::log1p(-u * mass(channel)) / sigma_t[channel];
+    for (int c = 0; c < 3; ++c)
+      if (sigma_t[c] > 0) pdf += sigma_t[c] * std::exp(-sigma_t[c] * (t - t0)) / mass(c);
+    pdf /= float(positive);
+    return std::min(t, t1);
+  }
+  // Russian roulette, survival by throughput (at most 0.95).
+  bool survives_roulette(Vec3f& throughput) {
+    const float q = std::min(0.95f, max_component(throughput));
+    if (sampler_.next() >= q) return false;
+    throughput = throughput / q;
+    return true;
+  }
+  // Next-event estimation at a vertex: one sample of each sun and of the environment.
+  Vec3f direct_light(const Vertex& v, float time);
+
+  // The weight, for a ray that left a scattering vertex by its own sampling
+  // with density scatter_pdf, of light it finds that light sampling could
+  // have found with density light_pdf.
+  // light_pdf is called only when needed.
+  template <class LightPdf>
+  float escape_weight(bool after_vertex, float scatter_pdf, LightPdf light_pdf) const {
+    if (!after_vertex) return 1;
+    switch (settings_.light_sampling) {
+      case LightSampling::mis: return power_heuristic(scatter_pdf, light_pdf());
+      case LightSampling::lights_only: return 0;
+      case LightSampling::bsdf_only: return 1;
+    }
+    return 1;
+  }
+  float nee_weight(float light_pdf, float scatter_pdf) const {
+    return settings_.light_sampling == LightSampling::mis ? power_heuristic(light_pdf, scatter_pdf) : 1.0f;
+  }
+
+  const World& world_;
+  const PreparedLights& lights_;
+  const RenderSettings& settings_;
+  Sampler& sampler_;
+  std::uint64_t& rays_;
+  const Medium* medium_;
+};
+
+Vec3f PathTracer::direct_light(const Vertex& v, float time) {
+  Vec3f sum;
+  if (settings_.light_sampling == LightSampling::bsdf_only) return sum;
+  for (const SunCone& sun : lights_.suns) {
+    const Vec3f wi = sample_cone(sun.axis, sun.cos_max, sampler_.next2());
+    const Vec3f f = v.value(wi);
+    if (max_component(f) <= 0) continue;
+    const Vec3f tr = visibility(v.origin_toward(wi), wi, time);
+    if (max_component(tr) <= 0) continue;
+    // Uniform cone sampling: pdf = 1 / solid angle, so L / pdf = the irradiance.
+    sum += f * tr * sun_radiance(sun, v.p()) * (sun.solid_angle * nee_weight(1 / sun.solid_angle, v.pdf(wi)));
+  }
+  const EnvironmentLight& env = lights_.environment;
+  if (env.emits()) {
+    float pdf = 0;
+    const Vec3f wi = env.sample(sampler_.next2(), pdf);
+    if (pdf > 0) {
+      const Vec3f f = v.value(wi);
+      if (max_component(f) > 0) {
+        const Vec3f tr = visibility(v.origin_toward(wi), wi, time);
+        if (max_component(tr) > 0) sum += f * tr * env.radiance(wi) * (nee_weight(pdf, v.pdf(wi)) / pdf);
+      }
+    }
+  }
+  return sum;
+}
+
+bool PathTracer::scatter(Path& path, const Vertex& v, Light& light) {
+  light.add(path.throughput * direct_light(v, path.ray.time), path.depth + 1);
+  Vec3f weight;
+  const Vec3f wi = v.sample(sampler_, weight, path.scatter_pdf);
+  if (!(path.scatter_pdf > 0)) return false;
+  path.throughput *= weight;
+  path.ray = {v.origin_toward(wi), wi, path.ray.time};
+  path.after_vertex = true;
+  // Russian roulette after three bounces.
+  return ++path.depth <= 3 || survives_roulette(path.throughput);
+}
+
+PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split) {
+  Light light;
+  for (;;) {
+    const Ray& ray = path.ray;
+    Hit hit;
+    ++rays_;
+    const bool found = world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, hit);
+    std::optional<SurfacePoint> sp;
+    if (found) sp = make_surface_point(world_, ray, hit);
+    if (first && sp) *first = {true, hit.t, sp->material->base_color * sp->color, sp->ns, sp->part};
+    first = nullptr;
+
+    float t0, t1;
+    if (medium_ && clip_to_box(medium_->region, ray.origin, ray.dir, 0, found ? hit.t : kInfinity, t0, t1) &&
+        t1 > t0) {
+      const Vec3f sigma_t = extinction(*medium_);
+      const Vec3f through = transmittance(*medium_, t1 - t0);
+      if (split) {
+        // The camera's own segment is split in two, so that what lies beyond
+        // the water and the water's glow are both estimated by every path
+        // (instead of one or the other): the light from beyond, attenuated
+        // exactly, and one scattering point drawn from the scattering
+        // density truncated to the segment, whose path goes on by itself.
+        split = false;
+        float pdf = 0;
+        const float t = sample_segment(sigma_t, t0, t1, pdf);
+        if (pdf > 0 && path.depth < settings_.max_depth) {
+          Path branch = path;
+          branch.throughput *= medium_->scattering * transmittance(*medium_, t - t0) / pdf;
+          if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy), light)) {
+            const Light more = walk(branch, nullptr, false);
+            light.direct += more.direct, light.indirect += more.indirect;
+          }
+        }
+        path.throughput *= through;
+        if (max_component(path.throughput) <= 0) break;
+      } else {
+        // Free flight: a distance drawn in one channel and weighted by all
+        // three (the balance heuristic over channels, as in pbrt-v3's
+        // homogeneous medium); past the segment's end, the ray goes on.
+        const int channel = std::min(2, int(sampler_.next() * 3));
+        const float u = sampler_.next();
+        const float t = sigma_t[channel] > 0 ? t0 - std::log1p(-u) / sigma_t[channel] : kInfinity;
+        if (t < t1) {
+          const Vec3f tr = transmittance(*medium_, t - t0);
+          const float pdf = mean(sigma_t * tr);
+          if (!(pdf > 0)) break;
+          path.throughput *= medium_->scattering * tr / pdf;
+          if (path.depth >= settings_.max_depth) break;
+          if (!scatter(path, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy), light)) break;
+          continue;
+        }
+        const float pdf = mean(through);
+        if (!(pdf > 0)) break;  // into endless water: nothing comes back unscattered
+        path.throughput *= through / pdf;
+      }
+    }
+
+    if (!sp) {
+      const EnvironmentLight& env = lights_.environment;
+      light.add(path.throughput * env.radiance(ray.dir) *
+                    escape_weight(path.after_vertex, path.scatter_pdf, [&] { return env.pdf(ray.dir); }),
+                path.depth);
+      for (const SunCone& sun : lights_.suns)
+        if (dot(ray.dir, sun.axis) >= sun.cos_max)
+          light.add(path.throughput * sun_radiance(sun, ray.origin) *
+                        escape_weight(path.after_vertex, path.scatter_pdf, [&] { return 1 / sun.solid_angle; }),
+                    path.depth);
+      break;
+    }
+    // Emitters are found by the paths alone, so their light has weight 1.
+    light.add(path.throughput * sp->material->emission, path.depth);
+    if (path.depth >= settings_.max_depth) break;
+    if (!scatter(path, Vertex(*sp, ray.dir), light)) break;
+  }
+  return light;
 }
 
 }  // namespace
 
-PreparedLights prepare_lights(const Lights& lights) {
-  PreparedLights out{{}, lights.sky};
-  for (const Sun& sun : lights.suns)
-    out.suns.push_back({normalize(sun.direction), std::cos(0.5f * radians(sun.angular_diameter_deg)), sun.irradiance});
+PreparedLights prepare_lights(const Lights& lights, const std::optional<Medium>& water) {
+  // Below a water surface the sky is seen through it.
+  const bool under_water = water && std::isfinite(water->region.hi.y);
+  PreparedLights out{{}, EnvironmentLight(lights.sky, lights.environment, under_water)};
+  for (const Sun& sun : lights.suns) {
+    const float cos_max = std::cos(0.5f * radians(sun.angular_diameter_deg));
+    SunCone cone{normalize(sun.direction), cos_max, 2 * kPi * (1 - cos_max), sun.irradiance, std::nullopt};
+    if (sun.caustics) cone.caustics.emplace(*sun.caustics, cone.axis, lights.time);
+    out.suns.push_back(std::move(cone));
+  }
   return out;
 }
 
-Vec3f trace_radiance(const World& world, const PreparedLights& lights, Vec3f origin, Vec3f dir, int max_depth,
-                     Sampler& sampler, std::uint64_t& rays) {
-  Vec3f radiance, throughput{1, 1, 1};
-  for (int depth = 0;; ++depth) {
-    Hit hit;
-    ++rays;
-    if (!world.rays.intersect(origin, dir, 0.0f, 1e30f, hit)) {
-      // Suns are reached only by next-event estimation, so escaping rays see the sky alone.
-      radiance += throughput * eval_sky(lights.sky, dir);
-      break;
-    }
-    if (depth >= max_depth) break;
-    const SurfacePoint sp = make_surface_point(world, origin, dir, hit);
-    Vec3f t, b;
-    make_basis(sp.ns, t, b);
-    auto to_local = [&](Vec3f v) { return Vec3f{dot(v, t), dot(v, b), dot(v, sp.ns)}; };
-    const Vec3f wo = to_local(-dir);
-    const SurfaceParams surface = make_surface(*sp.material, sp.color);
-
-    for (const SunCone& sun : lights.suns) {
-      const Vec3f wi = sample_cone(sun.axis, sun.cos_max, sampler.next2());
-      if (dot(wi, sp.ng) <= 0) continue;
-      const Vec3f f = eval_bsdf(surface, wo, to_local(wi));
-      if (max_component(f) <= 0) continue;
-      ++rays;
-      if (world.rays.occluded(offset_origin(sp, wi), wi, 0.0f, 1e30f)) continue;
-      // Uniform cone sampling: L = E / Ω and pdf = 1 / Ω, so f cos L / pdf = f cos E.
-      radiance += throughput * f * sun.irradiance * to_local(wi).z;
-    }
-
-    const float u_lobe = sampler.next();
-    const BsdfSample bs = sample_bsdf(surface, wo, u_lobe, sampler.next2());
-    if (!(bs.pdf > 0)) break;
-    const Vec3f wi = t * bs.wi.x + b * bs.wi.y + sp.ns * bs.wi.z;
-    if (dot(wi, sp.ng) <= 0) break;  // below the true surface: shading-normal artefact
-    throughput *= bs.weight;
-    // Russian roulette after three bounces, survival by throughput (at most 0.95).
-    if (depth >= 3) {
-      const float q = std::min(0.95f, max_component(throughput));
-      if (sampler.next() >= q) break;
-      throughput = throughput / q;
-    }
-    origin = offset_origin(sp, wi);
-    dir = wi;
-  }
-  return radiance;
+Vec3f trace_radiance(const World& world, const PreparedLights& lights, Ray ray, const RenderSettings& settings,
+                     Sampler& sampler, std::uint64_t& rays, FirstSurface* first) {
+  return PathTracer(world, lights, settings, sampler, rays).trace(ray, first);
 }
 
 }  // namespace finray::render

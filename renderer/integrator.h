@@ -1,8 +1,15 @@
-// Unidirectional path tracing with next-event estimation of the suns.
+// Unidirectional path tracing through surfaces and a homogeneous medium, with
+// next-event estimation of the suns and the environment combined with BSDF
+// and phase-function sampling by multiple importance sampling (Veach 1997,
+// the power heuristic with beta = 2), and Russian roulette.
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <vector>
 
+#include "renderer/caustics.h"
+#include "renderer/environment.h"
 #include "renderer/sampler.h"
 #include "renderer/world.h"
 
@@ -10,20 +17,38 @@ namespace finray::render {
 
 // A sun as the path loop samples it, worked out once per frame.
 struct SunCone {
-  Vec3f axis;        // unit direction toward the sun
-  float cos_max;     // cosine of the sun's angular radius
-  Vec3f irradiance;  // W/m^2 per channel
+  Vec3f axis;         // unit direction toward the sun
+  float cos_max;      // cosine of the sun's angular radius
+  float solid_angle;  // steradians
+  Vec3f irradiance;   // W/m^2 per channel
+  std::optional<CausticPattern> caustics;
 };
 
 struct PreparedLights {
   std::vector<SunCone> suns;
-  Sky sky;
+  EnvironmentLight environment;
 };
-PreparedLights prepare_lights(const Lights& lights);
+// `water`: the scene's medium; a camera under its surface sees the sky through it.
+PreparedLights prepare_lights(const Lights& lights, const std::optional<Medium>& water);
 
-// Radiance arriving along the ray from `origin` in unit direction `dir`.
-// `rays` counts the rays traced (closest-hit and shadow).
-Vec3f trace_radiance(const World& world, const PreparedLights& lights, Vec3f origin, Vec3f dir, int max_depth,
-                     Sampler& sampler, std::uint64_t& rays);
+struct Ray {
+  Vec3f origin;
+  Vec3f dir;         // unit
+  float time = 0;    // in the shutter interval, [0, 1]
+};
+
+// What a camera ray's first surface shows, for the image's extra layers.
+struct FirstSurface {
+  bool hit = false;
+  float distance = 0;     // along the ray, metres
+  Vec3f albedo;           // base colour times vertex colour
+  Vec3f normal;           // unit shading normal, world space, facing the ray
+  std::uint32_t part = 0; // scene-wide part id (World::first_part)
+};
+
+// Radiance arriving along the ray. `rays` counts the rays traced (closest-hit
+// and shadow); `first`, when given, receives the first surface the ray meets.
+Vec3f trace_radiance(const World& world, const PreparedLights& lights, Ray ray, const RenderSettings& settings,
+                     Sampler& sampler, std::uint64_t& rays, FirstSurface* first = nullptr);
 
 }  // namespace finray::render

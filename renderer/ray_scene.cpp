@@ -15,6 +15,7 @@ struct RayScene::Impl {
   RTCScene scene = nullptr;
   std::vector<RTCGeometry> geometries;
   std::vector<std::size_t> vertex_counts;
+  std::vector<unsigned> time_steps;
   std::string error;  // set by the device error callback, thrown by check()
 
   void check(const char* what) {
@@ -55,16 +56,21 @@ RayScene::~RayScene() {
 }
 
 std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
-                                 bool deformable) {
+                                 bool deformable, bool moving) {
   if (positions.empty() || indices.empty() || indices.size() % 3 != 0)
     throw std::invalid_argument("Embree: a mesh needs vertices and a multiple of 3 indices");
   RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                        3 * sizeof(float), positions.size()));
+  const unsigned steps = moving ? 2 : 1;
+  rtcSetGeometryTimeStepCount(g, steps);
+  for (unsigned step = 0; step < steps; ++step) {
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT3,
+                                                          3 * sizeof(float), positions.size()));
+    impl_->check("allocating mesh buffers");
+    std::memcpy(v, positions.data(), positions.size_bytes());
+  }
   auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                                            3 * sizeof(unsigned), indices.size() / 3));
   impl_->check("allocating mesh buffers");
-  std::memcpy(v, positions.data(), positions.size_bytes());
   std::memcpy(i, indices.data(), indices.size_bytes());
   if (deformable) rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);
   rtcCommitGeometry(g);
@@ -73,16 +79,24 @@ std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<con
   if (id != impl_->geometries.size()) throw std::logic_error("Embree: unexpected geometry id");
   impl_->geometries.push_back(g);
   impl_->vertex_counts.push_back(positions.size());
+  impl_->time_steps.push_back(steps);
   return id;
 }
 
-void RayScene::update_positions(std::uint32_t geometry, std::span<const Vec3f> positions) {
-  if (geometry >= impl_->geometries.size() || positions.size() != impl_->vertex_counts[geometry])
+void RayScene::update_positions(std::uint32_t geometry, std::span<const Vec3f> positions,
+                                std::span<const Vec3f> positions_close) {
+  if (geometry >= impl_->geometries.size() || positions.size() != impl_->vertex_counts[geometry] ||
+      (!positions_close.empty() && positions_close.size() != positions.size()))
     throw std::invalid_argument("Embree: update_positions with the wrong geometry or vertex count");
+  if (!positions_close.empty() && impl_->time_steps[geometry] < 2)
+    throw std::invalid_argument("Embree: shutter-close positions for a mesh that was not added as moving");
   RTCGeometry g = impl_->geometries[geometry];
-  auto* v = static_cast<float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, 0));
-  std::memcpy(v, positions.data(), positions.size_bytes());
-  rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0);
+  for (unsigned step = 0; step < impl_->time_steps[geometry]; ++step) {
+    const std::span<const Vec3f> p = step == 0 || positions_close.empty() ? positions : positions_close;
+    auto* v = static_cast<float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, step));
+    std::memcpy(v, p.data(), p.size_bytes());
+    rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, step);
+  }
   rtcCommitGeometry(g);
   impl_->check("updating a mesh");
 }
@@ -92,7 +106,7 @@ void RayScene::commit() {
   impl_->check("building the BVH");
 }
 
-bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, Hit& hit) const {
+bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, float time, Hit& hit) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh{};
@@ -100,6 +114,7 @@ bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, Hit& hit) con
   rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
   rh.ray.tnear = tmin;
   rh.ray.tfar = tmax;
+  rh.ray.time = time;
   rh.ray.mask = std::numeric_limits<unsigned>::max();
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(impl_->scene, &context, &rh);
@@ -113,7 +128,7 @@ bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, Hit& hit) con
   return true;
 }
 
-bool RayScene::occluded(Vec3f o, Vec3f d, float tmin, float tmax) const {
+bool RayScene::occluded(Vec3f o, Vec3f d, float tmin, float tmax, float time) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay ray{};
@@ -121,6 +136,7 @@ bool RayScene::occluded(Vec3f o, Vec3f d, float tmin, float tmax) const {
   ray.dir_x = d.x, ray.dir_y = d.y, ray.dir_z = d.z;
   ray.tnear = tmin;
   ray.tfar = tmax;
+  ray.time = time;
   ray.mask = std::numeric_limits<unsigned>::max();
   rtcOccluded1(impl_->scene, &context, &ray);
   return ray.tfar < 0;  // Embree sets tfar to -inf on a hit

@@ -3,7 +3,9 @@
 //
 // Deformable meshes are built with RTC_BUILD_QUALITY_REFIT in a dynamic
 // scene, so after update_positions() the next commit() refits the BVH
-// instead of rebuilding it (Embree's dynamic_scene tutorial).
+// instead of rebuilding it (Embree's dynamic_scene tutorial). A moving mesh
+// has two time steps, its positions at shutter open and close; a ray carries
+// its time in [0, 1] and sees the mesh interpolated between them.
 #pragma once
 
 #include <cstdint>
@@ -31,17 +33,20 @@ class RayScene {
   RayScene& operator=(const RayScene&) = delete;
 
   // Copies positions and indices into Embree-owned buffers; returns the geometry id.
+  // A moving mesh starts with the same positions at both time steps.
   std::uint32_t add_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
-                         bool deformable);
-  // New positions for a deformable mesh (same count); takes effect at the next commit().
-  void update_positions(std::uint32_t geometry, std::span<const Vec3f> positions);
+                         bool deformable, bool moving = false);
+  // New positions for a deformable mesh (same count) at shutter open and, for
+  // a moving mesh, at close (empty: the same); takes effect at the next commit().
+  void update_positions(std::uint32_t geometry, std::span<const Vec3f> positions,
+                        std::span<const Vec3f> positions_close = {});
   // Builds or refits the BVH. Must be called before tracing, after any change.
   void commit();
 
-  // Closest hit in (tmin, tmax), or false.
-  bool intersect(Vec3f origin, Vec3f dir, float tmin, float tmax, Hit& hit) const;
-  // Whether anything lies in (tmin, tmax).
-  bool occluded(Vec3f origin, Vec3f dir, float tmin, float tmax) const;
+  // Closest hit in (tmin, tmax) at shutter time `time`, or false.
+  bool intersect(Vec3f origin, Vec3f dir, float tmin, float tmax, float time, Hit& hit) const;
+  // Whether anything lies in (tmin, tmax) at shutter time `time`.
+  bool occluded(Vec3f origin, Vec3f dir, float tmin, float tmax, float time) const;
 
   struct Impl;  // Embree handles; defined in ray_scene.cpp
 

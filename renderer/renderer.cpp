@@ -6,37 +6,127 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "renderer/integrator.h"
 
 namespace finray::render {
+namespace {
+
+// Camera rays from image-plane coordinates: pinhole or thin lens
+// (perspective), or parallel (orthographic).
+class CameraRays {
+ public:
+  CameraRays(const Camera& c, const RenderSettings& s) : c_(c) {
+    forward_ = normalize(c.look_at - c.position);
+    right_ = normalize(cross(forward_, c.up));
+    up_ = cross(right_, forward_);
+    const float aspect = float(s.width) / float(s.height);
+    half_h_ = c.projection == Projection::orthographic ? 0.5f * c.ortho_height : std::tan(0.5f * radians(c.fov_deg));
+    half_w_ = half_h_ * aspect;
+    focus_ = c.focus_distance > 0 ? c.focus_distance : length(c.look_at - c.position);
+  }
+  Vec3f forward() const { return forward_; }
+  bool has_lens() const { return c_.projection == Projection::perspective && c_.aperture_radius > 0; }
+
+  // (sx, sy) in [-1, 1]^2 across the image, x right and y up; `lens` and
+  // `time` uniform in [0, 1).
+  Ray generate(float sx, float sy, Vec2f lens, float time) const {
+    const Vec3f start = c_.position + c_.shutter_travel * time;
+    if (c_.projection == Projection::orthographic)
+      return {start + right_ * (sx * half_w_) + up_ * (sy * half_h_), forward_, time};
+    const Vec3f dir = normalize(forward_ + right_ * (sx * half_w_) + up_ * (sy * half_h_));
+    if (!has_lens()) return {start, dir, time};
+    // Thin lens: every ray through the pixel's point on the focus plane.
+    const Vec3f focus_point = start + dir * (focus_ / dot(dir, forward_));
+    const Vec2f d = concentric_disk(lens);
+    const Vec3f origin = start + (right_ * d.x + up_ * d.y) * c_.aperture_radius;
+    return {origin, normalize(focus_point - origin), time};
+  }
+
+ private:
+  // Shirley & Chiu's concentric map of the square onto the unit disc.
+  static Vec2f concentric_disk(Vec2f u) {
+    const float a = 2 * u.x - 1, b = 2 * u.y - 1;
+    if (a == 0 && b == 0) return {};
+    float r, phi;
+    if (std::abs(a) > std::abs(b)) {
+      r = a, phi = (kPi / 4) * (b / a);
+    } else {
+      r = b, phi = kPi / 2 - (kPi / 4) * (a / b);
+    }
+    return {r * std::cos(phi), r * std::sin(phi)};
+  }
+
+  Camera c_;
+  Vec3f forward_, right_, up_;
+  float half_w_ = 1, half_h_ = 1, focus_ = 1;
+};
+
+// A sample position in the pixel, relative to its top-left corner, drawn
+// from the reconstruction filter itself (filter importance sampling: every
+// sample stays in its own pixel with equal weight, so the image does not
+// depend on the order in which tiles finish).
+Vec2f filter_sample(PixelFilter filter, Vec2f u) {
+  if (filter == PixelFilter::box) return u;
+  // Box-Muller: a Gaussian of standard deviation 0.5 pixel about the centre.
+  const float r = 0.5f * std::sqrt(-2 * std::log(1 - u.x));
+  const float phi = 2 * kPi * u.y;
+  return {0.5f + r * std::cos(phi), 0.5f + r * std::sin(phi)};
+}
+
+}  // namespace
 
 Renderer::Renderer(int threads) : world_(std::make_unique<World>(threads)) {}
 
 void Renderer::set_materials(std::vector<Material> materials) { world_->materials = std::move(materials); }
 
-std::uint32_t Renderer::add_mesh(Mesh mesh, bool deformable) {
+void Renderer::set_medium(std::optional<Medium> medium) {
+  if (medium) {
+    const Vec3f a = medium->absorption, s = medium->scattering;
+    if (!isfinite(a) || !isfinite(s) || std::min({a.x, a.y, a.z, s.x, s.y, s.z}) < 0)
+      throw std::invalid_argument("the medium's absorption and scattering must be finite and not negative");
+    if (!(std::abs(medium->anisotropy) < 1)) throw std::invalid_argument("the medium's anisotropy must be in (-1, 1)");
+  }
+  world_->medium = std::move(medium);
+}
+
+std::uint32_t Renderer::add_mesh(Mesh mesh, bool deformable, bool moving) {
   validate_mesh(mesh);
   for (const MeshPart& part : mesh.parts)
     if (part.material >= world_->materials.size())
       throw std::invalid_argument("mesh part \"" + part.name + "\" uses material " + std::to_string(part.material) +
                                   " of " + std::to_string(world_->materials.size()));
-  const std::uint32_t id = world_->rays.add_mesh(mesh.positions, mesh.indices, deformable);
+  const std::uint32_t id = world_->rays.add_mesh(mesh.positions, mesh.indices, deformable, moving);
+  const std::uint32_t first = world_->meshes.empty() ? 0 : world_->first_part.back() +
+                                                               std::uint32_t(world_->meshes.back().parts.size());
+  world_->first_part.push_back(first);
+  world_->normals_close.push_back(moving ? mesh.normals : std::vector<Vec3f>{});
   world_->meshes.push_back(std::move(mesh));
   committed_ = false;
   return id;
 }
 
-void Renderer::update_mesh(std::uint32_t id, std::span<const Vec3f> positions, std::span<const Vec3f> normals) {
+void Renderer::update_mesh(std::uint32_t id, std::span<const Vec3f> positions, std::span<const Vec3f> normals,
+                           std::span<const Vec3f> positions_close, std::span<const Vec3f> normals_close) {
   if (id >= world_->meshes.size()) throw std::invalid_argument("update_mesh: no mesh " + std::to_string(id));
   Mesh& mesh = world_->meshes[id];
-  if (positions.size() != mesh.positions.size() || normals.size() != mesh.normals.size())
+  std::vector<Vec3f>& close = world_->normals_close[id];
+  if (positions.size() != mesh.positions.size() || normals.size() != mesh.normals.size() ||
+      positions_close.size() != normals_close.size() ||
+      (!positions_close.empty() && positions_close.size() != positions.size()))
     throw std::invalid_argument("update_mesh: vertex count changed");
+  if (!positions_close.empty() && close.empty())
+    throw std::invalid_argument("update_mesh: shutter-close positions for a mesh that was not added as moving");
   std::copy(positions.begin(), positions.end(), mesh.positions.begin());
   std::copy(normals.begin(), normals.end(), mesh.normals.begin());
-  world_->rays.update_positions(id, positions);
+  if (!close.empty()) {
+    const std::span<const Vec3f> n = normals_close.empty() ? normals : normals_close;
+    std::copy(n.begin(), n.end(), close.begin());
+  }
+  world_->rays.update_positions(id, positions, positions_close);
   committed_ = false;
 }
 
@@ -45,43 +135,66 @@ void Renderer::commit() {
   committed_ = true;
 }
 
+std::vector<std::string> Renderer::part_names() const {
+  std::vector<std::string> names;
+  for (const Mesh& mesh : world_->meshes)
+    for (const MeshPart& part : mesh.parts) names.push_back(part.name);
+  return names;
+}
+
 Image Renderer::render(const Camera& camera, const Lights& lights, const RenderSettings& settings,
                        std::uint32_t frame, RenderStats* stats, const std::atomic<bool>* cancel,
-                       Image* variance) const {
+                       Image* variance, Layers* layers) const {
   if (!committed_) throw std::logic_error("Renderer::render before commit()");
   if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 || settings.max_depth < 0)
     throw std::invalid_argument("render settings need a positive size and sample count");
+  if (camera.projection == Projection::orthographic && !(camera.ortho_height > 0))
+    throw std::invalid_argument("an orthographic camera needs a positive height");
   const auto start = std::chrono::steady_clock::now();
-  Image image = make_image(settings.width, settings.height);
-  if (variance) *variance = make_image(settings.width, settings.height);
+  const int w = settings.width, h = settings.height;
+  const std::size_t pixels = std::size_t(w) * std::size_t(h);
+  Image image = make_image(w, h);
+  if (variance) *variance = make_image(w, h);
+  if (layers) {
+    *layers = {std::vector<float>(pixels), make_image(w, h), make_image(w, h), std::vector<float>(pixels),
+               std::vector<float>(pixels, -1.0f)};
+  }
 
-  // Pinhole camera; the image plane at distance 1 spans tan(fov/2) vertically.
-  const Vec3f forward = normalize(camera.look_at - camera.position);
-  const Vec3f right = normalize(cross(forward, camera.up));
-  const Vec3f up = cross(right, forward);
-  const float half_h = std::tan(0.5f * radians(camera.fov_deg));
-  const float half_w = half_h * float(settings.width) / float(settings.height);
-
-  const PreparedLights prepared = prepare_lights(lights);
+  const CameraRays rays_of(camera, settings);
+  // Shutter times are drawn only when something moves during the shutter.
+  bool moving = !(camera.shutter_travel == Vec3f{});
+  for (const auto& close : world_->normals_close) moving = moving || !close.empty();
+  const PreparedLights prepared = prepare_lights(lights, world_->medium);
   std::atomic<std::uint64_t> total_rays{0};
   constexpr int kTile = 16;
   tbb::parallel_for(
-      tbb::blocked_range2d<int>(0, settings.height, kTile, 0, settings.width, kTile),
+      tbb::blocked_range2d<int>(0, h, kTile, 0, w, kTile),
       [&](const tbb::blocked_range2d<int>& tile) {
         if (cancel && cancel->load(std::memory_order_relaxed)) return;
         std::uint64_t rays = 0;
         for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
           for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-            const auto pixel = std::uint32_t(y * settings.width + x);
-            Vec3f sum, sum2;
+            const auto pixel = std::uint32_t(y * w + x);
+            Vec3f sum, sum2, albedo, normal;
+            int covered = 0;
+            float nearest = std::numeric_limits<float>::infinity(), part = -1;
             for (int s = 0; s < settings.spp; ++s) {
               Sampler sampler(settings.seed, frame, pixel, std::uint32_t(s));
-              const Vec2f jitter = sampler.next2();  // box filter over the pixel
-              const float px = (2 * (float(x) + jitter.x) / float(settings.width) - 1) * half_w;
-              const float py = (1 - 2 * (float(y) + jitter.y) / float(settings.height)) * half_h;
-              const Vec3f dir = normalize(forward + right * px + up * py);
-              const Vec3f l = trace_radiance(*world_, prepared, camera.position, dir, settings.max_depth, sampler, rays);
+              const Vec2f at = filter_sample(settings.filter, sampler.next2());
+              const Vec2f lens = rays_of.has_lens() ? sampler.next2() : Vec2f{};
+              const float time = moving ? sampler.next() : 0.0f;
+              const Ray ray = rays_of.generate(2 * (float(x) + at.x) / float(w) - 1,
+                                               1 - 2 * (float(y) + at.y) / float(h), lens, time);
+              FirstSurface first;
+              const Vec3f l = trace_radiance(*world_, prepared, ray, settings, sampler, rays, layers ? &first : nullptr);
               if (isfinite(l)) sum += l, sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel
+              if (first.hit) {
+                ++covered;
+                albedo += first.albedo;
+                normal += first.normal;
+                const float z = first.distance * dot(ray.dir, rays_of.forward());
+                if (z < nearest) nearest = z, part = float(first.part);
+              }
             }
             const float n = float(settings.spp);
             image.at(x, y) = sum / n;
@@ -90,13 +203,20 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
               const Vec3f s2 = settings.spp > 1 ? (sum2 - mean * mean * n) / (n - 1) : Vec3f{};
               variance->at(x, y) = max(s2, Vec3f{}) / n;
             }
+            if (layers && covered > 0) {
+              layers->alpha[pixel] = float(covered) / n;
+              layers->albedo.at(x, y) = albedo / float(covered);
+              layers->normal.at(x, y) = normal / float(covered);
+              layers->depth[pixel] = nearest;
+              layers->part[pixel] = part;
+            }
           }
         total_rays += rays;
       });
 
   if (cancel && cancel->load()) throw Cancelled();
   if (stats) {
-    stats->camera_paths = std::uint64_t(settings.width) * std::uint64_t(settings.height) * std::uint64_t(settings.spp);
+    stats->camera_paths = std::uint64_t(w) * std::uint64_t(h) * std::uint64_t(settings.spp);
     stats->rays = total_rays;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

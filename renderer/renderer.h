@@ -1,11 +1,13 @@
-// The renderer's front door: meshes and materials in, images out.
+// The renderer's front door: meshes, materials and water in, images out.
 #pragma once
 
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/mesh.h"
@@ -33,22 +35,28 @@ class Renderer {
   explicit Renderer(int threads = 0);
 
   void set_materials(std::vector<Material> materials);
+  void set_medium(std::optional<Medium> medium);
   // Validates the mesh and its material ids; returns its id. A deformable mesh
-  // gets a refittable BVH.
-  std::uint32_t add_mesh(Mesh mesh, bool deformable);
-  // New positions and normals for a deformable mesh; counts must match.
-  void update_mesh(std::uint32_t id, std::span<const Vec3f> positions, std::span<const Vec3f> normals);
+  // gets a refittable BVH; a moving one is seen at two shutter times (motion blur).
+  std::uint32_t add_mesh(Mesh mesh, bool deformable, bool moving = false);
+  // New positions and normals for a deformable mesh at shutter open, and for
+  // a moving one at shutter close (empty: the same); counts must match.
+  void update_mesh(std::uint32_t id, std::span<const Vec3f> positions, std::span<const Vec3f> normals,
+                   std::span<const Vec3f> positions_close = {}, std::span<const Vec3f> normals_close = {});
   // Builds or refits the acceleration structure; call after adding or updating meshes.
   void commit();
+  // "mesh part" names by scene-wide part id: what Layers::part refers to.
+  std::vector<std::string> part_names() const;
 
   // Renders one frame. `frame` seeds the sampler together with settings.seed.
   // When `cancel` becomes true, the tiles not yet started are skipped and
   // Cancelled is thrown. `variance`, when given, receives each pixel's
   // variance of the mean, s^2 / spp from the sample variance s^2 (an upper
   // bound for stratified samples): what a statistical image test needs.
+  // `layers`, when given, receives the extra layers.
   Image render(const Camera& camera, const Lights& lights, const RenderSettings& settings, std::uint32_t frame,
-               RenderStats* stats = nullptr, const std::atomic<bool>* cancel = nullptr,
-               Image* variance = nullptr) const;
+               RenderStats* stats = nullptr, const std::atomic<bool>* cancel = nullptr, Image* variance = nullptr,
+               Layers* layers = nullptr) const;
 
  private:
   std::unique_ptr<World> world_;

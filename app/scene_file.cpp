@@ -147,8 +147,8 @@ Scene read_scene(const JsonDocument& doc) {
   if (root.has("environment")) {
     JsonReader env = root.object("environment");
     render::EnvironmentMap map;
+    if (!env.has("map")) env.fail("", "an environment needs a \"map\" (a latitude-longitude image)");
     const std::filesystem::path file = env.path("map", "");
-    if (file.empty()) env.fail("", "an environment needs a \"map\" (a latitude-longitude image)");
     try {
       map.radiance = std::make_shared<const render::Image>(render::read_image(file));
     } catch (const std::exception& e) {

@@ -277,9 +277,12 @@ FishModel make_tuna(const TunaParams& params) {
                             {kCaudal, FinKind::caudal}})
     model.fins.push_back(fit_fin_axis(model, kind, part_vertices(mesh, names[part]), names[part]));
   model.materials = {
-      {"skin", {1, 1, 1}, 0.0f, 0.3f, 0.75f},  // wet skin: fairly glossy
-      {"fin", {1, 1, 1}, 0.0f, 0.55f, 0.4f},
-      {"eye", {1, 1, 1}, 0.0f, 0.06f, 1.0f},
+      // Wet skin: a satin base under a clear, glossy coat of mucus.
+      {.name = "skin", .base_color = {1, 1, 1}, .roughness = 0.45f, .specular = 0.5f, .coat = 0.6f,
+       .coat_roughness = 0.12f},
+      // Thin fins pass some light through: they glow against the light.
+      {.name = "fin", .base_color = {1, 1, 1}, .roughness = 0.55f, .specular = 0.4f, .transmission = 0.35f},
+      {.name = "eye", .base_color = {1, 1, 1}, .roughness = 0.06f, .specular = 1.0f},
   };
   validate_mesh(mesh);
   return model;

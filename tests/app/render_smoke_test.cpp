@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "app/render_job.h"
 #include "app/video.h"
@@ -90,6 +91,48 @@ TEST(RenderSmoke, TravellingFishAndFollowingCamera) {
   left_diff /= double(still.pixels.size());
   EXPECT_LT(follow_diff, 0.1 * left_diff);
   EXPECT_GT(left_diff, 0.01);
+}
+
+}  // namespace
+}  // namespace finray::app
+
+namespace finray::app {
+namespace {
+
+// The water scene, small, with motion blur, through the whole frame loop: its
+// EXR holds every layer, named, finite, and a header that says what rendered it.
+TEST(RenderSmoke, WaterFrameHasEveryLayerFiniteAndNamed) {
+  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/water.json");
+  scene.settings.width = 64;
+  scene.settings.height = 36;
+  scene.settings.spp = 2;
+  scene.shutter = 0.5f;
+  scene.format = OutputFormat::exr;
+  scene.output_dir = std::filesystem::temp_directory_path() / "finray_smoke_water";
+  std::filesystem::remove_all(scene.output_dir);
+  const FishRig rig = make_fish_rig(scene.fish);
+  ASSERT_TRUE(render_frames(scene, rig, {3}, {}, [](const FrameReport&) {}));
+  const render::ImageChannels c = render::read_channels(frame_path(scene.output_dir, 3, "exr"));
+  ASSERT_EQ(c.width, 64);
+  for (const char* name : {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y", "N.Z", "Z", "id"})
+    ASSERT_GE(c.find(name), 0) << name;
+  for (float v : c.values) ASSERT_TRUE(std::isfinite(v));
+  std::string parts;
+  bool has_rate = false;
+  for (const auto& [key, value] : c.attributes) {
+    if (key == "finray:parts") parts = value;
+    has_rate = has_rate || key == "finray:msamples_per_s";
+  }
+  EXPECT_TRUE(has_rate);
+  EXPECT_NE(parts.find("0=body"), std::string::npos) << parts;
+  EXPECT_NE(parts.find("=floor"), std::string::npos) << parts;
+  // The fish and the floor are both in view.
+  std::set<int> ids;
+  for (int y = 0; y < c.height; ++y)
+    for (int x = 0; x < c.width; ++x) ids.insert(int(c.at(x, y, c.find("id"))));
+  EXPECT_TRUE(ids.count(0)) << "no body in view";
+  EXPECT_GE(ids.size(), 3u);
+  std::filesystem::remove_all(scene.output_dir);
 }
 
 }  // namespace

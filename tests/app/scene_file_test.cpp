@@ -174,3 +174,53 @@ TEST(SceneFile, GaitChangesPathsAndFinRegions) {
 
 }  // namespace
 }  // namespace finray::app
+
+namespace finray::app {
+namespace {
+
+TEST(SceneFile, CameraWaterLightsAndOutputKeys) {
+  const Scene s = parse_scene(R"({
+    "image": { "filter": "box", "light_sampling": "lights", "clamp_indirect": 2 },
+    "output": { "format": "both", "png_bits": 16 },
+    "camera": { "position": [0, 0, 3], "aperture_radius": 0.02, "focus_distance": 2.5, "shutter": 0.5 },
+    "water": { "preset": "coastal_1", "scattering": [0.1, 0.2, 0.3], "surface": 1.5 },
+    "sun": { "caustics": { "wave_height": 0.03 } },
+    "floor": { "height": -1, "kind": "rock", "resolution": 16 }
+  })", "x/shot.json");
+  EXPECT_EQ(s.settings.filter, render::PixelFilter::box);
+  EXPECT_EQ(s.settings.light_sampling, render::LightSampling::lights_only);
+  EXPECT_EQ(s.settings.clamp_indirect, 2.0f);
+  EXPECT_EQ(s.png_bits, 16);
+  EXPECT_EQ(s.camera.aperture_radius, 0.02f);
+  EXPECT_EQ(s.shutter, 0.5f);
+  ASSERT_TRUE(s.water);
+  EXPECT_EQ(s.water->absorption, water_preset("coastal_1")->absorption);
+  EXPECT_EQ(s.water->scattering, (Vec3f{0.1f, 0.2f, 0.3f}));
+  EXPECT_EQ(s.water->region.hi.y, 1.5f);
+  ASSERT_TRUE(s.lights.suns[0].caustics);
+  EXPECT_EQ(s.lights.suns[0].caustics->surface_height, 1.5f);  // the water's surface
+  EXPECT_EQ(s.lights.suns[0].caustics->wave_height, 0.03f);
+  ASSERT_TRUE(s.floor);
+  EXPECT_EQ(s.floor->kind, FloorKind::rock);
+  const Scene ortho = parse_scene(R"({"camera": {"projection": "orthographic", "height": 2}})", "x/o.json");
+  EXPECT_EQ(ortho.camera.projection, render::Projection::orthographic);
+  EXPECT_EQ(ortho.camera.ortho_height, 2.0f);
+}
+
+TEST(SceneFile, BadWaterCameraAndEnvironmentAreNamed) {
+  EXPECT_NE(error_of(R"({"water": {"preset": "murky"}})").find("preset"), std::string::npos);
+  EXPECT_NE(error_of(R"({"water": {"absorption": [0.1, -1, 0]}})").find("must not be negative"), std::string::npos);
+  EXPECT_NE(error_of(R"({"water": {"surface": 1, "box": {"min": [0,0,0], "max": [1,1,1]}}})").find("not both"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"water": {"box": {"min": [0,0,0], "max": [1,0,1]}}})").find("above its"), std::string::npos);
+  EXPECT_NE(error_of(R"({"camera": {"projection": "orthographic", "fov": 30}})").find("orthographic camera has no"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"output": {"png_bits": 12}})").find("8 or 16"), std::string::npos);
+  const std::string missing = error_of(R"({"environment": {"map": "nowhere.exr"}})");
+  EXPECT_NE(missing.find("shot.json:1:"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("nowhere.exr"), std::string::npos) << missing;
+  EXPECT_NE(error_of(R"({"environment": {}})").find("needs a \"map\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace finray::app

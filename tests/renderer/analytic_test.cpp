@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <limits>
+
 #include "renderer/renderer.h"
 #include "renderer/render_fixtures.h"
 
@@ -131,6 +133,239 @@ TEST(Analytic, ErrorsAreReported) {
   Mesh bad = make_sphere({0, 0, 0}, 1, 4, /*material=*/3);
   EXPECT_THROW(r.add_mesh(bad, false), std::invalid_argument);
   EXPECT_THROW(r.render({}, {}, {}, 0), std::logic_error);  // not committed
+}
+
+Lights uniform_sky(float radiance) {
+  Lights lights;
+  lights.sky = {{radiance, radiance, radiance}, {radiance, radiance, radiance}, {radiance, radiance, radiance}};
+  return lights;
+}
+
+double mean_of(const Image& img, int channel = 1) {
+  double sum = 0;
+  for (const Vec3f& p : img.pixels) sum += p[channel];
+  return sum / double(img.pixels.size());
+}
+
+// A white Lambertian sphere in a uniform white environment is invisible: it
+// renders 1 with every way of sampling the light. BSDF sampling alone has no
+// variance at all here (its weight is the albedo); light sampling and MIS
+// are noisy per pixel and 1 within 1 % over the disc.
+TEST(Analytic, WhiteFurnaceIsOneInEverySamplingMode) {
+  Renderer r;
+  r.set_materials({lambert(1.0f)});
+  r.add_mesh(make_sphere({0, 0, 0}, 0.5f, 48), false);
+  r.commit();
+  for (LightSampling mode : {LightSampling::mis, LightSampling::lights_only, LightSampling::bsdf_only}) {
+    const RenderSettings s{.width = 32, .height = 32, .spp = 64, .max_depth = 8, .light_sampling = mode};
+    const Image img = r.render({.position = {0, 0, 2}, .fov_deg = 40}, uniform_sky(1), s, 0);
+    double sum = 0;
+    for (int y = 8; y < 24; ++y)
+      for (int x = 8; x < 24; ++x) {
+        sum += img.at(x, y).y;
+        // (A cosine-sampled direction that dips below the true surface of the
+        // faceted sphere is dropped: at most a sample or two of 64.)
+        if (mode == LightSampling::bsdf_only) EXPECT_NEAR(img.at(x, y).y, 1.0f, 2.0f / 64) << x << "," << y;
+      }
+    EXPECT_NEAR(sum / 256, 1.0, 0.01) << int(mode);
+  }
+}
+
+// Beer-Lambert: looking through a slab of absorbing water of thickness d at a
+// uniform sky of radiance 1, each channel sees exp(-sigma_a d).
+TEST(Analytic, BeerLambertThroughAnAbsorbingSlab) {
+  Renderer r;
+  r.set_materials({lambert(0.5f)});
+  r.add_mesh(make_sphere({0, 50, 0}, 0.1f, 8), false);  // far out of view: the scene needs a mesh
+  Medium water;
+  water.absorption = {0.5f, 1, 2};
+  const float d = 0.7f;
+  const float inf = std::numeric_limits<float>::infinity();
+  water.region = {{-inf, -inf, -0.5f * d}, {inf, inf, 0.5f * d}};
+  r.set_medium(water);
+  r.commit();
+  const Camera cam{.position = {0, 0, 2}, .look_at = {0, 0, 0}, .projection = Projection::orthographic};
+  Lights lights = uniform_sky(1);
+  const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4}, 0);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_of(img, c), std::exp(-water.absorption[c] * d), 0.01 * std::exp(-water.absorption[c] * d));
+}
+
+// A Lambertian floor at depth h under the water surface, lit by a zenith sun
+// and seen from straight above inside the water: the light goes down h and
+// back up the camera's height: L = albedo / pi * E * exp(-sigma (h + h_cam)).
+TEST(Analytic, SunlightIsAttenuatedByTheWaterAboveAPoint) {
+  Renderer r;
+  r.set_materials({lambert(0.6f)});
+  r.add_mesh(make_floor(0, 20), false);
+  Medium water;
+  water.absorption = {0.2f, 0.4f, 0.8f};
+  water.region.hi.y = 1.5f;  // the surface
+  r.set_medium(water);
+  r.commit();
+  Lights lights = uniform_sky(0);
+  lights.suns.push_back({.direction = {0, 1, 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
+  const Camera cam{.position = {0, 1.0f, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1}, .projection = Projection::orthographic};
+  const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4, .max_depth = 1}, 0);
+  for (int c = 0; c < 3; ++c) {
+    const double expect = 0.6 / kPi * 2 * std::exp(-water.absorption[c] * (1.5 + 1.0));
+    EXPECT_NEAR(mean_of(img, c), expect, 0.01 * expect) << c;
+  }
+}
+
+// Next-event estimation alone, BSDF and phase-function sampling alone, and
+// their combination by MIS estimate the same integral: on glossy and rough
+// surfaces under a wide sun and a sky, and in scattering water.
+TEST(Analytic, LightSamplingBsdfSamplingAndMisAgree) {
+  for (bool water : {false, true}) {
+    Renderer r;
+    Material glossy = lambert(0.6f);
+    glossy.specular = 1;
+    glossy.roughness = 0.35f;
+    glossy.coat = 0.5f;
+    glossy.transmission = 0.3f;
+    r.set_materials({glossy, lambert(0.5f)});
+    r.add_mesh(make_sphere({0, 0, 0}, 0.5f, 24, 0), false);
+    r.add_mesh(make_floor(-0.5f, 4, 1), false);
+    if (water) {
+      Medium m;
+      m.absorption = {0.3f, 0.1f, 0.05f};
+      m.scattering = {0.4f, 0.4f, 0.4f};
+      m.anisotropy = 0.6f;
+      m.region.hi.y = 1.5f;
+      r.set_medium(m);
+    }
+    r.commit();
+    Lights lights;
+    lights.suns.push_back({.direction = {0.5f, 1, 0.3f}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 20});
+    const Camera cam{.position = {0, 0.8f, 2.5f}, .look_at = {0, -0.1f, 0}, .fov_deg = 45};
+    double means[3];
+    int k = 0;
+    for (LightSampling mode : {LightSampling::mis, LightSampling::lights_only, LightSampling::bsdf_only}) {
+      const RenderSettings s{.width = 24, .height = 16, .spp = 2048, .max_depth = 3, .seed = 3, .light_sampling = mode};
+      means[k++] = mean_of(r.render(cam, lights, s, 0));
+    }
+    EXPECT_NEAR(means[1], means[0], 0.01 * means[0]) << "lights only, water " << water;
+    EXPECT_NEAR(means[2], means[0], 0.01 * means[0]) << "BSDF only, water " << water;
+  }
+}
+
+// Every feature that draws random numbers, at once: the image does not depend
+// on how many threads render it.
+TEST(Analytic, EveryFeatureIsDeterministicWhateverTheThreadCount) {
+  auto render = [] {
+    Renderer r;
+    Material fin = lambert(0.5f);
+    fin.transmission = 0.4f;
+    fin.coat = 0.7f;
+    r.set_materials({fin});
+    Mesh ball = make_sphere({0, 0, 0}, 0.4f, 12);
+    const std::uint32_t id = r.add_mesh(ball, true, /*moving=*/true);
+    r.add_mesh(make_floor(-0.5f, 3), false);
+    std::vector<Vec3f> moved = ball.positions;
+    for (Vec3f& p : moved) p.x += 0.3f;
+    r.update_mesh(id, ball.positions, ball.normals, moved, ball.normals);
+    Medium m;
+    m.absorption = {0.2f, 0.1f, 0.1f};
+    m.scattering = {0.3f, 0.3f, 0.3f};
+    m.region.hi.y = 1;
+    r.set_medium(m);
+    r.commit();
+    Lights lights;
+    lights.suns.push_back({.caustics = Caustics{.surface_height = 1}});
+    lights.time = 0.3f;
+    const Camera cam{.position = {0, 0.5f, 2.5f}, .aperture_radius = 0.05f, .shutter_travel = {0.1f, 0, 0}};
+    Layers layers;
+    Image img = r.render(cam, lights, {.width = 24, .height = 16, .spp = 4, .seed = 5}, 2, nullptr, nullptr, nullptr,
+                         &layers);
+    img.pixels.insert(img.pixels.end(), layers.albedo.pixels.begin(), layers.albedo.pixels.end());
+    for (std::size_t i = 0; i < layers.depth.size(); ++i) img.pixels.push_back({layers.depth[i], layers.alpha[i], layers.part[i]});
+    return img;
+  };
+  const Image many = render();
+  Image one;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = render();
+  }
+  ASSERT_EQ(one.pixels.size(), many.pixels.size());
+  for (std::size_t i = 0; i < one.pixels.size(); ++i) ASSERT_EQ(one.pixels[i], many.pixels[i]) << "pixel " << i;
+}
+
+double coverage(const Layers& layers) {
+  double sum = 0;
+  for (float a : layers.alpha) sum += a;
+  return sum;
+}
+int partly_covered(const Layers& layers) {
+  int n = 0;
+  for (float a : layers.alpha) n += a > 0.02f && a < 0.98f;
+  return n;
+}
+
+// Orthographic: a sphere of radius r covers pi r^2 of the ortho_height-high view,
+// wherever it is along the view axis; the layers report its depth and normal.
+TEST(Analytic, OrthographicCameraAndLayers) {
+  Renderer r;
+  r.set_materials({lambert(0.5f)});
+  r.add_mesh(make_sphere({0, 0, 0}, 0.3f, 64), false);
+  r.commit();
+  const RenderSettings s{.width = 64, .height = 64, .spp = 16, .max_depth = 1};
+  for (float z : {2.0f, 20.0f}) {
+    const Camera cam{.position = {0, 0, z}, .projection = Projection::orthographic, .ortho_height = 1.2f};
+    Layers layers;
+    r.render(cam, uniform_sky(1), s, 0, nullptr, nullptr, nullptr, &layers);
+    const double area = coverage(layers) / (64.0 * 64.0) * 1.2 * 1.2;
+    EXPECT_NEAR(area, kPi * 0.09, 0.01 * kPi * 0.09) << z;
+    const std::size_t centre = 32 * 64 + 32;
+    EXPECT_NEAR(layers.depth[centre], z - 0.3f, 2e-3f);
+    EXPECT_GT(layers.normal.pixels[centre].z, 0.99f);
+    EXPECT_EQ(layers.part[centre], 0.0f);
+    EXPECT_EQ(layers.part[0], -1.0f);
+    EXPECT_EQ(layers.depth[0], 0.0f);
+  }
+}
+
+// Thin lens: a sphere in the focus plane is as sharp as through a pinhole;
+// out of focus its edge spreads over more pixels. Either way it covers the
+// same area: defocus moves light, it does not make or lose it.
+TEST(Analytic, ThinLensBlursOutOfFocus) {
+  Renderer r;
+  r.set_materials({lambert(0.5f)});
+  r.add_mesh(make_sphere({0, 0, 0}, 0.3f, 64), false);
+  r.commit();
+  const RenderSettings s{.width = 64, .height = 64, .spp = 64, .max_depth = 1};
+  auto layers_for = [&](float aperture, float focus) {
+    Layers layers;
+    r.render({.position = {0, 0, 3}, .fov_deg = 20, .aperture_radius = aperture, .focus_distance = focus},
+             uniform_sky(1), s, 0, nullptr, nullptr, nullptr, &layers);
+    return layers;
+  };
+  const Layers pinhole = layers_for(0, 0), focused = layers_for(0.05f, 2.7f), blurred = layers_for(0.05f, 1.0f);
+  EXPECT_NEAR(coverage(focused), coverage(pinhole), 0.01 * coverage(pinhole));
+  EXPECT_NEAR(coverage(blurred), coverage(pinhole), 0.03 * coverage(pinhole));
+  EXPECT_LE(partly_covered(focused), partly_covered(pinhole) * 1.3);
+  EXPECT_GT(partly_covered(blurred), partly_covered(pinhole) * 2);
+}
+
+// Motion blur: a sphere moving 1 m across the shutter leaves a streak whose
+// middle it covers for (2 r) / travel of the shutter time.
+TEST(Analytic, MotionBlurSpreadsAMovingSphereOverItsPath) {
+  Renderer r;
+  r.set_materials({lambert(0.5f)});
+  Mesh ball = make_sphere({-0.5f, 0, 0}, 0.1f, 32);
+  const std::uint32_t id = r.add_mesh(ball, true, true);
+  std::vector<Vec3f> moved = ball.positions;
+  for (Vec3f& p : moved) p.x += 1.0f;
+  r.update_mesh(id, ball.positions, ball.normals, moved, ball.normals);
+  r.commit();
+  const Camera cam{.position = {0, 0, 3}, .projection = Projection::orthographic, .ortho_height = 2};
+  Layers layers;
+  r.render(cam, uniform_sky(1), {.width = 128, .height = 128, .spp = 256, .max_depth = 1}, 0, nullptr, nullptr,
+           nullptr, &layers);
+  EXPECT_NEAR(layers.alpha[64 * 128 + 64], 0.2f, 0.03f);  // the centre of the streak
+  EXPECT_NEAR(layers.alpha[64 * 128 + 40], 0.2f, 0.03f);
+  EXPECT_EQ(layers.alpha[64 * 128 + 2], 0.0f);             // beyond its ends
+  EXPECT_NEAR(coverage(layers) / (64.0 * 64.0), kPi * 0.01, 0.02 * kPi * 0.01);  // the same area, spread
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "renderer/tonemap.h"
 
@@ -64,6 +65,46 @@ TEST(ImageIo, WritesLeaveNoTemporaryAndFailuresNameThePath) {
     EXPECT_NE(std::string(e.what()).find("missing/frame.exr"), std::string::npos) << e.what();
   }
   EXPECT_THROW(write_png(dir.path / "x.png", Image{}), std::invalid_argument);
+}
+
+TEST(ImageIo, SixteenBitPngKeepsFinerSteps) {
+  TempDir dir;
+  Image img = make_image(256, 1);
+  for (int x = 0; x < 256; ++x) img.at(x, 0) = Vec3f{1, 1, 1} * (0.05f + 0.0001f * float(x));
+  write_png(dir.path / "a.png", img, 0, 16);
+  const Image back = read_image(dir.path / "a.png");
+  std::set<float> levels;
+  for (const Vec3f& p : back.pixels) levels.insert(p.x);
+  EXPECT_GT(levels.size(), 200u);  // 8 bits would hold this ramp in a handful of levels
+  EXPECT_THROW(write_png(dir.path / "b.png", img, 0, 12), std::invalid_argument);
+}
+
+TEST(ImageIo, LayeredExrHasEveryLayerNamedWithItsValuesAndHeader) {
+  TempDir dir;
+  const Image beauty = gradient();
+  const std::size_t n = beauty.pixels.size();
+  Layers layers{std::vector<float>(n, 0.5f), gradient(), make_image(7, 5), std::vector<float>(n, 2.25f),
+                std::vector<float>(n, 3.0f)};
+  for (Vec3f& v : layers.normal.pixels) v = {0, 0, 1};
+  layers.depth[3] = 123456.5f;  // full float: half would round it
+  write_exr_layers(dir.path / "f.exr", beauty, layers, {{"finray:spp", 64}, {"finray:parts", std::string("0=body")}});
+  const ImageChannels c = read_channels(dir.path / "f.exr");
+  for (const char* name : {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y", "N.Z", "Z", "id"})
+    ASSERT_GE(c.find(name), 0) << name;
+  EXPECT_NEAR(c.at(2, 1, c.find("G")), beauty.at(2, 1).y, 1e-3f);
+  EXPECT_EQ(c.at(0, 0, c.find("A")), 0.5f);
+  EXPECT_EQ(c.at(0, 0, c.find("N.Z")), 1.0f);
+  EXPECT_EQ(c.at(3, 0, c.find("Z")), 123456.5f);
+  EXPECT_EQ(c.at(4, 4, c.find("id")), 3.0f);
+  auto attribute = [&](const std::string& key) {
+    for (const auto& [k, v] : c.attributes)
+      if (k == key) return v;
+    return std::string("(missing)");
+  };
+  EXPECT_EQ(attribute("finray:spp"), "64");
+  EXPECT_EQ(attribute("finray:parts"), "0=body");
+  layers.part.pop_back();
+  EXPECT_THROW(write_exr_layers(dir.path / "g.exr", beauty, layers, {}), std::invalid_argument);
 }
 
 TEST(Tonemap, FilmicIsMonotoneAndBounded) {

@@ -1,0 +1,145 @@
+// The lights and the water, piece by piece: environment sampling, the phase
+// function, Fresnel and Snell's window, the caustic pattern.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "renderer/caustics.h"
+#include "renderer/environment.h"
+#include "renderer/medium.h"
+
+namespace finray::render {
+namespace {
+
+Vec3f uniform_sphere(std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(0, 1);
+  const float z = 2 * u(rng) - 1, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u(rng);
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+TEST(Environment, LatLongRoundTrips) {
+  for (float rot : {0.0f, 37.0f})
+    for (Vec3f d : {Vec3f{0, 0, -1}, Vec3f{1, 0, 0}, normalize(Vec3f{0.3f, 0.8f, -0.2f}), normalize(Vec3f{-1, -2, 1})}) {
+      const Vec3f back = latlong_to_direction(direction_to_latlong(d, rot), rot);
+      EXPECT_LT(distance(back, d), 1e-5f);
+    }
+  const Vec2f centre = direction_to_latlong({0, 0, -1}, 0);  // the image centre looks along -z
+  EXPECT_NEAR(centre.x, 0.5f, 1e-6f);
+  EXPECT_NEAR(centre.y, 0.5f, 1e-6f);
+}
+
+// For the sky and for a map with a small bright spot: the sampling density
+// integrates to 1 over the sphere, sample() returns the density pdf() gives
+// for its direction, and E[L / pdf] is the integral of the radiance.
+TEST(Environment, SamplingDensityMatchesAndIsUnbiased) {
+  auto map = std::make_shared<Image>(make_image(32, 16));
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 32; ++x) map->at(x, y) = {0.1f, 0.2f, 0.3f};
+  map->at(20, 4) = {500, 400, 300};
+  const Sky sky;
+  for (const EnvironmentLight& env :
+       {EnvironmentLight(sky, std::nullopt), EnvironmentLight(sky, EnvironmentMap{map, 2, 30}),
+        EnvironmentLight(sky, std::nullopt, /*under_water=*/true)}) {
+    ASSERT_TRUE(env.emits());
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(0, 1);
+    const int n = 400000;
+    double pdf_integral = 0, reference = 0, estimate = 0;
+    int mismatched = 0;  // a sample on a texel edge may be looked up in its neighbour, by rounding
+    // The integrals by the midpoint rule on a grid much finer than the map.
+    const int gw = 1024, gh = 512;
+    for (int y = 0; y < gh; ++y)
+      for (int x = 0; x < gw; ++x) {
+        const Vec2f uv{(float(x) + 0.5f) / gw, (float(y) + 0.5f) / gh};
+        const Vec3f d = latlong_to_direction(uv, 0);
+        const double dw = 2 * kPi * kPi * std::sin(kPi * uv.y) / (double(gw) * gh);
+        pdf_integral += env.pdf(d) * dw;
+        reference += luminance(env.radiance(d)) * dw;
+      }
+    for (int i = 0; i < n; ++i) {
+      float pdf = 0;
+      const Vec3f s = env.sample({u(rng), u(rng)}, pdf);
+      ASSERT_GT(pdf, 0);
+      mismatched += std::abs(env.pdf(s) - pdf) > 1e-3f * pdf;
+      estimate += luminance(env.radiance(s)) / pdf / n;
+    }
+    EXPECT_NEAR(pdf_integral, 1.0, 0.01);
+    EXPECT_NEAR(estimate, reference, 0.02 * reference);
+    EXPECT_LT(mismatched, n / 1000);
+  }
+}
+
+TEST(Environment, SnellsWindow) {
+  const Sky sky{{1, 1, 1}, {1, 1, 1}, {1, 1, 1}};
+  const EnvironmentLight below(sky, std::nullopt, true);
+  const float critical = std::asin(1 / kWaterIor);  // 48.6 degrees from the zenith
+  auto at = [&](float theta) { return below.radiance({std::sin(theta), std::cos(theta), 0}).x; };
+  // Straight up: n^2 times what the surface lets through.
+  const float f0 = std::pow((kWaterIor - 1) / (kWaterIor + 1), 2.0f);
+  EXPECT_NEAR(at(0), kWaterIor * kWaterIor * (1 - f0), 1e-4f);
+  EXPECT_GT(at(critical - 0.05f), 0);
+  EXPECT_EQ(at(critical + 0.01f), 0);  // outside the window: total internal reflection
+  EXPECT_EQ(below.radiance({0, -1, 0}).x, 0);
+  EXPECT_NEAR(fresnel_dielectric(1, 1, 1.5f), 0.04f, 1e-6f);
+  EXPECT_EQ(fresnel_dielectric(0.3f, kWaterIor, 1), 1.0f);
+}
+
+TEST(Medium, HenyeyGreensteinIsNormalisedAndSampledWithMeanCosineG) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(0, 1);
+  const Vec3f dir = normalize(Vec3f{0.2f, -1, 0.4f});
+  for (float g : {-0.5f, 0.0f, 0.5f, 0.9f}) {
+    double integral = 0, mean_cos = 0;
+    const int n = 400000;
+    for (int i = 0; i < n; ++i) {
+      integral += hg_phase(g, dot(dir, uniform_sphere(rng))) * 4 * kPi / n;
+      mean_cos += dot(dir, sample_hg(g, dir, {u(rng), u(rng)})) / n;
+    }
+    EXPECT_NEAR(integral, 1.0, g > 0.8f ? 0.03 : 0.01) << g;  // the g = 0.9 peak is hard for uniform sampling
+    EXPECT_NEAR(mean_cos, g, 0.005) << g;
+  }
+}
+
+TEST(Medium, ClipsRaysToItsRegionAndAttenuatesByBeerLambert) {
+  Medium m;
+  m.absorption = {0.5f, 1, 2};
+  m.region.hi.y = 1;  // water below y = 1
+  EXPECT_NEAR(length_in_medium(m, {0, 0, 0}, {0, 1, 0}, 1e30f), 1.0f, 1e-6f);
+  EXPECT_NEAR(length_in_medium(m, {0, 0, 0}, normalize(Vec3f{1, 1, 0}), 1e30f), std::sqrt(2.0f), 1e-5f);
+  EXPECT_NEAR(length_in_medium(m, {0, 0, 0}, {0, 1, 0}, 0.25f), 0.25f, 1e-6f);
+  EXPECT_EQ(length_in_medium(m, {0, 2, 0}, {0, 1, 0}, 1e30f), 0.0f);  // above the water, going up
+  EXPECT_TRUE(std::isinf(length_in_medium(m, {0, 0, 0}, {1, 0, 0}, 1e30f * 1e30f)));
+  const Vec3f tr = transmittance(m, 0.7f);
+  EXPECT_NEAR(tr.x, std::exp(-0.35f), 1e-6f);
+  EXPECT_NEAR(tr.z, std::exp(-1.4f), 1e-6f);
+}
+
+TEST(Caustics, PatternHasMeanOneRepeatsAndFocuses) {
+  Caustics c;
+  c.surface_height = 2;
+  const Vec3f sun = normalize(Vec3f{0.3f, 1, 0.1f});
+  const CausticPattern pattern(c, sun, 0.5f);
+  double sum = 0;
+  float peak = 0, low = 1e9f;
+  for (float v : pattern.texels()) {
+    ASSERT_GE(v, 0);
+    sum += v;
+    peak = std::max(peak, v), low = std::min(low, v);
+  }
+  EXPECT_NEAR(sum / double(pattern.texels().size()), 1.0, 1e-4);
+  EXPECT_GT(peak, 2.5f);  // bright focused lines
+  EXPECT_LT(low, 0.5f);   // and dark cells between them
+  const Vec3f p{0.37f, 2 - c.focus_depth, -1.2f};
+  const float period = 2 * c.wavelength;
+  EXPECT_NEAR(pattern.at(p), pattern.at(p + Vec3f{period, 0, 0}), 1e-3f);
+  EXPECT_NEAR(pattern.at(p), pattern.at(p + Vec3f{0, 0, -3 * period}), 1e-3f);
+  EXPECT_EQ(pattern.at({0, 2.5f, 0}), 1.0f);  // above the surface
+  c.strength = 0;
+  EXPECT_EQ(CausticPattern(c, sun, 0.5f).at(p), 1.0f);
+  // The waves travel: a later time moves the pattern.
+  EXPECT_NE(CausticPattern(Caustics{}, sun, 0.5f).at(p), CausticPattern(Caustics{}, sun, 0.9f).at(p));
+}
+
+}  // namespace
+}  // namespace finray::render

@@ -21,6 +21,7 @@ std::vector<Case> cases() {
       {"tuna_swim", scenes / "tuna.json", 5, false},
       {"fin_closeup", scenes / "fin_closeup.json", 8, false},
       {"barramundi", scenes / "barramundi.json", 5, true},
+      {"water", scenes / "water.json", 10, false},
   };
 }
 

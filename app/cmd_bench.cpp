@@ -9,14 +9,22 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <unistd.h>
 
 #include "app/commands.h"
 #include "app/fish_rig.h"
 #include "app/json_reader.h"
-#include "app/ply.h"
+#include "app/mesh_export.h"
+#include "app/render_job.h"
+#include "renderer/image_io.h"
 
 namespace finray::app {
 namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
 
 template <class F>
 double median_seconds(int repeats, F&& work) {
@@ -26,8 +34,7 @@ double median_seconds(int repeats, F&& work) {
     work(r);
     t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+  return median(t);
 }
 
 }  // namespace
@@ -79,6 +86,112 @@ int run_bench_deform(const BenchDeformArgs& args) {
                 deform_s * 1e3, n / deform_s / 1e6);
     std::printf("  deform  %8.2f ms  %8.1f Mvertices/s  (positions only)\n", positions_s * 1e3, n / positions_s / 1e6);
   }
+  return 0;
+}
+
+}  // namespace finray::app
+
+// finray bench render: the scene's frames through the real frame loop, timed
+// part by part, then the last frame's BVH rebuilt from scratch for comparison.
+namespace finray::app {
+
+int run_bench_render(const BenchRenderArgs& args) {
+  Scene scene = load_scene(args.scene);
+  if (!args.size.empty()) override_size(scene, args.size);
+  if (args.spp > 0) scene.settings.spp = args.spp;
+  const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
+  std::unique_ptr<tbb::global_control> limit;
+  if (args.threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
+  const FishRig rig = make_fish_rig(scene.fish);
+  FrameRenderer renderer(scene, rig, args.threads);
+  const auto tmp = std::filesystem::temp_directory_path() / ("finray_bench_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(tmp);
+
+  nlohmann::json per_frame = nlohmann::json::array();
+  double paths = 0, rays = 0, render_s = 0;
+  std::vector<double> bvh_ms;
+  for (int frame : frames) {
+    FrameReport report;
+    report.frame = frame;
+    render::Layers layers;
+    const render::Image image = renderer.render(frame, scene.settings, report, nullptr, nullptr, &layers);
+    const auto t = std::chrono::steady_clock::now();
+    render::write_png(tmp / "frame.png", image, scene.exposure, scene.png_bits);
+    render::write_exr_layers(tmp / "frame.exr", image, layers, exr_attributes(scene, renderer.renderer(), report));
+    report.write_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    paths += double(report.stats.camera_paths), rays += double(report.stats.rays), render_s += report.render_ms / 1e3;
+    bvh_ms.push_back(report.bvh_ms);
+    per_frame.push_back({{"frame", frame},
+                         {"deform_ms", report.deform_ms},
+                         {"bvh_ms", report.bvh_ms},
+                         {"render_ms", report.render_ms},
+                         {"write_ms", report.write_ms},
+                         {"msamples_per_s", double(report.stats.camera_paths) / report.render_ms / 1e3}});
+  }
+  std::filesystem::remove_all(tmp);
+
+  // The last frame's pose in a fresh renderer: a full build instead of a refit,
+  // and the same frame traced through it (a refitted BVH can trace slower).
+  Mesh posed = rig.model.mesh;
+  posed.positions = renderer.pose().positions;
+  posed.normals = renderer.pose().normals;
+  render::Renderer fresh(args.threads);
+  fresh.set_materials(scene_materials(scene, rig));
+  fresh.set_medium(scene.water);
+  const auto t = std::chrono::steady_clock::now();
+  fresh.add_mesh(posed, true);
+  if (std::optional<Mesh> floor = scene_floor(scene, rig)) fresh.add_mesh(std::move(*floor), false);
+  fresh.commit();
+  const double rebuild_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+  render::RenderStats rebuilt;
+  render::Camera camera = scene.camera;
+  if (scene.camera_follows) {
+    const Vec3f offset = follow_offset(rig, swim_state(scene.fish, frames.back(), scene.frame_rate));
+    camera.position += offset, camera.look_at += offset;
+  }
+  render::Lights lights = scene.lights;
+  lights.time = float(frames.back() / scene.frame_rate);
+  fresh.render(camera, lights, scene.settings, std::uint32_t(frames.back()), &rebuilt);
+  const double refit_ms = median(bvh_ms);
+  const double last_msps = per_frame.back()["msamples_per_s"].get<double>();
+
+  const int threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  const render::Camera& c = scene.camera;
+  const nlohmann::json out = {
+      {"scene", args.scene},
+      {"width", scene.settings.width},
+      {"height", scene.settings.height},
+      {"spp", scene.settings.spp},
+      {"max_depth", scene.settings.max_depth},
+      {"threads", threads},
+      {"camera",
+       {{"position", {c.position.x, c.position.y, c.position.z}},
+        {"lookat", {c.look_at.x, c.look_at.y, c.look_at.z}},
+        {"up", {c.up.x, c.up.y, c.up.z}},
+        {"fov", c.fov_deg}}},
+      {"msamples_per_s", paths / render_s / 1e6},
+      {"mrays_per_s", rays / render_s / 1e6},
+      {"frames", per_frame},
+      {"bvh_refit_ms", refit_ms},
+      {"bvh_rebuild_ms", rebuild_ms},
+      {"msamples_per_s_refit", last_msps},
+      {"msamples_per_s_rebuilt", double(rebuilt.camera_paths) / rebuilt.seconds / 1e6}};
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%s: %dx%d, %d spp, max depth %d, %d threads\n", args.scene.c_str(), scene.settings.width,
+              scene.settings.height, scene.settings.spp, scene.settings.max_depth, threads);
+  std::printf("  frame   deform ms   bvh ms   render ms   write ms   Msamples/s\n");
+  for (const auto& f : per_frame)
+    std::printf("  %5d   %9.1f   %6.1f   %9.1f   %8.1f   %10.2f\n", f["frame"].get<int>(), f["deform_ms"].get<double>(),
+                f["bvh_ms"].get<double>(), f["render_ms"].get<double>(), f["write_ms"].get<double>(),
+                f["msamples_per_s"].get<double>());
+  std::printf("  throughput %.2f Msamples/s, %.2f Mrays/s\n", out["msamples_per_s"].get<double>(),
+              out["mrays_per_s"].get<double>());
+  std::printf("  BVH: refit %.1f ms, rebuild %.1f ms; tracing %.2f Msamples/s refitted, %.2f rebuilt\n", refit_ms,
+              rebuild_ms, last_msps, out["msamples_per_s_rebuilt"].get<double>());
   return 0;
 }
 

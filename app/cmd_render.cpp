@@ -20,15 +20,7 @@ namespace finray::app {
 namespace {
 
 void apply_overrides(const RenderArgs& a, Scene& scene) {
-  if (!a.size.empty()) {
-    int w = 0, h = 0;
-    char x = 0, extra = 0;
-    if (std::sscanf(a.size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 ||
-        w > 16384 || h > 16384)
-      throw SceneError("--size \"" + a.size + "\": expected WIDTHxHEIGHT, e.g. 640x360");
-    scene.settings.width = w;
-    scene.settings.height = h;
-  }
+  if (!a.size.empty()) override_size(scene, a.size);
   if (a.spp > 0) scene.settings.spp = a.spp;
   if (a.seed >= 0) scene.settings.seed = std::uint64_t(a.seed);
   if (!a.out.empty()) scene.output_dir = a.out;

@@ -47,4 +47,24 @@ struct BenchDeformArgs {
 };
 int run_bench_deform(const BenchDeformArgs& args);
 
+struct BenchRenderArgs {
+  std::string scene;
+  std::string frames = "0-2";  // frames rendered and timed
+  std::string size;            // "WxH" ("" = the scene's)
+  int spp = 0;                 // 0 = the scene's
+  int threads = 0;
+  bool json = false;
+};
+// finray bench render: per-frame deform, BVH update, render and write times,
+// throughput, and BVH refit against a rebuild.
+int run_bench_render(const BenchRenderArgs& args);
+
+struct ExportArgs {
+  std::string scene;
+  int frame = 0;
+  std::string obj;   // OUT.obj (and OUT.mtl beside it)
+};
+// finray export: one frame's geometry, posed, for a peer renderer.
+int run_export(const ExportArgs& args);
+
 }  // namespace finray::app

@@ -6,6 +6,8 @@
 //   finray info SCENE [--json]
 //   finray stats SCENE [--frames A-B] [--json]
 //   finray bench deform [--vertices N] [--repeats R] [--threads N] [--json]
+//   finray bench render SCENE [--frames A-B] [--size WxH] [--spp N] [--threads N] [--json]
+//   finray export SCENE --obj OUT.obj [--frame N]
 // Exit status: 0 done, 1 runtime error, 2 usage or scene error.
 #include <CLI/CLI.hpp>
 
@@ -71,6 +73,23 @@ int main(int argc, char** argv) {
   bench_deform->add_flag("--json", bench.json, "Print JSON");
   bench_deform->add_option("--write-mesh", bench.write_mesh, "Also write the rest mesh as binary PLY (for peers)");
 
+  BenchRenderArgs bench_render_args;
+  CLI::App* bench_render = bench_cmd->add_subcommand("render", "Frame times and render throughput of a scene");
+  bench_render->add_option("scene", bench_render_args.scene, "Scene file (JSON)")->required();
+  bench_render->add_option("--frames", bench_render_args.frames, "Frames to render and time (default 0-2)");
+  bench_render->add_option("--size", bench_render_args.size, "Image size WIDTHxHEIGHT (default: the scene's)");
+  bench_render->add_option("--spp", bench_render_args.spp, "Samples per pixel (default: the scene's)")
+      ->check(CLI::PositiveNumber);
+  bench_render->add_option("--threads", bench_render_args.threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  bench_render->add_flag("--json", bench_render_args.json, "Print JSON (with the camera, for running a peer)");
+
+  ExportArgs export_args;
+  CLI::App* export_cmd = cli.add_subcommand("export", "Write a frame's posed geometry for another renderer");
+  export_cmd->add_option("scene", export_args.scene, "Scene file (JSON)")->required();
+  export_cmd->add_option("--frame", export_args.frame, "Frame to pose (default 0)");
+  export_cmd->add_option("--obj", export_args.obj, "Wavefront OBJ to write (with its .mtl beside it)")->required();
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -82,6 +101,8 @@ int main(int argc, char** argv) {
     if (*info_cmd) return run_info(info_scene, info_json);
     if (*stats_cmd) return run_stats(stats);
     if (*bench_deform) return run_bench_deform(bench);
+    if (*bench_render) return run_bench_render(bench_render_args);
+    if (*export_cmd) return run_export(export_args);
   } catch (const SceneError& e) {
     std::cerr << e.what() << "\n";
     return 2;

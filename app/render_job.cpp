@@ -32,17 +32,35 @@ std::vector<std::filesystem::path> frame_outputs(const Scene& scene, int frame) 
   return out;
 }
 
-FrameRenderer::FrameRenderer(const Scene& scene, const FishRig& rig, int threads)
-    : scene_(scene), rig_(rig), renderer_(threads) {
+std::vector<Material> scene_materials(const Scene& scene, const FishRig& rig) {
   std::vector<Material> materials = rig.model.materials;
   if (scene.floor) materials.push_back(floor_material(scene.floor->kind));
-  renderer_.set_materials(materials);
+  return materials;
+}
+
+std::optional<Mesh> scene_floor(const Scene& scene, const FishRig& rig) {
+  if (!scene.floor) return std::nullopt;
+  // Centred under where the fish starts.
+  const Vec3f under = to_float(rig.path ? rig.path->position(0) : to_double(scene.fish.position));
+  return make_floor_mesh(*scene.floor, under, std::uint32_t(rig.model.materials.size()));
+}
+
+void override_size(Scene& scene, const std::string& size) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 || w > 16384 ||
+      h > 16384)
+    throw SceneError("--size \"" + size + "\": expected WIDTHxHEIGHT, e.g. 640x360");
+  scene.settings.width = w;
+  scene.settings.height = h;
+}
+
+FrameRenderer::FrameRenderer(const Scene& scene, const FishRig& rig, int threads)
+    : scene_(scene), rig_(rig), renderer_(threads) {
+  renderer_.set_materials(scene_materials(scene, rig));
   renderer_.set_medium(scene.water);
   fish_ = renderer_.add_mesh(rig.model.mesh, /*deformable=*/true, /*moving=*/scene.shutter > 0);
-  if (scene.floor) {
-    const Vec3f under = to_float(rig.path ? rig.path->position(0) : to_double(scene.fish.position));
-    renderer_.add_mesh(make_floor_mesh(*scene.floor, under, std::uint32_t(materials.size() - 1)), false);
-  }
+  if (std::optional<Mesh> floor = scene_floor(scene, rig)) renderer_.add_mesh(std::move(*floor), false);
 }
 
 render::Image FrameRenderer::render(int frame, const render::RenderSettings& settings, FrameReport& report,

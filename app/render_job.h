@@ -50,6 +50,8 @@ class FrameRenderer {
                        const std::atomic<bool>* cancel = nullptr, render::Image* variance = nullptr,
                        render::Layers* layers = nullptr);
   const render::Renderer& renderer() const { return renderer_; }
+  // The fish as posed for the last frame rendered (at shutter open).
+  const FishPose& pose() const { return pose_; }
 
  private:
   const Scene& scene_;
@@ -58,6 +60,14 @@ class FrameRenderer {
   std::uint32_t fish_ = 0;
   FishPose pose_, pose_close_;
 };
+
+// Everything the renderer draws besides the fish, and the materials of all:
+// the fish's, then the floor's (when the scene has one).
+std::vector<Material> scene_materials(const Scene& scene, const FishRig& rig);
+std::optional<Mesh> scene_floor(const Scene& scene, const FishRig& rig);
+
+// "WIDTHxHEIGHT" into the scene's settings (SceneError when malformed).
+void override_size(Scene& scene, const std::string& size);
 
 // The header of a frame's EXR: what rendered it and how fast.
 std::vector<render::ExrAttribute> exr_attributes(const Scene& scene, const render::Renderer& renderer,

@@ -12,7 +12,8 @@ constexpr float kCoatF0 = 0.04f;  // a clear layer of index 1.5
 // below 2 % (Filament's f90 = saturate(50 f0)), so that specular = 0 means
 // no specular lobe at all: a pure Lambertian surface.
 Vec3f fresnel_schlick(Vec3f f0, float cos_theta) {
-  const float m = std::pow(1 - clamp(cos_theta, 0.0f, 1.0f), 5.0f);
+  const float c = 1 - clamp(cos_theta, 0.0f, 1.0f), c2 = c * c;
+  const float m = c2 * c2 * c;
   const float f90 = clamp(50.0f * max_component(f0), 0.0f, 1.0f);
   return f0 + (Vec3f{f90, f90, f90} - f0) * m;
 }

@@ -66,15 +66,44 @@ class CameraRays {
 };
 
 // A sample position in the pixel, relative to its top-left corner, drawn
-// from the reconstruction filter itself (filter importance sampling: every
+// from the reconstruction filter itself (a Gaussian of standard deviation 0.5
+// pixel, or the box) (filter importance sampling: every
 // sample stays in its own pixel with equal weight, so the image does not
 // depend on the order in which tiles finish).
+// The Gaussian is separable: each coordinate is drawn by its own inverse
+// CDF, tabulated once (which keeps the sampler's 2D stratification). It is
+// truncated at 3 standard deviations.
+class GaussianTable {
+ public:
+  static constexpr int kSize = 512;
+  static constexpr float kSigma = 0.5f;  // pixels
+  GaussianTable() {
+    // Inverse of the truncated normal CDF by bisection on erf.
+    const double lo = std::erf(-3 / std::sqrt(2.0)), hi = -lo;
+    for (int i = 0; i <= kSize; ++i) {
+      const double target = lo + (hi - lo) * i / kSize;
+      double a = -3, b = 3;
+      for (int k = 0; k < 60; ++k) {
+        const double m = 0.5 * (a + b);
+        (std::erf(m / std::sqrt(2.0)) < target ? a : b) = m;
+      }
+      inverse_[i] = float(0.5 * (a + b)) * kSigma;
+    }
+  }
+  float offset(float u) const {
+    const float x = u * kSize;
+    const int i = std::min(int(x), kSize - 1);
+    return lerp(inverse_[i], inverse_[i + 1], x - float(i));
+  }
+
+ private:
+  float inverse_[kSize + 1];
+};
+
 Vec2f filter_sample(PixelFilter filter, Vec2f u) {
   if (filter == PixelFilter::box) return u;
-  // Box-Muller: a Gaussian of standard deviation 0.5 pixel about the centre.
-  const float r = 0.5f * std::sqrt(-2 * std::log(1 - u.x));
-  const float phi = 2 * kPi * u.y;
-  return {0.5f + r * std::cos(phi), 0.5f + r * std::sin(phi)};
+  static const GaussianTable table;
+  return {0.5f + table.offset(u.x), 0.5f + table.offset(u.y)};
 }
 
 }  // namespace
@@ -166,6 +195,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   for (const auto& close : world_->normals_close) moving = moving || !close.empty();
   const PreparedLights prepared = prepare_lights(lights, world_->medium);
   std::atomic<std::uint64_t> total_rays{0};
+  const float to_ndc_x = 2.0f / float(w), to_ndc_y = 2.0f / float(h);
   constexpr int kTile = 16;
   tbb::parallel_for(
       tbb::blocked_range2d<int>(0, h, kTile, 0, w, kTile),
@@ -178,13 +208,14 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
             Vec3f sum, sum2, albedo, normal;
             int covered = 0;
             float nearest = std::numeric_limits<float>::infinity(), part = -1;
+            const PixelSeed seed(settings.seed, frame, pixel);
             for (int s = 0; s < settings.spp; ++s) {
-              Sampler sampler(settings.seed, frame, pixel, std::uint32_t(s));
+              Sampler sampler(seed, std::uint32_t(s));
               const Vec2f at = filter_sample(settings.filter, sampler.next2());
               const Vec2f lens = rays_of.has_lens() ? sampler.next2() : Vec2f{};
               const float time = moving ? sampler.next() : 0.0f;
-              const Ray ray = rays_of.generate(2 * (float(x) + at.x) / float(w) - 1,
-                                               1 - 2 * (float(y) + at.y) / float(h), lens, time);
+              const Ray ray = rays_of.generate((float(x) + at.x) * to_ndc_x - 1, 1 - (float(y) + at.y) * to_ndc_y,
+                                               lens, time);
               FirstSurface first;
               const Vec3f l = trace_radiance(*world_, prepared, ray, settings, sampler, rays, layers ? &first : nullptr);
               if (isfinite(l)) sum += l, sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 
 #include "core/vecmath.h"
 
@@ -49,21 +50,57 @@ constexpr std::uint32_t owen_scramble(std::uint32_t x, std::uint32_t seed) {
 // scrambling works on): van der Corput reversed is i itself, and the second
 // dimension's direction numbers v_k = v_{k-1} ^ (v_{k-1} >> 1) become
 // r_k = r_{k-1} ^ (r_{k-1} << 1) from r_0 = 1.
+// The index is a full 32-bit scrambled value, so the second dimension is
+// applied a byte at a time: table k holds, for every byte b, the XOR of the
+// direction numbers r_{8k+j} of b's set bits j.
+struct SobolTables {
+  std::uint32_t t[4][256] = {};
+  constexpr SobolTables() {
+    std::uint32_t r[32] = {};
+    r[0] = 1;
+    for (int k = 1; k < 32; ++k) r[k] = r[k - 1] ^ (r[k - 1] << 1);
+    for (int k = 0; k < 4; ++k)
+      for (int b = 0; b < 256; ++b)
+        for (int j = 0; j < 8; ++j)
+          if (b & (1 << j)) t[k][b] ^= r[8 * k + j];
+  }
+};
+inline constexpr SobolTables kSobolTables{};
+
 constexpr void sobol2_reversed(std::uint32_t i, std::uint32_t& x, std::uint32_t& y) {
   x = i;
-  y = 0;
-  for (std::uint32_t r = 1; i != 0; i >>= 1, r ^= r << 1)
-    if (i & 1) y ^= r;
+  const auto& t = kSobolTables.t;
+  y = t[0][i & 0xff] ^ t[1][(i >> 8) & 0xff] ^ t[2][(i >> 16) & 0xff] ^ t[3][i >> 24];
 }
+
+// The per-pixel part of the hashing, shared by all of a pixel's samples: the
+// pixel's key and the hashes of its first dimensions.
+class PixelSeed {
+ public:
+  static constexpr int kCached = 12;
+  PixelSeed(std::uint64_t seed, std::uint32_t frame, std::uint32_t pixel)
+      : key_(mix64(mix64(mix64(seed) ^ frame) ^ pixel)) {
+    for (int d = 0; d < kCached; ++d) hash_[d] = hash_of(std::uint64_t(d) + 1);
+  }
+  // The hash of dimension pair d (1-based).
+  std::uint64_t dimension_hash(std::uint64_t d) const { return d <= kCached ? hash_[d - 1] : hash_of(d); }
+
+ private:
+  std::uint64_t hash_of(std::uint64_t d) const { return mix64(key_ + 0x9e3779b97f4a7c15ull * d); }
+  std::uint64_t key_;
+  std::uint64_t hash_[kCached];
+};
 
 class Sampler {
  public:
+  // `pixel` must outlive the sampler.
+  Sampler(const PixelSeed& pixel, std::uint32_t sample) : pixel_(&pixel), sample_(sample) {}
   Sampler(std::uint64_t seed, std::uint32_t frame, std::uint32_t pixel, std::uint32_t sample)
-      : key_(mix64(mix64(mix64(seed) ^ frame) ^ pixel)), sample_(sample) {}
+      : own_(std::make_unique<PixelSeed>(seed, frame, pixel)), pixel_(own_.get()), sample_(sample) {}
 
   // Uniform in [0, 1)^2, stratified over the pixel's samples.
   Vec2f next2() {
-    const std::uint64_t h = mix64(key_ + 0x9e3779b97f4a7c15ull * ++dimension_);
+    const std::uint64_t h = pixel_->dimension_hash(++dimension_);
     // The sample index, shuffled by this dimension's own Owen scrambling.
     const std::uint32_t index = owen_scramble(sample_, std::uint32_t(h));
     std::uint32_t x, y;
@@ -78,7 +115,8 @@ class Sampler {
  private:
   static float to_unit(std::uint32_t bits) { return float(bits >> 8) * 0x1.0p-24f; }
 
-  std::uint64_t key_;
+  std::unique_ptr<PixelSeed> own_;
+  const PixelSeed* pixel_;
   std::uint32_t sample_;
   std::uint64_t dimension_ = 0;
 };

@@ -158,6 +158,9 @@ int run_bench_render(const BenchRenderArgs& args) {
 
   const int threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   const render::Camera& c = scene.camera;
+  const render::Sun sun = scene.lights.suns.empty() ? render::Sun{.irradiance = {}} : scene.lights.suns[0];
+  const render::Sky& k = scene.lights.sky;
+  const Vec3f ambient = k.horizon + ((k.zenith + k.nadir) * 0.5f - k.horizon) / 3.0f;
   const nlohmann::json out = {
       {"scene", args.scene},
       {"width", scene.settings.width},
@@ -170,6 +173,12 @@ int run_bench_render(const BenchRenderArgs& args) {
         {"lookat", {c.look_at.x, c.look_at.y, c.look_at.z}},
         {"up", {c.up.x, c.up.y, c.up.z}},
         {"fov", c.fov_deg}}},
+      // For a peer without a sky: the first sun, and the sky's mean radiance
+      // over the sphere (its quadratic in y averages to horizon + (mid - horizon) / 3).
+      {"sun",
+       {{"direction", {sun.direction.x, sun.direction.y, sun.direction.z}},
+        {"irradiance", {sun.irradiance.x, sun.irradiance.y, sun.irradiance.z}}}},
+      {"ambient", {ambient.x, ambient.y, ambient.z}},
       {"msamples_per_s", paths / render_s / 1e6},
       {"mrays_per_s", rays / render_s / 1e6},
       {"frames", per_frame},

@@ -145,11 +145,8 @@ int run_bench_render(const BenchRenderArgs& args) {
   fresh.commit();
   const double rebuild_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
   render::RenderStats rebuilt;
-  render::Camera camera = scene.camera;
-  if (scene.camera_follows) {
-    const Vec3f offset = follow_offset(rig, swim_state(scene.fish, frames.back(), scene.frame_rate));
-    camera.position += offset, camera.look_at += offset;
-  }
+  const render::Camera camera =
+      frame_camera(scene, rig, swim_state(scene.fish, frames.back(), scene.frame_rate), nullptr);
   render::Lights lights = scene.lights;
   lights.time = float(frames.back() / scene.frame_rate);
   fresh.render(camera, lights, scene.settings, std::uint32_t(frames.back()), &rebuilt);

@@ -61,6 +61,17 @@ class FrameRenderer {
   FishPose pose_, pose_close_;
 };
 
+// The scene's camera at a time of the shot: through its keys (a Catmull-Rom
+// spline in time through the positions and look-at points, the field of
+// view linear between keys, held before the first and after the last), or
+// the fixed camera.
+render::Camera camera_at(const Scene& scene, double time);
+
+// The camera of a frame whose fish is at `open` (and at `close` when the
+// shutter closes, for motion blur): through its keys, following a travelling
+// fish when the scene says so, with what it travels while the shutter is open.
+render::Camera frame_camera(const Scene& scene, const FishRig& rig, const SwimState& open, const SwimState* close);
+
 // Everything the renderer draws besides the fish, and the materials of all:
 // the fish's, then the floor's (when the scene has one).
 std::vector<Material> scene_materials(const Scene& scene, const FishRig& rig);

@@ -76,6 +76,20 @@ Scene read_scene(const JsonDocument& doc) {
     for (const char* key : {"fov", "aperture_radius", "focus_distance"})
       if (camera.has(key)) camera.fail(key, std::string("an orthographic camera has no \"") + key + "\": give its \"height\"");
   scene.shutter = float(camera.number("shutter", 0, 0, 1));
+  for (JsonReader key : camera.objects("keys")) {
+    CameraKey k;
+    if (!key.has("time")) key.fail("", "a camera key needs a \"time\" (seconds)");
+    k.time = key.number("time", 0, 0, 1e6);
+    if (!scene.camera_keys.empty() && k.time <= scene.camera_keys.back().time)
+      key.fail("time", "camera keys must be in increasing time");
+    k.position = key.vec3("position", c.position);
+    k.look_at = key.vec3("look_at", c.look_at);
+    k.fov_deg = float(key.number("fov", c.fov_deg, 0.1, 179));
+    if (length(cross(k.look_at - k.position, c.up)) == 0)
+      key.fail("look_at", "at this key the camera looks along its \"up\" (or position equals look_at)");
+    key.finish();
+    scene.camera_keys.push_back(k);
+  }
   if (length(cross(c.look_at - c.position, c.up)) == 0)
     camera.fail("up", "the camera's \"up\" is parallel to its view direction (or position equals look_at)");
   camera.finish();

@@ -89,6 +89,13 @@ struct FloorDesc {
   int resolution = 320;   // grid vertices per side
 };
 
+// A camera keyframe: where the camera is at a time of the shot.
+struct CameraKey {
+  double time = 0;  // seconds from the first frame
+  Vec3f position, look_at;
+  float fov_deg = 40;
+};
+
 struct Scene {
   std::filesystem::path path;        // the scene file, for messages
   int frame_count = 48;              // frames in the shot
@@ -99,6 +106,7 @@ struct Scene {
   OutputFormat format = OutputFormat::png;
   render::Camera camera;
   bool camera_follows = false;       // the camera moves with the fish as it travels
+  std::vector<CameraKey> camera_keys;  // when not empty, the camera moves through these (in time order)
   render::Lights lights;
   std::optional<render::Medium> water;  // the participating medium, if any
   std::optional<FloorDesc> floor;

@@ -1,5 +1,6 @@
 #include "renderer/integrator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -195,7 +196,10 @@ class PathTracer {
     throughput = throughput / q;
     return true;
   }
-  // Next-event estimation at a vertex: one sample of each sun and of the environment.
+  Vec3f emitter_light(const Vertex& v, float time);
+  float emitter_pdf(const Hit& hit, Vec3f dir) const;
+  // Next-event estimation at a vertex: one sample of each sun, of the
+  // emissive triangles and of the environment.
   Vec3f direct_light(const Vertex& v, float time);
 
   // The weight, for a ray that left a scattering vertex by its own sampling
@@ -224,6 +228,49 @@ class PathTracer {
   const Medium* medium_;
 };
 
+// One emissive triangle chosen by power, a uniform point on it (Turk 1990's
+// square-root map); its solid-angle density is P(triangle) / area * d^2 / |cos|.
+Vec3f PathTracer::emitter_light(const Vertex& v, float time) {
+  const Emitters& e = world_.emitters;
+  const float u = sampler_.next();
+  const Vec2f uv = sampler_.next2();
+  const auto it = std::upper_bound(e.cdf.begin(), e.cdf.end(), u);
+  const std::size_t i = std::min(e.triangles.size() - 1, std::size_t(std::max<std::ptrdiff_t>(0, it - e.cdf.begin() - 1)));
+  const Emitters::Triangle& tri = e.triangles[i];
+  const Mesh& mesh = world_.meshes[tri.geometry];
+  const std::uint32_t* idx = &mesh.indices[3 * std::size_t(tri.primitive)];
+  const Vec3f a = mesh.positions[idx[0]], b = mesh.positions[idx[1]], c = mesh.positions[idx[2]];
+  const float r = std::sqrt(uv.x);
+  const Vec3f q = a * (1 - r) + b * (r * (1 - uv.y)) + c * (r * uv.y);
+  const Vec3f origin = v.origin_toward(normalize(q - v.p()));
+  const Vec3f to = q - origin;
+  const float d2 = dot(to, to), d = std::sqrt(d2);
+  if (!(d > 0)) return {};
+  const Vec3f wi = to / d;
+  const float cos_light = std::abs(dot(normalize(cross(b - a, c - a)), wi));
+  if (!(cos_light > 0)) return {};
+  const float pdf = e.probability(i) / tri.area * d2 / cos_light;
+  const Vec3f f = v.value(wi);
+  if (max_component(f) <= 0 || !(pdf > 0)) return {};
+  ++rays_;
+  if (world_.rays.occluded(origin, wi, 0.0f, d * (1 - 1e-4f), time)) return {};
+  const Vec3f tr = medium_ ? transmittance(*medium_, length_in_medium(*medium_, origin, wi, d)) : Vec3f{1, 1, 1};
+  const Material& m = world_.materials[mesh.parts[mesh.triangle_part[tri.primitive]].material];
+  return f * tr * m.emission * (nee_weight(pdf, v.pdf(wi)) / pdf);
+}
+
+// The solid-angle density with which emitter_light would have chosen the
+// point `hit` of an emissive triangle, reached along the unit direction dir.
+float PathTracer::emitter_pdf(const Hit& hit, Vec3f dir) const {
+  const Emitters& e = world_.emitters;
+  const std::vector<std::int32_t>& index = e.index[hit.geometry];
+  if (index.empty() || index[hit.primitive] < 0) return 0;
+  const std::size_t i = std::size_t(index[hit.primitive]);
+  const float cos_light = std::abs(dot(normalize(hit.ng), dir));
+  const float d = hit.t;
+  return cos_light > 0 ? e.probability(i) / e.triangles[i].area * d * d / cos_light : 0.0f;
+}
+
 Vec3f PathTracer::direct_light(const Vertex& v, float time) {
   Vec3f sum;
   if (settings_.light_sampling == LightSampling::bsdf_only) return sum;
@@ -236,6 +283,7 @@ Vec3f PathTracer::direct_light(const Vertex& v, float time) {
     // Uniform cone sampling: pdf = 1 / solid angle, so L / pdf = the irradiance.
     sum += f * tr * sun_radiance(sun, v.p()) * (sun.solid_angle * nee_weight(1 / sun.solid_angle, v.pdf(wi)));
   }
+  if (!world_.emitters.triangles.empty()) sum += emitter_light(v, time);
   const EnvironmentLight& env = lights_.environment;
   if (env.emits()) {
     float pdf = 0;
@@ -333,8 +381,13 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split) {
                     path.depth);
       break;
     }
-    // Emitters are found by the paths alone, so their light has weight 1.
-    light.add(path.throughput * sp->material->emission, path.depth);
+    // An emitter met by the path: weighted against the chance that
+    // next-event estimation would have found it.
+    if (max_component(sp->material->emission) > 0)
+      light.add(path.throughput * sp->material->emission *
+                    escape_weight(path.after_vertex, path.scatter_pdf,
+                                  [&] { return emitter_pdf(hit, ray.dir); }),
+                path.depth);
     if (path.depth >= settings_.max_depth) break;
     if (!scatter(path, Vertex(*sp, ray.dir), light)) break;
   }

@@ -161,6 +161,30 @@ void Renderer::update_mesh(std::uint32_t id, std::span<const Vec3f> positions, s
 
 void Renderer::commit() {
   world_->rays.commit();
+  // The emitters at shutter open, for next-event estimation.
+  Emitters& e = world_->emitters;
+  e = {};
+  e.index.resize(world_->meshes.size());
+  std::vector<float> power;
+  for (std::uint32_t g = 0; g < world_->meshes.size(); ++g) {
+    const Mesh& mesh = world_->meshes[g];
+    for (std::uint32_t t = 0; t < triangle_count(mesh); ++t) {
+      const float lum = luminance(world_->materials[mesh.parts[mesh.triangle_part[t]].material].emission);
+      if (!(lum > 0)) continue;
+      const Vec3f a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
+                  c = mesh.positions[mesh.indices[3 * t + 2]];
+      const float area = 0.5f * length(cross(b - a, c - a));
+      if (!(area > 0)) continue;
+      if (e.index[g].empty()) e.index[g].assign(triangle_count(mesh), -1);
+      e.index[g][t] = std::int32_t(e.triangles.size());
+      e.triangles.push_back({g, t, area});
+      power.push_back(lum * area);
+    }
+  }
+  double total = 0;
+  e.cdf.push_back(0);
+  for (float p : power) e.cdf.push_back(float(total += p));
+  for (float& c : e.cdf) c = float(c / total);
   committed_ = true;
 }
 

@@ -11,6 +11,21 @@
 
 namespace finray::render {
 
+// The emissive triangles, sampled in proportion to their power (emitted
+// radiance's luminance times area) for next-event estimation.
+struct Emitters {
+  struct Triangle {
+    std::uint32_t geometry, primitive;
+    float area;
+  };
+  std::vector<Triangle> triangles;
+  std::vector<float> cdf;    // triangles.size() + 1, from 0 to 1
+  // Per geometry, per triangle: its index in `triangles`, or -1; empty for a mesh without emitters.
+  std::vector<std::vector<std::int32_t>> index;
+  // The probability of choosing triangle i.
+  float probability(std::size_t i) const { return cdf[i + 1] - cdf[i]; }
+};
+
 struct World {
   RayScene rays;
   std::vector<Mesh> meshes;                      // indexed by RayScene geometry id; normals at shutter open
@@ -18,6 +33,7 @@ struct World {
   std::vector<std::uint32_t> first_part;         // per mesh: the scene-wide id of its part 0
   std::vector<Material> materials;               // indexed by MeshPart::material
   std::optional<Medium> medium;                  // the water, if any
+  Emitters emitters;                             // rebuilt at every commit (meshes move)
 
   explicit World(int threads) : rays(threads) {}
 };

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "app/json_reader.h"
 #include "app/render_job.h"
 #include "app/video.h"
 #include "renderer/image_io.h"
@@ -12,6 +13,15 @@ namespace finray::app {
 namespace {
 
 namespace fs = std::filesystem;
+
+std::string parse_error(const std::string& text) {
+  try {
+    parse_scene(text, "x/shot.json");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 TEST(RenderSmoke, TwoFramesOfTheDefaultSceneShowAMovingFish) {
   Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json");
@@ -133,6 +143,35 @@ TEST(RenderSmoke, WaterFrameHasEveryLayerFiniteAndNamed) {
   EXPECT_TRUE(ids.count(0)) << "no body in view";
   EXPECT_GE(ids.size(), 3u);
   std::filesystem::remove_all(scene.output_dir);
+}
+
+}  // namespace
+}  // namespace finray::app
+
+namespace finray::app {
+namespace {
+
+TEST(CameraKeys, TheCameraPassesThroughItsKeysSmoothly) {
+  const Scene s = parse_scene(R"({"camera": {"keys": [
+      {"time": 0, "position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 40},
+      {"time": 1, "position": [2, 0, 3], "look_at": [1, 0, 0], "fov": 20},
+      {"time": 2, "position": [2, 2, 3], "look_at": [1, 1, 0], "fov": 20}]}})", "x/keys.json");
+  ASSERT_EQ(s.camera_keys.size(), 3u);
+  for (const CameraKey& k : s.camera_keys) {
+    const render::Camera c = camera_at(s, k.time);
+    EXPECT_LT(distance(c.position, k.position), 1e-6f);
+    EXPECT_LT(distance(c.look_at, k.look_at), 1e-6f);
+    EXPECT_FLOAT_EQ(c.fov_deg, k.fov_deg);
+  }
+  EXPECT_LT(distance(camera_at(s, -1).position, s.camera_keys[0].position), 1e-6f);  // held before the first
+  EXPECT_LT(distance(camera_at(s, 9).position, s.camera_keys[2].position), 1e-6f);   // and after the last
+  EXPECT_FLOAT_EQ(camera_at(s, 0.5).fov_deg, 30);
+  // Continuous through a key: no jump in position or in velocity.
+  const float h = 1e-3f;
+  const Vec3f before = camera_at(s, 1 - h).position, at = camera_at(s, 1).position, after = camera_at(s, 1 + h).position;
+  EXPECT_LT(distance(before, at), 0.01f);
+  EXPECT_LT(length((after - at) - (at - before)), 1e-4f);
+  EXPECT_NE(parse_error(R"({"camera": {"keys": [{"time": 1}, {"time": 0.5}]}})").find("increasing time"), std::string::npos);
 }
 
 }  // namespace

@@ -171,6 +171,29 @@ TEST(Analytic, WhiteFurnaceIsOneInEverySamplingMode) {
   }
 }
 
+// An emissive furnace: inside a sphere whose inner wall emits radiance 1
+// (and the sky black), a white Lambertian ball is invisible again. Light
+// sampling must find the emitter's triangles, BSDF sampling must find them by
+// hitting them, and MIS must weight the two consistently.
+TEST(Analytic, EmissiveEnclosureIsAFurnaceInEverySamplingMode) {
+  Renderer r;
+  Material wall = lambert(0);
+  wall.emission = {1, 1, 1};
+  r.set_materials({lambert(1.0f), wall});
+  r.add_mesh(make_sphere({0, 0, 0}, 0.5f, 48, 0), false);
+  r.add_mesh(make_sphere({0, 0, 0}, 6, 48, 1), false);
+  r.commit();
+  for (LightSampling mode : {LightSampling::mis, LightSampling::lights_only, LightSampling::bsdf_only}) {
+    const RenderSettings s{.width = 32, .height = 32, .spp = 64, .max_depth = 8, .light_sampling = mode};
+    const Image img = r.render({.position = {0, 0, 2}, .fov_deg = 40}, uniform_sky(0), s, 0);
+    double sum = 0;
+    for (int y = 8; y < 24; ++y)
+      for (int x = 8; x < 24; ++x) sum += img.at(x, y).y;
+    EXPECT_NEAR(sum / 256, 1.0, 0.015) << int(mode);
+    EXPECT_NEAR(img.at(1, 1).y, 1.0f, 1e-5f);  // the wall itself, seen directly
+  }
+}
+
 // Beer-Lambert: looking through a slab of absorbing water of thickness d at a
 // uniform sky of radiance 1, each channel sees exp(-sigma_a d).
 TEST(Analytic, BeerLambertThroughAnAbsorbingSlab) {

@@ -174,7 +174,8 @@ int run_bench_render(const BenchRenderArgs& args) {
       // over the sphere (its quadratic in y averages to horizon + (mid - horizon) / 3).
       {"sun",
        {{"direction", {sun.direction.x, sun.direction.y, sun.direction.z}},
-        {"irradiance", {sun.irradiance.x, sun.irradiance.y, sun.irradiance.z}}}},
+        {"irradiance", {sun.irradiance.x, sun.irradiance.y, sun.irradiance.z}},
+        {"angular_diameter", sun.angular_diameter_deg}}},
       {"ambient", {ambient.x, ambient.y, ambient.z}},
       {"msamples_per_s", paths / render_s / 1e6},
       {"mrays_per_s", rays / render_s / 1e6},

@@ -100,11 +100,16 @@ void write_obj(const std::filesystem::path& path, const std::vector<Mesh>& meshe
   });
   write_text_atomically(mtl, [&](std::ofstream& out) {
     for (std::size_t i = 0; i < kd.size(); ++i) {
+      // Ns for Phong readers; the PBR extension (Pr, Pm, Pc, Pcr, Ke) for
+      // those that take it, such as Blender's importer. Ks carries the
+      // specular scale, which Blender's Principled BSDF reads as finray does
+      // (F0 = 0.08 x specular).
       const Material& m = *used[i];
-      const float f0 = 0.08f * m.specular * (1 - m.metallic);
+      const float ks = m.specular * (1 - m.metallic);
       out << "newmtl " << kd[i].first << "\nKd " << kd[i].second.x << ' ' << kd[i].second.y << ' ' << kd[i].second.z
-          << "\nKs " << f0 << ' ' << f0 << ' ' << f0 << "\nNs " << 2 / std::max(1e-3f, m.roughness * m.roughness) - 2
-          << "\n\n";
+          << "\nKs " << ks << ' ' << ks << ' ' << ks << "\nNs " << 2 / std::max(1e-3f, m.roughness * m.roughness) - 2
+          << "\nPr " << m.roughness << "\nPm " << m.metallic << "\nPc " << m.coat << "\nPcr " << m.coat_roughness
+          << "\nKe " << m.emission.x << ' ' << m.emission.y << ' ' << m.emission.z << "\n\n";
     }
   });
 }

@@ -279,7 +279,7 @@ FishModel make_tuna(const TunaParams& params) {
   model.materials = {
       // Wet skin: a satin base under a clear, glossy coat of mucus.
       {.name = "skin", .base_color = {1, 1, 1}, .roughness = 0.45f, .specular = 0.5f, .coat = 0.6f,
-       .coat_roughness = 0.12f},
+       .coat_roughness = 0.25f},
       // Thin fins pass some light through: they glow against the light.
       {.name = "fin", .base_color = {1, 1, 1}, .roughness = 0.55f, .specular = 0.4f, .transmission = 0.35f},
       {.name = "eye", .base_color = {1, 1, 1}, .roughness = 0.06f, .specular = 1.0f},

@@ -16,25 +16,11 @@
 namespace finray::app {
 namespace {
 
-// Bilinear sample of a linear image at glTF texture coordinates (origin top
-// left, wrapping).
-Vec3f sample(const render::Image& img, Vec2f uv) {
-  const float x = (uv.x - std::floor(uv.x)) * float(img.width) - 0.5f;
-  const float y = (uv.y - std::floor(uv.y)) * float(img.height) - 0.5f;
-  const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-  const float fx = x - float(x0), fy = y - float(y0);
-  auto at = [&](int i, int j) {
-    return img.at(((i % img.width) + img.width) % img.width, ((j % img.height) + img.height) % img.height);
-  };
-  return lerp(lerp(at(x0, y0), at(x0 + 1, y0), fx), lerp(at(x0, y0 + 1), at(x0 + 1, y0 + 1), fx), fy);
-}
-
-// Each vertex of a textured material takes the texture's colour at its UV,
-// times its COLOR_0 if it has one (glTF multiplies the two): the renderer
-// shades with vertex colours, so this keeps a model's pattern.
-std::vector<std::string> bake_base_color(fish::GltfFish& f) {
+// Each textured material takes its base colour texture (with its mip
+// pyramid) for the renderer to sample at the mesh's uvs, per pixel.
+std::vector<std::string> attach_base_color_textures(fish::GltfFish& f) {
   std::vector<std::string> warnings;
-  Mesh& mesh = f.model.mesh;
+  const Mesh& mesh = f.model.mesh;
   for (std::size_t m = 0; m < f.base_color_textures.size(); ++m) {
     const std::filesystem::path& tex = f.base_color_textures[m];
     if (tex.empty()) continue;
@@ -46,15 +32,8 @@ std::vector<std::string> bake_base_color(fish::GltfFish& f) {
       warnings.push_back("texture " + tex.string() + " is missing: using the base colour factor");
       continue;
     }
-    const render::Image img = render::read_image(tex);
-    if (mesh.colors.empty()) mesh.colors.assign(mesh.positions.size(), {1, 1, 1});
-    std::vector<bool> done(mesh.positions.size(), false);
-    for (std::size_t t = 0; t < mesh.triangle_part.size(); ++t)
-      if (mesh.parts[mesh.triangle_part[t]].material == m)
-        for (int k = 0; k < 3; ++k) {
-          const std::uint32_t i = mesh.indices[3 * t + std::size_t(k)];
-          if (!done[i]) mesh.colors[i] *= sample(img, mesh.uvs[i]), done[i] = true;
-        }
+    render::Image img = render::read_image(tex);
+    f.model.materials[m].base_color_texture = std::make_shared<Texture>(img.width, img.height, std::move(img.pixels));
   }
   return warnings;
 }
@@ -333,7 +312,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
   } else {
     try {
       fish::GltfFish loaded = fish::load_gltf_fish(desc.model, {desc.mesh, desc.head, desc.up});
-      rig.warnings = bake_base_color(loaded);
+      rig.warnings = attach_base_color_textures(loaded);
       rig.warnings.insert(rig.warnings.begin(), loaded.warnings.begin(), loaded.warnings.end());
       rig.model = std::move(loaded.model);
     } catch (const std::exception& e) {  // the loader's messages name the file
@@ -347,6 +326,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
                                   {0.05f, 0.6f, 0.05f}, {0.05f, 0.15f, 0.8f}};
     Mesh& mesh = rig.model.mesh;
     mesh.colors.assign(mesh.positions.size(), {0.5f, 0.5f, 0.5f});
+    for (Material& m : rig.model.materials) m.base_color_texture.reset();  // flat colours only
     for (const fish::FinAxis& fin : rig.fin_axes)
       for (std::uint32_t i : fin.vertices) mesh.colors[i] = kColours[int(fin.kind)];
   }

@@ -2,8 +2,10 @@
 // and the renderer.
 #pragma once
 
+#include <memory>
 #include <string>
 
+#include "core/texture.h"
 #include "core/vecmath.h"
 
 namespace finray {
@@ -22,6 +24,8 @@ struct Material {
   float coat = 0;                         // weight of a clear GGX coat over everything (wet skin), 0 .. 1
   float coat_roughness = 0.05f;           // perceptual roughness of the coat
   Vec3f emission = {};                    // emitted radiance, W/(m^2 sr), from both sides
+  // Multiplies base_color at the mesh's uvs (glTF's baseColorTexture); shared, read-only.
+  std::shared_ptr<const Texture> base_color_texture;
 };
 
 }  // namespace finray

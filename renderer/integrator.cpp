@@ -22,7 +22,22 @@ struct SurfacePoint {
   std::uint32_t part = 0;  // scene-wide part id
 };
 
-SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& hit) {
+// The colour of a texture at the hit, at the mip level of the ray cone's
+// footprint there: `footprint` metres wide across the ray, stretched by the
+// angle of incidence, in texels by the triangle's ratio of uv area to area.
+Vec3f texture_colour(const Texture& tex, const Mesh& mesh, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2,
+                     Vec2f uv, float footprint, float cos_incidence) {
+  const Vec3f e1 = mesh.positions[i1] - mesh.positions[i0], e2 = mesh.positions[i2] - mesh.positions[i0];
+  const Vec2f t1{mesh.uvs[i1].x - mesh.uvs[i0].x, mesh.uvs[i1].y - mesh.uvs[i0].y};
+  const Vec2f t2{mesh.uvs[i2].x - mesh.uvs[i0].x, mesh.uvs[i2].y - mesh.uvs[i0].y};
+  const float area = length(cross(e1, e2));
+  const float uv_area = std::abs(t1.x * t2.y - t1.y * t2.x) * float(tex.width()) * float(tex.height());
+  if (!(area > 0) || !(uv_area > 0)) return tex.sample(uv);
+  const float texels = footprint * std::sqrt(uv_area / area) / std::max(cos_incidence, 0.1f);
+  return tex.sample(uv, Texture::lod_for(texels));
+}
+
+SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& hit, float footprint) {
   const Mesh& mesh = world.meshes[hit.geometry];
   const std::size_t tri = hit.primitive;
   const std::uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
@@ -40,6 +55,12 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
   sp.color = mesh.colors.empty() ? Vec3f{1, 1, 1} : normal(mesh.colors);
   const std::uint32_t part = mesh.triangle_part[tri];
   sp.material = &world.materials[mesh.parts[part].material];
+  if (sp.material->base_color_texture && !mesh.uvs.empty()) {
+    const Vec2f uv{mesh.uvs[i0].x * w0 + mesh.uvs[i1].x * hit.u + mesh.uvs[i2].x * hit.v,
+                   mesh.uvs[i0].y * w0 + mesh.uvs[i1].y * hit.u + mesh.uvs[i2].y * hit.v};
+    sp.color *= texture_colour(*sp.material->base_color_texture, mesh, i0, i1, i2, uv, footprint,
+                               std::abs(dot(sp.ng, ray.dir)));
+  }
   sp.part = world.first_part[hit.geometry] + part;
   return sp;
 }
@@ -305,7 +326,10 @@ bool PathTracer::scatter(Path& path, const Vertex& v, Light& light) {
   const Vec3f wi = v.sample(sampler_, weight, path.scatter_pdf);
   if (!(path.scatter_pdf > 0)) return false;
   path.throughput *= weight;
-  path.ray = {v.origin_toward(wi), wi, path.ray.time};
+  // The cone goes on from its footprint here, spread wider by the scattering
+  // (a fixed 0.2 radian: after a bounce, textures are seen blurred).
+  const float width = path.ray.cone_width + path.ray.cone_spread * distance(path.ray.origin, v.p());
+  path.ray = {v.origin_toward(wi), wi, path.ray.time, width, path.ray.cone_spread + 0.2f};
   path.after_vertex = true;
   // Russian roulette after three bounces.
   return ++path.depth <= 3 || survives_roulette(path.throughput);
@@ -319,7 +343,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split) {
     ++rays_;
     const bool found = world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, hit);
     std::optional<SurfacePoint> sp;
-    if (found) sp = make_surface_point(world_, ray, hit);
+    if (found) sp = make_surface_point(world_, ray, hit, ray.cone_width + ray.cone_spread * hit.t);
     if (first && sp) *first = {true, hit.t, sp->material->base_color * sp->color, sp->ns, sp->part};
     first = nullptr;
 

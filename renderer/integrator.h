@@ -35,6 +35,11 @@ struct Ray {
   Vec3f origin;
   Vec3f dir;         // unit
   float time = 0;    // in the shutter interval, [0, 1]
+  // The ray's footprint as a cone (Akenine-Möller et al. 2019, "Texture Level
+  // of Detail Strategies for Real-Time Ray Tracing"): its width at the
+  // origin, metres, and how fast it widens, radians. It picks texture mip levels.
+  float cone_width = 0;
+  float cone_spread = 0;
 };
 
 // What a camera ray's first surface shows, for the image's extra layers.

@@ -27,6 +27,8 @@ class CameraRays {
     half_h_ = c.projection == Projection::orthographic ? 0.5f * c.ortho_height : std::tan(0.5f * radians(c.fov_deg));
     half_w_ = half_h_ * aspect;
     focus_ = c.focus_distance > 0 ? c.focus_distance : length(c.look_at - c.position);
+    // A pixel's size: its angle (perspective) or its width in metres (orthographic).
+    pixel_ = 2 * half_h_ / float(s.height);
   }
   Vec3f forward() const { return forward_; }
   bool has_lens() const { return c_.projection == Projection::perspective && c_.aperture_radius > 0; }
@@ -36,14 +38,14 @@ class CameraRays {
   Ray generate(float sx, float sy, Vec2f lens, float time) const {
     const Vec3f start = c_.position + c_.shutter_travel * time;
     if (c_.projection == Projection::orthographic)
-      return {start + right_ * (sx * half_w_) + up_ * (sy * half_h_), forward_, time};
+      return {start + right_ * (sx * half_w_) + up_ * (sy * half_h_), forward_, time, pixel_, 0};
     const Vec3f dir = normalize(forward_ + right_ * (sx * half_w_) + up_ * (sy * half_h_));
-    if (!has_lens()) return {start, dir, time};
+    if (!has_lens()) return {start, dir, time, 0, pixel_};
     // Thin lens: every ray through the pixel's point on the focus plane.
     const Vec3f focus_point = start + dir * (focus_ / dot(dir, forward_));
     const Vec2f d = concentric_disk(lens);
     const Vec3f origin = start + (right_ * d.x + up_ * d.y) * c_.aperture_radius;
-    return {origin, normalize(focus_point - origin), time};
+    return {origin, normalize(focus_point - origin), time, 0, pixel_};
   }
 
  private:
@@ -62,7 +64,7 @@ class CameraRays {
 
   Camera c_;
   Vec3f forward_, right_, up_;
-  float half_w_ = 1, half_h_ = 1, focus_ = 1;
+  float half_w_ = 1, half_h_ = 1, focus_ = 1, pixel_ = 0;
 };
 
 // A sample position in the pixel, relative to its top-left corner, drawn

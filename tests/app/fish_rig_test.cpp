@@ -200,3 +200,28 @@ TEST(FishRig, HeadingTurnsTheFish) {
 
 }  // namespace
 }  // namespace finray::app
+
+namespace finray::app {
+namespace {
+
+// A glTF fish keeps its base colour texture for the renderer to sample per
+// pixel (with its mip pyramid), instead of baking it into vertex colours.
+TEST(FishRig, GltfBaseColourTextureIsKeptPerPixel) {
+  const std::filesystem::path file = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
+  FishDesc d;
+  d.model = file;
+  const FishRig rig = make_fish_rig(d);
+  bool textured = false;
+  for (const Material& m : rig.model.materials)
+    if (m.base_color_texture) {
+      textured = true;
+      EXPECT_EQ(m.base_color_texture->width(), 2048);
+      EXPECT_GT(m.base_color_texture->level_count(), 10);
+    }
+  EXPECT_TRUE(textured);
+  EXPECT_FALSE(rig.model.mesh.uvs.empty());
+}
+
+}  // namespace
+}  // namespace finray::app

@@ -194,6 +194,40 @@ TEST(Analytic, EmissiveEnclosureIsAFurnaceInEverySamplingMode) {
   }
 }
 
+// A floor under a uniform sky of radiance 1 shows its albedo. Textured with a
+// checker of one-texel squares, 16 texels to a pixel, each pixel is the
+// checker's mean, 0.5, from a single sample: the ray cone picks the mip level
+// that averages them, instead of aliasing to 0 or 1.
+TEST(Analytic, TexturesAreFilteredByTheRayFootprint) {
+  const int n = 512;
+  std::vector<Vec3f> texels(std::size_t(n) * n);
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) texels[std::size_t(y * n + x)] = Vec3f{1, 1, 1} * float((x + y) % 2);
+  Material m = lambert(1);
+  m.base_color_texture = std::make_shared<Texture>(n, n, std::move(texels));
+  Renderer r;
+  r.set_materials({m});
+  Mesh floor = make_floor(0, 1);
+  floor.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  r.add_mesh(floor, false);
+  r.commit();
+  const Camera cam{.position = {0, 3, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
+                   .projection = Projection::orthographic, .ortho_height = 2};
+  // BSDF sampling alone: under a uniform sky it has no variance, so what is
+  // left is the texture's.
+  const RenderSettings s{.width = 32, .height = 32, .spp = 1, .max_depth = 1, .light_sampling = LightSampling::bsdf_only};
+  const Image img = r.render(cam, uniform_sky(1), s, 0);
+  for (int y = 2; y < 30; ++y)
+    for (int x = 2; x < 30; ++x) EXPECT_NEAR(img.at(x, y).x, 0.5f, 0.02f) << x << "," << y;
+  // Close up, one texel to a pixel, the squares are resolved.
+  const Camera near{.position = {0, 3, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
+                    .projection = Projection::orthographic, .ortho_height = 2.0f / 16};
+  const Image close = r.render(near, uniform_sky(1), s, 0);
+  float lo = 1, hi = 0;
+  for (const Vec3f& p : close.pixels) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+  EXPECT_GT(hi - lo, 0.5f);
+}
+
 // Beer-Lambert: looking through a slab of absorbing water of thickness d at a
 // uniform sky of radiance 1, each channel sees exp(-sigma_a d).
 TEST(Analytic, BeerLambertThroughAnAbsorbingSlab) {

@@ -2,7 +2,7 @@
 # (`finray export --obj`), with finray's camera and lights: the peer for
 # time-to-noise (bench/noise_vs_time).
 #
-#   blender -b --factory-startup --python bench/cycles_render.py -- SPEC.json OUT.exr SPP
+#   blender -b --factory-startup --python bench/cycles_render.py -- SPEC.json OUT.exr SPP FRAME.obj [SEED]
 #
 # SPEC.json is `finray bench render --json` output (size, depth, threads,
 # camera, sun, ambient). finray's world has +y up; the OBJ importer turns it
@@ -21,6 +21,7 @@ from mathutils import Vector
 args = sys.argv[sys.argv.index("--") + 1:]
 spec, out_path, spp = json.load(open(args[0])), args[1], int(args[2])
 obj_path = args[3]
+seed = int(args[4]) if len(args) > 4 else 1
 
 
 def to_blender(v):
@@ -38,7 +39,7 @@ scene.cycles.use_denoising = False
 scene.cycles.max_bounces = spec["max_depth"]
 for kind in ("diffuse", "glossy", "transmission", "volume", "transparent_max"):
     setattr(scene.cycles, kind + ("" if kind == "transparent_max" else "_bounces"), spec["max_depth"])
-scene.cycles.seed = 1
+scene.cycles.seed = seed
 scene.render.threads_mode = "FIXED"
 scene.render.threads = spec["threads"]
 scene.render.resolution_x, scene.render.resolution_y = spec["width"], spec["height"]

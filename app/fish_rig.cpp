@@ -16,24 +16,29 @@
 namespace finray::app {
 namespace {
 
-// Each textured material takes its base colour texture (with its mip
-// pyramid) for the renderer to sample at the mesh's uvs, per pixel.
-std::vector<std::string> attach_base_color_textures(fish::GltfFish& f) {
+// Each textured material takes its textures (with their mip pyramids) for
+// the renderer to sample at the mesh's uvs, per pixel.
+std::vector<std::string> attach_textures(fish::GltfFish& f) {
   std::vector<std::string> warnings;
   const Mesh& mesh = f.model.mesh;
-  for (std::size_t m = 0; m < f.base_color_textures.size(); ++m) {
-    const std::filesystem::path& tex = f.base_color_textures[m];
-    if (tex.empty()) continue;
+  auto load = [&](std::size_t m, const std::filesystem::path& file, bool data) -> std::shared_ptr<const Texture> {
+    if (file.empty()) return nullptr;
     if (mesh.uvs.empty()) {
       warnings.push_back("material \"" + f.model.materials[m].name + "\": a texture but no TEXCOORD_0, not used");
-      continue;
+      return nullptr;
     }
-    if (!std::filesystem::is_regular_file(tex)) {
-      warnings.push_back("texture " + tex.string() + " is missing: using the base colour factor");
-      continue;
+    if (!std::filesystem::is_regular_file(file)) {
+      warnings.push_back("texture " + file.string() + " is missing, not used");
+      return nullptr;
     }
-    render::Image img = render::read_image(tex);
-    f.model.materials[m].base_color_texture = std::make_shared<Texture>(img.width, img.height, std::move(img.pixels));
+    render::Image img = render::read_image(file, data);
+    return std::make_shared<Texture>(img.width, img.height, std::move(img.pixels));
+  };
+  for (std::size_t m = 0; m < f.textures.size(); ++m) {
+    Material& material = f.model.materials[m];
+    material.base_color_texture = load(m, f.textures[m].base_color, false);
+    material.normal_texture = load(m, f.textures[m].normal, true);
+    material.normal_scale = f.textures[m].normal_scale;
   }
   return warnings;
 }
@@ -312,7 +317,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
   } else {
     try {
       fish::GltfFish loaded = fish::load_gltf_fish(desc.model, {desc.mesh, desc.head, desc.up});
-      rig.warnings = attach_base_color_textures(loaded);
+      rig.warnings = attach_textures(loaded);
       rig.warnings.insert(rig.warnings.begin(), loaded.warnings.begin(), loaded.warnings.end());
       rig.model = std::move(loaded.model);
     } catch (const std::exception& e) {  // the loader's messages name the file

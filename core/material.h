@@ -26,6 +26,10 @@ struct Material {
   Vec3f emission = {};                    // emitted radiance, W/(m^2 sr), from both sides
   // Multiplies base_color at the mesh's uvs (glTF's baseColorTexture); shared, read-only.
   std::shared_ptr<const Texture> base_color_texture;
+  // Tangent-space normals (glTF's normalTexture: +x along increasing u, +y
+  // along decreasing v), linear RGB in [0, 1]; x and y scaled by normal_scale.
+  std::shared_ptr<const Texture> normal_texture;
+  float normal_scale = 1;
 };
 
 }  // namespace finray

@@ -235,19 +235,26 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
       if (m >= 0 && std::size_t(m) < gltf.materials.size()) {
         const tinygltf::Material& gm = gltf.materials[std::size_t(m)];
         out.model.materials.push_back(make_material(gm));
-        const int tex = gm.pbrMetallicRoughness.baseColorTexture.index;
-        std::filesystem::path texture;
-        if (tex >= 0 && std::size_t(tex) < gltf.textures.size()) {
-          const int image = gltf.textures[std::size_t(tex)].source;
-          if (image >= 0 && std::size_t(image) < gltf.images.size() && !gltf.images[std::size_t(image)].uri.empty())
-            texture = path.parent_path() / gltf.images[std::size_t(image)].uri;
-          else
-            out.warnings.push_back("material \"" + gm.name + "\": an embedded base colour texture is not used");
-        }
-        out.base_color_textures.push_back(texture);
+        // The file of texture `tex` (an index into the file's textures), or none.
+        auto file_of = [&](int tex, const char* what) {
+          std::filesystem::path texture;
+          if (tex >= 0 && std::size_t(tex) < gltf.textures.size()) {
+            const int image = gltf.textures[std::size_t(tex)].source;
+            if (image >= 0 && std::size_t(image) < gltf.images.size() && !gltf.images[std::size_t(image)].uri.empty())
+              texture = path.parent_path() / gltf.images[std::size_t(image)].uri;
+            else
+              out.warnings.push_back("material \"" + gm.name + "\": an embedded " + what + " texture is not used");
+          }
+          return texture;
+        };
+        out.textures.push_back({file_of(gm.pbrMetallicRoughness.baseColorTexture.index, "base colour"),
+                                file_of(gm.normalTexture.index, "normal"), float(gm.normalTexture.scale)});
+        if (gm.occlusionTexture.index >= 0)
+          out.warnings.push_back("material \"" + gm.name +
+                                 "\": its occlusion texture is not used (the path tracer finds occlusion itself)");
       } else {
         out.model.materials.push_back(Material{.name = "default"});
-        out.base_color_textures.emplace_back();
+        out.textures.emplace_back();
       }
     }
     return std::uint32_t(slot);

@@ -33,7 +33,13 @@ struct GltfOptions {
 
 struct GltfFish {
   FishModel model;
-  std::vector<std::filesystem::path> base_color_textures;  // per material; empty path = none
+  // The image files of each material's textures; an empty path is none.
+  struct TextureFiles {
+    std::filesystem::path base_color;  // sRGB colour
+    std::filesystem::path normal;      // tangent-space normals, linear data
+    float normal_scale = 1;
+  };
+  std::vector<TextureFiles> textures;  // per material
   std::vector<std::string> warnings;                       // what was loaded but not honoured
 };
 

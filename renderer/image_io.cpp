@@ -98,15 +98,15 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
   write_atomically(path, spec, "openexr", OIIO::TypeDesc::FLOAT, pixels.data());
 }
 
-Image read_image(const fs::path& path) {
+Image read_image(const fs::path& path, bool as_data) {
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
     throw std::runtime_error("cannot read " + path.string() + ": " + in->geterror());
-  const bool srgb = spec.get_string_attribute("oiio:ColorSpace") == "sRGB" ||
-                    spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16;
+  const bool srgb = !as_data && (spec.get_string_attribute("oiio:ColorSpace") == "sRGB" ||
+                              spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
   Image image = make_image(spec.width, spec.height);
   for (std::size_t i = 0; i < image.pixels.size(); ++i)
     for (int k = 0; k < 3; ++k) {

@@ -31,8 +31,10 @@ using ExrAttribute = std::pair<std::string, std::variant<int, float, std::string
 void write_exr_layers(const std::filesystem::path& path, const Image& beauty, const Layers& layers,
                       const std::vector<ExrAttribute>& attributes);
 
-// Any format OpenImageIO reads, as linear float RGB (PNG/JPEG are decoded from sRGB).
-Image read_image(const std::filesystem::path& path);
+// Any format OpenImageIO reads, as linear float RGB: 8- and 16-bit files are
+// decoded from sRGB, unless they hold data (normal maps and other non-colour
+// textures: `as_data`), when their values are taken as they are, scaled to [0, 1].
+Image read_image(const std::filesystem::path& path, bool as_data = false);
 
 // Every channel of a file by name, for tests and tools.
 struct ImageChannels {

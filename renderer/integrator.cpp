@@ -22,19 +22,38 @@ struct SurfacePoint {
   std::uint32_t part = 0;  // scene-wide part id
 };
 
-// The colour of a texture at the hit, at the mip level of the ray cone's
-// footprint there: `footprint` metres wide across the ray, stretched by the
-// angle of incidence, in texels by the triangle's ratio of uv area to area.
-Vec3f texture_colour(const Texture& tex, const Mesh& mesh, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2,
-                     Vec2f uv, float footprint, float cos_incidence) {
+// The mip level of a texture at the hit, from the ray cone's footprint
+// there: `footprint` metres wide across the ray, stretched by the angle of
+// incidence, in texels by the triangle's ratio of uv area to area.
+float texture_lod(const Texture& tex, const Mesh& mesh, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2,
+                  float footprint, float cos_incidence) {
   const Vec3f e1 = mesh.positions[i1] - mesh.positions[i0], e2 = mesh.positions[i2] - mesh.positions[i0];
   const Vec2f t1{mesh.uvs[i1].x - mesh.uvs[i0].x, mesh.uvs[i1].y - mesh.uvs[i0].y};
   const Vec2f t2{mesh.uvs[i2].x - mesh.uvs[i0].x, mesh.uvs[i2].y - mesh.uvs[i0].y};
   const float area = length(cross(e1, e2));
   const float uv_area = std::abs(t1.x * t2.y - t1.y * t2.x) * float(tex.width()) * float(tex.height());
-  if (!(area > 0) || !(uv_area > 0)) return tex.sample(uv);
-  const float texels = footprint * std::sqrt(uv_area / area) / std::max(cos_incidence, 0.1f);
-  return tex.sample(uv, Texture::lod_for(texels));
+  if (!(area > 0) || !(uv_area > 0)) return 0;
+  return Texture::lod_for(footprint * std::sqrt(uv_area / area) / std::max(cos_incidence, 0.1f));
+}
+
+// The shading normal bent by a tangent-space normal map. The tangent frame
+// is the triangle's own, from its (deformed) positions and uvs, so it follows
+// the swimming mesh without tangents to deform: x along increasing u, y along
+// decreasing v (glTF's convention), made orthonormal about the normal.
+Vec3f normal_mapped(const Material& m, const Mesh& mesh, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2,
+                    Vec2f uv, float lod, Vec3f n) {
+  const Vec3f e1 = mesh.positions[i1] - mesh.positions[i0], e2 = mesh.positions[i2] - mesh.positions[i0];
+  const float du1 = mesh.uvs[i1].x - mesh.uvs[i0].x, dv1 = mesh.uvs[i1].y - mesh.uvs[i0].y;
+  const float du2 = mesh.uvs[i2].x - mesh.uvs[i0].x, dv2 = mesh.uvs[i2].y - mesh.uvs[i0].y;
+  const float det = du1 * dv2 - du2 * dv1;
+  if (!(std::abs(det) > 0)) return n;
+  const Vec3f dp_du = (e1 * dv2 - e2 * dv1) / det, dp_dv = (e2 * du1 - e1 * du2) / det;
+  const Vec3f t = normalize(dp_du - n * dot(n, dp_du));
+  Vec3f b = cross(n, t);
+  if (dot(b, dp_dv) > 0) b = -b;  // +y of the map runs against increasing v
+  const Vec3f c = m.normal_texture->sample(uv, lod) * 2.0f - Vec3f{1, 1, 1};
+  const Vec3f bent = normalize(t * (c.x * m.normal_scale) + b * (c.y * m.normal_scale) + n * c.z);
+  return isfinite(bent) && length(bent) > 0 ? bent : n;
 }
 
 SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& hit, float footprint) {
@@ -55,11 +74,19 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
   sp.color = mesh.colors.empty() ? Vec3f{1, 1, 1} : normal(mesh.colors);
   const std::uint32_t part = mesh.triangle_part[tri];
   sp.material = &world.materials[mesh.parts[part].material];
-  if (sp.material->base_color_texture && !mesh.uvs.empty()) {
+  const Material& m = *sp.material;
+  if ((m.base_color_texture || m.normal_texture) && !mesh.uvs.empty()) {
     const Vec2f uv{mesh.uvs[i0].x * w0 + mesh.uvs[i1].x * hit.u + mesh.uvs[i2].x * hit.v,
                    mesh.uvs[i0].y * w0 + mesh.uvs[i1].y * hit.u + mesh.uvs[i2].y * hit.v};
-    sp.color *= texture_colour(*sp.material->base_color_texture, mesh, i0, i1, i2, uv, footprint,
-                               std::abs(dot(sp.ng, ray.dir)));
+    const float cos_incidence = std::abs(dot(sp.ng, ray.dir));
+    if (m.base_color_texture)
+      sp.color *= m.base_color_texture->sample(uv, texture_lod(*m.base_color_texture, mesh, i0, i1, i2, footprint,
+                                                               cos_incidence));
+    if (m.normal_texture) {
+      const float lod = texture_lod(*m.normal_texture, mesh, i0, i1, i2, footprint, cos_incidence);
+      sp.ns = normal_mapped(m, mesh, i0, i1, i2, uv, lod, sp.ns);
+      if (dot(sp.ns, sp.ng) < 0) sp.ns = normalize(sp.ns - sp.ng * (1.01f * dot(sp.ns, sp.ng)));  // keep it on ng's side
+    }
   }
   sp.part = world.first_part[hit.geometry] + part;
   return sp;

@@ -204,8 +204,9 @@ TEST(FishRig, HeadingTurnsTheFish) {
 namespace finray::app {
 namespace {
 
-// A glTF fish keeps its base colour texture for the renderer to sample per
-// pixel (with its mip pyramid), instead of baking it into vertex colours.
+// A glTF fish keeps its base colour and normal textures for the renderer to
+// sample per pixel (with their mip pyramids), instead of baking them into
+// vertex colours; the normal map is read as data, not as sRGB colour.
 TEST(FishRig, GltfBaseColourTextureIsKeptPerPixel) {
   const std::filesystem::path file = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
@@ -218,6 +219,8 @@ TEST(FishRig, GltfBaseColourTextureIsKeptPerPixel) {
       textured = true;
       EXPECT_EQ(m.base_color_texture->width(), 2048);
       EXPECT_GT(m.base_color_texture->level_count(), 10);
+      ASSERT_TRUE(m.normal_texture);
+      EXPECT_NEAR(m.normal_texture->sample({0.5f, 0.5f}, 20).z, 1.0f, 0.15f);  // mostly straight out: +z, blue
     }
   EXPECT_TRUE(textured);
   EXPECT_FALSE(rig.model.mesh.uvs.empty());

@@ -139,8 +139,9 @@ TEST(Gltf, BarramundiFish) {
   EXPECT_EQ(f.model.mesh.positions.size(), 2188u);
   EXPECT_EQ(triangle_count(f.model.mesh), 3864u);
   EXPECT_NEAR(f.model.length, 0.64f, 0.02f);
-  ASSERT_EQ(f.base_color_textures.size(), 1u);
-  EXPECT_EQ(f.base_color_textures[0].filename(), "BarramundiFish_baseColor.jpg");
+  ASSERT_EQ(f.textures.size(), 1u);
+  EXPECT_EQ(f.textures[0].base_color.filename(), "BarramundiFish_baseColor.jpg");
+  EXPECT_EQ(f.textures[0].normal.filename(), "BarramundiFish_normal.png");
   EXPECT_EQ(f.model.mesh.uvs.size(), 2188u);
   // The head is toward -x: the snout end is the wider 15-30 % band.
   auto band_width = [&](float from, float to) {

@@ -228,6 +228,34 @@ TEST(Analytic, TexturesAreFilteredByTheRayFootprint) {
   EXPECT_GT(hi - lo, 0.5f);
 }
 
+// A normal map that tilts every normal by 30 degrees, toward +u (+x on this
+// floor) or toward the map's +y (decreasing v: -z here). A sun straight up
+// then lights it by cos 30; a sun tilted the same way, fully.
+TEST(Analytic, NormalMapsTiltTheShadingNormalTheGltfWay) {
+  const float tilt = radians(30);
+  for (int axis : {0, 1}) {
+    const Vec3f texel = axis == 0 ? Vec3f{0.5f + 0.5f * std::sin(tilt), 0.5f, 0.5f + 0.5f * std::cos(tilt)}
+                                  : Vec3f{0.5f, 0.5f + 0.5f * std::sin(tilt), 0.5f + 0.5f * std::cos(tilt)};
+    Material m = lambert(0.6f);
+    m.normal_texture = std::make_shared<Texture>(4, 4, std::vector<Vec3f>(16, texel));
+    Renderer r;
+    r.set_materials({m});
+    Mesh floor = make_floor(0, 10);
+    floor.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    r.add_mesh(floor, false);
+    r.commit();
+    const Camera cam{.position = {0, 3, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
+                     .projection = Projection::orthographic, .ortho_height = 2};
+    const Vec3f toward = axis == 0 ? Vec3f{std::sin(tilt), std::cos(tilt), 0} : Vec3f{0, std::cos(tilt), -std::sin(tilt)};
+    for (auto [sun, expect] : {std::pair{Vec3f{0, 1, 0}, std::cos(tilt)}, std::pair{toward, 1.0f}}) {
+      Lights lights = uniform_sky(0);
+      lights.suns.push_back({.direction = sun, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
+      const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4, .max_depth = 1}, 0);
+      EXPECT_NEAR(mean_of(img, 0), 0.6 / kPi * 2 * expect, 0.01 * 0.6 / kPi * 2) << "axis " << axis;
+    }
+  }
+}
+
 // Beer-Lambert: looking through a slab of absorbing water of thickness d at a
 // uniform sky of radiance 1, each channel sees exp(-sigma_a d).
 TEST(Analytic, BeerLambertThroughAnAbsorbingSlab) {

@@ -252,8 +252,7 @@ class PathTracer {
 
   // The weight, for a ray that left a scattering vertex by its own sampling
   // with density scatter_pdf, of light it finds that light sampling could
-  // have found with density light_pdf.
-  // light_pdf is called only when needed.
+  // have found with the density light_pdf() (called only when needed).
   template <class LightPdf>
   float escape_weight(bool after_vertex, float scatter_pdf, LightPdf light_pdf) const {
     if (!after_vertex) return 1;

@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 
 #include <limits>
+#include <memory>
 
 #include "renderer/renderer.h"
 #include "renderer/render_fixtures.h"
@@ -20,13 +21,20 @@ Material lambert(float albedo) {
   return m;
 }
 
+// A renderer holding one sphere at the origin, committed.
+std::unique_ptr<Renderer> one_sphere(const Material& m, float radius, int rings) {
+  auto r = std::make_unique<Renderer>();
+  r->set_materials({m});
+  r->add_mesh(make_sphere({0, 0, 0}, radius, rings), false);
+  r->commit();
+  return r;
+}
+
 // White furnace: a convex Lambertian sphere under a uniform sky of radiance 1
 // reflects exactly its albedo; every escaping ray sees 1.
 TEST(Analytic, WhiteFurnace) {
-  Renderer r;
-  r.set_materials({lambert(0.7f)});
-  r.add_mesh(make_sphere({0, 0, 0}, 0.5f, 48), false);
-  r.commit();
+  const auto renderer = one_sphere(lambert(0.7f), 0.5f, 48);
+  const Renderer& r = *renderer;
   Lights lights;
   lights.sky = {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}};
   const RenderSettings s{.width = 48, .height = 48, .spp = 64, .max_depth = 4};
@@ -152,10 +160,8 @@ double mean_of(const Image& img, int channel = 1) {
 // variance at all here (its weight is the albedo); light sampling and MIS
 // are noisy per pixel and 1 within 1 % over the disc.
 TEST(Analytic, WhiteFurnaceIsOneInEverySamplingMode) {
-  Renderer r;
-  r.set_materials({lambert(1.0f)});
-  r.add_mesh(make_sphere({0, 0, 0}, 0.5f, 48), false);
-  r.commit();
+  const auto renderer = one_sphere(lambert(1.0f), 0.5f, 48);
+  const Renderer& r = *renderer;
   for (LightSampling mode : {LightSampling::mis, LightSampling::lights_only, LightSampling::bsdf_only}) {
     const RenderSettings s{.width = 32, .height = 32, .spp = 64, .max_depth = 8, .light_sampling = mode};
     const Image img = r.render({.position = {0, 0, 2}, .fov_deg = 40}, uniform_sky(1), s, 0);
@@ -390,10 +396,8 @@ int partly_covered(const Layers& layers) {
 // Orthographic: a sphere of radius r covers pi r^2 of the ortho_height-high view,
 // wherever it is along the view axis; the layers report its depth and normal.
 TEST(Analytic, OrthographicCameraAndLayers) {
-  Renderer r;
-  r.set_materials({lambert(0.5f)});
-  r.add_mesh(make_sphere({0, 0, 0}, 0.3f, 64), false);
-  r.commit();
+  const auto renderer = one_sphere(lambert(0.5f), 0.3f, 64);
+  const Renderer& r = *renderer;
   const RenderSettings s{.width = 64, .height = 64, .spp = 16, .max_depth = 1};
   for (float z : {2.0f, 20.0f}) {
     const Camera cam{.position = {0, 0, z}, .projection = Projection::orthographic, .ortho_height = 1.2f};
@@ -414,10 +418,8 @@ TEST(Analytic, OrthographicCameraAndLayers) {
 // out of focus its edge spreads over more pixels. Either way it covers the
 // same area: defocus moves light, it does not make or lose it.
 TEST(Analytic, ThinLensBlursOutOfFocus) {
-  Renderer r;
-  r.set_materials({lambert(0.5f)});
-  r.add_mesh(make_sphere({0, 0, 0}, 0.3f, 64), false);
-  r.commit();
+  const auto renderer = one_sphere(lambert(0.5f), 0.3f, 64);
+  const Renderer& r = *renderer;
   const RenderSettings s{.width = 64, .height = 64, .spp = 64, .max_depth = 1};
   auto layers_for = [&](float aperture, float focus) {
     Layers layers;

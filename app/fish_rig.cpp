@@ -37,6 +37,10 @@ std::vector<std::string> attach_textures(fish::GltfFish& f) {
   for (std::size_t m = 0; m < f.textures.size(); ++m) {
     Material& material = f.model.materials[m];
     material.base_color_texture = load(m, f.textures[m].base_color, false);
+    // A cut-out material takes its alpha from the base colour texture.
+    if (material.base_color_texture && material.alpha_mode != AlphaMode::opaque)
+      if (std::optional<render::Image> alpha = render::read_alpha(f.textures[m].base_color))
+        material.alpha_texture = std::make_shared<Texture>(alpha->width, alpha->height, std::move(alpha->pixels));
     material.normal_texture = load(m, f.textures[m].normal, true);
     material.normal_scale = f.textures[m].normal_scale;
   }

@@ -10,6 +10,14 @@
 
 namespace finray {
 
+// glTF's alphaMode: how a material's alpha (its factor times its texture's)
+// cuts it out. Cut-out surfaces let rays and shadows through.
+enum class AlphaMode {
+  opaque,  // alpha is ignored
+  mask,    // transparent where alpha < alpha_cutoff
+  blend,   // transparent with probability 1 - alpha (hashed per hit point, so deterministic)
+};
+
 // glTF-style metallic-roughness material: a Lambertian base under a GGX
 // specular layer (see renderer/bsdf.h), with the extensions a fish needs.
 struct Material {
@@ -30,6 +38,10 @@ struct Material {
   // along decreasing v), linear RGB in [0, 1]; x and y scaled by normal_scale.
   std::shared_ptr<const Texture> normal_texture;
   float normal_scale = 1;
+  AlphaMode alpha_mode = AlphaMode::opaque;
+  float alpha = 1;                        // glTF baseColorFactor's alpha
+  float alpha_cutoff = 0.5f;              // for AlphaMode::mask
+  std::shared_ptr<const Texture> alpha_texture;  // alpha in every channel (the base colour texture's)
 };
 
 }  // namespace finray

@@ -163,6 +163,9 @@ Material make_material(const tinygltf::Material& m) {
     out.base_color = {float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2])};
   out.metallic = float(pbr.metallicFactor);
   out.roughness = float(pbr.roughnessFactor);
+  if (pbr.baseColorFactor.size() >= 4) out.alpha = float(pbr.baseColorFactor[3]);
+  out.alpha_mode = m.alphaMode == "MASK" ? AlphaMode::mask : m.alphaMode == "BLEND" ? AlphaMode::blend : AlphaMode::opaque;
+  out.alpha_cutoff = float(m.alphaCutoff);
   // emissiveFactor (its texture is not read): an emitter the path tracer samples as a light.
   if (m.emissiveFactor.size() >= 3)
     out.emission = {float(m.emissiveFactor[0]), float(m.emissiveFactor[1]), float(m.emissiveFactor[2])};

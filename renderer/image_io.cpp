@@ -117,6 +117,20 @@ Image read_image(const fs::path& path, bool as_data) {
   return image;
 }
 
+std::optional<Image> read_alpha(const fs::path& path) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  const int channel = spec.alpha_channel >= 0 ? spec.alpha_channel : (spec.nchannels == 2 || spec.nchannels == 4 ? spec.nchannels - 1 : -1);
+  if (channel < 0) return std::nullopt;
+  std::vector<float> alpha(std::size_t(spec.width) * std::size_t(spec.height));
+  if (!in->read_image(0, 0, channel, channel + 1, OIIO::TypeDesc::FLOAT, alpha.data()))
+    throw std::runtime_error("cannot read " + path.string() + ": " + in->geterror());
+  Image image = make_image(spec.width, spec.height);
+  for (std::size_t i = 0; i < alpha.size(); ++i) image.pixels[i] = {alpha[i], alpha[i], alpha[i]};
+  return image;
+}
+
 int ImageChannels::find(const std::string& name) const {
   const auto it = std::find(names.begin(), names.end(), name);
   return it == names.end() ? -1 : int(it - names.begin());

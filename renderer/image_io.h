@@ -6,6 +6,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -35,6 +36,10 @@ void write_exr_layers(const std::filesystem::path& path, const Image& beauty, co
 // decoded from sRGB, unless they hold data (normal maps and other non-colour
 // textures: `as_data`), when their values are taken as they are, scaled to [0, 1].
 Image read_image(const std::filesystem::path& path, bool as_data = false);
+
+// The alpha channel of an image file, in every channel of the result, or
+// nothing when the file has none.
+std::optional<Image> read_alpha(const std::filesystem::path& path);
 
 // Every channel of a file by name, for tests and tools.
 struct ImageChannels {

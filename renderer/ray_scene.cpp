@@ -16,6 +16,7 @@ struct RayScene::Impl {
   std::vector<RTCGeometry> geometries;
   std::vector<std::size_t> vertex_counts;
   std::vector<unsigned> time_steps;
+  std::vector<std::unique_ptr<RayScene::CutOut>> cut_outs;  // stable addresses, handed to Embree
   std::string error;  // set by the device error callback, thrown by check()
 
   void check(const char* what) {
@@ -33,6 +34,18 @@ namespace {
 void on_embree_error(void* user, RTCError code, const char* message) {
   auto* impl = static_cast<RayScene::Impl*>(user);
   impl->error = "error " + std::to_string(int(code)) + (message ? std::string(": ") + message : std::string());
+}
+
+// Embree's filter for cut-out geometry: hits the cut-out passes are rejected,
+// so traversal goes on past them.
+void cut_out_filter(const RTCFilterFunctionNArguments* args) {
+  const auto& cut_out = *static_cast<const RayScene::CutOut*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    if (cut_out(RTCHitN_primID(args->hit, args->N, i), RTCHitN_u(args->hit, args->N, i),
+                RTCHitN_v(args->hit, args->N, i)))
+      args->valid[i] = 0;
+  }
 }
 
 }  // namespace
@@ -99,6 +112,17 @@ void RayScene::update_positions(std::uint32_t geometry, std::span<const Vec3f> p
   }
   rtcCommitGeometry(g);
   impl_->check("updating a mesh");
+}
+
+void RayScene::set_cut_out(std::uint32_t geometry, CutOut cut_out) {
+  if (geometry >= impl_->geometries.size()) throw std::invalid_argument("Embree: set_cut_out on no geometry");
+  RTCGeometry g = impl_->geometries[geometry];
+  impl_->cut_outs.push_back(std::make_unique<CutOut>(std::move(cut_out)));
+  rtcSetGeometryUserData(g, impl_->cut_outs.back().get());
+  rtcSetGeometryIntersectFilterFunction(g, cut_out_filter);
+  rtcSetGeometryOccludedFilterFunction(g, cut_out_filter);
+  rtcCommitGeometry(g);
+  impl_->check("setting a cut-out");
 }
 
 void RayScene::commit() {

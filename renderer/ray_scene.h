@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 
@@ -40,6 +41,12 @@ class RayScene {
   // a moving mesh, at close (empty: the same); takes effect at the next commit().
   void update_positions(std::uint32_t geometry, std::span<const Vec3f> positions,
                         std::span<const Vec3f> positions_close = {});
+  // Whether a hit on a triangle (its index, barycentrics u and v of vertices
+  // 1 and 2) passes through it: a cut-out. Embree calls it while it
+  // traverses, for closest-hit and shadow rays, from many threads at once,
+  // so it must only read.
+  using CutOut = std::function<bool(std::uint32_t primitive, float u, float v)>;
+  void set_cut_out(std::uint32_t geometry, CutOut cut_out);
   // Builds or refits the BVH. Must be called before tracing, after any change.
   void commit();
 

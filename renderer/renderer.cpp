@@ -6,11 +6,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "renderer/integrator.h"
+#include "renderer/sampler.h"
 
 namespace finray::render {
 namespace {
@@ -108,6 +110,27 @@ Vec2f filter_sample(PixelFilter filter, Vec2f u) {
   return {0.5f + table.offset(u.x), 0.5f + table.offset(u.y)};
 }
 
+// Whether the material's alpha cuts the triangle away at (u, v).
+bool cut_away(const Material& material, const Mesh& mesh, std::uint32_t tri, float u, float v) {
+  if (material.alpha_mode == AlphaMode::opaque) return false;
+  float alpha = material.alpha;
+  if (material.alpha_texture && !mesh.uvs.empty()) {
+    const std::uint32_t* i = &mesh.indices[3 * std::size_t(tri)];
+    const float w = 1 - u - v;
+    const Vec2f uv{mesh.uvs[i[0]].x * w + mesh.uvs[i[1]].x * u + mesh.uvs[i[2]].x * v,
+                   mesh.uvs[i[0]].y * w + mesh.uvs[i[1]].y * u + mesh.uvs[i[2]].y * v};
+    alpha *= material.alpha_texture->sample(uv).x;
+  }
+  if (material.alpha_mode == AlphaMode::mask) return alpha < material.alpha_cutoff;
+  // Blend as hashed alpha: a threshold from the hit point itself, the same for
+  // every ray that meets it, so images stay deterministic.
+  std::uint32_t bits[3] = {tri, 0, 0};
+  std::memcpy(&bits[1], &u, 4);
+  std::memcpy(&bits[2], &v, 4);
+  const std::uint64_t h = mix64((std::uint64_t(bits[0]) << 32 | bits[1]) ^ mix64(bits[2]));
+  return alpha <= float(h >> 40) * 0x1.0p-24f;
+}
+
 }  // namespace
 
 Renderer::Renderer(int threads) : world_(std::make_unique<World>(threads)) {}
@@ -131,6 +154,17 @@ std::uint32_t Renderer::add_mesh(Mesh mesh, bool deformable, bool moving) {
       throw std::invalid_argument("mesh part \"" + part.name + "\" uses material " + std::to_string(part.material) +
                                   " of " + std::to_string(world_->materials.size()));
   const std::uint32_t id = world_->rays.add_mesh(mesh.positions, mesh.indices, deformable, moving);
+  bool cut = false;
+  for (const MeshPart& part : mesh.parts) cut = cut || world_->materials[part.material].alpha_mode != AlphaMode::opaque;
+  if (cut) {
+    // The World is held by pointer, so this stays valid as meshes are added.
+    const World* world = world_.get();
+    world_->rays.set_cut_out(id, [world, id](std::uint32_t tri, float u, float v) {
+      const Mesh& m = world->meshes[id];
+      const Material& material = world->materials[m.parts[m.triangle_part[tri]].material];
+      return cut_away(material, m, tri, u, v);
+    });
+  }
   const std::uint32_t first = world_->meshes.empty() ? 0 : world_->first_part.back() +
                                                                std::uint32_t(world_->meshes.back().parts.size());
   world_->first_part.push_back(first);

@@ -62,7 +62,8 @@ fs::path write_spindle(const fs::path& dir) {
   const std::string json = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
     "nodes":[{"name":"spindle","mesh":0,"translation":[1,2,3]}],
     "meshes":[{"name":"body","primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],
-    "materials":[{"name":"grey","pbrMetallicRoughness":{"baseColorFactor":[0.5,0.4,0.3,1],"metallicFactor":0,"roughnessFactor":0.7}}],
+    "materials":[{"name":"grey","pbrMetallicRoughness":{"baseColorFactor":[0.5,0.4,0.3,0.8],"metallicFactor":0,"roughnessFactor":0.7},
+                 "alphaMode":"MASK","alphaCutoff":0.3,"emissiveFactor":[0.1,0.2,0.3]}],
     "buffers":[{"byteLength":)" + std::to_string(bin.size()) + R"(,"uri":"data:application/octet-stream;base64,)" +
                            base64(bin) + R"("}],
     "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":)" + std::to_string(pos.size() * 4) + R"(},
@@ -87,6 +88,10 @@ TEST(Gltf, LoadsAndRigsASpindle) {
   ASSERT_EQ(f.model.materials.size(), 1u);
   EXPECT_FLOAT_EQ(f.model.materials[0].base_color.y, 0.4f);
   EXPECT_FLOAT_EQ(f.model.materials[0].roughness, 0.7f);
+  EXPECT_EQ(f.model.materials[0].alpha_mode, AlphaMode::mask);
+  EXPECT_FLOAT_EQ(f.model.materials[0].alpha, 0.8f);
+  EXPECT_FLOAT_EQ(f.model.materials[0].alpha_cutoff, 0.3f);
+  EXPECT_FLOAT_EQ(f.model.materials[0].emission.z, 0.3f);
   EXPECT_NEAR(f.model.length, 1.0f, 1e-4f);
   for (const Vec3f& n : m.normals) EXPECT_NEAR(length(n), 1.0f, 1e-4f);  // computed
   // Fish space: centred (the node's translation is gone), along x, the wide end (head) toward -x.

@@ -262,6 +262,44 @@ TEST(Analytic, NormalMapsTiltTheShadingNormalTheGltfWay) {
   }
 }
 
+// An alpha-masked quad, half of its texels cut away (a 2x2 checker of
+// alpha), or a blended one of alpha 0.25: a camera sees the sky through it
+// in the share it lets through, and under a zenith sun the floor below it
+// gets that share of the light.
+TEST(Analytic, AlphaCutOutsLetRaysAndShadowsThrough) {
+  for (AlphaMode mode : {AlphaMode::mask, AlphaMode::blend}) {
+    Material sheet = lambert(0);
+    sheet.alpha_mode = mode;
+    if (mode == AlphaMode::mask)
+      sheet.alpha_texture = std::make_shared<Texture>(2, 2, std::vector<Vec3f>{{1, 1, 1}, {0, 0, 0}, {0, 0, 0}, {1, 1, 1}});
+    else
+      sheet.alpha = 0.25f;
+    const float through = mode == AlphaMode::mask ? 0.5f : 0.75f;
+    Mesh quad = make_floor(1, 0.5f, 0);  // 1 m square at y = 1
+    quad.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    const RenderSettings s{.width = 32, .height = 32, .spp = 16, .max_depth = 1};
+    const Camera down{.position = {0, 3, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
+                      .projection = Projection::orthographic, .ortho_height = 0.9f};
+    {
+      Renderer r;
+      r.set_materials({sheet});
+      r.add_mesh(quad, false);
+      r.commit();
+      EXPECT_NEAR(mean_of(r.render(down, uniform_sky(1), s, 0)), through, 0.02) << int(mode);
+    }
+    Renderer r;
+    r.set_materials({sheet, lambert(0.6f)});
+    r.add_mesh(quad, false);
+    r.add_mesh(make_floor(0, 20, 1), false);
+    r.commit();
+    Lights lights = uniform_sky(0);
+    lights.suns.push_back({.direction = {0, 1, 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
+    Camera under = down;  // between the sheet and the floor: it sees the floor alone
+    under.position.y = 0.5f;
+    EXPECT_NEAR(mean_of(r.render(under, lights, s, 0), 0), 0.6 / kPi * 2 * through, 0.02 * 0.6 / kPi * 2) << int(mode);
+  }
+}
+
 // Beer-Lambert: looking through a slab of absorbing water of thickness d at a
 // uniform sky of radiance 1, each channel sees exp(-sigma_a d).
 TEST(Analytic, BeerLambertThroughAnAbsorbingSlab) {

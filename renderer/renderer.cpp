@@ -122,8 +122,8 @@ bool cut_away(const Material& material, const Mesh& mesh, std::uint32_t tri, flo
     alpha *= material.alpha_texture->sample(uv).x;
   }
   if (material.alpha_mode == AlphaMode::mask) return alpha < material.alpha_cutoff;
-  // Blend as hashed alpha: a threshold from the hit point itself, the same for
-  // every ray that meets it, so images stay deterministic.
+  // Blend as stochastic transparency: a threshold hashed from the hit (its
+  // triangle and barycentrics), so images stay deterministic.
   std::uint32_t bits[3] = {tri, 0, 0};
   std::memcpy(&bits[1], &u, 4);
   std::memcpy(&bits[2], &v, 4);

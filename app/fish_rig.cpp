@@ -42,6 +42,8 @@ std::vector<std::string> attach_textures(fish::GltfFish& f) {
       if (std::optional<render::Image> alpha = render::read_alpha(f.textures[m].base_color))
         material.alpha_texture = std::make_shared<Texture>(alpha->width, alpha->height, std::move(alpha->pixels));
     material.normal_texture = load(m, f.textures[m].normal, true);
+    material.metallic_roughness_texture = load(m, f.textures[m].metallic_roughness, true);
+    material.emission_texture = load(m, f.textures[m].emissive, false);
     material.normal_scale = f.textures[m].normal_scale;
   }
   return warnings;

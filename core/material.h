@@ -42,6 +42,9 @@ struct Material {
   float alpha = 1;                        // glTF baseColorFactor's alpha
   float alpha_cutoff = 0.5f;              // for AlphaMode::mask
   std::shared_ptr<const Texture> alpha_texture;  // alpha in every channel (the base colour texture's)
+  // glTF's metallicRoughnessTexture, linear data: green multiplies roughness, blue metallic.
+  std::shared_ptr<const Texture> metallic_roughness_texture;
+  std::shared_ptr<const Texture> emission_texture;  // multiplies emission (glTF's emissiveTexture)
 };
 
 }  // namespace finray

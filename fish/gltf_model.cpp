@@ -166,7 +166,7 @@ Material make_material(const tinygltf::Material& m) {
   if (pbr.baseColorFactor.size() >= 4) out.alpha = float(pbr.baseColorFactor[3]);
   out.alpha_mode = m.alphaMode == "MASK" ? AlphaMode::mask : m.alphaMode == "BLEND" ? AlphaMode::blend : AlphaMode::opaque;
   out.alpha_cutoff = float(m.alphaCutoff);
-  // emissiveFactor (its texture is not read): an emitter the path tracer samples as a light.
+  // emissiveFactor: an emitter the path tracer samples as a light.
   if (m.emissiveFactor.size() >= 3)
     out.emission = {float(m.emissiveFactor[0]), float(m.emissiveFactor[1]), float(m.emissiveFactor[2])};
   return out;
@@ -251,7 +251,9 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
           return texture;
         };
         out.textures.push_back({file_of(gm.pbrMetallicRoughness.baseColorTexture.index, "base colour"),
-                                file_of(gm.normalTexture.index, "normal"), float(gm.normalTexture.scale)});
+                                file_of(gm.normalTexture.index, "normal"), float(gm.normalTexture.scale),
+                                file_of(gm.pbrMetallicRoughness.metallicRoughnessTexture.index, "metallic-roughness"),
+                                file_of(gm.emissiveTexture.index, "emissive")});
         if (gm.occlusionTexture.index >= 0)
           out.warnings.push_back("material \"" + gm.name +
                                  "\": its occlusion texture is not used (the path tracer finds occlusion itself)");

@@ -38,6 +38,8 @@ struct GltfFish {
     std::filesystem::path base_color;  // sRGB colour
     std::filesystem::path normal;      // tangent-space normals, linear data
     float normal_scale = 1;
+    std::filesystem::path metallic_roughness;  // linear data: green roughness, blue metallic
+    std::filesystem::path emissive;            // sRGB colour
   };
   std::vector<TextureFiles> textures;  // per material
   std::vector<std::string> warnings;                       // what was loaded but not honoured

@@ -80,16 +80,16 @@ std::array<float, kLobes> lobe_probabilities(const SurfaceParams& s, float cos_o
 
 }  // namespace
 
-SurfaceParams make_surface(const Material& m, Vec3f vertex_color) {
+SurfaceParams make_surface(const Material& m, Vec3f vertex_color, Vec2f roughness_metallic) {
   const Vec3f base = m.base_color * vertex_color;
-  const float metallic = clamp(m.metallic, 0.0f, 1.0f);
+  const float metallic = clamp(m.metallic * roughness_metallic.y, 0.0f, 1.0f);
   const float transmission = clamp(m.transmission, 0.0f, 1.0f);
   const float dielectric_f0 = 0.08f * clamp(m.specular, 0.0f, 1.0f);
   SurfaceParams s;
   s.diffuse = base * ((1 - metallic) * (1 - transmission));
   s.transmit = base * ((1 - metallic) * transmission);
   s.f0 = lerp(Vec3f{dielectric_f0, dielectric_f0, dielectric_f0}, base, metallic);
-  const float r = clamp(m.roughness, 0.03f, 1.0f);
+  const float r = clamp(m.roughness * roughness_metallic.x, 0.03f, 1.0f);
   s.alpha = r * r;
   s.coat = clamp(m.coat, 0.0f, 1.0f);
   const float rc = clamp(m.coat_roughness, 0.03f, 1.0f);

@@ -24,7 +24,9 @@ struct SurfaceParams {
   float coat_alpha;
 };
 
-SurfaceParams make_surface(const Material& m, Vec3f vertex_color);
+// `roughness_metallic` multiplies the material's roughness and metallic (a
+// metallic-roughness texture's values at the point).
+SurfaceParams make_surface(const Material& m, Vec3f vertex_color, Vec2f roughness_metallic = {1, 1});
 
 // BSDF value f(wo, wi) (without the cosine).
 Vec3f eval_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi);

@@ -17,7 +17,9 @@ struct SurfacePoint {
   Vec3f p;        // position
   Vec3f ng;       // unit geometric normal, facing the incoming ray
   Vec3f ns;       // unit shading normal, on the same side as ng
-  Vec3f color;    // interpolated vertex colour
+  Vec3f color;    // interpolated vertex colour, times the base colour texture
+  Vec2f roughness_metallic{1, 1};  // the metallic-roughness texture's multipliers
+  Vec3f emission; // emitted radiance (the material's, times its texture)
   const Material* material = nullptr;
   std::uint32_t part = 0;  // scene-wide part id
 };
@@ -75,13 +77,19 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
   const std::uint32_t part = mesh.triangle_part[tri];
   sp.material = &world.materials[mesh.parts[part].material];
   const Material& m = *sp.material;
-  if ((m.base_color_texture || m.normal_texture) && !mesh.uvs.empty()) {
+  sp.emission = m.emission;
+  if ((m.base_color_texture || m.normal_texture || m.metallic_roughness_texture || m.emission_texture) &&
+      !mesh.uvs.empty()) {
     const Vec2f uv{mesh.uvs[i0].x * w0 + mesh.uvs[i1].x * hit.u + mesh.uvs[i2].x * hit.v,
                    mesh.uvs[i0].y * w0 + mesh.uvs[i1].y * hit.u + mesh.uvs[i2].y * hit.v};
     const float cos_incidence = std::abs(dot(sp.ng, ray.dir));
-    if (m.base_color_texture)
-      sp.color *= m.base_color_texture->sample(uv, texture_lod(*m.base_color_texture, mesh, i0, i1, i2, footprint,
-                                                               cos_incidence));
+    auto at = [&](const Texture& t) { return t.sample(uv, texture_lod(t, mesh, i0, i1, i2, footprint, cos_incidence)); };
+    if (m.base_color_texture) sp.color *= at(*m.base_color_texture);
+    if (m.metallic_roughness_texture) {
+      const Vec3f rm = at(*m.metallic_roughness_texture);
+      sp.roughness_metallic = {rm.y, rm.z};
+    }
+    if (m.emission_texture) sp.emission *= at(*m.emission_texture);
     if (m.normal_texture) {
       const float lod = texture_lod(*m.normal_texture, mesh, i0, i1, i2, footprint, cos_incidence);
       sp.ns = normal_mapped(m, mesh, i0, i1, i2, uv, lod, sp.ns);
@@ -114,7 +122,7 @@ float mean(Vec3f v) { return (v.x + v.y + v.z) / 3; }
 class Vertex {
  public:
   // A surface vertex, seen along `dir`.
-  Vertex(const SurfacePoint& sp, Vec3f dir) : p_(sp.p), ng_(sp.ng), n_(sp.ns), surface_(make_surface(*sp.material, sp.color)) {
+  Vertex(const SurfacePoint& sp, Vec3f dir) : p_(sp.p), ng_(sp.ng), n_(sp.ns), surface_(make_surface(*sp.material, sp.color, sp.roughness_metallic)) {
     make_basis(n_, t_, b_);
     wo_ = local(-dir);
     const float scale = 1 + max_component(Vec3f{std::abs(p_.x), std::abs(p_.y), std::abs(p_.z)});
@@ -303,7 +311,13 @@ Vec3f PathTracer::emitter_light(const Vertex& v, float time) {
   if (world_.rays.occluded(origin, wi, 0.0f, d * (1 - 1e-4f), time)) return {};
   const Vec3f tr = medium_ ? transmittance(*medium_, length_in_medium(*medium_, origin, wi, d)) : Vec3f{1, 1, 1};
   const Material& m = world_.materials[mesh.parts[mesh.triangle_part[tri.primitive]].material];
-  return f * tr * m.emission * (nee_weight(pdf, v.pdf(wi)) / pdf);
+  Vec3f emission = m.emission;
+  if (m.emission_texture && !mesh.uvs.empty()) {
+    const float wa = 1 - r, wb = r * (1 - uv.y), wc = r * uv.y;  // the point's barycentrics
+    const Vec2f ua = mesh.uvs[idx[0]], ub = mesh.uvs[idx[1]], uc = mesh.uvs[idx[2]];
+    emission *= m.emission_texture->sample({ua.x * wa + ub.x * wb + uc.x * wc, ua.y * wa + ub.y * wb + uc.y * wc});
+  }
+  return f * tr * emission * (nee_weight(pdf, v.pdf(wi)) / pdf);
 }
 
 // The solid-angle density with which emitter_light would have chosen the
@@ -433,8 +447,8 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split) {
     }
     // An emitter met by the path: weighted against the chance that
     // next-event estimation would have found it.
-    if (max_component(sp->material->emission) > 0)
-      light.add(path.throughput * sp->material->emission *
+    if (max_component(sp->emission) > 0)
+      light.add(path.throughput * sp->emission *
                     escape_weight(path.after_vertex, path.scatter_pdf,
                                   [&] { return emitter_pdf(hit, ray.dir); }),
                 path.depth);

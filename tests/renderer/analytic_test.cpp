@@ -234,6 +234,50 @@ TEST(Analytic, TexturesAreFilteredByTheRayFootprint) {
   EXPECT_GT(hi - lo, 0.5f);
 }
 
+// A metallic-roughness texture whose left half is dielectric (blue 0) and
+// right half metal (blue 1), on a white base of factor metallic 1: under a
+// uniform sky the left renders the Lambertian albedo, the right a rough
+// metal that loses some light. An emissive texture half black halves what a
+// glowing sheet emits.
+TEST(Analytic, MetallicRoughnessAndEmissiveTexturesVaryTheMaterial) {
+  Material m = lambert(0.5f);
+  m.metallic = 1;
+  m.roughness = 1;
+  // Eight texels across, so that bilinear filtering blends halves only near their edges.
+  auto halves = [](Vec3f left, Vec3f right) {
+    std::vector<Vec3f> t(8, left);
+    std::fill(t.begin() + 4, t.end(), right);
+    return std::make_shared<Texture>(8, 1, t);
+  };
+  m.metallic_roughness_texture = halves({0, 1, 0}, {0, 1, 1});
+  Material glow = lambert(0);
+  glow.emission = {2, 2, 2};
+  glow.emission_texture = halves({1, 1, 1}, {0, 0, 0});
+  for (bool emissive : {false, true}) {
+    Renderer r;
+    r.set_materials({emissive ? glow : m});
+    Mesh floor = make_floor(0, 1);
+    floor.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    r.add_mesh(floor, false);
+    r.commit();
+    const Camera cam{.position = {0, 3, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
+                     .projection = Projection::orthographic, .ortho_height = 2};
+    const RenderSettings s{.width = 32, .height = 32, .spp = 16, .max_depth = 1, .light_sampling = LightSampling::bsdf_only};
+    const Image img = r.render(cam, uniform_sky(emissive ? 0.0f : 1.0f), s, 0);
+    double left = 0, right = 0;
+    for (int y = 4; y < 28; ++y)
+      for (int x = 2; x < 12; ++x) left += img.at(x, y).x / 240, right += img.at(31 - x, y).x / 240;
+    if (emissive) {
+      EXPECT_NEAR(left, 2.0, 0.01);
+      EXPECT_NEAR(right, 0.0, 0.01);
+    } else {
+      EXPECT_NEAR(left, 0.5, 0.01);  // dielectric, no specular: Lambert
+      EXPECT_LT(right, 0.4);         // a rough metal of F0 = 0.5: single-scattering GGX at roughness 1 loses much
+      EXPECT_GT(right, 0.1);
+    }
+  }
+}
+
 // A normal map that tilts every normal by 30 degrees, toward +u (+x on this
 // floor) or toward the map's +y (decreasing v: -z here). A sun straight up
 // then lights it by cos 30; a sun tilted the same way, fully.

@@ -21,7 +21,9 @@ namespace {
 std::vector<std::string> attach_textures(fish::GltfFish& f) {
   std::vector<std::string> warnings;
   const Mesh& mesh = f.model.mesh;
-  auto load = [&](std::size_t m, const std::filesystem::path& file, bool data) -> std::shared_ptr<const Texture> {
+  // The texture in `file`; with `alpha`, its alpha channel too (when it has one).
+  auto load = [&](std::size_t m, const std::filesystem::path& file, bool data,
+                  std::shared_ptr<const Texture>* alpha = nullptr) -> std::shared_ptr<const Texture> {
     if (file.empty()) return nullptr;
     if (mesh.uvs.empty()) {
       warnings.push_back("material \"" + f.model.materials[m].name + "\": a texture but no TEXCOORD_0, not used");
@@ -31,16 +33,16 @@ std::vector<std::string> attach_textures(fish::GltfFish& f) {
       warnings.push_back("texture " + file.string() + " is missing, not used");
       return nullptr;
     }
-    render::Image img = render::read_image(file, data);
+    std::optional<render::Image> a;
+    render::Image img = render::read_image(file, data, alpha ? &a : nullptr);
+    if (a) *alpha = std::make_shared<Texture>(a->width, a->height, std::move(a->pixels));
     return std::make_shared<Texture>(img.width, img.height, std::move(img.pixels));
   };
   for (std::size_t m = 0; m < f.textures.size(); ++m) {
     Material& material = f.model.materials[m];
-    material.base_color_texture = load(m, f.textures[m].base_color, false);
     // A cut-out material takes its alpha from the base colour texture.
-    if (material.base_color_texture && material.alpha_mode != AlphaMode::opaque)
-      if (std::optional<render::Image> alpha = render::read_alpha(f.textures[m].base_color))
-        material.alpha_texture = std::make_shared<Texture>(alpha->width, alpha->height, std::move(alpha->pixels));
+    material.base_color_texture = load(m, f.textures[m].base_color, false,
+                                       material.alpha_mode != AlphaMode::opaque ? &material.alpha_texture : nullptr);
     material.normal_texture = load(m, f.textures[m].normal, true);
     material.metallic_roughness_texture = load(m, f.textures[m].metallic_roughness, true);
     material.emission_texture = load(m, f.textures[m].emissive, false);

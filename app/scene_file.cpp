@@ -102,10 +102,8 @@ Scene read_scene(const JsonDocument& doc) {
     render::Medium m = *water_preset(preset);
     m.absorption = water.vec3("absorption", m.absorption);
     m.scattering = water.vec3("scattering", m.scattering);
-    for (const char* key : {"absorption", "scattering"}) {
-      const Vec3f v = water.vec3(key, {});
+    for (auto [key, v] : {std::pair{"absorption", m.absorption}, std::pair{"scattering", m.scattering}})
       if (std::min({v.x, v.y, v.z}) < 0) water.fail(key, std::string("\"") + key + "\" must not be negative");
-    }
     m.anisotropy = float(water.number("anisotropy", m.anisotropy, -0.99, 0.99));
     if (water.has("surface")) {
       water_surface = float(water.number("surface", 0, -1e4, 1e4));

@@ -32,6 +32,16 @@ inline std::size_t triangle_count(const Mesh& m) { return m.indices.size() / 3; 
 // an index out of range, a non-finite position, a part index out of range.
 void validate_mesh(const Mesh& mesh);
 
+// The texture coordinates at a point of triangle `tri`, given by the
+// barycentric weights u and v of its second and third vertices (Embree's).
+// The mesh must have uvs.
+inline Vec2f interpolate_uv(const Mesh& mesh, std::size_t tri, float u, float v) {
+  const Vec2f a = mesh.uvs[mesh.indices[3 * tri]], b = mesh.uvs[mesh.indices[3 * tri + 1]],
+              c = mesh.uvs[mesh.indices[3 * tri + 2]];
+  const float w = 1 - u - v;
+  return {a.x * w + b.x * u + c.x * v, a.y * w + b.y * u + c.y * v};
+}
+
 // Area-weighted vertex normals from the triangles. A vertex no non-degenerate
 // triangle touches gets +y, so the result is always finite and unit length.
 std::vector<Vec3f> compute_normals(const std::vector<Vec3f>& positions,

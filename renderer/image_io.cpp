@@ -98,7 +98,7 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
   write_atomically(path, spec, "openexr", OIIO::TypeDesc::FLOAT, pixels.data());
 }
 
-Image read_image(const fs::path& path, bool as_data) {
+Image read_image(const fs::path& path, bool as_data, std::optional<Image>* alpha) {
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
@@ -114,20 +114,18 @@ Image read_image(const fs::path& path, bool as_data) {
       if (srgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
       image.pixels[i][k] = v;
     }
-  return image;
-}
-
-std::optional<Image> read_alpha(const fs::path& path) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + OIIO::geterror());
-  const OIIO::ImageSpec& spec = in->spec();
-  const int channel = spec.alpha_channel >= 0 ? spec.alpha_channel : (spec.nchannels == 2 || spec.nchannels == 4 ? spec.nchannels - 1 : -1);
-  if (channel < 0) return std::nullopt;
-  std::vector<float> alpha(std::size_t(spec.width) * std::size_t(spec.height));
-  if (!in->read_image(0, 0, channel, channel + 1, OIIO::TypeDesc::FLOAT, alpha.data()))
-    throw std::runtime_error("cannot read " + path.string() + ": " + in->geterror());
-  Image image = make_image(spec.width, spec.height);
-  for (std::size_t i = 0; i < alpha.size(); ++i) image.pixels[i] = {alpha[i], alpha[i], alpha[i]};
+  if (alpha) {
+    const int a = spec.alpha_channel >= 0 ? spec.alpha_channel
+                                          : (spec.nchannels == 2 || spec.nchannels == 4 ? spec.nchannels - 1 : -1);
+    alpha->reset();
+    if (a >= 0) {
+      Image& out = alpha->emplace(make_image(spec.width, spec.height));
+      for (std::size_t i = 0; i < out.pixels.size(); ++i) {
+        const float v = data[i * std::size_t(spec.nchannels) + std::size_t(a)];
+        out.pixels[i] = {v, v, v};
+      }
+    }
+  }
   return image;
 }
 

@@ -34,12 +34,10 @@ void write_exr_layers(const std::filesystem::path& path, const Image& beauty, co
 
 // Any format OpenImageIO reads, as linear float RGB: 8- and 16-bit files are
 // decoded from sRGB, unless they hold data (normal maps and other non-colour
-// textures: `as_data`), when their values are taken as they are, scaled to [0, 1].
-Image read_image(const std::filesystem::path& path, bool as_data = false);
-
-// The alpha channel of an image file, in every channel of the result, or
-// nothing when the file has none.
-std::optional<Image> read_alpha(const std::filesystem::path& path);
+// textures: `as_data`), when their values are taken as they are, scaled to
+// [0, 1]. `alpha`, when given, receives the alpha channel in every channel
+// of an image, or nothing when the file has none.
+Image read_image(const std::filesystem::path& path, bool as_data = false, std::optional<Image>* alpha = nullptr);
 
 // Every channel of a file by name, for tests and tools.
 struct ImageChannels {

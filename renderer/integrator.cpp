@@ -24,36 +24,49 @@ struct SurfacePoint {
   std::uint32_t part = 0;  // scene-wide part id
 };
 
-// The mip level of a texture at the hit, from the ray cone's footprint
-// there: `footprint` metres wide across the ray, stretched by the angle of
-// incidence, in texels by the triangle's ratio of uv area to area.
-float texture_lod(const Texture& tex, const Mesh& mesh, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2,
-                  float footprint, float cos_incidence) {
-  const Vec3f e1 = mesh.positions[i1] - mesh.positions[i0], e2 = mesh.positions[i2] - mesh.positions[i0];
-  const Vec2f t1{mesh.uvs[i1].x - mesh.uvs[i0].x, mesh.uvs[i1].y - mesh.uvs[i0].y};
-  const Vec2f t2{mesh.uvs[i2].x - mesh.uvs[i0].x, mesh.uvs[i2].y - mesh.uvs[i0].y};
-  const float area = length(cross(e1, e2));
-  const float uv_area = std::abs(t1.x * t2.y - t1.y * t2.x) * float(tex.width()) * float(tex.height());
-  if (!(area > 0) || !(uv_area > 0)) return 0;
-  return Texture::lod_for(footprint * std::sqrt(uv_area / area) / std::max(cos_incidence, 0.1f));
-}
+// A textured triangle at a hit: the point's uv, the width of the ray cone's
+// footprint there in uv units (its `footprint` metres across the ray,
+// stretched by the angle of incidence, scaled by the triangle's ratio of uv
+// area to area), and the surface's derivatives dP/du and dP/dv. Worked out
+// once for all the material's textures.
+struct TexturedHit {
+  Vec2f uv;
+  float footprint_uv = 0;
+  Vec3f dp_du, dp_dv;
+  bool has_derivatives = false;
 
-// The shading normal bent by a tangent-space normal map. The tangent frame
+  TexturedHit(const Mesh& mesh, std::size_t tri, const Hit& hit, float footprint, float cos_incidence)
+      : uv(interpolate_uv(mesh, tri, hit.u, hit.v)) {
+    const std::uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
+    const Vec3f e1 = mesh.positions[i1] - mesh.positions[i0], e2 = mesh.positions[i2] - mesh.positions[i0];
+    const float du1 = mesh.uvs[i1].x - mesh.uvs[i0].x, dv1 = mesh.uvs[i1].y - mesh.uvs[i0].y;
+    const float du2 = mesh.uvs[i2].x - mesh.uvs[i0].x, dv2 = mesh.uvs[i2].y - mesh.uvs[i0].y;
+    const float det = du1 * dv2 - du2 * dv1;
+    const float area = length(cross(e1, e2));
+    if (area > 0 && std::abs(det) > 0)
+      footprint_uv = footprint * std::sqrt(std::abs(det) / area) / std::max(cos_incidence, 0.1f);
+    if (std::abs(det) > 0) {
+      dp_du = (e1 * dv2 - e2 * dv1) / det, dp_dv = (e2 * du1 - e1 * du2) / det;
+      has_derivatives = true;
+    }
+  }
+  // The mip level at which the footprint is one texel of `tex`.
+  float lod(const Texture& tex) const {
+    return Texture::lod_for(footprint_uv * std::sqrt(float(tex.width()) * float(tex.height())));
+  }
+  Vec3f sample(const Texture& tex) const { return tex.sample(uv, lod(tex)); }
+};
+
+// The shading normal n bent by a tangent-space normal map. The tangent frame
 // is the triangle's own, from its (deformed) positions and uvs, so it follows
 // the swimming mesh without tangents to deform: x along increasing u, y along
 // decreasing v (glTF's convention), made orthonormal about the normal.
-Vec3f normal_mapped(const Material& m, const Mesh& mesh, std::uint32_t i0, std::uint32_t i1, std::uint32_t i2,
-                    Vec2f uv, float lod, Vec3f n) {
-  const Vec3f e1 = mesh.positions[i1] - mesh.positions[i0], e2 = mesh.positions[i2] - mesh.positions[i0];
-  const float du1 = mesh.uvs[i1].x - mesh.uvs[i0].x, dv1 = mesh.uvs[i1].y - mesh.uvs[i0].y;
-  const float du2 = mesh.uvs[i2].x - mesh.uvs[i0].x, dv2 = mesh.uvs[i2].y - mesh.uvs[i0].y;
-  const float det = du1 * dv2 - du2 * dv1;
-  if (!(std::abs(det) > 0)) return n;
-  const Vec3f dp_du = (e1 * dv2 - e2 * dv1) / det, dp_dv = (e2 * du1 - e1 * du2) / det;
-  const Vec3f t = normalize(dp_du - n * dot(n, dp_du));
+Vec3f normal_mapped(const Material& m, const TexturedHit& at, Vec3f n) {
+  if (!at.has_derivatives) return n;
+  const Vec3f t = normalize(at.dp_du - n * dot(n, at.dp_du));
   Vec3f b = cross(n, t);
-  if (dot(b, dp_dv) > 0) b = -b;  // +y of the map runs against increasing v
-  const Vec3f c = m.normal_texture->sample(uv, lod) * 2.0f - Vec3f{1, 1, 1};
+  if (dot(b, at.dp_dv) > 0) b = -b;  // +y of the map runs against increasing v
+  const Vec3f c = at.sample(*m.normal_texture) * 2.0f - Vec3f{1, 1, 1};
   const Vec3f bent = normalize(t * (c.x * m.normal_scale) + b * (c.y * m.normal_scale) + n * c.z);
   return isfinite(bent) && length(bent) > 0 ? bent : n;
 }
@@ -80,19 +93,15 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
   sp.emission = m.emission;
   if ((m.base_color_texture || m.normal_texture || m.metallic_roughness_texture || m.emission_texture) &&
       !mesh.uvs.empty()) {
-    const Vec2f uv{mesh.uvs[i0].x * w0 + mesh.uvs[i1].x * hit.u + mesh.uvs[i2].x * hit.v,
-                   mesh.uvs[i0].y * w0 + mesh.uvs[i1].y * hit.u + mesh.uvs[i2].y * hit.v};
-    const float cos_incidence = std::abs(dot(sp.ng, ray.dir));
-    auto at = [&](const Texture& t) { return t.sample(uv, texture_lod(t, mesh, i0, i1, i2, footprint, cos_incidence)); };
-    if (m.base_color_texture) sp.color *= at(*m.base_color_texture);
+    const TexturedHit at(mesh, tri, hit, footprint, std::abs(dot(sp.ng, ray.dir)));
+    if (m.base_color_texture) sp.color *= at.sample(*m.base_color_texture);
     if (m.metallic_roughness_texture) {
-      const Vec3f rm = at(*m.metallic_roughness_texture);
+      const Vec3f rm = at.sample(*m.metallic_roughness_texture);
       sp.roughness_metallic = {rm.y, rm.z};
     }
-    if (m.emission_texture) sp.emission *= at(*m.emission_texture);
+    if (m.emission_texture) sp.emission *= at.sample(*m.emission_texture);
     if (m.normal_texture) {
-      const float lod = texture_lod(*m.normal_texture, mesh, i0, i1, i2, footprint, cos_incidence);
-      sp.ns = normal_mapped(m, mesh, i0, i1, i2, uv, lod, sp.ns);
+      sp.ns = normal_mapped(m, at, sp.ns);
       if (dot(sp.ns, sp.ng) < 0) sp.ns = normalize(sp.ns - sp.ng * (1.01f * dot(sp.ns, sp.ng)));  // keep it on ng's side
     }
   }
@@ -312,11 +321,8 @@ Vec3f PathTracer::emitter_light(const Vertex& v, float time) {
   const Vec3f tr = medium_ ? transmittance(*medium_, length_in_medium(*medium_, origin, wi, d)) : Vec3f{1, 1, 1};
   const Material& m = world_.materials[mesh.parts[mesh.triangle_part[tri.primitive]].material];
   Vec3f emission = m.emission;
-  if (m.emission_texture && !mesh.uvs.empty()) {
-    const float wa = 1 - r, wb = r * (1 - uv.y), wc = r * uv.y;  // the point's barycentrics
-    const Vec2f ua = mesh.uvs[idx[0]], ub = mesh.uvs[idx[1]], uc = mesh.uvs[idx[2]];
-    emission *= m.emission_texture->sample({ua.x * wa + ub.x * wb + uc.x * wc, ua.y * wa + ub.y * wb + uc.y * wc});
-  }
+  if (m.emission_texture && !mesh.uvs.empty())  // at the point's barycentrics
+    emission *= m.emission_texture->sample(interpolate_uv(mesh, tri.primitive, r * (1 - uv.y), r * uv.y));
   return f * tr * emission * (nee_weight(pdf, v.pdf(wi)) / pdf);
 }
 

@@ -114,13 +114,7 @@ Vec2f filter_sample(PixelFilter filter, Vec2f u) {
 bool cut_away(const Material& material, const Mesh& mesh, std::uint32_t tri, float u, float v) {
   if (material.alpha_mode == AlphaMode::opaque) return false;
   float alpha = material.alpha;
-  if (material.alpha_texture && !mesh.uvs.empty()) {
-    const std::uint32_t* i = &mesh.indices[3 * std::size_t(tri)];
-    const float w = 1 - u - v;
-    const Vec2f uv{mesh.uvs[i[0]].x * w + mesh.uvs[i[1]].x * u + mesh.uvs[i[2]].x * v,
-                   mesh.uvs[i[0]].y * w + mesh.uvs[i[1]].y * u + mesh.uvs[i[2]].y * v};
-    alpha *= material.alpha_texture->sample(uv).x;
-  }
+  if (material.alpha_texture && !mesh.uvs.empty()) alpha *= material.alpha_texture->sample(interpolate_uv(mesh, tri, u, v)).x;
   if (material.alpha_mode == AlphaMode::mask) return alpha < material.alpha_cutoff;
   // Blend as stochastic transparency: a threshold hashed from the hit (its
   // triangle and barycentrics), so images stay deterministic.
@@ -204,6 +198,9 @@ void Renderer::commit() {
   std::vector<float> power;
   for (std::uint32_t g = 0; g < world_->meshes.size(); ++g) {
     const Mesh& mesh = world_->meshes[g];
+    bool emits = false;
+    for (const MeshPart& part : mesh.parts) emits = emits || luminance(world_->materials[part.material].emission) > 0;
+    if (!emits) continue;  // most meshes: no per-triangle pass each frame
     for (std::uint32_t t = 0; t < triangle_count(mesh); ++t) {
       const float lum = luminance(world_->materials[mesh.parts[mesh.triangle_part[t]].material].emission);
       if (!(lum > 0)) continue;

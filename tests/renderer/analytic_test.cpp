@@ -11,6 +11,7 @@
 namespace finray::render {
 namespace {
 
+using testing::looking_down;
 using testing::make_floor;
 using testing::make_sphere;
 
@@ -213,12 +214,10 @@ TEST(Analytic, TexturesAreFilteredByTheRayFootprint) {
   m.base_color_texture = std::make_shared<Texture>(n, n, std::move(texels));
   Renderer r;
   r.set_materials({m});
-  Mesh floor = make_floor(0, 1);
-  floor.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const Mesh floor = make_floor(0, 1);
   r.add_mesh(floor, false);
   r.commit();
-  const Camera cam{.position = {0, 3, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
-                   .projection = Projection::orthographic, .ortho_height = 2};
+  const Camera cam = looking_down(2);
   // BSDF sampling alone: under a uniform sky it has no variance, so what is
   // left is the texture's.
   const RenderSettings s{.width = 32, .height = 32, .spp = 1, .max_depth = 1, .light_sampling = LightSampling::bsdf_only};
@@ -226,8 +225,7 @@ TEST(Analytic, TexturesAreFilteredByTheRayFootprint) {
   for (int y = 2; y < 30; ++y)
     for (int x = 2; x < 30; ++x) EXPECT_NEAR(img.at(x, y).x, 0.5f, 0.02f) << x << "," << y;
   // Close up, one texel to a pixel, the squares are resolved.
-  const Camera near{.position = {0, 3, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
-                    .projection = Projection::orthographic, .ortho_height = 2.0f / 16};
+  const Camera near = looking_down(2.0f / 16);
   const Image close = r.render(near, uniform_sky(1), s, 0);
   float lo = 1, hi = 0;
   for (const Vec3f& p : close.pixels) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
@@ -256,12 +254,10 @@ TEST(Analytic, MetallicRoughnessAndEmissiveTexturesVaryTheMaterial) {
   for (bool emissive : {false, true}) {
     Renderer r;
     r.set_materials({emissive ? glow : m});
-    Mesh floor = make_floor(0, 1);
-    floor.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    const Mesh floor = make_floor(0, 1);
     r.add_mesh(floor, false);
     r.commit();
-    const Camera cam{.position = {0, 3, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
-                     .projection = Projection::orthographic, .ortho_height = 2};
+    const Camera cam = looking_down(2);
     const RenderSettings s{.width = 32, .height = 32, .spp = 16, .max_depth = 1, .light_sampling = LightSampling::bsdf_only};
     const Image img = r.render(cam, uniform_sky(emissive ? 0.0f : 1.0f), s, 0);
     double left = 0, right = 0;
@@ -290,12 +286,10 @@ TEST(Analytic, NormalMapsTiltTheShadingNormalTheGltfWay) {
     m.normal_texture = std::make_shared<Texture>(4, 4, std::vector<Vec3f>(16, texel));
     Renderer r;
     r.set_materials({m});
-    Mesh floor = make_floor(0, 10);
-    floor.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    const Mesh floor = make_floor(0, 10);
     r.add_mesh(floor, false);
     r.commit();
-    const Camera cam{.position = {0, 3, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
-                     .projection = Projection::orthographic, .ortho_height = 2};
+    const Camera cam = looking_down(2);
     const Vec3f toward = axis == 0 ? Vec3f{std::sin(tilt), std::cos(tilt), 0} : Vec3f{0, std::cos(tilt), -std::sin(tilt)};
     for (auto [sun, expect] : {std::pair{Vec3f{0, 1, 0}, std::cos(tilt)}, std::pair{toward, 1.0f}}) {
       Lights lights = uniform_sky(0);
@@ -319,11 +313,9 @@ TEST(Analytic, AlphaCutOutsLetRaysAndShadowsThrough) {
     else
       sheet.alpha = 0.25f;
     const float through = mode == AlphaMode::mask ? 0.5f : 0.75f;
-    Mesh quad = make_floor(1, 0.5f, 0);  // 1 m square at y = 1
-    quad.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    const Mesh quad = make_floor(1, 0.5f, 0);  // 1 m square at y = 1
     const RenderSettings s{.width = 32, .height = 32, .spp = 16, .max_depth = 1};
-    const Camera down{.position = {0, 3, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
-                      .projection = Projection::orthographic, .ortho_height = 0.9f};
+    const Camera down = looking_down(0.9f);
     {
       Renderer r;
       r.set_materials({sheet});
@@ -377,7 +369,7 @@ TEST(Analytic, SunlightIsAttenuatedByTheWaterAboveAPoint) {
   r.commit();
   Lights lights = uniform_sky(0);
   lights.suns.push_back({.direction = {0, 1, 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
-  const Camera cam{.position = {0, 1.0f, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1}, .projection = Projection::orthographic};
+  const Camera cam = looking_down(1, 1.0f);
   const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4, .max_depth = 1}, 0);
   for (int c = 0; c < 3; ++c) {
     const double expect = 0.6 / kPi * 2 * std::exp(-water.absorption[c] * (1.5 + 1.0));

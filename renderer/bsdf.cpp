@@ -55,28 +55,10 @@ Vec3f sample_cosine(Vec2f u) {
   return {r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1 - u.x))};
 }
 
-enum Lobe { kCoat, kSpecular, kDiffuse, kTransmit, kLobes };
+enum Lobe { kCoat, kSpecular, kDiffuse, kTransmit };  // indices into BsdfAt::lobe
 
 // Share of the light that reaches the base under the coat, seen from cos_o.
 float under_coat(const SurfaceParams& s, float cos_o) { return 1 - s.coat * coat_fresnel(cos_o); }
-
-// Probability of choosing each lobe for this wo: its estimated albedo, with
-// every lobe that exists chosen at least 5 % of the time.
-std::array<float, kLobes> lobe_probabilities(const SurfaceParams& s, float cos_o) {
-  const float base = under_coat(s, cos_o);
-  const float spec = luminance(fresnel_schlick(s.f0, cos_o));
-  const float through = 1 - max_component(fresnel_schlick(s.f0, cos_o));
-  std::array<float, kLobes> p = {s.coat * coat_fresnel(cos_o), base * spec, base * through * luminance(s.diffuse),
-                                 base * through * luminance(s.transmit)};
-  float sum = 0;
-  for (float& v : p) sum += v;
-  if (!(sum > 0)) return {0, 0, 1, 0};  // a black surface: sample something harmless
-  for (float& v : p) v = v > 0 ? std::max(v / sum, 0.05f) : 0;
-  sum = 0;
-  for (float v : p) sum += v;
-  for (float& v : p) v /= sum;
-  return p;
-}
 
 }  // namespace
 
@@ -97,15 +79,38 @@ SurfaceParams make_surface(const Material& m, Vec3f vertex_color, Vec2f roughnes
   return s;
 }
 
-Vec3f eval_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi) {
+BsdfAt bsdf_at(const SurfaceParams& s, Vec3f wo) {
+  BsdfAt b{s, wo, {0, 0, 0, 0}, 0, 0};
+  if (wo.z <= 0) return b;
+  b.base = under_coat(s, wo.z);
+  const Vec3f fresnel = fresnel_schlick(s.f0, wo.z);
+  b.through = 1 - max_component(fresnel);
+  // Each lobe chosen by its estimated albedo, every lobe that exists at least 5 % of the time.
+  std::array<float, 4>& p = b.lobe;
+  p = {s.coat * coat_fresnel(wo.z), b.base * luminance(fresnel), b.base * b.through * luminance(s.diffuse),
+       b.base * b.through * luminance(s.transmit)};
+  float sum = 0;
+  for (float v : p) sum += v;
+  if (!(sum > 0)) {
+    p = {0, 0, 1, 0};  // a black surface: sample something harmless
+    return b;
+  }
+  for (float& v : p) v = v > 0 ? std::max(v / sum, 0.05f) : 0;
+  sum = 0;
+  for (float v : p) sum += v;
+  for (float& v : p) v /= sum;
+  return b;
+}
+
+Vec3f eval_bsdf(const BsdfAt& b, Vec3f wi) {
+  const SurfaceParams& s = b.s;
+  const Vec3f wo = b.wo;
   if (wo.z <= 0 || wi.z == 0) return {};
-  const float base = under_coat(s, wo.z);
   // The diffuse base sees what the specular layer's Fresnel lets through.
-  const float through = 1 - max_component(fresnel_schlick(s.f0, wo.z));
-  if (wi.z < 0) return s.transmit * (base * through / kPi);
+  if (wi.z < 0) return s.transmit * (b.base * b.through / kPi);
   const Vec3f h = normalize(wo + wi);
   const Vec3f spec = fresnel_schlick(s.f0, dot(wi, h)) * (ggx_d(s.alpha, h.z) * smith_visibility(s.alpha, wo.z, wi.z));
-  Vec3f f = (s.diffuse * (through / kPi) + spec) * base;
+  Vec3f f = (s.diffuse * (b.through / kPi) + spec) * b.base;
   if (s.coat > 0) {
     const float c = s.coat * coat_fresnel(dot(wi, h)) * ggx_d(s.coat_alpha, h.z) *
                     smith_visibility(s.coat_alpha, wo.z, wi.z);
@@ -114,22 +119,23 @@ Vec3f eval_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi) {
   return f;
 }
 
-float pdf_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi) {
+float pdf_bsdf(const BsdfAt& b, Vec3f wi) {
+  const Vec3f wo = b.wo;
   if (wo.z <= 0 || wi.z == 0) return 0;
-  const std::array<float, kLobes> p = lobe_probabilities(s, wo.z);
+  const std::array<float, 4>& p = b.lobe;
   if (wi.z < 0) return p[kTransmit] * -wi.z / kPi;
   float pdf = p[kDiffuse] * wi.z / kPi;
-  if (p[kSpecular] > 0) pdf += p[kSpecular] * ggx_reflection_pdf(s.alpha, wo, wi);
-  if (p[kCoat] > 0) pdf += p[kCoat] * ggx_reflection_pdf(s.coat_alpha, wo, wi);
+  if (p[kSpecular] > 0) pdf += p[kSpecular] * ggx_reflection_pdf(b.s.alpha, wo, wi);
+  if (p[kCoat] > 0) pdf += p[kCoat] * ggx_reflection_pdf(b.s.coat_alpha, wo, wi);
   return pdf;
 }
 
-BsdfSample sample_bsdf(const SurfaceParams& s, Vec3f wo, float u_lobe, Vec2f u) {
+BsdfSample sample_bsdf(const BsdfAt& b, float u_lobe, Vec2f u) {
   BsdfSample out;
-  if (wo.z <= 0) return out;
-  const std::array<float, kLobes> p = lobe_probabilities(s, wo.z);
+  if (b.wo.z <= 0) return out;
+  const std::array<float, 4>& p = b.lobe;
   if (u_lobe < p[kCoat] + p[kSpecular]) {
-    out.wi = sample_ggx_reflection(u_lobe < p[kCoat] ? s.coat_alpha : s.alpha, wo, u);
+    out.wi = sample_ggx_reflection(u_lobe < p[kCoat] ? b.s.coat_alpha : b.s.alpha, b.wo, u);
     if (out.wi.z <= 0) return out;  // a microfacet reflection below the surface
   } else if (u_lobe < p[kCoat] + p[kSpecular] + p[kDiffuse]) {
     out.wi = sample_cosine(u);
@@ -138,10 +144,16 @@ BsdfSample sample_bsdf(const SurfaceParams& s, Vec3f wo, float u_lobe, Vec2f u) 
     out.wi.z = -out.wi.z;
   }
   if (out.wi.z == 0) return out;
-  out.pdf = pdf_bsdf(s, wo, out.wi);
+  out.pdf = pdf_bsdf(b, out.wi);
   if (!(out.pdf > 0)) return out;
-  out.weight = eval_bsdf(s, wo, out.wi) * (std::abs(out.wi.z) / out.pdf);
+  out.weight = eval_bsdf(b, out.wi) * (std::abs(out.wi.z) / out.pdf);
   return out;
+}
+
+Vec3f eval_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi) { return eval_bsdf(bsdf_at(s, wo), wi); }
+float pdf_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi) { return pdf_bsdf(bsdf_at(s, wo), wi); }
+BsdfSample sample_bsdf(const SurfaceParams& s, Vec3f wo, float u_lobe, Vec2f u) {
+  return sample_bsdf(bsdf_at(s, wo), u_lobe, u);
 }
 
 }  // namespace finray::render

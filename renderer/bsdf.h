@@ -10,6 +10,8 @@
 // the side of wo (wo.z > 0); wi.z < 0 is transmission to the other side.
 #pragma once
 
+#include <array>
+
 #include "core/vecmath.h"
 #include "renderer/scene.h"
 
@@ -28,10 +30,23 @@ struct SurfaceParams {
 // metallic-roughness texture's values at the point).
 SurfaceParams make_surface(const Material& m, Vec3f vertex_color, Vec2f roughness_metallic = {1, 1});
 
+// The BSDF seen from one outgoing direction wo: what depends on wo alone
+// (the lobes' selection probabilities, the coat's and the specular layer's
+// transmission), worked out once for the evaluations, densities and samples
+// of a path vertex.
+struct BsdfAt {
+  SurfaceParams s;
+  Vec3f wo;
+  std::array<float, 4> lobe;  // probability of sampling coat, specular, diffuse, transmission
+  float base;                 // share of the light the coat lets through to the layers below, from wo
+  float through;              // share the specular layer lets through to the diffuse base, from wo
+};
+BsdfAt bsdf_at(const SurfaceParams& s, Vec3f wo);
+
 // BSDF value f(wo, wi) (without the cosine).
-Vec3f eval_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi);
+Vec3f eval_bsdf(const BsdfAt& b, Vec3f wi);
 // Solid-angle density with which sample_bsdf picks wi.
-float pdf_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi);
+float pdf_bsdf(const BsdfAt& b, Vec3f wi);
 
 struct BsdfSample {
   Vec3f wi;
@@ -40,6 +55,11 @@ struct BsdfSample {
 };
 // Picks a lobe (coat, specular, diffuse, transmission) by its estimated
 // albedo, then samples it.
+BsdfSample sample_bsdf(const BsdfAt& b, float u_lobe, Vec2f u);
+
+// The same for a single use: bsdf_at(s, wo) and then the call.
+Vec3f eval_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi);
+float pdf_bsdf(const SurfaceParams& s, Vec3f wo, Vec3f wi);
 BsdfSample sample_bsdf(const SurfaceParams& s, Vec3f wo, float u_lobe, Vec2f u);
 
 }  // namespace finray::render

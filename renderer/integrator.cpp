@@ -131,9 +131,9 @@ float mean(Vec3f v) { return (v.x + v.y + v.z) / 3; }
 class Vertex {
  public:
   // A surface vertex, seen along `dir`.
-  Vertex(const SurfacePoint& sp, Vec3f dir) : p_(sp.p), ng_(sp.ng), n_(sp.ns), surface_(make_surface(*sp.material, sp.color, sp.roughness_metallic)) {
+  Vertex(const SurfacePoint& sp, Vec3f dir) : p_(sp.p), ng_(sp.ng), n_(sp.ns) {
     make_basis(n_, t_, b_);
-    wo_ = local(-dir);
+    bsdf_ = bsdf_at(make_surface(*sp.material, sp.color, sp.roughness_metallic), local(-dir));
     const float scale = 1 + max_component(Vec3f{std::abs(p_.x), std::abs(p_.y), std::abs(p_.z)});
     eps_ = 1e-4f * scale;
   }
@@ -149,12 +149,12 @@ class Vertex {
     }
     const Vec3f l = local(wi);
     if (!consistent(wi, l)) return {};
-    return eval_bsdf(surface_, wo_, l) * std::abs(l.z);
+    return eval_bsdf(bsdf_, l) * std::abs(l.z);
   }
   float pdf(Vec3f wi) const {
     if (in_medium_) return hg_phase(g_, dot(dir_, wi));
     const Vec3f l = local(wi);
-    return consistent(wi, l) ? pdf_bsdf(surface_, wo_, l) : 0.0f;
+    return consistent(wi, l) ? pdf_bsdf(bsdf_, l) : 0.0f;
   }
   // A new direction, its weight value / pdf, and its pdf (zero: none).
   Vec3f sample(Sampler& sampler, Vec3f& weight, float& pdf) const {
@@ -165,7 +165,7 @@ class Vertex {
       return wi;
     }
     const float u_lobe = sampler.next();
-    const BsdfSample bs = sample_bsdf(surface_, wo_, u_lobe, sampler.next2());
+    const BsdfSample bs = sample_bsdf(bsdf_, u_lobe, sampler.next2());
     const Vec3f wi = t_ * bs.wi.x + b_ * bs.wi.y + n_ * bs.wi.z;
     pdf = bs.pdf > 0 && consistent(wi, bs.wi) ? bs.pdf : 0.0f;
     weight = bs.weight;
@@ -183,8 +183,8 @@ class Vertex {
   // where they disagree (a shading-normal artefact) nothing is scattered.
   bool consistent(Vec3f wi, Vec3f l) const { return (dot(wi, ng_) > 0) == (l.z > 0) && l.z != 0; }
 
-  Vec3f p_, ng_, n_, t_, b_, wo_, dir_;
-  SurfaceParams surface_{};
+  Vec3f p_, ng_, n_, t_, b_, dir_;
+  BsdfAt bsdf_{};
   float g_ = 0, eps_ = 0;
   bool in_medium_ = false;
 };

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace finray::app {
 
@@ -66,5 +67,17 @@ struct ExportArgs {
 };
 // finray export: one frame's geometry, posed, for a peer renderer.
 int run_export(const ExportArgs& args);
+
+struct FiguresArgs {
+  std::string scenes = "scenes/figures";  // folder of figure scenes (fig_*.json)
+  std::string out = "out/figures";
+  std::vector<std::string> only;          // these figures (file stems), else all
+  std::string size;                       // "WxH" per panel ("" = each scene's)
+  int spp = 0;                            // 0 = each scene's
+  int threads = 0;
+  bool quiet = false;
+};
+// finray figures: the thesis' figures, rendered and composed, and a contact sheet.
+int run_figures(const FiguresArgs& args);
 
 }  // namespace finray::app

@@ -8,6 +8,7 @@
 #include "app/json_reader.h"
 #include "deform/body_wave.h"
 #include "deform/distance.h"
+#include "fish/fin_box.h"
 #include "fish/fins.h"
 #include "fish/gltf_model.h"
 #include "fish/tuna.h"
@@ -321,7 +322,8 @@ FishRig make_fish_rig(const FishDesc& desc) {
   FishRig rig;
   rig.desc = desc;
   if (desc.model.empty()) {
-    rig.model = fish::make_tuna({desc.length, desc.rings, desc.ring_vertices});
+    rig.model = desc.species == "fin_box" ? fish::make_fin_box(desc.length)
+                                          : fish::make_tuna({desc.length, desc.rings, desc.ring_vertices});
   } else {
     try {
       fish::GltfFish loaded = fish::load_gltf_fish(desc.model, {desc.mesh, desc.head, desc.up});
@@ -392,7 +394,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
                      false);
   const Vec3d long_axis = to_double(rig.model.axis_end - rig.model.axis_start);
   for (const fish::FinAxis& fin : rig.fin_axes)
-    if (fin_moves(desc, fin.kind)) rig.fins.push_back(make_fin_rig(rig.model.mesh, fin, long_axis));
+    if (fin_moves(desc, fin.kind)) rig.fins.push_back(make_fin_rig(rig.model.mesh, fin, long_axis, desc.fin_spacing));
   return rig;
 }
 
@@ -429,6 +431,21 @@ Vec3f follow_offset(const FishRig& rig, const SwimState& state) {
   return to_float(rig.path->position(state.distance - middle) - rig.path->position(-middle));
 }
 
+deform::ControlAxis move_fin(const FinRig& fin, const SwimState& state) {
+  // The tail's phase, for the caudal fin's lag: where the wave is at s = 1.
+  const double tail_phase = state.phase - 2 * std::numbers::pi / std::max(state.wave.to.wavelength, 1e-3);
+  return move_fin(fin, state.fins, state.fin_phase, tail_phase);
+}
+
+FishPose rest_pose(const FishRig& rig) {
+  FishPose pose;
+  pose.axis = rig.rest_axis;
+  pose.samples = rig.rest_samples;
+  pose.positions = rig.model.mesh.positions;
+  pose.normals = rig.model.mesh.normals;
+  return pose;
+}
+
 void pose_fish(const FishRig& rig, const SwimState& state, FishPose& pose) {
   std::vector<Vec3d> points = deform::swim_axis_points(rig.rest_axis, state.wave, state.phase, rig.model.length,
                                                        rig.walk, rig.tail_arc_length, rig.recoil_mass);
@@ -439,6 +456,10 @@ void pose_fish(const FishRig& rig, const SwimState& state, FishPose& pose) {
     // The path bends the control polygon: walk it back to its rest edges.
     if (rig.walk != deform::AxisWalk::none) points = deform::preserve_distances(rig.rest_axis.points, points, 0);
   }
+  pose_fish(rig, state, std::move(points), pose);
+}
+
+void pose_fish(const FishRig& rig, const SwimState& state, std::vector<Vec3d> points, FishPose& pose) {
   pose.axis = deform::remake_control_axis(rig.rest_axis, std::move(points), rig.axis_options);
   pose.samples = deform::sample_axis_like(rig.rest_samples, pose.axis);
   const Mesh& rest = rig.model.mesh;
@@ -457,13 +478,11 @@ void pose_fish(const FishRig& rig, const SwimState& state, FishPose& pose) {
     pose.finned_normals = rest.normals;
     pose.finned_binding = rig.binding;
   }
-  // The tail's phase, for the caudal fin's lag: where the wave is at s = 1.
-  const double tail_phase = state.phase - 2 * std::numbers::pi / std::max(state.wave.to.wavelength, 1e-3);
   std::vector<Vec3f> p, n;
   deform::Binding spread;
   for (const FinRig& fin : rig.fins) {
     const deform::SampledAxis moved =
-        deform::sample_axis_like(fin.rest_samples, move_fin(fin, state.fins, state.fin_phase, tail_phase));
+        deform::sample_axis_like(fin.rest_samples, move_fin(fin, state));
     const deform::Binding* binding = &fin.binding;
     if (state.fins.spread != 1) {  // spread or folded: the fin's extent across its axis scaled
       spread = fin.binding;

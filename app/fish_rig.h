@@ -34,11 +34,6 @@ struct FinRig {
   deform::Binding binding;
 };
 
-enum class FinSpacing {
-  clustered,  // the 3 control points nearest the root close together (method.md §5, the default)
-  even,       // evenly spaced, as in Fig. 4.2: too little of the fin deforms (Fig. 4.3)
-};
-
 // The rig of one fin of the mesh; `long_axis` the body's snout-to-tail direction.
 FinRig make_fin_rig(const Mesh& mesh, const fish::FinAxis& axis, Vec3d long_axis,
                     FinSpacing spacing = FinSpacing::clustered);
@@ -107,12 +102,21 @@ struct FishPose {
 // where it was at the first frame.
 Vec3f follow_offset(const FishRig& rig, const SwimState& state);
 
+// A fin's axis at a moment of the gait (the one above, at its phases).
+deform::ControlAxis move_fin(const FinRig& fin, const SwimState& state);
+
+// The undeformed fish: its rest axis and mesh.
+FishPose rest_pose(const FishRig& rig);
+
 // Fins first, in rest space, on their own axes; then the body wave moves the
 // control points and distance preservation restores every control-polygon
 // edge, walking from the head; a travelling fish's axis is then laid along
 // its path. Reuses the storage of `pose` (a render loop poses into the same
 // one every frame).
 void pose_fish(const FishRig& rig, const SwimState& state, FishPose& pose);
+// The same with the body axis' control points given (a figure's hand-moved
+// axis, in world space), the fins as `state` moves them.
+void pose_fish(const FishRig& rig, const SwimState& state, std::vector<Vec3d> axis_points, FishPose& pose);
 FishPose pose_fish(const FishRig& rig, const SwimState& state);
 // The steady gait at a phase (steady_state).
 FishPose pose_fish(const FishRig& rig, double phase);

@@ -227,6 +227,24 @@ JsonDocument parse_json(const std::string& text, const std::filesystem::path& pa
   return parse_chain(text, path, 0);
 }
 
+JsonDocument overlay(const JsonDocument& doc, const std::string& pointer, const std::string& drop) {
+  JsonDocument out;
+  out.path = doc.path;
+  out.files = doc.files;
+  out.root = doc.root;
+  out.root.erase(drop);
+  const std::string dropped = "/" + escape_pointer(drop);
+  auto under = [](const std::string& p, const std::string& prefix) {
+    return p.size() > prefix.size() && p.compare(0, prefix.size(), prefix) == 0 && p[prefix.size()] == '/';
+  };
+  for (const auto& [p, loc] : doc.locations)
+    if (p != dropped && !under(p, dropped)) out.locations[p] = loc;
+  for (const auto& [p, loc] : doc.locations)
+    if (under(p, pointer)) out.locations[p.substr(pointer.size())] = loc;
+  merge(out.root, doc.root.at(nlohmann::json::json_pointer(pointer)));
+  return out;
+}
+
 JsonDocument load_json(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
@@ -406,6 +424,17 @@ std::vector<std::uint32_t> JsonReader::index_list(const std::string& key) {
       if (!e.is_number_unsigned() || e.get<unsigned long long>() > 0xFFFFFFFEull)
         fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold vertex indices, not " + e.dump());
       out.push_back(e.get<std::uint32_t>());
+    }
+  return out;
+}
+
+std::vector<std::string> JsonReader::strings(const std::string& key) {
+  std::vector<std::string> out;
+  if (const nlohmann::json* v = array(key))
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      const nlohmann::json& e = (*v)[i];
+      if (!e.is_string()) fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold strings, not " + e.dump());
+      out.push_back(e.get<std::string>());
     }
   return out;
 }

@@ -50,6 +50,12 @@ JsonDocument load_json(const std::filesystem::path& path);
 // The same from text in memory (`path` is only used in messages).
 JsonDocument parse_json(const std::string& text, const std::filesystem::path& path);
 
+// The document with the object at `pointer` merged over its root (as a file
+// extending it would be), and the root's key `drop` removed; values keep
+// their places in the file, so errors in the merged values point into the
+// object at `pointer`. For a figure's panel: its changes over the figure.
+JsonDocument overlay(const JsonDocument& doc, const std::string& pointer, const std::string& drop);
+
 // Edit distance, for "did you mean".
 std::size_t edit_distance(const std::string& a, const std::string& b);
 
@@ -78,6 +84,7 @@ class JsonReader {
   std::vector<JsonReader> objects(const std::string& key);
   std::vector<Vec3f> vec3_list(const std::string& key);
   std::vector<std::uint32_t> index_list(const std::string& key);
+  std::vector<std::string> strings(const std::string& key);
 
   // Which file gave the key: 0 for the scene itself, higher for the files it
   // extends (farther down the chain), -1 when absent.

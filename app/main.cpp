@@ -8,6 +8,7 @@
 //   finray bench deform [--vertices N] [--repeats R] [--threads N] [--json]
 //   finray bench render SCENE [--frames A-B] [--size WxH] [--spp N] [--threads N] [--json]
 //   finray export SCENE --obj OUT.obj [--frame N]
+//   finray figures [--scenes DIR] [--out DIR] [--only NAME...] [--size WxH] [--spp N] [--threads N]
 // Exit status: 0 done, 1 runtime error, 2 usage or scene error.
 #include <CLI/CLI.hpp>
 
@@ -84,6 +85,17 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   bench_render->add_flag("--json", bench_render_args.json, "Print JSON (with the camera, for running a peer)");
 
+  FiguresArgs figures;
+  CLI::App* figures_cmd = cli.add_subcommand("figures", "Render the thesis' figures and a contact sheet");
+  figures_cmd->add_option("--scenes", figures.scenes, "Folder of figure scenes (default scenes/figures)");
+  figures_cmd->add_option("--out", figures.out, "Output folder (default out/figures)");
+  figures_cmd->add_option("--only", figures.only, "Only these figures, e.g. fig_3_6 fig_3_7");
+  figures_cmd->add_option("--size", figures.size, "Panel size WIDTHxHEIGHT (default: each scene's)");
+  figures_cmd->add_option("--spp", figures.spp, "Samples per pixel (default: each scene's)")->check(CLI::PositiveNumber);
+  figures_cmd->add_option("--threads", figures.threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+  figures_cmd->add_flag("--quiet", figures.quiet, "No progress output");
+
   ExportArgs export_args;
   CLI::App* export_cmd = cli.add_subcommand("export", "Write a frame's posed geometry for another renderer");
   export_cmd->add_option("scene", export_args.scene, "Scene file (JSON)")->required();
@@ -103,6 +115,7 @@ int main(int argc, char** argv) {
     if (*bench_deform) return run_bench_deform(bench);
     if (*bench_render) return run_bench_render(bench_render_args);
     if (*export_cmd) return run_export(export_args);
+    if (*figures_cmd) return run_figures(figures);
   } catch (const SceneError& e) {
     std::cerr << e.what() << "\n";
     return 2;

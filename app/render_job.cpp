@@ -6,6 +6,7 @@
 
 #include "app/fish_rig.h"
 #include "app/frame_claim.h"
+#include "app/helpers.h"
 #include "app/json_reader.h"
 #include "app/props.h"
 #include "renderer/image_io.h"
@@ -78,7 +79,14 @@ render::Camera frame_camera(const Scene& scene, const FishRig& rig, const SwimSt
 
 std::vector<Material> scene_materials(const Scene& scene, const FishRig& rig) {
   std::vector<Material> materials = rig.model.materials;
+  if (scene.helpers.fish_alpha < 1)  // see-through, to show the helpers inside
+    for (Material& m : materials) {
+      m.alpha_mode = AlphaMode::blend;
+      m.alpha *= scene.helpers.fish_alpha;
+    }
   if (scene.floor) materials.push_back(floor_material(scene.floor->kind));
+  if (scene.helpers.any())
+    for (Material& m : helper_materials()) materials.push_back(std::move(m));
   return materials;
 }
 
@@ -101,10 +109,17 @@ void override_size(Scene& scene, const std::string& size) {
 
 FrameRenderer::FrameRenderer(const Scene& scene, const FishRig& rig, int threads)
     : scene_(scene), rig_(rig), renderer_(threads) {
-  renderer_.set_materials(scene_materials(scene, rig));
+  const std::vector<Material> materials = scene_materials(scene, rig);
+  renderer_.set_materials(materials);
   renderer_.set_medium(scene.water);
   fish_ = renderer_.add_mesh(rig.model.mesh, /*deformable=*/true, /*moving=*/scene.shutter > 0);
   if (std::optional<Mesh> floor = scene_floor(scene, rig)) renderer_.add_mesh(std::move(*floor), false);
+  if (scene.helpers.any()) {
+    const std::uint32_t first = std::uint32_t(materials.size() - helper_materials().size());
+    helpers_ = renderer_.add_mesh(helper_mesh(scene.helpers, rig, steady_state(rig.desc, 0), rest_pose(rig), first),
+                                  /*deformable=*/true);
+    first_helper_material_ = first;
+  }
 }
 
 render::Image FrameRenderer::render(int frame, const render::RenderSettings& settings, FrameReport& report,
@@ -120,16 +135,32 @@ render::Image FrameRenderer::render(int frame, const render::RenderSettings& set
     pose_fish(rig_, *close, pose_close_);
   }
   report.deform_ms = ms_since(t);
+  return trace(frame, state, close ? &*close : nullptr, settings, report, cancel, variance, layers);
+}
 
-  const render::Camera camera = frame_camera(scene_, rig_, state, close ? &*close : nullptr);
+render::Image FrameRenderer::render(int frame, const SwimState& state, const FishPose& pose,
+                                    const render::RenderSettings& settings, FrameReport& report,
+                                    const std::atomic<bool>* cancel, render::Image* variance) {
+  pose_ = pose;
+  return trace(frame, state, nullptr, settings, report, cancel, variance, nullptr);
+}
+
+render::Image FrameRenderer::trace(int frame, const SwimState& state, const SwimState* close,
+                                   const render::RenderSettings& settings, FrameReport& report,
+                                   const std::atomic<bool>* cancel, render::Image* variance, render::Layers* layers) {
+  const render::Camera camera = frame_camera(scene_, rig_, state, close);
   render::Lights lights = scene_.lights;
   lights.time = float(state.time);
 
-  t = std::chrono::steady_clock::now();
+  auto t = std::chrono::steady_clock::now();
   if (close)
     renderer_.update_mesh(fish_, pose_.positions, pose_.normals, pose_close_.positions, pose_close_.normals);
   else
     renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
+  if (helpers_) {
+    const Mesh helpers = helper_mesh(scene_.helpers, rig_, state, pose_, first_helper_material_);
+    renderer_.update_mesh(*helpers_, helpers.positions, helpers.normals);
+  }
   renderer_.commit();
   report.bvh_ms = ms_since(t);
 

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,12 @@ class FrameRenderer {
   render::Image render(int frame, const render::RenderSettings& settings, FrameReport& report,
                        const std::atomic<bool>* cancel = nullptr, render::Image* variance = nullptr,
                        render::Layers* layers = nullptr);
+  // A figure's panel: the fish in a pose the caller made (at rest, or a
+  // hand-moved axis), the camera and lights of the frame at `state`, no
+  // motion blur.
+  render::Image render(int frame, const SwimState& state, const FishPose& pose, const render::RenderSettings& settings,
+                       FrameReport& report, const std::atomic<bool>* cancel = nullptr,
+                       render::Image* variance = nullptr);
   const render::Renderer& renderer() const { return renderer_; }
   // The fish as posed for the last frame rendered (at shutter open).
   const FishPose& pose() const { return pose_; }
@@ -57,7 +64,13 @@ class FrameRenderer {
   const Scene& scene_;
   const FishRig& rig_;
   render::Renderer renderer_;
+  render::Image trace(int frame, const SwimState& state, const SwimState* close, const render::RenderSettings& settings,
+                      FrameReport& report, const std::atomic<bool>* cancel, render::Image* variance,
+                      render::Layers* layers);
+
   std::uint32_t fish_ = 0;
+  std::optional<std::uint32_t> helpers_;  // the helpers' mesh, when the scene draws any
+  std::uint32_t first_helper_material_ = 0;
   FishPose pose_, pose_close_;
 };
 
@@ -73,7 +86,8 @@ render::Camera camera_at(const Scene& scene, double time);
 render::Camera frame_camera(const Scene& scene, const FishRig& rig, const SwimState& open, const SwimState* close);
 
 // Everything the renderer draws besides the fish, and the materials of all:
-// the fish's, then the floor's (when the scene has one).
+// the fish's (see-through when the helpers say), then the floor's (when the
+// scene has one), then the helpers' (when it draws any).
 std::vector<Material> scene_materials(const Scene& scene, const FishRig& rig);
 std::optional<Mesh> scene_floor(const Scene& scene, const FishRig& rig);
 

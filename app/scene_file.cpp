@@ -72,9 +72,11 @@ Scene read_scene(const JsonDocument& doc) {
   c.ortho_height = float(camera.number("height", c.ortho_height, 1e-4, 1e4));
   c.aperture_radius = float(camera.number("aperture_radius", 0, 0, 10));
   c.focus_distance = float(camera.number("focus_distance", 0, 0, 1e5));
+  // A perspective key from a file that the orthographic one extends is superseded, not an error.
   if (c.projection == render::Projection::orthographic)
     for (const char* key : {"fov", "aperture_radius", "focus_distance"})
-      if (camera.has(key)) camera.fail(key, std::string("an orthographic camera has no \"") + key + "\": give its \"height\"");
+      if (camera.has(key) && camera.file_of(key) <= camera.file_of("projection"))
+        camera.fail(key, std::string("an orthographic camera has no \"") + key + "\": give its \"height\"");
   scene.shutter = float(camera.number("shutter", 0, 0, 1));
   for (JsonReader key : camera.objects("keys")) {
     CameraKey k;
@@ -193,7 +195,7 @@ Scene read_scene(const JsonDocument& doc) {
     if ((f.head && length(*f.head) == 0) || (f.up && length(*f.up) == 0))
       fish.fail(f.head && length(*f.head) == 0 ? "head" : "up", "a direction must not be zero");
   } else {
-    f.species = fish.choice("species", f.species, {"tuna"});
+    f.species = fish.choice("species", f.species, {"tuna", "fin_box"});
   }
   f.length = float(fish.number("length", f.length, 1e-3, 100));
   f.rings = fish.integer("rings", f.rings, 8, 100000);
@@ -363,8 +365,69 @@ Scene read_scene(const JsonDocument& doc) {
     f.fin_regions.push_back(std::move(r));
   }
   f.highlight_fins = fins_section.boolean("highlight", false);
+  f.fin_spacing = fins_section.choice("spacing", "clustered", {"clustered", "even"}) == "even" ? FinSpacing::even
+                                                                                             : FinSpacing::clustered;
   fins_section.finish();
   fish.finish();
+
+  if (root.has("helpers")) {
+    JsonReader helpers = root.object("helpers");
+    HelperDesc& h = scene.helpers;
+    h.control_points = helpers.boolean("control_points", false);
+    h.rest_control_points = helpers.boolean("rest_control_points", false);
+    h.control_polygon = helpers.boolean("control_polygon", false);
+    h.control_curve = helpers.boolean("control_curve", false);
+    h.sub_axes = helpers.boolean("sub_axes", false);
+    if (helpers.has("bound_vertex")) h.bound_vertex = std::uint32_t(helpers.integer("bound_vertex", 0, 0));
+    h.fin_vertices = helpers.strings("fin_vertices");
+    h.fin_outlines = helpers.strings("fin_outlines");
+    h.fin_axes = helpers.strings("fin_axes");
+    h.fish_alpha = float(helpers.number("fish_alpha", 1, 0.02, 1));
+    h.scale = float(helpers.number("scale", 1, 0.01, 100));
+    helpers.finish();
+  }
+
+  if (root.has("figure")) {
+    JsonReader figure = root.object("figure");
+    Figure fig;
+    fig.caption = figure.string("caption", "");
+    fig.columns = figure.integer("columns", 0, 0, 64);
+    // Each panel's scene: this one, or with the panel's "scene" merged over it.
+    Scene base = scene;
+    const auto shared_base = std::make_shared<const Scene>(base);
+    std::vector<JsonReader> panels = figure.objects("panels");
+    if (panels.empty()) figure.fail("panels", "a figure needs at least one panel");
+    for (std::size_t k = 0; k < panels.size(); ++k) {
+      JsonReader& panel = panels[k];
+      FigurePanel p;
+      p.scene = shared_base;
+      if (panel.has("scene")) {
+        panel.object("scene");  // read below, merged over the figure's scene
+        p.scene = std::make_shared<const Scene>(
+            read_scene(overlay(doc, "/figure/panels/" + std::to_string(k) + "/scene", "figure")));
+      }
+      p.frame = panel.integer("frame", 0, 0, p.scene->frame_count - 1);
+      p.rest = panel.boolean("rest", false);
+      if (panel.has("move")) {
+        JsonReader move = panel.object("move");
+        AxisMove m;
+        const int n = p.scene->fish.control_points;
+        if (!move.has("point") || !move.has("offset")) move.fail("", "a move needs a \"point\" and an \"offset\"");
+        m.point = move.integer("point", 0, 0, n - 1);
+        m.offset = move.vec3("offset", {});
+        m.preserve = move.boolean("preserve", false);
+        m.steps = move.integer("steps", -1, -1, n);
+        if (move.has("steps") && !m.preserve) move.fail("steps", "\"steps\" are steps of distance preservation: give \"preserve\": true");
+        move.finish();
+        p.move = m;
+      }
+      if (p.rest && p.move) panel.fail("move", "a panel is either at \"rest\" or has a \"move\", not both");
+      panel.finish();
+      fig.panels.push_back(std::move(p));
+    }
+    figure.finish();
+    scene.figure = std::move(fig);
+  }
 
   root.finish();
   return scene;

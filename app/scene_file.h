@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -46,6 +47,12 @@ struct FinRegion {
   std::optional<std::pair<Vec3f, Vec3f>> half_space;  // a point and the normal pointing into the region
 };
 
+// How a paired fin's control points are spaced along it (method.md §5).
+enum class FinSpacing {
+  clustered,  // the 3 control points nearest the root close together (the default)
+  even,       // evenly spaced, as in Fig. 4.2: too little of the fin deforms (Fig. 4.3)
+};
+
 // Which fins move on their own.
 enum class FinSource {
   model,       // the procedural fish's named fins (a glTF model has none: found automatically)
@@ -55,7 +62,7 @@ enum class FinSource {
 };
 
 struct FishDesc {
-  std::string species = "tuna";   // procedural species, when no model is given
+  std::string species = "tuna";   // procedural species, when no model is given: "tuna", or "fin_box" (Figs. 4.2/4.3)
   std::filesystem::path model;    // a glTF 2.0 file (.gltf or .glb) instead of a species
   std::string mesh;               // only this mesh or node of the model ("" = all)
   std::optional<Vec3f> head;      // model: direction toward the head in file coordinates (default: found)
@@ -76,6 +83,7 @@ struct FishDesc {
   bool path_closed = false;
   FinSource fin_source = FinSource::model;
   std::vector<FinRegion> fin_regions;
+  FinSpacing fin_spacing = FinSpacing::clustered;
   bool highlight_fins = false;    // paint the chosen fins in flat colours by kind, to check what was found
   LengthPreservation preserve_length = LengthPreservation::arc_length;
 };
@@ -96,6 +104,56 @@ struct CameraKey {
   float fov_deg = 40;
 };
 
+// Drawings of the rig over the fish, as real geometry (the thesis' figures):
+// sizes are fractions of the body length, times `scale`.
+struct HelperDesc {
+  bool control_points = false;       // red spheres at the body axis' control points
+  bool rest_control_points = false;  // grey spheres where they are at rest
+  bool control_polygon = false;      // white lines joining the control points
+  bool control_curve = false;        // a yellow tube along the control curve
+  bool sub_axes = false;             // each control point's frame: e1, e2, e3 as red, green, blue arrows
+  std::optional<std::uint32_t> bound_vertex;  // this vertex P, its M(t) and its u e2, v e3 (Fig. 3.3)
+  std::vector<std::string> fin_vertices;  // these fins' vertices as small red spheres (Fig. 4.4)
+  std::vector<std::string> fin_outlines;  // these fins' outlines as white lines (Fig. 4.5)
+  std::vector<std::string> fin_axes;      // these fins' control points (red) and axis (yellow) (Figs. 4.2, 4.5)
+  float fish_alpha = 1;              // below 1 the fish is see-through (blended), to show what is inside
+  float scale = 1;
+  bool any() const {
+    return control_points || rest_control_points || control_polygon || control_curve || sub_axes || bound_vertex ||
+           !fin_vertices.empty() || !fin_outlines.empty() || !fin_axes.empty();
+  }
+};
+
+// A hand-made move of one body control point, as the thesis draws it (Figs.
+// 3.4, 3.5): P_i moved by `offset` (metres, world), then with `preserve` the
+// distance preservation walk, stopped after `steps` placements (-1: all).
+struct AxisMove {
+  int point = 0;
+  Vec3f offset;
+  bool preserve = false;
+  int steps = -1;
+};
+
+struct Scene;
+
+// One picture of a figure: the figure's scene with the panel's changes
+// ("scene" in the file, merged over it), posed at a frame of its shot, at
+// rest, or by a hand-made move.
+struct FigurePanel {
+  std::shared_ptr<const Scene> scene;
+  int frame = 0;
+  bool rest = false;  // the undeformed fish
+  std::optional<AxisMove> move;
+};
+
+// A figure of the thesis (method.md, "Figures to reproduce"): its panels side
+// by side in `columns` columns (0: all in one row).
+struct Figure {
+  std::string caption;
+  int columns = 0;
+  std::vector<FigurePanel> panels;
+};
+
 struct Scene {
   std::filesystem::path path;        // the scene file, for messages
   int frame_count = 48;              // frames in the shot
@@ -113,6 +171,8 @@ struct Scene {
   float shutter = 0;                 // open fraction of each frame interval (0: no motion blur; 0.5: a 180° shutter)
   int png_bits = 8;                  // 8 or 16
   FishDesc fish;
+  HelperDesc helpers;
+  std::optional<Figure> figure;      // a figure's scene (scenes/figures/); a panel's scene has none
 };
 
 // The water presets: absorption and scattering in linear-sRGB channels (docs/scene-format.md).

@@ -1,5 +1,6 @@
 #include "deform/distance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -35,12 +36,25 @@ std::vector<Vec3d> preserve_distances(std::span<const Vec3d> rest, std::span<con
 }
 
 std::vector<Vec3d> move_point_preserving_distances(std::span<const Vec3d> rest, std::size_t i, Vec3d x) {
+  return move_point_preserving_distances(rest, i, x, rest.size());
+}
+
+std::vector<Vec3d> move_point_preserving_distances(std::span<const Vec3d> rest, std::size_t i, Vec3d x,
+                                                   std::size_t steps) {
   if (i >= rest.size())
     throw std::invalid_argument("distance preservation: point " + std::to_string(i) + " of " +
                                 std::to_string(rest.size()));
   std::vector<Vec3d> targets(rest.begin(), rest.end());
   targets[i] += x;
-  return preserve_distances(rest, targets, i);
+  const std::vector<Vec3d> placed = preserve_distances(rest, targets, i);
+  // Each placement depends only on those before it, so a stage of the walk
+  // is the finished result where the walk has been and rest elsewhere.
+  std::vector<Vec3d> out(rest.begin(), rest.end());
+  std::vector<std::size_t> order = {i};
+  for (std::size_t j = i; j-- > 0;) order.push_back(j);
+  for (std::size_t j = i + 1; j < rest.size(); ++j) order.push_back(j);
+  for (std::size_t k = 0; k < std::min(steps, order.size()); ++k) out[order[k]] = placed[order[k]];
+  return out;
 }
 
 std::size_t most_moved_point(std::span<const Vec3d> rest, std::span<const Vec3d> targets) {

@@ -15,6 +15,12 @@ namespace finray::deform {
 // P'_j on the ray from its already placed neighbour toward the old P_j, at the
 // rest distance from that neighbour.
 std::vector<Vec3d> move_point_preserving_distances(std::span<const Vec3d> rest, std::size_t i, Vec3d x);
+// The same algorithm stopped after `steps` placements, for drawing its
+// stages (Fig. 3.5): step 1 moves P_i, then each step places the next point
+// of the walk toward the head, then of the walk toward the tail; points not
+// yet placed are where they were. steps >= n gives the whole algorithm.
+std::vector<Vec3d> move_point_preserving_distances(std::span<const Vec3d> rest, std::size_t i, Vec3d x,
+                                                   std::size_t steps);
 
 // The generalisation for a gait that moves every point each frame. `targets`
 // are where the gait wants the points; the anchor point is placed exactly at

@@ -21,6 +21,37 @@ void expect_edges_kept(std::span<const Vec3d> rest, std::span<const Vec3d> out) 
   }
 }
 
+// Fig. 3.5's stages: after k steps the first k points of the walk (P_i, then
+// toward the head, then toward the tail) are placed, each edge between two
+// placed points has its rest length, and the rest have not moved.
+TEST(DistancePreservation, StagesPlaceOnePointEachInWalkOrder) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int n = 3 + trial % 6;
+    const auto rest = random_polyline(rng, n);
+    const std::size_t i = std::size_t(trial) % std::size_t(n);
+    const Vec3d x{u(rng), u(rng), u(rng)};
+    std::vector<std::size_t> order = {i};
+    for (std::size_t j = i; j-- > 0;) order.push_back(j);
+    for (std::size_t j = i + 1; j < std::size_t(n); ++j) order.push_back(j);
+    const auto full = move_point_preserving_distances(rest, i, x);
+    for (std::size_t k = 0; k <= std::size_t(n); ++k) {
+      const auto stage = move_point_preserving_distances(rest, i, x, k);
+      std::vector<bool> placed(n, false);
+      for (std::size_t m = 0; m < k; ++m) placed[order[m]] = true;
+      for (int j = 0; j < n; ++j) EXPECT_EQ(distance(stage[j], placed[j] ? full[j] : rest[j]), 0) << k << " " << j;
+      for (int j = 0; j + 1 < n; ++j) {
+        if (placed[j] && placed[j + 1])
+          EXPECT_NEAR(distance(stage[j], stage[j + 1]), distance(rest[j], rest[j + 1]), 1e-9);
+      }
+    }
+    // One step moves P_i alone; the edges beside it stretch until the walk reaches them.
+    const auto moved = move_point_preserving_distances(rest, i, x, 1);
+    EXPECT_EQ(distance(moved[i], rest[i] + x), 0);
+  }
+}
+
 TEST(DistancePreservation, ThesisSinglePointMoveKeepsEveryEdge) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-0.5, 0.5);

@@ -1,0 +1,40 @@
+// The thesis' figures (method.md, "Figures to reproduce"), each a scene in
+// scenes/figures/ with a "figure" block: its panels rendered, composed side
+// by side, and written as out/figures/NAME.png, with a contact sheet of all.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "app/fish_rig.h"
+#include "app/render_job.h"
+#include "app/scene_file.h"
+
+namespace finray::app {
+
+// The pose a panel draws, and the gait moment it is drawn at (for the camera,
+// the lights' time and the fins' axes).
+struct PanelPose {
+  SwimState state;
+  FishPose pose;
+};
+PanelPose pose_panel(const FigurePanel& panel, const FishRig& rig);
+
+struct PanelRender {
+  render::Image image, variance;
+};
+// One panel at `settings` (its scene's, with the caller's changes).
+PanelRender render_panel(const FigurePanel& panel, const render::RenderSettings& settings, int threads);
+
+// Images side by side in `columns` columns (0: one row), each cell the size
+// of the largest, centred, `gap` pixels of `background` between and around.
+render::Image compose(const std::vector<render::Image>& images, int columns, int gap, Vec3f background);
+
+// An image scaled by area averaging to fit inside width x height, keeping its aspect.
+render::Image fit(const render::Image& image, int width, int height);
+
+// The figure scenes of a folder (fig_*.json), in name order.
+std::vector<std::filesystem::path> figure_scenes(const std::filesystem::path& folder);
+
+}  // namespace finray::app

@@ -19,7 +19,8 @@ int run_stats(const StatsArgs& args) {
   const FishRig rig = make_fish_rig(scene.fish);
   const auto edges = unique_edges(rig.model.mesh);
   nlohmann::json out = {{"scene", args.scene}, {"preserve_length", name_of(scene.fish.preserve_length)}, {"frames", nlohmann::json::array()}};
-  double worst_length = 0, worst_stretch = 0, worst_edge = 0, worst_root = 0, last_phase = -1e300;
+  double worst_length = 0, worst_stretch = 0, worst_edge = 0, worst_root = 0, worst_fraction = 0;
+  double last_phase = -1e300;
   bool phase_monotonic = true;
   // The body alone carries the fins in this rig: the reference for the fins' own motion.
   FishRig still = rig;
@@ -47,6 +48,7 @@ int run_stats(const StatsArgs& args) {
     worst_stretch = std::max(worst_stretch, s.edge_stretch_rms);
     worst_edge = std::max(worst_edge, s.control_edge_error_max);
     worst_root = std::max(worst_root, f.fin_root_max_displacement);
+    worst_fraction = std::max(worst_fraction, f.fin_deformed_fraction);
     if (args.json) {
       nlohmann::json row = {{"frame", frame},
                             {"time", state.time},
@@ -83,16 +85,21 @@ int run_stats(const StatsArgs& args) {
                     {"wavelength", first.wavelength},
                     {"tail_beat_hz", first.tail_beat_hz},
                     {"strouhal", first.strouhal},
+                    {"amplitude_profile", first.amplitude_profile},
                     {"fin_root_max_displacement", worst_root},
+                    {"fin_deformed_fraction_max", worst_fraction},
                     {"phase_never_decreases", phase_monotonic}};
   if (args.json)
     std::cout << out.dump(2) << "\n";
   else
     std::printf("max |body length change| %.3f%%, max edge stretch RMS %.3e, max control edge error %.3e\n"
                 "first frame's gait: tail amplitude %.4f L, head amplitude %.4f L, wavelength %.3f L, tail beat "
-                "%.3f Hz, Strouhal %.3f; fin roots moved at most %.2e m\n",
+                "%.3f Hz, Strouhal %.3f; amplitude at 0, 1/4, 1/2, 3/4, 1 of the body %.4f %.4f %.4f %.4f %.4f L\n"
+                "fin roots moved at most %.2e m; at most %.1f%% of a fin's vertices deformed\n",
                 100 * worst_length, worst_stretch, worst_edge, first.tail_amplitude, first.head_amplitude,
-                first.wavelength, first.tail_beat_hz, first.strouhal, worst_root);
+                first.wavelength, first.tail_beat_hz, first.strouhal, first.amplitude_profile[0],
+                first.amplitude_profile[1], first.amplitude_profile[2], first.amplitude_profile[3],
+                first.amplitude_profile[4], worst_root, 100 * worst_fraction);
   return 0;
 }
 

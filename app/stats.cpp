@@ -121,6 +121,10 @@ GaitStats measure_gait(const FishRig& rig, const SwimState& state) {
   g.tail_beat_hz = state.frequency;
   g.head_amplitude = 0.5 * (hi.front() - lo.front());
   g.tail_amplitude = 0.5 * (hi.back() - lo.back());
+  for (std::size_t q = 0; q < g.amplitude_profile.size(); ++q) {
+    const std::size_t j = q * (kStations - 1) / (g.amplitude_profile.size() - 1);
+    g.amplitude_profile[q] = 0.5 * (hi[j] - lo[j]);
+  }
   // Wavelength: the slope of the beat's phase along the body, fitted where the
   // body moves (amplitude at least a fifth of the largest), weighted by amplitude.
   double amax = 0;

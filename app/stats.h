@@ -2,6 +2,7 @@
 // body keep its length, do the mesh edges stretch, do the control edges hold.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -32,6 +33,8 @@ struct FinStats {
 // stations from snout to tail over 32 phases.
 struct GaitStats {
   double tail_amplitude = 0;  // half the peak-to-peak offset at the caudal tip, body lengths
+  // The same at 0, 1/4, 1/2, 3/4 and all of the way from the snout to the caudal tip (Fig. 5.1).
+  std::array<double, 5> amplitude_profile = {};
   double head_amplitude = 0;  // the same at the snout
   double wavelength = 0;      // body lengths, from the beat's phase along the body (0: the body does not move)
   double tail_beat_hz = 0;

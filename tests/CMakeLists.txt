@@ -22,7 +22,7 @@ finray_test(renderer_tests
 finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/gltf_model_test.cpp fish/fins_test.cpp LIBS finray_fish)
 finray_test(app_tests
   SOURCES app/scene_file_test.cpp app/frame_list_test.cpp app/fish_rig_test.cpp app/render_smoke_test.cpp
-          app/cli_test.cpp app/gait_test.cpp
+          app/cli_test.cpp app/gait_test.cpp app/figures_test.cpp
   LIBS finray_app)
 target_compile_definitions(app_tests PRIVATE FINRAY_EXE="$<TARGET_FILE:finray>")
 add_dependencies(app_tests finray)

@@ -104,6 +104,43 @@ void expect_one_line_error(const Result& r, int status, const std::string& conta
   EXPECT_NE(r.err.find(contains), std::string::npos) << r.err;
 }
 
+// The width and height in a PNG's header.
+std::pair<int, int> png_size(const fs::path& p) {
+  const std::string s = slurp(p);
+  auto be32 = [&](std::size_t at) {
+    return int((unsigned char)s.at(at)) << 24 | int((unsigned char)s[at + 1]) << 16 | int((unsigned char)s[at + 2]) << 8 |
+           int((unsigned char)s[at + 3]);
+  };
+  return {be32(16), be32(20)};
+}
+
+TEST(Cli, FiguresRenderComposeAndMakeAContactSheet) {
+  TempDir dir("figures");
+  const std::string base = std::string(FINRAY_SOURCE_DIR) + "/scenes/figures/";
+  write(dir.path / "fig_one.json", "{ \"extends\": \"" + base + "fig_3_1.json\" }");
+  write(dir.path / "fig_strip.json", "{ \"extends\": \"" + base + "fig_3_5.json\" }");
+  const fs::path out = dir.path / "out";
+  const Result r = run({"figures", "--scenes", dir.path.string(), "--out", out.string(), "--size", "48x24", "--spp",
+                        "2", "--quiet"},
+                       dir.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(png_size(out / "fig_one.png"), std::make_pair(48 + 2 * 6, 24 + 2 * 6));
+  EXPECT_EQ(png_size(out / "fig_strip.png"), std::make_pair(48 + 2 * 6, 5 * 24 + 6 * 6));  // 5 panels in a column
+  EXPECT_TRUE(fs::exists(out / "contact_sheet.png"));
+  // Only some, and names that are not there.
+  fs::remove_all(out);
+  ASSERT_EQ(run({"figures", "--scenes", dir.path.string(), "--out", out.string(), "--size", "48x24", "--spp", "1",
+                 "--only", "fig_one", "--quiet"},
+                dir.path).status, 0);
+  EXPECT_FALSE(fs::exists(out / "fig_strip.png"));
+  expect_one_line_error(run({"figures", "--scenes", dir.path.string(), "--only", "fig_nope"}, dir.path), 2,
+                        "--only: not every figure named");
+  // A figure scene without a figure.
+  write(dir.path / "fig_plain.json", "{ \"extends\": \"" + base + "base.json\" }");
+  expect_one_line_error(run({"figures", "--scenes", dir.path.string(), "--out", out.string()}, dir.path), 2,
+                        "fig_plain.json: a figure scene needs a \"figure\" block");
+}
+
 TEST(Cli, BadScenesGiveOneLineErrorsAndStatus2) {
   TempDir dir("bad");
   const std::string out = (dir.path / "frames").string();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "app/figures.h"
 #include "app/fish_rig.h"
 #include "app/render_job.h"
 #include "app/scene_file.h"
@@ -22,16 +23,22 @@ std::vector<Case> cases() {
       {"fin_closeup", scenes / "fin_closeup.json", 8, false},
       {"barramundi", scenes / "barramundi.json", 5, true},
       {"water", scenes / "water.json", 10, false},
+      {"fig_3_1", scenes / "fig_3_1.json", 0, false, 0},
+      {"fig_4_3", scenes / "fig_4_3.json", 0, false, 1},
   };
 }
 
 Render render_case(const Case& c, int spp, std::uint64_t seed_offset) {
   const app::Scene scene = app::load_scene(c.scene);
-  const app::FishRig rig = app::make_fish_rig(scene.fish);
-  app::FrameRenderer renderer(scene, rig, 0);
   render::RenderSettings settings = scene.settings;
   settings.spp = spp;
   settings.seed += seed_offset;
+  if (c.panel >= 0) {
+    app::PanelRender panel = app::render_panel(scene.figure.value().panels.at(std::size_t(c.panel)), settings, 0);
+    return {std::move(panel.image), std::move(panel.variance)};
+  }
+  const app::FishRig rig = app::make_fish_rig(scene.fish);
+  app::FrameRenderer renderer(scene, rig, 0);
   app::FrameReport report;
   Render r;
   r.mean = renderer.render(c.frame, settings, report, nullptr, &r.variance);

@@ -1,15 +1,20 @@
 // Regenerates the golden references (`make goldens`): after a deliberate
 // change to what finray renders, run it, then review the new references as an
 // image diff (e.g. `idiff tests/golden/NAME.exr out/test-failures/NAME_render.exr`)
-// before committing them.
+// before committing them. `golden_tool NAME...` regenerates only those.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "golden.h"
 
-int main() {
+int main(int argc, char** argv) {
   using namespace finray::golden;
+  const std::vector<std::string> only(argv + 1, argv + argc);
   for (const Case& c : cases()) {
+    if (!only.empty() && std::find(only.begin(), only.end(), c.name) == only.end()) continue;
     if (c.needs_shared && !std::filesystem::exists(std::filesystem::path(FINRAY_SOURCE_DIR) / "../shared/models")) {
       std::printf("skipped %s: ../shared/models is not here\n", c.name.c_str());
       continue;

@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 FINRAY = $(BUILD)/app/finray
 
-.PHONY: all deps build demo test bench goldens clean
+.PHONY: all deps build demo test bench goldens figures clean
 all: build
 
 deps:
@@ -25,6 +25,10 @@ test: build
 # them as an image diff before committing.
 goldens: build
 	$(BUILD)/tests/golden_tool
+
+# The thesis' figures: out/figures/fig_*.png and a contact sheet (docs/figures.md).
+figures: build
+	$(FINRAY) figures
 
 bench: build
 	bench/run $(BUILD)

@@ -52,6 +52,10 @@ const FinRig& moving_fin(const FishRig& rig, const std::string& name) {
   throw SceneError("helpers: fin \"" + name + "\" does not move in this gait, so it has no axis of its own");
 }
 
+void append_sphere(Mesh& mesh, Vec3f centre, float radius, std::uint32_t part, int rings = 6) {
+  append_geometry(mesh, make_uv_sphere(centre, radius, rings, part));
+}
+
 }  // namespace
 
 std::vector<Material> helper_materials() {
@@ -133,7 +137,7 @@ Mesh helper_mesh(const HelperDesc& desc, const FishRig& rig, const SwimState& st
   }
   for (const std::string& name : desc.fin_vertices)
     for (std::uint32_t v : chosen_fin(rig, name).vertices)
-      append_sphere(mesh, pose.positions[v], kFinVertexRadius * s, kRed, 4, 6);
+      append_sphere(mesh, pose.positions[v], kFinVertexRadius * s, kRed, 3);
   for (const std::string& name : desc.fin_outlines)
     for (const auto& [a, b] : fin_outline(rig.model.mesh, chosen_fin(rig, name).vertices)) {
       const std::array<Vec3f, 2> edge = {pose.positions[a], pose.positions[b]};

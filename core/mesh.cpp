@@ -85,7 +85,9 @@ Mesh make_uv_sphere(Vec3f centre, float radius, int rings, std::uint32_t part) {
   for (int i = 0; i < rings; ++i)
     for (int j = 0; j < segs; ++j) {
       const auto v = std::uint32_t(i * (segs + 1) + j), w = v + std::uint32_t(segs + 1);
-      m.indices.insert(m.indices.end(), {v, v + 1, w + 1, v, w + 1, w});
+      // The rings at the poles are one point repeated: their zero-area halves are left out.
+      if (i != 0) m.indices.insert(m.indices.end(), {v, v + 1, w + 1});
+      if (i != rings - 1) m.indices.insert(m.indices.end(), {v, w + 1, w});
     }
   m.triangle_part.assign(m.indices.size() / 3, part);
   return m;

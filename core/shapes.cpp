@@ -52,29 +52,6 @@ void across(Vec3f d, Vec3f& t, Vec3f& b) {
 
 }  // namespace
 
-void append_sphere(Mesh& mesh, Vec3f centre, float radius, std::uint32_t part, int rings, int segments) {
-  if (rings < 2 || segments < 3) throw std::invalid_argument("append_sphere: too few rings or segments");
-  const std::uint32_t first = std::uint32_t(mesh.positions.size());
-  for (int i = 0; i <= rings; ++i) {
-    const float theta = kPi * float(i) / float(rings);
-    for (int j = 0; j < segments; ++j) {
-      const float phi = 2 * kPi * float(j) / float(segments);
-      const Vec3f n = {std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
-      add_vertex(mesh, centre + n * radius, n);
-    }
-  }
-  // Latitude rings from the north pole down; the pole rings are points
-  // repeated, whose degenerate triangles are left out.
-  for (int i = 0; i < rings; ++i) {
-    const std::uint32_t a = first + std::uint32_t(i * segments), b = a + std::uint32_t(segments);
-    for (int j = 0; j < segments; ++j) {
-      const std::uint32_t j1 = std::uint32_t((j + 1) % segments);
-      if (i != 0) add_triangle(mesh, a + j, a + j1, b + j, part);
-      if (i != rings - 1) add_triangle(mesh, a + j1, b + j1, b + j, part);
-    }
-  }
-}
-
 void append_tube(Mesh& mesh, std::span<const Vec3f> line, float radius, std::uint32_t part, int sides) {
   if (line.size() < 2 || sides < 3) throw std::invalid_argument("append_tube: needs 2 points and 3 sides");
   const std::size_t n = line.size();

@@ -1,5 +1,6 @@
 // Simple closed solids appended to a mesh: what figures draw as helpers
-// (control points as spheres, curves as tubes, frames as arrows) and what a
+// (curves as tubes, frames as arrows; spheres are core/mesh.h's
+// make_uv_sphere) and what a
 // test subject is made of (the fin box of Figs. 4.2/4.3). Each appends its
 // vertices, smooth normals and triangles (counter-clockwise seen from
 // outside) to `mesh`, every triangle in `part`; the vertex count of each
@@ -14,9 +15,6 @@
 #include "core/mesh.h"
 
 namespace finray {
-
-// A UV sphere of `rings` latitude bands and `segments` longitudes.
-void append_sphere(Mesh& mesh, Vec3f centre, float radius, std::uint32_t part, int rings = 8, int segments = 12);
 
 // A tube of `sides` sides along a polyline (at least 2 points), its ends
 // capped; its frames are carried along the line (parallel transport) so it

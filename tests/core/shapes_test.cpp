@@ -41,7 +41,7 @@ void expect_normals_agree(const Mesh& m) {
 
 TEST(Shapes, SphereIsClosedOutwardAndOfItsRadius) {
   Mesh m = empty_mesh();
-  append_sphere(m, {1, 2, 3}, 0.5f, 0, 32, 64);
+  append_geometry(m, make_uv_sphere({1, 2, 3}, 0.5f, 32, 0));
   validate_mesh(m);
   expect_normals_agree(m);
   // An inscribed polyhedron: a little under 4/3 pi r^3.

@@ -1,0 +1,162 @@
+#include "fish/procedural.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace finray::fish {
+namespace {
+
+float signed_pow(float v, float e) { return std::copysign(std::pow(std::abs(v), e), v); }
+
+}  // namespace
+
+float profile(float u, float a, float b) {
+  const float peak_u = a / (a + b);
+  const float peak = std::pow(peak_u, a) * std::pow(1 - peak_u, b);
+  return std::pow(clamp(u, 0.0f, 1.0f), a) * std::pow(clamp(1 - u, 0.0f, 1.0f), b) / peak;
+}
+
+float surface_z(const BodyPlan& plan, float x, float y) {
+  const float h = plan.half_depth(x);
+  const float r = clamp(std::abs(y) / h, 0.0f, 1.0f);
+  return plan.half_width(x) * std::pow(1 - std::pow(r, plan.section), 1 / plan.section);
+}
+
+Mesh make_body(const BodyPlan& plan, int rings, int around, std::uint32_t part) {
+  Mesh m;
+  m.positions.push_back({0, 0, 0});  // snout tip
+  for (int i = 1; i <= rings; ++i) {
+    // Cosine spacing: dense at the snout and the peduncle, where the shape changes fastest.
+    const float x = plan.peduncle * 0.5f * (1 - std::cos(kPi * float(i) / float(rings)));
+    const float h = plan.half_depth(x), w = plan.half_width(x);
+    for (int j = 0; j < around; ++j) {
+      const float th = 2 * kPi * float(j) / float(around);
+      m.positions.push_back({x, h * signed_pow(std::sin(th), 2 / plan.section), w * signed_pow(std::cos(th), 2 / plan.section)});
+    }
+  }
+  m.positions.push_back({plan.peduncle + 0.004f, 0, 0});  // tail cap, inside the caudal fin root
+  const auto tail = std::uint32_t(m.positions.size() - 1);
+  auto ring = [&](int i, int j) { return std::uint32_t(1 + (i - 1) * around + (j % around)); };
+  // Counter-clockwise seen from outside (x runs from the snout to the tail,
+  // the angle from +z toward +y).
+  for (int j = 0; j < around; ++j) m.indices.insert(m.indices.end(), {0, ring(1, j), ring(1, j + 1)});
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < around; ++j)
+      m.indices.insert(m.indices.end(), {ring(i, j), ring(i + 1, j + 1), ring(i, j + 1), ring(i, j),
+                                         ring(i + 1, j), ring(i + 1, j + 1)});
+  for (int j = 0; j < around; ++j) m.indices.insert(m.indices.end(), {tail, ring(rings, j + 1), ring(rings, j)});
+  m.normals = compute_normals(m.positions, m.indices);
+  for (const Vec3f& p : m.positions) {
+    const float h = std::max(plan.half_depth(p.x), 1e-4f);
+    m.colors.push_back(plan.color(p.x, p.y / h));
+  }
+  m.triangle_part.assign(m.indices.size() / 3, part);
+  return m;
+}
+
+Mesh make_sheet(std::uint32_t part, int na, int nb, const std::function<Vec3f(float, float)>& f, Vec3f color) {
+  Mesh m;
+  for (int i = 0; i <= na; ++i)
+    for (int j = 0; j <= nb; ++j) m.positions.push_back(f(float(i) / float(na), float(j) / float(nb)));
+  for (int i = 0; i < na; ++i)
+    for (int j = 0; j < nb; ++j) {
+      const auto v = std::uint32_t(i * (nb + 1) + j), w = v + std::uint32_t(nb + 1);
+      m.indices.insert(m.indices.end(), {v, w, w + 1, v, w + 1, v + 1});
+    }
+  m.normals = compute_normals(m.positions, m.indices);
+  m.colors.assign(m.positions.size(), color);
+  m.triangle_part.assign(m.indices.size() / 3, part);
+  return m;
+}
+
+std::vector<Vec2f> resample_outline(const std::vector<Vec2f>& c, int n) {
+  std::vector<Vec2f> dense;
+  for (std::size_t k = 0; k + 1 < c.size(); ++k) {
+    const Vec2f p0 = c[k == 0 ? 0 : k - 1], p1 = c[k], p2 = c[k + 1], p3 = c[std::min(k + 2, c.size() - 1)];
+    for (int s = 0; s < 32; ++s) {
+      const float t = float(s) / 32, t2 = t * t, t3 = t2 * t;
+      auto cr = [&](float a, float b, float cc, float d) {
+        return 0.5f * (2 * b + (-a + cc) * t + (2 * a - 5 * b + 4 * cc - d) * t2 + (-a + 3 * b - 3 * cc + d) * t3);
+      };
+      dense.push_back({cr(p0.x, p1.x, p2.x, p3.x), cr(p0.y, p1.y, p2.y, p3.y)});
+    }
+  }
+  dense.push_back(c.back());
+  std::vector<float> len(dense.size(), 0);
+  for (std::size_t k = 1; k < dense.size(); ++k)
+    len[k] = len[k - 1] + std::hypot(dense[k].x - dense[k - 1].x, dense[k].y - dense[k - 1].y);
+  std::vector<Vec2f> out;
+  std::size_t k = 1;
+  for (int i = 0; i <= n; ++i) {
+    const float target = len.back() * float(i) / float(n);
+    while (k + 1 < dense.size() && len[k] < target) ++k;
+    const float seg = len[k] - len[k - 1];
+    const float t = seg > 0 ? clamp((target - len[k - 1]) / seg, 0.0f, 1.0f) : 0.0f;
+    out.push_back({lerp(dense[k - 1].x, dense[k].x, t), lerp(dense[k - 1].y, dense[k].y, t)});
+  }
+  return out;
+}
+
+Mesh make_median_fin(const BodyPlan& plan, std::uint32_t part, float side, float x0, float x1,
+                     const std::vector<Vec2f>& outline, int na, int nb, Vec3f color) {
+  const std::vector<Vec2f> edge = resample_outline(outline, na);
+  return make_sheet(
+      part, na, nb,
+      [&](float a, float b) {
+        const int i = int(std::lround(a * float(na)));
+        const float xr = lerp(x0, x1, a);
+        const float surface = side * (plan.half_depth(xr) * 0.96f);
+        const Vec3f root = {xr, surface, 0};
+        const Vec3f tip = {edge[std::size_t(i)].x, surface + side * edge[std::size_t(i)].y, 0};
+        return lerp(root, tip, b);
+      },
+      color);
+}
+
+Mesh make_paired_fin(const BodyPlan& plan, std::uint32_t part, float side, const PairedFinShape& shape, int na, int nb,
+                     Vec3f color, FinAxis& axis) {
+  const Vec3f r0 = {shape.xa, shape.ya, side * 0.97f * surface_z(plan, shape.xa, shape.ya)},
+              r1 = {shape.xb, shape.yb, side * 0.97f * surface_z(plan, shape.xb, shape.yb)};
+  const Vec3f chord = normalize(r1 - r0);
+  const float open = radians(shape.open_deg);
+  Vec3f span = normalize(Vec3f{std::cos(open), shape.lift, side * std::sin(open)});
+  span = normalize(span - chord * dot(span, chord));
+  const std::vector<Vec2f> points = shape.outline(distance(r0, r1));
+  const std::vector<Vec2f> edge = resample_outline(points, na);
+  axis.root = lerp(r0, r1, 0.5f);
+  axis.tip = r0 + chord * points.at(shape.tip).x + span * points.at(shape.tip).y;  // the outline's tip
+  axis.reference = chord;
+  axis.hinge = {0, 1, 0};
+  axis.side = side;
+  return make_sheet(
+      part, na, nb,
+      [&](float a, float b) {
+        const Vec2f e = edge[std::size_t(std::lround(a * float(na)))];
+        return lerp(lerp(r0, r1, a), r0 + chord * e.x + span * e.y, b);
+      },
+      color);
+}
+
+Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, float y, float r, int res, Vec3f iris) {
+  const Vec3f centre = {x, y, side * (surface_z(plan, x, y) - 0.35f * r)};
+  const Vec3f outward = normalize(Vec3f{-0.25f, 0.05f, side});
+  Mesh m = make_uv_sphere(centre, r, res, part);
+  for (const Vec3f& n : m.normals) {
+    const float facing = dot(n, outward);
+    m.colors.push_back(facing > 0.8f ? Vec3f{0.004f, 0.004f, 0.005f}
+                                     : (facing > 0.55f ? iris : Vec3f{0.3f, 0.32f, 0.34f}));
+  }
+  return m;
+}
+
+void to_fish_space(FishModel& model, float length, float axis_lead) {
+  const float L = length;
+  auto place = [&](Vec3f p) { return Vec3f{p.x - 0.5f, p.y, p.z} * L; };
+  for (Vec3f& p : model.mesh.positions) p = place(p);
+  for (FinAxis& fin : model.fins) fin.root = place(fin.root), fin.tip = place(fin.tip);
+  model.axis_start = Vec3f{-axis_lead - 0.5f, 0, 0} * L;
+  model.axis_end = Vec3f{0.5f, 0, 0} * L;
+  model.length = L;
+}
+
+}  // namespace finray::fish

@@ -1,0 +1,71 @@
+// The building blocks of the procedural species (tuna.cpp, squirrelfish.cpp):
+// a body of superellipse cross-sections along its length, and fins, eyes and
+// sheets placed on its surface. Body-plan space: snout at x = 0, the caudal
+// tips near x = 1 (body lengths), dorsal +y, left side +z.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "fish/fish_model.h"
+
+namespace finray::fish {
+
+// The body proper, from the snout (x = 0) to the end of the peduncle.
+struct BodyPlan {
+  float peduncle = 0.88f;                      // where the body proper ends (the caudal fin's root)
+  float section = 2.2f;                        // superellipse exponent of the cross-section (2: an ellipse)
+  std::function<float(float x)> half_depth;    // half the body's height at x
+  std::function<float(float x)> half_width;    // half its width
+  std::function<Vec3f(float x, float y_over_h)> color;  // linear RGB of the skin
+};
+
+// Shape profile u^a (1-u)^b scaled to peak at 1, for u in [0, 1].
+float profile(float u, float a, float b);
+
+// |z| of the body surface at (x, y).
+float surface_z(const BodyPlan& plan, float x, float y);
+
+// The closed body: a point at the snout, `rings` cross-sections of `around`
+// vertices spaced densely at both ends, and a cap just behind the peduncle;
+// vertex colours from the plan.
+Mesh make_body(const BodyPlan& plan, int rings, int around, std::uint32_t part);
+
+// Grid surface of (na+1) x (nb+1) vertices at f(a, b), a, b in [0, 1], in one colour.
+Mesh make_sheet(std::uint32_t part, int na, int nb, const std::function<Vec3f(float, float)>& f, Vec3f color);
+
+// Closed outline through the control points (Catmull-Rom), resampled to n+1
+// points evenly spaced by arc length.
+std::vector<Vec2f> resample_outline(const std::vector<Vec2f>& c, int n);
+
+// A fin on the dorsal (side = +1) or ventral (-1) midline. The root runs along
+// the body surface from x0 to x1, just inside it; `outline` gives the fin's
+// edge as (x, height above the root) from (x0, 0) round to (x1, 0).
+Mesh make_median_fin(const BodyPlan& plan, std::uint32_t part, float side, float x0, float x1,
+                     const std::vector<Vec2f>& outline, int na, int nb, Vec3f color);
+
+// A paired fin on the left (side = +1, +z) or right flank: its root an
+// oblique chord on the body surface from (xa, ya) to (xb, yb), the fin
+// lying back along the body, opened `open_deg` away from it and lifted by
+// `lift` (the span's y per unit x). `outline(chord)` gives its edge as
+// (along the chord, along the span) from (0, 0) round to (chord, 0), where
+// `chord` is the root's length; point `tip` of it is the fin's tip. `axis`
+// receives where the fin axis runs.
+struct PairedFinShape {
+  float xa, ya, xb, yb;
+  float open_deg = 25;
+  float lift = 0.12f;
+  std::function<std::vector<Vec2f>(float chord)> outline;
+  std::size_t tip = 0;
+};
+Mesh make_paired_fin(const BodyPlan& plan, std::uint32_t part, float side, const PairedFinShape& shape, int na, int nb,
+                     Vec3f color, FinAxis& axis);
+
+// An eye at (x, y) on the surface, radius r, sunk a third into the head,
+// looking out and a little forward: black pupil, `iris` ring, grey beyond.
+Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, float y, float r, int res, Vec3f iris);
+
+// From body-plan space to fish space: centred on the origin, `length` long.
+void to_fish_space(FishModel& model, float length, float axis_lead);
+
+}  // namespace finray::fish

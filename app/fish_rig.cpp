@@ -11,6 +11,7 @@
 #include "fish/fin_box.h"
 #include "fish/fins.h"
 #include "fish/gltf_model.h"
+#include "fish/squirrelfish.h"
 #include "fish/tuna.h"
 #include "renderer/image_io.h"
 
@@ -322,8 +323,10 @@ FishRig make_fish_rig(const FishDesc& desc) {
   FishRig rig;
   rig.desc = desc;
   if (desc.model.empty()) {
-    rig.model = desc.species == "fin_box" ? fish::make_fin_box(desc.length)
-                                          : fish::make_tuna({desc.length, desc.rings, desc.ring_vertices});
+    const fish::SpeciesParams params{desc.length, desc.rings, desc.ring_vertices};
+    rig.model = desc.species == "fin_box"        ? fish::make_fin_box(desc.length)
+                : desc.species == "squirrelfish" ? fish::make_squirrelfish(params)
+                                                 : fish::make_tuna(params);
   } else {
     try {
       fish::GltfFish loaded = fish::load_gltf_fish(desc.model, {desc.mesh, desc.head, desc.up});

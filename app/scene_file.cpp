@@ -195,7 +195,7 @@ Scene read_scene(const JsonDocument& doc) {
     if ((f.head && length(*f.head) == 0) || (f.up && length(*f.up) == 0))
       fish.fail(f.head && length(*f.head) == 0 ? "head" : "up", "a direction must not be zero");
   } else {
-    f.species = fish.choice("species", f.species, {"tuna", "fin_box"});
+    f.species = fish.choice("species", f.species, {"tuna", "squirrelfish", "fin_box"});
   }
   f.length = float(fish.number("length", f.length, 1e-3, 100));
   f.rings = fish.integer("rings", f.rings, 8, 100000);

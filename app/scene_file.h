@@ -62,7 +62,7 @@ enum class FinSource {
 };
 
 struct FishDesc {
-  std::string species = "tuna";   // procedural species, when no model is given: "tuna", or "fin_box" (Figs. 4.2/4.3)
+  std::string species = "tuna";   // procedural species, when no model is given: "tuna", "squirrelfish", or "fin_box" (Figs. 4.2/4.3)
   std::filesystem::path model;    // a glTF 2.0 file (.gltf or .glb) instead of a species
   std::string mesh;               // only this mesh or node of the model ("" = all)
   std::optional<Vec3f> head;      // model: direction toward the head in file coordinates (default: found)

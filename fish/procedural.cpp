@@ -1,7 +1,9 @@
 #include "fish/procedural.h"
 
+#include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace finray::fish {
 namespace {
@@ -9,6 +11,12 @@ namespace {
 float signed_pow(float v, float e) { return std::copysign(std::pow(std::abs(v), e), v); }
 
 }  // namespace
+
+void check(const SpeciesParams& params, const char* species) {
+  if (!(params.length > 0)) throw std::invalid_argument(std::string(species) + " length must be positive");
+  if (params.rings < 8 || params.ring_vertices < 8)
+    throw std::invalid_argument(std::string(species) + " resolution too low: need at least 8 rings of 8 vertices");
+}
 
 float profile(float u, float a, float b) {
   const float peak_u = a / (a + b);
@@ -61,7 +69,12 @@ Mesh make_sheet(std::uint32_t part, int na, int nb, const std::function<Vec3f(fl
   for (int i = 0; i < na; ++i)
     for (int j = 0; j < nb; ++j) {
       const auto v = std::uint32_t(i * (nb + 1) + j), w = v + std::uint32_t(nb + 1);
-      m.indices.insert(m.indices.end(), {v, w, w + 1, v, w + 1, v + 1});
+      // Where the sheet narrows to a point (a fin's ends) a quad's half has no
+      // area (to rounding, in body lengths): left out.
+      for (const std::array<std::uint32_t, 3> t : {std::array{v, w, w + 1}, std::array{v, w + 1, v + 1}}) {
+        const Vec3f a = m.positions[t[0]], b = m.positions[t[1]], c = m.positions[t[2]];
+        if (length(cross(b - a, c - a)) > 1e-10f) m.indices.insert(m.indices.end(), t.begin(), t.end());
+      }
     }
   m.normals = compute_normals(m.positions, m.indices);
   m.colors.assign(m.positions.size(), color);

@@ -11,6 +11,15 @@
 
 namespace finray::fish {
 
+// The size and resolution of a procedural fish.
+struct SpeciesParams {
+  float length = 1.0f;     // snout to caudal tips, metres
+  int rings = 160;         // body cross-sections, snout to peduncle
+  int ring_vertices = 64;  // vertices around each cross-section
+};
+// Throws std::invalid_argument naming `species` for a non-positive length or too few rings.
+void check(const SpeciesParams& params, const char* species);
+
 // The body proper, from the snout (x = 0) to the end of the peduncle.
 struct BodyPlan {
   float peduncle = 0.88f;                      // where the body proper ends (the caudal fin's root)

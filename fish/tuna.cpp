@@ -65,10 +65,8 @@ const BodyPlan& plan() {
 
 }  // namespace
 
-FishModel make_tuna(const TunaParams& params) {
-  if (!(params.length > 0)) throw std::invalid_argument("tuna length must be positive");
-  if (params.rings < 8 || params.ring_vertices < 8)
-    throw std::invalid_argument("tuna resolution too low: need at least 8 rings of 8 vertices");
+FishModel make_tuna(const SpeciesParams& params) {
+  check(params, "tuna");
   const int fin_res = std::max(4, params.rings / 10);
   const Vec3f dark_fin = {0.015f, 0.025f, 0.05f}, yellow = {0.75f, 0.55f, 0.04f};
 

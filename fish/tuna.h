@@ -6,17 +6,11 @@
 // toward -x), dorsal +y, left side +z.
 #pragma once
 
-#include "fish/fish_model.h"
+#include "fish/procedural.h"
 
 namespace finray::fish {
 
-struct TunaParams {
-  float length = 1.0f;   // snout to caudal tips, metres
-  int rings = 160;       // body cross-sections, snout to peduncle
-  int ring_vertices = 64;// vertices around each cross-section
-};
-
 // Throws std::invalid_argument for a non-positive length or too few rings.
-FishModel make_tuna(const TunaParams& params = {});
+FishModel make_tuna(const SpeciesParams& params = {});
 
 }  // namespace finray::fish

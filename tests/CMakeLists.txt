@@ -19,7 +19,7 @@ finray_test(renderer_tests
   SOURCES renderer/analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp renderer/sampler_test.cpp
           renderer/light_test.cpp
   LIBS finray_render TBB::tbb)
-finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/gltf_model_test.cpp fish/fins_test.cpp LIBS finray_fish)
+finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/species_test.cpp fish/gltf_model_test.cpp fish/fins_test.cpp LIBS finray_fish)
 finray_test(app_tests
   SOURCES app/scene_file_test.cpp app/frame_list_test.cpp app/fish_rig_test.cpp app/render_smoke_test.cpp
           app/cli_test.cpp app/gait_test.cpp app/figures_test.cpp

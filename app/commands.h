@@ -63,9 +63,14 @@ int run_bench_render(const BenchRenderArgs& args);
 struct ExportArgs {
   std::string scene;
   int frame = 0;
-  std::string obj;   // OUT.obj (and OUT.mtl beside it)
+  std::string obj;     // OUT.obj (and OUT.mtl beside it)
+  std::string gltf;    // OUT.glb or OUT.gltf: the swim as morph targets
+  std::string frames;  // with gltf: bake these frames of the shot ("" = one looping swim cycle)
+  int keys = 0;        // with gltf and a cycle: key poses in it (0 = one per frame of the cycle)
 };
-// finray export: one frame's geometry, posed, for a peer renderer.
+// finray export: one frame's geometry, posed, for a peer renderer (--obj);
+// or the swim as glTF 2.0 morph targets (--gltf), a looping cycle or the
+// shot's frames baked.
 int run_export(const ExportArgs& args);
 
 struct FiguresArgs {

@@ -333,6 +333,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
       rig.warnings = attach_textures(loaded);
       rig.warnings.insert(rig.warnings.begin(), loaded.warnings.begin(), loaded.warnings.end());
       rig.model = std::move(loaded.model);
+      rig.texture_files = std::move(loaded.textures);
     } catch (const std::exception& e) {  // the loader's messages name the file
       throw SceneError(e.what());
     }
@@ -345,6 +346,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
     Mesh& mesh = rig.model.mesh;
     mesh.colors.assign(mesh.positions.size(), {0.5f, 0.5f, 0.5f});
     for (Material& m : rig.model.materials) m.base_color_texture.reset();  // flat colours only
+    for (fish::GltfFish::TextureFiles& t : rig.texture_files) t.base_color.clear();
     for (const fish::FinAxis& fin : rig.fin_axes)
       for (std::uint32_t i : fin.vertices) mesh.colors[i] = kColours[int(fin.kind)];
   }

@@ -11,6 +11,7 @@
 #include "deform/sampled_axis.h"
 #include "deform/swim_path.h"
 #include "fish/fish_model.h"
+#include "fish/gltf_model.h"
 
 namespace finray::app {
 
@@ -61,6 +62,7 @@ struct FishRig {
   std::vector<FinRig> fins;           // those that move on their own in this gait
   FishDesc desc;
   std::vector<std::string> warnings;  // what a model file had that finray did not honour
+  std::vector<fish::GltfFish::TextureFiles> texture_files;  // a model's texture files, per material (for export)
 };
 
 // The procedural species, or the model file (errors in it are SceneErrors

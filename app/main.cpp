@@ -8,6 +8,7 @@
 //   finray bench deform [--vertices N] [--repeats R] [--threads N] [--json]
 //   finray bench render SCENE [--frames A-B] [--size WxH] [--spp N] [--threads N] [--json]
 //   finray export SCENE --obj OUT.obj [--frame N]
+//   finray export SCENE --gltf OUT.glb [--frames A-B] [--keys N]
 //   finray figures [--scenes DIR] [--out DIR] [--only NAME...] [--size WxH] [--spp N] [--threads N]
 // Exit status: 0 done, 1 runtime error, 2 usage or scene error.
 #include <CLI/CLI.hpp>
@@ -100,7 +101,12 @@ int main(int argc, char** argv) {
   CLI::App* export_cmd = cli.add_subcommand("export", "Write a frame's posed geometry for another renderer");
   export_cmd->add_option("scene", export_args.scene, "Scene file (JSON)")->required();
   export_cmd->add_option("--frame", export_args.frame, "Frame to pose (default 0)");
-  export_cmd->add_option("--obj", export_args.obj, "Wavefront OBJ to write (with its .mtl beside it)")->required();
+  export_cmd->add_option("--obj", export_args.obj, "Wavefront OBJ to write (with its .mtl beside it)");
+  export_cmd->add_option("--gltf", export_args.gltf, "glTF 2.0 to write (.glb or .gltf): the swim as morph targets");
+  export_cmd->add_option("--frames", export_args.frames,
+                         "With --gltf: bake these frames of the shot (default: one looping swim cycle)");
+  export_cmd->add_option("--keys", export_args.keys, "With --gltf: key poses in the cycle (default: one per frame)")
+      ->check(CLI::PositiveNumber);
 
   try {
     cli.parse(argc, argv);

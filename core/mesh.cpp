@@ -52,10 +52,12 @@ std::vector<Vec3f> compute_normals(const std::vector<Vec3f>& positions,
 
 void append_geometry(Mesh& mesh, const Mesh& other) {
   const auto vertex_offset = static_cast<std::uint32_t>(mesh.positions.size());
-  if (mesh.colors.empty() && !other.colors.empty()) mesh.colors.assign(mesh.positions.size(), {1, 1, 1});
+  // Colours where either has them, white where the other has none.
+  const bool colors = !mesh.colors.empty() || !other.colors.empty();
+  if (colors) mesh.colors.resize(vertex_offset, {1, 1, 1});
   mesh.positions.insert(mesh.positions.end(), other.positions.begin(), other.positions.end());
   mesh.normals.insert(mesh.normals.end(), other.normals.begin(), other.normals.end());
-  if (!mesh.colors.empty()) {
+  if (colors) {
     if (other.colors.empty())
       mesh.colors.resize(mesh.positions.size(), {1, 1, 1});
     else

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <stdexcept>
 
 namespace finray::fish {
@@ -279,6 +280,10 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
       const tinygltf::Mesh& gm = gltf.meshes[std::size_t(node.mesh)];
       if (options.mesh.empty() || selected || gm.name == options.mesh) {
         matched = true;
+        // Primitives that share their vertex accessors (one vertex array
+        // drawn with several materials) share their vertices here too: the
+        // first range of vertices made from those accessors, by their ids.
+        std::map<std::array<int, 4>, std::pair<std::uint32_t, std::uint32_t>> shared;  // -> first vertex, count
         for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
           const tinygltf::Primitive& prim = gm.primitives[pi];
           const std::string what = "mesh \"" + gm.name + "\" primitive " + std::to_string(pi);
@@ -288,6 +293,27 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
           }
           const auto pos_it = prim.attributes.find("POSITION");
           if (pos_it == prim.attributes.end()) reader.fail(what + " has no POSITION");
+          auto attribute = [&](const char* name) {
+            const auto it = prim.attributes.find(name);
+            return it == prim.attributes.end() ? -1 : it->second;
+          };
+          const std::array<int, 4> vertex_key = {pos_it->second, attribute("NORMAL"), attribute("COLOR_0"),
+                                                 attribute("TEXCOORD_0")};
+          const auto part = std::uint32_t(mesh.parts.size());
+          const std::string part_name = gm.primitives.size() == 1 ? gm.name : gm.name + "/" + std::to_string(pi);
+          if (const auto it = shared.find(vertex_key); it != shared.end() && prim.indices >= 0) {
+            const auto [first, count] = it->second;
+            std::vector<std::uint32_t> indices = reader.read_indices(prim.indices, what + " indices");
+            indices.resize(indices.size() / 3 * 3);
+            for (std::uint32_t& i : indices) {
+              if (i >= count) reader.fail(what + ": index " + std::to_string(i) + " out of range");
+              i += first;
+            }
+            mesh.parts.push_back({part_name, material_index(prim.material)});
+            mesh.indices.insert(mesh.indices.end(), indices.begin(), indices.end());
+            mesh.triangle_part.resize(mesh.indices.size() / 3, part);
+            continue;
+          }
           Mesh piece;
           for (const auto& p : reader.read(pos_it->second, what + " POSITION"))
             piece.positions.push_back(to_float(transform_point(world, {p[0], p[1], p[2]})));
@@ -309,10 +335,9 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
           if (piece.normals.size() != piece.positions.size()) piece.normals = compute_normals(piece.positions, piece.indices);
           if (!piece.colors.empty() && piece.colors.size() != piece.positions.size()) piece.colors.clear();
           if (!piece.uvs.empty() && piece.uvs.size() != piece.positions.size()) piece.uvs.clear();
-          const auto part = std::uint32_t(mesh.parts.size());
-          mesh.parts.push_back({gm.primitives.size() == 1 ? gm.name : gm.name + "/" + std::to_string(pi),
-                                material_index(prim.material)});
+          mesh.parts.push_back({part_name, material_index(prim.material)});
           piece.triangle_part.assign(piece.indices.size() / 3, part);
+          shared[vertex_key] = {std::uint32_t(mesh.positions.size()), std::uint32_t(piece.positions.size())};
           append_geometry(mesh, piece);
         }
       }

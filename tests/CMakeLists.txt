@@ -19,7 +19,8 @@ finray_test(renderer_tests
   SOURCES renderer/analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp renderer/sampler_test.cpp
           renderer/light_test.cpp
   LIBS finray_render TBB::tbb)
-finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/species_test.cpp fish/gltf_model_test.cpp fish/fins_test.cpp LIBS finray_fish)
+finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/species_test.cpp fish/gltf_model_test.cpp fish/gltf_writer_test.cpp
+          fish/fins_test.cpp LIBS finray_fish finray_render TinyGLTF::TinyGLTF)
 finray_test(app_tests
   SOURCES app/scene_file_test.cpp app/frame_list_test.cpp app/fish_rig_test.cpp app/render_smoke_test.cpp
           app/cli_test.cpp app/gait_test.cpp app/figures_test.cpp
@@ -45,3 +46,8 @@ target_include_directories(finray_golden PUBLIC ${PROJECT_SOURCE_DIR}/tests/gold
 add_executable(golden_tool golden/golden_tool.cpp)
 target_link_libraries(golden_tool PRIVATE finray_golden)
 finray_test(golden_tests SOURCES golden/golden_test.cpp LIBS finray_golden)
+
+# glTF export against Blender's importer, when Blender is installed (skipped otherwise).
+add_test(NAME gltf.blender_import
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/fish/blender_import.sh $<TARGET_FILE:finray> ${PROJECT_SOURCE_DIR})
+set_tests_properties(gltf.blender_import PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -141,6 +141,23 @@ TEST(Cli, FiguresRenderComposeAndMakeAContactSheet) {
                         "fig_plain.json: a figure scene needs a \"figure\" block");
 }
 
+TEST(Cli, ExportsTheSwimAsGltf) {
+  TempDir dir("gltf");
+  const fs::path scene = tiny_scene(dir.path);
+  const fs::path glb = dir.path / "fish.glb";
+  ASSERT_EQ(run({"export", scene.string(), "--gltf", glb.string()}, dir.path).status, 0);
+  EXPECT_EQ(slurp(glb).substr(0, 4), "glTF");  // the binary container's magic
+  const Result baked = run({"export", scene.string(), "--gltf", (dir.path / "shot.gltf").string(), "--frames", "0-5"}, dir.path);
+  EXPECT_EQ(baked.status, 0) << baked.err;
+  EXPECT_NE(baked.err.find("6 frames"), std::string::npos) << baked.err;
+  expect_one_line_error(run({"export", scene.string()}, dir.path), 2, "give one output");
+  expect_one_line_error(run({"export", scene.string(), "--gltf", (dir.path / "fish.fbx").string()}, dir.path), 2,
+                        "must end in .glb or .gltf");
+  expect_one_line_error(run({"export", scene.string(), "--obj", (dir.path / "a.obj").string(), "--frames", "0-2"}, dir.path),
+                        2, "--frames and --keys go with --gltf");
+  expect_one_line_error(run({"export", scene.string(), "--gltf", glb.string(), "--frames", "0-99"}, dir.path), 2, "99");
+}
+
 TEST(Cli, BadScenesGiveOneLineErrorsAndStatus2) {
   TempDir dir("bad");
   const std::string out = (dir.path / "frames").string();

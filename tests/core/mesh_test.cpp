@@ -60,5 +60,22 @@ TEST(Mesh, AppendGeometryOffsetsIndicesKeepsParts) {
   EXPECT_NO_THROW(validate_mesh(a));
 }
 
+// Colours survive whichever side has them, the first piece appended to an empty mesh included.
+TEST(Mesh, AppendGeometryKeepsColoursFromEitherSide) {
+  Mesh empty;
+  Mesh coloured = triangle();
+  coloured.colors = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  append_geometry(empty, coloured);
+  EXPECT_EQ(empty.colors, coloured.colors);
+  append_geometry(empty, triangle());  // no colours: white
+  ASSERT_EQ(empty.colors.size(), 6u);
+  EXPECT_EQ(empty.colors[4], (Vec3f{1, 1, 1}));
+  Mesh plain = triangle();
+  append_geometry(plain, coloured);
+  ASSERT_EQ(plain.colors.size(), 6u);
+  EXPECT_EQ(plain.colors[0], (Vec3f{1, 1, 1}));
+  EXPECT_EQ(plain.colors[5], (Vec3f{0, 0, 1}));
+}
+
 }  // namespace
 }  // namespace finray

@@ -1,0 +1,269 @@
+#include "fish/gltf_writer.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/atomic_file.h"
+
+namespace finray::fish {
+namespace {
+
+// Appends typed data to the one buffer, as a bufferView and an accessor over it.
+class Packer {
+ public:
+  explicit Packer(tinygltf::Model& model) : model_(model) { model_.buffers.emplace_back(); }
+
+  int view(const void* data, std::size_t bytes, int target) {
+    std::vector<unsigned char>& buf = model_.buffers[0].data;
+    buf.resize((buf.size() + 3) / 4 * 4);  // every view 4-byte aligned
+    tinygltf::BufferView v;
+    v.buffer = 0;
+    v.byteOffset = buf.size();
+    v.byteLength = bytes;
+    v.target = target;
+    const auto* p = static_cast<const unsigned char*>(data);
+    buf.insert(buf.end(), p, p + bytes);
+    model_.bufferViews.push_back(v);
+    return int(model_.bufferViews.size() - 1);
+  }
+
+  int vec3(const std::vector<Vec3f>& v, bool bounds) {
+    tinygltf::Accessor a;
+    a.bufferView = view(v.data(), v.size() * sizeof(Vec3f), TINYGLTF_TARGET_ARRAY_BUFFER);
+    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a.type = TINYGLTF_TYPE_VEC3;
+    a.count = v.size();
+    if (bounds) {  // POSITION and its morph targets must give them
+      Vec3f lo = v.empty() ? Vec3f{} : v[0], hi = lo;
+      for (const Vec3f& p : v) lo = min(lo, p), hi = max(hi, p);
+      a.minValues = {lo.x, lo.y, lo.z};
+      a.maxValues = {hi.x, hi.y, hi.z};
+    }
+    return add(a);
+  }
+
+  int vec2(const std::vector<Vec2f>& v) {
+    tinygltf::Accessor a;
+    a.bufferView = view(v.data(), v.size() * sizeof(Vec2f), TINYGLTF_TARGET_ARRAY_BUFFER);
+    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a.type = TINYGLTF_TYPE_VEC2;
+    a.count = v.size();
+    return add(a);
+  }
+
+  int indices(const std::vector<std::uint32_t>& v) {
+    tinygltf::Accessor a;
+    a.bufferView = view(v.data(), v.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    a.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    a.type = TINYGLTF_TYPE_SCALAR;
+    a.count = v.size();
+    return add(a);
+  }
+
+  // Animation data: no buffer target; `per` floats per element.
+  int floats(const std::vector<float>& v, int per, bool bounds) {
+    tinygltf::Accessor a;
+    a.bufferView = view(v.data(), v.size() * 4, 0);
+    a.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+    a.type = per == 1 ? TINYGLTF_TYPE_SCALAR : TINYGLTF_TYPE_VEC3;
+    a.count = v.size() / std::size_t(per);
+    if (bounds) {  // an animation's input must give them
+      a.minValues = {*std::min_element(v.begin(), v.end())};
+      a.maxValues = {*std::max_element(v.begin(), v.end())};
+    }
+    return add(a);
+  }
+
+ private:
+  int add(const tinygltf::Accessor& a) {
+    model_.accessors.push_back(a);
+    return int(model_.accessors.size() - 1);
+  }
+  tinygltf::Model& model_;
+};
+
+std::vector<unsigned char> read_bytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// An image file as an embedded glTF image and texture; -1 (with a warning) when glTF cannot hold it.
+int embed_texture(tinygltf::Model& model, Packer& pack, const std::filesystem::path& file,
+                  std::vector<std::string>& warnings) {
+  if (file.empty()) return -1;
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const char* mime = ext == ".png" ? "image/png" : (ext == ".jpg" || ext == ".jpeg") ? "image/jpeg" : nullptr;
+  if (!mime) {
+    warnings.push_back("texture " + file.string() + ": glTF holds PNG or JPEG images only, not written");
+    return -1;
+  }
+  const std::vector<unsigned char> bytes = read_bytes(file);
+  if (bytes.empty()) {
+    warnings.push_back("texture " + file.string() + " cannot be read, not written");
+    return -1;
+  }
+  tinygltf::Image image;
+  image.name = file.filename().string();
+  image.mimeType = mime;
+  image.bufferView = pack.view(bytes.data(), bytes.size(), 0);
+  model.images.push_back(image);
+  if (model.samplers.empty()) {  // linear, repeating: the one every texture uses
+    model.samplers.emplace_back();
+    model.samplers[0].wrapS = model.samplers[0].wrapT = TINYGLTF_TEXTURE_WRAP_REPEAT;
+  }
+  tinygltf::Texture texture;
+  texture.source = int(model.images.size() - 1);
+  texture.sampler = 0;
+  model.textures.push_back(texture);
+  return int(model.textures.size() - 1);
+}
+
+}  // namespace
+
+std::vector<std::string> write_gltf(const std::filesystem::path& path, const GltfAnimation& anim) {
+  const Mesh& mesh = anim.mesh;
+  const std::size_t n = mesh.positions.size(), keys = anim.positions.size();
+  if (keys == 0 || anim.normals.size() != keys || anim.times.size() != keys)
+    throw std::invalid_argument("glTF export: " + std::to_string(keys) + " key poses, " +
+                                std::to_string(anim.normals.size()) + " normal sets and " +
+                                std::to_string(anim.times.size()) + " times");
+  for (std::size_t k = 0; k < keys; ++k) {
+    if (anim.positions[k].size() != n || anim.normals[k].size() != n)
+      throw std::invalid_argument("glTF export: key " + std::to_string(k) + " has another vertex count");
+    if (k > 0 && !(anim.times[k] > anim.times[k - 1]))
+      throw std::invalid_argument("glTF export: key times must increase");
+  }
+  if (anim.loop_end > 0 && !(anim.loop_end > anim.times.back()))
+    throw std::invalid_argument("glTF export: the loop must end after the last key");
+  validate_mesh(mesh);
+
+  std::vector<std::string> warnings;
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "finray";
+  Packer pack(model);
+
+  bool coat = false;
+  for (std::size_t m = 0; m < anim.materials.size(); ++m) {
+    const Material& src = anim.materials[m];
+    tinygltf::Material mat;
+    mat.name = src.name;
+    mat.pbrMetallicRoughness.baseColorFactor = {src.base_color.x, src.base_color.y, src.base_color.z, src.alpha};
+    mat.pbrMetallicRoughness.metallicFactor = src.metallic;
+    mat.pbrMetallicRoughness.roughnessFactor = src.roughness;
+    mat.emissiveFactor = {src.emission.x, src.emission.y, src.emission.z};
+    // Fins are single sheets, seen from both sides.
+    mat.doubleSided = true;
+    mat.alphaMode = src.alpha_mode == AlphaMode::mask ? "MASK" : src.alpha_mode == AlphaMode::blend ? "BLEND" : "OPAQUE";
+    mat.alphaCutoff = src.alpha_cutoff;
+    if (src.coat > 0) {
+      coat = true;
+      tinygltf::Value::Object clearcoat;
+      clearcoat["clearcoatFactor"] = tinygltf::Value(double(src.coat));
+      clearcoat["clearcoatRoughnessFactor"] = tinygltf::Value(double(src.coat_roughness));
+      mat.extensions["KHR_materials_clearcoat"] = tinygltf::Value(clearcoat);
+    }
+    if (m < anim.textures.size()) {
+      const GltfFish::TextureFiles& t = anim.textures[m];
+      mat.pbrMetallicRoughness.baseColorTexture.index = embed_texture(model, pack, t.base_color, warnings);
+      mat.pbrMetallicRoughness.metallicRoughnessTexture.index =
+          embed_texture(model, pack, t.metallic_roughness, warnings);
+      mat.normalTexture.index = embed_texture(model, pack, t.normal, warnings);
+      mat.normalTexture.scale = t.normal_scale;
+      mat.emissiveTexture.index = embed_texture(model, pack, t.emissive, warnings);
+    }
+    model.materials.push_back(mat);
+  }
+  if (coat) model.extensionsUsed.push_back("KHR_materials_clearcoat");
+
+  // The vertex data, shared by every primitive; the targets hold differences from rest.
+  const int position = pack.vec3(mesh.positions, true), normal = pack.vec3(mesh.normals, false);
+  const int uv = mesh.uvs.empty() ? -1 : pack.vec2(mesh.uvs);
+  const int color = mesh.colors.empty() ? -1 : pack.vec3(mesh.colors, false);
+  std::vector<std::pair<int, int>> targets;
+  std::vector<Vec3f> dp(n), dn(n);
+  for (std::size_t k = 0; k < keys; ++k) {
+    for (std::size_t i = 0; i < n; ++i)
+      dp[i] = anim.positions[k][i] - mesh.positions[i], dn[i] = anim.normals[k][i] - mesh.normals[i];
+    targets.push_back({pack.vec3(dp, true), pack.vec3(dn, false)});
+  }
+  // One primitive per material, over the triangles of the parts that use it.
+  tinygltf::Mesh gm;
+  gm.name = anim.name;
+  gm.weights.assign(keys, 0.0);
+  std::vector<std::vector<std::uint32_t>> by_material(std::max<std::size_t>(anim.materials.size(), 1));
+  for (std::size_t t = 0; t < triangle_count(mesh); ++t) {
+    const std::uint32_t m = mesh.parts[mesh.triangle_part[t]].material;
+    if (m >= by_material.size()) throw std::invalid_argument("glTF export: a part's material is out of range");
+    by_material[m].insert(by_material[m].end(), &mesh.indices[3 * t], &mesh.indices[3 * t] + 3);
+  }
+  for (std::size_t m = 0; m < by_material.size(); ++m) {
+    if (by_material[m].empty()) continue;
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.material = anim.materials.empty() ? -1 : int(m);
+    prim.indices = pack.indices(by_material[m]);
+    prim.attributes["POSITION"] = position;
+    prim.attributes["NORMAL"] = normal;
+    if (uv >= 0) prim.attributes["TEXCOORD_0"] = uv;
+    if (color >= 0) prim.attributes["COLOR_0"] = color;
+    for (const auto& [p, q] : targets) prim.targets.push_back({{"POSITION", p}, {"NORMAL", q}});
+    gm.primitives.push_back(prim);
+  }
+  model.meshes.push_back(gm);
+  tinygltf::Node node;
+  node.name = anim.name;
+  node.mesh = 0;
+  model.nodes.push_back(node);
+  tinygltf::Scene scene;
+  scene.nodes = {0};
+  model.scenes.push_back(scene);
+  model.defaultScene = 0;
+
+  // The weights: key k is 1 at its time and 0 at every other key's.
+  std::vector<float> times = anim.times, weights;
+  if (anim.loop_end > 0) times.push_back(anim.loop_end);
+  for (std::size_t s = 0; s < times.size(); ++s)
+    for (std::size_t k = 0; k < keys; ++k) weights.push_back(k == s % keys ? 1.0f : 0.0f);
+  tinygltf::Animation animation;
+  animation.name = anim.loop_end > 0 ? "swim cycle" : "swim";
+  tinygltf::AnimationSampler sampler;
+  sampler.input = pack.floats(times, 1, true);
+  sampler.output = pack.floats(weights, 1, false);
+  sampler.interpolation = "LINEAR";
+  animation.samplers.push_back(sampler);
+  tinygltf::AnimationChannel channel;
+  channel.sampler = 0;
+  channel.target_node = 0;
+  channel.target_path = "weights";
+  animation.channels.push_back(channel);
+  model.animations.push_back(animation);
+  model.buffers[0].data.resize((model.buffers[0].data.size() + 3) / 4 * 4);
+
+  const bool binary = path.extension() == ".glb";
+  std::ostringstream out;
+  tinygltf::TinyGLTF writer;
+  if (!writer.WriteGltfSceneToStream(&model, out, /*prettyPrint=*/!binary, binary))
+    throw std::runtime_error(path.string() + ": the glTF writer failed");
+  const std::filesystem::path tmp = temporary_path_for(path);
+  try {
+    std::ofstream file(tmp, std::ios::binary);
+    const std::string bytes = out.str();
+    file.write(bytes.data(), std::streamsize(bytes.size()));
+    file.close();
+    if (!file) throw std::runtime_error(path.string() + ": cannot write");
+    commit_temporary(tmp, path);
+  } catch (...) {
+    discard_temporary(tmp);
+    throw;
+  }
+  return warnings;
+}
+
+}  // namespace finray::fish

@@ -23,20 +23,27 @@ namespace {
 std::vector<std::string> attach_textures(fish::GltfFish& f) {
   std::vector<std::string> warnings;
   const Mesh& mesh = f.model.mesh;
-  // The texture in `file`; with `alpha`, its alpha channel too (when it has one).
-  auto load = [&](std::size_t m, const std::filesystem::path& file, bool data,
+  // The texture of `image`; with `alpha`, its alpha channel too (when it has one).
+  auto load = [&](std::size_t m, const fish::TextureImage& image, bool data,
                   std::shared_ptr<const Texture>* alpha = nullptr) -> std::shared_ptr<const Texture> {
-    if (file.empty()) return nullptr;
+    if (image.empty()) return nullptr;
     if (mesh.uvs.empty()) {
       warnings.push_back("material \"" + f.model.materials[m].name + "\": a texture but no TEXCOORD_0, not used");
       return nullptr;
     }
-    if (!std::filesystem::is_regular_file(file)) {
-      warnings.push_back("texture " + file.string() + " is missing, not used");
+    if (!image.bytes && !std::filesystem::is_regular_file(image.file)) {
+      warnings.push_back("texture " + image.file.string() + " is missing, not used");
       return nullptr;
     }
     std::optional<render::Image> a;
-    render::Image img = render::read_image(file, data, alpha ? &a : nullptr);
+    render::Image img;
+    try {
+      img = image.bytes ? render::read_image(*image.bytes, image.mime, image.name, data, alpha ? &a : nullptr)
+                        : render::read_image(image.file, data, alpha ? &a : nullptr);
+    } catch (const std::exception& e) {
+      warnings.push_back(std::string(e.what()) + ", not used");
+      return nullptr;
+    }
     if (a) *alpha = std::make_shared<Texture>(a->width, a->height, std::move(a->pixels));
     return std::make_shared<Texture>(img.width, img.height, std::move(img.pixels));
   };
@@ -346,7 +353,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
     Mesh& mesh = rig.model.mesh;
     mesh.colors.assign(mesh.positions.size(), {0.5f, 0.5f, 0.5f});
     for (Material& m : rig.model.materials) m.base_color_texture.reset();  // flat colours only
-    for (fish::GltfFish::TextureFiles& t : rig.texture_files) t.base_color.clear();
+    for (fish::GltfFish::MaterialTextures& t : rig.texture_files) t.base_color = {};
     for (const fish::FinAxis& fin : rig.fin_axes)
       for (std::uint32_t i : fin.vertices) mesh.colors[i] = kColours[int(fin.kind)];
   }

@@ -62,7 +62,7 @@ struct FishRig {
   std::vector<FinRig> fins;           // those that move on their own in this gait
   FishDesc desc;
   std::vector<std::string> warnings;  // what a model file had that finray did not honour
-  std::vector<fish::GltfFish::TextureFiles> texture_files;  // a model's texture files, per material (for export)
+  std::vector<fish::GltfFish::MaterialTextures> texture_files;  // a model's texture images, per material (for export)
 };
 
 // The procedural species, or the model file (errors in it are SceneErrors

@@ -151,8 +151,11 @@ struct Reader {
   }
 };
 
-// Image loading is left to the caller (OpenImageIO): accept the bytes, decode nothing.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+// Image decoding is left to the caller (OpenImageIO): keep the bytes as stored.
+bool keep_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+                int size, void*) {
+  image->image.assign(bytes, bytes + size);
+  image->as_is = true;
   return true;
 }
 
@@ -213,7 +216,7 @@ std::array<Vec3d, 3> principal_axes(const std::vector<Vec3f>& pts, Vec3d centre)
 
 GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& options) {
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(skip_image, nullptr);
+  loader.SetImageLoader(keep_bytes, nullptr);
   tinygltf::Model gltf;
   std::string err, warn;
   const std::string file = path.string();
@@ -239,22 +242,34 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
       if (m >= 0 && std::size_t(m) < gltf.materials.size()) {
         const tinygltf::Material& gm = gltf.materials[std::size_t(m)];
         out.model.materials.push_back(make_material(gm));
-        // The file of texture `tex` (an index into the file's textures), or none.
-        auto file_of = [&](int tex, const char* what) {
-          std::filesystem::path texture;
-          if (tex >= 0 && std::size_t(tex) < gltf.textures.size()) {
-            const int image = gltf.textures[std::size_t(tex)].source;
-            if (image >= 0 && std::size_t(image) < gltf.images.size() && !gltf.images[std::size_t(image)].uri.empty())
-              texture = path.parent_path() / gltf.images[std::size_t(image)].uri;
-            else
-              out.warnings.push_back("material \"" + gm.name + "\": an embedded " + what + " texture is not used");
+        // The image of texture `tex` (an index into the file's textures), or none.
+        auto image_of = [&](int tex, const char* what) {
+          TextureImage texture;
+          if (tex < 0) return texture;
+          const int source = std::size_t(tex) < gltf.textures.size() ? gltf.textures[std::size_t(tex)].source : -1;
+          if (source < 0 || std::size_t(source) >= gltf.images.size()) {
+            out.warnings.push_back("material \"" + gm.name + "\": its " + what + " texture has no image, not used");
+            return texture;
+          }
+          const tinygltf::Image& image = gltf.images[std::size_t(source)];
+          if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) {
+            texture.file = path.parent_path() / image.uri;
+            texture.name = texture.file.string();
+          } else if (!image.image.empty()) {
+            texture.bytes = std::make_shared<const std::vector<unsigned char>>(image.image);
+            texture.mime = image.mimeType;
+            if (texture.mime.empty() && image.uri.rfind("data:", 0) == 0)  // data:image/png;base64,...
+              texture.mime = image.uri.substr(5, image.uri.find(';') - 5);
+            texture.name = file + " image " + std::to_string(source);
+          } else {
+            out.warnings.push_back("material \"" + gm.name + "\": its " + what + " texture's image is empty, not used");
           }
           return texture;
         };
-        out.textures.push_back({file_of(gm.pbrMetallicRoughness.baseColorTexture.index, "base colour"),
-                                file_of(gm.normalTexture.index, "normal"), float(gm.normalTexture.scale),
-                                file_of(gm.pbrMetallicRoughness.metallicRoughnessTexture.index, "metallic-roughness"),
-                                file_of(gm.emissiveTexture.index, "emissive")});
+        out.textures.push_back({image_of(gm.pbrMetallicRoughness.baseColorTexture.index, "base colour"),
+                                image_of(gm.normalTexture.index, "normal"), float(gm.normalTexture.scale),
+                                image_of(gm.pbrMetallicRoughness.metallicRoughnessTexture.index, "metallic-roughness"),
+                                image_of(gm.emissiveTexture.index, "emissive")});
         if (gm.occlusionTexture.index >= 0)
           out.warnings.push_back("material \"" + gm.name +
                                  "\": its occlusion texture is not used (the path tracer finds occlusion itself)");

@@ -1,11 +1,12 @@
 // Fish from glTF 2.0 files (.gltf with external or embedded buffers, .glb),
-// read with tinygltf: the only file that includes it is gltf_model.cpp.
+// read with tinygltf (which only this and gltf_writer.cpp include).
 //
 // The default scene's node hierarchy is walked with its transforms; every
 // triangle primitive of every mesh (or only those of the mesh or node named)
 // becomes a part named "MESH" or "MESH/INDEX". Materials take their
-// metallic-roughness factors; a base colour texture is named for the caller
-// to decode (fish/ knows no image library). Missing normals are computed.
+// metallic-roughness factors; each texture's image, a file or bytes embedded
+// in the model, is handed to the caller to decode (fish/ knows no image
+// library). Missing normals are computed.
 //
 // The fish is then rigged (method.md §4): its body axis is the mesh's
 // principal axis, from 2 % of its length in front of the head to the far end
@@ -17,6 +18,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,17 +33,27 @@ struct GltfOptions {
   std::optional<Vec3f> up;         // dorsal direction, in file coordinates
 };
 
+// Where a texture's image is: a file beside the model, or encoded bytes
+// embedded in it (a data URI, or a buffer view of a .glb).
+struct TextureImage {
+  std::filesystem::path file;                               // external
+  std::shared_ptr<const std::vector<unsigned char>> bytes;  // embedded, as stored (PNG, JPEG, ...)
+  std::string mime;                                         // embedded: "image/png", "image/jpeg", ...
+  std::string name;                                         // for messages: the file, or "MODEL image N"
+  bool empty() const { return file.empty() && !bytes; }
+};
+
 struct GltfFish {
   FishModel model;
-  // The image files of each material's textures; an empty path is none.
-  struct TextureFiles {
-    std::filesystem::path base_color;  // sRGB colour
-    std::filesystem::path normal;      // tangent-space normals, linear data
+  // The images of each material's textures; an empty one is none.
+  struct MaterialTextures {
+    TextureImage base_color;  // sRGB colour
+    TextureImage normal;      // tangent-space normals, linear data
     float normal_scale = 1;
-    std::filesystem::path metallic_roughness;  // linear data: green roughness, blue metallic
-    std::filesystem::path emissive;            // sRGB colour
+    TextureImage metallic_roughness;  // linear data: green roughness, blue metallic
+    TextureImage emissive;            // sRGB colour
   };
-  std::vector<TextureFiles> textures;  // per material
+  std::vector<MaterialTextures> textures;  // per material
   std::vector<std::string> warnings;                       // what was loaded but not honoured
 };
 

@@ -92,24 +92,26 @@ std::vector<unsigned char> read_bytes(const std::filesystem::path& p) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// An image file as an embedded glTF image and texture; -1 (with a warning) when glTF cannot hold it.
-int embed_texture(tinygltf::Model& model, Packer& pack, const std::filesystem::path& file,
-                  std::vector<std::string>& warnings) {
-  if (file.empty()) return -1;
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  const char* mime = ext == ".png" ? "image/png" : (ext == ".jpg" || ext == ".jpeg") ? "image/jpeg" : nullptr;
-  if (!mime) {
-    warnings.push_back("texture " + file.string() + ": glTF holds PNG or JPEG images only, not written");
+// An image as an embedded glTF image and texture; -1 (with a warning) when glTF cannot hold it.
+int embed_texture(tinygltf::Model& model, Packer& pack, const TextureImage& source, std::vector<std::string>& warnings) {
+  if (source.empty()) return -1;
+  std::string mime = source.mime;
+  if (!source.bytes) {
+    std::string ext = source.file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    mime = ext == ".png" ? "image/png" : (ext == ".jpg" || ext == ".jpeg") ? "image/jpeg" : "";
+  }
+  if (mime != "image/png" && mime != "image/jpeg") {
+    warnings.push_back("texture " + source.name + ": glTF holds PNG or JPEG images only, not written");
     return -1;
   }
-  const std::vector<unsigned char> bytes = read_bytes(file);
+  const std::vector<unsigned char> bytes = source.bytes ? *source.bytes : read_bytes(source.file);
   if (bytes.empty()) {
-    warnings.push_back("texture " + file.string() + " cannot be read, not written");
+    warnings.push_back("texture " + source.name + " cannot be read, not written");
     return -1;
   }
   tinygltf::Image image;
-  image.name = file.filename().string();
+  image.name = source.bytes ? source.name : source.file.filename().string();
   image.mimeType = mime;
   image.bufferView = pack.view(bytes.data(), bytes.size(), 0);
   model.images.push_back(image);
@@ -170,7 +172,7 @@ std::vector<std::string> write_gltf(const std::filesystem::path& path, const Glt
       mat.extensions["KHR_materials_clearcoat"] = tinygltf::Value(clearcoat);
     }
     if (m < anim.textures.size()) {
-      const GltfFish::TextureFiles& t = anim.textures[m];
+      const GltfFish::MaterialTextures& t = anim.textures[m];
       mat.pbrMetallicRoughness.baseColorTexture.index = embed_texture(model, pack, t.base_color, warnings);
       mat.pbrMetallicRoughness.metallicRoughnessTexture.index =
           embed_texture(model, pack, t.metallic_roughness, warnings);

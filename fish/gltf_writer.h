@@ -3,7 +3,7 @@
 // weights that steps from key to key (each key's weight 1 at its time, the
 // neighbours blending linearly between), so that any glTF viewer plays the
 // swim. Materials are glTF metallic-roughness (with KHR_materials_clearcoat
-// for a coat), vertex colours COLOR_0, and the model's texture files embedded.
+// for a coat), vertex colours COLOR_0, and the model's texture images embedded.
 #pragma once
 
 #include <filesystem>
@@ -18,7 +18,7 @@ struct GltfAnimation {
   std::string name = "fish";
   Mesh mesh;                                      // rest pose; its parts choose the materials
   std::vector<Material> materials;
-  std::vector<GltfFish::TextureFiles> textures;   // per material (may be empty: none)
+  std::vector<GltfFish::MaterialTextures> textures;  // per material (may be empty: none)
   std::vector<std::vector<Vec3f>> positions;      // per key: the posed vertices
   std::vector<std::vector<Vec3f>> normals;        // per key
   std::vector<float> times;                       // per key, seconds, increasing

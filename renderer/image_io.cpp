@@ -2,7 +2,11 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <fstream>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -98,13 +102,15 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
   write_atomically(path, spec, "openexr", OIIO::TypeDesc::FLOAT, pixels.data());
 }
 
-Image read_image(const fs::path& path, bool as_data, std::optional<Image>* alpha) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + OIIO::geterror());
+namespace {
+
+// An opened image as read_image returns it; `name` for messages.
+Image decode(OIIO::ImageInput* in, const std::string& name, bool as_data, std::optional<Image>* alpha) {
+  if (!in) throw std::runtime_error("cannot read " + name + ": " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
-    throw std::runtime_error("cannot read " + path.string() + ": " + in->geterror());
+    throw std::runtime_error("cannot read " + name + ": " + in->geterror());
   const bool srgb = !as_data && (spec.get_string_attribute("oiio:ColorSpace") == "sRGB" ||
                               spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
   Image image = make_image(spec.width, spec.height);
@@ -127,6 +133,38 @@ Image read_image(const fs::path& path, bool as_data, std::optional<Image>* alpha
     }
   }
   return image;
+}
+
+}  // namespace
+
+Image read_image(const fs::path& path, bool as_data, std::optional<Image>* alpha) {
+  return decode(OIIO::ImageInput::open(path.string()).get(), path.string(), as_data, alpha);
+}
+
+Image read_image(std::span<const unsigned char> bytes, const std::string& mime, const std::string& name, bool as_data,
+                 std::optional<Image>* alpha) {
+  // OpenImageIO picks its reader by a file's extension, and this build's
+  // PNG and JPEG readers take no in-memory source: the bytes go through a
+  // private temporary file.
+  const std::string subtype = mime.rfind("image/", 0) == 0 ? mime.substr(6) : "";
+  if (subtype.empty() || subtype.find_first_of("/\\.") != std::string::npos)
+    throw std::runtime_error("cannot read " + name + ": not an image type (\"" + mime + "\")");
+  static std::atomic<unsigned> counter{0};
+  const fs::path tmp = fs::temp_directory_path() / ("finray_image_" + std::to_string(::getpid()) + "_" +
+                                                    std::to_string(counter++) + "." + subtype);
+  struct Remove {
+    fs::path path;
+    ~Remove() {
+      std::error_code ec;
+      fs::remove(path, ec);
+    }
+  } remove{tmp};
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    if (!out) throw std::runtime_error("cannot read " + name + ": cannot write a temporary file in " + tmp.parent_path().string());
+  }
+  return decode(OIIO::ImageInput::open(tmp.string()).get(), name, as_data, alpha);
 }
 
 int ImageChannels::find(const std::string& name) const {

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <variant>
@@ -38,6 +39,10 @@ void write_exr_layers(const std::filesystem::path& path, const Image& beauty, co
 // [0, 1]. `alpha`, when given, receives the alpha channel in every channel
 // of an image, or nothing when the file has none.
 Image read_image(const std::filesystem::path& path, bool as_data = false, std::optional<Image>* alpha = nullptr);
+// The same from an encoded image in memory of MIME type `mime` ("image/png",
+// "image/jpeg", ...); `name` is for messages.
+Image read_image(std::span<const unsigned char> bytes, const std::string& mime, const std::string& name,
+                 bool as_data = false, std::optional<Image>* alpha = nullptr);
 
 // Every channel of a file by name, for tests and tools.
 struct ImageChannels {

@@ -1,12 +1,14 @@
 #include "app/fish_rig.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <numbers>
 
 #include "app/stats.h"
+#include "fish/gltf_writer.h"
 #include "deform/body_wave.h"
 
 namespace finray::app {
@@ -224,6 +226,42 @@ TEST(FishRig, GltfBaseColourTextureIsKeptPerPixel) {
     }
   EXPECT_TRUE(textured);
   EXPECT_FALSE(rig.model.mesh.uvs.empty());
+}
+
+// Load -> export -> load on the real model: the textures, embedded in the
+// .glb on the way out, come back as the same images.
+TEST(FishRig, GltfRoundTripKeepsTheTextures) {
+  const std::filesystem::path file = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
+  FishDesc d;
+  d.model = file;
+  const FishRig rig = make_fish_rig(d);
+  fish::GltfAnimation a;
+  a.mesh = rig.model.mesh;
+  a.materials = rig.model.materials;
+  a.textures = rig.texture_files;
+  a.positions = {a.mesh.positions};
+  a.normals = {a.mesh.normals};
+  a.times = {0};
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / ("finray_roundtrip_" + std::to_string(::getpid()) + ".glb");
+  EXPECT_TRUE(fish::write_gltf(out, a).empty());
+  FishDesc again = d;
+  again.model = out;
+  const FishRig back = make_fish_rig(again);
+  std::filesystem::remove(out);
+  EXPECT_TRUE(back.warnings.empty()) << back.warnings.front();
+  ASSERT_EQ(back.model.materials.size(), rig.model.materials.size());
+  for (std::size_t m = 0; m < rig.model.materials.size(); ++m) {
+    const Material &x = rig.model.materials[m], &y = back.model.materials[m];
+    ASSERT_EQ(bool(x.base_color_texture), bool(y.base_color_texture));
+    ASSERT_EQ(bool(x.normal_texture), bool(y.normal_texture));
+    if (x.base_color_texture) {
+      EXPECT_EQ(y.base_color_texture->width(), x.base_color_texture->width());
+      EXPECT_EQ(y.base_color_texture->sample({0.3f, 0.6f}, 0), x.base_color_texture->sample({0.3f, 0.6f}, 0));
+      EXPECT_TRUE(back.texture_files[m].base_color.bytes);  // embedded now
+    }
+  }
+  EXPECT_EQ(back.model.mesh.positions.size(), rig.model.mesh.positions.size());
 }
 
 }  // namespace

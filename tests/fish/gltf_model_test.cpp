@@ -1,5 +1,7 @@
 #include "fish/gltf_model.h"
 
+#include "fish/base64.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,23 +19,6 @@ struct TempDir {
   ~TempDir() { fs::remove_all(path); }
 };
 
-std::string base64(const std::string& in) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  std::size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8 | (unsigned char)in[i + 2];
-    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
-  }
-  if (i + 1 == in.size()) {
-    const unsigned v = (unsigned char)in[i] << 16;
-    out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
-  } else if (i + 2 == in.size()) {
-    const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8;
-    out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
-  }
-  return out;
-}
 
 // A spindle along the file's z axis, wide near z = -0.3 (its "head") and
 // narrow near z = +0.3 (its "tail"), as one indexed primitive with an
@@ -145,8 +130,8 @@ TEST(Gltf, BarramundiFish) {
   EXPECT_EQ(triangle_count(f.model.mesh), 3864u);
   EXPECT_NEAR(f.model.length, 0.64f, 0.02f);
   ASSERT_EQ(f.textures.size(), 1u);
-  EXPECT_EQ(f.textures[0].base_color.filename(), "BarramundiFish_baseColor.jpg");
-  EXPECT_EQ(f.textures[0].normal.filename(), "BarramundiFish_normal.png");
+  EXPECT_EQ(f.textures[0].base_color.file.filename(), "BarramundiFish_baseColor.jpg");
+  EXPECT_EQ(f.textures[0].normal.file.filename(), "BarramundiFish_normal.png");
   EXPECT_EQ(f.model.mesh.uvs.size(), 2188u);
   // The head is toward -x: the snout end is the wider 15-30 % band.
   auto band_width = [&](float from, float to) {

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "fish/base64.h"
 #include "fish/tuna.h"
 #include "renderer/image_io.h"
 
@@ -151,8 +152,8 @@ TEST(GltfWriter, EmbedsTexturesGltfCanHold) {
   render::write_png(dir.path / "skin.png", checker);
   render::write_exr(dir.path / "normal.exr", checker);
   a.textures.resize(a.materials.size());
-  a.textures[0].base_color = dir.path / "skin.png";
-  a.textures[0].normal = dir.path / "normal.exr";
+  a.textures[0].base_color = {.file = dir.path / "skin.png", .name = "skin.png"};
+  a.textures[0].normal = {.file = dir.path / "normal.exr", .name = "normal.exr"};
   const std::vector<std::string> warnings = write_gltf(dir.path / "fish.glb", a);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("normal.exr"), std::string::npos) << warnings[0];
@@ -180,6 +181,54 @@ TEST(GltfWriter, BadInputIsAnErrorAndWritesNothing) {
   EXPECT_TRUE(fs::is_empty(dir.path)) << "nothing, not even a temporary, is left";
 }
 
+// A model whose textures are embedded (a .glb's buffer views, a .gltf's data
+// URIs) hands their bytes to the caller, and they decode to the image written.
+TEST(GltfWriter, EmbeddedTexturesLoadBackAndWriteAgain) {
+  TempDir dir;
+  GltfAnimation a = small_swim();
+  render::Image checker = render::make_image(8, 8);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) checker.at(x, y) = Vec3f(float((x + y) % 2));
+  render::write_png(dir.path / "skin.png", checker);
+  a.textures.resize(a.materials.size());
+  a.textures[0].base_color = {.file = dir.path / "skin.png", .name = "skin.png"};
+  write_gltf(dir.path / "fish.glb", a);
+
+  // The same model with the image as a data URI instead of a buffer view.
+  tinygltf::Model m = parse(dir.path / "fish.glb");
+  {
+    const std::string png = [&] {
+      std::ifstream in(dir.path / "skin.png", std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    }();
+    m.images[0].bufferView = -1;
+    m.images[0].uri = "data:image/png;base64," + base64(png);
+    m.images[0].mimeType.clear();
+    tinygltf::TinyGLTF writer;
+    ASSERT_TRUE(writer.WriteGltfSceneToFile(&m, (dir.path / "uri.gltf").string(), false, true, true, false));
+  }
+  for (const char* name : {"fish.glb", "uri.gltf"}) {
+    const GltfFish back = load_gltf_fish(dir.path / name);
+    const TextureImage& t = back.textures.at(0).base_color;
+    ASSERT_TRUE(t.bytes) << name;
+    EXPECT_TRUE(t.file.empty());
+    EXPECT_EQ(t.mime, "image/png") << name;
+    // The same pixels as the file (write_png tonemapped the checker on the way in).
+    const render::Image decoded = render::read_image(*t.bytes, t.mime, t.name), file = render::read_image(dir.path / "skin.png");
+    ASSERT_EQ(decoded.width, 8);
+    EXPECT_GT(file.at(1, 0).x, 0.5f);
+    EXPECT_LT(file.at(0, 0).x, 0.01f);
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x) ASSERT_EQ(decoded.at(x, y), file.at(x, y)) << name;
+    // And written again from the bytes.
+    GltfAnimation again = a;
+    again.textures = back.textures;
+    write_gltf(dir.path / "again.glb", again);
+    EXPECT_EQ(parse(dir.path / "again.glb").images.size(), 1u);
+  }
+  EXPECT_THROW(render::read_image(std::vector<unsigned char>{1, 2, 3}, "image/png", "junk"), std::runtime_error);
+}
+
 // The Khronos validator (tools/node_modules, fetched by scripts/install-deps).
 TEST(GltfWriter, KhronosValidatorFindsNoErrors) {
   const fs::path source = FINRAY_SOURCE_DIR;
@@ -191,7 +240,7 @@ TEST(GltfWriter, KhronosValidatorFindsNoErrors) {
   render::Image grey = render::make_image(4, 4);
   render::write_png(dir.path / "skin.png", grey);
   a.textures.resize(a.materials.size());
-  a.textures[0].base_color = dir.path / "skin.png";
+  a.textures[0].base_color = {.file = dir.path / "skin.png", .name = "skin.png"};
   for (const char* name : {"fish.glb", "fish.gltf"}) {
     const fs::path file = dir.path / name, report = dir.path / "report.txt";
     write_gltf(file, a);

@@ -173,8 +173,20 @@ Material make_material(const tinygltf::Material& m) {
   // emissiveFactor: an emitter the path tracer samples as a light.
   if (m.emissiveFactor.size() >= 3)
     out.emission = {float(m.emissiveFactor[0]), float(m.emissiveFactor[1]), float(m.emissiveFactor[2])};
+  // KHR_materials_clearcoat: the wet coat (its textures are not read).
+  if (const auto it = m.extensions.find("KHR_materials_clearcoat"); it != m.extensions.end()) {
+    auto number = [&](const char* key, double fallback) {
+      const tinygltf::Value& v = it->second.Get(key);
+      return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+    };
+    out.coat = float(std::clamp(number("clearcoatFactor", 0), 0.0, 1.0));
+    out.coat_roughness = float(std::clamp(number("clearcoatRoughnessFactor", 0), 0.0, 1.0));
+  }
   return out;
 }
+
+// The extensions whose meaning finray reads.
+constexpr const char* kReadExtensions[] = {"KHR_materials_clearcoat"};
 
 // Principal axes of the points (eigenvectors of the covariance, by Jacobi rotations), largest first.
 std::array<Vec3d, 3> principal_axes(const std::vector<Vec3f>& pts, Vec3d centre) {
@@ -231,6 +243,21 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
                                                                   : ", which finray does not support"));
   GltfFish out;
   if (!warn.empty()) out.warnings.push_back(warn);
+  // What the file has that finray does not honour, said once each.
+  for (const std::string& ext : gltf.extensionsUsed)
+    if (std::find(std::begin(kReadExtensions), std::end(kReadExtensions), ext) == std::end(kReadExtensions))
+      out.warnings.push_back("the extension " + ext + " is not used");
+  if (!gltf.skins.empty())
+    out.warnings.push_back(std::to_string(gltf.skins.size()) +
+                           " skin(s) ignored: finray moves the mesh with its own control axis, from the rest pose");
+  if (!gltf.animations.empty())
+    out.warnings.push_back(std::to_string(gltf.animations.size()) + " animation(s) ignored: finray animates the fish itself");
+  for (const tinygltf::Mesh& m : gltf.meshes)
+    for (const tinygltf::Primitive& p : m.primitives)
+      if (!p.targets.empty()) {
+        out.warnings.push_back("mesh \"" + m.name + "\": morph targets ignored (the mesh is read without them)");
+        break;
+      }
   const Reader reader{gltf, file};
   Mesh& mesh = out.model.mesh;
   std::vector<int> material_of_gltf(gltf.materials.size(), -1);

@@ -121,6 +121,74 @@ TEST(Gltf, BadFilesAreClearErrors) {
     EXPECT_EQ(error_of(dir.path / f).rfind((dir.path / f).string(), 0), 0u) << "the message starts with the file";
 }
 
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The spindle with one piece of its JSON replaced.
+fs::path spindle_with(const fs::path& dir, const std::string& name, const std::string& from, const std::string& to) {
+  std::string json = slurp(write_spindle(dir));
+  const std::size_t at = json.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  json.replace(at, from.size(), to);
+  const fs::path file = dir / name;
+  std::ofstream(file) << json;
+  return file;
+}
+
+// Broken files from the wild: each a clear error naming the file and what is
+// wrong with it, never a crash or a wrong mesh.
+TEST(Gltf, MalformedFilesAreErrorsNotCrashes) {
+  TempDir dir;
+  const std::pair<fs::path, std::string> cases[] = {
+      {spindle_with(dir.path, "accessor.gltf", R"("POSITION":0)", R"("POSITION":7)"), "no accessor 7"},
+      {spindle_with(dir.path, "view.gltf", R"({"bufferView":0,)", R"({"bufferView":9,)"), "has no buffer view"},
+      // Fewer positions than the indices refer to.
+      {spindle_with(dir.path, "range.gltf", R"("componentType":5126,"count":252)", R"("componentType":5126,"count":200)"),
+       "out of range"},
+      // More positions than the buffer holds.
+      {spindle_with(dir.path, "past.gltf", R"("componentType":5126,"count":252)", R"("componentType":5126,"count":999)"),
+       "runs past the end"},
+      {spindle_with(dir.path, "node.gltf", R"("scenes":[{"nodes":[0]}])", R"("scenes":[{"nodes":[4]}])"), "no node 4"},
+      {spindle_with(dir.path, "type.gltf", R"("componentType":5125)", R"("componentType":5126)"), "indices"},
+  };
+  for (const auto& [file, message] : cases) {
+    const std::string e = error_of(file);
+    EXPECT_NE(e.find(message), std::string::npos) << file << ": " << e;
+    EXPECT_EQ(e.rfind(file.string(), 0), 0u) << "the message starts with the file: " << e;
+  }
+}
+
+// A .glb cut short anywhere, or with its bytes flipped, is an error or a
+// readable file, never a crash.
+TEST(Gltf, TruncatedAndCorruptedGlbNeverCrash) {
+  TempDir dir;
+  // A .glb: the spindle's JSON and its buffer in the binary container.
+  const GltfFish spindle = load_gltf_fish(write_spindle(dir.path));
+  std::string json = slurp(write_spindle(dir.path));
+  // Re-pack the spindle as .glb by hand: header, JSON chunk (padded with spaces).
+  while (json.size() % 4) json += ' ';
+  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const std::string glb = "glTF" + u32(2) + u32(std::uint32_t(12 + 8 + json.size())) + u32(std::uint32_t(json.size())) +
+                          "JSON" + json;
+  std::ofstream(dir.path / "whole.glb", std::ios::binary) << glb;
+  EXPECT_EQ(load_gltf_fish(dir.path / "whole.glb").model.mesh.positions.size(), spindle.model.mesh.positions.size());
+  int errors = 0;
+  for (std::size_t cut = 0; cut < glb.size(); cut += std::max<std::size_t>(1, glb.size() / 97)) {
+    std::ofstream(dir.path / "cut.glb", std::ios::binary) << glb.substr(0, cut);
+    errors += !error_of(dir.path / "cut.glb").empty();
+  }
+  EXPECT_GT(errors, 90);
+  for (std::size_t at : {4u, 9u, 13u, 17u, 30u}) {  // the version, the lengths, the chunk type, the JSON
+    std::string bad = glb;
+    bad[at] = char(bad[at] ^ 0x5a);
+    std::ofstream(dir.path / "flip.glb", std::ios::binary) << bad;
+    EXPECT_NO_FATAL_FAILURE(error_of(dir.path / "flip.glb"));
+  }
+  EXPECT_NE(error_of(dir.path / "cut.glb").find("cut.glb"), std::string::npos);
+}
+
 // The real model from outside the project (../shared/models, CC0).
 TEST(Gltf, BarramundiFish) {
   const fs::path file = fs::path(FINRAY_SOURCE_DIR) / "../shared/models/BarramundiFish/BarramundiFish.gltf";

@@ -102,7 +102,13 @@ TEST(GltfWriter, LoadsBackAsItWas) {
       EXPECT_FLOAT_EQ(x.roughness, y.roughness);
       EXPECT_FLOAT_EQ(x.metallic, y.metallic);
       EXPECT_EQ(x.alpha_mode, y.alpha_mode);
+      EXPECT_FLOAT_EQ(x.coat, y.coat);  // KHR_materials_clearcoat
+      EXPECT_FLOAT_EQ(x.coat_roughness, y.coat > 0 ? y.coat_roughness : x.coat_roughness);
     }
+    // The file's own animation is not what moves the fish in finray, and says so.
+    ASSERT_EQ(back.warnings.size(), 2u);
+    EXPECT_NE(back.warnings[0].find("1 animation(s) ignored"), std::string::npos) << back.warnings[0];
+    EXPECT_NE(back.warnings[1].find("morph targets ignored"), std::string::npos) << back.warnings[1];
     // Each triangle keeps its material (the file groups them by material).
     auto by_triangle = [](const Mesh& mesh, const std::vector<Material>& materials) {
       std::map<std::array<std::uint32_t, 3>, std::string> out;

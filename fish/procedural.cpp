@@ -164,6 +164,11 @@ Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, flo
 
 void to_fish_space(FishModel& model, float length, float axis_lead) {
   const float L = length;
+  // The side view as texture space, the same for both flanks and the fins:
+  // u from the snout (0) to the tail (1), v down from the top (0.5 at the
+  // axis), one scale for both, so a painter paints one picture of the fish.
+  model.mesh.uvs.clear();
+  for (const Vec3f& p : model.mesh.positions) model.mesh.uvs.push_back({p.x, 0.5f - p.y});
   auto place = [&](Vec3f p) { return Vec3f{p.x - 0.5f, p.y, p.z} * L; };
   for (Vec3f& p : model.mesh.positions) p = place(p);
   for (FinAxis& fin : model.fins) fin.root = place(fin.root), fin.tip = place(fin.tip);

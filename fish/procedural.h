@@ -74,7 +74,9 @@ Mesh make_paired_fin(const BodyPlan& plan, std::uint32_t part, float side, const
 // looking out and a little forward: black pupil, `iris` ring, grey beyond.
 Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, float y, float r, int res, Vec3f iris);
 
-// From body-plan space to fish space: centred on the origin, `length` long.
+// From body-plan space to fish space: centred on the origin, `length` long;
+// the uvs are the side view (u = x, v = 0.5 - y in body lengths), one
+// picture for both flanks and every fin, without seams.
 void to_fish_space(FishModel& model, float length, float axis_lead);
 
 }  // namespace finray::fish

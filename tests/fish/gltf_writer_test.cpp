@@ -29,14 +29,13 @@ struct TempDir {
   ~TempDir() { fs::remove_all(path); }
 };
 
-// A small tuna with uvs, and three key poses: a sideways wave of growing amplitude.
+// A small tuna (with its side-view uvs), and three key poses: a sideways wave of growing amplitude.
 GltfAnimation small_swim() {
   GltfAnimation a;
   a.name = "tuna";
   FishModel tuna = make_tuna({1.0f, 24, 16});
   a.mesh = tuna.mesh;
   a.materials = tuna.materials;
-  for (const Vec3f& p : a.mesh.positions) a.mesh.uvs.push_back({p.x + 0.5f, p.y + 0.5f});
   for (int k = 0; k < 3; ++k) {
     std::vector<Vec3f> p = a.mesh.positions;
     for (Vec3f& q : p) q.z += 0.05f * float(k) * std::sin(6 * q.x);

@@ -49,6 +49,12 @@ TEST_P(Procedural, ValidNonDegenerateAndDeterministic) {
       ASSERT_GT(length(cross(b - a, c - a)), 1e-12f * params.length * params.length)
           << s.name << ": triangle " << t << " of part " << f.mesh.parts[f.mesh.triangle_part[t]].name << " is degenerate";
     }
+    // Side-view uvs on every vertex, inside [0, 1].
+    ASSERT_EQ(f.mesh.uvs.size(), f.mesh.positions.size());
+    for (const Vec2f& uv : f.mesh.uvs) {
+      EXPECT_GE(std::min(uv.x, uv.y), -0.01f);
+      EXPECT_LE(std::max(uv.x, uv.y), 1.01f);
+    }
     const FishModel again = s.make(params);
     EXPECT_EQ(f.mesh.positions, again.mesh.positions);
     EXPECT_EQ(f.mesh.indices, again.mesh.indices);

@@ -1,5 +1,7 @@
 #include "fish/procedural.h"
 
+#include "fish/fins.h"
+
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -160,6 +162,48 @@ Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, flo
                                      : (facing > 0.55f ? iris : Vec3f{0.3f, 0.32f, 0.34f}));
   }
   return m;
+}
+
+std::vector<Material> fish_materials(float skin_roughness, float coat, float fin_transmission) {
+  return {
+      {.name = "skin", .base_color = {1, 1, 1}, .roughness = skin_roughness, .specular = 0.5f, .coat = coat,
+       .coat_roughness = 0.25f},
+      {.name = "fin", .base_color = {1, 1, 1}, .roughness = 0.5f, .specular = 0.4f, .transmission = fin_transmission},
+      {.name = "eye", .base_color = {1, 1, 1}, .roughness = 0.06f, .specular = 1.0f},
+  };
+}
+
+SpeciesBuilder::SpeciesBuilder(const BodyPlan& plan, const SpeciesParams& params, std::vector<Material> materials)
+    : plan_(plan), params_(params), fin_res_(std::max(4, params.rings / 10)) {
+  model_.materials = std::move(materials);
+}
+
+std::uint32_t SpeciesBuilder::part(const std::string& name, std::uint32_t material) {
+  model_.mesh.parts.push_back({name, material});
+  return std::uint32_t(model_.mesh.parts.size() - 1);
+}
+
+void SpeciesBuilder::add(const Mesh& piece) { append_geometry(model_.mesh, piece); }
+
+void SpeciesBuilder::paired_fins(const std::string& name, std::uint32_t material, FinKind kind,
+                                 const PairedFinShape& shape, int na, int nb, Vec3f color) {
+  for (const auto& [suffix, side] : {std::pair{"_left", 1.0f}, {"_right", -1.0f}}) {
+    FinAxis axis{.part = name + suffix, .kind = kind};
+    add(make_paired_fin(plan_, part(axis.part, material), side, shape, na, nb, color, axis));
+    model_.fins.push_back(axis);
+  }
+}
+
+void SpeciesBuilder::moving_fin(std::uint32_t part, FinKind kind) { moving_.push_back({part, kind}); }
+
+FishModel SpeciesBuilder::finish(float axis_lead) {
+  to_fish_space(model_, params_.length, axis_lead);
+  const Mesh& mesh = model_.mesh;
+  for (FinAxis& fin : model_.fins) fin.vertices = part_vertices(mesh, fin.part);
+  for (const auto& [part, kind] : moving_)
+    model_.fins.push_back(fit_fin_axis(model_, kind, part_vertices(mesh, mesh.parts[part].name), mesh.parts[part].name));
+  validate_mesh(model_.mesh);
+  return std::move(model_);
 }
 
 void to_fish_space(FishModel& model, float length, float axis_lead) {

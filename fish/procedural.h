@@ -74,6 +74,41 @@ Mesh make_paired_fin(const BodyPlan& plan, std::uint32_t part, float side, const
 // looking out and a little forward: black pupil, `iris` ring, grey beyond.
 Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, float y, float r, int res, Vec3f iris);
 
+// Every procedural species' materials, in this order: a wet skin (a satin
+// base, its colour from the vertices, under a clear coat of mucus), thin
+// fins that pass some light through, and glossy eyes.
+enum FishMaterial : std::uint32_t { kSkin, kFin, kEye };
+std::vector<Material> fish_materials(float skin_roughness, float coat, float fin_transmission);
+
+// Assembles a procedural species: named parts with their materials, the
+// pieces that draw them, the paired fins (axes placed by make_paired_fin) and
+// the median fins (axes fitted to their vertices), then into fish space.
+class SpeciesBuilder {
+ public:
+  SpeciesBuilder(const BodyPlan& plan, const SpeciesParams& params, std::vector<Material> materials);
+  const BodyPlan& plan() const { return plan_; }
+  // Fin sheet resolution for the body's: about a tenth of its rings.
+  int fin_res() const { return fin_res_; }
+  // A new part of material `material` (an index into the materials); its index.
+  std::uint32_t part(const std::string& name, std::uint32_t material);
+  // Geometry whose triangle_part are indices from part().
+  void add(const Mesh& piece);
+  // The left and right paired fins of `shape`: two parts `name`_left/_right.
+  void paired_fins(const std::string& name, std::uint32_t material, FinKind kind, const PairedFinShape& shape, int na,
+                   int nb, Vec3f color);
+  // A part that moves as a median or caudal fin: its axis is fitted at finish().
+  void moving_fin(std::uint32_t part, FinKind kind);
+  // Into fish space (to_fish_space), the fins' vertices and axes, validated.
+  FishModel finish(float axis_lead);
+
+ private:
+  const BodyPlan& plan_;
+  SpeciesParams params_;
+  int fin_res_;
+  FishModel model_;
+  std::vector<std::pair<std::uint32_t, FinKind>> moving_;
+};
+
 // From body-plan space to fish space: centred on the origin, `length` long;
 // the uvs are the side view (u = x, v = 0.5 - y in body lengths), one
 // picture for both flanks and every fin, without seams.

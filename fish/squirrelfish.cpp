@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "fish/fins.h"
 
 namespace finray::fish {
 namespace {
@@ -39,10 +38,6 @@ const BodyPlan& plan() {
   return p;
 }
 
-enum Part : std::uint32_t { kBody, kEyeLeft, kEyeRight, kDorsalSpiny, kDorsalSoft, kAnal, kCaudal, kPectoralLeft,
-                            kPectoralRight, kPartCount };
-enum MaterialId : std::uint32_t { kSkin, kFin, kEye };
-
 // The spiny dorsal: 11 spines, each tip standing above the notched membrane.
 std::vector<Vec2f> spiny_outline(float x0, float x1) {
   std::vector<Vec2f> c = {{x0, 0}};
@@ -59,10 +54,10 @@ std::vector<Vec2f> spiny_outline(float x0, float x1) {
 
 // Forked caudal fin in the x-y plane: at each height from the leading edge to
 // the trailing edge, which runs forward into the fork at the midline.
-Mesh make_caudal_fin(int na, int nb, Vec3f color) {
+Mesh make_caudal_fin(std::uint32_t part, int na, int nb, Vec3f color) {
   const float x_root = kPeduncle - 0.02f, span = 0.15f, reach = 1.0f - x_root, fork = 0.1f;
   return make_sheet(
-      kCaudal, na, nb,
+      part, na, nb,
       [&](float a, float b) {
         const float s = 2 * a - 1, m = std::abs(s);
         const Vec3f lead = {x_root + 0.55f * reach * std::pow(m, 1.4f), span * s, 0};
@@ -76,34 +71,26 @@ Mesh make_caudal_fin(int na, int nb, Vec3f color) {
 
 FishModel make_squirrelfish(const SpeciesParams& params) {
   check(params, "squirrelfish");
-  const int fin_res = std::max(4, params.rings / 8);
   const Vec3f red_fin = {0.6f, 0.08f, 0.05f}, pale_fin = {0.75f, 0.3f, 0.22f};
-
-  FishModel model;
-  Mesh& mesh = model.mesh;
-  mesh = make_body(plan(), params.rings, params.ring_vertices, kBody);
-  mesh.parts.resize(kPartCount);
-  const char* names[kPartCount] = {"body", "eye_left", "eye_right", "dorsal_fin_spiny", "dorsal_fin_soft",
-                                   "anal_fin", "caudal_fin", "pectoral_fin_left", "pectoral_fin_right"};
-  for (std::uint32_t p = 0; p < kPartCount; ++p)
-    mesh.parts[p] = {names[p], p == kBody ? kSkin : (p == kEyeLeft || p == kEyeRight ? kEye : kFin)};
-  auto add = [&](const Mesh& piece) { append_geometry(mesh, piece); };
+  SpeciesBuilder b(plan(), params, fish_materials(0.4f, 0.5f, 0.45f));
+  const int fin_res = std::max(4, params.rings / 8);
+  b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));
   // The nocturnal squirrelfish's eyes: very large, dark, with a silver-red iris.
-  for (auto [part, side] : {std::pair{kEyeLeft, 1.0f}, {kEyeRight, -1.0f}})
-    add(make_eye(plan(), part, side, 0.105f, 0.045f, 0.042f, std::max(8, params.ring_vertices / 3),
-                 Vec3f{0.55f, 0.3f, 0.25f}));
-  add(make_median_fin(plan(), kDorsalSpiny, 1, 0.27f, 0.58f, spiny_outline(0.27f, 0.58f), 4 * fin_res, fin_res / 2,
-                      red_fin));
+  for (auto [name, side] : {std::pair{"eye_left", 1.0f}, {"eye_right", -1.0f}})
+    b.add(make_eye(plan(), b.part(name, kEye), side, 0.105f, 0.045f, 0.042f, std::max(8, params.ring_vertices / 3),
+                   Vec3f{0.55f, 0.3f, 0.25f}));
+  const std::uint32_t spiny = b.part("dorsal_fin_spiny", kFin), soft = b.part("dorsal_fin_soft", kFin),
+                      anal = b.part("anal_fin", kFin), caudal = b.part("caudal_fin", kFin);
+  b.add(make_median_fin(plan(), spiny, 1, 0.27f, 0.58f, spiny_outline(0.27f, 0.58f), 4 * fin_res, fin_res / 2, red_fin));
   // The soft dorsal and the anal fin: rounded lobes swept back over the peduncle.
-  add(make_median_fin(plan(), kDorsalSoft, 1, 0.585f, 0.72f,
-                      {{0.585f, 0}, {0.6f, 0.09f}, {0.65f, 0.13f}, {0.72f, 0.1f}, {0.75f, 0.04f}, {0.72f, 0}}, fin_res,
-                      fin_res / 2, pale_fin));
-  add(make_median_fin(plan(), kAnal, -1, 0.6f, 0.72f,
-                      {{0.6f, 0}, {0.62f, 0.09f}, {0.67f, 0.12f}, {0.73f, 0.09f}, {0.75f, 0.03f}, {0.72f, 0}}, fin_res,
-                      fin_res / 2, pale_fin));
-  add(make_caudal_fin(2 * fin_res, fin_res / 2, red_fin));
-  // Large, rounded pectoral fins low on the flank behind the gill cover,
-  // reaching back past the start of the anal fin's level.
+  b.add(make_median_fin(plan(), soft, 1, 0.585f, 0.72f,
+                        {{0.585f, 0}, {0.6f, 0.09f}, {0.65f, 0.13f}, {0.72f, 0.1f}, {0.75f, 0.04f}, {0.72f, 0}}, fin_res,
+                        fin_res / 2, pale_fin));
+  b.add(make_median_fin(plan(), anal, -1, 0.6f, 0.72f,
+                        {{0.6f, 0}, {0.62f, 0.09f}, {0.67f, 0.12f}, {0.73f, 0.09f}, {0.75f, 0.03f}, {0.72f, 0}}, fin_res,
+                        fin_res / 2, pale_fin));
+  b.add(make_caudal_fin(caudal, 2 * fin_res, fin_res / 2, red_fin));
+  // Large, rounded pectoral fins low on the flank behind the gill cover.
   const PairedFinShape pectoral{
       .xa = 0.27f, .ya = -0.01f, .xb = 0.29f, .yb = -0.065f, .open_deg = 38, .lift = 0.15f,
       .outline = [](float chord) {
@@ -111,24 +98,12 @@ FishModel make_squirrelfish(const SpeciesParams& params) {
                                   {0.055f, 0.205f}, {chord, 0.11f},  {chord, 0}};
       },
       .tip = 3};
-  FinAxis left{.part = names[kPectoralLeft], .kind = FinKind::pectoral},
-      right{.part = names[kPectoralRight], .kind = FinKind::pectoral};
-  add(make_paired_fin(plan(), kPectoralLeft, 1, pectoral, fin_res, fin_res / 2, pale_fin, left));
-  add(make_paired_fin(plan(), kPectoralRight, -1, pectoral, fin_res, fin_res / 2, pale_fin, right));
-  model.fins = {left, right};
-  to_fish_space(model, params.length, kAxisLead);
-  for (FinAxis& fin : model.fins) fin.vertices = part_vertices(mesh, fin.part);
-  for (auto [part, kind] : {std::pair{kDorsalSpiny, FinKind::dorsal}, {kDorsalSoft, FinKind::dorsal},
-                            {kAnal, FinKind::anal}, {kCaudal, FinKind::caudal}})
-    model.fins.push_back(fit_fin_axis(model, kind, part_vertices(mesh, names[part]), names[part]));
-  model.materials = {
-      {.name = "skin", .base_color = {1, 1, 1}, .roughness = 0.4f, .specular = 0.5f, .coat = 0.5f,
-       .coat_roughness = 0.25f},
-      {.name = "fin", .base_color = {1, 1, 1}, .roughness = 0.5f, .specular = 0.4f, .transmission = 0.45f},
-      {.name = "eye", .base_color = {1, 1, 1}, .roughness = 0.06f, .specular = 1.0f},
-  };
-  validate_mesh(mesh);
-  return model;
+  b.paired_fins("pectoral_fin", kFin, FinKind::pectoral, pectoral, fin_res, fin_res / 2, pale_fin);
+  b.moving_fin(spiny, FinKind::dorsal);
+  b.moving_fin(soft, FinKind::dorsal);
+  b.moving_fin(anal, FinKind::anal);
+  b.moving_fin(caudal, FinKind::caudal);
+  return b.finish(kAxisLead);
 }
 
 }  // namespace finray::fish

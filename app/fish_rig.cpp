@@ -11,8 +11,7 @@
 #include "fish/fin_box.h"
 #include "fish/fins.h"
 #include "fish/gltf_model.h"
-#include "fish/squirrelfish.h"
-#include "fish/tuna.h"
+#include "fish/species.h"
 #include "renderer/image_io.h"
 
 namespace finray::app {
@@ -330,10 +329,13 @@ FishRig make_fish_rig(const FishDesc& desc) {
   FishRig rig;
   rig.desc = desc;
   if (desc.model.empty()) {
-    const fish::SpeciesParams params{desc.length, desc.rings, desc.ring_vertices};
-    rig.model = desc.species == "fin_box"        ? fish::make_fin_box(desc.length)
-                : desc.species == "squirrelfish" ? fish::make_squirrelfish(params)
-                                                 : fish::make_tuna(params);
+    if (desc.species == "fin_box") {
+      rig.model = fish::make_fin_box(desc.length);
+    } else {
+      const fish::Species* species = fish::find_species(desc.species);
+      if (!species) throw SceneError("no procedural species \"" + desc.species + "\"");
+      rig.model = species->make({desc.length, desc.rings, desc.ring_vertices});
+    }
   } else {
     try {
       fish::GltfFish loaded = fish::load_gltf_fish(desc.model, {desc.mesh, desc.head, desc.up});

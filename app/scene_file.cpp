@@ -6,6 +6,7 @@
 
 #include "app/json_reader.h"
 #include "deform/swim_path.h"
+#include "fish/species.h"
 #include "renderer/image_io.h"
 
 namespace finray::app {
@@ -195,7 +196,12 @@ Scene read_scene(const JsonDocument& doc) {
     if ((f.head && length(*f.head) == 0) || (f.up && length(*f.up) == 0))
       fish.fail(f.head && length(*f.head) == 0 ? "head" : "up", "a direction must not be zero");
   } else {
-    f.species = fish.choice("species", f.species, {"tuna", "squirrelfish", "fin_box"});
+    f.species = fish.string("species", f.species);
+    if (f.species != "fin_box" && !fish::find_species(f.species)) {
+      std::string names;
+      for (const fish::Species& s : fish::species()) names += std::string(names.empty() ? "" : ", ") + s.name;
+      fish.fail("species", "no procedural species \"" + f.species + "\" (there are " + names + ", and fin_box)");
+    }
   }
   f.length = float(fish.number("length", f.length, 1e-3, 100));
   f.rings = fish.integer("rings", f.rings, 8, 100000);

@@ -7,7 +7,7 @@
 #include "deform/body_wave.h"
 #include "deform/distance.h"
 #include "deform/sampled_axis.h"
-#include "fish/tuna.h"
+#include "fish/species.h"
 
 namespace {
 

@@ -154,7 +154,10 @@ Mesh make_paired_fin(const BodyPlan& plan, std::uint32_t part, float side, const
 
 Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, float y, float r, int res, Vec3f iris) {
   const Vec3f centre = {x, y, side * (surface_z(plan, x, y) - 0.35f * r)};
-  const Vec3f outward = normalize(Vec3f{-0.25f, 0.05f, side});
+  return make_eye_at(part, centre, r, normalize(Vec3f{-0.25f, 0.05f, side}), res, iris);
+}
+
+Mesh make_eye_at(std::uint32_t part, Vec3f centre, float r, Vec3f outward, int res, Vec3f iris) {
   Mesh m = make_uv_sphere(centre, r, res, part);
   for (const Vec3f& n : m.normals) {
     const float facing = dot(n, outward);
@@ -162,6 +165,33 @@ Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, flo
                                      : (facing > 0.55f ? iris : Vec3f{0.3f, 0.32f, 0.34f}));
   }
   return m;
+}
+
+Mesh make_edge_fin(const BodyPlan& plan, std::uint32_t part, float side, float x0, float x1,
+                   const std::vector<Vec2f>& outline, int na, int nb, Vec3f color) {
+  const std::vector<Vec2f> edge = resample_outline(outline, na);
+  return make_sheet(
+      part, na, nb,
+      [&](float a, float b) {
+        const int i = int(std::lround(a * float(na)));
+        const float xr = lerp(x0, x1, a);
+        const float surface = side * (plan.half_width(xr) * 0.96f);
+        return lerp(Vec3f{xr, 0, surface}, Vec3f{edge[std::size_t(i)].x, 0, surface + side * edge[std::size_t(i)].y}, b);
+      },
+      color);
+}
+
+Mesh make_tail(std::uint32_t part, const TailShape& t, int na, int nb, Vec3f color) {
+  return make_sheet(
+      part, na, nb,
+      [&](float a, float b) {
+        const float s = 2 * a - 1, m = std::abs(s);
+        const Vec3f lead = {t.root + t.lead * t.reach * std::pow(m, t.lead_exp), t.span * s, 0};
+        const Vec3f trail = {t.root + t.middle + (t.reach - t.middle) * std::pow(m, t.trail_exp), t.tip_span * t.span * s, 0};
+        const Vec3f p = lerp(lead, trail, b);
+        return t.horizontal ? Vec3f{p.x, 0, p.y} : p;
+      },
+      color);
 }
 
 std::vector<Material> fish_materials(float skin_roughness, float coat, float fin_transmission) {

@@ -73,6 +73,28 @@ Mesh make_paired_fin(const BodyPlan& plan, std::uint32_t part, float side, const
 // An eye at (x, y) on the surface, radius r, sunk a third into the head,
 // looking out and a little forward: black pupil, `iris` ring, grey beyond.
 Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, float y, float r, int res, Vec3f iris);
+// The same eye centred at `centre`, looking along `outward` (a flatfish's, on its upper side).
+Mesh make_eye_at(std::uint32_t part, Vec3f centre, float r, Vec3f outward, int res, Vec3f iris);
+
+// A fin along the body's left (side = +1) or right edge in the x-z plane, as
+// make_median_fin is along its back: a flatfish's fringes lying flat.
+Mesh make_edge_fin(const BodyPlan& plan, std::uint32_t part, float side, float x0, float x1,
+                   const std::vector<Vec2f>& outline, int na, int nb, Vec3f color);
+
+// A caudal fin in the x-y plane (or the x-z plane: `horizontal`, a flatfish's
+// or a dolphin's flukes), from the root at x = `root`. At each height s in
+// [-1, 1] it runs from the leading edge, root + lead reach |s|^lead_exp, to
+// the trailing edge, root + middle + (reach - middle) |s|^trail_exp: a
+// middle shorter than the reach makes a forked or lunate tail, longer a
+// rounded one. The tips are at +-span (the trailing edge's at tip_span of it).
+struct TailShape {
+  float root, span, reach;
+  float lead = 1, lead_exp = 1.5f;
+  float middle, trail_exp = 1;
+  float tip_span = 0.97f;
+  bool horizontal = false;
+};
+Mesh make_tail(std::uint32_t part, const TailShape& shape, int na, int nb, Vec3f color);
 
 // Every procedural species' materials, in this order: a wet skin (a satin
 // base, its colour from the vertices, under a clear coat of mucus), thin

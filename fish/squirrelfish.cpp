@@ -1,4 +1,8 @@
-#include "fish/squirrelfish.h"
+// A procedural spiny squirrelfish (Sargocentron spinosissimum, the thesis'
+// Fig. 5.2, "togari-ebisu"): an oblong, laterally compressed body, red with
+// pale longitudinal stripes; very large eyes; a long spiny dorsal fin and a
+// soft one behind it; an anal fin; a forked caudal fin; large pectoral fins.
+#include "fish/species.h"
 
 #include <cmath>
 
@@ -52,21 +56,6 @@ std::vector<Vec2f> spiny_outline(float x0, float x1) {
   return c;
 }
 
-// Forked caudal fin in the x-y plane: at each height from the leading edge to
-// the trailing edge, which runs forward into the fork at the midline.
-Mesh make_caudal_fin(std::uint32_t part, int na, int nb, Vec3f color) {
-  const float x_root = kPeduncle - 0.02f, span = 0.15f, reach = 1.0f - x_root, fork = 0.1f;
-  return make_sheet(
-      part, na, nb,
-      [&](float a, float b) {
-        const float s = 2 * a - 1, m = std::abs(s);
-        const Vec3f lead = {x_root + 0.55f * reach * std::pow(m, 1.4f), span * s, 0};
-        const Vec3f trail = {x_root + fork + (reach - fork) * std::pow(m, 0.8f), 0.98f * span * s, 0};
-        return lerp(lead, trail, b);
-      },
-      color);
-}
-
 }  // namespace
 
 FishModel make_squirrelfish(const SpeciesParams& params) {
@@ -89,7 +78,11 @@ FishModel make_squirrelfish(const SpeciesParams& params) {
   b.add(make_median_fin(plan(), anal, -1, 0.6f, 0.72f,
                         {{0.6f, 0}, {0.62f, 0.09f}, {0.67f, 0.12f}, {0.73f, 0.09f}, {0.75f, 0.03f}, {0.72f, 0}}, fin_res,
                         fin_res / 2, pale_fin));
-  b.add(make_caudal_fin(caudal, 2 * fin_res, fin_res / 2, red_fin));
+  // Forked caudal fin: the trailing edge runs forward into the fork at the midline.
+  b.add(make_tail(caudal,
+                  {.root = kPeduncle - 0.02f, .span = 0.15f, .reach = 1 - (kPeduncle - 0.02f), .lead = 0.55f,
+                   .lead_exp = 1.4f, .middle = 0.1f, .trail_exp = 0.8f, .tip_span = 0.98f},
+                  2 * fin_res, fin_res / 2, red_fin));
   // Large, rounded pectoral fins low on the flank behind the gill cover.
   const PairedFinShape pectoral{
       .xa = 0.27f, .ya = -0.01f, .xb = 0.29f, .yb = -0.065f, .open_deg = 38, .lift = 0.15f,

@@ -1,6 +1,7 @@
-#include "fish/tuna.h"
-
-#include "fish/procedural.h"
+// A procedural bluefin tuna (Thunnus thynnus): fusiform body, lunate caudal
+// fin, two dorsal fins, anal fin, dorsal and ventral finlets, two pectoral fins
+// and eyes, each a named part; countershaded dark blue back and silver belly.
+#include "fish/species.h"
 
 #include <cmath>
 #include <functional>
@@ -36,21 +37,6 @@ Vec3f body_color(float x, float y_over_h) {
   // Faint pale vertical bars on the lower flank, as on live bluefin.
   const float bars = smoothstep(0.55f, 1.0f, std::sin(x * 2 * kPi * 28)) * smoothstep(0.25f, 0.0f, std::abs(y_over_h + 0.1f));
   return lerp(c, Vec3f{0.45f, 0.5f, 0.55f}, 0.35f * bars * smoothstep(0.3f, 0.45f, x) * smoothstep(0.85f, 0.7f, x));
-}
-
-// Lunate caudal fin in the x-y plane: at each height the sheet runs from the
-// convex leading edge to the concave trailing edge; both meet at the tips.
-Mesh make_caudal_fin(std::uint32_t part, int na, int nb, Vec3f color) {
-  const float x_root = kPeduncle - 0.015f, span = 0.16f, root_chord = 0.045f, reach = 1.0f - x_root;
-  return make_sheet(
-      part, na, nb,
-      [&](float a, float b) {
-        const float s = 2 * a - 1, m = std::abs(s);
-        const Vec3f lead = {x_root + reach * std::pow(m, 1.7f), span * s, 0};
-        const Vec3f trail = {x_root + root_chord + (reach - root_chord) * std::pow(m, 1.25f), 0.97f * span * s, 0};
-        return lerp(lead, trail, b);
-      },
-      color);
 }
 
 const BodyPlan& plan() {
@@ -98,7 +84,11 @@ FishModel make_tuna(const SpeciesParams& params) {
     b.add(make_median_fin(plan(), finlets_ventral, -1, x0, x0 + 0.012f,
                           {{x0, 0}, {x0 + 0.012f, hgt}, {x0 + 0.02f, hgt * 0.8f}, {x0 + 0.012f, 0}}, 4, 2, yellow));
   }
-  b.add(make_caudal_fin(caudal, 2 * fin_res, fin_res / 2, dark_fin));
+  // Lunate caudal fin: the convex leading edge and the concave trailing edge meet at the tips.
+  b.add(make_tail(caudal,
+                  {.root = kPeduncle - 0.015f, .span = 0.16f, .reach = 1 - (kPeduncle - 0.015f), .lead = 1,
+                   .lead_exp = 1.7f, .middle = 0.045f, .trail_exp = 1.25f, .tip_span = 0.97f},
+                  2 * fin_res, fin_res / 2, dark_fin));
   // Pectoral fins: a short sickle whose root is an oblique chord behind the
   // gill cover, lying back along the body and opened 25 degrees from it.
   const PairedFinShape pectoral{

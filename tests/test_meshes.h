@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/mesh.h"
-#include "fish/tuna.h"
+#include "fish/species.h"
 
 namespace finray::testing {
 

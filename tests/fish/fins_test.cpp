@@ -7,7 +7,7 @@
 #include <set>
 
 #include "fish/gltf_model.h"
-#include "fish/tuna.h"
+#include "fish/species.h"
 
 namespace finray::fish {
 namespace {

@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "fish/base64.h"
-#include "fish/tuna.h"
+#include "fish/species.h"
 #include "renderer/image_io.h"
 
 namespace finray::fish {

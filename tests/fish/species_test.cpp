@@ -5,31 +5,41 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <tuple>
 #include <map>
 #include <set>
 
 #include "fish/fins.h"
-#include "fish/squirrelfish.h"
-#include "fish/tuna.h"
+#include "fish/species.h"
 
 namespace finray::fish {
 namespace {
 
-struct Species {
-  const char* name;
-  std::function<FishModel(const SpeciesParams&)> make;
-  std::vector<std::string> fins;  // the named fins the rig can move
+// The species and the named fins the rig can move on each.
+struct Case {
+  const Species* species;
+  std::vector<std::string> fins;
 };
-
-std::vector<Species> species() {
-  return {
-      {"tuna", make_tuna, {"pectoral_fin_left", "pectoral_fin_right", "dorsal_fin_1", "dorsal_fin_2", "anal_fin", "caudal_fin"}},
-      {"squirrelfish", make_squirrelfish,
+std::vector<Case> cases() {
+  const std::map<std::string, std::vector<std::string>> fins = {
+      {"tuna", {"pectoral_fin_left", "pectoral_fin_right", "dorsal_fin_1", "dorsal_fin_2", "anal_fin", "caudal_fin"}},
+      {"squirrelfish",
        {"pectoral_fin_left", "pectoral_fin_right", "dorsal_fin_spiny", "dorsal_fin_soft", "anal_fin", "caudal_fin"}},
+      {"eel", {"pectoral_fin_left", "pectoral_fin_right"}},
+      {"horse_mackerel",
+       {"pectoral_fin_left", "pectoral_fin_right", "dorsal_fin_1", "dorsal_fin_2", "anal_fin", "caudal_fin"}},
+      {"boxfish", {"pectoral_fin_left", "pectoral_fin_right", "caudal_fin"}},
+      {"filefish", {"pectoral_fin_left", "pectoral_fin_right", "dorsal_fin", "anal_fin", "caudal_fin"}},
+      {"porcupinefish", {"pectoral_fin_left", "pectoral_fin_right", "caudal_fin"}},
+      {"flounder", {}},
+      {"dolphin", {"flipper_left", "flipper_right"}},
   };
+  std::vector<Case> out;
+  for (const Species& s : species()) out.push_back({&s, fins.at(s.name)});
+  return out;
 }
 
-class Procedural : public ::testing::TestWithParam<Species> {};
+class Procedural : public ::testing::TestWithParam<Case> {};
 
 std::uint32_t part_index(const Mesh& m, const std::string& name) {
   for (std::uint32_t p = 0; p < m.parts.size(); ++p)
@@ -38,7 +48,7 @@ std::uint32_t part_index(const Mesh& m, const std::string& name) {
 }
 
 TEST_P(Procedural, ValidNonDegenerateAndDeterministic) {
-  const Species& s = GetParam();
+  const Species& s = *GetParam().species;
   for (const SpeciesParams params : {SpeciesParams{1.0f, 24, 16}, SpeciesParams{0.4f, 160, 64}}) {
     const FishModel f = s.make(params);
     EXPECT_NO_THROW(validate_mesh(f.mesh));
@@ -66,7 +76,7 @@ TEST_P(Procedural, ValidNonDegenerateAndDeterministic) {
 
 // The body is a closed surface: every edge of its triangles is shared by exactly two of them.
 TEST_P(Procedural, BodyIsClosed) {
-  const FishModel f = GetParam().make({1.0f, 48, 24});
+  const FishModel f = GetParam().species->make({1.0f, 48, 24});
   const std::uint32_t body = part_index(f.mesh, "body");
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
   for (std::size_t t = 0; t < triangle_count(f.mesh); ++t) {
@@ -81,13 +91,16 @@ TEST_P(Procedural, BodyIsClosed) {
 }
 
 TEST_P(Procedural, FinsAreNamedPresentAndJoinedToTheBody) {
-  const Species& s = GetParam();
+  const Species& s = *GetParam().species;
   const FishModel f = s.make({1.0f, 80, 32});
   const std::vector<std::uint32_t> body = part_vertices(f.mesh, "body");
   std::set<std::string> named;
   for (const FinAxis& fin : f.fins) named.insert(fin.part);
-  for (const std::string& name : s.fins) {
-    EXPECT_TRUE(named.count(name)) << s.name << " has no fin axis for " << name;
+  for (const std::string& name : GetParam().fins) EXPECT_TRUE(named.count(name)) << s.name << " has no fin axis for " << name;
+  // Every fin, moving or not, is joined to the body.
+  for (const MeshPart& part : f.mesh.parts) {
+    const std::string& name = part.name;
+    if (name == "body" || name.rfind("eye_", 0) == 0) continue;
     const std::vector<std::uint32_t> v = part_vertices(f.mesh, name);
     ASSERT_GE(v.size(), 10u) << name;
     // The fin's root lies on the body surface: its nearest vertex to the body within 1 % of the length.
@@ -100,23 +113,29 @@ TEST_P(Procedural, FinsAreNamedPresentAndJoinedToTheBody) {
 }
 
 TEST_P(Procedural, BodyNormalsPointOutward) {
-  const FishModel f = GetParam().make({1.0f, 48, 16});
+  const FishModel f = GetParam().species->make({1.0f, 48, 16});
   for (std::uint32_t i : part_vertices(f.mesh, "body")) {
     const Vec3f p = f.mesh.positions[i];
     if (p.x < -0.45f || p.x > 0.25f) continue;  // the pointed snout and the peduncle
     const Vec3f out = {0, p.y, p.z};
     if (length(out) < 1e-4f) continue;
-    EXPECT_GT(dot(f.mesh.normals[i], out), 0) << GetParam().name << " vertex " << i;
+    EXPECT_GT(dot(f.mesh.normals[i], out), 0) << GetParam().species->name << " vertex " << i;
   }
 }
 
 TEST_P(Procedural, RejectsBadParameters) {
-  EXPECT_THROW(GetParam().make({0.0f, 48, 16}), std::invalid_argument);
-  EXPECT_THROW(GetParam().make({1.0f, 4, 16}), std::invalid_argument);
+  EXPECT_THROW(GetParam().species->make({0.0f, 48, 16}), std::invalid_argument);
+  EXPECT_THROW(GetParam().species->make({1.0f, 4, 16}), std::invalid_argument);
 }
 
-INSTANTIATE_TEST_SUITE_P(Species, Procedural, ::testing::ValuesIn(species()),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Species, Procedural, ::testing::ValuesIn(cases()),
+                         [](const auto& info) { return std::string(info.param.species->name); });
+
+TEST(Species, EveryOneIsFoundByName) {
+  for (const Species& s : species()) EXPECT_EQ(find_species(s.name), &s);
+  EXPECT_EQ(find_species("kraken"), nullptr);
+  EXPECT_GE(species().size(), 9u);
+}
 
 // The squirrelfish is the thesis' Fig. 5.2 subject: deep and laterally
 // compressed, with very large eyes and large pectoral fins.

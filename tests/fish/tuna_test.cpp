@@ -1,4 +1,4 @@
-#include "fish/tuna.h"
+#include "fish/species.h"
 
 #include "fish/fins.h"
 

@@ -43,7 +43,7 @@ int run_info(const std::string& path, bool json) {
     fins.push_back({{"name", f.part}, {"kind", fish::name_of(f.kind)}, {"side", f.side}, {"vertices", f.vertices.size()},
                     {"root", {f.root.x, f.root.y, f.root.z}}, {"tip", {f.tip.x, f.tip.y, f.tip.z}}, {"moves", moves}});
   }
-  const nlohmann::json out = {
+  nlohmann::json out = {
       {"scene", path},
       {"fish", fish_name(scene.fish)},
       {"vertices", n},
@@ -60,12 +60,25 @@ int run_info(const std::string& path, bool json) {
       {"binding_bytes", n * sizeof(deform::BoundVertex)},
       {"frame_bytes", frame_bytes},
   };
+  if (rig.auto_rig) {
+    const fish::GltfFish::AutoRig& a = *rig.auto_rig;
+    out["auto_rig"] = {{"head", {a.head.x, a.head.y, a.head.z}}, {"head_found", a.head_found},
+                       {"up", {a.up.x, a.up.y, a.up.z}}, {"up_found", a.up_found},
+                       {"extent", {a.extent.x, a.extent.y, a.extent.z}}};
+  }
   if (json) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
   std::printf("%s: a %.2f m %s, %zu vertices, %zu triangles\n", path.c_str(), rig.model.length,
               fish_name(scene.fish).c_str(), n, triangle_count(mesh));
+  if (rig.auto_rig) {
+    const fish::GltfFish::AutoRig& a = *rig.auto_rig;
+    std::printf("  auto rig (file coordinates): head toward (%+.3f, %+.3f, %+.3f) (%s), up (%+.3f, %+.3f, %+.3f) (%s); "
+                "%.3f long, %.3f high, %.3f wide\n",
+                a.head.x, a.head.y, a.head.z, a.head_found ? "found: the wider end" : "given: fish.head", a.up.x, a.up.y,
+                a.up.z, a.up_found ? "found" : "given: fish.up", a.extent.x, a.extent.y, a.extent.z);
+  }
   std::printf("  body axis: %zu control points, degree %d, %.3f m from in front of the snout to the caudal tip\n",
               rig.rest_axis.points.size(), rig.rest_axis.basis.degree, deform::axis_length(rig.rest_axis));
   std::printf("  bound: %zu vertices, %zu beyond the axis ends (%s)\n", n, rig.binding.outside.size(),

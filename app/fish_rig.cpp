@@ -343,6 +343,7 @@ FishRig make_fish_rig(const FishDesc& desc) {
       rig.warnings.insert(rig.warnings.begin(), loaded.warnings.begin(), loaded.warnings.end());
       rig.model = std::move(loaded.model);
       rig.texture_files = std::move(loaded.textures);
+      rig.auto_rig = loaded.auto_rig;
     } catch (const std::exception& e) {  // the loader's messages name the file
       throw SceneError(e.what());
     }

@@ -62,6 +62,7 @@ struct FishRig {
   std::vector<FinRig> fins;           // those that move on their own in this gait
   FishDesc desc;
   std::vector<std::string> warnings;  // what a model file had that finray did not honour
+  std::optional<fish::GltfFish::AutoRig> auto_rig;  // a model's: how it was rigged
   std::vector<fish::GltfFish::MaterialTextures> texture_files;  // a model's texture images, per material (for export)
 };
 

@@ -159,6 +159,8 @@ bool keep_bytes(tinygltf::Image* image, const int, std::string*, std::string*, i
   return true;
 }
 
+constexpr const char* kSpecularGlossiness = "KHR_materials_pbrSpecularGlossiness";
+
 Material make_material(const tinygltf::Material& m) {
   Material out;
   out.name = m.name;
@@ -173,6 +175,21 @@ Material make_material(const tinygltf::Material& m) {
   // emissiveFactor: an emitter the path tracer samples as a light.
   if (m.emissiveFactor.size() >= 3)
     out.emission = {float(m.emissiveFactor[0]), float(m.emissiveFactor[1]), float(m.emissiveFactor[2])};
+  // KHR_materials_pbrSpecularGlossiness, from older exporters: the diffuse
+  // colour as the base colour of a dielectric, roughness 1 - glossiness.
+  if (const auto it = m.extensions.find(kSpecularGlossiness); it != m.extensions.end()) {
+    const tinygltf::Value& diffuse = it->second.Get("diffuseFactor");
+    if (diffuse.IsArray() && diffuse.ArrayLen() == 4) {
+      auto at = [&](int i) { return float(diffuse.Get(i).GetNumberAsDouble()); };
+      out.base_color = {at(0), at(1), at(2)};
+      out.alpha = at(3);
+    } else {
+      out.base_color = {1, 1, 1};
+    }
+    const tinygltf::Value& gloss = it->second.Get("glossinessFactor");
+    out.roughness = 1 - float(std::clamp(gloss.IsNumber() ? gloss.GetNumberAsDouble() : 1.0, 0.0, 1.0));
+    out.metallic = 0;
+  }
   // KHR_materials_clearcoat: the wet coat (its textures are not read).
   if (const auto it = m.extensions.find("KHR_materials_clearcoat"); it != m.extensions.end()) {
     auto number = [&](const char* key, double fallback) {
@@ -185,8 +202,16 @@ Material make_material(const tinygltf::Material& m) {
   return out;
 }
 
-// The extensions whose meaning finray reads.
-constexpr const char* kReadExtensions[] = {"KHR_materials_clearcoat"};
+// The extensions whose meaning finray reads (a required one of these is no error).
+constexpr const char* kReadExtensions[] = {"KHR_materials_clearcoat", kSpecularGlossiness};
+
+// The texture index a specular-glossiness material gives its diffuse colour, or -1.
+int diffuse_texture(const tinygltf::Material& m) {
+  const auto it = m.extensions.find(kSpecularGlossiness);
+  if (it == m.extensions.end()) return -1;
+  const tinygltf::Value& t = it->second.Get("diffuseTexture");
+  return t.IsObject() && t.Get("index").IsInt() ? t.Get("index").GetNumberAsInt() : -1;
+}
 
 // Principal axes of the points (eigenvectors of the covariance, by Jacobi rotations), largest first.
 std::array<Vec3d, 3> principal_axes(const std::vector<Vec3f>& pts, Vec3d centre) {
@@ -238,7 +263,8 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
                          : loader.LoadASCIIFromFile(&gltf, &err, &warn, file);
   if (!ok) throw std::runtime_error(file + ": not a readable glTF 2.0 file: " + (err.empty() ? warn : err));
   for (const std::string& ext : gltf.extensionsRequired)
-    throw std::runtime_error(file + ": requires the extension " + ext +
+    if (std::find(std::begin(kReadExtensions), std::end(kReadExtensions), ext) == std::end(kReadExtensions))
+      throw std::runtime_error(file + ": requires the extension " + ext +
                              (ext == "KHR_draco_mesh_compression" ? " (Draco compression), which finray cannot decode"
                                                                   : ", which finray does not support"));
   GltfFish out;
@@ -293,7 +319,12 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
           }
           return texture;
         };
-        out.textures.push_back({image_of(gm.pbrMetallicRoughness.baseColorTexture.index, "base colour"),
+        const int base = gm.pbrMetallicRoughness.baseColorTexture.index >= 0 ? gm.pbrMetallicRoughness.baseColorTexture.index
+                                                                               : diffuse_texture(gm);
+        if (gm.extensions.count(kSpecularGlossiness))
+          out.warnings.push_back("material \"" + gm.name +
+                                 "\": specular-glossiness read as metallic-roughness (diffuse colour, 1 - glossiness)");
+        out.textures.push_back({image_of(base, "base colour"),
                                 image_of(gm.normalTexture.index, "normal"), float(gm.normalTexture.scale),
                                 image_of(gm.pbrMetallicRoughness.metallicRoughnessTexture.index, "metallic-roughness"),
                                 image_of(gm.emissiveTexture.index, "emissive")});
@@ -374,7 +405,14 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
           piece.indices.resize(piece.indices.size() / 3 * 3);
           for (std::uint32_t i : piece.indices)
             if (i >= piece.positions.size()) reader.fail(what + ": index " + std::to_string(i) + " out of range");
-          if (piece.normals.size() != piece.positions.size()) piece.normals = compute_normals(piece.positions, piece.indices);
+          // Normals that older exporters left unnormalised are normalised; missing or broken ones computed.
+          bool usable = piece.normals.size() == piece.positions.size();
+          for (Vec3f& n : piece.normals) {
+            const float len = length(n);
+            if (!(len > 1e-12f) || !std::isfinite(len)) usable = false;
+            else n = n / len;
+          }
+          if (!usable) piece.normals = compute_normals(piece.positions, piece.indices);
           if (!piece.colors.empty() && piece.colors.size() != piece.positions.size()) piece.colors.clear();
           if (!piece.uvs.empty() && piece.uvs.size() != piece.positions.size()) piece.uvs.clear();
           mesh.parts.push_back({part_name, material_index(prim.material)});
@@ -438,6 +476,16 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
   // `along` now points to the head; the head end is at s = hi.
   // Fish space: e_x = -along (head toward -x), e_y = up, origin at the axis midpoint.
   const Vec3d ex = -along, ey = up, ez = cross(ex, ey);
+  {
+    double ylo = 1e300, yhi = -1e300, zlo = 1e300, zhi = -1e300;
+    for (const Vec3f& p : mesh.positions) {
+      const Vec3d d = to_double(p) - centre;
+      ylo = std::min(ylo, dot(d, ey)), yhi = std::max(yhi, dot(d, ey));
+      zlo = std::min(zlo, dot(d, ez)), zhi = std::max(zhi, dot(d, ez));
+    }
+    out.auto_rig = {.head = to_float(along), .up = to_float(up), .head_found = !options.head, .up_found = !options.up,
+                    .extent = to_float(Vec3d{extent, yhi - ylo, zhi - zlo})};
+  }
   const Vec3d origin = centre + along * (0.5 * (lo + hi));
   auto to_fish = [&](Vec3d p) {
     const Vec3d d = p - origin;

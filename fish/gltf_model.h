@@ -54,6 +54,14 @@ struct GltfFish {
     TextureImage emissive;            // sRGB colour
   };
   std::vector<MaterialTextures> textures;  // per material
+  // How the fish was rigged, in the file's coordinates: what `finray info` reports.
+  struct AutoRig {
+    Vec3f head;                  // unit: from the middle toward the head
+    Vec3f up;                    // unit: the dorsal direction
+    bool head_found = false;     // found (the wider end) rather than given
+    bool up_found = false;       // turned from the file's +Y off the axis, or the second principal axis, rather than given
+    Vec3f extent;                // length along the axis, height along up, width across both, file units
+  } auto_rig;
   std::vector<std::string> warnings;                       // what was loaded but not honoured
 };
 

@@ -94,6 +94,14 @@ TEST(Gltf, LoadsAndRigsASpindle) {
   for (const Vec3f& p : g.model.mesh.positions)
     if (p.x < 0) gfront = std::max(gfront, std::abs(p.z));
   EXPECT_LT(gfront, front);
+  // The auto rig's report, in the file's coordinates: the head toward -z (found), up +y, 1 long.
+  EXPECT_NEAR(f.auto_rig.head.z, -1, 1e-4f);
+  EXPECT_TRUE(f.auto_rig.head_found);
+  EXPECT_NEAR(f.auto_rig.up.y, 1, 1e-4f);
+  EXPECT_NEAR(f.auto_rig.extent.x, 1, 1e-4f);
+  EXPECT_GT(f.auto_rig.extent.y, 0.1f);
+  EXPECT_NEAR(g.auto_rig.head.z, 1, 1e-4f);
+  EXPECT_FALSE(g.auto_rig.head_found);
 }
 
 std::string error_of(const fs::path& file, const GltfOptions& o = {}) {
@@ -135,6 +143,26 @@ fs::path spindle_with(const fs::path& dir, const std::string& name, const std::s
   const fs::path file = dir / name;
   std::ofstream(file) << json;
   return file;
+}
+
+// Files from older exporters: a specular-glossiness material (required, as
+// they often mark it) is read as metallic-roughness, with a warning.
+TEST(Gltf, OlderExportersAreTolerated) {
+  TempDir dir;
+  const fs::path file = spindle_with(
+      dir.path, "specgloss.gltf", R"("materials":[{"name":"grey",)",
+      R"("extensionsUsed":["KHR_materials_pbrSpecularGlossiness"],"extensionsRequired":["KHR_materials_pbrSpecularGlossiness"],
+         "materials":[{"name":"grey","extensions":{"KHR_materials_pbrSpecularGlossiness":
+           {"diffuseFactor":[0.2,0.4,0.6,1.0],"glossinessFactor":0.75}},)");
+  const GltfFish f = load_gltf_fish(file);
+  const Material& m = f.model.materials.at(0);
+  EXPECT_FLOAT_EQ(m.base_color.x, 0.2f);
+  EXPECT_FLOAT_EQ(m.base_color.z, 0.6f);
+  EXPECT_FLOAT_EQ(m.roughness, 0.25f);
+  EXPECT_FLOAT_EQ(m.metallic, 0);
+  bool said = false;
+  for (const std::string& w : f.warnings) said = said || w.find("specular-glossiness") != std::string::npos;
+  EXPECT_TRUE(said);
 }
 
 // Broken files from the wild: each a clear error naming the file and what is

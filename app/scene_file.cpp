@@ -6,7 +6,7 @@
 
 #include "app/json_reader.h"
 #include "deform/swim_path.h"
-#include "fish/species.h"
+#include "fish/species_list.h"
 #include "renderer/image_io.h"
 
 namespace finray::app {
@@ -197,9 +197,9 @@ Scene read_scene(const JsonDocument& doc) {
       fish.fail(f.head && length(*f.head) == 0 ? "head" : "up", "a direction must not be zero");
   } else {
     f.species = fish.string("species", f.species);
-    if (f.species != "fin_box" && !fish::find_species(f.species)) {
+    if (f.species != "fin_box" && !fish::is_species(f.species)) {
       std::string names;
-      for (const fish::Species& s : fish::species()) names += std::string(names.empty() ? "" : ", ") + s.name;
+      for (const fish::SpeciesName& s : fish::kSpeciesNames) names += std::string(names.empty() ? "" : ", ") + s.name;
       fish.fail("species", "no procedural species \"" + f.species + "\" (there are " + names + ", and fin_box)");
     }
   }

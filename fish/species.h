@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fish/procedural.h"
+#include "fish/species_list.h"
 
 namespace finray::fish {
 
@@ -26,13 +27,11 @@ FishModel make_flounder(const SpeciesParams& params = {});       // olive flound
 FishModel make_dolphin(const SpeciesParams& params = {});        // bottlenose dolphin: dorsoventral, flukes
 
 struct Species {
-  const char* name;    // the scene file's fish.species
-  const char* common;  // for people
-  const char* latin;
-  const char* mode;    // the swimming mode its body is for (method.md §1)
+  const SpeciesName& names;
   FishModel (*make)(const SpeciesParams&);
+  const char* name() const { return names.name; }
 };
-// Every species, tuna first.
+// Every species, in kSpeciesNames' order (tuna first).
 const std::vector<Species>& species();
 // The species called `name`, or nullptr.
 const Species* find_species(const std::string& name);

@@ -57,6 +57,15 @@ TEST(SceneFile, WrongTypesAndRangesNameTheKey) {
   EXPECT_NE(error_of("{\"frames\": 3}").find("1:2: error: \"frames\" must be an object"), std::string::npos);
 }
 
+TEST(SceneFile, SpeciesAreNamedOrListed) {
+  for (const char* name : {"tuna", "squirrelfish", "eel", "horse_mackerel", "boxfish", "filefish", "porcupinefish",
+                           "flounder", "dolphin", "fin_box"})
+    EXPECT_EQ(parse_scene(std::string("{\"fish\": {\"species\": \"") + name + "\"}}", "scenes/shot.json").fish.species, name);
+  const std::string e = error_of("{\"fish\": {\"species\": \"kraken\"}}");
+  EXPECT_EQ(e.rfind("scenes/shot.json:1:11: error: no procedural species \"kraken\" (there are tuna, squirrelfish, eel", 0), 0u)
+      << e;
+}
+
 TEST(SceneFile, MalformedJsonGivesLineAndColumn) {
   const std::string e = error_of("{\n  \"frames\": { \"count\": 4,, }\n}");
   EXPECT_EQ(e.rfind("scenes/shot.json:2:", 0), 0u) << e;

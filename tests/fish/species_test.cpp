@@ -35,7 +35,7 @@ std::vector<Case> cases() {
       {"dolphin", {"flipper_left", "flipper_right"}},
   };
   std::vector<Case> out;
-  for (const Species& s : species()) out.push_back({&s, fins.at(s.name)});
+  for (const Species& s : species()) out.push_back({&s, fins.at(s.name())});
   return out;
 }
 
@@ -57,7 +57,7 @@ TEST_P(Procedural, ValidNonDegenerateAndDeterministic) {
       const Vec3f a = f.mesh.positions[f.mesh.indices[3 * t]], b = f.mesh.positions[f.mesh.indices[3 * t + 1]],
                   c = f.mesh.positions[f.mesh.indices[3 * t + 2]];
       ASSERT_GT(length(cross(b - a, c - a)), 1e-12f * params.length * params.length)
-          << s.name << ": triangle " << t << " of part " << f.mesh.parts[f.mesh.triangle_part[t]].name << " is degenerate";
+          << s.name() << ": triangle " << t << " of part " << f.mesh.parts[f.mesh.triangle_part[t]].name << " is degenerate";
     }
     // Side-view uvs on every vertex, inside [0, 1].
     ASSERT_EQ(f.mesh.uvs.size(), f.mesh.positions.size());
@@ -70,7 +70,7 @@ TEST_P(Procedural, ValidNonDegenerateAndDeterministic) {
     EXPECT_EQ(f.mesh.indices, again.mesh.indices);
     // Its length is what was asked, snout to caudal tip.
     const Bounds3f box = compute_bounds(f.mesh.positions);
-    EXPECT_NEAR(box.hi.x - box.lo.x, params.length, 0.02 * params.length) << s.name;
+    EXPECT_NEAR(box.hi.x - box.lo.x, params.length, 0.02 * params.length) << s.name();
   }
 }
 
@@ -96,7 +96,7 @@ TEST_P(Procedural, FinsAreNamedPresentAndJoinedToTheBody) {
   const std::vector<std::uint32_t> body = part_vertices(f.mesh, "body");
   std::set<std::string> named;
   for (const FinAxis& fin : f.fins) named.insert(fin.part);
-  for (const std::string& name : GetParam().fins) EXPECT_TRUE(named.count(name)) << s.name << " has no fin axis for " << name;
+  for (const std::string& name : GetParam().fins) EXPECT_TRUE(named.count(name)) << s.name() << " has no fin axis for " << name;
   // Every fin, moving or not, is joined to the body.
   for (const MeshPart& part : f.mesh.parts) {
     const std::string& name = part.name;
@@ -107,7 +107,7 @@ TEST_P(Procedural, FinsAreNamedPresentAndJoinedToTheBody) {
     float nearest = 1e9f;
     for (std::uint32_t i : v)
       for (std::uint32_t j : body) nearest = std::min(nearest, distance(f.mesh.positions[i], f.mesh.positions[j]));
-    EXPECT_LT(nearest, 0.01f) << s.name << " " << name;
+    EXPECT_LT(nearest, 0.01f) << s.name() << " " << name;
   }
   for (const MeshPart& p : f.mesh.parts) EXPECT_LT(p.material, f.materials.size()) << p.name;
 }
@@ -119,7 +119,7 @@ TEST_P(Procedural, BodyNormalsPointOutward) {
     if (p.x < -0.45f || p.x > 0.25f) continue;  // the pointed snout and the peduncle
     const Vec3f out = {0, p.y, p.z};
     if (length(out) < 1e-4f) continue;
-    EXPECT_GT(dot(f.mesh.normals[i], out), 0) << GetParam().species->name << " vertex " << i;
+    EXPECT_GT(dot(f.mesh.normals[i], out), 0) << GetParam().species->name() << " vertex " << i;
   }
 }
 
@@ -129,10 +129,14 @@ TEST_P(Procedural, RejectsBadParameters) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Species, Procedural, ::testing::ValuesIn(cases()),
-                         [](const auto& info) { return std::string(info.param.species->name); });
+                         [](const auto& info) { return std::string(info.param.species->name()); });
 
 TEST(Species, EveryOneIsFoundByName) {
-  for (const Species& s : species()) EXPECT_EQ(find_species(s.name), &s);
+  for (const Species& s : species()) {
+    EXPECT_EQ(find_species(s.name()), &s);
+    EXPECT_TRUE(is_species(s.name()));
+  }
+  EXPECT_FALSE(is_species("kraken"));
   EXPECT_EQ(find_species("kraken"), nullptr);
   EXPECT_GE(species().size(), 9u);
 }

@@ -112,20 +112,37 @@ std::vector<Vec2f> resample_outline(const std::vector<Vec2f>& c, int n) {
   return out;
 }
 
-Mesh make_median_fin(const BodyPlan& plan, std::uint32_t part, float side, float x0, float x1,
-                     const std::vector<Vec2f>& outline, int na, int nb, Vec3f color) {
+namespace {
+
+// A fin standing off the body from x0 to x1, its root just inside the
+// surface: along y (over the back or belly) or along z (off a flat fish's edge).
+Mesh make_fin_along(const BodyPlan& plan, std::uint32_t part, float side, float x0, float x1,
+                    const std::vector<Vec2f>& outline, int na, int nb, Vec3f color, bool along_z) {
   const std::vector<Vec2f> edge = resample_outline(outline, na);
   return make_sheet(
       part, na, nb,
       [&](float a, float b) {
         const int i = int(std::lround(a * float(na)));
         const float xr = lerp(x0, x1, a);
-        const float surface = side * (plan.half_depth(xr) * 0.96f);
+        const float surface = side * ((along_z ? plan.half_width(xr) : plan.half_depth(xr)) * 0.96f);
         const Vec3f root = {xr, surface, 0};
         const Vec3f tip = {edge[std::size_t(i)].x, surface + side * edge[std::size_t(i)].y, 0};
-        return lerp(root, tip, b);
+        const Vec3f p = lerp(root, tip, b);
+        return along_z ? Vec3f{p.x, 0, p.y} : p;
       },
       color);
+}
+
+}  // namespace
+
+Mesh make_median_fin(const BodyPlan& plan, std::uint32_t part, float side, float x0, float x1,
+                     const std::vector<Vec2f>& outline, int na, int nb, Vec3f color) {
+  return make_fin_along(plan, part, side, x0, x1, outline, na, nb, color, false);
+}
+
+Mesh make_edge_fin(const BodyPlan& plan, std::uint32_t part, float side, float x0, float x1,
+                   const std::vector<Vec2f>& outline, int na, int nb, Vec3f color) {
+  return make_fin_along(plan, part, side, x0, x1, outline, na, nb, color, true);
 }
 
 Mesh make_paired_fin(const BodyPlan& plan, std::uint32_t part, float side, const PairedFinShape& shape, int na, int nb,
@@ -165,20 +182,6 @@ Mesh make_eye_at(std::uint32_t part, Vec3f centre, float r, Vec3f outward, int r
                                      : (facing > 0.55f ? iris : Vec3f{0.3f, 0.32f, 0.34f}));
   }
   return m;
-}
-
-Mesh make_edge_fin(const BodyPlan& plan, std::uint32_t part, float side, float x0, float x1,
-                   const std::vector<Vec2f>& outline, int na, int nb, Vec3f color) {
-  const std::vector<Vec2f> edge = resample_outline(outline, na);
-  return make_sheet(
-      part, na, nb,
-      [&](float a, float b) {
-        const int i = int(std::lround(a * float(na)));
-        const float xr = lerp(x0, x1, a);
-        const float surface = side * (plan.half_width(xr) * 0.96f);
-        return lerp(Vec3f{xr, 0, surface}, Vec3f{edge[std::size_t(i)].x, 0, surface + side * edge[std::size_t(i)].y}, b);
-      },
-      color);
 }
 
 Mesh make_tail(std::uint32_t part, const TailShape& t, int na, int nb, Vec3f color) {

@@ -47,6 +47,15 @@ GltfAnimation small_swim() {
   return a;
 }
 
+// An 8x8 checker PNG in `dir`, as a texture for the fish.
+TextureImage write_checker(const fs::path& dir) {
+  render::Image checker = render::make_image(8, 8);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) checker.at(x, y) = Vec3f(float((x + y) % 2));
+  render::write_png(dir / "skin.png", checker);
+  return {.file = dir / "skin.png", .name = "skin.png"};
+}
+
 tinygltf::Model parse(const fs::path& file) {
   tinygltf::TinyGLTF loader;
   tinygltf::Model model;
@@ -151,13 +160,9 @@ TEST(GltfWriter, MorphTargetsAndWeightsReproduceEveryKey) {
 TEST(GltfWriter, EmbedsTexturesGltfCanHold) {
   TempDir dir;
   GltfAnimation a = small_swim();
-  render::Image checker = render::make_image(8, 8);
-  for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 8; ++x) checker.at(x, y) = Vec3f(float((x + y) % 2));
-  render::write_png(dir.path / "skin.png", checker);
-  render::write_exr(dir.path / "normal.exr", checker);
   a.textures.resize(a.materials.size());
-  a.textures[0].base_color = {.file = dir.path / "skin.png", .name = "skin.png"};
+  a.textures[0].base_color = write_checker(dir.path);
+  render::write_exr(dir.path / "normal.exr", render::make_image(8, 8));
   a.textures[0].normal = {.file = dir.path / "normal.exr", .name = "normal.exr"};
   const std::vector<std::string> warnings = write_gltf(dir.path / "fish.glb", a);
   ASSERT_EQ(warnings.size(), 1u);
@@ -191,12 +196,8 @@ TEST(GltfWriter, BadInputIsAnErrorAndWritesNothing) {
 TEST(GltfWriter, EmbeddedTexturesLoadBackAndWriteAgain) {
   TempDir dir;
   GltfAnimation a = small_swim();
-  render::Image checker = render::make_image(8, 8);
-  for (int y = 0; y < 8; ++y)
-    for (int x = 0; x < 8; ++x) checker.at(x, y) = Vec3f(float((x + y) % 2));
-  render::write_png(dir.path / "skin.png", checker);
   a.textures.resize(a.materials.size());
-  a.textures[0].base_color = {.file = dir.path / "skin.png", .name = "skin.png"};
+  a.textures[0].base_color = write_checker(dir.path);
   write_gltf(dir.path / "fish.glb", a);
 
   // The same model with the image as a data URI instead of a buffer view.
@@ -242,10 +243,8 @@ TEST(GltfWriter, KhronosValidatorFindsNoErrors) {
     GTEST_SKIP() << "node or tools/node_modules/gltf-validator is not here (scripts/install-deps fetches it)";
   TempDir dir;
   GltfAnimation a = small_swim();
-  render::Image grey = render::make_image(4, 4);
-  render::write_png(dir.path / "skin.png", grey);
   a.textures.resize(a.materials.size());
-  a.textures[0].base_color = {.file = dir.path / "skin.png", .name = "skin.png"};
+  a.textures[0].base_color = write_checker(dir.path);
   for (const char* name : {"fish.glb", "fish.gltf"}) {
     const fs::path file = dir.path / name, report = dir.path / "report.txt";
     write_gltf(file, a);

@@ -42,6 +42,7 @@ int run_figures(const FiguresArgs& args) {
     const Scene& scene = loaded[f];
     const auto start = std::chrono::steady_clock::now();
     std::vector<render::Image> panels;
+    PanelRenderer renderer(args.threads);
     for (const FigurePanel& panel : scene.figure->panels) {
       render::RenderSettings settings = panel.scene->settings;
       if (!args.size.empty()) {
@@ -50,7 +51,7 @@ int run_figures(const FiguresArgs& args) {
         settings = sized.settings;
       }
       if (args.spp > 0) settings.spp = args.spp;
-      panels.push_back(render_panel(panel, settings, args.threads).image);
+      panels.push_back(renderer.render(panel, settings).image);
     }
     const render::Image figure = compose(panels, scene.figure->columns, kGap, kBackground);
     const std::filesystem::path out = std::filesystem::path(args.out) / (scenes[f].stem().string() + ".png");

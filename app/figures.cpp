@@ -33,14 +33,22 @@ PanelPose pose_panel(const FigurePanel& panel, const FishRig& rig) {
   return out;
 }
 
-PanelRender render_panel(const FigurePanel& panel, const render::RenderSettings& settings, int threads) {
-  const FishRig rig = make_fish_rig(panel.scene->fish);
-  FrameRenderer renderer(*panel.scene, rig, threads);
-  const PanelPose posed = pose_panel(panel, rig);
+PanelRender PanelRenderer::render(const FigurePanel& panel, const render::RenderSettings& settings) {
+  if (panel.scene != scene_) {
+    renderer_.reset();  // it refers to the rig and scene it replaces
+    rig_ = std::make_unique<FishRig>(make_fish_rig(panel.scene->fish));
+    renderer_ = std::make_unique<FrameRenderer>(*panel.scene, *rig_, threads_);
+    scene_ = panel.scene;
+  }
+  const PanelPose posed = pose_panel(panel, *rig_);
   FrameReport report;
   PanelRender out;
-  out.image = renderer.render(panel.frame, posed.state, posed.pose, settings, report, nullptr, &out.variance);
+  out.image = renderer_->render(panel.frame, posed.state, posed.pose, settings, report, nullptr, &out.variance);
   return out;
+}
+
+PanelRender render_panel(const FigurePanel& panel, const render::RenderSettings& settings, int threads) {
+  return PanelRenderer(threads).render(panel, settings);
 }
 
 render::Image compose(const std::vector<render::Image>& images, int columns, int gap, Vec3f background) {

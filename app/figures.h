@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,22 @@ PanelPose pose_panel(const FigurePanel& panel, const FishRig& rig);
 struct PanelRender {
   render::Image image, variance;
 };
-// One panel at `settings` (its scene's, with the caller's changes).
+// Renders panels, keeping the rig and its BVH while consecutive panels share
+// a scene (a strip's frames), instead of rigging the fish again for each.
+class PanelRenderer {
+ public:
+  explicit PanelRenderer(int threads) : threads_(threads) {}
+  // One panel at `settings` (its scene's, with the caller's changes).
+  PanelRender render(const FigurePanel& panel, const render::RenderSettings& settings);
+
+ private:
+  int threads_;
+  std::shared_ptr<const Scene> scene_;
+  std::unique_ptr<FishRig> rig_;
+  std::unique_ptr<FrameRenderer> renderer_;
+};
+
+// One panel on its own.
 PanelRender render_panel(const FigurePanel& panel, const render::RenderSettings& settings, int threads);
 
 // Images side by side in `columns` columns (0: one row), each cell the size

@@ -399,8 +399,7 @@ Scene read_scene(const JsonDocument& doc) {
     fig.caption = figure.string("caption", "");
     fig.columns = figure.integer("columns", 0, 0, 64);
     // Each panel's scene: this one, or with the panel's "scene" merged over it.
-    Scene base = scene;
-    const auto shared_base = std::make_shared<const Scene>(base);
+    const auto shared_base = std::make_shared<const Scene>(scene);
     std::vector<JsonReader> panels = figure.objects("panels");
     if (panels.empty()) figure.fail("panels", "a figure needs at least one panel");
     for (std::size_t k = 0; k < panels.size(); ++k) {

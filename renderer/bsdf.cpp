@@ -33,12 +33,6 @@ float smith_visibility(float alpha, float cos_o, float cos_i) {
   return 0.5f / (lo + li);
 }
 
-// Density of reflecting wo into wi by GGX-distributed normals.
-float ggx_reflection_pdf(float alpha, Vec3f wo, Vec3f wi) {
-  const Vec3f h = normalize(wo + wi);
-  return ggx_d(alpha, h.z) * h.z / (4 * dot(wo, h));
-}
-
 // GGX distribution of normals: cos^2 theta_h = (1 - u) / (1 + (a^2 - 1) u) (Walter et al. 2007, eq. 35).
 Vec3f sample_ggx_reflection(float alpha, Vec3f wo, Vec2f u) {
   const float a2 = alpha * alpha;
@@ -102,33 +96,30 @@ BsdfAt bsdf_at(const SurfaceParams& s, Vec3f wo) {
   return b;
 }
 
-Vec3f eval_bsdf(const BsdfAt& b, Vec3f wi) {
+BsdfValue evaluate_bsdf(const BsdfAt& b, Vec3f wi) {
   const SurfaceParams& s = b.s;
   const Vec3f wo = b.wo;
+  const std::array<float, 4>& p = b.lobe;
   if (wo.z <= 0 || wi.z == 0) return {};
   // The diffuse base sees what the specular layer's Fresnel lets through.
-  if (wi.z < 0) return s.transmit * (b.base * b.through / kPi);
+  if (wi.z < 0) return {s.transmit * (b.base * b.through / kPi), p[kTransmit] * -wi.z / kPi};
   const Vec3f h = normalize(wo + wi);
-  const Vec3f spec = fresnel_schlick(s.f0, dot(wi, h)) * (ggx_d(s.alpha, h.z) * smith_visibility(s.alpha, wo.z, wi.z));
-  Vec3f f = (s.diffuse * (b.through / kPi) + spec) * b.base;
+  const float cos_ih = dot(wi, h), to_reflection = h.z / (4 * dot(wo, h));  // dwh / dwi, times cos_h
+  const float d = ggx_d(s.alpha, h.z);
+  const Vec3f spec = fresnel_schlick(s.f0, cos_ih) * (d * smith_visibility(s.alpha, wo.z, wi.z));
+  BsdfValue out{(s.diffuse * (b.through / kPi) + spec) * b.base, p[kDiffuse] * wi.z / kPi};
+  if (p[kSpecular] > 0) out.pdf += p[kSpecular] * d * to_reflection;
   if (s.coat > 0) {
-    const float c = s.coat * coat_fresnel(dot(wi, h)) * ggx_d(s.coat_alpha, h.z) *
-                    smith_visibility(s.coat_alpha, wo.z, wi.z);
-    f += Vec3f{c, c, c};
+    const float d_coat = ggx_d(s.coat_alpha, h.z);
+    const float c = s.coat * coat_fresnel(cos_ih) * d_coat * smith_visibility(s.coat_alpha, wo.z, wi.z);
+    out.f += Vec3f{c, c, c};
+    if (p[kCoat] > 0) out.pdf += p[kCoat] * d_coat * to_reflection;
   }
-  return f;
+  return out;
 }
 
-float pdf_bsdf(const BsdfAt& b, Vec3f wi) {
-  const Vec3f wo = b.wo;
-  if (wo.z <= 0 || wi.z == 0) return 0;
-  const std::array<float, 4>& p = b.lobe;
-  if (wi.z < 0) return p[kTransmit] * -wi.z / kPi;
-  float pdf = p[kDiffuse] * wi.z / kPi;
-  if (p[kSpecular] > 0) pdf += p[kSpecular] * ggx_reflection_pdf(b.s.alpha, wo, wi);
-  if (p[kCoat] > 0) pdf += p[kCoat] * ggx_reflection_pdf(b.s.coat_alpha, wo, wi);
-  return pdf;
-}
+Vec3f eval_bsdf(const BsdfAt& b, Vec3f wi) { return evaluate_bsdf(b, wi).f; }
+float pdf_bsdf(const BsdfAt& b, Vec3f wi) { return evaluate_bsdf(b, wi).pdf; }
 
 BsdfSample sample_bsdf(const BsdfAt& b, float u_lobe, Vec2f u) {
   BsdfSample out;
@@ -144,9 +135,10 @@ BsdfSample sample_bsdf(const BsdfAt& b, float u_lobe, Vec2f u) {
     out.wi.z = -out.wi.z;
   }
   if (out.wi.z == 0) return out;
-  out.pdf = pdf_bsdf(b, out.wi);
+  const BsdfValue value = evaluate_bsdf(b, out.wi);
+  out.pdf = value.pdf;
   if (!(out.pdf > 0)) return out;
-  out.weight = eval_bsdf(b, out.wi) * (std::abs(out.wi.z) / out.pdf);
+  out.weight = value.f * (std::abs(out.wi.z) / out.pdf);
   return out;
 }
 

@@ -43,9 +43,15 @@ struct BsdfAt {
 };
 BsdfAt bsdf_at(const SurfaceParams& s, Vec3f wo);
 
-// BSDF value f(wo, wi) (without the cosine).
+// The BSDF value f(wo, wi) (without the cosine) and the solid-angle density
+// with which sample_bsdf picks wi, worked out together (they share the half
+// vector and the microfacet densities).
+struct BsdfValue {
+  Vec3f f;
+  float pdf = 0;
+};
+BsdfValue evaluate_bsdf(const BsdfAt& b, Vec3f wi);
 Vec3f eval_bsdf(const BsdfAt& b, Vec3f wi);
-// Solid-angle density with which sample_bsdf picks wi.
 float pdf_bsdf(const BsdfAt& b, Vec3f wi);
 
 struct BsdfSample {

@@ -113,7 +113,7 @@ EnvironmentLight::EnvironmentLight(const Sky& sky, const std::optional<Environme
   distribution_ = Distribution2D(std::move(weights), w, h);
 }
 
-Vec3f EnvironmentLight::radiance(Vec3f dir) const {
+Vec3f EnvironmentLight::radiance_far(Vec3f dir) const {
   if (!under_water_) return radiance_above(dir);
   if (dir.y <= 0) return {};
   // Refracted out through the flat surface: sin(air) = n sin(water).

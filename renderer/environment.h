@@ -48,7 +48,7 @@ class EnvironmentLight {
   // with nothing outside the window.
   EnvironmentLight(const Sky& sky, const std::optional<EnvironmentMap>& map, bool under_water = false);
 
-  Vec3f radiance(Vec3f dir) const;
+  Vec3f radiance(Vec3f dir) const { return !map_ && !under_water_ ? eval_sky(sky_, dir) : radiance_far(dir); }
   // The sky or map itself, as it is above the water.
   Vec3f radiance_above(Vec3f dir) const;
   // A direction toward the environment, with its solid-angle density.
@@ -56,6 +56,12 @@ class EnvironmentLight {
   float pdf(Vec3f dir) const;
   // Whether there is any light to sample at all (a black sky has none).
   bool emits() const { return emits_; }
+  // Whether next-event estimation should sample it as a light: a map (it may
+  // hold a small bright sun or window), or the sky squeezed into Snell's
+  // window, whose rim is sharp. The procedural sky above water is a quadratic
+  // in the elevation: a BSDF's own sampling finds it as well as the light
+  // sampling would, so a path vertex spends no shadow ray on it.
+  bool sampled_as_light() const { return emits_ && (map_ || under_water_); }
 
  private:
   Sky sky_;
@@ -64,6 +70,8 @@ class EnvironmentLight {
   bool under_water_ = false;
   Distribution2D distribution_;
   bool emits_ = false;
+
+  Vec3f radiance_far(Vec3f dir) const;  // radiance() of a map, or through the water
 };
 
 }  // namespace finray::render

@@ -142,19 +142,18 @@ class Vertex {
 
   Vec3f p() const { return p_; }
 
-  Vec3f value(Vec3f wi) const {
+  // f |cos| toward wi, and the density with which sample() picks wi.
+  Vec3f value(Vec3f wi, float& pdf) const {
     if (in_medium_) {
-      const float f = hg_phase(g_, dot(dir_, wi));
+      const float f = pdf = hg_phase(g_, dot(dir_, wi));
       return {f, f, f};
     }
+    pdf = 0;
     const Vec3f l = local(wi);
     if (!consistent(wi, l)) return {};
-    return eval_bsdf(bsdf_, l) * std::abs(l.z);
-  }
-  float pdf(Vec3f wi) const {
-    if (in_medium_) return hg_phase(g_, dot(dir_, wi));
-    const Vec3f l = local(wi);
-    return consistent(wi, l) ? pdf_bsdf(bsdf_, l) : 0.0f;
+    const BsdfValue v = evaluate_bsdf(bsdf_, l);
+    pdf = v.pdf;
+    return v.f * std::abs(l.z);
   }
   // A new direction, its weight value / pdf, and its pdf (zero: none).
   Vec3f sample(Sampler& sampler, Vec3f& weight, float& pdf) const {
@@ -194,20 +193,17 @@ class PathTracer {
   PathTracer(const World& world, const PreparedLights& lights, const RenderSettings& settings, Sampler& sampler,
              std::uint64_t& rays)
       : world_(world), lights_(lights), settings_(settings), sampler_(sampler), rays_(rays),
-        medium_(world.medium ? &*world.medium : nullptr) {}
+        medium_(world.medium ? &*world.medium : nullptr),
+        sample_environment_(lights.environment.emits() && (lights.environment.sampled_as_light() ||
+                                                           settings.light_sampling == LightSampling::lights_only)) {}
 
-  Vec3f trace(Ray ray, FirstSurface* first) {
-    const Light l = walk({ray, {1, 1, 1}, 0, false, 0}, first, true);
+  Vec3f trace(Ray ray, FirstSurface* first, const KnownHit* known) {
+    const Light l = walk({ray, {1, 1, 1}, 0, false, 0}, first, true, known);
     const float limit = settings_.clamp_indirect, peak = max_component(l.indirect);
     return l.direct + (limit > 0 && peak > limit ? l.indirect * (limit / peak) : l.indirect);
   }
 
  private:
-  // Light arriving from the sun along a direction within its disc, at p.
-  Vec3f sun_radiance(const SunCone& sun, Vec3f p) const {
-    const float c = sun.caustics ? sun.caustics->at(p) : 1.0f;
-    return sun.irradiance * (c / sun.solid_angle);
-  }
   // What reaches `origin` from infinitely far along wi: zero when blocked,
   // else the medium's transmittance.
   Vec3f visibility(Vec3f origin, Vec3f wi, float time) {
@@ -230,9 +226,17 @@ class PathTracer {
     Vec3f indirect;  // two or more
     void add(Vec3f c, int vertices) { (vertices <= 1 ? direct : indirect) += c; }
   };
+  // What the environment and the suns send along a ray that meets nothing,
+  // weighted against the chance that light sampling found it (per unit throughput).
+  Vec3f escaped(const Path& path) const {
+    return escaped_light(lights_, path.ray.origin, path.ray.dir, sample_environment_, [&](auto light_pdf) {
+      return escape_weight(path.after_vertex, path.scatter_pdf, light_pdf);
+    });
+  }
   // Follows the path to its end; `first` receives its first surface; `split`
-  // splits its first segment through the medium (see there).
-  Light walk(Path path, FirstSurface* first, bool split);
+  // splits its first segment through the medium (see there); `known` is the
+  // first segment's closest hit, when it was traced already.
+  Light walk(Path path, FirstSurface* first, bool split, const KnownHit* known = nullptr);
   // Next-event estimation at v, then a new direction from it. False: the path ends.
   bool scatter(Path& path, const Vertex& v, Light& light);
   // A distance in [t0, t1] from the channel-averaged density of the first
@@ -290,6 +294,9 @@ class PathTracer {
   Sampler& sampler_;
   std::uint64_t& rays_;
   const Medium* medium_;
+  // Whether next-event estimation samples the environment (EnvironmentLight::
+  // sampled_as_light, and always when only lights are sampled).
+  const bool sample_environment_;
 };
 
 // One emissive triangle chosen by power, a uniform point on it (Turk 1990's
@@ -314,7 +321,8 @@ Vec3f PathTracer::emitter_light(const Vertex& v, float time) {
   const float cos_light = std::abs(dot(normalize(cross(b - a, c - a)), wi));
   if (!(cos_light > 0)) return {};
   const float pdf = e.probability(i) / tri.area * d2 / cos_light;
-  const Vec3f f = v.value(wi);
+  float scatter_pdf;
+  const Vec3f f = v.value(wi, scatter_pdf);
   if (max_component(f) <= 0 || !(pdf > 0)) return {};
   ++rays_;
   if (world_.rays.occluded(origin, wi, 0.0f, d * (1 - 1e-4f), time)) return {};
@@ -323,7 +331,7 @@ Vec3f PathTracer::emitter_light(const Vertex& v, float time) {
   Vec3f emission = m.emission;
   if (m.emission_texture && !mesh.uvs.empty())  // at the point's barycentrics
     emission *= m.emission_texture->sample(interpolate_uv(mesh, tri.primitive, r * (1 - uv.y), r * uv.y));
-  return f * tr * emission * (nee_weight(pdf, v.pdf(wi)) / pdf);
+  return f * tr * emission * (nee_weight(pdf, scatter_pdf) / pdf);
 }
 
 // The solid-angle density with which emitter_light would have chosen the
@@ -343,23 +351,25 @@ Vec3f PathTracer::direct_light(const Vertex& v, float time) {
   if (settings_.light_sampling == LightSampling::bsdf_only) return sum;
   for (const SunCone& sun : lights_.suns) {
     const Vec3f wi = sample_cone(sun.axis, sun.cos_max, sampler_.next2());
-    const Vec3f f = v.value(wi);
+    float scatter_pdf;
+    const Vec3f f = v.value(wi, scatter_pdf);
     if (max_component(f) <= 0) continue;
     const Vec3f tr = visibility(v.origin_toward(wi), wi, time);
     if (max_component(tr) <= 0) continue;
     // Uniform cone sampling: pdf = 1 / solid angle, so L / pdf = the irradiance.
-    sum += f * tr * sun_radiance(sun, v.p()) * (sun.solid_angle * nee_weight(1 / sun.solid_angle, v.pdf(wi)));
+    sum += f * tr * sun_radiance(sun, v.p()) * (sun.solid_angle * nee_weight(1 / sun.solid_angle, scatter_pdf));
   }
   if (!world_.emitters.triangles.empty()) sum += emitter_light(v, time);
   const EnvironmentLight& env = lights_.environment;
-  if (env.emits()) {
+  if (sample_environment_) {
     float pdf = 0;
     const Vec3f wi = env.sample(sampler_.next2(), pdf);
     if (pdf > 0) {
-      const Vec3f f = v.value(wi);
+      float scatter_pdf;
+      const Vec3f f = v.value(wi, scatter_pdf);
       if (max_component(f) > 0) {
         const Vec3f tr = visibility(v.origin_toward(wi), wi, time);
-        if (max_component(tr) > 0) sum += f * tr * env.radiance(wi) * (nee_weight(pdf, v.pdf(wi)) / pdf);
+        if (max_component(tr) > 0) sum += f * tr * env.radiance(wi) * (nee_weight(pdf, scatter_pdf) / pdf);
       }
     }
   }
@@ -381,13 +391,19 @@ bool PathTracer::scatter(Path& path, const Vertex& v, Light& light) {
   return ++path.depth <= 3 || survives_roulette(path.throughput);
 }
 
-PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split) {
+PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, const KnownHit* known) {
   Light light;
   for (;;) {
     const Ray& ray = path.ray;
     Hit hit;
-    ++rays_;
-    const bool found = world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, hit);
+    bool found;
+    if (known) {
+      found = known->found, hit = known->hit;
+      known = nullptr;
+    } else {
+      ++rays_;
+      found = world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, hit);
+    }
     std::optional<SurfacePoint> sp;
     if (found) sp = make_surface_point(world_, ray, hit, ray.cone_width + ray.cone_spread * hit.t);
     if (first && sp) *first = {true, hit.t, sp->material->base_color * sp->color, sp->ns, sp->part};
@@ -440,15 +456,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split) {
     }
 
     if (!sp) {
-      const EnvironmentLight& env = lights_.environment;
-      light.add(path.throughput * env.radiance(ray.dir) *
-                    escape_weight(path.after_vertex, path.scatter_pdf, [&] { return env.pdf(ray.dir); }),
-                path.depth);
-      for (const SunCone& sun : lights_.suns)
-        if (dot(ray.dir, sun.axis) >= sun.cos_max)
-          light.add(path.throughput * sun_radiance(sun, ray.origin) *
-                        escape_weight(path.after_vertex, path.scatter_pdf, [&] { return 1 / sun.solid_angle; }),
-                    path.depth);
+      light.add(path.throughput * escaped(path), path.depth);
       break;
     }
     // An emitter met by the path: weighted against the chance that
@@ -479,9 +487,9 @@ PreparedLights prepare_lights(const Lights& lights, const std::optional<Medium>&
   return out;
 }
 
-Vec3f trace_radiance(const World& world, const PreparedLights& lights, Ray ray, const RenderSettings& settings,
-                     Sampler& sampler, std::uint64_t& rays, FirstSurface* first) {
-  return PathTracer(world, lights, settings, sampler, rays).trace(ray, first);
+Vec3f trace_path(const World& world, const PreparedLights& lights, const Ray& ray, const RenderSettings& settings,
+                 Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known) {
+  return PathTracer(world, lights, settings, sampler, rays).trace(ray, first, known);
 }
 
 }  // namespace finray::render

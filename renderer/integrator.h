@@ -51,9 +51,49 @@ struct FirstSurface {
   std::uint32_t part = 0; // scene-wide part id (World::first_part)
 };
 
+// A ray's closest hit found beforehand (a camera ray traced in a batch);
+// found false: it meets nothing.
+struct KnownHit {
+  bool found = false;
+  Hit hit;
+};
+
+// Light arriving from a sun along a direction within its disc, at p.
+inline Vec3f sun_radiance(const SunCone& sun, Vec3f p) {
+  const float c = sun.caustics ? sun.caustics->at(p) : 1.0f;
+  return sun.irradiance * (c / sun.solid_angle);
+}
+
+// What the environment and the suns' discs send along a ray from `origin`
+// that meets nothing. Each light's share is multiplied by weight(light_pdf),
+// its MIS weight given a function that returns the density with which light
+// sampling would have found it; the environment's only when `sampled`, when
+// next-event estimation samples it.
+template <class Weight>
+Vec3f escaped_light(const PreparedLights& lights, Vec3f origin, Vec3f dir, bool sampled, Weight weight) {
+  const EnvironmentLight& env = lights.environment;
+  Vec3f sum = env.radiance(dir);
+  if (sampled) sum *= weight([&] { return env.pdf(dir); });
+  for (const SunCone& sun : lights.suns)
+    if (dot(dir, sun.axis) >= sun.cos_max) sum += sun_radiance(sun, origin) * weight([&] { return 1 / sun.solid_angle; });
+  return sum;
+}
+
+// The path tracer itself: trace_radiance's long way.
+Vec3f trace_path(const World& world, const PreparedLights& lights, const Ray& ray, const RenderSettings& settings,
+                 Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known);
+
 // Radiance arriving along the ray. `rays` counts the rays traced (closest-hit
-// and shadow); `first`, when given, receives the first surface the ray meets.
-Vec3f trace_radiance(const World& world, const PreparedLights& lights, Ray ray, const RenderSettings& settings,
-                     Sampler& sampler, std::uint64_t& rays, FirstSurface* first = nullptr);
+// and shadow); `first`, when given, receives the first surface the ray meets;
+// `known`, when given, is the ray's own closest hit, not traced again (nor
+// counted). A ray known to meet nothing, through no water (most camera rays
+// of a fish in open water), takes the short way: no path, no MIS weights.
+inline Vec3f trace_radiance(const World& world, const PreparedLights& lights, const Ray& ray,
+                            const RenderSettings& settings, Sampler& sampler, std::uint64_t& rays,
+                            FirstSurface* first = nullptr, const KnownHit* known = nullptr) {
+  if (known && !known->found && !world.medium)
+    return escaped_light(lights, ray.origin, ray.dir, false, [](auto) { return 1.0f; });
+  return trace_path(world, lights, ray, settings, sampler, rays, first, known);
+}
 
 }  // namespace finray::render

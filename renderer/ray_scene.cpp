@@ -2,6 +2,7 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -130,18 +131,24 @@ void RayScene::commit() {
   impl_->check("building the BVH");
 }
 
-bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, float time, Hit& hit) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  RTCRayHit rh{};
+namespace {
+
+RTCRayHit make_ray_hit(Vec3f o, Vec3f d, float tmin, float tmax, float time) {
+  RTCRayHit rh;
   rh.ray.org_x = o.x, rh.ray.org_y = o.y, rh.ray.org_z = o.z;
   rh.ray.dir_x = d.x, rh.ray.dir_y = d.y, rh.ray.dir_z = d.z;
   rh.ray.tnear = tmin;
   rh.ray.tfar = tmax;
   rh.ray.time = time;
   rh.ray.mask = std::numeric_limits<unsigned>::max();
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(impl_->scene, &context, &rh);
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
+bool read_hit(const RTCRayHit& rh, Hit& hit) {
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   hit.t = rh.ray.tfar;
   hit.geometry = rh.hit.geomID;
@@ -150,6 +157,35 @@ bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, float time, H
   hit.v = rh.hit.v;
   hit.ng = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
   return true;
+}
+
+}  // namespace
+
+bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, float time, Hit& hit) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh = make_ray_hit(o, d, tmin, tmax, time);
+  rtcIntersect1(impl_->scene, &context, &rh);
+  return read_hit(rh, hit);
+}
+
+void RayScene::intersect_coherent(std::span<const RayQuery> rays, std::span<Hit> hits, std::span<bool> found) const {
+  if (hits.size() != rays.size() || found.size() != rays.size())
+    throw std::invalid_argument("Embree: intersect_coherent needs one hit and one flag per ray");
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  constexpr std::size_t kBatch = 64;
+  RTCRayHit batch[kBatch];
+  for (std::size_t start = 0; start < rays.size(); start += kBatch) {
+    const std::size_t n = std::min(kBatch, rays.size() - start);
+    for (std::size_t i = 0; i < n; ++i) {
+      const RayQuery& r = rays[start + i];
+      batch[i] = make_ray_hit(r.origin, r.dir, r.tmin, r.tmax, r.time);
+    }
+    rtcIntersect1M(impl_->scene, &context, batch, unsigned(n), sizeof(RTCRayHit));
+    for (std::size_t i = 0; i < n; ++i) found[start + i] = read_hit(batch[i], hits[start + i]);
+  }
 }
 
 bool RayScene::occluded(Vec3f o, Vec3f d, float tmin, float tmax, float time) const {

@@ -25,6 +25,12 @@ struct Hit {
   Vec3f ng;                         // geometric normal, not normalised, from the winding
 };
 
+// One ray of a batch: its origin, unit direction, interval and shutter time.
+struct RayQuery {
+  Vec3f origin, dir;
+  float tmin = 0, tmax = 0, time = 0;
+};
+
 class RayScene {
  public:
   // threads = 0 lets Embree use every core.
@@ -52,6 +58,12 @@ class RayScene {
 
   // Closest hit in (tmin, tmax) at shutter time `time`, or false.
   bool intersect(Vec3f origin, Vec3f dir, float tmin, float tmax, float time, Hit& hit) const;
+  // The closest hits of a batch of rays that start near one another and point
+  // about the same way (the camera rays of neighbouring pixels), traced as one
+  // coherent stream that Embree packs into SIMD packets: found[i] says whether
+  // ray i hit, and hits[i] is then its hit. Each ray's answer is the one
+  // intersect() would give it, up to rounding in the last bits.
+  void intersect_coherent(std::span<const RayQuery> rays, std::span<Hit> hits, std::span<bool> found) const;
   // Whether anything lies in (tmin, tmax) at shutter time `time`.
   bool occluded(Vec3f origin, Vec3f dir, float tmin, float tmax, float time) const;
 

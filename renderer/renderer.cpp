@@ -1,6 +1,6 @@
 #include "renderer/renderer.h"
 
-#include <tbb/blocked_range2d.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <atomic>
@@ -10,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "renderer/integrator.h"
 #include "renderer/sampler.h"
@@ -253,54 +254,91 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   const PreparedLights prepared = prepare_lights(lights, world_->medium);
   std::atomic<std::uint64_t> total_rays{0};
   const float to_ndc_x = 2.0f / float(w), to_ndc_y = 2.0f / float(h);
+  // The image is cut into fixed tiles, whatever the thread count, and each
+  // tile's rows are rendered a sample at a time: the camera rays of a row's
+  // pixels for one sample index are traced together, as one coherent batch,
+  // and each path goes on from its own first hit. A pixel's samples are
+  // still summed in their own order, so the image does not depend on which
+  // thread renders which tile.
   constexpr int kTile = 16;
-  tbb::parallel_for(
-      tbb::blocked_range2d<int>(0, h, kTile, 0, w, kTile),
-      [&](const tbb::blocked_range2d<int>& tile) {
-        if (cancel && cancel->load(std::memory_order_relaxed)) return;
-        std::uint64_t rays = 0;
-        for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
-          for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-            const auto pixel = std::uint32_t(y * w + x);
-            Vec3f sum, sum2, albedo, normal;
-            int covered = 0;
-            float nearest = std::numeric_limits<float>::infinity(), part = -1;
-            const PixelSeed seed(settings.seed, frame, pixel);
-            for (int s = 0; s < settings.spp; ++s) {
-              Sampler sampler(seed, std::uint32_t(s));
-              const Vec2f at = filter_sample(settings.filter, sampler.next2());
-              const Vec2f lens = rays_of.has_lens() ? sampler.next2() : Vec2f{};
-              const float time = moving ? sampler.next() : 0.0f;
-              const Ray ray = rays_of.generate((float(x) + at.x) * to_ndc_x - 1, 1 - (float(y) + at.y) * to_ndc_y,
-                                               lens, time);
-              FirstSurface first;
-              const Vec3f l = trace_radiance(*world_, prepared, ray, settings, sampler, rays, layers ? &first : nullptr);
-              if (isfinite(l)) sum += l, sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel
-              if (first.hit) {
-                ++covered;
-                albedo += first.albedo;
-                normal += first.normal;
-                const float z = first.distance * dot(ray.dir, rays_of.forward());
-                if (z < nearest) nearest = z, part = float(first.part);
-              }
-            }
-            const float n = float(settings.spp);
-            image.at(x, y) = sum / n;
-            if (variance) {
-              const Vec3f mean = sum / n;
-              const Vec3f s2 = settings.spp > 1 ? (sum2 - mean * mean * n) / (n - 1) : Vec3f{};
-              variance->at(x, y) = max(s2, Vec3f{}) / n;
-            }
-            if (layers && covered > 0) {
-              layers->alpha[pixel] = float(covered) / n;
-              layers->albedo.at(x, y) = albedo / float(covered);
-              layers->normal.at(x, y) = normal / float(covered);
-              layers->depth[pixel] = nearest;
-              layers->part[pixel] = part;
+  const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+  struct PixelSum {
+    Vec3f sum, sum2, albedo, normal;
+    int covered = 0;
+    float nearest = std::numeric_limits<float>::infinity(), part = -1;
+  };
+  tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& tiles) {
+    std::uint64_t rays = 0;
+    std::vector<PixelSeed> seeds;
+    std::vector<Sampler> samplers;
+    seeds.reserve(kTile), samplers.reserve(kTile);
+    PixelSum sums[kTile];
+    Ray camera_rays[kTile];
+    RayQuery queries[kTile];
+    Hit hits[kTile];
+    bool found[kTile];
+    for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) break;
+      const int x0 = tile % tiles_x * kTile, y0 = tile / tiles_x * kTile;
+      const int n = std::min(w - x0, kTile);
+      for (int y = y0; y < std::min(h, y0 + kTile); ++y) {
+        seeds.clear();
+        for (int i = 0; i < n; ++i) {
+          seeds.emplace_back(settings.seed, frame, std::uint32_t(y * w + x0 + i));
+          sums[i] = {};
+        }
+        for (int s = 0; s < settings.spp; ++s) {
+          samplers.clear();
+          for (int i = 0; i < n; ++i) {
+            Sampler& sampler = samplers.emplace_back(seeds[i], std::uint32_t(s));
+            const Vec2f at = filter_sample(settings.filter, sampler.next2());
+            const Vec2f lens = rays_of.has_lens() ? sampler.next2() : Vec2f{};
+            const float time = moving ? sampler.next() : 0.0f;
+            const Ray& ray = camera_rays[i] = rays_of.generate((float(x0 + i) + at.x) * to_ndc_x - 1,
+                                                               1 - (float(y) + at.y) * to_ndc_y, lens, time);
+            queries[i] = {ray.origin, ray.dir, 0.0f, std::numeric_limits<float>::infinity(), ray.time};
+          }
+          world_->rays.intersect_coherent({queries, std::size_t(n)}, {hits, std::size_t(n)}, {found, std::size_t(n)});
+          rays += std::uint64_t(n);
+          for (int i = 0; i < n; ++i) {
+            const KnownHit known{found[i], hits[i]};
+            FirstSurface first;
+            const Vec3f l = trace_radiance(*world_, prepared, camera_rays[i], settings, samplers[i], rays,
+                                           layers ? &first : nullptr, &known);
+            PixelSum& p = sums[i];
+            if (isfinite(l)) p.sum += l, p.sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel
+            if (first.hit) {
+              ++p.covered;
+              p.albedo += first.albedo;
+              p.normal += first.normal;
+              const float z = first.distance * dot(camera_rays[i].dir, rays_of.forward());
+              if (z < p.nearest) p.nearest = z, p.part = float(first.part);
             }
           }
-        total_rays += rays;
-      });
+        }
+        const float spp = float(settings.spp);
+        for (int i = 0; i < n; ++i) {
+          const int x = x0 + i;
+          const auto pixel = std::size_t(y) * std::size_t(w) + std::size_t(x);
+          const PixelSum& p = sums[i];
+          image.at(x, y) = p.sum / spp;
+          if (variance) {
+            const Vec3f mean = p.sum / spp;
+            const Vec3f s2 = settings.spp > 1 ? (p.sum2 - mean * mean * spp) / (spp - 1) : Vec3f{};
+            variance->at(x, y) = max(s2, Vec3f{}) / spp;
+          }
+          if (layers && p.covered > 0) {
+            layers->alpha[pixel] = float(p.covered) / spp;
+            layers->albedo.at(x, y) = p.albedo / float(p.covered);
+            layers->normal.at(x, y) = p.normal / float(p.covered);
+            layers->depth[pixel] = p.nearest;
+            layers->part[pixel] = p.part;
+          }
+        }
+      }
+    }
+    total_rays += rays;
+  });
 
   if (cancel && cancel->load()) throw Cancelled();
   if (stats) {

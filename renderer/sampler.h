@@ -101,8 +101,11 @@ class Sampler {
   // Uniform in [0, 1)^2, stratified over the pixel's samples.
   Vec2f next2() {
     const std::uint64_t h = pixel_->dimension_hash(++dimension_);
-    // The sample index, shuffled by this dimension's own Owen scrambling.
-    const std::uint32_t index = owen_scramble(sample_, std::uint32_t(h));
+    // The sample index, shuffled by this dimension's own Owen scrambling,
+    // which decorrelates the pairs. The first pair (the position in the
+    // pixel, drawn for every camera ray) keeps the index as it is: the others
+    // are decorrelated from it by their own shuffles.
+    const std::uint32_t index = dimension_ == 1 ? sample_ : owen_scramble(sample_, std::uint32_t(h));
     std::uint32_t x, y;
     sobol2_reversed(index, x, y);
     x = reverse_bits(laine_karras(x, std::uint32_t(h >> 32)));

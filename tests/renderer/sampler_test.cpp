@@ -40,6 +40,32 @@ TEST(Sampler, SamplesOfAPixelAreStratified) {
     }
 }
 
+// Each pair of dimensions has its own shuffle of the sample order, and the
+// first pair (the position in the pixel) is set apart by the others'. Without
+// the shuffles, two dimensions would be nested scrambles of one sequence:
+// samples in the same half, quarter... of one would share the half, quarter...
+// of the other, and 16 samples would fill only 4 of the 4x4 cells of the pair.
+// Shuffled, they fill about 10.3 (16 points thrown at random into 16 cells).
+TEST(Sampler, DimensionPairsAreDecorrelated) {
+  const int pixels = 200;
+  for (int a = 0; a < 3; ++a)
+    for (int b = a + 1; b < 4; ++b) {
+      double filled = 0;
+      for (std::uint32_t pixel = 0; pixel < pixels; ++pixel) {
+        std::set<int> cells;
+        for (std::uint32_t s = 0; s < 16; ++s) {
+          Sampler sm(5, 2, pixel, s);
+          float u[4];
+          for (float& v : u) v = sm.next2().x;
+          cells.insert(int(u[a] * 4) * 4 + int(u[b] * 4));
+        }
+        filled += double(cells.size()) / pixels;
+      }
+      EXPECT_GT(filled, 9.0) << a << " " << b;
+      EXPECT_LT(filled, 12.0) << a << " " << b;
+    }
+}
+
 TEST(Sampler, MeanIsUniform) {
   double sum = 0;
   const int n = 1 << 14;

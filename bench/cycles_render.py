@@ -2,7 +2,14 @@
 # (`finray export --obj`), with finray's camera and lights: the peer for
 # time-to-noise (bench/noise_vs_time).
 #
-#   blender -b --factory-startup --python bench/cycles_render.py -- SPEC.json OUT.exr SPP FRAME.obj [SEED]
+#   blender -b --factory-startup --python bench/cycles_render.py -- SPEC.json OUT.exr SPP FRAME.obj [SEED] [SETTINGS]
+#
+# SETTINGS is "matched" (the default) or "defaults". Matched renders what
+# finray renders: its pixel filter (a Gaussian of standard deviation 0.5
+# pixel; Cycles' Gaussian of width w has sigma w / 4) and an unbiased
+# estimate, with Cycles' clamps and its glossy blur (Filter Glossy) off.
+# Defaults keeps Cycles' own: the 1.5-pixel Blackman-Harris filter, indirect
+# light clamped at 10 and glossy blur 1, which trade bias for less noise.
 #
 # SPEC.json is `finray bench render --json` output (size, depth, threads,
 # camera, sun, ambient). finray's world has +y up; the OBJ importer turns it
@@ -22,6 +29,9 @@ args = sys.argv[sys.argv.index("--") + 1:]
 spec, out_path, spp = json.load(open(args[0])), args[1], int(args[2])
 obj_path = args[3]
 seed = int(args[4]) if len(args) > 4 else 1
+settings = args[5] if len(args) > 5 else "matched"
+if settings not in ("matched", "defaults"):
+    sys.exit("settings must be matched or defaults, not " + settings)
 
 
 def to_blender(v):
@@ -40,6 +50,12 @@ scene.cycles.max_bounces = spec["max_depth"]
 for kind in ("diffuse", "glossy", "transmission", "volume", "transparent_max"):
     setattr(scene.cycles, kind + ("" if kind == "transparent_max" else "_bounces"), spec["max_depth"])
 scene.cycles.seed = seed
+if settings == "matched":
+    scene.cycles.pixel_filter_type = "GAUSSIAN"
+    scene.cycles.filter_width = 2.0
+    scene.cycles.sample_clamp_direct = 0
+    scene.cycles.sample_clamp_indirect = 0
+    scene.cycles.blur_glossy = 0
 scene.render.threads_mode = "FIXED"
 scene.render.threads = spec["threads"]
 scene.render.resolution_x, scene.render.resolution_y = spec["width"], spec["height"]

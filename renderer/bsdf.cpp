@@ -17,7 +17,11 @@ Vec3f fresnel_schlick(Vec3f f0, float cos_theta) {
   const float f90 = clamp(50.0f * max_component(f0), 0.0f, 1.0f);
   return f0 + (Vec3f{f90, f90, f90} - f0) * m;
 }
-float coat_fresnel(float cos_theta) { return fresnel_schlick({kCoatF0, kCoatF0, kCoatF0}, cos_theta).x; }
+// The same for the coat's scalar f0 (above 2 %, so its f90 is 1).
+float coat_fresnel(float cos_theta) {
+  const float c = 1 - clamp(cos_theta, 0.0f, 1.0f), c2 = c * c;
+  return kCoatF0 + (1 - kCoatF0) * (c2 * c2 * c);
+}
 
 float ggx_d(float alpha, float cos_h) {
   const float a2 = alpha * alpha;

@@ -109,14 +109,12 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
   return sp;
 }
 
-// Uniform direction in the cone of half-angle acos(cos_max) around the unit vector axis.
-Vec3f sample_cone(Vec3f axis, float cos_max, Vec2f u) {
-  const float cos_t = lerp(1.0f, cos_max, u.x);
+// Uniform direction in the sun's cone.
+Vec3f sample_cone(const SunCone& sun, Vec2f u) {
+  const float cos_t = lerp(1.0f, sun.cos_max, u.x);
   const float sin_t = std::sqrt(std::max(0.0f, 1 - cos_t * cos_t));
   const float phi = 2 * kPi * u.y;
-  Vec3f t, b;
-  make_basis(axis, t, b);
-  return normalize(t * (sin_t * std::cos(phi)) + b * (sin_t * std::sin(phi)) + axis * cos_t);
+  return normalize(sun.tangent * (sin_t * std::cos(phi)) + sun.bitangent * (sin_t * std::sin(phi)) + sun.axis * cos_t);
 }
 
 float power_heuristic(float pdf_a, float pdf_b) {
@@ -350,7 +348,7 @@ Vec3f PathTracer::direct_light(const Vertex& v, float time) {
   Vec3f sum;
   if (settings_.light_sampling == LightSampling::bsdf_only) return sum;
   for (const SunCone& sun : lights_.suns) {
-    const Vec3f wi = sample_cone(sun.axis, sun.cos_max, sampler_.next2());
+    const Vec3f wi = sample_cone(sun, sampler_.next2());
     float scatter_pdf;
     const Vec3f f = v.value(wi, scatter_pdf);
     if (max_component(f) <= 0) continue;
@@ -480,7 +478,8 @@ PreparedLights prepare_lights(const Lights& lights, const std::optional<Medium>&
   PreparedLights out{{}, EnvironmentLight(lights.sky, lights.environment, under_water)};
   for (const Sun& sun : lights.suns) {
     const float cos_max = std::cos(0.5f * radians(sun.angular_diameter_deg));
-    SunCone cone{normalize(sun.direction), cos_max, 2 * kPi * (1 - cos_max), sun.irradiance, std::nullopt};
+    SunCone cone{normalize(sun.direction), {}, {}, cos_max, 2 * kPi * (1 - cos_max), sun.irradiance, std::nullopt};
+    make_basis(cone.axis, cone.tangent, cone.bitangent);
     if (sun.caustics) cone.caustics.emplace(*sun.caustics, cone.axis, lights.time);
     out.suns.push_back(std::move(cone));
   }

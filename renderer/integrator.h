@@ -18,6 +18,7 @@ namespace finray::render {
 // A sun as the path loop samples it, worked out once per frame.
 struct SunCone {
   Vec3f axis;         // unit direction toward the sun
+  Vec3f tangent, bitangent;  // completing an orthonormal basis with the axis
   float cos_max;      // cosine of the sun's angular radius
   float solid_angle;  // steradians
   Vec3f irradiance;   // W/m^2 per channel

@@ -101,22 +101,30 @@ class Sampler {
   // Uniform in [0, 1)^2, stratified over the pixel's samples.
   Vec2f next2() {
     const std::uint64_t h = pixel_->dimension_hash(++dimension_);
-    // The sample index, shuffled by this dimension's own Owen scrambling,
-    // which decorrelates the pairs. The first pair (the position in the
-    // pixel, drawn for every camera ray) keeps the index as it is: the others
-    // are decorrelated from it by their own shuffles.
-    const std::uint32_t index = dimension_ == 1 ? sample_ : owen_scramble(sample_, std::uint32_t(h));
     std::uint32_t x, y;
-    sobol2_reversed(index, x, y);
-    x = reverse_bits(laine_karras(x, std::uint32_t(h >> 32)));
-    y = reverse_bits(laine_karras(y, std::uint32_t(h >> 32) ^ 0x5bd1e995u));
-    return {to_unit(x), to_unit(y)};
+    sobol2_reversed(index(h), x, y);
+    return {first_of(x, h), to_unit(reverse_bits(laine_karras(y, std::uint32_t(h >> 32) ^ 0x5bd1e995u)))};
   }
-  // Uniform in [0, 1), stratified over the pixel's samples.
-  float next() { return next2().x; }
+  // Uniform in [0, 1), stratified over the pixel's samples: next2().x,
+  // without working out the second coordinate.
+  float next() {
+    const std::uint64_t h = pixel_->dimension_hash(++dimension_);
+    return first_of(index(h), h);  // the first Sobol dimension, bit-reversed, is the index itself
+  }
 
  private:
   static float to_unit(std::uint32_t bits) { return float(bits >> 8) * 0x1.0p-24f; }
+  // The sample index, shuffled by this dimension pair's own Owen scrambling,
+  // which decorrelates the pairs. The first pair (the position in the pixel,
+  // drawn for every camera ray) keeps the index as it is: the others are
+  // decorrelated from it by their own shuffles.
+  std::uint32_t index(std::uint64_t h) const {
+    return dimension_ == 1 ? sample_ : owen_scramble(sample_, std::uint32_t(h));
+  }
+  // The pair's first coordinate from its bit-reversed Sobol value, scrambled.
+  static float first_of(std::uint32_t x_reversed, std::uint64_t h) {
+    return to_unit(reverse_bits(laine_karras(x_reversed, std::uint32_t(h >> 32))));
+  }
 
   std::unique_ptr<PixelSeed> own_;
   const PixelSeed* pixel_;

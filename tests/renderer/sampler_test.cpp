@@ -18,6 +18,21 @@ TEST(Sampler, DeterministicPerPixelSampleAndDimension) {
   EXPECT_NE(a.next2().x, va.x);  // the next dimension differs
 }
 
+TEST(Sampler, NextIsTheFirstCoordinateOfNext2) {
+  for (std::uint32_t s = 0; s < 64; ++s) {
+    Sampler a(9, 4, 1234, s), b(9, 4, 1234, s);
+    for (int d = 0; d < 20; ++d) {
+      if (d % 3 == 1) {  // mixed with whole pairs, which stay in step
+        const Vec2f u = a.next2(), v = b.next2();
+        EXPECT_EQ(u.x, v.x);
+        EXPECT_EQ(u.y, v.y);
+      } else {
+        EXPECT_EQ(a.next(), b.next2().x) << s << " " << d;
+      }
+    }
+  }
+}
+
 TEST(Sampler, SamplesOfAPixelAreStratified) {
   // (0,2)-sequence: 16 samples put exactly one point in each 4x4 cell and in
   // each 1x16 and 16x1 elementary interval, in every dimension pair.

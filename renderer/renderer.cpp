@@ -38,17 +38,29 @@ class CameraRays {
 
   // (sx, sy) in [-1, 1]^2 across the image, x right and y up; `lens` and
   // `time` uniform in [0, 1).
-  Ray generate(float sx, float sy, Vec2f lens, float time) const {
-    const Vec3f start = c_.position + c_.shutter_travel * time;
-    if (c_.projection == Projection::orthographic)
-      return {start + right_ * (sx * half_w_) + up_ * (sy * half_h_), forward_, time, pixel_, 0};
-    const Vec3f dir = normalize(forward_ + right_ * (sx * half_w_) + up_ * (sy * half_h_));
-    if (!has_lens()) return {start, dir, time, 0, pixel_};
-    // Thin lens: every ray through the pixel's point on the focus plane.
-    const Vec3f focus_point = start + dir * (focus_ / dot(dir, forward_));
-    const Vec2f d = concentric_disk(lens);
-    const Vec3f origin = start + (right_ * d.x + up_ * d.y) * c_.aperture_radius;
-    return {origin, normalize(focus_point - origin), time, 0, pixel_};
+  // The ray as a batch query: from its start over its whole length.
+  RayQuery generate(float sx, float sy, Vec2f lens, float time) const {
+    Vec3f origin = c_.position + c_.shutter_travel * time, dir;
+    const Vec3f across = right_ * (sx * half_w_) + up_ * (sy * half_h_);
+    if (c_.projection == Projection::orthographic) {
+      origin = origin + across, dir = forward_;
+    } else {
+      dir = normalize(forward_ + across);
+      if (has_lens()) {
+        // Thin lens: every ray through the pixel's point on the focus plane.
+        const Vec3f focus_point = origin + dir * (focus_ / dot(dir, forward_));
+        const Vec2f d = concentric_disk(lens);
+        origin = origin + (right_ * d.x + up_ * d.y) * c_.aperture_radius;
+        dir = normalize(focus_point - origin);
+      }
+    }
+    return {origin, dir, 0.0f, std::numeric_limits<float>::infinity(), time};
+  }
+  // The camera ray of a query, with its footprint: one pixel wide at the
+  // start (orthographic), or widening by a pixel's angle (perspective).
+  Ray ray(const RayQuery& q) const {
+    const bool parallel = c_.projection == Projection::orthographic;
+    return {q.origin, q.dir, q.time, parallel ? pixel_ : 0.0f, parallel ? 0.0f : pixel_};
   }
 
  private:
@@ -273,7 +285,6 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
     std::vector<Sampler> samplers;
     seeds.reserve(kTile), samplers.reserve(kTile);
     PixelSum sums[kTile];
-    Ray camera_rays[kTile];
     RayQuery queries[kTile];
     Hit hits[kTile];
     bool found[kTile];
@@ -294,24 +305,24 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
             const Vec2f at = filter_sample(settings.filter, sampler.next2());
             const Vec2f lens = rays_of.has_lens() ? sampler.next2() : Vec2f{};
             const float time = moving ? sampler.next() : 0.0f;
-            const Ray& ray = camera_rays[i] = rays_of.generate((float(x0 + i) + at.x) * to_ndc_x - 1,
-                                                               1 - (float(y) + at.y) * to_ndc_y, lens, time);
-            queries[i] = {ray.origin, ray.dir, 0.0f, std::numeric_limits<float>::infinity(), ray.time};
+            queries[i] = rays_of.generate((float(x0 + i) + at.x) * to_ndc_x - 1, 1 - (float(y) + at.y) * to_ndc_y,
+                                          lens, time);
           }
           world_->rays.intersect_coherent({queries, std::size_t(n)}, {hits, std::size_t(n)}, {found, std::size_t(n)});
           rays += std::uint64_t(n);
           for (int i = 0; i < n; ++i) {
             const KnownHit known{found[i], hits[i]};
+            const Ray ray = rays_of.ray(queries[i]);
             FirstSurface first;
-            const Vec3f l = trace_radiance(*world_, prepared, camera_rays[i], settings, samplers[i], rays,
-                                           layers ? &first : nullptr, &known);
+            const Vec3f l =
+                trace_radiance(*world_, prepared, ray, settings, samplers[i], rays, layers ? &first : nullptr, &known);
             PixelSum& p = sums[i];
             if (isfinite(l)) p.sum += l, p.sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel
             if (first.hit) {
               ++p.covered;
               p.albedo += first.albedo;
               p.normal += first.normal;
-              const float z = first.distance * dot(camera_rays[i].dir, rays_of.forward());
+              const float z = first.distance * dot(ray.dir, rays_of.forward());
               if (z < p.nearest) p.nearest = z, p.part = float(first.part);
             }
           }

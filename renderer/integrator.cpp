@@ -396,7 +396,8 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
     Hit hit;
     bool found;
     if (known) {
-      found = known->found, hit = known->hit;
+      found = known->hit != nullptr;
+      if (found) hit = *known->hit;
       known = nullptr;
     } else {
       ++rays_;

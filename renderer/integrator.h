@@ -52,11 +52,9 @@ struct FirstSurface {
   std::uint32_t part = 0; // scene-wide part id (World::first_part)
 };
 
-// A ray's closest hit found beforehand (a camera ray traced in a batch);
-// found false: it meets nothing.
+// A ray's closest hit found beforehand (a camera ray traced in a batch).
 struct KnownHit {
-  bool found = false;
-  Hit hit;
+  const Hit* hit = nullptr;  // null: the ray meets nothing
 };
 
 // Light arriving from a sun along a direction within its disc, at p.
@@ -92,7 +90,7 @@ Vec3f trace_path(const World& world, const PreparedLights& lights, const Ray& ra
 inline Vec3f trace_radiance(const World& world, const PreparedLights& lights, const Ray& ray,
                             const RenderSettings& settings, Sampler& sampler, std::uint64_t& rays,
                             FirstSurface* first = nullptr, const KnownHit* known = nullptr) {
-  if (known && !known->found && !world.medium)
+  if (known && !known->hit && !world.medium)
     return escaped_light(lights, ray.origin, ray.dir, false, [](auto) { return 1.0f; });
   return trace_path(world, lights, ray, settings, sampler, rays, first, known);
 }

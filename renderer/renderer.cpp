@@ -311,7 +311,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
           world_->rays.intersect_coherent({queries, std::size_t(n)}, {hits, std::size_t(n)}, {found, std::size_t(n)});
           rays += std::uint64_t(n);
           for (int i = 0; i < n; ++i) {
-            const KnownHit known{found[i], hits[i]};
+            const KnownHit known{found[i] ? &hits[i] : nullptr};
             const Ray ray = rays_of.ray(queries[i]);
             FirstSurface first;
             const Vec3f l =

@@ -9,7 +9,6 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 
 #include "core/vecmath.h"
 
@@ -95,8 +94,6 @@ class Sampler {
  public:
   // `pixel` must outlive the sampler.
   Sampler(const PixelSeed& pixel, std::uint32_t sample) : pixel_(&pixel), sample_(sample) {}
-  Sampler(std::uint64_t seed, std::uint32_t frame, std::uint32_t pixel, std::uint32_t sample)
-      : own_(std::make_unique<PixelSeed>(seed, frame, pixel)), pixel_(own_.get()), sample_(sample) {}
 
   // Uniform in [0, 1)^2, stratified over the pixel's samples.
   Vec2f next2() {
@@ -126,7 +123,6 @@ class Sampler {
     return to_unit(reverse_bits(laine_karras(x_reversed, std::uint32_t(h >> 32))));
   }
 
-  std::unique_ptr<PixelSeed> own_;
   const PixelSeed* pixel_;
   std::uint32_t sample_;
   std::uint64_t dimension_ = 0;

@@ -7,8 +7,18 @@
 namespace finray::render {
 namespace {
 
+// A sampler that owns its pixel's seed (the base before it, so built first).
+struct OwnSeed {
+  PixelSeed seed;
+};
+struct PixelSampler : OwnSeed, Sampler {
+  PixelSampler(std::uint64_t seed, std::uint32_t frame, std::uint32_t pixel, std::uint32_t sample)
+      : OwnSeed{PixelSeed(seed, frame, pixel)}, Sampler(OwnSeed::seed, sample) {}
+  PixelSampler(const PixelSampler&) = delete;  // the copy would point at this one's seed
+};
+
 TEST(Sampler, DeterministicPerPixelSampleAndDimension) {
-  Sampler a(1, 2, 3, 4), b(1, 2, 3, 4), c(1, 2, 3, 5), d(1, 2, 4, 4), e(2, 2, 3, 4);
+  PixelSampler a(1, 2, 3, 4), b(1, 2, 3, 4), c(1, 2, 3, 5), d(1, 2, 4, 4), e(2, 2, 3, 4);
   const Vec2f va = a.next2(), vb = b.next2();
   EXPECT_EQ(va.x, vb.x);
   EXPECT_EQ(va.y, vb.y);
@@ -20,7 +30,7 @@ TEST(Sampler, DeterministicPerPixelSampleAndDimension) {
 
 TEST(Sampler, NextIsTheFirstCoordinateOfNext2) {
   for (std::uint32_t s = 0; s < 64; ++s) {
-    Sampler a(9, 4, 1234, s), b(9, 4, 1234, s);
+    PixelSampler a(9, 4, 1234, s), b(9, 4, 1234, s);
     for (int d = 0; d < 20; ++d) {
       if (d % 3 == 1) {  // mixed with whole pairs, which stay in step
         const Vec2f u = a.next2(), v = b.next2();
@@ -40,7 +50,7 @@ TEST(Sampler, SamplesOfAPixelAreStratified) {
     for (int dim = 0; dim < 4; ++dim) {
       std::set<int> cells, rows, cols;
       for (std::uint32_t s = 0; s < 16; ++s) {
-        Sampler sm(7, 1, pixel, s);
+        PixelSampler sm(7, 1, pixel, s);
         Vec2f u;
         for (int k = 0; k <= dim; ++k) u = sm.next2();
         ASSERT_GE(u.x, 0.0f);
@@ -69,7 +79,7 @@ TEST(Sampler, DimensionPairsAreDecorrelated) {
       for (std::uint32_t pixel = 0; pixel < pixels; ++pixel) {
         std::set<int> cells;
         for (std::uint32_t s = 0; s < 16; ++s) {
-          Sampler sm(5, 2, pixel, s);
+          PixelSampler sm(5, 2, pixel, s);
           float u[4];
           for (float& v : u) v = sm.next2().x;
           cells.insert(int(u[a] * 4) * 4 + int(u[b] * 4));
@@ -84,7 +94,7 @@ TEST(Sampler, DimensionPairsAreDecorrelated) {
 TEST(Sampler, MeanIsUniform) {
   double sum = 0;
   const int n = 1 << 14;
-  for (int p = 0; p < n; ++p) sum += Sampler(3, 0, std::uint32_t(p), 0).next();
+  for (int p = 0; p < n; ++p) sum += PixelSampler(3, 0, std::uint32_t(p), 0).next();
   EXPECT_NEAR(sum / n, 0.5, 0.01);
 }
 

@@ -298,11 +298,14 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
           seeds.emplace_back(settings.seed, frame, std::uint32_t(y * w + x0 + i));
           sums[i] = {};
         }
+        const PixelPositions positions(seeds);
         for (int s = 0; s < settings.spp; ++s) {
+          float pu[kTile], pv[kTile];
+          positions.draw(std::uint32_t(s), pu, pv);
           samplers.clear();
           for (int i = 0; i < n; ++i) {
-            Sampler& sampler = samplers.emplace_back(seeds[i], std::uint32_t(s));
-            const Vec2f at = filter_sample(settings.filter, sampler.next2());
+            Sampler& sampler = samplers.emplace_back(seeds[i], std::uint32_t(s), 1);
+            const Vec2f at = filter_sample(settings.filter, {pu[i], pv[i]});
             const Vec2f lens = rays_of.has_lens() ? sampler.next2() : Vec2f{};
             const float time = moving ? sampler.next() : 0.0f;
             queries[i] = rays_of.generate((float(x0 + i) + at.x) * to_ndc_x - 1, 1 - (float(y) + at.y) * to_ndc_y,

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 
 #include "core/vecmath.h"
 
@@ -92,8 +93,10 @@ class PixelSeed {
 
 class Sampler {
  public:
-  // `pixel` must outlive the sampler.
-  Sampler(const PixelSeed& pixel, std::uint32_t sample) : pixel_(&pixel), sample_(sample) {}
+  // `pixel` must outlive the sampler. `drawn` dimension pairs are taken as
+  // drawn already (by PixelPositions).
+  Sampler(const PixelSeed& pixel, std::uint32_t sample, std::uint64_t drawn = 0)
+      : pixel_(&pixel), sample_(sample), dimension_(drawn) {}
 
   // Uniform in [0, 1)^2, stratified over the pixel's samples.
   Vec2f next2() {
@@ -126,6 +129,44 @@ class Sampler {
   const PixelSeed* pixel_;
   std::uint32_t sample_;
   std::uint64_t dimension_ = 0;
+};
+
+// The first dimension pair (the position in the pixel) of a row of pixels,
+// one sample index at a time: what each pixel's first Sampler::next2() would
+// return, bit for bit. That pair leaves the sample index unshuffled, so its
+// Sobol point is the same for every pixel and only the scrambling differs:
+// a plain loop over the pixels' seeds, which the compiler vectorises. The
+// pixels' samplers then start at their second pair (Sampler(pixel, s, 1)).
+class PixelPositions {
+ public:
+  static constexpr int kMax = 16;
+  explicit PixelPositions(std::span<const PixelSeed> pixels) : n_(int(pixels.size())) {
+    for (int i = 0; i < n_; ++i) {
+      const std::uint64_t h = pixels[std::size_t(i)].dimension_hash(1);
+      seed_x_[i] = std::uint32_t(h >> 32), seed_y_[i] = std::uint32_t(h >> 32) ^ 0x5bd1e995u;
+    }
+  }
+  // The positions of sample `sample` in [0, 1)^2, one per pixel.
+  void draw(std::uint32_t sample, float* u, float* v) const {
+    std::uint32_t x, y;
+    sobol2_reversed(sample, x, y);
+    for (int i = 0; i < n_; ++i) {
+      u[i] = float(reverse_bits_shifts(laine_karras(x, seed_x_[i])) >> 8) * 0x1.0p-24f;
+      v[i] = float(reverse_bits_shifts(laine_karras(y, seed_y_[i])) >> 8) * 0x1.0p-24f;
+    }
+  }
+
+ private:
+  // reverse_bits in shifts and masks alone, which vectorise.
+  static constexpr std::uint32_t reverse_bits_shifts(std::uint32_t x) {
+    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+    x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
+    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
+    return (x >> 16) | (x << 16);
+  }
+  int n_;
+  std::uint32_t seed_x_[kMax], seed_y_[kMax];
 };
 
 }  // namespace finray::render

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <vector>
 
 namespace finray::render {
 namespace {
@@ -39,6 +40,27 @@ TEST(Sampler, NextIsTheFirstCoordinateOfNext2) {
       } else {
         EXPECT_EQ(a.next(), b.next2().x) << s << " " << d;
       }
+    }
+  }
+}
+
+// A row's positions drawn at once are each pixel's first pair, bit for bit,
+// and its sampler goes on from the second.
+TEST(Sampler, PixelPositionsAreEachPixelsFirstPair) {
+  std::vector<PixelSeed> row;
+  for (std::uint32_t p = 0; p < 13; ++p) row.emplace_back(4, 2, 1000 + p);
+  const PixelPositions positions(row);
+  for (std::uint32_t s = 0; s < 40; ++s) {
+    float u[PixelPositions::kMax], v[PixelPositions::kMax];
+    positions.draw(s, u, v);
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      Sampler one(row[i], s), rest(row[i], s, 1);
+      const Vec2f first = one.next2();
+      EXPECT_EQ(u[i], first.x) << s << " " << i;
+      EXPECT_EQ(v[i], first.y) << s << " " << i;
+      const Vec2f second = one.next2(), from_rest = rest.next2();
+      EXPECT_EQ(second.x, from_rest.x);
+      EXPECT_EQ(second.y, from_rest.y);
     }
   }
 }

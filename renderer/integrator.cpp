@@ -393,23 +393,25 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
   Light light;
   for (;;) {
     const Ray& ray = path.ray;
-    Hit hit;
-    bool found;
+    // The hit and the surface are used where they are, not copied: a copy
+    // of a just-written struct stalls on store forwarding.
+    Hit traced;
+    const Hit* hit = nullptr;
     if (known) {
-      found = known->hit != nullptr;
-      if (found) hit = *known->hit;
+      hit = known->hit;
       known = nullptr;
     } else {
       ++rays_;
-      found = world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, hit);
+      if (world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, traced)) hit = &traced;
     }
-    std::optional<SurfacePoint> sp;
-    if (found) sp = make_surface_point(world_, ray, hit, ray.cone_width + ray.cone_spread * hit.t);
-    if (first && sp) *first = {true, hit.t, sp->material->base_color * sp->color, sp->ns, sp->part};
+    const bool found = hit != nullptr;
+    const SurfacePoint sp =
+        found ? make_surface_point(world_, ray, *hit, ray.cone_width + ray.cone_spread * hit->t) : SurfacePoint{};
+    if (first && found) *first = {true, hit->t, sp.material->base_color * sp.color, sp.ns, sp.part};
     first = nullptr;
 
     float t0, t1;
-    if (medium_ && clip_to_box(medium_->region, ray.origin, ray.dir, 0, found ? hit.t : kInfinity, t0, t1) &&
+    if (medium_ && clip_to_box(medium_->region, ray.origin, ray.dir, 0, found ? hit->t : kInfinity, t0, t1) &&
         t1 > t0) {
       const Vec3f sigma_t = extinction(*medium_);
       const Vec3f through = transmittance(*medium_, t1 - t0);
@@ -454,19 +456,19 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
       }
     }
 
-    if (!sp) {
+    if (!found) {
       light.add(path.throughput * escaped(path), path.depth);
       break;
     }
     // An emitter met by the path: weighted against the chance that
     // next-event estimation would have found it.
-    if (max_component(sp->emission) > 0)
-      light.add(path.throughput * sp->emission *
+    if (max_component(sp.emission) > 0)
+      light.add(path.throughput * sp.emission *
                     escape_weight(path.after_vertex, path.scatter_pdf,
-                                  [&] { return emitter_pdf(hit, ray.dir); }),
+                                  [&] { return emitter_pdf(*hit, ray.dir); }),
                 path.depth);
     if (path.depth >= settings_.max_depth) break;
-    if (!scatter(path, Vertex(*sp, ray.dir), light)) break;
+    if (!scatter(path, Vertex(sp, ray.dir), light)) break;
   }
   return light;
 }

@@ -161,6 +161,16 @@ bool read_hit(const RTCRayHit& rh, Hit& hit) {
 
 }  // namespace
 
+Bounds3f RayScene::bounds() const {
+  RTCLinearBounds b;
+  rtcGetSceneLinearBounds(impl_->scene, &b);
+  const RTCBounds &open = b.bounds0, &close = b.bounds1;
+  return {{std::min(open.lower_x, close.lower_x), std::min(open.lower_y, close.lower_y),
+           std::min(open.lower_z, close.lower_z)},
+          {std::max(open.upper_x, close.upper_x), std::max(open.upper_y, close.upper_y),
+           std::max(open.upper_z, close.upper_z)}};
+}
+
 bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, float time, Hit& hit) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);

@@ -13,6 +13,7 @@
 #include <memory>
 #include <span>
 
+#include "core/mesh.h"
 #include "core/vecmath.h"
 
 namespace finray::render {
@@ -55,6 +56,8 @@ class RayScene {
   void set_cut_out(std::uint32_t geometry, CutOut cut_out);
   // Builds or refits the BVH. Must be called before tracing, after any change.
   void commit();
+  // A box holding every mesh at every shutter time (after commit()).
+  Bounds3f bounds() const;
 
   // Closest hit in (tmin, tmax) at shutter time `time`, or false.
   bool intersect(Vec3f origin, Vec3f dir, float tmin, float tmax, float time, Hit& hit) const;

@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -35,6 +36,41 @@ class CameraRays {
   }
   Vec3f forward() const { return forward_; }
   bool has_lens() const { return c_.projection == Projection::perspective && c_.aperture_radius > 0; }
+
+  // A rectangle of the image, in pixels (x right, y down from the top left).
+  struct PixelRect {
+    float x0, y0, x1, y1;
+    // Whether it overlaps [x0, x1) x [y0, y1) widened by `margin` on every side.
+    bool overlaps(float ax0, float ay0, float ax1, float ay1, float margin) const {
+      return ax0 - margin < x1 && ax1 + margin > x0 && ay0 - margin < y1 && ay1 + margin > y0;
+    }
+  };
+  // Where in a w x h image a ray can meet anything inside `box`: the bounding
+  // rectangle of the box's corners as the camera sees them (a convex box
+  // projects inside its corners' hull). The whole plane when that is not a
+  // bound: a lens or a moving camera, or a corner behind a pinhole.
+  PixelRect reach(const Bounds3f& box, int w, int h) const {
+    constexpr float kInf = std::numeric_limits<float>::infinity();
+    const PixelRect all{-kInf, -kInf, kInf, kInf};
+    if (!(box.lo.x <= box.hi.x && box.lo.y <= box.hi.y && box.lo.z <= box.hi.z))
+      return {kInf, kInf, -kInf, -kInf};  // nothing to meet
+    if (has_lens() || !(c_.shutter_travel == Vec3f{})) return all;
+    PixelRect r{kInf, kInf, -kInf, -kInf};
+    for (int k = 0; k < 8; ++k) {
+      const Vec3f d = Vec3f{k & 1 ? box.hi.x : box.lo.x, k & 2 ? box.hi.y : box.lo.y, k & 4 ? box.hi.z : box.lo.z} -
+                      c_.position;
+      float sx = dot(d, right_) / half_w_, sy = dot(d, up_) / half_h_;
+      if (c_.projection == Projection::perspective) {
+        const float z = dot(d, forward_);
+        if (!(z > 0)) return all;
+        sx /= z, sy /= z;
+      }
+      const float x = (sx + 1) * 0.5f * float(w), y = (1 - sy) * 0.5f * float(h);
+      if (!std::isfinite(x) || !std::isfinite(y)) return all;
+      r = {std::min(r.x0, x), std::min(r.y0, y), std::max(r.x1, x), std::max(r.y1, y)};
+    }
+    return r;
+  }
 
   // (sx, sy) in [-1, 1]^2 across the image, x right and y up; `lens` and
   // `time` uniform in [0, 1).
@@ -272,6 +308,11 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   // and each path goes on from its own first hit. A pixel's samples are
   // still summed in their own order, so the image does not depend on which
   // thread renders which tile.
+  // Rows whose samples cannot reach the scene's bounds (the pixel filter
+  // spreads them at most 1.5 pixels outside their pixels; 2 is kept) are not
+  // traced: every one of their camera rays misses.
+  const CameraRays::PixelRect scene_reach = rays_of.reach(world_->rays.bounds(), w, h);
+  constexpr float kFilterReach = 2;
   constexpr int kTile = 16;
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   struct PixelSum {
@@ -298,6 +339,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
           seeds.emplace_back(settings.seed, frame, std::uint32_t(y * w + x0 + i));
           sums[i] = {};
         }
+        const bool may_meet = scene_reach.overlaps(float(x0), float(y), float(x0 + n), float(y + 1), kFilterReach);
         const PixelPositions positions(seeds);
         for (int s = 0; s < settings.spp; ++s) {
           float pu[kTile], pv[kTile];
@@ -311,8 +353,12 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
             queries[i] = rays_of.generate((float(x0 + i) + at.x) * to_ndc_x - 1, 1 - (float(y) + at.y) * to_ndc_y,
                                           lens, time);
           }
-          world_->rays.intersect_coherent({queries, std::size_t(n)}, {hits, std::size_t(n)}, {found, std::size_t(n)});
-          rays += std::uint64_t(n);
+          if (may_meet) {
+            world_->rays.intersect_coherent({queries, std::size_t(n)}, {hits, std::size_t(n)}, {found, std::size_t(n)});
+            rays += std::uint64_t(n);
+          } else {
+            std::fill(found, found + n, false);
+          }
           for (int i = 0; i < n; ++i) {
             const KnownHit known{found[i] ? &hits[i] : nullptr};
             const Ray ray = rays_of.ray(queries[i]);

@@ -114,6 +114,38 @@ TEST(Analytic, SameImageWhateverTheThreadCount) {
   for (std::size_t i = 0; i < one.pixels.size(); ++i) ASSERT_EQ(one.pixels[i], many.pixels[i]) << "pixel " << i;
 }
 
+// Rows whose samples cannot reach the scene's bounds are not traced. A sphere
+// in a corner of the view, with a wide filter spreading samples past its
+// silhouette, renders the same as when a speck behind the camera stretches
+// the bounds over the whole view (so that every row is traced): the culling
+// never drops a ray that would have met something.
+TEST(Analytic, RowsOutsideTheSceneAreSkippedWithoutChangingTheImage) {
+  auto render = [](bool speck_behind) {
+    Renderer r;
+    r.set_materials({lambert(0.7f)});
+    r.add_mesh(make_sphere({0.9f, 0.55f, 0}, 0.25f, 16), false);
+    if (speck_behind) r.add_mesh(make_sphere({0, 0, 6}, 0.01f, 4), false);
+    r.commit();
+    Lights lights;
+    lights.suns.push_back({});
+    lights.sky = {{0.2f, 0.2f, 0.2f}, {0.2f, 0.2f, 0.2f}, {0.2f, 0.2f, 0.2f}};  // one value off the sphere
+    const RenderSettings s{.width = 48, .height = 32, .spp = 16, .seed = 5};
+    RenderStats stats;
+    Image img = r.render({.position = {0, 0, 3}, .look_at = {0, 0, 0}, .fov_deg = 45}, lights, s, 0, &stats);
+    return std::pair{img, stats.rays};
+  };
+  const auto [culled, culled_rays] = render(false);
+  const auto [full, full_rays] = render(true);
+  int covered = 0;
+  for (std::size_t i = 0; i < culled.pixels.size(); ++i) {
+    EXPECT_NEAR(culled.pixels[i].x, full.pixels[i].x, 1e-5f) << "pixel " << i;
+    covered += culled.pixels[i].x != full.pixels[0].x;
+  }
+  EXPECT_GT(covered, 20);                          // the sphere is in view
+  EXPECT_LT(covered, int(culled.pixels.size()) / 4);  // in a corner
+  EXPECT_LT(culled_rays, full_rays * 3 / 4);       // and most rows were skipped
+}
+
 TEST(Analytic, RefitAfterDeformationMovesTheObject) {
   Renderer r;
   r.set_materials({lambert(0.5f)});

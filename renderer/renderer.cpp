@@ -308,6 +308,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   // and each path goes on from its own first hit. A pixel's samples are
   // still summed in their own order, so the image does not depend on which
   // thread renders which tile.
+  //
   // Rows whose samples cannot reach the scene's bounds (the pixel filter
   // spreads them at most 1.5 pixels outside their pixels; 2 is kept) are not
   // traced: every one of their camera rays misses.

@@ -22,11 +22,14 @@ constexpr std::uint64_t mix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
+// In shifts and masks alone, so that loops of it vectorise (PixelPositions);
+// the compiler still finds the byte swap in the last two steps.
 constexpr std::uint32_t reverse_bits(std::uint32_t x) {
-  x = __builtin_bswap32(x);
   x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
   x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
-  return ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
+  x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
+  x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
+  return (x >> 16) | (x << 16);
 }
 
 // The Laine-Karras-style hash of Burley 2020 (listing 2, with his improved
@@ -73,6 +76,15 @@ constexpr void sobol2_reversed(std::uint32_t i, std::uint32_t& x, std::uint32_t&
   y = t[0][i & 0xff] ^ t[1][(i >> 8) & 0xff] ^ t[2][(i >> 16) & 0xff] ^ t[3][i >> 24];
 }
 
+// The scrambling seeds of a dimension pair's two coordinates, from its hash.
+constexpr std::uint32_t x_seed(std::uint64_t h) { return std::uint32_t(h >> 32); }
+constexpr std::uint32_t y_seed(std::uint64_t h) { return std::uint32_t(h >> 32) ^ 0x5bd1e995u; }
+
+// A coordinate in [0, 1) from its bit-reversed Sobol value, Owen-scrambled by `seed`.
+inline float scrambled_unit(std::uint32_t reversed, std::uint32_t seed) {
+  return float(reverse_bits(laine_karras(reversed, seed)) >> 8) * 0x1.0p-24f;
+}
+
 // The per-pixel part of the hashing, shared by all of a pixel's samples: the
 // pixel's key and the hashes of its first dimensions.
 class PixelSeed {
@@ -103,27 +115,22 @@ class Sampler {
     const std::uint64_t h = pixel_->dimension_hash(++dimension_);
     std::uint32_t x, y;
     sobol2_reversed(index(h), x, y);
-    return {first_of(x, h), to_unit(reverse_bits(laine_karras(y, std::uint32_t(h >> 32) ^ 0x5bd1e995u)))};
+    return {scrambled_unit(x, x_seed(h)), scrambled_unit(y, y_seed(h))};
   }
   // Uniform in [0, 1), stratified over the pixel's samples: next2().x,
   // without working out the second coordinate.
   float next() {
     const std::uint64_t h = pixel_->dimension_hash(++dimension_);
-    return first_of(index(h), h);  // the first Sobol dimension, bit-reversed, is the index itself
+    return scrambled_unit(index(h), x_seed(h));  // the first Sobol dimension, bit-reversed, is the index itself
   }
 
  private:
-  static float to_unit(std::uint32_t bits) { return float(bits >> 8) * 0x1.0p-24f; }
   // The sample index, shuffled by this dimension pair's own Owen scrambling,
   // which decorrelates the pairs. The first pair (the position in the pixel,
   // drawn for every camera ray) keeps the index as it is: the others are
   // decorrelated from it by their own shuffles.
   std::uint32_t index(std::uint64_t h) const {
     return dimension_ == 1 ? sample_ : owen_scramble(sample_, std::uint32_t(h));
-  }
-  // The pair's first coordinate from its bit-reversed Sobol value, scrambled.
-  static float first_of(std::uint32_t x_reversed, std::uint64_t h) {
-    return to_unit(reverse_bits(laine_karras(x_reversed, std::uint32_t(h >> 32))));
   }
 
   const PixelSeed* pixel_;
@@ -143,7 +150,7 @@ class PixelPositions {
   explicit PixelPositions(std::span<const PixelSeed> pixels) : n_(int(pixels.size())) {
     for (int i = 0; i < n_; ++i) {
       const std::uint64_t h = pixels[std::size_t(i)].dimension_hash(1);
-      seed_x_[i] = std::uint32_t(h >> 32), seed_y_[i] = std::uint32_t(h >> 32) ^ 0x5bd1e995u;
+      seed_x_[i] = x_seed(h), seed_y_[i] = y_seed(h);
     }
   }
   // The positions of sample `sample` in [0, 1)^2, one per pixel.
@@ -151,20 +158,12 @@ class PixelPositions {
     std::uint32_t x, y;
     sobol2_reversed(sample, x, y);
     for (int i = 0; i < n_; ++i) {
-      u[i] = float(reverse_bits_shifts(laine_karras(x, seed_x_[i])) >> 8) * 0x1.0p-24f;
-      v[i] = float(reverse_bits_shifts(laine_karras(y, seed_y_[i])) >> 8) * 0x1.0p-24f;
+      u[i] = scrambled_unit(x, seed_x_[i]);
+      v[i] = scrambled_unit(y, seed_y_[i]);
     }
   }
 
  private:
-  // reverse_bits in shifts and masks alone, which vectorise.
-  static constexpr std::uint32_t reverse_bits_shifts(std::uint32_t x) {
-    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
-    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
-    x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
-    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
-    return (x >> 16) | (x << 16);
-  }
   int n_;
   std::uint32_t seed_x_[kMax], seed_y_[kMax];
 };

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -20,8 +21,23 @@ namespace finray::app {
 namespace {
 
 void apply_overrides(const RenderArgs& a, Scene& scene) {
+  if (a.preview) {
+    // Few samples, denoised, at half size: seconds for a shot's framing.
+    constexpr int kPreviewSpp = 8;
+    render::RenderSettings& s = scene.settings;
+    if (a.size.empty()) s.width = std::max(1, s.width / 2), s.height = std::max(1, s.height / 2);
+    s.spp = std::min(s.spp, kPreviewSpp);
+    s.adaptive.noise_threshold = 0;
+    scene.denoise = true;
+    std::filesystem::path dir = scene.output_dir;
+    if (!dir.has_filename()) dir = dir.parent_path();  // "out/water/"
+    scene.output_dir = dir.string() + "-preview";
+  }
   if (!a.size.empty()) override_size(scene, a.size);
   if (a.spp > 0) scene.settings.spp = a.spp;
+  if (a.denoise) scene.denoise = true;
+  if (a.noise_threshold >= 0) scene.settings.adaptive.noise_threshold = float(a.noise_threshold);
+  scene.settings.adaptive.min_spp = std::min(scene.settings.adaptive.min_spp, scene.settings.spp);
   if (a.seed >= 0) scene.settings.seed = std::uint64_t(a.seed);
   if (!a.out.empty()) scene.output_dir = a.out;
   if (!a.format.empty())
@@ -42,7 +58,7 @@ class Progress {
                      r.outcome == FrameOutcome::existed ? "exists, kept" : "claimed by another process, skipped");
       return;
     }
-    const double seconds = (r.deform_ms + r.bvh_ms + r.render_ms + r.write_ms) / 1000;
+    const double seconds = (r.deform_ms + r.bvh_ms + r.render_ms + r.denoise_ms + r.write_ms) / 1000;
     elapsed_ += seconds;
     ++rendered_;
     if (quiet_) return;
@@ -56,9 +72,11 @@ class Progress {
                    done_, total_, r.frame, seconds, msps, int(eta) / 60, int(eta) % 60);
       if (done_ == total_) std::fprintf(stderr, "\n");
     } else {
-      std::fprintf(stderr, "frame %4d  %zu/%zu  %.2f s (deform %.0f ms, bvh %.0f ms, render %.0f ms, write %.0f ms)"
+      const std::string denoise = r.denoise_ms > 0 ? ", denoise " + std::to_string(int(r.denoise_ms + 0.5)) + " ms" : "";
+      std::fprintf(stderr, "frame %4d  %zu/%zu  %.2f s (deform %.0f ms, bvh %.0f ms, render %.0f ms%s, write %.0f ms)"
                            "  %.2f Msamples/s  eta %.0f s\n",
-                   r.frame, done_, total_, seconds, r.deform_ms, r.bvh_ms, r.render_ms, r.write_ms, msps, eta);
+                   r.frame, done_, total_, seconds, r.deform_ms, r.bvh_ms, r.render_ms, denoise.c_str(), r.write_ms,
+                   msps, eta);
     }
     std::fflush(stderr);
   }
@@ -100,7 +118,8 @@ int run_render(const RenderArgs& args) {
 
   const JobOptions options{.threads = args.threads,
                            .skip_existing = args.skip_existing,
-                           .overwrite = args.overwrite,
+                           // A preview's own folder holds previews alone: each replaces the last.
+                           .overwrite = args.overwrite || (args.preview && args.out.empty() && !args.skip_existing),
                            .stale_claim_s = args.claim_timeout_s,
                            .stop = &g_stop,
                            .abort = &g_abort};

@@ -17,6 +17,9 @@ struct RenderArgs {
   std::string format;  // png, exr, both ("" = the scene's)
   int threads = 0;     // 0 = all cores
   std::string video;   // mp4 to encode the frames into ("" = none)
+  bool denoise = false;   // denoise the frames (as the scene's image.denoise)
+  double noise_threshold = -1;  // adaptive sampling's threshold (-1 = the scene's; 0 = off)
+  bool preview = false;   // a quick look: few samples, denoised, half size, into DIR-preview
   long long seed = -1; // -1 = the scene's
   bool quiet = false;  // no progress output
   bool skip_existing = false;

@@ -37,6 +37,16 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--threads", render.threads, "Worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   render_cmd->add_option("--video", render.video, "Also encode the PNG frames to this mp4 with ffmpeg");
+  render_cmd->add_flag("--denoise", render.denoise,
+                       "Denoise the frames, guided by their albedo, normal and depth (EXRs keep the noisy beauty "
+                       "as the layer \"noisy\")");
+  render_cmd->add_option("--noise-threshold", render.noise_threshold,
+                         "Adaptive sampling: a pixel stops once its noise is below this fraction of its value "
+                         "(e.g. 0.02; 0 turns it off; --spp stays the most a pixel takes)")
+      ->check(CLI::Range(0.0, 1.0));
+  render_cmd->add_flag("--preview", render.preview,
+                       "A quick look for framing a shot: 8 samples, denoised, half size (unless --size), into the "
+                       "output folder's name + \"-preview\", replacing what is there");
   render_cmd->add_option("--seed", render.seed, "Sampler seed (default: the scene's)")->check(CLI::NonNegativeNumber);
   render_cmd->add_flag("--quiet", render.quiet, "No progress output");
   render_cmd->add_flag("--skip-existing", render.skip_existing, "Keep frames that are already complete (resume)");

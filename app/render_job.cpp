@@ -9,6 +9,7 @@
 #include "app/helpers.h"
 #include "app/json_reader.h"
 #include "app/props.h"
+#include "renderer/denoise.h"
 #include "renderer/image_io.h"
 
 namespace finray::app {
@@ -191,6 +192,9 @@ std::vector<render::ExrAttribute> exr_attributes(const Scene& scene, const rende
           {"finray:deform_ms", float(report.deform_ms)},
           {"finray:bvh_ms", float(report.bvh_ms)},
           {"finray:render_ms", float(report.render_ms)},
+          {"finray:denoise_ms", float(report.denoise_ms)},
+          {"finray:denoised", scene.denoise ? 1 : 0},
+          {"finray:noise_threshold", scene.settings.adaptive.noise_threshold},
           {"finray:rays", float(report.stats.rays)},
           {"finray:msamples_per_s", float(seconds > 0 ? double(report.stats.camera_paths) / seconds / 1e6 : 0)},
           {"finray:mrays_per_s", float(seconds > 0 ? double(report.stats.rays) / seconds / 1e6 : 0)}};
@@ -238,13 +242,22 @@ bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int
       on_frame(report);
       continue;
     }
-    render::Image image;
+    render::Image image, variance, noisy;
     render::Layers layers;
     const bool exr = scene.format != OutputFormat::png;
     try {
-      image = renderer.render(frame, scene.settings, report, options.abort, nullptr, exr ? &layers : nullptr);
+      image = renderer.render(frame, scene.settings, report, options.abort, scene.denoise ? &variance : nullptr,
+                              exr || scene.denoise ? &layers : nullptr);
     } catch (const render::Cancelled&) {
       return false;
+    }
+    std::vector<render::NamedImage> extra;
+    if (scene.denoise) {
+      const auto t = std::chrono::steady_clock::now();
+      noisy = std::move(image);
+      image = render::denoise(noisy, variance, layers);
+      report.denoise_ms = ms_since(t);
+      extra.push_back({"noisy", &noisy});
     }
 
     const auto t = std::chrono::steady_clock::now();
@@ -253,7 +266,7 @@ bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int
       if (path.extension() == ".png")
         render::write_png(path, image, scene.exposure, scene.png_bits);
       else
-        render::write_exr_layers(path, image, layers, exr_attributes(scene, renderer.renderer(), report));
+        render::write_exr_layers(path, image, layers, exr_attributes(scene, renderer.renderer(), report), extra);
     }
     report.write_ms = ms_since(t);
     on_frame(report);

@@ -27,6 +27,7 @@ struct FrameReport {
   double deform_ms = 0;            // posing the fish
   double bvh_ms = 0;               // updating the mesh and refitting the BVH
   double render_ms = 0;            // path tracing
+  double denoise_ms = 0;           // denoising, when the scene asks for it
   double write_ms = 0;             // encoding and writing the files
   render::RenderStats stats;
   std::vector<std::filesystem::path> files;  // what was written

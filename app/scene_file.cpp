@@ -46,11 +46,18 @@ Scene read_scene(const JsonDocument& doc) {
   s.filter = image.choice("filter", "gaussian", {"gaussian", "box"}) == "box" ? render::PixelFilter::box
                                                                              : render::PixelFilter::gaussian;
   s.clamp_indirect = float(image.number("clamp_indirect", 0, 0, 1e6));
+  s.adaptive.noise_threshold = float(image.number("noise_threshold", 0, 0, 1));
+  s.adaptive.min_spp = image.integer("min_spp", s.adaptive.min_spp, 1, 1 << 20);
+  if (image.has("min_spp") && s.adaptive.min_spp > s.spp) image.fail("min_spp", "\"min_spp\" is more than \"spp\"");
+  scene.denoise = image.boolean("denoise", false);
   const std::string sampling = image.choice("light_sampling", "mis", {"mis", "lights", "bsdf"});
   s.light_sampling = sampling == "mis"      ? render::LightSampling::mis
                      : sampling == "lights" ? render::LightSampling::lights_only
                                             : render::LightSampling::bsdf_only;
   image.finish();
+  // Adaptive sampling judges noise as the picture will show it: the darkest
+  // level it judges relatively is 2 % of white after the exposure.
+  s.adaptive.floor = 0.02f * std::exp2(-scene.exposure);
   s.seed = std::uint64_t(root.integer("seed", int(s.seed), 0));
 
   JsonReader output = root.object("output");

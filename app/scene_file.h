@@ -160,6 +160,7 @@ struct Scene {
   double frame_rate = 24;            // frames per second
   render::RenderSettings settings;   // size, samples, depth, seed
   float exposure = 0;                // stops, applied before tonemapping PNGs
+  bool denoise = false;              // frames are denoised (renderer/denoise.h); EXRs keep the noisy beauty too
   std::filesystem::path output_dir;  // resolved against the scene file's folder
   OutputFormat format = OutputFormat::png;
   render::Camera camera;

@@ -1,3 +1,6 @@
 # Benchmarks (Google Benchmark); run them all with bench/run or `make bench`.
 add_executable(deform_bench deform_bench.cpp)
 target_link_libraries(deform_bench PRIVATE finray_deform finray_fish benchmark::benchmark)
+# A render's error against references of other seeds (bench/water_noise, bench/noise_vs_time).
+add_executable(image_error image_error.cpp)
+target_link_libraries(image_error PRIVATE finray_render)

@@ -60,6 +60,9 @@ Mesh make_uv_sphere(Vec3f centre, float radius, int rings, std::uint32_t part);
 struct Bounds3f {
   Vec3f lo = {1e30f, 1e30f, 1e30f};
   Vec3f hi = {-1e30f, -1e30f, -1e30f};
+  bool contains(Vec3f p) const {
+    return p.x >= lo.x && p.y >= lo.y && p.z >= lo.z && p.x <= hi.x && p.y <= hi.y && p.z <= hi.z;
+  }
 };
 Bounds3f compute_bounds(const std::vector<Vec3f>& positions);
 

@@ -28,6 +28,7 @@ struct Layers {
   Image normal;               // shading normal, world space; unit only where alpha is 1
   std::vector<float> depth;   // metres along the view axis to the nearest surface met; 0 where none
   std::vector<float> part;    // scene-wide part id of that surface (Renderer::part_names); -1 where none
+  std::vector<float> samples; // camera paths the pixel took (fewer than spp where adaptive sampling stopped it)
 };
 
 }  // namespace finray::render

@@ -71,14 +71,19 @@ void write_exr(const fs::path& path, const Image& image, ExrPrecision precision)
 }
 
 void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& layers,
-                      const std::vector<ExrAttribute>& attributes) {
+                      const std::vector<ExrAttribute>& attributes, std::span<const NamedImage> extra) {
   check_size(path, beauty);
   const std::size_t n = beauty.pixels.size();
-  if (layers.alpha.size() != n || layers.albedo.pixels.size() != n || layers.normal.pixels.size() != n ||
-      layers.depth.size() != n || layers.part.size() != n)
-    throw std::invalid_argument("cannot write " + path.string() + ": the layers and the image differ in size");
-  const std::vector<std::string> names = {"R",       "G",       "B",   "A",   "albedo.R", "albedo.G",
-                                          "albedo.B", "N.X",    "N.Y", "N.Z", "Z",        "id"};
+  bool sizes_match = layers.alpha.size() == n && layers.albedo.pixels.size() == n && layers.normal.pixels.size() == n &&
+                     layers.depth.size() == n && layers.part.size() == n &&
+                     (layers.samples.empty() || layers.samples.size() == n);
+  for (const NamedImage& e : extra) sizes_match = sizes_match && e.image->pixels.size() == n;
+  if (!sizes_match) throw std::invalid_argument("cannot write " + path.string() + ": the layers and the image differ in size");
+  std::vector<std::string> names = {"R",       "G",       "B",   "A",   "albedo.R", "albedo.G",
+                                    "albedo.B", "N.X",    "N.Y", "N.Z", "Z",        "id"};
+  if (!layers.samples.empty()) names.push_back("spp");
+  for (const NamedImage& e : extra)
+    for (const char* c : {".R", ".G", ".B"}) names.push_back(e.name + c);
   const std::size_t c = names.size();
   std::vector<float> pixels(n * c);
   for (std::size_t i = 0; i < n; ++i) {
@@ -86,7 +91,12 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
     const Vec3f b = beauty.pixels[i], a = layers.albedo.pixels[i], nn = layers.normal.pixels[i];
     const float values[] = {b.x, b.y, b.z, layers.alpha[i], a.x, a.y, a.z, nn.x, nn.y, nn.z, layers.depth[i],
                             layers.part[i]};
-    std::copy(std::begin(values), std::end(values), p);
+    p = std::copy(std::begin(values), std::end(values), p);
+    if (!layers.samples.empty()) *p++ = layers.samples[i];
+    for (const NamedImage& e : extra) {
+      const Vec3f v = e.image->pixels[i];
+      *p++ = v.x, *p++ = v.y, *p++ = v.z;
+    }
   }
   OIIO::ImageSpec spec(beauty.width, beauty.height, int(c), OIIO::TypeDesc::HALF);
   spec.channelnames = names;
@@ -94,6 +104,7 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
   spec.z_channel = 10;
   spec.channelformats.assign(c, OIIO::TypeDesc::HALF);
   spec.channelformats[10] = spec.channelformats[11] = OIIO::TypeDesc::FLOAT;  // depth and ids need 24 bits
+  if (!layers.samples.empty()) spec.channelformats[12] = OIIO::TypeDesc::FLOAT;
   for (const auto& [key, value] : attributes) {
     if (const int* i = std::get_if<int>(&value)) spec.attribute(key, *i);
     else if (const float* f = std::get_if<float>(&value)) spec.attribute(key, *f);

@@ -30,8 +30,14 @@ using ExrAttribute = std::pair<std::string, std::variant<int, float, std::string
 // One multi-layer OpenEXR per frame, in one part: R, G, B (half) and A (the
 // coverage) for the beauty, albedo.{R,G,B} and N.{X,Y,Z} (half), Z (depth)
 // and id (part id; float, exact for ids below 2^24); `attributes` go in the header.
+// `extra` adds RGB layers by name (name.R, name.G, name.B; half), and
+// layers.samples, when it is filled, is written as "spp" (float).
+struct NamedImage {
+  std::string name;
+  const Image* image;
+};
 void write_exr_layers(const std::filesystem::path& path, const Image& beauty, const Layers& layers,
-                      const std::vector<ExrAttribute>& attributes);
+                      const std::vector<ExrAttribute>& attributes, std::span<const NamedImage> extra = {});
 
 // Any format OpenImageIO reads, as linear float RGB: 8- and 16-bit files are
 // decoded from sRGB, unless they hold data (normal maps and other non-colour

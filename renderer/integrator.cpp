@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 
 #include "renderer/bsdf.h"
 #include "renderer/medium.h"
@@ -124,48 +125,98 @@ float power_heuristic(float pdf_a, float pdf_b) {
 
 float mean(Vec3f v) { return (v.x + v.y + v.z) / 3; }
 
+// The density proportional to exp(-rate (t - t0)) on [t0, t0 + length]
+// (length may be infinite when rate > 0). A negative rate grows along the
+// segment: it is sampled from the far end, so that nothing overflows.
+class TruncatedExponential {
+ public:
+  TruncatedExponential() = default;
+  TruncatedExponential(float t0, float length, float rate) : t0_(t0), length_(length), rate_(rate) {
+    uniform_ = std::isfinite(length) && std::abs(rate * length) < 1e-4f;
+    mass_ = uniform_ ? length : -std::expm1(-std::abs(rate) * length);  // 1 - exp(-|rate| length)
+  }
+  // Whether it is a density at all: an endless segment needs a positive rate.
+  bool valid() const { return length_ > 0 && (std::isfinite(length_) ? mass_ > 0 : rate_ > 0); }
+  float sample(float u) const {
+    if (uniform_) return t0_ + u * length_;
+    const float s = -std::log1p(-u * mass_) / std::abs(rate_);  // from the near end (rate > 0) or the far one
+    return rate_ > 0 ? t0_ + s : t0_ + length_ - s;
+  }
+  float pdf(float t) const {
+    if (uniform_) return 1 / length_;
+    const float s = rate_ > 0 ? t - t0_ : t0_ + length_ - t;
+    return std::abs(rate_) * std::exp(-std::abs(rate_) * s) / mass_;
+  }
+
+ private:
+  float t0_ = 0, length_ = 0, rate_ = 0, mass_ = 0;
+  bool uniform_ = false;
+};
+
 // What a path vertex does to light: a surface's BSDF or the medium's phase
 // function, as f |cos| (or the phase) and the density of sampling it.
 class Vertex {
  public:
-  // A surface vertex, seen along `dir`.
-  Vertex(const SurfacePoint& sp, Vec3f dir) : p_(sp.p), ng_(sp.ng), n_(sp.ns) {
+  // A surface vertex, seen along `dir`; `guide` as below, with the water's
+  // anisotropy g, for a surface in water.
+  Vertex(const SurfacePoint& sp, Vec3f dir, const Vec3f* guide = nullptr, float g = 0)
+      : p_(sp.p), ng_(sp.ng), n_(sp.ns), guide_(guide), g_(g) {
     make_basis(n_, t_, b_);
     bsdf_ = bsdf_at(make_surface(*sp.material, sp.color, sp.roughness_metallic), local(-dir));
     const float scale = 1 + max_component(Vec3f{std::abs(p_.x), std::abs(p_.y), std::abs(p_.z)});
     eps_ = 1e-4f * scale;
   }
-  // A medium vertex at p, reached travelling along `dir`.
-  Vertex(Vec3f p, Vec3f dir, float g) : p_(p), dir_(dir), g_(g), in_medium_(true) {}
+  // A medium vertex at p, reached travelling along `dir`. `guide`, when
+  // given, is the direction toward the sun: see sample().
+  Vertex(Vec3f p, Vec3f dir, float g, const Vec3f* guide = nullptr)
+      : p_(p), dir_(dir), guide_(guide), g_(g), in_medium_(true) {}
 
   Vec3f p() const { return p_; }
 
   // f |cos| toward wi, and the density with which sample() picks wi.
   Vec3f value(Vec3f wi, float& pdf) const {
     if (in_medium_) {
-      const float f = pdf = hg_phase(g_, dot(dir_, wi));
+      const float f = hg_phase(g_, dot(dir_, wi));
+      pdf = guide_ ? (1 - kGuided) * f + kGuided * hg_phase(g_, dot(*guide_, wi)) : f;
       return {f, f, f};
     }
     pdf = 0;
     const Vec3f l = local(wi);
     if (!consistent(wi, l)) return {};
     const BsdfValue v = evaluate_bsdf(bsdf_, l);
-    pdf = v.pdf;
+    pdf = guided_pdf(v.pdf, wi);
     return v.f * std::abs(l.z);
   }
   // A new direction, its weight value / pdf, and its pdf (zero: none).
   Vec3f sample(Sampler& sampler, Vec3f& weight, float& pdf) const {
     if (in_medium_) {
-      const Vec3f wi = sample_hg(g_, dir_, sampler.next2());
-      weight = {1, 1, 1};
-      pdf = hg_phase(g_, dot(dir_, wi));
+      // Under a sun, the light arriving at a point of the water is
+      // concentrated about the sun's direction (the water scatters forward:
+      // its single-scattered light has the phase function's shape about the
+      // sun), while the phase function is concentrated about the path's own
+      // direction. Their product, the next vertex's light, is sampled by a
+      // mixture of the two lobes, weighted by the one-sample balance
+      // heuristic: with the phase function alone, the rare direction toward
+      // the sun found the sun's bright aureole and made fireflies.
+      const float u = sampler.next();
+      const Vec3f wi = sample_hg(g_, guide_ && u < kGuided ? *guide_ : dir_, sampler.next2());
+      const Vec3f f = value(wi, pdf);
+      weight = pdf > 0 ? f / pdf : Vec3f{};
+      return wi;
+    }
+    // In water, a share of the directions is drawn about the sun, as in the
+    // medium: the light of the water above a surface is its aureole.
+    if (guide_ && sampler.next() < kGuidedSurface) {
+      const Vec3f wi = sample_hg(g_, *guide_, sampler.next2());
+      const Vec3f f = value(wi, pdf);
+      weight = pdf > 0 ? f / pdf : Vec3f{};
       return wi;
     }
     const float u_lobe = sampler.next();
     const BsdfSample bs = sample_bsdf(bsdf_, u_lobe, sampler.next2());
     const Vec3f wi = t_ * bs.wi.x + b_ * bs.wi.y + n_ * bs.wi.z;
-    pdf = bs.pdf > 0 && consistent(wi, bs.wi) ? bs.pdf : 0.0f;
-    weight = bs.weight;
+    pdf = bs.pdf > 0 && consistent(wi, bs.wi) ? guided_pdf(bs.pdf, wi) : 0.0f;
+    weight = pdf > 0 ? bs.weight * (bs.pdf / pdf) : Vec3f{};
     return wi;
   }
   // Where a ray leaving toward wi starts: off the surface on wi's side.
@@ -180,7 +231,15 @@ class Vertex {
   // where they disagree (a shading-normal artefact) nothing is scattered.
   bool consistent(Vec3f wi, Vec3f l) const { return (dot(wi, ng_) > 0) == (l.z > 0) && l.z != 0; }
 
+  static constexpr float kGuided = 0.5f;         // the share of directions drawn about the guide in water
+  static constexpr float kGuidedSurface = 0.25f; // and at a surface in water
+  // A surface's density of wi: its BSDF's, mixed with the guide's lobe.
+  float guided_pdf(float bsdf_pdf, Vec3f wi) const {
+    return guide_ ? (1 - kGuidedSurface) * bsdf_pdf + kGuidedSurface * hg_phase(g_, dot(*guide_, wi)) : bsdf_pdf;
+  }
+
   Vec3f p_, ng_, n_, t_, b_, dir_;
+  const Vec3f* guide_ = nullptr;
   BsdfAt bsdf_{};
   float g_ = 0, eps_ = 0;
   bool in_medium_ = false;
@@ -193,7 +252,12 @@ class PathTracer {
       : world_(world), lights_(lights), settings_(settings), sampler_(sampler), rays_(rays),
         medium_(world.medium ? &*world.medium : nullptr),
         sample_environment_(lights.environment.emits() && (lights.environment.sampled_as_light() ||
-                                                           settings.light_sampling == LightSampling::lights_only)) {}
+                                                           settings.light_sampling == LightSampling::lights_only)) {
+    // The brightest sun guides the directions drawn in the water.
+    float brightest = 0;
+    for (const SunCone& sun : lights.suns)
+      if (luminance(sun.irradiance) > brightest) brightest = luminance(sun.irradiance), guide_ = &sun.axis;
+  }
 
   Vec3f trace(Ray ray, FirstSurface* first, const KnownHit* known) {
     const Light l = walk({ray, {1, 1, 1}, 0, false, 0}, first, true, known);
@@ -217,6 +281,9 @@ class PathTracer {
     int depth;              // scattering events so far
     bool after_vertex;      // the ray leaves a scattering vertex (not the camera)
     float scatter_pdf;      // the density with which that vertex chose the ray
+    // That vertex's light from the suns was estimated along the camera ray
+    // (sun_scattering): the suns' discs found by the ray are left out.
+    bool suns_estimated = false;
   };
   // Light a path brings back, by how many scattering vertices it passed.
   struct Light {
@@ -227,16 +294,21 @@ class PathTracer {
   // What the environment and the suns send along a ray that meets nothing,
   // weighted against the chance that light sampling found it (per unit throughput).
   Vec3f escaped(const Path& path) const {
-    return escaped_light(lights_, path.ray.origin, path.ray.dir, sample_environment_, [&](auto light_pdf) {
-      return escape_weight(path.after_vertex, path.scatter_pdf, light_pdf);
-    });
+    return escaped_light(
+        lights_, path.ray.origin, path.ray.dir, sample_environment_,
+        [&](auto light_pdf) { return escape_weight(path.after_vertex, path.scatter_pdf, light_pdf); },
+        !path.suns_estimated);
   }
   // Follows the path to its end; `first` receives its first surface; `split`
   // splits its first segment through the medium (see there); `known` is the
   // first segment's closest hit, when it was traced already.
   Light walk(Path path, FirstSurface* first, bool split, const KnownHit* known = nullptr);
-  // Next-event estimation at v, then a new direction from it. False: the path ends.
-  bool scatter(Path& path, const Vertex& v, Light& light);
+  // Next-event estimation at v (of the suns too unless `suns` is false), then
+  // a new direction from it. False: the path ends.
+  bool scatter(Path& path, const Vertex& v, Light& light, bool suns = true);
+  // The suns' single scattering along the segment [t0, t1] of a ray through
+  // the water, per unit throughput (see there).
+  Vec3f sun_scattering(const Ray& ray, float t0, float t1);
   // A distance in [t0, t1] from the channel-averaged density of the first
   // scattering, truncated to the segment; pdf = 0 when there is none.
   float sample_segment(Vec3f sigma_t, float t0, float t1, float& pdf) {
@@ -256,18 +328,22 @@ class PathTracer {
     pdf /= float(positive);
     return std::min(t, t1);
   }
-  // Russian roulette, survival by throughput (at most 0.95).
+  // Russian roulette by throughput, at every vertex: a path whose
+  // throughput has fallen below 1 survives with the square root of it (as
+  // Cycles does: a softer cut than the throughput itself, which would add
+  // more noise than it saves time), and is weighted up by as much.
   bool survives_roulette(Vec3f& throughput) {
-    const float q = std::min(0.95f, max_component(throughput));
-    if (sampler_.next() >= q) return false;
+    const float peak = max_component(throughput);
+    const float q = std::min(0.95f, peak);
+    if (!(q > 0) || sampler_.next() >= q) return false;
     throughput = throughput / q;
     return true;
   }
   Vec3f emitter_light(const Vertex& v, float time);
   float emitter_pdf(const Hit& hit, Vec3f dir) const;
-  // Next-event estimation at a vertex: one sample of each sun, of the
-  // emissive triangles and of the environment.
-  Vec3f direct_light(const Vertex& v, float time);
+  // Next-event estimation at a vertex: one sample of each sun (unless `suns`
+  // is false), of the emissive triangles and of the environment.
+  Vec3f direct_light(const Vertex& v, float time, bool suns = true);
 
   // The weight, for a ray that left a scattering vertex by its own sampling
   // with density scatter_pdf, of light it finds that light sampling could
@@ -295,6 +371,7 @@ class PathTracer {
   // Whether next-event estimation samples the environment (EnvironmentLight::
   // sampled_as_light, and always when only lights are sampled).
   const bool sample_environment_;
+  const Vec3f* guide_ = nullptr;  // toward the brightest sun, if any
 };
 
 // One emissive triangle chosen by power, a uniform point on it (Turk 1990's
@@ -344,10 +421,10 @@ float PathTracer::emitter_pdf(const Hit& hit, Vec3f dir) const {
   return cos_light > 0 ? e.probability(i) / e.triangles[i].area * d * d / cos_light : 0.0f;
 }
 
-Vec3f PathTracer::direct_light(const Vertex& v, float time) {
+Vec3f PathTracer::direct_light(const Vertex& v, float time, bool suns) {
   Vec3f sum;
   if (settings_.light_sampling == LightSampling::bsdf_only) return sum;
-  for (const SunCone& sun : lights_.suns) {
+  for (const SunCone& sun : suns ? std::span(lights_.suns) : std::span<const SunCone>()) {
     const Vec3f wi = sample_cone(sun, sampler_.next2());
     float scatter_pdf;
     const Vec3f f = v.value(wi, scatter_pdf);
@@ -374,8 +451,57 @@ Vec3f PathTracer::direct_light(const Vertex& v, float time) {
   return sum;
 }
 
-bool PathTracer::scatter(Path& path, const Vertex& v, Light& light) {
-  light.add(path.throughput * direct_light(v, path.ray.time), path.depth + 1);
+// Single scattering of sunlight along a camera ray is what draws the shafts:
+// the caustic pattern and the fish's shadow vary along the ray, so one point
+// per ray leaves every pixel grainy. The light scattered at distance t is
+//   sigma_s T(t) phase E_sun caustics(p) V(p) T_sun(p),
+// where T is the water's transmittance back to the camera and T_sun its
+// transmittance up the sun's ray to the surface: both are exponentials in t
+// (the depth of p is linear in t), so their product is one, of rate
+// sigma_t (1 - dir.y / sun.y) per channel, and that is sampled exactly,
+// leaving only the caustics and the shadow to vary. Each channel's density
+// gets kStrata stratified points, and the points of all three are weighted
+// by the balance heuristic (multi-sample MIS over the channels, as spectral
+// MIS does), so a red-absorbing water adds no noise to the blue. Each point
+// traces one shadow ray toward a point of the sun's disc.
+Vec3f PathTracer::sun_scattering(const Ray& ray, float t0, float t1) {
+  constexpr int kStrata = 2;
+  const Medium& m = *medium_;
+  const Vec3f sigma_t = extinction(m);
+  Vec3f sum;
+  if (max_component(m.scattering) <= 0) return sum;
+  for (const SunCone& sun : lights_.suns) {
+    const bool below_surface = std::isfinite(m.region.hi.y) && sun.axis.y > 1e-3f;
+    const float slant = below_surface ? 1 - ray.dir.y / sun.axis.y : 1;
+    TruncatedExponential densities[3];
+    int count = 0;
+    for (int c = 0; c < 3; ++c) {
+      const TruncatedExponential d(t0, t1 - t0, sigma_t[c] * slant);
+      if (d.valid()) densities[count++] = d;
+    }
+    for (int k = 0; k < count; ++k) {
+      const float xi = sampler_.next();
+      for (int j = 0; j < kStrata; ++j) {
+        const float t = std::min(densities[k].sample((float(j) + xi) / kStrata), t1);
+        float pdf = 0;
+        for (int i = 0; i < count; ++i) pdf += densities[i].pdf(t);
+        const Vec3f p = ray.origin + ray.dir * t;
+        const Vec3f wi = sample_cone(sun, sampler_.next2());
+        if (!(pdf > 0)) continue;
+        const Vec3f tr = visibility(p, wi, ray.time);
+        if (max_component(tr) <= 0) continue;
+        const float phase = hg_phase(m.anisotropy, dot(ray.dir, wi));
+        sum += m.scattering * transmittance(m, t - t0) * tr * sun_radiance(sun, p) *
+               (phase * sun.solid_angle / (float(kStrata) * pdf));
+      }
+    }
+  }
+  return sum;
+}
+
+bool PathTracer::scatter(Path& path, const Vertex& v, Light& light, bool suns) {
+  light.add(path.throughput * direct_light(v, path.ray.time, suns), path.depth + 1);
+  path.suns_estimated = !suns;
   Vec3f weight;
   const Vec3f wi = v.sample(sampler_, weight, path.scatter_pdf);
   if (!(path.scatter_pdf > 0)) return false;
@@ -385,7 +511,6 @@ bool PathTracer::scatter(Path& path, const Vertex& v, Light& light) {
   const float width = path.ray.cone_width + path.ray.cone_spread * distance(path.ray.origin, v.p());
   path.ray = {v.origin_toward(wi), wi, path.ray.time, width, path.ray.cone_spread + 0.2f};
   path.after_vertex = true;
-  // Russian roulette after three bounces.
   return ++path.depth <= 3 || survives_roulette(path.throughput);
 }
 
@@ -416,20 +541,26 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
       const Vec3f sigma_t = extinction(*medium_);
       const Vec3f through = transmittance(*medium_, t1 - t0);
       if (split) {
-        // The camera's own segment is split in two, so that what lies beyond
-        // the water and the water's glow are both estimated by every path
+        // The camera's own segment is split, so that what lies beyond the
+        // water and the water's glow are both estimated by every path
         // (instead of one or the other): the light from beyond, attenuated
-        // exactly, and one scattering point drawn from the scattering
-        // density truncated to the segment, whose path goes on by itself.
+        // exactly; the suns' single scattering along the segment, from
+        // several points (sun_scattering); and one scattering point drawn
+        // from the scattering density truncated to the segment, which
+        // samples the other lights and whose path goes on by itself.
         split = false;
-        float pdf = 0;
-        const float t = sample_segment(sigma_t, t0, t1, pdf);
-        if (pdf > 0 && path.depth < settings_.max_depth) {
-          Path branch = path;
-          branch.throughput *= medium_->scattering * transmittance(*medium_, t - t0) / pdf;
-          if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy), light)) {
-            const Light more = walk(branch, nullptr, false);
-            light.direct += more.direct, light.indirect += more.indirect;
+        if (path.depth < settings_.max_depth) {
+          const bool suns_along = settings_.light_sampling != LightSampling::bsdf_only && !lights_.suns.empty();
+          if (suns_along) light.add(path.throughput * sun_scattering(ray, t0, t1), path.depth + 1);
+          float pdf = 0;
+          const float t = sample_segment(sigma_t, t0, t1, pdf);
+          if (pdf > 0) {
+            Path branch = path;
+            branch.throughput *= medium_->scattering * transmittance(*medium_, t - t0) / pdf;
+            if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light, !suns_along)) {
+              const Light more = walk(branch, nullptr, false);
+              light.direct += more.direct, light.indirect += more.indirect;
+            }
           }
         }
         path.throughput *= through;
@@ -447,7 +578,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
           if (!(pdf > 0)) break;
           path.throughput *= medium_->scattering * tr / pdf;
           if (path.depth >= settings_.max_depth) break;
-          if (!scatter(path, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy), light)) break;
+          if (!scatter(path, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light)) break;
           continue;
         }
         const float pdf = mean(through);
@@ -468,7 +599,8 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
                                   [&] { return emitter_pdf(*hit, ray.dir); }),
                 path.depth);
     if (path.depth >= settings_.max_depth) break;
-    if (!scatter(path, Vertex(sp, ray.dir), light)) break;
+    const bool wet = medium_ && guide_ && medium_->region.contains(sp.p);
+    if (!scatter(path, wet ? Vertex(sp, ray.dir, guide_, medium_->anisotropy) : Vertex(sp, ray.dir), light)) break;
   }
   return light;
 }

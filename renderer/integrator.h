@@ -68,13 +68,17 @@ inline Vec3f sun_radiance(const SunCone& sun, Vec3f p) {
 // its MIS weight given a function that returns the density with which light
 // sampling would have found it; the environment's only when `sampled`, when
 // next-event estimation samples it.
+// `suns` false leaves the suns' discs out (their light along this ray was
+// estimated another way).
 template <class Weight>
-Vec3f escaped_light(const PreparedLights& lights, Vec3f origin, Vec3f dir, bool sampled, Weight weight) {
+Vec3f escaped_light(const PreparedLights& lights, Vec3f origin, Vec3f dir, bool sampled, Weight weight,
+                    bool suns = true) {
   const EnvironmentLight& env = lights.environment;
   Vec3f sum = env.radiance(dir);
   if (sampled) sum *= weight([&] { return env.pdf(dir); });
-  for (const SunCone& sun : lights.suns)
-    if (dot(dir, sun.axis) >= sun.cos_max) sum += sun_radiance(sun, origin) * weight([&] { return 1 / sun.solid_angle; });
+  if (suns)
+    for (const SunCone& sun : lights.suns)
+      if (dot(dir, sun.axis) >= sun.cos_max) sum += sun_radiance(sun, origin) * weight([&] { return 1 / sun.solid_angle; });
   return sum;
 }
 

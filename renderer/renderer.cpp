@@ -292,7 +292,8 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   if (variance) *variance = make_image(w, h);
   if (layers) {
     *layers = {std::vector<float>(pixels), make_image(w, h), make_image(w, h), std::vector<float>(pixels),
-               std::vector<float>(pixels, -1.0f)};
+               std::vector<float>(pixels, -1.0f),
+               std::vector<float>(settings.adaptive.noise_threshold > 0 ? pixels : 0)};
   }
 
   const CameraRays rays_of(camera, settings);
@@ -318,11 +319,19 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   struct PixelSum {
     Vec3f sum, sum2, albedo, normal;
-    int covered = 0;
+    int samples = 0, covered = 0;
     float nearest = std::numeric_limits<float>::infinity(), part = -1;
   };
+  // Adaptive sampling: after the first min_spp samples, and every
+  // kAdaptiveStep after, a pixel whose mean is known well enough stops
+  // (AdaptiveSampling::converged). The decision reads the pixel's own
+  // samples alone, so the image still does not depend on the thread count.
+  constexpr int kAdaptiveStep = 4;
+  const bool adaptive = settings.adaptive.noise_threshold > 0;
+  const int min_spp = std::clamp(settings.adaptive.min_spp, 1, settings.spp);
+  std::atomic<std::uint64_t> total_paths{0};
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& tiles) {
-    std::uint64_t rays = 0;
+    std::uint64_t rays = 0, paths = 0;
     std::vector<PixelSeed> seeds;
     std::vector<Sampler> samplers;
     seeds.reserve(kTile), samplers.reserve(kTile);
@@ -330,6 +339,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
     RayQuery queries[kTile];
     Hit hits[kTile];
     bool found[kTile];
+    int active[kTile];  // the pixels of the row still sampling
     for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
       if (cancel && cancel->load(std::memory_order_relaxed)) break;
       const int x0 = tile % tiles_x * kTile, y0 = tile / tiles_x * kTile;
@@ -342,31 +352,36 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
         }
         const bool may_meet = scene_reach.overlaps(float(x0), float(y), float(x0 + n), float(y + 1), kFilterReach);
         const PixelPositions positions(seeds);
-        for (int s = 0; s < settings.spp; ++s) {
+        int m = n;  // active[0, m): the pixels still sampling, in order
+        for (int i = 0; i < n; ++i) active[i] = i;
+        for (int s = 0; s < settings.spp && m > 0; ++s) {
           float pu[kTile], pv[kTile];
           positions.draw(std::uint32_t(s), pu, pv);
           samplers.clear();
-          for (int i = 0; i < n; ++i) {
+          for (int k = 0; k < m; ++k) {
+            const int i = active[k];
             Sampler& sampler = samplers.emplace_back(seeds[i], std::uint32_t(s), 1);
             const Vec2f at = filter_sample(settings.filter, {pu[i], pv[i]});
             const Vec2f lens = rays_of.has_lens() ? sampler.next2() : Vec2f{};
             const float time = moving ? sampler.next() : 0.0f;
-            queries[i] = rays_of.generate((float(x0 + i) + at.x) * to_ndc_x - 1, 1 - (float(y) + at.y) * to_ndc_y,
+            queries[k] = rays_of.generate((float(x0 + i) + at.x) * to_ndc_x - 1, 1 - (float(y) + at.y) * to_ndc_y,
                                           lens, time);
           }
           if (may_meet) {
-            world_->rays.intersect_coherent({queries, std::size_t(n)}, {hits, std::size_t(n)}, {found, std::size_t(n)});
-            rays += std::uint64_t(n);
+            world_->rays.intersect_coherent({queries, std::size_t(m)}, {hits, std::size_t(m)}, {found, std::size_t(m)});
+            rays += std::uint64_t(m);
           } else {
-            std::fill(found, found + n, false);
+            std::fill(found, found + m, false);
           }
-          for (int i = 0; i < n; ++i) {
-            const KnownHit known{found[i] ? &hits[i] : nullptr};
-            const Ray ray = rays_of.ray(queries[i]);
+          paths += std::uint64_t(m);
+          for (int k = 0; k < m; ++k) {
+            const KnownHit known{found[k] ? &hits[k] : nullptr};
+            const Ray ray = rays_of.ray(queries[k]);
             FirstSurface first;
             const Vec3f l =
-                trace_radiance(*world_, prepared, ray, settings, samplers[i], rays, layers ? &first : nullptr, &known);
-            PixelSum& p = sums[i];
+                trace_radiance(*world_, prepared, ray, settings, samplers[k], rays, layers ? &first : nullptr, &known);
+            PixelSum& p = sums[active[k]];
+            ++p.samples;
             if (isfinite(l)) p.sum += l, p.sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel
             if (first.hit) {
               ++p.covered;
@@ -376,18 +391,24 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
               if (z < p.nearest) p.nearest = z, p.part = float(first.part);
             }
           }
+          const int taken = s + 1;
+          if (adaptive && taken >= min_spp && (taken - min_spp) % kAdaptiveStep == 0)
+            m = int(std::remove_if(active, active + m, [&](int i) {
+                      return settings.adaptive.converged(sums[i].sum, sums[i].sum2, taken);
+                    }) - active);
         }
-        const float spp = float(settings.spp);
         for (int i = 0; i < n; ++i) {
           const int x = x0 + i;
           const auto pixel = std::size_t(y) * std::size_t(w) + std::size_t(x);
           const PixelSum& p = sums[i];
+          const float spp = float(p.samples);
           image.at(x, y) = p.sum / spp;
           if (variance) {
             const Vec3f mean = p.sum / spp;
-            const Vec3f s2 = settings.spp > 1 ? (p.sum2 - mean * mean * spp) / (spp - 1) : Vec3f{};
+            const Vec3f s2 = p.samples > 1 ? (p.sum2 - mean * mean * spp) / (spp - 1) : Vec3f{};
             variance->at(x, y) = max(s2, Vec3f{}) / spp;
           }
+          if (layers && !layers->samples.empty()) layers->samples[pixel] = spp;
           if (layers && p.covered > 0) {
             layers->alpha[pixel] = float(p.covered) / spp;
             layers->albedo.at(x, y) = p.albedo / float(p.covered);
@@ -399,11 +420,12 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
       }
     }
     total_rays += rays;
+    total_paths += paths;
   });
 
   if (cancel && cancel->load()) throw Cancelled();
   if (stats) {
-    stats->camera_paths = std::uint64_t(w) * std::uint64_t(h) * std::uint64_t(settings.spp);
+    stats->camera_paths = total_paths;
     stats->rays = total_rays;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }

@@ -2,6 +2,8 @@
 // knows nothing of fish; meshes come in through Renderer (renderer/renderer.h).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -93,6 +95,26 @@ enum class LightSampling { mis, lights_only, bsdf_only };
 
 enum class PixelFilter { box, gaussian };
 
+// Adaptive sampling (as Cycles' is): a pixel stops taking samples once the
+// standard error of its mean, estimated from its samples, is below
+// noise_threshold times its value, or times `floor` where it is darker than
+// that (the eye judges noise in the dark absolutely, not relatively).
+struct AdaptiveSampling {
+  float noise_threshold = 0;  // 0: off, every pixel takes spp samples
+  int min_spp = 16;           // taken by every pixel before it may stop
+  float floor = 0.02f;        // radiance, W/(m^2 sr)
+
+  // Whether n samples summing to `sum`, their squares to `sum2`, are enough.
+  bool converged(Vec3f sum, Vec3f sum2, int n) const {
+    if (n < 2) return false;
+    const float fn = float(n);
+    const Vec3f mean = sum / fn;
+    const Vec3f s2 = max((sum2 - mean * sum) / (fn - 1), Vec3f{});
+    const float error = std::sqrt((s2.x + s2.y + s2.z) / (3 * fn));
+    return error <= noise_threshold * std::max((mean.x + mean.y + mean.z) / 3, floor);
+  }
+};
+
 struct RenderSettings {
   int width = 640;            // pixels
   int height = 360;           // pixels
@@ -105,6 +127,8 @@ struct RenderSettings {
   // scaled down so that no channel exceeds this (Cycles' "clamp indirect"):
   // it trades a little energy for far fewer fireflies. 0: unbiased.
   float clamp_indirect = 0;
+  // `spp` is then the most samples a pixel takes.
+  AdaptiveSampling adaptive;
 };
 
 // The quadratic in the direction's y through nadir (-1), horizon (0) and

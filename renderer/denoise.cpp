@@ -1,0 +1,162 @@
+#include "renderer/denoise.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace finray::render {
+namespace {
+
+// The image's pixels as planes of floats, for loops that vectorise.
+struct Planes {
+  int width = 0, height = 0;
+  std::vector<float> r, g, b;    // colour
+  std::vector<float> vr, vg, vb; // its variance, smoothed
+  std::vector<float> feature[8]; // albedo (3), normal (3), depth, alpha; each scaled by 1 / its sigma
+  float at(const std::vector<float>& plane, int x, int y) const {
+    return plane[std::size_t(y) * std::size_t(width) + std::size_t(x)];
+  }
+};
+
+// The variance of the mean of one pixel is itself a noisy estimate (from a
+// few samples): a 3x3 box of it is a steadier one (as Cycles' NLM smooths its
+// variance before use).
+std::vector<float> smoothed(const Image& variance, int channel) {
+  const int w = variance.width, h = variance.height;
+  std::vector<float> out(std::size_t(w) * std::size_t(h));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float sum = 0;
+      int count = 0;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+          sum += variance.at(xx, yy)[channel], ++count;
+        }
+      out[std::size_t(y) * std::size_t(w) + std::size_t(x)] = sum / float(count);
+    }
+  return out;
+}
+
+Planes make_planes(const Image& beauty, const Image& variance, const Layers& layers, const DenoiseSettings& s) {
+  Planes p;
+  p.width = beauty.width, p.height = beauty.height;
+  const std::size_t n = beauty.pixels.size();
+  p.r.resize(n), p.g.resize(n), p.b.resize(n);
+  for (std::size_t i = 0; i < n; ++i) p.r[i] = beauty.pixels[i].x, p.g[i] = beauty.pixels[i].y, p.b[i] = beauty.pixels[i].z;
+  p.vr = smoothed(variance, 0), p.vg = smoothed(variance, 1), p.vb = smoothed(variance, 2);
+  for (auto& f : p.feature) f.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      p.feature[c][i] = layers.albedo.pixels[i][c] / s.albedo_sigma;
+      p.feature[3 + c][i] = layers.normal.pixels[i][c] / s.normal_sigma;
+    }
+    // Depth on a log scale, so that its tolerance is relative.
+    p.feature[6][i] = layers.depth[i] > 0 ? std::log(layers.depth[i]) / s.depth_sigma : 0.0f;
+    p.feature[7][i] = layers.alpha[i] / s.alpha_sigma;
+  }
+  return p;
+}
+
+// Filters rows [y0, y1) of the image into `out`.
+void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Image& out) {
+  const int w = p.width, h = p.height, f = s.patch, radius = s.radius;
+  // The rows whose patch distances the band needs.
+  const int ya = std::max(0, y0 - f), yb = std::min(h, y1 + f);
+  const std::size_t rows = std::size_t(yb - ya), band = std::size_t(y1 - y0) * std::size_t(w);
+  std::vector<float> d(rows * std::size_t(w)), across(rows * std::size_t(w)), column(std::size_t{0} + std::size_t(w));
+  std::vector<float> sum_r(band, 0), sum_g(band, 0), sum_b(band, 0), sum_w(band, 0);
+  const float k2 = s.strength * s.strength;
+  for (int oy = -radius; oy <= radius; ++oy)
+    for (int ox = -radius; ox <= radius; ++ox) {
+      // Per pixel p of the rows, the noise-normalised squared difference of
+      // p and p + offset (Rousselle et al. 2012, eq. 9), averaged over colour.
+      for (int y = ya; y < yb; ++y) {
+        const int qy = std::clamp(y + oy, 0, h - 1);
+        const std::size_t row = std::size_t(y) * std::size_t(w), qrow = std::size_t(qy) * std::size_t(w);
+        float* dr = &d[std::size_t(y - ya) * std::size_t(w)];
+        for (int x = 0; x < w; ++x) {
+          const std::size_t i = row + std::size_t(x), j = qrow + std::size_t(std::clamp(x + ox, 0, w - 1));
+          auto term = [&](const std::vector<float>& c, const std::vector<float>& v) {
+            const float diff = c[i] - c[j], vi = v[i], vj = v[j];
+            return (diff * diff - (vi + std::min(vi, vj))) / (1e-10f + k2 * (vi + vj));
+          };
+          dr[x] = (term(p.r, p.vr) + term(p.g, p.vg) + term(p.b, p.vb)) * (1.0f / 3);
+        }
+      }
+      // Its mean over the patch: a box along the rows, then down the columns.
+      for (std::size_t y = 0; y < rows; ++y) {
+        const float* dr = &d[y * std::size_t(w)];
+        float* ar = &across[y * std::size_t(w)];
+        float run = 0;
+        for (int x = 0; x < std::min(f, w); ++x) run += dr[x];
+        for (int x = 0; x < w; ++x) {
+          if (x + f < w) run += dr[x + f];
+          if (x - f - 1 >= 0) run -= dr[x - f - 1];
+          ar[x] = run / float(std::min(w - 1, x + f) - std::max(0, x - f) + 1);
+        }
+      }
+      std::fill(column.begin(), column.end(), 0.0f);
+      int lo = y0 - f, hi = y0 - f;  // rows [lo, hi) of the image are in `column`
+      for (int y = y0; y < y1; ++y) {
+        const int want_lo = std::max(ya, y - f), want_hi = std::min(yb, y + f + 1);
+        for (; hi < want_hi; ++hi)
+          if (hi >= ya)
+            for (int x = 0; x < w; ++x) column[std::size_t(x)] += across[std::size_t(hi - ya) * std::size_t(w) + std::size_t(x)];
+        for (lo = std::max(lo, ya); lo < want_lo; ++lo)
+          for (int x = 0; x < w; ++x) column[std::size_t(x)] -= across[std::size_t(lo - ya) * std::size_t(w) + std::size_t(x)];
+        const float inv_rows = 1.0f / float(want_hi - want_lo);
+        const int qy = y + oy;
+        if (qy < 0 || qy >= h) continue;
+        const std::size_t row = std::size_t(y) * std::size_t(w), qrow = std::size_t(qy) * std::size_t(w);
+        const std::size_t out_row = std::size_t(y - y0) * std::size_t(w);
+        const int x_lo = std::max(0, -ox), x_hi = std::min(w, w - ox);
+        for (int x = x_lo; x < x_hi; ++x) {
+          const std::size_t i = row + std::size_t(x), j = qrow + std::size_t(x + ox);
+          float features = 0;
+          for (const std::vector<float>& plane : p.feature) {
+            const float diff = plane[i] - plane[j];
+            features += diff * diff;
+          }
+          const float weight = std::exp(-(std::max(0.0f, column[std::size_t(x)] * inv_rows) + 0.5f * features));
+          const std::size_t o = out_row + std::size_t(x);
+          sum_r[o] += weight * p.r[j], sum_g[o] += weight * p.g[j], sum_b[o] += weight * p.b[j];
+          sum_w[o] += weight;
+        }
+      }
+    }
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t o = std::size_t(y - y0) * std::size_t(w) + std::size_t(x);
+      out.at(x, y) = Vec3f{sum_r[o], sum_g[o], sum_b[o]} / sum_w[o];  // sum_w >= 1: the pixel itself
+    }
+}
+
+}  // namespace
+
+Image denoise(const Image& beauty, const Image& variance, const Layers& layers, const DenoiseSettings& settings) {
+  const std::size_t n = beauty.pixels.size();
+  if (variance.pixels.size() != n || layers.albedo.pixels.size() != n || layers.normal.pixels.size() != n ||
+      layers.depth.size() != n || layers.alpha.size() != n)
+    throw std::invalid_argument("denoise: the variance and the layers must match the image's size");
+  if (settings.radius < 0 || settings.patch < 0 || !(settings.strength > 0))
+    throw std::invalid_argument("denoise: the radius and patch must not be negative, the strength must be positive");
+  const Planes planes = make_planes(beauty, variance, layers, settings);
+  Image out = make_image(beauty.width, beauty.height);
+  // Bands of rows, fixed whatever the thread count: each pixel's sum runs over
+  // the same offsets in the same order, so the result is too.
+  constexpr int kBand = 32;
+  const int bands = (beauty.height + kBand - 1) / kBand;
+  tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& r) {
+    for (int b = r.begin(); b < r.end(); ++b)
+      filter_rows(planes, settings, b * kBand, std::min(beauty.height, (b + 1) * kBand), out);
+  });
+  return out;
+}
+
+}  // namespace finray::render

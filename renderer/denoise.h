@@ -1,0 +1,37 @@
+// A denoiser for path-traced frames: non-local means guided by the render's
+// own variance estimate and by its feature layers (Rousselle, Manzi &
+// Zwicker 2012, "Adaptive Rendering with Non-Local Means Filtering", the
+// filter behind Cycles' first denoiser). Each pixel becomes a weighted mean
+// of the pixels around it, weighted by
+//   - how alike the patches about the two pixels are, their squared
+//     difference measured in units of its own expected noise (the variance
+//     of both pixels, less the part that noise alone would give), so that a
+//     flat noisy region is averaged widely and an edge or a caustic stays;
+//   - how alike the two pixels' first surfaces are: albedo, normal, depth and
+//     coverage (features the camera rays see almost without noise), so that
+//     a fish's outline, its eye or its stripes are never blurred into the
+//     water behind them even where the colour alone is too noisy to tell.
+#pragma once
+
+#include "renderer/image.h"
+
+namespace finray::render {
+
+struct DenoiseSettings {
+  int radius = 6;          // the search window is (2 radius + 1)^2 pixels
+  int patch = 3;           // patches are (2 patch + 1)^2 pixels
+  float strength = 0.5f;   // k of Rousselle et al.: larger averages more (and blurs more)
+  // Feature tolerances: how far two pixels' features may differ before
+  // their weight falls to exp(-1/2).
+  float albedo_sigma = 0.1f;
+  float normal_sigma = 0.25f;
+  float depth_sigma = 0.05f;  // relative to the depth
+  float alpha_sigma = 0.1f;
+};
+
+// `variance`: each pixel's variance of its mean (Renderer::render's);
+// `layers`: the first surfaces' features (their alpha, albedo, normal and
+// depth). Deterministic, and the same whatever the thread count.
+Image denoise(const Image& beauty, const Image& variance, const Layers& layers, const DenoiseSettings& settings = {});
+
+}  // namespace finray::render

@@ -1,5 +1,5 @@
 # The two commands of the quick start, and their parts.
-#   make demo   install deps, build, render the default scene to out/ (frames + mp4)
+#   make demo   install deps, build, render the underwater shot to out/ (frames + mp4)
 #   make test   install deps, build, run every test
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -16,7 +16,7 @@ build: deps
 	cmake --build $(BUILD) -j$(JOBS)
 
 demo: build
-	$(FINRAY) render scenes/tuna_swim.json --out out/tuna_swim --video out/tuna_swim.mp4 --overwrite
+	$(FINRAY) render scenes/underwater.json --out out/underwater --video out/underwater.mp4 --overwrite
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)

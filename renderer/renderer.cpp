@@ -392,10 +392,19 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
             }
           }
           const int taken = s + 1;
-          if (adaptive && taken >= min_spp && (taken - min_spp) % kAdaptiveStep == 0)
+          if (adaptive && taken >= min_spp && (taken - min_spp) % kAdaptiveStep == 0) {
+            // A pixel stops when it and its neighbours in the row seem
+            // converged: a pixel that has not yet met the rare bright
+            // samples its neighbours met (a caustic's, a firefly's) has a
+            // low mean and a low variance both, and alone it would stop
+            // too early and too dark.
+            bool converged[kTile];
+            for (int i = 0; i < n; ++i)
+              converged[i] = sums[i].samples < taken || settings.adaptive.converged(sums[i].sum, sums[i].sum2, taken);
             m = int(std::remove_if(active, active + m, [&](int i) {
-                      return settings.adaptive.converged(sums[i].sum, sums[i].sum2, taken);
+                      return converged[i] && (i == 0 || converged[i - 1]) && (i == n - 1 || converged[i + 1]);
                     }) - active);
+          }
         }
         for (int i = 0; i < n; ++i) {
           const int x = x0 + i;

@@ -101,7 +101,7 @@ enum class PixelFilter { box, gaussian };
 // that (the eye judges noise in the dark absolutely, not relatively).
 struct AdaptiveSampling {
   float noise_threshold = 0;  // 0: off, every pixel takes spp samples
-  int min_spp = 16;           // taken by every pixel before it may stop
+  int min_spp = 32;           // taken by every pixel before it may stop (fewer: a noise estimate of too few samples stops pixels early and dark)
   float floor = 0.02f;        // radiance, W/(m^2 sr)
 
   // Whether n samples summing to `sum`, their squares to `sum2`, are enough.

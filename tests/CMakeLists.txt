@@ -17,7 +17,7 @@ finray_test(deform_tests
   LIBS finray_deform finray_fish)
 finray_test(renderer_tests
   SOURCES renderer/analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp renderer/sampler_test.cpp
-          renderer/light_test.cpp renderer/ray_scene_test.cpp
+          renderer/light_test.cpp renderer/ray_scene_test.cpp renderer/denoise_test.cpp
   LIBS finray_render TBB::tbb)
 finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/species_test.cpp fish/gltf_model_test.cpp fish/gltf_writer_test.cpp
           fish/fins_test.cpp LIBS finray_fish finray_render TinyGLTF::TinyGLTF)

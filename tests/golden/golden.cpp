@@ -7,6 +7,7 @@
 #include "app/fish_rig.h"
 #include "app/render_job.h"
 #include "app/scene_file.h"
+#include "renderer/denoise.h"
 #include "renderer/image_io.h"
 
 namespace finray::golden {
@@ -28,11 +29,12 @@ std::vector<Case> cases() {
   };
 }
 
-Render render_case(const Case& c, int spp, std::uint64_t seed_offset) {
+Render render_case(const Case& c, int spp, std::uint64_t seed_offset, const render::AdaptiveSampling& adaptive) {
   const app::Scene scene = app::load_scene(c.scene);
   render::RenderSettings settings = scene.settings;
   settings.spp = spp;
   settings.seed += seed_offset;
+  settings.adaptive = adaptive;
   if (c.panel >= 0) {
     app::PanelRender panel = app::render_panel(scene.figure.value().panels.at(std::size_t(c.panel)), settings, 0);
     return {std::move(panel.image), std::move(panel.variance)};
@@ -41,8 +43,60 @@ Render render_case(const Case& c, int spp, std::uint64_t seed_offset) {
   app::FrameRenderer renderer(scene, rig, 0);
   app::FrameReport report;
   Render r;
-  r.mean = renderer.render(c.frame, settings, report, nullptr, &r.variance);
+  r.mean = renderer.render(c.frame, settings, report, nullptr, &r.variance, &r.layers);
+  r.camera_paths = report.stats.camera_paths;
   return r;
+}
+
+Case denoise_case() {
+  for (const Case& c : cases())
+    if (c.name == "water") return c;
+  throw std::logic_error("golden: no water case");
+}
+
+fs::path denoise_path(bool output) {
+  return kSource / "tests/golden" / (output ? "denoise_output.exr" : "denoise_input.exr");
+}
+
+DenoiseInput read_denoise_input() {
+  const render::ImageChannels ch = render::read_channels(denoise_path(false));
+  DenoiseInput in{render::make_image(ch.width, ch.height), render::make_image(ch.width, ch.height), {}};
+  const std::size_t n = std::size_t(ch.width) * std::size_t(ch.height);
+  in.layers = {std::vector<float>(n), render::make_image(ch.width, ch.height), render::make_image(ch.width, ch.height),
+               std::vector<float>(n), std::vector<float>(n), {}};
+  auto channel = [&](const char* name) {
+    const int k = ch.find(name);
+    if (k < 0) throw std::runtime_error(denoise_path(false).string() + " has no channel " + name);
+    return k;
+  };
+  const int rgb[] = {channel("R"), channel("G"), channel("B")};
+  const int var[] = {channel("variance.R"), channel("variance.G"), channel("variance.B")};
+  const int albedo[] = {channel("albedo.R"), channel("albedo.G"), channel("albedo.B")};
+  const int normal[] = {channel("N.X"), channel("N.Y"), channel("N.Z")};
+  const int alpha = channel("A"), depth = channel("Z"), part = channel("id");
+  for (int y = 0; y < ch.height; ++y)
+    for (int x = 0; x < ch.width; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(ch.width) + std::size_t(x);
+      for (int c = 0; c < 3; ++c) {
+        in.beauty.at(x, y)[c] = ch.at(x, y, rgb[c]);
+        in.variance.at(x, y)[c] = ch.at(x, y, var[c]);
+        in.layers.albedo.at(x, y)[c] = ch.at(x, y, albedo[c]);
+        in.layers.normal.at(x, y)[c] = ch.at(x, y, normal[c]);
+      }
+      in.layers.alpha[i] = ch.at(x, y, alpha);
+      in.layers.depth[i] = ch.at(x, y, depth);
+      in.layers.part[i] = ch.at(x, y, part);
+    }
+  return in;
+}
+
+void write_denoise_golden() {
+  Render noisy = render_case(denoise_case(), kDenoiseSpp, 2000);
+  noisy.layers.samples.clear();
+  const render::NamedImage variance{"variance", &noisy.variance};
+  render::write_exr_layers(denoise_path(false), noisy.mean, noisy.layers, {}, {&variance, 1});
+  const DenoiseInput in = read_denoise_input();
+  render::write_exr(denoise_path(true), render::denoise(in.beauty, in.variance, in.layers), render::ExrPrecision::full);
 }
 
 fs::path reference_path(const Case& c, bool variance) {

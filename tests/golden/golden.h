@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "renderer/image.h"
+#include "renderer/scene.h"
 
 namespace finray::golden {
 
@@ -38,8 +39,11 @@ inline void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }  // for 
 
 struct Render {
   render::Image mean, variance;
+  render::Layers layers;
+  std::uint64_t camera_paths = 0;
 };
-Render render_case(const Case& c, int spp, std::uint64_t seed_offset);
+// `adaptive`: adaptive sampling's settings for this render (off by default).
+Render render_case(const Case& c, int spp, std::uint64_t seed_offset, const render::AdaptiveSampling& adaptive = {});
 
 std::filesystem::path reference_path(const Case& c, bool variance);
 Render read_reference(const Case& c);
@@ -50,6 +54,20 @@ struct ZTest {
   double z_critical = 0;  // the Šidák-corrected two-sided threshold
 };
 ZTest z_test(const Render& test, const Render& reference, double alpha = 0.01);
+
+// The denoiser's golden: a fixed noisy input, the water case at kDenoiseSpp
+// with its variance and layers (tests/golden/denoise_input.exr, half
+// floats), and what the denoiser makes of it (denoise_output.exr).
+inline constexpr int kDenoiseSpp = 16;
+struct DenoiseInput {
+  render::Image beauty, variance;
+  render::Layers layers;
+};
+Case denoise_case();  // the water case
+std::filesystem::path denoise_path(bool output);
+DenoiseInput read_denoise_input();
+// Renders the input, writes it, and writes the denoiser's output of it as read back.
+void write_denoise_golden();
 
 // Fraction of pixel channels within `tolerance` relative (plus 1e-4 absolute) of the reference.
 double fraction_within(const render::Image& test, const render::Image& reference, double tolerance);

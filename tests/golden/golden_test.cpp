@@ -2,7 +2,11 @@
 // glTF against their references (see golden.h for the statistics).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+
+#include "renderer/denoise.h"
+#include "renderer/image_io.h"
 
 #include "golden.h"
 
@@ -46,6 +50,43 @@ TEST(GoldenStatistics, RejectsADifferentImage) {
   for (Vec3f& p : brighter.mean.pixels) p *= 1.05f;  // 5 % brighter
   EXPECT_LT(z_test(brighter, reference).passing, 0.9975);
   EXPECT_LT(fraction_within(brighter.mean, reference.mean, 1e-3), 0.995);
+}
+
+// Adaptive sampling on the water: fewer camera paths, and the image still
+// passes the z-test against the full-spp reference.
+TEST(GoldenAdaptive, StopsEarlyAndStaysUnbiasedOnTheWater) {
+  const Case c = denoise_case();
+  const Render reference = read_reference(c);
+  const Render adaptive = render_case(c, kTestSpp, 1000, {.noise_threshold = 0.15f, .min_spp = 32});
+  const std::uint64_t full = std::uint64_t(reference.mean.width) * std::uint64_t(reference.mean.height) * kTestSpp;
+  std::printf("water, adaptive: %.1f %% of the camera paths, %.3f %% of pixels pass the z-test\n",
+              100.0 * double(adaptive.camera_paths) / double(full), 100 * z_test(adaptive, reference).passing);
+  EXPECT_LT(adaptive.camera_paths, full * 3 / 4);
+  EXPECT_GE(z_test(adaptive, reference).passing, 0.9975);
+}
+
+// The denoiser: the fixed input gives the fixed output, and that output is
+// nearer the water's reference than its noisy input.
+TEST(GoldenDenoise, FixedInputGivesTheFixedOutput) {
+  ASSERT_TRUE(std::filesystem::exists(denoise_path(true))) << "run `make goldens`";
+  const DenoiseInput in = read_denoise_input();
+  const render::Image out = render::denoise(in.beauty, in.variance, in.layers);
+  const render::Image expected = render::read_image(denoise_path(true));
+  EXPECT_GE(fraction_within(out, expected, 1e-4), 0.999);
+
+  const Render reference = read_reference(denoise_case());
+  auto rmse = [&](const render::Image& image) {
+    double sum = 0;
+    for (std::size_t i = 0; i < image.pixels.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const double d = double(image.pixels[i][k]) - double(reference.mean.pixels[i][k]);
+        sum += d * d;
+      }
+    return std::sqrt(sum / double(3 * image.pixels.size()));
+  };
+  const double noisy = rmse(in.beauty), denoised = rmse(out);
+  std::printf("water at %d spp: RMSE %.5f noisy, %.5f denoised\n", kDenoiseSpp, noisy, denoised);
+  EXPECT_LT(denoised, noisy / 2);
 }
 
 }  // namespace

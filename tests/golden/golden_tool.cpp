@@ -23,5 +23,9 @@ int main(int argc, char** argv) {
     std::printf("regenerated %s and %s (%d spp)\n", reference_path(c, false).c_str(), reference_path(c, true).c_str(),
                 kReferenceSpp);
   }
+  if (only.empty() || std::find(only.begin(), only.end(), "denoise") != only.end()) {
+    write_denoise_golden();
+    std::printf("regenerated %s and %s\n", denoise_path(false).c_str(), denoise_path(true).c_str());
+  }
   return 0;
 }

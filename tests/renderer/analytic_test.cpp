@@ -409,6 +409,84 @@ TEST(Analytic, SunlightIsAttenuatedByTheWaterAboveAPoint) {
   }
 }
 
+// The sun's single scattering along a camera ray under a flat surface at
+// height H, in water of extinction sigma_t and scattering sigma_s, the ray
+// leaving depth h along d, the sun's direction a (the ray meets nothing):
+//   L = sigma_s p(d . a) E exp(-sigma_t h / a_y) integral_0^T exp(-r t) dt,
+// r = sigma_t (1 - d_y / a_y), T the ray's length to the surface (endless
+// for a level ray; for a ray climbing more steeply than the sun r < 0, the
+// case sun_scattering samples from the far end). Each channel has its own
+// extinction, so the per-channel densities and their MIS weights are tested.
+TEST(Analytic, SunlightScatteredOnceAlongARayUnderTheSurface) {
+  Renderer r;
+  r.set_materials({lambert(0.5f)});
+  r.add_mesh(make_sphere({0, -50, 0}, 0.1f, 8), false);  // out of view: the scene needs a mesh
+  Medium water;
+  water.absorption = {0.45f, 0.12f, 0.05f};
+  water.scattering = {0.2f, 0.2f, 0.2f};
+  water.anisotropy = 0.7f;
+  const float surface = 1.0f, depth = 1.5f;
+  water.region.hi.y = surface;
+  r.set_medium(water);
+  r.commit();
+  Lights lights = uniform_sky(0);
+  const Vec3f toward_sun = normalize(Vec3f{0.4f, 1, 0});
+  lights.suns.push_back({.direction = toward_sun, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.2f});
+  for (const Vec3f dir : {Vec3f{0, 0, -1}, normalize(Vec3f{-0.2f, 1, -0.1f})}) {
+    const Camera cam{.position = {0, surface - depth, 0}, .look_at = Vec3f{0, surface - depth, 0} + dir,
+                     .up = std::abs(dir.y) > 0.9f ? Vec3f{0, 0, -1} : Vec3f{0, 1, 0},
+                     .projection = Projection::orthographic, .ortho_height = 0.01f};
+    const Image img = r.render(cam, lights, {.width = 4, .height = 4, .spp = 256, .max_depth = 1}, 0);
+    const float cos_theta = dot(dir, toward_sun);
+    const float phase = (1 - 0.49f) / (4 * kPi * std::pow(1 + 0.49f - 1.4f * cos_theta, 1.5f));
+    for (int c = 0; c < 3; ++c) {
+      const double sigma_t = water.absorption[c] + water.scattering[c];
+      const double rate = sigma_t * (1 - dir.y / toward_sun.y);
+      const double length = dir.y > 0 ? depth / dir.y : std::numeric_limits<double>::infinity();
+      const double integral = std::isfinite(length) ? -std::expm1(-rate * length) / rate : 1 / rate;
+      const double expect = 0.2 * phase * 2 * std::exp(-sigma_t * depth / toward_sun.y) * integral;
+      EXPECT_NEAR(mean_of(img, c), expect, 0.01 * expect) << "channel " << c << ", ray " << dir.y;
+    }
+  }
+}
+
+// Adaptive sampling: on a floor half in a wide sun's penumbra (the shadow of
+// a sphere), the fully lit pixels, whose light varies only with the point
+// drawn on the sun's disc, stop at min_spp, the penumbra's go on; the image
+// is the full-spp image within both noises; and it does not depend on the
+// thread count (each pixel's stop reads its own samples alone).
+TEST(Analytic, AdaptiveSamplingStopsWhereTheImageIsSmoothAndStaysUnbiased) {
+  Renderer r;
+  r.set_materials({lambert(0.6f)});
+  r.add_mesh(make_sphere({0.5f, 0.6f, 0}, 0.4f, 24), false);
+  r.add_mesh(make_floor(0, 4), false);
+  r.commit();
+  Lights lights = uniform_sky(0);
+  lights.suns.push_back({.direction = {0, 1, 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 30});
+  const Camera cam = looking_down(3);
+  RenderSettings s{.width = 48, .height = 48, .spp = 256, .max_depth = 1, .seed = 5};
+  RenderStats full_stats, adaptive_stats;
+  Image full_var, adaptive_var;
+  const Image full = r.render(cam, lights, s, 0, &full_stats, nullptr, &full_var);
+  s.adaptive = {.noise_threshold = 0.01f, .min_spp = 16};
+  s.seed = 6;
+  Layers layers;
+  const Image adaptive = r.render(cam, lights, s, 0, &adaptive_stats, nullptr, &adaptive_var, &layers);
+  int at_min = 0, at_max = 0, agree = 0;
+  for (float n : layers.samples) at_min += n == 16, at_max += n == 256;
+  EXPECT_GT(at_min, 48 * 48 / 4) << "the lit floor stops early";
+  EXPECT_GT(at_max, 0) << "the penumbra goes on";
+  EXPECT_LT(adaptive_stats.camera_paths, full_stats.camera_paths / 2);
+  for (std::size_t i = 0; i < full.pixels.size(); ++i) {
+    const float d = full.pixels[i].y - adaptive.pixels[i].y;
+    agree += d * d <= 16 * (full_var.pixels[i].y + adaptive_var.pixels[i].y) + 1e-10f;
+  }
+  EXPECT_GE(agree, int(0.995 * double(full.pixels.size())));
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const Image single = r.render(cam, lights, s, 0);
+  EXPECT_EQ(single.pixels, adaptive.pixels);
+}
+
 // Next-event estimation alone, BSDF and phase-function sampling alone, and
 // their combination by MIS estimate the same integral: on glossy and rough
 // surfaces under a wide sun and a sky, and in scattering water.

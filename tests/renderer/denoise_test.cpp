@@ -1,0 +1,115 @@
+// The denoiser on images whose truth is known: noise of a known variance
+// added to flat and edged images.
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstdint>
+
+#include "renderer/denoise.h"
+
+namespace finray::render {
+namespace {
+
+// Gaussian noise of standard deviation sigma from a fixed hash: the same
+// every run, different at every pixel and channel.
+float noise(std::uint32_t i, float sigma) {
+  auto unit = [](std::uint32_t x) {
+    x ^= x >> 16, x *= 0x7feb352du, x ^= x >> 15, x *= 0x846ca68bu, x ^= x >> 16;
+    return (float(x >> 8) + 0.5f) / 16777216.0f;
+  };
+  const float u1 = unit(2 * i + 1), u2 = unit(2 * i + 2);
+  return sigma * std::sqrt(-2 * std::log(u1)) * std::cos(6.2831853f * u2);
+}
+
+struct Noisy {
+  Image truth, beauty, variance;
+  Layers layers;
+};
+
+// A w x h image: left of `edge` colour a on a surface (alpha 1, albedo a),
+// right of it colour b on open water (alpha 0, no features); noise of
+// standard deviation sigma, with its variance reported truthfully.
+Noisy make_noisy(int w, int h, int edge, Vec3f a, Vec3f b, float sigma) {
+  Noisy n{make_image(w, h), make_image(w, h), make_image(w, h), {}};
+  const std::size_t pixels = std::size_t(w) * std::size_t(h);
+  n.layers = {std::vector<float>(pixels), make_image(w, h), make_image(w, h), std::vector<float>(pixels),
+              std::vector<float>(pixels, -1.0f), {}};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      const bool surface = x < edge;
+      n.truth.at(x, y) = surface ? a : b;
+      for (int c = 0; c < 3; ++c) n.beauty.at(x, y)[c] = n.truth.at(x, y)[c] + noise(std::uint32_t(3 * i) + c, sigma);
+      n.variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
+      if (surface) {
+        n.layers.alpha[i] = 1;
+        n.layers.albedo.at(x, y) = a;
+        n.layers.normal.at(x, y) = {0, 0, 1};
+        n.layers.depth[i] = 2;
+      }
+    }
+  return n;
+}
+
+double rmse(const Image& a, const Image& b) {
+  double sum = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) sum += double(a.pixels[i][c] - b.pixels[i][c]) * double(a.pixels[i][c] - b.pixels[i][c]);
+  return std::sqrt(sum / double(3 * a.pixels.size()));
+}
+
+TEST(Denoise, FlatNoiseFallsSeveralFold) {
+  const Noisy n = make_noisy(64, 48, 0, {}, {0.2f, 0.4f, 0.5f}, 0.05f);
+  const Image out = denoise(n.beauty, n.variance, n.layers);
+  const double before = rmse(n.beauty, n.truth), after = rmse(out, n.truth);
+  EXPECT_NEAR(before, 0.05, 0.005);
+  EXPECT_LT(after, before / 4) << before << " -> " << after;
+}
+
+// Where the features say the surface ends, nothing of the water crosses:
+// next to the edge both sides keep their own colour, though the noise is as
+// large as the step between them.
+TEST(Denoise, KeepsAFeatureEdgeSharp) {
+  // The columns beside the edge, averaged over 256 rows: the mean of the
+  // noisy column is within 0.006 (one standard error) of the truth, and a
+  // denoiser that let the other side's pixels in by half would be 0.05 off.
+  const int h = 256;
+  const Vec3f fish{0.30f, 0.30f, 0.30f}, water{0.40f, 0.45f, 0.50f};
+  const Noisy n = make_noisy(64, h, 32, fish, water, 0.1f);
+  const Image out = denoise(n.beauty, n.variance, n.layers);
+  for (int x : {31, 32}) {
+    Vec3f mean;
+    for (int y = 0; y < h; ++y) mean += out.at(x, y) / float(h);
+    const Vec3f expect = x < 32 ? fish : water;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean[c], expect[c], 0.02f) << "column " << x << " channel " << c;
+  }
+  EXPECT_LT(rmse(out, n.truth), rmse(n.beauty, n.truth) / 3);
+}
+
+// A noise-free image (zero variance) is left as it is, step and all.
+TEST(Denoise, LeavesANoiseFreeImageAlone) {
+  const Noisy n = make_noisy(40, 30, 0, {}, {}, 0);
+  Noisy stepped = n;
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) stepped.beauty.at(x, y) = Vec3f{1, 1, 1} * (x < 20 ? 0.2f : 0.3f) + Vec3f{0, 0, float(y) * 0.01f};
+  const Image out = denoise(stepped.beauty, stepped.variance, stepped.layers);
+  EXPECT_LT(rmse(out, stepped.beauty), 1e-6);
+}
+
+TEST(Denoise, IsTheSameWhateverTheThreadCount) {
+  const Noisy n = make_noisy(70, 45, 30, {0.2f, 0.1f, 0.1f}, {0.1f, 0.3f, 0.4f}, 0.05f);
+  const Image all = denoise(n.beauty, n.variance, n.layers);
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  const Image single = denoise(n.beauty, n.variance, n.layers);
+  EXPECT_EQ(rmse(all, single), 0.0);
+}
+
+TEST(Denoise, RejectsMismatchedInputs) {
+  const Noisy n = make_noisy(8, 8, 4, {}, {}, 0.1f);
+  EXPECT_THROW(denoise(n.beauty, make_image(4, 4), n.layers), std::invalid_argument);
+  EXPECT_THROW(denoise(n.beauty, n.variance, n.layers, {.strength = 0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace finray::render

@@ -328,13 +328,12 @@ class PathTracer {
     pdf /= float(positive);
     return std::min(t, t1);
   }
-  // Russian roulette by throughput, at every vertex: a path whose
-  // throughput has fallen below 1 survives with the square root of it (as
-  // Cycles does: a softer cut than the throughput itself, which would add
-  // more noise than it saves time), and is weighted up by as much.
+  // Russian roulette, survival by throughput (at most 0.95). It starts after
+  // three bounces: from the first, in the water (where every scattering
+  // halves the throughput), it cost more noise than it saved time
+  // (docs/performance.md, "Under water").
   bool survives_roulette(Vec3f& throughput) {
-    const float peak = max_component(throughput);
-    const float q = std::min(0.95f, peak);
+    const float q = std::min(0.95f, max_component(throughput));
     if (!(q > 0) || sampler_.next() >= q) return false;
     throughput = throughput / q;
     return true;

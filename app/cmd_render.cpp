@@ -37,7 +37,6 @@ void apply_overrides(const RenderArgs& a, Scene& scene) {
   if (a.spp > 0) scene.settings.spp = a.spp;
   if (a.denoise) scene.denoise = true;
   if (a.noise_threshold >= 0) scene.settings.adaptive.noise_threshold = float(a.noise_threshold);
-  scene.settings.adaptive.min_spp = std::min(scene.settings.adaptive.min_spp, scene.settings.spp);
   if (a.seed >= 0) scene.settings.seed = std::uint64_t(a.seed);
   if (!a.out.empty()) scene.output_dir = a.out;
   if (!a.format.empty())

@@ -81,6 +81,7 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
   if (!sizes_match) throw std::invalid_argument("cannot write " + path.string() + ": the layers and the image differ in size");
   std::vector<std::string> names = {"R",       "G",       "B",   "A",   "albedo.R", "albedo.G",
                                     "albedo.B", "N.X",    "N.Y", "N.Z", "Z",        "id"};
+  const std::size_t spp_channel = names.size();
   if (!layers.samples.empty()) names.push_back("spp");
   for (const NamedImage& e : extra)
     for (const char* c : {".R", ".G", ".B"}) names.push_back(e.name + c);
@@ -104,7 +105,7 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
   spec.z_channel = 10;
   spec.channelformats.assign(c, OIIO::TypeDesc::HALF);
   spec.channelformats[10] = spec.channelformats[11] = OIIO::TypeDesc::FLOAT;  // depth and ids need 24 bits
-  if (!layers.samples.empty()) spec.channelformats[12] = OIIO::TypeDesc::FLOAT;
+  if (!layers.samples.empty()) spec.channelformats[spp_channel] = OIIO::TypeDesc::FLOAT;
   for (const auto& [key, value] : attributes) {
     if (const int* i = std::get_if<int>(&value)) spec.attribute(key, *i);
     else if (const float* f = std::get_if<float>(&value)) spec.attribute(key, *f);

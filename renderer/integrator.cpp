@@ -160,7 +160,7 @@ class Vertex {
   // A surface vertex, seen along `dir`; `guide` as below, with the water's
   // anisotropy g, for a surface in water.
   Vertex(const SurfacePoint& sp, Vec3f dir, const Vec3f* guide = nullptr, float g = 0)
-      : p_(sp.p), ng_(sp.ng), n_(sp.ns), guide_(guide), g_(g) {
+      : p_(sp.p), ng_(sp.ng), n_(sp.ns), guide_(guide), guide_share_(guide ? kGuidedSurface : 0), g_(g) {
     make_basis(n_, t_, b_);
     bsdf_ = bsdf_at(make_surface(*sp.material, sp.color, sp.roughness_metallic), local(-dir));
     const float scale = 1 + max_component(Vec3f{std::abs(p_.x), std::abs(p_.y), std::abs(p_.z)});
@@ -169,7 +169,7 @@ class Vertex {
   // A medium vertex at p, reached travelling along `dir`. `guide`, when
   // given, is the direction toward the sun: see sample().
   Vertex(Vec3f p, Vec3f dir, float g, const Vec3f* guide = nullptr)
-      : p_(p), dir_(dir), guide_(guide), g_(g), in_medium_(true) {}
+      : p_(p), dir_(dir), guide_(guide), guide_share_(guide ? kGuidedMedium : 0), g_(g), in_medium_(true) {}
 
   Vec3f p() const { return p_; }
 
@@ -177,7 +177,7 @@ class Vertex {
   Vec3f value(Vec3f wi, float& pdf) const {
     if (in_medium_) {
       const float f = hg_phase(g_, dot(dir_, wi));
-      pdf = guide_ ? (1 - kGuided) * f + kGuided * hg_phase(g_, dot(*guide_, wi)) : f;
+      pdf = guided_pdf(f, wi);
       return {f, f, f};
     }
     pdf = 0;
@@ -189,25 +189,19 @@ class Vertex {
   }
   // A new direction, its weight value / pdf, and its pdf (zero: none).
   Vec3f sample(Sampler& sampler, Vec3f& weight, float& pdf) const {
-    if (in_medium_) {
-      // Under a sun, the light arriving at a point of the water is
-      // concentrated about the sun's direction (the water scatters forward:
-      // its single-scattered light has the phase function's shape about the
-      // sun), while the phase function is concentrated about the path's own
-      // direction. Their product, the next vertex's light, is sampled by a
-      // mixture of the two lobes, weighted by the one-sample balance
-      // heuristic: with the phase function alone, the rare direction toward
-      // the sun found the sun's bright aureole and made fireflies.
-      const float u = sampler.next();
-      const Vec3f wi = sample_hg(g_, guide_ && u < kGuided ? *guide_ : dir_, sampler.next2());
-      const Vec3f f = value(wi, pdf);
-      weight = pdf > 0 ? f / pdf : Vec3f{};
-      return wi;
-    }
-    // In water, a share of the directions is drawn about the sun, as in the
-    // medium: the light of the water above a surface is its aureole.
-    if (guide_ && sampler.next() < kGuidedSurface) {
-      const Vec3f wi = sample_hg(g_, *guide_, sampler.next2());
+    // Under a sun, the light arriving at a point of the water is concentrated
+    // about the sun's direction (the water scatters forward: its
+    // single-scattered light has the phase function's shape about the sun),
+    // while the phase function is concentrated about the path's own
+    // direction, and a surface's BSDF about its normal or its mirror
+    // direction. Their product, the next vertex's light, is sampled by a
+    // mixture of the two lobes, weighted by the one-sample balance heuristic:
+    // with the phase function alone, the rare direction toward the sun found
+    // the sun's bright aureole and made fireflies. A medium vertex draws the
+    // choice of lobe even without a guide.
+    const bool about_guide = (in_medium_ || guide_) && sampler.next() < guide_share_;
+    if (about_guide || in_medium_) {
+      const Vec3f wi = sample_hg(g_, about_guide ? *guide_ : dir_, sampler.next2());
       const Vec3f f = value(wi, pdf);
       weight = pdf > 0 ? f / pdf : Vec3f{};
       return wi;
@@ -231,15 +225,17 @@ class Vertex {
   // where they disagree (a shading-normal artefact) nothing is scattered.
   bool consistent(Vec3f wi, Vec3f l) const { return (dot(wi, ng_) > 0) == (l.z > 0) && l.z != 0; }
 
-  static constexpr float kGuided = 0.5f;         // the share of directions drawn about the guide in water
+  static constexpr float kGuidedMedium = 0.5f;   // the share of directions drawn about the guide in water
   static constexpr float kGuidedSurface = 0.25f; // and at a surface in water
-  // A surface's density of wi: its BSDF's, mixed with the guide's lobe.
-  float guided_pdf(float bsdf_pdf, Vec3f wi) const {
-    return guide_ ? (1 - kGuidedSurface) * bsdf_pdf + kGuidedSurface * hg_phase(g_, dot(*guide_, wi)) : bsdf_pdf;
+  // The density of wi: the vertex's own (its BSDF's or phase function's),
+  // mixed with the guide's lobe.
+  float guided_pdf(float own_pdf, Vec3f wi) const {
+    return guide_ ? (1 - guide_share_) * own_pdf + guide_share_ * hg_phase(g_, dot(*guide_, wi)) : own_pdf;
   }
 
   Vec3f p_, ng_, n_, t_, b_, dir_;
   const Vec3f* guide_ = nullptr;
+  float guide_share_ = 0;  // of the directions drawn about the guide
   BsdfAt bsdf_{};
   float g_ = 0, eps_ = 0;
   bool in_medium_ = false;
@@ -252,7 +248,8 @@ class PathTracer {
       : world_(world), lights_(lights), settings_(settings), sampler_(sampler), rays_(rays),
         medium_(world.medium ? &*world.medium : nullptr),
         sample_environment_(lights.environment.emits() && (lights.environment.sampled_as_light() ||
-                                                           settings.light_sampling == LightSampling::lights_only)) {
+                                                           settings.light_sampling == LightSampling::lights_only)),
+        suns_along_rays_(settings.light_sampling != LightSampling::bsdf_only && !lights.suns.empty()) {
     // The brightest sun guides the directions drawn in the water.
     float brightest = 0;
     for (const SunCone& sun : lights.suns)
@@ -370,6 +367,10 @@ class PathTracer {
   // Whether next-event estimation samples the environment (EnvironmentLight::
   // sampled_as_light, and always when only lights are sampled).
   const bool sample_environment_;
+  // Whether the suns' single scattering along camera rays is estimated by
+  // sun_scattering (then not at the ray's scattering vertex): always, unless
+  // only BSDF and phase sampling may find the lights.
+  const bool suns_along_rays_;
   const Vec3f* guide_ = nullptr;  // toward the brightest sun, if any
 };
 
@@ -549,14 +550,14 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
         // samples the other lights and whose path goes on by itself.
         split = false;
         if (path.depth < settings_.max_depth) {
-          const bool suns_along = settings_.light_sampling != LightSampling::bsdf_only && !lights_.suns.empty();
-          if (suns_along) light.add(path.throughput * sun_scattering(ray, t0, t1), path.depth + 1);
+          if (suns_along_rays_) light.add(path.throughput * sun_scattering(ray, t0, t1), path.depth + 1);
           float pdf = 0;
           const float t = sample_segment(sigma_t, t0, t1, pdf);
           if (pdf > 0) {
             Path branch = path;
             branch.throughput *= medium_->scattering * transmittance(*medium_, t - t0) / pdf;
-            if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light, !suns_along)) {
+            if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light,
+                        !suns_along_rays_)) {
               const Light more = walk(branch, nullptr, false);
               light.direct += more.direct, light.indirect += more.indirect;
             }

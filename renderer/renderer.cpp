@@ -324,8 +324,9 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   };
   // Adaptive sampling: after the first min_spp samples, and every
   // kAdaptiveStep after, a pixel whose mean is known well enough stops
-  // (AdaptiveSampling::converged). The decision reads the pixel's own
-  // samples alone, so the image still does not depend on the thread count.
+  // (AdaptiveSampling::converged, below). The decision reads the samples of
+  // the pixel's own tile row alone, so the image still does not depend on
+  // the thread count.
   constexpr int kAdaptiveStep = 4;
   const bool adaptive = settings.adaptive.noise_threshold > 0;
   const int min_spp = std::clamp(settings.adaptive.min_spp, 1, settings.spp);
@@ -413,9 +414,7 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
           const float spp = float(p.samples);
           image.at(x, y) = p.sum / spp;
           if (variance) {
-            const Vec3f mean = p.sum / spp;
-            const Vec3f s2 = p.samples > 1 ? (p.sum2 - mean * mean * spp) / (spp - 1) : Vec3f{};
-            variance->at(x, y) = max(s2, Vec3f{}) / spp;
+            variance->at(x, y) = variance_of_mean(p.sum, p.sum2, p.samples);
           }
           if (layers && !layers->samples.empty()) layers->samples[pixel] = spp;
           if (layers && p.covered > 0) {

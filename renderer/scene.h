@@ -99,18 +99,28 @@ enum class PixelFilter { box, gaussian };
 // standard error of its mean, estimated from its samples, is below
 // noise_threshold times its value, or times `floor` where it is darker than
 // that (the eye judges noise in the dark absolutely, not relatively).
+// The variance of the mean of n samples summing to `sum`, their squares to
+// `sum2`: the sample variance s^2 over n (an upper bound for stratified
+// samples); zero for fewer than two.
+inline Vec3f variance_of_mean(Vec3f sum, Vec3f sum2, int n) {
+  if (n < 2) return {};
+  const float fn = float(n);
+  const Vec3f mean = sum / fn;
+  return max((sum2 - mean * mean * fn) / (fn - 1), Vec3f{}) / fn;
+}
+
 struct AdaptiveSampling {
   float noise_threshold = 0;  // 0: off, every pixel takes spp samples
-  int min_spp = 32;           // taken by every pixel before it may stop (fewer: a noise estimate of too few samples stops pixels early and dark)
+  // Taken by every pixel before it may stop: the noise estimate of fewer
+  // samples stops pixels early and dark.
+  int min_spp = 32;
   float floor = 0.02f;        // radiance, W/(m^2 sr)
 
   // Whether n samples summing to `sum`, their squares to `sum2`, are enough.
   bool converged(Vec3f sum, Vec3f sum2, int n) const {
     if (n < 2) return false;
-    const float fn = float(n);
-    const Vec3f mean = sum / fn;
-    const Vec3f s2 = max((sum2 - mean * sum) / (fn - 1), Vec3f{});
-    const float error = std::sqrt((s2.x + s2.y + s2.z) / (3 * fn));
+    const Vec3f v = variance_of_mean(sum, sum2, n), mean = sum / float(n);
+    const float error = std::sqrt((v.x + v.y + v.z) / 3);
     return error <= noise_threshold * std::max((mean.x + mean.y + mean.z) / 3, floor);
   }
 };

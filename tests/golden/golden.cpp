@@ -91,8 +91,7 @@ DenoiseInput read_denoise_input() {
 }
 
 void write_denoise_golden() {
-  Render noisy = render_case(denoise_case(), kDenoiseSpp, 2000);
-  noisy.layers.samples.clear();
+  const Render noisy = render_case(denoise_case(), kDenoiseSpp, 2000);
   const render::NamedImage variance{"variance", &noisy.variance};
   render::write_exr_layers(denoise_path(false), noisy.mean, noisy.layers, {}, {&variance, 1});
   const DenoiseInput in = read_denoise_input();

@@ -27,11 +27,12 @@ find_package(TinyGLTF REQUIRED)            # libtinygltf-dev
 find_package(nlohmann_json 3.10 REQUIRED)  # nlohmann-json3-dev
 find_package(CLI11 REQUIRED)               # libcli11-dev
 
-# Layers, bottom up: core (value types) <- deform, renderer, fish <- app <- finray.
+# Layers, bottom up: core (value types) <- deform, renderer, fish <- swim <- app <- finray.
 add_subdirectory(core)
 add_subdirectory(deform)
 add_subdirectory(renderer)
 add_subdirectory(fish)
+add_subdirectory(swim)
 add_subdirectory(app)
 
 if(FINRAY_BUILD_TESTS)

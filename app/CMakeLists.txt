@@ -1,7 +1,7 @@
 # The application: scene file -> fish rig -> per-frame deform -> render -> write.
-add_library(finray_app json_reader.cpp scene_file.cpp fish_rig.cpp helpers.cpp figures.cpp render_job.cpp video.cpp stats.cpp
+add_library(finray_app json_reader.cpp scene_file.cpp scene_fish.cpp helpers.cpp figures.cpp render_job.cpp video.cpp
             mesh_export.cpp props.cpp frame_claim.cpp cmd_render.cpp cmd_info.cpp cmd_stats.cpp cmd_bench.cpp cmd_export.cpp cmd_figures.cpp)
-target_link_libraries(finray_app PUBLIC finray_deform finray_render finray_fish nlohmann_json::nlohmann_json
+target_link_libraries(finray_app PUBLIC finray_swim finray_render nlohmann_json::nlohmann_json
                       PRIVATE TBB::tbb)
 target_compile_definitions(finray_app PUBLIC FINRAY_VERSION="${PROJECT_VERSION}")
 

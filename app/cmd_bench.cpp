@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "app/commands.h"
-#include "app/fish_rig.h"
+#include "app/scene_fish.h"
 #include "app/json_reader.h"
 #include "app/mesh_export.h"
 #include "app/render_job.h"
@@ -50,7 +50,7 @@ int run_bench_deform(const BenchDeformArgs& args) {
   FishDesc desc;
   desc.rings = std::max(8, int(std::lround(std::sqrt(2.0 * args.vertices))));
   desc.ring_vertices = std::max(8, desc.rings / 2);
-  FishRig rig = make_fish_rig(desc);
+  swim::Rig rig = make_scene_fish(desc).rig;
   const Mesh& mesh = rig.model.mesh;
   const double n = double(mesh.positions.size());
   if (!args.write_mesh.empty()) write_ply(args.write_mesh, mesh);
@@ -58,9 +58,9 @@ int run_bench_deform(const BenchDeformArgs& args) {
   const double bind_s = median_seconds(args.repeats, [&](int) {
     rig.binding = deform::bind_to_axis(rig.rest_samples, mesh.positions);
   });
-  FishPose pose;
-  pose_fish(rig, steady_state(desc, 0), pose);  // warm: allocate the output once, as a render loop does
-  const double deform_s = median_seconds(args.repeats, [&](int r) { pose_fish(rig, steady_state(desc, 0.4 * (r + 1)), pose); });
+  swim::FishPose pose;
+  swim::pose_into(rig, swim::steady_state(desc.rig.swim, 0), pose);  // warm: allocate the output once, as a render loop does
+  const double deform_s = median_seconds(args.repeats, [&](int r) { swim::pose_into(rig, swim::steady_state(desc.rig.swim, 0.4 * (r + 1)), pose); });
 
   // Positions alone, on the last pose's axis: the kernel without the normals' share.
   const double positions_s = median_seconds(args.repeats, [&](int) {
@@ -103,7 +103,7 @@ int run_bench_render(const BenchRenderArgs& args) {
   std::unique_ptr<tbb::global_control> limit;
   if (args.threads > 0)
     limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
-  const FishRig rig = make_fish_rig(scene.fish);
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
   FrameRenderer renderer(scene, rig, args.threads);
   const auto tmp = std::filesystem::temp_directory_path() / ("finray_bench_" + std::to_string(::getpid()));
   std::filesystem::create_directories(tmp);
@@ -146,7 +146,7 @@ int run_bench_render(const BenchRenderArgs& args) {
   const double rebuild_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
   render::RenderStats rebuilt;
   const render::Camera camera =
-      frame_camera(scene, rig, swim_state(scene.fish, frames.back(), scene.frame_rate), nullptr);
+      frame_camera(scene, rig, swim::state_at(rig, frames.back()), nullptr);
   render::Lights lights = scene.lights;
   lights.time = float(frames.back() / scene.frame_rate);
   fresh.render(camera, lights, scene.settings, std::uint32_t(frames.back()), &rebuilt);

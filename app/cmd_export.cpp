@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "app/commands.h"
-#include "app/fish_rig.h"
+#include "app/scene_fish.h"
 #include "app/json_reader.h"
 #include "app/mesh_export.h"
 #include "app/render_job.h"
@@ -17,36 +17,37 @@ namespace {
 
 // The swim as glTF morph targets: one cycle of the steady gait in place, or
 // the shot's frames as they are (travel, gait changes and all).
-int export_gltf(const ExportArgs& args, const Scene& scene, const FishRig& rig) {
+int export_gltf(const ExportArgs& args, const Scene& scene, const SceneFish& fish) {
+  const swim::Rig& rig = fish.rig;
   fish::GltfAnimation anim;
   anim.name = fish_name(scene.fish);
   anim.mesh = rig.model.mesh;
   anim.materials = rig.model.materials;
-  anim.textures = rig.texture_files;
-  FishPose pose;
-  auto add_key = [&](const SwimState& state, float time) {
-    pose_fish(rig, state, pose);
+  anim.textures = fish.texture_files;
+  swim::FishPose pose;
+  auto add_key = [&](const swim::SwimState& state, float time) {
+    swim::pose_into(rig, state, pose);
     anim.positions.push_back(pose.positions);
     anim.normals.push_back(pose.normals);
     anim.times.push_back(time);
   };
   std::string what;
   if (args.frames.empty()) {
-    const double f = scene.fish.gait.wave.frequency;
+    const double f = rig.spec.swim.gait.wave.frequency;
     if (!(f > 0)) throw SceneError("--gltf: the gait does not beat (frequency 0): give --frames to bake the shot");
     const double period = 1 / f;
     const int keys = args.keys > 0 ? args.keys : std::max(2, int(std::lround(period * scene.frame_rate)));
     for (int k = 0; k < keys; ++k)
-      add_key(steady_state(scene.fish, 2 * std::numbers::pi * k / keys), float(period * k / keys));
+      add_key(swim::steady_state(rig.spec.swim, 2 * std::numbers::pi * k / keys), float(period * k / keys));
     anim.loop_end = float(period);
-    const double ratio = scene.fish.gait.fins.ratio;
+    const double ratio = rig.spec.swim.gait.fins.ratio;
     if (std::abs(ratio - std::round(ratio)) > 1e-9)
       std::fprintf(stderr, "finray: warning: the fins beat %.3g times per body cycle, so the loop has a seam in their motion\n",
                    ratio);
     what = "one swim cycle (" + std::to_string(keys) + " keys over " + std::to_string(period) + " s)";
   } else {
     const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
-    for (int frame : frames) add_key(swim_state(scene.fish, frame, scene.frame_rate), float(frame / scene.frame_rate));
+    for (int frame : frames) add_key(swim::state_at(rig, frame), float(frame / scene.frame_rate));
     what = std::to_string(frames.size()) + " frames";
   }
   for (const std::string& w : fish::write_gltf(args.gltf, anim)) std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
@@ -62,15 +63,15 @@ int run_export(const ExportArgs& args) {
   if (!args.gltf.empty()) {
     const std::string ext = std::filesystem::path(args.gltf).extension().string();
     if (ext != ".glb" && ext != ".gltf") throw SceneError("--gltf " + args.gltf + ": the file must end in .glb or .gltf");
-    return export_gltf(args, scene, make_fish_rig(scene.fish));
+    return export_gltf(args, scene, make_scene_fish(scene.fish));
   }
   if (!args.frames.empty() || args.keys > 0) throw SceneError("--frames and --keys go with --gltf");
   if (args.frame < 0 || args.frame >= scene.frame_count)
     throw SceneError("--frame " + std::to_string(args.frame) + ": the shot has frames 0 to " +
                      std::to_string(scene.frame_count - 1));
-  const FishRig rig = make_fish_rig(scene.fish);
-  FishPose pose;
-  pose_fish(rig, swim_state(scene.fish, args.frame, scene.frame_rate), pose);
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
+  swim::FishPose pose;
+  swim::pose_into(rig, swim::state_at(rig, args.frame), pose);
   Mesh fish = rig.model.mesh;
   fish.positions = pose.positions;
   fish.normals = pose.normals;

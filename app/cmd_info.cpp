@@ -6,24 +6,25 @@
 #include <iostream>
 
 #include "app/commands.h"
-#include "app/fish_rig.h"
+#include "app/scene_fish.h"
 #include "app/scene_file.h"
 
 namespace finray::app {
 
 int run_validate(const std::string& path) {
   const Scene scene = load_scene(path);
-  const FishRig rig = make_fish_rig(scene.fish);  // binds the mesh: catches what only the rig can see
-  for (const std::string& w : rig.warnings) std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
+  const SceneFish fish = make_scene_fish(scene.fish);  // binds the mesh: catches what only the rig can see
+  for (const std::string& w : fish.warnings) std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
   std::printf("%s: ok: %d frames at %g fps, %dx%d, %d spp, a %s of %zu vertices\n", path.c_str(), scene.frame_count,
               scene.frame_rate, scene.settings.width, scene.settings.height, scene.settings.spp,
-              fish_name(scene.fish).c_str(), rig.model.mesh.positions.size());
+              fish_name(scene.fish).c_str(), fish.rig.model.mesh.positions.size());
   return 0;
 }
 
 int run_info(const std::string& path, bool json) {
   const Scene scene = load_scene(path);
-  const FishRig rig = make_fish_rig(scene.fish);
+  const SceneFish fish = make_scene_fish(scene.fish);
+  const swim::Rig& rig = fish.rig;
   const Mesh& mesh = rig.model.mesh;
   const std::size_t n = mesh.positions.size();
   std::vector<std::size_t> part_triangles(mesh.parts.size(), 0);
@@ -39,7 +40,7 @@ int run_info(const std::string& path, bool json) {
   nlohmann::json fins = nlohmann::json::array();
   for (const fish::FinAxis& f : rig.fin_axes) {
     bool moves = false;
-    for (const FinRig& r : rig.fins) moves = moves || r.axis.part == f.part;
+    for (const swim::FinRig& r : rig.fins) moves = moves || r.axis.part == f.part;
     fins.push_back({{"name", f.part}, {"kind", fish::name_of(f.kind)}, {"side", f.side}, {"vertices", f.vertices.size()},
                     {"root", {f.root.x, f.root.y, f.root.z}}, {"tip", {f.tip.x, f.tip.y, f.tip.z}}, {"moves", moves}});
   }
@@ -56,12 +57,12 @@ int run_info(const std::string& path, bool json) {
       {"axis_degree", rig.rest_axis.basis.degree},
       {"axis_length_m", deform::axis_length(rig.rest_axis)},
       {"body_length_m", rig.model.length},
-      {"warnings", rig.warnings},
+      {"warnings", fish.warnings},
       {"binding_bytes", n * sizeof(deform::BoundVertex)},
       {"frame_bytes", frame_bytes},
   };
-  if (rig.auto_rig) {
-    const fish::GltfFish::AutoRig& a = *rig.auto_rig;
+  if (fish.auto_rig) {
+    const fish::GltfFish::AutoRig& a = *fish.auto_rig;
     out["auto_rig"] = {{"head", {a.head.x, a.head.y, a.head.z}}, {"head_found", a.head_found},
                        {"up", {a.up.x, a.up.y, a.up.z}}, {"up_found", a.up_found},
                        {"extent", {a.extent.x, a.extent.y, a.extent.z}}};
@@ -72,8 +73,8 @@ int run_info(const std::string& path, bool json) {
   }
   std::printf("%s: a %.2f m %s, %zu vertices, %zu triangles\n", path.c_str(), rig.model.length,
               fish_name(scene.fish).c_str(), n, triangle_count(mesh));
-  if (rig.auto_rig) {
-    const fish::GltfFish::AutoRig& a = *rig.auto_rig;
+  if (fish.auto_rig) {
+    const fish::GltfFish::AutoRig& a = *fish.auto_rig;
     std::printf("  auto rig (file coordinates): head toward (%+.3f, %+.3f, %+.3f) (%s), up (%+.3f, %+.3f, %+.3f) (%s); "
                 "%.3f long, %.3f high, %.3f wide\n",
                 a.head.x, a.head.y, a.head.z, a.head_found ? "found: the wider end" : "given: fish.head", a.up.x, a.up.y,

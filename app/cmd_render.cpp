@@ -14,6 +14,7 @@
 #include "app/commands.h"
 #include "app/json_reader.h"
 #include "app/render_job.h"
+#include "app/scene_fish.h"
 #include "app/scene_file.h"
 #include "app/video.h"
 
@@ -123,9 +124,10 @@ int run_render(const RenderArgs& args) {
                            .stop = &g_stop,
                            .abort = &g_abort};
   // Everything that can be wrong with the input is found before anything is written.
-  const FishRig rig = make_fish_rig(scene.fish);
+  const SceneFish fish = make_scene_fish(scene.fish);
+  const swim::Rig& rig = fish.rig;
   prepare_output(scene, frames, options);
-  for (const std::string& w : rig.warnings) std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w.c_str());
+  for (const std::string& w : fish.warnings) std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w.c_str());
   if (!args.quiet)
     std::fprintf(stderr, "finray: rendering %zu frame(s) of %s at %dx%d, %d spp, to %s%s\n", frames.size(),
                  args.scene.c_str(), scene.settings.width, scene.settings.height, scene.settings.spp,

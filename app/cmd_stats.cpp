@@ -9,39 +9,40 @@
 
 #include "app/commands.h"
 #include "app/render_job.h"
-#include "app/stats.h"
+#include "app/scene_fish.h"
+#include "swim/measure.h"
 
 namespace finray::app {
 
 int run_stats(const StatsArgs& args) {
   const Scene scene = load_scene(args.scene);
   const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
-  const FishRig rig = make_fish_rig(scene.fish);
-  const auto edges = unique_edges(rig.model.mesh);
-  nlohmann::json out = {{"scene", args.scene}, {"preserve_length", name_of(scene.fish.preserve_length)}, {"frames", nlohmann::json::array()}};
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
+  const auto edges = swim::unique_edges(rig.model.mesh);
+  nlohmann::json out = {{"scene", args.scene}, {"preserve_length", name_of(rig.spec.preserve_length)}, {"frames", nlohmann::json::array()}};
   double worst_length = 0, worst_stretch = 0, worst_edge = 0, worst_root = 0, worst_fraction = 0;
   double last_phase = -1e300;
   bool phase_monotonic = true;
   // The body alone carries the fins in this rig: the reference for the fins' own motion.
-  FishRig still = rig;
+  swim::Rig still = rig;
   still.fins.clear();
   if (!args.json)
     std::printf("%6s %9s %12s %9s %12s %11s %9s %9s %9s %7s %6s %11s %8s\n", "frame", "phase", "body_length", "change",
                 "edge_stretch", "control_edg", "tail_amp", "head_amp", "wavelen", "beat_hz", "St", "fin_root", "fin_frac");
-  FishPose pose, still_pose;
-  GaitStats first;
+  swim::FishPose pose, still_pose;
+  swim::GaitStats first;
   for (int frame : frames) {
-    const SwimState state = swim_state(scene.fish, frame, scene.frame_rate);
+    const swim::SwimState state = swim::state_at(rig, frame);
     phase_monotonic = phase_monotonic && state.phase >= last_phase;
     last_phase = state.phase;
-    pose_fish(rig, state, pose);
-    const PoseStats s = measure_pose(rig, pose, edges);
-    const GaitStats g = measure_gait(rig, state);
+    swim::pose_into(rig, state, pose);
+    const swim::PoseStats s = swim::measure_pose(rig, pose, edges);
+    const swim::GaitStats g = swim::measure_gait(rig, state);
     if (frame == frames.front()) first = g;
-    FinStats f;
+    swim::FinStats f;
     if (!rig.fins.empty()) {
-      pose_fish(still, state, still_pose);
-      f = measure_fins(rig, pose, still_pose);
+      swim::pose_into(still, state, still_pose);
+      f = swim::measure_fins(rig, pose, still_pose);
     }
     const double change = s.body_length / s.rest_body_length - 1;
     worst_length = std::max(worst_length, std::abs(change));

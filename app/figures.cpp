@@ -4,18 +4,19 @@
 #include <cmath>
 
 #include "app/json_reader.h"
+#include "app/scene_fish.h"
 #include "deform/distance.h"
 
 namespace finray::app {
 
-PanelPose pose_panel(const FigurePanel& panel, const FishRig& rig) {
+PanelPose pose_panel(const FigurePanel& panel, const swim::Rig& rig) {
   const Scene& scene = *panel.scene;
   PanelPose out;
-  out.state = swim_state(scene.fish, panel.frame, scene.frame_rate);
+  out.state = swim::state_at(rig, panel.frame);
   // At rest, and in a hand-made move of the body axis, the fins hold still.
   if (panel.rest || panel.move) out.state.fins = {};
   if (panel.rest) {
-    out.pose = rest_pose(rig);
+    out.pose = swim::rest_pose(rig);
   } else if (panel.move) {
     const AxisMove& m = *panel.move;
     const std::vector<Vec3d>& rest = rig.rest_axis.points;
@@ -26,9 +27,9 @@ PanelPose pose_panel(const FigurePanel& panel, const FishRig& rig) {
                                                        m.steps < 0 ? rest.size() : std::size_t(m.steps));
     else
       points[i] += to_double(m.offset);
-    pose_fish(rig, out.state, std::move(points), out.pose);
+    swim::pose_into(rig, out.state, std::move(points), out.pose);
   } else {
-    pose_fish(rig, out.state, out.pose);
+    swim::pose_into(rig, out.state, out.pose);
   }
   return out;
 }
@@ -36,7 +37,7 @@ PanelPose pose_panel(const FigurePanel& panel, const FishRig& rig) {
 PanelRender PanelRenderer::render(const FigurePanel& panel, const render::RenderSettings& settings) {
   if (panel.scene != scene_) {
     renderer_.reset();  // it refers to the rig and scene it replaces
-    rig_ = std::make_unique<FishRig>(make_fish_rig(panel.scene->fish));
+    rig_ = std::make_unique<swim::Rig>(make_scene_fish(panel.scene->fish).rig);
     renderer_ = std::make_unique<FrameRenderer>(*panel.scene, *rig_, threads_);
     scene_ = panel.scene;
   }

@@ -1,4 +1,4 @@
-// The thesis' figures (method.md, "Figures to reproduce"), each a scene in
+// The thesis' figures (docs/method.md, "Figures to reproduce"), each a scene in
 // scenes/figures/ with a "figure" block: its panels rendered, composed side
 // by side, and written as out/figures/NAME.png, with a contact sheet of all.
 #pragma once
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app/fish_rig.h"
+#include "swim/pose.h"
 #include "app/render_job.h"
 #include "app/scene_file.h"
 
@@ -17,10 +17,10 @@ namespace finray::app {
 // The pose a panel draws, and the gait moment it is drawn at (for the camera,
 // the lights' time and the fins' axes).
 struct PanelPose {
-  SwimState state;
-  FishPose pose;
+  swim::SwimState state;
+  swim::FishPose pose;
 };
-PanelPose pose_panel(const FigurePanel& panel, const FishRig& rig);
+PanelPose pose_panel(const FigurePanel& panel, const swim::Rig& rig);
 
 struct PanelRender {
   render::Image image, variance;
@@ -36,7 +36,7 @@ class PanelRenderer {
  private:
   int threads_;
   std::shared_ptr<const Scene> scene_;
-  std::unique_ptr<FishRig> rig_;
+  std::unique_ptr<swim::Rig> rig_;
   std::unique_ptr<FrameRenderer> renderer_;
 };
 

@@ -24,7 +24,7 @@ constexpr int kCurveSamples = 96;
 
 // World points of rest-space points carried by the body as posed: bound to
 // the rest spine and rebuilt on the deformed one, as the mesh is.
-std::vector<Vec3f> carry(const FishRig& rig, const FishPose& pose, std::vector<Vec3f> points) {
+std::vector<Vec3f> carry(const swim::Rig& rig, const swim::FishPose& pose, std::vector<Vec3f> points) {
   const deform::Binding binding = deform::bind_to_axis(rig.rest_samples, points);
   std::vector<Vec3f> out(points.size());
   deform::deform_positions(pose.samples, binding, points, out);
@@ -37,7 +37,7 @@ std::vector<Vec3f> curve_points(const deform::ControlAxis& axis, int samples) {
   return line;
 }
 
-const fish::FinAxis& chosen_fin(const FishRig& rig, const std::string& name) {
+const fish::FinAxis& chosen_fin(const swim::Rig& rig, const std::string& name) {
   for (const fish::FinAxis& fin : rig.fin_axes)
     if (fin.part == name) return fin;
   std::string names;
@@ -45,9 +45,9 @@ const fish::FinAxis& chosen_fin(const FishRig& rig, const std::string& name) {
   throw SceneError("helpers: the fish has no fin \"" + name + "\" (its fins: " + (names.empty() ? "none" : names) + ")");
 }
 
-const FinRig& moving_fin(const FishRig& rig, const std::string& name) {
+const swim::FinRig& moving_fin(const swim::Rig& rig, const std::string& name) {
   chosen_fin(rig, name);  // names the fins when there is no such fin at all
-  for (const FinRig& fin : rig.fins)
+  for (const swim::FinRig& fin : rig.fins)
     if (fin.axis.part == name) return fin;
   throw SceneError("helpers: fin \"" + name + "\" does not move in this gait, so it has no axis of its own");
 }
@@ -86,7 +86,7 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> fin_outline(const Mesh& mes
   return out;
 }
 
-Mesh helper_mesh(const HelperDesc& desc, const FishRig& rig, const SwimState& state, const FishPose& pose,
+Mesh helper_mesh(const HelperDesc& desc, const swim::Rig& rig, const swim::SwimState& state, const swim::FishPose& pose,
                  std::uint32_t first_material) {
   Mesh mesh;
   const std::array<const char*, kColours> names = {"helper_red",  "helper_yellow", "helper_white",
@@ -144,7 +144,7 @@ Mesh helper_mesh(const HelperDesc& desc, const FishRig& rig, const SwimState& st
       append_tube(mesh, edge, 0.6f * kLineRadius * s, kWhite, 6);
     }
   for (const std::string& name : desc.fin_axes) {
-    const deform::ControlAxis axis = move_fin(moving_fin(rig, name), state);
+    const deform::ControlAxis axis = swim::move_fin(moving_fin(rig, name), state);
     for (Vec3f p : carry(rig, pose, points_of(axis.points))) append_sphere(mesh, p, 0.6f * kPointRadius * s, kRed);
     append_tube(mesh, carry(rig, pose, curve_points(axis, 32)), 0.7f * kCurveRadius * s, kYellow);
   }

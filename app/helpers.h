@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "app/fish_rig.h"
+#include "swim/pose.h"
 #include "app/scene_file.h"
 
 namespace finray::app {
@@ -18,7 +18,7 @@ std::vector<Material> helper_materials();
 // (in helper_materials' order). Its topology depends only on `desc` and the
 // rig, so a renderer can update it frame by frame. Throws SceneError for a
 // fin or vertex the rig does not have.
-Mesh helper_mesh(const HelperDesc& desc, const FishRig& rig, const SwimState& state, const FishPose& pose,
+Mesh helper_mesh(const HelperDesc& desc, const swim::Rig& rig, const swim::SwimState& state, const swim::FishPose& pose,
                  std::uint32_t first_material);
 
 // The edges of a fin's outline: those of the triangles whose vertices are

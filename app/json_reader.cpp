@@ -352,14 +352,18 @@ std::filesystem::path JsonReader::path(const std::string& key, const std::filesy
 }
 
 std::string JsonReader::choice(const std::string& key, const std::string& fallback,
-                               std::initializer_list<const char*> choices) {
+                               std::span<const char* const> choices) {
   const std::string s = string(key, fallback);
   std::string list;
+  std::vector<std::string> names;
   for (const char* c : choices) {
     if (s == c) return s;
     list += std::string(list.empty() ? "" : ", ") + "\"" + c + "\"";
+    names.emplace_back(c);
   }
-  fail(key, "\"" + key + "\" must be one of " + list + ", not \"" + s + "\"");
+  const std::string best = nearest(s, names);
+  fail(key, "\"" + key + "\" must be one of " + list + ", not \"" + s + "\"" +
+                (best.empty() ? "" : " (did you mean \"" + best + "\"?)"));
 }
 
 std::array<double, 3> JsonReader::array3(const std::string& key, std::array<double, 3> fallback) {
@@ -439,15 +443,21 @@ std::vector<std::string> JsonReader::strings(const std::string& key) {
   return out;
 }
 
+std::string nearest(const std::string& word, std::span<const std::string> candidates) {
+  std::string best;
+  std::size_t best_d = 3;  // suggest only close spellings
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) best_d = d, best = c;
+  }
+  return best;
+}
+
 void JsonReader::finish() const {
   for (const auto& [key, unused] : node_->items()) {
     if (known_.count(key)) continue;
-    std::string best;
-    std::size_t best_d = 3;  // suggest only close spellings
-    for (const std::string& k : known_) {
-      const std::size_t d = edit_distance(key, k);
-      if (d < best_d) best_d = d, best = k;
-    }
+    const std::vector<std::string> known(known_.begin(), known_.end());
+    const std::string best = nearest(key, known);
     fail(key, "unknown key \"" + key + "\"" + (best.empty() ? "" : " (did you mean \"" + best + "\"?)"));
   }
 }

@@ -14,8 +14,9 @@
 #include <array>
 #include <filesystem>
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -58,6 +59,22 @@ JsonDocument overlay(const JsonDocument& doc, const std::string& pointer, const 
 
 // Edit distance, for "did you mean".
 std::size_t edit_distance(const std::string& a, const std::string& b);
+// The candidate nearest `word` within a small edit distance, or "" (for "did you mean").
+std::string nearest(const std::string& word, std::span<const std::string> candidates);
+
+// An enum's spelling in scene files: each value with its name. One table per
+// enum serves reading (JsonReader::choice) and writing (name_in).
+template <class E>
+struct Named {
+  const char* name;
+  E value;
+};
+template <class E, std::size_t N>
+const char* name_in(const Named<E> (&names)[N], E value) {
+  for (const Named<E>& n : names)
+    if (n.value == value) return n.name;
+  return "?";
+}
 
 class JsonReader {
  public:
@@ -74,8 +91,22 @@ class JsonReader {
   // A file path, resolved against the folder of the file that gave it (or of
   // the scene file, for the fallback).
   std::filesystem::path path(const std::string& key, const std::filesystem::path& fallback);
-  // A string that must be one of `choices`.
-  std::string choice(const std::string& key, const std::string& fallback, std::initializer_list<const char*> choices);
+  // A string that must be one of `choices` (else an error listing them, with
+  // the nearest as a "did you mean").
+  std::string choice(const std::string& key, const std::string& fallback, std::span<const char* const> choices);
+  std::string choice(const std::string& key, const std::string& fallback, std::initializer_list<const char*> choices) {
+    return choice(key, fallback, std::span<const char* const>(choices.begin(), choices.size()));
+  }
+  // An enum by its name in `names`.
+  template <class E, std::size_t N>
+  E choice(const std::string& key, E fallback, const Named<E> (&names)[N]) {
+    std::array<const char*, N> spelled;
+    for (std::size_t i = 0; i < N; ++i) spelled[i] = names[i].name;
+    const std::string s = choice(key, name_in(names, fallback), spelled);
+    for (const Named<E>& n : names)
+      if (s == n.name) return n.value;
+    return fallback;
+  }
   Vec3f vec3(const std::string& key, Vec3f fallback);
   std::array<double, 3> array3(const std::string& key, std::array<double, 3> fallback);
   // A nested object; absent keys read as an empty object.

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "app/fish_rig.h"
+#include "app/scene_fish.h"
 #include "app/frame_claim.h"
 #include "app/helpers.h"
 #include "app/json_reader.h"
@@ -64,11 +64,11 @@ render::Camera camera_at(const Scene& scene, double time) {
   return c;
 }
 
-render::Camera frame_camera(const Scene& scene, const FishRig& rig, const SwimState& open, const SwimState* close) {
-  auto at = [&](const SwimState& state) {
+render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open, const swim::SwimState* close) {
+  auto at = [&](const swim::SwimState& state) {
     render::Camera c = camera_at(scene, state.time);
     if (scene.camera_follows) {
-      const Vec3f offset = follow_offset(rig, state);
+      const Vec3f offset = swim::follow_offset(rig, state);
       c.position += offset, c.look_at += offset;
     }
     return c;
@@ -78,7 +78,7 @@ render::Camera frame_camera(const Scene& scene, const FishRig& rig, const SwimSt
   return camera;
 }
 
-std::vector<Material> scene_materials(const Scene& scene, const FishRig& rig) {
+std::vector<Material> scene_materials(const Scene& scene, const swim::Rig& rig) {
   std::vector<Material> materials = rig.model.materials;
   if (scene.helpers.fish_alpha < 1)  // see-through, to show the helpers inside
     for (Material& m : materials) {
@@ -91,10 +91,10 @@ std::vector<Material> scene_materials(const Scene& scene, const FishRig& rig) {
   return materials;
 }
 
-std::optional<Mesh> scene_floor(const Scene& scene, const FishRig& rig) {
+std::optional<Mesh> scene_floor(const Scene& scene, const swim::Rig& rig) {
   if (!scene.floor) return std::nullopt;
   // Centred under where the fish starts.
-  const Vec3f under = to_float(rig.path ? rig.path->position(0) : to_double(scene.fish.position));
+  const Vec3f under = to_float(rig.path ? rig.path->position(0) : to_double(scene.fish.rig.position));
   return make_floor_mesh(*scene.floor, under, std::uint32_t(rig.model.materials.size()));
 }
 
@@ -108,7 +108,7 @@ void override_size(Scene& scene, const std::string& size) {
   scene.settings.height = h;
 }
 
-FrameRenderer::FrameRenderer(const Scene& scene, const FishRig& rig, int threads)
+FrameRenderer::FrameRenderer(const Scene& scene, const swim::Rig& rig, int threads)
     : scene_(scene), rig_(rig), renderer_(threads) {
   const std::vector<Material> materials = scene_materials(scene, rig);
   renderer_.set_materials(materials);
@@ -117,7 +117,7 @@ FrameRenderer::FrameRenderer(const Scene& scene, const FishRig& rig, int threads
   if (std::optional<Mesh> floor = scene_floor(scene, rig)) renderer_.add_mesh(std::move(*floor), false);
   if (scene.helpers.any()) {
     const std::uint32_t first = std::uint32_t(materials.size() - helper_materials().size());
-    helpers_ = renderer_.add_mesh(helper_mesh(scene.helpers, rig, steady_state(rig.desc, 0), rest_pose(rig), first),
+    helpers_ = renderer_.add_mesh(helper_mesh(scene.helpers, rig, swim::steady_state(rig.spec.swim, 0), swim::rest_pose(rig), first),
                                   /*deformable=*/true);
     first_helper_material_ = first;
   }
@@ -127,26 +127,26 @@ render::Image FrameRenderer::render(int frame, const render::RenderSettings& set
                                     const std::atomic<bool>* cancel, render::Image* variance,
                                     render::Layers* layers) {
   auto t = std::chrono::steady_clock::now();
-  const SwimState state = swim_state(scene_.fish, frame, scene_.frame_rate);
-  pose_fish(rig_, state, pose_);
+  const swim::SwimState state = swim::state_at(rig_, frame);
+  swim::pose_into(rig_, state, pose_);
   // Motion blur: the fish again where it is when the shutter closes.
-  std::optional<SwimState> close;
+  std::optional<swim::SwimState> close;
   if (scene_.shutter > 0) {
-    close = swim_state(scene_.fish, frame + double(scene_.shutter), scene_.frame_rate);
-    pose_fish(rig_, *close, pose_close_);
+    close = swim::state_at(rig_, frame + double(scene_.shutter));
+    swim::pose_into(rig_, *close, pose_close_);
   }
   report.deform_ms = ms_since(t);
   return trace(frame, state, close ? &*close : nullptr, settings, report, cancel, variance, layers);
 }
 
-render::Image FrameRenderer::render(int frame, const SwimState& state, const FishPose& pose,
+render::Image FrameRenderer::render(int frame, const swim::SwimState& state, const swim::FishPose& pose,
                                     const render::RenderSettings& settings, FrameReport& report,
                                     const std::atomic<bool>* cancel, render::Image* variance) {
   pose_ = pose;
   return trace(frame, state, nullptr, settings, report, cancel, variance, nullptr);
 }
 
-render::Image FrameRenderer::trace(int frame, const SwimState& state, const SwimState* close,
+render::Image FrameRenderer::trace(int frame, const swim::SwimState& state, const swim::SwimState* close,
                                    const render::RenderSettings& settings, FrameReport& report,
                                    const std::atomic<bool>* cancel, render::Image* variance, render::Layers* layers) {
   const render::Camera camera = frame_camera(scene_, rig_, state, close);
@@ -211,7 +211,7 @@ void prepare_output(const Scene& scene, const std::vector<int>& frames, const Jo
   if (ec) throw std::runtime_error("cannot create the output folder " + scene.output_dir.string() + ": " + ec.message());
 }
 
-bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int>& frames, const JobOptions& options,
+bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<int>& frames, const JobOptions& options,
                    const std::function<void(const FrameReport&)>& on_frame) {
   auto complete = [&](int frame) {
     for (const auto& p : frame_outputs(scene, frame))

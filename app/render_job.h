@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app/fish_rig.h"
+#include "swim/pose.h"
 #include "app/scene_file.h"
 #include "renderer/image_io.h"
 #include "renderer/renderer.h"
@@ -46,7 +46,7 @@ struct JobOptions {
 // refits the BVH and traces, filling the report's timings and statistics.
 class FrameRenderer {
  public:
-  FrameRenderer(const Scene& scene, const FishRig& rig, int threads);
+  FrameRenderer(const Scene& scene, const swim::Rig& rig, int threads);
   // `layers`, when given, receives the extra layers (render::Layers).
   render::Image render(int frame, const render::RenderSettings& settings, FrameReport& report,
                        const std::atomic<bool>* cancel = nullptr, render::Image* variance = nullptr,
@@ -54,25 +54,25 @@ class FrameRenderer {
   // A figure's panel: the fish in a pose the caller made (at rest, or a
   // hand-moved axis), the camera and lights of the frame at `state`, no
   // motion blur.
-  render::Image render(int frame, const SwimState& state, const FishPose& pose, const render::RenderSettings& settings,
+  render::Image render(int frame, const swim::SwimState& state, const swim::FishPose& pose, const render::RenderSettings& settings,
                        FrameReport& report, const std::atomic<bool>* cancel = nullptr,
                        render::Image* variance = nullptr);
   const render::Renderer& renderer() const { return renderer_; }
   // The fish as posed for the last frame rendered (at shutter open).
-  const FishPose& pose() const { return pose_; }
+  const swim::FishPose& pose() const { return pose_; }
 
  private:
   const Scene& scene_;
-  const FishRig& rig_;
+  const swim::Rig& rig_;
   render::Renderer renderer_;
-  render::Image trace(int frame, const SwimState& state, const SwimState* close, const render::RenderSettings& settings,
+  render::Image trace(int frame, const swim::SwimState& state, const swim::SwimState* close, const render::RenderSettings& settings,
                       FrameReport& report, const std::atomic<bool>* cancel, render::Image* variance,
                       render::Layers* layers);
 
   std::uint32_t fish_ = 0;
   std::optional<std::uint32_t> helpers_;  // the helpers' mesh, when the scene draws any
   std::uint32_t first_helper_material_ = 0;
-  FishPose pose_, pose_close_;
+  swim::FishPose pose_, pose_close_;
 };
 
 // The scene's camera at a time of the shot: through its keys (a Catmull-Rom
@@ -84,13 +84,13 @@ render::Camera camera_at(const Scene& scene, double time);
 // The camera of a frame whose fish is at `open` (and at `close` when the
 // shutter closes, for motion blur): through its keys, following a travelling
 // fish when the scene says so, with what it travels while the shutter is open.
-render::Camera frame_camera(const Scene& scene, const FishRig& rig, const SwimState& open, const SwimState* close);
+render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open, const swim::SwimState* close);
 
 // Everything the renderer draws besides the fish, and the materials of all:
 // the fish's (see-through when the helpers say), then the floor's (when the
 // scene has one), then the helpers' (when it draws any).
-std::vector<Material> scene_materials(const Scene& scene, const FishRig& rig);
-std::optional<Mesh> scene_floor(const Scene& scene, const FishRig& rig);
+std::vector<Material> scene_materials(const Scene& scene, const swim::Rig& rig);
+std::optional<Mesh> scene_floor(const Scene& scene, const swim::Rig& rig);
 
 // "WIDTHxHEIGHT" into the scene's settings (SceneError when malformed).
 void override_size(Scene& scene, const std::string& size);
@@ -114,9 +114,9 @@ void prepare_output(const Scene& scene, const std::vector<int>& frames, const Jo
 // after prepare_output; calls on_frame after each one. Each frame is claimed (frame_claim.h) while it
 // renders, so that processes sharing the folder never render one twice.
 // Returns false when stopped early by options.stop or options.abort.
-// `rig` is make_fish_rig(scene.fish), built by the caller so that a bad model
+// `rig` is make_scene_fish(scene.fish).rig, built by the caller so that a bad model
 // is reported before anything is written.
-bool render_frames(const Scene& scene, const FishRig& rig, const std::vector<int>& frames, const JobOptions& options,
+bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<int>& frames, const JobOptions& options,
                    const std::function<void(const FrameReport&)>& on_frame);
 
 // Parses a frame list: "12", "0-47", "0-47:2" (every 2nd), or several joined

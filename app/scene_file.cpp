@@ -5,7 +5,8 @@
 #include <iterator>
 
 #include "app/json_reader.h"
-#include "deform/swim_path.h"
+#include "swim/gait.h"
+#include "swim/path.h"
 #include "fish/species_list.h"
 #include "renderer/image_io.h"
 
@@ -18,12 +19,12 @@ std::string format_seconds(double t) {
   return s;
 }
 
-deform::SwimMode read_mode(JsonReader& r) {
+swim::SwimMode read_mode(JsonReader& r) {
   const char* modes[] = {"anguilliform", "subcarangiform", "carangiform", "thunniform",
                          "ostraciiform", "balistiform",   "labriform",   "dorsoventral"};
   const std::string mode = r.choice("mode", "", {modes[0], modes[1], modes[2], modes[3], modes[4], modes[5],
                                                  modes[6], modes[7]});
-  return deform::SwimMode(std::find(std::begin(modes), std::end(modes), mode) - std::begin(modes));
+  return swim::SwimMode(std::find(std::begin(modes), std::end(modes), mode) - std::begin(modes));
 }
 
 Scene read_scene(const JsonDocument& doc) {
@@ -213,27 +214,27 @@ Scene read_scene(const JsonDocument& doc) {
   f.length = float(fish.number("length", f.length, 1e-3, 100));
   f.rings = fish.integer("rings", f.rings, 8, 100000);
   f.ring_vertices = fish.integer("ring_vertices", f.ring_vertices, 8, 100000);
-  f.position = fish.vec3("position", f.position);
-  f.heading_deg = float(fish.number("heading", f.heading_deg, -360, 360));
+  f.rig.position = fish.vec3("position", f.rig.position);
+  f.rig.heading_deg = float(fish.number("heading", f.rig.heading_deg, -360, 360));
   JsonReader axis = fish.object("axis");
-  f.control_points = axis.integer("control_points", f.control_points, 2, 64);
-  f.degree = axis.integer("degree", f.degree, 1, 5);
-  if (f.control_points < f.degree + 1)
-    axis.fail("control_points", "a degree-" + std::to_string(f.degree) + " axis needs at least " +
-                                    std::to_string(f.degree + 1) + " control points");
+  f.rig.control_points = axis.integer("control_points", f.rig.control_points, 2, 64);
+  f.rig.degree = axis.integer("degree", f.rig.degree, 1, 5);
+  if (f.rig.control_points < f.rig.degree + 1)
+    axis.fail("control_points", "a degree-" + std::to_string(f.rig.degree) + " axis needs at least " +
+                                    std::to_string(f.rig.degree + 1) + " control points");
   const std::string keep = axis.choice("preserve_length", "arc_length", {"arc_length", "control_edges", "none"});
-  f.preserve_length = keep == "none" ? LengthPreservation::none
-                      : keep == "control_edges" ? LengthPreservation::control_edges
-                                                : LengthPreservation::arc_length;
+  f.rig.preserve_length = keep == "none" ? swim::LengthPreservation::none
+                      : keep == "control_edges" ? swim::LengthPreservation::control_edges
+                                                : swim::LengthPreservation::arc_length;
   axis.finish();
   JsonReader gait = fish.object("gait");
-  deform::GaitPreset& g = f.gait;
+  swim::GaitPreset& g = f.rig.swim.gait;
   deform::BodyWave& w = g.wave;
   // A mode sets every default; keys given beside it, or in files that extend
   // the one that names it, change them one by one. Keys from a base that the
   // mode's file extends are superseded by the mode (they are still checked).
   const int mode_file = gait.file_of("mode");
-  if (mode_file >= 0) g = deform::gait_preset(read_mode(gait));
+  if (mode_file >= 0) g = swim::gait_preset(read_mode(gait));
   auto applies = [&](const char* key) {
     return gait.has(key) && (mode_file < 0 || gait.file_of(key) <= mode_file);
   };
@@ -259,7 +260,7 @@ Scene read_scene(const JsonDocument& doc) {
   if (applies("plane")) w.plane = plane == "lateral" ? deform::WavePlane::lateral : deform::WavePlane::dorsoventral;
   if (w.shape == deform::EnvelopeShape::quadratic && w.envelope[0] + w.envelope[1] + w.envelope[2] == 0)
     gait.fail("envelope", "the envelope is zero at the tail, so it cannot be scaled to \"tail_amplitude\"");
-  deform::FinGait& fins = g.fins;
+  swim::FinGait& fins = g.fins;
   number("pectoral_amplitude", fins.row_deg, 0, 80);
   number("pectoral_flap", fins.flap_deg, 0, 80);
   number("pectoral_feather", fins.feather_deg, -90, 90);
@@ -280,21 +281,21 @@ Scene read_scene(const JsonDocument& doc) {
     gait.fail("frequency", "give either \"speed\" (the frequency follows from it) or \"frequency\", not both");
   const double speed = gait.number("speed", 1, 0, 100), frequency = gait.number("frequency", w.frequency, 0, 100);
   if (speed_file >= 0 && (frequency_file < 0 || speed_file < frequency_file)) {
-    w.frequency = deform::frequency_for_speed(g, speed);
-    f.speed = speed;
+    w.frequency = swim::frequency_for_speed(g, speed);
+    f.rig.swim.speed = speed;
   }
   else if (frequency_file >= 0)
     w.frequency = frequency;
   else if (mode_file >= 0)
-    w.frequency = deform::frequency_for_speed(g, f.speed = 1.0);  // a mode alone cruises at 1 body length/s
-  f.recoil = gait.boolean("recoil", false);
-  f.travel = gait.boolean("travel", false);
+    w.frequency = swim::frequency_for_speed(g, f.rig.swim.speed = 1.0);  // a mode alone cruises at 1 body length/s
+  f.rig.recoil = gait.boolean("recoil", false);
+  f.rig.swim.travel = gait.boolean("travel", false);
 
   // Changes of speed or mode during the shot.
   double free_from = 0;  // when the previous change's blend is over
   for (JsonReader change : gait.objects("changes")) {
-    GaitChange c;
-    const deform::GaitPreset& before = f.changes.empty() ? f.gait : f.changes.back().gait;
+    swim::GaitChange c;
+    const swim::GaitPreset& before = f.rig.swim.changes.empty() ? f.rig.swim.gait : f.rig.swim.changes.back().gait;
     c.time = change.number("time", 0, 0, 1e6);
     c.blend = change.number("blend", c.blend, 0, 1e3);
     if (!change.has("time")) change.fail("", "a gait change needs a \"time\" (seconds)");
@@ -302,38 +303,38 @@ Scene read_scene(const JsonDocument& doc) {
       change.fail("time", "this change starts before the one before it has finished blending (at " +
                               format_seconds(free_from) + ")");
     free_from = c.time + c.blend;
-    c.gait = change.has("mode") ? deform::gait_preset(read_mode(change)) : before;
-    if (c.gait.wave.plane != f.gait.wave.plane)
+    c.gait = change.has("mode") ? swim::gait_preset(read_mode(change)) : before;
+    if (c.gait.wave.plane != f.rig.swim.gait.wave.plane)
       change.fail("mode", "a gait cannot change between the lateral and the dorsoventral plane");
     if (!change.has("speed") && !change.has("mode")) change.fail("", "a gait change needs a \"speed\" or a \"mode\"");
-    const double previous = f.changes.empty() ? f.speed : f.changes.back().speed;
+    const double previous = f.rig.swim.changes.empty() ? f.rig.swim.speed : f.rig.swim.changes.back().speed;
     if (!(previous > 0) && !change.has("speed"))
       change.fail("", "give this change a \"speed\": the gait before it has none");
     c.speed = change.number("speed", previous, 0, 100);
-    if (!(f.speed > 0)) gait.fail("changes", "gait changes need the gait's \"speed\" to start from");
-    c.frequency = deform::frequency_for_speed(c.gait, c.speed);
+    if (!(f.rig.swim.speed > 0)) gait.fail("changes", "gait changes need the gait's \"speed\" to start from");
+    c.frequency = swim::frequency_for_speed(c.gait, c.speed);
     change.finish();
-    f.changes.push_back(c);
+    f.rig.swim.changes.push_back(c);
   }
-  if (f.travel && !(f.speed > 0)) gait.fail("travel", "a fish that travels needs a \"speed\"");
+  if (f.rig.swim.travel && !(f.rig.swim.speed > 0)) gait.fail("travel", "a fish that travels needs a \"speed\"");
   gait.finish();
 
   if (fish.has("path")) {
     JsonReader path = fish.object("path");
-    for (Vec3f p : path.vec3_list("points")) f.path.push_back(to_double(p));
-    f.path_closed = path.boolean("closed", false);
-    if (f.path.size() < (f.path_closed ? 3u : 2u))
-      path.fail("points", std::string("a") + (f.path_closed ? " closed" : "n open") + " path needs at least " +
-                              (f.path_closed ? "3" : "2") + " points");
+    for (Vec3f p : path.vec3_list("points")) f.rig.path.push_back(to_double(p));
+    f.rig.path_closed = path.boolean("closed", false);
+    if (f.rig.path.size() < (f.rig.path_closed ? 3u : 2u))
+      path.fail("points", std::string("a") + (f.rig.path_closed ? " closed" : "n open") + " path needs at least " +
+                              (f.rig.path_closed ? "3" : "2") + " points");
     try {
-      deform::SwimPath check(f.path, f.path_closed);
+      swim::SwimPath check(f.rig.path, f.rig.path_closed);
     } catch (const std::invalid_argument& e) {
       path.fail("points", e.what());
     }
     for (const char* key : {"position", "heading"})
       if (fish.has(key)) fish.fail(key, std::string("a fish on a path starts at its first point: drop \"") + key + "\"");
-    if (!(f.speed > 0)) path.fail("", "a fish on a path travels along it: give the gait a \"speed\"");
-    f.travel = true;
+    if (!(f.rig.swim.speed > 0)) path.fail("", "a fish on a path travels along it: give the gait a \"speed\"");
+    f.rig.swim.travel = true;
     path.finish();
   }
 
@@ -343,7 +344,7 @@ Scene read_scene(const JsonDocument& doc) {
                  : find == "auto" ? FinSource::automatic
                  : find == "regions" ? FinSource::regions : FinSource::none;
   for (JsonReader region : fins_section.objects("regions")) {
-    FinRegion r;
+    fish::FinRegion r;
     r.name = region.string("name", "");
     if (r.name.empty()) region.fail("", "a fin region needs a \"name\"");
     const std::string kind = region.choice("kind", "pectoral", {"pectoral", "pelvic", "dorsal", "anal", "caudal"});
@@ -378,10 +379,11 @@ Scene read_scene(const JsonDocument& doc) {
     f.fin_regions.push_back(std::move(r));
   }
   f.highlight_fins = fins_section.boolean("highlight", false);
-  f.fin_spacing = fins_section.choice("spacing", "clustered", {"clustered", "even"}) == "even" ? FinSpacing::even
-                                                                                             : FinSpacing::clustered;
+  f.rig.fin_spacing = fins_section.choice("spacing", "clustered", {"clustered", "even"}) == "even" ? swim::FinSpacing::even
+                                                                                             : swim::FinSpacing::clustered;
   fins_section.finish();
   fish.finish();
+  f.rig.swim.frame_rate = scene.frame_rate;
 
   if (root.has("helpers")) {
     JsonReader helpers = root.object("helpers");
@@ -423,7 +425,7 @@ Scene read_scene(const JsonDocument& doc) {
       if (panel.has("move")) {
         JsonReader move = panel.object("move");
         AxisMove m;
-        const int n = p.scene->fish.control_points;
+        const int n = p.scene->fish.rig.control_points;
         if (!move.has("point") || !move.has("offset")) move.fail("", "a move needs a \"point\" and an \"offset\"");
         m.point = move.integer("point", 0, 0, n - 1);
         m.offset = move.vec3("offset", {});

@@ -8,50 +8,14 @@
 #include <utility>
 #include <vector>
 
-#include "deform/body_wave.h"
+#include "fish/fins.h"
 #include "fish/fish_model.h"
+#include "swim/rig.h"
 #include "renderer/scene.h"
 
 namespace finray::app {
 
 enum class OutputFormat { png, exr, both };
-
-// How the swimming body keeps its length (method.md §3 and beyond).
-enum class LengthPreservation {
-  none,           // control points go where the gait puts them; the body stretches (Fig. 3.6)
-  control_edges,  // the thesis: every control-polygon edge keeps its rest length (Fig. 3.7)
-  arc_length,     // control edges with the tail reaching its amplitude, and vertices keeping their
-                  // arc length along the spine (default)
-};
-
-// A change of gait during the shot: from `time` on, over `blend` seconds,
-// the fish goes smoothly from the gait before to this one.
-struct GaitChange {
-  double time = 0;                 // seconds from the first frame
-  double blend = 0.5;              // seconds
-  deform::GaitPreset gait;         // the new gait (the one before, unless the change names a mode)
-  double speed = 0;                // body lengths per second (0: not given)
-  double frequency = 0;            // tail beats per second, from the speed or given
-};
-
-// Where a fin is, when the scene says (else the model's own fins, or found).
-// Every selector given must hold for a vertex to be in the fin.
-struct FinRegion {
-  std::string name;
-  fish::FinKind kind = fish::FinKind::pectoral;
-  float side = 0;                         // paired fins: +1 left, -1 right, 0 found from where it is
-  std::string part;                       // a mesh part (glTF "MESH" or "MESH/INDEX")
-  std::vector<std::uint32_t> vertices;    // explicit vertex indices
-  std::optional<std::pair<Vec3f, Vec3f>> box;         // lo, hi, in fish coordinates
-  std::optional<std::pair<Vec3f, float>> sphere;      // centre, radius
-  std::optional<std::pair<Vec3f, Vec3f>> half_space;  // a point and the normal pointing into the region
-};
-
-// How a paired fin's control points are spaced along it (method.md §5).
-enum class FinSpacing {
-  clustered,  // the 3 control points nearest the root close together (the default)
-  even,       // evenly spaced, as in Fig. 4.2: too little of the fin deforms (Fig. 4.3)
-};
 
 // Which fins move on their own.
 enum class FinSource {
@@ -61,8 +25,9 @@ enum class FinSource {
   none,
 };
 
+// The scene's fish: where its mesh comes from, which fins it has, and its rig.
 struct FishDesc {
-  std::string species = "tuna";   // procedural species, when no model is given: "tuna", "squirrelfish", or "fin_box" (Figs. 4.2/4.3)
+  std::string species = "tuna";   // procedural species (fish/species_list.h) when no model is given, or "fin_box" (Figs. 4.2/4.3)
   std::filesystem::path model;    // a glTF 2.0 file (.gltf or .glb) instead of a species
   std::string mesh;               // only this mesh or node of the model ("" = all)
   std::optional<Vec3f> head;      // model: direction toward the head in file coordinates (default: found)
@@ -70,22 +35,10 @@ struct FishDesc {
   float length = 1.0f;            // metres, snout to caudal tip
   int rings = 160;                // body cross-sections
   int ring_vertices = 64;         // vertices per cross-section
-  Vec3f position = {0, 0, 0};     // centre of the fish in the world, metres
-  float heading_deg = 0;          // turn about +y; 0 swims toward -x
-  int control_points = 5;         // body axis control points (method.md §4)
-  int degree = 3;                 // body axis B-spline degree
-  deform::GaitPreset gait;        // body wave (its frequency the beat's), fins, recruitment
-  double speed = 0;               // body lengths per second, when the scene gives it (0: not given)
-  bool travel = false;            // the fish moves forward at `speed`, along `path` or its heading
-  bool recoil = false;            // the body recoils against the wave (deform::body_wave_targets)
-  std::vector<GaitChange> changes;  // in time order, each blend over before the next begins
-  std::vector<Vec3d> path;        // points of the path swum (empty: straight along the heading)
-  bool path_closed = false;
   FinSource fin_source = FinSource::model;
-  std::vector<FinRegion> fin_regions;
-  FinSpacing fin_spacing = FinSpacing::clustered;
+  std::vector<fish::FinRegion> fin_regions;
   bool highlight_fins = false;    // paint the chosen fins in flat colours by kind, to check what was found
-  LengthPreservation preserve_length = LengthPreservation::arc_length;
+  swim::RigSpec rig;              // its body axis, placement and swim
 };
 
 // A sea floor under the fish: a displaced grid with its own material (app/props.h).
@@ -146,7 +99,7 @@ struct FigurePanel {
   std::optional<AxisMove> move;
 };
 
-// A figure of the thesis (method.md, "Figures to reproduce"): its panels side
+// A figure of the thesis (docs/method.md, "Figures to reproduce"): its panels side
 // by side in `columns` columns (0: all in one row).
 struct Figure {
   std::string caption;
@@ -185,8 +138,9 @@ inline OutputFormat output_format(const std::string& name) {
 }
 
 // The scene file's spelling of a length preservation mode.
-inline const char* name_of(LengthPreservation p) {
-  return p == LengthPreservation::none ? "none" : (p == LengthPreservation::control_edges ? "control_edges" : "arc_length");
+inline const char* name_of(swim::LengthPreservation p) {
+  using enum swim::LengthPreservation;
+  return p == none ? "none" : (p == control_edges ? "control_edges" : "arc_length");
 }
 
 // Which fins a fish's rig takes: FinSource::model means found ones for a glTF model, which names none.

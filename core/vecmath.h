@@ -77,7 +77,7 @@ constexpr Vec3d to_double(Vec3f a) { return {a.x, a.y, a.z}; }
 constexpr Vec3f to_float(Vec3d a) { return {float(a.x), float(a.y), float(a.z)}; }
 
 // Right-handed orthonormal frame. In a control axis e1 is the curve tangent and
-// e2, e3 span the cross-section (method.md §2: Σ(M(t); e1, e2, e3)).
+// e2, e3 span the cross-section (docs/method.md §2: Σ(M(t); e1, e2, e3)).
 struct Frame {
   Vec3d e1 = {1, 0, 0};
   Vec3d e2 = {0, 1, 0};

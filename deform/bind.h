@@ -1,4 +1,4 @@
-// Binding a mesh to a control axis (method.md §2, eq. 3.1) and reconstructing
+// Binding a mesh to a control axis (docs/method.md §2, eq. 3.1) and reconstructing
 // it from a changed axis (eq. 3.2), on the sampled axis of sampled_axis.h.
 //
 // Each vertex P is stored as the station of its closest spine point M and its

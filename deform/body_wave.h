@@ -1,4 +1,4 @@
-// A travelling body wave for the control axis (method.md §1 and §4, after
+// A travelling body wave for the control axis (docs/method.md §1 and §4, after
 // Kawamura et al. 1995): lateral displacement
 //   h(s, phase) = A(s) · sin(2π s / λ − phase)
 // with s the arc-length fraction from the front of the axis, λ the body
@@ -23,7 +23,7 @@ enum class EnvelopeShape {
 
 enum class WavePlane {
   lateral,       // side to side, along the sub-axes' e3 (most fish)
-  dorsoventral,  // up and down, along e2 (flatfish, dolphins, whales; method.md §1)
+  dorsoventral,  // up and down, along e2 (flatfish, dolphins, whales; docs/method.md §1)
 };
 
 struct BodyWave {
@@ -38,54 +38,6 @@ struct BodyWave {
   double frequency = 1.5;       // tail beats per second
   WavePlane plane = WavePlane::lateral;
 };
-
-// The swimming modes of method.md §1, and three more the issue list names.
-enum class SwimMode {
-  anguilliform, subcarangiform, carangiform, thunniform, ostraciiform, balistiform, labriform, dorsoventral,
-};
-
-// How the fins move with a gait: angles in degrees, each fin beating at
-// `ratio` times the body wave's frequency, `phase_deg` after it.
-struct FinGait {
-  // Paired fins (pectoral, pelvic), about their root (method.md §5):
-  double row_deg = 0;        // fore-aft rowing about the hinge through the root (the thesis)
-  double flap_deg = 0;       // up-down flapping about the body's long axis (the thesis' future work)
-  double feather_deg = 0;    // twist about the fin's own axis, edge-on on the recovery stroke and
-                             // broadside on the power stroke; negative swaps the strokes (swims backward)
-  double phase_deg = 90;     // paired fins' phase after the body wave
-  // Median fins (dorsal, anal): a wave of the fin rays' angle running back along the fin base.
-  double median_wave_deg = 0;
-  double median_wavelength = 1;  // in lengths of the fin's base
-  // Caudal fin: its lobes lag the peduncle's motion, more at the tips (cupping).
-  double caudal_flex_deg = 0;
-  double ratio = 1;          // fin beats per body wave cycle
-  double spread = 1;         // fins' extent across their axis: 1 spread, toward 0 folded
-};
-
-struct GaitPreset {
-  BodyWave wave;                      // the body's part (its frequency is set from the speed)
-  double strouhal = 0.25;             // St = f A_pp / U while cruising, sets f from the speed
-  double fin_stroke = 0;              // peak-to-peak excursion of the propelling fins, body lengths (0: the tail propels)
-  FinGait fins;
-  // Speed-dependent recruitment (body lengths/s): below recruit_from the body
-  // wave is off and the fins alone swim; it grows smoothly to full at
-  // recruit_to. Both 0: always on.
-  double recruit_from = 0, recruit_to = 0;
-};
-
-// Envelope, wavelength and amplitude of each mode from references.md; the
-// sources are cited in body_wave.cpp.
-GaitPreset gait_preset(SwimMode mode);
-
-// Beat frequency for a speed in body lengths per second, from the Strouhal
-// number St = f A_pp / U (Triantafyllou; Saadat et al. 2017, Phys. Rev.
-// Fluids 2:083102: cruising fish swim at St 0.2-0.4), with A_pp the fins'
-// stroke for a fin swimmer, else the tail's 2 A(1).
-double frequency_for_speed(const GaitPreset& gait, double speed_bl_per_s);
-
-// How much of the body wave a speed recruits, in [0, 1] (smoothstep between
-// recruit_from and recruit_to).
-double body_recruitment(const GaitPreset& gait, double speed_bl_per_s);
 
 // A gait blending into another (a change of mode or speed, over a blend
 // time), each wave scaled by its recruitment:
@@ -124,7 +76,7 @@ std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const WaveMix& wav
 // How the swimming axis' control points follow the gait's targets.
 enum class AxisWalk {
   none,        // the targets themselves: control edges stretch
-  thesis,      // preserve_distances from the head: every edge keeps its rest length (method.md §3)
+  thesis,      // preserve_distances from the head: every edge keeps its rest length (docs/method.md §3)
   reach_tail,  // the same, with the targets' offsets scaled so that the tail tip still reaches its offset
 };
 

@@ -1,4 +1,4 @@
-// A control axis (method.md §2, after Yamanoue 1998): a B-spline control curve
+// A control axis (docs/method.md §2, after Yamanoue 1998): a B-spline control curve
 // plus a sub-axis (local frame) stored at every control point.
 //
 // Sub-axes are laid without twist: a rotation-minimizing frame is carried along

@@ -1,4 +1,4 @@
-// Control-point distance preservation (method.md §3, thesis §3.2): after
+// Control-point distance preservation (docs/method.md §3, thesis §3.2): after
 // control points move, restore every control-polygon edge to its rest length
 // so that the body does not stretch (Figs. 3.4-3.7).
 #pragma once

@@ -8,8 +8,6 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include "renderer/ray_scene.h"
-
 namespace finray::fish {
 
 namespace {
@@ -127,6 +125,39 @@ std::vector<std::uint32_t> part_vertices(const Mesh& mesh, std::string_view name
   return out;
 }
 
+std::vector<std::uint32_t> select_vertices(const Mesh& mesh, const FinRegion& r) {
+  std::vector<bool> in(mesh.positions.size(), true);
+  if (!r.part.empty()) {
+    std::fill(in.begin(), in.end(), false);
+    for (std::uint32_t i : part_vertices(mesh, r.part)) in[i] = true;
+  }
+  if (!r.vertices.empty()) {
+    std::vector<bool> listed(mesh.positions.size(), false);
+    for (std::uint32_t i : r.vertices) {
+      if (i >= mesh.positions.size())
+        throw std::invalid_argument("fin \"" + r.name + "\": vertex " + std::to_string(i) + " is out of range (the mesh has " +
+                         std::to_string(mesh.positions.size()) + ")");
+      listed[i] = true;
+    }
+    for (std::size_t i = 0; i < in.size(); ++i) in[i] = in[i] && listed[i];
+  }
+  std::vector<std::uint32_t> out;
+  for (std::uint32_t i = 0; i < mesh.positions.size(); ++i) {
+    const Vec3f p = mesh.positions[i];
+    if (!in[i]) continue;
+    if (r.box && !(p.x >= r.box->first.x && p.y >= r.box->first.y && p.z >= r.box->first.z &&
+                   p.x <= r.box->second.x && p.y <= r.box->second.y && p.z <= r.box->second.z))
+      continue;
+    if (r.sphere && distance(p, r.sphere->first) > r.sphere->second) continue;
+    if (r.half_space && dot(p - r.half_space->first, r.half_space->second) < 0) continue;
+    out.push_back(i);
+  }
+  if (out.size() < 3)
+    throw std::invalid_argument("fin \"" + r.name + "\" selects " + std::to_string(out.size()) +
+                     " vertices of the mesh: a fin needs at least 3");
+  return out;
+}
+
 FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint32_t> vertices, std::string name,
                      float side) {
   if (vertices.size() < 3) throw std::invalid_argument("fin \"" + name + "\" has fewer than 3 vertices");
@@ -215,7 +246,7 @@ FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint
   return fin;
 }
 
-std::vector<FoundFin> find_fins(const FishModel& model, const FinSearch& search) {
+std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, const FinSearch& search) {
   const Mesh& mesh = model.mesh;
   const BodyFrame body(model);
   const std::size_t n = mesh.positions.size();
@@ -226,21 +257,16 @@ std::vector<FoundFin> find_fins(const FishModel& model, const FinSearch& search)
     for (std::uint32_t i = 0; i < n; ++i)
       if (dot(normals[i], mesh.normals[i]) < 0) normals[i] = normals[i] * -1.0f;
 
-  render::RayScene rays(1);
-  rays.add_mesh(mesh.positions, mesh.indices, false);
-  rays.commit();
   const float eps = 1e-5f * body.length;
   const std::vector<bool> open = on_open_surface(mesh);
   std::vector<float> thickness(n, 0);
   std::vector<bool> thin(n, false), fin_like(n, false);
   for (std::uint32_t i = 0; i < n; ++i) {
     const Vec3f inward = normals[i] * -1.0f;
-    render::Hit hit;
     // From an open sheet (a fin made as one surface) a ray that enters
     // something else (the body the fin lies along) finds no thickness.
-    if (rays.intersect(mesh.positions[i] + inward * eps, inward, 0, 10 * body.length, 0, hit) &&
-        !(open[i] && dot(hit.ng, inward) < 0))
-      thickness[i] = hit.t + eps;
+    const std::optional<RayHit> hit = cast(mesh.positions[i] + inward * eps, inward, 10 * body.length);
+    if (hit && !(open[i] && dot(hit->ng, inward) < 0)) thickness[i] = hit->t + eps;
     const float limit = std::min(search.max_thickness * body.length, search.thin_ratio * body.radial(mesh.positions[i]));
     // Hysteresis: sheets are seeded where clearly thin and grow through
     // vertices up to twice as thick, so that a fin's thickening base joins it.

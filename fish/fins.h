@@ -1,10 +1,12 @@
-// Finding a fish's fins and fitting their control axes (method.md §5): by
+// Finding a fish's fins and fitting their control axes (docs/method.md §5): by
 // part name, by an explicit selection, or automatically, as thin sheets
 // standing off the body (the thesis' open problem).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <string_view>
 #include <vector>
 
@@ -25,6 +27,36 @@ std::vector<std::uint32_t> part_vertices(const Mesh& mesh, std::string_view name
 FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint32_t> vertices, std::string name,
                      float side = 0);
 
+// Where a fin is, when the user says (else the model's own fins, or found).
+// Every selector given must hold for a vertex to be in the fin.
+struct FinRegion {
+  std::string name;
+  FinKind kind = FinKind::pectoral;
+  float side = 0;                         // paired fins: +1 left, -1 right, 0 found from where it is
+  std::string part;                       // a mesh part (glTF "MESH" or "MESH/INDEX")
+  std::vector<std::uint32_t> vertices;    // explicit vertex indices
+  std::optional<std::pair<Vec3f, Vec3f>> box;         // lo, hi, in fish coordinates
+  std::optional<std::pair<Vec3f, float>> sphere;      // centre, radius
+  std::optional<std::pair<Vec3f, Vec3f>> half_space;  // a point and the normal pointing into the region
+};
+
+// The vertices of the mesh that `region` selects, ascending. Throws
+// std::invalid_argument naming the region for a vertex index out of range
+// or fewer than 3 vertices selected.
+std::vector<std::uint32_t> select_vertices(const Mesh& mesh, const FinRegion& region);
+
+// What a ray from a vertex meets: the distance to the first surface and that
+// surface's geometric normal (unnormalised, from the triangle's winding).
+struct RayHit {
+  float t = 0;
+  Vec3f ng;
+};
+// The closest hit on the mesh being searched of the ray from `origin` along
+// the unit `dir` within (0, t_max), or none. The caller builds it over the
+// mesh (the application uses the renderer's Embree scene), so that fish/
+// needs no ray tracer of its own.
+using RayCast = std::function<std::optional<RayHit>(Vec3f origin, Vec3f dir, float t_max)>;
+
 struct FinSearch {
   float max_thickness = 0.02f;  // a fin is thinner than this, in body lengths...
   float thin_ratio = 0.35f;     // ...and than this fraction of its distance from the body axis
@@ -41,12 +73,13 @@ struct FoundFin {
 
 // Automatic extraction: every vertex's local thickness is the distance to
 // the surface behind it along its inward normal where the ray leaves a solid
-// there (Embree rays; otherwise it was on an open sheet: thickness 0). Vertices thinner than both limits of `search` form
+// there (rays cast by `cast` over model.mesh; otherwise it was on an open
+// sheet: thickness 0). Vertices thinner than both limits of `search` form
 // connected sheets (over the mesh's edges, and between vertices at the same
 // place); each large enough is a fin, named by where it is in the body's
 // frame: caudal at the tail spanning both sides of the axis or reaching its
 // end (every such sheet one caudal fin: lobes may be apart), pectoral on the
 // flank, dorsal above, pelvic below the front half, anal below the back half.
-std::vector<FoundFin> find_fins(const FishModel& model, const FinSearch& search = {});
+std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, const FinSearch& search = {});
 
 }  // namespace finray::fish

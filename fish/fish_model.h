@@ -12,7 +12,7 @@ namespace finray::fish {
 
 enum class FinKind { pectoral, pelvic, dorsal, anal, caudal };
 
-// A fin that moves on its own control axis (method.md §5), and where that
+// A fin that moves on its own control axis (docs/method.md §5), and where that
 // axis runs. Paired fins (pectoral, pelvic) have a straight axis from the
 // middle of their root on the body to their tip, rowed about `hinge` and
 // flapped about the body's long axis. Median fins (dorsal, anal) have theirs
@@ -39,7 +39,7 @@ inline const char* name_of(FinKind kind) {
 struct FishModel {
   Mesh mesh;                        // rest pose, metres
   std::vector<Material> materials;  // indexed by mesh.parts[i].material
-  Vec3f axis_start;                 // body axis start: just in front of the snout (method.md §4)
+  Vec3f axis_start;                 // body axis start: just in front of the snout (docs/method.md §4)
   Vec3f axis_end;                   // body axis end: the tip of the caudal fin
   Vec3f up = {0, 1, 0};             // dorsal direction
   float length = 1;                 // body length, snout to caudal tip, metres

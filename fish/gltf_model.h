@@ -8,7 +8,7 @@
 // in the model, is handed to the caller to decode (fish/ knows no image
 // library). Missing normals are computed.
 //
-// The fish is then rigged (method.md §4): its body axis is the mesh's
+// The fish is then rigged (docs/method.md §4): its body axis is the mesh's
 // principal axis, from 2 % of its length in front of the head to the far end
 // of the tail. The head is the end whose body, 15-30 % of the length in from
 // the end, is the thicker (a tail narrows to its peduncle there); "up" is the

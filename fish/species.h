@@ -1,5 +1,5 @@
 // The procedural species: every fish finray makes itself, one for each
-// swimming mode of method.md §1, built from fish/procedural.h's body plans.
+// swimming mode of docs/method.md §1, built from fish/procedural.h's body plans.
 // Each has named parts (body, eyes, every fin), vertex colours, side-view
 // uvs, and axes for the fins that move on their own.
 //

@@ -14,15 +14,17 @@ finray_test(core_tests SOURCES core/mesh_test.cpp core/atomic_file_test.cpp core
 finray_test(deform_tests
   SOURCES deform/bspline_test.cpp deform/control_axis_test.cpp deform/bind_test.cpp deform/distance_test.cpp
           deform/body_wave_test.cpp
-  LIBS finray_deform finray_fish)
+  LIBS finray_deform finray_fish)  # the tuna's mesh as a test input
 finray_test(renderer_tests
   SOURCES renderer/analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp renderer/sampler_test.cpp
           renderer/light_test.cpp renderer/ray_scene_test.cpp renderer/denoise_test.cpp
   LIBS finray_render TBB::tbb)
+# The fin search casts its rays through the application's Embree ray cast (app/scene_fish.h).
 finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/species_test.cpp fish/gltf_model_test.cpp fish/gltf_writer_test.cpp
-          fish/fins_test.cpp LIBS finray_fish finray_render TinyGLTF::TinyGLTF)
+          fish/fins_test.cpp LIBS finray_fish finray_app TinyGLTF::TinyGLTF)
+finray_test(swim_tests SOURCES swim/gait_preset_test.cpp swim/rig_test.cpp LIBS finray_swim)
 finray_test(app_tests
-  SOURCES app/scene_file_test.cpp app/frame_list_test.cpp app/fish_rig_test.cpp app/render_smoke_test.cpp
+  SOURCES app/scene_file_test.cpp app/frame_list_test.cpp app/scene_fish_test.cpp app/render_smoke_test.cpp
           app/cli_test.cpp app/gait_test.cpp app/figures_test.cpp
   LIBS finray_app)
 target_compile_definitions(app_tests PRIVATE FINRAY_EXE="$<TARGET_FILE:finray>")

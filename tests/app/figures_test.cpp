@@ -2,6 +2,7 @@
 // loads and draws, panels change the figure's scene as they say, the
 // helpers keep their topology from frame to frame, and the numbers the
 // figures demonstrate hold.
+#include "app/scene_fish.h"
 #include "app/figures.h"
 
 #include <gtest/gtest.h>
@@ -10,9 +11,10 @@
 
 #include "app/helpers.h"
 #include "app/json_reader.h"
-#include "app/stats.h"
+#include "swim/measure.h"
 
 namespace finray::app {
+using namespace swim;  // the rig and its measures
 namespace {
 
 const std::filesystem::path kFigures = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/figures";
@@ -27,7 +29,7 @@ TEST(Figures, EveryFigureSceneLoadsAndDrawsItsHelpers) {
     ASSERT_TRUE(scene.figure) << path;
     EXPECT_FALSE(scene.figure->caption.empty()) << path;
     for (const FigurePanel& panel : scene.figure->panels) {
-      const FishRig rig = make_fish_rig(panel.scene->fish);
+      const swim::Rig rig = make_scene_fish(panel.scene->fish).rig;
       const PanelPose posed = pose_panel(panel, rig);
       EXPECT_EQ(posed.pose.positions.size(), rig.model.mesh.positions.size()) << path;
       if (panel.scene->helpers.any()) {
@@ -80,9 +82,9 @@ TEST(Figures, ErrorsInAPanelNameTheirPlace) {
       { "rest": true, "move": { "point": 1, "offset": [0, 0, 1] } } ] } })"), SceneError);
   // A fin the fish does not have is named when the helpers are drawn.
   const Scene s = figure_scene(R"({ "extends": "base.json", "helpers": { "fin_vertices": ["wing"] } })");
-  const FishRig rig = make_fish_rig(s.fish);
+  const swim::Rig rig = make_scene_fish(s.fish).rig;
   try {
-    helper_mesh(s.helpers, rig, steady_state(s.fish, 0), rest_pose(rig), 0);
+    helper_mesh(s.helpers, rig, steady_state(rig.spec.swim, 0), rest_pose(rig), 0);
     FAIL() << "no error";
   } catch (const SceneError& e) {
     EXPECT_NE(std::string(e.what()).find("pectoral_fin_left"), std::string::npos) << e.what();
@@ -96,10 +98,10 @@ TEST(Figures, HelpersKeepTheirTopologyAsTheFishSwims) {
     "helpers": { "control_points": true, "rest_control_points": true, "control_polygon": true, "control_curve": true,
                  "sub_axes": true, "bound_vertex": 100, "fin_vertices": ["pectoral_fin_left"],
                  "fin_outlines": ["pectoral_fin_left"], "fin_axes": ["pectoral_fin_left"] } })");
-  const FishRig rig = make_fish_rig(s.fish);
-  const SwimState a = swim_state(s.fish, 0, 24), b = swim_state(s.fish, 7, 24);
-  const Mesh ma = helper_mesh(s.helpers, rig, a, pose_fish(rig, a), 0);
-  const Mesh mb = helper_mesh(s.helpers, rig, b, pose_fish(rig, b), 0);
+  const swim::Rig rig = make_scene_fish(s.fish).rig;
+  const SwimState a = state_at(rig, 0), b = state_at(rig, 7);
+  const Mesh ma = helper_mesh(s.helpers, rig, a, pose_at(rig, a), 0);
+  const Mesh mb = helper_mesh(s.helpers, rig, b, pose_at(rig, b), 0);
   EXPECT_EQ(ma.positions.size(), mb.positions.size());
   EXPECT_EQ(ma.indices, mb.indices);
   EXPECT_NE(ma.positions, mb.positions);
@@ -108,7 +110,7 @@ TEST(Figures, HelpersKeepTheirTopologyAsTheFishSwims) {
 // The outline of a fin sheet is closed: every vertex on it has two outline edges.
 TEST(Figures, FinOutlineIsAClosedLoop) {
   const Scene s = figure_scene(R"({ "extends": "base.json" })");
-  const FishRig rig = make_fish_rig(s.fish);
+  const swim::Rig rig = make_scene_fish(s.fish).rig;
   for (const fish::FinAxis& fin : rig.fin_axes) {
     const auto edges = fin_outline(rig.model.mesh, fin.vertices);
     ASSERT_GE(edges.size(), 3u) << fin.part;
@@ -125,18 +127,18 @@ TEST(Figures, FinBoxDeformsMoreWithClusteredControlPoints) {
   double fraction[2] = {};
   for (int k = 0; k < 2; ++k) {
     const Scene s = load_scene(kFigures / (k == 0 ? "fig_4_2.json" : "fig_4_3.json"));
-    const FishRig rig = make_fish_rig(s.fish);
+    const swim::Rig rig = make_scene_fish(s.fish).rig;
     ASSERT_EQ(rig.fins.size(), 1u);
     // Every vertex at z = 0: the root face's (8 + 1) x (2 + 1), and the side faces' edges there.
     EXPECT_EQ(rig.fins[0].roots.size(), 9u * 3u + 2 * 3u + 2 * 9u);
-    FishRig still = rig;
+    swim::Rig still = rig;
     still.fins.clear();
-    const SwimState state = swim_state(s.fish, 0, s.frame_rate);
-    const FinStats f = measure_fins(rig, pose_fish(rig, state), pose_fish(still, state));
+    const SwimState state = state_at(rig, 0);
+    const FinStats f = measure_fins(rig, pose_at(rig, state), pose_at(still, state));
     EXPECT_LT(f.fin_root_max_displacement, 1e-6);
     fraction[k] = f.fin_deformed_fraction;
   }
-  EXPECT_EQ(load_scene(kFigures / "fig_4_2.json").fish.fin_spacing, FinSpacing::even);
+  EXPECT_EQ(load_scene(kFigures / "fig_4_2.json").fish.rig.fin_spacing, FinSpacing::even);
   EXPECT_GT(fraction[1], fraction[0] + 0.1);
 }
 

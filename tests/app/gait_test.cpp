@@ -6,13 +6,14 @@
 #include <cstdio>
 #include <numbers>
 
-#include "app/fish_rig.h"
+#include "app/scene_fish.h"
 #include "app/json_reader.h"
-#include "app/stats.h"
+#include "swim/measure.h"
 #include "deform/body_wave.h"
 #include "fish/fins.h"
 
 namespace finray::app {
+using namespace swim;  // the rig and its measures
 namespace {
 
 const char* kModes[] = {"anguilliform", "subcarangiform", "carangiform", "thunniform",
@@ -34,17 +35,17 @@ Scene mode_scene(int m) {
 TEST(Gait, EveryModeMeasuresAsItsPreset) {
   for (int m = 0; m < 8; ++m) {
     Scene scene = mode_scene(m);
-    const deform::GaitPreset g = deform::gait_preset(deform::SwimMode(m));
+    const swim::GaitPreset g = swim::gait_preset(swim::SwimMode(m));
     if (g.recruit_to > 0) {
-      scene.fish.speed = g.recruit_to + 0.5;
-      scene.fish.gait.wave.frequency = deform::frequency_for_speed(g, scene.fish.speed);
+      scene.fish.rig.swim.speed = g.recruit_to + 0.5;
+      scene.fish.rig.swim.gait.wave.frequency = swim::frequency_for_speed(g, scene.fish.rig.swim.speed);
     }
-    const FishRig rig = make_fish_rig(scene.fish);
-    const GaitStats s = measure_gait(rig, swim_state(scene.fish, 0, scene.frame_rate));
+    const swim::Rig rig = make_scene_fish(scene.fish).rig;
+    const GaitStats s = measure_gait(rig, state_at(rig, 0));
     std::printf("%-15s tail %.4f L (preset %.4f), wavelength %.3f L (preset %.3f), St %.3f\n", kModes[m],
                 s.tail_amplitude, g.wave.tail_amplitude, s.wavelength, g.wave.wavelength, s.strouhal);
     EXPECT_NEAR(s.tail_amplitude, g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << kModes[m];
-    const bool pivots = m == int(deform::SwimMode::ostraciiform) || m == int(deform::SwimMode::balistiform);
+    const bool pivots = m == int(swim::SwimMode::ostraciiform) || m == int(swim::SwimMode::balistiform);
     if (!pivots) {
       EXPECT_NEAR(s.wavelength, g.wave.wavelength, 0.1 * g.wave.wavelength) << kModes[m];
     }
@@ -60,18 +61,18 @@ TEST(Gait, EveryModeMeasuresAsItsPreset) {
 TEST(Gait, FinRootsStayOnTheBodyInEveryMode) {
   for (int m = 0; m < 8; ++m) {
     const Scene scene = mode_scene(m);
-    const FishRig rig = make_fish_rig(scene.fish);
-    FishRig still = rig;
+    const swim::Rig rig = make_scene_fish(scene.fish).rig;
+    swim::Rig still = rig;
     still.fins.clear();
     double moved = 0;
     for (int frame = 0; frame < 24; frame += 3) {
-      const SwimState state = swim_state(scene.fish, frame, scene.frame_rate);
-      const FinStats f = measure_fins(rig, pose_fish(rig, state), pose_fish(still, state));
+      const SwimState state = state_at(rig, frame);
+      const FinStats f = measure_fins(rig, pose_at(rig, state), pose_at(still, state));
       EXPECT_LT(f.fin_root_max_displacement, 1e-6 * rig.model.length) << kModes[m] << " frame " << frame;
       moved = std::max(moved, f.fin_deformed_fraction);
     }
     // Eels and dolphins' presets leave the fins to the body; every other mode moves some.
-    if (m == int(deform::SwimMode::anguilliform) || m == int(deform::SwimMode::dorsoventral)) continue;
+    if (m == int(swim::SwimMode::anguilliform) || m == int(swim::SwimMode::dorsoventral)) continue;
     EXPECT_FALSE(rig.fins.empty()) << kModes[m];
     EXPECT_GT(moved, 0.2) << kModes[m] << ": its fins should move";
   }
@@ -80,26 +81,26 @@ TEST(Gait, FinRootsStayOnTheBodyInEveryMode) {
 // A speed change mid-shot: the phase never decreases, and no frame jumps
 // further than the steady swims on either side of the change move in a frame.
 TEST(Gait, SpeedChangeBlendsWithoutJumps) {
-  Scene scene = mode_scene(int(deform::SwimMode::carangiform));
+  Scene scene = mode_scene(int(swim::SwimMode::carangiform));
   GaitChange burst;
-  burst.time = 1.0, burst.blend = 0.5, burst.gait = scene.fish.gait, burst.speed = 3.0;
-  burst.frequency = deform::frequency_for_speed(burst.gait, burst.speed);
-  scene.fish.changes = {burst};
-  const FishRig rig = make_fish_rig(scene.fish);
+  burst.time = 1.0, burst.blend = 0.5, burst.gait = scene.fish.rig.swim.gait, burst.speed = 3.0;
+  burst.frequency = swim::frequency_for_speed(burst.gait, burst.speed);
+  scene.fish.rig.swim.changes = {burst};
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
   std::vector<double> jump;
   double last_phase = -1;
-  FishPose prev = pose_fish(rig, swim_state(scene.fish, 0, 24));
+  FishPose prev = pose_at(rig, 0.0);
   for (int frame = 1; frame <= 72; ++frame) {
-    const SwimState s = swim_state(scene.fish, frame, 24);
+    const SwimState s = state_at(rig, frame);
     EXPECT_GT(s.phase, last_phase);
     last_phase = s.phase;
-    const FishPose pose = pose_fish(rig, s);
+    const FishPose pose = pose_at(rig, s);
     double d = 0;
     for (std::size_t i = 0; i < pose.positions.size(); ++i) d = std::max(d, double(distance(pose.positions[i], prev.positions[i])));
     jump.push_back(d);
     prev = pose;
   }
-  EXPECT_NEAR(swim_state(scene.fish, 72, 24).frequency, burst.frequency, 1e-12);
+  EXPECT_NEAR(state_at(rig, 72).frequency, burst.frequency, 1e-12);
   const double before = *std::max_element(jump.begin(), jump.begin() + 23);  // frames 1-23: 1 L/s
   const double after = *std::max_element(jump.begin() + 36, jump.end());     // from 1.5 s: 3 L/s
   EXPECT_GT(after, 1.5 * before);  // the faster swim moves more per frame...
@@ -109,20 +110,20 @@ TEST(Gait, SpeedChangeBlendsWithoutJumps) {
 // A fish on a closed circular path: its snout on the path, its body bent
 // into the turn (the spine on the circle), its length kept.
 TEST(Gait, FollowsACurvedPathBentIntoTheTurn) {
-  Scene scene = mode_scene(int(deform::SwimMode::carangiform));
+  Scene scene = mode_scene(int(swim::SwimMode::carangiform));
   FishDesc& d = scene.fish;
-  d.gait.wave.tail_amplitude = 0;  // no body wave: the bend is the path's alone
+  d.rig.swim.gait.wave.tail_amplitude = 0;  // no body wave: the bend is the path's alone
   const double radius = 1.5;
   for (int k = 0; k < 12; ++k)
-    d.path.push_back({radius * std::cos(2 * std::numbers::pi * k / 12), 0, radius * std::sin(2 * std::numbers::pi * k / 12)});
-  d.path_closed = true;
-  d.travel = true;
-  const FishRig rig = make_fish_rig(d);
+    d.rig.path.push_back({radius * std::cos(2 * std::numbers::pi * k / 12), 0, radius * std::sin(2 * std::numbers::pi * k / 12)});
+  d.rig.path_closed = true;
+  d.rig.swim.travel = true;
+  const swim::Rig rig = make_scene_fish(d).rig;
   const auto edges = unique_edges(rig.model.mesh);
   for (int frame : {0, 30, 100}) {
-    const SwimState s = swim_state(d, frame, 24);
-    EXPECT_NEAR(s.distance, frame / 24.0 * d.speed * d.length, 1e-9);
-    const FishPose pose = pose_fish(rig, s);
+    const SwimState s = state_at(rig, frame);
+    EXPECT_NEAR(s.distance, frame / 24.0 * d.rig.swim.speed * d.length, 1e-9);
+    const FishPose pose = pose_at(rig, s);
     const PoseStats st = measure_pose(rig, pose, edges);
     EXPECT_LT(std::abs(st.body_length / st.rest_body_length - 1), 0.005) << frame;
     // The spine lies on the circle, front to back, within 1 % of the radius.
@@ -139,12 +140,12 @@ TEST(Gait, FollowsACurvedPathBentIntoTheTurn) {
 TEST(Gait, FeatheringTurnsThePectoralFinOnTheRecoveryStroke) {
   FishDesc d;
   d.rings = 48, d.ring_vertices = 16;
-  d.gait.fins.feather_deg = 60;
-  const FishRig rig = make_fish_rig(d);
+  d.rig.swim.gait.fins.feather_deg = 60;
+  const swim::Rig rig = make_scene_fish(d).rig;
   ASSERT_FALSE(rig.fins.empty());
   const FinRig& fin = rig.fins.front();
   auto twist = [&](double feather, double psi) {
-    deform::FinGait g;
+    swim::FinGait g;
     g.feather_deg = feather;
     const deform::ControlAxis a = move_fin(fin, g, psi, 0);
     const Vec3d e2 = a.sub_axes.back().e2, r2 = fin.rest_axis.sub_axes.back().e2;
@@ -160,15 +161,15 @@ TEST(Gait, FeatheringTurnsThePectoralFinOnTheRecoveryStroke) {
 TEST(Gait, MedianFinWaveTravelsTowardTheTail) {
   FishDesc d;
   d.rings = 48, d.ring_vertices = 16;
-  d.gait.fins.median_wave_deg = 30;
-  d.gait.fins.median_wavelength = 0.5;
-  const FishRig rig = make_fish_rig(d);
+  d.rig.swim.gait.fins.median_wave_deg = 30;
+  d.rig.swim.gait.fins.median_wavelength = 0.5;
+  const swim::Rig rig = make_scene_fish(d).rig;
   const FinRig* dorsal = nullptr;
   for (const FinRig& f : rig.fins)
     if (f.axis.kind == fish::FinKind::dorsal) dorsal = &f;
   ASSERT_NE(dorsal, nullptr);
   auto crest = [&](double psi) {  // where along the base the rays lean furthest
-    const deform::ControlAxis a = move_fin(*dorsal, rig.desc.gait.fins, psi, 0);
+    const deform::ControlAxis a = move_fin(*dorsal, rig.spec.swim.gait.fins, psi, 0);
     std::size_t best = 0;
     double lean = -2;
     for (std::size_t i = 0; i < a.sub_axes.size(); ++i) {
@@ -184,17 +185,17 @@ TEST(Gait, MedianFinWaveTravelsTowardTheTail) {
 TEST(Gait, CaudalFinFlexesAgainstTheTailsMotion) {
   FishDesc d;
   d.rings = 48, d.ring_vertices = 16;
-  d.gait.fins.caudal_flex_deg = 20;
+  d.rig.swim.gait.fins.caudal_flex_deg = 20;
   FishDesc stiff = d;
-  stiff.gait.fins.caudal_flex_deg = 0;
+  stiff.rig.swim.gait.fins.caudal_flex_deg = 0;
   stiff.fin_source = FinSource::none;
-  const FishRig rig = make_fish_rig(d), rigid = make_fish_rig(stiff);
-  const double tail_phase = 2 * std::numbers::pi / d.gait.wave.wavelength;
+  const swim::Rig rig = make_scene_fish(d).rig, rigid = make_scene_fish(stiff).rig;
+  const double tail_phase = 2 * std::numbers::pi / d.rig.swim.gait.wave.wavelength;
   for (double phase : {0.3, 1.9, 4.0}) {
     // The tail tip's lateral velocity: h(1) = A sin(2π/λ - phase).
     const double velocity = -std::cos(tail_phase - phase);
     if (std::abs(velocity) < 0.3) continue;
-    const FishPose a = pose_fish(rig, phase), b = pose_fish(rigid, phase);
+    const FishPose a = pose_at_phase(rig, phase), b = pose_at_phase(rigid, phase);
     const std::vector<std::uint32_t> caudal = fish::part_vertices(rig.model.mesh, "caudal_fin");
     std::uint32_t trailing = caudal.front();
     for (std::uint32_t i : caudal)
@@ -208,23 +209,23 @@ TEST(Gait, FinRegionsSelectByPartBoxSphereAndHalfSpace) {
   FishDesc d;
   d.rings = 48, d.ring_vertices = 16;
   d.fin_source = FinSource::regions;
-  d.gait.fins.row_deg = 20;
-  FinRegion left{.name = "left", .kind = fish::FinKind::pectoral, .part = "pectoral_fin_left"};
-  FinRegion box{.name = "box", .kind = fish::FinKind::pectoral, .part = "pectoral_fin_right"};
+  d.rig.swim.gait.fins.row_deg = 20;
+  fish::FinRegion left{.name = "left", .kind = fish::FinKind::pectoral, .part = "pectoral_fin_left"};
+  fish::FinRegion box{.name = "box", .kind = fish::FinKind::pectoral, .part = "pectoral_fin_right"};
   box.box = std::pair{Vec3f{-1, -1, -1}, Vec3f{1, 1, 0}};
-  FinRegion half = box;
+  fish::FinRegion half = box;
   half.name = "half", half.box.reset();
   half.half_space = std::pair{Vec3f{0, 0, 0}, Vec3f{0, 0, -1}};
   d.fin_regions = {left, box, half};
-  const FishRig rig = make_fish_rig(d);
+  const swim::Rig rig = make_scene_fish(d).rig;
   ASSERT_EQ(rig.fin_axes.size(), 3u);
   EXPECT_EQ(rig.fin_axes[0].side, 1.0f);
   EXPECT_EQ(rig.fin_axes[1].side, -1.0f);
   EXPECT_EQ(rig.fin_axes[1].vertices, rig.fin_axes[2].vertices);  // the right fin either way
-  FinRegion nothing{.name = "nothing"};
+  fish::FinRegion nothing{.name = "nothing"};
   nothing.sphere = std::pair{Vec3f{5, 5, 5}, 0.1f};
   d.fin_regions = {nothing};
-  EXPECT_THROW(make_fish_rig(d), SceneError);
+  EXPECT_THROW(make_scene_fish(d), SceneError);
 }
 
 }  // namespace

@@ -4,12 +4,14 @@
 #include <cmath>
 #include <set>
 
+#include "app/scene_fish.h"
 #include "app/json_reader.h"
 #include "app/render_job.h"
 #include "app/video.h"
 #include "renderer/image_io.h"
 
 namespace finray::app {
+using namespace swim;  // the rig and its measures
 namespace {
 
 namespace fs = std::filesystem;
@@ -32,7 +34,7 @@ TEST(RenderSmoke, TwoFramesOfTheDefaultSceneShowAMovingFish) {
   scene.output_dir = fs::temp_directory_path() / "finray_smoke";
   fs::remove_all(scene.output_dir);
   std::vector<FrameReport> reports;
-  const FishRig rig = make_fish_rig(scene.fish);
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
   EXPECT_TRUE(render_frames(scene, rig, {0, 6}, {}, [&](const FrameReport& r) { reports.push_back(r); }));
   ASSERT_EQ(reports.size(), 2u);
 
@@ -80,17 +82,18 @@ TEST(RenderSmoke, TravellingFishAndFollowingCamera) {
   scene.fish.ring_vertices = 16;
   auto render = [&](bool travel, bool follow) {
     Scene s = scene;
-    s.fish.travel = travel;
-    s.fish.speed = 1.0;
+    s.fish.rig.swim.travel = travel;
+    s.fish.rig.swim.speed = 1.0;
     s.camera_follows = follow;
-    const FishRig rig = make_fish_rig(s.fish);
+    const swim::Rig rig = make_scene_fish(s.fish).rig;
     FrameRenderer r(s, rig, 0);
     FrameReport report;
     return r.render(12, s.settings, report);
   };
-  FishDesc travelling{.speed = 1.0, .travel = true};
-  EXPECT_NEAR(distance(follow_offset(make_fish_rig(travelling), swim_state(travelling, 12, 24)), Vec3f{-0.5f, 0, 0}),
-              0, 1e-6f);
+  FishDesc travelling;
+  travelling.rig.swim = {.speed = 1.0, .travel = true};
+  const swim::Rig swimmer = make_scene_fish(travelling).rig;
+  EXPECT_NEAR(distance(follow_offset(swimmer, state_at(swimmer, 12)), Vec3f{-0.5f, 0, 0}), 0, 1e-6f);
   const render::Image still = render(false, false), followed = render(true, true), left = render(true, false);
   double follow_diff = 0, left_diff = 0;
   for (std::size_t i = 0; i < still.pixels.size(); ++i) {
@@ -120,7 +123,7 @@ TEST(RenderSmoke, WaterFrameHasEveryLayerFiniteAndNamed) {
   scene.format = OutputFormat::exr;
   scene.output_dir = std::filesystem::temp_directory_path() / "finray_smoke_water";
   std::filesystem::remove_all(scene.output_dir);
-  const FishRig rig = make_fish_rig(scene.fish);
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
   ASSERT_TRUE(render_frames(scene, rig, {3}, {}, [](const FrameReport&) {}));
   const render::ImageChannels c = render::read_channels(frame_path(scene.output_dir, 3, "exr"));
   ASSERT_EQ(c.width, 64);

@@ -24,8 +24,8 @@ TEST(SceneFile, DefaultSceneLoads) {
   const Scene s = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json");
   EXPECT_EQ(s.frame_count, 48);
   EXPECT_EQ(s.frame_rate, 24);
-  EXPECT_EQ(s.fish.control_points, 5);
-  EXPECT_EQ(s.fish.degree, 3);
+  EXPECT_EQ(s.fish.rig.control_points, 5);
+  EXPECT_EQ(s.fish.rig.degree, 3);
   EXPECT_EQ(s.lights.suns.size(), 1u);
   EXPECT_EQ(s.output_dir.lexically_normal().filename(), "tuna_swim");
 }
@@ -127,12 +127,12 @@ TEST(SceneFile, GaitModeSetsDefaultsThatNearerKeysChange) {
   std::ofstream(dir / "eel.json") << R"({ "extends": "base.json", "fish": { "gait": { "mode": "anguilliform", "speed": 2 } } })";
   std::ofstream(dir / "eel2.json") << R"({ "extends": "eel.json", "fish": { "gait": { "tail_amplitude": 0.05 } } })";
   const Scene eel = load_scene(dir / "eel.json");
-  const deform::GaitPreset g = deform::gait_preset(deform::SwimMode::anguilliform);
-  EXPECT_EQ(eel.fish.gait.wave.tail_amplitude, g.wave.tail_amplitude);  // the base's 0.3 is superseded by the mode
-  EXPECT_EQ(eel.fish.gait.wave.shape, deform::EnvelopeShape::exponential);
-  EXPECT_NEAR(eel.fish.gait.wave.frequency, deform::frequency_for_speed(g, 2), 1e-12);  // speed beats the base's frequency
+  const swim::GaitPreset g = swim::gait_preset(swim::SwimMode::anguilliform);
+  EXPECT_EQ(eel.fish.rig.swim.gait.wave.tail_amplitude, g.wave.tail_amplitude);  // the base's 0.3 is superseded by the mode
+  EXPECT_EQ(eel.fish.rig.swim.gait.wave.shape, deform::EnvelopeShape::exponential);
+  EXPECT_NEAR(eel.fish.rig.swim.gait.wave.frequency, swim::frequency_for_speed(g, 2), 1e-12);  // speed beats the base's frequency
   const Scene eel2 = load_scene(dir / "eel2.json");
-  EXPECT_EQ(eel2.fish.gait.wave.tail_amplitude, 0.05);  // a nearer file changes the mode's value
+  EXPECT_EQ(eel2.fish.rig.swim.gait.wave.tail_amplitude, 0.05);  // a nearer file changes the mode's value
   EXPECT_NE(error_of(R"({ "fish": { "gait": { "speed": 1, "frequency": 2 } } })").find("not both"), std::string::npos);
   EXPECT_NE(error_of(R"({ "fish": { "gait": { "mode": "eel" } } })").find("must be one of"), std::string::npos);
   std::filesystem::remove_all(dir);
@@ -152,13 +152,13 @@ TEST(SceneFile, GaitChangesPathsAndFinRegions) {
       "fins": {"find": "regions", "regions": [{"name": "l", "part": "pectoral_fin_left", "side": "left",
                                                "box": {"min": [-1, -1, 0], "max": [1, 1, 1]}}]}}})",
                               "scenes/shot.json");
-  ASSERT_EQ(s.fish.changes.size(), 2u);
-  EXPECT_EQ(s.fish.changes[0].speed, 3);
-  EXPECT_EQ(s.fish.changes[1].speed, 3);  // kept from the change before
-  EXPECT_EQ(s.fish.changes[1].gait.wave.shape, deform::EnvelopeShape::exponential);
-  EXPECT_NEAR(s.fish.changes[0].frequency, deform::frequency_for_speed(s.fish.gait, 3), 1e-12);
-  EXPECT_TRUE(s.fish.travel);  // a path is travelled
-  EXPECT_EQ(s.fish.path.size(), 3u);
+  ASSERT_EQ(s.fish.rig.swim.changes.size(), 2u);
+  EXPECT_EQ(s.fish.rig.swim.changes[0].speed, 3);
+  EXPECT_EQ(s.fish.rig.swim.changes[1].speed, 3);  // kept from the change before
+  EXPECT_EQ(s.fish.rig.swim.changes[1].gait.wave.shape, deform::EnvelopeShape::exponential);
+  EXPECT_NEAR(s.fish.rig.swim.changes[0].frequency, swim::frequency_for_speed(s.fish.rig.swim.gait, 3), 1e-12);
+  EXPECT_TRUE(s.fish.rig.swim.travel);  // a path is travelled
+  EXPECT_EQ(s.fish.rig.path.size(), 3u);
   ASSERT_EQ(s.fish.fin_regions.size(), 1u);
   EXPECT_EQ(s.fish.fin_regions[0].side, 1.0f);
   EXPECT_TRUE(s.fish.fin_regions[0].box.has_value());

@@ -49,43 +49,11 @@ TEST(BodyWave, TargetsMoveLaterallyOnly) {
   EXPECT_NEAR(s.back(), 1, 1e-12);
 }
 
-TEST(BodyWave, PresetsForEveryMode) {
-  for (int m = 0; m <= int(SwimMode::dorsoventral); ++m) {
-    const GaitPreset g = gait_preset(SwimMode(m));
-    EXPECT_NEAR(wave_envelope(g.wave, 1), g.wave.tail_amplitude, 1e-12) << m;
-    EXPECT_GT(g.wave.wavelength, 0.5) << m;
-    EXPECT_GE(g.strouhal, 0.2) << m;  // cruising fish: St 0.2-0.4 (Saadat et al. 2017)
-    EXPECT_LE(g.strouhal, 0.4) << m;
-    // The frequency for 1 body length/s gives back the preset's Strouhal number.
-    const double f = frequency_for_speed(g, 1.0);
-    const double stroke = g.fin_stroke > 0 ? g.fin_stroke : 2 * g.wave.tail_amplitude;
-    EXPECT_NEAR(f * stroke / 1.0, g.strouhal, 1e-12) << m;
-    EXPECT_NEAR(frequency_for_speed(g, 2.0), 2 * f, 1e-12) << m;  // faster: beats faster
-  }
-  auto ratio = [](SwimMode m, double s) {
-    const GaitPreset g = gait_preset(m);
-    return wave_envelope(g.wave, s) / g.wave.tail_amplitude;
-  };
-  EXPECT_GT(ratio(SwimMode::anguilliform, 0.0), 0.3);   // the whole body undulates
-  EXPECT_LT(ratio(SwimMode::thunniform, 2.0 / 3), 0.15);  // motion in the rear third
-  EXPECT_LT(ratio(SwimMode::ostraciiform, 0.9), 0.1);   // only the tail
-  // Fin swimmers: the fins alone at cruising speed, the body recruited above a transition speed.
-  for (SwimMode m : {SwimMode::labriform, SwimMode::balistiform}) {
-    const GaitPreset g = gait_preset(m);
-    EXPECT_EQ(body_recruitment(g, 1.0), 0.0) << int(m);
-    EXPECT_EQ(body_recruitment(g, g.recruit_to), 1.0) << int(m);
-    const double mid = body_recruitment(g, 0.5 * (g.recruit_from + g.recruit_to));
-    EXPECT_NEAR(mid, 0.5, 1e-12) << int(m);
-  }
-  EXPECT_GT(gait_preset(SwimMode::labriform).fins.row_deg, 0.0);
-  EXPECT_GT(gait_preset(SwimMode::balistiform).fins.median_wave_deg, 0.0);
-  EXPECT_EQ(body_recruitment(gait_preset(SwimMode::carangiform), 0.1), 1.0);  // body-caudal swimmers always
-  EXPECT_EQ(gait_preset(SwimMode::dorsoventral).wave.plane, WavePlane::dorsoventral);
-}
-
 // A blend is linear in its waves, and a single wave is a mix of one.
 TEST(BodyWave, WaveMixBlendsTwoGaits) {
-  const BodyWave a = gait_preset(SwimMode::carangiform).wave, b = gait_preset(SwimMode::anguilliform).wave;
+  // The carangiform and anguilliform presets' waves (swim/gait.cpp).
+  const BodyWave a = {.tail_amplitude = 0.1, .envelope = {0.02, -0.0825, 0.1625}, .wavelength = 1.0};
+  const BodyWave b = {.tail_amplitude = 0.1, .shape = EnvelopeShape::exponential, .rate = 1.0, .wavelength = 0.65};
   WaveMix m;
   m.from = a, m.to = b, m.weight = 0.3, m.gain_from = 0.5, m.gain_to = 1;
   for (double s : {0.0, 0.4, 1.0}) {
@@ -100,7 +68,7 @@ TEST(BodyWave, RecoilConservesMomentum) {
   const ControlAxis axis = make_control_axis(testing::test_axes()[0].points);
   const std::vector<double> mass = {0.5, 2.0, 3.0, 1.5, 0.3};
   ASSERT_EQ(axis.points.size(), mass.size());
-  const BodyWave w = gait_preset(SwimMode::carangiform).wave;
+  const BodyWave w = {.tail_amplitude = 0.1, .envelope = {0.02, -0.0825, 0.1625}, .wavelength = 1.0};
   const std::vector<double> s = control_point_stations(axis);
   for (double phase : {0.0, 0.8, 2.5}) {
     const auto targets = body_wave_targets(axis, w, phase, 1.0, mass);
@@ -116,7 +84,8 @@ TEST(BodyWave, RecoilConservesMomentum) {
 
 TEST(BodyWave, DorsoventralPlaneMovesAlongE2) {
   const ControlAxis axis = make_control_axis(testing::test_axes()[0].points);  // e2 = +y
-  BodyWave w = gait_preset(SwimMode::dorsoventral).wave;
+  BodyWave w = {.tail_amplitude = 0.1, .shape = EnvelopeShape::exponential, .rate = 4.0, .wavelength = 1.5,
+                .plane = WavePlane::dorsoventral};
   const auto targets = body_wave_targets(axis, w, 0.7, 1.0);
   for (std::size_t i = 0; i < targets.size(); ++i) EXPECT_NEAR(targets[i].z, axis.points[i].z, 1e-15);
   EXPECT_GT(std::abs(targets.back().y), 0.01);

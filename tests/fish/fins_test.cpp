@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 
+#include "app/scene_fish.h"
 #include "fish/gltf_model.h"
 #include "fish/species.h"
 
@@ -31,11 +32,11 @@ const FoundFin* only(const std::vector<FoundFin>& fins, FinKind kind, float side
   return one;
 }
 
-// The thesis' open problem (method.md §5): find the fins of a mesh that does
+// The thesis' open problem (docs/method.md §5): find the fins of a mesh that does
 // not name them. On the procedural tuna the answer is known part by part.
 TEST(Fins, FindsTheTunasFinsWhereItsPartsAre) {
   const FishModel tuna = make_tuna({1.0f, 64, 24});
-  const std::vector<FoundFin> found = find_fins(tuna);
+  const std::vector<FoundFin> found = find_fins(tuna, app::mesh_ray_cast(tuna.mesh));
   const FoundFin* left = only(found, FinKind::pectoral, 1);
   const FoundFin* right = only(found, FinKind::pectoral, -1);
   ASSERT_TRUE(left && right) << found.size() << " sheets found";
@@ -68,7 +69,7 @@ TEST(Fins, FindsBothPectoralFinsOfBarramundiFish) {
   const auto file = std::filesystem::path(FINRAY_SOURCE_DIR) / "../shared/models/BarramundiFish/BarramundiFish.gltf";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is absent (../shared/models)";
   const FishModel fish = load_gltf_fish(file).model;
-  const std::vector<FoundFin> found = find_fins(fish);
+  const std::vector<FoundFin> found = find_fins(fish, app::mesh_ray_cast(fish.mesh));
   const FoundFin* left = only(found, FinKind::pectoral, 1);
   const FoundFin* right = only(found, FinKind::pectoral, -1);
   ASSERT_TRUE(left && right);

@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "app/figures.h"
-#include "app/fish_rig.h"
+#include "app/scene_fish.h"
 #include "app/render_job.h"
 #include "app/scene_file.h"
 #include "renderer/denoise.h"
@@ -39,7 +39,7 @@ Render render_case(const Case& c, int spp, std::uint64_t seed_offset, const rend
     app::PanelRender panel = app::render_panel(scene.figure.value().panels.at(std::size_t(c.panel)), settings, 0);
     return {std::move(panel.image), std::move(panel.variance)};
   }
-  const app::FishRig rig = app::make_fish_rig(scene.fish);
+  const swim::Rig rig = app::make_scene_fish(scene.fish).rig;
   app::FrameRenderer renderer(scene, rig, 0);
   app::FrameReport report;
   Render r;

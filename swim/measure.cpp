@@ -1,10 +1,10 @@
-#include "app/stats.h"
+#include "swim/measure.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-namespace finray::app {
+namespace finray::swim {
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>> unique_edges(const Mesh& mesh) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
@@ -31,7 +31,7 @@ double spine_length(const deform::SampledAxis& axis, double from, double to) {
   return length;
 }
 
-PoseStats measure_pose(const FishRig& rig, const FishPose& pose,
+PoseStats measure_pose(const Rig& rig, const FishPose& pose,
                        const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges) {
   PoseStats s;
   const deform::Binding& b = rig.binding;
@@ -59,7 +59,7 @@ PoseStats measure_pose(const FishRig& rig, const FishPose& pose,
   // Offsets of the spine's ends across the body, in the wave's plane, as the rest frames there see them.
   auto offset = [&](double station) {
     const deform::AxisSample r = deform::eval_sampled(rig.rest_samples, station);
-    const Vec3f across = rig.desc.gait.wave.plane == deform::WavePlane::lateral ? r.e3 : r.e2;
+    const Vec3f across = rig.spec.swim.gait.wave.plane == deform::WavePlane::lateral ? r.e3 : r.e2;
     return dot(deform::eval_sampled(pose.samples, station).origin - r.origin, across) / rig.model.length;
   };
   s.head_offset = offset(b.station_min);
@@ -70,7 +70,7 @@ PoseStats measure_pose(const FishRig& rig, const FishPose& pose,
   return s;
 }
 
-FinStats measure_fins(const FishRig& rig, const FishPose& pose, const FishPose& still) {
+FinStats measure_fins(const Rig& rig, const FishPose& pose, const FishPose& still) {
   FinStats s;
   std::size_t moved = 0, total = 0;
   for (const FinRig& fin : rig.fins) {
@@ -87,10 +87,10 @@ FinStats measure_fins(const FishRig& rig, const FishPose& pose, const FishPose& 
   return s;
 }
 
-GaitStats measure_gait(const FishRig& rig, const SwimState& state) {
+GaitStats measure_gait(const Rig& rig, const SwimState& state) {
   constexpr int kPhases = 32, kStations = 64;
   const deform::Binding& b = rig.binding;
-  const bool lateral = rig.desc.gait.wave.plane == deform::WavePlane::lateral;
+  const bool lateral = rig.spec.swim.gait.wave.plane == deform::WavePlane::lateral;
   std::vector<deform::AxisSample> rest(kStations);
   std::vector<double> station(kStations), x(kStations);  // x: body lengths from the snout's station, along the rest spine
   std::vector<double> lo(kStations, 1e300), hi(kStations, -1e300), re(kStations, 0), im(kStations, 0);
@@ -153,4 +153,4 @@ GaitStats measure_gait(const FishRig& rig, const SwimState& state) {
   return g;
 }
 
-}  // namespace finray::app
+}  // namespace finray::swim

@@ -1,28 +1,27 @@
-#include "app/fish_rig.h"
+#include "swim/rig.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <numbers>
 
-#include "app/stats.h"
-#include "fish/gltf_writer.h"
-#include "deform/body_wave.h"
+#include "fish/species.h"
+#include "swim/measure.h"
+#include "swim/pose.h"
 
-namespace finray::app {
+namespace finray::swim {
 namespace {
 
-FishDesc coarse() {
-  FishDesc d;
-  d.rings = 48;
-  d.ring_vertices = 16;
-  return d;
+// A coarse 1 m tuna rigged with its own fins.
+Rig coarse(const RigSpec& spec = {}) {
+  fish::FishModel model = fish::find_species("tuna")->make({1.0f, 48, 16});
+  std::vector<fish::FinAxis> fins = model.fins;
+  return make_rig(std::move(model), std::move(fins), spec);
 }
 
 // Lateral (z) excursion of the vertices near a station x, over a swim cycle.
-double sweep_near(const FishRig& rig, const std::vector<FishPose>& poses, float x) {
+double sweep_near(const Rig& rig, const std::vector<FishPose>& poses, float x) {
   double lo = 1e9, hi = -1e9;
   for (const FishPose& p : poses)
     for (std::size_t i = 0; i < p.positions.size(); ++i)
@@ -33,17 +32,17 @@ double sweep_near(const FishRig& rig, const std::vector<FishPose>& poses, float 
   return hi - lo;
 }
 
-TEST(FishRig, BindsEveryVertexInsideTheAxis) {
-  const FishRig rig = make_fish_rig(coarse());
+TEST(Rig, BindsEveryVertexInsideTheAxis) {
+  const Rig rig = coarse();
   EXPECT_TRUE(rig.binding.outside.empty());
   EXPECT_EQ(rig.rest_axis.points.size(), 5u);
   EXPECT_NEAR(axis_length(rig.rest_axis), 1.02, 1e-6);  // snout lead 0.02 L + body 1 L (float model)
 }
 
-TEST(FishRig, TailSweepsMoreThanHeadAndBodyKeepsItsLength) {
-  const FishRig rig = make_fish_rig(coarse());
+TEST(Rig, TailSweepsMoreThanHeadAndBodyKeepsItsLength) {
+  const Rig rig = coarse();
   std::vector<FishPose> poses;
-  for (int k = 0; k < 16; ++k) poses.push_back(pose_fish(rig, 2 * std::numbers::pi * k / 16));
+  for (int k = 0; k < 16; ++k) poses.push_back(pose_at_phase(rig, 2 * std::numbers::pi * k / 16));
   const double head = sweep_near(rig, poses, -0.45f), tail = sweep_near(rig, poses, 0.45f);
   EXPECT_GT(tail, 3 * head);
   EXPECT_GT(tail, 0.1);  // peak-to-peak ~0.2 L at the tail
@@ -59,7 +58,7 @@ TEST(FishRig, TailSweepsMoreThanHeadAndBodyKeepsItsLength) {
 
 // Length of the body's dorsal ridge (the body vertices on the midplane above
 // the spine, snout to peduncle), measured on the mesh itself.
-double ridge_length(const FishRig& rig, const std::vector<Vec3f>& positions) {
+double ridge_length(const Rig& rig, const std::vector<Vec3f>& positions) {
   const Mesh& m = rig.model.mesh;
   std::vector<std::pair<float, std::uint32_t>> ridge;
   for (std::size_t t = 0; t < m.triangle_part.size(); ++t)
@@ -78,18 +77,16 @@ double ridge_length(const FishRig& rig, const std::vector<Vec3f>& positions) {
 
 // Issue 3: with arc-length preservation the tuna keeps its length within
 // 0.5 % over a whole swim cycle, measured on the spine and on the mesh.
-TEST(FishRig, BodyLengthOverASwimCycleByPreservationMode) {
+TEST(Rig, BodyLengthOverASwimCycleByPreservationMode) {
   double worst[3] = {0, 0, 0};
   const LengthPreservation modes[3] = {LengthPreservation::arc_length, LengthPreservation::control_edges,
                                        LengthPreservation::none};
   for (int m = 0; m < 3; ++m) {
-    FishDesc d = coarse();
-    d.preserve_length = modes[m];
-    const FishRig rig = make_fish_rig(d);
+    const Rig rig = coarse({.preserve_length = modes[m]});
     const double rest_ridge = ridge_length(rig, rig.model.mesh.positions);
     const auto edges = unique_edges(rig.model.mesh);
     for (int k = 0; k < 16; ++k) {
-      const FishPose pose = pose_fish(rig, 2 * std::numbers::pi * k / 16);
+      const FishPose pose = pose_at_phase(rig, 2 * std::numbers::pi * k / 16);
       const PoseStats s = measure_pose(rig, pose, edges);
       const double spine = s.body_length / s.rest_body_length - 1;
       const double ridge = ridge_length(rig, pose.positions) / rest_ridge - 1;
@@ -106,19 +103,19 @@ TEST(FishRig, BodyLengthOverASwimCycleByPreservationMode) {
               100 * worst[0], 100 * worst[1], 100 * worst[2]);
 }
 
-// method.md §5: the fin deforms on its own axis, and its root, held by the
+// docs/method.md §5: the fin deforms on its own axis, and its root, held by the
 // fixed control points, moves exactly with the body: the fin never tears off.
-TEST(FishRig, PectoralFinsRowWithoutLeavingTheBody) {
-  FishDesc still = coarse(), rowing = coarse();
-  rowing.gait.fins.row_deg = 20;
-  const FishRig a = make_fish_rig(still), b = make_fish_rig(rowing);
+TEST(Rig, PectoralFinsRowWithoutLeavingTheBody) {
+  RigSpec rowing;
+  rowing.swim.gait.fins.row_deg = 20;
+  const Rig a = coarse(), b = coarse(rowing);
   ASSERT_EQ(b.fins.size(), 2u);
   EXPECT_TRUE(a.fins.empty());
   FishPose pose_b;  // reused across phases, as a render loop does
   for (int k = 0; k < 8; ++k) {
     const double phase = 2 * std::numbers::pi * k / 8;
-    const FishPose pa = pose_fish(a, phase);
-    pose_fish(b, steady_state(b.desc, phase), pose_b);
+    const FishPose pa = pose_at_phase(a, phase);
+    pose_into(b, steady_state(b.spec.swim, phase), pose_b);
     for (const FinRig& fin : b.fins) {
       const double fin_length = distance(fin.axis.root, fin.axis.tip);
       std::size_t roots = 0;
@@ -145,27 +142,27 @@ TEST(FishRig, PectoralFinsRowWithoutLeavingTheBody) {
 // Issue 4: each preset's measured tail amplitude (the body's tail over a
 // cycle, in the wave's plane: PoseStats::tail_offset) is within 5 % of the
 // preset's, with the default length preservation (AxisWalk::reach_tail).
-TEST(FishRig, PresetTailAmplitudeIsMeasuredOnTheSwimmingBody) {
-  for (int m = 0; m <= int(deform::SwimMode::dorsoventral); ++m) {
-    const deform::GaitPreset g = deform::gait_preset(deform::SwimMode(m));
-    FishDesc d = coarse();
-    d.gait = g;
-    d.speed = std::max(1.0, g.recruit_to);  // fin swimmers' bodies join in above their transition
-    const FishRig rig = make_fish_rig(d);
+TEST(Rig, PresetTailAmplitudeIsMeasuredOnTheSwimmingBody) {
+  for (int m = 0; m <= int(SwimMode::dorsoventral); ++m) {
+    const GaitPreset g = gait_preset(SwimMode(m));
+    RigSpec spec;
+    spec.swim.gait = g;
+    spec.swim.speed = std::max(1.0, g.recruit_to);  // fin swimmers' bodies join in above their transition
+    const Rig rig = coarse(spec);
     const auto edges = unique_edges(rig.model.mesh);
     double lo = 1e9, hi = -1e9;
     for (int k = 0; k < 32; ++k) {
-      const PoseStats s = measure_pose(rig, pose_fish(rig, 2 * std::numbers::pi * k / 32), edges);
+      const PoseStats s = measure_pose(rig, pose_at_phase(rig, 2 * std::numbers::pi * k / 32), edges);
       lo = std::min(lo, s.tail_offset), hi = std::max(hi, s.tail_offset);
     }
     EXPECT_NEAR(0.5 * (hi - lo), g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << "mode " << m;
   }
 }
 
-// method.md Figs. 4.2/4.3: with the same motion of the outer control points,
+// docs/method.md Figs. 4.2/4.3: with the same motion of the outer control points,
 // clustered root points let more of the fin deform than even spacing.
-TEST(FishRig, ClusteredRootPointsDeformMoreOfTheFin) {
-  const FishRig rig = make_fish_rig(coarse());
+TEST(Rig, ClusteredRootPointsDeformMoreOfTheFin) {
+  const Rig rig = coarse();
   const fish::FinAxis& axis = rig.model.fins.at(0);
   double fraction[2];
   for (int k = 0; k < 2; ++k) {
@@ -182,18 +179,16 @@ TEST(FishRig, ClusteredRootPointsDeformMoreOfTheFin) {
   EXPECT_GT(fraction[0], fraction[1]);
 }
 
-TEST(FishRig, PhaseAccumulatesPerFrame) {
-  FishDesc d = coarse();
-  d.gait.wave.frequency = 2;
-  EXPECT_DOUBLE_EQ(swim_state(d, 0, 24).phase, 0);
-  EXPECT_NEAR(swim_state(d, 12, 24).phase, 2 * std::numbers::pi, 1e-12);  // half a second at 2 Hz: one cycle
+TEST(Rig, PhaseAccumulatesPerFrame) {
+  Swim swim;
+  swim.gait.wave.frequency = 2;
+  swim.frame_rate = 24;
+  EXPECT_DOUBLE_EQ(swim_state(swim, 1, 0).phase, 0);
+  EXPECT_NEAR(swim_state(swim, 1, 12).phase, 2 * std::numbers::pi, 1e-12);  // half a second at 2 Hz: one cycle
 }
 
-TEST(FishRig, HeadingTurnsTheFish) {
-  FishDesc d = coarse();
-  d.heading_deg = 90;
-  d.position = {1, 2, 3};
-  const FishRig rig = make_fish_rig(d);
+TEST(Rig, HeadingTurnsTheFish) {
+  const Rig rig = coarse({.position = {1, 2, 3}, .heading_deg = 90});
   // Heading 90 turns the -x swimming direction to +z... the snout end of the axis.
   EXPECT_NEAR(rig.rest_axis.points.front().x, 1, 1e-5);
   EXPECT_NEAR(std::abs(rig.rest_axis.points.front().z - 3), 0.52, 1e-5);
@@ -201,69 +196,4 @@ TEST(FishRig, HeadingTurnsTheFish) {
 }
 
 }  // namespace
-}  // namespace finray::app
-
-namespace finray::app {
-namespace {
-
-// A glTF fish keeps its base colour and normal textures for the renderer to
-// sample per pixel (with their mip pyramids), instead of baking them into
-// vertex colours; the normal map is read as data, not as sRGB colour.
-TEST(FishRig, GltfBaseColourTextureIsKeptPerPixel) {
-  const std::filesystem::path file = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
-  FishDesc d;
-  d.model = file;
-  const FishRig rig = make_fish_rig(d);
-  bool textured = false;
-  for (const Material& m : rig.model.materials)
-    if (m.base_color_texture) {
-      textured = true;
-      EXPECT_EQ(m.base_color_texture->width(), 2048);
-      EXPECT_GT(m.base_color_texture->level_count(), 10);
-      ASSERT_TRUE(m.normal_texture);
-      EXPECT_NEAR(m.normal_texture->sample({0.5f, 0.5f}, 20).z, 1.0f, 0.15f);  // mostly straight out: +z, blue
-    }
-  EXPECT_TRUE(textured);
-  EXPECT_FALSE(rig.model.mesh.uvs.empty());
-}
-
-// Load -> export -> load on the real model: the textures, embedded in the
-// .glb on the way out, come back as the same images.
-TEST(FishRig, GltfRoundTripKeepsTheTextures) {
-  const std::filesystem::path file = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
-  FishDesc d;
-  d.model = file;
-  const FishRig rig = make_fish_rig(d);
-  fish::GltfAnimation a;
-  a.mesh = rig.model.mesh;
-  a.materials = rig.model.materials;
-  a.textures = rig.texture_files;
-  a.positions = {a.mesh.positions};
-  a.normals = {a.mesh.normals};
-  a.times = {0};
-  const std::filesystem::path out = std::filesystem::temp_directory_path() / ("finray_roundtrip_" + std::to_string(::getpid()) + ".glb");
-  EXPECT_TRUE(fish::write_gltf(out, a).empty());
-  FishDesc again = d;
-  again.model = out;
-  const FishRig back = make_fish_rig(again);
-  std::filesystem::remove(out);
-  for (const std::string& w : back.warnings)  // only that the file's own swim is not what moves it
-    EXPECT_TRUE(w.find("animation") != std::string::npos || w.find("morph targets") != std::string::npos) << w;
-  ASSERT_EQ(back.model.materials.size(), rig.model.materials.size());
-  for (std::size_t m = 0; m < rig.model.materials.size(); ++m) {
-    const Material &x = rig.model.materials[m], &y = back.model.materials[m];
-    ASSERT_EQ(bool(x.base_color_texture), bool(y.base_color_texture));
-    ASSERT_EQ(bool(x.normal_texture), bool(y.normal_texture));
-    if (x.base_color_texture) {
-      EXPECT_EQ(y.base_color_texture->width(), x.base_color_texture->width());
-      EXPECT_EQ(y.base_color_texture->sample({0.3f, 0.6f}, 0), x.base_color_texture->sample({0.3f, 0.6f}, 0));
-      EXPECT_TRUE(back.texture_files[m].base_color.bytes);  // embedded now
-    }
-  }
-  EXPECT_EQ(back.model.mesh.positions.size(), rig.model.mesh.positions.size());
-}
-
-}  // namespace
-}  // namespace finray::app
+}  // namespace finray::swim

@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "app/fish_rig.h"
+#include "swim/pose.h"
 
-namespace finray::app {
+namespace finray::swim {
 
 struct PoseStats {
   int frame = 0;
@@ -40,7 +40,7 @@ struct GaitStats {
   double tail_beat_hz = 0;
   double strouhal = 0;        // f 2 A / U (0: no speed or no tail beat)
 };
-GaitStats measure_gait(const FishRig& rig, const SwimState& state);
+GaitStats measure_gait(const Rig& rig, const SwimState& state);
 
 // Every edge of the mesh's triangles once, as (smaller, larger) vertex index.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> unique_edges(const Mesh& mesh);
@@ -48,12 +48,12 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> unique_edges(const Mesh& me
 // Arc length of a sampled spine between two stations, summed over 1024 chords.
 double spine_length(const deform::SampledAxis& axis, double from, double to);
 
-PoseStats measure_pose(const FishRig& rig, const FishPose& pose,
+PoseStats measure_pose(const Rig& rig, const FishPose& pose,
                        const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges);
 
 // The fins' own motion: `pose` against `still`, the same frame posed by a rig
 // whose fins do not move (the body alone carries them). Root vertices are
 // FinRig::roots.
-FinStats measure_fins(const FishRig& rig, const FishPose& pose, const FishPose& still);
+FinStats measure_fins(const Rig& rig, const FishPose& pose, const FishPose& still);
 
-}  // namespace finray::app
+}  // namespace finray::swim

@@ -1,10 +1,10 @@
-#include "deform/swim_path.h"
+#include "swim/path.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace finray::deform {
+namespace finray::swim {
 namespace {
 
 constexpr int kSamplesPerSpan = 128;
@@ -95,4 +95,4 @@ std::vector<Vec3d> lay_on_path(const SwimPath& path, double front_distance, std:
   return out;
 }
 
-}  // namespace finray::deform
+}  // namespace finray::swim

@@ -9,7 +9,7 @@
 
 #include "core/vecmath.h"
 
-namespace finray::deform {
+namespace finray::swim {
 
 class SwimPath {
  public:
@@ -40,4 +40,4 @@ class SwimPath {
 std::vector<Vec3d> lay_on_path(const SwimPath& path, double front_distance, std::span<const Vec3d> points,
                                Vec3d rest_front, Vec3d rest_dir, Vec3d up);
 
-}  // namespace finray::deform
+}  // namespace finray::swim

@@ -1,0 +1,132 @@
+#include "app/scene_fish.h"
+
+#include <memory>
+#include <stdexcept>
+
+#include "app/json_reader.h"
+#include "fish/fin_box.h"
+#include "fish/species.h"
+#include "renderer/image_io.h"
+#include "renderer/ray_scene.h"
+
+namespace finray::app {
+namespace {
+
+// Each textured material takes its textures (with their mip pyramids) for
+// the renderer to sample at the mesh's uvs, per pixel.
+std::vector<std::string> attach_textures(fish::GltfFish& f) {
+  std::vector<std::string> warnings;
+  const Mesh& mesh = f.model.mesh;
+  // The texture of `image`; with `alpha`, its alpha channel too (when it has one).
+  auto load = [&](std::size_t m, const fish::TextureImage& image, bool data,
+                  std::shared_ptr<const Texture>* alpha = nullptr) -> std::shared_ptr<const Texture> {
+    if (image.empty()) return nullptr;
+    if (mesh.uvs.empty()) {
+      warnings.push_back("material \"" + f.model.materials[m].name + "\": a texture but no TEXCOORD_0, not used");
+      return nullptr;
+    }
+    if (!image.bytes && !std::filesystem::is_regular_file(image.file)) {
+      warnings.push_back("texture " + image.file.string() + " is missing, not used");
+      return nullptr;
+    }
+    std::optional<render::Image> a;
+    render::Image img;
+    try {
+      img = image.bytes ? render::read_image(*image.bytes, image.mime, image.name, data, alpha ? &a : nullptr)
+                        : render::read_image(image.file, data, alpha ? &a : nullptr);
+    } catch (const std::exception& e) {
+      warnings.push_back(std::string(e.what()) + ", not used");
+      return nullptr;
+    }
+    if (a) *alpha = std::make_shared<Texture>(a->width, a->height, std::move(a->pixels));
+    return std::make_shared<Texture>(img.width, img.height, std::move(img.pixels));
+  };
+  for (std::size_t m = 0; m < f.textures.size(); ++m) {
+    Material& material = f.model.materials[m];
+    // A cut-out material takes its alpha from the base colour texture.
+    material.base_color_texture = load(m, f.textures[m].base_color, false,
+                                       material.alpha_mode != AlphaMode::opaque ? &material.alpha_texture : nullptr);
+    material.normal_texture = load(m, f.textures[m].normal, true);
+    material.metallic_roughness_texture = load(m, f.textures[m].metallic_roughness, true);
+    material.emission_texture = load(m, f.textures[m].emissive, false);
+    material.normal_scale = f.textures[m].normal_scale;
+  }
+  return warnings;
+}
+
+// The fins that move on their own, in fish coordinates.
+std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, const fish::FishModel& model) {
+  std::vector<fish::FinAxis> fins;
+  const FinSource source = fin_source(desc);
+  if (source == FinSource::model) fins = model.fins;
+  if (source == FinSource::automatic)
+    for (const fish::FoundFin& f : fish::find_fins(model, mesh_ray_cast(model.mesh))) fins.push_back(f.fin);
+  for (const fish::FinRegion& r : desc.fin_regions) {
+    try {
+      fins.push_back(fish::fit_fin_axis(model, r.kind, fish::select_vertices(model.mesh, r), r.name, r.side));
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(e.what());
+    }
+  }
+  return fins;
+}
+
+}  // namespace
+
+fish::RayCast mesh_ray_cast(const Mesh& mesh) {
+  auto rays = std::make_shared<render::RayScene>(1);
+  rays->add_mesh(mesh.positions, mesh.indices, false);
+  rays->commit();
+  return [rays](Vec3f origin, Vec3f dir, float t_max) -> std::optional<fish::RayHit> {
+    render::Hit hit;
+    if (!rays->intersect(origin, dir, 0, t_max, 0, hit)) return std::nullopt;
+    return fish::RayHit{hit.t, hit.ng};
+  };
+}
+
+SceneFish make_scene_fish(const FishDesc& desc) {
+  SceneFish fish;
+  fish::FishModel model;
+  std::vector<fish::FinAxis> fins;
+  if (desc.model.empty()) {
+    if (desc.species == "fin_box") {
+      model = fish::make_fin_box(desc.length);
+    } else {
+      const fish::Species* species = fish::find_species(desc.species);
+      if (!species) throw SceneError("no procedural species \"" + desc.species + "\"");
+      model = species->make({desc.length, desc.rings, desc.ring_vertices});
+    }
+  } else {
+    try {
+      fish::GltfFish loaded = fish::load_gltf_fish(desc.model, {desc.mesh, desc.head, desc.up});
+      fish.warnings = attach_textures(loaded);
+      fish.warnings.insert(fish.warnings.begin(), loaded.warnings.begin(), loaded.warnings.end());
+      model = std::move(loaded.model);
+      fish.texture_files = std::move(loaded.textures);
+      fish.auto_rig = loaded.auto_rig;
+    } catch (const std::exception& e) {  // the loader's messages name the file
+      throw SceneError(e.what());
+    }
+  }
+  if (desc.fin_source != FinSource::none) fins = choose_fins(desc, model);
+  if (desc.highlight_fins) {
+    // Red pectoral, orange pelvic, yellow dorsal, green anal, blue caudal; the body grey.
+    constexpr Vec3f kColours[] = {{0.8f, 0.02f, 0.02f}, {0.8f, 0.3f, 0.02f}, {0.8f, 0.7f, 0.02f},
+                                  {0.05f, 0.6f, 0.05f}, {0.05f, 0.15f, 0.8f}};
+    Mesh& mesh = model.mesh;
+    mesh.colors.assign(mesh.positions.size(), {0.5f, 0.5f, 0.5f});
+    for (Material& m : model.materials) m.base_color_texture.reset();  // flat colours only
+    for (fish::GltfFish::MaterialTextures& t : fish.texture_files) t.base_color = {};
+    for (const fish::FinAxis& fin : fins)
+      for (std::uint32_t i : fin.vertices) mesh.colors[i] = kColours[int(fin.kind)];
+  }
+
+  try {
+    fish.rig = swim::make_rig(std::move(model), std::move(fins), desc.rig);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(e.what());
+  }
+  return fish;
+}
+
+}  // namespace finray::app

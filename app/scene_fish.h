@@ -1,0 +1,31 @@
+// The scene's fish: its model made (a procedural species) or loaded (a model
+// file, its textures attached), its fins chosen, and rigged to swim
+// (swim/rig.h).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/scene_file.h"
+#include "fish/fins.h"
+#include "fish/gltf_model.h"
+#include "swim/rig.h"
+
+namespace finray::app {
+
+struct SceneFish {
+  swim::Rig rig;
+  std::vector<std::string> warnings;  // what a model file had that finray did not honour
+  std::optional<fish::GltfFish::AutoRig> auto_rig;  // a model's: how it was rigged
+  std::vector<fish::GltfFish::MaterialTextures> texture_files;  // a model's texture images, per material (for export)
+};
+
+// The fish of `desc`; errors in a model file, a fin region or the rig are
+// SceneErrors naming what is wrong.
+SceneFish make_scene_fish(const FishDesc& desc);
+
+// Closest hits on `mesh` through the renderer's Embree scene, for fish::find_fins.
+fish::RayCast mesh_ray_cast(const Mesh& mesh);
+
+}  // namespace finray::app

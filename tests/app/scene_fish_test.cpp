@@ -1,0 +1,78 @@
+// The scene's fish from a model file: textures kept per pixel, and a round
+// trip through the exporter.
+#include "app/scene_fish.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "fish/gltf_writer.h"
+
+namespace finray::app {
+namespace {
+
+// A glTF fish keeps its base colour and normal textures for the renderer to
+// sample per pixel (with their mip pyramids), instead of baking them into
+// vertex colours; the normal map is read as data, not as sRGB colour.
+TEST(SceneFish, GltfBaseColourTextureIsKeptPerPixel) {
+  const std::filesystem::path file = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
+  FishDesc d;
+  d.model = file;
+  const SceneFish fish = make_scene_fish(d);
+  const swim::Rig& rig = fish.rig;
+  bool textured = false;
+  for (const Material& m : rig.model.materials)
+    if (m.base_color_texture) {
+      textured = true;
+      EXPECT_EQ(m.base_color_texture->width(), 2048);
+      EXPECT_GT(m.base_color_texture->level_count(), 10);
+      ASSERT_TRUE(m.normal_texture);
+      EXPECT_NEAR(m.normal_texture->sample({0.5f, 0.5f}, 20).z, 1.0f, 0.15f);  // mostly straight out: +z, blue
+    }
+  EXPECT_TRUE(textured);
+  EXPECT_FALSE(rig.model.mesh.uvs.empty());
+}
+
+// Load -> export -> load on the real model: the textures, embedded in the
+// .glb on the way out, come back as the same images.
+TEST(SceneFish, GltfRoundTripKeepsTheTextures) {
+  const std::filesystem::path file = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
+  FishDesc d;
+  d.model = file;
+  const SceneFish fish = make_scene_fish(d);
+  const swim::Rig& rig = fish.rig;
+  fish::GltfAnimation a;
+  a.mesh = rig.model.mesh;
+  a.materials = rig.model.materials;
+  a.textures = fish.texture_files;
+  a.positions = {a.mesh.positions};
+  a.normals = {a.mesh.normals};
+  a.times = {0};
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / ("finray_roundtrip_" + std::to_string(::getpid()) + ".glb");
+  EXPECT_TRUE(fish::write_gltf(out, a).empty());
+  FishDesc again = d;
+  again.model = out;
+  const SceneFish loaded = make_scene_fish(again);
+  const swim::Rig& back = loaded.rig;
+  std::filesystem::remove(out);
+  for (const std::string& w : loaded.warnings)  // only that the file's own swim is not what moves it
+    EXPECT_TRUE(w.find("animation") != std::string::npos || w.find("morph targets") != std::string::npos) << w;
+  ASSERT_EQ(back.model.materials.size(), rig.model.materials.size());
+  for (std::size_t m = 0; m < rig.model.materials.size(); ++m) {
+    const Material &x = rig.model.materials[m], &y = back.model.materials[m];
+    ASSERT_EQ(bool(x.base_color_texture), bool(y.base_color_texture));
+    ASSERT_EQ(bool(x.normal_texture), bool(y.normal_texture));
+    if (x.base_color_texture) {
+      EXPECT_EQ(y.base_color_texture->width(), x.base_color_texture->width());
+      EXPECT_EQ(y.base_color_texture->sample({0.3f, 0.6f}, 0), x.base_color_texture->sample({0.3f, 0.6f}, 0));
+      EXPECT_TRUE(loaded.texture_files[m].base_color.bytes);  // embedded now
+    }
+  }
+  EXPECT_EQ(back.model.mesh.positions.size(), rig.model.mesh.positions.size());
+}
+
+}  // namespace
+}  // namespace finray::app

@@ -40,8 +40,9 @@ void apply_overrides(const RenderArgs& a, Scene& scene) {
   if (a.noise_threshold >= 0) scene.settings.adaptive.noise_threshold = float(a.noise_threshold);
   if (a.seed >= 0) scene.settings.seed = std::uint64_t(a.seed);
   if (!a.out.empty()) scene.output_dir = a.out;
-  if (!a.format.empty())
-    scene.format = output_format(a.format);
+  if (!a.format.empty())  // CLI11 has checked it is one of them
+    for (const Named<OutputFormat>& f : kOutputFormats)
+      if (a.format == f.name) scene.format = f.value;
 }
 
 // On a terminal: one status line, rewritten in place, with a bar and ETA.

@@ -19,7 +19,7 @@ int run_stats(const StatsArgs& args) {
   const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
   const swim::Rig rig = make_scene_fish(scene.fish).rig;
   const auto edges = swim::unique_edges(rig.model.mesh);
-  nlohmann::json out = {{"scene", args.scene}, {"preserve_length", name_of(rig.spec.preserve_length)}, {"frames", nlohmann::json::array()}};
+  nlohmann::json out = {{"scene", args.scene}, {"preserve_length", name_in(kLengthPreservations, rig.spec.preserve_length)}, {"frames", nlohmann::json::array()}};
   double worst_length = 0, worst_stretch = 0, worst_edge = 0, worst_root = 0, worst_fraction = 0;
   double last_phase = -1e300;
   bool phase_monotonic = true;

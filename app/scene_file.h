@@ -8,38 +8,13 @@
 #include <utility>
 #include <vector>
 
-#include "fish/fins.h"
-#include "fish/fish_model.h"
-#include "swim/rig.h"
+#include "app/fish_section.h"
+#include "app/json_reader.h"
 #include "renderer/scene.h"
 
 namespace finray::app {
 
 enum class OutputFormat { png, exr, both };
-
-// Which fins move on their own.
-enum class FinSource {
-  model,       // the procedural fish's named fins (a glTF model has none: found automatically)
-  automatic,   // found as thin sheets standing off the body (fish/fins.h)
-  regions,     // only the scene's fin regions
-  none,
-};
-
-// The scene's fish: where its mesh comes from, which fins it has, and its rig.
-struct FishDesc {
-  std::string species = "tuna";   // procedural species (fish/species_list.h) when no model is given, or "fin_box" (Figs. 4.2/4.3)
-  std::filesystem::path model;    // a glTF 2.0 file (.gltf or .glb) instead of a species
-  std::string mesh;               // only this mesh or node of the model ("" = all)
-  std::optional<Vec3f> head;      // model: direction toward the head in file coordinates (default: found)
-  std::optional<Vec3f> up;        // model: dorsal direction in file coordinates (default: +Y)
-  float length = 1.0f;            // metres, snout to caudal tip
-  int rings = 160;                // body cross-sections
-  int ring_vertices = 64;         // vertices per cross-section
-  FinSource fin_source = FinSource::model;
-  std::vector<fish::FinRegion> fin_regions;
-  bool highlight_fins = false;    // paint the chosen fins in flat colours by kind, to check what was found
-  swim::RigSpec rig;              // its body axis, placement and swim
-};
 
 // A sea floor under the fish: a displaced grid with its own material (app/props.h).
 enum class FloorKind { sand, rock };
@@ -133,27 +108,13 @@ struct Scene {
 std::optional<render::Medium> water_preset(const std::string& name);
 
 // "png", "exr" or "both" (as the scene file and --format spell them).
-inline OutputFormat output_format(const std::string& name) {
-  return name == "png" ? OutputFormat::png : (name == "exr" ? OutputFormat::exr : OutputFormat::both);
-}
-
-// The scene file's spelling of a length preservation mode.
-inline const char* name_of(swim::LengthPreservation p) {
-  using enum swim::LengthPreservation;
-  return p == none ? "none" : (p == control_edges ? "control_edges" : "arc_length");
-}
-
-// Which fins a fish's rig takes: FinSource::model means found ones for a glTF model, which names none.
-inline FinSource fin_source(const FishDesc& f) {
-  return f.fin_source == FinSource::model && !f.model.empty() ? FinSource::automatic : f.fin_source;
-}
-
-// "tuna", or the model's file name, for messages.
-inline std::string fish_name(const FishDesc& f) { return f.model.empty() ? f.species : f.model.filename().string(); }
+constexpr Named<OutputFormat> kOutputFormats[] = {
+    {"png", OutputFormat::png}, {"exr", OutputFormat::exr}, {"both", OutputFormat::both}};
 
 // Throws SceneError naming file, line and column for anything wrong:
 // bad JSON, an unknown key, a wrong type, a value out of range.
 Scene load_scene(const std::filesystem::path& path);
 Scene parse_scene(const std::string& text, const std::filesystem::path& path);
+Scene read_scene(const JsonDocument& doc);
 
 }  // namespace finray::app

@@ -53,3 +53,6 @@ finray_test(golden_tests SOURCES golden/golden_test.cpp LIBS finray_golden)
 add_test(NAME gltf.blender_import
          COMMAND ${PROJECT_SOURCE_DIR}/tests/fish/blender_import.sh $<TARGET_FILE:finray> ${PROJECT_SOURCE_DIR})
 set_tests_properties(gltf.blender_import PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# The layers include only the layers below them (docs/architecture.md).
+add_test(NAME layers.include_only_lower_layers COMMAND ${PROJECT_SOURCE_DIR}/tests/layers_test.sh ${PROJECT_SOURCE_DIR})

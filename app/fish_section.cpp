@@ -1,0 +1,249 @@
+#include "app/fish_section.h"
+
+#include <filesystem>
+
+#include "fish/species_list.h"
+#include "swim/path.h"
+
+namespace finray::app {
+namespace {
+
+constexpr Named<swim::SwimMode> kSwimModes[] = {
+    {"anguilliform", swim::SwimMode::anguilliform}, {"subcarangiform", swim::SwimMode::subcarangiform},
+    {"carangiform", swim::SwimMode::carangiform},   {"thunniform", swim::SwimMode::thunniform},
+    {"ostraciiform", swim::SwimMode::ostraciiform}, {"balistiform", swim::SwimMode::balistiform},
+    {"labriform", swim::SwimMode::labriform},       {"dorsoventral", swim::SwimMode::dorsoventral}};
+constexpr Named<deform::WavePlane> kWavePlanes[] = {{"lateral", deform::WavePlane::lateral},
+                                                    {"dorsoventral", deform::WavePlane::dorsoventral}};
+constexpr Named<FinSource> kFinSources[] = {{"model", FinSource::model},
+                                            {"auto", FinSource::automatic},
+                                            {"regions", FinSource::regions},
+                                            {"none", FinSource::none}};
+constexpr Named<fish::FinKind> kFinKinds[] = {{"pectoral", fish::FinKind::pectoral}, {"pelvic", fish::FinKind::pelvic},
+                                              {"dorsal", fish::FinKind::dorsal},     {"anal", fish::FinKind::anal},
+                                              {"caudal", fish::FinKind::caudal}};
+constexpr Named<swim::FinSpacing> kFinSpacings[] = {{"clustered", swim::FinSpacing::clustered},
+                                                    {"even", swim::FinSpacing::even}};
+
+std::string format_seconds(double t) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%g s", t);
+  return s;
+}
+
+// Where the mesh comes from: a model file or a procedural species.
+void read_source(JsonReader& fish, FishDesc& f) {
+if (fish.has("model")) {
+  if (fish.has("species")) fish.fail("species", "give either \"species\" or \"model\", not both");
+  f.model = fish.path("model", "");
+  if (!std::filesystem::is_regular_file(f.model))
+    fish.fail("model", "model file " + f.model.string() + " does not exist");
+  f.mesh = fish.string("mesh", "");
+  if (fish.has("head")) f.head = fish.vec3("head", {});
+  if (fish.has("up")) f.up = fish.vec3("up", {});
+  if ((f.head && length(*f.head) == 0) || (f.up && length(*f.up) == 0))
+    fish.fail(f.head && length(*f.head) == 0 ? "head" : "up", "a direction must not be zero");
+} else {
+  f.species = fish.string("species", f.species);
+  if (f.species != "fin_box" && !fish::is_species(f.species)) {
+    std::string names;
+    for (const fish::SpeciesName& s : fish::kSpeciesNames) names += std::string(names.empty() ? "" : ", ") + s.name;
+    fish.fail("species", "no procedural species \"" + f.species + "\" (there are " + names + ", and fin_box)");
+  }
+}
+f.length = float(fish.number("length", f.length, 1e-3, 100));
+f.rings = fish.integer("rings", f.rings, 8, 100000);
+f.ring_vertices = fish.integer("ring_vertices", f.ring_vertices, 8, 100000);
+f.rig.position = fish.vec3("position", f.rig.position);
+f.rig.heading_deg = float(fish.number("heading", f.rig.heading_deg, -360, 360));
+}
+
+// The body axis: fish.axis.
+void read_axis(JsonReader axis, swim::RigSpec& rig) {
+  rig.control_points = axis.integer("control_points", rig.control_points, 2, 64);
+  rig.degree = axis.integer("degree", rig.degree, 1, 5);
+  if (rig.control_points < rig.degree + 1)
+    axis.fail("control_points", "a degree-" + std::to_string(rig.degree) + " axis needs at least " +
+                                    std::to_string(rig.degree + 1) + " control points");
+  rig.preserve_length = axis.choice("preserve_length", swim::LengthPreservation::arc_length, kLengthPreservations);
+  axis.finish();
+}
+
+// The gait's body wave, fins, recruitment and speed: fish.gait without its changes.
+void read_gait(JsonReader& gait, swim::RigSpec& rig) {
+  swim::Swim& swim = rig.swim;
+  swim::GaitPreset& g = swim.gait;
+  deform::BodyWave& w = g.wave;
+  // A mode sets every default; keys given beside it, or in files that extend
+  // the one that names it, change them one by one. Keys from a base that the
+  // mode's file extends are superseded by the mode (they are still checked).
+  const int mode_file = gait.file_of("mode");
+  if (mode_file >= 0) g = swim::gait_preset(gait.choice("mode", swim::SwimMode::carangiform, kSwimModes));
+  auto applies = [&](const char* key) {
+    return gait.has(key) && (mode_file < 0 || gait.file_of(key) <= mode_file);
+  };
+  auto number = [&](const char* key, double& value, double lo, double hi) {
+    const double v = gait.number(key, value, lo, hi);
+    if (applies(key)) value = v;
+  };
+  number("tail_amplitude", w.tail_amplitude, 0, 1);
+  number("wavelength", w.wavelength, 0.05, 100);
+  if (applies("envelope") && applies("envelope_rate") && gait.file_of("envelope") == gait.file_of("envelope_rate"))
+    gait.fail("envelope_rate", "give either \"envelope\" (quadratic) or \"envelope_rate\" (exponential), not both");
+  const auto envelope = gait.array3("envelope", w.envelope);
+  const double rate = gait.number("envelope_rate", w.rate, 0, 100);
+  const bool quadratic = applies("envelope") && (!applies("envelope_rate") || gait.file_of("envelope") < gait.file_of("envelope_rate"));
+  if (quadratic) {
+    w.shape = deform::EnvelopeShape::quadratic;
+    w.envelope = envelope;
+  } else if (applies("envelope_rate")) {
+    w.shape = deform::EnvelopeShape::exponential;
+    w.rate = rate;
+  }
+  const deform::WavePlane plane = gait.choice("plane", deform::WavePlane::lateral, kWavePlanes);
+  if (applies("plane")) w.plane = plane;
+  if (w.shape == deform::EnvelopeShape::quadratic && w.envelope[0] + w.envelope[1] + w.envelope[2] == 0)
+    gait.fail("envelope", "the envelope is zero at the tail, so it cannot be scaled to \"tail_amplitude\"");
+  swim::FinGait& fins = g.fins;
+  number("pectoral_amplitude", fins.row_deg, 0, 80);
+  number("pectoral_flap", fins.flap_deg, 0, 80);
+  number("pectoral_feather", fins.feather_deg, -90, 90);
+  number("pectoral_phase", fins.phase_deg, -360, 360);
+  number("fin_ratio", fins.ratio, 0.05, 20);
+  number("median_wave", fins.median_wave_deg, 0, 80);
+  number("median_wavelength", fins.median_wavelength, 0.1, 10);
+  number("caudal_flex", fins.caudal_flex_deg, 0, 60);
+  number("fin_spread", fins.spread, 0.05, 1);
+  number("recruit_from", g.recruit_from, 0, 100);
+  number("recruit_to", g.recruit_to, 0, 100);
+  if (g.recruit_to > 0 && g.recruit_to <= g.recruit_from)
+    gait.fail("recruit_to", "\"recruit_to\" must be above \"recruit_from\" (the speeds over which the body joins in)");
+  // Speed or frequency: the one given nearest the scene file wins; both in one file is an error.
+  const int speed_file = applies("speed") ? gait.file_of("speed") : -1;
+  const int frequency_file = applies("frequency") ? gait.file_of("frequency") : -1;
+  if (speed_file >= 0 && speed_file == frequency_file)
+    gait.fail("frequency", "give either \"speed\" (the frequency follows from it) or \"frequency\", not both");
+  const double speed = gait.number("speed", 1, 0, 100), frequency = gait.number("frequency", w.frequency, 0, 100);
+  if (speed_file >= 0 && (frequency_file < 0 || speed_file < frequency_file)) {
+    w.frequency = swim::frequency_for_speed(g, speed);
+    swim.speed = speed;
+  }
+  else if (frequency_file >= 0)
+    w.frequency = frequency;
+  else if (mode_file >= 0)
+    w.frequency = swim::frequency_for_speed(g, swim.speed = 1.0);  // a mode alone cruises at 1 body length/s
+  rig.recoil = gait.boolean("recoil", false);
+  swim.travel = gait.boolean("travel", false);
+}
+
+// fish.gait.changes: changes of speed or mode during the shot, each from the gait before it.
+void read_changes(JsonReader& gait, swim::Swim& swim) {
+  double free_from = 0;  // when the previous change's blend is over
+  for (JsonReader change : gait.objects("changes")) {
+    swim::GaitChange c;
+    const swim::GaitPreset& before = swim.changes.empty() ? swim.gait : swim.changes.back().gait;
+    c.time = change.number("time", 0, 0, 1e6);
+    c.blend = change.number("blend", c.blend, 0, 1e3);
+    if (!change.has("time")) change.fail("", "a gait change needs a \"time\" (seconds)");
+    if (c.time < free_from)
+      change.fail("time", "this change starts before the one before it has finished blending (at " +
+                              format_seconds(free_from) + ")");
+    free_from = c.time + c.blend;
+    c.gait = change.has("mode") ? swim::gait_preset(change.choice("mode", swim::SwimMode::carangiform, kSwimModes)) : before;
+    if (c.gait.wave.plane != swim.gait.wave.plane)
+      change.fail("mode", "a gait cannot change between the lateral and the dorsoventral plane");
+    if (!change.has("speed") && !change.has("mode")) change.fail("", "a gait change needs a \"speed\" or a \"mode\"");
+    const double previous = swim.changes.empty() ? swim.speed : swim.changes.back().speed;
+    if (!(previous > 0) && !change.has("speed"))
+      change.fail("", "give this change a \"speed\": the gait before it has none");
+    c.speed = change.number("speed", previous, 0, 100);
+    if (!(swim.speed > 0)) gait.fail("changes", "gait changes need the gait's \"speed\" to start from");
+    c.frequency = swim::frequency_for_speed(c.gait, c.speed);
+    change.finish();
+    swim.changes.push_back(c);
+  }
+}
+
+// fish.path: the points a travelling fish swims through.
+void read_path(JsonReader& fish, swim::RigSpec& rig) {
+  JsonReader path = fish.object("path");
+    for (Vec3f p : path.vec3_list("points")) rig.path.push_back(to_double(p));
+    rig.path_closed = path.boolean("closed", false);
+    if (rig.path.size() < (rig.path_closed ? 3u : 2u))
+      path.fail("points", std::string("a") + (rig.path_closed ? " closed" : "n open") + " path needs at least " +
+                              (rig.path_closed ? "3" : "2") + " points");
+    try {
+      swim::SwimPath check(rig.path, rig.path_closed);
+    } catch (const std::invalid_argument& e) {
+      path.fail("points", e.what());
+    }
+    for (const char* key : {"position", "heading"})
+      if (fish.has(key)) fish.fail(key, std::string("a fish on a path starts at its first point: drop \"") + key + "\"");
+    if (!(rig.swim.speed > 0)) path.fail("", "a fish on a path travels along it: give the gait a \"speed\"");
+    rig.swim.travel = true;
+    path.finish();
+}
+
+// One of fish.fins.regions.
+fish::FinRegion read_fin_region(JsonReader region) {
+  fish::FinRegion r;
+  r.name = region.string("name", "");
+  if (r.name.empty()) region.fail("", "a fin region needs a \"name\"");
+  r.kind = region.choice("kind", fish::FinKind::pectoral, kFinKinds);
+  if (region.has("side")) r.side = region.choice("side", "left", {"left", "right"}) == "left" ? 1.0f : -1.0f;
+  r.part = region.string("part", "");
+  r.vertices = region.index_list("vertices");
+  if (region.has("box")) {
+    JsonReader box = region.object("box");
+    r.box = std::pair{box.vec3("min", {}), box.vec3("max", {})};
+    if (!box.has("min") || !box.has("max")) box.fail("", "a box needs \"min\" and \"max\"");
+    box.finish();
+  }
+  if (region.has("sphere")) {
+    JsonReader sphere = region.object("sphere");
+    r.sphere = std::pair{sphere.vec3("center", {}), float(sphere.number("radius", 0, 0, 1e6))};
+    if (!sphere.has("center") || !sphere.has("radius")) sphere.fail("", "a sphere needs \"center\" and \"radius\"");
+    sphere.finish();
+  }
+  if (region.has("half_space")) {
+    JsonReader half = region.object("half_space");
+    r.half_space = std::pair{half.vec3("point", {}), half.vec3("normal", {})};
+    if (!half.has("point") || length(r.half_space->second) == 0)
+      half.fail("", "a half space needs a \"point\" and a non-zero \"normal\"");
+    half.finish();
+  }
+  if (r.part.empty() && r.vertices.empty() && !r.box && !r.sphere && !r.half_space)
+    region.fail("", "a fin region needs a selector: \"part\", \"vertices\", \"box\", \"sphere\" or \"half_space\"");
+  region.finish();
+  return r;
+}
+
+}  // namespace
+
+FishDesc read_fish(JsonReader fish) {
+  FishDesc f;
+  read_source(fish, f);
+  f.length = float(fish.number("length", f.length, 1e-3, 100));
+  f.rings = fish.integer("rings", f.rings, 8, 100000);
+  f.ring_vertices = fish.integer("ring_vertices", f.ring_vertices, 8, 100000);
+  f.rig.position = fish.vec3("position", f.rig.position);
+  f.rig.heading_deg = float(fish.number("heading", f.rig.heading_deg, -360, 360));
+  read_axis(fish.object("axis"), f.rig);
+  JsonReader gait = fish.object("gait");
+  read_gait(gait, f.rig);
+  read_changes(gait, f.rig.swim);
+  if (f.rig.swim.travel && !(f.rig.swim.speed > 0)) gait.fail("travel", "a fish that travels needs a \"speed\"");
+  gait.finish();
+  if (fish.has("path")) read_path(fish, f.rig);
+
+  JsonReader fins = fish.object("fins");
+  f.fin_source = fins.choice("find", FinSource::model, kFinSources);
+  for (JsonReader region : fins.objects("regions")) f.fin_regions.push_back(read_fin_region(region));
+  f.highlight_fins = fins.boolean("highlight", false);
+  f.rig.fin_spacing = fins.choice("spacing", swim::FinSpacing::clustered, kFinSpacings);
+  fins.finish();
+  fish.finish();
+  return f;
+}
+
+}  // namespace finray::app

@@ -10,6 +10,11 @@ endif()
 # -Wextra's missing-field-initializers also fires on C++20 designated
 # initializers in GCC 12, where leaving members at their defaults is the point.
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
+# CI builds with warnings as errors (the build is warning-free with GCC 12).
+option(FINRAY_WERROR "Treat compiler warnings as errors" OFF)
+if(FINRAY_WERROR)
+  add_compile_options(-Werror)
+endif()
 
 option(FINRAY_BUILD_TESTS "Build the tests" ON)
 option(FINRAY_BUILD_BENCH "Build the benchmarks" ON)

@@ -4,6 +4,8 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 FINRAY = $(BUILD)/app/finray
+# CI=true (as .ci/run is run) builds with warnings as errors.
+WERROR = $(if $(filter true,$(CI)),ON,OFF)
 
 .PHONY: all deps build demo test bench goldens figures clean
 all: build
@@ -12,7 +14,7 @@ deps:
 	scripts/install-deps
 
 build: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DFINRAY_WERROR=$(WERROR)
 	cmake --build $(BUILD) -j$(JOBS)
 
 demo: build

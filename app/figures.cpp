@@ -10,7 +10,6 @@
 namespace finray::app {
 
 PanelPose pose_panel(const FigurePanel& panel, const swim::Rig& rig) {
-  const Scene& scene = *panel.scene;
   PanelPose out;
   out.state = swim::state_at(rig, panel.frame);
   // At rest, and in a hand-made move of the body axis, the fins hold still.

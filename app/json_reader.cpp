@@ -233,7 +233,9 @@ JsonDocument overlay(const JsonDocument& doc, const std::string& pointer, const 
   out.files = doc.files;
   out.root = doc.root;
   out.root.erase(drop);
-  const std::string dropped = "/" + escape_pointer(drop);
+  // Appended, not "/" + ...: GCC 12 warns falsely (-Wrestrict) on the operator+ of a literal and a temporary.
+  std::string dropped = "/";
+  dropped += escape_pointer(drop);
   auto under = [](const std::string& p, const std::string& prefix) {
     return p.size() > prefix.size() && p.compare(0, prefix.size(), prefix) == 0 && p[prefix.size()] == '/';
   };
@@ -444,11 +446,13 @@ std::vector<std::string> JsonReader::strings(const std::string& key) {
 }
 
 std::string nearest(const std::string& word, std::span<const std::string> candidates) {
+  // Only close spellings: at most 2 edits, and fewer than half the letters
+  // (so "jpeg" suggests nothing rather than "png").
   std::string best;
-  std::size_t best_d = 3;  // suggest only close spellings
+  std::size_t best_d = 3;
   for (const std::string& c : candidates) {
     const std::size_t d = edit_distance(word, c);
-    if (d < best_d) best_d = d, best = c;
+    if (d < best_d && 2 * d < std::max(word.size(), c.size())) best_d = d, best = c;
   }
   return best;
 }

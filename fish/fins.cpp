@@ -345,7 +345,11 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
   for (const FoundFin& f : found) ++count[f.fin.part];
   std::unordered_map<std::string, int> seen;
   for (FoundFin& f : found)
-    if (count[f.fin.part] > 1) f.fin.part += "_" + std::to_string(++seen[f.fin.part]);
+    if (count[f.fin.part] > 1) {
+      const int n = ++seen[f.fin.part];
+      f.fin.part += '_';  // appended in two steps: GCC 12 warns falsely (-Wrestrict) on "_" + a temporary
+      f.fin.part += std::to_string(n);
+    }
   return found;
 }
 

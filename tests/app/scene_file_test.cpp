@@ -44,6 +44,23 @@ TEST(SceneFile, UnknownKeyNamesFileLineColumnAndSuggests) {
   EXPECT_EQ(error_of("{\"zzz\": 1}"), "scenes/shot.json:1:2: error: unknown key \"zzz\"");
 }
 
+// Every enum is read through its one table of names: a near miss is suggested,
+// and each name reads back as its value.
+TEST(SceneFile, MisspelledChoiceSuggestsTheNearestName) {
+  EXPECT_EQ(error_of("{\"fish\": {\"gait\": {\"mode\": \"thuniform\"}}}"),
+            "scenes/shot.json:1:20: error: \"mode\" must be one of \"anguilliform\", \"subcarangiform\", "
+            "\"carangiform\", \"thunniform\", \"ostraciiform\", \"balistiform\", \"labriform\", \"dorsoventral\", "
+            "not \"thuniform\" (did you mean \"thunniform\"?)");
+  EXPECT_EQ(error_of("{\"output\": {\"format\": \"jpeg\"}}"),
+            "scenes/shot.json:1:13: error: \"format\" must be one of \"png\", \"exr\", \"both\", not \"jpeg\"");
+  for (const Named<swim::LengthPreservation>& n : kLengthPreservations) {
+    const Scene s = parse_scene(std::string("{\"fish\": {\"axis\": {\"preserve_length\": \"") + n.name + "\"}}}", "x.json");
+    EXPECT_EQ(s.fish.rig.preserve_length, n.value) << n.name;
+    EXPECT_STREQ(name_in(kLengthPreservations, n.value), n.name);
+  }
+  EXPECT_EQ(parse_scene("{\"fish\": {\"fins\": {\"find\": \"auto\"}}}", "x.json").fish.fin_source, FinSource::automatic);
+}
+
 TEST(SceneFile, WrongTypesAndRangesNameTheKey) {
   EXPECT_EQ(error_of("{\"image\": {\"width\": \"wide\"}}"),
             "scenes/shot.json:1:12: error: \"width\" must be a whole number, not \"wide\"");

@@ -42,8 +42,9 @@ TEST(DistancePreservation, StagesPlaceOnePointEachInWalkOrder) {
       for (std::size_t m = 0; m < k; ++m) placed[order[m]] = true;
       for (int j = 0; j < n; ++j) EXPECT_EQ(distance(stage[j], placed[j] ? full[j] : rest[j]), 0) << k << " " << j;
       for (int j = 0; j + 1 < n; ++j) {
-        if (placed[j] && placed[j + 1])
+        if (placed[j] && placed[j + 1]) {
           EXPECT_NEAR(distance(stage[j], stage[j + 1]), distance(rest[j], rest[j + 1]), 1e-9);
+        }
       }
     }
     // One step moves P_i alone; the edges beside it stretch until the walk reaches them.

@@ -52,7 +52,9 @@ TEST_P(Procedural, ValidNonDegenerateAndDeterministic) {
   for (const SpeciesParams params : {SpeciesParams{1.0f, 24, 16}, SpeciesParams{0.4f, 160, 64}}) {
     const FishModel f = s.make(params);
     EXPECT_NO_THROW(validate_mesh(f.mesh));
-    if (params.rings == 24) EXPECT_LT(f.mesh.positions.size(), 2500u) << "the coarsest is about a thousand vertices";
+    if (params.rings == 24) {
+      EXPECT_LT(f.mesh.positions.size(), 2500u) << "the coarsest is about a thousand vertices";
+    }
     for (std::size_t t = 0; t < triangle_count(f.mesh); ++t) {
       const Vec3f a = f.mesh.positions[f.mesh.indices[3 * t]], b = f.mesh.positions[f.mesh.indices[3 * t + 1]],
                   c = f.mesh.positions[f.mesh.indices[3 * t + 2]];

@@ -204,7 +204,9 @@ TEST(Analytic, WhiteFurnaceIsOneInEverySamplingMode) {
         sum += img.at(x, y).y;
         // (A cosine-sampled direction that dips below the true surface of the
         // faceted sphere is dropped: at most a sample or two of 64.)
-        if (mode == LightSampling::bsdf_only) EXPECT_NEAR(img.at(x, y).y, 1.0f, 2.0f / 64) << x << "," << y;
+        if (mode == LightSampling::bsdf_only) {
+          EXPECT_NEAR(img.at(x, y).y, 1.0f, 2.0f / 64) << x << "," << y;
+        }
       }
     EXPECT_NEAR(sum / 256, 1.0, 0.01) << int(mode);
   }

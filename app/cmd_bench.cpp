@@ -55,17 +55,17 @@ int run_bench_deform(const BenchDeformArgs& args) {
   const double n = double(mesh.positions.size());
   if (!args.write_mesh.empty()) write_ply(args.write_mesh, mesh);
 
-  const double bind_s = median_seconds(args.repeats, [&](int) {
-    rig.binding = deform::bind_to_axis(rig.rest_samples, mesh.positions);
-  });
+  const double bind_s =
+      median_seconds(args.repeats, [&](int) { rig.binding = deform::bind_to_axis(rig.rest_samples, mesh.positions); });
   swim::FishPose pose;
-  swim::pose_into(rig, swim::steady_state(desc.rig.swim, 0), pose);  // warm: allocate the output once, as a render loop does
-  const double deform_s = median_seconds(args.repeats, [&](int r) { swim::pose_into(rig, swim::steady_state(desc.rig.swim, 0.4 * (r + 1)), pose); });
+  swim::pose_into(rig, swim::steady_state(desc.rig.swim, 0),
+                  pose);  // warm: allocate the output once, as a render loop does
+  const double deform_s = median_seconds(
+      args.repeats, [&](int r) { swim::pose_into(rig, swim::steady_state(desc.rig.swim, 0.4 * (r + 1)), pose); });
 
   // Positions alone, on the last pose's axis: the kernel without the normals' share.
-  const double positions_s = median_seconds(args.repeats, [&](int) {
-    deform::deform_positions(pose.samples, rig.binding, mesh.positions, pose.positions);
-  });
+  const double positions_s = median_seconds(
+      args.repeats, [&](int) { deform::deform_positions(pose.samples, rig.binding, mesh.positions, pose.positions); });
 
   const int threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   const nlohmann::json out = {{"vertices", mesh.positions.size()},
@@ -145,8 +145,7 @@ int run_bench_render(const BenchRenderArgs& args) {
   fresh.commit();
   const double rebuild_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
   render::RenderStats rebuilt;
-  const render::Camera camera =
-      frame_camera(scene, rig, swim::state_at(rig, frames.back()), nullptr);
+  const render::Camera camera = frame_camera(scene, rig, swim::state_at(rig, frames.back()), nullptr);
   render::Lights lights = scene.lights;
   lights.time = float(frames.back() / scene.frame_rate);
   fresh.render(camera, lights, scene.settings, std::uint32_t(frames.back()), &rebuilt);
@@ -158,32 +157,31 @@ int run_bench_render(const BenchRenderArgs& args) {
   const render::Sun sun = scene.lights.suns.empty() ? render::Sun{.irradiance = {}} : scene.lights.suns[0];
   const render::Sky& k = scene.lights.sky;
   const Vec3f ambient = k.horizon + ((k.zenith + k.nadir) * 0.5f - k.horizon) / 3.0f;
-  const nlohmann::json out = {
-      {"scene", args.scene},
-      {"width", scene.settings.width},
-      {"height", scene.settings.height},
-      {"spp", scene.settings.spp},
-      {"max_depth", scene.settings.max_depth},
-      {"threads", threads},
-      {"camera",
-       {{"position", {c.position.x, c.position.y, c.position.z}},
-        {"lookat", {c.look_at.x, c.look_at.y, c.look_at.z}},
-        {"up", {c.up.x, c.up.y, c.up.z}},
-        {"fov", c.fov_deg}}},
-      // For a peer without a sky: the first sun, and the sky's mean radiance
-      // over the sphere (its quadratic in y averages to horizon + (mid - horizon) / 3).
-      {"sun",
-       {{"direction", {sun.direction.x, sun.direction.y, sun.direction.z}},
-        {"irradiance", {sun.irradiance.x, sun.irradiance.y, sun.irradiance.z}},
-        {"angular_diameter", sun.angular_diameter_deg}}},
-      {"ambient", {ambient.x, ambient.y, ambient.z}},
-      {"msamples_per_s", paths / render_s / 1e6},
-      {"mrays_per_s", rays / render_s / 1e6},
-      {"frames", per_frame},
-      {"bvh_refit_ms", refit_ms},
-      {"bvh_rebuild_ms", rebuild_ms},
-      {"msamples_per_s_refit", last_msps},
-      {"msamples_per_s_rebuilt", double(rebuilt.camera_paths) / rebuilt.seconds / 1e6}};
+  const nlohmann::json out = {{"scene", args.scene},
+                              {"width", scene.settings.width},
+                              {"height", scene.settings.height},
+                              {"spp", scene.settings.spp},
+                              {"max_depth", scene.settings.max_depth},
+                              {"threads", threads},
+                              {"camera",
+                               {{"position", {c.position.x, c.position.y, c.position.z}},
+                                {"lookat", {c.look_at.x, c.look_at.y, c.look_at.z}},
+                                {"up", {c.up.x, c.up.y, c.up.z}},
+                                {"fov", c.fov_deg}}},
+                              // For a peer without a sky: the first sun, and the sky's mean radiance
+                              // over the sphere (its quadratic in y averages to horizon + (mid - horizon) / 3).
+                              {"sun",
+                               {{"direction", {sun.direction.x, sun.direction.y, sun.direction.z}},
+                                {"irradiance", {sun.irradiance.x, sun.irradiance.y, sun.irradiance.z}},
+                                {"angular_diameter", sun.angular_diameter_deg}}},
+                              {"ambient", {ambient.x, ambient.y, ambient.z}},
+                              {"msamples_per_s", paths / render_s / 1e6},
+                              {"mrays_per_s", rays / render_s / 1e6},
+                              {"frames", per_frame},
+                              {"bvh_refit_ms", refit_ms},
+                              {"bvh_rebuild_ms", rebuild_ms},
+                              {"msamples_per_s_refit", last_msps},
+                              {"msamples_per_s_rebuilt", double(rebuilt.camera_paths) / rebuilt.seconds / 1e6}};
   if (args.json) {
     std::cout << out.dump(2) << "\n";
     return 0;

@@ -42,7 +42,8 @@ int export_gltf(const ExportArgs& args, const Scene& scene, const SceneFish& fis
     anim.loop_end = float(period);
     const double ratio = rig.spec.swim.gait.fins.ratio;
     if (std::abs(ratio - std::round(ratio)) > 1e-9)
-      std::fprintf(stderr, "finray: warning: the fins beat %.3g times per body cycle, so the loop has a seam in their motion\n",
+      std::fprintf(stderr,
+                   "finray: warning: the fins beat %.3g times per body cycle, so the loop has a seam in their motion\n",
                    ratio);
     what = "one swim cycle (" + std::to_string(keys) + " keys over " + std::to_string(period) + " s)";
   } else {
@@ -50,7 +51,8 @@ int export_gltf(const ExportArgs& args, const Scene& scene, const SceneFish& fis
     for (int frame : frames) add_key(swim::state_at(rig, frame), float(frame / scene.frame_rate));
     what = std::to_string(frames.size()) + " frames";
   }
-  for (const std::string& w : fish::write_gltf(args.gltf, anim)) std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
+  for (const std::string& w : fish::write_gltf(args.gltf, anim))
+    std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
   std::fprintf(stderr, "finray: wrote %s of %s to %s\n", what.c_str(), args.scene.c_str(), args.gltf.c_str());
   return 0;
 }
@@ -62,7 +64,8 @@ int run_export(const ExportArgs& args) {
   if (args.obj.empty() == args.gltf.empty()) throw SceneError("give one output: --obj OUT.obj or --gltf OUT.glb");
   if (!args.gltf.empty()) {
     const std::string ext = std::filesystem::path(args.gltf).extension().string();
-    if (ext != ".glb" && ext != ".gltf") throw SceneError("--gltf " + args.gltf + ": the file must end in .glb or .gltf");
+    if (ext != ".glb" && ext != ".gltf")
+      throw SceneError("--gltf " + args.gltf + ": the file must end in .glb or .gltf");
     return export_gltf(args, scene, make_scene_fish(scene.fish));
   }
   if (!args.frames.empty() || args.keys > 0) throw SceneError("--frames and --keys go with --gltf");

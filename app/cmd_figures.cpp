@@ -20,8 +20,7 @@ int run_figures(const FiguresArgs& args) {
     std::erase_if(scenes, [&](const std::filesystem::path& p) {
       return std::find(args.only.begin(), args.only.end(), p.stem().string()) == args.only.end();
     });
-    if (scenes.size() != args.only.size())
-      throw SceneError("--only: not every figure named is in " + args.scenes);
+    if (scenes.size() != args.only.size()) throw SceneError("--only: not every figure named is in " + args.scenes);
   }
   if (scenes.empty()) throw SceneError(args.scenes + " holds no figure scenes (fig_*.json)");
   // Load them all first, so that a bad file stops the run before anything renders.

@@ -31,8 +31,8 @@ int run_info(const std::string& path, bool json) {
   for (std::uint32_t p : mesh.triangle_part) ++part_triangles[p];
   // Per frame: deformed positions and normals (24 bytes a vertex), and the
   // float RGB image; the binding (16 bytes a vertex) and rest mesh are held once.
-  const std::size_t frame_bytes = n * 2 * sizeof(Vec3f) +
-                                  std::size_t(scene.settings.width) * std::size_t(scene.settings.height) * sizeof(Vec3f);
+  const std::size_t frame_bytes =
+      n * 2 * sizeof(Vec3f) + std::size_t(scene.settings.width) * std::size_t(scene.settings.height) * sizeof(Vec3f);
   const bool excluded = rig.binding.policy == deform::OutsidePolicy::exclude;
   nlohmann::json parts = nlohmann::json::array();
   for (std::size_t p = 0; p < mesh.parts.size(); ++p)
@@ -41,8 +41,13 @@ int run_info(const std::string& path, bool json) {
   for (const fish::FinAxis& f : rig.fin_axes) {
     bool moves = false;
     for (const swim::FinRig& r : rig.fins) moves = moves || r.axis.part == f.part;
-    fins.push_back({{"name", f.part}, {"kind", fish::name_of(f.kind)}, {"side", f.side}, {"vertices", f.vertices.size()},
-                    {"root", {f.root.x, f.root.y, f.root.z}}, {"tip", {f.tip.x, f.tip.y, f.tip.z}}, {"moves", moves}});
+    fins.push_back({{"name", f.part},
+                    {"kind", fish::name_of(f.kind)},
+                    {"side", f.side},
+                    {"vertices", f.vertices.size()},
+                    {"root", {f.root.x, f.root.y, f.root.z}},
+                    {"tip", {f.tip.x, f.tip.y, f.tip.z}},
+                    {"moves", moves}});
   }
   nlohmann::json out = {
       {"scene", path},
@@ -63,8 +68,10 @@ int run_info(const std::string& path, bool json) {
   };
   if (fish.auto_rig) {
     const fish::GltfFish::AutoRig& a = *fish.auto_rig;
-    out["auto_rig"] = {{"head", {a.head.x, a.head.y, a.head.z}}, {"head_found", a.head_found},
-                       {"up", {a.up.x, a.up.y, a.up.z}}, {"up_found", a.up_found},
+    out["auto_rig"] = {{"head", {a.head.x, a.head.y, a.head.z}},
+                       {"head_found", a.head_found},
+                       {"up", {a.up.x, a.up.y, a.up.z}},
+                       {"up_found", a.up_found},
                        {"extent", {a.extent.x, a.extent.y, a.extent.z}}};
   }
   if (json) {
@@ -75,10 +82,11 @@ int run_info(const std::string& path, bool json) {
               fish_name(scene.fish).c_str(), n, triangle_count(mesh));
   if (fish.auto_rig) {
     const fish::GltfFish::AutoRig& a = *fish.auto_rig;
-    std::printf("  auto rig (file coordinates): head toward (%+.3f, %+.3f, %+.3f) (%s), up (%+.3f, %+.3f, %+.3f) (%s); "
-                "%.3f long, %.3f high, %.3f wide\n",
-                a.head.x, a.head.y, a.head.z, a.head_found ? "found: the wider end" : "given: fish.head", a.up.x, a.up.y,
-                a.up.z, a.up_found ? "found" : "given: fish.up", a.extent.x, a.extent.y, a.extent.z);
+    std::printf(
+        "  auto rig (file coordinates): head toward (%+.3f, %+.3f, %+.3f) (%s), up (%+.3f, %+.3f, %+.3f) (%s); "
+        "%.3f long, %.3f high, %.3f wide\n",
+        a.head.x, a.head.y, a.head.z, a.head_found ? "found: the wider end" : "given: fish.head", a.up.x, a.up.y,
+        a.up.z, a.up_found ? "found" : "given: fish.up", a.extent.x, a.extent.y, a.extent.z);
   }
   std::printf("  body axis: %zu control points, degree %d, %.3f m from in front of the snout to the caudal tip\n",
               rig.rest_axis.points.size(), rig.rest_axis.basis.degree, deform::axis_length(rig.rest_axis));
@@ -89,10 +97,12 @@ int run_info(const std::string& path, bool json) {
     std::printf("%s %s (%zu)", p ? "," : "", mesh.parts[p].name.c_str(), part_triangles[p]);
   std::printf("\n  fins (%s):", fin_source(scene.fish) == FinSource::automatic ? "found automatically" : "named");
   for (const auto& f : fins)
-    std::printf("\n    %-22s %-9s %5zu vertices, root %+.3f %+.3f %+.3f, %.3f m long%s", f["name"].get<std::string>().c_str(),
-                f["kind"].get<std::string>().c_str(), f["vertices"].get<std::size_t>(), f["root"][0].get<double>(),
-                f["root"][1].get<double>(), f["root"][2].get<double>(),
-                std::hypot(f["tip"][0].get<double>() - f["root"][0].get<double>(), f["tip"][1].get<double>() - f["root"][1].get<double>(),
+    std::printf("\n    %-22s %-9s %5zu vertices, root %+.3f %+.3f %+.3f, %.3f m long%s",
+                f["name"].get<std::string>().c_str(), f["kind"].get<std::string>().c_str(),
+                f["vertices"].get<std::size_t>(), f["root"][0].get<double>(), f["root"][1].get<double>(),
+                f["root"][2].get<double>(),
+                std::hypot(f["tip"][0].get<double>() - f["root"][0].get<double>(),
+                           f["tip"][1].get<double>() - f["root"][1].get<double>(),
                            f["tip"][2].get<double>() - f["root"][2].get<double>()),
                 f["moves"].get<bool>() ? ", moves" : "");
   if (fins.empty()) std::printf(" none");

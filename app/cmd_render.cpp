@@ -69,13 +69,16 @@ class Progress {
       constexpr int kWidth = 24;
       const int filled = int(kWidth * done_ / std::max<std::size_t>(1, total_));
       std::fprintf(stderr, "\r\033[K[%s%s] %zu/%zu  frame %d in %.2f s  %.1f Msamples/s  eta %d:%02d",
-                   std::string(std::size_t(filled), '#').c_str(), std::string(std::size_t(kWidth - filled), '.').c_str(),
-                   done_, total_, r.frame, seconds, msps, int(eta) / 60, int(eta) % 60);
+                   std::string(std::size_t(filled), '#').c_str(),
+                   std::string(std::size_t(kWidth - filled), '.').c_str(), done_, total_, r.frame, seconds, msps,
+                   int(eta) / 60, int(eta) % 60);
       if (done_ == total_) std::fprintf(stderr, "\n");
     } else {
-      const std::string denoise = r.denoise_ms > 0 ? ", denoise " + std::to_string(int(r.denoise_ms + 0.5)) + " ms" : "";
-      std::fprintf(stderr, "frame %4d  %zu/%zu  %.2f s (deform %.0f ms, bvh %.0f ms, render %.0f ms%s, write %.0f ms)"
-                           "  %.2f Msamples/s  eta %.0f s\n",
+      const std::string denoise =
+          r.denoise_ms > 0 ? ", denoise " + std::to_string(int(r.denoise_ms + 0.5)) + " ms" : "";
+      std::fprintf(stderr,
+                   "frame %4d  %zu/%zu  %.2f s (deform %.0f ms, bvh %.0f ms, render %.0f ms%s, write %.0f ms)"
+                   "  %.2f Msamples/s  eta %.0f s\n",
                    r.frame, done_, total_, seconds, r.deform_ms, r.bvh_ms, r.render_ms, denoise.c_str(), r.write_ms,
                    msps, eta);
     }
@@ -84,8 +87,8 @@ class Progress {
   void finish(bool complete) const {
     if (tty_ && !quiet_ && done_ < total_) std::fprintf(stderr, "\n");
     if (!quiet_)
-      std::fprintf(stderr, "finray: %s, %zu frame(s) rendered in %.1f s, %zu skipped\n",
-                   complete ? "done" : "stopped", rendered_, elapsed_, skipped_);
+      std::fprintf(stderr, "finray: %s, %zu frame(s) rendered in %.1f s, %zu skipped\n", complete ? "done" : "stopped",
+                   rendered_, elapsed_, skipped_);
   }
 
  private:
@@ -130,21 +133,19 @@ int run_render(const RenderArgs& args) {
   prepare_output(scene, frames, options);
   for (const std::string& w : fish.warnings) std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w.c_str());
   if (!args.quiet)
-    std::fprintf(stderr, "finray: rendering %zu frame(s) of %s at %dx%d, %d spp, to %s%s\n", frames.size(),
-                 args.scene.c_str(), scene.settings.width, scene.settings.height, scene.settings.spp,
-                 scene.output_dir.string().c_str(),
-                 shard.count > 1 ? (" (shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + ")").c_str()
-                                 : "");
+    std::fprintf(
+        stderr, "finray: rendering %zu frame(s) of %s at %dx%d, %d spp, to %s%s\n", frames.size(), args.scene.c_str(),
+        scene.settings.width, scene.settings.height, scene.settings.spp, scene.output_dir.string().c_str(),
+        shard.count > 1 ? (" (shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + ")").c_str()
+                        : "");
   Progress progress(frames.size(), args.quiet);
 
-  const bool complete = frames.empty() || render_frames(scene, rig, frames, options, [&](const FrameReport& r) {
-    progress.frame(r);
-  });
+  const bool complete =
+      frames.empty() || render_frames(scene, rig, frames, options, [&](const FrameReport& r) { progress.frame(r); });
   progress.finish(complete);
   if (!complete) return 130;  // 128 + SIGINT, as shells report an interrupted command
   if (!args.video.empty()) {
-    if (frames.empty() || frames.back() - frames.front() + 1 != int(frames.size()) ||
-        scene.format == OutputFormat::exr)
+    if (frames.empty() || frames.back() - frames.front() + 1 != int(frames.size()) || scene.format == OutputFormat::exr)
       throw SceneError("--video needs a contiguous range of PNG frames");
     make_video(scene.output_dir, frames.front(), int(frames.size()), scene.frame_rate, args.video);
     if (!args.quiet) std::fprintf(stderr, "finray: wrote %s\n", args.video.c_str());

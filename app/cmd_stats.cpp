@@ -19,7 +19,9 @@ int run_stats(const StatsArgs& args) {
   const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
   const swim::Rig rig = make_scene_fish(scene.fish).rig;
   const auto edges = swim::unique_edges(rig.model.mesh);
-  nlohmann::json out = {{"scene", args.scene}, {"preserve_length", name_in(kLengthPreservations, rig.spec.preserve_length)}, {"frames", nlohmann::json::array()}};
+  nlohmann::json out = {{"scene", args.scene},
+                        {"preserve_length", name_in(kLengthPreservations, rig.spec.preserve_length)},
+                        {"frames", nlohmann::json::array()}};
   double worst_length = 0, worst_stretch = 0, worst_edge = 0, worst_root = 0, worst_fraction = 0;
   double last_phase = -1e300;
   bool phase_monotonic = true;
@@ -28,7 +30,8 @@ int run_stats(const StatsArgs& args) {
   still.fins.clear();
   if (!args.json)
     std::printf("%6s %9s %12s %9s %12s %11s %9s %9s %9s %7s %6s %11s %8s\n", "frame", "phase", "body_length", "change",
-                "edge_stretch", "control_edg", "tail_amp", "head_amp", "wavelen", "beat_hz", "St", "fin_root", "fin_frac");
+                "edge_stretch", "control_edg", "tail_amp", "head_amp", "wavelen", "beat_hz", "St", "fin_root",
+                "fin_frac");
   swim::FishPose pose, still_pose;
   swim::GaitStats first;
   for (int frame : frames) {
@@ -78,29 +81,23 @@ int run_stats(const StatsArgs& args) {
                   f.fin_root_max_displacement, f.fin_deformed_fraction);
     }
   }
-  out["summary"] = {{"body_length_change_max", worst_length},
-                    {"edge_stretch_rms_max", worst_stretch},
-                    {"control_edge_error_max", worst_edge},
-                    {"tail_amplitude", first.tail_amplitude},
-                    {"head_amplitude", first.head_amplitude},
-                    {"wavelength", first.wavelength},
-                    {"tail_beat_hz", first.tail_beat_hz},
-                    {"strouhal", first.strouhal},
-                    {"amplitude_profile", first.amplitude_profile},
-                    {"fin_root_max_displacement", worst_root},
-                    {"fin_deformed_fraction_max", worst_fraction},
-                    {"phase_never_decreases", phase_monotonic}};
-  if (args.json)
-    std::cout << out.dump(2) << "\n";
+  out["summary"] = {{"body_length_change_max", worst_length},       {"edge_stretch_rms_max", worst_stretch},
+                    {"control_edge_error_max", worst_edge},         {"tail_amplitude", first.tail_amplitude},
+                    {"head_amplitude", first.head_amplitude},       {"wavelength", first.wavelength},
+                    {"tail_beat_hz", first.tail_beat_hz},           {"strouhal", first.strouhal},
+                    {"amplitude_profile", first.amplitude_profile}, {"fin_root_max_displacement", worst_root},
+                    {"fin_deformed_fraction_max", worst_fraction},  {"phase_never_decreases", phase_monotonic}};
+  if (args.json) std::cout << out.dump(2) << "\n";
   else
-    std::printf("max |body length change| %.3f%%, max edge stretch RMS %.3e, max control edge error %.3e\n"
-                "first frame's gait: tail amplitude %.4f L, head amplitude %.4f L, wavelength %.3f L, tail beat "
-                "%.3f Hz, Strouhal %.3f; amplitude at 0, 1/4, 1/2, 3/4, 1 of the body %.4f %.4f %.4f %.4f %.4f L\n"
-                "fin roots moved at most %.2e m; at most %.1f%% of a fin's vertices deformed\n",
-                100 * worst_length, worst_stretch, worst_edge, first.tail_amplitude, first.head_amplitude,
-                first.wavelength, first.tail_beat_hz, first.strouhal, first.amplitude_profile[0],
-                first.amplitude_profile[1], first.amplitude_profile[2], first.amplitude_profile[3],
-                first.amplitude_profile[4], worst_root, 100 * worst_fraction);
+    std::printf(
+        "max |body length change| %.3f%%, max edge stretch RMS %.3e, max control edge error %.3e\n"
+        "first frame's gait: tail amplitude %.4f L, head amplitude %.4f L, wavelength %.3f L, tail beat "
+        "%.3f Hz, Strouhal %.3f; amplitude at 0, 1/4, 1/2, 3/4, 1 of the body %.4f %.4f %.4f %.4f %.4f L\n"
+        "fin roots moved at most %.2e m; at most %.1f%% of a fin's vertices deformed\n",
+        100 * worst_length, worst_stretch, worst_edge, first.tail_amplitude, first.head_amplitude, first.wavelength,
+        first.tail_beat_hz, first.strouhal, first.amplitude_profile[0], first.amplitude_profile[1],
+        first.amplitude_profile[2], first.amplitude_profile[3], first.amplitude_profile[4], worst_root,
+        100 * worst_fraction);
   return 0;
 }
 

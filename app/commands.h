@@ -9,22 +9,22 @@
 namespace finray::app {
 
 struct RenderArgs {
-  std::string scene;   // scene file
-  std::string frames;  // frame list ("" = all)
-  std::string size;    // "WxH" ("" = the scene's)
-  int spp = 0;         // 0 = the scene's
-  std::string out;     // output folder ("" = the scene's)
-  std::string format;  // png, exr, both ("" = the scene's)
-  int threads = 0;     // 0 = all cores
-  std::string video;   // mp4 to encode the frames into ("" = none)
-  bool denoise = false;   // denoise the frames (as the scene's image.denoise)
+  std::string scene;            // scene file
+  std::string frames;           // frame list ("" = all)
+  std::string size;             // "WxH" ("" = the scene's)
+  int spp = 0;                  // 0 = the scene's
+  std::string out;              // output folder ("" = the scene's)
+  std::string format;           // png, exr, both ("" = the scene's)
+  int threads = 0;              // 0 = all cores
+  std::string video;            // mp4 to encode the frames into ("" = none)
+  bool denoise = false;         // denoise the frames (as the scene's image.denoise)
   double noise_threshold = -1;  // adaptive sampling's threshold (-1 = the scene's; 0 = off)
-  bool preview = false;   // a quick look: few samples, denoised, half size, into DIR-preview
-  long long seed = -1; // -1 = the scene's
-  bool quiet = false;  // no progress output
+  bool preview = false;         // a quick look: few samples, denoised, half size, into DIR-preview
+  long long seed = -1;          // -1 = the scene's
+  bool quiet = false;           // no progress output
   bool skip_existing = false;
   bool overwrite = false;
-  std::string shard;   // "I/N" ("" = from the array-job environment, else all)
+  std::string shard;  // "I/N" ("" = from the array-job environment, else all)
   double claim_timeout_s = 6 * 3600;
 };
 int run_render(const RenderArgs& args);
@@ -79,9 +79,9 @@ int run_export(const ExportArgs& args);
 struct FiguresArgs {
   std::string scenes = "scenes/figures";  // folder of figure scenes (fig_*.json)
   std::string out = "out/figures";
-  std::vector<std::string> only;          // these figures (file stems), else all
-  std::string size;                       // "WxH" per panel ("" = each scene's)
-  int spp = 0;                            // 0 = each scene's
+  std::vector<std::string> only;  // these figures (file stems), else all
+  std::string size;               // "WxH" per panel ("" = each scene's)
+  int spp = 0;                    // 0 = each scene's
   int threads = 0;
   bool quiet = false;
 };

@@ -13,7 +13,8 @@ AxisMove read_move(JsonReader move, int n) {
   m.offset = move.vec3("offset", {});
   m.preserve = move.boolean("preserve", false);
   m.steps = move.integer("steps", -1, -1, n);
-  if (move.has("steps") && !m.preserve) move.fail("steps", "\"steps\" are steps of distance preservation: give \"preserve\": true");
+  if (move.has("steps") && !m.preserve)
+    move.fail("steps", "\"steps\" are steps of distance preservation: give \"preserve\": true");
   move.finish();
   return m;
 }

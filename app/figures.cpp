@@ -24,8 +24,7 @@ PanelPose pose_panel(const FigurePanel& panel, const swim::Rig& rig) {
     if (m.preserve)
       points = deform::move_point_preserving_distances(rest, i, to_double(m.offset),
                                                        m.steps < 0 ? rest.size() : std::size_t(m.steps));
-    else
-      points[i] += to_double(m.offset);
+    else points[i] += to_double(m.offset);
     swim::pose_into(rig, out.state, std::move(points), out.pose);
   } else {
     swim::pose_into(rig, out.state, out.pose);
@@ -71,7 +70,8 @@ render::Image compose(const std::vector<render::Image>& images, int columns, int
 
 render::Image fit(const render::Image& image, int width, int height) {
   const double scale = std::min(double(width) / image.width, double(height) / image.height);
-  const int w = std::max(1, int(std::lround(image.width * scale))), h = std::max(1, int(std::lround(image.height * scale)));
+  const int w = std::max(1, int(std::lround(image.width * scale))),
+            h = std::max(1, int(std::lround(image.height * scale)));
   render::Image out = render::make_image(w, h);
   // Each output pixel averages the source area it covers, partial pixels weighted.
   const double sx = double(image.width) / w, sy = double(image.height) / h;
@@ -82,7 +82,8 @@ render::Image fit(const render::Image& image, int width, int height) {
       double weight = 0;
       for (int j = int(y0); j < std::min(image.height, int(std::ceil(y1))); ++j)
         for (int i = int(x0); i < std::min(image.width, int(std::ceil(x1))); ++i) {
-          const double a = (std::min(x1, i + 1.0) - std::max(x0, double(i))) * (std::min(y1, j + 1.0) - std::max(y0, double(j)));
+          const double a =
+              (std::min(x1, i + 1.0) - std::max(x0, double(i))) * (std::min(y1, j + 1.0) - std::max(y0, double(j)));
           sum += to_double(image.at(i, j)) * a;
           weight += a;
         }

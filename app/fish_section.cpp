@@ -19,8 +19,10 @@ constexpr Named<FinSource> kFinSources[] = {{"model", FinSource::model},
                                             {"auto", FinSource::automatic},
                                             {"regions", FinSource::regions},
                                             {"none", FinSource::none}};
-constexpr Named<fish::FinKind> kFinKinds[] = {{"pectoral", fish::FinKind::pectoral}, {"pelvic", fish::FinKind::pelvic},
-                                              {"dorsal", fish::FinKind::dorsal},     {"anal", fish::FinKind::anal},
+constexpr Named<fish::FinKind> kFinKinds[] = {{"pectoral", fish::FinKind::pectoral},
+                                              {"pelvic", fish::FinKind::pelvic},
+                                              {"dorsal", fish::FinKind::dorsal},
+                                              {"anal", fish::FinKind::anal},
                                               {"caudal", fish::FinKind::caudal}};
 constexpr Named<swim::FinSpacing> kFinSpacings[] = {{"clustered", swim::FinSpacing::clustered},
                                                     {"even", swim::FinSpacing::even}};
@@ -33,29 +35,29 @@ std::string format_seconds(double t) {
 
 // Where the mesh comes from: a model file or a procedural species.
 void read_source(JsonReader& fish, FishDesc& f) {
-if (fish.has("model")) {
-  if (fish.has("species")) fish.fail("species", "give either \"species\" or \"model\", not both");
-  f.model = fish.path("model", "");
-  if (!std::filesystem::is_regular_file(f.model))
-    fish.fail("model", "model file " + f.model.string() + " does not exist");
-  f.mesh = fish.string("mesh", "");
-  if (fish.has("head")) f.head = fish.vec3("head", {});
-  if (fish.has("up")) f.up = fish.vec3("up", {});
-  if ((f.head && length(*f.head) == 0) || (f.up && length(*f.up) == 0))
-    fish.fail(f.head && length(*f.head) == 0 ? "head" : "up", "a direction must not be zero");
-} else {
-  f.species = fish.string("species", f.species);
-  if (f.species != "fin_box" && !fish::is_species(f.species)) {
-    std::string names;
-    for (const fish::SpeciesName& s : fish::kSpeciesNames) names += std::string(names.empty() ? "" : ", ") + s.name;
-    fish.fail("species", "no procedural species \"" + f.species + "\" (there are " + names + ", and fin_box)");
+  if (fish.has("model")) {
+    if (fish.has("species")) fish.fail("species", "give either \"species\" or \"model\", not both");
+    f.model = fish.path("model", "");
+    if (!std::filesystem::is_regular_file(f.model))
+      fish.fail("model", "model file " + f.model.string() + " does not exist");
+    f.mesh = fish.string("mesh", "");
+    if (fish.has("head")) f.head = fish.vec3("head", {});
+    if (fish.has("up")) f.up = fish.vec3("up", {});
+    if ((f.head && length(*f.head) == 0) || (f.up && length(*f.up) == 0))
+      fish.fail(f.head && length(*f.head) == 0 ? "head" : "up", "a direction must not be zero");
+  } else {
+    f.species = fish.string("species", f.species);
+    if (f.species != "fin_box" && !fish::is_species(f.species)) {
+      std::string names;
+      for (const fish::SpeciesName& s : fish::kSpeciesNames) names += std::string(names.empty() ? "" : ", ") + s.name;
+      fish.fail("species", "no procedural species \"" + f.species + "\" (there are " + names + ", and fin_box)");
+    }
   }
-}
-f.length = float(fish.number("length", f.length, 1e-3, 100));
-f.rings = fish.integer("rings", f.rings, 8, 100000);
-f.ring_vertices = fish.integer("ring_vertices", f.ring_vertices, 8, 100000);
-f.rig.position = fish.vec3("position", f.rig.position);
-f.rig.heading_deg = float(fish.number("heading", f.rig.heading_deg, -360, 360));
+  f.length = float(fish.number("length", f.length, 1e-3, 100));
+  f.rings = fish.integer("rings", f.rings, 8, 100000);
+  f.ring_vertices = fish.integer("ring_vertices", f.ring_vertices, 8, 100000);
+  f.rig.position = fish.vec3("position", f.rig.position);
+  f.rig.heading_deg = float(fish.number("heading", f.rig.heading_deg, -360, 360));
 }
 
 // The body axis: fish.axis.
@@ -79,9 +81,7 @@ void read_gait(JsonReader& gait, swim::RigSpec& rig) {
   // mode's file extends are superseded by the mode (they are still checked).
   const int mode_file = gait.file_of("mode");
   if (mode_file >= 0) g = swim::gait_preset(gait.choice("mode", swim::SwimMode::carangiform, kSwimModes));
-  auto applies = [&](const char* key) {
-    return gait.has(key) && (mode_file < 0 || gait.file_of(key) <= mode_file);
-  };
+  auto applies = [&](const char* key) { return gait.has(key) && (mode_file < 0 || gait.file_of(key) <= mode_file); };
   auto number = [&](const char* key, double& value, double lo, double hi) {
     const double v = gait.number(key, value, lo, hi);
     if (applies(key)) value = v;
@@ -92,7 +92,8 @@ void read_gait(JsonReader& gait, swim::RigSpec& rig) {
     gait.fail("envelope_rate", "give either \"envelope\" (quadratic) or \"envelope_rate\" (exponential), not both");
   const auto envelope = gait.array3("envelope", w.envelope);
   const double rate = gait.number("envelope_rate", w.rate, 0, 100);
-  const bool quadratic = applies("envelope") && (!applies("envelope_rate") || gait.file_of("envelope") < gait.file_of("envelope_rate"));
+  const bool quadratic =
+      applies("envelope") && (!applies("envelope_rate") || gait.file_of("envelope") < gait.file_of("envelope_rate"));
   if (quadratic) {
     w.shape = deform::EnvelopeShape::quadratic;
     w.envelope = envelope;
@@ -127,9 +128,7 @@ void read_gait(JsonReader& gait, swim::RigSpec& rig) {
   if (speed_file >= 0 && (frequency_file < 0 || speed_file < frequency_file)) {
     w.frequency = swim::frequency_for_speed(g, speed);
     swim.speed = speed;
-  }
-  else if (frequency_file >= 0)
-    w.frequency = frequency;
+  } else if (frequency_file >= 0) w.frequency = frequency;
   else if (mode_file >= 0)
     w.frequency = swim::frequency_for_speed(g, swim.speed = 1.0);  // a mode alone cruises at 1 body length/s
   rig.recoil = gait.boolean("recoil", false);
@@ -149,7 +148,8 @@ void read_changes(JsonReader& gait, swim::Swim& swim) {
       change.fail("time", "this change starts before the one before it has finished blending (at " +
                               format_seconds(free_from) + ")");
     free_from = c.time + c.blend;
-    c.gait = change.has("mode") ? swim::gait_preset(change.choice("mode", swim::SwimMode::carangiform, kSwimModes)) : before;
+    c.gait =
+        change.has("mode") ? swim::gait_preset(change.choice("mode", swim::SwimMode::carangiform, kSwimModes)) : before;
     if (c.gait.wave.plane != swim.gait.wave.plane)
       change.fail("mode", "a gait cannot change between the lateral and the dorsoventral plane");
     if (!change.has("speed") && !change.has("mode")) change.fail("", "a gait change needs a \"speed\" or a \"mode\"");
@@ -167,21 +167,21 @@ void read_changes(JsonReader& gait, swim::Swim& swim) {
 // fish.path: the points a travelling fish swims through.
 void read_path(JsonReader& fish, swim::RigSpec& rig) {
   JsonReader path = fish.object("path");
-    for (Vec3f p : path.vec3_list("points")) rig.path.push_back(to_double(p));
-    rig.path_closed = path.boolean("closed", false);
-    if (rig.path.size() < (rig.path_closed ? 3u : 2u))
-      path.fail("points", std::string("a") + (rig.path_closed ? " closed" : "n open") + " path needs at least " +
-                              (rig.path_closed ? "3" : "2") + " points");
-    try {
-      swim::SwimPath check(rig.path, rig.path_closed);
-    } catch (const std::invalid_argument& e) {
-      path.fail("points", e.what());
-    }
-    for (const char* key : {"position", "heading"})
-      if (fish.has(key)) fish.fail(key, std::string("a fish on a path starts at its first point: drop \"") + key + "\"");
-    if (!(rig.swim.speed > 0)) path.fail("", "a fish on a path travels along it: give the gait a \"speed\"");
-    rig.swim.travel = true;
-    path.finish();
+  for (Vec3f p : path.vec3_list("points")) rig.path.push_back(to_double(p));
+  rig.path_closed = path.boolean("closed", false);
+  if (rig.path.size() < (rig.path_closed ? 3u : 2u))
+    path.fail("points", std::string("a") + (rig.path_closed ? " closed" : "n open") + " path needs at least " +
+                            (rig.path_closed ? "3" : "2") + " points");
+  try {
+    swim::SwimPath check(rig.path, rig.path_closed);
+  } catch (const std::invalid_argument& e) {
+    path.fail("points", e.what());
+  }
+  for (const char* key : {"position", "heading"})
+    if (fish.has(key)) fish.fail(key, std::string("a fish on a path starts at its first point: drop \"") + key + "\"");
+  if (!(rig.swim.speed > 0)) path.fail("", "a fish on a path travels along it: give the gait a \"speed\"");
+  rig.swim.travel = true;
+  path.finish();
 }
 
 // One of fish.fins.regions.

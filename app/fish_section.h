@@ -15,26 +15,27 @@ namespace finray::app {
 
 // Which fins move on their own.
 enum class FinSource {
-  model,       // the procedural fish's named fins (a glTF model has none: found automatically)
-  automatic,   // found as thin sheets standing off the body (fish/fins.h)
-  regions,     // only the scene's fin regions
+  model,      // the procedural fish's named fins (a glTF model has none: found automatically)
+  automatic,  // found as thin sheets standing off the body (fish/fins.h)
+  regions,    // only the scene's fin regions
   none,
 };
 
 // The scene's fish: where its mesh comes from, which fins it has, and its rig.
 struct FishDesc {
-  std::string species = "tuna";   // procedural species (fish/species_list.h) when no model is given, or "fin_box" (Figs. 4.2/4.3)
-  std::filesystem::path model;    // a glTF 2.0 file (.gltf or .glb) instead of a species
-  std::string mesh;               // only this mesh or node of the model ("" = all)
-  std::optional<Vec3f> head;      // model: direction toward the head in file coordinates (default: found)
-  std::optional<Vec3f> up;        // model: dorsal direction in file coordinates (default: +Y)
-  float length = 1.0f;            // metres, snout to caudal tip
-  int rings = 160;                // body cross-sections
-  int ring_vertices = 64;         // vertices per cross-section
+  std::string species =
+      "tuna";  // procedural species (fish/species_list.h) when no model is given, or "fin_box" (Figs. 4.2/4.3)
+  std::filesystem::path model;  // a glTF 2.0 file (.gltf or .glb) instead of a species
+  std::string mesh;             // only this mesh or node of the model ("" = all)
+  std::optional<Vec3f> head;    // model: direction toward the head in file coordinates (default: found)
+  std::optional<Vec3f> up;      // model: dorsal direction in file coordinates (default: +Y)
+  float length = 1.0f;          // metres, snout to caudal tip
+  int rings = 160;              // body cross-sections
+  int ring_vertices = 64;       // vertices per cross-section
   FinSource fin_source = FinSource::model;
   std::vector<fish::FinRegion> fin_regions;
-  bool highlight_fins = false;    // paint the chosen fins in flat colours by kind, to check what was found
-  swim::RigSpec rig;              // its body axis, placement and swim
+  bool highlight_fins = false;  // paint the chosen fins in flat colours by kind, to check what was found
+  swim::RigSpec rig;            // its body axis, placement and swim
 };
 
 // The scene file's spelling of each length preservation mode.

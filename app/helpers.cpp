@@ -42,7 +42,8 @@ const fish::FinAxis& chosen_fin(const swim::Rig& rig, const std::string& name) {
     if (fin.part == name) return fin;
   std::string names;
   for (const fish::FinAxis& fin : rig.fin_axes) names += (names.empty() ? "" : ", ") + fin.part;
-  throw SceneError("helpers: the fish has no fin \"" + name + "\" (its fins: " + (names.empty() ? "none" : names) + ")");
+  throw SceneError("helpers: the fish has no fin \"" + name + "\" (its fins: " + (names.empty() ? "none" : names) +
+                   ")");
 }
 
 const swim::FinRig& moving_fin(const swim::Rig& rig, const std::string& name) {
@@ -62,7 +63,7 @@ std::vector<Material> helper_materials() {
   auto flat = [](const char* name, Vec3f colour) {
     return Material{.name = name, .base_color = colour, .roughness = 0.35f, .specular = 0.5f};
   };
-  return {flat("helper_red", {0.8f, 0.03f, 0.02f}),   flat("helper_yellow", {0.9f, 0.7f, 0.03f}),
+  return {flat("helper_red", {0.8f, 0.03f, 0.02f}),    flat("helper_yellow", {0.9f, 0.7f, 0.03f}),
           flat("helper_white", {0.85f, 0.85f, 0.85f}), flat("helper_grey", {0.25f, 0.25f, 0.25f}),
           flat("helper_green", {0.04f, 0.6f, 0.05f}),  flat("helper_blue", {0.03f, 0.12f, 0.8f})};
 }

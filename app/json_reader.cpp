@@ -182,10 +182,8 @@ void merge(nlohmann::json& base, const nlohmann::json& over) {
   }
   for (const auto& [key, value] : over.items()) {
     auto it = base.find(key);
-    if (it == base.end())
-      base[key] = value;
-    else
-      merge(*it, value);
+    if (it == base.end()) base[key] = value;
+    else merge(*it, value);
   }
 }
 
@@ -199,8 +197,8 @@ JsonDocument parse_chain(const std::string& text, const std::filesystem::path& p
   const nlohmann::json& ext = doc.root["extends"];
   if (!ext.is_string()) throw SceneError(format_error(path, at, "\"extends\" must be a file name (a string)"));
   if (depth >= kMaxExtendsDepth)
-    throw SceneError(format_error(path, at, "\"extends\" nests deeper than " + std::to_string(kMaxExtendsDepth) +
-                                                " files (a cycle?)"));
+    throw SceneError(format_error(
+        path, at, "\"extends\" nests deeper than " + std::to_string(kMaxExtendsDepth) + " files (a cycle?)"));
   const std::filesystem::path base_path = path.parent_path() / ext.get<std::string>();
   JsonDocument base = parse_chain(read_file(base_path, path, at), base_path, depth + 1);
   if (!base.root.is_object())
@@ -415,8 +413,7 @@ std::vector<Vec3f> JsonReader::vec3_list(const std::string& key) {
     for (std::size_t i = 0; i < v->size(); ++i) {
       const nlohmann::json& e = (*v)[i];
       if (!e.is_array() || e.size() != 3 || !std::all_of(e.begin(), e.end(), [](auto& x) { return x.is_number(); }))
-        fail_at(child(key) + "/" + std::to_string(i),
-                "\"" + key + "\" must hold arrays of 3 numbers, not " + e.dump());
+        fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold arrays of 3 numbers, not " + e.dump());
       out.push_back({e[0].get<float>(), e[1].get<float>(), e[2].get<float>()});
     }
   return out;
@@ -439,7 +436,8 @@ std::vector<std::string> JsonReader::strings(const std::string& key) {
   if (const nlohmann::json* v = array(key))
     for (std::size_t i = 0; i < v->size(); ++i) {
       const nlohmann::json& e = (*v)[i];
-      if (!e.is_string()) fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold strings, not " + e.dump());
+      if (!e.is_string())
+        fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold strings, not " + e.dump());
       out.push_back(e.get<std::string>());
     }
   return out;

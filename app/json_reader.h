@@ -40,10 +40,10 @@ struct SourceLocation {
 };
 
 struct JsonDocument {
-  std::filesystem::path path;                      // the file as given, for messages
-  std::vector<std::filesystem::path> files;        // files[0] = path, then the files it extends
-  nlohmann::json root;                             // merged, without "extends"
-  std::map<std::string, SourceLocation> locations; // JSON pointer -> where its value (or key) starts
+  std::filesystem::path path;                       // the file as given, for messages
+  std::vector<std::filesystem::path> files;         // files[0] = path, then the files it extends
+  nlohmann::json root;                              // merged, without "extends"
+  std::map<std::string, SourceLocation> locations;  // JSON pointer -> where its value (or key) starts
 };
 
 // Throws SceneError "PATH:LINE:COL: error: ..." for a missing file or bad JSON.

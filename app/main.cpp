@@ -40,9 +40,10 @@ int main(int argc, char** argv) {
   render_cmd->add_flag("--denoise", render.denoise,
                        "Denoise the frames, guided by their albedo, normal and depth (EXRs keep the noisy beauty "
                        "as the layer \"noisy\")");
-  render_cmd->add_option("--noise-threshold", render.noise_threshold,
-                         "Adaptive sampling: a pixel stops once its noise is below this fraction of its value "
-                         "(e.g. 0.02; 0 turns it off; --spp stays the most a pixel takes)")
+  render_cmd
+      ->add_option("--noise-threshold", render.noise_threshold,
+                   "Adaptive sampling: a pixel stops once its noise is below this fraction of its value "
+                   "(e.g. 0.02; 0 turns it off; --spp stays the most a pixel takes)")
       ->check(CLI::Range(0.0, 1.0));
   render_cmd->add_flag("--preview", render.preview,
                        "A quick look for framing a shot: 8 samples, denoised, half size (unless --size), into the "
@@ -54,8 +55,9 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--shard", render.shard,
                          "Render every N-th frame starting at the I-th (0-based); default: from "
                          "SLURM_ARRAY_TASK_ID/_COUNT or JOB_COMPLETION_INDEX with FINRAY_SHARD_COUNT");
-  render_cmd->add_option("--claim-timeout", render.claim_timeout_s,
-                         "Seconds after which another process' claim on a frame is stale (default 21600)")
+  render_cmd
+      ->add_option("--claim-timeout", render.claim_timeout_s,
+                   "Seconds after which another process' claim on a frame is stale (default 21600)")
       ->check(CLI::PositiveNumber);
 
   std::string validate_scene;
@@ -102,7 +104,8 @@ int main(int argc, char** argv) {
   figures_cmd->add_option("--out", figures.out, "Output folder (default out/figures)");
   figures_cmd->add_option("--only", figures.only, "Only these figures, e.g. fig_3_6 fig_3_7");
   figures_cmd->add_option("--size", figures.size, "Panel size WIDTHxHEIGHT (default: each scene's)");
-  figures_cmd->add_option("--spp", figures.spp, "Samples per pixel (default: each scene's)")->check(CLI::PositiveNumber);
+  figures_cmd->add_option("--spp", figures.spp, "Samples per pixel (default: each scene's)")
+      ->check(CLI::PositiveNumber);
   figures_cmd->add_option("--threads", figures.threads, "Worker threads (default: all cores)")
       ->check(CLI::NonNegativeNumber);
   figures_cmd->add_flag("--quiet", figures.quiet, "No progress output");

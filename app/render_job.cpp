@@ -64,7 +64,8 @@ render::Camera camera_at(const Scene& scene, double time) {
   return c;
 }
 
-render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open, const swim::SwimState* close) {
+render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open,
+                            const swim::SwimState* close) {
   auto at = [&](const swim::SwimState& state) {
     render::Camera c = camera_at(scene, state.time);
     if (scene.camera_follows) {
@@ -117,15 +118,15 @@ FrameRenderer::FrameRenderer(const Scene& scene, const swim::Rig& rig, int threa
   if (std::optional<Mesh> floor = scene_floor(scene, rig)) renderer_.add_mesh(std::move(*floor), false);
   if (scene.helpers.any()) {
     const std::uint32_t first = std::uint32_t(materials.size() - helper_materials().size());
-    helpers_ = renderer_.add_mesh(helper_mesh(scene.helpers, rig, swim::steady_state(rig.spec.swim, 0), swim::rest_pose(rig), first),
-                                  /*deformable=*/true);
+    helpers_ = renderer_.add_mesh(
+        helper_mesh(scene.helpers, rig, swim::steady_state(rig.spec.swim, 0), swim::rest_pose(rig), first),
+        /*deformable=*/true);
     first_helper_material_ = first;
   }
 }
 
 render::Image FrameRenderer::render(int frame, const render::RenderSettings& settings, FrameReport& report,
-                                    const std::atomic<bool>* cancel, render::Image* variance,
-                                    render::Layers* layers) {
+                                    const std::atomic<bool>* cancel, render::Image* variance, render::Layers* layers) {
   auto t = std::chrono::steady_clock::now();
   const swim::SwimState state = swim::state_at(rig_, frame);
   swim::pose_into(rig_, state, pose_);
@@ -154,10 +155,8 @@ render::Image FrameRenderer::trace(int frame, const swim::SwimState& state, cons
   lights.time = float(state.time);
 
   auto t = std::chrono::steady_clock::now();
-  if (close)
-    renderer_.update_mesh(fish_, pose_.positions, pose_.normals, pose_close_.positions, pose_close_.normals);
-  else
-    renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
+  if (close) renderer_.update_mesh(fish_, pose_.positions, pose_.normals, pose_close_.positions, pose_close_.normals);
+  else renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
   if (helpers_) {
     const Mesh helpers = helper_mesh(scene_.helpers, rig_, state, pose_, first_helper_material_);
     renderer_.update_mesh(*helpers_, helpers.positions, helpers.normals);
@@ -205,10 +204,12 @@ void prepare_output(const Scene& scene, const std::vector<int>& frames, const Jo
     for (int frame : frames)
       for (const auto& p : frame_outputs(scene, frame))
         if (std::filesystem::exists(p))
-          throw SceneError(p.string() + " already exists: pass --overwrite to replace it or --skip-existing to keep it");
+          throw SceneError(p.string() +
+                           " already exists: pass --overwrite to replace it or --skip-existing to keep it");
   std::error_code ec;
   std::filesystem::create_directories(scene.output_dir, ec);
-  if (ec) throw std::runtime_error("cannot create the output folder " + scene.output_dir.string() + ": " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot create the output folder " + scene.output_dir.string() + ": " + ec.message());
 }
 
 bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<int>& frames, const JobOptions& options,
@@ -263,10 +264,8 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
     const auto t = std::chrono::steady_clock::now();
     report.files = frame_outputs(scene, frame);
     for (const auto& path : report.files) {
-      if (path.extension() == ".png")
-        render::write_png(path, image, scene.exposure, scene.png_bits);
-      else
-        render::write_exr_layers(path, image, layers, exr_attributes(scene, renderer.renderer(), report), extra);
+      if (path.extension() == ".png") render::write_png(path, image, scene.exposure, scene.png_bits);
+      else render::write_exr_layers(path, image, layers, exr_attributes(scene, renderer.renderer(), report), extra);
     }
     report.write_ms = ms_since(t);
     on_frame(report);
@@ -275,11 +274,10 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
 }
 
 std::vector<int> parse_frame_list(const std::string& spec, int frame_count) {
-  auto fail = [&](const std::string& why) -> void {
-    throw SceneError("--frames \"" + spec + "\": " + why);
-  };
+  auto fail = [&](const std::string& why) -> void { throw SceneError("--frames \"" + spec + "\": " + why); };
   auto number = [&](const std::string& s) {
-    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) fail("\"" + s + "\" is not a frame number");
+    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
+      fail("\"" + s + "\" is not a frame number");
     if (s.size() > 9) fail("\"" + s + "\" is too large");
     return std::stoi(s);
   };

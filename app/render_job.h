@@ -22,13 +22,13 @@ enum class FrameOutcome {
 };
 
 struct FrameReport {
-  int frame = 0;                   // frame number in the shot
+  int frame = 0;  // frame number in the shot
   FrameOutcome outcome = FrameOutcome::rendered;
-  double deform_ms = 0;            // posing the fish
-  double bvh_ms = 0;               // updating the mesh and refitting the BVH
-  double render_ms = 0;            // path tracing
-  double denoise_ms = 0;           // denoising, when the scene asks for it
-  double write_ms = 0;             // encoding and writing the files
+  double deform_ms = 0;   // posing the fish
+  double bvh_ms = 0;      // updating the mesh and refitting the BVH
+  double render_ms = 0;   // path tracing
+  double denoise_ms = 0;  // denoising, when the scene asks for it
+  double write_ms = 0;    // encoding and writing the files
   render::RenderStats stats;
   std::vector<std::filesystem::path> files;  // what was written
 };
@@ -54,9 +54,9 @@ class FrameRenderer {
   // A figure's panel: the fish in a pose the caller made (at rest, or a
   // hand-moved axis), the camera and lights of the frame at `state`, no
   // motion blur.
-  render::Image render(int frame, const swim::SwimState& state, const swim::FishPose& pose, const render::RenderSettings& settings,
-                       FrameReport& report, const std::atomic<bool>* cancel = nullptr,
-                       render::Image* variance = nullptr);
+  render::Image render(int frame, const swim::SwimState& state, const swim::FishPose& pose,
+                       const render::RenderSettings& settings, FrameReport& report,
+                       const std::atomic<bool>* cancel = nullptr, render::Image* variance = nullptr);
   const render::Renderer& renderer() const { return renderer_; }
   // The fish as posed for the last frame rendered (at shutter open).
   const swim::FishPose& pose() const { return pose_; }
@@ -65,9 +65,9 @@ class FrameRenderer {
   const Scene& scene_;
   const swim::Rig& rig_;
   render::Renderer renderer_;
-  render::Image trace(int frame, const swim::SwimState& state, const swim::SwimState* close, const render::RenderSettings& settings,
-                      FrameReport& report, const std::atomic<bool>* cancel, render::Image* variance,
-                      render::Layers* layers);
+  render::Image trace(int frame, const swim::SwimState& state, const swim::SwimState* close,
+                      const render::RenderSettings& settings, FrameReport& report, const std::atomic<bool>* cancel,
+                      render::Image* variance, render::Layers* layers);
 
   std::uint32_t fish_ = 0;
   std::optional<std::uint32_t> helpers_;  // the helpers' mesh, when the scene draws any
@@ -84,7 +84,8 @@ render::Camera camera_at(const Scene& scene, double time);
 // The camera of a frame whose fish is at `open` (and at `close` when the
 // shutter closes, for motion blur): through its keys, following a travelling
 // fish when the scene says so, with what it travels while the shutter is open.
-render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open, const swim::SwimState* close);
+render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open,
+                            const swim::SwimState* close);
 
 // Everything the renderer draws besides the fish, and the materials of all:
 // the fish's (see-through when the helpers say), then the floor's (when the

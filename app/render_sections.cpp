@@ -23,8 +23,7 @@ CameraKey read_camera_key(JsonReader key, const render::Camera& c, const std::ve
   CameraKey k;
   if (!key.has("time")) key.fail("", "a camera key needs a \"time\" (seconds)");
   k.time = key.number("time", 0, 0, 1e6);
-  if (!earlier.empty() && k.time <= earlier.back().time)
-    key.fail("time", "camera keys must be in increasing time");
+  if (!earlier.empty() && k.time <= earlier.back().time) key.fail("time", "camera keys must be in increasing time");
   k.position = key.vec3("position", c.position);
   k.look_at = key.vec3("look_at", c.look_at);
   k.fov_deg = float(key.number("fov", c.fov_deg, 0.1, 179));
@@ -54,7 +53,6 @@ void read_image(JsonReader image, Scene& scene) {
   // Adaptive sampling judges noise as the picture will show it: the darkest
   // level it judges relatively is 2 % of white after the exposure.
   s.adaptive.floor = 0.02f * std::exp2(-scene.exposure);
-
 }
 
 void read_output(JsonReader output, Scene& scene) {
@@ -63,7 +61,6 @@ void read_output(JsonReader output, Scene& scene) {
   scene.png_bits = output.integer("png_bits", 8, 8, 16);
   if (scene.png_bits != 8 && scene.png_bits != 16) output.fail("png_bits", "PNG frames are 8 or 16 bit");
   output.finish();
-
 }
 
 void read_camera(JsonReader camera, Scene& scene) {
@@ -87,83 +84,80 @@ void read_camera(JsonReader camera, Scene& scene) {
   if (length(cross(c.look_at - c.position, c.up)) == 0)
     camera.fail("up", "the camera's \"up\" is parallel to its view direction (or position equals look_at)");
   camera.finish();
-
 }
 
 std::optional<float> read_water(JsonReader water, Scene& scene) {
   std::optional<float> water_surface;
-      const std::string preset =
-        water.choice("preset", "jerlov_I", kWaterPresets);
-    render::Medium m = *water_preset(preset);
-    m.absorption = water.vec3("absorption", m.absorption);
-    m.scattering = water.vec3("scattering", m.scattering);
-    for (auto [key, v] : {std::pair{"absorption", m.absorption}, std::pair{"scattering", m.scattering}})
-      if (std::min({v.x, v.y, v.z}) < 0) water.fail(key, std::string("\"") + key + "\" must not be negative");
-    m.anisotropy = float(water.number("anisotropy", m.anisotropy, -0.99, 0.99));
-    if (water.has("surface")) {
-      water_surface = float(water.number("surface", 0, -1e4, 1e4));
-      m.region.hi.y = *water_surface;
-    }
-    if (water.has("box")) {
-      JsonReader box = water.object("box");
-      if (!box.has("min") || !box.has("max")) box.fail("", "a box needs \"min\" and \"max\"");
-      m.region = {box.vec3("min", {}), box.vec3("max", {})};
-      if (!(m.region.lo.x < m.region.hi.x && m.region.lo.y < m.region.hi.y && m.region.lo.z < m.region.hi.z))
-        box.fail("max", "the box's \"max\" must be above its \"min\" on every axis");
-      box.finish();
-      if (water_surface) water.fail("surface", "give either \"surface\" or \"box\" (whose top is the surface), not both");
-      water_surface = m.region.hi.y;
-    }
-    water.finish();
-    scene.water = m;
-    return water_surface;
+  const std::string preset = water.choice("preset", "jerlov_I", kWaterPresets);
+  render::Medium m = *water_preset(preset);
+  m.absorption = water.vec3("absorption", m.absorption);
+  m.scattering = water.vec3("scattering", m.scattering);
+  for (auto [key, v] : {std::pair{"absorption", m.absorption}, std::pair{"scattering", m.scattering}})
+    if (std::min({v.x, v.y, v.z}) < 0) water.fail(key, std::string("\"") + key + "\" must not be negative");
+  m.anisotropy = float(water.number("anisotropy", m.anisotropy, -0.99, 0.99));
+  if (water.has("surface")) {
+    water_surface = float(water.number("surface", 0, -1e4, 1e4));
+    m.region.hi.y = *water_surface;
+  }
+  if (water.has("box")) {
+    JsonReader box = water.object("box");
+    if (!box.has("min") || !box.has("max")) box.fail("", "a box needs \"min\" and \"max\"");
+    m.region = {box.vec3("min", {}), box.vec3("max", {})};
+    if (!(m.region.lo.x < m.region.hi.x && m.region.lo.y < m.region.hi.y && m.region.lo.z < m.region.hi.z))
+      box.fail("max", "the box's \"max\" must be above its \"min\" on every axis");
+    box.finish();
+    if (water_surface) water.fail("surface", "give either \"surface\" or \"box\" (whose top is the surface), not both");
+    water_surface = m.region.hi.y;
+  }
+  water.finish();
+  scene.water = m;
+  return water_surface;
 }
 
 FloorDesc read_floor(JsonReader floor) {
-      FloorDesc d;
-    d.height = float(floor.number("height", d.height, -1e4, 1e4));
-    d.size = float(floor.number("size", d.size, 0.01, 1e4));
-    d.kind = floor.choice("kind", FloorKind::sand, kFloorKinds);
-    d.resolution = floor.integer("resolution", d.resolution, 2, 4096);
-    floor.finish();
-    return d;
+  FloorDesc d;
+  d.height = float(floor.number("height", d.height, -1e4, 1e4));
+  d.size = float(floor.number("size", d.size, 0.01, 1e4));
+  d.kind = floor.choice("kind", FloorKind::sand, kFloorKinds);
+  d.resolution = floor.integer("resolution", d.resolution, 2, 4096);
+  floor.finish();
+  return d;
 }
 
 render::Sun read_sun(JsonReader sun, std::optional<float> water_surface) {
-      render::Sun light;
-    light.direction = sun.vec3("direction", light.direction);
-    if (length(light.direction) == 0) sun.fail("direction", "the sun's direction must not be zero");
-    light.irradiance = sun.vec3("irradiance", light.irradiance);
-    light.angular_diameter_deg = float(sun.number("angular_diameter", light.angular_diameter_deg, 0.01, 90));
-    if (sun.has("caustics")) {
-      JsonReader caustics = sun.object("caustics");
-      render::Caustics k;
-      k.surface_height = float(caustics.number("surface", water_surface.value_or(k.surface_height), -1e4, 1e4));
-      k.wave_height = float(caustics.number("wave_height", k.wave_height, 0, 10));
-      k.wavelength = float(caustics.number("wavelength", k.wavelength, 0.01, 100));
-      k.focus_depth = float(caustics.number("focus_depth", k.focus_depth, 0.01, 1000));
-      k.strength = float(caustics.number("strength", k.strength, 0, 1));
-      caustics.finish();
-      light.caustics = k;
-    }
-    sun.finish();
-    return light;
+  render::Sun light;
+  light.direction = sun.vec3("direction", light.direction);
+  if (length(light.direction) == 0) sun.fail("direction", "the sun's direction must not be zero");
+  light.irradiance = sun.vec3("irradiance", light.irradiance);
+  light.angular_diameter_deg = float(sun.number("angular_diameter", light.angular_diameter_deg, 0.01, 90));
+  if (sun.has("caustics")) {
+    JsonReader caustics = sun.object("caustics");
+    render::Caustics k;
+    k.surface_height = float(caustics.number("surface", water_surface.value_or(k.surface_height), -1e4, 1e4));
+    k.wave_height = float(caustics.number("wave_height", k.wave_height, 0, 10));
+    k.wavelength = float(caustics.number("wavelength", k.wavelength, 0.01, 100));
+    k.focus_depth = float(caustics.number("focus_depth", k.focus_depth, 0.01, 1000));
+    k.strength = float(caustics.number("strength", k.strength, 0, 1));
+    caustics.finish();
+    light.caustics = k;
+  }
+  sun.finish();
+  return light;
 }
 
 render::EnvironmentMap read_environment(JsonReader env) {
-      render::EnvironmentMap map;
-    if (!env.has("map")) env.fail("", "an environment needs a \"map\" (a latitude-longitude image)");
-    const std::filesystem::path file = env.path("map", "");
-    try {
-      map.radiance = std::make_shared<const render::Image>(render::read_image(file));
-    } catch (const std::exception& e) {
-      env.fail("map", e.what());
-    }
-    map.scale = float(env.number("scale", map.scale, 0, 1e6));
-    map.rotation_deg = float(env.number("rotation", map.rotation_deg, -360, 360));
-    env.finish();
-    return map;
-    
+  render::EnvironmentMap map;
+  if (!env.has("map")) env.fail("", "an environment needs a \"map\" (a latitude-longitude image)");
+  const std::filesystem::path file = env.path("map", "");
+  try {
+    map.radiance = std::make_shared<const render::Image>(render::read_image(file));
+  } catch (const std::exception& e) {
+    env.fail("map", e.what());
+  }
+  map.scale = float(env.number("scale", map.scale, 0, 1e6));
+  map.rotation_deg = float(env.number("rotation", map.rotation_deg, -360, 360));
+  env.finish();
+  return map;
 }
 
 void read_sky(JsonReader sky, render::Sky& k) {
@@ -171,7 +165,6 @@ void read_sky(JsonReader sky, render::Sky& k) {
   k.horizon = sky.vec3("horizon", k.horizon);
   k.nadir = sky.vec3("nadir", k.nadir);
   sky.finish();
-
 }
 
 std::optional<render::Medium> water_preset(const std::string& name) {

@@ -19,10 +19,10 @@ enum class OutputFormat { png, exr, both };
 // A sea floor under the fish: a displaced grid with its own material (app/props.h).
 enum class FloorKind { sand, rock };
 struct FloorDesc {
-  float height = -0.5f;   // y of the mean floor, metres
-  float size = 8;         // side of the square, metres, centred under the fish's start
+  float height = -0.5f;  // y of the mean floor, metres
+  float size = 8;        // side of the square, metres, centred under the fish's start
   FloorKind kind = FloorKind::sand;
-  int resolution = 320;   // grid vertices per side
+  int resolution = 320;  // grid vertices per side
 };
 
 // A camera keyframe: where the camera is at a time of the shot.
@@ -35,16 +35,16 @@ struct CameraKey {
 // Drawings of the rig over the fish, as real geometry (the thesis' figures):
 // sizes are fractions of the body length, times `scale`.
 struct HelperDesc {
-  bool control_points = false;       // red spheres at the body axis' control points
-  bool rest_control_points = false;  // grey spheres where they are at rest
-  bool control_polygon = false;      // white lines joining the control points
-  bool control_curve = false;        // a yellow tube along the control curve
-  bool sub_axes = false;             // each control point's frame: e1, e2, e3 as red, green, blue arrows
+  bool control_points = false;                // red spheres at the body axis' control points
+  bool rest_control_points = false;           // grey spheres where they are at rest
+  bool control_polygon = false;               // white lines joining the control points
+  bool control_curve = false;                 // a yellow tube along the control curve
+  bool sub_axes = false;                      // each control point's frame: e1, e2, e3 as red, green, blue arrows
   std::optional<std::uint32_t> bound_vertex;  // this vertex P, its M(t) and its u e2, v e3 (Fig. 3.3)
-  std::vector<std::string> fin_vertices;  // these fins' vertices as small red spheres (Fig. 4.4)
-  std::vector<std::string> fin_outlines;  // these fins' outlines as white lines (Fig. 4.5)
-  std::vector<std::string> fin_axes;      // these fins' control points (red) and axis (yellow) (Figs. 4.2, 4.5)
-  float fish_alpha = 1;              // below 1 the fish is see-through (blended), to show what is inside
+  std::vector<std::string> fin_vertices;      // these fins' vertices as small red spheres (Fig. 4.4)
+  std::vector<std::string> fin_outlines;      // these fins' outlines as white lines (Fig. 4.5)
+  std::vector<std::string> fin_axes;          // these fins' control points (red) and axis (yellow) (Figs. 4.2, 4.5)
+  float fish_alpha = 1;                       // below 1 the fish is see-through (blended), to show what is inside
   float scale = 1;
   bool any() const {
     return control_points || rest_control_points || control_polygon || control_curve || sub_axes || bound_vertex ||
@@ -92,16 +92,16 @@ struct Scene {
   std::filesystem::path output_dir;  // resolved against the scene file's folder
   OutputFormat format = OutputFormat::png;
   render::Camera camera;
-  bool camera_follows = false;       // the camera moves with the fish as it travels
+  bool camera_follows = false;         // the camera moves with the fish as it travels
   std::vector<CameraKey> camera_keys;  // when not empty, the camera moves through these (in time order)
   render::Lights lights;
   std::optional<render::Medium> water;  // the participating medium, if any
   std::optional<FloorDesc> floor;
-  float shutter = 0;                 // open fraction of each frame interval (0: no motion blur; 0.5: a 180° shutter)
-  int png_bits = 8;                  // 8 or 16
+  float shutter = 0;  // open fraction of each frame interval (0: no motion blur; 0.5: a 180° shutter)
+  int png_bits = 8;   // 8 or 16
   FishDesc fish;
   HelperDesc helpers;
-  std::optional<Figure> figure;      // a figure's scene (scenes/figures/); a panel's scene has none
+  std::optional<Figure> figure;  // a figure's scene (scenes/figures/); a panel's scene has none
 };
 
 // The water presets: absorption and scattering in linear-sRGB channels (docs/scene-format.md).

@@ -111,8 +111,8 @@ SceneFish make_scene_fish(const FishDesc& desc) {
   if (desc.fin_source != FinSource::none) fins = choose_fins(desc, model);
   if (desc.highlight_fins) {
     // Red pectoral, orange pelvic, yellow dorsal, green anal, blue caudal; the body grey.
-    constexpr Vec3f kColours[] = {{0.8f, 0.02f, 0.02f}, {0.8f, 0.3f, 0.02f}, {0.8f, 0.7f, 0.02f},
-                                  {0.05f, 0.6f, 0.05f}, {0.05f, 0.15f, 0.8f}};
+    constexpr Vec3f kColours[] = {
+        {0.8f, 0.02f, 0.02f}, {0.8f, 0.3f, 0.02f}, {0.8f, 0.7f, 0.02f}, {0.05f, 0.6f, 0.05f}, {0.05f, 0.15f, 0.8f}};
     Mesh& mesh = model.mesh;
     mesh.colors.assign(mesh.positions.size(), {0.5f, 0.5f, 0.5f});
     for (Material& m : model.materials) m.base_color_texture.reset();  // flat colours only

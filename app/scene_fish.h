@@ -16,8 +16,8 @@ namespace finray::app {
 
 struct SceneFish {
   swim::Rig rig;
-  std::vector<std::string> warnings;  // what a model file had that finray did not honour
-  std::optional<fish::GltfFish::AutoRig> auto_rig;  // a model's: how it was rigged
+  std::vector<std::string> warnings;                            // what a model file had that finray did not honour
+  std::optional<fish::GltfFish::AutoRig> auto_rig;              // a model's: how it was rigged
   std::vector<fish::GltfFish::MaterialTextures> texture_files;  // a model's texture images, per material (for export)
 };
 

@@ -52,10 +52,8 @@ int main(int argc, char** argv) {
   std::vector<const char*> files;
   bool json = false;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--json") == 0)
-      json = true;
-    else
-      files.push_back(argv[i]);
+    if (std::strcmp(argv[i], "--json") == 0) json = true;
+    else files.push_back(argv[i]);
   }
   if (files.size() < 2 || files.size() > 3) {
     std::fprintf(stderr, "usage: image_error IMAGE REFERENCE [SECOND_REFERENCE] [--json]\n");
@@ -66,8 +64,7 @@ int main(int argc, char** argv) {
     std::vector<Rgb> refs;
     for (std::size_t k = 1; k < files.size(); ++k) refs.push_back(read_rgb(files[k]));
     for (const Rgb& r : refs)
-      if (r.width != image.width || r.height != image.height)
-        throw std::runtime_error("the images differ in size");
+      if (r.width != image.width || r.height != image.height) throw std::runtime_error("the images differ in size");
     const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
     // Per pixel: the image's squared error against the references' mean, and
     // the references' own squared difference (mean over R, G, B).
@@ -100,12 +97,14 @@ int main(int argc, char** argv) {
     const double rel = std::sqrt(corrected) / mean, rel_plain = std::sqrt(mse) / mean;
     const double rel_ref = std::sqrt(reference_var) / mean;
     if (json)
-      std::printf("{\"relative_rmse\": %.6g, \"relative_rmse_uncorrected\": %.6g, \"reference_relative_rmse\": %.6g, "
-                  "\"reference_mean\": %.6g}\n",
-                  rel, rel_plain, rel_ref, mean);
+      std::printf(
+          "{\"relative_rmse\": %.6g, \"relative_rmse_uncorrected\": %.6g, \"reference_relative_rmse\": %.6g, "
+          "\"reference_mean\": %.6g}\n",
+          rel, rel_plain, rel_ref, mean);
     else
-      std::printf("relative RMSE %.5f (uncorrected %.5f; the references' mean has %.5f of its own), reference mean %.5g\n",
-                  rel, rel_plain, rel_ref, mean);
+      std::printf(
+          "relative RMSE %.5f (uncorrected %.5f; the references' mean has %.5f of its own), reference mean %.5g\n", rel,
+          rel_plain, rel_ref, mean);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "image_error: %s\n", e.what());
     return 1;

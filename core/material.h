@@ -29,9 +29,9 @@ struct Material {
   // Share of the diffuse base passed through to the other side of a thin
   // sheet (a fin) instead of reflected: diffuse transmission, 0 .. 1.
   float transmission = 0;
-  float coat = 0;                         // weight of a clear GGX coat over everything (wet skin), 0 .. 1
-  float coat_roughness = 0.05f;           // perceptual roughness of the coat
-  Vec3f emission = {};                    // emitted radiance, W/(m^2 sr), from both sides
+  float coat = 0;                // weight of a clear GGX coat over everything (wet skin), 0 .. 1
+  float coat_roughness = 0.05f;  // perceptual roughness of the coat
+  Vec3f emission = {};           // emitted radiance, W/(m^2 sr), from both sides
   // Multiplies base_color at the mesh's uvs (glTF's baseColorTexture); shared, read-only.
   std::shared_ptr<const Texture> base_color_texture;
   // Tangent-space normals (glTF's normalTexture: +x along increasing u, +y
@@ -39,8 +39,8 @@ struct Material {
   std::shared_ptr<const Texture> normal_texture;
   float normal_scale = 1;
   AlphaMode alpha_mode = AlphaMode::opaque;
-  float alpha = 1;                        // glTF baseColorFactor's alpha
-  float alpha_cutoff = 0.5f;              // for AlphaMode::mask
+  float alpha = 1;                               // glTF baseColorFactor's alpha
+  float alpha_cutoff = 0.5f;                     // for AlphaMode::mask
   std::shared_ptr<const Texture> alpha_texture;  // alpha in every channel (the base colour texture's)
   // glTF's metallicRoughnessTexture, linear data: green multiplies roughness, blue metallic.
   std::shared_ptr<const Texture> metallic_roughness_texture;

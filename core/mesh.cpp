@@ -10,8 +10,7 @@ void validate_mesh(const Mesh& mesh) {
   const std::size_t nv = mesh.positions.size();
   if (nv == 0) fail("it has no vertices");
   if (mesh.indices.empty()) fail("it has no triangles");
-  if (mesh.indices.size() % 3 != 0)
-    fail(std::to_string(mesh.indices.size()) + " indices is not a multiple of 3");
+  if (mesh.indices.size() % 3 != 0) fail(std::to_string(mesh.indices.size()) + " indices is not a multiple of 3");
   if (mesh.normals.size() != nv)
     fail(std::to_string(mesh.normals.size()) + " normals for " + std::to_string(nv) + " vertices");
   if (!mesh.colors.empty() && mesh.colors.size() != nv)
@@ -19,24 +18,23 @@ void validate_mesh(const Mesh& mesh) {
   if (!mesh.uvs.empty() && mesh.uvs.size() != nv)
     fail(std::to_string(mesh.uvs.size()) + " texture coordinates for " + std::to_string(nv) + " vertices");
   if (mesh.triangle_part.size() != triangle_count(mesh))
-    fail(std::to_string(mesh.triangle_part.size()) + " triangle part ids for " +
-         std::to_string(triangle_count(mesh)) + " triangles");
+    fail(std::to_string(mesh.triangle_part.size()) + " triangle part ids for " + std::to_string(triangle_count(mesh)) +
+         " triangles");
   if (mesh.parts.empty()) fail("it has no parts");
   for (std::size_t i = 0; i < mesh.indices.size(); ++i)
     if (mesh.indices[i] >= nv)
-      fail("index " + std::to_string(i) + " refers to vertex " + std::to_string(mesh.indices[i]) +
-           " of " + std::to_string(nv));
+      fail("index " + std::to_string(i) + " refers to vertex " + std::to_string(mesh.indices[i]) + " of " +
+           std::to_string(nv));
   for (std::size_t i = 0; i < nv; ++i)
     if (!isfinite(mesh.positions[i]) || !isfinite(mesh.normals[i]))
       fail("vertex " + std::to_string(i) + " has a non-finite position or normal");
   for (std::size_t t = 0; t < mesh.triangle_part.size(); ++t)
     if (mesh.triangle_part[t] >= mesh.parts.size())
-      fail("triangle " + std::to_string(t) + " has part " + std::to_string(mesh.triangle_part[t]) +
-           " of " + std::to_string(mesh.parts.size()));
+      fail("triangle " + std::to_string(t) + " has part " + std::to_string(mesh.triangle_part[t]) + " of " +
+           std::to_string(mesh.parts.size()));
 }
 
-std::vector<Vec3f> compute_normals(const std::vector<Vec3f>& positions,
-                                   const std::vector<std::uint32_t>& indices) {
+std::vector<Vec3f> compute_normals(const std::vector<Vec3f>& positions, const std::vector<std::uint32_t>& indices) {
   std::vector<Vec3f> normals(positions.size(), Vec3f{});
   for (std::size_t i = 0; i + 2 < indices.size(); i += 3) {
     const Vec3f a = positions[indices[i]], b = positions[indices[i + 1]], c = positions[indices[i + 2]];
@@ -58,17 +56,13 @@ void append_geometry(Mesh& mesh, const Mesh& other) {
   mesh.positions.insert(mesh.positions.end(), other.positions.begin(), other.positions.end());
   mesh.normals.insert(mesh.normals.end(), other.normals.begin(), other.normals.end());
   if (colors) {
-    if (other.colors.empty())
-      mesh.colors.resize(mesh.positions.size(), {1, 1, 1});
-    else
-      mesh.colors.insert(mesh.colors.end(), other.colors.begin(), other.colors.end());
+    if (other.colors.empty()) mesh.colors.resize(mesh.positions.size(), {1, 1, 1});
+    else mesh.colors.insert(mesh.colors.end(), other.colors.begin(), other.colors.end());
   }
   if (!mesh.uvs.empty() || !other.uvs.empty()) {
     mesh.uvs.resize(vertex_offset, Vec2f{});
-    if (other.uvs.empty())
-      mesh.uvs.resize(mesh.positions.size(), Vec2f{});
-    else
-      mesh.uvs.insert(mesh.uvs.end(), other.uvs.begin(), other.uvs.end());
+    if (other.uvs.empty()) mesh.uvs.resize(mesh.positions.size(), Vec2f{});
+    else mesh.uvs.insert(mesh.uvs.end(), other.uvs.begin(), other.uvs.end());
   }
   for (std::uint32_t i : other.indices) mesh.indices.push_back(i + vertex_offset);
   mesh.triangle_part.insert(mesh.triangle_part.end(), other.triangle_part.begin(), other.triangle_part.end());

@@ -12,18 +12,18 @@ namespace finray {
 
 // A named group of triangles drawn with one material (a glTF primitive, a fin).
 struct MeshPart {
-  std::string name;           // e.g. "body", "pectoral_fin_left"
-  std::uint32_t material = 0; // index into the scene's material list
+  std::string name;            // e.g. "body", "pectoral_fin_left"
+  std::uint32_t material = 0;  // index into the scene's material list
 };
 
 struct Mesh {
-  std::vector<Vec3f> positions;             // metres
-  std::vector<Vec3f> normals;               // unit, one per position
-  std::vector<Vec3f> colors;                // linear RGB per vertex, multiplies the material colour; may be empty
-  std::vector<Vec2f> uvs;                   // texture coordinates per vertex; may be empty
-  std::vector<std::uint32_t> indices;       // three per triangle, counter-clockwise seen from outside
-  std::vector<std::uint32_t> triangle_part; // part index of each triangle
-  std::vector<MeshPart> parts;              // at least one
+  std::vector<Vec3f> positions;              // metres
+  std::vector<Vec3f> normals;                // unit, one per position
+  std::vector<Vec3f> colors;                 // linear RGB per vertex, multiplies the material colour; may be empty
+  std::vector<Vec2f> uvs;                    // texture coordinates per vertex; may be empty
+  std::vector<std::uint32_t> indices;        // three per triangle, counter-clockwise seen from outside
+  std::vector<std::uint32_t> triangle_part;  // part index of each triangle
+  std::vector<MeshPart> parts;               // at least one
 };
 
 inline std::size_t triangle_count(const Mesh& m) { return m.indices.size() / 3; }
@@ -44,8 +44,7 @@ inline Vec2f interpolate_uv(const Mesh& mesh, std::size_t tri, float u, float v)
 
 // Area-weighted vertex normals from the triangles. A vertex no non-degenerate
 // triangle touches gets +y, so the result is always finite and unit length.
-std::vector<Vec3f> compute_normals(const std::vector<Vec3f>& positions,
-                                   const std::vector<std::uint32_t>& indices);
+std::vector<Vec3f> compute_normals(const std::vector<Vec3f>& positions, const std::vector<std::uint32_t>& indices);
 
 // Appends the vertices and triangles of `other` to `mesh`, offsetting its
 // indices. Its triangle part ids are kept: they refer to `mesh.parts`, and

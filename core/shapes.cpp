@@ -119,8 +119,10 @@ void append_arrow(Mesh& mesh, Vec3f from, Vec3f to, float radius, std::uint32_t 
     add_vertex(mesh, ring[std::size_t(k)], normalize(out + d * slope));
   }
   for (int k = 0; k < kSides; ++k) {
-    const std::uint32_t tip = add_vertex(mesh, to, normalize((t * std::cos(2 * kPi * (k + 0.5f) / kSides) +
-                                                               b * std::sin(2 * kPi * (k + 0.5f) / kSides)) + d * slope));
+    const std::uint32_t tip = add_vertex(
+        mesh, to,
+        normalize((t * std::cos(2 * kPi * (k + 0.5f) / kSides) + b * std::sin(2 * kPi * (k + 0.5f) / kSides)) +
+                  d * slope));
     add_triangle(mesh, first + k, first + std::uint32_t((k + 1) % kSides), tip, part);
   }
   cap(mesh, neck, -d, ring, true, part);

@@ -8,7 +8,8 @@ namespace finray {
 
 Texture::Texture(int width, int height, std::vector<Vec3f> texels) {
   if (width <= 0 || height <= 0 || texels.size() != std::size_t(width) * std::size_t(height))
-    throw std::invalid_argument("texture: the texels do not fill " + std::to_string(width) + "x" + std::to_string(height));
+    throw std::invalid_argument("texture: the texels do not fill " + std::to_string(width) + "x" +
+                                std::to_string(height));
   levels_.push_back({width, height, std::move(texels)});
   // Each level the 2x2 box average of the one above (an odd edge wraps into the first texel).
   while (levels_.back().width > 1 || levels_.back().height > 1) {

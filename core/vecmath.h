@@ -28,41 +28,105 @@ using Vec3d = Vec3<double>;
 
 // The scalar parameters take std::type_identity_t so that `v * 2` or
 // `v * 0.5` deduce T from the vector alone.
-template <class T> using Scalar = std::type_identity_t<T>;
+template <class T>
+using Scalar = std::type_identity_t<T>;
 
-template <class T> constexpr Vec3<T> operator+(Vec3<T> a, Vec3<T> b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-template <class T> constexpr Vec3<T> operator-(Vec3<T> a, Vec3<T> b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-template <class T> constexpr Vec3<T> operator-(Vec3<T> a) { return {-a.x, -a.y, -a.z}; }
-template <class T> constexpr Vec3<T> operator*(Vec3<T> a, Vec3<T> b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
-template <class T> constexpr Vec3<T> operator*(Vec3<T> a, Scalar<T> s) { return {a.x * s, a.y * s, a.z * s}; }
-template <class T> constexpr Vec3<T> operator*(Scalar<T> s, Vec3<T> a) { return a * s; }
-template <class T> constexpr Vec3<T> operator/(Vec3<T> a, Scalar<T> s) { return a * (T(1) / s); }
-template <class T> constexpr Vec3<T>& operator+=(Vec3<T>& a, Vec3<T> b) { return a = a + b; }
-template <class T> constexpr Vec3<T>& operator-=(Vec3<T>& a, Vec3<T> b) { return a = a - b; }
-template <class T> constexpr Vec3<T>& operator*=(Vec3<T>& a, Vec3<T> b) { return a = a * b; }
-template <class T> constexpr Vec3<T>& operator*=(Vec3<T>& a, Scalar<T> s) { return a = a * s; }
-template <class T> constexpr bool operator==(Vec3<T> a, Vec3<T> b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+template <class T>
+constexpr Vec3<T> operator+(Vec3<T> a, Vec3<T> b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class T>
+constexpr Vec3<T> operator-(Vec3<T> a, Vec3<T> b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class T>
+constexpr Vec3<T> operator-(Vec3<T> a) {
+  return {-a.x, -a.y, -a.z};
+}
+template <class T>
+constexpr Vec3<T> operator*(Vec3<T> a, Vec3<T> b) {
+  return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
+template <class T>
+constexpr Vec3<T> operator*(Vec3<T> a, Scalar<T> s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+template <class T>
+constexpr Vec3<T> operator*(Scalar<T> s, Vec3<T> a) {
+  return a * s;
+}
+template <class T>
+constexpr Vec3<T> operator/(Vec3<T> a, Scalar<T> s) {
+  return a * (T(1) / s);
+}
+template <class T>
+constexpr Vec3<T>& operator+=(Vec3<T>& a, Vec3<T> b) {
+  return a = a + b;
+}
+template <class T>
+constexpr Vec3<T>& operator-=(Vec3<T>& a, Vec3<T> b) {
+  return a = a - b;
+}
+template <class T>
+constexpr Vec3<T>& operator*=(Vec3<T>& a, Vec3<T> b) {
+  return a = a * b;
+}
+template <class T>
+constexpr Vec3<T>& operator*=(Vec3<T>& a, Scalar<T> s) {
+  return a = a * s;
+}
+template <class T>
+constexpr bool operator==(Vec3<T> a, Vec3<T> b) {
+  return a.x == b.x && a.y == b.y && a.z == b.z;
+}
 
-template <class T> constexpr T dot(Vec3<T> a, Vec3<T> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-template <class T> constexpr Vec3<T> cross(Vec3<T> a, Vec3<T> b) {
+template <class T>
+constexpr T dot(Vec3<T> a, Vec3<T> b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class T>
+constexpr Vec3<T> cross(Vec3<T> a, Vec3<T> b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-template <class T> T length(Vec3<T> a) { return std::sqrt(dot(a, a)); }
-template <class T> T distance(Vec3<T> a, Vec3<T> b) { return length(a - b); }
+template <class T>
+T length(Vec3<T> a) {
+  return std::sqrt(dot(a, a));
+}
+template <class T>
+T distance(Vec3<T> a, Vec3<T> b) {
+  return length(a - b);
+}
 // Unit vector along a; the zero vector stays zero rather than becoming NaN.
-template <class T> Vec3<T> normalize(Vec3<T> a) {
+template <class T>
+Vec3<T> normalize(Vec3<T> a) {
   const T l = length(a);
   return l > 0 ? a / l : Vec3<T>{};
 }
-template <class T> constexpr Vec3<T> lerp(Vec3<T> a, Vec3<T> b, Scalar<T> t) { return a * (1 - t) + b * t; }
+template <class T>
+constexpr Vec3<T> lerp(Vec3<T> a, Vec3<T> b, Scalar<T> t) {
+  return a * (1 - t) + b * t;
+}
 constexpr float lerp(float a, float b, float t) { return a * (1 - t) + b * t; }
 constexpr double lerp(double a, double b, double t) { return a * (1 - t) + b * t; }
-template <class T> Vec3<T> min(Vec3<T> a, Vec3<T> b) { return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)}; }
-template <class T> Vec3<T> max(Vec3<T> a, Vec3<T> b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
-template <class T> constexpr T max_component(Vec3<T> a) { return std::max(a.x, std::max(a.y, a.z)); }
-template <class T> bool isfinite(Vec3<T> a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); }
+template <class T>
+Vec3<T> min(Vec3<T> a, Vec3<T> b) {
+  return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
+}
+template <class T>
+Vec3<T> max(Vec3<T> a, Vec3<T> b) {
+  return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
+}
+template <class T>
+constexpr T max_component(Vec3<T> a) {
+  return std::max(a.x, std::max(a.y, a.z));
+}
+template <class T>
+bool isfinite(Vec3<T> a) {
+  return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
+}
 constexpr float clamp(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
-template <class T> constexpr T smoothstep(T e0, T e1, T x) {
+template <class T>
+constexpr T smoothstep(T e0, T e1, T x) {
   const T t = std::clamp((x - e0) / (e1 - e0), T(0), T(1));
   return t * t * (3 - 2 * t);
 }

@@ -46,8 +46,8 @@ std::size_t nearest_sample(const SamplePoints& s, Vec3f p, std::size_t first, st
 }
 
 struct Projection {
-  float along = 0;  // segment parameter, clamped to [0, 1]
-  float d2 = 0;     // squared distance
+  float along = 0;                     // segment parameter, clamped to [0, 1]
+  float d2 = 0;                        // squared distance
   bool before = false, after = false;  // the unclamped parameter fell before 0 or after 1
 };
 
@@ -211,8 +211,8 @@ void deform_positions(const SampledAxis& deformed, const Binding& binding, std::
 }
 
 void deform_mesh(const SampledAxis& rest, const SampledAxis& deformed, const Binding& binding,
-                 std::span<const Vec3f> rest_positions, std::span<const Vec3f> rest_normals,
-                 std::span<Vec3f> positions, std::span<Vec3f> normals, std::span<const float> weights) {
+                 std::span<const Vec3f> rest_positions, std::span<const Vec3f> rest_normals, std::span<Vec3f> positions,
+                 std::span<Vec3f> normals, std::span<const float> weights) {
   const std::vector<Rotation> q = frame_rotations(rest, deformed);
   reconstruct(deformed, binding, rest_positions, positions, weights, q.data(), rest_normals, normals);
 }

@@ -35,7 +35,7 @@ enum class OutsidePolicy {
 };
 
 struct BoundVertex {
-  float station = 0;      // where along the spine (SampledAxis::stations)
+  float station = 0;          // where along the spine (SampledAxis::stations)
   float w = 0, u = 0, v = 0;  // coordinates along e1, e2, e3 of the frame there
 };
 static_assert(sizeof(BoundVertex) == 16);
@@ -72,7 +72,7 @@ void deform_positions(const SampledAxis& deformed, const Binding& binding, std::
 // part of the motion). A normal keeps its length (unit stays unit to 1e-6);
 // blended by weights it is renormalised. One pass over the binding.
 void deform_mesh(const SampledAxis& rest, const SampledAxis& deformed, const Binding& binding,
-                 std::span<const Vec3f> rest_positions, std::span<const Vec3f> rest_normals,
-                 std::span<Vec3f> positions, std::span<Vec3f> normals, std::span<const float> weights = {});
+                 std::span<const Vec3f> rest_positions, std::span<const Vec3f> rest_normals, std::span<Vec3f> positions,
+                 std::span<Vec3f> normals, std::span<const float> weights = {});
 
 }  // namespace finray::deform

@@ -35,8 +35,8 @@ std::vector<double> control_point_stations(const ControlAxis& axis) {
   return s;
 }
 
-std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const WaveMix& wave, double phase,
-                                     double body_length, std::span<const double> recoil_mass) {
+std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const WaveMix& wave, double phase, double body_length,
+                                     std::span<const double> recoil_mass) {
   const std::vector<double> s = control_point_stations(rest);
   std::vector<double> h(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) h[i] = wave_offset(wave, s[i], phase);

@@ -33,9 +33,9 @@ struct BodyWave {
   // (Borazjani & Sotiropoulos 2008, J. Exp. Biol. 211:1541), small at the head
   // and growing toward the tail.
   std::array<double, 3> envelope = {0.02, -0.0825, 0.1625};
-  double rate = 1.0;            // exponential shape's rate
-  double wavelength = 1.0;      // body wavelength λ in body lengths (carangiform ≈ 0.95-1.0, same source)
-  double frequency = 1.5;       // tail beats per second
+  double rate = 1.0;        // exponential shape's rate
+  double wavelength = 1.0;  // body wavelength λ in body lengths (carangiform ≈ 0.95-1.0, same source)
+  double frequency = 1.5;   // tail beats per second
   WavePlane plane = WavePlane::lateral;
 };
 
@@ -70,8 +70,8 @@ std::vector<double> control_point_stations(const ControlAxis& axis);
 // the body: the rigid sideways shift and yaw with which a free-swimming body
 // keeps its momentum and angular momentum (Lighthill's recoil), so the head
 // yaws against the tail. Measured envelopes (the presets') already include it.
-std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const WaveMix& wave, double phase,
-                                     double body_length, std::span<const double> recoil_mass = {});
+std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const WaveMix& wave, double phase, double body_length,
+                                     std::span<const double> recoil_mass = {});
 
 // How the swimming axis' control points follow the gait's targets.
 enum class AxisWalk {

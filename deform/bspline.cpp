@@ -30,8 +30,9 @@ BSplineBasis make_bspline_basis(int n, int degree, KnotSpacing spacing, std::spa
   std::vector<double> u(std::size_t(n), 0.0);
   for (int k = 1; k < n; ++k) {
     const double d = distance(points[std::size_t(k)], points[std::size_t(k - 1)]);
-    if (!(d > 0)) throw std::invalid_argument("chord-length knots: control points " + std::to_string(k - 1) +
-                                              " and " + std::to_string(k) + " coincide");
+    if (!(d > 0))
+      throw std::invalid_argument("chord-length knots: control points " + std::to_string(k - 1) + " and " +
+                                  std::to_string(k) + " coincide");
     u[std::size_t(k)] = u[std::size_t(k - 1)] + d;
   }
   for (double& v : u) v /= u.back();
@@ -137,8 +138,8 @@ double arc_length(const BSplineBasis& b, std::span<const Vec3d> points, double t
   // interior, so a degree-1 curve's speed jump at a knot is never sampled.
   static constexpr double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
                                   0.9061798459386640};
-  static constexpr double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                                  0.4786286704993665, 0.2369268850561891};
+  static constexpr double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                  0.2369268850561891};
   constexpr int kPieces = 16;
   double total = 0;
   for (std::size_t k = 0; k + 1 < b.knots.size(); ++k) {

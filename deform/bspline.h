@@ -17,8 +17,8 @@ namespace finray::deform {
 inline constexpr int kMaxDegree = 5;
 
 enum class KnotSpacing {
-  uniform,      // interior knots evenly spaced
-  chord_length, // interior knots averaged from the control polygon's chord lengths (NURBS Book eq. 9.8)
+  uniform,       // interior knots evenly spaced
+  chord_length,  // interior knots averaged from the control polygon's chord lengths (NURBS Book eq. 9.8)
 };
 
 struct BSplineBasis {
@@ -36,8 +36,8 @@ BSplineBasis make_bspline_basis(int num_points, int degree, KnotSpacing spacing 
 
 // The degree+1 basis functions that can be non-zero at t, and their derivatives.
 struct BasisValues {
-  int first = 0;                                   // index of the first non-zero function
-  double value[3][kMaxDegree + 1] = {};            // value[k][j]: k-th derivative of N_{first+j}(t)
+  int first = 0;                         // index of the first non-zero function
+  double value[3][kMaxDegree + 1] = {};  // value[k][j]: k-th derivative of N_{first+j}(t)
 };
 // t is clamped to [0, 1]; derivatives up to order 2.
 BasisValues eval_basis(const BSplineBasis& basis, double t);

@@ -21,7 +21,8 @@ CurveSamples sample_curve(const ControlAxis& axis) {
   const auto& U = axis.basis.knots;
   for (std::size_t k = std::size_t(axis.basis.degree); k + 1 < U.size() - std::size_t(axis.basis.degree); ++k) {
     if (!(U[k + 1] > U[k])) continue;
-    for (int i = 0; i < kSearchSamplesPerSpan; ++i) s.t.push_back(lerp(U[k], U[k + 1], double(i) / kSearchSamplesPerSpan));
+    for (int i = 0; i < kSearchSamplesPerSpan; ++i)
+      s.t.push_back(lerp(U[k], U[k + 1], double(i) / kSearchSamplesPerSpan));
   }
   s.t.push_back(1.0);
   for (double t : s.t) s.p.push_back(eval_point(axis, t));

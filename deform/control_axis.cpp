@@ -62,8 +62,8 @@ ControlAxis build(BSplineBasis basis, std::vector<Vec3d> points, const AxisOptio
   for (std::size_t i = 0; i < ts.size(); ++i) {
     c[i] = eval_curve(axis.basis, axis.points, ts[i]);
     if (!(length(c[i].d1) > 1e-9 * extent))
-      throw std::invalid_argument("degenerate control axis: the tangent vanishes at t = " +
-                                  std::to_string(ts[i]) + " (coincident control points?)");
+      throw std::invalid_argument("degenerate control axis: the tangent vanishes at t = " + std::to_string(ts[i]) +
+                                  " (coincident control points?)");
   }
   Frame f = orthonormal_frame(c[0].d1, options.up);
   if (!(length(cross(normalize(c[0].d1), normalize(options.up))) > 1e-6))
@@ -91,8 +91,8 @@ ControlAxis build(BSplineBasis basis, std::vector<Vec3d> points, const AxisOptio
   axis.sub_axes.resize(axis.points.size());
   for (std::size_t i = 0; i < greville.size(); ++i) {
     const auto at = std::lower_bound(ts.begin(), ts.end(), greville[i]) - ts.begin();
-    axis.sub_axes[i] = options.twist.empty() ? transported[std::size_t(at)]
-                                             : roll(transported[std::size_t(at)], options.twist[i]);
+    axis.sub_axes[i] =
+        options.twist.empty() ? transported[std::size_t(at)] : roll(transported[std::size_t(at)], options.twist[i]);
   }
   // The blended e2 must stay away from the tangent everywhere for eval_frame to be defined.
   for (double t : ts) {

@@ -24,16 +24,16 @@
 namespace finray::deform {
 
 struct ControlAxis {
-  BSplineBasis basis;            // knots and degree of the control curve
-  std::vector<Vec3d> points;     // control points P_0 .. P_{n-1}
-  std::vector<Frame> sub_axes;   // one frame per control point
+  BSplineBasis basis;           // knots and degree of the control curve
+  std::vector<Vec3d> points;    // control points P_0 .. P_{n-1}
+  std::vector<Frame> sub_axes;  // one frame per control point
 };
 
 struct AxisOptions {
-  int degree = 3;                          // B-spline degree
+  int degree = 3;  // B-spline degree
   KnotSpacing spacing = KnotSpacing::uniform;
-  Vec3d up = {0, 1, 0};                    // reference direction for e2 at the start
-  std::vector<double> twist;               // radians about e1, per control point; empty = none
+  Vec3d up = {0, 1, 0};       // reference direction for e2 at the start
+  std::vector<double> twist;  // radians about e1, per control point; empty = none
 };
 
 // Throws std::invalid_argument for a degenerate axis: fewer points than the
@@ -43,8 +43,7 @@ ControlAxis make_control_axis(std::vector<Vec3d> points, const AxisOptions& opti
 
 // The same curve basis and twist with new control points (the deformed axis):
 // sub-axes are transported along the new curve from the same `up`.
-ControlAxis remake_control_axis(const ControlAxis& rest, std::vector<Vec3d> points,
-                                const AxisOptions& options = {});
+ControlAxis remake_control_axis(const ControlAxis& rest, std::vector<Vec3d> points, const AxisOptions& options = {});
 
 // Point on the control curve, M(t).
 Vec3d eval_point(const ControlAxis& axis, double t);

@@ -7,15 +7,14 @@
 
 namespace finray::deform {
 
-std::vector<Vec3d> preserve_distances(std::span<const Vec3d> rest, std::span<const Vec3d> targets,
-                                      std::size_t anchor) {
+std::vector<Vec3d> preserve_distances(std::span<const Vec3d> rest, std::span<const Vec3d> targets, std::size_t anchor) {
   const std::size_t n = rest.size();
   if (targets.size() != n)
     throw std::invalid_argument("distance preservation: " + std::to_string(targets.size()) + " targets for " +
                                 std::to_string(n) + " control points");
   if (anchor >= n)
-    throw std::invalid_argument("distance preservation: anchor " + std::to_string(anchor) + " of " +
-                                std::to_string(n) + " control points");
+    throw std::invalid_argument("distance preservation: anchor " + std::to_string(anchor) + " of " + std::to_string(n) +
+                                " control points");
   for (std::size_t j = 0; j < n; ++j) {
     const Vec3d& t = targets[j];
     const Vec3d& r = rest[j];

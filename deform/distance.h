@@ -31,8 +31,7 @@ std::vector<Vec3d> move_point_preserving_distances(std::span<const Vec3d> rest, 
 //
 // Where a target coincides with the neighbour just placed there is no
 // direction to aim at; the rest direction of that edge is used instead.
-std::vector<Vec3d> preserve_distances(std::span<const Vec3d> rest, std::span<const Vec3d> targets,
-                                      std::size_t anchor);
+std::vector<Vec3d> preserve_distances(std::span<const Vec3d> rest, std::span<const Vec3d> targets, std::size_t anchor);
 
 // Index of the point that moved furthest from rest to target (the first on a tie):
 // the thesis' choice of where both walks start.

@@ -50,20 +50,30 @@ FishModel make_boxfish(const SpeciesParams& params) {
                         {{0.6f, 0}, {0.62f, 0.05f}, {0.67f, 0.07f}, {0.72f, 0.04f}, {0.7f, 0}}, fin_res, fin_res / 2,
                         fin_colour));
   b.add(make_median_fin(plan(), b.part("anal_fin", kFin), -1, 0.62f, 0.71f,
-                        {{0.62f, 0}, {0.64f, 0.045f}, {0.68f, 0.06f}, {0.73f, 0.035f}, {0.71f, 0}}, fin_res, fin_res / 2,
-                        fin_colour));
+                        {{0.62f, 0}, {0.64f, 0.045f}, {0.68f, 0.06f}, {0.73f, 0.035f}, {0.71f, 0}}, fin_res,
+                        fin_res / 2, fin_colour));
   // The rounded fan of a tail: its middle reaches furthest.
   b.add(make_tail(caudal,
-                  {.root = kPeduncle - 0.02f, .span = 0.1f, .reach = 0.14f, .lead = 0.3f, .middle = 0.22f,
-                   .trail_exp = 2, .tip_span = 0.95f},
+                  {.root = kPeduncle - 0.02f,
+                   .span = 0.1f,
+                   .reach = 0.14f,
+                   .lead = 0.3f,
+                   .middle = 0.22f,
+                   .trail_exp = 2,
+                   .tip_span = 0.95f},
                   2 * fin_res, fin_res / 2, fin_colour));
-  const PairedFinShape pectoral{
-      .xa = 0.3f, .ya = 0.0f, .xb = 0.31f, .yb = -0.035f, .open_deg = 35, .lift = 0.0f,
-      .outline = [](float chord) {
-        return std::vector<Vec2f>{{0, 0}, {-0.005f, 0.03f}, {0.005f, 0.06f}, {0.02f, 0.065f}, {chord, 0.03f},
-                                  {chord, 0}};
-      },
-      .tip = 3};
+  const PairedFinShape pectoral{.xa = 0.3f,
+                                .ya = 0.0f,
+                                .xb = 0.31f,
+                                .yb = -0.035f,
+                                .open_deg = 35,
+                                .lift = 0.0f,
+                                .outline =
+                                    [](float chord) {
+                                      return std::vector<Vec2f>{{0, 0},          {-0.005f, 0.03f}, {0.005f, 0.06f},
+                                                                {0.02f, 0.065f}, {chord, 0.03f},   {chord, 0}};
+                                    },
+                                .tip = 3};
   b.paired_fins("pectoral_fin", kFin, FinKind::pectoral, pectoral, fin_res, fin_res / 2, fin_colour);
   b.moving_fin(caudal, FinKind::caudal);
   return b.finish(kAxisLead);

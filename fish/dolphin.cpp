@@ -52,17 +52,30 @@ FishModel make_dolphin(const SpeciesParams& params) {
                         {{0.42f, 0}, {0.47f, 0.05f}, {0.53f, 0.1f}, {0.575f, 0.115f}, {0.55f, 0.06f}, {0.56f, 0}},
                         fin_res, fin_res / 2, fin_colour));
   b.add(make_tail(b.part("flukes", kFin),
-                  {.root = kPeduncle - 0.01f, .span = 0.13f, .reach = 1 - (kPeduncle - 0.01f), .lead = 0.8f,
-                   .lead_exp = 1.3f, .middle = 0.035f, .trail_exp = 0.8f, .tip_span = 0.97f, .horizontal = true},
+                  {.root = kPeduncle - 0.01f,
+                   .span = 0.13f,
+                   .reach = 1 - (kPeduncle - 0.01f),
+                   .lead = 0.8f,
+                   .lead_exp = 1.3f,
+                   .middle = 0.035f,
+                   .trail_exp = 0.8f,
+                   .tip_span = 0.97f,
+                   .horizontal = true},
                   2 * fin_res, fin_res / 2, fin_colour));
   // Flippers: low on the flank, swept back and down.
-  const PairedFinShape flipper{
-      .xa = 0.2f, .ya = -0.035f, .xb = 0.235f, .yb = -0.05f, .open_deg = 35, .lift = -0.35f,
-      .outline = [](float chord) {
-        return std::vector<Vec2f>{{0, 0}, {0.0f, 0.05f}, {0.02f, 0.1f}, {0.04f, 0.125f}, {0.045f, 0.09f},
-                                  {chord, 0.03f}, {chord, 0}};
-      },
-      .tip = 3};
+  const PairedFinShape flipper{.xa = 0.2f,
+                               .ya = -0.035f,
+                               .xb = 0.235f,
+                               .yb = -0.05f,
+                               .open_deg = 35,
+                               .lift = -0.35f,
+                               .outline =
+                                   [](float chord) {
+                                     return std::vector<Vec2f>{{0, 0},          {0.0f, 0.05f},   {0.02f, 0.1f},
+                                                               {0.04f, 0.125f}, {0.045f, 0.09f}, {chord, 0.03f},
+                                                               {chord, 0}};
+                                   },
+                               .tip = 3};
   b.paired_fins("flipper", kFin, FinKind::pectoral, flipper, fin_res, fin_res / 2, fin_colour);
   return b.finish(kAxisLead);
 }

@@ -48,16 +48,26 @@ FishModel make_eel(const SpeciesParams& params) {
                         {{0.43f, 0}, {0.5f, 0.01f}, {0.75f, 0.018f}, {0.95f, 0.018f}, {0.985f, 0.007f}, {0.97f, 0}},
                         4 * fin_res, 2, fin_colour));
   b.add(make_tail(b.part("caudal_fin", kFin),
-                  {.root = kPeduncle - 0.01f, .span = 0.022f, .reach = 1 - (kPeduncle - 0.01f), .lead = 0.4f,
-                   .middle = 0.055f, .trail_exp = 2, .tip_span = 0.9f},
+                  {.root = kPeduncle - 0.01f,
+                   .span = 0.022f,
+                   .reach = 1 - (kPeduncle - 0.01f),
+                   .lead = 0.4f,
+                   .middle = 0.055f,
+                   .trail_exp = 2,
+                   .tip_span = 0.9f},
                   fin_res, 2, fin_colour));
-  const PairedFinShape pectoral{
-      .xa = 0.105f, .ya = 0.004f, .xb = 0.115f, .yb = -0.01f, .open_deg = 40, .lift = 0.1f,
-      .outline = [](float chord) {
-        return std::vector<Vec2f>{{0, 0}, {-0.003f, 0.012f}, {0.004f, 0.024f}, {0.012f, 0.026f}, {chord, 0.01f},
-                                  {chord, 0}};
-      },
-      .tip = 3};
+  const PairedFinShape pectoral{.xa = 0.105f,
+                                .ya = 0.004f,
+                                .xb = 0.115f,
+                                .yb = -0.01f,
+                                .open_deg = 40,
+                                .lift = 0.1f,
+                                .outline =
+                                    [](float chord) {
+                                      return std::vector<Vec2f>{{0, 0},           {-0.003f, 0.012f}, {0.004f, 0.024f},
+                                                                {0.012f, 0.026f}, {chord, 0.01f},    {chord, 0}};
+                                    },
+                                .tip = 3};
   b.paired_fins("pectoral_fin", kFin, FinKind::pectoral, pectoral, 6, 3, Vec3f{0.25f, 0.22f, 0.1f});
   return b.finish(kAxisLead);
 }

@@ -56,16 +56,26 @@ FishModel make_filefish(const SpeciesParams& params) {
                         {{0.5f, 0}, {0.53f, 0.045f}, {0.6f, 0.065f}, {0.72f, 0.045f}, {0.81f, 0.018f}, {0.8f, 0}},
                         3 * fin_res, fin_res / 2, fin_colour));
   b.add(make_tail(caudal,
-                  {.root = kPeduncle - 0.015f, .span = 0.07f, .reach = 0.13f, .lead = 0.3f, .middle = 0.17f,
-                   .trail_exp = 2, .tip_span = 0.95f},
+                  {.root = kPeduncle - 0.015f,
+                   .span = 0.07f,
+                   .reach = 0.13f,
+                   .lead = 0.3f,
+                   .middle = 0.17f,
+                   .trail_exp = 2,
+                   .tip_span = 0.95f},
                   fin_res, fin_res / 2, fin_colour));
-  const PairedFinShape pectoral{
-      .xa = 0.3f, .ya = 0.0f, .xb = 0.31f, .yb = -0.03f, .open_deg = 30, .lift = 0.05f,
-      .outline = [](float chord) {
-        return std::vector<Vec2f>{{0, 0}, {-0.004f, 0.025f}, {0.004f, 0.05f}, {0.016f, 0.055f}, {chord, 0.025f},
-                                  {chord, 0}};
-      },
-      .tip = 3};
+  const PairedFinShape pectoral{.xa = 0.3f,
+                                .ya = 0.0f,
+                                .xb = 0.31f,
+                                .yb = -0.03f,
+                                .open_deg = 30,
+                                .lift = 0.05f,
+                                .outline =
+                                    [](float chord) {
+                                      return std::vector<Vec2f>{{0, 0},           {-0.004f, 0.025f}, {0.004f, 0.05f},
+                                                                {0.016f, 0.055f}, {chord, 0.025f},   {chord, 0}};
+                                    },
+                                .tip = 3};
   b.paired_fins("pectoral_fin", kFin, FinKind::pectoral, pectoral, fin_res, fin_res / 2, fin_colour);
   b.moving_fin(dorsal, FinKind::dorsal);
   b.moving_fin(anal, FinKind::anal);

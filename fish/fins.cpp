@@ -22,8 +22,14 @@ struct BodyFrame {
     y = normalize(m.up - d * dot(m.up, d));
     z = cross(d, y);
   }
-  Vec3f local(Vec3f p) const { const Vec3f r = p - start; return {dot(r, d), dot(r, y), dot(r, z)}; }
-  float radial(Vec3f p) const { const Vec3f l = local(p); return std::hypot(l.y, l.z); }
+  Vec3f local(Vec3f p) const {
+    const Vec3f r = p - start;
+    return {dot(r, d), dot(r, y), dot(r, z)};
+  }
+  float radial(Vec3f p) const {
+    const Vec3f l = local(p);
+    return std::hypot(l.y, l.z);
+  }
 };
 
 // Largest eigenvector of a symmetric 3x3 matrix, by power iteration.
@@ -53,13 +59,15 @@ float flatness(const Mesh& mesh, const std::vector<std::uint32_t>& verts) {
   // Eigenvalues of the symmetric 3x3 matrix in closed form (Smith 1961).
   const double q = (double(m[0][0]) + m[1][1] + m[2][2]) / 3;
   const double p1 = double(m[0][1]) * m[0][1] + double(m[0][2]) * m[0][2] + double(m[1][2]) * m[1][2];
-  const double p2 = (m[0][0] - q) * (m[0][0] - q) + (m[1][1] - q) * (m[1][1] - q) + (m[2][2] - q) * (m[2][2] - q) + 2 * p1;
+  const double p2 =
+      (m[0][0] - q) * (m[0][0] - q) + (m[1][1] - q) * (m[1][1] - q) + (m[2][2] - q) * (m[2][2] - q) + 2 * p1;
   const double p = std::sqrt(p2 / 6);
   if (p <= 0) return 1.0f;  // isotropic
   double b[3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) b[i][j] = (m[i][j] - (i == j ? q : 0)) / p;
-  const double det = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) - b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
+  const double det = b[0][0] * (b[1][1] * b[2][2] - b[1][2] * b[2][1]) -
+                     b[0][1] * (b[1][0] * b[2][2] - b[1][2] * b[2][0]) +
                      b[0][2] * (b[1][0] * b[2][1] - b[1][1] * b[2][0]);
   const double phi = std::acos(std::clamp(det / 2, -1.0, 1.0)) / 3;
   const double largest = q + 2 * p * std::cos(phi), smallest = q + 2 * p * std::cos(phi + 2 * std::numbers::pi / 3);
@@ -135,8 +143,8 @@ std::vector<std::uint32_t> select_vertices(const Mesh& mesh, const FinRegion& r)
     std::vector<bool> listed(mesh.positions.size(), false);
     for (std::uint32_t i : r.vertices) {
       if (i >= mesh.positions.size())
-        throw std::invalid_argument("fin \"" + r.name + "\": vertex " + std::to_string(i) + " is out of range (the mesh has " +
-                         std::to_string(mesh.positions.size()) + ")");
+        throw std::invalid_argument("fin \"" + r.name + "\": vertex " + std::to_string(i) +
+                                    " is out of range (the mesh has " + std::to_string(mesh.positions.size()) + ")");
       listed[i] = true;
     }
     for (std::size_t i = 0; i < in.size(); ++i) in[i] = in[i] && listed[i];
@@ -145,8 +153,8 @@ std::vector<std::uint32_t> select_vertices(const Mesh& mesh, const FinRegion& r)
   for (std::uint32_t i = 0; i < mesh.positions.size(); ++i) {
     const Vec3f p = mesh.positions[i];
     if (!in[i]) continue;
-    if (r.box && !(p.x >= r.box->first.x && p.y >= r.box->first.y && p.z >= r.box->first.z &&
-                   p.x <= r.box->second.x && p.y <= r.box->second.y && p.z <= r.box->second.z))
+    if (r.box && !(p.x >= r.box->first.x && p.y >= r.box->first.y && p.z >= r.box->first.z && p.x <= r.box->second.x &&
+                   p.y <= r.box->second.y && p.z <= r.box->second.z))
       continue;
     if (r.sphere && distance(p, r.sphere->first) > r.sphere->second) continue;
     if (r.half_space && dot(p - r.half_space->first, r.half_space->second) < 0) continue;
@@ -154,7 +162,7 @@ std::vector<std::uint32_t> select_vertices(const Mesh& mesh, const FinRegion& r)
   }
   if (out.size() < 3)
     throw std::invalid_argument("fin \"" + r.name + "\" selects " + std::to_string(out.size()) +
-                     " vertices of the mesh: a fin needs at least 3");
+                                " vertices of the mesh: a fin needs at least 3");
   return out;
 }
 
@@ -182,10 +190,14 @@ FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint
     auto nearness = [&](std::uint32_t i) {
       const Vec3f l = body.local(mesh.positions[i]);
       switch (kind) {
-        case FinKind::dorsal: return l.y;
-        case FinKind::anal: return -l.y;
-        case FinKind::caudal: return l.x;
-        default: return std::hypot(l.y, l.z);
+        case FinKind::dorsal:
+          return l.y;
+        case FinKind::anal:
+          return -l.y;
+        case FinKind::caudal:
+          return l.x;
+        default:
+          return std::hypot(l.y, l.z);
       }
     };
     roots = vertices;
@@ -267,7 +279,8 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
     // something else (the body the fin lies along) finds no thickness.
     const std::optional<RayHit> hit = cast(mesh.positions[i] + inward * eps, inward, 10 * body.length);
     if (hit && !(open[i] && dot(hit->ng, inward) < 0)) thickness[i] = hit->t + eps;
-    const float limit = std::min(search.max_thickness * body.length, search.thin_ratio * body.radial(mesh.positions[i]));
+    const float limit =
+        std::min(search.max_thickness * body.length, search.thin_ratio * body.radial(mesh.positions[i]));
     // Hysteresis: sheets are seeded where clearly thin and grow through
     // vertices up to twice as thick, so that a fin's thickening base joins it.
     thin[i] = thickness[i] < 2 * limit;
@@ -311,14 +324,10 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
     if (length(hi - lo) < search.min_aspect * median || flatness(mesh, verts) > search.max_flatness) continue;
     const float s = centre.x / body.length, span = 0.03f * body.length;
     FinKind kind;
-    if (s > 0.75f && ((lo.y < -span && hi.y > span) || hi.x > 0.95f * body.length))
-      kind = FinKind::caudal;
-    else if (std::abs(centre.z) >= std::abs(centre.y))
-      kind = FinKind::pectoral;
-    else if (centre.y > 0)
-      kind = FinKind::dorsal;
-    else
-      kind = s < 0.5f ? FinKind::pelvic : FinKind::anal;
+    if (s > 0.75f && ((lo.y < -span && hi.y > span) || hi.x > 0.95f * body.length)) kind = FinKind::caudal;
+    else if (std::abs(centre.z) >= std::abs(centre.y)) kind = FinKind::pectoral;
+    else if (centre.y > 0) kind = FinKind::dorsal;
+    else kind = s < 0.5f ? FinKind::pelvic : FinKind::anal;
     if (kind == FinKind::caudal) {
       caudal.insert(caudal.end(), verts.begin(), verts.end());
       caudal_thickness = std::max(caudal_thickness, median);

@@ -32,9 +32,9 @@ FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint
 struct FinRegion {
   std::string name;
   FinKind kind = FinKind::pectoral;
-  float side = 0;                         // paired fins: +1 left, -1 right, 0 found from where it is
-  std::string part;                       // a mesh part (glTF "MESH" or "MESH/INDEX")
-  std::vector<std::uint32_t> vertices;    // explicit vertex indices
+  float side = 0;                                     // paired fins: +1 left, -1 right, 0 found from where it is
+  std::string part;                                   // a mesh part (glTF "MESH" or "MESH/INDEX")
+  std::vector<std::uint32_t> vertices;                // explicit vertex indices
   std::optional<std::pair<Vec3f, Vec3f>> box;         // lo, hi, in fish coordinates
   std::optional<std::pair<Vec3f, float>> sphere;      // centre, radius
   std::optional<std::pair<Vec3f, Vec3f>> half_space;  // a point and the normal pointing into the region
@@ -67,8 +67,8 @@ struct FinSearch {
 
 struct FoundFin {
   FinAxis fin;
-  float thickness = 0;          // median local thickness of its vertices, metres
-  float station = 0;            // where along the body it sits (0 snout, 1 caudal tip)
+  float thickness = 0;  // median local thickness of its vertices, metres
+  float station = 0;    // where along the body it sits (0 snout, 1 caudal tip)
 };
 
 // Automatic extraction: every vertex's local thickness is the distance to

@@ -19,15 +19,15 @@ enum class FinKind { pectoral, pelvic, dorsal, anal, caudal };
 // along the base, front to back, and caudal fins along the span, bottom to
 // top, through the fin's root; their rays turn about it.
 struct FinAxis {
-  std::string part;         // name: the mesh part, or what found the fin ("pectoral_left", ...)
+  std::string part;  // name: the mesh part, or what found the fin ("pectoral_left", ...)
   FinKind kind = FinKind::pectoral;
   std::vector<std::uint32_t> vertices;  // the fin's vertices in the mesh
   std::vector<std::uint32_t> roots;     // those where it joins the body (empty: found by the rig)
-  Vec3f root;               // paired: on the body, where the fin joins it; else the axis' first end
-  Vec3f tip;                // paired: the far end of the fin; else the axis' other end
-  Vec3f reference;          // V, not parallel to tip - root: the fin axis' e2 is its part across the axis
-  Vec3f hinge = {0, 1, 0};  // unit axis through the root that fore-aft rowing turns a paired fin about
-  float side = 1;           // +1 left, -1 right, 0 on the midline: mirrored fins move with mirrored angles
+  Vec3f root;                           // paired: on the body, where the fin joins it; else the axis' first end
+  Vec3f tip;                            // paired: the far end of the fin; else the axis' other end
+  Vec3f reference;                      // V, not parallel to tip - root: the fin axis' e2 is its part across the axis
+  Vec3f hinge = {0, 1, 0};              // unit axis through the root that fore-aft rowing turns a paired fin about
+  float side = 1;                       // +1 left, -1 right, 0 on the midline: mirrored fins move with mirrored angles
 };
 
 // "pectoral", "pelvic", "dorsal", "anal", "caudal": the scene file's spelling.

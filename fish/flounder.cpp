@@ -46,8 +46,8 @@ FishModel make_flounder(const SpeciesParams& params) {
   // Both eyes on the upper side, one a little behind the other.
   const int eye_res = std::max(8, params.ring_vertices / 4);
   for (auto [name, x, z] : {std::tuple{"eye_left", 0.1f, 0.03f}, {"eye_right", 0.12f, -0.015f}})
-    b.add(make_eye_at(b.part(name, kEye), {x, half_depth(x) * 0.9f + 0.004f, z}, 0.014f,
-                      normalize(Vec3f{-0.2f, 1, 0}), eye_res, Vec3f{0.5f, 0.45f, 0.25f}));
+    b.add(make_eye_at(b.part(name, kEye), {x, half_depth(x) * 0.9f + 0.004f, z}, 0.014f, normalize(Vec3f{-0.2f, 1, 0}),
+                      eye_res, Vec3f{0.5f, 0.45f, 0.25f}));
   // The fringes along both edges, lying flat: the dorsal from over the eyes, the anal from behind the gut.
   b.add(make_edge_fin(plan(), b.part("dorsal_fin", kFin), 1, 0.09f, 0.84f,
                       {{0.09f, 0}, {0.15f, 0.03f}, {0.45f, 0.055f}, {0.75f, 0.045f}, {0.86f, 0.015f}, {0.84f, 0}},
@@ -56,8 +56,14 @@ FishModel make_flounder(const SpeciesParams& params) {
                       {{0.3f, 0}, {0.35f, 0.03f}, {0.55f, 0.05f}, {0.76f, 0.04f}, {0.86f, 0.013f}, {0.84f, 0}},
                       3 * fin_res, 3, fin_colour));
   b.add(make_tail(b.part("caudal_fin", kFin),
-                  {.root = kPeduncle - 0.015f, .span = 0.075f, .reach = 0.12f, .lead = 0.3f, .middle = 0.16f,
-                   .trail_exp = 2, .tip_span = 0.95f, .horizontal = true},
+                  {.root = kPeduncle - 0.015f,
+                   .span = 0.075f,
+                   .reach = 0.12f,
+                   .lead = 0.3f,
+                   .middle = 0.16f,
+                   .trail_exp = 2,
+                   .tip_span = 0.95f,
+                   .horizontal = true},
                   fin_res, fin_res / 2, fin_colour));
   return b.finish(kAxisLead);
 }

@@ -36,10 +36,22 @@ Mat4 local_transform(const tinygltf::Node& n) {
   if (n.translation.size() == 3) t[12] = n.translation[0], t[13] = n.translation[1], t[14] = n.translation[2];
   if (n.rotation.size() == 4) {
     const double x = n.rotation[0], y = n.rotation[1], z = n.rotation[2], w = n.rotation[3];
-    r = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),     0,
-         2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),     0,
-         2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y), 0,
-         0, 0, 0, 1};
+    r = {1 - 2 * (y * y + z * z),
+         2 * (x * y + z * w),
+         2 * (x * z - y * w),
+         0,
+         2 * (x * y - z * w),
+         1 - 2 * (x * x + z * z),
+         2 * (y * z + x * w),
+         0,
+         2 * (x * z + y * w),
+         2 * (y * z - x * w),
+         1 - 2 * (x * x + y * y),
+         0,
+         0,
+         0,
+         0,
+         1};
   }
   if (n.scale.size() == 3) s[0] = n.scale[0], s[5] = n.scale[1], s[10] = n.scale[2];
   return multiply(t, multiply(r, s));
@@ -73,7 +85,8 @@ struct Reader {
     const int stride = a.ByteStride(view);
     if (components < 1 || components > 4 || size < 1 || stride < 1) fail(what + ": unsupported accessor layout");
     const std::size_t start = view.byteOffset + a.byteOffset;
-    if (a.count > 0 && start + std::size_t(stride) * (a.count - 1) + std::size_t(components * size) > buffer.data.size())
+    if (a.count > 0 &&
+        start + std::size_t(stride) * (a.count - 1) + std::size_t(components * size) > buffer.data.size())
       fail(what + ": accessor " + std::to_string(index) + " runs past the end of its buffer");
     std::vector<std::array<float, 4>> out(a.count, std::array<float, 4>{0, 0, 0, 1});
     for (std::size_t i = 0; i < a.count; ++i) {
@@ -82,9 +95,15 @@ struct Reader {
         const unsigned char* q = p + c * size;
         float v = 0;
         switch (a.componentType) {
-          case TINYGLTF_COMPONENT_TYPE_FLOAT: std::memcpy(&v, q, 4); break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: v = float(*q) / (a.normalized ? 255.0f : 1.0f); break;
-          case TINYGLTF_COMPONENT_TYPE_BYTE: v = std::max(-1.0f, float(std::int8_t(*q)) / (a.normalized ? 127.0f : 1.0f)); break;
+          case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            std::memcpy(&v, q, 4);
+            break;
+          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            v = float(*q) / (a.normalized ? 255.0f : 1.0f);
+            break;
+          case TINYGLTF_COMPONENT_TYPE_BYTE:
+            v = std::max(-1.0f, float(std::int8_t(*q)) / (a.normalized ? 127.0f : 1.0f));
+            break;
           case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             std::uint16_t u;
             std::memcpy(&u, q, 2);
@@ -103,7 +122,8 @@ struct Reader {
             v = float(u);
             break;
           }
-          default: fail(what + ": unsupported component type " + std::to_string(a.componentType));
+          default:
+            fail(what + ": unsupported component type " + std::to_string(a.componentType));
         }
         out[i][std::size_t(c)] = v;
       }
@@ -123,7 +143,9 @@ struct Reader {
       fail(what + ": buffer view " + std::to_string(a.bufferView) + " has no buffer");
     return a;
   }
-  const tinygltf::BufferView& view_of(const tinygltf::Accessor& a) const { return gltf.bufferViews[std::size_t(a.bufferView)]; }
+  const tinygltf::BufferView& view_of(const tinygltf::Accessor& a) const {
+    return gltf.bufferViews[std::size_t(a.bufferView)];
+  }
   const tinygltf::Buffer& buffer_of(const tinygltf::Accessor& a) const {
     return gltf.buffers[std::size_t(view_of(a).buffer)];
   }
@@ -170,7 +192,9 @@ Material make_material(const tinygltf::Material& m) {
   out.metallic = float(pbr.metallicFactor);
   out.roughness = float(pbr.roughnessFactor);
   if (pbr.baseColorFactor.size() >= 4) out.alpha = float(pbr.baseColorFactor[3]);
-  out.alpha_mode = m.alphaMode == "MASK" ? AlphaMode::mask : m.alphaMode == "BLEND" ? AlphaMode::blend : AlphaMode::opaque;
+  out.alpha_mode = m.alphaMode == "MASK"    ? AlphaMode::mask
+                   : m.alphaMode == "BLEND" ? AlphaMode::blend
+                                            : AlphaMode::opaque;
   out.alpha_cutoff = float(m.alphaCutoff);
   // emissiveFactor: an emitter the path tracer samples as a light.
   if (m.emissiveFactor.size() >= 3)
@@ -259,14 +283,14 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(file + ": cannot open the file");
   const bool binary = path.extension() == ".glb";
-  const bool ok = binary ? loader.LoadBinaryFromFile(&gltf, &err, &warn, file)
-                         : loader.LoadASCIIFromFile(&gltf, &err, &warn, file);
+  const bool ok =
+      binary ? loader.LoadBinaryFromFile(&gltf, &err, &warn, file) : loader.LoadASCIIFromFile(&gltf, &err, &warn, file);
   if (!ok) throw std::runtime_error(file + ": not a readable glTF 2.0 file: " + (err.empty() ? warn : err));
   for (const std::string& ext : gltf.extensionsRequired)
     if (std::find(std::begin(kReadExtensions), std::end(kReadExtensions), ext) == std::end(kReadExtensions))
       throw std::runtime_error(file + ": requires the extension " + ext +
-                             (ext == "KHR_draco_mesh_compression" ? " (Draco compression), which finray cannot decode"
-                                                                  : ", which finray does not support"));
+                               (ext == "KHR_draco_mesh_compression" ? " (Draco compression), which finray cannot decode"
+                                                                    : ", which finray does not support"));
   GltfFish out;
   if (!warn.empty()) out.warnings.push_back(warn);
   // What the file has that finray does not honour, said once each.
@@ -277,7 +301,8 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
     out.warnings.push_back(std::to_string(gltf.skins.size()) +
                            " skin(s) ignored: finray moves the mesh with its own control axis, from the rest pose");
   if (!gltf.animations.empty())
-    out.warnings.push_back(std::to_string(gltf.animations.size()) + " animation(s) ignored: finray animates the fish itself");
+    out.warnings.push_back(std::to_string(gltf.animations.size()) +
+                           " animation(s) ignored: finray animates the fish itself");
   for (const tinygltf::Mesh& m : gltf.meshes)
     for (const tinygltf::Primitive& p : m.primitives)
       if (!p.targets.empty()) {
@@ -319,13 +344,14 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
           }
           return texture;
         };
-        const int base = gm.pbrMetallicRoughness.baseColorTexture.index >= 0 ? gm.pbrMetallicRoughness.baseColorTexture.index
-                                                                               : diffuse_texture(gm);
+        const int base = gm.pbrMetallicRoughness.baseColorTexture.index >= 0
+                             ? gm.pbrMetallicRoughness.baseColorTexture.index
+                             : diffuse_texture(gm);
         if (gm.extensions.count(kSpecularGlossiness))
           out.warnings.push_back("material \"" + gm.name +
                                  "\": specular-glossiness read as metallic-roughness (diffuse colour, 1 - glossiness)");
-        out.textures.push_back({image_of(base, "base colour"),
-                                image_of(gm.normalTexture.index, "normal"), float(gm.normalTexture.scale),
+        out.textures.push_back({image_of(base, "base colour"), image_of(gm.normalTexture.index, "normal"),
+                                float(gm.normalTexture.scale),
                                 image_of(gm.pbrMetallicRoughness.metallicRoughnessTexture.index, "metallic-roughness"),
                                 image_of(gm.emissiveTexture.index, "emissive")});
         if (gm.occlusionTexture.index >= 0)
@@ -348,7 +374,8 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
     const tinygltf::Node& node = gltf.nodes[std::size_t(node_index)];
     const Mat4 world = multiply(parent, local_transform(node));
     selected = selected || node.name == options.mesh;
-    if (node.mesh >= std::int64_t(gltf.meshes.size())) reader.fail("node \"" + node.name + "\" has no mesh " + std::to_string(node.mesh));
+    if (node.mesh >= std::int64_t(gltf.meshes.size()))
+      reader.fail("node \"" + node.name + "\" has no mesh " + std::to_string(node.mesh));
     if (node.mesh >= 0) {
       const tinygltf::Mesh& gm = gltf.meshes[std::size_t(node.mesh)];
       if (options.mesh.empty() || selected || gm.name == options.mesh) {
@@ -483,7 +510,10 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
       ylo = std::min(ylo, dot(d, ey)), yhi = std::max(yhi, dot(d, ey));
       zlo = std::min(zlo, dot(d, ez)), zhi = std::max(zhi, dot(d, ez));
     }
-    out.auto_rig = {.head = to_float(along), .up = to_float(up), .head_found = !options.head, .up_found = !options.up,
+    out.auto_rig = {.head = to_float(along),
+                    .up = to_float(up),
+                    .head_found = !options.head,
+                    .up_found = !options.up,
                     .extent = to_float(Vec3d{extent, yhi - ylo, zhi - zlo})};
   }
   const Vec3d origin = centre + along * (0.5 * (lo + hi));

@@ -28,9 +28,9 @@
 namespace finray::fish {
 
 struct GltfOptions {
-  std::string mesh;                // only the mesh or node of this name ("" = all)
-  std::optional<Vec3f> head;       // direction from the middle to the head, in file coordinates
-  std::optional<Vec3f> up;         // dorsal direction, in file coordinates
+  std::string mesh;           // only the mesh or node of this name ("" = all)
+  std::optional<Vec3f> head;  // direction from the middle to the head, in file coordinates
+  std::optional<Vec3f> up;    // dorsal direction, in file coordinates
 };
 
 // Where a texture's image is: a file beside the model, or encoded bytes
@@ -56,13 +56,13 @@ struct GltfFish {
   std::vector<MaterialTextures> textures;  // per material
   // How the fish was rigged, in the file's coordinates: what `finray info` reports.
   struct AutoRig {
-    Vec3f head;                  // unit: from the middle toward the head
-    Vec3f up;                    // unit: the dorsal direction
-    bool head_found = false;     // found (the wider end) rather than given
-    bool up_found = false;       // turned from the file's +Y off the axis, or the second principal axis, rather than given
-    Vec3f extent;                // length along the axis, height along up, width across both, file units
+    Vec3f head;               // unit: from the middle toward the head
+    Vec3f up;                 // unit: the dorsal direction
+    bool head_found = false;  // found (the wider end) rather than given
+    bool up_found = false;    // turned from the file's +Y off the axis, or the second principal axis, rather than given
+    Vec3f extent;             // length along the axis, height along up, width across both, file units
   } auto_rig;
-  std::vector<std::string> warnings;                       // what was loaded but not honoured
+  std::vector<std::string> warnings;  // what was loaded but not honoured
 };
 
 // Throws std::runtime_error naming the file (and the element) for anything it

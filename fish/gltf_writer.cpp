@@ -93,7 +93,8 @@ std::vector<unsigned char> read_bytes(const std::filesystem::path& p) {
 }
 
 // An image as an embedded glTF image and texture; -1 (with a warning) when glTF cannot hold it.
-int embed_texture(tinygltf::Model& model, Packer& pack, const TextureImage& source, std::vector<std::string>& warnings) {
+int embed_texture(tinygltf::Model& model, Packer& pack, const TextureImage& source,
+                  std::vector<std::string>& warnings) {
   if (source.empty()) return -1;
   std::string mime = source.mime;
   if (!source.bytes) {
@@ -162,7 +163,9 @@ std::vector<std::string> write_gltf(const std::filesystem::path& path, const Glt
     mat.emissiveFactor = {src.emission.x, src.emission.y, src.emission.z};
     // Fins are single sheets, seen from both sides.
     mat.doubleSided = true;
-    mat.alphaMode = src.alpha_mode == AlphaMode::mask ? "MASK" : src.alpha_mode == AlphaMode::blend ? "BLEND" : "OPAQUE";
+    mat.alphaMode = src.alpha_mode == AlphaMode::mask    ? "MASK"
+                    : src.alpha_mode == AlphaMode::blend ? "BLEND"
+                                                         : "OPAQUE";
     mat.alphaCutoff = src.alpha_cutoff;
     if (src.coat > 0) {
       coat = true;

@@ -16,13 +16,13 @@ namespace finray::fish {
 
 struct GltfAnimation {
   std::string name = "fish";
-  Mesh mesh;                                      // rest pose; its parts choose the materials
+  Mesh mesh;  // rest pose; its parts choose the materials
   std::vector<Material> materials;
   std::vector<GltfFish::MaterialTextures> textures;  // per material (may be empty: none)
-  std::vector<std::vector<Vec3f>> positions;      // per key: the posed vertices
-  std::vector<std::vector<Vec3f>> normals;        // per key
-  std::vector<float> times;                       // per key, seconds, increasing
-  float loop_end = 0;  // > 0: a looping cycle; at this time the fish is back at key 0
+  std::vector<std::vector<Vec3f>> positions;         // per key: the posed vertices
+  std::vector<std::vector<Vec3f>> normals;           // per key
+  std::vector<float> times;                          // per key, seconds, increasing
+  float loop_end = 0;                                // > 0: a looping cycle; at this time the fish is back at key 0
 };
 
 // Writes `path`: binary .glb, or .gltf with its buffer embedded as a data

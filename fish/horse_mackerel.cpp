@@ -59,16 +59,28 @@ FishModel make_horse_mackerel(const SpeciesParams& params) {
                         {{0.52f, 0}, {0.54f, 0.04f}, {0.6f, 0.03f}, {0.76f, 0.022f}, {0.8f, 0.01f}, {0.79f, 0}},
                         2 * fin_res, fin_res / 2, yellow_fin));
   b.add(make_tail(caudal,
-                  {.root = kPeduncle - 0.015f, .span = 0.15f, .reach = 1 - (kPeduncle - 0.015f), .lead = 0.7f,
-                   .lead_exp = 1.3f, .middle = 0.05f, .trail_exp = 0.7f, .tip_span = 0.99f},
+                  {.root = kPeduncle - 0.015f,
+                   .span = 0.15f,
+                   .reach = 1 - (kPeduncle - 0.015f),
+                   .lead = 0.7f,
+                   .lead_exp = 1.3f,
+                   .middle = 0.05f,
+                   .trail_exp = 0.7f,
+                   .tip_span = 0.99f},
                   2 * fin_res, fin_res / 2, yellow_fin));
-  const PairedFinShape pectoral{
-      .xa = 0.22f, .ya = 0.0f, .xb = 0.235f, .yb = -0.025f, .open_deg = 22, .lift = 0.15f,
-      .outline = [](float chord) {
-        return std::vector<Vec2f>{{0, 0}, {-0.004f, 0.06f}, {0.005f, 0.14f}, {0.015f, 0.19f}, {0.022f, 0.12f},
-                                  {chord, 0.03f}, {chord, 0}};
-      },
-      .tip = 3};
+  const PairedFinShape pectoral{.xa = 0.22f,
+                                .ya = 0.0f,
+                                .xb = 0.235f,
+                                .yb = -0.025f,
+                                .open_deg = 22,
+                                .lift = 0.15f,
+                                .outline =
+                                    [](float chord) {
+                                      return std::vector<Vec2f>{{0, 0},          {-0.004f, 0.06f}, {0.005f, 0.14f},
+                                                                {0.015f, 0.19f}, {0.022f, 0.12f},  {chord, 0.03f},
+                                                                {chord, 0}};
+                                    },
+                                .tip = 3};
   b.paired_fins("pectoral_fin", kFin, FinKind::pectoral, pectoral, fin_res, fin_res / 2, fin_colour);
   b.moving_fin(dorsal1, FinKind::dorsal);
   b.moving_fin(dorsal2, FinKind::dorsal);

@@ -26,7 +26,8 @@ Vec3f body_color(float x, float y_over_h) {
   Vec3f c = lerp(white, tan, smoothstep(-0.5f, -0.1f, y_over_h));
   const float spots = smoothstep(0.75f, 0.95f, std::sin(x * 45) * std::sin(y_over_h * 11 + x * 9));
   c = lerp(c, spot, spots * smoothstep(-0.2f, 0.1f, y_over_h));
-  const float spines = smoothstep(0.9f, 1.0f, std::sin(x * 90 + 0.5f)) * smoothstep(0.95f, 0.99f, std::cos(y_over_h * 14));
+  const float spines =
+      smoothstep(0.9f, 1.0f, std::sin(x * 90 + 0.5f)) * smoothstep(0.95f, 0.99f, std::cos(y_over_h * 14));
   return lerp(c, c * 0.45f, spines * smoothstep(0.12f, 0.2f, x) * smoothstep(0.7f, 0.6f, x));
 }
 const BodyPlan& plan() {
@@ -53,17 +54,28 @@ FishModel make_porcupinefish(const SpeciesParams& params) {
                         fin_colour));
   const std::uint32_t caudal = b.part("caudal_fin", kFin);
   b.add(make_tail(caudal,
-                  {.root = kPeduncle - 0.02f, .span = 0.085f, .reach = 0.12f, .lead = 0.3f, .middle = 0.18f,
-                   .trail_exp = 2, .tip_span = 0.95f},
+                  {.root = kPeduncle - 0.02f,
+                   .span = 0.085f,
+                   .reach = 0.12f,
+                   .lead = 0.3f,
+                   .middle = 0.18f,
+                   .trail_exp = 2,
+                   .tip_span = 0.95f},
                   fin_res, fin_res / 2, fin_colour));
   // Broad, rounded pectorals: the fins it swims with.
-  const PairedFinShape pectoral{
-      .xa = 0.3f, .ya = 0.04f, .xb = 0.31f, .yb = -0.04f, .open_deg = 50, .lift = 0.0f,
-      .outline = [](float chord) {
-        return std::vector<Vec2f>{{0, 0}, {-0.01f, 0.05f}, {0.0f, 0.1f}, {0.03f, 0.12f}, {0.06f, 0.1f},
-                                  {chord, 0.04f}, {chord, 0}};
-      },
-      .tip = 3};
+  const PairedFinShape pectoral{.xa = 0.3f,
+                                .ya = 0.04f,
+                                .xb = 0.31f,
+                                .yb = -0.04f,
+                                .open_deg = 50,
+                                .lift = 0.0f,
+                                .outline =
+                                    [](float chord) {
+                                      return std::vector<Vec2f>{{0, 0},         {-0.01f, 0.05f}, {0.0f, 0.1f},
+                                                                {0.03f, 0.12f}, {0.06f, 0.1f},   {chord, 0.04f},
+                                                                {chord, 0}};
+                                    },
+                                .tip = 3};
   b.paired_fins("pectoral_fin", kFin, FinKind::pectoral, pectoral, fin_res, fin_res / 2, fin_colour);
   b.moving_fin(caudal, FinKind::caudal);
   return b.finish(kAxisLead);

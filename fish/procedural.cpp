@@ -41,7 +41,8 @@ Mesh make_body(const BodyPlan& plan, int rings, int around, std::uint32_t part) 
     const float h = plan.half_depth(x), w = plan.half_width(x);
     for (int j = 0; j < around; ++j) {
       const float th = 2 * kPi * float(j) / float(around);
-      m.positions.push_back({x, h * signed_pow(std::sin(th), 2 / plan.section), w * signed_pow(std::cos(th), 2 / plan.section)});
+      m.positions.push_back(
+          {x, h * signed_pow(std::sin(th), 2 / plan.section), w * signed_pow(std::cos(th), 2 / plan.section)});
     }
   }
   m.positions.push_back({plan.peduncle + 0.004f, 0, 0});  // tail cap, inside the caudal fin root
@@ -52,8 +53,8 @@ Mesh make_body(const BodyPlan& plan, int rings, int around, std::uint32_t part) 
   for (int j = 0; j < around; ++j) m.indices.insert(m.indices.end(), {0, ring(1, j), ring(1, j + 1)});
   for (int i = 1; i < rings; ++i)
     for (int j = 0; j < around; ++j)
-      m.indices.insert(m.indices.end(), {ring(i, j), ring(i + 1, j + 1), ring(i, j + 1), ring(i, j),
-                                         ring(i + 1, j), ring(i + 1, j + 1)});
+      m.indices.insert(m.indices.end(), {ring(i, j), ring(i + 1, j + 1), ring(i, j + 1), ring(i, j), ring(i + 1, j),
+                                         ring(i + 1, j + 1)});
   for (int j = 0; j < around; ++j) m.indices.insert(m.indices.end(), {tail, ring(rings, j + 1), ring(rings, j)});
   m.normals = compute_normals(m.positions, m.indices);
   for (const Vec3f& p : m.positions) {
@@ -190,7 +191,8 @@ Mesh make_tail(std::uint32_t part, const TailShape& t, int na, int nb, Vec3f col
       [&](float a, float b) {
         const float s = 2 * a - 1, m = std::abs(s);
         const Vec3f lead = {t.root + t.lead * t.reach * std::pow(m, t.lead_exp), t.span * s, 0};
-        const Vec3f trail = {t.root + t.middle + (t.reach - t.middle) * std::pow(m, t.trail_exp), t.tip_span * t.span * s, 0};
+        const Vec3f trail = {t.root + t.middle + (t.reach - t.middle) * std::pow(m, t.trail_exp),
+                             t.tip_span * t.span * s, 0};
         const Vec3f p = lerp(lead, trail, b);
         return t.horizontal ? Vec3f{p.x, 0, p.y} : p;
       },
@@ -199,7 +201,11 @@ Mesh make_tail(std::uint32_t part, const TailShape& t, int na, int nb, Vec3f col
 
 std::vector<Material> fish_materials(float skin_roughness, float coat, float fin_transmission) {
   return {
-      {.name = "skin", .base_color = {1, 1, 1}, .roughness = skin_roughness, .specular = 0.5f, .coat = coat,
+      {.name = "skin",
+       .base_color = {1, 1, 1},
+       .roughness = skin_roughness,
+       .specular = 0.5f,
+       .coat = coat,
        .coat_roughness = 0.25f},
       {.name = "fin", .base_color = {1, 1, 1}, .roughness = 0.5f, .specular = 0.4f, .transmission = fin_transmission},
       {.name = "eye", .base_color = {1, 1, 1}, .roughness = 0.06f, .specular = 1.0f},
@@ -234,7 +240,8 @@ FishModel SpeciesBuilder::finish(float axis_lead) {
   const Mesh& mesh = model_.mesh;
   for (FinAxis& fin : model_.fins) fin.vertices = part_vertices(mesh, fin.part);
   for (const auto& [part, kind] : moving_)
-    model_.fins.push_back(fit_fin_axis(model_, kind, part_vertices(mesh, mesh.parts[part].name), mesh.parts[part].name));
+    model_.fins.push_back(
+        fit_fin_axis(model_, kind, part_vertices(mesh, mesh.parts[part].name), mesh.parts[part].name));
   validate_mesh(model_.mesh);
   return std::move(model_);
 }

@@ -22,10 +22,10 @@ void check(const SpeciesParams& params, const char* species);
 
 // The body proper, from the snout (x = 0) to the end of the peduncle.
 struct BodyPlan {
-  float peduncle = 0.88f;                      // where the body proper ends (the caudal fin's root)
-  float section = 2.2f;                        // superellipse exponent of the cross-section (2: an ellipse)
-  std::function<float(float x)> half_depth;    // half the body's height at x
-  std::function<float(float x)> half_width;    // half its width
+  float peduncle = 0.88f;                               // where the body proper ends (the caudal fin's root)
+  float section = 2.2f;                                 // superellipse exponent of the cross-section (2: an ellipse)
+  std::function<float(float x)> half_depth;             // half the body's height at x
+  std::function<float(float x)> half_width;             // half its width
   std::function<Vec3f(float x, float y_over_h)> color;  // linear RGB of the skin
 };
 

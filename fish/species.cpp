@@ -7,7 +7,7 @@ namespace finray::fish {
 const std::vector<Species>& species() {
   // In kSpeciesNames' order.
   static constexpr FishModel (*kMakers[])(const SpeciesParams&) = {
-      make_tuna,    make_squirrelfish, make_eel,      make_horse_mackerel, make_boxfish,
+      make_tuna,     make_squirrelfish,  make_eel,      make_horse_mackerel, make_boxfish,
       make_filefish, make_porcupinefish, make_flounder, make_dolphin};
   static_assert(std::size(kMakers) == std::size(kSpeciesNames), "a maker for every species name");
   static const std::vector<Species> all = [] {

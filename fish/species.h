@@ -16,15 +16,15 @@
 namespace finray::fish {
 
 // Each throws std::invalid_argument for a non-positive length or too few rings.
-FishModel make_tuna(const SpeciesParams& params = {});           // bluefin tuna: thunniform
-FishModel make_squirrelfish(const SpeciesParams& params = {});   // spiny squirrelfish: the thesis' Fig. 5.2
-FishModel make_eel(const SpeciesParams& params = {});            // Japanese eel: anguilliform
-FishModel make_horse_mackerel(const SpeciesParams& params = {}); // Japanese jack mackerel (aji): carangiform
-FishModel make_boxfish(const SpeciesParams& params = {});        // yellow boxfish: ostraciiform
-FishModel make_filefish(const SpeciesParams& params = {});       // thread-sail filefish (kawahagi): balistiform
-FishModel make_porcupinefish(const SpeciesParams& params = {});  // porcupinefish: labriform
-FishModel make_flounder(const SpeciesParams& params = {});       // olive flounder (hirame): dorsoventral, lying flat
-FishModel make_dolphin(const SpeciesParams& params = {});        // bottlenose dolphin: dorsoventral, flukes
+FishModel make_tuna(const SpeciesParams& params = {});            // bluefin tuna: thunniform
+FishModel make_squirrelfish(const SpeciesParams& params = {});    // spiny squirrelfish: the thesis' Fig. 5.2
+FishModel make_eel(const SpeciesParams& params = {});             // Japanese eel: anguilliform
+FishModel make_horse_mackerel(const SpeciesParams& params = {});  // Japanese jack mackerel (aji): carangiform
+FishModel make_boxfish(const SpeciesParams& params = {});         // yellow boxfish: ostraciiform
+FishModel make_filefish(const SpeciesParams& params = {});        // thread-sail filefish (kawahagi): balistiform
+FishModel make_porcupinefish(const SpeciesParams& params = {});   // porcupinefish: labriform
+FishModel make_flounder(const SpeciesParams& params = {});        // olive flounder (hirame): dorsoventral, lying flat
+FishModel make_dolphin(const SpeciesParams& params = {});         // bottlenose dolphin: dorsoventral, flukes
 
 struct Species {
   const SpeciesName& names;

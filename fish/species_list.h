@@ -12,7 +12,7 @@ struct SpeciesName {
   const char* name;    // the scene file's fish.species
   const char* common;  // for people
   const char* latin;
-  const char* mode;    // the swimming mode its body is for (docs/method.md §1)
+  const char* mode;  // the swimming mode its body is for (docs/method.md §1)
 };
 
 inline constexpr SpeciesName kSpeciesNames[] = {

@@ -6,7 +6,6 @@
 
 #include <cmath>
 
-
 namespace finray::fish {
 namespace {
 
@@ -33,7 +32,8 @@ Vec3f body_color(float x, float y_over_h) {
   Vec3f c = lerp(belly, flank, smoothstep(-0.75f, -0.2f, y_over_h));
   c = lerp(c, back, smoothstep(0.4f, 0.9f, y_over_h));
   const float stripes = smoothstep(0.7f, 0.98f, std::cos(y_over_h * kPi * 8.0f - 0.4f));
-  const float on_body = smoothstep(0.14f, 0.24f, x) * smoothstep(0.82f, 0.7f, x) * smoothstep(0.9f, 0.6f, std::abs(y_over_h));
+  const float on_body =
+      smoothstep(0.14f, 0.24f, x) * smoothstep(0.82f, 0.7f, x) * smoothstep(0.9f, 0.6f, std::abs(y_over_h));
   return lerp(c, Vec3f{0.8f, 0.68f, 0.62f}, 0.6f * stripes * on_body);
 }
 
@@ -70,27 +70,40 @@ FishModel make_squirrelfish(const SpeciesParams& params) {
                    Vec3f{0.55f, 0.3f, 0.25f}));
   const std::uint32_t spiny = b.part("dorsal_fin_spiny", kFin), soft = b.part("dorsal_fin_soft", kFin),
                       anal = b.part("anal_fin", kFin), caudal = b.part("caudal_fin", kFin);
-  b.add(make_median_fin(plan(), spiny, 1, 0.27f, 0.58f, spiny_outline(0.27f, 0.58f), 4 * fin_res, fin_res / 2, red_fin));
+  b.add(
+      make_median_fin(plan(), spiny, 1, 0.27f, 0.58f, spiny_outline(0.27f, 0.58f), 4 * fin_res, fin_res / 2, red_fin));
   // The soft dorsal and the anal fin: rounded lobes swept back over the peduncle.
   b.add(make_median_fin(plan(), soft, 1, 0.585f, 0.72f,
-                        {{0.585f, 0}, {0.6f, 0.09f}, {0.65f, 0.13f}, {0.72f, 0.1f}, {0.75f, 0.04f}, {0.72f, 0}}, fin_res,
-                        fin_res / 2, pale_fin));
+                        {{0.585f, 0}, {0.6f, 0.09f}, {0.65f, 0.13f}, {0.72f, 0.1f}, {0.75f, 0.04f}, {0.72f, 0}},
+                        fin_res, fin_res / 2, pale_fin));
   b.add(make_median_fin(plan(), anal, -1, 0.6f, 0.72f,
-                        {{0.6f, 0}, {0.62f, 0.09f}, {0.67f, 0.12f}, {0.73f, 0.09f}, {0.75f, 0.03f}, {0.72f, 0}}, fin_res,
-                        fin_res / 2, pale_fin));
+                        {{0.6f, 0}, {0.62f, 0.09f}, {0.67f, 0.12f}, {0.73f, 0.09f}, {0.75f, 0.03f}, {0.72f, 0}},
+                        fin_res, fin_res / 2, pale_fin));
   // Forked caudal fin: the trailing edge runs forward into the fork at the midline.
   b.add(make_tail(caudal,
-                  {.root = kPeduncle - 0.02f, .span = 0.15f, .reach = 1 - (kPeduncle - 0.02f), .lead = 0.55f,
-                   .lead_exp = 1.4f, .middle = 0.1f, .trail_exp = 0.8f, .tip_span = 0.98f},
+                  {.root = kPeduncle - 0.02f,
+                   .span = 0.15f,
+                   .reach = 1 - (kPeduncle - 0.02f),
+                   .lead = 0.55f,
+                   .lead_exp = 1.4f,
+                   .middle = 0.1f,
+                   .trail_exp = 0.8f,
+                   .tip_span = 0.98f},
                   2 * fin_res, fin_res / 2, red_fin));
   // Large, rounded pectoral fins low on the flank behind the gill cover.
-  const PairedFinShape pectoral{
-      .xa = 0.27f, .ya = -0.01f, .xb = 0.29f, .yb = -0.065f, .open_deg = 38, .lift = 0.15f,
-      .outline = [](float chord) {
-        return std::vector<Vec2f>{{0, 0},          {-0.012f, 0.07f}, {0.0f, 0.16f}, {0.025f, 0.22f},
-                                  {0.055f, 0.205f}, {chord, 0.11f},  {chord, 0}};
-      },
-      .tip = 3};
+  const PairedFinShape pectoral{.xa = 0.27f,
+                                .ya = -0.01f,
+                                .xb = 0.29f,
+                                .yb = -0.065f,
+                                .open_deg = 38,
+                                .lift = 0.15f,
+                                .outline =
+                                    [](float chord) {
+                                      return std::vector<Vec2f>{{0, 0},          {-0.012f, 0.07f}, {0.0f, 0.16f},
+                                                                {0.025f, 0.22f}, {0.055f, 0.205f}, {chord, 0.11f},
+                                                                {chord, 0}};
+                                    },
+                                .tip = 3};
   b.paired_fins("pectoral_fin", kFin, FinKind::pectoral, pectoral, fin_res, fin_res / 2, pale_fin);
   b.moving_fin(spiny, FinKind::dorsal);
   b.moving_fin(soft, FinKind::dorsal);

@@ -15,11 +15,11 @@ namespace {
 // tips (x = 1), after photographs and the FAO species sheet of Thunnus
 // thynnus: greatest depth ~0.25 L at ~0.35 L, a narrow keeled peduncle wider
 // than it is deep, a short pectoral fin, a lunate tail spanning ~0.3 L.
-constexpr float kPeduncle = 0.88f;        // end of the body proper
-constexpr float kHalfDepth = 0.125f;      // greatest half-depth
-constexpr float kHalfWidth = 0.085f;      // greatest half-width
-constexpr float kSection = 2.2f;          // superellipse exponent of the cross-section
-constexpr float kAxisLead = 0.02f;        // body axis starts this far in front of the snout
+constexpr float kPeduncle = 0.88f;    // end of the body proper
+constexpr float kHalfDepth = 0.125f;  // greatest half-depth
+constexpr float kHalfWidth = 0.085f;  // greatest half-width
+constexpr float kSection = 2.2f;      // superellipse exponent of the cross-section
+constexpr float kAxisLead = 0.02f;    // body axis starts this far in front of the snout
 
 float half_depth(float x) {
   const float u = x / kPeduncle;
@@ -35,7 +35,8 @@ Vec3f body_color(float x, float y_over_h) {
   Vec3f c = lerp(belly, flank, smoothstep(-0.3f, 0.3f, y_over_h));
   c = lerp(c, back, smoothstep(0.3f, 0.85f, y_over_h));
   // Faint pale vertical bars on the lower flank, as on live bluefin.
-  const float bars = smoothstep(0.55f, 1.0f, std::sin(x * 2 * kPi * 28)) * smoothstep(0.25f, 0.0f, std::abs(y_over_h + 0.1f));
+  const float bars =
+      smoothstep(0.55f, 1.0f, std::sin(x * 2 * kPi * 28)) * smoothstep(0.25f, 0.0f, std::abs(y_over_h + 0.1f));
   return lerp(c, Vec3f{0.45f, 0.5f, 0.55f}, 0.35f * bars * smoothstep(0.3f, 0.45f, x) * smoothstep(0.85f, 0.7f, x));
 }
 
@@ -64,11 +65,11 @@ FishModel make_tuna(const SpeciesParams& params) {
                       anal_fin = b.part("anal_fin", kFin), finlets_dorsal = b.part("finlets_dorsal", kFin),
                       finlets_ventral = b.part("finlets_ventral", kFin), caudal = b.part("caudal_fin", kFin);
   b.add(make_median_fin(plan(), dorsal1, 1, 0.31f, 0.45f,
-                        {{0.31f, 0}, {0.335f, 0.05f}, {0.36f, 0.065f}, {0.40f, 0.03f}, {0.45f, 0}}, fin_res, fin_res / 2,
-                        dark_fin));
+                        {{0.31f, 0}, {0.335f, 0.05f}, {0.36f, 0.065f}, {0.40f, 0.03f}, {0.45f, 0}}, fin_res,
+                        fin_res / 2, dark_fin));
   // Second dorsal and anal: tall, sickle-shaped, swept back.
-  const std::vector<Vec2f> sickle = {{0.53f, 0}, {0.55f, 0.05f}, {0.585f, 0.09f}, {0.60f, 0.095f}, {0.595f, 0.06f},
-                                     {0.60f, 0.02f}, {0.61f, 0}};
+  const std::vector<Vec2f> sickle = {{0.53f, 0},      {0.55f, 0.05f}, {0.585f, 0.09f}, {0.60f, 0.095f},
+                                     {0.595f, 0.06f}, {0.60f, 0.02f}, {0.61f, 0}};
   b.add(make_median_fin(plan(), dorsal2, 1, 0.53f, 0.61f, sickle, fin_res, fin_res / 2, Vec3f{0.06f, 0.05f, 0.03f}));
   std::vector<Vec2f> anal = sickle;
   for (Vec2f& p : anal) p.x += 0.04f, p.y *= 0.85f;
@@ -86,18 +87,30 @@ FishModel make_tuna(const SpeciesParams& params) {
   }
   // Lunate caudal fin: the convex leading edge and the concave trailing edge meet at the tips.
   b.add(make_tail(caudal,
-                  {.root = kPeduncle - 0.015f, .span = 0.16f, .reach = 1 - (kPeduncle - 0.015f), .lead = 1,
-                   .lead_exp = 1.7f, .middle = 0.045f, .trail_exp = 1.25f, .tip_span = 0.97f},
+                  {.root = kPeduncle - 0.015f,
+                   .span = 0.16f,
+                   .reach = 1 - (kPeduncle - 0.015f),
+                   .lead = 1,
+                   .lead_exp = 1.7f,
+                   .middle = 0.045f,
+                   .trail_exp = 1.25f,
+                   .tip_span = 0.97f},
                   2 * fin_res, fin_res / 2, dark_fin));
   // Pectoral fins: a short sickle whose root is an oblique chord behind the
   // gill cover, lying back along the body and opened 25 degrees from it.
-  const PairedFinShape pectoral{
-      .xa = 0.235f, .ya = 0.008f, .xb = 0.258f, .yb = -0.022f, .open_deg = 25, .lift = 0.12f,
-      .outline = [](float chord) {
-        return std::vector<Vec2f>{{0, 0}, {-0.006f, 0.045f}, {0.0f, 0.11f}, {0.012f, 0.155f}, {0.024f, 0.11f},
-                                  {chord, 0.03f}, {chord, 0}};
-      },
-      .tip = 3};
+  const PairedFinShape pectoral{.xa = 0.235f,
+                                .ya = 0.008f,
+                                .xb = 0.258f,
+                                .yb = -0.022f,
+                                .open_deg = 25,
+                                .lift = 0.12f,
+                                .outline =
+                                    [](float chord) {
+                                      return std::vector<Vec2f>{{0, 0},           {-0.006f, 0.045f}, {0.0f, 0.11f},
+                                                                {0.012f, 0.155f}, {0.024f, 0.11f},   {chord, 0.03f},
+                                                                {chord, 0}};
+                                    },
+                                .tip = 3};
   b.paired_fins("pectoral_fin", kFin, FinKind::pectoral, pectoral, fin_res, fin_res / 2, Vec3f{0.02f, 0.03f, 0.06f});
   // The median fins and the tail get their axes fitted (the finlets ride on the body).
   b.moving_fin(dorsal1, FinKind::dorsal);

@@ -56,8 +56,8 @@ float pdf_bsdf(const BsdfAt& b, Vec3f wi);
 
 struct BsdfSample {
   Vec3f wi;
-  Vec3f weight;  // f * |cos| / pdf
-  float pdf = 0; // zero: no sample
+  Vec3f weight;   // f * |cos| / pdf
+  float pdf = 0;  // zero: no sample
 };
 // Picks a lobe (coat, specular, diffuse, transmission) by its estimated
 // albedo, then samples it.

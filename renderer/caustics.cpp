@@ -14,8 +14,8 @@ struct Wave {
   int m, n;
   float phase;
 };
-constexpr Wave kWaves[] = {{2, 0, 0.0f}, {1, 2, 1.7f}, {-2, 1, 4.1f}, {3, 1, 2.3f}, {-1, 3, 5.3f}, {4, -2, 0.9f},
-                           {-3, -3, 3.3f}, {5, 2, 2.9f}};
+constexpr Wave kWaves[] = {{2, 0, 0.0f},  {1, 2, 1.7f},  {-2, 1, 4.1f},  {3, 1, 2.3f},
+                           {-1, 3, 5.3f}, {4, -2, 0.9f}, {-3, -3, 3.3f}, {5, 2, 2.9f}};
 
 // Refraction of the unit direction i through the unit normal n (n . i < 0)
 // from a medium of index eta_i into one of eta_t; false at total internal reflection.

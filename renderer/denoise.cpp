@@ -14,9 +14,9 @@ namespace {
 // The image's pixels as planes of floats, for loops that vectorise.
 struct Planes {
   int width = 0, height = 0;
-  std::vector<float> r, g, b;    // colour
-  std::vector<float> vr, vg, vb; // its variance, smoothed
-  std::vector<float> feature[8]; // albedo (3), normal (3), depth, alpha; each scaled by 1 / its sigma
+  std::vector<float> r, g, b;     // colour
+  std::vector<float> vr, vg, vb;  // its variance, smoothed
+  std::vector<float> feature[8];  // albedo (3), normal (3), depth, alpha; each scaled by 1 / its sigma
   float at(const std::vector<float>& plane, int x, int y) const {
     return plane[std::size_t(y) * std::size_t(width) + std::size_t(x)];
   }
@@ -48,7 +48,8 @@ Planes make_planes(const Image& beauty, const Image& variance, const Layers& lay
   p.width = beauty.width, p.height = beauty.height;
   const std::size_t n = beauty.pixels.size();
   p.r.resize(n), p.g.resize(n), p.b.resize(n);
-  for (std::size_t i = 0; i < n; ++i) p.r[i] = beauty.pixels[i].x, p.g[i] = beauty.pixels[i].y, p.b[i] = beauty.pixels[i].z;
+  for (std::size_t i = 0; i < n; ++i)
+    p.r[i] = beauty.pixels[i].x, p.g[i] = beauty.pixels[i].y, p.b[i] = beauty.pixels[i].z;
   p.vr = smoothed(variance, 0), p.vg = smoothed(variance, 1), p.vb = smoothed(variance, 2);
   for (auto& f : p.feature) f.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -107,9 +108,11 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
         const int want_lo = std::max(ya, y - f), want_hi = std::min(yb, y + f + 1);
         for (; hi < want_hi; ++hi)
           if (hi >= ya)
-            for (int x = 0; x < w; ++x) column[std::size_t(x)] += across[std::size_t(hi - ya) * std::size_t(w) + std::size_t(x)];
+            for (int x = 0; x < w; ++x)
+              column[std::size_t(x)] += across[std::size_t(hi - ya) * std::size_t(w) + std::size_t(x)];
         for (lo = std::max(lo, ya); lo < want_lo; ++lo)
-          for (int x = 0; x < w; ++x) column[std::size_t(x)] -= across[std::size_t(lo - ya) * std::size_t(w) + std::size_t(x)];
+          for (int x = 0; x < w; ++x)
+            column[std::size_t(x)] -= across[std::size_t(lo - ya) * std::size_t(w) + std::size_t(x)];
         const float inv_rows = 1.0f / float(want_hi - want_lo);
         const int qy = y + oy;
         if (qy < 0 || qy >= h) continue;

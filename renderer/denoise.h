@@ -18,9 +18,9 @@
 namespace finray::render {
 
 struct DenoiseSettings {
-  int radius = 6;          // the search window is (2 radius + 1)^2 pixels
-  int patch = 3;           // patches are (2 patch + 1)^2 pixels
-  float strength = 0.5f;   // k of Rousselle et al.: larger averages more (and blurs more)
+  int radius = 6;         // the search window is (2 radius + 1)^2 pixels
+  int patch = 3;          // patches are (2 patch + 1)^2 pixels
+  float strength = 0.5f;  // k of Rousselle et al.: larger averages more (and blurs more)
   // Feature tolerances: how far two pixels' features may differ before
   // their weight falls to exp(-1/2).
   float albedo_sigma = 0.1f;

@@ -31,7 +31,8 @@ Distribution2D::Distribution2D(std::vector<float> weights, int width, int height
   for (int y = 0; y < height; ++y) {
     float* cdf = &column_cdf_[std::size_t(y) * std::size_t(width + 1)];
     double sum = 0;
-    for (int x = 0; x < width; ++x) cdf[x + 1] = float(sum += weights_[std::size_t(y) * std::size_t(width) + std::size_t(x)]);
+    for (int x = 0; x < width; ++x)
+      cdf[x + 1] = float(sum += weights_[std::size_t(y) * std::size_t(width) + std::size_t(x)]);
     for (int x = 1; x <= width; ++x) cdf[x] = sum > 0 ? float(cdf[x] / sum) : float(x) / float(width);
     row_cdf_[std::size_t(y) + 1] = row_cdf_[std::size_t(y)] + float(sum);
   }
@@ -97,7 +98,8 @@ EnvironmentLight::EnvironmentLight(const Sky& sky, const std::optional<Environme
   for (int y = 0; y < h; ++y) {
     const float sin_theta = std::sin(kPi * (float(y) + 0.5f) / float(h));
     for (int x = 0; x < w; ++x) {
-      const Vec3f dir = latlong_to_direction({(float(x) + 0.5f) / float(w), (float(y) + 0.5f) / float(h)}, rotation_deg_);
+      const Vec3f dir =
+          latlong_to_direction({(float(x) + 0.5f) / float(w), (float(y) + 0.5f) / float(h)}, rotation_deg_);
       const Vec3f l = map_ && !under_water_ ? map_->at(x, y) * scale_ : radiance(dir);
       const float lum = std::max(0.0f, luminance(l));
       weights[std::size_t(y) * std::size_t(w) + std::size_t(x)] = std::isfinite(lum) ? lum * sin_theta : 0;

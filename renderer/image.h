@@ -8,9 +8,9 @@
 namespace finray::render {
 
 struct Image {
-  int width = 0;               // pixels
-  int height = 0;              // pixels
-  std::vector<Vec3f> pixels;   // row-major from the top-left, linear Rec.709/sRGB primaries
+  int width = 0;              // pixels
+  int height = 0;             // pixels
+  std::vector<Vec3f> pixels;  // row-major from the top-left, linear Rec.709/sRGB primaries
 
   Vec3f& at(int x, int y) { return pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
   const Vec3f& at(int x, int y) const { return pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
@@ -23,12 +23,12 @@ inline Image make_image(int width, int height) {
 // The layers beside the beauty image, each from the first surface the camera
 // paths meet (the water in front of it is ignored), averaged over the paths.
 struct Layers {
-  std::vector<float> alpha;   // fraction of a pixel's paths that met a surface
-  Image albedo;               // base colour, over the paths that met a surface
-  Image normal;               // shading normal, world space; unit only where alpha is 1
-  std::vector<float> depth;   // metres along the view axis to the nearest surface met; 0 where none
-  std::vector<float> part;    // scene-wide part id of that surface (Renderer::part_names); -1 where none
-  std::vector<float> samples; // camera paths the pixel took (fewer than spp where adaptive sampling stopped it)
+  std::vector<float> alpha;    // fraction of a pixel's paths that met a surface
+  Image albedo;                // base colour, over the paths that met a surface
+  Image normal;                // shading normal, world space; unit only where alpha is 1
+  std::vector<float> depth;    // metres along the view axis to the nearest surface met; 0 where none
+  std::vector<float> part;     // scene-wide part id of that surface (Renderer::part_names); -1 where none
+  std::vector<float> samples;  // camera paths the pixel took (fewer than spp where adaptive sampling stopped it)
 };
 
 }  // namespace finray::render

@@ -78,9 +78,10 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
                      layers.depth.size() == n && layers.part.size() == n &&
                      (layers.samples.empty() || layers.samples.size() == n);
   for (const NamedImage& e : extra) sizes_match = sizes_match && e.image->pixels.size() == n;
-  if (!sizes_match) throw std::invalid_argument("cannot write " + path.string() + ": the layers and the image differ in size");
-  std::vector<std::string> names = {"R",       "G",       "B",   "A",   "albedo.R", "albedo.G",
-                                    "albedo.B", "N.X",    "N.Y", "N.Z", "Z",        "id"};
+  if (!sizes_match)
+    throw std::invalid_argument("cannot write " + path.string() + ": the layers and the image differ in size");
+  std::vector<std::string> names = {"R",        "G",   "B",   "A",   "albedo.R", "albedo.G",
+                                    "albedo.B", "N.X", "N.Y", "N.Z", "Z",        "id"};
   const std::size_t spp_channel = names.size();
   if (!layers.samples.empty()) names.push_back("spp");
   for (const NamedImage& e : extra)
@@ -90,8 +91,8 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
   for (std::size_t i = 0; i < n; ++i) {
     float* p = &pixels[i * c];
     const Vec3f b = beauty.pixels[i], a = layers.albedo.pixels[i], nn = layers.normal.pixels[i];
-    const float values[] = {b.x, b.y, b.z, layers.alpha[i], a.x, a.y, a.z, nn.x, nn.y, nn.z, layers.depth[i],
-                            layers.part[i]};
+    const float values[] = {b.x,  b.y,  b.z,  layers.alpha[i], a.x,           a.y, a.z,
+                            nn.x, nn.y, nn.z, layers.depth[i], layers.part[i]};
     p = std::copy(std::begin(values), std::end(values), p);
     if (!layers.samples.empty()) *p++ = layers.samples[i];
     for (const NamedImage& e : extra) {
@@ -124,7 +125,7 @@ Image decode(OIIO::ImageInput* in, const std::string& name, bool as_data, std::o
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
     throw std::runtime_error("cannot read " + name + ": " + in->geterror());
   const bool srgb = !as_data && (spec.get_string_attribute("oiio:ColorSpace") == "sRGB" ||
-                              spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
+                                 spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
   Image image = make_image(spec.width, spec.height);
   for (std::size_t i = 0; i < image.pixels.size(); ++i)
     for (int k = 0; k < 3; ++k) {
@@ -162,8 +163,8 @@ Image read_image(std::span<const unsigned char> bytes, const std::string& mime, 
   if (subtype.empty() || subtype.find_first_of("/\\.") != std::string::npos)
     throw std::runtime_error("cannot read " + name + ": not an image type (\"" + mime + "\")");
   static std::atomic<unsigned> counter{0};
-  const fs::path tmp = fs::temp_directory_path() / ("finray_image_" + std::to_string(::getpid()) + "_" +
-                                                    std::to_string(counter++) + "." + subtype);
+  const fs::path tmp = fs::temp_directory_path() /
+                       ("finray_image_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "." + subtype);
   struct Remove {
     fs::path path;
     ~Remove() {
@@ -174,7 +175,9 @@ Image read_image(std::span<const unsigned char> bytes, const std::string& mime, 
   {
     std::ofstream out(tmp, std::ios::binary);
     out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    if (!out) throw std::runtime_error("cannot read " + name + ": cannot write a temporary file in " + tmp.parent_path().string());
+    if (!out)
+      throw std::runtime_error("cannot read " + name + ": cannot write a temporary file in " +
+                               tmp.parent_path().string());
   }
   return decode(OIIO::ImageInput::open(tmp.string()).get(), name, as_data, alpha);
 }
@@ -194,8 +197,7 @@ ImageChannels read_channels(const fs::path& path) {
   out.values.resize(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out.values.data()))
     throw std::runtime_error("cannot read " + path.string() + ": " + in->geterror());
-  for (const OIIO::ParamValue& p : spec.extra_attribs)
-    out.attributes.emplace_back(p.name().string(), p.get_string());
+  for (const OIIO::ParamValue& p : spec.extra_attribs) out.attributes.emplace_back(p.name().string(), p.get_string());
   return out;
 }
 

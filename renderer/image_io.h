@@ -54,7 +54,7 @@ Image read_image(std::span<const unsigned char> bytes, const std::string& mime, 
 struct ImageChannels {
   int width = 0, height = 0;
   std::vector<std::string> names;
-  std::vector<float> values;                              // interleaved, names.size() per pixel
+  std::vector<float> values;                                    // interleaved, names.size() per pixel
   std::vector<std::pair<std::string, std::string>> attributes;  // the header, as text
   // The index of a channel, or -1.
   int find(const std::string& name) const;

@@ -15,12 +15,12 @@ constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 // Where the ray hit, ready for shading.
 struct SurfacePoint {
-  Vec3f p;        // position
-  Vec3f ng;       // unit geometric normal, facing the incoming ray
-  Vec3f ns;       // unit shading normal, on the same side as ng
-  Vec3f color;    // interpolated vertex colour, times the base colour texture
+  Vec3f p;                         // position
+  Vec3f ng;                        // unit geometric normal, facing the incoming ray
+  Vec3f ns;                        // unit shading normal, on the same side as ng
+  Vec3f color;                     // interpolated vertex colour, times the base colour texture
   Vec2f roughness_metallic{1, 1};  // the metallic-roughness texture's multipliers
-  Vec3f emission; // emitted radiance (the material's, times its texture)
+  Vec3f emission;                  // emitted radiance (the material's, times its texture)
   const Material* material = nullptr;
   std::uint32_t part = 0;  // scene-wide part id
 };
@@ -103,7 +103,8 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
     if (m.emission_texture) sp.emission *= at.sample(*m.emission_texture);
     if (m.normal_texture) {
       sp.ns = normal_mapped(m, at, sp.ns);
-      if (dot(sp.ns, sp.ng) < 0) sp.ns = normalize(sp.ns - sp.ng * (1.01f * dot(sp.ns, sp.ng)));  // keep it on ng's side
+      if (dot(sp.ns, sp.ng) < 0)
+        sp.ns = normalize(sp.ns - sp.ng * (1.01f * dot(sp.ns, sp.ng)));  // keep it on ng's side
     }
   }
   sp.part = world.first_part[hit.geometry] + part;
@@ -225,8 +226,8 @@ class Vertex {
   // where they disagree (a shading-normal artefact) nothing is scattered.
   bool consistent(Vec3f wi, Vec3f l) const { return (dot(wi, ng_) > 0) == (l.z > 0) && l.z != 0; }
 
-  static constexpr float kGuidedMedium = 0.5f;   // the share of directions drawn about the guide in water
-  static constexpr float kGuidedSurface = 0.25f; // and at a surface in water
+  static constexpr float kGuidedMedium = 0.5f;    // the share of directions drawn about the guide in water
+  static constexpr float kGuidedSurface = 0.25f;  // and at a surface in water
   // The density of wi: the vertex's own (its BSDF's or phase function's),
   // mixed with the guide's lobe.
   float guided_pdf(float own_pdf, Vec3f wi) const {
@@ -245,7 +246,11 @@ class PathTracer {
  public:
   PathTracer(const World& world, const PreparedLights& lights, const RenderSettings& settings, Sampler& sampler,
              std::uint64_t& rays)
-      : world_(world), lights_(lights), settings_(settings), sampler_(sampler), rays_(rays),
+      : world_(world),
+        lights_(lights),
+        settings_(settings),
+        sampler_(sampler),
+        rays_(rays),
         medium_(world.medium ? &*world.medium : nullptr),
         sample_environment_(lights.environment.emits() && (lights.environment.sampled_as_light() ||
                                                            settings.light_sampling == LightSampling::lights_only)),
@@ -273,11 +278,11 @@ class PathTracer {
   }
   // A path in progress.
   struct Path {
-    Ray ray;                // the segment about to be traced
+    Ray ray;  // the segment about to be traced
     Vec3f throughput;
-    int depth;              // scattering events so far
-    bool after_vertex;      // the ray leaves a scattering vertex (not the camera)
-    float scatter_pdf;      // the density with which that vertex chose the ray
+    int depth;          // scattering events so far
+    bool after_vertex;  // the ray leaves a scattering vertex (not the camera)
+    float scatter_pdf;  // the density with which that vertex chose the ray
     // That vertex's light from the suns was estimated along the camera ray
     // (sun_scattering): the suns' discs found by the ray are left out.
     bool suns_estimated = false;
@@ -348,9 +353,12 @@ class PathTracer {
   float escape_weight(bool after_vertex, float scatter_pdf, LightPdf light_pdf) const {
     if (!after_vertex) return 1;
     switch (settings_.light_sampling) {
-      case LightSampling::mis: return power_heuristic(scatter_pdf, light_pdf());
-      case LightSampling::lights_only: return 0;
-      case LightSampling::bsdf_only: return 1;
+      case LightSampling::mis:
+        return power_heuristic(scatter_pdf, light_pdf());
+      case LightSampling::lights_only:
+        return 0;
+      case LightSampling::bsdf_only:
+        return 1;
     }
     return 1;
   }
@@ -381,7 +389,8 @@ Vec3f PathTracer::emitter_light(const Vertex& v, float time) {
   const float u = sampler_.next();
   const Vec2f uv = sampler_.next2();
   const auto it = std::upper_bound(e.cdf.begin(), e.cdf.end(), u);
-  const std::size_t i = std::min(e.triangles.size() - 1, std::size_t(std::max<std::ptrdiff_t>(0, it - e.cdf.begin() - 1)));
+  const std::size_t i =
+      std::min(e.triangles.size() - 1, std::size_t(std::max<std::ptrdiff_t>(0, it - e.cdf.begin() - 1)));
   const Emitters::Triangle& tri = e.triangles[i];
   const Mesh& mesh = world_.meshes[tri.geometry];
   const std::uint32_t* idx = &mesh.indices[3 * std::size_t(tri.primitive)];
@@ -595,8 +604,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
     // next-event estimation would have found it.
     if (max_component(sp.emission) > 0)
       light.add(path.throughput * sp.emission *
-                    escape_weight(path.after_vertex, path.scatter_pdf,
-                                  [&] { return emitter_pdf(*hit, ray.dir); }),
+                    escape_weight(path.after_vertex, path.scatter_pdf, [&] { return emitter_pdf(*hit, ray.dir); }),
                 path.depth);
     if (path.depth >= settings_.max_depth) break;
     const bool wet = medium_ && guide_ && medium_->region.contains(sp.p);

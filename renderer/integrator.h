@@ -17,11 +17,11 @@ namespace finray::render {
 
 // A sun as the path loop samples it, worked out once per frame.
 struct SunCone {
-  Vec3f axis;         // unit direction toward the sun
+  Vec3f axis;                // unit direction toward the sun
   Vec3f tangent, bitangent;  // completing an orthonormal basis with the axis
-  float cos_max;      // cosine of the sun's angular radius
-  float solid_angle;  // steradians
-  Vec3f irradiance;   // W/m^2 per channel
+  float cos_max;             // cosine of the sun's angular radius
+  float solid_angle;         // steradians
+  Vec3f irradiance;          // W/m^2 per channel
   std::optional<CausticPattern> caustics;
 };
 
@@ -34,8 +34,8 @@ PreparedLights prepare_lights(const Lights& lights, const std::optional<Medium>&
 
 struct Ray {
   Vec3f origin;
-  Vec3f dir;         // unit
-  float time = 0;    // in the shutter interval, [0, 1]
+  Vec3f dir;       // unit
+  float time = 0;  // in the shutter interval, [0, 1]
   // The ray's footprint as a cone (Akenine-Möller et al. 2019, "Texture Level
   // of Detail Strategies for Real-Time Ray Tracing"): its width at the
   // origin, metres, and how fast it widens, radians. It picks texture mip levels.
@@ -46,10 +46,10 @@ struct Ray {
 // What a camera ray's first surface shows, for the image's extra layers.
 struct FirstSurface {
   bool hit = false;
-  float distance = 0;     // along the ray, metres
-  Vec3f albedo;           // base colour times vertex colour
-  Vec3f normal;           // unit shading normal, world space, facing the ray
-  std::uint32_t part = 0; // scene-wide part id (World::first_part)
+  float distance = 0;      // along the ray, metres
+  Vec3f albedo;            // base colour times vertex colour
+  Vec3f normal;            // unit shading normal, world space, facing the ray
+  std::uint32_t part = 0;  // scene-wide part id (World::first_part)
 };
 
 // A ray's closest hit found beforehand (a camera ray traced in a batch).
@@ -78,7 +78,8 @@ Vec3f escaped_light(const PreparedLights& lights, Vec3f origin, Vec3f dir, bool 
   if (sampled) sum *= weight([&] { return env.pdf(dir); });
   if (suns)
     for (const SunCone& sun : lights.suns)
-      if (dot(dir, sun.axis) >= sun.cos_max) sum += sun_radiance(sun, origin) * weight([&] { return 1 / sun.solid_angle; });
+      if (dot(dir, sun.axis) >= sun.cos_max)
+        sum += sun_radiance(sun, origin) * weight([&] { return 1 / sun.solid_angle; });
   return sum;
 }
 

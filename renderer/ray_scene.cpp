@@ -18,7 +18,7 @@ struct RayScene::Impl {
   std::vector<std::size_t> vertex_counts;
   std::vector<unsigned> time_steps;
   std::vector<std::unique_ptr<RayScene::CutOut>> cut_outs;  // stable addresses, handed to Embree
-  std::string error;  // set by the device error callback, thrown by check()
+  std::string error;                                        // set by the device error callback, thrown by check()
 
   void check(const char* what) {
     if (error.empty()) return;
@@ -55,7 +55,8 @@ RayScene::RayScene(int threads) : impl_(std::make_unique<Impl>()) {
   const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : std::string();
   impl_->device = rtcNewDevice(config.c_str());
   if (!impl_->device)
-    throw std::runtime_error("Embree: cannot create a device (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+    throw std::runtime_error("Embree: cannot create a device (error " +
+                             std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
   rtcSetDeviceErrorFunction(impl_->device, on_embree_error, impl_.get());
   impl_->scene = rtcNewScene(impl_->device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_DYNAMIC);
@@ -82,8 +83,8 @@ std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<con
     impl_->check("allocating mesh buffers");
     std::memcpy(v, positions.data(), positions.size_bytes());
   }
-  auto* i = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                           3 * sizeof(unsigned), indices.size() / 3));
+  auto* i = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), indices.size() / 3));
   impl_->check("allocating mesh buffers");
   std::memcpy(i, indices.data(), indices.size_bytes());
   if (deformable) rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);

@@ -19,11 +19,11 @@
 namespace finray::render {
 
 struct Hit {
-  float t = 0;                      // ray distance, metres
-  std::uint32_t geometry = 0;       // id returned by add_mesh
-  std::uint32_t primitive = 0;      // triangle index within the mesh
-  float u = 0, v = 0;               // barycentrics of vertices 1 and 2
-  Vec3f ng;                         // geometric normal, not normalised, from the winding
+  float t = 0;                  // ray distance, metres
+  std::uint32_t geometry = 0;   // id returned by add_mesh
+  std::uint32_t primitive = 0;  // triangle index within the mesh
+  float u = 0, v = 0;           // barycentrics of vertices 1 and 2
+  Vec3f ng;                     // geometric normal, not normalised, from the winding
 };
 
 // One ray of a batch: its origin, unit direction, interval and shutter time.
@@ -42,8 +42,8 @@ class RayScene {
 
   // Copies positions and indices into Embree-owned buffers; returns the geometry id.
   // A moving mesh starts with the same positions at both time steps.
-  std::uint32_t add_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
-                         bool deformable, bool moving = false);
+  std::uint32_t add_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices, bool deformable,
+                         bool moving = false);
   // New positions for a deformable mesh (same count) at shutter open and, for
   // a moving mesh, at close (empty: the same); takes effect at the next commit().
   void update_positions(std::uint32_t geometry, std::span<const Vec3f> positions,

@@ -57,8 +57,8 @@ class CameraRays {
     if (has_lens() || !(c_.shutter_travel == Vec3f{})) return all;
     PixelRect r{kInf, kInf, -kInf, -kInf};
     for (int k = 0; k < 8; ++k) {
-      const Vec3f d = Vec3f{k & 1 ? box.hi.x : box.lo.x, k & 2 ? box.hi.y : box.lo.y, k & 4 ? box.hi.z : box.lo.z} -
-                      c_.position;
+      const Vec3f d =
+          Vec3f{k & 1 ? box.hi.x : box.lo.x, k & 2 ? box.hi.y : box.lo.y, k & 4 ? box.hi.z : box.lo.z} - c_.position;
       float sx = dot(d, right_) / half_w_, sy = dot(d, up_) / half_h_;
       if (c_.projection == Projection::perspective) {
         const float z = dot(d, forward_);
@@ -163,7 +163,8 @@ Vec2f filter_sample(PixelFilter filter, Vec2f u) {
 bool cut_away(const Material& material, const Mesh& mesh, std::uint32_t tri, float u, float v) {
   if (material.alpha_mode == AlphaMode::opaque) return false;
   float alpha = material.alpha;
-  if (material.alpha_texture && !mesh.uvs.empty()) alpha *= material.alpha_texture->sample(interpolate_uv(mesh, tri, u, v)).x;
+  if (material.alpha_texture && !mesh.uvs.empty())
+    alpha *= material.alpha_texture->sample(interpolate_uv(mesh, tri, u, v)).x;
   if (material.alpha_mode == AlphaMode::mask) return alpha < material.alpha_cutoff;
   // Blend as stochastic transparency: a threshold hashed from the hit (its
   // triangle and barycentrics), so images stay deterministic.
@@ -208,8 +209,8 @@ std::uint32_t Renderer::add_mesh(Mesh mesh, bool deformable, bool moving) {
       return cut_away(material, m, tri, u, v);
     });
   }
-  const std::uint32_t first = world_->meshes.empty() ? 0 : world_->first_part.back() +
-                                                               std::uint32_t(world_->meshes.back().parts.size());
+  const std::uint32_t first =
+      world_->meshes.empty() ? 0 : world_->first_part.back() + std::uint32_t(world_->meshes.back().parts.size());
   world_->first_part.push_back(first);
   world_->normals_close.push_back(moving ? mesh.normals : std::vector<Vec3f>{});
   world_->meshes.push_back(std::move(mesh));
@@ -277,9 +278,8 @@ std::vector<std::string> Renderer::part_names() const {
   return names;
 }
 
-Image Renderer::render(const Camera& camera, const Lights& lights, const RenderSettings& settings,
-                       std::uint32_t frame, RenderStats* stats, const std::atomic<bool>* cancel,
-                       Image* variance, Layers* layers) const {
+Image Renderer::render(const Camera& camera, const Lights& lights, const RenderSettings& settings, std::uint32_t frame,
+                       RenderStats* stats, const std::atomic<bool>* cancel, Image* variance, Layers* layers) const {
   if (!committed_) throw std::logic_error("Renderer::render before commit()");
   if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 || settings.max_depth < 0)
     throw std::invalid_argument("render settings need a positive size and sample count");
@@ -291,7 +291,10 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   Image image = make_image(w, h);
   if (variance) *variance = make_image(w, h);
   if (layers) {
-    *layers = {std::vector<float>(pixels), make_image(w, h), make_image(w, h), std::vector<float>(pixels),
+    *layers = {std::vector<float>(pixels),
+               make_image(w, h),
+               make_image(w, h),
+               std::vector<float>(pixels),
                std::vector<float>(pixels, -1.0f),
                std::vector<float>(settings.adaptive.noise_threshold > 0 ? pixels : 0)};
   }
@@ -365,8 +368,8 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
             const Vec2f at = filter_sample(settings.filter, {pu[i], pv[i]});
             const Vec2f lens = rays_of.has_lens() ? sampler.next2() : Vec2f{};
             const float time = moving ? sampler.next() : 0.0f;
-            queries[k] = rays_of.generate((float(x0 + i) + at.x) * to_ndc_x - 1, 1 - (float(y) + at.y) * to_ndc_y,
-                                          lens, time);
+            queries[k] =
+                rays_of.generate((float(x0 + i) + at.x) * to_ndc_x - 1, 1 - (float(y) + at.y) * to_ndc_y, lens, time);
           }
           if (may_meet) {
             world_->rays.intersect_coherent({queries, std::size_t(m)}, {hits, std::size_t(m)}, {found, std::size_t(m)});
@@ -402,9 +405,12 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
             bool converged[kTile];
             for (int i = 0; i < n; ++i)
               converged[i] = sums[i].samples < taken || settings.adaptive.converged(sums[i].sum, sums[i].sum2, taken);
-            m = int(std::remove_if(active, active + m, [&](int i) {
-                      return converged[i] && (i == 0 || converged[i - 1]) && (i == n - 1 || converged[i + 1]);
-                    }) - active);
+            m = int(std::remove_if(active, active + m,
+                                   [&](int i) {
+                                     return converged[i] && (i == 0 || converged[i - 1]) &&
+                                            (i == n - 1 || converged[i + 1]);
+                                   }) -
+                    active);
           }
         }
         for (int i = 0; i < n; ++i) {

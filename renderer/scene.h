@@ -25,9 +25,9 @@ struct Camera {
   Vec3f up = {0, 1, 0};        // world direction that appears upward
   float fov_deg = 40;          // vertical field of view, degrees (perspective)
   Projection projection = Projection::perspective;
-  float ortho_height = 1;      // metres the image spans vertically (orthographic)
-  float aperture_radius = 0;   // lens radius, metres; 0 is a pinhole (perspective)
-  float focus_distance = 0;    // metres along the view axis in focus; 0: the distance to look_at
+  float ortho_height = 1;     // metres the image spans vertically (orthographic)
+  float aperture_radius = 0;  // lens radius, metres; 0 is a pinhole (perspective)
+  float focus_distance = 0;   // metres along the view axis in focus; 0: the distance to look_at
   // How far the camera moves while the shutter is open (a camera that follows
   // a fish); rays at shutter time s in [0, 1] start from position + s * this.
   Vec3f shutter_travel = {};
@@ -37,19 +37,19 @@ struct Camera {
 // focuses onto everything below it, computed by refracting the sun through a
 // sum of travelling waves (renderer/caustics.h).
 struct Caustics {
-  float surface_height = 2;    // y of the mean water surface, metres
-  float wave_height = 0.02f;   // metres, root-mean-square of the surface waves
-  float wavelength = 0.6f;     // metres, of the longest wave; the pattern repeats every 2 of them
-  float focus_depth = 1.5f;    // metres below the surface where the pattern is computed
-  float strength = 1;          // 0: uniform light, 1: the full pattern
+  float surface_height = 2;   // y of the mean water surface, metres
+  float wave_height = 0.02f;  // metres, root-mean-square of the surface waves
+  float wavelength = 0.6f;    // metres, of the longest wave; the pattern repeats every 2 of them
+  float focus_depth = 1.5f;   // metres below the surface where the pattern is computed
+  float strength = 1;         // 0: uniform light, 1: the full pattern
 };
 
 // A distant disc light: the sun as seen under water.
 struct Sun {
-  Vec3f direction = {0.3f, 1, 0.2f};      // toward the sun (normalised on use)
-  Vec3f irradiance = {3, 3, 3};           // W/m^2 per channel on a surface facing it
-  float angular_diameter_deg = 0.53f;     // apparent size; sets shadow softness
-  std::optional<Caustics> caustics;       // when set, the light arrives through a wavy surface
+  Vec3f direction = {0.3f, 1, 0.2f};   // toward the sun (normalised on use)
+  Vec3f irradiance = {3, 3, 3};        // W/m^2 per channel on a surface facing it
+  float angular_diameter_deg = 0.53f;  // apparent size; sets shadow softness
+  std::optional<Caustics> caustics;    // when set, the light arrives through a wavy surface
 };
 
 // Radiance of every direction that escapes the scene: a vertical gradient
@@ -70,10 +70,10 @@ struct EnvironmentMap {
 };
 
 struct Lights {
-  std::vector<Sun> suns;                     // distant disc lights
-  Sky sky;                                   // radiance of escaping rays...
-  std::optional<EnvironmentMap> environment; // ...unless a map replaces it
-  float time = 0;                            // seconds into the shot: animates the caustics
+  std::vector<Sun> suns;                      // distant disc lights
+  Sky sky;                                    // radiance of escaping rays...
+  std::optional<EnvironmentMap> environment;  // ...unless a map replaces it
+  float time = 0;                             // seconds into the shot: animates the caustics
 };
 
 // A homogeneous participating medium: water. It fills `region` (all space by
@@ -114,7 +114,7 @@ struct AdaptiveSampling {
   // Taken by every pixel before it may stop: the noise estimate of fewer
   // samples stops pixels early and dark.
   int min_spp = 32;
-  float floor = 0.02f;        // radiance, W/(m^2 sr)
+  float floor = 0.02f;  // radiance, W/(m^2 sr)
 
   // Whether n samples summing to `sum`, their squares to `sum2`, are enough.
   bool converged(Vec3f sum, Vec3f sum2, int n) const {
@@ -126,11 +126,11 @@ struct AdaptiveSampling {
 };
 
 struct RenderSettings {
-  int width = 640;            // pixels
-  int height = 360;           // pixels
-  int spp = 16;               // camera paths per pixel
-  int max_depth = 4;          // scattering events (surface or medium) per path
-  std::uint64_t seed = 1;     // sampler seed; with the frame index it fixes every random number
+  int width = 640;         // pixels
+  int height = 360;        // pixels
+  int spp = 16;            // camera paths per pixel
+  int max_depth = 4;       // scattering events (surface or medium) per path
+  std::uint64_t seed = 1;  // sampler seed; with the frame index it fixes every random number
   LightSampling light_sampling = LightSampling::mis;
   PixelFilter filter = PixelFilter::gaussian;  // gaussian: standard deviation 0.5 pixel
   // When > 0, a camera path's light from two or more scattering events is
@@ -145,8 +145,8 @@ struct RenderSettings {
 // zenith (+1): smooth everywhere, so open water shows no horizon line.
 inline Vec3f eval_sky(const Sky& sky, Vec3f dir) {
   const float y = clamp(dir.y, -1.0f, 1.0f);
-  const Vec3f c = sky.horizon + (sky.zenith - sky.nadir) * (0.5f * y) +
-                  ((sky.zenith + sky.nadir) * 0.5f - sky.horizon) * (y * y);
+  const Vec3f c =
+      sky.horizon + (sky.zenith - sky.nadir) * (0.5f * y) + ((sky.zenith + sky.nadir) * 0.5f - sky.horizon) * (y * y);
   return max(c, Vec3f{});
 }
 

@@ -19,7 +19,7 @@ struct Emitters {
     float area;
   };
   std::vector<Triangle> triangles;
-  std::vector<float> cdf;    // triangles.size() + 1, from 0 to 1
+  std::vector<float> cdf;  // triangles.size() + 1, from 0 to 1
   // Per geometry, per triangle: its index in `triangles`, or -1; empty for a mesh without emitters.
   std::vector<std::vector<std::int32_t>> index;
   // The probability of choosing triangle i.
@@ -28,12 +28,12 @@ struct Emitters {
 
 struct World {
   RayScene rays;
-  std::vector<Mesh> meshes;                      // indexed by RayScene geometry id; normals at shutter open
-  std::vector<std::vector<Vec3f>> normals_close; // per mesh: normals at shutter close, empty unless it moves
-  std::vector<std::uint32_t> first_part;         // per mesh: the scene-wide id of its part 0
-  std::vector<Material> materials;               // indexed by MeshPart::material
-  std::optional<Medium> medium;                  // the water, if any
-  Emitters emitters;                             // rebuilt at every commit (meshes move)
+  std::vector<Mesh> meshes;                       // indexed by RayScene geometry id; normals at shutter open
+  std::vector<std::vector<Vec3f>> normals_close;  // per mesh: normals at shutter close, empty unless it moves
+  std::vector<std::uint32_t> first_part;          // per mesh: the scene-wide id of its part 0
+  std::vector<Material> materials;                // indexed by MeshPart::material
+  std::optional<Medium> medium;                   // the water, if any
+  Emitters emitters;                              // rebuilt at every commit (meshes move)
 
   explicit World(int threads) : rays(threads) {}
 };

@@ -87,7 +87,8 @@ FinRig make_fin_rig(const Mesh& mesh, const fish::FinAxis& axis, Vec3d long_axis
   fin.weights.assign(fin.vertices.size(), 1.0f);
   for (std::size_t j = 0; j < fin.vertices.size(); ++j) {
     double nearest = 1e300;
-    for (std::uint32_t r : fin.roots) nearest = std::min(nearest, double(distance(fin.rest_positions[j], fin.rest_positions[r])));
+    for (std::uint32_t r : fin.roots)
+      nearest = std::min(nearest, double(distance(fin.rest_positions[j], fin.rest_positions[r])));
     fin.weights[j] = float(smoothstep(0.0, kRootFade * length, nearest));
   }
   fin.lateral_sign = dot(fin.rest_axis.sub_axes[0].e3, cross(fin.long_axis, to_double(axis.hinge))) >= 0 ? 1.0 : -1.0;
@@ -130,8 +131,8 @@ deform::ControlAxis move_fin(const FinRig& fin, const FinGait& g, double psi, do
       // A wave of ray angle running back along the base.
       for (std::size_t i = 0; i < n; ++i) {
         const double x = double(i) / double(n - 1);
-        options.twist[i] = radians(g.median_wave_deg) *
-                           std::sin(2 * std::numbers::pi * x / std::max(g.median_wavelength, 1e-3) - psi);
+        options.twist[i] =
+            radians(g.median_wave_deg) * std::sin(2 * std::numbers::pi * x / std::max(g.median_wavelength, 1e-3) - psi);
       }
       break;
     case fish::FinKind::caudal:
@@ -139,7 +140,8 @@ deform::ControlAxis move_fin(const FinRig& fin, const FinGait& g, double psi, do
       // bent toward where the tail has come from, the lobes more than the middle.
       for (std::size_t i = 0; i < n; ++i) {
         const double x = 2 * std::abs(double(i) / double(n - 1) - 0.5);
-        options.twist[i] = fin.lateral_sign * radians(g.caudal_flex_deg) * caudal_flex_profile(x) * std::cos(tail_phase);
+        options.twist[i] =
+            fin.lateral_sign * radians(g.caudal_flex_deg) * caudal_flex_profile(x) * std::cos(tail_phase);
       }
       break;
   }
@@ -151,11 +153,15 @@ bool fin_moves(const Swim& d, fish::FinKind kind) {
   auto moves = [kind](const FinGait& g) {
     if (g.spread != 1) return true;
     switch (kind) {
-      case fish::FinKind::pectoral: return g.row_deg != 0 || g.flap_deg != 0 || g.feather_deg != 0;
-      case fish::FinKind::pelvic: return false;
+      case fish::FinKind::pectoral:
+        return g.row_deg != 0 || g.flap_deg != 0 || g.feather_deg != 0;
+      case fish::FinKind::pelvic:
+        return false;
       case fish::FinKind::dorsal:
-      case fish::FinKind::anal: return g.median_wave_deg != 0;
-      case fish::FinKind::caudal: return g.caudal_flex_deg != 0;
+      case fish::FinKind::anal:
+        return g.median_wave_deg != 0;
+      case fish::FinKind::caudal:
+        return g.caudal_flex_deg != 0;
     }
     return false;
   };

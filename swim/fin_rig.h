@@ -30,10 +30,10 @@ struct FinRig {
   std::vector<std::uint32_t> vertices;  // the fin's vertices in the fish mesh
   std::vector<Vec3f> rest_positions;    // theirs, in the same order
   std::vector<Vec3f> rest_normals;
-  std::vector<std::uint32_t> roots;     // indices into `vertices`: where the fin joins the body
-  std::vector<float> weights;           // how much of the fin's own motion each vertex takes: 0 at the roots
-  Vec3d long_axis;                      // the body's snout-to-tail direction, which flapping turns about
-  double lateral_sign = 1;              // caudal: +1 when the fin axis' e3 is the body's e3
+  std::vector<std::uint32_t> roots;  // indices into `vertices`: where the fin joins the body
+  std::vector<float> weights;        // how much of the fin's own motion each vertex takes: 0 at the roots
+  Vec3d long_axis;                   // the body's snout-to-tail direction, which flapping turns about
+  double lateral_sign = 1;           // caudal: +1 when the fin axis' e3 is the body's e3
   deform::ControlAxis rest_axis;
   deform::SampledAxis rest_samples;
   deform::Binding binding;

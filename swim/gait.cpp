@@ -85,7 +85,10 @@ GaitPreset gait_preset(SwimMode mode) {
     case SwimMode::dorsoventral:
       // Dolphin, whale: thunniform kinematics turned into the vertical plane (docs/method.md
       // §1, thesis §2.1.1 and §5.2); IBAMR guide for the envelope and wavelength.
-      w = {.tail_amplitude = 0.1, .shape = EnvelopeShape::exponential, .rate = 4.0, .wavelength = 1.5,
+      w = {.tail_amplitude = 0.1,
+           .shape = EnvelopeShape::exponential,
+           .rate = 4.0,
+           .wavelength = 1.5,
            .plane = WavePlane::dorsoventral};
       g.strouhal = 0.25;
       break;
@@ -102,10 +105,15 @@ namespace {
 
 FinGait mix(const FinGait& a, const FinGait& b, double w) {
   auto m = [w](double x, double y) { return x + (y - x) * w; };
-  return {m(a.row_deg, b.row_deg),         m(a.flap_deg, b.flap_deg),
-          m(a.feather_deg, b.feather_deg), m(a.phase_deg, b.phase_deg),
-          m(a.median_wave_deg, b.median_wave_deg), m(a.median_wavelength, b.median_wavelength),
-          m(a.caudal_flex_deg, b.caudal_flex_deg), m(a.ratio, b.ratio), m(a.spread, b.spread)};
+  return {m(a.row_deg, b.row_deg),
+          m(a.flap_deg, b.flap_deg),
+          m(a.feather_deg, b.feather_deg),
+          m(a.phase_deg, b.phase_deg),
+          m(a.median_wave_deg, b.median_wave_deg),
+          m(a.median_wavelength, b.median_wavelength),
+          m(a.caudal_flex_deg, b.caudal_flex_deg),
+          m(a.ratio, b.ratio),
+          m(a.spread, b.spread)};
 }
 
 // The gait at time t, without what it accumulates: the change under way (or

@@ -76,8 +76,9 @@ FinStats measure_fins(const Rig& rig, const FishPose& pose, const FishPose& stil
   for (const FinRig& fin : rig.fins) {
     const double length = distance(fin.axis.root, fin.axis.tip);
     for (std::uint32_t j : fin.roots)
-      s.fin_root_max_displacement = std::max(
-          s.fin_root_max_displacement, double(distance(pose.positions[fin.vertices[j]], still.positions[fin.vertices[j]])));
+      s.fin_root_max_displacement =
+          std::max(s.fin_root_max_displacement,
+                   double(distance(pose.positions[fin.vertices[j]], still.positions[fin.vertices[j]])));
     for (std::uint32_t i : fin.vertices) {
       moved += distance(pose.positions[i], still.positions[i]) > 0.01 * length;
       ++total;
@@ -92,10 +93,10 @@ GaitStats measure_gait(const Rig& rig, const SwimState& state) {
   const deform::Binding& b = rig.binding;
   const bool lateral = rig.spec.swim.gait.wave.plane == deform::WavePlane::lateral;
   std::vector<deform::AxisSample> rest(kStations);
-  std::vector<double> station(kStations), x(kStations);  // x: body lengths from the snout's station, along the rest spine
+  std::vector<double> station(kStations),
+      x(kStations);  // x: body lengths from the snout's station, along the rest spine
   std::vector<double> lo(kStations, 1e300), hi(kStations, -1e300), re(kStations, 0), im(kStations, 0);
-  for (int j = 0; j < kStations; ++j)
-  {
+  for (int j = 0; j < kStations; ++j) {
     station[std::size_t(j)] = lerp(b.station_min, b.station_max, double(j) / (kStations - 1));
     rest[std::size_t(j)] = deform::eval_sampled(rig.rest_samples, station[std::size_t(j)]);
     x[std::size_t(j)] = distance(rest[std::size_t(j)].origin, rest[0].origin) / rig.model.length;

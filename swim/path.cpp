@@ -14,7 +14,9 @@ Vec3d catmull_rom(Vec3d p0, Vec3d p1, Vec3d p2, Vec3d p3, double u) {
   auto knot = [](double t, Vec3d a, Vec3d b) { return t + std::sqrt(std::max(distance(a, b), 1e-12)); };
   const double t0 = 0, t1 = knot(t0, p0, p1), t2 = knot(t1, p1, p2), t3 = knot(t2, p2, p3);
   const double t = t1 + (t2 - t1) * u;
-  auto mix = [](Vec3d a, Vec3d b, double ta, double tb, double t) { return a * ((tb - t) / (tb - ta)) + b * ((t - ta) / (tb - ta)); };
+  auto mix = [](Vec3d a, Vec3d b, double ta, double tb, double t) {
+    return a * ((tb - t) / (tb - ta)) + b * ((t - ta) / (tb - ta));
+  };
   const Vec3d a1 = mix(p0, p1, t0, t1, t), a2 = mix(p1, p2, t1, t2, t), a3 = mix(p2, p3, t2, t3, t);
   const Vec3d b1 = mix(a1, a2, t0, t2, t), b2 = mix(a2, a3, t1, t3, t);
   return mix(b1, b2, t1, t2, t);
@@ -41,8 +43,8 @@ SwimPath::SwimPath(std::vector<Vec3d> p, bool closed) : closed_(closed) {
   };
   for (std::size_t i = 0; i < spans; ++i)
     for (int k = 0; k < kSamplesPerSpan; ++k)
-      samples_.push_back(catmull_rom(at(long(i) - 1), at(long(i)), at(long(i) + 1), at(long(i) + 2),
-                                     double(k) / kSamplesPerSpan));
+      samples_.push_back(
+          catmull_rom(at(long(i) - 1), at(long(i)), at(long(i) + 1), at(long(i) + 2), double(k) / kSamplesPerSpan));
   samples_.push_back(closed ? samples_.front() : p.back());
   arc_.assign(samples_.size(), 0.0);
   for (std::size_t i = 1; i < samples_.size(); ++i) arc_[i] = arc_[i - 1] + distance(samples_[i - 1], samples_[i]);

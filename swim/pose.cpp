@@ -26,8 +26,8 @@ void pose_into(const Rig& rig, const SwimState& state, FishPose& pose) {
                                                        rig.walk, rig.tail_arc_length, rig.recoil_mass);
   if (rig.path) {
     const Vec3d front = rig.rest_axis.points.front();
-    points = lay_on_path(*rig.path, state.distance, points, front, rig.rest_axis.points.back() - front,
-                                 rig.axis_options.up);
+    points =
+        lay_on_path(*rig.path, state.distance, points, front, rig.rest_axis.points.back() - front, rig.axis_options.up);
     // The path bends the control polygon: walk it back to its rest edges.
     if (rig.walk != deform::AxisWalk::none) points = deform::preserve_distances(rig.rest_axis.points, points, 0);
   }
@@ -56,8 +56,7 @@ void pose_into(const Rig& rig, const SwimState& state, std::vector<Vec3d> points
   std::vector<Vec3f> p, n;
   deform::Binding spread;
   for (const FinRig& fin : rig.fins) {
-    const deform::SampledAxis moved =
-        deform::sample_axis_like(fin.rest_samples, move_fin(fin, state));
+    const deform::SampledAxis moved = deform::sample_axis_like(fin.rest_samples, move_fin(fin, state));
     const deform::Binding* binding = &fin.binding;
     if (state.fins.spread != 1) {  // spread or folded: the fin's extent across its axis scaled
       spread = fin.binding;

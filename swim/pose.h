@@ -12,9 +12,9 @@
 namespace finray::swim {
 
 struct FishPose {
-  deform::ControlAxis axis;          // the moved body axis
-  deform::SampledAxis samples;       // and sampled at the rest stations
-  std::vector<Vec3f> positions;      // deformed mesh
+  deform::ControlAxis axis;      // the moved body axis
+  deform::SampledAxis samples;   // and sampled at the rest stations
+  std::vector<Vec3f> positions;  // deformed mesh
   std::vector<Vec3f> normals;
   // With moving fins: the rest mesh with the fins deformed in place, and the
   // body binding re-expressed for them (kept between frames: only the fin

@@ -88,11 +88,13 @@ Rig make_rig(fish::FishModel model, std::vector<fish::FinAxis> fin_axes, const R
   if (spec.recoil) rig.recoil_mass = control_point_mass(rig);
   if (spec.swim.travel && !rig.path)  // straight ahead along the heading
     rig.path.emplace(std::vector<Vec3d>{rig.rest_axis.points.front(),
-                                        rig.rest_axis.points.front() - normalize(to_double(rig.model.axis_end - rig.model.axis_start))},
+                                        rig.rest_axis.points.front() -
+                                            normalize(to_double(rig.model.axis_end - rig.model.axis_start))},
                      false);
   const Vec3d long_axis = to_double(rig.model.axis_end - rig.model.axis_start);
   for (const fish::FinAxis& fin : rig.fin_axes)
-    if (fin_moves(spec.swim, fin.kind)) rig.fins.push_back(make_fin_rig(rig.model.mesh, fin, long_axis, spec.fin_spacing));
+    if (fin_moves(spec.swim, fin.kind))
+      rig.fins.push_back(make_fin_rig(rig.model.mesh, fin, long_axis, spec.fin_spacing));
   return rig;
 }
 

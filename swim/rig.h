@@ -28,31 +28,32 @@ enum class LengthPreservation {
 
 // Everything a rig is made from besides the fish model itself.
 struct RigSpec {
-  int control_points = 5;         // body axis control points (docs/method.md §4)
-  int degree = 3;                 // body axis B-spline degree
+  int control_points = 5;  // body axis control points (docs/method.md §4)
+  int degree = 3;          // body axis B-spline degree
   LengthPreservation preserve_length = LengthPreservation::arc_length;
   FinSpacing fin_spacing = FinSpacing::clustered;
-  bool recoil = false;            // the body recoils against the wave (deform::body_wave_targets)
-  Vec3f position = {0, 0, 0};     // centre of the fish in the world, metres
-  float heading_deg = 0;          // turn about +y; 0 swims toward -x
-  std::vector<Vec3d> path;        // points of the path swum (empty: straight along the heading)
+  bool recoil = false;         // the body recoils against the wave (deform::body_wave_targets)
+  Vec3f position = {0, 0, 0};  // centre of the fish in the world, metres
+  float heading_deg = 0;       // turn about +y; 0 swims toward -x
+  std::vector<Vec3d> path;     // points of the path swum (empty: straight along the heading)
   bool path_closed = false;
-  Swim swim;                      // the gait over the shot
+  Swim swim;  // the gait over the shot
 };
 
 struct Rig {
   RigSpec spec;
-  fish::FishModel model;              // rest mesh and materials, in world space
-  deform::AxisOptions axis_options;   // degree and up direction of the body axis
-  deform::AxisWalk walk = deform::AxisWalk::reach_tail;  // how the control points follow the gait (spec.preserve_length)
-  double tail_arc_length = 0;         // where the tail is along the spine for AxisWalk::reach_tail (0: the curve's end)
-  deform::ControlAxis rest_axis;      // straight, from in front of the snout to the caudal tip
-  deform::SampledAxis rest_samples;   // rest_axis sampled for binding
+  fish::FishModel model;             // rest mesh and materials, in world space
+  deform::AxisOptions axis_options;  // degree and up direction of the body axis
+  deform::AxisWalk walk =
+      deform::AxisWalk::reach_tail;  // how the control points follow the gait (spec.preserve_length)
+  double tail_arc_length = 0;        // where the tail is along the spine for AxisWalk::reach_tail (0: the curve's end)
+  deform::ControlAxis rest_axis;     // straight, from in front of the snout to the caudal tip
+  deform::SampledAxis rest_samples;  // rest_axis sampled for binding
   deform::Binding binding;
-  std::vector<double> recoil_mass;    // per control point, with spec.recoil (else empty)
-  std::optional<SwimPath> path;       // where a travelling fish swims (its snout at distance 0 at the start)
+  std::vector<double> recoil_mass;      // per control point, with spec.recoil (else empty)
+  std::optional<SwimPath> path;         // where a travelling fish swims (its snout at distance 0 at the start)
   std::vector<fish::FinAxis> fin_axes;  // the fins chosen, moving or not, in the world
-  std::vector<FinRig> fins;           // those that move on their own in this swim
+  std::vector<FinRig> fins;             // those that move on their own in this swim
 };
 
 // `model` (in fish coordinates) placed by the spec's position and heading,

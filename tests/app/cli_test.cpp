@@ -24,7 +24,8 @@ namespace fs = std::filesystem;
 
 struct TempDir {
   fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("finray_cli_" + name + "_" + std::to_string(::getpid()))) {
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("finray_cli_" + name + "_" + std::to_string(::getpid()))) {
     fs::remove_all(path);
     fs::create_directories(path);
   }
@@ -82,10 +83,13 @@ Result run(const std::vector<std::string>& args, const fs::path& dir) {
 // A tiny shot that extends the default scene: 6 frames of 64x36.
 fs::path tiny_scene(const fs::path& dir, int spp = 2) {
   const fs::path scene = dir / "tiny.json";
-  write(scene, "{ \"extends\": \"" + std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json\",\n"
-               "  \"frames\": { \"count\": 6 },\n"
-               "  \"image\": { \"width\": 64, \"height\": 36, \"spp\": " + std::to_string(spp) + " },\n"
-               "  \"fish\": { \"rings\": 32, \"ring_vertices\": 16 } }\n");
+  write(scene, "{ \"extends\": \"" + std::string(FINRAY_SOURCE_DIR) +
+                   "/scenes/tuna_swim.json\",\n"
+                   "  \"frames\": { \"count\": 6 },\n"
+                   "  \"image\": { \"width\": 64, \"height\": 36, \"spp\": " +
+                   std::to_string(spp) +
+                   " },\n"
+                   "  \"fish\": { \"rings\": 32, \"ring_vertices\": 16 } }\n");
   return scene;
 }
 
@@ -108,8 +112,8 @@ void expect_one_line_error(const Result& r, int status, const std::string& conta
 std::pair<int, int> png_size(const fs::path& p) {
   const std::string s = slurp(p);
   auto be32 = [&](std::size_t at) {
-    return int((unsigned char)s.at(at)) << 24 | int((unsigned char)s[at + 1]) << 16 | int((unsigned char)s[at + 2]) << 8 |
-           int((unsigned char)s[at + 3]);
+    return int((unsigned char)s.at(at)) << 24 | int((unsigned char)s[at + 1]) << 16 |
+           int((unsigned char)s[at + 2]) << 8 | int((unsigned char)s[at + 3]);
   };
   return {be32(16), be32(20)};
 }
@@ -120,9 +124,9 @@ TEST(Cli, FiguresRenderComposeAndMakeAContactSheet) {
   write(dir.path / "fig_one.json", "{ \"extends\": \"" + base + "fig_3_1.json\" }");
   write(dir.path / "fig_strip.json", "{ \"extends\": \"" + base + "fig_3_5.json\" }");
   const fs::path out = dir.path / "out";
-  const Result r = run({"figures", "--scenes", dir.path.string(), "--out", out.string(), "--size", "48x24", "--spp",
-                        "2", "--quiet"},
-                       dir.path);
+  const Result r =
+      run({"figures", "--scenes", dir.path.string(), "--out", out.string(), "--size", "48x24", "--spp", "2", "--quiet"},
+          dir.path);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(png_size(out / "fig_one.png"), std::make_pair(48 + 2 * 6, 24 + 2 * 6));
   EXPECT_EQ(png_size(out / "fig_strip.png"), std::make_pair(48 + 2 * 6, 5 * 24 + 6 * 6));  // 5 panels in a column
@@ -131,7 +135,9 @@ TEST(Cli, FiguresRenderComposeAndMakeAContactSheet) {
   fs::remove_all(out);
   ASSERT_EQ(run({"figures", "--scenes", dir.path.string(), "--out", out.string(), "--size", "48x24", "--spp", "1",
                  "--only", "fig_one", "--quiet"},
-                dir.path).status, 0);
+                dir.path)
+                .status,
+            0);
   EXPECT_FALSE(fs::exists(out / "fig_strip.png"));
   expect_one_line_error(run({"figures", "--scenes", dir.path.string(), "--only", "fig_nope"}, dir.path), 2,
                         "--only: not every figure named");
@@ -147,14 +153,16 @@ TEST(Cli, ExportsTheSwimAsGltf) {
   const fs::path glb = dir.path / "fish.glb";
   ASSERT_EQ(run({"export", scene.string(), "--gltf", glb.string()}, dir.path).status, 0);
   EXPECT_EQ(slurp(glb).substr(0, 4), "glTF");  // the binary container's magic
-  const Result baked = run({"export", scene.string(), "--gltf", (dir.path / "shot.gltf").string(), "--frames", "0-5"}, dir.path);
+  const Result baked =
+      run({"export", scene.string(), "--gltf", (dir.path / "shot.gltf").string(), "--frames", "0-5"}, dir.path);
   EXPECT_EQ(baked.status, 0) << baked.err;
   EXPECT_NE(baked.err.find("6 frames"), std::string::npos) << baked.err;
   expect_one_line_error(run({"export", scene.string()}, dir.path), 2, "give one output");
   expect_one_line_error(run({"export", scene.string(), "--gltf", (dir.path / "fish.fbx").string()}, dir.path), 2,
                         "must end in .glb or .gltf");
-  expect_one_line_error(run({"export", scene.string(), "--obj", (dir.path / "a.obj").string(), "--frames", "0-2"}, dir.path),
-                        2, "--frames and --keys go with --gltf");
+  expect_one_line_error(
+      run({"export", scene.string(), "--obj", (dir.path / "a.obj").string(), "--frames", "0-2"}, dir.path), 2,
+      "--frames and --keys go with --gltf");
   expect_one_line_error(run({"export", scene.string(), "--gltf", glb.string(), "--frames", "0-99"}, dir.path), 2, "99");
 }
 
@@ -162,7 +170,7 @@ TEST(Cli, BadScenesGiveOneLineErrorsAndStatus2) {
   TempDir dir("bad");
   const std::string out = (dir.path / "frames").string();
   const std::pair<std::string, std::string> cases[] = {
-      {"{ \"image\": { \"width\": 8, } ", "bad.json:1:"},                                // malformed JSON
+      {"{ \"image\": { \"width\": 8, } ", "bad.json:1:"},  // malformed JSON
       {"{ \"image\": { \"width\": \"8\" } }", "bad.json:1:14: error: \"width\" must be a whole number"},
       {"{ \"imag\": {} }", "bad.json:1:3: error: unknown key \"imag\" (did you mean \"image\"?)"},
       {"{ \"image\": { \"max_depth\": 99 } }", "bad.json:1:14: error: \"max_depth\" = 99 is out of range"},
@@ -197,9 +205,9 @@ TEST(Cli, UnwritableOutputFolderIsARuntimeError) {
   TempDir dir("unwritable");
   write(dir.path / "file", "not a folder");
   // Root may write anywhere, so make the folder impossible instead: below a plain file.
-  expect_one_line_error(run({"render", tiny_scene(dir.path).string(), "--out", (dir.path / "file" / "frames").string()},
-                            dir.path),
-                        1, "cannot create the output folder");
+  expect_one_line_error(
+      run({"render", tiny_scene(dir.path).string(), "--out", (dir.path / "file" / "frames").string()}, dir.path), 1,
+      "cannot create the output folder");
   EXPECT_EQ(slurp(dir.path / "file"), "not a folder");
 }
 
@@ -218,7 +226,8 @@ TEST(Cli, ExistingFrameIsNeverOverwrittenWithoutBeingAsked) {
   EXPECT_EQ(slurp(out / "frame_0002.png"), "precious");
   EXPECT_EQ(folder(out).size(), 6u);
   // --overwrite replaces it.
-  EXPECT_EQ(run({"render", scene, "--out", out.string(), "--overwrite", "--quiet", "--frames", "2"}, dir.path).status, 0);
+  EXPECT_EQ(run({"render", scene, "--out", out.string(), "--overwrite", "--quiet", "--frames", "2"}, dir.path).status,
+            0);
   EXPECT_NE(slurp(out / "frame_0002.png"), "precious");
 }
 

@@ -64,9 +64,10 @@ TEST(Figures, PanelsMergeTheirSceneOverTheFigure) {
 }
 
 TEST(Figures, ErrorsInAPanelNameTheirPlace) {
-  const std::string text = "{ \"extends\": \"base.json\",\n"
-                           "  \"figure\": { \"panels\": [ { \"scene\": {\n"
-                           "    \"camera\": { \"fvo\": 3 } } } ] } }\n";
+  const std::string text =
+      "{ \"extends\": \"base.json\",\n"
+      "  \"figure\": { \"panels\": [ { \"scene\": {\n"
+      "    \"camera\": { \"fvo\": 3 } } } ] } }\n";
   try {
     figure_scene(text);
     FAIL() << "no error";
@@ -77,9 +78,11 @@ TEST(Figures, ErrorsInAPanelNameTheirPlace) {
   EXPECT_THROW(figure_scene(R"({ "extends": "base.json", "figure": { "panels": [] } })"), SceneError);
   EXPECT_THROW(figure_scene(R"({ "extends": "base.json", "figure": { "panels": [ { "frame": 24 } ] } })"), SceneError);
   EXPECT_THROW(figure_scene(R"({ "extends": "base.json", "figure": { "panels": [
-      { "move": { "point": 1, "offset": [0, 0, 1], "steps": 1 } } ] } })"), SceneError);
+      { "move": { "point": 1, "offset": [0, 0, 1], "steps": 1 } } ] } })"),
+               SceneError);
   EXPECT_THROW(figure_scene(R"({ "extends": "base.json", "figure": { "panels": [
-      { "rest": true, "move": { "point": 1, "offset": [0, 0, 1] } } ] } })"), SceneError);
+      { "rest": true, "move": { "point": 1, "offset": [0, 0, 1] } } ] } })"),
+               SceneError);
   // A fin the fish does not have is named when the helpers are drawn.
   const Scene s = figure_scene(R"({ "extends": "base.json", "helpers": { "fin_vertices": ["wing"] } })");
   const swim::Rig rig = make_scene_fish(s.fish).rig;

@@ -31,8 +31,8 @@ TEST(Shard, FromFlagOrArrayJobEnvironment) {
   const Shard flag = resolve_shard("1/3", env({{"SLURM_ARRAY_TASK_ID", "2"}}));
   EXPECT_EQ(flag.index, 1);  // the flag wins
   EXPECT_EQ(flag.count, 3);
-  const Shard slurm = resolve_shard("", env({{"SLURM_ARRAY_TASK_ID", "5"}, {"SLURM_ARRAY_TASK_MIN", "4"},
-                                             {"SLURM_ARRAY_TASK_COUNT", "4"}}));
+  const Shard slurm = resolve_shard(
+      "", env({{"SLURM_ARRAY_TASK_ID", "5"}, {"SLURM_ARRAY_TASK_MIN", "4"}, {"SLURM_ARRAY_TASK_COUNT", "4"}}));
   EXPECT_EQ(slurm.index, 1);
   EXPECT_EQ(slurm.count, 4);
   const Shard k8s = resolve_shard("", env({{"JOB_COMPLETION_INDEX", "2"}, {"FINRAY_SHARD_COUNT", "8"}}));
@@ -41,7 +41,8 @@ TEST(Shard, FromFlagOrArrayJobEnvironment) {
   EXPECT_EQ(resolve_shard("", env({})).count, 1);
   EXPECT_THROW(resolve_shard("", env({{"JOB_COMPLETION_INDEX", "2"}})), SceneError);
   EXPECT_THROW(resolve_shard("", env({{"JOB_COMPLETION_INDEX", "9"}, {"FINRAY_SHARD_COUNT", "8"}})), SceneError);
-  for (const char* bad : {"3", "3/3", "a/2", "1/0", "-1/2"}) EXPECT_THROW(resolve_shard(bad, env({})), SceneError) << bad;
+  for (const char* bad : {"3", "3/3", "a/2", "1/0", "-1/2"})
+    EXPECT_THROW(resolve_shard(bad, env({})), SceneError) << bad;
   EXPECT_EQ(shard_frames({0, 1, 2, 3, 4, 5, 6}, {1, 3}), (std::vector<int>{1, 4}));
 }
 

@@ -17,7 +17,7 @@ using namespace swim;  // the rig and its measures
 namespace {
 
 const char* kModes[] = {"anguilliform", "subcarangiform", "carangiform", "thunniform",
-                        "ostraciiform", "balistiform",   "labriform",   "dorsoventral"};
+                        "ostraciiform", "balistiform",    "labriform",   "dorsoventral"};
 
 Scene mode_scene(int m) {
   Scene s = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/modes/" + kModes[m] + ".json");
@@ -96,15 +96,17 @@ TEST(Gait, SpeedChangeBlendsWithoutJumps) {
     last_phase = s.phase;
     const FishPose pose = pose_at(rig, s);
     double d = 0;
-    for (std::size_t i = 0; i < pose.positions.size(); ++i) d = std::max(d, double(distance(pose.positions[i], prev.positions[i])));
+    for (std::size_t i = 0; i < pose.positions.size(); ++i)
+      d = std::max(d, double(distance(pose.positions[i], prev.positions[i])));
     jump.push_back(d);
     prev = pose;
   }
   EXPECT_NEAR(state_at(rig, 72).frequency, burst.frequency, 1e-12);
   const double before = *std::max_element(jump.begin(), jump.begin() + 23);  // frames 1-23: 1 L/s
   const double after = *std::max_element(jump.begin() + 36, jump.end());     // from 1.5 s: 3 L/s
-  EXPECT_GT(after, 1.5 * before);  // the faster swim moves more per frame...
-  for (std::size_t k = 23; k < 36; ++k) EXPECT_LE(jump[k], 1.05 * after) << "frame " << k + 1;  // ...and the blend never more
+  EXPECT_GT(after, 1.5 * before);                                            // the faster swim moves more per frame...
+  for (std::size_t k = 23; k < 36; ++k)
+    EXPECT_LE(jump[k], 1.05 * after) << "frame " << k + 1;  // ...and the blend never more
 }
 
 // A fish on a closed circular path: its snout on the path, its body bent
@@ -115,7 +117,8 @@ TEST(Gait, FollowsACurvedPathBentIntoTheTurn) {
   d.rig.swim.gait.wave.tail_amplitude = 0;  // no body wave: the bend is the path's alone
   const double radius = 1.5;
   for (int k = 0; k < 12; ++k)
-    d.rig.path.push_back({radius * std::cos(2 * std::numbers::pi * k / 12), 0, radius * std::sin(2 * std::numbers::pi * k / 12)});
+    d.rig.path.push_back(
+        {radius * std::cos(2 * std::numbers::pi * k / 12), 0, radius * std::sin(2 * std::numbers::pi * k / 12)});
   d.rig.path_closed = true;
   d.rig.swim.travel = true;
   const swim::Rig rig = make_scene_fish(d).rig;

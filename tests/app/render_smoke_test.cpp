@@ -158,7 +158,8 @@ TEST(CameraKeys, TheCameraPassesThroughItsKeysSmoothly) {
   const Scene s = parse_scene(R"({"camera": {"keys": [
       {"time": 0, "position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 40},
       {"time": 1, "position": [2, 0, 3], "look_at": [1, 0, 0], "fov": 20},
-      {"time": 2, "position": [2, 2, 3], "look_at": [1, 1, 0], "fov": 20}]}})", "x/keys.json");
+      {"time": 2, "position": [2, 2, 3], "look_at": [1, 1, 0], "fov": 20}]}})",
+                              "x/keys.json");
   ASSERT_EQ(s.camera_keys.size(), 3u);
   for (const CameraKey& k : s.camera_keys) {
     const render::Camera c = camera_at(s, k.time);
@@ -171,10 +172,12 @@ TEST(CameraKeys, TheCameraPassesThroughItsKeysSmoothly) {
   EXPECT_FLOAT_EQ(camera_at(s, 0.5).fov_deg, 30);
   // Continuous through a key: no jump in position or in velocity.
   const float h = 1e-3f;
-  const Vec3f before = camera_at(s, 1 - h).position, at = camera_at(s, 1).position, after = camera_at(s, 1 + h).position;
+  const Vec3f before = camera_at(s, 1 - h).position, at = camera_at(s, 1).position,
+              after = camera_at(s, 1 + h).position;
   EXPECT_LT(distance(before, at), 0.01f);
   EXPECT_LT(length((after - at) - (at - before)), 1e-4f);
-  EXPECT_NE(parse_error(R"({"camera": {"keys": [{"time": 1}, {"time": 0.5}]}})").find("increasing time"), std::string::npos);
+  EXPECT_NE(parse_error(R"({"camera": {"keys": [{"time": 1}, {"time": 0.5}]}})").find("increasing time"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -54,17 +54,20 @@ TEST(SceneFile, MisspelledChoiceSuggestsTheNearestName) {
   EXPECT_EQ(error_of("{\"output\": {\"format\": \"jpeg\"}}"),
             "scenes/shot.json:1:13: error: \"format\" must be one of \"png\", \"exr\", \"both\", not \"jpeg\"");
   for (const Named<swim::LengthPreservation>& n : kLengthPreservations) {
-    const Scene s = parse_scene(std::string("{\"fish\": {\"axis\": {\"preserve_length\": \"") + n.name + "\"}}}", "x.json");
+    const Scene s =
+        parse_scene(std::string("{\"fish\": {\"axis\": {\"preserve_length\": \"") + n.name + "\"}}}", "x.json");
     EXPECT_EQ(s.fish.rig.preserve_length, n.value) << n.name;
     EXPECT_STREQ(name_in(kLengthPreservations, n.value), n.name);
   }
-  EXPECT_EQ(parse_scene("{\"fish\": {\"fins\": {\"find\": \"auto\"}}}", "x.json").fish.fin_source, FinSource::automatic);
+  EXPECT_EQ(parse_scene("{\"fish\": {\"fins\": {\"find\": \"auto\"}}}", "x.json").fish.fin_source,
+            FinSource::automatic);
 }
 
 TEST(SceneFile, WrongTypesAndRangesNameTheKey) {
   EXPECT_EQ(error_of("{\"image\": {\"width\": \"wide\"}}"),
             "scenes/shot.json:1:12: error: \"width\" must be a whole number, not \"wide\"");
-  EXPECT_EQ(error_of("{\"image\": {\"spp\": 0}}"), "scenes/shot.json:1:12: error: \"spp\" = 0 is out of range [1, 1048576]");
+  EXPECT_EQ(error_of("{\"image\": {\"spp\": 0}}"),
+            "scenes/shot.json:1:12: error: \"spp\" = 0 is out of range [1, 1048576]");
   EXPECT_NE(error_of("{\"camera\": {\"fov\": [1]}}").find("\"fov\" must be a number"), std::string::npos);
   EXPECT_NE(error_of("{\"camera\": {\"position\": [1, 2]}}").find("array of 3 numbers"), std::string::npos);
   EXPECT_NE(error_of("{\"output\": {\"format\": \"jpg\"}}").find("must be one of \"png\", \"exr\", \"both\""),
@@ -77,9 +80,12 @@ TEST(SceneFile, WrongTypesAndRangesNameTheKey) {
 TEST(SceneFile, SpeciesAreNamedOrListed) {
   for (const char* name : {"tuna", "squirrelfish", "eel", "horse_mackerel", "boxfish", "filefish", "porcupinefish",
                            "flounder", "dolphin", "fin_box"})
-    EXPECT_EQ(parse_scene(std::string("{\"fish\": {\"species\": \"") + name + "\"}}", "scenes/shot.json").fish.species, name);
+    EXPECT_EQ(parse_scene(std::string("{\"fish\": {\"species\": \"") + name + "\"}}", "scenes/shot.json").fish.species,
+              name);
   const std::string e = error_of("{\"fish\": {\"species\": \"kraken\"}}");
-  EXPECT_EQ(e.rfind("scenes/shot.json:1:11: error: no procedural species \"kraken\" (there are tuna, squirrelfish, eel", 0), 0u)
+  EXPECT_EQ(
+      e.rfind("scenes/shot.json:1:11: error: no procedural species \"kraken\" (there are tuna, squirrelfish, eel", 0),
+      0u)
       << e;
 }
 
@@ -94,7 +100,8 @@ TEST(SceneFile, NumberTooLargeIsAnErrorAtItsPlace) {
 }
 
 TEST(SceneFile, NulByteIsAnError) {
-  EXPECT_EQ(error_of(std::string("{\n  // x\0y\n}", 12)), "scenes/shot.json:2:7: error: a NUL byte: this is not a text file");
+  EXPECT_EQ(error_of(std::string("{\n  // x\0y\n}", 12)),
+            "scenes/shot.json:2:7: error: a NUL byte: this is not a text file");
 }
 
 TEST(SceneFile, CommentsAreAllowed) {
@@ -114,7 +121,7 @@ TEST(SceneFile, ExtendsMergesAndKeepsEachValuesFile) {
   const auto dir = std::filesystem::temp_directory_path() / "finray_extends_test";
   std::filesystem::create_directories(dir / "sets");
   std::ofstream(dir / "sets" / "base.json") << "{\n  \"image\": { \"width\": 100, \"height\": 50 },\n"
-                                                "  \"output\": { \"dir\": \"renders\" },\n  \"seed\": 7\n}\n";
+                                               "  \"output\": { \"dir\": \"renders\" },\n  \"seed\": 7\n}\n";
   std::ofstream(dir / "shot.json") << "{ \"extends\": \"sets/base.json\", \"image\": { \"width\": 20 } }";
   const Scene s = load_scene(dir / "shot.json");
   EXPECT_EQ(s.settings.width, 20);   // the shot's own value
@@ -128,8 +135,8 @@ TEST(SceneFile, ExtendsMergesAndKeepsEachValuesFile) {
     load_scene(dir / "shot.json");
     FAIL();
   } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "sets" / "base.json").string() +
-                                         ":2:14: error: unknown key \"widht\" (did you mean \"width\"?)");
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "sets" / "base.json").string() + ":2:14: error: unknown key \"widht\" (did you mean \"width\"?)");
   }
   // A cycle is an error, not a hang.
   std::ofstream(dir / "sets" / "base.json") << "{ \"extends\": \"../shot.json\" }";
@@ -140,14 +147,18 @@ TEST(SceneFile, ExtendsMergesAndKeepsEachValuesFile) {
 TEST(SceneFile, GaitModeSetsDefaultsThatNearerKeysChange) {
   const auto dir = std::filesystem::temp_directory_path() / "finray_mode_test";
   std::filesystem::create_directories(dir);
-  std::ofstream(dir / "base.json") << R"({ "fish": { "gait": { "tail_amplitude": 0.3, "frequency": 9, "envelope": [1, 0, 0] } } })";
-  std::ofstream(dir / "eel.json") << R"({ "extends": "base.json", "fish": { "gait": { "mode": "anguilliform", "speed": 2 } } })";
+  std::ofstream(dir / "base.json")
+      << R"({ "fish": { "gait": { "tail_amplitude": 0.3, "frequency": 9, "envelope": [1, 0, 0] } } })";
+  std::ofstream(dir / "eel.json")
+      << R"({ "extends": "base.json", "fish": { "gait": { "mode": "anguilliform", "speed": 2 } } })";
   std::ofstream(dir / "eel2.json") << R"({ "extends": "eel.json", "fish": { "gait": { "tail_amplitude": 0.05 } } })";
   const Scene eel = load_scene(dir / "eel.json");
   const swim::GaitPreset g = swim::gait_preset(swim::SwimMode::anguilliform);
-  EXPECT_EQ(eel.fish.rig.swim.gait.wave.tail_amplitude, g.wave.tail_amplitude);  // the base's 0.3 is superseded by the mode
+  EXPECT_EQ(eel.fish.rig.swim.gait.wave.tail_amplitude,
+            g.wave.tail_amplitude);  // the base's 0.3 is superseded by the mode
   EXPECT_EQ(eel.fish.rig.swim.gait.wave.shape, deform::EnvelopeShape::exponential);
-  EXPECT_NEAR(eel.fish.rig.swim.gait.wave.frequency, swim::frequency_for_speed(g, 2), 1e-12);  // speed beats the base's frequency
+  EXPECT_NEAR(eel.fish.rig.swim.gait.wave.frequency, swim::frequency_for_speed(g, 2),
+              1e-12);  // speed beats the base's frequency
   const Scene eel2 = load_scene(dir / "eel2.json");
   EXPECT_EQ(eel2.fish.rig.swim.gait.wave.tail_amplitude, 0.05);  // a nearer file changes the mode's value
   EXPECT_NE(error_of(R"({ "fish": { "gait": { "speed": 1, "frequency": 2 } } })").find("not both"), std::string::npos);
@@ -180,17 +191,20 @@ TEST(SceneFile, GaitChangesPathsAndFinRegions) {
   EXPECT_EQ(s.fish.fin_regions[0].side, 1.0f);
   EXPECT_TRUE(s.fish.fin_regions[0].box.has_value());
 
-  EXPECT_NE(error_of(R"({"fish": {"gait": {"speed": 1, "changes": [{"time": 1, "speed": 2, "blend": 2}, {"time": 2, "speed": 1}]}}})")
-                .find("1:82: error: this change starts before the one before it has finished blending"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(
+          R"({"fish": {"gait": {"speed": 1, "changes": [{"time": 1, "speed": 2, "blend": 2}, {"time": 2, "speed": 1}]}}})")
+          .find("1:82: error: this change starts before the one before it has finished blending"),
+      std::string::npos);
   EXPECT_NE(error_of(R"({"fish": {"gait": {"frequency": 1, "changes": [{"time": 1, "speed": 2}]}}})")
                 .find("gait changes need the gait's \"speed\""),
             std::string::npos);
   EXPECT_NE(error_of(R"({"fish": {"gait": {"speed": 1}, "heading": 30, "path": {"points": [[0,0,0],[1,0,0]]}}})")
                 .find("a fish on a path starts at its first point: drop \"heading\""),
             std::string::npos);
-  EXPECT_NE(error_of(R"({"fish": {"gait": {"speed": 1}, "path": {"points": [[0,0,0],[0,0,0]]}}})").find("are the same point"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(R"({"fish": {"gait": {"speed": 1}, "path": {"points": [[0,0,0],[0,0,0]]}}})").find("are the same point"),
+      std::string::npos);
   EXPECT_NE(error_of(R"({"fish": {"fins": {"regions": [{"name": "x"}]}}})").find("a fin region needs a selector"),
             std::string::npos);
   EXPECT_NE(error_of(R"({"fish": {"fins": {"regions": [{"name": "x", "vertices": [1, -2]}]}}})")
@@ -212,7 +226,8 @@ TEST(SceneFile, CameraWaterLightsAndOutputKeys) {
     "water": { "preset": "coastal_1", "scattering": [0.1, 0.2, 0.3], "surface": 1.5 },
     "sun": { "caustics": { "wave_height": 0.03 } },
     "floor": { "height": -1, "kind": "rock", "resolution": 16 }
-  })", "x/shot.json");
+  })",
+                              "x/shot.json");
   EXPECT_EQ(s.settings.filter, render::PixelFilter::box);
   EXPECT_EQ(s.settings.light_sampling, render::LightSampling::lights_only);
   EXPECT_EQ(s.settings.clamp_indirect, 2.0f);

@@ -16,7 +16,8 @@ namespace {
 // sample per pixel (with their mip pyramids), instead of baking them into
 // vertex colours; the normal map is read as data, not as sRGB colour.
 TEST(SceneFish, GltfBaseColourTextureIsKeptPerPixel) {
-  const std::filesystem::path file = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
+  const std::filesystem::path file =
+      std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
   FishDesc d;
   d.model = file;
@@ -38,7 +39,8 @@ TEST(SceneFish, GltfBaseColourTextureIsKeptPerPixel) {
 // Load -> export -> load on the real model: the textures, embedded in the
 // .glb on the way out, come back as the same images.
 TEST(SceneFish, GltfRoundTripKeepsTheTextures) {
-  const std::filesystem::path file = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
+  const std::filesystem::path file =
+      std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
   FishDesc d;
   d.model = file;
@@ -51,7 +53,8 @@ TEST(SceneFish, GltfRoundTripKeepsTheTextures) {
   a.positions = {a.mesh.positions};
   a.normals = {a.mesh.normals};
   a.times = {0};
-  const std::filesystem::path out = std::filesystem::temp_directory_path() / ("finray_roundtrip_" + std::to_string(::getpid()) + ".glb");
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("finray_roundtrip_" + std::to_string(::getpid()) + ".glb");
   EXPECT_TRUE(fish::write_gltf(out, a).empty());
   FishDesc again = d;
   again.model = out;

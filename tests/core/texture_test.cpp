@@ -14,9 +14,9 @@ Texture checker(int n) {
 
 TEST(Texture, BilinearAtTexelCentresAndBetween) {
   const Texture t(2, 1, {{0, 0, 0}, {1, 2, 3}});
-  EXPECT_EQ(t.sample({0.25f, 0.5f}).y, 0.0f);        // the first texel's centre
-  EXPECT_EQ(t.sample({0.75f, 0.5f}).y, 2.0f);        // the second's
-  EXPECT_NEAR(t.sample({0.5f, 0.5f}).y, 1.0f, 1e-6f);  // half way
+  EXPECT_EQ(t.sample({0.25f, 0.5f}).y, 0.0f);            // the first texel's centre
+  EXPECT_EQ(t.sample({0.75f, 0.5f}).y, 2.0f);            // the second's
+  EXPECT_NEAR(t.sample({0.5f, 0.5f}).y, 1.0f, 1e-6f);    // half way
   EXPECT_NEAR(t.sample({1.25f, -0.5f}).y, 0.0f, 1e-6f);  // wraps
 }
 

@@ -180,8 +180,8 @@ TEST(Bind, DeterministicWhateverTheThreadCount) {
 TEST(Bind, TiesBreakTowardTheSmallerStation) {
   // A U-shaped curve symmetric about x = 0: the point on the symmetry axis,
   // above the opening, is equally far from both arms.
-  const ControlAxis u = make_control_axis({{-1, 1, 0}, {-1, -1, 0}, {0, -1.5, 0}, {1, -1, 0}, {1, 1, 0}},
-                                          {.up = {0, 0, 1}});
+  const ControlAxis u =
+      make_control_axis({{-1, 1, 0}, {-1, -1, 0}, {0, -1.5, 0}, {1, -1, 0}, {1, 1, 0}}, {.up = {0, 0, 1}});
   const std::vector<Vec3f> p = {{0, 2, 0}};
   for (Stations mode : kModes) {
     const SampledAxis axis = sample_axis(u, {.stations = mode});

@@ -84,7 +84,10 @@ TEST(BodyWave, RecoilConservesMomentum) {
 
 TEST(BodyWave, DorsoventralPlaneMovesAlongE2) {
   const ControlAxis axis = make_control_axis(testing::test_axes()[0].points);  // e2 = +y
-  BodyWave w = {.tail_amplitude = 0.1, .shape = EnvelopeShape::exponential, .rate = 4.0, .wavelength = 1.5,
+  BodyWave w = {.tail_amplitude = 0.1,
+                .shape = EnvelopeShape::exponential,
+                .rate = 4.0,
+                .wavelength = 1.5,
                 .plane = WavePlane::dorsoventral};
   const auto targets = body_wave_targets(axis, w, 0.7, 1.0);
   for (std::size_t i = 0; i < targets.size(); ++i) EXPECT_NEAR(targets[i].z, axis.points[i].z, 1e-15);

@@ -19,7 +19,6 @@ struct TempDir {
   ~TempDir() { fs::remove_all(path); }
 };
 
-
 // A spindle along the file's z axis, wide near z = -0.3 (its "head") and
 // narrow near z = +0.3 (its "tail"), as one indexed primitive with an
 // embedded buffer and no normals; the node moves it by (1, 2, 3).
@@ -44,19 +43,23 @@ fs::path write_spindle(const fs::path& dir) {
   std::memcpy(bin.data(), pos.data(), pos.size() * 4);
   std::memcpy(bin.data() + pos.size() * 4, idx.data(), idx.size() * 4);
   const std::size_t n = pos.size() / 3;
-  const std::string json = R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
+  const std::string json =
+      R"({"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],
     "nodes":[{"name":"spindle","mesh":0,"translation":[1,2,3]}],
     "meshes":[{"name":"body","primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],
     "materials":[{"name":"grey","pbrMetallicRoughness":{"baseColorFactor":[0.5,0.4,0.3,0.8],"metallicFactor":0,"roughnessFactor":0.7},
                  "alphaMode":"MASK","alphaCutoff":0.3,"emissiveFactor":[0.1,0.2,0.3]}],
-    "buffers":[{"byteLength":)" + std::to_string(bin.size()) + R"(,"uri":"data:application/octet-stream;base64,)" +
-                           base64(bin) + R"("}],
-    "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":)" + std::to_string(pos.size() * 4) + R"(},
-                   {"buffer":0,"byteOffset":)" + std::to_string(pos.size() * 4) + R"(,"byteLength":)" +
-                           std::to_string(idx.size() * 4) + R"(}],
-    "accessors":[{"bufferView":0,"componentType":5126,"count":)" + std::to_string(n) +
-                           R"(,"type":"VEC3","min":[-1,-1,-1],"max":[1,1,1]},
-                 {"bufferView":1,"componentType":5125,"count":)" + std::to_string(idx.size()) + R"(,"type":"SCALAR"}]})";
+    "buffers":[{"byteLength":)" +
+      std::to_string(bin.size()) + R"(,"uri":"data:application/octet-stream;base64,)" + base64(bin) + R"("}],
+    "bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":)" +
+      std::to_string(pos.size() * 4) + R"(},
+                   {"buffer":0,"byteOffset":)" +
+      std::to_string(pos.size() * 4) + R"(,"byteLength":)" + std::to_string(idx.size() * 4) + R"(}],
+    "accessors":[{"bufferView":0,"componentType":5126,"count":)" +
+      std::to_string(n) +
+      R"(,"type":"VEC3","min":[-1,-1,-1],"max":[1,1,1]},
+                 {"bufferView":1,"componentType":5125,"count":)" +
+      std::to_string(idx.size()) + R"(,"type":"SCALAR"}]})";
   const fs::path file = dir / "spindle.gltf";
   std::ofstream(file) << json;
   return file;
@@ -124,7 +127,8 @@ TEST(Gltf, BadFilesAreClearErrors) {
   EXPECT_NE(draco.find("Draco"), std::string::npos) << draco;
   std::ofstream(dir.path / "empty.gltf") << R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[]}]})";
   EXPECT_NE(error_of(dir.path / "empty.gltf").find("no triangles"), std::string::npos);
-  EXPECT_NE(error_of(write_spindle(dir.path), {.mesh = "fin"}).find("no mesh or node named \"fin\""), std::string::npos);
+  EXPECT_NE(error_of(write_spindle(dir.path), {.mesh = "fin"}).find("no mesh or node named \"fin\""),
+            std::string::npos);
   for (const char* f : {"none.gltf", "junk.gltf", "draco.gltf"})
     EXPECT_EQ(error_of(dir.path / f).rfind((dir.path / f).string(), 0), 0u) << "the message starts with the file";
 }
@@ -173,10 +177,12 @@ TEST(Gltf, MalformedFilesAreErrorsNotCrashes) {
       {spindle_with(dir.path, "accessor.gltf", R"("POSITION":0)", R"("POSITION":7)"), "no accessor 7"},
       {spindle_with(dir.path, "view.gltf", R"({"bufferView":0,)", R"({"bufferView":9,)"), "has no buffer view"},
       // Fewer positions than the indices refer to.
-      {spindle_with(dir.path, "range.gltf", R"("componentType":5126,"count":252)", R"("componentType":5126,"count":200)"),
+      {spindle_with(dir.path, "range.gltf", R"("componentType":5126,"count":252)",
+                    R"("componentType":5126,"count":200)"),
        "out of range"},
       // More positions than the buffer holds.
-      {spindle_with(dir.path, "past.gltf", R"("componentType":5126,"count":252)", R"("componentType":5126,"count":999)"),
+      {spindle_with(dir.path, "past.gltf", R"("componentType":5126,"count":252)",
+                    R"("componentType":5126,"count":999)"),
        "runs past the end"},
       {spindle_with(dir.path, "node.gltf", R"("scenes":[{"nodes":[0]}])", R"("scenes":[{"nodes":[4]}])"), "no node 4"},
       {spindle_with(dir.path, "type.gltf", R"("componentType":5125)", R"("componentType":5126)"), "indices"},
@@ -198,8 +204,8 @@ TEST(Gltf, TruncatedAndCorruptedGlbNeverCrash) {
   // Re-pack the spindle as .glb by hand: header, JSON chunk (padded with spaces).
   while (json.size() % 4) json += ' ';
   auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-  const std::string glb = "glTF" + u32(2) + u32(std::uint32_t(12 + 8 + json.size())) + u32(std::uint32_t(json.size())) +
-                          "JSON" + json;
+  const std::string glb =
+      "glTF" + u32(2) + u32(std::uint32_t(12 + 8 + json.size())) + u32(std::uint32_t(json.size())) + "JSON" + json;
   std::ofstream(dir.path / "whole.glb", std::ios::binary) << glb;
   EXPECT_EQ(load_gltf_fish(dir.path / "whole.glb").model.mesh.positions.size(), spindle.model.mesh.positions.size());
   int errors = 0;

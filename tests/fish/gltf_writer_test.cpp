@@ -220,7 +220,8 @@ TEST(GltfWriter, EmbeddedTexturesLoadBackAndWriteAgain) {
     EXPECT_TRUE(t.file.empty());
     EXPECT_EQ(t.mime, "image/png") << name;
     // The same pixels as the file (write_png tonemapped the checker on the way in).
-    const render::Image decoded = render::read_image(*t.bytes, t.mime, t.name), file = render::read_image(dir.path / "skin.png");
+    const render::Image decoded = render::read_image(*t.bytes, t.mime, t.name),
+                        file = render::read_image(dir.path / "skin.png");
     ASSERT_EQ(decoded.width, 8);
     EXPECT_GT(file.at(1, 0).x, 0.5f);
     EXPECT_LT(file.at(0, 0).x, 0.01f);

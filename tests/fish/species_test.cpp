@@ -59,7 +59,8 @@ TEST_P(Procedural, ValidNonDegenerateAndDeterministic) {
       const Vec3f a = f.mesh.positions[f.mesh.indices[3 * t]], b = f.mesh.positions[f.mesh.indices[3 * t + 1]],
                   c = f.mesh.positions[f.mesh.indices[3 * t + 2]];
       ASSERT_GT(length(cross(b - a, c - a)), 1e-12f * params.length * params.length)
-          << s.name() << ": triangle " << t << " of part " << f.mesh.parts[f.mesh.triangle_part[t]].name << " is degenerate";
+          << s.name() << ": triangle " << t << " of part " << f.mesh.parts[f.mesh.triangle_part[t]].name
+          << " is degenerate";
     }
     // Side-view uvs on every vertex, inside [0, 1].
     ASSERT_EQ(f.mesh.uvs.size(), f.mesh.positions.size());
@@ -98,7 +99,8 @@ TEST_P(Procedural, FinsAreNamedPresentAndJoinedToTheBody) {
   const std::vector<std::uint32_t> body = part_vertices(f.mesh, "body");
   std::set<std::string> named;
   for (const FinAxis& fin : f.fins) named.insert(fin.part);
-  for (const std::string& name : GetParam().fins) EXPECT_TRUE(named.count(name)) << s.name() << " has no fin axis for " << name;
+  for (const std::string& name : GetParam().fins)
+    EXPECT_TRUE(named.count(name)) << s.name() << " has no fin axis for " << name;
   // Every fin, moving or not, is joined to the body.
   for (const MeshPart& part : f.mesh.parts) {
     const std::string& name = part.name;

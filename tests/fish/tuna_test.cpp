@@ -45,7 +45,7 @@ TEST(Tuna, ProportionsOfABluefin) {
     EXPECT_GT(depth / length, 0.2f);  // fusiform but deep: ~0.25 L
     EXPECT_LT(depth / length, 0.3f);
     EXPECT_NEAR(f.length, length, 1e-6f);
-    EXPECT_LT(f.axis_start.x, b.lo.x);             // axis starts in front of the snout
+    EXPECT_LT(f.axis_start.x, b.lo.x);                  // axis starts in front of the snout
     EXPECT_NEAR(f.axis_end.x, b.hi.x, 1e-3f * length);  // and ends at the caudal tip
   }
 }

@@ -19,17 +19,26 @@ namespace {
 void run(const std::string& s) { LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()); }
 
 std::string mutate(const std::vector<std::string>& corpus, std::mt19937& rng) {
-  static const char* tokens[] = {"{", "}", "[", "]", ",", ":", "\"", "null", "true", "-1e999", "1e308", "-0",
-                                 "\"extends\"", "\"fish\"", "\"image\"", "\"spp\"", "\\u0000", "//", "/*", "\n"};
+  static const char* tokens[] = {"{",         "}",       "[",       "]",     ",",  ":",           "\"",
+                                 "null",      "true",    "-1e999",  "1e308", "-0", "\"extends\"", "\"fish\"",
+                                 "\"image\"", "\"spp\"", "\\u0000", "//",    "/*", "\n"};
   std::string s = corpus[rng() % corpus.size()];
   const int edits = 1 + int(rng() % 4);
   for (int e = 0; e < edits; ++e) {
     const std::size_t at = s.empty() ? 0 : rng() % s.size();
     switch (rng() % 5) {
-      case 0: if (!s.empty()) s[at] = char(rng()); break;
-      case 1: s.insert(at, tokens[rng() % (sizeof tokens / sizeof *tokens)]); break;
-      case 2: s.resize(at); break;
-      case 3: if (!s.empty()) s.erase(at, 1 + rng() % 8); break;
+      case 0:
+        if (!s.empty()) s[at] = char(rng());
+        break;
+      case 1:
+        s.insert(at, tokens[rng() % (sizeof tokens / sizeof *tokens)]);
+        break;
+      case 2:
+        s.resize(at);
+        break;
+      case 3:
+        if (!s.empty()) s.erase(at, 1 + rng() % 8);
+        break;
       default: {
         const std::string& other = corpus[rng() % corpus.size()];
         const std::size_t from = other.empty() ? 0 : rng() % other.size();

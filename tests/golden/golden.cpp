@@ -20,12 +20,9 @@ const fs::path kSource = FINRAY_SOURCE_DIR;
 std::vector<Case> cases() {
   const fs::path scenes = kSource / "tests/golden/scenes";
   return {
-      {"tuna_swim", scenes / "tuna.json", 5, false},
-      {"fin_closeup", scenes / "fin_closeup.json", 8, false},
-      {"barramundi", scenes / "barramundi.json", 5, true},
-      {"water", scenes / "water.json", 10, false},
-      {"fig_3_1", scenes / "fig_3_1.json", 0, false, 0},
-      {"fig_4_3", scenes / "fig_4_3.json", 0, false, 1},
+      {"tuna_swim", scenes / "tuna.json", 5, false},       {"fin_closeup", scenes / "fin_closeup.json", 8, false},
+      {"barramundi", scenes / "barramundi.json", 5, true}, {"water", scenes / "water.json", 10, false},
+      {"fig_3_1", scenes / "fig_3_1.json", 0, false, 0},   {"fig_4_3", scenes / "fig_4_3.json", 0, false, 1},
   };
 }
 
@@ -62,8 +59,12 @@ DenoiseInput read_denoise_input() {
   const render::ImageChannels ch = render::read_channels(denoise_path(false));
   DenoiseInput in{render::make_image(ch.width, ch.height), render::make_image(ch.width, ch.height), {}};
   const std::size_t n = std::size_t(ch.width) * std::size_t(ch.height);
-  in.layers = {std::vector<float>(n), render::make_image(ch.width, ch.height), render::make_image(ch.width, ch.height),
-               std::vector<float>(n), std::vector<float>(n), {}};
+  in.layers = {std::vector<float>(n),
+               render::make_image(ch.width, ch.height),
+               render::make_image(ch.width, ch.height),
+               std::vector<float>(n),
+               std::vector<float>(n),
+               {}};
   auto channel = [&](const char* name) {
     const int k = ch.find(name);
     if (k < 0) throw std::runtime_error(denoise_path(false).string() + " has no channel " + name);

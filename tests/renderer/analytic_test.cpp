@@ -66,8 +66,8 @@ TEST(Analytic, SunOnLambertianFloorAndItsShadow) {
   Lights lights;
   lights.sky = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
   const float theta = radians(30);
-  lights.suns.push_back({.direction = {std::sin(theta), std::cos(theta), 0}, .irradiance = {2, 2, 2},
-                         .angular_diameter_deg = 0.5f});
+  lights.suns.push_back(
+      {.direction = {std::sin(theta), std::cos(theta), 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
   const RenderSettings s{.width = 64, .height = 64, .spp = 4, .max_depth = 1};  // direct light only
   const Camera cam{.position = {0, 6, 0.01f}, .look_at = {0, 0, 0}, .up = {0, 0, -1}, .fov_deg = 60};
   const Image img = r.render(cam, lights, s, 0);
@@ -141,9 +141,9 @@ TEST(Analytic, RowsOutsideTheSceneAreSkippedWithoutChangingTheImage) {
     EXPECT_NEAR(culled.pixels[i].x, full.pixels[i].x, 1e-5f) << "pixel " << i;
     covered += culled.pixels[i].x != full.pixels[0].x;
   }
-  EXPECT_GT(covered, 20);                          // the sphere is in view
+  EXPECT_GT(covered, 20);                             // the sphere is in view
   EXPECT_LT(covered, int(culled.pixels.size()) / 4);  // in a corner
-  EXPECT_LT(culled_rays, full_rays * 3 / 4);       // and most rows were skipped
+  EXPECT_LT(culled_rays, full_rays * 3 / 4);          // and most rows were skipped
 }
 
 TEST(Analytic, RefitAfterDeformationMovesTheObject) {
@@ -254,7 +254,8 @@ TEST(Analytic, TexturesAreFilteredByTheRayFootprint) {
   const Camera cam = looking_down(2);
   // BSDF sampling alone: under a uniform sky it has no variance, so what is
   // left is the texture's.
-  const RenderSettings s{.width = 32, .height = 32, .spp = 1, .max_depth = 1, .light_sampling = LightSampling::bsdf_only};
+  const RenderSettings s{
+      .width = 32, .height = 32, .spp = 1, .max_depth = 1, .light_sampling = LightSampling::bsdf_only};
   const Image img = r.render(cam, uniform_sky(1), s, 0);
   for (int y = 2; y < 30; ++y)
     for (int x = 2; x < 30; ++x) EXPECT_NEAR(img.at(x, y).x, 0.5f, 0.02f) << x << "," << y;
@@ -292,7 +293,8 @@ TEST(Analytic, MetallicRoughnessAndEmissiveTexturesVaryTheMaterial) {
     r.add_mesh(floor, false);
     r.commit();
     const Camera cam = looking_down(2);
-    const RenderSettings s{.width = 32, .height = 32, .spp = 16, .max_depth = 1, .light_sampling = LightSampling::bsdf_only};
+    const RenderSettings s{
+        .width = 32, .height = 32, .spp = 16, .max_depth = 1, .light_sampling = LightSampling::bsdf_only};
     const Image img = r.render(cam, uniform_sky(emissive ? 0.0f : 1.0f), s, 0);
     double left = 0, right = 0;
     for (int y = 4; y < 28; ++y)
@@ -324,7 +326,8 @@ TEST(Analytic, NormalMapsTiltTheShadingNormalTheGltfWay) {
     r.add_mesh(floor, false);
     r.commit();
     const Camera cam = looking_down(2);
-    const Vec3f toward = axis == 0 ? Vec3f{std::sin(tilt), std::cos(tilt), 0} : Vec3f{0, std::cos(tilt), -std::sin(tilt)};
+    const Vec3f toward =
+        axis == 0 ? Vec3f{std::sin(tilt), std::cos(tilt), 0} : Vec3f{0, std::cos(tilt), -std::sin(tilt)};
     for (auto [sun, expect] : {std::pair{Vec3f{0, 1, 0}, std::cos(tilt)}, std::pair{toward, 1.0f}}) {
       Lights lights = uniform_sky(0);
       lights.suns.push_back({.direction = sun, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
@@ -343,9 +346,9 @@ TEST(Analytic, AlphaCutOutsLetRaysAndShadowsThrough) {
     Material sheet = lambert(0);
     sheet.alpha_mode = mode;
     if (mode == AlphaMode::mask)
-      sheet.alpha_texture = std::make_shared<Texture>(2, 2, std::vector<Vec3f>{{1, 1, 1}, {0, 0, 0}, {0, 0, 0}, {1, 1, 1}});
-    else
-      sheet.alpha = 0.25f;
+      sheet.alpha_texture =
+          std::make_shared<Texture>(2, 2, std::vector<Vec3f>{{1, 1, 1}, {0, 0, 0}, {0, 0, 0}, {1, 1, 1}});
+    else sheet.alpha = 0.25f;
     const float through = mode == AlphaMode::mask ? 0.5f : 0.75f;
     const Mesh quad = make_floor(1, 0.5f, 0);  // 1 m square at y = 1
     const RenderSettings s{.width = 32, .height = 32, .spp = 16, .max_depth = 1};
@@ -386,7 +389,8 @@ TEST(Analytic, BeerLambertThroughAnAbsorbingSlab) {
   const Camera cam{.position = {0, 0, 2}, .look_at = {0, 0, 0}, .projection = Projection::orthographic};
   Lights lights = uniform_sky(1);
   const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4}, 0);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(mean_of(img, c), std::exp(-water.absorption[c] * d), 0.01 * std::exp(-water.absorption[c] * d));
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(mean_of(img, c), std::exp(-water.absorption[c] * d), 0.01 * std::exp(-water.absorption[c] * d));
 }
 
 // A Lambertian floor at depth h under the water surface, lit by a zenith sun
@@ -435,9 +439,11 @@ TEST(Analytic, SunlightScatteredOnceAlongARayUnderTheSurface) {
   const Vec3f toward_sun = normalize(Vec3f{0.4f, 1, 0});
   lights.suns.push_back({.direction = toward_sun, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.2f});
   for (const Vec3f dir : {Vec3f{0, 0, -1}, normalize(Vec3f{-0.2f, 1, -0.1f})}) {
-    const Camera cam{.position = {0, surface - depth, 0}, .look_at = Vec3f{0, surface - depth, 0} + dir,
+    const Camera cam{.position = {0, surface - depth, 0},
+                     .look_at = Vec3f{0, surface - depth, 0} + dir,
                      .up = std::abs(dir.y) > 0.9f ? Vec3f{0, 0, -1} : Vec3f{0, 1, 0},
-                     .projection = Projection::orthographic, .ortho_height = 0.01f};
+                     .projection = Projection::orthographic,
+                     .ortho_height = 0.01f};
     const Image img = r.render(cam, lights, {.width = 4, .height = 4, .spp = 256, .max_depth = 1}, 0);
     const float cos_theta = dot(dir, toward_sun);
     const float phase = (1 - 0.49f) / (4 * kPi * std::pow(1 + 0.49f - 1.4f * cos_theta, 1.5f));
@@ -552,10 +558,11 @@ TEST(Analytic, EveryFeatureIsDeterministicWhateverTheThreadCount) {
     lights.time = 0.3f;
     const Camera cam{.position = {0, 0.5f, 2.5f}, .aperture_radius = 0.05f, .shutter_travel = {0.1f, 0, 0}};
     Layers layers;
-    Image img = r.render(cam, lights, {.width = 24, .height = 16, .spp = 4, .seed = 5}, 2, nullptr, nullptr, nullptr,
-                         &layers);
+    Image img =
+        r.render(cam, lights, {.width = 24, .height = 16, .spp = 4, .seed = 5}, 2, nullptr, nullptr, nullptr, &layers);
     img.pixels.insert(img.pixels.end(), layers.albedo.pixels.begin(), layers.albedo.pixels.end());
-    for (std::size_t i = 0; i < layers.depth.size(); ++i) img.pixels.push_back({layers.depth[i], layers.alpha[i], layers.part[i]});
+    for (std::size_t i = 0; i < layers.depth.size(); ++i)
+      img.pixels.push_back({layers.depth[i], layers.alpha[i], layers.part[i]});
     return img;
   };
   const Image many = render();
@@ -633,11 +640,11 @@ TEST(Analytic, MotionBlurSpreadsAMovingSphereOverItsPath) {
   r.commit();
   const Camera cam{.position = {0, 0, 3}, .projection = Projection::orthographic, .ortho_height = 2};
   Layers layers;
-  r.render(cam, uniform_sky(1), {.width = 128, .height = 128, .spp = 256, .max_depth = 1}, 0, nullptr, nullptr,
-           nullptr, &layers);
+  r.render(cam, uniform_sky(1), {.width = 128, .height = 128, .spp = 256, .max_depth = 1}, 0, nullptr, nullptr, nullptr,
+           &layers);
   EXPECT_NEAR(layers.alpha[64 * 128 + 64], 0.2f, 0.03f);  // the centre of the streak
   EXPECT_NEAR(layers.alpha[64 * 128 + 40], 0.2f, 0.03f);
-  EXPECT_EQ(layers.alpha[64 * 128 + 2], 0.0f);             // beyond its ends
+  EXPECT_EQ(layers.alpha[64 * 128 + 2], 0.0f);                                   // beyond its ends
   EXPECT_NEAR(coverage(layers) / (64.0 * 64.0), kPi * 0.01, 0.02 * kPi * 0.01);  // the same area, spread
 }
 

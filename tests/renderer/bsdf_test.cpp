@@ -9,9 +9,9 @@ namespace finray::render {
 namespace {
 
 struct Estimate {
-  double pdf_integral = 0;   // ∫ pdf dω, should be 1
-  Vec3f albedo;              // ∫ f cos dω by uniform sampling
-  Vec3f sampled_albedo;      // mean of sample_bsdf weights: the same integral, importance sampled
+  double pdf_integral = 0;  // ∫ pdf dω, should be 1
+  Vec3f albedo;             // ∫ f cos dω by uniform sampling
+  Vec3f sampled_albedo;     // mean of sample_bsdf weights: the same integral, importance sampled
 };
 
 Estimate estimate(const Material& m, Vec3f wo, int n) {
@@ -97,8 +97,12 @@ TEST(Bsdf, GgxReflectanceNeverExceedsOne) {
     for (float cos_o : {1.0f, 0.7f, 0.4f, 0.15f, 0.03f}) {
       const Vec3f wo{std::sqrt(1 - cos_o * cos_o), 0, cos_o};
       const Material metal{.base_color = {1, 1, 1}, .metallic = 1, .roughness = roughness};
-      const Material coated{.base_color = {1, 1, 1}, .roughness = roughness, .specular = 1, .transmission = 0.5f,
-                            .coat = 1, .coat_roughness = roughness};
+      const Material coated{.base_color = {1, 1, 1},
+                            .roughness = roughness,
+                            .specular = 1,
+                            .transmission = 0.5f,
+                            .coat = 1,
+                            .coat_roughness = roughness};
       for (const Material& m : {metal, coated}) {
         const Vec3f a = sampled_albedo(m, wo, 60000);
         EXPECT_LE(max_component(a), 1.005f) << "roughness " << roughness << ", cos " << cos_o;
@@ -106,7 +110,8 @@ TEST(Bsdf, GgxReflectanceNeverExceedsOne) {
       }
     }
   // A smooth white metal seen head-on reflects everything.
-  EXPECT_NEAR(sampled_albedo({.base_color = {1, 1, 1}, .metallic = 1, .roughness = 0}, {0, 0, 1}, 20000).x, 1.0f, 0.01f);
+  EXPECT_NEAR(sampled_albedo({.base_color = {1, 1, 1}, .metallic = 1, .roughness = 0}, {0, 0, 1}, 20000).x, 1.0f,
+              0.01f);
 }
 
 // A thin sheet with diffuse transmission sends the share `transmission` of a

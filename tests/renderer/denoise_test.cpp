@@ -33,8 +33,12 @@ struct Noisy {
 Noisy make_noisy(int w, int h, int edge, Vec3f a, Vec3f b, float sigma) {
   Noisy n{make_image(w, h), make_image(w, h), make_image(w, h), {}};
   const std::size_t pixels = std::size_t(w) * std::size_t(h);
-  n.layers = {std::vector<float>(pixels), make_image(w, h), make_image(w, h), std::vector<float>(pixels),
-              std::vector<float>(pixels, -1.0f), {}};
+  n.layers = {std::vector<float>(pixels),
+              make_image(w, h),
+              make_image(w, h),
+              std::vector<float>(pixels),
+              std::vector<float>(pixels, -1.0f),
+              {}};
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
@@ -55,7 +59,8 @@ Noisy make_noisy(int w, int h, int edge, Vec3f a, Vec3f b, float sigma) {
 double rmse(const Image& a, const Image& b) {
   double sum = 0;
   for (std::size_t i = 0; i < a.pixels.size(); ++i)
-    for (int c = 0; c < 3; ++c) sum += double(a.pixels[i][c] - b.pixels[i][c]) * double(a.pixels[i][c] - b.pixels[i][c]);
+    for (int c = 0; c < 3; ++c)
+      sum += double(a.pixels[i][c] - b.pixels[i][c]) * double(a.pixels[i][c] - b.pixels[i][c]);
   return std::sqrt(sum / double(3 * a.pixels.size()));
 }
 
@@ -92,7 +97,8 @@ TEST(Denoise, LeavesANoiseFreeImageAlone) {
   const Noisy n = make_noisy(40, 30, 0, {}, {}, 0);
   Noisy stepped = n;
   for (int y = 0; y < 30; ++y)
-    for (int x = 0; x < 40; ++x) stepped.beauty.at(x, y) = Vec3f{1, 1, 1} * (x < 20 ? 0.2f : 0.3f) + Vec3f{0, 0, float(y) * 0.01f};
+    for (int x = 0; x < 40; ++x)
+      stepped.beauty.at(x, y) = Vec3f{1, 1, 1} * (x < 20 ? 0.2f : 0.3f) + Vec3f{0, 0, float(y) * 0.01f};
   const Image out = denoise(stepped.beauty, stepped.variance, stepped.layers);
   EXPECT_LT(rmse(out, stepped.beauty), 1e-6);
 }

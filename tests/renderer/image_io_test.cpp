@@ -13,7 +13,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("finray_io_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  fs::path path = fs::temp_directory_path() /
+                  ("finray_io_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
   TempDir() { fs::create_directories(path); }
   ~TempDir() { fs::remove_all(path); }
 };

@@ -20,7 +20,8 @@ Vec3f uniform_sphere(std::mt19937& rng) {
 
 TEST(Environment, LatLongRoundTrips) {
   for (float rot : {0.0f, 37.0f})
-    for (Vec3f d : {Vec3f{0, 0, -1}, Vec3f{1, 0, 0}, normalize(Vec3f{0.3f, 0.8f, -0.2f}), normalize(Vec3f{-1, -2, 1})}) {
+    for (Vec3f d :
+         {Vec3f{0, 0, -1}, Vec3f{1, 0, 0}, normalize(Vec3f{0.3f, 0.8f, -0.2f}), normalize(Vec3f{-1, -2, 1})}) {
       const Vec3f back = latlong_to_direction(direction_to_latlong(d, rot), rot);
       EXPECT_LT(distance(back, d), 1e-5f);
     }

@@ -30,8 +30,11 @@ inline Mesh make_floor(float height, float half, std::uint32_t material = 0) {
 // An orthographic camera at height y looking straight down at the origin,
 // `span` metres of the world tall, its image's up along -z.
 inline Camera looking_down(float span, float y = 3) {
-  return {.position = {0, y, 0.001f}, .look_at = {0, 0, 0}, .up = {0, 0, -1},
-          .projection = Projection::orthographic, .ortho_height = span};
+  return {.position = {0, y, 0.001f},
+          .look_at = {0, 0, 0},
+          .up = {0, 0, -1},
+          .projection = Projection::orthographic,
+          .ortho_height = span};
 }
 
 }  // namespace finray::render::testing

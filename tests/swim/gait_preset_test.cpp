@@ -25,9 +25,9 @@ TEST(GaitPreset, EveryModeHasItsPublishedShape) {
     const GaitPreset g = gait_preset(m);
     return deform::wave_envelope(g.wave, s) / g.wave.tail_amplitude;
   };
-  EXPECT_GT(ratio(SwimMode::anguilliform, 0.0), 0.3);   // the whole body undulates
+  EXPECT_GT(ratio(SwimMode::anguilliform, 0.0), 0.3);     // the whole body undulates
   EXPECT_LT(ratio(SwimMode::thunniform, 2.0 / 3), 0.15);  // motion in the rear third
-  EXPECT_LT(ratio(SwimMode::ostraciiform, 0.9), 0.1);   // only the tail
+  EXPECT_LT(ratio(SwimMode::ostraciiform, 0.9), 0.1);     // only the tail
   // Fin swimmers: the fins alone at cruising speed, the body recruited above a transition speed.
   for (SwimMode m : {SwimMode::labriform, SwimMode::balistiform}) {
     const GaitPreset g = gait_preset(m);

@@ -96,9 +96,9 @@ TEST(Rig, BodyLengthOverASwimCycleByPreservationMode) {
       worst[m] = std::max({worst[m], std::abs(spine), std::abs(ridge)});
     }
   }
-  EXPECT_LT(worst[0], 0.005);      // arc length: within 0.5 %
-  EXPECT_GT(worst[1], worst[0]);   // the thesis' control edges alone: about 1 % short
-  EXPECT_GT(worst[2], 0.01);       // no preservation: more than 1 % long
+  EXPECT_LT(worst[0], 0.005);     // arc length: within 0.5 %
+  EXPECT_GT(worst[1], worst[0]);  // the thesis' control edges alone: about 1 % short
+  EXPECT_GT(worst[2], 0.01);      // no preservation: more than 1 % long
   std::printf("body length change, worst over a cycle: arc_length %.3f%%, control_edges %.3f%%, none %.3f%%\n",
               100 * worst[0], 100 * worst[1], 100 * worst[2]);
 }

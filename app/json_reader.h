@@ -57,7 +57,7 @@ JsonDocument parse_json(const std::string& text, const std::filesystem::path& pa
 // object at `pointer`. For a figure's panel: its changes over the figure.
 JsonDocument overlay(const JsonDocument& doc, const std::string& pointer, const std::string& drop);
 
-// Edit distance, for "did you mean".
+// Edit distance (a swap of neighbouring letters counts as one edit), for "did you mean".
 std::size_t edit_distance(const std::string& a, const std::string& b);
 // The candidate nearest `word` within a small edit distance, or "" (for "did you mean").
 std::string nearest(const std::string& word, std::span<const std::string> candidates);

@@ -170,6 +170,8 @@ TEST(JsonReader, EditDistance) {
   EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
   EXPECT_EQ(edit_distance("", "abc"), 3u);
   EXPECT_EQ(edit_distance("same", "same"), 0u);
+  EXPECT_EQ(edit_distance("fvo", "fov"), 1u);  // a swap of neighbours is one edit
+  EXPECT_EQ(edit_distance("widht", "width"), 1u);
 }
 
 // Gait changes, paths and fin regions: what they mean, and their errors at the place they are.

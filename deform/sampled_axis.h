@@ -5,9 +5,10 @@
 // flops; instead the axis is sampled once per frame at K+1 evenly spaced
 // stations (K = 4096 by default) and every vertex interpolates linearly
 // between its two neighbouring samples. For a spine whose radius of curvature
-// is at least a tenth of its length the interpolation error is below 1e-7 of
-// the length (tests/deform/sampled_axis_test.cpp measures it against the exact
-// curve), far under the 1e-5 the deformation promises.
+// is down to a fifth of its length the interpolated point is within 1e-7 of
+// the length of the exact curve, most of it the samples' float rounding
+// (tests/deform/sampled_axis_test.cpp measures 7e-8), far under the 1e-5 the
+// deformation promises.
 //
 // A station is either the curve parameter t (the thesis: a vertex keeps its
 // parameter) or the arc length from the start of the rest axis (a vertex

@@ -273,13 +273,151 @@ std::array<Vec3d, 3> principal_axes(const std::vector<Vec3f>& pts, Vec3d centre)
   return axes;
 }
 
-}  // namespace
+// The file's materials as finray's, made when a primitive first uses one
+// (with their textures' images, in the same order), and a default material
+// for primitives that name none.
+struct MaterialTable {
+  const tinygltf::Model& gltf;
+  const std::filesystem::path& path;
+  const std::string& file;
+  GltfFish& out;
+  std::vector<int> material_of_gltf = std::vector<int>(gltf.materials.size(), -1);
+  int default_material = -1;
 
-GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& options) {
+  // finray's index of glTF material m (-1 or out of range: the default).
+  std::uint32_t index(int m) {
+    int& slot = m >= 0 && std::size_t(m) < gltf.materials.size() ? material_of_gltf[std::size_t(m)] : default_material;
+    if (slot < 0) {
+      slot = int(out.model.materials.size());
+      if (m >= 0 && std::size_t(m) < gltf.materials.size()) {
+        const tinygltf::Material& gm = gltf.materials[std::size_t(m)];
+        out.model.materials.push_back(make_material(gm));
+        const int base = gm.pbrMetallicRoughness.baseColorTexture.index >= 0
+                             ? gm.pbrMetallicRoughness.baseColorTexture.index
+                             : diffuse_texture(gm);
+        if (gm.extensions.count(kSpecularGlossiness))
+          out.warnings.push_back("material \"" + gm.name +
+                                 "\": specular-glossiness read as metallic-roughness (diffuse colour, 1 - glossiness)");
+        out.textures.push_back(
+            {image_of(gm, base, "base colour"), image_of(gm, gm.normalTexture.index, "normal"),
+             float(gm.normalTexture.scale),
+             image_of(gm, gm.pbrMetallicRoughness.metallicRoughnessTexture.index, "metallic-roughness"),
+             image_of(gm, gm.emissiveTexture.index, "emissive")});
+        if (gm.occlusionTexture.index >= 0)
+          out.warnings.push_back("material \"" + gm.name +
+                                 "\": its occlusion texture is not used (the path tracer finds occlusion itself)");
+      } else {
+        out.model.materials.push_back(Material{.name = "default"});
+        out.textures.emplace_back();
+      }
+    }
+    return std::uint32_t(slot);
+  }
+
+  // The image of texture `tex` (an index into the file's textures), or none.
+  TextureImage image_of(const tinygltf::Material& gm, int tex, const char* what) {
+    TextureImage texture;
+    if (tex < 0) return texture;
+    const int source = std::size_t(tex) < gltf.textures.size() ? gltf.textures[std::size_t(tex)].source : -1;
+    if (source < 0 || std::size_t(source) >= gltf.images.size()) {
+      out.warnings.push_back("material \"" + gm.name + "\": its " + what + " texture has no image, not used");
+      return texture;
+    }
+    const tinygltf::Image& image = gltf.images[std::size_t(source)];
+    if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) {
+      texture.file = path.parent_path() / image.uri;
+      texture.name = texture.file.string();
+    } else if (!image.image.empty()) {
+      texture.bytes = std::make_shared<const std::vector<unsigned char>>(image.image);
+      texture.mime = image.mimeType;
+      if (texture.mime.empty() && image.uri.rfind("data:", 0) == 0)  // data:image/png;base64,...
+        texture.mime = image.uri.substr(5, image.uri.find(';') - 5);
+      texture.name = file + " image " + std::to_string(source);
+    } else {
+      out.warnings.push_back("material \"" + gm.name + "\": its " + what + " texture's image is empty, not used");
+    }
+    return texture;
+  }
+};
+
+// Primitive `pi` of mesh `gm`, its vertices placed by `world`, appended to
+// out.model.mesh as a part of its own. Primitives that share their vertex
+// accessors (one vertex array drawn with several materials) share their
+// vertices here too: the first range of vertices made from those accessors,
+// by their ids (`shared`).
+void read_primitive(const tinygltf::Mesh& gm, std::size_t pi, const Mat4& world, const Reader& reader,
+                    MaterialTable& materials,
+                    std::map<std::array<int, 4>, std::pair<std::uint32_t, std::uint32_t>>& shared, GltfFish& out) {
+  const tinygltf::Primitive& prim = gm.primitives[pi];
+  Mesh& mesh = out.model.mesh;
+  const std::string what = "mesh \"" + gm.name + "\" primitive " + std::to_string(pi);
+  if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
+    out.warnings.push_back(what + ": not triangles (mode " + std::to_string(prim.mode) + "), skipped");
+    return;
+  }
+  const auto pos_it = prim.attributes.find("POSITION");
+  if (pos_it == prim.attributes.end()) reader.fail(what + " has no POSITION");
+  auto attribute = [&](const char* name) {
+    const auto it = prim.attributes.find(name);
+    return it == prim.attributes.end() ? -1 : it->second;
+  };
+  const std::array<int, 4> vertex_key = {pos_it->second, attribute("NORMAL"), attribute("COLOR_0"),
+                                         attribute("TEXCOORD_0")};
+  const auto part = std::uint32_t(mesh.parts.size());
+  const std::string part_name = gm.primitives.size() == 1 ? gm.name : gm.name + "/" + std::to_string(pi);
+  if (const auto it = shared.find(vertex_key); it != shared.end() && prim.indices >= 0) {
+    const auto [first, count] = it->second;
+    std::vector<std::uint32_t> indices = reader.read_indices(prim.indices, what + " indices");
+    indices.resize(indices.size() / 3 * 3);
+    for (std::uint32_t& i : indices) {
+      if (i >= count) reader.fail(what + ": index " + std::to_string(i) + " out of range");
+      i += first;
+    }
+    mesh.parts.push_back({part_name, materials.index(prim.material)});
+    mesh.indices.insert(mesh.indices.end(), indices.begin(), indices.end());
+    mesh.triangle_part.resize(mesh.indices.size() / 3, part);
+    return;
+  }
+  Mesh piece;
+  for (const auto& p : reader.read(pos_it->second, what + " POSITION"))
+    piece.positions.push_back(to_float(transform_point(world, {p[0], p[1], p[2]})));
+  if (const auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end())
+    for (const auto& n : reader.read(it->second, what + " NORMAL"))
+      piece.normals.push_back(to_float(transform_normal(world, {n[0], n[1], n[2]})));
+  if (const auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end())
+    for (const auto& c : reader.read(it->second, what + " COLOR_0")) piece.colors.push_back({c[0], c[1], c[2]});
+  if (const auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end())
+    for (const auto& t : reader.read(it->second, what + " TEXCOORD_0")) piece.uvs.push_back({t[0], t[1]});
+  if (prim.indices >= 0) {
+    piece.indices = reader.read_indices(prim.indices, what + " indices");
+  } else {
+    for (std::uint32_t i = 0; i < piece.positions.size(); ++i) piece.indices.push_back(i);
+  }
+  piece.indices.resize(piece.indices.size() / 3 * 3);
+  for (std::uint32_t i : piece.indices)
+    if (i >= piece.positions.size()) reader.fail(what + ": index " + std::to_string(i) + " out of range");
+  // Normals that older exporters left unnormalised are normalised; missing or broken ones computed.
+  bool usable = piece.normals.size() == piece.positions.size();
+  for (Vec3f& n : piece.normals) {
+    const float len = length(n);
+    if (!(len > 1e-12f) || !std::isfinite(len)) usable = false;
+    else n = n / len;
+  }
+  if (!usable) piece.normals = compute_normals(piece.positions, piece.indices);
+  if (!piece.colors.empty() && piece.colors.size() != piece.positions.size()) piece.colors.clear();
+  if (!piece.uvs.empty() && piece.uvs.size() != piece.positions.size()) piece.uvs.clear();
+  mesh.parts.push_back({part_name, materials.index(prim.material)});
+  piece.triangle_part.assign(piece.indices.size() / 3, part);
+  shared[vertex_key] = {std::uint32_t(mesh.positions.size()), std::uint32_t(piece.positions.size())};
+  append_geometry(mesh, piece);
+}
+
+// The file parsed, its required extensions checked (errors name the file).
+tinygltf::Model read_gltf_file(const std::filesystem::path& path, std::string& warn) {
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_bytes, nullptr);
   tinygltf::Model gltf;
-  std::string err, warn;
+  std::string err;
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(file + ": cannot open the file");
   const bool binary = path.extension() == ".glb";
@@ -291,9 +429,11 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
       throw std::runtime_error(file + ": requires the extension " + ext +
                                (ext == "KHR_draco_mesh_compression" ? " (Draco compression), which finray cannot decode"
                                                                     : ", which finray does not support"));
-  GltfFish out;
-  if (!warn.empty()) out.warnings.push_back(warn);
-  // What the file has that finray does not honour, said once each.
+  return gltf;
+}
+
+// What the file has that finray does not honour, said once each.
+void note_ignored(const tinygltf::Model& gltf, GltfFish& out) {
   for (const std::string& ext : gltf.extensionsUsed)
     if (std::find(std::begin(kReadExtensions), std::end(kReadExtensions), ext) == std::end(kReadExtensions))
       out.warnings.push_back("the extension " + ext + " is not used");
@@ -309,161 +449,23 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
         out.warnings.push_back("mesh \"" + m.name + "\": morph targets ignored (the mesh is read without them)");
         break;
       }
-  const Reader reader{gltf, file};
+}
+
+// A glTF file's +Y counts as the fish's up unless it is within this of the
+// body axis (|cos| above it: 26 degrees), where the second principal axis is taken.
+constexpr double kUpAlongBody = 0.9;
+// The head end is the wider: the body's width is compared over this band of
+// stations in from each end (fractions of the length), behind the snout and
+// ahead of the peduncle, where median fins add nothing across the body.
+constexpr double kWidthBandFrom = 0.15, kWidthBandTo = 0.3;
+// The body axis starts this far (of the length) in front of the snout, as the procedural tuna's does.
+constexpr float kAxisLead = 0.02f;
+
+// The mesh turned and moved into fish space (head toward -x, up +y, the axis'
+// midpoint at the origin), its axis found: the principal axis (or
+// options.head), the head at the wider end, up from options.up or +Y.
+void place_in_fish_space(GltfFish& out, const GltfOptions& options, const std::string& file) {
   Mesh& mesh = out.model.mesh;
-  std::vector<int> material_of_gltf(gltf.materials.size(), -1);
-  int default_material = -1;
-  auto material_index = [&](int m) -> std::uint32_t {
-    int& slot = m >= 0 && std::size_t(m) < gltf.materials.size() ? material_of_gltf[std::size_t(m)] : default_material;
-    if (slot < 0) {
-      slot = int(out.model.materials.size());
-      if (m >= 0 && std::size_t(m) < gltf.materials.size()) {
-        const tinygltf::Material& gm = gltf.materials[std::size_t(m)];
-        out.model.materials.push_back(make_material(gm));
-        // The image of texture `tex` (an index into the file's textures), or none.
-        auto image_of = [&](int tex, const char* what) {
-          TextureImage texture;
-          if (tex < 0) return texture;
-          const int source = std::size_t(tex) < gltf.textures.size() ? gltf.textures[std::size_t(tex)].source : -1;
-          if (source < 0 || std::size_t(source) >= gltf.images.size()) {
-            out.warnings.push_back("material \"" + gm.name + "\": its " + what + " texture has no image, not used");
-            return texture;
-          }
-          const tinygltf::Image& image = gltf.images[std::size_t(source)];
-          if (!image.uri.empty() && image.uri.rfind("data:", 0) != 0) {
-            texture.file = path.parent_path() / image.uri;
-            texture.name = texture.file.string();
-          } else if (!image.image.empty()) {
-            texture.bytes = std::make_shared<const std::vector<unsigned char>>(image.image);
-            texture.mime = image.mimeType;
-            if (texture.mime.empty() && image.uri.rfind("data:", 0) == 0)  // data:image/png;base64,...
-              texture.mime = image.uri.substr(5, image.uri.find(';') - 5);
-            texture.name = file + " image " + std::to_string(source);
-          } else {
-            out.warnings.push_back("material \"" + gm.name + "\": its " + what + " texture's image is empty, not used");
-          }
-          return texture;
-        };
-        const int base = gm.pbrMetallicRoughness.baseColorTexture.index >= 0
-                             ? gm.pbrMetallicRoughness.baseColorTexture.index
-                             : diffuse_texture(gm);
-        if (gm.extensions.count(kSpecularGlossiness))
-          out.warnings.push_back("material \"" + gm.name +
-                                 "\": specular-glossiness read as metallic-roughness (diffuse colour, 1 - glossiness)");
-        out.textures.push_back({image_of(base, "base colour"), image_of(gm.normalTexture.index, "normal"),
-                                float(gm.normalTexture.scale),
-                                image_of(gm.pbrMetallicRoughness.metallicRoughnessTexture.index, "metallic-roughness"),
-                                image_of(gm.emissiveTexture.index, "emissive")});
-        if (gm.occlusionTexture.index >= 0)
-          out.warnings.push_back("material \"" + gm.name +
-                                 "\": its occlusion texture is not used (the path tracer finds occlusion itself)");
-      } else {
-        out.model.materials.push_back(Material{.name = "default"});
-        out.textures.emplace_back();
-      }
-    }
-    return std::uint32_t(slot);
-  };
-
-  bool matched = options.mesh.empty();
-  int depth_guard = 0;  // nodes visited: more than a tree can have means a cycle
-  std::function<void(int, const Mat4&, bool)> visit = [&](int node_index, const Mat4& parent, bool selected) {
-    if (node_index < 0 || std::size_t(node_index) >= gltf.nodes.size())
-      reader.fail("no node " + std::to_string(node_index));
-    if (++depth_guard > int(gltf.nodes.size()) * 4 + 64) reader.fail("the node hierarchy has a cycle");
-    const tinygltf::Node& node = gltf.nodes[std::size_t(node_index)];
-    const Mat4 world = multiply(parent, local_transform(node));
-    selected = selected || node.name == options.mesh;
-    if (node.mesh >= std::int64_t(gltf.meshes.size()))
-      reader.fail("node \"" + node.name + "\" has no mesh " + std::to_string(node.mesh));
-    if (node.mesh >= 0) {
-      const tinygltf::Mesh& gm = gltf.meshes[std::size_t(node.mesh)];
-      if (options.mesh.empty() || selected || gm.name == options.mesh) {
-        matched = true;
-        // Primitives that share their vertex accessors (one vertex array
-        // drawn with several materials) share their vertices here too: the
-        // first range of vertices made from those accessors, by their ids.
-        std::map<std::array<int, 4>, std::pair<std::uint32_t, std::uint32_t>> shared;  // -> first vertex, count
-        for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
-          const tinygltf::Primitive& prim = gm.primitives[pi];
-          const std::string what = "mesh \"" + gm.name + "\" primitive " + std::to_string(pi);
-          if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1) {
-            out.warnings.push_back(what + ": not triangles (mode " + std::to_string(prim.mode) + "), skipped");
-            continue;
-          }
-          const auto pos_it = prim.attributes.find("POSITION");
-          if (pos_it == prim.attributes.end()) reader.fail(what + " has no POSITION");
-          auto attribute = [&](const char* name) {
-            const auto it = prim.attributes.find(name);
-            return it == prim.attributes.end() ? -1 : it->second;
-          };
-          const std::array<int, 4> vertex_key = {pos_it->second, attribute("NORMAL"), attribute("COLOR_0"),
-                                                 attribute("TEXCOORD_0")};
-          const auto part = std::uint32_t(mesh.parts.size());
-          const std::string part_name = gm.primitives.size() == 1 ? gm.name : gm.name + "/" + std::to_string(pi);
-          if (const auto it = shared.find(vertex_key); it != shared.end() && prim.indices >= 0) {
-            const auto [first, count] = it->second;
-            std::vector<std::uint32_t> indices = reader.read_indices(prim.indices, what + " indices");
-            indices.resize(indices.size() / 3 * 3);
-            for (std::uint32_t& i : indices) {
-              if (i >= count) reader.fail(what + ": index " + std::to_string(i) + " out of range");
-              i += first;
-            }
-            mesh.parts.push_back({part_name, material_index(prim.material)});
-            mesh.indices.insert(mesh.indices.end(), indices.begin(), indices.end());
-            mesh.triangle_part.resize(mesh.indices.size() / 3, part);
-            continue;
-          }
-          Mesh piece;
-          for (const auto& p : reader.read(pos_it->second, what + " POSITION"))
-            piece.positions.push_back(to_float(transform_point(world, {p[0], p[1], p[2]})));
-          if (const auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end())
-            for (const auto& n : reader.read(it->second, what + " NORMAL"))
-              piece.normals.push_back(to_float(transform_normal(world, {n[0], n[1], n[2]})));
-          if (const auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end())
-            for (const auto& c : reader.read(it->second, what + " COLOR_0")) piece.colors.push_back({c[0], c[1], c[2]});
-          if (const auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end())
-            for (const auto& t : reader.read(it->second, what + " TEXCOORD_0")) piece.uvs.push_back({t[0], t[1]});
-          if (prim.indices >= 0) {
-            piece.indices = reader.read_indices(prim.indices, what + " indices");
-          } else {
-            for (std::uint32_t i = 0; i < piece.positions.size(); ++i) piece.indices.push_back(i);
-          }
-          piece.indices.resize(piece.indices.size() / 3 * 3);
-          for (std::uint32_t i : piece.indices)
-            if (i >= piece.positions.size()) reader.fail(what + ": index " + std::to_string(i) + " out of range");
-          // Normals that older exporters left unnormalised are normalised; missing or broken ones computed.
-          bool usable = piece.normals.size() == piece.positions.size();
-          for (Vec3f& n : piece.normals) {
-            const float len = length(n);
-            if (!(len > 1e-12f) || !std::isfinite(len)) usable = false;
-            else n = n / len;
-          }
-          if (!usable) piece.normals = compute_normals(piece.positions, piece.indices);
-          if (!piece.colors.empty() && piece.colors.size() != piece.positions.size()) piece.colors.clear();
-          if (!piece.uvs.empty() && piece.uvs.size() != piece.positions.size()) piece.uvs.clear();
-          mesh.parts.push_back({part_name, material_index(prim.material)});
-          piece.triangle_part.assign(piece.indices.size() / 3, part);
-          shared[vertex_key] = {std::uint32_t(mesh.positions.size()), std::uint32_t(piece.positions.size())};
-          append_geometry(mesh, piece);
-        }
-      }
-    }
-    for (int child : node.children) visit(child, world, selected);
-  };
-  const int scene = gltf.defaultScene >= 0 ? gltf.defaultScene : 0;
-  if (gltf.scenes.empty()) {
-    for (std::size_t n = 0; n < gltf.nodes.size(); ++n) visit(int(n), identity(), false);
-  } else {
-    if (std::size_t(scene) >= gltf.scenes.size()) reader.fail("no scene " + std::to_string(scene));
-    for (int n : gltf.scenes[std::size_t(scene)].nodes) visit(n, identity(), false);
-  }
-  if (!matched) throw std::runtime_error(file + ": no mesh or node named \"" + options.mesh + "\"");
-  if (mesh.indices.empty()) throw std::runtime_error(file + ": no triangles to swim with");
-  if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size()) mesh.colors.clear();
-  validate_mesh(mesh);
-
-  // Rig: principal axis, head end, up; then into fish space.
   Vec3d centre;
   for (const Vec3f& p : mesh.positions) centre += to_double(p);
   centre = centre / double(mesh.positions.size());
@@ -478,12 +480,12 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
   const double extent = hi - lo;
   if (!(extent > 0)) throw std::runtime_error(file + ": the mesh has no extent");
   Vec3d up = options.up ? to_double(*options.up) : Vec3d{0, 1, 0};
-  if (!options.up && std::abs(dot(up, along)) > 0.9) up = axes[1];
+  if (!options.up && std::abs(dot(up, along)) > kUpAlongBody) up = axes[1];
   up = normalize(up - along * dot(up, along));
   if (!(length(up) > 0.5)) throw std::runtime_error(file + ": the up direction is along the body axis");
   if (!options.head) {
-    // Width (across the body, where median fins add nothing) 15-30 % in from
-    // each end: the head's is the larger, the tail narrows to its peduncle.
+    // Width across the body near each end: the head's is the larger, the tail
+    // narrows to its peduncle.
     const Vec3d lateral = cross(along, up);
     double wide[2] = {0, 0};
     int count[2] = {0, 0};
@@ -491,8 +493,8 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
       const Vec3d d = to_double(p) - centre;
       const double s = dot(d, along), w = dot(d, lateral);
       const double from_hi = (hi - s) / extent, from_lo = (s - lo) / extent;
-      if (from_hi > 0.15 && from_hi < 0.3) wide[0] += w * w, ++count[0];
-      if (from_lo > 0.15 && from_lo < 0.3) wide[1] += w * w, ++count[1];
+      if (from_hi > kWidthBandFrom && from_hi < kWidthBandTo) wide[0] += w * w, ++count[0];
+      if (from_lo > kWidthBandFrom && from_lo < kWidthBandTo) wide[1] += w * w, ++count[1];
     }
     if ((count[1] ? wide[1] / count[1] : 0) > (count[0] ? wide[0] / count[0] : 0)) {
       along = -along;
@@ -528,9 +530,59 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
   }
   const float half = float(0.5 * extent);
   out.model.length = float(extent);
-  out.model.axis_start = {-half - 0.02f * float(extent), 0, 0};
+  out.model.axis_start = {-half - kAxisLead * float(extent), 0, 0};
   out.model.axis_end = {half, 0, 0};
   out.model.up = {0, 1, 0};
+}
+
+}  // namespace
+
+GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& options) {
+  const std::string file = path.string();
+  std::string warn;
+  const tinygltf::Model gltf = read_gltf_file(path, warn);
+  GltfFish out;
+  if (!warn.empty()) out.warnings.push_back(warn);
+  note_ignored(gltf, out);
+  const Reader reader{gltf, file};
+  Mesh& mesh = out.model.mesh;
+  MaterialTable materials{gltf, path, file, out};
+  bool matched = options.mesh.empty();
+  int depth_guard = 0;  // nodes visited: more than a tree can have means a cycle
+  std::function<void(int, const Mat4&, bool)> visit = [&](int node_index, const Mat4& parent, bool selected) {
+    if (node_index < 0 || std::size_t(node_index) >= gltf.nodes.size())
+      reader.fail("no node " + std::to_string(node_index));
+    if (++depth_guard > int(gltf.nodes.size()) * 4 + 64) reader.fail("the node hierarchy has a cycle");
+    const tinygltf::Node& node = gltf.nodes[std::size_t(node_index)];
+    const Mat4 world = multiply(parent, local_transform(node));
+    selected = selected || node.name == options.mesh;
+    if (node.mesh >= std::int64_t(gltf.meshes.size()))
+      reader.fail("node \"" + node.name + "\" has no mesh " + std::to_string(node.mesh));
+    if (node.mesh >= 0) {
+      const tinygltf::Mesh& gm = gltf.meshes[std::size_t(node.mesh)];
+      if (options.mesh.empty() || selected || gm.name == options.mesh) {
+        matched = true;
+        std::map<std::array<int, 4>, std::pair<std::uint32_t, std::uint32_t>> shared;  // -> first vertex, count
+        for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
+          read_primitive(gm, pi, world, reader, materials, shared, out);
+        }
+      }
+    }
+    for (int child : node.children) visit(child, world, selected);
+  };
+  const int scene = gltf.defaultScene >= 0 ? gltf.defaultScene : 0;
+  if (gltf.scenes.empty()) {
+    for (std::size_t n = 0; n < gltf.nodes.size(); ++n) visit(int(n), identity(), false);
+  } else {
+    if (std::size_t(scene) >= gltf.scenes.size()) reader.fail("no scene " + std::to_string(scene));
+    for (int n : gltf.scenes[std::size_t(scene)].nodes) visit(n, identity(), false);
+  }
+  if (!matched) throw std::runtime_error(file + ": no mesh or node named \"" + options.mesh + "\"");
+  if (mesh.indices.empty()) throw std::runtime_error(file + ": no triangles to swim with");
+  if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size()) mesh.colors.clear();
+  validate_mesh(mesh);
+
+  place_in_fish_space(out, options, file);
   return out;
 }
 

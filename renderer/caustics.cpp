@@ -2,10 +2,11 @@
 
 #include <cmath>
 
+#include "renderer/environment.h"  // kWaterIor
+
 namespace finray::render {
 namespace {
 
-constexpr float kWaterIor = 1.333f;
 constexpr float kGravity = 9.81f;  // m/s^2: deep-water dispersion, omega^2 = g k
 
 // A wave of the surface: integer wave numbers (m, n) over the period keep the

@@ -12,6 +12,13 @@ namespace finray::render {
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
+// Ray cones (Akenine-Moller et al. 2021, "Improved Shader and Texture Level of
+// Detail Using Ray Cones"): the spread a bounce adds, in radians. A rough
+// surface's lobe is wider and a mirror's narrower; one fixed value is our
+// choice, as a bounce's texture lookups only need to be blurred enough not to alias.
+constexpr float kBounceConeSpread = 0.2f;
+// Russian roulette starts after this many bounces (docs/performance.md, "Under water").
+constexpr int kRouletteFromDepth = 3;
 
 // Where the ray hit, ready for shading.
 struct SurfacePoint {
@@ -516,11 +523,11 @@ bool PathTracer::scatter(Path& path, const Vertex& v, Light& light, bool suns) {
   if (!(path.scatter_pdf > 0)) return false;
   path.throughput *= weight;
   // The cone goes on from its footprint here, spread wider by the scattering
-  // (a fixed 0.2 radian: after a bounce, textures are seen blurred).
+  // (kBounceConeSpread: after a bounce, textures are seen blurred).
   const float width = path.ray.cone_width + path.ray.cone_spread * distance(path.ray.origin, v.p());
-  path.ray = {v.origin_toward(wi), wi, path.ray.time, width, path.ray.cone_spread + 0.2f};
+  path.ray = {v.origin_toward(wi), wi, path.ray.time, width, path.ray.cone_spread + kBounceConeSpread};
   path.after_vertex = true;
-  return ++path.depth <= 3 || survives_roulette(path.throughput);
+  return ++path.depth <= kRouletteFromDepth || survives_roulette(path.throughput);
 }
 
 PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, const KnownHit* known) {

@@ -13,7 +13,7 @@ endfunction()
 finray_test(core_tests SOURCES core/mesh_test.cpp core/atomic_file_test.cpp core/texture_test.cpp core/shapes_test.cpp LIBS finray_core)
 finray_test(deform_tests
   SOURCES deform/bspline_test.cpp deform/control_axis_test.cpp deform/bind_test.cpp deform/distance_test.cpp
-          deform/body_wave_test.cpp
+          deform/body_wave_test.cpp deform/sampled_axis_test.cpp
   LIBS finray_deform finray_fish)  # the tuna's mesh as a test input
 finray_test(renderer_tests
   SOURCES renderer/analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp renderer/sampler_test.cpp

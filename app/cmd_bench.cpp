@@ -11,7 +11,9 @@
 #include <memory>
 #include <unistd.h>
 
+#include "app/camera_path.h"
 #include "app/commands.h"
+#include "app/frame_list.h"
 #include "app/scene_fish.h"
 #include "app/json_reader.h"
 #include "app/mesh_export.h"

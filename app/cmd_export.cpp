@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "app/commands.h"
+#include "app/frame_list.h"
 #include "app/scene_fish.h"
 #include "app/json_reader.h"
 #include "app/mesh_export.h"

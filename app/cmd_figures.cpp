@@ -9,6 +9,7 @@
 
 #include "app/commands.h"
 #include "app/figures.h"
+#include "app/frame_list.h"
 #include "app/json_reader.h"
 #include "renderer/image_io.h"
 

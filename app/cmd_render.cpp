@@ -12,10 +12,12 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/frame_list.h"
 #include "app/json_reader.h"
 #include "app/render_job.h"
 #include "app/scene_fish.h"
 #include "app/scene_file.h"
+#include "app/shard.h"
 #include "app/video.h"
 
 namespace finray::app {

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "app/commands.h"
+#include "app/frame_list.h"
 #include "app/render_job.h"
 #include "app/scene_fish.h"
 #include "swim/measure.h"

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "app/camera_path.h"
 #include "app/scene_fish.h"
 #include "app/frame_claim.h"
 #include "app/helpers.h"
@@ -34,51 +35,6 @@ std::vector<std::filesystem::path> frame_outputs(const Scene& scene, int frame) 
   return out;
 }
 
-render::Camera camera_at(const Scene& scene, double time) {
-  render::Camera c = scene.camera;
-  const std::vector<CameraKey>& keys = scene.camera_keys;
-  if (keys.empty()) return c;
-  if (time <= keys.front().time || keys.size() == 1) {
-    const CameraKey& k = time <= keys.front().time ? keys.front() : keys.back();
-    c.position = k.position, c.look_at = k.look_at, c.fov_deg = k.fov_deg;
-    return c;
-  }
-  if (time >= keys.back().time) {
-    c.position = keys.back().position, c.look_at = keys.back().look_at, c.fov_deg = keys.back().fov_deg;
-    return c;
-  }
-  std::size_t i = 0;
-  while (keys[i + 1].time < time) ++i;
-  const CameraKey &k1 = keys[i], &k2 = keys[i + 1];
-  const CameraKey& k0 = i > 0 ? keys[i - 1] : k1;
-  const CameraKey& k3 = i + 2 < keys.size() ? keys[i + 2] : k2;
-  const float u = float((time - k1.time) / (k2.time - k1.time));
-  // Uniform Catmull-Rom through p1 and p2, its end tangents from the neighbours.
-  auto spline = [u](Vec3f p0, Vec3f p1, Vec3f p2, Vec3f p3) {
-    const float u2 = u * u, u3 = u2 * u;
-    return (p1 * 2 + (p2 - p0) * u + (p0 * 2 - p1 * 5 + p2 * 4 - p3) * u2 + (p1 * 3 - p0 - p2 * 3 + p3) * u3) * 0.5f;
-  };
-  c.position = spline(k0.position, k1.position, k2.position, k3.position);
-  c.look_at = spline(k0.look_at, k1.look_at, k2.look_at, k3.look_at);
-  c.fov_deg = lerp(k1.fov_deg, k2.fov_deg, u);
-  return c;
-}
-
-render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open,
-                            const swim::SwimState* close) {
-  auto at = [&](const swim::SwimState& state) {
-    render::Camera c = camera_at(scene, state.time);
-    if (scene.camera_follows) {
-      const Vec3f offset = swim::follow_offset(rig, state);
-      c.position += offset, c.look_at += offset;
-    }
-    return c;
-  };
-  render::Camera camera = at(open);
-  if (close) camera.shutter_travel = at(*close).position - camera.position;
-  return camera;
-}
-
 std::vector<Material> scene_materials(const Scene& scene, const swim::Rig& rig) {
   std::vector<Material> materials = rig.model.materials;
   if (scene.helpers.fish_alpha < 1)  // see-through, to show the helpers inside
@@ -97,16 +53,6 @@ std::optional<Mesh> scene_floor(const Scene& scene, const swim::Rig& rig) {
   // Centred under where the fish starts.
   const Vec3f under = to_float(rig.path ? rig.path->position(0) : to_double(scene.fish.rig.position));
   return make_floor_mesh(*scene.floor, under, std::uint32_t(rig.model.materials.size()));
-}
-
-void override_size(Scene& scene, const std::string& size) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 || w > 16384 ||
-      h > 16384)
-    throw SceneError("--size \"" + size + "\": expected WIDTHxHEIGHT, e.g. 640x360");
-  scene.settings.width = w;
-  scene.settings.height = h;
 }
 
 FrameRenderer::FrameRenderer(const Scene& scene, const swim::Rig& rig, int threads)
@@ -271,95 +217,6 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
     on_frame(report);
   }
   return true;
-}
-
-std::vector<int> parse_frame_list(const std::string& spec, int frame_count) {
-  auto fail = [&](const std::string& why) -> void { throw SceneError("--frames \"" + spec + "\": " + why); };
-  auto number = [&](const std::string& s) {
-    if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
-      fail("\"" + s + "\" is not a frame number");
-    if (s.size() > 9) fail("\"" + s + "\" is too large");
-    return std::stoi(s);
-  };
-  std::vector<int> frames;
-  std::size_t start = 0;
-  while (start <= spec.size()) {
-    const std::size_t comma = std::min(spec.find(',', start), spec.size());
-    std::string item = spec.substr(start, comma - start);
-    start = comma + 1;
-    int step = 1;
-    if (const auto colon = item.find(':'); colon != std::string::npos) {
-      step = number(item.substr(colon + 1));
-      if (step < 1) fail("the step must be at least 1");
-      item = item.substr(0, colon);
-    }
-    int a, b;
-    if (const auto dash = item.find('-'); dash != std::string::npos) {
-      a = number(item.substr(0, dash));
-      b = number(item.substr(dash + 1));
-      if (b < a) fail("range " + item + " runs backwards");
-    } else {
-      a = b = number(item);
-    }
-    if (b >= frame_count)
-      fail("frame " + std::to_string(b) + " is past the shot's last frame " + std::to_string(frame_count - 1));
-    for (int f = a; f <= b; f += step) frames.push_back(f);
-  }
-  std::sort(frames.begin(), frames.end());
-  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
-  return frames;
-}
-
-std::vector<int> frames_to_render(const std::string& spec, int frame_count) {
-  if (!spec.empty()) return parse_frame_list(spec, frame_count);
-  std::vector<int> all(std::size_t(std::max(0, frame_count)));
-  for (int f = 0; f < frame_count; ++f) all[std::size_t(f)] = f;
-  return all;
-}
-
-Shard resolve_shard(const std::string& spec, const std::function<const char*(const char*)>& getenv) {
-  auto number = [](const char* what, const std::string& s) {
-    if (s.empty() || s.size() > 9 || s.find_first_not_of("0123456789") != std::string::npos)
-      throw SceneError(std::string(what) + ": \"" + s + "\" is not a whole number");
-    return std::stoi(s);
-  };
-  Shard shard;
-  if (!spec.empty()) {
-    const auto slash = spec.find('/');
-    if (slash == std::string::npos) throw SceneError("--shard \"" + spec + "\": expected INDEX/COUNT, e.g. 0/4");
-    shard = {number("--shard", spec.substr(0, slash)), number("--shard", spec.substr(slash + 1))};
-    if (shard.count < 1 || shard.index >= shard.count)
-      throw SceneError("--shard \"" + spec + "\": the index must be in 0 .. COUNT-1");
-    return shard;
-  }
-  auto env = [&](const char* name) -> std::string {
-    const char* v = getenv(name);
-    return v ? v : "";
-  };
-  if (const std::string id = env("SLURM_ARRAY_TASK_ID"); !id.empty()) {
-    const std::string lo = env("SLURM_ARRAY_TASK_MIN"), count = env("SLURM_ARRAY_TASK_COUNT");
-    if (count.empty()) throw SceneError("SLURM_ARRAY_TASK_ID is set but SLURM_ARRAY_TASK_COUNT is not");
-    shard = {number("SLURM_ARRAY_TASK_ID", id) - (lo.empty() ? 0 : number("SLURM_ARRAY_TASK_MIN", lo)),
-             number("SLURM_ARRAY_TASK_COUNT", count)};
-  } else if (const std::string index = env("JOB_COMPLETION_INDEX"); !index.empty()) {
-    const std::string count = env("FINRAY_SHARD_COUNT");
-    if (count.empty())
-      throw SceneError("JOB_COMPLETION_INDEX is set but FINRAY_SHARD_COUNT (the Job's completions) is not");
-    shard = {number("JOB_COMPLETION_INDEX", index), number("FINRAY_SHARD_COUNT", count)};
-  } else {
-    return shard;
-  }
-  if (shard.count < 1 || shard.index < 0 || shard.index >= shard.count)
-    throw SceneError("array job index " + std::to_string(shard.index) + " is outside 0 .. " +
-                     std::to_string(shard.count - 1));
-  return shard;
-}
-
-std::vector<int> shard_frames(const std::vector<int>& frames, Shard shard) {
-  std::vector<int> mine;
-  for (std::size_t k = std::size_t(shard.index); k < frames.size(); k += std::size_t(shard.count))
-    mine.push_back(frames[k]);
-  return mine;
 }
 
 }  // namespace finray::app

@@ -75,26 +75,11 @@ class FrameRenderer {
   swim::FishPose pose_, pose_close_;
 };
 
-// The scene's camera at a time of the shot: through its keys (a Catmull-Rom
-// spline in time through the positions and look-at points, the field of
-// view linear between keys, held before the first and after the last), or
-// the fixed camera.
-render::Camera camera_at(const Scene& scene, double time);
-
-// The camera of a frame whose fish is at `open` (and at `close` when the
-// shutter closes, for motion blur): through its keys, following a travelling
-// fish when the scene says so, with what it travels while the shutter is open.
-render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open,
-                            const swim::SwimState* close);
-
 // Everything the renderer draws besides the fish, and the materials of all:
 // the fish's (see-through when the helpers say), then the floor's (when the
 // scene has one), then the helpers' (when it draws any).
 std::vector<Material> scene_materials(const Scene& scene, const swim::Rig& rig);
 std::optional<Mesh> scene_floor(const Scene& scene, const swim::Rig& rig);
-
-// "WIDTHxHEIGHT" into the scene's settings (SceneError when malformed).
-void override_size(Scene& scene, const std::string& size);
 
 // The header of a frame's EXR: what rendered it and how fast.
 std::vector<render::ExrAttribute> exr_attributes(const Scene& scene, const render::Renderer& renderer,
@@ -119,26 +104,5 @@ void prepare_output(const Scene& scene, const std::vector<int>& frames, const Jo
 // is reported before anything is written.
 bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<int>& frames, const JobOptions& options,
                    const std::function<void(const FrameReport&)>& on_frame);
-
-// Parses a frame list: "12", "0-47", "0-47:2" (every 2nd), or several joined
-// by commas ("0,4,8-10"). Each frame must be in [0, frame_count). The result
-// is sorted without repeats. Throws SceneError for anything else.
-std::vector<int> parse_frame_list(const std::string& spec, int frame_count);
-
-// All frames of the shot when `spec` is empty, else parse_frame_list.
-std::vector<int> frames_to_render(const std::string& spec, int frame_count);
-
-struct Shard {
-  int index = 0;  // 0-based
-  int count = 1;
-};
-// The shard from "--shard I/N" (I 0-based), or when `spec` is empty from the
-// environment of an array job: SLURM_ARRAY_TASK_ID (less SLURM_ARRAY_TASK_MIN)
-// of SLURM_ARRAY_TASK_COUNT, or Kubernetes' JOB_COMPLETION_INDEX of
-// FINRAY_SHARD_COUNT (the Job's completions, passed in by its spec).
-// `getenv` is a parameter so tests can supply an environment.
-Shard resolve_shard(const std::string& spec, const std::function<const char*(const char*)>& getenv);
-// Every count-th frame of the list, starting at the index-th.
-std::vector<int> shard_frames(const std::vector<int>& frames, Shard shard);
 
 }  // namespace finray::app

@@ -2,8 +2,10 @@
 
 #include <map>
 
+#include "app/frame_list.h"
 #include "app/json_reader.h"
 #include "app/render_job.h"
+#include "app/shard.h"
 
 namespace finray::app {
 namespace {

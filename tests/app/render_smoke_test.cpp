@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "app/camera_path.h"
 #include "app/scene_fish.h"
 #include "app/json_reader.h"
 #include "app/render_job.h"

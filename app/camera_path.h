@@ -1,0 +1,23 @@
+// Where the camera is at a frame: through the scene's camera keys, and
+// following a travelling fish.
+#pragma once
+
+#include "app/scene_file.h"
+#include "renderer/scene.h"
+#include "swim/pose.h"
+
+namespace finray::app {
+
+// The scene's camera at a time of the shot: through its keys (a Catmull-Rom
+// spline in time through the positions and look-at points, the field of
+// view linear between keys, held before the first and after the last), or
+// the fixed camera.
+render::Camera camera_at(const Scene& scene, double time);
+
+// The camera of a frame whose fish is at `open` (and at `close` when the
+// shutter closes, for motion blur): through its keys, following a travelling
+// fish when the scene says so, with what it travels while the shutter is open.
+render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open,
+                            const swim::SwimState* close);
+
+}  // namespace finray::app

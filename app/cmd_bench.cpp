@@ -97,6 +97,28 @@ int run_bench_deform(const BenchDeformArgs& args) {
 // part by part, then the last frame's BVH rebuilt from scratch for comparison.
 namespace finray::app {
 
+namespace {
+
+// bench render's table for a person, from its JSON.
+void print_bench_render(const nlohmann::json& out) {
+  const nlohmann::json& per_frame = out["frames"];
+  std::printf("%s: %dx%d, %d spp, max depth %d, %d threads\n", out["scene"].get<std::string>().c_str(),
+              out["width"].get<int>(), out["height"].get<int>(), out["spp"].get<int>(), out["max_depth"].get<int>(),
+              out["threads"].get<int>());
+  std::printf("  frame   deform ms   bvh ms   render ms   write ms   Msamples/s\n");
+  for (const auto& f : per_frame)
+    std::printf("  %5d   %9.1f   %6.1f   %9.1f   %8.1f   %10.2f\n", f["frame"].get<int>(), f["deform_ms"].get<double>(),
+                f["bvh_ms"].get<double>(), f["render_ms"].get<double>(), f["write_ms"].get<double>(),
+                f["msamples_per_s"].get<double>());
+  std::printf("  throughput %.2f Msamples/s, %.2f Mrays/s\n", out["msamples_per_s"].get<double>(),
+              out["mrays_per_s"].get<double>());
+  std::printf("  BVH: refit %.1f ms, rebuild %.1f ms; tracing %.2f Msamples/s refitted, %.2f rebuilt\n",
+              out["bvh_refit_ms"].get<double>(), out["bvh_rebuild_ms"].get<double>(),
+              out["msamples_per_s_refit"].get<double>(), out["msamples_per_s_rebuilt"].get<double>());
+}
+
+}  // namespace
+
 int run_bench_render(const BenchRenderArgs& args) {
   Scene scene = load_scene(args.scene);
   if (!args.size.empty()) override_size(scene, args.size);
@@ -116,8 +138,10 @@ int run_bench_render(const BenchRenderArgs& args) {
   for (int frame : frames) {
     FrameReport report;
     report.frame = frame;
-    render::Layers layers;
-    const render::Image image = renderer.render(frame, scene.settings, report, nullptr, nullptr, &layers);
+    const render::RenderedFrame rendered =
+        renderer.render({.frame = frame, .settings = scene.settings, .extras = {.layers = true}}, report);
+    const render::Image& image = rendered.image;
+    const render::Layers& layers = rendered.layers;
     const auto t = std::chrono::steady_clock::now();
     render::write_png(tmp / "frame.png", image, scene.exposure, scene.png_bits);
     render::write_exr_layers(tmp / "frame.exr", image, layers, exr_attributes(scene, renderer.renderer(), report));
@@ -146,11 +170,10 @@ int run_bench_render(const BenchRenderArgs& args) {
   if (std::optional<Mesh> floor = scene_floor(scene, rig)) fresh.add_mesh(std::move(*floor), false);
   fresh.commit();
   const double rebuild_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-  render::RenderStats rebuilt;
   const render::Camera camera = frame_camera(scene, rig, swim::state_at(rig, frames.back()), nullptr);
   render::Lights lights = scene.lights;
   lights.time = float(frames.back() / scene.frame_rate);
-  fresh.render(camera, lights, scene.settings, std::uint32_t(frames.back()), &rebuilt);
+  const render::RenderStats rebuilt = fresh.render(camera, lights, scene.settings, std::uint32_t(frames.back())).stats;
   const double refit_ms = median(bvh_ms);
   const double last_msps = per_frame.back()["msamples_per_s"].get<double>();
 
@@ -184,21 +207,8 @@ int run_bench_render(const BenchRenderArgs& args) {
                               {"bvh_rebuild_ms", rebuild_ms},
                               {"msamples_per_s_refit", last_msps},
                               {"msamples_per_s_rebuilt", double(rebuilt.camera_paths) / rebuilt.seconds / 1e6}};
-  if (args.json) {
-    std::cout << out.dump(2) << "\n";
-    return 0;
-  }
-  std::printf("%s: %dx%d, %d spp, max depth %d, %d threads\n", args.scene.c_str(), scene.settings.width,
-              scene.settings.height, scene.settings.spp, scene.settings.max_depth, threads);
-  std::printf("  frame   deform ms   bvh ms   render ms   write ms   Msamples/s\n");
-  for (const auto& f : per_frame)
-    std::printf("  %5d   %9.1f   %6.1f   %9.1f   %8.1f   %10.2f\n", f["frame"].get<int>(), f["deform_ms"].get<double>(),
-                f["bvh_ms"].get<double>(), f["render_ms"].get<double>(), f["write_ms"].get<double>(),
-                f["msamples_per_s"].get<double>());
-  std::printf("  throughput %.2f Msamples/s, %.2f Mrays/s\n", out["msamples_per_s"].get<double>(),
-              out["mrays_per_s"].get<double>());
-  std::printf("  BVH: refit %.1f ms, rebuild %.1f ms; tracing %.2f Msamples/s refitted, %.2f rebuilt\n", refit_ms,
-              rebuild_ms, last_msps, out["msamples_per_s_rebuilt"].get<double>());
+  if (args.json) std::cout << out.dump(2) << "\n";
+  else print_bench_render(out);
   return 0;
 }
 

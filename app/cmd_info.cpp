@@ -21,14 +21,20 @@ int run_validate(const std::string& path) {
   return 0;
 }
 
-int run_info(const std::string& path, bool json) {
-  const Scene scene = load_scene(path);
-  const SceneFish fish = make_scene_fish(scene.fish);
+namespace {
+
+std::vector<std::size_t> triangles_per_part(const Mesh& mesh) {
+  std::vector<std::size_t> count(mesh.parts.size(), 0);
+  for (std::uint32_t p : mesh.triangle_part) ++count[p];
+  return count;
+}
+
+// What `info --json` prints: the mesh, its parts and fins, the binding, the axis and the memory a frame takes.
+nlohmann::json describe(const std::string& path, const Scene& scene, const SceneFish& fish) {
   const swim::Rig& rig = fish.rig;
   const Mesh& mesh = rig.model.mesh;
   const std::size_t n = mesh.positions.size();
-  std::vector<std::size_t> part_triangles(mesh.parts.size(), 0);
-  for (std::uint32_t p : mesh.triangle_part) ++part_triangles[p];
+  const std::vector<std::size_t> part_triangles = triangles_per_part(mesh);
   // Per frame: deformed positions and normals (24 bytes a vertex), and the
   // float RGB image; the binding (16 bytes a vertex) and rest mesh are held once.
   const std::size_t frame_bytes =
@@ -74,10 +80,18 @@ int run_info(const std::string& path, bool json) {
                        {"up_found", a.up_found},
                        {"extent", {a.extent.x, a.extent.y, a.extent.z}}};
   }
-  if (json) {
-    std::cout << out.dump(2) << "\n";
-    return 0;
-  }
+  return out;
+}
+
+// The same for a person: `out` is describe()'s.
+void print_description(const std::string& path, const Scene& scene, const SceneFish& fish, const nlohmann::json& out) {
+  const swim::Rig& rig = fish.rig;
+  const Mesh& mesh = rig.model.mesh;
+  const std::size_t n = mesh.positions.size();
+  const std::vector<std::size_t> part_triangles = triangles_per_part(mesh);
+  const bool excluded = rig.binding.policy == deform::OutsidePolicy::exclude;
+  const nlohmann::json& fins = out["fins"];
+  const std::size_t frame_bytes = out["frame_bytes"].get<std::size_t>();
   std::printf("%s: a %.2f m %s, %zu vertices, %zu triangles\n", path.c_str(), rig.model.length,
               fish_name(scene.fish).c_str(), n, triangle_count(mesh));
   if (fish.auto_rig) {
@@ -108,6 +122,16 @@ int run_info(const std::string& path, bool json) {
   if (fins.empty()) std::printf(" none");
   std::printf("\n  memory: binding %.1f MB, %.1f MB a frame (deformed mesh and image)\n",
               double(n * sizeof(deform::BoundVertex)) / 1e6, double(frame_bytes) / 1e6);
+}
+
+}  // namespace
+
+int run_info(const std::string& path, bool json) {
+  const Scene scene = load_scene(path);
+  const SceneFish fish = make_scene_fish(scene.fish);
+  const nlohmann::json out = describe(path, scene, fish);
+  if (json) std::cout << out.dump(2) << "\n";
+  else print_description(path, scene, fish, out);
   return 0;
 }
 

@@ -41,9 +41,9 @@ PanelRender PanelRenderer::render(const FigurePanel& panel, const render::Render
   }
   const PanelPose posed = pose_panel(panel, *rig_);
   FrameReport report;
-  PanelRender out;
-  out.image = renderer_->render(panel.frame, posed.state, posed.pose, settings, report, nullptr, &out.variance);
-  return out;
+  render::RenderedFrame out = renderer_->render(
+      {.frame = panel.frame, .settings = settings, .extras = {.variance = true}}, posed.state, posed.pose, report);
+  return {std::move(out.image), std::move(out.variance)};
 }
 
 PanelRender render_panel(const FigurePanel& panel, const render::RenderSettings& settings, int threads) {

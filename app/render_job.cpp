@@ -71,31 +71,28 @@ FrameRenderer::FrameRenderer(const Scene& scene, const swim::Rig& rig, int threa
   }
 }
 
-render::Image FrameRenderer::render(int frame, const render::RenderSettings& settings, FrameReport& report,
-                                    const std::atomic<bool>* cancel, render::Image* variance, render::Layers* layers) {
+render::RenderedFrame FrameRenderer::render(const FrameRequest& request, FrameReport& report) {
   auto t = std::chrono::steady_clock::now();
-  const swim::SwimState state = swim::state_at(rig_, frame);
+  const swim::SwimState state = swim::state_at(rig_, request.frame);
   swim::pose_into(rig_, state, pose_);
   // Motion blur: the fish again where it is when the shutter closes.
   std::optional<swim::SwimState> close;
   if (scene_.shutter > 0) {
-    close = swim::state_at(rig_, frame + double(scene_.shutter));
+    close = swim::state_at(rig_, request.frame + double(scene_.shutter));
     swim::pose_into(rig_, *close, pose_close_);
   }
   report.deform_ms = ms_since(t);
-  return trace(frame, state, close ? &*close : nullptr, settings, report, cancel, variance, layers);
+  return trace(request, state, close ? &*close : nullptr, report);
 }
 
-render::Image FrameRenderer::render(int frame, const swim::SwimState& state, const swim::FishPose& pose,
-                                    const render::RenderSettings& settings, FrameReport& report,
-                                    const std::atomic<bool>* cancel, render::Image* variance) {
+render::RenderedFrame FrameRenderer::render(const FrameRequest& request, const swim::SwimState& state,
+                                            const swim::FishPose& pose, FrameReport& report) {
   pose_ = pose;
-  return trace(frame, state, nullptr, settings, report, cancel, variance, nullptr);
+  return trace(request, state, nullptr, report);
 }
 
-render::Image FrameRenderer::trace(int frame, const swim::SwimState& state, const swim::SwimState* close,
-                                   const render::RenderSettings& settings, FrameReport& report,
-                                   const std::atomic<bool>* cancel, render::Image* variance, render::Layers* layers) {
+render::RenderedFrame FrameRenderer::trace(const FrameRequest& request, const swim::SwimState& state,
+                                           const swim::SwimState* close, FrameReport& report) {
   const render::Camera camera = frame_camera(scene_, rig_, state, close);
   render::Lights lights = scene_.lights;
   lights.time = float(state.time);
@@ -111,10 +108,11 @@ render::Image FrameRenderer::trace(int frame, const swim::SwimState& state, cons
   report.bvh_ms = ms_since(t);
 
   t = std::chrono::steady_clock::now();
-  render::Image image =
-      renderer_.render(camera, lights, settings, std::uint32_t(frame), &report.stats, cancel, variance, layers);
+  render::RenderedFrame out =
+      renderer_.render(camera, lights, request.settings, std::uint32_t(request.frame), request.extras, request.cancel);
   report.render_ms = ms_since(t);
-  return image;
+  report.stats = out.stats;
+  return out;
 }
 
 std::vector<render::ExrAttribute> exr_attributes(const Scene& scene, const render::Renderer& renderer,
@@ -189,20 +187,25 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
       on_frame(report);
       continue;
     }
-    render::Image image, variance, noisy;
-    render::Layers layers;
+    render::RenderedFrame rendered;
     const bool exr = scene.format != OutputFormat::png;
     try {
-      image = renderer.render(frame, scene.settings, report, options.abort, scene.denoise ? &variance : nullptr,
-                              exr || scene.denoise ? &layers : nullptr);
+      rendered = renderer.render({.frame = frame,
+                                  .settings = scene.settings,
+                                  .extras = {.variance = scene.denoise, .layers = exr || scene.denoise},
+                                  .cancel = options.abort},
+                                 report);
     } catch (const render::Cancelled&) {
       return false;
     }
+    render::Image& image = rendered.image;
+    const render::Layers& layers = rendered.layers;
+    render::Image noisy;
     std::vector<render::NamedImage> extra;
     if (scene.denoise) {
       const auto t = std::chrono::steady_clock::now();
       noisy = std::move(image);
-      image = render::denoise(noisy, variance, layers);
+      image = render::denoise(noisy, rendered.variance, layers);
       report.denoise_ms = ms_since(t);
       extra.push_back({"noisy", &noisy});
     }

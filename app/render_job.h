@@ -42,21 +42,26 @@ struct JobOptions {
   const std::atomic<bool>* abort = nullptr;  // raised: stop at once, writing nothing more
 };
 
+// One frame to render: which, how, what besides the image, and a flag that cancels it.
+struct FrameRequest {
+  int frame = 0;
+  render::RenderSettings settings;
+  render::FrameExtras extras;
+  const std::atomic<bool>* cancel = nullptr;  // raised: render::Cancelled is thrown
+};
+
 // The renderer with the scene's fish in it: poses the fish for a frame,
-// refits the BVH and traces, filling the report's timings and statistics.
+// refits the BVH and traces. `report` gathers the stages' timings and the
+// render's statistics (the caller adds its own stages' to it).
 class FrameRenderer {
  public:
   FrameRenderer(const Scene& scene, const swim::Rig& rig, int threads);
-  // `layers`, when given, receives the extra layers (render::Layers).
-  render::Image render(int frame, const render::RenderSettings& settings, FrameReport& report,
-                       const std::atomic<bool>* cancel = nullptr, render::Image* variance = nullptr,
-                       render::Layers* layers = nullptr);
+  render::RenderedFrame render(const FrameRequest& request, FrameReport& report);
   // A figure's panel: the fish in a pose the caller made (at rest, or a
   // hand-moved axis), the camera and lights of the frame at `state`, no
   // motion blur.
-  render::Image render(int frame, const swim::SwimState& state, const swim::FishPose& pose,
-                       const render::RenderSettings& settings, FrameReport& report,
-                       const std::atomic<bool>* cancel = nullptr, render::Image* variance = nullptr);
+  render::RenderedFrame render(const FrameRequest& request, const swim::SwimState& state, const swim::FishPose& pose,
+                               FrameReport& report);
   const render::Renderer& renderer() const { return renderer_; }
   // The fish as posed for the last frame rendered (at shutter open).
   const swim::FishPose& pose() const { return pose_; }
@@ -65,9 +70,8 @@ class FrameRenderer {
   const Scene& scene_;
   const swim::Rig& rig_;
   render::Renderer renderer_;
-  render::Image trace(int frame, const swim::SwimState& state, const swim::SwimState* close,
-                      const render::RenderSettings& settings, FrameReport& report, const std::atomic<bool>* cancel,
-                      render::Image* variance, render::Layers* layers);
+  render::RenderedFrame trace(const FrameRequest& request, const swim::SwimState& state, const swim::SwimState* close,
+                              FrameReport& report);
 
   std::uint32_t fish_ = 0;
   std::optional<std::uint32_t> helpers_;  // the helpers' mesh, when the scene draws any

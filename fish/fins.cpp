@@ -117,6 +117,136 @@ std::vector<bool> on_open_surface(const Mesh& mesh) {
   return open;
 }
 
+// Each vertex's local thickness (fins.h, find_fins), and whether it is thin
+// enough to grow a sheet through (`thin`) or to seed one (`fin_like`).
+struct Thickness {
+  std::vector<float> thickness;
+  std::vector<bool> thin, fin_like;
+};
+Thickness measure_thickness(const FishModel& model, const BodyFrame& body, const RayCast& cast,
+                            const FinSearch& search) {
+  const Mesh& mesh = model.mesh;
+  const std::size_t n = mesh.positions.size();
+  // Normals from the triangles, turned outward where the model's own normals
+  // say the winding is the other way round.
+  std::vector<Vec3f> normals = compute_normals(mesh.positions, mesh.indices);
+  if (mesh.normals.size() == n)
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (dot(normals[i], mesh.normals[i]) < 0) normals[i] = normals[i] * -1.0f;
+
+  const float eps = 1e-5f * body.length;
+  const std::vector<bool> open = on_open_surface(mesh);
+  Thickness out{std::vector<float>(n, 0), std::vector<bool>(n, false), std::vector<bool>(n, false)};
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Vec3f inward = normals[i] * -1.0f;
+    // From an open sheet (a fin made as one surface) a ray that enters
+    // something else (the body the fin lies along) finds no thickness.
+    const std::optional<RayHit> hit = cast(mesh.positions[i] + inward * eps, inward, 10 * body.length);
+    if (hit && !(open[i] && dot(hit->ng, inward) < 0)) out.thickness[i] = hit->t + eps;
+    const float limit =
+        std::min(search.max_thickness * body.length, search.thin_ratio * body.radial(mesh.positions[i]));
+    // Hysteresis: sheets are seeded where clearly thin and grow through
+    // vertices up to twice as thick, so that a fin's thickening base joins it.
+    out.thin[i] = out.thickness[i] < 2 * limit;
+    out.fin_like[i] = out.thickness[i] < limit;
+  }
+  return out;
+}
+
+// The connected sheets of thin vertices (over the mesh's edges, and between
+// vertices at the same place), keyed by a representative vertex.
+std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> thin_sheets(const Mesh& mesh,
+                                                                          const std::vector<bool>& thin) {
+  const std::size_t n = mesh.positions.size();
+  Components comp(n);
+  for (std::size_t t = 0; t < mesh.indices.size(); t += 3)
+    for (int a = 0; a < 3; ++a) {
+      const std::uint32_t i = mesh.indices[t + std::size_t(a)], j = mesh.indices[t + std::size_t((a + 1) % 3)];
+      if (thin[i] && thin[j]) comp.join(i, j);
+    }
+  {
+    Components same(n);
+    join_coincident(mesh, same);
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (thin[i] && thin[same.find(i)]) comp.join(i, same.find(i));
+  }
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> sheets;
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (thin[i]) sheets[comp.find(i)].push_back(i);
+  return sheets;
+}
+
+// Where a sheet is in the body's frame names its kind (our choice of bounds,
+// from the species' and the models' fins): caudal in the last quarter,
+// spanning both sides of the axis by kCaudalSpan of the length or reaching
+// past kCaudalReach of it; pectoral on the flank; dorsal above; pelvic below
+// the front half, anal below the back half.
+constexpr float kCaudalFrom = 0.75f, kCaudalSpan = 0.03f, kCaudalReach = 0.95f;
+FinKind fin_kind(const BodyFrame& body, Vec3f centre, Vec3f lo, Vec3f hi) {
+  const float s = centre.x / body.length, span = kCaudalSpan * body.length;
+  if (s > kCaudalFrom && ((lo.y < -span && hi.y > span) || hi.x > kCaudalReach * body.length)) return FinKind::caudal;
+  if (std::abs(centre.z) >= std::abs(centre.y)) return FinKind::pectoral;
+  if (centre.y > 0) return FinKind::dorsal;
+  return s < 0.5f ? FinKind::pelvic : FinKind::anal;
+}
+
+// Head to tail, then left before right, so that names and order are
+// deterministic; two sheets of one kind and side are told apart by number.
+void order_and_number(std::vector<FoundFin>& found) {
+  std::sort(found.begin(), found.end(), [](const FoundFin& a, const FoundFin& b) {
+    return a.station != b.station ? a.station < b.station : a.fin.side > b.fin.side;
+  });
+  std::unordered_map<std::string, int> count;
+  for (const FoundFin& f : found) ++count[f.fin.part];
+  std::unordered_map<std::string, int> seen;
+  for (FoundFin& f : found)
+    if (count[f.fin.part] > 1) {
+      const int n = ++seen[f.fin.part];
+      f.fin.part += '_';  // appended in two steps: GCC 12 warns falsely (-Wrestrict) on "_" + a temporary
+      f.fin.part += std::to_string(n);
+    }
+}
+
+// Where a fin of `kind` made of `vertices` (ascending) joins the body: the
+// vertices sharing an edge with the rest of the mesh or, for a separate
+// sheet, the tenth of them nearest the body.
+std::vector<std::uint32_t> fin_roots(const Mesh& mesh, const BodyFrame& body, FinKind kind,
+                                     const std::vector<std::uint32_t>& vertices) {
+  std::vector<bool> in(mesh.positions.size(), false);
+  for (std::uint32_t i : vertices) in[i] = true;
+
+  std::vector<bool> root(mesh.positions.size(), false);
+  for (std::size_t t = 0; t < mesh.indices.size(); t += 3)
+    for (int a = 0; a < 3; ++a) {
+      const std::uint32_t i = mesh.indices[t + std::size_t(a)], j = mesh.indices[t + std::size_t((a + 1) % 3)];
+      if (in[i] != in[j]) root[in[i] ? i : j] = true;
+    }
+  std::vector<std::uint32_t> roots;
+  for (std::uint32_t i : vertices)
+    if (root[i]) roots.push_back(i);
+  if (roots.size() < 2) {
+    auto nearness = [&](std::uint32_t i) {
+      const Vec3f l = body.local(mesh.positions[i]);
+      switch (kind) {
+        case FinKind::dorsal:
+          return l.y;
+        case FinKind::anal:
+          return -l.y;
+        case FinKind::caudal:
+          return l.x;
+        default:
+          return std::hypot(l.y, l.z);
+      }
+    };
+    roots = vertices;
+    const std::size_t keep = std::max<std::size_t>(2, roots.size() / 10);
+    std::nth_element(roots.begin(), roots.begin() + std::ptrdiff_t(keep - 1), roots.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return nearness(a) < nearness(b); });
+    roots.resize(keep);
+  }
+  return roots;
+}
+
 }  // namespace
 
 std::vector<std::uint32_t> part_vertices(const Mesh& mesh, std::string_view name) {
@@ -172,40 +302,7 @@ FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint
   const Mesh& mesh = model.mesh;
   const BodyFrame body(model);
   std::sort(vertices.begin(), vertices.end());
-  std::vector<bool> in(mesh.positions.size(), false);
-  for (std::uint32_t i : vertices) in[i] = true;
-
-  // Root: fin vertices sharing an edge with the rest of the mesh...
-  std::vector<bool> root(mesh.positions.size(), false);
-  for (std::size_t t = 0; t < mesh.indices.size(); t += 3)
-    for (int a = 0; a < 3; ++a) {
-      const std::uint32_t i = mesh.indices[t + std::size_t(a)], j = mesh.indices[t + std::size_t((a + 1) % 3)];
-      if (in[i] != in[j]) root[in[i] ? i : j] = true;
-    }
-  std::vector<std::uint32_t> roots;
-  for (std::uint32_t i : vertices)
-    if (root[i]) roots.push_back(i);
-  // ...or, for a separate sheet, the tenth of them nearest the body.
-  if (roots.size() < 2) {
-    auto nearness = [&](std::uint32_t i) {
-      const Vec3f l = body.local(mesh.positions[i]);
-      switch (kind) {
-        case FinKind::dorsal:
-          return l.y;
-        case FinKind::anal:
-          return -l.y;
-        case FinKind::caudal:
-          return l.x;
-        default:
-          return std::hypot(l.y, l.z);
-      }
-    };
-    roots = vertices;
-    const std::size_t keep = std::max<std::size_t>(2, roots.size() / 10);
-    std::nth_element(roots.begin(), roots.begin() + std::ptrdiff_t(keep - 1), roots.end(),
-                     [&](std::uint32_t a, std::uint32_t b) { return nearness(a) < nearness(b); });
-    roots.resize(keep);
-  }
+  std::vector<std::uint32_t> roots = fin_roots(mesh, body, kind, vertices);
   Vec3f c{}, centroid{};
   for (std::uint32_t i : roots) c += mesh.positions[i];
   c = c / float(roots.size());
@@ -262,53 +359,14 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
   const Mesh& mesh = model.mesh;
   const BodyFrame body(model);
   const std::size_t n = mesh.positions.size();
-  // Normals from the triangles, turned outward where the model's own normals
-  // say the winding is the other way round.
-  std::vector<Vec3f> normals = compute_normals(mesh.positions, mesh.indices);
-  if (mesh.normals.size() == n)
-    for (std::uint32_t i = 0; i < n; ++i)
-      if (dot(normals[i], mesh.normals[i]) < 0) normals[i] = normals[i] * -1.0f;
-
-  const float eps = 1e-5f * body.length;
-  const std::vector<bool> open = on_open_surface(mesh);
-  std::vector<float> thickness(n, 0);
-  std::vector<bool> thin(n, false), fin_like(n, false);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const Vec3f inward = normals[i] * -1.0f;
-    // From an open sheet (a fin made as one surface) a ray that enters
-    // something else (the body the fin lies along) finds no thickness.
-    const std::optional<RayHit> hit = cast(mesh.positions[i] + inward * eps, inward, 10 * body.length);
-    if (hit && !(open[i] && dot(hit->ng, inward) < 0)) thickness[i] = hit->t + eps;
-    const float limit =
-        std::min(search.max_thickness * body.length, search.thin_ratio * body.radial(mesh.positions[i]));
-    // Hysteresis: sheets are seeded where clearly thin and grow through
-    // vertices up to twice as thick, so that a fin's thickening base joins it.
-    thin[i] = thickness[i] < 2 * limit;
-    fin_like[i] = thickness[i] < limit;
-  }
-
-  Components comp(n);
-  for (std::size_t t = 0; t < mesh.indices.size(); t += 3)
-    for (int a = 0; a < 3; ++a) {
-      const std::uint32_t i = mesh.indices[t + std::size_t(a)], j = mesh.indices[t + std::size_t((a + 1) % 3)];
-      if (thin[i] && thin[j]) comp.join(i, j);
-    }
-  {
-    Components same(n);
-    join_coincident(mesh, same);
-    for (std::uint32_t i = 0; i < n; ++i)
-      if (thin[i] && thin[same.find(i)]) comp.join(i, same.find(i));
-  }
-  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> sheets;
-  for (std::uint32_t i = 0; i < n; ++i)
-    if (thin[i]) sheets[comp.find(i)].push_back(i);
-
+  const Thickness thick = measure_thickness(model, body, cast, search);
   const std::size_t min_size = std::max<std::size_t>(8, std::size_t(search.min_fraction * float(n)));
   std::vector<FoundFin> found;
   std::vector<std::uint32_t> caudal;  // a tail's lobes may be separate sheets: one fin
   float caudal_thickness = 0;
-  for (auto& [key, verts] : sheets) {
-    if (std::size_t(std::count_if(verts.begin(), verts.end(), [&](std::uint32_t i) { return fin_like[i]; })) < min_size)
+  for (auto& [key, verts] : thin_sheets(mesh, thick.thin)) {
+    if (std::size_t(std::count_if(verts.begin(), verts.end(), [&](std::uint32_t i) { return thick.fin_like[i]; })) <
+        min_size)
       continue;
     Vec3f centre{}, lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
     for (std::uint32_t i : verts) {
@@ -317,17 +375,12 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
     }
     centre = centre / float(verts.size());
     std::vector<float> t;
-    for (std::uint32_t i : verts) t.push_back(thickness[i]);
+    for (std::uint32_t i : verts) t.push_back(thick.thickness[i]);
     std::nth_element(t.begin(), t.begin() + std::ptrdiff_t(t.size() / 2), t.end());
     const float median = t[t.size() / 2];
     // A sheet is much wider than it is thick, and flat (an eye, say, is neither).
     if (length(hi - lo) < search.min_aspect * median || flatness(mesh, verts) > search.max_flatness) continue;
-    const float s = centre.x / body.length, span = 0.03f * body.length;
-    FinKind kind;
-    if (s > 0.75f && ((lo.y < -span && hi.y > span) || hi.x > 0.95f * body.length)) kind = FinKind::caudal;
-    else if (std::abs(centre.z) >= std::abs(centre.y)) kind = FinKind::pectoral;
-    else if (centre.y > 0) kind = FinKind::dorsal;
-    else kind = s < 0.5f ? FinKind::pelvic : FinKind::anal;
+    const FinKind kind = fin_kind(body, centre, lo, hi);
     if (kind == FinKind::caudal) {
       caudal.insert(caudal.end(), verts.begin(), verts.end());
       caudal_thickness = std::max(caudal_thickness, median);
@@ -337,7 +390,7 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
     const float side = paired ? (centre.z >= 0 ? 1.0f : -1.0f) : 0.0f;
     std::string name = name_of(kind);
     if (paired) name += side > 0 ? "_left" : "_right";
-    found.push_back({fit_fin_axis(model, kind, std::move(verts), name, side), median, s});
+    found.push_back({fit_fin_axis(model, kind, std::move(verts), name, side), median, centre.x / body.length});
   }
   if (!caudal.empty()) {
     float x = 0;
@@ -345,20 +398,7 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
     const float s = x / float(caudal.size()) / body.length;
     found.push_back({fit_fin_axis(model, FinKind::caudal, std::move(caudal), "caudal"), caudal_thickness, s});
   }
-  // Head to tail; then left before right, so names and order are deterministic.
-  std::sort(found.begin(), found.end(), [](const FoundFin& a, const FoundFin& b) {
-    return a.station != b.station ? a.station < b.station : a.fin.side > b.fin.side;
-  });
-  // Two sheets of one kind and side are told apart by number.
-  std::unordered_map<std::string, int> count;
-  for (const FoundFin& f : found) ++count[f.fin.part];
-  std::unordered_map<std::string, int> seen;
-  for (FoundFin& f : found)
-    if (count[f.fin.part] > 1) {
-      const int n = ++seen[f.fin.part];
-      f.fin.part += '_';  // appended in two steps: GCC 12 warns falsely (-Wrestrict) on "_" + a temporary
-      f.fin.part += std::to_string(n);
-    }
+  order_and_number(found);
   return found;
 }
 

@@ -127,9 +127,8 @@ int embed_texture(tinygltf::Model& model, Packer& pack, const TextureImage& sour
   return int(model.textures.size() - 1);
 }
 
-}  // namespace
-
-std::vector<std::string> write_gltf(const std::filesystem::path& path, const GltfAnimation& anim) {
+// The animation's key poses, times and loop are consistent with its mesh; throws std::invalid_argument if not.
+void check_animation(const GltfAnimation& anim) {
   const Mesh& mesh = anim.mesh;
   const std::size_t n = mesh.positions.size(), keys = anim.positions.size();
   if (keys == 0 || anim.normals.size() != keys || anim.times.size() != keys)
@@ -145,13 +144,11 @@ std::vector<std::string> write_gltf(const std::filesystem::path& path, const Glt
   if (anim.loop_end > 0 && !(anim.loop_end > anim.times.back()))
     throw std::invalid_argument("glTF export: the loop must end after the last key");
   validate_mesh(mesh);
+}
 
-  std::vector<std::string> warnings;
-  tinygltf::Model model;
-  model.asset.version = "2.0";
-  model.asset.generator = "finray";
-  Packer pack(model);
-
+// The materials (their textures embedded), in the animation's order.
+void add_materials(tinygltf::Model& model, Packer& pack, const GltfAnimation& anim,
+                   std::vector<std::string>& warnings) {
   bool coat = false;
   for (std::size_t m = 0; m < anim.materials.size(); ++m) {
     const Material& src = anim.materials[m];
@@ -186,7 +183,13 @@ std::vector<std::string> write_gltf(const std::filesystem::path& path, const Glt
     model.materials.push_back(mat);
   }
   if (coat) model.extensionsUsed.push_back("KHR_materials_clearcoat");
+}
 
+// The mesh with one morph target per key pose (differences from rest), one
+// primitive per material, and the node and scene that hold it.
+void add_mesh(tinygltf::Model& model, Packer& pack, const GltfAnimation& anim) {
+  const Mesh& mesh = anim.mesh;
+  const std::size_t n = mesh.positions.size(), keys = anim.positions.size();
   // The vertex data, shared by every primitive; the targets hold differences from rest.
   const int position = pack.vec3(mesh.positions, true), normal = pack.vec3(mesh.normals, false);
   const int uv = mesh.uvs.empty() ? -1 : pack.vec2(mesh.uvs);
@@ -230,8 +233,11 @@ std::vector<std::string> write_gltf(const std::filesystem::path& path, const Glt
   scene.nodes = {0};
   model.scenes.push_back(scene);
   model.defaultScene = 0;
+}
 
-  // The weights: key k is 1 at its time and 0 at every other key's.
+// The morph weights over time: key k is 1 at its time and 0 at every other key's.
+void add_animation(tinygltf::Model& model, Packer& pack, const GltfAnimation& anim) {
+  const std::size_t keys = anim.positions.size();
   std::vector<float> times = anim.times, weights;
   if (anim.loop_end > 0) times.push_back(anim.loop_end);
   for (std::size_t s = 0; s < times.size(); ++s)
@@ -250,7 +256,10 @@ std::vector<std::string> write_gltf(const std::filesystem::path& path, const Glt
   animation.channels.push_back(channel);
   model.animations.push_back(animation);
   model.buffers[0].data.resize((model.buffers[0].data.size() + 3) / 4 * 4);
+}
 
+// The model to `path` (.glb binary, else .gltf text), through a temporary file.
+void write_model(const std::filesystem::path& path, tinygltf::Model& model) {
   const bool binary = path.extension() == ".glb";
   std::ostringstream out;
   tinygltf::TinyGLTF writer;
@@ -268,6 +277,21 @@ std::vector<std::string> write_gltf(const std::filesystem::path& path, const Glt
     discard_temporary(tmp);
     throw;
   }
+}
+
+}  // namespace
+
+std::vector<std::string> write_gltf(const std::filesystem::path& path, const GltfAnimation& anim) {
+  check_animation(anim);
+  std::vector<std::string> warnings;
+  tinygltf::Model model;
+  model.asset.version = "2.0";
+  model.asset.generator = "finray";
+  Packer pack(model);
+  add_materials(model, pack, anim, warnings);
+  add_mesh(model, pack, anim);
+  add_animation(model, pack, anim);
+  write_model(path, model);
   return warnings;
 }
 

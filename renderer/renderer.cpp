@@ -13,151 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "renderer/camera_rays.h"
 #include "renderer/integrator.h"
+#include "renderer/pixel_filter.h"
 #include "renderer/sampler.h"
 
 namespace finray::render {
 namespace {
-
-// Camera rays from image-plane coordinates: pinhole or thin lens
-// (perspective), or parallel (orthographic).
-class CameraRays {
- public:
-  CameraRays(const Camera& c, const RenderSettings& s) : c_(c) {
-    forward_ = normalize(c.look_at - c.position);
-    right_ = normalize(cross(forward_, c.up));
-    up_ = cross(right_, forward_);
-    const float aspect = float(s.width) / float(s.height);
-    half_h_ = c.projection == Projection::orthographic ? 0.5f * c.ortho_height : std::tan(0.5f * radians(c.fov_deg));
-    half_w_ = half_h_ * aspect;
-    focus_ = c.focus_distance > 0 ? c.focus_distance : length(c.look_at - c.position);
-    // A pixel's size: its angle (perspective) or its width in metres (orthographic).
-    pixel_ = 2 * half_h_ / float(s.height);
-  }
-  Vec3f forward() const { return forward_; }
-  bool has_lens() const { return c_.projection == Projection::perspective && c_.aperture_radius > 0; }
-
-  // A rectangle of the image, in pixels (x right, y down from the top left).
-  struct PixelRect {
-    float x0, y0, x1, y1;
-    // Whether it overlaps [x0, x1) x [y0, y1) widened by `margin` on every side.
-    bool overlaps(float ax0, float ay0, float ax1, float ay1, float margin) const {
-      return ax0 - margin < x1 && ax1 + margin > x0 && ay0 - margin < y1 && ay1 + margin > y0;
-    }
-  };
-  // Where in a w x h image a ray can meet anything inside `box`: the bounding
-  // rectangle of the box's corners as the camera sees them (a convex box
-  // projects inside its corners' hull). The whole plane when that is not a
-  // bound: a lens or a moving camera, or a corner behind a pinhole.
-  PixelRect reach(const Bounds3f& box, int w, int h) const {
-    constexpr float kInf = std::numeric_limits<float>::infinity();
-    const PixelRect all{-kInf, -kInf, kInf, kInf};
-    if (!(box.lo.x <= box.hi.x && box.lo.y <= box.hi.y && box.lo.z <= box.hi.z))
-      return {kInf, kInf, -kInf, -kInf};  // nothing to meet
-    if (has_lens() || !(c_.shutter_travel == Vec3f{})) return all;
-    PixelRect r{kInf, kInf, -kInf, -kInf};
-    for (int k = 0; k < 8; ++k) {
-      const Vec3f d =
-          Vec3f{k & 1 ? box.hi.x : box.lo.x, k & 2 ? box.hi.y : box.lo.y, k & 4 ? box.hi.z : box.lo.z} - c_.position;
-      float sx = dot(d, right_) / half_w_, sy = dot(d, up_) / half_h_;
-      if (c_.projection == Projection::perspective) {
-        const float z = dot(d, forward_);
-        if (!(z > 0)) return all;
-        sx /= z, sy /= z;
-      }
-      const float x = (sx + 1) * 0.5f * float(w), y = (1 - sy) * 0.5f * float(h);
-      if (!std::isfinite(x) || !std::isfinite(y)) return all;
-      r = {std::min(r.x0, x), std::min(r.y0, y), std::max(r.x1, x), std::max(r.y1, y)};
-    }
-    return r;
-  }
-
-  // (sx, sy) in [-1, 1]^2 across the image, x right and y up; `lens` and
-  // `time` uniform in [0, 1).
-  // The ray as a batch query: from its start over its whole length.
-  RayQuery generate(float sx, float sy, Vec2f lens, float time) const {
-    Vec3f origin = c_.position + c_.shutter_travel * time, dir;
-    const Vec3f across = right_ * (sx * half_w_) + up_ * (sy * half_h_);
-    if (c_.projection == Projection::orthographic) {
-      origin = origin + across, dir = forward_;
-    } else {
-      dir = normalize(forward_ + across);
-      if (has_lens()) {
-        // Thin lens: every ray through the pixel's point on the focus plane.
-        const Vec3f focus_point = origin + dir * (focus_ / dot(dir, forward_));
-        const Vec2f d = concentric_disk(lens);
-        origin = origin + (right_ * d.x + up_ * d.y) * c_.aperture_radius;
-        dir = normalize(focus_point - origin);
-      }
-    }
-    return {origin, dir, 0.0f, std::numeric_limits<float>::infinity(), time};
-  }
-  // The camera ray of a query, with its footprint: one pixel wide at the
-  // start (orthographic), or widening by a pixel's angle (perspective).
-  Ray ray(const RayQuery& q) const {
-    const bool parallel = c_.projection == Projection::orthographic;
-    return {q.origin, q.dir, q.time, parallel ? pixel_ : 0.0f, parallel ? 0.0f : pixel_};
-  }
-
- private:
-  // Shirley & Chiu's concentric map of the square onto the unit disc.
-  static Vec2f concentric_disk(Vec2f u) {
-    const float a = 2 * u.x - 1, b = 2 * u.y - 1;
-    if (a == 0 && b == 0) return {};
-    float r, phi;
-    if (std::abs(a) > std::abs(b)) {
-      r = a, phi = (kPi / 4) * (b / a);
-    } else {
-      r = b, phi = kPi / 2 - (kPi / 4) * (a / b);
-    }
-    return {r * std::cos(phi), r * std::sin(phi)};
-  }
-
-  Camera c_;
-  Vec3f forward_, right_, up_;
-  float half_w_ = 1, half_h_ = 1, focus_ = 1, pixel_ = 0;
-};
-
-// A sample position in the pixel, relative to its top-left corner, drawn
-// from the reconstruction filter itself (a Gaussian of standard deviation 0.5
-// pixel, or the box) (filter importance sampling: every
-// sample stays in its own pixel with equal weight, so the image does not
-// depend on the order in which tiles finish).
-// The Gaussian is separable: each coordinate is drawn by its own inverse
-// CDF, tabulated once (which keeps the sampler's 2D stratification). It is
-// truncated at 3 standard deviations.
-class GaussianTable {
- public:
-  static constexpr int kSize = 512;
-  static constexpr float kSigma = 0.5f;  // pixels
-  GaussianTable() {
-    // Inverse of the truncated normal CDF by bisection on erf.
-    const double lo = std::erf(-3 / std::sqrt(2.0)), hi = -lo;
-    for (int i = 0; i <= kSize; ++i) {
-      const double target = lo + (hi - lo) * i / kSize;
-      double a = -3, b = 3;
-      for (int k = 0; k < 60; ++k) {
-        const double m = 0.5 * (a + b);
-        (std::erf(m / std::sqrt(2.0)) < target ? a : b) = m;
-      }
-      inverse_[i] = float(0.5 * (a + b)) * kSigma;
-    }
-  }
-  float offset(float u) const {
-    const float x = u * kSize;
-    const int i = std::min(int(x), kSize - 1);
-    return lerp(inverse_[i], inverse_[i + 1], x - float(i));
-  }
-
- private:
-  float inverse_[kSize + 1];
-};
-
-Vec2f filter_sample(PixelFilter filter, Vec2f u) {
-  if (filter == PixelFilter::box) return u;
-  static const GaussianTable table;
-  return {0.5f + table.offset(u.x), 0.5f + table.offset(u.y)};
-}
 
 // Whether the material's alpha cuts the triangle away at (u, v).
 bool cut_away(const Material& material, const Mesh& mesh, std::uint32_t tri, float u, float v) {
@@ -174,6 +36,164 @@ bool cut_away(const Material& material, const Mesh& mesh, std::uint32_t tri, flo
   const std::uint64_t h = mix64((std::uint64_t(bits[0]) << 32 | bits[1]) ^ mix64(bits[2]));
   return alpha <= float(h >> 40) * 0x1.0p-24f;
 }
+
+// What a pixel's samples add up to while a tile row renders.
+struct PixelSum {
+  Vec3f sum, sum2, albedo, normal;
+  int samples = 0, covered = 0;
+  float nearest = std::numeric_limits<float>::infinity(), part = -1;
+};
+
+constexpr int kTile = 16;  // pixels: tiles are kTile x kTile, whatever the thread count
+// Samples reach at most 1.5 pixels outside their pixel (the filter); a row
+// this far from the scene's image rectangle meets nothing.
+constexpr float kFilterReach = 2;
+// Adaptive sampling: after the first min_spp samples, and every
+// kAdaptiveStep after, a pixel whose mean is known well enough stops
+// (AdaptiveSampling::converged). The decision reads the samples of the
+// pixel's own tile row alone, so the image still does not depend on the
+// thread count.
+constexpr int kAdaptiveStep = 4;
+
+// One frame's rendering, a tile row at a time. A row's pixels are rendered a
+// sample at a time: the camera rays of its pixels for one sample index are
+// traced together, as one coherent batch, and each path goes on from its own
+// first hit. A pixel's samples are still summed in their own order, so the
+// image does not depend on which thread renders which tile.
+class FrameSampler {
+ public:
+  FrameSampler(const World& world, const PreparedLights& prepared, const CameraRays& rays_of,
+               const RenderSettings& settings, std::uint32_t frame, bool moving, RenderedFrame& out, Image* variance,
+               Layers* layers)
+      : world_(world),
+        prepared_(prepared),
+        rays_of_(rays_of),
+        settings_(settings),
+        frame_(frame),
+        moving_(moving),
+        w_(settings.width),
+        to_ndc_x_(2.0f / float(settings.width)),
+        to_ndc_y_(2.0f / float(settings.height)),
+        reach_(rays_of.reach(world.rays.bounds(), settings.width, settings.height)),
+        adaptive_(settings.adaptive.noise_threshold > 0),
+        min_spp_(std::clamp(settings.adaptive.min_spp, 1, settings.spp)),
+        image_(out.image),
+        variance_(variance),
+        layers_(layers) {}
+
+  // The n (at most kTile) pixels from (x0, y): sampled, then stored.
+  // Counts the rays traced and the camera paths into `rays` and `paths`.
+  void render_row(int x0, int y, int n, std::uint64_t& rays, std::uint64_t& paths) {
+    PixelSum sums[kTile];
+    sample_row(x0, y, n, sums, rays, paths);
+    store_row(x0, y, n, sums);
+  }
+
+ private:
+  void sample_row(int x0, int y, int n, PixelSum* sums, std::uint64_t& rays, std::uint64_t& paths) const {
+    std::vector<PixelSeed> seeds;
+    std::vector<Sampler> samplers;
+    seeds.reserve(kTile), samplers.reserve(kTile);
+    RayQuery queries[kTile];
+    Hit hits[kTile];
+    bool found[kTile];
+    int active[kTile];  // the pixels of the row still sampling
+    for (int i = 0; i < n; ++i) seeds.emplace_back(settings_.seed, frame_, std::uint32_t(y * w_ + x0 + i));
+    const bool may_meet = reach_.overlaps(float(x0), float(y), float(x0 + n), float(y + 1), kFilterReach);
+    const PixelPositions positions(seeds);
+    int m = n;  // active[0, m): the pixels still sampling, in order
+    for (int i = 0; i < n; ++i) active[i] = i;
+    for (int s = 0; s < settings_.spp && m > 0; ++s) {
+      float pu[kTile], pv[kTile];
+      positions.draw(std::uint32_t(s), pu, pv);
+      samplers.clear();
+      for (int k = 0; k < m; ++k) {
+        const int i = active[k];
+        Sampler& sampler = samplers.emplace_back(seeds[i], std::uint32_t(s), 1);
+        const Vec2f at = filter_sample(settings_.filter, {pu[i], pv[i]});
+        const Vec2f lens = rays_of_.has_lens() ? sampler.next2() : Vec2f{};
+        const float time = moving_ ? sampler.next() : 0.0f;
+        queries[k] =
+            rays_of_.generate((float(x0 + i) + at.x) * to_ndc_x_ - 1, 1 - (float(y) + at.y) * to_ndc_y_, lens, time);
+      }
+      if (may_meet) {
+        world_.rays.intersect_coherent({queries, std::size_t(m)}, {hits, std::size_t(m)}, {found, std::size_t(m)});
+        rays += std::uint64_t(m);
+      } else {
+        std::fill(found, found + m, false);
+      }
+      paths += std::uint64_t(m);
+      for (int k = 0; k < m; ++k) {
+        const KnownHit known{found[k] ? &hits[k] : nullptr};
+        const Ray ray = rays_of_.ray(queries[k]);
+        FirstSurface first;
+        const Vec3f l =
+            trace_radiance(world_, prepared_, ray, settings_, samplers[k], rays, layers_ ? &first : nullptr, &known);
+        PixelSum& p = sums[active[k]];
+        ++p.samples;
+        if (isfinite(l)) p.sum += l, p.sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel
+        if (first.hit) {
+          ++p.covered;
+          p.albedo += first.albedo;
+          p.normal += first.normal;
+          const float z = first.distance * dot(ray.dir, rays_of_.forward());
+          if (z < p.nearest) p.nearest = z, p.part = float(first.part);
+        }
+      }
+      const int taken = s + 1;
+      if (adaptive_ && taken >= min_spp_ && (taken - min_spp_) % kAdaptiveStep == 0) {
+        // A pixel stops when it and its neighbours in the row seem
+        // converged: a pixel that has not yet met the rare bright
+        // samples its neighbours met (a caustic's, a firefly's) has a
+        // low mean and a low variance both, and alone it would stop
+        // too early and too dark.
+        bool converged[kTile];
+        for (int i = 0; i < n; ++i)
+          converged[i] = sums[i].samples < taken || settings_.adaptive.converged(sums[i].sum, sums[i].sum2, taken);
+        m = int(std::remove_if(active, active + m,
+                               [&](int i) {
+                                 return converged[i] && (i == 0 || converged[i - 1]) &&
+                                        (i == n - 1 || converged[i + 1]);
+                               }) -
+                active);
+      }
+    }
+  }
+
+  void store_row(int x0, int y, int n, const PixelSum* sums) const {
+    for (int i = 0; i < n; ++i) {
+      const int x = x0 + i;
+      const auto pixel = std::size_t(y) * std::size_t(w_) + std::size_t(x);
+      const PixelSum& p = sums[i];
+      const float spp = float(p.samples);
+      image_.at(x, y) = p.sum / spp;
+      if (variance_) variance_->at(x, y) = variance_of_mean(p.sum, p.sum2, p.samples);
+      if (layers_ && !layers_->samples.empty()) layers_->samples[pixel] = spp;
+      if (layers_ && p.covered > 0) {
+        layers_->alpha[pixel] = float(p.covered) / spp;
+        layers_->albedo.at(x, y) = p.albedo / float(p.covered);
+        layers_->normal.at(x, y) = p.normal / float(p.covered);
+        layers_->depth[pixel] = p.nearest;
+        layers_->part[pixel] = p.part;
+      }
+    }
+  }
+
+  const World& world_;
+  const PreparedLights& prepared_;
+  const CameraRays& rays_of_;
+  const RenderSettings& settings_;
+  const std::uint32_t frame_;
+  const bool moving_;
+  const int w_;
+  const float to_ndc_x_, to_ndc_y_;
+  const CameraRays::PixelRect reach_;  // where in the image rays can meet the scene
+  const bool adaptive_;
+  const int min_spp_;
+  Image& image_;
+  Image* variance_;
+  Layers* layers_;
+};
 
 }  // namespace
 
@@ -242,32 +262,7 @@ void Renderer::update_mesh(std::uint32_t id, std::span<const Vec3f> positions, s
 void Renderer::commit() {
   world_->rays.commit();
   // The emitters at shutter open, for next-event estimation.
-  Emitters& e = world_->emitters;
-  e = {};
-  e.index.resize(world_->meshes.size());
-  std::vector<float> power;
-  for (std::uint32_t g = 0; g < world_->meshes.size(); ++g) {
-    const Mesh& mesh = world_->meshes[g];
-    bool emits = false;
-    for (const MeshPart& part : mesh.parts) emits = emits || luminance(world_->materials[part.material].emission) > 0;
-    if (!emits) continue;  // most meshes: no per-triangle pass each frame
-    for (std::uint32_t t = 0; t < triangle_count(mesh); ++t) {
-      const float lum = luminance(world_->materials[mesh.parts[mesh.triangle_part[t]].material].emission);
-      if (!(lum > 0)) continue;
-      const Vec3f a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
-                  c = mesh.positions[mesh.indices[3 * t + 2]];
-      const float area = 0.5f * length(cross(b - a, c - a));
-      if (!(area > 0)) continue;
-      if (e.index[g].empty()) e.index[g].assign(triangle_count(mesh), -1);
-      e.index[g][t] = std::int32_t(e.triangles.size());
-      e.triangles.push_back({g, t, area});
-      power.push_back(lum * area);
-    }
-  }
-  double total = 0;
-  e.cdf.push_back(0);
-  for (float p : power) e.cdf.push_back(float(total += p));
-  for (float& c : e.cdf) c = float(c / total);
+  world_->emitters = make_emitters(world_->meshes, world_->materials);
   committed_ = true;
 }
 
@@ -278,8 +273,8 @@ std::vector<std::string> Renderer::part_names() const {
   return names;
 }
 
-Image Renderer::render(const Camera& camera, const Lights& lights, const RenderSettings& settings, std::uint32_t frame,
-                       RenderStats* stats, const std::atomic<bool>* cancel, Image* variance, Layers* layers) const {
+RenderedFrame Renderer::render(const Camera& camera, const Lights& lights, const RenderSettings& settings,
+                               std::uint32_t frame, FrameExtras extras, const std::atomic<bool>* cancel) const {
   if (!committed_) throw std::logic_error("Renderer::render before commit()");
   if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 || settings.max_depth < 0)
     throw std::invalid_argument("render settings need a positive size and sample count");
@@ -288,7 +283,10 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   const auto start = std::chrono::steady_clock::now();
   const int w = settings.width, h = settings.height;
   const std::size_t pixels = std::size_t(w) * std::size_t(h);
-  Image image = make_image(w, h);
+  RenderedFrame out;
+  out.image = make_image(w, h);
+  Image* variance = extras.variance ? &out.variance : nullptr;
+  Layers* layers = extras.layers ? &out.layers : nullptr;
   if (variance) *variance = make_image(w, h);
   if (layers) {
     *layers = {std::vector<float>(pixels),
@@ -304,146 +302,26 @@ Image Renderer::render(const Camera& camera, const Lights& lights, const RenderS
   bool moving = !(camera.shutter_travel == Vec3f{});
   for (const auto& close : world_->normals_close) moving = moving || !close.empty();
   const PreparedLights prepared = prepare_lights(lights, world_->medium);
-  std::atomic<std::uint64_t> total_rays{0};
-  const float to_ndc_x = 2.0f / float(w), to_ndc_y = 2.0f / float(h);
-  // The image is cut into fixed tiles, whatever the thread count, and each
-  // tile's rows are rendered a sample at a time: the camera rays of a row's
-  // pixels for one sample index are traced together, as one coherent batch,
-  // and each path goes on from its own first hit. A pixel's samples are
-  // still summed in their own order, so the image does not depend on which
-  // thread renders which tile.
-  //
-  // Rows whose samples cannot reach the scene's bounds (the pixel filter
-  // spreads them at most 1.5 pixels outside their pixels; 2 is kept) are not
-  // traced: every one of their camera rays misses.
-  const CameraRays::PixelRect scene_reach = rays_of.reach(world_->rays.bounds(), w, h);
-  constexpr float kFilterReach = 2;
-  constexpr int kTile = 16;
+  FrameSampler sampler(*world_, prepared, rays_of, settings, frame, moving, out, variance, layers);
+  std::atomic<std::uint64_t> total_rays{0}, total_paths{0};
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-  struct PixelSum {
-    Vec3f sum, sum2, albedo, normal;
-    int samples = 0, covered = 0;
-    float nearest = std::numeric_limits<float>::infinity(), part = -1;
-  };
-  // Adaptive sampling: after the first min_spp samples, and every
-  // kAdaptiveStep after, a pixel whose mean is known well enough stops
-  // (AdaptiveSampling::converged, below). The decision reads the samples of
-  // the pixel's own tile row alone, so the image still does not depend on
-  // the thread count.
-  constexpr int kAdaptiveStep = 4;
-  const bool adaptive = settings.adaptive.noise_threshold > 0;
-  const int min_spp = std::clamp(settings.adaptive.min_spp, 1, settings.spp);
-  std::atomic<std::uint64_t> total_paths{0};
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& tiles) {
     std::uint64_t rays = 0, paths = 0;
-    std::vector<PixelSeed> seeds;
-    std::vector<Sampler> samplers;
-    seeds.reserve(kTile), samplers.reserve(kTile);
-    PixelSum sums[kTile];
-    RayQuery queries[kTile];
-    Hit hits[kTile];
-    bool found[kTile];
-    int active[kTile];  // the pixels of the row still sampling
     for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
       if (cancel && cancel->load(std::memory_order_relaxed)) break;
       const int x0 = tile % tiles_x * kTile, y0 = tile / tiles_x * kTile;
-      const int n = std::min(w - x0, kTile);
-      for (int y = y0; y < std::min(h, y0 + kTile); ++y) {
-        seeds.clear();
-        for (int i = 0; i < n; ++i) {
-          seeds.emplace_back(settings.seed, frame, std::uint32_t(y * w + x0 + i));
-          sums[i] = {};
-        }
-        const bool may_meet = scene_reach.overlaps(float(x0), float(y), float(x0 + n), float(y + 1), kFilterReach);
-        const PixelPositions positions(seeds);
-        int m = n;  // active[0, m): the pixels still sampling, in order
-        for (int i = 0; i < n; ++i) active[i] = i;
-        for (int s = 0; s < settings.spp && m > 0; ++s) {
-          float pu[kTile], pv[kTile];
-          positions.draw(std::uint32_t(s), pu, pv);
-          samplers.clear();
-          for (int k = 0; k < m; ++k) {
-            const int i = active[k];
-            Sampler& sampler = samplers.emplace_back(seeds[i], std::uint32_t(s), 1);
-            const Vec2f at = filter_sample(settings.filter, {pu[i], pv[i]});
-            const Vec2f lens = rays_of.has_lens() ? sampler.next2() : Vec2f{};
-            const float time = moving ? sampler.next() : 0.0f;
-            queries[k] =
-                rays_of.generate((float(x0 + i) + at.x) * to_ndc_x - 1, 1 - (float(y) + at.y) * to_ndc_y, lens, time);
-          }
-          if (may_meet) {
-            world_->rays.intersect_coherent({queries, std::size_t(m)}, {hits, std::size_t(m)}, {found, std::size_t(m)});
-            rays += std::uint64_t(m);
-          } else {
-            std::fill(found, found + m, false);
-          }
-          paths += std::uint64_t(m);
-          for (int k = 0; k < m; ++k) {
-            const KnownHit known{found[k] ? &hits[k] : nullptr};
-            const Ray ray = rays_of.ray(queries[k]);
-            FirstSurface first;
-            const Vec3f l =
-                trace_radiance(*world_, prepared, ray, settings, samplers[k], rays, layers ? &first : nullptr, &known);
-            PixelSum& p = sums[active[k]];
-            ++p.samples;
-            if (isfinite(l)) p.sum += l, p.sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel
-            if (first.hit) {
-              ++p.covered;
-              p.albedo += first.albedo;
-              p.normal += first.normal;
-              const float z = first.distance * dot(ray.dir, rays_of.forward());
-              if (z < p.nearest) p.nearest = z, p.part = float(first.part);
-            }
-          }
-          const int taken = s + 1;
-          if (adaptive && taken >= min_spp && (taken - min_spp) % kAdaptiveStep == 0) {
-            // A pixel stops when it and its neighbours in the row seem
-            // converged: a pixel that has not yet met the rare bright
-            // samples its neighbours met (a caustic's, a firefly's) has a
-            // low mean and a low variance both, and alone it would stop
-            // too early and too dark.
-            bool converged[kTile];
-            for (int i = 0; i < n; ++i)
-              converged[i] = sums[i].samples < taken || settings.adaptive.converged(sums[i].sum, sums[i].sum2, taken);
-            m = int(std::remove_if(active, active + m,
-                                   [&](int i) {
-                                     return converged[i] && (i == 0 || converged[i - 1]) &&
-                                            (i == n - 1 || converged[i + 1]);
-                                   }) -
-                    active);
-          }
-        }
-        for (int i = 0; i < n; ++i) {
-          const int x = x0 + i;
-          const auto pixel = std::size_t(y) * std::size_t(w) + std::size_t(x);
-          const PixelSum& p = sums[i];
-          const float spp = float(p.samples);
-          image.at(x, y) = p.sum / spp;
-          if (variance) {
-            variance->at(x, y) = variance_of_mean(p.sum, p.sum2, p.samples);
-          }
-          if (layers && !layers->samples.empty()) layers->samples[pixel] = spp;
-          if (layers && p.covered > 0) {
-            layers->alpha[pixel] = float(p.covered) / spp;
-            layers->albedo.at(x, y) = p.albedo / float(p.covered);
-            layers->normal.at(x, y) = p.normal / float(p.covered);
-            layers->depth[pixel] = p.nearest;
-            layers->part[pixel] = p.part;
-          }
-        }
-      }
+      for (int y = y0; y < std::min(h, y0 + kTile); ++y)
+        sampler.render_row(x0, y, std::min(w - x0, kTile), rays, paths);
     }
     total_rays += rays;
     total_paths += paths;
   });
 
   if (cancel && cancel->load()) throw Cancelled();
-  if (stats) {
-    stats->camera_paths = total_paths;
-    stats->rays = total_rays;
-    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  }
-  return image;
+  out.stats.camera_paths = total_paths;
+  out.stats.rays = total_rays;
+  out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
 }
 
 }  // namespace finray::render

@@ -23,6 +23,22 @@ struct RenderStats {
   double seconds = 0;              // wall time of render()
 };
 
+// What a render makes besides the image, when asked.
+struct FrameExtras {
+  // Each pixel's variance of the mean, s^2 / spp from the sample variance s^2
+  // (an upper bound for stratified samples): what a statistical image test
+  // and the denoiser need.
+  bool variance = false;
+  bool layers = false;  // albedo, normal, depth, part, alpha (and spp when adaptive)
+};
+
+struct RenderedFrame {
+  Image image;     // the beauty
+  Image variance;  // with FrameExtras::variance, else empty
+  Layers layers;   // with FrameExtras::layers, else empty
+  RenderStats stats;
+};
+
 // Thrown by Renderer::render when its cancel flag is raised.
 struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("render cancelled") {}
@@ -50,13 +66,9 @@ class Renderer {
 
   // Renders one frame. `frame` seeds the sampler together with settings.seed.
   // When `cancel` becomes true, the tiles not yet started are skipped and
-  // Cancelled is thrown. `variance`, when given, receives each pixel's
-  // variance of the mean, s^2 / spp from the sample variance s^2 (an upper
-  // bound for stratified samples): what a statistical image test needs.
-  // `layers`, when given, receives the extra layers.
-  Image render(const Camera& camera, const Lights& lights, const RenderSettings& settings, std::uint32_t frame,
-               RenderStats* stats = nullptr, const std::atomic<bool>* cancel = nullptr, Image* variance = nullptr,
-               Layers* layers = nullptr) const;
+  // Cancelled is thrown.
+  RenderedFrame render(const Camera& camera, const Lights& lights, const RenderSettings& settings, std::uint32_t frame,
+                       FrameExtras extras = {}, const std::atomic<bool>* cancel = nullptr) const;
 
  private:
   std::unique_ptr<World> world_;

@@ -26,6 +26,9 @@ struct Emitters {
   float probability(std::size_t i) const { return cdf[i + 1] - cdf[i]; }
 };
 
+// The emissive triangles of `meshes` (as they are now), their materials indexed by MeshPart::material.
+Emitters make_emitters(const std::vector<Mesh>& meshes, const std::vector<Material>& materials);
+
 struct World {
   RayScene rays;
   std::vector<Mesh> meshes;                       // indexed by RayScene geometry id; normals at shutter open

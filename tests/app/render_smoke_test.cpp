@@ -89,7 +89,7 @@ TEST(RenderSmoke, TravellingFishAndFollowingCamera) {
     const swim::Rig rig = make_scene_fish(s.fish).rig;
     FrameRenderer r(s, rig, 0);
     FrameReport report;
-    return r.render(12, s.settings, report);
+    return r.render({.frame = 12, .settings = s.settings}, report).image;
   };
   FishDesc travelling;
   travelling.rig.swim = {.speed = 1.0, .travel = true};

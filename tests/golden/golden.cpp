@@ -40,8 +40,10 @@ Render render_case(const Case& c, int spp, std::uint64_t seed_offset, const rend
   app::FrameRenderer renderer(scene, rig, 0);
   app::FrameReport report;
   Render r;
-  r.mean = renderer.render(c.frame, settings, report, nullptr, &r.variance, &r.layers);
-  r.camera_paths = report.stats.camera_paths;
+  render::RenderedFrame f =
+      renderer.render({.frame = c.frame, .settings = settings, .extras = {.variance = true, .layers = true}}, report);
+  r.mean = std::move(f.image), r.variance = std::move(f.variance), r.layers = std::move(f.layers);
+  r.camera_paths = f.stats.camera_paths;
   return r;
 }
 

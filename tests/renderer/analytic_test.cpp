@@ -39,7 +39,7 @@ TEST(Analytic, WhiteFurnace) {
   Lights lights;
   lights.sky = {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}};
   const RenderSettings s{.width = 48, .height = 48, .spp = 64, .max_depth = 4};
-  const Image img = r.render({.position = {0, 0, 3}, .look_at = {0, 0, 0}, .fov_deg = 30}, lights, s, 0);
+  const Image img = r.render({.position = {0, 0, 3}, .look_at = {0, 0, 0}, .fov_deg = 30}, lights, s, 0).image;
   double sphere = 0;
   int n = 0;
   for (int y = 0; y < s.height; ++y)
@@ -70,7 +70,7 @@ TEST(Analytic, SunOnLambertianFloorAndItsShadow) {
       {.direction = {std::sin(theta), std::cos(theta), 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
   const RenderSettings s{.width = 64, .height = 64, .spp = 4, .max_depth = 1};  // direct light only
   const Camera cam{.position = {0, 6, 0.01f}, .look_at = {0, 0, 0}, .up = {0, 0, -1}, .fov_deg = 60};
-  const Image img = r.render(cam, lights, s, 0);
+  const Image img = r.render(cam, lights, s, 0).image;
   const float expect = 0.6f / kPi * 2 * std::cos(theta);
   // The floor far from the sphere's shadow (which falls toward -x) is uniformly lit.
   // Per pixel within the noise of sampling the sun's disc (cos θ varies by
@@ -102,7 +102,7 @@ TEST(Analytic, SameImageWhateverTheThreadCount) {
     r.commit();
     Lights lights;
     lights.suns.push_back({});
-    return r.render({.position = {0, 1, 3}}, lights, {.width = 40, .height = 30, .spp = 4, .seed = 11}, 3);
+    return r.render({.position = {0, 1, 3}}, lights, {.width = 40, .height = 30, .spp = 4, .seed = 11}, 3).image;
   };
   const Image many = render();
   Image one;
@@ -130,9 +130,8 @@ TEST(Analytic, RowsOutsideTheSceneAreSkippedWithoutChangingTheImage) {
     lights.suns.push_back({});
     lights.sky = {{0.2f, 0.2f, 0.2f}, {0.2f, 0.2f, 0.2f}, {0.2f, 0.2f, 0.2f}};  // one value off the sphere
     const RenderSettings s{.width = 48, .height = 32, .spp = 16, .seed = 5};
-    RenderStats stats;
-    Image img = r.render({.position = {0, 0, 3}, .look_at = {0, 0, 0}, .fov_deg = 45}, lights, s, 0, &stats);
-    return std::pair{img, stats.rays};
+    RenderedFrame f = r.render({.position = {0, 0, 3}, .look_at = {0, 0, 0}, .fov_deg = 45}, lights, s, 0);
+    return std::pair{std::move(f.image), f.stats.rays};
   };
   const auto [culled, culled_rays] = render(false);
   const auto [full, full_rays] = render(true);
@@ -156,11 +155,11 @@ TEST(Analytic, RefitAfterDeformationMovesTheObject) {
   lights.sky = {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}};
   const Camera cam{.position = {0, 0, 4}, .fov_deg = 60};
   const RenderSettings s{.width = 32, .height = 16, .spp = 1};
-  const Image before = r.render(cam, lights, s, 0);
+  const Image before = r.render(cam, lights, s, 0).image;
   for (Vec3f& p : sphere.positions) p.x += 2;
   r.update_mesh(id, sphere.positions, sphere.normals);
   r.commit();
-  const Image after = r.render(cam, lights, s, 0);
+  const Image after = r.render(cam, lights, s, 0).image;
   // World x = -1 and +1 fall on image columns 12 and 19.
   EXPECT_LT(before.at(12, 8).x, 0.9f);  // sphere on the left
   EXPECT_FLOAT_EQ(before.at(19, 8).x, 1.0f);
@@ -173,7 +172,7 @@ TEST(Analytic, ErrorsAreReported) {
   r.set_materials({lambert(0.5f)});
   Mesh bad = make_sphere({0, 0, 0}, 1, 4, /*material=*/3);
   EXPECT_THROW(r.add_mesh(bad, false), std::invalid_argument);
-  EXPECT_THROW(r.render({}, {}, {}, 0), std::logic_error);  // not committed
+  EXPECT_THROW(r.render({}, {}, {}, 0).image, std::logic_error);  // not committed
 }
 
 Lights uniform_sky(float radiance) {
@@ -197,7 +196,7 @@ TEST(Analytic, WhiteFurnaceIsOneInEverySamplingMode) {
   const Renderer& r = *renderer;
   for (LightSampling mode : {LightSampling::mis, LightSampling::lights_only, LightSampling::bsdf_only}) {
     const RenderSettings s{.width = 32, .height = 32, .spp = 64, .max_depth = 8, .light_sampling = mode};
-    const Image img = r.render({.position = {0, 0, 2}, .fov_deg = 40}, uniform_sky(1), s, 0);
+    const Image img = r.render({.position = {0, 0, 2}, .fov_deg = 40}, uniform_sky(1), s, 0).image;
     double sum = 0;
     for (int y = 8; y < 24; ++y)
       for (int x = 8; x < 24; ++x) {
@@ -226,7 +225,7 @@ TEST(Analytic, EmissiveEnclosureIsAFurnaceInEverySamplingMode) {
   r.commit();
   for (LightSampling mode : {LightSampling::mis, LightSampling::lights_only, LightSampling::bsdf_only}) {
     const RenderSettings s{.width = 32, .height = 32, .spp = 64, .max_depth = 8, .light_sampling = mode};
-    const Image img = r.render({.position = {0, 0, 2}, .fov_deg = 40}, uniform_sky(0), s, 0);
+    const Image img = r.render({.position = {0, 0, 2}, .fov_deg = 40}, uniform_sky(0), s, 0).image;
     double sum = 0;
     for (int y = 8; y < 24; ++y)
       for (int x = 8; x < 24; ++x) sum += img.at(x, y).y;
@@ -256,12 +255,12 @@ TEST(Analytic, TexturesAreFilteredByTheRayFootprint) {
   // left is the texture's.
   const RenderSettings s{
       .width = 32, .height = 32, .spp = 1, .max_depth = 1, .light_sampling = LightSampling::bsdf_only};
-  const Image img = r.render(cam, uniform_sky(1), s, 0);
+  const Image img = r.render(cam, uniform_sky(1), s, 0).image;
   for (int y = 2; y < 30; ++y)
     for (int x = 2; x < 30; ++x) EXPECT_NEAR(img.at(x, y).x, 0.5f, 0.02f) << x << "," << y;
   // Close up, one texel to a pixel, the squares are resolved.
   const Camera near = looking_down(2.0f / 16);
-  const Image close = r.render(near, uniform_sky(1), s, 0);
+  const Image close = r.render(near, uniform_sky(1), s, 0).image;
   float lo = 1, hi = 0;
   for (const Vec3f& p : close.pixels) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
   EXPECT_GT(hi - lo, 0.5f);
@@ -295,7 +294,7 @@ TEST(Analytic, MetallicRoughnessAndEmissiveTexturesVaryTheMaterial) {
     const Camera cam = looking_down(2);
     const RenderSettings s{
         .width = 32, .height = 32, .spp = 16, .max_depth = 1, .light_sampling = LightSampling::bsdf_only};
-    const Image img = r.render(cam, uniform_sky(emissive ? 0.0f : 1.0f), s, 0);
+    const Image img = r.render(cam, uniform_sky(emissive ? 0.0f : 1.0f), s, 0).image;
     double left = 0, right = 0;
     for (int y = 4; y < 28; ++y)
       for (int x = 2; x < 12; ++x) left += img.at(x, y).x / 240, right += img.at(31 - x, y).x / 240;
@@ -331,7 +330,7 @@ TEST(Analytic, NormalMapsTiltTheShadingNormalTheGltfWay) {
     for (auto [sun, expect] : {std::pair{Vec3f{0, 1, 0}, std::cos(tilt)}, std::pair{toward, 1.0f}}) {
       Lights lights = uniform_sky(0);
       lights.suns.push_back({.direction = sun, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
-      const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4, .max_depth = 1}, 0);
+      const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4, .max_depth = 1}, 0).image;
       EXPECT_NEAR(mean_of(img, 0), 0.6 / kPi * 2 * expect, 0.01 * 0.6 / kPi * 2) << "axis " << axis;
     }
   }
@@ -358,7 +357,7 @@ TEST(Analytic, AlphaCutOutsLetRaysAndShadowsThrough) {
       r.set_materials({sheet});
       r.add_mesh(quad, false);
       r.commit();
-      EXPECT_NEAR(mean_of(r.render(down, uniform_sky(1), s, 0)), through, 0.02) << int(mode);
+      EXPECT_NEAR(mean_of(r.render(down, uniform_sky(1), s, 0).image), through, 0.02) << int(mode);
     }
     Renderer r;
     r.set_materials({sheet, lambert(0.6f)});
@@ -369,7 +368,8 @@ TEST(Analytic, AlphaCutOutsLetRaysAndShadowsThrough) {
     lights.suns.push_back({.direction = {0, 1, 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
     Camera under = down;  // between the sheet and the floor: it sees the floor alone
     under.position.y = 0.5f;
-    EXPECT_NEAR(mean_of(r.render(under, lights, s, 0), 0), 0.6 / kPi * 2 * through, 0.02 * 0.6 / kPi * 2) << int(mode);
+    EXPECT_NEAR(mean_of(r.render(under, lights, s, 0).image, 0), 0.6 / kPi * 2 * through, 0.02 * 0.6 / kPi * 2)
+        << int(mode);
   }
 }
 
@@ -388,7 +388,7 @@ TEST(Analytic, BeerLambertThroughAnAbsorbingSlab) {
   r.commit();
   const Camera cam{.position = {0, 0, 2}, .look_at = {0, 0, 0}, .projection = Projection::orthographic};
   Lights lights = uniform_sky(1);
-  const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4}, 0);
+  const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4}, 0).image;
   for (int c = 0; c < 3; ++c)
     EXPECT_NEAR(mean_of(img, c), std::exp(-water.absorption[c] * d), 0.01 * std::exp(-water.absorption[c] * d));
 }
@@ -408,7 +408,7 @@ TEST(Analytic, SunlightIsAttenuatedByTheWaterAboveAPoint) {
   Lights lights = uniform_sky(0);
   lights.suns.push_back({.direction = {0, 1, 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
   const Camera cam = looking_down(1, 1.0f);
-  const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4, .max_depth = 1}, 0);
+  const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4, .max_depth = 1}, 0).image;
   for (int c = 0; c < 3; ++c) {
     const double expect = 0.6 / kPi * 2 * std::exp(-water.absorption[c] * (1.5 + 1.0));
     EXPECT_NEAR(mean_of(img, c), expect, 0.01 * expect) << c;
@@ -444,7 +444,7 @@ TEST(Analytic, SunlightScatteredOnceAlongARayUnderTheSurface) {
                      .up = std::abs(dir.y) > 0.9f ? Vec3f{0, 0, -1} : Vec3f{0, 1, 0},
                      .projection = Projection::orthographic,
                      .ortho_height = 0.01f};
-    const Image img = r.render(cam, lights, {.width = 4, .height = 4, .spp = 256, .max_depth = 1}, 0);
+    const Image img = r.render(cam, lights, {.width = 4, .height = 4, .spp = 256, .max_depth = 1}, 0).image;
     const float cos_theta = dot(dir, toward_sun);
     const float phase = (1 - 0.49f) / (4 * kPi * std::pow(1 + 0.49f - 1.4f * cos_theta, 1.5f));
     for (int c = 0; c < 3; ++c) {
@@ -473,13 +473,15 @@ TEST(Analytic, AdaptiveSamplingStopsWhereTheImageIsSmoothAndStaysUnbiased) {
   lights.suns.push_back({.direction = {0, 1, 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 30});
   const Camera cam = looking_down(3);
   RenderSettings s{.width = 48, .height = 48, .spp = 256, .max_depth = 1, .seed = 5};
-  RenderStats full_stats, adaptive_stats;
-  Image full_var, adaptive_var;
-  const Image full = r.render(cam, lights, s, 0, &full_stats, nullptr, &full_var);
+  const RenderedFrame full_frame = r.render(cam, lights, s, 0, {.variance = true});
+  const Image &full = full_frame.image, &full_var = full_frame.variance;
+  const RenderStats& full_stats = full_frame.stats;
   s.adaptive = {.noise_threshold = 0.01f, .min_spp = 16};
   s.seed = 6;
-  Layers layers;
-  const Image adaptive = r.render(cam, lights, s, 0, &adaptive_stats, nullptr, &adaptive_var, &layers);
+  const RenderedFrame adaptive_frame = r.render(cam, lights, s, 0, {.variance = true, .layers = true});
+  const Image &adaptive = adaptive_frame.image, &adaptive_var = adaptive_frame.variance;
+  const Layers& layers = adaptive_frame.layers;
+  const RenderStats& adaptive_stats = adaptive_frame.stats;
   int at_min = 0, at_max = 0, agree = 0;
   for (float n : layers.samples) at_min += n == 16, at_max += n == 256;
   EXPECT_GT(at_min, 48 * 48 / 4) << "the lit floor stops early";
@@ -491,7 +493,7 @@ TEST(Analytic, AdaptiveSamplingStopsWhereTheImageIsSmoothAndStaysUnbiased) {
   }
   EXPECT_GE(agree, int(0.995 * double(full.pixels.size())));
   tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-  const Image single = r.render(cam, lights, s, 0);
+  const Image single = r.render(cam, lights, s, 0).image;
   EXPECT_EQ(single.pixels, adaptive.pixels);
 }
 
@@ -525,7 +527,7 @@ TEST(Analytic, LightSamplingBsdfSamplingAndMisAgree) {
     int k = 0;
     for (LightSampling mode : {LightSampling::mis, LightSampling::lights_only, LightSampling::bsdf_only}) {
       const RenderSettings s{.width = 24, .height = 16, .spp = 2048, .max_depth = 3, .seed = 3, .light_sampling = mode};
-      means[k++] = mean_of(r.render(cam, lights, s, 0));
+      means[k++] = mean_of(r.render(cam, lights, s, 0).image);
     }
     EXPECT_NEAR(means[1], means[0], 0.01 * means[0]) << "lights only, water " << water;
     EXPECT_NEAR(means[2], means[0], 0.01 * means[0]) << "BSDF only, water " << water;
@@ -558,8 +560,9 @@ TEST(Analytic, EveryFeatureIsDeterministicWhateverTheThreadCount) {
     lights.time = 0.3f;
     const Camera cam{.position = {0, 0.5f, 2.5f}, .aperture_radius = 0.05f, .shutter_travel = {0.1f, 0, 0}};
     Layers layers;
-    Image img =
-        r.render(cam, lights, {.width = 24, .height = 16, .spp = 4, .seed = 5}, 2, nullptr, nullptr, nullptr, &layers);
+    RenderedFrame f = r.render(cam, lights, {.width = 24, .height = 16, .spp = 4, .seed = 5}, 2, {.layers = true});
+    Image img = std::move(f.image);
+    layers = std::move(f.layers);
     img.pixels.insert(img.pixels.end(), layers.albedo.pixels.begin(), layers.albedo.pixels.end());
     for (std::size_t i = 0; i < layers.depth.size(); ++i)
       img.pixels.push_back({layers.depth[i], layers.alpha[i], layers.part[i]});
@@ -594,8 +597,7 @@ TEST(Analytic, OrthographicCameraAndLayers) {
   const RenderSettings s{.width = 64, .height = 64, .spp = 16, .max_depth = 1};
   for (float z : {2.0f, 20.0f}) {
     const Camera cam{.position = {0, 0, z}, .projection = Projection::orthographic, .ortho_height = 1.2f};
-    Layers layers;
-    r.render(cam, uniform_sky(1), s, 0, nullptr, nullptr, nullptr, &layers);
+    const Layers layers = r.render(cam, uniform_sky(1), s, 0, {.layers = true}).layers;
     const double area = coverage(layers) / (64.0 * 64.0) * 1.2 * 1.2;
     EXPECT_NEAR(area, kPi * 0.09, 0.01 * kPi * 0.09) << z;
     const std::size_t centre = 32 * 64 + 32;
@@ -615,9 +617,10 @@ TEST(Analytic, ThinLensBlursOutOfFocus) {
   const Renderer& r = *renderer;
   const RenderSettings s{.width = 64, .height = 64, .spp = 64, .max_depth = 1};
   auto layers_for = [&](float aperture, float focus) {
-    Layers layers;
-    r.render({.position = {0, 0, 3}, .fov_deg = 20, .aperture_radius = aperture, .focus_distance = focus},
-             uniform_sky(1), s, 0, nullptr, nullptr, nullptr, &layers);
+    const Layers layers =
+        r.render({.position = {0, 0, 3}, .fov_deg = 20, .aperture_radius = aperture, .focus_distance = focus},
+                 uniform_sky(1), s, 0, {.layers = true})
+            .layers;
     return layers;
   };
   const Layers pinhole = layers_for(0, 0), focused = layers_for(0.05f, 2.7f), blurred = layers_for(0.05f, 1.0f);
@@ -639,9 +642,9 @@ TEST(Analytic, MotionBlurSpreadsAMovingSphereOverItsPath) {
   r.update_mesh(id, ball.positions, ball.normals, moved, ball.normals);
   r.commit();
   const Camera cam{.position = {0, 0, 3}, .projection = Projection::orthographic, .ortho_height = 2};
-  Layers layers;
-  r.render(cam, uniform_sky(1), {.width = 128, .height = 128, .spp = 256, .max_depth = 1}, 0, nullptr, nullptr, nullptr,
-           &layers);
+  const Layers layers =
+      r.render(cam, uniform_sky(1), {.width = 128, .height = 128, .spp = 256, .max_depth = 1}, 0, {.layers = true})
+          .layers;
   EXPECT_NEAR(layers.alpha[64 * 128 + 64], 0.2f, 0.03f);  // the centre of the streak
   EXPECT_NEAR(layers.alpha[64 * 128 + 40], 0.2f, 0.03f);
   EXPECT_EQ(layers.alpha[64 * 128 + 2], 0.0f);                                   // beyond its ends

@@ -5,7 +5,6 @@
 
 #include "app/json_reader.h"
 #include "app/scene_fish.h"
-#include "deform/distance.h"
 
 namespace finray::app {
 
@@ -18,14 +17,9 @@ PanelPose pose_panel(const FigurePanel& panel, const swim::Rig& rig) {
     out.pose = swim::rest_pose(rig);
   } else if (panel.move) {
     const AxisMove& m = *panel.move;
-    const std::vector<Vec3d>& rest = rig.rest_axis.points;
-    std::vector<Vec3d> points(rest.begin(), rest.end());
-    const std::size_t i = std::size_t(m.point);
-    if (m.preserve)
-      points = deform::move_point_preserving_distances(rest, i, to_double(m.offset),
-                                                       m.steps < 0 ? rest.size() : std::size_t(m.steps));
-    else points[i] += to_double(m.offset);
-    swim::pose_into(rig, out.state, std::move(points), out.pose);
+    swim::pose_into(rig, out.state,
+                    swim::moved_axis_points(rig, std::size_t(m.point), to_double(m.offset), m.preserve, m.steps),
+                    out.pose);
   } else {
     swim::pose_into(rig, out.state, out.pose);
   }

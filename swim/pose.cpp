@@ -12,6 +12,15 @@ Vec3f follow_offset(const Rig& rig, const SwimState& state) {
   return to_float(rig.path->position(state.distance - middle) - rig.path->position(-middle));
 }
 
+std::vector<Vec3d> moved_axis_points(const Rig& rig, std::size_t point, Vec3d offset, bool preserve, int steps) {
+  const std::vector<Vec3d>& rest = rig.rest_axis.points;
+  if (preserve)
+    return deform::move_point_preserving_distances(rest, point, offset, steps < 0 ? rest.size() : std::size_t(steps));
+  std::vector<Vec3d> points = rest;
+  points[point] += offset;
+  return points;
+}
+
 FishPose rest_pose(const Rig& rig) {
   FishPose pose;
   pose.axis = rig.rest_axis;

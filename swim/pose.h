@@ -45,6 +45,12 @@ void pose_into(const Rig& rig, const SwimState& state, FishPose& pose);
 // axis, in world space), the fins as `state` moves them.
 void pose_into(const Rig& rig, const SwimState& state, std::vector<Vec3d> axis_points, FishPose& pose);
 
+// The rest axis' control points with point `point` moved by `offset` (world,
+// metres), as the thesis moves one by hand (Figs. 3.4, 3.5); with `preserve`,
+// the distance preservation walk after it, stopped after `steps` placements
+// (negative: all). For pose_into.
+std::vector<Vec3d> moved_axis_points(const Rig& rig, std::size_t point, Vec3d offset, bool preserve, int steps);
+
 // The displacement of the fish's middle from where it was at the first
 // frame (what a following camera moves by).
 Vec3f follow_offset(const Rig& rig, const SwimState& state);

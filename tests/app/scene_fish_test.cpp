@@ -12,15 +12,19 @@
 namespace finray::app {
 namespace {
 
+// The barramundi of ../shared/models (a textured glTF fish), as a scene's fish.
+FishDesc barramundi() {
+  FishDesc d;
+  d.model = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
+  return d;
+}
+
 // A glTF fish keeps its base colour and normal textures for the renderer to
 // sample per pixel (with their mip pyramids), instead of baking them into
 // vertex colours; the normal map is read as data, not as sRGB colour.
 TEST(SceneFish, GltfBaseColourTextureIsKeptPerPixel) {
-  const std::filesystem::path file =
-      std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
-  FishDesc d;
-  d.model = file;
+  const FishDesc d = barramundi();
+  if (!std::filesystem::exists(d.model)) GTEST_SKIP() << d.model << " is not here";
   const SceneFish fish = make_scene_fish(d);
   const swim::Rig& rig = fish.rig;
   bool textured = false;
@@ -39,11 +43,8 @@ TEST(SceneFish, GltfBaseColourTextureIsKeptPerPixel) {
 // Load -> export -> load on the real model: the textures, embedded in the
 // .glb on the way out, come back as the same images.
 TEST(SceneFish, GltfRoundTripKeepsTheTextures) {
-  const std::filesystem::path file =
-      std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is not here";
-  FishDesc d;
-  d.model = file;
+  const FishDesc d = barramundi();
+  if (!std::filesystem::exists(d.model)) GTEST_SKIP() << d.model << " is not here";
   const SceneFish fish = make_scene_fish(d);
   const swim::Rig& rig = fish.rig;
   fish::GltfAnimation a;

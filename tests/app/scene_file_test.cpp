@@ -99,6 +99,20 @@ TEST(SceneFile, NumberTooLargeIsAnErrorAtItsPlace) {
   EXPECT_EQ(error_of("{\n  \"seed\": 1e999\n}"), "scenes/shot.json:2:11: error: number overflow parsing '1e999'");
 }
 
+// A file nested 100,000 levels deep (as a fuzzer or a broken generator
+// writes) is an error at the level that is too deep, not a stack overflow.
+TEST(SceneFile, DeepNestingIsAnErrorNotACrash) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  EXPECT_EQ(error_of(deep), "scenes/shot.json:1:257: error: arrays and objects nested more than 256 levels deep: "
+                            "this is not a scene file");
+  EXPECT_EQ(error_of("{\"fish\": " + deep + "}"),
+            "scenes/shot.json:1:265: error: arrays and objects nested more than 256 levels deep: this is not a scene "
+            "file");
+  // Brackets inside strings and comments do not count.
+  EXPECT_EQ(error_of("{\"zzz\": \"" + std::string(1000, '[') + "\" /* " + std::string(1000, '{') + " */}"),
+            "scenes/shot.json:1:2: error: unknown key \"zzz\"");
+}
+
 TEST(SceneFile, NulByteIsAnError) {
   EXPECT_EQ(error_of(std::string("{\n  // x\0y\n}", 12)),
             "scenes/shot.json:2:7: error: a NUL byte: this is not a text file");

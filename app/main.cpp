@@ -13,14 +13,116 @@
 // Exit status: 0 done, 1 runtime error, 2 usage or scene error.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "app/json_reader.h"
 
 namespace finray::app {
 namespace {
+
+constexpr const char* kThreadsHelp = "Worker threads (0, the default: every core)";
+
+// Validators that speak for finray: "must be a whole number of at least 1, not 2.5".
+CLI::Validator whole_number(long min) {
+  return CLI::Validator(
+      [min](std::string& s) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const long v = s.empty() ? 0 : std::strtol(s.c_str(), &end, 10);
+        if (s.empty() || *end != '\0' || errno == ERANGE || v < min || v > 2147483647)
+          return "must be a whole number of at least " + std::to_string(min) + ", not " + s;
+        return "";
+      },
+      "INT>=" + std::to_string(min));
+}
+CLI::Validator one_of(std::vector<std::string> names) {
+  return CLI::Validator(
+      [names](std::string& s) -> std::string {
+        if (std::find(names.begin(), names.end(), s) != names.end()) return "";
+        std::string list;
+        for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+        const std::string best = nearest(s, names);
+        return "must be one of " + list + ", not " + s + (best.empty() ? "" : " (did you mean " + best + "?)");
+      },
+      "NAME");
+}
+CLI::Validator number_in(double lo, double hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = s.empty() ? 0 : std::strtod(s.c_str(), &end);
+        if (s.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
+          std::ostringstream m;
+          m << "must be a number from " << lo << " to " << hi << ", not " << s;
+          return m.str();
+        }
+        return "";
+      },
+      "NUMBER");
+}
+
+// "did you mean" for a mistyped subcommand or option of `app`.
+std::string suggestion(const std::string& word, const std::vector<std::string>& names) {
+  const std::string best = nearest(word, names);
+  return best.empty() ? "" : " (did you mean " + best + "?)";
+}
+std::vector<std::string> subcommand_names(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+    names.push_back(sub->get_name());
+  return names;
+}
+std::vector<std::string> option_names(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : app.get_options())
+    for (const std::string& n : o->get_lnames()) names.push_back("--" + n);
+  return names;
+}
+
+// Usage errors in one line each, naming what was wrong: CLI11's own words
+// for most, finray's for a value a validator refused and for unknown
+// commands and options (with the nearest as a suggestion).
+int usage_error(const CLI::App& cli, const CLI::ParseError& e) {
+  const CLI::App* app = &cli;
+  std::string where = "finray";
+  while (!app->get_subcommands().empty()) {
+    app = app->get_subcommands().back();
+    where += " " + app->get_name();
+  }
+  std::string what = e.what();
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    const std::vector<std::string> extra = app->remaining();
+    const std::string first = extra.empty() ? "" : extra.front();
+    if (app == &cli && !first.empty() && first[0] != '-')
+      what = "no command \"" + first + "\"" + suggestion(first, subcommand_names(cli));
+    else if (!first.empty() && first[0] == '-')
+      what = "no option " + first + suggestion(first.substr(0, first.find('=')), option_names(*app));
+    else what = "unexpected argument \"" + first + "\"";
+  } else if (dynamic_cast<const CLI::RequiredError*>(&e) && what == "A subcommand is required") {
+    const std::vector<std::string> commands = subcommand_names(*app), extra = app->remaining();
+    std::string list;
+    for (const std::string& c : commands) list += (list.empty() ? "" : "|") + c;
+    what = extra.empty() || extra.front()[0] == '-'
+               ? "no command given: " + where + " " + list
+               : "no command \"" + extra.front() + "\"" + suggestion(extra.front(), commands);
+  } else if (dynamic_cast<const CLI::RequiredError*>(&e) && what == "scene is required") {
+    what = "no scene file given: " + where + " SCENE.json";
+  } else if (dynamic_cast<const CLI::ValidationError*>(&e)) {
+    // "--spp: must be a whole number ..." -> "--spp must be a whole number ..."
+    if (const auto colon = what.find(": "); colon != std::string::npos) what.replace(colon, 2, " ");
+  }
+  std::cerr << where << ": " << what << "\n"
+            << "Run '" << where << " --help' for the options.\n";
+  return 2;
+}
 
 // Every subcommand's arguments, filled by CLI11.
 struct Args {
@@ -39,11 +141,11 @@ CLI::App* add_render(CLI::App& cli, RenderArgs& a) {
   render_cmd->add_option("scene", a.scene, "Scene file (JSON)")->required();
   render_cmd->add_option("--frames", a.frames, "Frames to render: 12, 0-47, 0-47:2, 0,4,8 (default: all)");
   render_cmd->add_option("--size", a.size, "Image size WIDTHxHEIGHT (default: the scene's)");
-  render_cmd->add_option("--spp", a.spp, "Samples per pixel (default: the scene's)")->check(CLI::PositiveNumber);
+  render_cmd->add_option("--spp", a.spp, "Samples per pixel (default: the scene's)")->check(whole_number(1));
   render_cmd->add_option("--out", a.out, "Output folder (default: the scene's)");
   render_cmd->add_option("--format", a.format, "png, exr or both (default: the scene's)")
-      ->check(CLI::IsMember({"png", "exr", "both"}));
-  render_cmd->add_option("--threads", a.threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+      ->check(one_of({"png", "exr", "both"}));
+  render_cmd->add_option("--threads", a.threads, kThreadsHelp)->check(whole_number(0));
   render_cmd->add_option("--video", a.video, "Also encode the PNG frames to this mp4 with ffmpeg");
   render_cmd->add_flag("--denoise", a.denoise,
                        "Denoise the frames, guided by their albedo, normal and depth (EXRs keep the noisy beauty "
@@ -52,11 +154,11 @@ CLI::App* add_render(CLI::App& cli, RenderArgs& a) {
       ->add_option("--noise-threshold", a.noise_threshold,
                    "Adaptive sampling: a pixel stops once its noise is below this fraction of its value "
                    "(e.g. 0.02; 0 turns it off; --spp stays the most a pixel takes)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(number_in(0, 1));
   render_cmd->add_flag("--preview", a.preview,
                        "A quick look for framing a shot: 8 samples, denoised, half size (unless --size), into the "
                        "output folder's name + \"-preview\", replacing what is there");
-  render_cmd->add_option("--seed", a.seed, "Sampler seed (default: the scene's)")->check(CLI::NonNegativeNumber);
+  render_cmd->add_option("--seed", a.seed, "Sampler seed (default: the scene's)")->check(whole_number(0));
   render_cmd->add_flag("--quiet", a.quiet, "No progress output");
   render_cmd->add_flag("--skip-existing", a.skip_existing, "Keep frames that are already complete (resume)");
   render_cmd->add_flag("--overwrite", a.overwrite, "Replace frames that are already complete");
@@ -66,7 +168,7 @@ CLI::App* add_render(CLI::App& cli, RenderArgs& a) {
   render_cmd
       ->add_option("--claim-timeout", a.claim_timeout_s,
                    "Seconds after which another process' claim on a frame is stale (default 21600)")
-      ->check(CLI::PositiveNumber);
+      ->check(number_in(1e-3, 1e9));
 
   return render_cmd;
 }
@@ -98,10 +200,10 @@ BenchCommands add_bench(CLI::App& cli, BenchDeformArgs& d, BenchRenderArgs& r) {
   CLI::App* bench_cmd = cli.add_subcommand("bench", "Benchmarks");
   bench_cmd->require_subcommand(1);
   CLI::App* bench_deform = bench_cmd->add_subcommand("deform", "Bind and deform throughput on a procedural fish");
-  bench_deform->add_option("--vertices", d.vertices, "Approximate vertex count (default 1000000)");
-  bench_deform->add_option("--repeats", d.repeats, "Timed runs, median reported (default 9)");
-  bench_deform->add_option("--threads", d.threads, "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  bench_deform->add_option("--vertices", d.vertices, "Approximate vertex count (default 1000000)")
+      ->check(whole_number(1000));
+  bench_deform->add_option("--repeats", d.repeats, "Timed runs, median reported (default 9)")->check(whole_number(1));
+  bench_deform->add_option("--threads", d.threads, kThreadsHelp)->check(whole_number(0));
   bench_deform->add_flag("--json", d.json, "Print JSON");
   bench_deform->add_option("--write-mesh", d.write_mesh, "Also write the rest mesh as binary PLY (for peers)");
 
@@ -109,9 +211,8 @@ BenchCommands add_bench(CLI::App& cli, BenchDeformArgs& d, BenchRenderArgs& r) {
   bench_render->add_option("scene", r.scene, "Scene file (JSON)")->required();
   bench_render->add_option("--frames", r.frames, "Frames to render and time (default 0-2)");
   bench_render->add_option("--size", r.size, "Image size WIDTHxHEIGHT (default: the scene's)");
-  bench_render->add_option("--spp", r.spp, "Samples per pixel (default: the scene's)")->check(CLI::PositiveNumber);
-  bench_render->add_option("--threads", r.threads, "Worker threads (default: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  bench_render->add_option("--spp", r.spp, "Samples per pixel (default: the scene's)")->check(whole_number(1));
+  bench_render->add_option("--threads", r.threads, kThreadsHelp)->check(whole_number(0));
   bench_render->add_flag("--json", r.json, "Print JSON (with the camera, for running a peer)");
 
   return {bench_deform, bench_render};
@@ -123,8 +224,8 @@ CLI::App* add_figures(CLI::App& cli, FiguresArgs& a) {
   figures_cmd->add_option("--out", a.out, "Output folder (default out/figures)");
   figures_cmd->add_option("--only", a.only, "Only these figures, e.g. fig_3_6 fig_3_7");
   figures_cmd->add_option("--size", a.size, "Panel size WIDTHxHEIGHT (default: each scene's)");
-  figures_cmd->add_option("--spp", a.spp, "Samples per pixel (default: each scene's)")->check(CLI::PositiveNumber);
-  figures_cmd->add_option("--threads", a.threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  figures_cmd->add_option("--spp", a.spp, "Samples per pixel (default: each scene's)")->check(whole_number(1));
+  figures_cmd->add_option("--threads", a.threads, kThreadsHelp)->check(whole_number(0));
   figures_cmd->add_flag("--quiet", a.quiet, "No progress output");
 
   return figures_cmd;
@@ -133,13 +234,13 @@ CLI::App* add_figures(CLI::App& cli, FiguresArgs& a) {
 CLI::App* add_export(CLI::App& cli, ExportArgs& a) {
   CLI::App* export_cmd = cli.add_subcommand("export", "Write a frame's posed geometry for another renderer");
   export_cmd->add_option("scene", a.scene, "Scene file (JSON)")->required();
-  export_cmd->add_option("--frame", a.frame, "Frame to pose (default 0)");
+  export_cmd->add_option("--frame", a.frame, "Frame to pose (default 0)")->check(whole_number(0));
   export_cmd->add_option("--obj", a.obj, "Wavefront OBJ to write (with its .mtl beside it)");
   export_cmd->add_option("--gltf", a.gltf, "glTF 2.0 to write (.glb or .gltf): the swim as morph targets");
   export_cmd->add_option("--frames", a.frames,
                          "With --gltf: bake these frames of the shot (default: one looping swim cycle)");
   export_cmd->add_option("--keys", a.keys, "With --gltf: key poses in the cycle (default: one per frame)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number(1));
 
   return export_cmd;
 }
@@ -159,10 +260,32 @@ int main(int argc, char** argv) {
   CLI::App* figures_cmd = add_figures(cli, args.figures);
   CLI::App* export_cmd = add_export(cli, args.export_args);
 
+  cli.footer(
+      "Examples:\n"
+      "  finray render scenes/underwater.json --preview      a quick look, in out/underwater-preview\n"
+      "  finray render scenes/tuna_swim.json --frames 0-47:4 --spp 64 --video out/tuna.mp4\n"
+      "  finray info scenes/barramundi.json                   the fish as rigged: parts, fins, axis\n"
+      "Exit status: 0 done; 1 a runtime error (a file could not be written, the renderer failed);\n"
+      "2 a usage or scene error (the message names the option, or the file, line and column).");
+  // A first word that is neither an option nor a command: say so (CLI11 would say only that a command is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::vector<std::string> commands = subcommand_names(cli);
+    if (std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+      std::cerr << "finray: no command \"" << argv[1] << "\"" << suggestion(argv[1], commands)
+                << "\nRun 'finray --help' for the commands.\n";
+      return 2;
+    }
+  }
   try {
     cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? 0 : 2;
+    return usage_error(cli, e);
   }
   try {
     if (*render_cmd) return run_render(args.render);

@@ -53,7 +53,7 @@ struct Process {
   std::string stderr_text() const { return slurp(err); }
 };
 
-Process start(const std::vector<std::string>& args, const fs::path& err) {
+Process start(const std::vector<std::string>& args, const fs::path& err, const fs::path& out = "/dev/null") {
   std::vector<std::string> all = {FINRAY_EXE};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -61,7 +61,7 @@ Process start(const std::vector<std::string>& args, const fs::path& err) {
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   Process p;
   p.err = err;
@@ -72,12 +72,12 @@ Process start(const std::vector<std::string>& args, const fs::path& err) {
 
 struct Result {
   int status;
-  std::string err;
+  std::string err, out;
 };
 Result run(const std::vector<std::string>& args, const fs::path& dir) {
-  Process p = start(args, dir / "stderr.txt");
+  Process p = start(args, dir / "stderr.txt", dir / "stdout.txt");
   const int status = p.wait();
-  return {status, p.stderr_text()};
+  return {status, p.stderr_text(), slurp(dir / "stdout.txt")};
 }
 
 // A tiny shot that extends the default scene: 6 frames of 64x36.
@@ -199,6 +199,42 @@ TEST(Cli, BadArgumentsGiveStatus2) {
   EXPECT_EQ(run({"render"}, dir.path).status, 2);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(run({"--version"}, dir.path).status, 0);
+}
+
+// Every bad value, command and option gets finray's own line (and a second
+// pointing at --help), status 2, and a "did you mean" where a name is near.
+TEST(Cli, UsageErrorsSpeakPlainlyAndSuggest) {
+  TempDir dir("usage");
+  const std::string scene = tiny_scene(dir.path).string(), out = (dir.path / "frames").string();
+  auto expect = [&](std::vector<std::string> args, const std::string& first_line) {
+    const Result r = run(args, dir.path);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(r.err.substr(0, r.err.find('\n')), first_line);
+    EXPECT_EQ(lines(r.err), 2u) << r.err;
+  };
+  expect({"render", scene, "--out", out, "--spp", "2.5"},
+         "finray render: --spp must be a whole number of at least 1, not 2.5");
+  expect({"render", scene, "--out", out, "--spp", "-3"},
+         "finray render: --spp must be a whole number of at least 1, not -3");
+  expect({"render", scene, "--out", out, "--spp", "0"},
+         "finray render: --spp must be a whole number of at least 1, not 0");
+  expect({"render", scene, "--threads", "two"},
+         "finray render: --threads must be a whole number of at least 0, not two");
+  expect({"render", scene, "--noise-threshold", "2"},
+         "finray render: --noise-threshold must be a number from 0 to 1, not 2");
+  expect({"render", scene, "--format", "exrr"},
+         "finray render: --format must be one of png, exr, both, not exrr (did you mean exr?)");
+  expect({"rendr", scene}, "finray: no command \"rendr\" (did you mean render?)");
+  expect({"bench", "rendr"}, "finray bench: no command \"rendr\" (did you mean render?)");
+  expect({"render", scene, "--fames", "0"}, "finray render: no option --fames (did you mean --frames?)");
+  expect({"render"}, "finray render: no scene file given: finray render SCENE.json");
+  expect({}, "finray: no command given: finray render|validate|info|stats|bench|figures|export");
+  EXPECT_FALSE(fs::exists(out));
+  const Result help = run({"--help"}, dir.path);
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("Exit status: 0 done; 1 a runtime error"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("Examples:"), std::string::npos);
+  EXPECT_NE(run({"render", "--help"}, dir.path).out.find("0, the default: every core"), std::string::npos);
 }
 
 TEST(Cli, UnwritableOutputFolderIsARuntimeError) {

@@ -7,21 +7,27 @@ FINRAY = $(BUILD)/app/finray
 # CI=true (as .ci/run is run) builds with warnings as errors.
 WERROR = $(if $(filter true,$(CI)),ON,OFF)
 
-.PHONY: all deps build demo test bench goldens figures clean
+.PHONY: all deps configure build demo test bench goldens figures clean
 all: build
 
 deps:
 	scripts/install-deps
 
-build: deps
+configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DFINRAY_WERROR=$(WERROR)
+
+build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
-demo: build
+# The demo builds the finray executable alone, not the tests and benchmarks.
+demo: configure
+	cmake --build $(BUILD) -j$(JOBS) --target finray
 	$(FINRAY) render scenes/underwater.json --out out/underwater --video out/underwater.mp4 --overwrite
 
+# Every test; then each skipped test with its reason (scripts/skipped-tests).
 test: build
-	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
+	cd $(BUILD) && ctest --output-on-failure -j$(JOBS); status=$$?; \
+	  $(CURDIR)/scripts/skipped-tests Testing/Temporary/LastTest.log; exit $$status
 
 # Regenerates the golden-image references after a deliberate change; review
 # them as an image diff before committing.

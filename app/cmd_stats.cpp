@@ -15,6 +15,22 @@
 
 namespace finray::app {
 
+namespace {
+
+// The Strouhal number is undefined for a fish that swims in place (no
+// speed) or does not beat: null in JSON, "-" in the table.
+nlohmann::json strouhal_json(const swim::GaitStats& g) {
+  return g.strouhal > 0 ? nlohmann::json(g.strouhal) : nlohmann::json(nullptr);
+}
+std::string strouhal_text(const swim::GaitStats& g) {
+  if (!(g.strouhal > 0)) return "-";
+  char s[16];
+  std::snprintf(s, sizeof s, "%.3f", g.strouhal);
+  return s;
+}
+
+}  // namespace
+
 int run_stats(const StatsArgs& args) {
   const Scene scene = load_scene(args.scene);
   const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
@@ -30,8 +46,8 @@ int run_stats(const StatsArgs& args) {
   swim::Rig still = rig;
   still.fins.clear();
   if (!args.json)
-    std::printf("%6s %9s %12s %9s %12s %11s %9s %9s %9s %7s %6s %11s %8s\n", "frame", "phase", "body_length", "change",
-                "edge_stretch", "control_edg", "tail_amp", "head_amp", "wavelen", "beat_hz", "St", "fin_root",
+    std::printf("%6s %9s %12s %9s %12s %12s %9s %9s %9s %7s %6s %11s %8s\n", "frame", "phase", "body_length", "change",
+                "edge_stretch", "control_edge", "tail_amp", "head_amp", "wavelen", "beat_hz", "St", "fin_root",
                 "fin_frac");
   swim::FishPose pose, still_pose;
   swim::GaitStats first;
@@ -69,23 +85,23 @@ int run_stats(const StatsArgs& args) {
                             {"head_amplitude", g.head_amplitude},
                             {"wavelength", g.wavelength},
                             {"tail_beat_hz", g.tail_beat_hz},
-                            {"strouhal", g.strouhal},
+                            {"strouhal", strouhal_json(g)},
                             {"fin_root_max_displacement", f.fin_root_max_displacement},
                             {"fin_deformed_fraction", f.fin_deformed_fraction}};
       // Offsets from the rest pose mean something only for a fish that stays put.
       if (!rig.path) row["head_offset"] = s.head_offset, row["tail_offset"] = s.tail_offset;
       out["frames"].push_back(row);
     } else {
-      std::printf("%6d %9.4f %12.6f %+8.3f%% %12.3e %11.3e %9.4f %9.4f %9.3f %7.3f %6.3f %11.2e %8.3f\n", frame,
+      std::printf("%6d %9.4f %12.6f %+8.3f%% %12.3e %12.3e %9.4f %9.4f %9.3f %7.3f %6s %11.2e %8.3f\n", frame,
                   state.phase, s.body_length, 100 * change, s.edge_stretch_rms, s.control_edge_error_max,
-                  g.tail_amplitude, g.head_amplitude, g.wavelength, g.tail_beat_hz, g.strouhal,
+                  g.tail_amplitude, g.head_amplitude, g.wavelength, g.tail_beat_hz, strouhal_text(g).c_str(),
                   f.fin_root_max_displacement, f.fin_deformed_fraction);
     }
   }
   out["summary"] = {{"body_length_change_max", worst_length},       {"edge_stretch_rms_max", worst_stretch},
                     {"control_edge_error_max", worst_edge},         {"tail_amplitude", first.tail_amplitude},
                     {"head_amplitude", first.head_amplitude},       {"wavelength", first.wavelength},
-                    {"tail_beat_hz", first.tail_beat_hz},           {"strouhal", first.strouhal},
+                    {"tail_beat_hz", first.tail_beat_hz},           {"strouhal", strouhal_json(first)},
                     {"amplitude_profile", first.amplitude_profile}, {"fin_root_max_displacement", worst_root},
                     {"fin_deformed_fraction_max", worst_fraction},  {"phase_never_decreases", phase_monotonic}};
   if (args.json) std::cout << out.dump(2) << "\n";
@@ -93,10 +109,10 @@ int run_stats(const StatsArgs& args) {
     std::printf(
         "max |body length change| %.3f%%, max edge stretch RMS %.3e, max control edge error %.3e\n"
         "first frame's gait: tail amplitude %.4f L, head amplitude %.4f L, wavelength %.3f L, tail beat "
-        "%.3f Hz, Strouhal %.3f; amplitude at 0, 1/4, 1/2, 3/4, 1 of the body %.4f %.4f %.4f %.4f %.4f L\n"
+        "%.3f Hz, Strouhal %s; amplitude at 0, 1/4, 1/2, 3/4, 1 of the body %.4f %.4f %.4f %.4f %.4f L\n"
         "fin roots moved at most %.2e m; at most %.1f%% of a fin's vertices deformed\n",
         100 * worst_length, worst_stretch, worst_edge, first.tail_amplitude, first.head_amplitude, first.wavelength,
-        first.tail_beat_hz, first.strouhal, first.amplitude_profile[0], first.amplitude_profile[1],
+        first.tail_beat_hz, strouhal_text(first).c_str(), first.amplitude_profile[0], first.amplitude_profile[1],
         first.amplitude_profile[2], first.amplitude_profile[3], first.amplitude_profile[4], worst_root,
         100 * worst_fraction);
   return 0;

@@ -38,7 +38,7 @@ struct GaitStats {
   double head_amplitude = 0;  // the same at the snout
   double wavelength = 0;      // body lengths, from the beat's phase along the body (0: the body does not move)
   double tail_beat_hz = 0;
-  double strouhal = 0;  // f 2 A / U (0: no speed or no tail beat)
+  double strouhal = 0;  // f 2 A / U (0: undefined, as for a fish in place or one that does not beat)
 };
 GaitStats measure_gait(const Rig& rig, const SwimState& state);
 

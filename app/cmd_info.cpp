@@ -15,6 +15,8 @@ int run_validate(const std::string& path) {
   const Scene scene = load_scene(path);
   const SceneFish fish = make_scene_fish(scene.fish);  // binds the mesh: catches what only the rig can see
   for (const std::string& w : fish.warnings) std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
+  if (const std::optional<std::string> w = wave_warning(fish.rig))
+    std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w->c_str());
   std::printf("%s: ok: %d frames at %g fps, %dx%d, %d spp, a %s of %zu vertices\n", path.c_str(), scene.frame_count,
               scene.frame_rate, scene.settings.width, scene.settings.height, scene.settings.spp,
               fish_name(scene.fish).c_str(), fish.rig.model.mesh.positions.size());
@@ -129,7 +131,11 @@ void print_description(const std::string& path, const Scene& scene, const SceneF
 int run_info(const std::string& path, bool json) {
   const Scene scene = load_scene(path);
   const SceneFish fish = make_scene_fish(scene.fish);
-  const nlohmann::json out = describe(path, scene, fish);
+  nlohmann::json out = describe(path, scene, fish);
+  if (const std::optional<std::string> w = wave_warning(fish.rig)) {
+    std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w->c_str());
+    out["warnings"].push_back(*w);
+  }
   if (json) std::cout << out.dump(2) << "\n";
   else print_description(path, scene, fish, out);
   return 0;

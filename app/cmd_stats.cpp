@@ -35,6 +35,8 @@ int run_stats(const StatsArgs& args) {
   const Scene scene = load_scene(args.scene);
   const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
   const swim::Rig rig = make_scene_fish(scene.fish).rig;
+  if (const std::optional<std::string> w = wave_warning(rig))
+    std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w->c_str());
   const auto edges = swim::unique_edges(rig.model.mesh);
   nlohmann::json out = {{"scene", args.scene},
                         {"preserve_length", name_in(kLengthPreservations, rig.spec.preserve_length)},

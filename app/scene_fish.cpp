@@ -1,5 +1,6 @@
 #include "app/scene_fish.h"
 
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 
@@ -8,6 +9,7 @@
 #include "fish/species.h"
 #include "renderer/image_io.h"
 #include "renderer/ray_scene.h"
+#include "swim/measure.h"
 
 namespace finray::app {
 namespace {
@@ -72,6 +74,19 @@ std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, const fish::FishMod
 }
 
 }  // namespace
+
+std::optional<std::string> wave_warning(const swim::Rig& rig) {
+  const std::optional<swim::WaveMismatch> w = swim::wave_not_carried(rig);
+  if (!w) return std::nullopt;
+  char m[320];
+  std::snprintf(m, sizeof m,
+                "the gait asks for a wavelength of %.2f body lengths, but a body axis of %d control points carries "
+                "%.2f: %s",
+                w->asked, w->control_points, w->measured,
+                w->enough ? ("give fish.axis.control_points " + std::to_string(w->enough) + " or more").c_str()
+                          : "no axis of up to 15 control points carries it");
+  return m;
+}
 
 fish::RayCast mesh_ray_cast(const Mesh& mesh) {
   auto rays = std::make_shared<render::RayScene>(1);

@@ -25,6 +25,11 @@ struct SceneFish {
 // SceneErrors naming what is wrong.
 SceneFish make_scene_fish(const FishDesc& desc);
 
+// When the rig's body axis cannot carry the wavelength its gait asks for
+// (swim::wave_not_carried), a warning that says so and how many control
+// points would. For validate, info and stats: rendering does not check.
+std::optional<std::string> wave_warning(const swim::Rig& rig);
+
 // Closest hits on `mesh` through the renderer's Embree scene, for fish::find_fins.
 fish::RayCast mesh_ray_cast(const Mesh& mesh);
 

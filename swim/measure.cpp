@@ -154,4 +154,26 @@ GaitStats measure_gait(const Rig& rig, const SwimState& state) {
   return g;
 }
 
+std::optional<WaveMismatch> wave_not_carried(const Rig& rig) {
+  const double asked = rig.spec.swim.gait.wave.wavelength;
+  auto measured = [](const Rig& r) { return measure_gait(r, steady_state(r.spec.swim, 0)).wavelength; };
+  auto carries = [&](double m) { return m > 0 && std::abs(m / asked - 1) <= kWavelengthTolerance; };
+  // No wave to measure where only the tail beats (the gait's envelope three
+  // quarters back under a tenth of the tail's): the body pivots.
+  const BodyWave& wave = rig.spec.swim.gait.wave;
+  if (deform::wave_envelope(wave, 0.75) < 0.1 * deform::wave_envelope(wave, 1.0)) return std::nullopt;
+  const double m = measured(rig);
+  if (!(m > 0) || carries(m)) return std::nullopt;  // 0: a body that does not move
+  WaveMismatch out{asked, m, rig.spec.control_points, 0};
+  // The same body in place on axes of more control points (the model is
+  // already placed: no further placement, path or fins).
+  RigSpec spec = rig.spec;
+  spec.position = {}, spec.heading_deg = 0, spec.path.clear(), spec.swim.travel = false;
+  for (int n = rig.spec.control_points + 1; n <= kMostControlPoints && !out.enough; ++n) {
+    spec.control_points = n;
+    if (carries(measured(make_rig(rig.model, {}, spec)))) out.enough = n;
+  }
+  return out;
+}
+
 }  // namespace finray::swim

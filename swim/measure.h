@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -41,6 +42,20 @@ struct GaitStats {
   double strouhal = 0;  // f 2 A / U (0: undefined, as for a fish in place or one that does not beat)
 };
 GaitStats measure_gait(const Rig& rig, const SwimState& state);
+
+// A body axis with too few control points cannot carry a short wave: the
+// wave measured on the swimming spine is longer than the gait's. Measured at
+// the steady gait; when the two differ by more than kWavelengthTolerance,
+// what the rig carries, and the fewest control points (up to
+// kMostControlPoints) that carry the gait's wavelength within it (0: none do).
+// A gait whose envelope moves the tail alone has no wave to measure: never a mismatch.
+constexpr double kWavelengthTolerance = 0.15;
+constexpr int kMostControlPoints = 15;
+struct WaveMismatch {
+  double asked = 0, measured = 0;  // body lengths
+  int control_points = 0, enough = 0;
+};
+std::optional<WaveMismatch> wave_not_carried(const Rig& rig);
 
 // Every edge of the mesh's triangles once, as (smaller, larger) vertex index.
 std::vector<std::pair<std::uint32_t, std::uint32_t>> unique_edges(const Mesh& mesh);

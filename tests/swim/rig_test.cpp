@@ -197,3 +197,27 @@ TEST(Rig, HeadingTurnsTheFish) {
 
 }  // namespace
 }  // namespace finray::swim
+
+namespace finray::swim {
+namespace {
+
+// Five control points cannot carry a wave of one body length (the spine
+// measures 1.86 L): the check says so and finds how many can; a rig that
+// carries its wave, and one whose tail alone beats, pass.
+TEST(Rig, AxisTooCoarseForTheWaveIsFound) {
+  const std::optional<WaveMismatch> coarse_axis = wave_not_carried(coarse());
+  ASSERT_TRUE(coarse_axis);
+  EXPECT_EQ(coarse_axis->asked, 1.0);
+  EXPECT_GT(coarse_axis->measured, 1.5);
+  EXPECT_EQ(coarse_axis->control_points, 5);
+  ASSERT_GT(coarse_axis->enough, 5);
+  RigSpec enough;
+  enough.control_points = coarse_axis->enough;
+  EXPECT_FALSE(wave_not_carried(coarse(enough)));
+  RigSpec tail_alone;
+  tail_alone.swim.gait = gait_preset(SwimMode::ostraciiform);
+  EXPECT_FALSE(wave_not_carried(coarse(tail_alone)));
+}
+
+}  // namespace
+}  // namespace finray::swim

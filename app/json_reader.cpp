@@ -1,5 +1,7 @@
 #include "app/json_reader.h"
 
+#include "core/json_nesting.h"
+
 #include <algorithm>
 #include <fstream>
 #include <sstream>
@@ -147,34 +149,8 @@ std::string read_file(const std::filesystem::path& path, const std::filesystem::
   return text.str();
 }
 
-// A scene is a few levels deep; anything past this is not one, and reading
-// it recursively (the location scan, merging, destruction) would overflow
-// the stack.
+// A scene is a few levels deep; anything past this is not one.
 constexpr int kMaxNesting = 256;
-
-// The byte at which `text` nests arrays and objects deeper than
-// kMaxNesting, or npos. Strings and comments are skipped as the parser
-// skips them.
-std::size_t too_deep_at(const std::string& text) {
-  int depth = 0;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '"') {
-      for (++i; i < text.size() && text[i] != '"'; ++i)
-        if (text[i] == '\\') ++i;
-    } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
-      while (i < text.size() && text[i] != '\n') ++i;
-    } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
-      const std::size_t end = text.find("*/", i + 2);
-      i = end == std::string::npos ? text.size() : end + 1;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxNesting) return i;
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return std::string::npos;
-}
 
 // Parses one file (no extends) into doc.files[file].
 void parse_one(const std::string& text, JsonDocument& doc, int file) {
@@ -182,7 +158,7 @@ void parse_one(const std::string& text, JsonDocument& doc, int file) {
   // nlohmann stops reading at a NUL byte as if the text ended there; a scene is text.
   if (const auto nul = text.find('\0'); nul != std::string::npos)
     throw SceneError(format_error(path, location_of_byte(text, nul), "a NUL byte: this is not a text file"));
-  if (const std::size_t deep = too_deep_at(text); deep != std::string::npos)
+  if (const std::size_t deep = json_nesting_exceeded_at(text, kMaxNesting); deep != std::string::npos)
     throw SceneError(format_error(path, location_of_byte(text, deep),
                                   "arrays and objects nested more than " + std::to_string(kMaxNesting) +
                                       " levels deep: this is not a scene file"));

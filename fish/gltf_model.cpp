@@ -6,9 +6,14 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <stdexcept>
+#include <string_view>
+
+#include "core/json_nesting.h"
 
 namespace finray::fish {
 namespace {
@@ -412,6 +417,27 @@ void read_primitive(const tinygltf::Mesh& gm, std::size_t pi, const Mat4& world,
   append_geometry(mesh, piece);
 }
 
+// A glTF's JSON (a .gltf's text, a .glb's first chunk) nested deeper than
+// this is an error before the JSON parser sees it: the parser recurses, and
+// 100,000 levels overflow the stack. Real files nest a dozen levels.
+constexpr int kMaxJsonNesting = 256;
+
+void check_json_nesting(const std::filesystem::path& path, bool binary) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string_view json = bytes;
+  if (binary) {  // 12-byte header, then the JSON chunk: its length, its type "JSON", its bytes
+    std::uint32_t length = 0;
+    if (bytes.size() < 20 || bytes.compare(16, 4, "JSON") != 0) return;  // tinygltf says what is wrong
+    std::memcpy(&length, bytes.data() + 12, 4);
+    json = json.substr(20, length);
+  }
+  if (const std::size_t at = json_nesting_exceeded_at(json, kMaxJsonNesting); at != std::string_view::npos)
+    throw std::runtime_error(path.string() + ": its JSON nests arrays and objects more than " +
+                             std::to_string(kMaxJsonNesting) + " levels deep (at byte " +
+                             std::to_string(at + (binary ? 20 : 0)) + "): not a glTF file finray can read");
+}
+
 // The file parsed, its required extensions checked (errors name the file).
 tinygltf::Model read_gltf_file(const std::filesystem::path& path, std::string& warn) {
   tinygltf::TinyGLTF loader;
@@ -421,6 +447,7 @@ tinygltf::Model read_gltf_file(const std::filesystem::path& path, std::string& w
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(file + ": cannot open the file");
   const bool binary = path.extension() == ".glb";
+  check_json_nesting(path, binary);
   const bool ok =
       binary ? loader.LoadBinaryFromFile(&gltf, &err, &warn, file) : loader.LoadASCIIFromFile(&gltf, &err, &warn, file);
   if (!ok) throw std::runtime_error(file + ": not a readable glTF 2.0 file: " + (err.empty() ? warn : err));

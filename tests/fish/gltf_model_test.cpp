@@ -223,6 +223,27 @@ TEST(Gltf, TruncatedAndCorruptedGlbNeverCrash) {
   EXPECT_NE(error_of(dir.path / "cut.glb").find("cut.glb"), std::string::npos);
 }
 
+// JSON nested 100,000 levels deep, in a .gltf or a .glb's JSON chunk, is an
+// error naming the file (the parser would overflow the stack); brackets in a
+// string do not count.
+TEST(Gltf, DeeplyNestedJsonIsAnErrorNotACrash) {
+  TempDir dir;
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string json = R"({"asset":{"version":"2.0"},"extras":)" + deep + "}";
+  std::ofstream(dir.path / "deep.gltf", std::ios::binary) << json;
+  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  std::ofstream(dir.path / "deep.glb", std::ios::binary)
+      << "glTF" + u32(2) + u32(std::uint32_t(20 + json.size())) + u32(std::uint32_t(json.size())) + "JSON" + json;
+  for (const char* name : {"deep.gltf", "deep.glb"}) {
+    const std::string e = error_of(dir.path / name);
+    EXPECT_EQ(e.rfind((dir.path / name).string(), 0), 0u) << e;
+    EXPECT_NE(e.find("more than 256 levels deep"), std::string::npos) << e;
+  }
+  std::ofstream(dir.path / "string.gltf", std::ios::binary)
+      << R"({"asset":{"version":"2.0","generator":")" + std::string(1000, '[') + "\"}}";
+  EXPECT_EQ(error_of(dir.path / "string.gltf").find("levels deep"), std::string::npos);
+}
+
 // The real model from outside the project (../shared/models, CC0).
 TEST(Gltf, BarramundiFish) {
   const fs::path file = fs::path(FINRAY_SOURCE_DIR) / "../shared/models/BarramundiFish/BarramundiFish.gltf";

@@ -33,7 +33,7 @@ std::string format_seconds(double t) {
   return s;
 }
 
-// Where the mesh comes from: a model file or a procedural species.
+// Where the mesh comes from: a model file or a procedural species (its size and resolution read by read_fish).
 void read_source(JsonReader& fish, FishDesc& f) {
   if (fish.has("model")) {
     if (fish.has("species")) fish.fail("species", "give either \"species\" or \"model\", not both");
@@ -49,15 +49,16 @@ void read_source(JsonReader& fish, FishDesc& f) {
     f.species = fish.string("species", f.species);
     if (f.species != "fin_box" && !fish::is_species(f.species)) {
       std::string names;
-      for (const fish::SpeciesName& s : fish::kSpeciesNames) names += std::string(names.empty() ? "" : ", ") + s.name;
-      fish.fail("species", "no procedural species \"" + f.species + "\" (there are " + names + ", and fin_box)");
+      std::vector<std::string> all = {"fin_box"};
+      for (const fish::SpeciesName& s : fish::kSpeciesNames) {
+        names += std::string(names.empty() ? "" : ", ") + s.name;
+        all.emplace_back(s.name);
+      }
+      const std::string best = nearest(f.species, all);
+      fish.fail("species", "no procedural species \"" + f.species + "\" (there are " + names + ", and fin_box)" +
+                               (best.empty() ? "" : "; did you mean \"" + best + "\"?"));
     }
   }
-  f.length = float(fish.number("length", f.length, 1e-3, 100));
-  f.rings = fish.integer("rings", f.rings, 8, 100000);
-  f.ring_vertices = fish.integer("ring_vertices", f.ring_vertices, 8, 100000);
-  f.rig.position = fish.vec3("position", f.rig.position);
-  f.rig.heading_deg = float(fish.number("heading", f.rig.heading_deg, -360, 360));
 }
 
 // The body axis: fish.axis.

@@ -25,18 +25,13 @@ int run_validate(const std::string& path) {
 
 namespace {
 
-std::vector<std::size_t> triangles_per_part(const Mesh& mesh) {
-  std::vector<std::size_t> count(mesh.parts.size(), 0);
-  for (std::uint32_t p : mesh.triangle_part) ++count[p];
-  return count;
-}
-
 // What `info --json` prints: the mesh, its parts and fins, the binding, the axis and the memory a frame takes.
 nlohmann::json describe(const std::string& path, const Scene& scene, const SceneFish& fish) {
   const swim::Rig& rig = fish.rig;
   const Mesh& mesh = rig.model.mesh;
   const std::size_t n = mesh.positions.size();
-  const std::vector<std::size_t> part_triangles = triangles_per_part(mesh);
+  std::vector<std::size_t> part_triangles(mesh.parts.size(), 0);
+  for (std::uint32_t p : mesh.triangle_part) ++part_triangles[p];
   // Per frame: deformed positions and normals (24 bytes a vertex), and the
   // float RGB image; the binding (16 bytes a vertex) and rest mesh are held once.
   const std::size_t frame_bytes =
@@ -90,7 +85,6 @@ void print_description(const std::string& path, const Scene& scene, const SceneF
   const swim::Rig& rig = fish.rig;
   const Mesh& mesh = rig.model.mesh;
   const std::size_t n = mesh.positions.size();
-  const std::vector<std::size_t> part_triangles = triangles_per_part(mesh);
   const bool excluded = rig.binding.policy == deform::OutsidePolicy::exclude;
   const nlohmann::json& fins = out["fins"];
   const std::size_t frame_bytes = out["frame_bytes"].get<std::size_t>();
@@ -109,8 +103,9 @@ void print_description(const std::string& path, const Scene& scene, const SceneF
   std::printf("  bound: %zu vertices, %zu beyond the axis ends (%s)\n", n, rig.binding.outside.size(),
               excluded ? "excluded, left unmoved" : "carried rigidly by the end frames");
   std::printf("  parts:");
-  for (std::size_t p = 0; p < mesh.parts.size(); ++p)
-    std::printf("%s %s (%zu)", p ? "," : "", mesh.parts[p].name.c_str(), part_triangles[p]);
+  for (std::size_t p = 0; p < out["parts"].size(); ++p)
+    std::printf("%s %s (%zu)", p ? "," : "", out["parts"][p]["name"].get<std::string>().c_str(),
+                out["parts"][p]["triangles"].get<std::size_t>());
   std::printf("\n  fins (%s):", fin_source(scene.fish) == FinSource::automatic ? "found automatically" : "named");
   for (const auto& f : fins)
     std::printf("\n    %-22s %-9s %5zu vertices, root %+.3f %+.3f %+.3f, %.3f m long%s",

@@ -422,9 +422,7 @@ void read_primitive(const tinygltf::Mesh& gm, std::size_t pi, const Mat4& world,
 // 100,000 levels overflow the stack. Real files nest a dozen levels.
 constexpr int kMaxJsonNesting = 256;
 
-void check_json_nesting(const std::filesystem::path& path, bool binary) {
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+void check_json_nesting(const std::filesystem::path& path, const std::string& bytes, bool binary) {
   std::string_view json = bytes;
   if (binary) {  // 12-byte header, then the JSON chunk: its length, its type "JSON", its bytes
     std::uint32_t length = 0;
@@ -447,9 +445,18 @@ tinygltf::Model read_gltf_file(const std::filesystem::path& path, std::string& w
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(file + ": cannot open the file");
   const bool binary = path.extension() == ".glb";
-  check_json_nesting(path, binary);
-  const bool ok =
-      binary ? loader.LoadBinaryFromFile(&gltf, &err, &warn, file) : loader.LoadASCIIFromFile(&gltf, &err, &warn, file);
+  // Read once: checked here, then parsed from memory (as tinygltf's own
+  // *FromFile do, with the file's folder for the relative URIs).
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in.good() && !in.eof()) throw std::runtime_error(file + ": cannot read the file");
+  if (bytes.empty()) throw std::runtime_error(file + ": not a readable glTF 2.0 file: the file is empty");
+  check_json_nesting(path, bytes, binary);
+  const std::string base_dir = path.parent_path().string();
+  const auto size = static_cast<unsigned int>(bytes.size());
+  const bool ok = binary ? loader.LoadBinaryFromMemory(
+                               &gltf, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()), size, base_dir)
+                         : loader.LoadASCIIFromString(&gltf, &err, &warn, bytes.data(), size, base_dir);
   if (!ok) throw std::runtime_error(file + ": not a readable glTF 2.0 file: " + (err.empty() ? warn : err));
   for (const std::string& ext : gltf.extensionsRequired)
     if (std::find(std::begin(kReadExtensions), std::end(kReadExtensions), ext) == std::end(kReadExtensions))

@@ -81,19 +81,28 @@ class FrameSampler {
         variance_(variance),
         layers_(layers) {}
 
+  // What one thread keeps from row to row: the rows' seeds and samplers
+  // (their storage reused), and the rays and camera paths it has traced.
+  struct Work {
+    std::vector<PixelSeed> seeds;
+    std::vector<Sampler> samplers;
+    std::uint64_t rays = 0, paths = 0;
+    Work() { seeds.reserve(kTile), samplers.reserve(kTile); }
+  };
+
   // The n (at most kTile) pixels from (x0, y): sampled, then stored.
-  // Counts the rays traced and the camera paths into `rays` and `paths`.
-  void render_row(int x0, int y, int n, std::uint64_t& rays, std::uint64_t& paths) {
+  void render_row(int x0, int y, int n, Work& work) {
     PixelSum sums[kTile];
-    sample_row(x0, y, n, sums, rays, paths);
+    sample_row(x0, y, n, sums, work);
     store_row(x0, y, n, sums);
   }
 
  private:
-  void sample_row(int x0, int y, int n, PixelSum* sums, std::uint64_t& rays, std::uint64_t& paths) const {
-    std::vector<PixelSeed> seeds;
-    std::vector<Sampler> samplers;
-    seeds.reserve(kTile), samplers.reserve(kTile);
+  void sample_row(int x0, int y, int n, PixelSum* sums, Work& work) const {
+    std::vector<PixelSeed>& seeds = work.seeds;
+    std::vector<Sampler>& samplers = work.samplers;
+    std::uint64_t &rays = work.rays, &paths = work.paths;
+    seeds.clear();
     RayQuery queries[kTile];
     Hit hits[kTile];
     bool found[kTile];
@@ -306,15 +315,14 @@ RenderedFrame Renderer::render(const Camera& camera, const Lights& lights, const
   std::atomic<std::uint64_t> total_rays{0}, total_paths{0};
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& tiles) {
-    std::uint64_t rays = 0, paths = 0;
+    FrameSampler::Work work;
     for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
       if (cancel && cancel->load(std::memory_order_relaxed)) break;
       const int x0 = tile % tiles_x * kTile, y0 = tile / tiles_x * kTile;
-      for (int y = y0; y < std::min(h, y0 + kTile); ++y)
-        sampler.render_row(x0, y, std::min(w - x0, kTile), rays, paths);
+      for (int y = y0; y < std::min(h, y0 + kTile); ++y) sampler.render_row(x0, y, std::min(w - x0, kTile), work);
     }
-    total_rays += rays;
-    total_paths += paths;
+    total_rays += work.rays;
+    total_paths += work.paths;
   });
 
   if (cancel && cancel->load()) throw Cancelled();

@@ -192,7 +192,7 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
     try {
       rendered = renderer.render({.frame = frame,
                                   .settings = scene.settings,
-                                  .extras = {.variance = scene.denoise, .layers = exr || scene.denoise},
+                                  .extras = {.layers = exr || scene.denoise, .split = scene.denoise},
                                   .cancel = options.abort},
                                  report);
     } catch (const render::Cancelled&) {
@@ -205,9 +205,10 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
     if (scene.denoise) {
       const auto t = std::chrono::steady_clock::now();
       noisy = std::move(image);
-      image = render::denoise(noisy, rendered.variance, layers);
+      image = render::denoise(noisy, layers, rendered.split);
       report.denoise_ms = ms_since(t);
       extra.push_back({"noisy", &noisy});
+      extra.push_back({"indirect", &rendered.split.indirect});
     }
 
     const auto t = std::chrono::steady_clock::now();

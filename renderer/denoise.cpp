@@ -140,6 +140,76 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
     }
 }
 
+// The edge-avoiding a-trous wavelet filter (Dammertz, Sewtz, Hanika & Lensch
+// 2010, "Edge-Avoiding A-Trous Wavelet Transform for fast Global Illumination
+// Filtering"), with the variance-guided colour weight of SVGF (Schied et al.
+// 2017): passes of a 5x5 B3-spline kernel whose taps are 1, 2, 4, ... pixels
+// apart, each tap weighted by how alike the two pixels' features are and how
+// far their colours differ in units of the expected noise, the variance
+// carried through each pass. It reaches far (about 2^passes pixels) at the
+// cost of 25 taps a pass: what light that is smooth but noisy needs.
+Image atrous(const Image& colour, const Image& variance, const Planes& features, const DenoiseSettings& s) {
+  const int w = colour.width, h = colour.height;
+  const std::size_t n = colour.pixels.size();
+  std::vector<Vec3f> c(colour.pixels.begin(), colour.pixels.end()), next(n);
+  std::vector<float> v(n), v_next(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = (variance.pixels[i].x + variance.pixels[i].y + variance.pixels[i].z) / 3;
+  constexpr float kernel[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
+  std::vector<float> v_blur(n);
+  for (int pass = 0; pass < s.passes; ++pass) {
+    const int step = 1 << pass;
+    // The variance, 3x3 blurred, for the colour weight's scale.
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float sum = 0, weight = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+            const float k = kernel[dx + 2] * kernel[dy + 2];
+            sum += k * v[std::size_t(yy) * std::size_t(w) + std::size_t(xx)], weight += k;
+          }
+        v_blur[std::size_t(y) * std::size_t(w) + std::size_t(x)] = sum / weight;
+      }
+    tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+      for (int y = rows.begin(); y < rows.end(); ++y)
+        for (int x = 0; x < w; ++x) {
+          const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+          const float li = luminance(c[i]);
+          const float scale = 1 / (s.colour_sigma * std::sqrt(v_blur[i]) + 1e-6f);
+          Vec3f sum;
+          float weights = 0, variances = 0;
+          for (int dy = -2; dy <= 2; ++dy) {
+            const int yy = y + dy * step;
+            if (yy < 0 || yy >= h) continue;
+            for (int dx = -2; dx <= 2; ++dx) {
+              const int xx = x + dx * step;
+              if (xx < 0 || xx >= w) continue;
+              const std::size_t j = std::size_t(yy) * std::size_t(w) + std::size_t(xx);
+              float distance = 0;
+              for (const std::vector<float>& plane : features.feature) {
+                const float d = plane[i] - plane[j];
+                distance += d * d;
+              }
+              const float weight =
+                  kernel[dx + 2] * kernel[dy + 2] * std::exp(-std::abs(li - luminance(c[j])) * scale - 0.5f * distance);
+              sum += c[j] * weight;
+              weights += weight;
+              variances += weight * weight * v[j];
+            }
+          }
+          next[i] = sum / weights;  // weights > 0: the pixel itself
+          v_next[i] = variances / (weights * weights);
+        }
+    });
+    std::swap(c, next);
+    std::swap(v, v_next);
+  }
+  Image out = make_image(w, h);
+  std::copy(c.begin(), c.end(), out.pixels.begin());
+  return out;
+}
+
 }  // namespace
 
 Image denoise(const Image& beauty, const Image& variance, const Layers& layers, const DenoiseSettings& settings) {
@@ -159,6 +229,23 @@ Image denoise(const Image& beauty, const Image& variance, const Layers& layers, 
     for (int b = r.begin(); b < r.end(); ++b)
       filter_rows(planes, settings, b * kBand, std::min(beauty.height, (b + 1) * kBand), out);
   });
+  return out;
+}
+
+Image denoise(const Image& beauty, const Layers& layers, const LightSplit& split, const DenoiseSettings& settings) {
+  const std::size_t n = beauty.pixels.size();
+  if (split.indirect.pixels.size() != n || split.direct_variance.pixels.size() != n ||
+      split.indirect_variance.pixels.size() != n)
+    throw std::invalid_argument("denoise: the light split must match the image's size");
+  Image direct = make_image(beauty.width, beauty.height);
+  for (std::size_t i = 0; i < n; ++i) direct.pixels[i] = beauty.pixels[i] - split.indirect.pixels[i];
+  Image out = denoise(direct, split.direct_variance, layers, settings);
+  DenoiseSettings wide = settings;
+  const float k = settings.indirect_feature_tolerance;
+  wide.albedo_sigma *= k, wide.normal_sigma *= k, wide.depth_sigma *= k, wide.alpha_sigma *= k;
+  const Image indirect = atrous(split.indirect, split.indirect_variance,
+                                make_planes(split.indirect, split.indirect_variance, layers, wide), wide);
+  for (std::size_t i = 0; i < n; ++i) out.pixels[i] += indirect.pixels[i];
   return out;
 }
 

@@ -27,11 +27,24 @@ struct DenoiseSettings {
   float normal_sigma = 0.25f;
   float depth_sigma = 0.05f;  // relative to the depth
   float alpha_sigma = 0.1f;
+  // The indirect light's filter (a-trous): its passes (it reaches about
+  // 2^(passes + 1) pixels), how many standard deviations of noise two
+  // pixels' luminances may differ by, and how much further apart their
+  // features may be than above (indirect light varies more slowly than what
+  // the camera sees directly).
+  int passes = 5;
+  float colour_sigma = 16;
+  float indirect_feature_tolerance = 2;
 };
 
 // `variance`: each pixel's variance of its mean (Renderer::render's);
 // `layers`: the first surfaces' features (their alpha, albedo, normal and
 // depth). Deterministic, and the same whatever the thread count.
 Image denoise(const Image& beauty, const Image& variance, const Layers& layers, const DenoiseSettings& settings = {});
+
+// The beauty as its two parts (FrameExtras::split): the direct light by the
+// non-local means above, with its own variance, and the indirect light, which
+// is smooth, by an edge-avoiding a-trous filter that reaches much further.
+Image denoise(const Image& beauty, const Layers& layers, const LightSplit& split, const DenoiseSettings& settings = {});
 
 }  // namespace finray::render

@@ -31,4 +31,12 @@ struct Layers {
   std::vector<float> samples;  // camera paths the pixel took (fewer than spp where adaptive sampling stopped it)
 };
 
+// The beauty as direct light (seen directly or after one scattering vertex:
+// sharp, and under water nearly noise-free) plus indirect light (two or more
+// vertices: smooth, and under water most of the noise), for the denoiser.
+struct LightSplit {
+  Image indirect;  // the beauty less it is the direct light
+  Image direct_variance, indirect_variance;
+};
+
 }  // namespace finray::render

@@ -161,6 +161,35 @@ class TruncatedExponential {
   bool uniform_ = false;
 };
 
+// An equal mixture of one truncated exponential per colour channel over the
+// segment [t0, t1], of rate rates[c] (channels whose exponential is no
+// density, an endless segment of rate 0, are left out). Drawing a channel
+// and then a distance from it, the density is the mixture's: the balance
+// heuristic over the channels, so that a channel the water absorbs fast does
+// not make noise in the others.
+class ChannelMixture {
+ public:
+  ChannelMixture(float t0, float t1, Vec3f rates) {
+    for (int c = 0; c < 3; ++c)
+      if (const TruncatedExponential d(t0, t1 - t0, rates[c]); d.valid()) parts_[count_++] = d;
+  }
+  int count() const { return count_; }
+  const TruncatedExponential& part(int i) const { return parts_[i]; }
+  float pdf(float t) const {
+    float sum = 0;
+    for (int i = 0; i < count_; ++i) sum += parts_[i].pdf(t);
+    return count_ > 0 ? sum / float(count_) : 0.0f;
+  }
+  // A distance from the channel std::min(count - 1, u_channel * count).
+  float sample(float u_channel, float u) const {
+    return parts_[std::min(count_ - 1, int(u_channel * float(count_)))].sample(u);
+  }
+
+ private:
+  TruncatedExponential parts_[3];
+  int count_ = 0;
+};
+
 // What a path vertex does to light: a surface's BSDF or the medium's phase
 // function, as f |cos| (or the phase) and the density of sampling it.
 class Vertex {
@@ -261,17 +290,20 @@ class PathTracer {
         medium_(world.medium ? &*world.medium : nullptr),
         sample_environment_(lights.environment.emits() && (lights.environment.sampled_as_light() ||
                                                            settings.light_sampling == LightSampling::lights_only)),
-        suns_along_rays_(settings.light_sampling != LightSampling::bsdf_only && !lights.suns.empty()) {
+        lights_along_rays_(settings.light_sampling != LightSampling::bsdf_only &&
+                           (!lights.suns.empty() || sample_environment_)) {
     // The brightest sun guides the directions drawn in the water.
     float brightest = 0;
     for (const SunCone& sun : lights.suns)
       if (luminance(sun.irradiance) > brightest) brightest = luminance(sun.irradiance), guide_ = &sun.axis;
   }
 
-  Vec3f trace(Ray ray, FirstSurface* first, const KnownHit* known) {
+  Vec3f trace(Ray ray, FirstSurface* first, const KnownHit* known, Vec3f* indirect) {
     const Light l = walk({ray, {1, 1, 1}, 0, false, 0}, first, true, known);
     const float limit = settings_.clamp_indirect, peak = max_component(l.indirect);
-    return l.direct + (limit > 0 && peak > limit ? l.indirect * (limit / peak) : l.indirect);
+    const Vec3f clamped = limit > 0 && peak > limit ? l.indirect * (limit / peak) : l.indirect;
+    if (indirect) *indirect = clamped;
+    return l.direct + clamped;
   }
 
  private:
@@ -290,9 +322,13 @@ class PathTracer {
     int depth;          // scattering events so far
     bool after_vertex;  // the ray leaves a scattering vertex (not the camera)
     float scatter_pdf;  // the density with which that vertex chose the ray
-    // That vertex's light from the suns was estimated along the camera ray
-    // (sun_scattering): the suns' discs found by the ray are left out.
-    bool suns_estimated = false;
+    // That vertex's light from the suns and the environment was estimated
+    // along the camera ray (line_scattering): the suns' discs the ray finds
+    // are left out, and the environment is weighted against the line's
+    // samples, whose density at the vertex over the vertex's own density is
+    // line_density.
+    bool lights_on_line = false;
+    float line_density = 0;
   };
   // Light a path brings back, by how many scattering vertices it passed.
   struct Light {
@@ -303,40 +339,35 @@ class PathTracer {
   // What the environment and the suns send along a ray that meets nothing,
   // weighted against the chance that light sampling found it (per unit throughput).
   Vec3f escaped(const Path& path) const {
-    return escaped_light(
-        lights_, path.ray.origin, path.ray.dir, sample_environment_,
-        [&](auto light_pdf) { return escape_weight(path.after_vertex, path.scatter_pdf, light_pdf); },
-        !path.suns_estimated);
+    if (path.lights_on_line) {
+      const EnvironmentLight& env = lights_.environment;
+      const Vec3f l = env.radiance(path.ray.dir);
+      if (!sample_environment_ || settings_.light_sampling != LightSampling::mis)
+        return sample_environment_ ? Vec3f{} : l;
+      return l * (path.scatter_pdf / (path.scatter_pdf + path.line_density * env.pdf(path.ray.dir)));
+    }
+    return escaped_light(lights_, path.ray.origin, path.ray.dir, sample_environment_,
+                         [&](auto light_pdf) { return escape_weight(path.after_vertex, path.scatter_pdf, light_pdf); });
   }
   // Follows the path to its end; `first` receives its first surface; `split`
   // splits its first segment through the medium (see there); `known` is the
   // first segment's closest hit, when it was traced already.
   Light walk(Path path, FirstSurface* first, bool split, const KnownHit* known = nullptr);
-  // Next-event estimation at v (of the suns too unless `suns` is false), then
-  // a new direction from it. False: the path ends.
-  bool scatter(Path& path, const Vertex& v, Light& light, bool suns = true);
-  // The suns' single scattering along the segment [t0, t1] of a ray through
-  // the water, per unit throughput (see there).
-  Vec3f sun_scattering(const Ray& ray, float t0, float t1);
-  // A distance in [t0, t1] from the channel-averaged density of the first
-  // scattering, truncated to the segment; pdf = 0 when there is none.
-  float sample_segment(Vec3f sigma_t, float t0, float t1, float& pdf) {
-    int positive = 0;
-    for (int c = 0; c < 3; ++c) positive += sigma_t[c] > 0;
-    pdf = 0;
-    if (positive == 0) return t0;
-    int pick = std::min(positive - 1, int(sampler_.next() * float(positive)));
-    const float u = sampler_.next();
-    int channel = 0;
-    for (int c = 0; c < 3; ++c)
-      if (sigma_t[c] > 0 && pick-- == 0) channel = c;
-    auto mass = [&](int c) { return -std::expm1(-sigma_t[c] * (t1 - t0)); };  // 1 - exp(-sigma L)
-    const float t = t0 - std::log1p(-u * mass(channel)) / sigma_t[channel];
-    for (int c = 0; c < 3; ++c)
-      if (sigma_t[c] > 0) pdf += sigma_t[c] * std::exp(-sigma_t[c] * (t - t0)) / mass(c);
-    pdf /= float(positive);
-    return std::min(t, t1);
+  // Next-event estimation at v, then a new direction from it. `on_line`:
+  // the vertex's light from the suns and the environment is estimated along
+  // the camera ray instead (line_scattering). False: the path ends.
+  bool scatter(Path& path, const Vertex& v, Light& light, bool on_line = false);
+  // The points along the segment [t0, t1] of a ray through the water at
+  // which line_scattering estimates the lights, kLineStrata per channel.
+  ChannelMixture line_points(const Ray& ray, float t0, float t1) const;
+  static float line_density(const ChannelMixture& line, float t) {
+    return float(kLineStrata * line.count()) * line.pdf(t);
   }
+  // The suns' and the environment's single scattering along that segment,
+  // per unit throughput; `own` is the density of the segment's own
+  // scattering point, which may find the environment too (see there).
+  Vec3f line_scattering(const Ray& ray, float t0, float t1, const ChannelMixture& line, const ChannelMixture& own);
+  static constexpr int kLineStrata = 1;
   // Russian roulette, survival by throughput (at most 0.95). It starts after
   // three bounces: from the first, in the water (where every scattering
   // halves the throughput), it cost more noise than it saved time
@@ -349,9 +380,10 @@ class PathTracer {
   }
   Vec3f emitter_light(const Vertex& v, float time);
   float emitter_pdf(const Hit& hit, Vec3f dir) const;
-  // Next-event estimation at a vertex: one sample of each sun (unless `suns`
-  // is false), of the emissive triangles and of the environment.
-  Vec3f direct_light(const Vertex& v, float time, bool suns = true);
+  // Next-event estimation at a vertex: one sample of each sun and of the
+  // environment (unless they are estimated along the camera ray: `on_line`),
+  // and of the emissive triangles.
+  Vec3f direct_light(const Vertex& v, float time, bool on_line);
 
   // The weight, for a ray that left a scattering vertex by its own sampling
   // with density scatter_pdf, of light it finds that light sampling could
@@ -382,10 +414,11 @@ class PathTracer {
   // Whether next-event estimation samples the environment (EnvironmentLight::
   // sampled_as_light, and always when only lights are sampled).
   const bool sample_environment_;
-  // Whether the suns' single scattering along camera rays is estimated by
-  // sun_scattering (then not at the ray's scattering vertex): always, unless
-  // only BSDF and phase sampling may find the lights.
-  const bool suns_along_rays_;
+  // Whether the single scattering of the suns and the sampled environment
+  // along camera rays is estimated by line_scattering (then not at the ray's
+  // scattering vertex): always, unless only BSDF and phase sampling may find
+  // the lights.
+  const bool lights_along_rays_;
   const Vec3f* guide_ = nullptr;  // toward the brightest sun, if any
 };
 
@@ -437,10 +470,10 @@ float PathTracer::emitter_pdf(const Hit& hit, Vec3f dir) const {
   return cos_light > 0 ? e.probability(i) / e.triangles[i].area * d * d / cos_light : 0.0f;
 }
 
-Vec3f PathTracer::direct_light(const Vertex& v, float time, bool suns) {
+Vec3f PathTracer::direct_light(const Vertex& v, float time, bool on_line) {
   Vec3f sum;
   if (settings_.light_sampling == LightSampling::bsdf_only) return sum;
-  for (const SunCone& sun : suns ? std::span(lights_.suns) : std::span<const SunCone>()) {
+  for (const SunCone& sun : on_line ? std::span<const SunCone>() : std::span(lights_.suns)) {
     const Vec3f wi = sample_cone(sun, sampler_.next2());
     float scatter_pdf;
     const Vec3f f = v.value(wi, scatter_pdf);
@@ -452,7 +485,7 @@ Vec3f PathTracer::direct_light(const Vertex& v, float time, bool suns) {
   }
   if (!world_.emitters.triangles.empty()) sum += emitter_light(v, time);
   const EnvironmentLight& env = lights_.environment;
-  if (sample_environment_) {
+  if (sample_environment_ && !on_line) {
     float pdf = 0;
     const Vec3f wi = env.sample(sampler_.next2(), pdf);
     if (pdf > 0) {
@@ -467,57 +500,77 @@ Vec3f PathTracer::direct_light(const Vertex& v, float time, bool suns) {
   return sum;
 }
 
-// Single scattering of sunlight along a camera ray is what draws the shafts:
-// the caustic pattern and the fish's shadow vary along the ray, so one point
-// per ray leaves every pixel grainy. The light scattered at distance t is
+// Single scattering along a camera ray through the water is most of what it
+// glows with, and the sun's draws the shafts: the caustic pattern and the
+// fish's shadow vary along the ray, so one point per ray leaves every pixel
+// grainy. The sunlight scattered at distance t is
 //   sigma_s T(t) phase E_sun caustics(p) V(p) T_sun(p),
 // where T is the water's transmittance back to the camera and T_sun its
 // transmittance up the sun's ray to the surface: both are exponentials in t
 // (the depth of p is linear in t), so their product is one, of rate
-// sigma_t (1 - dir.y / sun.y) per channel, and that is sampled exactly,
-// leaving only the caustics and the shadow to vary. Each channel's density
-// gets kStrata stratified points, and the points of all three are weighted
-// by the balance heuristic (multi-sample MIS over the channels, as spectral
-// MIS does), so a red-absorbing water adds no noise to the blue. Each point
-// traces one shadow ray toward a point of the sun's disc.
-Vec3f PathTracer::sun_scattering(const Ray& ray, float t0, float t1) {
-  constexpr int kStrata = 2;
+// sigma_t (1 - dir.y / sun.y) per channel, and that is sampled exactly for
+// the brightest sun, leaving only the caustics and the shadow to vary. Each
+// channel's density gets kLineStrata stratified points, and the points of all
+// three are weighted by the balance heuristic (multi-sample MIS over the
+// channels, as spectral MIS does), so a red-absorbing water adds no noise to
+// the blue.
+ChannelMixture PathTracer::line_points(const Ray& ray, float t0, float t1) const {
   const Medium& m = *medium_;
-  const Vec3f sigma_t = extinction(m);
+  const bool below_surface = guide_ && std::isfinite(m.region.hi.y) && guide_->y > 1e-3f;
+  const float slant = below_surface ? 1 - ray.dir.y / guide_->y : 1;
+  return ChannelMixture(t0, t1, extinction(m) * slant);
+}
+
+// Each point traces one shadow ray toward a point of each sun's disc, and one
+// toward a direction drawn from the environment. The environment's light
+// there may also be found by the segment's own scattering point, drawn with
+// the density `own`, when its direction, drawn from its phase function,
+// escapes: the two are weighted by the balance heuristic over the pair
+// (distance, direction), the line counting kLineStrata points per channel.
+// So the sky seen through Snell's window, the other half of the water's
+// glow, gets the line's several points too, and no shadow ray at the
+// scattering point itself.
+Vec3f PathTracer::line_scattering(const Ray& ray, float t0, float t1, const ChannelMixture& line,
+                                  const ChannelMixture& own) {
+  const Medium& m = *medium_;
+  const EnvironmentLight& env = lights_.environment;
+  const bool weigh_against_own = settings_.light_sampling == LightSampling::mis;
   Vec3f sum;
   if (max_component(m.scattering) <= 0) return sum;
-  for (const SunCone& sun : lights_.suns) {
-    const bool below_surface = std::isfinite(m.region.hi.y) && sun.axis.y > 1e-3f;
-    const float slant = below_surface ? 1 - ray.dir.y / sun.axis.y : 1;
-    TruncatedExponential densities[3];
-    int count = 0;
-    for (int c = 0; c < 3; ++c) {
-      const TruncatedExponential d(t0, t1 - t0, sigma_t[c] * slant);
-      if (d.valid()) densities[count++] = d;
-    }
-    for (int k = 0; k < count; ++k) {
-      const float xi = sampler_.next();
-      for (int j = 0; j < kStrata; ++j) {
-        const float t = std::min(densities[k].sample((float(j) + xi) / kStrata), t1);
-        float pdf = 0;
-        for (int i = 0; i < count; ++i) pdf += densities[i].pdf(t);
-        const Vec3f p = ray.origin + ray.dir * t;
+  for (int k = 0; k < line.count(); ++k) {
+    const float xi = sampler_.next();
+    for (int j = 0; j < kLineStrata; ++j) {
+      const float t = std::min(line.part(k).sample((float(j) + xi) / kLineStrata), t1);
+      const float density = line_density(line, t);
+      if (!(density > 0)) continue;
+      const Vec3f p = ray.origin + ray.dir * t;
+      const Vec3f scattered = m.scattering * transmittance(m, t - t0);
+      for (const SunCone& sun : lights_.suns) {
         const Vec3f wi = sample_cone(sun, sampler_.next2());
-        if (!(pdf > 0)) continue;
         const Vec3f tr = visibility(p, wi, ray.time);
         if (max_component(tr) <= 0) continue;
         const float phase = hg_phase(m.anisotropy, dot(ray.dir, wi));
-        sum += m.scattering * transmittance(m, t - t0) * tr * sun_radiance(sun, p) *
-               (phase * sun.solid_angle / (float(kStrata) * pdf));
+        sum += scattered * tr * sun_radiance(sun, p) * (phase * sun.solid_angle / density);
       }
+      if (!sample_environment_) continue;
+      float env_pdf = 0;
+      const Vec3f wi = env.sample(sampler_.next2(), env_pdf);
+      if (!(env_pdf > 0)) continue;
+      float own_pdf;
+      const Vec3f phase = Vertex(p, ray.dir, m.anisotropy, guide_).value(wi, own_pdf);
+      if (max_component(phase) <= 0) continue;
+      const Vec3f tr = visibility(p, wi, ray.time);
+      if (max_component(tr) <= 0) continue;
+      const float others = weigh_against_own ? own.pdf(t) * own_pdf : 0.0f;
+      sum += scattered * phase * tr * env.radiance(wi) / (density * env_pdf + others);
     }
   }
   return sum;
 }
 
-bool PathTracer::scatter(Path& path, const Vertex& v, Light& light, bool suns) {
-  light.add(path.throughput * direct_light(v, path.ray.time, suns), path.depth + 1);
-  path.suns_estimated = !suns;
+bool PathTracer::scatter(Path& path, const Vertex& v, Light& light, bool on_line) {
+  light.add(path.throughput * direct_light(v, path.ray.time, on_line), path.depth + 1);
+  path.lights_on_line = on_line;
   Vec3f weight;
   const Vec3f wi = v.sample(sampler_, weight, path.scatter_pdf);
   if (!(path.scatter_pdf > 0)) return false;
@@ -560,20 +613,24 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
         // The camera's own segment is split, so that what lies beyond the
         // water and the water's glow are both estimated by every path
         // (instead of one or the other): the light from beyond, attenuated
-        // exactly; the suns' single scattering along the segment, from
-        // several points (sun_scattering); and one scattering point drawn
-        // from the scattering density truncated to the segment, which
-        // samples the other lights and whose path goes on by itself.
+        // exactly; the suns' and the environment's single scattering along
+        // the segment, from several points (line_scattering); and one
+        // scattering point drawn from the extinction truncated to the
+        // segment, which samples the other lights and whose path goes on by
+        // itself.
         split = false;
         if (path.depth < settings_.max_depth) {
-          if (suns_along_rays_) light.add(path.throughput * sun_scattering(ray, t0, t1), path.depth + 1);
-          float pdf = 0;
-          const float t = sample_segment(sigma_t, t0, t1, pdf);
-          if (pdf > 0) {
+          const ChannelMixture own(t0, t1, sigma_t);
+          const ChannelMixture line = line_points(ray, t0, t1);
+          if (lights_along_rays_) light.add(path.throughput * line_scattering(ray, t0, t1, line, own), path.depth + 1);
+          const float u_channel = own.count() > 0 ? sampler_.next() : 0.0f;
+          const float t = own.count() > 0 ? std::min(own.sample(u_channel, sampler_.next()), t1) : t0;
+          if (const float pdf = own.pdf(t); pdf > 0) {
             Path branch = path;
             branch.throughput *= medium_->scattering * transmittance(*medium_, t - t0) / pdf;
+            branch.line_density = lights_along_rays_ ? line_density(line, t) / pdf : 0.0f;
             if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light,
-                        !suns_along_rays_)) {
+                        lights_along_rays_)) {
               const Light more = walk(branch, nullptr, false);
               light.direct += more.direct, light.indirect += more.indirect;
             }
@@ -637,8 +694,8 @@ PreparedLights prepare_lights(const Lights& lights, const std::optional<Medium>&
 }
 
 Vec3f trace_path(const World& world, const PreparedLights& lights, const Ray& ray, const RenderSettings& settings,
-                 Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known) {
-  return PathTracer(world, lights, settings, sampler, rays).trace(ray, first, known);
+                 Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known, Vec3f* indirect) {
+  return PathTracer(world, lights, settings, sampler, rays).trace(ray, first, known, indirect);
 }
 
 }  // namespace finray::render

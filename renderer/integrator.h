@@ -85,19 +85,23 @@ Vec3f escaped_light(const PreparedLights& lights, Vec3f origin, Vec3f dir, bool 
 
 // The path tracer itself: trace_radiance's long way.
 Vec3f trace_path(const World& world, const PreparedLights& lights, const Ray& ray, const RenderSettings& settings,
-                 Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known);
+                 Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known, Vec3f* indirect);
 
 // Radiance arriving along the ray. `rays` counts the rays traced (closest-hit
 // and shadow); `first`, when given, receives the first surface the ray meets;
 // `known`, when given, is the ray's own closest hit, not traced again (nor
-// counted). A ray known to meet nothing, through no water (most camera rays
-// of a fish in open water), takes the short way: no path, no MIS weights.
+// counted); `indirect`, when given, receives the part of the radiance that
+// passed two or more scattering vertices (after RenderSettings::
+// clamp_indirect). A ray known to meet nothing, through no water (most camera
+// rays of a fish in open water), takes the short way: no path, no MIS weights.
 inline Vec3f trace_radiance(const World& world, const PreparedLights& lights, const Ray& ray,
                             const RenderSettings& settings, Sampler& sampler, std::uint64_t& rays,
-                            FirstSurface* first = nullptr, const KnownHit* known = nullptr) {
-  if (known && !known->hit && !world.medium)
+                            FirstSurface* first = nullptr, const KnownHit* known = nullptr, Vec3f* indirect = nullptr) {
+  if (known && !known->hit && !world.medium) {
+    if (indirect) *indirect = {};
     return escaped_light(lights, ray.origin, ray.dir, false, [](auto) { return 1.0f; });
-  return trace_path(world, lights, ray, settings, sampler, rays, first, known);
+  }
+  return trace_path(world, lights, ray, settings, sampler, rays, first, known, indirect);
 }
 
 }  // namespace finray::render

@@ -40,6 +40,7 @@ bool cut_away(const Material& material, const Mesh& mesh, std::uint32_t tri, flo
 // What a pixel's samples add up to while a tile row renders.
 struct PixelSum {
   Vec3f sum, sum2, albedo, normal;
+  Vec3f indirect, indirect2, direct2;  // for LightSplit
   int samples = 0, covered = 0;
   float nearest = std::numeric_limits<float>::infinity(), part = -1;
 };
@@ -64,7 +65,7 @@ class FrameSampler {
  public:
   FrameSampler(const World& world, const PreparedLights& prepared, const CameraRays& rays_of,
                const RenderSettings& settings, std::uint32_t frame, bool moving, RenderedFrame& out, Image* variance,
-               Layers* layers)
+               Layers* layers, LightSplit* split)
       : world_(world),
         prepared_(prepared),
         rays_of_(rays_of),
@@ -79,7 +80,8 @@ class FrameSampler {
         min_spp_(std::clamp(settings.adaptive.min_spp, 1, settings.spp)),
         image_(out.image),
         variance_(variance),
-        layers_(layers) {}
+        layers_(layers),
+        split_(split) {}
 
   // What one thread keeps from row to row: the rows' seeds and samplers
   // (their storage reused), and the rays and camera paths it has traced.
@@ -136,11 +138,18 @@ class FrameSampler {
         const KnownHit known{found[k] ? &hits[k] : nullptr};
         const Ray ray = rays_of_.ray(queries[k]);
         FirstSurface first;
-        const Vec3f l =
-            trace_radiance(world_, prepared_, ray, settings_, samplers[k], rays, layers_ ? &first : nullptr, &known);
+        Vec3f indirect;
+        const Vec3f l = trace_radiance(world_, prepared_, ray, settings_, samplers[k], rays, layers_ ? &first : nullptr,
+                                       &known, split_ ? &indirect : nullptr);
         PixelSum& p = sums[active[k]];
         ++p.samples;
-        if (isfinite(l)) p.sum += l, p.sum2 += l * l;  // a NaN or inf sample is dropped, not poisoning the pixel
+        if (isfinite(l)) {  // a NaN or inf sample is dropped, not poisoning the pixel
+          p.sum += l, p.sum2 += l * l;
+          if (split_) {
+            const Vec3f direct = l - indirect;
+            p.indirect += indirect, p.indirect2 += indirect * indirect, p.direct2 += direct * direct;
+          }
+        }
         if (first.hit) {
           ++p.covered;
           p.albedo += first.albedo;
@@ -177,6 +186,11 @@ class FrameSampler {
       const float spp = float(p.samples);
       image_.at(x, y) = p.sum / spp;
       if (variance_) variance_->at(x, y) = variance_of_mean(p.sum, p.sum2, p.samples);
+      if (split_) {
+        split_->indirect.at(x, y) = p.indirect / spp;
+        split_->indirect_variance.at(x, y) = variance_of_mean(p.indirect, p.indirect2, p.samples);
+        split_->direct_variance.at(x, y) = variance_of_mean(p.sum - p.indirect, p.direct2, p.samples);
+      }
       if (layers_ && !layers_->samples.empty()) layers_->samples[pixel] = spp;
       if (layers_ && p.covered > 0) {
         layers_->alpha[pixel] = float(p.covered) / spp;
@@ -202,6 +216,7 @@ class FrameSampler {
   Image& image_;
   Image* variance_;
   Layers* layers_;
+  LightSplit* split_;
 };
 
 }  // namespace
@@ -297,6 +312,8 @@ RenderedFrame Renderer::render(const Camera& camera, const Lights& lights, const
   Image* variance = extras.variance ? &out.variance : nullptr;
   Layers* layers = extras.layers ? &out.layers : nullptr;
   if (variance) *variance = make_image(w, h);
+  LightSplit* split = extras.split ? &out.split : nullptr;
+  if (split) *split = {make_image(w, h), make_image(w, h), make_image(w, h)};
   if (layers) {
     *layers = {std::vector<float>(pixels),
                make_image(w, h),
@@ -311,7 +328,7 @@ RenderedFrame Renderer::render(const Camera& camera, const Lights& lights, const
   bool moving = !(camera.shutter_travel == Vec3f{});
   for (const auto& close : world_->normals_close) moving = moving || !close.empty();
   const PreparedLights prepared = prepare_lights(lights, world_->medium);
-  FrameSampler sampler(*world_, prepared, rays_of, settings, frame, moving, out, variance, layers);
+  FrameSampler sampler(*world_, prepared, rays_of, settings, frame, moving, out, variance, layers, split);
   std::atomic<std::uint64_t> total_rays{0}, total_paths{0};
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& tiles) {

@@ -30,12 +30,17 @@ struct FrameExtras {
   // and the denoiser need.
   bool variance = false;
   bool layers = false;  // albedo, normal, depth, part, alpha (and spp when adaptive)
+  // The light that passed two or more scattering vertices apart from the
+  // rest, each with its variance of the mean (what the denoiser filters
+  // apart: RenderedFrame::split).
+  bool split = false;
 };
 
 struct RenderedFrame {
-  Image image;     // the beauty
-  Image variance;  // with FrameExtras::variance, else empty
-  Layers layers;   // with FrameExtras::layers, else empty
+  Image image;       // the beauty
+  Image variance;    // with FrameExtras::variance, else empty
+  Layers layers;     // with FrameExtras::layers, else empty
+  LightSplit split;  // with FrameExtras::split, else empty
   RenderStats stats;
 };
 

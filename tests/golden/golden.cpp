@@ -41,8 +41,10 @@ Render render_case(const Case& c, int spp, std::uint64_t seed_offset, const rend
   app::FrameReport report;
   Render r;
   render::RenderedFrame f =
-      renderer.render({.frame = c.frame, .settings = settings, .extras = {.variance = true, .layers = true}}, report);
+      renderer.render({.frame = c.frame, .settings = settings, .extras = {.variance = true, .layers = true, .split = true}},
+                      report);
   r.mean = std::move(f.image), r.variance = std::move(f.variance), r.layers = std::move(f.layers);
+  r.split = std::move(f.split);
   r.camera_paths = f.stats.camera_paths;
   return r;
 }
@@ -59,7 +61,8 @@ fs::path denoise_path(bool output) {
 
 DenoiseInput read_denoise_input() {
   const render::ImageChannels ch = render::read_channels(denoise_path(false));
-  DenoiseInput in{render::make_image(ch.width, ch.height), render::make_image(ch.width, ch.height), {}};
+  auto image = [&] { return render::make_image(ch.width, ch.height); };
+  DenoiseInput in{image(), image(), {}, {image(), image(), image()}};
   const std::size_t n = std::size_t(ch.width) * std::size_t(ch.height);
   in.layers = {std::vector<float>(n),
                render::make_image(ch.width, ch.height),
@@ -74,6 +77,10 @@ DenoiseInput read_denoise_input() {
   };
   const int rgb[] = {channel("R"), channel("G"), channel("B")};
   const int var[] = {channel("variance.R"), channel("variance.G"), channel("variance.B")};
+  const int indirect[] = {channel("indirect.R"), channel("indirect.G"), channel("indirect.B")};
+  const int direct_var[] = {channel("direct_variance.R"), channel("direct_variance.G"), channel("direct_variance.B")};
+  const int indirect_var[] = {channel("indirect_variance.R"), channel("indirect_variance.G"),
+                              channel("indirect_variance.B")};
   const int albedo[] = {channel("albedo.R"), channel("albedo.G"), channel("albedo.B")};
   const int normal[] = {channel("N.X"), channel("N.Y"), channel("N.Z")};
   const int alpha = channel("A"), depth = channel("Z"), part = channel("id");
@@ -83,6 +90,9 @@ DenoiseInput read_denoise_input() {
       for (int c = 0; c < 3; ++c) {
         in.beauty.at(x, y)[c] = ch.at(x, y, rgb[c]);
         in.variance.at(x, y)[c] = ch.at(x, y, var[c]);
+        in.split.indirect.at(x, y)[c] = ch.at(x, y, indirect[c]);
+        in.split.direct_variance.at(x, y)[c] = ch.at(x, y, direct_var[c]);
+        in.split.indirect_variance.at(x, y)[c] = ch.at(x, y, indirect_var[c]);
         in.layers.albedo.at(x, y)[c] = ch.at(x, y, albedo[c]);
         in.layers.normal.at(x, y)[c] = ch.at(x, y, normal[c]);
       }
@@ -95,10 +105,13 @@ DenoiseInput read_denoise_input() {
 
 void write_denoise_golden() {
   const Render noisy = render_case(denoise_case(), kDenoiseSpp, 2000);
-  const render::NamedImage variance{"variance", &noisy.variance};
-  render::write_exr_layers(denoise_path(false), noisy.mean, noisy.layers, {}, {&variance, 1});
+  const render::NamedImage extra[] = {{"variance", &noisy.variance},
+                                      {"indirect", &noisy.split.indirect},
+                                      {"direct_variance", &noisy.split.direct_variance},
+                                      {"indirect_variance", &noisy.split.indirect_variance}};
+  render::write_exr_layers(denoise_path(false), noisy.mean, noisy.layers, {}, extra);
   const DenoiseInput in = read_denoise_input();
-  render::write_exr(denoise_path(true), render::denoise(in.beauty, in.variance, in.layers), render::ExrPrecision::full);
+  render::write_exr(denoise_path(true), render::denoise(in.beauty, in.layers, in.split), render::ExrPrecision::full);
 }
 
 fs::path reference_path(const Case& c, bool variance) {

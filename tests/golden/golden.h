@@ -40,6 +40,7 @@ inline void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }  // for 
 struct Render {
   render::Image mean, variance;
   render::Layers layers;
+  render::LightSplit split;
   std::uint64_t camera_paths = 0;
 };
 // `adaptive`: adaptive sampling's settings for this render (off by default).
@@ -56,12 +57,13 @@ struct ZTest {
 ZTest z_test(const Render& test, const Render& reference, double alpha = 0.01);
 
 // The denoiser's golden: a fixed noisy input, the water case at kDenoiseSpp
-// with its variance and layers (tests/golden/denoise_input.exr, half
-// floats), and what the denoiser makes of it (denoise_output.exr).
+// with its variance, layers and light split (tests/golden/denoise_input.exr,
+// half floats), and what the denoiser makes of it (denoise_output.exr).
 inline constexpr int kDenoiseSpp = 16;
 struct DenoiseInput {
   render::Image beauty, variance;
   render::Layers layers;
+  render::LightSplit split;
 };
 Case denoise_case();  // the water case
 std::filesystem::path denoise_path(bool output);

@@ -66,11 +66,12 @@ TEST(GoldenAdaptive, StopsEarlyAndStaysUnbiasedOnTheWater) {
 }
 
 // The denoiser: the fixed input gives the fixed output, and that output is
-// nearer the water's reference than its noisy input.
+// nearer the water's reference than its noisy input, and nearer than the
+// non-local means filter alone makes it (the light split pays).
 TEST(GoldenDenoise, FixedInputGivesTheFixedOutput) {
   ASSERT_TRUE(std::filesystem::exists(denoise_path(true))) << "run `make goldens`";
   const DenoiseInput in = read_denoise_input();
-  const render::Image out = render::denoise(in.beauty, in.variance, in.layers);
+  const render::Image out = render::denoise(in.beauty, in.layers, in.split);
   const render::Image expected = render::read_image(denoise_path(true));
   EXPECT_GE(fraction_within(out, expected, 1e-4), 0.999);
 
@@ -85,8 +86,11 @@ TEST(GoldenDenoise, FixedInputGivesTheFixedOutput) {
     return std::sqrt(sum / double(3 * image.pixels.size()));
   };
   const double noisy = rmse(in.beauty), denoised = rmse(out);
-  std::printf("water at %d spp: RMSE %.5f noisy, %.5f denoised\n", kDenoiseSpp, noisy, denoised);
+  const double whole = rmse(render::denoise(in.beauty, in.variance, in.layers));
+  std::printf("water at %d spp: RMSE %.5f noisy, %.5f denoised (%.5f by non-local means alone)\n", kDenoiseSpp,
+              noisy, denoised, whole);
   EXPECT_LT(denoised, noisy / 2);
+  EXPECT_LT(denoised, whole * 0.8);
 }
 
 }  // namespace

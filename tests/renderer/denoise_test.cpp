@@ -117,5 +117,91 @@ TEST(Denoise, RejectsMismatchedInputs) {
   EXPECT_THROW(denoise(n.beauty, n.variance, n.layers, {.strength = 0}), std::invalid_argument);
 }
 
+
+// The light split (FrameExtras::split): a frame whose direct light is sharp
+// and nearly noise-free (the shafts' stripes, 8 pixels wide) and whose
+// indirect light is smooth but noisy (a gradient under noise four times the
+// stripes' step), on open water left of `edge` and a surface right of it,
+// where the indirect light is brighter.
+struct SplitNoisy {
+  Noisy n;
+  LightSplit split;
+  Image direct_truth, indirect_truth;
+};
+
+SplitNoisy make_split_noisy(int w, int h, int edge) {
+  SplitNoisy s{make_noisy(w, h, 0, {}, {}, 0), {make_image(w, h), make_image(w, h), make_image(w, h)},
+               make_image(w, h), make_image(w, h)};
+  const float direct_sigma = 0.005f, indirect_sigma = 0.2f;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      const bool surface = x >= edge;
+      const Vec3f direct = Vec3f{0.02f, 0.05f, 0.05f} * ((x / 8) % 2 == 0 ? 1.0f : 2.0f);
+      const Vec3f indirect = Vec3f{0.02f, 0.1f, 0.09f} * (1 + float(y) / float(h)) * (surface ? 2.0f : 1.0f);
+      s.direct_truth.at(x, y) = direct, s.indirect_truth.at(x, y) = indirect;
+      s.n.truth.at(x, y) = direct + indirect;
+      for (int c = 0; c < 3; ++c) {
+        const float d = direct[c] + noise(std::uint32_t(6 * i) + c, direct_sigma);
+        const float ind = indirect[c] + noise(std::uint32_t(6 * i + 3) + c, indirect_sigma * indirect[c] / 0.1f);
+        s.split.indirect.at(x, y)[c] = ind;
+        s.n.beauty.at(x, y)[c] = d + ind;
+        s.split.direct_variance.at(x, y)[c] = direct_sigma * direct_sigma;
+        s.split.indirect_variance.at(x, y)[c] = std::pow(indirect_sigma * indirect[c] / 0.1f, 2.0f);
+        s.n.variance.at(x, y)[c] = s.split.direct_variance.at(x, y)[c] + s.split.indirect_variance.at(x, y)[c];
+      }
+      if (surface) {
+        s.n.layers.alpha[i] = 1;
+        s.n.layers.albedo.at(x, y) = {0.5f, 0.5f, 0.5f};
+        s.n.layers.normal.at(x, y) = {0, 0, 1};
+        s.n.layers.depth[i] = 2;
+      }
+    }
+  return s;
+}
+
+// Each part gets the filter it needs: the noisy smooth light is averaged far
+// more widely than non-local means alone dares on the whole frame, and the
+// direct light's stripes are not blurred by it.
+TEST(DenoiseSplit, AveragesTheIndirectLightWidelyAndKeepsTheDirectSharp) {
+  const SplitNoisy s = make_split_noisy(96, 64, 96);
+  const Image split = denoise(s.n.beauty, s.n.layers, s.split);
+  const Image whole = denoise(s.n.beauty, s.n.variance, s.n.layers);
+  const double before = rmse(s.n.beauty, s.n.truth), after = rmse(split, s.n.truth);
+  EXPECT_LT(after, before / 8) << before << " -> " << after;
+  EXPECT_LT(after, rmse(whole, s.n.truth) / 2);
+  // The stripes' step (0.05 in green) survives: the mean of a bright column
+  // less that of its dark neighbour, over the rows.
+  double step = 0;
+  for (int y = 0; y < 64; ++y) step += double(split.at(12, y).y - split.at(4, y).y) / 64;
+  EXPECT_NEAR(step, 0.05, 0.01);
+}
+
+// The indirect light's filter reaches far but not across a feature edge: the
+// surface's brighter indirect light does not leak onto the water beside it.
+TEST(DenoiseSplit, KeepsTheIndirectLightOnItsSideOfAFeatureEdge) {
+  const int h = 128;
+  const SplitNoisy s = make_split_noisy(64, h, 32);
+  const Image out = denoise(s.n.beauty, s.n.layers, s.split);
+  for (int x : {31, 32}) {
+    double got = 0, want = 0;
+    for (int y = 0; y < h; ++y) got += double(out.at(x, y).y) / h, want += double(s.n.truth.at(x, y).y) / h;
+    EXPECT_NEAR(got, want, 0.1 * want) << "column " << x;
+  }
+}
+
+TEST(DenoiseSplit, IsTheSameWhateverTheThreadCount) {
+  const SplitNoisy s = make_split_noisy(70, 45, 30);
+  const Image all = denoise(s.n.beauty, s.n.layers, s.split);
+  tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  EXPECT_EQ(rmse(all, denoise(s.n.beauty, s.n.layers, s.split)), 0.0);
+}
+
+TEST(DenoiseSplit, RejectsASplitOfAnotherSize) {
+  SplitNoisy s = make_split_noisy(8, 8, 4);
+  s.split.indirect = make_image(4, 4);
+  EXPECT_THROW(denoise(s.n.beauty, s.n.layers, s.split), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace finray::render

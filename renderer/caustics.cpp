@@ -116,12 +116,12 @@ float CausticPattern::at(Vec3f p) const {
   const float gx = x / period_ * float(n) - 0.5f, gz = z / period_ * float(n) - 0.5f;
   const float fx = std::floor(gx), fz = std::floor(gz);
   const float wx = gx - fx, wz = gz - fz;
-  auto texel = [&](int ix, int iz) {
-    return texels_[std::size_t(((iz % n) + n) % n) * std::size_t(n) + std::size_t(((ix % n) + n) % n)];
-  };
-  const int ix = int(fx), iz = int(fz);
-  const float v = (1 - wz) * ((1 - wx) * texel(ix, iz) + wx * texel(ix + 1, iz)) +
-                  wz * ((1 - wx) * texel(ix, iz + 1) + wx * texel(ix + 1, iz + 1));
+  // The four texels about the point, wrapped into the period once.
+  const int x0 = ((int(fx) % n) + n) % n, z0 = ((int(fz) % n) + n) % n;
+  const int x1 = x0 + 1 == n ? 0 : x0 + 1, z1 = z0 + 1 == n ? 0 : z0 + 1;
+  const float* row0 = &texels_[std::size_t(z0) * std::size_t(n)];
+  const float* row1 = &texels_[std::size_t(z1) * std::size_t(n)];
+  const float v = (1 - wz) * ((1 - wx) * row0[x0] + wx * row0[x1]) + wz * ((1 - wx) * row1[x0] + wx * row1[x1]);
   const float focus = std::min(1.0f, depth / c_.focus_depth);
   return lerp(1.0f, v, c_.strength * focus);
 }

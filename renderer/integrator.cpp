@@ -18,7 +18,7 @@ constexpr float kInfinity = std::numeric_limits<float>::infinity();
 // choice, as a bounce's texture lookups only need to be blurred enough not to alias.
 constexpr float kBounceConeSpread = 0.2f;
 // Russian roulette starts after this many bounces (docs/performance.md, "Under water").
-constexpr int kRouletteFromDepth = 3;
+constexpr int kRouletteFromDepth = 5;
 
 // Where the ray hit, ready for shading.
 struct SurfacePoint {
@@ -369,9 +369,11 @@ class PathTracer {
   Vec3f line_scattering(const Ray& ray, float t0, float t1, const ChannelMixture& line, const ChannelMixture& own);
   static constexpr int kLineStrata = 1;
   // Russian roulette, survival by throughput (at most 0.95). It starts after
-  // three bounces: from the first, in the water (where every scattering
-  // halves the throughput), it cost more noise than it saved time
-  // (docs/performance.md, "Under water").
+  // five bounces: in the water, where every scattering halves the
+  // throughput, it cost more noise than it saved time from the first bounce,
+  // and still from the fourth (the unclamped water frame's noise 0.25
+  // against 0.22 without it, in the same time; docs/performance.md, "Under
+  // water"). Paths that may go deeper than five still end by it.
   bool survives_roulette(Vec3f& throughput) {
     const float q = std::min(0.95f, max_component(throughput));
     if (!(q > 0) || sampler_.next() >= q) return false;

@@ -182,31 +182,40 @@ int run_bench_render(const BenchRenderArgs& args) {
   const render::Sun sun = scene.lights.suns.empty() ? render::Sun{.irradiance = {}} : scene.lights.suns[0];
   const render::Sky& k = scene.lights.sky;
   const Vec3f ambient = k.horizon + ((k.zenith + k.nadir) * 0.5f - k.horizon) / 3.0f;
-  const nlohmann::json out = {{"scene", args.scene},
-                              {"width", scene.settings.width},
-                              {"height", scene.settings.height},
-                              {"spp", scene.settings.spp},
-                              {"max_depth", scene.settings.max_depth},
-                              {"threads", threads},
-                              {"camera",
-                               {{"position", {c.position.x, c.position.y, c.position.z}},
-                                {"lookat", {c.look_at.x, c.look_at.y, c.look_at.z}},
-                                {"up", {c.up.x, c.up.y, c.up.z}},
-                                {"fov", c.fov_deg}}},
-                              // For a peer without a sky: the first sun, and the sky's mean radiance
-                              // over the sphere (its quadratic in y averages to horizon + (mid - horizon) / 3).
-                              {"sun",
-                               {{"direction", {sun.direction.x, sun.direction.y, sun.direction.z}},
-                                {"irradiance", {sun.irradiance.x, sun.irradiance.y, sun.irradiance.z}},
-                                {"angular_diameter", sun.angular_diameter_deg}}},
-                              {"ambient", {ambient.x, ambient.y, ambient.z}},
-                              {"msamples_per_s", paths / render_s / 1e6},
-                              {"mrays_per_s", rays / render_s / 1e6},
-                              {"frames", per_frame},
-                              {"bvh_refit_ms", refit_ms},
-                              {"bvh_rebuild_ms", rebuild_ms},
-                              {"msamples_per_s_refit", last_msps},
-                              {"msamples_per_s_rebuilt", double(rebuilt.camera_paths) / rebuilt.seconds / 1e6}};
+  nlohmann::json out = {{"scene", args.scene},
+                        {"width", scene.settings.width},
+                        {"height", scene.settings.height},
+                        {"spp", scene.settings.spp},
+                        {"max_depth", scene.settings.max_depth},
+                        {"threads", threads},
+                        {"camera",
+                         {{"position", {c.position.x, c.position.y, c.position.z}},
+                          {"lookat", {c.look_at.x, c.look_at.y, c.look_at.z}},
+                          {"up", {c.up.x, c.up.y, c.up.z}},
+                          {"fov", c.fov_deg}}},
+                        // For a peer without a sky: the first sun, and the sky's mean radiance
+                        // over the sphere (its quadratic in y averages to horizon + (mid - horizon) / 3).
+                        {"sun",
+                         {{"direction", {sun.direction.x, sun.direction.y, sun.direction.z}},
+                          {"irradiance", {sun.irradiance.x, sun.irradiance.y, sun.irradiance.z}},
+                          {"angular_diameter", sun.angular_diameter_deg}}},
+                        {"ambient", {ambient.x, ambient.y, ambient.z}},
+                        {"msamples_per_s", paths / render_s / 1e6},
+                        {"mrays_per_s", rays / render_s / 1e6},
+                        {"frames", per_frame},
+                        {"bvh_refit_ms", refit_ms},
+                        {"bvh_rebuild_ms", rebuild_ms},
+                        {"msamples_per_s_refit", last_msps},
+                        {"msamples_per_s_rebuilt", double(rebuilt.camera_paths) / rebuilt.seconds / 1e6}};
+  auto triple = [](Vec3f v) { return nlohmann::json{v.x, v.y, v.z}; };
+  out["sky"] = {{"zenith", triple(k.zenith)}, {"horizon", triple(k.horizon)}, {"nadir", triple(k.nadir)}};
+  if (scene.water) {  // for a peer rendering the same water: its coefficients, and its surface (null: none)
+    const render::Medium& m = *scene.water;
+    out["water"] = {{"absorption", triple(m.absorption)},
+                    {"scattering", triple(m.scattering)},
+                    {"anisotropy", m.anisotropy},
+                    {"surface", std::isfinite(m.region.hi.y) ? nlohmann::json(m.region.hi.y) : nlohmann::json()}};
+  }
   if (args.json) std::cout << out.dump(2) << "\n";
   else print_bench_render(out);
   return 0;

@@ -340,10 +340,13 @@ class PathTracer {
   // weighted against the chance that light sampling found it (per unit throughput).
   Vec3f escaped(const Path& path) const {
     if (path.lights_on_line) {
+      // The suns' discs are left out. The environment: found by this path
+      // alone when it is not sampled as a light, by the line alone when only
+      // lights are sampled, else weighted against the line (balance heuristic).
       const EnvironmentLight& env = lights_.environment;
       const Vec3f l = env.radiance(path.ray.dir);
-      if (!sample_environment_ || settings_.light_sampling != LightSampling::mis)
-        return sample_environment_ ? Vec3f{} : l;
+      if (!sample_environment_) return l;
+      if (settings_.light_sampling != LightSampling::mis) return {};
       return l * (path.scatter_pdf / (path.scatter_pdf + path.line_density * env.pdf(path.ray.dir)));
     }
     return escaped_light(lights_, path.ray.origin, path.ray.dir, sample_environment_,
@@ -512,7 +515,7 @@ Vec3f PathTracer::direct_light(const Vertex& v, float time, bool on_line) {
 // (the depth of p is linear in t), so their product is one, of rate
 // sigma_t (1 - dir.y / sun.y) per channel, and that is sampled exactly for
 // the brightest sun, leaving only the caustics and the shadow to vary. Each
-// channel's density gets kLineStrata stratified points, and the points of all
+// channel's density gets kLineStrata points (stratified, when more than one), and the points of all
 // three are weighted by the balance heuristic (multi-sample MIS over the
 // channels, as spectral MIS does), so a red-absorbing water adds no noise to
 // the blue.

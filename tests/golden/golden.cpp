@@ -40,9 +40,8 @@ Render render_case(const Case& c, int spp, std::uint64_t seed_offset, const rend
   app::FrameRenderer renderer(scene, rig, 0);
   app::FrameReport report;
   Render r;
-  render::RenderedFrame f =
-      renderer.render({.frame = c.frame, .settings = settings, .extras = {.variance = true, .layers = true, .split = true}},
-                      report);
+  render::RenderedFrame f = renderer.render(
+      {.frame = c.frame, .settings = settings, .extras = {.variance = true, .layers = true, .split = true}}, report);
   r.mean = std::move(f.image), r.variance = std::move(f.variance), r.layers = std::move(f.layers);
   r.split = std::move(f.split);
   r.camera_paths = f.stats.camera_paths;

@@ -87,8 +87,8 @@ TEST(GoldenDenoise, FixedInputGivesTheFixedOutput) {
   };
   const double noisy = rmse(in.beauty), denoised = rmse(out);
   const double whole = rmse(render::denoise(in.beauty, in.variance, in.layers));
-  std::printf("water at %d spp: RMSE %.5f noisy, %.5f denoised (%.5f by non-local means alone)\n", kDenoiseSpp,
-              noisy, denoised, whole);
+  std::printf("water at %d spp: RMSE %.5f noisy, %.5f denoised (%.5f by non-local means alone)\n", kDenoiseSpp, noisy,
+              denoised, whole);
   EXPECT_LT(denoised, noisy / 2);
   EXPECT_LT(denoised, whole * 0.8);
 }

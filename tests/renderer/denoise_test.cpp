@@ -117,7 +117,6 @@ TEST(Denoise, RejectsMismatchedInputs) {
   EXPECT_THROW(denoise(n.beauty, n.variance, n.layers, {.strength = 0}), std::invalid_argument);
 }
 
-
 // The light split (FrameExtras::split): a frame whose direct light is sharp
 // and nearly noise-free (the shafts' stripes, 8 pixels wide) and whose
 // indirect light is smooth but noisy (a gradient under noise four times the
@@ -130,8 +129,10 @@ struct SplitNoisy {
 };
 
 SplitNoisy make_split_noisy(int w, int h, int edge) {
-  SplitNoisy s{make_noisy(w, h, 0, {}, {}, 0), {make_image(w, h), make_image(w, h), make_image(w, h)},
-               make_image(w, h), make_image(w, h)};
+  SplitNoisy s{make_noisy(w, h, 0, {}, {}, 0),
+               {make_image(w, h), make_image(w, h), make_image(w, h)},
+               make_image(w, h),
+               make_image(w, h)};
   const float direct_sigma = 0.005f, indirect_sigma = 0.2f;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

@@ -1,5 +1,6 @@
 #include "app/fish_section.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "fish/species_list.h"
@@ -62,9 +63,11 @@ void read_source(JsonReader& fish, FishDesc& f) {
 }
 
 // The body axis: fish.axis.
-void read_axis(JsonReader axis, swim::RigSpec& rig) {
-  rig.control_points = axis.integer("control_points", rig.control_points, 2, 64);
+void read_axis(JsonReader axis, FishDesc& f) {
+  swim::RigSpec& rig = f.rig;
   rig.degree = axis.integer("degree", rig.degree, 1, 5);
+  f.choose_control_points = !axis.has("control_points");
+  rig.control_points = axis.integer("control_points", std::max(rig.control_points, rig.degree + 1), 2, 64);
   if (rig.control_points < rig.degree + 1)
     axis.fail("control_points", "a degree-" + std::to_string(rig.degree) + " axis needs at least " +
                                     std::to_string(rig.degree + 1) + " control points");
@@ -229,7 +232,7 @@ FishDesc read_fish(JsonReader fish) {
   f.ring_vertices = fish.integer("ring_vertices", f.ring_vertices, 8, 100000);
   f.rig.position = fish.vec3("position", f.rig.position);
   f.rig.heading_deg = float(fish.number("heading", f.rig.heading_deg, -360, 360));
-  read_axis(fish.object("axis"), f.rig);
+  read_axis(fish.object("axis"), f);
   JsonReader gait = fish.object("gait");
   read_gait(gait, f.rig);
   read_changes(gait, f.rig.swim);

@@ -36,6 +36,9 @@ struct FishDesc {
   std::vector<fish::FinRegion> fin_regions;
   bool highlight_fins = false;  // paint the chosen fins in flat colours by kind, to check what was found
   swim::RigSpec rig;            // its body axis, placement and swim
+  // fish.axis.control_points was not given: make_scene_fish takes the fewest
+  // from rig.control_points on that carry the gait's body wave.
+  bool choose_control_points = false;
 };
 
 // The scene file's spelling of each length preservation mode.

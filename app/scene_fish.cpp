@@ -137,7 +137,15 @@ SceneFish make_scene_fish(const FishDesc& desc) {
   }
 
   try {
-    fish.rig = swim::make_rig(std::move(model), std::move(fins), desc.rig);
+    swim::RigSpec spec = desc.rig;
+    // Unless the scene says how many, the body axis gets as many control
+    // points as the gait's body wave needs (a wave shorter than the body
+    // needs more than the thesis' five to bend in it).
+    if (desc.choose_control_points)
+      if (const std::optional<swim::WaveMismatch> w = swim::wave_not_carried(swim::make_rig(model, {}, spec));
+          w && w->enough > 0)
+        spec.control_points = w->enough;
+    fish.rig = swim::make_rig(std::move(model), std::move(fins), spec);
   } catch (const std::invalid_argument& e) {
     throw SceneError(e.what());
   }

@@ -24,7 +24,8 @@ TEST(SceneFile, DefaultSceneLoads) {
   const Scene s = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json");
   EXPECT_EQ(s.frame_count, 48);
   EXPECT_EQ(s.frame_rate, 24);
-  EXPECT_EQ(s.fish.rig.control_points, 5);
+  EXPECT_EQ(s.fish.rig.control_points, 5);  // where the choice starts (SceneFish.BodyAxis...)
+  EXPECT_TRUE(s.fish.choose_control_points);
   EXPECT_EQ(s.fish.rig.degree, 3);
   EXPECT_EQ(s.lights.suns.size(), 1u);
   EXPECT_EQ(s.output_dir.lexically_normal().filename(), "tuna_swim");
@@ -103,8 +104,9 @@ TEST(SceneFile, NumberTooLargeIsAnErrorAtItsPlace) {
 // writes) is an error at the level that is too deep, not a stack overflow.
 TEST(SceneFile, DeepNestingIsAnErrorNotACrash) {
   const std::string deep = std::string(100000, '[') + std::string(100000, ']');
-  EXPECT_EQ(error_of(deep), "scenes/shot.json:1:257: error: arrays and objects nested more than 256 levels deep: "
-                            "this is not a scene file");
+  EXPECT_EQ(error_of(deep),
+            "scenes/shot.json:1:257: error: arrays and objects nested more than 256 levels deep: "
+            "this is not a scene file");
   EXPECT_EQ(error_of("{\"fish\": " + deep + "}"),
             "scenes/shot.json:1:265: error: arrays and objects nested more than 256 levels deep: this is not a scene "
             "file");

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "app/scene_file.h"
 #include "fish/gltf_writer.h"
 
 namespace finray::app {
@@ -76,6 +77,26 @@ TEST(SceneFish, GltfRoundTripKeepsTheTextures) {
     }
   }
   EXPECT_EQ(back.model.mesh.positions.size(), rig.model.mesh.positions.size());
+}
+
+// A body axis the scene does not size gets the control points its gait's
+// wave needs (the default shot's wave of one body length needs 7, where five
+// carry 1.86); one the scene sizes is kept, with the warning that says how
+// many it needs.
+TEST(SceneFish, BodyAxisGetsTheControlPointsItsWaveNeedsUnlessGiven) {
+  const std::string tuna = std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json";
+  const SceneFish chosen = make_scene_fish(load_scene(tuna).fish);
+  EXPECT_EQ(chosen.rig.spec.control_points, 7);
+  EXPECT_FALSE(wave_warning(chosen.rig));
+
+  const Scene given =
+      parse_scene(R"({"extends": ")" + tuna + R"(", "fish": {"axis": {"control_points": 5}}})", "x/shot.json");
+  EXPECT_FALSE(given.fish.choose_control_points);
+  const SceneFish kept = make_scene_fish(given.fish);
+  EXPECT_EQ(kept.rig.spec.control_points, 5);
+  const std::optional<std::string> warning = wave_warning(kept.rig);
+  ASSERT_TRUE(warning);
+  EXPECT_NE(warning->find("give fish.axis.control_points 7 or more"), std::string::npos) << *warning;
 }
 
 }  // namespace

@@ -228,6 +228,12 @@ FishDesc read_fish(JsonReader fish) {
   FishDesc f;
   read_source(fish, f);
   f.length = float(fish.number("length", f.length, 1e-3, 100));
+  f.length_given = fish.has("length");
+  if (fish.has("scale")) {
+    if (f.model.empty()) fish.fail("scale", "\"scale\" is for a model file; a species takes \"length\"");
+    if (f.length_given) fish.fail("scale", "give a model either \"scale\" or \"length\", not both");
+    f.scale = float(fish.number("scale", f.scale, 1e-6, 1e6));
+  }
   f.rings = fish.integer("rings", f.rings, 8, 100000);
   f.ring_vertices = fish.integer("ring_vertices", f.ring_vertices, 8, 100000);
   f.rig.position = fish.vec3("position", f.rig.position);

@@ -30,8 +30,13 @@ struct FishDesc {
   std::optional<Vec3f> head;    // model: direction toward the head in file coordinates (default: found)
   std::optional<Vec3f> up;      // model: dorsal direction in file coordinates (default: +Y)
   float length = 1.0f;          // metres, snout to caudal tip
-  int rings = 160;              // body cross-sections
-  int ring_vertices = 64;       // vertices per cross-section
+  // A model is made `length` long when the scene gives a length, else
+  // `scale` times larger (its units in metres: glTF's are metres, 0.01 for a
+  // file modelled in centimetres).
+  bool length_given = false;
+  float scale = 1.0f;
+  int rings = 160;         // body cross-sections
+  int ring_vertices = 64;  // vertices per cross-section
   FinSource fin_source = FinSource::model;
   std::vector<fish::FinRegion> fin_regions;
   bool highlight_fins = false;  // paint the chosen fins in flat colours by kind, to check what was found

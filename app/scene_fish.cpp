@@ -73,6 +73,20 @@ std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, const fish::FishMod
   return fins;
 }
 
+// A model whose body is not the size of any fish: most often a file in
+// centimetres or millimetres read as metres (glTF's unit).
+std::optional<std::string> size_warning(float length, const FishDesc& desc) {
+  if (length >= 0.01f && length <= 20) return std::nullopt;
+  char m[400];
+  std::snprintf(m, sizeof m, "%s: the fish is %.4g m long from snout to tail%s: %s",
+                desc.model.filename().string().c_str(), double(length),
+                desc.length_given || desc.scale != 1 ? " as scaled" : "",
+                length > 20 ? "if the file is in centimetres, give fish.scale 0.01 (in millimetres, 0.001), or "
+                              "fish.length in metres"
+                            : "give fish.length in metres, or fish.scale");
+  return m;
+}
+
 }  // namespace
 
 std::optional<std::string> wave_warning(const swim::Rig& rig) {
@@ -119,6 +133,8 @@ SceneFish make_scene_fish(const FishDesc& desc) {
       model = std::move(loaded.model);
       fish.texture_files = std::move(loaded.textures);
       fish.auto_rig = loaded.auto_rig;
+      if (const float s = desc.length_given ? desc.length / model.length : desc.scale; s != 1) fish::scale(model, s);
+      if (const std::optional<std::string> w = size_warning(model.length, desc)) fish.warnings.push_back(*w);
     } catch (const std::exception& e) {  // the loader's messages name the file
       throw SceneError(e.what());
     }

@@ -46,4 +46,12 @@ struct FishModel {
   std::vector<FinAxis> fins;        // fins that can move on their own (may be empty)
 };
 
+// The model made s times larger about the origin (a file in other units
+// than metres). Directions (normals, up, fin hinges) are unchanged.
+inline void scale(FishModel& m, float s) {
+  for (Vec3f& p : m.mesh.positions) p *= s;
+  m.axis_start *= s, m.axis_end *= s, m.length *= s;
+  for (FinAxis& f : m.fins) f.root *= s, f.tip *= s, f.reference *= s;
+}
+
 }  // namespace finray::fish

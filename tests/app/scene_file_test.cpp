@@ -78,6 +78,13 @@ TEST(SceneFile, WrongTypesAndRangesNameTheKey) {
   EXPECT_NE(error_of("{\"frames\": 3}").find("1:2: error: \"frames\" must be an object"), std::string::npos);
 }
 
+TEST(SceneFile, ScaleIsForAModelAndNotBesideALength) {
+  EXPECT_NE(error_of(R"({"fish": {"scale": 0.01}})").find("\"scale\" is for a model file"), std::string::npos);
+  const std::string model = std::string(FINRAY_SOURCE_DIR) + "/tests/golden/denoise_input.exr";  // any file
+  EXPECT_NE(error_of(R"({"fish": {"model": ")" + model + R"(", "scale": 0.01, "length": 1}})").find("not both"),
+            std::string::npos);
+}
+
 TEST(SceneFile, SpeciesAreNamedOrListed) {
   for (const char* name : {"tuna", "squirrelfish", "eel", "horse_mackerel", "boxfish", "filefish", "porcupinefish",
                            "flounder", "dolphin", "fin_box"})

@@ -9,6 +9,7 @@
 
 #include "app/scene_file.h"
 #include "fish/gltf_writer.h"
+#include "fish/species.h"
 
 namespace finray::app {
 namespace {
@@ -97,6 +98,45 @@ TEST(SceneFish, BodyAxisGetsTheControlPointsItsWaveNeedsUnlessGiven) {
   const std::optional<std::string> warning = wave_warning(kept.rig);
   ASSERT_TRUE(warning);
   EXPECT_NE(warning->find("give fish.axis.control_points 7 or more"), std::string::npos) << *warning;
+}
+
+// A model file in centimetres (the procedural tuna written 100 times too
+// large): read as glTF's metres it is 100 m long and says how to fix it;
+// fish.scale 0.01 or fish.length bring it to size, axis and all.
+TEST(SceneFish, AModelInOtherUnitsIsScaledAndOneTooLargeIsWarnedAbout) {
+  const fish::FishModel tuna = fish::find_species("tuna")->make({1.0f, 40, 16});
+  fish::GltfAnimation a;
+  a.mesh = tuna.mesh;
+  for (Vec3f& p : a.mesh.positions) p *= 100.0f;
+  a.materials = tuna.materials;
+  a.positions = {a.mesh.positions};
+  a.normals = {a.mesh.normals};
+  a.times = {0};
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("finray_centimetres_" + std::to_string(::getpid()) + ".glb");
+  ASSERT_TRUE(fish::write_gltf(file, a).empty());
+  FishDesc d;
+  d.model = file;
+  auto warned = [](const SceneFish& f, const std::string& text) {
+    for (const std::string& w : f.warnings)
+      if (w.find(text) != std::string::npos) return true;
+    return false;
+  };
+  const SceneFish as_metres = make_scene_fish(d);
+  EXPECT_NEAR(as_metres.rig.model.length, 100 * tuna.length, 5 * tuna.length);
+  EXPECT_TRUE(warned(as_metres, "give fish.scale 0.01"));
+
+  d.scale = 0.01f;
+  const SceneFish scaled = make_scene_fish(d);
+  EXPECT_NEAR(scaled.rig.model.length, tuna.length, 0.05f * tuna.length);
+  EXPECT_NEAR(distance(scaled.rig.model.axis_start, scaled.rig.model.axis_end), scaled.rig.model.length,
+              0.05f * tuna.length);
+  EXPECT_FALSE(warned(scaled, "long from snout to tail"));
+
+  d.scale = 1, d.length_given = true, d.length = 0.4f;
+  const SceneFish sized = make_scene_fish(d);
+  EXPECT_NEAR(sized.rig.model.length, 0.4f, 1e-4f);
+  std::filesystem::remove(file);
 }
 
 }  // namespace

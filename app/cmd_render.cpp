@@ -112,7 +112,13 @@ int run_render(const RenderArgs& args) {
   Scene scene = load_scene(args.scene);
   apply_overrides(args, scene);
   const Shard shard = resolve_shard(args.shard, [](const char* name) { return std::getenv(name); });
-  const std::vector<int> frames = shard_frames(frames_to_render(args.frames, scene.frame_count), shard);
+  // A preview without --frames looks at the shot's first, middle and last
+  // frames: its framing, in seconds rather than the whole shot's minutes.
+  const int n = scene.frame_count;
+  const std::string which = args.preview && args.frames.empty() && n > 3
+                                ? "0," + std::to_string(n / 2) + "," + std::to_string(n - 1)
+                                : args.frames;
+  const std::vector<int> frames = shard_frames(frames_to_render(which, n), shard);
   if (args.skip_existing && args.overwrite) throw SceneError("--skip-existing and --overwrite exclude each other");
   if (!args.video.empty() && shard.count > 1) throw SceneError("--video needs the whole shot, not a shard");
 

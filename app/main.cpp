@@ -156,8 +156,9 @@ CLI::App* add_render(CLI::App& cli, RenderArgs& a) {
                    "(e.g. 0.02; 0 turns it off; --spp stays the most a pixel takes)")
       ->check(number_in(0, 1));
   render_cmd->add_flag("--preview", a.preview,
-                       "A quick look for framing a shot: 8 samples, denoised, half size (unless --size), into the "
-                       "output folder's name + \"-preview\", replacing what is there");
+                       "A quick look for framing a shot: its first, middle and last frames (unless --frames), 8 "
+                       "samples, denoised, half size (unless --size), into the output folder's name + \"-preview\", "
+                       "replacing what is there");
   render_cmd->add_option("--seed", a.seed, "Sampler seed (default: the scene's)")->check(whole_number(0));
   render_cmd->add_flag("--quiet", a.quiet, "No progress output");
   render_cmd->add_flag("--skip-existing", a.skip_existing, "Keep frames that are already complete (resume)");

@@ -188,6 +188,25 @@ TEST(Cli, BadScenesGiveOneLineErrorsAndStatus2) {
   }
 }
 
+// --preview without --frames renders the shot's first, middle and last
+// frames, at half size.
+TEST(Cli, PreviewLooksAtTheFirstMiddleAndLastFrames) {
+  TempDir dir("preview");
+  const fs::path scene = dir.path / "shot.json";
+  write(scene, R"({"frames": {"count": 9}, "image": {"width": 32, "height": 18, "spp": 2},
+                   "fish": {"rings": 16, "ring_vertices": 8}})");
+  const fs::path out = dir.path / "frames";
+  const Result r = run({"render", scene.string(), "--preview", "--out", out.string()}, dir.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("3 frame(s)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("at 16x9"), std::string::npos) << r.err;
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().extension() == ".png") files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"frame_0000.png", "frame_0004.png", "frame_0008.png"}));
+}
+
 TEST(Cli, BadArgumentsGiveStatus2) {
   TempDir dir("args");
   const std::string scene = tiny_scene(dir.path).string(), out = (dir.path / "frames").string();

@@ -1,5 +1,9 @@
 #include "app/camera_path.h"
 
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
 namespace finray::app {
 
 render::Camera camera_at(const Scene& scene, double time) {
@@ -30,6 +34,48 @@ render::Camera camera_at(const Scene& scene, double time) {
   c.look_at = spline(k0.look_at, k1.look_at, k2.look_at, k3.look_at);
   c.fov_deg = lerp(k1.fov_deg, k2.fov_deg, u);
   return c;
+}
+
+std::optional<std::string> framing_warning(const Scene& scene, const swim::Rig& rig) {
+  const swim::SwimState state = swim::state_at(rig, 0);
+  const render::Camera c = frame_camera(scene, rig, state, nullptr);
+  const swim::FishPose pose = swim::pose_at(rig, state);
+  const Vec3f forward = normalize(c.look_at - c.position), right = normalize(cross(forward, c.up));
+  const Vec3f up = cross(right, forward);
+  const float aspect = float(scene.settings.width) / float(scene.settings.height);
+  const bool ortho = c.projection == render::Projection::orthographic;
+  const float half = ortho ? 0.5f * c.ortho_height : std::tan(0.5f * radians(c.fov_deg));
+  const Bounds3f box = compute_bounds(pose.positions);
+  int in_view = 0, in_front = 0;
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;  // the fish's extent up the image, in image heights
+  for (const Vec3f& p : pose.positions) {
+    const Vec3f d = p - c.position;
+    const float z = dot(d, forward);
+    if (!ortho && z <= 0) continue;
+    ++in_front;
+    const float scale = ortho ? half : half * z;
+    const float x = dot(d, right) / (scale * aspect), y = dot(d, up) / scale;
+    in_view += std::abs(x) <= 1 && std::abs(y) <= 1;
+    lo = std::min(lo, y), hi = std::max(hi, y);
+  }
+  const Vec3f centre = (box.lo + box.hi) * 0.5f;
+  char m[400];
+  if (in_view == 0) {
+    std::snprintf(m, sizeof m,
+                  "at frame 0 the fish is %s the camera's view: it is at [%.3g, %.3g, %.3g]; aim camera.look_at at "
+                  "it (or give camera.follow)",
+                  in_front == 0 ? "behind the camera, out of" : "outside", double(centre.x), double(centre.y),
+                  double(centre.z));
+    return m;
+  }
+  if ((hi - lo) / 2 < 0.01f) {
+    std::snprintf(m, sizeof m,
+                  "at frame 0 the fish spans %.2g %% of the image's height: it is %.3g m from the camera and %.3g m "
+                  "long; move the camera nearer, or give the model's units (fish.scale, fish.length)",
+                  double(50 * (hi - lo)), double(distance(centre, c.position)), double(rig.model.length));
+    return m;
+  }
+  return std::nullopt;
 }
 
 render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open,

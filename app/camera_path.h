@@ -2,6 +2,9 @@
 // following a travelling fish.
 #pragma once
 
+#include <optional>
+#include <string>
+
 #include "app/scene_file.h"
 #include "renderer/scene.h"
 #include "swim/pose.h"
@@ -19,5 +22,11 @@ render::Camera camera_at(const Scene& scene, double time);
 // fish when the scene says so, with what it travels while the shutter is open.
 render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open,
                             const swim::SwimState* close);
+
+// Whether the camera sees the fish at the shot's first frame: a warning when
+// none of its vertices is in the image, or when it is under a hundredth of
+// the image's height across (a model in other units, a camera aimed
+// elsewhere), saying where the fish is.
+std::optional<std::string> framing_warning(const Scene& scene, const swim::Rig& rig);
 
 }  // namespace finray::app

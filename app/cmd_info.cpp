@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "app/camera_path.h"
 #include "app/commands.h"
 #include "app/scene_fish.h"
 #include "app/scene_file.h"
@@ -16,6 +17,8 @@ int run_validate(const std::string& path) {
   const SceneFish fish = make_scene_fish(scene.fish);  // binds the mesh: catches what only the rig can see
   for (const std::string& w : fish.warnings) std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w.c_str());
   if (const std::optional<std::string> w = wave_warning(fish.rig))
+    std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w->c_str());
+  if (const std::optional<std::string> w = scene.figure ? std::nullopt : framing_warning(scene, fish.rig))
     std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w->c_str());
   std::printf("%s: ok: %d frames at %g fps, %dx%d, %d spp, a %s of %zu vertices\n", path.c_str(), scene.frame_count,
               scene.frame_rate, scene.settings.width, scene.settings.height, scene.settings.spp,

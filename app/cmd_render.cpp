@@ -12,6 +12,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "app/camera_path.h"
 #include "app/frame_list.h"
 #include "app/json_reader.h"
 #include "app/render_job.h"
@@ -140,6 +141,8 @@ int run_render(const RenderArgs& args) {
   const swim::Rig& rig = fish.rig;
   prepare_output(scene, frames, options);
   for (const std::string& w : fish.warnings) std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w.c_str());
+  if (const std::optional<std::string> w = scene.figure ? std::nullopt : framing_warning(scene, rig))
+    std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w->c_str());
   if (!args.quiet)
     std::fprintf(
         stderr, "finray: rendering %zu frame(s) of %s at %dx%d, %d spp, to %s%s\n", frames.size(), args.scene.c_str(),

@@ -207,6 +207,25 @@ TEST(Cli, PreviewLooksAtTheFirstMiddleAndLastFrames) {
   EXPECT_EQ(files, (std::vector<std::string>{"frame_0000.png", "frame_0004.png", "frame_0008.png"}));
 }
 
+// A camera that does not see the fish is found before rendering: validate
+// warns (status 0), saying where the fish is; a camera that sees it does not.
+TEST(Cli, ValidateWarnsWhenTheCameraDoesNotSeeTheFish) {
+  TempDir dir("framing");
+  auto validate = [&](const std::string& camera) {
+    write(dir.path / "shot.json", R"({"camera": )" + camera + R"(, "fish": {"rings": 16, "ring_vertices": 8}})");
+    return run({"validate", (dir.path / "shot.json").string()}, dir.path);
+  };
+  const Result away = validate(R"({"position": [0, 0, 3], "look_at": [0, 0, 6]})");
+  EXPECT_EQ(away.status, 0);
+  EXPECT_NE(away.err.find("behind the camera"), std::string::npos) << away.err;
+  EXPECT_NE(away.err.find("aim camera.look_at at it"), std::string::npos) << away.err;
+  const Result far = validate(R"({"position": [0, 0, 300]})");
+  EXPECT_NE(far.err.find("of the image's height"), std::string::npos) << far.err;
+  const Result seen = validate(R"({"position": [0, 0, 3]})");
+  EXPECT_EQ(seen.status, 0);
+  EXPECT_EQ(seen.err.find("warning"), std::string::npos) << seen.err;
+}
+
 TEST(Cli, BadArgumentsGiveStatus2) {
   TempDir dir("args");
   const std::string scene = tiny_scene(dir.path).string(), out = (dir.path / "frames").string();

@@ -29,6 +29,7 @@ pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)  # libopenim
 pkg_check_modules(OpenEXR REQUIRED IMPORTED_TARGET OpenEXR)          # libopenexr-dev (EXR through OpenImageIO)
 find_package(TBB REQUIRED)                 # libtbb-dev (oneTBB)
 find_package(TinyGLTF REQUIRED)            # libtinygltf-dev
+find_package(assimp 5 REQUIRED)            # libassimp-dev (model formats beyond glTF)
 find_package(nlohmann_json 3.10 REQUIRED)  # nlohmann-json3-dev
 find_package(CLI11 REQUIRED)               # libcli11-dev
 

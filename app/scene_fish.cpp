@@ -127,7 +127,7 @@ SceneFish make_scene_fish(const FishDesc& desc) {
     }
   } else {
     try {
-      fish::GltfFish loaded = fish::load_gltf_fish(desc.model, {desc.mesh, desc.head, desc.up});
+      fish::GltfFish loaded = fish::load_model_fish(desc.model, {desc.mesh, desc.head, desc.up});
       fish.warnings = attach_textures(loaded);
       fish.warnings.insert(fish.warnings.begin(), loaded.warnings.begin(), loaded.warnings.end());
       model = std::move(loaded.model);

@@ -492,6 +492,8 @@ constexpr double kUpAlongBody = 0.9;
 // stations in from each end (fractions of the length), behind the snout and
 // ahead of the peduncle, where median fins add nothing across the body.
 constexpr double kWidthBandFrom = 0.15, kWidthBandTo = 0.3;
+}  // namespace
+
 // The body axis starts this far (of the length) in front of the snout, as the procedural tuna's does.
 constexpr float kAxisLead = 0.02f;
 
@@ -569,8 +571,6 @@ void place_in_fish_space(GltfFish& out, const GltfOptions& options, const std::s
   out.model.up = {0, 1, 0};
 }
 
-}  // namespace
-
 GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& options) {
   const std::string file = path.string();
   std::string warn;
@@ -618,6 +618,12 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
 
   place_in_fish_space(out, options, file);
   return out;
+}
+
+GltfFish load_model_fish(const std::filesystem::path& path, const GltfOptions& options) {
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".gltf" || ext == ".glb" ? load_gltf_fish(path, options) : load_assimp_fish(path, options);
 }
 
 }  // namespace finray::fish

@@ -65,6 +65,23 @@ struct GltfFish {
   std::vector<std::string> warnings;  // what was loaded but not honoured
 };
 
+// Rigs a model read from a file (its mesh, in the file's coordinates, in
+// out.model.mesh): turned and moved into fish space, its body axis found as
+// the header says. Every model loader ends with it; `file` names it in errors.
+void place_in_fish_space(GltfFish& out, const GltfOptions& options, const std::string& file);
+
+// A fish from any model file: glTF (.gltf, .glb) by tinygltf, every other
+// format Assimp reads (OBJ, FBX, COLLADA, STL, PLY, 3DS, ...) by
+// load_assimp_fish. Throws std::runtime_error naming the file.
+GltfFish load_model_fish(const std::filesystem::path& path, const GltfOptions& options = {});
+
+// A fish from a file Assimp reads (fish/assimp_model.cpp): its node
+// transforms applied, polygons triangulated, each mesh a part and each
+// material its base colour, roughness, metallic, emission and opacity, with
+// the base colour and normal textures it names (files beside the model, or
+// embedded). OBJ's and FBX's texture v runs up, glTF's down: v is flipped.
+GltfFish load_assimp_fish(const std::filesystem::path& path, const GltfOptions& options = {});
+
 // Throws std::runtime_error naming the file (and the element) for anything it
 // cannot read: a missing or malformed file, Draco compression, sparse
 // accessors, a primitive without positions, no triangles at all.

@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 
+#include "app/mesh_export.h"
 #include "app/scene_file.h"
 #include "fish/gltf_writer.h"
 #include "fish/species.h"
@@ -137,6 +139,43 @@ TEST(SceneFish, AModelInOtherUnitsIsScaledAndOneTooLargeIsWarnedAbout) {
   const SceneFish sized = make_scene_fish(d);
   EXPECT_NEAR(sized.rig.model.length, 0.4f, 1e-4f);
   std::filesystem::remove(file);
+}
+
+// A model in another format than glTF comes in through Assimp: the
+// procedural tuna written as OBJ (app/mesh_export) swims again, its parts,
+// materials and size kept, its head found at the right end and its pectoral
+// fins found; a file Assimp cannot read is an error naming it.
+TEST(SceneFish, AnObjModelIsReadThroughAssimpAndRigged) {
+  const fish::FishModel tuna = fish::find_species("tuna")->make({});
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("finray_obj_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  write_obj(dir / "tuna.obj", {tuna.mesh}, tuna.materials);
+  FishDesc d;
+  d.model = dir / "tuna.obj";
+  const SceneFish fish = make_scene_fish(d);
+  const fish::FishModel& m = fish.rig.model;
+  EXPECT_EQ(m.mesh.parts.size(), tuna.mesh.parts.size());
+  EXPECT_EQ(triangle_count(m.mesh), triangle_count(tuna.mesh));
+  EXPECT_NEAR(m.length, tuna.length, 0.02f * tuna.length);
+  ASSERT_TRUE(fish.auto_rig);
+  EXPECT_LT(fish.auto_rig->head.x, -0.95f);  // the tuna's head is toward -x
+  EXPECT_TRUE(fish.auto_rig->head_found);
+  int pectorals = 0;
+  for (const fish::FinAxis& f : fish.rig.fin_axes) pectorals += f.kind == fish::FinKind::pectoral;
+  EXPECT_EQ(pectorals, 2);
+  const Material& body = m.materials[m.mesh.parts[0].material];
+  EXPECT_GT(body.base_color.z, 0.01f);
+
+  std::ofstream(dir / "junk.fbx") << "not a model at all";
+  d.model = dir / "junk.fbx";
+  try {
+    make_scene_fish(d);
+    ADD_FAILURE() << "junk.fbx was read";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("junk.fbx"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -421,7 +421,7 @@ TEST(Analytic, SunlightIsAttenuatedByTheWaterAboveAPoint) {
 //   L = sigma_s p(d . a) E exp(-sigma_t h / a_y) integral_0^T exp(-r t) dt,
 // r = sigma_t (1 - d_y / a_y), T the ray's length to the surface (endless
 // for a level ray; for a ray climbing more steeply than the sun r < 0, the
-// case sun_scattering samples from the far end). Each channel has its own
+// case line_scattering samples from the far end). Each channel has its own
 // extinction, so the per-channel densities and their MIS weights are tested.
 TEST(Analytic, SunlightScatteredOnceAlongARayUnderTheSurface) {
   Renderer r;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <cmath>
 #include <limits>
 #include <memory>
 
@@ -454,6 +455,67 @@ TEST(Analytic, SunlightScatteredOnceAlongARayUnderTheSurface) {
       const double integral = std::isfinite(length) ? -std::expm1(-rate * length) / rate : 1 / rate;
       const double expect = 0.2 * phase * 2 * std::exp(-sigma_t * depth / toward_sun.y) * integral;
       EXPECT_NEAR(mean_of(img, c), expect, 0.01 * expect) << "channel " << c << ", ray " << dir.y;
+    }
+  }
+}
+
+// The sky's single scattering along a camera ray under a flat surface: a
+// uniform sky of radiance L0 seen from below through Snell's window (L0 n^2
+// times the Fresnel transmittance, nothing outside the window), scattered
+// once by Henyey-Greenstein water, the ray leaving depth h along d:
+//   L = sigma_s integral_0^T exp(-sigma_t t)
+//         integral_window p(d . w) L_w(w) exp(-sigma_t depth(t) / w_y) dw dt,
+// with depth(t) = h - t d_y, worked out here by quadrature. It checks the
+// line's points for the environment and their weights against the
+// scattering point's own phase sampling (max_depth 1: both find it).
+TEST(Analytic, SkylightScatteredOnceAlongARayThroughSnellsWindow) {
+  Renderer r;
+  r.set_materials({lambert(0.5f)});
+  r.add_mesh(make_sphere({0, -50, 0}, 0.1f, 8), false);  // out of view: the scene needs a mesh
+  Medium water;
+  water.absorption = {0.45f, 0.12f, 0.05f};
+  water.scattering = {0.2f, 0.2f, 0.2f};
+  water.anisotropy = 0.7f;
+  const float surface = 1.0f, depth = 1.5f, sky = 0.8f, g = 0.7f;
+  water.region.hi.y = surface;
+  r.set_medium(water);
+  r.commit();
+  const double n = 1.333, cos_rim = std::sqrt(1 - 1 / (n * n));
+  auto window = [&](double cos_w) {  // the sky's radiance seen from below at cos_w from the zenith
+    const double sin_a = n * std::sqrt(1 - cos_w * cos_w), cos_a = std::sqrt(1 - sin_a * sin_a);
+    const double sin_t = sin_a / n, cos_t = std::sqrt(1 - sin_t * sin_t);  // air -> water
+    const double rs = (cos_a - n * cos_t) / (cos_a + n * cos_t), rp = (n * cos_a - cos_t) / (n * cos_a + cos_t);
+    return sky * (1 - 0.5 * (rs * rs + rp * rp)) * n * n;
+  };
+  for (const Vec3f dir : {Vec3f{0, 0, -1}, normalize(Vec3f{0, 0.4f, -1})}) {
+    const Camera cam{.position = {0, surface - depth, 0},
+                     .look_at = Vec3f{0, surface - depth, 0} + dir,
+                     .up = {0, 1, 0},
+                     .projection = Projection::orthographic,
+                     .ortho_height = 0.01f};
+    const Image img = r.render(cam, uniform_sky(sky), {.width = 4, .height = 4, .spp = 1024, .max_depth = 1}, 0).image;
+    for (int c = 0; c < 3; ++c) {
+      const double sigma_t = water.absorption[c] + water.scattering[c];
+      const double length = dir.y > 0 ? depth / dir.y : 40 / sigma_t;  // endless: 40 mean free paths
+      constexpr int kT = 200, kTheta = 200, kPhi = 200;
+      double sum = 0;
+      for (int i = 0; i < kT; ++i) {
+        const double t = (i + 0.5) / kT * length, at_depth = depth - t * dir.y;
+        double inner = 0;
+        for (int j = 0; j < kTheta; ++j) {
+          const double cos_w = 1 - (j + 0.5) / kTheta * (1 - cos_rim), sin_w = std::sqrt(1 - cos_w * cos_w);
+          const double light = window(cos_w) * std::exp(-sigma_t * at_depth / cos_w);
+          for (int k = 0; k < kPhi; ++k) {
+            const double phi = 2 * kPi * (k + 0.5) / kPhi;
+            const double cos_theta = dir.x * sin_w * std::cos(phi) + dir.y * cos_w + dir.z * sin_w * std::sin(phi);
+            const double phase = (1 - g * g) / (4 * kPi * std::pow(1 + g * g - 2 * g * cos_theta, 1.5));
+            inner += phase * light;
+          }
+        }
+        sum += std::exp(-sigma_t * t) * inner * ((1 - cos_rim) / kTheta) * (2 * kPi / kPhi);
+      }
+      const double expect = water.scattering[c] * sum * (length / kT);
+      EXPECT_NEAR(mean_of(img, c), expect, 0.02 * expect) << "channel " << c << ", ray " << dir.y;
     }
   }
 }

@@ -146,7 +146,7 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
 // 2017): passes of a 5x5 B3-spline kernel whose taps are 1, 2, 4, ... pixels
 // apart, each tap weighted by how alike the two pixels' features are and how
 // far their colours differ in units of the expected noise, the variance
-// carried through each pass. It reaches far (about 2^passes pixels) at the
+// carried through each pass. It reaches far (about 2^(passes + 1) pixels) at the
 // cost of 25 taps a pass: what light that is smooth but noisy needs.
 Image atrous(const Image& colour, const Image& variance, const Planes& features, const DenoiseSettings& s) {
   const int w = colour.width, h = colour.height;

@@ -63,7 +63,7 @@ std::optional<std::string> framing_warning(const Scene& scene, const swim::Rig& 
   if (in_view == 0) {
     std::snprintf(m, sizeof m,
                   "at frame 0 the fish is %s the camera's view: it is at [%.3g, %.3g, %.3g]; aim camera.look_at at "
-                  "it (or give camera.follow)",
+                  "it, or give camera.frame to frame it",
                   in_front == 0 ? "behind the camera, out of" : "outside", double(centre.x), double(centre.y),
                   double(centre.z));
     return m;
@@ -78,10 +78,47 @@ std::optional<std::string> framing_warning(const Scene& scene, const swim::Rig& 
   return std::nullopt;
 }
 
+namespace {
+
+// The scene's camera moved to frame the fish at rest (frame_camera): for a
+// vertex a across, b up and c along the view from the fish's middle, at the
+// distance D the camera sees it at a / ((D + c) tan(half width)) of the
+// image's half width, so D is the largest of |a| / (fill tan) - c (and the
+// same up the image) over the vertices.
+render::Camera framing(const Scene& scene, const swim::Rig& rig) {
+  constexpr float kFill = 0.9f;
+  render::Camera c = scene.camera;
+  const std::vector<Vec3f> rest = swim::rest_pose(rig).positions;
+  const Bounds3f box = compute_bounds(rest);
+  const Vec3f centre = (box.lo + box.hi) * 0.5f;
+  const float aspect = float(scene.settings.width) / float(scene.settings.height);
+  const Vec3f forward = normalize(c.look_at - c.position), right = normalize(cross(forward, c.up));
+  const Vec3f up = cross(right, forward);
+  const bool ortho = c.projection == render::Projection::orthographic;
+  const float tan_v = std::tan(0.5f * radians(c.fov_deg)), tan_h = tan_v * aspect;
+  float most = 0;  // the distance (perspective) or the half height (orthographic) that frames every vertex
+  for (const Vec3f& p : rest) {
+    const Vec3f d = p - centre;
+    const float a = std::abs(dot(d, right)), b = std::abs(dot(d, up)), along = dot(d, forward);
+    most = ortho ? std::max({most, a / aspect, b}) : std::max(most, std::max(a / tan_h, b / tan_v) / kFill - along);
+  }
+  c.look_at = centre;
+  if (ortho) {
+    c.ortho_height = 2 * most / kFill;
+    c.position = centre - forward * (2 * length(box.hi - box.lo));
+  } else {
+    c.position = centre - forward * most;
+  }
+  return c;
+}
+
+}  // namespace
+
 render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open,
                             const swim::SwimState* close) {
+  const render::Camera framed = scene.camera_frames ? framing(scene, rig) : render::Camera{};
   auto at = [&](const swim::SwimState& state) {
-    render::Camera c = camera_at(scene, state.time);
+    render::Camera c = scene.camera_frames ? framed : camera_at(scene, state.time);
     if (scene.camera_follows) {
       const Vec3f offset = swim::follow_offset(rig, state);
       c.position += offset, c.look_at += offset;

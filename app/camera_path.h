@@ -18,8 +18,12 @@ namespace finray::app {
 render::Camera camera_at(const Scene& scene, double time);
 
 // The camera of a frame whose fish is at `open` (and at `close` when the
-// shutter closes, for motion blur): through its keys, following a travelling
-// fish when the scene says so, with what it travels while the shutter is open.
+// shutter closes, for motion blur): through its keys, or framing the fish
+// (camera.frame: aimed at the middle of the fish at rest, along the scene's
+// own view direction, at the distance where the fish fills 90 % of the image
+// across or up, whichever it reaches first; an orthographic camera's height
+// set likewise), following a travelling fish when the scene says so, with
+// what it travels while the shutter is open.
 render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim::SwimState& open,
                             const swim::SwimState* close);
 

@@ -70,6 +70,7 @@ void read_camera(JsonReader camera, Scene& scene) {
   c.up = camera.vec3("up", c.up);
   c.fov_deg = float(camera.number("fov", c.fov_deg, 0.1, 179));
   scene.camera_follows = camera.boolean("follow", false);
+  scene.camera_frames = camera.boolean("frame", false);
   c.projection = camera.choice("projection", render::Projection::perspective, kProjections);
   c.ortho_height = float(camera.number("height", c.ortho_height, 1e-4, 1e4));
   c.aperture_radius = float(camera.number("aperture_radius", 0, 0, 10));
@@ -81,6 +82,9 @@ void read_camera(JsonReader camera, Scene& scene) {
         camera.fail(key, std::string("an orthographic camera has no \"") + key + "\": give its \"height\"");
   scene.shutter = float(camera.number("shutter", 0, 0, 1));
   for (JsonReader key : camera.objects("keys")) scene.camera_keys.push_back(read_camera_key(key, c, scene.camera_keys));
+  if (scene.camera_frames && !scene.camera_keys.empty())
+    camera.fail("frame",
+                "a camera that frames the fish stays where that puts it: give \"frame\" or \"keys\", not both");
   if (length(cross(c.look_at - c.position, c.up)) == 0)
     camera.fail("up", "the camera's \"up\" is parallel to its view direction (or position equals look_at)");
   camera.finish();

@@ -93,6 +93,7 @@ struct Scene {
   OutputFormat format = OutputFormat::png;
   render::Camera camera;
   bool camera_follows = false;         // the camera moves with the fish as it travels
+  bool camera_frames = false;          // the camera is aimed at the fish and moved to frame it (camera_path.h)
   std::vector<CameraKey> camera_keys;  // when not empty, the camera moves through these (in time order)
   render::Lights lights;
   std::optional<render::Medium> water;  // the participating medium, if any

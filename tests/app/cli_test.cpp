@@ -226,6 +226,29 @@ TEST(Cli, ValidateWarnsWhenTheCameraDoesNotSeeTheFish) {
   EXPECT_EQ(seen.err.find("warning"), std::string::npos) << seen.err;
 }
 
+// A broken model file of any format Assimp reads is one line naming the
+// file and status 2, never a crash: random bytes, an index past the
+// vertices, a file cut short.
+TEST(Cli, BrokenModelFilesAreOneLineErrors) {
+  TempDir dir("models");
+  std::string noise(3000, '\0');
+  for (std::size_t i = 0; i < noise.size(); ++i) noise[i] = char((i * 2654435761u) >> 13);
+  const std::pair<const char*, std::string> files[] = {
+      {"noise.obj", noise},
+      {"noise.stl", noise},
+      {"noise.ply", noise},
+      {"noise.fbx", noise},
+      {"noise.dae", noise},
+      {"bad_index.obj", "v 0 0 0\nv 1 0 0\nf 1 2 3\n"},
+      {"cut.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"},
+  };
+  for (const auto& [name, bytes] : files) {
+    write(dir.path / name, bytes);
+    write(dir.path / "shot.json", std::string(R"({"fish": {"model": ")") + name + "\"}}");
+    expect_one_line_error(run({"validate", (dir.path / "shot.json").string()}, dir.path), 2, name);
+  }
+}
+
 TEST(Cli, BadArgumentsGiveStatus2) {
   TempDir dir("args");
   const std::string scene = tiny_scene(dir.path).string(), out = (dir.path / "frames").string();

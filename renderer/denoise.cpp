@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -11,12 +12,16 @@
 namespace finray::render {
 namespace {
 
+// The first surfaces' features as planes of floats: albedo (3), normal (3),
+// depth, alpha; each scaled by 1 / its sigma.
+using Features = std::array<std::vector<float>, 8>;
+
 // The image's pixels as planes of floats, for loops that vectorise.
 struct Planes {
   int width = 0, height = 0;
   std::vector<float> r, g, b;     // colour
   std::vector<float> vr, vg, vb;  // its variance, smoothed
-  std::vector<float> feature[8];  // albedo (3), normal (3), depth, alpha; each scaled by 1 / its sigma
+  Features feature;
   float at(const std::vector<float>& plane, int x, int y) const {
     return plane[std::size_t(y) * std::size_t(width) + std::size_t(x)];
   }
@@ -43,6 +48,22 @@ std::vector<float> smoothed(const Image& variance, int channel) {
   return out;
 }
 
+Features make_features(const Layers& layers, const DenoiseSettings& s) {
+  Features f;
+  const std::size_t n = layers.alpha.size();
+  for (auto& plane : f) plane.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      f[c][i] = layers.albedo.pixels[i][c] / s.albedo_sigma;
+      f[3 + c][i] = layers.normal.pixels[i][c] / s.normal_sigma;
+    }
+    // Depth on a log scale, so that its tolerance is relative.
+    f[6][i] = layers.depth[i] > 0 ? std::log(layers.depth[i]) / s.depth_sigma : 0.0f;
+    f[7][i] = layers.alpha[i] / s.alpha_sigma;
+  }
+  return f;
+}
+
 Planes make_planes(const Image& beauty, const Image& variance, const Layers& layers, const DenoiseSettings& s) {
   Planes p;
   p.width = beauty.width, p.height = beauty.height;
@@ -51,16 +72,7 @@ Planes make_planes(const Image& beauty, const Image& variance, const Layers& lay
   for (std::size_t i = 0; i < n; ++i)
     p.r[i] = beauty.pixels[i].x, p.g[i] = beauty.pixels[i].y, p.b[i] = beauty.pixels[i].z;
   p.vr = smoothed(variance, 0), p.vg = smoothed(variance, 1), p.vb = smoothed(variance, 2);
-  for (auto& f : p.feature) f.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int c = 0; c < 3; ++c) {
-      p.feature[c][i] = layers.albedo.pixels[i][c] / s.albedo_sigma;
-      p.feature[3 + c][i] = layers.normal.pixels[i][c] / s.normal_sigma;
-    }
-    // Depth on a log scale, so that its tolerance is relative.
-    p.feature[6][i] = layers.depth[i] > 0 ? std::log(layers.depth[i]) / s.depth_sigma : 0.0f;
-    p.feature[7][i] = layers.alpha[i] / s.alpha_sigma;
-  }
+  p.feature = make_features(layers, s);
   return p;
 }
 
@@ -148,7 +160,7 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
 // far their colours differ in units of the expected noise, the variance
 // carried through each pass. It reaches far (about 2^(passes + 1) pixels) at the
 // cost of 25 taps a pass: what light that is smooth but noisy needs.
-Image atrous(const Image& colour, const Image& variance, const Planes& features, const DenoiseSettings& s) {
+Image atrous(const Image& colour, const Image& variance, const Features& features, const DenoiseSettings& s) {
   const int w = colour.width, h = colour.height;
   const std::size_t n = colour.pixels.size();
   std::vector<Vec3f> c(colour.pixels.begin(), colour.pixels.end()), next(n);
@@ -187,7 +199,7 @@ Image atrous(const Image& colour, const Image& variance, const Planes& features,
               if (xx < 0 || xx >= w) continue;
               const std::size_t j = std::size_t(yy) * std::size_t(w) + std::size_t(xx);
               float distance = 0;
-              for (const std::vector<float>& plane : features.feature) {
+              for (const std::vector<float>& plane : features) {
                 const float d = plane[i] - plane[j];
                 distance += d * d;
               }
@@ -243,8 +255,7 @@ Image denoise(const Image& beauty, const Layers& layers, const LightSplit& split
   DenoiseSettings wide = settings;
   const float k = settings.indirect_feature_tolerance;
   wide.albedo_sigma *= k, wide.normal_sigma *= k, wide.depth_sigma *= k, wide.alpha_sigma *= k;
-  const Image indirect = atrous(split.indirect, split.indirect_variance,
-                                make_planes(split.indirect, split.indirect_variance, layers, wide), wide);
+  const Image indirect = atrous(split.indirect, split.indirect_variance, make_features(layers, wide), wide);
   for (std::size_t i = 0; i < n; ++i) out.pixels[i] += indirect.pixels[i];
   return out;
 }

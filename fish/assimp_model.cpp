@@ -105,6 +105,10 @@ GltfFish load_assimp_fish(const std::filesystem::path& path, const GltfOptions& 
     const auto part = std::uint32_t(mesh.parts.size());
     mesh.parts.push_back({name, std::uint32_t(ours)});
     const bool uvs = am.HasTextureCoords(0), colours = am.HasVertexColors(0);
+    // Once any part has uvs or colours, every vertex has one: the parts
+    // before this one, and a part without them, are filled in.
+    if (uvs && mesh.uvs.empty()) mesh.uvs.resize(first);
+    if (colours && mesh.colors.empty()) mesh.colors.resize(first, Vec3f{1, 1, 1});
     for (unsigned v = 0; v < am.mNumVertices; ++v) {
       const aiVector3D& p = am.mVertices[v];
       mesh.positions.push_back({p.x, p.y, p.z});
@@ -113,12 +117,8 @@ GltfFish load_assimp_fish(const std::filesystem::path& path, const GltfOptions& 
       if (uvs) mesh.uvs.push_back({am.mTextureCoords[0][v].x, 1 - am.mTextureCoords[0][v].y});
       if (colours) mesh.colors.push_back({am.mColors[0][v].r, am.mColors[0][v].g, am.mColors[0][v].b});
     }
-    // A part without uvs or colours beside parts with them: filled, so every vertex has one.
-    if (!uvs && !mesh.uvs.empty()) mesh.uvs.resize(mesh.positions.size(), Vec2f{});
-    if (!colours && !mesh.colors.empty()) mesh.colors.resize(mesh.positions.size(), Vec3f{1, 1, 1});
-    if (uvs && mesh.uvs.size() != mesh.positions.size()) mesh.uvs.insert(mesh.uvs.begin(), first, Vec2f{});
-    if (colours && mesh.colors.size() != mesh.positions.size())
-      mesh.colors.insert(mesh.colors.begin(), first, Vec3f{1, 1, 1});
+    if (!mesh.uvs.empty()) mesh.uvs.resize(mesh.positions.size());
+    if (!mesh.colors.empty()) mesh.colors.resize(mesh.positions.size(), Vec3f{1, 1, 1});
     for (unsigned f = 0; f < am.mNumFaces; ++f) {
       const aiFace& face = am.mFaces[f];
       if (face.mNumIndices != 3) continue;

@@ -416,6 +416,22 @@ TEST(Analytic, SunlightIsAttenuatedByTheWaterAboveAPoint) {
   }
 }
 
+// Water below a flat surface at height `surface`, each channel of its own
+// extinction, scattering forward (g = 0.7), set in `r` and committed; the
+// scene's one mesh out of view far below.
+Medium water_below(Renderer& r, float surface) {
+  r.set_materials({lambert(0.5f)});
+  r.add_mesh(make_sphere({0, -50, 0}, 0.1f, 8), false);
+  Medium water;
+  water.absorption = {0.45f, 0.12f, 0.05f};
+  water.scattering = {0.2f, 0.2f, 0.2f};
+  water.anisotropy = 0.7f;
+  water.region.hi.y = surface;
+  r.set_medium(water);
+  r.commit();
+  return water;
+}
+
 // The sun's single scattering along a camera ray under a flat surface at
 // height H, in water of extinction sigma_t and scattering sigma_s, the ray
 // leaving depth h along d, the sun's direction a (the ray meets nothing):
@@ -425,17 +441,9 @@ TEST(Analytic, SunlightIsAttenuatedByTheWaterAboveAPoint) {
 // case line_scattering samples from the far end). Each channel has its own
 // extinction, so the per-channel densities and their MIS weights are tested.
 TEST(Analytic, SunlightScatteredOnceAlongARayUnderTheSurface) {
-  Renderer r;
-  r.set_materials({lambert(0.5f)});
-  r.add_mesh(make_sphere({0, -50, 0}, 0.1f, 8), false);  // out of view: the scene needs a mesh
-  Medium water;
-  water.absorption = {0.45f, 0.12f, 0.05f};
-  water.scattering = {0.2f, 0.2f, 0.2f};
-  water.anisotropy = 0.7f;
   const float surface = 1.0f, depth = 1.5f;
-  water.region.hi.y = surface;
-  r.set_medium(water);
-  r.commit();
+  Renderer r;
+  const Medium water = water_below(r, surface);
   Lights lights = uniform_sky(0);
   const Vec3f toward_sun = normalize(Vec3f{0.4f, 1, 0});
   lights.suns.push_back({.direction = toward_sun, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.2f});
@@ -469,17 +477,10 @@ TEST(Analytic, SunlightScatteredOnceAlongARayUnderTheSurface) {
 // line's points for the environment and their weights against the
 // scattering point's own phase sampling (max_depth 1: both find it).
 TEST(Analytic, SkylightScatteredOnceAlongARayThroughSnellsWindow) {
+  const float surface = 1.0f, depth = 1.5f, sky = 0.8f;
   Renderer r;
-  r.set_materials({lambert(0.5f)});
-  r.add_mesh(make_sphere({0, -50, 0}, 0.1f, 8), false);  // out of view: the scene needs a mesh
-  Medium water;
-  water.absorption = {0.45f, 0.12f, 0.05f};
-  water.scattering = {0.2f, 0.2f, 0.2f};
-  water.anisotropy = 0.7f;
-  const float surface = 1.0f, depth = 1.5f, sky = 0.8f, g = 0.7f;
-  water.region.hi.y = surface;
-  r.set_medium(water);
-  r.commit();
+  const Medium water = water_below(r, surface);
+  const float g = water.anisotropy;
   const double n = 1.333, cos_rim = std::sqrt(1 - 1 / (n * n));
   auto window = [&](double cos_w) {  // the sky's radiance seen from below at cos_w from the zenith
     const double sin_a = n * std::sqrt(1 - cos_w * cos_w), cos_a = std::sqrt(1 - sin_a * sin_a);

@@ -56,13 +56,17 @@ std::vector<std::string> attach_textures(fish::GltfFish& f) {
   return warnings;
 }
 
-// The fins that move on their own, in fish coordinates.
-std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, const fish::FishModel& model) {
+// The fins that move on their own, in fish coordinates. Fins found as cards
+// are refined (the model gains vertices) so that they bend.
+std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, fish::FishModel& model) {
   std::vector<fish::FinAxis> fins;
   const FinSource source = fin_source(desc);
   if (source == FinSource::model) fins = model.fins;
-  if (source == FinSource::automatic)
-    for (const fish::FoundFin& f : fish::find_fins(model, mesh_ray_cast(model.mesh))) fins.push_back(f.fin);
+  if (source == FinSource::automatic) {
+    std::vector<fish::FoundFin> found = fish::find_fins(model, mesh_ray_cast(model.mesh));
+    if (fish::refine_coarse_fins(model, found)) found = fish::find_fins(model, mesh_ray_cast(model.mesh));
+    for (const fish::FoundFin& f : found) fins.push_back(f.fin);
+  }
   for (const fish::FinRegion& r : desc.fin_regions) {
     try {
       fins.push_back(fish::fit_fin_axis(model, r.kind, fish::select_vertices(model.mesh, r), r.name, r.side));
@@ -109,7 +113,7 @@ fish::RayCast mesh_ray_cast(const Mesh& mesh) {
   return [rays](Vec3f origin, Vec3f dir, float t_max) -> std::optional<fish::RayHit> {
     render::Hit hit;
     if (!rays->intersect(origin, dir, 0, t_max, 0, hit)) return std::nullopt;
-    return fish::RayHit{hit.t, hit.ng};
+    return fish::RayHit{hit.t, hit.ng, hit.primitive};
   };
 }
 

@@ -68,6 +68,29 @@ void append_geometry(Mesh& mesh, const Mesh& other) {
   mesh.triangle_part.insert(mesh.triangle_part.end(), other.triangle_part.begin(), other.triangle_part.end());
 }
 
+Mesh keep_triangles(const Mesh& mesh, const std::vector<bool>& keep) {
+  Mesh out;
+  out.parts = mesh.parts;
+  std::vector<std::uint32_t> index(mesh.positions.size(), UINT32_MAX);
+  for (std::size_t t = 0; t < triangle_count(mesh); ++t)
+    if (keep[t])
+      for (int k = 0; k < 3; ++k) index[mesh.indices[3 * t + std::size_t(k)]] = 0;
+  for (std::uint32_t i = 0; i < index.size(); ++i) {
+    if (index[i] == UINT32_MAX) continue;
+    index[i] = std::uint32_t(out.positions.size());
+    out.positions.push_back(mesh.positions[i]);
+    out.normals.push_back(mesh.normals[i]);
+    if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[i]);
+    if (!mesh.uvs.empty()) out.uvs.push_back(mesh.uvs[i]);
+  }
+  for (std::size_t t = 0; t < triangle_count(mesh); ++t) {
+    if (!keep[t]) continue;
+    for (int k = 0; k < 3; ++k) out.indices.push_back(index[mesh.indices[3 * t + std::size_t(k)]]);
+    out.triangle_part.push_back(mesh.triangle_part[t]);
+  }
+  return out;
+}
+
 Mesh make_uv_sphere(Vec3f centre, float radius, int rings, std::uint32_t part) {
   Mesh m;
   const int segs = 2 * rings;

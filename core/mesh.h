@@ -51,6 +51,10 @@ std::vector<Vec3f> compute_normals(const std::vector<Vec3f>& positions, const st
 // `other.parts` is ignored.
 void append_geometry(Mesh& mesh, const Mesh& other);
 
+// The mesh with only the triangles t for which keep[t] holds, and only the
+// vertices they use, in their order; its parts are kept as they are.
+Mesh keep_triangles(const Mesh& mesh, const std::vector<bool>& keep);
+
 // A latitude-longitude sphere of `rings` rings and 2 * rings segments, its
 // triangles in part `part` (the caller supplies the parts list).
 Mesh make_uv_sphere(Vec3f centre, float radius, int rings, std::uint32_t part);

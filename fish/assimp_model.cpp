@@ -3,17 +3,68 @@
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <assimp/Importer.hpp>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 
 #include "fish/gltf_model.h"
 
 namespace finray::fish {
 namespace {
+
+constexpr unsigned kSteps = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
+                           aiProcess_SortByPType | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
+
+// Points and lines are dropped; every polygon becomes triangles, every node
+// transform is applied, normals are made where the file has none. Meshes of
+// one material are not merged, so that each keeps its name (a fin, a level of
+// detail).
+const aiScene* read_scene(Assimp::Importer& importer, const std::string& file) {
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  importer.SetPropertyBool(AI_CONFIG_PP_PTV_KEEP_HIERARCHY, true);
+  return importer.ReadFile(file, kSteps);
+}
+
+// Assimp does not return from some malformed files, and aborts the process
+// on others (Debian builds it with its assertions on); fuzzing found both
+// (tests/fuzz/model_fuzz.cpp). So it first reads the file in a child process:
+// one that crashes, or has not finished after `limit` seconds, is killed and
+// the file is an error.
+void try_in_a_child(const std::string& file, double limit) {
+  const pid_t pid = ::fork();
+  if (pid < 0) return;  // no child: read in this process, unguarded
+  if (pid == 0) {
+    Assimp::Importer importer;
+    read_scene(importer, file);
+    ::_exit(0);
+  }
+  int status = 0;
+  const auto start = std::chrono::steady_clock::now();
+  auto wait = std::chrono::microseconds(200);
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > limit) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      char m[160];
+      std::snprintf(m, sizeof m, ": Assimp had not finished reading it after %g s (a malformed file?)", limit);
+      throw std::runtime_error(file + m);
+    }
+    std::this_thread::sleep_for(wait);
+    wait = std::min(wait * 2, std::chrono::microseconds(20000));
+  }
+  if (WIFSIGNALED(status))
+    throw std::runtime_error(file + ": Assimp crashed reading it (" + ::strsignal(WTERMSIG(status)) +
+                             "): a malformed file, or one this Assimp cannot read");
+}
 
 Vec3f colour(const aiMaterial& m, const char* key, unsigned type, unsigned index, Vec3f fallback) {
   aiColor4D c;
@@ -58,13 +109,9 @@ TextureImage texture(const aiScene& scene, const aiMaterial& m, std::initializer
 
 GltfFish load_assimp_fish(const std::filesystem::path& path, const GltfOptions& options) {
   const std::string file = path.string();
+  try_in_a_child(file, options.read_time_limit);
   Assimp::Importer importer;
-  // Points and lines are dropped; every polygon becomes triangles, every node
-  // transform is applied, normals are made where the file has none.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene = importer.ReadFile(file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                     aiProcess_GenSmoothNormals | aiProcess_SortByPType |
-                                                     aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
+  const aiScene* scene = read_scene(importer, file);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
     throw std::runtime_error(
         file + ": " + (importer.GetErrorString()[0] ? importer.GetErrorString() : "not a model file Assimp reads"));

@@ -8,9 +8,15 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "core/components.h"
+#include "core/texture.h"
+
 namespace finray::fish {
 
 namespace {
+
+// Passes of refine_coarse_fins: each halves the fins' edges at most.
+constexpr int kMaxRefinePasses = 8;
 
 // The body's frame: d from snout to tail, y dorsal, z = d x y to the left.
 struct BodyFrame {
@@ -74,17 +80,6 @@ float flatness(const Mesh& mesh, const std::vector<std::uint32_t>& verts) {
   return largest > 0 ? float(std::sqrt(std::max(0.0, smallest) / largest)) : 1.0f;
 }
 
-// Union-find with path halving.
-struct Components {
-  std::vector<std::uint32_t> parent;
-  explicit Components(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t a) {
-    while (parent[a] != a) a = parent[a] = parent[parent[a]];
-    return a;
-  }
-  void join(std::uint32_t a, std::uint32_t b) { parent[find(a)] = find(b); }
-};
-
 // Vertices at the same place (UV and normal seams split them) join.
 void join_coincident(const Mesh& mesh, Components& c) {
   std::unordered_map<std::uint64_t, std::uint32_t> seen;
@@ -99,8 +94,14 @@ void join_coincident(const Mesh& mesh, Components& c) {
   }
 }
 
-// Whether each vertex is on a connected surface with a boundary (an edge of one triangle).
-std::vector<bool> on_open_surface(const Mesh& mesh) {
+// The mesh's connected surfaces (over its edges, and between vertices at the
+// same place): each vertex's, and whether the piece of it the vertex is on
+// (over the edges alone) has a boundary (an edge of one triangle).
+struct Surfaces {
+  std::vector<std::uint32_t> of;  // a representative vertex of each vertex's surface
+  std::vector<bool> open;
+};
+Surfaces connected_surfaces(const Mesh& mesh) {
   const std::size_t n = mesh.positions.size();
   std::unordered_map<std::uint64_t, int> edges;
   Components c(n);
@@ -110,11 +111,15 @@ std::vector<bool> on_open_surface(const Mesh& mesh) {
       c.join(i, j);
       ++edges[(std::uint64_t(std::min(i, j)) << 32) | std::max(i, j)];
     }
-  std::vector<bool> open_root(n, false), open(n, false);
+  std::vector<bool> open_root(n, false);
   for (const auto& [key, count] : edges)
     if (count == 1) open_root[c.find(std::uint32_t(key >> 32))] = true;
-  for (std::uint32_t i = 0; i < n; ++i) open[i] = open_root[c.find(i)];
-  return open;
+  Surfaces s{std::vector<std::uint32_t>(n), std::vector<bool>(n)};
+  for (std::uint32_t i = 0; i < n; ++i) s.open[i] = open_root[c.find(i)];
+  // Pieces split at seams (vertices at the same place) are one surface.
+  join_coincident(mesh, c);
+  for (std::uint32_t i = 0; i < n; ++i) s.of[i] = c.find(i);
+  return s;
 }
 
 // Each vertex's local thickness (fins.h, find_fins), and whether it is thin
@@ -135,14 +140,17 @@ Thickness measure_thickness(const FishModel& model, const BodyFrame& body, const
       if (dot(normals[i], mesh.normals[i]) < 0) normals[i] = normals[i] * -1.0f;
 
   const float eps = 1e-5f * body.length;
-  const std::vector<bool> open = on_open_surface(mesh);
+  const Surfaces surfaces = connected_surfaces(mesh);
   Thickness out{std::vector<float>(n, 0), std::vector<bool>(n, false), std::vector<bool>(n, false)};
   for (std::uint32_t i = 0; i < n; ++i) {
     const Vec3f inward = normals[i] * -1.0f;
-    // From an open sheet (a fin made as one surface) a ray that enters
-    // something else (the body the fin lies along) finds no thickness.
+    // From an open sheet (a fin made as one surface, a card) a ray that
+    // enters something, or meets another surface (the body the fin lies
+    // along, or is sunk into), finds no thickness: the sheet has none.
     const std::optional<RayHit> hit = cast(mesh.positions[i] + inward * eps, inward, 10 * body.length);
-    if (hit && !(open[i] && dot(hit->ng, inward) < 0)) out.thickness[i] = hit->t + eps;
+    const bool elsewhere =
+        hit && (dot(hit->ng, inward) < 0 || surfaces.of[mesh.indices[3 * std::size_t(hit->triangle)]] != surfaces.of[i]);
+    if (hit && !(surfaces.open[i] && elsewhere)) out.thickness[i] = hit->t + eps;
     const float limit =
         std::min(search.max_thickness * body.length, search.thin_ratio * body.radial(mesh.positions[i]));
     // Hysteresis: sheets are seeded where clearly thin and grow through
@@ -207,13 +215,14 @@ void order_and_number(std::vector<FoundFin>& found) {
     }
 }
 
-// Where a fin of `kind` made of `vertices` (ascending) joins the body: the
-// vertices sharing an edge with the rest of the mesh or, for a separate
-// sheet, the tenth of them nearest the body.
+// Where a fin of `kind` whose outline is `vertices` joins the body: those of
+// them sharing an edge with the rest of the mesh (outside the fin's `sheet`)
+// or, for a separate sheet, the tenth of them nearest the body.
 std::vector<std::uint32_t> fin_roots(const Mesh& mesh, const BodyFrame& body, FinKind kind,
+                                     const std::vector<std::uint32_t>& sheet,
                                      const std::vector<std::uint32_t>& vertices) {
   std::vector<bool> in(mesh.positions.size(), false);
-  for (std::uint32_t i : vertices) in[i] = true;
+  for (std::uint32_t i : sheet) in[i] = true;
 
   std::vector<bool> root(mesh.positions.size(), false);
   for (std::size_t t = 0; t < mesh.indices.size(); t += 3)
@@ -296,18 +305,60 @@ std::vector<std::uint32_t> select_vertices(const Mesh& mesh, const FinRegion& r)
   return out;
 }
 
-FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint32_t> vertices, std::string name,
-                     float side) {
-  if (vertices.size() < 3) throw std::invalid_argument("fin \"" + name + "\" has fewer than 3 vertices");
+namespace {
+
+// Each vertex's share of the mesh's area: a third of each triangle's it is in.
+std::vector<float> vertex_areas(const Mesh& mesh) {
+  std::vector<float> area(mesh.positions.size(), 0);
+  for (std::size_t t = 0; t < triangle_count(mesh); ++t) {
+    const std::uint32_t* v = &mesh.indices[3 * t];
+    const float a = 0.5f * length(cross(mesh.positions[v[1]] - mesh.positions[v[0]], mesh.positions[v[2]] - mesh.positions[v[0]]));
+    for (int k = 0; k < 3; ++k) area[v[k]] += a / 3;
+  }
+  return area;
+}
+
+// Whether each vertex is seen: false only where every triangle through it has
+// a cut-out material (alpha mask or blend) transparent at the vertex.
+std::vector<bool> opaque_vertices(const FishModel& model) {
+  const Mesh& mesh = model.mesh;
+  std::vector<int> seen(mesh.positions.size(), -1);  // -1 no cut-out triangle, 0 transparent, 1 opaque
+  for (std::size_t t = 0; t < triangle_count(mesh); ++t) {
+    const Material* m = mesh.triangle_part[t] < mesh.parts.size() &&
+                                mesh.parts[mesh.triangle_part[t]].material < model.materials.size()
+                            ? &model.materials[mesh.parts[mesh.triangle_part[t]].material]
+                            : nullptr;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t i = mesh.indices[3 * t + std::size_t(k)];
+      if (!m || m->alpha_mode == AlphaMode::opaque) {
+        seen[i] = 1;
+        continue;
+      }
+      float alpha = m->alpha;
+      if (m->alpha_texture && !mesh.uvs.empty()) alpha *= m->alpha_texture->sample(mesh.uvs[i]).x;
+      const bool shows = alpha >= (m->alpha_mode == AlphaMode::mask ? m->alpha_cutoff : 0.5f);
+      seen[i] = std::max(seen[i], shows ? 1 : 0);
+    }
+  }
+  std::vector<bool> out(seen.size());
+  for (std::size_t i = 0; i < seen.size(); ++i) out[i] = seen[i] != 0;
+  return out;
+}
+
+// The fin axis of the sheet `vertices` (ascending), fitted to the part of it
+// that is the fin's visible `outline` (the whole sheet but for a card's
+// transparent texels).
+FinAxis fit_axis(const FishModel& model, FinKind kind, std::vector<std::uint32_t> vertices,
+                 const std::vector<std::uint32_t>& outline, std::string name, float side) {
+  if (outline.size() < 3) throw std::invalid_argument("fin \"" + name + "\" has fewer than 3 vertices");
   const Mesh& mesh = model.mesh;
   const BodyFrame body(model);
-  std::sort(vertices.begin(), vertices.end());
-  std::vector<std::uint32_t> roots = fin_roots(mesh, body, kind, vertices);
+  std::vector<std::uint32_t> roots = fin_roots(mesh, body, kind, vertices, outline);
   Vec3f c{}, centroid{};
   for (std::uint32_t i : roots) c += mesh.positions[i];
   c = c / float(roots.size());
-  for (std::uint32_t i : vertices) centroid += mesh.positions[i];
-  centroid = centroid / float(vertices.size());
+  for (std::uint32_t i : outline) centroid += mesh.positions[i];
+  centroid = centroid / float(outline.size());
 
   FinAxis fin{.part = std::move(name), .kind = kind, .vertices = std::move(vertices), .roots = roots};
   fin.hinge = body.y;
@@ -315,13 +366,13 @@ FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint
   if (kind == FinKind::pectoral || kind == FinKind::pelvic) {
     float far = 0;
     Vec3f tip = c;
-    for (std::uint32_t i : fin.vertices)
+    for (std::uint32_t i : outline)
       if (distance(mesh.positions[i], c) > far) far = distance(mesh.positions[i], c), tip = mesh.positions[i];
     if (far < 1e-6f * body.length) throw std::invalid_argument("fin \"" + fin.part + "\" has no extent");
     const Vec3f a = normalize(tip - c);
     // V: the fin's widest direction across its axis.
     float m[3][3] = {};
-    for (std::uint32_t i : fin.vertices) {
+    for (std::uint32_t i : outline) {
       Vec3f r = mesh.positions[i] - c;
       r = r - a * dot(r, a);
       const float v[3] = {r.x, r.y, r.z};
@@ -340,7 +391,7 @@ FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint
   // (median) or across it, dorsal to ventral (caudal), over the fin's extent.
   const Vec3f along = kind == FinKind::caudal ? body.y : body.d;
   float lo = 1e30f, hi = -1e30f;
-  for (std::uint32_t i : fin.vertices) {
+  for (std::uint32_t i : outline) {
     const float p = dot(mesh.positions[i] - c, along);
     lo = std::min(lo, p), hi = std::max(hi, p);
   }
@@ -355,25 +406,46 @@ FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint
   return fin;
 }
 
+}  // namespace
+
+FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint32_t> vertices, std::string name,
+                     float side) {
+  std::sort(vertices.begin(), vertices.end());
+  return fit_axis(model, kind, vertices, vertices, std::move(name), side);
+}
+
 std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, const FinSearch& search) {
   const Mesh& mesh = model.mesh;
   const BodyFrame body(model);
   const std::size_t n = mesh.positions.size();
   const Thickness thick = measure_thickness(model, body, cast, search);
   const std::size_t min_size = std::max<std::size_t>(8, std::size_t(search.min_fraction * float(n)));
+  const std::vector<float> area = vertex_areas(mesh);
+  const float min_area = search.min_area * std::accumulate(area.begin(), area.end(), 0.0f);
+  const std::vector<bool> opaque = opaque_vertices(model);
   std::vector<FoundFin> found;
-  std::vector<std::uint32_t> caudal;  // a tail's lobes may be separate sheets: one fin
+  std::vector<std::uint32_t> caudal, caudal_outline;  // a tail's lobes may be separate sheets: one fin
   float caudal_thickness = 0;
+  bool caudal_coarse = false;
   for (auto& [key, verts] : thin_sheets(mesh, thick.thin)) {
-    if (std::size_t(std::count_if(verts.begin(), verts.end(), [&](std::uint32_t i) { return thick.fin_like[i]; })) <
-        min_size)
-      continue;
+    const auto like =
+        std::size_t(std::count_if(verts.begin(), verts.end(), [&](std::uint32_t i) { return thick.fin_like[i]; }));
+    float sheet_area = 0;
+    for (std::uint32_t i : verts) sheet_area += area[i];
+    // Many thin vertices, or a few spanning a fin's area (a card).
+    const bool coarse = like < min_size;
+    if (coarse && !(like >= 3 && sheet_area >= min_area)) continue;
+    // The alpha's outline, once there are vertices enough to draw it.
+    std::vector<std::uint32_t> outline;
+    for (std::uint32_t i : verts)
+      if (opaque[i] || coarse) outline.push_back(i);
+    if (outline.size() < 3) continue;
     Vec3f centre{}, lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
-    for (std::uint32_t i : verts) {
+    for (std::uint32_t i : outline) {
       const Vec3f l = body.local(mesh.positions[i]);
       centre += l, lo = min(lo, l), hi = max(hi, l);
     }
-    centre = centre / float(verts.size());
+    centre = centre / float(outline.size());
     std::vector<float> t;
     for (std::uint32_t i : verts) t.push_back(thick.thickness[i]);
     std::nth_element(t.begin(), t.begin() + std::ptrdiff_t(t.size() / 2), t.end());
@@ -383,23 +455,91 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
     const FinKind kind = fin_kind(body, centre, lo, hi);
     if (kind == FinKind::caudal) {
       caudal.insert(caudal.end(), verts.begin(), verts.end());
+      caudal_outline.insert(caudal_outline.end(), outline.begin(), outline.end());
       caudal_thickness = std::max(caudal_thickness, median);
+      caudal_coarse = caudal_coarse || coarse;
       continue;
     }
     const bool paired = kind == FinKind::pectoral || kind == FinKind::pelvic;
     const float side = paired ? (centre.z >= 0 ? 1.0f : -1.0f) : 0.0f;
     std::string name = name_of(kind);
     if (paired) name += side > 0 ? "_left" : "_right";
-    found.push_back({fit_fin_axis(model, kind, std::move(verts), name, side), median, centre.x / body.length});
+    found.push_back({fit_axis(model, kind, std::move(verts), outline, name, side), median, centre.x / body.length, coarse});
   }
   if (!caudal.empty()) {
+    std::sort(caudal.begin(), caudal.end());
     float x = 0;
-    for (std::uint32_t i : caudal) x += body.local(mesh.positions[i]).x;
-    const float s = x / float(caudal.size()) / body.length;
-    found.push_back({fit_fin_axis(model, FinKind::caudal, std::move(caudal), "caudal"), caudal_thickness, s});
+    for (std::uint32_t i : caudal_outline) x += body.local(mesh.positions[i]).x;
+    const float s = x / float(caudal_outline.size()) / body.length;
+    found.push_back(
+        {fit_axis(model, FinKind::caudal, std::move(caudal), caudal_outline, "caudal", 0), caudal_thickness, s, caudal_coarse});
   }
   order_and_number(found);
   return found;
+}
+
+bool refine_coarse_fins(FishModel& model, const std::vector<FoundFin>& found, float max_edge) {
+  Mesh& mesh = model.mesh;
+  std::vector<bool> in_fin(mesh.positions.size(), false);
+  for (const FoundFin& f : found)
+    if (f.coarse)
+      for (std::uint32_t i : f.fin.vertices) in_fin[i] = true;
+  const float longest = max_edge * model.length;
+  bool refined = false;
+  for (int pass = 0; pass < kMaxRefinePasses; ++pass) {
+    // The fins' edges too long, each given its midpoint (a new vertex).
+    std::unordered_map<std::uint64_t, std::uint32_t> midpoint;
+    auto key = [](std::uint32_t a, std::uint32_t b) { return std::uint64_t(std::min(a, b)) << 32 | std::max(a, b); };
+    for (std::size_t t = 0; t < triangle_count(mesh); ++t)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = mesh.indices[3 * t + std::size_t(k)], b = mesh.indices[3 * t + std::size_t((k + 1) % 3)];
+        if (in_fin[a] && in_fin[b] && distance(mesh.positions[a], mesh.positions[b]) > longest &&
+            midpoint.emplace(key(a, b), std::uint32_t(mesh.positions.size())).second) {
+          mesh.positions.push_back(0.5f * (mesh.positions[a] + mesh.positions[b]));
+          mesh.normals.push_back(normalize(mesh.normals[a] + mesh.normals[b]));
+          if (!mesh.uvs.empty()) mesh.uvs.push_back({0.5f * (mesh.uvs[a].x + mesh.uvs[b].x), 0.5f * (mesh.uvs[a].y + mesh.uvs[b].y)});
+          if (!mesh.colors.empty()) mesh.colors.push_back(0.5f * (mesh.colors[a] + mesh.colors[b]));
+          in_fin.push_back(true);
+        }
+      }
+    if (midpoint.empty()) break;
+    refined = true;
+    // Every triangle with a split edge is split: into four with all three,
+    // else fanned from its first midpoint (no triangle is degenerate).
+    std::vector<std::uint32_t> indices, parts;
+    for (std::size_t t = 0; t < triangle_count(mesh); ++t) {
+      std::uint32_t v[3], m[3];
+      int split = 0;
+      for (int k = 0; k < 3; ++k) v[k] = mesh.indices[3 * t + std::size_t(k)];
+      for (int k = 0; k < 3; ++k) {
+        const auto it = midpoint.find(key(v[k], v[(k + 1) % 3]));
+        m[k] = it == midpoint.end() ? UINT32_MAX : it->second;
+        split += it != midpoint.end();
+      }
+      auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+        indices.insert(indices.end(), {a, b, c});
+        parts.push_back(mesh.triangle_part[t]);
+      };
+      if (split == 3) {
+        add(v[0], m[0], m[2]), add(m[0], v[1], m[1]), add(m[2], m[1], v[2]), add(m[0], m[1], m[2]);
+        continue;
+      }
+      // The polygon's corners in order, from the first midpoint.
+      std::vector<std::uint32_t> ring;
+      for (int k = 0; k < 3; ++k) {
+        ring.push_back(v[k]);
+        if (m[k] != UINT32_MAX) ring.push_back(m[k]);
+      }
+      if (split > 0) {
+        const int first = m[0] != UINT32_MAX ? 1 : m[1] != UINT32_MAX ? 2 : 3;
+        std::rotate(ring.begin(), ring.begin() + first, ring.end());
+      }
+      for (std::size_t k = 1; k + 1 < ring.size(); ++k) add(ring[0], ring[k], ring[k + 1]);
+    }
+    mesh.indices = std::move(indices);
+    mesh.triangle_part = std::move(parts);
+  }
+  return refined;
 }
 
 }  // namespace finray::fish

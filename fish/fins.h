@@ -45,11 +45,13 @@ struct FinRegion {
 // or fewer than 3 vertices selected.
 std::vector<std::uint32_t> select_vertices(const Mesh& mesh, const FinRegion& region);
 
-// What a ray from a vertex meets: the distance to the first surface and that
-// surface's geometric normal (unnormalised, from the triangle's winding).
+// What a ray from a vertex meets: the distance to the first surface, that
+// surface's geometric normal (unnormalised, from the triangle's winding) and
+// which triangle it is.
 struct RayHit {
   float t = 0;
   Vec3f ng;
+  std::uint32_t triangle = 0;  // the triangle hit, an index into the mesh's triangles
 };
 // The closest hit on the mesh being searched of the ray from `origin` along
 // the unit `dir` within (0, t_max), or none. The caller builds it over the
@@ -60,7 +62,8 @@ using RayCast = std::function<std::optional<RayHit>(Vec3f origin, Vec3f dir, flo
 struct FinSearch {
   float max_thickness = 0.02f;  // a fin is thinner than this, in body lengths...
   float thin_ratio = 0.35f;     // ...and than this fraction of its distance from the body axis
-  float min_fraction = 0.002f;  // of the mesh's vertices, for a sheet to count as a fin
+  float min_fraction = 0.002f;  // of the mesh's vertices, for a sheet to count as a fin,
+  float min_area = 0.003f;      // or of the mesh's area (a card: a few large triangles),
   float min_aspect = 4;         // and it must be this many times wider than it is thick,
   float max_flatness = 0.3f;    // and flat: sqrt of its least over its largest principal variance
 };
@@ -69,6 +72,7 @@ struct FoundFin {
   FinAxis fin;
   float thickness = 0;  // median local thickness of its vertices, metres
   float station = 0;    // where along the body it sits (0 snout, 1 caudal tip)
+  bool coarse = false;  // a card of too few vertices to bend with the fin: see refine_coarse_fins
 };
 
 // Automatic extraction: every vertex's local thickness is the distance to
@@ -80,6 +84,18 @@ struct FoundFin {
 // frame: caudal at the tail spanning both sides of the axis or reaching its
 // end (every such sheet one caudal fin: lobes may be apart), pectoral on the
 // flank, dorsal above, pelvic below the front half, anal below the back half.
+//
+// A fin may be a card: a few triangles whose texture's alpha cuts the fin's
+// outline out (glTF alphaMode MASK or BLEND). Its outline, which fits the
+// fin axis (root, tip, extent), is then the sheet's vertices where the alpha
+// is opaque; the whole sheet still moves with the fin.
 std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, const FinSearch& search = {});
+
+// Splits the triangles of the coarse fins found (cards) until no edge is
+// longer than `max_edge` body lengths, so that they bend with the fin axis;
+// a triangle next to a split edge is split too, leaving no crack. Vertices
+// are appended: every index of the mesh stays valid. Returns whether any
+// triangle was split (then find the fins again).
+bool refine_coarse_fins(FishModel& model, const std::vector<FoundFin>& found, float max_edge = 0.02f);
 
 }  // namespace finray::fish

@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "core/json_nesting.h"
+#include "fish/levels_of_detail.h"
 
 namespace finray::fish {
 namespace {
@@ -369,7 +370,8 @@ void read_primitive(const tinygltf::Mesh& gm, std::size_t pi, const Mat4& world,
   const std::array<int, 4> vertex_key = {pos_it->second, attribute("NORMAL"), attribute("COLOR_0"),
                                          attribute("TEXCOORD_0")};
   const auto part = std::uint32_t(mesh.parts.size());
-  const std::string part_name = gm.primitives.size() == 1 ? gm.name : gm.name + "/" + std::to_string(pi);
+  const std::string name = gm.name.empty() ? "mesh " + std::to_string(&gm - reader.gltf.meshes.data()) : gm.name;
+  const std::string part_name = gm.primitives.size() == 1 ? name : name + "/" + std::to_string(pi);
   if (const auto it = shared.find(vertex_key); it != shared.end() && prim.indices >= 0) {
     const auto [first, count] = it->second;
     std::vector<std::uint32_t> indices = reader.read_indices(prim.indices, what + " indices");
@@ -502,6 +504,9 @@ constexpr float kAxisLead = 0.02f;
 // options.head), the head at the wider end, up from options.up or +Y.
 void place_in_fish_space(GltfFish& out, const GltfOptions& options, const std::string& file) {
   Mesh& mesh = out.model.mesh;
+  if (options.mesh.empty())
+    for (std::string& w : keep_finest_level_of_detail(mesh, std::filesystem::path(file).filename().string()))
+      out.warnings.push_back(std::move(w));
   Vec3d centre;
   for (const Vec3f& p : mesh.positions) centre += to_double(p);
   centre = centre / double(mesh.positions.size());

@@ -31,6 +31,7 @@ struct GltfOptions {
   std::string mesh;           // only the mesh or node of this name ("" = all)
   std::optional<Vec3f> head;  // direction from the middle to the head, in file coordinates
   std::optional<Vec3f> up;    // dorsal direction, in file coordinates
+  double read_time_limit = 120;  // seconds Assimp may take to read a file (load_assimp_fish)
 };
 
 // Where a texture's image is: a file beside the model, or encoded bytes
@@ -80,6 +81,9 @@ GltfFish load_model_fish(const std::filesystem::path& path, const GltfOptions& o
 // material its base colour, roughness, metallic, emission and opacity, with
 // the base colour and normal textures it names (files beside the model, or
 // embedded). OBJ's and FBX's texture v runs up, glTF's down: v is flipped.
+// Assimp reads the file first in a child process, so that a file on which it
+// crashes or hangs (past options.read_time_limit) is an error, not the end
+// of finray.
 GltfFish load_assimp_fish(const std::filesystem::path& path, const GltfOptions& options = {});
 
 // Throws std::runtime_error naming the file (and the element) for anything it

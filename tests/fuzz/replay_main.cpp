@@ -1,7 +1,7 @@
 // Runs the fuzz target on every file of the given corpus folders, then on a
 // bounded number of deterministic mutations of them (byte flips, insertions of
 // JSON tokens, truncations, splices): a short fuzzing pass that needs no
-// libFuzzer. Usage: scene_fuzz_replay MUTATIONS DIR...
+// libFuzzer. Usage: scene_fuzz_replay (or model_fuzz_replay) MUTATIONS DIR...
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -60,19 +60,19 @@ int main(int argc, char** argv) {
   std::vector<std::string> corpus;
   for (int a = 2; a < argc; ++a)
     for (const auto& e : std::filesystem::recursive_directory_iterator(argv[a]))
-      if (e.is_regular_file() && e.path().extension() == ".json") {
+      if (e.is_regular_file()) {
         std::ifstream in(e.path(), std::ios::binary);
         std::ostringstream text;
         text << in.rdbuf();
         corpus.push_back(text.str());
       }
   if (corpus.empty()) {
-    std::fprintf(stderr, "no .json files in the corpus\n");
+    std::fprintf(stderr, "no files in the corpus\n");
     return 2;
   }
   for (const std::string& s : corpus) run(s);
   std::mt19937 rng(20031);  // fixed: the same mutations every run
   for (long i = 0; i < mutations; ++i) run(mutate(corpus, rng));
-  std::printf("%zu corpus files and %ld mutations parsed without a crash\n", corpus.size(), mutations);
+  std::printf("%zu corpus files and %ld mutations read without a crash\n", corpus.size(), mutations);
   return 0;
 }

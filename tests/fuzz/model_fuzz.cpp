@@ -1,0 +1,45 @@
+// Fuzz target for the model loaders (fish::load_model_fish): any bytes must
+// end in a fish or a std::runtime_error / std::invalid_argument naming the
+// file, never a crash, a hang or another exception. The bytes are written to
+// a file named as a user's file of that content would be: "glTF" a .glb and
+// '{' a .gltf (read by tinygltf); "solid" an .stl, "ply" a .ply, "Kaydara"
+// or "; FBX" an .fbx, '<' a .dae, anything else an .obj (read by Assimp).
+// Built like scene_fuzz.cpp.
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "fish/gltf_model.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string bytes(reinterpret_cast<const char*>(data), size);
+  const std::size_t first = bytes.find_first_not_of(" \t\r\n");
+  const std::string start = first == std::string::npos ? "" : bytes.substr(first, 8);
+  auto starts = [&](const char* s) { return start.rfind(s, 0) == 0; };
+  const char* ext = bytes.rfind("glTF", 0) == 0                ? ".glb"
+                    : starts("{")                              ? ".gltf"
+                    : starts("solid")                          ? ".stl"
+                    : starts("ply")                            ? ".ply"
+                    : starts("Kaydara") || starts("; FBX")      ? ".fbx"
+                    : starts("<")                              ? ".dae"
+                                                               : ".obj";
+  static const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("finray_model_fuzz_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path file = dir / (std::string("input") + ext);
+  std::ofstream(file, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+  try {
+    finray::fish::load_model_fish(file, {.read_time_limit = 0.1});
+  } catch (const std::runtime_error&) {
+    // The expected outcome for most inputs: a message naming the file.
+  } catch (const std::invalid_argument&) {
+    // A mesh that read but is not one (validate_mesh).
+  }
+  std::filesystem::remove(file);
+  return 0;
+}

@@ -63,3 +63,12 @@ set_tests_properties(gltf.blender_import PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 
 
 # The layers include only the layers below them (docs/architecture.md).
 add_test(NAME layers.include_only_lower_layers COMMAND ${PROJECT_SOURCE_DIR}/tests/layers_test.sh ${PROJECT_SOURCE_DIR})
+
+# The deployment templates: the Slurm job array on a real one-node Slurm
+# (skipped, with its reason, where Slurm cannot start), and the Kubernetes
+# manifest's shape.
+add_test(NAME deploy.slurm_array
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/deploy/slurm_render_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:finray>
+                 ${CMAKE_CURRENT_BINARY_DIR}/slurm)
+set_tests_properties(deploy.slurm_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
+add_test(NAME deploy.k8s_shape COMMAND ${PROJECT_SOURCE_DIR}/tests/deploy/k8s_shape_test.sh ${PROJECT_SOURCE_DIR})

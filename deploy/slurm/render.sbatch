@@ -6,6 +6,9 @@
 #   sbatch deploy/slurm/render.sbatch                       # scenes/tuna_swim.json, 8 tasks
 #   SCENE=scenes/shot.json OUT=/shared/frames/shot sbatch --array=0-31 deploy/slurm/render.sbatch
 #
+# FINRAY names the binary when it is not build/app/finray. tests/deploy/
+# submits this script to a real one-node Slurm and checks its frames.
+#
 # A task that fails or is preempted can simply be resubmitted: --skip-existing
 # keeps the frames already complete, and the claim of a task that died is
 # taken over (after --claim-timeout when it ran on another node).
@@ -18,4 +21,5 @@
 set -euo pipefail
 scene=${SCENE:-scenes/tuna_swim.json}
 out=${OUT:-out/$(basename "$scene" .json)}
-exec build/app/finray render "$scene" --out "$out" --skip-existing --threads "${SLURM_CPUS_PER_TASK:-0}"
+finray=${FINRAY:-build/app/finray}
+exec "$finray" render "$scene" --out "$out" --skip-existing --threads "${SLURM_CPUS_PER_TASK:-0}"

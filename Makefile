@@ -1,5 +1,5 @@
 # The two commands of the quick start, and their parts.
-#   make demo   install deps, build, render the underwater shot to out/ (frames + mp4)
+#   make demo   install deps, build, render the underwater shot to out/ (frames + mp4 + report.html)
 #   make test   install deps, build, run every test
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -23,6 +23,7 @@ build: configure
 demo: configure
 	cmake --build $(BUILD) -j$(JOBS) --target finray
 	$(FINRAY) render scenes/underwater.json --out out/underwater --video out/underwater.mp4 --overwrite
+	$(FINRAY) report scenes/underwater.json
 
 # Every test; then each skipped test with its reason (scripts/skipped-tests).
 test: build

@@ -10,15 +10,27 @@
 #include "app/json_reader.h"
 #include "app/mesh_export.h"
 #include "app/render_job.h"
+#include "app/shot_data.h"
 #include "fish/gltf_writer.h"
 
 namespace finray::app {
 
 namespace {
 
-// The swim as glTF morph targets: one cycle of the steady gait in place, or
-// the shot's frames as they are (travel, gait changes and all).
+// The swim as glTF, written to args.gltf.
 int export_gltf(const ExportArgs& args, const Scene& scene, const SceneFish& fish) {
+  std::string what;
+  const fish::GltfAnimation anim = swim_animation(scene, fish, args.frames, args.keys, what);
+  for (const std::string& w : fish::write_gltf(args.gltf, anim))
+    std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
+  std::fprintf(stderr, "finray: wrote %s of %s to %s\n", what.c_str(), args.scene.c_str(), args.gltf.c_str());
+  return 0;
+}
+
+}  // namespace
+
+fish::GltfAnimation swim_animation(const Scene& scene, const SceneFish& fish, const std::string& frames, int keys,
+                                   std::string& what) {
   const swim::Rig& rig = fish.rig;
   fish::GltfAnimation anim;
   anim.name = fish_name(scene.fish);
@@ -32,33 +44,27 @@ int export_gltf(const ExportArgs& args, const Scene& scene, const SceneFish& fis
     anim.normals.push_back(pose.normals);
     anim.times.push_back(time);
   };
-  std::string what;
-  if (args.frames.empty()) {
+  if (frames.empty()) {
     const double f = rig.spec.swim.gait.wave.frequency;
     if (!(f > 0)) throw SceneError("--gltf: the gait does not beat (frequency 0): give --frames to bake the shot");
     const double period = 1 / f;
-    const int keys = args.keys > 0 ? args.keys : std::max(2, int(std::lround(period * scene.frame_rate)));
-    for (int k = 0; k < keys; ++k)
-      add_key(swim::steady_state(rig.spec.swim, 2 * std::numbers::pi * k / keys), float(period * k / keys));
+    const int n = keys > 0 ? keys : std::max(2, int(std::lround(period * scene.frame_rate)));
+    for (int k = 0; k < n; ++k)
+      add_key(swim::steady_state(rig.spec.swim, 2 * std::numbers::pi * k / n), float(period * k / n));
     anim.loop_end = float(period);
     const double ratio = rig.spec.swim.gait.fins.ratio;
     if (std::abs(ratio - std::round(ratio)) > 1e-9)
       std::fprintf(stderr,
                    "finray: warning: the fins beat %.3g times per body cycle, so the loop has a seam in their motion\n",
                    ratio);
-    what = "one swim cycle (" + std::to_string(keys) + " keys over " + std::to_string(period) + " s)";
+    what = "one swim cycle (" + std::to_string(n) + " keys over " + std::to_string(period) + " s)";
   } else {
-    const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
-    for (int frame : frames) add_key(swim::state_at(rig, frame), float(frame / scene.frame_rate));
-    what = std::to_string(frames.size()) + " frames";
+    const std::vector<int> list = frames_to_render(frames, scene.frame_count);
+    for (int frame : list) add_key(swim::state_at(rig, frame), float(frame / scene.frame_rate));
+    what = std::to_string(list.size()) + " frames";
   }
-  for (const std::string& w : fish::write_gltf(args.gltf, anim))
-    std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
-  std::fprintf(stderr, "finray: wrote %s of %s to %s\n", what.c_str(), args.scene.c_str(), args.gltf.c_str());
-  return 0;
+  return anim;
 }
-
-}  // namespace
 
 int run_export(const ExportArgs& args) {
   const Scene scene = load_scene(args.scene);

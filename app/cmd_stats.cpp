@@ -11,6 +11,7 @@
 #include "app/frame_list.h"
 #include "app/render_job.h"
 #include "app/scene_fish.h"
+#include "app/shot_data.h"
 #include "swim/measure.h"
 
 namespace finray::app {
@@ -22,23 +23,18 @@ namespace {
 nlohmann::json strouhal_json(const swim::GaitStats& g) {
   return g.strouhal > 0 ? nlohmann::json(g.strouhal) : nlohmann::json(nullptr);
 }
-std::string strouhal_text(const swim::GaitStats& g) {
-  if (!(g.strouhal > 0)) return "-";
+std::string strouhal_text(double strouhal) {
+  if (!(strouhal > 0)) return "-";
   char s[16];
-  std::snprintf(s, sizeof s, "%.3f", g.strouhal);
+  std::snprintf(s, sizeof s, "%.3f", strouhal);
   return s;
 }
 
 }  // namespace
 
-int run_stats(const StatsArgs& args) {
-  const Scene scene = load_scene(args.scene);
-  const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
-  const swim::Rig rig = make_scene_fish(scene.fish).rig;
-  if (const std::optional<std::string> w = wave_warning(rig))
-    std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w->c_str());
+nlohmann::json shot_stats(const std::string& scene_name, const swim::Rig& rig, const std::vector<int>& frames) {
   const auto edges = swim::unique_edges(rig.model.mesh);
-  nlohmann::json out = {{"scene", args.scene},
+  nlohmann::json out = {{"scene", scene_name},
                         {"preserve_length", name_in(kLengthPreservations, rig.spec.preserve_length)},
                         {"frames", nlohmann::json::array()}};
   double worst_length = 0, worst_stretch = 0, worst_edge = 0, worst_root = 0, worst_fraction = 0;
@@ -47,10 +43,6 @@ int run_stats(const StatsArgs& args) {
   // The body alone carries the fins in this rig: the reference for the fins' own motion.
   swim::Rig still = rig;
   still.fins.clear();
-  if (!args.json)
-    std::printf("%6s %9s %12s %9s %12s %12s %9s %9s %9s %7s %6s %11s %8s\n", "frame", "phase", "body_length", "change",
-                "edge_stretch", "control_edge", "tail_amp", "head_amp", "wavelen", "beat_hz", "St", "fin_root",
-                "fin_frac");
   swim::FishPose pose, still_pose;
   swim::GaitStats first;
   for (int frame : frames) {
@@ -66,39 +58,31 @@ int run_stats(const StatsArgs& args) {
       swim::pose_into(still, state, still_pose);
       f = swim::measure_fins(rig, pose, still_pose);
     }
-    const double change = s.body_length / s.rest_body_length - 1;
-    worst_length = std::max(worst_length, std::abs(change));
+    worst_length = std::max(worst_length, std::abs(s.body_length / s.rest_body_length - 1));
     worst_stretch = std::max(worst_stretch, s.edge_stretch_rms);
     worst_edge = std::max(worst_edge, s.control_edge_error_max);
     worst_root = std::max(worst_root, f.fin_root_max_displacement);
     worst_fraction = std::max(worst_fraction, f.fin_deformed_fraction);
-    if (args.json) {
-      nlohmann::json row = {{"frame", frame},
-                            {"time", state.time},
-                            {"phase", state.phase},
-                            {"speed", state.speed},
-                            {"rest_body_length", s.rest_body_length},
-                            {"body_length", s.body_length},
-                            {"edge_stretch_rms", s.edge_stretch_rms},
-                            {"control_edge_error_max", s.control_edge_error_max},
-                            {"excluded_vertices", s.excluded_vertices},
-                            {"bound_vertices", s.bound_vertices},
-                            {"tail_amplitude", g.tail_amplitude},
-                            {"head_amplitude", g.head_amplitude},
-                            {"wavelength", g.wavelength},
-                            {"tail_beat_hz", g.tail_beat_hz},
-                            {"strouhal", strouhal_json(g)},
-                            {"fin_root_max_displacement", f.fin_root_max_displacement},
-                            {"fin_deformed_fraction", f.fin_deformed_fraction}};
-      // Offsets from the rest pose mean something only for a fish that stays put.
-      if (!rig.path) row["head_offset"] = s.head_offset, row["tail_offset"] = s.tail_offset;
-      out["frames"].push_back(row);
-    } else {
-      std::printf("%6d %9.4f %12.6f %+8.3f%% %12.3e %12.3e %9.4f %9.4f %9.3f %7.3f %6s %11.2e %8.3f\n", frame,
-                  state.phase, s.body_length, 100 * change, s.edge_stretch_rms, s.control_edge_error_max,
-                  g.tail_amplitude, g.head_amplitude, g.wavelength, g.tail_beat_hz, strouhal_text(g).c_str(),
-                  f.fin_root_max_displacement, f.fin_deformed_fraction);
-    }
+    nlohmann::json row = {{"frame", frame},
+                          {"time", state.time},
+                          {"phase", state.phase},
+                          {"speed", state.speed},
+                          {"rest_body_length", s.rest_body_length},
+                          {"body_length", s.body_length},
+                          {"edge_stretch_rms", s.edge_stretch_rms},
+                          {"control_edge_error_max", s.control_edge_error_max},
+                          {"excluded_vertices", s.excluded_vertices},
+                          {"bound_vertices", s.bound_vertices},
+                          {"tail_amplitude", g.tail_amplitude},
+                          {"head_amplitude", g.head_amplitude},
+                          {"wavelength", g.wavelength},
+                          {"tail_beat_hz", g.tail_beat_hz},
+                          {"strouhal", strouhal_json(g)},
+                          {"fin_root_max_displacement", f.fin_root_max_displacement},
+                          {"fin_deformed_fraction", f.fin_deformed_fraction}};
+    // Offsets from the rest pose mean something only for a fish that stays put.
+    if (!rig.path) row["head_offset"] = s.head_offset, row["tail_offset"] = s.tail_offset;
+    out["frames"].push_back(row);
   }
   out["summary"] = {{"body_length_change_max", worst_length},       {"edge_stretch_rms_max", worst_stretch},
                     {"control_edge_error_max", worst_edge},         {"tail_amplitude", first.tail_amplitude},
@@ -106,17 +90,46 @@ int run_stats(const StatsArgs& args) {
                     {"tail_beat_hz", first.tail_beat_hz},           {"strouhal", strouhal_json(first)},
                     {"amplitude_profile", first.amplitude_profile}, {"fin_root_max_displacement", worst_root},
                     {"fin_deformed_fraction_max", worst_fraction},  {"phase_never_decreases", phase_monotonic}};
-  if (args.json) std::cout << out.dump(2) << "\n";
-  else
-    std::printf(
-        "max |body length change| %.3f%%, max edge stretch RMS %.3e, max control edge error %.3e\n"
-        "first frame's gait: tail amplitude %.4f L, head amplitude %.4f L, wavelength %.3f L, tail beat "
-        "%.3f Hz, Strouhal %s; amplitude at 0, 1/4, 1/2, 3/4, 1 of the body %.4f %.4f %.4f %.4f %.4f L\n"
-        "fin roots moved at most %.2e m; at most %.1f%% of a fin's vertices deformed\n",
-        100 * worst_length, worst_stretch, worst_edge, first.tail_amplitude, first.head_amplitude, first.wavelength,
-        first.tail_beat_hz, strouhal_text(first).c_str(), first.amplitude_profile[0], first.amplitude_profile[1],
-        first.amplitude_profile[2], first.amplitude_profile[3], first.amplitude_profile[4], worst_root,
-        100 * worst_fraction);
+  return out;
+}
+
+int run_stats(const StatsArgs& args) {
+  const Scene scene = load_scene(args.scene);
+  const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
+  if (const std::optional<std::string> w = wave_warning(rig))
+    std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w->c_str());
+  const nlohmann::json out = shot_stats(args.scene, rig, frames);
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%6s %9s %12s %9s %12s %12s %9s %9s %9s %7s %6s %11s %8s\n", "frame", "phase", "body_length", "change",
+              "edge_stretch", "control_edge", "tail_amp", "head_amp", "wavelen", "beat_hz", "St", "fin_root",
+              "fin_frac");
+  for (const nlohmann::json& r : out["frames"]) {
+    const double st = r["strouhal"].is_null() ? 0.0 : r["strouhal"].get<double>();
+    std::printf("%6d %9.4f %12.6f %+8.3f%% %12.3e %12.3e %9.4f %9.4f %9.3f %7.3f %6s %11.2e %8.3f\n",
+                r["frame"].get<int>(), r["phase"].get<double>(), r["body_length"].get<double>(),
+                100 * (r["body_length"].get<double>() / r["rest_body_length"].get<double>() - 1),
+                r["edge_stretch_rms"].get<double>(), r["control_edge_error_max"].get<double>(),
+                r["tail_amplitude"].get<double>(), r["head_amplitude"].get<double>(), r["wavelength"].get<double>(),
+                r["tail_beat_hz"].get<double>(), strouhal_text(st).c_str(), r["fin_root_max_displacement"].get<double>(),
+                r["fin_deformed_fraction"].get<double>());
+  }
+  const nlohmann::json& m = out["summary"];
+  const std::vector<double> profile = m["amplitude_profile"];
+  const double st = m["strouhal"].is_null() ? 0.0 : m["strouhal"].get<double>();
+  std::printf(
+      "max |body length change| %.3f%%, max edge stretch RMS %.3e, max control edge error %.3e\n"
+      "first frame's gait: tail amplitude %.4f L, head amplitude %.4f L, wavelength %.3f L, tail beat "
+      "%.3f Hz, Strouhal %s; amplitude at 0, 1/4, 1/2, 3/4, 1 of the body %.4f %.4f %.4f %.4f %.4f L\n"
+      "fin roots moved at most %.2e m; at most %.1f%% of a fin's vertices deformed\n",
+      100 * m["body_length_change_max"].get<double>(), m["edge_stretch_rms_max"].get<double>(),
+      m["control_edge_error_max"].get<double>(), m["tail_amplitude"].get<double>(), m["head_amplitude"].get<double>(),
+      m["wavelength"].get<double>(), m["tail_beat_hz"].get<double>(), strouhal_text(st).c_str(), profile[0],
+      profile[1], profile[2], profile[3], profile[4], m["fin_root_max_displacement"].get<double>(),
+      100 * m["fin_deformed_fraction_max"].get<double>());
   return 0;
 }
 

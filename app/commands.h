@@ -42,6 +42,16 @@ struct StatsArgs {
 };
 int run_stats(const StatsArgs& args);
 
+// finray report: one HTML page for the shot (report.html in `out`, default
+// the shot's output folder): its frames as a flipbook and its video, the
+// swim cycle in 3D (three.js), plots of the per-frame stats and the frame
+// times, the amplitude envelope against the gait's and published ranges.
+struct ReportArgs {
+  std::string scene;
+  std::string out;
+};
+int run_report(const ReportArgs& args);
+
 struct BenchDeformArgs {
   int vertices = 1000000;  // approximate vertex count of the procedural fish
   int repeats = 9;         // timed runs; the median is reported

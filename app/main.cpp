@@ -134,6 +134,7 @@ struct Args {
   BenchRenderArgs bench_render;
   FiguresArgs figures;
   ExportArgs export_args;
+  ReportArgs report;
 };
 
 CLI::App* add_render(CLI::App& cli, RenderArgs& a) {
@@ -176,7 +177,7 @@ CLI::App* add_render(CLI::App& cli, RenderArgs& a) {
 
 // validate, info and stats: the scene and its rig without rendering.
 struct InspectCommands {
-  CLI::App *validate, *info, *stats;
+  CLI::App *validate, *info, *stats, *report;
 };
 InspectCommands add_inspect(CLI::App& cli, Args& a) {
   CLI::App* validate_cmd = cli.add_subcommand("validate", "Check a scene file (and rig its fish) without rendering");
@@ -191,7 +192,11 @@ InspectCommands add_inspect(CLI::App& cli, Args& a) {
   stats_cmd->add_option("--frames", a.stats.frames, "Frames to measure (default: all)");
   stats_cmd->add_flag("--json", a.stats.json, "Print JSON");
 
-  return {validate_cmd, info_cmd, stats_cmd};
+  CLI::App* report_cmd = cli.add_subcommand("report", "Write one HTML page of the shot: frames, the fish in 3D, plots");
+  report_cmd->add_option("scene", a.report.scene, "Scene file (JSON)")->required();
+  report_cmd->add_option("--out", a.report.out, "Folder for report.html (default: the shot's output folder)");
+
+  return {validate_cmd, info_cmd, stats_cmd, report_cmd};
 }
 
 struct BenchCommands {
@@ -266,6 +271,7 @@ int main(int argc, char** argv) {
       "  finray render scenes/underwater.json --preview      a quick look, in out/underwater-preview\n"
       "  finray render scenes/tuna_swim.json --frames 0-47:4 --spp 64 --video out/tuna.mp4\n"
       "  finray info scenes/barramundi.json                   the fish as rigged: parts, fins, axis\n"
+      "  finray report scenes/tuna_swim.json                  one page: frames, the fish in 3D, plots\n"
       "Exit status: 0 done; 1 a runtime error (a file could not be written, the renderer failed);\n"
       "2 a usage or scene error (the message names the option, or the file, line and column).");
   // A first word that is neither an option nor a command: say so (CLI11 would say only that a command is required).
@@ -293,6 +299,7 @@ int main(int argc, char** argv) {
     if (*inspect.validate) return run_validate(args.validate_scene);
     if (*inspect.info) return run_info(args.info_scene, args.info_json);
     if (*inspect.stats) return run_stats(args.stats);
+    if (*inspect.report) return run_report(args.report);
     if (*bench.deform) return run_bench_deform(args.bench_deform);
     if (*bench.render) return run_bench_render(args.bench_render);
     if (*export_cmd) return run_export(args.export_args);

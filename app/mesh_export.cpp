@@ -35,26 +35,6 @@ void write_ply(const std::filesystem::path& path, const Mesh& mesh) {
   commit_temporary(tmp, path);
 }
 
-namespace {
-
-// Writes through `fill` into a temporary beside `path`, then renames it.
-template <class Fill>
-void write_text_atomically(const std::filesystem::path& path, Fill&& fill) {
-  const std::filesystem::path tmp = temporary_path_for(path);
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot write " + path.string());
-    fill(out);
-    if (!out.flush()) {
-      discard_temporary(tmp);
-      throw std::runtime_error("cannot write " + path.string());
-    }
-  }
-  commit_temporary(tmp, path);
-}
-
-}  // namespace
-
 void write_obj(const std::filesystem::path& path, const std::vector<Mesh>& meshes,
                const std::vector<Material>& materials) {
   std::filesystem::path mtl = path;

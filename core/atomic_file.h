@@ -4,6 +4,8 @@
 #pragma once
 
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
 
 namespace finray {
 
@@ -17,5 +19,22 @@ void commit_temporary(const std::filesystem::path& tmp, const std::filesystem::p
 
 // Removes `tmp` if it exists, never throwing (for error paths).
 void discard_temporary(const std::filesystem::path& tmp) noexcept;
+
+// Writes `path` through `fill(std::ofstream&)` into a temporary beside it,
+// then renames it over `path`; throws std::runtime_error when it cannot.
+template <class Fill>
+void write_text_atomically(const std::filesystem::path& path, Fill&& fill) {
+  const std::filesystem::path tmp = temporary_path_for(path);
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw std::runtime_error("cannot write " + path.string());
+    fill(out);
+    if (!out.flush()) {
+      discard_temporary(tmp);
+      throw std::runtime_error("cannot write " + path.string());
+    }
+  }
+  commit_temporary(tmp, path);
+}
 
 }  // namespace finray

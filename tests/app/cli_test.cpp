@@ -9,12 +9,17 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
 #include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "renderer/image_io.h"
 
 extern char** environ;
 
@@ -413,6 +418,95 @@ TEST(Cli, InfoAndValidate) {
   const Result v = run({"validate", scene}, dir.path);
   EXPECT_EQ(v.status, 0) << v.err;
   EXPECT_EQ(run({"info", scene, "--json"}, dir.path).status, 0);
+}
+
+// finray report's page in headless Chromium (software WebGL): it loads with
+// no error, its 3D view draws the fish (the view's pixels, taken from the
+// page, compared with a reference within a threshold), and its plots carry
+// the numbers `finray stats --json` prints.
+std::vector<unsigned char> from_base64(const std::string& s) {
+  std::vector<unsigned char> out;
+  std::uint32_t bits = 0;
+  int count = 0;
+  for (char c : s) {
+    const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const char* at = std::strchr(t, c);
+    if (!at || c == 0) continue;
+    bits = bits << 6 | std::uint32_t(at - t), count += 6;
+    if (count >= 8) out.push_back((unsigned char)(bits >> (count - 8) & 0xff)), count -= 8;
+  }
+  return out;
+}
+// The value of the first `key="value"` in the page (found by hand: std::regex
+// recurses per character and overflows the stack on a long value).
+std::string attribute(const std::string& dom, const std::string& key) {
+  const std::size_t at = dom.find(key + "=\"");
+  if (at == std::string::npos) return "";
+  const std::size_t from = at + key.size() + 2;
+  return dom.substr(from, dom.find('"', from) - from);
+}
+
+TEST(Cli, ReportPageLoadsDrawsTheFishAndCarriesTheStats) {
+  const fs::path three = fs::path(FINRAY_SOURCE_DIR) / "tools/node_modules/three/build/three.min.js";
+  if (std::system("command -v chromium >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "chromium is not installed (Debian: apt-get install chromium)";
+  if (!fs::exists(three)) GTEST_SKIP() << three << " is absent: scripts/install-deps fetches three.js";
+  TempDir dir("report");
+  tiny_scene(dir.path);
+  const fs::path scene = dir.path / "shot.json";
+  write(scene, "{ \"extends\": \"tiny.json\", \"output\": { \"dir\": \"frames\", \"format\": \"both\" } }\n");
+  ASSERT_EQ(run({"render", scene.string(), "--quiet"}, dir.path).status, 0);
+  const Result report = run({"report", scene.string()}, dir.path);
+  ASSERT_EQ(report.status, 0) << report.err;
+  const fs::path page = dir.path / "frames/report.html";
+  ASSERT_TRUE(fs::exists(page));
+
+  const std::string chromium = "chromium --headless --no-sandbox --disable-gpu --use-gl=swiftshader "
+                               "--enable-unsafe-swiftshader --window-size=1500,1700 --virtual-time-budget=10000 "
+                               "--enable-logging=stderr --v=0 --dump-dom 'file://" +
+                               page.string() + "#still' >" + (dir.path / "dom.html").string() + " 2>" +
+                               (dir.path / "console.txt").string();
+  ASSERT_EQ(std::system(chromium.c_str()), 0) << slurp(dir.path / "console.txt");
+  const std::string dom = slurp(dir.path / "dom.html"), console = slurp(dir.path / "console.txt");
+  EXPECT_EQ(attribute(dom, "data-errors"), "0") << console;
+  for (const std::regex bad : {std::regex("CONSOLE.*Uncaught"), std::regex("ERROR:CONSOLE")})
+    EXPECT_FALSE(std::regex_search(console, bad)) << console;
+
+  // The 3D view: the fish covers part of it, as in the reference.
+  const double covered = std::atof(attribute(dom, "data-view3d").c_str());
+  EXPECT_GT(covered, 0.02) << attribute(dom, "data-view3d");
+  EXPECT_LT(covered, 0.5);
+  const std::string png = attribute(dom, "data-view3d-png");
+  ASSERT_EQ(png.rfind("data:image/png;base64,", 0), 0u);
+  const std::vector<unsigned char> bytes = from_base64(png.substr(png.find(',') + 1));
+  const finray::render::Image view = finray::render::read_image(bytes, "image/png", "the 3D view");
+  const fs::path reference = fs::path(FINRAY_SOURCE_DIR) / "tests/golden/report_view3d.png";
+  if (std::getenv("FINRAY_WRITE_REPORT_REFERENCE")) std::ofstream(reference, std::ios::binary).write(
+      reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  const finray::render::Image want = finray::render::read_image(reference);
+  ASSERT_EQ(view.width, want.width);
+  ASSERT_EQ(view.height, want.height);
+  double diff = 0;
+  for (std::size_t i = 0; i < view.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) diff += std::abs(double(view.pixels[i][c]) - double(want.pixels[i][c]));
+  EXPECT_LT(diff / double(3 * view.pixels.size()), 0.01) << "mean absolute difference from " << reference;
+
+  // The plots carry the stats' numbers, exactly.
+  const Result stats = run({"stats", scene.string(), "--json"}, dir.path);
+  ASSERT_EQ(stats.status, 0);
+  const nlohmann::json j = nlohmann::json::parse(stats.out);
+  for (const char* series : {"tail_amplitude", "head_amplitude", "fin_root_max_displacement"}) {
+    const std::size_t at = dom.find(std::string("data-series=\"") + series + "\"");
+    ASSERT_NE(at, std::string::npos) << series;
+    std::vector<double> values;
+    std::stringstream list(attribute(dom.substr(at), "data-values"));
+    for (std::string v; std::getline(list, v, ',');) values.push_back(std::stod(v));
+    ASSERT_EQ(values.size(), j["frames"].size()) << series;
+    for (std::size_t k = 0; k < values.size(); ++k) EXPECT_EQ(values[k], j["frames"][k][series].get<double>()) << series;
+  }
+  EXPECT_NE(dom.find("data-series=\"amplitude_profile\""), std::string::npos);
+  EXPECT_NE(dom.find("Frame times (ms, from the EXR frames)"), std::string::npos);
+  EXPECT_NE(dom.find("frame_0005.png"), std::string::npos);  // the flipbook's last frame
 }
 
 }  // namespace

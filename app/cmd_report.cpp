@@ -90,7 +90,8 @@ nlohmann::json report_data(const Scene& scene, const SceneFish& fish, const fs::
   for (int frame : all)
     for (const fs::path& p : frame_outputs(scene, frame)) {
       if (!fs::exists(p)) continue;
-      if (p.extension() == ".png") d["frames"].push_back({{"frame", frame}, {"src", fs::relative(p, page_dir).string()}});
+      if (p.extension() == ".png")
+        d["frames"].push_back({{"frame", frame}, {"src", fs::relative(p, page_dir).string()}});
       if (p.extension() != ".exr") continue;
       nlohmann::json t = {{"frame", frame}};
       for (const auto& [key, value] : render::read_channels(p).attributes)

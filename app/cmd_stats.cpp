@@ -114,8 +114,8 @@ int run_stats(const StatsArgs& args) {
                 100 * (r["body_length"].get<double>() / r["rest_body_length"].get<double>() - 1),
                 r["edge_stretch_rms"].get<double>(), r["control_edge_error_max"].get<double>(),
                 r["tail_amplitude"].get<double>(), r["head_amplitude"].get<double>(), r["wavelength"].get<double>(),
-                r["tail_beat_hz"].get<double>(), strouhal_text(st).c_str(), r["fin_root_max_displacement"].get<double>(),
-                r["fin_deformed_fraction"].get<double>());
+                r["tail_beat_hz"].get<double>(), strouhal_text(st).c_str(),
+                r["fin_root_max_displacement"].get<double>(), r["fin_deformed_fraction"].get<double>());
   }
   const nlohmann::json& m = out["summary"];
   const std::vector<double> profile = m["amplitude_profile"];
@@ -127,8 +127,8 @@ int run_stats(const StatsArgs& args) {
       "fin roots moved at most %.2e m; at most %.1f%% of a fin's vertices deformed\n",
       100 * m["body_length_change_max"].get<double>(), m["edge_stretch_rms_max"].get<double>(),
       m["control_edge_error_max"].get<double>(), m["tail_amplitude"].get<double>(), m["head_amplitude"].get<double>(),
-      m["wavelength"].get<double>(), m["tail_beat_hz"].get<double>(), strouhal_text(st).c_str(), profile[0],
-      profile[1], profile[2], profile[3], profile[4], m["fin_root_max_displacement"].get<double>(),
+      m["wavelength"].get<double>(), m["tail_beat_hz"].get<double>(), strouhal_text(st).c_str(), profile[0], profile[1],
+      profile[2], profile[3], profile[4], m["fin_root_max_displacement"].get<double>(),
       100 * m["fin_deformed_fraction_max"].get<double>());
   return 0;
 }

@@ -22,7 +22,7 @@ namespace finray::fish {
 namespace {
 
 constexpr unsigned kSteps = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_GenSmoothNormals |
-                           aiProcess_SortByPType | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
+                            aiProcess_SortByPType | aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure;
 
 // Points and lines are dropped; every polygon becomes triangles, every node
 // transform is applied, normals are made where the file has none. Meshes of

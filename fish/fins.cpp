@@ -148,8 +148,8 @@ Thickness measure_thickness(const FishModel& model, const BodyFrame& body, const
     // enters something, or meets another surface (the body the fin lies
     // along, or is sunk into), finds no thickness: the sheet has none.
     const std::optional<RayHit> hit = cast(mesh.positions[i] + inward * eps, inward, 10 * body.length);
-    const bool elsewhere =
-        hit && (dot(hit->ng, inward) < 0 || surfaces.of[mesh.indices[3 * std::size_t(hit->triangle)]] != surfaces.of[i]);
+    const bool elsewhere = hit && (dot(hit->ng, inward) < 0 ||
+                                   surfaces.of[mesh.indices[3 * std::size_t(hit->triangle)]] != surfaces.of[i]);
     if (hit && !(surfaces.open[i] && elsewhere)) out.thickness[i] = hit->t + eps;
     const float limit =
         std::min(search.max_thickness * body.length, search.thin_ratio * body.radial(mesh.positions[i]));
@@ -312,7 +312,8 @@ std::vector<float> vertex_areas(const Mesh& mesh) {
   std::vector<float> area(mesh.positions.size(), 0);
   for (std::size_t t = 0; t < triangle_count(mesh); ++t) {
     const std::uint32_t* v = &mesh.indices[3 * t];
-    const float a = 0.5f * length(cross(mesh.positions[v[1]] - mesh.positions[v[0]], mesh.positions[v[2]] - mesh.positions[v[0]]));
+    const float a =
+        0.5f * length(cross(mesh.positions[v[1]] - mesh.positions[v[0]], mesh.positions[v[2]] - mesh.positions[v[0]]));
     for (int k = 0; k < 3; ++k) area[v[k]] += a / 3;
   }
   return area;
@@ -324,10 +325,10 @@ std::vector<bool> opaque_vertices(const FishModel& model) {
   const Mesh& mesh = model.mesh;
   std::vector<int> seen(mesh.positions.size(), -1);  // -1 no cut-out triangle, 0 transparent, 1 opaque
   for (std::size_t t = 0; t < triangle_count(mesh); ++t) {
-    const Material* m = mesh.triangle_part[t] < mesh.parts.size() &&
-                                mesh.parts[mesh.triangle_part[t]].material < model.materials.size()
-                            ? &model.materials[mesh.parts[mesh.triangle_part[t]].material]
-                            : nullptr;
+    const Material* m =
+        mesh.triangle_part[t] < mesh.parts.size() && mesh.parts[mesh.triangle_part[t]].material < model.materials.size()
+            ? &model.materials[mesh.parts[mesh.triangle_part[t]].material]
+            : nullptr;
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t i = mesh.indices[3 * t + std::size_t(k)];
       if (!m || m->alpha_mode == AlphaMode::opaque) {
@@ -464,15 +465,16 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
     const float side = paired ? (centre.z >= 0 ? 1.0f : -1.0f) : 0.0f;
     std::string name = name_of(kind);
     if (paired) name += side > 0 ? "_left" : "_right";
-    found.push_back({fit_axis(model, kind, std::move(verts), outline, name, side), median, centre.x / body.length, coarse});
+    found.push_back(
+        {fit_axis(model, kind, std::move(verts), outline, name, side), median, centre.x / body.length, coarse});
   }
   if (!caudal.empty()) {
     std::sort(caudal.begin(), caudal.end());
     float x = 0;
     for (std::uint32_t i : caudal_outline) x += body.local(mesh.positions[i]).x;
     const float s = x / float(caudal_outline.size()) / body.length;
-    found.push_back(
-        {fit_axis(model, FinKind::caudal, std::move(caudal), caudal_outline, "caudal", 0), caudal_thickness, s, caudal_coarse});
+    found.push_back({fit_axis(model, FinKind::caudal, std::move(caudal), caudal_outline, "caudal", 0), caudal_thickness,
+                     s, caudal_coarse});
   }
   order_and_number(found);
   return found;
@@ -492,12 +494,14 @@ bool refine_coarse_fins(FishModel& model, const std::vector<FoundFin>& found, fl
     auto key = [](std::uint32_t a, std::uint32_t b) { return std::uint64_t(std::min(a, b)) << 32 | std::max(a, b); };
     for (std::size_t t = 0; t < triangle_count(mesh); ++t)
       for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = mesh.indices[3 * t + std::size_t(k)], b = mesh.indices[3 * t + std::size_t((k + 1) % 3)];
+        const std::uint32_t a = mesh.indices[3 * t + std::size_t(k)],
+                            b = mesh.indices[3 * t + std::size_t((k + 1) % 3)];
         if (in_fin[a] && in_fin[b] && distance(mesh.positions[a], mesh.positions[b]) > longest &&
             midpoint.emplace(key(a, b), std::uint32_t(mesh.positions.size())).second) {
           mesh.positions.push_back(0.5f * (mesh.positions[a] + mesh.positions[b]));
           mesh.normals.push_back(normalize(mesh.normals[a] + mesh.normals[b]));
-          if (!mesh.uvs.empty()) mesh.uvs.push_back({0.5f * (mesh.uvs[a].x + mesh.uvs[b].x), 0.5f * (mesh.uvs[a].y + mesh.uvs[b].y)});
+          if (!mesh.uvs.empty())
+            mesh.uvs.push_back({0.5f * (mesh.uvs[a].x + mesh.uvs[b].x), 0.5f * (mesh.uvs[a].y + mesh.uvs[b].y)});
           if (!mesh.colors.empty()) mesh.colors.push_back(0.5f * (mesh.colors[a] + mesh.colors[b]));
           in_fin.push_back(true);
         }

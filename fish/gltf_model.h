@@ -28,9 +28,9 @@
 namespace finray::fish {
 
 struct GltfOptions {
-  std::string mesh;           // only the mesh or node of this name ("" = all)
-  std::optional<Vec3f> head;  // direction from the middle to the head, in file coordinates
-  std::optional<Vec3f> up;    // dorsal direction, in file coordinates
+  std::string mesh;              // only the mesh or node of this name ("" = all)
+  std::optional<Vec3f> head;     // direction from the middle to the head, in file coordinates
+  std::optional<Vec3f> up;       // dorsal direction, in file coordinates
   double read_time_limit = 120;  // seconds Assimp may take to read a file (load_assimp_fish)
 };
 

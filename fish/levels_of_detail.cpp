@@ -56,7 +56,8 @@ std::vector<Group> mesh_groups(const Mesh& mesh) {
 float box_overlap(const Bounds3f& a, const Bounds3f& b, float floor) {
   float inter = 1, va = 1, vb = 1;
   for (int k = 0; k < 3; ++k) {
-    const float alo = a.lo[k], ahi = std::max(a.hi[k], alo + floor), blo = b.lo[k], bhi = std::max(b.hi[k], blo + floor);
+    const float alo = a.lo[k], ahi = std::max(a.hi[k], alo + floor), blo = b.lo[k],
+                bhi = std::max(b.hi[k], blo + floor);
     inter *= std::max(0.0f, std::min(ahi, bhi) - std::max(alo, blo));
     va *= ahi - alo, vb *= bhi - blo;
   }
@@ -134,8 +135,7 @@ std::vector<std::string> keep_finest_level_of_detail(Mesh& mesh, const std::stri
       }
     warnings.push_back(file + ": " + (set.size() > 2 ? "meshes " : "mesh ") + dropped +
                        (set.size() > 2 ? " are coarser levels" : " is a coarser level") + " of detail of \"" +
-                       groups[finest].name +
-                       "\" (the same fish in the same place): only \"" + groups[finest].name +
+                       groups[finest].name + "\" (the same fish in the same place): only \"" + groups[finest].name +
                        "\" is used; fish.mesh chooses another");
   }
   if (warnings.empty()) return warnings;

@@ -461,11 +461,11 @@ TEST(Cli, ReportPageLoadsDrawsTheFishAndCarriesTheStats) {
   const fs::path page = dir.path / "frames/report.html";
   ASSERT_TRUE(fs::exists(page));
 
-  const std::string chromium = "chromium --headless --no-sandbox --disable-gpu --use-gl=swiftshader "
-                               "--enable-unsafe-swiftshader --window-size=1500,1700 --virtual-time-budget=10000 "
-                               "--enable-logging=stderr --v=0 --dump-dom 'file://" +
-                               page.string() + "#still' >" + (dir.path / "dom.html").string() + " 2>" +
-                               (dir.path / "console.txt").string();
+  const std::string chromium =
+      "chromium --headless --no-sandbox --disable-gpu --use-gl=swiftshader "
+      "--enable-unsafe-swiftshader --window-size=1500,1700 --virtual-time-budget=10000 "
+      "--enable-logging=stderr --v=0 --dump-dom 'file://" +
+      page.string() + "#still' >" + (dir.path / "dom.html").string() + " 2>" + (dir.path / "console.txt").string();
   ASSERT_EQ(std::system(chromium.c_str()), 0) << slurp(dir.path / "console.txt");
   const std::string dom = slurp(dir.path / "dom.html"), console = slurp(dir.path / "console.txt");
   EXPECT_EQ(attribute(dom, "data-errors"), "0") << console;
@@ -481,8 +481,9 @@ TEST(Cli, ReportPageLoadsDrawsTheFishAndCarriesTheStats) {
   const std::vector<unsigned char> bytes = from_base64(png.substr(png.find(',') + 1));
   const finray::render::Image view = finray::render::read_image(bytes, "image/png", "the 3D view");
   const fs::path reference = fs::path(FINRAY_SOURCE_DIR) / "tests/golden/report_view3d.png";
-  if (std::getenv("FINRAY_WRITE_REPORT_REFERENCE")) std::ofstream(reference, std::ios::binary).write(
-      reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  if (std::getenv("FINRAY_WRITE_REPORT_REFERENCE"))
+    std::ofstream(reference, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   const finray::render::Image want = finray::render::read_image(reference);
   ASSERT_EQ(view.width, want.width);
   ASSERT_EQ(view.height, want.height);
@@ -502,7 +503,8 @@ TEST(Cli, ReportPageLoadsDrawsTheFishAndCarriesTheStats) {
     std::stringstream list(attribute(dom.substr(at), "data-values"));
     for (std::string v; std::getline(list, v, ',');) values.push_back(std::stod(v));
     ASSERT_EQ(values.size(), j["frames"].size()) << series;
-    for (std::size_t k = 0; k < values.size(); ++k) EXPECT_EQ(values[k], j["frames"][k][series].get<double>()) << series;
+    for (std::size_t k = 0; k < values.size(); ++k)
+      EXPECT_EQ(values[k], j["frames"][k][series].get<double>()) << series;
   }
   EXPECT_NE(dom.find("data-series=\"amplitude_profile\""), std::string::npos);
   EXPECT_NE(dom.find("Frame times (ms, from the EXR frames)"), std::string::npos);

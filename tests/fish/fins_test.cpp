@@ -137,7 +137,8 @@ FishModel card_fin_tuna() {
   card.alpha_mode = AlphaMode::mask;
   std::vector<Vec3f> alpha(32 * 32);
   for (int y = 0; y < 32; ++y)
-    for (int x = 0; x < 32; ++x) alpha[std::size_t(y * 32 + x)] = Vec3f{1, 1, 1} * ((x + 0.5f) / 32 < kOpaque ? 1.0f : 0.0f);
+    for (int x = 0; x < 32; ++x)
+      alpha[std::size_t(y * 32 + x)] = Vec3f{1, 1, 1} * ((x + 0.5f) / 32 < kOpaque ? 1.0f : 0.0f);
   card.alpha_texture = std::make_shared<Texture>(32, 32, alpha);
   const auto part = std::uint32_t(mesh.parts.size());
   mesh.parts.push_back({"cards", std::uint32_t(tuna.materials.size())});
@@ -157,7 +158,8 @@ FishModel card_fin_tuna() {
   };
   add(kDorsalCard);
   add(kPectoralCard);
-  add({{kPectoralCard.corner.x, kPectoralCard.corner.y, -kPectoralCard.corner.z}, kPectoralCard.along * -1.0f,
+  add({{kPectoralCard.corner.x, kPectoralCard.corner.y, -kPectoralCard.corner.z},
+       kPectoralCard.along * -1.0f,
        kPectoralCard.across});
   add(kCaudalCard);
   validate_mesh(mesh);

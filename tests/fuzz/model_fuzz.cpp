@@ -21,13 +21,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t first = bytes.find_first_not_of(" \t\r\n");
   const std::string start = first == std::string::npos ? "" : bytes.substr(first, 8);
   auto starts = [&](const char* s) { return start.rfind(s, 0) == 0; };
-  const char* ext = bytes.rfind("glTF", 0) == 0                ? ".glb"
-                    : starts("{")                              ? ".gltf"
-                    : starts("solid")                          ? ".stl"
-                    : starts("ply")                            ? ".ply"
-                    : starts("Kaydara") || starts("; FBX")      ? ".fbx"
-                    : starts("<")                              ? ".dae"
-                                                               : ".obj";
+  const char* ext = bytes.rfind("glTF", 0) == 0            ? ".glb"
+                    : starts("{")                          ? ".gltf"
+                    : starts("solid")                      ? ".stl"
+                    : starts("ply")                        ? ".ply"
+                    : starts("Kaydara") || starts("; FBX") ? ".fbx"
+                    : starts("<")                          ? ".dae"
+                                                           : ".obj";
   static const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("finray_model_fuzz_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

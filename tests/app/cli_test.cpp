@@ -469,7 +469,7 @@ TEST(Cli, ReportPageLoadsDrawsTheFishAndCarriesTheStats) {
   ASSERT_EQ(std::system(chromium.c_str()), 0) << slurp(dir.path / "console.txt");
   const std::string dom = slurp(dir.path / "dom.html"), console = slurp(dir.path / "console.txt");
   EXPECT_EQ(attribute(dom, "data-errors"), "0") << console;
-  for (const std::regex bad : {std::regex("CONSOLE.*Uncaught"), std::regex("ERROR:CONSOLE")})
+  for (const std::regex& bad : {std::regex("CONSOLE.*Uncaught"), std::regex("ERROR:CONSOLE")})
     EXPECT_FALSE(std::regex_search(console, bad)) << console;
 
   // The 3D view: the fish covers part of it, as in the reference.

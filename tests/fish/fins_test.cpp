@@ -247,12 +247,14 @@ TEST(FinsOnCards, RefiningKeepsTheSurfaceAndLeavesNoLongEdgeAndNoCrack) {
   EXPECT_NEAR(area(after), area(before), 1e-4 * area(before));
   EXPECT_NEAR(boundary(after), boundary(before), 1e-4 * boundary(before));
   EXPECT_GT(triangle_count(after), triangle_count(before) + 100);
-  for (std::size_t t = 0; t < triangle_count(after); ++t)
-    if (after.triangle_part[t] == after.parts.size() - 1)  // a card's
-      for (int k = 0; k < 3; ++k)
-        EXPECT_LE(distance(after.positions[after.indices[3 * t + std::size_t(k)]],
-                           after.positions[after.indices[3 * t + std::size_t((k + 1) % 3)]]),
-                  0.02f * tuna.length + 1e-6f);
+  for (std::size_t t = 0; t < triangle_count(after); ++t) {
+    if (after.triangle_part[t] != after.parts.size() - 1) continue;  // a card's only
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LE(distance(after.positions[after.indices[3 * t + std::size_t(k)]],
+                         after.positions[after.indices[3 * t + std::size_t((k + 1) % 3)]]),
+                0.02f * tuna.length + 1e-6f);
+    }
+  }
   // Nothing to refine a second time.
   EXPECT_FALSE(refine_coarse_fins(tuna, found, 0.02f));
 }

@@ -4,7 +4,8 @@
 // a file named as a user's file of that content would be: "glTF" a .glb and
 // '{' a .gltf (read by tinygltf); "solid" an .stl, "ply" a .ply, "Kaydara"
 // or "; FBX" an .fbx, '<' a .dae, anything else an .obj (read by Assimp).
-// Built like scene_fuzz.cpp.
+// Built like scene_fuzz.cpp; with FINRAY_FUZZ_GLTF_ONLY defined (run_libfuzzer's
+// target "gltf") every input goes to tinygltf.
 #include <unistd.h>
 
 #include <cstddef>
@@ -21,6 +22,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::size_t first = bytes.find_first_not_of(" \t\r\n");
   const std::string start = first == std::string::npos ? "" : bytes.substr(first, 8);
   auto starts = [&](const char* s) { return start.rfind(s, 0) == 0; };
+#ifdef FINRAY_FUZZ_GLTF_ONLY
+  // The glTF reader alone (in this process, so thousands of inputs a second).
+  const char* ext = bytes.rfind("glTF", 0) == 0 ? ".glb" : ".gltf";
+#else
   const char* ext = bytes.rfind("glTF", 0) == 0            ? ".glb"
                     : starts("{")                          ? ".gltf"
                     : starts("solid")                      ? ".stl"
@@ -28,6 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                     : starts("Kaydara") || starts("; FBX") ? ".fbx"
                     : starts("<")                          ? ".dae"
                                                            : ".obj";
+#endif
   static const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("finray_model_fuzz_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

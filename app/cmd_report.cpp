@@ -152,7 +152,7 @@ int run_report(const ReportArgs& args) {
   put("{{TITLE}}", html_text(scene.path.filename().string() + ": " + fish_name(scene.fish)));
   put("{{THREE}}", three ? "true" : "false");
   put("{{DATA}}", script_json(data));
-  const fs::path html = dir / "report.html";
+  const fs::path html = (dir / "report.html").lexically_normal();
   write_text_atomically(html, [&](std::ofstream& out) { out << page; });
   std::fprintf(stderr, "finray: wrote %s: %zu frames, %s in 3D%s\n", html.string().c_str(), data["frames"].size(),
                what.c_str(), three ? "" : " (three.js is not installed: run scripts/install-deps)");

@@ -43,6 +43,9 @@ void try_in_a_child(const std::string& file, double limit) {
   const pid_t pid = ::fork();
   if (pid < 0) return;  // no child: read in this process, unguarded
   if (pid == 0) {
+    // A crash is a crash here, whatever handlers the process installed (a
+    // fuzzer's, a sanitizer's): the parent tells it by the signal.
+    for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
     Assimp::Importer importer;
     read_scene(importer, file);
     ::_exit(0);
@@ -64,6 +67,9 @@ void try_in_a_child(const std::string& file, double limit) {
   if (WIFSIGNALED(status))
     throw std::runtime_error(file + ": Assimp crashed reading it (" + ::strsignal(WTERMSIG(status)) +
                              "): a malformed file, or one this Assimp cannot read");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(file + ": Assimp failed reading it (its reader exited with status " +
+                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
 }
 
 Vec3f colour(const aiMaterial& m, const char* key, unsigned type, unsigned index, Vec3f fallback) {

@@ -181,6 +181,11 @@ GltfFish load_assimp_fish(const std::filesystem::path& path, const GltfOptions& 
   }
   if (!matched) throw std::runtime_error(file + ": no mesh named \"" + options.mesh + "\"");
   if (mesh.indices.empty()) throw std::runtime_error(file + ": no triangles to swim with");
+  // FBX keeps its unit as centimetres per file unit (UnitScaleFactor: 1 for
+  // centimetres, 100 for metres), which Assimp reports but does not apply:
+  // Blender's FBX of a 1 m fish reads as 100 units. Into metres.
+  if (float cm = 0; scene->mMetaData && scene->mMetaData->Get("UnitScaleFactor", cm) && cm > 0 && cm != 100)
+    for (Vec3f& p : mesh.positions) p = p * (cm / 100);
   validate_mesh(mesh);
   place_in_fish_space(out, options, file);
   return out;

@@ -167,6 +167,12 @@ TEST(SceneFish, AnObjModelIsReadThroughAssimpAndRigged) {
   const Material& body = m.materials[m.mesh.parts[0].material];
   EXPECT_GT(body.base_color.z, 0.01f);
 
+  // An FBX holds its unit: Blender's FBX of a 1 m spindle (centimetres, 100
+  // units long) is 1 m long.
+  FishDesc fbx;
+  fbx.model = std::string(FINRAY_SOURCE_DIR) + "/tests/fuzz/models/spindle.fbx";
+  EXPECT_NEAR(make_scene_fish(fbx).rig.model.length, 1.0f, 1e-3f);
+
   std::ofstream(dir / "junk.fbx") << "not a model at all";
   d.model = dir / "junk.fbx";
   try {

@@ -94,7 +94,7 @@ nlohmann::json report_data(const Scene& scene, const SceneFish& fish, const fs::
         d["frames"].push_back({{"frame", frame}, {"src", fs::relative(p, page_dir).string()}});
       if (p.extension() != ".exr") continue;
       nlohmann::json t = {{"frame", frame}};
-      for (const auto& [key, value] : render::read_channels(p).attributes)
+      for (const auto& [key, value] : render::read_attributes(p))
         for (const char* k : {"deform_ms", "bvh_ms", "render_ms", "denoise_ms"})
           if (key == std::string("finray:") + k) t[k] = std::atof(value.c_str());
       d["frame_times"].push_back(t);

@@ -20,11 +20,18 @@ struct Group {
   std::string base;        // ...and this is the name without it
 };
 
-std::vector<Group> mesh_groups(const Mesh& mesh) {
-  static const std::regex lod_token("(^|[_.\\- ])lod[_.\\- ]?[0-9]+", std::regex::icase);
+// The model's meshes, and which of them each part belongs to.
+struct Groups {
   std::vector<Group> groups;
+  std::vector<std::size_t> of_part;
+};
+
+Groups mesh_groups(const Mesh& mesh) {
+  static const std::regex lod_token("(^|[_.\\- ])lod[_.\\- ]?[0-9]+", std::regex::icase);
+  Groups out;
+  std::vector<Group>& groups = out.groups;
+  std::vector<std::size_t>& group_of_part = out.of_part;
   std::unordered_map<std::string, std::size_t> of_name;
-  std::vector<std::size_t> group_of_part;
   for (const MeshPart& part : mesh.parts) {
     const std::string name = part.name.substr(0, part.name.find('/'));
     const auto [it, added] = of_name.try_emplace(name, groups.size());
@@ -48,7 +55,7 @@ std::vector<Group> mesh_groups(const Mesh& mesh) {
       groups[g].box.lo = min(groups[g].box.lo, mesh.positions[i]);
       groups[g].box.hi = max(groups[g].box.hi, mesh.positions[i]);
     }
-  return groups;
+  return out;
 }
 
 // Intersection over union of two boxes, each side at least `floor` long (a
@@ -96,7 +103,8 @@ bool lies_on(const Mesh& mesh, const Group& coarse, const Group& fine, float rea
 }  // namespace
 
 std::vector<std::string> keep_finest_level_of_detail(Mesh& mesh, const std::string& file) {
-  const std::vector<Group> groups = mesh_groups(mesh);
+  const Groups grouped = mesh_groups(mesh);
+  const std::vector<Group>& groups = grouped.groups;
   if (groups.size() < 2 || groups.size() > 1000) return {};
   const Bounds3f all = compute_bounds(mesh.positions);
   const float diagonal = length(all.hi - all.lo);
@@ -140,13 +148,8 @@ std::vector<std::string> keep_finest_level_of_detail(Mesh& mesh, const std::stri
   }
   if (warnings.empty()) return warnings;
 
-  std::unordered_map<std::string, bool> keep_name;
-  for (std::size_t g = 0; g < groups.size(); ++g) keep_name[groups[g].name] = keep_group[g];
   std::vector<bool> keep(triangle_count(mesh));
-  for (std::size_t t = 0; t < keep.size(); ++t) {
-    const std::string& part = mesh.parts[mesh.triangle_part[t]].name;
-    keep[t] = keep_name[part.substr(0, part.find('/'))];
-  }
+  for (std::size_t t = 0; t < keep.size(); ++t) keep[t] = keep_group[grouped.of_part[mesh.triangle_part[t]]];
   mesh = keep_triangles(mesh, keep);
   return warnings;
 }

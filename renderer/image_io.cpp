@@ -8,6 +8,7 @@
 #include <atomic>
 #include <fstream>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -187,9 +188,28 @@ int ImageChannels::find(const std::string& name) const {
   return it == names.end() ? -1 : int(it - names.begin());
 }
 
-ImageChannels read_channels(const fs::path& path) {
+namespace {
+
+std::unique_ptr<OIIO::ImageInput> open_input(const fs::path& path) {
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + OIIO::geterror());
+  return in;
+}
+
+std::vector<std::pair<std::string, std::string>> attributes_of(const OIIO::ImageSpec& spec) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const OIIO::ParamValue& p : spec.extra_attribs) out.emplace_back(p.name().string(), p.get_string());
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> read_attributes(const fs::path& path) {
+  return attributes_of(open_input(path)->spec());
+}
+
+ImageChannels read_channels(const fs::path& path) {
+  const auto in = open_input(path);
   const OIIO::ImageSpec& spec = in->spec();
   ImageChannels out;
   out.width = spec.width, out.height = spec.height;
@@ -197,7 +217,7 @@ ImageChannels read_channels(const fs::path& path) {
   out.values.resize(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out.values.data()))
     throw std::runtime_error("cannot read " + path.string() + ": " + in->geterror());
-  for (const OIIO::ParamValue& p : spec.extra_attribs) out.attributes.emplace_back(p.name().string(), p.get_string());
+  out.attributes = attributes_of(spec);
   return out;
 }
 

@@ -64,4 +64,8 @@ struct ImageChannels {
 };
 ImageChannels read_channels(const std::filesystem::path& path);
 
+// A file's header attributes as text (an EXR's "finray:render_ms", ...),
+// without reading its pixels.
+std::vector<std::pair<std::string, std::string>> read_attributes(const std::filesystem::path& path);
+
 }  // namespace finray::render

@@ -1,0 +1,492 @@
+#include "swim/school.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace finray::swim {
+namespace {
+
+constexpr double kPiD = std::numbers::pi;
+
+double deg(double d) { return d * kPiD / 180; }
+
+// A counter-based generator: the numbers of fish `fish` at step `step` depend
+// on nothing else, so any thread order gives the same school.
+class FishRandom {
+ public:
+  FishRandom(std::uint64_t seed, std::uint64_t fish, std::uint64_t step)
+      : state_(mix(seed ^ mix(fish * 0x9E3779B97F4A7C15ull ^ mix(step + 0x632BE59BD9B4E019ull)))) {}
+  double uniform() { return double(next() >> 11) * 0x1.0p-53; }
+  double gaussian() {  // Box-Muller
+    const double u = std::max(uniform(), 1e-300), v = uniform();
+    return std::sqrt(-2 * std::log(u)) * std::cos(2 * kPiD * v);
+  }
+
+ private:
+  static std::uint64_t mix(std::uint64_t z) {  // splitmix64's finaliser
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  std::uint64_t next() { return mix(state_ += 0x9E3779B97F4A7C15ull); }
+  std::uint64_t state_;
+};
+
+Vec3d unit_or(Vec3d v, Vec3d fallback) {
+  const double l = length(v);
+  return l > 1e-12 ? v / l : fallback;
+}
+
+// A grid cell's integer coordinates and their packed key (21 bits each).
+struct GridKey {
+  static std::array<long, 3> cell(Vec3d p, double size) {
+    return {long(std::floor(p.x / size)), long(std::floor(p.y / size)), long(std::floor(p.z / size))};
+  }
+  static std::uint64_t key(std::array<long, 3> c) {
+    auto part = [](long v) { return std::uint64_t(v + (1l << 20)) & ((1ull << 21) - 1); };
+    return part(c[0]) | part(c[1]) << 21 | part(c[2]) << 42;
+  }
+  static std::uint64_t of(Vec3d p, double size) { return key(cell(p, size)); }
+  static std::size_t hash(std::uint64_t k) {  // splitmix64's finaliser: every bit of k reaches the low bits
+    k = (k ^ (k >> 30)) * 0xBF58476D1CE4E5B9ull;
+    k = (k ^ (k >> 27)) * 0x94D049BB133111EBull;
+    return std::size_t(k ^ (k >> 31));
+  }
+};
+
+// A uniform grid over the fish, hashed so that only occupied cells cost
+// memory: built in O(N) by a counting sort of the fish by bucket; a bucket
+// may hold fish of several cells, which queries tell apart by the cell's key.
+class FishGrid {
+ public:
+  FishGrid(std::span<const Vec3d> positions, double cell) : cell_(cell) {
+    std::size_t size = 1;
+    while (size < 2 * positions.size()) size *= 2;
+    mask_ = size - 1;
+    keys_.resize(positions.size());
+    start_.assign(size + 1, 0);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      keys_[i] = key(cell_of(positions[i]));
+      ++start_[bucket(keys_[i]) + 1];
+    }
+    for (std::size_t b = 0; b < size; ++b) start_[b + 1] += start_[b];
+    order_.resize(positions.size());
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < positions.size(); ++i) order_[fill[bucket(keys_[i])]++] = std::uint32_t(i);
+  }
+
+  std::array<long, 3> cell_of(Vec3d p) const { return GridKey::cell(p, cell_); }
+  // Calls f(j) for every fish in the cells within `reach` cells of c, in a fixed order.
+  template <class F>
+  void near(std::array<long, 3> c, int reach, F&& f) const {
+    for (long dz = -reach; dz <= reach; ++dz)
+      for (long dy = -reach; dy <= reach; ++dy)
+        for (long dx = -reach; dx <= reach; ++dx) {
+          const std::uint64_t k = key({c[0] + dx, c[1] + dy, c[2] + dz});
+          const std::size_t b = bucket(k);
+          for (std::uint32_t n = start_[b]; n < start_[b + 1]; ++n)
+            if (keys_[order_[n]] == k) f(order_[n]);
+        }
+  }
+
+ private:
+  static std::uint64_t key(std::array<long, 3> c) { return GridKey::key(c); }
+  std::size_t bucket(std::uint64_t k) const { return GridKey::hash(k) & mask_; }
+  double cell_;
+  std::size_t mask_ = 0;
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint32_t> start_, order_;
+};
+
+// The fish of each occupied cell of a grid, gathered: their count and
+// summed position (open addressing, linear probing).
+class CellSums {
+ public:
+  struct Cell {
+    std::uint64_t key = kEmpty;
+    Vec3d sum;
+    int count = 0;
+  };
+  CellSums(std::span<const Vec3d> positions, double cell) : cell_(cell) {
+    std::size_t size = 16;
+    while (size < 2 * positions.size()) size *= 2;
+    table_.resize(size);
+    for (const Vec3d& p : positions) {
+      Cell& c = slot(GridKey::of(p, cell_));
+      c.sum += p, ++c.count;
+    }
+  }
+  std::array<long, 3> cell_of(Vec3d p) const { return GridKey::cell(p, cell_); }
+  const Cell* find(std::array<long, 3> c) const {
+    const std::uint64_t k = GridKey::key(c);
+    for (std::size_t i = GridKey::hash(k) & (table_.size() - 1);; i = (i + 1) & (table_.size() - 1)) {
+      if (table_[i].key == k) return &table_[i];
+      if (table_[i].key == kEmpty) return nullptr;
+    }
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~0ull;
+  Cell& slot(std::uint64_t k) {
+    for (std::size_t i = GridKey::hash(k) & (table_.size() - 1);; i = (i + 1) & (table_.size() - 1))
+      if (table_[i].key == k || table_[i].key == kEmpty) {
+        table_[i].key = k;
+        return table_[i];
+      }
+  }
+  double cell_;
+  std::vector<Cell> table_;
+};
+
+// The closest points of segments [p0, p1] and [q0, q1] (Ericson,
+// "Real-Time Collision Detection" §5.1.9), as parameters s, t in [0, 1].
+void closest_parameters(Vec3d p0, Vec3d p1, Vec3d q0, Vec3d q1, double& s, double& t) {
+  const Vec3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = dot(d1, d1), e = dot(d2, d2), f = dot(d2, r);
+  if (a <= 1e-18 && e <= 1e-18) {
+    s = t = 0;
+    return;
+  }
+  if (a <= 1e-18) {
+    s = 0, t = std::clamp(f / e, 0.0, 1.0);
+    return;
+  }
+  const double c = dot(d1, r);
+  if (e <= 1e-18) {
+    t = 0, s = std::clamp(-c / a, 0.0, 1.0);
+    return;
+  }
+  const double b = dot(d1, d2), denom = a * e - b * b;
+  s = denom > 1e-18 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+  t = (b * s + f) / e;
+  if (t < 0) t = 0, s = std::clamp(-c / a, 0.0, 1.0);
+  else if (t > 1) t = 1, s = std::clamp((b - c) / a, 0.0, 1.0);
+}
+
+// The heading turned toward `desired` by at most `max_angle` radians, its
+// pitch then limited.
+Vec3d turn_toward(Vec3d heading, Vec3d desired, double max_angle, double max_pitch) {
+  const double c = std::clamp(dot(heading, desired), -1.0, 1.0), angle = std::acos(c);
+  Vec3d out = desired;
+  if (angle > max_angle) {
+    // Rotate in the plane of the two (any plane through the heading when they are opposite).
+    Vec3d axis = cross(heading, desired);
+    if (length(axis) < 1e-9) axis = cross(heading, std::abs(heading.y) < 0.9 ? Vec3d{0, 1, 0} : Vec3d{1, 0, 0});
+    const Vec3d side = normalize(cross(normalize(axis), heading));
+    out = heading * std::cos(max_angle) + side * std::sin(max_angle);
+  }
+  const double horizontal = std::hypot(out.x, out.z), pitch = std::atan2(out.y, horizontal);
+  if (std::abs(pitch) > max_pitch) {
+    const Vec3d level = horizontal > 1e-9 ? Vec3d{out.x / horizontal, 0, out.z / horizontal} : Vec3d{-1, 0, 0};
+    out = level * std::cos(max_pitch) + Vec3d{0, std::copysign(std::sin(max_pitch), pitch), 0};
+  }
+  return normalize(out);
+}
+
+// Half the length of a body's capsule axis: its round ends reach the snout and the tail.
+double half_axis(const SchoolBody& b) { return std::max(0.0, 0.5 * b.length - b.radius); }
+
+void check(const SchoolSpec& spec) {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("school: " + what); };
+  if (spec.bodies.empty()) fail("a school needs at least one fish");
+  for (const SchoolBody& b : spec.bodies)
+    if (!(b.length > 0) || !(b.radius >= 0)) fail("every fish needs a positive length");
+  const SchoolBehaviour& k = spec.behaviour;
+  if (!(k.repulsion > 0 && k.orientation >= k.repulsion && k.attraction >= k.orientation))
+    fail("the zones must grow outward: repulsion > 0, orientation >= repulsion, attraction >= orientation");
+  if (!(k.speed > 0) || !(k.flee_speed > 0)) fail("speeds must be positive");
+  if (!(spec.step > 0) || !(spec.warmup >= 0) || !(spec.history >= 0)) fail("the step must be positive");
+  if (!(spec.start.size.x > 0) || !(spec.start.size.y >= 0) || !(spec.start.size.z >= 0))
+    fail("the start region needs a positive size");
+  for (const SchoolObstacle& o : spec.obstacles)
+    if (o.path.empty() || !(o.radius > 0)) fail("an obstacle needs a position and a positive radius");
+}
+
+// Where fish i starts.
+Vec3d start_position(const SchoolStart& s, FishRandom& r) {
+  for (;;) {
+    const Vec3d u = {2 * r.uniform() - 1, 2 * r.uniform() - 1, 2 * r.uniform() - 1};
+    switch (s.shape) {
+      case SchoolShape::box:
+        return s.centre + Vec3d{u.x * s.size.x, u.y * s.size.y, u.z * s.size.z} * 0.5;
+      case SchoolShape::sphere:
+        if (dot(u, u) <= 1) return s.centre + u * (0.5 * s.size.x);
+        break;
+      case SchoolShape::ring: {
+        // A point of the torus: around the circle, then within the tube's disc.
+        const double a = 2 * kPiD * r.uniform(), R = 0.5 * s.size.x, tube = 0.5 * std::max(s.size.y, 1e-6);
+        if (u.x * u.x + u.y * u.y > 1) break;
+        const double rho = R + u.x * tube;
+        return s.centre + Vec3d{rho * std::cos(a), u.y * tube, rho * std::sin(a)};
+      }
+    }
+  }
+}
+
+}  // namespace
+
+Vec3d SchoolObstacle::position(double time) const {
+  if (path.size() == 1 || speed <= 0) return path.front();
+  std::vector<double> arc(path.size() + (closed ? 1 : 0), 0.0);
+  for (std::size_t i = 1; i < arc.size(); ++i) arc[i] = arc[i - 1] + distance(path[i - 1], path[i % path.size()]);
+  double d = std::max(0.0, speed * time);
+  if (closed && arc.back() > 0) d -= arc.back() * std::floor(d / arc.back());
+  if (d >= arc.back()) return closed ? path.front() : path.back();
+  const std::size_t i = std::size_t(std::upper_bound(arc.begin(), arc.end(), d) - arc.begin()) - 1;
+  const double f = (d - arc[i]) / std::max(arc[i + 1] - arc[i], 1e-300);
+  return lerp(path[i], path[(i + 1) % path.size()], f);
+}
+
+void capsule_ends(const SchoolFish& f, const SchoolBody& b, Vec3d& snout, Vec3d& tail) {
+  snout = to_double(f.position) + to_double(f.heading) * half_axis(b);
+  tail = to_double(f.position) - to_double(f.heading) * half_axis(b);
+}
+
+double segment_distance(Vec3d p0, Vec3d p1, Vec3d q0, Vec3d q1) {
+  double s, t;
+  closest_parameters(p0, p1, q0, q1, s, t);
+  return distance(lerp(p0, p1, s), lerp(q0, q1, t));
+}
+
+SchoolFish SchoolTracks::at_time(std::size_t fish, double time) const {
+  const double x = std::clamp((time - start_) / step_, 0.0, double(steps() - 1));
+  const std::size_t i = std::min(std::size_t(x), steps() - 1), j = std::min(i + 1, steps() - 1);
+  const float f = float(x - double(i));
+  const SchoolFish &a = at(fish, i), &b = at(fish, j);
+  SchoolFish out;
+  out.position = lerp(a.position, b.position, f);
+  const Vec3f h = lerp(a.heading, b.heading, f);
+  out.heading = length(h) > 0 ? normalize(h) : a.heading;
+  out.speed = a.speed + (b.speed - a.speed) * f;
+  out.distance = a.distance + (b.distance - a.distance) * f;
+  return out;
+}
+
+SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
+  check(spec);
+  const SchoolBehaviour& k = spec.behaviour;
+  const std::size_t n = spec.bodies.size();
+  const double dt = spec.step;
+  const long first = -long(std::ceil((spec.warmup + spec.history) / dt));  // steps before the first frame
+  const long keep_from = -long(std::ceil(spec.history / dt));
+  const long last = long(std::ceil(std::max(0.0, end_time) / dt)) + 1;
+  double longest = 0;
+  for (const SchoolBody& b : spec.bodies) longest = std::max(longest, b.length);
+
+  // The state: positions and headings (double while simulating), each fish's own cruising speed.
+  std::vector<Vec3d> x(n), h(n), x_next(n), h_next(n), push(n);
+  std::vector<double> v(n), v_next(n), cruise(n), swum(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    FishRandom r(spec.seed, i, std::uint64_t(-1));
+    x[i] = start_position(spec.start, r);
+    if (spec.start.shape == SchoolShape::ring) {  // around the ring, counter-clockwise from above
+      const Vec3d radial = x[i] - spec.start.centre, along = normalize(Vec3d{radial.z, 0, -radial.x});
+      const double a = deg(spec.start.heading_spread_deg * r.gaussian());
+      h[i] = {along.x * std::cos(a) + along.z * std::sin(a), 0, -along.x * std::sin(a) + along.z * std::cos(a)};
+    } else {  // 0 swims toward -x, turning about +y
+      const double heading = deg(spec.start.heading_deg + spec.start.heading_spread_deg * r.gaussian());
+      h[i] = {-std::cos(heading), 0, std::sin(heading)};
+    }
+    cruise[i] = k.speed * spec.bodies[i].length * std::clamp(1 + k.speed_spread * r.gaussian(), 0.5, 1.5);
+    v[i] = cruise[i];
+  }
+
+  const double cos_blind = std::cos(deg(0.5 * k.field_of_view_deg));
+  const double max_turn = deg(k.turn_rate_deg) * dt, max_pitch = deg(k.max_pitch_deg);
+  const double noise = deg(k.noise_deg) * std::sqrt(dt);
+  // The fine grid reaches every fish within the orientation zone and every
+  // capsule that can touch; the coarse one gathers the attraction zone.
+  double widest = 0;
+  for (const SchoolBody& b : spec.bodies) widest = std::max(widest, b.radius);
+  const double fine = longest * k.orientation, coarse = longest * k.attraction * 0.5, contact = longest + 2 * widest;
+
+  SchoolTracks tracks(n, double(keep_from) * dt, dt);
+  std::vector<SchoolFish> row(n);
+  for (long step = first; step < last; ++step) {
+    const double time = double(step) * dt;
+    if (step >= keep_from) {
+      for (std::size_t i = 0; i < n; ++i) row[i] = {to_float(x[i]), to_float(h[i]), float(v[i]), float(swum[i])};
+      tracks.append(row);
+    }
+    const FishGrid grid(x, fine);
+    // The attraction zone's fish, gathered per coarse cell.
+    const CellSums gather(x, coarse);
+    std::vector<Vec3d> obstacle_at(spec.obstacles.size());
+    for (std::size_t o = 0; o < spec.obstacles.size(); ++o) obstacle_at[o] = spec.obstacles[o].position(time);
+
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+      for (std::size_t i = range.begin(); i != range.end(); ++i) {
+        const double L = spec.bodies[i].length;
+        const double rr = k.repulsion * L, ro = k.orientation * L, ra = k.attraction * L;
+        auto seen = [&](Vec3d r, double d) { return dot(r, h[i]) >= cos_blind * d; };
+        Vec3d away{}, align = h[i], toward{};
+        bool crowded = false, aligned = false;
+        grid.near(grid.cell_of(x[i]), 1, [&](std::uint32_t j) {
+          if (j == i) return;
+          const Vec3d r = x[j] - x[i];
+          const double d = length(r);
+          if (d < 1e-9) return;
+          if (d < rr) {
+            away -= r / d, crowded = true;  // the zone of repulsion is seen all round
+          } else if (d < ro && seen(r, d)) {
+            align += h[j], aligned = true;
+          }
+        });
+        // Attraction: the seen part of the school beyond the orientation zone, per coarse cell.
+        const int reach = int(std::ceil(ra / coarse));
+        const std::array<long, 3> c = gather.cell_of(x[i]);
+        bool attracted = false;
+        for (long dz = -reach; dz <= reach; ++dz)
+          for (long dy = -reach; dy <= reach; ++dy)
+            for (long dx = -reach; dx <= reach; ++dx) {
+              const CellSums::Cell* cell = gather.find({c[0] + dx, c[1] + dy, c[2] + dz});
+              if (!cell) continue;
+              const Vec3d r = cell->sum / double(cell->count) - x[i];
+              const double d = length(r);
+              if (d >= ro && d < ra && seen(r, d)) toward += r * (double(cell->count) / d), attracted = true;
+            }
+
+        Vec3d desired = h[i];
+        if (crowded) desired = unit_or(unit_or(away, h[i]) + unit_or(align, h[i]) * k.crowded_alignment, h[i]);
+        else if (aligned && attracted) desired = unit_or(0.5 * (unit_or(align, h[i]) + unit_or(toward, h[i])), h[i]);
+        else if (aligned) desired = unit_or(align, h[i]);
+        else if (attracted) desired = unit_or(toward, h[i]);
+
+        if (!spec.mill.empty() && !crowded) {
+          const Mill& m = spec.mill.front();
+          Vec3d radial = x[i] - m.centre;
+          radial.y = 0;
+          const double rho = length(radial);
+          if (rho > 1e-9) {
+            const Vec3d out = radial / rho, along = {out.z, 0, -out.x};  // counter-clockwise from above
+            const Vec3d pull = along - out * std::clamp((rho - m.radius) / std::max(m.radius, 1e-9), -1.0, 1.0) -
+                               Vec3d{0, std::clamp((x[i].y - m.centre.y) / L, -1.0, 1.0), 0};
+            desired = unit_or(desired + unit_or(pull, along) * m.strength, desired);
+          }
+        }
+
+        double target_speed = cruise[i];
+        for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
+          const SchoolObstacle& ob = spec.obstacles[o];
+          const Vec3d r = x[i] - obstacle_at[o];
+          const double d = length(r), gap = d - ob.radius;
+          if (ob.predator && gap < k.flee_distance * L) {  // escape: straight away from it
+            desired = unit_or(unit_or(r, h[i]) * 2.0 + desired * (gap / (k.flee_distance * L)), h[i]);
+            target_speed = std::max(target_speed, k.flee_speed * L);
+          } else if (!ob.predator && gap < 2 * L && dot(r, h[i]) < 0) {  // ahead: steer round it
+            desired = unit_or(desired + unit_or(r, h[i]) * (2 - std::max(gap, 0.0) / L), desired);
+          }
+        }
+
+        // Noise: a random turn of the desired heading.
+        FishRandom rnd(spec.seed, i, std::uint64_t(step - first));
+        desired = unit_or(desired + Vec3d{rnd.gaussian(), rnd.gaussian(), rnd.gaussian()} * noise, desired);
+        h_next[i] = turn_toward(h[i], desired, max_turn, max_pitch);
+        const double dv = std::clamp(target_speed - v[i], -k.speed_change * L * dt, k.speed_change * L * dt);
+        v_next[i] = v[i] + dv;
+        x_next[i] = x[i] + h_next[i] * (v_next[i] * dt);
+      }
+    });
+    std::swap(h, h_next), std::swap(v, v_next), std::swap(x, x_next);
+    for (std::size_t i = 0; i < n; ++i) swum[i] += v[i] * dt;
+
+    // Bodies apart: a few Jacobi passes push overlapping capsules (and
+    // capsules in an obstacle) apart along the line of their closest points.
+    // (The passes move fish by millimetres: one grid serves them all.)
+    const FishGrid touching(x, contact);
+    for (int pass = 0; pass < 3; ++pass) {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+          const Vec3d a0 = x[i] + h[i] * half_axis(spec.bodies[i]), a1 = x[i] * 2.0 - a0;
+          Vec3d p{};
+          touching.near(touching.cell_of(x[i]), 1, [&](std::uint32_t j) {
+            const double reach = 0.5 * (spec.bodies[i].length + spec.bodies[j].length);
+            if (j == i || dot(x[i] - x[j], x[i] - x[j]) > reach * reach) return;
+            const Vec3d b0 = x[j] + h[j] * half_axis(spec.bodies[j]), b1 = x[j] * 2.0 - b0;
+            double s, t;
+            closest_parameters(a0, a1, b0, b1, s, t);
+            const Vec3d pa = lerp(a0, a1, s), pb = lerp(b0, b1, t);
+            const double d = distance(pa, pb), need = spec.bodies[i].radius + spec.bodies[j].radius;
+            if (d < need) p += unit_or(pa - pb, unit_or(x[i] - x[j], Vec3d{0, 1, 0})) * (0.5 * (need - d));
+          });
+          for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
+            const Vec3d c = obstacle_at[o];
+            double s, t;
+            closest_parameters(a0, a1, c, c, s, t);
+            const Vec3d pa = lerp(a0, a1, s);
+            const double d = distance(pa, c), need = spec.obstacles[o].radius + spec.bodies[i].radius;
+            if (d < need) p += unit_or(pa - c, Vec3d{0, 1, 0}) * (need - d);
+          }
+          push[i] = p;
+        }
+      });
+      for (std::size_t i = 0; i < n; ++i) x[i] += push[i];
+    }
+  }
+  return tracks;
+}
+
+SchoolStats school_stats(const SchoolSpec& spec, const SchoolTracks& tracks, std::size_t step) {
+  const std::size_t n = tracks.fish_count();
+  const std::span<const SchoolFish> now = tracks.step_samples(step);
+  SchoolStats s;
+  Vec3d heading{}, centroid{};
+  double longest = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    heading += to_double(now[i].heading);
+    centroid += to_double(now[i].position);
+    s.mean_speed += now[i].speed;
+    longest = std::max(longest, spec.bodies[i].length);
+  }
+  s.polarisation = length(heading) / double(n);
+  s.centroid = centroid / double(n);
+  s.mean_speed /= double(n);
+  if (step > 0) {
+    Vec3d before{};
+    for (const SchoolFish& f : tracks.step_samples(step - 1)) before += to_double(f.position);
+    s.group_speed = distance(s.centroid, before / double(n)) / tracks.step();
+  }
+  Vec3d momentum{};
+  for (const SchoolFish& f : now) {
+    const Vec3d r = to_double(f.position) - s.centroid;
+    if (length(r) > 1e-9) momentum += cross(r / length(r), to_double(f.heading));
+  }
+  s.milling = length(momentum) / double(n);
+
+  std::vector<Vec3d> x(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = to_double(now[i].position);
+  const FishGrid grid(x, 1.5 * longest);
+  s.nearest_min_bl = std::numeric_limits<double>::infinity();
+  s.capsule_gap_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n && n > 1; ++i) {
+    double nearest = std::numeric_limits<double>::infinity();
+    Vec3d a0, a1;
+    capsule_ends(now[i], spec.bodies[i], a0, a1);
+    auto visit = [&](std::uint32_t j) {
+      if (j == i) return;
+      nearest = std::min(nearest, distance(x[i], x[j]));
+      Vec3d b0, b1;
+      capsule_ends(now[j], spec.bodies[j], b0, b1);
+      s.capsule_gap_min =
+          std::min(s.capsule_gap_min, segment_distance(a0, a1, b0, b1) - spec.bodies[i].radius - spec.bodies[j].radius);
+    };
+    grid.near(grid.cell_of(x[i]), 1, visit);
+    if (!std::isfinite(nearest))  // alone in its neighbourhood: look at every fish
+      for (std::size_t j = 0; j < n; ++j)
+        if (j != i) nearest = std::min(nearest, distance(x[i], x[j]));
+    s.nearest_mean_bl += nearest / spec.bodies[i].length;
+    s.nearest_min_bl = std::min(s.nearest_min_bl, nearest / spec.bodies[i].length);
+  }
+  if (n > 1) s.nearest_mean_bl /= double(n);
+  else s.nearest_min_bl = s.capsule_gap_min = 0;
+  return s;
+}
+
+}  // namespace finray::swim

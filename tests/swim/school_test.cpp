@@ -1,0 +1,160 @@
+#include "swim/school.h"
+
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+namespace finray::swim {
+namespace {
+
+// A school of n fish of length 1 m (radius 0.1 m, a tuna's half-width with
+// its tail's sway), started in a box that gives each about 1.5 BL³.
+SchoolSpec cruising_school(int n, double length = 1) {
+  SchoolSpec s;
+  s.bodies.assign(std::size_t(n), {length, 0.12 * length});
+  const double side = std::cbrt(1.5 * n) * length;
+  s.start.size = {side, side * 0.5, side};
+  s.seed = 7;
+  return s;
+}
+
+double angle_between(Vec3f a, Vec3f b) { return std::acos(std::clamp(double(dot(a, b)), -1.0, 1.0)); }
+
+TEST(School, SameSeedSameSchoolWhateverTheThreadCount) {
+  const SchoolSpec spec = cruising_school(150);
+  auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    return simulate_school(spec, 1.0);
+  };
+  const SchoolTracks one = run(1), four = run(4);
+  ASSERT_EQ(one.steps(), four.steps());
+  for (std::size_t step = 0; step < one.steps(); ++step)
+    ASSERT_EQ(0, std::memcmp(one.step_samples(step).data(), four.step_samples(step).data(),
+                             one.fish_count() * sizeof(SchoolFish)))
+        << "step " << step;
+  SchoolSpec other = spec;
+  other.seed = 8;
+  const SchoolTracks changed = simulate_school(other, 1.0);
+  EXPECT_NE(0, std::memcmp(one.step_samples(0).data(), changed.step_samples(0).data(),
+                           one.fish_count() * sizeof(SchoolFish)));
+}
+
+TEST(School, ACruisingSchoolIsPolarisedSpacedAsRealSchoolsAndNeverInterpenetrates) {
+  const SchoolSpec spec = cruising_school(300);
+  const SchoolTracks tracks = simulate_school(spec, 4.0);
+  double worst_gap = std::numeric_limits<double>::infinity();
+  for (std::size_t step = 0; step < tracks.steps(); ++step)
+    worst_gap = std::min(worst_gap, school_stats(spec, tracks, step).capsule_gap_min);
+  const SchoolStats end = school_stats(spec, tracks, tracks.steps() - 1);
+  EXPECT_GT(end.polarisation, 0.9);
+  // Pitcher & Partridge 1979: 0.7-1.4 BL³ of water per fish, about 0.5-1.2 BL between neighbours.
+  EXPECT_GT(end.nearest_mean_bl, 0.5);
+  EXPECT_LT(end.nearest_mean_bl, 1.2);
+  // Capsules may touch by a few millimetres within a step, never more.
+  EXPECT_GT(worst_gap, -0.01) << "capsules overlap";
+  EXPECT_NEAR(end.mean_speed, spec.behaviour.speed, 0.15 * spec.behaviour.speed);
+  EXPECT_GT(end.group_speed, 0.8 * end.mean_speed);
+}
+
+TEST(School, HeadingsTurnNoFasterThanTheTurnRateAndStayNearLevel) {
+  SchoolSpec spec = cruising_school(100);
+  spec.behaviour.turn_rate_deg = 60;
+  spec.behaviour.max_pitch_deg = 20;
+  const SchoolTracks tracks = simulate_school(spec, 2.0);
+  const double max_turn = 60 * std::numbers::pi / 180 * spec.step;
+  for (std::size_t step = 1; step < tracks.steps(); ++step)
+    for (std::size_t i = 0; i < tracks.fish_count(); ++i) {
+      const SchoolFish &a = tracks.at(i, step - 1), &b = tracks.at(i, step);
+      ASSERT_LE(angle_between(a.heading, b.heading), max_turn + 1e-5);
+      ASSERT_LE(std::abs(std::asin(b.heading.y)), 20 * std::numbers::pi / 180 + 1e-5);
+    }
+}
+
+TEST(School, ANarrowOrientationZoneMakesASwarmNotASchool) {
+  SchoolSpec spec = cruising_school(200);
+  spec.behaviour.orientation = spec.behaviour.repulsion;  // Couzin's swarm: no alignment
+  spec.start.heading_spread_deg = 180;
+  spec.behaviour.noise_deg = 20;
+  const SchoolTracks tracks = simulate_school(spec, 2.0);
+  EXPECT_LT(school_stats(spec, tracks, tracks.steps() - 1).polarisation, 0.5);
+}
+
+TEST(School, AMillingSchoolCirclesItsCentre) {
+  SchoolSpec spec = cruising_school(200);
+  spec.start.shape = SchoolShape::ring;
+  spec.start.size = {8, 1.5, 0};
+  spec.mill.push_back({.centre = {0, 0, 0}, .radius = 4, .strength = 0.6});
+  const SchoolTracks tracks = simulate_school(spec, 4.0);
+  const SchoolStats end = school_stats(spec, tracks, tracks.steps() - 1);
+  EXPECT_GT(end.milling, 0.7);
+  EXPECT_LT(end.polarisation, 0.4);
+}
+
+TEST(School, FishFleeAPredatorAndRegroupAfterIt) {
+  SchoolSpec spec = cruising_school(200);
+  spec.warmup = 4;
+  // The school swims toward -x at 1.2 m/s; the predator crosses its path from the side.
+  SchoolObstacle predator;
+  predator.path = {{-2, 0, 12}, {-2, 0, -12}};
+  predator.speed = 4;
+  predator.radius = 0.5;
+  predator.predator = true;
+  spec.obstacles.push_back(predator);
+  const SchoolTracks tracks = simulate_school(spec, 6.0);
+  double closest = std::numeric_limits<double>::infinity();
+  double fastest = 0;
+  for (std::size_t step = 0; step < tracks.steps(); ++step) {
+    const Vec3d p = predator.position(tracks.time_of(step));
+    for (const SchoolFish& f : tracks.step_samples(step)) {
+      closest = std::min(closest, distance(to_double(f.position), p));
+      fastest = std::max(fastest, double(f.speed));
+    }
+  }
+  EXPECT_GT(closest, predator.radius) << "a fish swam into the predator";
+  EXPECT_GT(fastest, 2.5) << "nobody fled";
+  EXPECT_GT(school_stats(spec, tracks, tracks.steps() - 1).polarisation, 0.8) << "the school did not regroup";
+}
+
+TEST(School, StatsNearestNeighbourAgreesWithAllPairs) {
+  const SchoolSpec spec = cruising_school(120);
+  const SchoolTracks tracks = simulate_school(spec, 0.5);
+  const std::size_t last = tracks.steps() - 1;
+  const SchoolStats s = school_stats(spec, tracks, last);
+  double mean = 0, gap = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < tracks.fish_count(); ++i) {
+    double nearest = std::numeric_limits<double>::infinity();
+    Vec3d a0, a1, b0, b1;
+    capsule_ends(tracks.at(i, last), spec.bodies[i], a0, a1);
+    for (std::size_t j = 0; j < tracks.fish_count(); ++j) {
+      if (j == i) continue;
+      nearest = std::min(nearest, double(distance(tracks.at(i, last).position, tracks.at(j, last).position)));
+      capsule_ends(tracks.at(j, last), spec.bodies[j], b0, b1);
+      gap = std::min(gap, segment_distance(a0, a1, b0, b1) - spec.bodies[i].radius - spec.bodies[j].radius);
+    }
+    mean += nearest / tracks.fish_count();
+  }
+  EXPECT_NEAR(s.nearest_mean_bl, mean, 1e-5);
+  EXPECT_NEAR(s.capsule_gap_min, gap, 1e-9);
+}
+
+TEST(School, SegmentDistanceMatchesKnownCases) {
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}), 1, 1e-12);       // parallel
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {1, 0, 0}, {0.5, 2, -1}, {0.5, 2, 1}), 2, 1e-12);  // crossed
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {1, 0, 0}, {3, 0, 0}, {4, 0, 0}), 2, 1e-12);       // in line
+  EXPECT_NEAR(segment_distance({0, 0, 0}, {0, 0, 0}, {1, 1, 0}, {1, -1, 0}), 1, 1e-12);      // a point
+}
+
+TEST(School, BadSpecsAreRejected) {
+  SchoolSpec none;
+  EXPECT_THROW(simulate_school(none, 1), std::invalid_argument);
+  SchoolSpec inside = cruising_school(10);
+  inside.behaviour.orientation = 0.1;
+  EXPECT_THROW(simulate_school(inside, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace finray::swim

@@ -2,12 +2,14 @@
 
 namespace finray::render {
 
-Emitters make_emitters(const std::vector<Mesh>& meshes, const std::vector<Material>& materials) {
+Emitters make_emitters(const std::vector<Mesh>& meshes, const std::vector<Material>& materials,
+                       const std::vector<bool>& skip) {
   Emitters e;
   e.index.resize(meshes.size());
   std::vector<float> power;
   for (std::uint32_t g = 0; g < meshes.size(); ++g) {
     const Mesh& mesh = meshes[g];
+    if (skip[g]) continue;
     bool emits = false;
     for (const MeshPart& part : mesh.parts) emits = emits || luminance(materials[part.material].emission) > 0;
     if (!emits) continue;  // most meshes: no per-triangle pass each frame

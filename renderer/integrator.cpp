@@ -79,29 +79,45 @@ Vec3f normal_mapped(const Material& m, const TexturedHit& at, Vec3f n) {
   return isfinite(bent) && length(bent) > 0 ? bent : n;
 }
 
+// An instance's placement at shutter time t (as Embree interpolates it).
+Affine placement_at(const Placement& p, float t) {
+  if (!p.moving) return p.open;
+  return {lerp(p.open.x, p.close.x, t), lerp(p.open.y, p.close.y, t), lerp(p.open.z, p.close.z, t),
+          lerp(p.open.offset, p.close.offset, t)};
+}
+
 SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& hit, float footprint) {
   const Mesh& mesh = world.meshes[hit.geometry];
   const std::size_t tri = hit.primitive;
   const std::uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
   const float w0 = 1 - hit.u - hit.v;
+  // An instanced mesh's normals and derivatives are in its own space: a
+  // similarity turns them into the world's, and its scale shrinks the footprint.
+  const Instance* instance = hit.instance == kNoInstance ? nullptr : &world.instances[hit.instance];
+  const Affine to_world = instance ? placement_at(instance->placement, ray.time) : Affine{};
+  auto world_vector = [&](Vec3f v) { return instance ? to_world.vector(v) : v; };
+  if (instance) footprint /= length(to_world.x);
   SurfacePoint sp;
   sp.p = ray.origin + ray.dir * hit.t;
-  sp.ng = normalize(hit.ng);
+  sp.ng = normalize(world_vector(hit.ng));
   auto normal = [&](const std::vector<Vec3f>& n) { return n[i0] * w0 + n[i1] * hit.u + n[i2] * hit.v; };
   const std::vector<Vec3f>& close = world.normals_close[hit.geometry];
-  sp.ns = normalize(close.empty() ? normal(mesh.normals) : lerp(normal(mesh.normals), normal(close), ray.time));
+  sp.ns = normalize(
+      world_vector(close.empty() ? normal(mesh.normals) : lerp(normal(mesh.normals), normal(close), ray.time)));
   // Every surface is treated as two-sided: thin fins are single sheets.
   if (dot(sp.ng, ray.dir) > 0) sp.ng = -sp.ng;
   if (dot(sp.ns, sp.ng) < 0) sp.ns = -sp.ns;
   if (!isfinite(sp.ns) || length(sp.ns) == 0) sp.ns = sp.ng;
   sp.color = mesh.colors.empty() ? Vec3f{1, 1, 1} : normal(mesh.colors);
+  if (instance) sp.color *= instance->tint;
   const std::uint32_t part = mesh.triangle_part[tri];
   sp.material = &world.materials[mesh.parts[part].material];
   const Material& m = *sp.material;
   sp.emission = m.emission;
   if ((m.base_color_texture || m.normal_texture || m.metallic_roughness_texture || m.emission_texture) &&
       !mesh.uvs.empty()) {
-    const TexturedHit at(mesh, tri, hit, footprint, std::abs(dot(sp.ng, ray.dir)));
+    TexturedHit at(mesh, tri, hit, footprint, std::abs(dot(sp.ng, ray.dir)));
+    at.dp_du = world_vector(at.dp_du), at.dp_dv = world_vector(at.dp_dv);
     if (m.base_color_texture) sp.color *= at.sample(*m.base_color_texture);
     if (m.metallic_roughness_texture) {
       const Vec3f rm = at.sample(*m.metallic_roughness_texture);

@@ -14,7 +14,14 @@ namespace finray::render {
 struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  std::vector<RTCGeometry> geometries;
+  std::vector<RTCGeometry> geometries;      // by mesh id
+  std::vector<RTCScene> own_scenes;         // by mesh id: an instanced mesh's scene, else null
+  std::vector<std::uint32_t> top_meshes;    // by top-level geometry id: its mesh id, or kInstanceBit | instance
+  std::vector<RTCGeometry> instances;       // set_instances' list, attached to the top level
+  std::vector<unsigned> instance_ids;       // their top-level geometry ids
+  std::vector<Placement> placements;
+  std::vector<bool> dirty;                  // by mesh id: changed since the last commit
+  static constexpr std::uint32_t kInstanceBit = 0x80000000u;
   std::vector<std::size_t> vertex_counts;
   std::vector<unsigned> time_steps;
   std::vector<std::unique_ptr<RayScene::CutOut>> cut_outs;  // stable addresses, handed to Embree
@@ -65,37 +72,99 @@ RayScene::RayScene(int threads) : impl_(std::make_unique<Impl>()) {
 }
 
 RayScene::~RayScene() {
+  for (RTCGeometry g : impl_->instances) rtcReleaseGeometry(g);
   for (RTCGeometry g : impl_->geometries) rtcReleaseGeometry(g);
+  for (RTCScene s : impl_->own_scenes)
+    if (s) rtcReleaseScene(s);
   if (impl_->scene) rtcReleaseScene(impl_->scene);
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
-std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
-                                 bool deformable, bool moving) {
+namespace {
+
+RTCGeometry new_mesh(RayScene::Impl& impl, std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
+                     bool deformable, bool moving) {
   if (positions.empty() || indices.empty() || indices.size() % 3 != 0)
     throw std::invalid_argument("Embree: a mesh needs vertices and a multiple of 3 indices");
-  RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  RTCGeometry g = rtcNewGeometry(impl.device, RTC_GEOMETRY_TYPE_TRIANGLE);
   const unsigned steps = moving ? 2 : 1;
   rtcSetGeometryTimeStepCount(g, steps);
   for (unsigned step = 0; step < steps; ++step) {
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT3,
                                                           3 * sizeof(float), positions.size()));
-    impl_->check("allocating mesh buffers");
+    impl.check("allocating mesh buffers");
     std::memcpy(v, positions.data(), positions.size_bytes());
   }
   auto* i = static_cast<unsigned*>(
       rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), indices.size() / 3));
-  impl_->check("allocating mesh buffers");
+  impl.check("allocating mesh buffers");
   std::memcpy(i, indices.data(), indices.size_bytes());
   if (deformable) rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);
   rtcCommitGeometry(g);
+  impl.geometries.push_back(g);
+  impl.dirty.push_back(true);
+  impl.vertex_counts.push_back(positions.size());
+  impl.time_steps.push_back(steps);
+  return g;
+}
+
+void set_transform(RTCGeometry g, unsigned step, const Affine& a) {
+  const float m[12] = {a.x.x, a.x.y, a.x.z, a.y.x, a.y.y, a.y.z, a.z.x, a.z.y, a.z.z, a.offset.x, a.offset.y, a.offset.z};
+  rtcSetGeometryTransform(g, step, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, m);
+}
+
+}  // namespace
+
+std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
+                                 bool deformable, bool moving) {
+  const std::uint32_t mesh = std::uint32_t(impl_->geometries.size());
+  RTCGeometry g = new_mesh(*impl_, positions, indices, deformable, moving);
+  impl_->own_scenes.push_back(nullptr);
   const unsigned id = rtcAttachGeometry(impl_->scene, g);
   impl_->check("adding a mesh");
-  if (id != impl_->geometries.size()) throw std::logic_error("Embree: unexpected geometry id");
-  impl_->geometries.push_back(g);
-  impl_->vertex_counts.push_back(positions.size());
-  impl_->time_steps.push_back(steps);
-  return id;
+  if (id != impl_->top_meshes.size()) throw std::logic_error("Embree: unexpected geometry id");
+  impl_->top_meshes.push_back(mesh);
+  return mesh;
+}
+
+std::uint32_t RayScene::add_instanced_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
+                                           bool deformable, bool moving) {
+  const std::uint32_t mesh = std::uint32_t(impl_->geometries.size());
+  RTCGeometry g = new_mesh(*impl_, positions, indices, deformable, moving);
+  RTCScene own = rtcNewScene(impl_->device);
+  if (deformable) rtcSetSceneFlags(own, RTC_SCENE_FLAG_DYNAMIC);
+  impl_->own_scenes.push_back(own);
+  rtcAttachGeometry(own, g);
+  impl_->check("adding an instanced mesh");
+  return mesh;
+}
+
+void RayScene::set_instances(std::span<const Placement> list) {
+  bool same = list.size() == impl_->placements.size();
+  for (std::size_t i = 0; same && i < list.size(); ++i)
+    same = list[i].mesh == impl_->placements[i].mesh && list[i].moving == impl_->placements[i].moving;
+  for (const Placement& p : list)
+    if (p.mesh >= impl_->own_scenes.size() || !impl_->own_scenes[p.mesh])
+      throw std::invalid_argument("Embree: an instance of a mesh that was not added as instanced");
+  if (!same) {
+    for (std::size_t i = 0; i < impl_->instances.size(); ++i) {
+      rtcDetachGeometry(impl_->scene, impl_->instance_ids[i]);
+      impl_->top_meshes[impl_->instance_ids[i]] = kNoInstance;
+      rtcReleaseGeometry(impl_->instances[i]);
+    }
+    impl_->instances.clear(), impl_->instance_ids.clear();
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
+      rtcSetGeometryInstancedScene(g, impl_->own_scenes[list[i].mesh]);
+      rtcSetGeometryTimeStepCount(g, list[i].moving ? 2 : 1);
+      const unsigned id = rtcAttachGeometry(impl_->scene, g);
+      impl_->check("adding an instance");
+      if (id >= impl_->top_meshes.size()) impl_->top_meshes.resize(id + 1, kNoInstance);
+      impl_->top_meshes[id] = Impl::kInstanceBit | std::uint32_t(i);
+      impl_->instances.push_back(g), impl_->instance_ids.push_back(id);
+    }
+  }
+  impl_->placements.assign(list.begin(), list.end());
 }
 
 void RayScene::update_positions(std::uint32_t geometry, std::span<const Vec3f> positions,
@@ -113,6 +182,7 @@ void RayScene::update_positions(std::uint32_t geometry, std::span<const Vec3f> p
     rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, step);
   }
   rtcCommitGeometry(g);
+  impl_->dirty[geometry] = true;
   impl_->check("updating a mesh");
 }
 
@@ -124,10 +194,20 @@ void RayScene::set_cut_out(std::uint32_t geometry, CutOut cut_out) {
   rtcSetGeometryIntersectFilterFunction(g, cut_out_filter);
   rtcSetGeometryOccludedFilterFunction(g, cut_out_filter);
   rtcCommitGeometry(g);
+  impl_->dirty[geometry] = true;
   impl_->check("setting a cut-out");
 }
 
 void RayScene::commit() {
+  // Instanced meshes first, then the instances over them, then the top level (Embree's order).
+  for (std::size_t m = 0; m < impl_->own_scenes.size(); ++m)
+    if (impl_->own_scenes[m] && impl_->dirty[m]) rtcCommitScene(impl_->own_scenes[m]), impl_->dirty[m] = false;
+  for (std::size_t i = 0; i < impl_->instances.size(); ++i) {
+    const Placement& p = impl_->placements[i];
+    set_transform(impl_->instances[i], 0, p.open);
+    if (p.moving) set_transform(impl_->instances[i], 1, p.close);
+    rtcCommitGeometry(impl_->instances[i]);
+  }
   rtcCommitScene(impl_->scene);
   impl_->check("building the BVH");
 }
@@ -149,10 +229,16 @@ RTCRayHit make_ray_hit(Vec3f o, Vec3f d, float tmin, float tmax, float time) {
   return rh;
 }
 
-bool read_hit(const RTCRayHit& rh, Hit& hit) {
+bool read_hit(const RayScene::Impl& impl, const RTCRayHit& rh, Hit& hit) {
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   hit.t = rh.ray.tfar;
-  hit.geometry = rh.hit.geomID;
+  if (rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID) {
+    hit.instance = impl.top_meshes[rh.hit.instID[0]] & ~RayScene::Impl::kInstanceBit;
+    hit.geometry = impl.placements[hit.instance].mesh;
+  } else {
+    hit.instance = kNoInstance;
+    hit.geometry = impl.top_meshes[rh.hit.geomID];
+  }
   hit.primitive = rh.hit.primID;
   hit.u = rh.hit.u;
   hit.v = rh.hit.v;
@@ -177,7 +263,7 @@ bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, float time, H
   rtcInitIntersectContext(&context);
   RTCRayHit rh = make_ray_hit(o, d, tmin, tmax, time);
   rtcIntersect1(impl_->scene, &context, &rh);
-  return read_hit(rh, hit);
+  return read_hit(*impl_, rh, hit);
 }
 
 void RayScene::intersect_coherent(std::span<const RayQuery> rays, std::span<Hit> hits, std::span<bool> found) const {
@@ -195,7 +281,7 @@ void RayScene::intersect_coherent(std::span<const RayQuery> rays, std::span<Hit>
       batch[i] = make_ray_hit(r.origin, r.dir, r.tmin, r.tmax, r.time);
     }
     rtcIntersect1M(impl_->scene, &context, batch, unsigned(n), sizeof(RTCRayHit));
-    for (std::size_t i = 0; i < n; ++i) found[start + i] = read_hit(batch[i], hits[start + i]);
+    for (std::size_t i = 0; i < n; ++i) found[start + i] = read_hit(*impl_, batch[i], hits[start + i]);
   }
 }
 

@@ -6,6 +6,11 @@
 // instead of rebuilding it (Embree's dynamic_scene tutorial). A moving mesh
 // has two time steps, its positions at shutter open and close; a ray carries
 // its time in [0, 1] and sees the mesh interpolated between them.
+//
+// An instanced mesh has a BVH of its own and appears only where instances
+// place it, under the top-level BVH with the other meshes (Embree's
+// two-level scenes, its instanced_geometry tutorial): a school's fish share
+// a few posed meshes, or each has its own and only the top level is rebuilt.
 #pragma once
 
 #include <cstdint>
@@ -18,12 +23,29 @@
 
 namespace finray::render {
 
+// A transform by columns: p -> x p.x + y p.y + z p.z + offset.
+struct Affine {
+  Vec3f x = {1, 0, 0}, y = {0, 1, 0}, z = {0, 0, 1}, offset;
+  Vec3f point(Vec3f p) const { return x * p.x + y * p.y + z * p.z + offset; }
+  Vec3f vector(Vec3f v) const { return x * v.x + y * v.y + z * v.z; }
+};
+
+// Where an instance puts an instanced mesh at shutter open and close.
+struct Placement {
+  std::uint32_t mesh = 0;  // an id from add_instanced_mesh
+  Affine open, close;      // close is used when `moving`
+  bool moving = false;
+};
+
+inline constexpr std::uint32_t kNoInstance = 0xFFFFFFFFu;
+
 struct Hit {
   float t = 0;                  // ray distance, metres
-  std::uint32_t geometry = 0;   // id returned by add_mesh
+  std::uint32_t geometry = 0;   // id returned by add_mesh or add_instanced_mesh
+  std::uint32_t instance = kNoInstance;  // index in set_instances' list when the mesh is instanced
   std::uint32_t primitive = 0;  // triangle index within the mesh
   float u = 0, v = 0;           // barycentrics of vertices 1 and 2
-  Vec3f ng;                     // geometric normal, not normalised, from the winding
+  Vec3f ng;                     // geometric normal, not normalised, from the winding (an instanced mesh's: in its own space)
 };
 
 // One ray of a batch: its origin, unit direction, interval and shutter time.
@@ -44,6 +66,13 @@ class RayScene {
   // A moving mesh starts with the same positions at both time steps.
   std::uint32_t add_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices, bool deformable,
                          bool moving = false);
+  // The same for a mesh seen only through instances (set_instances), in its own space.
+  std::uint32_t add_instanced_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
+                                   bool deformable, bool moving = false);
+  // Where the instanced meshes appear, replacing the last call's list; takes
+  // effect at the next commit(). A list of the same length and meshes only
+  // moves the instances.
+  void set_instances(std::span<const Placement> instances);
   // New positions for a deformable mesh (same count) at shutter open and, for
   // a moving mesh, at close (empty: the same); takes effect at the next commit().
   void update_positions(std::uint32_t geometry, std::span<const Vec3f> positions,

@@ -236,12 +236,40 @@ void Renderer::set_medium(std::optional<Medium> medium) {
 }
 
 std::uint32_t Renderer::add_mesh(Mesh mesh, bool deformable, bool moving) {
+  return add(std::move(mesh), deformable, moving, false);
+}
+
+std::uint32_t Renderer::add_instanced_mesh(Mesh mesh, bool deformable, bool moving) {
+  return add(std::move(mesh), deformable, moving, true);
+}
+
+void Renderer::set_instances(std::vector<Instance> instances) {
+  std::vector<Placement> placements;
+  for (const Instance& i : instances) {
+    if (i.placement.mesh >= world_->meshes.size() || !world_->instanced[i.placement.mesh])
+      throw std::invalid_argument("set_instances: mesh " + std::to_string(i.placement.mesh) + " is not instanced");
+    for (const Affine& a : {i.placement.open, i.placement.close}) {
+      const float s = length(a.x), tolerance = 1e-3f * s;
+      if (!(s > 0) || !isfinite(a.offset) || std::abs(length(a.y) - s) > tolerance ||
+          std::abs(length(a.z) - s) > tolerance || std::abs(dot(a.x, a.y)) > tolerance * s ||
+          std::abs(dot(a.x, a.z)) > tolerance * s || std::abs(dot(a.y, a.z)) > tolerance * s)
+        throw std::invalid_argument("set_instances: a placement is not a rotation, one scale and a move");
+    }
+    placements.push_back(i.placement);
+  }
+  world_->rays.set_instances(placements);
+  world_->instances = std::move(instances);
+  committed_ = false;
+}
+
+std::uint32_t Renderer::add(Mesh mesh, bool deformable, bool moving, bool instanced) {
   validate_mesh(mesh);
   for (const MeshPart& part : mesh.parts)
     if (part.material >= world_->materials.size())
       throw std::invalid_argument("mesh part \"" + part.name + "\" uses material " + std::to_string(part.material) +
                                   " of " + std::to_string(world_->materials.size()));
-  const std::uint32_t id = world_->rays.add_mesh(mesh.positions, mesh.indices, deformable, moving);
+  const std::uint32_t id = instanced ? world_->rays.add_instanced_mesh(mesh.positions, mesh.indices, deformable, moving)
+                                     : world_->rays.add_mesh(mesh.positions, mesh.indices, deformable, moving);
   bool cut = false;
   for (const MeshPart& part : mesh.parts) cut = cut || world_->materials[part.material].alpha_mode != AlphaMode::opaque;
   if (cut) {
@@ -256,6 +284,7 @@ std::uint32_t Renderer::add_mesh(Mesh mesh, bool deformable, bool moving) {
   const std::uint32_t first =
       world_->meshes.empty() ? 0 : world_->first_part.back() + std::uint32_t(world_->meshes.back().parts.size());
   world_->first_part.push_back(first);
+  world_->instanced.push_back(instanced);
   world_->normals_close.push_back(moving ? mesh.normals : std::vector<Vec3f>{});
   world_->meshes.push_back(std::move(mesh));
   committed_ = false;
@@ -286,7 +315,7 @@ void Renderer::update_mesh(std::uint32_t id, std::span<const Vec3f> positions, s
 void Renderer::commit() {
   world_->rays.commit();
   // The emitters at shutter open, for next-event estimation.
-  world_->emitters = make_emitters(world_->meshes, world_->materials);
+  world_->emitters = make_emitters(world_->meshes, world_->materials, world_->instanced);
   committed_ = true;
 }
 

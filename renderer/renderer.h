@@ -60,6 +60,14 @@ class Renderer {
   // Validates the mesh and its material ids; returns its id. A deformable mesh
   // gets a refittable BVH; a moving one is seen at two shutter times (motion blur).
   std::uint32_t add_mesh(Mesh mesh, bool deformable, bool moving = false);
+  // A mesh seen only where instances place it (set_instances), with a BVH of
+  // its own: its positions are in its own space. Emissive parts of it light
+  // what they are seen from, but are not sampled as lights.
+  std::uint32_t add_instanced_mesh(Mesh mesh, bool deformable, bool moving = false);
+  // Where the instanced meshes appear, replacing the last call's list. Each
+  // placement must be a similarity (a rotation, one scale and a move); a
+  // tint multiplies the colour of its mesh there.
+  void set_instances(std::vector<Instance> instances);
   // New positions and normals for a deformable mesh at shutter open, and for
   // a moving one at shutter close (empty: the same); counts must match.
   void update_mesh(std::uint32_t id, std::span<const Vec3f> positions, std::span<const Vec3f> normals,
@@ -76,6 +84,7 @@ class Renderer {
                        FrameExtras extras = {}, const std::atomic<bool>* cancel = nullptr) const;
 
  private:
+  std::uint32_t add(Mesh mesh, bool deformable, bool moving, bool instanced);
   std::unique_ptr<World> world_;
   bool committed_ = false;
 };

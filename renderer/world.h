@@ -26,14 +26,24 @@ struct Emitters {
   float probability(std::size_t i) const { return cdf[i + 1] - cdf[i]; }
 };
 
-// The emissive triangles of `meshes` (as they are now), their materials indexed by MeshPart::material.
-Emitters make_emitters(const std::vector<Mesh>& meshes, const std::vector<Material>& materials);
+// The emissive triangles of `meshes` (as they are now), their materials
+// indexed by MeshPart::material; those marked in `skip` are left out.
+Emitters make_emitters(const std::vector<Mesh>& meshes, const std::vector<Material>& materials,
+                       const std::vector<bool>& skip);
+
+// One appearance of an instanced mesh (Renderer::set_instances).
+struct Instance {
+  Placement placement;
+  Vec3f tint = {1, 1, 1};  // multiplies the mesh's colour there
+};
 
 struct World {
   RayScene rays;
   std::vector<Mesh> meshes;                       // indexed by RayScene geometry id; normals at shutter open
   std::vector<std::vector<Vec3f>> normals_close;  // per mesh: normals at shutter close, empty unless it moves
   std::vector<std::uint32_t> first_part;          // per mesh: the scene-wide id of its part 0
+  std::vector<bool> instanced;                    // per mesh: seen only through instances
+  std::vector<Instance> instances;                // where the instanced meshes are (Hit::instance)
   std::vector<Material> materials;                // indexed by MeshPart::material
   std::optional<Medium> medium;                   // the water, if any
   Emitters emitters;                              // rebuilt at every commit (meshes move)

@@ -91,6 +91,65 @@ TEST(Analytic, SunOnLambertianFloorAndItsShadow) {
   EXPECT_LT(img.at(px, s.height / 2).x, 1e-6f);
 }
 
+// An instanced mesh is seen where its placement puts it, as the same mesh
+// moved there by hand is: a rotated, scaled and moved ball with a tint, and
+// a second instance of it, render the image of the two balls made in place
+// (up to rounding in the last bits), shadows, normals and colour included.
+TEST(Analytic, InstancesRenderAsTheMeshMovedByHand) {
+  Lights lights;
+  lights.suns.push_back({.direction = {0.4f, 1, 0.3f}, .irradiance = {2, 2, 2}});
+  const RenderSettings s{.width = 48, .height = 48, .spp = 4, .max_depth = 3};
+  const Camera cam{.position = {0, 5, 0.01f}, .look_at = {0, 0, 0}, .up = {0, 0, -1}, .fov_deg = 50};
+  const float angle = radians(40), scale = 1.5f;
+  const Affine a{{scale * std::cos(angle), 0, -scale * std::sin(angle)},
+                 {0, scale, 0},
+                 {scale * std::sin(angle), 0, scale * std::cos(angle)},
+                 {0.8f, 0.5f, 0.2f}};
+  const Affine b{{0.5f, 0, 0}, {0, 0.5f, 0}, {0, 0, 0.5f}, {-1, 0.3f, -0.6f}};
+  const Vec3f tint = {1, 0.5f, 0.25f};
+  Mesh ball = make_sphere({0, 0, 0}, 0.4f, 12);
+  ball.colors.assign(ball.positions.size(), {0.9f, 0.9f, 0.9f});
+
+  Renderer by_hand;
+  by_hand.set_materials({lambert(0.8f)});
+  by_hand.add_mesh(make_floor(0, 4), false);
+  for (const Affine* t : {&a, &b}) {
+    Mesh moved = ball;
+    for (Vec3f& p : moved.positions) p = t->point(p);
+    for (Vec3f& n : moved.normals) n = normalize(t->vector(n));
+    if (t == &a)
+      for (Vec3f& c : moved.colors) c *= tint;
+    by_hand.add_mesh(std::move(moved), false);
+  }
+  by_hand.commit();
+
+  Renderer instanced;
+  instanced.set_materials({lambert(0.8f)});
+  instanced.add_mesh(make_floor(0, 4), false);
+  const std::uint32_t mesh = instanced.add_instanced_mesh(ball, /*deformable=*/true);
+  instanced.set_instances({{{mesh, a, a, false}, tint}, {{mesh, b, b, false}, {1, 1, 1}}});
+  instanced.commit();
+
+  const Image one = by_hand.render(cam, lights, s, 0).image, two = instanced.render(cam, lights, s, 0).image;
+  double differ = 0, total = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      differ += std::abs(one.at(x, y).x - two.at(x, y).x) + std::abs(one.at(x, y).z - two.at(x, y).z);
+      total += one.at(x, y).x + one.at(x, y).z;
+    }
+  EXPECT_LT(differ / total, 2e-3);
+  // The tinted ball is there: its disc (about 110 pixels) is redder than blue.
+  int red = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) red += two.at(x, y).x > 1.5f * two.at(x, y).z;
+  EXPECT_GT(red, 60);
+  // Placements that are not similarities are refused.
+  Affine skew = a;
+  skew.y = {0.3f, 1.5f, 0};
+  EXPECT_THROW(instanced.set_instances({{{mesh, skew, skew, false}, tint}}), std::invalid_argument);
+  EXPECT_THROW(instanced.set_instances({{{0, a, a, false}, tint}}), std::invalid_argument);  // the floor is not instanced
+}
+
 TEST(Analytic, SameImageWhateverTheThreadCount) {
   auto render = [] {
     Renderer r;

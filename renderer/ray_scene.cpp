@@ -14,13 +14,13 @@ namespace finray::render {
 struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  std::vector<RTCGeometry> geometries;      // by mesh id
-  std::vector<RTCScene> own_scenes;         // by mesh id: an instanced mesh's scene, else null
-  std::vector<std::uint32_t> top_meshes;    // by top-level geometry id: its mesh id, or kInstanceBit | instance
-  std::vector<RTCGeometry> instances;       // set_instances' list, attached to the top level
-  std::vector<unsigned> instance_ids;       // their top-level geometry ids
+  std::vector<RTCGeometry> geometries;    // by mesh id
+  std::vector<RTCScene> own_scenes;       // by mesh id: an instanced mesh's scene, else null
+  std::vector<std::uint32_t> top_meshes;  // by top-level geometry id: its mesh id, or kInstanceBit | instance
+  std::vector<RTCGeometry> instances;     // set_instances' list, attached to the top level
+  std::vector<unsigned> instance_ids;     // their top-level geometry ids
   std::vector<Placement> placements;
-  std::vector<bool> dirty;                  // by mesh id: changed since the last commit
+  std::vector<bool> dirty;  // by mesh id: changed since the last commit
   static constexpr std::uint32_t kInstanceBit = 0x80000000u;
   std::vector<std::size_t> vertex_counts;
   std::vector<unsigned> time_steps;
@@ -109,7 +109,8 @@ RTCGeometry new_mesh(RayScene::Impl& impl, std::span<const Vec3f> positions, std
 }
 
 void set_transform(RTCGeometry g, unsigned step, const Affine& a) {
-  const float m[12] = {a.x.x, a.x.y, a.x.z, a.y.x, a.y.y, a.y.z, a.z.x, a.z.y, a.z.z, a.offset.x, a.offset.y, a.offset.z};
+  const float m[12] = {a.x.x, a.x.y, a.x.z, a.y.x,      a.y.y,      a.y.z,
+                       a.z.x, a.z.y, a.z.z, a.offset.x, a.offset.y, a.offset.z};
   rtcSetGeometryTransform(g, step, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, m);
 }
 

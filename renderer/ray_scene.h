@@ -40,12 +40,12 @@ struct Placement {
 inline constexpr std::uint32_t kNoInstance = 0xFFFFFFFFu;
 
 struct Hit {
-  float t = 0;                  // ray distance, metres
-  std::uint32_t geometry = 0;   // id returned by add_mesh or add_instanced_mesh
+  float t = 0;                           // ray distance, metres
+  std::uint32_t geometry = 0;            // id returned by add_mesh or add_instanced_mesh
   std::uint32_t instance = kNoInstance;  // index in set_instances' list when the mesh is instanced
-  std::uint32_t primitive = 0;  // triangle index within the mesh
-  float u = 0, v = 0;           // barycentrics of vertices 1 and 2
-  Vec3f ng;                     // geometric normal, not normalised, from the winding (an instanced mesh's: in its own space)
+  std::uint32_t primitive = 0;           // triangle index within the mesh
+  float u = 0, v = 0;                    // barycentrics of vertices 1 and 2
+  Vec3f ng;  // geometric normal, not normalised, from the winding (an instanced mesh's: in its own space)
 };
 
 // One ray of a batch: its origin, unit direction, interval and shutter time.

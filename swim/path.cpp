@@ -56,6 +56,8 @@ SwimPath::SwimPath(std::vector<Vec3d> p, bool closed) : closed_(closed) {
   }
 }
 
+double SwimPath::point_distance(std::size_t i) const { return arc_[std::min(i * kSamplesPerSpan, arc_.size() - 1)]; }
+
 std::size_t SwimPath::segment(double& d) const {
   const std::size_t i = std::size_t(std::upper_bound(arc_.begin(), arc_.end(), d) - arc_.begin());
   const std::size_t seg = std::clamp<std::size_t>(i, 1, arc_.size() - 1) - 1;

@@ -22,6 +22,8 @@ class SwimPath {
   // The point `distance` along the path from its start. An open path goes on
   // straight past its ends along its end tangents; a closed one wraps.
   Vec3d position(double distance) const;
+  // The distance from the start to the curve's i-th point (it passes through them all).
+  double point_distance(std::size_t i) const;
   // Unit tangent there, in the direction of travel (continuous in distance).
   Vec3d tangent(double distance) const;
 

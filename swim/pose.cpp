@@ -31,12 +31,16 @@ FishPose rest_pose(const Rig& rig) {
 }
 
 void pose_into(const Rig& rig, const SwimState& state, FishPose& pose) {
+  pose_on_path(rig, state, rig.path ? &*rig.path : nullptr, state.distance, pose);
+}
+
+void pose_on_path(const Rig& rig, const SwimState& state, const SwimPath* path, double front_distance, FishPose& pose) {
   std::vector<Vec3d> points = deform::swim_axis_points(rig.rest_axis, state.wave, state.phase, rig.model.length,
                                                        rig.walk, rig.tail_arc_length, rig.recoil_mass);
-  if (rig.path) {
+  if (path) {
     const Vec3d front = rig.rest_axis.points.front();
     points =
-        lay_on_path(*rig.path, state.distance, points, front, rig.rest_axis.points.back() - front, rig.axis_options.up);
+        lay_on_path(*path, front_distance, points, front, rig.rest_axis.points.back() - front, rig.axis_options.up);
     // The path bends the control polygon: walk it back to its rest edges.
     if (rig.walk != deform::AxisWalk::none) points = deform::preserve_distances(rig.rest_axis.points, points, 0);
   }

@@ -147,7 +147,8 @@ TEST(Analytic, InstancesRenderAsTheMeshMovedByHand) {
   Affine skew = a;
   skew.y = {0.3f, 1.5f, 0};
   EXPECT_THROW(instanced.set_instances({{{mesh, skew, skew, false}, tint}}), std::invalid_argument);
-  EXPECT_THROW(instanced.set_instances({{{0, a, a, false}, tint}}), std::invalid_argument);  // the floor is not instanced
+  EXPECT_THROW(instanced.set_instances({{{0, a, a, false}, tint}}),
+               std::invalid_argument);  // the floor is not instanced
 }
 
 TEST(Analytic, SameImageWhateverTheThreadCount) {

@@ -1,5 +1,8 @@
 #include "swim/school.h"
 
+#include "fish/species.h"
+#include "swim/school_swim.h"
+
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -154,6 +157,84 @@ TEST(School, BadSpecsAreRejected) {
   SchoolSpec inside = cruising_school(10);
   inside.behaviour.orientation = 0.1;
   EXPECT_THROW(simulate_school(inside, 1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace finray::swim
+
+namespace finray::swim {
+namespace {
+
+Rig school_tuna() {
+  fish::FishModel model = fish::find_species("tuna")->make({1.0f, 48, 16});
+  RigSpec spec;
+  spec.control_points = 9;
+  spec.swim.gait = gait_preset(SwimMode::thunniform);
+  spec.swim.gait.wave.frequency = frequency_for_speed(spec.swim.gait, 1);
+  std::vector<fish::FinAxis> fins = model.fins;
+  return make_rig(std::move(model), std::move(fins), spec);
+}
+
+// Tracks of one fish swimming at `speed` m/s along a circle of radius R
+// about the origin (R = 0: straight along -x), counter-clockwise from above.
+SchoolTracks circling(double speed, double R, double seconds) {
+  const double dt = 1.0 / 48;
+  SchoolTracks t(1, -2.0, dt);
+  for (double time = -2.0; time <= seconds + 1e-9; time += dt) {
+    SchoolFish f;
+    if (R > 0) {
+      const double a = speed * (time + 2) / R;
+      f.position = to_float(Vec3d{R * std::cos(a), 0, -R * std::sin(a)});
+      f.heading = to_float(Vec3d{-std::sin(a), 0, -std::cos(a)});
+    } else {
+      f.position = to_float(Vec3d{-speed * time, 0, 0});
+      f.heading = {-1, 0, 0};
+    }
+    f.speed = float(speed), f.distance = float(speed * (time + 2));
+    t.append({&f, 1});
+  }
+  return t;
+}
+
+TEST(SchoolSwim, AFishIsPosedWhereItsTrackIsAtItsOwnSizeAlongItsHeading) {
+  const Rig rig = school_tuna();
+  const SchoolTracks straight = circling(1.2, 0, 2);
+  for (double scale : {1.0, 0.5}) {
+    FishPose pose;
+    pose_school_fish(rig, straight, {0, scale, 0}, 1.0, pose);
+    const Bounds3f b = compute_bounds(pose.positions);
+    const Vec3f middle = straight.at_time(0, 1.0).position;
+    EXPECT_NEAR(b.hi.x - b.lo.x, scale * rig.model.length, 0.04 * scale);  // along the heading, the whole length
+    EXPECT_NEAR(0.5f * (b.hi.x + b.lo.x), middle.x, 0.03 * scale);         // centred on the track
+    EXPECT_LT(b.hi.z - b.lo.z, 0.45 * scale);                              // narrow across it, tail beat included
+  }
+}
+
+TEST(SchoolSwim, ABodyBendsIntoItsTurnAndItsTailBeatsWithItsSpeed) {
+  const Rig rig = school_tuna();
+  // On a circle of 1.5 body lengths the body's snout and tail lie on the circle, its middle too.
+  const SchoolTracks turning = circling(1.0, 1.5, 2);
+  FishPose pose;
+  pose_school_fish(rig, turning, {0, 1, 0}, 1.0, pose);
+  double worst = 0;
+  for (const Vec3d& p : pose.axis.points) worst = std::max(worst, std::abs(std::hypot(p.x, p.z) - 1.5));
+  EXPECT_LT(worst, 0.12) << "the body axis leaves the track";
+  // Twice the speed: twice the phase swum in the same time (Strouhal).
+  const SchoolTracks slow = circling(0.6, 0, 2), fast = circling(1.2, 0, 2);
+  const SchoolSwimmer fish{0, 1, 0.3};
+  const double slow_phase = school_state(rig, slow, fish, 1).phase - school_state(rig, slow, fish, 0).phase;
+  const double fast_phase = school_state(rig, fast, fish, 1).phase - school_state(rig, fast, fish, 0).phase;
+  EXPECT_NEAR(fast_phase, 2 * slow_phase, 1e-3 * slow_phase);
+  EXPECT_NEAR(slow_phase, 2 * std::numbers::pi * frequency_for_speed(rig.spec.swim.gait, 0.6), 1e-3);
+  EXPECT_NEAR(school_state(rig, fast, fish, 1).frequency, frequency_for_speed(rig.spec.swim.gait, 1.2), 1e-6);
+}
+
+TEST(SchoolSwim, TheCapsuleHoldsTheBody) {
+  const Rig rig = school_tuna();
+  const SchoolBody body = school_body(rig);
+  EXPECT_DOUBLE_EQ(body.length, rig.model.length);
+  EXPECT_GT(body.radius, 0.05);
+  EXPECT_LT(body.radius, 0.25);
 }
 
 }  // namespace

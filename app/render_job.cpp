@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <numbers>
+
+#include <tbb/parallel_for.h>
 
 #include "app/camera_path.h"
 #include "app/scene_fish.h"
@@ -51,16 +54,50 @@ std::vector<Material> scene_materials(const Scene& scene, const swim::Rig& rig) 
 std::optional<Mesh> scene_floor(const Scene& scene, const swim::Rig& rig) {
   if (!scene.floor) return std::nullopt;
   // Centred under where the fish starts.
-  const Vec3f under = to_float(rig.path ? rig.path->position(0) : to_double(scene.fish.rig.position));
+  const Vec3f under = scene.school ? to_float(scene.school->spec.start.centre)
+                                   : to_float(rig.path ? rig.path->position(0) : to_double(scene.fish.rig.position));
   return make_floor_mesh(*scene.floor, under, std::uint32_t(rig.model.materials.size()));
 }
 
 FrameRenderer::FrameRenderer(const Scene& scene, const swim::Rig& rig, int threads)
     : scene_(scene), rig_(rig), renderer_(threads) {
-  const std::vector<Material> materials = scene_materials(scene, rig);
+  std::vector<Material> materials = scene_materials(scene, rig);
+  if (scene.school) {
+    school_ = std::make_unique<SceneSchool>(make_scene_school(scene, rig));
+    // Kinds of their own bring their materials after the scene's.
+    for (std::size_t k = 0; k < school_->rigs.size(); ++k) {
+      first_kind_material_.push_back(scene.school->kinds.empty() ? 0 : std::uint32_t(materials.size()));
+      if (!scene.school->kinds.empty())
+        materials.insert(materials.end(), school_->rigs[k].model.materials.begin(),
+                         school_->rigs[k].model.materials.end());
+    }
+  }
   renderer_.set_materials(materials);
   renderer_.set_medium(scene.water);
-  fish_ = renderer_.add_mesh(rig.model.mesh, /*deformable=*/true, /*moving=*/scene.shutter > 0);
+  if (school_) {
+    auto mesh_of = [&](std::size_t kind, const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals) {
+      Mesh m = school_->rigs[kind].model.mesh;
+      m.positions = positions, m.normals = normals;
+      for (MeshPart& part : m.parts) part.material += first_kind_material_[kind];
+      return m;
+    };
+    const int variants = scene.school->pose_variants;
+    if (variants > 0) {  // K shared poses per kind, fixed; the fish place them
+      for (std::size_t k = 0; k < school_->rigs.size(); ++k)
+        for (int v = 0; v < variants; ++v) {
+          const swim::FishPose pose = swim::pose_at_phase(school_->rigs[k], 2 * std::numbers::pi * v / variants);
+          school_meshes_.push_back(renderer_.add_instanced_mesh(mesh_of(k, pose.positions, pose.normals), false));
+        }
+    } else {  // each fish its own mesh, refitted every frame, placed where it is
+      for (std::size_t i = 0; i < school_->kind.size(); ++i) {
+        const swim::Rig& kind = school_->rigs[school_->kind[i]];
+        school_meshes_.push_back(renderer_.add_instanced_mesh(
+            mesh_of(school_->kind[i], kind.model.mesh.positions, kind.model.mesh.normals), true, scene.shutter > 0));
+      }
+    }
+  } else {
+    fish_ = renderer_.add_mesh(rig.model.mesh, /*deformable=*/true, /*moving=*/scene.shutter > 0);
+  }
   if (std::optional<Mesh> floor = scene_floor(scene, rig)) renderer_.add_mesh(std::move(*floor), false);
   if (scene.helpers.any()) {
     const std::uint32_t first = std::uint32_t(materials.size() - helper_materials().size());
@@ -71,9 +108,57 @@ FrameRenderer::FrameRenderer(const Scene& scene, const swim::Rig& rig, int threa
   }
 }
 
+void FrameRenderer::pose_school(double open, const double* close) {
+  SceneSchool& school = *school_;
+  const std::size_t n = school.kind.size();
+  const int variants = scene_.school->pose_variants;
+  std::vector<render::Instance> instances(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    render::Instance& in = instances[i];
+    in.tint = school.tints[i];
+    if (variants > 0) {
+      in.placement.mesh = school_meshes_[school.kind[i] * std::size_t(variants) +
+                                         std::size_t(nearest_variant(school, i, open, variants))];
+      in.placement.open = school_placement(school, i, open);
+      in.placement.moving = close != nullptr;
+      in.placement.close = close ? school_placement(school, i, *close) : in.placement.open;
+    } else {
+      in.placement.mesh = school_meshes_[i];
+    }
+  }
+  if (variants == 0) {
+    // Posed a batch at a time across the threads, then handed to the renderer in order.
+    constexpr std::size_t kBatch = 64;
+    std::vector<swim::FishPose> poses(kBatch), closes(close ? kBatch : 0);
+    for (std::size_t first = 0; first < n; first += kBatch) {
+      const std::size_t count = std::min(kBatch, n - first);
+      tbb::parallel_for(std::size_t(0), count, [&](std::size_t j) {
+        const std::size_t i = first + j;
+        const swim::Rig& rig = school.rigs[school.kind[i]];
+        swim::pose_school_fish(rig, school.tracks, school.swimmers[i], open, poses[j]);
+        if (close) swim::pose_school_fish(rig, school.tracks, school.swimmers[i], *close, closes[j]);
+      });
+      for (std::size_t j = 0; j < count; ++j)
+        if (close)
+          renderer_.update_mesh(school_meshes_[first + j], poses[j].positions, poses[j].normals, closes[j].positions,
+                                closes[j].normals);
+        else renderer_.update_mesh(school_meshes_[first + j], poses[j].positions, poses[j].normals);
+    }
+  }
+  renderer_.set_instances(std::move(instances));
+}
+
 render::RenderedFrame FrameRenderer::render(const FrameRequest& request, FrameReport& report) {
   auto t = std::chrono::steady_clock::now();
   const swim::SwimState state = swim::state_at(rig_, request.frame);
+  if (school_) {
+    const double open = request.frame / scene_.frame_rate, close = (request.frame + scene_.shutter) / scene_.frame_rate;
+    pose_school(open, scene_.shutter > 0 ? &close : nullptr);
+    report.deform_ms = ms_since(t);
+    std::optional<swim::SwimState> closed;
+    if (scene_.shutter > 0) closed = swim::state_at(rig_, request.frame + double(scene_.shutter));
+    return trace(request, state, closed ? &*closed : nullptr, report);
+  }
   swim::pose_into(rig_, state, pose_);
   // Motion blur: the fish again where it is when the shutter closes.
   std::optional<swim::SwimState> close;
@@ -93,13 +178,20 @@ render::RenderedFrame FrameRenderer::render(const FrameRequest& request, const s
 
 render::RenderedFrame FrameRenderer::trace(const FrameRequest& request, const swim::SwimState& state,
                                            const swim::SwimState* close, FrameReport& report) {
-  const render::Camera camera = frame_camera(scene_, rig_, state, close);
+  render::Camera camera = frame_camera(scene_, rig_, state, close);
+  if (school_ && scene_.camera_follows) {  // with the school's centroid
+    const Vec3f start = school_centre(*school_, 0), open = school_centre(*school_, state.time) - start;
+    camera.position += open, camera.look_at += open;
+    if (close) camera.shutter_travel += school_centre(*school_, close->time) - start - open;
+  }
   render::Lights lights = scene_.lights;
   lights.time = float(state.time);
 
   auto t = std::chrono::steady_clock::now();
-  if (close) renderer_.update_mesh(fish_, pose_.positions, pose_.normals, pose_close_.positions, pose_close_.normals);
-  else renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
+  if (!school_) {  // a school's fish were handed over by pose_school
+    if (close) renderer_.update_mesh(fish_, pose_.positions, pose_.normals, pose_close_.positions, pose_close_.normals);
+    else renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
+  }
   if (helpers_) {
     const Mesh helpers = helper_mesh(scene_.helpers, rig_, state, pose_, first_helper_material_);
     renderer_.update_mesh(*helpers_, helpers.positions, helpers.normals);

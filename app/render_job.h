@@ -4,12 +4,14 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "swim/pose.h"
 #include "app/scene_file.h"
+#include "app/scene_school.h"
 #include "renderer/image_io.h"
 #include "renderer/renderer.h"
 
@@ -72,6 +74,12 @@ class FrameRenderer {
   render::Renderer renderer_;
   render::RenderedFrame trace(const FrameRequest& request, const swim::SwimState& state, const swim::SwimState* close,
                               FrameReport& report);
+
+  // A school: each fish's mesh its own instanced mesh (or the shared poses), placed per frame.
+  void pose_school(double open, const double* close);
+  std::unique_ptr<SceneSchool> school_;
+  std::vector<std::uint32_t> school_meshes_;        // per fish (deformed on its own) or per kind and variant
+  std::vector<std::uint32_t> first_kind_material_;  // per kind: where its materials start
 
   std::uint32_t fish_ = 0;
   std::optional<std::uint32_t> helpers_;  // the helpers' mesh, when the scene draws any

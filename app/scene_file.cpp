@@ -28,6 +28,10 @@ Scene read_scene(const JsonDocument& doc) {
   read_sky(root.object("sky"), scene.lights.sky);
   scene.fish = read_fish(root.object("fish"));
   scene.fish.rig.swim.frame_rate = scene.frame_rate;
+  if (root.has("school")) {
+    scene.school = read_school(root.object("school"), root.object("fish"));
+    for (SchoolKind& k : scene.school->kinds) k.fish.rig.swim.frame_rate = scene.frame_rate;
+  }
   if (root.has("helpers")) scene.helpers = read_helpers(root.object("helpers"));
   if (root.has("figure")) scene.figure = read_figure(root.object("figure"), doc, scene);
   root.finish();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/fish_section.h"
+#include "app/school_section.h"
 #include "app/json_reader.h"
 #include "renderer/scene.h"
 
@@ -101,6 +102,7 @@ struct Scene {
   float shutter = 0;  // open fraction of each frame interval (0: no motion blur; 0.5: a 180° shutter)
   int png_bits = 8;   // 8 or 16
   FishDesc fish;
+  std::optional<SchoolDesc> school;  // many fish moving together, instead of the one fish
   HelperDesc helpers;
   std::optional<Figure> figure;  // a figure's scene (scenes/figures/); a panel's scene has none
 };

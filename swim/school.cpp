@@ -277,8 +277,8 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
   const long first = -long(std::ceil((spec.warmup + spec.history) / dt));  // steps before the first frame
   const long keep_from = -long(std::ceil(spec.history / dt));
   const long last = long(std::ceil(std::max(0.0, end_time) / dt)) + 1;
-  double longest = 0;
-  for (const SchoolBody& b : spec.bodies) longest = std::max(longest, b.length);
+  double longest = 0, mean_length = 0;
+  for (const SchoolBody& b : spec.bodies) longest = std::max(longest, b.length), mean_length += b.length / double(n);
 
   // The state: positions and headings (double while simulating), each fish's own cruising speed.
   std::vector<Vec3d> x(n), h(n), x_next(n), h_next(n), push(n);
@@ -294,6 +294,9 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
       const double heading = deg(spec.start.heading_deg + spec.start.heading_spread_deg * r.gaussian());
       h[i] = {-std::cos(heading), 0, std::sin(heading)};
     }
+    if (spec.start.shape != SchoolShape::ring && spec.mill.empty())  // the warmup's swim ends where the start says
+      x[i] += Vec3d{std::cos(deg(spec.start.heading_deg)), 0, -std::sin(deg(spec.start.heading_deg))} *
+              (k.speed * mean_length * spec.warmup);
     cruise[i] = k.speed * spec.bodies[i].length * std::clamp(1 + k.speed_spread * r.gaussian(), 0.5, 1.5);
     v[i] = cruise[i];
   }

@@ -44,9 +44,11 @@ struct SchoolBehaviour {
   double flee_speed = 3.5;
 };
 
-// Where the fish start: uniformly inside a box, a sphere, or a horizontal
-// ring (a torus of round cross-section), heading `heading_deg` about +y (0
-// swims toward -x, as a single fish does), or around the ring.
+// Where the fish are at the first frame: uniformly inside a box, a sphere,
+// or a horizontal ring (a torus of round cross-section), heading
+// `heading_deg` about +y (0 swims toward -x, as a single fish does), or
+// around the ring. (A box or sphere starts the warmup as far behind, along
+// the heading, as the warmup's swim at the mean speed takes it.)
 enum class SchoolShape { box, sphere, ring };
 struct SchoolStart {
   SchoolShape shape = SchoolShape::box;

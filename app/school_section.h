@@ -1,0 +1,36 @@
+// The scene file's "school" section: how many fish, of which kinds, where
+// they start and how they move together (swim/school.h).
+#pragma once
+
+#include <vector>
+
+#include "app/fish_section.h"
+#include "app/json_reader.h"
+#include "swim/school.h"
+
+namespace finray::app {
+
+// One kind of fish in a school: a fish section (a species or a model, its
+// gait and fins) and its share of the count.
+struct SchoolKind {
+  double share = 1;
+  FishDesc fish;
+};
+
+struct SchoolDesc {
+  int count = 100;
+  std::vector<SchoolKind> kinds;  // empty: every fish is the scene's "fish"
+  double length_spread = 0.08;    // standard deviation of a fish's length, a fraction of its kind's
+  double colour_spread = 0.08;    // standard deviation of a fish's tint about white, per channel
+  // 0: every fish deformed on its own, along its own track; K: the fish of a
+  // kind share K poses of the straight swim, each fish the nearest in phase,
+  // placed as a whole (they do not bend into their turns).
+  int pose_variants = 0;
+  swim::SchoolSpec spec;  // its bodies filled from the kinds' rigs (scene_school.h)
+};
+
+// The "school" object; `fish` is the scene's own fish section (it may not
+// place the fish: the school does).
+SchoolDesc read_school(JsonReader school, JsonReader fish);
+
+}  // namespace finray::app

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <set>
 
 #include "app/camera_path.h"
@@ -179,6 +180,62 @@ TEST(CameraKeys, TheCameraPassesThroughItsKeysSmoothly) {
   EXPECT_LT(length((after - at) - (at - before)), 1e-4f);
   EXPECT_NE(parse_error(R"({"camera": {"keys": [{"time": 1}, {"time": 0.5}]}})").find("increasing time"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace finray::app
+
+namespace finray::app {
+namespace {
+
+// A small school of coarse tuna, both ways of drawing it.
+Scene small_school(int pose_variants) {
+  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/schools/cruise.json");
+  scene.settings.width = 80;
+  scene.settings.height = 45;
+  scene.settings.spp = 2;
+  scene.school->count = 12;
+  scene.school->pose_variants = pose_variants;
+  scene.school->spec.warmup = 1;
+  scene.fish.rings = 24, scene.fish.ring_vertices = 12;
+  return scene;
+}
+
+render::Image school_frame(const Scene& scene, int threads, int frame) {
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
+  FrameRenderer renderer(scene, rig, threads);
+  FrameReport report;
+  FrameRequest request;
+  request.frame = frame;
+  request.settings = scene.settings;
+  return renderer.render(request, report).image;
+}
+
+TEST(RenderSmoke, ASchoolRendersTheSameWhateverTheThreadCountAndItsFishMove) {
+  for (int variants : {0, 4}) {
+    const Scene scene = small_school(variants);
+    const render::Image one = school_frame(scene, 1, 3), two = school_frame(scene, 2, 3);
+    ASSERT_EQ(one.pixels.size(), two.pixels.size());
+    EXPECT_EQ(0, std::memcmp(one.pixels.data(), two.pixels.data(), one.pixels.size() * sizeof(Vec3f)))
+        << variants << " pose variants";
+    const render::Image later = school_frame(scene, 2, 9);
+    std::size_t changed = 0;
+    for (std::size_t i = 0; i < one.pixels.size(); ++i) changed += distance(one.pixels[i], later.pixels[i]) > 0.02f;
+    EXPECT_GT(changed, one.pixels.size() / 200) << "the school did not move";
+  }
+}
+
+TEST(RenderSmoke, ASchoolPlacesItsFishItself) {
+  const std::string base = R"({"school": {"count": 3}, "fish": )";
+  EXPECT_NE(parse_error(base + R"({"position": [1, 0, 0]}})").find("the school places its fish"), std::string::npos);
+  EXPECT_NE(parse_error(base + R"({"gait": {"mode": "carangiform", "travel": true}}})").find("drop \"travel\""),
+            std::string::npos);
+  EXPECT_NE(parse_error(R"({"school": {"behaviour": {"repulsion": 2, "orientation": 1}}})").find("orientation zone"),
+            std::string::npos);
+  EXPECT_NE(parse_error(R"({"school": {"kinds": [{"share": 1}]}})").find("needs a \"fish\""), std::string::npos);
+  EXPECT_NE(parse_error(R"({"school": {"obstacles": [{"radius": 1}]}})").find("\"position\" or a \"path\""),
+            std::string::npos);
+  EXPECT_NE(parse_error(R"({"school": {"start": {"shape": "rings"}}})").find("did you mean"), std::string::npos);
 }
 
 }  // namespace

@@ -95,51 +95,18 @@ nlohmann::json shot_stats(const std::string& scene_name, const swim::Rig& rig, c
   return out;
 }
 
-// The smallest distance between vertices of two different fish of the
-// posed school (its deformed meshes): their vertices sorted by cell of a
-// grid `cell` wide, each looked for in the 27 cells around its own. A gap
-// above the meshes' edge length means that no body passes through another.
-double body_gap(const std::vector<std::vector<Vec3f>>& fish, double cell) {
-  struct Entry {
-    std::uint64_t key;
-    std::uint32_t fish;
-    Vec3f p;
-  };
-  auto key = [cell](long x, long y, long z) {
-    auto part = [](long v) { return std::uint64_t(v + (1l << 20)) & ((1ull << 21) - 1); };
-    return part(x) | part(y) << 21 | part(z) << 42;
-  };
-  auto coord = [cell](float v) { return long(std::floor(v / cell)); };
-  std::vector<Entry> all;
-  for (std::uint32_t f = 0; f < fish.size(); ++f)
-    for (const Vec3f& p : fish[f]) all.push_back({key(coord(p.x), coord(p.y), coord(p.z)), f, p});
-  std::sort(all.begin(), all.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
-  double gap = cell;  // nothing nearer than a cell: at least that far
-  for (const Entry& e : all)
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) {
-          const std::uint64_t k = key(coord(e.p.x) + dx, coord(e.p.y) + dy, coord(e.p.z) + dz);
-          auto it =
-              std::lower_bound(all.begin(), all.end(), k, [](const Entry& a, std::uint64_t k) { return a.key < k; });
-          for (; it != all.end() && it->key == k; ++it)
-            if (it->fish != e.fish) gap = std::min(gap, double(distance(it->p, e.p)));
-        }
-  return gap;
-}
-
 // The school's statistics per frame (docs/schools.md).
 nlohmann::json school_json(const Scene& scene, const swim::Rig& rig, const std::vector<int>& frames) {
   const SceneSchool school = make_scene_school(scene, rig);
   nlohmann::json rows = nlohmann::json::array();
-  double low = 1e300, high = 0;
+  double low = 1e300, high = 0, length = 0;
+  for (const swim::SchoolBody& b : school.spec.bodies) length += b.length / double(school.spec.bodies.size());
   for (int frame : frames) {
     const double time = frame / scene.frame_rate;
     const std::size_t step = std::size_t(std::lround((time - school.tracks.time_of(0)) / school.tracks.step()));
     const swim::SchoolStats s =
         swim::school_stats(school.spec, school.tracks, std::min(step, school.tracks.steps() - 1));
     std::vector<std::vector<Vec3f>> bodies(school.kind.size());
-    double length = 0;
     for (std::size_t i = 0; i < school.kind.size(); ++i) {
       const swim::Rig& kind = school.rigs[school.kind[i]];
       swim::FishPose pose;
@@ -147,14 +114,14 @@ nlohmann::json school_json(const Scene& scene, const swim::Rig& rig, const std::
       bodies[i] = std::move(pose.positions);
       const double f = swim::school_state(kind, school.tracks, school.swimmers[i], time).frequency;
       low = std::min(low, f), high = std::max(high, f);
-      length += school.spec.bodies[i].length / double(school.kind.size());
     }
     rows.push_back({{"frame", frame},
                     {"polarisation", s.polarisation},
                     {"nearest_neighbour_mean_bl", s.nearest_mean_bl},
                     {"nearest_neighbour_min_bl", s.nearest_min_bl},
                     {"capsule_gap_min", s.capsule_gap_min},
-                    {"body_gap_min", body_gap(bodies, 0.1 * length)},
+                    // vertex to vertex, looked for within a tenth of a body length
+                    {"body_gap_min", swim::closest_between_bodies(bodies, 0.1 * length)},
                     {"group_speed", s.group_speed},
                     {"mean_speed", s.mean_speed},
                     {"milling", s.milling}});

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "renderer/sampler.h"
+#include "core/hash.h"
 
 namespace finray::app {
 namespace {
@@ -12,8 +12,8 @@ float value_noise(float x, float z, std::uint32_t seed) {
   const float fx = std::floor(x), fz = std::floor(z);
   const int ix = int(fx), iz = int(fz);
   auto lattice = [&](int i, int k) {
-    const std::uint64_t h = render::mix64((std::uint64_t(std::uint32_t(i)) << 32 | std::uint32_t(k)) ^
-                                          (std::uint64_t(seed) * 0x9e3779b97f4a7c15ull));
+    const std::uint64_t h = mix64((std::uint64_t(std::uint32_t(i)) << 32 | std::uint32_t(k)) ^
+                                  (std::uint64_t(seed) * 0x9e3779b97f4a7c15ull));
     return float(h >> 40) * 0x1.0p-24f;
   };
   const float u = smoothstep(0.0f, 1.0f, x - fx), v = smoothstep(0.0f, 1.0f, z - fz);

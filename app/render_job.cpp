@@ -75,9 +75,8 @@ FrameRenderer::FrameRenderer(const Scene& scene, const swim::Rig& rig, int threa
   renderer_.set_materials(materials);
   renderer_.set_medium(scene.water);
   if (school_) {
-    auto mesh_of = [&](std::size_t kind, const std::vector<Vec3f>& positions, const std::vector<Vec3f>& normals) {
+    auto mesh_of = [&](std::size_t kind) {  // a kind's mesh with its own materials
       Mesh m = school_->rigs[kind].model.mesh;
-      m.positions = positions, m.normals = normals;
       for (MeshPart& part : m.parts) part.material += first_kind_material_[kind];
       return m;
     };
@@ -85,15 +84,14 @@ FrameRenderer::FrameRenderer(const Scene& scene, const swim::Rig& rig, int threa
     if (variants > 0) {  // K shared poses per kind, fixed; the fish place them
       for (std::size_t k = 0; k < school_->rigs.size(); ++k)
         for (int v = 0; v < variants; ++v) {
-          const swim::FishPose pose = swim::pose_at_phase(school_->rigs[k], 2 * std::numbers::pi * v / variants);
-          school_meshes_.push_back(renderer_.add_instanced_mesh(mesh_of(k, pose.positions, pose.normals), false));
+          swim::FishPose pose = swim::pose_at_phase(school_->rigs[k], 2 * std::numbers::pi * v / variants);
+          Mesh m = mesh_of(k);
+          m.positions = std::move(pose.positions), m.normals = std::move(pose.normals);
+          school_meshes_.push_back(renderer_.add_instanced_mesh(std::move(m), false));
         }
     } else {  // each fish its own mesh, refitted every frame, placed where it is
-      for (std::size_t i = 0; i < school_->kind.size(); ++i) {
-        const swim::Rig& kind = school_->rigs[school_->kind[i]];
-        school_meshes_.push_back(renderer_.add_instanced_mesh(
-            mesh_of(school_->kind[i], kind.model.mesh.positions, kind.model.mesh.normals), true, scene.shutter > 0));
-      }
+      for (std::size_t kind : school_->kind)
+        school_meshes_.push_back(renderer_.add_instanced_mesh(mesh_of(kind), true, scene.shutter > 0));
     }
   } else {
     fish_ = renderer_.add_mesh(rig.model.mesh, /*deformable=*/true, /*moving=*/scene.shutter > 0);
@@ -151,20 +149,14 @@ void FrameRenderer::pose_school(double open, const double* close) {
 render::RenderedFrame FrameRenderer::render(const FrameRequest& request, FrameReport& report) {
   auto t = std::chrono::steady_clock::now();
   const swim::SwimState state = swim::state_at(rig_, request.frame);
-  if (school_) {
-    const double open = request.frame / scene_.frame_rate, close = (request.frame + scene_.shutter) / scene_.frame_rate;
-    pose_school(open, scene_.shutter > 0 ? &close : nullptr);
-    report.deform_ms = ms_since(t);
-    std::optional<swim::SwimState> closed;
-    if (scene_.shutter > 0) closed = swim::state_at(rig_, request.frame + double(scene_.shutter));
-    return trace(request, state, closed ? &*closed : nullptr, report);
-  }
-  swim::pose_into(rig_, state, pose_);
-  // Motion blur: the fish again where it is when the shutter closes.
+  // Motion blur: the fish again where they are when the shutter closes.
   std::optional<swim::SwimState> close;
-  if (scene_.shutter > 0) {
-    close = swim::state_at(rig_, request.frame + double(scene_.shutter));
-    swim::pose_into(rig_, *close, pose_close_);
+  if (scene_.shutter > 0) close = swim::state_at(rig_, request.frame + double(scene_.shutter));
+  if (school_) {
+    pose_school(state.time, close ? &close->time : nullptr);
+  } else {
+    swim::pose_into(rig_, state, pose_);
+    if (close) swim::pose_into(rig_, *close, pose_close_);
   }
   report.deform_ms = ms_since(t);
   return trace(request, state, close ? &*close : nullptr, report);

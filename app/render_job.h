@@ -52,8 +52,8 @@ struct FrameRequest {
   const std::atomic<bool>* cancel = nullptr;  // raised: render::Cancelled is thrown
 };
 
-// The renderer with the scene's fish in it: poses the fish for a frame,
-// refits the BVH and traces. `report` gathers the stages' timings and the
+// The renderer with the scene's fish in it (or its school's, each an
+// instanced mesh): poses the fish for a frame, refits the BVH and traces. `report` gathers the stages' timings and the
 // render's statistics (the caller adds its own stages' to it).
 class FrameRenderer {
  public:

@@ -72,9 +72,8 @@ render::Affine school_placement(const SceneSchool& school, std::size_t i, double
   const Vec3f forward = f.heading, up = normalize(Vec3f{0, 1, 0} - forward * forward.y);
   // The rest fish heads -x: +x goes to the fish's back, +y to its up.
   const Vec3f x = -forward, y = up, z = cross(x, y);
-  const Vec3f rest_middle = (rig.model.axis_start + rig.model.axis_end) * 0.5f;
   render::Affine a{x * scale, y * scale, z * scale, {}};
-  a.offset = f.position - a.vector(rest_middle);
+  a.offset = f.position - a.vector(to_float(swim::body_middle(rig)));
   return a;
 }
 

@@ -22,6 +22,13 @@ struct RayScene::Impl {
   std::vector<Placement> placements;
   std::vector<bool> dirty;  // by mesh id: changed since the last commit
   static constexpr std::uint32_t kInstanceBit = 0x80000000u;
+
+  // What top-level geometry `id` is. Embree reuses the ids of detached
+  // instances, so an id may come back for another mesh or instance.
+  void name_top(unsigned id, std::uint32_t what) {
+    if (id >= top_meshes.size()) top_meshes.resize(id + 1, kNoInstance);
+    top_meshes[id] = what;
+  }
   std::vector<std::size_t> vertex_counts;
   std::vector<unsigned> time_steps;
   std::vector<std::unique_ptr<RayScene::CutOut>> cut_outs;  // stable addresses, handed to Embree
@@ -123,8 +130,7 @@ std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<con
   impl_->own_scenes.push_back(nullptr);
   const unsigned id = rtcAttachGeometry(impl_->scene, g);
   impl_->check("adding a mesh");
-  if (id != impl_->top_meshes.size()) throw std::logic_error("Embree: unexpected geometry id");
-  impl_->top_meshes.push_back(mesh);
+  impl_->name_top(id, mesh);
   return mesh;
 }
 
@@ -160,8 +166,7 @@ void RayScene::set_instances(std::span<const Placement> list) {
       rtcSetGeometryTimeStepCount(g, list[i].moving ? 2 : 1);
       const unsigned id = rtcAttachGeometry(impl_->scene, g);
       impl_->check("adding an instance");
-      if (id >= impl_->top_meshes.size()) impl_->top_meshes.resize(id + 1, kNoInstance);
-      impl_->top_meshes[id] = Impl::kInstanceBit | std::uint32_t(i);
+      impl_->name_top(id, Impl::kInstanceBit | std::uint32_t(i));
       impl_->instances.push_back(g), impl_->instance_ids.push_back(id);
     }
   }

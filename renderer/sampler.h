@@ -11,16 +11,10 @@
 #include <cstdint>
 #include <span>
 
+#include "core/hash.h"
 #include "core/vecmath.h"
 
 namespace finray::render {
-
-// SplitMix64 finaliser (Steele, Lea & Flood 2014): a bijective 64-bit mix.
-constexpr std::uint64_t mix64(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
 
 // In shifts and masks alone, so that loops of it vectorise (PixelPositions);
 // the compiler still finds the byte swap in the last two steps.

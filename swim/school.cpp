@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/hash.h"
+
 namespace finray::swim {
 namespace {
 
@@ -22,7 +24,7 @@ double deg(double d) { return d * kPiD / 180; }
 class FishRandom {
  public:
   FishRandom(std::uint64_t seed, std::uint64_t fish, std::uint64_t step)
-      : state_(mix(seed ^ mix(fish * 0x9E3779B97F4A7C15ull ^ mix(step + 0x632BE59BD9B4E019ull)))) {}
+      : state_(mix64(seed ^ mix64(fish * 0x9E3779B97F4A7C15ull ^ mix64(step + 0x632BE59BD9B4E019ull)))) {}
   double uniform() { return double(next() >> 11) * 0x1.0p-53; }
   double gaussian() {  // Box-Muller
     const double u = std::max(uniform(), 1e-300), v = uniform();
@@ -30,12 +32,7 @@ class FishRandom {
   }
 
  private:
-  static std::uint64_t mix(std::uint64_t z) {  // splitmix64's finaliser
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  std::uint64_t next() { return mix(state_ += 0x9E3779B97F4A7C15ull); }
+  std::uint64_t next() { return mix64(state_ += 0x9E3779B97F4A7C15ull); }
   std::uint64_t state_;
 };
 
@@ -54,11 +51,7 @@ struct GridKey {
     return part(c[0]) | part(c[1]) << 21 | part(c[2]) << 42;
   }
   static std::uint64_t of(Vec3d p, double size) { return key(cell(p, size)); }
-  static std::size_t hash(std::uint64_t k) {  // splitmix64's finaliser: every bit of k reaches the low bits
-    k = (k ^ (k >> 30)) * 0xBF58476D1CE4E5B9ull;
-    k = (k ^ (k >> 27)) * 0x94D049BB133111EBull;
-    return std::size_t(k ^ (k >> 31));
-  }
+  static std::size_t hash(std::uint64_t k) { return std::size_t(mix64(k)); }  // every bit of k reaches the low bits
 };
 
 // A uniform grid over the fish, hashed so that only occupied cells cost
@@ -190,8 +183,12 @@ Vec3d turn_toward(Vec3d heading, Vec3d desired, double max_angle, double max_pit
   return normalize(out);
 }
 
-// Half the length of a body's capsule axis: its round ends reach the snout and the tail.
-double half_axis(const SchoolBody& b) { return std::max(0.0, 0.5 * b.length - b.radius); }
+// The ends of the axis of a body's capsule about its middle, along its
+// heading: the capsule's round ends reach the snout and the tail.
+void capsule_axis(Vec3d middle, Vec3d heading, const SchoolBody& b, Vec3d& snout, Vec3d& tail) {
+  const double half = std::max(0.0, 0.5 * b.length - b.radius);
+  snout = middle + heading * half, tail = middle - heading * half;
+}
 
 void check(const SchoolSpec& spec) {
   auto fail = [](const std::string& what) { throw std::invalid_argument("school: " + what); };
@@ -245,8 +242,21 @@ Vec3d SchoolObstacle::position(double time) const {
 }
 
 void capsule_ends(const SchoolFish& f, const SchoolBody& b, Vec3d& snout, Vec3d& tail) {
-  snout = to_double(f.position) + to_double(f.heading) * half_axis(b);
-  tail = to_double(f.position) - to_double(f.heading) * half_axis(b);
+  capsule_axis(to_double(f.position), to_double(f.heading), b, snout, tail);
+}
+
+double closest_between_bodies(std::span<const std::vector<Vec3f>> bodies, double reach) {
+  std::vector<Vec3d> points;
+  std::vector<std::uint32_t> owner;
+  for (std::uint32_t b = 0; b < bodies.size(); ++b)
+    for (const Vec3f& p : bodies[b]) points.push_back(to_double(p)), owner.push_back(b);
+  const FishGrid grid(points, reach);
+  double closest = reach;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    grid.near(grid.cell_of(points[i]), 1, [&](std::uint32_t j) {
+      if (owner[j] != owner[i]) closest = std::min(closest, distance(points[i], points[j]));
+    });
+  return closest;
 }
 
 double segment_distance(Vec3d p0, Vec3d p1, Vec3d q0, Vec3d q1) {
@@ -407,12 +417,13 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
     for (int pass = 0; pass < 3; ++pass) {
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
-          const Vec3d a0 = x[i] + h[i] * half_axis(spec.bodies[i]), a1 = x[i] * 2.0 - a0;
-          Vec3d p{};
+          Vec3d a0, a1, p{};
+          capsule_axis(x[i], h[i], spec.bodies[i], a0, a1);
           touching.near(touching.cell_of(x[i]), 1, [&](std::uint32_t j) {
             const double reach = 0.5 * (spec.bodies[i].length + spec.bodies[j].length);
             if (j == i || dot(x[i] - x[j], x[i] - x[j]) > reach * reach) return;
-            const Vec3d b0 = x[j] + h[j] * half_axis(spec.bodies[j]), b1 = x[j] * 2.0 - b0;
+            Vec3d b0, b1;
+            capsule_axis(x[j], h[j], spec.bodies[j], b0, b1);
             double s, t;
             closest_parameters(a0, a1, b0, b1, s, t);
             const Vec3d pa = lerp(a0, a1, s), pb = lerp(b0, b1, t);

@@ -148,6 +148,10 @@ SchoolStats school_stats(const SchoolSpec& spec, const SchoolTracks& tracks, std
 
 // The two ends of fish's capsule axis (snout, tail) for a fish at a step.
 void capsule_ends(const SchoolFish& fish, const SchoolBody& body, Vec3d& snout, Vec3d& tail);
+// The smallest distance between points of two different bodies (a school's
+// deformed meshes), looked for within `reach` metres over a grid of that
+// cell: `reach` when no two are nearer.
+double closest_between_bodies(std::span<const std::vector<Vec3f>> bodies, double reach);
 // The distance between segments [p0, p1] and [q0, q1].
 double segment_distance(Vec3d p0, Vec3d p1, Vec3d q0, Vec3d q1);
 

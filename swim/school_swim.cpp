@@ -6,6 +6,8 @@
 
 namespace finray::swim {
 
+Vec3d body_middle(const Rig& rig) { return to_double(rig.model.axis_start + rig.model.axis_end) * 0.5; }
+
 SwimState school_state(const Rig& rig, const SchoolTracks& tracks, const SchoolSwimmer& fish, double time) {
   const GaitPreset& gait = rig.spec.swim.gait;
   const SchoolFish now = tracks.at_time(fish.track, time);
@@ -50,9 +52,9 @@ void pose_school_fish(const Rig& rig, const SchoolTracks& tracks, const SchoolSw
   // Posed at the rig's size along the track shrunk by the fish's scale, then grown back.
   for (Vec3d& k : knots) k = k / fish.scale;
   const SwimPath path(std::move(knots), false);
-  const Vec3d start = to_double(rig.model.axis_start), end = to_double(rig.model.axis_end);
   const Vec3d front = rig.rest_axis.points.front();
-  const double middle_behind_front = dot((start + end) * 0.5 - front, normalize(end - start));
+  const double middle_behind_front =
+      dot(body_middle(rig) - front, normalize(to_double(rig.model.axis_end - rig.model.axis_start)));
   pose_on_path(rig, school_state(rig, tracks, fish, time), &path, path.point_distance(centre) + middle_behind_front,
                pose);
   if (fish.scale != 1)

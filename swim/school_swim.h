@@ -19,6 +19,10 @@ struct SchoolSwimmer {
   double phase = 0;       // its body wave's phase at the start of its track, radians
 };
 
+// The point of the rig's rest fish that a track carries: the middle of its
+// body axis, from snout to caudal tip.
+Vec3d body_middle(const Rig& rig);
+
 // The swim state of `fish` at `time` seconds from the first frame: the rig's
 // steady gait at the fish's own speed, its phase advanced by the body
 // lengths it has swum (the frequency is proportional to the speed).

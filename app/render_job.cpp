@@ -90,8 +90,14 @@ FrameRenderer::FrameRenderer(const Scene& scene, const swim::Rig& rig, int threa
           school_meshes_.push_back(renderer_.add_instanced_mesh(std::move(m), false));
         }
     } else {  // each fish its own mesh, refitted every frame, placed where it is
-      for (std::size_t kind : school_->kind)
-        school_meshes_.push_back(renderer_.add_instanced_mesh(mesh_of(kind), true, scene.shutter > 0));
+      // The fish of a kind share its triangles, parts and uvs: the first one's.
+      std::vector<std::optional<std::uint32_t>> first(school_->rigs.size());
+      for (std::size_t kind : school_->kind) {
+        const bool moving = scene.shutter > 0;
+        school_meshes_.push_back(first[kind] ? renderer_.add_instanced_copy(*first[kind], true, moving)
+                                             : renderer_.add_instanced_mesh(mesh_of(kind), true, moving));
+        if (!first[kind]) first[kind] = school_meshes_.back();
+      }
     }
   } else {
     fish_ = renderer_.add_mesh(rig.model.mesh, /*deformable=*/true, /*moving=*/scene.shutter > 0);

@@ -4,3 +4,6 @@ target_link_libraries(deform_bench PRIVATE finray_deform finray_fish benchmark::
 # A render's error against references of other seeds (bench/water_noise, bench/noise_vs_time).
 add_executable(image_error image_error.cpp)
 target_link_libraries(image_error PRIVATE finray_render)
+# The school simulation's step by fish count.
+add_executable(school_bench school_bench.cpp)
+target_link_libraries(school_bench PRIVATE finray_swim benchmark::benchmark)

@@ -2,22 +2,23 @@
 
 namespace finray::render {
 
-Emitters make_emitters(const std::vector<Mesh>& meshes, const std::vector<Material>& materials,
-                       const std::vector<bool>& skip) {
+Emitters make_emitters(const World& world) {
+  const std::vector<Mesh>& meshes = world.meshes;
+  const std::vector<Material>& materials = world.materials;
   Emitters e;
   e.index.resize(meshes.size());
   std::vector<float> power;
   for (std::uint32_t g = 0; g < meshes.size(); ++g) {
     const Mesh& mesh = meshes[g];
-    if (skip[g]) continue;
+    if (world.instanced[g]) continue;
     bool emits = false;
     for (const MeshPart& part : mesh.parts) emits = emits || luminance(materials[part.material].emission) > 0;
     if (!emits) continue;  // most meshes: no per-triangle pass each frame
     for (std::uint32_t t = 0; t < triangle_count(mesh); ++t) {
       const float lum = luminance(materials[mesh.parts[mesh.triangle_part[t]].material].emission);
       if (!(lum > 0)) continue;
-      const Vec3f a = mesh.positions[mesh.indices[3 * t]], b = mesh.positions[mesh.indices[3 * t + 1]],
-                  c = mesh.positions[mesh.indices[3 * t + 2]];
+      const std::span<const Vec3f> p = world.rays.positions(g);
+      const Vec3f a = p[mesh.indices[3 * t]], b = p[mesh.indices[3 * t + 1]], c = p[mesh.indices[3 * t + 2]];
       const float area = 0.5f * length(cross(b - a, c - a));
       if (!(area > 0)) continue;
       if (e.index[g].empty()) e.index[g].assign(triangle_count(mesh), -1);

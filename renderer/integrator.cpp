@@ -43,12 +43,14 @@ struct TexturedHit {
   Vec3f dp_du, dp_dv;
   bool has_derivatives = false;
 
-  TexturedHit(const Mesh& mesh, std::size_t tri, const Hit& hit, float footprint, float cos_incidence)
-      : uv(interpolate_uv(mesh, tri, hit.u, hit.v)) {
-    const std::uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
-    const Vec3f e1 = mesh.positions[i1] - mesh.positions[i0], e2 = mesh.positions[i2] - mesh.positions[i0];
-    const float du1 = mesh.uvs[i1].x - mesh.uvs[i0].x, dv1 = mesh.uvs[i1].y - mesh.uvs[i0].y;
-    const float du2 = mesh.uvs[i2].x - mesh.uvs[i0].x, dv2 = mesh.uvs[i2].y - mesh.uvs[i0].y;
+  // `shape` has the triangles and uvs, `positions` where its vertices are.
+  TexturedHit(const Mesh& shape, std::span<const Vec3f> positions, std::size_t tri, const Hit& hit, float footprint,
+              float cos_incidence)
+      : uv(interpolate_uv(shape, tri, hit.u, hit.v)) {
+    const std::uint32_t i0 = shape.indices[3 * tri], i1 = shape.indices[3 * tri + 1], i2 = shape.indices[3 * tri + 2];
+    const Vec3f e1 = positions[i1] - positions[i0], e2 = positions[i2] - positions[i0];
+    const float du1 = shape.uvs[i1].x - shape.uvs[i0].x, dv1 = shape.uvs[i1].y - shape.uvs[i0].y;
+    const float du2 = shape.uvs[i2].x - shape.uvs[i0].x, dv2 = shape.uvs[i2].y - shape.uvs[i0].y;
     const float det = du1 * dv2 - du2 * dv1;
     const float area = length(cross(e1, e2));
     if (area > 0 && std::abs(det) > 0)
@@ -87,9 +89,10 @@ Affine placement_at(const Placement& p, float t) {
 }
 
 SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& hit, float footprint) {
-  const Mesh& mesh = world.meshes[hit.geometry];
+  const Mesh& mesh = world.meshes[hit.geometry];                // its normals
+  const Mesh& shape = world.meshes[world.shape[hit.geometry]];  // its triangles, parts, uvs and colours
   const std::size_t tri = hit.primitive;
-  const std::uint32_t i0 = mesh.indices[3 * tri], i1 = mesh.indices[3 * tri + 1], i2 = mesh.indices[3 * tri + 2];
+  const std::uint32_t i0 = shape.indices[3 * tri], i1 = shape.indices[3 * tri + 1], i2 = shape.indices[3 * tri + 2];
   const float w0 = 1 - hit.u - hit.v;
   // An instanced mesh's normals and derivatives are in its own space: a
   // similarity turns them into the world's, and its scale shrinks the footprint.
@@ -108,15 +111,15 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
   if (dot(sp.ng, ray.dir) > 0) sp.ng = -sp.ng;
   if (dot(sp.ns, sp.ng) < 0) sp.ns = -sp.ns;
   if (!isfinite(sp.ns) || length(sp.ns) == 0) sp.ns = sp.ng;
-  sp.color = mesh.colors.empty() ? Vec3f{1, 1, 1} : normal(mesh.colors);
+  sp.color = shape.colors.empty() ? Vec3f{1, 1, 1} : normal(shape.colors);
   if (instance) sp.color *= instance->tint;
-  const std::uint32_t part = mesh.triangle_part[tri];
-  sp.material = &world.materials[mesh.parts[part].material];
+  const std::uint32_t part = shape.triangle_part[tri];
+  sp.material = &world.materials[shape.parts[part].material];
   const Material& m = *sp.material;
   sp.emission = m.emission;
   if ((m.base_color_texture || m.normal_texture || m.metallic_roughness_texture || m.emission_texture) &&
-      !mesh.uvs.empty()) {
-    TexturedHit at(mesh, tri, hit, footprint, std::abs(dot(sp.ng, ray.dir)));
+      !shape.uvs.empty()) {
+    TexturedHit at(shape, world.rays.positions(hit.geometry), tri, hit, footprint, std::abs(dot(sp.ng, ray.dir)));
     at.dp_du = world_vector(at.dp_du), at.dp_dv = world_vector(at.dp_dv);
     if (m.base_color_texture) sp.color *= at.sample(*m.base_color_texture);
     if (m.metallic_roughness_texture) {
@@ -455,7 +458,8 @@ Vec3f PathTracer::emitter_light(const Vertex& v, float time) {
   const Emitters::Triangle& tri = e.triangles[i];
   const Mesh& mesh = world_.meshes[tri.geometry];
   const std::uint32_t* idx = &mesh.indices[3 * std::size_t(tri.primitive)];
-  const Vec3f a = mesh.positions[idx[0]], b = mesh.positions[idx[1]], c = mesh.positions[idx[2]];
+  const std::span<const Vec3f> p = world_.rays.positions(tri.geometry);
+  const Vec3f a = p[idx[0]], b = p[idx[1]], c = p[idx[2]];
   const float r = std::sqrt(uv.x);
   const Vec3f q = a * (1 - r) + b * (r * (1 - uv.y)) + c * (r * uv.y);
   const Vec3f origin = v.origin_toward(normalize(q - v.p()));

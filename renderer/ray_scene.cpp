@@ -2,6 +2,8 @@
 
 #include <embree3/rtcore.h>
 
+#include "renderer/quads.h"
+
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -14,11 +16,13 @@ namespace finray::render {
 struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  std::vector<RTCGeometry> geometries;    // by mesh id
-  std::vector<RTCScene> own_scenes;       // by mesh id: an instanced mesh's scene, else null
-  std::vector<std::uint32_t> top_meshes;  // by top-level geometry id: its mesh id, or kInstanceBit | instance
-  std::vector<RTCGeometry> instances;     // set_instances' list, attached to the top level
-  std::vector<unsigned> instance_ids;     // their top-level geometry ids
+  std::vector<RTCGeometry> geometries;              // by mesh id
+  std::vector<RTCBuffer> index_buffers;             // by mesh id; copies of a mesh share its buffer
+  std::vector<std::shared_ptr<const Quads>> quads;  // by mesh id: an instanced mesh's quads, else null
+  std::vector<RTCScene> own_scenes;                 // by mesh id: an instanced mesh's scene, else null
+  std::vector<std::uint32_t> top_meshes;            // by top-level geometry id: its mesh id, or kInstanceBit | instance
+  std::vector<RTCGeometry> instances;               // set_instances' list, attached to the top level
+  std::vector<unsigned> instance_ids;               // their top-level geometry ids
   std::vector<Placement> placements;
   std::vector<bool> dirty;  // by mesh id: changed since the last commit
   static constexpr std::uint32_t kInstanceBit = 0x80000000u;
@@ -29,10 +33,15 @@ struct RayScene::Impl {
     if (id >= top_meshes.size()) top_meshes.resize(id + 1, kNoInstance);
     top_meshes[id] = what;
   }
-  std::vector<std::size_t> vertex_counts;
+  std::vector<std::size_t> vertex_counts, triangle_counts;
+  std::vector<const Vec3f*> vertex_data;  // by mesh id: its positions at shutter open, in Embree's buffer
   std::vector<unsigned> time_steps;
-  std::vector<std::unique_ptr<RayScene::CutOut>> cut_outs;  // stable addresses, handed to Embree
-  std::string error;                                        // set by the device error callback, thrown by check()
+  struct CutOutData {
+    CutOut cut_out;
+    const Quads* quads;  // the mesh's, to name its triangles; null for a triangle mesh
+  };
+  std::vector<std::unique_ptr<CutOutData>> cut_outs;  // stable addresses, handed to Embree
+  std::string error;                                  // set by the device error callback, thrown by check()
 
   void check(const char* what) {
     if (error.empty()) return;
@@ -54,12 +63,13 @@ void on_embree_error(void* user, RTCError code, const char* message) {
 // Embree's filter for cut-out geometry: hits the cut-out passes are rejected,
 // so traversal goes on past them.
 void cut_out_filter(const RTCFilterFunctionNArguments* args) {
-  const auto& cut_out = *static_cast<const RayScene::CutOut*>(args->geometryUserPtr);
+  const auto& data = *static_cast<const RayScene::Impl::CutOutData*>(args->geometryUserPtr);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
-    if (cut_out(RTCHitN_primID(args->hit, args->N, i), RTCHitN_u(args->hit, args->N, i),
-                RTCHitN_v(args->hit, args->N, i)))
-      args->valid[i] = 0;
+    std::uint32_t primitive = RTCHitN_primID(args->hit, args->N, i);
+    float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
+    if (data.quads) data.quads->to_triangle(primitive, u, v, primitive);
+    if (data.cut_out(primitive, u, v)) args->valid[i] = 0;
   }
 }
 
@@ -81,6 +91,7 @@ RayScene::RayScene(int threads) : impl_(std::make_unique<Impl>()) {
 RayScene::~RayScene() {
   for (RTCGeometry g : impl_->instances) rtcReleaseGeometry(g);
   for (RTCGeometry g : impl_->geometries) rtcReleaseGeometry(g);
+  for (RTCBuffer b : impl_->index_buffers) rtcReleaseBuffer(b);
   for (RTCScene s : impl_->own_scenes)
     if (s) rtcReleaseScene(s);
   if (impl_->scene) rtcReleaseScene(impl_->scene);
@@ -89,11 +100,12 @@ RayScene::~RayScene() {
 
 namespace {
 
-RTCGeometry new_mesh(RayScene::Impl& impl, std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
-                     bool deformable, bool moving) {
-  if (positions.empty() || indices.empty() || indices.size() % 3 != 0)
-    throw std::invalid_argument("Embree: a mesh needs vertices and a multiple of 3 indices");
-  RTCGeometry g = rtcNewGeometry(impl.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+// A mesh over `indices`, an index buffer that it shares (and retains): of
+// `quads` when there are any, else of `triangles` triangles.
+RTCGeometry new_mesh(RayScene::Impl& impl, std::span<const Vec3f> positions, RTCBuffer indices, std::size_t triangles,
+                     std::shared_ptr<const Quads> quads, bool deformable, bool moving) {
+  if (positions.empty()) throw std::invalid_argument("Embree: a mesh needs vertices");
+  RTCGeometry g = rtcNewGeometry(impl.device, quads ? RTC_GEOMETRY_TYPE_QUAD : RTC_GEOMETRY_TYPE_TRIANGLE);
   const unsigned steps = moving ? 2 : 1;
   rtcSetGeometryTimeStepCount(g, steps);
   for (unsigned step = 0; step < steps; ++step) {
@@ -101,18 +113,61 @@ RTCGeometry new_mesh(RayScene::Impl& impl, std::span<const Vec3f> positions, std
                                                           3 * sizeof(float), positions.size()));
     impl.check("allocating mesh buffers");
     std::memcpy(v, positions.data(), positions.size_bytes());
+    if (step == 0) impl.vertex_data.push_back(reinterpret_cast<const Vec3f*>(v));
   }
-  auto* i = static_cast<unsigned*>(
-      rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), indices.size() / 3));
-  impl.check("allocating mesh buffers");
-  std::memcpy(i, indices.data(), indices.size_bytes());
+  if (quads)
+    rtcSetGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, indices, 0, 4 * sizeof(unsigned),
+                         quads->size());
+  else rtcSetGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, indices, 0, 3 * sizeof(unsigned), triangles);
+  rtcRetainBuffer(indices);
   if (deformable) rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);
   rtcCommitGeometry(g);
+  impl.check("creating a mesh");
   impl.geometries.push_back(g);
+  impl.index_buffers.push_back(indices);
   impl.dirty.push_back(true);
   impl.vertex_counts.push_back(positions.size());
+  impl.triangle_counts.push_back(triangles);
+  impl.quads.push_back(std::move(quads));
   impl.time_steps.push_back(steps);
   return g;
+}
+
+// The same over a copy of `indices` (three per triangle) in a buffer of its
+// own, as triangles or paired into quads.
+RTCGeometry new_mesh(RayScene::Impl& impl, std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
+                     bool as_quads, bool deformable, bool moving) {
+  if (indices.empty() || indices.size() % 3 != 0)
+    throw std::invalid_argument("Embree: a mesh needs a multiple of 3 indices");
+  std::shared_ptr<const Quads> quads;
+  if (as_quads) quads = std::make_shared<const Quads>(pair_triangles(indices));
+  const std::span<const std::uint32_t> stored = quads ? std::span<const std::uint32_t>(quads->indices) : indices;
+  RTCBuffer buffer = rtcNewBuffer(impl.device, stored.size_bytes());
+  impl.check("allocating mesh buffers");
+  std::memcpy(rtcGetBufferData(buffer), stored.data(), stored.size_bytes());
+  RTCGeometry g = nullptr;
+  try {
+    g = new_mesh(impl, positions, buffer, indices.size() / 3, std::move(quads), deformable, moving);
+  } catch (...) {
+    rtcReleaseBuffer(buffer);
+    throw;
+  }
+  rtcReleaseBuffer(buffer);  // the geometry holds it
+  return g;
+}
+
+RTCScene new_own_scene(RayScene::Impl& impl, RTCGeometry g, bool deformable) {
+  // Compact: Embree's leaves index the vertex buffer instead of copying
+  // triangles, which halves a school's BVH memory.
+  RTCScene own = rtcNewScene(impl.device);
+  rtcSetSceneFlags(own, RTC_SCENE_FLAG_COMPACT | (deformable ? RTC_SCENE_FLAG_DYNAMIC : RTC_SCENE_FLAG_NONE));
+  // Embree heeds the geometry's REFIT quality only in a LOW-quality scene
+  // (rtcSetGeometryBuildQuality(3)); otherwise every commit rebuilds it.
+  if (deformable) rtcSetSceneBuildQuality(own, RTC_BUILD_QUALITY_LOW);
+  impl.own_scenes.push_back(own);
+  rtcAttachGeometry(own, g);
+  impl.check("adding an instanced mesh");
+  return own;
 }
 
 void set_transform(RTCGeometry g, unsigned step, const Affine& a) {
@@ -126,7 +181,7 @@ void set_transform(RTCGeometry g, unsigned step, const Affine& a) {
 std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
                                  bool deformable, bool moving) {
   const std::uint32_t mesh = std::uint32_t(impl_->geometries.size());
-  RTCGeometry g = new_mesh(*impl_, positions, indices, deformable, moving);
+  RTCGeometry g = new_mesh(*impl_, positions, indices, /*as_quads=*/false, deformable, moving);
   impl_->own_scenes.push_back(nullptr);
   const unsigned id = rtcAttachGeometry(impl_->scene, g);
   impl_->check("adding a mesh");
@@ -137,12 +192,21 @@ std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<con
 std::uint32_t RayScene::add_instanced_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
                                            bool deformable, bool moving) {
   const std::uint32_t mesh = std::uint32_t(impl_->geometries.size());
-  RTCGeometry g = new_mesh(*impl_, positions, indices, deformable, moving);
-  RTCScene own = rtcNewScene(impl_->device);
-  if (deformable) rtcSetSceneFlags(own, RTC_SCENE_FLAG_DYNAMIC);
-  impl_->own_scenes.push_back(own);
-  rtcAttachGeometry(own, g);
-  impl_->check("adding an instanced mesh");
+  new_own_scene(*impl_, new_mesh(*impl_, positions, indices, /*as_quads=*/true, deformable, moving), deformable);
+  return mesh;
+}
+
+std::uint32_t RayScene::add_instanced_copy(std::uint32_t of, std::span<const Vec3f> positions, bool deformable,
+                                           bool moving) {
+  if (of >= impl_->geometries.size() || !impl_->own_scenes[of])
+    throw std::invalid_argument("Embree: a copy of a mesh that was not added as instanced");
+  if (positions.size() != impl_->vertex_counts[of])
+    throw std::invalid_argument("Embree: a copy with another vertex count than its mesh's");
+  const std::uint32_t mesh = std::uint32_t(impl_->geometries.size());
+  new_own_scene(*impl_,
+                new_mesh(*impl_, positions, impl_->index_buffers[of], impl_->triangle_counts[of], impl_->quads[of],
+                         deformable, moving),
+                deformable);
   return mesh;
 }
 
@@ -192,10 +256,15 @@ void RayScene::update_positions(std::uint32_t geometry, std::span<const Vec3f> p
   impl_->check("updating a mesh");
 }
 
+std::span<const Vec3f> RayScene::positions(std::uint32_t geometry) const {
+  return {impl_->vertex_data.at(geometry), impl_->vertex_counts.at(geometry)};
+}
+
 void RayScene::set_cut_out(std::uint32_t geometry, CutOut cut_out) {
   if (geometry >= impl_->geometries.size()) throw std::invalid_argument("Embree: set_cut_out on no geometry");
   RTCGeometry g = impl_->geometries[geometry];
-  impl_->cut_outs.push_back(std::make_unique<CutOut>(std::move(cut_out)));
+  impl_->cut_outs.push_back(
+      std::make_unique<Impl::CutOutData>(Impl::CutOutData{std::move(cut_out), impl_->quads[geometry].get()}));
   rtcSetGeometryUserData(g, impl_->cut_outs.back().get());
   rtcSetGeometryIntersectFilterFunction(g, cut_out_filter);
   rtcSetGeometryOccludedFilterFunction(g, cut_out_filter);
@@ -248,6 +317,8 @@ bool read_hit(const RayScene::Impl& impl, const RTCRayHit& rh, Hit& hit) {
   hit.primitive = rh.hit.primID;
   hit.u = rh.hit.u;
   hit.v = rh.hit.v;
+  if (const Quads* quads = impl.quads[hit.geometry].get())
+    quads->to_triangle(hit.primitive, hit.u, hit.v, hit.primitive);
   hit.ng = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
   return true;
 }

@@ -69,6 +69,10 @@ class RayScene {
   // The same for a mesh seen only through instances (set_instances), in its own space.
   std::uint32_t add_instanced_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
                                    bool deformable, bool moving = false);
+  // Another instanced mesh with the triangles of instanced mesh `of` (the
+  // same index buffer, shared) and positions of its own.
+  std::uint32_t add_instanced_copy(std::uint32_t of, std::span<const Vec3f> positions, bool deformable,
+                                   bool moving = false);
   // Where the instanced meshes appear, replacing the last call's list; takes
   // effect at the next commit(). A list of the same length and meshes only
   // moves the instances.
@@ -77,6 +81,9 @@ class RayScene {
   // a moving mesh, at close (empty: the same); takes effect at the next commit().
   void update_positions(std::uint32_t geometry, std::span<const Vec3f> positions,
                         std::span<const Vec3f> positions_close = {});
+  // A mesh's positions at shutter open, as the rays see them (in its own
+  // space for an instanced mesh); valid while the scene lives.
+  std::span<const Vec3f> positions(std::uint32_t geometry) const;
   // Whether a hit on a triangle (its index, barycentrics u and v of vertices
   // 1 and 2) passes through it: a cut-out. Embree calls it while it
   // traverses, for closest-hit and shadow rays, from many threads at once,

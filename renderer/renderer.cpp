@@ -270,22 +270,41 @@ std::uint32_t Renderer::add(Mesh mesh, bool deformable, bool moving, bool instan
                                   " of " + std::to_string(world_->materials.size()));
   const std::uint32_t id = instanced ? world_->rays.add_instanced_mesh(mesh.positions, mesh.indices, deformable, moving)
                                      : world_->rays.add_mesh(mesh.positions, mesh.indices, deformable, moving);
+  return add_record(std::move(mesh), id, id, moving, instanced);
+}
+
+std::uint32_t Renderer::add_instanced_copy(std::uint32_t of, bool deformable, bool moving) {
+  if (of >= world_->meshes.size() || !world_->instanced[of])
+    throw std::invalid_argument("add_instanced_copy: mesh " + std::to_string(of) + " is not instanced");
+  const std::uint32_t shape = world_->shape[of];
+  Mesh copy;
+  copy.normals = world_->meshes[of].normals;
+  const std::uint32_t id = world_->rays.add_instanced_copy(shape, world_->rays.positions(of), deformable, moving);
+  return add_record(std::move(copy), id, shape, moving, true);
+}
+
+// Files a mesh that the ray scene holds as `id` under its shading data; a
+// copy (shape != id) has its parts' ids and cut-outs from its shape.
+std::uint32_t Renderer::add_record(Mesh mesh, std::uint32_t id, std::uint32_t shape, bool moving, bool instanced) {
+  const Mesh& parts = shape == id ? mesh : world_->meshes[shape];
   bool cut = false;
-  for (const MeshPart& part : mesh.parts) cut = cut || world_->materials[part.material].alpha_mode != AlphaMode::opaque;
+  for (const MeshPart& part : parts.parts)
+    cut = cut || world_->materials[part.material].alpha_mode != AlphaMode::opaque;
   if (cut) {
     // The World is held by pointer, so this stays valid as meshes are added.
     const World* world = world_.get();
-    world_->rays.set_cut_out(id, [world, id](std::uint32_t tri, float u, float v) {
-      const Mesh& m = world->meshes[id];
+    world_->rays.set_cut_out(id, [world, shape](std::uint32_t tri, float u, float v) {
+      const Mesh& m = world->meshes[shape];
       const Material& material = world->materials[m.parts[m.triangle_part[tri]].material];
       return cut_away(material, m, tri, u, v);
     });
   }
-  const std::uint32_t first =
-      world_->meshes.empty() ? 0 : world_->first_part.back() + std::uint32_t(world_->meshes.back().parts.size());
-  world_->first_part.push_back(first);
+  world_->first_part.push_back(shape == id ? part_count_ : world_->first_part[shape]);
+  if (shape == id) part_count_ += std::uint32_t(mesh.parts.size());
+  world_->shape.push_back(shape);
   world_->instanced.push_back(instanced);
   world_->normals_close.push_back(moving ? mesh.normals : std::vector<Vec3f>{});
+  mesh.positions = {};  // the ray scene holds them
   world_->meshes.push_back(std::move(mesh));
   committed_ = false;
   return id;
@@ -296,13 +315,12 @@ void Renderer::update_mesh(std::uint32_t id, std::span<const Vec3f> positions, s
   if (id >= world_->meshes.size()) throw std::invalid_argument("update_mesh: no mesh " + std::to_string(id));
   Mesh& mesh = world_->meshes[id];
   std::vector<Vec3f>& close = world_->normals_close[id];
-  if (positions.size() != mesh.positions.size() || normals.size() != mesh.normals.size() ||
+  if (positions.size() != mesh.normals.size() || normals.size() != mesh.normals.size() ||
       positions_close.size() != normals_close.size() ||
       (!positions_close.empty() && positions_close.size() != positions.size()))
     throw std::invalid_argument("update_mesh: vertex count changed");
   if (!positions_close.empty() && close.empty())
     throw std::invalid_argument("update_mesh: shutter-close positions for a mesh that was not added as moving");
-  std::copy(positions.begin(), positions.end(), mesh.positions.begin());
   std::copy(normals.begin(), normals.end(), mesh.normals.begin());
   if (!close.empty()) {
     const std::span<const Vec3f> n = normals_close.empty() ? normals : normals_close;
@@ -315,7 +333,7 @@ void Renderer::update_mesh(std::uint32_t id, std::span<const Vec3f> positions, s
 void Renderer::commit() {
   world_->rays.commit();
   // The emitters at shutter open, for next-event estimation.
-  world_->emitters = make_emitters(world_->meshes, world_->materials, world_->instanced);
+  world_->emitters = make_emitters(*world_);
   committed_ = true;
 }
 

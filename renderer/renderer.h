@@ -64,6 +64,10 @@ class Renderer {
   // its own: its positions are in its own space. Emissive parts of it light
   // what they are seen from, but are not sampled as lights.
   std::uint32_t add_instanced_mesh(Mesh mesh, bool deformable, bool moving = false);
+  // Another instanced mesh with the triangles, parts, uvs and colours of
+  // instanced mesh `of`, shared rather than copied (a school's fish of one
+  // kind), starting at its positions and normals; update_mesh moves it.
+  std::uint32_t add_instanced_copy(std::uint32_t of, bool deformable, bool moving = false);
   // Where the instanced meshes appear, replacing the last call's list. Each
   // placement must be a similarity (a rotation, one scale and a move); a
   // tint multiplies the colour of its mesh there.
@@ -85,7 +89,9 @@ class Renderer {
 
  private:
   std::uint32_t add(Mesh mesh, bool deformable, bool moving, bool instanced);
+  std::uint32_t add_record(Mesh mesh, std::uint32_t id, std::uint32_t shape, bool moving, bool instanced);
   std::unique_ptr<World> world_;
+  std::uint32_t part_count_ = 0;  // scene-wide part ids handed out so far
   bool committed_ = false;
 };
 

@@ -26,11 +26,6 @@ struct Emitters {
   float probability(std::size_t i) const { return cdf[i + 1] - cdf[i]; }
 };
 
-// The emissive triangles of `meshes` (as they are now), their materials
-// indexed by MeshPart::material; those marked in `skip` are left out.
-Emitters make_emitters(const std::vector<Mesh>& meshes, const std::vector<Material>& materials,
-                       const std::vector<bool>& skip);
-
 // One appearance of an instanced mesh (Renderer::set_instances).
 struct Instance {
   Placement placement;
@@ -39,7 +34,11 @@ struct Instance {
 
 struct World {
   RayScene rays;
-  std::vector<Mesh> meshes;                       // indexed by RayScene geometry id; normals at shutter open
+  // Indexed by RayScene geometry id; normals at shutter open. Positions are
+  // the ray scene's (RayScene::positions), never here; a copy
+  // (Renderer::add_instanced_copy) holds only its normals.
+  std::vector<Mesh> meshes;
+  std::vector<std::uint32_t> shape;               // per mesh: the mesh with its triangles, parts, uvs and colours
   std::vector<std::vector<Vec3f>> normals_close;  // per mesh: normals at shutter close, empty unless it moves
   std::vector<std::uint32_t> first_part;          // per mesh: the scene-wide id of its part 0
   std::vector<bool> instanced;                    // per mesh: seen only through instances
@@ -50,5 +49,9 @@ struct World {
 
   explicit World(int threads) : rays(threads) {}
 };
+
+// The emissive triangles of the world's meshes as they are now, but for the
+// instanced ones (they are not sampled as lights).
+Emitters make_emitters(const World& world);
 
 }  // namespace finray::render

@@ -55,11 +55,12 @@ struct GridKey {
 };
 
 // A uniform grid over the fish, hashed so that only occupied cells cost
-// memory: built in O(N) by a counting sort of the fish by bucket; a bucket
-// may hold fish of several cells, which queries tell apart by the cell's key.
+// memory: built in O(N) by a counting sort of the fish by bucket, then by
+// cell within a bucket (a bucket may hold fish of several cells), so that
+// each cell's fish are one run, in index order.
 class FishGrid {
  public:
-  FishGrid(std::span<const Vec3d> positions, double cell) : cell_(cell) {
+  FishGrid(std::span<const Vec3d> positions, double cell) : cell_(cell), positions_(positions) {
     std::size_t size = 1;
     while (size < 2 * positions.size()) size *= 2;
     mask_ = size - 1;
@@ -73,6 +74,13 @@ class FishGrid {
     order_.resize(positions.size());
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
     for (std::size_t i = 0; i < positions.size(); ++i) order_[fill[bucket(keys_[i])]++] = std::uint32_t(i);
+    for (std::size_t b = 0; b < size; ++b)
+      if (start_[b + 1] - start_[b] > 1)
+        std::stable_sort(order_.begin() + start_[b], order_.begin() + start_[b + 1],
+                         [&](std::uint32_t x, std::uint32_t y) { return keys_[x] < keys_[y]; });
+    for (std::uint32_t n = 0; n < order_.size(); ++n)
+      if (n == 0 || keys_[order_[n]] != keys_[order_[n - 1]]) runs_.push_back(n);
+    runs_.push_back(std::uint32_t(order_.size()));
   }
 
   std::array<long, 3> cell_of(Vec3d p) const { return GridKey::cell(p, cell_); }
@@ -88,35 +96,96 @@ class FishGrid {
             if (keys_[order_[n]] == k) f(order_[n]);
         }
   }
+  // The fish near a cell, gathered for the neighbour loops: their ids, in
+  // near()'s order, and where they are, by coordinate (contiguous, so that
+  // the distances to all of them vectorise).
+  struct Near {
+    std::vector<std::uint32_t> ids;
+    std::vector<double> x, y, z;
+    std::vector<double> d2;  // squared distances from the fish looking (distances_from)
+    std::size_t size() const { return ids.size(); }
+    Vec3d at(std::size_t c) const { return {x[c], y[c], z[c]}; }
+    void distances_from(Vec3d p) {
+      d2.resize(ids.size());
+      const double *px = x.data(), *py = y.data(), *pz = z.data();
+      double* out = d2.data();
+      for (std::size_t c = 0; c < ids.size(); ++c) {
+        const double dx = px[c] - p.x, dy = py[c] - p.y, dz = pz[c] - p.z;
+        out[c] = dx * dx + dy * dy + dz * dz;
+      }
+    }
+  };
+  // Calls f(i, near) for every fish i, in parallel over the cells: `near`
+  // holds the fish of the cells next to i's and of its own (i among them),
+  // gathered once for all the fish of a cell.
+  template <class F>
+  void for_each_with_neighbours(F&& f) const {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, runs_.size() - 1, 8), [&](const tbb::blocked_range<std::size_t>& range) {
+          Near around;
+          for (std::size_t r = range.begin(); r != range.end(); ++r) {
+            around.ids.clear(), around.x.clear(), around.y.clear(), around.z.clear();
+            near(cell_of(positions_[order_[runs_[r]]]), 1, [&](std::uint32_t j) {
+              const Vec3d p = positions_[j];
+              around.ids.push_back(j), around.x.push_back(p.x), around.y.push_back(p.y), around.z.push_back(p.z);
+            });
+            for (std::uint32_t n = runs_[r]; n < runs_[r + 1]; ++n) f(std::size_t(order_[n]), around);
+          }
+        });
+  }
 
  private:
   static std::uint64_t key(std::array<long, 3> c) { return GridKey::key(c); }
   std::size_t bucket(std::uint64_t k) const { return GridKey::hash(k) & mask_; }
   double cell_;
+  std::span<const Vec3d> positions_;
   std::size_t mask_ = 0;
   std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> start_, order_;
+  std::vector<std::uint32_t> start_, order_, runs_;  // runs_: where each cell's fish begin in order_, then the end
 };
 
-// The fish of each occupied cell of a grid, gathered: their count and
-// summed position (open addressing, linear probing).
+// The fish of each occupied cell of a grid, gathered: their centroid and
+// count (open addressing, linear probing); and for each occupied cell, the
+// occupied cells within `reach` cells of it, in a fixed order.
 class CellSums {
  public:
-  struct Cell {
-    std::uint64_t key = kEmpty;
-    Vec3d sum;
-    int count = 0;
+  struct Gathered {
+    Vec3d centroid;
+    double count = 0;
   };
-  CellSums(std::span<const Vec3d> positions, double cell) : cell_(cell) {
+  CellSums(std::span<const Vec3d> positions, double cell, int reach) : cell_(cell) {
     std::size_t size = 16;
     while (size < 2 * positions.size()) size *= 2;
     table_.resize(size);
     for (const Vec3d& p : positions) {
-      Cell& c = slot(GridKey::of(p, cell_));
+      Cell& c = slot(GridKey::cell(p, cell_));
       c.sum += p, ++c.count;
     }
+    std::vector<std::size_t> occupied;
+    for (std::size_t i = 0; i < table_.size(); ++i)
+      if (table_[i].key != kEmpty) table_[i].index = int(occupied.size()), occupied.push_back(i);
+    around_.resize(occupied.size());
+    tbb::parallel_for(std::size_t(0), occupied.size(), [&](std::size_t o) {
+      const Cell& home = table_[occupied[o]];
+      const std::array<long, 3> c = home.coords;
+      for (long dz = -reach; dz <= reach; ++dz)
+        for (long dy = -reach; dy <= reach; ++dy)
+          for (long dx = -reach; dx <= reach; ++dx)
+            if (const Cell* n = find({c[0] + dx, c[1] + dy, c[2] + dz}))
+              around_[o].push_back({n->sum / double(n->count), double(n->count)});
+    });
   }
-  std::array<long, 3> cell_of(Vec3d p) const { return GridKey::cell(p, cell_); }
+  // The occupied cells around the one holding p (p must be one of the positions).
+  std::span<const Gathered> around(Vec3d p) const { return around_[std::size_t(find(GridKey::cell(p, cell_))->index)]; }
+
+ private:
+  struct Cell {
+    std::uint64_t key = kEmpty;
+    std::array<long, 3> coords{};
+    Vec3d sum;
+    int count = 0, index = -1;
+  };
+  static constexpr std::uint64_t kEmpty = ~0ull;
   const Cell* find(std::array<long, 3> c) const {
     const std::uint64_t k = GridKey::key(c);
     for (std::size_t i = GridKey::hash(k) & (table_.size() - 1);; i = (i + 1) & (table_.size() - 1)) {
@@ -124,18 +193,17 @@ class CellSums {
       if (table_[i].key == kEmpty) return nullptr;
     }
   }
-
- private:
-  static constexpr std::uint64_t kEmpty = ~0ull;
-  Cell& slot(std::uint64_t k) {
+  Cell& slot(std::array<long, 3> c) {
+    const std::uint64_t k = GridKey::key(c);
     for (std::size_t i = GridKey::hash(k) & (table_.size() - 1);; i = (i + 1) & (table_.size() - 1))
       if (table_[i].key == k || table_[i].key == kEmpty) {
-        table_[i].key = k;
+        table_[i].key = k, table_[i].coords = c;
         return table_[i];
       }
   }
   double cell_;
   std::vector<Cell> table_;
+  std::vector<std::vector<Gathered>> around_;  // by occupied cell
 };
 
 // The closest points of segments [p0, p1] and [q0, q1] (Ericson,
@@ -315,13 +383,20 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
   const double max_turn = deg(k.turn_rate_deg) * dt, max_pitch = deg(k.max_pitch_deg);
   const double noise = deg(k.noise_deg) * std::sqrt(dt);
   // The fine grid reaches every fish within the orientation zone and every
-  // capsule that can touch; the coarse one gathers the attraction zone.
-  double widest = 0;
-  for (const SchoolBody& b : spec.bodies) widest = std::max(widest, b.radius);
-  const double fine = longest * k.orientation, coarse = longest * k.attraction * 0.5, contact = longest + 2 * widest;
+  // one whose capsule may touch by the step's end (`touch_reach`: the
+  // longest fish's length, what two fish swim in a step and a margin for the
+  // passes' pushes); the coarse one gathers the attraction zone.
+  double fastest = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    fastest = std::max({fastest, 1.5 * cruise[i], k.flee_speed * spec.bodies[i].length});
+  const double touch_reach = longest + 2 * fastest * dt + 0.1 * longest;
+  const double fine = std::max(longest * k.orientation, touch_reach);
+  const double coarse = longest * k.attraction * 0.5;
 
   SchoolTracks tracks(n, double(keep_from) * dt, dt);
   std::vector<SchoolFish> row(n);
+  constexpr std::size_t kContacts = 24;  // each fish's neighbours whose capsules may touch
+  std::vector<std::uint32_t> contacts(n * kContacts), contact_count(n);
   for (long step = first; step < last; ++step) {
     const double time = double(step) * dt;
     if (step >= keep_from) {
@@ -330,115 +405,128 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
     }
     const FishGrid grid(x, fine);
     // The attraction zone's fish, gathered per coarse cell.
-    const CellSums gather(x, coarse);
+    const int reach = int(std::ceil(longest * k.attraction / coarse));
+    const CellSums gather(x, coarse, reach);
     std::vector<Vec3d> obstacle_at(spec.obstacles.size());
     for (std::size_t o = 0; o < spec.obstacles.size(); ++o) obstacle_at[o] = spec.obstacles[o].position(time);
 
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
-      for (std::size_t i = range.begin(); i != range.end(); ++i) {
-        const double L = spec.bodies[i].length;
-        const double rr = k.repulsion * L, ro = k.orientation * L, ra = k.attraction * L;
-        auto seen = [&](Vec3d r, double d) { return dot(r, h[i]) >= cos_blind * d; };
-        Vec3d away{}, align = h[i], toward{};
-        bool crowded = false, aligned = false;
-        grid.near(grid.cell_of(x[i]), 1, [&](std::uint32_t j) {
-          if (j == i) return;
-          const Vec3d r = x[j] - x[i];
-          const double d = length(r);
-          if (d < 1e-9) return;
-          if (d < rr) {
-            away -= r / d, crowded = true;  // the zone of repulsion is seen all round
-          } else if (d < ro && seen(r, d)) {
-            align += h[j], aligned = true;
-          }
-        });
-        // Attraction: the seen part of the school beyond the orientation zone, per coarse cell.
-        const int reach = int(std::ceil(ra / coarse));
-        const std::array<long, 3> c = gather.cell_of(x[i]);
-        bool attracted = false;
-        for (long dz = -reach; dz <= reach; ++dz)
-          for (long dy = -reach; dy <= reach; ++dy)
-            for (long dx = -reach; dx <= reach; ++dx) {
-              const CellSums::Cell* cell = gather.find({c[0] + dx, c[1] + dy, c[2] + dz});
-              if (!cell) continue;
-              const Vec3d r = cell->sum / double(cell->count) - x[i];
-              const double d = length(r);
-              if (d >= ro && d < ra && seen(r, d)) toward += r * (double(cell->count) / d), attracted = true;
-            }
-
-        Vec3d desired = h[i];
-        if (crowded) desired = unit_or(unit_or(away, h[i]) + unit_or(align, h[i]) * k.crowded_alignment, h[i]);
-        else if (aligned && attracted) desired = unit_or(0.5 * (unit_or(align, h[i]) + unit_or(toward, h[i])), h[i]);
-        else if (aligned) desired = unit_or(align, h[i]);
-        else if (attracted) desired = unit_or(toward, h[i]);
-
-        if (!spec.mill.empty() && !crowded) {
-          const Mill& m = spec.mill.front();
-          Vec3d radial = x[i] - m.centre;
-          radial.y = 0;
-          const double rho = length(radial);
-          if (rho > 1e-9) {
-            const Vec3d out = radial / rho, along = {out.z, 0, -out.x};  // counter-clockwise from above
-            const Vec3d pull = along - out * std::clamp((rho - m.radius) / std::max(m.radius, 1e-9), -1.0, 1.0) -
-                               Vec3d{0, std::clamp((x[i].y - m.centre.y) / L, -1.0, 1.0), 0};
-            desired = unit_or(desired + unit_or(pull, along) * m.strength, desired);
-          }
+    grid.for_each_with_neighbours([&](std::size_t i, FishGrid::Near& around) {
+      const double L = spec.bodies[i].length;
+      const double rr = k.repulsion * L, ro = k.orientation * L, ra = k.attraction * L;
+      auto seen = [&](Vec3d r, double d) { return dot(r, h[i]) >= cos_blind * d; };
+      Vec3d away{}, align = h[i], toward{};
+      bool crowded = false, aligned = false;
+      const Vec3d xi = x[i];
+      around.distances_from(xi);
+      std::uint32_t* touch = &contacts[i * kContacts];
+      std::uint32_t touching = 0;
+      const double nearest_cut = std::max(ro * ro, touch_reach * touch_reach);
+      for (std::size_t c = 0; c < around.size(); ++c) {
+        const double d2 = around.d2[c];
+        if (d2 >= nearest_cut) continue;  // most of them: neither zone nor touch
+        const std::uint32_t j = around.ids[c];
+        if (j == i) continue;
+        if (d2 <= touch_reach * touch_reach) {
+          if (touching < kContacts) touch[touching] = j;
+          ++touching;
         }
-
-        double target_speed = cruise[i];
-        for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
-          const SchoolObstacle& ob = spec.obstacles[o];
-          const Vec3d r = x[i] - obstacle_at[o];
-          const double d = length(r), gap = d - ob.radius;
-          if (ob.predator && gap < k.flee_distance * L) {  // escape: straight away from it
-            desired = unit_or(unit_or(r, h[i]) * 2.0 + desired * (gap / (k.flee_distance * L)), h[i]);
-            target_speed = std::max(target_speed, k.flee_speed * L);
-          } else if (!ob.predator && gap < 2 * L && dot(r, h[i]) < 0) {  // ahead: steer round it
-            desired = unit_or(desired + unit_or(r, h[i]) * (2 - std::max(gap, 0.0) / L), desired);
-          }
+        if (d2 >= ro * ro) continue;
+        const Vec3d r = around.at(c) - xi;
+        const double d = std::sqrt(d2);
+        if (d < 1e-9) continue;
+        if (d < rr) {
+          away -= r / d, crowded = true;  // the zone of repulsion is seen all round
+        } else if (seen(r, d)) {
+          align += h[j], aligned = true;
         }
-
-        // Noise: a random turn of the desired heading.
-        FishRandom rnd(spec.seed, i, std::uint64_t(step - first));
-        desired = unit_or(desired + Vec3d{rnd.gaussian(), rnd.gaussian(), rnd.gaussian()} * noise, desired);
-        h_next[i] = turn_toward(h[i], desired, max_turn, max_pitch);
-        const double dv = std::clamp(target_speed - v[i], -k.speed_change * L * dt, k.speed_change * L * dt);
-        v_next[i] = v[i] + dv;
-        x_next[i] = x[i] + h_next[i] * (v_next[i] * dt);
       }
+      // Attraction: the seen part of the school beyond the orientation zone, per coarse cell.
+      bool attracted = false;
+      for (const CellSums::Gathered& cell : gather.around(x[i])) {
+        const Vec3d r = cell.centroid - x[i];
+        const double d = length(r);
+        if (d >= ro && d < ra && seen(r, d)) toward += r * (cell.count / d), attracted = true;
+      }
+
+      Vec3d desired = h[i];
+      if (crowded) desired = unit_or(unit_or(away, h[i]) + unit_or(align, h[i]) * k.crowded_alignment, h[i]);
+      else if (aligned && attracted) desired = unit_or(0.5 * (unit_or(align, h[i]) + unit_or(toward, h[i])), h[i]);
+      else if (aligned) desired = unit_or(align, h[i]);
+      else if (attracted) desired = unit_or(toward, h[i]);
+
+      if (!spec.mill.empty() && !crowded) {
+        const Mill& m = spec.mill.front();
+        Vec3d radial = x[i] - m.centre;
+        radial.y = 0;
+        const double rho = length(radial);
+        if (rho > 1e-9) {
+          const Vec3d out = radial / rho, along = {out.z, 0, -out.x};  // counter-clockwise from above
+          const Vec3d pull = along - out * std::clamp((rho - m.radius) / std::max(m.radius, 1e-9), -1.0, 1.0) -
+                             Vec3d{0, std::clamp((x[i].y - m.centre.y) / L, -1.0, 1.0), 0};
+          desired = unit_or(desired + unit_or(pull, along) * m.strength, desired);
+        }
+      }
+
+      double target_speed = cruise[i];
+      for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
+        const SchoolObstacle& ob = spec.obstacles[o];
+        const Vec3d r = x[i] - obstacle_at[o];
+        const double d = length(r), gap = d - ob.radius;
+        if (ob.predator && gap < k.flee_distance * L) {  // escape: straight away from it
+          desired = unit_or(unit_or(r, h[i]) * 2.0 + desired * (gap / (k.flee_distance * L)), h[i]);
+          target_speed = std::max(target_speed, k.flee_speed * L);
+        } else if (!ob.predator && gap < 2 * L && dot(r, h[i]) < 0) {  // ahead: steer round it
+          desired = unit_or(desired + unit_or(r, h[i]) * (2 - std::max(gap, 0.0) / L), desired);
+        }
+      }
+
+      // Noise: a random turn of the desired heading.
+      FishRandom rnd(spec.seed, i, std::uint64_t(step - first));
+      desired = unit_or(desired + Vec3d{rnd.gaussian(), rnd.gaussian(), rnd.gaussian()} * noise, desired);
+      h_next[i] = turn_toward(h[i], desired, max_turn, max_pitch);
+      const double dv = std::clamp(target_speed - v[i], -k.speed_change * L * dt, k.speed_change * L * dt);
+      v_next[i] = v[i] + dv;
+      x_next[i] = x[i] + h_next[i] * (v_next[i] * dt);
+      contact_count[i] = touching;
     });
     std::swap(h, h_next), std::swap(v, v_next), std::swap(x, x_next);
     for (std::size_t i = 0; i < n; ++i) swum[i] += v[i] * dt;
 
     // Bodies apart: a few Jacobi passes push overlapping capsules (and
-    // capsules in an obstacle) apart along the line of their closest points.
-    // (The passes move fish by millimetres: one grid serves them all.)
-    const FishGrid touching(x, contact);
+    // capsules in an obstacle) apart along the line of their closest points,
+    // each fish looking only at the neighbours the behaviour's loop listed.
+    auto push_on = [&](std::size_t i, std::span<const std::uint32_t> near) {
+      Vec3d a0, a1, p{};
+      capsule_axis(x[i], h[i], spec.bodies[i], a0, a1);
+      for (const std::uint32_t j : near) {
+        const double reach = 0.5 * (spec.bodies[i].length + spec.bodies[j].length);
+        if (j == i || dot(x[i] - x[j], x[i] - x[j]) > reach * reach) continue;
+        Vec3d b0, b1;
+        capsule_axis(x[j], h[j], spec.bodies[j], b0, b1);
+        double s, t;
+        closest_parameters(a0, a1, b0, b1, s, t);
+        const Vec3d pa = lerp(a0, a1, s), pb = lerp(b0, b1, t);
+        const double d = distance(pa, pb), need = spec.bodies[i].radius + spec.bodies[j].radius;
+        if (d < need) p += unit_or(pa - pb, unit_or(x[i] - x[j], Vec3d{0, 1, 0})) * (0.5 * (need - d));
+      }
+      for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
+        const Vec3d c = obstacle_at[o];
+        double s, t;
+        closest_parameters(a0, a1, c, c, s, t);
+        const Vec3d pa = lerp(a0, a1, s);
+        const double d = distance(pa, c), need = spec.obstacles[o].radius + spec.bodies[i].radius;
+        if (d < need) p += unit_or(pa - c, Vec3d{0, 1, 0}) * (need - d);
+      }
+      return p;
+    };
     for (int pass = 0; pass < 3; ++pass) {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 64), [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t i = range.begin(); i != range.end(); ++i) {
-          Vec3d a0, a1, p{};
-          capsule_axis(x[i], h[i], spec.bodies[i], a0, a1);
-          touching.near(touching.cell_of(x[i]), 1, [&](std::uint32_t j) {
-            const double reach = 0.5 * (spec.bodies[i].length + spec.bodies[j].length);
-            if (j == i || dot(x[i] - x[j], x[i] - x[j]) > reach * reach) return;
-            Vec3d b0, b1;
-            capsule_axis(x[j], h[j], spec.bodies[j], b0, b1);
-            double s, t;
-            closest_parameters(a0, a1, b0, b1, s, t);
-            const Vec3d pa = lerp(a0, a1, s), pb = lerp(b0, b1, t);
-            const double d = distance(pa, pb), need = spec.bodies[i].radius + spec.bodies[j].radius;
-            if (d < need) p += unit_or(pa - pb, unit_or(x[i] - x[j], Vec3d{0, 1, 0})) * (0.5 * (need - d));
-          });
-          for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
-            const Vec3d c = obstacle_at[o];
-            double s, t;
-            closest_parameters(a0, a1, c, c, s, t);
-            const Vec3d pa = lerp(a0, a1, s);
-            const double d = distance(pa, c), need = spec.obstacles[o].radius + spec.bodies[i].radius;
-            if (d < need) p += unit_or(pa - c, Vec3d{0, 1, 0}) * (need - d);
-          }
-          push[i] = p;
+      tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+        if (contact_count[i] <= kContacts) {
+          push[i] = push_on(i, {&contacts[i * kContacts], contact_count[i]});
+        } else {  // crowded past the list: the grid again (its cells are far wider than a step)
+          std::vector<std::uint32_t> around;
+          grid.near(grid.cell_of(x[i]), 1, [&](std::uint32_t j) { around.push_back(j); });
+          push[i] = push_on(i, around);
         }
       });
       for (std::size_t i = 0; i < n; ++i) x[i] += push[i];

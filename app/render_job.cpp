@@ -64,10 +64,12 @@ FrameRenderer::FrameRenderer(const Scene& scene, const swim::Rig& rig, int threa
   std::vector<Material> materials = scene_materials(scene, rig);
   if (scene.school) {
     school_ = std::make_unique<SceneSchool>(make_scene_school(scene, rig));
-    // Kinds of their own bring their materials after the scene's.
+    // Kinds of their own (and fish drawn for obstacles) bring their materials
+    // after the scene's; a school of the scene's fish uses the scene's.
     for (std::size_t k = 0; k < school_->rigs.size(); ++k) {
-      first_kind_material_.push_back(scene.school->kinds.empty() ? 0 : std::uint32_t(materials.size()));
-      if (!scene.school->kinds.empty())
+      const bool own = k > 0 || !scene.school->kinds.empty();
+      first_kind_material_.push_back(own ? std::uint32_t(materials.size()) : 0);
+      if (own)
         materials.insert(materials.end(), school_->rigs[k].model.materials.begin(),
                          school_->rigs[k].model.materials.end());
     }

@@ -56,13 +56,24 @@ SceneSchool make_scene_school(const Scene& scene, const swim::Rig& fish) {
   }
   s.spec.step = 1 / (2 * scene.frame_rate);  // two steps a frame
   s.tracks = swim::simulate_school(s.spec, (scene.frame_count + 1) / scene.frame_rate);
+  // Obstacles drawn as fish: a kind each, untinted, on tracks of their own.
+  std::vector<std::size_t> drawn;
+  for (std::size_t o = 0; o < d.obstacle_fish.size(); ++o) {
+    if (!d.obstacle_fish[o]) continue;
+    drawn.push_back(o);
+    s.rigs.push_back(make_scene_fish(*d.obstacle_fish[o]).rig);
+    s.kind.push_back(s.rigs.size() - 1);
+    s.swimmers.push_back({s.kind.size() - 1, 1.0, uniform(rng)});
+    s.tints.push_back({1, 1, 1});
+  }
+  if (!drawn.empty()) s.tracks = swim::with_obstacle_tracks(s.spec, s.tracks, drawn);
   return s;
 }
 
 Vec3f school_centre(const SceneSchool& school, double time) {
   Vec3d sum;
-  for (std::size_t i = 0; i < school.swimmers.size(); ++i) sum += to_double(school.tracks.at_time(i, time).position);
-  return to_float(sum / double(school.swimmers.size()));
+  for (std::size_t i = 0; i < school.schooling(); ++i) sum += to_double(school.tracks.at_time(i, time).position);
+  return to_float(sum / double(school.schooling()));
 }
 
 render::Affine school_placement(const SceneSchool& school, std::size_t i, double time) {

@@ -14,20 +14,23 @@
 
 namespace finray::app {
 
+// The fish drawn: the school's own, simulated (spec.bodies), then one for
+// each obstacle drawn as a fish, swimming its path.
 struct SceneSchool {
   std::vector<swim::Rig> rigs;                // per kind, at rest at the origin
   std::vector<std::size_t> kind;              // per fish: its index in rigs
   std::vector<swim::SchoolSwimmer> swimmers;  // per fish: its track, scale and phase
   std::vector<Vec3f> tints;                   // per fish
   swim::SchoolSpec spec;                      // with the fish's bodies
-  swim::SchoolTracks tracks;                  // over the whole shot, and its shutter
+  swim::SchoolTracks tracks;                  // over the whole shot, and its shutter: every fish drawn
+  std::size_t schooling() const { return spec.bodies.size(); }  // the school's own fish, first
 };
 
 // The school of `scene` (which has one); `fish` is the scene's fish rig,
 // the only kind when the school names none. Deterministic from the seed.
 SceneSchool make_scene_school(const Scene& scene, const swim::Rig& fish);
 
-// The school's centroid at `time` (a following camera moves with it).
+// The school's centroid at `time`, its own fish only (a following camera moves with it).
 Vec3f school_centre(const SceneSchool& school, double time);
 
 // Where the shared pose of fish i goes at `time`: the rig's rest frame (its

@@ -37,10 +37,11 @@ void read_behaviour(JsonReader b, swim::SchoolBehaviour& k) {
   k.speed_change = b.number("speed_change", k.speed_change, 0.01, 1000);
   k.flee_distance = b.number("flee_distance", k.flee_distance, 0, 1000);
   k.flee_speed = b.number("flee_speed", k.flee_speed, 0.01, 100);
+  k.flee_turn_rate_deg = b.number("flee_turn_rate", k.flee_turn_rate_deg, 1, 36000);
   b.finish();
 }
 
-swim::SchoolObstacle read_obstacle(JsonReader o) {
+swim::SchoolObstacle read_obstacle(JsonReader o, std::optional<FishDesc>& fish) {
   swim::SchoolObstacle ob;
   if (o.has("position") == o.has("path")) o.fail("", "an obstacle needs either a \"position\" or a \"path\"");
   if (o.has("position")) ob.path = {vec3d(o, "position", {})};
@@ -51,6 +52,11 @@ swim::SchoolObstacle read_obstacle(JsonReader o) {
   if (o.has("path") && !(ob.speed > 0)) o.fail("speed", "an obstacle on a path needs a \"speed\" (metres per second)");
   ob.radius = o.number("radius", ob.radius, 1e-3, 1000);
   ob.predator = o.boolean("predator", false);
+  if (o.has("fish")) {  // drawn as this fish, swimming the obstacle's path
+    if (!o.has("path")) o.fail("fish", "a fish drawn for an obstacle needs the obstacle to have a \"path\"");
+    check_unplaced(o.object("fish"));
+    fish = read_fish(o.object("fish"));
+  }
   o.finish();
   return ob;
 }
@@ -99,7 +105,10 @@ SchoolDesc read_school(JsonReader school, JsonReader fish) {
     mill.finish();
     spec.mill.push_back(m);
   }
-  for (JsonReader o : school.objects("obstacles")) spec.obstacles.push_back(read_obstacle(o));
+  for (JsonReader o : school.objects("obstacles")) {
+    s.obstacle_fish.emplace_back();
+    spec.obstacles.push_back(read_obstacle(o, s.obstacle_fish.back()));
+  }
   school.finish();
   return s;
 }

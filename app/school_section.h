@@ -2,6 +2,7 @@
 // they start and how they move together (swim/school.h).
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "app/fish_section.h"
@@ -27,6 +28,8 @@ struct SchoolDesc {
   // placed as a whole (they do not bend into their turns).
   int pose_variants = 0;
   swim::SchoolSpec spec;  // its bodies filled from the kinds' rigs (scene_school.h)
+  // Per obstacle of spec: the fish drawn swimming its path, if any (a predator's look).
+  std::vector<std::optional<FishDesc>> obstacle_fish;
 };
 
 // The "school" object; `fish` is the scene's own fish section (it may not

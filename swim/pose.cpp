@@ -61,10 +61,11 @@ void pose_into(const Rig& rig, const SwimState& state, std::vector<Vec3d> points
   // Fins first, in rest space, on their own axes; then the body axis carries
   // them (docs/method.md §5): a fin's root, which its axis holds still, moves
   // exactly with the body, so the fin never separates from it.
-  if (pose.finned_positions.empty()) {
+  if (pose.finned_for != &rig) {
     pose.finned_positions = rest.positions;
     pose.finned_normals = rest.normals;
     pose.finned_binding = rig.binding;
+    pose.finned_for = &rig;
   }
   std::vector<Vec3f> p, n;
   deform::Binding spread;

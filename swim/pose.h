@@ -21,6 +21,7 @@ struct FishPose {
   // vertices change).
   std::vector<Vec3f> finned_positions, finned_normals;
   deform::Binding finned_binding;
+  const Rig* finned_for = nullptr;  // the rig they belong to (a pose reused for another starts them again)
 };
 
 // The swim's state at `frame` (fractional: a shutter time between frames).

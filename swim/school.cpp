@@ -309,6 +309,31 @@ Vec3d SchoolObstacle::position(double time) const {
   return lerp(path[i], path[(i + 1) % path.size()], f);
 }
 
+SchoolTracks with_obstacle_tracks(const SchoolSpec& spec, const SchoolTracks& tracks,
+                                  std::span<const std::size_t> obstacles) {
+  const std::size_t n = tracks.fish_count();
+  SchoolTracks out(n + obstacles.size(), tracks.time_of(0), tracks.step());
+  std::vector<SchoolFish> row(n + obstacles.size());
+  const double dt = tracks.step();
+  for (std::size_t step = 0; step < tracks.steps(); ++step) {
+    const std::span<const SchoolFish> fish = tracks.step_samples(step);
+    std::copy(fish.begin(), fish.end(), row.begin());
+    const double t = tracks.time_of(step);
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      const SchoolObstacle& ob = spec.obstacles.at(obstacles[k]);
+      const Vec3d at = ob.position(t), ahead = ob.position(t + dt), behind = ob.position(t - dt);
+      const double moved = distance(behind, ahead);
+      // Standing still (before it sets off, or after it stops), it faces down its path.
+      const Vec3d along = ob.path.size() > 1 ? ob.path[1] - ob.path[0] : Vec3d{-1, 0, 0};
+      const Vec3d heading = moved > 1e-9 ? (ahead - behind) / moved : unit_or(along, {-1, 0, 0});
+      const double speed = moved / (2 * dt);
+      row[n + k] = {to_float(at), to_float(heading), float(speed), float(std::max(0.0, ob.speed * t))};
+    }
+    out.append(row);
+  }
+  return out;
+}
+
 void capsule_ends(const SchoolFish& f, const SchoolBody& b, Vec3d& snout, Vec3d& tail) {
   capsule_axis(to_double(f.position), to_double(f.heading), b, snout, tail);
 }
@@ -380,7 +405,8 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
   }
 
   const double cos_blind = std::cos(deg(0.5 * k.field_of_view_deg));
-  const double max_turn = deg(k.turn_rate_deg) * dt, max_pitch = deg(k.max_pitch_deg);
+  const double max_turn = deg(k.turn_rate_deg) * dt, max_flee_turn = deg(k.flee_turn_rate_deg) * dt;
+  const double max_pitch = deg(k.max_pitch_deg);
   const double noise = deg(k.noise_deg) * std::sqrt(dt);
   // The fine grid reaches every fish within the orientation zone and every
   // one whose capsule may touch by the step's end (`touch_reach`: the
@@ -396,6 +422,7 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
   SchoolTracks tracks(n, double(keep_from) * dt, dt);
   std::vector<SchoolFish> row(n);
   constexpr std::size_t kContacts = 24;  // each fish's neighbours whose capsules may touch
+  constexpr int kMaxPasses = 8;          // of pushing capsules apart, a step
   std::vector<std::uint32_t> contacts(n * kContacts), contact_count(n);
   for (long step = first; step < last; ++step) {
     const double time = double(step) * dt;
@@ -407,8 +434,11 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
     // The attraction zone's fish, gathered per coarse cell.
     const int reach = int(std::ceil(longest * k.attraction / coarse));
     const CellSums gather(x, coarse, reach);
-    std::vector<Vec3d> obstacle_at(spec.obstacles.size());
-    for (std::size_t o = 0; o < spec.obstacles.size(); ++o) obstacle_at[o] = spec.obstacles[o].position(time);
+    std::vector<Vec3d> obstacle_at(spec.obstacles.size()), obstacle_way(spec.obstacles.size());
+    for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
+      obstacle_at[o] = spec.obstacles[o].position(time);
+      obstacle_way[o] = unit_or(spec.obstacles[o].position(time + dt) - obstacle_at[o], {});  // zero when still
+    }
 
     grid.for_each_with_neighbours([&](std::size_t i, FishGrid::Near& around) {
       const double L = spec.bodies[i].length;
@@ -468,13 +498,30 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
       }
 
       double target_speed = cruise[i];
+      bool fleeing = false;
       for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
         const SchoolObstacle& ob = spec.obstacles[o];
         const Vec3d r = x[i] - obstacle_at[o];
         const double d = length(r), gap = d - ob.radius;
-        if (ob.predator && gap < k.flee_distance * L) {  // escape: straight away from it
-          desired = unit_or(unit_or(r, h[i]) * 2.0 + desired * (gap / (k.flee_distance * L)), h[i]);
+        // A moving predator that has gone past (the fish a body length
+        // behind it) is no longer fled: the school closes up behind it.
+        const Vec3d way = obstacle_way[o];
+        const bool passed = dot(r, way) < -(ob.radius + L);
+        if (ob.predator && gap < k.flee_distance * L && !passed) {
+          // Escape: away from it and out of its way, to the side of its
+          // line of motion the fish is on (the "fountain effect" of
+          // schools attacked: Hall, Wardle & MacLennan 1986, Mar. Biol. 91:143),
+          // but not into a neighbour.
+          const Vec3d aside = r - way * dot(r, way);
+          Vec3d flee = unit_or(unit_or(r, h[i]) + unit_or(aside, unit_or(r, h[i])) +
+                                   desired * (gap / (k.flee_distance * L)) + (crowded ? unit_or(away, h[i]) : Vec3d{}),
+                               h[i]);
+          // A dart to the side, not a U-turn: a fish keeps its way along its
+          // own heading, so that the school, once past, rejoins.
+          if (dot(flee, h[i]) < 0) flee = unit_or(flee - h[i] * dot(flee, h[i]), flee);
+          desired = flee;
           target_speed = std::max(target_speed, k.flee_speed * L);
+          fleeing = true;
         } else if (!ob.predator && gap < 2 * L && dot(r, h[i]) < 0) {  // ahead: steer round it
           desired = unit_or(desired + unit_or(r, h[i]) * (2 - std::max(gap, 0.0) / L), desired);
         }
@@ -483,7 +530,7 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
       // Noise: a random turn of the desired heading.
       FishRandom rnd(spec.seed, i, std::uint64_t(step - first));
       desired = unit_or(desired + Vec3d{rnd.gaussian(), rnd.gaussian(), rnd.gaussian()} * noise, desired);
-      h_next[i] = turn_toward(h[i], desired, max_turn, max_pitch);
+      h_next[i] = turn_toward(h[i], desired, fleeing ? max_flee_turn : max_turn, max_pitch);
       const double dv = std::clamp(target_speed - v[i], -k.speed_change * L * dt, k.speed_change * L * dt);
       v_next[i] = v[i] + dv;
       x_next[i] = x[i] + h_next[i] * (v_next[i] * dt);
@@ -519,7 +566,9 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
       }
       return p;
     };
-    for (int pass = 0; pass < 3; ++pass) {
+    // Passes go on until no fish is pushed by more than 0.2 % of a body
+    // length (a fleeing school needs several), at most kMaxPasses.
+    for (int pass = 0; pass < kMaxPasses; ++pass) {
       tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
         if (contact_count[i] <= kContacts) {
           push[i] = push_on(i, {&contacts[i * kContacts], contact_count[i]});
@@ -529,15 +578,18 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
           push[i] = push_on(i, around);
         }
       });
-      for (std::size_t i = 0; i < n; ++i) x[i] += push[i];
+      double most = 0;
+      for (std::size_t i = 0; i < n; ++i) x[i] += push[i], most = std::max(most, length(push[i]));
+      if (most < 2e-3 * mean_length) break;
     }
   }
   return tracks;
 }
 
 SchoolStats school_stats(const SchoolSpec& spec, const SchoolTracks& tracks, std::size_t step) {
-  const std::size_t n = tracks.fish_count();
-  const std::span<const SchoolFish> now = tracks.step_samples(step);
+  const std::size_t n = spec.bodies.size();  // the school's own fish: any after them are not counted
+  if (tracks.fish_count() < n) throw std::invalid_argument("school_stats: the tracks have fewer fish than the spec");
+  const std::span<const SchoolFish> now = tracks.step_samples(step).first(n);
   SchoolStats s;
   Vec3d heading{}, centroid{};
   double longest = 0;
@@ -552,7 +604,7 @@ SchoolStats school_stats(const SchoolSpec& spec, const SchoolTracks& tracks, std
   s.mean_speed /= double(n);
   if (step > 0) {
     Vec3d before{};
-    for (const SchoolFish& f : tracks.step_samples(step - 1)) before += to_double(f.position);
+    for (const SchoolFish& f : tracks.step_samples(step - 1).first(n)) before += to_double(f.position);
     s.group_speed = distance(s.centroid, before / double(n)) / tracks.step();
   }
   Vec3d momentum{};

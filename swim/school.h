@@ -42,6 +42,7 @@ struct SchoolBehaviour {
   // away at flee_speed; it rejoins by attraction once out of reach.
   double flee_distance = 4;
   double flee_speed = 3.5;
+  double flee_turn_rate_deg = 180;  // escapes turn faster than cruising does
 };
 
 // Where the fish are at the first frame: uniformly inside a box, a sphere,
@@ -133,6 +134,11 @@ class SchoolTracks {
 // before it).
 SchoolTracks simulate_school(const SchoolSpec& spec, double end_time);
 
+// The tracks with a fish more for each obstacle listed: where it is at each
+// step, heading along its path at its speed (a predator drawn as a fish).
+SchoolTracks with_obstacle_tracks(const SchoolSpec& spec, const SchoolTracks& tracks,
+                                  std::span<const std::size_t> obstacles);
+
 // Statistics of one step (docs/schools.md).
 struct SchoolStats {
   double polarisation = 0;     // length of the mean unit heading: 1 all aligned, ~0 disordered
@@ -144,6 +150,8 @@ struct SchoolStats {
   double milling = 0;          // |mean angular momentum about the centroid| / (r v): 1 a perfect mill
   Vec3d centroid;              // metres
 };
+// Of the school's own fish (spec.bodies), at one step of `tracks`; fish past
+// them in the tracks (with_obstacle_tracks) are left out.
 SchoolStats school_stats(const SchoolSpec& spec, const SchoolTracks& tracks, std::size_t step);
 
 // The two ends of fish's capsule axis (snout, tail) for a fish at a step.

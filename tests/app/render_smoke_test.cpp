@@ -225,6 +225,34 @@ TEST(RenderSmoke, ASchoolRendersTheSameWhateverTheThreadCountAndItsFishMove) {
   }
 }
 
+// An obstacle with a fish is drawn as that fish swimming its path: a kind
+// of its own, after the school's fish, in the frame where the path crosses.
+TEST(RenderSmoke, AnObstaclesFishIsDrawnAlongItsPath) {
+  Scene scene = small_school(0);
+  const render::Image without = school_frame(scene, 2, 3);
+  swim::SchoolObstacle ob;
+  ob.path = {{0, -0.3, 3}, {0, -0.3, -3}};  // across the middle of the picture, below the school
+  ob.speed = 1, ob.radius = 0.2, ob.predator = true;
+  scene.school->spec.obstacles.push_back(ob);
+  scene.school->obstacle_fish.emplace_back(scene.fish);
+  scene.school->obstacle_fish.back()->length = 0.8;
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
+  const SceneSchool school = make_scene_school(scene, rig);
+  ASSERT_EQ(school.kind.size(), 13u);
+  EXPECT_EQ(school.schooling(), 12u);
+  EXPECT_EQ(school.kind.back(), school.rigs.size() - 1);
+  EXPECT_LT(
+      distance(to_double(school.tracks.at_time(12, 3 / scene.frame_rate).position), ob.position(3 / scene.frame_rate)),
+      1e-5);
+  const render::Image with = school_frame(scene, 2, 3);
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < with.pixels.size(); ++i) changed += distance(with.pixels[i], without.pixels[i]) > 0.05f;
+  EXPECT_GT(changed, with.pixels.size() / 100) << "the predator is not in the frame";
+  EXPECT_NE(parse_error(R"({"school": {"obstacles": [{"position": [0, 0, 0], "fish": {"species": "tuna"}}]}})")
+                .find("needs the obstacle to have a \"path\""),
+            std::string::npos);
+}
+
 TEST(RenderSmoke, ASchoolPlacesItsFishItself) {
   const std::string base = R"({"school": {"count": 3}, "fish": )";
   EXPECT_NE(parse_error(base + R"({"position": [1, 0, 0]}})").find("the school places its fish"), std::string::npos);

@@ -32,6 +32,26 @@ double sweep_near(const Rig& rig, const std::vector<FishPose>& poses, float x) {
   return hi - lo;
 }
 
+// A pose buffer reused for another rig (a school's batches mix kinds) gives
+// what a fresh one does: nothing of the first rig's fins stays in it.
+TEST(Rig, APoseReusedForAnotherRigIsPosedAfresh) {
+  const Rig tuna = coarse();
+  const Rig other = make_rig(fish::find_species("horse_mackerel")->make({0.3f, 40, 16}),
+                             fish::find_species("horse_mackerel")->make({0.3f, 40, 16}).fins, {});
+  const SwimState state = steady_state(tuna.spec.swim, 0.3);
+  FishPose reused;
+  pose_into(tuna, state, reused);
+  pose_into(other, steady_state(other.spec.swim, 0.3), reused);
+  const FishPose fresh = pose_at(other, steady_state(other.spec.swim, 0.3));
+  ASSERT_EQ(reused.positions.size(), fresh.positions.size());
+  EXPECT_TRUE(std::equal(reused.positions.begin(), reused.positions.end(), fresh.positions.begin(),
+                         [](Vec3f a, Vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; }));
+  pose_into(tuna, state, reused);  // and back
+  const FishPose tuna_fresh = pose_at(tuna, state);
+  EXPECT_TRUE(std::equal(reused.positions.begin(), reused.positions.end(), tuna_fresh.positions.begin(),
+                         [](Vec3f a, Vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; }));
+}
+
 TEST(Rig, BindsEveryVertexInsideTheAxis) {
   const Rig rig = coarse();
   EXPECT_TRUE(rig.binding.outside.empty());

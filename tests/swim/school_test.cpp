@@ -122,6 +122,42 @@ TEST(School, FishFleeAPredatorAndRegroupAfterIt) {
   EXPECT_GT(school_stats(spec, tracks, tracks.steps() - 1).polarisation, 0.8) << "the school did not regroup";
 }
 
+// An obstacle drawn as a fish gets a track of its own after the school's:
+// where the obstacle is, heading along its path at its speed; the school's
+// tracks and stats are as they were.
+TEST(School, AnObstacleTrackFollowsItsPathAfterTheSchoolsFish) {
+  SchoolSpec spec = cruising_school(30);
+  spec.warmup = 0.5;
+  SchoolObstacle predator;
+  predator.path = {{-3, 0, 4}, {-3, 0, -4}, {3, 0, -4}};
+  predator.speed = 2;
+  predator.predator = true;
+  spec.obstacles.push_back(predator);
+  const SchoolTracks tracks = simulate_school(spec, 5.0);
+  const std::size_t drawn[] = {0};
+  const SchoolTracks with = with_obstacle_tracks(spec, tracks, drawn);
+  ASSERT_EQ(with.fish_count(), 31u);
+  ASSERT_EQ(with.steps(), tracks.steps());
+  for (std::size_t step = 0; step < with.steps(); ++step) {
+    ASSERT_EQ(0,
+              std::memcmp(with.step_samples(step).data(), tracks.step_samples(step).data(), 30 * sizeof(SchoolFish)));
+    const double t = with.time_of(step);
+    const SchoolFish& p = with.at(30, step);
+    EXPECT_LT(distance(to_double(p.position), predator.position(t)), 1e-5) << t;
+    EXPECT_NEAR(length(p.heading), 1.0, 1e-5);
+    if (t > 0.1 && t < 3.9) {  // the first leg: toward -z at 2 m/s
+      EXPECT_NEAR(p.heading.z, -1.0, 1e-5) << t;
+    }
+    if (t > 4.1 && t < 6.9) {  // the second: toward +x
+      EXPECT_NEAR(p.heading.x, 1.0, 1e-5) << t;
+      EXPECT_NEAR(p.speed, 2.0, 1e-4) << t;
+    }
+  }
+  const SchoolStats a = school_stats(spec, tracks, 20), b = school_stats(spec, with, 20);
+  EXPECT_EQ(a.polarisation, b.polarisation);
+  EXPECT_EQ(a.nearest_min_bl, b.nearest_min_bl);
+}
+
 TEST(School, StatsNearestNeighbourAgreesWithAllPairs) {
   const SchoolSpec spec = cruising_school(120);
   const SchoolTracks tracks = simulate_school(spec, 0.5);

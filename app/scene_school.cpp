@@ -43,14 +43,15 @@ SceneSchool make_scene_school(const Scene& scene, const swim::Rig& fish) {
   std::normal_distribution<double> normal;
   std::uniform_real_distribution<double> uniform(0, 2 * std::numbers::pi);
   s.spec = d.spec;
+  std::vector<swim::SchoolBody> kind_body;  // each kind's capsule, at its rig's size
+  for (const swim::Rig& rig : s.rigs) kind_body.push_back(swim::school_body(rig));
   for (std::size_t i = 0; i < s.kind.size(); ++i) {
-    const swim::Rig& rig = s.rigs[s.kind[i]];
     const double scale = std::clamp(1 + d.length_spread * normal(rng), 0.5, 1.5);
     s.swimmers.push_back({i, scale, uniform(rng)});
     Vec3f tint;
     for (int c = 0; c < 3; ++c) tint[c] = float(std::clamp(1 + d.colour_spread * normal(rng), 0.5, 1.5));
     s.tints.push_back(tint);
-    swim::SchoolBody body = swim::school_body(rig);
+    swim::SchoolBody body = kind_body[s.kind[i]];
     body.length *= scale, body.radius *= scale;
     s.spec.bodies.push_back(body);
   }

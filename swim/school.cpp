@@ -423,6 +423,7 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
   std::vector<SchoolFish> row(n);
   constexpr std::size_t kContacts = 24;  // each fish's neighbours whose capsules may touch
   constexpr int kMaxPasses = 8;          // of pushing capsules apart, a step
+  std::vector<char> moved(n);            // by the last pass
   std::vector<std::uint32_t> contacts(n * kContacts), contact_count(n);
   for (long step = first; step < last; ++step) {
     const double time = double(step) * dt;
@@ -450,7 +451,7 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
       around.distances_from(xi);
       std::uint32_t* touch = &contacts[i * kContacts];
       std::uint32_t touching = 0;
-      const double nearest_cut = std::max(ro * ro, touch_reach * touch_reach);
+      const double nearest_cut = std::max({ro * ro, touch_reach * touch_reach, 1.3 * L * 1.3 * L});
       for (std::size_t c = 0; c < around.size(); ++c) {
         const double d2 = around.d2[c];
         if (d2 >= nearest_cut) continue;  // most of them: neither zone nor touch
@@ -464,8 +465,13 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
         const Vec3d r = around.at(c) - xi;
         const double d = std::sqrt(d2);
         if (d < 1e-9) continue;
-        if (d < rr) {
-          away -= r / d, crowded = true;  // the zone of repulsion is seen all round
+        // The zone of repulsion is seen all round, and stretched along the
+        // heading to a body length and a tenth: a fish in file ahead or
+        // behind is too close before its body meets this one's.
+        const double along = dot(r, h[i]), file = std::max(rr, 0.55 * (L + spec.bodies[j].length));
+        const double stretched2 = d2 - along * along + along * along * (rr * rr) / (file * file);
+        if (stretched2 < rr * rr) {
+          away -= r / d, crowded = true;
         } else if (seen(r, d)) {
           align += h[j], aligned = true;
         }
@@ -568,10 +574,18 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
     };
     // Passes go on until no fish is pushed by more than 0.2 % of a body
     // length (a fleeing school needs several), at most kMaxPasses.
+    // After the first pass only fish that moved, or have a neighbour that
+    // did, can be pushed again: the others are skipped, their push still 0.
     for (int pass = 0; pass < kMaxPasses; ++pass) {
       tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-        if (contact_count[i] <= kContacts) {
-          push[i] = push_on(i, {&contacts[i * kContacts], contact_count[i]});
+        const std::uint32_t* mine = &contacts[i * kContacts];
+        const std::uint32_t count = contact_count[i];
+        if (pass > 0 && count <= kContacts && !moved[i] &&
+            std::none_of(mine, mine + count, [&](std::uint32_t j) { return moved[j] != 0; }) &&
+            spec.obstacles.empty()) {
+          push[i] = {};
+        } else if (count <= kContacts) {
+          push[i] = push_on(i, {mine, count});
         } else {  // crowded past the list: the grid again (its cells are far wider than a step)
           std::vector<std::uint32_t> around;
           grid.near(grid.cell_of(x[i]), 1, [&](std::uint32_t j) { around.push_back(j); });
@@ -579,7 +593,10 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
         }
       });
       double most = 0;
-      for (std::size_t i = 0; i < n; ++i) x[i] += push[i], most = std::max(most, length(push[i]));
+      for (std::size_t i = 0; i < n; ++i) {
+        moved[i] = push[i].x != 0 || push[i].y != 0 || push[i].z != 0;
+        x[i] += push[i], most = std::max(most, length(push[i]));
+      }
       if (most < 2e-3 * mean_length) break;
     }
   }

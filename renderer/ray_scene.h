@@ -11,6 +11,8 @@
 // place it, under the top-level BVH with the other meshes (Embree's
 // two-level scenes, its instanced_geometry tutorial): a school's fish share
 // a few posed meshes, or each has its own and only the top level is rebuilt.
+// An instanced mesh is stored as quads (renderer/quads.h) in a compact BVH,
+// and its copies share its index buffer; hits still name its triangles.
 #pragma once
 
 #include <cstdint>

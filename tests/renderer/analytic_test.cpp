@@ -151,6 +151,47 @@ TEST(Analytic, InstancesRenderAsTheMeshMovedByHand) {
                std::invalid_argument);  // the floor is not instanced
 }
 
+// A copy (add_instanced_copy) shares its mesh's triangles, parts and
+// colours and has positions of its own: moved by update_mesh, it renders as
+// a mesh of those positions does, while the mesh it copies stays put.
+TEST(Analytic, AnInstancedCopyRendersAsAMeshOfItsOwnPositions) {
+  Lights lights;
+  lights.suns.push_back({.direction = {0.4f, 1, 0.3f}, .irradiance = {2, 2, 2}});
+  const RenderSettings s{.width = 48, .height = 48, .spp = 4, .max_depth = 3};
+  const Camera cam{.position = {0, 5, 0.01f}, .look_at = {0, 0, 0}, .up = {0, 0, -1}, .fov_deg = 50};
+  Mesh ball = make_sphere({0, 0, 0}, 0.4f, 12);
+  ball.colors.assign(ball.positions.size(), {0.9f, 0.6f, 0.3f});
+  Mesh squashed = ball;  // flattened into a lens and turned on its side
+  for (Vec3f& p : squashed.positions) p = {p.y, 0.4f * p.x, 1.3f * p.z};
+  squashed.normals = compute_normals(squashed.positions, squashed.indices);
+  const Affine left{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-0.9f, 0.4f, 0}},
+      right{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0.9f, 0.4f, 0}};
+
+  Renderer separate, copied;
+  for (Renderer* r : {&separate, &copied}) {
+    r->set_materials({lambert(0.8f)});
+    r->add_mesh(make_floor(0, 4), false);
+  }
+  const std::uint32_t a = separate.add_instanced_mesh(ball, false), b = separate.add_instanced_mesh(squashed, false);
+  separate.set_instances({{{a, left, left, false}, {1, 1, 1}}, {{b, right, right, false}, {1, 1, 1}}});
+  separate.commit();
+  const std::uint32_t original = copied.add_instanced_mesh(ball, true),
+                      copy = copied.add_instanced_copy(original, true);
+  copied.update_mesh(copy, squashed.positions, squashed.normals);
+  copied.set_instances({{{original, left, left, false}, {1, 1, 1}}, {{copy, right, right, false}, {1, 1, 1}}});
+  copied.commit();
+  EXPECT_THROW(copied.add_instanced_copy(0, true), std::invalid_argument);  // the floor is not instanced
+
+  const Image one = separate.render(cam, lights, s, 0).image, two = copied.render(cam, lights, s, 0).image;
+  double differ = 0, total = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      differ += std::abs(one.at(x, y).x - two.at(x, y).x) + std::abs(one.at(x, y).z - two.at(x, y).z);
+      total += one.at(x, y).x + one.at(x, y).z;
+    }
+  EXPECT_LT(differ / total, 1e-4);
+}
+
 TEST(Analytic, SameImageWhateverTheThreadCount) {
   auto render = [] {
     Renderer r;

@@ -451,7 +451,8 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
       around.distances_from(xi);
       std::uint32_t* touch = &contacts[i * kContacts];
       std::uint32_t touching = 0;
-      const double nearest_cut = std::max({ro * ro, touch_reach * touch_reach, 1.3 * L * 1.3 * L});
+      const double file_reach = 0.55 * (L + longest);  // the zone of repulsion's reach along the heading, at most
+      const double nearest_cut = std::max({ro * ro, touch_reach * touch_reach, file_reach * file_reach});
       for (std::size_t c = 0; c < around.size(); ++c) {
         const double d2 = around.d2[c];
         if (d2 >= nearest_cut) continue;  // most of them: neither zone nor touch

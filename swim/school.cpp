@@ -462,7 +462,6 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
           if (touching < kContacts) touch[touching] = j;
           ++touching;
         }
-        if (d2 >= ro * ro) continue;
         const Vec3d r = around.at(c) - xi;
         const double d = std::sqrt(d2);
         if (d < 1e-9) continue;
@@ -473,7 +472,7 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
         const double stretched2 = d2 - along * along + along * along * (rr * rr) / (file * file);
         if (stretched2 < rr * rr) {
           away -= r / d, crowded = true;
-        } else if (seen(r, d)) {
+        } else if (d2 < ro * ro && seen(r, d)) {
           align += h[j], aligned = true;
         }
       }

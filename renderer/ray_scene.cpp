@@ -257,7 +257,7 @@ void RayScene::update_positions(std::uint32_t geometry, std::span<const Vec3f> p
 }
 
 std::span<const Vec3f> RayScene::positions(std::uint32_t geometry) const {
-  return {impl_->vertex_data.at(geometry), impl_->vertex_counts.at(geometry)};
+  return {impl_->vertex_data[geometry], impl_->vertex_counts[geometry]};  // on the shading path: unchecked
 }
 
 void RayScene::set_cut_out(std::uint32_t geometry, CutOut cut_out) {

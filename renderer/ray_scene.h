@@ -84,7 +84,7 @@ class RayScene {
   void update_positions(std::uint32_t geometry, std::span<const Vec3f> positions,
                         std::span<const Vec3f> positions_close = {});
   // A mesh's positions at shutter open, as the rays see them (in its own
-  // space for an instanced mesh); valid while the scene lives.
+  // space for an instanced mesh); valid while the scene lives. `geometry` must be an id it gave.
   std::span<const Vec3f> positions(std::uint32_t geometry) const;
   // Whether a hit on a triangle (its index, barycentrics u and v of vertices
   // 1 and 2) passes through it: a cut-out. Embree calls it while it

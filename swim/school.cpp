@@ -575,14 +575,15 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
     // Passes go on until no fish is pushed by more than 0.2 % of a body
     // length (a fleeing school needs several), at most kMaxPasses.
     // After the first pass only fish that moved, or have a neighbour that
-    // did, can be pushed again: the others are skipped, their push still 0.
+    // did, can be pushed again: the others' push was 0 (they did not move)
+    // and nothing around them changed (obstacles stand still between
+    // passes), so they are skipped.
     for (int pass = 0; pass < kMaxPasses; ++pass) {
       tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
         const std::uint32_t* mine = &contacts[i * kContacts];
         const std::uint32_t count = contact_count[i];
         if (pass > 0 && count <= kContacts && !moved[i] &&
-            std::none_of(mine, mine + count, [&](std::uint32_t j) { return moved[j] != 0; }) &&
-            spec.obstacles.empty()) {
+            std::none_of(mine, mine + count, [&](std::uint32_t j) { return moved[j] != 0; })) {
           push[i] = {};
         } else if (count <= kContacts) {
           push[i] = push_on(i, {mine, count});

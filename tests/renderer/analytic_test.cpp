@@ -91,6 +91,18 @@ TEST(Analytic, SunOnLambertianFloorAndItsShadow) {
   EXPECT_LT(img.at(px, s.height / 2).x, 1e-6f);
 }
 
+// The summed absolute difference of two images' red and blue, over the
+// first's summed red and blue.
+double red_blue_difference(const Image& one, const Image& two) {
+  double differ = 0, total = 0;
+  for (int y = 0; y < one.height; ++y)
+    for (int x = 0; x < one.width; ++x) {
+      differ += std::abs(one.at(x, y).x - two.at(x, y).x) + std::abs(one.at(x, y).z - two.at(x, y).z);
+      total += one.at(x, y).x + one.at(x, y).z;
+    }
+  return differ / total;
+}
+
 // An instanced mesh is seen where its placement puts it, as the same mesh
 // moved there by hand is: a rotated, scaled and moved ball with a tint, and
 // a second instance of it, render the image of the two balls made in place
@@ -131,13 +143,7 @@ TEST(Analytic, InstancesRenderAsTheMeshMovedByHand) {
   instanced.commit();
 
   const Image one = by_hand.render(cam, lights, s, 0).image, two = instanced.render(cam, lights, s, 0).image;
-  double differ = 0, total = 0;
-  for (int y = 0; y < s.height; ++y)
-    for (int x = 0; x < s.width; ++x) {
-      differ += std::abs(one.at(x, y).x - two.at(x, y).x) + std::abs(one.at(x, y).z - two.at(x, y).z);
-      total += one.at(x, y).x + one.at(x, y).z;
-    }
-  EXPECT_LT(differ / total, 2e-3);
+  EXPECT_LT(red_blue_difference(one, two), 2e-3);
   // The tinted ball is there: its disc (about 110 pixels) is redder than blue.
   int red = 0;
   for (int y = 0; y < s.height; ++y)
@@ -183,13 +189,7 @@ TEST(Analytic, AnInstancedCopyRendersAsAMeshOfItsOwnPositions) {
   EXPECT_THROW(copied.add_instanced_copy(0, true), std::invalid_argument);  // the floor is not instanced
 
   const Image one = separate.render(cam, lights, s, 0).image, two = copied.render(cam, lights, s, 0).image;
-  double differ = 0, total = 0;
-  for (int y = 0; y < s.height; ++y)
-    for (int x = 0; x < s.width; ++x) {
-      differ += std::abs(one.at(x, y).x - two.at(x, y).x) + std::abs(one.at(x, y).z - two.at(x, y).z);
-      total += one.at(x, y).x + one.at(x, y).z;
-    }
-  EXPECT_LT(differ / total, 1e-4);
+  EXPECT_LT(red_blue_difference(one, two), 1e-4);
 }
 
 TEST(Analytic, SameImageWhateverTheThreadCount) {

@@ -1,6 +1,7 @@
 // finray stats: how the swimming body keeps its shape, and what its gait
 // measures, frame by frame.
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -107,14 +108,15 @@ nlohmann::json school_json(const Scene& scene, const swim::Rig& rig, const std::
     const swim::SchoolStats s =
         swim::school_stats(school.spec, school.tracks, std::min(step, school.tracks.steps() - 1));
     std::vector<std::vector<Vec3f>> bodies(school.kind.size());
-    for (std::size_t i = 0; i < school.kind.size(); ++i) {
+    std::vector<double> frequency(school.kind.size());
+    tbb::parallel_for(std::size_t(0), school.kind.size(), [&](std::size_t i) {  // each fish on its own
       const swim::Rig& kind = school.rigs[school.kind[i]];
       swim::FishPose pose;
       swim::pose_school_fish(kind, school.tracks, school.swimmers[i], time, pose);
       bodies[i] = std::move(pose.positions);
-      const double f = swim::school_state(kind, school.tracks, school.swimmers[i], time).frequency;
-      low = std::min(low, f), high = std::max(high, f);
-    }
+      frequency[i] = swim::school_state(kind, school.tracks, school.swimmers[i], time).frequency;
+    });
+    for (const double f : frequency) low = std::min(low, f), high = std::max(high, f);
     rows.push_back({{"frame", frame},
                     {"polarisation", s.polarisation},
                     {"nearest_neighbour_mean_bl", s.nearest_mean_bl},

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "core/pattern.h"
 #include "core/texture.h"
 #include "core/vecmath.h"
 
@@ -27,8 +28,24 @@ struct Material {
   float roughness = 0.5f;                 // perceptual roughness; GGX alpha = roughness^2
   float specular = 0.5f;                  // dielectric reflectance scale: F0 = 0.08 * specular (0.5 -> 4 %)
   // Share of the diffuse base passed through to the other side of a thin
-  // sheet (a fin) instead of reflected: diffuse transmission, 0 .. 1.
+  // sheet (a fin) instead of reflected: diffuse transmission, 0 .. 1
+  // (glTF's KHR_materials_diffuse_transmission), in `transmission_color`
+  // times the base colour.
   float transmission = 0;
+  Vec3f transmission_color = {1, 1, 1};
+  // A thin film over the specular layer, whose interference colours the
+  // reflection (glTF's KHR_materials_iridescence; renderer/bsdf.h): its
+  // weight 0 .. 1, its index of refraction, and its thickness in nanometres,
+  // from the minimum to the maximum as a pattern's `film` goes from 0 to 1.
+  float iridescence = 0;
+  float iridescence_ior = 1.3f;
+  float iridescence_thickness_min = 100;
+  float iridescence_thickness_max = 400;
+  // A clear refracting body of this index of refraction (an eye's cornea;
+  // glTF's KHR_materials_transmission with KHR_materials_volume and _ior):
+  // when set, the surface is a smooth or rough dielectric boundary (GGX,
+  // `roughness`) and nothing else; 0: an opaque or thin surface.
+  float refraction_ior = 0;
   float coat = 0;                // weight of a clear GGX coat over everything (wet skin), 0 .. 1
   float coat_roughness = 0.05f;  // perceptual roughness of the coat
   Vec3f emission = {};           // emitted radiance, W/(m^2 sr), from both sides
@@ -45,6 +62,8 @@ struct Material {
   // glTF's metallicRoughnessTexture, linear data: green multiplies roughness, blue metallic.
   std::shared_ptr<const Texture> metallic_roughness_texture;
   std::shared_ptr<const Texture> emission_texture;  // multiplies emission (glTF's emissiveTexture)
+  // Painted procedurally where a ray hits, over the textures (core/pattern.h).
+  std::shared_ptr<const SurfacePattern> pattern;
 };
 
 }  // namespace finray

@@ -17,6 +17,8 @@ void validate_mesh(const Mesh& mesh) {
     fail(std::to_string(mesh.colors.size()) + " colours for " + std::to_string(nv) + " vertices");
   if (!mesh.uvs.empty() && mesh.uvs.size() != nv)
     fail(std::to_string(mesh.uvs.size()) + " texture coordinates for " + std::to_string(nv) + " vertices");
+  if (!mesh.uvs2.empty() && mesh.uvs2.size() != nv)
+    fail(std::to_string(mesh.uvs2.size()) + " second texture coordinates for " + std::to_string(nv) + " vertices");
   if (mesh.triangle_part.size() != triangle_count(mesh))
     fail(std::to_string(mesh.triangle_part.size()) + " triangle part ids for " + std::to_string(triangle_count(mesh)) +
          " triangles");
@@ -59,10 +61,13 @@ void append_geometry(Mesh& mesh, const Mesh& other) {
     if (other.colors.empty()) mesh.colors.resize(mesh.positions.size(), {1, 1, 1});
     else mesh.colors.insert(mesh.colors.end(), other.colors.begin(), other.colors.end());
   }
-  if (!mesh.uvs.empty() || !other.uvs.empty()) {
-    mesh.uvs.resize(vertex_offset, Vec2f{});
-    if (other.uvs.empty()) mesh.uvs.resize(mesh.positions.size(), Vec2f{});
-    else mesh.uvs.insert(mesh.uvs.end(), other.uvs.begin(), other.uvs.end());
+  for (auto set : {&Mesh::uvs, &Mesh::uvs2}) {
+    std::vector<Vec2f>& to = mesh.*set;
+    const std::vector<Vec2f>& from = other.*set;
+    if (to.empty() && from.empty()) continue;
+    to.resize(vertex_offset, Vec2f{});
+    if (from.empty()) to.resize(mesh.positions.size(), Vec2f{});
+    else to.insert(to.end(), from.begin(), from.end());
   }
   for (std::uint32_t i : other.indices) mesh.indices.push_back(i + vertex_offset);
   mesh.triangle_part.insert(mesh.triangle_part.end(), other.triangle_part.begin(), other.triangle_part.end());
@@ -82,6 +87,7 @@ Mesh keep_triangles(const Mesh& mesh, const std::vector<bool>& keep) {
     out.normals.push_back(mesh.normals[i]);
     if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[i]);
     if (!mesh.uvs.empty()) out.uvs.push_back(mesh.uvs[i]);
+    if (!mesh.uvs2.empty()) out.uvs2.push_back(mesh.uvs2[i]);
   }
   for (std::size_t t = 0; t < triangle_count(mesh); ++t) {
     if (!keep[t]) continue;

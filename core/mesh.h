@@ -21,6 +21,7 @@ struct Mesh {
   std::vector<Vec3f> normals;                // unit, one per position
   std::vector<Vec3f> colors;                 // linear RGB per vertex, multiplies the material colour; may be empty
   std::vector<Vec2f> uvs;                    // texture coordinates per vertex; may be empty
+  std::vector<Vec2f> uvs2;                   // a second set (glTF's TEXCOORD_1); may be empty
   std::vector<std::uint32_t> indices;        // three per triangle, counter-clockwise seen from outside
   std::vector<std::uint32_t> triangle_part;  // part index of each triangle
   std::vector<MeshPart> parts;               // at least one
@@ -34,12 +35,14 @@ void validate_mesh(const Mesh& mesh);
 
 // The texture coordinates at a point of triangle `tri`, given by the
 // barycentric weights u and v of its second and third vertices (Embree's).
-// The mesh must have uvs.
-inline Vec2f interpolate_uv(const Mesh& mesh, std::size_t tri, float u, float v) {
-  const Vec2f a = mesh.uvs[mesh.indices[3 * tri]], b = mesh.uvs[mesh.indices[3 * tri + 1]],
-              c = mesh.uvs[mesh.indices[3 * tri + 2]];
+// `uvs` must have a pair per vertex (the mesh's uvs or uvs2).
+inline Vec2f interpolate_uv(const Mesh& mesh, const std::vector<Vec2f>& uvs, std::size_t tri, float u, float v) {
+  const Vec2f a = uvs[mesh.indices[3 * tri]], b = uvs[mesh.indices[3 * tri + 1]], c = uvs[mesh.indices[3 * tri + 2]];
   const float w = 1 - u - v;
   return {a.x * w + b.x * u + c.x * v, a.y * w + b.y * u + c.y * v};
+}
+inline Vec2f interpolate_uv(const Mesh& mesh, std::size_t tri, float u, float v) {
+  return interpolate_uv(mesh, mesh.uvs, tri, u, v);
 }
 
 // Area-weighted vertex normals from the triangles. A vertex no non-degenerate

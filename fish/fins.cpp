@@ -500,8 +500,8 @@ bool refine_coarse_fins(FishModel& model, const std::vector<FoundFin>& found, fl
             midpoint.emplace(key(a, b), std::uint32_t(mesh.positions.size())).second) {
           mesh.positions.push_back(0.5f * (mesh.positions[a] + mesh.positions[b]));
           mesh.normals.push_back(normalize(mesh.normals[a] + mesh.normals[b]));
-          if (!mesh.uvs.empty())
-            mesh.uvs.push_back({0.5f * (mesh.uvs[a].x + mesh.uvs[b].x), 0.5f * (mesh.uvs[a].y + mesh.uvs[b].y)});
+          for (std::vector<Vec2f>* uvs : {&mesh.uvs, &mesh.uvs2})
+            if (!uvs->empty()) uvs->push_back({0.5f * ((*uvs)[a].x + (*uvs)[b].x), 0.5f * ((*uvs)[a].y + (*uvs)[b].y)});
           if (!mesh.colors.empty()) mesh.colors.push_back(0.5f * (mesh.colors[a] + mesh.colors[b]));
           in_fin.push_back(true);
         }

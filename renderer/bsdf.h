@@ -3,8 +3,20 @@
 // the Masking-Shadowing Function", JCGT 3(2); Walter et al. 2007; Karis 2013,
 // "Real Shading in Unreal Engine 4"), metallic-roughness parameterised as in
 // glTF; under an optional clear GGX coat (Kulla & Conty 2017's layering,
-// simplified: the base sees what the coat's Fresnel lets through); with
-// diffuse transmission through thin sheets such as fins.
+// simplified: the layers below see what the coat's and the specular layer's
+// Fresnel let through, on the way in and on the way out, so the whole is
+// reciprocal); with diffuse transmission through thin sheets such as fins.
+//
+// The specular layer may carry a thin film whose interference colours it
+// (Belcour & Barla 2017, "A Practical Extension to Microfacet Theory for the
+// Modeling of Varying Iridescence", ACM TOG 36(4); as glTF's
+// KHR_materials_iridescence evaluates it): the silvering of fish skin, whose
+// guanine platelets are such films (Denton & Nicol 1965, J. Mar. Biol.
+// Assoc. UK 45:683).
+//
+// A material with a refraction index is instead a rough dielectric boundary,
+// reflecting and refracting (Walter et al. 2007, "Microfacet Models for
+// Refraction through Rough Surfaces"): an eye's cornea.
 //
 // All directions are in the local shading frame, with the normal along +z on
 // the side of wo (wo.z > 0); wi.z < 0 is transmission to the other side.
@@ -24,11 +36,39 @@ struct SurfaceParams {
   float alpha;     // GGX roughness alpha, clamped away from zero
   float coat;      // clear coat weight
   float coat_alpha;
+  float film = 0;            // the thin film's weight over the specular layer, 0 .. 1
+  float film_ior = 1.3f;     // its index of refraction
+  float film_thickness = 0;  // nanometres
+  // A dielectric boundary: the index of refraction beyond the surface over
+  // the index on wo's side; 0: none (the layered model above).
+  float eta = 0;
 };
 
-// `roughness_metallic` multiplies the material's roughness and metallic (a
-// metallic-roughness texture's values at the point).
-SurfaceParams make_surface(const Material& m, Vec3f vertex_color, Vec2f roughness_metallic = {1, 1});
+// What a point adds to its material: multipliers from a texture or pattern,
+// and which side a ray arrives from.
+struct SurfaceInputs {
+  Vec3f color = {1, 1, 1};         // vertex colour, times textures and patterns
+  Vec2f roughness_metallic{1, 1};  // multiply the material's roughness and metallic
+  float film = 1;                  // the film's thickness from its minimum (0) to its maximum (1)
+  float iridescence = 1;           // multiplies the film's weight
+  float transmission = 1;          // multiplies the diffuse transmission
+  bool from_inside = false;        // the ray arrives from inside a closed refracting body
+};
+SurfaceParams make_surface(const Material& m, const SurfaceInputs& in = {});
+
+// The specular layer's reflectance at cos_theta from its half vector:
+// Schlick's, under the thin film where there is one.
+Vec3f specular_fresnel(const SurfaceParams& s, float cos_theta);
+
+// The reflectance of a film of index `film_ior` and `thickness_nm`, in a
+// medium of index 1, over a base of normal reflectance f0, at the incidence
+// cos_theta: Belcour & Barla's analytic spectral integration of the Airy
+// summation, as linear sRGB. A film of no thickness gives the base's Schlick.
+Vec3f thin_film_reflectance(float film_ior, float thickness_nm, Vec3f f0, float cos_theta);
+
+// Unpolarised Fresnel reflectance of a dielectric boundary, eta the index
+// beyond over the index before; 1 past the critical angle.
+float fresnel_dielectric(float cos_i, float eta);
 
 // The BSDF seen from one outgoing direction wo: what depends on wo alone
 // (the lobes' selection probabilities, the coat's and the specular layer's
@@ -38,8 +78,7 @@ struct BsdfAt {
   SurfaceParams s;
   Vec3f wo;
   std::array<float, 4> lobe;  // probability of sampling coat, specular, diffuse, transmission
-  float base;                 // share of the light the coat lets through to the layers below, from wo
-  float through;              // share the specular layer lets through to the diffuse base, from wo
+  float into_base;            // share of the light from wo that the coat and the specular layer let through
 };
 BsdfAt bsdf_at(const SurfaceParams& s, Vec3f wo);
 
@@ -60,7 +99,8 @@ struct BsdfSample {
   float pdf = 0;  // zero: no sample
 };
 // Picks a lobe (coat, specular, diffuse, transmission) by its estimated
-// albedo, then samples it.
+// albedo, then samples it; a dielectric picks reflection or refraction by
+// its Fresnel at a sampled microfacet.
 BsdfSample sample_bsdf(const BsdfAt& b, float u_lobe, Vec2f u);
 
 // The same for a single use: bsdf_at(s, wo) and then the call.

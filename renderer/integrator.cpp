@@ -22,12 +22,13 @@ constexpr int kRouletteFromDepth = 5;
 
 // Where the ray hit, ready for shading.
 struct SurfacePoint {
-  Vec3f p;                         // position
-  Vec3f ng;                        // unit geometric normal, facing the incoming ray
-  Vec3f ns;                        // unit shading normal, on the same side as ng
-  Vec3f color;                     // interpolated vertex colour, times the base colour texture
-  Vec2f roughness_metallic{1, 1};  // the metallic-roughness texture's multipliers
-  Vec3f emission;                  // emitted radiance (the material's, times its texture)
+  Vec3f p;   // position
+  Vec3f ng;  // unit geometric normal, facing the incoming ray
+  Vec3f ns;  // unit shading normal, on the same side as ng
+  // The interpolated vertex colour times the base colour texture and the
+  // pattern; the multipliers of textures and patterns; the side arrived from.
+  SurfaceInputs in;
+  Vec3f emission;  // emitted radiance (the material's, times its texture)
   const Material* material = nullptr;
   std::uint32_t part = 0;  // scene-wide part id
 };
@@ -43,14 +44,14 @@ struct TexturedHit {
   Vec3f dp_du, dp_dv;
   bool has_derivatives = false;
 
-  // `shape` has the triangles and uvs, `positions` where its vertices are.
-  TexturedHit(const Mesh& shape, std::span<const Vec3f> positions, std::size_t tri, const Hit& hit, float footprint,
-              float cos_incidence)
-      : uv(interpolate_uv(shape, tri, hit.u, hit.v)) {
+  // `shape` has the triangles and `uvs` (its uvs or uvs2), `positions` where its vertices are.
+  TexturedHit(const Mesh& shape, const std::vector<Vec2f>& uvs, std::span<const Vec3f> positions, std::size_t tri,
+              const Hit& hit, float footprint, float cos_incidence)
+      : uv(interpolate_uv(shape, uvs, tri, hit.u, hit.v)) {
     const std::uint32_t i0 = shape.indices[3 * tri], i1 = shape.indices[3 * tri + 1], i2 = shape.indices[3 * tri + 2];
     const Vec3f e1 = positions[i1] - positions[i0], e2 = positions[i2] - positions[i0];
-    const float du1 = shape.uvs[i1].x - shape.uvs[i0].x, dv1 = shape.uvs[i1].y - shape.uvs[i0].y;
-    const float du2 = shape.uvs[i2].x - shape.uvs[i0].x, dv2 = shape.uvs[i2].y - shape.uvs[i0].y;
+    const float du1 = uvs[i1].x - uvs[i0].x, dv1 = uvs[i1].y - uvs[i0].y;
+    const float du2 = uvs[i2].x - uvs[i0].x, dv2 = uvs[i2].y - uvs[i0].y;
     const float det = du1 * dv2 - du2 * dv1;
     const float area = length(cross(e1, e2));
     if (area > 0 && std::abs(det) > 0)
@@ -67,19 +68,24 @@ struct TexturedHit {
   Vec3f sample(const Texture& tex) const { return tex.sample(uv, lod(tex)); }
 };
 
-// The shading normal n bent by a tangent-space normal map. The tangent frame
-// is the triangle's own, from its (deformed) positions and uvs, so it follows
-// the swimming mesh without tangents to deform: x along increasing u, y along
-// decreasing v (glTF's convention), made orthonormal about the normal.
-Vec3f normal_mapped(const Material& m, const TexturedHit& at, Vec3f n) {
+// The shading normal n bent toward a tangent-space normal c. The tangent
+// frame is the triangle's own, from its (deformed) positions and uvs, so it
+// follows the swimming mesh without tangents to deform: x along increasing
+// u, y along decreasing v (glTF's convention), made orthonormal about the normal.
+Vec3f bent_normal(const TexturedHit& at, Vec3f n, Vec3f c) {
   if (!at.has_derivatives) return n;
   const Vec3f t = normalize(at.dp_du - n * dot(n, at.dp_du));
   Vec3f b = cross(n, t);
   if (dot(b, at.dp_dv) > 0) b = -b;  // +y of the map runs against increasing v
-  const Vec3f c = at.sample(*m.normal_texture) * 2.0f - Vec3f{1, 1, 1};
-  const Vec3f bent = normalize(t * (c.x * m.normal_scale) + b * (c.y * m.normal_scale) + n * c.z);
+  const Vec3f bent = normalize(t * c.x + b * c.y + n * c.z);
   return isfinite(bent) && length(bent) > 0 ? bent : n;
 }
+Vec3f normal_mapped(const Material& m, const TexturedHit& at, Vec3f n) {
+  const Vec3f c = at.sample(*m.normal_texture) * 2.0f - Vec3f{1, 1, 1};
+  return bent_normal(at, n, {c.x * m.normal_scale, c.y * m.normal_scale, c.z});
+}
+// A pattern's height slopes along u and v as a tangent-space normal.
+Vec3f sloped_normal(const TexturedHit& at, Vec3f n, Vec2f slope) { return bent_normal(at, n, {-slope.x, slope.y, 1}); }
 
 // An instance's placement at shutter time t (as Embree interpolates it).
 Affine placement_at(const Placement& p, float t) {
@@ -107,31 +113,46 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
   const std::vector<Vec3f>& close = world.normals_close[hit.geometry];
   sp.ns = normalize(
       world_vector(close.empty() ? normal(mesh.normals) : lerp(normal(mesh.normals), normal(close), ray.time)));
-  // Every surface is treated as two-sided: thin fins are single sheets.
+  // Every surface is treated as two-sided: thin fins are single sheets. A
+  // closed refracting body tells inside from outside by its vertex normals.
+  sp.in.from_inside = dot(sp.ns, ray.dir) > 0;
   if (dot(sp.ng, ray.dir) > 0) sp.ng = -sp.ng;
   if (dot(sp.ns, sp.ng) < 0) sp.ns = -sp.ns;
   if (!isfinite(sp.ns) || length(sp.ns) == 0) sp.ns = sp.ng;
-  sp.color = shape.colors.empty() ? Vec3f{1, 1, 1} : normal(shape.colors);
-  if (instance) sp.color *= instance->tint;
+  Vec3f& color = sp.in.color;
+  color = shape.colors.empty() ? Vec3f{1, 1, 1} : normal(shape.colors);
+  if (instance) color *= instance->tint;
   const std::uint32_t part = shape.triangle_part[tri];
   sp.material = &world.materials[shape.parts[part].material];
   const Material& m = *sp.material;
   sp.emission = m.emission;
-  if ((m.base_color_texture || m.normal_texture || m.metallic_roughness_texture || m.emission_texture) &&
+  if ((m.base_color_texture || m.normal_texture || m.metallic_roughness_texture || m.emission_texture || m.pattern) &&
       !shape.uvs.empty()) {
-    TexturedHit at(shape, world.rays.positions(hit.geometry), tri, hit, footprint, std::abs(dot(sp.ng, ray.dir)));
+    const std::span<const Vec3f> positions = world.rays.positions(hit.geometry);
+    const float cos_incidence = std::abs(dot(sp.ng, ray.dir));
+    TexturedHit at(shape, shape.uvs, positions, tri, hit, footprint, cos_incidence);
     at.dp_du = world_vector(at.dp_du), at.dp_dv = world_vector(at.dp_dv);
-    if (m.base_color_texture) sp.color *= at.sample(*m.base_color_texture);
+    if (m.base_color_texture) color *= at.sample(*m.base_color_texture);
     if (m.metallic_roughness_texture) {
       const Vec3f rm = at.sample(*m.metallic_roughness_texture);
-      sp.roughness_metallic = {rm.y, rm.z};
+      sp.in.roughness_metallic = {rm.y, rm.z};
     }
     if (m.emission_texture) sp.emission *= at.sample(*m.emission_texture);
-    if (m.normal_texture) {
-      sp.ns = normal_mapped(m, at, sp.ns);
-      if (dot(sp.ns, sp.ng) < 0)
-        sp.ns = normalize(sp.ns - sp.ng * (1.01f * dot(sp.ns, sp.ng)));  // keep it on ng's side
+    if (m.normal_texture) sp.ns = normal_mapped(m, at, sp.ns);
+    if (m.pattern) {
+      Vec2f uv2;
+      float footprint2 = 0;
+      if (!shape.uvs2.empty()) {
+        const TexturedHit at2(shape, shape.uvs2, positions, tri, hit, footprint, cos_incidence);
+        uv2 = at2.uv, footprint2 = at2.footprint_uv;
+      }
+      const PatternSample ps = m.pattern->at(at.uv, at.footprint_uv, uv2, footprint2);
+      color *= ps.color;
+      sp.in.roughness_metallic.x *= ps.roughness;
+      sp.in.film = ps.film, sp.in.iridescence = ps.iridescence, sp.in.transmission = ps.transmission;
+      if (ps.slope.x != 0 || ps.slope.y != 0) sp.ns = sloped_normal(at, sp.ns, ps.slope);
     }
+    if (dot(sp.ns, sp.ng) < 0) sp.ns = normalize(sp.ns - sp.ng * (1.01f * dot(sp.ns, sp.ng)));  // keep it on ng's side
   }
   sp.part = world.first_part[hit.geometry] + part;
   return sp;
@@ -218,7 +239,7 @@ class Vertex {
   Vertex(const SurfacePoint& sp, Vec3f dir, const Vec3f* guide = nullptr, float g = 0)
       : p_(sp.p), ng_(sp.ng), n_(sp.ns), guide_(guide), guide_share_(guide ? kGuidedSurface : 0), g_(g) {
     make_basis(n_, t_, b_);
-    bsdf_ = bsdf_at(make_surface(*sp.material, sp.color, sp.roughness_metallic), local(-dir));
+    bsdf_ = bsdf_at(make_surface(*sp.material, sp.in), local(-dir));
     const float scale = 1 + max_component(Vec3f{std::abs(p_.x), std::abs(p_.y), std::abs(p_.z)});
     eps_ = 1e-4f * scale;
   }
@@ -626,7 +647,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
     const bool found = hit != nullptr;
     const SurfacePoint sp =
         found ? make_surface_point(world_, ray, *hit, ray.cone_width + ray.cone_spread * hit->t) : SurfacePoint{};
-    if (first && found) *first = {true, hit->t, sp.material->base_color * sp.color, sp.ns, sp.part};
+    if (first && found) *first = {true, hit->t, sp.material->base_color * sp.in.color, sp.ns, sp.part};
     first = nullptr;
 
     float t0, t1;

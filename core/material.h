@@ -28,9 +28,9 @@ struct Material {
   float roughness = 0.5f;                 // perceptual roughness; GGX alpha = roughness^2
   float specular = 0.5f;                  // dielectric reflectance scale: F0 = 0.08 * specular (0.5 -> 4 %)
   // Share of the diffuse base passed through to the other side of a thin
-  // sheet (a fin) instead of reflected: diffuse transmission, 0 .. 1
-  // (glTF's KHR_materials_diffuse_transmission), in `transmission_color`
-  // times the base colour.
+  // sheet (a fin) instead of reflected: diffuse transmission, 0 .. 1, in
+  // `transmission_color` (not the base colour's: a dark membrane may pass
+  // much light), as glTF's KHR_materials_diffuse_transmission has it.
   float transmission = 0;
   Vec3f transmission_color = {1, 1, 1};
   // A thin film over the specular layer, whose interference colours the

@@ -15,6 +15,8 @@ struct PatternSample {
   // The gradient of a height field over the surface, metres per metre along
   // increasing u and increasing v: the normal tilts against it.
   Vec2f slope = {};
+  Vec2f slope2 = {};       // the same along the second uv set
+  float metallic = 1;      // multiplies the metallic
   float film = 1;          // the iridescent film's thickness, 0 at its minimum to 1 at its maximum
   float iridescence = 1;   // multiplies the film's weight
   float transmission = 1;  // multiplies the diffuse transmission

@@ -39,11 +39,13 @@ const BodyPlan& plan() {
 FishModel make_boxfish(const SpeciesParams& params) {
   check(params, "boxfish");
   SpeciesBuilder b(plan(), params, fish_materials(0.45f, 0.4f, 0.45f));
+  // A carapace of bony plates with dark seams.
+  b.look({.scale_rows = 9, .scale_aspect = 1.0f, .scale_relief = 0.3f, .scale_margin = 0.45f, .lateral_line = 0});
   const int fin_res = b.fin_res();
   const Vec3f fin_colour = {0.75f, 0.55f, 0.1f};
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));
   for (auto [name, side] : {std::pair{"eye_left", 1.0f}, {"eye_right", -1.0f}})
-    b.add(make_eye(plan(), b.part(name, kEye), side, 0.13f, 0.06f, 0.03f, std::max(8, params.ring_vertices / 4),
+    b.add(make_eye(plan(), b.eye_parts(name), side, 0.13f, 0.06f, 0.03f, std::max(8, params.ring_vertices / 4),
                    Vec3f{0.5f, 0.4f, 0.1f}));
   const std::uint32_t caudal = b.part("caudal_fin", kFin);
   b.add(make_median_fin(plan(), b.part("dorsal_fin", kFin), 1, 0.6f, 0.7f,

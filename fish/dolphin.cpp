@@ -41,11 +41,13 @@ const BodyPlan& plan() {
 FishModel make_dolphin(const SpeciesParams& params) {
   check(params, "dolphin");
   SpeciesBuilder b(plan(), params, fish_materials(0.3f, 0.5f, 0.0f));
+  // A mammal's smooth skin: no scales, no fin rays.
+  b.look({.scale_rows = 0, .lateral_line = 0}, {.ray_darkness = 0, .edge_clearing = 0});
   const int fin_res = b.fin_res();
   const Vec3f fin_colour = {0.13f, 0.14f, 0.16f};
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));
   for (auto [name, side] : {std::pair{"eye_left", 1.0f}, {"eye_right", -1.0f}})
-    b.add(make_eye(plan(), b.part(name, kEye), side, 0.125f, 0.0f, 0.008f, std::max(8, params.ring_vertices / 4),
+    b.add(make_eye(plan(), b.eye_parts(name), side, 0.125f, 0.0f, 0.008f, std::max(8, params.ring_vertices / 4),
                    Vec3f{0.15f, 0.1f, 0.08f}));
   const std::uint32_t dorsal = b.part("dorsal_fin", kFin);
   b.add(make_median_fin(plan(), dorsal, 1, 0.42f, 0.56f,

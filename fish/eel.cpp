@@ -34,11 +34,13 @@ const BodyPlan& plan() {
 FishModel make_eel(const SpeciesParams& params) {
   check(params, "eel");
   SpeciesBuilder b(plan(), params, fish_materials(0.3f, 0.8f, 0.4f));
+  // Its scales are tiny and buried in the skin: none to see.
+  b.look({.scale_rows = 0, .lateral_line = 0});
   const int fin_res = b.fin_res();
   const Vec3f fin_colour = {0.08f, 0.08f, 0.04f};
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));
   for (auto [name, side] : {std::pair{"eye_left", 1.0f}, {"eye_right", -1.0f}})
-    b.add(make_eye(plan(), b.part(name, kEye), side, 0.03f, 0.01f, 0.0065f, std::max(8, params.ring_vertices / 4),
+    b.add(make_eye(plan(), b.eye_parts(name), side, 0.03f, 0.01f, 0.0065f, std::max(8, params.ring_vertices / 4),
                    Vec3f{0.35f, 0.3f, 0.12f}));
   // The fringes: long and low, rising a little toward the tail.
   b.add(make_median_fin(plan(), b.part("dorsal_fin", kFin), 1, 0.33f, 0.97f,

@@ -38,11 +38,13 @@ const BodyPlan& plan() {
 FishModel make_filefish(const SpeciesParams& params) {
   check(params, "filefish");
   SpeciesBuilder b(plan(), params, fish_materials(0.6f, 0.2f, 0.5f));
+  // Minute scales that feel like sandpaper: a velvet, barely a pattern.
+  b.look({.scale_rows = 70, .scale_relief = 0.05f, .scale_margin = 0.08f, .ctenoid = true, .lateral_line = 0});
   const int fin_res = b.fin_res();
   const Vec3f fin_colour = {0.5f, 0.42f, 0.28f};
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));
   for (auto [name, side] : {std::pair{"eye_left", 1.0f}, {"eye_right", -1.0f}})
-    b.add(make_eye(plan(), b.part(name, kEye), side, 0.2f, 0.07f, 0.025f, std::max(8, params.ring_vertices / 4),
+    b.add(make_eye(plan(), b.eye_parts(name), side, 0.2f, 0.07f, 0.025f, std::max(8, params.ring_vertices / 4),
                    Vec3f{0.45f, 0.4f, 0.2f}));
   // The spine above the eye: a tall, narrow spike, which rides on the body.
   b.add(make_median_fin(plan(), b.part("dorsal_spine", kFin), 1, 0.27f, 0.3f,

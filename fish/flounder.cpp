@@ -40,13 +40,15 @@ const BodyPlan& plan() {
 FishModel make_flounder(const SpeciesParams& params) {
   check(params, "flounder");
   SpeciesBuilder b(plan(), params, fish_materials(0.55f, 0.5f, 0.45f));
+  // Small ctenoid scales on the eyed side.
+  b.look({.scale_rows = 36, .scale_relief = 0.1f, .ctenoid = true, .lateral_line = 0.15f});
   const int fin_res = b.fin_res();
   const Vec3f fin_colour = {0.25f, 0.2f, 0.12f};
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));
   // Both eyes on the upper side, one a little behind the other.
   const int eye_res = std::max(8, params.ring_vertices / 4);
   for (auto [name, x, z] : {std::tuple{"eye_left", 0.1f, 0.03f}, {"eye_right", 0.12f, -0.015f}})
-    b.add(make_eye_at(b.part(name, kEye), {x, half_depth(x) * 0.9f + 0.004f, z}, 0.014f, normalize(Vec3f{-0.2f, 1, 0}),
+    b.add(make_eye_at(b.eye_parts(name), {x, half_depth(x) * 0.9f + 0.004f, z}, 0.014f, normalize(Vec3f{-0.2f, 1, 0}),
                       eye_res, Vec3f{0.5f, 0.45f, 0.25f}));
   // The fringes along both edges, lying flat: the dorsal from over the eyes, the anal from behind the gut.
   b.add(make_edge_fin(plan(), b.part("dorsal_fin", kFin), 1, 0.09f, 0.84f,

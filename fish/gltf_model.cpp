@@ -189,7 +189,22 @@ bool keep_bytes(tinygltf::Image* image, const int, std::string*, std::string*, i
 
 constexpr const char* kSpecularGlossiness = "KHR_materials_pbrSpecularGlossiness";
 
-Material make_material(const tinygltf::Material& m) {
+// The number `key` of an extension's object, or `fallback`.
+double number_in(const tinygltf::Value& object, const char* key, double fallback) {
+  const tinygltf::Value& v = object.Get(key);
+  return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+}
+// Its colour `key`, or `fallback`.
+Vec3f colour_in(const tinygltf::Value& object, const char* key, Vec3f fallback) {
+  const tinygltf::Value& v = object.Get(key);
+  if (!v.IsArray() || v.ArrayLen() < 3) return fallback;
+  return {float(v.Get(0).GetNumberAsDouble()), float(v.Get(1).GetNumberAsDouble()),
+          float(v.Get(2).GetNumberAsDouble())};
+}
+
+// A material's factors and extensions (its textures are read elsewhere);
+// what cannot be honoured as it is written goes to `warnings`.
+Material make_material(const tinygltf::Material& m, std::vector<std::string>& warnings) {
   Material out;
   out.name = m.name;
   const auto& pbr = m.pbrMetallicRoughness;
@@ -220,20 +235,57 @@ Material make_material(const tinygltf::Material& m) {
     out.roughness = 1 - float(std::clamp(gloss.IsNumber() ? gloss.GetNumberAsDouble() : 1.0, 0.0, 1.0));
     out.metallic = 0;
   }
+  auto extension = [&](const char* name) -> const tinygltf::Value* {
+    const auto it = m.extensions.find(name);
+    return it == m.extensions.end() ? nullptr : &it->second;
+  };
+  auto unit = [](double v) { return float(std::clamp(v, 0.0, 1.0)); };
   // KHR_materials_clearcoat: the wet coat (its textures are not read).
-  if (const auto it = m.extensions.find("KHR_materials_clearcoat"); it != m.extensions.end()) {
-    auto number = [&](const char* key, double fallback) {
-      const tinygltf::Value& v = it->second.Get(key);
-      return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
-    };
-    out.coat = float(std::clamp(number("clearcoatFactor", 0), 0.0, 1.0));
-    out.coat_roughness = float(std::clamp(number("clearcoatRoughnessFactor", 0), 0.0, 1.0));
+  if (const tinygltf::Value* e = extension("KHR_materials_clearcoat")) {
+    out.coat = unit(number_in(*e, "clearcoatFactor", 0));
+    out.coat_roughness = unit(number_in(*e, "clearcoatRoughnessFactor", 0));
+  }
+  // KHR_materials_iridescence: the thin film (without its textures, at its
+  // maximum thickness, as the extension has it then).
+  if (const tinygltf::Value* e = extension("KHR_materials_iridescence")) {
+    out.iridescence = unit(number_in(*e, "iridescenceFactor", 0));
+    out.iridescence_ior = float(std::max(1.0, number_in(*e, "iridescenceIor", 1.3)));
+    out.iridescence_thickness_min = float(std::max(0.0, number_in(*e, "iridescenceThicknessMinimum", 100)));
+    out.iridescence_thickness_max = float(std::max(0.0, number_in(*e, "iridescenceThicknessMaximum", 400)));
+    if (e->Has("iridescenceTexture") || e->Has("iridescenceThicknessTexture"))
+      warnings.push_back("material \"" + m.name + "\": its iridescence textures are not used");
+  }
+  // KHR_materials_diffuse_transmission: a thin sheet passing light through, diffused.
+  if (const tinygltf::Value* e = extension("KHR_materials_diffuse_transmission")) {
+    out.transmission = unit(number_in(*e, "diffuseTransmissionFactor", 0));
+    out.transmission_color = colour_in(*e, "diffuseTransmissionColorFactor", {1, 1, 1});
+  }
+  // KHR_materials_transmission: with a volume (KHR_materials_volume, a
+  // thickness), a closed refracting body of KHR_materials_ior's index;
+  // without one, a thin wall, which finray passes light through diffusely.
+  if (const tinygltf::Value* e = extension("KHR_materials_transmission")) {
+    const float transmission = unit(number_in(*e, "transmissionFactor", 0));
+    const tinygltf::Value* volume = extension("KHR_materials_volume");
+    if (transmission > 0 && volume && number_in(*volume, "thicknessFactor", 0) > 0) {
+      const tinygltf::Value* ior = extension("KHR_materials_ior");
+      out.refraction_ior = float(std::max(1.0, ior ? number_in(*ior, "ior", 1.5) : 1.5));
+      if (transmission < 1)
+        warnings.push_back("material \"" + m.name + "\": transmission " + std::to_string(transmission) +
+                           " with a volume is read as a fully clear refracting body");
+    } else if (transmission > 0 && !extension("KHR_materials_diffuse_transmission")) {
+      out.transmission = transmission;
+      warnings.push_back("material \"" + m.name +
+                         "\": its thin-walled transmission is read as diffuse transmission (a fin's)");
+    }
   }
   return out;
 }
 
 // The extensions whose meaning finray reads (a required one of these is no error).
-constexpr const char* kReadExtensions[] = {"KHR_materials_clearcoat", kSpecularGlossiness};
+constexpr const char* kReadExtensions[] = {"KHR_materials_clearcoat",    kSpecularGlossiness,
+                                           "KHR_materials_iridescence",  "KHR_materials_diffuse_transmission",
+                                           "KHR_materials_transmission", "KHR_materials_volume",
+                                           "KHR_materials_ior"};
 
 // The texture index a specular-glossiness material gives its diffuse colour, or -1.
 int diffuse_texture(const tinygltf::Material& m) {
@@ -297,7 +349,7 @@ struct MaterialTable {
       slot = int(out.model.materials.size());
       if (m >= 0 && std::size_t(m) < gltf.materials.size()) {
         const tinygltf::Material& gm = gltf.materials[std::size_t(m)];
-        out.model.materials.push_back(make_material(gm));
+        out.model.materials.push_back(make_material(gm, out.warnings));
         const int base = gm.pbrMetallicRoughness.baseColorTexture.index >= 0
                              ? gm.pbrMetallicRoughness.baseColorTexture.index
                              : diffuse_texture(gm);
@@ -395,6 +447,8 @@ void read_primitive(const tinygltf::Mesh& gm, std::size_t pi, const Mat4& world,
     for (const auto& c : reader.read(it->second, what + " COLOR_0")) piece.colors.push_back({c[0], c[1], c[2]});
   if (const auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end())
     for (const auto& t : reader.read(it->second, what + " TEXCOORD_0")) piece.uvs.push_back({t[0], t[1]});
+  if (const auto it = prim.attributes.find("TEXCOORD_1"); it != prim.attributes.end())
+    for (const auto& t : reader.read(it->second, what + " TEXCOORD_1")) piece.uvs2.push_back({t[0], t[1]});
   if (prim.indices >= 0) {
     piece.indices = reader.read_indices(prim.indices, what + " indices");
   } else {
@@ -413,6 +467,7 @@ void read_primitive(const tinygltf::Mesh& gm, std::size_t pi, const Mat4& world,
   if (!usable) piece.normals = compute_normals(piece.positions, piece.indices);
   if (!piece.colors.empty() && piece.colors.size() != piece.positions.size()) piece.colors.clear();
   if (!piece.uvs.empty() && piece.uvs.size() != piece.positions.size()) piece.uvs.clear();
+  if (!piece.uvs2.empty() && piece.uvs2.size() != piece.positions.size()) piece.uvs2.clear();
   mesh.parts.push_back({part_name, materials.index(prim.material)});
   piece.triangle_part.assign(piece.indices.size() / 3, part);
   shared[vertex_key] = {std::uint32_t(mesh.positions.size()), std::uint32_t(piece.positions.size())};

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -12,6 +13,11 @@
 
 namespace finray::fish {
 namespace {
+
+// KHR_materials_volume's thickness for a closed refracting body (an eye's
+// cornea): metres of the mesh's own space, for viewers that approximate
+// the volume by a thickness; a closed mesh renders by its geometry.
+constexpr float kRefractingThickness = 0.002f;
 
 // Appends typed data to the one buffer, as a bufferView and an accessor over it.
 class Packer {
@@ -149,7 +155,7 @@ void check_animation(const GltfAnimation& anim) {
 // The materials (their textures embedded), in the animation's order.
 void add_materials(tinygltf::Model& model, Packer& pack, const GltfAnimation& anim,
                    std::vector<std::string>& warnings) {
-  bool coat = false;
+  std::set<std::string> used;
   for (std::size_t m = 0; m < anim.materials.size(); ++m) {
     const Material& src = anim.materials[m];
     tinygltf::Material mat;
@@ -158,18 +164,37 @@ void add_materials(tinygltf::Model& model, Packer& pack, const GltfAnimation& an
     mat.pbrMetallicRoughness.metallicFactor = src.metallic;
     mat.pbrMetallicRoughness.roughnessFactor = src.roughness;
     mat.emissiveFactor = {src.emission.x, src.emission.y, src.emission.z};
-    // Fins are single sheets, seen from both sides.
-    mat.doubleSided = true;
+    // Fins are single sheets, seen from both sides; a refracting body is closed.
+    mat.doubleSided = !(src.refraction_ior > 0);
     mat.alphaMode = src.alpha_mode == AlphaMode::mask    ? "MASK"
                     : src.alpha_mode == AlphaMode::blend ? "BLEND"
                                                          : "OPAQUE";
     mat.alphaCutoff = src.alpha_cutoff;
-    if (src.coat > 0) {
-      coat = true;
-      tinygltf::Value::Object clearcoat;
-      clearcoat["clearcoatFactor"] = tinygltf::Value(double(src.coat));
-      clearcoat["clearcoatRoughnessFactor"] = tinygltf::Value(double(src.coat_roughness));
-      mat.extensions["KHR_materials_clearcoat"] = tinygltf::Value(clearcoat);
+    auto add = [&](const char* name, tinygltf::Value::Object object) {
+      mat.extensions[name] = tinygltf::Value(std::move(object));
+      used.insert(name);
+    };
+    auto colour = [](Vec3f c) {
+      return tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(double(c.x)), tinygltf::Value(double(c.y)),
+                                                    tinygltf::Value(double(c.z))});
+    };
+    if (src.coat > 0)
+      add("KHR_materials_clearcoat", {{"clearcoatFactor", tinygltf::Value(double(src.coat))},
+                                      {"clearcoatRoughnessFactor", tinygltf::Value(double(src.coat_roughness))}});
+    if (src.iridescence > 0)
+      add("KHR_materials_iridescence",
+          {{"iridescenceFactor", tinygltf::Value(double(src.iridescence))},
+           {"iridescenceIor", tinygltf::Value(double(src.iridescence_ior))},
+           {"iridescenceThicknessMinimum", tinygltf::Value(double(src.iridescence_thickness_min))},
+           {"iridescenceThicknessMaximum", tinygltf::Value(double(src.iridescence_thickness_max))}});
+    if (src.transmission > 0)
+      add("KHR_materials_diffuse_transmission",
+          {{"diffuseTransmissionFactor", tinygltf::Value(double(src.transmission))},
+           {"diffuseTransmissionColorFactor", colour(src.transmission_color)}});
+    if (src.refraction_ior > 0) {  // a closed refracting body: clear, with a volume and its index
+      add("KHR_materials_transmission", {{"transmissionFactor", tinygltf::Value(1.0)}});
+      add("KHR_materials_volume", {{"thicknessFactor", tinygltf::Value(double(kRefractingThickness))}});
+      add("KHR_materials_ior", {{"ior", tinygltf::Value(double(src.refraction_ior))}});
     }
     if (m < anim.textures.size()) {
       const GltfFish::MaterialTextures& t = anim.textures[m];
@@ -182,7 +207,7 @@ void add_materials(tinygltf::Model& model, Packer& pack, const GltfAnimation& an
     }
     model.materials.push_back(mat);
   }
-  if (coat) model.extensionsUsed.push_back("KHR_materials_clearcoat");
+  model.extensionsUsed.insert(model.extensionsUsed.end(), used.begin(), used.end());
 }
 
 // The mesh with one morph target per key pose (differences from rest), one
@@ -193,6 +218,7 @@ void add_mesh(tinygltf::Model& model, Packer& pack, const GltfAnimation& anim) {
   // The vertex data, shared by every primitive; the targets hold differences from rest.
   const int position = pack.vec3(mesh.positions, true), normal = pack.vec3(mesh.normals, false);
   const int uv = mesh.uvs.empty() ? -1 : pack.vec2(mesh.uvs);
+  const int uv2 = mesh.uvs2.empty() ? -1 : pack.vec2(mesh.uvs2);
   const int color = mesh.colors.empty() ? -1 : pack.vec3(mesh.colors, false);
   std::vector<std::pair<int, int>> targets;
   std::vector<Vec3f> dp(n), dn(n);
@@ -220,6 +246,7 @@ void add_mesh(tinygltf::Model& model, Packer& pack, const GltfAnimation& anim) {
     prim.attributes["POSITION"] = position;
     prim.attributes["NORMAL"] = normal;
     if (uv >= 0) prim.attributes["TEXCOORD_0"] = uv;
+    if (uv2 >= 0) prim.attributes["TEXCOORD_1"] = uv2;
     if (color >= 0) prim.attributes["COLOR_0"] = color;
     for (const auto& [p, q] : targets) prim.targets.push_back({{"POSITION", p}, {"NORMAL", q}});
     gm.primitives.push_back(prim);

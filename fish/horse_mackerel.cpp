@@ -41,11 +41,13 @@ const BodyPlan& plan() {
 FishModel make_horse_mackerel(const SpeciesParams& params) {
   check(params, "horse mackerel");
   SpeciesBuilder b(plan(), params, fish_materials(0.35f, 0.6f, 0.4f));
+  // Cycloid scales, a bright silver flank (the scutes are in its colours).
+  b.look({.scale_rows = 32, .scale_relief = 0.1f, .silver = 0.8f, .silver_top = 0.3f, .lateral_line = 0});
   const int fin_res = b.fin_res();
   const Vec3f fin_colour = {0.35f, 0.35f, 0.3f}, yellow_fin = {0.55f, 0.48f, 0.25f};
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));
   for (auto [name, side] : {std::pair{"eye_left", 1.0f}, {"eye_right", -1.0f}})
-    b.add(make_eye(plan(), b.part(name, kEye), side, 0.085f, 0.02f, 0.026f, std::max(8, params.ring_vertices / 4),
+    b.add(make_eye(plan(), b.eye_parts(name), side, 0.085f, 0.02f, 0.026f, std::max(8, params.ring_vertices / 4),
                    Vec3f{0.55f, 0.52f, 0.45f}));
   const std::uint32_t dorsal1 = b.part("dorsal_fin_1", kFin), dorsal2 = b.part("dorsal_fin_2", kFin),
                       anal = b.part("anal_fin", kFin), caudal = b.part("caudal_fin", kFin);

@@ -40,11 +40,13 @@ const BodyPlan& plan() {
 FishModel make_porcupinefish(const SpeciesParams& params) {
   check(params, "porcupinefish");
   SpeciesBuilder b(plan(), params, fish_materials(0.5f, 0.4f, 0.5f));
+  // No scales: spines in a bare skin.
+  b.look({.scale_rows = 0, .lateral_line = 0});
   const int fin_res = b.fin_res();
   const Vec3f fin_colour = {0.55f, 0.48f, 0.32f};
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));
   for (auto [name, side] : {std::pair{"eye_left", 1.0f}, {"eye_right", -1.0f}})
-    b.add(make_eye(plan(), b.part(name, kEye), side, 0.14f, 0.045f, 0.04f, std::max(8, params.ring_vertices / 3),
+    b.add(make_eye(plan(), b.eye_parts(name), side, 0.14f, 0.045f, 0.04f, std::max(8, params.ring_vertices / 3),
                    Vec3f{0.4f, 0.45f, 0.3f}));
   b.add(make_median_fin(plan(), b.part("dorsal_fin", kFin), 1, 0.66f, 0.76f,
                         {{0.66f, 0}, {0.69f, 0.06f}, {0.74f, 0.08f}, {0.79f, 0.04f}, {0.76f, 0}}, fin_res, fin_res / 2,

@@ -1,6 +1,7 @@
 #include "fish/procedural.h"
 
 #include "fish/fins.h"
+#include "fish/skin.h"
 
 #include <array>
 #include <cmath>
@@ -82,6 +83,13 @@ Mesh make_sheet(std::uint32_t part, int na, int nb, const std::function<Vec3f(fl
   m.normals = compute_normals(m.positions, m.indices);
   m.colors.assign(m.positions.size(), color);
   m.triangle_part.assign(m.indices.size() / 3, part);
+  // The sheet's own coordinates: arc length along its first edge (b = 0), and b.
+  std::vector<float> along(std::size_t(na) + 1, 0);
+  for (int i = 1; i <= na; ++i)
+    along[std::size_t(i)] = along[std::size_t(i) - 1] + distance(m.positions[std::size_t((i - 1) * (nb + 1))],
+                                                                 m.positions[std::size_t(i * (nb + 1))]);
+  for (int i = 0; i <= na; ++i)
+    for (int j = 0; j <= nb; ++j) m.uvs2.push_back({along[std::size_t(i)], float(j) / float(nb)});
   return m;
 }
 
@@ -182,6 +190,9 @@ Mesh make_eye_at(std::uint32_t part, Vec3f centre, float r, Vec3f outward, int r
     m.colors.push_back(facing > 0.8f ? Vec3f{0.004f, 0.004f, 0.005f}
                                      : (facing > 0.55f ? iris : Vec3f{0.3f, 0.32f, 0.34f}));
   }
+  // The cornea: a clear closed shell bulging in front of the pupil; behind,
+  // it lies inside the head.
+  append_geometry(m, make_uv_sphere(centre + outward * (0.12f * r), 1.06f * r, res, part + 1));
   return m;
 }
 
@@ -205,16 +216,34 @@ std::vector<Material> fish_materials(float skin_roughness, float coat, float fin
        .base_color = {1, 1, 1},
        .roughness = skin_roughness,
        .specular = 0.5f,
+       .iridescence_ior = kSilveringFilmIor,
+       .iridescence_thickness_min = 90,
+       .iridescence_thickness_max = 260,
        .coat = coat,
        .coat_roughness = 0.25f},
-      {.name = "fin", .base_color = {1, 1, 1}, .roughness = 0.5f, .specular = 0.4f, .transmission = fin_transmission},
-      {.name = "eye", .base_color = {1, 1, 1}, .roughness = 0.06f, .specular = 1.0f},
+      // The fin membrane passes a warmer light than it reflects (the
+      // blood and the pigment cells it crosses).
+      {.name = "fin",
+       .base_color = {1, 1, 1},
+       .roughness = 0.5f,
+       .specular = 0.4f,
+       .transmission = fin_transmission,
+       .transmission_color = {1.0f, 0.85f, 0.7f}},
+      // The eyeball under the cornea: its iris a little reflective, as fish irises are.
+      {.name = "eye", .base_color = {1, 1, 1}, .metallic = 0.3f, .roughness = 0.35f, .specular = 0.5f},
+      {.name = "cornea", .base_color = {1, 1, 1}, .roughness = 0.04f, .refraction_ior = kCorneaIor},
   };
 }
 
 SpeciesBuilder::SpeciesBuilder(const BodyPlan& plan, const SpeciesParams& params, std::vector<Material> materials)
     : plan_(plan), params_(params), fin_res_(std::max(4, params.rings / 10)) {
   model_.materials = std::move(materials);
+}
+
+std::uint32_t SpeciesBuilder::eye_parts(const std::string& name) {
+  const std::uint32_t eye = part(name, kEye);
+  part(name + "_cornea", kCornea);
+  return eye;
 }
 
 std::uint32_t SpeciesBuilder::part(const std::string& name, std::uint32_t material) {
@@ -236,6 +265,10 @@ void SpeciesBuilder::paired_fins(const std::string& name, std::uint32_t material
 void SpeciesBuilder::moving_fin(std::uint32_t part, FinKind kind) { moving_.push_back({part, kind}); }
 
 FishModel SpeciesBuilder::finish(float axis_lead) {
+  model_.materials[kSkin].metallic = skin_.silver;
+  model_.materials[kSkin].iridescence = skin_.silver > 0 ? 0.5f : 0.0f;  // a tint over a colourless mirror
+  model_.materials[kSkin].pattern = make_skin_pattern(plan_, skin_);
+  model_.materials[kFin].pattern = make_fin_pattern(fins_);
   to_fish_space(model_, params_.length, axis_lead);
   const Mesh& mesh = model_.mesh;
   for (FinAxis& fin : model_.fins) fin.vertices = part_vertices(mesh, fin.part);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fish/fish_model.h"
+#include "fish/skin_look.h"
 
 namespace finray::fish {
 
@@ -71,7 +72,9 @@ Mesh make_paired_fin(const BodyPlan& plan, std::uint32_t part, float side, const
                      Vec3f color, FinAxis& axis);
 
 // An eye at (x, y) on the surface, radius r, sunk a third into the head,
-// looking out and a little forward: black pupil, `iris` ring, grey beyond.
+// looking out and a little forward: black pupil, `iris` ring, grey beyond,
+// in part `part`, under a clear cornea in part `part` + 1
+// (SpeciesBuilder::eye_parts makes the two).
 Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, float y, float r, int res, Vec3f iris);
 // The same eye centred at `centre`, looking along `outward` (a flatfish's, on its upper side).
 Mesh make_eye_at(std::uint32_t part, Vec3f centre, float r, Vec3f outward, int res, Vec3f iris);
@@ -97,9 +100,14 @@ struct TailShape {
 Mesh make_tail(std::uint32_t part, const TailShape& shape, int na, int nb, Vec3f color);
 
 // Every procedural species' materials, in this order: a wet skin (a satin
-// base, its colour from the vertices, under a clear coat of mucus), thin
-// fins that pass some light through, and glossy eyes.
-enum FishMaterial : std::uint32_t { kSkin, kFin, kEye };
+// base, its colour from the vertices, under a clear coat of mucus, silvered
+// where the species is: fish/skin.h), thin fins that pass some light
+// through, the eyeballs, and their clear corneas.
+enum FishMaterial : std::uint32_t { kSkin, kFin, kEye, kCornea };
+// The silvering's film: guanine platelets (index 1.83) in cytoplasm (1.33)
+// (Denton & Nicol 1965), as a film in air of the same index ratio.
+inline constexpr float kSilveringFilmIor = 1.83f / 1.33f;
+inline constexpr float kCorneaIor = 1.37f;  // a fish cornea (relative to air; to water it is barely 1.03)
 std::vector<Material> fish_materials(float skin_roughness, float coat, float fin_transmission);
 
 // Assembles a procedural species: named parts with their materials, the
@@ -113,6 +121,10 @@ class SpeciesBuilder {
   int fin_res() const { return fin_res_; }
   // A new part of material `material` (an index into the materials); its index.
   std::uint32_t part(const std::string& name, std::uint32_t material);
+  // An eye's two parts, `name` (the eyeball) and `name`_cornea, for make_eye; the first's index.
+  std::uint32_t eye_parts(const std::string& name);
+  // How the skin and the fins are painted (fish/skin.h); the defaults otherwise.
+  void look(const SkinLook& skin, const FinLook& fins = {}) { skin_ = skin, fins_ = fins; }
   // Geometry whose triangle_part are indices from part().
   void add(const Mesh& piece);
   // The left and right paired fins of `shape`: two parts `name`_left/_right.
@@ -129,6 +141,8 @@ class SpeciesBuilder {
   int fin_res_;
   FishModel model_;
   std::vector<std::pair<std::uint32_t, FinKind>> moving_;
+  SkinLook skin_;
+  FinLook fins_;
 };
 
 // From body-plan space to fish space: centred on the origin, `length` long;

@@ -62,11 +62,21 @@ FishModel make_squirrelfish(const SpeciesParams& params) {
   check(params, "squirrelfish");
   const Vec3f red_fin = {0.6f, 0.08f, 0.05f}, pale_fin = {0.75f, 0.3f, 0.22f};
   SpeciesBuilder b(plan(), params, fish_materials(0.4f, 0.5f, 0.45f));
+  // Large spiny (ctenoid) scales with dark margins, a sheen over the stripes.
+  b.look({.scale_rows = 16,
+          .scale_aspect = 1.0f,
+          .scale_relief = 0.18f,
+          .scale_margin = 0.3f,
+          .ctenoid = true,
+          .silver = 0.3f,
+          .silver_top = 0.8f,
+          .lateral_line = 0.2f},
+         {.ray_spacing = 0.01f, .ray_darkness = 0.45f});
   const int fin_res = std::max(4, params.rings / 8);
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));
   // The nocturnal squirrelfish's eyes: very large, dark, with a silver-red iris.
   for (auto [name, side] : {std::pair{"eye_left", 1.0f}, {"eye_right", -1.0f}})
-    b.add(make_eye(plan(), b.part(name, kEye), side, 0.105f, 0.045f, 0.042f, std::max(8, params.ring_vertices / 3),
+    b.add(make_eye(plan(), b.eye_parts(name), side, 0.105f, 0.045f, 0.042f, std::max(8, params.ring_vertices / 3),
                    Vec3f{0.55f, 0.3f, 0.25f}));
   const std::uint32_t spiny = b.part("dorsal_fin_spiny", kFin), soft = b.part("dorsal_fin_soft", kFin),
                       anal = b.part("anal_fin", kFin), caudal = b.part("caudal_fin", kFin);

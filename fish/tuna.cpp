@@ -50,15 +50,25 @@ const BodyPlan& plan() {
 FishModel make_tuna(const SpeciesParams& params) {
   check(params, "tuna");
   const Vec3f dark_fin = {0.015f, 0.025f, 0.05f}, yellow = {0.75f, 0.55f, 0.04f};
-  // The fins' roughness as the others'; the skin a little rougher, under its coat, and the fins pass 35 %.
-  std::vector<Material> materials = fish_materials(0.45f, 0.6f, 0.35f);
+  // The fins' roughness as the others'; the skin a little rougher, under its coat, and the fins pass 30 %.
+  std::vector<Material> materials = fish_materials(0.45f, 0.6f, 0.3f);
   materials[kFin].roughness = 0.55f;
+  materials[kFin].transmission_color = {0.6f, 0.55f, 0.45f};  // thick, pigmented rays
   SpeciesBuilder b(plan(), params, std::move(materials));
+  // Small scales (a corselet of larger ones behind the head), the flank and
+  // belly silvered, the lateral line faint.
+  b.look({.scale_rows = 70,
+          .scale_relief = 0.03f,
+          .scale_margin = 0.12f,
+          .silver = 0.45f,
+          .silver_top = 0.15f,
+          .lateral_line = 0.12f},
+         {.ray_spacing = 0.003f});
   const int fin_res = b.fin_res();
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));
   // Eyes: a pale golden iris.
   for (auto [name, side] : {std::pair{"eye_left", 1.0f}, {"eye_right", -1.0f}})
-    b.add(make_eye(plan(), b.part(name, kEye), side, 0.075f, 0.014f, 0.017f, std::max(8, params.ring_vertices / 4),
+    b.add(make_eye(plan(), b.eye_parts(name), side, 0.075f, 0.014f, 0.017f, std::max(8, params.ring_vertices / 4),
                    Vec3f{0.45f, 0.38f, 0.18f}));
   // First dorsal: low, triangular, folding into a groove (fin heights from photographs).
   const std::uint32_t dorsal1 = b.part("dorsal_fin_1", kFin), dorsal2 = b.part("dorsal_fin_2", kFin),

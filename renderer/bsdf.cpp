@@ -149,7 +149,7 @@ SurfaceParams make_surface(const Material& m, const SurfaceInputs& in) {
   const float dielectric_f0 = 0.08f * clamp(m.specular, 0.0f, 1.0f);
   SurfaceParams s;
   s.diffuse = base * ((1 - metallic) * (1 - transmission));
-  s.transmit = base * m.transmission_color * ((1 - metallic) * transmission);
+  s.transmit = m.transmission_color * ((1 - metallic) * transmission);
   s.f0 = lerp(Vec3f{dielectric_f0, dielectric_f0, dielectric_f0}, base, metallic);
   const float r = clamp(m.roughness * in.roughness_metallic.x, 0.03f, 1.0f);
   s.alpha = r * r;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <span>
 
 #include "renderer/bsdf.h"
@@ -140,17 +141,19 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
     if (m.emission_texture) sp.emission *= at.sample(*m.emission_texture);
     if (m.normal_texture) sp.ns = normal_mapped(m, at, sp.ns);
     if (m.pattern) {
-      Vec2f uv2;
-      float footprint2 = 0;
+      std::optional<TexturedHit> at2;
       if (!shape.uvs2.empty()) {
-        const TexturedHit at2(shape, shape.uvs2, positions, tri, hit, footprint, cos_incidence);
-        uv2 = at2.uv, footprint2 = at2.footprint_uv;
+        at2.emplace(shape, shape.uvs2, positions, tri, hit, footprint, cos_incidence);
+        at2->dp_du = world_vector(at2->dp_du), at2->dp_dv = world_vector(at2->dp_dv);
       }
-      const PatternSample ps = m.pattern->at(at.uv, at.footprint_uv, uv2, footprint2);
+      const PatternSample ps =
+          m.pattern->at(at.uv, at.footprint_uv, at2 ? at2->uv : Vec2f{}, at2 ? at2->footprint_uv : 0.0f);
       color *= ps.color;
       sp.in.roughness_metallic.x *= ps.roughness;
+      sp.in.roughness_metallic.y *= ps.metallic;
       sp.in.film = ps.film, sp.in.iridescence = ps.iridescence, sp.in.transmission = ps.transmission;
       if (ps.slope.x != 0 || ps.slope.y != 0) sp.ns = sloped_normal(at, sp.ns, ps.slope);
+      if (at2 && (ps.slope2.x != 0 || ps.slope2.y != 0)) sp.ns = sloped_normal(*at2, sp.ns, ps.slope2);
     }
     if (dot(sp.ns, sp.ng) < 0) sp.ns = normalize(sp.ns - sp.ng * (1.01f * dot(sp.ns, sp.ng)));  // keep it on ng's side
   }

@@ -133,6 +133,7 @@ FishModel card_fin_tuna() {
   tuna.fins.clear();
   Mesh& mesh = tuna.mesh;
   mesh.uvs.resize(mesh.positions.size());
+  mesh.uvs2.clear();  // the cards added below have one uv set
   Material card;
   card.alpha_mode = AlphaMode::mask;
   std::vector<Vec3f> alpha(32 * 32);

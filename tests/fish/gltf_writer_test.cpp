@@ -7,6 +7,7 @@
 #include <tiny_gltf.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -91,6 +92,7 @@ TEST(GltfWriter, LoadsBackAsItWas) {
     ASSERT_EQ(m.normals.size(), m.positions.size());
     ASSERT_EQ(m.uvs.size(), m.positions.size());
     ASSERT_EQ(m.colors.size(), m.positions.size());
+    ASSERT_EQ(m.uvs2.size(), m.positions.size());  // the fins' own coordinates, TEXCOORD_1
     // The tuna is already in fish space (head toward -x, up +y); the loader
     // then only moves it to put its axis' middle on the origin.
     const Vec3f shift = m.positions[0] - a.mesh.positions[0];
@@ -100,6 +102,8 @@ TEST(GltfWriter, LoadsBackAsItWas) {
       ASSERT_LT(distance(m.normals[i], a.mesh.normals[i]), 1e-5f) << name << " vertex " << i;
       ASSERT_EQ(m.uvs[i].x, a.mesh.uvs[i].x);
       ASSERT_EQ(m.uvs[i].y, a.mesh.uvs[i].y);
+      ASSERT_EQ(m.uvs2[i].x, a.mesh.uvs2[i].x);
+      ASSERT_EQ(m.uvs2[i].y, a.mesh.uvs2[i].y);
       ASSERT_LT(distance(m.colors[i], a.mesh.colors[i]), 1e-6f);
     }
     ASSERT_EQ(back.model.materials.size(), a.materials.size());
@@ -112,7 +116,23 @@ TEST(GltfWriter, LoadsBackAsItWas) {
       EXPECT_EQ(x.alpha_mode, y.alpha_mode);
       EXPECT_FLOAT_EQ(x.coat, y.coat);  // KHR_materials_clearcoat
       EXPECT_FLOAT_EQ(x.coat_roughness, y.coat > 0 ? y.coat_roughness : x.coat_roughness);
+      EXPECT_FLOAT_EQ(x.iridescence, y.iridescence);  // KHR_materials_iridescence
+      if (y.iridescence > 0) {
+        EXPECT_FLOAT_EQ(x.iridescence_ior, y.iridescence_ior);
+        EXPECT_FLOAT_EQ(x.iridescence_thickness_min, y.iridescence_thickness_min);
+        EXPECT_FLOAT_EQ(x.iridescence_thickness_max, y.iridescence_thickness_max);
+      }
+      EXPECT_FLOAT_EQ(x.transmission, y.transmission);  // KHR_materials_diffuse_transmission
+      if (y.transmission > 0) {
+        EXPECT_EQ(x.transmission_color, y.transmission_color);
+      }
+      EXPECT_FLOAT_EQ(x.refraction_ior, y.refraction_ior);  // KHR_materials_transmission, _volume and _ior
     }
+    // The tuna has all three: a silvered skin, translucent fins and corneas.
+    auto has = [&](auto member) {
+      return std::any_of(a.materials.begin(), a.materials.end(), [&](const Material& mm) { return mm.*member > 0; });
+    };
+    EXPECT_TRUE(has(&Material::iridescence) && has(&Material::transmission) && has(&Material::refraction_ior));
     // The file's own animation is not what moves the fish in finray, and says so.
     ASSERT_EQ(back.warnings.size(), 2u);
     EXPECT_NE(back.warnings[0].find("1 animation(s) ignored"), std::string::npos) << back.warnings[0];

@@ -117,8 +117,9 @@ TEST(Bsdf, GgxReflectanceNeverExceedsOne) {
               0.01f);
 }
 
-// A thin sheet with diffuse transmission sends the share `transmission` of a
-// Lambertian base to the far side, cosine-distributed, and the rest back.
+// A thin sheet with diffuse transmission sends the share `transmission` of
+// the light to the far side, cosine-distributed, in its transmission colour
+// (white here), and reflects the rest in its base colour.
 TEST(Bsdf, ThinSheetTransmitsItsShare) {
   const Material m{.base_color = {0.8f, 0.8f, 0.8f}, .specular = 0, .transmission = 0.25f};
   const SurfaceParams s = make_surface(m);
@@ -136,9 +137,9 @@ TEST(Bsdf, ThinSheetTransmitsItsShare) {
     pdf_integral += pdf_bsdf(s, wo, wi) * w;
   }
   EXPECT_NEAR(reflected, 0.8 * 0.75, 0.01);
-  EXPECT_NEAR(transmitted, 0.8 * 0.25, 0.01);
+  EXPECT_NEAR(transmitted, 0.25, 0.01);
   EXPECT_NEAR(pdf_integral, 1.0, 0.01);
-  EXPECT_NEAR(sampled_albedo(m, wo, 100000).x, 0.8f, 0.01f);
+  EXPECT_NEAR(sampled_albedo(m, wo, 100000).x, 0.85f, 0.01f);
 }
 
 // ---- The thin film, the fins' coloured transmission and the dielectric ----
@@ -318,15 +319,15 @@ TEST(BsdfProperties, SamplingMatchesItsDensityByChiSquare) {
     }
 }
 
-// The fins' diffuse transmission has its own colour, times the base.
+// The fins' diffuse transmission has its own colour, whatever the base's.
 TEST(BsdfProperties, TransmissionHasItsColour) {
   const Material m{
       .base_color = {0.8f, 0.8f, 0.8f}, .specular = 0, .transmission = 0.5f, .transmission_color = {1.0f, 0.5f, 0.25f}};
   const SurfaceParams s = make_surface(m);
   const Vec3f f = eval_bsdf(s, {0, 0, 1}, {0, 0, -1});
-  EXPECT_NEAR(f.x * kPi, 0.4f, 1e-5f);
-  EXPECT_NEAR(f.y * kPi, 0.2f, 1e-5f);
-  EXPECT_NEAR(f.z * kPi, 0.1f, 1e-5f);
+  EXPECT_NEAR(f.x * kPi, 0.5f, 1e-5f);
+  EXPECT_NEAR(f.y * kPi, 0.25f, 1e-5f);
+  EXPECT_NEAR(f.z * kPi, 0.125f, 1e-5f);
 }
 
 // The CIE 1931 colour matching functions, by Wyman, Sloan & Shirley's

@@ -1,8 +1,8 @@
 #include "fish/skin.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <vector>
 
 #include "core/hash.h"
 
@@ -21,14 +21,17 @@ float detail(float footprint, float size) { return 1 - smoothstep(0.25f, 1.0f, f
 
 class SkinPattern final : public SurfacePattern {
  public:
-  SkinPattern(const BodyPlan& plan, const SkinLook& look) : plan_(plan), look_(look) {
-    if (look.scale_rows <= 0) return;
+  SkinPattern(const BodyPlan& plan, const SkinLook& look) : peduncle_(plan.peduncle), look_(look) {
+    // The half-depth along the body, tabulated (the plan's profiles are powers).
     float deepest = 0;
-    for (int i = 0; i <= 200; ++i) deepest = std::max(deepest, plan.half_depth(plan.peduncle * float(i) / 200));
+    for (int i = 0; i <= kTable; ++i) {
+      depth_[std::size_t(i)] = std::max(plan.half_depth(std::min(float(i) * kReach / kTable, peduncle_)), 1e-4f);
+      deepest = std::max(deepest, depth_[std::size_t(i)]);
+    }
     min_half_depth_ = 0.3f * deepest;  // scales near the snout and peduncle no smaller than this
+    if (look.scale_rows <= 0) return;
     // The column coordinate q(x) = ∫ dx / length(x): one unit per scale,
     // however the scales shrink along the body, so the rows stay seamless.
-    columns_.resize(kTable + 1);
     double q = 0;
     for (int i = 0; i <= kTable; ++i) {
       columns_[std::size_t(i)] = float(q);
@@ -40,7 +43,7 @@ class SkinPattern final : public SurfacePattern {
     PatternSample out;
     out.film = kMeanFilm;  // where no scale is drawn, the scales' mean
     const float x = uv.x, y = 0.5f - uv.y;
-    const float h = std::max(plan_.half_depth(clamp(x, 0.0f, plan_.peduncle)), 1e-4f);
+    const float h = half_depth(x);
     const float s = y / h;  // -1 at the belly's midline, +1 at the back's
     // Silvering: the flank and belly, faded toward the back.
     const float silver = 1 - smoothstep(look_.silver_top, look_.silver_top + 0.4f, s);
@@ -58,10 +61,13 @@ class SkinPattern final : public SurfacePattern {
     int best_i = 0, best_j = 0;
     for (int j = j0 - 1; j <= j0 + 1; ++j) {
       const float offset = (j & 1) ? 0.5f : 0.0f, cy = float(j) + 0.5f;
-      const int i0 = int(std::floor(q - offset));
-      for (int i = i0 - 1; i <= i0 + 1; ++i) {
+      // The discs that may reach q, most anterior first: the first that holds the point is this row's.
+      for (int i = int(std::floor(q - offset - kRadius)) + 1; float(i) + offset < q + kRadius; ++i) {
         const float cx = float(i) + offset, ex = q - cx, ey = r - cy;
-        if (ex * ex + ey * ey < kRadius * kRadius && cx < best_c) best_c = cx, dx = ex, dy = ey, best_i = i, best_j = j;
+        if (ex * ex + ey * ey < kRadius * kRadius) {
+          if (cx < best_c) best_c = cx, dx = ex, dy = ey, best_i = i, best_j = j;
+          break;
+        }
       }
     }
     if (best_c > 1e29f) return out;  // (the discs cover the plane: not reached)
@@ -72,7 +78,7 @@ class SkinPattern final : public SurfacePattern {
     const float shade = (1 - look_.scale_margin * margin) * (1 + 0.12f * jitter);
     const float mean_shade = 1 - look_.scale_margin * 0.3f;
     // The lateral line: a row of pored scales.
-    const float line_s = lerp(look_.lateral_line_head, look_.lateral_line_tail, smoothstep(0.25f, plan_.peduncle, x));
+    const float line_s = lerp(look_.lateral_line_head, look_.lateral_line_tail, smoothstep(0.25f, peduncle_, x));
     const float line =
         look_.lateral_line * (1 - smoothstep(0.2f, 0.55f, std::abs(s - line_s) * 0.5f * look_.scale_rows));
     out.color = Vec3f{1, 1, 1} * (lerp(mean_shade, shade, keep) * (1 - line * keep));
@@ -92,21 +98,23 @@ class SkinPattern final : public SurfacePattern {
   static constexpr float kHead = 0.18f;     // no scales in front of the gill cover
   static constexpr float kMeanFilm = 0.5f;  // the film over a scale, on average (0.3 + 0.3 m, m from ~0.35 to 1)
 
-  float scale_height(float x) const {
-    return 2 * std::max(plan_.half_depth(clamp(x, 0.0f, plan_.peduncle)), min_half_depth_) / look_.scale_rows;
-  }
-  float scale_length(float x) const { return look_.scale_aspect * scale_height(x); }
-  float column(float x) const {
+  // Linear in a table of kTable + 1 entries over [0, kReach], held at its ends.
+  static float lookup(const std::array<float, kTable + 1>& table, float x) {
     const float t = clamp(x / kReach, 0.0f, 1.0f) * kTable;
     const int i = std::min(int(t), kTable - 1);
-    return lerp(columns_[std::size_t(i)], columns_[std::size_t(i) + 1], t - float(i)) +
-           (x > kReach ? (x - kReach) / scale_length(kReach) : 0.0f);
+    return lerp(table[std::size_t(i)], table[std::size_t(i) + 1], t - float(i));
+  }
+  float half_depth(float x) const { return lookup(depth_, x); }
+  float scale_height(float x) const { return 2 * std::max(half_depth(x), min_half_depth_) / look_.scale_rows; }
+  float scale_length(float x) const { return look_.scale_aspect * scale_height(x); }
+  float column(float x) const {
+    return lookup(columns_, x) + (x > kReach ? (x - kReach) / scale_length(kReach) : 0.0f);
   }
 
-  BodyPlan plan_;
+  float peduncle_;
   SkinLook look_;
   float min_half_depth_ = 0;
-  std::vector<float> columns_;
+  std::array<float, kTable + 1> depth_{}, columns_{};
 };
 
 class FinPattern final : public SurfacePattern {

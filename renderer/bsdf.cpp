@@ -59,31 +59,6 @@ enum Lobe { kCoat, kSpecular, kDiffuse, kTransmit };  // indices into BsdfAt::lo
 
 // Share of the light that passes the coat, at cos_theta.
 float under_coat(const SurfaceParams& s, float cos_theta) { return 1 - s.coat * coat_fresnel(cos_theta); }
-// Share that passes the coat and the specular layer to the diffuse base.
-float into_base(const SurfaceParams& s, float cos_theta) {
-  return under_coat(s, cos_theta) * (1 - max_component(specular_fresnel(s, cos_theta)));
-}
-
-// XYZ colour matching functions in Fourier space, at an optical path
-// difference (nanometres) with a phase shift per channel, as linear sRGB: the
-// Gaussian fit of Belcour & Barla 2017 (their supplemental code, as
-// KHR_materials_iridescence's reference implementation gives it).
-Vec3f film_sensitivity(float opd_nm, Vec3f shift) {
-  const double phase = 2 * 3.14159265358979 * double(opd_nm) * 1e-9;
-  constexpr double val[3] = {5.4856e-13, 4.4201e-13, 5.2481e-13};
-  constexpr double pos[3] = {1.6810e+06, 1.7953e+06, 2.2084e+06};
-  constexpr double var[3] = {4.3278e+09, 9.3046e+09, 6.6121e+09};
-  double xyz[3];
-  for (int c = 0; c < 3; ++c)
-    xyz[c] = val[c] * std::sqrt(2 * 3.14159265358979 * var[c]) * std::cos(pos[c] * phase + double(shift[c])) *
-             std::exp(-phase * phase * var[c]);
-  xyz[0] += 9.7470e-14 * std::sqrt(2 * 3.14159265358979 * 4.5282e+09) *
-            std::cos(2.2399e+06 * phase + double(shift[0])) * std::exp(-4.5282e+09 * phase * phase);
-  for (double& v : xyz) v /= 1.0685e-7;
-  return {float(3.2404542 * xyz[0] - 1.5371385 * xyz[1] - 0.4985314 * xyz[2]),
-          float(-0.9692660 * xyz[0] + 1.8760108 * xyz[1] + 0.0415560 * xyz[2]),
-          float(0.0556434 * xyz[0] - 0.2040259 * xyz[1] + 1.0572252 * xyz[2])};
-}
 
 float sq(float v) { return v * v; }
 
@@ -98,49 +73,122 @@ float fresnel_dielectric(float cos_i, float eta) {
   return 0.5f * (rs * rs + rp * rp);
 }
 
-Vec3f thin_film_reflectance(float film_ior, float thickness_nm, Vec3f f0, float cos1) {
-  cos1 = clamp(cos1, 0.0f, 1.0f);
+ThinFilm make_film(float film_ior, float thickness_nm, Vec3f f0, float weight) {
+  ThinFilm f;
+  f.weight = weight;
   // The film's index fades to the outside's as it thins to nothing.
-  const float eta2 = lerp(1.0f, film_ior, smoothstep(0.0f, 30.0f, thickness_nm));
-  const float sin2_sq = sq(1 / eta2) * (1 - cos1 * cos1);
-  if (sin2_sq >= 1) return {1, 1, 1};  // total internal reflection
+  f.eta = lerp(1.0f, std::max(film_ior, 1.0f), smoothstep(0.0f, 30.0f, thickness_nm));
+  f.thickness = thickness_nm;
+  // The base's index per channel from its f0, and its reflectance into the film.
+  for (int c = 0; c < 3; ++c) {
+    const float root = std::sqrt(clamp(f0[c], 0.0f, 0.9999f));
+    const float eta3 = (1 + root) / (1 - root);
+    f.base_r0[c] = sq((eta3 - f.eta) / (eta3 + f.eta));
+    // The phase shifts at the two interfaces (pi minus the first's, and the second's).
+    f.phase[c] = (f.eta < 1 ? 0 : kPi) + (eta3 < f.eta ? kPi : 0);
+  }
+  return f;
+}
+
+namespace {
+
+// The Airy summation's terms for a film at an incidence: the mean over
+// phase (what the film reflects of white light, averaged over wavelengths)
+// and what the interference terms need.
+struct FilmTerms {
+  Vec3f mean;          // R12 + T121^2 R23 / (1 - R12 R23)
+  Vec3f first;         // the first interference term's amplitude, (Rs - T121) sqrt(R12 R23)
+  Vec3f ratio;         // sqrt(R12 R23): each further term's factor
+  float opd = 0;       // optical path difference, nanometres
+  bool total = false;  // total internal reflection
+};
+FilmTerms film_terms(const ThinFilm& f, float cos1) {
+  FilmTerms t;
+  cos1 = clamp(cos1, 0.0f, 1.0f);
+  const float sin2_sq = (1 - cos1 * cos1) / (f.eta * f.eta);
+  if (sin2_sq >= 1) {
+    t.mean = {1, 1, 1}, t.total = true;
+    return t;
+  }
   const float cos2 = std::sqrt(1 - sin2_sq);
   // The first interface, outside to film: exact, so that no film is no interface.
-  const float r12 = fresnel_dielectric(cos1, eta2);
-  const float t121 = 1 - r12;
-  const float phi12 = eta2 < 1 ? kPi : 0, phi21 = kPi - phi12;
-  // The second, film to base: the base's index per channel from its f0.
-  Vec3f r23, phi23;
+  const float r12 = fresnel_dielectric(cos1, f.eta), t121 = 1 - r12, grazing = schlick_weight(cos2);
   for (int c = 0; c < 3; ++c) {
-    const float s = std::sqrt(clamp(f0[c], 0.0f, 0.9999f));
-    const float eta3 = (1 + s) / (1 - s);
-    const float r1 = sq((eta3 - eta2) / (eta3 + eta2));
-    r23[c] = r1 + (1 - r1) * schlick_weight(cos2);
-    phi23[c] = eta3 < eta2 ? kPi : 0;
+    const float r23 = f.base_r0[c] + (1 - f.base_r0[c]) * grazing;
+    const float r123 = clamp(r12 * r23, 1e-5f, 0.9999f);
+    const float rs = t121 * t121 * r23 / (1 - r123);
+    t.mean[c] = r12 + rs;
+    t.ratio[c] = std::sqrt(r123);
+    t.first[c] = (rs - t121) * t.ratio[c];
   }
-  const float opd = 2 * eta2 * thickness_nm * cos2;  // optical path difference
-  const Vec3f phi = Vec3f{phi21, phi21, phi21} + phi23;
-  Vec3f r123, rs, reflectance;
-  for (int c = 0; c < 3; ++c) {
-    r123[c] = clamp(r12 * r23[c], 1e-5f, 0.9999f);
-    rs[c] = t121 * t121 * r23[c] / (1 - r123[c]);
-    reflectance[c] = r12 + rs[c];  // the mean over wavelengths
+  t.opd = 2 * f.eta * f.thickness * cos2;
+  return t;
+}
+
+}  // namespace
+
+Vec3f thin_film_reflectance(const ThinFilm& f, float cos1) {
+  const FilmTerms t = film_terms(f, cos1);
+  if (t.total) return t.mean;
+  // The interference terms, pairs of Diracs in Fourier space: the m-th is
+  // the colour matching functions' Fourier transform at m times the path
+  // difference with m times the phase shift, which Belcour & Barla fit by
+  // Gaussians (their supplemental code, as KHR_materials_iridescence's
+  // reference implementation gives it): per lobe an amplitude, a position and
+  // a variance, X with a second lobe. cos(m theta) follows by Chebyshev's
+  // recurrence and exp(-m^2 x) as powers, so each lobe costs one cosine and
+  // one exponential for all the terms. Four terms: two, as the Khronos
+  // sample has it, are 0.1 off on bright bases at grazing angles
+  // (tests/renderer/bsdf_test.cpp measures it).
+  constexpr int kLobes = 4, kTerms = 4;
+  constexpr float amp[kLobes] = {0.846590f, 1.000222f, 1.001122f, 0.153868f},  // val sqrt(2 pi var) / 1.0685e-7
+      pos[kLobes] = {1.6810e+06f, 1.7953e+06f, 2.2084e+06f, 2.2399e+06f},
+                  var[kLobes] = {4.3278e+09f, 9.3046e+09f, 6.6121e+09f, 4.5282e+09f};
+  const float phase = 2 * kPi * t.opd * 1e-9f;
+  float cos_m[kLobes][kTerms + 1], exp_m[kLobes][kTerms + 1];
+  for (int l = 0; l < kLobes; ++l) {
+    const float c = std::cos(pos[l] * phase + f.phase[l == 3 ? 0 : l]), e = std::exp(-phase * phase * var[l]);
+    cos_m[l][0] = 1, cos_m[l][1] = c;
+    for (int m = 2; m <= kTerms; ++m) cos_m[l][m] = 2 * c * cos_m[l][m - 1] - cos_m[l][m - 2];
+    const float e2 = e * e, e4 = e2 * e2, e8 = e4 * e4;
+    exp_m[l][1] = e, exp_m[l][2] = e4, exp_m[l][3] = e8 * e, exp_m[l][4] = e8 * e8;  // e^(m^2)
   }
-  // The interference terms: pairs of Diracs in Fourier space.
-  Vec3f cm = rs - Vec3f{t121, t121, t121};
-  for (int m = 1; m <= 4; ++m) {
-    for (int c = 0; c < 3; ++c) cm[c] *= std::sqrt(r123[c]);
-    const Vec3f sm = film_sensitivity(float(m) * opd, phi * float(m)) * 2.0f;
-    reflectance += cm * sm;
+  Vec3f reflectance = t.mean, cm = t.first;
+  for (int m = 1; m <= kTerms; ++m) {
+    if (m > 1) cm *= t.ratio;
+    float xyz[3];
+    for (int l = 0; l < 3; ++l) xyz[l] = amp[l] * cos_m[l][m] * exp_m[l][m];
+    xyz[0] += amp[3] * cos_m[3][m] * exp_m[3][m];
+    const Vec3f rgb{3.2404542f * xyz[0] - 1.5371385f * xyz[1] - 0.4985314f * xyz[2],
+                    -0.9692660f * xyz[0] + 1.8760108f * xyz[1] + 0.0415560f * xyz[2],
+                    0.0556434f * xyz[0] - 0.2040259f * xyz[1] + 1.0572252f * xyz[2]};
+    reflectance += cm * rgb * 2.0f;
   }
   return min(max(reflectance, Vec3f{}), Vec3f{1, 1, 1});
 }
 
 Vec3f specular_fresnel(const SurfaceParams& s, float cos_theta) {
   const Vec3f plain = fresnel_schlick(s.f0, cos_theta);
-  if (s.film <= 0) return plain;
-  return lerp(plain, thin_film_reflectance(s.film_ior, s.film_thickness, s.f0, cos_theta), s.film);
+  if (s.film.weight <= 0) return plain;
+  return lerp(plain, thin_film_reflectance(s.film, cos_theta), s.film.weight);
 }
+
+namespace {
+
+// The specular layer's reflectance averaged over wavelengths: what it takes
+// from the light passing to the base (the film's interference moves light
+// between colours and leaves the mean).
+Vec3f mean_specular_fresnel(const SurfaceParams& s, float cos_theta) {
+  const Vec3f plain = fresnel_schlick(s.f0, cos_theta);
+  if (s.film.weight <= 0) return plain;
+  return lerp(plain, film_terms(s.film, cos_theta).mean, s.film.weight);
+}
+// Share that passes the coat and the specular layer to the diffuse base.
+float into_base(const SurfaceParams& s, float cos_theta) {
+  return under_coat(s, cos_theta) * (1 - max_component(mean_specular_fresnel(s, cos_theta)));
+}
+
+}  // namespace
 
 SurfaceParams make_surface(const Material& m, const SurfaceInputs& in) {
   const Vec3f base = m.base_color * in.color;
@@ -156,9 +204,10 @@ SurfaceParams make_surface(const Material& m, const SurfaceInputs& in) {
   s.coat = clamp(m.coat, 0.0f, 1.0f);
   const float rc = clamp(m.coat_roughness, 0.03f, 1.0f);
   s.coat_alpha = rc * rc;
-  s.film = clamp(m.iridescence * in.iridescence, 0.0f, 1.0f);
-  s.film_ior = std::max(m.iridescence_ior, 1.0f);
-  s.film_thickness = std::max(0.0f, lerp(m.iridescence_thickness_min, m.iridescence_thickness_max, in.film));
+  if (const float film = clamp(m.iridescence * in.iridescence, 0.0f, 1.0f); film > 0)
+    s.film =
+        make_film(m.iridescence_ior,
+                  std::max(0.0f, lerp(m.iridescence_thickness_min, m.iridescence_thickness_max, in.film)), s.f0, film);
   if (m.refraction_ior > 0) s.eta = in.from_inside ? 1 / m.refraction_ior : m.refraction_ior;
   return s;
 }
@@ -166,11 +215,12 @@ SurfaceParams make_surface(const Material& m, const SurfaceInputs& in) {
 BsdfAt bsdf_at(const SurfaceParams& s, Vec3f wo) {
   BsdfAt b{s, wo, {0, 0, 0, 0}, 0};
   if (wo.z <= 0 || s.eta > 0) return b;
-  b.into_base = into_base(s, wo.z);
+  const float coat_through = under_coat(s, wo.z);
+  const Vec3f fresnel = mean_specular_fresnel(s, wo.z);
+  b.into_base = coat_through * (1 - max_component(fresnel));
   // Each lobe chosen by its estimated albedo, every lobe that exists at least 5 % of the time.
   std::array<float, 4>& p = b.lobe;
-  const float coat_through = under_coat(s, wo.z);
-  p = {s.coat * coat_fresnel(wo.z), coat_through * coat_through * luminance(specular_fresnel(s, wo.z)),
+  p = {s.coat * coat_fresnel(wo.z), coat_through * coat_through * luminance(fresnel),
        b.into_base * b.into_base * luminance(s.diffuse), b.into_base * b.into_base * luminance(s.transmit)};
   float sum = 0;
   for (float v : p) sum += v;

@@ -29,6 +29,18 @@
 
 namespace finray::render {
 
+// A thin film over a base, as the reflectance needs it (make_film).
+struct ThinFilm {
+  float weight = 0;     // 0 .. 1: none .. the film's reflectance alone
+  float eta = 1;        // its index of refraction, in a medium of index 1
+  float thickness = 0;  // nanometres
+  Vec3f base_r0;        // the base's normal reflectance seen from inside the film
+  Vec3f phase;          // the phase shifts at its two interfaces
+};
+// A film of index `film_ior` and `thickness_nm` over a base of normal
+// reflectance f0 (in air), weighted by `weight`.
+ThinFilm make_film(float film_ior, float thickness_nm, Vec3f f0, float weight = 1);
+
 struct SurfaceParams {
   Vec3f diffuse;   // Lambertian albedo reflected (already zero for metals)
   Vec3f transmit;  // Lambertian albedo passed to the other side
@@ -36,9 +48,7 @@ struct SurfaceParams {
   float alpha;     // GGX roughness alpha, clamped away from zero
   float coat;      // clear coat weight
   float coat_alpha;
-  float film = 0;            // the thin film's weight over the specular layer, 0 .. 1
-  float film_ior = 1.3f;     // its index of refraction
-  float film_thickness = 0;  // nanometres
+  ThinFilm film;  // over the specular layer
   // A dielectric boundary: the index of refraction beyond the surface over
   // the index on wo's side; 0: none (the layered model above).
   float eta = 0;
@@ -60,11 +70,13 @@ SurfaceParams make_surface(const Material& m, const SurfaceInputs& in = {});
 // Schlick's, under the thin film where there is one.
 Vec3f specular_fresnel(const SurfaceParams& s, float cos_theta);
 
-// The reflectance of a film of index `film_ior` and `thickness_nm`, in a
-// medium of index 1, over a base of normal reflectance f0, at the incidence
-// cos_theta: Belcour & Barla's analytic spectral integration of the Airy
-// summation, as linear sRGB. A film of no thickness gives the base's Schlick.
-Vec3f thin_film_reflectance(float film_ior, float thickness_nm, Vec3f f0, float cos_theta);
+// The film's reflectance at the incidence cos_theta: Belcour & Barla's
+// analytic spectral integration of the Airy summation, as linear sRGB. A
+// film of no thickness gives the base's Schlick.
+Vec3f thin_film_reflectance(const ThinFilm& film, float cos_theta);
+inline Vec3f thin_film_reflectance(float film_ior, float thickness_nm, Vec3f f0, float cos_theta) {
+  return thin_film_reflectance(make_film(film_ior, thickness_nm, f0), cos_theta);
+}
 
 // Unpolarised Fresnel reflectance of a dielectric boundary, eta the index
 // beyond over the index before; 1 past the critical angle.

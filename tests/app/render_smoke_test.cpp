@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <map>
 #include <set>
+#include <sstream>
 
 #include "app/camera_path.h"
 #include "app/scene_fish.h"
@@ -264,6 +267,84 @@ TEST(RenderSmoke, ASchoolPlacesItsFishItself) {
   EXPECT_NE(parse_error(R"({"school": {"obstacles": [{"radius": 1}]}})").find("\"position\" or a \"path\""),
             std::string::npos);
   EXPECT_NE(parse_error(R"({"school": {"start": {"shape": "rings"}}})").find("did you mean"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace finray::app
+
+namespace finray::app {
+namespace {
+
+// What a look close-up's EXR shows of its parts: each part's mean luminance,
+// by the id layer and the part names the header lists; and the body's,
+// behind the part `near` (within the box its pixels span).
+struct PartLight {
+  std::map<std::string, double> mean;
+  std::map<std::string, int> pixels;
+  double body_behind = 0;
+};
+PartLight part_light(const std::filesystem::path& exr, const std::string& near) {
+  const render::ImageChannels c = render::read_channels(exr);
+  std::map<int, std::string> names;
+  for (const auto& [key, value] : c.attributes) {
+    if (key != "finray:parts") continue;
+    std::stringstream list(value);
+    for (std::string entry; std::getline(list, entry, ';');)
+      names[std::stoi(entry.substr(0, entry.find('=')))] = entry.substr(entry.find('=') + 1);
+  }
+  PartLight out;
+  const int r = c.find("R"), g = c.find("G"), b = c.find("B"), id = c.find("id"), alpha = c.find("A");
+  int x0 = c.width, x1 = -1, y0 = c.height, y1 = -1;
+  auto each_pixel = [&](auto&& f) {
+    for (int y = 0; y < c.height; ++y)
+      for (int x = 0; x < c.width; ++x)
+        if (c.at(x, y, alpha) >= 0.999f && names.count(int(c.at(x, y, id))))  // whole pixels of a part only
+          f(x, y, names[int(c.at(x, y, id))], luminance({c.at(x, y, r), c.at(x, y, g), c.at(x, y, b)}));
+  };
+  each_pixel([&](int x, int y, const std::string& part, float l) {
+    out.mean[part] += l;
+    ++out.pixels[part];
+    if (part == near) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  });
+  for (auto& [part, sum] : out.mean) sum /= out.pixels[part];
+  int behind = 0;
+  each_pixel([&](int x, int y, const std::string& part, float l) {
+    if (part == "body" && x >= x0 && x <= x1 && y >= y0 && y <= y1) out.body_behind += l, ++behind;
+  });
+  if (behind > 0) out.body_behind /= behind;
+  return out;
+}
+
+// A fin is a thin membrane: with the sun behind it, it carries at least a
+// fifth of the light it carries lit from the camera's side, while the flank
+// behind it, grazed by that sun, stays dark.
+TEST(Look, APectoralFinAgainstTheSunGlowsAndTheFlankStaysDark) {
+  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/look/fin_against_sun.json");
+  scene.settings.width = 160;
+  scene.settings.height = 90;
+  scene.settings.spp = 64;
+  scene.format = OutputFormat::exr;
+  scene.output_dir = std::filesystem::temp_directory_path() / "finray_look_fin";
+  std::filesystem::remove_all(scene.output_dir);
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
+  auto render = [&](Vec3f toward_sun) {
+    scene.lights.suns.at(0).direction = toward_sun;
+    std::filesystem::remove_all(scene.output_dir);
+    EXPECT_TRUE(render_frames(scene, rig, {0}, {}, [](const FrameReport&) {}));
+    return part_light(frame_path(scene.output_dir, 0, "exr"), "pectoral_fin_left");
+  };
+  const PartLight against = render(scene.lights.suns.at(0).direction);
+  const PartLight front = render({-0.4f, 0.2f, 1.0f});  // from the camera's side, onto the fin's outer face
+  const std::string fin = "pectoral_fin_left";
+  ASSERT_GT(against.pixels.at(fin), 100);
+  ASSERT_GT(front.mean.at(fin), 0.0);
+  EXPECT_GE(against.mean.at(fin), 0.2 * front.mean.at(fin))
+      << "against the sun " << against.mean.at(fin) << ", lit from the front " << front.mean.at(fin);
+  EXPECT_LT(against.body_behind, 0.25 * against.mean.at(fin))
+      << "the flank " << against.body_behind << ", the fin " << against.mean.at(fin);
+  std::printf("fin against the sun %.4f, lit from the front %.4f (ratio %.2f); the flank behind it %.4f\n",
+              against.mean.at(fin), front.mean.at(fin), against.mean.at(fin) / front.mean.at(fin), against.body_behind);
+  std::filesystem::remove_all(scene.output_dir);
 }
 
 }  // namespace

@@ -40,7 +40,9 @@ const BodyPlan& plan() {
 
 FishModel make_horse_mackerel(const SpeciesParams& params) {
   check(params, "horse mackerel");
-  SpeciesBuilder b(plan(), params, fish_materials(0.35f, 0.6f, 0.4f));
+  std::vector<Material> materials = fish_materials(0.35f, 0.6f, 0.4f);
+  materials[kFin].transmission_color = {0.9f, 0.82f, 0.55f};  // yellowish membranes
+  SpeciesBuilder b(plan(), params, std::move(materials));
   // Cycloid scales, a bright silver flank (the scutes are in its colours).
   b.look({.scale_rows = 32, .scale_relief = 0.1f, .silver = 0.8f, .silver_top = 0.3f, .lateral_line = 0});
   const int fin_res = b.fin_res();

@@ -438,6 +438,45 @@ TEST(Analytic, NormalMapsTiltTheShadingNormalTheGltfWay) {
   }
 }
 
+// A surface pattern paints where the ray hits: a constant one of colour 0.5
+// whose height rises at 30 degrees along +u (+x on this floor), along +v
+// (+z), or along the second uv set's +u (which runs along +z here) tilts the
+// normal away from the rise. A sun straight up then lights it by 0.5 cos 30;
+// a sun tilted the same way as the normal, by 0.5.
+TEST(Analytic, PatternsPaintAndTiltTheShadingNormal) {
+  struct Tilt final : SurfacePattern {
+    Vec2f slope, slope2;
+    PatternSample at(Vec2f, float, Vec2f, float) const override {
+      PatternSample p;
+      p.color = {0.5f, 0.5f, 0.5f};
+      p.slope = slope, p.slope2 = slope2;
+      return p;
+    }
+  };
+  const float tilt = radians(30), rise = std::tan(tilt);
+  const Vec3f minus_x{-std::sin(tilt), std::cos(tilt), 0}, minus_z{0, std::cos(tilt), -std::sin(tilt)};
+  for (int axis : {0, 1, 2}) {
+    auto pattern = std::make_shared<Tilt>();
+    (axis == 0 ? pattern->slope.x : axis == 1 ? pattern->slope.y : pattern->slope2.x) = rise;
+    Material m = lambert(0.6f);
+    m.pattern = pattern;
+    Renderer r;
+    r.set_materials({m});
+    Mesh floor = make_floor(0, 10);
+    floor.uvs2 = {{0, 0}, {0, 1}, {1, 1}, {1, 0}};  // u2 along +z, v2 along +x
+    r.add_mesh(floor, false);
+    r.commit();
+    const Camera cam = looking_down(2);
+    for (auto [sun, expect] :
+         {std::pair{Vec3f{0, 1, 0}, std::cos(tilt)}, std::pair{axis == 0 ? minus_x : minus_z, 1.0f}}) {
+      Lights lights = uniform_sky(0);
+      lights.suns.push_back({.direction = sun, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
+      const Image img = r.render(cam, lights, {.width = 8, .height = 8, .spp = 4, .max_depth = 1}, 0).image;
+      EXPECT_NEAR(mean_of(img, 0), 0.3 / kPi * 2 * expect, 0.01 * 0.3 / kPi * 2) << "axis " << axis;
+    }
+  }
+}
+
 // An alpha-masked quad, half of its texels cut away (a 2x2 checker of
 // alpha), or a blended one of alpha 0.25: a camera sees the sky through it
 // in the share it lets through, and under a zenith sun the floor below it
@@ -663,7 +702,8 @@ TEST(Analytic, AdaptiveSamplingStopsWhereTheImageIsSmoothAndStaysUnbiased) {
 
 // Next-event estimation alone, BSDF and phase-function sampling alone, and
 // their combination by MIS estimate the same integral: on glossy and rough
-// surfaces under a wide sun and a sky, and in scattering water.
+// surfaces (with a thin film and coloured diffuse transmission) under a wide
+// sun and a sky, and in scattering water.
 TEST(Analytic, LightSamplingBsdfSamplingAndMisAgree) {
   for (bool water : {false, true}) {
     Renderer r;
@@ -672,6 +712,9 @@ TEST(Analytic, LightSamplingBsdfSamplingAndMisAgree) {
     glossy.roughness = 0.35f;
     glossy.coat = 0.5f;
     glossy.transmission = 0.3f;
+    glossy.transmission_color = {0.9f, 0.6f, 0.4f};
+    glossy.iridescence = 0.7f;  // a thin film over the specular layer
+    glossy.iridescence_ior = 1.4f;
     r.set_materials({glossy, lambert(0.5f)});
     r.add_mesh(make_sphere({0, 0, 0}, 0.5f, 24, 0), false);
     r.add_mesh(make_floor(-0.5f, 4, 1), false);

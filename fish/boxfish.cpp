@@ -40,7 +40,12 @@ FishModel make_boxfish(const SpeciesParams& params) {
   check(params, "boxfish");
   SpeciesBuilder b(plan(), params, fish_materials(0.45f, 0.4f, 0.45f));
   // A carapace of bony plates with dark seams.
-  b.look({.scale_rows = 9, .scale_aspect = 1.0f, .scale_relief = 0.3f, .scale_margin = 0.45f, .lateral_line = 0});
+  b.look({.scale_rows = 9,
+          .scale_aspect = 1.15f,
+          .scale_relief = 0.3f,
+          .scale_margin = 0.45f,
+          .plates = true,
+          .lateral_line = 0});
   const int fin_res = b.fin_res();
   const Vec3f fin_colour = {0.75f, 0.55f, 0.1f};
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));

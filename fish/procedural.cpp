@@ -185,10 +185,14 @@ Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, flo
 
 Mesh make_eye_at(std::uint32_t part, Vec3f centre, float r, Vec3f outward, int res, Vec3f iris) {
   Mesh m = make_uv_sphere(centre, r, res, part);
+  // The eye pattern (fish/skin.h) paints the pupil, the iris and the rim by
+  // how far a point faces outward: the second uvs, interpolated per pixel,
+  // draw round edges where the vertices are few.
+  Vec3f side, up;
+  make_basis(outward, side, up);
   for (const Vec3f& n : m.normals) {
-    const float facing = dot(n, outward);
-    m.colors.push_back(facing > 0.8f ? Vec3f{0.004f, 0.004f, 0.005f}
-                                     : (facing > 0.55f ? iris : Vec3f{0.3f, 0.32f, 0.34f}));
+    m.colors.push_back(iris);
+    m.uvs2.push_back({dot(n, outward), std::atan2(dot(n, up), dot(n, side)) / (2 * kPi)});
   }
   // The cornea: a clear closed shell bulging in front of the pupil; behind,
   // it lies inside the head.
@@ -269,6 +273,7 @@ FishModel SpeciesBuilder::finish(float axis_lead) {
   model_.materials[kSkin].iridescence = skin_.silver > 0 ? 0.5f : 0.0f;  // a tint over a colourless mirror
   model_.materials[kSkin].pattern = make_skin_pattern(plan_, skin_);
   model_.materials[kFin].pattern = make_fin_pattern(fins_);
+  model_.materials[kEye].pattern = make_eye_pattern();
   to_fish_space(model_, params_.length, axis_lead);
   const Mesh& mesh = model_.mesh;
   for (FinAxis& fin : model_.fins) fin.vertices = part_vertices(mesh, fin.part);

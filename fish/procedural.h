@@ -72,7 +72,8 @@ Mesh make_paired_fin(const BodyPlan& plan, std::uint32_t part, float side, const
                      Vec3f color, FinAxis& axis);
 
 // An eye at (x, y) on the surface, radius r, sunk a third into the head,
-// looking out and a little forward: black pupil, `iris` ring, grey beyond,
+// looking out and a little forward: a black pupil in an `iris` ring, a darker
+// rim beyond (painted by fish/skin.h's eye pattern),
 // in part `part`, under a clear cornea in part `part` + 1
 // (SpeciesBuilder::eye_parts makes the two).
 Mesh make_eye(const BodyPlan& plan, std::uint32_t part, float side, float x, float y, float r, int res, Vec3f iris);

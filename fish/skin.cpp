@@ -30,6 +30,7 @@ class SkinPattern final : public SurfacePattern {
     }
     min_half_depth_ = 0.3f * deepest;  // scales near the snout and peduncle no smaller than this
     if (look.scale_rows <= 0) return;
+    mean_ = mean_surface();
     // The column coordinate q(x) = ∫ dx / length(x): one unit per scale,
     // however the scales shrink along the body, so the rows stay seamless.
     double q = 0;
@@ -41,7 +42,7 @@ class SkinPattern final : public SurfacePattern {
 
   PatternSample at(Vec2f uv, float footprint, Vec2f, float) const override {
     PatternSample out;
-    out.film = kMeanFilm;  // where no scale is drawn, the scales' mean
+    out.film = mean_.film;  // where no scale is drawn, the scales' mean
     const float x = uv.x, y = 0.5f - uv.y;
     const float h = half_depth(x);
     const float s = y / h;  // -1 at the belly's midline, +1 at the back's
@@ -49,54 +50,128 @@ class SkinPattern final : public SurfacePattern {
     const float silver = 1 - smoothstep(look_.silver_top, look_.silver_top + 0.4f, s);
     out.metallic = out.iridescence = silver;
     if (look_.scale_rows <= 0) return out;
-    const float height = scale_height(x);
     // The gill cover's edge, curving back at mid-height, bounds the scaled body.
     const float gill = kHead + 0.03f * (1 - s * s);
-    const float keep = detail(footprint, height) * smoothstep(gill - 0.01f, gill + 0.02f, x);
-    if (keep <= 0) return out;
-    // The scale on top here: the most anterior whose disc holds the point.
-    const float r = (s + 1) * 0.5f * look_.scale_rows, q = column(x);
-    const int j0 = int(std::floor(r));
-    float best_c = 1e30f, dx = 0, dy = 0;
-    int best_i = 0, best_j = 0;
-    for (int j = j0 - 1; j <= j0 + 1; ++j) {
-      const float offset = (j & 1) ? 0.5f : 0.0f, cy = float(j) + 0.5f;
-      // The discs that may reach q, most anterior first: the first that holds the point is this row's.
-      for (int i = int(std::floor(q - offset - kRadius)) + 1; float(i) + offset < q + kRadius; ++i) {
-        const float cx = float(i) + offset, ex = q - cx, ey = r - cy;
-        if (ex * ex + ey * ey < kRadius * kRadius) {
-          if (cx < best_c) best_c = cx, dx = ex, dy = ey, best_i = i, best_j = j;
-          break;
-        }
-      }
+    const float scaled = smoothstep(gill - 0.01f, gill + 0.02f, x);
+    if (scaled <= 0) return out;
+    // From afar, the scales' mean; up close, each scale.
+    const float near = detail(footprint, scale_height(x));
+    Cell cell;
+    float shade = mean_.shade, film = mean_.film, rough = mean_.roughness;
+    if (near > 0) {
+      const float r = (s + 1) * 0.5f * look_.scale_rows, q = column(x);
+      cell = look_.plates ? plate(q, r) : scale(q, r);
+      // Each scale a little lighter or darker, its film a little thicker or thinner.
+      const Surface own = surface(cell);
+      const float jitter = hash01(cell.i, cell.j, 0x5ca1e) - 0.5f, thicker = hash01(cell.i, cell.j, 0xf11a) - 0.5f;
+      // The lateral line: a row of pored scales.
+      const float line_s = lerp(look_.lateral_line_head, look_.lateral_line_tail, smoothstep(0.25f, peduncle_, x));
+      const float line =
+          look_.lateral_line * (1 - smoothstep(0.2f, 0.55f, std::abs(s - line_s) * 0.5f * look_.scale_rows));
+      shade = lerp(shade, own.shade * (1 + 0.12f * jitter) * (1 - line), near);
+      film = lerp(film, clamp(own.film + 0.25f * thicker, 0.0f, 1.0f), near);
+      rough = lerp(rough, own.roughness, near);
     }
-    if (best_c > 1e29f) return out;  // (the discs cover the plane: not reached)
-    const float d = std::max(std::sqrt(dx * dx + dy * dy), 1e-4f), m = d / kRadius;  // 0 centre .. 1 free margin
-    const float margin = smoothstep(0.72f, 1.0f, m);
-    // Each scale a little lighter or darker, its film a little thicker or thinner.
-    const float jitter = hash01(best_i, best_j, 0x5ca1e) - 0.5f;
-    const float shade = (1 - look_.scale_margin * margin) * (1 + 0.12f * jitter);
-    const float mean_shade = 1 - look_.scale_margin * 0.3f;
-    // The lateral line: a row of pored scales.
-    const float line_s = lerp(look_.lateral_line_head, look_.lateral_line_tail, smoothstep(0.25f, peduncle_, x));
-    const float line =
-        look_.lateral_line * (1 - smoothstep(0.2f, 0.55f, std::abs(s - line_s) * 0.5f * look_.scale_rows));
-    out.color = Vec3f{1, 1, 1} * (lerp(mean_shade, shade, keep) * (1 - line * keep));
-    out.roughness = 1 + keep * margin * (look_.ctenoid ? 0.8f : 0.3f);
-    out.film =
-        lerp(kMeanFilm, clamp(0.3f + 0.25f * (hash01(best_i, best_j, 0xf11a) - 0.5f) + 0.3f * m, 0.0f, 1.0f), keep);
-    // The scale rises toward its free margin: along the body and across it.
-    const float rise = look_.scale_relief * keep / (d * kRadius);
-    out.slope = {rise * dx / look_.scale_aspect, -rise * dy};
+    out.color = Vec3f{1, 1, 1} * lerp(1.0f, shade, scaled);
+    out.roughness = lerp(1.0f, rough, scaled);
+    out.film = film;
+    out.slope = {scaled * near * cell.slope.x, scaled * near * cell.slope.y};
     return out;
   }
 
  private:
   static constexpr int kTable = 1024;
-  static constexpr float kReach = 1.05f;    // body lengths the column table spans
-  static constexpr float kRadius = 0.9f;    // a scale's disc, in scale units (0.625 covers the plane)
-  static constexpr float kHead = 0.18f;     // no scales in front of the gill cover
-  static constexpr float kMeanFilm = 0.5f;  // the film over a scale, on average (0.3 + 0.3 m, m from ~0.35 to 1)
+  static constexpr float kReach = 1.05f;  // body lengths the column table spans
+  static constexpr float kRadius = 0.9f;  // a scale's disc, in scale units (0.625 covers the plane)
+  static constexpr float kHead = 0.18f;   // no scales in front of the gill cover
+  static constexpr float kBevel = 0.15f;  // a plate's bevelled rim, in row heights
+
+  // The scale or plate a point (q columns, r rows along and across the body) lies on.
+  struct Cell {
+    int i = 0, j = 0;  // which
+    float out = 0;     // from its centre (0) to its edge (1)
+    float margin = 0;  // 1 at its pigmented edge, 0 inside
+    Vec2f slope;       // the surface's slope there along u and v (PatternSample::slope)
+  };
+  // The rows are offset by half a column; row j's centres at (i + offset, j + 0.5).
+  static float offset(int j) { return (j & 1) ? 0.5f : 0.0f; }
+
+  // An overlapping scale: the most anterior whose disc holds the point lies
+  // on top, showing its free posterior margin, which rises toward its edge.
+  Cell scale(float q, float r) const {
+    const int j0 = int(std::floor(r));
+    Cell best;
+    float best_c = 1e30f, dx = 0, dy = 0;
+    for (int j = j0 - 1; j <= j0 + 1; ++j) {
+      const float cy = float(j) + 0.5f;
+      // The discs that may reach q, most anterior first: the first that holds the point is this row's.
+      for (int i = int(std::floor(q - offset(j) - kRadius)) + 1; float(i) + offset(j) < q + kRadius; ++i) {
+        const float cx = float(i) + offset(j), ex = q - cx, ey = r - cy;
+        if (ex * ex + ey * ey < kRadius * kRadius) {
+          if (cx < best_c) best_c = cx, dx = ex, dy = ey, best.i = i, best.j = j;
+          break;
+        }
+      }
+    }
+    if (best_c > 1e29f) return best;  // (the discs cover the plane: not reached)
+    const float d = std::max(std::sqrt(dx * dx + dy * dy), 1e-4f);
+    best.out = d / kRadius;
+    best.margin = smoothstep(0.72f, 1.0f, best.out);
+    const float rise = look_.scale_relief / (d * kRadius);  // along the body and across it, in scale units
+    best.slope = {rise * dx / look_.scale_aspect, -rise * dy};
+    return best;
+  }
+
+  // A bony plate, as a boxfish's carapace: the nearest centre's (the offset
+  // rows make them hexagons), flat, bevelled down to dark seams between them.
+  Cell plate(float q, float r) const {
+    const int j0 = int(std::floor(r));
+    const float a = look_.scale_aspect;  // distances in row heights
+    float d1 = 1e30f, d2 = 1e30f;
+    Vec2f c1, c2;
+    Cell best;
+    for (int j = j0 - 1; j <= j0 + 1; ++j)
+      for (int i = int(std::floor(q - offset(j))) - 1; i <= int(std::floor(q - offset(j))) + 1; ++i) {
+        const Vec2f c{(float(i) + offset(j)) * a, float(j) + 0.5f};
+        const float d = std::hypot(q * a - c.x, r - c.y);
+        if (d < d1) {
+          d2 = d1, c2 = c1, d1 = d, c1 = c, best.i = i, best.j = j;
+        } else if (d < d2) {
+          d2 = d, c2 = c;
+        }
+      }
+    // The distance to the seam, the bisector of the two nearest centres.
+    const float gap = std::hypot(c2.x - c1.x, c2.y - c1.y);
+    const float seam = (d2 * d2 - d1 * d1) / (2 * gap);
+    best.out = clamp(1 - seam / (0.5f * gap), 0.0f, 1.0f);
+    best.margin = 1 - smoothstep(0.0f, 0.1f, seam);
+    // The bevel: the plate falls toward the seam, so it rises toward its own centre.
+    const float fall = seam < kBevel ? look_.scale_relief : 0.0f;
+    best.slope = {fall * (c1.x - c2.x) / gap, -fall * (c1.y - c2.y) / gap};
+    return best;
+  }
+
+  // What a cell paints at a point: its shade, film and roughness multipliers.
+  struct Surface {
+    float shade = 1, film = 0.5f, roughness = 1;
+  };
+  Surface surface(const Cell& c) const {
+    return {1 - look_.scale_margin * c.margin, 0.3f + 0.3f * c.out, 1 + c.margin * (look_.ctenoid ? 0.8f : 0.3f)};
+  }
+  // Their means over the cells (without the per-scale jitter, whose mean is
+  // none): what a footprint wider than a scale sees.
+  Surface mean_surface() const {
+    Surface sum{0, 0, 0};
+    constexpr int n = 128;
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < 2 * n; ++b) {
+        const float q = (float(a) + 0.5f) / n, r = 2 * (float(b) + 0.5f) / (2 * n);
+        const Surface one = surface(look_.plates ? plate(q + 4, r + 4) : scale(q + 4, r + 4));
+        sum.shade += one.shade, sum.film += one.film, sum.roughness += one.roughness;
+      }
+    const float count = float(n) * float(2 * n);
+    return {sum.shade / count, sum.film / count, sum.roughness / count};
+  }
 
   // Linear in a table of kTable + 1 entries over [0, kReach], held at its ends.
   static float lookup(const std::array<float, kTable + 1>& table, float x) {
@@ -114,6 +189,7 @@ class SkinPattern final : public SurfacePattern {
   float peduncle_;
   SkinLook look_;
   float min_half_depth_ = 0;
+  Surface mean_;
   std::array<float, kTable + 1> depth_{}, columns_{};
 };
 
@@ -147,6 +223,24 @@ class FinPattern final : public SurfacePattern {
   FinLook look_;
 };
 
+class EyePattern final : public SurfacePattern {
+ public:
+  PatternSample at(Vec2f, float, Vec2f uv2, float footprint2) const override {
+    PatternSample out;
+    const float facing = uv2.x, blur = std::max(footprint2, 0.01f);
+    const float pupil = smoothstep(kPupil - blur, kPupil + blur, facing);
+    const float iris = smoothstep(kIris - blur, kIris + blur, facing);
+    // Radial streaks in the iris, averaged away from afar.
+    const float streaks = 1 + 0.2f * detail(footprint2 * 40, 1.0f) * std::sin(2 * kPi * 36 * uv2.y);
+    out.color = Vec3f{1, 1, 1} * lerp(lerp(kRim, streaks, iris), kPupilShade, pupil);
+    return out;
+  }
+
+ private:
+  static constexpr float kPupil = 0.8f, kIris = 0.55f;  // facing at their edges
+  static constexpr float kPupilShade = 0.01f, kRim = 0.4f;
+};
+
 }  // namespace
 
 std::shared_ptr<const SurfacePattern> make_skin_pattern(const BodyPlan& plan, const SkinLook& look) {
@@ -155,5 +249,6 @@ std::shared_ptr<const SurfacePattern> make_skin_pattern(const BodyPlan& plan, co
 std::shared_ptr<const SurfacePattern> make_fin_pattern(const FinLook& look) {
   return std::make_shared<FinPattern>(look);
 }
+std::shared_ptr<const SurfacePattern> make_eye_pattern() { return std::make_shared<EyePattern>(); }
 
 }  // namespace finray::fish

@@ -10,6 +10,7 @@ struct SkinLook {
   float scale_relief = 0.18f;  // the slope at a scale's free margin
   float scale_margin = 0.25f;  // darkening of the pigmented margins, 0 .. 1
   bool ctenoid = false;        // spiny margins (rougher), as on perch-like fish; cycloid otherwise
+  bool plates = false;         // abutting bony plates (a boxfish's carapace), not overlapping scales
   // Where the silvering is, by y over the half-depth: whole below `silver_top`,
   // fading out by `silver_top` + 0.4 (0: a plain skin).
   float silver = 0;

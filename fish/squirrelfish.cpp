@@ -62,7 +62,7 @@ FishModel make_squirrelfish(const SpeciesParams& params) {
   check(params, "squirrelfish");
   const Vec3f red_fin = {0.6f, 0.08f, 0.05f}, pale_fin = {0.75f, 0.3f, 0.22f};
   std::vector<Material> materials = fish_materials(0.4f, 0.5f, 0.45f);
-  materials[kFin].transmission_color = {1.0f, 0.45f, 0.32f};  // red membranes glow red
+  materials[kFin].transmission_color = {0.9f, 0.25f, 0.15f};  // red membranes glow red
   SpeciesBuilder b(plan(), params, std::move(materials));
   // Large spiny (ctenoid) scales with dark margins, a sheen over the stripes.
   b.look({.scale_rows = 16,

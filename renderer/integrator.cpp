@@ -240,7 +240,13 @@ class Vertex {
   // A surface vertex, seen along `dir`; `guide` as below, with the water's
   // anisotropy g, for a surface in water.
   Vertex(const SurfacePoint& sp, Vec3f dir, const Vec3f* guide = nullptr, float g = 0)
-      : p_(sp.p), ng_(sp.ng), n_(sp.ns), guide_(guide), guide_share_(guide ? kGuidedSurface : 0), g_(g) {
+      : p_(sp.p),
+        ng_(sp.ng),
+        n_(sp.ns),
+        guide_(guide),
+        guide_share_(guide ? kGuidedSurface : 0),
+        g_(g),
+        clear_(sp.material->refraction_ior > 0) {
     make_basis(n_, t_, b_);
     bsdf_ = bsdf_at(make_surface(*sp.material, sp.in), local(-dir));
     const float scale = 1 + max_component(Vec3f{std::abs(p_.x), std::abs(p_.y), std::abs(p_.z)});
@@ -252,6 +258,8 @@ class Vertex {
       : p_(p), dir_(dir), guide_(guide), guide_share_(guide ? kGuidedMedium : 0), g_(g), in_medium_(true) {}
 
   Vec3f p() const { return p_; }
+  // A clear refracting body's surface (see Path::past_clear).
+  bool clear() const { return clear_; }
 
   // f |cos| toward wi, and the density with which sample() picks wi.
   Vec3f value(Vec3f wi, float& pdf) const {
@@ -318,7 +326,7 @@ class Vertex {
   float guide_share_ = 0;  // of the directions drawn about the guide
   BsdfAt bsdf_{};
   float g_ = 0, eps_ = 0;
-  bool in_medium_ = false;
+  bool in_medium_ = false, clear_ = false;
 };
 
 class PathTracer {
@@ -351,10 +359,11 @@ class PathTracer {
 
  private:
   // What reaches `origin` from infinitely far along wi: zero when blocked,
-  // else the medium's transmittance.
-  Vec3f visibility(Vec3f origin, Vec3f wi, float time) {
+  // else the medium's transmittance. `past_clear`: clear refracting bodies
+  // do not block it (see Path::past_clear).
+  Vec3f visibility(Vec3f origin, Vec3f wi, float time, bool past_clear) {
     ++rays_;
-    if (world_.rays.occluded(origin, wi, 0.0f, kInfinity, time)) return {};
+    if (world_.rays.occluded(origin, wi, 0.0f, kInfinity, time, past_clear)) return {};
     if (!medium_) return {1, 1, 1};
     return transmittance(*medium_, length_in_medium(*medium_, origin, wi, kInfinity));
   }
@@ -372,6 +381,15 @@ class PathTracer {
     // line_density.
     bool lights_on_line = false;
     float line_density = 0;
+    // A clear refracting body (an eye's cornea) is seen by the camera and
+    // through itself: by the path while it has met nothing else. Once the
+    // path has scattered anywhere else, its rays and its vertices' shadow
+    // rays pass through such bodies, as a production renderer's per-ray
+    // visibility does: what lies inside (the iris) is lit by the sun
+    // directly, both by next-event estimation and by the rays its BSDF
+    // draws, rather than by a caustic that only those rays could find
+    // (fireflies). The bodies cast no shadow.
+    bool past_clear = false;
   };
   // Light a path brings back, by how many scattering vertices it passed.
   struct Light {
@@ -426,12 +444,12 @@ class PathTracer {
     throughput = throughput / q;
     return true;
   }
-  Vec3f emitter_light(const Vertex& v, float time);
+  Vec3f emitter_light(const Vertex& v, float time, bool past_clear);
   float emitter_pdf(const Hit& hit, Vec3f dir) const;
   // Next-event estimation at a vertex: one sample of each sun and of the
   // environment (unless they are estimated along the camera ray: `on_line`),
   // and of the emissive triangles.
-  Vec3f direct_light(const Vertex& v, float time, bool on_line);
+  Vec3f direct_light(const Vertex& v, float time, bool on_line, bool past_clear);
 
   // The weight, for a ray that left a scattering vertex by its own sampling
   // with density scatter_pdf, of light it finds that light sampling could
@@ -472,7 +490,7 @@ class PathTracer {
 
 // One emissive triangle chosen by power, a uniform point on it (Turk 1990's
 // square-root map); its solid-angle density is P(triangle) / area * d^2 / |cos|.
-Vec3f PathTracer::emitter_light(const Vertex& v, float time) {
+Vec3f PathTracer::emitter_light(const Vertex& v, float time, bool past_clear) {
   const Emitters& e = world_.emitters;
   const float u = sampler_.next();
   const Vec2f uv = sampler_.next2();
@@ -498,7 +516,7 @@ Vec3f PathTracer::emitter_light(const Vertex& v, float time) {
   const Vec3f f = v.value(wi, scatter_pdf);
   if (max_component(f) <= 0 || !(pdf > 0)) return {};
   ++rays_;
-  if (world_.rays.occluded(origin, wi, 0.0f, d * (1 - 1e-4f), time)) return {};
+  if (world_.rays.occluded(origin, wi, 0.0f, d * (1 - 1e-4f), time, past_clear)) return {};
   const Vec3f tr = medium_ ? transmittance(*medium_, length_in_medium(*medium_, origin, wi, d)) : Vec3f{1, 1, 1};
   const Material& m = world_.materials[mesh.parts[mesh.triangle_part[tri.primitive]].material];
   Vec3f emission = m.emission;
@@ -519,7 +537,7 @@ float PathTracer::emitter_pdf(const Hit& hit, Vec3f dir) const {
   return cos_light > 0 ? e.probability(i) / e.triangles[i].area * d * d / cos_light : 0.0f;
 }
 
-Vec3f PathTracer::direct_light(const Vertex& v, float time, bool on_line) {
+Vec3f PathTracer::direct_light(const Vertex& v, float time, bool on_line, bool past_clear) {
   Vec3f sum;
   if (settings_.light_sampling == LightSampling::bsdf_only) return sum;
   for (const SunCone& sun : on_line ? std::span<const SunCone>() : std::span(lights_.suns)) {
@@ -527,12 +545,12 @@ Vec3f PathTracer::direct_light(const Vertex& v, float time, bool on_line) {
     float scatter_pdf;
     const Vec3f f = v.value(wi, scatter_pdf);
     if (max_component(f) <= 0) continue;
-    const Vec3f tr = visibility(v.origin_toward(wi), wi, time);
+    const Vec3f tr = visibility(v.origin_toward(wi), wi, time, past_clear);
     if (max_component(tr) <= 0) continue;
     // Uniform cone sampling: pdf = 1 / solid angle, so L / pdf = the irradiance.
     sum += f * tr * sun_radiance(sun, v.p()) * (sun.solid_angle * nee_weight(1 / sun.solid_angle, scatter_pdf));
   }
-  if (!world_.emitters.triangles.empty()) sum += emitter_light(v, time);
+  if (!world_.emitters.triangles.empty()) sum += emitter_light(v, time, past_clear);
   const EnvironmentLight& env = lights_.environment;
   if (sample_environment_ && !on_line) {
     float pdf = 0;
@@ -541,7 +559,7 @@ Vec3f PathTracer::direct_light(const Vertex& v, float time, bool on_line) {
       float scatter_pdf;
       const Vec3f f = v.value(wi, scatter_pdf);
       if (max_component(f) > 0) {
-        const Vec3f tr = visibility(v.origin_toward(wi), wi, time);
+        const Vec3f tr = visibility(v.origin_toward(wi), wi, time, past_clear);
         if (max_component(tr) > 0) sum += f * tr * env.radiance(wi) * (nee_weight(pdf, scatter_pdf) / pdf);
       }
     }
@@ -596,7 +614,7 @@ Vec3f PathTracer::line_scattering(const Ray& ray, float t0, float t1, const Chan
       const Vec3f scattered = m.scattering * transmittance(m, t - t0);
       for (const SunCone& sun : lights_.suns) {
         const Vec3f wi = sample_cone(sun, sampler_.next2());
-        const Vec3f tr = visibility(p, wi, ray.time);
+        const Vec3f tr = visibility(p, wi, ray.time, true);
         if (max_component(tr) <= 0) continue;
         const float phase = hg_phase(m.anisotropy, dot(ray.dir, wi));
         sum += scattered * tr * sun_radiance(sun, p) * (phase * sun.solid_angle / density);
@@ -608,7 +626,7 @@ Vec3f PathTracer::line_scattering(const Ray& ray, float t0, float t1, const Chan
       float own_pdf;
       const Vec3f phase = Vertex(p, ray.dir, m.anisotropy, guide_).value(wi, own_pdf);
       if (max_component(phase) <= 0) continue;
-      const Vec3f tr = visibility(p, wi, ray.time);
+      const Vec3f tr = visibility(p, wi, ray.time, true);
       if (max_component(tr) <= 0) continue;
       const float others = weigh_against_own ? own.pdf(t) * own_pdf : 0.0f;
       sum += scattered * phase * tr * env.radiance(wi) / (density * env_pdf + others);
@@ -618,7 +636,8 @@ Vec3f PathTracer::line_scattering(const Ray& ray, float t0, float t1, const Chan
 }
 
 bool PathTracer::scatter(Path& path, const Vertex& v, Light& light, bool on_line) {
-  light.add(path.throughput * direct_light(v, path.ray.time, on_line), path.depth + 1);
+  path.past_clear = path.past_clear || !v.clear();
+  light.add(path.throughput * direct_light(v, path.ray.time, on_line, path.past_clear), path.depth + 1);
   path.lights_on_line = on_line;
   Vec3f weight;
   const Vec3f wi = v.sample(sampler_, weight, path.scatter_pdf);
@@ -645,7 +664,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
       known = nullptr;
     } else {
       ++rays_;
-      if (world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, traced)) hit = &traced;
+      if (world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, traced, path.past_clear)) hit = &traced;
     }
     const bool found = hit != nullptr;
     const SurfacePoint sp =

@@ -60,16 +60,30 @@ void on_embree_error(void* user, RTCError code, const char* message) {
   impl->error = "error " + std::to_string(int(code)) + (message ? std::string(": ") + message : std::string());
 }
 
+// Embree's context with the query's own flag, which the filter reads back
+// (Embree hands the filter the context it was given).
+struct QueryContext {
+  RTCIntersectContext embree;
+  bool past_clear = false;
+};
+QueryContext make_context(bool past_clear) {
+  QueryContext c;
+  rtcInitIntersectContext(&c.embree);
+  c.past_clear = past_clear;
+  return c;
+}
+
 // Embree's filter for cut-out geometry: hits the cut-out passes are rejected,
 // so traversal goes on past them.
 void cut_out_filter(const RTCFilterFunctionNArguments* args) {
   const auto& data = *static_cast<const RayScene::Impl::CutOutData*>(args->geometryUserPtr);
+  const bool past_clear = reinterpret_cast<const QueryContext*>(args->context)->past_clear;
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
     std::uint32_t primitive = RTCHitN_primID(args->hit, args->N, i);
     float u = RTCHitN_u(args->hit, args->N, i), v = RTCHitN_v(args->hit, args->N, i);
     if (data.quads) data.quads->to_triangle(primitive, u, v, primitive);
-    if (data.cut_out(primitive, u, v)) args->valid[i] = 0;
+    if (data.cut_out(primitive, u, v, past_clear)) args->valid[i] = 0;
   }
 }
 
@@ -335,20 +349,18 @@ Bounds3f RayScene::bounds() const {
            std::max(open.upper_z, close.upper_z)}};
 }
 
-bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, float time, Hit& hit) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+bool RayScene::intersect(Vec3f o, Vec3f d, float tmin, float tmax, float time, Hit& hit, bool past_clear) const {
+  QueryContext context = make_context(past_clear);
   RTCRayHit rh = make_ray_hit(o, d, tmin, tmax, time);
-  rtcIntersect1(impl_->scene, &context, &rh);
+  rtcIntersect1(impl_->scene, &context.embree, &rh);
   return read_hit(*impl_, rh, hit);
 }
 
 void RayScene::intersect_coherent(std::span<const RayQuery> rays, std::span<Hit> hits, std::span<bool> found) const {
   if (hits.size() != rays.size() || found.size() != rays.size())
     throw std::invalid_argument("Embree: intersect_coherent needs one hit and one flag per ray");
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  QueryContext context = make_context(false);
+  context.embree.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   constexpr std::size_t kBatch = 64;
   RTCRayHit batch[kBatch];
   for (std::size_t start = 0; start < rays.size(); start += kBatch) {
@@ -357,14 +369,13 @@ void RayScene::intersect_coherent(std::span<const RayQuery> rays, std::span<Hit>
       const RayQuery& r = rays[start + i];
       batch[i] = make_ray_hit(r.origin, r.dir, r.tmin, r.tmax, r.time);
     }
-    rtcIntersect1M(impl_->scene, &context, batch, unsigned(n), sizeof(RTCRayHit));
+    rtcIntersect1M(impl_->scene, &context.embree, batch, unsigned(n), sizeof(RTCRayHit));
     for (std::size_t i = 0; i < n; ++i) found[start + i] = read_hit(*impl_, batch[i], hits[start + i]);
   }
 }
 
-bool RayScene::occluded(Vec3f o, Vec3f d, float tmin, float tmax, float time) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
+bool RayScene::occluded(Vec3f o, Vec3f d, float tmin, float tmax, float time, bool past_clear) const {
+  QueryContext context = make_context(past_clear);
   RTCRay ray{};
   ray.org_x = o.x, ray.org_y = o.y, ray.org_z = o.z;
   ray.dir_x = d.x, ray.dir_y = d.y, ray.dir_z = d.z;
@@ -372,7 +383,7 @@ bool RayScene::occluded(Vec3f o, Vec3f d, float tmin, float tmax, float time) co
   ray.tfar = tmax;
   ray.time = time;
   ray.mask = std::numeric_limits<unsigned>::max();
-  rtcOccluded1(impl_->scene, &context, &ray);
+  rtcOccluded1(impl_->scene, &context.embree, &ray);
   return ray.tfar < 0;  // Embree sets tfar to -inf on a hit
 }
 

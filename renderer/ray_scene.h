@@ -89,8 +89,9 @@ class RayScene {
   // Whether a hit on a triangle (its index, barycentrics u and v of vertices
   // 1 and 2) passes through it: a cut-out. Embree calls it while it
   // traverses, for closest-hit and shadow rays, from many threads at once,
-  // so it must only read.
-  using CutOut = std::function<bool(std::uint32_t primitive, float u, float v)>;
+  // so it must only read. `past_clear` is the query's own (intersect,
+  // occluded): whether it passes through clear refracting bodies.
+  using CutOut = std::function<bool(std::uint32_t primitive, float u, float v, bool past_clear)>;
   void set_cut_out(std::uint32_t geometry, CutOut cut_out);
   // Builds or refits the BVH. Must be called before tracing, after any change.
   void commit();
@@ -98,7 +99,10 @@ class RayScene {
   Bounds3f bounds() const;
 
   // Closest hit in (tmin, tmax) at shutter time `time`, or false.
-  bool intersect(Vec3f origin, Vec3f dir, float tmin, float tmax, float time, Hit& hit) const;
+  // `past_clear`: the cut-outs are told that this ray passes through clear
+  // refracting bodies (the integrator's rule: only the camera's rays and
+  // those that have met nothing but such bodies since see them).
+  bool intersect(Vec3f origin, Vec3f dir, float tmin, float tmax, float time, Hit& hit, bool past_clear = false) const;
   // The closest hits of a batch of rays that start near one another and point
   // about the same way (the camera rays of neighbouring pixels), traced as one
   // coherent stream that Embree packs into SIMD packets: found[i] says whether
@@ -106,7 +110,7 @@ class RayScene {
   // intersect() would give it, up to rounding in the last bits.
   void intersect_coherent(std::span<const RayQuery> rays, std::span<Hit> hits, std::span<bool> found) const;
   // Whether anything lies in (tmin, tmax) at shutter time `time`.
-  bool occluded(Vec3f origin, Vec3f dir, float tmin, float tmax, float time) const;
+  bool occluded(Vec3f origin, Vec3f dir, float tmin, float tmax, float time, bool past_clear = false) const;
 
   struct Impl;  // Embree handles; defined in ray_scene.cpp
 

@@ -21,8 +21,10 @@
 namespace finray::render {
 namespace {
 
-// Whether the material's alpha cuts the triangle away at (u, v).
-bool cut_away(const Material& material, const Mesh& mesh, std::uint32_t tri, float u, float v) {
+// Whether the material's alpha cuts the triangle away at (u, v), or, for a
+// ray that passes through clear refracting bodies, whether it is one.
+bool cut_away(const Material& material, const Mesh& mesh, std::uint32_t tri, float u, float v, bool past_clear) {
+  if (past_clear && material.refraction_ior > 0) return true;
   if (material.alpha_mode == AlphaMode::opaque) return false;
   float alpha = material.alpha;
   if (material.alpha_texture && !mesh.uvs.empty())
@@ -288,15 +290,17 @@ std::uint32_t Renderer::add_instanced_copy(std::uint32_t of, bool deformable, bo
 std::uint32_t Renderer::add_record(Mesh mesh, std::uint32_t id, std::uint32_t shape, bool moving, bool instanced) {
   const Mesh& parts = shape == id ? mesh : world_->meshes[shape];
   bool cut = false;
-  for (const MeshPart& part : parts.parts)
-    cut = cut || world_->materials[part.material].alpha_mode != AlphaMode::opaque;
+  for (const MeshPart& part : parts.parts) {
+    const Material& material = world_->materials[part.material];
+    cut = cut || material.alpha_mode != AlphaMode::opaque || material.refraction_ior > 0;
+  }
   if (cut) {
     // The World is held by pointer, so this stays valid as meshes are added.
     const World* world = world_.get();
-    world_->rays.set_cut_out(id, [world, shape](std::uint32_t tri, float u, float v) {
+    world_->rays.set_cut_out(id, [world, shape](std::uint32_t tri, float u, float v, bool past_clear) {
       const Mesh& m = world->meshes[shape];
       const Material& material = world->materials[m.parts[m.triangle_part[tri]].material];
-      return cut_away(material, m, tri, u, v);
+      return cut_away(material, m, tri, u, v, past_clear);
     });
   }
   world_->first_part.push_back(shape == id ? part_count_ : world_->first_part[shape]);

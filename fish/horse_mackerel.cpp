@@ -44,7 +44,7 @@ FishModel make_horse_mackerel(const SpeciesParams& params) {
   materials[kFin].transmission_color = {0.9f, 0.82f, 0.55f};  // yellowish membranes
   SpeciesBuilder b(plan(), params, std::move(materials));
   // Cycloid scales, a bright silver flank (the scutes are in its colours).
-  b.look({.scale_rows = 32, .scale_relief = 0.1f, .silver = 0.8f, .silver_top = 0.3f, .lateral_line = 0});
+  b.look({.scale_rows = 32, .scale_relief = 0.1f, .silver = 0.6f, .silver_top = 0.3f, .lateral_line = 0});
   const int fin_res = b.fin_res();
   const Vec3f fin_colour = {0.35f, 0.35f, 0.3f}, yellow_fin = {0.55f, 0.48f, 0.25f};
   b.add(make_body(plan(), params.rings, params.ring_vertices, b.part("body", kSkin)));

@@ -477,6 +477,41 @@ TEST(Analytic, PatternsPaintAndTiltTheShadingNormal) {
   }
 }
 
+// A clear refracting ball (an eye's cornea) over a lit floor, under a sun
+// at 45 degrees: the floor where its shadow would fall is lit as if it were
+// not there (its light and shadow rays pass through the ball once a path has
+// met anything else: it casts no shadow and focuses no caustic), and looked
+// down on through the ball's middle, the floor is seen through it, dimmed
+// only by the Fresnel reflection of its two crossings.
+TEST(Analytic, AClearRefractingBodyIsSeenButCastsNoShadow) {
+  Material clear{.base_color = {1, 1, 1}, .roughness = 0.05f, .refraction_ior = 1.37f};
+  for (bool refracting : {true, false}) {
+    Renderer r;
+    Material ball = clear;
+    if (!refracting) ball = lambert(0.5f);
+    r.set_materials({lambert(0.5f), ball});
+    r.add_mesh(make_floor(0, 10), false);
+    r.add_mesh(make_sphere({0, 0.6f, 0}, 0.3f, 48, 1), false);
+    r.commit();
+    Lights lights = uniform_sky(0);
+    lights.suns.push_back({.direction = {1, 1, 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
+    const RenderSettings s{.width = 16, .height = 16, .spp = 64, .max_depth = 6};
+    const double lit = 0.5 / kPi * 2 * std::sqrt(0.5);  // a Lambert floor of 0.5, irradiance 2 at 45 degrees
+    // Where the ball's shadow falls, round (-0.6, 0, 0).
+    Camera shadow = looking_down(0.2f);
+    shadow.position.x = shadow.look_at.x = -0.6f;
+    const double shade = mean_of(r.render(shadow, lights, s, 0).image, 0);
+    if (!refracting) {
+      EXPECT_LT(shade, 0.1 * lit);  // an opaque ball's shadow: the test sees one
+      continue;
+    }
+    EXPECT_NEAR(shade, lit, 0.01 * lit);
+    const double through = mean_of(r.render(looking_down(0.1f), lights, s, 0).image, 0);
+    EXPECT_GT(through, 0.88 * lit);
+    EXPECT_LT(through, 0.99 * lit);
+  }
+}
+
 // An alpha-masked quad, half of its texels cut away (a 2x2 checker of
 // alpha), or a blended one of alpha 0.25: a camera sees the sky through it
 // in the share it lets through, and under a zenith sun the floor below it

@@ -30,6 +30,8 @@ class SurfacePattern {
   // footprint there in its own units: detail finer than the footprint is
   // averaged away, so that a pattern seen from afar does not alias.
   virtual PatternSample at(Vec2f uv, float footprint, Vec2f uv2, float footprint2) const = 0;
+  // Whether it reads uv2 and footprint2 (the renderer works them out only then).
+  virtual bool reads_uv2() const { return true; }
 };
 
 }  // namespace finray

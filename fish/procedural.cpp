@@ -188,15 +188,23 @@ Mesh make_eye_at(std::uint32_t part, Vec3f centre, float r, Vec3f outward, int r
   // The eye pattern (fish/skin.h) paints the pupil, the iris and the rim by
   // how far a point faces outward: the second uvs, interpolated per pixel,
   // draw round edges where the vertices are few.
-  Vec3f side, up;
-  make_basis(outward, side, up);
   for (const Vec3f& n : m.normals) {
     m.colors.push_back(iris);
-    m.uvs2.push_back({dot(n, outward), std::atan2(dot(n, up), dot(n, side)) / (2 * kPi)});
+    m.uvs2.push_back({dot(n, outward), 0});
   }
-  // The cornea: a clear closed shell bulging in front of the pupil; behind,
-  // it lies inside the head.
-  append_geometry(m, make_uv_sphere(centre + outward * (0.12f * r), 1.06f * r, res, part + 1));
+  // The cornea: a clear shell bulging in front of the pupil, its front
+  // alone (a ray inside it meets the eyeball; behind, it would lie inside the
+  // head). Inside and outside are told by its normals, so it needs no back.
+  const Vec3f cornea_centre = centre + outward * (0.12f * r);
+  const Mesh cornea = make_uv_sphere(cornea_centre, 1.06f * r, res, part + 1);
+  std::vector<bool> front(triangle_count(cornea));
+  for (std::size_t t = 0; t < front.size(); ++t) {
+    float facing = 1;
+    for (int k = 0; k < 3; ++k)
+      facing = std::min(facing, dot(cornea.normals[cornea.indices[3 * t + std::size_t(k)]], outward));
+    front[t] = facing > 0;
+  }
+  append_geometry(m, keep_triangles(cornea, front));
   return m;
 }
 

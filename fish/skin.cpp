@@ -40,6 +40,8 @@ class SkinPattern final : public SurfacePattern {
     }
   }
 
+  bool reads_uv2() const override { return false; }
+
   PatternSample at(Vec2f uv, float footprint, Vec2f, float) const override {
     PatternSample out;
     out.film = mean_.film;  // where no scale is drawn, the scales' mean
@@ -230,9 +232,7 @@ class EyePattern final : public SurfacePattern {
     const float facing = uv2.x, blur = std::max(footprint2, 0.01f);
     const float pupil = smoothstep(kPupil - blur, kPupil + blur, facing);
     const float iris = smoothstep(kIris - blur, kIris + blur, facing);
-    // Radial streaks in the iris, averaged away from afar.
-    const float streaks = 1 + 0.2f * detail(footprint2 * 40, 1.0f) * std::sin(2 * kPi * 36 * uv2.y);
-    out.color = Vec3f{1, 1, 1} * lerp(lerp(kRim, streaks, iris), kPupilShade, pupil);
+    out.color = Vec3f{1, 1, 1} * lerp(lerp(kRim, 1.0f, iris), kPupilShade, pupil);
     return out;
   }
 

@@ -31,9 +31,8 @@ namespace finray::fish {
 
 std::shared_ptr<const SurfacePattern> make_skin_pattern(const BodyPlan& plan, const SkinLook& look);
 std::shared_ptr<const SurfacePattern> make_fin_pattern(const FinLook& look);
-// An eyeball's: by its second uvs (how far the point faces outward, and the
-// angle about that axis, make_eye), a black pupil, an iris of the vertex
-// colour with radial streaks, and a darker rim.
+// An eyeball's: by its second uvs (u: how far the point faces outward,
+// make_eye), a black pupil, an iris of the vertex colour, and a darker rim.
 std::shared_ptr<const SurfacePattern> make_eye_pattern();
 
 }  // namespace finray::fish

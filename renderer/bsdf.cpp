@@ -102,6 +102,21 @@ struct FilmTerms {
   float opd = 0;       // optical path difference, nanometres
   bool total = false;  // total internal reflection
 };
+// The mean term alone (what mean_specular_fresnel needs).
+Vec3f film_mean(const ThinFilm& f, float cos1) {
+  cos1 = clamp(cos1, 0.0f, 1.0f);
+  const float sin2_sq = (1 - cos1 * cos1) / (f.eta * f.eta);
+  if (sin2_sq >= 1) return {1, 1, 1};
+  const float grazing = schlick_weight(std::sqrt(1 - sin2_sq));
+  const float r12 = fresnel_dielectric(cos1, f.eta), t121 = 1 - r12;
+  Vec3f mean;
+  for (int c = 0; c < 3; ++c) {
+    const float r23 = f.base_r0[c] + (1 - f.base_r0[c]) * grazing;
+    mean[c] = r12 + t121 * t121 * r23 / (1 - clamp(r12 * r23, 1e-5f, 0.9999f));
+  }
+  return mean;
+}
+
 FilmTerms film_terms(const ThinFilm& f, float cos1) {
   FilmTerms t;
   cos1 = clamp(cos1, 0.0f, 1.0f);
@@ -181,7 +196,7 @@ namespace {
 Vec3f mean_specular_fresnel(const SurfaceParams& s, float cos_theta) {
   const Vec3f plain = fresnel_schlick(s.f0, cos_theta);
   if (s.film.weight <= 0) return plain;
-  return lerp(plain, film_terms(s.film, cos_theta).mean, s.film.weight);
+  return lerp(plain, film_mean(s.film, cos_theta), s.film.weight);
 }
 // Share that passes the coat and the specular layer to the diffuse base.
 float into_base(const SurfaceParams& s, float cos_theta) {

@@ -142,7 +142,7 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
     if (m.normal_texture) sp.ns = normal_mapped(m, at, sp.ns);
     if (m.pattern) {
       std::optional<TexturedHit> at2;
-      if (!shape.uvs2.empty()) {
+      if (!shape.uvs2.empty() && m.pattern->reads_uv2()) {
         at2.emplace(shape, shape.uvs2, positions, tri, hit, footprint, cos_incidence);
         at2->dp_du = world_vector(at2->dp_du), at2->dp_dv = world_vector(at2->dp_dv);
       }

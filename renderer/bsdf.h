@@ -62,7 +62,7 @@ struct SurfaceInputs {
   float film = 1;                  // the film's thickness from its minimum (0) to its maximum (1)
   float iridescence = 1;           // multiplies the film's weight
   float transmission = 1;          // multiplies the diffuse transmission
-  bool from_inside = false;        // the ray arrives from inside a closed refracting body
+  bool from_inside = false;        // the ray arrives from inside a refracting body (by its normals)
 };
 SurfaceParams make_surface(const Material& m, const SurfaceInputs& in = {});
 

@@ -115,7 +115,7 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
   sp.ns = normalize(
       world_vector(close.empty() ? normal(mesh.normals) : lerp(normal(mesh.normals), normal(close), ray.time)));
   // Every surface is treated as two-sided: thin fins are single sheets. A
-  // closed refracting body tells inside from outside by its vertex normals.
+  // refracting body tells inside from outside by its vertex normals.
   sp.in.from_inside = dot(sp.ns, ray.dir) > 0;
   if (dot(sp.ng, ray.dir) > 0) sp.ng = -sp.ng;
   if (dot(sp.ns, sp.ng) < 0) sp.ns = -sp.ns;

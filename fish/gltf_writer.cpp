@@ -14,9 +14,9 @@
 namespace finray::fish {
 namespace {
 
-// KHR_materials_volume's thickness for a closed refracting body (an eye's
-// cornea): metres of the mesh's own space, for viewers that approximate
-// the volume by a thickness; a closed mesh renders by its geometry.
+// KHR_materials_volume's thickness for a refracting body (an eye's cornea):
+// metres of the mesh's own space, for viewers that approximate the volume by
+// a thickness.
 constexpr float kRefractingThickness = 0.002f;
 
 // Appends typed data to the one buffer, as a bufferView and an accessor over it.
@@ -164,7 +164,7 @@ void add_materials(tinygltf::Model& model, Packer& pack, const GltfAnimation& an
     mat.pbrMetallicRoughness.metallicFactor = src.metallic;
     mat.pbrMetallicRoughness.roughnessFactor = src.roughness;
     mat.emissiveFactor = {src.emission.x, src.emission.y, src.emission.z};
-    // Fins are single sheets, seen from both sides; a refracting body is closed.
+    // Fins are single sheets, seen from both sides; a refracting body (a glTF volume) from outside.
     mat.doubleSided = !(src.refraction_ior > 0);
     mat.alphaMode = src.alpha_mode == AlphaMode::mask    ? "MASK"
                     : src.alpha_mode == AlphaMode::blend ? "BLEND"
@@ -191,7 +191,7 @@ void add_materials(tinygltf::Model& model, Packer& pack, const GltfAnimation& an
       add("KHR_materials_diffuse_transmission",
           {{"diffuseTransmissionFactor", tinygltf::Value(double(src.transmission))},
            {"diffuseTransmissionColorFactor", colour(src.transmission_color)}});
-    if (src.refraction_ior > 0) {  // a closed refracting body: clear, with a volume and its index
+    if (src.refraction_ior > 0) {  // a refracting body: clear, with a volume and its index
       add("KHR_materials_transmission", {{"transmissionFactor", tinygltf::Value(1.0)}});
       add("KHR_materials_volume", {{"thicknessFactor", tinygltf::Value(double(kRefractingThickness))}});
       add("KHR_materials_ior", {{"ior", tinygltf::Value(double(src.refraction_ior))}});

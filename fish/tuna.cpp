@@ -55,8 +55,7 @@ FishModel make_tuna(const SpeciesParams& params) {
   materials[kFin].roughness = 0.55f;
   materials[kFin].transmission_color = {0.6f, 0.55f, 0.45f};  // thick, pigmented rays
   SpeciesBuilder b(plan(), params, std::move(materials));
-  // Small scales (a corselet of larger ones behind the head), the flank and
-  // belly silvered, the lateral line faint.
+  // Small scales, the flank and belly silvered, the lateral line faint.
   b.look({.scale_rows = 70,
           .scale_relief = 0.03f,
           .scale_margin = 0.12f,

@@ -102,22 +102,9 @@ struct FilmTerms {
   float opd = 0;       // optical path difference, nanometres
   bool total = false;  // total internal reflection
 };
-// The mean term alone (what mean_specular_fresnel needs).
-Vec3f film_mean(const ThinFilm& f, float cos1) {
-  cos1 = clamp(cos1, 0.0f, 1.0f);
-  const float sin2_sq = (1 - cos1 * cos1) / (f.eta * f.eta);
-  if (sin2_sq >= 1) return {1, 1, 1};
-  const float grazing = schlick_weight(std::sqrt(1 - sin2_sq));
-  const float r12 = fresnel_dielectric(cos1, f.eta), t121 = 1 - r12;
-  Vec3f mean;
-  for (int c = 0; c < 3; ++c) {
-    const float r23 = f.base_r0[c] + (1 - f.base_r0[c]) * grazing;
-    mean[c] = r12 + t121 * t121 * r23 / (1 - clamp(r12 * r23, 1e-5f, 0.9999f));
-  }
-  return mean;
-}
-
-FilmTerms film_terms(const ThinFilm& f, float cos1) {
+// `interference`: with the terms beyond the mean (mean_specular_fresnel
+// needs the mean alone).
+FilmTerms film_terms(const ThinFilm& f, float cos1, bool interference = true) {
   FilmTerms t;
   cos1 = clamp(cos1, 0.0f, 1.0f);
   const float sin2_sq = (1 - cos1 * cos1) / (f.eta * f.eta);
@@ -133,6 +120,7 @@ FilmTerms film_terms(const ThinFilm& f, float cos1) {
     const float r123 = clamp(r12 * r23, 1e-5f, 0.9999f);
     const float rs = t121 * t121 * r23 / (1 - r123);
     t.mean[c] = r12 + rs;
+    if (!interference) continue;
     t.ratio[c] = std::sqrt(r123);
     t.first[c] = (rs - t121) * t.ratio[c];
   }
@@ -196,7 +184,7 @@ namespace {
 Vec3f mean_specular_fresnel(const SurfaceParams& s, float cos_theta) {
   const Vec3f plain = fresnel_schlick(s.f0, cos_theta);
   if (s.film.weight <= 0) return plain;
-  return lerp(plain, film_mean(s.film, cos_theta), s.film.weight);
+  return lerp(plain, film_terms(s.film, cos_theta, false).mean, s.film.weight);
 }
 // Share that passes the coat and the specular layer to the diffuse base.
 float into_base(const SurfaceParams& s, float cos_theta) {
@@ -228,14 +216,14 @@ SurfaceParams make_surface(const Material& m, const SurfaceInputs& in) {
 }
 
 BsdfAt bsdf_at(const SurfaceParams& s, Vec3f wo) {
-  BsdfAt b{s, wo, {0, 0, 0, 0}, 0};
+  BsdfAt b{s, wo, {0, 0, 0, 0}, 0, 0};
   if (wo.z <= 0 || s.eta > 0) return b;
-  const float coat_through = under_coat(s, wo.z);
+  b.under_coat = under_coat(s, wo.z);
   const Vec3f fresnel = mean_specular_fresnel(s, wo.z);
-  b.into_base = coat_through * (1 - max_component(fresnel));
+  b.into_base = b.under_coat * (1 - max_component(fresnel));
   // Each lobe chosen by its estimated albedo, every lobe that exists at least 5 % of the time.
   std::array<float, 4>& p = b.lobe;
-  p = {s.coat * coat_fresnel(wo.z), coat_through * coat_through * luminance(fresnel),
+  p = {s.coat * coat_fresnel(wo.z), b.under_coat * b.under_coat * luminance(fresnel),
        b.into_base * b.into_base * luminance(s.diffuse), b.into_base * b.into_base * luminance(s.transmit)};
   float sum = 0;
   for (float v : p) sum += v;
@@ -316,8 +304,8 @@ BsdfValue evaluate_bsdf(const BsdfAt& b, Vec3f wi) {
   const Vec3f h = normalize(wo + wi);
   const float cos_ih = dot(wi, h), to_reflection = h.z / (4 * dot(wo, h));  // dwh / dwi, times cos_h
   const float d = ggx_d(s.alpha, h.z);
-  const Vec3f spec = specular_fresnel(s, cos_ih) *
-                     (d * smith_visibility(s.alpha, wo.z, wi.z) * under_coat(s, wo.z) * under_coat(s, wi.z));
+  const Vec3f spec =
+      specular_fresnel(s, cos_ih) * (d * smith_visibility(s.alpha, wo.z, wi.z) * b.under_coat * under_coat(s, wi.z));
   BsdfValue out{s.diffuse * (through / kPi) + spec, p[kDiffuse] * wi.z / kPi};
   if (p[kSpecular] > 0) out.pdf += p[kSpecular] * d * to_reflection;
   if (s.coat > 0) {

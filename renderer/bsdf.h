@@ -91,6 +91,7 @@ struct BsdfAt {
   Vec3f wo;
   std::array<float, 4> lobe;  // probability of sampling coat, specular, diffuse, transmission
   float into_base;            // share of the light from wo that the coat and the specular layer let through
+  float under_coat;           // share of it that the coat alone lets through
 };
 BsdfAt bsdf_at(const SurfaceParams& s, Vec3f wo);
 

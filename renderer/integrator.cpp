@@ -313,8 +313,15 @@ class Vertex {
   // where they disagree (a shading-normal artefact) nothing is scattered.
   bool consistent(Vec3f wi, Vec3f l) const { return (dot(wi, ng_) > 0) == (l.z > 0) && l.z != 0; }
 
-  static constexpr float kGuidedMedium = 0.5f;    // the share of directions drawn about the guide in water
-  static constexpr float kGuidedSurface = 0.25f;  // and at a surface in water
+  // The share of directions drawn about the guide in water, and at a
+  // surface in water. A few about the sun are enough to find its aureole
+  // without fireflies; half of them, as first chosen, sent every other path
+  // up toward the sun, away from the floor's light and the forward lobe,
+  // and made the water frame's noise 1.4 times as high in the same time (0.1
+  // measured best of 0, 0.05, 0.1, 0.25 and 0.5, and than shares that
+  // depend on the angle to the sun; docs/performance.md, "Under water").
+  static constexpr float kGuidedMedium = 0.1f;
+  static constexpr float kGuidedSurface = 0.25f;
   // The density of wi: the vertex's own (its BSDF's or phase function's),
   // mixed with the guide's lobe.
   float guided_pdf(float own_pdf, Vec3f wi) const {
@@ -420,7 +427,14 @@ class PathTracer {
   // Next-event estimation at v, then a new direction from it. `on_line`:
   // the vertex's light from the suns and the environment is estimated along
   // the camera ray instead (line_scattering). False: the path ends.
-  bool scatter(Path& path, const Vertex& v, Light& light, bool on_line = false);
+  bool scatter(Path& path, const Vertex& v, Light& light, bool on_line = false) {
+    next_event(path, v, light, on_line);
+    return go_on(path, v);
+  }
+  // scatter()'s two halves: the light v receives from the lights, added to
+  // `light`, and the path's next direction from v.
+  void next_event(Path& path, const Vertex& v, Light& light, bool on_line = false);
+  bool go_on(Path& path, const Vertex& v);
   // The points along the segment [t0, t1] of a ray through the water at
   // which line_scattering estimates the lights, kLineStrata per channel.
   ChannelMixture line_points(const Ray& ray, float t0, float t1) const;
@@ -635,10 +649,13 @@ Vec3f PathTracer::line_scattering(const Ray& ray, float t0, float t1, const Chan
   return sum;
 }
 
-bool PathTracer::scatter(Path& path, const Vertex& v, Light& light, bool on_line) {
+void PathTracer::next_event(Path& path, const Vertex& v, Light& light, bool on_line) {
   path.past_clear = path.past_clear || !v.clear();
   light.add(path.throughput * direct_light(v, path.ray.time, on_line, path.past_clear), path.depth + 1);
   path.lights_on_line = on_line;
+}
+
+bool PathTracer::go_on(Path& path, const Vertex& v) {
   Vec3f weight;
   const Vec3f wi = v.sample(sampler_, weight, path.scatter_pdf);
   if (!(path.scatter_pdf > 0)) return false;
@@ -667,6 +684,10 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
       if (world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, traced, path.past_clear)) hit = &traced;
     }
     const bool found = hit != nullptr;
+    // How the path goes on past this segment: from its end, times
+    // end_goes_on (0: not), or from a scattering point on it (point_path).
+    float end_goes_on = 1;
+    std::optional<Path> point_path;
     const SurfacePoint sp =
         found ? make_surface_point(world_, ray, *hit, ray.cone_width + ray.cone_spread * hit->t) : SurfacePoint{};
     if (first && found) *first = {true, hit->t, sp.material->base_color * sp.in.color, sp.ns, sp.part};
@@ -706,41 +727,74 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
         }
         path.throughput *= through;
         if (max_component(path.throughput) <= 0) break;
-      } else {
-        // Free flight: a distance drawn in one channel and weighted by all
-        // three (the balance heuristic over channels, as in pbrt-v3's
-        // homogeneous medium); past the segment's end, the ray goes on.
-        const int channel = std::min(2, int(sampler_.next() * 3));
-        const float u = sampler_.next();
-        const float t = sigma_t[channel] > 0 ? t0 - std::log1p(-u) / sigma_t[channel] : kInfinity;
-        if (t < t1) {
-          const Vec3f tr = transmittance(*medium_, t - t0);
-          const float pdf = mean(sigma_t * tr);
-          if (!(pdf > 0)) break;
-          path.throughput *= medium_->scattering * tr / pdf;
-          if (path.depth >= settings_.max_depth) break;
-          if (!scatter(path, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light)) break;
-          continue;
+      } else if (path.depth < settings_.max_depth) {
+        // Every later segment through the water has both its vertices'
+        // light estimated, and the path goes on from one of them. A
+        // scattering point, drawn from the extinction truncated to the
+        // segment, gets its next-event estimate, and what the segment meets
+        // (or the light it escapes to), attenuated exactly, gets its own.
+        // The path then goes on from the scattering point with free
+        // flight's chance to scatter, 1 - mean transmittance, and from the
+        // segment's end otherwise, each weighted by one over its chance.
+        // Free flight took one vertex or the other: the light of a bright
+        // floor beyond the water was found or not, by chance. Both vertices
+        // lit every time halve the second scattering order's variance for a
+        // fifth more time (docs/performance.md, "Under water").
+        const ChannelMixture own(t0, t1, sigma_t);
+        const bool scatters = own.count() > 0 && max_component(medium_->scattering) > 0;
+        const float to_point = scatters ? 1 - mean(through) : 0.0f;
+        const bool from_point = sampler_.next() < to_point;
+        if (scatters) {
+          const float u_channel = sampler_.next();
+          const float t = std::min(own.sample(u_channel, sampler_.next()), t1);
+          if (const float pdf = own.pdf(t); pdf > 0) {
+            Path branch = path;
+            branch.throughput *= medium_->scattering * transmittance(*medium_, t - t0) / pdf;
+            const Vertex v(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_);
+            next_event(branch, v, light);
+            if (from_point) {
+              branch.throughput = branch.throughput / to_point;
+              if (go_on(branch, v)) point_path = branch;
+            }
+          }
         }
-        const float pdf = mean(through);
-        if (!(pdf > 0)) break;  // into endless water: nothing comes back unscattered
-        path.throughput *= through / pdf;
+        path.throughput *= through;
+        end_goes_on = from_point ? 0.0f : 1 / (1 - to_point);
+      } else {
+        path.throughput *= through;  // the last vertex: no scattering point
       }
     }
 
+    // The segment's end: its light, then the path goes on from it (times
+    // end_goes_on), unless it goes on from the segment's scattering point.
+    bool goes_on = false;
     if (!found) {
       light.add(path.throughput * escaped(path), path.depth);
-      break;
+    } else {
+      // An emitter met by the path: weighted against the chance that
+      // next-event estimation would have found it.
+      if (max_component(sp.emission) > 0)
+        light.add(path.throughput * sp.emission *
+                      escape_weight(path.after_vertex, path.scatter_pdf, [&] { return emitter_pdf(*hit, ray.dir); }),
+                  path.depth);
+      if (path.depth < settings_.max_depth) {
+        const bool wet = medium_ && guide_ && medium_->region.contains(sp.p);
+        const Vertex v = wet ? Vertex(sp, ray.dir, guide_, medium_->anisotropy) : Vertex(sp, ray.dir);
+        if (end_goes_on > 0) {
+          next_event(path, v, light);
+          path.throughput *= end_goes_on;
+          goes_on = go_on(path, v);
+        } else {
+          Path end = path;
+          next_event(end, v, light);
+        }
+      }
     }
-    // An emitter met by the path: weighted against the chance that
-    // next-event estimation would have found it.
-    if (max_component(sp.emission) > 0)
-      light.add(path.throughput * sp.emission *
-                    escape_weight(path.after_vertex, path.scatter_pdf, [&] { return emitter_pdf(*hit, ray.dir); }),
-                path.depth);
-    if (path.depth >= settings_.max_depth) break;
-    const bool wet = medium_ && guide_ && medium_->region.contains(sp.p);
-    if (!scatter(path, wet ? Vertex(sp, ray.dir, guide_, medium_->anisotropy) : Vertex(sp, ray.dir), light)) break;
+    if (point_path) {
+      path = *point_path;
+      continue;
+    }
+    if (!goes_on) break;
   }
   return light;
 }

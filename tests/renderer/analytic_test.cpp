@@ -569,6 +569,36 @@ TEST(Analytic, BeerLambertThroughAnAbsorbingSlab) {
     EXPECT_NEAR(mean_of(img, c), std::exp(-water.absorption[c] * d), 0.01 * std::exp(-water.absorption[c] * d));
 }
 
+// A furnace in water: a column of water that scatters and absorbs nothing,
+// holding a white Lambertian ball, under a uniform sky of radiance 1 is 1
+// everywhere, whatever the scattering, so every order of it is weighed here:
+// the camera's split segment, the later segments (both vertices lit, the
+// path going on from one) and surfaces in the water. Each channel scatters
+// at its own rate, and the camera looks from outside the column through it.
+// With `max_depth` 64 the light of deeper paths is negligible (their chance
+// falls by the survival of each scattering).
+TEST(Analytic, WaterThatAbsorbsNothingIsAFurnaceAtEveryOrder) {
+  Renderer r;
+  r.set_materials({lambert(1.0f)});
+  r.add_mesh(make_sphere({0, 0, 0}, 0.3f, 32), false);
+  Medium water;
+  water.scattering = {0.5f, 1.0f, 2.0f};
+  water.anisotropy = 0.7f;
+  water.region = {{-1, -1, -1}, {1, std::numeric_limits<float>::infinity(), 1}};  // no surface: the sky plain
+  r.set_medium(water);
+  r.commit();
+  for (LightSampling mode : {LightSampling::mis, LightSampling::lights_only, LightSampling::bsdf_only}) {
+    const RenderSettings s{.width = 16, .height = 16, .spp = 1024, .max_depth = 64, .light_sampling = mode};
+    const Image img = r.render({.position = {0, 0, 2.5f}, .fov_deg = 50}, uniform_sky(1), s, 0).image;
+    // Sampling the sky alone is noisy in thick water (a direction drawn
+    // over the whole sphere, weighted by the phase function): seeds of
+    // 1024 spp spread over 1 %.
+    const double tolerance = mode == LightSampling::lights_only ? 0.03 : 0.005;
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(mean_of(img, c), 1.0, tolerance) << "mode " << int(mode) << ", channel " << c;
+  }
+}
+
 // A Lambertian floor at depth h under the water surface, lit by a zenith sun
 // and seen from straight above inside the water: the light goes down h and
 // back up the camera's height: L = albedo / pi * E * exp(-sigma (h + h_cam)).

@@ -14,6 +14,23 @@ int find_interval(const float* cdf, int n, float u) {
   return std::clamp(int(it - cdf) - 1, 0, n - 1);
 }
 
+// A guide table for that search (Chen & Asau 1974): for each k < n, the
+// interval holding k / n.
+void make_guide(const float* cdf, int n, int* guide) {
+  for (int k = 0; k < n; ++k) guide[k] = find_interval(cdf, n, float(k) / float(n));
+}
+
+// find_interval's answer, found from the guide's start a step or two away
+// (a binary search's branches, unpredictable, cost more than the search is
+// worth on tables this small). Stepping both ways makes it exact whatever
+// the rounding of u n.
+int find_interval(const float* cdf, const int* guide, int n, float u) {
+  int i = guide[std::clamp(int(u * float(n)), 0, n - 1)];
+  while (i > 0 && cdf[i] > u) --i;
+  while (i < n - 1 && cdf[i + 1] <= u) ++i;
+  return i;
+}
+
 constexpr int kSkyWidth = 64, kSkyHeight = 32;  // the sky's sampling table; it is smooth
 
 }  // namespace
@@ -38,12 +55,18 @@ Distribution2D::Distribution2D(std::vector<float> weights, int width, int height
   }
   const float rows = row_cdf_.back();
   for (float& c : row_cdf_) c /= rows;
+  row_guide_.resize(std::size_t(height));
+  make_guide(row_cdf_.data(), height, row_guide_.data());
+  column_guide_.resize(std::size_t(height) * std::size_t(width));
+  for (int y = 0; y < height; ++y)
+    make_guide(&column_cdf_[std::size_t(y) * std::size_t(width + 1)], width,
+               &column_guide_[std::size_t(y) * std::size_t(width)]);
 }
 
 Vec2f Distribution2D::sample(Vec2f u, float& pdf) const {
-  const int y = find_interval(row_cdf_.data(), height_, u.y);
+  const int y = find_interval(row_cdf_.data(), row_guide_.data(), height_, u.y);
   const float* cdf = &column_cdf_[std::size_t(y) * std::size_t(width_ + 1)];
-  const int x = find_interval(cdf, width_, u.x);
+  const int x = find_interval(cdf, &column_guide_[std::size_t(y) * std::size_t(width_)], width_, u.x);
   const float dy = row_cdf_[std::size_t(y) + 1] - row_cdf_[std::size_t(y)];
   const float dx = cdf[x + 1] - cdf[x];
   const float fy = dy > 0 ? (u.y - row_cdf_[std::size_t(y)]) / dy : 0.5f;
@@ -122,9 +145,11 @@ Vec3f EnvironmentLight::radiance_far(Vec3f dir) const {
   const float sin_a = kWaterIor * std::sqrt(std::max(0.0f, 1 - dir.y * dir.y));
   if (sin_a >= 1) return {};  // outside Snell's window
   const float cos_a = std::sqrt(1 - sin_a * sin_a);
+  const float through = (1 - fresnel_dielectric(cos_a, 1, kWaterIor)) * kWaterIor * kWaterIor;
+  if (!map_) return eval_sky(sky_, {0, cos_a, 0}) * through;  // the sky depends on the elevation alone
   const Vec3f level = normalize(Vec3f{dir.x, 0, dir.z});
   const Vec3f air = length(level) > 0 ? level * sin_a + Vec3f{0, cos_a, 0} : Vec3f{0, 1, 0};
-  return radiance_above(air) * ((1 - fresnel_dielectric(cos_a, 1, kWaterIor)) * kWaterIor * kWaterIor);
+  return radiance_above(air) * through;
 }
 
 Vec3f EnvironmentLight::radiance_above(Vec3f dir) const {

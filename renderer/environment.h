@@ -28,6 +28,9 @@ class Distribution2D {
   std::vector<float> weights_;     // normalised to average 1
   std::vector<float> row_cdf_;     // height_ + 1
   std::vector<float> column_cdf_;  // height_ * (width_ + 1)
+  // Where each CDF's search starts (see find_interval in environment.cpp).
+  std::vector<int> row_guide_;     // height_
+  std::vector<int> column_guide_;  // height_ * width_
 };
 
 // Direction <-> map coordinates; see EnvironmentMap for the convention.

@@ -71,6 +71,45 @@ TEST(Environment, SamplingDensityMatchesAndIsUnbiased) {
   }
 }
 
+// Distribution2D inverts its CDFs exactly: each u lands in the cell whose
+// cumulative weight holds it, worked out here by summing the weights in
+// order (rows first, then the row's columns), with rows and columns of no
+// weight, which nothing may land in, and u on the guide table's own steps.
+TEST(Environment, TableSamplingInvertsTheCumulativeWeights) {
+  const int w = 7, h = 5;
+  std::vector<float> weights(w * h);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0, 1);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) weights[y * w + x] = (y == 2 || x == 0 || x == 4 || x == 6) ? 0 : 0.1f + u(rng);
+  const Distribution2D table(weights, w, h);
+  auto cell_of = [&](float v, auto weight, int n) {  // the interval of the normalised running sum holding v
+    double total = 0, sum = 0;
+    for (int i = 0; i < n; ++i) total += weight(i);
+    for (int i = 0; i < n; ++i)
+      if (weight(i) > 0 && v < (sum += weight(i)) / total) return i;
+    return n - 1;
+  };
+  std::vector<Vec2f> us;
+  for (int i = 0; i < 20000; ++i) us.push_back({u(rng), u(rng)});
+  for (int k = 0; k < 7 * 5; ++k) us.push_back({float(k % 7) / 7, float(k % 5) / 5});
+  for (const Vec2f v : us) {
+    const auto row_weight = [&](int y) {
+      double s = 0;
+      for (int x = 0; x < w; ++x) s += weights[y * w + x];
+      return s;
+    };
+    const int y = cell_of(v.y, row_weight, h);
+    const int x = cell_of(
+        v.x, [&](int i) { return double(weights[y * w + i]); }, w);
+    float pdf = 0;
+    const Vec2f p = table.sample(v, pdf);
+    EXPECT_EQ(int(p.y * h), y) << v.x << " " << v.y;
+    EXPECT_EQ(int(p.x * w), x) << v.x << " " << v.y;
+    EXPECT_GT(pdf, 0);
+  }
+}
+
 TEST(Environment, SnellsWindow) {
   const Sky sky{{1, 1, 1}, {1, 1, 1}, {1, 1, 1}};
   const EnvironmentLight below(sky, std::nullopt, true);

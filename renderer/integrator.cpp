@@ -316,10 +316,11 @@ class Vertex {
   // The share of directions drawn about the guide in water, and at a
   // surface in water. A few about the sun are enough to find its aureole
   // without fireflies; half of them, as first chosen, sent every other path
-  // up toward the sun, away from the floor's light and the forward lobe,
-  // and made the water frame's noise 1.4 times as high in the same time (0.1
-  // measured best of 0, 0.05, 0.1, 0.25 and 0.5, and than shares that
-  // depend on the angle to the sun; docs/performance.md, "Under water").
+  // up toward the sun, away from the floor's light and the forward lobe:
+  // the unclamped water frame's noise was 0.265 against 0.174, in 15 % less
+  // time (0.1 measured best of 0, 0.05, 0.1, 0.25 and 0.5, and better than
+  // shares that depend on the angle to the sun; docs/performance.md, "Both
+  // vertices of every later segment").
   static constexpr float kGuidedMedium = 0.1f;
   static constexpr float kGuidedSurface = 0.25f;
   // The density of wi: the vertex's own (its BSDF's or phase function's),
@@ -737,9 +738,10 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
         // flight's chance to scatter, 1 - mean transmittance, and from the
         // segment's end otherwise, each weighted by one over its chance.
         // Free flight took one vertex or the other: the light of a bright
-        // floor beyond the water was found or not, by chance. Both vertices
-        // lit every time halve the second scattering order's variance for a
-        // fifth more time (docs/performance.md, "Under water").
+        // floor beyond the water was found or not, by chance. With both
+        // vertices lit (and kGuidedMedium), the water frame's variance falls
+        // 2.2 times, the second order's 2.5 times, for 1.5 times the time
+        // a sample (docs/performance.md, "Both vertices of every later segment").
         const ChannelMixture own(t0, t1, sigma_t);
         const bool scatters = own.count() > 0 && max_component(medium_->scattering) > 0;
         const float to_point = scatters ? 1 - mean(through) : 0.0f;

@@ -12,6 +12,12 @@
 namespace finray::render {
 namespace {
 
+// exp(-x), x >= 0, for a filter weight: 0 where it would underflow.
+// glibc's expf takes a slow path for each such weight (it sets errno); at 1
+// spp, where most of a window's weights underflow, that was 60 % of the
+// denoiser's time at 720p.
+inline float weight_of(float x) { return x < 87.0f ? std::exp(-x) : 0.0f; }
+
 // The first surfaces' features as planes of floats: albedo (3), normal (3),
 // depth, alpha; each scaled by 1 / its sigma.
 using Features = std::array<std::vector<float>, 8>;
@@ -138,7 +144,7 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
             const float diff = plane[i] - plane[j];
             features += diff * diff;
           }
-          const float weight = std::exp(-(std::max(0.0f, column[std::size_t(x)] * inv_rows) + 0.5f * features));
+          const float weight = weight_of(std::max(0.0f, column[std::size_t(x)] * inv_rows) + 0.5f * features);
           const std::size_t o = out_row + std::size_t(x);
           sum_r[o] += weight * p.r[j], sum_g[o] += weight * p.g[j], sum_b[o] += weight * p.b[j];
           sum_w[o] += weight;
@@ -204,7 +210,7 @@ Image atrous(const Image& colour, const Image& variance, const Features& feature
                 distance += d * d;
               }
               const float weight =
-                  kernel[dx + 2] * kernel[dy + 2] * std::exp(-std::abs(li - luminance(c[j])) * scale - 0.5f * distance);
+                  kernel[dx + 2] * kernel[dy + 2] * weight_of(std::abs(li - luminance(c[j])) * scale + 0.5f * distance);
               sum += c[j] * weight;
               weights += weight;
               variances += weight * weight * v[j];

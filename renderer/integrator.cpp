@@ -447,6 +447,20 @@ class PathTracer {
   // scattering point, which may find the environment too (see there).
   Vec3f line_scattering(const Ray& ray, float t0, float t1, const ChannelMixture& line, const ChannelMixture& own);
   static constexpr int kLineStrata = 1;
+  // A scattering point on the segment [t0, t1] of a ray through the water,
+  // drawn from `own` (the extinction truncated to the segment): its
+  // distance, its density (zero: none) and its weight sigma_s T / density.
+  struct ScatteringPoint {
+    float t = 0, pdf = 0;
+    Vec3f weight;
+  };
+  ScatteringPoint scattering_point(const ChannelMixture& own, float t0, float t1) {
+    if (own.count() == 0) return {t0, 0, {}};
+    const float u_channel = sampler_.next();
+    const float t = std::min(own.sample(u_channel, sampler_.next()), t1);
+    const float pdf = own.pdf(t);
+    return {t, pdf, pdf > 0 ? medium_->scattering * transmittance(*medium_, t - t0) / pdf : Vec3f{}};
+  }
   // Russian roulette, survival by throughput (at most 0.95). It starts after
   // five bounces: in the water, where every scattering halves the
   // throughput, it cost more noise than it saved time from the first bounce,
@@ -713,11 +727,9 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
           const ChannelMixture own(t0, t1, sigma_t);
           const ChannelMixture line = line_points(ray, t0, t1);
           if (lights_along_rays_) light.add(path.throughput * line_scattering(ray, t0, t1, line, own), path.depth + 1);
-          const float u_channel = own.count() > 0 ? sampler_.next() : 0.0f;
-          const float t = own.count() > 0 ? std::min(own.sample(u_channel, sampler_.next()), t1) : t0;
-          if (const float pdf = own.pdf(t); pdf > 0) {
+          if (const auto [t, pdf, weight] = scattering_point(own, t0, t1); pdf > 0) {
             Path branch = path;
-            branch.throughput *= medium_->scattering * transmittance(*medium_, t - t0) / pdf;
+            branch.throughput *= weight;
             branch.line_density = lights_along_rays_ ? line_density(line, t) / pdf : 0.0f;
             if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light,
                         lights_along_rays_)) {
@@ -747,11 +759,9 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
         const float to_point = scatters ? 1 - mean(through) : 0.0f;
         const bool from_point = sampler_.next() < to_point;
         if (scatters) {
-          const float u_channel = sampler_.next();
-          const float t = std::min(own.sample(u_channel, sampler_.next()), t1);
-          if (const float pdf = own.pdf(t); pdf > 0) {
+          if (const auto [t, pdf, weight] = scattering_point(own, t0, t1); pdf > 0) {
             Path branch = path;
-            branch.throughput *= medium_->scattering * transmittance(*medium_, t - t0) / pdf;
+            branch.throughput *= weight;
             const Vertex v(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_);
             next_event(branch, v, light);
             if (from_point) {

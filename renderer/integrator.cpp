@@ -758,16 +758,14 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
         const bool scatters = own.count() > 0 && max_component(medium_->scattering) > 0;
         const float to_point = scatters ? 1 - mean(through) : 0.0f;
         const bool from_point = sampler_.next() < to_point;
-        if (scatters) {
-          if (const auto [t, pdf, weight] = scattering_point(own, t0, t1); pdf > 0) {
-            Path branch = path;
-            branch.throughput *= weight;
-            const Vertex v(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_);
-            next_event(branch, v, light);
-            if (from_point) {
-              branch.throughput = branch.throughput / to_point;
-              if (go_on(branch, v)) point_path = branch;
-            }
+        if (const auto [t, pdf, weight] = scatters ? scattering_point(own, t0, t1) : ScatteringPoint{}; pdf > 0) {
+          Path branch = path;
+          branch.throughput *= weight;
+          const Vertex v(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_);
+          next_event(branch, v, light);
+          if (from_point) {
+            branch.throughput = branch.throughput / to_point;
+            if (go_on(branch, v)) point_path = branch;
           }
         }
         path.throughput *= through;

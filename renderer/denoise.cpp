@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -158,73 +159,275 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
     }
 }
 
-// The edge-avoiding a-trous wavelet filter (Dammertz, Sewtz, Hanika & Lensch
-// 2010, "Edge-Avoiding A-Trous Wavelet Transform for fast Global Illumination
-// Filtering"), with the variance-guided colour weight of SVGF (Schied et al.
-// 2017): passes of a 5x5 B3-spline kernel whose taps are 1, 2, 4, ... pixels
-// apart, each tap weighted by how alike the two pixels' features are and how
-// far their colours differ in units of the expected noise, the variance
-// carried through each pass. It reaches far (about 2^(passes + 1) pixels) at the
-// cost of 25 taps a pass: what light that is smooth but noisy needs.
-Image atrous(const Image& colour, const Image& variance, const Features& features, const DenoiseSettings& s) {
-  const int w = colour.width, h = colour.height;
-  const std::size_t n = colour.pixels.size();
-  std::vector<Vec3f> c(colour.pixels.begin(), colour.pixels.end()), next(n);
-  std::vector<float> v(n), v_next(n);
-  for (std::size_t i = 0; i < n; ++i) v[i] = (variance.pixels[i].x + variance.pixels[i].y + variance.pixels[i].z) / 3;
-  constexpr float kernel[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
-  std::vector<float> v_blur(n);
-  for (int pass = 0; pass < s.passes; ++pass) {
-    const int step = 1 << pass;
-    // The variance, 3x3 blurred, for the colour weight's scale.
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        float sum = 0, weight = 0;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int xx = x + dx, yy = y + dy;
-            if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
-            const float k = kernel[dx + 2] * kernel[dy + 2];
-            sum += k * v[std::size_t(yy) * std::size_t(w) + std::size_t(xx)], weight += k;
-          }
-        v_blur[std::size_t(y) * std::size_t(w) + std::size_t(x)] = sum / weight;
-      }
-    tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
-      for (int y = rows.begin(); y < rows.end(); ++y)
-        for (int x = 0; x < w; ++x) {
-          const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-          const float li = luminance(c[i]);
-          const float scale = 1 / (s.colour_sigma * std::sqrt(v_blur[i]) + 1e-6f);
-          Vec3f sum;
-          float weights = 0, variances = 0;
-          for (int dy = -2; dy <= 2; ++dy) {
-            const int yy = y + dy * step;
-            if (yy < 0 || yy >= h) continue;
-            for (int dx = -2; dx <= 2; ++dx) {
-              const int xx = x + dx * step;
-              if (xx < 0 || xx >= w) continue;
-              const std::size_t j = std::size_t(yy) * std::size_t(w) + std::size_t(xx);
-              float distance = 0;
-              for (const std::vector<float>& plane : features) {
-                const float d = plane[i] - plane[j];
-                distance += d * d;
-              }
-              const float weight =
-                  kernel[dx + 2] * kernel[dy + 2] * weight_of(std::abs(li - luminance(c[j])) * scale + 0.5f * distance);
-              sum += c[j] * weight;
-              weights += weight;
-              variances += weight * weight * v[j];
-            }
-          }
-          next[i] = sum / weights;  // weights > 0: the pixel itself
-          v_next[i] = variances / (weights * weights);
-        }
-    });
-    std::swap(c, next);
-    std::swap(v, v_next);
+// The indirect light's filter: at each pixel, a linear model of the colour
+// in the first surfaces' features, fitted by least squares over the square
+// window about it (the guided filter of He, Sun & Tang 2013, with several
+// guides, as Bauszat, Eisemann & Magnor 2011 filter global illumination).
+// The light a surface reflects varies with its normal and its albedo, and
+// water's glow with the depth and across the picture: a model linear in them
+// follows a curved body's shading and a gradient exactly, where a weighted
+// mean of neighbours (the edge-avoiding a-trous filter first used here)
+// blurred them, and where no colour weight makes the result darker than the
+// input (a weight that rejects a neighbour's bright outlier loses its light).
+// The guides at each pixel, all zero where no surface was met but the last
+// two: coverage; coverage times the normal (3), times the albedo's luminance
+// and times the log depth; the pixel's column and row over the radius.
+constexpr int kGuides = 8;
+class Guides {
+ public:
+  explicit Guides(const Layers& layers, int width) : width_(std::size_t(width)), surface_(layers.alpha.size() * 6) {
+    for (std::size_t i = 0; i < layers.alpha.size(); ++i) {
+      const float a = layers.alpha[i];
+      const Vec3f n = layers.normal.pixels[i];
+      float* f = &surface_[6 * i];
+      f[0] = a, f[1] = a * n.x, f[2] = a * n.y, f[3] = a * n.z;
+      f[4] = a * luminance(layers.albedo.pixels[i]);
+      f[5] = layers.depth[i] > 0 ? a * std::log(layers.depth[i]) : 0.0f;
+    }
   }
+  // Pixel i's guides, its column and row over the radius last.
+  void at(std::size_t i, float inv_radius, float f[kGuides]) const {
+    std::copy_n(&surface_[6 * i], 6, f);
+    f[6] = float(i % width_) * inv_radius, f[7] = float(i / width_) * inv_radius;
+  }
+
+ private:
+  std::size_t width_;
+  std::vector<float> surface_;
+};
+
+// For each row y of [y0, y1), calls row(y, means) with the means over the
+// (2 radius + 1)^2 window about each pixel of the row, clipped to the
+// image, of the `count` values that values(i, v) writes for pixel i: means
+// holds count values per pixel of the row. The sums run in double, a row in
+// and a row out as the window slides down, so the result depends on y0 (a
+// fixed band) but not on the thread that filters it.
+template <class Values, class Row>
+void box_means(int w, int h, int radius, int y0, int y1, int count, const Values& values, const Row& row) {
+  const std::size_t stride = std::size_t(count);
+  std::vector<double> column(stride * std::size_t(w), 0.0), run(stride);
+  std::vector<float> v(stride), means(stride * std::size_t(w));
+  auto add_row = [&](int y, double sign) {
+    for (int x = 0; x < w; ++x) {
+      values(std::size_t(y) * std::size_t(w) + std::size_t(x), v.data());
+      double* c = &column[std::size_t(x) * stride];
+      for (std::size_t k = 0; k < stride; ++k) c[k] += sign * double(v[k]);
+    }
+  };
+  for (int y = std::max(0, y0 - radius); y <= std::min(h - 1, y0 + radius); ++y) add_row(y, 1);
+  for (int y = y0; y < y1; ++y) {
+    if (y > y0) {
+      if (y + radius < h) add_row(y + radius, 1);
+      if (y - radius - 1 >= 0) add_row(y - radius - 1, -1);
+    }
+    const int rows = std::min(h - 1, y + radius) - std::max(0, y - radius) + 1;
+    std::fill(run.begin(), run.end(), 0.0);
+    for (int x = 0; x < std::min(radius, w); ++x)
+      for (std::size_t k = 0; k < stride; ++k) run[k] += column[std::size_t(x) * stride + k];
+    for (int x = 0; x < w; ++x) {
+      if (x + radius < w)
+        for (std::size_t k = 0; k < stride; ++k) run[k] += column[std::size_t(x + radius) * stride + k];
+      if (x - radius - 1 >= 0)
+        for (std::size_t k = 0; k < stride; ++k) run[k] -= column[std::size_t(x - radius - 1) * stride + k];
+      const double cells = double(rows) * double(std::min(w - 1, x + radius) - std::max(0, x - radius) + 1);
+      for (std::size_t k = 0; k < stride; ++k) means[std::size_t(x) * stride + k] = float(run[k] / cells);
+    }
+    row(y, means.data());
+  }
+}
+
+// Runs body(y0, y1) over bands of kBand rows in parallel: fixed bands, so
+// that a result does not depend on the thread count.
+constexpr int kBand = 32;
+template <class Body>
+void for_bands(int height, const Body& body) {
+  const int bands = (height + kBand - 1) / kBand;
+  tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& r) {
+    for (int b = r.begin(); b < r.end(); ++b) body(b * kBand, std::min(height, (b + 1) * kBand));
+  });
+}
+
+// The Cholesky factor of S + eps I, for a symmetric positive semi-definite
+// S (the guides' covariance over a window, regularised).
+class Cholesky {
+ public:
+  Cholesky(const double S[kGuides][kGuides], double eps) {
+    for (int i = 0; i < kGuides && ok_; ++i)
+      for (int j = 0; j <= i; ++j) {
+        double sum = S[i][j] + (i == j ? eps : 0.0);
+        for (int k = 0; k < j; ++k) sum -= L_[i][k] * L_[j][k];
+        if (i == j) {
+          ok_ = sum > 0;
+          if (!ok_) break;
+          L_[i][i] = std::sqrt(sum);
+        } else {
+          L_[i][j] = sum / L_[j][j];
+        }
+      }
+  }
+  // False where S + eps I is too ill-conditioned to factor.
+  bool ok() const { return ok_; }
+  // x = (S + eps I)^-1 b, for three right-hand sides (the colour's channels).
+  void solve(const double b[kGuides][3], double x[kGuides][3]) const {
+    for (int c = 0; c < 3; ++c) {
+      double y[kGuides];
+      forward(b, c, y);
+      for (int i = kGuides - 1; i >= 0; --i) {
+        double sum = y[i];
+        for (int k = i + 1; k < kGuides; ++k) sum -= L_[k][i] * x[k][c];
+        x[i][c] = sum / L_[i][i];
+      }
+    }
+  }
+  // d^T (S + eps I)^-1 d.
+  double quadratic(const double d[kGuides]) const {
+    double b[kGuides][3], y[kGuides], sum = 0;
+    for (int i = 0; i < kGuides; ++i) b[i][0] = d[i];
+    forward(b, 0, y);
+    for (int i = 0; i < kGuides; ++i) sum += y[i] * y[i];
+    return sum;
+  }
+
+ private:
+  void forward(const double b[kGuides][3], int c, double y[kGuides]) const {
+    for (int i = 0; i < kGuides; ++i) {
+      double sum = b[i][c];
+      for (int k = 0; k < i; ++k) sum -= L_[i][k] * y[k];
+      y[i] = sum / L_[i][i];
+    }
+  }
+  double L_[kGuides][kGuides];  // the lower triangle
+  bool ok_ = true;
+};
+
+// The number of pixels of the window of `radius` about (x, y), clipped to the image.
+double window_cells(int w, int h, int radius, int x, int y) {
+  return double(std::min(h - 1, y + radius) - std::max(0, y - radius) + 1) *
+         double(std::min(w - 1, x + radius) - std::max(0, x - radius) + 1);
+}
+
+// The model of each window, a slope per guide and an offset per channel.
+constexpr int kCoefficients = 3 * (kGuides + 1);
+
+// Fits the model of the window about each pixel. With `variance` (the
+// colour's, per pixel), also returns Stein's unbiased risk estimate (SURE;
+// Stein 1981, as Li, Wu & Chuang 2012 choose a filter's scale by it) of the
+// squared error of each window's model at its own centre, summed over the
+// rows y % row_step == 0 and the channels: the residual, less the noise,
+// plus twice the noise times the centre's leverage on its own fit.
+std::vector<float> fit_windows(const Image& colour, const Guides& guides, int radius, float eps,
+                               const Image* variance = nullptr, double* risk = nullptr, int row_step = 1) {
+  const int w = colour.width, h = colour.height;
+  const float inv_radius = 1 / float(radius);
+  // Per window: the guides' means, the colour's, and the guides' products
+  // with each other (the upper triangle) and with the colour.
+  constexpr int kPairs = kGuides * (kGuides + 1) / 2;
+  constexpr int kStats = kGuides + 3 + kPairs + 3 * kGuides;
+  auto stats = [&](std::size_t i, float* v) {
+    float* f = v;
+    guides.at(i, inv_radius, f);
+    const Vec3f c = colour.pixels[i];
+    float* mc = v + kGuides;
+    mc[0] = c.x, mc[1] = c.y, mc[2] = c.z;
+    float* p = mc + 3;
+    for (int k = 0; k < kGuides; ++k)
+      for (int l = k; l < kGuides; ++l) *p++ = f[k] * f[l];
+    for (int k = 0; k < kGuides; ++k)
+      for (int ch = 0; ch < 3; ++ch) *p++ = f[k] * mc[ch];
+  };
+  std::vector<float> model(risk ? 0 : colour.pixels.size() * kCoefficients);  // kept when no risk is asked for
+  std::vector<double> band_risk(std::size_t((h + kBand - 1) / kBand), 0.0);
+  for_bands(h, [&](int y0, int y1) {
+    double& sum = band_risk[std::size_t(y0 / kBand)];
+    box_means(w, h, radius, y0, y1, kStats, stats, [&](int y, const float* means) {
+      if (risk && y % row_step != 0) return;
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+        const float* m = means + std::size_t(x) * kStats;
+        const float *mf = m, *mc = m + kGuides, *ff = mc + 3, *fc = ff + kPairs;
+        double S[kGuides][kGuides], b[kGuides][3], slope[kGuides][3] = {};
+        for (int k = 0, pair = 0; k < kGuides; ++k)
+          for (int l = k; l < kGuides; ++l, ++pair) S[k][l] = S[l][k] = double(ff[pair]) - double(mf[k]) * mf[l];
+        for (int k = 0; k < kGuides; ++k)
+          for (int ch = 0; ch < 3; ++ch) b[k][ch] = double(fc[3 * k + ch]) - double(mf[k]) * mc[ch];
+        const Cholesky fit(S, eps);
+        if (fit.ok()) fit.solve(b, slope);
+        float kept[kCoefficients];
+        float* out = risk ? kept : &model[i * kCoefficients];
+        for (int ch = 0; ch < 3; ++ch) {
+          double offset = mc[ch];
+          for (int k = 0; k < kGuides; ++k) offset -= slope[k][ch] * mf[k], out[3 * k + ch] = float(slope[k][ch]);
+          out[3 * kGuides + ch] = float(offset);
+        }
+        if (!risk) continue;
+        float f[kGuides];
+        double d[kGuides];
+        guides.at(i, inv_radius, f);
+        for (int k = 0; k < kGuides; ++k) d[k] = double(f[k]) - double(mf[k]);
+        const double leverage = (1 + (fit.ok() ? fit.quadratic(d) : 0.0)) / window_cells(w, h, radius, x, y);
+        for (int ch = 0; ch < 3; ++ch) {
+          double predicted = out[3 * kGuides + ch];
+          for (int k = 0; k < kGuides; ++k) predicted += double(out[3 * k + ch]) * f[k];
+          const double residual = predicted - double(colour.pixels[i][ch]), noise = variance->pixels[i][ch];
+          sum += residual * residual - noise + 2 * noise * leverage;
+        }
+      }
+    });
+  });
+  if (risk) {
+    *risk = 0;
+    for (double r : band_risk) *risk += r;
+  }
+  return model;
+}
+
+// The indirect light's filter: the windows' models of the radius whose risk
+// estimate is least of three (half, once and twice the square root of the
+// image's height, or `radius` alone when given), each pixel's value the mean
+// of the models of the windows it lies in, evaluated at its guides.
+Image regress(const Image& colour, const Image& variance, const Layers& layers, int radius, float eps) {
+  const int w = colour.width, h = colour.height;
+  const Guides guides(layers, w);
+  if (radius <= 0) {
+    // From the square root of the image's height (the best at 96x54 and at
+    // 1280x720 with few samples), twice as wide if that is better, else
+    // halved while that is better.
+    auto risk_at = [&](int r) {
+      double risk = 0;
+      fit_windows(colour, guides, r, eps, &variance, &risk, 8);
+      return risk;
+    };
+    radius = std::max(2, int(std::lround(std::sqrt(double(h)))));
+    double least = risk_at(radius);
+    if (const double wider = risk_at(2 * radius); wider < least) {
+      radius *= 2;
+    } else {
+      for (int r = radius / 2; r >= 2; r /= 2) {
+        const double risk = risk_at(r);
+        if (!(risk < least)) break;
+        least = risk, radius = r;
+      }
+    }
+  }
+  const std::vector<float> model = fit_windows(colour, guides, radius, eps);
+  const float inv_radius = 1 / float(radius);
   Image out = make_image(w, h);
-  std::copy(c.begin(), c.end(), out.pixels.begin());
+  for_bands(h, [&](int y0, int y1) {
+    box_means(
+        w, h, radius, y0, y1, kCoefficients,
+        [&](std::size_t i, float* v) { std::copy_n(&model[i * kCoefficients], kCoefficients, v); },
+        [&](int y, const float* means) {
+          for (int x = 0; x < w; ++x) {
+            const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+            const float* m = means + std::size_t(x) * kCoefficients;
+            float f[kGuides];
+            guides.at(i, inv_radius, f);
+            Vec3f c{m[3 * kGuides], m[3 * kGuides + 1], m[3 * kGuides + 2]};
+            for (int k = 0; k < kGuides; ++k) c += Vec3f{m[3 * k], m[3 * k + 1], m[3 * k + 2]} * f[k];
+            out.pixels[i] = {std::max(0.0f, c.x), std::max(0.0f, c.y), std::max(0.0f, c.z)};  // light is never negative
+          }
+        });
+  });
   return out;
 }
 
@@ -239,14 +442,8 @@ Image denoise(const Image& beauty, const Image& variance, const Layers& layers, 
     throw std::invalid_argument("denoise: the radius and patch must not be negative, the strength must be positive");
   const Planes planes = make_planes(beauty, variance, layers, settings);
   Image out = make_image(beauty.width, beauty.height);
-  // Bands of rows, fixed whatever the thread count: each pixel's sum runs over
-  // the same offsets in the same order, so the result is too.
-  constexpr int kBand = 32;
-  const int bands = (beauty.height + kBand - 1) / kBand;
-  tbb::parallel_for(tbb::blocked_range<int>(0, bands), [&](const tbb::blocked_range<int>& r) {
-    for (int b = r.begin(); b < r.end(); ++b)
-      filter_rows(planes, settings, b * kBand, std::min(beauty.height, (b + 1) * kBand), out);
-  });
+  // Each pixel's sum runs over the same offsets in the same order whatever the band.
+  for_bands(beauty.height, [&](int y0, int y1) { filter_rows(planes, settings, y0, y1, out); });
   return out;
 }
 
@@ -258,10 +455,8 @@ Image denoise(const Image& beauty, const Layers& layers, const LightSplit& split
   Image direct = make_image(beauty.width, beauty.height);
   for (std::size_t i = 0; i < n; ++i) direct.pixels[i] = beauty.pixels[i] - split.indirect.pixels[i];
   Image out = denoise(direct, split.direct_variance, layers, settings);
-  DenoiseSettings wide = settings;
-  const float k = settings.indirect_feature_tolerance;
-  wide.albedo_sigma *= k, wide.normal_sigma *= k, wide.depth_sigma *= k, wide.alpha_sigma *= k;
-  const Image indirect = atrous(split.indirect, split.indirect_variance, make_features(layers, wide), wide);
+  const Image indirect =
+      regress(split.indirect, split.indirect_variance, layers, settings.indirect_radius, settings.indirect_eps);
   for (std::size_t i = 0; i < n; ++i) out.pixels[i] += indirect.pixels[i];
   return out;
 }

@@ -27,14 +27,11 @@ struct DenoiseSettings {
   float normal_sigma = 0.25f;
   float depth_sigma = 0.05f;  // relative to the depth
   float alpha_sigma = 0.1f;
-  // The indirect light's filter (a-trous): its passes (it reaches about
-  // 2^(passes + 1) pixels), how many standard deviations of noise two
-  // pixels' luminances may differ by, and how much further apart their
-  // features may be than above (indirect light varies more slowly than what
-  // the camera sees directly).
-  int passes = 5;
-  float colour_sigma = 16;
-  float indirect_feature_tolerance = 2;
+  // The indirect light's filter (local linear regression): the radius of
+  // its windows, pixels (0: chosen per image by its risk estimate), and its
+  // ridge regularisation, added to the guides' variances.
+  int indirect_radius = 0;
+  float indirect_eps = 1e-5f;
 };
 
 // `variance`: each pixel's variance of its mean (Renderer::render's);
@@ -44,7 +41,9 @@ Image denoise(const Image& beauty, const Image& variance, const Layers& layers, 
 
 // The beauty as its two parts (FrameExtras::split): the direct light by the
 // non-local means above, with its own variance, and the indirect light, which
-// is smooth, by an edge-avoiding a-trous filter that reaches much further.
+// is smooth, by local linear regression on the features over windows that
+// reach much further, their size chosen by Stein's unbiased risk estimate
+// from the indirect light's variance (fewer samples, wider windows).
 Image denoise(const Image& beauty, const Layers& layers, const LightSplit& split, const DenoiseSettings& settings = {});
 
 }  // namespace finray::render

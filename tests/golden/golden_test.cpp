@@ -90,10 +90,9 @@ TEST(GoldenDenoise, FixedInputGivesTheFixedOutput) {
   std::printf("water at %d spp: RMSE %.5f noisy, %.5f denoised (%.5f by non-local means alone)\n", kDenoiseSpp, noisy,
               denoised, whole);
   EXPECT_LT(denoised, noisy / 2);
-  // 0.0074 against 0.0090: the split's gain shrank (from 0.0083 against
-  // 0.0110) when the water's later segments began to light both their
-  // vertices, as the indirect light it filters apart got less noisy.
-  EXPECT_LT(denoised, whole * 0.85);
+  // 0.0053 against 0.0090 since the indirect light is filtered by local
+  // linear regression (0.0074 by the a-trous filter before it).
+  EXPECT_LT(denoised, whole * 0.7);
 }
 
 }  // namespace

@@ -191,6 +191,69 @@ TEST(DenoiseSplit, KeepsTheIndirectLightOnItsSideOfAFeatureEdge) {
   }
 }
 
+// The indirect light a curved body reflects follows its normal and albedo;
+// the filter fits a model linear in them (and in the pixel's position), so
+// such light comes through unblurred where a weighted mean of neighbours
+// would flatten it: here a sphere-like body whose normal turns across the
+// frame, its albedo striped, lit more from above, over a gradient.
+TEST(DenoiseSplit, KeepsIndirectLightThatIsLinearInTheFeatures) {
+  const int w = 80, h = 60;
+  SplitNoisy s = make_split_noisy(w, h, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      const float nx = (float(x) - 40) / 50, ny = (30 - float(y)) / 40;
+      const Vec3f normal = normalize(Vec3f{nx, ny, 1});
+      const float albedo = (x / 5) % 2 == 0 ? 0.3f : 0.6f;
+      s.n.layers.normal.at(x, y) = normal, s.n.layers.albedo.at(x, y) = {albedo, albedo, albedo};
+      s.n.layers.depth[i] = 2 + 0.01f * float(x);
+      const Vec3f light = Vec3f{0.02f, 0.1f, 0.09f} * (1 + 0.8f * normal.y + 0.5f * albedo + 0.002f * float(y));
+      s.split.indirect.at(x, y) = light, s.split.indirect_variance.at(x, y) = {};
+      s.n.beauty.at(x, y) = s.direct_truth.at(x, y) + light;
+      s.split.direct_variance.at(x, y) = {};
+      s.n.truth.at(x, y) = s.n.beauty.at(x, y);
+    }
+  for (int radius : {0, 4, 16}) {
+    const Image out = denoise(s.n.beauty, s.n.layers, s.split, {.indirect_radius = radius});
+    EXPECT_LT(rmse(out, s.n.truth), 1e-4) << "radius " << radius;
+  }
+}
+
+// The windows' size follows the noise (Stein's unbiased risk estimate): a
+// narrow bump of indirect light that no feature explains stays when the
+// light is nearly noise-free, and is averaged away only when wide windows
+// pay for themselves in noise.
+TEST(DenoiseSplit, ChoosesItsWindowsByTheNoise) {
+  const int w = 96, h = 64;
+  auto bumped = [&](float sigma) {
+    SplitNoisy s = make_split_noisy(w, h, 0);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+        const float r2 = float((x - 48) * (x - 48) + (y - 32) * (y - 32));
+        const Vec3f light = Vec3f{0.02f, 0.1f, 0.09f} * (1 + 2 * std::exp(-r2 / 18));
+        const Vec3f noisy = light + Vec3f{noise(std::uint32_t(9 * i), sigma), noise(std::uint32_t(9 * i + 1), sigma),
+                                          noise(std::uint32_t(9 * i + 2), sigma)};
+        s.indirect_truth.at(x, y) = light;
+        s.n.truth.at(x, y) = s.direct_truth.at(x, y) + light;
+        s.n.beauty.at(x, y) = s.direct_truth.at(x, y) + noisy;
+        s.split.indirect.at(x, y) = noisy, s.split.indirect_variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
+        s.split.direct_variance.at(x, y) = {};
+      }
+    return s;
+  };
+  const SplitNoisy clean = bumped(0.002f), noisy = bumped(0.1f);
+  const double clean_auto = rmse(denoise(clean.n.beauty, clean.n.layers, clean.split), clean.n.truth);
+  const double clean_wide =
+      rmse(denoise(clean.n.beauty, clean.n.layers, clean.split, {.indirect_radius = 16}), clean.n.truth);
+  EXPECT_LT(clean_auto, clean_wide / 4) << clean_auto << " against " << clean_wide;
+  EXPECT_LT(clean_auto, 0.002);
+  const double noisy_auto = rmse(denoise(noisy.n.beauty, noisy.n.layers, noisy.split), noisy.n.truth);
+  const double noisy_narrow =
+      rmse(denoise(noisy.n.beauty, noisy.n.layers, noisy.split, {.indirect_radius = 2}), noisy.n.truth);
+  EXPECT_LT(noisy_auto, noisy_narrow / 1.5) << noisy_auto << " against " << noisy_narrow;
+}
+
 TEST(DenoiseSplit, IsTheSameWhateverTheThreadCount) {
   const SplitNoisy s = make_split_noisy(70, 45, 30);
   const Image all = denoise(s.n.beauty, s.n.layers, s.split);

@@ -196,6 +196,12 @@ class Guides {
   std::vector<float> surface_;
 };
 
+// The number of pixels of the window of `radius` about (x, y), clipped to the image.
+double window_cells(int w, int h, int radius, int x, int y) {
+  return double(std::min(h - 1, y + radius) - std::max(0, y - radius) + 1) *
+         double(std::min(w - 1, x + radius) - std::max(0, x - radius) + 1);
+}
+
 // For each row y of [y0, y1), calls row(y, means) with the means over the
 // (2 radius + 1)^2 window about each pixel of the row, clipped to the
 // image, of the `count` values that values(i, v) writes for pixel i: means
@@ -220,7 +226,6 @@ void box_means(int w, int h, int radius, int y0, int y1, int count, const Values
       if (y + radius < h) add_row(y + radius, 1);
       if (y - radius - 1 >= 0) add_row(y - radius - 1, -1);
     }
-    const int rows = std::min(h - 1, y + radius) - std::max(0, y - radius) + 1;
     std::fill(run.begin(), run.end(), 0.0);
     for (int x = 0; x < std::min(radius, w); ++x)
       for (std::size_t k = 0; k < stride; ++k) run[k] += column[std::size_t(x) * stride + k];
@@ -229,7 +234,7 @@ void box_means(int w, int h, int radius, int y0, int y1, int count, const Values
         for (std::size_t k = 0; k < stride; ++k) run[k] += column[std::size_t(x + radius) * stride + k];
       if (x - radius - 1 >= 0)
         for (std::size_t k = 0; k < stride; ++k) run[k] -= column[std::size_t(x - radius - 1) * stride + k];
-      const double cells = double(rows) * double(std::min(w - 1, x + radius) - std::max(0, x - radius) + 1);
+      const double cells = window_cells(w, h, radius, x, y);
       for (std::size_t k = 0; k < stride; ++k) means[std::size_t(x) * stride + k] = float(run[k] / cells);
     }
     row(y, means.data());
@@ -299,12 +304,6 @@ class Cholesky {
   double L_[kGuides][kGuides];  // the lower triangle
   bool ok_ = true;
 };
-
-// The number of pixels of the window of `radius` about (x, y), clipped to the image.
-double window_cells(int w, int h, int radius, int x, int y) {
-  return double(std::min(h - 1, y + radius) - std::max(0, y - radius) + 1) *
-         double(std::min(w - 1, x + radius) - std::max(0, x - radius) + 1);
-}
 
 // The model of each window, a slope per guide and an offset per channel.
 constexpr int kCoefficients = 3 * (kGuides + 1);
@@ -381,10 +380,9 @@ std::vector<float> fit_windows(const Image& colour, const Guides& guides, int ra
   return model;
 }
 
-// The indirect light's filter: the windows' models of the radius whose risk
-// estimate is least of three (half, once and twice the square root of the
-// image's height, or `radius` alone when given), each pixel's value the mean
-// of the models of the windows it lies in, evaluated at its guides.
+// The indirect light's filter: the windows' models of `radius` (when 0, the
+// radius of the least risk estimate found), each pixel's value the mean of
+// the models of the windows it lies in, evaluated at its guides.
 Image regress(const Image& colour, const Image& variance, const Layers& layers, int radius, float eps) {
   const int w = colour.width, h = colour.height;
   const Guides guides(layers, w);
@@ -452,6 +450,8 @@ Image denoise(const Image& beauty, const Layers& layers, const LightSplit& split
   if (split.indirect.pixels.size() != n || split.direct_variance.pixels.size() != n ||
       split.indirect_variance.pixels.size() != n)
     throw std::invalid_argument("denoise: the light split must match the image's size");
+  if (settings.indirect_radius < 0 || !(settings.indirect_eps >= 0))
+    throw std::invalid_argument("denoise: the indirect light's radius and regularisation must not be negative");
   Image direct = make_image(beauty.width, beauty.height);
   for (std::size_t i = 0; i < n; ++i) direct.pixels[i] = beauty.pixels[i] - split.indirect.pixels[i];
   Image out = denoise(direct, split.direct_variance, layers, settings);

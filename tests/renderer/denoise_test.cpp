@@ -261,6 +261,12 @@ TEST(DenoiseSplit, IsTheSameWhateverTheThreadCount) {
   EXPECT_EQ(rmse(all, denoise(s.n.beauty, s.n.layers, s.split)), 0.0);
 }
 
+TEST(DenoiseSplit, RejectsANegativeIndirectRadiusOrRegularisation) {
+  const SplitNoisy s = make_split_noisy(8, 8, 4);
+  EXPECT_THROW(denoise(s.n.beauty, s.n.layers, s.split, {.indirect_radius = -1}), std::invalid_argument);
+  EXPECT_THROW(denoise(s.n.beauty, s.n.layers, s.split, {.indirect_eps = -1e-3f}), std::invalid_argument);
+}
+
 TEST(DenoiseSplit, RejectsASplitOfAnotherSize) {
   SplitNoisy s = make_split_noisy(8, 8, 4);
   s.split.indirect = make_image(4, 4);

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -314,8 +315,8 @@ constexpr int kCoefficients = 3 * (kGuides + 1);
 // squared error of each window's model at its own centre, summed over the
 // rows y % row_step == 0 and the channels: the residual, less the noise,
 // plus twice the noise times the centre's leverage on its own fit.
-std::vector<float> fit_windows(const Image& colour, const Guides& guides, int radius, float eps,
-                               const Image* variance = nullptr, double* risk = nullptr, int row_step = 1) {
+std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, int radius, float eps,
+                                     const Image* variance = nullptr, double* risk = nullptr, int row_step = 1) {
   const int w = colour.width, h = colour.height;
   const float inv_radius = 1 / float(radius);
   // Per window: the guides' means, the colour's, and the guides' products
@@ -334,7 +335,9 @@ std::vector<float> fit_windows(const Image& colour, const Guides& guides, int ra
     for (int k = 0; k < kGuides; ++k)
       for (int ch = 0; ch < 3; ++ch) *p++ = f[k] * mc[ch];
   };
-  std::vector<float> model(risk ? 0 : colour.pixels.size() * kCoefficients);  // kept when no risk is asked for
+  // Kept when no risk is asked for; every entry is written, so none is zeroed first (100 MB at 720p).
+  std::unique_ptr<float[]> model =
+      risk ? nullptr : std::make_unique_for_overwrite<float[]>(colour.pixels.size() * kCoefficients);
   std::vector<double> band_risk(std::size_t((h + kBand - 1) / kBand), 0.0);
   for_bands(h, [&](int y0, int y1) {
     double& sum = band_risk[std::size_t(y0 / kBand)];
@@ -407,7 +410,7 @@ Image regress(const Image& colour, const Image& variance, const Layers& layers, 
       }
     }
   }
-  const std::vector<float> model = fit_windows(colour, guides, radius, eps);
+  const std::unique_ptr<float[]> model = fit_windows(colour, guides, radius, eps);
   const float inv_radius = 1 / float(radius);
   Image out = make_image(w, h);
   for_bands(h, [&](int y0, int y1) {

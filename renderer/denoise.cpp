@@ -203,14 +203,16 @@ double window_cells(int w, int h, int radius, int x, int y) {
          double(std::min(w - 1, x + radius) - std::max(0, x - radius) + 1);
 }
 
-// For each row y of [y0, y1), calls row(y, means) with the means over the
-// (2 radius + 1)^2 window about each pixel of the row, clipped to the
-// image, of the `count` values that values(i, v) writes for pixel i: means
-// holds count values per pixel of the row. The sums run in double, a row in
+// For each row y of [y0, y1) with y % row_step == 0, calls row(y, means)
+// with the means over the (2 radius + 1)^2 window about each pixel of the
+// row, clipped to the image, of the `count` values that values(i, v) writes
+// for pixel i: means holds count values per pixel of the row (the rows
+// between are slid past, not summed across). The sums run in double, a row in
 // and a row out as the window slides down, so the result depends on y0 (a
 // fixed band) but not on the thread that filters it.
 template <class Values, class Row>
-void box_means(int w, int h, int radius, int y0, int y1, int count, const Values& values, const Row& row) {
+void box_means(int w, int h, int radius, int y0, int y1, int row_step, int count, const Values& values,
+               const Row& row) {
   const std::size_t stride = std::size_t(count);
   std::vector<double> column(stride * std::size_t(w), 0.0), run(stride);
   std::vector<float> v(stride), means(stride * std::size_t(w));
@@ -227,6 +229,7 @@ void box_means(int w, int h, int radius, int y0, int y1, int count, const Values
       if (y + radius < h) add_row(y + radius, 1);
       if (y - radius - 1 >= 0) add_row(y - radius - 1, -1);
     }
+    if (y % row_step != 0) continue;
     std::fill(run.begin(), run.end(), 0.0);
     for (int x = 0; x < std::min(radius, w); ++x)
       for (std::size_t k = 0; k < stride; ++k) run[k] += column[std::size_t(x) * stride + k];
@@ -341,8 +344,7 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
   std::vector<double> band_risk(std::size_t((h + kBand - 1) / kBand), 0.0);
   for_bands(h, [&](int y0, int y1) {
     double& sum = band_risk[std::size_t(y0 / kBand)];
-    box_means(w, h, radius, y0, y1, kStats, stats, [&](int y, const float* means) {
-      if (risk && y % row_step != 0) return;
+    box_means(w, h, radius, y0, y1, risk ? row_step : 1, kStats, stats, [&](int y, const float* means) {
       for (int x = 0; x < w; ++x) {
         const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
         const float* m = means + std::size_t(x) * kStats;
@@ -415,7 +417,7 @@ Image regress(const Image& colour, const Image& variance, const Layers& layers, 
   Image out = make_image(w, h);
   for_bands(h, [&](int y0, int y1) {
     box_means(
-        w, h, radius, y0, y1, kCoefficients,
+        w, h, radius, y0, y1, 1, kCoefficients,
         [&](std::size_t i, float* v) { std::copy_n(&model[i * kCoefficients], kCoefficients, v); },
         [&](int y, const float* means) {
           for (int x = 0; x < w; ++x) {

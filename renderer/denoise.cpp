@@ -171,25 +171,33 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
 // blurred them, and where no colour weight makes the result darker than the
 // input (a weight that rejects a neighbour's bright outlier loses its light).
 // The guides at each pixel, all zero where no surface was met but the last
-// two: coverage; coverage times the normal (3), times the albedo's luminance
-// and times the log depth; the pixel's column and row over the radius.
-constexpr int kGuides = 8;
+// two: coverage; coverage times the normal (3), times the albedo's
+// luminance, times the log depth and times the sun's share (Layers::sun);
+// the pixel's column and row over the radius. Under water the sun's share
+// is the caustic pattern, and the indirect light on a floor follows it: the
+// sunlight scattered forward just above the floor, and reflected between its
+// ripples (the floor's error at 720p and 4 spp 0.0297 without it, 0.0247 with
+// it; docs/performance.md).
+constexpr int kGuides = 9;
 class Guides {
  public:
-  explicit Guides(const Layers& layers, int width) : width_(std::size_t(width)), surface_(layers.alpha.size() * 6) {
+  static constexpr int kSurface = kGuides - 2;
+  explicit Guides(const Layers& layers, int width)
+      : width_(std::size_t(width)), surface_(layers.alpha.size() * kSurface) {
     for (std::size_t i = 0; i < layers.alpha.size(); ++i) {
       const float a = layers.alpha[i];
       const Vec3f n = layers.normal.pixels[i];
-      float* f = &surface_[6 * i];
+      float* f = &surface_[kSurface * i];
       f[0] = a, f[1] = a * n.x, f[2] = a * n.y, f[3] = a * n.z;
       f[4] = a * luminance(layers.albedo.pixels[i]);
       f[5] = layers.depth[i] > 0 ? a * std::log(layers.depth[i]) : 0.0f;
+      f[6] = layers.sun.empty() ? 0.0f : a * layers.sun[i];
     }
   }
   // Pixel i's guides, its column and row over the radius last.
   void at(std::size_t i, float inv_radius, float f[kGuides]) const {
-    std::copy_n(&surface_[6 * i], 6, f);
-    f[6] = float(i % width_) * inv_radius, f[7] = float(i / width_) * inv_radius;
+    std::copy_n(&surface_[kSurface * i], kSurface, f);
+    f[kSurface] = float(i % width_) * inv_radius, f[kSurface + 1] = float(i / width_) * inv_radius;
   }
 
  private:

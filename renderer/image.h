@@ -29,6 +29,10 @@ struct Layers {
   std::vector<float> depth;    // metres along the view axis to the nearest surface met; 0 where none
   std::vector<float> part;     // scene-wide part id of that surface (Renderer::part_names); -1 where none
   std::vector<float> samples;  // camera paths the pixel took (fewer than spp where adaptive sampling stopped it)
+  // The share of the brightest sun's irradiance on that surface, unshadowed
+  // (FirstSurface::sun), over the paths that met a surface; empty: not kept.
+  // Under water it holds the caustic pattern, noise-free.
+  std::vector<float> sun;
 };
 
 // The beauty as direct light (seen directly or after one scattering vertex:

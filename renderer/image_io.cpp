@@ -77,7 +77,8 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
   const std::size_t n = beauty.pixels.size();
   bool sizes_match = layers.alpha.size() == n && layers.albedo.pixels.size() == n && layers.normal.pixels.size() == n &&
                      layers.depth.size() == n && layers.part.size() == n &&
-                     (layers.samples.empty() || layers.samples.size() == n);
+                     (layers.samples.empty() || layers.samples.size() == n) &&
+                     (layers.sun.empty() || layers.sun.size() == n);
   for (const NamedImage& e : extra) sizes_match = sizes_match && e.image->pixels.size() == n;
   if (!sizes_match)
     throw std::invalid_argument("cannot write " + path.string() + ": the layers and the image differ in size");
@@ -85,6 +86,7 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
                                     "albedo.B", "N.X", "N.Y", "N.Z", "Z",        "id"};
   const std::size_t spp_channel = names.size();
   if (!layers.samples.empty()) names.push_back("spp");
+  if (!layers.sun.empty()) names.push_back("sun");
   for (const NamedImage& e : extra)
     for (const char* c : {".R", ".G", ".B"}) names.push_back(e.name + c);
   const std::size_t c = names.size();
@@ -96,6 +98,7 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
                             nn.x, nn.y, nn.z, layers.depth[i], layers.part[i]};
     p = std::copy(std::begin(values), std::end(values), p);
     if (!layers.samples.empty()) *p++ = layers.samples[i];
+    if (!layers.sun.empty()) *p++ = layers.sun[i];
     for (const NamedImage& e : extra) {
       const Vec3f v = e.image->pixels[i];
       *p++ = v.x, *p++ = v.y, *p++ = v.z;

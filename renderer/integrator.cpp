@@ -354,7 +354,8 @@ class PathTracer {
     // The brightest sun guides the directions drawn in the water.
     float brightest = 0;
     for (const SunCone& sun : lights.suns)
-      if (luminance(sun.irradiance) > brightest) brightest = luminance(sun.irradiance), guide_ = &sun.axis;
+      if (luminance(sun.irradiance) > brightest) brightest = luminance(sun.irradiance), sun_ = &sun;
+    if (sun_) guide_ = &sun_->axis;
   }
 
   Vec3f trace(Ray ray, FirstSurface* first, const KnownHit* known, Vec3f* indirect) {
@@ -473,6 +474,14 @@ class PathTracer {
     throughput = throughput / q;
     return true;
   }
+  // FirstSurface::sun at sp.
+  float sun_share(const SurfacePoint& sp) const {
+    const float cos_sun = sun_ ? dot(sp.ns, sun_->axis) : 0.0f;
+    if (!(cos_sun > 0)) return 0;
+    float share = cos_sun * (sun_->caustics ? sun_->caustics->at(sp.p) : 1.0f);
+    if (medium_) share *= luminance(transmittance(*medium_, length_in_medium(*medium_, sp.p, sun_->axis, kInfinity)));
+    return share;
+  }
   Vec3f emitter_light(const Vertex& v, float time, bool past_clear);
   float emitter_pdf(const Hit& hit, Vec3f dir) const;
   // Next-event estimation at a vertex: one sample of each sun and of the
@@ -514,7 +523,8 @@ class PathTracer {
   // scattering vertex): always, unless only BSDF and phase sampling may find
   // the lights.
   const bool lights_along_rays_;
-  const Vec3f* guide_ = nullptr;  // toward the brightest sun, if any
+  const SunCone* sun_ = nullptr;  // the brightest sun, if any
+  const Vec3f* guide_ = nullptr;  // toward it
 };
 
 // One emissive triangle chosen by power, a uniform point on it (Turk 1990's
@@ -705,7 +715,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
     std::optional<Path> point_path;
     const SurfacePoint sp =
         found ? make_surface_point(world_, ray, *hit, ray.cone_width + ray.cone_spread * hit->t) : SurfacePoint{};
-    if (first && found) *first = {true, hit->t, sp.material->base_color * sp.in.color, sp.ns, sp.part};
+    if (first && found) *first = {true, hit->t, sp.material->base_color * sp.in.color, sp.ns, sp.part, sun_share(sp)};
     first = nullptr;
 
     float t0, t1;

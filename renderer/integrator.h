@@ -50,6 +50,10 @@ struct FirstSurface {
   Vec3f albedo;            // base colour times vertex colour
   Vec3f normal;            // unit shading normal, world space, facing the ray
   std::uint32_t part = 0;  // scene-wide part id (World::first_part)
+  // The share of the brightest sun's irradiance the surface receives,
+  // unshadowed: the cosine to its shading normal, times the caustic pattern
+  // and the water's transmittance up toward the sun (their luminance).
+  float sun = 0;
 };
 
 // A ray's closest hit found beforehand (a camera ray traced in a batch).

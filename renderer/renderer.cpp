@@ -44,7 +44,7 @@ struct PixelSum {
   Vec3f sum, sum2, albedo, normal;
   Vec3f indirect, indirect2, direct2;  // for LightSplit
   int samples = 0, covered = 0;
-  float nearest = std::numeric_limits<float>::infinity(), part = -1;
+  float nearest = std::numeric_limits<float>::infinity(), part = -1, sun = 0;
 };
 
 constexpr int kTile = 16;  // pixels: tiles are kTile x kTile, whatever the thread count
@@ -156,6 +156,7 @@ class FrameSampler {
           ++p.covered;
           p.albedo += first.albedo;
           p.normal += first.normal;
+          p.sun += first.sun;
           const float z = first.distance * dot(ray.dir, rays_of_.forward());
           if (z < p.nearest) p.nearest = z, p.part = float(first.part);
         }
@@ -200,6 +201,7 @@ class FrameSampler {
         layers_->normal.at(x, y) = p.normal / float(p.covered);
         layers_->depth[pixel] = p.nearest;
         layers_->part[pixel] = p.part;
+        layers_->sun[pixel] = p.sun / float(p.covered);
       }
     }
   }
@@ -371,7 +373,8 @@ RenderedFrame Renderer::render(const Camera& camera, const Lights& lights, const
                make_image(w, h),
                std::vector<float>(pixels),
                std::vector<float>(pixels, -1.0f),
-               std::vector<float>(settings.adaptive.noise_threshold > 0 ? pixels : 0)};
+               std::vector<float>(settings.adaptive.noise_threshold > 0 ? pixels : 0),
+               std::vector<float>(pixels)};
   }
 
   const CameraRays rays_of(camera, settings);

@@ -75,7 +75,8 @@ DenoiseInput read_denoise_input() {
                render::make_image(ch.width, ch.height),
                std::vector<float>(n),
                std::vector<float>(n),
-               {}};
+               {},
+               std::vector<float>(n)};
   auto channel = [&](const char* name) {
     const int k = ch.find(name);
     if (k < 0) throw std::runtime_error(denoise_path(false).string() + " has no channel " + name);
@@ -89,7 +90,7 @@ DenoiseInput read_denoise_input() {
                               channel("indirect_variance.B")};
   const int albedo[] = {channel("albedo.R"), channel("albedo.G"), channel("albedo.B")};
   const int normal[] = {channel("N.X"), channel("N.Y"), channel("N.Z")};
-  const int alpha = channel("A"), depth = channel("Z"), part = channel("id");
+  const int alpha = channel("A"), depth = channel("Z"), part = channel("id"), sun = channel("sun");
   for (int y = 0; y < ch.height; ++y)
     for (int x = 0; x < ch.width; ++x) {
       const std::size_t i = std::size_t(y) * std::size_t(ch.width) + std::size_t(x);
@@ -105,6 +106,7 @@ DenoiseInput read_denoise_input() {
       in.layers.alpha[i] = ch.at(x, y, alpha);
       in.layers.depth[i] = ch.at(x, y, depth);
       in.layers.part[i] = ch.at(x, y, part);
+      in.layers.sun[i] = ch.at(x, y, sun);
     }
   return in;
 }

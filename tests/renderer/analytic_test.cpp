@@ -837,7 +837,7 @@ TEST(Analytic, EveryFeatureIsDeterministicWhateverTheThreadCount) {
     layers = std::move(f.layers);
     img.pixels.insert(img.pixels.end(), layers.albedo.pixels.begin(), layers.albedo.pixels.end());
     for (std::size_t i = 0; i < layers.depth.size(); ++i)
-      img.pixels.push_back({layers.depth[i], layers.alpha[i], layers.part[i]});
+      img.pixels.push_back({layers.depth[i], layers.alpha[i], layers.part[i] + 10 * layers.sun[i]});
     return img;
   };
   const Image many = render();
@@ -859,6 +859,45 @@ int partly_covered(const Layers& layers) {
   int n = 0;
   for (float a : layers.alpha) n += a > 0.02f && a < 0.98f;
   return n;
+}
+
+// The sun layer (Layers::sun): the share of the sun's irradiance a floor
+// receives is the cosine of the sun's angle to it, and under water times the
+// transmittance of the water the sunlight crossed, exp(-sigma_t d / cos),
+// its luminance; under a caustic pattern (of mean 1) it varies about that.
+TEST(Analytic, SunLayerIsTheCosineTimesTheWatersTransmittance) {
+  const float cos_sun = 0.8f, depth = 2;
+  Medium water;
+  water.absorption = {0.3f, 0.1f, 0.05f};
+  water.scattering = {0.1f, 0.1f, 0.1f};
+  water.region.hi.y = depth;
+  const Vec3f sigma_t = water.absorption + water.scattering;
+  const float through = luminance({std::exp(-sigma_t.x * depth / cos_sun), std::exp(-sigma_t.y * depth / cos_sun),
+                                   std::exp(-sigma_t.z * depth / cos_sun)});
+  for (int wet = 0; wet < 3; ++wet) {
+    Renderer r;
+    r.set_materials({lambert(0.5f)});
+    r.add_mesh(make_floor(0, 8), false);
+    if (wet) r.set_medium(water);
+    r.commit();
+    Lights lights = uniform_sky(0);
+    lights.suns.push_back({.direction = {0.6f, cos_sun, 0}});
+    if (wet == 2) lights.suns.back().caustics = Caustics{.surface_height = depth, .focus_depth = 1};
+    const Layers layers =
+        r.render(looking_down(4, 1), lights, {.width = 32, .height = 32, .spp = 2, .max_depth = 1}, 0, {.layers = true})
+            .layers;
+    const float want = cos_sun * (wet ? through : 1.0f);
+    double sum = 0, spread = 0;
+    for (float v : layers.sun) sum += v;
+    const double mean = sum / double(layers.sun.size());
+    for (float v : layers.sun) spread = std::max(spread, std::abs(double(v) - want));
+    if (wet < 2) {
+      EXPECT_LT(spread, 1e-5 + 1e-5 * want) << "wet " << wet;
+    } else {
+      EXPECT_NEAR(mean, want, 0.1 * want);
+      EXPECT_GT(spread, 0.3 * want);  // the pattern
+    }
+  }
 }
 
 // Orthographic: a sphere of radius r covers pi r^2 of the ortho_height-high view,

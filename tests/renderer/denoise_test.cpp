@@ -195,19 +195,25 @@ TEST(DenoiseSplit, KeepsTheIndirectLightOnItsSideOfAFeatureEdge) {
 // the filter fits a model linear in them (and in the pixel's position), so
 // such light comes through unblurred where a weighted mean of neighbours
 // would flatten it: here a sphere-like body whose normal turns across the
-// frame, its albedo striped, lit more from above, over a gradient.
+// frame, its albedo striped, lit more from above, over a gradient, and
+// brighter where the caustic pattern of the sun's share is (as on a floor
+// under water).
 TEST(DenoiseSplit, KeepsIndirectLightThatIsLinearInTheFeatures) {
   const int w = 80, h = 60;
   SplitNoisy s = make_split_noisy(w, h, 0);
+  s.n.layers.sun.resize(std::size_t(w) * std::size_t(h));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
       const float nx = (float(x) - 40) / 50, ny = (30 - float(y)) / 40;
       const Vec3f normal = normalize(Vec3f{nx, ny, 1});
       const float albedo = (x / 5) % 2 == 0 ? 0.3f : 0.6f;
+      // A caustic pattern, finer than any window.
+      const float sun = 1 + 0.6f * std::sin(0.9f * float(x)) * std::sin(1.3f * float(y));
       s.n.layers.normal.at(x, y) = normal, s.n.layers.albedo.at(x, y) = {albedo, albedo, albedo};
-      s.n.layers.depth[i] = 2 + 0.01f * float(x);
-      const Vec3f light = Vec3f{0.02f, 0.1f, 0.09f} * (1 + 0.8f * normal.y + 0.5f * albedo + 0.002f * float(y));
+      s.n.layers.depth[i] = 2 + 0.01f * float(x), s.n.layers.sun[i] = sun;
+      const Vec3f light =
+          Vec3f{0.02f, 0.1f, 0.09f} * (1 + 0.8f * normal.y + 0.5f * albedo + 0.4f * sun + 0.002f * float(y));
       s.split.indirect.at(x, y) = light, s.split.indirect_variance.at(x, y) = {};
       s.n.beauty.at(x, y) = s.direct_truth.at(x, y) + light;
       s.split.direct_variance.at(x, y) = {};

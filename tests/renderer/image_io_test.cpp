@@ -85,13 +85,16 @@ TEST(ImageIo, LayeredExrHasEveryLayerNamedWithItsValuesAndHeader) {
   const Image beauty = gradient();
   const std::size_t n = beauty.pixels.size();
   Layers layers{std::vector<float>(n, 0.5f), gradient(), make_image(7, 5), std::vector<float>(n, 2.25f),
-                std::vector<float>(n, 3.0f)};
+                std::vector<float>(n, 3.0f), {}, std::vector<float>(n, 0.75f)};
   for (Vec3f& v : layers.normal.pixels) v = {0, 0, 1};
   layers.depth[3] = 123456.5f;  // full float: half would round it
   write_exr_layers(dir.path / "f.exr", beauty, layers, {{"finray:spp", 64}, {"finray:parts", std::string("0=body")}});
   const ImageChannels c = read_channels(dir.path / "f.exr");
-  for (const char* name : {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y", "N.Z", "Z", "id"})
+  for (const char* name :
+       {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y", "N.Z", "Z", "id", "sun"})
     ASSERT_GE(c.find(name), 0) << name;
+  EXPECT_LT(c.find("spp"), 0);  // no adaptive sampling, no spp layer
+  EXPECT_EQ(c.at(1, 1, c.find("sun")), 0.75f);
   EXPECT_NEAR(c.at(2, 1, c.find("G")), beauty.at(2, 1).y, 1e-3f);
   EXPECT_EQ(c.at(0, 0, c.find("A")), 0.5f);
   EXPECT_EQ(c.at(0, 0, c.find("N.Z")), 1.0f);

@@ -211,15 +211,15 @@ double window_cells(int w, int h, int radius, int x, int y) {
          double(std::min(w - 1, x + radius) - std::max(0, x - radius) + 1);
 }
 
-// For each row y of [y0, y1) with y % row_step == 0, calls row(y, means)
+// For each row y of [y0, y1) for which wanted(y), calls row(y, means)
 // with the means over the (2 radius + 1)^2 window about each pixel of the
 // row, clipped to the image, of the `count` values that values(i, v) writes
 // for pixel i: means holds count values per pixel of the row (the rows
 // between are slid past, not summed across). The sums run in double, a row in
 // and a row out as the window slides down, so the result depends on y0 (a
 // fixed band) but not on the thread that filters it.
-template <class Values, class Row>
-void box_means(int w, int h, int radius, int y0, int y1, int row_step, int count, const Values& values,
+template <class Wanted, class Values, class Row>
+void box_means(int w, int h, int radius, int y0, int y1, const Wanted& wanted, int count, const Values& values,
                const Row& row) {
   const std::size_t stride = std::size_t(count);
   std::vector<double> column(stride * std::size_t(w), 0.0), run(stride);
@@ -237,7 +237,7 @@ void box_means(int w, int h, int radius, int y0, int y1, int row_step, int count
       if (y + radius < h) add_row(y + radius, 1);
       if (y - radius - 1 >= 0) add_row(y - radius - 1, -1);
     }
-    if (y % row_step != 0) continue;
+    if (!wanted(y)) continue;
     std::fill(run.begin(), run.end(), 0.0);
     for (int x = 0; x < std::min(radius, w); ++x)
       for (std::size_t k = 0; k < stride; ++k) run[k] += column[std::size_t(x) * stride + k];
@@ -319,72 +319,145 @@ class Cholesky {
 
 // The model of each window, a slope per guide and an offset per channel.
 constexpr int kCoefficients = 3 * (kGuides + 1);
+// A pixel's statistics: its guides, its colour, and the guides' products
+// with each other (the upper triangle) and with the colour.
+constexpr int kPairs = kGuides * (kGuides + 1) / 2;
+constexpr int kStats = kGuides + 3 + kPairs + 3 * kGuides;
 
-// Fits the model of the window about each pixel. With `variance` (the
-// colour's, per pixel), also returns Stein's unbiased risk estimate (SURE;
-// Stein 1981, as Li, Wu & Chuang 2012 choose a filter's scale by it) of the
-// squared error of each window's model at its own centre, summed over the
-// rows y % row_step == 0 and the channels: the residual, less the noise,
-// plus twice the noise times the centre's leverage on its own fit.
-std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, int radius, float eps,
-                                     const Image* variance = nullptr, double* risk = nullptr, int row_step = 1) {
+// The windows are fitted on a grid of square cells of pixels, as the fast
+// guided filter does (He & Sun 2015): a window is the square of cells
+// within `cell_radius` of its own, so that a fit costs a cell, not a pixel,
+// and its statistics are the sums of its pixels' (not of the cells' means),
+// so that its model is still the least-squares fit to every pixel in it.
+// About kCellsPerRadius cells span a window's radius: the windows' models,
+// averaged over the cells about a pixel and interpolated between cells,
+// vary smoothly enough that more cells change nothing one would see (at 720p
+// and 4 spp, 0.0204 from the reference at one pixel a cell, and at 4 cells a radius).
+constexpr int kCellsPerRadius = 4;
+struct Grid {
+  Grid(int w, int h, int radius)
+      : step(std::max(1, radius / kCellsPerRadius)),
+        cell_radius(radius / step),
+        width((w + step - 1) / step),
+        height((h + step - 1) / step) {}
+  int step, cell_radius;  // pixels a cell, cells a window's radius
+  int width, height;      // cells
+};
+
+// Per cell, the sums of its pixels' statistics (kStats) and, last, its pixel
+// count. `inv_radius` scales the guides' column and row.
+std::vector<float> cell_sums(const Image& colour, const Guides& guides, const Grid& grid, float inv_radius) {
+  const int w = colour.width, h = colour.height, s = grid.step;
+  constexpr std::size_t kStride = kStats + 1;
+  std::vector<float> sums(std::size_t(grid.width) * std::size_t(grid.height) * kStride);
+  for_bands(grid.height, [&](int y0, int y1) {
+    float v[kStats];
+    for (int cy = y0; cy < y1; ++cy)
+      for (int cx = 0; cx < grid.width; ++cx) {
+        double sum[kStride] = {};
+        for (int y = cy * s; y < std::min(h, (cy + 1) * s); ++y)
+          for (int x = cx * s; x < std::min(w, (cx + 1) * s); ++x) {
+            const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+            float* f = v;
+            guides.at(i, inv_radius, f);
+            const Vec3f c = colour.pixels[i];
+            float* mc = v + kGuides;
+            mc[0] = c.x, mc[1] = c.y, mc[2] = c.z;
+            float* p = mc + 3;
+            for (int k = 0; k < kGuides; ++k)
+              for (int l = k; l < kGuides; ++l) *p++ = f[k] * f[l];
+            for (int k = 0; k < kGuides; ++k)
+              for (int ch = 0; ch < 3; ++ch) *p++ = f[k] * mc[ch];
+            for (int k = 0; k < kStats; ++k) sum[k] += double(v[k]);
+            sum[kStats] += 1;
+          }
+        float* out = &sums[(std::size_t(cy) * std::size_t(grid.width) + std::size_t(cx)) * kStride];
+        for (std::size_t k = 0; k < kStride; ++k) out[k] = float(sum[k]);
+      }
+  });
+  return sums;
+}
+
+// The rows of pixels on which the risk of a radius is estimated: the same
+// for every radius.
+constexpr int kRiskRowStep = 8;
+
+// Fits the model of the window about each cell of the grid. With `variance`
+// (the colour's, per pixel), returns instead Stein's unbiased risk estimate
+// (SURE; Stein 1981, as Li, Wu & Chuang 2012 choose a filter's scale by it)
+// of the squared error of the model of each pixel's cell's window at the
+// pixel, summed over the pixels of every kRiskRowStep-th row and the
+// channels: the residual, less the noise, plus twice the noise times the
+// pixel's leverage on the fit.
+std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, const Grid& grid, int radius,
+                                     float eps, const Image* variance = nullptr, double* risk = nullptr) {
   const int w = colour.width, h = colour.height;
   const float inv_radius = 1 / float(radius);
-  // Per window: the guides' means, the colour's, and the guides' products
-  // with each other (the upper triangle) and with the colour.
-  constexpr int kPairs = kGuides * (kGuides + 1) / 2;
-  constexpr int kStats = kGuides + 3 + kPairs + 3 * kGuides;
-  auto stats = [&](std::size_t i, float* v) {
-    float* f = v;
-    guides.at(i, inv_radius, f);
-    const Vec3f c = colour.pixels[i];
-    float* mc = v + kGuides;
-    mc[0] = c.x, mc[1] = c.y, mc[2] = c.z;
-    float* p = mc + 3;
-    for (int k = 0; k < kGuides; ++k)
-      for (int l = k; l < kGuides; ++l) *p++ = f[k] * f[l];
-    for (int k = 0; k < kGuides; ++k)
-      for (int ch = 0; ch < 3; ++ch) *p++ = f[k] * mc[ch];
+  const std::vector<float> sums = cell_sums(colour, guides, grid, inv_radius);
+  constexpr std::size_t kStride = kStats + 1;
+  // Kept when no risk is asked for; every entry is written, so none is zeroed first.
+  const std::size_t cells = std::size_t(grid.width) * std::size_t(grid.height);
+  std::unique_ptr<float[]> model = risk ? nullptr : std::make_unique_for_overwrite<float[]>(cells * kCoefficients);
+  std::vector<double> band_risk(std::size_t((grid.height + kBand - 1) / kBand), 0.0);
+  // The cell rows holding rows of pixels the risk is estimated on: [first, last).
+  auto risk_rows = [&](int cy, int& first, int& last) {
+    first = (cy * grid.step + kRiskRowStep - 1) / kRiskRowStep * kRiskRowStep;
+    last = std::min(h, (cy + 1) * grid.step);
+    return first < last;
   };
-  // Kept when no risk is asked for; every entry is written, so none is zeroed first (100 MB at 720p).
-  std::unique_ptr<float[]> model =
-      risk ? nullptr : std::make_unique_for_overwrite<float[]>(colour.pixels.size() * kCoefficients);
-  std::vector<double> band_risk(std::size_t((h + kBand - 1) / kBand), 0.0);
-  for_bands(h, [&](int y0, int y1) {
-    double& sum = band_risk[std::size_t(y0 / kBand)];
-    box_means(w, h, radius, y0, y1, risk ? row_step : 1, kStats, stats, [&](int y, const float* means) {
-      for (int x = 0; x < w; ++x) {
-        const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-        const float* m = means + std::size_t(x) * kStats;
-        const float *mf = m, *mc = m + kGuides, *ff = mc + 3, *fc = ff + kPairs;
-        double S[kGuides][kGuides], b[kGuides][3], slope[kGuides][3] = {};
-        for (int k = 0, pair = 0; k < kGuides; ++k)
-          for (int l = k; l < kGuides; ++l, ++pair) S[k][l] = S[l][k] = double(ff[pair]) - double(mf[k]) * mf[l];
-        for (int k = 0; k < kGuides; ++k)
-          for (int ch = 0; ch < 3; ++ch) b[k][ch] = double(fc[3 * k + ch]) - double(mf[k]) * mc[ch];
-        const Cholesky fit(S, eps);
-        if (fit.ok()) fit.solve(b, slope);
-        float kept[kCoefficients];
-        float* out = risk ? kept : &model[i * kCoefficients];
-        for (int ch = 0; ch < 3; ++ch) {
-          double offset = mc[ch];
-          for (int k = 0; k < kGuides; ++k) offset -= slope[k][ch] * mf[k], out[3 * k + ch] = float(slope[k][ch]);
-          out[3 * kGuides + ch] = float(offset);
-        }
-        if (!risk) continue;
-        float f[kGuides];
-        double d[kGuides];
-        guides.at(i, inv_radius, f);
-        for (int k = 0; k < kGuides; ++k) d[k] = double(f[k]) - double(mf[k]);
-        const double leverage = (1 + (fit.ok() ? fit.quadratic(d) : 0.0)) / window_cells(w, h, radius, x, y);
-        for (int ch = 0; ch < 3; ++ch) {
-          double predicted = out[3 * kGuides + ch];
-          for (int k = 0; k < kGuides; ++k) predicted += double(out[3 * k + ch]) * f[k];
-          const double residual = predicted - double(colour.pixels[i][ch]), noise = variance->pixels[i][ch];
-          sum += residual * residual - noise + 2 * noise * leverage;
-        }
-      }
-    });
+  for_bands(grid.height, [&](int y0, int y1) {
+    double& band_sum = band_risk[std::size_t(y0 / kBand)];
+    box_means(
+        grid.width, grid.height, grid.cell_radius, y0, y1,
+        [&](int cy) {
+          int first, last;
+          return !risk || risk_rows(cy, first, last);
+        },
+        int(kStride),
+        [&](std::size_t cell, float* v) { std::copy_n(&sums[cell * kStride], kStride, v); },
+        [&](int cy, const float* means) {
+          for (int cx = 0; cx < grid.width; ++cx) {
+            const std::size_t cell = std::size_t(cy) * std::size_t(grid.width) + std::size_t(cx);
+            const float* m = means + std::size_t(cx) * kStride;
+            const double pixels = m[kStats];  // per cell, as the stats: their ratio is the mean over pixels
+            double mean[kStats];
+            for (int k = 0; k < kStats; ++k) mean[k] = double(m[k]) / pixels;
+            const double *mf = mean, *mc = mean + kGuides, *ff = mc + 3, *fc = ff + kPairs;
+            double S[kGuides][kGuides], b[kGuides][3], slope[kGuides][3] = {};
+            for (int k = 0, pair = 0; k < kGuides; ++k)
+              for (int l = k; l < kGuides; ++l, ++pair) S[k][l] = S[l][k] = ff[pair] - mf[k] * mf[l];
+            for (int k = 0; k < kGuides; ++k)
+              for (int ch = 0; ch < 3; ++ch) b[k][ch] = fc[3 * k + ch] - mf[k] * mc[ch];
+            const Cholesky fit(S, eps);
+            if (fit.ok()) fit.solve(b, slope);
+            float kept[kCoefficients];
+            float* out = risk ? kept : &model[cell * kCoefficients];
+            for (int ch = 0; ch < 3; ++ch) {
+              double offset = mc[ch];
+              for (int k = 0; k < kGuides; ++k) offset -= slope[k][ch] * mf[k], out[3 * k + ch] = float(slope[k][ch]);
+              out[3 * kGuides + ch] = float(offset);
+            }
+            if (!risk) continue;
+            const double in_window = pixels * window_cells(grid.width, grid.height, grid.cell_radius, cx, cy);
+            int first, last;
+            risk_rows(cy, first, last);
+            for (int y = first; y < last; y += kRiskRowStep)
+              for (int x = cx * grid.step; x < std::min(w, (cx + 1) * grid.step); ++x) {
+                const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+                float f[kGuides];
+                double d[kGuides];
+                guides.at(i, inv_radius, f);
+                for (int k = 0; k < kGuides; ++k) d[k] = double(f[k]) - mf[k];
+                const double leverage = (1 + (fit.ok() ? fit.quadratic(d) : 0.0)) / in_window;
+                for (int ch = 0; ch < 3; ++ch) {
+                  double predicted = out[3 * kGuides + ch];
+                  for (int k = 0; k < kGuides; ++k) predicted += double(out[3 * k + ch]) * f[k];
+                  const double residual = predicted - double(colour.pixels[i][ch]), noise = variance->pixels[i][ch];
+                  band_sum += residual * residual - noise + 2 * noise * leverage;
+                }
+              }
+          }
+        });
   });
   if (risk) {
     *risk = 0;
@@ -395,7 +468,8 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
 
 // The indirect light's filter: the windows' models of `radius` (when 0, the
 // radius of the least risk estimate found), each pixel's value the mean of
-// the models of the windows it lies in, evaluated at its guides.
+// the models of the windows about the cells near it, interpolated between
+// the cells' centres and evaluated at its guides.
 Image regress(const Image& colour, const Image& variance, const Layers& layers, int radius, float eps) {
   const int w = colour.width, h = colour.height;
   const Guides guides(layers, w);
@@ -405,7 +479,7 @@ Image regress(const Image& colour, const Image& variance, const Layers& layers, 
     // halved while that is better.
     auto risk_at = [&](int r) {
       double risk = 0;
-      fit_windows(colour, guides, r, eps, &variance, &risk, 8);
+      fit_windows(colour, guides, Grid(w, h, r), r, eps, &variance, &risk);
       return risk;
     };
     radius = std::max(2, int(std::lround(std::sqrt(double(h)))));
@@ -420,24 +494,45 @@ Image regress(const Image& colour, const Image& variance, const Layers& layers, 
       }
     }
   }
-  const std::unique_ptr<float[]> model = fit_windows(colour, guides, radius, eps);
-  const float inv_radius = 1 / float(radius);
+  const Grid grid(w, h, radius);
+  const std::unique_ptr<float[]> model = fit_windows(colour, guides, grid, radius, eps);
+  // The mean of the models of the windows about each cell.
+  std::vector<float> mean(std::size_t(grid.width) * std::size_t(grid.height) * kCoefficients);
+  for_bands(grid.height, [&](int y0, int y1) {
+    box_means(
+        grid.width, grid.height, grid.cell_radius, y0, y1, [](int) { return true; }, kCoefficients,
+        [&](std::size_t cell, float* v) { std::copy_n(&model[cell * kCoefficients], kCoefficients, v); },
+        [&](int cy, const float* means) {
+          std::copy_n(means, std::size_t(grid.width) * kCoefficients,
+                      &mean[std::size_t(cy) * std::size_t(grid.width) * kCoefficients]);
+        });
+  });
+  const float inv_radius = 1 / float(radius), inv_step = 1 / float(grid.step);
   Image out = make_image(w, h);
   for_bands(h, [&](int y0, int y1) {
-    box_means(
-        w, h, radius, y0, y1, 1, kCoefficients,
-        [&](std::size_t i, float* v) { std::copy_n(&model[i * kCoefficients], kCoefficients, v); },
-        [&](int y, const float* means) {
-          for (int x = 0; x < w; ++x) {
-            const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-            const float* m = means + std::size_t(x) * kCoefficients;
-            float f[kGuides];
-            guides.at(i, inv_radius, f);
-            Vec3f c{m[3 * kGuides], m[3 * kGuides + 1], m[3 * kGuides + 2]};
-            for (int k = 0; k < kGuides; ++k) c += Vec3f{m[3 * k], m[3 * k + 1], m[3 * k + 2]} * f[k];
-            out.pixels[i] = {std::max(0.0f, c.x), std::max(0.0f, c.y), std::max(0.0f, c.z)};  // light is never negative
-          }
-        });
+    float c[kCoefficients], f[kGuides];
+    for (int y = y0; y < y1; ++y) {
+      // Between the centres of the cells about the pixel (bilinear; at one pixel a cell, the cell's own).
+      const float gy = std::clamp((float(y) + 0.5f) * inv_step - 0.5f, 0.0f, float(grid.height - 1));
+      const int cy0 = std::min(int(gy), grid.height - 1), cy1 = std::min(cy0 + 1, grid.height - 1);
+      const float ty = gy - float(cy0);
+      for (int x = 0; x < w; ++x) {
+        const float gx = std::clamp((float(x) + 0.5f) * inv_step - 0.5f, 0.0f, float(grid.width - 1));
+        const int cx0 = std::min(int(gx), grid.width - 1), cx1 = std::min(cx0 + 1, grid.width - 1);
+        const float tx = gx - float(cx0);
+        auto at = [&](int cx, int cy) {
+          return &mean[(std::size_t(cy) * std::size_t(grid.width) + std::size_t(cx)) * kCoefficients];
+        };
+        const float *a = at(cx0, cy0), *b = at(cx1, cy0), *d = at(cx0, cy1), *e = at(cx1, cy1);
+        const float wa = (1 - tx) * (1 - ty), wb = tx * (1 - ty), wd = (1 - tx) * ty, we = tx * ty;
+        for (int k = 0; k < kCoefficients; ++k) c[k] = wa * a[k] + wb * b[k] + wd * d[k] + we * e[k];
+        const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+        guides.at(i, inv_radius, f);
+        Vec3f v{c[3 * kGuides], c[3 * kGuides + 1], c[3 * kGuides + 2]};
+        for (int k = 0; k < kGuides; ++k) v += Vec3f{c[3 * k], c[3 * k + 1], c[3 * k + 2]} * f[k];
+        out.pixels[i] = {std::max(0.0f, v.x), std::max(0.0f, v.y), std::max(0.0f, v.z)};  // light is never negative
+      }
+    }
   });
   return out;
 }

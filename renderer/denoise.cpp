@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -14,11 +15,25 @@
 namespace finray::render {
 namespace {
 
-// exp(-x), x >= 0, for a filter weight: 0 where it would underflow.
-// glibc's expf takes a slow path for each such weight (it sets errno); at 1
-// spp, where most of a window's weights underflow, that was 60 % of the
-// denoiser's time at 720p.
-inline float weight_of(float x) { return x < 87.0f ? std::exp(-x) : 0.0f; }
+// exp(-x), x >= 0, for a filter weight, 0 where it would underflow: Cephes'
+// expf (x = n ln 2 + r, |r| <= ln 2 / 2; exp(-r) by its polynomial, 2^-n
+// from the exponent's bits), within 2 ulp, without branches or calls, so
+// that the filter's loops vectorise. (glibc's expf, called per weight, also
+// took a slow path for each weight that underflows.)
+inline float weight_of(float x) {
+  // x clamped to 87 as bits (a float's, x >= 0, order as integers): a
+  // float select here kept GCC from vectorising the loop.
+  const int bits = std::bit_cast<int>(x), most = std::bit_cast<int>(87.0f);
+  const float xc = std::bit_cast<float>(bits < most ? bits : most);
+  const float n = float(int(xc * 1.44269504f + 0.5f));  // x >= 0: truncation rounds
+  const float r = n * 0.693359375f - xc - n * 2.12194440e-4f;  // -(x - n ln 2), in two parts
+  const float p = ((((1.9875691500e-4f * r + 1.3981999507e-3f) * r + 8.3334519073e-3f) * r + 4.1665795894e-2f) * r +
+                   1.6666665459e-1f) * r + 5.0000001201e-1f;
+  const float e = p * r * r + r + 1;
+  const float scale = std::bit_cast<float>((127 - int(n)) << 23);  // 2^-n
+  const int keep = -int(x < 87.0f);  // all bits, or none
+  return std::bit_cast<float>(std::bit_cast<int>(e * scale) & keep);
+}
 
 // The first surfaces' features as planes of floats: albedo (3), normal (3),
 // depth, alpha; each scaled by 1 / its sigma.
@@ -84,78 +99,125 @@ Planes make_planes(const Image& beauty, const Image& variance, const Layers& lay
   return p;
 }
 
-// Filters rows [y0, y1) of the image into `out`.
+// The noise-normalised squared difference of pixels x of a row and of
+// another (its colour c and variance v per channel, q for the other row,
+// both already offset), averaged over colour (Rousselle et al. 2012, eq. 9):
+// out[x] for x in [x0, x1).
+struct Row {
+  const float *r, *g, *b, *vr, *vg, *vb;
+};
+inline float noise_distance(float ci, float cj, float vi, float vj, float k2) {
+  const float diff = ci - cj, least = vi < vj ? vi : vj;
+  return (diff * diff - (vi + least)) / (1e-10f + k2 * (vi + vj));
+}
+void noise_distances(float* __restrict out, const float* __restrict r, const float* __restrict g,
+                     const float* __restrict b, const float* __restrict vr, const float* __restrict vg,
+                     const float* __restrict vb, const Row& q, int x0, int x1, float k2) {
+  const float *qr = q.r, *qg = q.g, *qb = q.b, *qvr = q.vr, *qvg = q.vg, *qvb = q.vb;
+  for (int x = x0; x < x1; ++x)
+    out[x] = (noise_distance(r[x], qr[x], vr[x], qvr[x], k2) + noise_distance(g[x], qg[x], vg[x], qvg[x], k2) +
+              noise_distance(b[x], qb[x], vb[x], qvb[x], k2)) *
+             (1.0f / 3);
+}
+
+// Adds to the sums of pixels x in [x0, x1) the colour of the pixels they are
+// compared with (r, g, b, already offset) times its weight, from the patch
+// distance (its sum over `patch_rows` rows) and the features' distance.
+void accumulate(float* __restrict sr, float* __restrict sg, float* __restrict sb, float* __restrict sw,
+                const float* __restrict patch, float patch_rows, const float* __restrict features,
+                const float* __restrict r, const float* __restrict g, const float* __restrict b, int x0, int x1) {
+  const float inv_rows = 1 / patch_rows;
+  for (int x = x0; x < x1; ++x) {
+    const float distance = patch[x] * inv_rows;
+    const float weight = weight_of((distance > 0 ? distance : 0.0f) + 0.5f * features[x]);
+    sr[x] += weight * r[x], sg[x] += weight * g[x], sb[x] += weight * b[x];
+    sw[x] += weight;
+  }
+}
+
+// Filters rows [y0, y1) of the image into `out`. Every loop over a row's
+// pixels away from its ends reads and writes contiguous floats, so that it
+// vectorises; each pixel's sums still run over the offsets in one order.
 void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Image& out) {
   const int w = p.width, h = p.height, f = s.patch, radius = s.radius;
   // The rows whose patch distances the band needs.
   const int ya = std::max(0, y0 - f), yb = std::min(h, y1 + f);
-  const std::size_t rows = std::size_t(yb - ya), band = std::size_t(y1 - y0) * std::size_t(w);
-  std::vector<float> d(rows * std::size_t(w)), across(rows * std::size_t(w)), column(std::size_t{0} + std::size_t(w));
+  const std::size_t W = std::size_t(w), rows = std::size_t(yb - ya), band = std::size_t(y1 - y0) * W;
+  std::vector<float> d(rows * W), across(rows * W), column(W), features(W);
   std::vector<float> sum_r(band, 0), sum_g(band, 0), sum_b(band, 0), sum_w(band, 0);
-  const float k2 = s.strength * s.strength;
+  const float k2 = s.strength * s.strength, inv_patch = 1.0f / float(2 * f + 1);
   for (int oy = -radius; oy <= radius; ++oy)
     for (int ox = -radius; ox <= radius; ++ox) {
+      // The pixels x of a row whose x + ox lies in it: [x_lo, x_hi).
+      const int x_lo = std::clamp(-ox, 0, w), x_hi = std::clamp(w - ox, x_lo, w);
       // Per pixel p of the rows, the noise-normalised squared difference of
       // p and p + offset (Rousselle et al. 2012, eq. 9), averaged over colour.
       for (int y = ya; y < yb; ++y) {
         const int qy = std::clamp(y + oy, 0, h - 1);
-        const std::size_t row = std::size_t(y) * std::size_t(w), qrow = std::size_t(qy) * std::size_t(w);
-        float* dr = &d[std::size_t(y - ya) * std::size_t(w)];
-        for (int x = 0; x < w; ++x) {
-          const std::size_t i = row + std::size_t(x), j = qrow + std::size_t(std::clamp(x + ox, 0, w - 1));
-          auto term = [&](const std::vector<float>& c, const std::vector<float>& v) {
-            const float diff = c[i] - c[j], vi = v[i], vj = v[j];
-            return (diff * diff - (vi + std::min(vi, vj))) / (1e-10f + k2 * (vi + vj));
-          };
-          dr[x] = (term(p.r, p.vr) + term(p.g, p.vg) + term(p.b, p.vb)) * (1.0f / 3);
-        }
+        const std::size_t row = std::size_t(y) * W, qrow = std::size_t(qy) * W;
+        float* dr = &d[std::size_t(y - ya) * W];
+        auto row_at = [&](std::size_t first) {
+          return Row{&p.r[first], &p.g[first], &p.b[first], &p.vr[first], &p.vg[first], &p.vb[first]};
+        };
+        const Row a = row_at(row);
+        auto distances = [&](int x0, int x1, const Row& q) {
+          noise_distances(dr, a.r, a.g, a.b, a.vr, a.vg, a.vb, q, x0, x1, k2);
+        };
+        // Beyond the row's ends the other pixel is its end pixel, one at a time.
+        for (int x = 0; x < x_lo; ++x) distances(x, x + 1, row_at(qrow - std::size_t(x)));
+        if (x_lo < x_hi) distances(x_lo, x_hi, row_at(qrow + std::size_t(x_lo + ox) - std::size_t(x_lo)));
+        for (int x = x_hi; x < w; ++x) distances(x, x + 1, row_at(qrow + W - 1 - std::size_t(x)));
       }
       // Its mean over the patch: a box along the rows, then down the columns.
       for (std::size_t y = 0; y < rows; ++y) {
-        const float* dr = &d[y * std::size_t(w)];
-        float* ar = &across[y * std::size_t(w)];
-        float run = 0;
-        for (int x = 0; x < std::min(f, w); ++x) run += dr[x];
-        for (int x = 0; x < w; ++x) {
-          if (x + f < w) run += dr[x + f];
-          if (x - f - 1 >= 0) run -= dr[x - f - 1];
-          ar[x] = run / float(std::min(w - 1, x + f) - std::max(0, x - f) + 1);
-        }
+        const float* dr = &d[y * W];
+        float* ar = &across[y * W];
+        const int inner_lo = std::min(f, w), inner_hi = std::max(inner_lo, w - f);
+        for (int x = inner_lo; x < inner_hi; ++x) ar[x] = dr[x - f];
+        for (int t = 1 - f; t <= f; ++t)
+          for (int x = inner_lo; x < inner_hi; ++x) ar[x] += dr[x + t];
+        for (int x = inner_lo; x < inner_hi; ++x) ar[x] *= inv_patch;
+        auto clipped = [&](int x) {  // near the row's ends, over the part of the box inside it
+          const int first = std::max(0, x - f), last = std::min(w - 1, x + f);
+          float sum = 0;
+          for (int t = first; t <= last; ++t) sum += dr[t];
+          ar[x] = sum / float(last - first + 1);
+        };
+        for (int x = 0; x < inner_lo; ++x) clipped(x);
+        for (int x = inner_hi; x < w; ++x) clipped(x);
       }
       std::fill(column.begin(), column.end(), 0.0f);
       int lo = y0 - f, hi = y0 - f;  // rows [lo, hi) of the image are in `column`
       for (int y = y0; y < y1; ++y) {
         const int want_lo = std::max(ya, y - f), want_hi = std::min(yb, y + f + 1);
         for (; hi < want_hi; ++hi)
-          if (hi >= ya)
-            for (int x = 0; x < w; ++x)
-              column[std::size_t(x)] += across[std::size_t(hi - ya) * std::size_t(w) + std::size_t(x)];
-        for (lo = std::max(lo, ya); lo < want_lo; ++lo)
-          for (int x = 0; x < w; ++x)
-            column[std::size_t(x)] -= across[std::size_t(lo - ya) * std::size_t(w) + std::size_t(x)];
-        const float inv_rows = 1.0f / float(want_hi - want_lo);
+          if (hi >= ya) {
+            const float* ar = &across[std::size_t(hi - ya) * W];
+            for (std::size_t x = 0; x < W; ++x) column[x] += ar[x];
+          }
+        for (lo = std::max(lo, ya); lo < want_lo; ++lo) {
+          const float* ar = &across[std::size_t(lo - ya) * W];
+          for (std::size_t x = 0; x < W; ++x) column[x] -= ar[x];
+        }
         const int qy = y + oy;
         if (qy < 0 || qy >= h) continue;
-        const std::size_t row = std::size_t(y) * std::size_t(w), qrow = std::size_t(qy) * std::size_t(w);
-        const std::size_t out_row = std::size_t(y - y0) * std::size_t(w);
-        const int x_lo = std::max(0, -ox), x_hi = std::min(w, w - ox);
-        for (int x = x_lo; x < x_hi; ++x) {
-          const std::size_t i = row + std::size_t(x), j = qrow + std::size_t(x + ox);
-          float features = 0;
-          for (const std::vector<float>& plane : p.feature) {
-            const float diff = plane[i] - plane[j];
-            features += diff * diff;
+        const std::size_t row = std::size_t(y) * W, qrow = std::size_t(qy) * W + std::size_t(ox);
+        const std::size_t out_row = std::size_t(y - y0) * W;
+        std::fill(features.begin() + x_lo, features.begin() + x_hi, 0.0f);
+        for (const std::vector<float>& plane : p.feature) {
+          const float *a = &plane[row], *b = &plane[qrow];
+          for (int x = x_lo; x < x_hi; ++x) {
+            const float diff = a[x] - b[x];
+            features[std::size_t(x)] += diff * diff;
           }
-          const float weight = weight_of(std::max(0.0f, column[std::size_t(x)] * inv_rows) + 0.5f * features);
-          const std::size_t o = out_row + std::size_t(x);
-          sum_r[o] += weight * p.r[j], sum_g[o] += weight * p.g[j], sum_b[o] += weight * p.b[j];
-          sum_w[o] += weight;
         }
+        accumulate(&sum_r[out_row], &sum_g[out_row], &sum_b[out_row], &sum_w[out_row], column.data(),
+                   float(want_hi - want_lo), features.data(), &p.r[qrow], &p.g[qrow], &p.b[qrow], x_lo, x_hi);
       }
     }
   for (int y = y0; y < y1; ++y)
     for (int x = 0; x < w; ++x) {
-      const std::size_t o = std::size_t(y - y0) * std::size_t(w) + std::size_t(x);
+      const std::size_t o = std::size_t(y - y0) * W + std::size_t(x);
       out.at(x, y) = Vec3f{sum_r[o], sum_g[o], sum_b[o]} / sum_w[o];  // sum_w >= 1: the pixel itself
     }
 }

@@ -240,11 +240,11 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
 // sunlight scattered forward just above the floor, and reflected between its
 // ripples (the floor's error at 720p and 4 spp 0.0297 without it, 0.0247 with
 // it; docs/performance.md).
-constexpr int kGuides = 9;
-class Guides {
+class SurfaceGuides {
  public:
-  static constexpr int kSurface = kGuides - 2;
-  explicit Guides(const Layers& layers, int width)
+  static constexpr int kCount = 9;
+  static constexpr int kSurface = kCount - 2;
+  explicit SurfaceGuides(const Layers& layers, int width)
       : width_(std::size_t(width)), surface_(layers.alpha.size() * kSurface) {
     for (std::size_t i = 0; i < layers.alpha.size(); ++i) {
       const float a = layers.alpha[i];
@@ -257,14 +257,37 @@ class Guides {
     }
   }
   // Pixel i's guides, its column and row over the radius last.
-  void at(std::size_t i, float inv_radius, float f[kGuides]) const {
+  void at(std::size_t i, float inv_radius, float* f) const {
     std::copy_n(&surface_[kSurface * i], kSurface, f);
     f[kSurface] = float(i % width_) * inv_radius, f[kSurface + 1] = float(i / width_) * inv_radius;
   }
+  // How much pixel i counts in the fits: every pixel alike.
+  float weight(std::size_t) const { return 1; }
 
  private:
   std::size_t width_;
   std::vector<float> surface_;
+};
+
+// Where the camera rays meet no surface, under water, the direct light is the
+// water's single scattering (the shafts) and the environment seen through
+// it: smooth across the picture, and noisier than the non-local means'
+// window can average away (it holds 169 pixels). There it is fitted by a
+// plane in the pixel's column and row, each pixel counting by the share of
+// its paths that met no surface, so that no surface's light enters the fit
+// (the open water's error at 720p and 4 spp 0.0111 instead of 0.0133).
+class OpenGuides {
+ public:
+  static constexpr int kCount = 2;
+  OpenGuides(const Layers& layers, int width) : width_(std::size_t(width)), alpha_(layers.alpha) {}
+  void at(std::size_t i, float inv_radius, float* f) const {
+    f[0] = float(i % width_) * inv_radius, f[1] = float(i / width_) * inv_radius;
+  }
+  float weight(std::size_t i) const { return 1 - alpha_[i]; }
+
+ private:
+  std::size_t width_;
+  const std::vector<float>& alpha_;
 };
 
 // The number of pixels of the window of `radius` about (x, y), clipped to the image.
@@ -328,6 +351,7 @@ void for_bands(int height, const Body& body) {
 
 // The Cholesky factor of S + eps I, for a symmetric positive semi-definite
 // S (the guides' covariance over a window, regularised).
+template <int kGuides>
 class Cholesky {
  public:
   Cholesky(const double S[kGuides][kGuides], double eps) {
@@ -379,12 +403,17 @@ class Cholesky {
   bool ok_ = true;
 };
 
-// The model of each window, a slope per guide and an offset per channel.
-constexpr int kCoefficients = 3 * (kGuides + 1);
-// A pixel's statistics: its guides, its colour, and the guides' products
-// with each other (the upper triangle) and with the colour.
-constexpr int kPairs = kGuides * (kGuides + 1) / 2;
-constexpr int kStats = kGuides + 3 + kPairs + 3 * kGuides;
+// For a set of G guides: the model of each window, a slope per guide and an
+// offset per channel, and then whether it was fitted at all (no pixel of
+// the window may count); a pixel's statistics: its guides, its colour, and
+// the guides' products with each other (the upper triangle) and with the colour.
+template <class Guides>
+struct Sizes {
+  static constexpr int kGuides = Guides::kCount;
+  static constexpr int kCoefficients = 3 * (kGuides + 1), kModel = kCoefficients + 1;
+  static constexpr int kPairs = kGuides * (kGuides + 1) / 2;
+  static constexpr int kStats = kGuides + 3 + kPairs + 3 * kGuides;
+};
 
 // The windows are fitted on a grid of square cells of pixels, as the fast
 // guided filter does (He & Sun 2015): a window is the square of cells
@@ -406,60 +435,61 @@ struct Grid {
   int width, height;      // cells
 };
 
-// Per cell, the sums of its pixels' statistics (kStats) and, last, its pixel
-// count. `inv_radius` scales the guides' column and row.
-std::vector<float> cell_sums(const Image& colour, const Guides& guides, const Grid& grid, float inv_radius) {
+// Writes to v the sums of the statistics (kStats) of the pixels of cell
+// `cell` of the grid, each times its weight, and, last, the sum of their
+// weights. `inv_radius` scales the guides' column and row.
+template <class Guides>
+void cell_sums(const Image& colour, const Guides& guides, const Grid& grid, float inv_radius, std::size_t cell,
+               float* v) {
+  constexpr int kGuides = Guides::kCount, kStats = Sizes<Guides>::kStats;
   const int w = colour.width, h = colour.height, s = grid.step;
-  constexpr std::size_t kStride = kStats + 1;
-  std::vector<float> sums(std::size_t(grid.width) * std::size_t(grid.height) * kStride);
-  for_bands(grid.height, [&](int y0, int y1) {
-    float v[kStats];
-    for (int cy = y0; cy < y1; ++cy)
-      for (int cx = 0; cx < grid.width; ++cx) {
-        double sum[kStride] = {};
-        for (int y = cy * s; y < std::min(h, (cy + 1) * s); ++y)
-          for (int x = cx * s; x < std::min(w, (cx + 1) * s); ++x) {
-            const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-            float* f = v;
-            guides.at(i, inv_radius, f);
-            const Vec3f c = colour.pixels[i];
-            float* mc = v + kGuides;
-            mc[0] = c.x, mc[1] = c.y, mc[2] = c.z;
-            float* p = mc + 3;
-            for (int k = 0; k < kGuides; ++k)
-              for (int l = k; l < kGuides; ++l) *p++ = f[k] * f[l];
-            for (int k = 0; k < kGuides; ++k)
-              for (int ch = 0; ch < 3; ++ch) *p++ = f[k] * mc[ch];
-            for (int k = 0; k < kStats; ++k) sum[k] += double(v[k]);
-            sum[kStats] += 1;
-          }
-        float* out = &sums[(std::size_t(cy) * std::size_t(grid.width) + std::size_t(cx)) * kStride];
-        for (std::size_t k = 0; k < kStride; ++k) out[k] = float(sum[k]);
-      }
-  });
-  return sums;
+  const int cx = int(cell % std::size_t(grid.width)), cy = int(cell / std::size_t(grid.width));
+  double sum[kStats + 1] = {};
+  float stats[kStats];
+  for (int y = cy * s; y < std::min(h, (cy + 1) * s); ++y)
+    for (int x = cx * s; x < std::min(w, (cx + 1) * s); ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      const float weight = guides.weight(i);
+      if (!(weight > 0)) continue;
+      float* f = stats;
+      guides.at(i, inv_radius, f);
+      const Vec3f c = colour.pixels[i];
+      float* mc = stats + kGuides;
+      mc[0] = c.x, mc[1] = c.y, mc[2] = c.z;
+      float* p = mc + 3;
+      for (int k = 0; k < kGuides; ++k)
+        for (int l = k; l < kGuides; ++l) *p++ = f[k] * f[l];
+      for (int k = 0; k < kGuides; ++k)
+        for (int ch = 0; ch < 3; ++ch) *p++ = f[k] * mc[ch];
+      for (int k = 0; k < kStats; ++k) sum[k] += double(weight) * double(stats[k]);
+      sum[kStats] += double(weight);
+    }
+  for (int k = 0; k <= kStats; ++k) v[k] = float(sum[k]);
 }
 
 // The rows of pixels on which the risk of a radius is estimated: the same
 // for every radius.
 constexpr int kRiskRowStep = 8;
 
-// Fits the model of the window about each cell of the grid. With `variance`
-// (the colour's, per pixel), returns instead Stein's unbiased risk estimate
-// (SURE; Stein 1981, as Li, Wu & Chuang 2012 choose a filter's scale by it)
-// of the squared error of the model of each pixel's cell's window at the
-// pixel, summed over the pixels of every kRiskRowStep-th row and the
-// channels: the residual, less the noise, plus twice the noise times the
-// pixel's leverage on the fit.
+// Fits the model of the window about each cell of the grid: the weighted
+// least-squares fit to its pixels, each counting by guides.weight. With
+// `variance` (the colour's, per pixel), returns instead Stein's unbiased
+// risk estimate (SURE; Stein 1981, as Li, Wu & Chuang 2012 choose a
+// filter's scale by it) of the squared error of the model of each pixel's
+// cell's window at the pixel, summed over the pixels of every
+// kRiskRowStep-th row and the channels, each by its weight: the residual,
+// less the noise, plus twice the noise times the pixel's leverage on the fit.
+template <class Guides>
 std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, const Grid& grid, int radius,
                                      float eps, const Image* variance = nullptr, double* risk = nullptr) {
+  using N = Sizes<Guides>;
+  constexpr int kGuides = N::kGuides, kStats = N::kStats, kPairs = N::kPairs, kCoefficients = N::kCoefficients;
   const int w = colour.width, h = colour.height;
   const float inv_radius = 1 / float(radius);
-  const std::vector<float> sums = cell_sums(colour, guides, grid, inv_radius);
   constexpr std::size_t kStride = kStats + 1;
   // Kept when no risk is asked for; every entry is written, so none is zeroed first.
   const std::size_t cells = std::size_t(grid.width) * std::size_t(grid.height);
-  std::unique_ptr<float[]> model = risk ? nullptr : std::make_unique_for_overwrite<float[]>(cells * kCoefficients);
+  std::unique_ptr<float[]> model = risk ? nullptr : std::make_unique_for_overwrite<float[]>(cells * N::kModel);
   std::vector<double> band_risk(std::size_t((grid.height + kBand - 1) / kBand), 0.0);
   // The cell rows holding rows of pixels the risk is estimated on: [first, last).
   auto risk_rows = [&](int cy, int& first, int& last) {
@@ -475,13 +505,20 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
           int first, last;
           return !risk || risk_rows(cy, first, last);
         },
-        int(kStride),
-        [&](std::size_t cell, float* v) { std::copy_n(&sums[cell * kStride], kStride, v); },
+        int(kStride), [&](std::size_t cell, float* v) { cell_sums(colour, guides, grid, inv_radius, cell, v); },
         [&](int cy, const float* means) {
           for (int cx = 0; cx < grid.width; ++cx) {
             const std::size_t cell = std::size_t(cy) * std::size_t(grid.width) + std::size_t(cx);
             const float* m = means + std::size_t(cx) * kStride;
-            const double pixels = m[kStats];  // per cell, as the stats: their ratio is the mean over pixels
+            float kept[N::kModel];
+            float* out = risk ? kept : &model[cell * N::kModel];
+            // The weight per cell, as the stats: their ratio is the mean over the window's pixels.
+            const double pixels = m[kStats];
+            out[kCoefficients] = pixels > 0 ? 1.0f : 0.0f;
+            if (!(pixels > 0)) {  // no pixel of the window counts: no model
+              std::fill_n(out, kCoefficients, 0.0f);
+              continue;
+            }
             double mean[kStats];
             for (int k = 0; k < kStats; ++k) mean[k] = double(m[k]) / pixels;
             const double *mf = mean, *mc = mean + kGuides, *ff = mc + 3, *fc = ff + kPairs;
@@ -490,10 +527,8 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
               for (int l = k; l < kGuides; ++l, ++pair) S[k][l] = S[l][k] = ff[pair] - mf[k] * mf[l];
             for (int k = 0; k < kGuides; ++k)
               for (int ch = 0; ch < 3; ++ch) b[k][ch] = fc[3 * k + ch] - mf[k] * mc[ch];
-            const Cholesky fit(S, eps);
+            const Cholesky<kGuides> fit(S, eps);
             if (fit.ok()) fit.solve(b, slope);
-            float kept[kCoefficients];
-            float* out = risk ? kept : &model[cell * kCoefficients];
             for (int ch = 0; ch < 3; ++ch) {
               double offset = mc[ch];
               for (int k = 0; k < kGuides; ++k) offset -= slope[k][ch] * mf[k], out[3 * k + ch] = float(slope[k][ch]);
@@ -506,16 +541,18 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
             for (int y = first; y < last; y += kRiskRowStep)
               for (int x = cx * grid.step; x < std::min(w, (cx + 1) * grid.step); ++x) {
                 const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+                const double weight = guides.weight(i);
+                if (!(weight > 0)) continue;
                 float f[kGuides];
                 double d[kGuides];
                 guides.at(i, inv_radius, f);
                 for (int k = 0; k < kGuides; ++k) d[k] = double(f[k]) - mf[k];
-                const double leverage = (1 + (fit.ok() ? fit.quadratic(d) : 0.0)) / in_window;
+                const double leverage = weight * (1 + (fit.ok() ? fit.quadratic(d) : 0.0)) / in_window;
                 for (int ch = 0; ch < 3; ++ch) {
                   double predicted = out[3 * kGuides + ch];
                   for (int k = 0; k < kGuides; ++k) predicted += double(out[3 * k + ch]) * f[k];
                   const double residual = predicted - double(colour.pixels[i][ch]), noise = variance->pixels[i][ch];
-                  band_sum += residual * residual - noise + 2 * noise * leverage;
+                  band_sum += weight * (residual * residual - noise + 2 * noise * leverage);
                 }
               }
           }
@@ -528,13 +565,15 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
   return model;
 }
 
-// The indirect light's filter: the windows' models of `radius` (when 0, the
-// radius of the least risk estimate found), each pixel's value the mean of
-// the models of the windows about the cells near it, interpolated between
-// the cells' centres and evaluated at its guides.
-Image regress(const Image& colour, const Image& variance, const Layers& layers, int radius, float eps) {
+// Filters by the windows' models of `radius` (when 0, the radius of the
+// least risk estimate found): each pixel's value is the mean of the models
+// of the windows about the cells near it, interpolated between the cells'
+// centres and evaluated at its guides (0 where no window near it has a model).
+template <class Guides>
+Image regress(const Image& colour, const Image& variance, const Guides& guides, int radius, float eps) {
+  using N = Sizes<Guides>;
+  constexpr int kGuides = N::kGuides, kCoefficients = N::kCoefficients, kModel = N::kModel;
   const int w = colour.width, h = colour.height;
-  const Guides guides(layers, w);
   if (radius <= 0) {
     // From the square root of the image's height (the best at 96x54 and at
     // 1280x720 with few samples), twice as wide if that is better, else
@@ -559,20 +598,19 @@ Image regress(const Image& colour, const Image& variance, const Layers& layers, 
   const Grid grid(w, h, radius);
   const std::unique_ptr<float[]> model = fit_windows(colour, guides, grid, radius, eps);
   // The mean of the models of the windows about each cell.
-  std::vector<float> mean(std::size_t(grid.width) * std::size_t(grid.height) * kCoefficients);
+  std::vector<float> mean(std::size_t(grid.width) * std::size_t(grid.height) * kModel);
   for_bands(grid.height, [&](int y0, int y1) {
     box_means(
-        grid.width, grid.height, grid.cell_radius, y0, y1, [](int) { return true; }, kCoefficients,
-        [&](std::size_t cell, float* v) { std::copy_n(&model[cell * kCoefficients], kCoefficients, v); },
+        grid.width, grid.height, grid.cell_radius, y0, y1, [](int) { return true; }, kModel,
+        [&](std::size_t cell, float* v) { std::copy_n(&model[cell * kModel], kModel, v); },
         [&](int cy, const float* means) {
-          std::copy_n(means, std::size_t(grid.width) * kCoefficients,
-                      &mean[std::size_t(cy) * std::size_t(grid.width) * kCoefficients]);
+          std::copy_n(means, std::size_t(grid.width) * kModel, &mean[std::size_t(cy) * std::size_t(grid.width) * kModel]);
         });
   });
   const float inv_radius = 1 / float(radius), inv_step = 1 / float(grid.step);
   Image out = make_image(w, h);
   for_bands(h, [&](int y0, int y1) {
-    float c[kCoefficients], f[kGuides];
+    float c[kModel], f[kGuides];
     for (int y = y0; y < y1; ++y) {
       // Between the centres of the cells about the pixel (bilinear; at one pixel a cell, the cell's own).
       const float gy = std::clamp((float(y) + 0.5f) * inv_step - 0.5f, 0.0f, float(grid.height - 1));
@@ -583,15 +621,21 @@ Image regress(const Image& colour, const Image& variance, const Layers& layers, 
         const int cx0 = std::min(int(gx), grid.width - 1), cx1 = std::min(cx0 + 1, grid.width - 1);
         const float tx = gx - float(cx0);
         auto at = [&](int cx, int cy) {
-          return &mean[(std::size_t(cy) * std::size_t(grid.width) + std::size_t(cx)) * kCoefficients];
+          return &mean[(std::size_t(cy) * std::size_t(grid.width) + std::size_t(cx)) * kModel];
         };
         const float *a = at(cx0, cy0), *b = at(cx1, cy0), *d = at(cx0, cy1), *e = at(cx1, cy1);
         const float wa = (1 - tx) * (1 - ty), wb = tx * (1 - ty), wd = (1 - tx) * ty, we = tx * ty;
-        for (int k = 0; k < kCoefficients; ++k) c[k] = wa * a[k] + wb * b[k] + wd * d[k] + we * e[k];
+        for (int k = 0; k < kModel; ++k) c[k] = wa * a[k] + wb * b[k] + wd * d[k] + we * e[k];
         const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+        const float fitted = c[kCoefficients];  // the share of the windows with a model
+        if (!(fitted > 0)) {
+          out.pixels[i] = {};
+          continue;
+        }
         guides.at(i, inv_radius, f);
         Vec3f v{c[3 * kGuides], c[3 * kGuides + 1], c[3 * kGuides + 2]};
         for (int k = 0; k < kGuides; ++k) v += Vec3f{c[3 * k], c[3 * k + 1], c[3 * k + 2]} * f[k];
+        v = v / fitted;
         out.pixels[i] = {std::max(0.0f, v.x), std::max(0.0f, v.y), std::max(0.0f, v.z)};  // light is never negative
       }
     }
@@ -625,8 +669,15 @@ Image denoise(const Image& beauty, const Layers& layers, const LightSplit& split
   Image direct = make_image(beauty.width, beauty.height);
   for (std::size_t i = 0; i < n; ++i) direct.pixels[i] = beauty.pixels[i] - split.indirect.pixels[i];
   Image out = denoise(direct, split.direct_variance, layers, settings);
-  const Image indirect =
-      regress(split.indirect, split.indirect_variance, layers, settings.indirect_radius, settings.indirect_eps);
+  if (settings.open_water) {
+    const Image open = regress(direct, split.direct_variance, OpenGuides(layers, beauty.width), 0, settings.indirect_eps);
+    for (std::size_t i = 0; i < n; ++i) {
+      const float a = layers.alpha[i];
+      out.pixels[i] = out.pixels[i] * a + open.pixels[i] * (1 - a);
+    }
+  }
+  const Image indirect = regress(split.indirect, split.indirect_variance, SurfaceGuides(layers, beauty.width),
+                                 settings.indirect_radius, settings.indirect_eps);
   for (std::size_t i = 0; i < n; ++i) out.pixels[i] += indirect.pixels[i];
   return out;
 }

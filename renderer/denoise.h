@@ -32,6 +32,11 @@ struct DenoiseSettings {
   // ridge regularisation, added to the guides' variances.
   int indirect_radius = 0;
   float indirect_eps = 1e-5f;
+  // The camera looks through water: where its rays meet no surface, the
+  // direct light (the water's single scattering) is fitted by a plane in the
+  // pixel's position over windows sized by their risk estimate, not by
+  // non-local means.
+  bool open_water = false;
 };
 
 // `variance`: each pixel's variance of its mean (Renderer::render's);

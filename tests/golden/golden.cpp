@@ -119,7 +119,8 @@ void write_denoise_golden() {
                                       {"indirect_variance", &noisy.split.indirect_variance}};
   render::write_exr_layers(denoise_path(false), noisy.mean, noisy.layers, {}, extra);
   const DenoiseInput in = read_denoise_input();
-  render::write_exr(denoise_path(true), render::denoise(in.beauty, in.layers, in.split), render::ExrPrecision::full);
+  render::write_exr(denoise_path(true), render::denoise(in.beauty, in.layers, in.split, kDenoiseSettings),
+                    render::ExrPrecision::full);
 }
 
 fs::path reference_path(const Case& c, bool variance) {

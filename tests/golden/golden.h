@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "renderer/denoise.h"
 #include "renderer/image.h"
 #include "renderer/scene.h"
 
@@ -66,6 +67,8 @@ struct DenoiseInput {
   render::LightSplit split;
 };
 Case denoise_case();  // the water case
+// The denoiser's settings for it: as a render of water has them.
+inline constexpr render::DenoiseSettings kDenoiseSettings{.open_water = true};
 std::filesystem::path denoise_path(bool output);
 DenoiseInput read_denoise_input();
 // Renders the input, writes it, and writes the denoiser's output of it as read back.

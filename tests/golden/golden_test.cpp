@@ -71,7 +71,7 @@ TEST(GoldenAdaptive, StopsEarlyAndStaysUnbiasedOnTheWater) {
 TEST(GoldenDenoise, FixedInputGivesTheFixedOutput) {
   ASSERT_TRUE(std::filesystem::exists(denoise_path(true))) << "run `make goldens`";
   const DenoiseInput in = read_denoise_input();
-  const render::Image out = render::denoise(in.beauty, in.layers, in.split);
+  const render::Image out = render::denoise(in.beauty, in.layers, in.split, kDenoiseSettings);
   const render::Image expected = render::read_image(denoise_path(true));
   EXPECT_GE(fraction_within(out, expected, 1e-4), 0.999);
 

@@ -225,6 +225,46 @@ TEST(DenoiseSplit, KeepsIndirectLightThatIsLinearInTheFeatures) {
   }
 }
 
+// Under water, where the camera rays meet no surface, the direct light (the
+// water's single scattering) is smooth and, at few samples, noisier than
+// the non-local means' window can average: with open_water it is fitted by
+// planes over windows as wide as its noise asks, and a bright surface beside
+// it stays out of the fit (each pixel counts by its share of open water).
+TEST(DenoiseSplit, FitsTheOpenWatersDirectLightByPlanes) {
+  const int w = 96, h = 64, edge = 24;  // x < edge: a surface; beyond it, open water
+  SplitNoisy s = make_split_noisy(w, h, w);
+  const float sigma = 0.02f;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      const bool surface = x < edge;
+      const Vec3f direct = surface ? Vec3f{0.5f, 0.5f, 0.5f} : Vec3f{0.02f, 0.05f, 0.05f} * (1 + float(x) / float(w));
+      s.direct_truth.at(x, y) = direct, s.n.truth.at(x, y) = direct;
+      for (int c = 0; c < 3; ++c) s.n.beauty.at(x, y)[c] = direct[c] + noise(std::uint32_t(5 * i) + c, sigma);
+      s.split.direct_variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
+      s.split.indirect.at(x, y) = {}, s.split.indirect_variance.at(x, y) = {};
+      s.n.layers.alpha[i] = surface ? 1.0f : 0.0f;
+      s.n.layers.albedo.at(x, y) = surface ? Vec3f{0.5f, 0.5f, 0.5f} : Vec3f{};
+      s.n.layers.normal.at(x, y) = surface ? Vec3f{0, 0, 1} : Vec3f{};
+      s.n.layers.depth[i] = surface ? 2.0f : 0.0f;
+    }
+  auto water_error = [&](const Image& out, int x0, int x1, bool signed_mean) {
+    double sum = 0;
+    int count = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = x0; x < x1; ++x, ++count) {
+        const double d = double(out.at(x, y).y) - double(s.n.truth.at(x, y).y);
+        sum += signed_mean ? d : d * d;
+      }
+    return signed_mean ? sum / count : std::sqrt(sum / count);
+  };
+  const Image plain = denoise(s.n.beauty, s.n.layers, s.split);
+  const Image fitted = denoise(s.n.beauty, s.n.layers, s.split, {.open_water = true});
+  EXPECT_LT(water_error(fitted, edge, w, false), 0.5 * water_error(plain, edge, w, false));
+  EXPECT_LT(std::abs(water_error(fitted, edge, edge + 4, true)), 0.002);  // no light of the surface beside it
+  EXPECT_LT(water_error(fitted, 0, edge, false), 1.2 * water_error(plain, 0, edge, false));  // the surface as before
+}
+
 // The windows' size follows the noise (Stein's unbiased risk estimate): a
 // narrow bump of indirect light that no feature explains stays when the
 // light is nearly noise-free, and is averaged away only when wide windows

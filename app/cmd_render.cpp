@@ -30,7 +30,7 @@ void apply_overrides(const RenderArgs& a, Scene& scene) {
     constexpr int kPreviewSpp = 8;
     render::RenderSettings& s = scene.settings;
     if (a.size.empty()) s.width = std::max(1, s.width / 2), s.height = std::max(1, s.height / 2);
-    s.spp = std::min(s.spp, kPreviewSpp);
+    s.spp = std::clamp(s.spp, 2, kPreviewSpp);  // two at least, for the denoiser
     s.adaptive.noise_threshold = 0;
     scene.denoise = true;
     std::filesystem::path dir = scene.output_dir;
@@ -122,6 +122,8 @@ int run_render(const RenderArgs& args) {
   const std::vector<int> frames = shard_frames(frames_to_render(which, n), shard);
   if (args.skip_existing && args.overwrite) throw SceneError("--skip-existing and --overwrite exclude each other");
   if (!args.video.empty() && shard.count > 1) throw SceneError("--video needs the whole shot, not a shard");
+  if (scene.denoise && scene.settings.spp < 2)
+    throw SceneError(kDenoiseNeedsSamples);
 
   std::unique_ptr<tbb::global_control> limit;
   if (args.threads > 0)

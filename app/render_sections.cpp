@@ -48,6 +48,7 @@ void read_image(JsonReader image, Scene& scene) {
   s.adaptive.min_spp = image.integer("min_spp", s.adaptive.min_spp, 1, 1 << 20);
   if (image.has("min_spp") && s.adaptive.min_spp > s.spp) image.fail("min_spp", "\"min_spp\" is more than \"spp\"");
   scene.denoise = image.boolean("denoise", false);
+  if (scene.denoise && s.spp < 2) image.fail("denoise", kDenoiseNeedsSamples);
   s.light_sampling = image.choice("light_sampling", render::LightSampling::mis, kLightSamplings);
   image.finish();
   // Adaptive sampling judges noise as the picture will show it: the darkest

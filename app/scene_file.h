@@ -83,6 +83,10 @@ struct Figure {
   std::vector<FigurePanel> panels;
 };
 
+// Why a denoised render needs two samples a pixel or more, for its errors.
+inline constexpr const char* kDenoiseNeedsSamples =
+    "denoising needs at least 2 samples per pixel: each pixel's noise is estimated from its samples";
+
 struct Scene {
   std::filesystem::path path;        // the scene file, for messages
   int frame_count = 48;              // frames in the shot

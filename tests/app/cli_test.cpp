@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/scene_file.h"
 #include "renderer/image_io.h"
 
 extern char** environ;
@@ -210,6 +211,22 @@ TEST(Cli, PreviewLooksAtTheFirstMiddleAndLastFrames) {
     if (e.path().extension() == ".png") files.push_back(e.path().filename().string());
   std::sort(files.begin(), files.end());
   EXPECT_EQ(files, (std::vector<std::string>{"frame_0000.png", "frame_0004.png", "frame_0008.png"}));
+}
+
+// The denoiser estimates each pixel's noise from its samples: --denoise
+// with one sample a pixel is refused, and a preview takes two at least.
+TEST(Cli, DenoisingNeedsTwoSamplesAPixel) {
+  TempDir dir("denoise-spp");
+  const fs::path scene = dir.path / "shot.json";
+  write(scene, R"({"frames": {"count": 1}, "image": {"width": 32, "height": 18, "spp": 1},
+                   "fish": {"rings": 16, "ring_vertices": 8}})");
+  const std::string out = (dir.path / "frames").string();
+  expect_one_line_error(run({"render", scene.string(), "--denoise", "--out", out}, dir.path), 2,
+                        finray::app::kDenoiseNeedsSamples);
+  EXPECT_FALSE(fs::exists(out));
+  const Result preview = run({"render", scene.string(), "--preview", "--out", out}, dir.path);
+  ASSERT_EQ(preview.status, 0) << preview.err;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "frame_0000.png"));
 }
 
 // A camera that does not see the fish is found before rendering: validate

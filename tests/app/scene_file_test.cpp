@@ -76,6 +76,10 @@ TEST(SceneFile, WrongTypesAndRangesNameTheKey) {
   EXPECT_NE(error_of("{\"fish\": {\"axis\": {\"control_points\": 3}}}").find("at least 4 control points"),
             std::string::npos);
   EXPECT_NE(error_of("{\"frames\": 3}").find("1:2: error: \"frames\" must be an object"), std::string::npos);
+  // One sample a pixel holds no estimate of its noise, which the denoiser needs.
+  EXPECT_EQ(error_of("{\"image\": {\"spp\": 1, \"denoise\": true}}"),
+            std::string("scenes/shot.json:1:22: error: ") + kDenoiseNeedsSamples);
+  EXPECT_EQ(error_of("{\"image\": {\"spp\": 2, \"denoise\": true}}"), "");
 }
 
 TEST(SceneFile, ScaleIsForAModelAndNotBesideALength) {

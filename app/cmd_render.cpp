@@ -122,8 +122,7 @@ int run_render(const RenderArgs& args) {
   const std::vector<int> frames = shard_frames(frames_to_render(which, n), shard);
   if (args.skip_existing && args.overwrite) throw SceneError("--skip-existing and --overwrite exclude each other");
   if (!args.video.empty() && shard.count > 1) throw SceneError("--video needs the whole shot, not a shard");
-  if (scene.denoise && scene.settings.spp < 2)
-    throw SceneError(kDenoiseNeedsSamples);
+  if (scene.denoise && scene.settings.spp < 2) throw SceneError(kDenoiseNeedsSamples);
 
   std::unique_ptr<tbb::global_control> limit;
   if (args.threads > 0)

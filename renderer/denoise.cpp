@@ -25,13 +25,14 @@ inline float weight_of(float x) {
   // float select here kept GCC from vectorising the loop.
   const int bits = std::bit_cast<int>(x), most = std::bit_cast<int>(87.0f);
   const float xc = std::bit_cast<float>(bits < most ? bits : most);
-  const float n = float(int(xc * 1.44269504f + 0.5f));  // x >= 0: truncation rounds
+  const float n = float(int(xc * 1.44269504f + 0.5f));         // x >= 0: truncation rounds
   const float r = n * 0.693359375f - xc - n * 2.12194440e-4f;  // -(x - n ln 2), in two parts
-  const float p = ((((1.9875691500e-4f * r + 1.3981999507e-3f) * r + 8.3334519073e-3f) * r + 4.1665795894e-2f) * r +
-                   1.6666665459e-1f) * r + 5.0000001201e-1f;
+  float p = 1.9875691500e-4f;                                  // Horner
+  for (const float c : {1.3981999507e-3f, 8.3334519073e-3f, 4.1665795894e-2f, 1.6666665459e-1f, 5.0000001201e-1f})
+    p = p * r + c;
   const float e = p * r * r + r + 1;
   const float scale = std::bit_cast<float>((127 - int(n)) << 23);  // 2^-n
-  const int keep = -int(x < 87.0f);  // all bits, or none
+  const int keep = -int(x < 87.0f);                                // all bits, or none
   return std::bit_cast<float>(std::bit_cast<int>(e * scale) & keep);
 }
 
@@ -480,8 +481,8 @@ constexpr int kRiskRowStep = 8;
 // kRiskRowStep-th row and the channels, each by its weight: the residual,
 // less the noise, plus twice the noise times the pixel's leverage on the fit.
 template <class Guides>
-std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, const Grid& grid, int radius,
-                                     float eps, const Image* variance = nullptr, double* risk = nullptr) {
+std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, const Grid& grid, int radius, float eps,
+                                     const Image* variance = nullptr, double* risk = nullptr) {
   using N = Sizes<Guides>;
   constexpr int kGuides = N::kGuides, kStats = N::kStats, kPairs = N::kPairs, kCoefficients = N::kCoefficients;
   const int w = colour.width, h = colour.height;
@@ -604,7 +605,8 @@ Image regress(const Image& colour, const Image& variance, const Guides& guides, 
         grid.width, grid.height, grid.cell_radius, y0, y1, [](int) { return true; }, kModel,
         [&](std::size_t cell, float* v) { std::copy_n(&model[cell * kModel], kModel, v); },
         [&](int cy, const float* means) {
-          std::copy_n(means, std::size_t(grid.width) * kModel, &mean[std::size_t(cy) * std::size_t(grid.width) * kModel]);
+          std::copy_n(means, std::size_t(grid.width) * kModel,
+                      &mean[std::size_t(cy) * std::size_t(grid.width) * kModel]);
         });
   });
   const float inv_radius = 1 / float(radius), inv_step = 1 / float(grid.step);
@@ -670,7 +672,8 @@ Image denoise(const Image& beauty, const Layers& layers, const LightSplit& split
   for (std::size_t i = 0; i < n; ++i) direct.pixels[i] = beauty.pixels[i] - split.indirect.pixels[i];
   Image out = denoise(direct, split.direct_variance, layers, settings);
   if (settings.open_water) {
-    const Image open = regress(direct, split.direct_variance, OpenGuides(layers, beauty.width), 0, settings.indirect_eps);
+    const Image open =
+        regress(direct, split.direct_variance, OpenGuides(layers, beauty.width), 0, settings.indirect_eps);
     for (std::size_t i = 0; i < n; ++i) {
       const float a = layers.alpha[i];
       out.pixels[i] = out.pixels[i] * a + open.pixels[i] * (1 - a);

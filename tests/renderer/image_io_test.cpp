@@ -84,8 +84,13 @@ TEST(ImageIo, LayeredExrHasEveryLayerNamedWithItsValuesAndHeader) {
   TempDir dir;
   const Image beauty = gradient();
   const std::size_t n = beauty.pixels.size();
-  Layers layers{std::vector<float>(n, 0.5f), gradient(), make_image(7, 5), std::vector<float>(n, 2.25f),
-                std::vector<float>(n, 3.0f), {}, std::vector<float>(n, 0.75f)};
+  Layers layers{std::vector<float>(n, 0.5f),
+                gradient(),
+                make_image(7, 5),
+                std::vector<float>(n, 2.25f),
+                std::vector<float>(n, 3.0f),
+                {},
+                std::vector<float>(n, 0.75f)};
   for (Vec3f& v : layers.normal.pixels) v = {0, 0, 1};
   layers.depth[3] = 123456.5f;  // full float: half would round it
   write_exr_layers(dir.path / "f.exr", beauty, layers, {{"finray:spp", 64}, {"finray:parts", std::string("0=body")}});

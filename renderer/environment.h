@@ -73,6 +73,13 @@ class EnvironmentLight {
   bool under_water_ = false;
   Distribution2D distribution_;
   bool emits_ = false;
+  // Under water without a map, the sky through Snell's window depends on the
+  // elevation alone: kWindowSteps + 1 values over the cosine of the
+  // refracted direction to the zenith, from the window's rim (0) to the
+  // zenith (1), interpolated linearly. Over that cosine the Fresnel
+  // transmittance is smooth up to the rim; over the direction's own it is not.
+  static constexpr int kWindowSteps = 1024;
+  std::vector<Vec3f> window_;
 
   Vec3f radiance_far(Vec3f dir) const;  // radiance() of a map, or through the water
 };

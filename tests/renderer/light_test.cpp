@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "renderer/caustics.h"
@@ -121,6 +122,26 @@ TEST(Environment, SnellsWindow) {
   EXPECT_GT(at(critical - 0.05f), 0);
   EXPECT_EQ(at(critical + 0.01f), 0);  // outside the window: total internal reflection
   EXPECT_EQ(below.radiance({0, -1, 0}).x, 0);
+  // A sky that varies with elevation, through the window, as the looked-up
+  // table has it: the sky refracted out and n^2 times the transmittance.
+  const Sky blue{{0.3f, 0.6f, 0.9f}, {0.9f, 0.9f, 1.0f}, {0.1f, 0.1f, 0.2f}};
+  const EnvironmentLight under(blue, std::nullopt, true);
+  double worst = 0, worst_near_rim = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const float theta = critical * float(k) / 20000;
+    const float sin_air = kWaterIor * std::sin(theta), cos_air = std::sqrt(std::max(0.0f, 1 - sin_air * sin_air));
+    const Vec3f exact =
+        eval_sky(blue, {0, cos_air, 0}) * ((1 - fresnel_dielectric(cos_air, 1, kWaterIor)) * kWaterIor * kWaterIor);
+    const Vec3f got = under.radiance({std::sin(theta), std::cos(theta), 0});
+    const double error = std::abs(double(got.y) - double(exact.y));
+    (theta < critical - 0.01f ? worst : worst_near_rim) =
+        std::max(theta < critical - 0.01f ? worst : worst_near_rim, error);
+  }
+  const double zenith = under.radiance({0, 1, 0}).y;
+  EXPECT_LT(worst, 1e-5 * zenith);
+  EXPECT_LT(worst_near_rim, 1e-4 * zenith);
+  std::printf("the window's table: within %.2g of the zenith's radiance, %.2g in the last half degree\n",
+              worst / zenith, worst_near_rim / zenith);
   EXPECT_NEAR(fresnel_dielectric(1, 1, 1.5f), 0.04f, 1e-6f);
   EXPECT_EQ(fresnel_dielectric(0.3f, kWaterIor, 1), 1.0f);
 }

@@ -297,7 +297,7 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
     if (scene.denoise) {
       const auto t = std::chrono::steady_clock::now();
       noisy = std::move(image);
-      image = render::denoise(noisy, layers, rendered.split, {.open_water = scene.water.has_value()});
+      image = render::denoise(noisy, layers, rendered.split, {.open_water = rendered.camera_in_medium});
       report.denoise_ms = ms_since(t);
       extra.push_back({"noisy", &noisy});
       extra.push_back({"indirect", &rendered.split.indirect});

@@ -32,10 +32,11 @@ struct DenoiseSettings {
   // ridge regularisation, added to the guides' variances.
   int indirect_radius = 0;
   float indirect_eps = 1e-5f;
-  // The camera looks through water: where its rays meet no surface, the
-  // direct light (the water's single scattering) is fitted by a plane in the
-  // pixel's position over windows sized by their risk estimate, not by
-  // non-local means.
+  // The camera is in water (RenderedFrame::camera_in_medium): where its rays
+  // meet no surface, the direct light (the water's single scattering) is
+  // fitted by a plane in the pixel's position over windows sized by their
+  // risk estimate, not by non-local means. (Above the water, such pixels
+  // show the sky or a map as it is, which no plane should smooth.)
   bool open_water = false;
 };
 

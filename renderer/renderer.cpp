@@ -400,6 +400,7 @@ RenderedFrame Renderer::render(const Camera& camera, const Lights& lights, const
   out.stats.camera_paths = total_paths;
   out.stats.rays = total_rays;
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.camera_in_medium = world_->medium && world_->medium->region.contains(camera.position);
   return out;
 }
 

@@ -42,6 +42,9 @@ struct RenderedFrame {
   Layers layers;     // with FrameExtras::layers, else empty
   LightSplit split;  // with FrameExtras::split, else empty
   RenderStats stats;
+  // The camera is in the medium: where its rays meet no surface it sees
+  // open water (DenoiseSettings::open_water).
+  bool camera_in_medium = false;
 };
 
 // Thrown by Renderer::render when its cancel flag is raised.

@@ -865,6 +865,7 @@ int partly_covered(const Layers& layers) {
 // receives is the cosine of the sun's angle to it, and under water times the
 // transmittance of the water the sunlight crossed, exp(-sigma_t d / cos),
 // its luminance; under a caustic pattern (of mean 1) it varies about that.
+// The frame says whether the camera is in the water.
 TEST(Analytic, SunLayerIsTheCosineTimesTheWatersTransmittance) {
   const float cos_sun = 0.8f, depth = 2;
   Medium water;
@@ -883,9 +884,11 @@ TEST(Analytic, SunLayerIsTheCosineTimesTheWatersTransmittance) {
     Lights lights = uniform_sky(0);
     lights.suns.push_back({.direction = {0.6f, cos_sun, 0}});
     if (wet == 2) lights.suns.back().caustics = Caustics{.surface_height = depth, .focus_depth = 1};
-    const Layers layers =
-        r.render(looking_down(4, 1), lights, {.width = 32, .height = 32, .spp = 2, .max_depth = 1}, 0, {.layers = true})
-            .layers;
+    const RenderSettings s{.width = 32, .height = 32, .spp = 2, .max_depth = 1};
+    const RenderedFrame frame = r.render(looking_down(4, 1), lights, s, 0, {.layers = true});
+    const Layers& layers = frame.layers;
+    EXPECT_EQ(frame.camera_in_medium, wet > 0);  // the camera at y = 1, under the surface
+    EXPECT_FALSE(r.render(looking_down(4, 3), lights, s, 0).camera_in_medium);  // above it
     const float want = cos_sun * (wet ? through : 1.0f);
     double sum = 0, spread = 0;
     for (float v : layers.sun) sum += v;

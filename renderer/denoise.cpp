@@ -7,7 +7,6 @@
 #include <array>
 #include <bit>
 #include <cmath>
-#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -46,9 +45,6 @@ struct Planes {
   std::vector<float> r, g, b;     // colour
   std::vector<float> vr, vg, vb;  // its variance, smoothed
   Features feature;
-  float at(const std::vector<float>& plane, int x, int y) const {
-    return plane[std::size_t(y) * std::size_t(width) + std::size_t(x)];
-  }
 };
 
 // The variance of the mean of one pixel is itself a noisy estimate (from a
@@ -100,10 +96,7 @@ Planes make_planes(const Image& beauty, const Image& variance, const Layers& lay
   return p;
 }
 
-// The noise-normalised squared difference of pixels x of a row and of
-// another (its colour c and variance v per channel, q for the other row,
-// both already offset), averaged over colour (Rousselle et al. 2012, eq. 9):
-// out[x] for x in [x0, x1).
+// A row of the planes: its colour and variance, per channel.
 struct Row {
   const float *r, *g, *b, *vr, *vg, *vb;
 };
@@ -111,27 +104,34 @@ inline float noise_distance(float ci, float cj, float vi, float vj, float k2) {
   const float diff = ci - cj, least = vi < vj ? vi : vj;
   return (diff * diff - (vi + least)) / (1e-10f + k2 * (vi + vj));
 }
+// out[x], x in [x0, x1): the noise-normalised squared difference of pixel x
+// of a row (r, g, b and their variances) and pixel x + shift of row q,
+// averaged over colour (Rousselle et al. 2012, eq. 9). The row's planes
+// come as restrict pointers, not as a Row, so that the loop vectorises.
 void noise_distances(float* __restrict out, const float* __restrict r, const float* __restrict g,
                      const float* __restrict b, const float* __restrict vr, const float* __restrict vg,
-                     const float* __restrict vb, const Row& q, int x0, int x1, float k2) {
+                     const float* __restrict vb, const Row& q, int shift, int x0, int x1, float k2) {
   const float *qr = q.r, *qg = q.g, *qb = q.b, *qvr = q.vr, *qvg = q.vg, *qvb = q.vb;
-  for (int x = x0; x < x1; ++x)
-    out[x] = (noise_distance(r[x], qr[x], vr[x], qvr[x], k2) + noise_distance(g[x], qg[x], vg[x], qvg[x], k2) +
-              noise_distance(b[x], qb[x], vb[x], qvb[x], k2)) *
+  for (int x = x0; x < x1; ++x) {
+    const int j = x + shift;
+    out[x] = (noise_distance(r[x], qr[j], vr[x], qvr[j], k2) + noise_distance(g[x], qg[j], vg[x], qvg[j], k2) +
+              noise_distance(b[x], qb[j], vb[x], qvb[j], k2)) *
              (1.0f / 3);
+  }
 }
 
-// Adds to the sums of pixels x in [x0, x1) the colour of the pixels they are
-// compared with (r, g, b, already offset) times its weight, from the patch
+// Adds to the sums of pixels x in [x0, x1) the colour of pixel x + shift of
+// the row they are compared with (r, g, b) times its weight, from the patch
 // distance (its sum over `patch_rows` rows) and the features' distance.
 void accumulate(float* __restrict sr, float* __restrict sg, float* __restrict sb, float* __restrict sw,
                 const float* __restrict patch, float patch_rows, const float* __restrict features,
-                const float* __restrict r, const float* __restrict g, const float* __restrict b, int x0, int x1) {
+                const float* __restrict r, const float* __restrict g, const float* __restrict b, int shift, int x0,
+                int x1) {
   const float inv_rows = 1 / patch_rows;
   for (int x = x0; x < x1; ++x) {
     const float distance = patch[x] * inv_rows;
     const float weight = weight_of((distance > 0 ? distance : 0.0f) + 0.5f * features[x]);
-    sr[x] += weight * r[x], sg[x] += weight * g[x], sb[x] += weight * b[x];
+    sr[x] += weight * r[x + shift], sg[x] += weight * g[x + shift], sb[x] += weight * b[x + shift];
     sw[x] += weight;
   }
 }
@@ -160,14 +160,14 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
         auto row_at = [&](std::size_t first) {
           return Row{&p.r[first], &p.g[first], &p.b[first], &p.vr[first], &p.vg[first], &p.vb[first]};
         };
-        const Row a = row_at(row);
-        auto distances = [&](int x0, int x1, const Row& q) {
-          noise_distances(dr, a.r, a.g, a.b, a.vr, a.vg, a.vb, q, x0, x1, k2);
+        const Row a = row_at(row), q = row_at(qrow);
+        auto distances = [&](int x0, int x1, int shift) {
+          noise_distances(dr, a.r, a.g, a.b, a.vr, a.vg, a.vb, q, shift, x0, x1, k2);
         };
         // Beyond the row's ends the other pixel is its end pixel, one at a time.
-        for (int x = 0; x < x_lo; ++x) distances(x, x + 1, row_at(qrow - std::size_t(x)));
-        if (x_lo < x_hi) distances(x_lo, x_hi, row_at(qrow + std::size_t(x_lo + ox) - std::size_t(x_lo)));
-        for (int x = x_hi; x < w; ++x) distances(x, x + 1, row_at(qrow + W - 1 - std::size_t(x)));
+        for (int x = 0; x < x_lo; ++x) distances(x, x + 1, -x);
+        distances(x_lo, x_hi, ox);
+        for (int x = x_hi; x < w; ++x) distances(x, x + 1, w - 1 - x);
       }
       // Its mean over the patch: a box along the rows, then down the columns.
       for (std::size_t y = 0; y < rows; ++y) {
@@ -202,18 +202,18 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
         }
         const int qy = y + oy;
         if (qy < 0 || qy >= h) continue;
-        const std::size_t row = std::size_t(y) * W, qrow = std::size_t(qy) * W + std::size_t(ox);
+        const std::size_t row = std::size_t(y) * W, qrow = std::size_t(qy) * W;
         const std::size_t out_row = std::size_t(y - y0) * W;
         std::fill(features.begin() + x_lo, features.begin() + x_hi, 0.0f);
         for (const std::vector<float>& plane : p.feature) {
           const float *a = &plane[row], *b = &plane[qrow];
           for (int x = x_lo; x < x_hi; ++x) {
-            const float diff = a[x] - b[x];
+            const float diff = a[x] - b[x + ox];
             features[std::size_t(x)] += diff * diff;
           }
         }
         accumulate(&sum_r[out_row], &sum_g[out_row], &sum_b[out_row], &sum_w[out_row], column.data(),
-                   float(want_hi - want_lo), features.data(), &p.r[qrow], &p.g[qrow], &p.b[qrow], x_lo, x_hi);
+                   float(want_hi - want_lo), features.data(), &p.r[qrow], &p.g[qrow], &p.b[qrow], ox, x_lo, x_hi);
       }
     }
   for (int y = y0; y < y1; ++y)
@@ -241,6 +241,11 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
 // sunlight scattered forward just above the floor, and reflected between its
 // ripples (the floor's error at 720p and 4 spp 0.0297 without it, 0.0247 with
 // it; docs/performance.md).
+// Pixel i's column and row over the radius, the last two guides of each set.
+inline void position(std::size_t i, std::size_t width, float inv_radius, float* f) {
+  f[0] = float(i % width) * inv_radius, f[1] = float(i / width) * inv_radius;
+}
+
 class SurfaceGuides {
  public:
   static constexpr int kCount = 9;
@@ -260,7 +265,7 @@ class SurfaceGuides {
   // Pixel i's guides, its column and row over the radius last.
   void at(std::size_t i, float inv_radius, float* f) const {
     std::copy_n(&surface_[kSurface * i], kSurface, f);
-    f[kSurface] = float(i % width_) * inv_radius, f[kSurface + 1] = float(i / width_) * inv_radius;
+    position(i, width_, inv_radius, f + kSurface);
   }
   // How much pixel i counts in the fits: every pixel alike.
   float weight(std::size_t) const { return 1; }
@@ -281,9 +286,7 @@ class OpenGuides {
  public:
   static constexpr int kCount = 2;
   OpenGuides(const Layers& layers, int width) : width_(std::size_t(width)), alpha_(layers.alpha) {}
-  void at(std::size_t i, float inv_radius, float* f) const {
-    f[0] = float(i % width_) * inv_radius, f[1] = float(i / width_) * inv_radius;
-  }
+  void at(std::size_t i, float inv_radius, float* f) const { position(i, width_, inv_radius, f); }
   float weight(std::size_t i) const { return 1 - alpha_[i]; }
 
  private:

@@ -33,18 +33,19 @@ int find_interval(const float* cdf, const int* guide, int n, float u) {
 
 constexpr int kSkyWidth = 64, kSkyHeight = 32;  // the sky's sampling table; it is smooth
 
-// Light from above a flat water surface seen from below along a direction
-// whose up component is dir_y: refracted out, sin(air) = n sin(water), it
-// leaves at cos_air to the zenith, and its radiance is multiplied by the
-// returned n^2 times the Fresnel transmittance; 0 outside Snell's window.
-float through_surface(float dir_y, float& cos_air) {
-  cos_air = 1;
-  if (dir_y <= 0) return 0;
-  const float sin_a = kWaterIor * std::sqrt(std::max(0.0f, 1 - dir_y * dir_y));
-  if (sin_a >= 1) return 0;
-  cos_air = std::sqrt(1 - sin_a * sin_a);
-  return (1 - fresnel_dielectric(cos_air, 1, kWaterIor)) * kWaterIor * kWaterIor;
+// A direction seen from below a flat water surface, whose up component is
+// dir_y, refracted out (sin(air) = n sin(water)): the cosine of the
+// direction in the air to the zenith, and its sine squared; false outside
+// Snell's window.
+bool refracted_out(float dir_y, float& cos_air, float& sin2_air) {
+  sin2_air = kWaterIor * kWaterIor * std::max(0.0f, 1 - dir_y * dir_y);
+  if (dir_y <= 0 || sin2_air >= 1) return false;
+  cos_air = std::sqrt(1 - sin2_air);
+  return true;
 }
+// What the surface lets through of light leaving the air at cos_air, times
+// n^2 (the radiance squeezed into the window).
+float through_surface(float cos_air) { return (1 - fresnel_dielectric(cos_air, 1, kWaterIor)) * kWaterIor * kWaterIor; }
 
 }  // namespace
 
@@ -133,8 +134,7 @@ EnvironmentLight::EnvironmentLight(const Sky& sky, const std::optional<Environme
     window_.resize(kWindowSteps + 1);
     for (int k = 0; k <= kWindowSteps; ++k) {
       const float cos_air = float(k) / kWindowSteps;
-      window_[std::size_t(k)] =
-          eval_sky(sky_, {0, cos_air, 0}) * ((1 - fresnel_dielectric(cos_air, 1, kWaterIor)) * kWaterIor * kWaterIor);
+      window_[std::size_t(k)] = eval_sky(sky_, {0, cos_air, 0}) * through_surface(cos_air);
     }
   }
   std::vector<float> weights(std::size_t(w) * std::size_t(h));
@@ -161,20 +161,16 @@ EnvironmentLight::EnvironmentLight(const Sky& sky, const std::optional<Environme
 
 Vec3f EnvironmentLight::radiance_far(Vec3f dir) const {
   if (!under_water_) return radiance_above(dir);
+  float cos_air, sin2_air;
+  if (!refracted_out(dir.y, cos_air, sin2_air)) return {};
   if (!map_) {  // the sky depends on the elevation alone
-    const float sin2_air = kWaterIor * kWaterIor * std::max(0.0f, 1 - dir.y * dir.y);
-    if (dir.y <= 0 || sin2_air >= 1) return {};  // outside Snell's window
-    const float t = std::sqrt(1 - sin2_air) * float(kWindowSteps);
+    const float t = cos_air * float(kWindowSteps);
     const int k = std::min(int(t), kWindowSteps - 1);
     return lerp(window_[std::size_t(k)], window_[std::size_t(k) + 1], std::min(1.0f, t - float(k)));
   }
-  float cos_a;
-  const float through = through_surface(dir.y, cos_a);
-  if (!(through > 0)) return {};
-  const float sin_a = std::sqrt(std::max(0.0f, 1 - cos_a * cos_a));
   const Vec3f level = normalize(Vec3f{dir.x, 0, dir.z});
-  const Vec3f air = length(level) > 0 ? level * sin_a + Vec3f{0, cos_a, 0} : Vec3f{0, 1, 0};
-  return radiance_above(air) * through;
+  const Vec3f air = length(level) > 0 ? level * std::sqrt(sin2_air) + Vec3f{0, cos_air, 0} : Vec3f{0, 1, 0};
+  return radiance_above(air) * through_surface(cos_air);
 }
 
 Vec3f EnvironmentLight::radiance_above(Vec3f dir) const {

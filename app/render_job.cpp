@@ -300,7 +300,7 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
       image = render::denoise(noisy, layers, rendered.split, {.open_water = rendered.camera_in_medium});
       report.denoise_ms = ms_since(t);
       extra.push_back({"noisy", &noisy});
-      extra.push_back({"indirect", &rendered.split.indirect});
+      extra.push_back({"smooth", &rendered.split.smooth});
     }
 
     const auto t = std::chrono::steady_clock::now();

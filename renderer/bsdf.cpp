@@ -286,6 +286,7 @@ BsdfSample sample_dielectric(const SurfaceParams& s, Vec3f wo, float u_lobe, Vec
   out.pdf = value.pdf;
   if (!(out.pdf > 0)) return out;
   out.weight = value.f * (std::abs(out.wi.z) / out.pdf);
+  if (s.alpha < kSharpAlpha) out.sharp = out.weight;
   return out;
 }
 
@@ -296,7 +297,11 @@ BsdfValue evaluate_bsdf(const BsdfAt& b, Vec3f wi) {
   const Vec3f wo = b.wo;
   const std::array<float, 4>& p = b.lobe;
   if (wo.z <= 0 || wi.z == 0) return {};
-  if (s.eta > 0) return evaluate_dielectric(s, wo, wi);
+  if (s.eta > 0) {
+    BsdfValue out = evaluate_dielectric(s, wo, wi);
+    if (s.alpha < kSharpAlpha) out.sharp = out.f;
+    return out;
+  }
   // The diffuse base sees what the coat and the specular layer let through,
   // on the way in and out; the far side of a sheet has the same layers.
   const float through = b.into_base * into_base(s, std::abs(wi.z));
@@ -307,11 +312,13 @@ BsdfValue evaluate_bsdf(const BsdfAt& b, Vec3f wi) {
   const Vec3f spec =
       specular_fresnel(s, cos_ih) * (d * smith_visibility(s.alpha, wo.z, wi.z) * b.under_coat * under_coat(s, wi.z));
   BsdfValue out{s.diffuse * (through / kPi) + spec, p[kDiffuse] * wi.z / kPi};
+  if (s.alpha < kSharpAlpha) out.sharp = spec;
   if (p[kSpecular] > 0) out.pdf += p[kSpecular] * d * to_reflection;
   if (s.coat > 0) {
     const float d_coat = ggx_d(s.coat_alpha, h.z);
     const float c = s.coat * coat_fresnel(cos_ih) * d_coat * smith_visibility(s.coat_alpha, wo.z, wi.z);
     out.f += Vec3f{c, c, c};
+    if (s.coat_alpha < kSharpAlpha) out.sharp += Vec3f{c, c, c};
     if (p[kCoat] > 0) out.pdf += p[kCoat] * d_coat * to_reflection;
   }
   return out;
@@ -339,6 +346,7 @@ BsdfSample sample_bsdf(const BsdfAt& b, float u_lobe, Vec2f u) {
   out.pdf = value.pdf;
   if (!(out.pdf > 0)) return out;
   out.weight = value.f * (std::abs(out.wi.z) / out.pdf);
+  out.sharp = value.sharp * (std::abs(out.wi.z) / out.pdf);
   return out;
 }
 

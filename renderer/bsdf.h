@@ -101,7 +101,14 @@ BsdfAt bsdf_at(const SurfaceParams& s, Vec3f wo);
 struct BsdfValue {
   Vec3f f;
   float pdf = 0;
+  // The part of f from the lobes that reflect or refract their surroundings
+  // recognisably: of GGX alpha under kSharpAlpha. The light they pass on
+  // from the environment holds its features (a window's rim, a map's
+  // detail), which a denoiser must keep; the other lobes blur it.
+  Vec3f sharp;
 };
+// Roughness 0.32: a clear coat or a polished metal below it mirrors a scene.
+inline constexpr float kSharpAlpha = 0.1f;
 BsdfValue evaluate_bsdf(const BsdfAt& b, Vec3f wi);
 Vec3f eval_bsdf(const BsdfAt& b, Vec3f wi);
 float pdf_bsdf(const BsdfAt& b, Vec3f wi);
@@ -110,6 +117,7 @@ struct BsdfSample {
   Vec3f wi;
   Vec3f weight;   // f * |cos| / pdf
   float pdf = 0;  // zero: no sample
+  Vec3f sharp;    // the part of weight from BsdfValue::sharp
 };
 // Picks a lobe (coat, specular, diffuse, transmission) by its estimated
 // albedo, then samples it; a dielectric picks reflection or refraction by

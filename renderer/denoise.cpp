@@ -223,7 +223,7 @@ void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Imag
     }
 }
 
-// The indirect light's filter: at each pixel, a linear model of the colour
+// The smooth light's filter: at each pixel, a linear model of the colour
 // in the first surfaces' features, fitted by least squares over the square
 // window about it (the guided filter of He, Sun & Tang 2013, with several
 // guides, as Bauszat, Eisemann & Magnor 2011 filter global illumination).
@@ -275,9 +275,9 @@ class SurfaceGuides {
   std::vector<float> surface_;
 };
 
-// Where the camera rays meet no surface, under water, the direct light is the
-// water's single scattering (the shafts) and the environment seen through
-// it: smooth across the picture, and noisier than the non-local means'
+// Where the camera rays meet no surface, under water, the sharp light is the
+// water's single scattering of the suns (the shafts; the environment's is in
+// the smooth light): smooth across the picture, and noisier than the non-local means'
 // window can average away (it holds 169 pixels). There it is fitted by a
 // plane in the pixel's column and row, each pixel counting by the share of
 // its paths that met no surface, so that no surface's light enters the fit
@@ -666,25 +666,24 @@ Image denoise(const Image& beauty, const Image& variance, const Layers& layers, 
 
 Image denoise(const Image& beauty, const Layers& layers, const LightSplit& split, const DenoiseSettings& settings) {
   const std::size_t n = beauty.pixels.size();
-  if (split.indirect.pixels.size() != n || split.direct_variance.pixels.size() != n ||
-      split.indirect_variance.pixels.size() != n)
+  if (split.smooth.pixels.size() != n || split.sharp_variance.pixels.size() != n ||
+      split.smooth_variance.pixels.size() != n)
     throw std::invalid_argument("denoise: the light split must match the image's size");
-  if (settings.indirect_radius < 0 || !(settings.indirect_eps >= 0))
-    throw std::invalid_argument("denoise: the indirect light's radius and regularisation must not be negative");
-  Image direct = make_image(beauty.width, beauty.height);
-  for (std::size_t i = 0; i < n; ++i) direct.pixels[i] = beauty.pixels[i] - split.indirect.pixels[i];
-  Image out = denoise(direct, split.direct_variance, layers, settings);
+  if (settings.smooth_radius < 0 || !(settings.smooth_eps >= 0))
+    throw std::invalid_argument("denoise: the smooth light's radius and regularisation must not be negative");
+  Image sharp = make_image(beauty.width, beauty.height);
+  for (std::size_t i = 0; i < n; ++i) sharp.pixels[i] = beauty.pixels[i] - split.smooth.pixels[i];
+  Image out = denoise(sharp, split.sharp_variance, layers, settings);
   if (settings.open_water) {
-    const Image open =
-        regress(direct, split.direct_variance, OpenGuides(layers, beauty.width), 0, settings.indirect_eps);
+    const Image open = regress(sharp, split.sharp_variance, OpenGuides(layers, beauty.width), 0, settings.smooth_eps);
     for (std::size_t i = 0; i < n; ++i) {
       const float a = layers.alpha[i];
       out.pixels[i] = out.pixels[i] * a + open.pixels[i] * (1 - a);
     }
   }
-  const Image indirect = regress(split.indirect, split.indirect_variance, SurfaceGuides(layers, beauty.width),
-                                 settings.indirect_radius, settings.indirect_eps);
-  for (std::size_t i = 0; i < n; ++i) out.pixels[i] += indirect.pixels[i];
+  const Image smooth = regress(split.smooth, split.smooth_variance, SurfaceGuides(layers, beauty.width),
+                               settings.smooth_radius, settings.smooth_eps);
+  for (std::size_t i = 0; i < n; ++i) out.pixels[i] += smooth.pixels[i];
   return out;
 }
 

@@ -27,13 +27,13 @@ struct DenoiseSettings {
   float normal_sigma = 0.25f;
   float depth_sigma = 0.05f;  // relative to the depth
   float alpha_sigma = 0.1f;
-  // The indirect light's filter (local linear regression): the radius of
+  // The smooth light's filter (local linear regression): the radius of
   // its windows, pixels (0: chosen per image by its risk estimate), and its
   // ridge regularisation, added to the guides' variances.
-  int indirect_radius = 0;
-  float indirect_eps = 1e-5f;
+  int smooth_radius = 0;
+  float smooth_eps = 1e-5f;
   // The camera is in water (RenderedFrame::camera_in_medium): where its rays
-  // meet no surface, the direct light (the water's single scattering) is
+  // meet no surface, the sharp light (the suns' single scattering) is
   // fitted by a plane in the pixel's position over windows sized by their
   // risk estimate, not by non-local means. (Above the water, such pixels
   // show the sky or a map as it is, which no plane should smooth.)
@@ -45,11 +45,12 @@ struct DenoiseSettings {
 // depth). Deterministic, and the same whatever the thread count.
 Image denoise(const Image& beauty, const Image& variance, const Layers& layers, const DenoiseSettings& settings = {});
 
-// The beauty as its two parts (FrameExtras::split): the direct light by the
-// non-local means above, with its own variance, and the indirect light, which
-// is smooth, by local linear regression on the features over windows that
-// reach much further, their size chosen by Stein's unbiased risk estimate
-// from the indirect light's variance (fewer samples, wider windows).
+// The beauty as its two parts (LightSplit): the sharp light by the
+// non-local means above, with its own variance, and the smooth light (the
+// indirect light, and the environment's after one vertex that blurs it) by
+// local linear regression on the features over windows that reach much
+// further, their size chosen by Stein's unbiased risk estimate from the
+// smooth light's variance (fewer samples, wider windows).
 Image denoise(const Image& beauty, const Layers& layers, const LightSplit& split, const DenoiseSettings& settings = {});
 
 }  // namespace finray::render

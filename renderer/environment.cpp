@@ -138,7 +138,8 @@ EnvironmentLight::EnvironmentLight(const Sky& sky, const std::optional<Environme
     }
   }
   std::vector<float> weights(std::size_t(w) * std::size_t(h));
-  double total = 0;
+  double total = 0, over_sphere = 0, sphere = 0;
+  float peak = 0;
   for (int y = 0; y < h; ++y) {
     const float sin_theta = std::sin(kPi * (float(y) + 0.5f) / float(h));
     for (int x = 0; x < w; ++x) {
@@ -148,9 +149,12 @@ EnvironmentLight::EnvironmentLight(const Sky& sky, const std::optional<Environme
       const float lum = std::max(0.0f, luminance(l));
       weights[std::size_t(y) * std::size_t(w) + std::size_t(x)] = std::isfinite(lum) ? lum * sin_theta : 0;
       total += std::isfinite(lum) ? lum : 0;
+      if (std::isfinite(lum)) over_sphere += double(lum * sin_theta), peak = std::max(peak, lum);
+      sphere += sin_theta;
     }
   }
   emits_ = total > 0;
+  soft_ = emits_ && peak <= kSoftPeak * float(over_sphere / sphere);
   if (!emits_) return;
   // A floor keeps every direction samplable where the table is black but a
   // neighbour's light (or the sky's curve between texel centres) is not.

@@ -65,6 +65,12 @@ class EnvironmentLight {
   // in the elevation: a BSDF's own sampling finds it as well as the light
   // sampling would, so a path vertex spends no shadow ray on it.
   bool sampled_as_light() const { return emits_ && (map_ || under_water_); }
+  // Whether its light is soft: no direction brighter than kSoftPeak times
+  // the mean over the sphere (the procedural sky, seen through Snell's
+  // window or not; an overcast map), unlike a map holding a sun, whose light
+  // casts sharp shadows even on a matte surface.
+  bool soft() const { return soft_; }
+  static constexpr float kSoftPeak = 32;
 
  private:
   Sky sky_;
@@ -72,7 +78,7 @@ class EnvironmentLight {
   float scale_ = 1, rotation_deg_ = 0;
   bool under_water_ = false;
   Distribution2D distribution_;
-  bool emits_ = false;
+  bool emits_ = false, soft_ = false;
   // Under water without a map, the sky through Snell's window depends on the
   // elevation alone: kWindowSteps + 1 values over the cosine of the
   // refracted direction to the zenith, from the window's rim (0) to the

@@ -35,12 +35,17 @@ struct Layers {
   std::vector<float> sun;
 };
 
-// The beauty as direct light (seen directly or after one scattering vertex:
-// sharp, and under water nearly noise-free) plus indirect light (two or more
-// vertices: smooth, and under water most of the noise), for the denoiser.
+// The beauty as its sharp light plus its smooth light, for the denoiser.
+// The smooth light is the indirect light (two or more scattering vertices:
+// under water most of the noise) and the environment's light after one
+// vertex that blurs it (see trace_radiance): it varies smoothly across the
+// picture, with the first surfaces' features. The sharp light is the rest:
+// what is seen directly, the suns' and the emitters' light after one vertex
+// (their shadows, the caustics, the highlights) and the environment's
+// reflected in a near-mirror: under water nearly noise-free.
 struct LightSplit {
-  Image indirect;  // the beauty less it is the direct light
-  Image direct_variance, indirect_variance;
+  Image smooth;  // the beauty less it is the sharp light
+  Image sharp_variance, smooth_variance;
 };
 
 }  // namespace finray::render

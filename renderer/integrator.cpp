@@ -260,9 +260,11 @@ class Vertex {
   Vec3f p() const { return p_; }
   // A clear refracting body's surface (see Path::past_clear).
   bool clear() const { return clear_; }
-
-  // f |cos| toward wi, and the density with which sample() picks wi.
-  Vec3f value(Vec3f wi, float& pdf) const {
+  // f |cos| toward wi, and the density with which sample() picks wi;
+  // `sharp`, when given, receives the part of it from near-mirror lobes
+  // (BsdfValue::sharp; none in the water, whose phase function blurs).
+  Vec3f value(Vec3f wi, float& pdf, Vec3f* sharp = nullptr) const {
+    if (sharp) *sharp = {};
     if (in_medium_) {
       const float f = hg_phase(g_, dot(dir_, wi));
       pdf = guided_pdf(f, wi);
@@ -273,10 +275,12 @@ class Vertex {
     if (!consistent(wi, l)) return {};
     const BsdfValue v = evaluate_bsdf(bsdf_, l);
     pdf = guided_pdf(v.pdf, wi);
+    if (sharp) *sharp = v.sharp * std::abs(l.z);
     return v.f * std::abs(l.z);
   }
-  // A new direction, its weight value / pdf, and its pdf (zero: none).
-  Vec3f sample(Sampler& sampler, Vec3f& weight, float& pdf) const {
+  // A new direction, its weight value / pdf, and its pdf (zero: none);
+  // `sharp` receives the part of the weight from near-mirror lobes.
+  Vec3f sample(Sampler& sampler, Vec3f& weight, float& pdf, Vec3f& sharp) const {
     // Under a sun, the light arriving at a point of the water is concentrated
     // about the sun's direction (the water scatters forward: its
     // single-scattered light has the phase function's shape about the sun),
@@ -290,8 +294,9 @@ class Vertex {
     const bool about_guide = (in_medium_ || guide_) && sampler.next() < guide_share_;
     if (about_guide || in_medium_) {
       const Vec3f wi = sample_hg(g_, about_guide ? *guide_ : dir_, sampler.next2());
-      const Vec3f f = value(wi, pdf);
+      const Vec3f f = value(wi, pdf, &sharp);
       weight = pdf > 0 ? f / pdf : Vec3f{};
+      sharp = pdf > 0 ? sharp / pdf : Vec3f{};
       return wi;
     }
     const float u_lobe = sampler.next();
@@ -299,6 +304,7 @@ class Vertex {
     const Vec3f wi = t_ * bs.wi.x + b_ * bs.wi.y + n_ * bs.wi.z;
     pdf = bs.pdf > 0 && consistent(wi, bs.wi) ? guided_pdf(bs.pdf, wi) : 0.0f;
     weight = pdf > 0 ? bs.weight * (bs.pdf / pdf) : Vec3f{};
+    sharp = pdf > 0 ? bs.sharp * (bs.pdf / pdf) : Vec3f{};
     return wi;
   }
   // Where a ray leaving toward wi starts: off the surface on wi's side.
@@ -350,7 +356,8 @@ class PathTracer {
         sample_environment_(lights.environment.emits() && (lights.environment.sampled_as_light() ||
                                                            settings.light_sampling == LightSampling::lights_only)),
         lights_along_rays_(settings.light_sampling != LightSampling::bsdf_only &&
-                           (!lights.suns.empty() || sample_environment_)) {
+                           (!lights.suns.empty() || sample_environment_)),
+        soft_environment_(lights.environment.soft()) {
     // The brightest sun guides the directions drawn in the water.
     float brightest = 0;
     for (const SunCone& sun : lights.suns)
@@ -358,12 +365,12 @@ class PathTracer {
     if (sun_) guide_ = &sun_->axis;
   }
 
-  Vec3f trace(Ray ray, FirstSurface* first, const KnownHit* known, Vec3f* indirect) {
+  Vec3f trace(Ray ray, FirstSurface* first, const KnownHit* known, Vec3f* smooth) {
     const Light l = walk({ray, {1, 1, 1}, 0, false, 0}, first, true, known);
     const float limit = settings_.clamp_indirect, peak = max_component(l.indirect);
     const Vec3f clamped = limit > 0 && peak > limit ? l.indirect * (limit / peak) : l.indirect;
-    if (indirect) *indirect = clamped;
-    return l.direct + clamped;
+    if (smooth) *smooth = l.soft + clamped;
+    return l.direct + l.soft + clamped;
   }
 
  private:
@@ -399,28 +406,50 @@ class PathTracer {
     // draws, rather than by a caustic that only those rays could find
     // (fireflies). The bodies cast no shadow.
     bool past_clear = false;
+    // Per channel, the share of the ray's weight at that vertex from lobes
+    // that blur the environment, where it is soft (Received::soft); zero
+    // for a camera ray.
+    Vec3f soft_share;
+  };
+  // Light arriving at a vertex or along a ray, for the denoiser's split
+  // (LightSplit): `soft` is the environment's, when it is soft, through the
+  // lobes that blur it; `sharp` the rest.
+  struct Received {
+    Vec3f sharp, soft;
   };
   // Light a path brings back, by how many scattering vertices it passed.
   struct Light {
-    Vec3f direct;    // at most one vertex: light seen directly or reflected once
+    Vec3f direct;    // at most one vertex: light seen directly or reflected once, but for
+    Vec3f soft;      // Received::soft after one vertex (see trace_radiance)
     Vec3f indirect;  // two or more
     void add(Vec3f c, int vertices) { (vertices <= 1 ? direct : indirect) += c; }
+    void add(const Received& r, Vec3f throughput, int vertices) {
+      if (vertices == 1) {
+        direct += throughput * r.sharp, soft += throughput * r.soft;
+      } else {
+        add(throughput * (r.sharp + r.soft), vertices);
+      }
+    }
   };
   // What the environment and the suns send along a ray that meets nothing,
   // weighted against the chance that light sampling found it (per unit throughput).
-  Vec3f escaped(const Path& path) const {
+  Received escaped(const Path& path) const {
+    LightParts l;
     if (path.lights_on_line) {
       // The suns' discs are left out. The environment: found by this path
       // alone when it is not sampled as a light, by the line alone when only
       // lights are sampled, else weighted against the line (balance heuristic).
       const EnvironmentLight& env = lights_.environment;
-      const Vec3f l = env.radiance(path.ray.dir);
-      if (!sample_environment_) return l;
-      if (settings_.light_sampling != LightSampling::mis) return {};
-      return l * (path.scatter_pdf / (path.scatter_pdf + path.line_density * env.pdf(path.ray.dir)));
+      const Vec3f dir = path.ray.dir;
+      if (!sample_environment_) l.environment = env.radiance(dir);
+      else if (settings_.light_sampling == LightSampling::mis)
+        l.environment = env.radiance(dir) * (path.scatter_pdf / (path.scatter_pdf + path.line_density * env.pdf(dir)));
+    } else {
+      l = escaped_light(lights_, path.ray.origin, path.ray.dir, sample_environment_,
+                        [&](auto light_pdf) { return escape_weight(path.after_vertex, path.scatter_pdf, light_pdf); });
     }
-    return escaped_light(lights_, path.ray.origin, path.ray.dir, sample_environment_,
-                         [&](auto light_pdf) { return escape_weight(path.after_vertex, path.scatter_pdf, light_pdf); });
+    const Vec3f soft = l.environment * path.soft_share;
+    return {l.lights + l.environment - soft, soft};
   }
   // Follows the path to its end; `first` receives its first surface; `split`
   // splits its first segment through the medium (see there); `known` is the
@@ -446,7 +475,7 @@ class PathTracer {
   // The suns' and the environment's single scattering along that segment,
   // per unit throughput; `own` is the density of the segment's own
   // scattering point, which may find the environment too (see there).
-  Vec3f line_scattering(const Ray& ray, float t0, float t1, const ChannelMixture& line, const ChannelMixture& own);
+  Received line_scattering(const Ray& ray, float t0, float t1, const ChannelMixture& line, const ChannelMixture& own);
   static constexpr int kLineStrata = 1;
   // A scattering point on the segment [t0, t1] of a ray through the water,
   // drawn from `own` (the extinction truncated to the segment): its
@@ -487,7 +516,7 @@ class PathTracer {
   // Next-event estimation at a vertex: one sample of each sun and of the
   // environment (unless they are estimated along the camera ray: `on_line`),
   // and of the emissive triangles.
-  Vec3f direct_light(const Vertex& v, float time, bool on_line, bool past_clear);
+  Received direct_light(const Vertex& v, float time, bool on_line, bool past_clear);
 
   // The weight, for a ray that left a scattering vertex by its own sampling
   // with density scatter_pdf, of light it finds that light sampling could
@@ -523,6 +552,9 @@ class PathTracer {
   // scattering vertex): always, unless only BSDF and phase sampling may find
   // the lights.
   const bool lights_along_rays_;
+  // EnvironmentLight::soft: its light after lobes that blur it is smooth
+  // across the picture (Received::soft).
+  const bool soft_environment_;
   const SunCone* sun_ = nullptr;  // the brightest sun, if any
   const Vec3f* guide_ = nullptr;  // toward it
 };
@@ -576,9 +608,9 @@ float PathTracer::emitter_pdf(const Hit& hit, Vec3f dir) const {
   return cos_light > 0 ? e.probability(i) / e.triangles[i].area * d * d / cos_light : 0.0f;
 }
 
-Vec3f PathTracer::direct_light(const Vertex& v, float time, bool on_line, bool past_clear) {
-  Vec3f sum;
-  if (settings_.light_sampling == LightSampling::bsdf_only) return sum;
+PathTracer::Received PathTracer::direct_light(const Vertex& v, float time, bool on_line, bool past_clear) {
+  Received out;
+  if (settings_.light_sampling == LightSampling::bsdf_only) return out;
   for (const SunCone& sun : on_line ? std::span<const SunCone>() : std::span(lights_.suns)) {
     const Vec3f wi = sample_cone(sun, sampler_.next2());
     float scatter_pdf;
@@ -587,23 +619,28 @@ Vec3f PathTracer::direct_light(const Vertex& v, float time, bool on_line, bool p
     const Vec3f tr = visibility(v.origin_toward(wi), wi, time, past_clear);
     if (max_component(tr) <= 0) continue;
     // Uniform cone sampling: pdf = 1 / solid angle, so L / pdf = the irradiance.
-    sum += f * tr * sun_radiance(sun, v.p()) * (sun.solid_angle * nee_weight(1 / sun.solid_angle, scatter_pdf));
+    out.sharp += f * tr * sun_radiance(sun, v.p()) * (sun.solid_angle * nee_weight(1 / sun.solid_angle, scatter_pdf));
   }
-  if (!world_.emitters.triangles.empty()) sum += emitter_light(v, time, past_clear);
+  if (!world_.emitters.triangles.empty()) out.sharp += emitter_light(v, time, past_clear);
   const EnvironmentLight& env = lights_.environment;
   if (sample_environment_ && !on_line) {
     float pdf = 0;
     const Vec3f wi = env.sample(sampler_.next2(), pdf);
     if (pdf > 0) {
       float scatter_pdf;
-      const Vec3f f = v.value(wi, scatter_pdf);
+      Vec3f sharp;
+      const Vec3f f = v.value(wi, scatter_pdf, &sharp);
       if (max_component(f) > 0) {
         const Vec3f tr = visibility(v.origin_toward(wi), wi, time, past_clear);
-        if (max_component(tr) > 0) sum += f * tr * env.radiance(wi) * (nee_weight(pdf, scatter_pdf) / pdf);
+        if (max_component(tr) > 0) {
+          const Vec3f l = tr * env.radiance(wi) * (nee_weight(pdf, scatter_pdf) / pdf);
+          const Vec3f soft = soft_environment_ ? (f - sharp) * l : Vec3f{};
+          out.sharp += f * l - soft, out.soft += soft;
+        }
       }
     }
   }
-  return sum;
+  return out;
 }
 
 // Single scattering along a camera ray through the water is most of what it
@@ -636,12 +673,13 @@ ChannelMixture PathTracer::line_points(const Ray& ray, float t0, float t1) const
 // So the sky seen through Snell's window, the other half of the water's
 // glow, gets the line's several points too, and no shadow ray at the
 // scattering point itself.
-Vec3f PathTracer::line_scattering(const Ray& ray, float t0, float t1, const ChannelMixture& line,
-                                  const ChannelMixture& own) {
+PathTracer::Received PathTracer::line_scattering(const Ray& ray, float t0, float t1, const ChannelMixture& line,
+                                                 const ChannelMixture& own) {
   const Medium& m = *medium_;
   const EnvironmentLight& env = lights_.environment;
   const bool weigh_against_own = settings_.light_sampling == LightSampling::mis;
-  Vec3f sum;
+  Received sum;
+  Vec3f& environment = soft_environment_ ? sum.soft : sum.sharp;  // the phase function blurs it
   if (max_component(m.scattering) <= 0) return sum;
   for (int k = 0; k < line.count(); ++k) {
     const float xi = sampler_.next();
@@ -656,7 +694,7 @@ Vec3f PathTracer::line_scattering(const Ray& ray, float t0, float t1, const Chan
         const Vec3f tr = visibility(p, wi, ray.time, true);
         if (max_component(tr) <= 0) continue;
         const float phase = hg_phase(m.anisotropy, dot(ray.dir, wi));
-        sum += scattered * tr * sun_radiance(sun, p) * (phase * sun.solid_angle / density);
+        sum.sharp += scattered * tr * sun_radiance(sun, p) * (phase * sun.solid_angle / density);
       }
       if (!sample_environment_) continue;
       float env_pdf = 0;
@@ -668,7 +706,7 @@ Vec3f PathTracer::line_scattering(const Ray& ray, float t0, float t1, const Chan
       const Vec3f tr = visibility(p, wi, ray.time, true);
       if (max_component(tr) <= 0) continue;
       const float others = weigh_against_own ? own.pdf(t) * own_pdf : 0.0f;
-      sum += scattered * phase * tr * env.radiance(wi) / (density * env_pdf + others);
+      environment += scattered * phase * tr * env.radiance(wi) / (density * env_pdf + others);
     }
   }
   return sum;
@@ -676,14 +714,18 @@ Vec3f PathTracer::line_scattering(const Ray& ray, float t0, float t1, const Chan
 
 void PathTracer::next_event(Path& path, const Vertex& v, Light& light, bool on_line) {
   path.past_clear = path.past_clear || !v.clear();
-  light.add(path.throughput * direct_light(v, path.ray.time, on_line, path.past_clear), path.depth + 1);
+  light.add(direct_light(v, path.ray.time, on_line, path.past_clear), path.throughput, path.depth + 1);
   path.lights_on_line = on_line;
 }
 
 bool PathTracer::go_on(Path& path, const Vertex& v) {
-  Vec3f weight;
-  const Vec3f wi = v.sample(sampler_, weight, path.scatter_pdf);
+  Vec3f weight, sharp;
+  const Vec3f wi = v.sample(sampler_, weight, path.scatter_pdf, sharp);
   if (!(path.scatter_pdf > 0)) return false;
+  auto share = [](float part, float all) { return all > 0 ? std::clamp(part / all, 0.0f, 1.0f) : 0.0f; };
+  path.soft_share = soft_environment_ ? Vec3f{share(weight.x - sharp.x, weight.x), share(weight.y - sharp.y, weight.y),
+                                              share(weight.z - sharp.z, weight.z)}
+                                      : Vec3f{};
   path.throughput *= weight;
   // The cone goes on from its footprint here, spread wider by the scattering
   // (kBounceConeSpread: after a bounce, textures are seen blurred).
@@ -736,7 +778,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
         if (path.depth < settings_.max_depth) {
           const ChannelMixture own(t0, t1, sigma_t);
           const ChannelMixture line = line_points(ray, t0, t1);
-          if (lights_along_rays_) light.add(path.throughput * line_scattering(ray, t0, t1, line, own), path.depth + 1);
+          if (lights_along_rays_) light.add(line_scattering(ray, t0, t1, line, own), path.throughput, path.depth + 1);
           if (const auto [t, pdf, weight] = scattering_point(own, t0, t1); pdf > 0) {
             Path branch = path;
             branch.throughput *= weight;
@@ -744,7 +786,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
             if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light,
                         lights_along_rays_)) {
               const Light more = walk(branch, nullptr, false);
-              light.direct += more.direct, light.indirect += more.indirect;
+              light.direct += more.direct, light.soft += more.soft, light.indirect += more.indirect;
             }
           }
         }
@@ -789,7 +831,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
     // end_goes_on), unless it goes on from the segment's scattering point.
     bool goes_on = false;
     if (!found) {
-      light.add(path.throughput * escaped(path), path.depth);
+      light.add(escaped(path), path.throughput, path.depth);
     } else {
       // An emitter met by the path: weighted against the chance that
       // next-event estimation would have found it.
@@ -836,8 +878,8 @@ PreparedLights prepare_lights(const Lights& lights, const std::optional<Medium>&
 }
 
 Vec3f trace_path(const World& world, const PreparedLights& lights, const Ray& ray, const RenderSettings& settings,
-                 Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known, Vec3f* indirect) {
-  return PathTracer(world, lights, settings, sampler, rays).trace(ray, first, known, indirect);
+                 Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known, Vec3f* smooth) {
+  return PathTracer(world, lights, settings, sampler, rays).trace(ray, first, known, smooth);
 }
 
 }  // namespace finray::render

@@ -67,6 +67,13 @@ inline Vec3f sun_radiance(const SunCone& sun, Vec3f p) {
   return sun.irradiance * (c / sun.solid_angle);
 }
 
+// Light by where it comes from.
+struct LightParts {
+  Vec3f lights;       // the suns and the emissive triangles
+  Vec3f environment;  // the sky or its map
+  Vec3f sum() const { return lights + environment; }
+};
+
 // What the environment and the suns' discs send along a ray from `origin`
 // that meets nothing. Each light's share is multiplied by weight(light_pdf),
 // its MIS weight given a function that returns the density with which light
@@ -75,37 +82,41 @@ inline Vec3f sun_radiance(const SunCone& sun, Vec3f p) {
 // `suns` false leaves the suns' discs out (their light along this ray was
 // estimated another way).
 template <class Weight>
-Vec3f escaped_light(const PreparedLights& lights, Vec3f origin, Vec3f dir, bool sampled, Weight weight,
-                    bool suns = true) {
+LightParts escaped_light(const PreparedLights& lights, Vec3f origin, Vec3f dir, bool sampled, Weight weight,
+                         bool suns = true) {
   const EnvironmentLight& env = lights.environment;
-  Vec3f sum = env.radiance(dir);
-  if (sampled) sum *= weight([&] { return env.pdf(dir); });
+  LightParts out{{}, env.radiance(dir)};
+  if (sampled) out.environment *= weight([&] { return env.pdf(dir); });
   if (suns)
     for (const SunCone& sun : lights.suns)
       if (dot(dir, sun.axis) >= sun.cos_max)
-        sum += sun_radiance(sun, origin) * weight([&] { return 1 / sun.solid_angle; });
-  return sum;
+        out.lights += sun_radiance(sun, origin) * weight([&] { return 1 / sun.solid_angle; });
+  return out;
 }
 
 // The path tracer itself: trace_radiance's long way.
 Vec3f trace_path(const World& world, const PreparedLights& lights, const Ray& ray, const RenderSettings& settings,
-                 Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known, Vec3f* indirect);
+                 Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known, Vec3f* smooth);
 
 // Radiance arriving along the ray. `rays` counts the rays traced (closest-hit
 // and shadow); `first`, when given, receives the first surface the ray meets;
 // `known`, when given, is the ray's own closest hit, not traced again (nor
-// counted); `indirect`, when given, receives the part of the radiance that
+// counted); `smooth`, when given, receives the part of the radiance that
+// varies smoothly across the picture, for the denoiser (LightSplit): what
 // passed two or more scattering vertices (after RenderSettings::
-// clamp_indirect). A ray known to meet nothing, through no water (most camera
-// rays of a fish in open water), takes the short way: no path, no MIS weights.
+// clamp_indirect), and the environment's light after one vertex that blurs
+// it (a vertex in the water, or a surface with no near-mirror lobe), where
+// the environment holds no concentrated light (EnvironmentLight::soft). A
+// ray known to meet nothing, through no water (most camera rays of a fish in
+// open water), takes the short way: no path, no MIS weights.
 inline Vec3f trace_radiance(const World& world, const PreparedLights& lights, const Ray& ray,
                             const RenderSettings& settings, Sampler& sampler, std::uint64_t& rays,
-                            FirstSurface* first = nullptr, const KnownHit* known = nullptr, Vec3f* indirect = nullptr) {
+                            FirstSurface* first = nullptr, const KnownHit* known = nullptr, Vec3f* smooth = nullptr) {
   if (known && !known->hit && !world.medium) {
-    if (indirect) *indirect = {};
-    return escaped_light(lights, ray.origin, ray.dir, false, [](auto) { return 1.0f; });
+    if (smooth) *smooth = {};
+    return escaped_light(lights, ray.origin, ray.dir, false, [](auto) { return 1.0f; }).sum();
   }
-  return trace_path(world, lights, ray, settings, sampler, rays, first, known, indirect);
+  return trace_path(world, lights, ray, settings, sampler, rays, first, known, smooth);
 }
 
 }  // namespace finray::render

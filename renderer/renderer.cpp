@@ -42,7 +42,7 @@ bool cut_away(const Material& material, const Mesh& mesh, std::uint32_t tri, flo
 // What a pixel's samples add up to while a tile row renders.
 struct PixelSum {
   Vec3f sum, sum2, albedo, normal;
-  Vec3f indirect, indirect2, direct2;  // for LightSplit
+  Vec3f smooth, smooth2, sharp2;  // for LightSplit
   int samples = 0, covered = 0;
   float nearest = std::numeric_limits<float>::infinity(), part = -1, sun = 0;
 };
@@ -140,16 +140,16 @@ class FrameSampler {
         const KnownHit known{found[k] ? &hits[k] : nullptr};
         const Ray ray = rays_of_.ray(queries[k]);
         FirstSurface first;
-        Vec3f indirect;
+        Vec3f smooth;
         const Vec3f l = trace_radiance(world_, prepared_, ray, settings_, samplers[k], rays, layers_ ? &first : nullptr,
-                                       &known, split_ ? &indirect : nullptr);
+                                       &known, split_ ? &smooth : nullptr);
         PixelSum& p = sums[active[k]];
         ++p.samples;
         if (isfinite(l)) {  // a NaN or inf sample is dropped, not poisoning the pixel
           p.sum += l, p.sum2 += l * l;
           if (split_) {
-            const Vec3f direct = l - indirect;
-            p.indirect += indirect, p.indirect2 += indirect * indirect, p.direct2 += direct * direct;
+            const Vec3f sharp = l - smooth;
+            p.smooth += smooth, p.smooth2 += smooth * smooth, p.sharp2 += sharp * sharp;
           }
         }
         if (first.hit) {
@@ -190,9 +190,9 @@ class FrameSampler {
       image_.at(x, y) = p.sum / spp;
       if (variance_) variance_->at(x, y) = variance_of_mean(p.sum, p.sum2, p.samples);
       if (split_) {
-        split_->indirect.at(x, y) = p.indirect / spp;
-        split_->indirect_variance.at(x, y) = variance_of_mean(p.indirect, p.indirect2, p.samples);
-        split_->direct_variance.at(x, y) = variance_of_mean(p.sum - p.indirect, p.direct2, p.samples);
+        split_->smooth.at(x, y) = p.smooth / spp;
+        split_->smooth_variance.at(x, y) = variance_of_mean(p.smooth, p.smooth2, p.samples);
+        split_->sharp_variance.at(x, y) = variance_of_mean(p.sum - p.smooth, p.sharp2, p.samples);
       }
       if (layers_ && !layers_->samples.empty()) layers_->samples[pixel] = spp;
       if (layers_ && p.covered > 0) {

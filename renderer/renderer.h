@@ -30,9 +30,8 @@ struct FrameExtras {
   // and the denoiser need.
   bool variance = false;
   bool layers = false;  // albedo, normal, depth, part, alpha (and spp when adaptive)
-  // The light that passed two or more scattering vertices apart from the
-  // rest, each with its variance of the mean (what the denoiser filters
-  // apart: RenderedFrame::split).
+  // The smooth light apart from the sharp light (LightSplit), each with its
+  // variance of the mean (what the denoiser filters apart: RenderedFrame::split).
   bool split = false;
 };
 

@@ -117,14 +117,17 @@ TEST(RenderSmoke, TravellingFishAndFollowingCamera) {
 namespace finray::app {
 namespace {
 
-// The water scene, small, with motion blur, through the whole frame loop: its
-// EXR holds every layer, named, finite, and a header that says what rendered it.
+// The water scene, small, with motion blur, denoised, through the whole
+// frame loop: its EXR holds every layer, named (the noisy beauty and its
+// smooth light beside the denoised one), finite, and a header that says what
+// rendered it.
 TEST(RenderSmoke, WaterFrameHasEveryLayerFiniteAndNamed) {
   Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/water.json");
   scene.settings.width = 64;
   scene.settings.height = 36;
   scene.settings.spp = 2;
   scene.shutter = 0.5f;
+  scene.denoise = true;
   scene.format = OutputFormat::exr;
   scene.output_dir = std::filesystem::temp_directory_path() / "finray_smoke_water";
   std::filesystem::remove_all(scene.output_dir);
@@ -132,7 +135,8 @@ TEST(RenderSmoke, WaterFrameHasEveryLayerFiniteAndNamed) {
   ASSERT_TRUE(render_frames(scene, rig, {3}, {}, [](const FrameReport&) {}));
   const render::ImageChannels c = render::read_channels(frame_path(scene.output_dir, 3, "exr"));
   ASSERT_EQ(c.width, 64);
-  for (const char* name : {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y", "N.Z", "Z", "id"})
+  for (const char* name : {"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B", "N.X", "N.Y", "N.Z", "Z", "id",
+                           "sun", "noisy.R", "noisy.G", "noisy.B", "smooth.R", "smooth.G", "smooth.B"})
     ASSERT_GE(c.find(name), 0) << name;
   for (float v : c.values) ASSERT_TRUE(std::isfinite(v));
   std::string parts;

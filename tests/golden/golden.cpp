@@ -84,10 +84,9 @@ DenoiseInput read_denoise_input() {
   };
   const int rgb[] = {channel("R"), channel("G"), channel("B")};
   const int var[] = {channel("variance.R"), channel("variance.G"), channel("variance.B")};
-  const int indirect[] = {channel("indirect.R"), channel("indirect.G"), channel("indirect.B")};
-  const int direct_var[] = {channel("direct_variance.R"), channel("direct_variance.G"), channel("direct_variance.B")};
-  const int indirect_var[] = {channel("indirect_variance.R"), channel("indirect_variance.G"),
-                              channel("indirect_variance.B")};
+  const int smooth[] = {channel("smooth.R"), channel("smooth.G"), channel("smooth.B")};
+  const int sharp_var[] = {channel("sharp_variance.R"), channel("sharp_variance.G"), channel("sharp_variance.B")};
+  const int smooth_var[] = {channel("smooth_variance.R"), channel("smooth_variance.G"), channel("smooth_variance.B")};
   const int albedo[] = {channel("albedo.R"), channel("albedo.G"), channel("albedo.B")};
   const int normal[] = {channel("N.X"), channel("N.Y"), channel("N.Z")};
   const int alpha = channel("A"), depth = channel("Z"), part = channel("id"), sun = channel("sun");
@@ -97,9 +96,9 @@ DenoiseInput read_denoise_input() {
       for (int c = 0; c < 3; ++c) {
         in.beauty.at(x, y)[c] = ch.at(x, y, rgb[c]);
         in.variance.at(x, y)[c] = ch.at(x, y, var[c]);
-        in.split.indirect.at(x, y)[c] = ch.at(x, y, indirect[c]);
-        in.split.direct_variance.at(x, y)[c] = ch.at(x, y, direct_var[c]);
-        in.split.indirect_variance.at(x, y)[c] = ch.at(x, y, indirect_var[c]);
+        in.split.smooth.at(x, y)[c] = ch.at(x, y, smooth[c]);
+        in.split.sharp_variance.at(x, y)[c] = ch.at(x, y, sharp_var[c]);
+        in.split.smooth_variance.at(x, y)[c] = ch.at(x, y, smooth_var[c]);
         in.layers.albedo.at(x, y)[c] = ch.at(x, y, albedo[c]);
         in.layers.normal.at(x, y)[c] = ch.at(x, y, normal[c]);
       }
@@ -114,9 +113,9 @@ DenoiseInput read_denoise_input() {
 void write_denoise_golden() {
   const Render noisy = render_case(denoise_case(), kDenoiseSpp, 2000);
   const render::NamedImage extra[] = {{"variance", &noisy.variance},
-                                      {"indirect", &noisy.split.indirect},
-                                      {"direct_variance", &noisy.split.direct_variance},
-                                      {"indirect_variance", &noisy.split.indirect_variance}};
+                                      {"smooth", &noisy.split.smooth},
+                                      {"sharp_variance", &noisy.split.sharp_variance},
+                                      {"smooth_variance", &noisy.split.smooth_variance}};
   render::write_exr_layers(denoise_path(false), noisy.mean, noisy.layers, {}, extra);
   const DenoiseInput in = read_denoise_input();
   render::write_exr(denoise_path(true), render::denoise(in.beauty, in.layers, in.split, kDenoiseSettings),

@@ -699,7 +699,9 @@ TEST(Analytic, SkylightScatteredOnceAlongARayThroughSnellsWindow) {
                      .up = {0, 1, 0},
                      .projection = Projection::orthographic,
                      .ortho_height = 0.01f};
-    const Image img = r.render(cam, uniform_sky(sky), {.width = 4, .height = 4, .spp = 1024, .max_depth = 1}, 0).image;
+    const RenderedFrame f =
+        r.render(cam, uniform_sky(sky), {.width = 4, .height = 4, .spp = 1024, .max_depth = 1}, 0, {.split = true});
+    const Image& img = f.image;
     for (int c = 0; c < 3; ++c) {
       const double sigma_t = water.absorption[c] + water.scattering[c];
       const double length = dir.y > 0 ? depth / dir.y : 40 / sigma_t;  // endless: 40 mean free paths
@@ -722,8 +724,60 @@ TEST(Analytic, SkylightScatteredOnceAlongARayThroughSnellsWindow) {
       }
       const double expect = water.scattering[c] * sum * (length / kT);
       EXPECT_NEAR(mean_of(img, c), expect, 0.02 * expect) << "channel " << c << ", ray " << dir.y;
+      // The sky's light scattered once is smooth (LightSplit): all of it.
+      EXPECT_EQ(mean_of(f.split.smooth, c), mean_of(img, c)) << "channel " << c << ", ray " << dir.y;
     }
   }
+}
+
+// The light split for the denoiser (LightSplit), direct light only: on a
+// matte floor under a uniform sky and a sun, the smooth part is the sky's
+// light, albedo x radiance (BSDF sampling finds the uniform sky without
+// variance), and the sharp part the sun's, albedo / pi E cos; a polished
+// coat's reflection of the sky is sharp (about its Fresnel, 0.035 to 0.06
+// from straight above), a rough coat's smooth; a map holding a sun is no
+// soft environment, and all its light is sharp. The parts add up to the
+// beauty.
+TEST(Analytic, TheSmoothLightIsTheSoftEnvironmentThroughBlurringLobes) {
+  const float albedo = 0.6f, sky = 0.5f, theta = radians(30);
+  auto render = [&](const Material& m, const Lights& lights) {
+    Renderer r;
+    r.set_materials({m});
+    r.add_mesh(make_floor(0, 10), false);
+    r.commit();
+    const Camera cam{.position = {0, 6, 0.01f}, .look_at = {0, 0, 0}, .up = {0, 0, -1}, .fov_deg = 40};
+    RenderedFrame f = r.render(cam, lights, {.width = 16, .height = 16, .spp = 64, .max_depth = 1}, 0, {.split = true});
+    for (std::size_t i = 0; i < f.image.pixels.size(); ++i)
+      EXPECT_LE(max_component(f.split.smooth.pixels[i]), max_component(f.image.pixels[i]) * (1 + 1e-5f));
+    return f;
+  };
+  Lights sun_and_sky = uniform_sky(sky);
+  sun_and_sky.suns.push_back(
+      {.direction = {std::sin(theta), std::cos(theta), 0}, .irradiance = {2, 2, 2}, .angular_diameter_deg = 0.5f});
+  const RenderedFrame matte = render(lambert(albedo), sun_and_sky);
+  EXPECT_NEAR(mean_of(matte.split.smooth), albedo * sky, 1e-4);
+  EXPECT_NEAR(mean_of(matte.image) - mean_of(matte.split.smooth), albedo / kPi * 2 * std::cos(theta), 2e-3);
+
+  auto coated = [&](float coat_roughness) {
+    Material m = lambert(albedo);
+    m.coat = 1, m.coat_roughness = coat_roughness;
+    return m;
+  };
+  const RenderedFrame polished = render(coated(0.05f), uniform_sky(sky));
+  const double polished_sharp = mean_of(polished.image) - mean_of(polished.split.smooth);
+  EXPECT_GT(polished_sharp, 0.035 * sky);
+  EXPECT_LT(polished_sharp, 0.06 * sky);
+  const RenderedFrame rough = render(coated(0.5f), uniform_sky(sky));
+  EXPECT_NEAR(mean_of(rough.image) - mean_of(rough.split.smooth), 0, 1e-6);
+
+  Lights map = uniform_sky(0);
+  auto texels = std::make_shared<Image>(make_image(64, 32));
+  for (Vec3f& p : texels->pixels) p = {sky, sky, sky};
+  texels->at(10, 6) = {3000, 3000, 3000};  // a sun in the map
+  map.environment = EnvironmentMap{texels};
+  const RenderedFrame hdri = render(lambert(albedo), map);
+  EXPECT_GT(mean_of(hdri.image), 0.9 * albedo * sky);
+  EXPECT_EQ(mean_of(hdri.split.smooth), 0);
 }
 
 // Adaptive sampling: on a floor half in a wide sun's penumbra (the shadow of

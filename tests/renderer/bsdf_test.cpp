@@ -117,6 +117,49 @@ TEST(Bsdf, GgxReflectanceNeverExceedsOne) {
               0.01f);
 }
 
+// The sharp part of a BSDF (BsdfValue::sharp, for the denoiser's split) is
+// its lobes of GGX alpha under kSharpAlpha: a polished coat's reflection and
+// a smooth dielectric's, never the diffuse base or a rough lobe. Evaluated
+// and sampled alike, it is at most the whole.
+TEST(Bsdf, TheSharpPartIsTheNearMirrorLobes) {
+  const Vec3f wo{0.6f, 0, 0.8f}, mirror{-0.6f, 0, 0.8f}, aside{0.3f, 0.5f, std::sqrt(1 - 0.34f)};
+  auto coated = [](float coat_roughness) {
+    return Material{.base_color = {0.5f, 0.5f, 0.5f}, .roughness = 0.6f, .coat = 1, .coat_roughness = coat_roughness};
+  };
+  auto value = [&](const Material& m, Vec3f wi) { return evaluate_bsdf(bsdf_at(make_surface(m), wo), wi); };
+  // Polished: toward the mirror direction nearly all of it is the coat's;
+  // aside, only the base (and the rough specular) is left, none of it sharp.
+  const BsdfValue polished = value(coated(0.05f), mirror), polished_aside = value(coated(0.05f), aside);
+  EXPECT_GT(polished.sharp.x, 0.9f * polished.f.x);
+  EXPECT_LE(polished.sharp.x, polished.f.x);
+  EXPECT_LT(polished_aside.sharp.x, 1e-3f * polished_aside.f.x);
+  // A rough coat (alpha 0.25), a rough specular layer (alpha 0.25) and the base: none sharp.
+  EXPECT_EQ(value(coated(0.5f), mirror).sharp, Vec3f{});
+  EXPECT_EQ(value(Material{.roughness = 0.5f}, mirror).sharp, Vec3f{});
+  // A smooth dielectric is all sharp; a frosted one none.
+  const BsdfValue glass = value(Material{.roughness = 0.05f, .refraction_ior = 1.5f}, mirror);
+  EXPECT_GT(glass.f.x, 0);
+  EXPECT_EQ(glass.sharp, glass.f);
+  EXPECT_EQ(value(Material{.roughness = 0.6f, .refraction_ior = 1.5f}, mirror).sharp, Vec3f{});
+  // Sampled, the sharp part's mean is the coat's share of the albedo.
+  const BsdfAt b = bsdf_at(make_surface(coated(0.05f)), wo);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0, 1);
+  Vec3f all, sharp;
+  const int n = 100000;
+  for (int i = 0; i < n; ++i) {
+    const float lobe = u(rng), a = u(rng);
+    const BsdfSample bs = sample_bsdf(b, lobe, {a, u(rng)});
+    if (!(bs.pdf > 0)) continue;
+    EXPECT_LE(bs.sharp.x, bs.weight.x * (1 + 1e-5f));
+    all += bs.weight / float(n), sharp += bs.sharp / float(n);
+  }
+  // The coat's reflectance seen at cos 0.8: its Fresnel, about 0.04 to 0.05.
+  EXPECT_GT(sharp.x, 0.03f);
+  EXPECT_LT(sharp.x, 0.07f);
+  EXPECT_GT(all.x, 0.3f);
+}
+
 // A thin sheet with diffuse transmission sends the share `transmission` of
 // the light to the far side, cosine-distributed, in its transmission colour
 // (white here), and reflects the rest in its base colour.

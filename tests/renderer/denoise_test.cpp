@@ -145,11 +145,11 @@ SplitNoisy make_split_noisy(int w, int h, int edge) {
       for (int c = 0; c < 3; ++c) {
         const float d = direct[c] + noise(std::uint32_t(6 * i) + c, direct_sigma);
         const float ind = indirect[c] + noise(std::uint32_t(6 * i + 3) + c, indirect_sigma * indirect[c] / 0.1f);
-        s.split.indirect.at(x, y)[c] = ind;
+        s.split.smooth.at(x, y)[c] = ind;
         s.n.beauty.at(x, y)[c] = d + ind;
-        s.split.direct_variance.at(x, y)[c] = direct_sigma * direct_sigma;
-        s.split.indirect_variance.at(x, y)[c] = std::pow(indirect_sigma * indirect[c] / 0.1f, 2.0f);
-        s.n.variance.at(x, y)[c] = s.split.direct_variance.at(x, y)[c] + s.split.indirect_variance.at(x, y)[c];
+        s.split.sharp_variance.at(x, y)[c] = direct_sigma * direct_sigma;
+        s.split.smooth_variance.at(x, y)[c] = std::pow(indirect_sigma * indirect[c] / 0.1f, 2.0f);
+        s.n.variance.at(x, y)[c] = s.split.sharp_variance.at(x, y)[c] + s.split.smooth_variance.at(x, y)[c];
       }
       if (surface) {
         s.n.layers.alpha[i] = 1;
@@ -214,13 +214,13 @@ TEST(DenoiseSplit, KeepsIndirectLightThatIsLinearInTheFeatures) {
       s.n.layers.depth[i] = 2 + 0.01f * float(x), s.n.layers.sun[i] = sun;
       const Vec3f light =
           Vec3f{0.02f, 0.1f, 0.09f} * (1 + 0.8f * normal.y + 0.5f * albedo + 0.4f * sun + 0.002f * float(y));
-      s.split.indirect.at(x, y) = light, s.split.indirect_variance.at(x, y) = {};
+      s.split.smooth.at(x, y) = light, s.split.smooth_variance.at(x, y) = {};
       s.n.beauty.at(x, y) = s.direct_truth.at(x, y) + light;
-      s.split.direct_variance.at(x, y) = {};
+      s.split.sharp_variance.at(x, y) = {};
       s.n.truth.at(x, y) = s.n.beauty.at(x, y);
     }
   for (int radius : {0, 4, 16}) {
-    const Image out = denoise(s.n.beauty, s.n.layers, s.split, {.indirect_radius = radius});
+    const Image out = denoise(s.n.beauty, s.n.layers, s.split, {.smooth_radius = radius});
     EXPECT_LT(rmse(out, s.n.truth), 1e-4) << "radius " << radius;
   }
 }
@@ -241,8 +241,8 @@ TEST(DenoiseSplit, FitsTheOpenWatersDirectLightByPlanes) {
       const Vec3f direct = surface ? Vec3f{0.5f, 0.5f, 0.5f} : Vec3f{0.02f, 0.05f, 0.05f} * (1 + float(x) / float(w));
       s.direct_truth.at(x, y) = direct, s.n.truth.at(x, y) = direct;
       for (int c = 0; c < 3; ++c) s.n.beauty.at(x, y)[c] = direct[c] + noise(std::uint32_t(5 * i) + c, sigma);
-      s.split.direct_variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
-      s.split.indirect.at(x, y) = {}, s.split.indirect_variance.at(x, y) = {};
+      s.split.sharp_variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
+      s.split.smooth.at(x, y) = {}, s.split.smooth_variance.at(x, y) = {};
       s.n.layers.alpha[i] = surface ? 1.0f : 0.0f;
       s.n.layers.albedo.at(x, y) = surface ? Vec3f{0.5f, 0.5f, 0.5f} : Vec3f{};
       s.n.layers.normal.at(x, y) = surface ? Vec3f{0, 0, 1} : Vec3f{};
@@ -283,20 +283,20 @@ TEST(DenoiseSplit, ChoosesItsWindowsByTheNoise) {
         s.indirect_truth.at(x, y) = light;
         s.n.truth.at(x, y) = s.direct_truth.at(x, y) + light;
         s.n.beauty.at(x, y) = s.direct_truth.at(x, y) + noisy;
-        s.split.indirect.at(x, y) = noisy, s.split.indirect_variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
-        s.split.direct_variance.at(x, y) = {};
+        s.split.smooth.at(x, y) = noisy, s.split.smooth_variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
+        s.split.sharp_variance.at(x, y) = {};
       }
     return s;
   };
   const SplitNoisy clean = bumped(0.002f), noisy = bumped(0.1f);
   const double clean_auto = rmse(denoise(clean.n.beauty, clean.n.layers, clean.split), clean.n.truth);
   const double clean_wide =
-      rmse(denoise(clean.n.beauty, clean.n.layers, clean.split, {.indirect_radius = 16}), clean.n.truth);
+      rmse(denoise(clean.n.beauty, clean.n.layers, clean.split, {.smooth_radius = 16}), clean.n.truth);
   EXPECT_LT(clean_auto, clean_wide / 4) << clean_auto << " against " << clean_wide;
   EXPECT_LT(clean_auto, 0.002);
   const double noisy_auto = rmse(denoise(noisy.n.beauty, noisy.n.layers, noisy.split), noisy.n.truth);
   const double noisy_narrow =
-      rmse(denoise(noisy.n.beauty, noisy.n.layers, noisy.split, {.indirect_radius = 2}), noisy.n.truth);
+      rmse(denoise(noisy.n.beauty, noisy.n.layers, noisy.split, {.smooth_radius = 2}), noisy.n.truth);
   EXPECT_LT(noisy_auto, noisy_narrow / 1.5) << noisy_auto << " against " << noisy_narrow;
 }
 
@@ -309,13 +309,13 @@ TEST(DenoiseSplit, IsTheSameWhateverTheThreadCount) {
 
 TEST(DenoiseSplit, RejectsANegativeIndirectRadiusOrRegularisation) {
   const SplitNoisy s = make_split_noisy(8, 8, 4);
-  EXPECT_THROW(denoise(s.n.beauty, s.n.layers, s.split, {.indirect_radius = -1}), std::invalid_argument);
-  EXPECT_THROW(denoise(s.n.beauty, s.n.layers, s.split, {.indirect_eps = -1e-3f}), std::invalid_argument);
+  EXPECT_THROW(denoise(s.n.beauty, s.n.layers, s.split, {.smooth_radius = -1}), std::invalid_argument);
+  EXPECT_THROW(denoise(s.n.beauty, s.n.layers, s.split, {.smooth_eps = -1e-3f}), std::invalid_argument);
 }
 
 TEST(DenoiseSplit, RejectsASplitOfAnotherSize) {
   SplitNoisy s = make_split_noisy(8, 8, 4);
-  s.split.indirect = make_image(4, 4);
+  s.split.smooth = make_image(4, 4);
   EXPECT_THROW(denoise(s.n.beauty, s.n.layers, s.split), std::invalid_argument);
 }
 

@@ -76,6 +76,22 @@ TEST(Environment, SamplingDensityMatchesAndIsUnbiased) {
 // cumulative weight holds it, worked out here by summing the weights in
 // order (rows first, then the row's columns), with rows and columns of no
 // weight, which nothing may land in, and u on the guide table's own steps.
+// A soft environment (EnvironmentLight::soft) has no direction brighter
+// than kSoftPeak times its mean: the procedural sky, above the water or
+// through Snell's window, and an even map are; a map holding a sun is not.
+TEST(Environment, SoftWithoutAConcentratedLight) {
+  const Sky sky;
+  EXPECT_TRUE(EnvironmentLight(sky, std::nullopt).soft());
+  EXPECT_TRUE(EnvironmentLight(sky, std::nullopt, /*under_water=*/true).soft());
+  auto map = std::make_shared<Image>(make_image(64, 32));
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 64; ++x) map->at(x, y) = Vec3f{0.2f, 0.3f, 0.4f} * (1 + float(y) / 32);
+  EXPECT_TRUE(EnvironmentLight(sky, EnvironmentMap{map, 2, 0}).soft());
+  map->at(40, 6) = {2000, 1800, 1500};
+  EXPECT_FALSE(EnvironmentLight(sky, EnvironmentMap{map, 2, 0}).soft());
+  EXPECT_FALSE(EnvironmentLight(Sky{{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, std::nullopt).soft());  // no light at all
+}
+
 TEST(Environment, TableSamplingInvertsTheCumulativeWeights) {
   const int w = 7, h = 5;
   std::vector<float> weights(w * h);

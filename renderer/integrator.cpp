@@ -503,6 +503,8 @@ class PathTracer {
     throughput = throughput / q;
     return true;
   }
+  // The FirstSurface of a camera ray that meets sp (its `hit`).
+  FirstSurface first_surface(const Ray& ray, const Hit& hit, const SurfacePoint& sp);
   // FirstSurface::sun at sp.
   float sun_share(const SurfacePoint& sp) const {
     const float cos_sun = sun_ ? dot(sp.ns, sun_->axis) : 0.0f;
@@ -606,6 +608,36 @@ float PathTracer::emitter_pdf(const Hit& hit, Vec3f dir) const {
   const float cos_light = std::abs(dot(normalize(hit.ng), dir));
   const float d = hit.t;
   return cos_light > 0 ? e.probability(i) / e.triangles[i].area * d * d / cos_light : 0.0f;
+}
+
+// A clear refracting body (an eye's cornea) is seen through: its distance
+// and part are the first surface's, but its albedo, normal and sun's share
+// are those of the surface the ray meets refracted straight through it (and
+// through up to three more such boundaries), so that the denoiser keeps the
+// iris and the pupil behind a cornea. (The paths themselves are scattered
+// both ways by the rough boundary, and the reflected ones would leave the
+// body's white in a pixel's mean albedo as speckles.)
+FirstSurface PathTracer::first_surface(const Ray& ray, const Hit& hit, const SurfacePoint& sp) {
+  auto albedo = [](const SurfacePoint& at) { return at.material->base_color * at.in.color; };
+  FirstSurface out{true, hit.t, albedo(sp), sp.ns, sp.part, sun_share(sp)};
+  SurfacePoint at = sp;
+  Ray r = ray;
+  for (int k = 0; k < 4 && at.material->refraction_ior > 0; ++k) {
+    // Snell's law about the shading normal (it faces the ray), from outside
+    // the body into it or back out.
+    const float ior = at.material->refraction_ior, eta = at.in.from_inside ? ior : 1 / ior;
+    const float cos_i = -dot(at.ns, r.dir), sin2_t = eta * eta * std::max(0.0f, 1 - cos_i * cos_i);
+    if (sin2_t >= 1) break;  // total internal reflection
+    const Vec3f dir = normalize(r.dir * eta + at.ns * (eta * cos_i - std::sqrt(1 - sin2_t)));
+    const float scale = 1 + max_component(Vec3f{std::abs(at.p.x), std::abs(at.p.y), std::abs(at.p.z)});
+    r = {at.p + at.ng * (dot(dir, at.ng) > 0 ? 1e-4f : -1e-4f) * scale, dir, r.time, r.cone_width, r.cone_spread};
+    Hit behind;
+    ++rays_;
+    if (!world_.rays.intersect(r.origin, r.dir, 0.0f, kInfinity, r.time, behind, false)) break;
+    at = make_surface_point(world_, r, behind, r.cone_width + r.cone_spread * behind.t);
+    out.albedo = albedo(at), out.normal = at.ns, out.sun = sun_share(at);
+  }
+  return out;
 }
 
 PathTracer::Received PathTracer::direct_light(const Vertex& v, float time, bool on_line, bool past_clear) {
@@ -757,7 +789,7 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
     std::optional<Path> point_path;
     const SurfacePoint sp =
         found ? make_surface_point(world_, ray, *hit, ray.cone_width + ray.cone_spread * hit->t) : SurfacePoint{};
-    if (first && found) *first = {true, hit->t, sp.material->base_color * sp.in.color, sp.ns, sp.part, sun_share(sp)};
+    if (first && found) *first = first_surface(ray, *hit, sp);
     first = nullptr;
 
     float t0, t1;

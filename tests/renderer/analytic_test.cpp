@@ -512,6 +512,36 @@ TEST(Analytic, AClearRefractingBodyIsSeenButCastsNoShadow) {
   }
 }
 
+// The layers see through a clear refracting body, as the denoiser needs
+// behind an eye's cornea: looking down through a clear ball onto a green
+// floor, the centre pixel's albedo and normal are the floor's, its depth and
+// part the ball's; with a matte ball they are the ball's own. Every sample
+// gets them by the same straight refraction, so the albedo has no speckles
+// of the ball's white from the samples its rough boundary reflects.
+TEST(Analytic, TheLayersSeeThroughAClearBody) {
+  for (bool clear : {true, false}) {
+    Renderer r;
+    Material floor = lambert(1);
+    floor.base_color = {0.2f, 0.6f, 0.3f};
+    const Material ball =
+        clear ? Material{.base_color = {1, 1, 1}, .roughness = 0.05f, .refraction_ior = 1.37f} : lambert(0.5f);
+    r.set_materials({floor, ball});
+    r.add_mesh(make_floor(0, 10), false);
+    r.add_mesh(make_sphere({0, 0.6f, 0}, 0.3f, 48, 1), false);
+    r.commit();
+    const RenderSettings s{.width = 9, .height = 9, .spp = 16, .max_depth = 4};
+    const Layers layers = r.render(looking_down(0.1f), uniform_sky(1), s, 0, {.layers = true}).layers;
+    const std::size_t centre = 4 * 9 + 4;
+    EXPECT_NEAR(layers.depth[centre], 3 - 0.9f, 2e-3f) << clear;
+    EXPECT_EQ(layers.part[centre], 1.0f) << clear;
+    EXPECT_EQ(layers.alpha[centre], 1.0f) << clear;
+    const Vec3f expect = clear ? floor.base_color : ball.base_color;
+    for (const Vec3f& albedo : layers.albedo.pixels)
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(albedo[c], expect[c], 1e-5f) << clear;
+    EXPECT_GT(layers.normal.pixels[centre].y, 0.999f) << clear;
+  }
+}
+
 // An alpha-masked quad, half of its texels cut away (a 2x2 checker of
 // alpha), or a blended one of alpha 0.25: a camera sees the sky through it
 // in the share it lets through, and under a zenith sun the floor below it

@@ -7,7 +7,9 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <map>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 #include <vector>
 
@@ -429,6 +431,9 @@ struct Sizes {
 // vary smoothly enough that more cells change nothing one would see (at 720p
 // and 4 spp, 0.0204 from the reference at one pixel a cell, and at 4 cells a radius).
 constexpr int kCellsPerRadius = 4;
+// Below this radius a cell is one pixel, and a fit costs a pixel: regress
+// tries such a radius per tile only where the whole image chose it.
+constexpr int kMinTiledRadius = 2 * kCellsPerRadius;
 struct Grid {
   Grid(int w, int h, int radius)
       : step(std::max(1, radius / kCellsPerRadius)),
@@ -474,18 +479,23 @@ void cell_sums(const Image& colour, const Guides& guides, const Grid& grid, floa
 // The rows of pixels on which the risk of a radius is estimated: the same
 // for every radius.
 constexpr int kRiskRowStep = 8;
+// The risk is summed over square tiles of kRiskTile pixels a side, and the
+// radius chosen per tile (see regress).
+constexpr int kRiskTile = 64;
+int risk_tiles(int w, int h) { return ((w + kRiskTile - 1) / kRiskTile) * ((h + kRiskTile - 1) / kRiskTile); }
 
 // Fits the model of the window about each cell of the grid: the weighted
 // least-squares fit to its pixels, each counting by guides.weight. With
-// `variance` (the colour's, per pixel), returns instead Stein's unbiased
-// risk estimate (SURE; Stein 1981, as Li, Wu & Chuang 2012 choose a
-// filter's scale by it) of the squared error of the model of each pixel's
+// `variance` (the colour's, per pixel), writes to `risk` instead Stein's
+// unbiased risk estimate (SURE; Stein 1981, as Li, Wu & Chuang 2012 choose
+// a filter's scale by it) of the squared error of the model of each pixel's
 // cell's window at the pixel, summed over the pixels of every
-// kRiskRowStep-th row and the channels, each by its weight: the residual,
-// less the noise, plus twice the noise times the pixel's leverage on the fit.
+// kRiskRowStep-th row and the channels, each by its weight, per tile of
+// kRiskTile pixels (row-major): the residual, less the noise, plus twice
+// the noise times the pixel's leverage on the fit.
 template <class Guides>
 std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, const Grid& grid, int radius, float eps,
-                                     const Image* variance = nullptr, double* risk = nullptr) {
+                                     const Image* variance = nullptr, std::vector<double>* risk = nullptr) {
   using N = Sizes<Guides>;
   constexpr int kGuides = N::kGuides, kStats = N::kStats, kPairs = N::kPairs, kCoefficients = N::kCoefficients;
   const int w = colour.width, h = colour.height;
@@ -494,7 +504,8 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
   // Kept when no risk is asked for; every entry is written, so none is zeroed first.
   const std::size_t cells = std::size_t(grid.width) * std::size_t(grid.height);
   std::unique_ptr<float[]> model = risk ? nullptr : std::make_unique_for_overwrite<float[]>(cells * N::kModel);
-  std::vector<double> band_risk(std::size_t((grid.height + kBand - 1) / kBand), 0.0);
+  const int tiles_x = (w + kRiskTile - 1) / kRiskTile;
+  std::vector<std::vector<double>> band_risk(std::size_t((grid.height + kBand - 1) / kBand));
   // The cell rows holding rows of pixels the risk is estimated on: [first, last).
   auto risk_rows = [&](int cy, int& first, int& last) {
     first = (cy * grid.step + kRiskRowStep - 1) / kRiskRowStep * kRiskRowStep;
@@ -502,7 +513,8 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
     return first < last;
   };
   for_bands(grid.height, [&](int y0, int y1) {
-    double& band_sum = band_risk[std::size_t(y0 / kBand)];
+    std::vector<double>& band_sum = band_risk[std::size_t(y0 / kBand)];
+    if (risk) band_sum.assign(std::size_t(risk_tiles(w, h)), 0.0);
     box_means(
         grid.width, grid.height, grid.cell_radius, y0, y1,
         [&](int cy) {
@@ -556,49 +568,30 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
                   double predicted = out[3 * kGuides + ch];
                   for (int k = 0; k < kGuides; ++k) predicted += double(out[3 * k + ch]) * f[k];
                   const double residual = predicted - double(colour.pixels[i][ch]), noise = variance->pixels[i][ch];
-                  band_sum += weight * (residual * residual - noise + 2 * noise * leverage);
+                  band_sum[std::size_t((y / kRiskTile) * tiles_x + x / kRiskTile)] +=
+                      weight * (residual * residual - noise + 2 * noise * leverage);
                 }
               }
           }
         });
   });
   if (risk) {
-    *risk = 0;
-    for (double r : band_risk) *risk += r;
+    risk->assign(std::size_t(risk_tiles(w, h)), 0.0);
+    for (const std::vector<double>& band : band_risk)
+      for (std::size_t t = 0; t < band.size(); ++t) (*risk)[t] += band[t];
   }
   return model;
 }
 
-// Filters by the windows' models of `radius` (when 0, the radius of the
-// least risk estimate found): each pixel's value is the mean of the models
-// of the windows about the cells near it, interpolated between the cells'
-// centres and evaluated at its guides (0 where no window near it has a model).
+// Filters by the windows' models of `radius`: each pixel's value is the
+// mean of the models of the windows about the cells near it, interpolated
+// between the cells' centres and evaluated at its guides (0 where no window
+// near it has a model).
 template <class Guides>
-Image regress(const Image& colour, const Image& variance, const Guides& guides, int radius, float eps) {
+Image regress_at(const Image& colour, const Guides& guides, int radius, float eps) {
   using N = Sizes<Guides>;
   constexpr int kGuides = N::kGuides, kCoefficients = N::kCoefficients, kModel = N::kModel;
   const int w = colour.width, h = colour.height;
-  if (radius <= 0) {
-    // From the square root of the image's height (the best at 96x54 and at
-    // 1280x720 with few samples), twice as wide if that is better, else
-    // halved while that is better.
-    auto risk_at = [&](int r) {
-      double risk = 0;
-      fit_windows(colour, guides, Grid(w, h, r), r, eps, &variance, &risk);
-      return risk;
-    };
-    radius = std::max(2, int(std::lround(std::sqrt(double(h)))));
-    double least = risk_at(radius);
-    if (const double wider = risk_at(2 * radius); wider < least) {
-      radius *= 2;
-    } else {
-      for (int r = radius / 2; r >= 2; r /= 2) {
-        const double risk = risk_at(r);
-        if (!(risk < least)) break;
-        least = risk, radius = r;
-      }
-    }
-  }
   const Grid grid(w, h, radius);
   const std::unique_ptr<float[]> model = fit_windows(colour, guides, grid, radius, eps);
   // The mean of the models of the windows about each cell.
@@ -645,6 +638,82 @@ Image regress(const Image& colour, const Image& variance, const Guides& guides, 
       }
     }
   });
+  return out;
+}
+
+// regress_at `radius`, or, when it is 0, at the radii of least risk
+// estimate. Their search starts from the square root of the image's height
+// (the best at 96x54 and at 1280x720 with few samples), twice as wide if
+// that is better, else halved while that is better. The radius found and
+// its neighbours in that ladder (about half and twice it) of kMinTiledRadius
+// or more are then each taken where their risk is least, tile by tile
+// (kRiskTile), blended between the tiles' centres: the open water behind a
+// fish wants windows twice as wide as the fish does (at 720p and 4 spp, 54
+// pixels against 27), and one radius for the image chose between them by a
+// hair's difference in the sum.
+template <class Guides>
+Image regress(const Image& colour, const Image& variance, const Guides& guides, int radius, float eps) {
+  if (radius > 0) return regress_at(colour, guides, radius, eps);
+  const int w = colour.width, h = colour.height;
+  std::map<int, std::vector<double>> risks;  // per tile, by radius
+  auto risk_at = [&](int r) {
+    std::vector<double>& tiles = risks[r];
+    if (tiles.empty()) fit_windows(colour, guides, Grid(w, h, r), r, eps, &variance, &tiles);
+    return std::accumulate(tiles.begin(), tiles.end(), 0.0);
+  };
+  const int start = std::max(2, int(std::lround(std::sqrt(double(h)))));
+  std::vector<int> ladder{2 * start};  // the radii searched, widest first
+  for (int r = start; r >= 2; r /= 2) ladder.push_back(r);
+  std::size_t at = 1;  // the one found, in the ladder
+  double least = risk_at(start);
+  if (risk_at(2 * start) < least) {
+    at = 0;
+  } else {
+    for (; at + 1 < ladder.size(); ++at) {
+      const double risk = risk_at(ladder[at + 1]);
+      if (!(risk < least)) break;
+      least = risk;
+    }
+  }
+  // It and its neighbours in the ladder (whose risks are known but for at
+  // most one), narrowest first.
+  std::vector<int> radii;
+  for (std::size_t k = std::min(at + 1, ladder.size() - 1) + 1; k-- > (at > 0 ? at - 1 : 0);)
+    if (k == at || ladder[k] >= kMinTiledRadius) radii.push_back(ladder[k]);
+  for (int r : radii) risk_at(r);
+  // Per tile, which radius has the least risk; the one found for the whole
+  // image where none has less (a tile of no pixel that counts, none at all).
+  const int tiles_x = (w + kRiskTile - 1) / kRiskTile, tiles_y = (h + kRiskTile - 1) / kRiskTile;
+  const auto found = std::size_t(std::find(radii.begin(), radii.end(), ladder[at]) - radii.begin());
+  std::vector<std::size_t> best(std::size_t(tiles_x) * std::size_t(tiles_y), found);
+  for (std::size_t t = 0; t < best.size(); ++t)
+    for (std::size_t k = 0; k < radii.size(); ++k)
+      if (risks[radii[k]][t] < risks[radii[best[t]]][t]) best[t] = k;
+  Image out = make_image(w, h);
+  for (std::size_t k = 0; k < radii.size(); ++k) {
+    if (std::find(best.begin(), best.end(), k) == best.end()) continue;  // taken nowhere
+    const Image part = regress_at(colour, guides, radii[k], eps);
+    for_bands(h, [&](int y0, int y1) {
+      for (int y = y0; y < y1; ++y) {
+        // Its share: the tiles' choices, bilinear between their centres.
+        const float gy = std::clamp((float(y) + 0.5f) / kRiskTile - 0.5f, 0.0f, float(tiles_y - 1));
+        const int ty0 = int(gy), ty1 = std::min(ty0 + 1, tiles_y - 1);
+        const float fy = gy - float(ty0);
+        for (int x = 0; x < w; ++x) {
+          const float gx = std::clamp((float(x) + 0.5f) / kRiskTile - 0.5f, 0.0f, float(tiles_x - 1));
+          const int tx0 = int(gx), tx1 = std::min(tx0 + 1, tiles_x - 1);
+          const float fx = gx - float(tx0);
+          auto is = [&](int tx, int ty) {
+            return best[std::size_t(ty) * std::size_t(tiles_x) + std::size_t(tx)] == k ? 1.0f : 0.0f;
+          };
+          const float share = (1 - fy) * ((1 - fx) * is(tx0, ty0) + fx * is(tx1, ty0)) +
+                              fy * ((1 - fx) * is(tx0, ty1) + fx * is(tx1, ty1));
+          const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+          out.pixels[i] += part.pixels[i] * share;
+        }
+      }
+    });
+  }
   return out;
 }
 

@@ -300,6 +300,34 @@ TEST(DenoiseSplit, ChoosesItsWindowsByTheNoise) {
   EXPECT_LT(noisy_auto, noisy_narrow / 1.5) << noisy_auto << " against " << noisy_narrow;
 }
 
+// The windows' size is chosen tile by tile: bumps of light on the left,
+// nearly noise-free, want narrow windows; a flat, noisy right half wants wide
+// ones. The frame filtered so is nearer the truth than at any one radius
+// (0.0068 against 0.0087 at the best, 5 pixels).
+TEST(DenoiseSplit, ChoosesItsWindowsTileByTile) {
+  const int w = 256, h = 128;
+  SplitNoisy s = make_split_noisy(w, h, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      const bool left = x < w / 2;
+      const float dx = float(x % 32 - 16), dy = float(y % 32 - 16), sigma = left ? 0.004f : 0.1f;
+      const Vec3f light = Vec3f{0.02f, 0.1f, 0.09f} * (left ? 1 + 2 * std::exp(-(dx * dx + dy * dy) / 50) : 1.0f);
+      const Vec3f noisy = light + Vec3f{noise(std::uint32_t(9 * i), sigma), noise(std::uint32_t(9 * i + 1), sigma),
+                                        noise(std::uint32_t(9 * i + 2), sigma)};
+      s.indirect_truth.at(x, y) = light;
+      s.n.truth.at(x, y) = s.direct_truth.at(x, y) + light;
+      s.n.beauty.at(x, y) = s.direct_truth.at(x, y) + noisy;
+      s.split.smooth.at(x, y) = noisy, s.split.smooth_variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
+      s.split.sharp_variance.at(x, y) = {};
+    }
+  const double tiled = rmse(denoise(s.n.beauty, s.n.layers, s.split), s.n.truth);
+  for (int radius : {2, 5, 8, 11, 16, 22}) {
+    const double one = rmse(denoise(s.n.beauty, s.n.layers, s.split, {.smooth_radius = radius}), s.n.truth);
+    EXPECT_LT(tiled, 0.85 * one) << tiled << " against " << one << " at radius " << radius;
+  }
+}
+
 TEST(DenoiseSplit, IsTheSameWhateverTheThreadCount) {
   const SplitNoisy s = make_split_noisy(70, 45, 30);
   const Image all = denoise(s.n.beauty, s.n.layers, s.split);

@@ -162,4 +162,15 @@ inline void make_basis(Vec3f n, Vec3f& t, Vec3f& b) {
   b = {c, sign + n.y * n.y * a, -n.y};
 }
 
+// The unit direction i refracted through the unit normal n (dot(n, i) < 0),
+// eta the index of refraction it leaves over the one it enters (Snell's
+// law); false at total internal reflection.
+inline bool refract(Vec3f i, Vec3f n, float eta, Vec3f& t) {
+  const float cos_i = -dot(n, i);
+  const float sin2_t = eta * eta * std::max(0.0f, 1 - cos_i * cos_i);
+  if (sin2_t >= 1) return false;
+  t = i * eta + n * (eta * cos_i - std::sqrt(1 - sin2_t));
+  return true;
+}
+
 }  // namespace finray

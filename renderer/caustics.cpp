@@ -18,16 +18,6 @@ struct Wave {
 constexpr Wave kWaves[] = {{2, 0, 0.0f},  {1, 2, 1.7f},  {-2, 1, 4.1f},  {3, 1, 2.3f},
                            {-1, 3, 5.3f}, {4, -2, 0.9f}, {-3, -3, 3.3f}, {5, 2, 2.9f}};
 
-// Refraction of the unit direction i through the unit normal n (n . i < 0)
-// from a medium of index eta_i into one of eta_t; false at total internal reflection.
-bool refract(Vec3f i, Vec3f n, float eta, Vec3f& t) {
-  const float cos_i = -dot(n, i);
-  const float sin2_t = eta * eta * std::max(0.0f, 1 - cos_i * cos_i);
-  if (sin2_t >= 1) return false;
-  t = i * eta + n * (eta * cos_i - std::sqrt(1 - sin2_t));
-  return true;
-}
-
 }  // namespace
 
 CausticPattern::CausticPattern(const Caustics& caustics, Vec3f toward_sun, float time)

@@ -583,6 +583,19 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
   return model;
 }
 
+// The two of `count` cells (of 1 / inv_size pixels each, along a row or a
+// column) between whose centres pixel p lies, and the weight of the second
+// (at either end, the end cell twice).
+struct Between {
+  int lo, hi;
+  float t;
+};
+inline Between between_centres(int p, float inv_size, int count) {
+  const float g = std::clamp((float(p) + 0.5f) * inv_size - 0.5f, 0.0f, float(count - 1));
+  const int lo = std::min(int(g), count - 1);
+  return {lo, std::min(lo + 1, count - 1), g - float(lo)};
+}
+
 // Filters by the windows' models of `radius`: each pixel's value is the
 // mean of the models of the windows about the cells near it, interpolated
 // between the cells' centres and evaluated at its guides (0 where no window
@@ -611,13 +624,9 @@ Image regress_at(const Image& colour, const Guides& guides, int radius, float ep
     float c[kModel], f[kGuides];
     for (int y = y0; y < y1; ++y) {
       // Between the centres of the cells about the pixel (bilinear; at one pixel a cell, the cell's own).
-      const float gy = std::clamp((float(y) + 0.5f) * inv_step - 0.5f, 0.0f, float(grid.height - 1));
-      const int cy0 = std::min(int(gy), grid.height - 1), cy1 = std::min(cy0 + 1, grid.height - 1);
-      const float ty = gy - float(cy0);
+      const auto [cy0, cy1, ty] = between_centres(y, inv_step, grid.height);
       for (int x = 0; x < w; ++x) {
-        const float gx = std::clamp((float(x) + 0.5f) * inv_step - 0.5f, 0.0f, float(grid.width - 1));
-        const int cx0 = std::min(int(gx), grid.width - 1), cx1 = std::min(cx0 + 1, grid.width - 1);
-        const float tx = gx - float(cx0);
+        const auto [cx0, cx1, tx] = between_centres(x, inv_step, grid.width);
         auto at = [&](int cx, int cy) {
           return &mean[(std::size_t(cy) * std::size_t(grid.width) + std::size_t(cx)) * kModel];
         };
@@ -696,13 +705,9 @@ Image regress(const Image& colour, const Image& variance, const Guides& guides, 
     for_bands(h, [&](int y0, int y1) {
       for (int y = y0; y < y1; ++y) {
         // Its share: the tiles' choices, bilinear between their centres.
-        const float gy = std::clamp((float(y) + 0.5f) / kRiskTile - 0.5f, 0.0f, float(tiles_y - 1));
-        const int ty0 = int(gy), ty1 = std::min(ty0 + 1, tiles_y - 1);
-        const float fy = gy - float(ty0);
+        const auto [ty0, ty1, fy] = between_centres(y, 1.0f / kRiskTile, tiles_y);
         for (int x = 0; x < w; ++x) {
-          const float gx = std::clamp((float(x) + 0.5f) / kRiskTile - 0.5f, 0.0f, float(tiles_x - 1));
-          const int tx0 = int(gx), tx1 = std::min(tx0 + 1, tiles_x - 1);
-          const float fx = gx - float(tx0);
+          const auto [tx0, tx1, fx] = between_centres(x, 1.0f / kRiskTile, tiles_x);
           auto is = [&](int tx, int ty) {
             return best[std::size_t(ty) * std::size_t(tiles_x) + std::size_t(tx)] == k ? 1.0f : 0.0f;
           };

@@ -623,12 +623,12 @@ FirstSurface PathTracer::first_surface(const Ray& ray, const Hit& hit, const Sur
   SurfacePoint at = sp;
   Ray r = ray;
   for (int k = 0; k < 4 && at.material->refraction_ior > 0; ++k) {
-    // Snell's law about the shading normal (it faces the ray), from outside
-    // the body into it or back out.
-    const float ior = at.material->refraction_ior, eta = at.in.from_inside ? ior : 1 / ior;
-    const float cos_i = -dot(at.ns, r.dir), sin2_t = eta * eta * std::max(0.0f, 1 - cos_i * cos_i);
-    if (sin2_t >= 1) break;  // total internal reflection
-    const Vec3f dir = normalize(r.dir * eta + at.ns * (eta * cos_i - std::sqrt(1 - sin2_t)));
+    // About the shading normal (it faces the ray), from outside the body
+    // into it or back out.
+    const float ior = at.material->refraction_ior;
+    Vec3f dir;
+    if (!refract(r.dir, at.ns, at.in.from_inside ? ior : 1 / ior, dir)) break;  // total internal reflection
+    dir = normalize(dir);
     const float scale = 1 + max_component(Vec3f{std::abs(at.p.x), std::abs(at.p.y), std::abs(at.p.z)});
     r = {at.p + at.ng * (dot(dir, at.ng) > 0 ? 1e-4f : -1e-4f) * scale, dir, r.time, r.cone_width, r.cone_spread};
     Hit behind;

@@ -104,9 +104,10 @@ Vec3f trace_path(const World& world, const PreparedLights& lights, const Ray& ra
 // counted); `smooth`, when given, receives the part of the radiance that
 // varies smoothly across the picture, for the denoiser (LightSplit): what
 // passed two or more scattering vertices (after RenderSettings::
-// clamp_indirect), and the environment's light after one vertex that blurs
-// it (a vertex in the water, or a surface with no near-mirror lobe), where
-// the environment holds no concentrated light (EnvironmentLight::soft). A
+// clamp_indirect), and the environment's light after one vertex, through
+// the lobes that blur it (the water's phase function; a surface's lobes but
+// its near-mirror ones, BsdfValue::sharp), where the environment holds no
+// concentrated light (EnvironmentLight::soft). A
 // ray known to meet nothing, through no water (most camera rays of a fish in
 // open water), takes the short way: no path, no MIS weights.
 inline Vec3f trace_radiance(const World& world, const PreparedLights& lights, const Ray& ray,

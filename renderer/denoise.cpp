@@ -482,7 +482,13 @@ constexpr int kRiskRowStep = 8;
 // The risk is summed over square tiles of kRiskTile pixels a side, and the
 // radius chosen per tile (see regress).
 constexpr int kRiskTile = 64;
-int risk_tiles(int w, int h) { return ((w + kRiskTile - 1) / kRiskTile) * ((h + kRiskTile - 1) / kRiskTile); }
+struct RiskTiles {
+  RiskTiles(int w, int h) : x((w + kRiskTile - 1) / kRiskTile), y((h + kRiskTile - 1) / kRiskTile) {}
+  int x, y;  // tiles across and down
+  std::size_t count() const { return std::size_t(x) * std::size_t(y); }
+  std::size_t at(int tx, int ty) const { return std::size_t(ty) * std::size_t(x) + std::size_t(tx); }
+  std::size_t of_pixel(int px, int py) const { return at(px / kRiskTile, py / kRiskTile); }
+};
 
 // Fits the model of the window about each cell of the grid: the weighted
 // least-squares fit to its pixels, each counting by guides.weight. With
@@ -504,7 +510,7 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
   // Kept when no risk is asked for; every entry is written, so none is zeroed first.
   const std::size_t cells = std::size_t(grid.width) * std::size_t(grid.height);
   std::unique_ptr<float[]> model = risk ? nullptr : std::make_unique_for_overwrite<float[]>(cells * N::kModel);
-  const int tiles_x = (w + kRiskTile - 1) / kRiskTile;
+  const RiskTiles tiles(w, h);
   std::vector<std::vector<double>> band_risk(std::size_t((grid.height + kBand - 1) / kBand));
   // The cell rows holding rows of pixels the risk is estimated on: [first, last).
   auto risk_rows = [&](int cy, int& first, int& last) {
@@ -514,7 +520,7 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
   };
   for_bands(grid.height, [&](int y0, int y1) {
     std::vector<double>& band_sum = band_risk[std::size_t(y0 / kBand)];
-    if (risk) band_sum.assign(std::size_t(risk_tiles(w, h)), 0.0);
+    if (risk) band_sum.assign(tiles.count(), 0.0);
     box_means(
         grid.width, grid.height, grid.cell_radius, y0, y1,
         [&](int cy) {
@@ -568,15 +574,14 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
                   double predicted = out[3 * kGuides + ch];
                   for (int k = 0; k < kGuides; ++k) predicted += double(out[3 * k + ch]) * f[k];
                   const double residual = predicted - double(colour.pixels[i][ch]), noise = variance->pixels[i][ch];
-                  band_sum[std::size_t((y / kRiskTile) * tiles_x + x / kRiskTile)] +=
-                      weight * (residual * residual - noise + 2 * noise * leverage);
+                  band_sum[tiles.of_pixel(x, y)] += weight * (residual * residual - noise + 2 * noise * leverage);
                 }
               }
           }
         });
   });
   if (risk) {
-    risk->assign(std::size_t(risk_tiles(w, h)), 0.0);
+    risk->assign(tiles.count(), 0.0);
     for (const std::vector<double>& band : band_risk)
       for (std::size_t t = 0; t < band.size(); ++t) (*risk)[t] += band[t];
   }
@@ -692,9 +697,9 @@ Image regress(const Image& colour, const Image& variance, const Guides& guides, 
   for (int r : radii) risk_at(r);
   // Per tile, which radius has the least risk; the one found for the whole
   // image where none has less (a tile of no pixel that counts, none at all).
-  const int tiles_x = (w + kRiskTile - 1) / kRiskTile, tiles_y = (h + kRiskTile - 1) / kRiskTile;
+  const RiskTiles tiles(w, h);
   const auto found = std::size_t(std::find(radii.begin(), radii.end(), ladder[at]) - radii.begin());
-  std::vector<std::size_t> best(std::size_t(tiles_x) * std::size_t(tiles_y), found);
+  std::vector<std::size_t> best(tiles.count(), found);
   for (std::size_t t = 0; t < best.size(); ++t)
     for (std::size_t k = 0; k < radii.size(); ++k)
       if (risks[radii[k]][t] < risks[radii[best[t]]][t]) best[t] = k;
@@ -705,12 +710,10 @@ Image regress(const Image& colour, const Image& variance, const Guides& guides, 
     for_bands(h, [&](int y0, int y1) {
       for (int y = y0; y < y1; ++y) {
         // Its share: the tiles' choices, bilinear between their centres.
-        const auto [ty0, ty1, fy] = between_centres(y, 1.0f / kRiskTile, tiles_y);
+        const auto [ty0, ty1, fy] = between_centres(y, 1.0f / kRiskTile, tiles.y);
         for (int x = 0; x < w; ++x) {
-          const auto [tx0, tx1, fx] = between_centres(x, 1.0f / kRiskTile, tiles_x);
-          auto is = [&](int tx, int ty) {
-            return best[std::size_t(ty) * std::size_t(tiles_x) + std::size_t(tx)] == k ? 1.0f : 0.0f;
-          };
+          const auto [tx0, tx1, fx] = between_centres(x, 1.0f / kRiskTile, tiles.x);
+          auto is = [&](int tx, int ty) { return best[tiles.at(tx, ty)] == k ? 1.0f : 0.0f; };
           const float share = (1 - fy) * ((1 - fx) * is(tx0, ty0) + fx * is(tx1, ty0)) +
                               fy * ((1 - fx) * is(tx0, ty1) + fx * is(tx1, ty1));
           const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);

@@ -138,7 +138,7 @@ EnvironmentLight::EnvironmentLight(const Sky& sky, const std::optional<Environme
     }
   }
   std::vector<float> weights(std::size_t(w) * std::size_t(h));
-  double total = 0, over_sphere = 0, sphere = 0;
+  double over_sphere = 0, sphere = 0;  // luminance and solid angle, over the sphere
   float peak = 0;
   for (int y = 0; y < h; ++y) {
     const float sin_theta = std::sin(kPi * (float(y) + 0.5f) / float(h));
@@ -147,18 +147,18 @@ EnvironmentLight::EnvironmentLight(const Sky& sky, const std::optional<Environme
           latlong_to_direction({(float(x) + 0.5f) / float(w), (float(y) + 0.5f) / float(h)}, rotation_deg_);
       const Vec3f l = map_ && !under_water_ ? map_->at(x, y) * scale_ : radiance(dir);
       const float lum = std::max(0.0f, luminance(l));
-      weights[std::size_t(y) * std::size_t(w) + std::size_t(x)] = std::isfinite(lum) ? lum * sin_theta : 0;
-      total += std::isfinite(lum) ? lum : 0;
-      if (std::isfinite(lum)) over_sphere += double(lum * sin_theta), peak = std::max(peak, lum);
-      sphere += sin_theta;
+      float& weight = weights[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+      weight = std::isfinite(lum) ? lum * sin_theta : 0;
+      if (std::isfinite(lum)) peak = std::max(peak, lum);
+      over_sphere += weight, sphere += sin_theta;
     }
   }
-  emits_ = total > 0;
+  emits_ = over_sphere > 0;
   soft_ = emits_ && peak <= kSoftPeak * float(over_sphere / sphere);
   if (!emits_) return;
   // A floor keeps every direction samplable where the table is black but a
   // neighbour's light (or the sky's curve between texel centres) is not.
-  const float floor = 0.01f * float(std::accumulate(weights.begin(), weights.end(), 0.0) / double(weights.size()));
+  const float floor = 0.01f * float(over_sphere / double(weights.size()));
   for (float& v : weights) v += floor;
   distribution_ = Distribution2D(std::move(weights), w, h);
 }

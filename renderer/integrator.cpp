@@ -233,6 +233,12 @@ class ChannelMixture {
   int count_ = 0;
 };
 
+// How far off a surface at p a ray leaving it starts, against rounding in
+// the hit point: relative to p's magnitude.
+inline float ray_offset(Vec3f p) {
+  return 1e-4f * (1 + max_component(Vec3f{std::abs(p.x), std::abs(p.y), std::abs(p.z)}));
+}
+
 // What a path vertex does to light: a surface's BSDF or the medium's phase
 // function, as f |cos| (or the phase) and the density of sampling it.
 class Vertex {
@@ -249,8 +255,7 @@ class Vertex {
         clear_(sp.material->refraction_ior > 0) {
     make_basis(n_, t_, b_);
     bsdf_ = bsdf_at(make_surface(*sp.material, sp.in), local(-dir));
-    const float scale = 1 + max_component(Vec3f{std::abs(p_.x), std::abs(p_.y), std::abs(p_.z)});
-    eps_ = 1e-4f * scale;
+    eps_ = ray_offset(p_);
   }
   // A medium vertex at p, reached travelling along `dir`. `guide`, when
   // given, is the direction toward the sun: see sample().
@@ -620,8 +625,10 @@ float PathTracer::emitter_pdf(const Hit& hit, Vec3f dir) const {
 FirstSurface PathTracer::first_surface(const Ray& ray, const Hit& hit, const SurfacePoint& sp) {
   auto albedo = [](const SurfacePoint& at) { return at.material->base_color * at.in.color; };
   FirstSurface out{true, hit.t, albedo(sp), sp.ns, sp.part, sun_share(sp)};
-  SurfacePoint at = sp;
+  if (!(sp.material->refraction_ior > 0)) return out;
+  SurfacePoint at = sp;  // copied only here: most first surfaces are not clear
   Ray r = ray;
+  float t = hit.t;  // the length of r up to `at`
   for (int k = 0; k < 4 && at.material->refraction_ior > 0; ++k) {
     // About the shading normal (it faces the ray), from outside the body
     // into it or back out.
@@ -629,12 +636,13 @@ FirstSurface PathTracer::first_surface(const Ray& ray, const Hit& hit, const Sur
     Vec3f dir;
     if (!refract(r.dir, at.ns, at.in.from_inside ? ior : 1 / ior, dir)) break;  // total internal reflection
     dir = normalize(dir);
-    const float scale = 1 + max_component(Vec3f{std::abs(at.p.x), std::abs(at.p.y), std::abs(at.p.z)});
-    r = {at.p + at.ng * (dot(dir, at.ng) > 0 ? 1e-4f : -1e-4f) * scale, dir, r.time, r.cone_width, r.cone_spread};
+    const float offset = dot(dir, at.ng) > 0 ? ray_offset(at.p) : -ray_offset(at.p);
+    r = {at.p + at.ng * offset, dir, r.time, r.cone_width + r.cone_spread * t, r.cone_spread};
     Hit behind;
     ++rays_;
     if (!world_.rays.intersect(r.origin, r.dir, 0.0f, kInfinity, r.time, behind, false)) break;
-    at = make_surface_point(world_, r, behind, r.cone_width + r.cone_spread * behind.t);
+    t = behind.t;
+    at = make_surface_point(world_, r, behind, r.cone_width + r.cone_spread * t);
     out.albedo = albedo(at), out.normal = at.ns, out.sun = sun_share(at);
   }
   return out;

@@ -265,6 +265,18 @@ TEST(DenoiseSplit, FitsTheOpenWatersDirectLightByPlanes) {
   EXPECT_LT(water_error(fitted, 0, edge, false), 1.2 * water_error(plain, 0, edge, false));  // the surface as before
 }
 
+// Pixel (x, y) of s with the smooth light `light`, under Gaussian noise of
+// standard deviation sigma (known to the denoiser), and a noise-free sharp light.
+void set_smooth_light(SplitNoisy& s, int x, int y, Vec3f light, float sigma) {
+  const auto i = std::uint32_t(y * s.n.beauty.width + x);
+  const Vec3f noisy = light + Vec3f{noise(9 * i, sigma), noise(9 * i + 1, sigma), noise(9 * i + 2, sigma)};
+  s.indirect_truth.at(x, y) = light;
+  s.n.truth.at(x, y) = s.direct_truth.at(x, y) + light;
+  s.n.beauty.at(x, y) = s.direct_truth.at(x, y) + noisy;
+  s.split.smooth.at(x, y) = noisy, s.split.smooth_variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
+  s.split.sharp_variance.at(x, y) = {};
+}
+
 // The windows' size follows the noise (Stein's unbiased risk estimate): a
 // narrow bump of indirect light that no feature explains stays when the
 // light is nearly noise-free, and is averaged away only when wide windows
@@ -275,16 +287,8 @@ TEST(DenoiseSplit, ChoosesItsWindowsByTheNoise) {
     SplitNoisy s = make_split_noisy(w, h, 0);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
-        const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
         const float r2 = float((x - 48) * (x - 48) + (y - 32) * (y - 32));
-        const Vec3f light = Vec3f{0.02f, 0.1f, 0.09f} * (1 + 2 * std::exp(-r2 / 18));
-        const Vec3f noisy = light + Vec3f{noise(std::uint32_t(9 * i), sigma), noise(std::uint32_t(9 * i + 1), sigma),
-                                          noise(std::uint32_t(9 * i + 2), sigma)};
-        s.indirect_truth.at(x, y) = light;
-        s.n.truth.at(x, y) = s.direct_truth.at(x, y) + light;
-        s.n.beauty.at(x, y) = s.direct_truth.at(x, y) + noisy;
-        s.split.smooth.at(x, y) = noisy, s.split.smooth_variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
-        s.split.sharp_variance.at(x, y) = {};
+        set_smooth_light(s, x, y, Vec3f{0.02f, 0.1f, 0.09f} * (1 + 2 * std::exp(-r2 / 18)), sigma);
       }
     return s;
   };
@@ -309,17 +313,10 @@ TEST(DenoiseSplit, ChoosesItsWindowsTileByTile) {
   SplitNoisy s = make_split_noisy(w, h, 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
       const bool left = x < w / 2;
-      const float dx = float(x % 32 - 16), dy = float(y % 32 - 16), sigma = left ? 0.004f : 0.1f;
+      const float dx = float(x % 32 - 16), dy = float(y % 32 - 16);
       const Vec3f light = Vec3f{0.02f, 0.1f, 0.09f} * (left ? 1 + 2 * std::exp(-(dx * dx + dy * dy) / 50) : 1.0f);
-      const Vec3f noisy = light + Vec3f{noise(std::uint32_t(9 * i), sigma), noise(std::uint32_t(9 * i + 1), sigma),
-                                        noise(std::uint32_t(9 * i + 2), sigma)};
-      s.indirect_truth.at(x, y) = light;
-      s.n.truth.at(x, y) = s.direct_truth.at(x, y) + light;
-      s.n.beauty.at(x, y) = s.direct_truth.at(x, y) + noisy;
-      s.split.smooth.at(x, y) = noisy, s.split.smooth_variance.at(x, y) = Vec3f{1, 1, 1} * (sigma * sigma);
-      s.split.sharp_variance.at(x, y) = {};
+      set_smooth_light(s, x, y, light, left ? 0.004f : 0.1f);
     }
   const double tiled = rmse(denoise(s.n.beauty, s.n.layers, s.split), s.n.truth);
   for (int radius : {2, 5, 8, 11, 16, 22}) {

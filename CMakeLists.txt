@@ -32,6 +32,16 @@ find_package(TinyGLTF REQUIRED)            # libtinygltf-dev
 find_package(assimp 5 REQUIRED)            # libassimp-dev (model formats beyond glTF)
 find_package(nlohmann_json 3.10 REQUIRED)  # nlohmann-json3-dev
 find_package(CLI11 REQUIRED)               # libcli11-dev
+# OpenCV's core and imgproc alone (libopencv-imgproc-dev), for the photo fish's
+# image work (fish/photo.h). Debian ships OpenCV's CMake config and pkg-config
+# file only in libopencv-dev, which brings every other module (and Qt, VTK):
+# the two libraries are found directly.
+find_path(OpenCV_INCLUDE_DIR opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(OpenCV_CORE_LIBRARY opencv_core REQUIRED)
+find_library(OpenCV_IMGPROC_LIBRARY opencv_imgproc REQUIRED)
+add_library(opencv_imgproc_only INTERFACE)
+target_include_directories(opencv_imgproc_only SYSTEM INTERFACE ${OpenCV_INCLUDE_DIR})
+target_link_libraries(opencv_imgproc_only INTERFACE ${OpenCV_IMGPROC_LIBRARY} ${OpenCV_CORE_LIBRARY})
 
 # Layers, bottom up: core (value types) <- deform, renderer, fish <- swim <- app <- finray.
 add_subdirectory(core)

@@ -37,6 +37,7 @@ fish::GltfAnimation swim_animation(const Scene& scene, const SceneFish& fish, co
   anim.mesh = rig.model.mesh;
   anim.materials = rig.model.materials;
   anim.textures = fish.texture_files;
+  for (const swim::FinRig& f : rig.fins) anim.fins.push_back(f.axis);
   swim::FishPose pose;
   auto add_key = [&](const swim::SwimState& state, float time) {
     swim::pose_into(rig, state, pose);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "app/photo_source.h"
+
 namespace finray::app {
 
 struct RenderArgs {
@@ -85,6 +87,14 @@ struct ExportArgs {
 // or the swim as glTF 2.0 morph targets (--gltf), a looping cycle or the
 // shot's frames baked.
 int run_export(const ExportArgs& args);
+
+struct PhotoArgs {
+  PhotoDesc photo;
+  std::string out;  // FISH.glb or FISH.gltf
+};
+// finray fish-from-photo: the fish of a side photograph, rigged and
+// textured, written as glTF (its fins in the node's extras).
+int run_fish_from_photo(const PhotoArgs& args);
 
 struct FiguresArgs {
   std::string scenes = "scenes/figures";  // folder of figure scenes (fig_*.json)

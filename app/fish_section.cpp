@@ -34,9 +34,52 @@ std::string format_seconds(double t) {
   return s;
 }
 
-// Where the mesh comes from: a model file or a procedural species (its size and resolution read by read_fish).
+constexpr Named<fish::HeadSide> kHeadSides[] = {
+    {"found", fish::HeadSide::found}, {"left", fish::HeadSide::left}, {"right", fish::HeadSide::right}};
+constexpr Named<fish::BodyShape> kBodyShapes[] = {{"found", fish::BodyShape::found},
+                                                  {"compressed", fish::BodyShape::compressed},
+                                                  {"fusiform", fish::BodyShape::fusiform},
+                                                  {"elongate", fish::BodyShape::elongate},
+                                                  {"globular", fish::BodyShape::globular}};
+
+// fish.photo: the side photograph and what the builder is told of it.
+PhotoDesc read_photo_desc(JsonReader photo) {
+  PhotoDesc d;
+  auto file = [&](const char* key) -> std::filesystem::path {
+    if (!photo.has(key)) return {};
+    const std::filesystem::path p = photo.path(key, "");
+    if (!std::filesystem::is_regular_file(p))
+      photo.fail(key, "image file " + p.string() + " does not exist");
+    return p;
+  };
+  if (!photo.has("image")) photo.fail("", "fish.photo needs \"image\": the side photograph");
+  if (!photo.has("length")) photo.fail("", "fish.photo needs \"length\": the fish's length in metres, snout to tail fork");
+  d.image = file("image");
+  d.mask = file("mask");
+  d.top = file("top");
+  fish::PhotoOptions& o = d.options;
+  o.length = float(photo.number("length", o.length, 1e-4, 100));
+  o.head = photo.choice("head", o.head, kHeadSides);
+  o.shape = photo.choice("body_shape", o.shape, kBodyShapes);
+  if (photo.has("width")) o.width = float(photo.number("width", 0.65, 0.05, 3));
+  if (photo.has("eye")) {
+    const std::array<double, 3> e = photo.array3("eye", {0, 0, 0});
+    o.eye = Vec2f{float(e[0]), float(e[1])};
+    if (e[2] > 0) o.eye_radius = float(e[2]);
+  }
+  o.add_pectorals = photo.boolean("pectorals", o.add_pectorals);
+  o.max_texture = photo.integer("max_texture", o.max_texture, 64, 16384);
+  photo.finish();
+  return d;
+}
+
+// Where the mesh comes from: a photograph, a model file or a procedural species (its size and resolution read by read_fish).
 void read_source(JsonReader& fish, FishDesc& f) {
-  if (fish.has("model")) {
+  if (fish.has("photo")) {
+    if (fish.has("species") || fish.has("model"))
+      fish.fail("photo", "give one of \"species\", \"model\" and \"photo\"");
+    f.photo = read_photo_desc(fish.object("photo"));
+  } else if (fish.has("model")) {
     if (fish.has("species")) fish.fail("species", "give either \"species\" or \"model\", not both");
     f.model = fish.path("model", "");
     if (!std::filesystem::is_regular_file(f.model))

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "app/photo_source.h"
 #include "app/json_reader.h"
 #include "fish/fins.h"
 #include "swim/rig.h"
@@ -26,6 +27,7 @@ struct FishDesc {
   std::string species =
       "tuna";  // procedural species (fish/species_list.h) when no model is given, or "fin_box" (Figs. 4.2/4.3)
   std::filesystem::path model;  // a glTF 2.0 file (.gltf or .glb) instead of a species
+  std::optional<PhotoDesc> photo;  // a side photograph instead of a species or a model (fish/photo.h)
   std::string mesh;             // only this mesh or node of the model ("" = all)
   std::optional<Vec3f> head;    // model: direction toward the head in file coordinates (default: found)
   std::optional<Vec3f> up;      // model: dorsal direction in file coordinates (default: +Y)
@@ -58,7 +60,10 @@ inline FinSource fin_source(const FishDesc& f) {
 }
 
 // "tuna", or the model's file name, for messages.
-inline std::string fish_name(const FishDesc& f) { return f.model.empty() ? f.species : f.model.filename().string(); }
+inline std::string fish_name(const FishDesc& f) {
+  if (f.photo) return f.photo->image.stem().string();
+  return f.model.empty() ? f.species : f.model.filename().string();
+}
 
 // The "fish" object of a scene file (its frame rate set by the caller).
 FishDesc read_fish(JsonReader fish);

@@ -135,7 +135,54 @@ struct Args {
   FiguresArgs figures;
   ExportArgs export_args;
   ReportArgs report;
+  PhotoArgs photo;
+  std::vector<float> eye;
+  std::string head = "found", shape = "found";
+  float width = 0, eye_radius = 0;
+  bool no_pectorals = false;
 };
+
+CLI::App* add_photo(CLI::App& cli, Args& a) {
+  CLI::App* cmd = cli.add_subcommand("fish-from-photo", "Build a rigged, textured fish from a side photograph");
+  fish::PhotoOptions& o = a.photo.photo.options;
+  cmd->add_option("image", a.photo.photo.image, "The side view: the fish whole, on a plain background or cut out")
+      ->required();
+  cmd->add_option("--length", o.length, "The fish's length in metres, snout to tail fork")
+      ->required()
+      ->check(number_in(1e-4, 100));
+  cmd->add_option("--out", a.photo.out, "The model to write: FISH.glb (or .gltf)")->required();
+  cmd->add_option("--head", a.head, "Which way the fish faces: left, right or found (default)")
+      ->check(one_of({"left", "right", "found"}));
+  cmd->add_option("--body-shape", a.shape,
+                  "compressed, fusiform, elongate, globular, or found (default, from the side view's proportions)")
+      ->check(one_of({"compressed", "fusiform", "elongate", "globular", "found"}));
+  cmd->add_option("--width", a.width, "The body's greatest width over its greatest depth (default: the shape's)")
+      ->check(number_in(0.05, 3));
+  cmd->add_option("--mask", a.photo.photo.mask, "A mask of the photograph's size, white where the fish is");
+  cmd->add_option("--top", a.photo.photo.top, "A top-view photograph, for the body's width along it");
+  cmd->add_option("--eye", a.eye, "The eye's centre in the photograph: X Y pixels (default: found)")->expected(2);
+  cmd->add_option("--eye-radius", a.eye_radius, "The eye's radius in pixels (default: found)")
+      ->check(number_in(0.5, 1e5));
+  cmd->add_flag("--no-pectorals", a.no_pectorals,
+                "Add no pectoral fins (by default a pair is added: a side view rarely shows them on its outline)");
+  return cmd;
+}
+
+// The photo options the flags gave, beyond those CLI11 wrote in place.
+void finish_photo_args(Args& a) {
+  fish::PhotoOptions& o = a.photo.photo.options;
+  o.head = a.head == "left" ? fish::HeadSide::left : a.head == "right" ? fish::HeadSide::right : fish::HeadSide::found;
+  constexpr std::pair<const char*, fish::BodyShape> shapes[] = {{"compressed", fish::BodyShape::compressed},
+                                                                {"fusiform", fish::BodyShape::fusiform},
+                                                                {"elongate", fish::BodyShape::elongate},
+                                                                {"globular", fish::BodyShape::globular}};
+  for (const auto& [name, shape] : shapes)
+    if (a.shape == name) o.shape = shape;
+  if (a.width > 0) o.width = a.width;
+  if (a.eye.size() == 2) o.eye = Vec2f{a.eye[0], a.eye[1]};
+  if (a.eye_radius > 0) o.eye_radius = a.eye_radius;
+  o.add_pectorals = !a.no_pectorals;
+}
 
 CLI::App* add_render(CLI::App& cli, RenderArgs& a) {
   CLI::App* render_cmd = cli.add_subcommand("render", "Render a scene file to frames");
@@ -265,6 +312,7 @@ int main(int argc, char** argv) {
   const BenchCommands bench = add_bench(cli, args.bench_deform, args.bench_render);
   CLI::App* figures_cmd = add_figures(cli, args.figures);
   CLI::App* export_cmd = add_export(cli, args.export_args);
+  CLI::App* photo_cmd = add_photo(cli, args);
 
   cli.footer(
       "Examples:\n"
@@ -272,6 +320,7 @@ int main(int argc, char** argv) {
       "  finray render scenes/tuna_swim.json --frames 0-47:4 --spp 64 --video out/tuna.mp4\n"
       "  finray info scenes/barramundi.json                   the fish as rigged: parts, fins, axis\n"
       "  finray report scenes/tuna_swim.json                  one page: frames, the fish in 3D, plots\n"
+      "  finray fish-from-photo fish.jpg --length 0.4 --out fish.glb   your own fish, for fish.model\n"
       "Exit status: 0 done; 1 a runtime error (a file could not be written, the renderer failed);\n"
       "2 a usage or scene error (the message names the option, or the file, line and column).");
   // A first word that is neither an option nor a command: say so (CLI11 would say only that a command is required).
@@ -304,6 +353,10 @@ int main(int argc, char** argv) {
     if (*bench.render) return run_bench_render(args.bench_render);
     if (*export_cmd) return run_export(args.export_args);
     if (*figures_cmd) return run_figures(args.figures);
+    if (*photo_cmd) {
+      finish_photo_args(args);
+      return run_fish_from_photo(args.photo);
+    }
   } catch (const SceneError& e) {
     std::cerr << e.what() << "\n";
     return 2;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "app/json_reader.h"
+#include "app/photo_source.h"
 #include "fish/fin_box.h"
 #include "fish/species.h"
 #include "renderer/image_io.h"
@@ -60,7 +61,9 @@ std::vector<std::string> attach_textures(fish::GltfFish& f) {
 // are refined (the model gains vertices) so that they bend.
 std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, fish::FishModel& model) {
   std::vector<fish::FinAxis> fins;
-  const FinSource source = fin_source(desc);
+  // A model file finray wrote names its fins (fish/gltf_writer.h): they are the model's.
+  const FinSource source =
+      desc.fin_source == FinSource::model && !model.fins.empty() ? FinSource::model : fin_source(desc);
   if (source == FinSource::model) fins = model.fins;
   if (source == FinSource::automatic) {
     std::vector<fish::FoundFin> found = fish::find_fins(model, mesh_ray_cast(model.mesh));
@@ -121,7 +124,16 @@ SceneFish make_scene_fish(const FishDesc& desc) {
   SceneFish fish;
   fish::FishModel model;
   std::vector<fish::FinAxis> fins;
-  if (desc.model.empty()) {
+  if (desc.photo) {
+    try {
+      BuiltPhoto built = build_photo_fish(*desc.photo);
+      model = std::move(built.fish.model);
+      fish.warnings = std::move(built.fish.warnings);
+      fish.texture_files = std::move(built.texture_files);
+    } catch (const std::exception& e) {  // the builder's messages name the file
+      throw SceneError(e.what());
+    }
+  } else if (desc.model.empty()) {
     if (desc.species == "fin_box") {
       model = fish::make_fin_box(desc.length);
     } else {

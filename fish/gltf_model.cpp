@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "core/json_nesting.h"
+#include "fish/fins.h"
 #include "fish/levels_of_detail.h"
 
 namespace finray::fish {
@@ -549,6 +550,56 @@ constexpr double kUpAlongBody = 0.9;
 // stations in from each end (fractions of the length), behind the snout and
 // ahead of the peduncle, where median fins add nothing across the body.
 constexpr double kWidthBandFrom = 0.15, kWidthBandTo = 0.3;
+// The rig a file finray wrote carries in its node's extras (fish/gltf_writer.h):
+// where its vertices start in the mesh read, and the node's transform.
+struct RigExtras {
+  const tinygltf::Value* value = nullptr;
+  std::uint32_t first_vertex = 0;
+  Mat4 world;
+};
+
+// The extras' direction `key` in file coordinates, if it has one.
+std::optional<Vec3f> rig_direction(const RigExtras& rig, const char* key) {
+  const tinygltf::Value& v = rig.value->Get(key);
+  if (!v.IsArray() || v.ArrayLen() != 3) return std::nullopt;
+  Vec3d d;
+  for (int k = 0; k < 3; ++k) d[k] = v.Get(k).IsNumber() ? v.Get(k).GetNumberAsDouble() : 0.0;
+  if (!(length(d) > 0)) return std::nullopt;
+  return to_float(transform_normal(rig.world, d));
+}
+
+// The fins the extras name, fitted to the model in fish space; a fin that
+// does not fit the mesh is a warning and left out.
+void read_rig_fins(const RigExtras& rig, GltfFish& out, const std::string& file) {
+  const tinygltf::Value& fins = rig.value->Get("fins");
+  const auto n = std::uint32_t(out.model.mesh.positions.size());
+  for (std::size_t i = 0; fins.IsArray() && i < fins.ArrayLen(); ++i) {
+    const tinygltf::Value& f = fins.Get(int(i));
+    const std::string part = f.Get("part").IsString() ? f.Get("part").Get<std::string>() : "fin " + std::to_string(i);
+    const std::string kind = f.Get("kind").IsString() ? f.Get("kind").Get<std::string>() : "";
+    int k = 0;
+    while (k < 5 && kind != name_of(FinKind(k))) ++k;
+    std::vector<std::uint32_t> vertices;
+    bool fits = k < 5;
+    const tinygltf::Value& ranges = f.Get("vertices");
+    for (std::size_t r = 0; fits && ranges.IsArray() && r < ranges.ArrayLen(); ++r) {
+      const tinygltf::Value& range = ranges.Get(int(r));
+      const double first = range.Get(0).IsNumber() ? range.Get(0).GetNumberAsDouble() : -1;
+      const double count = range.Get(1).IsNumber() ? range.Get(1).GetNumberAsDouble() : -1;
+      fits = first >= 0 && count >= 0 && double(rig.first_vertex) + first + count <= double(n);
+      for (std::uint32_t v = 0; fits && v < std::uint32_t(count); ++v)
+        vertices.push_back(rig.first_vertex + std::uint32_t(first) + v);
+    }
+    const float side = f.Get("side").IsNumber() ? float(f.Get("side").GetNumberAsDouble()) : 0.0f;
+    try {
+      if (!fits) throw std::invalid_argument("its kind or vertices do not fit the mesh");
+      out.model.fins.push_back(fit_fin_axis(out.model, FinKind(k), std::move(vertices), part, side));
+    } catch (const std::invalid_argument& e) {
+      out.warnings.push_back(file + ": fin \"" + part + "\" of the file's rig is left out: " + e.what());
+    }
+  }
+}
+
 }  // namespace
 
 // The body axis starts this far (of the length) in front of the snout, as the procedural tuna's does.
@@ -642,6 +693,7 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
   Mesh& mesh = out.model.mesh;
   MaterialTable materials{gltf, path, file, out};
   bool matched = options.mesh.empty();
+  std::optional<RigExtras> rig;
   int depth_guard = 0;  // nodes visited: more than a tree can have means a cycle
   std::function<void(int, const Mat4&, bool)> visit = [&](int node_index, const Mat4& parent, bool selected) {
     if (node_index < 0 || std::size_t(node_index) >= gltf.nodes.size())
@@ -656,6 +708,8 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
       const tinygltf::Mesh& gm = gltf.meshes[std::size_t(node.mesh)];
       if (options.mesh.empty() || selected || gm.name == options.mesh) {
         matched = true;
+        if (!rig && node.extras.IsObject() && node.extras.Has("finray") && node.extras.Get("finray").IsObject())
+          rig = RigExtras{&node.extras.Get("finray"), std::uint32_t(mesh.positions.size()), world};
         std::map<std::array<int, 4>, std::pair<std::uint32_t, std::uint32_t>> shared;  // -> first vertex, count
         for (std::size_t pi = 0; pi < gm.primitives.size(); ++pi) {
           read_primitive(gm, pi, world, reader, materials, shared, out);
@@ -676,7 +730,11 @@ GltfFish load_gltf_fish(const std::filesystem::path& path, const GltfOptions& op
   if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size()) mesh.colors.clear();
   validate_mesh(mesh);
 
-  place_in_fish_space(out, options, file);
+  GltfOptions placed = options;
+  if (rig && !placed.head) placed.head = rig_direction(*rig, "head");
+  if (rig && !placed.up) placed.up = rig_direction(*rig, "up");
+  place_in_fish_space(out, placed, file);
+  if (rig) read_rig_fins(*rig, out, file);
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -99,9 +100,13 @@ std::vector<unsigned char> read_bytes(const std::filesystem::path& p) {
 }
 
 // An image as an embedded glTF image and texture; -1 (with a warning) when glTF cannot hold it.
+// An image several materials share (one pointer to its bytes) is embedded
+// once: `embedded` maps the bytes to their texture.
 int embed_texture(tinygltf::Model& model, Packer& pack, const TextureImage& source,
-                  std::vector<std::string>& warnings) {
+                  std::map<const void*, int>& embedded, std::vector<std::string>& warnings) {
   if (source.empty()) return -1;
+  if (source.bytes)
+    if (const auto it = embedded.find(source.bytes.get()); it != embedded.end()) return it->second;
   std::string mime = source.mime;
   if (!source.bytes) {
     std::string ext = source.file.extension().string();
@@ -130,7 +135,32 @@ int embed_texture(tinygltf::Model& model, Packer& pack, const TextureImage& sour
   texture.source = int(model.images.size() - 1);
   texture.sampler = 0;
   model.textures.push_back(texture);
+  if (source.bytes) embedded[source.bytes.get()] = int(model.textures.size() - 1);
   return int(model.textures.size() - 1);
+}
+
+// The fins' parts, kinds, sides and vertices, and the fish-space directions, as the node's extras.
+tinygltf::Value rig_extras(const GltfAnimation& anim) {
+  using V = tinygltf::Value;
+  V::Array fins;
+  for (const FinAxis& f : anim.fins) {
+    std::vector<std::uint32_t> v = f.vertices;
+    std::sort(v.begin(), v.end());
+    V::Array ranges;
+    for (std::size_t i = 0; i < v.size();) {
+      std::size_t j = i + 1;
+      while (j < v.size() && v[j] == v[j - 1] + 1) ++j;
+      ranges.push_back(V(V::Array{V(int(v[i])), V(int(j - i))}));
+      i = j;
+    }
+    fins.push_back(V(V::Object{{"part", V(f.part)},
+                               {"kind", V(std::string(name_of(f.kind)))},
+                               {"side", V(double(f.side))},
+                               {"vertices", V(std::move(ranges))}}));
+  }
+  return V(V::Object{{"finray", V(V::Object{{"head", V(V::Array{V(-1.0), V(0.0), V(0.0)})},
+                                            {"up", V(V::Array{V(0.0), V(1.0), V(0.0)})},
+                                            {"fins", V(std::move(fins))}})}});
 }
 
 // The animation's key poses, times and loop are consistent with its mesh; throws std::invalid_argument if not.
@@ -156,6 +186,7 @@ void check_animation(const GltfAnimation& anim) {
 void add_materials(tinygltf::Model& model, Packer& pack, const GltfAnimation& anim,
                    std::vector<std::string>& warnings) {
   std::set<std::string> used;
+  std::map<const void*, int> embedded;
   for (std::size_t m = 0; m < anim.materials.size(); ++m) {
     const Material& src = anim.materials[m];
     tinygltf::Material mat;
@@ -198,12 +229,12 @@ void add_materials(tinygltf::Model& model, Packer& pack, const GltfAnimation& an
     }
     if (m < anim.textures.size()) {
       const GltfFish::MaterialTextures& t = anim.textures[m];
-      mat.pbrMetallicRoughness.baseColorTexture.index = embed_texture(model, pack, t.base_color, warnings);
+      mat.pbrMetallicRoughness.baseColorTexture.index = embed_texture(model, pack, t.base_color, embedded, warnings);
       mat.pbrMetallicRoughness.metallicRoughnessTexture.index =
-          embed_texture(model, pack, t.metallic_roughness, warnings);
-      mat.normalTexture.index = embed_texture(model, pack, t.normal, warnings);
+          embed_texture(model, pack, t.metallic_roughness, embedded, warnings);
+      mat.normalTexture.index = embed_texture(model, pack, t.normal, embedded, warnings);
       mat.normalTexture.scale = t.normal_scale;
-      mat.emissiveTexture.index = embed_texture(model, pack, t.emissive, warnings);
+      mat.emissiveTexture.index = embed_texture(model, pack, t.emissive, embedded, warnings);
     }
     model.materials.push_back(mat);
   }
@@ -255,6 +286,7 @@ void add_mesh(tinygltf::Model& model, Packer& pack, const GltfAnimation& anim) {
   tinygltf::Node node;
   node.name = anim.name;
   node.mesh = 0;
+  if (!anim.fins.empty()) node.extras = rig_extras(anim);
   model.nodes.push_back(node);
   tinygltf::Scene scene;
   scene.nodes = {0};

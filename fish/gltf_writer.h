@@ -23,6 +23,10 @@ struct GltfAnimation {
   std::vector<std::vector<Vec3f>> normals;           // per key
   std::vector<float> times;                          // per key, seconds, increasing
   float loop_end = 0;                                // > 0: a looping cycle; at this time the fish is back at key 0
+  // The fins that move on their own, written as the node's extras
+  // ("finray": {"head", "up", "fins": [{"part", "kind", "side", "vertices": [[first, count], ...]}]})
+  // so that the file rigs as it was when read back (load_gltf_fish). The mesh is in fish space.
+  std::vector<FinAxis> fins;
 };
 
 // Writes `path`: binary .glb, or .gltf with its buffer embedded as a data

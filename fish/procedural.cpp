@@ -29,24 +29,25 @@ float profile(float u, float a, float b) {
 
 float surface_z(const BodyPlan& plan, float x, float y) {
   const float h = plan.half_depth(x);
-  const float r = clamp(std::abs(y) / h, 0.0f, 1.0f);
+  const float r = clamp(std::abs(plan.mid ? y - plan.mid(x) : y) / h, 0.0f, 1.0f);
   return plan.half_width(x) * std::pow(1 - std::pow(r, plan.section), 1 / plan.section);
 }
 
 Mesh make_body(const BodyPlan& plan, int rings, int around, std::uint32_t part) {
   Mesh m;
-  m.positions.push_back({0, 0, 0});  // snout tip
+  m.positions.push_back({0, plan.centre(0), 0});  // snout tip
   for (int i = 1; i <= rings; ++i) {
     // Cosine spacing: dense at the snout and the peduncle, where the shape changes fastest.
     const float x = plan.peduncle * 0.5f * (1 - std::cos(kPi * float(i) / float(rings)));
     const float h = plan.half_depth(x), w = plan.half_width(x);
     for (int j = 0; j < around; ++j) {
       const float th = 2 * kPi * float(j) / float(around);
-      m.positions.push_back(
-          {x, h * signed_pow(std::sin(th), 2 / plan.section), w * signed_pow(std::cos(th), 2 / plan.section)});
+      const float y = h * signed_pow(std::sin(th), 2 / plan.section);
+      m.positions.push_back({x, plan.mid ? plan.mid(x) + y : y, w * signed_pow(std::cos(th), 2 / plan.section)});
     }
   }
-  m.positions.push_back({plan.peduncle + 0.004f, 0, 0});  // tail cap, inside the caudal fin root
+  // The tail cap, inside the caudal fin root.
+  m.positions.push_back({plan.peduncle + 0.004f, plan.centre(plan.peduncle), 0});
   const auto tail = std::uint32_t(m.positions.size() - 1);
   auto ring = [&](int i, int j) { return std::uint32_t(1 + (i - 1) * around + (j % around)); };
   // Counter-clockwise seen from outside (x runs from the snout to the tail,
@@ -60,7 +61,7 @@ Mesh make_body(const BodyPlan& plan, int rings, int around, std::uint32_t part) 
   m.normals = compute_normals(m.positions, m.indices);
   for (const Vec3f& p : m.positions) {
     const float h = std::max(plan.half_depth(p.x), 1e-4f);
-    m.colors.push_back(plan.color(p.x, p.y / h));
+    m.colors.push_back(plan.color(p.x, (plan.mid ? p.y - plan.mid(p.x) : p.y) / h));
   }
   m.triangle_part.assign(m.indices.size() / 3, part);
   return m;

@@ -28,12 +28,14 @@ struct BodyPlan {
   std::function<float(float x)> half_depth;             // half the body's height at x
   std::function<float(float x)> half_width;             // half its width
   std::function<Vec3f(float x, float y_over_h)> color;  // linear RGB of the skin
+  std::function<float(float x)> mid;                    // the cross-section's centre height at x (empty: 0)
+  float centre(float x) const { return mid ? mid(x) : 0.0f; }
 };
 
 // Shape profile u^a (1-u)^b scaled to peak at 1, for u in [0, 1].
 float profile(float u, float a, float b);
 
-// |z| of the body surface at (x, y).
+// |z| of the body surface at (x, y) (y measured from the axis, like the centre).
 float surface_z(const BodyPlan& plan, float x, float y);
 
 // The closed body: a point at the snout, `rings` cross-sections of `around`

@@ -64,6 +64,32 @@ void write_png(const fs::path& path, const Image& image, float exposure_stops, i
   write_atomically(path, spec, "png", OIIO::TypeDesc::UINT8, bytes.data());
 }
 
+void write_texture_png(const fs::path& path, const Image& image, const std::vector<float>& alpha) {
+  check_size(path, image);
+  const bool has_alpha = !alpha.empty();
+  if (has_alpha && alpha.size() != image.pixels.size())
+    throw std::invalid_argument("cannot write " + path.string() + ": the alpha is not the image's size");
+  const int channels = has_alpha ? 4 : 3;
+  std::vector<std::uint8_t> bytes(image.pixels.size() * std::size_t(channels));
+  auto encode = [](float v) {  // linear to sRGB's curve
+    v = std::clamp(v, 0.0f, 1.0f);
+    return std::uint8_t(std::lround(255 * (v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f)));
+  };
+  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
+    for (int k = 0; k < 3; ++k) bytes[i * std::size_t(channels) + std::size_t(k)] = encode(image.pixels[i][k]);
+    if (has_alpha) bytes[i * 4 + 3] = std::uint8_t(std::lround(255 * std::clamp(alpha[i], 0.0f, 1.0f)));
+  }
+  OIIO::ImageSpec spec(image.width, image.height, channels, OIIO::TypeDesc::UINT8);
+  if (has_alpha) spec.alpha_channel = 3;
+  write_atomically(path, spec, "png", OIIO::TypeDesc::UINT8, bytes.data());
+}
+
+std::pair<int, int> read_image_size(const fs::path& path) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + OIIO::geterror());
+  return {in->spec().width, in->spec().height};
+}
+
 void write_exr(const fs::path& path, const Image& image, ExrPrecision precision) {
   check_size(path, image);
   const OIIO::ImageSpec spec(image.width, image.height, 3,

@@ -19,6 +19,11 @@ namespace finray::render {
 
 // sRGB PNG through tonemap() with the given exposure (stops), 8 or 16 bits per channel.
 void write_png(const std::filesystem::path& path, const Image& image, float exposure_stops = 0, int bits = 8);
+// An 8-bit sRGB PNG of a linear colour texture, as it is (no tonemap), with
+// `alpha` (0 .. 1, one per pixel) as a fourth channel when given.
+void write_texture_png(const std::filesystem::path& path, const Image& image, const std::vector<float>& alpha = {});
+// A file's width and height, without decoding its pixels.
+std::pair<int, int> read_image_size(const std::filesystem::path& path);
 // Linear RGB OpenEXR, half float (frames) or full float (references, where
 // half's 3 significant digits would hide differences).
 enum class ExrPrecision { half, full };

@@ -1,0 +1,236 @@
+// The fish cut out of its photograph's background (fish/photo.h, cut_out).
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "fish/photo.h"
+#include "fish/photo_image.h"
+
+namespace finray::fish {
+namespace {
+
+// The border band the background is estimated from, as a share of the
+// image's shorter side, and the samples taken from it at most.
+constexpr float kBorderShare = 0.03f;
+constexpr int kBorderSamples = 20000;
+// A pixel is the fish where its colour differs from the background by more
+// than kSeedNoise times the background's noise (and kSeedContrast of white,
+// in sRGB), or by kGrowNoise / kGrowContrast next to such a pixel
+// (hysteresis, as Canny's edges: a pale belly on a white table stays whole).
+constexpr float kSeedNoise = 8, kSeedContrast = 0.10f;
+constexpr float kGrowNoise = 4, kGrowContrast = 0.045f;
+// A second object this large against the largest is a second fish.
+constexpr float kSecondFish = 0.25f;
+constexpr int kMinFishPixels = 100;  // the fish's length, at least
+
+// The quadratic in the normalised pixel position (x, y in [-1, 1]) whose six
+// terms model a smooth background: a plain colour, a gradient, a vignette.
+void quadratic_terms(float x, float y, float* t) {
+  t[0] = 1, t[1] = x, t[2] = y, t[3] = x * x, t[4] = x * y, t[5] = y * y;
+}
+
+struct Background {
+  cv::Mat coeffs;  // 6 x 3, per channel
+  float noise = 0;
+  Vec3f mean;
+  Vec3f at(float x, float y) const {
+    float t[6];
+    quadratic_terms(x, y, t);
+    Vec3f c{};
+    for (int k = 0; k < 6; ++k)
+      c += Vec3f{coeffs.at<float>(k, 0), coeffs.at<float>(k, 1), coeffs.at<float>(k, 2)} * t[k];
+    return c;
+  }
+};
+
+// The background fitted to the image's border band by least squares,
+// refitted twice without the samples far from the fit (a label, a scale
+// bar, a fin that reaches the border), its noise the residuals' robust spread.
+Background fit_background(const cv::Mat3f& img) {
+  const int w = img.cols, h = img.rows;
+  const int band = std::max(2, int(kBorderShare * float(std::min(w, h))));
+  std::vector<cv::Point> samples;
+  const long perimeter_pixels = 2L * band * (w + h);
+  const int step = std::max(1, int(std::sqrt(double(perimeter_pixels) / kBorderSamples)));
+  for (int y = 0; y < h; y += step)
+    for (int x = 0; x < w; x += step)
+      if (x < band || y < band || x >= w - band || y >= h - band) samples.push_back({x, y});
+  std::vector<bool> inlier(samples.size(), true);
+  Background bg;
+  auto nx = [&](int x) { return w > 1 ? 2 * float(x) / float(w - 1) - 1 : 0.0f; };
+  auto ny = [&](int y) { return h > 1 ? 2 * float(y) / float(h - 1) - 1 : 0.0f; };
+  for (int pass = 0; pass < 3; ++pass) {
+    cv::Mat A(0, 6, CV_32F), B(0, 3, CV_32F);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      if (!inlier[i]) continue;
+      float t[6];
+      quadratic_terms(nx(samples[i].x), ny(samples[i].y), t);
+      A.push_back(cv::Mat(1, 6, CV_32F, t));
+      const cv::Vec3f c = img(samples[i]);
+      B.push_back(cv::Mat(cv::Matx13f(c[0], c[1], c[2])));
+    }
+    if (A.rows < 12) break;
+    cv::solve(A, B, bg.coeffs, cv::DECOMP_SVD);
+    std::vector<float> residual(samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const cv::Vec3f c = img(samples[i]);
+      residual[i] = distance(Vec3f{c[0], c[1], c[2]}, bg.at(nx(samples[i].x), ny(samples[i].y)));
+    }
+    std::vector<float> in;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (inlier[i]) in.push_back(residual[i]);
+    std::nth_element(in.begin(), in.begin() + std::ptrdiff_t(in.size() / 2), in.end());
+    // The median of a 3-channel residual's length is about 1.54 sigma of one channel.
+    bg.noise = in[in.size() / 2] / 1.54f;
+    const float keep = std::max(4 * bg.noise, 0.03f);
+    for (std::size_t i = 0; i < samples.size(); ++i) inlier[i] = residual[i] < keep;
+  }
+  bg.mean = bg.at(0, 0);
+  return bg;
+}
+
+// The fish against a background estimated from the border.
+cv::Mat1b against_background(const cv::Mat3f& linear, Cutout& out) {
+  cv::Mat3f img;  // in sRGB's encoding, where differences read as they look
+  cv::pow(cv::max(linear, 0.0), 1 / 2.2, img);
+  cv::GaussianBlur(img, img, cv::Size(0, 0), 1.0);  // sensor noise, JPEG's blocks
+  const Background bg = fit_background(img);
+  out.background = {std::pow(std::max(bg.mean.x, 0.0f), 2.2f), std::pow(std::max(bg.mean.y, 0.0f), 2.2f),
+                    std::pow(std::max(bg.mean.z, 0.0f), 2.2f)};
+  out.noise = bg.noise;
+  const float seed = std::max(kSeedNoise * bg.noise, kSeedContrast);
+  const float grow = std::max(kGrowNoise * bg.noise, kGrowContrast);
+  const int w = img.cols, h = img.rows;
+  cv::Mat1b strong(h, w, std::uint8_t(0)), weak(h, w, std::uint8_t(0));
+  for (int y = 0; y < h; ++y) {
+    const float fy = h > 1 ? 2 * float(y) / float(h - 1) - 1 : 0.0f;
+    for (int x = 0; x < w; ++x) {
+      const cv::Vec3f c = img(y, x);
+      const float d = distance(Vec3f{c[0], c[1], c[2]}, bg.at(w > 1 ? 2 * float(x) / float(w - 1) - 1 : 0.0f, fy));
+      strong(y, x) = d > seed;
+      weak(y, x) = d > grow;
+    }
+  }
+  // The weak pixels connected to a strong one.
+  const Components c = components(weak);
+  std::vector<std::uint8_t> seeded(c.area.size(), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (strong(y, x)) seeded[std::size_t(c.labels(y, x))] = 1;
+  cv::Mat1b fish(h, w);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) fish(y, x) = seeded[std::size_t(c.labels(y, x))];
+  // Specks of noise off, and the outline's pixel-wide gaps closed.
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
+  cv::morphologyEx(fish, fish, cv::MORPH_OPEN, disc);
+  cv::morphologyEx(fish, fish, cv::MORPH_CLOSE, disc);
+  return fish;
+}
+
+std::string size_text(int w, int h) { return std::to_string(w) + " x " + std::to_string(h); }
+
+}  // namespace
+
+Components components(const cv::Mat1b& mask) {
+  Components c;
+  cv::Mat stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, c.labels, stats, centroids, 8, CV_32S);
+  for (int i = 0; i < n; ++i) {
+    c.area.push_back(i == 0 ? 0 : stats.at<int>(i, cv::CC_STAT_AREA));
+    c.box.emplace_back(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
+                       stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
+  }
+  return c;
+}
+
+cv::Mat1b fill_holes(const cv::Mat1b& mask) {
+  cv::Mat1b padded;
+  cv::copyMakeBorder(mask, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
+  cv::Mat1b outside = padded.clone();
+  cv::floodFill(outside, cv::Point(0, 0), 2);
+  cv::Mat1b filled = mask.clone();
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x) filled(y, x) = outside(y + 1, x + 1) != 2;
+  return filled;
+}
+
+cv::Mat1b largest_component(const cv::Mat1b& mask, int* second_area) {
+  const Components c = components(mask);
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < c.area.size(); ++i)
+    if (c.area[i] > c.area[best]) best = i;
+  int second = 0;
+  for (std::size_t i = 1; i < c.area.size(); ++i)
+    if (i != best) second = std::max(second, c.area[i]);
+  if (second_area) *second_area = second;
+  cv::Mat1b out(mask.size(), std::uint8_t(0));
+  if (best > 0) out.setTo(1, c.labels == int(best));
+  return out;
+}
+
+Cutout cut_out(const PhotoImage& photo, const PhotoImage* mask) {
+  Cutout out;
+  out.width = photo.width, out.height = photo.height;
+  const std::string& file = photo.name;
+  if (photo.width < 1 || photo.height < 1) throw std::runtime_error(file + ": the image is empty");
+  cv::Mat1b fish;
+  if (mask) {
+    if (mask->width * photo.height != mask->height * photo.width)
+      throw std::runtime_error(mask->name + ": the mask is " + size_text(mask->width, mask->height) +
+                               " pixels, the photograph " + file + " is " + size_text(photo.width, photo.height) +
+                               ": give a mask of the photograph's size (white where the fish is)");
+    cv::Mat1b m(mask->height, mask->width);
+    for (int i = 0; i < m.rows * m.cols; ++i) m(i) = luminance(mask->rgb[std::size_t(i)]) > 0.5f;
+    if (mask->width != photo.width) {
+      cv::resize(m, m, {photo.width, photo.height}, 0, 0, cv::INTER_NEAREST);
+      out.warnings.push_back(mask->name + ": the mask is resized to the photograph's " +
+                             size_text(photo.width, photo.height) + " pixels");
+    }
+    fish = m;
+    out.source = Cutout::Source::mask_image;
+  } else if (!photo.alpha.empty() &&
+             *std::min_element(photo.alpha.begin(), photo.alpha.end()) < 0.5f) {
+    fish = cv::Mat1b(photo.height, photo.width);
+    for (int i = 0; i < fish.rows * fish.cols; ++i) fish(i) = photo.alpha[std::size_t(i)] > 0.5f;
+    out.source = Cutout::Source::alpha;
+  } else {
+    fish = against_background(to_mat(photo), out);
+  }
+  const char* advice = out.source == Cutout::Source::background
+                           ? "give the fish on a plain background, or a mask (fish.photo.mask: white where the fish is)"
+                           : "check the mask";
+  int second = 0;
+  fish = fill_holes(largest_component(fish, &second));
+  const int area = cv::countNonZero(fish);
+  if (area == 0) throw std::runtime_error(file + ": no fish found: " + advice);
+  if (second > kSecondFish * float(area))
+    throw std::runtime_error(file + ": two fish (or more) found, of " + std::to_string(area) + " and " +
+                             std::to_string(second) + " pixels: crop the photograph to one fish, or " + advice);
+  const cv::Rect box = cv::boundingRect(fish);
+  if (std::max(box.width, box.height) < kMinFishPixels)
+    throw std::runtime_error(file + ": the fish is only " + std::to_string(std::max(box.width, box.height)) +
+                             " pixels long; finray needs " + std::to_string(kMinFishPixels) +
+                             " at least: give a larger photograph");
+  // A fish that reaches the border was cut off by it (or its outline is lost there).
+  const char* edges[4] = {"left", "right", "top", "bottom"};
+  const int touching[4] = {cv::countNonZero(fish.col(0)), cv::countNonZero(fish.col(fish.cols - 1)),
+                           cv::countNonZero(fish.row(0)), cv::countNonZero(fish.row(fish.rows - 1))};
+  for (int e = 0; e < 4; ++e) {
+    if (touching[e] <= 2) continue;
+    const std::string what = file + ": the fish touches the image's " + edges[e] + " edge";
+    if (out.source == Cutout::Source::background)
+      throw std::runtime_error(what + ", so it is cut off there (or the background is not plain): give a "
+                                      "photograph of the whole fish with a margin around it, or " + advice);
+    out.warnings.push_back(what + ": if it is cut off there, so is the fish finray builds");
+  }
+  if (second > 0)
+    out.warnings.push_back(file + ": smaller objects beside the fish (a label, a scale bar?) are ignored, the "
+                                  "largest of " + std::to_string(second) + " pixels");
+  out.mask.assign(fish.begin(), fish.end());
+  return out;
+}
+
+}  // namespace finray::fish

@@ -1,0 +1,614 @@
+// The photo fish (fish/photo.h): the photograph brought into the canonical
+// frame (level, facing left, cropped), its silhouette split
+// (photo_silhouette.h), then the body, the eyes and the fins built in
+// body-plan space (fish/procedural.h) and moved into fish space.
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "fish/fins.h"
+#include "fish/photo.h"
+#include "fish/photo_silhouette.h"
+#include "fish/procedural.h"
+#include "fish/skin.h"
+
+namespace finray::fish {
+namespace {
+
+constexpr int kWorkPixels = 1280;     // the silhouette is found at most this many pixels across
+constexpr float kLevelDeg = 0.3f;     // a tilt under this is left alone
+constexpr float kMaxTiltDeg = 25;     // past this, the photograph is not a side view of a level fish
+constexpr float kAxisLead = 0.02f;    // the body axis starts this far in front of the snout, as the species'
+constexpr float kFinCell = 0.012f;    // a fin sheet's grid, in body lengths (it bends with its axis)
+constexpr float kRootDepth = 0.35f;   // a fin's sheet reaches this share of the half-depth into the body
+constexpr float kEyeContrast = 0.2f;  // a found pupil is this much darker than its surround
+
+// A fin of the photo fish: its part, what kind, which side (paired fins).
+struct NamedFinPart {
+  std::string part;
+  FinKind kind = FinKind::dorsal;
+  float side = 0;
+};
+
+// The photograph's pixels to the canonical frame's: turned level, the head
+// to the left, cropped to the fish with a margin.
+struct Frame {
+  cv::Matx23d to_canonical;  // from the working image's pixels
+  cv::Size size;
+};
+
+cv::Matx23d compose(const cv::Matx23d& a, const cv::Matx23d& b) {  // a after b
+  const cv::Matx33d A(a(0, 0), a(0, 1), a(0, 2), a(1, 0), a(1, 1), a(1, 2), 0, 0, 1);
+  const cv::Matx33d B(b(0, 0), b(0, 1), b(0, 2), b(1, 0), b(1, 1), b(1, 2), 0, 0, 1);
+  const cv::Matx33d C = A * B;
+  return {C(0, 0), C(0, 1), C(0, 2), C(1, 0), C(1, 1), C(1, 2)};
+}
+
+cv::Mat1b warp_mask(const cv::Mat1b& mask, const cv::Matx23d& m, cv::Size size) {
+  cv::Mat1f soft, in;
+  mask.convertTo(in, CV_32F);
+  cv::warpAffine(in, soft, m, size, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  return soft > 0.5f;
+}
+
+Frame make_frame(const cv::Mat1b& mask, float tilt_deg, bool flip) {
+  const cv::Moments mo = cv::moments(mask, true);
+  const cv::Point2f centre(float(mo.m10 / mo.m00), float(mo.m01 / mo.m00));
+  // Level: turned by the tilt (OpenCV's angle is counter-clockwise as seen, about the centre).
+  cv::Matx23d turn = cv::getRotationMatrix2D(centre, -double(tilt_deg), 1.0);
+  const double diagonal = std::hypot(double(mask.cols), double(mask.rows));
+  turn(0, 2) += diagonal / 2 - centre.x, turn(1, 2) += diagonal / 2 - centre.y;
+  const cv::Size big(int(diagonal) + 1, int(diagonal) + 1);
+  const cv::Rect box = cv::boundingRect(warp_mask(mask, turn, big));
+  const int margin = 4 + int(0.04f * float(std::max(box.width, box.height)));
+  cv::Matx23d crop(1, 0, double(margin - box.x), 0, 1, double(margin - box.y));
+  Frame f{compose(crop, turn), {box.width + 2 * margin, box.height + 2 * margin}};
+  if (flip) f.to_canonical = compose(cv::Matx23d(-1, 0, double(f.size.width), 0, 1, 0), f.to_canonical);
+  return f;
+}
+
+// The eye: the darkest disc against its surround, in the front third of the
+// body, wholly on it; none where nothing is kEyeContrast darker.
+struct EyeFound {
+  cv::Point2f centre;
+  float radius = 0;  // the pupil's
+};
+std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s) {
+  const float length = float(s.tail - s.snout);
+  const int x1 = s.snout + int(0.3f * float(s.peduncle - s.snout));
+  const cv::Rect roi(s.snout, 0, std::max(1, x1 - s.snout), lum.rows);
+  cv::Mat1f inside;
+  cv::distanceTransform(s.body, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::optional<EyeFound> best;
+  float best_score = kEyeContrast;
+  for (float r = std::max(1.5f, 0.005f * length); r < 0.05f * length; r *= 1.25f) {
+    auto disc_mean = [&](float radius) {
+      const int k = 2 * int(std::ceil(radius)) + 1;
+      cv::Mat1f kernel(k, k, 0.0f);
+      cv::circle(kernel, {k / 2, k / 2}, int(std::lround(radius)), 1.0f, cv::FILLED);
+      kernel /= cv::sum(kernel)[0];
+      cv::Mat1f out;
+      cv::filter2D(lum(roi), out, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_REPLICATE);
+      return out;
+    };
+    const cv::Mat1f d = disc_mean(r), a = disc_mean(2 * r);
+    for (int y = 0; y < roi.height; ++y)
+      for (int x = 0; x < roi.width; ++x) {
+        if (inside(y, x + roi.x) < 2.2f * r) continue;
+        // The surround's mean from the two discs: (4 A - D) / 3.
+        const float ring = (4 * a(y, x) - d(y, x)) / 3;
+        const float score = (ring - d(y, x)) / (ring + 0.02f);
+        if (score > best_score) best_score = score, best = EyeFound{{float(x + roi.x) + 0.5f, float(y) + 0.5f}, r};
+      }
+  }
+  return best;
+}
+
+// A fin's sheet: a grid over its box, reaching into the body to its root,
+// in body-plan coordinates; only the cells its pixels (or the body's) touch.
+Mesh fin_sheet(const Silhouette& s, const SilhouetteFin& fin, std::uint32_t part, float px_per_length,
+               const std::function<Vec3f(float, float)>& to_plan) {
+  cv::Rect box = fin.box;
+  const int cols = std::max(1, box.width);
+  float reach_lo = float(box.y), reach_hi = float(box.y + box.height);
+  for (int x = box.x; x < box.x + cols; ++x) {
+    const float c = s.centre(float(x)), h = s.half_depth(float(x));
+    if (fin.kind == FinKind::dorsal) reach_hi = std::max(reach_hi, c - (1 - kRootDepth) * h);
+    if (fin.kind == FinKind::anal || fin.kind == FinKind::pelvic) reach_lo = std::min(reach_lo, c + (1 - kRootDepth) * h);
+  }
+  float x_lo = float(box.x);
+  if (fin.kind == FinKind::caudal) x_lo = std::min(x_lo, float(s.peduncle) - 0.02f * px_per_length);
+  const float x_hi = float(box.x + box.width), w = x_hi - x_lo, hgt = reach_hi - reach_lo;
+  const float cell = std::max(2.0f, kFinCell * px_per_length);
+  const int na = std::max(2, int(std::ceil(w / cell))), nb = std::max(2, int(std::ceil(hgt / cell)));
+  cv::Mat1b touch;
+  cv::dilate(fin.mask | s.body, touch, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  cv::Mat1i sum;
+  cv::integral(touch, sum, CV_32S);
+  auto covered = [&](float ax, float ay, float bx, float by) {
+    const int x0 = std::clamp(int(std::floor(ax)), 0, touch.cols), x1 = std::clamp(int(std::ceil(bx)), 0, touch.cols);
+    const int y0 = std::clamp(int(std::floor(ay)), 0, touch.rows), y1 = std::clamp(int(std::ceil(by)), 0, touch.rows);
+    return x1 > x0 && y1 > y0 && sum(y1, x1) - sum(y0, x1) - sum(y1, x0) + sum(y0, x0) > 0;
+  };
+  Mesh m = make_sheet(part, na, nb, [&](float a, float b) { return to_plan(x_lo + a * w, reach_lo + b * hgt); },
+                      {1, 1, 1});
+  std::vector<bool> keep(triangle_count(m));
+  for (std::size_t t = 0; t < keep.size(); ++t) {
+    float ax = 1e30f, ay = 1e30f, bx = -1e30f, by = -1e30f;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = m.indices[3 * t + std::size_t(k)];
+      const int i = int(v) / (nb + 1), j = int(v) % (nb + 1);
+      const float px = x_lo + float(i) / float(na) * w, py = reach_lo + float(j) / float(nb) * hgt;
+      ax = std::min(ax, px), bx = std::max(bx, px), ay = std::min(ay, py), by = std::max(by, py);
+    }
+    keep[t] = covered(ax, ay, bx, by);
+  }
+  return keep_triangles(m, keep);
+}
+
+
+// The silhouette of `mask` (the working image's), levelled and facing left.
+struct Canonical {
+  Frame frame;
+  Silhouette s;
+  bool head_right = false;
+  float tilt = 0;
+};
+Canonical canonical_silhouette(const cv::Mat1b& mask, HeadSide head, const std::string& name,
+                               std::vector<std::string>& warnings) {
+  Canonical c;
+  c.tilt = body_tilt_deg(mask);
+  if (std::abs(c.tilt) > kMaxTiltDeg) {
+    char m[200];
+    std::snprintf(m, sizeof m, ": the fish's body is %.0f degrees from level; it is taken as it lies (a side view "
+                  "of a level fish is expected: turn the photograph)", double(c.tilt));
+    warnings.push_back(name + m);
+    c.tilt = 0;
+  }
+  if (std::abs(c.tilt) < kLevelDeg) c.tilt = 0;
+  c.frame = make_frame(mask, c.tilt, false);
+  cv::Mat1b level = warp_mask(mask, c.frame.to_canonical, c.frame.size) / 255;
+  c.head_right = head == HeadSide::right || (head == HeadSide::found && head_on_right(level));
+  if (c.head_right) {
+    c.frame = make_frame(mask, c.tilt, true);
+    level = warp_mask(mask, c.frame.to_canonical, c.frame.size) / 255;
+  }
+  c.s = split_silhouette(level);
+  return c;
+}
+
+cv::Mat1b mask_of(const Cutout& cut) {
+  return cv::Mat1b(cut.height, cut.width, const_cast<std::uint8_t*>(cut.mask.data())).clone();
+}
+
+PhotoImage scaled(const PhotoImage& p, cv::Size size) {
+  if (size.width == p.width && size.height == p.height) return p;
+  PhotoImage out{size.width, size.height, {}, {}, p.name};
+  cv::Mat3f rgb;
+  cv::resize(to_mat(p), rgb, size, 0, 0, cv::INTER_AREA);
+  out.rgb.assign(reinterpret_cast<const Vec3f*>(rgb.data), reinterpret_cast<const Vec3f*>(rgb.data) + rgb.total());
+  if (!p.alpha.empty()) {
+    cv::Mat1f a;
+    cv::resize(cv::Mat1f(p.height, p.width, const_cast<float*>(p.alpha.data())), a, size, 0, 0, cv::INTER_AREA);
+    out.alpha.assign(a.begin(), a.end());
+  }
+  return out;
+}
+
+// Pixel centres of an image scaled by s: x' = (x + 0.5) s - 0.5.
+cv::Matx23d scaling(double s) { return {s, 0, 0.5 * s - 0.5, 0, s, 0.5 * s - 0.5}; }
+
+// Colours past `known` filled from inside it (push-pull: the pyramid of the
+// known colours' averages, read back from the coarsest level), so that
+// filtering at the outline never mixes in the background.
+void bleed(cv::Mat3f& rgb, const cv::Mat1b& known) {
+  std::vector<cv::Mat3f> colour{cv::Mat3f(rgb.size(), cv::Vec3f())};
+  std::vector<cv::Mat1f> weight;
+  known.convertTo(weight.emplace_back(), CV_32F);
+  rgb.copyTo(colour[0], known);
+  while (colour.back().cols > 1 || colour.back().rows > 1) {
+    const cv::Size half((colour.back().cols + 1) / 2, (colour.back().rows + 1) / 2);
+    cv::Mat3f c;
+    cv::Mat1f w;
+    cv::resize(colour.back(), c, half, 0, 0, cv::INTER_AREA);
+    cv::resize(weight.back(), w, half, 0, 0, cv::INTER_AREA);
+    colour.push_back(c), weight.push_back(w);
+  }
+  cv::Mat3f filled;
+  const double total = std::max(1e-12, cv::sum(weight.back())[0]);
+  const cv::Scalar mean = cv::sum(colour.back()) / total;
+  filled = cv::Mat3f(colour.back().size(), cv::Vec3f(float(mean[0]), float(mean[1]), float(mean[2])));
+  for (int level = int(colour.size()) - 1; level >= 0; --level) {
+    cv::Mat3f up;
+    cv::resize(filled, up, colour[std::size_t(level)].size(), 0, 0, cv::INTER_LINEAR);
+    const cv::Mat3f& c = colour[std::size_t(level)];
+    const cv::Mat1f& w = weight[std::size_t(level)];
+    filled = cv::Mat3f(c.size());
+    for (int i = 0; i < int(c.total()); ++i) {
+      const float wi = std::min(w(i), 1.0f);
+      filled(i) = wi > 1e-6f ? c(i) / std::max(w(i), 1e-6f) * wi + up(i) * (1 - wi) : up(i);
+    }
+  }
+  filled.copyTo(rgb, 1 - known);
+}
+
+// The texture: the photograph in the canonical frame at `k` texels a
+// canonical pixel, bled past the outline; its alpha the silhouette.
+PhotoTexture make_texture(const PhotoImage& side, double work_scale, const Frame& frame, const cv::Mat1b& fish,
+                          double k) {
+  const cv::Size size(std::max(1, int(std::lround(frame.size.width * k))),
+                      std::max(1, int(std::lround(frame.size.height * k))));
+  cv::Mat3f src = to_mat(side);
+  double src_scale = 1;  // of the photograph, before the warp
+  if (k * work_scale < 0.7) {
+    cv::resize(src.clone(), src, {}, k * work_scale, k * work_scale, cv::INTER_AREA);
+    src_scale = double(src.cols) / double(side.width);
+  }
+  const cv::Matx23d to_texture =
+      compose(scaling(k), compose(frame.to_canonical, scaling(work_scale / src_scale)));
+  cv::Mat3f rgb;
+  cv::warpAffine(src, rgb, to_texture, size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::Mat1f alpha;
+  fish.convertTo(alpha, CV_32F);
+  cv::resize(alpha.clone(), alpha, size, 0, 0, cv::INTER_LINEAR);
+  const cv::Mat1b inside = alpha > 0.5f;
+  cv::Mat1b core;
+  cv::erode(inside, core, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  bleed(rgb, core / 255);
+  PhotoTexture t{size.width, size.height, {}, {}};
+  t.rgb.assign(reinterpret_cast<const Vec3f*>(rgb.data), reinterpret_cast<const Vec3f*>(rgb.data) + rgb.total());
+  t.alpha.assign(alpha.begin(), alpha.end());
+  return t;
+}
+
+// A table over the body's columns, read at body-plan x (linear between columns).
+std::function<float(float)> table(std::vector<float> values, float px_per_length) {
+  return [values = std::move(values), px_per_length](float x) {
+    const float f = std::clamp(x * px_per_length - 0.5f, 0.0f, float(values.size() - 1));
+    const auto i = std::size_t(f);
+    const std::size_t j = std::min(i + 1, values.size() - 1);
+    return lerp(values[i], values[j], f - float(i));
+  };
+}
+
+// The body's half-width along it, from a top-view photograph: its body's
+// half extent column by column, over its own length, read at the side's.
+std::function<float(float)> width_from_top(const Silhouette& top) {
+  const float p = float(top.tail + 1 - top.snout);
+  std::vector<float> half(top.top.size());
+  for (std::size_t i = 0; i < half.size(); ++i) half[i] = 0.5f * (top.bottom[i] - top.top[i]) / p;
+  return table(std::move(half), p);
+}
+
+// Body-plan space over the canonical frame: x from the snout in body
+// lengths (`length` pixels, snout to tail), y up from the axis' row.
+struct PlanSpace {
+  float snout = 0, axis = 0, length = 1;
+  Vec3f to_plan(float x, float y) const { return {(x - snout) / length, (axis - y) / length, 0}; }
+  Vec2f to_canonical(Vec3f p) const { return {snout + p.x * length, axis - p.y * length}; }
+};
+
+PlanSpace plan_space(const Silhouette& s) {
+  // The axis' row: the body's centre line, averaged over its depth.
+  double sum = 0, weight = 0;
+  for (std::size_t i = 0; i < s.top.size(); ++i) {
+    const double h = s.bottom[i] - s.top[i];
+    sum += h * 0.5 * (s.top[i] + s.bottom[i]), weight += h;
+  }
+  return {float(s.snout), float(sum / std::max(weight, 1e-9)), float(s.tail + 1 - s.snout)};
+}
+
+BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, const Silhouette* top) {
+  std::vector<float> half, mid;
+  for (std::size_t i = 0; i < s.top.size(); ++i) {
+    half.push_back(0.5f * (s.bottom[i] - s.top[i]) / space.length);
+    mid.push_back((space.axis - 0.5f * (s.top[i] + s.bottom[i])) / space.length);
+  }
+  std::vector<float> wide = half;
+  for (float& w : wide) w *= width;
+  BodyPlan plan{.peduncle = float(s.peduncle + 1 - s.snout) / space.length,
+                .section = 2.2f,
+                .half_depth = table(half, space.length),
+                .half_width = top ? width_from_top(*top) : table(wide, space.length),
+                .color = [](float, float) { return Vec3f{1, 1, 1}; },
+                .mid = table(mid, space.length)};
+  return plan;
+}
+
+// The photograph's colours are the fish's own: the skin a wet satin under a
+// thin coat, the fins passing light in their own colour (`fins`, the mean
+// of the fins photographed: a dark fin stays dark against the light).
+std::vector<Material> photo_materials(Vec3f fins) {
+  std::vector<Material> m = fish_materials(0.5f, 0.3f, 0.25f);
+  m[kSkin].coat_roughness = 0.3f;
+  m[kFin].transmission_color = min(fins * 2.0f, Vec3f{1, 1, 1});
+  m[kFin].alpha_mode = AlphaMode::mask;
+  Material added = m[kFin];
+  added.name = "added_fin";
+  added.alpha_mode = AlphaMode::opaque;
+  return {m[kSkin], m[kFin], added, m[kCornea]};
+}
+
+// The pectoral fins a side photograph rarely shows on its outline: a
+// rounded pair behind the gill cover, low on the flank (a tuna's and a
+// barramundi's place, 0.27 of the body), in the mean colour of the fins seen.
+void add_pectorals(FishModel& model, const BodyPlan& plan, Vec3f colour) {
+  const float xa = 0.27f * plan.peduncle, xb = xa + 0.025f * plan.peduncle;
+  const float h = plan.half_depth(xa), span = 1.0f * h;
+  const PairedFinShape shape{.xa = xa,
+                             .ya = plan.centre(xa) - 0.15f * h,
+                             .xb = xb,
+                             .yb = plan.centre(xb) - 0.45f * plan.half_depth(xb),
+                             .open_deg = 25,
+                             .lift = 0.05f,
+                             .outline =
+                                 [span](float chord) {
+                                   return std::vector<Vec2f>{{0, 0},
+                                                             {-0.1f * span, 0.35f * span},
+                                                             {0, 0.8f * span},
+                                                             {0.15f * span, span},
+                                                             {0.35f * span, 0.85f * span},
+                                                             {chord, 0.25f * span},
+                                                             {chord, 0}};
+                                 },
+                             .tip = 3};
+  for (float side : {1.0f, -1.0f}) {
+    FinAxis axis{.part = side > 0 ? "pectoral_fin_left" : "pectoral_fin_right", .kind = FinKind::pectoral};
+    const auto part = std::uint32_t(model.mesh.parts.size());
+    model.mesh.parts.push_back({axis.part, kPhotoAddedFin});
+    append_geometry(model.mesh, make_paired_fin(plan, part, side, shape, 12, 6, colour, axis));
+    model.fins.push_back(axis);
+  }
+}
+
+
+// A paired fin's sheet, made in the midplane, turned out to its side about
+// its root (its top, inside the belly) by `splay`, and moved off the midplane.
+void splay(Mesh& sheet, float side, const BodyPlan& plan, float splay_deg) {
+  float root = -1e30f;
+  for (const Vec3f& p : sheet.positions) root = std::max(root, p.y);
+  const float a = radians(splay_deg);
+  for (Vec3f& p : sheet.positions) {
+    const float d = root - p.y;
+    p = {p.x, root - d * std::cos(a), side * (0.5f * plan.half_width(p.x) + d * std::sin(a))};
+  }
+  sheet.normals = compute_normals(sheet.positions, sheet.indices);
+}
+
+BodyShape shape_of(const Silhouette& s) {
+  float depth = 0;
+  for (std::size_t i = 0; i < s.top.size(); ++i) depth = std::max(depth, s.bottom[i] - s.top[i]);
+  const float aspect = float(s.peduncle - s.snout) / std::max(depth, 1.0f);
+  return aspect >= 7 ? BodyShape::elongate : aspect < 2.6f ? BodyShape::compressed : BodyShape::fusiform;
+}
+
+// The eye's centre (canonical pixels) and radius: given, found, or where a fish's usually is.
+struct EyePlace {
+  cv::Point2f centre;
+  float radius = 0;
+  bool found = false;
+};
+EyePlace place_eye(const PhotoImage& work, const Canonical& c, const PhotoOptions& o, double ws) {
+  const Silhouette& s = c.s;
+  float depth = 0;
+  for (std::size_t i = 0; i < s.top.size(); ++i) depth = std::max(depth, s.bottom[i] - s.top[i]);
+  EyePlace e;
+  if (o.eye) {
+    const cv::Matx23d m = compose(c.frame.to_canonical, scaling(ws));
+    e.centre = {float(m(0, 0) * o.eye->x + m(0, 1) * o.eye->y + m(0, 2)) + 0.5f,
+                float(m(1, 0) * o.eye->x + m(1, 1) * o.eye->y + m(1, 2)) + 0.5f};
+    e.radius = o.eye_radius ? float(*o.eye_radius * ws) : 0.07f * depth;
+    return e;
+  }
+  cv::Mat3f rgb;
+  cv::warpAffine(to_mat(work), rgb, c.frame.to_canonical, c.frame.size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::Mat1f lum(rgb.size());
+  for (int i = 0; i < int(rgb.total()); ++i)
+    lum(i) = std::pow(std::max(luminance({rgb(i)[0], rgb(i)[1], rgb(i)[2]}), 0.0f), 1 / 2.2f);
+  if (const std::optional<EyeFound> f = find_eye(lum, s)) {
+    // The pupil is 0.6 of the eye's radius (fish/skin.h's eye: its edge where the eye faces 0.8 away).
+    return {f->centre, o.eye_radius ? float(*o.eye_radius * ws) : f->radius / 0.6f, true};
+  }
+  const float x = float(s.snout) + 0.25f * depth;
+  e.centre = {x, s.centre(x) - 0.3f * s.half_depth(x)};
+  e.radius = o.eye_radius ? float(*o.eye_radius * ws) : 0.07f * depth;
+  return e;
+}
+
+// The photograph's fins, each a sheet (pelvic fins a pair), and the fringes one part.
+void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& space, const BodyPlan& plan,
+                    std::vector<NamedFinPart>& fins, PhotoReport& report) {
+  Mesh& mesh = model.mesh;
+  int count[5] = {}, seen[5] = {};
+  for (const SilhouetteFin& f : s.fins) count[int(f.kind)] += f.moving;
+  auto to_plan = [&](float x, float y) { return space.to_plan(x, y); };
+  auto part = [&](const std::string& name) {
+    mesh.parts.push_back({name, kPhotoFin});
+    return std::uint32_t(mesh.parts.size() - 1);
+  };
+  std::optional<std::uint32_t> fringe;
+  const float m_per_px = 1.0f / space.length;  // body lengths, scaled to metres by the caller
+  for (const SilhouetteFin& f : s.fins) {
+    if (!f.moving) {
+      if (!fringe) fringe = part("fin_fringe");
+      append_geometry(mesh, fin_sheet(s, f, *fringe, space.length, to_plan));
+      continue;
+    }
+    std::string name = std::string(name_of(f.kind)) + "_fin";
+    if (count[int(f.kind)] > 1) name += "_" + std::to_string(++seen[int(f.kind)]);
+    report.fins.push_back({f.kind, name, float(f.area) * m_per_px * m_per_px, false});
+    if (f.kind != FinKind::pelvic) {
+      append_geometry(mesh, fin_sheet(s, f, part(name), space.length, to_plan));
+      fins.push_back({name, f.kind, 0});
+      continue;
+    }
+    for (float side : {1.0f, -1.0f}) {
+      const std::string paired = name + (side > 0 ? "_left" : "_right");
+      Mesh sheet = fin_sheet(s, f, part(paired), space.length, to_plan);
+      splay(sheet, side, plan, 20);
+      append_geometry(mesh, sheet);
+      fins.push_back({paired, f.kind, side});
+    }
+  }
+}
+
+// The mean colour of the photograph's fins (for the pectorals it adds), or of the body, darker.
+Vec3f fin_colour(const PhotoTexture& t, const Silhouette& s, float k) {
+  Vec3d sum;
+  double n = 0;
+  for (const SilhouetteFin& f : s.fins)
+    for (int y = f.box.y; y < f.box.y + f.box.height; ++y)
+      for (int x = f.box.x; x < f.box.x + f.box.width; ++x)
+        if (f.mask(y, x)) {
+          const int tx = std::min(t.width - 1, int(float(x) * k)), ty = std::min(t.height - 1, int(float(y) * k));
+          sum += to_double(t.rgb[std::size_t(ty) * std::size_t(t.width) + std::size_t(tx)]), n += 1;
+        }
+  if (n > 0) return to_float(sum / n);
+  Vec3d body;
+  for (const Vec3f& c : t.rgb) body += to_double(c);
+  return to_float(body / double(std::max<std::size_t>(t.rgb.size(), 1))) * 0.7f;
+}
+
+
+}  // namespace
+
+float default_width(BodyShape shape) {
+  switch (shape) {
+    case BodyShape::compressed: return 0.45f;
+    case BodyShape::elongate: return 0.9f;
+    case BodyShape::globular: return 0.95f;
+    default: return 0.65f;
+  }
+}
+
+namespace {
+
+// The photograph at the working resolution, and its fish's canonical silhouette.
+struct WorkSilhouette {
+  double scale = 1;  // working pixels per photograph pixel
+  PhotoImage image;
+  Cutout cut;
+  Canonical canonical;
+};
+WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, HeadSide head,
+                               std::vector<std::string>& warnings) {
+  WorkSilhouette w;
+  w.scale = std::min(1.0, double(kWorkPixels) / double(std::max(photo.width, photo.height)));
+  const cv::Size size(std::max(1, int(std::lround(photo.width * w.scale))),
+                      std::max(1, int(std::lround(photo.height * w.scale))));
+  w.image = scaled(photo, size);
+  std::optional<PhotoImage> work_mask;
+  if (mask) {
+    const double aspect = double(photo.width) / photo.height, mask_aspect = double(mask->width) / mask->height;
+    if (std::abs(mask_aspect / aspect - 1) > 0.01)
+      throw std::runtime_error(mask->name + ": the mask is " + std::to_string(mask->width) + " x " +
+                               std::to_string(mask->height) + " pixels, the photograph " + photo.name + " " +
+                               std::to_string(photo.width) + " x " + std::to_string(photo.height) +
+                               ": give a mask of the photograph's size (white where the fish is)");
+    if (mask->width != photo.width || mask->height != photo.height)
+      warnings.push_back(mask->name + ": the mask is resized to the photograph's size");
+    work_mask = scaled(*mask, size);
+  }
+  w.cut = cut_out(w.image, work_mask ? &*work_mask : nullptr);
+  warnings.insert(warnings.end(), w.cut.warnings.begin(), w.cut.warnings.end());
+  w.canonical = canonical_silhouette(mask_of(w.cut), head, photo.name, warnings);
+  return w;
+}
+
+}  // namespace
+
+PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const PhotoImage* mask,
+                          const PhotoImage* top) {
+  if (!(o.length > 0) || !std::isfinite(o.length))
+    throw std::runtime_error(side.name + ": the fish's length must be a positive number of metres");
+  if (o.width && !(*o.width >= 0.05f && *o.width <= 3))
+    throw std::runtime_error(side.name + ": the body's width must be 0.05 to 3 times its depth");
+  PhotoFish out;
+  const WorkSilhouette w = work_silhouette(side, mask, o.head, out.warnings);
+  std::optional<WorkSilhouette> t;
+  if (top) t = work_silhouette(*top, nullptr, HeadSide::found, out.warnings);
+  const Silhouette& s = w.canonical.s;
+  const PlanSpace space = plan_space(s);
+  const float width = o.width ? *o.width : default_width(o.shape == BodyShape::found ? shape_of(s) : o.shape);
+  const BodyPlan plan = body_plan(s, space, width, t ? &t->canonical.s : nullptr);
+
+  // The texture, at most max_texture texels along the fish and no finer than the photograph.
+  const double k = std::min(1 / w.scale, double(std::max(16, o.max_texture)) / double(space.length));
+  out.texture = make_texture(side, w.scale, w.canonical.frame, s.fish, k);
+
+  FishModel& model = out.model;
+  const Vec3f fins_colour = fin_colour(out.texture, s, float(k));
+  model.materials = photo_materials(fins_colour);
+  Mesh& mesh = model.mesh;
+  mesh.parts.push_back({"body", kPhotoSkin});
+  append_geometry(mesh, make_body(plan, std::clamp((s.peduncle - s.snout) / 5, 48, 160), 64, 0));
+  const EyePlace eye = place_eye(w.image, w.canonical, o, w.scale);
+  const Vec3f e = space.to_plan(eye.centre.x, eye.centre.y);
+  const float r = eye.radius / space.length;
+  for (float sd : {1.0f, -1.0f}) {
+    const auto part = std::uint32_t(mesh.parts.size());
+    const std::string name = sd > 0 ? "eye_left" : "eye_right";
+    mesh.parts.push_back({name, kPhotoSkin});
+    mesh.parts.push_back({name + "_cornea", kPhotoCornea});
+    const Vec3f centre = {e.x, e.y, sd * (surface_z(plan, e.x, e.y) - 0.7f * r)};
+    append_geometry(mesh, make_eye_at(part, centre, r, normalize(Vec3f{-0.15f, 0, sd}), 16, {1, 1, 1}));
+  }
+  std::vector<NamedFinPart> fins;
+  add_photo_fins(model, s, space, plan, fins, out.report);
+  if (o.add_pectorals) {
+    add_pectorals(model, plan, fins_colour);
+    out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_left", 0, true});
+    out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_right", 0, true});
+  }
+
+  // Into fish space, the length the photograph's fork gives; the uvs the canonical frame's.
+  const float fork = s.fork + 1 - float(s.snout);
+  const float metres = o.length * space.length / fork;
+  to_fish_space(model, metres, kAxisLead);
+  mesh.uvs.clear();
+  for (const Vec3f& p : mesh.positions) {
+    const Vec2f c = space.to_canonical({p.x / metres + 0.5f, p.y / metres, 0});
+    mesh.uvs.push_back({c.x / float(w.canonical.frame.size.width), c.y / float(w.canonical.frame.size.height)});
+  }
+  for (FinAxis& f : model.fins) f.vertices = part_vertices(mesh, f.part);
+  for (const NamedFinPart& f : fins) {
+    try {
+      model.fins.push_back(fit_fin_axis(model, f.kind, part_vertices(mesh, f.part), f.part, f.side));
+    } catch (const std::invalid_argument& err) {
+      out.warnings.push_back(side.name + ": fin \"" + f.part + "\" cannot be rigged (" + err.what() +
+                             "): it rides on the body");
+    }
+  }
+  for (PhotoFin& f : out.report.fins) f.area *= metres * metres;
+
+  // The skin and the fins painted with the photograph, the fins cut out by its alpha.
+  auto texture = std::make_shared<const Texture>(out.texture.width, out.texture.height, out.texture.rgb);
+  std::vector<Vec3f> alpha(out.texture.alpha.size());
+  for (std::size_t i = 0; i < alpha.size(); ++i) alpha[i] = Vec3f{1, 1, 1} * out.texture.alpha[i];
+  model.materials[kPhotoSkin].base_color_texture = texture;
+  model.materials[kPhotoFin].base_color_texture = texture;
+  model.materials[kPhotoFin].alpha_texture =
+      std::make_shared<const Texture>(out.texture.width, out.texture.height, std::move(alpha));
+  model.materials[kPhotoAddedFin].pattern = make_fin_pattern({});
+  validate_mesh(mesh);
+
+  PhotoReport& rep = out.report;
+  rep.head_found = o.head == HeadSide::found, rep.head_right = w.canonical.head_right;
+  rep.tilt_deg = w.canonical.tilt;
+  rep.metres_per_pixel = float(metres / space.length * w.scale);
+  rep.fork_fraction = fork / space.length;
+  rep.width = width, rep.width_from_top = t.has_value();
+  rep.eye_found = eye.found;
+  cv::Matx23d back;
+  cv::invertAffineTransform(compose(w.canonical.frame.to_canonical, scaling(w.scale)), back);
+  const double ex = eye.centre.x - 0.5, ey = eye.centre.y - 0.5;  // pixel centres
+  rep.eye = {float(back(0, 0) * ex + back(0, 1) * ey + back(0, 2)), float(back(1, 0) * ex + back(1, 1) * ey + back(1, 2))};
+  rep.eye_radius = float(eye.radius / w.scale);
+  rep.mask_source = w.cut.source;
+  return out;
+}
+
+}  // namespace finray::fish

@@ -1,0 +1,61 @@
+// A fish's side silhouette split into its body and its fins (fish/photo.h):
+// the fins are the thin parts, what a morphological opening by a disc of
+// kOpenShare of the silhouette's largest inscribed radius takes away; the
+// tail's thin part is cut at the peduncle, its narrowest column, into the
+// body's stem and the caudal fin. Private to the photo fish's sources.
+#pragma once
+
+#include <vector>
+
+#include "fish/photo_image.h"
+
+namespace finray::fish {
+
+// The opening's disc, as a share of the largest inscribed radius: fins are
+// thinner than it (a tuna's peduncle is 0.08 of its greatest half-depth, a
+// squirrelfish's spiny dorsal 0.3, a barramundi's broad soft fins 0.55),
+// the body's deepest part thicker; the body's ends, which it rounds away,
+// are given back (the snout's tip, the stem to the peduncle).
+inline constexpr float kOpenShare = 0.7f;
+// A thin part standing less than this share of that radius (and 2.5 pixels)
+// off the body is the body's own outline, which the opening rounded away.
+inline constexpr float kSliverShare = 0.1f;
+// A thin part of less than this share of the silhouette is a fringe (a
+// tuna's finlets): a sheet that rides on the body, not a fin of its own.
+inline constexpr float kMinFinShare = 0.004f;
+
+struct SilhouetteFin {
+  FinKind kind = FinKind::dorsal;
+  cv::Mat1b mask;  // its pixels
+  int area = 0;    // pixels
+  cv::Rect box;
+  bool moving = true;  // a fin of its own; else a fringe
+};
+
+// Everything in the canonical frame's pixels: the fish facing left, level.
+struct Silhouette {
+  cv::Mat1b fish;  // the whole silhouette
+  cv::Mat1b body;  // the body proper, snout to peduncle
+  std::vector<SilhouetteFin> fins;
+  int snout = 0, peduncle = 0, tail = 0;  // columns: the first, the caudal fin's root, the last
+  float fork = 0;                         // the tail fork's column (the caudal's trailing edge at the axis)
+  float radius = 0;                       // the largest inscribed radius, pixels
+  std::vector<float> top, bottom;         // the body's extent in each column from snout to peduncle, rows
+  float centre(float x) const;            // (top + bottom) / 2 at column x, clamped to the body's columns
+  float half_depth(float x) const;        // (bottom - top) / 2 at column x; 0 beyond the body
+};
+
+// The silhouette of a fish facing left, split.
+Silhouette split_silhouette(const cv::Mat1b& fish);
+
+// The mask opened by a disc of radius r (exact Euclidean distances).
+cv::Mat1b open_mask(const cv::Mat1b& mask, float r);
+
+// Whether a level silhouette's head is on the right: the tail is the end
+// with the more thin parts (the caudal fin) near it, else the narrower end.
+bool head_on_right(const cv::Mat1b& fish);
+
+// The angle (degrees, counter-clockwise as seen) of the body's principal axis.
+float body_tilt_deg(const cv::Mat1b& fish);
+
+}  // namespace finray::fish

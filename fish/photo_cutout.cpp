@@ -104,22 +104,25 @@ cv::Mat1b against_background(const cv::Mat3f& linear, Cutout& out) {
   const float seed = std::max(kSeedNoise * bg.noise, kSeedContrast);
   const float grow = std::max(kGrowNoise * bg.noise, kGrowContrast);
   const int w = img.cols, h = img.rows;
-  cv::Mat1b strong(h, w, std::uint8_t(0)), weak(h, w, std::uint8_t(0));
+  cv::Mat1f d(h, w);
   for (int y = 0; y < h; ++y) {
     const float fy = h > 1 ? 2 * float(y) / float(h - 1) - 1 : 0.0f;
     for (int x = 0; x < w; ++x) {
       const cv::Vec3f c = img(y, x);
-      const float d = distance(Vec3f{c[0], c[1], c[2]}, bg.at(w > 1 ? 2 * float(x) / float(w - 1) - 1 : 0.0f, fy));
-      strong(y, x) = d > seed;
-      weak(y, x) = d > grow;
+      d(y, x) = distance(Vec3f{c[0], c[1], c[2]}, bg.at(w > 1 ? 2 * float(x) / float(w - 1) - 1 : 0.0f, fy));
     }
   }
+  // The outline where the difference is half its nearby greatest (the
+  // middle of the edge's blur), not where it first passes the threshold.
+  cv::Mat1f nearby;
+  cv::dilate(d, nearby, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
+  const cv::Mat1b strong = d > seed, weak = (d > grow) & (d >= 0.5f * nearby);
   // The weak pixels connected to a strong one.
   const Components c = components(weak);
   std::vector<std::uint8_t> seeded(c.area.size(), 0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
-      if (strong(y, x)) seeded[std::size_t(c.labels(y, x))] = 1;
+      if (strong(y, x) && c.labels(y, x) > 0) seeded[std::size_t(c.labels(y, x))] = 1;
   cv::Mat1b fish(h, w);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) fish(y, x) = seeded[std::size_t(c.labels(y, x))];

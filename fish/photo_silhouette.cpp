@@ -39,9 +39,9 @@ std::pair<int, int> run_through(const cv::Mat1b& mask, int x, float row, float c
 // The body's stem behind the opened body (its shoulder column `end`, where
 // its centre is `c` and its half-depth `h`) to its narrowest column, the
 // caudal fin's root: added to `body`; the root's column returned. The stem
-// tapers from the shoulder to the root as a body does (1 - t^2, no
-// thicker than it was nearer the shoulder), so that fins along it (a
-// barramundi's soft dorsal and anal) stay fins.
+// follows the outline while it narrows; where it widens again (a fin along
+// it: a barramundi's soft dorsal and anal) it tapers on to the root as a
+// body does (1 - t^2), so that the fins stay fins.
 int add_stem(const cv::Mat1b& fish, cv::Mat1b& body, int end, int tail, float c, float h, float length) {
   std::vector<int> height(std::size_t(tail + 1), 0);
   for (int x = end + 1; x <= tail; ++x) {
@@ -56,13 +56,21 @@ int add_stem(const cv::Mat1b& fish, cv::Mat1b& body, int end, int tail, float c,
   for (int x = end + 1; x <= last; ++x)
     if (height[std::size_t(x)] > 0 && height[std::size_t(x)] <= narrowest + std::max(1, narrowest / 20)) root = x;
   if (root == end) return end;
+  auto height_at = [&](int x) { return height[std::size_t(x)]; };
   const auto [ra, rb] = run_through(fish, root, c, h);
   const float cr = 0.5f * float(ra + rb), hr = 0.5f * float(rb - ra + 1);
+  // While the stem only narrows it is the body's own outline; once it
+  // widens again a fin has joined it, and from there the body tapers.
   float cap = h;
+  bool fin_joined = false;
+  int last_height = int(2 * h + 1);
   for (int x = end + 1; x <= root; ++x) {
     const float t = float(x - end) / float(root - end);
     const float centre = lerp(c, cr, t);
-    cap = std::min(cap, hr + (h - hr) * (1 - t * t));
+    const int height = height_at(x);
+    fin_joined = fin_joined || height > last_height + 2;
+    last_height = height;
+    if (fin_joined) cap = std::min(cap, hr + (h - hr) * (1 - t * t));
     const auto [a, b] = run_through(fish, x, centre, cap);
     for (int y = a; y <= b; ++y) body(y, x) = 1;
     if (b >= a) cap = std::min(cap, 0.5f * float(b - a + 1) + 1);
@@ -171,7 +179,11 @@ Silhouette split_silhouette(const cv::Mat1b& fish) {
   while (end > body.x && cv::countNonZero(s.body.col(end)) < 1.2f * disc) --end;
   s.body.colRange(end + 1, s.body.cols).setTo(0);
   const auto [a, b] = run_through(s.body, end, float(cv::boundingRect(s.body.col(end)).y), float(fish.rows));
-  const float c = 0.5f * float(a + b), h = 0.5f * float(b - a + 1);
+  const float c = 0.5f * float(a + b);
+  // The outline's own depth there (the disc's crescents added back), no
+  // more than a sliver deeper than the opened body (a fin may start there).
+  const auto [fa, fb] = run_through(fish, end, c, 0.5f * float(b - a + 1) + kSliverShare * s.radius);
+  const float h = 0.5f * float(fb - fa + 1);
   s.peduncle = end < s.tail ? add_stem(fish, s.body, end, s.tail, c, h, length) : end;
   // The snout's tip, thinner than the disc, is body too.
   s.snout = std::min(s.snout, body.x);

@@ -1,0 +1,193 @@
+// The photo fish (fish/photo.h) on photographs with a known answer: a fish
+// drawn on backgrounds of every kind, and the shipped barramundi.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "app/photo_source.h"
+#include "fish/gltf_model.h"
+#include "fish/gltf_writer.h"
+#include "fish/photo.h"
+
+namespace finray::fish {
+namespace {
+
+// A fish facing left: an elliptic body, a triangular dorsal fin, a forked
+// caudal fin behind a narrow peduncle; truth[i] says where it is.
+struct Drawn {
+  PhotoImage image;
+  std::vector<std::uint8_t> truth;
+};
+
+bool inside_triangle(float px, float py, Vec2f a, Vec2f b, Vec2f c) {
+  auto side = [&](Vec2f p, Vec2f q) { return (q.x - p.x) * (py - p.y) - (q.y - p.y) * (px - p.x); };
+  const float d1 = side(a, b), d2 = side(b, c), d3 = side(c, a);
+  return !((d1 < 0 || d2 < 0 || d3 < 0) && (d1 > 0 || d2 > 0 || d3 > 0));
+}
+
+enum class Background { white, dark_noisy_gradient, vignette };
+
+Drawn draw_fish(int w, int h, Background bg, bool facing_right = false, float scale = 1, unsigned seed = 1) {
+  Drawn d;
+  d.image = {w, h, std::vector<Vec3f>(std::size_t(w) * std::size_t(h)), {}, "drawn fish"};
+  d.truth.assign(d.image.rgb.size(), 0);
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> noise(0, 0.02f);
+  const float cx = 0.45f * float(w), cy = 0.5f * float(h), a = 0.3f * float(w) * scale, b = 0.09f * float(w) * scale;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float fx = facing_right ? float(w - 1 - x) : float(x), fy = float(y);
+      const float ex = (fx - cx) / a, ey = (fy - cy) / b;
+      const bool body = ex * ex + ey * ey <= 1;
+      const bool peduncle = fx > cx + 0.8f * a && fx < cx + 1.12f * a && std::abs(fy - cy) < 0.22f * b;
+      const bool dorsal = inside_triangle(fx, fy, {cx - 0.3f * a, cy - 0.9f * b}, {cx + 0.2f * a, cy - 0.8f * b},
+                                          {cx + 0.1f * a, cy - 1.7f * b});
+      const bool caudal = inside_triangle(fx, fy, {cx + 1.05f * a, cy}, {cx + 1.35f * a, cy - 0.9f * b},
+                                          {cx + 1.25f * a, cy}) ||
+                          inside_triangle(fx, fy, {cx + 1.05f * a, cy}, {cx + 1.35f * a, cy + 0.9f * b},
+                                          {cx + 1.25f * a, cy});
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      d.truth[i] = body || peduncle || dorsal || caudal;
+      const float u = float(x) / float(w), v = float(y) / float(h);
+      Vec3f back;
+      if (bg == Background::white) back = {1, 1, 1};
+      if (bg == Background::dark_noisy_gradient) back = Vec3f{0.02f, 0.03f, 0.05f} * (1 + 2 * u) + Vec3f{1, 1, 1} * noise(rng) * 0.2f;
+      if (bg == Background::vignette) {
+        const float r2 = (u - 0.5f) * (u - 0.5f) + (v - 0.5f) * (v - 0.5f);
+        back = Vec3f{0.7f, 0.72f, 0.75f} * (1 - 1.2f * r2);
+      }
+      const Vec3f skin = lerp(Vec3f{0.15f, 0.18f, 0.2f}, Vec3f{0.5f, 0.45f, 0.4f}, clamp(0.5f + ey, 0.0f, 1.0f));
+      d.image.rgb[i] = body || peduncle ? skin : dorsal || caudal ? Vec3f{0.25f, 0.2f, 0.12f} : back;
+    }
+  return d;
+}
+
+float iou(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) {
+  std::size_t both = 0, either = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) both += a[i] && b[i], either += a[i] || b[i];
+  return either ? float(both) / float(either) : 0;
+}
+
+std::string error_of(const PhotoImage& image) {
+  try {
+    cut_out(image);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(PhotoCutout, FindsTheFishOnEveryKindOfBackground) {
+  for (Background bg : {Background::white, Background::dark_noisy_gradient, Background::vignette}) {
+    const Drawn d = draw_fish(640, 320, bg);
+    const Cutout c = cut_out(d.image);
+    EXPECT_EQ(c.source, Cutout::Source::background);
+    EXPECT_GT(iou(c.mask, d.truth), 0.97f) << "background " << int(bg);
+  }
+}
+
+TEST(PhotoCutout, TakesTheAlphaWhereThereIsOne) {
+  Drawn d = draw_fish(400, 200, Background::white);
+  for (std::uint8_t t : d.truth) d.image.alpha.push_back(t ? 1.0f : 0.0f);
+  for (Vec3f& c : d.image.rgb) c = {0.5f, 0.5f, 0.5f};  // nothing to see but the alpha
+  const Cutout c = cut_out(d.image);
+  EXPECT_EQ(c.source, Cutout::Source::alpha);
+  EXPECT_GT(iou(c.mask, d.truth), 0.99f);
+}
+
+TEST(PhotoCutout, BadPhotographsAreErrorsThatSayWhatToDo) {
+  PhotoImage plain{300, 200, std::vector<Vec3f>(60000, Vec3f{1, 1, 1}), {}, "plain.png"};
+  EXPECT_NE(error_of(plain).find("plain.png: no fish found"), std::string::npos) << error_of(plain);
+
+  const Drawn tiny = draw_fish(400, 200, Background::white, false, 0.12f);
+  EXPECT_NE(error_of(tiny.image).find("pixels long"), std::string::npos) << error_of(tiny.image);
+
+  // Two fish side by side.
+  const Drawn one = draw_fish(300, 150, Background::white);
+  PhotoImage two{600, 150, std::vector<Vec3f>(600 * 150), {}, "two.png"};
+  for (int y = 0; y < 150; ++y)
+    for (int x = 0; x < 600; ++x) two.rgb[std::size_t(y * 600 + x)] = one.image.rgb[std::size_t(y * 300 + x % 300)];
+  EXPECT_NE(error_of(two).find("two fish"), std::string::npos) << error_of(two);
+
+  // A fish cut by the image's left edge.
+  const Drawn whole = draw_fish(400, 200, Background::white);
+  PhotoImage cut{300, 200, {}, {}, "cut.png"};
+  for (int y = 0; y < 200; ++y)
+    for (int x = 100; x < 400; ++x) cut.rgb.push_back(whole.image.rgb[std::size_t(y * 400 + x)]);
+  EXPECT_NE(error_of(cut).find("left edge"), std::string::npos) << error_of(cut);
+
+  // A mask of another shape than the photograph.
+  PhotoImage mask{100, 100, std::vector<Vec3f>(10000, Vec3f{1, 1, 1}), {}, "mask.png"};
+  EXPECT_THROW(make_photo_fish(whole.image, {}, &mask), std::runtime_error);
+}
+
+TEST(PhotoFish, BuildsARiggedFishOfTheGivenLengthFacingEitherWay) {
+  for (bool right : {false, true}) {
+    const Drawn d = draw_fish(800, 400, Background::white, right);
+    const PhotoFish f = make_photo_fish(d.image, {.length = 0.5f});
+    EXPECT_EQ(f.report.head_right, right);
+    validate_mesh(f.model.mesh);
+    // The fork is the caudal's trailing edge at the axis: the length given is
+    // snout to fork, so the fish (snout to tips) is longer.
+    EXPECT_GT(f.model.length, 0.5f);
+    EXPECT_LT(f.model.length, 0.56f);
+    bool caudal = false, dorsal = false;
+    for (const PhotoFin& fin : f.report.fins) caudal |= fin.kind == FinKind::caudal, dorsal |= fin.kind == FinKind::dorsal;
+    EXPECT_TRUE(caudal && dorsal);
+    // Every fin rigged: the caudal, the dorsal and the two added pectorals at
+    // least (the belly's outline behind the shoulder may read as an anal
+    // fin: docs/photo.md, what it does not do yet).
+    EXPECT_GE(f.model.fins.size(), 4u);
+    for (const FinAxis& a : f.model.fins) EXPECT_FALSE(a.vertices.empty()) << a.part;
+    EXPECT_EQ(f.model.mesh.uvs.size(), f.model.mesh.positions.size());
+  }
+}
+
+TEST(PhotoFish, AModelFileWrittenFromItRigsTheSameWhenReadBack) {
+  const Drawn d = draw_fish(600, 300, Background::white);
+  const PhotoFish f = make_photo_fish(d.image, {.length = 0.4f});
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "finray_photo_fish.glb";
+  GltfAnimation anim{.mesh = f.model.mesh,
+                     .materials = f.model.materials,
+                     .positions = {f.model.mesh.positions},
+                     .normals = {f.model.mesh.normals},
+                     .times = {0},
+                     .fins = f.model.fins};
+  write_gltf(file, anim);
+  const GltfFish back = load_gltf_fish(file);
+  ASSERT_EQ(back.model.fins.size(), f.model.fins.size());
+  for (std::size_t i = 0; i < f.model.fins.size(); ++i) {
+    EXPECT_EQ(back.model.fins[i].part, f.model.fins[i].part);
+    EXPECT_EQ(back.model.fins[i].kind, f.model.fins[i].kind);
+    EXPECT_EQ(back.model.fins[i].vertices.size(), f.model.fins[i].vertices.size());
+  }
+  EXPECT_NEAR(back.model.length, f.model.length, 0.01f * f.model.length);
+  std::filesystem::remove(file);
+}
+
+TEST(PhotoFish, TheBarramundiPhotographAndTheSameOnADarkNoisyGradient) {
+  const std::filesystem::path jpg = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
+  PhotoImage photo = app::read_photo(jpg);
+  const PhotoFish white = make_photo_fish(photo, {.length = 0.6f});
+  EXPECT_FALSE(white.report.head_right);
+  EXPECT_TRUE(white.report.eye_found);
+  // The same fish composited on a dark, noisy gradient by its own mask.
+  const Cutout cut = cut_out(photo);
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0, 0.004f);
+  for (int y = 0; y < photo.height; ++y)
+    for (int x = 0; x < photo.width; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(photo.width) + std::size_t(x);
+      if (!cut.mask[i]) photo.rgb[i] = Vec3f{0.01f, 0.012f, 0.02f} * (1 + float(x) / float(photo.width)) +
+                                       Vec3f{1, 1, 1} * std::abs(noise(rng));
+    }
+  const Cutout dark = cut_out(photo);
+  EXPECT_GT(iou(dark.mask, cut.mask), 0.97f);
+  const PhotoFish on_dark = make_photo_fish(photo, {.length = 0.6f});
+  EXPECT_NEAR(on_dark.model.length, white.model.length, 0.01f * white.model.length);
+  EXPECT_EQ(on_dark.report.fins.size(), white.report.fins.size());
+}
+
+}  // namespace
+}  // namespace finray::fish

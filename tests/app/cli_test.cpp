@@ -311,7 +311,7 @@ TEST(Cli, UsageErrorsSpeakPlainlyAndSuggest) {
   expect({"bench", "rendr"}, "finray bench: no command \"rendr\" (did you mean render?)");
   expect({"render", scene, "--fames", "0"}, "finray render: no option --fames (did you mean --frames?)");
   expect({"render"}, "finray render: no scene file given: finray render SCENE.json");
-  expect({}, "finray: no command given: finray render|validate|info|stats|report|bench|figures|export");
+  expect({}, "finray: no command given: finray render|validate|info|stats|report|bench|figures|export|fish-from-photo");
   EXPECT_FALSE(fs::exists(out));
   const Result help = run({"--help"}, dir.path);
   EXPECT_EQ(help.status, 0);

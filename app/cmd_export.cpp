@@ -36,7 +36,7 @@ fish::GltfAnimation swim_animation(const Scene& scene, const SceneFish& fish, co
   anim.name = fish_name(scene.fish);
   anim.mesh = rig.model.mesh;
   anim.materials = rig.model.materials;
-  anim.textures = fish.texture_files;
+  anim.textures = export_textures(fish);
   for (const swim::FinRig& f : rig.fins) anim.fins.push_back(f.axis);
   swim::FishPose pose;
   auto add_key = [&](const swim::SwimState& state, float time) {

@@ -7,7 +7,9 @@
 #include "fish/gltf_writer.h"
 
 namespace finray::app {
+namespace {
 
+// What the photograph gave, in words.
 void print_photo_report(const fish::PhotoReport& r, const fish::FishModel& model) {
   std::printf("  head %s (%s), level within %.1f degrees; %.3g mm a pixel; snout to fork %.0f %% of the length\n",
               r.head_right ? "right" : "left", r.head_found ? "found" : "given", double(std::abs(r.tilt_deg)),
@@ -23,14 +25,16 @@ void print_photo_report(const fish::PhotoReport& r, const fish::FishModel& model
   std::printf("\n  mesh: %zu vertices, %zu triangles\n", model.mesh.positions.size(), triangle_count(model.mesh));
 }
 
+}  // namespace
+
 int run_fish_from_photo(const PhotoArgs& args) {
-  const BuiltPhoto built = build_photo_fish(args.photo);
-  for (const std::string& w : built.fish.warnings) std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
-  const fish::FishModel& model = built.fish.model;
+  const fish::PhotoFish built = build_photo_fish(args.photo);
+  for (const std::string& w : built.warnings) std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
+  const fish::FishModel& model = built.model;
   fish::GltfAnimation anim{.name = std::filesystem::path(args.photo.image).stem().string(),
                            .mesh = model.mesh,
                            .materials = model.materials,
-                           .textures = built.texture_files,
+                           .textures = photo_texture_files(built.texture, model.materials.size()),
                            .positions = {model.mesh.positions},
                            .normals = {model.mesh.normals},
                            .times = {0},
@@ -38,7 +42,7 @@ int run_fish_from_photo(const PhotoArgs& args) {
   for (const std::string& w : fish::write_gltf(args.out, anim))
     std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
   std::printf("finray: %s -> %s\n", args.photo.image.string().c_str(), args.out.c_str());
-  print_photo_report(built.fish.report, model);
+  print_photo_report(built.report, model);
   return 0;
 }
 

@@ -29,10 +29,8 @@ fish::PhotoImage read_photo(const fs::path& path) {
   return out;
 }
 
-namespace {
-
 // The texture as PNG bytes, through a private temporary file.
-std::vector<fish::GltfFish::MaterialTextures> encode_texture(const fish::PhotoTexture& t, std::size_t materials) {
+std::vector<fish::GltfFish::MaterialTextures> photo_texture_files(const fish::PhotoTexture& t, std::size_t materials) {
   const fs::path tmp = fs::temp_directory_path() / ("finray_photo_" + std::to_string(::getpid()) + ".png");
   render::write_texture_png(tmp, {t.width, t.height, t.rgb}, t.alpha);
   std::ifstream in(tmp, std::ios::binary);
@@ -47,17 +45,12 @@ std::vector<fish::GltfFish::MaterialTextures> encode_texture(const fish::PhotoTe
   return files;
 }
 
-}  // namespace
-
-BuiltPhoto build_photo_fish(const PhotoDesc& desc) {
+fish::PhotoFish build_photo_fish(const PhotoDesc& desc) {
   const fish::PhotoImage side = read_photo(desc.image);
   std::optional<fish::PhotoImage> mask, top;
   if (!desc.mask.empty()) mask = read_photo(desc.mask);
   if (!desc.top.empty()) top = read_photo(desc.top);
-  BuiltPhoto out;
-  out.fish = fish::make_photo_fish(side, desc.options, mask ? &*mask : nullptr, top ? &*top : nullptr);
-  out.texture_files = encode_texture(out.fish.texture, out.fish.model.materials.size());
-  return out;
+  return fish::make_photo_fish(side, desc.options, mask ? &*mask : nullptr, top ? &*top : nullptr);
 }
 
 }  // namespace finray::app

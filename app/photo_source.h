@@ -26,12 +26,13 @@ inline constexpr double kMaxPhotoPixels = 100e6;
 // the file: missing, unreadable or truncated, too large.
 fish::PhotoImage read_photo(const std::filesystem::path& path);
 
-struct BuiltPhoto {
-  fish::PhotoFish fish;
-  // Per material, the images a model file embeds: the texture as an sRGB
-  // PNG with the silhouette as its alpha, for the skin and the fins.
-  std::vector<fish::GltfFish::MaterialTextures> texture_files;
-};
-BuiltPhoto build_photo_fish(const PhotoDesc& desc);
+// The fish of `desc`, its images read. Throws std::runtime_error naming the file.
+fish::PhotoFish build_photo_fish(const PhotoDesc& desc);
+
+// Per material (of `materials`), the images a model file embeds: the
+// texture as an sRGB PNG with the silhouette as its alpha, for the skin and
+// the fins. Encoded when a file is written, not when a fish is rendered.
+std::vector<fish::GltfFish::MaterialTextures> photo_texture_files(const fish::PhotoTexture& texture,
+                                                                  std::size_t materials);
 
 }  // namespace finray::app

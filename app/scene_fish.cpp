@@ -109,6 +109,11 @@ std::optional<std::string> wave_warning(const swim::Rig& rig) {
   return m;
 }
 
+std::vector<fish::GltfFish::MaterialTextures> export_textures(const SceneFish& fish) {
+  return fish.photo_texture ? photo_texture_files(*fish.photo_texture, fish.rig.model.materials.size())
+                            : fish.texture_files;
+}
+
 fish::RayCast mesh_ray_cast(const Mesh& mesh) {
   auto rays = std::make_shared<render::RayScene>(1);
   rays->add_mesh(mesh.positions, mesh.indices, false);
@@ -126,10 +131,10 @@ SceneFish make_scene_fish(const FishDesc& desc) {
   std::vector<fish::FinAxis> fins;
   if (desc.photo) {
     try {
-      BuiltPhoto built = build_photo_fish(*desc.photo);
-      model = std::move(built.fish.model);
-      fish.warnings = std::move(built.fish.warnings);
-      fish.texture_files = std::move(built.texture_files);
+      fish::PhotoFish built = build_photo_fish(*desc.photo);
+      model = std::move(built.model);
+      fish.warnings = std::move(built.warnings);
+      fish.photo_texture = std::make_shared<const fish::PhotoTexture>(std::move(built.texture));
     } catch (const std::exception& e) {  // the builder's messages name the file
       throw SceneError(e.what());
     }
@@ -164,6 +169,7 @@ SceneFish make_scene_fish(const FishDesc& desc) {
     mesh.colors.assign(mesh.positions.size(), {0.5f, 0.5f, 0.5f});
     for (Material& m : model.materials) m.base_color_texture.reset();  // flat colours only
     for (fish::GltfFish::MaterialTextures& t : fish.texture_files) t.base_color = {};
+    fish.photo_texture.reset();
     for (const fish::FinAxis& fin : fins)
       for (std::uint32_t i : fin.vertices) mesh.colors[i] = kColours[int(fin.kind)];
   }

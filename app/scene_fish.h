@@ -3,6 +3,7 @@
 // (swim/rig.h).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "app/scene_file.h"
 #include "fish/fins.h"
 #include "fish/gltf_model.h"
+#include "fish/photo.h"
 #include "swim/rig.h"
 
 namespace finray::app {
@@ -19,7 +21,11 @@ struct SceneFish {
   std::vector<std::string> warnings;                            // what a model file had that finray did not honour
   std::optional<fish::GltfFish::AutoRig> auto_rig;              // a model's: how it was rigged
   std::vector<fish::GltfFish::MaterialTextures> texture_files;  // a model's texture images, per material (for export)
+  std::shared_ptr<const fish::PhotoTexture> photo_texture;      // a photo fish's texture (encoded for export)
 };
+
+// The texture images a model file of `fish` embeds, per material.
+std::vector<fish::GltfFish::MaterialTextures> export_textures(const SceneFish& fish);
 
 // The fish of `desc`; errors in a model file, a fin region or the rig are
 // SceneErrors naming what is wrong.

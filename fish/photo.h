@@ -4,9 +4,9 @@
 // with the photograph projected onto both flanks, each fin a sheet in its
 // plane cut out by the photograph's alpha, the eye found (or given) under a
 // cornea. The image work is OpenCV's (imgproc: connected components, the
-// distance transform, morphology, warps), which only photo_cutout.cpp and
-// photo_fish.cpp include; the image itself comes in decoded (fish/ reads no
-// image files).
+// distance transform, morphology, warps), which only photo_cutout.cpp,
+// photo_silhouette.cpp and photo_fish.cpp include (through the private
+// photo_image.h); the image itself comes in decoded (fish/ reads no image files).
 #pragma once
 
 #include <cstdint>

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 #include "fish/fins.h"
@@ -39,6 +38,10 @@ struct Frame {
   cv::Matx23d to_canonical;  // from the working image's pixels
   cv::Size size;
 };
+
+cv::Point2f apply(const cv::Matx23d& m, double x, double y) {
+  return {float(m(0, 0) * x + m(0, 1) * y + m(0, 2)), float(m(1, 0) * x + m(1, 1) * y + m(1, 2))};
+}
 
 cv::Matx23d compose(const cv::Matx23d& a, const cv::Matx23d& b) {  // a after b
   const cv::Matx33d A(a(0, 0), a(0, 1), a(0, 2), a(1, 0), a(1, 1), a(1, 2), 0, 0, 1);
@@ -85,23 +88,29 @@ std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s) {
   std::optional<EyeFound> best;
   float best_score = kEyeContrast;
   for (float r = std::max(1.5f, 0.005f * length); r < 0.05f * length; r *= 1.25f) {
+    // Only the pixels with the whole surround on the body are candidates:
+    // the discs' means are taken over their box alone (filter2D reads the
+    // image around a sub-rectangle, so the means are those of the whole).
+    const cv::Rect candidates = cv::boundingRect(inside(roi) >= 2.2f * r) + cv::Point(roi.x, 0);
+    if (candidates.empty()) break;  // a larger disc fits nowhere either
     auto disc_mean = [&](float radius) {
       const int k = 2 * int(std::ceil(radius)) + 1;
       cv::Mat1f kernel(k, k, 0.0f);
       cv::circle(kernel, {k / 2, k / 2}, int(std::lround(radius)), 1.0f, cv::FILLED);
       kernel /= cv::sum(kernel)[0];
       cv::Mat1f out;
-      cv::filter2D(lum(roi), out, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_REPLICATE);
+      cv::filter2D(lum(candidates), out, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_REPLICATE);
       return out;
     };
     const cv::Mat1f d = disc_mean(r), a = disc_mean(2 * r);
-    for (int y = 0; y < roi.height; ++y)
-      for (int x = 0; x < roi.width; ++x) {
-        if (inside(y, x + roi.x) < 2.2f * r) continue;
+    for (int y = 0; y < candidates.height; ++y)
+      for (int x = 0; x < candidates.width; ++x) {
+        const int px = x + candidates.x, py = y + candidates.y;
+        if (inside(py, px) < 2.2f * r) continue;
         // The surround's mean from the two discs: (4 A - D) / 3.
         const float ring = (4 * a(y, x) - d(y, x)) / 3;
         const float score = (ring - d(y, x)) / (ring + 0.02f);
-        if (score > best_score) best_score = score, best = EyeFound{{float(x + roi.x) + 0.5f, float(y) + 0.5f}, r};
+        if (score > best_score) best_score = score, best = EyeFound{{float(px) + 0.5f, float(py) + 0.5f}, r};
       }
   }
   return best;
@@ -379,9 +388,7 @@ void splay(Mesh& sheet, float side, const BodyPlan& plan, float splay_deg) {
 }
 
 BodyShape shape_of(const Silhouette& s) {
-  float depth = 0;
-  for (std::size_t i = 0; i < s.top.size(); ++i) depth = std::max(depth, s.bottom[i] - s.top[i]);
-  const float aspect = float(s.peduncle - s.snout) / std::max(depth, 1.0f);
+  const float aspect = float(s.peduncle - s.snout) / std::max(s.greatest_depth(), 1.0f);
   return aspect >= 7 ? BodyShape::elongate : aspect < 2.6f ? BodyShape::compressed : BodyShape::fusiform;
 }
 
@@ -393,29 +400,22 @@ struct EyePlace {
 };
 EyePlace place_eye(const PhotoImage& work, const Canonical& c, const PhotoOptions& o, double ws) {
   const Silhouette& s = c.s;
-  float depth = 0;
-  for (std::size_t i = 0; i < s.top.size(); ++i) depth = std::max(depth, s.bottom[i] - s.top[i]);
-  EyePlace e;
-  if (o.eye) {
-    const cv::Matx23d m = compose(c.frame.to_canonical, scaling(ws));
-    e.centre = {float(m(0, 0) * o.eye->x + m(0, 1) * o.eye->y + m(0, 2)) + 0.5f,
-                float(m(1, 0) * o.eye->x + m(1, 1) * o.eye->y + m(1, 2)) + 0.5f};
-    e.radius = o.eye_radius ? float(*o.eye_radius * ws) : 0.07f * depth;
-    return e;
-  }
+  // Not given nor found: 0.07 of the body's depth (a tuna's eye, fish/tuna.cpp).
+  const float given_radius = o.eye_radius ? float(*o.eye_radius * ws) : 0.0f;  // 0: none
+  const float placed_radius = given_radius > 0 ? given_radius : 0.07f * s.greatest_depth();
+  if (o.eye)  // pixel indices to the canonical frame's continuous coordinates
+    return {apply(compose(c.frame.to_canonical, scaling(ws)), o.eye->x, o.eye->y) + cv::Point2f(0.5f, 0.5f),
+            placed_radius};
   cv::Mat3f rgb;
   cv::warpAffine(to_mat(work), rgb, c.frame.to_canonical, c.frame.size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   cv::Mat1f lum(rgb.size());
   for (int i = 0; i < int(rgb.total()); ++i)
     lum(i) = std::pow(std::max(luminance({rgb(i)[0], rgb(i)[1], rgb(i)[2]}), 0.0f), 1 / 2.2f);
-  if (const std::optional<EyeFound> f = find_eye(lum, s)) {
-    // The pupil is 0.6 of the eye's radius (fish/skin.h's eye: its edge where the eye faces 0.8 away).
-    return {f->centre, o.eye_radius ? float(*o.eye_radius * ws) : f->radius / 0.6f, true};
-  }
-  const float x = float(s.snout) + 0.25f * depth;
-  e.centre = {x, s.centre(x) - 0.3f * s.half_depth(x)};
-  e.radius = o.eye_radius ? float(*o.eye_radius * ws) : 0.07f * depth;
-  return e;
+  // The pupil is 0.6 of the eye's radius (fish/skin.h's eye: its edge where the eye faces 0.8 away).
+  if (const std::optional<EyeFound> f = find_eye(lum, s))
+    return {f->centre, given_radius > 0 ? given_radius : f->radius / 0.6f, true};
+  const float x = float(s.snout) + 0.25f * s.greatest_depth();
+  return {{x, s.centre(x) - 0.3f * s.half_depth(x)}, placed_radius};
 }
 
 // The photograph's fins, each a sheet (pelvic fins a pair), and the fringes one part.
@@ -518,6 +518,73 @@ WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, 
   return w;
 }
 
+// The eyes, one each side: an eyeball painted with the photograph, just
+// proud of the flank, under a clear cornea.
+void add_eyes(Mesh& mesh, const BodyPlan& plan, const PlanSpace& space, const EyePlace& eye) {
+  const Vec3f e = space.to_plan(eye.centre.x, eye.centre.y);
+  const float r = eye.radius / space.length;
+  for (float sd : {1.0f, -1.0f}) {
+    const auto part = std::uint32_t(mesh.parts.size());
+    const std::string name = sd > 0 ? "eye_left" : "eye_right";
+    mesh.parts.push_back({name, kPhotoSkin});
+    mesh.parts.push_back({name + "_cornea", kPhotoCornea});
+    const Vec3f centre = {e.x, e.y, sd * (surface_z(plan, e.x, e.y) - 0.7f * r)};
+    append_geometry(mesh, make_eye_at(part, centre, r, normalize(Vec3f{-0.15f, 0, sd}), 16, {1, 1, 1}));
+  }
+}
+
+// Into fish space, `metres` long; the uvs the canonical frame's (`size`).
+void place_photo_fish(FishModel& model, const PlanSpace& space, cv::Size size, float metres) {
+  to_fish_space(model, metres, kAxisLead);
+  Mesh& mesh = model.mesh;
+  mesh.uvs.clear();
+  for (const Vec3f& p : mesh.positions) {
+    const Vec2f c = space.to_canonical({p.x / metres + 0.5f, p.y / metres, 0});
+    mesh.uvs.push_back({c.x / float(size.width), c.y / float(size.height)});
+  }
+}
+
+// Every fin's axis, in fish space: the added ones' vertices, the
+// photograph's fitted (a fin that cannot be is a warning and rides on the body).
+void rig_fins(FishModel& model, const std::vector<NamedFinPart>& fins, const std::string& file,
+              std::vector<std::string>& warnings) {
+  for (FinAxis& f : model.fins) f.vertices = part_vertices(model.mesh, f.part);
+  for (const NamedFinPart& f : fins) {
+    try {
+      model.fins.push_back(fit_fin_axis(model, f.kind, part_vertices(model.mesh, f.part), f.part, f.side));
+    } catch (const std::invalid_argument& err) {
+      warnings.push_back(file + ": fin \"" + f.part + "\" cannot be rigged (" + err.what() + "): it rides on the body");
+    }
+  }
+}
+
+// The skin and the fins painted with the photograph, the fins cut out by its alpha.
+void paint(std::vector<Material>& materials, const PhotoTexture& t) {
+  auto texture = std::make_shared<const Texture>(t.width, t.height, t.rgb);
+  std::vector<Vec3f> alpha(t.alpha.size());
+  for (std::size_t i = 0; i < alpha.size(); ++i) alpha[i] = Vec3f{1, 1, 1} * t.alpha[i];
+  materials[kPhotoSkin].base_color_texture = texture;
+  materials[kPhotoFin].base_color_texture = texture;
+  materials[kPhotoFin].alpha_texture = std::make_shared<const Texture>(t.width, t.height, std::move(alpha));
+  materials[kPhotoAddedFin].pattern = make_fin_pattern({});
+}
+
+// What the photograph gave, besides the fins' list (add_photo_fins fills it).
+void report_found(PhotoReport& rep, const WorkSilhouette& w, const PhotoOptions& o, const EyePlace& eye,
+                  float metres_per_canonical_pixel, float fork_fraction) {
+  rep.head_found = o.head == HeadSide::found, rep.head_right = w.canonical.head_right;
+  rep.tilt_deg = w.canonical.tilt;
+  rep.metres_per_pixel = float(metres_per_canonical_pixel * w.scale);
+  rep.fork_fraction = fork_fraction;
+  rep.eye_found = eye.found;
+  cv::Matx23d back;
+  cv::invertAffineTransform(compose(w.canonical.frame.to_canonical, scaling(w.scale)), back);
+  const cv::Point2f e = apply(back, eye.centre.x - 0.5, eye.centre.y - 0.5);  // to pixel indices
+  rep.eye = {e.x, e.y};
+  rep.eye_radius = float(eye.radius / w.scale);
+  rep.mask_source = w.cut.source;
+}
+
 }  // namespace
 
 PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const PhotoImage* mask,
@@ -542,20 +609,10 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   FishModel& model = out.model;
   const Vec3f fins_colour = fin_colour(out.texture, s, float(k));
   model.materials = photo_materials(fins_colour);
-  Mesh& mesh = model.mesh;
-  mesh.parts.push_back({"body", kPhotoSkin});
-  append_geometry(mesh, make_body(plan, std::clamp((s.peduncle - s.snout) / 5, 48, 160), 64, 0));
+  model.mesh.parts.push_back({"body", kPhotoSkin});
+  append_geometry(model.mesh, make_body(plan, std::clamp((s.peduncle - s.snout) / 5, 48, 160), 64, 0));
   const EyePlace eye = place_eye(w.image, w.canonical, o, w.scale);
-  const Vec3f e = space.to_plan(eye.centre.x, eye.centre.y);
-  const float r = eye.radius / space.length;
-  for (float sd : {1.0f, -1.0f}) {
-    const auto part = std::uint32_t(mesh.parts.size());
-    const std::string name = sd > 0 ? "eye_left" : "eye_right";
-    mesh.parts.push_back({name, kPhotoSkin});
-    mesh.parts.push_back({name + "_cornea", kPhotoCornea});
-    const Vec3f centre = {e.x, e.y, sd * (surface_z(plan, e.x, e.y) - 0.7f * r)};
-    append_geometry(mesh, make_eye_at(part, centre, r, normalize(Vec3f{-0.15f, 0, sd}), 16, {1, 1, 1}));
-  }
+  add_eyes(model.mesh, plan, space, eye);
   std::vector<NamedFinPart> fins;
   add_photo_fins(model, s, space, plan, fins, out.report);
   if (o.add_pectorals) {
@@ -564,50 +621,17 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
     out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_right", 0, true});
   }
 
-  // Into fish space, the length the photograph's fork gives; the uvs the canonical frame's.
+  // The length the photograph's fork gives.
   const float fork = s.fork + 1 - float(s.snout);
   const float metres = o.length * space.length / fork;
-  to_fish_space(model, metres, kAxisLead);
-  mesh.uvs.clear();
-  for (const Vec3f& p : mesh.positions) {
-    const Vec2f c = space.to_canonical({p.x / metres + 0.5f, p.y / metres, 0});
-    mesh.uvs.push_back({c.x / float(w.canonical.frame.size.width), c.y / float(w.canonical.frame.size.height)});
-  }
-  for (FinAxis& f : model.fins) f.vertices = part_vertices(mesh, f.part);
-  for (const NamedFinPart& f : fins) {
-    try {
-      model.fins.push_back(fit_fin_axis(model, f.kind, part_vertices(mesh, f.part), f.part, f.side));
-    } catch (const std::invalid_argument& err) {
-      out.warnings.push_back(side.name + ": fin \"" + f.part + "\" cannot be rigged (" + err.what() +
-                             "): it rides on the body");
-    }
-  }
+  place_photo_fish(model, space, w.canonical.frame.size, metres);
+  rig_fins(model, fins, side.name, out.warnings);
+  paint(model.materials, out.texture);
+  validate_mesh(model.mesh);
+
   for (PhotoFin& f : out.report.fins) f.area *= metres * metres;
-
-  // The skin and the fins painted with the photograph, the fins cut out by its alpha.
-  auto texture = std::make_shared<const Texture>(out.texture.width, out.texture.height, out.texture.rgb);
-  std::vector<Vec3f> alpha(out.texture.alpha.size());
-  for (std::size_t i = 0; i < alpha.size(); ++i) alpha[i] = Vec3f{1, 1, 1} * out.texture.alpha[i];
-  model.materials[kPhotoSkin].base_color_texture = texture;
-  model.materials[kPhotoFin].base_color_texture = texture;
-  model.materials[kPhotoFin].alpha_texture =
-      std::make_shared<const Texture>(out.texture.width, out.texture.height, std::move(alpha));
-  model.materials[kPhotoAddedFin].pattern = make_fin_pattern({});
-  validate_mesh(mesh);
-
-  PhotoReport& rep = out.report;
-  rep.head_found = o.head == HeadSide::found, rep.head_right = w.canonical.head_right;
-  rep.tilt_deg = w.canonical.tilt;
-  rep.metres_per_pixel = float(metres / space.length * w.scale);
-  rep.fork_fraction = fork / space.length;
-  rep.width = width, rep.width_from_top = t.has_value();
-  rep.eye_found = eye.found;
-  cv::Matx23d back;
-  cv::invertAffineTransform(compose(w.canonical.frame.to_canonical, scaling(w.scale)), back);
-  const double ex = eye.centre.x - 0.5, ey = eye.centre.y - 0.5;  // pixel centres
-  rep.eye = {float(back(0, 0) * ex + back(0, 1) * ey + back(0, 2)), float(back(1, 0) * ex + back(1, 1) * ey + back(1, 2))};
-  rep.eye_radius = float(eye.radius / w.scale);
-  rep.mask_source = w.cut.source;
+  out.report.width = width, out.report.width_from_top = t.has_value();
+  report_found(out.report, w, o, eye, metres / space.length, fork / space.length);
   return out;
 }
 

@@ -9,13 +9,20 @@ namespace {
 // The share of the length at each end whose thin parts tell the tail from the head.
 constexpr float kEndShare = 0.12f;
 
-float inscribed_radius(const cv::Mat1b& mask, cv::Mat1f* dist = nullptr) {
+float inscribed_radius(const cv::Mat1b& mask) {
   cv::Mat1f d;
   cv::distanceTransform(mask, d, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   double hi = 0;
   cv::minMaxLoc(d, nullptr, &hi);
-  if (dist) *dist = d;
   return float(hi);
+}
+
+// The body proper as the opening by kOpenShare of the largest inscribed
+// radius keeps it (its largest component); that radius in `radius`.
+cv::Mat1b opened_body(const cv::Mat1b& fish, float* radius = nullptr) {
+  const float r = inscribed_radius(fish);
+  if (radius) *radius = r;
+  return largest_component(open_mask(fish, kOpenShare * r));
 }
 
 // The run of `mask` in column x through row `row` (or the nearest set row within
@@ -155,6 +162,12 @@ float Silhouette::half_depth(float x) const {
   return i < 0 || i >= int(top.size()) ? 0.0f : 0.5f * (bottom[std::size_t(i)] - top[std::size_t(i)]);
 }
 
+float Silhouette::greatest_depth() const {
+  float depth = 0;
+  for (std::size_t i = 0; i < top.size(); ++i) depth = std::max(depth, bottom[i] - top[i]);
+  return depth;
+}
+
 cv::Mat1b open_mask(const cv::Mat1b& mask, float r) {
   cv::Mat1f inside, outside;
   cv::distanceTransform(mask, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
@@ -167,8 +180,7 @@ cv::Mat1b open_mask(const cv::Mat1b& mask, float r) {
 Silhouette split_silhouette(const cv::Mat1b& fish) {
   Silhouette s;
   s.fish = fish;
-  s.radius = inscribed_radius(fish);
-  s.body = largest_component(open_mask(fish, kOpenShare * s.radius));
+  s.body = opened_body(fish, &s.radius);
   const cv::Rect all = cv::boundingRect(fish), body = cv::boundingRect(s.body);
   s.snout = all.x, s.tail = all.x + all.width - 1;
   const float length = float(all.width);
@@ -208,7 +220,7 @@ Silhouette split_silhouette(const cv::Mat1b& fish) {
 }
 
 bool head_on_right(const cv::Mat1b& fish) {
-  const cv::Mat1b body = largest_component(open_mask(fish, kOpenShare * inscribed_radius(fish)));
+  const cv::Mat1b body = opened_body(fish);
   const cv::Mat1b thin = fish & ~body;
   const cv::Rect all = cv::boundingRect(fish);
   const int band = std::max(1, int(kEndShare * float(all.width)));
@@ -225,7 +237,7 @@ bool head_on_right(const cv::Mat1b& fish) {
 }
 
 float body_tilt_deg(const cv::Mat1b& fish) {
-  const cv::Mat1b body = largest_component(open_mask(fish, kOpenShare * inscribed_radius(fish)));
+  const cv::Mat1b body = opened_body(fish);
   const cv::Moments m = cv::moments(body, true);
   if (m.m00 <= 0) return 0;
   // Image rows run down: the angle as seen is the negated one of the moments.

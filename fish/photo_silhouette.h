@@ -43,6 +43,7 @@ struct Silhouette {
   std::vector<float> top, bottom;         // the body's extent in each column from snout to peduncle, rows
   float centre(float x) const;            // (top + bottom) / 2 at column x, clamped to the body's columns
   float half_depth(float x) const;        // (bottom - top) / 2 at column x; 0 beyond the body
+  float greatest_depth() const;           // the largest bottom - top, pixels
 };
 
 // The silhouette of a fish facing left, split.

@@ -19,6 +19,7 @@ namespace {
 
 constexpr int kWorkPixels = 1280;     // the silhouette is found at most this many pixels across
 constexpr float kLevelDeg = 0.3f;     // a tilt under this is left alone
+constexpr float kEyeFacingRatio = 1.5f;  // an eye at the other end this much darker turns the fish
 constexpr float kMaxTiltDeg = 25;     // past this, the photograph is not a side view of a level fish
 constexpr float kAxisLead = 0.02f;    // the body axis starts this far in front of the snout, as the species'
 constexpr float kFinCell = 0.012f;    // a fin sheet's grid, in body lengths (it bends with its axis)
@@ -78,6 +79,7 @@ Frame make_frame(const cv::Mat1b& mask, float tilt_deg, bool flip) {
 struct EyeFound {
   cv::Point2f centre;
   float radius = 0;  // the pupil's
+  float score = 0;   // how much darker than its ring, relatively
 };
 std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s) {
   const float length = float(s.tail - s.snout);
@@ -110,7 +112,7 @@ std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s) {
         // The surround's mean from the two discs: (4 A - D) / 3.
         const float ring = (4 * a(y, x) - d(y, x)) / 3;
         const float score = (ring - d(y, x)) / (ring + 0.02f);
-        if (score > best_score) best_score = score, best = EyeFound{{float(px) + 0.5f, float(py) + 0.5f}, r};
+        if (score > best_score) best_score = score, best = EyeFound{{float(px) + 0.5f, float(py) + 0.5f}, r, score};
       }
   }
   return best;
@@ -159,6 +161,19 @@ Mesh fin_sheet(const Silhouette& s, const SilhouetteFin& fin, std::uint32_t part
 }
 
 
+// The angle (degrees, counter-clockwise as seen in the working image) of the
+// line from the snout's tip to the peduncle's middle.
+float axis_tilt_deg(const Silhouette& s, const Frame& frame) {
+  cv::Matx23d back;
+  cv::invertAffineTransform(frame.to_canonical, back);
+  const cv::Point2f snout = apply(back, s.snout, s.centre(float(s.snout))),
+                    peduncle = apply(back, s.peduncle, s.centre(float(s.peduncle)));
+  double deg = std::atan2(-(peduncle.y - snout.y), peduncle.x - snout.x) * 180 / CV_PI;
+  while (deg > 90) deg -= 180;
+  while (deg <= -90) deg += 180;
+  return float(deg);
+}
+
 // The silhouette of `mask` (the working image's), levelled and facing left.
 struct Canonical {
   Frame frame;
@@ -166,7 +181,7 @@ struct Canonical {
   bool head_right = false;
   float tilt = 0;
 };
-Canonical canonical_silhouette(const cv::Mat1b& mask, HeadSide head, const std::string& name,
+Canonical canonical_silhouette(const cv::Mat1b& mask, View view, HeadSide head, const std::string& name,
                                std::vector<std::string>& warnings) {
   Canonical c;
   c.tilt = body_tilt_deg(mask);
@@ -185,7 +200,15 @@ Canonical canonical_silhouette(const cv::Mat1b& mask, HeadSide head, const std::
     c.frame = make_frame(mask, c.tilt, true);
     level = warp_mask(mask, c.frame.to_canonical, c.frame.size) / 255;
   }
-  c.s = split_silhouette(level);
+  c.s = split_silhouette(level, view);
+  // The body's principal axis is only near its axis (a humped back, a deep
+  // head tilt it): the axis runs from the snout's tip to the peduncle's
+  // middle, as a standard length is measured. Level by that.
+  if (const float axis = axis_tilt_deg(c.s, c.frame); std::abs(axis) <= kMaxTiltDeg && std::abs(axis - c.tilt) > kLevelDeg) {
+    c.tilt = std::abs(axis) < kLevelDeg ? 0 : axis;
+    c.frame = make_frame(mask, c.tilt, c.head_right);
+    c.s = split_silhouette(warp_mask(mask, c.frame.to_canonical, c.frame.size) / 255, view);
+  }
   return c;
 }
 
@@ -283,13 +306,30 @@ std::function<float(float)> table(std::vector<float> values, float px_per_length
   };
 }
 
-// The body's half-width along it, from a top-view photograph: its body's
-// half extent column by column, over its own length, read at the side's.
-std::function<float(float)> width_from_top(const Silhouette& top) {
-  const float p = float(top.tail + 1 - top.snout);
+// How alike two silhouettes' profiles run from snout to tail: the
+// correlation of their half-depths at 64 stations.
+float profile_agreement(const Silhouette& a, const Silhouette& b) {
+  constexpr int n = 64;
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  for (int k = 0; k < n; ++k) {
+    const float t = float(k) / float(n - 1);
+    const double p = a.half_depth(lerp(float(a.snout), float(a.tail), t)),
+                 q = b.half_depth(lerp(float(b.snout), float(b.tail), t));
+    sa += p, sb += q, saa += p * p, sbb += q * q, sab += p * q;
+  }
+  const double cov = sab - sa * sb / n, va = saa - sa * sa / n, vb = sbb - sb * sb / n;
+  return va > 0 && vb > 0 ? float(cov / std::sqrt(va * vb)) : 0.0f;
+}
+
+// The body's half-width along it, from a top-view photograph: the top
+// view's body half extent column by column, its snout to its peduncle laid
+// over the side view's (the top view has its own scale, and its caudal fin,
+// edge-on, shows as a line or not at all).
+std::function<float(float)> width_from_top(const Silhouette& top, const Silhouette& side, float side_length) {
+  const float top_body = float(std::max(1, top.peduncle - top.snout)), side_body = float(std::max(1, side.peduncle - side.snout));
   std::vector<float> half(top.top.size());
-  for (std::size_t i = 0; i < half.size(); ++i) half[i] = 0.5f * (top.bottom[i] - top.top[i]) / p;
-  return table(std::move(half), p);
+  for (std::size_t i = 0; i < half.size(); ++i) half[i] = 0.5f * (top.bottom[i] - top.top[i]) / top_body * side_body / side_length;
+  return table(std::move(half), side_length * top_body / side_body);
 }
 
 // Body-plan space over the canonical frame: x from the snout in body
@@ -310,18 +350,42 @@ PlanSpace plan_space(const Silhouette& s) {
   return {float(s.snout), float(sum / std::max(weight, 1e-9)), float(s.tail + 1 - s.snout)};
 }
 
-BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, const Silhouette* top) {
+// How a body's width over its depth runs from the head to the peduncle, as
+// the ends' shares of the body's own: a compressed fish's tail is flatter
+// than its head (a squirrelfish's falls from 0.50 to 0.32), an eel's tail is
+// a blade (0.88 to 0.55), a globular fish's rounder throughout (a
+// porcupinefish's 0.95 to 0.82); a fusiform fish's holds (a tuna's keels
+// even widen its peduncle).
+struct WidthTaper {
+  float head, tail;
+};
+WidthTaper width_taper(BodyShape shape) {
+  switch (shape) {
+    case BodyShape::compressed: return {1.25f, 0.8f};
+    case BodyShape::elongate: return {1.0f, 0.62f};
+    case BodyShape::globular: return {1.05f, 0.88f};
+    default: return {1.0f, 1.0f};
+  }
+}
+
+BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, BodyShape shape, const Silhouette* top) {
   std::vector<float> half, mid;
   for (std::size_t i = 0; i < s.top.size(); ++i) {
     half.push_back(0.5f * (s.bottom[i] - s.top[i]) / space.length);
     mid.push_back((space.axis - 0.5f * (s.top[i] + s.bottom[i])) / space.length);
   }
+  // The width's share of the depth tapered from head to tail, scaled so
+  // that the greatest width is `width` times the greatest depth.
+  const WidthTaper taper = width_taper(shape);
   std::vector<float> wide = half;
-  for (float& w : wide) w *= width;
+  for (std::size_t i = 0; i < wide.size(); ++i)
+    wide[i] *= lerp(taper.head, taper.tail, float(i) / float(std::max<std::size_t>(1, wide.size() - 1)));
+  const float scale = width * *std::max_element(half.begin(), half.end()) / *std::max_element(wide.begin(), wide.end());
+  for (float& w : wide) w *= scale;
   BodyPlan plan{.peduncle = float(s.peduncle + 1 - s.snout) / space.length,
                 .section = 2.2f,
                 .half_depth = table(half, space.length),
-                .half_width = top ? width_from_top(*top) : table(wide, space.length),
+                .half_width = top ? width_from_top(*top, s, space.length) : table(wide, space.length),
                 .color = [](float, float) { return Vec3f{1, 1, 1}; },
                 .mid = table(mid, space.length)};
   return plan;
@@ -398,7 +462,17 @@ struct EyePlace {
   float radius = 0;
   bool found = false;
 };
-EyePlace place_eye(const PhotoImage& work, const Canonical& c, const PhotoOptions& o, double ws) {
+// The photograph's lightness (sRGB-encoded luminance) in the canonical frame.
+cv::Mat1f canonical_lightness(const PhotoImage& work, const Frame& frame) {
+  cv::Mat3f rgb;
+  cv::warpAffine(to_mat(work), rgb, frame.to_canonical, frame.size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::Mat1f lum(rgb.size());
+  for (int i = 0; i < int(rgb.total()); ++i)
+    lum(i) = std::pow(std::max(luminance({rgb(i)[0], rgb(i)[1], rgb(i)[2]}), 0.0f), 1 / 2.2f);
+  return lum;
+}
+
+EyePlace place_eye(const Canonical& c, const std::optional<EyeFound>& found, const PhotoOptions& o, double ws) {
   const Silhouette& s = c.s;
   // Not given nor found: 0.07 of the body's depth (a tuna's eye, fish/tuna.cpp).
   const float given_radius = o.eye_radius ? float(*o.eye_radius * ws) : 0.0f;  // 0: none
@@ -406,14 +480,8 @@ EyePlace place_eye(const PhotoImage& work, const Canonical& c, const PhotoOption
   if (o.eye)  // pixel indices to the canonical frame's continuous coordinates
     return {apply(compose(c.frame.to_canonical, scaling(ws)), o.eye->x, o.eye->y) + cv::Point2f(0.5f, 0.5f),
             placed_radius};
-  cv::Mat3f rgb;
-  cv::warpAffine(to_mat(work), rgb, c.frame.to_canonical, c.frame.size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  cv::Mat1f lum(rgb.size());
-  for (int i = 0; i < int(rgb.total()); ++i)
-    lum(i) = std::pow(std::max(luminance({rgb(i)[0], rgb(i)[1], rgb(i)[2]}), 0.0f), 1 / 2.2f);
   // The pupil is 0.6 of the eye's radius (fish/skin.h's eye: its edge where the eye faces 0.8 away).
-  if (const std::optional<EyeFound> f = find_eye(lum, s))
-    return {f->centre, given_radius > 0 ? given_radius : f->radius / 0.6f, true};
+  if (found) return {found->centre, given_radius > 0 ? given_radius : found->radius / 0.6f, true};
   const float x = float(s.snout) + 0.25f * s.greatest_depth();
   return {{x, s.centre(x) - 0.3f * s.half_depth(x)}, placed_radius};
 }
@@ -492,8 +560,9 @@ struct WorkSilhouette {
   PhotoImage image;
   Cutout cut;
   Canonical canonical;
+  std::optional<EyeFound> eye;  // a side view's, in the canonical frame
 };
-WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, HeadSide head,
+WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, View view, HeadSide head,
                                std::vector<std::string>& warnings) {
   WorkSilhouette w;
   w.scale = std::min(1.0, double(kWorkPixels) / double(std::max(photo.width, photo.height)));
@@ -514,7 +583,18 @@ WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, 
   }
   w.cut = cut_out(w.image, work_mask ? &*work_mask : nullptr);
   warnings.insert(warnings.end(), w.cut.warnings.begin(), w.cut.warnings.end());
-  w.canonical = canonical_silhouette(mask_of(w.cut), head, photo.name, warnings);
+  w.canonical = canonical_silhouette(mask_of(w.cut), view, head, photo.name, warnings);
+  if (view == View::side) w.eye = find_eye(canonical_lightness(w.image, w.canonical.frame), w.canonical.s);
+  // Where fins run the body's length (an eel's) the thin parts may tell the
+  // facing wrong: an eye found at the other end, clearly darker, tells better.
+  if (view == View::side && head == HeadSide::found) {
+    std::vector<std::string> again;  // the same warnings a second time
+    Canonical other = canonical_silhouette(mask_of(w.cut), view, w.canonical.head_right ? HeadSide::left : HeadSide::right,
+                                           photo.name, again);
+    std::optional<EyeFound> there = find_eye(canonical_lightness(w.image, other.frame), other.s);
+    if (there && (!w.eye || there->score > kEyeFacingRatio * w.eye->score))
+      w.canonical = std::move(other), w.eye = there;
+  }
   return w;
 }
 
@@ -594,13 +674,22 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   if (o.width && !(*o.width >= 0.05f && *o.width <= 3))
     throw std::runtime_error(side.name + ": the body's width must be 0.05 to 3 times its depth");
   PhotoFish out;
-  const WorkSilhouette w = work_silhouette(side, mask, o.head, out.warnings);
-  std::optional<WorkSilhouette> t;
-  if (top) t = work_silhouette(*top, nullptr, HeadSide::found, out.warnings);
+  const WorkSilhouette w = work_silhouette(side, mask, View::side, o.head, out.warnings);
   const Silhouette& s = w.canonical.s;
+  std::optional<WorkSilhouette> t;
+  if (top) {
+    t = work_silhouette(*top, nullptr, View::top, HeadSide::found, out.warnings);
+    // A top view's thin parts do not tell its tail (the pectorals stand out
+    // near the head): it faces the way its width runs as the side's depth does.
+    std::vector<std::string> again;  // the same warnings a second time
+    Canonical other = canonical_silhouette(mask_of(t->cut), View::top, t->canonical.head_right ? HeadSide::left : HeadSide::right,
+                                           top->name, again);
+    if (profile_agreement(s, other.s) > profile_agreement(s, t->canonical.s)) t->canonical = std::move(other);
+  }
   const PlanSpace space = plan_space(s);
-  const float width = o.width ? *o.width : default_width(o.shape == BodyShape::found ? shape_of(s) : o.shape);
-  const BodyPlan plan = body_plan(s, space, width, t ? &t->canonical.s : nullptr);
+  const BodyShape shape = o.shape == BodyShape::found ? shape_of(s) : o.shape;
+  const float width = o.width ? *o.width : default_width(shape);
+  const BodyPlan plan = body_plan(s, space, width, shape, t ? &t->canonical.s : nullptr);
 
   // The texture, at most max_texture texels along the fish and no finer than the photograph.
   const double k = std::min(1 / w.scale, double(std::max(16, o.max_texture)) / double(space.length));
@@ -611,7 +700,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   model.materials = photo_materials(fins_colour);
   model.mesh.parts.push_back({"body", kPhotoSkin});
   append_geometry(model.mesh, make_body(plan, std::clamp((s.peduncle - s.snout) / 5, 48, 160), 64, 0));
-  const EyePlace eye = place_eye(w.image, w.canonical, o, w.scale);
+  const EyePlace eye = place_eye(w.canonical, w.eye, o, w.scale);
   add_eyes(model.mesh, plan, space, eye);
   std::vector<NamedFinPart> fins;
   add_photo_fins(model, s, space, plan, fins, out.report);

@@ -25,64 +25,144 @@ cv::Mat1b opened_body(const cv::Mat1b& fish, float* radius = nullptr) {
   return largest_component(open_mask(fish, kOpenShare * r));
 }
 
-// The run of `mask` in column x through row `row` (or the nearest set row within
-// `reach`), clipped to [row - cap, row + cap]; {0, -1} where there is none.
-std::pair<int, int> run_through(const cv::Mat1b& mask, int x, float row, float cap) {
-  const int lo = std::max(0, int(std::floor(row - cap))), hi = std::min(mask.rows - 1, int(std::ceil(row + cap)));
-  int start = -1;
-  for (int d = 0; start < 0 && d <= hi - lo; ++d)
-    for (int y : {int(std::lround(row)) - d, int(std::lround(row)) + d})
-      if (y >= lo && y <= hi && mask(y, x)) {
-        start = y;
-        break;
-      }
-  if (start < 0) return {0, -1};
-  int a = start, b = start;
-  while (a > lo && mask(a - 1, x)) --a;
-  while (b < hi && mask(b + 1, x)) ++b;
-  return {a, b};
-}
-
 // The body's stem behind the opened body (its shoulder column `end`, where
 // its centre is `c` and its half-depth `h`) to its narrowest column, the
-// caudal fin's root: added to `body`; the root's column returned. The stem
-// follows the outline while it narrows; where it widens again (a fin along
-// it: a barramundi's soft dorsal and anal) it tapers on to the root as a
-// body does (1 - t^2), so that the fins stay fins.
+// caudal fin's root: added to `body`; the root's column returned.
 int add_stem(const cv::Mat1b& fish, cv::Mat1b& body, int end, int tail, float c, float h, float length) {
   std::vector<int> height(std::size_t(tail + 1), 0);
   for (int x = end + 1; x <= tail; ++x) {
     const auto [a, b] = run_through(fish, x, c, h);
     height[std::size_t(x)] = b - a + 1;
   }
-  // The narrowest column before the caudal fin widens (the last of the
-  // narrowest, so that the body reaches the fin's root).
+  // The root: the narrowest column of the whole silhouette (its fins
+  // included: a fin over the stem is not its root) before the caudal fin
+  // widens, the last of the narrowest so that the body reaches the fin. A
+  // column's run through the stem alone cannot tell: behind a forked tail's
+  // notch it meets one lobe, thinner than any stem.
   const int last = std::max(end + 1, tail - int(0.03f * length));
-  int root = end, narrowest = int(2 * h + 1);
-  for (int x = end + 1; x <= last; ++x) narrowest = std::min(narrowest, std::max(height[std::size_t(x)], 1));
+  std::vector<int> span(std::size_t(tail + 1), 0);
   for (int x = end + 1; x <= last; ++x)
-    if (height[std::size_t(x)] > 0 && height[std::size_t(x)] <= narrowest + std::max(1, narrowest / 20)) root = x;
+    if (const cv::Rect r = cv::boundingRect(fish.col(x)); r.height > 0 && height[std::size_t(x)] > 0) span[std::size_t(x)] = r.height;
+  int root = end, narrowest = fish.rows + 1;
+  for (int x = end + 1; x <= last; ++x)
+    if (span[std::size_t(x)] > 0) narrowest = std::min(narrowest, span[std::size_t(x)]);
+  for (int x = end + 1; x <= last; ++x)
+    if (span[std::size_t(x)] > 0 && span[std::size_t(x)] <= narrowest + std::max(1, narrowest / 20)) root = x;
   if (root == end) return end;
-  auto height_at = [&](int x) { return height[std::size_t(x)]; };
   const auto [ra, rb] = run_through(fish, root, c, h);
   const float cr = 0.5f * float(ra + rb), hr = 0.5f * float(rb - ra + 1);
-  // While the stem only narrows it is the body's own outline; once it
-  // widens again a fin has joined it, and from there the body tapers.
-  float cap = h;
-  bool fin_joined = false;
-  int last_height = int(2 * h + 1);
+  // The body within the straight taper from the shoulder to the root: the
+  // outline where it runs inside it, and what stands beyond it is fin (a
+  // mackerel's second dorsal and anal along the stem, a tuna's finlets).
   for (int x = end + 1; x <= root; ++x) {
     const float t = float(x - end) / float(root - end);
-    const float centre = lerp(c, cr, t);
-    const int height = height_at(x);
-    fin_joined = fin_joined || height > last_height + 2;
-    last_height = height;
-    if (fin_joined) cap = std::min(cap, hr + (h - hr) * (1 - t * t));
-    const auto [a, b] = run_through(fish, x, centre, cap);
+    const auto [a, b] = run_through(fish, x, lerp(c, cr, t), lerp(h, hr, t));
     for (int y = a; y <= b; ++y) body(y, x) = 1;
-    if (b >= a) cap = std::min(cap, 0.5f * float(b - a + 1) + 1);
   }
   return root;
+}
+
+// One edge of the silhouette (the back or the belly), column by column
+// from the snout to the peduncle: how far out the outline and the body
+// stand, in rows (up the image for the back, down for the belly).
+struct Edge {
+  std::vector<float> out, in;
+  int k = 3;  // the window over which slopes and turns are taken, columns
+  float slope(int x0, int x1) const { return (out[std::size_t(x1)] - out[std::size_t(x0)]) / float(x1 - x0); }
+  // The outline's turn outward at x, degrees: a concave corner where it is large.
+  float turn(int x) const { return float((std::atan(slope(x, x + k)) - std::atan(slope(x - k, x))) * 180 / CV_PI); }
+};
+
+Edge edge_of(const Silhouette& s, int outward, int k) {
+  Edge e{std::vector<float>(std::size_t(s.peduncle + 1), 0), std::vector<float>(std::size_t(s.peduncle + 1), 0), k};
+  for (int x = s.snout; x <= s.peduncle; ++x) {
+    const cv::Rect r = cv::boundingRect(s.body.col(x));
+    if (r.height == 0) continue;
+    const auto [a, b] = run_through(s.fish, x, float(r.y) + 0.5f * float(r.height), float(s.fish.rows));
+    e.out[std::size_t(x)] = outward < 0 ? -float(a) : float(b);
+    e.in[std::size_t(x)] = outward < 0 ? -float(r.y) : float(r.y + r.height - 1);
+  }
+  return e;
+}
+
+// The body's edge under a broad fin: a cubic from the back before its
+// leading corner (position and slope) to where the back shows again.
+struct FinBase {
+  int lead = 0, trail = 0;
+  float p0 = 0, m0 = 0, p1 = 0, m1 = 0;
+  float at(int x) const {
+    const float span = float(trail - lead), t = float(x - lead) / span, t2 = t * t, t3 = t2 * t;
+    return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * span * m0 + (-2 * t3 + 3 * t2) * p1 + (t3 - t2) * span * m1;
+  }
+};
+
+// The base of the fin whose leading corner is `lead` (its corner's columns
+// end at `from`). It ends where the back shows again: the first valley of
+// the outline behind it, or the first concave corner (its trailing edge
+// meeting the back), that is the body's: the opened body reaches it, and it
+// is not above the back at the lead carried on (a notch between a fin's
+// spines stands above it). Else the fin runs on into the peduncle.
+FinBase fin_base(const Edge& e, int lead, int from, int last, int peduncle, float tolerance) {
+  FinBase f{.lead = lead, .trail = peduncle};
+  // The back at the lead: the body's edge (a thin fin before the corner is
+  // not in it: its trailing edge is not the back's slope). The back behind
+  // is no higher than its tangent there, rising, or its level, falling (the
+  // tangent the flatter of its slopes at the corner and further forward:
+  // at the corner the opened body may round away).
+  const int k = e.k;
+  f.p0 = e.in[std::size_t(lead)], f.m0 = (e.in[std::size_t(lead)] - e.in[std::size_t(lead - k)]) / float(k);
+  const float tangent = std::max(f.m0, (e.in[std::size_t(lead - k)] - e.in[std::size_t(lead - 3 * k)]) / float(2 * k));
+  for (int y = from + e.k; y < last; ++y) {
+    bool valley = true;
+    for (int j = 1; j <= e.k / 2 && valley; ++j)
+      valley = e.out[std::size_t(y)] <= std::min(e.out[std::size_t(y - j)], e.out[std::size_t(y + j)]);
+    const bool corner = e.turn(y) >= kCornerDeg;
+    if ((valley || corner) && e.in[std::size_t(y)] >= e.out[std::size_t(y)] - tolerance &&
+        e.out[std::size_t(y)] <= f.p0 + std::max(tangent, 0.0f) * float(y - f.lead) + tolerance) {
+      f.trail = y, f.p1 = e.in[std::size_t(y)];
+      f.m1 = valley ? 0.0f : e.slope(y, y + e.k);  // a valley's floor is level; behind a corner, the back's slope
+      return f;
+    }
+  }
+  f.p1 = e.in[std::size_t(peduncle)], f.m1 = (f.p1 - f.p0) / float(peduncle - f.lead);
+  return f;
+}
+
+// A fin broader than the opening's disc (a filefish's soft dorsal and
+// anal, a mackerel's second dorsal, a barramundi's soft fins) stays in the
+// opened body; but its leading edge meets the back (or the belly) at a
+// concave corner. From there to where the back shows again, the body's
+// edge is the back's own curve carried on (fin_base), and what stands
+// beyond it is fin.
+void uncover_broad_fins(Silhouette& s, float length) {
+  const int k = std::max(3, int(kCornerShare * length));
+  const int first = std::max(s.snout + int(0.2f * length), s.snout + 3 * k), last = s.peduncle - k;
+  if (last - first < 4 * k) return;
+  const float tolerance = std::max(2.5f, kSliverShare * s.radius);
+  for (int outward : {-1, 1}) {  // the back, the belly
+    const Edge e = edge_of(s, outward, k);
+    for (int x = first; x < last;) {
+      if (e.turn(x) < kCornerDeg) {
+        ++x;
+        continue;
+      }
+      int lead = x;  // the sharpest of the corner's columns
+      for (; x < last && e.turn(x) >= kCornerDeg; ++x)
+        if (e.turn(x) > e.turn(lead)) lead = x;
+      const FinBase f = fin_base(e, lead, x, last, s.peduncle, tolerance);
+      // The body is cut outward of the curve (never beyond the outline), and
+      // of a ramp to it over the window before (where the opened body may
+      // hold the fin's thick root).
+      const int from = f.lead - k;
+      for (int c = from + 1; c < f.trail; ++c) {
+        const float ramp = lerp(e.in[std::size_t(from)], f.p0, float(c - from) / float(k));
+        const float edge = std::min(c < f.lead ? ramp : f.at(c), e.out[std::size_t(c)]) + 0.5f;
+        for (int y = 0; y < s.body.rows; ++y)
+          if ((outward < 0 ? -float(y) : float(y)) > edge) s.body(y, c) = 0;
+      }
+      x = std::max(x, f.trail);
+    }
+  }
 }
 
 // The body's extent column by column, snout to root, lightly smoothed.
@@ -118,14 +198,47 @@ FinKind kind_at(const Silhouette& s, const cv::Mat1b& fin, const cv::Rect& box) 
   return cx < float(s.snout) + 0.45f * float(s.peduncle - s.snout) ? FinKind::pelvic : FinKind::anal;
 }
 
+// No bump outward on the body's edge narrower than kBumpShare of the
+// length (a spiny fin's base, or finlets', the slivers gave back): the
+// edge's profile opened outward, what it takes away left to the fins.
+void flatten_bumps(Silhouette& s) {
+  const int n = s.peduncle - s.snout + 1;
+  cv::Mat1f top(1, n, -1.0f), bottom(1, n, -1.0f);
+  for (int x = s.snout; x <= s.peduncle; ++x)
+    if (const cv::Rect r = cv::boundingRect(s.body.col(x)); r.height > 0)
+      top(x - s.snout) = float(r.y), bottom(x - s.snout) = float(r.y + r.height - 1);
+  const cv::Mat window = cv::Mat::ones(1, std::max(3, int(kBumpShare * float(s.tail - s.snout)) | 1), CV_8U);
+  cv::Mat1f top_kept, bottom_kept;
+  cv::morphologyEx(top, top_kept, cv::MORPH_CLOSE, window);  // rows grow downward: the back's bumps are minima
+  cv::morphologyEx(bottom, bottom_kept, cv::MORPH_OPEN, window);
+  for (int x = s.snout; x <= s.peduncle; ++x) {
+    if (top(x - s.snout) < 0) continue;
+    for (int y = int(top(x - s.snout)); y < int(top_kept(x - s.snout)); ++y) s.body(y, x) = 0;
+    for (int y = int(bottom_kept(x - s.snout)) + 1; y <= int(bottom(x - s.snout)); ++y) s.body(y, x) = 0;
+  }
+}
+
 // The thin parts left once the body is whole: fins (cut at the root's column,
 // the caudal fin's lobes one fin), or slivers of the body's own outline.
 void find_fins(Silhouette& s) {
+  const float sliver = std::max(2.5f, kSliverShare * s.radius);
+  // Column by column, the outline standing less than a sliver off the body
+  // is the body's (a band of it the stem's taper or a fin's curve left out
+  // would join the fins beside it into one).
+  for (int x = s.snout; x < s.peduncle; ++x) {
+    const cv::Rect r = cv::boundingRect(s.body.col(x));
+    if (r.height == 0) continue;
+    const auto [a, b] = run_through(s.fish, x, float(r.y) + 0.5f * float(r.height), float(s.fish.rows));
+    if (float(r.y - a) < sliver)
+      for (int y = a; y < r.y; ++y) s.body(y, x) = 1;
+    if (float(b - (r.y + r.height - 1)) < sliver)
+      for (int y = r.y + r.height; y <= b; ++y) s.body(y, x) = 1;
+  }
+  flatten_bumps(s);
   cv::Mat1b thin = s.fish & ~s.body;
   thin.col(s.peduncle).setTo(0);  // the stem's fringes apart from the caudal fin
   cv::Mat1f off_body;
   cv::distanceTransform(1 - s.body, off_body, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  const float sliver = std::max(2.5f, kSliverShare * s.radius);
   const int fish_area = cv::countNonZero(s.fish);
   const Components c = components(thin);
   SilhouetteFin caudal{.kind = FinKind::caudal, .mask = cv::Mat1b(s.fish.size(), std::uint8_t(0))};
@@ -148,6 +261,62 @@ void find_fins(Silhouette& s) {
     caudal.area = area, caudal.box = cv::boundingRect(caudal.mask);
     s.fins.insert(s.fins.begin(), caudal);
   }
+}
+
+}  // namespace
+
+std::pair<int, int> run_through(const cv::Mat1b& mask, int x, float row, float cap) {
+  const int lo = std::max(0, int(std::floor(row - cap))), hi = std::min(mask.rows - 1, int(std::ceil(row + cap)));
+  int start = -1;
+  for (int d = 0; start < 0 && d <= hi - lo; ++d)
+    for (int y : {int(std::lround(row)) - d, int(std::lround(row)) + d})
+      if (y >= lo && y <= hi && mask(y, x)) {
+        start = y;
+        break;
+      }
+  if (start < 0) return {0, -1};
+  int a = start, b = start;
+  while (a > lo && mask(a - 1, x)) --a;
+  while (b < hi && mask(b + 1, x)) ++b;
+  return {a, b};
+}
+
+
+namespace {
+
+// The fork: the deepest point of the caudal fin's trailing edge between its
+// lobes, within a tenth of the length of the axis' height at the peduncle;
+// a tail without a notch (truncate, rounded, pointed) has its tip instead
+// (the fork length of such a fish is its total length).
+float fork_column(const cv::Mat1b& caudal, const Silhouette& s, float length) {
+  const int axis = int(std::lround(s.centre(float(s.peduncle)))), band = std::max(2, int(0.1f * length));
+  const float lobe = std::max(2.0f, kNotchShare * length);
+  // The trailing edge: each row's last column of the caudal, -1 where it has none.
+  std::vector<int> edge;
+  for (int y = axis - band; y <= axis + band; ++y) {
+    int last = -1;
+    if (y >= 0 && y < caudal.rows)
+      for (int x = caudal.cols - 1; x > s.peduncle; --x)
+        if (caudal(y, x)) {
+          last = x;
+          break;
+        }
+    edge.push_back(last);
+  }
+  const int mid = band;  // the axis' row in `edge`
+  int notch = mid;       // the edge's most forward row near the axis, where the caudal is
+  for (int k = 0; k < int(edge.size()); ++k)
+    if (edge[std::size_t(k)] >= 0 && std::abs(k - mid) <= band / 2 &&
+        (edge[std::size_t(notch)] < 0 || edge[std::size_t(k)] < edge[std::size_t(notch)]))
+      notch = k;
+  const int deepest = edge[std::size_t(notch)];
+  int above = -1, below = -1;  // the lobes' last columns
+  for (int k = 0; k < int(edge.size()); ++k) {
+    int& lobe_edge = k < notch ? above : below;
+    lobe_edge = std::max(lobe_edge, edge[std::size_t(k)]);
+  }
+  if (deepest >= 0 && float(above - deepest) > lobe && float(below - deepest) > lobe) return float(deepest);
+  return float(s.tail);
 }
 
 }  // namespace
@@ -177,7 +346,7 @@ cv::Mat1b open_mask(const cv::Mat1b& mask, float r) {
   return opened / 255;
 }
 
-Silhouette split_silhouette(const cv::Mat1b& fish) {
+Silhouette split_silhouette(const cv::Mat1b& fish, View view) {
   Silhouette s;
   s.fish = fish;
   s.body = opened_body(fish, &s.radius);
@@ -199,23 +368,12 @@ Silhouette split_silhouette(const cv::Mat1b& fish) {
   s.peduncle = end < s.tail ? add_stem(fish, s.body, end, s.tail, c, h, length) : end;
   // The snout's tip, thinner than the disc, is body too.
   s.snout = std::min(s.snout, body.x);
+  if (view == View::side) uncover_broad_fins(s, length);
   body_profile(s);
   find_fins(s);
   body_profile(s);  // with the slivers given back
-  // The fork: the caudal fin's last column at the axis' height.
-  const float axis = s.centre(float(s.peduncle)), band = std::max(1.5f, 0.02f * length);
   s.fork = float(s.tail);
-  if (!s.fins.empty() && s.fins[0].kind == FinKind::caudal) {
-    int last = s.peduncle;
-    for (int y = int(axis - band); y <= int(axis + band); ++y)
-      if (y >= 0 && y < fish.rows)
-        for (int x = s.tail; x > last; --x)
-          if (fish(y, x)) {
-            last = x;
-            break;
-          }
-    s.fork = float(last);
-  }
+  if (!s.fins.empty() && s.fins[0].kind == FinKind::caudal) s.fork = fork_column(s.fins[0].mask, s, length);
   return s;
 }
 

@@ -5,6 +5,7 @@
 // body's stem and the caudal fin. Private to the photo fish's sources.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "fish/photo_image.h"
@@ -20,6 +21,16 @@ inline constexpr float kOpenShare = 0.7f;
 // A thin part standing less than this share of that radius (and 2.5 pixels)
 // off the body is the body's own outline, which the opening rounded away.
 inline constexpr float kSliverShare = 0.1f;
+// A broad fin's leading edge meets the body's outline at a concave corner:
+// the outline turns outward by more than kCornerDeg within kCornerShare of
+// the length either side.
+inline constexpr float kCornerShare = 0.02f;
+inline constexpr float kCornerDeg = 30;
+// The body's profile has no bump outward narrower than this share of the length.
+inline constexpr float kBumpShare = 0.03f;
+// A caudal fin is forked where both lobes reach this share of the length
+// behind the deepest point of its trailing edge (the fork).
+inline constexpr float kNotchShare = 0.03f;
 // A thin part of less than this share of the silhouette is a fringe (a
 // tuna's finlets): a sheet that rides on the body, not a fin of its own.
 inline constexpr float kMinFinShare = 0.004f;
@@ -38,7 +49,7 @@ struct Silhouette {
   cv::Mat1b body;  // the body proper, snout to peduncle
   std::vector<SilhouetteFin> fins;
   int snout = 0, peduncle = 0, tail = 0;  // columns: the first, the caudal fin's root, the last
-  float fork = 0;                         // the tail fork's column (the caudal's trailing edge at the axis)
+  float fork = 0;                         // the tail fork's column (fork_column in the .cpp)
   float radius = 0;                       // the largest inscribed radius, pixels
   std::vector<float> top, bottom;         // the body's extent in each column from snout to peduncle, rows
   float centre(float x) const;            // (top + bottom) / 2 at column x, clamped to the body's columns
@@ -46,8 +57,16 @@ struct Silhouette {
   float greatest_depth() const;           // the largest bottom - top, pixels
 };
 
+// Which photograph a silhouette is of: a top view's broad parts are the
+// body's (its fins stand out thin: the pectorals, the caudal edge-on).
+enum class View { side, top };
+
 // The silhouette of a fish facing left, split.
-Silhouette split_silhouette(const cv::Mat1b& fish);
+Silhouette split_silhouette(const cv::Mat1b& fish, View view);
+
+// The run of `mask` in column x through row `row` (or the nearest set row
+// within `cap`), clipped to [row - cap, row + cap]; {0, -1} where there is none.
+std::pair<int, int> run_through(const cv::Mat1b& mask, int x, float row, float cap);
 
 // The mask opened by a disc of radius r (exact Euclidean distances).
 cv::Mat1b open_mask(const cv::Mat1b& mask, float r);

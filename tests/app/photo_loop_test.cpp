@@ -1,0 +1,314 @@
+// The photo fish's closed loop (docs/photo.md): each procedural species,
+// rendered from the side orthographically in flat light (its albedo) on
+// white, is a photograph with a known answer. The fish rebuilt from it is
+// rendered the same way, from the side and from above, and compared with the
+// original: the silhouettes, the fins of the outline and the body's colour.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "app/render_job.h"
+#include "app/scene_fish.h"
+#include "fish/species_list.h"
+#include "renderer/image_io.h"
+
+namespace finray::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+enum class View { side, top };
+
+// A fish at rest seen orthographically, framed by its bounding box, and
+// what the first surface of each pixel was.
+struct Shot {
+  int width = 0, height = 0;
+  std::vector<float> alpha;
+  render::Image albedo;
+  std::vector<std::string> part;  // per pixel: the mesh part ("" where none)
+  float metres_per_pixel = 0;
+};
+
+// Seen at `metres_per_pixel`, its box and a margin of a tenth of its length about it.
+Shot shoot(const FishDesc& desc, View view, float metres_per_pixel) {
+  const SceneFish fish = make_scene_fish(desc);
+  const swim::FishPose rest = swim::rest_pose(fish.rig);
+  const Bounds3f box = compute_bounds(rest.positions);
+  const Vec3f centre = (box.lo + box.hi) * 0.5f, size = box.hi - box.lo;
+  Scene scene;
+  scene.fish = desc;
+  const float span_x = size.x * 1.2f, span_y = (view == View::side ? size.y : size.z) + size.x * 0.2f;
+  scene.settings = {.width = int(std::ceil(span_x / metres_per_pixel)),
+                    .height = int(std::ceil(span_y / metres_per_pixel)),
+                    .spp = 4,
+                    .max_depth = 1,
+                    .filter = render::PixelFilter::box};
+  scene.camera = {.position = view == View::side ? centre + Vec3f{0, 0, 5} : centre + Vec3f{0, 5, 0},
+                  .look_at = centre,
+                  .up = view == View::side ? Vec3f{0, 1, 0} : Vec3f{0, 0, -1},
+                  .projection = render::Projection::orthographic,
+                  .ortho_height = float(scene.settings.height) * metres_per_pixel};
+  scene.lights.suns.clear();
+  scene.lights.sky = {{1, 1, 1}, {1, 1, 1}, {1, 1, 1}};
+  FrameRenderer renderer(scene, fish.rig, 1);
+  swim::SwimState state = swim::state_at(fish.rig, 0);
+  state.fins = {};
+  FrameReport report;
+  render::RenderedFrame frame =
+      renderer.render({.frame = 0, .settings = scene.settings, .extras = {.layers = true}}, state, rest, report);
+  const std::vector<std::string> names = renderer.renderer().part_names();
+  Shot s{scene.settings.width, scene.settings.height, std::move(frame.layers.alpha), std::move(frame.layers.albedo)};
+  s.metres_per_pixel = metres_per_pixel;
+  s.part.reserve(frame.layers.part.size());
+  for (float id : frame.layers.part) {
+    const int k = int(std::lround(id));
+    s.part.push_back(k >= 0 && k < int(names.size()) ? names[std::size_t(k)] : "");
+  }
+  return s;
+}
+
+// Each part name's name without the fish's prefix (the renderer's are "mesh part").
+std::string part_of(const std::string& name) {
+  const std::size_t space = name.rfind(' ');
+  return space == std::string::npos ? name : name.substr(space + 1);
+}
+
+// The photograph: the albedo over white by the coverage.
+render::Image photograph(const Shot& s) {
+  render::Image im = render::make_image(s.width, s.height);
+  for (std::size_t i = 0; i < im.pixels.size(); ++i)
+    im.pixels[i] = s.albedo.pixels[i] * s.alpha[i] + Vec3f{1, 1, 1} * (1 - s.alpha[i]);
+  return im;
+}
+
+// The silhouette's centroid, pixels.
+Vec2f centroid(const Shot& s) {
+  double sx = 0, sy = 0, n = 0;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const double a = s.alpha[std::size_t(y) * std::size_t(s.width) + std::size_t(x)];
+      sx += a * x, sy += a * y, n += a;
+    }
+  return {float(sx / n), float(sy / n)};
+}
+
+// The silhouettes' intersection over their union, `b` moved so that the two
+// share their centroid (where a fish is in its picture is not its shape).
+float iou(const Shot& a, const Shot& b) {
+  const Vec2f ca = centroid(a), cb = centroid(b);
+  const int dx = int(std::lround(cb.x - ca.x)), dy = int(std::lround(cb.y - ca.y));
+  auto at = [](const Shot& s, int x, int y) {
+    return x >= 0 && y >= 0 && x < s.width && y < s.height ? s.alpha[std::size_t(y) * std::size_t(s.width) + std::size_t(x)]
+                                                           : 0.0f;
+  };
+  double inter = 0, uni = 0;
+  for (int y = std::min(0, -dy); y < std::max(a.height, b.height - dy); ++y)
+    for (int x = std::min(0, -dx); x < std::max(a.width, b.width - dx); ++x) {
+      const float p = at(a, x, y), q = at(b, x + dx, y + dy);
+      inter += std::min(p, q), uni += std::max(p, q);
+    }
+  return float(inter / uni);
+}
+
+// The shot without the pectoral fins: a side view does not show how far
+// they spread, so the photo fish's are a guess (PhotoOptions::add_pectorals).
+Shot without_pectorals(Shot s) {
+  for (std::size_t i = 0; i < s.part.size(); ++i)
+    if (part_of(s.part[i]).rfind("pectoral", 0) == 0) s.alpha[i] = 0;
+  return s;
+}
+
+// Per fin kind of the outline (the part name's first word): its visible
+// area (m²) and how many fins of it show.
+struct FinsSeen {
+  float area = 0;
+  std::set<std::string> parts;
+};
+std::map<std::string, FinsSeen> fins_seen(const Shot& s) {
+  std::map<std::string, FinsSeen> out;
+  const float px = s.metres_per_pixel * s.metres_per_pixel;
+  for (std::size_t i = 0; i < s.part.size(); ++i) {
+    const std::string p = part_of(s.part[i]), kind = p.substr(0, p.find('_'));
+    if (kind != "dorsal" && kind != "anal" && kind != "caudal" && kind != "pelvic") continue;  // "dorsal_spine" too
+    FinsSeen& f = out[kind];
+    f.area += s.alpha[i] * px;
+    // A fin shows when more than a few pixels of it do.
+    if (s.alpha[i] > 0.5f) f.parts.insert(p);
+  }
+  return out;
+}
+
+// The body's greatest extent across the view, m (its depth from the side, its width from above).
+float body_extent(const Shot& s) {
+  int best = 0;
+  for (int x = 0; x < s.width; ++x) {
+    int n = 0;
+    for (int y = 0; y < s.height; ++y) n += part_of(s.part[std::size_t(y) * std::size_t(s.width) + std::size_t(x)]) == "body";
+    best = std::max(best, n);
+  }
+  return float(best) * s.metres_per_pixel;
+}
+
+// Snout to fork, m, as a ruler on the picture reads it: to the most forward
+// point of the caudal fin's trailing edge between its lobes' tips, or to
+// the tip where the tail has no notch.
+float fork_length(const Shot& s) {
+  std::vector<int> edge(std::size_t(s.height), -1);  // per row, the caudal's last column
+  int first = s.width;
+  for (int y = 0; y < s.height; ++y)
+    for (int x = 0; x < s.width; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(s.width) + std::size_t(x);
+      if (s.alpha[i] > 0.5f) first = std::min(first, x);
+      if (s.alpha[i] > 0.5f && part_of(s.part[i]) == "caudal_fin") edge[std::size_t(y)] = x;
+    }
+  int top = 0, bottom = s.height - 1;
+  while (edge[std::size_t(top)] < 0) ++top;
+  while (edge[std::size_t(bottom)] < 0) --bottom;
+  const int middle = (top + bottom) / 2;
+  const auto upper = std::max_element(edge.begin() + top, edge.begin() + middle);
+  const auto lower = std::max_element(edge.begin() + middle, edge.begin() + bottom + 1);
+  int notch = *upper;
+  for (auto e = upper; e != lower; ++e)
+    if (*e >= 0) notch = std::min(notch, *e);
+  const int tip = std::max(*upper, *lower);
+  const float lobes = float(std::min(*upper, *lower) - notch) * s.metres_per_pixel;
+  return float((lobes > 0.03f ? notch : tip) + 1 - first) * s.metres_per_pixel;
+}
+
+// CIE L*a*b* of a linear sRGB colour (D65).
+Vec3f lab(Vec3f rgb) {
+  const float X = 0.4124f * rgb.x + 0.3576f * rgb.y + 0.1805f * rgb.z, Y = 0.2126f * rgb.x + 0.7152f * rgb.y + 0.0722f * rgb.z,
+              Z = 0.0193f * rgb.x + 0.1192f * rgb.y + 0.9505f * rgb.z;
+  auto f = [](float t) { return t > 0.008856f ? std::cbrt(t) : 7.787f * t + 16.0f / 116; };
+  const float fx = f(X / 0.95047f), fy = f(Y), fz = f(Z / 1.08883f);
+  return {116 * fy - 16, 500 * (fx - fy), 200 * (fy - fz)};
+}
+
+// CIEDE2000 (Sharma, Wu and Dalal 2005), kL = kC = kH = 1.
+double delta_e_2000(Vec3f p, Vec3f q) {
+  constexpr double pi = 3.14159265358979323846, deg = pi / 180;
+  const double L1 = p.x, a1 = p.y, b1 = p.z, L2 = q.x, a2 = q.y, b2 = q.z;
+  const double C = 0.5 * (std::hypot(a1, b1) + std::hypot(a2, b2)), C7 = std::pow(C, 7);
+  const double G = 0.5 * (1 - std::sqrt(C7 / (C7 + std::pow(25.0, 7))));
+  const double a1p = (1 + G) * a1, a2p = (1 + G) * a2, C1p = std::hypot(a1p, b1), C2p = std::hypot(a2p, b2);
+  auto hue = [&](double b, double a) { return a == 0 && b == 0 ? 0.0 : std::fmod(std::atan2(b, a) / deg + 360, 360); };
+  const double h1p = hue(b1, a1p), h2p = hue(b2, a2p);
+  const double dL = L2 - L1, dC = C2p - C1p;
+  double dh = C1p * C2p == 0 ? 0 : h2p - h1p;
+  if (dh > 180) dh -= 360;
+  if (dh < -180) dh += 360;
+  const double dH = 2 * std::sqrt(C1p * C2p) * std::sin(dh / 2 * deg);
+  const double Lm = 0.5 * (L1 + L2), Cm = 0.5 * (C1p + C2p);
+  double hm = h1p + h2p;
+  if (C1p * C2p != 0) hm = std::abs(h1p - h2p) <= 180 ? 0.5 * hm : (hm < 360 ? 0.5 * (hm + 360) : 0.5 * (hm - 360));
+  const double T = 1 - 0.17 * std::cos((hm - 30) * deg) + 0.24 * std::cos(2 * hm * deg) + 0.32 * std::cos((3 * hm + 6) * deg) -
+                   0.20 * std::cos((4 * hm - 63) * deg);
+  const double SL = 1 + 0.015 * (Lm - 50) * (Lm - 50) / std::sqrt(20 + (Lm - 50) * (Lm - 50)), SC = 1 + 0.045 * Cm,
+               SH = 1 + 0.015 * Cm * T;
+  const double Cm7 = std::pow(Cm, 7), RT = -2 * std::sqrt(Cm7 / (Cm7 + std::pow(25.0, 7))) *
+                                           std::sin(60 * std::exp(-std::pow((hm - 275) / 25, 2)) * deg);
+  return std::sqrt(std::pow(dL / SL, 2) + std::pow(dC / SC, 2) + std::pow(dH / SH, 2) + RT * (dC / SC) * (dH / SH));
+}
+
+TEST(PhotoLoop, Ciede2000MatchesSharmasTable) {
+  // Pairs 1, 7 and 17 of Sharma, Wu and Dalal's test data.
+  EXPECT_NEAR(delta_e_2000({50, 2.6772f, -79.7751f}, {50, 0, -82.7485f}), 2.0425, 1e-3);
+  EXPECT_NEAR(delta_e_2000({50, 0, 0}, {50, -1, 2}), 2.3669, 1e-3);
+  EXPECT_NEAR(delta_e_2000({50, 2.5f, 0}, {73, 25, -18}), 27.1492, 1e-3);
+}
+
+// The body's mean colour difference over the pixels both fish cover with
+// their body wholly, the rebuilt fish moved onto the original by centroids.
+double mean_body_delta_e(const Shot& a, const Shot& b) {
+  const Vec2f ca = centroid(a), cb = centroid(b);
+  const int dx = int(std::lround(cb.x - ca.x)), dy = int(std::lround(cb.y - ca.y));
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) {
+      const int bx = x + dx, by = y + dy;
+      if (bx < 0 || by < 0 || bx >= b.width || by >= b.height) continue;
+      const std::size_t i = std::size_t(y) * std::size_t(a.width) + std::size_t(x),
+                        j = std::size_t(by) * std::size_t(b.width) + std::size_t(bx);
+      if (a.alpha[i] < 1 || b.alpha[j] < 1 || part_of(a.part[i]) != "body" || part_of(b.part[j]) != "body") continue;
+      sum += delta_e_2000(lab(a.albedo.pixels[i]), lab(b.albedo.pixels[j])), n += 1;
+    }
+  return n ? sum / n : 1e9;
+}
+
+// What each species' loop must reach (docs/photo.md, "the closed loop").
+struct Expect {
+  const char* species;
+  float side_iou, top_iou, top_iou_width_only;
+  // Each fin kind's visible area is within 15 % of the original's, or within
+  // this share for the kinds named (docs/photo.md: where a silhouette cannot
+  // tell the back under a fin).
+  std::map<std::string, float> fin_area_leeway;
+};
+
+class PhotoLoop : public ::testing::TestWithParam<Expect> {};
+
+TEST_P(PhotoLoop, TheFishRebuiltFromItsSideViewMatchesIt) {
+  const Expect& e = GetParam();
+  const fs::path dir = fs::temp_directory_path() / "finray_photo_loop";
+  fs::create_directories(dir);
+  FishDesc original;
+  original.species = e.species;
+  const float mpp = 1.0f / 1000;  // 1,000 pixels along a fish a metre long
+  const Shot side = shoot(original, View::side, mpp), top = shoot(original, View::top, mpp);
+  const fs::path side_photo = dir / (std::string(e.species) + "_side.png"), top_photo = dir / (std::string(e.species) + "_top.png");
+  render::write_texture_png(side_photo, photograph(side));
+  render::write_texture_png(top_photo, photograph(top));
+
+  FishDesc rebuilt;
+  rebuilt.photo = PhotoDesc{.image = side_photo};
+  rebuilt.photo->options.length = fork_length(side);
+  rebuilt.photo->options.width = body_extent(top) / body_extent(side);
+  const Shot side2 = shoot(rebuilt, View::side, mpp), top2 = shoot(rebuilt, View::top, mpp);
+  FishDesc from_two = rebuilt;
+  from_two.photo->top = top_photo;
+  const Shot top3 = shoot(from_two, View::top, mpp);
+  if (std::getenv("FINRAY_LOOP_KEEP")) {  // the rebuilt fish's pictures beside the photographs
+    render::write_texture_png(dir / (std::string(e.species) + "_side_rebuilt.png"), photograph(side2));
+    render::write_texture_png(dir / (std::string(e.species) + "_top_rebuilt.png"), photograph(top2));
+    render::write_texture_png(dir / (std::string(e.species) + "_top_rebuilt_from_two.png"), photograph(top3));
+  }
+
+  const float side_iou = iou(side, side2), top_iou = iou(without_pectorals(top), without_pectorals(top3)),
+              top_iou_width = iou(without_pectorals(top), without_pectorals(top2));
+  const double colour = mean_body_delta_e(side, side2);
+  std::printf("%-15s side IoU %.3f  top IoU %.3f (width only %.3f)  body colour dE2000 %.2f\n", e.species, side_iou,
+              top_iou, top_iou_width, colour);
+  EXPECT_GE(side_iou, e.side_iou);
+  EXPECT_GE(top_iou, e.top_iou);
+  EXPECT_GE(top_iou_width, e.top_iou_width_only);
+  EXPECT_LT(colour, 5);
+  // The fins of the outline (a side view shows no pectoral's spread): each
+  // kind found as often, each kind's visible area within the share allowed.
+  const std::map<std::string, FinsSeen> a = fins_seen(side), b = fins_seen(side2);
+  for (const auto& [kind, fins] : a) {
+    SCOPED_TRACE(kind);
+    ASSERT_TRUE(b.count(kind));
+    const FinsSeen& got = b.at(kind);
+    std::printf("  %-7s %zu fin(s) %6.1f cm2 -> %zu fin(s) %6.1f cm2 (%+.0f %%)\n", kind.c_str(), fins.parts.size(),
+                1e4 * fins.area, got.parts.size(), 1e4 * got.area, 100 * (got.area / fins.area - 1));
+    EXPECT_EQ(got.parts.size(), fins.parts.size());
+    EXPECT_NEAR(got.area, fins.area, (e.fin_area_leeway.count(kind) ? e.fin_area_leeway.at(kind) : 0.15f) * fins.area);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
+                         ::testing::Values(Expect{"tuna", 0.97f, 0.9f, 0.9f, {{"dorsal", 0.25f}, {"anal", 0.25f}}},
+                                           Expect{"squirrelfish", 0.97f, 0.9f, 0.8f, {{"dorsal", 0.25f}}},
+                                           Expect{"horse_mackerel", 0.97f, 0.9f, 0.9f, {}},
+                                           Expect{"boxfish", 0.97f, 0.9f, 0.9f, {}},
+                                           Expect{"filefish", 0.97f, 0.9f, 0.7f, {}},
+                                           Expect{"porcupinefish", 0.97f, 0.9f, 0.9f, {{"dorsal", 0.25f}}}),
+                         [](const auto& info) { return std::string(info.param.species); });
+
+}  // namespace
+}  // namespace finray::app

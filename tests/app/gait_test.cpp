@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "app/commands.h"
 #include "app/scene_fish.h"
 #include "app/json_reader.h"
 #include "swim/measure.h"
@@ -76,6 +77,56 @@ TEST(Gait, FinRootsStayOnTheBodyInEveryMode) {
     EXPECT_FALSE(rig.fins.empty()) << kModes[m];
     EXPECT_GT(moved, 0.2) << kModes[m] << ": its fins should move";
   }
+}
+
+// A fish built from a photograph (the barramundi's, written as a model file
+// by fish-from-photo and named in fish.model, as a user would) swims every
+// mode as its preset: the same measures as the procedural fish's, its length
+// kept, its fin roots on the body and its fins moving.
+TEST(Gait, APhotoFishSwimsEveryModeAsItsPreset) {
+  const std::filesystem::path glb = std::filesystem::temp_directory_path() / "finray_gait_barramundi.glb";
+  PhotoArgs args{.photo = {.image = std::string(FINRAY_SOURCE_DIR) + "/scenes/photo/barramundi_side.jpg"}, .out = glb.string()};
+  args.photo.options.length = 0.6f;
+  ASSERT_EQ(run_fish_from_photo(args), 0);
+  for (int m = 0; m < 8; ++m) {
+    Scene scene = mode_scene(m);
+    const swim::GaitPreset g = swim::gait_preset(swim::SwimMode(m));
+    if (g.recruit_to > 0) {
+      scene.fish.rig.swim.speed = g.recruit_to + 0.5;
+      scene.fish.rig.swim.gait.wave.frequency = swim::frequency_for_speed(g, scene.fish.rig.swim.speed);
+    }
+    scene.fish.model = glb;
+    const swim::Rig rig = make_scene_fish(scene.fish).rig;
+    const GaitStats s = measure_gait(rig, state_at(rig, 0));
+    std::printf("%-15s tail %.4f L (preset %.4f), wavelength %.3f L (preset %.3f), St %.3f\n", kModes[m],
+                s.tail_amplitude, g.wave.tail_amplitude, s.wavelength, g.wave.wavelength, s.strouhal);
+    EXPECT_NEAR(s.tail_amplitude, g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << kModes[m];
+    const bool pivots = m == int(swim::SwimMode::ostraciiform) || m == int(swim::SwimMode::balistiform);
+    if (!pivots) EXPECT_NEAR(s.wavelength, g.wave.wavelength, 0.1 * g.wave.wavelength) << kModes[m];
+    if (g.fin_stroke == 0) {
+      EXPECT_GE(s.strouhal, 0.2) << kModes[m];
+      EXPECT_LE(s.strouhal, 0.4) << kModes[m];
+    }
+    swim::Rig still = rig;
+    still.fins.clear();
+    const auto edges = unique_edges(rig.model.mesh);
+    double moved = 0;
+    for (int frame = 0; frame < 24; frame += 6) {
+      const SwimState state = state_at(rig, frame);
+      const FishPose pose = pose_at(rig, state);
+      const PoseStats p = measure_pose(rig, pose, edges);
+      EXPECT_LT(std::abs(p.body_length / p.rest_body_length - 1), 0.005) << kModes[m] << " frame " << frame;
+      const FinStats f = measure_fins(rig, pose, pose_at(still, state));
+      EXPECT_LT(f.fin_root_max_displacement, 1e-6 * rig.model.length) << kModes[m] << " frame " << frame;
+      moved = std::max(moved, f.fin_deformed_fraction);
+    }
+    // The caudal, two dorsals, the anal, two pelvics and two pectorals, rigged
+    // from the file's extras (those the mode moves are the rig's).
+    EXPECT_EQ(rig.model.fins.size(), 8u) << kModes[m];
+    if (m != int(swim::SwimMode::anguilliform) && m != int(swim::SwimMode::dorsoventral))
+      EXPECT_GT(moved, 0.2) << kModes[m] << ": its fins should move";
+  }
+  std::filesystem::remove(glb);
 }
 
 // A speed change mid-shot: the phase never decreases, and no frame jumps

@@ -9,8 +9,10 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <set>
 
+#include "app/photo_source.h"
 #include "app/render_job.h"
 #include "app/scene_fish.h"
 #include "fish/species_list.h"
@@ -309,6 +311,60 @@ INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
                                            Expect{"filefish", 0.97f, 0.9f, 0.7f, {}},
                                            Expect{"porcupinefish", 0.97f, 0.9f, 0.9f, {{"dorsal", 0.25f}}}),
                          [](const auto& info) { return std::string(info.param.species); });
+
+// The barramundi's photograph (scenes/photo, the shared model's texture)
+// against the same photograph composited on a dark, noisy gradient, and
+// against the shared glTF model whose texture it is, the same length snout
+// to tail.
+TEST(PhotoBarramundi, MatchesTheModelItsPhotographCameFromAndItselfOnADarkBackground) {
+  const fs::path photo = fs::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
+  const fs::path model = fs::path(FINRAY_SOURCE_DIR) / "../shared/models/BarramundiFish/BarramundiFish.gltf";
+  const fs::path dir = fs::temp_directory_path() / "finray_photo_loop";
+  fs::create_directories(dir);
+  FishDesc white;
+  white.photo = PhotoDesc{.image = photo};
+  white.photo->options.length = 0.6f;
+  const float mpp = 0.6f / 1000;
+  const Shot side = shoot(white, View::side, mpp);
+
+  // On a dark, noisy gradient, by the photograph's own cut-out.
+  fish::PhotoImage image = read_photo(photo);
+  const fish::Cutout cut = fish::cut_out(image);
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0, 0.004f);
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(image.width) + std::size_t(x);
+      if (!cut.mask[i])
+        image.rgb[i] = Vec3f{0.01f, 0.012f, 0.02f} * (1 + float(x) / float(image.width)) + Vec3f{1, 1, 1} * std::abs(noise(rng));
+    }
+  render::Image dark_image = render::make_image(image.width, image.height);
+  dark_image.pixels = image.rgb;
+  render::write_texture_png(dir / "barramundi_dark.png", dark_image);
+  FishDesc dark = white;
+  dark.photo->image = dir / "barramundi_dark.png";
+  const float dark_iou = iou(side, shoot(dark, View::side, mpp));
+  std::printf("barramundi on white against on a dark gradient: side IoU %.3f\n", dark_iou);
+  EXPECT_GE(dark_iou, 0.97f);
+
+  if (!fs::exists(model)) GTEST_SKIP() << model << " is not here";
+  FishDesc gltf;
+  gltf.model = model;
+  gltf.length = make_scene_fish(white).rig.model.length;
+  gltf.length_given = true;
+  const Shot model_side = shoot(gltf, View::side, mpp);
+  const float model_iou = iou(side, model_side);
+  if (std::getenv("FINRAY_LOOP_KEEP")) {
+    render::write_texture_png(dir / "barramundi_side_rebuilt.png", photograph(side));
+    render::write_texture_png(dir / "barramundi_side_model.png", photograph(model_side));
+  }
+  std::printf("barramundi from its photograph against the glTF model: side IoU %.3f\n", model_iou);
+  // Not the 0.93 hoped for: the model's UVs lay this photograph over a body
+  // of another outline (1.31 times shallower through its middle, its head
+  // longer and pointed), so the photograph is not the model's side view.
+  // The photo fish follows the photograph (docs/photo.md).
+  EXPECT_GE(model_iou, 0.8f);
+}
 
 }  // namespace
 }  // namespace finray::app

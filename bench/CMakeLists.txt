@@ -7,3 +7,7 @@ target_link_libraries(image_error PRIVATE finray_render)
 # The school simulation's step by fish count.
 add_executable(school_bench school_bench.cpp)
 target_link_libraries(school_bench PRIVATE finray_swim benchmark::benchmark)
+# A fish from a photograph, against decoding it.
+add_executable(photo_bench photo_bench.cpp)
+target_link_libraries(photo_bench PRIVATE finray_app benchmark::benchmark)
+target_compile_definitions(photo_bench PRIVATE FINRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

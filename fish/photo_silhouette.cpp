@@ -185,8 +185,11 @@ void body_profile(Silhouette& s) {
       s.top[std::size_t(i)] = s.top[std::size_t(i - 1)], s.bottom[std::size_t(i)] = s.bottom[std::size_t(i - 1)],
       has[std::size_t(i)] = true;
   cv::Mat1f t(1, n, s.top.data()), b(1, n, s.bottom.data());
-  cv::GaussianBlur(t.clone(), t, cv::Size(0, 0), 1.0, 0, cv::BORDER_REPLICATE);
-  cv::GaussianBlur(b.clone(), b, cv::Size(0, 0), 1.0, 0, cv::BORDER_REPLICATE);
+  // Smoothed over kProfileShare of the length: a kink where a fin's base was
+  // cut would show as a crease in the light.
+  const double sigma = std::max(1.0, double(kProfileShare) * double(s.tail - s.snout));
+  cv::GaussianBlur(t.clone(), t, cv::Size(0, 0), sigma, 0, cv::BORDER_REPLICATE);
+  cv::GaussianBlur(b.clone(), b, cv::Size(0, 0), sigma, 0, cv::BORDER_REPLICATE);
 }
 
 // The kind of a fin by where it is on a fish facing left.

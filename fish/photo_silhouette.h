@@ -28,6 +28,8 @@ inline constexpr float kCornerShare = 0.02f;
 inline constexpr float kCornerDeg = 30;
 // The body's profile has no bump outward narrower than this share of the length.
 inline constexpr float kBumpShare = 0.03f;
+// The body's profile is smoothed over this share of the length.
+inline constexpr float kProfileShare = 0.006f;
 // A caudal fin is forked where both lobes reach this share of the length
 // behind the deepest point of its trailing edge (the fork).
 inline constexpr float kNotchShare = 0.03f;

@@ -59,16 +59,19 @@ std::vector<std::string> attach_textures(fish::GltfFish& f) {
 
 // The fins that move on their own, in fish coordinates. Fins found as cards
 // are refined (the model gains vertices) so that they bend.
-std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, fish::FishModel& model) {
+std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, fish::FishModel& model, std::vector<std::string>& warnings) {
   std::vector<fish::FinAxis> fins;
   // A model file finray wrote names its fins (fish/gltf_writer.h): they are the model's.
   const FinSource source =
       desc.fin_source == FinSource::model && !model.fins.empty() ? FinSource::model : fin_source(desc);
   if (source == FinSource::model) fins = model.fins;
   if (source == FinSource::automatic) {
-    std::vector<fish::FoundFin> found = fish::find_fins(model, mesh_ray_cast(model.mesh));
-    if (fish::refine_coarse_fins(model, found)) found = fish::find_fins(model, mesh_ray_cast(model.mesh));
+    std::vector<std::string> skipped;
+    std::vector<fish::FoundFin> found = fish::find_fins(model, mesh_ray_cast(model.mesh), {}, &skipped);
+    if (fish::refine_coarse_fins(model, found))
+      skipped.clear(), found = fish::find_fins(model, mesh_ray_cast(model.mesh), {}, &skipped);
     for (const fish::FoundFin& f : found) fins.push_back(f.fin);
+    for (const std::string& s : skipped) warnings.push_back(fish_name(desc) + ": a found " + s);
   }
   for (const fish::FinRegion& r : desc.fin_regions) {
     try {
@@ -160,7 +163,7 @@ SceneFish make_scene_fish(const FishDesc& desc) {
       throw SceneError(e.what());
     }
   }
-  if (desc.fin_source != FinSource::none) fins = choose_fins(desc, model);
+  if (desc.fin_source != FinSource::none) fins = choose_fins(desc, model, fish.warnings);
   if (desc.highlight_fins) {
     // Red pectoral, orange pelvic, yellow dorsal, green anal, blue caudal; the body grey.
     constexpr Vec3f kColours[] = {

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -415,7 +416,8 @@ FinAxis fit_fin_axis(const FishModel& model, FinKind kind, std::vector<std::uint
   return fit_axis(model, kind, vertices, vertices, std::move(name), side);
 }
 
-std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, const FinSearch& search) {
+std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, const FinSearch& search,
+                                std::vector<std::string>* skipped) {
   const Mesh& mesh = model.mesh;
   const BodyFrame body(model);
   const std::size_t n = mesh.positions.size();
@@ -424,6 +426,15 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
   const std::vector<float> area = vertex_areas(mesh);
   const float min_area = search.min_area * std::accumulate(area.begin(), area.end(), 0.0f);
   const std::vector<bool> opaque = opaque_vertices(model);
+  auto fit = [&](FinKind kind, std::vector<std::uint32_t> verts, const std::vector<std::uint32_t>& outline,
+                 const std::string& name, float side) -> std::optional<FinAxis> {
+    try {
+      return fit_axis(model, kind, std::move(verts), outline, name, side);
+    } catch (const std::invalid_argument& e) {
+      if (skipped) skipped->push_back(std::string(e.what()) + ": it is left on the body");
+      return std::nullopt;
+    }
+  };
   std::vector<FoundFin> found;
   std::vector<std::uint32_t> caudal, caudal_outline;  // a tail's lobes may be separate sheets: one fin
   float caudal_thickness = 0;
@@ -465,16 +476,16 @@ std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, con
     const float side = paired ? (centre.z >= 0 ? 1.0f : -1.0f) : 0.0f;
     std::string name = name_of(kind);
     if (paired) name += side > 0 ? "_left" : "_right";
-    found.push_back(
-        {fit_axis(model, kind, std::move(verts), outline, name, side), median, centre.x / body.length, coarse});
+    if (std::optional<FinAxis> fin = fit(kind, std::move(verts), outline, name, side))
+      found.push_back({std::move(*fin), median, centre.x / body.length, coarse});
   }
   if (!caudal.empty()) {
     std::sort(caudal.begin(), caudal.end());
     float x = 0;
     for (std::uint32_t i : caudal_outline) x += body.local(mesh.positions[i]).x;
     const float s = x / float(caudal_outline.size()) / body.length;
-    found.push_back({fit_axis(model, FinKind::caudal, std::move(caudal), caudal_outline, "caudal", 0), caudal_thickness,
-                     s, caudal_coarse});
+    if (std::optional<FinAxis> fin = fit(FinKind::caudal, std::move(caudal), caudal_outline, "caudal", 0))
+      found.push_back({std::move(*fin), caudal_thickness, s, caudal_coarse});
   }
   order_and_number(found);
   return found;

@@ -89,7 +89,11 @@ struct FoundFin {
 // outline out (glTF alphaMode MASK or BLEND). Its outline, which fits the
 // fin axis (root, tip, extent), is then the sheet's vertices where the alpha
 // is opaque; the whole sheet still moves with the fin.
-std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, const FinSearch& search = {});
+//
+// A sheet whose axis cannot be fitted (a fin of no extent: a low-poly
+// model's sliver) is left on the body, and said so in `skipped` when given.
+std::vector<FoundFin> find_fins(const FishModel& model, const RayCast& cast, const FinSearch& search = {},
+                                std::vector<std::string>* skipped = nullptr);
 
 // Splits the triangles of the coarse fins found (cards) until no edge is
 // longer than `max_edge` body lengths, so that they bend with the fin axis;

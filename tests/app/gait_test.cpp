@@ -102,7 +102,9 @@ TEST(Gait, APhotoFishSwimsEveryModeAsItsPreset) {
                 s.tail_amplitude, g.wave.tail_amplitude, s.wavelength, g.wave.wavelength, s.strouhal);
     EXPECT_NEAR(s.tail_amplitude, g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << kModes[m];
     const bool pivots = m == int(swim::SwimMode::ostraciiform) || m == int(swim::SwimMode::balistiform);
-    if (!pivots) EXPECT_NEAR(s.wavelength, g.wave.wavelength, 0.1 * g.wave.wavelength) << kModes[m];
+    if (!pivots) {
+      EXPECT_NEAR(s.wavelength, g.wave.wavelength, 0.1 * g.wave.wavelength) << kModes[m];
+    }
     if (g.fin_stroke == 0) {
       EXPECT_GE(s.strouhal, 0.2) << kModes[m];
       EXPECT_LE(s.strouhal, 0.4) << kModes[m];
@@ -123,8 +125,9 @@ TEST(Gait, APhotoFishSwimsEveryModeAsItsPreset) {
     // The caudal, two dorsals, the anal, two pelvics and two pectorals, rigged
     // from the file's extras (those the mode moves are the rig's).
     EXPECT_EQ(rig.model.fins.size(), 8u) << kModes[m];
-    if (m != int(swim::SwimMode::anguilliform) && m != int(swim::SwimMode::dorsoventral))
+    if (m != int(swim::SwimMode::anguilliform) && m != int(swim::SwimMode::dorsoventral)) {
       EXPECT_GT(moved, 0.2) << kModes[m] << ": its fins should move";
+    }
   }
   std::filesystem::remove(glb);
 }

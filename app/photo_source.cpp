@@ -22,7 +22,11 @@ fish::PhotoImage read_photo(const fs::path& path) {
     throw std::runtime_error(path.string() + m);
   }
   std::optional<render::Image> alpha;
-  render::Image rgb = render::read_image(path, false, &alpha);
+  std::string damage;
+  render::Image rgb = render::read_image(path, false, &alpha, &damage);
+  if (!damage.empty())
+    throw std::runtime_error(path.string() + ": the image is damaged or cut short (" + damage +
+                             "): its missing part would be read as the fish's; copy the file again");
   fish::PhotoImage out{rgb.width, rgb.height, std::move(rgb.pixels), {}, path.string()};
   if (alpha)
     for (const Vec3f& a : alpha->pixels) out.alpha.push_back(a.x);

@@ -148,12 +148,16 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
 namespace {
 
 // An opened image as read_image returns it; `name` for messages.
-Image decode(OIIO::ImageInput* in, const std::string& name, bool as_data, std::optional<Image>* alpha) {
+Image decode(OIIO::ImageInput* in, const std::string& name, bool as_data, std::optional<Image>* alpha,
+             std::string* damage = nullptr) {
   if (!in) throw std::runtime_error("cannot read " + name + ": " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
     throw std::runtime_error("cannot read " + name + ": " + in->geterror());
+  // A decoder that read what there was may still have said it was damaged
+  // (OpenImageIO keeps the message without has_error()).
+  if (std::string said = in->geterror(); damage) *damage = std::move(said);
   const bool srgb = !as_data && (spec.get_string_attribute("oiio:ColorSpace") == "sRGB" ||
                                  spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
   Image image = make_image(spec.width, spec.height);
@@ -180,8 +184,8 @@ Image decode(OIIO::ImageInput* in, const std::string& name, bool as_data, std::o
 
 }  // namespace
 
-Image read_image(const fs::path& path, bool as_data, std::optional<Image>* alpha) {
-  return decode(OIIO::ImageInput::open(path.string()).get(), path.string(), as_data, alpha);
+Image read_image(const fs::path& path, bool as_data, std::optional<Image>* alpha, std::string* damage) {
+  return decode(OIIO::ImageInput::open(path.string()).get(), path.string(), as_data, alpha, damage);
 }
 
 Image read_image(std::span<const unsigned char> bytes, const std::string& mime, const std::string& name, bool as_data,

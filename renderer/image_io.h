@@ -48,8 +48,12 @@ void write_exr_layers(const std::filesystem::path& path, const Image& beauty, co
 // decoded from sRGB, unless they hold data (normal maps and other non-colour
 // textures: `as_data`), when their values are taken as they are, scaled to
 // [0, 1]. `alpha`, when given, receives the alpha channel in every channel
-// of an image, or nothing when the file has none.
-Image read_image(const std::filesystem::path& path, bool as_data = false, std::optional<Image>* alpha = nullptr);
+// of an image, or nothing when the file has none. `damage`, when given,
+// receives what the decoder said of a file it read to the end of what was
+// there (a truncated JPEG's "Premature end of JPEG file", its missing rows
+// grey), or nothing for a sound file.
+Image read_image(const std::filesystem::path& path, bool as_data = false, std::optional<Image>* alpha = nullptr,
+                 std::string* damage = nullptr);
 // The same from an encoded image in memory of MIME type `mime` ("image/png",
 // "image/jpeg", ...); `name` is for messages.
 Image read_image(std::span<const unsigned char> bytes, const std::string& mime, const std::string& name,

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include "app/photo_source.h"
@@ -120,6 +121,32 @@ TEST(PhotoCutout, BadPhotographsAreErrorsThatSayWhatToDo) {
   // A mask of another shape than the photograph.
   PhotoImage mask{100, 100, std::vector<Vec3f>(10000, Vec3f{1, 1, 1}), {}, "mask.png"};
   EXPECT_THROW(make_photo_fish(whole.image, {}, &mask), std::runtime_error);
+}
+
+// The files themselves: a truncated JPEG, and a 30,000 x 30,000 image (its
+// header alone: refused before a pixel is decoded), each an error naming the file.
+TEST(PhotoFile, BadFilesAreErrorsNamingThem) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "finray_photo_files";
+  std::filesystem::create_directories(dir);
+  auto error_reading = [](const std::filesystem::path& file) {
+    try {
+      app::read_photo(file);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  std::ifstream jpg(std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(jpg)), std::istreambuf_iterator<char>());
+  std::ofstream(dir / "truncated.jpg", std::ios::binary).write(bytes.data(), std::streamsize(bytes.size() / 2));
+  const std::string truncated = error_reading(dir / "truncated.jpg");
+  EXPECT_NE(truncated.find("truncated.jpg"), std::string::npos) << truncated;
+
+  std::ofstream(dir / "huge.ppm", std::ios::binary) << "P6\n30000 30000\n255\n" << std::string(64, '\x80');
+  const std::string huge = error_reading(dir / "huge.ppm");
+  EXPECT_NE(huge.find("huge.ppm: the image is 30000 x 30000 pixels"), std::string::npos) << huge;
+  EXPECT_THROW(app::build_photo_fish({.image = dir / "missing.jpg", .options = {.length = 0.3f}}), std::runtime_error);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(PhotoFish, BuildsARiggedFishOfTheGivenLengthFacingEitherWay) {

@@ -22,10 +22,10 @@ fish::PhotoImage read_photo(const fs::path& path) {
     throw std::runtime_error(path.string() + m);
   }
   std::optional<render::Image> alpha;
-  std::string damage;
-  render::Image rgb = render::read_image(path, false, &alpha, &damage);
-  if (!damage.empty())
-    throw std::runtime_error(path.string() + ": the image is damaged or cut short (" + damage +
+  render::ImageNotes notes;
+  render::Image rgb = render::read_image(path, false, &alpha, &notes);
+  if (!notes.damage.empty())
+    throw std::runtime_error(path.string() + ": the image is damaged or cut short (" + notes.damage +
                              "): its missing part would be read as the fish's; copy the file again");
   fish::PhotoImage out{rgb.width, rgb.height, std::move(rgb.pixels), {}, path.string()};
   if (alpha)

@@ -17,6 +17,10 @@ namespace {
 
 // Each textured material takes its textures (with their mip pyramids) for
 // the renderer to sample at the mesh's uvs, per pixel.
+// A model's textures are read at most this many texels on a side (a fish
+// filling a 4K frame shows no finer), box-filtered down as they are read.
+constexpr int kMaxTextureSide = 4096;
+
 std::vector<std::string> attach_textures(fish::GltfFish& f) {
   std::vector<std::string> warnings;
   const Mesh& mesh = f.model.mesh;
@@ -34,13 +38,22 @@ std::vector<std::string> attach_textures(fish::GltfFish& f) {
     }
     std::optional<render::Image> a;
     render::Image img;
+    render::ImageNotes notes;
+    const std::string name = image.bytes ? image.name : image.file.string();
     try {
-      img = image.bytes ? render::read_image(*image.bytes, image.mime, image.name, data, alpha ? &a : nullptr)
-                        : render::read_image(image.file, data, alpha ? &a : nullptr);
+      img = image.bytes ? render::read_image(*image.bytes, image.mime, image.name, data, alpha ? &a : nullptr, &notes,
+                                             kMaxTextureSide)
+                        : render::read_image(image.file, data, alpha ? &a : nullptr, &notes, kMaxTextureSide);
     } catch (const std::exception& e) {
       warnings.push_back(std::string(e.what()) + ", not used");
       return nullptr;
     }
+    if (img.width != notes.file_width || img.height != notes.file_height)
+      warnings.push_back("texture " + name + " is " + std::to_string(notes.file_width) + " x " +
+                         std::to_string(notes.file_height) + " pixels: read at " + std::to_string(img.width) + " x " +
+                         std::to_string(img.height) + ", as fine as a fish in a 4K frame shows (a smaller file "
+                         "loads sooner)");
+    if (!notes.damage.empty()) warnings.push_back("texture " + name + " is damaged: " + notes.damage);
     if (a) *alpha = std::make_shared<Texture>(a->width, a->height, std::move(a->pixels));
     return std::make_shared<Texture>(img.width, img.height, std::move(img.pixels));
   };

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <fstream>
 #include <cstdint>
@@ -147,34 +148,84 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
 
 namespace {
 
+// sRGB's decoding to linear light.
+float srgb_to_linear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
+
+// An opened image's pixels as floats, its channels per pixel, the colour
+// channels decoded from sRGB when `srgb` (alpha as it is): the whole, or
+// box-filtered down by `factor` (in linear light) a band of `factor`
+// scanlines at a time.
+std::vector<float> read_pixels(OIIO::ImageInput* in, const std::string& name, bool srgb, int factor, int& width,
+                               int& height) {
+  const OIIO::ImageSpec& spec = in->spec();
+  const std::size_t c = std::size_t(spec.nchannels);
+  const int alpha = spec.alpha_channel >= 0 ? spec.alpha_channel : (c == 2 || c == 4 ? int(c) - 1 : -1);
+  // Downsampled 8-bit files by table (a 16,384-pixel texture has 268 million
+  // samples); a file read whole as before, sample by sample.
+  std::array<float, 256> table{};
+  for (int i = 0; i < 256; ++i) table[std::size_t(i)] = srgb_to_linear(float(i) / 255);
+  const bool bytes = factor > 1 && spec.format == OIIO::TypeDesc::UINT8;
+  auto decode_sample = [&](float v, std::size_t k) {
+    if (!srgb || int(k) == alpha) return v;
+    return bytes ? table[std::size_t(std::clamp(std::lround(v * 255), 0L, 255L))] : srgb_to_linear(v);
+  };
+  if (factor <= 1) {
+    width = spec.width, height = spec.height;
+    std::vector<float> data(std::size_t(width) * std::size_t(height) * c);
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
+      throw std::runtime_error("cannot read " + name + ": " + in->geterror());
+    for (std::size_t i = 0; i < data.size(); ++i) data[i] = decode_sample(data[i], i % c);
+    return data;
+  }
+  width = (spec.width + factor - 1) / factor, height = (spec.height + factor - 1) / factor;
+  std::vector<float> out(std::size_t(width) * std::size_t(height) * c, 0.0f);
+  std::vector<float> band(std::size_t(spec.width) * std::size_t(factor) * c);
+  for (int y0 = 0; y0 < spec.height; y0 += factor) {
+    const int rows = std::min(factor, spec.height - y0);
+    if (!in->read_scanlines(0, 0, spec.y + y0, spec.y + y0 + rows, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT,
+                            band.data()))
+      throw std::runtime_error("cannot read " + name + ": " + in->geterror());
+    float* row = &out[std::size_t(y0 / factor) * std::size_t(width) * c];
+    for (int r = 0; r < rows; ++r)
+      for (int x = 0; x < spec.width; ++x)
+        for (std::size_t k = 0; k < c; ++k)
+          row[std::size_t(x / factor) * c + k] +=
+              decode_sample(band[(std::size_t(r) * std::size_t(spec.width) + std::size_t(x)) * c + k], k);
+    for (int x = 0; x < width; ++x) {
+      const int cols = std::min(factor, spec.width - x * factor);
+      for (std::size_t k = 0; k < c; ++k) row[std::size_t(x) * c + k] /= float(rows * cols);
+    }
+  }
+  return out;
+}
+
 // An opened image as read_image returns it; `name` for messages.
 Image decode(OIIO::ImageInput* in, const std::string& name, bool as_data, std::optional<Image>* alpha,
-             std::string* damage = nullptr) {
+             ImageNotes* notes, int max_side) {
   if (!in) throw std::runtime_error("cannot read " + name + ": " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
-  std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
-    throw std::runtime_error("cannot read " + name + ": " + in->geterror());
-  // A decoder that read what there was may still have said it was damaged
-  // (OpenImageIO keeps the message without has_error()).
-  if (std::string said = in->geterror(); damage) *damage = std::move(said);
+  const int longest = std::max(spec.width, spec.height);
+  const int factor = max_side > 0 && longest > max_side ? (longest + max_side - 1) / max_side : 1;
   const bool srgb = !as_data && (spec.get_string_attribute("oiio:ColorSpace") == "sRGB" ||
                                  spec.format == OIIO::TypeDesc::UINT8 || spec.format == OIIO::TypeDesc::UINT16);
-  Image image = make_image(spec.width, spec.height);
+  int width = 0, height = 0;
+  const std::vector<float> data = read_pixels(in, name, srgb, factor, width, height);
+  // A decoder that read what there was may still have said it was damaged
+  // (OpenImageIO keeps the message without has_error()).
+  if (std::string said = in->geterror(); notes) *notes = {std::move(said), spec.width, spec.height};
+  const std::size_t c = std::size_t(spec.nchannels);
+  Image image = make_image(width, height);
   for (std::size_t i = 0; i < image.pixels.size(); ++i)
-    for (int k = 0; k < 3; ++k) {
-      float v = data[i * std::size_t(spec.nchannels) + std::size_t(std::min(k, spec.nchannels - 1))];
-      if (srgb) v = v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
-      image.pixels[i][k] = v;
-    }
+    for (int k = 0; k < 3; ++k)  // a grey image (with or without alpha) grey in every channel
+      image.pixels[i][k] = data[i * c + std::size_t(spec.nchannels >= 3 ? k : 0)];
   if (alpha) {
     const int a = spec.alpha_channel >= 0 ? spec.alpha_channel
                                           : (spec.nchannels == 2 || spec.nchannels == 4 ? spec.nchannels - 1 : -1);
     alpha->reset();
     if (a >= 0) {
-      Image& out = alpha->emplace(make_image(spec.width, spec.height));
+      Image& out = alpha->emplace(make_image(width, height));
       for (std::size_t i = 0; i < out.pixels.size(); ++i) {
-        const float v = data[i * std::size_t(spec.nchannels) + std::size_t(a)];
+        const float v = data[i * c + std::size_t(a)];
         out.pixels[i] = {v, v, v};
       }
     }
@@ -184,12 +235,12 @@ Image decode(OIIO::ImageInput* in, const std::string& name, bool as_data, std::o
 
 }  // namespace
 
-Image read_image(const fs::path& path, bool as_data, std::optional<Image>* alpha, std::string* damage) {
-  return decode(OIIO::ImageInput::open(path.string()).get(), path.string(), as_data, alpha, damage);
+Image read_image(const fs::path& path, bool as_data, std::optional<Image>* alpha, ImageNotes* notes, int max_side) {
+  return decode(OIIO::ImageInput::open(path.string()).get(), path.string(), as_data, alpha, notes, max_side);
 }
 
 Image read_image(std::span<const unsigned char> bytes, const std::string& mime, const std::string& name, bool as_data,
-                 std::optional<Image>* alpha) {
+                 std::optional<Image>* alpha, ImageNotes* notes, int max_side) {
   // OpenImageIO picks its reader by a file's extension, and this build's
   // PNG and JPEG readers take no in-memory source: the bytes go through a
   // private temporary file.
@@ -213,7 +264,7 @@ Image read_image(std::span<const unsigned char> bytes, const std::string& mime, 
       throw std::runtime_error("cannot read " + name + ": cannot write a temporary file in " +
                                tmp.parent_path().string());
   }
-  return decode(OIIO::ImageInput::open(tmp.string()).get(), name, as_data, alpha);
+  return decode(OIIO::ImageInput::open(tmp.string()).get(), name, as_data, alpha, notes, max_side);
 }
 
 int ImageChannels::find(const std::string& name) const {

@@ -44,20 +44,30 @@ struct NamedImage {
 void write_exr_layers(const std::filesystem::path& path, const Image& beauty, const Layers& layers,
                       const std::vector<ExrAttribute>& attributes, std::span<const NamedImage> extra = {});
 
+// What read_image found beside the pixels, when asked.
+struct ImageNotes {
+  // What the decoder said of a file it read to the end of what was there (a
+  // truncated JPEG's "Premature end of JPEG file", its missing rows grey);
+  // empty for a sound file.
+  std::string damage;
+  int file_width = 0, file_height = 0;  // the file's own size, before max_side
+};
+
 // Any format OpenImageIO reads, as linear float RGB: 8- and 16-bit files are
 // decoded from sRGB, unless they hold data (normal maps and other non-colour
 // textures: `as_data`), when their values are taken as they are, scaled to
 // [0, 1]. `alpha`, when given, receives the alpha channel in every channel
-// of an image, or nothing when the file has none. `damage`, when given,
-// receives what the decoder said of a file it read to the end of what was
-// there (a truncated JPEG's "Premature end of JPEG file", its missing rows
-// grey), or nothing for a sound file.
+// of an image, or nothing when the file has none. With `max_side`, an image
+// longer than that on a side is box-filtered down by a whole factor as it is
+// read, a band of scanlines at a time (a 16,384-pixel texture takes a band's
+// memory, not the 4 GB of its floats).
 Image read_image(const std::filesystem::path& path, bool as_data = false, std::optional<Image>* alpha = nullptr,
-                 std::string* damage = nullptr);
+                 ImageNotes* notes = nullptr, int max_side = 0);
 // The same from an encoded image in memory of MIME type `mime` ("image/png",
 // "image/jpeg", ...); `name` is for messages.
 Image read_image(std::span<const unsigned char> bytes, const std::string& mime, const std::string& name,
-                 bool as_data = false, std::optional<Image>* alpha = nullptr);
+                 bool as_data = false, std::optional<Image>* alpha = nullptr, ImageNotes* notes = nullptr,
+                 int max_side = 0);
 
 // Every channel of a file by name, for tests and tools.
 struct ImageChannels {

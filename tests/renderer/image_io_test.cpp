@@ -116,6 +116,36 @@ TEST(ImageIo, LayeredExrHasEveryLayerNamedWithItsValuesAndHeader) {
   EXPECT_THROW(write_exr_layers(dir.path / "g.exr", beauty, layers, {}), std::invalid_argument);
 }
 
+// A texture larger than asked is box-filtered down by a whole factor as it
+// is read, in linear light, and says what it was; its alpha comes along.
+TEST(ImageIo, ALargeImageIsReadDownToTheSizeAsked) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "finray_large.png";
+  // 9,000 x 60: columns alternately black and white in threes, opaque.
+  Image im = make_image(9000, 60);
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) im.at(x, y) = (x / 3) % 2 ? Vec3f{1, 1, 1} : Vec3f{0, 0, 0};
+  write_texture_png(file, im, std::vector<float>(im.pixels.size(), 1.0f));
+  ImageNotes notes;
+  std::optional<Image> alpha;
+  const Image small = read_image(file, false, &alpha, &notes, 4096);
+  EXPECT_EQ(notes.file_width, 9000);
+  EXPECT_EQ(notes.file_height, 60);
+  EXPECT_TRUE(notes.damage.empty()) << notes.damage;
+  // ceil(9000 / 4096) = 3: 3,000 x 20, each texel one column of three, black or white.
+  ASSERT_EQ(small.width, 3000);
+  ASSERT_EQ(small.height, 20);
+  EXPECT_NEAR(small.at(0, 0).x, 0.0f, 1e-6f);
+  EXPECT_NEAR(small.at(1, 5).y, 1.0f, 1e-6f);
+  ASSERT_TRUE(alpha);
+  EXPECT_NEAR(alpha->at(7, 7).x, 1.0f, 1e-6f);
+  // A factor that straddles black and white averages them in linear light: 0.5, not sRGB's 0.21.
+  const Image halves = read_image(file, false, nullptr, nullptr, 2250);  // factor 4
+  EXPECT_NEAR(halves.at(1, 0).x, 0.5f, 1e-3f);  // columns 4-7: two white, two black
+  // Under the size asked, it is read whole, as it always was.
+  EXPECT_EQ(read_image(file, false, nullptr, nullptr, 9000).width, 9000);
+  std::filesystem::remove(file);
+}
+
 TEST(Tonemap, FilmicIsMonotoneAndBounded) {
   float prev = -1;
   for (float x = 0; x < 50; x += 0.01f) {

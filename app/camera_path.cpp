@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <limits>
 
+#include "app/scene_fish.h"
+
 namespace finray::app {
 
 render::Camera camera_at(const Scene& scene, double time) {
@@ -36,6 +38,32 @@ render::Camera camera_at(const Scene& scene, double time) {
   return c;
 }
 
+namespace {
+
+// Whether `p` is inside the closed surface `mesh`: most of six rays from it
+// along the axes cross the surface an odd number of times (a hole or an
+// open fin sheet spoils a ray or two, not most).
+bool inside(const Mesh& mesh, Vec3f p) {
+  const Bounds3f box = compute_bounds(mesh.positions);
+  if (!box.contains(p)) return false;
+  const fish::RayCast cast = mesh_ray_cast(mesh);
+  const float reach = 2 * length(box.hi - box.lo), step = 1e-5f * reach;
+  int odd = 0;
+  for (Vec3f dir : {Vec3f{1, 0, 0}, Vec3f{-1, 0, 0}, Vec3f{0, 1, 0}, Vec3f{0, -1, 0}, Vec3f{0, 0, 1}, Vec3f{0, 0, -1}}) {
+    int crossings = 0;
+    Vec3f from = p;
+    for (float left = reach; crossings < 1000;) {
+      const std::optional<fish::RayHit> hit = cast(from, dir, left);
+      if (!hit) break;
+      ++crossings, from = from + dir * (hit->t + step), left -= hit->t + step;
+    }
+    odd += crossings % 2;
+  }
+  return odd >= 4;
+}
+
+}  // namespace
+
 std::optional<std::string> framing_warning(const Scene& scene, const swim::Rig& rig) {
   const swim::SwimState state = swim::state_at(rig, 0);
   const render::Camera c = frame_camera(scene, rig, state, nullptr);
@@ -60,6 +88,18 @@ std::optional<std::string> framing_warning(const Scene& scene, const swim::Rig& 
   }
   const Vec3f centre = (box.lo + box.hi) * 0.5f;
   char m[400];
+  Mesh posed = rig.model.mesh;
+  posed.positions = pose.positions;
+  if (inside(posed, c.position)) {
+    std::snprintf(m, sizeof m,
+                  "at frame 0 the camera, at [%.3g, %.3g, %.3g], is inside the fish (%.3g m long, from [%.3g, %.3g, "
+                  "%.3g] to [%.3g, %.3g, %.3g]): move it out, give the model's units (fish.scale, fish.length), or "
+                  "give camera.frame to frame the fish",
+                  double(c.position.x), double(c.position.y), double(c.position.z), double(rig.model.length),
+                  double(box.lo.x), double(box.lo.y), double(box.lo.z), double(box.hi.x), double(box.hi.y),
+                  double(box.hi.z));
+    return m;
+  }
   if (in_view == 0) {
     std::snprintf(m, sizeof m,
                   "at frame 0 the fish is %s the camera's view: it is at [%.3g, %.3g, %.3g]; aim camera.look_at at "

@@ -28,9 +28,9 @@ render::Camera frame_camera(const Scene& scene, const swim::Rig& rig, const swim
                             const swim::SwimState* close);
 
 // Whether the camera sees the fish at the shot's first frame: a warning when
-// none of its vertices is in the image, or when it is under a hundredth of
-// the image's height across (a model in other units, a camera aimed
-// elsewhere), saying where the fish is.
+// the camera is inside the fish, when none of its vertices is in the image,
+// or when it is under a hundredth of the image's height across (a model in
+// other units, a camera aimed elsewhere), saying where the fish is.
 std::optional<std::string> framing_warning(const Scene& scene, const swim::Rig& rig);
 
 }  // namespace finray::app

@@ -44,6 +44,21 @@ TEST(CameraPath, FramingFindsAFishOfAnySizeAnywhere) {
   }
 }
 
+// A camera inside the fish (a model of 21 m and a camera set for a fish of
+// one) is said to be; one just outside its skin is not.
+TEST(CameraPath, ACameraInsideTheFishIsWarnedAbout) {
+  auto warning = [](const char* camera) {
+    const Scene scene = parse_scene(std::string(R"({"image": {"width": 160, "height": 90}, "camera": )") + camera +
+                                        R"(, "fish": {"length": 21}})",
+                                    "x/shot.json");
+    return framing_warning(scene, make_scene_fish(scene.fish).rig).value_or("");
+  };
+  EXPECT_NE(warning(R"({"position": [1, 0.2, 0], "look_at": [5, 0, 0]})").find("is inside the fish"), std::string::npos);
+  EXPECT_NE(warning(R"({"position": [-3, 0, 0.5], "look_at": [0, 0, 0]})").find("is inside the fish"), std::string::npos);
+  EXPECT_EQ(warning(R"({"position": [0, 0, 6], "look_at": [0, 0, 0]})"), "");
+  EXPECT_EQ(warning(R"({"position": [0, 4.5, 0.1], "look_at": [0, 0, 0]})"), "");
+}
+
 TEST(CameraPath, FramingAndKeysExcludeEachOther) {
   try {
     parse_scene(R"({"camera": {"frame": true, "keys": [{"time": 0, "position": [0, 0, 3]}]}})", "x/shot.json");

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "app/commands.h"
 #include "fish/base64.h"
 #include "fish/species.h"
 #include "renderer/image_io.h"
@@ -266,9 +267,16 @@ TEST(GltfWriter, KhronosValidatorFindsNoErrors) {
   GltfAnimation a = small_swim();
   a.textures.resize(a.materials.size());
   a.textures[0].base_color = write_checker(dir.path);
-  for (const char* name : {"fish.glb", "fish.gltf"}) {
+  // And a fish built from a photograph, as fish-from-photo writes it (its texture and the rig's extras).
+  app::PhotoArgs photo{.photo = {.image = source / "scenes/photo/barramundi_side.jpg"}, .out = (dir.path / "photo.glb").string()};
+  photo.photo.options.length = 0.6f;
+  for (const char* name : {"fish.glb", "fish.gltf", "photo.glb"}) {
     const fs::path file = dir.path / name, report = dir.path / "report.txt";
-    write_gltf(file, a);
+    if (file.filename() == "photo.glb") {
+      ASSERT_EQ(app::run_fish_from_photo(photo), 0);
+    } else {
+      write_gltf(file, a);
+    }
     const std::string command = "NODE_PATH='" + modules.string() + "' node '" +
                                 (source / "tests/fish/validate_gltf.js").string() + "' '" + file.string() + "' > '" +
                                 report.string() + "' 2>&1";

@@ -27,34 +27,41 @@ Scene mode_scene(int m) {
   return s;
 }
 
-// Each mode's scene, measured on its swimming spine: the tail amplitude
-// within 5 % and the wavelength within 10 % of the preset's, and cruising
-// fish at Strouhal 0.2-0.4. Fin swimmers are measured above their
-// transition speed, where the body has joined in. Ostraciiform (and
+// Mode m's scene, a fin swimmer above its transition speed, where the body
+// has joined in.
+Scene recruited_mode_scene(int m) {
+  Scene scene = mode_scene(m);
+  const swim::GaitPreset g = swim::gait_preset(swim::SwimMode(m));
+  if (g.recruit_to > 0) {
+    scene.fish.rig.swim.speed = g.recruit_to + 0.5;
+    scene.fish.rig.swim.gait.wave.frequency = swim::frequency_for_speed(g, scene.fish.rig.swim.speed);
+  }
+  return scene;
+}
+
+// A rig swimming mode m, measured on its swimming spine: the tail amplitude
+// within 5 % and the wavelength within 10 % of the preset's, and a cruising
+// Strouhal number (0.2-0.4) where the tail propels. Ostraciiform (and
 // balistiform once recruited) beat only the last tenth of the body: it
 // pivots, and no wavelength can be fitted to so short a stretch.
-TEST(Gait, EveryModeMeasuresAsItsPreset) {
-  for (int m = 0; m < 8; ++m) {
-    Scene scene = mode_scene(m);
-    const swim::GaitPreset g = swim::gait_preset(swim::SwimMode(m));
-    if (g.recruit_to > 0) {
-      scene.fish.rig.swim.speed = g.recruit_to + 0.5;
-      scene.fish.rig.swim.gait.wave.frequency = swim::frequency_for_speed(g, scene.fish.rig.swim.speed);
-    }
-    const swim::Rig rig = make_scene_fish(scene.fish).rig;
-    const GaitStats s = measure_gait(rig, state_at(rig, 0));
-    std::printf("%-15s tail %.4f L (preset %.4f), wavelength %.3f L (preset %.3f), St %.3f\n", kModes[m],
-                s.tail_amplitude, g.wave.tail_amplitude, s.wavelength, g.wave.wavelength, s.strouhal);
-    EXPECT_NEAR(s.tail_amplitude, g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << kModes[m];
-    const bool pivots = m == int(swim::SwimMode::ostraciiform) || m == int(swim::SwimMode::balistiform);
-    if (!pivots) {
-      EXPECT_NEAR(s.wavelength, g.wave.wavelength, 0.1 * g.wave.wavelength) << kModes[m];
-    }
-    if (g.fin_stroke == 0) {  // the tail propels: a cruising Strouhal number
-      EXPECT_GE(s.strouhal, 0.2) << kModes[m];
-      EXPECT_LE(s.strouhal, 0.4) << kModes[m];
-    }
+void expect_measures_as_preset(const swim::Rig& rig, int m) {
+  const swim::GaitPreset g = swim::gait_preset(swim::SwimMode(m));
+  const GaitStats s = measure_gait(rig, state_at(rig, 0));
+  std::printf("%-15s tail %.4f L (preset %.4f), wavelength %.3f L (preset %.3f), St %.3f\n", kModes[m],
+              s.tail_amplitude, g.wave.tail_amplitude, s.wavelength, g.wave.wavelength, s.strouhal);
+  EXPECT_NEAR(s.tail_amplitude, g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << kModes[m];
+  const bool pivots = m == int(swim::SwimMode::ostraciiform) || m == int(swim::SwimMode::balistiform);
+  if (!pivots) {
+    EXPECT_NEAR(s.wavelength, g.wave.wavelength, 0.1 * g.wave.wavelength) << kModes[m];
   }
+  if (g.fin_stroke == 0) {
+    EXPECT_GE(s.strouhal, 0.2) << kModes[m];
+    EXPECT_LE(s.strouhal, 0.4) << kModes[m];
+  }
+}
+
+TEST(Gait, EveryModeMeasuresAsItsPreset) {
+  for (int m = 0; m < 8; ++m) expect_measures_as_preset(make_scene_fish(recruited_mode_scene(m).fish).rig, m);
 }
 
 // Fins first, then the body carries them: fin roots stay on the body (to
@@ -89,26 +96,10 @@ TEST(Gait, APhotoFishSwimsEveryModeAsItsPreset) {
   args.photo.options.length = 0.6f;
   ASSERT_EQ(run_fish_from_photo(args), 0);
   for (int m = 0; m < 8; ++m) {
-    Scene scene = mode_scene(m);
-    const swim::GaitPreset g = swim::gait_preset(swim::SwimMode(m));
-    if (g.recruit_to > 0) {
-      scene.fish.rig.swim.speed = g.recruit_to + 0.5;
-      scene.fish.rig.swim.gait.wave.frequency = swim::frequency_for_speed(g, scene.fish.rig.swim.speed);
-    }
+    Scene scene = recruited_mode_scene(m);
     scene.fish.model = glb;
     const swim::Rig rig = make_scene_fish(scene.fish).rig;
-    const GaitStats s = measure_gait(rig, state_at(rig, 0));
-    std::printf("%-15s tail %.4f L (preset %.4f), wavelength %.3f L (preset %.3f), St %.3f\n", kModes[m],
-                s.tail_amplitude, g.wave.tail_amplitude, s.wavelength, g.wave.wavelength, s.strouhal);
-    EXPECT_NEAR(s.tail_amplitude, g.wave.tail_amplitude, 0.05 * g.wave.tail_amplitude) << kModes[m];
-    const bool pivots = m == int(swim::SwimMode::ostraciiform) || m == int(swim::SwimMode::balistiform);
-    if (!pivots) {
-      EXPECT_NEAR(s.wavelength, g.wave.wavelength, 0.1 * g.wave.wavelength) << kModes[m];
-    }
-    if (g.fin_stroke == 0) {
-      EXPECT_GE(s.strouhal, 0.2) << kModes[m];
-      EXPECT_LE(s.strouhal, 0.4) << kModes[m];
-    }
+    expect_measures_as_preset(rig, m);
     swim::Rig still = rig;
     still.fins.clear();
     const auto edges = unique_edges(rig.model.mesh);

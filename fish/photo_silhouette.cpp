@@ -29,20 +29,15 @@ cv::Mat1b opened_body(const cv::Mat1b& fish, float* radius = nullptr) {
 // its centre is `c` and its half-depth `h`) to its narrowest column, the
 // caudal fin's root: added to `body`; the root's column returned.
 int add_stem(const cv::Mat1b& fish, cv::Mat1b& body, int end, int tail, float c, float h, float length) {
-  std::vector<int> height(std::size_t(tail + 1), 0);
-  for (int x = end + 1; x <= tail; ++x) {
-    const auto [a, b] = run_through(fish, x, c, h);
-    height[std::size_t(x)] = b - a + 1;
-  }
   // The root: the narrowest column of the whole silhouette (its fins
   // included: a fin over the stem is not its root) before the caudal fin
   // widens, the last of the narrowest so that the body reaches the fin. A
   // column's run through the stem alone cannot tell: behind a forked tail's
   // notch it meets one lobe, thinner than any stem.
   const int last = std::max(end + 1, tail - int(0.03f * length));
-  std::vector<int> span(std::size_t(tail + 1), 0);
+  std::vector<int> span(std::size_t(last + 1), 0);  // where the stem runs through the column
   for (int x = end + 1; x <= last; ++x)
-    if (const cv::Rect r = cv::boundingRect(fish.col(x)); r.height > 0 && height[std::size_t(x)] > 0) span[std::size_t(x)] = r.height;
+    if (const auto [a, b] = run_through(fish, x, c, h); b >= a) span[std::size_t(x)] = cv::boundingRect(fish.col(x)).height;
   int root = end, narrowest = fish.rows + 1;
   for (int x = end + 1; x <= last; ++x)
     if (span[std::size_t(x)] > 0) narrowest = std::min(narrowest, span[std::size_t(x)]);

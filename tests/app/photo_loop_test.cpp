@@ -9,7 +9,6 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <random>
 #include <set>
 
 #include "app/photo_source.h"
@@ -17,6 +16,7 @@
 #include "app/scene_fish.h"
 #include "fish/species_list.h"
 #include "renderer/image_io.h"
+#include "test_photos.h"
 
 namespace finray::app {
 namespace {
@@ -73,12 +73,6 @@ Shot shoot(const FishDesc& desc, View view, float metres_per_pixel) {
   return s;
 }
 
-// Each part name's name without the fish's prefix (the renderer's are "mesh part").
-std::string part_of(const std::string& name) {
-  const std::size_t space = name.rfind(' ');
-  return space == std::string::npos ? name : name.substr(space + 1);
-}
-
 // The photograph: the albedo over white by the coverage.
 render::Image photograph(const Shot& s) {
   render::Image im = render::make_image(s.width, s.height);
@@ -120,7 +114,7 @@ float iou(const Shot& a, const Shot& b) {
 // they spread, so the photo fish's are a guess (PhotoOptions::add_pectorals).
 Shot without_pectorals(Shot s) {
   for (std::size_t i = 0; i < s.part.size(); ++i)
-    if (part_of(s.part[i]).rfind("pectoral", 0) == 0) s.alpha[i] = 0;
+    if (s.part[i].rfind("pectoral", 0) == 0) s.alpha[i] = 0;
   return s;
 }
 
@@ -134,7 +128,7 @@ std::map<std::string, FinsSeen> fins_seen(const Shot& s) {
   std::map<std::string, FinsSeen> out;
   const float px = s.metres_per_pixel * s.metres_per_pixel;
   for (std::size_t i = 0; i < s.part.size(); ++i) {
-    const std::string p = part_of(s.part[i]), kind = p.substr(0, p.find('_'));
+    const std::string p = s.part[i], kind = p.substr(0, p.find('_'));
     if (kind != "dorsal" && kind != "anal" && kind != "caudal" && kind != "pelvic") continue;  // "dorsal_spine" too
     FinsSeen& f = out[kind];
     f.area += s.alpha[i] * px;
@@ -149,7 +143,7 @@ float body_extent(const Shot& s) {
   int best = 0;
   for (int x = 0; x < s.width; ++x) {
     int n = 0;
-    for (int y = 0; y < s.height; ++y) n += part_of(s.part[std::size_t(y) * std::size_t(s.width) + std::size_t(x)]) == "body";
+    for (int y = 0; y < s.height; ++y) n += s.part[std::size_t(y) * std::size_t(s.width) + std::size_t(x)] == "body";
     best = std::max(best, n);
   }
   return float(best) * s.metres_per_pixel;
@@ -165,7 +159,7 @@ float fork_length(const Shot& s) {
     for (int x = 0; x < s.width; ++x) {
       const std::size_t i = std::size_t(y) * std::size_t(s.width) + std::size_t(x);
       if (s.alpha[i] > 0.5f) first = std::min(first, x);
-      if (s.alpha[i] > 0.5f && part_of(s.part[i]) == "caudal_fin") edge[std::size_t(y)] = x;
+      if (s.alpha[i] > 0.5f && s.part[i] == "caudal_fin") edge[std::size_t(y)] = x;
     }
   int top = 0, bottom = s.height - 1;
   while (edge[std::size_t(top)] < 0) ++top;
@@ -236,7 +230,7 @@ double mean_body_delta_e(const Shot& a, const Shot& b) {
       if (bx < 0 || by < 0 || bx >= b.width || by >= b.height) continue;
       const std::size_t i = std::size_t(y) * std::size_t(a.width) + std::size_t(x),
                         j = std::size_t(by) * std::size_t(b.width) + std::size_t(bx);
-      if (a.alpha[i] < 1 || b.alpha[j] < 1 || part_of(a.part[i]) != "body" || part_of(b.part[j]) != "body") continue;
+      if (a.alpha[i] < 1 || b.alpha[j] < 1 || a.part[i] != "body" || b.part[j] != "body") continue;
       sum += delta_e_2000(lab(a.albedo.pixels[i]), lab(b.albedo.pixels[j])), n += 1;
     }
   return n ? sum / n : 1e9;
@@ -329,15 +323,7 @@ TEST(PhotoBarramundi, MatchesTheModelItsPhotographCameFromAndItselfOnADarkBackgr
 
   // On a dark, noisy gradient, by the photograph's own cut-out.
   fish::PhotoImage image = read_photo(photo);
-  const fish::Cutout cut = fish::cut_out(image);
-  std::mt19937 rng(7);
-  std::normal_distribution<float> noise(0, 0.004f);
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) {
-      const std::size_t i = std::size_t(y) * std::size_t(image.width) + std::size_t(x);
-      if (!cut.mask[i])
-        image.rgb[i] = Vec3f{0.01f, 0.012f, 0.02f} * (1 + float(x) / float(image.width)) + Vec3f{1, 1, 1} * std::abs(noise(rng));
-    }
+  testing::put_on_dark_gradient(image, fish::cut_out(image));
   render::Image dark_image = render::make_image(image.width, image.height);
   dark_image.pixels = image.rgb;
   render::write_texture_png(dir / "barramundi_dark.png", dark_image);

@@ -10,6 +10,7 @@
 #include "fish/gltf_model.h"
 #include "fish/gltf_writer.h"
 #include "fish/photo.h"
+#include "test_photos.h"
 
 namespace finray::fish {
 namespace {
@@ -201,14 +202,7 @@ TEST(PhotoFish, TheBarramundiPhotographAndTheSameOnADarkNoisyGradient) {
   EXPECT_TRUE(white.report.eye_found);
   // The same fish composited on a dark, noisy gradient by its own mask.
   const Cutout cut = cut_out(photo);
-  std::mt19937 rng(7);
-  std::normal_distribution<float> noise(0, 0.004f);
-  for (int y = 0; y < photo.height; ++y)
-    for (int x = 0; x < photo.width; ++x) {
-      const std::size_t i = std::size_t(y) * std::size_t(photo.width) + std::size_t(x);
-      if (!cut.mask[i]) photo.rgb[i] = Vec3f{0.01f, 0.012f, 0.02f} * (1 + float(x) / float(photo.width)) +
-                                       Vec3f{1, 1, 1} * std::abs(noise(rng));
-    }
+  testing::put_on_dark_gradient(photo, cut);
   const Cutout dark = cut_out(photo);
   EXPECT_GT(iou(dark.mask, cut.mask), 0.97f);
   const PhotoFish on_dark = make_photo_fish(photo, {.length = 0.6f});

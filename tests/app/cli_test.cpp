@@ -528,4 +528,29 @@ TEST(Cli, ReportPageLoadsDrawsTheFishAndCarriesTheStats) {
   EXPECT_NE(dom.find("frame_0005.png"), std::string::npos);  // the flipbook's last frame
 }
 
+// A shared scene file chooses its output folder's name, and the page names
+// it (the video beside it): as text, never as markup that would run.
+TEST(Cli, ReportPageTakesTheFolderItNamesAsTextNeverMarkup) {
+  if (std::system("command -v chromium >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "chromium is not installed (Debian: apt-get install chromium)";
+  TempDir dir("report_markup");
+  tiny_scene(dir.path);
+  const std::string folder = R"(x"><img src=y onerror="document.title=111">)";
+  const fs::path scene = dir.path / "shot.json";
+  write(scene, "{ \"extends\": \"tiny.json\", \"output\": { \"dir\": " + nlohmann::json(folder).dump() + " } }\n");
+  ASSERT_EQ(run({"render", scene.string(), "--quiet"}, dir.path).status, 0);
+  write(dir.path / (folder + ".mp4"), "not a video: the page only names it");
+  const Result report = run({"report", scene.string()}, dir.path);
+  ASSERT_EQ(report.status, 0) << report.err;
+  const fs::path page = dir.path / folder / "report.html";
+  ASSERT_TRUE(fs::exists(page));
+  const std::string chromium = "chromium --headless --no-sandbox --disable-gpu --virtual-time-budget=3000 --dump-dom 'file://" +
+                               page.string() + "#still' >" + (dir.path / "dom.html").string() + " 2>/dev/null";
+  ASSERT_EQ(std::system(chromium.c_str()), 0);
+  const std::string dom = slurp(dir.path / "dom.html");
+  ASSERT_NE(dom.find("<video"), std::string::npos) << "no video element: the page did not run";
+  EXPECT_EQ(dom.find("<img src=\"y\""), std::string::npos) << "the folder's name made an element";
+  EXPECT_EQ(dom.find("<title>111</title>"), std::string::npos) << "the folder's name ran a script";
+}
+
 }  // namespace

@@ -104,7 +104,13 @@ class Progress {
 // now; the frame in flight is dropped, so no file is left half-written.
 std::atomic<bool> g_stop{false}, g_abort{false};
 extern "C" void on_interrupt(int) {
-  if (g_stop.exchange(true)) g_abort.store(true);
+  if (g_stop.exchange(true)) {
+    g_abort.store(true);
+    return;
+  }
+  // Said at once (write(2) is safe in a signal handler; stdio is not).
+  constexpr char kSaid[] = "\nfinray: stopping after the frame in flight; Ctrl-C again stops now, dropping it\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kSaid, sizeof kSaid - 1);
 }
 
 }  // namespace
@@ -122,6 +128,11 @@ int run_render(const RenderArgs& args) {
   const std::vector<int> frames = shard_frames(frames_to_render(which, n), shard);
   if (args.skip_existing && args.overwrite) throw SceneError("--skip-existing and --overwrite exclude each other");
   if (!args.video.empty() && shard.count > 1) throw SceneError("--video needs the whole shot, not a shard");
+  // What --video needs is known before the first sample, not after the last frame.
+  if (!args.video.empty() && scene.format == OutputFormat::exr) throw SceneError(kVideoNeedsPng);
+  if (!args.video.empty() && (frames.empty() || frames.back() - frames.front() + 1 != int(frames.size())))
+    throw SceneError("--video needs a contiguous range of frames, and --frames " + which +
+                     " is not one: give --frames A-B, or no --frames for the whole shot");
   if (scene.denoise && scene.settings.spp < 2) throw SceneError(kDenoiseNeedsSamples);
 
   std::unique_ptr<tbb::global_control> limit;
@@ -155,10 +166,13 @@ int run_render(const RenderArgs& args) {
   const bool complete =
       frames.empty() || render_frames(scene, rig, frames, options, [&](const FrameReport& r) { progress.frame(r); });
   progress.finish(complete);
-  if (!complete) return 130;  // 128 + SIGINT, as shells report an interrupted command
+  if (!complete) {
+    if (!args.quiet)
+      std::fprintf(stderr, "finray: the frames written are complete; to go on, run the same command with "
+                           "--skip-existing\n");
+    return 130;  // 128 + SIGINT, as shells report an interrupted command
+  }
   if (!args.video.empty()) {
-    if (frames.empty() || frames.back() - frames.front() + 1 != int(frames.size()) || scene.format == OutputFormat::exr)
-      throw SceneError("--video needs a contiguous range of PNG frames");
     make_video(scene.output_dir, frames.front(), int(frames.size()), scene.frame_rate, args.video);
     if (!args.quiet) std::fprintf(stderr, "finray: wrote %s\n", args.video.c_str());
   }

@@ -84,6 +84,9 @@ struct Figure {
 };
 
 // Why a denoised render needs two samples a pixel or more, for its errors.
+// The refusal of --video with EXR frames alone (a video is made of PNG frames).
+inline constexpr const char* kVideoNeedsPng =
+    "--video makes its video of the PNG frames, and --format exr writes none: give --format png or both";
 inline constexpr const char* kDenoiseNeedsSamples =
     "denoising needs at least 2 samples per pixel: each pixel's noise is estimated from its samples";
 

@@ -229,6 +229,21 @@ TEST(Cli, DenoisingNeedsTwoSamplesAPixel) {
   EXPECT_TRUE(fs::exists(fs::path(out) / "frame_0000.png"));
 }
 
+// What --video needs is checked before the first sample: EXR frames alone,
+// or frames with gaps, are refused with nothing written.
+TEST(Cli, VideoWithoutPngFramesIsRefusedBeforeRendering) {
+  TempDir dir("video-exr");
+  const fs::path scene = tiny_scene(dir.path);
+  const std::string out = (dir.path / "frames").string(), video = (dir.path / "shot.mp4").string();
+  expect_one_line_error(run({"render", scene.string(), "--format", "exr", "--video", video, "--out", out}, dir.path), 2,
+                        finray::app::kVideoNeedsPng);
+  const Result gaps = run({"render", scene.string(), "--frames", "0,2", "--video", video, "--out", out}, dir.path);
+  EXPECT_EQ(gaps.status, 2);
+  EXPECT_NE(gaps.err.find("--frames 0,2 is not one"), std::string::npos) << gaps.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(video));
+}
+
 // A camera that does not see the fish is found before rendering: validate
 // warns (status 0), saying where the fish is; a camera that sees it does not.
 TEST(Cli, ValidateWarnsWhenTheCameraDoesNotSeeTheFish) {
@@ -391,6 +406,9 @@ TEST(Cli, CtrlCStopsAfterTheFrameInFlight) {
   for (const auto& [name, content] : left) EXPECT_EQ(name.rfind("frame_", 0), 0u) << name << " left behind";
   EXPECT_LT(left.size(), 6u);
   EXPECT_NE(p.stderr_text().find("finray: stopped"), std::string::npos) << p.stderr_text();
+  // Said at once, and how to go on.
+  EXPECT_NE(p.stderr_text().find("stopping after the frame in flight"), std::string::npos) << p.stderr_text();
+  EXPECT_NE(p.stderr_text().find("run the same command with --skip-existing"), std::string::npos) << p.stderr_text();
 }
 
 // How many times each frame was rendered, from the processes' logs.

@@ -312,7 +312,7 @@ INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
 // to tail.
 TEST(PhotoBarramundi, MatchesTheModelItsPhotographCameFromAndItselfOnADarkBackground) {
   const fs::path photo = fs::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
-  const fs::path model = fs::path(FINRAY_SOURCE_DIR) / "../shared/models/BarramundiFish/BarramundiFish.gltf";
+  const fs::path model = fs::path(FINRAY_SOURCE_DIR) / "scenes/models/BarramundiFish/BarramundiFish.gltf";
   const fs::path dir = fs::temp_directory_path() / "finray_photo_loop";
   fs::create_directories(dir);
   FishDesc white;
@@ -333,7 +333,6 @@ TEST(PhotoBarramundi, MatchesTheModelItsPhotographCameFromAndItselfOnADarkBackgr
   std::printf("barramundi on white against on a dark gradient: side IoU %.3f\n", dark_iou);
   EXPECT_GE(dark_iou, 0.97f);
 
-  if (!fs::exists(model)) GTEST_SKIP() << model << " is not here";
   FishDesc gltf;
   gltf.model = model;
   gltf.length = make_scene_fish(white).rig.model.length;

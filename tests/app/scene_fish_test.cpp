@@ -16,10 +16,10 @@
 namespace finray::app {
 namespace {
 
-// The barramundi of ../shared/models (a textured glTF fish), as a scene's fish.
+// The barramundi of scenes/models (a textured glTF fish), as a scene's fish.
 FishDesc barramundi() {
   FishDesc d;
-  d.model = std::string(FINRAY_SOURCE_DIR) + "/../shared/models/BarramundiFish/BarramundiFish.gltf";
+  d.model = std::string(FINRAY_SOURCE_DIR) + "/scenes/models/BarramundiFish/BarramundiFish.gltf";
   return d;
 }
 
@@ -28,7 +28,6 @@ FishDesc barramundi() {
 // vertex colours; the normal map is read as data, not as sRGB colour.
 TEST(SceneFish, GltfBaseColourTextureIsKeptPerPixel) {
   const FishDesc d = barramundi();
-  if (!std::filesystem::exists(d.model)) GTEST_SKIP() << d.model << " is not here";
   const SceneFish fish = make_scene_fish(d);
   const swim::Rig& rig = fish.rig;
   bool textured = false;
@@ -48,7 +47,6 @@ TEST(SceneFish, GltfBaseColourTextureIsKeptPerPixel) {
 // .glb on the way out, come back as the same images.
 TEST(SceneFish, GltfRoundTripKeepsTheTextures) {
   const FishDesc d = barramundi();
-  if (!std::filesystem::exists(d.model)) GTEST_SKIP() << d.model << " is not here";
   const SceneFish fish = make_scene_fish(d);
   const swim::Rig& rig = fish.rig;
   fish::GltfAnimation a;

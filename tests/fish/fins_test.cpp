@@ -68,8 +68,7 @@ TEST(Fins, FindsTheTunasFinsWhereItsPartsAre) {
 
 // BarramundiFish's fins are in the same primitive as its body.
 TEST(Fins, FindsBothPectoralFinsOfBarramundiFish) {
-  const auto file = std::filesystem::path(FINRAY_SOURCE_DIR) / "../shared/models/BarramundiFish/BarramundiFish.gltf";
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is absent (../shared/models)";
+  const auto file = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/models/BarramundiFish/BarramundiFish.gltf";
   const FishModel fish = load_gltf_fish(file).model;
   const std::vector<FoundFin> found = find_fins(fish, app::mesh_ray_cast(fish.mesh));
   const FoundFin* left = only(found, FinKind::pectoral, 1);

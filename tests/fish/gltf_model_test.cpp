@@ -244,10 +244,9 @@ TEST(Gltf, DeeplyNestedJsonIsAnErrorNotACrash) {
   EXPECT_EQ(error_of(dir.path / "string.gltf").find("levels deep"), std::string::npos);
 }
 
-// The real model from outside the project (../shared/models, CC0).
+// The real model from outside the project (scenes/models/BarramundiFish, CC0).
 TEST(Gltf, BarramundiFish) {
-  const fs::path file = fs::path(FINRAY_SOURCE_DIR) / "../shared/models/BarramundiFish/BarramundiFish.gltf";
-  if (!fs::exists(file)) GTEST_SKIP() << file << " is not here";
+  const fs::path file = fs::path(FINRAY_SOURCE_DIR) / "scenes/models/BarramundiFish/BarramundiFish.gltf";
   const GltfFish f = load_gltf_fish(file);
   EXPECT_EQ(f.model.mesh.positions.size(), 2188u);
   EXPECT_EQ(triangle_count(f.model.mesh), 3864u);

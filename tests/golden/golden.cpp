@@ -20,15 +20,15 @@ const fs::path kSource = FINRAY_SOURCE_DIR;
 std::vector<Case> cases() {
   const fs::path scenes = kSource / "tests/golden/scenes";
   std::vector<Case> out = {
-      {"tuna_swim", scenes / "tuna.json", 5, false},       {"fin_closeup", scenes / "fin_closeup.json", 8, false},
-      {"barramundi", scenes / "barramundi.json", 5, true}, {"water", scenes / "water.json", 10, false},
-      {"fig_3_1", scenes / "fig_3_1.json", 0, false, 0},   {"fig_4_3", scenes / "fig_4_3.json", 0, false, 1},
+      {"tuna_swim", scenes / "tuna.json", 5},        {"fin_closeup", scenes / "fin_closeup.json", 8},
+      {"barramundi", scenes / "barramundi.json", 5}, {"water", scenes / "water.json", 10},
+      {"fig_3_1", scenes / "fig_3_1.json", 0, 0},    {"fig_4_3", scenes / "fig_4_3.json", 0, 1},
   };
   // The look close-ups (docs/look.md): three species, each from the side, against the light and under water.
   for (const char* species : {"tuna", "horse_mackerel", "squirrelfish"})
     for (const char* light : {"side", "backlit", "underwater"}) {
       const std::string name = std::string("look_") + species + "_" + light;
-      out.push_back({name, scenes / (name + ".json"), 0, false});
+      out.push_back({name, scenes / (name + ".json"), 0});
     }
   return out;
 }

@@ -32,7 +32,6 @@ struct Case {
   std::string name;             // reference file stem
   std::filesystem::path scene;  // tests/golden/scenes/NAME.json
   int frame = 0;                // which frame of the shot
-  bool needs_shared = false;    // uses ../shared/models
   int panel = -1;               // a figure's scene: this panel of it (app/figures.h), not a frame
 };
 std::vector<Case> cases();

@@ -17,8 +17,6 @@ class Golden : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Golden, MatchesTheReference) {
   const Case& c = GetParam();
-  if (c.needs_shared && !std::filesystem::exists(std::filesystem::path(FINRAY_SOURCE_DIR) / "../shared/models"))
-    GTEST_SKIP() << "../shared/models is not here";
   ASSERT_TRUE(std::filesystem::exists(reference_path(c, false)))
       << reference_path(c, false) << " is missing: run `make goldens`";
   const Render reference = read_reference(c);

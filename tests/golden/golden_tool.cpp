@@ -15,10 +15,6 @@ int main(int argc, char** argv) {
   const std::vector<std::string> only(argv + 1, argv + argc);
   for (const Case& c : cases()) {
     if (!only.empty() && std::find(only.begin(), only.end(), c.name) == only.end()) continue;
-    if (c.needs_shared && !std::filesystem::exists(std::filesystem::path(FINRAY_SOURCE_DIR) / "../shared/models")) {
-      std::printf("skipped %s: ../shared/models is not here\n", c.name.c_str());
-      continue;
-    }
     write_reference(c, render_case(c, kReferenceSpp, 0));
     std::printf("regenerated %s and %s (%d spp)\n", reference_path(c, false).c_str(), reference_path(c, true).c_str(),
                 kReferenceSpp);

@@ -2,7 +2,9 @@
 // the fins are the thin parts, what a morphological opening by a disc of
 // kOpenShare of the silhouette's largest inscribed radius takes away; the
 // tail's thin part is cut at the peduncle, its narrowest column, into the
-// body's stem and the caudal fin. Private to the photo fish's sources.
+// body's stem and the caudal fin; a fin broader than the disc, which the
+// opening keeps, is found at the concave corner of its leading edge.
+// Private to the photo fish's sources.
 #pragma once
 
 #include <utility>

@@ -358,7 +358,7 @@ std::filesystem::path JsonReader::path(const std::string& key, const std::filesy
   if (given)
     if (const auto it = doc_->locations.find(child(key)); it != doc_->locations.end())
       from = doc_->files[std::size_t(it->second.file)];
-  return from.parent_path() / p;
+  return (from.parent_path() / p).lexically_normal();  // "out/water", not "scenes/../out/water"
 }
 
 std::string JsonReader::choice(const std::string& key, const std::string& fallback,

@@ -38,6 +38,13 @@ TEST(SceneFile, EmptyObjectTakesEveryDefault) {
   EXPECT_EQ(s.output_dir, std::filesystem::path("x/out/shot"));
 }
 
+// Paths in a scene file are resolved against its folder and normalised:
+// what a user reads back is "out/shot", not "scenes/../out/shot".
+TEST(SceneFile, PathsAreResolvedAndNormalised) {
+  const Scene s = parse_scene(R"({"output": {"dir": "../out/./shot"}})", "x/scenes/shot.json");
+  EXPECT_EQ(s.output_dir, std::filesystem::path("x/out/shot"));
+}
+
 TEST(SceneFile, UnknownKeyNamesFileLineColumnAndSuggests) {
   const std::string text = "{\n  \"fish\": {\n    \"gait\": {\n      \"tail_amplitde\": 0.1\n    }\n  }\n}\n";
   EXPECT_EQ(error_of(text),

@@ -113,19 +113,18 @@ extern "C" void on_interrupt(int) {
   [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kSaid, sizeof kSaid - 1);
 }
 
-}  // namespace
-
-int run_render(const RenderArgs& args) {
-  Scene scene = load_scene(args.scene);
+// The frames this process renders, after every option has been checked
+// against the scene and the others (all of it before the first sample).
+std::vector<int> checked_frames(const RenderArgs& args, Scene& scene, Shard& shard) try {
   apply_overrides(args, scene);
-  const Shard shard = resolve_shard(args.shard, [](const char* name) { return std::getenv(name); });
+  shard = resolve_shard(args.shard, [](const char* name) { return std::getenv(name); });
   // A preview without --frames looks at the shot's first, middle and last
   // frames: its framing, in seconds rather than the whole shot's minutes.
   const int n = scene.frame_count;
   const std::string which = args.preview && args.frames.empty() && n > 3
                                 ? "0," + std::to_string(n / 2) + "," + std::to_string(n - 1)
                                 : args.frames;
-  const std::vector<int> frames = shard_frames(frames_to_render(which, n), shard);
+  std::vector<int> frames = shard_frames(frames_to_render(which, n), shard);
   if (args.skip_existing && args.overwrite) throw SceneError("--skip-existing and --overwrite exclude each other");
   if (!args.video.empty() && shard.count > 1) throw SceneError("--video needs the whole shot, not a shard");
   // What --video needs is known before the first sample, not after the last frame.
@@ -134,6 +133,17 @@ int run_render(const RenderArgs& args) {
     throw SceneError("--video needs a contiguous range of frames, and --frames " + which +
                      " is not one: give --frames A-B, or no --frames for the whole shot");
   if (scene.denoise && scene.settings.spp < 2) throw SceneError(kDenoiseNeedsSamples);
+  return frames;
+} catch (const SceneError& e) {
+  throw OptionError("render", e.what());
+}
+
+}  // namespace
+
+int run_render(const RenderArgs& args) {
+  Scene scene = load_scene(args.scene);
+  Shard shard;
+  const std::vector<int> frames = checked_frames(args, scene, shard);
 
   std::unique_ptr<tbb::global_control> limit;
   if (args.threads > 0)

@@ -33,6 +33,18 @@ class SceneError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A command's option, or a combination of its options, refused once the
+// command line has parsed: said as the parser's own refusals are
+// ("finray render: ...", then a line pointing at --help), status 2.
+class OptionError : public SceneError {
+ public:
+  OptionError(std::string command, const std::string& what) : SceneError(what), command_(std::move(command)) {}
+  const std::string& command() const { return command_; }
+
+ private:
+  std::string command_;  // "render"
+};
+
 struct SourceLocation {
   int file = 0;    // index into JsonDocument::files
   int line = 0;    // 1-based; 0 = unknown

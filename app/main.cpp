@@ -357,6 +357,10 @@ int main(int argc, char** argv) {
       finish_photo_args(args);
       return run_fish_from_photo(args.photo);
     }
+  } catch (const OptionError& e) {
+    std::cerr << "finray " << e.command() << ": " << e.what() << "\n"
+              << "Run 'finray " << e.command() << " --help' for the options.\n";
+    return 2;
   } catch (const SceneError& e) {
     std::cerr << e.what() << "\n";
     return 2;

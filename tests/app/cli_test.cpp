@@ -115,6 +115,15 @@ void expect_one_line_error(const Result& r, int status, const std::string& conta
   EXPECT_NE(r.err.find(contains), std::string::npos) << r.err;
 }
 
+// A refused option: "finray COMMAND: ..." and a line pointing at its --help, status 2.
+void expect_option_refused(const Result& r, const std::string& command, const std::string& contains) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(lines(r.err), 2u) << r.err;
+  EXPECT_EQ(r.err.rfind("finray " + command + ": ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(contains), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Run 'finray " + command + " --help' for the options."), std::string::npos) << r.err;
+}
+
 // The width and height in a PNG's header.
 std::pair<int, int> png_size(const fs::path& p) {
   const std::string s = slurp(p);
@@ -222,7 +231,7 @@ TEST(Cli, DenoisingNeedsTwoSamplesAPixel) {
   write(scene, R"({"frames": {"count": 1}, "image": {"width": 32, "height": 18, "spp": 1},
                    "fish": {"rings": 16, "ring_vertices": 8}})");
   const std::string out = (dir.path / "frames").string();
-  expect_one_line_error(run({"render", scene.string(), "--denoise", "--out", out}, dir.path), 2,
+  expect_option_refused(run({"render", scene.string(), "--denoise", "--out", out}, dir.path), "render",
                         finray::app::kDenoiseNeedsSamples);
   EXPECT_FALSE(fs::exists(out));
   const Result preview = run({"render", scene.string(), "--preview", "--out", out}, dir.path);
@@ -236,11 +245,10 @@ TEST(Cli, VideoWithoutPngFramesIsRefusedBeforeRendering) {
   TempDir dir("video-exr");
   const fs::path scene = tiny_scene(dir.path);
   const std::string out = (dir.path / "frames").string(), video = (dir.path / "shot.mp4").string();
-  expect_one_line_error(run({"render", scene.string(), "--format", "exr", "--video", video, "--out", out}, dir.path), 2,
-                        finray::app::kVideoNeedsPng);
-  const Result gaps = run({"render", scene.string(), "--frames", "0,2", "--video", video, "--out", out}, dir.path);
-  EXPECT_EQ(gaps.status, 2);
-  EXPECT_NE(gaps.err.find("--frames 0,2 is not one"), std::string::npos) << gaps.err;
+  expect_option_refused(run({"render", scene.string(), "--format", "exr", "--video", video, "--out", out}, dir.path),
+                        "render", finray::app::kVideoNeedsPng);
+  expect_option_refused(run({"render", scene.string(), "--frames", "0,2", "--video", video, "--out", out}, dir.path),
+                        "render", "--frames 0,2 is not one");
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(video));
 }
@@ -290,10 +298,12 @@ TEST(Cli, BrokenModelFilesAreOneLineErrors) {
 TEST(Cli, BadArgumentsGiveStatus2) {
   TempDir dir("args");
   const std::string scene = tiny_scene(dir.path).string(), out = (dir.path / "frames").string();
-  expect_one_line_error(run({"render", scene, "--out", out, "--frames", "5-3"}, dir.path), 2, "runs backwards");
-  expect_one_line_error(run({"render", scene, "--out", out, "--frames", "9"}, dir.path), 2, "past the shot's last");
-  expect_one_line_error(run({"render", scene, "--out", out, "--size", "64by36"}, dir.path), 2, "WIDTHxHEIGHT");
-  expect_one_line_error(run({"render", scene, "--out", out, "--shard", "3/3"}, dir.path), 2, "--shard");
+  expect_option_refused(run({"render", scene, "--out", out, "--frames", "5-3"}, dir.path), "render", "runs backwards");
+  expect_option_refused(run({"render", scene, "--out", out, "--frames", "9"}, dir.path), "render", "past the shot's last");
+  expect_option_refused(run({"render", scene, "--out", out, "--size", "64by36"}, dir.path), "render", "WIDTHxHEIGHT");
+  expect_option_refused(run({"render", scene, "--out", out, "--shard", "3/3"}, dir.path), "render", "--shard");
+  expect_option_refused(run({"render", scene, "--out", out, "--skip-existing", "--overwrite"}, dir.path), "render",
+                        "exclude each other");
   EXPECT_EQ(run({"render", scene, "--out", out, "--spp", "-3"}, dir.path).status, 2);
   EXPECT_EQ(run({"render"}, dir.path).status, 2);
   EXPECT_FALSE(fs::exists(out));

@@ -259,6 +259,16 @@ JsonDocument load_json(const std::filesystem::path& path) {
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw SceneError(format_error(path, {}, "not a regular file"));
   std::ifstream in(path, std::ios::binary);
+  if (!in && !std::filesystem::exists(path, ec)) {
+    // A name mistyped: the nearest scene file beside where it was looked for.
+    std::vector<std::string> beside;
+    const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+    for (const auto& e : std::filesystem::directory_iterator(folder, ec))
+      if (e.path().extension() == ".json") beside.push_back(e.path().filename().string());
+    const std::string best = nearest(path.filename().string(), beside);
+    throw SceneError(format_error(path, {}, "no such file" + (best.empty() ? std::string() :
+                                                              " (did you mean " + (folder / best).string() + "?)")));
+  }
   if (!in) throw SceneError(format_error(path, {}, "cannot open the file"));
   std::ostringstream text;
   text << in.rdbuf();

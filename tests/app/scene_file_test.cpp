@@ -142,13 +142,22 @@ TEST(SceneFile, CommentsAreAllowed) {
   EXPECT_NO_THROW(parse_scene("// shot\n{ /* size */ \"image\": {\"width\": 8} // w\n}", "c.json"));
 }
 
-TEST(SceneFile, MissingFileIsNamed) {
-  try {
-    load_scene("no/such/scene.json");
-    FAIL();
-  } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()), "no/such/scene.json: error: cannot open the file");
-  }
+// A missing scene file is named, with the nearest scene file beside it
+// when the name looks mistyped.
+TEST(SceneFile, MissingFileIsNamedWithTheNearestBesideIt) {
+  auto error_of = [](const std::filesystem::path& p) {
+    try {
+      load_scene(p);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of("no/such/scene.json"), "no/such/scene.json: error: no such file");
+  const std::filesystem::path scenes = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes";
+  EXPECT_EQ(error_of(scenes / "tuna_swimm.json"), (scenes / "tuna_swimm.json").string() +
+                                                      ": error: no such file (did you mean " +
+                                                      (scenes / "tuna_swim.json").string() + "?)");
 }
 
 TEST(SceneFile, ExtendsMergesAndKeepsEachValuesFile) {

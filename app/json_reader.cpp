@@ -3,6 +3,7 @@
 #include "core/json_nesting.h"
 
 #include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -149,6 +150,34 @@ std::string read_file(const std::filesystem::path& path, const std::filesystem::
   return text.str();
 }
 
+// What a JSON syntax error most likely means, in the words of a person: a
+// value where a comma or the end belongs is a missing comma after the value
+// before it; a '}' or ']' where a member or an element belongs follows a
+// comma too many. Empty when neither.
+std::string syntax_hint(const std::string& text, std::size_t at, const std::string& what) {
+  if (at >= text.size()) return "";  // the text ended: nothing to point at
+  // The last character before the offending token's start, past blanks.
+  auto before = [&](std::size_t i) {
+    while (i > 0 && std::isspace(static_cast<unsigned char>(text[i - 1]))) --i;
+    return i > 0 ? i - 1 : std::string::npos;
+  };
+  if (what.find("; expected '}'") != std::string::npos || what.find("; expected ']'") != std::string::npos) {
+    std::size_t start = at;  // back to the token's start: a string's opening quote, or the blank before a word
+    if (text[at] == '"')
+      while (start > 0 && text[start - 1] != '"') --start;
+    if (text[at] == '"' && start > 0) --start;
+    else
+      while (start > 0 && !std::isspace(static_cast<unsigned char>(text[start - 1])) && text[start - 1] != ',') --start;
+    if (const std::size_t prev = before(start); prev != std::string::npos)
+      return ": missing a comma after line " + std::to_string(location_of_byte(text, prev).line) + "?";
+  }
+  if ((text[at] == '}' || text[at] == ']') && what.find("unexpected '" + std::string(1, text[at]) + "'") != std::string::npos)
+    if (const std::size_t prev = before(at); prev != std::string::npos && text[prev] == ',')
+      return ": a comma after the last " + std::string(text[at] == '}' ? "member" : "element") + " (line " +
+             std::to_string(location_of_byte(text, prev).line) + "), which JSON does not take?";
+  return "";
+}
+
 // A scene is a few levels deep; anything past this is not one.
 constexpr int kMaxNesting = 256;
 
@@ -168,7 +197,8 @@ void parse_one(const std::string& text, JsonDocument& doc, int file) {
     // nlohmann's byte is one past the offending character.
     std::string what = e.what();
     if (const auto p = what.find("syntax error"); p != std::string::npos) what = what.substr(p);
-    throw SceneError(format_error(path, location_of_byte(text, e.byte > 0 ? e.byte - 1 : 0), what));
+    const std::size_t at = e.byte > 0 ? e.byte - 1 : 0;
+    throw SceneError(format_error(path, location_of_byte(text, at), what + syntax_hint(text, at, what)));
   } catch (const nlohmann::json::exception& e) {
     // A number too large for a double: nlohmann names the literal but not its place.
     std::string what = e.what();

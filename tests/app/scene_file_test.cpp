@@ -138,6 +138,31 @@ TEST(SceneFile, NulByteIsAnError) {
             "scenes/shot.json:2:7: error: a NUL byte: this is not a text file");
 }
 
+// JSON syntax errors say what is most likely missing, and where.
+TEST(SceneFile, SyntaxErrorsSayWhatIsLikelyMissing) {
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_scene(text, "x/shot.json");
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(error_of("{\n  \"frames\": { \"count\": 2 },\n  \"image\": { \"width\": 64 }\n  \"seed\": 3\n}\n")
+                .find("x/shot.json:4:8: error: syntax error while parsing object - unexpected string literal; expected "
+                      "'}': missing a comma after line 3?"),
+            std::string::npos);
+  EXPECT_NE(error_of("{\n  \"camera\": { \"position\": [1, 2\n 3] }\n}").find("missing a comma after line 2?"),
+            std::string::npos);
+  EXPECT_NE(error_of("{\n  \"frames\": { \"count\": 2, },\n  \"seed\": 3\n}")
+                .find("a comma after the last member (line 2), which JSON does not take?"),
+            std::string::npos);
+  EXPECT_NE(error_of("{ \"a\": [1, 2, ] }").find("a comma after the last element (line 1)"), std::string::npos);
+  // Neither: no guess (nor a read past a text that ended).
+  EXPECT_EQ(error_of("{ \"a\": }").find("comma"), std::string::npos);
+  EXPECT_EQ(error_of("{ \"a\": [1, 2").find("comma"), std::string::npos);
+}
+
 TEST(SceneFile, CommentsAreAllowed) {
   EXPECT_NO_THROW(parse_scene("// shot\n{ /* size */ \"image\": {\"width\": 8} // w\n}", "c.json"));
 }

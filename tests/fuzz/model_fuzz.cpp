@@ -6,16 +6,14 @@
 // or "; FBX" an .fbx, '<' a .dae, anything else an .obj (read by Assimp).
 // Built like scene_fuzz.cpp; with FINRAY_FUZZ_GLTF_ONLY defined (run_libfuzzer's
 // target "gltf") every input goes to tinygltf.
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 
 #include "fish/gltf_model.h"
+#include "tests/fuzz/fuzz_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
@@ -34,18 +32,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                     : starts("<")                          ? ".dae"
                                                            : ".obj";
 #endif
-  static const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("finray_model_fuzz_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path file = dir / (std::string("input") + ext);
-  std::ofstream(file, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+  const finray::fuzz::InputFile input("model", std::string("input") + ext, bytes);
   try {
-    finray::fish::load_model_fish(file, {.read_time_limit = 0.1});
+    finray::fish::load_model_fish(input.path, {.read_time_limit = 0.1});
   } catch (const std::runtime_error&) {
     // The expected outcome for most inputs: a message naming the file.
   } catch (const std::invalid_argument&) {
     // A mesh that read but is not one (validate_mesh).
   }
-  std::filesystem::remove(file);
   return 0;
 }

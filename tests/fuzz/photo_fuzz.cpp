@@ -7,26 +7,21 @@
 // read_photo refuses 100 Mpixel before decoding (tests/fish/photo_test.cpp),
 // and the fuzzer's time is better spent on small images.
 // Built like model_fuzz.cpp (replay_main.cpp, or libFuzzer by run_libfuzzer's target "photo").
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <stdexcept>
 #include <string>
 
 #include "app/photo_source.h"
 #include "renderer/image_io.h"
+#include "tests/fuzz/fuzz_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   const char* ext = bytes.rfind("\x89PNG", 0) == 0 ? ".png" : bytes.rfind("\xFF\xD8", 0) == 0 ? ".jpg" : ".tif";
-  static const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("finray_photo_fuzz_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path file = dir / (std::string("photo") + ext);
-  std::ofstream(file, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+  const finray::fuzz::InputFile input("photo", std::string("photo") + ext, bytes);
+  const std::filesystem::path& file = input.path;
   try {
     const auto [w, h] = finray::render::read_image_size(file);
     if (double(w) * double(h) <= 4e6) finray::app::build_photo_fish({.image = file, .options = {.length = 0.3f}});
@@ -35,6 +30,5 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const std::invalid_argument&) {
     // A fish that read but cannot be built (a degenerate mesh: validate_mesh).
   }
-  std::filesystem::remove(file);
   return 0;
 }

@@ -562,6 +562,13 @@ struct WorkSilhouette {
   Canonical canonical;
   std::optional<EyeFound> eye;  // a side view's, in the canonical frame
 };
+// The same cut-out's silhouette facing the other way (its warnings were said the first time).
+Canonical facing_the_other_way(const WorkSilhouette& w, View view, const std::string& name) {
+  std::vector<std::string> again;
+  return canonical_silhouette(mask_of(w.cut), view, w.canonical.head_right ? HeadSide::left : HeadSide::right, name,
+                              again);
+}
+
 WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, View view, HeadSide head,
                                std::vector<std::string>& warnings) {
   WorkSilhouette w;
@@ -588,9 +595,7 @@ WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, 
   // Where fins run the body's length (an eel's) the thin parts may tell the
   // facing wrong: an eye found at the other end, clearly darker, tells better.
   if (view == View::side && head == HeadSide::found) {
-    std::vector<std::string> again;  // the same warnings a second time
-    Canonical other = canonical_silhouette(mask_of(w.cut), view, w.canonical.head_right ? HeadSide::left : HeadSide::right,
-                                           photo.name, again);
+    Canonical other = facing_the_other_way(w, view, photo.name);
     std::optional<EyeFound> there = find_eye(canonical_lightness(w.image, other.frame), other.s);
     if (there && (!w.eye || there->score > kEyeFacingRatio * w.eye->score))
       w.canonical = std::move(other), w.eye = there;
@@ -681,9 +686,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
     t = work_silhouette(*top, nullptr, View::top, HeadSide::found, out.warnings);
     // A top view's thin parts do not tell its tail (the pectorals stand out
     // near the head): it faces the way its width runs as the side's depth does.
-    std::vector<std::string> again;  // the same warnings a second time
-    Canonical other = canonical_silhouette(mask_of(t->cut), View::top, t->canonical.head_right ? HeadSide::left : HeadSide::right,
-                                           top->name, again);
+    Canonical other = facing_the_other_way(*t, View::top, top->name);
     if (profile_agreement(s, other.s) > profile_agreement(s, t->canonical.s)) t->canonical = std::move(other);
   }
   const PlanSpace space = plan_space(s);

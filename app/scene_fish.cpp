@@ -15,12 +15,12 @@
 namespace finray::app {
 namespace {
 
-// Each textured material takes its textures (with their mip pyramids) for
-// the renderer to sample at the mesh's uvs, per pixel.
 // A model's textures are read at most this many texels on a side (a fish
 // filling a 4K frame shows no finer), box-filtered down as they are read.
 constexpr int kMaxTextureSide = 4096;
 
+// Each textured material takes its textures (with their mip pyramids) for
+// the renderer to sample at the mesh's uvs, per pixel.
 std::vector<std::string> attach_textures(fish::GltfFish& f) {
   std::vector<std::string> warnings;
   const Mesh& mesh = f.model.mesh;

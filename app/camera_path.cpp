@@ -88,17 +88,19 @@ std::optional<std::string> framing_warning(const Scene& scene, const swim::Rig& 
   }
   const Vec3f centre = (box.lo + box.hi) * 0.5f;
   char m[400];
-  Mesh posed = rig.model.mesh;
-  posed.positions = pose.positions;
-  if (inside(posed, c.position)) {
-    std::snprintf(m, sizeof m,
-                  "at frame 0 the camera, at [%.3g, %.3g, %.3g], is inside the fish (%.3g m long, from [%.3g, %.3g, "
-                  "%.3g] to [%.3g, %.3g, %.3g]): move it out, give the model's units (fish.scale, fish.length), or "
-                  "give camera.frame to frame the fish",
-                  double(c.position.x), double(c.position.y), double(c.position.z), double(rig.model.length),
-                  double(box.lo.x), double(box.lo.y), double(box.lo.z), double(box.hi.x), double(box.hi.y),
-                  double(box.hi.z));
-    return m;
+  if (box.contains(c.position)) {  // the posed mesh copied only for a camera within its box
+    Mesh posed = rig.model.mesh;
+    posed.positions = pose.positions;
+    if (inside(posed, c.position)) {
+      std::snprintf(m, sizeof m,
+                    "at frame 0 the camera, at [%.3g, %.3g, %.3g], is inside the fish (%.3g m long, from [%.3g, %.3g, "
+                    "%.3g] to [%.3g, %.3g, %.3g]): move it out, give the model's units (fish.scale, fish.length), or "
+                    "give camera.frame to frame the fish",
+                    double(c.position.x), double(c.position.y), double(c.position.z), double(rig.model.length),
+                    double(box.lo.x), double(box.lo.y), double(box.lo.z), double(box.hi.x), double(box.hi.y),
+                    double(box.hi.z));
+      return m;
+    }
   }
   if (in_view == 0) {
     std::snprintf(m, sizeof m,

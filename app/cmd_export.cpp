@@ -10,6 +10,9 @@
 #include "app/json_reader.h"
 #include "app/mesh_export.h"
 #include "app/render_job.h"
+#include "app/scene_school.h"
+#include "app/track_file.h"
+#include "core/atomic_file.h"
 #include "app/shot_data.h"
 #include "fish/gltf_writer.h"
 
@@ -24,6 +27,42 @@ int export_gltf(const ExportArgs& args, const Scene& scene, const SceneFish& fis
   for (const std::string& w : fish::write_gltf(args.gltf, anim))
     std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
   std::fprintf(stderr, "finray: wrote %s of %s to %s\n", what.c_str(), args.scene.c_str(), args.gltf.c_str());
+  return 0;
+}
+
+// Every fish's posed midline over the frames, written to args.midlines.
+int export_midlines(const ExportArgs& args, const Scene& scene) {
+  const SceneFish fish = make_scene_fish(scene.fish);
+  const std::vector<int> list = frames_to_render(args.frames, scene.frame_count);
+  std::vector<PosedFish> posed;
+  swim::FishPose pose;
+  if (scene.school) {
+    const SceneSchool school = make_scene_school(scene, fish.rig);
+    for (std::size_t i = 0; i < school.swimmers.size(); ++i) {
+      const swim::Rig& rig = school.rigs[school.kind[i]];
+      PosedFish& f = posed.emplace_back();
+      f.id = i < scene.school->tracked.size() ? scene.school->tracked[i].id : std::to_string(i);
+      for (int frame : list) {
+        const double time = frame / scene.frame_rate;
+        swim::pose_school_fish(rig, school.tracks, school.swimmers[i], time, pose);
+        f.frames.push_back(posed_frame(rig, pose, args.points, time, school.swimmers[i].scale));
+      }
+    }
+  } else {
+    PosedFish& f = posed.emplace_back();
+    f.id = scene.fish.tracked ? scene.fish.tracked->id : "";
+    for (int frame : list) {
+      swim::pose_into(fish.rig, swim::state_at(fish.rig, frame), pose);
+      f.frames.push_back(posed_frame(fish.rig, pose, args.points, frame / scene.frame_rate, 1));
+    }
+  }
+  const TrackFormat format = args.track_format == "keypoints"  ? TrackFormat::keypoints
+                             : args.track_format == "trajectory" ? TrackFormat::trajectory
+                                                                 : TrackFormat::midline;
+  const std::string text = write_track(posed, format, scene.frame_rate);
+  write_text_atomically(args.midlines, [&](std::ofstream& out) { out << text; });
+  std::fprintf(stderr, "finray: wrote %zu frames of %zu fish of %s to %s\n", list.size(), posed.size(),
+               args.scene.c_str(), args.midlines.c_str());
   return 0;
 }
 
@@ -69,7 +108,12 @@ fish::GltfAnimation swim_animation(const Scene& scene, const SceneFish& fish, co
 
 int run_export(const ExportArgs& args) {
   const Scene scene = load_scene(args.scene);
-  if (args.obj.empty() == args.gltf.empty()) throw SceneError("give one output: --obj OUT.obj or --gltf OUT.glb");
+  if (int(args.obj.empty()) + int(args.gltf.empty()) + int(args.midlines.empty()) != 2)
+    throw OptionError("export", "give one output: --obj OUT.obj, --gltf OUT.glb or --midlines OUT.csv");
+  if (!args.midlines.empty()) {
+    if (args.keys > 0) throw OptionError("export", "--keys goes with --gltf");
+    return export_midlines(args, scene);
+  }
   if (!args.gltf.empty()) {
     const std::string ext = std::filesystem::path(args.gltf).extension().string();
     if (ext != ".glb" && ext != ".gltf")

@@ -16,6 +16,7 @@
 #include "app/scene_fish.h"
 #include "app/shot_data.h"
 #include "swim/measure.h"
+#include "swim/track.h"
 
 namespace finray::app {
 
@@ -41,7 +42,7 @@ nlohmann::json shot_stats(const std::string& scene_name, const swim::Rig& rig, c
                         {"preserve_length", name_in(kLengthPreservations, rig.spec.preserve_length)},
                         {"frames", nlohmann::json::array()}};
   double worst_length = 0, worst_stretch = 0, worst_edge = 0, worst_root = 0, worst_fraction = 0;
-  double last_phase = -1e300;
+  double last_phase = -1e300, track_sum = 0, worst_track = 0;
   bool phase_monotonic = true;
   // The body alone carries the fins in this rig: the reference for the fins' own motion.
   swim::Rig still = rig;
@@ -84,7 +85,11 @@ nlohmann::json shot_stats(const std::string& scene_name, const swim::Rig& rig, c
                           {"fin_root_max_displacement", f.fin_root_max_displacement},
                           {"fin_deformed_fraction", f.fin_deformed_fraction}};
     // Offsets from the rest pose mean something only for a fish that stays put.
-    if (!rig.path) row["head_offset"] = s.head_offset, row["tail_offset"] = s.tail_offset;
+    if (!rig.path && !rig.replay) row["head_offset"] = s.head_offset, row["tail_offset"] = s.tail_offset;
+    if (rig.replay) {
+      row["track_error"] = swim::replay_error(rig, pose, state.time);
+      track_sum += std::pow(row["track_error"].get<double>(), 2), worst_track = std::max(worst_track, row["track_error"].get<double>());
+    }
     out["frames"].push_back(row);
   }
   out["summary"] = {{"body_length_change_max", worst_length},       {"edge_stretch_rms_max", worst_stretch},
@@ -93,6 +98,10 @@ nlohmann::json shot_stats(const std::string& scene_name, const swim::Rig& rig, c
                     {"tail_beat_hz", first.tail_beat_hz},           {"strouhal", strouhal_json(first)},
                     {"amplitude_profile", first.amplitude_profile}, {"fin_root_max_displacement", worst_root},
                     {"fin_deformed_fraction_max", worst_fraction},  {"phase_never_decreases", phase_monotonic}};
+  if (rig.replay) {
+    out["summary"]["track_error_rms"] = std::sqrt(track_sum / double(frames.size()));
+    out["summary"]["track_error_max"] = worst_track;
+  }
   return out;
 }
 
@@ -185,6 +194,9 @@ int run_stats(const StatsArgs& args) {
       m["wavelength"].get<double>(), m["tail_beat_hz"].get<double>(), strouhal_text(st).c_str(), profile[0], profile[1],
       profile[2], profile[3], profile[4], m["fin_root_max_displacement"].get<double>(),
       100 * m["fin_deformed_fraction_max"].get<double>());
+  if (rig.replay)
+    std::printf("the body from its track: %.3f%% of its length RMS over the frames, %.3f%% at most\n",
+                100 * m["track_error_rms"].get<double>(), 100 * m["track_error_max"].get<double>());
   return 0;
 }
 

@@ -82,10 +82,14 @@ struct ExportArgs {
   std::string gltf;    // OUT.glb or OUT.gltf: the swim as morph targets
   std::string frames;  // with gltf: bake these frames of the shot ("" = one looping swim cycle)
   int keys = 0;        // with gltf and a cycle: key poses in it (0 = one per frame of the cycle)
+  std::string midlines;                 // OUT.csv: the posed midlines and keypoints, frame by frame
+  std::string track_format = "midline";  // with midlines: "keypoints", "midline" or "trajectory"
+  int points = 11;                      // with midlines: points along each midline, snout to tail tip
 };
 // finray export: one frame's geometry, posed, for a peer renderer (--obj);
 // or the swim as glTF 2.0 morph targets (--gltf), a looping cycle or the
-// shot's frames baked.
+// shot's frames baked; or the posed midlines in a tracker's layout
+// (--midlines, app/track_file.h), every fish of a school.
 int run_export(const ExportArgs& args);
 
 struct PhotoArgs {

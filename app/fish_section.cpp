@@ -265,10 +265,69 @@ fish::FinRegion read_fin_region(JsonReader region) {
   return r;
 }
 
+// fish.track: the file read, and the one fish it replays.
+void read_fish_track(JsonReader& fish, FishDesc& f) {
+  for (const char* key : {"path", "heading"})
+    if (fish.has(key))
+      fish.fail(key, std::string("a tracked fish swims where its track goes: drop \"") + key + "\"");
+  f.rig.swim.travel = false;  // the track says where it goes
+  JsonReader reader = fish.object("track");
+  TrackDesc desc = read_track_desc(reader);
+  TrackFile file = read_track(desc, f.length, to_double(f.rig.position), f.rig.swim.frame_rate);
+  std::vector<std::string> ids;
+  for (const swim::TrackedFish& t : file.fish) ids.push_back(t.id);
+  std::size_t pick = 0;
+  if (!desc.individual.empty()) {
+    const auto it = std::find(ids.begin(), ids.end(), desc.individual);
+    if (it == ids.end()) {
+      const std::string near = nearest(desc.individual, ids);
+      reader.fail("individual", "no fish \"" + desc.individual + "\" in " + desc.file.filename().string() +
+                                    (near.empty() ? "" : " (did you mean \"" + near + "\"?)"));
+    }
+    pick = std::size_t(it - ids.begin());
+  } else if (file.fish.size() > 1) {
+    file.warnings.push_back("it has " + std::to_string(file.fish.size()) + " fish: this one replays \"" + ids[0] +
+                            "\" (give \"individual\", or give the file to a school's \"track\")");
+  }
+  f.tracked = std::make_shared<const swim::TrackedFish>(std::move(file.fish[pick]));
+  for (std::string& w : file.warnings) f.track_warnings.push_back(desc.file.filename().string() + ": " + w);
+  f.track = std::move(desc);
+}
+
 }  // namespace
 
-FishDesc read_fish(JsonReader fish) {
+std::vector<std::string> replay_warnings(const swim::TrackReport& r, const swim::TrackOptions& options) {
+  std::vector<std::string> out;
+  char line[256];
+  if (r.missing > 0) {
+    std::snprintf(line, sizeof line, "%zu of its %zu tracked points are missing, bridged in time", r.missing, r.points);
+    out.push_back(line);
+  }
+  if (r.longest_gap > options.long_gap) {
+    std::snprintf(line, sizeof line, "a point is missing for %.3g s from %.3g s: the replay there is a straight line",
+                  r.longest_gap, r.longest_gap_at);
+    out.push_back(line);
+  }
+  return out;
+}
+
+std::optional<std::string> coverage_warning(std::span<const swim::TrackedFish> tracks, double shot_end) {
+  double first = 1e300, last = -1e300;
+  for (const swim::TrackedFish& t : tracks) first = std::min(first, t.times.front()), last = std::max(last, t.times.back());
+  char line[256];
+  if (last < shot_end)
+    std::snprintf(line, sizeof line, "it ends at %.3g s, before the shot's last frame (%.3g s): from there the fish holds its last pose",
+                  last, shot_end);
+  else if (first > 0)
+    std::snprintf(line, sizeof line, "it begins at %.3g s, after the shot's first frame: until then the fish holds its first pose", first);
+  else
+    return std::nullopt;
+  return std::string(line);
+}
+
+FishDesc read_fish(JsonReader fish, double frame_rate) {
   FishDesc f;
+  f.rig.swim.frame_rate = frame_rate;
   read_source(fish, f);
   f.length = float(fish.number("length", f.length, 1e-3, 100));
   f.length_given = fish.has("length");
@@ -288,6 +347,7 @@ FishDesc read_fish(JsonReader fish) {
   if (f.rig.swim.travel && !(f.rig.swim.speed > 0)) gait.fail("travel", "a fish that travels needs a \"speed\"");
   gait.finish();
   if (fish.has("path")) read_path(fish, f.rig);
+  if (fish.has("track")) read_fish_track(fish, f);
 
   JsonReader fins = fish.object("fins");
   f.fin_source = fins.choice("find", FinSource::model, kFinSources);

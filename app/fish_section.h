@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "app/photo_source.h"
 #include "app/json_reader.h"
+#include "app/photo_source.h"
+#include "app/track_file.h"
 #include "fish/fins.h"
 #include "swim/rig.h"
 
@@ -43,6 +44,11 @@ struct FishDesc {
   std::vector<fish::FinRegion> fin_regions;
   bool highlight_fins = false;  // paint the chosen fins in flat colours by kind, to check what was found
   swim::RigSpec rig;            // its body axis, placement and swim
+  // fish.track: a tracked swim it replays instead of its gait's body wave and
+  // path (its fins still beat with the gait); the individual, in the world.
+  std::optional<TrackDesc> track;
+  std::shared_ptr<const swim::TrackedFish> tracked;
+  std::vector<std::string> track_warnings;  // what reading the track assumed
   // fish.axis.control_points was not given: make_scene_fish takes the fewest
   // from rig.control_points on that carry the gait's body wave.
   bool choose_control_points = false;
@@ -65,7 +71,14 @@ inline std::string fish_name(const FishDesc& f) {
   return f.model.empty() ? f.species : f.model.filename().string();
 }
 
-// The "fish" object of a scene file (its frame rate set by the caller).
-FishDesc read_fish(JsonReader fish);
+// The "fish" object of a scene file, in a shot of `frame_rate` frames a second.
+FishDesc read_fish(JsonReader fish, double frame_rate);
+
+// The warnings a replay's report calls for: points missing and bridged, a
+// gap longer than the track's "long_gap".
+std::vector<std::string> replay_warnings(const swim::TrackReport& report, const swim::TrackOptions& options);
+// The warning for tracks that begin after the shot's first frame or end
+// before its last (at `shot_end` seconds), if they do.
+std::optional<std::string> coverage_warning(std::span<const swim::TrackedFish> tracks, double shot_end);
 
 }  // namespace finray::app

@@ -9,6 +9,7 @@
 //   finray bench render SCENE [--frames A-B] [--size WxH] [--spp N] [--threads N] [--json]
 //   finray export SCENE --obj OUT.obj [--frame N]
 //   finray export SCENE --gltf OUT.glb [--frames A-B] [--keys N]
+//   finray export SCENE --midlines OUT.csv [--track-format F] [--points N] [--frames A-B]
 //   finray figures [--scenes DIR] [--out DIR] [--only NAME...] [--size WxH] [--spp N] [--threads N]
 // Exit status: 0 done, 1 runtime error, 2 usage or scene error.
 #include <CLI/CLI.hpp>
@@ -294,6 +295,12 @@ CLI::App* add_export(CLI::App& cli, ExportArgs& a) {
                          "With --gltf: bake these frames of the shot (default: one looping swim cycle)");
   export_cmd->add_option("--keys", a.keys, "With --gltf: key poses in the cycle (default: one per frame)")
       ->check(whole_number(1));
+  export_cmd->add_option("--midlines", a.midlines,
+                         "CSV to write: every fish's posed midline and keypoints per frame (--frames: which)");
+  export_cmd->add_option("--track-format", a.track_format, "With --midlines: keypoints, midline or trajectory")
+      ->check(CLI::IsMember({"keypoints", "midline", "trajectory"}));
+  export_cmd->add_option("--points", a.points, "With --midlines: points along each midline (default 11)")
+      ->check(CLI::Range(3, 1000));
 
   return export_cmd;
 }

@@ -26,11 +26,18 @@ Scene read_scene(const JsonDocument& doc) {
     if (root.has("sky")) root.fail("sky", "give either \"sky\" or \"environment\", not both");
   }
   read_sky(root.object("sky"), scene.lights.sky);
-  scene.fish = read_fish(root.object("fish"));
-  scene.fish.rig.swim.frame_rate = scene.frame_rate;
+  scene.fish = read_fish(root.object("fish"), scene.frame_rate);
+  const double shot_end = (scene.frame_count - 1) / scene.frame_rate;
+  if (scene.fish.tracked)
+    if (const auto w = coverage_warning({scene.fish.tracked.get(), 1}, shot_end))
+      scene.fish.track_warnings.push_back(scene.fish.track->file.filename().string() + ": " + *w);
   if (root.has("school")) {
-    scene.school = read_school(root.object("school"), root.object("fish"));
-    for (SchoolKind& k : scene.school->kinds) k.fish.rig.swim.frame_rate = scene.frame_rate;
+    scene.school = read_school(root.object("school"), root.object("fish"), scene.frame_rate);
+    if (scene.school->track)
+      if (const auto w = coverage_warning(scene.school->tracked, shot_end))
+        scene.school->track_warnings.push_back(scene.school->track->file.filename().string() + ": " + *w);
+    // Said with the scene's fish's own warnings, wherever those are.
+    for (const std::string& w : scene.school->track_warnings) scene.fish.track_warnings.push_back(w);
   }
   if (root.has("helpers")) scene.helpers = read_helpers(root.object("helpers"));
   if (root.has("figure")) scene.figure = read_figure(root.object("figure"), doc, scene);

@@ -1,5 +1,7 @@
 #include "app/scene_fish.h"
 
+#include "swim/track.h"
+
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -11,6 +13,7 @@
 #include "renderer/image_io.h"
 #include "renderer/ray_scene.h"
 #include "swim/measure.h"
+#include "swim/track.h"
 
 namespace finray::app {
 namespace {
@@ -110,6 +113,16 @@ std::optional<std::string> size_warning(float length, const FishDesc& desc) {
   return m;
 }
 
+// The fish's tracked swim fitted to its rig, over the whole track.
+void attach_replay(const FishDesc& desc, SceneFish& fish) {
+  const double rate = desc.rig.swim.frame_rate, end = std::max(0.0, desc.tracked->times.back());
+  auto replay = std::make_shared<swim::TrackReplay>(
+      swim::make_replay(fish.rig, *desc.tracked, int(std::ceil(end * rate)) + 1, rate, desc.track->options));
+  const std::string name = desc.track->file.filename().string() + ": ";
+  for (const std::string& w : replay_warnings(replay->report, desc.track->options)) fish.warnings.push_back(name + w);
+  fish.rig.replay = std::move(replay);
+}
+
 }  // namespace
 
 std::optional<std::string> wave_warning(const swim::Rig& rig) {
@@ -200,9 +213,11 @@ SceneFish make_scene_fish(const FishDesc& desc) {
           w && w->enough > 0)
         spec.control_points = w->enough;
     fish.rig = swim::make_rig(std::move(model), std::move(fins), spec);
+    if (desc.tracked) attach_replay(desc, fish);
   } catch (const std::invalid_argument& e) {
     throw SceneError(e.what());
   }
+  fish.warnings.insert(fish.warnings.begin(), desc.track_warnings.begin(), desc.track_warnings.end());
   return fish;
 }
 

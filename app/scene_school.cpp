@@ -6,6 +6,7 @@
 #include <random>
 
 #include "app/scene_fish.h"
+#include "swim/track.h"
 
 namespace finray::app {
 namespace {
@@ -56,7 +57,13 @@ SceneSchool make_scene_school(const Scene& scene, const swim::Rig& fish) {
     s.spec.bodies.push_back(body);
   }
   s.spec.step = 1 / (2 * scene.frame_rate);  // two steps a frame
-  s.tracks = swim::simulate_school(s.spec, (scene.frame_count + 1) / scene.frame_rate);
+  const double end = (scene.frame_count + 1) / scene.frame_rate;
+  if (d.track) {  // swum as tracked, from a frame's shutter before the first
+    std::vector<swim::TrackReport> reports;
+    s.tracks = swim::trajectory_tracks(d.tracked, -1 / scene.frame_rate, end, s.spec.step, d.track->options, reports);
+    return s;
+  }
+  s.tracks = swim::simulate_school(s.spec, end);
   // Obstacles drawn as fish: a kind each, untinted, on tracks of their own.
   std::vector<std::size_t> drawn;
   for (std::size_t o = 0; o < d.obstacle_fish.size(); ++o) {

@@ -41,7 +41,7 @@ void read_behaviour(JsonReader b, swim::SchoolBehaviour& k) {
   b.finish();
 }
 
-swim::SchoolObstacle read_obstacle(JsonReader o, std::optional<FishDesc>& fish) {
+swim::SchoolObstacle read_obstacle(JsonReader o, std::optional<FishDesc>& fish, double frame_rate) {
   swim::SchoolObstacle ob;
   if (o.has("position") == o.has("path")) o.fail("", "an obstacle needs either a \"position\" or a \"path\"");
   if (o.has("position")) ob.path = {vec3d(o, "position", {})};
@@ -55,23 +55,37 @@ swim::SchoolObstacle read_obstacle(JsonReader o, std::optional<FishDesc>& fish) 
   if (o.has("fish")) {  // drawn as this fish, swimming the obstacle's path
     if (!o.has("path")) o.fail("fish", "a fish drawn for an obstacle needs the obstacle to have a \"path\"");
     check_unplaced(o.object("fish"));
-    fish = read_fish(o.object("fish"));
+    fish = read_fish(o.object("fish"), frame_rate);
   }
   o.finish();
   return ob;
 }
 
+// school.track: every fish of the file, which the school's fish swim in its order.
+void read_school_track(JsonReader& school, JsonReader& fish, double frame_rate, SchoolDesc& s) {
+  if (school.has("count")) school.fail("count", "a tracked school has as many fish as its track: drop \"count\"");
+  for (const char* key : {"start", "behaviour", "mill", "obstacles", "warmup"})
+    if (school.has(key)) school.fail(key, std::string("a tracked school swims as its track says: drop \"") + key + "\"");
+  TrackDesc desc = read_track_desc(school.object("track"));
+  TrackFile file = read_track(desc, fish.number("length", 1, 1e-3, 100), {0, 0, 0}, frame_rate);
+  s.count = int(file.fish.size());
+  s.tracked = std::move(file.fish);
+  for (std::string& w : file.warnings) s.track_warnings.push_back(desc.file.filename().string() + ": " + w);
+  s.track = std::move(desc);
+}
+
 }  // namespace
 
-SchoolDesc read_school(JsonReader school, JsonReader fish) {
+SchoolDesc read_school(JsonReader school, JsonReader fish, double frame_rate) {
   SchoolDesc s;
-  s.count = school.integer("count", s.count, 1, 1000000);
+  if (school.has("track")) read_school_track(school, fish, frame_rate, s);
+  else s.count = school.integer("count", s.count, 1, 1000000);
   for (JsonReader kind : school.objects("kinds")) {
     SchoolKind k;
     k.share = kind.number("share", 1, 0, 1e9);
     if (!kind.has("fish")) kind.fail("", "a school's kind needs a \"fish\" (a species or a model, as the scene's)");
     check_unplaced(kind.object("fish"));
-    k.fish = read_fish(kind.object("fish"));
+    k.fish = read_fish(kind.object("fish"), frame_rate);
     kind.finish();
     s.kinds.push_back(std::move(k));
   }
@@ -107,7 +121,7 @@ SchoolDesc read_school(JsonReader school, JsonReader fish) {
   }
   for (JsonReader o : school.objects("obstacles")) {
     s.obstacle_fish.emplace_back();
-    spec.obstacles.push_back(read_obstacle(o, s.obstacle_fish.back()));
+    spec.obstacles.push_back(read_obstacle(o, s.obstacle_fish.back(), frame_rate));
   }
   school.finish();
   return s;

@@ -30,10 +30,15 @@ struct SchoolDesc {
   swim::SchoolSpec spec;  // its bodies filled from the kinds' rigs (scene_school.h)
   // Per obstacle of spec: the fish drawn swimming its path, if any (a predator's look).
   std::vector<std::optional<FishDesc>> obstacle_fish;
+  // school.track: the fish swim these tracks, the file's individuals in its
+  // order, instead of the simulation's (spec then gives only the seed).
+  std::optional<TrackDesc> track;
+  std::vector<swim::TrackedFish> tracked;
+  std::vector<std::string> track_warnings;
 };
 
-// The "school" object; `fish` is the scene's own fish section (it may not
-// place the fish: the school does).
-SchoolDesc read_school(JsonReader school, JsonReader fish);
+// The "school" object, in a shot of `frame_rate`; `fish` is the scene's own
+// fish section (it may not place the fish: the school does).
+SchoolDesc read_school(JsonReader school, JsonReader fish, double frame_rate);
 
 }  // namespace finray::app

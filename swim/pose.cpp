@@ -1,12 +1,36 @@
 #include "swim/pose.h"
 
 #include "deform/distance.h"
+#include "swim/school_swim.h"
+#include "swim/track.h"
 
 namespace finray::swim {
 
-SwimState state_at(const Rig& rig, double frame) { return swim_state(rig.spec.swim, rig.model.length, frame); }
+namespace {
+
+// A replayed trajectory is one fish's track, swum as a school's fish swims its own.
+constexpr SchoolSwimmer kTracked = {.track = 0, .scale = 1, .phase = 0};
+
+bool replays_trajectory(const Rig& rig) { return rig.replay && rig.replay->control_points == 0; }
+
+// The middle of a replayed body axis at `time`.
+Vec3d replay_middle(const TrackReplay& replay, double time) {
+  const std::vector<Vec3d> p = replay_axis(replay, time);
+  return 0.5 * (p.front() + p.back());
+}
+
+}  // namespace
+
+SwimState state_at(const Rig& rig, double frame) {
+  if (replays_trajectory(rig))
+    return school_state(rig, rig.replay->trajectory, kTracked, frame / rig.spec.swim.frame_rate);
+  return swim_state(rig.spec.swim, rig.model.length, frame);
+}
 
 Vec3f follow_offset(const Rig& rig, const SwimState& state) {
+  if (replays_trajectory(rig))
+    return rig.replay->trajectory.at_time(0, state.time).position - rig.replay->trajectory.at_time(0, 0).position;
+  if (rig.replay) return to_float(replay_middle(*rig.replay, state.time) - replay_middle(*rig.replay, 0));
   if (!rig.path) return {};
   const double middle = 0.5 * rig.model.length;
   return to_float(rig.path->position(state.distance - middle) - rig.path->position(-middle));
@@ -31,10 +55,16 @@ FishPose rest_pose(const Rig& rig) {
 }
 
 void pose_into(const Rig& rig, const SwimState& state, FishPose& pose) {
+  if (replays_trajectory(rig)) return pose_school_fish(rig, rig.replay->trajectory, kTracked, state.time, pose, true);
+  if (rig.replay) return pose_into(rig, state, replay_axis(*rig.replay, state.time), pose);
   pose_on_path(rig, state, rig.path ? &*rig.path : nullptr, state.distance, pose);
 }
 
 void pose_on_path(const Rig& rig, const SwimState& state, const SwimPath* path, double front_distance, FishPose& pose) {
+  pose_into(rig, state, axis_on_path(rig, state, path, front_distance), pose);
+}
+
+std::vector<Vec3d> axis_on_path(const Rig& rig, const SwimState& state, const SwimPath* path, double front_distance) {
   std::vector<Vec3d> points = deform::swim_axis_points(rig.rest_axis, state.wave, state.phase, rig.model.length,
                                                        rig.walk, rig.tail_arc_length, rig.recoil_mass);
   if (path) {
@@ -44,7 +74,7 @@ void pose_on_path(const Rig& rig, const SwimState& state, const SwimPath* path, 
     // The path bends the control polygon: walk it back to its rest edges.
     if (rig.walk != deform::AxisWalk::none) points = deform::preserve_distances(rig.rest_axis.points, points, 0);
   }
-  pose_into(rig, state, std::move(points), pose);
+  return points;
 }
 
 void pose_into(const Rig& rig, const SwimState& state, std::vector<Vec3d> points, FishPose& pose) {

@@ -45,6 +45,8 @@ void pose_into(const Rig& rig, const SwimState& state, FishPose& pose);
 // The same with the axis laid on `path` (none: not laid), its front
 // `front_distance` along it: a fish whose path is not its rig's (a school's).
 void pose_on_path(const Rig& rig, const SwimState& state, const SwimPath* path, double front_distance, FishPose& pose);
+// The body axis' control points pose_on_path poses with.
+std::vector<Vec3d> axis_on_path(const Rig& rig, const SwimState& state, const SwimPath* path, double front_distance);
 // The same with the body axis' control points given (a figure's hand-moved
 // axis, in world space), the fins as `state` moves them.
 void pose_into(const Rig& rig, const SwimState& state, std::vector<Vec3d> axis_points, FishPose& pose);

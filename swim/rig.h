@@ -4,6 +4,7 @@
 // only read: any number of threads may pose it at once (swim/pose.h).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -40,6 +41,8 @@ struct RigSpec {
   Swim swim;  // the gait over the shot
 };
 
+struct TrackReplay;  // swim/track.h
+
 struct Rig {
   RigSpec spec;
   fish::FishModel model;             // rest mesh and materials, in world space
@@ -54,6 +57,9 @@ struct Rig {
   std::optional<SwimPath> path;         // where a travelling fish swims (its snout at distance 0 at the start)
   std::vector<fish::FinAxis> fin_axes;  // the fins chosen, moving or not, in the world
   std::vector<FinRig> fins;             // those that move on their own in this swim
+  // A tracked swim it replays (swim/track.h), instead of its gait's body wave
+  // and path: set after make_rig, which the fit needs.
+  std::shared_ptr<const TrackReplay> replay;
 };
 
 // `model` (in fish coordinates) placed by the spec's position and heading,

@@ -23,7 +23,7 @@ SwimState school_state(const Rig& rig, const SchoolTracks& tracks, const SchoolS
 }
 
 void pose_school_fish(const Rig& rig, const SchoolTracks& tracks, const SchoolSwimmer& fish, double time,
-                      FishPose& pose) {
+                      FishPose& pose, bool on_track) {
   const double length = rig.model.length * fish.scale, spacing = 0.08 * length, reach = 0.75 * length;
   const SchoolFish now = tracks.at_time(fish.track, time);
   const Vec3d middle = to_double(now.position);
@@ -55,8 +55,14 @@ void pose_school_fish(const Rig& rig, const SchoolTracks& tracks, const SchoolSw
   const Vec3d front = rig.rest_axis.points.front();
   const double middle_behind_front =
       dot(body_middle(rig) - front, normalize(to_double(rig.model.axis_end - rig.model.axis_start)));
-  pose_on_path(rig, school_state(rig, tracks, fish, time), &path, path.point_distance(centre) + middle_behind_front,
-               pose);
+  const SwimState state = school_state(rig, tracks, fish, time);
+  std::vector<Vec3d> points = axis_on_path(rig, state, &path, path.point_distance(centre) + middle_behind_front);
+  if (on_track) {  // the spine's middle, at its rest parameter, moved onto the track
+    const double t = distance(front, body_middle(rig)) / distance(front, rig.rest_axis.points.back());
+    const Vec3d shift = middle / fish.scale - deform::eval_curve(rig.rest_axis.basis, points, t).position;
+    for (Vec3d& p : points) p += shift;
+  }
+  pose_into(rig, state, std::move(points), pose);
   if (fish.scale != 1)
     for (Vec3f& p : pose.positions) p = p * float(fish.scale);
 }

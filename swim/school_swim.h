@@ -32,8 +32,10 @@ SwimState school_state(const Rig& rig, const SchoolTracks& tracks, const SchoolS
 // not travelling) posed with the body axis laid on a path through the
 // track's points around that moment, the middle of the body where the
 // track is, then scaled to the fish's size. pose.positions are in the world.
+// With `on_track`, the body is then moved so that its spine's middle lies on
+// the track exactly (a tracked fish, whose track sways with its body).
 void pose_school_fish(const Rig& rig, const SchoolTracks& tracks, const SchoolSwimmer& fish, double time,
-                      FishPose& pose);
+                      FishPose& pose, bool on_track = false);
 
 // The capsule the simulation keeps apart for fish of this rig at scale 1:
 // its length, and as radius the 95th percentile of the bound vertices'

@@ -44,7 +44,7 @@ int export_midlines(const ExportArgs& args, const Scene& scene) {
       f.id = i < scene.school->tracked.size() ? scene.school->tracked[i].id : std::to_string(i);
       for (int frame : list) {
         const double time = frame / scene.frame_rate;
-        swim::pose_school_fish(rig, school.tracks, school.swimmers[i], time, pose);
+        pose_school_fish(school, i, time, pose);
         f.frames.push_back(posed_frame(rig, pose, args.points, time, school.swimmers[i].scale));
       }
     }

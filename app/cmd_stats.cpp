@@ -121,7 +121,7 @@ nlohmann::json school_json(const Scene& scene, const swim::Rig& rig, const std::
     tbb::parallel_for(std::size_t(0), school.kind.size(), [&](std::size_t i) {  // each fish on its own
       const swim::Rig& kind = school.rigs[school.kind[i]];
       swim::FishPose pose;
-      swim::pose_school_fish(kind, school.tracks, school.swimmers[i], time, pose);
+      pose_school_fish(school, i, time, pose);
       bodies[i] = std::move(pose.positions);
       frequency[i] = swim::school_state(kind, school.tracks, school.swimmers[i], time).frequency;
     });

@@ -274,6 +274,7 @@ void read_fish_track(JsonReader& fish, FishDesc& f) {
   JsonReader reader = fish.object("track");
   TrackDesc desc = read_track_desc(reader);
   TrackFile file = read_track(desc, f.length, to_double(f.rig.position), f.rig.swim.frame_rate);
+  if (file.finray && desc.options.smooth < 0) desc.options.smooth = 0;
   std::vector<std::string> ids;
   for (const swim::TrackedFish& t : file.fish) ids.push_back(t.id);
   std::size_t pick = 0;

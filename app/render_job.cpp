@@ -140,9 +140,8 @@ void FrameRenderer::pose_school(double open, const double* close) {
       const std::size_t count = std::min(kBatch, n - first);
       tbb::parallel_for(std::size_t(0), count, [&](std::size_t j) {
         const std::size_t i = first + j;
-        const swim::Rig& rig = school.rigs[school.kind[i]];
-        swim::pose_school_fish(rig, school.tracks, school.swimmers[i], open, poses[j]);
-        if (close) swim::pose_school_fish(rig, school.tracks, school.swimmers[i], *close, closes[j]);
+        pose_school_fish(school, i, open, poses[j]);
+        if (close) pose_school_fish(school, i, *close, closes[j]);
       });
       for (std::size_t j = 0; j < count; ++j)
         if (close)

@@ -61,6 +61,7 @@ SceneSchool make_scene_school(const Scene& scene, const swim::Rig& fish) {
   if (d.track) {  // swum as tracked, from a frame's shutter before the first
     std::vector<swim::TrackReport> reports;
     s.tracks = swim::trajectory_tracks(d.tracked, -1 / scene.frame_rate, end, s.spec.step, d.track->options, reports);
+    s.tracked = true;
     return s;
   }
   s.tracks = swim::simulate_school(s.spec, end);
@@ -76,6 +77,10 @@ SceneSchool make_scene_school(const Scene& scene, const swim::Rig& fish) {
   }
   if (!drawn.empty()) s.tracks = swim::with_obstacle_tracks(s.spec, s.tracks, drawn);
   return s;
+}
+
+void pose_school_fish(const SceneSchool& school, std::size_t i, double time, swim::FishPose& pose) {
+  swim::pose_school_fish(school.rigs[school.kind[i]], school.tracks, school.swimmers[i], time, pose, school.tracked);
 }
 
 Vec3f school_centre(const SceneSchool& school, double time) {

@@ -23,12 +23,16 @@ struct SceneSchool {
   std::vector<Vec3f> tints;                   // per fish
   swim::SchoolSpec spec;                      // with the fish's bodies
   swim::SchoolTracks tracks;                  // over the whole shot, and its shutter: every fish drawn
+  bool tracked = false;  // the tracks were read from a file (school.track): each body's middle kept on its own
   std::size_t schooling() const { return spec.bodies.size(); }  // the school's own fish, first
 };
 
 // The school of `scene` (which has one); `fish` is the scene's fish rig,
 // the only kind when the school names none. Deterministic from the seed.
 SceneSchool make_scene_school(const Scene& scene, const swim::Rig& fish);
+
+// Fish i of the school posed at `time` along its track (swim::pose_school_fish).
+void pose_school_fish(const SceneSchool& school, std::size_t i, double time, swim::FishPose& pose);
 
 // The school's centroid at `time`, its own fish only (a following camera moves with it).
 Vec3f school_centre(const SceneSchool& school, double time);

@@ -68,6 +68,7 @@ void read_school_track(JsonReader& school, JsonReader& fish, double frame_rate, 
     if (school.has(key)) school.fail(key, std::string("a tracked school swims as its track says: drop \"") + key + "\"");
   TrackDesc desc = read_track_desc(school.object("track"));
   TrackFile file = read_track(desc, fish.number("length", 1, 1e-3, 100), {0, 0, 0}, frame_rate);
+  if (file.finray && desc.options.smooth < 0) desc.options.smooth = 0;
   s.count = int(file.fish.size());
   s.tracked = std::move(file.fish);
   for (std::string& w : file.warnings) s.track_warnings.push_back(desc.file.filename().string() + ": " + w);

@@ -504,6 +504,7 @@ TrackFile parse_track(const std::string& text, const std::string& name, const Tr
   const RawTrack raw = read_raw(csv, d, frame_rate, file.format, meta, file.warnings);
   if (raw.fish.empty()) csv.fail_at(csv.line(), 1, "the file has a header but no frames");
   file.fish = to_world(raw, d, meta, file.format == TrackFormat::tail_angles, fish_length, centre, file.warnings);
+  file.finray = !meta.empty();
   return file;
 }
 
@@ -543,7 +544,7 @@ TrackDesc read_track_desc(JsonReader track) {
   d.head = track.number("head", d.head, 0, 0.9);
   d.relative_angles = track.choice("angles", "cumulative", {"cumulative", "relative"}) == "relative";
   d.angle_degrees = track.boolean("angle_degrees", false);
-  d.options.smooth = track.number("smooth", d.options.smooth, 0, 10);
+  if (track.has("smooth")) d.options.smooth = track.number("smooth", 0, 0, 10);
   d.options.long_gap = track.number("long_gap", d.options.long_gap, 0, 1e9);
   track.finish();
   return d;

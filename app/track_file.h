@@ -62,6 +62,7 @@ struct TrackFile {
   std::vector<swim::TrackedFish> fish;
   std::vector<std::string> warnings;  // each assumption made, and each gap bridged
   TrackFormat format = TrackFormat::automatic;
+  bool finray = false;  // written by finray (its "# finray" line): exact, not smoothed unless asked
 };
 
 // The file of `desc` read, for a fish `fish_length` metres long placed at

@@ -74,6 +74,13 @@ std::vector<Vec3d> smoothed(std::span<const double> times, const std::vector<Vec
   return out;
 }
 
+// The median time between tracked frames (0 for a single frame).
+double frame_interval(std::span<const double> times) {
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < times.size(); ++i) steps.push_back(times[i] - times[i - 1]);
+  return median(std::move(steps));
+}
+
 // The n×n symmetric positive definite system A x = b solved by Cholesky, for
 // three right-hand sides at once (x, y, z); A is overwritten.
 void cholesky_solve(std::vector<double>& a, std::vector<Vec3d>& b, std::size_t n) {
@@ -135,8 +142,9 @@ std::vector<Vec3d> resample(const TrackedFish& fish, std::span<const double> tim
   report.points += fish.frames() * k;
   report.start = fish.times.front(), report.end = fish.times.back();
   std::vector<Vec3d> out(times.size() * k);
+  const double sigma = options.smooth >= 0 ? options.smooth : 0.5 * frame_interval(fish.times);
   for (std::size_t j = 0; j < k; ++j) {
-    const std::vector<Vec3d> p = smoothed(fish.times, bridged(fish, int(j), report), options.smooth);
+    const std::vector<Vec3d> p = smoothed(fish.times, bridged(fish, int(j), report), sigma);
     std::size_t i = 0;
     for (std::size_t s = 0; s < times.size(); ++s) {
       const double t = std::clamp(times[s], fish.times.front(), fish.times.back());
@@ -213,9 +221,7 @@ TrackReplay make_replay(const Rig& rig, const TrackedFish& fish, int frames, dou
   TrackReplay r;
   r.points = fish.points;
   if (fish.points == 1) {
-    std::vector<double> steps(fish.times.size());
-    std::adjacent_difference(fish.times.begin(), fish.times.end(), steps.begin());
-    const double tracked = fish.frames() > 1 ? median({steps.begin() + 1, steps.end()}) : 1 / frame_rate;
+    const double tracked = fish.frames() > 1 ? frame_interval(fish.times) : 1 / frame_rate;
     r.step = std::clamp(tracked, 1 / 240.0, 1 / frame_rate);
     r.start = -1 / frame_rate;
     std::vector<TrackReport> reports;

@@ -32,7 +32,11 @@ struct TrackedFish {
 };
 
 struct TrackOptions {
-  double smooth = 0.01;  // seconds: σ of the Gaussian that smooths each point over time (0: not smoothed)
+  // Seconds: σ of the Gaussian that smooths each point over time (0: not
+  // smoothed; negative: half a tracked frame, which takes a tracker's
+  // frame-to-frame jitter down by a quarter and keeps 95 % of a beat sampled
+  // ten times a cycle).
+  double smooth = -1;
   double long_gap = 0.25;  // seconds: a gap longer than this is reported
 };
 

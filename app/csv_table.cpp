@@ -87,6 +87,10 @@ bool CsvReader::next(std::vector<CsvCell>& row) {
   return false;
 }
 
+std::size_t CsvReader::lines_left() const {
+  return i_ >= text_.size() ? 0 : std::size_t(std::count(text_.begin() + std::ptrdiff_t(i_), text_.end(), '\n')) + 1;
+}
+
 double CsvReader::number(const CsvCell& cell, std::string_view column) const {
   const std::string& s = cell.text;
   if (s.empty() || s == "nan" || s == "NaN" || s == "NAN") return std::nan("");

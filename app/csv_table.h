@@ -31,6 +31,8 @@ class CsvReader {
   const std::vector<std::string>& comments() const { return comments_; }
   const std::string& name() const { return name_; }
   int line() const { return line_; }  // of the row read last
+  // Lines not yet read (an upper bound on the rows left: for reserving).
+  std::size_t lines_left() const;
 
   // The cell as a number: empty, "nan" or "NaN" read as NaN (a tracker's
   // lost point); text, or a number that is infinite, a SceneError there.

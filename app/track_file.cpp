@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <numeric>
 #include <numbers>
@@ -109,6 +114,17 @@ struct Clock {
   }
 };
 
+// The frame at `t` appended to `fish` (its time must come after the last).
+RawFish& append_frame(RawFish& fish, double t, const CsvReader& csv, const CsvCell& where) {
+  if (!std::isfinite(t)) csv.fail(where, "the time is missing");
+  if (!fish.times.empty() && !(t > fish.times.back()))
+    csv.fail(where, "time runs backwards" + std::string(fish.id.empty() ? "" : " for fish \"" + fish.id + "\"") +
+                        ": " + seconds(t) + " after " + seconds(fish.times.back()));
+  fish.times.push_back(t);
+  fish.headings.push_back(kNaN);
+  return fish;
+}
+
 // The individual `id` of the track (added when new), and the frame at `t` appended to it.
 RawFish& frame_of(RawTrack& track, const std::string& id, double t, const CsvReader& csv, const CsvCell& where) {
   auto it = std::find_if(track.fish.begin(), track.fish.end(), [&](const RawFish& f) { return f.id == id; });
@@ -116,13 +132,7 @@ RawFish& frame_of(RawTrack& track, const std::string& id, double t, const CsvRea
     track.fish.push_back({id, {}, {}, {}, {}});
     it = track.fish.end() - 1;
   }
-  if (!std::isfinite(t)) csv.fail(where, "the time is missing");
-  if (!it->times.empty() && !(t > it->times.back()))
-    csv.fail(where, "time runs backwards" + std::string(id.empty() ? "" : " for fish \"" + id + "\"") + ": " +
-                        seconds(t) + " after " + seconds(it->times.back()));
-  it->times.push_back(t);
-  it->headings.push_back(kNaN);
-  return *it;
+  return append_frame(*it, t, csv, where);
 }
 
 void check_row(const CsvReader& csv, const std::vector<CsvCell>& row, std::size_t need) {
@@ -176,14 +186,24 @@ RawTrack read_keypoints(CsvReader& csv, std::vector<CsvCell>& row, const TrackDe
     order.push_back(int(it - track.point_names.begin()));
   }
   track.points = int(order.size());
+  if (order.empty()) csv.fail(coords_row.front(), "a keypoint file needs at least one body part");
   std::vector<int> place(track.point_names.size(), -1);
   for (std::size_t k = 0; k < order.size(); ++k) place[std::size_t(order[k])] = int(k);
+  // Every fish's storage made at once, for the rows left.
+  const std::size_t rows = csv.lines_left() + 1;
+  for (const std::string& id : ids) {
+    RawFish& f = track.fish.emplace_back();
+    f.id = id;
+    f.times.reserve(rows), f.headings.reserve(rows), f.points.reserve(rows * order.size());
+  }
+  std::vector<std::vector<Vec3d>> frame(ids.size(), std::vector<Vec3d>(order.size()));
+  std::vector<std::vector<double>> likely(ids.size(), std::vector<double>(order.size()));
   std::size_t count = 0;
   do {
     check_row(csv, row, coords_row.size());
     const double t = clock.at(csv, row, count++);
-    std::vector<std::vector<Vec3d>> frame(ids.size(), std::vector<Vec3d>(order.size(), Vec3d{kNaN, kNaN, 0}));
-    std::vector<std::vector<double>> likely(ids.size(), std::vector<double>(order.size(), 1));
+    for (auto& f : frame) std::fill(f.begin(), f.end(), Vec3d{kNaN, kNaN, 0});
+    for (auto& f : likely) std::fill(f.begin(), f.end(), 1.0);
     for (std::size_t c = 1; c < coords_row.size(); ++c) {
       const Slot s = slots[c];
       const int k = place[std::size_t(s.point)];
@@ -196,7 +216,7 @@ RawTrack read_keypoints(CsvReader& csv, std::vector<CsvCell>& row, const TrackDe
       else likely[std::size_t(s.fish)][std::size_t(k)] = std::isfinite(v) ? v : 0;
     }
     for (std::size_t f = 0; f < ids.size(); ++f) {
-      RawFish& fish = frame_of(track, ids[f], t, csv, row.front());
+      RawFish& fish = append_frame(track.fish[f], t, csv, row.front());
       for (std::size_t k = 0; k < order.size(); ++k)
         fish.points.push_back(likely[f][k] < desc.likelihood ? Vec3d{kNaN, kNaN, kNaN} : frame[f][k]);
     }
@@ -212,7 +232,9 @@ RawTrack read_sleap(CsvReader& csv, std::vector<CsvCell>& row, const TrackDesc& 
   std::vector<int> x_of;
   for (std::size_t c = 0; c < header.size(); ++c) {
     const std::string& h = header[c].text;
-    if (h.size() > 2 && h.compare(h.size() - 2, 2, ".x") == 0) {
+    if (h.size() > 2 && h.ends_with(".x")) {
+      if (c + 1 >= header.size() || !header[c + 1].text.ends_with(".y"))
+        csv.fail(header[c], "column " + h + " is not followed by its node's .y");
       track.point_names.push_back(h.substr(0, h.size() - 2));
       x_of.push_back(int(c));
     }
@@ -224,6 +246,7 @@ RawTrack read_sleap(CsvReader& csv, std::vector<CsvCell>& row, const TrackDesc& 
     order.push_back(x_of[std::size_t(it - track.point_names.begin())]);
   }
   track.points = int(order.size());
+  if (order.empty()) csv.fail(header.front(), "a SLEAP file needs its nodes' NODE.x and NODE.y columns");
   const int id = columns.find("id", {"track"});
   std::size_t count = 0;
   while (csv.next(row)) {
@@ -253,8 +276,8 @@ std::vector<std::pair<int, int>> numbered(const std::vector<CsvCell>& header, co
   return out;
 }
 
-const std::regex kNumberedX("x_?([0-9]+)");
-const std::regex kAngle("(tail_)?(angle|segment|theta)_?([0-9]+)");
+const std::regex kNumberedX("x_?([0-9]{1,6})");
+const std::regex kAngle("(tail_)?(angle|segment|theta)_?([0-9]{1,6})");
 
 // A trajectory of several fish a row: x1, y1 [, z1], x2, y2, ... (idtracker.ai's layout), each fish its number.
 RawTrack read_wide(CsvReader& csv, std::vector<CsvCell>& row, const Clock& clock, const Columns& columns) {
@@ -298,6 +321,7 @@ RawTrack read_rows(CsvReader& csv, std::vector<CsvCell>& row, const TrackDesc& d
       xyz.push_back({c, y, z});
       track.three_d |= z >= 0;
     }
+    if (xyz.empty()) csv.fail(header.front(), "a midline file needs columns x0, y0, x1, y1, ... (snout first)");
   } else {
     const int x = columns.find("x", {"x", "pos_x", "x_pos", "position_x", "centroid_x", "x#wcentroid", "pos. x", "x (px)",
                                      "x (mm)", "x (m)"});
@@ -441,79 +465,122 @@ double metres_per_unit(const TrackDesc& desc, const std::map<std::string, std::s
 }
 
 // Each raw fish in the world: scaled, in its plane, placed; its time from the shot's first frame.
-std::vector<swim::TrackedFish> to_world(const RawTrack& raw, const TrackDesc& desc,
+// The plane the tracked image lies in: the scene's, the file's own, else the data's (3D: the world; 2D: from above).
+TrackPlane plane_of(const TrackDesc& desc, const std::map<std::string, std::string>& meta, const RawTrack& raw,
+                    std::vector<std::string>& warnings) {
+  if (desc.plane) return *desc.plane;
+  if (const auto it = meta.find("plane"); it != meta.end())
+    return it->second == "side" ? TrackPlane::side : it->second == "world" ? TrackPlane::world : TrackPlane::top;
+  if (raw.three_d) return TrackPlane::world;
+  warnings.push_back("the plane of its image is not given: a tank seen from above (\"plane\": \"top\")");
+  return TrackPlane::top;
+}
+
+// What moves the scaled track into place: its (0, 0) to "origin", else its
+// mean point to the fish's place (a track in the world stays where it is).
+Vec3d placement(const RawTrack& raw, const TrackDesc& desc, TrackPlane plane, double scale, Vec3d centre) {
+  if (desc.origin || plane == TrackPlane::world) return desc.origin.value_or(Vec3d{0, 0, 0});
+  Vec3d sum{};
+  double n = 0;
+  for (const RawFish& f : raw.fish)
+    for (const Vec3d& p : f.points)
+      if (std::isfinite(p.x) && std::isfinite(p.y)) sum += in_world(p, plane) * scale, n += 1;
+  return n > 0 ? centre - sum / n : centre;
+}
+
+// Each raw fish brought into the world, in place: scaled, in its plane,
+// placed; its time from the shot's first frame.
+std::vector<swim::TrackedFish> to_world(RawTrack&& raw, const TrackDesc& desc,
                                         const std::map<std::string, std::string>& meta, bool angles,
                                         double fish_length, Vec3d centre, std::vector<std::string>& warnings) {
   const double scale = metres_per_unit(desc, meta, raw, angles, fish_length, warnings);
-  TrackPlane plane = raw.three_d ? TrackPlane::world : TrackPlane::top;
-  if (desc.plane) plane = *desc.plane;
-  else if (meta.count("plane")) plane = meta.at("plane") == "side" ? TrackPlane::side : meta.at("plane") == "world" ? TrackPlane::world : TrackPlane::top;
-  else if (!raw.three_d) warnings.push_back("the plane of its image is not given: a tank seen from above (\"plane\": \"top\")");
-  // Where it goes: its (0, 0) at "origin", else its mean point at the fish's place (a world track stays where it is).
-  Vec3d shift = desc.origin.value_or(Vec3d{0, 0, 0});
-  if (!desc.origin && plane != TrackPlane::world) {
-    Vec3d sum{};
-    double n = 0;
-    for (const RawFish& f : raw.fish)
-      for (const Vec3d& p : f.points)
-        if (std::isfinite(p.x) && std::isfinite(p.y)) sum += in_world(p, plane) * scale, n += 1;
-    shift = n > 0 ? centre - sum / n : centre;
-  }
+  const TrackPlane plane = plane_of(desc, meta, raw, warnings);
+  const Vec3d shift = placement(raw, desc, plane, scale, centre);
   double t0 = meta.empty() ? 1e300 : 0;  // a file finray wrote keeps its shot's clock
   for (const RawFish& f : raw.fish) t0 = std::min(t0, f.times.front());
   std::vector<swim::TrackedFish> out;
-  for (const RawFish& f : raw.fish) {
-    swim::TrackedFish t;
-    t.id = f.id;
+  for (RawFish& f : raw.fish) {
+    swim::TrackedFish& t = out.emplace_back();
+    t.id = std::move(f.id);
     t.points = raw.points;
-    for (double x : f.times) t.times.push_back(x - t0 - desc.start);
-    for (std::size_t i = 0; i < f.times.size(); ++i) {
+    t.times = std::move(f.times);
+    for (double& x : t.times) x -= t0 + desc.start;
+    for (std::size_t i = 0; raw.headings && i < t.times.size(); ++i) {
       const double h = f.headings[i];
-      const Vec3d forward = std::isfinite(h) ? normalize(in_world({std::cos(h), std::sin(h), 0}, plane)) : Vec3d{kNaN, kNaN, kNaN};
-      if (raw.headings) t.headings.push_back(forward);
-      if (angles) {
-        const Vec3d head = in_world(f.points[i], plane) * scale + shift;
-        const std::vector<Vec3d> m = tail_midline(head, std::isfinite(h) ? forward : Vec3d{-1, 0, 0}, plane, f.angles[i], desc, fish_length);
-        t.positions.insert(t.positions.end(), m.begin(), m.end());
-        continue;
-      }
-      for (std::size_t j = 0; j < std::size_t(raw.points); ++j)
-        t.positions.push_back(in_world(f.points[i * std::size_t(raw.points) + j], plane) * scale + shift);
+      t.headings.push_back(std::isfinite(h) ? normalize(in_world({std::cos(h), std::sin(h), 0}, plane))
+                                            : Vec3d{kNaN, kNaN, kNaN});
+    }
+    if (!angles) {
+      t.positions = std::move(f.points);
+      for (Vec3d& p : t.positions) p = in_world(p, plane) * scale + shift;
+    }
+    for (std::size_t i = 0; angles && i < t.times.size(); ++i) {
+      const Vec3d forward = raw.headings && std::isfinite(t.headings[i].x) ? t.headings[i] : Vec3d{-1, 0, 0};
+      const std::vector<Vec3d> m =
+          tail_midline(in_world(f.points[i], plane) * scale + shift, forward, plane, f.angles[i], desc, fish_length);
+      t.positions.insert(t.positions.end(), m.begin(), m.end());
     }
     if (angles) {
-      const double segments = double(raw.points - 2);
       t.stations = {0};
-      for (int j = 0; j <= raw.points - 2; ++j) t.stations.push_back(desc.head + (1 - desc.head) * j / segments);
+      for (int j = 0; j <= raw.points - 2; ++j) t.stations.push_back(desc.head + (1 - desc.head) * j / (raw.points - 2.0));
     } else if (meta.count("stations")) {
       for (const std::string& x : split(meta.at("stations"), ',')) t.stations.push_back(std::atof(x.c_str()));
       if (t.stations.size() != std::size_t(raw.points)) t.stations.clear();
     }
-    out.push_back(std::move(t));
   }
   return out;
 }
 
 }  // namespace
 
-TrackFile parse_track(const std::string& text, const std::string& name, const TrackDesc& desc, double fish_length,
+TrackFile parse_track(std::string_view text, const std::string& name, const TrackDesc& desc, double fish_length,
                       Vec3d centre, double frame_rate) {
   CsvReader csv(text, name);
   TrackFile file;
   std::map<std::string, std::string> meta;
   TrackDesc d = desc;
-  const RawTrack raw = read_raw(csv, d, frame_rate, file.format, meta, file.warnings);
+  RawTrack raw = read_raw(csv, d, frame_rate, file.format, meta, file.warnings);
   if (raw.fish.empty()) csv.fail_at(csv.line(), 1, "the file has a header but no frames");
-  file.fish = to_world(raw, d, meta, file.format == TrackFormat::tail_angles, fish_length, centre, file.warnings);
+  file.fish = to_world(std::move(raw), d, meta, file.format == TrackFormat::tail_angles, fish_length, centre, file.warnings);
   file.finray = !meta.empty();
   return file;
 }
 
+namespace {
+
+// A file's bytes mapped into memory, read-only (a track of millions of rows
+// is parsed where the page cache holds it, not copied first).
+class MappedFile {
+ public:
+  explicit MappedFile(const std::filesystem::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY);
+    struct stat st {};
+    if (fd < 0 || ::fstat(fd, &st) != 0) {
+      if (fd >= 0) ::close(fd);
+      throw SceneError(path.string() + ": error: cannot read the track file");
+    }
+    size_ = std::size_t(st.st_size);
+    if (size_ > 0) data_ = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    ::close(fd);
+    if (data_ == MAP_FAILED) throw SceneError(path.string() + ": error: cannot read the track file");
+  }
+  ~MappedFile() {
+    if (data_ && data_ != MAP_FAILED) ::munmap(data_, size_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view text() const { return data_ ? std::string_view(static_cast<const char*>(data_), size_) : ""; }
+
+ private:
+  void* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
 TrackFile read_track(const TrackDesc& desc, double fish_length, Vec3d centre, double frame_rate) {
-  std::ifstream in(desc.file, std::ios::binary);
-  if (!in) throw SceneError(desc.file.string() + ": error: cannot read the track file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_track(text.str(), desc.file.string(), desc, fish_length, centre, frame_rate);
+  const MappedFile file(desc.file);
+  return parse_track(file.text(), desc.file.string(), desc, fish_length, centre, frame_rate);
 }
 
 TrackDesc read_track_desc(JsonReader track) {

@@ -71,7 +71,7 @@ struct TrackFile {
 // what it cannot read.
 TrackFile read_track(const TrackDesc& desc, double fish_length, Vec3d centre, double frame_rate);
 // The same from text in memory (`name` stands for the file in messages).
-TrackFile parse_track(const std::string& text, const std::string& name, const TrackDesc& desc, double fish_length,
+TrackFile parse_track(std::string_view text, const std::string& name, const TrackDesc& desc, double fish_length,
                       Vec3d centre, double frame_rate);
 
 // The scene's "track" object.

@@ -11,3 +11,6 @@ target_link_libraries(school_bench PRIVATE finray_swim benchmark::benchmark)
 add_executable(photo_bench photo_bench.cpp)
 target_link_libraries(photo_bench PRIVATE finray_app benchmark::benchmark)
 target_compile_definitions(photo_bench PRIVATE FINRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# A tracked swim read and fitted, against reading its bytes.
+add_executable(track_bench track_bench.cpp)
+target_link_libraries(track_bench PRIVATE finray_app benchmark::benchmark)

@@ -56,6 +56,29 @@ int find_span(const BSplineBasis& b, double t) {
 
 }  // namespace
 
+BasisFunctions eval_basis_functions(const BSplineBasis& b, double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  const int p = b.degree;
+  const int s = find_span(b, t);
+  const auto& U = b.knots;
+  BasisFunctions out;
+  out.first = s - p;
+  double left[kMaxDegree + 1], right[kMaxDegree + 1];
+  out.value[0] = 1.0;
+  for (int j = 1; j <= p; ++j) {
+    left[j] = t - U[std::size_t(s + 1 - j)];
+    right[j] = U[std::size_t(s + j)] - t;
+    double saved = 0.0;
+    for (int r = 0; r < j; ++r) {
+      const double temp = out.value[r] / (right[r + 1] + left[j - r]);
+      out.value[r] = saved + right[r + 1] * temp;
+      saved = left[j - r] * temp;
+    }
+    out.value[j] = saved;
+  }
+  return out;
+}
+
 BasisValues eval_basis(const BSplineBasis& b, double t) {
   t = std::clamp(t, 0.0, 1.0);
   const int p = b.degree;

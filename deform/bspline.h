@@ -42,6 +42,13 @@ struct BasisValues {
 // t is clamped to [0, 1]; derivatives up to order 2.
 BasisValues eval_basis(const BSplineBasis& basis, double t);
 
+// The same functions' values alone (A2.2, without the derivatives' work).
+struct BasisFunctions {
+  int first = 0;
+  double value[kMaxDegree + 1] = {};
+};
+BasisFunctions eval_basis_functions(const BSplineBasis& basis, double t);
+
 struct CurvePoint {
   Vec3d position;  // C(t)
   Vec3d d1;        // C'(t)

@@ -1,9 +1,12 @@
 #include "swim/track.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+
+#include <tbb/parallel_for.h>
 
 #include "deform/bspline.h"
 #include "deform/distance.h"
@@ -14,94 +17,31 @@ namespace {
 
 bool finite(Vec3d p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-void check_times(std::span<const double> times, const char* what) {
-  for (std::size_t i = 1; i < times.size(); ++i)
-    if (!(times[i] > times[i - 1]))
-      throw std::invalid_argument(std::string(what) + " do not increase at " + std::to_string(i));
-}
-
-// One point's series over the tracked frames, its gaps bridged by straight
-// lines in time (held past the ends); what was missing is counted in `report`.
-std::vector<Vec3d> bridged(const TrackedFish& fish, int k, TrackReport& report) {
-  const std::size_t n = fish.frames();
-  std::vector<Vec3d> out(n);
-  long last = -1;  // the last frame seen
-  for (std::size_t i = 0; i <= n; ++i) {
-    const bool seen = i < n && finite(fish.positions[i * std::size_t(fish.points) + std::size_t(k)]);
-    if (i < n && !seen) continue;
-    if (i < n) out[i] = fish.positions[i * std::size_t(fish.points) + std::size_t(k)];
-    const std::size_t from = std::size_t(last + 1);
-    if (i > from) {  // frames from..i-1 missing
-      if (last < 0 && i == n) throw std::invalid_argument("point " + std::to_string(k) + " is never tracked");
-      report.missing += i - from;
-      const double t0 = fish.times[last < 0 ? 0 : std::size_t(last)], t1 = fish.times[std::min(i, n - 1)];
-      if (t1 - t0 > report.longest_gap) report.longest_gap = t1 - t0, report.longest_gap_at = t0;
-      for (std::size_t j = from; j < i; ++j) {
-        if (last < 0) out[j] = out[i];
-        else if (i == n) out[j] = out[std::size_t(last)];
-        else out[j] = lerp(out[std::size_t(last)], out[i], (fish.times[j] - t0) / (t1 - t0));
-      }
-    }
-    last = long(i);
-  }
-  return out;
-}
-
-// The series smoothed by a Gaussian of σ `sigma` seconds over its (possibly uneven) times.
-std::vector<Vec3d> smoothed(std::span<const double> times, const std::vector<Vec3d>& p, double sigma) {
-  if (!(sigma > 0)) return p;
-  std::vector<Vec3d> out(p.size());
-  const double reach = 3 * sigma;
-  std::size_t lo = 0, hi = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (times[lo] < times[i] - reach) ++lo;
-    while (hi + 1 < p.size() && times[hi + 1] <= times[i] + reach) ++hi;
-    Vec3d sum{};
-    double weight = 0;
-    for (std::size_t j = lo; j <= hi; ++j) {
-      const double d = (times[j] - times[i]) / sigma, w = std::exp(-0.5 * d * d);
-      sum += p[j] * w, weight += w;
-    }
-    out[i] = sum / weight;
-  }
-  return out;
-}
-
-// The median time between tracked frames (0 for a single frame).
-double frame_interval(std::span<const double> times) {
-  std::vector<double> steps;
-  for (std::size_t i = 1; i < times.size(); ++i) steps.push_back(times[i] - times[i - 1]);
-  return median(std::move(steps));
-}
-
-// The n×n symmetric positive definite system A x = b solved by Cholesky, for
-// three right-hand sides at once (x, y, z); A is overwritten.
-void cholesky_solve(std::vector<double>& a, std::vector<Vec3d>& b, std::size_t n) {
+// The n×n symmetric positive definite system A x = b of half-bandwidth w
+// (A_ij = 0 for |i - j| > w) solved by Cholesky, for three right-hand sides
+// at once (x, y, z); the factor keeps the band, so the work is n w². A is overwritten.
+void cholesky_solve(std::vector<double>& a, std::vector<Vec3d>& b, std::size_t n, std::size_t w) {
+  const auto from = [w](std::size_t i) { return i > w ? i - w : 0; };
+  std::array<double, 64> inverse_buffer;  // 1 / L_jj (the solver's divisions made once each)
+  std::vector<double> inverse_heap(n > inverse_buffer.size() ? n : 0);
+  double* inverse = n > inverse_buffer.size() ? inverse_heap.data() : inverse_buffer.data();
   for (std::size_t j = 0; j < n; ++j) {
     double d = a[j * n + j];
-    for (std::size_t k = 0; k < j; ++k) d -= a[j * n + k] * a[j * n + k];
-    const double l = std::sqrt(std::max(d, 1e-300));
-    a[j * n + j] = l;
-    for (std::size_t i = j + 1; i < n; ++i) {
+    for (std::size_t k = from(j); k < j; ++k) d -= a[j * n + k] * a[j * n + k];
+    inverse[j] = 1 / std::sqrt(std::max(d, 1e-300));
+    for (std::size_t i = j + 1; i < std::min(n, j + w + 1); ++i) {
       double s = a[i * n + j];
-      for (std::size_t k = 0; k < j; ++k) s -= a[i * n + k] * a[j * n + k];
-      a[i * n + j] = s / l;
+      for (std::size_t k = from(i); k < j; ++k) s -= a[i * n + k] * a[j * n + k];
+      a[i * n + j] = s * inverse[j];
     }
   }
   for (std::size_t i = 0; i < n; ++i) {  // L y = b
-    for (std::size_t k = 0; k < i; ++k) b[i] -= b[k] * a[i * n + k];
-    b[i] = b[i] / a[i * n + i];
+    for (std::size_t k = from(i); k < i; ++k) b[i] -= b[k] * a[i * n + k];
+    b[i] = b[i] * inverse[i];
   }
   for (std::size_t i = n; i-- > 0;) {  // Lᵀ x = y
-    for (std::size_t k = i + 1; k < n; ++k) b[i] -= b[k] * a[k * n + i];
-    b[i] = b[i] / a[i * n + i];
+    for (std::size_t k = i + 1; k < std::min(n, i + w + 1); ++k) b[i] -= b[k] * a[k * n + i];
+    b[i] = b[i] * inverse[i];
   }
 }
 
@@ -116,51 +56,12 @@ std::vector<double> sample_times(int frames, double frame_rate, double rate) {
 
 }  // namespace
 
-std::vector<double> midline_stations(const TrackedFish& fish) {
-  const std::size_t k = std::size_t(fish.points);
-  std::vector<std::vector<double>> chords(k - 1);
-  for (std::size_t i = 0; i < fish.frames(); ++i) {
-    const Vec3d* p = &fish.positions[i * k];
-    if (!std::all_of(p, p + k, finite)) continue;
-    for (std::size_t j = 0; j + 1 < k; ++j) chords[j].push_back(distance(p[j], p[j + 1]));
-  }
-  if (chords.empty() || chords[0].empty())
-    throw std::invalid_argument("no frame has every point of the midline: give the points' \"stations\"");
-  std::vector<double> s(k, 0);
-  for (std::size_t j = 0; j + 1 < k; ++j) s[j + 1] = s[j] + median(chords[j]);
-  if (!(s.back() > 0)) throw std::invalid_argument("the midline's points all lie on one another");
-  for (double& x : s) x /= s.back();
-  return s;
-}
-
-std::vector<Vec3d> resample(const TrackedFish& fish, std::span<const double> times, const TrackOptions& options,
-                            TrackReport& report) {
-  if (fish.frames() == 0) throw std::invalid_argument("the track has no frames");
-  check_times(fish.times, "the tracked times");
-  check_times(times, "the times asked for");
-  const std::size_t k = std::size_t(fish.points);
-  report.points += fish.frames() * k;
-  report.start = fish.times.front(), report.end = fish.times.back();
-  std::vector<Vec3d> out(times.size() * k);
-  const double sigma = options.smooth >= 0 ? options.smooth : 0.5 * frame_interval(fish.times);
-  for (std::size_t j = 0; j < k; ++j) {
-    const std::vector<Vec3d> p = smoothed(fish.times, bridged(fish, int(j), report), sigma);
-    std::size_t i = 0;
-    for (std::size_t s = 0; s < times.size(); ++s) {
-      const double t = std::clamp(times[s], fish.times.front(), fish.times.back());
-      while (i + 2 < fish.frames() && fish.times[i + 1] < t) ++i;
-      const std::size_t i1 = std::min(i + 1, fish.frames() - 1);
-      const double span = fish.times[i1] - fish.times[i];
-      out[s * k + j] = span > 0 ? lerp(p[i], p[i1], std::clamp((t - fish.times[i]) / span, 0.0, 1.0)) : p[i];
-    }
-  }
-  return out;
-}
-
 AxisFitter::AxisFitter(const Rig& rig, std::span<const double> stations) : rig_(&rig) {
   axis_length_ = distance(rig.rest_axis.points.front(), rig.rest_axis.points.back());
   const double snout = axis_length_ - rig.model.length;
   for (double u : stations) sigma_.push_back(snout + u * rig.model.length);
+  for (std::size_t s = 0; s <= kSamples; ++s)
+    samples_.push_back(deform::eval_basis_functions(rig.rest_axis.basis, double(s) / double(kSamples)));
 }
 
 std::vector<Vec3d> AxisFitter::solve(std::span<const double> t, std::span<const Vec3d> points) const {
@@ -169,11 +70,11 @@ std::vector<Vec3d> AxisFitter::solve(std::span<const double> t, std::span<const 
   std::vector<double> a(n * n, 0);
   std::vector<Vec3d> b(n, Vec3d{});
   for (std::size_t k = 0; k < points.size(); ++k) {
-    const deform::BasisValues v = deform::eval_basis(basis, t[k]);
+    const deform::BasisFunctions v = deform::eval_basis_functions(basis, t[k]);
     for (int i = 0; i <= basis.degree; ++i) {
       const std::size_t r = std::size_t(v.first + i);
-      b[r] += points[k] * v.value[0][i];
-      for (int j = 0; j <= basis.degree; ++j) a[r * n + std::size_t(v.first + j)] += v.value[0][i] * v.value[0][j];
+      b[r] += points[k] * v.value[i];
+      for (int j = 0; j <= basis.degree; ++j) a[r * n + std::size_t(v.first + j)] += v.value[i] * v.value[j];
     }
   }
   // The bending penalty λ Σ |P_i-1 - 2 P_i + P_i+1|², slight against the points' weight.
@@ -184,35 +85,59 @@ std::vector<Vec3d> AxisFitter::solve(std::span<const double> t, std::span<const 
     for (int r = 0; r < 3; ++r)
       for (int s = 0; s < 3; ++s) a[idx[r] * n + idx[s]] += lambda * c[r] * c[s];
   }
-  cholesky_solve(a, b, n);
+  // The basis' support and the second differences keep A within the degree's band (at least 2).
+  cholesky_solve(a, b, n, std::size_t(std::max(basis.degree, 2)));
   return b;
 }
 
-std::vector<Vec3d> AxisFitter::fit(std::span<const Vec3d> points) const {
-  constexpr int kCorrections = 3, kSamples = 64;
-  std::vector<double> t(sigma_.size());
-  for (std::size_t k = 0; k < t.size(); ++k) t[k] = std::clamp(sigma_[k] / axis_length_, 0.0, 1.0);
-  std::vector<Vec3d> p = solve(t, points);
-  const bool by_arc = rig_->rest_samples.stations == deform::Stations::arc_length;
-  for (int c = 0; by_arc && c < kCorrections; ++c) {
-    // The fitted spine's arc length at kSamples + 1 parameters, and each station's parameter read off it.
-    std::vector<double> arc(kSamples + 1, 0);
-    Vec3d last = deform::eval_curve(rig_->rest_axis.basis, p, 0).position;
-    for (int s = 1; s <= kSamples; ++s) {
-      const Vec3d q = deform::eval_curve(rig_->rest_axis.basis, p, double(s) / kSamples).position;
-      arc[std::size_t(s)] = arc[std::size_t(s) - 1] + distance(last, q), last = q;
-    }
-    for (std::size_t k = 0; k < t.size(); ++k) {
-      const auto hi = std::lower_bound(arc.begin(), arc.end(), sigma_[k]);
-      if (hi == arc.end()) { t[k] = 1; continue; }
-      if (hi == arc.begin()) { t[k] = 0; continue; }
+Vec3d AxisFitter::curve_point(std::size_t sample, std::span<const Vec3d> p) const {
+  const deform::BasisFunctions& v = samples_[sample];
+  Vec3d q{};
+  for (int j = 0; j <= rig_->rest_axis.basis.degree; ++j) q += p[std::size_t(v.first + j)] * v.value[j];
+  return q;
+}
+
+void AxisFitter::reparametrise(std::span<const Vec3d> p, std::vector<double>& t) const {
+  // The fitted spine's arc length at kSamples + 1 parameters, and each station's parameter read off it.
+  std::array<double, kSamples + 1> arc{};
+  Vec3d last = curve_point(0, p);
+  for (std::size_t s = 1; s <= kSamples; ++s) {
+    const Vec3d q = curve_point(s, p);
+    arc[s] = arc[s - 1] + distance(last, q), last = q;
+  }
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const auto hi = std::lower_bound(arc.begin(), arc.end(), sigma_[k]);
+    if (hi == arc.end()) {
+      t[k] = 1;
+    } else if (hi == arc.begin()) {
+      t[k] = 0;
+    } else {
       const std::size_t s = std::size_t(hi - arc.begin());
-      t[k] = (double(s - 1) + (sigma_[k] - arc[s - 1]) / (arc[s] - arc[s - 1])) / kSamples;
+      t[k] = (double(s - 1) + (sigma_[k] - arc[s - 1]) / (arc[s] - arc[s - 1])) / double(kSamples);
     }
+  }
+}
+
+std::vector<Vec3d> AxisFitter::fit(std::span<const Vec3d> points, std::vector<double>* warm) const {
+  const bool by_arc = rig_->rest_samples.stations == deform::Stations::arc_length;
+  const bool warmed = by_arc && warm && warm->size() == sigma_.size();
+  std::vector<double> t;
+  if (warmed) t = *warm;
+  else
+    for (double sigma : sigma_) t.push_back(std::clamp(sigma / axis_length_, 0.0, 1.0));
+  std::vector<Vec3d> p = solve(t, points);
+  // Corrected until the parameters settle (to 1 % of the axis), at most twice.
+  for (int c = 0; by_arc && c < 2; ++c) {
+    const std::vector<double> before = t;
+    reparametrise(p, t);
+    double moved = 0;
+    for (std::size_t k = 0; k < t.size(); ++k) moved = std::max(moved, std::abs(t[k] - before[k]));
+    if (warmed && moved < 1e-2) break;
     p = solve(t, points);
   }
   if (!by_arc && rig_->walk != deform::AxisWalk::none)
     p = deform::preserve_distances(rig_->rest_axis.points, p, p.size() / 2);
+  if (warm && by_arc) *warm = std::move(t);  // the parameters the next points start from
   return p;
 }
 
@@ -237,12 +162,19 @@ TrackReplay make_replay(const Rig& rig, const TrackedFish& fish, int frames, dou
   const AxisFitter fitter(rig, u);
   r.stations = fitter.rest_stations();
   r.control_points = int(rig.rest_axis.points.size());
-  r.axis.reserve(times.size() * std::size_t(r.control_points));
-  const std::size_t k = std::size_t(fish.points);
-  for (std::size_t s = 0; s < times.size(); ++s) {
-    const std::vector<Vec3d> p = fitter.fit({r.tracked.data() + s * k, k});
-    r.axis.insert(r.axis.end(), p.begin(), p.end());
-  }
+  const std::size_t k = std::size_t(fish.points), n = std::size_t(r.control_points);
+  r.axis.resize(times.size() * n);
+  // In blocks of kBlock samples, each fit starting from the last one's
+  // parameters: the blocks fixed by index, so the result is the same
+  // whatever the thread count.
+  constexpr std::size_t kBlock = 32;
+  tbb::parallel_for(std::size_t(0), (times.size() + kBlock - 1) / kBlock, [&](std::size_t block) {
+    std::vector<double> warm;
+    for (std::size_t s = block * kBlock; s < std::min(times.size(), (block + 1) * kBlock); ++s) {
+      const std::vector<Vec3d> p = fitter.fit({r.tracked.data() + s * k, k}, &warm);
+      std::copy(p.begin(), p.end(), r.axis.begin() + std::ptrdiff_t(s * n));
+    }
+  });
   std::vector<double> lengths;
   for (std::size_t s = 0; s < times.size(); ++s) {
     double l = 0;

@@ -48,6 +48,19 @@ TEST(BSpline, BasisIsNonNegativePartitionOfUnity) {
   }
 }
 
+// A2.2's values alone are A2.3's values, to rounding, wherever the two are asked.
+TEST(BSpline, BasisFunctionsAloneAreTheValuesWithDerivatives) {
+  for (const Case& c : cases()) {
+    const BSplineBasis b = make_bspline_basis(c.points, c.degree, c.spacing, random_points(c.points, 2));
+    for (int k = 0; k <= 200; ++k) {
+      const BasisValues full = eval_basis(b, k / 200.0);
+      const BasisFunctions alone = eval_basis_functions(b, k / 200.0);
+      EXPECT_EQ(alone.first, full.first);
+      for (int j = 0; j <= c.degree; ++j) EXPECT_NEAR(alone.value[j], full.value[0][j], 1e-15);
+    }
+  }
+}
+
 TEST(BSpline, ClampedEndsInterpolateEndPoints) {
   for (const Case& c : cases()) {
     const auto pts = random_points(c.points, 2);

@@ -97,7 +97,8 @@ nlohmann::json shot_stats(const std::string& scene_name, const swim::Rig& rig, c
                     {"head_amplitude", first.head_amplitude},       {"wavelength", first.wavelength},
                     {"tail_beat_hz", first.tail_beat_hz},           {"strouhal", strouhal_json(first)},
                     {"amplitude_profile", first.amplitude_profile}, {"fin_root_max_displacement", worst_root},
-                    {"fin_deformed_fraction_max", worst_fraction},  {"phase_never_decreases", phase_monotonic}};
+                    {"fin_deformed_fraction_max", worst_fraction},  {"phase_never_decreases", phase_monotonic},
+                    {"wavelength_asked", rig.spec.swim.gait.wave.wavelength}};
   if (rig.replay) {
     out["summary"]["track_error_rms"] = std::sqrt(track_sum / double(frames.size()));
     out["summary"]["track_error_max"] = worst_track;
@@ -186,12 +187,12 @@ int run_stats(const StatsArgs& args) {
   const double st = m["strouhal"].is_null() ? 0.0 : m["strouhal"].get<double>();
   std::printf(
       "max |body length change| %.3f%%, max edge stretch RMS %.3e, max control edge error %.3e\n"
-      "first frame's gait: tail amplitude %.4f L, head amplitude %.4f L, wavelength %.3f L, tail beat "
+      "first frame's gait: tail amplitude %.4f L, head amplitude %.4f L, wavelength %.3f L (the gait asks %.3f), tail beat "
       "%.3f Hz, Strouhal %s; amplitude at 0, 1/4, 1/2, 3/4, 1 of the body %.4f %.4f %.4f %.4f %.4f L\n"
       "fin roots moved at most %.2e m; at most %.1f%% of a fin's vertices deformed\n",
       100 * m["body_length_change_max"].get<double>(), m["edge_stretch_rms_max"].get<double>(),
       m["control_edge_error_max"].get<double>(), m["tail_amplitude"].get<double>(), m["head_amplitude"].get<double>(),
-      m["wavelength"].get<double>(), m["tail_beat_hz"].get<double>(), strouhal_text(st).c_str(), profile[0], profile[1],
+      m["wavelength"].get<double>(), m["wavelength_asked"].get<double>(), m["tail_beat_hz"].get<double>(), strouhal_text(st).c_str(), profile[0], profile[1],
       profile[2], profile[3], profile[4], m["fin_root_max_displacement"].get<double>(),
       100 * m["fin_deformed_fraction_max"].get<double>());
   if (rig.replay)

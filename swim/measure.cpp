@@ -145,7 +145,11 @@ GaitStats measure_gait(const Rig& rig, const SwimState& state) {
       sw += a, sx += a * xj, sy += a * unwrapped, sxx += a * xj * xj, sxy += a * xj * unwrapped;
     }
     const double den = sw * sxx - sx * sx;
-    if (den > 0) {
+    // No wave to measure where only the tail beats (the gait's envelope three
+    // quarters back under a tenth of the tail's): the body pivots.
+    const BodyWave& wave = rig.spec.swim.gait.wave;
+    const bool tail_only = deform::wave_envelope(wave, 0.75) < 0.1 * deform::wave_envelope(wave, 1.0);
+    if (den > 0 && !tail_only) {
       const double slope = (sw * sxy - sx * sy) / den;
       if (std::abs(slope) > 1e-9) g.wavelength = 2 * std::numbers::pi / std::abs(slope);
     }
@@ -158,10 +162,6 @@ std::optional<WaveMismatch> wave_not_carried(const Rig& rig) {
   const double asked = rig.spec.swim.gait.wave.wavelength;
   auto measured = [](const Rig& r) { return measure_gait(r, steady_state(r.spec.swim, 0)).wavelength; };
   auto carries = [&](double m) { return m > 0 && std::abs(m / asked - 1) <= kWavelengthTolerance; };
-  // No wave to measure where only the tail beats (the gait's envelope three
-  // quarters back under a tenth of the tail's): the body pivots.
-  const BodyWave& wave = rig.spec.swim.gait.wave;
-  if (deform::wave_envelope(wave, 0.75) < 0.1 * deform::wave_envelope(wave, 1.0)) return std::nullopt;
   const double m = measured(rig);
   if (!(m > 0) || carries(m)) return std::nullopt;  // 0: a body that does not move
   WaveMismatch out{asked, m, rig.spec.control_points, 0};

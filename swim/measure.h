@@ -37,7 +37,8 @@ struct GaitStats {
   // The same at 0, 1/4, 1/2, 3/4 and all of the way from the snout to the caudal tip (Fig. 5.1).
   std::array<double, 5> amplitude_profile = {};
   double head_amplitude = 0;  // the same at the snout
-  double wavelength = 0;      // body lengths, from the beat's phase along the body (0: the body does not move)
+  double wavelength = 0;      // body lengths, from the beat's phase along the body (0: the body does not
+                              // move, or only its tail beats and it carries no wave)
   double tail_beat_hz = 0;
   double strouhal = 0;  // f 2 A / U (0: undefined, as for a fish in place or one that does not beat)
 };
@@ -49,7 +50,7 @@ GaitStats measure_gait(const Rig& rig, const SwimState& state);
 // what the rig carries, and the fewest control points (up to
 // kMostControlPoints) that carry the gait's wavelength within it (0: none do).
 // A gait whose envelope moves the tail alone has no wave to measure: never a mismatch.
-constexpr double kWavelengthTolerance = 0.15;
+constexpr double kWavelengthTolerance = 0.10;
 constexpr int kMostControlPoints = 15;
 struct WaveMismatch {
   double asked = 0, measured = 0;  // body lengths

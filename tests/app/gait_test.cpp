@@ -4,7 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <regex>
 
 #include "app/commands.h"
 #include "app/scene_fish.h"
@@ -274,6 +277,45 @@ TEST(Gait, FinRegionsSelectByPartBoxSphereAndHalfSpace) {
   nothing.sphere = std::pair{Vec3f{5, 5, 5}, 0.1f};
   d.fin_regions = {nothing};
   EXPECT_THROW(make_scene_fish(d), SceneError);
+}
+
+}  // namespace
+}  // namespace finray::app
+
+namespace finray::app {
+namespace {
+
+// Each shipped swim says on its "Measured by finray stats" line what stats
+// measures of it; the line must stay true, and a scene with a body wave
+// must carry the wavelength its gait asks within 10 %.
+TEST(Gait, EveryShippedSceneSaysWhatItMeasures) {
+  const std::filesystem::path scenes = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes";
+  std::vector<std::filesystem::path> files;
+  for (const auto& dir : {scenes, scenes / "modes"})
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".json") files.push_back(e.path());
+  ASSERT_GE(files.size(), 16u);
+  const std::regex wave(R"(// Measured by finray stats: wavelength ([0-9.]+) L \(the gait asks ([0-9.]+)\), tail amplitude ([0-9.]+) L, ([0-9.]+) beats)");
+  const std::regex none(R"(// Measured by finray stats: no body wave \([a-z ]+\), tail amplitude ([0-9.]+) L, ([0-9.]+) beats)");
+  for (const std::filesystem::path& file : files) {
+    std::ifstream in(file);
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    std::smatch m;
+    const bool waves = std::regex_search(text, m, wave);
+    ASSERT_TRUE(waves || std::regex_search(text, m, none)) << file << " has no \"Measured by finray stats\" line";
+    const swim::Rig rig = make_scene_fish(load_scene(file).fish).rig;
+    const swim::GaitStats g = swim::measure_gait(rig, swim::state_at(rig, 0));
+    const std::size_t a = waves ? 3 : 1;
+    EXPECT_NEAR(g.tail_amplitude, std::stod(m[a]), 0.0006) << file;
+    EXPECT_NEAR(g.tail_beat_hz, std::stod(m[a + 1]), 0.006) << file;
+    if (!waves) {
+      EXPECT_EQ(g.wavelength, 0) << file;
+      continue;
+    }
+    EXPECT_NEAR(g.wavelength, std::stod(m[1]), 0.006) << file;
+    EXPECT_NEAR(rig.spec.swim.gait.wave.wavelength, std::stod(m[2]), 0.006) << file;
+    EXPECT_LT(std::abs(g.wavelength / rig.spec.swim.gait.wave.wavelength - 1), 0.10) << file;
+  }
 }
 
 }  // namespace

@@ -107,13 +107,11 @@ fish::GltfAnimation swim_animation(const Scene& scene, const SceneFish& fish, co
 }
 
 int run_export(const ExportArgs& args) {
-  const Scene scene = load_scene(args.scene);
   if (int(args.obj.empty()) + int(args.gltf.empty()) + int(args.midlines.empty()) != 2)
     throw OptionError("export", "give one output: --obj OUT.obj, --gltf OUT.glb or --midlines OUT.csv");
-  if (!args.midlines.empty()) {
-    if (args.keys > 0) throw OptionError("export", "--keys goes with --gltf");
-    return export_midlines(args, scene);
-  }
+  if (!args.midlines.empty() && args.keys > 0) throw OptionError("export", "--keys goes with --gltf");
+  const Scene scene = load_scene(args.scene);
+  if (!args.midlines.empty()) return export_midlines(args, scene);
   if (!args.gltf.empty()) {
     const std::string ext = std::filesystem::path(args.gltf).extension().string();
     if (ext != ".glb" && ext != ".gltf")

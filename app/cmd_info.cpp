@@ -20,9 +20,11 @@ int run_validate(const std::string& path) {
     std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w->c_str());
   if (const std::optional<std::string> w = scene.figure ? std::nullopt : framing_warning(scene, fish.rig))
     std::fprintf(stderr, "%s: warning: %s\n", path.c_str(), w->c_str());
-  std::printf("%s: ok: %d frames at %g fps, %dx%d, %d spp, a %s of %zu vertices\n", path.c_str(), scene.frame_count,
+  const std::string name = fish_name(scene.fish);
+  const char* article = name.find_first_of("aeiouAEIOU") == 0 ? "an" : "a";
+  std::printf("%s: ok: %d frames at %g fps, %dx%d, %d spp, %s %s of %zu vertices\n", path.c_str(), scene.frame_count,
               scene.frame_rate, scene.settings.width, scene.settings.height, scene.settings.spp,
-              fish_name(scene.fish).c_str(), fish.rig.model.mesh.positions.size());
+              article, name.c_str(), fish.rig.model.mesh.positions.size());
   return 0;
 }
 

@@ -116,9 +116,14 @@ std::optional<std::string> size_warning(float length, const FishDesc& desc) {
 // The fish's tracked swim fitted to its rig, over the whole track.
 void attach_replay(const FishDesc& desc, SceneFish& fish) {
   const double rate = desc.rig.swim.frame_rate, end = std::max(0.0, desc.tracked->times.back());
-  auto replay = std::make_shared<swim::TrackReplay>(
-      swim::make_replay(fish.rig, *desc.tracked, int(std::ceil(end * rate)) + 1, rate, desc.track->options));
   const std::string name = desc.track->file.filename().string() + ": ";
+  std::shared_ptr<swim::TrackReplay> replay;
+  try {
+    replay = std::make_shared<swim::TrackReplay>(
+        swim::make_replay(fish.rig, *desc.tracked, int(std::ceil(end * rate)) + 1, rate, desc.track->options));
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(desc.track->file.string() + ": error: " + e.what());
+  }
   for (const std::string& w : replay_warnings(replay->report, desc.track->options)) fish.warnings.push_back(name + w);
   fish.rig.replay = std::move(replay);
 }

@@ -71,6 +71,16 @@ void read_school_track(JsonReader& school, JsonReader& fish, double frame_rate, 
   if (file.finray && desc.options.smooth < 0) desc.options.smooth = 0;
   s.count = int(file.fish.size());
   s.tracked = std::move(file.fish);
+  for (const swim::TrackedFish& f : s.tracked) {  // each fish's gaps, as a replay reports them
+    swim::TrackReport report;
+    try {
+      swim::resample(f, std::span(f.times).first(1), desc.options, report);
+    } catch (const std::invalid_argument& e) {
+      school.fail("track", desc.file.filename().string() + ": fish \"" + f.id + "\": " + e.what());
+    }
+    for (const std::string& w : replay_warnings(report, desc.options))
+      file.warnings.push_back("fish \"" + f.id + "\": " + w);
+  }
   for (std::string& w : file.warnings) s.track_warnings.push_back(desc.file.filename().string() + ": " + w);
   s.track = std::move(desc);
 }

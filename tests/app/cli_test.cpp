@@ -173,7 +173,7 @@ TEST(Cli, ExportsTheSwimAsGltf) {
       run({"export", scene.string(), "--gltf", (dir.path / "shot.gltf").string(), "--frames", "0-5"}, dir.path);
   EXPECT_EQ(baked.status, 0) << baked.err;
   EXPECT_NE(baked.err.find("6 frames"), std::string::npos) << baked.err;
-  expect_one_line_error(run({"export", scene.string()}, dir.path), 2, "give one output");
+  expect_option_refused(run({"export", scene.string()}, dir.path), "export", "give one output");
   expect_one_line_error(run({"export", scene.string(), "--gltf", (dir.path / "fish.fbx").string()}, dir.path), 2,
                         "must end in .glb or .gltf");
   expect_one_line_error(
@@ -602,3 +602,39 @@ TEST(Cli, ReportPageTakesTheFolderItNamesAsTextNeverMarkup) {
 }
 
 }  // namespace
+
+namespace finray::app {
+namespace {
+
+// Issue 34 from the command line: a swim exported as midlines replays from a
+// scene that names the file and nothing else of it, and stats says how far
+// the replayed body is from the track; a bad track file is refused where it goes wrong.
+TEST(Cli, ASwimExportedAsMidlinesReplaysAndStatsMeasuresIt) {
+  TempDir dir("midlines");
+  const fs::path csv = dir.path / "swim.csv";
+  const Result exported = run({"export", std::string(FINRAY_SOURCE_DIR) + "/scenes/speed_change.json", "--midlines",
+                               csv.string(), "--track-format", "keypoints"},
+                              dir.path);
+  ASSERT_EQ(exported.status, 0) << exported.err;
+  EXPECT_EQ(slurp(csv).rfind("# finray keypoints: fps=24 units=m plane=world", 0), 0u);
+  const fs::path replay = dir.path / "replay.json";
+  write(replay, "{\"extends\": \"" + std::string(FINRAY_SOURCE_DIR) +
+                    "/scenes/speed_change.json\", \"fish\": {\"track\": {\"file\": \"swim.csv\"}}}");
+  const Result stats = run({"stats", replay.string(), "--json"}, dir.path);
+  ASSERT_EQ(stats.status, 0) << stats.err;
+  EXPECT_EQ(stats.err, "");  // a file finray wrote says all a replay needs: no assumption to warn of
+  const nlohmann::json j = nlohmann::json::parse(stats.out);
+  EXPECT_LT(j["summary"]["track_error_rms"].get<double>(), 0.01);
+  EXPECT_EQ(j["frames"].size(), 72u);
+
+  write(dir.path / "bad.csv", "time,x,y\n0,1,2\n0.1,1,two\n");
+  write(replay, "{\"extends\": \"" + std::string(FINRAY_SOURCE_DIR) +
+                    "/scenes/tuna_swim.json\", \"fish\": {\"track\": {\"file\": \"bad.csv\"}}}");
+  expect_one_line_error(run({"validate", replay.string()}, dir.path), 2,
+                        "bad.csv:3:7: error: \"two\" in column \"y\" is not a number");
+  expect_option_refused(run({"export", replay.string(), "--midlines", "a.csv", "--gltf", "a.glb"}, dir.path), "export",
+                        "give one output");
+}
+
+}  // namespace
+}  // namespace finray::app

@@ -141,84 +141,103 @@ void check_row(const CsvReader& csv, const std::vector<CsvCell>& row, std::size_
                              std::to_string(need));
 }
 
-// DeepLabCut's keypoints: rows "scorer", "individuals" (multi-animal), "bodyparts", "coords", then one row a frame.
-RawTrack read_keypoints(CsvReader& csv, std::vector<CsvCell>& row, const TrackDesc& desc, const Clock& clock) {
-  std::vector<std::vector<std::string>> head;  // the header rows after "scorer"
-  std::vector<CsvCell> coords_row;
+// A keypoint file's header: which fish, body part and coordinate each column holds.
+struct KeypointHeader {
+  std::vector<CsvCell> coords;  // the "coords" row
+  std::vector<std::string> ids, parts;
+  struct Slot {
+    int fish = -1, part = -1;
+    char coord = 0;  // 'x', 'y', 'z' or 'l' (likelihood)
+  };
+  std::vector<Slot> slots;  // per column
+  bool three_d = false;
+  bool frames = false;  // a frame's row follows the header
+};
+
+// The rows after "scorer" up to "coords"; `row` is left holding the first frame's.
+KeypointHeader read_keypoint_header(CsvReader& csv, std::vector<CsvCell>& row) {
+  std::vector<std::string> individuals, parts;
+  KeypointHeader h;
   while (csv.next(row)) {
     const std::string what = lower(row.front().text);
-    if (what != "individuals" && what != "bodyparts" && what != "coords") break;
-    head.emplace_back();
-    for (const CsvCell& c : row) head.back().push_back(c.text);
-    if (what == "coords") coords_row = row;
+    std::vector<std::string>* into = what == "individuals" ? &individuals : what == "bodyparts" ? &parts : nullptr;
+    if (into)
+      for (const CsvCell& c : row) into->push_back(c.text);
+    else if (what == "coords") h.coords = row;
+    else {
+      h.frames = true;
+      break;
+    }
   }
-  if (coords_row.empty()) csv.fail_at(csv.line(), 1, "a keypoint file needs a \"bodyparts\" and a \"coords\" row");
-  const std::vector<std::string>* individuals = nullptr;
-  const std::vector<std::string>* parts = nullptr;
-  for (const auto& h : head) (lower(h[0]) == "individuals" ? individuals : parts) = lower(h[0]) == "coords" ? parts : &h;
-  if (!parts) csv.fail_at(coords_row.front().line, 1, "a keypoint file needs a \"bodyparts\" row");
-  RawTrack track;
-  struct Slot { int fish, point; char coord; };
-  std::vector<Slot> slots(coords_row.size(), {-1, -1, 0});
-  std::vector<std::string> ids;
-  for (std::size_t c = 1; c < coords_row.size(); ++c) {
-    const std::string id = individuals && c < individuals->size() ? (*individuals)[c] : "";
-    const std::string part = c < parts->size() ? (*parts)[c] : "";
-    const std::string coord = lower(coords_row[c].text);
+  if (h.coords.empty()) csv.fail_at(csv.line(), 1, "a keypoint file needs a \"bodyparts\" and a \"coords\" row");
+  if (parts.empty()) csv.fail_at(h.coords.front().line, 1, "a keypoint file needs a \"bodyparts\" row");
+  auto index = [](std::vector<std::string>& names, const std::string& name) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it != names.end()) return int(it - names.begin());
+    names.push_back(name);
+    return int(names.size() - 1);
+  };
+  h.slots.resize(h.coords.size());
+  for (std::size_t c = 1; c < h.coords.size(); ++c) {
+    const std::string coord = lower(h.coords[c].text);
     if (coord != "x" && coord != "y" && coord != "z" && coord != "likelihood")
-      csv.fail(coords_row[c], "coordinate \"" + coords_row[c].text + "\": a keypoint's are x, y, z and likelihood");
-    const auto fi = std::find(ids.begin(), ids.end(), id);
-    if (fi == ids.end()) ids.push_back(id);
-    const auto pi = std::find(track.point_names.begin(), track.point_names.end(), part);
-    if (pi == track.point_names.end()) track.point_names.push_back(part);
-    slots[c] = {int(std::find(ids.begin(), ids.end(), id) - ids.begin()),
-                int(std::find(track.point_names.begin(), track.point_names.end(), part) - track.point_names.begin()),
-                coord[0]};
-    if (coord == "z") track.three_d = true;
+      csv.fail(h.coords[c], "coordinate \"" + h.coords[c].text + "\": a keypoint's are x, y, z and likelihood");
+    h.slots[c] = {index(h.ids, c < individuals.size() ? individuals[c] : ""),
+                  index(h.parts, c < parts.size() ? parts[c] : ""), coord == "likelihood" ? 'l' : coord[0]};
+    h.three_d |= coord == "z";
   }
-  // The midline's keypoints, snout to tail: those named, else all.
-  std::vector<int> order;
-  const std::vector<std::string>& wanted = desc.points.empty() ? track.point_names : desc.points;
-  for (const std::string& name : wanted) {
-    const auto it = std::find(track.point_names.begin(), track.point_names.end(), name);
-    if (it == track.point_names.end())
-      csv.fail_at(coords_row.front().line, 1, "no body part \"" + name + "\" in the file");
-    order.push_back(int(it - track.point_names.begin()));
+  return h;
+}
+
+// DeepLabCut's keypoints: rows "scorer", "individuals" (multi-animal),
+// "bodyparts", "coords", then one row a frame; the midline's parts those the
+// scene names, else all, in order.
+RawTrack read_keypoints(CsvReader& csv, std::vector<CsvCell>& row, const TrackDesc& desc, const Clock& clock) {
+  const KeypointHeader h = read_keypoint_header(csv, row);
+  RawTrack track;
+  track.point_names = h.parts, track.three_d = h.three_d;
+  std::vector<int> place(h.parts.size(), -1);  // each part's place on the midline (-1: not on it)
+  const std::vector<std::string>& wanted = desc.points.empty() ? h.parts : desc.points;
+  for (std::size_t k = 0; k < wanted.size(); ++k) {
+    const auto it = std::find(h.parts.begin(), h.parts.end(), wanted[k]);
+    if (it == h.parts.end()) csv.fail_at(h.coords.front().line, 1, "no body part \"" + wanted[k] + "\" in the file");
+    place[std::size_t(it - h.parts.begin())] = int(k);
   }
-  track.points = int(order.size());
-  if (order.empty()) csv.fail(coords_row.front(), "a keypoint file needs at least one body part");
-  std::vector<int> place(track.point_names.size(), -1);
-  for (std::size_t k = 0; k < order.size(); ++k) place[std::size_t(order[k])] = int(k);
-  // Every fish's storage made at once, for the rows left.
-  const std::size_t rows = csv.lines_left() + 1;
-  for (const std::string& id : ids) {
+  const std::size_t k_count = wanted.size();
+  track.points = int(k_count);
+  if (k_count == 0) csv.fail(h.coords.front(), "a keypoint file needs at least one body part");
+  if (!h.frames) csv.fail_at(csv.line(), 1, "the file has a header but no frames");
+  const std::size_t rows = csv.lines_left() + 1;  // every fish's storage made at once
+  for (const std::string& id : h.ids) {
     RawFish& f = track.fish.emplace_back();
     f.id = id;
-    f.times.reserve(rows), f.headings.reserve(rows), f.points.reserve(rows * order.size());
+    f.times.reserve(rows), f.headings.reserve(rows), f.points.reserve(rows * k_count);
   }
-  std::vector<std::vector<Vec3d>> frame(ids.size(), std::vector<Vec3d>(order.size()));
-  std::vector<std::vector<double>> likely(ids.size(), std::vector<double>(order.size()));
+  std::vector<Vec3d> frame(h.ids.size() * k_count);
+  std::vector<double> likely(h.ids.size() * k_count);
   std::size_t count = 0;
   do {
-    check_row(csv, row, coords_row.size());
+    check_row(csv, row, h.coords.size());
     const double t = clock.at(csv, row, count++);
-    for (auto& f : frame) std::fill(f.begin(), f.end(), Vec3d{kNaN, kNaN, 0});
-    for (auto& f : likely) std::fill(f.begin(), f.end(), 1.0);
-    for (std::size_t c = 1; c < coords_row.size(); ++c) {
-      const Slot s = slots[c];
-      const int k = place[std::size_t(s.point)];
+    std::fill(frame.begin(), frame.end(), Vec3d{kNaN, kNaN, 0});
+    std::fill(likely.begin(), likely.end(), 1.0);
+    for (std::size_t c = 1; c < h.coords.size(); ++c) {
+      const KeypointHeader::Slot s = h.slots[c];
+      const int k = place[std::size_t(s.part)];
       if (k < 0) continue;
-      const double v = csv.number(row[c], coords_row[c].text);
-      Vec3d& p = frame[std::size_t(s.fish)][std::size_t(k)];
-      if (s.coord == 'x') p.x = v;
-      else if (s.coord == 'y') p.y = v;
-      else if (s.coord == 'z') p.z = v;
-      else likely[std::size_t(s.fish)][std::size_t(k)] = std::isfinite(v) ? v : 0;
+      const std::size_t at = std::size_t(s.fish) * k_count + std::size_t(k);
+      const double v = csv.number(row[c], h.coords[c].text);
+      if (s.coord == 'x') frame[at].x = v;
+      else if (s.coord == 'y') frame[at].y = v;
+      else if (s.coord == 'z') frame[at].z = v;
+      else likely[at] = std::isfinite(v) ? v : 0;
     }
-    for (std::size_t f = 0; f < ids.size(); ++f) {
+    for (std::size_t f = 0; f < h.ids.size(); ++f) {
       RawFish& fish = append_frame(track.fish[f], t, csv, row.front());
-      for (std::size_t k = 0; k < order.size(); ++k)
-        fish.points.push_back(likely[f][k] < desc.likelihood ? Vec3d{kNaN, kNaN, kNaN} : frame[f][k]);
+      for (std::size_t k = 0; k < k_count; ++k) {
+        const std::size_t at = f * k_count + k;
+        fish.points.push_back(likely[at] < desc.likelihood ? Vec3d{kNaN, kNaN, kNaN} : frame[at]);
+      }
     }
   } while (csv.next(row));
   return track;

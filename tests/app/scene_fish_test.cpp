@@ -81,13 +81,13 @@ TEST(SceneFish, GltfRoundTripKeepsTheTextures) {
 }
 
 // A body axis the scene does not size gets the control points its gait's
-// wave needs (the default shot's wave of one body length needs 7, where five
-// carry 1.86); one the scene sizes is kept, with the warning that says how
-// many it needs.
+// wave needs (the default shot's wave of one body length needs 9 to be
+// carried within 10 %, where five carry 1.86 and seven 1.14); one the scene
+// sizes is kept, with the warning that says how many it needs.
 TEST(SceneFish, BodyAxisGetsTheControlPointsItsWaveNeedsUnlessGiven) {
   const std::string tuna = std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json";
   const SceneFish chosen = make_scene_fish(load_scene(tuna).fish);
-  EXPECT_EQ(chosen.rig.spec.control_points, 7);
+  EXPECT_EQ(chosen.rig.spec.control_points, 9);
   EXPECT_FALSE(wave_warning(chosen.rig));
 
   const Scene given =
@@ -97,7 +97,7 @@ TEST(SceneFish, BodyAxisGetsTheControlPointsItsWaveNeedsUnlessGiven) {
   EXPECT_EQ(kept.rig.spec.control_points, 5);
   const std::optional<std::string> warning = wave_warning(kept.rig);
   ASSERT_TRUE(warning);
-  EXPECT_NE(warning->find("give fish.axis.control_points 7 or more"), std::string::npos) << *warning;
+  EXPECT_NE(warning->find("give fish.axis.control_points 9 or more"), std::string::npos) << *warning;
 }
 
 // A model file in centimetres (the procedural tuna written 100 times too

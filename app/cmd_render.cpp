@@ -3,13 +3,18 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <limits>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "app/commands.h"
 #include "app/camera_path.h"
@@ -48,12 +53,32 @@ void apply_overrides(const RenderArgs& a, Scene& scene) {
       if (a.format == f.name) scene.format = f.value;
 }
 
-// On a terminal: one status line, rewritten in place, with a bar and ETA.
-// Otherwise: one log line per frame.
+// On a terminal: one status line, rewritten in place, with a bar and ETA,
+// moving within a frame too. Otherwise: one log line per frame, and one at
+// least every 10 s while a long frame renders.
 class Progress {
  public:
-  Progress(std::size_t total, bool quiet) : total_(total), quiet_(quiet), tty_(::isatty(STDERR_FILENO)) {}
+  // `adaptive_threshold` > 0: the samples adaptive sampling took are reported, of `spp` a pixel at most.
+  Progress(std::size_t total, bool quiet, double adaptive_threshold, int spp)
+      : total_(total), quiet_(quiet), tty_(::isatty(STDERR_FILENO)), threshold_(adaptive_threshold), spp_(spp) {
+    if (!quiet_) ticker_ = std::thread([this] { tick(); });
+  }
+  ~Progress() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      ending_ = true;
+    }
+    wake_.notify_all();
+    if (ticker_.joinable()) ticker_.join();
+  }
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+  // What the renderer writes the frame in flight's share into (JobOptions::frame_progress).
+  std::atomic<float>* share() { return &share_; }
+
   void frame(const FrameReport& r) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    last_line_ = std::chrono::steady_clock::now();
     ++done_;
     if (r.outcome != FrameOutcome::rendered) {
       ++skipped_;
@@ -68,6 +93,8 @@ class Progress {
     if (quiet_) return;
     const double eta = elapsed_ / double(rendered_) * double(total_ - done_);
     const double msps = double(r.stats.camera_paths) / (r.render_ms * 1e3);
+    samples_ += double(r.stats.camera_paths), pixels_ += double(r.stats.pixels);
+    fewest_ = std::min(fewest_, r.stats.fewest_samples), most_ = std::max(most_, r.stats.most_samples);
     if (tty_) {
       constexpr int kWidth = 24;
       const int filled = int(kWidth * done_ / std::max<std::size_t>(1, total_));
@@ -79,25 +106,73 @@ class Progress {
     } else {
       const std::string denoise =
           r.denoise_ms > 0 ? ", denoise " + std::to_string(int(r.denoise_ms + 0.5)) + " ms" : "";
+      char spp[96] = "";
+      if (threshold_ > 0)
+        std::snprintf(spp, sizeof spp, "  spp %.1f (%d to %d)", mean_samples(r), r.stats.fewest_samples,
+                      r.stats.most_samples);
       std::fprintf(stderr,
                    "frame %4d  %zu/%zu  %.2f s (deform %.0f ms, bvh %.0f ms, render %.0f ms%s, write %.0f ms)"
-                   "  %.2f Msamples/s  eta %.0f s\n",
+                   "  %.2f Msamples/s%s  eta %.0f s\n",
                    r.frame, done_, total_, seconds, r.deform_ms, r.bvh_ms, r.render_ms, denoise.c_str(), r.write_ms,
-                   msps, eta);
+                   msps, spp, eta);
     }
     std::fflush(stderr);
   }
-  void finish(bool complete) const {
+  void finish(bool complete) {
+    const std::lock_guard<std::mutex> lock(mutex_);
     if (tty_ && !quiet_ && done_ < total_) std::fprintf(stderr, "\n");
-    if (!quiet_)
-      std::fprintf(stderr, "finray: %s, %zu frame(s) rendered in %.1f s, %zu skipped\n", complete ? "done" : "stopped",
-                   rendered_, elapsed_, skipped_);
+    if (quiet_) return;
+    std::fprintf(stderr, "finray: %s, %zu frame(s) rendered in %.1f s, %zu skipped\n", complete ? "done" : "stopped",
+                 rendered_, elapsed_, skipped_);
+    if (threshold_ > 0 && rendered_ > 0) adaptive_summary();
   }
 
  private:
+  // Twice a second: the bar redrawn with the frame in flight's share (a
+  // terminal), or a line when 10 s have passed without one (a log).
+  void tick() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!wake_.wait_for(lock, std::chrono::milliseconds(500), [this] { return ending_; })) {
+      const float share = share_.load(std::memory_order_relaxed);
+      if (done_ >= total_ || share <= 0 || share >= 1) continue;
+      const auto now = std::chrono::steady_clock::now();
+      if (tty_) {
+        constexpr int kWidth = 24;
+        const int filled = int(kWidth * (double(done_) + share) / double(std::max<std::size_t>(1, total_)));
+        std::fprintf(stderr, "\r\033[K[%s%s] %zu/%zu  frame in flight %.0f%%", std::string(std::size_t(filled), '#').c_str(),
+                     std::string(std::size_t(kWidth - filled), '.').c_str(), done_, total_, 100.0 * share);
+      } else if (now - last_line_ >= std::chrono::seconds(10)) {
+        std::fprintf(stderr, "frame %zu/%zu in flight: %.0f%% of its samples traced\n", done_ + 1, total_, 100.0 * share);
+        last_line_ = now;
+      }
+      std::fflush(stderr);
+    }
+  }
+  // A frame's samples a pixel: its samples over its pixels (every pixel takes one at least).
+  double mean_samples(const FrameReport& r) const { return r.stats.pixels > 0 ? double(r.stats.camera_paths) / double(r.stats.pixels) : 0; }
+  // What adaptive sampling took, and why it saved little where it did.
+  void adaptive_summary() const {
+    const double mean = pixels_ > 0 ? samples_ / pixels_ : 0, saved = 1 - mean / spp_;
+    std::fprintf(stderr, "finray: adaptive sampling took %.1f samples a pixel on average (%d to %d) of %d: %.0f%% saved\n",
+                 mean, fewest_, most_, spp_, 100 * saved);
+    if (saved < 0.1)
+      std::fprintf(stderr,
+                   "finray: the noise of most pixels stayed above the threshold (%g of their value) to the last "
+                   "sample: raise --noise-threshold, or give --spp fewer samples\n",
+                   threshold_);
+  }
   std::size_t total_, done_ = 0, rendered_ = 0, skipped_ = 0;
   bool quiet_, tty_;
-  double elapsed_ = 0;
+  double threshold_;
+  int spp_;
+  double elapsed_ = 0, samples_ = 0, pixels_ = 0;
+  int fewest_ = std::numeric_limits<int>::max(), most_ = 0;
+  std::atomic<float> share_{0};
+  std::mutex mutex_;  // the lines written, and what they say
+  std::condition_variable wake_;
+  bool ending_ = false;
+  std::chrono::steady_clock::time_point last_line_ = std::chrono::steady_clock::now();
+  std::thread ticker_;
 };
 
 // Ctrl-C (or SIGTERM) once: finish the frame in flight, then stop. Twice: stop
@@ -151,13 +226,15 @@ int run_render(const RenderArgs& args) {
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
 
+  Progress progress(frames.size(), args.quiet, scene.settings.adaptive.noise_threshold, scene.settings.spp);
   const JobOptions options{.threads = args.threads,
                            .skip_existing = args.skip_existing,
                            // A preview's own folder holds previews alone: each replaces the last.
                            .overwrite = args.overwrite || (args.preview && args.out.empty() && !args.skip_existing),
                            .stale_claim_s = args.claim_timeout_s,
                            .stop = &g_stop,
-                           .abort = &g_abort};
+                           .abort = &g_abort,
+                           .frame_progress = progress.share()};
   // Everything that can be wrong with the input is found before anything is written.
   const SceneFish fish = make_scene_fish(scene.fish);
   const swim::Rig& rig = fish.rig;
@@ -171,8 +248,6 @@ int run_render(const RenderArgs& args) {
         scene.settings.width, scene.settings.height, scene.settings.spp, scene.output_dir.string().c_str(),
         shard.count > 1 ? (" (shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + ")").c_str()
                         : "");
-  Progress progress(frames.size(), args.quiet);
-
   const bool complete =
       frames.empty() || render_frames(scene, rig, frames, options, [&](const FrameReport& r) { progress.frame(r); });
   progress.finish(complete);

@@ -88,6 +88,21 @@ std::vector<std::string> option_names(const CLI::App& app) {
   return names;
 }
 
+// "did you mean" for a mistyped option: the words other renderers use for
+// an option first (--samples for --spp), then the nearest spelling.
+std::string option_suggestion(const std::string& word, const std::vector<std::string>& names) {
+  static const std::pair<const char*, const char*> kOtherWords[] = {
+      {"--samples", "--spp"},    {"--sample", "--spp"},      {"--samples-per-pixel", "--spp"}, {"-s", "--spp"},
+      {"--resolution", "--size"}, {"--res", "--size"},       {"--width", "--size"},            {"--height", "--size"},
+      {"--output", "--out"},     {"-o", "--out"},            {"--dir", "--out"},               {"--frame", "--frames"},
+      {"--range", "--frames"},   {"--jobs", "--threads"},    {"-j", "--threads"},              {"--force", "--overwrite"},
+      {"--resume", "--skip-existing"}, {"--mp4", "--video"}, {"--movie", "--video"}};
+  for (const auto& [other, ours] : kOtherWords)
+    if (word == other && std::find(names.begin(), names.end(), ours) != names.end())
+      return std::string(" (did you mean ") + ours + "?)";
+  return suggestion(word, names);
+}
+
 // Usage errors in one line each, naming what was wrong: CLI11's own words
 // for most, finray's for a value a validator refused and for unknown
 // commands and options (with the nearest as a suggestion).
@@ -105,7 +120,7 @@ int usage_error(const CLI::App& cli, const CLI::ParseError& e) {
     if (app == &cli && !first.empty() && first[0] != '-')
       what = "no command \"" + first + "\"" + suggestion(first, subcommand_names(cli));
     else if (!first.empty() && first[0] == '-')
-      what = "no option " + first + suggestion(first.substr(0, first.find('=')), option_names(*app));
+      what = "no option " + first + option_suggestion(first.substr(0, first.find('=')), option_names(*app));
     else what = "unexpected argument \"" + first + "\"";
   } else if (dynamic_cast<const CLI::RequiredError*>(&e) && what == "A subcommand is required") {
     const std::vector<std::string> commands = subcommand_names(*app), extra = app->remaining();

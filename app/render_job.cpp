@@ -200,7 +200,8 @@ render::RenderedFrame FrameRenderer::trace(const FrameRequest& request, const sw
 
   t = std::chrono::steady_clock::now();
   render::RenderedFrame out =
-      renderer_.render(camera, lights, request.settings, std::uint32_t(request.frame), request.extras, request.cancel);
+      renderer_.render(camera, lights, request.settings, std::uint32_t(request.frame), request.extras, request.cancel,
+                       request.progress);
   report.render_ms = ms_since(t);
   report.stats = out.stats;
   return out;
@@ -284,7 +285,8 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
       rendered = renderer.render({.frame = frame,
                                   .settings = scene.settings,
                                   .extras = {.layers = exr || scene.denoise, .split = scene.denoise},
-                                  .cancel = options.abort},
+                                  .cancel = options.abort,
+                                  .progress = options.frame_progress},
                                  report);
     } catch (const render::Cancelled&) {
       return false;

@@ -42,6 +42,7 @@ struct JobOptions {
   double stale_claim_s = 6 * 3600;           // a claim older than this is taken over
   const std::atomic<bool>* stop = nullptr;   // raised: finish the frame in flight, then stop
   const std::atomic<bool>* abort = nullptr;  // raised: stop at once, writing nothing more
+  std::atomic<float>* frame_progress = nullptr;  // the frame in flight's share traced, 0 to 1
 };
 
 // One frame to render: which, how, what besides the image, and a flag that cancels it.
@@ -50,6 +51,7 @@ struct FrameRequest {
   render::RenderSettings settings;
   render::FrameExtras extras;
   const std::atomic<bool>* cancel = nullptr;  // raised: render::Cancelled is thrown
+  std::atomic<float>* progress = nullptr;     // the share of the frame's samples traced (Renderer::render)
 };
 
 // The renderer with the scene's fish in it (or its school's, each an

@@ -91,6 +91,7 @@ class FrameSampler {
     std::vector<PixelSeed> seeds;
     std::vector<Sampler> samplers;
     std::uint64_t rays = 0, paths = 0;
+    int fewest = std::numeric_limits<int>::max(), most = 0;  // samples a pixel took
     Work() { seeds.reserve(kTile), samplers.reserve(kTile); }
   };
 
@@ -98,6 +99,7 @@ class FrameSampler {
   void render_row(int x0, int y, int n, Work& work) {
     PixelSum sums[kTile];
     sample_row(x0, y, n, sums, work);
+    for (int i = 0; i < n; ++i) work.fewest = std::min(work.fewest, sums[i].samples), work.most = std::max(work.most, sums[i].samples);
     store_row(x0, y, n, sums);
   }
 
@@ -351,7 +353,8 @@ std::vector<std::string> Renderer::part_names() const {
 }
 
 RenderedFrame Renderer::render(const Camera& camera, const Lights& lights, const RenderSettings& settings,
-                               std::uint32_t frame, FrameExtras extras, const std::atomic<bool>* cancel) const {
+                               std::uint32_t frame, FrameExtras extras, const std::atomic<bool>* cancel,
+                               std::atomic<float>* progress) const {
   if (!committed_) throw std::logic_error("Renderer::render before commit()");
   if (settings.width <= 0 || settings.height <= 0 || settings.spp <= 0 || settings.max_depth < 0)
     throw std::invalid_argument("render settings need a positive size and sample count");
@@ -384,21 +387,29 @@ RenderedFrame Renderer::render(const Camera& camera, const Lights& lights, const
   const PreparedLights prepared = prepare_lights(lights, world_->medium);
   FrameSampler sampler(*world_, prepared, rays_of, settings, frame, moving, out, variance, layers, split);
   std::atomic<std::uint64_t> total_rays{0}, total_paths{0};
+  std::atomic<int> fewest{std::numeric_limits<int>::max()}, most{0};
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+  std::atomic<int> tiles_done{0};
+  if (progress) progress->store(0);
   tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y), [&](const tbb::blocked_range<int>& tiles) {
     FrameSampler::Work work;
     for (int tile = tiles.begin(); tile < tiles.end(); ++tile) {
       if (cancel && cancel->load(std::memory_order_relaxed)) break;
       const int x0 = tile % tiles_x * kTile, y0 = tile / tiles_x * kTile;
       for (int y = y0; y < std::min(h, y0 + kTile); ++y) sampler.render_row(x0, y, std::min(w - x0, kTile), work);
+      if (progress) progress->store(float(++tiles_done) / float(tiles_x * tiles_y), std::memory_order_relaxed);
     }
     total_rays += work.rays;
     total_paths += work.paths;
+    for (int f = fewest.load(); work.fewest < f && !fewest.compare_exchange_weak(f, work.fewest);) {}
+    for (int m = most.load(); work.most > m && !most.compare_exchange_weak(m, work.most);) {}
   });
 
   if (cancel && cancel->load()) throw Cancelled();
   out.stats.camera_paths = total_paths;
   out.stats.rays = total_rays;
+  out.stats.pixels = pixels;
+  out.stats.fewest_samples = std::min(fewest.load(), most.load()), out.stats.most_samples = most;
   out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.camera_in_medium = world_->medium && world_->medium->region.contains(camera.position);
   return out;

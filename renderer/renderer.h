@@ -18,9 +18,11 @@
 namespace finray::render {
 
 struct RenderStats {
-  std::uint64_t camera_paths = 0;  // pixels x spp
+  std::uint64_t camera_paths = 0;  // the samples taken (pixels x spp, or fewer under adaptive sampling)
   std::uint64_t rays = 0;          // closest-hit and shadow rays
   double seconds = 0;              // wall time of render()
+  std::uint64_t pixels = 0;                  // in the image
+  int fewest_samples = 0, most_samples = 0;  // taken by a pixel: the range adaptive sampling chose
 };
 
 // What a render makes besides the image, when asked.
@@ -85,9 +87,11 @@ class Renderer {
 
   // Renders one frame. `frame` seeds the sampler together with settings.seed.
   // When `cancel` becomes true, the tiles not yet started are skipped and
-  // Cancelled is thrown.
+  // Cancelled is thrown. `progress`, when given, holds the share of the
+  // frame's tiles done, from 0 to 1, as they finish (for a progress bar).
   RenderedFrame render(const Camera& camera, const Lights& lights, const RenderSettings& settings, std::uint32_t frame,
-                       FrameExtras extras = {}, const std::atomic<bool>* cancel = nullptr) const;
+                       FrameExtras extras = {}, const std::atomic<bool>* cancel = nullptr,
+                       std::atomic<float>* progress = nullptr) const;
 
  private:
   std::uint32_t add(Mesh mesh, bool deformable, bool moving, bool instanced);

@@ -336,6 +336,10 @@ TEST(Cli, UsageErrorsSpeakPlainlyAndSuggest) {
   expect({"rendr", scene}, "finray: no command \"rendr\" (did you mean render?)");
   expect({"bench", "rendr"}, "finray bench: no command \"rendr\" (did you mean render?)");
   expect({"render", scene, "--fames", "0"}, "finray render: no option --fames (did you mean --frames?)");
+  // Other renderers' words for an option.
+  expect({"render", scene, "--sample", "4"}, "finray render: no option --sample (did you mean --spp?)");
+  expect({"render", scene, "--resolution", "64x36"}, "finray render: no option --resolution (did you mean --size?)");
+  expect({"render", scene, "-o", out}, "finray render: no option -o (did you mean --out?)");
   expect({"render"}, "finray render: no scene file given: finray render SCENE.json");
   expect({}, "finray: no command given: finray render|validate|info|stats|report|bench|figures|export|fish-from-photo");
   EXPECT_FALSE(fs::exists(out));
@@ -634,6 +638,30 @@ TEST(Cli, ASwimExportedAsMidlinesReplaysAndStatsMeasuresIt) {
                         "bad.csv:3:7: error: \"two\" in column \"y\" is not a number");
   expect_option_refused(run({"export", replay.string(), "--midlines", "a.csv", "--gltf", "a.glb"}, dir.path), "export",
                         "give one output");
+}
+
+// Under adaptive sampling the render says how many samples it took, and why
+// a threshold saved nothing when it did not.
+TEST(Cli, AdaptiveSamplingSaysWhatItTook) {
+  TempDir dir("adaptive");
+  const fs::path scene = tiny_scene(dir.path, 64);
+  const Result r = run({"render", scene.string(), "--frames", "0", "--noise-threshold", "0.05", "--out",
+                        (dir.path / "a").string()},
+                       dir.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("spp "), std::string::npos) << r.err;
+  const std::size_t at = r.err.find("finray: adaptive sampling took ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const double mean = std::stod(r.err.substr(at + 31));
+  EXPECT_GE(mean, 32);  // every pixel takes the first 32
+  EXPECT_LE(mean, 64);
+  // A threshold no pixel meets saves nothing, and the render says why.
+  const Result none = run({"render", scene.string(), "--frames", "0", "--noise-threshold", "0.000001", "--out",
+                           (dir.path / "b").string()},
+                          dir.path);
+  ASSERT_EQ(none.status, 0) << none.err;
+  EXPECT_NE(none.err.find("(64 to 64) of 64: 0% saved"), std::string::npos) << none.err;
+  EXPECT_NE(none.err.find("stayed above the threshold"), std::string::npos) << none.err;
 }
 
 }  // namespace

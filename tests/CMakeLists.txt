@@ -67,6 +67,8 @@ set_tests_properties(gltf.blender_import PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 
 
 # The layers include only the layers below them (docs/architecture.md).
 add_test(NAME layers.include_only_lower_layers COMMAND ${PROJECT_SOURCE_DIR}/tests/layers_test.sh ${PROJECT_SOURCE_DIR})
+# The test inventory names every test file (docs/tests.md).
+add_test(NAME docs.test_inventory COMMAND ${PROJECT_SOURCE_DIR}/tests/docs_test.sh ${PROJECT_SOURCE_DIR})
 
 # The deployment templates: the Slurm job array on a real one-node Slurm
 # (skipped, with its reason, where Slurm cannot start), and the Kubernetes

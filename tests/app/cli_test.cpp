@@ -350,15 +350,16 @@ TEST(Cli, UsageErrorsSpeakPlainlyAndSuggest) {
   EXPECT_NE(run({"render", "--help"}, dir.path).out.find("0, the default: every core"), std::string::npos);
 }
 
-// Every scene the README and --help name is in the repository and
-// validates on its own (no ../shared, no model that only this machine has).
+// Every scene the README, docs/usage.md and --help name is in the repository
+// and validates on its own (no ../shared, no model that only this machine has).
 TEST(Cli, EveryScenePeopleAreShownIsHereAndValidates) {
   TempDir dir("shown");
   const fs::path source = FINRAY_SOURCE_DIR;
   std::set<std::string> scenes;
   // (Not a quoted error's "scenes/shot.json:12:7": an example of a message.)
   const std::regex named(R"((scenes/[A-Za-z0-9_/.-]+\.json)(?!:\d))");
-  for (const std::string& text : {run({"--help"}, dir.path).out, slurp(source / "README.md")})
+  for (const std::string& text :
+       {run({"--help"}, dir.path).out, slurp(source / "README.md"), slurp(source / "docs/usage.md")})
     for (auto m = std::sregex_iterator(text.begin(), text.end(), named); m != std::sregex_iterator(); ++m)
       scenes.insert((*m)[1].str());
   EXPECT_GE(scenes.size(), 5u);

@@ -566,7 +566,7 @@ TEST(Cli, ReportPageLoadsDrawsTheFishAndCarriesTheStats) {
   const Result stats = run({"stats", scene.string(), "--json"}, dir.path);
   ASSERT_EQ(stats.status, 0);
   const nlohmann::json j = nlohmann::json::parse(stats.out);
-  for (const char* series : {"tail_amplitude", "head_amplitude", "fin_root_max_displacement"}) {
+  for (const char* series : {"tail_amplitude", "head_amplitude"}) {
     const std::size_t at = dom.find(std::string("data-series=\"") + series + "\"");
     ASSERT_NE(at, std::string::npos) << series;
     std::vector<double> values;
@@ -577,6 +577,16 @@ TEST(Cli, ReportPageLoadsDrawsTheFishAndCarriesTheStats) {
       EXPECT_EQ(values[k], j["frames"][k][series].get<double>()) << series;
   }
   EXPECT_NE(dom.find("data-series=\"amplitude_profile\""), std::string::npos);
+  // The legend names each series beside its swatch.
+  EXPECT_TRUE(std::regex_search(dom, std::regex(R"(<line [^>]*stroke="#c0392b"[^>]*stroke-width="3"[^>]*>(</line>)?\s*<text [^>]*data-legend="tail")")))
+      << "no swatch before the legend \"tail\"";
+  // What is kept by construction is said in a line, not plotted as rounding noise.
+  for (const char* kept : {"body_length_change", "fin_root_max_displacement"}) {
+    EXPECT_EQ(dom.find(std::string("data-series=\"") + kept + "\""), std::string::npos) << kept;
+    const std::size_t at = dom.find(std::string("data-floor=\"") + kept + "\"");
+    ASSERT_NE(at, std::string::npos) << kept;
+    EXPECT_NE(dom.find("kept within", at), std::string::npos) << kept;
+  }
   EXPECT_NE(dom.find("Frame times (ms, from the EXR frames)"), std::string::npos);
   EXPECT_NE(dom.find("frame_0005.png"), std::string::npos);  // the flipbook's last frame
 }

@@ -254,6 +254,19 @@ InspectCommands add_inspect(CLI::App& cli, Args& a) {
   stats_cmd->add_option("scene", a.stats.scene, "Scene file (JSON)")->required();
   stats_cmd->add_option("--frames", a.stats.frames, "Frames to measure (default: all)");
   stats_cmd->add_flag("--json", a.stats.json, "Print JSON");
+  stats_cmd->footer(
+      "The columns, per frame (L: body lengths):\n"
+      "  phase         the body wave's phase, radians, accumulated (it never runs backwards)\n"
+      "  body_length   the spine's length over the body, metres; change: against the rest pose\n"
+      "  edge_stretch  RMS of |e'|/|e| - 1 over the mesh's edges: how much the skin stretches\n"
+      "  control_edge  the largest change of a control-polygon edge's length, relative\n"
+      "  tail_amp, head_amp  half the peak-to-peak sideways swing of the tail tip and the snout, L\n"
+      "  wavelen       the body wave's length measured along the spine, L (the gait asks its own)\n"
+      "  beat_hz, St   tail beats a second; the Strouhal number f 2A / U (- for a fish in place)\n"
+      "  fin_root      metres the fins' roots moved off the body (rounding: they are carried by it)\n"
+      "  fin_frac      the share of a fin's vertices its own motion moved more than 1 % of its length\n"
+      "  track_error   a replayed fish (--json; the table's last line): its body's RMS distance from the tracks, L\n"
+      "A school prints polarisation, nearest-neighbour distances, gaps and speeds (docs/schools.md).");
 
   CLI::App* report_cmd = cli.add_subcommand("report", "Write one HTML page of the shot: frames, the fish in 3D, plots");
   report_cmd->add_option("scene", a.report.scene, "Scene file (JSON)")->required();

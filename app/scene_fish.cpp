@@ -1,7 +1,5 @@
 #include "app/scene_fish.h"
 
-#include "swim/track.h"
-
 #include <cstdio>
 #include <memory>
 #include <stdexcept>

@@ -83,7 +83,9 @@ double round_trip(const std::string& file, TrackFormat format, const std::string
   std::vector<PosedFrame> written = posed_frames(scene, fish, 11);
   spoil(written, noise * fish.rig.model.length, missing, 7);
   const PosedFish posed{"1", written};
-  const fs::path track = scratch(fs::path(file).stem().string() + "_" + name_in(kTrackFormats, format) + ".csv");
+  // Named apart for each test that writes it: ctest runs the tests at once.
+  const fs::path track = scratch(fs::path(file).stem().string() + "_" + name_in(kTrackFormats, format) +
+                                 (noise > 0 ? "_noisy" : "") + ".csv");
   write(track, write_track({&posed, 1}, format, scene.frame_rate));
   // The replay names the file and nothing else of it.
   const std::string text = "{\"extends\": \"" + (base.empty() ? kScenes / file : fs::path(base)).string() +

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
@@ -14,8 +13,6 @@
 
 namespace finray::swim {
 namespace {
-
-bool finite(Vec3d p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
 // The n×n symmetric positive definite system A x = b of half-bandwidth w
 // (A_ij = 0 for |i - j| > w) solved by Cholesky, for three right-hand sides
@@ -45,13 +42,22 @@ void cholesky_solve(std::vector<double>& a, std::vector<Vec3d>& b, std::size_t n
   }
 }
 
-// The times the shot samples a replay at: every frame (and a frame's
-// shutter either side), at `rate` samples a second.
-std::vector<double> sample_times(int frames, double frame_rate, double rate) {
+// Times `step` apart from `start` to `end` (within half a step).
+std::vector<double> uniform_times(double start, double end, double step) {
   std::vector<double> t;
-  const double step = 1 / rate, end = (frames + 1) / frame_rate;
-  for (double x = -1 / frame_rate; x <= end + 0.5 * step; x = t.size() * step - 1 / frame_rate) t.push_back(x);
+  for (double x = start; x <= end + 0.5 * step; x = start + double(t.size()) * step) t.push_back(x);
   return t;
+}
+
+// Row `time` of a table sampled every `step` seconds from `start`, `width`
+// values a row: linearly between rows, clamped to the table.
+std::vector<Vec3d> row_at(std::span<const Vec3d> table, std::size_t width, double start, double step, double time) {
+  const std::size_t rows = table.size() / width;
+  const double x = std::clamp((time - start) / step, 0.0, double(rows - 1));
+  const std::size_t i = std::min(std::size_t(x), rows - 1), j = std::min(i + 1, rows - 1);
+  std::vector<Vec3d> p(width);
+  for (std::size_t c = 0; c < width; ++c) p[c] = lerp(table[i * width + c], table[j * width + c], x - double(i));
+  return p;
 }
 
 }  // namespace
@@ -155,7 +161,8 @@ TrackReplay make_replay(const Rig& rig, const TrackedFish& fish, int frames, dou
     for (std::size_t s = 0; s < r.trajectory.steps(); ++s) r.tracked.push_back(to_double(r.trajectory.at(0, s).position));
     return r;
   }
-  const std::vector<double> times = sample_times(frames, frame_rate, frame_rate);
+  // Every frame of the shot, and a frame's shutter either side.
+  const std::vector<double> times = uniform_times(-1 / frame_rate, (frames + 1) / frame_rate, 1 / frame_rate);
   r.start = times.front(), r.step = 1 / frame_rate;
   const std::vector<double> u = fish.stations.empty() ? midline_stations(fish) : fish.stations;
   r.tracked = resample(fish, times, options, r.report);
@@ -175,33 +182,26 @@ TrackReplay make_replay(const Rig& rig, const TrackedFish& fish, int frames, dou
       std::copy(p.begin(), p.end(), r.axis.begin() + std::ptrdiff_t(s * n));
     }
   });
-  std::vector<double> lengths;
-  for (std::size_t s = 0; s < times.size(); ++s) {
-    double l = 0;
-    for (std::size_t j = 0; j + 1 < k; ++j) l += distance(r.tracked[s * k + j], r.tracked[s * k + j + 1]);
-    lengths.push_back(l);
-  }
-  r.report.median_length = median(lengths);
   return r;
 }
 
 SchoolTracks trajectory_tracks(std::span<const TrackedFish> fish, double start, double end, double step,
                                const TrackOptions& options, std::vector<TrackReport>& reports) {
-  std::vector<double> times;
-  for (double t = start; t <= end + 0.5 * step; t = start + double(times.size()) * step) times.push_back(t);
+  const std::vector<double> times = uniform_times(start, end, step);
   const std::size_t n = fish.size(), steps = times.size();
   std::vector<SchoolFish> all(n * steps);
   reports.assign(n, {});
   for (std::size_t f = 0; f < n; ++f) {
     // A midline's middle point stands for the fish.
-    TrackedFish middle = fish[f];
-    if (middle.points > 1) {
-      middle.points = 1;
-      middle.positions.clear();
-      for (std::size_t i = 0; i < fish[f].frames(); ++i)
-        middle.positions.push_back(fish[f].positions[i * std::size_t(fish[f].points) + std::size_t(fish[f].points / 2)]);
+    const TrackedFish* track = &fish[f];
+    TrackedFish middle;
+    if (track->points > 1) {
+      middle = {.id = track->id, .times = track->times, .points = 1, .positions = {}, .headings = track->headings};
+      for (std::size_t i = 0; i < track->frames(); ++i)
+        middle.positions.push_back(track->positions[i * std::size_t(track->points) + std::size_t(track->points / 2)]);
+      track = &middle;
     }
-    const std::vector<Vec3d> p = resample(middle, times, options, reports[f]);
+    const std::vector<Vec3d> p = resample(*track, times, options, reports[f]);
     Vec3f heading = {-1, 0, 0};
     double swum = 0;
     for (std::size_t s = 0; s < steps; ++s) {
@@ -209,11 +209,13 @@ SchoolTracks trajectory_tracks(std::span<const TrackedFish> fish, double start, 
                       (times[std::min(s + 1, steps - 1)] - times[s == 0 ? 0 : s - 1]);
       const double speed = length(v);
       // The motion's direction where the fish moves (more than a hundredth of a metre a second), else the tracker's.
-      const std::size_t tracked = std::size_t(std::lower_bound(fish[f].times.begin(), fish[f].times.end(), times[s]) -
-                                              fish[f].times.begin());
-      const bool given = !fish[f].headings.empty() && tracked < fish[f].frames() && finite(fish[f].headings[tracked]);
-      if (speed > 0.01) heading = to_float(v / speed);
-      else if (given) heading = to_float(normalize(fish[f].headings[tracked]));
+      if (speed > 0.01) {
+        heading = to_float(v / speed);
+      } else if (!track->headings.empty()) {
+        const auto at = std::lower_bound(track->times.begin(), track->times.end(), times[s]);
+        const std::size_t i = std::size_t(at - track->times.begin());
+        if (i < track->frames() && isfinite(track->headings[i])) heading = to_float(normalize(track->headings[i]));
+      }
       if (s > 0) swum += distance(p[s], p[s - 1]);
       all[s * n + f] = {to_float(p[s]), heading, float(speed), float(swum)};
     }
@@ -243,21 +245,11 @@ double replay_error(const Rig& rig, const FishPose& pose, double time) {
 }
 
 std::vector<Vec3d> replay_axis(const TrackReplay& r, double time) {
-  const std::size_t n = std::size_t(r.control_points), samples = r.axis.size() / n;
-  const double x = std::clamp((time - r.start) / r.step, 0.0, double(samples - 1));
-  const std::size_t i = std::min(std::size_t(x), samples - 1), j = std::min(i + 1, samples - 1);
-  std::vector<Vec3d> p(n);
-  for (std::size_t c = 0; c < n; ++c) p[c] = lerp(r.axis[i * n + c], r.axis[j * n + c], x - double(i));
-  return p;
+  return row_at(r.axis, std::size_t(r.control_points), r.start, r.step, time);
 }
 
 std::vector<Vec3d> replay_tracked(const TrackReplay& r, double time) {
-  const std::size_t k = std::size_t(r.points), samples = r.samples();
-  const double x = std::clamp((time - r.start) / r.step, 0.0, double(samples - 1));
-  const std::size_t i = std::min(std::size_t(x), samples - 1), j = std::min(i + 1, samples - 1);
-  std::vector<Vec3d> p(k);
-  for (std::size_t c = 0; c < k; ++c) p[c] = lerp(r.tracked[i * k + c], r.tracked[j * k + c], x - double(i));
-  return p;
+  return row_at(r.tracked, std::size_t(r.points), r.start, r.step, time);
 }
 
 }  // namespace finray::swim

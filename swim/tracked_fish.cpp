@@ -8,8 +8,6 @@
 namespace finray::swim {
 namespace {
 
-bool finite(Vec3d p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
-
 void check_times(std::span<const double> times, const char* what) {
   for (std::size_t i = 1; i < times.size(); ++i)
     if (!(times[i] > times[i - 1]))
@@ -23,7 +21,7 @@ std::vector<Vec3d> bridged(const TrackedFish& fish, int k, TrackReport& report) 
   std::vector<Vec3d> out(n);
   long last = -1;  // the last frame seen
   for (std::size_t i = 0; i <= n; ++i) {
-    const bool seen = i < n && finite(fish.positions[i * std::size_t(fish.points) + std::size_t(k)]);
+    const bool seen = i < n && isfinite(fish.positions[i * std::size_t(fish.points) + std::size_t(k)]);
     if (i < n && !seen) continue;
     if (i < n) out[i] = fish.positions[i * std::size_t(fish.points) + std::size_t(k)];
     const std::size_t from = std::size_t(last + 1);
@@ -83,7 +81,7 @@ std::vector<double> midline_stations(const TrackedFish& fish) {
   std::vector<std::vector<double>> chords(k - 1);
   for (std::size_t i = 0; i < fish.frames(); ++i) {
     const Vec3d* p = &fish.positions[i * k];
-    if (!std::all_of(p, p + k, finite)) continue;
+    if (!std::all_of(p, p + k, [](Vec3d q) { return isfinite(q); })) continue;
     for (std::size_t j = 0; j + 1 < k; ++j) chords[j].push_back(distance(p[j], p[j + 1]));
   }
   if (chords.empty() || chords[0].empty())

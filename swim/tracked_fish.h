@@ -40,7 +40,6 @@ struct TrackReport {
   double longest_gap = 0;               // seconds: the longest run of one point missing
   double longest_gap_at = 0;            // seconds: where it began
   double start = 0, end = 0;            // the tracked time range
-  double median_length = 0;             // metres: the midline's median length over the frames (0: a trajectory)
 };
 
 // The places of a midline's points along the body, snout 0 to tail tip 1:

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <numbers>
 #include <regex>
@@ -71,12 +72,12 @@ std::vector<std::string> split(const std::string& s, char by) {
 // The header's columns by role: the scene's mapping first, else the usual names.
 class Columns {
  public:
-  Columns(const std::vector<CsvCell>& header, const TrackDesc& desc, const CsvReader& csv) : header_(header) {
+  Columns(const std::vector<CsvCell>& header, const TrackDesc& desc, const CsvReader& csv)
+      : header_(header), desc_(&desc) {
     for (const auto& [role, name] : desc.columns)
       if (find_named(name) < 0)
         csv.fail(header.front(), "no column \"" + name + "\" (given for \"" + role + "\") in the header" +
                                      suggestion(name));
-    desc_ = &desc;
   }
   // The column of `role`, by the mapping or by any of `names` (case-insensitive); -1: none.
   int find(const std::string& role, std::initializer_list<std::string> names) const {
@@ -298,27 +299,37 @@ std::vector<std::pair<int, int>> numbered(const std::vector<CsvCell>& header, co
 const std::regex kNumberedX("x_?([0-9]{1,6})");
 const std::regex kAngle("(tail_)?(angle|segment|theta)_?([0-9]{1,6})");
 
-// A trajectory of several fish a row: x1, y1 [, z1], x2, y2, ... (idtracker.ai's layout), each fish its number.
-RawTrack read_wide(CsvReader& csv, std::vector<CsvCell>& row, const Clock& clock, const Columns& columns) {
-  const std::vector<CsvCell> header = row;
-  struct Fish { std::string id; int x, y, z; };
-  std::vector<Fish> fish;
-  RawTrack track;
+// Each numbered x column with the y (required) and z (optional) of its
+// number: a midline's points or a wide trajectory's fish (`what` names them).
+struct NumberedColumns {
+  int number, x, y, z;
+};
+std::vector<NumberedColumns> numbered_xyz(const std::vector<CsvCell>& header, const Columns& columns,
+                                          const CsvReader& csv, const char* what) {
+  std::vector<NumberedColumns> out;
   for (auto [n, c] : numbered(header, kNumberedX)) {
     const std::string k = std::to_string(n);
     const int y = columns.find("", {"y" + k, "y_" + k}), z = columns.find("", {"z" + k, "z_" + k});
-    if (y < 0) csv.fail(header[std::size_t(c)], "fish " + k + " has an x column but no y" + k);
-    fish.push_back({k, c, y, z});
-    track.three_d |= z >= 0;
+    if (y < 0) csv.fail(header[std::size_t(c)], std::string(what) + " " + k + " has an x column but no y" + k);
+    out.push_back({n, c, y, z});
   }
+  return out;
+}
+
+// A trajectory of several fish a row: x1, y1 [, z1], x2, y2, ... (idtracker.ai's layout), each fish its number.
+RawTrack read_wide(CsvReader& csv, std::vector<CsvCell>& row, const Clock& clock, const Columns& columns) {
+  const std::vector<CsvCell> header = row;
+  const std::vector<NumberedColumns> fish = numbered_xyz(header, columns, csv, "fish");
+  RawTrack track;
+  std::vector<std::string> ids;
+  for (const NumberedColumns& f : fish) track.three_d |= f.z >= 0, ids.push_back(std::to_string(f.number));
+  const auto at = [&](int c) { return c >= 0 ? csv.number(row[std::size_t(c)], header[std::size_t(c)].text) : 0; };
   std::size_t count = 0;
   while (csv.next(row)) {
     check_row(csv, row, header.size());
     const double t = clock.at(csv, row, count++);
-    for (const Fish& f : fish) {
-      const auto at = [&](int c) { return c >= 0 ? csv.number(row[std::size_t(c)], header[std::size_t(c)].text) : 0; };
-      frame_of(track, f.id, t, csv, row.front()).points.push_back({at(f.x), at(f.y), at(f.z)});
-    }
+    for (std::size_t i = 0; i < fish.size(); ++i)
+      frame_of(track, ids[i], t, csv, row.front()).points.push_back({at(fish[i].x), at(fish[i].y), at(fish[i].z)});
   }
   return track;
 }
@@ -333,12 +344,9 @@ RawTrack read_rows(CsvReader& csv, std::vector<CsvCell>& row, const TrackDesc& d
   std::vector<std::array<int, 3>> xyz;  // per point: its x, y, z columns (-1: none)
   std::vector<int> angles;
   if (format == TrackFormat::midline) {
-    for (auto [n, c] : numbered(header, kNumberedX)) {
-      const std::string k = std::to_string(n);
-      const int y = columns.find("", {"y" + k, "y_" + k}), z = columns.find("", {"z" + k, "z_" + k});
-      if (y < 0) csv.fail(header[std::size_t(c)], "point " + k + " has an x column but no y" + k);
-      xyz.push_back({c, y, z});
-      track.three_d |= z >= 0;
+    for (const NumberedColumns& p : numbered_xyz(header, columns, csv, "point")) {
+      xyz.push_back({p.x, p.y, p.z});
+      track.three_d |= p.z >= 0;
     }
     if (xyz.empty()) csv.fail(header.front(), "a midline file needs columns x0, y0, x1, y1, ... (snout first)");
   } else {

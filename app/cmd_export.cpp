@@ -38,6 +38,8 @@ int export_midlines(const ExportArgs& args, const Scene& scene) {
   swim::FishPose pose;
   if (scene.school) {
     const SceneSchool school = make_scene_school(scene, fish.rig);
+    std::vector<std::vector<MeshKeypoint>> keypoints;  // per kind
+    for (const swim::Rig& rig : school.rigs) keypoints.push_back(mesh_keypoints(rig));
     for (std::size_t i = 0; i < school.swimmers.size(); ++i) {
       const swim::Rig& rig = school.rigs[school.kind[i]];
       PosedFish& f = posed.emplace_back();
@@ -45,15 +47,16 @@ int export_midlines(const ExportArgs& args, const Scene& scene) {
       for (int frame : list) {
         const double time = frame / scene.frame_rate;
         pose_school_fish(school, i, time, pose);
-        f.frames.push_back(posed_frame(rig, pose, args.points, time, school.swimmers[i].scale));
+        f.frames.push_back(posed_frame(rig, keypoints[school.kind[i]], pose, args.points, time, school.swimmers[i].scale));
       }
     }
   } else {
     PosedFish& f = posed.emplace_back();
     f.id = scene.fish.tracked ? scene.fish.tracked->id : "";
+    const std::vector<MeshKeypoint> keypoints = mesh_keypoints(fish.rig);
     for (int frame : list) {
       swim::pose_into(fish.rig, swim::state_at(fish.rig, frame), pose);
-      f.frames.push_back(posed_frame(fish.rig, pose, args.points, frame / scene.frame_rate, 1));
+      f.frames.push_back(posed_frame(fish.rig, keypoints, pose, args.points, frame / scene.frame_rate, 1));
     }
   }
   const TrackFormat format = args.track_format == "keypoints"  ? TrackFormat::keypoints

@@ -27,17 +27,6 @@ std::uint32_t nearest_vertex(const Mesh& mesh, Vec3f p, std::span<const std::uin
   return best;
 }
 
-// The middle of the vertices of the mesh part `name`, posed (none: not there).
-std::optional<Vec3d> part_centre(const Mesh& mesh, std::span<const Vec3f> posed, const std::string& name) {
-  Vec3d sum{};
-  double n = 0;
-  for (std::size_t t = 0; t < triangle_count(mesh); ++t)
-    if (mesh.parts[mesh.triangle_part[t]].name == name)
-      for (int c = 0; c < 3; ++c) sum += to_double(posed[mesh.indices[3 * t + std::size_t(c)]]), n += 1;
-  if (n == 0) return std::nullopt;
-  return sum / n;
-}
-
 std::string number(double x) {
   char s[32];
   std::snprintf(s, sizeof s, "%.6f", x);
@@ -71,7 +60,33 @@ std::string point_name(std::size_t k, std::size_t count) {
 
 }  // namespace
 
-PosedFrame posed_frame(const swim::Rig& rig, const swim::FishPose& pose, int count, double time, double scale) {
+std::vector<MeshKeypoint> mesh_keypoints(const swim::Rig& rig) {
+  const Mesh& mesh = rig.model.mesh;
+  std::vector<MeshKeypoint> out;
+  for (const char* eye : {"eye_left", "eye_right"}) {  // each triangle corner of the part's, as its centre weighs them
+    MeshKeypoint k{eye, {}};
+    for (std::size_t t = 0; t < triangle_count(mesh); ++t)
+      if (mesh.parts[mesh.triangle_part[t]].name == eye)
+        for (int c = 0; c < 3; ++c) k.vertices.push_back(mesh.indices[3 * t + std::size_t(c)]);
+    if (!k.vertices.empty()) out.push_back(std::move(k));
+  }
+  for (const fish::FinAxis& fin : rig.fin_axes) {
+    if (fin.kind == fish::FinKind::caudal) {
+      const Vec3f mid = (fin.root + fin.tip) * 0.5f;  // the caudal's axis runs across the span, through its root
+      out.push_back({"caudal_peduncle", {nearest_vertex(mesh, mid, fin.vertices)}});
+      continue;
+    }
+    if (fin.kind != fish::FinKind::pectoral && fin.kind != fish::FinKind::dorsal) continue;
+    const std::string name = fin.kind == fish::FinKind::dorsal ? "dorsal_origin"
+                                                                : std::string("pectoral_") + (fin.side > 0 ? "left" : "right");
+    if (std::any_of(out.begin(), out.end(), [&](const MeshKeypoint& k) { return k.name == name; })) continue;
+    out.push_back({name, {nearest_vertex(mesh, fin.root, fin.vertices)}});
+  }
+  return out;
+}
+
+PosedFrame posed_frame(const swim::Rig& rig, std::span<const MeshKeypoint> keypoints, const swim::FishPose& pose,
+                       int count, double time, double scale) {
   PosedFrame f;
   f.time = time;
   const double last = rig.rest_samples.last_station(), snout = last - rig.model.length;
@@ -80,22 +95,12 @@ PosedFrame posed_frame(const swim::Rig& rig, const swim::FishPose& pose, int cou
     const double s = snout + rig.model.length * k / (count - 1);
     f.midline.push_back(to_double(deform::eval_sampled(pose.samples, by_arc ? s : s / last).origin) * scale);
   }
-  const Mesh& mesh = rig.model.mesh;
   f.middle = to_double(deform::eval_sampled(pose.samples, by_arc ? 0.5 * last : 0.5).origin) * scale;
   f.keypoints.push_back({"snout", f.midline.front()});
-  for (const char* eye : {"eye_left", "eye_right"})
-    if (const auto c = part_centre(mesh, pose.positions, eye)) f.keypoints.push_back({eye, *c});
-  for (const fish::FinAxis& fin : rig.fin_axes) {
-    if (fin.kind == fish::FinKind::caudal) {
-      const Vec3f mid = (fin.root + fin.tip) * 0.5f;  // the caudal's axis runs across the span, through its root
-      f.keypoints.push_back({"caudal_peduncle", to_double(pose.positions[nearest_vertex(mesh, mid, fin.vertices)])});
-      continue;
-    }
-    if (fin.kind != fish::FinKind::pectoral && fin.kind != fish::FinKind::dorsal) continue;
-    const std::string name = fin.kind == fish::FinKind::dorsal ? "dorsal_origin"
-                                                                : std::string("pectoral_") + (fin.side > 0 ? "left" : "right");
-    if (std::any_of(f.keypoints.begin(), f.keypoints.end(), [&](const auto& k) { return k.first == name; })) continue;
-    f.keypoints.push_back({name, to_double(pose.positions[nearest_vertex(mesh, fin.root, fin.vertices)])});
+  for (const MeshKeypoint& k : keypoints) {
+    Vec3d sum{};
+    for (std::uint32_t v : k.vertices) sum += to_double(pose.positions[v]);
+    f.keypoints.push_back({k.name, sum / double(k.vertices.size())});
   }
   f.keypoints.push_back({"tail_tip", f.midline.back()});
   return f;

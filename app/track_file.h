@@ -96,9 +96,20 @@ struct PosedFish {
 // says its frame rate, units and plane, so it replays with no other key.
 std::string write_track(std::span<const PosedFish> fish, TrackFormat format, double frame_rate);
 
+// A keypoint off the spine: the posed mean of these vertices of the rig's mesh.
+struct MeshKeypoint {
+  std::string name;
+  std::vector<std::uint32_t> vertices;
+};
+// The rig's, found once on its rest mesh for every frame posed after: the
+// eyes (the parts that name them), the pectoral roots, the dorsal fin's
+// origin and the caudal peduncle.
+std::vector<MeshKeypoint> mesh_keypoints(const swim::Rig& rig);
+
 // A posed fish's midline: `count` points from the snout to the tail tip on
-// its spine, and its keypoints (snout, eyes, fin roots, caudal peduncle,
-// tail tip). `scale`: a school's fish, posed at its rig's size and grown by it.
-PosedFrame posed_frame(const swim::Rig& rig, const swim::FishPose& pose, int count, double time, double scale);
+// its spine, and its keypoints (the snout, `keypoints`, the tail tip).
+// `scale`: a school's fish, posed at its rig's size and grown by it.
+PosedFrame posed_frame(const swim::Rig& rig, std::span<const MeshKeypoint> keypoints, const swim::FishPose& pose,
+                       int count, double time, double scale);
 
 }  // namespace finray::app

@@ -37,9 +37,10 @@ void write(const fs::path& path, const std::string& text) { std::ofstream(path, 
 std::vector<PosedFrame> posed_frames(const Scene& scene, const SceneFish& fish, int points) {
   std::vector<PosedFrame> out;
   swim::FishPose pose;
+  const std::vector<MeshKeypoint> keypoints = mesh_keypoints(fish.rig);
   for (int f = 0; f < scene.frame_count; ++f) {
     swim::pose_into(fish.rig, swim::state_at(fish.rig, f), pose);
-    out.push_back(posed_frame(fish.rig, pose, points, f / scene.frame_rate, 1));
+    out.push_back(posed_frame(fish.rig, keypoints, pose, points, f / scene.frame_rate, 1));
   }
   return out;
 }
@@ -169,7 +170,7 @@ TEST(TrackTailAngles, ALarvalBoutReplays) {
   for (int f = 0; f < scene.frame_count; ++f) {
     swim::pose_into(fish.rig, swim::state_at(fish.rig, f), pose);
     worst = std::max(worst, swim::replay_error(fish.rig, pose, f / scene.frame_rate));
-    const PosedFrame posed = posed_frame(fish.rig, pose, 11, f / scene.frame_rate, 1);
+    const PosedFrame posed = posed_frame(fish.rig, {}, pose, 11, f / scene.frame_rate, 1);
     widest = std::max(widest, std::abs(posed.midline.back().z - posed.midline.front().z) / 0.004);
   }
   EXPECT_LT(worst, 0.02) << "the body from the tracked midline, in body lengths";
@@ -207,7 +208,7 @@ TEST(TrackGroup, TrackedFishKeepTheirIdentitiesAndNeverMeet) {
     std::vector<std::vector<Vec3f>> bodies;
     for (std::size_t i = 0; i < 3; ++i) {
       pose_school_fish(school, i, t, pose);
-      const PosedFrame posed = posed_frame(school.rigs[0], pose, 11, t, school.swimmers[i].scale);
+      const PosedFrame posed = posed_frame(school.rigs[0], {}, pose, 11, t, school.swimmers[i].scale);
       drift = std::max(drift, distance(posed.middle, tracked[i]) / 0.3);
       bodies.push_back(pose.positions);
     }

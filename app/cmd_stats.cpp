@@ -87,8 +87,9 @@ nlohmann::json shot_stats(const std::string& scene_name, const swim::Rig& rig, c
     // Offsets from the rest pose mean something only for a fish that stays put.
     if (!rig.path && !rig.replay) row["head_offset"] = s.head_offset, row["tail_offset"] = s.tail_offset;
     if (rig.replay) {
-      row["track_error"] = swim::replay_error(rig, pose, state.time);
-      track_sum += std::pow(row["track_error"].get<double>(), 2), worst_track = std::max(worst_track, row["track_error"].get<double>());
+      const double e = swim::replay_error(rig, pose, state.time);
+      row["track_error"] = e;
+      track_sum += e * e, worst_track = std::max(worst_track, e);
     }
     out["frames"].push_back(row);
   }

@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "app/track_file.h"
-#include "deform/sampled_axis.h"
 
 namespace finray::app {
 namespace {
@@ -90,12 +89,9 @@ PosedFrame posed_frame(const swim::Rig& rig, std::span<const MeshKeypoint> keypo
   PosedFrame f;
   f.time = time;
   const double last = rig.rest_samples.last_station(), snout = last - rig.model.length;
-  const bool by_arc = rig.rest_samples.stations == deform::Stations::arc_length;
-  for (int k = 0; k < count; ++k) {
-    const double s = snout + rig.model.length * k / (count - 1);
-    f.midline.push_back(to_double(deform::eval_sampled(pose.samples, by_arc ? s : s / last).origin) * scale);
-  }
-  f.middle = to_double(deform::eval_sampled(pose.samples, by_arc ? 0.5 * last : 0.5).origin) * scale;
+  for (int k = 0; k < count; ++k)
+    f.midline.push_back(swim::spine_at(rig, pose, snout + rig.model.length * k / (count - 1)) * scale);
+  f.middle = swim::spine_at(rig, pose, 0.5 * last) * scale;
   f.keypoints.push_back({"snout", f.midline.front()});
   for (const MeshKeypoint& k : keypoints) {
     Vec3d sum{};

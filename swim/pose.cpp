@@ -45,6 +45,11 @@ std::vector<Vec3d> moved_axis_points(const Rig& rig, std::size_t point, Vec3d of
   return points;
 }
 
+Vec3d spine_at(const Rig& rig, const FishPose& pose, double station) {
+  const bool by_arc = rig.rest_samples.stations == deform::Stations::arc_length;
+  return to_double(deform::eval_sampled(pose.samples, by_arc ? station : station / rig.rest_samples.last_station()).origin);
+}
+
 FishPose rest_pose(const Rig& rig) {
   FishPose pose;
   pose.axis = rig.rest_axis;

@@ -57,6 +57,10 @@ void pose_into(const Rig& rig, const SwimState& state, std::vector<Vec3d> axis_p
 // (negative: all). For pose_into.
 std::vector<Vec3d> moved_axis_points(const Rig& rig, std::size_t point, Vec3d offset, bool preserve, int steps);
 
+// The posed spine at the point `station` metres along the rest axis from its
+// start (a rig bound by parameter is read at the matching parameter).
+Vec3d spine_at(const Rig& rig, const FishPose& pose, double station);
+
 // The displacement of the fish's middle from where it was at the first
 // frame (what a following camera moves by).
 Vec3f follow_offset(const Rig& rig, const SwimState& state);

@@ -227,18 +227,13 @@ SchoolTracks trajectory_tracks(std::span<const TrackedFish> fish, double start, 
 
 double replay_error(const Rig& rig, const FishPose& pose, double time) {
   const TrackReplay& r = *rig.replay;
-  const bool by_arc = rig.rest_samples.stations == deform::Stations::arc_length;
-  const double last = rig.rest_samples.last_station();
-  auto spine = [&](double station) {
-    return to_double(deform::eval_sampled(pose.samples, by_arc ? station : station / last).origin);
-  };
   if (r.control_points == 0)
-    return distance(spine(distance(rig.rest_axis.points.front(), body_middle(rig))),
+    return distance(spine_at(rig, pose, distance(rig.rest_axis.points.front(), body_middle(rig))),
                     to_double(r.trajectory.at_time(0, time).position)) / rig.model.length;
   const std::vector<Vec3d> tracked = replay_tracked(r, time);
   double sum = 0;
   for (std::size_t k = 0; k < tracked.size(); ++k) {
-    const Vec3d e = spine(r.stations[k]) - tracked[k];
+    const Vec3d e = spine_at(rig, pose, r.stations[k]) - tracked[k];
     sum += dot(e, e);
   }
   return std::sqrt(sum / double(tracked.size())) / rig.model.length;

@@ -114,6 +114,8 @@ int run_export(const ExportArgs& args) {
     throw OptionError("export", "give one output: --obj OUT.obj, --gltf OUT.glb or --midlines OUT.csv");
   if (!args.midlines.empty() && args.keys > 0) throw OptionError("export", "--keys goes with --gltf");
   const Scene scene = load_scene(args.scene);
+  for (const std::string& out : {args.obj, args.gltf, args.midlines})
+    if (!out.empty()) create_parent_folder(out);
   if (!args.midlines.empty()) return export_midlines(args, scene);
   if (!args.gltf.empty()) {
     const std::string ext = std::filesystem::path(args.gltf).extension().string();

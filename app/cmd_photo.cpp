@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
+#include "core/atomic_file.h"
 #include "app/photo_source.h"
 #include "fish/gltf_writer.h"
 
@@ -39,6 +40,7 @@ int run_fish_from_photo(const PhotoArgs& args) {
                            .normals = {model.mesh.normals},
                            .times = {0},
                            .fins = model.fins};
+  create_parent_folder(args.out);
   for (const std::string& w : fish::write_gltf(args.out, anim))
     std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
   std::printf("finray: %s -> %s\n", args.photo.image.string().c_str(), args.out.c_str());

@@ -19,7 +19,7 @@ namespace finray::app {
 void make_video(const std::filesystem::path& frames_dir, int first, int count, double rate,
                 const std::filesystem::path& video) {
   if (count < 1) throw std::runtime_error("no frames to make a video from");
-  if (video.has_parent_path()) std::filesystem::create_directories(video.parent_path());
+  create_parent_folder(video);
   const std::filesystem::path tmp = temporary_path_for(video);
   const std::vector<std::string> args = {"ffmpeg",
                                          "-y",

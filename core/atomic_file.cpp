@@ -24,6 +24,14 @@ void commit_temporary(const std::filesystem::path& tmp, const std::filesystem::p
   }
 }
 
+void create_parent_folder(const std::filesystem::path& target) {
+  const std::filesystem::path folder = target.parent_path();
+  if (folder.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec) throw std::runtime_error("cannot create the folder " + folder.string() + " for " + target.filename().string() + ": " + ec.message());
+}
+
 void discard_temporary(const std::filesystem::path& tmp) noexcept {
   std::error_code ignored;
   std::filesystem::remove(tmp, ignored);

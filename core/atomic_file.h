@@ -17,6 +17,11 @@ std::filesystem::path temporary_path_for(const std::filesystem::path& target);
 // std::runtime_error naming the target.
 void commit_temporary(const std::filesystem::path& tmp, const std::filesystem::path& target);
 
+// Creates the folders above `target` that do not exist yet (an output path
+// named on the command line, "out/new/fish.glb"); throws std::runtime_error
+// naming the folder and why it cannot be made.
+void create_parent_folder(const std::filesystem::path& target);
+
 // Removes `tmp` if it exists, never throwing (for error paths).
 void discard_temporary(const std::filesystem::path& tmp) noexcept;
 

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <map>
 #include <set>
@@ -365,9 +366,73 @@ TEST(Cli, EveryScenePeopleAreShownIsHereAndValidates) {
   EXPECT_GE(scenes.size(), 5u);
   for (const std::string& scene : scenes) {
     ASSERT_TRUE(fs::exists(source / scene)) << scene << " is named but not here";
-    const Result v = run({"validate", (source / scene).string()}, source);
+    const Result v = run({"validate", (source / scene).string()}, dir.path);
     EXPECT_EQ(v.status, 0) << scene << ": " << v.err;
   }
+}
+
+// Every command line the README and --help show runs as shown, from the
+// repository alone. Each runs small and writes into a temporary folder: a
+// render's frames, size and samples are cut down and every output redirected;
+// the user's own files (my_shot.json, my_fish.jpg) are stood in for by ours.
+std::vector<std::vector<std::string>> commands_shown(const std::string& help, const std::string& readme) {
+  std::vector<std::string> lines_shown;
+  std::istringstream h(help.substr(help.find("Examples:")));
+  for (std::string line; std::getline(h, line);)
+    if (line.rfind("  finray ", 0) == 0) lines_shown.push_back(line.substr(9, line.find("   ") - 9));
+  std::istringstream r(readme);
+  for (std::string line; std::getline(r, line);)
+    for (std::size_t at = line.find("$F "); at != std::string::npos; at = line.find("$F ", at + 3)) {
+      std::string command = line.substr(at + 3, line.find_first_of(";#", at) - at - 3);
+      lines_shown.push_back(command);
+    }
+  std::vector<std::vector<std::string>> commands;
+  for (const std::string& line : lines_shown) {
+    std::istringstream words(line);
+    std::vector<std::string> args{std::istream_iterator<std::string>(words), {}};
+    if (!args.empty()) commands.push_back(args);
+  }
+  return commands;
+}
+
+TEST(Cli, EveryCommandPeopleAreShownRuns) {
+  TempDir dir("commands");
+  const fs::path source = FINRAY_SOURCE_DIR;
+  const auto commands = commands_shown(run({"--help"}, dir.path).out, slurp(source / "README.md"));
+  EXPECT_GE(commands.size(), 9u);
+  const std::string scene = tiny_scene(dir.path).string();
+  std::set<std::string> verbs;
+  int n = 0;
+  for (std::vector<std::string> args : commands) {
+    const fs::path out = dir.path / ("run" + std::to_string(n++));
+    auto set = [&](const std::string& option, const std::string& value) {
+      const auto at = std::find(args.begin(), args.end(), option);
+      if (at == args.end()) args.insert(args.end(), {option, value});
+      else *std::next(at) = value;
+    };
+    for (std::string& a : args)
+      if (a == "my_shot.json") a = scene;
+      else if (a.starts_with("scenes/")) a = (source / a).string();
+      else if (a.ends_with(".jpg") && !fs::exists(source / a)) a = (source / "scenes/photo/barramundi_side.jpg").string();
+    const std::string verb = args[0];
+    verbs.insert(verb);
+    const bool help = std::find(args.begin(), args.end(), "--help") != args.end();
+    if (verb == "render" && !help) {
+      set("--frames", "0-1"), set("--size", "32x18"), set("--spp", "2"), set("--out", out.string());
+      if (std::find(args.begin(), args.end(), "--video") != args.end()) set("--video", (out.string() + ".mp4"));
+    } else if (verb == "report" || verb == "fish-from-photo") {
+      set("--out", verb == "report" ? out.string() : (out / "new folder" / "fish.glb").string());
+    }
+    std::string shown;
+    for (const std::string& a : args) shown += " " + a;
+    const Result r = run(args, dir.path);
+    EXPECT_EQ(r.status, 0) << "finray" << shown << ": " << r.err;
+    if (verb == "render" && !help) {
+      EXPECT_TRUE(fs::exists(out / "frame_0001.png")) << shown;
+    }
+  }
+  for (const char* verb : {"render", "validate", "info", "report", "fish-from-photo", "--help"})
+    EXPECT_TRUE(verbs.count(verb)) << verb << " is not shown";
 }
 
 TEST(Cli, UnwritableOutputFolderIsARuntimeError) {

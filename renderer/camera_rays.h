@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "core/vecmath.h"
 #include "renderer/integrator.h"  // Ray
@@ -62,6 +63,24 @@ class CameraRays {
       r = {std::min(r.x0, x), std::min(r.y0, y), std::max(r.x1, x), std::max(r.y1, y)};
     }
     return r;
+  }
+
+  // Where a point appears in a w x h image, in pixels (x right, y down from
+  // the top left corner, a pixel's centre at +0.5), through the lens's
+  // centre at shutter open; nullopt for a point behind a perspective camera.
+  // A direction (`at_infinity`) is where a point infinitely far along it
+  // appears: where the sky is.
+  std::optional<Vec2f> project(Vec3f point, int w, int h, bool at_infinity = false) const {
+    const Vec3f d = at_infinity ? point : point - c_.position;
+    float sx = dot(d, right_) / half_w_, sy = dot(d, up_) / half_h_;
+    if (c_.projection == Projection::perspective) {
+      const float z = dot(d, forward_);
+      if (!(z > 0)) return std::nullopt;
+      sx /= z, sy /= z;
+    } else if (at_infinity) {
+      return std::nullopt;  // a parallel camera sees no direction at one place
+    }
+    return Vec2f{(sx + 1) * 0.5f * float(w), (1 - sy) * 0.5f * float(h)};
   }
 
   // (sx, sy) in [-1, 1]^2 across the image, x right and y up; `lens` and

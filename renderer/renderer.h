@@ -48,6 +48,29 @@ struct RenderedFrame {
   bool camera_in_medium = false;
 };
 
+// What the centre of a pixel sees, exactly: the ray through the pixel's
+// centre and the lens's at shutter open, to the first surface (a cut-out's
+// holes let it through, as they do the paths). What a vision dataset's labels
+// are drawn from: no filter, no noise, one surface a pixel.
+inline constexpr std::uint32_t kNoMesh = 0xFFFFFFFFu;
+struct SurfaceSeen {
+  std::uint32_t mesh = kNoMesh;          // an id from add_mesh or add_instanced_*; kNoMesh: nothing met
+  std::uint32_t instance = kNoInstance;  // index in set_instances' list for an instanced mesh
+  std::uint32_t triangle = 0;
+  float u = 0, v = 0;  // barycentrics of the triangle's vertices 1 and 2
+  float distance = 0;  // metres along the ray
+};
+
+// The scene at another time (a neighbouring frame), for motion vectors: the
+// camera then, each mesh's positions then by mesh id (in its own space for an
+// instanced mesh; an empty list: where it is now) and each instance's
+// placement then (empty: as now).
+struct SceneThen {
+  Camera camera;
+  std::vector<std::vector<Vec3f>> positions;
+  std::vector<Affine> placements;
+};
+
 // Thrown by Renderer::render when its cancel flag is raised.
 struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("render cancelled") {}
@@ -84,6 +107,18 @@ class Renderer {
   void commit();
   // "mesh part" names by scene-wide part id: what Layers::part refers to.
   std::vector<std::string> part_names() const;
+  // A mesh's scene-wide id of its part 0 (Layers::part is this plus the part's index).
+  std::uint32_t first_part(std::uint32_t mesh) const;
+
+  // What each pixel's centre sees (row-major), at settings' size; after commit().
+  std::vector<SurfaceSeen> surfaces_seen(const Camera& camera, const RenderSettings& settings) const;
+  // The motion of what each pixel sees, from `now` to `then`, in pixels
+  // (x right, y down): where that point of that surface appears then, less
+  // where it appears now. A pixel that sees nothing moves as the direction
+  // it looks along (the sky, the open water); NaN where the point is behind
+  // the camera then, or a parallel camera's view of nothing.
+  std::vector<Vec2f> motion_to(std::span<const SurfaceSeen> seen, const Camera& now, const SceneThen& then,
+                               const RenderSettings& settings) const;
 
   // Renders one frame. `frame` seeds the sampler together with settings.seed.
   // When `cancel` becomes true, the tiles not yet started are skipped and

@@ -20,6 +20,7 @@
 #include "app/camera_path.h"
 #include "app/frame_list.h"
 #include "app/json_reader.h"
+#include "app/labels.h"
 #include "app/render_job.h"
 #include "app/scene_fish.h"
 #include "app/scene_file.h"
@@ -51,6 +52,12 @@ void apply_overrides(const RenderArgs& a, Scene& scene) {
   if (!a.format.empty())  // CLI11 has checked it is one of them
     for (const Named<OutputFormat>& f : kOutputFormats)
       if (a.format == f.name) scene.format = f.value;
+  if (a.labels) {
+    scene.labels = true;
+    if (a.format.empty() && scene.format == OutputFormat::png) scene.format = OutputFormat::both;
+  }
+  if (scene.labels && scene.format == OutputFormat::png)
+    throw SceneError("the labels are layers of the EXR frames: give --format exr or both");
 }
 
 // On a terminal: one status line, rewritten in place, with a bar and ETA,
@@ -210,7 +217,7 @@ std::vector<int> checked_frames(const RenderArgs& args, Scene& scene, Shard& sha
   if (scene.denoise && scene.settings.spp < 2) throw SceneError(kDenoiseNeedsSamples);
   return frames;
 } catch (const SceneError& e) {
-  throw OptionError("render", e.what());
+  throw OptionError(args.command, e.what());
 }
 
 }  // namespace
@@ -261,7 +268,20 @@ int run_render(const RenderArgs& args) {
     make_video(scene.output_dir, frames.front(), int(frames.size()), scene.frame_rate, args.video);
     if (!args.quiet) std::fprintf(stderr, "finray: wrote %s\n", args.video.c_str());
   }
+  if (args.command == "dataset") {
+    const std::size_t images = write_dataset_files(scene.output_dir, scene.frame_count);
+    if (!args.quiet)
+      std::fprintf(stderr, "finray: %s: %zu labelled image(s) in annotations.json%s\n",
+                   scene.output_dir.string().c_str(), images,
+                   std::filesystem::exists(scene.output_dir / "mot.txt") ? " and mot.txt" : "");
+  }
   return 0;
+}
+
+int run_dataset(const RenderArgs& args) {
+  RenderArgs a = args;
+  a.labels = true;
+  return run_render(a);
 }
 
 }  // namespace finray::app

@@ -28,8 +28,14 @@ struct RenderArgs {
   bool overwrite = false;
   std::string shard;  // "I/N" ("" = from the array-job environment, else all)
   double claim_timeout_s = 6 * 3600;
+  bool labels = false;              // label the frames (Scene::labels)
+  std::string command = "render";   // for messages: "render" or "dataset"
 };
 int run_render(const RenderArgs& args);
+
+// finray dataset: the shot rendered with labels into args.out, then its
+// COCO annotations and MOT tracks gathered from every frame written there.
+int run_dataset(const RenderArgs& args);
 
 // finray validate: load and rig the scene, render nothing.
 int run_validate(const std::string& scene);

@@ -142,7 +142,7 @@ int usage_error(const CLI::App& cli, const CLI::ParseError& e) {
 
 // Every subcommand's arguments, filled by CLI11.
 struct Args {
-  RenderArgs render;
+  RenderArgs render, dataset;
   std::string validate_scene, info_scene;
   bool info_json = false;
   StatsArgs stats;
@@ -200,13 +200,21 @@ void finish_photo_args(Args& a) {
   o.add_pectorals = !a.no_pectorals;
 }
 
-CLI::App* add_render(CLI::App& cli, RenderArgs& a) {
-  CLI::App* render_cmd = cli.add_subcommand("render", "Render a scene file to frames");
+// render, and dataset (which takes render's options).
+CLI::App* add_render(CLI::App& cli, RenderArgs& a, const std::string& name, const std::string& description) {
+  a.command = name;
+  CLI::App* render_cmd = cli.add_subcommand(name, description);
   render_cmd->add_option("scene", a.scene, "Scene file (JSON)")->required();
   render_cmd->add_option("--frames", a.frames, "Frames to render: 12, 0-47, 0-47:2, 0,4,8 (default: all)");
   render_cmd->add_option("--size", a.size, "Image size WIDTHxHEIGHT (default: the scene's)");
   render_cmd->add_option("--spp", a.spp, "Samples per pixel (default: the scene's)")->check(whole_number(1));
-  render_cmd->add_option("--out", a.out, "Output folder (default: the scene's)");
+  if (name == "dataset") {
+    render_cmd->add_option("--out", a.out, "The dataset's folder")->required();
+  } else {
+    render_cmd->add_option("--out", a.out, "Output folder (default: the scene's)");
+    render_cmd->add_flag("--labels", a.labels,
+                         "Label every frame as \"finray dataset\" does (EXR layers and frame_NNNN.labels.json)");
+  }
   render_cmd->add_option("--format", a.format, "png, exr or both (default: the scene's)")
       ->check(one_of({"png", "exr", "both"}));
   render_cmd->add_option("--threads", a.threads, kThreadsHelp)->check(whole_number(0));
@@ -342,7 +350,10 @@ int main(int argc, char** argv) {
   cli.set_version_flag("--version", std::string("finray ") + FINRAY_VERSION);
   cli.require_subcommand(1);
   Args args;
-  CLI::App* render_cmd = add_render(cli, args.render);
+  CLI::App* render_cmd = add_render(cli, args.render, "render", "Render a scene file to frames");
+  CLI::App* dataset_cmd = add_render(
+      cli, args.dataset, "dataset",
+      "Render a shot as a labelled dataset: frames, COCO annotations, MOT tracks, poses (docs/datasets.md)");
   const InspectCommands inspect = add_inspect(cli, args);
   const BenchCommands bench = add_bench(cli, args.bench_deform, args.bench_render);
   CLI::App* figures_cmd = add_figures(cli, args.figures);
@@ -380,6 +391,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*render_cmd) return run_render(args.render);
+    if (*dataset_cmd) return run_dataset(args.dataset);
     if (*inspect.validate) return run_validate(args.validate_scene);
     if (*inspect.info) return run_info(args.info_scene, args.info_json);
     if (*inspect.stats) return run_stats(args.stats);

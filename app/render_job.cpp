@@ -11,8 +11,10 @@
 #include "app/scene_fish.h"
 #include "app/frame_claim.h"
 #include "app/helpers.h"
+#include "app/labels.h"
 #include "app/json_reader.h"
 #include "app/props.h"
+#include "core/atomic_file.h"
 #include "renderer/denoise.h"
 #include "renderer/image_io.h"
 
@@ -35,6 +37,7 @@ std::vector<std::filesystem::path> frame_outputs(const Scene& scene, int frame) 
   std::vector<std::filesystem::path> out;
   if (scene.format != OutputFormat::exr) out.push_back(frame_path(scene.output_dir, frame, "png"));
   if (scene.format != OutputFormat::png) out.push_back(frame_path(scene.output_dir, frame, "exr"));
+  if (scene.labels) out.push_back(labels_path(scene.output_dir, frame));
   return out;
 }
 
@@ -175,14 +178,58 @@ render::RenderedFrame FrameRenderer::render(const FrameRequest& request, const s
   return trace(request, state, nullptr, report);
 }
 
-render::RenderedFrame FrameRenderer::trace(const FrameRequest& request, const swim::SwimState& state,
-                                           const swim::SwimState* close, FrameReport& report) {
+render::Camera FrameRenderer::camera_at(const swim::SwimState& state, const swim::SwimState* close) const {
   render::Camera camera = frame_camera(scene_, rig_, state, close);
   if (school_ && scene_.camera_follows) {  // with the school's centroid
     const Vec3f start = school_centre(*school_, 0), open = school_centre(*school_, state.time) - start;
     camera.position += open, camera.look_at += open;
     if (close) camera.shutter_travel += school_centre(*school_, close->time) - start - open;
   }
+  return camera;
+}
+
+render::SceneThen FrameRenderer::scene_then(double frame) const {
+  const swim::SwimState state = swim::state_at(rig_, frame);
+  render::SceneThen then{.camera = camera_at(state, nullptr)};
+  auto posed = [&](std::uint32_t mesh) -> std::vector<Vec3f>& {
+    if (then.positions.size() <= mesh) then.positions.resize(mesh + 1);
+    return then.positions[mesh];
+  };
+  if (!school_) {
+    swim::FishPose pose;
+    swim::pose_into(rig_, state, pose);
+    posed(fish_) = std::move(pose.positions);
+  } else if (scene_.school->pose_variants > 0) {  // shared poses: each fish moves as a whole
+    for (std::size_t i = 0; i < school_->kind.size(); ++i)
+      then.placements.push_back(school_placement(*school_, i, state.time));
+  } else {
+    std::vector<swim::FishPose> poses(school_->kind.size());
+    tbb::parallel_for(std::size_t(0), poses.size(),
+                      [&](std::size_t i) { pose_school_fish(*school_, i, state.time, poses[i]); });
+    for (std::size_t i = 0; i < poses.size(); ++i) posed(school_meshes_[i]) = std::move(poses[i].positions);
+  }
+  return then;
+}
+
+std::uint32_t FrameRenderer::fish_of(const render::SurfaceSeen& seen) const {
+  if (school_) return seen.instance == render::kNoInstance ? 0 : seen.instance + 1;
+  return seen.mesh == fish_ ? 1 : 0;
+}
+
+FrameTruth FrameRenderer::truth(const FrameRequest& request) const {
+  const render::RenderSettings& s = request.settings;
+  const render::Camera now = camera(request.frame);
+  FrameTruth t{.width = s.width, .height = s.height, .seen = renderer_.surfaces_seen(now, s)};
+  t.fish.resize(t.seen.size());
+  for (std::size_t i = 0; i < t.seen.size(); ++i) t.fish[i] = fish_of(t.seen[i]);
+  t.motion_prev = renderer_.motion_to(t.seen, now, scene_then(request.frame - 1), s);
+  t.motion_next = renderer_.motion_to(t.seen, now, scene_then(request.frame + 1), s);
+  return t;
+}
+
+render::RenderedFrame FrameRenderer::trace(const FrameRequest& request, const swim::SwimState& state,
+                                           const swim::SwimState* close, FrameReport& report) {
+  const render::Camera camera = camera_at(state, close);
   render::Lights lights = scene_.lights;
   lights.time = float(state.time);
 
@@ -235,6 +282,18 @@ std::vector<render::ExrAttribute> exr_attributes(const Scene& scene, const rende
           {"finray:mrays_per_s", float(seconds > 0 ? double(report.stats.rays) / seconds / 1e6 : 0)}};
 }
 
+std::vector<render::NamedChannel> label_channels(const FrameTruth& truth) {
+  std::vector<render::NamedChannel> c = {{"instance", {}}, {"motion_prev.X", {}}, {"motion_prev.Y", {}},
+                                         {"motion_next.X", {}}, {"motion_next.Y", {}}};
+  for (auto& channel : c) channel.values.reserve(truth.fish.size());
+  for (std::size_t i = 0; i < truth.fish.size(); ++i) {
+    c[0].values.push_back(float(truth.fish[i]));
+    c[1].values.push_back(truth.motion_prev[i].x), c[2].values.push_back(truth.motion_prev[i].y);
+    c[3].values.push_back(truth.motion_next[i].x), c[4].values.push_back(truth.motion_next[i].y);
+  }
+  return c;
+}
+
 void prepare_output(const Scene& scene, const std::vector<int>& frames, const JobOptions& options) {
   if (!options.skip_existing && !options.overwrite)
     for (int frame : frames)
@@ -258,6 +317,8 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
   prepare_output(scene, frames, options);
 
   FrameRenderer renderer(scene, rig, options.threads);
+  std::optional<FrameLabeller> labeller;
+  if (scene.labels) labeller.emplace(scene, renderer);
   auto raised = [](const std::atomic<bool>* flag) { return flag && flag->load(); };
 
   for (int frame : frames) {
@@ -281,13 +342,13 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
     }
     render::RenderedFrame rendered;
     const bool exr = scene.format != OutputFormat::png;
+    const FrameRequest request{.frame = frame,
+                               .settings = scene.settings,
+                               .extras = {.layers = exr || scene.denoise, .split = scene.denoise},
+                               .cancel = options.abort,
+                               .progress = options.frame_progress};
     try {
-      rendered = renderer.render({.frame = frame,
-                                  .settings = scene.settings,
-                                  .extras = {.layers = exr || scene.denoise, .split = scene.denoise},
-                                  .cancel = options.abort,
-                                  .progress = options.frame_progress},
-                                 report);
+      rendered = renderer.render(request, report);
     } catch (const render::Cancelled&) {
       return false;
     }
@@ -305,10 +366,20 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
     }
 
     const auto t = std::chrono::steady_clock::now();
+    std::vector<render::NamedChannel> labels;
+    if (labeller) {  // written first: a frame is complete only when its images are there too
+      const FrameTruth truth = renderer.truth(request);
+      labels = label_channels(truth);
+      const nlohmann::json json = labeller->label(frame, truth);
+      write_text_atomically(labels_path(scene.output_dir, frame), [&](std::ofstream& out) { out << json.dump(); });
+    }
     report.files = frame_outputs(scene, frame);
     for (const auto& path : report.files) {
+      if (path.extension() == ".json") continue;
       if (path.extension() == ".png") render::write_png(path, image, scene.exposure, scene.png_bits);
-      else render::write_exr_layers(path, image, layers, exr_attributes(scene, renderer.renderer(), report), extra);
+      else
+        render::write_exr_layers(path, image, layers, exr_attributes(scene, renderer.renderer(), report), extra,
+                                 labels);
     }
     report.write_ms = ms_since(t);
     on_frame(report);

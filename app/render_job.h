@@ -54,6 +54,20 @@ struct FrameRequest {
   std::atomic<float>* progress = nullptr;     // the share of the frame's samples traced (Renderer::render)
 };
 
+// What the centre of each pixel of a rendered frame sees, exactly (the
+// labels of a vision dataset): which fish, and how it moves on the screen.
+struct FrameTruth {
+  int width = 0, height = 0;
+  // Per pixel, row-major: the fish seen, 1 + its index in the school (the
+  // scene's one fish is 1), 0 where no fish is; stable over the shot.
+  std::vector<std::uint32_t> fish;
+  // Per pixel: where what it sees appears in the frame before and the frame
+  // after, less where it is now, in pixels, x right and y down (backward and
+  // forward optical flow); see Renderer::motion_to.
+  std::vector<Vec2f> motion_prev, motion_next;
+  std::vector<render::SurfaceSeen> seen;  // what the labels were read from
+};
+
 // The renderer with the scene's fish in it (or its school's, each an
 // instanced mesh): poses the fish for a frame, refits the BVH and traces. `report` gathers the stages' timings and the
 // render's statistics (the caller adds its own stages' to it).
@@ -66,6 +80,15 @@ class FrameRenderer {
   // motion blur.
   render::RenderedFrame render(const FrameRequest& request, const swim::SwimState& state, const swim::FishPose& pose,
                                FrameReport& report);
+  // The labels of the frame just rendered (call after render(request)).
+  FrameTruth truth(const FrameRequest& request) const;
+  // Which fish a surface is, in FrameTruth::fish's numbering (0: none).
+  std::uint32_t fish_of(const render::SurfaceSeen& seen) const;
+  // The camera of a frame, as render() sets it (at shutter open).
+  render::Camera camera(int frame) const { return camera_at(swim::state_at(rig_, frame), nullptr); }
+  const swim::Rig& rig() const { return rig_; }
+  // The school, or null for a scene of one fish.
+  const SceneSchool* school() const { return school_.get(); }
   const render::Renderer& renderer() const { return renderer_; }
   // The fish as posed for the last frame rendered (at shutter open).
   const swim::FishPose& pose() const { return pose_; }
@@ -76,6 +99,10 @@ class FrameRenderer {
   render::Renderer renderer_;
   render::RenderedFrame trace(const FrameRequest& request, const swim::SwimState& state, const swim::SwimState* close,
                               FrameReport& report);
+  // The frame's camera, following the school's centroid when it should.
+  render::Camera camera_at(const swim::SwimState& open, const swim::SwimState* close) const;
+  // The fish (and camera) at another frame, for motion vectors.
+  render::SceneThen scene_then(double frame) const;
 
   // A school: each fish's mesh its own instanced mesh (or the shared poses), placed per frame.
   void pose_school(double open, const double* close);
@@ -98,6 +125,10 @@ std::optional<Mesh> scene_floor(const Scene& scene, const swim::Rig& rig);
 // The header of a frame's EXR: what rendered it and how fast.
 std::vector<render::ExrAttribute> exr_attributes(const Scene& scene, const render::Renderer& renderer,
                                                  const FrameReport& report);
+
+// A frame's labels as EXR channels: "instance" (FrameTruth::fish),
+// "motion_prev.X/Y" and "motion_next.X/Y".
+std::vector<render::NamedChannel> label_channels(const FrameTruth& truth);
 
 // DIR/frame_NNNN.EXT
 std::filesystem::path frame_path(const std::filesystem::path& dir, int frame, const char* extension);

@@ -61,6 +61,9 @@ void read_output(JsonReader output, Scene& scene) {
   scene.format = output.choice("format", OutputFormat::png, kOutputFormats);
   scene.png_bits = output.integer("png_bits", 8, 8, 16);
   if (scene.png_bits != 8 && scene.png_bits != 16) output.fail("png_bits", "PNG frames are 8 or 16 bit");
+  scene.labels = output.boolean("labels", false);
+  if (scene.labels && scene.format == OutputFormat::png)
+    output.fail("labels", "the labels are layers of the EXR frames: give \"format\": \"exr\" or \"both\"");
   output.finish();
 }
 

@@ -108,6 +108,7 @@ struct Scene {
   std::optional<FloorDesc> floor;
   float shutter = 0;  // open fraction of each frame interval (0: no motion blur; 0.5: a 180° shutter)
   int png_bits = 8;   // 8 or 16
+  bool labels = false;  // the EXR adds each pixel's fish and its motion (FrameTruth)
   FishDesc fish;
   std::optional<SchoolDesc> school;  // many fish moving together, instead of the one fish
   HelperDesc helpers;

@@ -35,8 +35,8 @@ std::vector<int> kind_counts(const SchoolDesc& d) {
 SceneSchool make_scene_school(const Scene& scene, const swim::Rig& fish) {
   const SchoolDesc& d = *scene.school;
   SceneSchool s;
-  if (d.kinds.empty()) s.rigs.push_back(fish);
-  for (const SchoolKind& k : d.kinds) s.rigs.push_back(make_scene_fish(k.fish).rig);
+  if (d.kinds.empty()) s.rigs.push_back(fish), s.names.push_back(fish_name(scene.fish));
+  for (const SchoolKind& k : d.kinds) s.rigs.push_back(make_scene_fish(k.fish).rig), s.names.push_back(fish_name(k.fish));
   const std::vector<int> counts = kind_counts(d);
   for (std::size_t k = 0; k < counts.size(); ++k) s.kind.insert(s.kind.end(), std::size_t(counts[k]), k);
   std::mt19937_64 rng(d.spec.seed);
@@ -71,6 +71,7 @@ SceneSchool make_scene_school(const Scene& scene, const swim::Rig& fish) {
     if (!d.obstacle_fish[o]) continue;
     drawn.push_back(o);
     s.rigs.push_back(make_scene_fish(*d.obstacle_fish[o]).rig);
+    s.names.push_back(fish_name(*d.obstacle_fish[o]));
     s.kind.push_back(s.rigs.size() - 1);
     s.swimmers.push_back({s.kind.size() - 1, 1.0, uniform(rng)});
     s.tints.push_back({1, 1, 1});

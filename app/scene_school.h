@@ -18,6 +18,7 @@ namespace finray::app {
 // each obstacle drawn as a fish, swimming its path.
 struct SceneSchool {
   std::vector<swim::Rig> rigs;                // per kind, at rest at the origin
+  std::vector<std::string> names;             // per kind: its species or model (fish_name)
   std::vector<std::size_t> kind;              // per fish: its index in rigs
   std::vector<swim::SchoolSwimmer> swimmers;  // per fish: its track, scale and phase
   std::vector<Vec3f> tints;                   // per fish

@@ -20,6 +20,12 @@ Vec3f point_on(const Mesh& shape, std::span<const Vec3f> positions, std::uint32_
   return positions[t[0]] * (1 - u - v) + positions[t[1]] * u + positions[t[2]] * v;
 }
 
+SurfaceSeen first_surface(const RayScene& rays, Vec3f origin, Vec3f dir) {
+  Hit hit;
+  if (!rays.intersect(origin, dir, 0.0f, std::numeric_limits<float>::infinity(), 0.0f, hit)) return {};
+  return {hit.geometry, hit.instance, hit.primitive, hit.u, hit.v, hit.t};
+}
+
 }  // namespace
 
 std::uint32_t Renderer::first_part(std::uint32_t mesh) const {
@@ -36,13 +42,20 @@ std::vector<SurfaceSeen> Renderer::surfaces_seen(const Camera& camera, const Ren
     for (int x = 0; x < w; ++x) {
       const RayQuery q = rays_of.generate((float(x) + 0.5f) * 2 / float(w) - 1, 1 - (float(y) + 0.5f) * 2 / float(h),
                                           {0.5f, 0.5f}, 0.0f);
-      Hit hit;
-      if (!world_->rays.intersect(q.origin, q.dir, q.tmin, q.tmax, 0.0f, hit)) continue;
-      seen[std::size_t(y) * std::size_t(w) + std::size_t(x)] = {hit.geometry, hit.instance, hit.primitive, hit.u,
-                                                                 hit.v, hit.t};
+      seen[std::size_t(y) * std::size_t(w) + std::size_t(x)] = first_surface(world_->rays, q.origin, q.dir);
     }
   });
   return seen;
+}
+
+SurfaceSeen Renderer::surface_toward(const Camera& camera, Vec3f point, float& distance_to_point) const {
+  if (!committed_) throw std::logic_error("Renderer::surface_toward before commit()");
+  const Vec3f forward = normalize(camera.look_at - camera.position);
+  Vec3f origin = camera.position, dir = forward;
+  if (camera.projection == Projection::orthographic) origin = point - forward * dot(point - camera.position, forward);
+  else dir = normalize(point - origin);
+  distance_to_point = dot(point - origin, dir);
+  return first_surface(world_->rays, origin, dir);
 }
 
 std::vector<Vec2f> Renderer::motion_to(std::span<const SurfaceSeen> seen, const Camera& now, const SceneThen& then,

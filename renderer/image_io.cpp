@@ -99,7 +99,8 @@ void write_exr(const fs::path& path, const Image& image, ExrPrecision precision)
 }
 
 void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& layers,
-                      const std::vector<ExrAttribute>& attributes, std::span<const NamedImage> extra) {
+                      const std::vector<ExrAttribute>& attributes, std::span<const NamedImage> extra,
+                      std::span<const NamedChannel> data) {
   check_size(path, beauty);
   const std::size_t n = beauty.pixels.size();
   bool sizes_match = layers.alpha.size() == n && layers.albedo.pixels.size() == n && layers.normal.pixels.size() == n &&
@@ -107,6 +108,7 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
                      (layers.samples.empty() || layers.samples.size() == n) &&
                      (layers.sun.empty() || layers.sun.size() == n);
   for (const NamedImage& e : extra) sizes_match = sizes_match && e.image->pixels.size() == n;
+  for (const NamedChannel& d : data) sizes_match = sizes_match && d.values.size() == n;
   if (!sizes_match)
     throw std::invalid_argument("cannot write " + path.string() + ": the layers and the image differ in size");
   std::vector<std::string> names = {"R",        "G",   "B",   "A",   "albedo.R", "albedo.G",
@@ -116,6 +118,8 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
   if (!layers.sun.empty()) names.push_back("sun");
   for (const NamedImage& e : extra)
     for (const char* c : {".R", ".G", ".B"}) names.push_back(e.name + c);
+  const std::size_t first_data = names.size();
+  for (const NamedChannel& d : data) names.push_back(d.name);
   const std::size_t c = names.size();
   std::vector<float> pixels(n * c);
   for (std::size_t i = 0; i < n; ++i) {
@@ -130,6 +134,7 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
       const Vec3f v = e.image->pixels[i];
       *p++ = v.x, *p++ = v.y, *p++ = v.z;
     }
+    for (const NamedChannel& d : data) *p++ = d.values[i];
   }
   OIIO::ImageSpec spec(beauty.width, beauty.height, int(c), OIIO::TypeDesc::HALF);
   spec.channelnames = names;
@@ -138,6 +143,7 @@ void write_exr_layers(const fs::path& path, const Image& beauty, const Layers& l
   spec.channelformats.assign(c, OIIO::TypeDesc::HALF);
   spec.channelformats[10] = spec.channelformats[11] = OIIO::TypeDesc::FLOAT;  // depth and ids need 24 bits
   if (!layers.samples.empty()) spec.channelformats[spp_channel] = OIIO::TypeDesc::FLOAT;
+  std::fill(spec.channelformats.begin() + std::ptrdiff_t(first_data), spec.channelformats.end(), OIIO::TypeDesc::FLOAT);
   for (const auto& [key, value] : attributes) {
     if (const int* i = std::get_if<int>(&value)) spec.attribute(key, *i);
     else if (const float* f = std::get_if<float>(&value)) spec.attribute(key, *f);

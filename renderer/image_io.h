@@ -37,12 +37,18 @@ using ExrAttribute = std::pair<std::string, std::variant<int, float, std::string
 // and id (part id; float, exact for ids below 2^24); `attributes` go in the header.
 // `extra` adds RGB layers by name (name.R, name.G, name.B; half), and
 // layers.samples, when it is filled, is written as "spp" (float).
+// `data` adds single channels by name in full float (labels, motion vectors).
 struct NamedImage {
   std::string name;
   const Image* image;
 };
+struct NamedChannel {
+  std::string name;
+  std::vector<float> values;  // one a pixel, row-major
+};
 void write_exr_layers(const std::filesystem::path& path, const Image& beauty, const Layers& layers,
-                      const std::vector<ExrAttribute>& attributes, std::span<const NamedImage> extra = {});
+                      const std::vector<ExrAttribute>& attributes, std::span<const NamedImage> extra = {},
+                      std::span<const NamedChannel> data = {});
 
 // What read_image found beside the pixels, when asked.
 struct ImageNotes {

@@ -112,6 +112,10 @@ class Renderer {
 
   // What each pixel's centre sees (row-major), at settings' size; after commit().
   std::vector<SurfaceSeen> surfaces_seen(const Camera& camera, const RenderSettings& settings) const;
+  // The first surface on the line of sight from the camera (its lens's
+  // centre, or its plane for a parallel camera) toward `point`, and in
+  // `distance_to_point` how far along that line the point lies.
+  SurfaceSeen surface_toward(const Camera& camera, Vec3f point, float& distance_to_point) const;
   // The motion of what each pixel sees, from `now` to `then`, in pixels
   // (x right, y down): where that point of that surface appears then, less
   // where it appears now. A pixel that sees nothing moves as the direction

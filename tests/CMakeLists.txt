@@ -78,3 +78,10 @@ add_test(NAME deploy.slurm_array
                  ${CMAKE_CURRENT_BINARY_DIR}/slurm)
 set_tests_properties(deploy.slurm_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL TRUE)
 add_test(NAME deploy.k8s_shape COMMAND ${PROJECT_SOURCE_DIR}/tests/deploy/k8s_shape_test.sh ${PROJECT_SOURCE_DIR})
+
+# A labelled dataset read by real consumers: the COCO schema, torchvision,
+# OpenCV's optical flow against the motion vectors (skipped without them).
+add_test(NAME dataset.consumers
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/dataset/consumers_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:finray>
+                 ${CMAKE_CURRENT_BINARY_DIR}/dataset)
+set_tests_properties(dataset.consumers PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -1,0 +1,215 @@
+#include "app/labels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "core/atomic_file.h"
+#include "renderer/camera_rays.h"
+
+namespace finray::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+nlohmann::json xyz(Vec3d p) { return {p.x, p.y, p.z}; }
+
+// The caudal fin's two lobe tips: its vertices farthest up and down its span.
+std::vector<MeshKeypoint> tail_fork(const swim::Rig& rig) {
+  const Mesh& mesh = rig.model.mesh;
+  for (const fish::FinAxis& fin : rig.fin_axes) {
+    if (fin.kind != fish::FinKind::caudal || fin.vertices.empty()) continue;
+    Vec3f span = fin.tip - fin.root;
+    if (span.y < 0) span = span * -1.0f;  // upward at rest
+    const auto [low, high] = std::minmax_element(fin.vertices.begin(), fin.vertices.end(), [&](auto a, auto b) {
+      return dot(mesh.positions[a], span) < dot(mesh.positions[b], span);
+    });
+    return {{"tail_fork_upper", {*high}}, {"tail_fork_lower", {*low}}};
+  }
+  return {};
+}
+
+// What a fish's labels hold besides its pixels: where it is and its keypoints.
+struct PosedLabels {
+  PosedFrame pose;
+  double length = 0;
+};
+
+}  // namespace
+
+std::vector<std::uint32_t> coco_rle(const std::vector<std::uint32_t>& ids, int w, int h, std::uint32_t id) {
+  std::vector<std::uint32_t> counts;
+  bool inside = false;
+  std::uint32_t run = 0;
+  for (int x = 0; x < w; ++x)
+    for (int y = 0; y < h; ++y) {
+      const bool in = ids[std::size_t(y) * std::size_t(w) + std::size_t(x)] == id;
+      if (in != inside) counts.push_back(run), run = 0, inside = in;
+      ++run;
+    }
+  counts.push_back(run);
+  return counts;
+}
+
+FrameLabeller::FrameLabeller(const Scene& scene, const FrameRenderer& renderer) : scene_(scene), renderer_(renderer) {
+  auto add = [&](const swim::Rig& rig, const std::string& name) {
+    Kind k{&rig, name, mesh_keypoints(rig)};
+    for (MeshKeypoint& tip : tail_fork(rig)) k.points.push_back(std::move(tip));
+    kinds_.push_back(std::move(k));
+  };
+  if (const SceneSchool* school = renderer.school())
+    for (std::size_t k = 0; k < school->rigs.size(); ++k) add(school->rigs[k], school->names[k]);
+  else add(renderer.rig(), fish_name(scene.fish));
+}
+
+nlohmann::json FrameLabeller::label(int frame, const FrameTruth& truth) const {
+  const int w = truth.width, h = truth.height;
+  const render::Camera camera = renderer_.camera(frame);
+  const render::CameraRays rays(camera, scene_.settings);
+  const double time = swim::state_at(renderer_.rig(), frame).time;
+  // Each fish's pixels: its box and area.
+  struct Box {
+    int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+    std::size_t area = 0;
+  };
+  std::map<std::uint32_t, Box> boxes;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (const std::uint32_t id = truth.fish[std::size_t(y) * std::size_t(w) + std::size_t(x)]) {
+        Box& b = boxes[id];
+        b.x0 = std::min(b.x0, x), b.y0 = std::min(b.y0, y), b.x1 = std::max(b.x1, x), b.y1 = std::max(b.y1, y);
+        ++b.area;
+      }
+
+  nlohmann::json out = {{"frame", frame},
+                        {"time", time},
+                        {"width", w},
+                        {"height", h},
+                        {"camera",
+                         {{"position", xyz(to_double(camera.position))},
+                          {"look_at", xyz(to_double(camera.look_at))},
+                          {"up", xyz(to_double(camera.up))},
+                          {"fov", camera.fov_deg},
+                          {"projection", camera.projection == render::Projection::orthographic ? "orthographic"
+                                                                                                : "perspective"}}},
+                        {"fish", nlohmann::json::array()}};
+  const SceneSchool* school = renderer_.school();
+  const std::size_t count = school ? school->kind.size() : 1;
+  swim::FishPose pose;
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t id = std::uint32_t(i + 1);
+    const Kind& kind = kinds_[school ? school->kind[i] : 0];
+    const double scale = school ? school->swimmers[i].scale : 1;
+    if (school) pose_school_fish(*school, i, time, pose);
+    else swim::pose_into(*kind.rig, swim::state_at(*kind.rig, frame), pose);
+    const PosedFrame posed = posed_frame(*kind.rig, kind.points, pose, 16, time, scale);
+    const double length = kind.rig->model.length * scale;
+    nlohmann::json f = {{"id", id},         {"category", kind.name},           {"length", length},
+                        {"position", xyz(posed.middle)}, {"keypoints", nlohmann::json::array()}};
+    for (const Vec3d& p : posed.midline) f["midline"].push_back(xyz(p));
+    // COCO's keypoints: x, y, v with v 0 (not labelled: the fish has none,
+    // or it is outside the frame), 1 (hidden) or 2 (visible).
+    int labelled = 0;
+    for (const char* name : kLabelKeypoints) {
+      const auto at = std::find_if(posed.keypoints.begin(), posed.keypoints.end(),
+                                   [&](const auto& k) { return k.first == name; });
+      if (at == posed.keypoints.end()) {
+        f["keypoints"].insert(f["keypoints"].end(), {0, 0, 0});
+        continue;
+      }
+      const Vec3f p = to_float(at->second);
+      f["keypoints_3d"][name] = xyz(at->second);
+      const std::optional<Vec2f> px = rays.project(p, w, h);
+      if (!px || !(px->x >= 0 && px->x < float(w) && px->y >= 0 && px->y < float(h))) {
+        f["keypoints"].insert(f["keypoints"].end(), {0, 0, 0});
+        continue;
+      }
+      float distance = 0;
+      const render::SurfaceSeen seen = renderer_.renderer().surface_toward(camera, p, distance);
+      const bool visible =
+          renderer_.fish_of(seen) == id && std::abs(seen.distance - distance) <= 0.03 * length;
+      f["keypoints"].insert(f["keypoints"].end(), {px->x, px->y, visible ? 2 : 1});
+      ++labelled;
+    }
+    f["num_keypoints"] = labelled;
+    if (const auto b = boxes.find(id); b != boxes.end()) {
+      const Box& box = b->second;
+      f["bbox"] = {box.x0, box.y0, box.x1 - box.x0 + 1, box.y1 - box.y0 + 1};
+      f["area"] = box.area;
+      f["segmentation"] = {{"size", {h, w}}, {"counts", coco_rle(truth.fish, w, h, id)}};
+    } else {
+      f["area"] = 0;  // hidden or outside the frame: a pose, no annotation
+    }
+    out["fish"].push_back(std::move(f));
+  }
+  return out;
+}
+
+fs::path labels_path(const fs::path& dir, int frame) {
+  char name[40];
+  std::snprintf(name, sizeof name, "frame_%04d.labels.json", frame);
+  return dir / name;
+}
+
+std::size_t write_dataset_files(const fs::path& dir, int frame_count) {
+  nlohmann::json coco = {{"info", {{"description", "finray: rendered fish with exact labels"}}},
+                         {"images", nlohmann::json::array()},
+                         {"annotations", nlohmann::json::array()},
+                         {"categories", nlohmann::json::array()}};
+  std::map<std::string, int> categories;
+  std::string mot;
+  std::set<std::uint32_t> ids;
+  std::size_t images = 0;
+  for (int frame = 0; frame < frame_count; ++frame) {
+    const fs::path image = frame_path(dir, frame, "png"), labels = labels_path(dir, frame);
+    if (!fs::exists(image) || !fs::exists(labels)) continue;
+    std::ifstream in(labels);
+    const nlohmann::json l = nlohmann::json::parse(in);
+    ++images;
+    coco["images"].push_back({{"id", frame + 1},
+                              {"file_name", image.filename().string()},
+                              {"width", l["width"]},
+                              {"height", l["height"]},
+                              {"frame", frame}});
+    for (const nlohmann::json& f : l["fish"]) {
+      const std::string category = f["category"];
+      if (!categories.count(category)) {
+        const int c = int(categories.size()) + 1;
+        categories[category] = c;
+        nlohmann::json skeleton = {{1, 2}, {1, 3}, {1, 4}, {4, 7}, {1, 5}, {1, 6}, {7, 8}, {7, 9}};
+        coco["categories"].push_back({{"id", c},
+                                      {"name", category},
+                                      {"supercategory", "fish"},
+                                      {"keypoints", kLabelKeypoints},
+                                      {"skeleton", skeleton}});
+      }
+      ids.insert(f["id"].get<std::uint32_t>());
+      if (f["area"] == 0) continue;
+      const std::size_t n = coco["annotations"].size();
+      coco["annotations"].push_back({{"id", n + 1},
+                                     {"image_id", frame + 1},
+                                     {"category_id", categories[category]},
+                                     {"track_id", f["id"]},
+                                     {"bbox", f["bbox"]},
+                                     {"area", f["area"]},
+                                     {"segmentation", f["segmentation"]},
+                                     {"iscrowd", 0},
+                                     {"keypoints", f["keypoints"]},
+                                     {"num_keypoints", f["num_keypoints"]}});
+      const nlohmann::json& b = f["bbox"];
+      const nlohmann::json& p = f["position"];
+      char line[256];
+      std::snprintf(line, sizeof line, "%d,%u,%d,%d,%d,%d,1,%.5f,%.5f,%.5f\n", frame + 1, f["id"].get<unsigned>(),
+                    b[0].get<int>(), b[1].get<int>(), b[2].get<int>(), b[3].get<int>(), p[0].get<double>(),
+                    p[1].get<double>(), p[2].get<double>());
+      mot += line;
+    }
+  }
+  write_text_atomically(dir / "annotations.json", [&](std::ofstream& out) { out << coco.dump(); });
+  if (ids.size() > 1) write_text_atomically(dir / "mot.txt", [&](std::ofstream& out) { out << mot; });
+  return images;
+}
+
+}  // namespace finray::app

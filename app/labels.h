@@ -1,0 +1,56 @@
+// The labels of a rendered frame, what a vision dataset is made of, and the
+// dataset's files gathered from them: COCO (detection, segmentation,
+// keypoints) and the MOT Challenge's tracking layout.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "app/render_job.h"
+#include "app/track_file.h"
+
+namespace finray::app {
+
+// The keypoints every fish is labelled with, in the COCO category's order.
+inline constexpr std::array<const char*, 9> kLabelKeypoints = {
+    "snout",          "eye_left",        "eye_right",      "dorsal_origin", "pectoral_left",
+    "pectoral_right", "caudal_peduncle", "tail_fork_upper", "tail_fork_lower"};
+
+// COCO's run-length encoding of the pixels of `ids` (row-major, w x h) equal
+// to `id`: column-major runs, the first one of zeros (uncompressed counts).
+std::vector<std::uint32_t> coco_rle(const std::vector<std::uint32_t>& ids, int w, int h, std::uint32_t id);
+
+// Labels each frame a FrameRenderer renders (Scene::labels): per fish its
+// visible region, box and area, its keypoints with COCO's visibility (found
+// by a ray from the camera) and its pose in metres (the 3D midline, the
+// keypoints, the body's middle): frame_NNNN.labels.json.
+class FrameLabeller {
+ public:
+  FrameLabeller(const Scene& scene, const FrameRenderer& renderer);
+  nlohmann::json label(int frame, const FrameTruth& truth) const;
+
+ private:
+  struct Kind {
+    const swim::Rig* rig;
+    std::string name;
+    std::vector<MeshKeypoint> points;  // the rig's (mesh_keypoints) and the tail fork's tips
+  };
+  const Scene& scene_;
+  const FrameRenderer& renderer_;
+  std::vector<Kind> kinds_;
+};
+
+// DIR/frame_NNNN.labels.json
+std::filesystem::path labels_path(const std::filesystem::path& dir, int frame);
+
+// The dataset in `dir` gathered from the labels of the frames there whose
+// image and labels are both written: annotations.json (COCO) and, with
+// more than one fish, mot.txt (frame, id, box, confidence 1, x, y, z in
+// metres). Returns the number of images listed.
+std::size_t write_dataset_files(const std::filesystem::path& dir, int frame_count);
+
+}  // namespace finray::app

@@ -366,6 +366,7 @@ int main(int argc, char** argv) {
       "  finray render scenes/tuna_swim.json --frames 0-47:4 --spp 64 --video out/tuna.mp4\n"
       "  finray info scenes/photo/side.json                   the fish as rigged: parts, fins, axis\n"
       "  finray report scenes/tuna_swim.json                  one page: frames, the fish in 3D, plots\n"
+      "  finray dataset scenes/datasets/tank.json --out out/tank   frames with masks, boxes, keypoints, motion\n"
       "  finray fish-from-photo fish.jpg --length 0.4 --out fish.glb   your own fish, for fish.model\n"
       "Exit status: 0 done; 1 a runtime error (a file could not be written, the renderer failed);\n"
       "2 a usage or scene error (the message names the option, or the file, line and column).");

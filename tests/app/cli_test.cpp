@@ -342,7 +342,7 @@ TEST(Cli, UsageErrorsSpeakPlainlyAndSuggest) {
   expect({"render", scene, "--resolution", "64x36"}, "finray render: no option --resolution (did you mean --size?)");
   expect({"render", scene, "-o", out}, "finray render: no option -o (did you mean --out?)");
   expect({"render"}, "finray render: no scene file given: finray render SCENE.json");
-  expect({}, "finray: no command given: finray render|validate|info|stats|report|bench|figures|export|fish-from-photo");
+  expect({}, "finray: no command given: finray render|dataset|validate|info|stats|report|bench|figures|export|fish-from-photo");
   EXPECT_FALSE(fs::exists(out));
   const Result help = run({"--help"}, dir.path);
   EXPECT_EQ(help.status, 0);
@@ -417,7 +417,8 @@ TEST(Cli, EveryCommandPeopleAreShownRuns) {
     const std::string verb = args[0];
     verbs.insert(verb);
     const bool help = std::find(args.begin(), args.end(), "--help") != args.end();
-    if (verb == "render" && !help) {
+    const bool renders = verb == "render" || verb == "dataset";
+    if (renders && !help) {
       set("--frames", "0-1"), set("--size", "32x18"), set("--spp", "2"), set("--out", out.string());
       if (std::find(args.begin(), args.end(), "--video") != args.end()) set("--video", (out.string() + ".mp4"));
     } else if (verb == "report" || verb == "fish-from-photo") {
@@ -427,11 +428,11 @@ TEST(Cli, EveryCommandPeopleAreShownRuns) {
     for (const std::string& a : args) shown += " " + a;
     const Result r = run(args, dir.path);
     EXPECT_EQ(r.status, 0) << "finray" << shown << ": " << r.err;
-    if (verb == "render" && !help) {
+    if (renders && !help) {
       EXPECT_TRUE(fs::exists(out / "frame_0001.png")) << shown;
     }
   }
-  for (const char* verb : {"render", "validate", "info", "report", "fish-from-photo", "--help"})
+  for (const char* verb : {"render", "dataset", "validate", "info", "report", "fish-from-photo", "--help"})
     EXPECT_TRUE(verbs.count(verb)) << verb << " is not shown";
 }
 

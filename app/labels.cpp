@@ -16,14 +16,38 @@ namespace {
 
 nlohmann::json xyz(Vec3d p) { return {p.x, p.y, p.z}; }
 
-// The caudal fin's two lobe tips: its vertices farthest up and down its span.
+// Whether a vertex shows: its material's alpha (and alpha texture) there is
+// over its cut-off, for one of the triangles it is a corner of.
+std::vector<bool> opaque_vertices(const fish::FishModel& model) {
+  const Mesh& mesh = model.mesh;
+  std::vector<bool> opaque(mesh.positions.size(), false);
+  for (std::size_t t = 0; t < triangle_count(mesh); ++t) {
+    const Material& m = model.materials[mesh.parts[mesh.triangle_part[t]].material];
+    for (int c = 0; c < 3; ++c) {
+      const std::uint32_t v = mesh.indices[3 * t + std::size_t(c)];
+      float alpha = m.alpha_mode == AlphaMode::opaque ? 1 : m.alpha;
+      if (m.alpha_mode != AlphaMode::opaque && m.alpha_texture && !mesh.uvs.empty())
+        alpha *= m.alpha_texture->sample(mesh.uvs[v]).x;
+      opaque[v] = opaque[v] || alpha >= (m.alpha_mode == AlphaMode::mask ? m.alpha_cutoff : 0.5f);
+    }
+  }
+  return opaque;
+}
+
+// The caudal fin's two lobe tips: of its vertices that show, those farthest
+// up and down its span.
 std::vector<MeshKeypoint> tail_fork(const swim::Rig& rig) {
   const Mesh& mesh = rig.model.mesh;
+  const std::vector<bool> opaque = opaque_vertices(rig.model);
   for (const fish::FinAxis& fin : rig.fin_axes) {
-    if (fin.kind != fish::FinKind::caudal || fin.vertices.empty()) continue;
+    if (fin.kind != fish::FinKind::caudal) continue;
+    std::vector<std::uint32_t> shown;
+    for (std::uint32_t v : fin.vertices)
+      if (opaque[v]) shown.push_back(v);
+    if (shown.empty()) continue;
     Vec3f span = fin.tip - fin.root;
     if (span.y < 0) span = span * -1.0f;  // upward at rest
-    const auto [low, high] = std::minmax_element(fin.vertices.begin(), fin.vertices.end(), [&](auto a, auto b) {
+    const auto [low, high] = std::minmax_element(shown.begin(), shown.end(), [&](auto a, auto b) {
       return dot(mesh.positions[a], span) < dot(mesh.positions[b], span);
     });
     return {{"tail_fork_upper", {*high}}, {"tail_fork_lower", {*low}}};
@@ -31,11 +55,45 @@ std::vector<MeshKeypoint> tail_fork(const swim::Rig& rig) {
   return {};
 }
 
-// What a fish's labels hold besides its pixels: where it is and its keypoints.
-struct PosedLabels {
-  PosedFrame pose;
-  double length = 0;
-};
+float distance2(Vec3f a, Vec3f b) { return dot(a - b, a - b); }
+
+std::uint32_t nearest(const Mesh& mesh, Vec3f p) {
+  std::uint32_t best = 0;
+  for (std::uint32_t v = 1; v < mesh.positions.size(); ++v)
+    if (distance2(mesh.positions[v], p) < distance2(mesh.positions[best], p)) best = v;
+  return best;
+}
+
+// The keypoints a dataset labels, each a vertex on the surface, so that a
+// ray from the camera meets it where it shows: the rig's (mesh_keypoints),
+// each eye as its vertex farthest from the other eye (its outer face, where
+// the track export takes the eye's centre), the snout's vertex at the
+// spine's front (which posed_frame puts on the spine, inside the head) and
+// the tail fork's tips.
+std::vector<MeshKeypoint> surface_keypoints(const swim::Rig& rig) {
+  const Mesh& mesh = rig.model.mesh;
+  std::vector<MeshKeypoint> points = mesh_keypoints(rig);
+  auto centre = [&](const MeshKeypoint& k) {
+    Vec3f sum;
+    for (std::uint32_t v : k.vertices) sum += mesh.positions[v];
+    return sum / float(k.vertices.size());
+  };
+  auto find = [&](const char* name) {
+    return std::find_if(points.begin(), points.end(), [&](const MeshKeypoint& k) { return k.name == name; });
+  };
+  const auto left = find("eye_left"), right = find("eye_right");
+  if (left != points.end() && right != points.end()) {
+    const Vec3f l = centre(*left), r = centre(*right);
+    for (auto [eye, other] : {std::pair{left, r}, std::pair{right, l}})
+      eye->vertices = {*std::max_element(eye->vertices.begin(), eye->vertices.end(), [&](auto a, auto b) {
+        return distance2(mesh.positions[a], other) < distance2(mesh.positions[b], other);
+      })};
+  }
+  const double snout = rig.rest_samples.last_station() - rig.model.length;
+  points.push_back({"snout", {nearest(mesh, to_float(swim::spine_at(rig, swim::rest_pose(rig), snout)))}});
+  for (MeshKeypoint& tip : tail_fork(rig)) points.push_back(std::move(tip));
+  return points;
+}
 
 }  // namespace
 
@@ -54,11 +112,7 @@ std::vector<std::uint32_t> coco_rle(const std::vector<std::uint32_t>& ids, int w
 }
 
 FrameLabeller::FrameLabeller(const Scene& scene, const FrameRenderer& renderer) : scene_(scene), renderer_(renderer) {
-  auto add = [&](const swim::Rig& rig, const std::string& name) {
-    Kind k{&rig, name, mesh_keypoints(rig)};
-    for (MeshKeypoint& tip : tail_fork(rig)) k.points.push_back(std::move(tip));
-    kinds_.push_back(std::move(k));
-  };
+  auto add = [&](const swim::Rig& rig, const std::string& name) { kinds_.push_back({&rig, name, surface_keypoints(rig)}); };
   if (const SceneSchool* school = renderer.school())
     for (std::size_t k = 0; k < school->rigs.size(); ++k) add(school->rigs[k], school->names[k]);
   else add(renderer.rig(), fish_name(scene.fish));
@@ -113,9 +167,10 @@ nlohmann::json FrameLabeller::label(int frame, const FrameTruth& truth) const {
     // or it is outside the frame), 1 (hidden) or 2 (visible).
     int labelled = 0;
     for (const char* name : kLabelKeypoints) {
-      const auto at = std::find_if(posed.keypoints.begin(), posed.keypoints.end(),
+      // From the back: the surface's snout, which follows the spine's.
+      const auto at = std::find_if(posed.keypoints.rbegin(), posed.keypoints.rend(),
                                    [&](const auto& k) { return k.first == name; });
-      if (at == posed.keypoints.end()) {
+      if (at == posed.keypoints.rend()) {
         f["keypoints"].insert(f["keypoints"].end(), {0, 0, 0});
         continue;
       }
@@ -126,10 +181,11 @@ nlohmann::json FrameLabeller::label(int frame, const FrameTruth& truth) const {
         f["keypoints"].insert(f["keypoints"].end(), {0, 0, 0});
         continue;
       }
+      // Hidden when the line of sight meets something before it: another
+      // fish, or this one's own body (its far eye, behind its head).
       float distance = 0;
       const render::SurfaceSeen seen = renderer_.renderer().surface_toward(camera, p, distance);
-      const bool visible =
-          renderer_.fish_of(seen) == id && std::abs(seen.distance - distance) <= 0.03 * length;
+      const bool visible = seen.mesh == render::kNoMesh || seen.distance >= distance - 0.03 * length;
       f["keypoints"].insert(f["keypoints"].end(), {px->x, px->y, visible ? 2 : 1});
       ++labelled;
     }

@@ -1,5 +1,5 @@
 # The application: scene file -> fish rig -> per-frame deform -> render -> write.
-add_library(finray_app json_reader.cpp csv_table.cpp track_file.cpp track_export.cpp scene_file.cpp fish_section.cpp school_section.cpp scene_school.cpp render_sections.cpp figure_section.cpp scene_fish.cpp photo_source.cpp helpers.cpp figures.cpp render_job.cpp labels.cpp camera_path.cpp frame_list.cpp shard.cpp video.cpp
+add_library(finray_app json_reader.cpp csv_table.cpp track_file.cpp track_export.cpp scene_file.cpp fish_section.cpp school_section.cpp scene_school.cpp render_sections.cpp figure_section.cpp scene_fish.cpp photo_source.cpp helpers.cpp figures.cpp render_job.cpp labels.cpp variations.cpp camera_path.cpp frame_list.cpp shard.cpp video.cpp
             mesh_export.cpp props.cpp frame_claim.cpp cmd_render.cpp cmd_info.cpp cmd_stats.cpp cmd_bench.cpp cmd_export.cpp cmd_figures.cpp cmd_report.cpp cmd_photo.cpp)
 target_link_libraries(finray_app PUBLIC finray_swim finray_render nlohmann_json::nlohmann_json
                       PRIVATE TBB::tbb)

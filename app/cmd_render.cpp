@@ -21,6 +21,7 @@
 #include "app/frame_list.h"
 #include "app/json_reader.h"
 #include "app/labels.h"
+#include "core/atomic_file.h"
 #include "app/render_job.h"
 #include "app/scene_fish.h"
 #include "app/scene_file.h"
@@ -220,10 +221,8 @@ std::vector<int> checked_frames(const RenderArgs& args, Scene& scene, Shard& sha
   throw OptionError(args.command, e.what());
 }
 
-}  // namespace
-
-int run_render(const RenderArgs& args) {
-  Scene scene = load_scene(args.scene);
+// Renders `scene` as `args` say: its frames, then the video.
+int render_scene(const RenderArgs& args, Scene& scene) {
   Shard shard;
   const std::vector<int> frames = checked_frames(args, scene, shard);
 
@@ -268,20 +267,50 @@ int run_render(const RenderArgs& args) {
     make_video(scene.output_dir, frames.front(), int(frames.size()), scene.frame_rate, args.video);
     if (!args.quiet) std::fprintf(stderr, "finray: wrote %s\n", args.video.c_str());
   }
-  if (args.command == "dataset") {
-    const std::size_t images = write_dataset_files(scene.output_dir, scene.frame_count);
-    if (!args.quiet)
-      std::fprintf(stderr, "finray: %s: %zu labelled image(s) in annotations.json%s\n",
-                   scene.output_dir.string().c_str(), images,
-                   std::filesystem::exists(scene.output_dir / "mot.txt") ? " and mot.txt" : "");
-  }
   return 0;
+}
+
+}  // namespace
+
+int run_render(const RenderArgs& args) {
+  Scene scene = load_scene(args.scene);
+  return render_scene(args, scene);
 }
 
 int run_dataset(const RenderArgs& args) {
   RenderArgs a = args;
   a.labels = true;
-  return run_render(a);
+  const JsonDocument doc = load_json(args.scene);
+  Scene base = read_scene(doc);
+  const int shots = args.count > 0 ? args.count : base.variations ? base.variations->count : 1;
+  std::vector<ShotFolder> folders;
+  if (shots == 1 && !base.variations) {  // the scene as it is, into --out
+    folders.push_back({".", base.frame_count});
+    if (const int status = render_scene(a, base)) return status;
+  } else {
+    // Shots, not frames, are shared between processes: each renders whole shots.
+    const Shard shard = resolve_shard(args.shard, [](const char* name) { return std::getenv(name); });
+    a.shard = "0/1";
+    const Variations none;
+    for (int k = 0; k < shots; ++k) {
+      char name[32];
+      std::snprintf(name, sizeof name, "shot_%04d", k);
+      folders.push_back({name, base.frame_count});
+      if (k % shard.count != shard.index) continue;
+      nlohmann::json drawn;
+      Scene scene = read_scene(shot_document(doc, base.variations ? *base.variations : none, k, drawn));
+      const std::filesystem::path folder = std::filesystem::path(args.out) / name;
+      a.out = folder.string();
+      create_parent_folder(folder / "shot.json");
+      write_text_atomically(folder / "shot.json", [&](std::ofstream& out) { out << drawn.dump(2); });
+      if (const int status = render_scene(a, scene)) return status;
+    }
+  }
+  const std::size_t images = write_dataset_files(args.out, folders);
+  if (!args.quiet)
+    std::fprintf(stderr, "finray: %s: %zu labelled image(s) of %d shot(s) in annotations.json\n", args.out.c_str(),
+                 images, shots);
+  return 0;
 }
 
 }  // namespace finray::app

@@ -29,6 +29,7 @@ struct RenderArgs {
   std::string shard;  // "I/N" ("" = from the array-job environment, else all)
   double claim_timeout_s = 6 * 3600;
   bool labels = false;              // label the frames (Scene::labels)
+  int count = 0;                    // dataset: shots (0: the scene's variations.count, else 1)
   std::string command = "render";   // for messages: "render" or "dataset"
 };
 int run_render(const RenderArgs& args);

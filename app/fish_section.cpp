@@ -9,11 +9,6 @@
 namespace finray::app {
 namespace {
 
-constexpr Named<swim::SwimMode> kSwimModes[] = {
-    {"anguilliform", swim::SwimMode::anguilliform}, {"subcarangiform", swim::SwimMode::subcarangiform},
-    {"carangiform", swim::SwimMode::carangiform},   {"thunniform", swim::SwimMode::thunniform},
-    {"ostraciiform", swim::SwimMode::ostraciiform}, {"balistiform", swim::SwimMode::balistiform},
-    {"labriform", swim::SwimMode::labriform},       {"dorsoventral", swim::SwimMode::dorsoventral}};
 constexpr Named<deform::WavePlane> kWavePlanes[] = {{"lateral", deform::WavePlane::lateral},
                                                     {"dorsoventral", deform::WavePlane::dorsoventral}};
 constexpr Named<FinSource> kFinSources[] = {{"model", FinSource::model},

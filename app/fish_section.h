@@ -60,6 +60,13 @@ constexpr Named<swim::LengthPreservation> kLengthPreservations[] = {
     {"control_edges", swim::LengthPreservation::control_edges},
     {"none", swim::LengthPreservation::none}};
 
+// The swimming modes, as scene files spell them (fish.gait.mode).
+inline constexpr Named<swim::SwimMode> kSwimModes[] = {
+    {"anguilliform", swim::SwimMode::anguilliform}, {"subcarangiform", swim::SwimMode::subcarangiform},
+    {"carangiform", swim::SwimMode::carangiform},   {"thunniform", swim::SwimMode::thunniform},
+    {"ostraciiform", swim::SwimMode::ostraciiform}, {"balistiform", swim::SwimMode::balistiform},
+    {"labriform", swim::SwimMode::labriform},       {"dorsoventral", swim::SwimMode::dorsoventral}};
+
 // Which fins a fish's rig takes: FinSource::model means found ones for a glTF model, which names none.
 inline FinSource fin_source(const FishDesc& f) {
   return f.fin_source == FinSource::model && !f.model.empty() ? FinSource::automatic : f.fin_source;

@@ -213,18 +213,6 @@ void parse_one(const std::string& text, JsonDocument& doc, int file) {
   LocationScanner(text, file, doc.locations).run();
 }
 
-// Merges `over` into `base`: objects key by key, recursively; anything else replaces.
-void merge(nlohmann::json& base, const nlohmann::json& over) {
-  if (!base.is_object() || !over.is_object()) {
-    base = over;
-    return;
-  }
-  for (const auto& [key, value] : over.items()) {
-    auto it = base.find(key);
-    if (it == base.end()) base[key] = value;
-    else merge(*it, value);
-  }
-}
 
 JsonDocument parse_chain(const std::string& text, const std::filesystem::path& path, int depth) {
   JsonDocument doc;
@@ -262,6 +250,18 @@ JsonDocument parse_chain(const std::string& text, const std::filesystem::path& p
 
 JsonDocument parse_json(const std::string& text, const std::filesystem::path& path) {
   return parse_chain(text, path, 0);
+}
+
+void merge(nlohmann::json& base, const nlohmann::json& over) {
+  if (!base.is_object() || !over.is_object()) {
+    base = over;
+    return;
+  }
+  for (const auto& [key, value] : over.items()) {
+    auto it = base.find(key);
+    if (it == base.end()) base[key] = value;
+    else merge(*it, value);
+  }
 }
 
 JsonDocument overlay(const JsonDocument& doc, const std::string& pointer, const std::string& drop) {
@@ -490,6 +490,38 @@ std::vector<std::string> JsonReader::strings(const std::string& key) {
         fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold strings, not " + e.dump());
       out.push_back(e.get<std::string>());
     }
+  return out;
+}
+
+std::vector<std::string> JsonReader::choices(const std::string& key, std::span<const std::string> allowed) {
+  std::vector<std::string> out = strings(key);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (std::find(allowed.begin(), allowed.end(), out[i]) == allowed.end()) {
+      const std::string best = nearest(out[i], allowed);
+      std::string all;
+      for (const std::string& a : allowed) all += (all.empty() ? "" : ", ") + a;
+      fail_at(child(key) + "/" + std::to_string(i),
+              "\"" + out[i] + "\" is not one of " + all + (best.empty() ? "" : " (did you mean \"" + best + "\"?)"));
+    }
+  return out;
+}
+
+std::optional<std::pair<double, double>> JsonReader::range(const std::string& key, double lo, double hi) {
+  const nlohmann::json* v = value(key);
+  if (!v) return std::nullopt;
+  if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
+    fail(key, "\"" + key + "\" must be a range [low, high] of 2 numbers, not " + v->dump());
+  const double a = (*v)[0].get<double>(), b = (*v)[1].get<double>();
+  if (a > b) fail(key, "\"" + key + "\" runs the wrong way round: give [" + (*v)[1].dump() + ", " + (*v)[0].dump() + "]");
+  if (a < lo || b > hi)
+    fail(key, "\"" + key + "\" must lie within " + nlohmann::json(lo).dump() + " to " + nlohmann::json(hi).dump());
+  return std::pair{a, b};
+}
+
+std::vector<std::string> JsonReader::element_pointers(const std::string& key) {
+  std::vector<std::string> out;
+  if (const nlohmann::json* v = array(key))
+    for (std::size_t i = 0; i < v->size(); ++i) out.push_back(child(key) + "/" + std::to_string(i));
   return out;
 }
 

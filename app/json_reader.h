@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <span>
 #include <stdexcept>
@@ -62,6 +63,9 @@ struct JsonDocument {
 JsonDocument load_json(const std::filesystem::path& path);
 // The same from text in memory (`path` is only used in messages).
 JsonDocument parse_json(const std::string& text, const std::filesystem::path& path);
+
+// Merges `over` into `base`: objects key by key, recursively; anything else replaces.
+void merge(nlohmann::json& base, const nlohmann::json& over);
 
 // The document with the object at `pointer` merged over its root (as a file
 // extending it would be), and the root's key `drop` removed; values keep
@@ -128,6 +132,13 @@ class JsonReader {
   std::vector<Vec3f> vec3_list(const std::string& key);
   std::vector<std::uint32_t> index_list(const std::string& key);
   std::vector<std::string> strings(const std::string& key);
+  // Strings each of which must be one of `allowed` (else an error at it,
+  // with "did you mean").
+  std::vector<std::string> choices(const std::string& key, std::span<const std::string> allowed);
+  // [low, high], both in [lo, hi] and low first (absent: nullopt).
+  std::optional<std::pair<double, double>> range(const std::string& key, double lo, double hi);
+  // The JSON pointers of an array's elements (absent: none).
+  std::vector<std::string> element_pointers(const std::string& key);
 
   // Which file gave the key: 0 for the scene itself, higher for the files it
   // extends (farther down the chain), -1 when absent.

@@ -112,7 +112,9 @@ std::vector<std::uint32_t> coco_rle(const std::vector<std::uint32_t>& ids, int w
 }
 
 FrameLabeller::FrameLabeller(const Scene& scene, const FrameRenderer& renderer) : scene_(scene), renderer_(renderer) {
-  auto add = [&](const swim::Rig& rig, const std::string& name) { kinds_.push_back({&rig, name, surface_keypoints(rig)}); };
+  auto add = [&](const swim::Rig& rig, const std::string& name) {
+    kinds_.push_back({&rig, name, surface_keypoints(rig)});
+  };
   if (const SceneSchool* school = renderer.school())
     for (std::size_t k = 0; k < school->rigs.size(); ++k) add(school->rigs[k], school->names[k]);
   else add(renderer.rig(), fish_name(scene.fish));
@@ -137,18 +139,18 @@ nlohmann::json FrameLabeller::label(int frame, const FrameTruth& truth) const {
         ++b.area;
       }
 
-  nlohmann::json out = {{"frame", frame},
-                        {"time", time},
-                        {"width", w},
-                        {"height", h},
-                        {"camera",
-                         {{"position", xyz(to_double(camera.position))},
-                          {"look_at", xyz(to_double(camera.look_at))},
-                          {"up", xyz(to_double(camera.up))},
-                          {"fov", camera.fov_deg},
-                          {"projection", camera.projection == render::Projection::orthographic ? "orthographic"
-                                                                                                : "perspective"}}},
-                        {"fish", nlohmann::json::array()}};
+  nlohmann::json out = {
+      {"frame", frame},
+      {"time", time},
+      {"width", w},
+      {"height", h},
+      {"camera",
+       {{"position", xyz(to_double(camera.position))},
+        {"look_at", xyz(to_double(camera.look_at))},
+        {"up", xyz(to_double(camera.up))},
+        {"fov", camera.fov_deg},
+        {"projection", camera.projection == render::Projection::orthographic ? "orthographic" : "perspective"}}},
+      {"fish", nlohmann::json::array()}};
   const SceneSchool* school = renderer_.school();
   const std::size_t count = school ? school->kind.size() : 1;
   swim::FishPose pose;
@@ -160,8 +162,11 @@ nlohmann::json FrameLabeller::label(int frame, const FrameTruth& truth) const {
     else swim::pose_into(*kind.rig, swim::state_at(*kind.rig, frame), pose);
     const PosedFrame posed = posed_frame(*kind.rig, kind.points, pose, 16, time, scale);
     const double length = kind.rig->model.length * scale;
-    nlohmann::json f = {{"id", id},         {"category", kind.name},           {"length", length},
-                        {"position", xyz(posed.middle)}, {"keypoints", nlohmann::json::array()}};
+    nlohmann::json f = {{"id", id},
+                        {"category", kind.name},
+                        {"length", length},
+                        {"position", xyz(posed.middle)},
+                        {"keypoints", nlohmann::json::array()}};
     for (const Vec3d& p : posed.midline) f["midline"].push_back(xyz(p));
     // COCO's keypoints: x, y, v with v 0 (not labelled: the fish has none,
     // or it is outside the frame), 1 (hidden) or 2 (visible).
@@ -209,62 +214,66 @@ fs::path labels_path(const fs::path& dir, int frame) {
   return dir / name;
 }
 
-std::size_t write_dataset_files(const fs::path& dir, int frame_count) {
+std::size_t write_dataset_files(const fs::path& dir, std::span<const ShotFolder> shots) {
   nlohmann::json coco = {{"info", {{"description", "finray: rendered fish with exact labels"}}},
                          {"images", nlohmann::json::array()},
                          {"annotations", nlohmann::json::array()},
                          {"categories", nlohmann::json::array()}};
   std::map<std::string, int> categories;
-  std::string mot;
-  std::set<std::uint32_t> ids;
   std::size_t images = 0;
-  for (int frame = 0; frame < frame_count; ++frame) {
-    const fs::path image = frame_path(dir, frame, "png"), labels = labels_path(dir, frame);
-    if (!fs::exists(image) || !fs::exists(labels)) continue;
-    std::ifstream in(labels);
-    const nlohmann::json l = nlohmann::json::parse(in);
-    ++images;
-    coco["images"].push_back({{"id", frame + 1},
-                              {"file_name", image.filename().string()},
-                              {"width", l["width"]},
-                              {"height", l["height"]},
-                              {"frame", frame}});
-    for (const nlohmann::json& f : l["fish"]) {
-      const std::string category = f["category"];
-      if (!categories.count(category)) {
-        const int c = int(categories.size()) + 1;
-        categories[category] = c;
-        nlohmann::json skeleton = {{1, 2}, {1, 3}, {1, 4}, {4, 7}, {1, 5}, {1, 6}, {7, 8}, {7, 9}};
-        coco["categories"].push_back({{"id", c},
-                                      {"name", category},
-                                      {"supercategory", "fish"},
-                                      {"keypoints", kLabelKeypoints},
-                                      {"skeleton", skeleton}});
+  int first_id = 1;  // of the shot's frame 0
+  for (const ShotFolder& shot : shots) {
+    const fs::path folder = (dir / shot.folder).lexically_normal();
+    std::string mot;
+    std::set<std::uint32_t> ids;
+    for (int frame = 0; frame < shot.frame_count; ++frame) {
+      const fs::path image = frame_path(folder, frame, "png"), labels = labels_path(folder, frame);
+      if (!fs::exists(image) || !fs::exists(labels)) continue;
+      std::ifstream in(labels);
+      const nlohmann::json l = nlohmann::json::parse(in);
+      const int image_id = first_id + frame;
+      ++images;
+      coco["images"].push_back({{"id", image_id},
+                                {"file_name", (shot.folder / image.filename()).lexically_normal().string()},
+                                {"width", l["width"]},
+                                {"height", l["height"]},
+                                {"frame", frame}});
+      for (const nlohmann::json& f : l["fish"]) {
+        const std::string category = f["category"];
+        if (!categories.count(category)) {
+          const int c = int(categories.size()) + 1;
+          categories[category] = c;
+          const nlohmann::json skeleton = {{1, 2}, {1, 3}, {1, 4}, {4, 7}, {1, 5}, {1, 6}, {7, 8}, {7, 9}};
+          coco["categories"].push_back({{"id", c},
+                                        {"name", category},
+                                        {"supercategory", "fish"},
+                                        {"keypoints", kLabelKeypoints},
+                                        {"skeleton", skeleton}});
+        }
+        ids.insert(f["id"].get<std::uint32_t>());
+        if (f["area"] == 0) continue;
+        coco["annotations"].push_back({{"id", coco["annotations"].size() + 1},
+                                       {"image_id", image_id},
+                                       {"category_id", categories[category]},
+                                       {"track_id", f["id"]},
+                                       {"bbox", f["bbox"]},
+                                       {"area", f["area"]},
+                                       {"segmentation", f["segmentation"]},
+                                       {"iscrowd", 0},
+                                       {"keypoints", f["keypoints"]},
+                                       {"num_keypoints", f["num_keypoints"]}});
+        const nlohmann::json &b = f["bbox"], &p = f["position"];
+        char line[256];
+        std::snprintf(line, sizeof line, "%d,%u,%d,%d,%d,%d,1,%.5f,%.5f,%.5f\n", frame + 1, f["id"].get<unsigned>(),
+                      b[0].get<int>(), b[1].get<int>(), b[2].get<int>(), b[3].get<int>(), p[0].get<double>(),
+                      p[1].get<double>(), p[2].get<double>());
+        mot += line;
       }
-      ids.insert(f["id"].get<std::uint32_t>());
-      if (f["area"] == 0) continue;
-      const std::size_t n = coco["annotations"].size();
-      coco["annotations"].push_back({{"id", n + 1},
-                                     {"image_id", frame + 1},
-                                     {"category_id", categories[category]},
-                                     {"track_id", f["id"]},
-                                     {"bbox", f["bbox"]},
-                                     {"area", f["area"]},
-                                     {"segmentation", f["segmentation"]},
-                                     {"iscrowd", 0},
-                                     {"keypoints", f["keypoints"]},
-                                     {"num_keypoints", f["num_keypoints"]}});
-      const nlohmann::json& b = f["bbox"];
-      const nlohmann::json& p = f["position"];
-      char line[256];
-      std::snprintf(line, sizeof line, "%d,%u,%d,%d,%d,%d,1,%.5f,%.5f,%.5f\n", frame + 1, f["id"].get<unsigned>(),
-                    b[0].get<int>(), b[1].get<int>(), b[2].get<int>(), b[3].get<int>(), p[0].get<double>(),
-                    p[1].get<double>(), p[2].get<double>());
-      mot += line;
     }
+    if (ids.size() > 1) write_text_atomically(folder / "mot.txt", [&](std::ofstream& out) { out << mot; });
+    first_id += shot.frame_count;
   }
   write_text_atomically(dir / "annotations.json", [&](std::ofstream& out) { out << coco.dump(); });
-  if (ids.size() > 1) write_text_atomically(dir / "mot.txt", [&](std::ofstream& out) { out << mot; });
   return images;
 }
 

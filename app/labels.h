@@ -5,6 +5,7 @@
 
 #include <array>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,9 @@
 namespace finray::app {
 
 // The keypoints every fish is labelled with, in the COCO category's order.
-inline constexpr std::array<const char*, 9> kLabelKeypoints = {
-    "snout",          "eye_left",        "eye_right",      "dorsal_origin", "pectoral_left",
-    "pectoral_right", "caudal_peduncle", "tail_fork_upper", "tail_fork_lower"};
+inline constexpr std::array<const char*, 9> kLabelKeypoints = {"snout",           "eye_left",        "eye_right",
+                                                               "dorsal_origin",   "pectoral_left",   "pectoral_right",
+                                                               "caudal_peduncle", "tail_fork_upper", "tail_fork_lower"};
 
 // COCO's run-length encoding of the pixels of `ids` (row-major, w x h) equal
 // to `id`: column-major runs, the first one of zeros (uncompressed counts).
@@ -47,10 +48,17 @@ class FrameLabeller {
 // DIR/frame_NNNN.labels.json
 std::filesystem::path labels_path(const std::filesystem::path& dir, int frame);
 
-// The dataset in `dir` gathered from the labels of the frames there whose
-// image and labels are both written: annotations.json (COCO) and, with
-// more than one fish, mot.txt (frame, id, box, confidence 1, x, y, z in
-// metres). Returns the number of images listed.
-std::size_t write_dataset_files(const std::filesystem::path& dir, int frame_count);
+// A shot of a dataset: its folder, relative to the dataset's ("." for a
+// dataset of one shot), and how many frames it has.
+struct ShotFolder {
+  std::filesystem::path folder;
+  int frame_count = 0;
+};
+// The dataset in `dir` gathered from the labels of its shots' frames whose
+// image and labels are both written: annotations.json (COCO; an image's id
+// is fixed by its shot and frame) and, in each shot's folder with more than
+// one fish, mot.txt (the MOT Challenge's frame, id, box, confidence 1, then
+// x, y, z in metres). Returns the number of images listed.
+std::size_t write_dataset_files(const std::filesystem::path& dir, std::span<const ShotFolder> shots);
 
 }  // namespace finray::app

@@ -210,6 +210,11 @@ CLI::App* add_render(CLI::App& cli, RenderArgs& a, const std::string& name, cons
   render_cmd->add_option("--spp", a.spp, "Samples per pixel (default: the scene's)")->check(whole_number(1));
   if (name == "dataset") {
     render_cmd->add_option("--out", a.out, "The dataset's folder")->required();
+    render_cmd
+        ->add_option("--count", a.count,
+                     "Shots, each drawn from the scene's \"variations\" into DIR/shot_NNNN (default: "
+                     "variations.count, else 1 shot into DIR)")
+        ->check(whole_number(1));
   } else {
     render_cmd->add_option("--out", a.out, "Output folder (default: the scene's)");
     render_cmd->add_flag("--labels", a.labels,

@@ -180,6 +180,10 @@ render::RenderedFrame FrameRenderer::render(const FrameRequest& request, const s
 
 render::Camera FrameRenderer::camera_at(const swim::SwimState& state, const swim::SwimState* close) const {
   render::Camera camera = frame_camera(scene_, rig_, state, close);
+  if (school_ && scene_.camera_on_school) {  // moved, as it is, to aim at the school where it is at first
+    const Vec3f to = school_centre(*school_, 0) - camera.look_at;
+    camera.position += to, camera.look_at += to;
+  }
   if (school_ && scene_.camera_follows) {  // with the school's centroid
     const Vec3f start = school_centre(*school_, 0), open = school_centre(*school_, state.time) - start;
     camera.position += open, camera.look_at += open;

@@ -15,8 +15,6 @@ constexpr Named<render::LightSampling> kLightSamplings[] = {{"mis", render::Ligh
                                                             {"bsdf", render::LightSampling::bsdf_only}};
 constexpr Named<render::Projection> kProjections[] = {{"perspective", render::Projection::perspective},
                                                       {"orthographic", render::Projection::orthographic}};
-constexpr Named<FloorKind> kFloorKinds[] = {{"sand", FloorKind::sand}, {"rock", FloorKind::rock}};
-constexpr const char* kWaterPresets[] = {"pure", "jerlov_I", "jerlov_III", "coastal_1", "coastal_9"};
 
 // One of camera.keys, after `earlier` (in time order); `c` gives its defaults.
 CameraKey read_camera_key(JsonReader key, const render::Camera& c, const std::vector<CameraKey>& earlier) {
@@ -74,6 +72,7 @@ void read_camera(JsonReader camera, Scene& scene) {
   c.up = camera.vec3("up", c.up);
   c.fov_deg = float(camera.number("fov", c.fov_deg, 0.1, 179));
   scene.camera_follows = camera.boolean("follow", false);
+  scene.camera_on_school = camera.boolean("on_school", false);
   scene.camera_frames = camera.boolean("frame", false);
   c.projection = camera.choice("projection", render::Projection::perspective, kProjections);
   c.ortho_height = float(camera.number("height", c.ortho_height, 1e-4, 1e4));

@@ -10,6 +10,7 @@
 
 #include "app/fish_section.h"
 #include "app/school_section.h"
+#include "app/variations.h"
 #include "app/json_reader.h"
 #include "renderer/scene.h"
 
@@ -101,6 +102,7 @@ struct Scene {
   OutputFormat format = OutputFormat::png;
   render::Camera camera;
   bool camera_follows = false;         // the camera moves with the fish as it travels
+  bool camera_on_school = false;       // the camera moved to aim at the school's centre at frame 0
   bool camera_frames = false;          // the camera is aimed at the fish and moved to frame it (camera_path.h)
   std::vector<CameraKey> camera_keys;  // when not empty, the camera moves through these (in time order)
   render::Lights lights;
@@ -113,6 +115,7 @@ struct Scene {
   std::optional<SchoolDesc> school;  // many fish moving together, instead of the one fish
   HelperDesc helpers;
   std::optional<Figure> figure;  // a figure's scene (scenes/figures/); a panel's scene has none
+  std::optional<Variations> variations;  // what a dataset's shots draw from (finray dataset)
 };
 
 // The water presets: absorption and scattering in linear-sRGB channels (docs/scene-format.md).

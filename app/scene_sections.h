@@ -11,6 +11,10 @@
 
 namespace finray::app {
 
+// The floor's kinds and the water's presets, as scene files spell them.
+inline constexpr Named<FloorKind> kFloorKinds[] = {{"sand", FloorKind::sand}, {"rock", FloorKind::rock}};
+inline constexpr const char* kWaterPresets[] = {"pure", "jerlov_I", "jerlov_III", "coastal_1", "coastal_9"};
+
 // "image": size, samples, filter, adaptive sampling, denoising, exposure.
 void read_image(JsonReader image, Scene& scene);
 // "output": folder, format, PNG depth.
@@ -29,6 +33,7 @@ render::EnvironmentMap read_environment(JsonReader environment);
 void read_sky(JsonReader sky, render::Sky& k);
 // "helpers": the rig drawn over the fish.
 HelperDesc read_helpers(JsonReader helpers);
+// "variations": what a dataset's shots draw from (app/variations.h).
 // "figure": its panels, each `scene` or the panel's changes merged over it (from `doc`).
 Figure read_figure(JsonReader figure, const JsonDocument& doc, const Scene& scene);
 

@@ -73,7 +73,8 @@ std::vector<Vec2f> Renderer::motion_to(std::span<const SurfaceSeen> seen, const 
       std::optional<Vec2f> a, b;
       if (s.mesh == kNoMesh) {
         const Vec3f dir = from.generate((float(x) + 0.5f) * 2 / float(w) - 1, 1 - (float(y) + 0.5f) * 2 / float(h),
-                                        {0.5f, 0.5f}, 0.0f).dir;
+                                        {0.5f, 0.5f}, 0.0f)
+                              .dir;
         a = from.project(dir, w, h, true), b = to.project(dir, w, h, true);
       } else {
         const Mesh& shape = world_->meshes[world_->shape[s.mesh]];

@@ -46,7 +46,8 @@ std::string slurp(const fs::path& p) {
 
 fs::path tiny_shot(const fs::path& dir) {
   const fs::path scene = dir / "shot.json";
-  std::ofstream(scene) << "{ \"extends\": \"" FINRAY_SOURCE_DIR "/scenes/tuna_swim.json\",\n"
+  std::ofstream(scene) << "{ \"extends\": \"" FINRAY_SOURCE_DIR
+                          "/scenes/tuna_swim.json\",\n"
                           "  \"frames\": { \"count\": 4 },\n"
                           "  \"image\": { \"width\": 96, \"height\": 54, \"spp\": 2 },\n"
                           "  \"fish\": { \"rings\": 32, \"ring_vertices\": 16 } }\n";

@@ -3,6 +3,7 @@
 #include "core/json_nesting.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cctype>
 #include <fstream>
 #include <sstream>
@@ -513,16 +514,27 @@ std::optional<std::pair<double, double>> JsonReader::range(const std::string& ke
     fail(key, "\"" + key + "\" must be a range [low, high] of 2 numbers, not " + v->dump());
   const double a = (*v)[0].get<double>(), b = (*v)[1].get<double>();
   if (a > b) fail(key, "\"" + key + "\" runs the wrong way round: give [" + (*v)[1].dump() + ", " + (*v)[0].dump() + "]");
-  if (a < lo || b > hi)
-    fail(key, "\"" + key + "\" must lie within " + nlohmann::json(lo).dump() + " to " + nlohmann::json(hi).dump());
+  if (a < lo || b > hi) {
+    char within[64];
+    std::snprintf(within, sizeof within, "%g to %g", lo, hi);
+    fail(key, "\"" + key + "\" must lie within " + within);
+  }
   return std::pair{a, b};
 }
 
 std::vector<std::string> JsonReader::element_pointers(const std::string& key) {
   std::vector<std::string> out;
   if (const nlohmann::json* v = array(key))
-    for (std::size_t i = 0; i < v->size(); ++i) out.push_back(child(key) + "/" + std::to_string(i));
+    for (std::size_t i = 0; i < v->size(); ++i) {
+      if (!(*v)[i].is_string() && !(*v)[i].is_object())
+        fail_element(key, i, "\"" + key + "\" must hold names or objects, not " + (*v)[i].dump());
+      out.push_back(child(key) + "/" + std::to_string(i));
+    }
   return out;
+}
+
+void JsonReader::fail_element(const std::string& key, std::size_t index, const std::string& what) const {
+  fail_at(child(key) + "/" + std::to_string(index), what);
 }
 
 std::string nearest(const std::string& word, std::span<const std::string> candidates) {

@@ -137,8 +137,11 @@ class JsonReader {
   std::vector<std::string> choices(const std::string& key, std::span<const std::string> allowed);
   // [low, high], both in [lo, hi] and low first (absent: nullopt).
   std::optional<std::pair<double, double>> range(const std::string& key, double lo, double hi);
-  // The JSON pointers of an array's elements (absent: none).
+  // The JSON pointers of an array's elements (absent: none), each a string
+  // or an object.
   std::vector<std::string> element_pointers(const std::string& key);
+  // "PATH:LINE:COL: error: what", at element `index` of the array at `key`.
+  [[noreturn]] void fail_element(const std::string& key, std::size_t index, const std::string& what) const;
 
   // Which file gave the key: 0 for the scene itself, higher for the files it
   // extends (farther down the chain), -1 when absent.

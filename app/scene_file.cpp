@@ -41,7 +41,7 @@ Scene read_scene(const JsonDocument& doc) {
   }
   if (root.has("helpers")) scene.helpers = read_helpers(root.object("helpers"));
   if (root.has("figure")) scene.figure = read_figure(root.object("figure"), doc, scene);
-  if (root.has("variations")) scene.variations = read_variations(root.object("variations"), root.has("school"));
+  if (root.has("variations")) scene.variations = read_variations(root.object("variations"), doc, root.has("school"), scene.frame_rate);
   root.finish();
   return scene;
 }

@@ -46,11 +46,23 @@ nlohmann::json direction(double elevation_deg, double azimuth_deg) {
 
 }  // namespace
 
-Variations read_variations(JsonReader r, bool school) {
+Variations read_variations(JsonReader r, const JsonDocument& doc, bool school, double frame_rate) {
   Variations v;
   v.count = r.integer("count", v.count, 1, 10000000);
   v.seed = std::uint64_t(r.integer("seed", 0, 0));
-  for (const std::string& p : r.element_pointers("fish")) v.fish.push_back(p);
+  v.fish = r.element_pointers("fish");
+  const std::vector<std::string> species = names_of(fish::kSpeciesNames);
+  for (std::size_t i = 0; i < v.fish.size(); ++i) {  // a species' name, or a fish section read as one
+    const nlohmann::json& f = doc.root.at(nlohmann::json::json_pointer(v.fish[i]));
+    if (f.is_object()) read_fish(JsonReader(doc, v.fish[i]), frame_rate);
+    if (f.is_string() && !fish::is_species(f.get<std::string>())) {
+      const std::string best = nearest(f.get<std::string>(), species);
+      r.fail_element("fish", i,
+                     "no species \"" + f.get<std::string>() + "\"" +
+                         (best.empty() ? "" : " (did you mean \"" + best + "\"?)") +
+                         ": give a species' name or a fish section (\"photo\", \"model\", ...)");
+    }
+  }
   auto range = [&](const char* key, double lo, double hi) -> std::optional<Range> { return r.range(key, lo, hi); };
   v.length = range("length", 1e-3, 100);
   v.gait = r.choices("gait", names_of(kSwimModes));

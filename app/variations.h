@@ -32,8 +32,10 @@ struct Variations {
 };
 
 // The "variations" object, every range and name checked where it is written;
-// `school`: the scene has a school (which school_size and colour_spread need).
-Variations read_variations(JsonReader variations, bool school);
+// `school`: the scene has a school (which school_size and colour_spread
+// need); a fish section of the list is read as the scene's would be, in a
+// shot of `frame_rate`.
+Variations read_variations(JsonReader variations, const JsonDocument& doc, bool school, double frame_rate);
 
 // Shot `shot`'s scene document: `doc` with the values it draws written in
 // (and "variations" dropped); what it drew, for the dataset's record.

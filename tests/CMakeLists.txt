@@ -26,7 +26,7 @@ finray_test(swim_tests SOURCES swim/gait_preset_test.cpp swim/rig_test.cpp swim/
 finray_test(app_tests
   SOURCES app/scene_file_test.cpp app/frame_list_test.cpp app/scene_fish_test.cpp app/render_smoke_test.cpp
           app/cli_test.cpp app/gait_test.cpp app/figures_test.cpp app/camera_path_test.cpp app/photo_loop_test.cpp
-          app/track_test.cpp app/labels_test.cpp
+          app/track_test.cpp app/labels_test.cpp app/variations_test.cpp
   LIBS finray_app)
 target_compile_definitions(app_tests PRIVATE FINRAY_EXE="$<TARGET_FILE:finray>")
 add_dependencies(app_tests finray)

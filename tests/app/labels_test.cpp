@@ -85,6 +85,35 @@ TEST(Labels, ADatasetListsWhatIsWrittenAndResumesToTheSameFiles) {
   EXPECT_EQ(slurp(out / "annotations.json"), first);
 }
 
+// Shots varied and shared between two processes give the dataset one
+// process gives; one process alone lists only the shots it wrote.
+TEST(Labels, ShotsSharedBetweenProcessesMakeTheSameDataset) {
+  Dir dir;
+  const fs::path err = dir.path / "err.txt", varied = dir.path / "varied.json";
+  tiny_shot(dir.path);
+  std::ofstream(varied)
+      << "{ \"extends\": \"shot.json\", \"frames\": { \"count\": 2 },\n"
+         "  \"variations\": { \"count\": 3, \"fish\": [\"tuna\", \"horse_mackerel\"],\n"
+         "    \"length\": [0.5, 1.0], \"camera_azimuth\": [-20, 20], \"sun_elevation\": [30, 80] } }\n";
+  const std::string scene = varied.string(), one = (dir.path / "one").string(), two = (dir.path / "two").string();
+  ASSERT_EQ(finray("dataset " + scene + " --out " + one + " --quiet", err), 0) << slurp(err);
+  const nlohmann::json coco = nlohmann::json::parse(slurp(fs::path(one) / "annotations.json"));
+  EXPECT_EQ(coco["images"].size(), 6u);
+  EXPECT_EQ(coco["images"][2]["file_name"], "shot_0001/frame_0000.png");
+  EXPECT_EQ(coco["images"][2]["id"], 3);
+  ASSERT_EQ(finray("dataset " + scene + " --out " + two + " --shard 0/2 --quiet", err), 0) << slurp(err);
+  const nlohmann::json half = nlohmann::json::parse(slurp(fs::path(two) / "annotations.json"));
+  ASSERT_EQ(half["images"].size(), 4u);  // shots 0 and 2
+  EXPECT_EQ(half["images"][2]["file_name"], "shot_0002/frame_0000.png");
+  EXPECT_FALSE(fs::exists(fs::path(two) / "shot_0001"));
+  ASSERT_EQ(finray("dataset " + scene + " --out " + two + " --shard 1/2 --quiet", err), 0) << slurp(err);
+  EXPECT_EQ(slurp(fs::path(two) / "annotations.json"), slurp(fs::path(one) / "annotations.json"));
+  for (const char* shot : {"shot_0000", "shot_0001", "shot_0002"}) {
+    EXPECT_EQ(slurp(fs::path(two) / shot / "shot.json"), slurp(fs::path(one) / shot / "shot.json"));
+    EXPECT_EQ(slurp(fs::path(two) / shot / "frame_0001.png"), slurp(fs::path(one) / shot / "frame_0001.png"));
+  }
+}
+
 TEST(Labels, LabelsWithoutEXRFramesAreRefusedBeforeRendering) {
   Dir dir;
   const fs::path err = dir.path / "err.txt", out = dir.path / "frames";

@@ -284,8 +284,9 @@ int run_dataset(const RenderArgs& args) {
   Scene base = read_scene(doc);
   const int shots = args.count > 0 ? args.count : base.variations ? base.variations->count : 1;
   std::vector<ShotFolder> folders;
+  const std::vector<int> frames = frames_to_render(args.frames, base.frame_count);
   if (shots == 1 && !base.variations) {  // the scene as it is, into --out
-    folders.push_back({".", base.frame_count});
+    folders.push_back({".", base.frame_count, frames});
     if (const int status = render_scene(a, base)) return status;
   } else {
     // Shots, not frames, are shared between processes: each renders whole shots.
@@ -295,7 +296,7 @@ int run_dataset(const RenderArgs& args) {
     for (int k = 0; k < shots; ++k) {
       char name[32];
       std::snprintf(name, sizeof name, "shot_%04d", k);
-      folders.push_back({name, base.frame_count});
+      folders.push_back({name, base.frame_count, frames});
       if (k % shard.count != shard.index) continue;
       nlohmann::json drawn;
       Scene scene = read_scene(shot_document(doc, base.variations ? *base.variations : none, k, drawn));

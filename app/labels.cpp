@@ -226,7 +226,7 @@ std::size_t write_dataset_files(const fs::path& dir, std::span<const ShotFolder>
     const fs::path folder = (dir / shot.folder).lexically_normal();
     std::string mot;
     std::set<std::uint32_t> ids;
-    for (int frame = 0; frame < shot.frame_count; ++frame) {
+    for (int frame : shot.frames) {
       const fs::path image = frame_path(folder, frame, "png"), labels = labels_path(folder, frame);
       if (!fs::exists(image) || !fs::exists(labels)) continue;
       std::ifstream in(labels);

@@ -49,10 +49,12 @@ class FrameLabeller {
 std::filesystem::path labels_path(const std::filesystem::path& dir, int frame);
 
 // A shot of a dataset: its folder, relative to the dataset's ("." for a
-// dataset of one shot), and how many frames it has.
+// dataset of one shot), how many frames it has, and which of them the
+// dataset takes (--frames).
 struct ShotFolder {
   std::filesystem::path folder;
   int frame_count = 0;
+  std::vector<int> frames;
 };
 // The dataset in `dir` gathered from the labels of its shots' frames whose
 // image and labels are both written: annotations.json (COCO; an image's id

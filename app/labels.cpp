@@ -6,8 +6,9 @@
 #include <map>
 #include <set>
 
+#include <tbb/parallel_for.h>
+
 #include "core/atomic_file.h"
-#include "renderer/camera_rays.h"
 
 namespace finray::app {
 namespace fs = std::filesystem;
@@ -97,18 +98,37 @@ std::vector<MeshKeypoint> surface_keypoints(const swim::Rig& rig) {
 
 }  // namespace
 
-std::vector<std::uint32_t> coco_rle(const std::vector<std::uint32_t>& ids, int w, int h, std::uint32_t id) {
-  std::vector<std::uint32_t> counts;
-  bool inside = false;
-  std::uint32_t run = 0;
+std::map<std::uint32_t, std::vector<std::uint32_t>> coco_rles(const std::vector<std::uint32_t>& ids, int w, int h) {
+  // One pass down the columns: each id's runs change only where the pixels' id does.
+  std::map<std::uint32_t, std::vector<std::uint32_t>> counts;
+  std::map<std::uint32_t, std::uint32_t> since;  // where each id's current run began
+  std::uint32_t at = 0, previous = 0;
+  auto change = [&](std::uint32_t id) {  // id's run ends at `at`
+    std::vector<std::uint32_t>& c = counts[id];
+    c.push_back(at - since[id]);
+    since[id] = at;
+  };
   for (int x = 0; x < w; ++x)
-    for (int y = 0; y < h; ++y) {
-      const bool in = ids[std::size_t(y) * std::size_t(w) + std::size_t(x)] == id;
-      if (in != inside) counts.push_back(run), run = 0, inside = in;
-      ++run;
+    for (int y = 0; y < h; ++y, ++at) {
+      const std::uint32_t id = ids[std::size_t(y) * std::size_t(w) + std::size_t(x)];
+      if (id == previous) continue;
+      if (previous) change(previous);  // leaves it
+      if (id) change(id);              // enters it: its run of zeros ends
+      previous = id;
     }
-  counts.push_back(run);
+  for (auto& [id, c] : counts) c.push_back(at - since[id]);
   return counts;
+}
+
+std::vector<std::uint32_t> coco_rle(const std::vector<std::uint32_t>& ids, int w, int h, std::uint32_t id) {
+  if (id == 0) {  // the background: every pixel of no fish
+    std::vector<std::uint32_t> none(ids.size());
+    for (std::size_t i = 0; i < ids.size(); ++i) none[i] = ids[i] == 0 ? 1 : 0;
+    return coco_rles(none, w, h)[1];
+  }
+  std::map<std::uint32_t, std::vector<std::uint32_t>> all = coco_rles(ids, w, h);
+  const auto it = all.find(id);
+  return it == all.end() ? std::vector<std::uint32_t>{std::uint32_t(ids.size())} : it->second;
 }
 
 FrameLabeller::FrameLabeller(const Scene& scene, const FrameRenderer& renderer) : scene_(scene), renderer_(renderer) {
@@ -120,92 +140,105 @@ FrameLabeller::FrameLabeller(const Scene& scene, const FrameRenderer& renderer) 
   else add(renderer.rig(), fish_name(scene.fish));
 }
 
-nlohmann::json FrameLabeller::label(int frame, const FrameTruth& truth) const {
-  const int w = truth.width, h = truth.height;
-  const render::Camera camera = renderer_.camera(frame);
-  const render::CameraRays rays(camera, scene_.settings);
-  const double time = swim::state_at(renderer_.rig(), frame).time;
-  // Each fish's pixels: its box and area.
-  struct Box {
-    int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
-    std::size_t area = 0;
-  };
+namespace {
+
+// Each fish's visible pixels: their box and count.
+struct Box {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+  std::size_t area = 0;
+};
+std::map<std::uint32_t, Box> boxes_of(const FrameTruth& truth) {
   std::map<std::uint32_t, Box> boxes;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (const std::uint32_t id = truth.fish[std::size_t(y) * std::size_t(w) + std::size_t(x)]) {
+  for (int y = 0; y < truth.height; ++y)
+    for (int x = 0; x < truth.width; ++x)
+      if (const std::uint32_t id = truth.fish[std::size_t(y) * std::size_t(truth.width) + std::size_t(x)]) {
         Box& b = boxes[id];
         b.x0 = std::min(b.x0, x), b.y0 = std::min(b.y0, y), b.x1 = std::max(b.x1, x), b.y1 = std::max(b.y1, y);
         ++b.area;
       }
+  return boxes;
+}
 
-  nlohmann::json out = {
-      {"frame", frame},
-      {"time", time},
-      {"width", w},
-      {"height", h},
-      {"camera",
-       {{"position", xyz(to_double(camera.position))},
-        {"look_at", xyz(to_double(camera.look_at))},
-        {"up", xyz(to_double(camera.up))},
-        {"fov", camera.fov_deg},
-        {"projection", camera.projection == render::Projection::orthographic ? "orthographic" : "perspective"}}},
-      {"fish", nlohmann::json::array()}};
+nlohmann::json camera_json(const render::Camera& c) {
+  return {{"position", xyz(to_double(c.position))},
+          {"look_at", xyz(to_double(c.look_at))},
+          {"up", xyz(to_double(c.up))},
+          {"fov", c.fov_deg},
+          {"projection", c.projection == render::Projection::orthographic ? "orthographic" : "perspective"}};
+}
+
+}  // namespace
+
+nlohmann::json FrameLabeller::label(int frame, const FrameTruth& truth) const {
+  const View view{renderer_.camera(frame), render::CameraRays(renderer_.camera(frame), scene_.settings), truth.width,
+                  truth.height};
+  const double time = swim::state_at(renderer_.rig(), frame).time;
+  const std::map<std::uint32_t, Box> boxes = boxes_of(truth);
+  const std::map<std::uint32_t, std::vector<std::uint32_t>> masks = coco_rles(truth.fish, view.w, view.h);
   const SceneSchool* school = renderer_.school();
-  const std::size_t count = school ? school->kind.size() : 1;
-  swim::FishPose pose;
-  for (std::size_t i = 0; i < count; ++i) {
+  std::vector<nlohmann::json> fish(school ? school->kind.size() : 1);
+  tbb::parallel_for(std::size_t(0), fish.size(), [&](std::size_t i) {
     const std::uint32_t id = std::uint32_t(i + 1);
-    const Kind& kind = kinds_[school ? school->kind[i] : 0];
-    const double scale = school ? school->swimmers[i].scale : 1;
-    if (school) pose_school_fish(*school, i, time, pose);
-    else swim::pose_into(*kind.rig, swim::state_at(*kind.rig, frame), pose);
-    const PosedFrame posed = posed_frame(*kind.rig, kind.points, pose, 16, time, scale);
-    const double length = kind.rig->model.length * scale;
-    nlohmann::json f = {{"id", id},
-                        {"category", kind.name},
-                        {"length", length},
-                        {"position", xyz(posed.middle)},
-                        {"keypoints", nlohmann::json::array()}};
-    for (const Vec3d& p : posed.midline) f["midline"].push_back(xyz(p));
-    // COCO's keypoints: x, y, v with v 0 (not labelled: the fish has none,
-    // or it is outside the frame), 1 (hidden) or 2 (visible).
-    int labelled = 0;
-    for (const char* name : kLabelKeypoints) {
-      // From the back: the surface's snout, which follows the spine's.
-      const auto at = std::find_if(posed.keypoints.rbegin(), posed.keypoints.rend(),
-                                   [&](const auto& k) { return k.first == name; });
-      if (at == posed.keypoints.rend()) {
-        f["keypoints"].insert(f["keypoints"].end(), {0, 0, 0});
-        continue;
-      }
-      const Vec3f p = to_float(at->second);
-      f["keypoints_3d"][name] = xyz(at->second);
-      const std::optional<Vec2f> px = rays.project(p, w, h);
-      if (!px || !(px->x >= 0 && px->x < float(w) && px->y >= 0 && px->y < float(h))) {
-        f["keypoints"].insert(f["keypoints"].end(), {0, 0, 0});
-        continue;
-      }
-      // Hidden when the line of sight meets something before it: another
-      // fish, or this one's own body (its far eye, behind its head).
-      float distance = 0;
-      const render::SurfaceSeen seen = renderer_.renderer().surface_toward(camera, p, distance);
-      const bool visible = seen.mesh == render::kNoMesh || seen.distance >= distance - 0.03 * length;
-      f["keypoints"].insert(f["keypoints"].end(), {px->x, px->y, visible ? 2 : 1});
-      ++labelled;
-    }
-    f["num_keypoints"] = labelled;
+    nlohmann::json& f = fish[i] = fish_labels(i, frame, time, view);
     if (const auto b = boxes.find(id); b != boxes.end()) {
       const Box& box = b->second;
       f["bbox"] = {box.x0, box.y0, box.x1 - box.x0 + 1, box.y1 - box.y0 + 1};
       f["area"] = box.area;
-      f["segmentation"] = {{"size", {h, w}}, {"counts", coco_rle(truth.fish, w, h, id)}};
+      f["segmentation"] = {{"size", {view.h, view.w}}, {"counts", masks.at(id)}};
     } else {
       f["area"] = 0;  // hidden or outside the frame: a pose, no annotation
     }
-    out["fish"].push_back(std::move(f));
+  });
+  return {{"frame", frame}, {"time", time}, {"width", view.w}, {"height", view.h}, {"camera", camera_json(view.camera)},
+          {"fish", fish}};
+}
+
+nlohmann::json FrameLabeller::fish_labels(std::size_t i, int frame, double time, const View& view) const {
+  const SceneSchool* school = renderer_.school();
+  const std::uint32_t id = std::uint32_t(i + 1);
+  const Kind& kind = kinds_[school ? school->kind[i] : 0];
+  const double scale = school ? school->swimmers[i].scale : 1;
+  swim::FishPose pose;
+  if (school) pose_school_fish(*school, i, time, pose);
+  else swim::pose_into(*kind.rig, swim::state_at(*kind.rig, frame), pose);
+  const PosedFrame posed = posed_frame(*kind.rig, kind.points, pose, 16, time, scale);
+  const double length = kind.rig->model.length * scale;
+  nlohmann::json f = {{"id", id},
+                      {"category", kind.name},
+                      {"length", length},
+                      {"position", xyz(posed.middle)},
+                      {"midline", nlohmann::json::array()},
+                      {"keypoints", nlohmann::json::array()},
+                      {"keypoints_3d", nlohmann::json::object()}};
+  for (const Vec3d& p : posed.midline) f["midline"].push_back(xyz(p));
+  // COCO's keypoints: x, y, v with v 0 (not labelled: the fish has none,
+  // or it is outside the frame), 1 (hidden) or 2 (visible).
+  int labelled = 0;
+  for (const char* name : kLabelKeypoints) {
+    // From the back: the surface's snout, which follows the spine's.
+    const auto at =
+        std::find_if(posed.keypoints.rbegin(), posed.keypoints.rend(), [&](const auto& k) { return k.first == name; });
+    if (at == posed.keypoints.rend()) {
+      f["keypoints"].insert(f["keypoints"].end(), {0, 0, 0});
+      continue;
+    }
+    const Vec3f p = to_float(at->second);
+    f["keypoints_3d"][name] = xyz(at->second);
+    const std::optional<Vec2f> px = view.rays.project(p, view.w, view.h);
+    if (!px || !(px->x >= 0 && px->x < float(view.w) && px->y >= 0 && px->y < float(view.h))) {
+      f["keypoints"].insert(f["keypoints"].end(), {0, 0, 0});
+      continue;
+    }
+    // Hidden when the line of sight meets something before it: another
+    // fish, or this one's own body (its far eye, behind its head).
+    float distance = 0;
+    const render::SurfaceSeen seen = renderer_.renderer().surface_toward(view.camera, p, distance);
+    const bool visible = seen.mesh == render::kNoMesh || seen.distance >= distance - 0.03 * length;
+    f["keypoints"].insert(f["keypoints"].end(), {px->x, px->y, visible ? 2 : 1});
+    ++labelled;
   }
-  return out;
+  f["num_keypoints"] = labelled;
+  return f;
 }
 
 fs::path labels_path(const fs::path& dir, int frame) {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <span>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 
 #include "app/render_job.h"
 #include "app/track_file.h"
+#include "renderer/camera_rays.h"
 
 namespace finray::app {
 
@@ -24,6 +26,8 @@ inline constexpr std::array<const char*, 9> kLabelKeypoints = {"snout",         
 // COCO's run-length encoding of the pixels of `ids` (row-major, w x h) equal
 // to `id`: column-major runs, the first one of zeros (uncompressed counts).
 std::vector<std::uint32_t> coco_rle(const std::vector<std::uint32_t>& ids, int w, int h, std::uint32_t id);
+// The same for every id but 0 that `ids` holds, in one pass.
+std::map<std::uint32_t, std::vector<std::uint32_t>> coco_rles(const std::vector<std::uint32_t>& ids, int w, int h);
 
 // Labels each frame a FrameRenderer renders (Scene::labels): per fish its
 // visible region, box and area, its keypoints with COCO's visibility (found
@@ -38,8 +42,15 @@ class FrameLabeller {
   struct Kind {
     const swim::Rig* rig;
     std::string name;
-    std::vector<MeshKeypoint> points;  // the rig's (mesh_keypoints) and the tail fork's tips
+    std::vector<MeshKeypoint> points;  // on the surface (labels.cpp's surface_keypoints)
   };
+  struct View {  // the frame's camera
+    render::Camera camera;
+    render::CameraRays rays;
+    int w, h;
+  };
+  // Fish i's pose and keypoints at `frame` (its pixels are label()'s).
+  nlohmann::json fish_labels(std::size_t i, int frame, double time, const View& view) const;
   const Scene& scene_;
   const FrameRenderer& renderer_;
   std::vector<Kind> kinds_;

@@ -4,7 +4,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <random>
 #include <fstream>
 #include <sstream>
 
@@ -25,6 +27,32 @@ TEST(Labels, CocoRunLengthsRunDownTheColumnsFromAZeroRun) {
   EXPECT_EQ(coco_rle(ids, 3, 2, 1), (std::vector<std::uint32_t>{0, 2, 1, 2, 1}));
   EXPECT_EQ(coco_rle(ids, 3, 2, 0), (std::vector<std::uint32_t>{2, 1, 2, 1}));
   EXPECT_EQ(coco_rle(ids, 3, 2, 7), (std::vector<std::uint32_t>{6}));
+}
+
+// The one-pass encoding of every fish against the definition, fish by fish,
+// on random images: the runs alternate from zeros, sum to the image, and
+// decode to exactly that fish's pixels.
+TEST(Labels, EveryFishsRunLengthsInOnePassAreEachFishsOwn) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 50; ++trial) {
+    const int w = 1 + int(rng() % 40), h = 1 + int(rng() % 30);
+    std::vector<std::uint32_t> ids(std::size_t(w * h));
+    for (auto& id : ids) id = rng() % 3 ? 0 : 1 + rng() % 5;
+    const auto all = coco_rles(ids, w, h);
+    for (std::uint32_t id = 1; id <= 5; ++id) {
+      std::vector<std::uint8_t> decoded;
+      bool in = false;
+      const auto found = all.find(id);
+      if (found == all.end()) {
+        EXPECT_EQ(std::count(ids.begin(), ids.end(), id), 0);
+        continue;
+      }
+      for (std::uint32_t run : found->second) decoded.insert(decoded.end(), run, in), in = !in;
+      ASSERT_EQ(decoded.size(), ids.size());
+      for (int x = 0; x < w; ++x)
+        for (int y = 0; y < h; ++y) EXPECT_EQ(decoded[std::size_t(x * h + y)], ids[std::size_t(y * w + x)] == id);
+    }
+  }
 }
 
 struct Dir {
@@ -75,10 +103,12 @@ TEST(Labels, ADatasetListsWhatIsWrittenAndResumesToTheSameFiles) {
   EXPECT_FALSE(fs::exists(out / "mot.txt"));  // one fish: nothing to track apart
   const nlohmann::json labels = nlohmann::json::parse(slurp(labels_path(out, 2)));
   EXPECT_EQ(labels["fish"][0]["midline"].size(), 16u);
-  // A frame lost: the gathered files list only what is there.
+  // A frame lost, and the shard that would render it again not run yet:
+  // the gathered files list only what is there.
   fs::remove(out / "frame_0002.png");
-  ASSERT_EQ(finray("dataset " + scene + " --out " + out.string() + " --frames 0 --skip-existing --quiet", err), 0)
+  ASSERT_EQ(finray("dataset " + scene + " --out " + out.string() + " --shard 1/2 --skip-existing --quiet", err), 0)
       << slurp(err);
+  EXPECT_FALSE(fs::exists(out / "frame_0002.png"));
   EXPECT_EQ(nlohmann::json::parse(slurp(out / "annotations.json"))["images"].size(), 3u);
   // Resumed: the same dataset, byte for byte.
   ASSERT_EQ(finray("dataset " + scene + " --out " + out.string() + " --skip-existing --quiet", err), 0) << slurp(err);

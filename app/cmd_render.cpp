@@ -147,21 +147,26 @@ class Progress {
       if (tty_) {
         constexpr int kWidth = 24;
         const int filled = int(kWidth * (double(done_) + share) / double(std::max<std::size_t>(1, total_)));
-        std::fprintf(stderr, "\r\033[K[%s%s] %zu/%zu  frame in flight %.0f%%", std::string(std::size_t(filled), '#').c_str(),
+        std::fprintf(stderr, "\r\033[K[%s%s] %zu/%zu  frame in flight %.0f%%",
+                     std::string(std::size_t(filled), '#').c_str(),
                      std::string(std::size_t(kWidth - filled), '.').c_str(), done_, total_, 100.0 * share);
       } else if (now - last_line_ >= std::chrono::seconds(10)) {
-        std::fprintf(stderr, "frame %zu/%zu in flight: %.0f%% of its samples traced\n", done_ + 1, total_, 100.0 * share);
+        std::fprintf(stderr, "frame %zu/%zu in flight: %.0f%% of its samples traced\n", done_ + 1, total_,
+                     100.0 * share);
         last_line_ = now;
       }
       std::fflush(stderr);
     }
   }
   // A frame's samples a pixel: its samples over its pixels (every pixel takes one at least).
-  double mean_samples(const FrameReport& r) const { return r.stats.pixels > 0 ? double(r.stats.camera_paths) / double(r.stats.pixels) : 0; }
+  double mean_samples(const FrameReport& r) const {
+    return r.stats.pixels > 0 ? double(r.stats.camera_paths) / double(r.stats.pixels) : 0;
+  }
   // What adaptive sampling took, and why it saved little where it did.
   void adaptive_summary() const {
     const double mean = pixels_ > 0 ? samples_ / pixels_ : 0, saved = 1 - mean / spp_;
-    std::fprintf(stderr, "finray: adaptive sampling took %.1f samples a pixel on average (%d to %d) of %d: %.0f%% saved\n",
+    std::fprintf(stderr,
+                 "finray: adaptive sampling took %.1f samples a pixel on average (%d to %d) of %d: %.0f%% saved\n",
                  mean, fewest_, most_, spp_, 100 * saved);
     if (saved < 0.1)
       std::fprintf(stderr,
@@ -259,8 +264,9 @@ int render_scene(const RenderArgs& args, Scene& scene) {
   progress.finish(complete);
   if (!complete) {
     if (!args.quiet)
-      std::fprintf(stderr, "finray: the frames written are complete; to go on, run the same command with "
-                           "--skip-existing\n");
+      std::fprintf(stderr,
+                   "finray: the frames written are complete; to go on, run the same command with "
+                   "--skip-existing\n");
     return 130;  // 128 + SIGINT, as shells report an interrupted command
   }
   if (!args.video.empty()) {
@@ -284,7 +290,14 @@ int run_dataset(const RenderArgs& args) {
   Scene base = read_scene(doc);
   const int shots = args.count > 0 ? args.count : base.variations ? base.variations->count : 1;
   std::vector<ShotFolder> folders;
-  const std::vector<int> frames = frames_to_render(args.frames, base.frame_count);
+  const std::vector<int> frames = [&] {
+    try {
+      if (!args.video.empty()) throw SceneError("--video: a dataset's shots make no video; render a shot for one");
+      return frames_to_render(args.frames, base.frame_count);
+    } catch (const SceneError& e) {
+      throw OptionError("dataset", e.what());
+    }
+  }();
   if (shots == 1 && !base.variations) {  // the scene as it is, into --out
     folders.push_back({".", base.frame_count, frames});
     if (const int status = render_scene(a, base)) return status;

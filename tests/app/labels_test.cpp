@@ -144,10 +144,17 @@ TEST(Labels, ShotsSharedBetweenProcessesMakeTheSameDataset) {
   }
 }
 
-TEST(Labels, LabelsWithoutEXRFramesAreRefusedBeforeRendering) {
+TEST(Labels, WhatCannotWorkIsRefusedBeforeRendering) {
   Dir dir;
   const fs::path err = dir.path / "err.txt", out = dir.path / "frames";
   const std::string scene = tiny_shot(dir.path).string();
+  EXPECT_EQ(finray("dataset " + scene + " --out " + out.string() + " --video " + out.string() + ".mp4", err), 2);
+  EXPECT_NE(slurp(err).find("finray dataset: --video: a dataset's shots make no video"), std::string::npos)
+      << slurp(err);
+  EXPECT_EQ(finray("dataset " + scene + " --out " + out.string() + " --count 2 --frames 3-1", err), 2);
+  EXPECT_NE(slurp(err).find("finray dataset: "), std::string::npos) << slurp(err);
+  EXPECT_EQ(finray("dataset " + scene + " --count 2", err), 2);  // --out is the dataset's folder: always given
+  EXPECT_NE(slurp(err).find("--out is required"), std::string::npos) << slurp(err);
   EXPECT_EQ(finray("render " + scene + " --labels --format png --out " + out.string(), err), 2);
   EXPECT_NE(slurp(err).find("finray render: the labels are layers of the EXR frames: give --format exr or both"),
             std::string::npos)

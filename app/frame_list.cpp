@@ -54,9 +54,11 @@ std::vector<int> frames_to_render(const std::string& spec, int frame_count) {
 void override_size(Scene& scene, const std::string& size) {
   int w = 0, h = 0;
   char x = 0, extra = 0;
-  if (std::sscanf(size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 || h < 1 || w > 16384 ||
-      h > 16384)
+  if (std::sscanf(size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x')
     throw SceneError("--size \"" + size + "\": expected WIDTHxHEIGHT, e.g. 640x360");
+  constexpr int kLargest = 16384;  // as image.width and image.height in a scene file
+  if (w < 1 || h < 1 || w > kLargest || h > kLargest)
+    throw SceneError("--size " + size + ": each side is 1 to " + std::to_string(kLargest) + " pixels");
   scene.settings.width = w;
   scene.settings.height = h;
 }

@@ -302,6 +302,9 @@ TEST(Cli, BadArgumentsGiveStatus2) {
   expect_option_refused(run({"render", scene, "--out", out, "--frames", "5-3"}, dir.path), "render", "runs backwards");
   expect_option_refused(run({"render", scene, "--out", out, "--frames", "9"}, dir.path), "render", "past the shot's last");
   expect_option_refused(run({"render", scene, "--out", out, "--size", "64by36"}, dir.path), "render", "WIDTHxHEIGHT");
+  // A size that is well formed but too large names the limit, not the form.
+  expect_option_refused(run({"render", scene, "--out", out, "--size", "100000x100000"}, dir.path), "render",
+                        "--size 100000x100000: each side is 1 to 16384 pixels");
   expect_option_refused(run({"render", scene, "--out", out, "--shard", "3/3"}, dir.path), "render", "--shard");
   expect_option_refused(run({"render", scene, "--out", out, "--skip-existing", "--overwrite"}, dir.path), "render",
                         "exclude each other");

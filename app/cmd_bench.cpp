@@ -13,6 +13,7 @@
 
 #include "app/camera_path.h"
 #include "app/commands.h"
+#include "app/thread_limit.h"
 #include "app/frame_list.h"
 #include "app/scene_fish.h"
 #include "app/json_reader.h"
@@ -44,9 +45,7 @@ double median_seconds(int repeats, F&& work) {
 int run_bench_deform(const BenchDeformArgs& args) {
   if (args.vertices < 1000) throw SceneError("--vertices must be at least 1000");
   if (args.repeats < 1) throw SceneError("--repeats must be at least 1");
-  std::unique_ptr<tbb::global_control> limit;
-  if (args.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
+  const ThreadLimit limit(args.threads);
 
   // The body has rings x rings/2 vertices; the fins add a few percent.
   FishDesc desc;
@@ -124,9 +123,7 @@ int run_bench_render(const BenchRenderArgs& args) {
   if (!args.size.empty()) override_size(scene, args.size);
   if (args.spp > 0) scene.settings.spp = args.spp;
   const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
-  std::unique_ptr<tbb::global_control> limit;
-  if (args.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
+  const ThreadLimit limit(args.threads);
   const swim::Rig rig = make_scene_fish(scene.fish).rig;
   FrameRenderer renderer(scene, rig, args.threads);
   const auto tmp = std::filesystem::temp_directory_path() / ("finray_bench_" + std::to_string(::getpid()));

@@ -1,6 +1,5 @@
 // finray figures: every figure scene of a folder rendered and composed into
 // out/figures/NAME.png, plus a contact sheet of them all.
-#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <chrono>
@@ -8,6 +7,7 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/thread_limit.h"
 #include "app/figures.h"
 #include "app/frame_list.h"
 #include "app/json_reader.h"
@@ -30,9 +30,7 @@ int run_figures(const FiguresArgs& args) {
     loaded.push_back(load_scene(path));
     if (!loaded.back().figure) throw SceneError(path.string() + ": a figure scene needs a \"figure\" block");
   }
-  std::unique_ptr<tbb::global_control> limit;
-  if (args.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
+  const ThreadLimit limit(args.threads);
   std::filesystem::create_directories(args.out);
 
   constexpr Vec3f kBackground = {0.9f, 0.9f, 0.9f};

@@ -1,5 +1,4 @@
 // finray render: a scene file to frames (and a video).
-#include <tbb/global_control.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +16,7 @@
 #include <thread>
 
 #include "app/commands.h"
+#include "app/thread_limit.h"
 #include "app/camera_path.h"
 #include "app/frame_list.h"
 #include "app/json_reader.h"
@@ -231,9 +231,7 @@ int render_scene(const RenderArgs& args, Scene& scene) {
   Shard shard;
   const std::vector<int> frames = checked_frames(args, scene, shard);
 
-  std::unique_ptr<tbb::global_control> limit;
-  if (args.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
+  const ThreadLimit limit(args.threads);
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
 

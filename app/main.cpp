@@ -1,17 +1,21 @@
 // finray: swimming fish by control-axis FFD, rendered with an Embree path tracer.
 //   finray render SCENE [--frames A-B] [--size WxH] [--spp N] [--out DIR]
 //                       [--format png|exr|both] [--threads N] [--seed S] [--video OUT.mp4]
+//                       [--denoise] [--noise-threshold F] [--preview] [--labels]
 //                       [--skip-existing | --overwrite] [--shard I/N] [--quiet]
+//   finray dataset SCENE --out DIR [--count N] [render's options]
 //   finray validate SCENE
 //   finray info SCENE [--json]
 //   finray stats SCENE [--frames A-B] [--json]
+//   finray report SCENE [--out DIR]
 //   finray bench deform [--vertices N] [--repeats R] [--threads N] [--json]
 //   finray bench render SCENE [--frames A-B] [--size WxH] [--spp N] [--threads N] [--json]
 //   finray export SCENE --obj OUT.obj [--frame N]
 //   finray export SCENE --gltf OUT.glb [--frames A-B] [--keys N]
 //   finray export SCENE --midlines OUT.csv [--track-format F] [--points N] [--frames A-B]
 //   finray figures [--scenes DIR] [--out DIR] [--only NAME...] [--size WxH] [--spp N] [--threads N]
-// Exit status: 0 done, 1 runtime error, 2 usage or scene error.
+//   finray fish-from-photo IMAGE --length M --out FISH.glb [--head ...] [--body-shape ...] [...]
+// Exit status: 0 done, 1 runtime error, 2 usage or scene error, 130 interrupted (render, dataset).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -374,7 +378,8 @@ int main(int argc, char** argv) {
       "  finray dataset scenes/datasets/tank.json --out out/tank   frames with masks, boxes, keypoints, motion\n"
       "  finray fish-from-photo fish.jpg --length 0.4 --out fish.glb   your own fish, for fish.model\n"
       "Exit status: 0 done; 1 a runtime error (a file could not be written, the renderer failed);\n"
-      "2 a usage or scene error (the message names the option, or the file, line and column).");
+      "2 a usage or scene error (the message names the option, or the file, line and column);\n"
+      "130 stopped by Ctrl-C (render, dataset: the frames written are complete; --skip-existing goes on).");
   // A first word that is neither an option nor a command: say so (CLI11 would say only that a command is required).
   if (argc > 1 && argv[1][0] != '-') {
     const std::vector<std::string> commands = subcommand_names(cli);

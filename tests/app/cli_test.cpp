@@ -350,6 +350,10 @@ TEST(Cli, UsageErrorsSpeakPlainlyAndSuggest) {
   const Result help = run({"--help"}, dir.path);
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("Exit status: 0 done; 1 a runtime error"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("130 stopped by Ctrl-C"), std::string::npos) << help.out;
+  for (const char* command : {"render", "dataset", "validate", "info", "stats", "report", "bench", "figures", "export",
+                              "fish-from-photo"})
+    EXPECT_NE(help.out.find(std::string("  ") + command + " "), std::string::npos) << command << " is not in --help";
   EXPECT_NE(help.out.find("Examples:"), std::string::npos);
   EXPECT_NE(run({"render", "--help"}, dir.path).out.find("0, the default: every core"), std::string::npos);
 }

@@ -1,6 +1,7 @@
 // The scene file's sections that set up the picture: image, output, camera,
 // water, floor and lights.
 #include <cmath>
+#include <new>
 
 #include "app/scene_sections.h"
 #include "renderer/image_io.h"
@@ -158,6 +159,8 @@ render::EnvironmentMap read_environment(JsonReader env) {
   const std::filesystem::path file = env.path("map", "");
   try {
     map.radiance = std::make_shared<const render::Image>(render::read_image(file));
+  } catch (const std::bad_alloc&) {  // out of memory is not the file's fault: exit 1, not a scene error
+    throw;
   } catch (const std::exception& e) {
     env.fail("map", e.what());
   }

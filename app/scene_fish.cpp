@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <new>
 #include <stdexcept>
 
 #include "app/json_reader.h"
@@ -45,6 +46,8 @@ std::vector<std::string> attach_textures(fish::GltfFish& f) {
       img = image.bytes ? render::read_image(*image.bytes, image.mime, image.name, data, alpha ? &a : nullptr, &notes,
                                              kMaxTextureSide)
                         : render::read_image(image.file, data, alpha ? &a : nullptr, &notes, kMaxTextureSide);
+    } catch (const std::bad_alloc&) {  // out of memory is not the file's fault: exit 1, not a scene error
+      throw;
     } catch (const std::exception& e) {
       warnings.push_back(std::string(e.what()) + ", not used");
       return nullptr;
@@ -52,7 +55,8 @@ std::vector<std::string> attach_textures(fish::GltfFish& f) {
     if (img.width != notes.file_width || img.height != notes.file_height)
       warnings.push_back("texture " + name + " is " + std::to_string(notes.file_width) + " x " +
                          std::to_string(notes.file_height) + " pixels: read at " + std::to_string(img.width) + " x " +
-                         std::to_string(img.height) + ", as fine as a fish in a 4K frame shows (a smaller file "
+                         std::to_string(img.height) +
+                         ", as fine as a fish in a 4K frame shows (a smaller file "
                          "loads sooner)");
     if (!notes.damage.empty()) warnings.push_back("texture " + name + " is damaged: " + notes.damage);
     if (a) *alpha = std::make_shared<Texture>(a->width, a->height, std::move(a->pixels));
@@ -73,7 +77,8 @@ std::vector<std::string> attach_textures(fish::GltfFish& f) {
 
 // The fins that move on their own, in fish coordinates. Fins found as cards
 // are refined (the model gains vertices) so that they bend.
-std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, fish::FishModel& model, std::vector<std::string>& warnings) {
+std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, fish::FishModel& model,
+                                       std::vector<std::string>& warnings) {
   std::vector<fish::FinAxis> fins;
   // A model file finray wrote names its fins (fish/gltf_writer.h): they are the model's.
   const FinSource source =
@@ -167,6 +172,8 @@ SceneFish make_scene_fish(const FishDesc& desc) {
       model = std::move(built.model);
       fish.warnings = std::move(built.warnings);
       fish.photo_texture = std::make_shared<const fish::PhotoTexture>(std::move(built.texture));
+    } catch (const std::bad_alloc&) {  // out of memory is not the file's fault: exit 1, not a scene error
+      throw;
     } catch (const std::exception& e) {  // the builder's messages name the file
       throw SceneError(e.what());
     }
@@ -188,6 +195,8 @@ SceneFish make_scene_fish(const FishDesc& desc) {
       fish.auto_rig = loaded.auto_rig;
       if (const float s = desc.length_given ? desc.length / model.length : desc.scale; s != 1) fish::scale(model, s);
       if (const std::optional<std::string> w = size_warning(model.length, desc)) fish.warnings.push_back(*w);
+    } catch (const std::bad_alloc&) {  // out of memory is not the file's fault: exit 1, not a scene error
+      throw;
     } catch (const std::exception& e) {  // the loader's messages name the file
       throw SceneError(e.what());
     }

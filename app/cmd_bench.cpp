@@ -118,93 +118,96 @@ void print_bench_render(const nlohmann::json& out) {
 
 }  // namespace
 
-int run_bench_render(const BenchRenderArgs& args) {
-  Scene scene = load_scene(args.scene);
-  if (!args.size.empty()) override_size(scene, args.size);
-  if (args.spp > 0) scene.settings.spp = args.spp;
-  const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
-  const ThreadLimit limit(args.threads);
-  const swim::Rig rig = make_scene_fish(scene.fish).rig;
-  FrameRenderer renderer(scene, rig, args.threads);
-  const auto tmp = std::filesystem::temp_directory_path() / ("finray_bench_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(tmp);
+namespace {
 
+// The frames rendered and written as render would write them, each timed.
+struct TimedFrames {
   nlohmann::json per_frame = nlohmann::json::array();
   double paths = 0, rays = 0, render_s = 0;
   std::vector<double> bvh_ms;
+};
+TimedFrames time_frames(const Scene& scene, FrameRenderer& renderer, const std::vector<int>& frames) {
+  const auto tmp = std::filesystem::temp_directory_path() / ("finray_bench_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(tmp);
+  TimedFrames out;
   for (int frame : frames) {
     FrameReport report;
     report.frame = frame;
     const render::RenderedFrame rendered =
         renderer.render({.frame = frame, .settings = scene.settings, .extras = {.layers = true}}, report);
-    const render::Image& image = rendered.image;
-    const render::Layers& layers = rendered.layers;
     const auto t = std::chrono::steady_clock::now();
-    render::write_png(tmp / "frame.png", image, scene.exposure, scene.png_bits);
-    render::write_exr_layers(tmp / "frame.exr", image, layers, exr_attributes(scene, renderer.renderer(), report));
+    render::write_png(tmp / "frame.png", rendered.image, scene.exposure, scene.png_bits);
+    render::write_exr_layers(tmp / "frame.exr", rendered.image, rendered.layers,
+                             exr_attributes(scene, renderer.renderer(), report));
     report.write_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-    paths += double(report.stats.camera_paths), rays += double(report.stats.rays), render_s += report.render_ms / 1e3;
-    bvh_ms.push_back(report.bvh_ms);
-    per_frame.push_back({{"frame", frame},
-                         {"deform_ms", report.deform_ms},
-                         {"bvh_ms", report.bvh_ms},
-                         {"render_ms", report.render_ms},
-                         {"write_ms", report.write_ms},
-                         {"msamples_per_s", double(report.stats.camera_paths) / report.render_ms / 1e3}});
+    out.paths += double(report.stats.camera_paths), out.rays += double(report.stats.rays);
+    out.render_s += report.render_ms / 1e3;
+    out.bvh_ms.push_back(report.bvh_ms);
+    out.per_frame.push_back({{"frame", frame},
+                             {"deform_ms", report.deform_ms},
+                             {"bvh_ms", report.bvh_ms},
+                             {"render_ms", report.render_ms},
+                             {"write_ms", report.write_ms},
+                             {"msamples_per_s", double(report.stats.camera_paths) / report.render_ms / 1e3}});
   }
   std::filesystem::remove_all(tmp);
+  return out;
+}
 
-  // The last frame's pose in a fresh renderer: a full build instead of a refit,
-  // and the same frame traced through it (a refitted BVH can trace slower).
+// The last frame's pose in a fresh renderer: a full build instead of a refit,
+// and the same frame traced through it (a refitted BVH can trace slower).
+struct Rebuilt {
+  double build_ms = 0;
+  render::RenderStats stats;
+};
+Rebuilt rebuild_last(const Scene& scene, const swim::Rig& rig, const FrameRenderer& renderer, int frame,
+                     int threads) {
   Mesh posed = rig.model.mesh;
   posed.positions = renderer.pose().positions;
   posed.normals = renderer.pose().normals;
-  render::Renderer fresh(args.threads);
+  render::Renderer fresh(threads);
   fresh.set_materials(scene_materials(scene, rig));
   fresh.set_medium(scene.water);
   const auto t = std::chrono::steady_clock::now();
   fresh.add_mesh(posed, true);
   if (std::optional<Mesh> floor = scene_floor(scene, rig)) fresh.add_mesh(std::move(*floor), false);
   fresh.commit();
-  const double rebuild_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-  const render::Camera camera = frame_camera(scene, rig, swim::state_at(rig, frames.back()), nullptr);
+  Rebuilt out;
+  out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+  const render::Camera camera = frame_camera(scene, rig, swim::state_at(rig, frame), nullptr);
   render::Lights lights = scene.lights;
-  lights.time = float(frames.back() / scene.frame_rate);
-  const render::RenderStats rebuilt = fresh.render(camera, lights, scene.settings, std::uint32_t(frames.back())).stats;
-  const double refit_ms = median(bvh_ms);
-  const double last_msps = per_frame.back()["msamples_per_s"].get<double>();
+  lights.time = float(frame / scene.frame_rate);
+  out.stats = fresh.render(camera, lights, scene.settings, std::uint32_t(frame)).stats;
+  return out;
+}
 
+// The shot as a peer renderer needs it: size, camera, the first sun, the sky
+// (and its mean radiance, for a peer without one), the water.
+nlohmann::json peer_description(const std::string& name, const Scene& scene) {
   const int threads = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   const render::Camera& c = scene.camera;
   const render::Sun sun = scene.lights.suns.empty() ? render::Sun{.irradiance = {}} : scene.lights.suns[0];
   const render::Sky& k = scene.lights.sky;
   const Vec3f ambient = k.horizon + ((k.zenith + k.nadir) * 0.5f - k.horizon) / 3.0f;
-  nlohmann::json out = {{"scene", args.scene},
+  auto triple = [](Vec3f v) { return nlohmann::json{v.x, v.y, v.z}; };
+  nlohmann::json out = {{"scene", name},
                         {"width", scene.settings.width},
                         {"height", scene.settings.height},
                         {"spp", scene.settings.spp},
                         {"max_depth", scene.settings.max_depth},
                         {"threads", threads},
                         {"camera",
-                         {{"position", {c.position.x, c.position.y, c.position.z}},
-                          {"lookat", {c.look_at.x, c.look_at.y, c.look_at.z}},
-                          {"up", {c.up.x, c.up.y, c.up.z}},
+                         {{"position", triple(c.position)},
+                          {"lookat", triple(c.look_at)},
+                          {"up", triple(c.up)},
                           {"fov", c.fov_deg}}},
                         // For a peer without a sky: the first sun, and the sky's mean radiance
                         // over the sphere (its quadratic in y averages to horizon + (mid - horizon) / 3).
                         {"sun",
-                         {{"direction", {sun.direction.x, sun.direction.y, sun.direction.z}},
-                          {"irradiance", {sun.irradiance.x, sun.irradiance.y, sun.irradiance.z}},
+                         {{"direction", triple(sun.direction)},
+                          {"irradiance", triple(sun.irradiance)},
                           {"angular_diameter", sun.angular_diameter_deg}}},
-                        {"ambient", {ambient.x, ambient.y, ambient.z}},
-                        {"msamples_per_s", paths / render_s / 1e6},
-                        {"mrays_per_s", rays / render_s / 1e6},
-                        {"frames", per_frame},
-                        {"bvh_refit_ms", refit_ms},
-                        {"bvh_rebuild_ms", rebuild_ms},
-                        {"msamples_per_s_refit", last_msps},
-                        {"msamples_per_s_rebuilt", double(rebuilt.camera_paths) / rebuilt.seconds / 1e6}};
-  auto triple = [](Vec3f v) { return nlohmann::json{v.x, v.y, v.z}; };
+                        {"ambient", triple(ambient)}};
   out["sky"] = {{"zenith", triple(k.zenith)}, {"horizon", triple(k.horizon)}, {"nadir", triple(k.nadir)}};
   if (scene.water) {  // for a peer rendering the same water: its coefficients, and its surface (null: none)
     const render::Medium& m = *scene.water;
@@ -213,6 +216,30 @@ int run_bench_render(const BenchRenderArgs& args) {
                     {"anisotropy", m.anisotropy},
                     {"surface", std::isfinite(m.region.hi.y) ? nlohmann::json(m.region.hi.y) : nlohmann::json()}};
   }
+  return out;
+}
+
+}  // namespace
+
+int run_bench_render(const BenchRenderArgs& args) {
+  Scene scene = load_scene(args.scene);
+  if (!args.size.empty()) override_size(scene, args.size);
+  if (args.spp > 0) scene.settings.spp = args.spp;
+  const std::vector<int> frames = frames_to_render(args.frames, scene.frame_count);
+  const ThreadLimit limit(args.threads);
+  const swim::Rig rig = make_scene_fish(scene.fish).rig;
+  FrameRenderer renderer(scene, rig, args.threads);
+  const TimedFrames timed = time_frames(scene, renderer, frames);
+  const Rebuilt rebuilt = rebuild_last(scene, rig, renderer, frames.back(), args.threads);
+
+  nlohmann::json out = peer_description(args.scene, scene);
+  out["msamples_per_s"] = timed.paths / timed.render_s / 1e6;
+  out["mrays_per_s"] = timed.rays / timed.render_s / 1e6;
+  out["frames"] = timed.per_frame;
+  out["bvh_refit_ms"] = median(timed.bvh_ms);
+  out["bvh_rebuild_ms"] = rebuilt.build_ms;
+  out["msamples_per_s_refit"] = timed.per_frame.back()["msamples_per_s"].get<double>();
+  out["msamples_per_s_rebuilt"] = double(rebuilt.stats.camera_paths) / rebuilt.stats.seconds / 1e6;
   if (args.json) std::cout << out.dump(2) << "\n";
   else print_bench_render(out);
   return 0;

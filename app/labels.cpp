@@ -170,8 +170,8 @@ nlohmann::json camera_json(const render::Camera& c) {
 }  // namespace
 
 nlohmann::json FrameLabeller::label(int frame, const FrameTruth& truth) const {
-  const View view{renderer_.camera(frame), render::CameraRays(renderer_.camera(frame), scene_.settings), truth.width,
-                  truth.height};
+  const render::Camera camera = renderer_.camera(frame);
+  const View view{camera, render::CameraRays(camera, scene_.settings), truth.width, truth.height};
   const double time = swim::state_at(renderer_.rig(), frame).time;
   const std::map<std::uint32_t, Box> boxes = boxes_of(truth);
   const std::map<std::uint32_t, std::vector<std::uint32_t>> masks = coco_rles(truth.fish, view.w, view.h);
@@ -241,11 +241,7 @@ nlohmann::json FrameLabeller::fish_labels(std::size_t i, int frame, double time,
   return f;
 }
 
-fs::path labels_path(const fs::path& dir, int frame) {
-  char name[40];
-  std::snprintf(name, sizeof name, "frame_%04d.labels.json", frame);
-  return dir / name;
-}
+fs::path labels_path(const fs::path& dir, int frame) { return frame_path(dir, frame, "labels.json"); }
 
 std::size_t write_dataset_files(const fs::path& dir, std::span<const ShotFolder> shots) {
   nlohmann::json coco = {{"info", {{"description", "finray: rendered fish with exact labels"}}},

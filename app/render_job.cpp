@@ -223,11 +223,11 @@ std::uint32_t FrameRenderer::fish_of(const render::SurfaceSeen& seen) const {
 FrameTruth FrameRenderer::truth(const FrameRequest& request) const {
   const render::RenderSettings& s = request.settings;
   const render::Camera now = camera(request.frame);
-  FrameTruth t{.width = s.width, .height = s.height, .seen = renderer_.surfaces_seen(now, s)};
-  t.fish.resize(t.seen.size());
-  for (std::size_t i = 0; i < t.seen.size(); ++i) t.fish[i] = fish_of(t.seen[i]);
-  t.motion_prev = renderer_.motion_to(t.seen, now, scene_then(request.frame - 1), s);
-  t.motion_next = renderer_.motion_to(t.seen, now, scene_then(request.frame + 1), s);
+  const std::vector<render::SurfaceSeen> seen = renderer_.surfaces_seen(now, s);
+  FrameTruth t{.width = s.width, .height = s.height, .fish = std::vector<std::uint32_t>(seen.size())};
+  for (std::size_t i = 0; i < seen.size(); ++i) t.fish[i] = fish_of(seen[i]);
+  t.motion_prev = renderer_.motion_to(seen, now, scene_then(request.frame - 1), s);
+  t.motion_next = renderer_.motion_to(seen, now, scene_then(request.frame + 1), s);
   return t;
 }
 

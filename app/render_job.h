@@ -65,7 +65,6 @@ struct FrameTruth {
   // after, less where it is now, in pixels, x right and y down (backward and
   // forward optical flow); see Renderer::motion_to.
   std::vector<Vec2f> motion_prev, motion_next;
-  std::vector<render::SurfaceSeen> seen;  // what the labels were read from
 };
 
 // The renderer with the scene's fish in it (or its school's, each an

@@ -28,11 +28,6 @@ SurfaceSeen first_surface(const RayScene& rays, Vec3f origin, Vec3f dir) {
 
 }  // namespace
 
-std::uint32_t Renderer::first_part(std::uint32_t mesh) const {
-  if (mesh >= world_->meshes.size()) throw std::invalid_argument("first_part: no mesh " + std::to_string(mesh));
-  return world_->first_part[mesh];
-}
-
 std::vector<SurfaceSeen> Renderer::surfaces_seen(const Camera& camera, const RenderSettings& settings) const {
   if (!committed_) throw std::logic_error("Renderer::surfaces_seen before commit()");
   const int w = settings.width, h = settings.height;

@@ -107,8 +107,6 @@ class Renderer {
   void commit();
   // "mesh part" names by scene-wide part id: what Layers::part refers to.
   std::vector<std::string> part_names() const;
-  // A mesh's scene-wide id of its part 0 (Layers::part is this plus the part's index).
-  std::uint32_t first_part(std::uint32_t mesh) const;
 
   // What each pixel's centre sees (row-major), at settings' size; after commit().
   std::vector<SurfaceSeen> surfaces_seen(const Camera& camera, const RenderSettings& settings) const;

@@ -47,6 +47,7 @@ void apply_overrides(const RenderArgs& a, Scene& scene) {
   if (!a.size.empty()) override_size(scene, a.size);
   if (a.spp > 0) scene.settings.spp = a.spp;
   if (a.denoise) scene.denoise = true;
+  if (a.denoise_neighbours >= 0) scene.denoise_neighbours = a.denoise_neighbours, scene.denoise = true;
   if (a.noise_threshold >= 0) scene.settings.adaptive.noise_threshold = float(a.noise_threshold);
   if (a.seed >= 0) scene.settings.seed = std::uint64_t(a.seed);
   if (!a.out.empty()) scene.output_dir = a.out;
@@ -100,7 +101,7 @@ class Progress {
     ++rendered_;
     if (quiet_) return;
     const double eta = elapsed_ / double(rendered_) * double(total_ - done_);
-    const double msps = double(r.stats.camera_paths) / (r.render_ms * 1e3);
+    const double msps = r.render_ms > 0 ? double(r.stats.camera_paths) / (r.render_ms * 1e3) : 0;
     samples_ += double(r.stats.camera_paths), pixels_ += double(r.stats.pixels);
     fewest_ = std::min(fewest_, r.stats.fewest_samples), most_ = std::max(most_, r.stats.most_samples);
     if (tty_) {
@@ -188,9 +189,15 @@ class Progress {
   std::thread ticker_;
 };
 
-// Ctrl-C (or SIGTERM) once: finish the frame in flight, then stop. Twice: stop
-// now; the frame in flight is dropped, so no file is left half-written.
+// Ctrl-C once: finish the frame in flight, then stop. Twice, or SIGTERM (a
+// scheduler's, before its SIGKILL): stop now, within a sample of each row in
+// flight; the frame in flight is dropped, so no file is left half-written.
 std::atomic<bool> g_stop{false}, g_abort{false};
+extern "C" void on_terminate(int) {
+  g_stop.store(true), g_abort.store(true);
+  constexpr char kSaid[] = "\nfinray: stopping now, dropping the frame in flight\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kSaid, sizeof kSaid - 1);
+}
 extern "C" void on_interrupt(int) {
   if (g_stop.exchange(true)) {
     g_abort.store(true);
@@ -220,10 +227,34 @@ std::vector<int> checked_frames(const RenderArgs& args, Scene& scene, Shard& sha
   if (!args.video.empty() && (frames.empty() || frames.back() - frames.front() + 1 != int(frames.size())))
     throw SceneError("--video needs a contiguous range of frames, and --frames " + which +
                      " is not one: give --frames A-B, or no --frames for the whole shot");
-  if (scene.denoise && scene.settings.spp < 2) throw SceneError(kDenoiseNeedsSamples);
+  if (!denoise_has_samples(scene)) throw SceneError(kDenoiseNeedsSamples);
   return frames;
 } catch (const SceneError& e) {
   throw OptionError(args.command, e.what());
+}
+
+// What a request that will take hours costs, said before it starts: its
+// camera paths, and the least time they take at the rate a fast CPU traces
+// the simplest scene (the water's cost more). Nothing for one that takes
+// less than ten minutes a frame and an hour in all.
+std::optional<std::string> cost_warning(const Scene& scene, std::size_t frames) {
+  constexpr double kFastest = 20e6;  // camera paths a second
+  const render::RenderSettings& s = scene.settings;
+  const double per_frame = double(s.width) * double(s.height) * double(s.spp), frame_s = per_frame / kFastest;
+  if (frame_s < 600 && frame_s * double(frames) < 3600) return std::nullopt;
+  auto duration = [](double seconds) {
+    char d[32];
+    if (seconds < 7200) std::snprintf(d, sizeof d, "%.0f minutes", seconds / 60);
+    else std::snprintf(d, sizeof d, "%.0f hours", seconds / 3600);
+    return std::string(d);
+  };
+  char text[320];
+  std::snprintf(text, sizeof text,
+                "%dx%d at %d spp is %.3g camera paths a frame: %s or more a frame, %s or more for the %zu frame(s), at "
+                "the 20 million a second a fast CPU traces (fewer --spp, or --noise-threshold, cost less)",
+                s.width, s.height, s.spp, per_frame, duration(frame_s).c_str(),
+                duration(frame_s * double(frames)).c_str(), frames);
+  return text;
 }
 
 // Renders `scene` as `args` say: its frames, then the video.
@@ -233,7 +264,7 @@ int render_scene(const RenderArgs& args, Scene& scene) {
 
   const ThreadLimit limit(args.threads);
   std::signal(SIGINT, on_interrupt);
-  std::signal(SIGTERM, on_interrupt);
+  std::signal(SIGTERM, on_terminate);
 
   Progress progress(frames.size(), args.quiet, scene.settings.adaptive.noise_threshold, scene.settings.spp);
   const JobOptions options{.threads = args.threads,
@@ -250,6 +281,8 @@ int render_scene(const RenderArgs& args, Scene& scene) {
   prepare_output(scene, frames, options);
   for (const std::string& w : fish.warnings) std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w.c_str());
   if (const std::optional<std::string> w = scene.figure ? std::nullopt : framing_warning(scene, rig))
+    std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w->c_str());
+  if (const std::optional<std::string> w = cost_warning(scene, frames.size()))
     std::fprintf(stderr, "%s: warning: %s\n", args.scene.c_str(), w->c_str());
   if (!args.quiet)
     std::fprintf(

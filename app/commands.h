@@ -20,6 +20,7 @@ struct RenderArgs {
   int threads = 0;              // 0 = all cores
   std::string video;            // mp4 to encode the frames into ("" = none)
   bool denoise = false;         // denoise the frames (as the scene's image.denoise)
+  int denoise_neighbours = -1;  // frames each side pooled for the denoiser (-1 = the scene's)
   double noise_threshold = -1;  // adaptive sampling's threshold (-1 = the scene's; 0 = off)
   bool preview = false;         // a quick look: few samples, denoised, half size, into DIR-preview
   long long seed = -1;          // -1 = the scene's
@@ -28,9 +29,9 @@ struct RenderArgs {
   bool overwrite = false;
   std::string shard;  // "I/N" ("" = from the array-job environment, else all)
   double claim_timeout_s = 6 * 3600;
-  bool labels = false;              // label the frames (Scene::labels)
-  int count = 0;                    // dataset: shots (0: the scene's variations.count, else 1)
-  std::string command = "render";   // for messages: "render" or "dataset"
+  bool labels = false;             // label the frames (Scene::labels)
+  int count = 0;                   // dataset: shots (0: the scene's variations.count, else 1)
+  std::string command = "render";  // for messages: "render" or "dataset"
 };
 int run_render(const RenderArgs& args);
 
@@ -85,13 +86,13 @@ int run_bench_render(const BenchRenderArgs& args);
 struct ExportArgs {
   std::string scene;
   int frame = 0;
-  std::string obj;     // OUT.obj (and OUT.mtl beside it)
-  std::string gltf;    // OUT.glb or OUT.gltf: the swim as morph targets
-  std::string frames;  // with gltf: bake these frames of the shot ("" = one looping swim cycle)
-  int keys = 0;        // with gltf and a cycle: key poses in it (0 = one per frame of the cycle)
-  std::string midlines;                 // OUT.csv: the posed midlines and keypoints, frame by frame
+  std::string obj;                       // OUT.obj (and OUT.mtl beside it)
+  std::string gltf;                      // OUT.glb or OUT.gltf: the swim as morph targets
+  std::string frames;                    // with gltf: bake these frames of the shot ("" = one looping swim cycle)
+  int keys = 0;                          // with gltf and a cycle: key poses in it (0 = one per frame of the cycle)
+  std::string midlines;                  // OUT.csv: the posed midlines and keypoints, frame by frame
   std::string track_format = "midline";  // with midlines: "keypoints", "midline" or "trajectory"
-  int points = 11;                      // with midlines: points along each midline, snout to tail tip
+  int points = 11;                       // with midlines: points along each midline, snout to tail tip
 };
 // finray export: one frame's geometry, posed, for a peer renderer (--obj);
 // or the swim as glTF 2.0 morph targets (--gltf), a looping cycle or the

@@ -1,7 +1,7 @@
 // finray: swimming fish by control-axis FFD, rendered with an Embree path tracer.
 //   finray render SCENE [--frames A-B] [--size WxH] [--spp N] [--out DIR]
 //                       [--format png|exr|both] [--threads N] [--seed S] [--video OUT.mp4]
-//                       [--denoise] [--noise-threshold F] [--preview] [--labels]
+//                       [--denoise] [--denoise-neighbours N] [--noise-threshold F] [--preview] [--labels]
 //                       [--skip-existing | --overwrite] [--shard I/N] [--quiet]
 //   finray dataset SCENE --out DIR [--count N] [render's options]
 //   finray validate SCENE
@@ -95,12 +95,25 @@ std::vector<std::string> option_names(const CLI::App& app) {
 // "did you mean" for a mistyped option: the words other renderers use for
 // an option first (--samples for --spp), then the nearest spelling.
 std::string option_suggestion(const std::string& word, const std::vector<std::string>& names) {
-  static const std::pair<const char*, const char*> kOtherWords[] = {
-      {"--samples", "--spp"},    {"--sample", "--spp"},      {"--samples-per-pixel", "--spp"}, {"-s", "--spp"},
-      {"--resolution", "--size"}, {"--res", "--size"},       {"--width", "--size"},            {"--height", "--size"},
-      {"--output", "--out"},     {"-o", "--out"},            {"--dir", "--out"},               {"--frame", "--frames"},
-      {"--range", "--frames"},   {"--jobs", "--threads"},    {"-j", "--threads"},              {"--force", "--overwrite"},
-      {"--resume", "--skip-existing"}, {"--mp4", "--video"}, {"--movie", "--video"}};
+  static const std::pair<const char*, const char*> kOtherWords[] = {{"--samples", "--spp"},
+                                                                    {"--sample", "--spp"},
+                                                                    {"--samples-per-pixel", "--spp"},
+                                                                    {"-s", "--spp"},
+                                                                    {"--resolution", "--size"},
+                                                                    {"--res", "--size"},
+                                                                    {"--width", "--size"},
+                                                                    {"--height", "--size"},
+                                                                    {"--output", "--out"},
+                                                                    {"-o", "--out"},
+                                                                    {"--dir", "--out"},
+                                                                    {"--frame", "--frames"},
+                                                                    {"--range", "--frames"},
+                                                                    {"--jobs", "--threads"},
+                                                                    {"-j", "--threads"},
+                                                                    {"--force", "--overwrite"},
+                                                                    {"--resume", "--skip-existing"},
+                                                                    {"--mp4", "--video"},
+                                                                    {"--movie", "--video"}};
   for (const auto& [other, ours] : kOtherWords)
     if (word == other && std::find(names.begin(), names.end(), ours) != names.end())
       return std::string(" (did you mean ") + ours + "?)";
@@ -232,6 +245,11 @@ CLI::App* add_render(CLI::App& cli, RenderArgs& a, const std::string& name, cons
                        "Denoise the frames, guided by their albedo, normal and depth (EXRs keep the noisy beauty "
                        "as the layer \"noisy\")");
   render_cmd
+      ->add_option("--denoise-neighbours", a.denoise_neighbours,
+                   "Denoise each frame with the samples of this many frames each side, brought to it by the exact "
+                   "motion of what it sees (implies --denoise; 0: alone)")
+      ->check(CLI::Range(0, 8));
+  render_cmd
       ->add_option("--noise-threshold", a.noise_threshold,
                    "Adaptive sampling: a pixel stops once its noise is below this fraction of its value "
                    "(e.g. 0.02; 0 turns it off; --spp stays the most a pixel takes)")
@@ -360,9 +378,9 @@ int main(int argc, char** argv) {
   cli.require_subcommand(1);
   Args args;
   CLI::App* render_cmd = add_render(cli, args.render, "render", "Render a scene file to frames");
-  CLI::App* dataset_cmd = add_render(
-      cli, args.dataset, "dataset",
-      "Render a shot as a labelled dataset: frames, COCO annotations, MOT tracks, poses (docs/datasets.md)");
+  CLI::App* dataset_cmd =
+      add_render(cli, args.dataset, "dataset",
+                 "Render a shot as a labelled dataset: frames, COCO annotations, MOT tracks, poses (docs/datasets.md)");
   const InspectCommands inspect = add_inspect(cli, args);
   const BenchCommands bench = add_bench(cli, args.bench_deform, args.bench_render);
   CLI::App* figures_cmd = add_figures(cli, args.figures);
@@ -379,7 +397,7 @@ int main(int argc, char** argv) {
       "  finray fish-from-photo fish.jpg --length 0.4 --out fish.glb   your own fish, for fish.model\n"
       "Exit status: 0 done; 1 a runtime error (a file could not be written, the renderer failed);\n"
       "2 a usage or scene error (the message names the option, or the file, line and column);\n"
-      "130 stopped by Ctrl-C (render, dataset: the frames written are complete; --skip-existing goes on).");
+      "130 stopped by Ctrl-C or SIGTERM (render, dataset: the frames written are complete; --skip-existing goes on).");
   // A first word that is neither an option nor a command: say so (CLI11 would say only that a command is required).
   if (argc > 1 && argv[1][0] != '-') {
     const std::vector<std::string> commands = subcommand_names(cli);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <numbers>
+#include <set>
 
 #include <tbb/parallel_for.h>
 
@@ -17,6 +18,7 @@
 #include "core/atomic_file.h"
 #include "renderer/denoise.h"
 #include "renderer/image_io.h"
+#include "renderer/sample_pool.h"
 
 namespace finray::app {
 namespace {
@@ -156,20 +158,38 @@ void FrameRenderer::pose_school(double open, const double* close) {
   renderer_.set_instances(std::move(instances));
 }
 
-render::RenderedFrame FrameRenderer::render(const FrameRequest& request, FrameReport& report) {
-  auto t = std::chrono::steady_clock::now();
-  const swim::SwimState state = swim::state_at(rig_, request.frame);
+void FrameRenderer::pose_at(int frame, FrameReport& report) {
+  const auto t = std::chrono::steady_clock::now();
+  state_ = swim::state_at(rig_, frame);
   // Motion blur: the fish again where they are when the shutter closes.
-  std::optional<swim::SwimState> close;
-  if (scene_.shutter > 0) close = swim::state_at(rig_, request.frame + double(scene_.shutter));
+  close_.reset();
+  if (scene_.shutter > 0) close_ = swim::state_at(rig_, frame + double(scene_.shutter));
   if (school_) {
-    pose_school(state.time, close ? &close->time : nullptr);
+    pose_school(state_.time, close_ ? &close_->time : nullptr);
   } else {
-    swim::pose_into(rig_, state, pose_);
-    if (close) swim::pose_into(rig_, *close, pose_close_);
+    swim::pose_into(rig_, state_, pose_);
+    if (close_) swim::pose_into(rig_, *close_, pose_close_);
   }
-  report.deform_ms = ms_since(t);
-  return trace(request, state, close ? &*close : nullptr, report);
+  report.deform_ms += ms_since(t);
+}
+
+render::RenderedFrame FrameRenderer::render(const FrameRequest& request, FrameReport& report) {
+  // The frame's BVH is the one built at the last multiple of kBuildEvery,
+  // refitted: the same whichever frame the process started at.
+  const int built = request.frame / kBuildEvery * kBuildEvery;
+  if (built != built_at_) {
+    renderer_.rebuild_deformable();
+    if (built != request.frame) {
+      pose_at(built, report);
+      const auto t = std::chrono::steady_clock::now();
+      hand_over(state_, close_ ? &*close_ : nullptr);
+      renderer_.commit();
+      report.bvh_ms += ms_since(t);
+    }
+    built_at_ = built;
+  }
+  pose_at(request.frame, report);
+  return trace(request, state_, close_ ? &*close_ : nullptr, report);
 }
 
 render::RenderedFrame FrameRenderer::render(const FrameRequest& request, const swim::SwimState& state,
@@ -220,15 +240,47 @@ std::uint32_t FrameRenderer::fish_of(const render::SurfaceSeen& seen) const {
   return seen.mesh == fish_ ? 1 : 0;
 }
 
-FrameTruth FrameRenderer::truth(const FrameRequest& request) const {
-  const render::RenderSettings& s = request.settings;
+const render::SceneThen& FrameRenderer::then_at(int frame) {
+  auto it = thens_.find(frame);
+  if (it == thens_.end()) it = thens_.emplace(frame, scene_then(frame)).first;
+  return it->second;
+}
+
+void FrameRenderer::forget_before(int frame) { thens_.erase(thens_.begin(), thens_.lower_bound(frame)); }
+
+FrameSight FrameRenderer::sight(const FrameRequest& request, std::span<const int> others) {
   const render::Camera now = camera(request.frame);
-  const std::vector<render::SurfaceSeen> seen = renderer_.surfaces_seen(now, s);
-  FrameTruth t{.width = s.width, .height = s.height, .fish = std::vector<std::uint32_t>(seen.size())};
-  for (std::size_t i = 0; i < seen.size(); ++i) t.fish[i] = fish_of(seen[i]);
-  t.motion_prev = renderer_.motion_to(seen, now, scene_then(request.frame - 1), s);
-  t.motion_next = renderer_.motion_to(seen, now, scene_then(request.frame + 1), s);
+  FrameSight sight{.seen = renderer_.surfaces_seen(now, request.settings)};
+  for (int other : others)
+    if (!sight.at.contains(other))
+      sight.at.emplace(other, renderer_.follow(sight.seen, now, then_at(other), request.settings));
+  return sight;
+}
+
+FrameTruth FrameRenderer::truth(const FrameRequest& request, const FrameSight& sight) const {
+  const render::RenderSettings& s = request.settings;
+  FrameTruth t{.width = s.width, .height = s.height, .fish = std::vector<std::uint32_t>(sight.seen.size())};
+  for (std::size_t i = 0; i < sight.seen.size(); ++i) t.fish[i] = fish_of(sight.seen[i]);
+  auto motion = [&](int other) {
+    const std::vector<render::PixelThen>& points = sight.at.at(other);
+    std::vector<Vec2f> m(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) m[i] = points[i].motion();
+    return m;
+  };
+  t.motion_prev = motion(request.frame - 1);
+  t.motion_next = motion(request.frame + 1);
   return t;
+}
+
+void FrameRenderer::hand_over(const swim::SwimState& state, const swim::SwimState* close) {
+  if (!school_) {  // a school's fish were handed over by pose_school
+    if (close) renderer_.update_mesh(fish_, pose_.positions, pose_.normals, pose_close_.positions, pose_close_.normals);
+    else renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
+  }
+  if (helpers_) {
+    const Mesh helpers = helper_mesh(scene_.helpers, rig_, state, pose_, first_helper_material_);
+    renderer_.update_mesh(*helpers_, helpers.positions, helpers.normals);
+  }
 }
 
 render::RenderedFrame FrameRenderer::trace(const FrameRequest& request, const swim::SwimState& state,
@@ -238,22 +290,14 @@ render::RenderedFrame FrameRenderer::trace(const FrameRequest& request, const sw
   lights.time = float(state.time);
 
   auto t = std::chrono::steady_clock::now();
-  if (!school_) {  // a school's fish were handed over by pose_school
-    if (close) renderer_.update_mesh(fish_, pose_.positions, pose_.normals, pose_close_.positions, pose_close_.normals);
-    else renderer_.update_mesh(fish_, pose_.positions, pose_.normals);
-  }
-  if (helpers_) {
-    const Mesh helpers = helper_mesh(scene_.helpers, rig_, state, pose_, first_helper_material_);
-    renderer_.update_mesh(*helpers_, helpers.positions, helpers.normals);
-  }
+  hand_over(state, close);
   renderer_.commit();
-  report.bvh_ms = ms_since(t);
+  report.bvh_ms += ms_since(t);
 
   t = std::chrono::steady_clock::now();
-  render::RenderedFrame out =
-      renderer_.render(camera, lights, request.settings, std::uint32_t(request.frame), request.extras, request.cancel,
-                       request.progress);
-  report.render_ms = ms_since(t);
+  render::RenderedFrame out = renderer_.render(camera, lights, request.settings, std::uint32_t(request.frame),
+                                               request.extras, request.cancel, request.progress);
+  report.render_ms += ms_since(t);
   report.stats = out.stats;
   return out;
 }
@@ -287,8 +331,8 @@ std::vector<render::ExrAttribute> exr_attributes(const Scene& scene, const rende
 }
 
 std::vector<render::NamedChannel> label_channels(const FrameTruth& truth) {
-  std::vector<render::NamedChannel> c = {{"instance", {}}, {"motion_prev.X", {}}, {"motion_prev.Y", {}},
-                                         {"motion_next.X", {}}, {"motion_next.Y", {}}};
+  std::vector<render::NamedChannel> c = {
+      {"instance", {}}, {"motion_prev.X", {}}, {"motion_prev.Y", {}}, {"motion_next.X", {}}, {"motion_next.Y", {}}};
   for (auto& channel : c) channel.values.reserve(truth.fish.size());
   for (std::size_t i = 0; i < truth.fish.size(); ++i) {
     c[0].values.push_back(float(truth.fish[i]));
@@ -311,6 +355,93 @@ void prepare_output(const Scene& scene, const std::vector<int>& frames, const Jo
     throw std::runtime_error("cannot create the output folder " + scene.output_dir.string() + ": " + ec.message());
 }
 
+namespace {
+
+// A frame traced, with what was read while the scene was posed at it: its
+// samples, what its pixels see and where their points are in the frames
+// around it, and its labels (when it is one of the frames to write).
+struct TracedFrame {
+  render::RenderedFrame rendered;
+  FrameSight sight;
+  std::vector<render::NamedChannel> label_channels;
+  std::optional<nlohmann::json> labels;
+};
+
+// The frames a shot's frames are denoised with: each frame's own and its
+// `reach` neighbours each side within the shot (DenoiseSettings' pool),
+// each traced once, in order, and let go when no frame to come needs it.
+// A frame's pool depends on the shot alone, never on which frames this
+// process writes.
+class ShotTraces {
+ public:
+  ShotTraces(const Scene& scene, FrameRenderer& renderer, const FrameLabeller* labeller, std::span<const int> labelled)
+      : scene_(scene),
+        renderer_(renderer),
+        labeller_(labeller),
+        labelled_(labelled.begin(), labelled.end()),
+        reach_(scene.denoise ? scene.denoise_neighbours : 0) {}
+
+  int first(int frame) const { return std::max(frame - reach_, 0); }
+  int last(int frame) const { return std::min(frame + reach_, scene_.frame_count - 1); }
+
+  // Frames first(frame) to last(frame), traced where not yet; the stages'
+  // times go to `report`. Throws render::Cancelled.
+  void trace_around(const FrameRequest& request, FrameReport& report) {
+    traced_.erase(traced_.begin(), traced_.lower_bound(first(request.frame)));
+    renderer_.forget_before(first(request.frame) - 1);
+    for (int g = first(request.frame); g <= last(request.frame); ++g)
+      if (!traced_.contains(g)) trace(request, g, report);
+  }
+  const TracedFrame& at(int frame) const { return traced_.at(frame); }
+
+  // The frame denoised, with its neighbours' smooth light pooled into it
+  // when the scene asks (renderer/sample_pool.h).
+  render::Image denoised(int frame) const {
+    const TracedFrame& own = at(frame);
+    const render::DenoiseSettings settings{.open_water = own.rendered.camera_in_medium};
+    if (reach_ == 0) return render::denoise(own.rendered.image, own.rendered.layers, own.rendered.split, settings);
+    std::vector<render::NeighbourSamples> around;
+    for (int g = first(frame); g <= last(frame); ++g)
+      if (g != frame) around.push_back({{&at(g).rendered, at(g).sight.seen}, own.sight.at.at(g)});
+    const render::RenderedFrame pooled =
+        render::pool_samples({&own.rendered, own.sight.seen}, around, scene_.settings.spp);
+    return render::denoise(pooled.image, pooled.layers, pooled.split, settings);
+  }
+
+ private:
+  void trace(const FrameRequest& base, int g, FrameReport& report) {
+    FrameRequest request = base;
+    request.frame = g;
+    FrameReport part;
+    TracedFrame traced{.rendered = renderer_.render(request, part)};
+    report.deform_ms += part.deform_ms, report.bvh_ms += part.bvh_ms, report.render_ms += part.render_ms;
+    report.stats.add(part.stats);
+    const auto t = std::chrono::steady_clock::now();
+    const bool labelled = labeller_ && labelled_.contains(g);
+    std::vector<int> others;
+    for (int h = first(g); h <= last(g); ++h)
+      if (h != g) others.push_back(h);
+    if (labelled) others.push_back(g - 1), others.push_back(g + 1);
+    if (!others.empty()) traced.sight = renderer_.sight(request, others);
+    if (labelled) {
+      const FrameTruth truth = renderer_.truth(request, traced.sight);
+      traced.label_channels = label_channels(truth);
+      traced.labels = labeller_->label(g, truth);
+    }
+    report.write_ms += ms_since(t);
+    traced_.emplace(g, std::move(traced));
+  }
+
+  const Scene& scene_;
+  FrameRenderer& renderer_;
+  const FrameLabeller* labeller_;
+  std::set<int> labelled_;
+  int reach_;
+  std::map<int, TracedFrame> traced_;
+};
+
+}  // namespace
+
 bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<int>& frames, const JobOptions& options,
                    const std::function<void(const FrameReport&)>& on_frame) {
   auto complete = [&](int frame) {
@@ -323,6 +454,7 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
   FrameRenderer renderer(scene, rig, options.threads);
   std::optional<FrameLabeller> labeller;
   if (scene.labels) labeller.emplace(scene, renderer);
+  ShotTraces traces(scene, renderer, labeller ? &*labeller : nullptr, frames);
   auto raised = [](const std::atomic<bool>* flag) { return flag && flag->load(); };
 
   for (int frame : frames) {
@@ -344,7 +476,6 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
       on_frame(report);
       continue;
     }
-    render::RenderedFrame rendered;
     const bool exr = scene.format != OutputFormat::png;
     const FrameRequest request{.frame = frame,
                                .settings = scene.settings,
@@ -352,40 +483,34 @@ bool render_frames(const Scene& scene, const swim::Rig& rig, const std::vector<i
                                .cancel = options.abort,
                                .progress = options.frame_progress};
     try {
-      rendered = renderer.render(request, report);
+      traces.trace_around(request, report);
     } catch (const render::Cancelled&) {
       return false;
     }
-    render::Image& image = rendered.image;
-    const render::Layers& layers = rendered.layers;
-    render::Image noisy;
+    const TracedFrame& own = traces.at(frame);
+    render::Image denoised;
     std::vector<render::NamedImage> extra;
     if (scene.denoise) {
       const auto t = std::chrono::steady_clock::now();
-      noisy = std::move(image);
-      image = render::denoise(noisy, layers, rendered.split, {.open_water = rendered.camera_in_medium});
+      denoised = traces.denoised(frame);
       report.denoise_ms = ms_since(t);
-      extra.push_back({"noisy", &noisy});
-      extra.push_back({"smooth", &rendered.split.smooth});
+      extra = {{"noisy", &own.rendered.image}, {"smooth", &own.rendered.split.smooth}};
     }
+    const render::Image& image = scene.denoise ? denoised : own.rendered.image;
 
     const auto t = std::chrono::steady_clock::now();
-    std::vector<render::NamedChannel> labels;
-    if (labeller) {  // written first: a frame is complete only when its images are there too
-      const FrameTruth truth = renderer.truth(request);
-      labels = label_channels(truth);
-      const nlohmann::json json = labeller->label(frame, truth);
-      write_text_atomically(labels_path(scene.output_dir, frame), [&](std::ofstream& out) { out << json.dump(); });
-    }
+    if (own.labels)  // written first: a frame is complete only when its images are there too
+      write_text_atomically(labels_path(scene.output_dir, frame),
+                            [&](std::ofstream& out) { out << own.labels->dump(); });
     report.files = frame_outputs(scene, frame);
     for (const auto& path : report.files) {
       if (path.extension() == ".json") continue;
       if (path.extension() == ".png") render::write_png(path, image, scene.exposure, scene.png_bits);
       else
-        render::write_exr_layers(path, image, layers, exr_attributes(scene, renderer.renderer(), report), extra,
-                                 labels);
+        render::write_exr_layers(path, image, own.rendered.layers, exr_attributes(scene, renderer.renderer(), report),
+                                 extra, own.label_channels);
     }
-    report.write_ms = ms_since(t);
+    report.write_ms += ms_since(t);
     on_frame(report);
   }
   return true;

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -36,12 +38,12 @@ struct FrameReport {
 };
 
 struct JobOptions {
-  int threads = 0;                           // 0: all cores
-  bool skip_existing = false;                // keep frames that are complete
-  bool overwrite = false;                    // replace frames that are complete
-  double stale_claim_s = 6 * 3600;           // a claim older than this is taken over
-  const std::atomic<bool>* stop = nullptr;   // raised: finish the frame in flight, then stop
-  const std::atomic<bool>* abort = nullptr;  // raised: stop at once, writing nothing more
+  int threads = 0;                               // 0: all cores
+  bool skip_existing = false;                    // keep frames that are complete
+  bool overwrite = false;                        // replace frames that are complete
+  double stale_claim_s = 6 * 3600;               // a claim older than this is taken over
+  const std::atomic<bool>* stop = nullptr;       // raised: finish the frame in flight, then stop
+  const std::atomic<bool>* abort = nullptr;      // raised: stop at once, writing nothing more
   std::atomic<float>* frame_progress = nullptr;  // the frame in flight's share traced, 0 to 1
 };
 
@@ -67,6 +69,14 @@ struct FrameTruth {
   std::vector<Vec2f> motion_prev, motion_next;
 };
 
+// What the centre of each pixel of the frame just rendered sees, and where
+// its point is at other frames of the shot (Renderer::follow), by frame:
+// what the labels' motion and the sample pool are drawn from.
+struct FrameSight {
+  std::vector<render::SurfaceSeen> seen;
+  std::map<int, std::vector<render::PixelThen>> at;
+};
+
 // The renderer with the scene's fish in it (or its school's, each an
 // instanced mesh): poses the fish for a frame, refits the BVH and traces. `report` gathers the stages' timings and the
 // render's statistics (the caller adds its own stages' to it).
@@ -79,8 +89,15 @@ class FrameRenderer {
   // motion blur.
   render::RenderedFrame render(const FrameRequest& request, const swim::SwimState& state, const swim::FishPose& pose,
                                FrameReport& report);
-  // The labels of the frame just rendered (call after render(request)).
-  FrameTruth truth(const FrameRequest& request) const;
+  // What the frame just rendered sees, and where it is at `others` (call
+  // after render(request), before the next render).
+  FrameSight sight(const FrameRequest& request, std::span<const int> others);
+  // The labels of the frame just rendered, from its sight of the frames
+  // before and after it.
+  FrameTruth truth(const FrameRequest& request, const FrameSight& sight) const;
+  // Forgets the poses kept of frames before `frame` (sight() keeps each
+  // frame's, as a shot's neighbouring frames ask for them again).
+  void forget_before(int frame);
   // Which fish a surface is, in FrameTruth::fish's numbering (0: none).
   std::uint32_t fish_of(const render::SurfaceSeen& seen) const;
   // The camera of a frame, as render() sets it (at shutter open).
@@ -98,10 +115,22 @@ class FrameRenderer {
   render::Renderer renderer_;
   render::RenderedFrame trace(const FrameRequest& request, const swim::SwimState& state, const swim::SwimState* close,
                               FrameReport& report);
+  // Poses the fish (a school's handed over to the renderer) at a frame, at
+  // shutter open and close, into state_, close_ and pose_.
+  void pose_at(int frame, FrameReport& report);
+  // The fish posed (and the helpers drawn about them) handed to the renderer.
+  void hand_over(const swim::SwimState& state, const swim::SwimState* close);
+  // A shot's frame's BVH is built at the last multiple of this, refitted since.
+  static constexpr int kBuildEvery = 24;
+  int built_at_ = -1;
+  swim::SwimState state_;
+  std::optional<swim::SwimState> close_;
   // The frame's camera, following the school's centroid when it should.
   render::Camera camera_at(const swim::SwimState& open, const swim::SwimState* close) const;
-  // The fish (and camera) at another frame, for motion vectors.
+  // The fish (and camera) at another frame, for motion vectors; kept by frame.
   render::SceneThen scene_then(double frame) const;
+  const render::SceneThen& then_at(int frame);
+  std::map<int, render::SceneThen> thens_;
 
   // A school: each fish's mesh its own instanced mesh (or the shared poses), placed per frame.
   void pose_school(double open, const double* close);

@@ -47,7 +47,10 @@ void read_image(JsonReader image, Scene& scene) {
   s.adaptive.min_spp = image.integer("min_spp", s.adaptive.min_spp, 1, 1 << 20);
   if (image.has("min_spp") && s.adaptive.min_spp > s.spp) image.fail("min_spp", "\"min_spp\" is more than \"spp\"");
   scene.denoise = image.boolean("denoise", false);
-  if (scene.denoise && s.spp < 2) image.fail("denoise", kDenoiseNeedsSamples);
+  scene.denoise_neighbours = image.integer("denoise_neighbours", 0, 0, 8);
+  if (scene.denoise_neighbours > 0 && !scene.denoise)
+    image.fail("denoise_neighbours", "\"denoise_neighbours\" pools samples for the denoiser: give \"denoise\": true");
+  if (!denoise_has_samples(scene)) image.fail("denoise", kDenoiseNeedsSamples);
   s.light_sampling = image.choice("light_sampling", render::LightSampling::mis, kLightSamplings);
   image.finish();
   // Adaptive sampling judges noise as the picture will show it: the darkest

@@ -89,7 +89,8 @@ struct Figure {
 inline constexpr const char* kVideoNeedsPng =
     "--video makes its video of the PNG frames, and --format exr writes none: give --format png or both";
 inline constexpr const char* kDenoiseNeedsSamples =
-    "denoising needs at least 2 samples per pixel: each pixel's noise is estimated from its samples";
+    "denoising needs at least 2 samples per pixel, or \"denoise_neighbours\" of 1 or more: each pixel's noise is "
+    "estimated from its samples (with its neighbouring frames', pooled)";
 
 struct Scene {
   std::filesystem::path path;        // the scene file, for messages
@@ -98,6 +99,7 @@ struct Scene {
   render::RenderSettings settings;   // size, samples, depth, seed
   float exposure = 0;                // stops, applied before tonemapping PNGs
   bool denoise = false;              // frames are denoised (renderer/denoise.h); EXRs keep the noisy beauty too
+  int denoise_neighbours = 0;        // frames each side whose samples a frame's denoiser pools (sample_pool.h)
   std::filesystem::path output_dir;  // resolved against the scene file's folder
   OutputFormat format = OutputFormat::png;
   render::Camera camera;
@@ -108,15 +110,21 @@ struct Scene {
   render::Lights lights;
   std::optional<render::Medium> water;  // the participating medium, if any
   std::optional<FloorDesc> floor;
-  float shutter = 0;  // open fraction of each frame interval (0: no motion blur; 0.5: a 180° shutter)
-  int png_bits = 8;   // 8 or 16
+  float shutter = 0;    // open fraction of each frame interval (0: no motion blur; 0.5: a 180° shutter)
+  int png_bits = 8;     // 8 or 16
   bool labels = false;  // the EXR adds each pixel's fish and its motion (FrameTruth)
   FishDesc fish;
   std::optional<SchoolDesc> school;  // many fish moving together, instead of the one fish
   HelperDesc helpers;
-  std::optional<Figure> figure;  // a figure's scene (scenes/figures/); a panel's scene has none
+  std::optional<Figure> figure;          // a figure's scene (scenes/figures/); a panel's scene has none
   std::optional<Variations> variations;  // what a dataset's shots draw from (finray dataset)
 };
+
+// Whether each denoised pixel has the two samples its noise is estimated
+// from: its own, or its neighbouring frames' pooled with them.
+inline bool denoise_has_samples(const Scene& scene) {
+  return !scene.denoise || scene.settings.spp >= 2 || scene.denoise_neighbours > 0;
+}
 
 // The water presets: absorption and scattering in linear-sRGB channels (docs/scene-format.md).
 std::optional<render::Medium> water_preset(const std::string& name);

@@ -53,19 +53,22 @@ SurfaceSeen Renderer::surface_toward(const Camera& camera, Vec3f point, float& d
   return first_surface(world_->rays, origin, dir);
 }
 
-std::vector<Vec2f> Renderer::motion_to(std::span<const SurfaceSeen> seen, const Camera& now, const SceneThen& then,
-                                       const RenderSettings& settings) const {
+std::vector<PixelThen> Renderer::follow(std::span<const SurfaceSeen> seen, const Camera& now, const SceneThen& then,
+                                        const RenderSettings& settings) const {
   const int w = settings.width, h = settings.height;
   if (seen.size() != std::size_t(w) * std::size_t(h))
-    throw std::invalid_argument("motion_to: the surfaces seen are not of the settings' size");
+    throw std::invalid_argument("follow: the surfaces seen are not of the settings' size");
   const CameraRays from(now, settings), to(then.camera, settings);
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-  std::vector<Vec2f> motion(seen.size(), Vec2f{kNaN, kNaN});
+  const Vec3f forward_then = normalize(then.camera.look_at - then.camera.position);
+  const bool parallel_then = then.camera.projection == Projection::orthographic;
+  std::vector<PixelThen> out(seen.size(), PixelThen{{kNaN, kNaN}, {kNaN, kNaN}, kNaN});
   tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
       const SurfaceSeen& s = seen[i];
       std::optional<Vec2f> a, b;
+      float distance = std::numeric_limits<float>::infinity();
       if (s.mesh == kNoMesh) {
         const Vec3f dir = from.generate((float(x) + 0.5f) * 2 / float(w) - 1, 1 - (float(y) + 0.5f) * 2 / float(h),
                                         {0.5f, 0.5f}, 0.0f)
@@ -76,7 +79,7 @@ std::vector<Vec2f> Renderer::motion_to(std::span<const SurfaceSeen> seen, const 
         const std::span<const Vec3f> here = world_->rays.positions(s.mesh);
         const bool moved = s.mesh < then.positions.size() && !then.positions[s.mesh].empty();
         if (moved && then.positions[s.mesh].size() != here.size())
-          throw std::invalid_argument("motion_to: mesh " + std::to_string(s.mesh) + "'s vertex count differs then");
+          throw std::invalid_argument("follow: mesh " + std::to_string(s.mesh) + "'s vertex count differs then");
         Vec3f p = point_on(shape, here, s.triangle, s.u, s.v);
         Vec3f q = moved ? point_on(shape, then.positions[s.mesh], s.triangle, s.u, s.v) : p;
         if (s.instance != kNoInstance) {
@@ -85,10 +88,20 @@ std::vector<Vec2f> Renderer::motion_to(std::span<const SurfaceSeen> seen, const 
           q = (s.instance < then.placements.size() ? then.placements[s.instance] : open).point(q);
         }
         a = from.project(p, w, h), b = to.project(q, w, h);
+        distance = parallel_then ? dot(q - then.camera.position, forward_then) : length(q - then.camera.position);
       }
-      if (a && b) motion[i] = {b->x - a->x, b->y - a->y};
+      if (a) out[i].now = *a;
+      if (a && b) out[i].then = *b, out[i].distance = distance;
     }
   });
+  return out;
+}
+
+std::vector<Vec2f> Renderer::motion_to(std::span<const SurfaceSeen> seen, const Camera& now, const SceneThen& then,
+                                       const RenderSettings& settings) const {
+  const std::vector<PixelThen> followed = follow(seen, now, then, settings);
+  std::vector<Vec2f> motion(followed.size());
+  for (std::size_t i = 0; i < followed.size(); ++i) motion[i] = followed[i].motion();
   return motion;
 }
 

@@ -24,7 +24,8 @@ struct RayScene::Impl {
   std::vector<RTCGeometry> instances;               // set_instances' list, attached to the top level
   std::vector<unsigned> instance_ids;               // their top-level geometry ids
   std::vector<Placement> placements;
-  std::vector<bool> dirty;  // by mesh id: changed since the last commit
+  std::vector<bool> dirty;       // by mesh id: changed since the last commit
+  std::vector<bool> deformable;  // by mesh id: its BVH is refitted
   static constexpr std::uint32_t kInstanceBit = 0x80000000u;
 
   // What top-level geometry `id` is. Embree reuses the ids of detached
@@ -140,6 +141,7 @@ RTCGeometry new_mesh(RayScene::Impl& impl, std::span<const Vec3f> positions, RTC
   impl.geometries.push_back(g);
   impl.index_buffers.push_back(indices);
   impl.dirty.push_back(true);
+  impl.deformable.push_back(deformable);
   impl.vertex_counts.push_back(positions.size());
   impl.triangle_counts.push_back(triangles);
   impl.quads.push_back(std::move(quads));
@@ -285,6 +287,18 @@ void RayScene::set_cut_out(std::uint32_t geometry, CutOut cut_out) {
   rtcCommitGeometry(g);
   impl_->dirty[geometry] = true;
   impl_->check("setting a cut-out");
+}
+
+void RayScene::rebuild_deformable() {
+  // Embree's refitting builder builds afresh when a mesh's topology changed
+  // (BVHNRefitT::build): an index buffer marked updated says it has.
+  for (std::size_t m = 0; m < impl_->geometries.size(); ++m)
+    if (impl_->deformable[m]) {
+      rtcUpdateGeometryBuffer(impl_->geometries[m], RTC_BUFFER_TYPE_INDEX, 0);
+      rtcCommitGeometry(impl_->geometries[m]);
+      impl_->dirty[m] = true;
+    }
+  impl_->check("marking the meshes for a rebuild");
 }
 
 void RayScene::commit() {

@@ -83,6 +83,12 @@ class RayScene {
   // a moving mesh, at close (empty: the same); takes effect at the next commit().
   void update_positions(std::uint32_t geometry, std::span<const Vec3f> positions,
                         std::span<const Vec3f> positions_close = {});
+  // The next commit() builds every deformable mesh's BVH afresh at its
+  // positions then, instead of refitting the last build: a BVH refitted
+  // from another frame's build can send a rare ray to another triangle, so
+  // a shot that must not depend on where a process started builds at fixed
+  // frames (app/render_job.cpp).
+  void rebuild_deformable();
   // A mesh's positions at shutter open, as the rays see them (in its own
   // space for an instanced mesh); valid while the scene lives. `geometry` must be an id it gave.
   std::span<const Vec3f> positions(std::uint32_t geometry) const;

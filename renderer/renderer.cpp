@@ -67,7 +67,7 @@ class FrameSampler {
  public:
   FrameSampler(const World& world, const PreparedLights& prepared, const CameraRays& rays_of,
                const RenderSettings& settings, std::uint32_t frame, bool moving, RenderedFrame& out, Image* variance,
-               Layers* layers, LightSplit* split)
+               Layers* layers, LightSplit* split, const std::atomic<bool>* cancel)
       : world_(world),
         prepared_(prepared),
         rays_of_(rays_of),
@@ -83,7 +83,8 @@ class FrameSampler {
         image_(out.image),
         variance_(variance),
         layers_(layers),
-        split_(split) {}
+        split_(split),
+        cancel_(cancel) {}
 
   // What one thread keeps from row to row: the rows' seeds and samplers
   // (their storage reused), and the rays and camera paths it has traced.
@@ -99,7 +100,8 @@ class FrameSampler {
   void render_row(int x0, int y, int n, Work& work) {
     PixelSum sums[kTile];
     sample_row(x0, y, n, sums, work);
-    for (int i = 0; i < n; ++i) work.fewest = std::min(work.fewest, sums[i].samples), work.most = std::max(work.most, sums[i].samples);
+    for (int i = 0; i < n; ++i)
+      work.fewest = std::min(work.fewest, sums[i].samples), work.most = std::max(work.most, sums[i].samples);
     store_row(x0, y, n, sums);
   }
 
@@ -119,6 +121,8 @@ class FrameSampler {
     int m = n;  // active[0, m): the pixels still sampling, in order
     for (int i = 0; i < n; ++i) active[i] = i;
     for (int s = 0; s < settings_.spp && m > 0; ++s) {
+      // Heard within a sample of a row, whatever the sample count.
+      if (cancel_ && cancel_->load(std::memory_order_relaxed)) return;
       float pu[kTile], pv[kTile];
       positions.draw(std::uint32_t(s), pu, pv);
       samplers.clear();
@@ -223,6 +227,7 @@ class FrameSampler {
   Image* variance_;
   Layers* layers_;
   LightSplit* split_;
+  const std::atomic<bool>* cancel_;  // raised: the rows in flight stop at their next sample
 };
 
 }  // namespace
@@ -338,6 +343,11 @@ void Renderer::update_mesh(std::uint32_t id, std::span<const Vec3f> positions, s
   committed_ = false;
 }
 
+void Renderer::rebuild_deformable() {
+  world_->rays.rebuild_deformable();
+  committed_ = false;
+}
+
 void Renderer::commit() {
   world_->rays.commit();
   // The emitters at shutter open, for next-event estimation.
@@ -385,7 +395,7 @@ RenderedFrame Renderer::render(const Camera& camera, const Lights& lights, const
   bool moving = !(camera.shutter_travel == Vec3f{});
   for (const auto& close : world_->normals_close) moving = moving || !close.empty();
   const PreparedLights prepared = prepare_lights(lights, world_->medium);
-  FrameSampler sampler(*world_, prepared, rays_of, settings, frame, moving, out, variance, layers, split);
+  FrameSampler sampler(*world_, prepared, rays_of, settings, frame, moving, out, variance, layers, split, cancel);
   std::atomic<std::uint64_t> total_rays{0}, total_paths{0};
   std::atomic<int> fewest{std::numeric_limits<int>::max()}, most{0};
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;

@@ -1,6 +1,7 @@
 // The renderer's front door: meshes, materials and water in, images out.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -18,11 +19,17 @@
 namespace finray::render {
 
 struct RenderStats {
-  std::uint64_t camera_paths = 0;  // the samples taken (pixels x spp, or fewer under adaptive sampling)
-  std::uint64_t rays = 0;          // closest-hit and shadow rays
-  double seconds = 0;              // wall time of render()
+  std::uint64_t camera_paths = 0;            // the samples taken (pixels x spp, or fewer under adaptive sampling)
+  std::uint64_t rays = 0;                    // closest-hit and shadow rays
+  double seconds = 0;                        // wall time of render()
   std::uint64_t pixels = 0;                  // in the image
   int fewest_samples = 0, most_samples = 0;  // taken by a pixel: the range adaptive sampling chose
+  // Another render's counted in (a frame traced with its neighbours).
+  void add(const RenderStats& o) {
+    fewest_samples = pixels ? std::min(fewest_samples, o.fewest_samples) : o.fewest_samples;
+    most_samples = std::max(most_samples, o.most_samples);
+    camera_paths += o.camera_paths, rays += o.rays, seconds += o.seconds, pixels += o.pixels;
+  }
 };
 
 // What a render makes besides the image, when asked.
@@ -71,6 +78,18 @@ struct SceneThen {
   std::vector<Affine> placements;
 };
 
+// Where the point a pixel's centre sees (SurfaceSeen) appears at another
+// time: in pixels (x right, y down; a pixel's centre at half-integers) now
+// and then, and how far it is then from the camera, along the ray that would
+// meet it. A pixel that sees nothing follows its direction (its distance is
+// infinite); `then` and `distance` are NaN where the point is behind the
+// camera then, or a parallel camera's view of nothing.
+struct PixelThen {
+  Vec2f now, then;
+  float distance;
+  Vec2f motion() const { return {then.x - now.x, then.y - now.y}; }  // Renderer::motion_to's
+};
+
 // Thrown by Renderer::render when its cancel flag is raised.
 struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("render cancelled") {}
@@ -105,6 +124,8 @@ class Renderer {
                    std::span<const Vec3f> positions_close = {}, std::span<const Vec3f> normals_close = {});
   // Builds or refits the acceleration structure; call after adding or updating meshes.
   void commit();
+  // The next commit() builds the deformable meshes' BVHs afresh (RayScene::rebuild_deformable).
+  void rebuild_deformable();
   // "mesh part" names by scene-wide part id: what Layers::part refers to.
   std::vector<std::string> part_names() const;
 
@@ -121,6 +142,11 @@ class Renderer {
   // the camera then, or a parallel camera's view of nothing.
   std::vector<Vec2f> motion_to(std::span<const SurfaceSeen> seen, const Camera& now, const SceneThen& then,
                                const RenderSettings& settings) const;
+  // Each pixel's point now and then, and its distance then (PixelThen):
+  // what motion_to is the difference of, and what a frame's neighbours'
+  // samples are brought to it by (renderer/sample_pool.h).
+  std::vector<PixelThen> follow(std::span<const SurfaceSeen> seen, const Camera& now, const SceneThen& then,
+                                const RenderSettings& settings) const;
 
   // Renders one frame. `frame` seeds the sampler together with settings.seed.
   // When `cancel` becomes true, the tiles not yet started are skipped and

@@ -17,14 +17,14 @@ finray_test(deform_tests
   LIBS finray_deform finray_fish)  # the tuna's mesh as a test input
 finray_test(renderer_tests
   SOURCES renderer/analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp renderer/sampler_test.cpp
-          renderer/light_test.cpp renderer/ray_scene_test.cpp renderer/ground_truth_test.cpp renderer/quads_test.cpp renderer/denoise_test.cpp
+          renderer/light_test.cpp renderer/ray_scene_test.cpp renderer/ground_truth_test.cpp renderer/sample_pool_test.cpp renderer/quads_test.cpp renderer/denoise_test.cpp
   LIBS finray_render finray_fish TBB::tbb)
 # The fin search casts its rays through the application's Embree ray cast (app/scene_fish.h).
 finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/species_test.cpp fish/gltf_model_test.cpp fish/gltf_writer_test.cpp
           fish/fins_test.cpp fish/levels_of_detail_test.cpp fish/skin_test.cpp fish/photo_test.cpp LIBS finray_fish finray_app TinyGLTF::TinyGLTF)
 finray_test(swim_tests SOURCES swim/gait_preset_test.cpp swim/rig_test.cpp swim/school_test.cpp LIBS finray_swim TBB::tbb)
 finray_test(app_tests
-  SOURCES app/scene_file_test.cpp app/frame_list_test.cpp app/scene_fish_test.cpp app/render_smoke_test.cpp
+  SOURCES app/scene_file_test.cpp app/denoise_shot_test.cpp app/frame_list_test.cpp app/scene_fish_test.cpp app/render_smoke_test.cpp
           app/cli_test.cpp app/gait_test.cpp app/figures_test.cpp app/camera_path_test.cpp app/photo_loop_test.cpp
           app/track_test.cpp app/labels_test.cpp app/variations_test.cpp
   LIBS finray_app)

@@ -300,7 +300,8 @@ TEST(Cli, BadArgumentsGiveStatus2) {
   TempDir dir("args");
   const std::string scene = tiny_scene(dir.path).string(), out = (dir.path / "frames").string();
   expect_option_refused(run({"render", scene, "--out", out, "--frames", "5-3"}, dir.path), "render", "runs backwards");
-  expect_option_refused(run({"render", scene, "--out", out, "--frames", "9"}, dir.path), "render", "past the shot's last");
+  expect_option_refused(run({"render", scene, "--out", out, "--frames", "9"}, dir.path), "render",
+                        "past the shot's last");
   expect_option_refused(run({"render", scene, "--out", out, "--size", "64by36"}, dir.path), "render", "WIDTHxHEIGHT");
   // A size that is well formed but too large names the limit, not the form.
   expect_option_refused(run({"render", scene, "--out", out, "--size", "100000x100000"}, dir.path), "render",
@@ -345,14 +346,16 @@ TEST(Cli, UsageErrorsSpeakPlainlyAndSuggest) {
   expect({"render", scene, "--resolution", "64x36"}, "finray render: no option --resolution (did you mean --size?)");
   expect({"render", scene, "-o", out}, "finray render: no option -o (did you mean --out?)");
   expect({"render"}, "finray render: no scene file given: finray render SCENE.json");
-  expect({}, "finray: no command given: finray render|dataset|validate|info|stats|report|bench|figures|export|fish-from-photo");
+  expect({},
+         "finray: no command given: finray "
+         "render|dataset|validate|info|stats|report|bench|figures|export|fish-from-photo");
   EXPECT_FALSE(fs::exists(out));
   const Result help = run({"--help"}, dir.path);
   EXPECT_EQ(help.status, 0);
   EXPECT_NE(help.out.find("Exit status: 0 done; 1 a runtime error"), std::string::npos) << help.out;
   EXPECT_NE(help.out.find("130 stopped by Ctrl-C"), std::string::npos) << help.out;
-  for (const char* command : {"render", "dataset", "validate", "info", "stats", "report", "bench", "figures", "export",
-                              "fish-from-photo"})
+  for (const char* command :
+       {"render", "dataset", "validate", "info", "stats", "report", "bench", "figures", "export", "fish-from-photo"})
     EXPECT_NE(help.out.find(std::string("  ") + command + " "), std::string::npos) << command << " is not in --help";
   EXPECT_NE(help.out.find("Examples:"), std::string::npos);
   EXPECT_NE(run({"render", "--help"}, dir.path).out.find("0, the default: every core"), std::string::npos);
@@ -420,7 +423,8 @@ TEST(Cli, EveryCommandPeopleAreShownRuns) {
     for (std::string& a : args)
       if (a == "my_shot.json") a = scene;
       else if (a.starts_with("scenes/")) a = (source / a).string();
-      else if (a.ends_with(".jpg") && !fs::exists(source / a)) a = (source / "scenes/photo/barramundi_side.jpg").string();
+      else if (a.ends_with(".jpg") && !fs::exists(source / a))
+        a = (source / "scenes/photo/barramundi_side.jpg").string();
     const std::string verb = args[0];
     verbs.insert(verb);
     const bool help = std::find(args.begin(), args.end(), "--help") != args.end();
@@ -517,6 +521,29 @@ TEST(Cli, CtrlCStopsAfterTheFrameInFlight) {
   // Said at once, and how to go on.
   EXPECT_NE(p.stderr_text().find("stopping after the frame in flight"), std::string::npos) << p.stderr_text();
   EXPECT_NE(p.stderr_text().find("run the same command with --skip-existing"), std::string::npos) << p.stderr_text();
+}
+
+// A farm's scheduler sends SIGTERM, then SIGKILL: a render is stopped at
+// once, even in a frame that would take hours (4 x 4 pixels at a billion
+// samples, which it says before it starts), and writes nothing half-done.
+TEST(Cli, SigtermStopsEvenAHugeFrameWithinASecond) {
+  TempDir dir("sigterm");
+  const fs::path out = dir.path / "out";
+  Process p = start({"render", tiny_scene(dir.path).string(), "--out", out.string(), "--size", "4x4", "--spp",
+                     "1000000000", "--frames", "0"},
+                    dir.path / "term.txt");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (p.stderr_text().find("rendering 1 frame") == std::string::npos && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // well into the frame
+  const auto sent = std::chrono::steady_clock::now();
+  ::kill(p.pid, SIGTERM);
+  EXPECT_EQ(p.wait(), 130);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(), 1.0);
+  for (const auto& [name, content] : folder(out)) ADD_FAILURE() << name << " left behind";
+  EXPECT_NE(p.stderr_text().find("1.6e+10 camera paths a frame: 13 minutes or more"), std::string::npos)
+      << p.stderr_text();
+  EXPECT_NE(p.stderr_text().find("stopping now"), std::string::npos) << p.stderr_text();
 }
 
 // How many times each frame was rendered, from the processes' logs.
@@ -651,7 +678,9 @@ TEST(Cli, ReportPageLoadsDrawsTheFishAndCarriesTheStats) {
   }
   EXPECT_NE(dom.find("data-series=\"amplitude_profile\""), std::string::npos);
   // The legend names each series beside its swatch.
-  EXPECT_TRUE(std::regex_search(dom, std::regex(R"(<line [^>]*stroke="#c0392b"[^>]*stroke-width="3"[^>]*>(</line>)?\s*<text [^>]*data-legend="tail")")))
+  EXPECT_TRUE(std::regex_search(
+      dom, std::regex(
+               R"(<line [^>]*stroke="#c0392b"[^>]*stroke-width="3"[^>]*>(</line>)?\s*<text [^>]*data-legend="tail")")))
       << "no swatch before the legend \"tail\"";
   // What is kept by construction is said in a line, not plotted as rounding noise.
   for (const char* kept : {"body_length_change", "fin_root_max_displacement"}) {
@@ -680,8 +709,9 @@ TEST(Cli, ReportPageTakesTheFolderItNamesAsTextNeverMarkup) {
   ASSERT_EQ(report.status, 0) << report.err;
   const fs::path page = dir.path / folder / "report.html";
   ASSERT_TRUE(fs::exists(page));
-  const std::string chromium = "chromium --headless --no-sandbox --disable-gpu --virtual-time-budget=3000 --dump-dom 'file://" +
-                               page.string() + "#still' >" + (dir.path / "dom.html").string() + " 2>/dev/null";
+  const std::string chromium =
+      "chromium --headless --no-sandbox --disable-gpu --virtual-time-budget=3000 --dump-dom 'file://" + page.string() +
+      "#still' >" + (dir.path / "dom.html").string() + " 2>/dev/null";
   ASSERT_EQ(std::system(chromium.c_str()), 0);
   const std::string dom = slurp(dir.path / "dom.html");
   ASSERT_NE(dom.find("<video"), std::string::npos) << "no video element: the page did not run";
@@ -729,9 +759,9 @@ TEST(Cli, ASwimExportedAsMidlinesReplaysAndStatsMeasuresIt) {
 TEST(Cli, AdaptiveSamplingSaysWhatItTook) {
   TempDir dir("adaptive");
   const fs::path scene = tiny_scene(dir.path, 64);
-  const Result r = run({"render", scene.string(), "--frames", "0", "--noise-threshold", "0.05", "--out",
-                        (dir.path / "a").string()},
-                       dir.path);
+  const Result r =
+      run({"render", scene.string(), "--frames", "0", "--noise-threshold", "0.05", "--out", (dir.path / "a").string()},
+          dir.path);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("spp "), std::string::npos) << r.err;
   const std::size_t at = r.err.find("finray: adaptive sampling took ");
@@ -740,9 +770,9 @@ TEST(Cli, AdaptiveSamplingSaysWhatItTook) {
   EXPECT_GE(mean, 32);  // every pixel takes the first 32
   EXPECT_LE(mean, 64);
   // A threshold no pixel meets saves nothing, and the render says why.
-  const Result none = run({"render", scene.string(), "--frames", "0", "--noise-threshold", "0.000001", "--out",
-                           (dir.path / "b").string()},
-                          dir.path);
+  const Result none = run(
+      {"render", scene.string(), "--frames", "0", "--noise-threshold", "0.000001", "--out", (dir.path / "b").string()},
+      dir.path);
   ASSERT_EQ(none.status, 0) << none.err;
   EXPECT_NE(none.err.find("(64 to 64) of 64: 0% saved"), std::string::npos) << none.err;
   EXPECT_NE(none.err.find("stayed above the threshold"), std::string::npos) << none.err;

@@ -353,3 +353,43 @@ TEST(Look, APectoralFinAgainstTheSunGlowsAndTheFlankStaysDark) {
 
 }  // namespace
 }  // namespace finray::app
+
+namespace finray::app {
+namespace {
+
+// A frame depends on the shot and its number alone, never on the frame the
+// process started at (issue: a BVH refitted from another frame's build sent
+// a few rays to other triangles). At the scenes' own size and samples, the
+// frames of a process that started at 0 against one that started at them:
+// the bending tuna at 10, 11 (built at 0) and 30 (built at 24), and the
+// school at 20 (each of its 200 fish refitted on its own). Both differed
+// before: the tuna's frames 10 and 11 and the school's frame 20.
+TEST(RenderSmoke, AFrameIsTheSameWhicheverFrameTheProcessStartedAt) {
+  const fs::path dir = fs::temp_directory_path() / "finray_start";
+  fs::remove_all(dir);
+  auto frames_of = [&](const char* scene_file, const std::vector<int>& frames, const char* name) {
+    Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + scene_file);
+    scene.output_dir = dir / name;
+    const swim::Rig rig = make_scene_fish(scene.fish).rig;
+    EXPECT_TRUE(render_frames(scene, rig, frames, {}, [](const FrameReport&) {}));
+    return scene.output_dir;
+  };
+  auto same = [](const fs::path& a, const fs::path& b, int frame) {
+    const render::Image x = render::read_image(frame_path(a, frame, "png")),
+                        y = render::read_image(frame_path(b, frame, "png"));
+    return x.pixels == y.pixels;
+  };
+  const fs::path tuna_0 = frames_of("/scenes/tuna_swim.json", {0, 10, 11, 30}, "tuna_0");
+  const fs::path tuna_10 = frames_of("/scenes/tuna_swim.json", {10, 11}, "tuna_10");
+  const fs::path tuna_30 = frames_of("/scenes/tuna_swim.json", {30}, "tuna_30");
+  EXPECT_TRUE(same(tuna_0, tuna_10, 10));
+  EXPECT_TRUE(same(tuna_0, tuna_10, 11));
+  EXPECT_TRUE(same(tuna_0, tuna_30, 30));
+  const fs::path school_0 = frames_of("/scenes/schools/cruise.json", {0, 20}, "school_0");
+  const fs::path school_20 = frames_of("/scenes/schools/cruise.json", {20}, "school_20");
+  EXPECT_TRUE(same(school_0, school_20, 20));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace finray::app

@@ -11,9 +11,12 @@
 #include <string>
 
 #include "core/hash.h"
+#include "swim/school_space.h"
 
 namespace finray::swim {
 namespace {
+
+using namespace school_space;
 
 constexpr double kPiD = std::numbers::pi;
 
@@ -39,196 +42,6 @@ class FishRandom {
 Vec3d unit_or(Vec3d v, Vec3d fallback) {
   const double l = length(v);
   return l > 1e-12 ? v / l : fallback;
-}
-
-// A grid cell's integer coordinates and their packed key (21 bits each).
-struct GridKey {
-  static std::array<long, 3> cell(Vec3d p, double size) {
-    return {long(std::floor(p.x / size)), long(std::floor(p.y / size)), long(std::floor(p.z / size))};
-  }
-  static std::uint64_t key(std::array<long, 3> c) {
-    auto part = [](long v) { return std::uint64_t(v + (1l << 20)) & ((1ull << 21) - 1); };
-    return part(c[0]) | part(c[1]) << 21 | part(c[2]) << 42;
-  }
-  static std::uint64_t of(Vec3d p, double size) { return key(cell(p, size)); }
-  static std::size_t hash(std::uint64_t k) { return std::size_t(mix64(k)); }  // every bit of k reaches the low bits
-};
-
-// A uniform grid over the fish, hashed so that only occupied cells cost
-// memory: built in O(N) by a counting sort of the fish by bucket, then by
-// cell within a bucket (a bucket may hold fish of several cells), so that
-// each cell's fish are one run, in index order.
-class FishGrid {
- public:
-  FishGrid(std::span<const Vec3d> positions, double cell) : cell_(cell), positions_(positions) {
-    std::size_t size = 1;
-    while (size < 2 * positions.size()) size *= 2;
-    mask_ = size - 1;
-    keys_.resize(positions.size());
-    start_.assign(size + 1, 0);
-    for (std::size_t i = 0; i < positions.size(); ++i) {
-      keys_[i] = key(cell_of(positions[i]));
-      ++start_[bucket(keys_[i]) + 1];
-    }
-    for (std::size_t b = 0; b < size; ++b) start_[b + 1] += start_[b];
-    order_.resize(positions.size());
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t i = 0; i < positions.size(); ++i) order_[fill[bucket(keys_[i])]++] = std::uint32_t(i);
-    for (std::size_t b = 0; b < size; ++b)
-      if (start_[b + 1] - start_[b] > 1)
-        std::stable_sort(order_.begin() + start_[b], order_.begin() + start_[b + 1],
-                         [&](std::uint32_t x, std::uint32_t y) { return keys_[x] < keys_[y]; });
-    for (std::uint32_t n = 0; n < order_.size(); ++n)
-      if (n == 0 || keys_[order_[n]] != keys_[order_[n - 1]]) runs_.push_back(n);
-    runs_.push_back(std::uint32_t(order_.size()));
-  }
-
-  std::array<long, 3> cell_of(Vec3d p) const { return GridKey::cell(p, cell_); }
-  // Calls f(j) for every fish in the cells within `reach` cells of c, in a fixed order.
-  template <class F>
-  void near(std::array<long, 3> c, int reach, F&& f) const {
-    for (long dz = -reach; dz <= reach; ++dz)
-      for (long dy = -reach; dy <= reach; ++dy)
-        for (long dx = -reach; dx <= reach; ++dx) {
-          const std::uint64_t k = key({c[0] + dx, c[1] + dy, c[2] + dz});
-          const std::size_t b = bucket(k);
-          for (std::uint32_t n = start_[b]; n < start_[b + 1]; ++n)
-            if (keys_[order_[n]] == k) f(order_[n]);
-        }
-  }
-  // The fish near a cell, gathered for the neighbour loops: their ids, in
-  // near()'s order, and where they are, by coordinate (contiguous, so that
-  // the distances to all of them vectorise).
-  struct Near {
-    std::vector<std::uint32_t> ids;
-    std::vector<double> x, y, z;
-    std::vector<double> d2;  // squared distances from the fish looking (distances_from)
-    std::size_t size() const { return ids.size(); }
-    Vec3d at(std::size_t c) const { return {x[c], y[c], z[c]}; }
-    void distances_from(Vec3d p) {
-      d2.resize(ids.size());
-      const double *px = x.data(), *py = y.data(), *pz = z.data();
-      double* out = d2.data();
-      for (std::size_t c = 0; c < ids.size(); ++c) {
-        const double dx = px[c] - p.x, dy = py[c] - p.y, dz = pz[c] - p.z;
-        out[c] = dx * dx + dy * dy + dz * dz;
-      }
-    }
-  };
-  // Calls f(i, near) for every fish i, in parallel over the cells: `near`
-  // holds the fish of the cells next to i's and of its own (i among them),
-  // gathered once for all the fish of a cell.
-  template <class F>
-  void for_each_with_neighbours(F&& f) const {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, runs_.size() - 1, 8), [&](const tbb::blocked_range<std::size_t>& range) {
-          Near around;
-          for (std::size_t r = range.begin(); r != range.end(); ++r) {
-            around.ids.clear(), around.x.clear(), around.y.clear(), around.z.clear();
-            near(cell_of(positions_[order_[runs_[r]]]), 1, [&](std::uint32_t j) {
-              const Vec3d p = positions_[j];
-              around.ids.push_back(j), around.x.push_back(p.x), around.y.push_back(p.y), around.z.push_back(p.z);
-            });
-            for (std::uint32_t n = runs_[r]; n < runs_[r + 1]; ++n) f(std::size_t(order_[n]), around);
-          }
-        });
-  }
-
- private:
-  static std::uint64_t key(std::array<long, 3> c) { return GridKey::key(c); }
-  std::size_t bucket(std::uint64_t k) const { return GridKey::hash(k) & mask_; }
-  double cell_;
-  std::span<const Vec3d> positions_;
-  std::size_t mask_ = 0;
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> start_, order_, runs_;  // runs_: where each cell's fish begin in order_, then the end
-};
-
-// The fish of each occupied cell of a grid, gathered: their centroid and
-// count (open addressing, linear probing); and for each occupied cell, the
-// occupied cells within `reach` cells of it, in a fixed order.
-class CellSums {
- public:
-  struct Gathered {
-    Vec3d centroid;
-    double count = 0;
-  };
-  CellSums(std::span<const Vec3d> positions, double cell, int reach) : cell_(cell) {
-    std::size_t size = 16;
-    while (size < 2 * positions.size()) size *= 2;
-    table_.resize(size);
-    for (const Vec3d& p : positions) {
-      Cell& c = slot(GridKey::cell(p, cell_));
-      c.sum += p, ++c.count;
-    }
-    std::vector<std::size_t> occupied;
-    for (std::size_t i = 0; i < table_.size(); ++i)
-      if (table_[i].key != kEmpty) table_[i].index = int(occupied.size()), occupied.push_back(i);
-    around_.resize(occupied.size());
-    tbb::parallel_for(std::size_t(0), occupied.size(), [&](std::size_t o) {
-      const Cell& home = table_[occupied[o]];
-      const std::array<long, 3> c = home.coords;
-      for (long dz = -reach; dz <= reach; ++dz)
-        for (long dy = -reach; dy <= reach; ++dy)
-          for (long dx = -reach; dx <= reach; ++dx)
-            if (const Cell* n = find({c[0] + dx, c[1] + dy, c[2] + dz}))
-              around_[o].push_back({n->sum / double(n->count), double(n->count)});
-    });
-  }
-  // The occupied cells around the one holding p (p must be one of the positions).
-  std::span<const Gathered> around(Vec3d p) const { return around_[std::size_t(find(GridKey::cell(p, cell_))->index)]; }
-
- private:
-  struct Cell {
-    std::uint64_t key = kEmpty;
-    std::array<long, 3> coords{};
-    Vec3d sum;
-    int count = 0, index = -1;
-  };
-  static constexpr std::uint64_t kEmpty = ~0ull;
-  const Cell* find(std::array<long, 3> c) const {
-    const std::uint64_t k = GridKey::key(c);
-    for (std::size_t i = GridKey::hash(k) & (table_.size() - 1);; i = (i + 1) & (table_.size() - 1)) {
-      if (table_[i].key == k) return &table_[i];
-      if (table_[i].key == kEmpty) return nullptr;
-    }
-  }
-  Cell& slot(std::array<long, 3> c) {
-    const std::uint64_t k = GridKey::key(c);
-    for (std::size_t i = GridKey::hash(k) & (table_.size() - 1);; i = (i + 1) & (table_.size() - 1))
-      if (table_[i].key == k || table_[i].key == kEmpty) {
-        table_[i].key = k, table_[i].coords = c;
-        return table_[i];
-      }
-  }
-  double cell_;
-  std::vector<Cell> table_;
-  std::vector<std::vector<Gathered>> around_;  // by occupied cell
-};
-
-// The closest points of segments [p0, p1] and [q0, q1] (Ericson,
-// "Real-Time Collision Detection" §5.1.9), as parameters s, t in [0, 1].
-void closest_parameters(Vec3d p0, Vec3d p1, Vec3d q0, Vec3d q1, double& s, double& t) {
-  const Vec3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
-  const double a = dot(d1, d1), e = dot(d2, d2), f = dot(d2, r);
-  if (a <= 1e-18 && e <= 1e-18) {
-    s = t = 0;
-    return;
-  }
-  if (a <= 1e-18) {
-    s = 0, t = std::clamp(f / e, 0.0, 1.0);
-    return;
-  }
-  const double c = dot(d1, r);
-  if (e <= 1e-18) {
-    t = 0, s = std::clamp(-c / a, 0.0, 1.0);
-    return;
-  }
-  const double b = dot(d1, d2), denom = a * e - b * b;
-  s = denom > 1e-18 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-  t = (b * s + f) / e;
-  if (t < 0) t = 0, s = std::clamp(-c / a, 0.0, 1.0);
-  else if (t > 1) t = 1, s = std::clamp((b - c) / a, 0.0, 1.0);
 }
 
 // The heading turned toward `desired` by at most `max_angle` radians, its
@@ -372,9 +185,322 @@ SchoolFish SchoolTracks::at_time(std::size_t fish, double time) const {
   return out;
 }
 
+namespace {
+
+// The simulation's own tuning, beside SchoolBehaviour's, each with its reason.
+// Each fish's cruising speed is drawn about the school's, kept within these shares of it.
+constexpr double kSlowestCruise = 0.5, kFastestCruise = 1.5;
+constexpr double kSpurt = 1.5;  // a fish's speed over its cruise, at most, for the reach of what may touch
+// That reach's margin for the passes' pushes, a share of the longest fish.
+constexpr double kTouchMargin = 0.1;
+// The zone of repulsion reaches along the heading to this share of the two
+// fish's lengths added (half of it and a tenth): a fish in file ahead or
+// behind is too close before its body meets this one's.
+constexpr double kFileReach = 0.55;
+// The coarse grid's cells, a share of the attraction zone's radius: the zone
+// is gathered per cell, their centroids standing for their fish.
+constexpr double kCoarseCell = 0.5;
+// A still obstacle ahead within this many body lengths of its surface is steered round.
+constexpr double kAvoidLengths = 2;
+constexpr std::size_t kContacts = 24;  // each fish's neighbours whose capsules may touch, listed
+constexpr int kMaxPasses = 8;          // of pushing capsules apart, a step
+// The passes stop once no fish is pushed by more than this share of the mean length.
+constexpr double kSettled = 2e-3;
+constexpr double kCoincident = 1e-9;  // metres: two fish this close have no direction between them
+
+// The school between steps: positions and headings (double while
+// simulating), speeds, each fish's own cruising speed, and how far it swam.
+struct SchoolState {
+  std::vector<Vec3d> x, h;
+  std::vector<double> v, cruise, swum;
+};
+
+// Where the fish are and head before the warmup (SchoolStart).
+SchoolState start_school(const SchoolSpec& spec, double mean_length) {
+  const SchoolBehaviour& k = spec.behaviour;
+  const std::size_t n = spec.bodies.size();
+  SchoolState s{std::vector<Vec3d>(n), std::vector<Vec3d>(n), std::vector<double>(n), std::vector<double>(n),
+                std::vector<double>(n, 0.0)};
+  for (std::size_t i = 0; i < n; ++i) {
+    FishRandom r(spec.seed, i, std::uint64_t(-1));
+    s.x[i] = start_position(spec.start, r);
+    if (spec.start.shape == SchoolShape::ring) {  // around the ring, counter-clockwise from above
+      const Vec3d radial = s.x[i] - spec.start.centre, along = normalize(Vec3d{radial.z, 0, -radial.x});
+      const double a = deg(spec.start.heading_spread_deg * r.gaussian());
+      s.h[i] = {along.x * std::cos(a) + along.z * std::sin(a), 0, -along.x * std::sin(a) + along.z * std::cos(a)};
+    } else {  // 0 swims toward -x, turning about +y
+      const double heading = deg(spec.start.heading_deg + spec.start.heading_spread_deg * r.gaussian());
+      s.h[i] = {-std::cos(heading), 0, std::sin(heading)};
+    }
+    if (spec.start.shape != SchoolShape::ring && spec.mill.empty())  // the warmup's swim ends where the start says
+      s.x[i] += Vec3d{std::cos(deg(spec.start.heading_deg)), 0, -std::sin(deg(spec.start.heading_deg))} *
+                (k.speed * mean_length * spec.warmup);
+    s.cruise[i] =
+        k.speed * spec.bodies[i].length * std::clamp(1 + k.speed_spread * r.gaussian(), kSlowestCruise, kFastestCruise);
+    s.v[i] = s.cruise[i];
+  }
+  return s;
+}
+
+// What every step reads: the spec's limits per step, and the grids' reaches.
+struct StepLimits {
+  double longest = 0, mean_length = 0;
+  double cos_blind, max_turn, max_flee_turn, max_pitch, noise;
+  // The fine grid reaches every fish within the orientation zone and every
+  // one whose capsule may touch by the step's end (`touch`: the longest
+  // fish's length, what two fish swim in a step and a margin); the coarse
+  // one gathers the attraction zone.
+  double touch, fine, coarse;
+};
+
+StepLimits step_limits(const SchoolSpec& spec, const SchoolState& s, double longest, double mean_length) {
+  const SchoolBehaviour& k = spec.behaviour;
+  const double dt = spec.step;
+  StepLimits l{.longest = longest, .mean_length = mean_length};
+  l.cos_blind = std::cos(deg(0.5 * k.field_of_view_deg));
+  l.max_turn = deg(k.turn_rate_deg) * dt, l.max_flee_turn = deg(k.flee_turn_rate_deg) * dt;
+  l.max_pitch = deg(k.max_pitch_deg);
+  l.noise = deg(k.noise_deg) * std::sqrt(dt);
+  double fastest = 0;
+  for (std::size_t i = 0; i < spec.bodies.size(); ++i)
+    fastest = std::max({fastest, kSpurt * s.cruise[i], k.flee_speed * spec.bodies[i].length});
+  l.touch = l.longest + 2 * fastest * dt + kTouchMargin * l.longest;
+  l.fine = std::max(l.longest * k.orientation, l.touch);
+  l.coarse = l.longest * k.attraction * kCoarseCell;
+  return l;
+}
+
+// What a fish's neighbours ask of it, zone by zone (Couzin et al. 2002):
+// away from those too close, along with those near, toward those further.
+struct Zones {
+  Vec3d away, align, toward;
+  bool crowded = false, aligned = false, attracted = false;
+};
+
+// The obstacles where they are at a step, and which way each moves (zero when still).
+struct ObstaclesNow {
+  std::vector<Vec3d> at, way;
+};
+
+// One step of the school's behaviour, fish by fish.
+class SchoolStep {
+ public:
+  SchoolStep(const SchoolSpec& spec, const StepLimits& limits, const SchoolState& s, const ObstaclesNow& obstacles)
+      : spec_(spec), k_(spec.behaviour), l_(limits), s_(s), obstacles_(obstacles) {}
+
+  // The zones of fish i from the fish around it (the fine grid's) and the
+  // coarse cells beyond; the fish whose capsules may touch listed in `touch`
+  // (their count returned in `touching`, which may pass kContacts).
+  Zones zones(std::size_t i, FishGrid::Near& around, const CellSums& gather, std::uint32_t* touch,
+              std::uint32_t& touching) const {
+    const double L = spec_.bodies[i].length;
+    const double rr = k_.repulsion * L, ro = k_.orientation * L, ra = k_.attraction * L;
+    const Vec3d xi = s_.x[i], hi = s_.h[i];
+    Zones z{{}, hi, {}};
+    around.distances_from(xi);
+    touching = 0;
+    const double file_reach =
+        kFileReach * (L + l_.longest);  // the zone of repulsion's reach along the heading, at most
+    const double nearest_cut = std::max({ro * ro, l_.touch * l_.touch, file_reach * file_reach});
+    for (std::size_t c = 0; c < around.size(); ++c) {
+      const double d2 = around.d2[c];
+      if (d2 >= nearest_cut) continue;  // most of them: neither zone nor touch
+      const std::uint32_t j = around.ids[c];
+      if (j == i) continue;
+      if (d2 <= l_.touch * l_.touch) {
+        if (touching < kContacts) touch[touching] = j;
+        ++touching;
+      }
+      const Vec3d r = around.at(c) - xi;
+      const double d = std::sqrt(d2);
+      if (d < kCoincident) continue;
+      // The zone of repulsion is seen all round, and stretched along the heading.
+      const double along = dot(r, hi), file = std::max(rr, kFileReach * (L + spec_.bodies[j].length));
+      const double stretched2 = d2 - along * along + along * along * (rr * rr) / (file * file);
+      if (stretched2 < rr * rr) {
+        z.away -= r / d, z.crowded = true;
+      } else if (d2 < ro * ro && seen(i, r, d)) {
+        z.align += s_.h[j], z.aligned = true;
+      }
+    }
+    // Attraction: the seen part of the school beyond the orientation zone, per coarse cell.
+    for (const CellSums::Gathered& cell : gather.around(xi)) {
+      const Vec3d r = cell.centroid - xi;
+      const double d = length(r);
+      if (d >= ro && d < ra && seen(i, r, d)) z.toward += r * (cell.count / d), z.attracted = true;
+    }
+    return z;
+  }
+
+  // The heading the zones ask for: away (still aligning) when crowded, else
+  // along and toward, each alone or half and half.
+  Vec3d desired_heading(std::size_t i, const Zones& z) const {
+    const Vec3d hi = s_.h[i];
+    if (z.crowded) return unit_or(unit_or(z.away, hi) + unit_or(z.align, hi) * k_.crowded_alignment, hi);
+    if (z.aligned && z.attracted) return unit_or(0.5 * (unit_or(z.align, hi) + unit_or(z.toward, hi)), hi);
+    if (z.aligned) return unit_or(z.align, hi);
+    if (z.attracted) return unit_or(z.toward, hi);
+    return hi;
+  }
+
+  // A milling school's pull toward its circle and along it (Mill).
+  Vec3d mill(std::size_t i, Vec3d desired) const {
+    const Mill& m = spec_.mill.front();
+    Vec3d radial = s_.x[i] - m.centre;
+    radial.y = 0;
+    const double rho = length(radial);
+    if (rho <= kCoincident) return desired;
+    const Vec3d out = radial / rho, along = {out.z, 0, -out.x};  // counter-clockwise from above
+    const Vec3d pull = along - out * std::clamp((rho - m.radius) / std::max(m.radius, kCoincident), -1.0, 1.0) -
+                       Vec3d{0, std::clamp((s_.x[i].y - m.centre.y) / spec_.bodies[i].length, -1.0, 1.0), 0};
+    return unit_or(desired + unit_or(pull, along) * m.strength, desired);
+  }
+
+  // The heading and speed the obstacles ask for: a predator near is fled,
+  // a still obstacle ahead steered round.
+  struct Course {
+    Vec3d desired;
+    double speed;
+    bool fleeing = false;
+  };
+  Course avoid_obstacles(std::size_t i, const Zones& z, Vec3d desired) const {
+    const double L = spec_.bodies[i].length;
+    const Vec3d hi = s_.h[i];
+    Course c{desired, s_.cruise[i]};
+    for (std::size_t o = 0; o < spec_.obstacles.size(); ++o) {
+      const SchoolObstacle& ob = spec_.obstacles[o];
+      const Vec3d r = s_.x[i] - obstacles_.at[o];
+      const double d = length(r), gap = d - ob.radius;
+      // A moving predator that has gone past (the fish a body length
+      // behind it) is no longer fled: the school closes up behind it.
+      const Vec3d way = obstacles_.way[o];
+      const bool passed = dot(r, way) < -(ob.radius + L);
+      if (ob.predator && gap < k_.flee_distance * L && !passed) {
+        // Escape: away from it and out of its way, to the side of its
+        // line of motion the fish is on (the "fountain effect" of
+        // schools attacked: Hall, Wardle & MacLennan 1986, Mar. Biol. 91:143),
+        // but not into a neighbour.
+        const Vec3d aside = r - way * dot(r, way);
+        Vec3d flee =
+            unit_or(unit_or(r, hi) + unit_or(aside, unit_or(r, hi)) + c.desired * (gap / (k_.flee_distance * L)) +
+                        (z.crowded ? unit_or(z.away, hi) : Vec3d{}),
+                    hi);
+        // A dart to the side, not a U-turn: a fish keeps its way along its
+        // own heading, so that the school, once past, rejoins.
+        if (dot(flee, hi) < 0) flee = unit_or(flee - hi * dot(flee, hi), flee);
+        c.desired = flee;
+        c.speed = std::max(c.speed, k_.flee_speed * L);
+        c.fleeing = true;
+      } else if (!ob.predator && gap < kAvoidLengths * L && dot(r, hi) < 0) {  // ahead: steer round it
+        c.desired = unit_or(c.desired + unit_or(r, hi) * (kAvoidLengths - std::max(gap, 0.0) / L), c.desired);
+      }
+    }
+    return c;
+  }
+
+  // Fish i's heading, speed and place after the step: the course turned to
+  // at most the turn rate, a random turn added first, the speed changed at
+  // most by speed_change.
+  void integrate(std::size_t i, Course c, long step, SchoolState& next) const {
+    const double L = spec_.bodies[i].length, dt = spec_.step;
+    FishRandom rnd(spec_.seed, i, std::uint64_t(step));
+    c.desired = unit_or(c.desired + Vec3d{rnd.gaussian(), rnd.gaussian(), rnd.gaussian()} * l_.noise, c.desired);
+    next.h[i] = turn_toward(s_.h[i], c.desired, c.fleeing ? l_.max_flee_turn : l_.max_turn, l_.max_pitch);
+    const double dv = std::clamp(c.speed - s_.v[i], -k_.speed_change * L * dt, k_.speed_change * L * dt);
+    next.v[i] = s_.v[i] + dv;
+    next.x[i] = s_.x[i] + next.h[i] * (next.v[i] * dt);
+  }
+
+ private:
+  // Whether fish i sees a fish at r (distance d): outside its blind cone behind.
+  bool seen(std::size_t i, Vec3d r, double d) const { return dot(r, s_.h[i]) >= l_.cos_blind * d; }
+
+  const SchoolSpec& spec_;
+  const SchoolBehaviour& k_;
+  const StepLimits& l_;
+  const SchoolState& s_;
+  const ObstaclesNow& obstacles_;
+};
+
+// The push that moves fish i's capsule out of its neighbours' `near` (and
+// out of the obstacles): half the overlap along the line of the closest
+// points of each pair, all of an obstacle's.
+Vec3d push_apart(const SchoolSpec& spec, const SchoolState& s, const ObstaclesNow& obstacles, std::size_t i,
+                 std::span<const std::uint32_t> near) {
+  Vec3d a0, a1, p{};
+  capsule_axis(s.x[i], s.h[i], spec.bodies[i], a0, a1);
+  for (const std::uint32_t j : near) {
+    const double reach = 0.5 * (spec.bodies[i].length + spec.bodies[j].length);
+    if (j == i || dot(s.x[i] - s.x[j], s.x[i] - s.x[j]) > reach * reach) continue;
+    Vec3d b0, b1;
+    capsule_axis(s.x[j], s.h[j], spec.bodies[j], b0, b1);
+    double u, t;
+    closest_parameters(a0, a1, b0, b1, u, t);
+    const Vec3d pa = lerp(a0, a1, u), pb = lerp(b0, b1, t);
+    const double d = distance(pa, pb), need = spec.bodies[i].radius + spec.bodies[j].radius;
+    if (d < need) p += unit_or(pa - pb, unit_or(s.x[i] - s.x[j], Vec3d{0, 1, 0})) * (0.5 * (need - d));
+  }
+  for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
+    const Vec3d c = obstacles.at[o];
+    double u, t;
+    closest_parameters(a0, a1, c, c, u, t);
+    const Vec3d pa = lerp(a0, a1, u);
+    const double d = distance(pa, c), need = spec.obstacles[o].radius + spec.bodies[i].radius;
+    if (d < need) p += unit_or(pa - c, Vec3d{0, 1, 0}) * (need - d);
+  }
+  return p;
+}
+
+// Bodies apart: a few Jacobi passes push overlapping capsules (and capsules
+// in an obstacle) apart, each fish looking only at the neighbours the
+// behaviour listed (`contacts`, kContacts a fish, their counts in `count`).
+// Passes go on until no fish is pushed by more than kSettled of the mean
+// length (a fleeing school needs several), at most kMaxPasses. After the
+// first pass only fish that moved, or have a neighbour that did, can be
+// pushed again: the others' push was 0 and nothing around them changed
+// (obstacles stand still between passes), so they are skipped.
+void separate_bodies(const SchoolSpec& spec, const StepLimits& l, const ObstaclesNow& obstacles, const FishGrid& grid,
+                     const std::vector<std::uint32_t>& contacts, const std::vector<std::uint32_t>& count,
+                     SchoolState& s) {
+  const std::size_t n = spec.bodies.size();
+  std::vector<Vec3d> push(n);
+  std::vector<char> moved(n);  // by the last pass
+  for (int pass = 0; pass < kMaxPasses; ++pass) {
+    tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
+      const std::uint32_t* mine = &contacts[i * kContacts];
+      if (pass > 0 && count[i] <= kContacts && !moved[i] &&
+          std::none_of(mine, mine + count[i], [&](std::uint32_t j) { return moved[j] != 0; })) {
+        push[i] = {};
+      } else if (count[i] <= kContacts) {
+        push[i] = push_apart(spec, s, obstacles, i, {mine, count[i]});
+      } else {  // crowded past the list: the grid again (its cells are far wider than a step)
+        std::vector<std::uint32_t> around;
+        grid.near(grid.cell_of(s.x[i]), 1, [&](std::uint32_t j) { around.push_back(j); });
+        push[i] = push_apart(spec, s, obstacles, i, around);
+      }
+    });
+    double most = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      moved[i] = push[i].x != 0 || push[i].y != 0 || push[i].z != 0;
+      s.x[i] += push[i], most = std::max(most, length(push[i]));
+    }
+    if (most < kSettled * l.mean_length) break;
+  }
+}
+
+ObstaclesNow obstacles_at(const SchoolSpec& spec, double time) {
+  ObstaclesNow o{std::vector<Vec3d>(spec.obstacles.size()), std::vector<Vec3d>(spec.obstacles.size())};
+  for (std::size_t i = 0; i < spec.obstacles.size(); ++i) {
+    o.at[i] = spec.obstacles[i].position(time);
+    o.way[i] = unit_or(spec.obstacles[i].position(time + spec.step) - o.at[i], {});
+  }
+  return o;
+}
+
+}  // namespace
+
 SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
   check(spec);
-  const SchoolBehaviour& k = spec.behaviour;
   const std::size_t n = spec.bodies.size();
   const double dt = spec.step;
   const long first = -long(std::ceil((spec.warmup + spec.history) / dt));  // steps before the first frame
@@ -382,224 +508,33 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
   const long last = long(std::ceil(std::max(0.0, end_time) / dt)) + 1;
   double longest = 0, mean_length = 0;
   for (const SchoolBody& b : spec.bodies) longest = std::max(longest, b.length), mean_length += b.length / double(n);
-
-  // The state: positions and headings (double while simulating), each fish's own cruising speed.
-  std::vector<Vec3d> x(n), h(n), x_next(n), h_next(n), push(n);
-  std::vector<double> v(n), v_next(n), cruise(n), swum(n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    FishRandom r(spec.seed, i, std::uint64_t(-1));
-    x[i] = start_position(spec.start, r);
-    if (spec.start.shape == SchoolShape::ring) {  // around the ring, counter-clockwise from above
-      const Vec3d radial = x[i] - spec.start.centre, along = normalize(Vec3d{radial.z, 0, -radial.x});
-      const double a = deg(spec.start.heading_spread_deg * r.gaussian());
-      h[i] = {along.x * std::cos(a) + along.z * std::sin(a), 0, -along.x * std::sin(a) + along.z * std::cos(a)};
-    } else {  // 0 swims toward -x, turning about +y
-      const double heading = deg(spec.start.heading_deg + spec.start.heading_spread_deg * r.gaussian());
-      h[i] = {-std::cos(heading), 0, std::sin(heading)};
-    }
-    if (spec.start.shape != SchoolShape::ring && spec.mill.empty())  // the warmup's swim ends where the start says
-      x[i] += Vec3d{std::cos(deg(spec.start.heading_deg)), 0, -std::sin(deg(spec.start.heading_deg))} *
-              (k.speed * mean_length * spec.warmup);
-    cruise[i] = k.speed * spec.bodies[i].length * std::clamp(1 + k.speed_spread * r.gaussian(), 0.5, 1.5);
-    v[i] = cruise[i];
-  }
-
-  const double cos_blind = std::cos(deg(0.5 * k.field_of_view_deg));
-  const double max_turn = deg(k.turn_rate_deg) * dt, max_flee_turn = deg(k.flee_turn_rate_deg) * dt;
-  const double max_pitch = deg(k.max_pitch_deg);
-  const double noise = deg(k.noise_deg) * std::sqrt(dt);
-  // The fine grid reaches every fish within the orientation zone and every
-  // one whose capsule may touch by the step's end (`touch_reach`: the
-  // longest fish's length, what two fish swim in a step and a margin for the
-  // passes' pushes); the coarse one gathers the attraction zone.
-  double fastest = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    fastest = std::max({fastest, 1.5 * cruise[i], k.flee_speed * spec.bodies[i].length});
-  const double touch_reach = longest + 2 * fastest * dt + 0.1 * longest;
-  const double fine = std::max(longest * k.orientation, touch_reach);
-  const double coarse = longest * k.attraction * 0.5;
+  SchoolState s = start_school(spec, mean_length), next = s;
+  const StepLimits limits = step_limits(spec, s, longest, mean_length);
+  const int attraction_cells = int(std::ceil(limits.longest * spec.behaviour.attraction / limits.coarse));
 
   SchoolTracks tracks(n, double(keep_from) * dt, dt);
   std::vector<SchoolFish> row(n);
-  constexpr std::size_t kContacts = 24;  // each fish's neighbours whose capsules may touch
-  constexpr int kMaxPasses = 8;          // of pushing capsules apart, a step
-  std::vector<char> moved(n);            // by the last pass
   std::vector<std::uint32_t> contacts(n * kContacts), contact_count(n);
   for (long step = first; step < last; ++step) {
     const double time = double(step) * dt;
     if (step >= keep_from) {
-      for (std::size_t i = 0; i < n; ++i) row[i] = {to_float(x[i]), to_float(h[i]), float(v[i]), float(swum[i])};
+      for (std::size_t i = 0; i < n; ++i)
+        row[i] = {to_float(s.x[i]), to_float(s.h[i]), float(s.v[i]), float(s.swum[i])};
       tracks.append(row);
     }
-    const FishGrid grid(x, fine);
-    // The attraction zone's fish, gathered per coarse cell.
-    const int reach = int(std::ceil(longest * k.attraction / coarse));
-    const CellSums gather(x, coarse, reach);
-    std::vector<Vec3d> obstacle_at(spec.obstacles.size()), obstacle_way(spec.obstacles.size());
-    for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
-      obstacle_at[o] = spec.obstacles[o].position(time);
-      obstacle_way[o] = unit_or(spec.obstacles[o].position(time + dt) - obstacle_at[o], {});  // zero when still
-    }
-
+    const FishGrid grid(s.x, limits.fine);
+    const CellSums gather(s.x, limits.coarse, attraction_cells);
+    const ObstaclesNow obstacles = obstacles_at(spec, time);
+    const SchoolStep behaviour(spec, limits, s, obstacles);
     grid.for_each_with_neighbours([&](std::size_t i, FishGrid::Near& around) {
-      const double L = spec.bodies[i].length;
-      const double rr = k.repulsion * L, ro = k.orientation * L, ra = k.attraction * L;
-      auto seen = [&](Vec3d r, double d) { return dot(r, h[i]) >= cos_blind * d; };
-      Vec3d away{}, align = h[i], toward{};
-      bool crowded = false, aligned = false;
-      const Vec3d xi = x[i];
-      around.distances_from(xi);
-      std::uint32_t* touch = &contacts[i * kContacts];
-      std::uint32_t touching = 0;
-      const double file_reach = 0.55 * (L + longest);  // the zone of repulsion's reach along the heading, at most
-      const double nearest_cut = std::max({ro * ro, touch_reach * touch_reach, file_reach * file_reach});
-      for (std::size_t c = 0; c < around.size(); ++c) {
-        const double d2 = around.d2[c];
-        if (d2 >= nearest_cut) continue;  // most of them: neither zone nor touch
-        const std::uint32_t j = around.ids[c];
-        if (j == i) continue;
-        if (d2 <= touch_reach * touch_reach) {
-          if (touching < kContacts) touch[touching] = j;
-          ++touching;
-        }
-        const Vec3d r = around.at(c) - xi;
-        const double d = std::sqrt(d2);
-        if (d < 1e-9) continue;
-        // The zone of repulsion is seen all round, and stretched along the
-        // heading to a body length and a tenth: a fish in file ahead or
-        // behind is too close before its body meets this one's.
-        const double along = dot(r, h[i]), file = std::max(rr, 0.55 * (L + spec.bodies[j].length));
-        const double stretched2 = d2 - along * along + along * along * (rr * rr) / (file * file);
-        if (stretched2 < rr * rr) {
-          away -= r / d, crowded = true;
-        } else if (d2 < ro * ro && seen(r, d)) {
-          align += h[j], aligned = true;
-        }
-      }
-      // Attraction: the seen part of the school beyond the orientation zone, per coarse cell.
-      bool attracted = false;
-      for (const CellSums::Gathered& cell : gather.around(x[i])) {
-        const Vec3d r = cell.centroid - x[i];
-        const double d = length(r);
-        if (d >= ro && d < ra && seen(r, d)) toward += r * (cell.count / d), attracted = true;
-      }
-
-      Vec3d desired = h[i];
-      if (crowded) desired = unit_or(unit_or(away, h[i]) + unit_or(align, h[i]) * k.crowded_alignment, h[i]);
-      else if (aligned && attracted) desired = unit_or(0.5 * (unit_or(align, h[i]) + unit_or(toward, h[i])), h[i]);
-      else if (aligned) desired = unit_or(align, h[i]);
-      else if (attracted) desired = unit_or(toward, h[i]);
-
-      if (!spec.mill.empty() && !crowded) {
-        const Mill& m = spec.mill.front();
-        Vec3d radial = x[i] - m.centre;
-        radial.y = 0;
-        const double rho = length(radial);
-        if (rho > 1e-9) {
-          const Vec3d out = radial / rho, along = {out.z, 0, -out.x};  // counter-clockwise from above
-          const Vec3d pull = along - out * std::clamp((rho - m.radius) / std::max(m.radius, 1e-9), -1.0, 1.0) -
-                             Vec3d{0, std::clamp((x[i].y - m.centre.y) / L, -1.0, 1.0), 0};
-          desired = unit_or(desired + unit_or(pull, along) * m.strength, desired);
-        }
-      }
-
-      double target_speed = cruise[i];
-      bool fleeing = false;
-      for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
-        const SchoolObstacle& ob = spec.obstacles[o];
-        const Vec3d r = x[i] - obstacle_at[o];
-        const double d = length(r), gap = d - ob.radius;
-        // A moving predator that has gone past (the fish a body length
-        // behind it) is no longer fled: the school closes up behind it.
-        const Vec3d way = obstacle_way[o];
-        const bool passed = dot(r, way) < -(ob.radius + L);
-        if (ob.predator && gap < k.flee_distance * L && !passed) {
-          // Escape: away from it and out of its way, to the side of its
-          // line of motion the fish is on (the "fountain effect" of
-          // schools attacked: Hall, Wardle & MacLennan 1986, Mar. Biol. 91:143),
-          // but not into a neighbour.
-          const Vec3d aside = r - way * dot(r, way);
-          Vec3d flee = unit_or(unit_or(r, h[i]) + unit_or(aside, unit_or(r, h[i])) +
-                                   desired * (gap / (k.flee_distance * L)) + (crowded ? unit_or(away, h[i]) : Vec3d{}),
-                               h[i]);
-          // A dart to the side, not a U-turn: a fish keeps its way along its
-          // own heading, so that the school, once past, rejoins.
-          if (dot(flee, h[i]) < 0) flee = unit_or(flee - h[i] * dot(flee, h[i]), flee);
-          desired = flee;
-          target_speed = std::max(target_speed, k.flee_speed * L);
-          fleeing = true;
-        } else if (!ob.predator && gap < 2 * L && dot(r, h[i]) < 0) {  // ahead: steer round it
-          desired = unit_or(desired + unit_or(r, h[i]) * (2 - std::max(gap, 0.0) / L), desired);
-        }
-      }
-
-      // Noise: a random turn of the desired heading.
-      FishRandom rnd(spec.seed, i, std::uint64_t(step - first));
-      desired = unit_or(desired + Vec3d{rnd.gaussian(), rnd.gaussian(), rnd.gaussian()} * noise, desired);
-      h_next[i] = turn_toward(h[i], desired, fleeing ? max_flee_turn : max_turn, max_pitch);
-      const double dv = std::clamp(target_speed - v[i], -k.speed_change * L * dt, k.speed_change * L * dt);
-      v_next[i] = v[i] + dv;
-      x_next[i] = x[i] + h_next[i] * (v_next[i] * dt);
-      contact_count[i] = touching;
+      const Zones z = behaviour.zones(i, around, gather, &contacts[i * kContacts], contact_count[i]);
+      Vec3d desired = behaviour.desired_heading(i, z);
+      if (!spec.mill.empty() && !z.crowded) desired = behaviour.mill(i, desired);
+      behaviour.integrate(i, behaviour.avoid_obstacles(i, z, desired), step - first, next);
     });
-    std::swap(h, h_next), std::swap(v, v_next), std::swap(x, x_next);
-    for (std::size_t i = 0; i < n; ++i) swum[i] += v[i] * dt;
-
-    // Bodies apart: a few Jacobi passes push overlapping capsules (and
-    // capsules in an obstacle) apart along the line of their closest points,
-    // each fish looking only at the neighbours the behaviour's loop listed.
-    auto push_on = [&](std::size_t i, std::span<const std::uint32_t> near) {
-      Vec3d a0, a1, p{};
-      capsule_axis(x[i], h[i], spec.bodies[i], a0, a1);
-      for (const std::uint32_t j : near) {
-        const double reach = 0.5 * (spec.bodies[i].length + spec.bodies[j].length);
-        if (j == i || dot(x[i] - x[j], x[i] - x[j]) > reach * reach) continue;
-        Vec3d b0, b1;
-        capsule_axis(x[j], h[j], spec.bodies[j], b0, b1);
-        double s, t;
-        closest_parameters(a0, a1, b0, b1, s, t);
-        const Vec3d pa = lerp(a0, a1, s), pb = lerp(b0, b1, t);
-        const double d = distance(pa, pb), need = spec.bodies[i].radius + spec.bodies[j].radius;
-        if (d < need) p += unit_or(pa - pb, unit_or(x[i] - x[j], Vec3d{0, 1, 0})) * (0.5 * (need - d));
-      }
-      for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
-        const Vec3d c = obstacle_at[o];
-        double s, t;
-        closest_parameters(a0, a1, c, c, s, t);
-        const Vec3d pa = lerp(a0, a1, s);
-        const double d = distance(pa, c), need = spec.obstacles[o].radius + spec.bodies[i].radius;
-        if (d < need) p += unit_or(pa - c, Vec3d{0, 1, 0}) * (need - d);
-      }
-      return p;
-    };
-    // Passes go on until no fish is pushed by more than 0.2 % of a body
-    // length (a fleeing school needs several), at most kMaxPasses.
-    // After the first pass only fish that moved, or have a neighbour that
-    // did, can be pushed again: the others' push was 0 (they did not move)
-    // and nothing around them changed (obstacles stand still between
-    // passes), so they are skipped.
-    for (int pass = 0; pass < kMaxPasses; ++pass) {
-      tbb::parallel_for(std::size_t(0), n, [&](std::size_t i) {
-        const std::uint32_t* mine = &contacts[i * kContacts];
-        const std::uint32_t count = contact_count[i];
-        if (pass > 0 && count <= kContacts && !moved[i] &&
-            std::none_of(mine, mine + count, [&](std::uint32_t j) { return moved[j] != 0; })) {
-          push[i] = {};
-        } else if (count <= kContacts) {
-          push[i] = push_on(i, {mine, count});
-        } else {  // crowded past the list: the grid again (its cells are far wider than a step)
-          std::vector<std::uint32_t> around;
-          grid.near(grid.cell_of(x[i]), 1, [&](std::uint32_t j) { around.push_back(j); });
-          push[i] = push_on(i, around);
-        }
-      });
-      double most = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        moved[i] = push[i].x != 0 || push[i].y != 0 || push[i].z != 0;
-        x[i] += push[i], most = std::max(most, length(push[i]));
-      }
-      if (most < 2e-3 * mean_length) break;
-    }
+    std::swap(s.h, next.h), std::swap(s.v, next.v), std::swap(s.x, next.x);
+    for (std::size_t i = 0; i < n; ++i) s.swum[i] += s.v[i] * dt;
+    separate_bodies(spec, limits, obstacles, grid, contacts, contact_count, s);
   }
   return tracks;
 }

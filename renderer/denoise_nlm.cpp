@@ -120,91 +120,148 @@ void accumulate(float* __restrict sr, float* __restrict sg, float* __restrict sb
   }
 }
 
-// Filters rows [y0, y1) of the image into `out`. Every loop over a row's
-// pixels away from its ends reads and writes contiguous floats, so that it
-// vectorises; each pixel's sums still run over the offsets in one order.
+// One band of rows [y0, y1) of the image filtered. For each offset of the
+// search window in turn: every pixel's noise distance to its pixel at the
+// offset (pixel_distances), their means over the patch (patch_means: a box
+// along the rows, then down the columns as the rows are weighed), and each
+// pixel's weight and colour added to its sums (weigh_rows). Every loop over
+// a row's pixels away from its ends reads and writes contiguous floats, so
+// that it vectorises; each pixel's sums still run over the offsets in one order.
+class BandFilter {
+ public:
+  BandFilter(const Planes& p, const DenoiseSettings& s, int y0, int y1)
+      : p_(p),
+        s_(s),
+        w_(p.width),
+        h_(p.height),
+        f_(s.patch),
+        y0_(y0),
+        y1_(y1),
+        ya_(std::max(0, y0 - s.patch)),  // the rows whose patch distances the band needs
+        yb_(std::min(p.height, y1 + s.patch)),
+        W_(std::size_t(p.width)),
+        rows_(std::size_t(yb_ - ya_)),
+        d_(rows_ * W_),
+        across_(rows_ * W_),
+        column_(W_),
+        features_(W_),
+        sum_r_(std::size_t(y1 - y0) * W_, 0),
+        sum_g_(sum_r_),
+        sum_b_(sum_r_),
+        sum_w_(sum_r_),
+        k2_(s.strength * s.strength),
+        inv_patch_(1.0f / float(2 * s.patch + 1)) {}
+
+  void add_offset(int ox, int oy) {
+    // The pixels x of a row whose x + ox lies in it: [x_lo, x_hi).
+    const int x_lo = std::clamp(-ox, 0, w_), x_hi = std::clamp(w_ - ox, x_lo, w_);
+    pixel_distances(ox, oy, x_lo, x_hi);
+    patch_means_across();
+    weigh_rows(ox, oy, x_lo, x_hi);
+  }
+
+  void store(Image& out) const {
+    for (int y = y0_; y < y1_; ++y)
+      for (int x = 0; x < w_; ++x) {
+        const std::size_t o = std::size_t(y - y0_) * W_ + std::size_t(x);
+        out.at(x, y) = Vec3f{sum_r_[o], sum_g_[o], sum_b_[o]} / sum_w_[o];  // sum_w >= 1: the pixel itself
+      }
+  }
+
+ private:
+  // Per pixel p of the rows, the noise-normalised squared difference of p
+  // and p + offset (Rousselle et al. 2012, eq. 9), averaged over colour.
+  void pixel_distances(int ox, int oy, int x_lo, int x_hi) {
+    for (int y = ya_; y < yb_; ++y) {
+      const int qy = std::clamp(y + oy, 0, h_ - 1);
+      const std::size_t row = std::size_t(y) * W_, qrow = std::size_t(qy) * W_;
+      float* dr = &d_[std::size_t(y - ya_) * W_];
+      auto row_at = [&](std::size_t first) {
+        return Row{&p_.r[first], &p_.g[first], &p_.b[first], &p_.vr[first], &p_.vg[first], &p_.vb[first]};
+      };
+      const Row a = row_at(row), q = row_at(qrow);
+      auto distances = [&](int x0, int x1, int shift) {
+        noise_distances(dr, a.r, a.g, a.b, a.vr, a.vg, a.vb, q, shift, x0, x1, k2_);
+      };
+      // Beyond the row's ends the other pixel is its end pixel, one at a time.
+      for (int x = 0; x < x_lo; ++x) distances(x, x + 1, -x);
+      distances(x_lo, x_hi, ox);
+      for (int x = x_hi; x < w_; ++x) distances(x, x + 1, w_ - 1 - x);
+    }
+  }
+
+  // The distances' mean over the patch along each row (near the row's ends,
+  // over the part of the patch inside it).
+  void patch_means_across() {
+    const int f = f_, w = w_;
+    for (std::size_t y = 0; y < rows_; ++y) {
+      const float* dr = &d_[y * W_];
+      float* ar = &across_[y * W_];
+      const int inner_lo = std::min(f, w), inner_hi = std::max(inner_lo, w - f);
+      for (int x = inner_lo; x < inner_hi; ++x) ar[x] = dr[x - f];
+      for (int t = 1 - f; t <= f; ++t)
+        for (int x = inner_lo; x < inner_hi; ++x) ar[x] += dr[x + t];
+      for (int x = inner_lo; x < inner_hi; ++x) ar[x] *= inv_patch_;
+      auto clipped = [&](int x) {
+        const int first = std::max(0, x - f), last = std::min(w - 1, x + f);
+        float sum = 0;
+        for (int t = first; t <= last; ++t) sum += dr[t];
+        ar[x] = sum / float(last - first + 1);
+      };
+      for (int x = 0; x < inner_lo; ++x) clipped(x);
+      for (int x = inner_hi; x < w; ++x) clipped(x);
+    }
+  }
+
+  // Down the band: the patch's rows summed in `column` as it slides, the
+  // features' distance, and the weighted colour of the pixel at the offset
+  // added to each pixel's sums.
+  void weigh_rows(int ox, int oy, int x_lo, int x_hi) {
+    std::fill(column_.begin(), column_.end(), 0.0f);
+    int lo = y0_ - f_, hi = y0_ - f_;  // rows [lo, hi) of the image are in `column`
+    for (int y = y0_; y < y1_; ++y) {
+      const int want_lo = std::max(ya_, y - f_), want_hi = std::min(yb_, y + f_ + 1);
+      for (; hi < want_hi; ++hi)
+        if (hi >= ya_) {
+          const float* ar = &across_[std::size_t(hi - ya_) * W_];
+          for (std::size_t x = 0; x < W_; ++x) column_[x] += ar[x];
+        }
+      for (lo = std::max(lo, ya_); lo < want_lo; ++lo) {
+        const float* ar = &across_[std::size_t(lo - ya_) * W_];
+        for (std::size_t x = 0; x < W_; ++x) column_[x] -= ar[x];
+      }
+      const int qy = y + oy;
+      if (qy < 0 || qy >= h_) continue;
+      const std::size_t row = std::size_t(y) * W_, qrow = std::size_t(qy) * W_;
+      const std::size_t out_row = std::size_t(y - y0_) * W_;
+      std::fill(features_.begin() + x_lo, features_.begin() + x_hi, 0.0f);
+      for (const std::vector<float>& plane : p_.feature) {
+        const float *a = &plane[row], *b = &plane[qrow];
+        for (int x = x_lo; x < x_hi; ++x) {
+          const float diff = a[x] - b[x + ox];
+          features_[std::size_t(x)] += diff * diff;
+        }
+      }
+      accumulate(&sum_r_[out_row], &sum_g_[out_row], &sum_b_[out_row], &sum_w_[out_row], column_.data(),
+                 float(want_hi - want_lo), features_.data(), &p_.r[qrow], &p_.g[qrow], &p_.b[qrow], ox, x_lo, x_hi);
+    }
+  }
+
+  const Planes& p_;
+  const DenoiseSettings& s_;
+  const int w_, h_, f_, y0_, y1_, ya_, yb_;
+  const std::size_t W_, rows_;
+  std::vector<float> d_, across_, column_, features_;
+  std::vector<float> sum_r_, sum_g_, sum_b_, sum_w_;
+  const float k2_, inv_patch_;
+};
+
+// Filters rows [y0, y1) of the image into `out`, offset by offset.
 void filter_rows(const Planes& p, const DenoiseSettings& s, int y0, int y1, Image& out) {
-  const int w = p.width, h = p.height, f = s.patch, radius = s.radius;
-  // The rows whose patch distances the band needs.
-  const int ya = std::max(0, y0 - f), yb = std::min(h, y1 + f);
-  const std::size_t W = std::size_t(w), rows = std::size_t(yb - ya), band = std::size_t(y1 - y0) * W;
-  std::vector<float> d(rows * W), across(rows * W), column(W), features(W);
-  std::vector<float> sum_r(band, 0), sum_g(band, 0), sum_b(band, 0), sum_w(band, 0);
-  const float k2 = s.strength * s.strength, inv_patch = 1.0f / float(2 * f + 1);
-  for (int oy = -radius; oy <= radius; ++oy)
-    for (int ox = -radius; ox <= radius; ++ox) {
-      // The pixels x of a row whose x + ox lies in it: [x_lo, x_hi).
-      const int x_lo = std::clamp(-ox, 0, w), x_hi = std::clamp(w - ox, x_lo, w);
-      // Per pixel p of the rows, the noise-normalised squared difference of
-      // p and p + offset (Rousselle et al. 2012, eq. 9), averaged over colour.
-      for (int y = ya; y < yb; ++y) {
-        const int qy = std::clamp(y + oy, 0, h - 1);
-        const std::size_t row = std::size_t(y) * W, qrow = std::size_t(qy) * W;
-        float* dr = &d[std::size_t(y - ya) * W];
-        auto row_at = [&](std::size_t first) {
-          return Row{&p.r[first], &p.g[first], &p.b[first], &p.vr[first], &p.vg[first], &p.vb[first]};
-        };
-        const Row a = row_at(row), q = row_at(qrow);
-        auto distances = [&](int x0, int x1, int shift) {
-          noise_distances(dr, a.r, a.g, a.b, a.vr, a.vg, a.vb, q, shift, x0, x1, k2);
-        };
-        // Beyond the row's ends the other pixel is its end pixel, one at a time.
-        for (int x = 0; x < x_lo; ++x) distances(x, x + 1, -x);
-        distances(x_lo, x_hi, ox);
-        for (int x = x_hi; x < w; ++x) distances(x, x + 1, w - 1 - x);
-      }
-      // Its mean over the patch: a box along the rows, then down the columns.
-      for (std::size_t y = 0; y < rows; ++y) {
-        const float* dr = &d[y * W];
-        float* ar = &across[y * W];
-        const int inner_lo = std::min(f, w), inner_hi = std::max(inner_lo, w - f);
-        for (int x = inner_lo; x < inner_hi; ++x) ar[x] = dr[x - f];
-        for (int t = 1 - f; t <= f; ++t)
-          for (int x = inner_lo; x < inner_hi; ++x) ar[x] += dr[x + t];
-        for (int x = inner_lo; x < inner_hi; ++x) ar[x] *= inv_patch;
-        auto clipped = [&](int x) {  // near the row's ends, over the part of the box inside it
-          const int first = std::max(0, x - f), last = std::min(w - 1, x + f);
-          float sum = 0;
-          for (int t = first; t <= last; ++t) sum += dr[t];
-          ar[x] = sum / float(last - first + 1);
-        };
-        for (int x = 0; x < inner_lo; ++x) clipped(x);
-        for (int x = inner_hi; x < w; ++x) clipped(x);
-      }
-      std::fill(column.begin(), column.end(), 0.0f);
-      int lo = y0 - f, hi = y0 - f;  // rows [lo, hi) of the image are in `column`
-      for (int y = y0; y < y1; ++y) {
-        const int want_lo = std::max(ya, y - f), want_hi = std::min(yb, y + f + 1);
-        for (; hi < want_hi; ++hi)
-          if (hi >= ya) {
-            const float* ar = &across[std::size_t(hi - ya) * W];
-            for (std::size_t x = 0; x < W; ++x) column[x] += ar[x];
-          }
-        for (lo = std::max(lo, ya); lo < want_lo; ++lo) {
-          const float* ar = &across[std::size_t(lo - ya) * W];
-          for (std::size_t x = 0; x < W; ++x) column[x] -= ar[x];
-        }
-        const int qy = y + oy;
-        if (qy < 0 || qy >= h) continue;
-        const std::size_t row = std::size_t(y) * W, qrow = std::size_t(qy) * W;
-        const std::size_t out_row = std::size_t(y - y0) * W;
-        std::fill(features.begin() + x_lo, features.begin() + x_hi, 0.0f);
-        for (const std::vector<float>& plane : p.feature) {
-          const float *a = &plane[row], *b = &plane[qrow];
-          for (int x = x_lo; x < x_hi; ++x) {
-            const float diff = a[x] - b[x + ox];
-            features[std::size_t(x)] += diff * diff;
-          }
-        }
-        accumulate(&sum_r[out_row], &sum_g[out_row], &sum_b[out_row], &sum_w[out_row], column.data(),
-                   float(want_hi - want_lo), features.data(), &p.r[qrow], &p.g[qrow], &p.b[qrow], ox, x_lo, x_hi);
-      }
-    }
-  for (int y = y0; y < y1; ++y)
-    for (int x = 0; x < w; ++x) {
-      const std::size_t o = std::size_t(y - y0) * W + std::size_t(x);
-      out.at(x, y) = Vec3f{sum_r[o], sum_g[o], sum_b[o]} / sum_w[o];  // sum_w >= 1: the pixel itself
-    }
+  BandFilter band(p, s, y0, y1);
+  for (int oy = -s.radius; oy <= s.radius; ++oy)
+    for (int ox = -s.radius; ox <= s.radius; ++ox) band.add_offset(ox, oy);
+  band.store(out);
 }
 
 }  // namespace

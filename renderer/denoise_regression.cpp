@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -171,6 +172,82 @@ struct RiskTiles {
   std::size_t of_pixel(int px, int py) const { return at(px / kRiskTile, py / kRiskTile); }
 };
 
+// The model of one window from its pixels' statistics `m` (their sums, and
+// last their weight): its least-squares fit, a slope per guide and an
+// offset per channel, into `out`, then 1 (0, and no model, where no pixel
+// counts). The statistics' means go to `mean`; the guides' covariance's
+// factor is returned for the pixels' leverage on the fit.
+template <class Guides>
+std::optional<Cholesky<Sizes<Guides>::kGuides>> fit_window(const float* m, float eps, double* mean, float* out) {
+  using N = Sizes<Guides>;
+  constexpr int kGuides = N::kGuides, kStats = N::kStats, kPairs = N::kPairs, kCoefficients = N::kCoefficients;
+  // The weight per cell, as the stats: their ratio is the mean over the window's pixels.
+  const double pixels = m[kStats];
+  out[kCoefficients] = pixels > 0 ? 1.0f : 0.0f;
+  if (!(pixels > 0)) {
+    std::fill_n(out, kCoefficients, 0.0f);
+    return std::nullopt;
+  }
+  for (int k = 0; k < kStats; ++k) mean[k] = double(m[k]) / pixels;
+  const double *mf = mean, *mc = mean + kGuides, *ff = mc + 3, *fc = ff + kPairs;
+  double S[kGuides][kGuides], b[kGuides][3], slope[kGuides][3] = {};
+  for (int k = 0, pair = 0; k < kGuides; ++k)
+    for (int l = k; l < kGuides; ++l, ++pair) S[k][l] = S[l][k] = ff[pair] - mf[k] * mf[l];
+  for (int k = 0; k < kGuides; ++k)
+    for (int ch = 0; ch < 3; ++ch) b[k][ch] = fc[3 * k + ch] - mf[k] * mc[ch];
+  const Cholesky<kGuides> fit(S, eps);
+  if (fit.ok()) fit.solve(b, slope);
+  for (int ch = 0; ch < 3; ++ch) {
+    double offset = mc[ch];
+    for (int k = 0; k < kGuides; ++k) offset -= slope[k][ch] * mf[k], out[3 * k + ch] = float(slope[k][ch]);
+    out[3 * kGuides + ch] = float(offset);
+  }
+  return fit;
+}
+
+// What estimating the risk of a radius reads.
+template <class Guides>
+struct RiskInputs {
+  const Image& colour;
+  const Image& variance;
+  const Guides& guides;
+  const Grid& grid;
+  const RiskTiles& tiles;
+  float inv_radius;
+};
+
+// Adds to `band_sum`, per tile, Stein's unbiased risk estimate of the model
+// `out` of the window about cell (cx, cy) (its statistics' means `mean`,
+// its weight `pixels`, its covariance's factor `fit`) at the cell's pixels
+// on the rows [first, last) the risk is estimated on: the residual, less
+// the noise, plus twice the noise times the pixel's leverage on the fit.
+template <class Guides>
+void add_window_risk(const RiskInputs<Guides>& in, int cx, int cy, int first, int last, double pixels,
+                     const double* mean, const Cholesky<Sizes<Guides>::kGuides>& fit, const float* out,
+                     std::vector<double>& band_sum) {
+  constexpr int kGuides = Sizes<Guides>::kGuides;
+  const Grid& grid = in.grid;
+  const int w = in.colour.width;
+  const double in_window = pixels * window_cells(grid.width, grid.height, grid.cell_radius, cx, cy);
+  for (int y = first; y < last; y += kRiskRowStep)
+    for (int x = cx * grid.step; x < std::min(w, (cx + 1) * grid.step); ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
+      const double weight = in.guides.weight(i);
+      if (!(weight > 0)) continue;
+      float f[kGuides];
+      double d[kGuides];
+      in.guides.at(i, in.inv_radius, f);
+      for (int k = 0; k < kGuides; ++k) d[k] = double(f[k]) - mean[k];
+      const double leverage = weight * (1 + (fit.ok() ? fit.quadratic(d) : 0.0)) / in_window;
+      for (int ch = 0; ch < 3; ++ch) {
+        double predicted = out[3 * kGuides + ch];
+        for (int k = 0; k < kGuides; ++k) predicted += double(out[3 * k + ch]) * f[k];
+        const double residual = predicted - double(in.colour.pixels[i][ch]), noise = in.variance.pixels[i][ch];
+        band_sum[in.tiles.of_pixel(x, y)] += weight * (residual * residual - noise + 2 * noise * leverage);
+      }
+    }
+}
+
 // Fits the model of the window about each cell of the grid: the weighted
 // least-squares fit to its pixels, each counting by guides.weight. With
 // `variance` (the colour's, per pixel), writes to `risk` instead Stein's
@@ -178,20 +255,20 @@ struct RiskTiles {
 // a filter's scale by it) of the squared error of the model of each pixel's
 // cell's window at the pixel, summed over the pixels of every
 // kRiskRowStep-th row and the channels, each by its weight, per tile of
-// kRiskTile pixels (row-major): the residual, less the noise, plus twice
-// the noise times the pixel's leverage on the fit.
+// kRiskTile pixels (row-major; add_window_risk).
 template <class Guides>
 std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, const Grid& grid, int radius, float eps,
                                      const Image* variance = nullptr, std::vector<double>* risk = nullptr) {
   using N = Sizes<Guides>;
-  constexpr int kGuides = N::kGuides, kStats = N::kStats, kPairs = N::kPairs, kCoefficients = N::kCoefficients;
-  const int w = colour.width, h = colour.height;
+  constexpr std::size_t kStride = N::kStats + 1;
+  const int h = colour.height;
   const float inv_radius = 1 / float(radius);
-  constexpr std::size_t kStride = kStats + 1;
   // Kept when no risk is asked for; every entry is written, so none is zeroed first.
   const std::size_t cells = std::size_t(grid.width) * std::size_t(grid.height);
   std::unique_ptr<float[]> model = risk ? nullptr : std::make_unique_for_overwrite<float[]>(cells * N::kModel);
-  const RiskTiles tiles(w, h);
+  const RiskTiles tiles(colour.width, h);
+  const std::optional<RiskInputs<Guides>> inputs =
+      risk ? std::optional<RiskInputs<Guides>>({colour, *variance, guides, grid, tiles, inv_radius}) : std::nullopt;
   std::vector<std::vector<double>> band_risk(std::size_t((grid.height + kBand - 1) / kBand));
   // The cell rows holding rows of pixels the risk is estimated on: [first, last).
   auto risk_rows = [&](int cy, int& first, int& last) {
@@ -215,49 +292,12 @@ std::unique_ptr<float[]> fit_windows(const Image& colour, const Guides& guides, 
             const float* m = means + std::size_t(cx) * kStride;
             float kept[N::kModel];
             float* out = risk ? kept : &model[cell * N::kModel];
-            // The weight per cell, as the stats: their ratio is the mean over the window's pixels.
-            const double pixels = m[kStats];
-            out[kCoefficients] = pixels > 0 ? 1.0f : 0.0f;
-            if (!(pixels > 0)) {  // no pixel of the window counts: no model
-              std::fill_n(out, kCoefficients, 0.0f);
-              continue;
-            }
-            double mean[kStats];
-            for (int k = 0; k < kStats; ++k) mean[k] = double(m[k]) / pixels;
-            const double *mf = mean, *mc = mean + kGuides, *ff = mc + 3, *fc = ff + kPairs;
-            double S[kGuides][kGuides], b[kGuides][3], slope[kGuides][3] = {};
-            for (int k = 0, pair = 0; k < kGuides; ++k)
-              for (int l = k; l < kGuides; ++l, ++pair) S[k][l] = S[l][k] = ff[pair] - mf[k] * mf[l];
-            for (int k = 0; k < kGuides; ++k)
-              for (int ch = 0; ch < 3; ++ch) b[k][ch] = fc[3 * k + ch] - mf[k] * mc[ch];
-            const Cholesky<kGuides> fit(S, eps);
-            if (fit.ok()) fit.solve(b, slope);
-            for (int ch = 0; ch < 3; ++ch) {
-              double offset = mc[ch];
-              for (int k = 0; k < kGuides; ++k) offset -= slope[k][ch] * mf[k], out[3 * k + ch] = float(slope[k][ch]);
-              out[3 * kGuides + ch] = float(offset);
-            }
-            if (!risk) continue;
-            const double in_window = pixels * window_cells(grid.width, grid.height, grid.cell_radius, cx, cy);
+            double mean[N::kStats];
+            const auto fit = fit_window<Guides>(m, eps, mean, out);
+            if (!fit || !risk) continue;
             int first, last;
             risk_rows(cy, first, last);
-            for (int y = first; y < last; y += kRiskRowStep)
-              for (int x = cx * grid.step; x < std::min(w, (cx + 1) * grid.step); ++x) {
-                const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
-                const double weight = guides.weight(i);
-                if (!(weight > 0)) continue;
-                float f[kGuides];
-                double d[kGuides];
-                guides.at(i, inv_radius, f);
-                for (int k = 0; k < kGuides; ++k) d[k] = double(f[k]) - mf[k];
-                const double leverage = weight * (1 + (fit.ok() ? fit.quadratic(d) : 0.0)) / in_window;
-                for (int ch = 0; ch < 3; ++ch) {
-                  double predicted = out[3 * kGuides + ch];
-                  for (int k = 0; k < kGuides; ++k) predicted += double(out[3 * k + ch]) * f[k];
-                  const double residual = predicted - double(colour.pixels[i][ch]), noise = variance->pixels[i][ch];
-                  band_sum[tiles.of_pixel(x, y)] += weight * (residual * residual - noise + 2 * noise * leverage);
-                }
-              }
+            add_window_risk(*inputs, cx, cy, first, last, m[N::kStats], mean, *fit, out, band_sum);
           }
         });
   });

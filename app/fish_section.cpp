@@ -43,12 +43,12 @@ PhotoDesc read_photo_desc(JsonReader photo) {
   auto file = [&](const char* key) -> std::filesystem::path {
     if (!photo.has(key)) return {};
     const std::filesystem::path p = photo.path(key, "");
-    if (!std::filesystem::is_regular_file(p))
-      photo.fail(key, "image file " + p.string() + " does not exist");
+    if (!std::filesystem::is_regular_file(p)) photo.fail(key, "image file " + p.string() + " does not exist");
     return p;
   };
   if (!photo.has("image")) photo.fail("", "fish.photo needs \"image\": the side photograph");
-  if (!photo.has("length")) photo.fail("", "fish.photo needs \"length\": the fish's length in metres, snout to tail fork");
+  if (!photo.has("length"))
+    photo.fail("", "fish.photo needs \"length\": the fish's length in metres, snout to tail fork");
   d.image = file("image");
   d.mask = file("mask");
   d.top = file("top");
@@ -263,8 +263,7 @@ fish::FinRegion read_fin_region(JsonReader region) {
 // fish.track: the file read, and the one fish it replays.
 void read_fish_track(JsonReader& fish, FishDesc& f) {
   for (const char* key : {"path", "heading"})
-    if (fish.has(key))
-      fish.fail(key, std::string("a tracked fish swims where its track goes: drop \"") + key + "\"");
+    if (fish.has(key)) fish.fail(key, std::string("a tracked fish swims where its track goes: drop \"") + key + "\"");
   f.rig.swim.travel = false;  // the track says where it goes
   JsonReader reader = fish.object("track");
   TrackDesc desc = read_track_desc(reader);
@@ -309,20 +308,23 @@ std::vector<std::string> replay_warnings(const swim::TrackReport& r, const swim:
 
 std::optional<std::string> coverage_warning(std::span<const swim::TrackedFish> tracks, double shot_end) {
   double first = 1e300, last = -1e300;
-  for (const swim::TrackedFish& t : tracks) first = std::min(first, t.times.front()), last = std::max(last, t.times.back());
+  for (const swim::TrackedFish& t : tracks)
+    first = std::min(first, t.times.front()), last = std::max(last, t.times.back());
   char line[256];
   if (last < shot_end)
-    std::snprintf(line, sizeof line, "it ends at %.3g s, before the shot's last frame (%.3g s): from there the fish holds its last pose",
+    std::snprintf(line, sizeof line,
+                  "it ends at %.3g s, before the shot's last frame (%.3g s): from there the fish holds its last pose",
                   last, shot_end);
   else if (first > 0)
-    std::snprintf(line, sizeof line, "it begins at %.3g s, after the shot's first frame: until then the fish holds its first pose", first);
-  else
-    return std::nullopt;
+    std::snprintf(line, sizeof line,
+                  "it begins at %.3g s, after the shot's first frame: until then the fish holds its first pose", first);
+  else return std::nullopt;
   return std::string(line);
 }
 
 FishDesc read_fish(JsonReader fish, double frame_rate) {
   FishDesc f;
+  f.place = fish.place();
   f.rig.swim.frame_rate = frame_rate;
   read_source(fish, f);
   f.length = float(fish.number("length", f.length, 1e-3, 100));

@@ -25,14 +25,17 @@ enum class FinSource {
 
 // The scene's fish: where its mesh comes from, which fins it has, and its rig.
 struct FishDesc {
+  // Where the section is: a rig that cannot be made of it (make_scene_fish)
+  // is an error there.
+  ScenePlace place;
   std::string species =
       "tuna";  // procedural species (fish/species_list.h) when no model is given, or "fin_box" (Figs. 4.2/4.3)
-  std::filesystem::path model;  // a glTF 2.0 file (.gltf or .glb) instead of a species
+  std::filesystem::path model;     // a glTF 2.0 file (.gltf or .glb) instead of a species
   std::optional<PhotoDesc> photo;  // a side photograph instead of a species or a model (fish/photo.h)
-  std::string mesh;             // only this mesh or node of the model ("" = all)
-  std::optional<Vec3f> head;    // model: direction toward the head in file coordinates (default: found)
-  std::optional<Vec3f> up;      // model: dorsal direction in file coordinates (default: +Y)
-  float length = 1.0f;          // metres, snout to caudal tip
+  std::string mesh;                // only this mesh or node of the model ("" = all)
+  std::optional<Vec3f> head;       // model: direction toward the head in file coordinates (default: found)
+  std::optional<Vec3f> up;         // model: dorsal direction in file coordinates (default: +Y)
+  float length = 1.0f;             // metres, snout to caudal tip
   // A model is made `length` long when the scene gives a length, else
   // `scale` times larger (its units in metres: glTF's are metres, 0.01 for a
   // file modelled in centimetres).

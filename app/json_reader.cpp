@@ -172,7 +172,8 @@ std::string syntax_hint(const std::string& text, std::size_t at, const std::stri
     if (const std::size_t prev = before(start); prev != std::string::npos)
       return ": missing a comma after line " + std::to_string(location_of_byte(text, prev).line) + "?";
   }
-  if ((text[at] == '}' || text[at] == ']') && what.find("unexpected '" + std::string(1, text[at]) + "'") != std::string::npos)
+  if ((text[at] == '}' || text[at] == ']') &&
+      what.find("unexpected '" + std::string(1, text[at]) + "'") != std::string::npos)
     if (const std::size_t prev = before(at); prev != std::string::npos && text[prev] == ',')
       return ": a comma after the last " + std::string(text[at] == '}' ? "member" : "element") + " (line " +
              std::to_string(location_of_byte(text, prev).line) + "), which JSON does not take?";
@@ -213,7 +214,6 @@ void parse_one(const std::string& text, JsonDocument& doc, int file) {
   }
   LocationScanner(text, file, doc.locations).run();
 }
-
 
 JsonDocument parse_chain(const std::string& text, const std::filesystem::path& path, int depth) {
   JsonDocument doc;
@@ -297,8 +297,9 @@ JsonDocument load_json(const std::filesystem::path& path) {
     for (const auto& e : std::filesystem::directory_iterator(folder, ec))
       if (e.path().extension() == ".json") beside.push_back(e.path().filename().string());
     const std::string best = nearest(path.filename().string(), beside);
-    throw SceneError(format_error(path, {}, "no such file" + (best.empty() ? std::string() :
-                                                              " (did you mean " + (folder / best).string() + "?)")));
+    throw SceneError(format_error(
+        path, {},
+        "no such file" + (best.empty() ? std::string() : " (did you mean " + (folder / best).string() + "?)")));
   }
   if (!in) throw SceneError(format_error(path, {}, "cannot open the file"));
   std::ostringstream text;
@@ -337,6 +338,16 @@ void JsonReader::fail_at(const std::string& ptr, const std::string& what) const 
   const auto it = doc_->locations.find(ptr);
   if (it == doc_->locations.end()) throw SceneError(format_error(doc_->path, {}, what));
   throw SceneError(format_error(doc_->files[std::size_t(it->second.file)], it->second, what));
+}
+
+ScenePlace JsonReader::place(const std::string& key) const {
+  const auto it = doc_->locations.find(key.empty() ? pointer_ : child(key));
+  if (it == doc_->locations.end()) return {doc_->path, {}};
+  return {doc_->files[std::size_t(it->second.file)], it->second};
+}
+
+std::string ScenePlace::error(const std::string& what) const {
+  return file.empty() ? what : format_error(file, at, what);
 }
 
 bool JsonReader::has(const std::string& key) const { return node_->contains(key); }
@@ -513,7 +524,8 @@ std::optional<std::pair<double, double>> JsonReader::range(const std::string& ke
   if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
     fail(key, "\"" + key + "\" must be a range [low, high] of 2 numbers, not " + v->dump());
   const double a = (*v)[0].get<double>(), b = (*v)[1].get<double>();
-  if (a > b) fail(key, "\"" + key + "\" runs the wrong way round: give [" + (*v)[1].dump() + ", " + (*v)[0].dump() + "]");
+  if (a > b)
+    fail(key, "\"" + key + "\" runs the wrong way round: give [" + (*v)[1].dump() + ", " + (*v)[0].dump() + "]");
   if (a < lo || b > hi) {
     char within[64];
     std::snprintf(within, sizeof within, "%g to %g", lo, hi);

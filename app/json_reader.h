@@ -52,6 +52,15 @@ struct SourceLocation {
   int column = 0;  // 1-based
 };
 
+// A place in a scene file, kept for an error found later than the reading
+// (a rig that cannot be made of what the section asks): its message reads
+// "PATH:LINE:COL: error: what" as the reader's own do.
+struct ScenePlace {
+  std::filesystem::path file;  // empty: no place known
+  SourceLocation at;
+  std::string error(const std::string& what) const;
+};
+
 struct JsonDocument {
   std::filesystem::path path;                       // the file as given, for messages
   std::vector<std::filesystem::path> files;         // files[0] = path, then the files it extends
@@ -152,6 +161,8 @@ class JsonReader {
 
   // "PATH:LINE:COL: error: what", at `key` (or at this object when empty).
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  // Where `key` (or this object, when empty) is, for an error found later.
+  ScenePlace place(const std::string& key = "") const;
 
  private:
   const nlohmann::json* value(const std::string& key);

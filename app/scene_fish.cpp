@@ -96,7 +96,7 @@ std::vector<fish::FinAxis> choose_fins(const FishDesc& desc, fish::FishModel& mo
     try {
       fins.push_back(fish::fit_fin_axis(model, r.kind, fish::select_vertices(model.mesh, r), r.name, r.side));
     } catch (const std::invalid_argument& e) {
-      throw SceneError(e.what());
+      throw SceneError(desc.place.error(e.what()));
     }
   }
   return fins;
@@ -227,7 +227,7 @@ SceneFish make_scene_fish(const FishDesc& desc) {
     fish.rig = swim::make_rig(std::move(model), std::move(fins), spec);
     if (desc.tracked) attach_replay(desc, fish);
   } catch (const std::invalid_argument& e) {
-    throw SceneError(e.what());
+    throw SceneError(desc.place.error(e.what()));
   }
   fish.warnings.insert(fish.warnings.begin(), desc.track_warnings.begin(), desc.track_warnings.end());
   return fish;

@@ -184,3 +184,29 @@ TEST(SceneFish, AnObjModelIsReadThroughAssimpAndRigged) {
 
 }  // namespace
 }  // namespace finray::app
+
+namespace finray::app {
+namespace {
+
+// A rig that cannot be made of what the fish section asks (a fin region
+// that selects no vertex) is an error at the section, with the file, line
+// and column every other scene error has.
+TEST(SceneFish, ARigThatCannotBeMadeIsAnErrorAtItsSection) {
+  const Scene scene = parse_scene(R"({
+  "fish": {
+    "species": "tuna",
+    "fins": { "regions": [{ "name": "nowhere", "kind": "pectoral", "box": { "min": [5, 5, 5], "max": [6, 6, 6] } }] }
+  }
+})",
+                                  "x/shot.json");
+  try {
+    make_scene_fish(scene.fish);
+    ADD_FAILURE() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("x/shot.json:2:3: error: fin \"nowhere\" selects 0 vertices", 0), 0u)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace finray::app

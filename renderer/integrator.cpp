@@ -7,6 +7,7 @@
 #include <span>
 
 #include "renderer/bsdf.h"
+#include "renderer/distance_sampling.h"
 #include "renderer/medium.h"
 
 namespace finray::render {
@@ -175,63 +176,6 @@ float power_heuristic(float pdf_a, float pdf_b) {
 }
 
 float mean(Vec3f v) { return (v.x + v.y + v.z) / 3; }
-
-// The density proportional to exp(-rate (t - t0)) on [t0, t0 + length]
-// (length may be infinite when rate > 0). A negative rate grows along the
-// segment: it is sampled from the far end, so that nothing overflows.
-class TruncatedExponential {
- public:
-  TruncatedExponential() = default;
-  TruncatedExponential(float t0, float length, float rate) : t0_(t0), length_(length), rate_(rate) {
-    uniform_ = std::isfinite(length) && std::abs(rate * length) < 1e-4f;
-    mass_ = uniform_ ? length : -std::expm1(-std::abs(rate) * length);  // 1 - exp(-|rate| length)
-  }
-  // Whether it is a density at all: an endless segment needs a positive rate.
-  bool valid() const { return length_ > 0 && (std::isfinite(length_) ? mass_ > 0 : rate_ > 0); }
-  float sample(float u) const {
-    if (uniform_) return t0_ + u * length_;
-    const float s = -std::log1p(-u * mass_) / std::abs(rate_);  // from the near end (rate > 0) or the far one
-    return rate_ > 0 ? t0_ + s : t0_ + length_ - s;
-  }
-  float pdf(float t) const {
-    if (uniform_) return 1 / length_;
-    const float s = rate_ > 0 ? t - t0_ : t0_ + length_ - t;
-    return std::abs(rate_) * std::exp(-std::abs(rate_) * s) / mass_;
-  }
-
- private:
-  float t0_ = 0, length_ = 0, rate_ = 0, mass_ = 0;
-  bool uniform_ = false;
-};
-
-// An equal mixture of one truncated exponential per colour channel over the
-// segment [t0, t1], of rate rates[c] (channels whose exponential is no
-// density, an endless segment of rate 0, are left out). Drawing a channel
-// and then a distance from it, the density is the mixture's: the balance
-// heuristic over the channels, so that a channel the water absorbs fast does
-// not make noise in the others.
-class ChannelMixture {
- public:
-  ChannelMixture(float t0, float t1, Vec3f rates) {
-    for (int c = 0; c < 3; ++c)
-      if (const TruncatedExponential d(t0, t1 - t0, rates[c]); d.valid()) parts_[count_++] = d;
-  }
-  int count() const { return count_; }
-  const TruncatedExponential& part(int i) const { return parts_[i]; }
-  float pdf(float t) const {
-    float sum = 0;
-    for (int i = 0; i < count_; ++i) sum += parts_[i].pdf(t);
-    return count_ > 0 ? sum / float(count_) : 0.0f;
-  }
-  // A distance from the channel std::min(count - 1, u_channel * count).
-  float sample(float u_channel, float u) const {
-    return parts_[std::min(count_ - 1, int(u_channel * float(count_)))].sample(u);
-  }
-
- private:
-  TruncatedExponential parts_[3];
-  int count_ = 0;
-};
 
 // How far off a surface at p a ray leaving it starts, against rounding in
 // the hit point: relative to p's magnitude.
@@ -460,6 +404,28 @@ class PathTracer {
   // splits its first segment through the medium (see there); `known` is the
   // first segment's closest hit, when it was traced already.
   Light walk(Path path, FirstSurface* first, bool split, const KnownHit* known = nullptr);
+  // walk's steps, a segment at a time: the segment's closest hit (`known`'s,
+  // once, else traced into `traced`; null: it escapes); its way through the
+  // water; its end.
+  const Hit* closest_hit(const Path& path, const KnownHit*& known, Hit& traced);
+  // How a path goes on past a segment through the water: from the
+  // segment's end, times end_goes_on (0: not), or from a scattering point
+  // on it (point_path); `dark`: not at all.
+  struct Segment {
+    float end_goes_on = 1;
+    std::optional<Path> point_path;
+    bool dark = false;
+  };
+  // The segment's part [t0, t1] in the water, transmittance `through`: the
+  // camera's own segment split (`split`, then cleared), a later one's both
+  // vertices lit. Attenuates the path's throughput.
+  Segment through_water(Path& path, float t0, float t1, bool& split, Light& light);
+  void split_segment(Path& path, float t0, float t1, Vec3f through, Light& light);
+  Segment later_segment(Path& path, float t0, float t1, Vec3f through, Light& light);
+  // The segment's end: the light it escapes to, or what it meets (an
+  // emitter's light, the surface's next-event estimate), and whether the
+  // path goes on from there (its throughput times end_goes_on).
+  bool segment_end(Path& path, const Hit* hit, const SurfacePoint& sp, float end_goes_on, Light& light);
   // Next-event estimation at v, then a new direction from it. `on_line`:
   // the vertex's light from the suns and the environment is estimated along
   // the camera ray instead (line_scattering). False: the path ends.
@@ -775,125 +741,139 @@ bool PathTracer::go_on(Path& path, const Vertex& v) {
   return ++path.depth <= kRouletteFromDepth || survives_roulette(path.throughput);
 }
 
+const Hit* PathTracer::closest_hit(const Path& path, const KnownHit*& known, Hit& traced) {
+  if (known) {
+    const Hit* hit = known->hit;
+    known = nullptr;
+    return hit;
+  }
+  ++rays_;
+  const Ray& ray = path.ray;
+  return world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, traced, path.past_clear) ? &traced
+                                                                                                        : nullptr;
+}
+
+PathTracer::Segment PathTracer::through_water(Path& path, float t0, float t1, bool& split, Light& light) {
+  const Vec3f through = transmittance(*medium_, t1 - t0);
+  if (split) {
+    split = false;
+    split_segment(path, t0, t1, through, light);
+    return {.dark = max_component(path.throughput) <= 0};
+  }
+  if (path.depth < settings_.max_depth) return later_segment(path, t0, t1, through, light);
+  path.throughput *= through;  // the last vertex: no scattering point
+  return {};
+}
+
+// The camera's own segment is split, so that what lies beyond the water and
+// the water's glow are both estimated by every path (instead of one or the
+// other): the light from beyond, attenuated exactly; the suns' and the
+// environment's single scattering along the segment, from several points
+// (line_scattering); and one scattering point drawn from the extinction
+// truncated to the segment, which samples the other lights and whose path
+// goes on by itself.
+void PathTracer::split_segment(Path& path, float t0, float t1, Vec3f through, Light& light) {
+  const Ray& ray = path.ray;
+  if (path.depth < settings_.max_depth) {
+    const ChannelMixture own(t0, t1, extinction(*medium_));
+    const ChannelMixture line = line_points(ray, t0, t1);
+    if (lights_along_rays_) light.add(line_scattering(ray, t0, t1, line, own), path.throughput, path.depth + 1);
+    if (const auto [t, pdf, weight] = scattering_point(own, t0, t1); pdf > 0) {
+      Path branch = path;
+      branch.throughput *= weight;
+      branch.line_density = lights_along_rays_ ? line_density(line, t) / pdf : 0.0f;
+      if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light,
+                  lights_along_rays_)) {
+        const Light more = walk(branch, nullptr, false);
+        light.direct += more.direct, light.soft += more.soft, light.indirect += more.indirect;
+      }
+    }
+  }
+  path.throughput *= through;
+}
+
+// Every later segment through the water has both its vertices' light
+// estimated, and the path goes on from one of them. A scattering point,
+// drawn from the extinction truncated to the segment, gets its next-event
+// estimate, and what the segment meets (or the light it escapes to),
+// attenuated exactly, gets its own. The path then goes on from the
+// scattering point with free flight's chance to scatter, 1 - mean
+// transmittance, and from the segment's end otherwise, each weighted by one
+// over its chance. Free flight took one vertex or the other: the light of a
+// bright floor beyond the water was found or not, by chance. With both
+// vertices lit (and kGuidedMedium), the water frame's variance falls 2.2
+// times, the second order's 2.5 times, for 1.5 times the time a sample
+// (docs/performance.md, "Both vertices of every later segment").
+PathTracer::Segment PathTracer::later_segment(Path& path, float t0, float t1, Vec3f through, Light& light) {
+  const Ray& ray = path.ray;
+  Segment out;
+  const ChannelMixture own(t0, t1, extinction(*medium_));
+  const bool scatters = own.count() > 0 && max_component(medium_->scattering) > 0;
+  const float to_point = scatters ? 1 - mean(through) : 0.0f;
+  const bool from_point = sampler_.next() < to_point;
+  if (const auto [t, pdf, weight] = scatters ? scattering_point(own, t0, t1) : ScatteringPoint{}; pdf > 0) {
+    Path branch = path;
+    branch.throughput *= weight;
+    const Vertex v(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_);
+    next_event(branch, v, light);
+    if (from_point) {
+      branch.throughput = branch.throughput / to_point;
+      if (go_on(branch, v)) out.point_path = branch;
+    }
+  }
+  path.throughput *= through;
+  out.end_goes_on = from_point ? 0.0f : 1 / (1 - to_point);
+  return out;
+}
+
+bool PathTracer::segment_end(Path& path, const Hit* hit, const SurfacePoint& sp, float end_goes_on, Light& light) {
+  if (!hit) {
+    light.add(escaped(path), path.throughput, path.depth);
+    return false;
+  }
+  // An emitter met by the path: weighted against the chance that next-event
+  // estimation would have found it.
+  if (max_component(sp.emission) > 0)
+    light.add(path.throughput * sp.emission *
+                  escape_weight(path.after_vertex, path.scatter_pdf, [&] { return emitter_pdf(*hit, path.ray.dir); }),
+              path.depth);
+  if (path.depth >= settings_.max_depth) return false;
+  const bool wet = medium_ && guide_ && medium_->region.contains(sp.p);
+  const Vertex v = wet ? Vertex(sp, path.ray.dir, guide_, medium_->anisotropy) : Vertex(sp, path.ray.dir);
+  if (end_goes_on > 0) {
+    next_event(path, v, light);
+    path.throughput *= end_goes_on;
+    return go_on(path, v);
+  }
+  Path end = path;  // the path goes on from the segment's scattering point instead
+  next_event(end, v, light);
+  return false;
+}
+
+// A path, segment by segment: trace it, light and cross the water on it,
+// light its end and choose the next segment (from the end, or from a
+// scattering point in the water), until it escapes, is absorbed or ends.
 PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, const KnownHit* known) {
   Light light;
   for (;;) {
-    const Ray& ray = path.ray;
     // The hit and the surface are used where they are, not copied: a copy
     // of a just-written struct stalls on store forwarding.
     Hit traced;
-    const Hit* hit = nullptr;
-    if (known) {
-      hit = known->hit;
-      known = nullptr;
-    } else {
-      ++rays_;
-      if (world_.rays.intersect(ray.origin, ray.dir, 0.0f, kInfinity, ray.time, traced, path.past_clear)) hit = &traced;
-    }
-    const bool found = hit != nullptr;
-    // How the path goes on past this segment: from its end, times
-    // end_goes_on (0: not), or from a scattering point on it (point_path).
-    float end_goes_on = 1;
-    std::optional<Path> point_path;
+    const Hit* hit = closest_hit(path, known, traced);
+    const Ray& ray = path.ray;
     const SurfacePoint sp =
-        found ? make_surface_point(world_, ray, *hit, ray.cone_width + ray.cone_spread * hit->t) : SurfacePoint{};
-    if (first && found) *first = first_surface(ray, *hit, sp);
+        hit ? make_surface_point(world_, ray, *hit, ray.cone_width + ray.cone_spread * hit->t) : SurfacePoint{};
+    if (first && hit) *first = first_surface(ray, *hit, sp);
     first = nullptr;
 
+    Segment segment;
     float t0, t1;
-    if (medium_ && clip_to_box(medium_->region, ray.origin, ray.dir, 0, found ? hit->t : kInfinity, t0, t1) &&
-        t1 > t0) {
-      const Vec3f sigma_t = extinction(*medium_);
-      const Vec3f through = transmittance(*medium_, t1 - t0);
-      if (split) {
-        // The camera's own segment is split, so that what lies beyond the
-        // water and the water's glow are both estimated by every path
-        // (instead of one or the other): the light from beyond, attenuated
-        // exactly; the suns' and the environment's single scattering along
-        // the segment, from several points (line_scattering); and one
-        // scattering point drawn from the extinction truncated to the
-        // segment, which samples the other lights and whose path goes on by
-        // itself.
-        split = false;
-        if (path.depth < settings_.max_depth) {
-          const ChannelMixture own(t0, t1, sigma_t);
-          const ChannelMixture line = line_points(ray, t0, t1);
-          if (lights_along_rays_) light.add(line_scattering(ray, t0, t1, line, own), path.throughput, path.depth + 1);
-          if (const auto [t, pdf, weight] = scattering_point(own, t0, t1); pdf > 0) {
-            Path branch = path;
-            branch.throughput *= weight;
-            branch.line_density = lights_along_rays_ ? line_density(line, t) / pdf : 0.0f;
-            if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light,
-                        lights_along_rays_)) {
-              const Light more = walk(branch, nullptr, false);
-              light.direct += more.direct, light.soft += more.soft, light.indirect += more.indirect;
-            }
-          }
-        }
-        path.throughput *= through;
-        if (max_component(path.throughput) <= 0) break;
-      } else if (path.depth < settings_.max_depth) {
-        // Every later segment through the water has both its vertices'
-        // light estimated, and the path goes on from one of them. A
-        // scattering point, drawn from the extinction truncated to the
-        // segment, gets its next-event estimate, and what the segment meets
-        // (or the light it escapes to), attenuated exactly, gets its own.
-        // The path then goes on from the scattering point with free
-        // flight's chance to scatter, 1 - mean transmittance, and from the
-        // segment's end otherwise, each weighted by one over its chance.
-        // Free flight took one vertex or the other: the light of a bright
-        // floor beyond the water was found or not, by chance. With both
-        // vertices lit (and kGuidedMedium), the water frame's variance falls
-        // 2.2 times, the second order's 2.5 times, for 1.5 times the time
-        // a sample (docs/performance.md, "Both vertices of every later segment").
-        const ChannelMixture own(t0, t1, sigma_t);
-        const bool scatters = own.count() > 0 && max_component(medium_->scattering) > 0;
-        const float to_point = scatters ? 1 - mean(through) : 0.0f;
-        const bool from_point = sampler_.next() < to_point;
-        if (const auto [t, pdf, weight] = scatters ? scattering_point(own, t0, t1) : ScatteringPoint{}; pdf > 0) {
-          Path branch = path;
-          branch.throughput *= weight;
-          const Vertex v(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_);
-          next_event(branch, v, light);
-          if (from_point) {
-            branch.throughput = branch.throughput / to_point;
-            if (go_on(branch, v)) point_path = branch;
-          }
-        }
-        path.throughput *= through;
-        end_goes_on = from_point ? 0.0f : 1 / (1 - to_point);
-      } else {
-        path.throughput *= through;  // the last vertex: no scattering point
-      }
-    }
-
-    // The segment's end: its light, then the path goes on from it (times
-    // end_goes_on), unless it goes on from the segment's scattering point.
-    bool goes_on = false;
-    if (!found) {
-      light.add(escaped(path), path.throughput, path.depth);
-    } else {
-      // An emitter met by the path: weighted against the chance that
-      // next-event estimation would have found it.
-      if (max_component(sp.emission) > 0)
-        light.add(path.throughput * sp.emission *
-                      escape_weight(path.after_vertex, path.scatter_pdf, [&] { return emitter_pdf(*hit, ray.dir); }),
-                  path.depth);
-      if (path.depth < settings_.max_depth) {
-        const bool wet = medium_ && guide_ && medium_->region.contains(sp.p);
-        const Vertex v = wet ? Vertex(sp, ray.dir, guide_, medium_->anisotropy) : Vertex(sp, ray.dir);
-        if (end_goes_on > 0) {
-          next_event(path, v, light);
-          path.throughput *= end_goes_on;
-          goes_on = go_on(path, v);
-        } else {
-          Path end = path;
-          next_event(end, v, light);
-        }
-      }
-    }
-    if (point_path) {
-      path = *point_path;
+    if (medium_ && clip_to_box(medium_->region, ray.origin, ray.dir, 0, hit ? hit->t : kInfinity, t0, t1) && t1 > t0)
+      segment = through_water(path, t0, t1, split, light);
+    if (segment.dark) break;
+    const bool goes_on = segment_end(path, hit, sp, segment.end_goes_on, light);
+    if (segment.point_path) {
+      path = *segment.point_path;
       continue;
     }
     if (!goes_on) break;

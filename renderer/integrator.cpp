@@ -9,6 +9,7 @@
 #include "renderer/bsdf.h"
 #include "renderer/distance_sampling.h"
 #include "renderer/medium.h"
+#include "renderer/path_vertex.h"
 #include "renderer/surface_point.h"
 
 namespace finray::render {
@@ -37,121 +38,6 @@ float power_heuristic(float pdf_a, float pdf_b) {
 }
 
 float mean(Vec3f v) { return (v.x + v.y + v.z) / 3; }
-
-// How far off a surface at p a ray leaving it starts, against rounding in
-// the hit point: relative to p's magnitude.
-inline float ray_offset(Vec3f p) {
-  return 1e-4f * (1 + max_component(Vec3f{std::abs(p.x), std::abs(p.y), std::abs(p.z)}));
-}
-
-// What a path vertex does to light: a surface's BSDF or the medium's phase
-// function, as f |cos| (or the phase) and the density of sampling it.
-class Vertex {
- public:
-  // A surface vertex, seen along `dir`; `guide` as below, with the water's
-  // anisotropy g, for a surface in water.
-  Vertex(const SurfacePoint& sp, Vec3f dir, const Vec3f* guide = nullptr, float g = 0)
-      : p_(sp.p),
-        ng_(sp.ng),
-        n_(sp.ns),
-        guide_(guide),
-        guide_share_(guide ? kGuidedSurface : 0),
-        g_(g),
-        clear_(sp.material->refraction_ior > 0) {
-    make_basis(n_, t_, b_);
-    bsdf_ = bsdf_at(make_surface(*sp.material, sp.in), local(-dir));
-    eps_ = ray_offset(p_);
-  }
-  // A medium vertex at p, reached travelling along `dir`. `guide`, when
-  // given, is the direction toward the sun: see sample().
-  Vertex(Vec3f p, Vec3f dir, float g, const Vec3f* guide = nullptr)
-      : p_(p), dir_(dir), guide_(guide), guide_share_(guide ? kGuidedMedium : 0), g_(g), in_medium_(true) {}
-
-  Vec3f p() const { return p_; }
-  // A clear refracting body's surface (see Path::past_clear).
-  bool clear() const { return clear_; }
-  // f |cos| toward wi, and the density with which sample() picks wi;
-  // `sharp`, when given, receives the part of it from near-mirror lobes
-  // (BsdfValue::sharp; none in the water, whose phase function blurs).
-  Vec3f value(Vec3f wi, float& pdf, Vec3f* sharp = nullptr) const {
-    if (sharp) *sharp = {};
-    if (in_medium_) {
-      const float f = hg_phase(g_, dot(dir_, wi));
-      pdf = guided_pdf(f, wi);
-      return {f, f, f};
-    }
-    pdf = 0;
-    const Vec3f l = local(wi);
-    if (!consistent(wi, l)) return {};
-    const BsdfValue v = evaluate_bsdf(bsdf_, l);
-    pdf = guided_pdf(v.pdf, wi);
-    if (sharp) *sharp = v.sharp * std::abs(l.z);
-    return v.f * std::abs(l.z);
-  }
-  // A new direction, its weight value / pdf, and its pdf (zero: none);
-  // `sharp` receives the part of the weight from near-mirror lobes.
-  Vec3f sample(Sampler& sampler, Vec3f& weight, float& pdf, Vec3f& sharp) const {
-    // Under a sun, the light arriving at a point of the water is concentrated
-    // about the sun's direction (the water scatters forward: its
-    // single-scattered light has the phase function's shape about the sun),
-    // while the phase function is concentrated about the path's own
-    // direction, and a surface's BSDF about its normal or its mirror
-    // direction. Their product, the next vertex's light, is sampled by a
-    // mixture of the two lobes, weighted by the one-sample balance heuristic:
-    // with the phase function alone, the rare direction toward the sun found
-    // the sun's bright aureole and made fireflies. A medium vertex draws the
-    // choice of lobe even without a guide.
-    const bool about_guide = (in_medium_ || guide_) && sampler.next() < guide_share_;
-    if (about_guide || in_medium_) {
-      const Vec3f wi = sample_hg(g_, about_guide ? *guide_ : dir_, sampler.next2());
-      const Vec3f f = value(wi, pdf, &sharp);
-      weight = pdf > 0 ? f / pdf : Vec3f{};
-      sharp = pdf > 0 ? sharp / pdf : Vec3f{};
-      return wi;
-    }
-    const float u_lobe = sampler.next();
-    const BsdfSample bs = sample_bsdf(bsdf_, u_lobe, sampler.next2());
-    const Vec3f wi = t_ * bs.wi.x + b_ * bs.wi.y + n_ * bs.wi.z;
-    pdf = bs.pdf > 0 && consistent(wi, bs.wi) ? guided_pdf(bs.pdf, wi) : 0.0f;
-    weight = pdf > 0 ? bs.weight * (bs.pdf / pdf) : Vec3f{};
-    sharp = pdf > 0 ? bs.sharp * (bs.pdf / pdf) : Vec3f{};
-    return wi;
-  }
-  // Where a ray leaving toward wi starts: off the surface on wi's side.
-  Vec3f origin_toward(Vec3f wi) const {
-    if (in_medium_) return p_;
-    return p_ + ng_ * (dot(wi, ng_) > 0 ? eps_ : -eps_);
-  }
-
- private:
-  Vec3f local(Vec3f v) const { return {dot(v, t_), dot(v, b_), dot(v, n_)}; }
-  // The shading and the geometric normal agree on which side wi leaves:
-  // where they disagree (a shading-normal artefact) nothing is scattered.
-  bool consistent(Vec3f wi, Vec3f l) const { return (dot(wi, ng_) > 0) == (l.z > 0) && l.z != 0; }
-
-  // The share of directions drawn about the guide in water, and at a
-  // surface in water. A few about the sun are enough to find its aureole
-  // without fireflies; half of them, as first chosen, sent every other path
-  // up toward the sun, away from the floor's light and the forward lobe:
-  // the unclamped water frame's noise was 0.265 against 0.174, in 15 % less
-  // time (0.1 measured best of 0, 0.05, 0.1, 0.25 and 0.5, and better than
-  // shares that depend on the angle to the sun; docs/performance.md, "Both
-  // vertices of every later segment").
-  static constexpr float kGuidedMedium = 0.1f;
-  static constexpr float kGuidedSurface = 0.25f;
-  // The density of wi: the vertex's own (its BSDF's or phase function's),
-  // mixed with the guide's lobe.
-  float guided_pdf(float own_pdf, Vec3f wi) const {
-    return guide_ ? (1 - guide_share_) * own_pdf + guide_share_ * hg_phase(g_, dot(*guide_, wi)) : own_pdf;
-  }
-
-  Vec3f p_, ng_, n_, t_, b_, dir_;
-  const Vec3f* guide_ = nullptr;
-  float guide_share_ = 0;  // of the directions drawn about the guide
-  BsdfAt bsdf_{};
-  float g_ = 0, eps_ = 0;
-  bool in_medium_ = false, clear_ = false;
-};
 
 class PathTracer {
  public:
@@ -417,8 +303,7 @@ Vec3f PathTracer::emitter_light(const Vertex& v, float time, bool past_clear) {
   const float cos_light = std::abs(dot(normalize(cross(b - a, c - a)), wi));
   if (!(cos_light > 0)) return {};
   const float pdf = e.probability(i) / tri.area * d2 / cos_light;
-  float scatter_pdf;
-  const Vec3f f = v.value(wi, scatter_pdf);
+  const auto [f, scatter_pdf, sharp] = v.value(wi);
   if (max_component(f) <= 0 || !(pdf > 0)) return {};
   ++rays_;
   if (world_.rays.occluded(origin, wi, 0.0f, d * (1 - 1e-4f), time, past_clear)) return {};
@@ -480,8 +365,7 @@ PathTracer::Received PathTracer::direct_light(const Vertex& v, float time, bool 
   if (settings_.light_sampling == LightSampling::bsdf_only) return out;
   for (const SunCone& sun : on_line ? std::span<const SunCone>() : std::span(lights_.suns)) {
     const Vec3f wi = sample_cone(sun, sampler_.next2());
-    float scatter_pdf;
-    const Vec3f f = v.value(wi, scatter_pdf);
+    const auto [f, scatter_pdf, sharp] = v.value(wi);
     if (max_component(f) <= 0) continue;
     const Vec3f tr = visibility(v.origin_toward(wi), wi, time, past_clear);
     if (max_component(tr) <= 0) continue;
@@ -494,9 +378,7 @@ PathTracer::Received PathTracer::direct_light(const Vertex& v, float time, bool 
     float pdf = 0;
     const Vec3f wi = env.sample(sampler_.next2(), pdf);
     if (pdf > 0) {
-      float scatter_pdf;
-      Vec3f sharp;
-      const Vec3f f = v.value(wi, scatter_pdf, &sharp);
+      const auto [f, scatter_pdf, sharp] = v.value(wi);
       if (max_component(f) > 0) {
         const Vec3f tr = visibility(v.origin_toward(wi), wi, time, past_clear);
         if (max_component(tr) > 0) {
@@ -567,8 +449,7 @@ PathTracer::Received PathTracer::line_scattering(const Ray& ray, float t0, float
       float env_pdf = 0;
       const Vec3f wi = env.sample(sampler_.next2(), env_pdf);
       if (!(env_pdf > 0)) continue;
-      float own_pdf;
-      const Vec3f phase = Vertex(p, ray.dir, m.anisotropy, guide_).value(wi, own_pdf);
+      const auto [phase, own_pdf, sharp] = Vertex::in_water(p, ray.dir, guide_, m.anisotropy).value(wi);
       if (max_component(phase) <= 0) continue;
       const Vec3f tr = visibility(p, wi, ray.time, true);
       if (max_component(tr) <= 0) continue;
@@ -586,8 +467,8 @@ void PathTracer::next_event(Path& path, const Vertex& v, Light& light, bool on_l
 }
 
 bool PathTracer::go_on(Path& path, const Vertex& v) {
-  Vec3f weight, sharp;
-  const Vec3f wi = v.sample(sampler_, weight, path.scatter_pdf, sharp);
+  const auto [wi, weight, scatter_pdf, sharp] = v.sample(sampler_);
+  path.scatter_pdf = scatter_pdf;
   if (!(path.scatter_pdf > 0)) return false;
   auto share = [](float part, float all) { return all > 0 ? std::clamp(part / all, 0.0f, 1.0f) : 0.0f; };
   path.soft_share = soft_environment_ ? Vec3f{share(weight.x - sharp.x, weight.x), share(weight.y - sharp.y, weight.y),
@@ -643,7 +524,7 @@ void PathTracer::split_segment(Path& path, float t0, float t1, Vec3f through, Li
       Path branch = path;
       branch.throughput *= weight;
       branch.line_density = lights_along_rays_ ? line_density(line, t) / pdf : 0.0f;
-      if (scatter(branch, Vertex(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_), light,
+      if (scatter(branch, Vertex::in_water(ray.origin + ray.dir * t, ray.dir, guide_, medium_->anisotropy), light,
                   lights_along_rays_)) {
         const Light more = walk(branch, nullptr, false);
         light.direct += more.direct, light.soft += more.soft, light.indirect += more.indirect;
@@ -675,7 +556,7 @@ PathTracer::Segment PathTracer::later_segment(Path& path, float t0, float t1, Ve
   if (const auto [t, pdf, weight] = scatters ? scattering_point(own, t0, t1) : ScatteringPoint{}; pdf > 0) {
     Path branch = path;
     branch.throughput *= weight;
-    const Vertex v(ray.origin + ray.dir * t, ray.dir, medium_->anisotropy, guide_);
+    const Vertex v = Vertex::in_water(ray.origin + ray.dir * t, ray.dir, guide_, medium_->anisotropy);
     next_event(branch, v, light);
     if (from_point) {
       branch.throughput = branch.throughput / to_point;
@@ -700,7 +581,8 @@ bool PathTracer::segment_end(Path& path, const Hit* hit, const SurfacePoint& sp,
               path.depth);
   if (path.depth >= settings_.max_depth) return false;
   const bool wet = medium_ && guide_ && medium_->region.contains(sp.p);
-  const Vertex v = wet ? Vertex(sp, path.ray.dir, guide_, medium_->anisotropy) : Vertex(sp, path.ray.dir);
+  const Vertex v =
+      wet ? Vertex::on_surface(sp, path.ray.dir, guide_, medium_->anisotropy) : Vertex::on_surface(sp, path.ray.dir);
   if (end_goes_on > 0) {
     next_event(path, v, light);
     path.throughput *= end_goes_on;

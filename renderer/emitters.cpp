@@ -3,14 +3,14 @@
 namespace finray::render {
 
 Emitters make_emitters(const World& world) {
-  const std::vector<Mesh>& meshes = world.meshes;
+  const std::vector<WorldMesh>& meshes = world.meshes;
   const std::vector<Material>& materials = world.materials;
   Emitters e;
   e.index.resize(meshes.size());
   std::vector<float> power;
   for (std::uint32_t g = 0; g < meshes.size(); ++g) {
-    const Mesh& mesh = meshes[g];
-    if (world.instanced[g]) continue;
+    const Mesh& mesh = meshes[g].mesh;
+    if (meshes[g].instanced) continue;
     bool emits = false;
     for (const MeshPart& part : mesh.parts) emits = emits || luminance(materials[part.material].emission) > 0;
     if (!emits) continue;  // most meshes: no per-triangle pass each frame

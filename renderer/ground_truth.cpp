@@ -75,7 +75,7 @@ std::vector<PixelThen> Renderer::follow(std::span<const SurfaceSeen> seen, const
                               .dir;
         a = from.project(dir, w, h, true), b = to.project(dir, w, h, true);
       } else {
-        const Mesh& shape = world_->meshes[world_->shape[s.mesh]];
+        const Mesh& shape = world_->shape_of(s.mesh);
         const std::span<const Vec3f> here = world_->rays.positions(s.mesh);
         const bool moved = s.mesh < then.positions.size() && !then.positions[s.mesh].empty();
         if (moved && then.positions[s.mesh].size() != here.size())

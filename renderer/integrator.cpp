@@ -289,7 +289,7 @@ Vec3f PathTracer::emitter_light(const Vertex& v, float time, bool past_clear) {
   const std::size_t i =
       std::min(e.triangles.size() - 1, std::size_t(std::max<std::ptrdiff_t>(0, it - e.cdf.begin() - 1)));
   const Emitters::Triangle& tri = e.triangles[i];
-  const Mesh& mesh = world_.meshes[tri.geometry];
+  const Mesh& mesh = world_.meshes[tri.geometry].mesh;
   const std::uint32_t* idx = &mesh.indices[3 * std::size_t(tri.primitive)];
   const std::span<const Vec3f> p = world_.rays.positions(tri.geometry);
   const Vec3f a = p[idx[0]], b = p[idx[1]], c = p[idx[2]];

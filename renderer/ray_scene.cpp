@@ -16,16 +16,23 @@ namespace finray::render {
 struct RayScene::Impl {
   RTCDevice device = nullptr;
   RTCScene scene = nullptr;
-  std::vector<RTCGeometry> geometries;              // by mesh id
-  std::vector<RTCBuffer> index_buffers;             // by mesh id; copies of a mesh share its buffer
-  std::vector<std::shared_ptr<const Quads>> quads;  // by mesh id: an instanced mesh's quads, else null
-  std::vector<RTCScene> own_scenes;                 // by mesh id: an instanced mesh's scene, else null
-  std::vector<std::uint32_t> top_meshes;            // by top-level geometry id: its mesh id, or kInstanceBit | instance
-  std::vector<RTCGeometry> instances;               // set_instances' list, attached to the top level
-  std::vector<unsigned> instance_ids;               // their top-level geometry ids
+  // A mesh as Embree holds it.
+  struct MeshRecord {
+    RTCGeometry geometry = nullptr;
+    RTCBuffer indices = nullptr;         // copies of a mesh share its buffer
+    std::shared_ptr<const Quads> quads;  // an instanced mesh's quads, else null
+    RTCScene own_scene = nullptr;        // an instanced mesh's scene, else null
+    const Vec3f* vertex_data = nullptr;  // its positions at shutter open, in Embree's buffer
+    std::size_t vertex_count = 0, triangle_count = 0;
+    unsigned time_steps = 1;
+    bool deformable = false;  // its BVH is refitted
+    bool dirty = true;        // changed since the last commit
+  };
+  std::vector<MeshRecord> meshes;         // by mesh id
+  std::vector<std::uint32_t> top_meshes;  // by top-level geometry id: its mesh id, or kInstanceBit | instance
+  std::vector<RTCGeometry> instances;     // set_instances' list, attached to the top level
+  std::vector<unsigned> instance_ids;     // their top-level geometry ids
   std::vector<Placement> placements;
-  std::vector<bool> dirty;       // by mesh id: changed since the last commit
-  std::vector<bool> deformable;  // by mesh id: its BVH is refitted
   static constexpr std::uint32_t kInstanceBit = 0x80000000u;
 
   // What top-level geometry `id` is. Embree reuses the ids of detached
@@ -34,9 +41,6 @@ struct RayScene::Impl {
     if (id >= top_meshes.size()) top_meshes.resize(id + 1, kNoInstance);
     top_meshes[id] = what;
   }
-  std::vector<std::size_t> vertex_counts, triangle_counts;
-  std::vector<const Vec3f*> vertex_data;  // by mesh id: its positions at shutter open, in Embree's buffer
-  std::vector<unsigned> time_steps;
   struct CutOutData {
     CutOut cut_out;
     const Quads* quads;  // the mesh's, to name its triangles; null for a triangle mesh
@@ -105,10 +109,10 @@ RayScene::RayScene(int threads) : impl_(std::make_unique<Impl>()) {
 
 RayScene::~RayScene() {
   for (RTCGeometry g : impl_->instances) rtcReleaseGeometry(g);
-  for (RTCGeometry g : impl_->geometries) rtcReleaseGeometry(g);
-  for (RTCBuffer b : impl_->index_buffers) rtcReleaseBuffer(b);
-  for (RTCScene s : impl_->own_scenes)
-    if (s) rtcReleaseScene(s);
+  for (const Impl::MeshRecord& m : impl_->meshes) rtcReleaseGeometry(m.geometry);
+  for (const Impl::MeshRecord& m : impl_->meshes) rtcReleaseBuffer(m.indices);
+  for (const Impl::MeshRecord& m : impl_->meshes)
+    if (m.own_scene) rtcReleaseScene(m.own_scene);
   if (impl_->scene) rtcReleaseScene(impl_->scene);
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
@@ -122,13 +126,14 @@ RTCGeometry new_mesh(RayScene::Impl& impl, std::span<const Vec3f> positions, RTC
   if (positions.empty()) throw std::invalid_argument("Embree: a mesh needs vertices");
   RTCGeometry g = rtcNewGeometry(impl.device, quads ? RTC_GEOMETRY_TYPE_QUAD : RTC_GEOMETRY_TYPE_TRIANGLE);
   const unsigned steps = moving ? 2 : 1;
+  const Vec3f* vertex_data = nullptr;
   rtcSetGeometryTimeStepCount(g, steps);
   for (unsigned step = 0; step < steps; ++step) {
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, step, RTC_FORMAT_FLOAT3,
                                                           3 * sizeof(float), positions.size()));
     impl.check("allocating mesh buffers");
     std::memcpy(v, positions.data(), positions.size_bytes());
-    if (step == 0) impl.vertex_data.push_back(reinterpret_cast<const Vec3f*>(v));
+    if (step == 0) vertex_data = reinterpret_cast<const Vec3f*>(v);
   }
   if (quads)
     rtcSetGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, indices, 0, 4 * sizeof(unsigned),
@@ -138,14 +143,14 @@ RTCGeometry new_mesh(RayScene::Impl& impl, std::span<const Vec3f> positions, RTC
   if (deformable) rtcSetGeometryBuildQuality(g, RTC_BUILD_QUALITY_REFIT);
   rtcCommitGeometry(g);
   impl.check("creating a mesh");
-  impl.geometries.push_back(g);
-  impl.index_buffers.push_back(indices);
-  impl.dirty.push_back(true);
-  impl.deformable.push_back(deformable);
-  impl.vertex_counts.push_back(positions.size());
-  impl.triangle_counts.push_back(triangles);
-  impl.quads.push_back(std::move(quads));
-  impl.time_steps.push_back(steps);
+  impl.meshes.push_back({.geometry = g,
+                         .indices = indices,
+                         .quads = std::move(quads),
+                         .vertex_data = vertex_data,
+                         .vertex_count = positions.size(),
+                         .triangle_count = triangles,
+                         .time_steps = steps,
+                         .deformable = deformable});
   return g;
 }
 
@@ -180,7 +185,7 @@ RTCScene new_own_scene(RayScene::Impl& impl, RTCGeometry g, bool deformable) {
   // Embree heeds the geometry's REFIT quality only in a LOW-quality scene
   // (rtcSetGeometryBuildQuality(3)); otherwise every commit rebuilds it.
   if (deformable) rtcSetSceneBuildQuality(own, RTC_BUILD_QUALITY_LOW);
-  impl.own_scenes.push_back(own);
+  impl.meshes.back().own_scene = own;
   rtcAttachGeometry(own, g);
   impl.check("adding an instanced mesh");
   return own;
@@ -196,9 +201,8 @@ void set_transform(RTCGeometry g, unsigned step, const Affine& a) {
 
 std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
                                  bool deformable, bool moving) {
-  const std::uint32_t mesh = std::uint32_t(impl_->geometries.size());
+  const std::uint32_t mesh = std::uint32_t(impl_->meshes.size());
   RTCGeometry g = new_mesh(*impl_, positions, indices, /*as_quads=*/false, deformable, moving);
-  impl_->own_scenes.push_back(nullptr);
   const unsigned id = rtcAttachGeometry(impl_->scene, g);
   impl_->check("adding a mesh");
   impl_->name_top(id, mesh);
@@ -207,22 +211,23 @@ std::uint32_t RayScene::add_mesh(std::span<const Vec3f> positions, std::span<con
 
 std::uint32_t RayScene::add_instanced_mesh(std::span<const Vec3f> positions, std::span<const std::uint32_t> indices,
                                            bool deformable, bool moving) {
-  const std::uint32_t mesh = std::uint32_t(impl_->geometries.size());
+  const std::uint32_t mesh = std::uint32_t(impl_->meshes.size());
   new_own_scene(*impl_, new_mesh(*impl_, positions, indices, /*as_quads=*/true, deformable, moving), deformable);
   return mesh;
 }
 
 std::uint32_t RayScene::add_instanced_copy(std::uint32_t of, std::span<const Vec3f> positions, bool deformable,
                                            bool moving) {
-  if (of >= impl_->geometries.size() || !impl_->own_scenes[of])
+  if (of >= impl_->meshes.size() || !impl_->meshes[of].own_scene)
     throw std::invalid_argument("Embree: a copy of a mesh that was not added as instanced");
-  if (positions.size() != impl_->vertex_counts[of])
+  const Impl::MeshRecord original = impl_->meshes[of];  // new_mesh adds to the records
+  if (positions.size() != original.vertex_count)
     throw std::invalid_argument("Embree: a copy with another vertex count than its mesh's");
-  const std::uint32_t mesh = std::uint32_t(impl_->geometries.size());
-  new_own_scene(*impl_,
-                new_mesh(*impl_, positions, impl_->index_buffers[of], impl_->triangle_counts[of], impl_->quads[of],
-                         deformable, moving),
-                deformable);
+  const std::uint32_t mesh = std::uint32_t(impl_->meshes.size());
+  new_own_scene(
+      *impl_,
+      new_mesh(*impl_, positions, original.indices, original.triangle_count, original.quads, deformable, moving),
+      deformable);
   return mesh;
 }
 
@@ -231,7 +236,7 @@ void RayScene::set_instances(std::span<const Placement> list) {
   for (std::size_t i = 0; same && i < list.size(); ++i)
     same = list[i].mesh == impl_->placements[i].mesh && list[i].moving == impl_->placements[i].moving;
   for (const Placement& p : list)
-    if (p.mesh >= impl_->own_scenes.size() || !impl_->own_scenes[p.mesh])
+    if (p.mesh >= impl_->meshes.size() || !impl_->meshes[p.mesh].own_scene)
       throw std::invalid_argument("Embree: an instance of a mesh that was not added as instanced");
   if (!same) {
     for (std::size_t i = 0; i < impl_->instances.size(); ++i) {
@@ -242,7 +247,7 @@ void RayScene::set_instances(std::span<const Placement> list) {
     impl_->instances.clear(), impl_->instance_ids.clear();
     for (std::size_t i = 0; i < list.size(); ++i) {
       RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
-      rtcSetGeometryInstancedScene(g, impl_->own_scenes[list[i].mesh]);
+      rtcSetGeometryInstancedScene(g, impl_->meshes[list[i].mesh].own_scene);
       rtcSetGeometryTimeStepCount(g, list[i].moving ? 2 : 1);
       const unsigned id = rtcAttachGeometry(impl_->scene, g);
       impl_->check("adding an instance");
@@ -255,56 +260,58 @@ void RayScene::set_instances(std::span<const Placement> list) {
 
 void RayScene::update_positions(std::uint32_t geometry, std::span<const Vec3f> positions,
                                 std::span<const Vec3f> positions_close) {
-  if (geometry >= impl_->geometries.size() || positions.size() != impl_->vertex_counts[geometry] ||
+  if (geometry >= impl_->meshes.size() || positions.size() != impl_->meshes[geometry].vertex_count ||
       (!positions_close.empty() && positions_close.size() != positions.size()))
     throw std::invalid_argument("Embree: update_positions with the wrong geometry or vertex count");
-  if (!positions_close.empty() && impl_->time_steps[geometry] < 2)
+  Impl::MeshRecord& m = impl_->meshes[geometry];
+  if (!positions_close.empty() && m.time_steps < 2)
     throw std::invalid_argument("Embree: shutter-close positions for a mesh that was not added as moving");
-  RTCGeometry g = impl_->geometries[geometry];
-  for (unsigned step = 0; step < impl_->time_steps[geometry]; ++step) {
+  RTCGeometry g = m.geometry;
+  for (unsigned step = 0; step < m.time_steps; ++step) {
     const std::span<const Vec3f> p = step == 0 || positions_close.empty() ? positions : positions_close;
     auto* v = static_cast<float*>(rtcGetGeometryBufferData(g, RTC_BUFFER_TYPE_VERTEX, step));
     std::memcpy(v, p.data(), p.size_bytes());
     rtcUpdateGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, step);
   }
   rtcCommitGeometry(g);
-  impl_->dirty[geometry] = true;
+  impl_->meshes[geometry].dirty = true;
   impl_->check("updating a mesh");
 }
 
 std::span<const Vec3f> RayScene::positions(std::uint32_t geometry) const {
-  return {impl_->vertex_data[geometry], impl_->vertex_counts[geometry]};  // on the shading path: unchecked
+  const Impl::MeshRecord& m = impl_->meshes[geometry];  // on the shading path: unchecked
+  return {m.vertex_data, m.vertex_count};
 }
 
 void RayScene::set_cut_out(std::uint32_t geometry, CutOut cut_out) {
-  if (geometry >= impl_->geometries.size()) throw std::invalid_argument("Embree: set_cut_out on no geometry");
-  RTCGeometry g = impl_->geometries[geometry];
+  if (geometry >= impl_->meshes.size()) throw std::invalid_argument("Embree: set_cut_out on no geometry");
+  RTCGeometry g = impl_->meshes[geometry].geometry;
   impl_->cut_outs.push_back(
-      std::make_unique<Impl::CutOutData>(Impl::CutOutData{std::move(cut_out), impl_->quads[geometry].get()}));
+      std::make_unique<Impl::CutOutData>(Impl::CutOutData{std::move(cut_out), impl_->meshes[geometry].quads.get()}));
   rtcSetGeometryUserData(g, impl_->cut_outs.back().get());
   rtcSetGeometryIntersectFilterFunction(g, cut_out_filter);
   rtcSetGeometryOccludedFilterFunction(g, cut_out_filter);
   rtcCommitGeometry(g);
-  impl_->dirty[geometry] = true;
+  impl_->meshes[geometry].dirty = true;
   impl_->check("setting a cut-out");
 }
 
 void RayScene::rebuild_deformable() {
   // Embree's refitting builder builds afresh when a mesh's topology changed
   // (BVHNRefitT::build): an index buffer marked updated says it has.
-  for (std::size_t m = 0; m < impl_->geometries.size(); ++m)
-    if (impl_->deformable[m]) {
-      rtcUpdateGeometryBuffer(impl_->geometries[m], RTC_BUFFER_TYPE_INDEX, 0);
-      rtcCommitGeometry(impl_->geometries[m]);
-      impl_->dirty[m] = true;
+  for (Impl::MeshRecord& m : impl_->meshes)
+    if (m.deformable) {
+      rtcUpdateGeometryBuffer(m.geometry, RTC_BUFFER_TYPE_INDEX, 0);
+      rtcCommitGeometry(m.geometry);
+      m.dirty = true;
     }
   impl_->check("marking the meshes for a rebuild");
 }
 
 void RayScene::commit() {
   // Instanced meshes first, then the instances over them, then the top level (Embree's order).
-  for (std::size_t m = 0; m < impl_->own_scenes.size(); ++m)
-    if (impl_->own_scenes[m] && impl_->dirty[m]) rtcCommitScene(impl_->own_scenes[m]), impl_->dirty[m] = false;
+  for (Impl::MeshRecord& m : impl_->meshes)
+    if (m.own_scene && m.dirty) rtcCommitScene(m.own_scene), m.dirty = false;
   for (std::size_t i = 0; i < impl_->instances.size(); ++i) {
     const Placement& p = impl_->placements[i];
     set_transform(impl_->instances[i], 0, p.open);
@@ -345,7 +352,7 @@ bool read_hit(const RayScene::Impl& impl, const RTCRayHit& rh, Hit& hit) {
   hit.primitive = rh.hit.primID;
   hit.u = rh.hit.u;
   hit.v = rh.hit.v;
-  if (const Quads* quads = impl.quads[hit.geometry].get())
+  if (const Quads* quads = impl.meshes[hit.geometry].quads.get())
     quads->to_triangle(hit.primitive, hit.u, hit.v, hit.primitive);
   hit.ng = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
   return true;

@@ -257,7 +257,7 @@ std::uint32_t Renderer::add_instanced_mesh(Mesh mesh, bool deformable, bool movi
 void Renderer::set_instances(std::vector<Instance> instances) {
   std::vector<Placement> placements;
   for (const Instance& i : instances) {
-    if (i.placement.mesh >= world_->meshes.size() || !world_->instanced[i.placement.mesh])
+    if (i.placement.mesh >= world_->meshes.size() || !world_->meshes[i.placement.mesh].instanced)
       throw std::invalid_argument("set_instances: mesh " + std::to_string(i.placement.mesh) + " is not instanced");
     for (const Affine& a : {i.placement.open, i.placement.close}) {
       const float s = length(a.x), tolerance = 1e-3f * s;
@@ -285,11 +285,11 @@ std::uint32_t Renderer::add(Mesh mesh, bool deformable, bool moving, bool instan
 }
 
 std::uint32_t Renderer::add_instanced_copy(std::uint32_t of, bool deformable, bool moving) {
-  if (of >= world_->meshes.size() || !world_->instanced[of])
+  if (of >= world_->meshes.size() || !world_->meshes[of].instanced)
     throw std::invalid_argument("add_instanced_copy: mesh " + std::to_string(of) + " is not instanced");
-  const std::uint32_t shape = world_->shape[of];
+  const std::uint32_t shape = world_->meshes[of].shape;
   Mesh copy;
-  copy.normals = world_->meshes[of].normals;
+  copy.normals = world_->meshes[of].mesh.normals;
   const std::uint32_t id = world_->rays.add_instanced_copy(shape, world_->rays.positions(of), deformable, moving);
   return add_record(std::move(copy), id, shape, moving, true);
 }
@@ -297,7 +297,7 @@ std::uint32_t Renderer::add_instanced_copy(std::uint32_t of, bool deformable, bo
 // Files a mesh that the ray scene holds as `id` under its shading data; a
 // copy (shape != id) has its parts' ids and cut-outs from its shape.
 std::uint32_t Renderer::add_record(Mesh mesh, std::uint32_t id, std::uint32_t shape, bool moving, bool instanced) {
-  const Mesh& parts = shape == id ? mesh : world_->meshes[shape];
+  const Mesh& parts = shape == id ? mesh : world_->meshes[shape].mesh;
   bool cut = false;
   for (const MeshPart& part : parts.parts) {
     const Material& material = world_->materials[part.material];
@@ -307,18 +307,16 @@ std::uint32_t Renderer::add_record(Mesh mesh, std::uint32_t id, std::uint32_t sh
     // The World is held by pointer, so this stays valid as meshes are added.
     const World* world = world_.get();
     world_->rays.set_cut_out(id, [world, shape](std::uint32_t tri, float u, float v, bool past_clear) {
-      const Mesh& m = world->meshes[shape];
+      const Mesh& m = world->meshes[shape].mesh;
       const Material& material = world->materials[m.parts[m.triangle_part[tri]].material];
       return cut_away(material, m, tri, u, v, past_clear);
     });
   }
-  world_->first_part.push_back(shape == id ? part_count_ : world_->first_part[shape]);
+  const std::uint32_t first_part = shape == id ? part_count_ : world_->meshes[shape].first_part;
   if (shape == id) part_count_ += std::uint32_t(mesh.parts.size());
-  world_->shape.push_back(shape);
-  world_->instanced.push_back(instanced);
-  world_->normals_close.push_back(moving ? mesh.normals : std::vector<Vec3f>{});
+  std::vector<Vec3f> normals_close = moving ? mesh.normals : std::vector<Vec3f>{};
   mesh.positions = {};  // the ray scene holds them
-  world_->meshes.push_back(std::move(mesh));
+  world_->meshes.push_back({std::move(mesh), shape, std::move(normals_close), first_part, instanced});
   committed_ = false;
   return id;
 }
@@ -326,8 +324,8 @@ std::uint32_t Renderer::add_record(Mesh mesh, std::uint32_t id, std::uint32_t sh
 void Renderer::update_mesh(std::uint32_t id, std::span<const Vec3f> positions, std::span<const Vec3f> normals,
                            std::span<const Vec3f> positions_close, std::span<const Vec3f> normals_close) {
   if (id >= world_->meshes.size()) throw std::invalid_argument("update_mesh: no mesh " + std::to_string(id));
-  Mesh& mesh = world_->meshes[id];
-  std::vector<Vec3f>& close = world_->normals_close[id];
+  Mesh& mesh = world_->meshes[id].mesh;
+  std::vector<Vec3f>& close = world_->meshes[id].normals_close;
   if (positions.size() != mesh.normals.size() || normals.size() != mesh.normals.size() ||
       positions_close.size() != normals_close.size() ||
       (!positions_close.empty() && positions_close.size() != positions.size()))
@@ -357,8 +355,8 @@ void Renderer::commit() {
 
 std::vector<std::string> Renderer::part_names() const {
   std::vector<std::string> names;
-  for (const Mesh& mesh : world_->meshes)
-    for (const MeshPart& part : mesh.parts) names.push_back(part.name);
+  for (const WorldMesh& m : world_->meshes)  // a copy has no parts of its own
+    for (const MeshPart& part : m.mesh.parts) names.push_back(part.name);
   return names;
 }
 
@@ -393,7 +391,7 @@ RenderedFrame Renderer::render(const Camera& camera, const Lights& lights, const
   const CameraRays rays_of(camera, settings);
   // Shutter times are drawn only when something moves during the shutter.
   bool moving = !(camera.shutter_travel == Vec3f{});
-  for (const auto& close : world_->normals_close) moving = moving || !close.empty();
+  for (const WorldMesh& m : world_->meshes) moving = moving || !m.normals_close.empty();
   const PreparedLights prepared = prepare_lights(lights, world_->medium);
   FrameSampler sampler(*world_, prepared, rays_of, settings, frame, moving, out, variance, layers, split, cancel);
   std::atomic<std::uint64_t> total_rays{0}, total_paths{0};

@@ -72,8 +72,9 @@ Affine placement_at(const Placement& p, float t) {
 }  // namespace
 
 SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& hit, float footprint) {
-  const Mesh& mesh = world.meshes[hit.geometry];                // its normals
-  const Mesh& shape = world.meshes[world.shape[hit.geometry]];  // its triangles, parts, uvs and colours
+  const WorldMesh& record = world.meshes[hit.geometry];
+  const Mesh& mesh = record.mesh;                    // its normals
+  const Mesh& shape = world.shape_of(hit.geometry);  // its triangles, parts, uvs and colours
   const std::size_t tri = hit.primitive;
   const std::uint32_t i0 = shape.indices[3 * tri], i1 = shape.indices[3 * tri + 1], i2 = shape.indices[3 * tri + 2];
   const float w0 = 1 - hit.u - hit.v;
@@ -87,7 +88,7 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
   sp.p = ray.origin + ray.dir * hit.t;
   sp.ng = normalize(world_vector(hit.ng));
   auto normal = [&](const std::vector<Vec3f>& n) { return n[i0] * w0 + n[i1] * hit.u + n[i2] * hit.v; };
-  const std::vector<Vec3f>& close = world.normals_close[hit.geometry];
+  const std::vector<Vec3f>& close = record.normals_close;
   sp.ns = normalize(
       world_vector(close.empty() ? normal(mesh.normals) : lerp(normal(mesh.normals), normal(close), ray.time)));
   // Every surface is treated as two-sided: thin fins are single sheets. A
@@ -133,7 +134,7 @@ SurfacePoint make_surface_point(const World& world, const Ray& ray, const Hit& h
     }
     if (dot(sp.ns, sp.ng) < 0) sp.ns = normalize(sp.ns - sp.ng * (1.01f * dot(sp.ns, sp.ng)));  // keep it on ng's side
   }
-  sp.part = world.first_part[hit.geometry] + part;
+  sp.part = record.first_part + part;
   return sp;
 }
 

@@ -32,20 +32,25 @@ struct Instance {
   Vec3f tint = {1, 1, 1};  // multiplies the mesh's colour there
 };
 
+// A mesh as the shading sees it. Its positions are the ray scene's
+// (RayScene::positions), never here.
+struct WorldMesh {
+  Mesh mesh;                // normals at shutter open; a copy (Renderer::add_instanced_copy) holds only these
+  std::uint32_t shape = 0;  // the mesh with its triangles, parts, uvs and colours: itself, or a copy's original
+  std::vector<Vec3f> normals_close;  // normals at shutter close, empty unless it moves
+  std::uint32_t first_part = 0;      // the scene-wide id of its part 0
+  bool instanced = false;            // seen only through instances
+};
+
 struct World {
   RayScene rays;
-  // Indexed by RayScene geometry id; normals at shutter open. Positions are
-  // the ray scene's (RayScene::positions), never here; a copy
-  // (Renderer::add_instanced_copy) holds only its normals.
-  std::vector<Mesh> meshes;
-  std::vector<std::uint32_t> shape;               // per mesh: the mesh with its triangles, parts, uvs and colours
-  std::vector<std::vector<Vec3f>> normals_close;  // per mesh: normals at shutter close, empty unless it moves
-  std::vector<std::uint32_t> first_part;          // per mesh: the scene-wide id of its part 0
-  std::vector<bool> instanced;                    // per mesh: seen only through instances
-  std::vector<Instance> instances;                // where the instanced meshes are (Hit::instance)
-  std::vector<Material> materials;                // indexed by MeshPart::material
-  std::optional<Medium> medium;                   // the water, if any
-  Emitters emitters;                              // rebuilt at every commit (meshes move)
+  std::vector<WorldMesh> meshes;  // by RayScene geometry id
+  // The mesh with mesh `id`'s triangles, parts, uvs and colours.
+  const Mesh& shape_of(std::uint32_t id) const { return meshes[meshes[id].shape].mesh; }
+  std::vector<Instance> instances;  // where the instanced meshes are (Hit::instance)
+  std::vector<Material> materials;  // indexed by MeshPart::material
+  std::optional<Medium> medium;     // the water, if any
+  Emitters emitters;                // rebuilt at every commit (meshes move)
 
   explicit World(int threads) : rays(threads) {}
 };

@@ -99,7 +99,7 @@ void read_camera(JsonReader camera, Scene& scene) {
 
 std::optional<float> read_water(JsonReader water, Scene& scene) {
   std::optional<float> water_surface;
-  const std::string preset = water.choice("preset", "jerlov_I", kWaterPresets);
+  const std::string preset = water.choice("preset", kDefaultWater, kWaterPresets);
   render::Medium m = *water_preset(preset);
   m.absorption = water.vec3("absorption", m.absorption);
   m.scattering = water.vec3("scattering", m.scattering);
@@ -181,21 +181,13 @@ void read_sky(JsonReader sky, render::Sky& k) {
 }
 
 std::optional<render::Medium> water_preset(const std::string& name) {
-  // Absorption: pure water from Pope & Fry 1997 in linear-sRGB channels; the
-  // Jerlov types' diffuse attenuation Kd at 650 / 550 / 450 nm (red, green,
-  // blue), which for forward-scattering water is close to absorption.
-  // Scattering: Morel 1974 for pure water; for the Jerlov types an
-  // illustrative particle scattering that grows with turbidity (to be
-  // replaced by Solonenko & Mobley 2015's per-type values, which this
-  // repository does not hold).
-  render::Medium m;
-  if (name == "pure") m.absorption = {0.30f, 0.06f, 0.01f}, m.scattering = {0.002f, 0.002f, 0.002f};
-  else if (name == "jerlov_I") m.absorption = {0.36f, 0.063f, 0.019f}, m.scattering = {0.03f, 0.03f, 0.03f};
-  else if (name == "jerlov_III") m.absorption = {0.445f, 0.12f, 0.135f}, m.scattering = {0.2f, 0.2f, 0.2f};
-  else if (name == "coastal_1") m.absorption = {0.45f, 0.12f, 0.25f}, m.scattering = {0.4f, 0.4f, 0.4f};
-  else if (name == "coastal_9") m.absorption = {0.76f, 0.63f, 1.6f}, m.scattering = {1.5f, 1.5f, 1.5f};
-  else return std::nullopt;
-  return m;
+  for (const WaterPreset& p : kWaterTypes)
+    if (name == p.name) {
+      render::Medium m;
+      m.absorption = p.absorption, m.scattering = p.scattering;
+      return m;
+    }
+  return std::nullopt;
 }
 
 }  // namespace finray::app

@@ -126,7 +126,7 @@ inline bool denoise_has_samples(const Scene& scene) {
   return !scene.denoise || scene.settings.spp >= 2 || scene.denoise_neighbours > 0;
 }
 
-// The water presets: absorption and scattering in linear-sRGB channels (docs/scene-format.md).
+// The water preset of that name (kWaterTypes, app/scene_sections.h; docs/scene-format.md), or none.
 std::optional<render::Medium> water_preset(const std::string& name);
 
 // "png", "exr" or "both" (as the scene file and --format spell them).

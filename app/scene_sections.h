@@ -4,6 +4,7 @@
 // so an unknown key fails in the section it is in.
 #pragma once
 
+#include <array>
 #include <optional>
 
 #include "app/json_reader.h"
@@ -11,9 +12,35 @@
 
 namespace finray::app {
 
-// The floor's kinds and the water's presets, as scene files spell them.
+// The floor's kinds, as scene files spell them.
 inline constexpr Named<FloorKind> kFloorKinds[] = {{"sand", FloorKind::sand}, {"rock", FloorKind::rock}};
-inline constexpr const char* kWaterPresets[] = {"pure", "jerlov_I", "jerlov_III", "coastal_1", "coastal_9"};
+
+// The water's presets, as scene files spell them: absorption and scattering
+// per linear-sRGB channel (red, green, blue), 1/m. Absorption: pure water
+// from Pope & Fry 1997; the Jerlov types' diffuse attenuation Kd at 650 /
+// 550 / 450 nm, which for forward-scattering water is close to absorption.
+// Scattering: Morel 1974 for pure water; for the Jerlov types an
+// illustrative particle scattering that grows with turbidity (to be
+// replaced by Solonenko & Mobley 2015's per-type values, which this
+// repository does not hold).
+struct WaterPreset {
+  const char* name;
+  Vec3f absorption, scattering;
+};
+inline constexpr WaterPreset kWaterTypes[] = {
+    {"pure", {0.30f, 0.06f, 0.01f}, {0.002f, 0.002f, 0.002f}},
+    {"jerlov_I", {0.36f, 0.063f, 0.019f}, {0.03f, 0.03f, 0.03f}},
+    {"jerlov_III", {0.445f, 0.12f, 0.135f}, {0.2f, 0.2f, 0.2f}},
+    {"coastal_1", {0.45f, 0.12f, 0.25f}, {0.4f, 0.4f, 0.4f}},
+    {"coastal_9", {0.76f, 0.63f, 1.6f}, {1.5f, 1.5f, 1.5f}},
+};
+inline constexpr const char* kDefaultWater = "jerlov_I";  // a "water" section without a preset
+// Their names, for a reader's choice.
+inline constexpr auto kWaterPresets = [] {
+  std::array<const char*, std::size(kWaterTypes)> names{};
+  for (std::size_t i = 0; i < names.size(); ++i) names[i] = kWaterTypes[i].name;
+  return names;
+}();
 
 // "image": size, samples, filter, adaptive sampling, denoising, exposure.
 void read_image(JsonReader image, Scene& scene);

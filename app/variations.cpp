@@ -69,7 +69,7 @@ Variations read_variations(JsonReader r, const JsonDocument& doc, bool school, d
   v.speed = range("speed", 0, 100);
   v.school_size = range("school_size", 1, 100000);
   v.colour_spread = range("colour_spread", 0, 0.5);
-  v.water = r.choices("water", names_of(kWaterPresets, {"none"}));
+  v.water = r.choices("water", names_of(kWaterTypes, {"none"}));
   v.turbidity = range("turbidity", 0, 100);
   v.sun_elevation = range("sun_elevation", -90, 90);
   v.sun_azimuth = range("sun_azimuth", -360, 360);
@@ -130,7 +130,7 @@ JsonDocument shot_document(const JsonDocument& doc, const Variations& v, int sho
   }
   if (v.turbidity && root.contains("water")) {
     const double t = d.in(*v.turbidity);
-    const render::Medium m = *water_preset(root["water"].value("preset", "jerlov_I"));
+    const render::Medium m = *water_preset(root["water"].value("preset", kDefaultWater));
     root["water"]["scattering"] = {m.scattering.x * t, m.scattering.y * t, m.scattering.z * t};
     root["water"]["absorption"] = {m.absorption.x * t, m.absorption.y * t, m.absorption.z * t};
     drawn["turbidity"] = t;

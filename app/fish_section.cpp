@@ -86,16 +86,16 @@ void read_source(JsonReader& fish, FishDesc& f) {
       fish.fail(f.head && length(*f.head) == 0 ? "head" : "up", "a direction must not be zero");
   } else {
     f.species = fish.string("species", f.species);
-    if (f.species != "fin_box" && !fish::is_species(f.species)) {
+    if (f.species != fish::kFinBox && !fish::is_species(f.species)) {
       std::string names;
-      std::vector<std::string> all = {"fin_box"};
+      std::vector<std::string> all = {fish::kFinBox};
       for (const fish::SpeciesName& s : fish::kSpeciesNames) {
         names += std::string(names.empty() ? "" : ", ") + s.name;
         all.emplace_back(s.name);
       }
       const std::string best = nearest(f.species, all);
-      fish.fail("species", "no procedural species \"" + f.species + "\" (there are " + names + ", and fin_box)" +
-                               (best.empty() ? "" : "; did you mean \"" + best + "\"?"));
+      fish.fail("species", "no procedural species \"" + f.species + "\" (there are " + names + ", and " +
+                               fish::kFinBox + ")" + (best.empty() ? "" : "; did you mean \"" + best + "\"?"));
     }
   }
 }

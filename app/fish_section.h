@@ -29,7 +29,7 @@ struct FishDesc {
   // is an error there.
   ScenePlace place;
   std::string species =
-      "tuna";  // procedural species (fish/species_list.h) when no model is given, or "fin_box" (Figs. 4.2/4.3)
+      "tuna";  // procedural species (fish/species_list.h) when no model is given, or fish::kFinBox (Figs. 4.2/4.3)
   std::filesystem::path model;     // a glTF 2.0 file (.gltf or .glb) instead of a species
   std::optional<PhotoDesc> photo;  // a side photograph instead of a species or a model (fish/photo.h)
   std::string mesh;                // only this mesh or node of the model ("" = all)

@@ -178,7 +178,7 @@ SceneFish make_scene_fish(const FishDesc& desc) {
       throw SceneError(e.what());
     }
   } else if (desc.model.empty()) {
-    if (desc.species == "fin_box") {
+    if (desc.species == fish::kFinBox) {
       model = fish::make_fin_box(desc.length);
     } else {
       const fish::Species* species = fish::find_species(desc.species);

@@ -27,6 +27,10 @@ inline constexpr SpeciesName kSpeciesNames[] = {
     {"dolphin", "common bottlenose dolphin", "Tursiops truncatus", "dorsoventral (flukes)"},
 };
 
+// Not a species: the thesis' test model of Figs. 4.2 and 4.3, a box with a
+// fin (fish/fin_box.h), which a scene names as its fish.species too.
+inline constexpr const char* kFinBox = "fin_box";
+
 constexpr bool is_species(std::string_view name) {
   for (const SpeciesName& s : kSpeciesNames)
     if (name == s.name) return true;

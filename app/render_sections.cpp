@@ -21,7 +21,7 @@ constexpr Named<render::Projection> kProjections[] = {{"perspective", render::Pr
 CameraKey read_camera_key(JsonReader key, const render::Camera& c, const std::vector<CameraKey>& earlier) {
   CameraKey k;
   if (!key.has("time")) key.fail("", "a camera key needs a \"time\" (seconds)");
-  k.time = key.number("time", 0, 0, 1e6);
+  k.time = key.number("time", k.time, 0, 1e6);
   if (!earlier.empty() && k.time <= earlier.back().time) key.fail("time", "camera keys must be in increasing time");
   k.position = key.vec3("position", c.position);
   k.look_at = key.vec3("look_at", c.look_at);
@@ -41,17 +41,17 @@ void read_image(JsonReader image, Scene& scene) {
   s.spp = image.integer("spp", s.spp, 1, 1 << 20);
   s.max_depth = image.integer("max_depth", s.max_depth, 0, 64);
   scene.exposure = float(image.number("exposure", scene.exposure, -20, 20));
-  s.filter = image.choice("filter", render::PixelFilter::gaussian, kPixelFilters);
-  s.clamp_indirect = float(image.number("clamp_indirect", 0, 0, 1e6));
-  s.adaptive.noise_threshold = float(image.number("noise_threshold", 0, 0, 1));
+  s.filter = image.choice("filter", s.filter, kPixelFilters);
+  s.clamp_indirect = float(image.number("clamp_indirect", s.clamp_indirect, 0, 1e6));
+  s.adaptive.noise_threshold = float(image.number("noise_threshold", s.adaptive.noise_threshold, 0, 1));
   s.adaptive.min_spp = image.integer("min_spp", s.adaptive.min_spp, 1, 1 << 20);
   if (image.has("min_spp") && s.adaptive.min_spp > s.spp) image.fail("min_spp", "\"min_spp\" is more than \"spp\"");
-  scene.denoise = image.boolean("denoise", false);
-  scene.denoise_neighbours = image.integer("denoise_neighbours", 0, 0, 8);
+  scene.denoise = image.boolean("denoise", scene.denoise);
+  scene.denoise_neighbours = image.integer("denoise_neighbours", scene.denoise_neighbours, 0, 8);
   if (scene.denoise_neighbours > 0 && !scene.denoise)
     image.fail("denoise_neighbours", "\"denoise_neighbours\" pools samples for the denoiser: give \"denoise\": true");
   if (!denoise_has_samples(scene)) image.fail("denoise", kDenoiseNeedsSamples);
-  s.light_sampling = image.choice("light_sampling", render::LightSampling::mis, kLightSamplings);
+  s.light_sampling = image.choice("light_sampling", s.light_sampling, kLightSamplings);
   image.finish();
   // Adaptive sampling judges noise as the picture will show it: the darkest
   // level it judges relatively is 2 % of white after the exposure.
@@ -61,9 +61,9 @@ void read_image(JsonReader image, Scene& scene) {
 void read_output(JsonReader output, Scene& scene) {
   scene.output_dir = output.path("dir", "out/" + scene.path.stem().string());
   scene.format = output.choice("format", OutputFormat::png, kOutputFormats);
-  scene.png_bits = output.integer("png_bits", 8, 8, 16);
+  scene.png_bits = output.integer("png_bits", scene.png_bits, 8, 16);
   if (scene.png_bits != 8 && scene.png_bits != 16) output.fail("png_bits", "PNG frames are 8 or 16 bit");
-  scene.labels = output.boolean("labels", false);
+  scene.labels = output.boolean("labels", scene.labels);
   if (scene.labels && scene.format == OutputFormat::png)
     output.fail("labels", "the labels are layers of the EXR frames: give \"format\": \"exr\" or \"both\"");
   output.finish();
@@ -75,19 +75,19 @@ void read_camera(JsonReader camera, Scene& scene) {
   c.look_at = camera.vec3("look_at", c.look_at);
   c.up = camera.vec3("up", c.up);
   c.fov_deg = float(camera.number("fov", c.fov_deg, 0.1, 179));
-  scene.camera_follows = camera.boolean("follow", false);
-  scene.camera_on_school = camera.boolean("on_school", false);
-  scene.camera_frames = camera.boolean("frame", false);
-  c.projection = camera.choice("projection", render::Projection::perspective, kProjections);
+  scene.camera_follows = camera.boolean("follow", scene.camera_follows);
+  scene.camera_on_school = camera.boolean("on_school", scene.camera_on_school);
+  scene.camera_frames = camera.boolean("frame", scene.camera_frames);
+  c.projection = camera.choice("projection", c.projection, kProjections);
   c.ortho_height = float(camera.number("height", c.ortho_height, 1e-4, 1e4));
-  c.aperture_radius = float(camera.number("aperture_radius", 0, 0, 10));
-  c.focus_distance = float(camera.number("focus_distance", 0, 0, 1e5));
+  c.aperture_radius = float(camera.number("aperture_radius", c.aperture_radius, 0, 10));
+  c.focus_distance = float(camera.number("focus_distance", c.focus_distance, 0, 1e5));
   // A perspective key from a file that the orthographic one extends is superseded, not an error.
   if (c.projection == render::Projection::orthographic)
     for (const char* key : {"fov", "aperture_radius", "focus_distance"})
       if (camera.has(key) && camera.file_of(key) <= camera.file_of("projection"))
         camera.fail(key, std::string("an orthographic camera has no \"") + key + "\": give its \"height\"");
-  scene.shutter = float(camera.number("shutter", 0, 0, 1));
+  scene.shutter = float(camera.number("shutter", scene.shutter, 0, 1));
   for (JsonReader key : camera.objects("keys")) scene.camera_keys.push_back(read_camera_key(key, c, scene.camera_keys));
   if (scene.camera_frames && !scene.camera_keys.empty())
     camera.fail("frame",

@@ -11,7 +11,7 @@ AxisMove read_move(JsonReader move, int n) {
   if (!move.has("point") || !move.has("offset")) move.fail("", "a move needs a \"point\" and an \"offset\"");
   m.point = move.integer("point", 0, 0, n - 1);
   m.offset = move.vec3("offset", {});
-  m.preserve = move.boolean("preserve", false);
+  m.preserve = move.boolean("preserve", m.preserve);
   m.steps = move.integer("steps", -1, -1, n);
   if (move.has("steps") && !m.preserve)
     move.fail("steps", "\"steps\" are steps of distance preservation: give \"preserve\": true");
@@ -23,11 +23,11 @@ AxisMove read_move(JsonReader move, int n) {
 
 HelperDesc read_helpers(JsonReader helpers) {
   HelperDesc h;
-  h.control_points = helpers.boolean("control_points", false);
-  h.rest_control_points = helpers.boolean("rest_control_points", false);
-  h.control_polygon = helpers.boolean("control_polygon", false);
-  h.control_curve = helpers.boolean("control_curve", false);
-  h.sub_axes = helpers.boolean("sub_axes", false);
+  h.control_points = helpers.boolean("control_points", h.control_points);
+  h.rest_control_points = helpers.boolean("rest_control_points", h.rest_control_points);
+  h.control_polygon = helpers.boolean("control_polygon", h.control_polygon);
+  h.control_curve = helpers.boolean("control_curve", h.control_curve);
+  h.sub_axes = helpers.boolean("sub_axes", h.sub_axes);
   if (helpers.has("bound_vertex")) h.bound_vertex = std::uint32_t(helpers.integer("bound_vertex", 0, 0));
   h.fin_vertices = helpers.strings("fin_vertices");
   h.fin_outlines = helpers.strings("fin_outlines");
@@ -56,7 +56,7 @@ Figure read_figure(JsonReader figure, const JsonDocument& doc, const Scene& scen
           read_scene(overlay(doc, "/figure/panels/" + std::to_string(k) + "/scene", "figure")));
     }
     p.frame = panel.integer("frame", 0, 0, p.scene->frame_count - 1);
-    p.rest = panel.boolean("rest", false);
+    p.rest = panel.boolean("rest", p.rest);
     if (panel.has("move")) p.move = read_move(panel.object("move"), p.scene->fish.rig.control_points);
     if (p.rest && p.move) panel.fail("move", "a panel is either at \"rest\" or has a \"move\", not both");
     panel.finish();

@@ -173,8 +173,8 @@ void read_gait(JsonReader& gait, swim::RigSpec& rig) {
   } else if (frequency_file >= 0) w.frequency = frequency;
   else if (mode_file >= 0)
     w.frequency = swim::frequency_for_speed(g, swim.speed = 1.0);  // a mode alone cruises at 1 body length/s
-  rig.recoil = gait.boolean("recoil", false);
-  swim.travel = gait.boolean("travel", false);
+  rig.recoil = gait.boolean("recoil", rig.recoil);
+  swim.travel = gait.boolean("travel", swim.travel);
 }
 
 // fish.gait.changes: changes of speed or mode during the shot, each from the gait before it.
@@ -210,7 +210,7 @@ void read_changes(JsonReader& gait, swim::Swim& swim) {
 void read_path(JsonReader& fish, swim::RigSpec& rig) {
   JsonReader path = fish.object("path");
   for (Vec3f p : path.vec3_list("points")) rig.path.push_back(to_double(p));
-  rig.path_closed = path.boolean("closed", false);
+  rig.path_closed = path.boolean("closed", rig.path_closed);
   if (rig.path.size() < (rig.path_closed ? 3u : 2u))
     path.fail("points", std::string("a") + (rig.path_closed ? " closed" : "n open") + " path needs at least " +
                             (rig.path_closed ? "3" : "2") + " points");
@@ -350,7 +350,7 @@ FishDesc read_fish(JsonReader fish, double frame_rate) {
   JsonReader fins = fish.object("fins");
   f.fin_source = fins.choice("find", FinSource::model, kFinSources);
   for (JsonReader region : fins.objects("regions")) f.fin_regions.push_back(read_fin_region(region));
-  f.highlight_fins = fins.boolean("highlight", false);
+  f.highlight_fins = fins.boolean("highlight", f.highlight_fins);
   f.rig.fin_spacing = fins.choice("spacing", swim::FinSpacing::clustered, kFinSpacings);
   fins.finish();
   fish.finish();

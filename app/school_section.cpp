@@ -47,11 +47,11 @@ swim::SchoolObstacle read_obstacle(JsonReader o, std::optional<FishDesc>& fish, 
   if (o.has("position")) ob.path = {vec3d(o, "position", {})};
   for (Vec3f p : o.vec3_list("path")) ob.path.push_back(to_double(p));
   if (o.has("path") && ob.path.size() < 2) o.fail("path", "a path needs at least 2 points");
-  ob.closed = o.boolean("closed", false);
+  ob.closed = o.boolean("closed", ob.closed);
   ob.speed = o.number("speed", 0, 0, 1000);
   if (o.has("path") && !(ob.speed > 0)) o.fail("speed", "an obstacle on a path needs a \"speed\" (metres per second)");
   ob.radius = o.number("radius", ob.radius, 1e-3, 1000);
-  ob.predator = o.boolean("predator", false);
+  ob.predator = o.boolean("predator", ob.predator);
   if (o.has("fish")) {  // drawn as this fish, swimming the obstacle's path
     if (!o.has("path")) o.fail("fish", "a fish drawn for an obstacle needs the obstacle to have a \"path\"");
     check_unplaced(o.object("fish"));

@@ -368,7 +368,7 @@ struct TracedFrame {
 };
 
 // The frames a shot's frames are denoised with: each frame's own and its
-// `reach` neighbours each side within the shot (DenoiseSettings' pool),
+// `reach` neighbours each side within the shot (image.denoise_neighbours),
 // each traced once, in order, and let go when no frame to come needs it.
 // A frame's pool depends on the shot alone, never on which frames this
 // process writes.

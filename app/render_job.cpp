@@ -374,11 +374,11 @@ struct TracedFrame {
 // process writes.
 class ShotTraces {
  public:
-  ShotTraces(const Scene& scene, FrameRenderer& renderer, const FrameLabeller* labeller, std::span<const int> labelled)
+  ShotTraces(const Scene& scene, FrameRenderer& renderer, const FrameLabeller* labeller, std::span<const int> written)
       : scene_(scene),
         renderer_(renderer),
         labeller_(labeller),
-        labelled_(labelled.begin(), labelled.end()),
+        written_(written.begin(), written.end()),
         reach_(scene.denoise ? scene.denoise_neighbours : 0) {}
 
   int first(int frame) const { return std::max(frame - reach_, 0); }
@@ -417,12 +417,15 @@ class ShotTraces {
     report.deform_ms += part.deform_ms, report.bvh_ms += part.bvh_ms, report.render_ms += part.render_ms;
     report.stats.add(part.stats);
     const auto t = std::chrono::steady_clock::now();
-    const bool labelled = labeller_ && labelled_.contains(g);
+    // A frame traced only as a neighbour needs only what it sees; one this
+    // process writes, where its points are in its neighbours (and, labelled,
+    // in the frames before and after it).
+    const bool written = written_.contains(g), labelled = labeller_ && written;
     std::vector<int> others;
-    for (int h = first(g); h <= last(g); ++h)
+    for (int h = first(g); h <= last(g) && written; ++h)
       if (h != g) others.push_back(h);
     if (labelled) others.push_back(g - 1), others.push_back(g + 1);
-    if (!others.empty()) traced.sight = renderer_.sight(request, others);
+    if (reach_ > 0 || labelled) traced.sight = renderer_.sight(request, others);
     if (labelled) {
       const FrameTruth truth = renderer_.truth(request, traced.sight);
       traced.label_channels = label_channels(truth);
@@ -435,7 +438,7 @@ class ShotTraces {
   const Scene& scene_;
   FrameRenderer& renderer_;
   const FrameLabeller* labeller_;
-  std::set<int> labelled_;
+  std::set<int> written_;  // the frames this process writes
   int reach_;
   std::map<int, TracedFrame> traced_;
 };

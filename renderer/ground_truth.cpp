@@ -60,7 +60,6 @@ std::vector<PixelThen> Renderer::follow(std::span<const SurfaceSeen> seen, const
     throw std::invalid_argument("follow: the surfaces seen are not of the settings' size");
   const CameraRays from(now, settings), to(then.camera, settings);
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-  const Vec3f forward_then = normalize(then.camera.look_at - then.camera.position);
   const bool parallel_then = then.camera.projection == Projection::orthographic;
   std::vector<PixelThen> out(seen.size(), PixelThen{{kNaN, kNaN}, {kNaN, kNaN}, kNaN});
   tbb::parallel_for(0, h, [&](int y) {
@@ -88,7 +87,7 @@ std::vector<PixelThen> Renderer::follow(std::span<const SurfaceSeen> seen, const
           q = (s.instance < then.placements.size() ? then.placements[s.instance] : open).point(q);
         }
         a = from.project(p, w, h), b = to.project(q, w, h);
-        distance = parallel_then ? dot(q - then.camera.position, forward_then) : length(q - then.camera.position);
+        distance = parallel_then ? dot(q - then.camera.position, to.forward()) : length(q - then.camera.position);
       }
       if (a) out[i].now = *a;
       if (a && b) out[i].then = *b, out[i].distance = distance;

@@ -43,20 +43,22 @@ BoxLight box_light(const Image& light) {
   return box;
 }
 
-// One frame as the pool reads it: its smooth light and the 3 x 3 means of it.
+// One frame as the pool reads it: its smooth light's 3 x 3 means, and,
+// when `with_sharp` (a pixel of the pooled frame may hold one sample), its
+// sharp light and the 3 x 3 means of that.
 struct PoolFrame {
   const FrameSamples* samples;
   BoxLight box;
-
   Image sharp;
   BoxLight sharp_box;
 
-  explicit PoolFrame(const FrameSamples& s) : samples(&s) {
+  PoolFrame(const FrameSamples& s, bool with_sharp) : samples(&s) {
     const RenderedFrame& f = *s.frame;
     if (f.layers.alpha.empty() || f.split.smooth.pixels.size() != f.image.pixels.size() ||
         s.seen.size() != f.image.pixels.size())
       throw std::invalid_argument("pool_samples: a frame lacks its layers, its light split or what it sees");
     box = box_light(f.split.smooth);
+    if (!with_sharp) return;
     sharp = f.image;
     for (std::size_t i = 0; i < sharp.pixels.size(); ++i) sharp.pixels[i] -= f.split.smooth.pixels[i];
     sharp_box = box_light(sharp);
@@ -148,14 +150,18 @@ void fill_single_samples(std::vector<Vec3f>& sample_variance, const std::vector<
 
 RenderedFrame pool_samples(const FrameSamples& now, std::span<const NeighbourSamples> neighbours, int spp,
                            const PoolSettings& settings, PoolStats* stats) {
-  const PoolFrame here(now);
+  // Only a pixel of one sample takes its sharp light's spread from the pool.
+  const std::vector<float>& counts = now.frame->layers.samples;
+  const bool with_sharp =
+      counts.empty() ? spp < 2 : std::any_of(counts.begin(), counts.end(), [](float n) { return n < 2; });
+  const PoolFrame here(now, with_sharp);
   std::vector<PoolFrame> around;
   around.reserve(neighbours.size());
   for (const NeighbourSamples& n : neighbours) {
     if (n.points.size() != now.seen.size() || n.samples.frame->image.width != now.frame->image.width ||
         n.samples.frame->image.height != now.frame->image.height)
       throw std::invalid_argument("pool_samples: a neighbouring frame is not of the frame's size");
-    around.emplace_back(n.samples);
+    around.emplace_back(n.samples, with_sharp);
   }
   const int w = now.frame->image.width, h = now.frame->image.height;
   const std::size_t pixels = std::size_t(w) * std::size_t(h);
@@ -171,8 +177,9 @@ RenderedFrame pool_samples(const FrameSamples& now, std::span<const NeighbourSam
       Sums light;
       FeatureSums features;
       light.add(here.smooth().pixels[i], here.smooth_variance().pixels[i], n_here);
+      const bool single = with_sharp && n_here < 2;
       Sums sharp;
-      sharp.add(here.sharp.pixels[i], now.frame->split.sharp_variance.pixels[i], n_here);
+      if (single) sharp.add(here.sharp.pixels[i], now.frame->split.sharp_variance.pixels[i], n_here);
       features.add(now.frame->layers, i, n_here);
       for (std::size_t k = 0; k < around.size(); ++k) {
         const PixelThen& point = neighbours[k].points[i];
@@ -184,17 +191,17 @@ RenderedFrame pool_samples(const FrameSamples& now, std::span<const NeighbourSam
         const float n_then = then.samples_at(j, spp);
         if (!same_surface(here, i, n_here, then, j, n_then, point.distance, settings)) continue;
         features.add(then.samples->frame->layers, j, n_then);
-        if (light_agrees(here.sharp_box, i, then.sharp_box, j, settings))
+        if (single && light_agrees(here.sharp_box, i, then.sharp_box, j, settings))
           sharp.add(then.sharp.pixels[j], then.samples->frame->split.sharp_variance.pixels[j], n_then);
         if (!light_agrees(here.box, i, then.box, j, settings)) continue;
         light.add(then.smooth().pixels[j], then.smooth_variance().pixels[j], n_then);
         taken[std::size_t(y)] += 1;
       }
       features.store(out.layers, i);
-      if (n_here < 2 && sharp.n >= 2)  // its own mean, its spread from the pool's agreeing samples
+      if (single && sharp.n >= 2)  // its own mean, its spread from the pool's agreeing samples
         out.split.sharp_variance.pixels[i] = sample_spread(sharp) / n_here;
       const Vec3f mean = light.sum / light.n;
-      sample_variance[i] = light.n >= 2 ? sample_spread(light) : Vec3f{};
+      sample_variance[i] = light.n >= 2 ? sample_spread(light) : Vec3f{};  // none yet: fill_single_samples
       out.image.pixels[i] += mean - out.split.smooth.pixels[i];
       out.split.smooth.pixels[i] = mean;
       out.split.smooth_variance.pixels[i] = sample_variance[i] / light.n;

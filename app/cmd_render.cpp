@@ -248,11 +248,13 @@ std::optional<std::string> cost_warning(const Scene& scene, std::size_t frames) 
     else std::snprintf(d, sizeof d, "%.0f hours", seconds / 3600);
     return std::string(d);
   };
-  char text[320];
+  // Adaptive sampling may stop pixels early: spp is then what they may take.
+  const char* may = s.adaptive.noise_threshold > 0 ? "up to " : "";
+  char text[340];
   std::snprintf(text, sizeof text,
-                "%dx%d at %d spp is %.3g camera paths a frame: %s or more a frame, %s or more for the %zu frame(s), at "
-                "the 20 million a second a fast CPU traces (fewer --spp, or --noise-threshold, cost less)",
-                s.width, s.height, s.spp, per_frame, duration(frame_s).c_str(),
+                "%dx%d at %d spp is %s%.3g camera paths a frame: %s%s or more a frame, %s%s or more for the %zu "
+                "frame(s), at the 20 million a second a fast CPU traces (fewer --spp, or --noise-threshold, cost less)",
+                s.width, s.height, s.spp, may, per_frame, may, duration(frame_s).c_str(), may,
                 duration(frame_s * double(frames)).c_str(), frames);
   return text;
 }

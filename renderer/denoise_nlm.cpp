@@ -1,17 +1,9 @@
 // Non-local means (denoise_nlm.h).
 #include "renderer/denoise_nlm.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <cmath>
-#include <map>
-#include <memory>
-#include <numeric>
-#include <stdexcept>
 #include <vector>
 
 #include "renderer/denoise_numerics.h"

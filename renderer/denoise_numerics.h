@@ -8,13 +8,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <array>
 #include <bit>
 #include <cmath>
-#include <map>
-#include <memory>
-#include <numeric>
-#include <stdexcept>
 #include <vector>
 
 #include "renderer/image.h"

@@ -5,14 +5,11 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <array>
-#include <bit>
 #include <cmath>
 #include <map>
 #include <memory>
 #include <numeric>
 #include <optional>
-#include <stdexcept>
 #include <vector>
 
 #include "renderer/denoise_numerics.h"

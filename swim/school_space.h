@@ -3,6 +3,9 @@
 // closest points of two segments (the capsules' contacts).
 #pragma once
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>

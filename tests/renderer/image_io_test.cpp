@@ -1,6 +1,7 @@
 #include "renderer/image_io.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <set>
@@ -12,9 +13,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A folder of the test's own: ctest runs each test in its own process, side
+// by side, so the name holds the process id (gtest's random seed is the
+// same in every one).
 struct TempDir {
-  fs::path path = fs::temp_directory_path() /
-                  ("finray_io_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  fs::path path = fs::temp_directory_path() / ("finray_io_test_" + std::to_string(::getpid()) + "_" +
+                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
   TempDir() { fs::create_directories(path); }
   ~TempDir() { fs::remove_all(path); }
 };
@@ -140,7 +144,7 @@ TEST(ImageIo, ALargeImageIsReadDownToTheSizeAsked) {
   EXPECT_NEAR(alpha->at(7, 7).x, 1.0f, 1e-6f);
   // A factor that straddles black and white averages them in linear light: 0.5, not sRGB's 0.21.
   const Image halves = read_image(file, false, nullptr, nullptr, 2250);  // factor 4
-  EXPECT_NEAR(halves.at(1, 0).x, 0.5f, 1e-3f);  // columns 4-7: two white, two black
+  EXPECT_NEAR(halves.at(1, 0).x, 0.5f, 1e-3f);                           // columns 4-7: two white, two black
   // Under the size asked, it is read whole, as it always was.
   EXPECT_EQ(read_image(file, false, nullptr, nullptr, 9000).width, 9000);
   std::filesystem::remove(file);

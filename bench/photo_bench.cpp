@@ -3,7 +3,7 @@
 // the baseline measured beside it, the work any tool pays before its own.
 #include <benchmark/benchmark.h>
 
-#include "app/photo_source.h"
+#include "app/scene/photo_source.h"
 
 namespace {
 

@@ -10,8 +10,8 @@
 #include <fstream>
 #include <string>
 
-#include "app/scene_fish.h"
-#include "app/track_file.h"
+#include "app/shot/scene_fish.h"
+#include "app/scene/track_file.h"
 #include "swim/track.h"
 
 namespace {

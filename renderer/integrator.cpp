@@ -24,14 +24,6 @@ constexpr float kBounceConeSpread = 0.2f;
 // Russian roulette starts after this many bounces (docs/performance.md, "Under water").
 constexpr int kRouletteFromDepth = 5;
 
-// Uniform direction in the sun's cone.
-Vec3f sample_cone(const SunCone& sun, Vec2f u) {
-  const float cos_t = lerp(1.0f, sun.cos_max, u.x);
-  const float sin_t = std::sqrt(std::max(0.0f, 1 - cos_t * cos_t));
-  const float phi = 2 * kPi * u.y;
-  return normalize(sun.tangent * (sin_t * std::cos(phi)) + sun.bitangent * (sin_t * std::sin(phi)) + sun.axis * cos_t);
-}
-
 float power_heuristic(float pdf_a, float pdf_b) {
   const float a = pdf_a * pdf_a, b = pdf_b * pdf_b;
   return a + b > 0 ? a / (a + b) : 0;
@@ -232,7 +224,6 @@ class PathTracer {
     return share;
   }
   Vec3f emitter_light(const Vertex& v, float time, bool past_clear);
-  float emitter_pdf(const Hit& hit, Vec3f dir) const;
   // Next-event estimation at a vertex: one sample of each sun and of the
   // environment (unless they are estimated along the camera ray: `on_line`),
   // and of the emissive triangles.
@@ -279,52 +270,26 @@ class PathTracer {
   const Vec3f* guide_ = nullptr;  // toward it
 };
 
-// One emissive triangle chosen by power, a uniform point on it (Turk 1990's
-// square-root map); its solid-angle density is P(triangle) / area * d^2 / |cos|.
+// One point of the emissive triangles (sample_emitter), its light and its
+// MIS weight against the BSDF's or the phase function's sampling.
 Vec3f PathTracer::emitter_light(const Vertex& v, float time, bool past_clear) {
-  const Emitters& e = world_.emitters;
   const float u = sampler_.next();
   const Vec2f uv = sampler_.next2();
-  const auto it = std::upper_bound(e.cdf.begin(), e.cdf.end(), u);
-  const std::size_t i =
-      std::min(e.triangles.size() - 1, std::size_t(std::max<std::ptrdiff_t>(0, it - e.cdf.begin() - 1)));
-  const Emitters::Triangle& tri = e.triangles[i];
-  const Mesh& mesh = world_.meshes[tri.geometry].mesh;
-  const std::uint32_t* idx = &mesh.indices[3 * std::size_t(tri.primitive)];
-  const std::span<const Vec3f> p = world_.rays.positions(tri.geometry);
-  const Vec3f a = p[idx[0]], b = p[idx[1]], c = p[idx[2]];
-  const float r = std::sqrt(uv.x);
-  const Vec3f q = a * (1 - r) + b * (r * (1 - uv.y)) + c * (r * uv.y);
-  const Vec3f origin = v.origin_toward(normalize(q - v.p()));
-  const Vec3f to = q - origin;
+  const EmitterPoint point = sample_emitter(world_, u, uv);
+  const Vec3f origin = v.origin_toward(normalize(point.p - v.p()));
+  const Vec3f to = point.p - origin;
   const float d2 = dot(to, to), d = std::sqrt(d2);
   if (!(d > 0)) return {};
   const Vec3f wi = to / d;
-  const float cos_light = std::abs(dot(normalize(cross(b - a, c - a)), wi));
+  const float cos_light = std::abs(dot(point.normal, wi));
   if (!(cos_light > 0)) return {};
-  const float pdf = e.probability(i) / tri.area * d2 / cos_light;
+  const float pdf = world_.emitters.density(point.triangle) * d2 / cos_light;
   const auto [f, scatter_pdf, sharp] = v.value(wi);
   if (max_component(f) <= 0 || !(pdf > 0)) return {};
   ++rays_;
   if (world_.rays.occluded(origin, wi, 0.0f, d * (1 - 1e-4f), time, past_clear)) return {};
   const Vec3f tr = medium_ ? transmittance(*medium_, length_in_medium(*medium_, origin, wi, d)) : Vec3f{1, 1, 1};
-  const Material& m = world_.materials[mesh.parts[mesh.triangle_part[tri.primitive]].material];
-  Vec3f emission = m.emission;
-  if (m.emission_texture && !mesh.uvs.empty())  // at the point's barycentrics
-    emission *= m.emission_texture->sample(interpolate_uv(mesh, tri.primitive, r * (1 - uv.y), r * uv.y));
-  return f * tr * emission * (nee_weight(pdf, scatter_pdf) / pdf);
-}
-
-// The solid-angle density with which emitter_light would have chosen the
-// point `hit` of an emissive triangle, reached along the unit direction dir.
-float PathTracer::emitter_pdf(const Hit& hit, Vec3f dir) const {
-  const Emitters& e = world_.emitters;
-  const std::vector<std::int32_t>& index = e.index[hit.geometry];
-  if (index.empty() || index[hit.primitive] < 0) return 0;
-  const std::size_t i = std::size_t(index[hit.primitive]);
-  const float cos_light = std::abs(dot(normalize(hit.ng), dir));
-  const float d = hit.t;
-  return cos_light > 0 ? e.probability(i) / e.triangles[i].area * d * d / cos_light : 0.0f;
+  return f * tr * emission_at(world_, point) * (nee_weight(pdf, scatter_pdf) / pdf);
 }
 
 // A clear refracting body (an eye's cornea) is seen through: its distance
@@ -576,9 +541,10 @@ bool PathTracer::segment_end(Path& path, const Hit* hit, const SurfacePoint& sp,
   // An emitter met by the path: weighted against the chance that next-event
   // estimation would have found it.
   if (max_component(sp.emission) > 0)
-    light.add(path.throughput * sp.emission *
-                  escape_weight(path.after_vertex, path.scatter_pdf, [&] { return emitter_pdf(*hit, path.ray.dir); }),
-              path.depth);
+    light.add(
+        path.throughput * sp.emission *
+            escape_weight(path.after_vertex, path.scatter_pdf, [&] { return emitter_pdf(world_, *hit, path.ray.dir); }),
+        path.depth);
   if (path.depth >= settings_.max_depth) return false;
   const bool wet = medium_ && guide_ && medium_->region.contains(sp.p);
   const Vertex v =
@@ -625,20 +591,6 @@ PathTracer::Light PathTracer::walk(Path path, FirstSurface* first, bool split, c
 }
 
 }  // namespace
-
-PreparedLights prepare_lights(const Lights& lights, const std::optional<Medium>& water) {
-  // Below a water surface the sky is seen through it.
-  const bool under_water = water && std::isfinite(water->region.hi.y);
-  PreparedLights out{{}, EnvironmentLight(lights.sky, lights.environment, under_water)};
-  for (const Sun& sun : lights.suns) {
-    const float cos_max = std::cos(0.5f * radians(sun.angular_diameter_deg));
-    SunCone cone{normalize(sun.direction), {}, {}, cos_max, 2 * kPi * (1 - cos_max), sun.irradiance, std::nullopt};
-    make_basis(cone.axis, cone.tangent, cone.bitangent);
-    if (sun.caustics) cone.caustics.emplace(*sun.caustics, cone.axis, lights.time);
-    out.suns.push_back(std::move(cone));
-  }
-  return out;
-}
 
 Vec3f trace_path(const World& world, const PreparedLights& lights, const Ray& ray, const RenderSettings& settings,
                  Sampler& sampler, std::uint64_t& rays, FirstSurface* first, const KnownHit* known, Vec3f* smooth) {

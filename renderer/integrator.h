@@ -8,29 +8,11 @@
 #include <optional>
 #include <vector>
 
-#include "renderer/caustics.h"
-#include "renderer/environment.h"
+#include "renderer/lights.h"
 #include "renderer/sampler.h"
 #include "renderer/world.h"
 
 namespace finray::render {
-
-// A sun as the path loop samples it, worked out once per frame.
-struct SunCone {
-  Vec3f axis;                // unit direction toward the sun
-  Vec3f tangent, bitangent;  // completing an orthonormal basis with the axis
-  float cos_max;             // cosine of the sun's angular radius
-  float solid_angle;         // steradians
-  Vec3f irradiance;          // W/m^2 per channel
-  std::optional<CausticPattern> caustics;
-};
-
-struct PreparedLights {
-  std::vector<SunCone> suns;
-  EnvironmentLight environment;
-};
-// `water`: the scene's medium; a camera under its surface sees the sky through it.
-PreparedLights prepare_lights(const Lights& lights, const std::optional<Medium>& water);
 
 struct Ray {
   Vec3f origin;
@@ -60,39 +42,6 @@ struct FirstSurface {
 struct KnownHit {
   const Hit* hit = nullptr;  // null: the ray meets nothing
 };
-
-// Light arriving from a sun along a direction within its disc, at p.
-inline Vec3f sun_radiance(const SunCone& sun, Vec3f p) {
-  const float c = sun.caustics ? sun.caustics->at(p) : 1.0f;
-  return sun.irradiance * (c / sun.solid_angle);
-}
-
-// Light by where it comes from.
-struct LightParts {
-  Vec3f lights;       // the suns and the emissive triangles
-  Vec3f environment;  // the sky or its map
-  Vec3f sum() const { return lights + environment; }
-};
-
-// What the environment and the suns' discs send along a ray from `origin`
-// that meets nothing. Each light's share is multiplied by weight(light_pdf),
-// its MIS weight given a function that returns the density with which light
-// sampling would have found it; the environment's only when `sampled`, when
-// next-event estimation samples it.
-// `suns` false leaves the suns' discs out (their light along this ray was
-// estimated another way).
-template <class Weight>
-LightParts escaped_light(const PreparedLights& lights, Vec3f origin, Vec3f dir, bool sampled, Weight weight,
-                         bool suns = true) {
-  const EnvironmentLight& env = lights.environment;
-  LightParts out{{}, env.radiance(dir)};
-  if (sampled) out.environment *= weight([&] { return env.pdf(dir); });
-  if (suns)
-    for (const SunCone& sun : lights.suns)
-      if (dot(dir, sun.axis) >= sun.cos_max)
-        out.lights += sun_radiance(sun, origin) * weight([&] { return 1 / sun.solid_angle; });
-  return out;
-}
 
 // The path tracer itself: trace_radiance's long way.
 Vec3f trace_path(const World& world, const PreparedLights& lights, const Ray& ray, const RenderSettings& settings,

@@ -87,7 +87,7 @@ class RayScene {
   // positions then, instead of refitting the last build: a BVH refitted
   // from another frame's build can send a rare ray to another triangle, so
   // a shot that must not depend on where a process started builds at fixed
-  // frames (app/render_job.cpp).
+  // frames (app/jobs/render_job.cpp).
   void rebuild_deformable();
   // A mesh's positions at shutter open, as the rays see them (in its own
   // space for an instanced mesh); valid while the scene lives. `geometry` must be an id it gave.

@@ -98,7 +98,7 @@ struct Cancelled : std::runtime_error {
 class Renderer {
  public:
   // threads = 0: every core. Otherwise the caller limits oneTBB's parallelism
-  // (see app/render_job.cpp); Embree's BVH builder gets the same count.
+  // (see app/jobs/render_job.cpp); Embree's BVH builder gets the same count.
   explicit Renderer(int threads = 0);
 
   void set_materials(std::vector<Material> materials);

@@ -24,6 +24,8 @@ struct Emitters {
   std::vector<std::vector<std::int32_t>> index;
   // The probability of choosing triangle i.
   float probability(std::size_t i) const { return cdf[i + 1] - cdf[i]; }
+  // Its density by area: the probability of a point of triangle i per square metre.
+  float density(std::size_t i) const { return probability(i) / triangles[i].area; }
 };
 
 // One appearance of an instanced mesh (Renderer::set_instances).
@@ -58,5 +60,23 @@ struct World {
 // The emissive triangles of the world's meshes as they are now, but for the
 // instanced ones (they are not sampled as lights).
 Emitters make_emitters(const World& world);
+
+// A point drawn on the emissive triangles, for next-event estimation.
+struct EmitterPoint {
+  std::size_t triangle = 0;  // in Emitters::triangles
+  Vec3f p;                   // the point
+  Vec3f normal;              // its triangle's unit geometric normal
+  Vec2f barycentrics;        // the weights of the triangle's second and third vertices
+};
+// One emissive triangle chosen by power with `u`, a uniform point on it from
+// `uv` (Turk 1990's square-root map). The world must have emitters.
+EmitterPoint sample_emitter(const World& world, float u, Vec2f uv);
+// The radiance the point emits: its material's emission, times the emission
+// texture there.
+Vec3f emission_at(const World& world, const EmitterPoint& point);
+// The solid-angle density with which sample_emitter would have chosen the
+// point `hit` of an emissive triangle, reached along the unit direction
+// `dir`; 0 where `hit` is not on one.
+float emitter_pdf(const World& world, const Hit& hit, Vec3f dir);
 
 }  // namespace finray::render

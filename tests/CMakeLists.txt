@@ -19,7 +19,7 @@ finray_test(renderer_tests
   SOURCES renderer/analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp renderer/sampler_test.cpp
           renderer/light_test.cpp renderer/ray_scene_test.cpp renderer/ground_truth_test.cpp renderer/sample_pool_test.cpp renderer/denoise_numerics_test.cpp renderer/distance_sampling_test.cpp renderer/quads_test.cpp renderer/denoise_test.cpp
   LIBS finray_render finray_fish TBB::tbb)
-# The fin search casts its rays through the application's Embree ray cast (app/scene_fish.h).
+# The fin search casts its rays through the application's Embree ray cast (app/shot/scene_fish.h).
 finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/species_test.cpp fish/gltf_model_test.cpp fish/gltf_writer_test.cpp
           fish/fins_test.cpp fish/levels_of_detail_test.cpp fish/skin_test.cpp fish/photo_test.cpp LIBS finray_fish finray_app TinyGLTF::TinyGLTF)
 finray_test(swim_tests SOURCES swim/gait_preset_test.cpp swim/rig_test.cpp swim/school_test.cpp LIBS finray_swim TBB::tbb)

@@ -1,13 +1,13 @@
 // The camera that frames the fish (camera.frame): wherever the scene's camera
 // was and whatever the fish's size, the fish ends up in the middle of the
 // image, filling 90 % of it across or up, and the framing warnings stay quiet.
-#include "app/camera_path.h"
+#include "app/shot/camera_path.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "app/scene_fish.h"
+#include "app/shot/scene_fish.h"
 
 namespace finray::app {
 namespace {

@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/scene_file.h"
+#include "app/scene/scene_file.h"
 #include "renderer/image_io.h"
 
 extern char** environ;

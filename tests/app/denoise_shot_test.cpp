@@ -7,8 +7,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "app/render_job.h"
-#include "app/scene_fish.h"
+#include "app/jobs/render_job.h"
+#include "app/shot/scene_fish.h"
 #include "renderer/image_io.h"
 
 namespace finray::app {

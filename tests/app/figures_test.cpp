@@ -1,16 +1,16 @@
-// The figures (app/figures.h, app/helpers.h): every shipped figure scene
+// The figures (app/jobs/figures.h, app/shot/helpers.h): every shipped figure scene
 // loads and draws, panels change the figure's scene as they say, the
 // helpers keep their topology from frame to frame, and the numbers the
 // figures demonstrate hold.
-#include "app/scene_fish.h"
-#include "app/figures.h"
+#include "app/shot/scene_fish.h"
+#include "app/jobs/figures.h"
 
 #include <gtest/gtest.h>
 
 #include <map>
 
-#include "app/helpers.h"
-#include "app/json_reader.h"
+#include "app/shot/helpers.h"
+#include "app/scene/json_reader.h"
 #include "swim/measure.h"
 
 namespace finray::app {

@@ -2,10 +2,10 @@
 
 #include <map>
 
-#include "app/frame_list.h"
-#include "app/json_reader.h"
-#include "app/render_job.h"
-#include "app/shard.h"
+#include "app/jobs/frame_list.h"
+#include "app/scene/json_reader.h"
+#include "app/jobs/render_job.h"
+#include "app/jobs/shard.h"
 
 namespace finray::app {
 namespace {

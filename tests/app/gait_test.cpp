@@ -9,9 +9,9 @@
 #include <numbers>
 #include <regex>
 
-#include "app/commands.h"
-#include "app/scene_fish.h"
-#include "app/json_reader.h"
+#include "app/commands/commands.h"
+#include "app/shot/scene_fish.h"
+#include "app/scene/json_reader.h"
 #include "swim/measure.h"
 #include "deform/body_wave.h"
 #include "fish/fins.h"

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/labels.h"
+#include "app/jobs/labels.h"
 
 namespace finray::app {
 namespace {

@@ -11,9 +11,9 @@
 #include <map>
 #include <set>
 
-#include "app/photo_source.h"
-#include "app/render_job.h"
-#include "app/scene_fish.h"
+#include "app/scene/photo_source.h"
+#include "app/jobs/render_job.h"
+#include "app/shot/scene_fish.h"
 #include "fish/species_list.h"
 #include "renderer/image_io.h"
 #include "test_photos.h"

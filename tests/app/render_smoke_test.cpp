@@ -8,11 +8,11 @@
 #include <set>
 #include <sstream>
 
-#include "app/camera_path.h"
-#include "app/scene_fish.h"
-#include "app/json_reader.h"
-#include "app/render_job.h"
-#include "app/video.h"
+#include "app/shot/camera_path.h"
+#include "app/shot/scene_fish.h"
+#include "app/scene/json_reader.h"
+#include "app/jobs/render_job.h"
+#include "app/jobs/video.h"
 #include "renderer/image_io.h"
 
 namespace finray::app {

@@ -1,11 +1,11 @@
-#include "app/scene_file.h"
+#include "app/scene/scene_file.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "app/json_reader.h"
+#include "app/scene/json_reader.h"
 #include "deform/body_wave.h"
 
 namespace finray::app {

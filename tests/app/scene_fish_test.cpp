@@ -1,6 +1,6 @@
 // The scene's fish from a model file: textures kept per pixel, and a round
 // trip through the exporter.
-#include "app/scene_fish.h"
+#include "app/shot/scene_fish.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/mesh_export.h"
-#include "app/scene_file.h"
+#include "app/export/mesh_export.h"
+#include "app/scene/scene_file.h"
 #include "fish/gltf_writer.h"
 #include "fish/species.h"
 

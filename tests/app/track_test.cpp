@@ -10,10 +10,11 @@
 #include <numbers>
 #include <random>
 
-#include "app/commands.h"
-#include "app/scene_fish.h"
-#include "app/scene_school.h"
-#include "app/track_file.h"
+#include "app/commands/commands.h"
+#include "app/shot/scene_fish.h"
+#include "app/shot/scene_school.h"
+#include "app/export/track_export.h"
+#include "app/scene/track_file.h"
 #include "swim/school_swim.h"
 #include "swim/track.h"
 

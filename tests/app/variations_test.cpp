@@ -4,8 +4,8 @@
 
 #include <set>
 
-#include "app/scene_file.h"
-#include "app/variations.h"
+#include "app/scene/scene_file.h"
+#include "app/scene/variations.h"
 
 namespace finray::app {
 namespace {

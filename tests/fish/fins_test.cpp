@@ -7,7 +7,7 @@
 #include <map>
 #include <set>
 
-#include "app/scene_fish.h"
+#include "app/shot/scene_fish.h"
 #include "fish/gltf_model.h"
 #include "fish/species.h"
 #include "core/texture.h"

@@ -15,7 +15,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/commands.h"
+#include "app/commands/commands.h"
 #include "fish/base64.h"
 #include "fish/species.h"
 #include "renderer/image_io.h"

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <random>
 
-#include "app/photo_source.h"
+#include "app/scene/photo_source.h"
 #include "fish/gltf_model.h"
 #include "fish/gltf_writer.h"
 #include "fish/photo.h"

@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "app/photo_source.h"
+#include "app/scene/photo_source.h"
 #include "renderer/image_io.h"
 #include "tests/fuzz/fuzz_file.h"
 

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "app/json_reader.h"
-#include "app/scene_file.h"
+#include "app/scene/json_reader.h"
+#include "app/scene/scene_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {

@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "app/track_file.h"
+#include "app/scene/track_file.h"
 #include "swim/tracked_fish.h"
 
 namespace {

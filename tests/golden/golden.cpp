@@ -3,10 +3,10 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "app/figures.h"
-#include "app/scene_fish.h"
-#include "app/render_job.h"
-#include "app/scene_file.h"
+#include "app/jobs/figures.h"
+#include "app/shot/scene_fish.h"
+#include "app/jobs/render_job.h"
+#include "app/scene/scene_file.h"
 #include "renderer/denoise.h"
 #include "renderer/image_io.h"
 

@@ -32,7 +32,7 @@ struct Case {
   std::string name;             // reference file stem
   std::filesystem::path scene;  // tests/golden/scenes/NAME.json
   int frame = 0;                // which frame of the shot
-  int panel = -1;               // a figure's scene: this panel of it (app/figures.h), not a frame
+  int panel = -1;               // a figure's scene: this panel of it (app/jobs/figures.h), not a frame
 };
 std::vector<Case> cases();
 inline void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }  // for gtest's messages

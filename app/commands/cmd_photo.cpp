@@ -1,0 +1,51 @@
+// finray fish-from-photo: a rigged, textured fish from a side photograph, as
+// a glTF model any scene can swim (fish.model).
+#include <cstdio>
+
+#include "app/commands/commands.h"
+#include "core/atomic_file.h"
+#include "app/scene/photo_source.h"
+#include "fish/gltf_writer.h"
+
+namespace finray::app {
+namespace {
+
+// What the photograph gave, in words.
+void print_photo_report(const fish::PhotoReport& r, const fish::FishModel& model) {
+  std::printf("  head %s (%s), level within %.1f degrees; %.3g mm a pixel; snout to fork %.0f %% of the length\n",
+              r.head_right ? "right" : "left", r.head_found ? "found" : "given", double(std::abs(r.tilt_deg)),
+              double(r.metres_per_pixel) * 1000, double(r.fork_fraction) * 100);
+  std::printf("  length %.3f m (snout to tail), width %.2f of the depth%s\n", double(model.length), double(r.width),
+              r.width_from_top ? " (from the top view)" : "");
+  std::printf("  eye %s at (%.0f, %.0f), radius %.1f px\n", r.eye_found ? "found" : "placed", double(r.eye.x),
+              double(r.eye.y), double(r.eye_radius));
+  std::printf("  fins:");
+  for (const fish::PhotoFin& f : r.fins)
+    if (f.added) std::printf(" %s (added)", f.part.c_str());
+    else std::printf(" %s (%.1f cm2)", f.part.c_str(), double(f.area) * 1e4);
+  std::printf("\n  mesh: %zu vertices, %zu triangles\n", model.mesh.positions.size(), triangle_count(model.mesh));
+}
+
+}  // namespace
+
+int run_fish_from_photo(const PhotoArgs& args) {
+  const fish::PhotoFish built = build_photo_fish(args.photo);
+  for (const std::string& w : built.warnings) std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
+  const fish::FishModel& model = built.model;
+  fish::GltfAnimation anim{.name = std::filesystem::path(args.photo.image).stem().string(),
+                           .mesh = model.mesh,
+                           .materials = model.materials,
+                           .textures = photo_texture_files(built.texture, model.materials.size()),
+                           .positions = {model.mesh.positions},
+                           .normals = {model.mesh.normals},
+                           .times = {0},
+                           .fins = model.fins};
+  create_parent_folder(args.out);
+  for (const std::string& w : fish::write_gltf(args.out, anim))
+    std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
+  std::printf("finray: %s -> %s\n", args.photo.image.string().c_str(), args.out.c_str());
+  print_photo_report(built.report, model);
+  return 0;
+}
+
+}  // namespace finray::app

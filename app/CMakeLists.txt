@@ -8,7 +8,7 @@
 #   commands/  the commands (main.cpp is the CLI)
 add_library(finray_app scene/json_reader.cpp scene/csv_table.cpp scene/scene_file.cpp scene/render_sections.cpp
             scene/fish_section.cpp scene/school_section.cpp scene/figure_section.cpp scene/variations.cpp
-            scene/track_file.cpp scene/photo_source.cpp shot/scene_fish.cpp shot/scene_school.cpp shot/camera_path.cpp
+            scene/track_file.cpp scene/track_layouts.cpp scene/photo_source.cpp shot/scene_fish.cpp shot/scene_school.cpp shot/camera_path.cpp
             shot/props.cpp shot/helpers.cpp export/mesh_export.cpp export/track_export.cpp jobs/frame_list.cpp
             jobs/frame_claim.cpp jobs/shard.cpp jobs/render_job.cpp jobs/labels.cpp jobs/video.cpp jobs/figures.cpp
             commands/cmd_render.cpp commands/cmd_info.cpp commands/cmd_stats.cpp commands/cmd_bench.cpp

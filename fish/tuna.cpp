@@ -45,6 +45,20 @@ const BodyPlan& plan() {
   return p;
 }
 
+// `count` finlets on side `side` (1 dorsal, -1 ventral) of part `part`: the
+// first at `first` along the body, `height` tall, each next one 0.026 further
+// back and 0.0012 lower.
+void add_finlets(SpeciesBuilder& b, std::uint32_t part, float side, int count, float first, float height,
+                 Vec3f colour) {
+  const int fin_res = 4, fin_rows = 2;
+  for (int k = 0; k < count; ++k) {
+    const float x0 = first + 0.026f * float(k), hgt = height - 0.0012f * float(k);
+    b.add(make_median_fin(plan(), part, side, x0, x0 + 0.012f,
+                          {{x0, 0}, {x0 + 0.012f, hgt}, {x0 + 0.02f, hgt * 0.8f}, {x0 + 0.012f, 0}}, fin_res, fin_rows,
+                          colour));
+  }
+}
+
 }  // namespace
 
 FishModel make_tuna(const SpeciesParams& params) {
@@ -84,16 +98,8 @@ FishModel make_tuna(const SpeciesParams& params) {
   for (Vec2f& p : anal) p.x += 0.04f, p.y *= 0.85f;
   b.add(make_median_fin(plan(), anal_fin, -1, 0.57f, 0.65f, anal, fin_res, fin_res / 2, Vec3f{0.25f, 0.25f, 0.26f}));
   // Finlets: 9 dorsal and 8 ventral, small yellow flaps pointing back (Collette & Nauen 1983).
-  for (int k = 0; k < 9; ++k) {
-    const float x0 = 0.645f + 0.026f * float(k), hgt = 0.022f - 0.0012f * float(k);
-    b.add(make_median_fin(plan(), finlets_dorsal, 1, x0, x0 + 0.012f,
-                          {{x0, 0}, {x0 + 0.012f, hgt}, {x0 + 0.02f, hgt * 0.8f}, {x0 + 0.012f, 0}}, 4, 2, yellow));
-  }
-  for (int k = 0; k < 8; ++k) {
-    const float x0 = 0.67f + 0.026f * float(k), hgt = 0.02f - 0.0012f * float(k);
-    b.add(make_median_fin(plan(), finlets_ventral, -1, x0, x0 + 0.012f,
-                          {{x0, 0}, {x0 + 0.012f, hgt}, {x0 + 0.02f, hgt * 0.8f}, {x0 + 0.012f, 0}}, 4, 2, yellow));
-  }
+  add_finlets(b, finlets_dorsal, 1, 9, 0.645f, 0.022f, yellow);
+  add_finlets(b, finlets_ventral, -1, 8, 0.67f, 0.02f, yellow);
   // Lunate caudal fin: the convex leading edge and the concave trailing edge meet at the tips.
   b.add(make_tail(caudal,
                   {.root = kPeduncle - 0.015f,

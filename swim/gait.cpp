@@ -56,11 +56,10 @@ GaitPreset gait_preset(SwimMode mode) {
       g.fins.row_deg = 15;          // boxfish steady with their paired fins (same source)
       break;
     case SwimMode::balistiform:
-      // Filefish: a wave along the dorsal and anal fins alone up to 1.5 L/s, the tail
-      // joining above 3.5 L/s (Korsmeyer et al. 2002, J. Exp. Biol. 205:1253): the body
-      // wave is recruited between the two. Its tail-beat shape once recruited follows the
-      // ostraciiform caudal beat; the median-fin wave's 30 degrees and one wave per fin
-      // base are our assumption, uncited.
+      // Filefish: a wave along the dorsal and anal fins alone up to 1.5 L/s, the tail joining
+      // above 3.5 L/s (Korsmeyer et al. 2002, J. Exp. Biol. 205:1253): the body wave is recruited
+      // between the two. Its tail-beat shape once recruited follows the ostraciiform caudal
+      // beat; the median-fin wave's 30 degrees and one wave per fin base are our assumption, uncited.
       w = {.tail_amplitude = 0.08, .shape = EnvelopeShape::exponential, .rate = 10.0, .wavelength = 1.0};
       g.strouhal = 0.3;
       g.fin_stroke = 0.1;  // the median fins' wave sets the beat

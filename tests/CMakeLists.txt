@@ -16,7 +16,7 @@ finray_test(deform_tests
           deform/body_wave_test.cpp deform/sampled_axis_test.cpp
   LIBS finray_deform finray_fish)  # the tuna's mesh as a test input
 finray_test(renderer_tests
-  SOURCES renderer/analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp renderer/sampler_test.cpp
+  SOURCES renderer/analytic_test.cpp renderer/water_analytic_test.cpp renderer/surface_analytic_test.cpp renderer/bsdf_test.cpp renderer/image_io_test.cpp renderer/sampler_test.cpp
           renderer/light_test.cpp renderer/ray_scene_test.cpp renderer/ground_truth_test.cpp renderer/sample_pool_test.cpp renderer/denoise_numerics_test.cpp renderer/distance_sampling_test.cpp renderer/quads_test.cpp renderer/denoise_test.cpp
   LIBS finray_render finray_fish TBB::tbb)
 # The fin search casts its rays through the application's Embree ray cast (app/shot/scene_fish.h).
@@ -25,7 +25,7 @@ finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/species_test.cpp fish/glt
 finray_test(swim_tests SOURCES swim/gait_preset_test.cpp swim/rig_test.cpp swim/school_test.cpp LIBS finray_swim TBB::tbb)
 finray_test(app_tests
   SOURCES app/scene_file_test.cpp app/denoise_shot_test.cpp app/frame_list_test.cpp app/scene_fish_test.cpp app/render_smoke_test.cpp
-          app/cli_test.cpp app/gait_test.cpp app/figures_test.cpp app/camera_path_test.cpp app/photo_loop_test.cpp
+          app/cli_test.cpp app/cli_jobs_test.cpp app/cli_output_test.cpp app/gait_test.cpp app/figures_test.cpp app/camera_path_test.cpp app/photo_loop_test.cpp
           app/track_test.cpp app/labels_test.cpp app/variations_test.cpp
   LIBS finray_app)
 target_compile_definitions(app_tests PRIVATE FINRAY_EXE="$<TARGET_FILE:finray>")
@@ -67,6 +67,8 @@ set_tests_properties(gltf.blender_import PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 
 
 # The layers include only the layers below them (docs/architecture.md).
 add_test(NAME layers.include_only_lower_layers COMMAND ${PROJECT_SOURCE_DIR}/tests/layers_test.sh ${PROJECT_SOURCE_DIR})
+# No source file over 600 lines, no function over 80 (docs/architecture.md, "Sizes").
+add_test(NAME sizes.no_long_files_or_functions COMMAND ${PROJECT_SOURCE_DIR}/tests/sizes_test.sh ${PROJECT_SOURCE_DIR})
 # The test inventory names every test file (docs/tests.md).
 add_test(NAME docs.test_inventory COMMAND ${PROJECT_SOURCE_DIR}/tests/docs_test.sh ${PROJECT_SOURCE_DIR})
 

@@ -469,40 +469,44 @@ std::vector<JsonReader> JsonReader::objects(const std::string& key) {
   return out;
 }
 
-std::vector<Vec3f> JsonReader::vec3_list(const std::string& key) {
-  std::vector<Vec3f> out;
+// The elements of the array `key`, each taken by `get` once `valid` has
+// accepted it; one it refuses is an error at that element, saying that the
+// array must hold `what`.
+template <class T, class Valid, class Get>
+std::vector<T> JsonReader::elements(const std::string& key, const char* what, Valid valid, Get get) {
+  std::vector<T> out;
   if (const nlohmann::json* v = array(key))
     for (std::size_t i = 0; i < v->size(); ++i) {
       const nlohmann::json& e = (*v)[i];
-      if (!e.is_array() || e.size() != 3 || !std::all_of(e.begin(), e.end(), [](auto& x) { return x.is_number(); }))
-        fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold arrays of 3 numbers, not " + e.dump());
-      out.push_back({e[0].get<float>(), e[1].get<float>(), e[2].get<float>()});
+      if (!valid(e))
+        fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold " + what + ", not " + e.dump());
+      out.push_back(get(e));
     }
   return out;
+}
+
+std::vector<Vec3f> JsonReader::vec3_list(const std::string& key) {
+  return elements<Vec3f>(
+      key, "arrays of 3 numbers",
+      [](const nlohmann::json& e) {
+        return e.is_array() && e.size() == 3 && std::all_of(e.begin(), e.end(), [](auto& x) { return x.is_number(); });
+      },
+      [](const nlohmann::json& e) {
+        return Vec3f{e[0].get<float>(), e[1].get<float>(), e[2].get<float>()};
+      });
 }
 
 std::vector<std::uint32_t> JsonReader::index_list(const std::string& key) {
-  std::vector<std::uint32_t> out;
-  if (const nlohmann::json* v = array(key))
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      const nlohmann::json& e = (*v)[i];
-      if (!e.is_number_unsigned() || e.get<unsigned long long>() > 0xFFFFFFFEull)
-        fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold vertex indices, not " + e.dump());
-      out.push_back(e.get<std::uint32_t>());
-    }
-  return out;
+  return elements<std::uint32_t>(
+      key, "vertex indices",
+      [](const nlohmann::json& e) { return e.is_number_unsigned() && e.get<unsigned long long>() <= 0xFFFFFFFEull; },
+      [](const nlohmann::json& e) { return e.get<std::uint32_t>(); });
 }
 
 std::vector<std::string> JsonReader::strings(const std::string& key) {
-  std::vector<std::string> out;
-  if (const nlohmann::json* v = array(key))
-    for (std::size_t i = 0; i < v->size(); ++i) {
-      const nlohmann::json& e = (*v)[i];
-      if (!e.is_string())
-        fail_at(child(key) + "/" + std::to_string(i), "\"" + key + "\" must hold strings, not " + e.dump());
-      out.push_back(e.get<std::string>());
-    }
-  return out;
+  return elements<std::string>(
+      key, "strings", [](const nlohmann::json& e) { return e.is_string(); },
+      [](const nlohmann::json& e) { return e.get<std::string>(); });
 }
 
 std::vector<std::string> JsonReader::choices(const std::string& key, std::span<const std::string> allowed) {

@@ -167,6 +167,8 @@ class JsonReader {
  private:
   const nlohmann::json* value(const std::string& key);
   const nlohmann::json* array(const std::string& key);  // nullptr when absent; fails if not an array
+  template <class T, class Valid, class Get>
+  std::vector<T> elements(const std::string& key, const char* what, Valid valid, Get get);
   [[noreturn]] void fail_at(const std::string& pointer, const std::string& what) const;
   std::string child(const std::string& key) const;
 

@@ -34,10 +34,10 @@ struct TrackDesc {
   double metres_per_pixel = 0;                 // with units "px"
   double fps = 0;                              // the tracked frame rate, for a file of frames (0: not given)
   std::optional<TrackPlane> plane;             // (not given: the file's, else top)
-  std::optional<Vec3d> origin;                 // where the tracked (0, 0) lies (not given: the track centred on the fish)
-  double start = 0;                            // seconds into the track where the shot begins
-  double likelihood = 0.6;                     // keypoints less likely than this are missing
-  bool heading_degrees = false;                // a heading column in degrees (else radians)
+  std::optional<Vec3d> origin;   // where the tracked (0, 0) lies (not given: the track centred on the fish)
+  double start = 0;              // seconds into the track where the shot begins
+  double likelihood = 0.6;       // keypoints less likely than this are missing
+  bool heading_degrees = false;  // a heading column in degrees (else radians)
   // Tail angles: the share of the body ahead of the first segment (held
   // straight), and whether each angle is the segment's own against the
   // heading (cumulative) or against the segment before (relative).
@@ -47,12 +47,10 @@ struct TrackDesc {
   swim::TrackOptions options;
 };
 
-constexpr Named<TrackFormat> kTrackFormats[] = {{"auto", TrackFormat::automatic},
-                                                {"keypoints", TrackFormat::keypoints},
-                                                {"sleap", TrackFormat::sleap},
-                                                {"midline", TrackFormat::midline},
-                                                {"trajectory", TrackFormat::trajectory},
-                                                {"tail_angles", TrackFormat::tail_angles}};
+constexpr Named<TrackFormat> kTrackFormats[] = {
+    {"auto", TrackFormat::automatic},        {"keypoints", TrackFormat::keypoints},
+    {"sleap", TrackFormat::sleap},           {"midline", TrackFormat::midline},
+    {"trajectory", TrackFormat::trajectory}, {"tail_angles", TrackFormat::tail_angles}};
 constexpr Named<TrackPlane> kTrackPlanes[] = {
     {"top", TrackPlane::top}, {"side", TrackPlane::side}, {"world", TrackPlane::world}};
 

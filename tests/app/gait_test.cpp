@@ -279,12 +279,6 @@ TEST(Gait, FinRegionsSelectByPartBoxSphereAndHalfSpace) {
   EXPECT_THROW(make_scene_fish(d), SceneError);
 }
 
-}  // namespace
-}  // namespace finray::app
-
-namespace finray::app {
-namespace {
-
 // Each shipped swim says on its "Measured by finray stats" line what stats
 // measures of it; the line must stay true, and a scene with a body wave
 // must carry the wavelength its gait asks within 10 %.

@@ -30,11 +30,17 @@ std::string parse_error(const std::string& text) {
   return "";
 }
 
+// A shipped scene (a path under scenes/) at a small size and sample count.
+Scene small_scene(const std::string& file, int width, int height, int spp) {
+  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/" + file);
+  scene.settings.width = width;
+  scene.settings.height = height;
+  scene.settings.spp = spp;
+  return scene;
+}
+
 TEST(RenderSmoke, TwoFramesOfTheDefaultSceneShowAMovingFish) {
-  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json");
-  scene.settings.width = 96;
-  scene.settings.height = 54;
-  scene.settings.spp = 2;
+  Scene scene = small_scene("tuna_swim.json", 96, 54, 2);
   scene.format = OutputFormat::both;
   scene.output_dir = fs::temp_directory_path() / "finray_smoke";
   fs::remove_all(scene.output_dir);
@@ -69,20 +75,11 @@ TEST(RenderSmoke, TwoFramesOfTheDefaultSceneShowAMovingFish) {
   fs::remove_all(scene.output_dir);
 }
 
-}  // namespace
-}  // namespace finray::app
-
-namespace finray::app {
-namespace {
-
 // A travelling fish with a following camera looks as if it swam in place
 // (the light is distant and the water uniform); without the follow, it has
 // left the middle of the picture.
 TEST(RenderSmoke, TravellingFishAndFollowingCamera) {
-  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json");
-  scene.settings.width = 64;
-  scene.settings.height = 36;
-  scene.settings.spp = 4;
+  Scene scene = small_scene("tuna_swim.json", 64, 36, 4);
   scene.fish.rings = 48;
   scene.fish.ring_vertices = 16;
   auto render = [&](bool travel, bool follow) {
@@ -111,21 +108,12 @@ TEST(RenderSmoke, TravellingFishAndFollowingCamera) {
   EXPECT_GT(left_diff, 0.01);
 }
 
-}  // namespace
-}  // namespace finray::app
-
-namespace finray::app {
-namespace {
-
 // The water scene, small, with motion blur, denoised, through the whole
 // frame loop: its EXR holds every layer, named (the noisy beauty and its
 // smooth light beside the denoised one), finite, and a header that says what
 // rendered it.
 TEST(RenderSmoke, WaterFrameHasEveryLayerFiniteAndNamed) {
-  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/water.json");
-  scene.settings.width = 64;
-  scene.settings.height = 36;
-  scene.settings.spp = 2;
+  Scene scene = small_scene("water.json", 64, 36, 2);
   scene.shutter = 0.5f;
   scene.denoise = true;
   scene.format = OutputFormat::exr;
@@ -157,12 +145,6 @@ TEST(RenderSmoke, WaterFrameHasEveryLayerFiniteAndNamed) {
   std::filesystem::remove_all(scene.output_dir);
 }
 
-}  // namespace
-}  // namespace finray::app
-
-namespace finray::app {
-namespace {
-
 TEST(CameraKeys, TheCameraPassesThroughItsKeysSmoothly) {
   const Scene s = parse_scene(R"({"camera": {"keys": [
       {"time": 0, "position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 40},
@@ -189,18 +171,9 @@ TEST(CameraKeys, TheCameraPassesThroughItsKeysSmoothly) {
             std::string::npos);
 }
 
-}  // namespace
-}  // namespace finray::app
-
-namespace finray::app {
-namespace {
-
 // A small school of coarse tuna, both ways of drawing it.
 Scene small_school(int pose_variants) {
-  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/schools/cruise.json");
-  scene.settings.width = 80;
-  scene.settings.height = 45;
-  scene.settings.spp = 2;
+  Scene scene = small_scene("schools/cruise.json", 80, 45, 2);
   scene.school->count = 12;
   scene.school->pose_variants = pose_variants;
   scene.school->spec.warmup = 1;
@@ -273,12 +246,6 @@ TEST(RenderSmoke, ASchoolPlacesItsFishItself) {
   EXPECT_NE(parse_error(R"({"school": {"start": {"shape": "rings"}}})").find("did you mean"), std::string::npos);
 }
 
-}  // namespace
-}  // namespace finray::app
-
-namespace finray::app {
-namespace {
-
 // What a look close-up's EXR shows of its parts: each part's mean luminance,
 // by the id layer and the part names the header lists; and the body's,
 // behind the part `near` (within the box its pixels span).
@@ -323,10 +290,7 @@ PartLight part_light(const std::filesystem::path& exr, const std::string& near) 
 // fifth of the light it carries lit from the camera's side, while the flank
 // behind it, grazed by that sun, stays dark.
 TEST(Look, APectoralFinAgainstTheSunGlowsAndTheFlankStaysDark) {
-  Scene scene = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/look/fin_against_sun.json");
-  scene.settings.width = 160;
-  scene.settings.height = 90;
-  scene.settings.spp = 64;
+  Scene scene = small_scene("look/fin_against_sun.json", 160, 90, 64);
   scene.format = OutputFormat::exr;
   scene.output_dir = std::filesystem::temp_directory_path() / "finray_look_fin";
   std::filesystem::remove_all(scene.output_dir);
@@ -350,12 +314,6 @@ TEST(Look, APectoralFinAgainstTheSunGlowsAndTheFlankStaysDark) {
               against.mean.at(fin), front.mean.at(fin), against.mean.at(fin) / front.mean.at(fin), against.body_behind);
   std::filesystem::remove_all(scene.output_dir);
 }
-
-}  // namespace
-}  // namespace finray::app
-
-namespace finray::app {
-namespace {
 
 // A frame depends on the shot and its number alone, never on the frame the
 // process started at (issue: a BVH refitted from another frame's build sent

@@ -282,12 +282,6 @@ TEST(SceneFile, GaitChangesPathsAndFinRegions) {
             std::string::npos);
 }
 
-}  // namespace
-}  // namespace finray::app
-
-namespace finray::app {
-namespace {
-
 TEST(SceneFile, CameraWaterLightsAndOutputKeys) {
   const Scene s = parse_scene(R"({
     "image": { "filter": "box", "light_sampling": "lights", "clamp_indirect": 2 },

@@ -182,12 +182,6 @@ TEST(SceneFish, AnObjModelIsReadThroughAssimpAndRigged) {
   std::filesystem::remove_all(dir);
 }
 
-}  // namespace
-}  // namespace finray::app
-
-namespace finray::app {
-namespace {
-
 // A rig that cannot be made of what the fish section asks (a fin region
 // that selects no vertex) is an error at the section, with the file, line
 // and column every other scene error has.

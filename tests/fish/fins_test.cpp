@@ -102,12 +102,6 @@ TEST(Fins, FitsAxesByKind) {
   EXPECT_THROW(fit_fin_axis(tuna, FinKind::anal, {0, 1}, "x"), std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace finray::fish
-
-namespace finray::fish {
-namespace {
-
 // The tuna's body alone, with its fins as cards: single quads (two
 // triangles, four vertices), sunk into the body at their base, of a
 // material cut out by its texture's alpha. The alpha is opaque over the

@@ -1,4 +1,5 @@
 #include "fish/gltf_model.h"
+#include "temp_dir.h"
 
 #include "fish/base64.h"
 
@@ -13,11 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("finray_gltf_test_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
+using test_support::TempDir;
 
 // A spindle along the file's z axis, wide near z = -0.3 (its "head") and
 // narrow near z = +0.3 (its "tail"), as one indexed primitive with an
@@ -66,7 +63,7 @@ fs::path write_spindle(const fs::path& dir) {
 }
 
 TEST(Gltf, LoadsAndRigsASpindle) {
-  TempDir dir;
+  TempDir dir("gltf");
   const GltfFish f = load_gltf_fish(write_spindle(dir.path));
   const Mesh& m = f.model.mesh;
   EXPECT_EQ(m.positions.size(), 21u * 12u);
@@ -117,7 +114,7 @@ std::string error_of(const fs::path& file, const GltfOptions& o = {}) {
 }
 
 TEST(Gltf, BadFilesAreClearErrors) {
-  TempDir dir;
+  TempDir dir("gltf");
   EXPECT_NE(error_of(dir.path / "none.gltf").find("cannot open"), std::string::npos);
   std::ofstream(dir.path / "junk.gltf") << "{ this is not json";
   EXPECT_NE(error_of(dir.path / "junk.gltf").find("not a readable glTF"), std::string::npos);
@@ -152,7 +149,7 @@ fs::path spindle_with(const fs::path& dir, const std::string& name, const std::s
 // Files from older exporters: a specular-glossiness material (required, as
 // they often mark it) is read as metallic-roughness, with a warning.
 TEST(Gltf, OlderExportersAreTolerated) {
-  TempDir dir;
+  TempDir dir("gltf");
   const fs::path file = spindle_with(
       dir.path, "specgloss.gltf", R"("materials":[{"name":"grey",)",
       R"("extensionsUsed":["KHR_materials_pbrSpecularGlossiness"],"extensionsRequired":["KHR_materials_pbrSpecularGlossiness"],
@@ -172,7 +169,7 @@ TEST(Gltf, OlderExportersAreTolerated) {
 // Broken files from the wild: each a clear error naming the file and what is
 // wrong with it, never a crash or a wrong mesh.
 TEST(Gltf, MalformedFilesAreErrorsNotCrashes) {
-  TempDir dir;
+  TempDir dir("gltf");
   const std::pair<fs::path, std::string> cases[] = {
       {spindle_with(dir.path, "accessor.gltf", R"("POSITION":0)", R"("POSITION":7)"), "no accessor 7"},
       {spindle_with(dir.path, "view.gltf", R"({"bufferView":0,)", R"({"bufferView":9,)"), "has no buffer view"},
@@ -197,7 +194,7 @@ TEST(Gltf, MalformedFilesAreErrorsNotCrashes) {
 // A .glb cut short anywhere, or with its bytes flipped, is an error or a
 // readable file, never a crash.
 TEST(Gltf, TruncatedAndCorruptedGlbNeverCrash) {
-  TempDir dir;
+  TempDir dir("gltf");
   // A .glb: the spindle's JSON and its buffer in the binary container.
   const GltfFish spindle = load_gltf_fish(write_spindle(dir.path));
   std::string json = slurp(write_spindle(dir.path));
@@ -227,7 +224,7 @@ TEST(Gltf, TruncatedAndCorruptedGlbNeverCrash) {
 // error naming the file (the parser would overflow the stack); brackets in a
 // string do not count.
 TEST(Gltf, DeeplyNestedJsonIsAnErrorNotACrash) {
-  TempDir dir;
+  TempDir dir("gltf");
   const std::string deep = std::string(100000, '[') + std::string(100000, ']');
   const std::string json = R"({"asset":{"version":"2.0"},"extras":)" + deep + "}";
   std::ofstream(dir.path / "deep.gltf", std::ios::binary) << json;

@@ -2,6 +2,7 @@
 // morph targets and weights reproduce every key pose, it carries textures,
 // and the Khronos validator finds no errors in it.
 #include "fish/gltf_writer.h"
+#include "temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
@@ -25,11 +26,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("finray_gltf_writer_test_" + std::to_string(::getpid()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
+using test_support::TempDir;
 
 // A small tuna (with its side-view uvs), and three key poses: a sideways wave of growing amplitude.
 GltfAnimation small_swim() {
@@ -78,7 +75,7 @@ std::vector<float> floats(const tinygltf::Model& m, int accessor) {
 }
 
 TEST(GltfWriter, LoadsBackAsItWas) {
-  TempDir dir;
+  TempDir dir("gltf_writer");
   const GltfAnimation a = small_swim();
   for (const char* name : {"fish.glb", "fish.gltf"}) {
     const fs::path file = dir.path / name;
@@ -151,7 +148,7 @@ TEST(GltfWriter, LoadsBackAsItWas) {
 }
 
 TEST(GltfWriter, MorphTargetsAndWeightsReproduceEveryKey) {
-  TempDir dir;
+  TempDir dir("gltf_writer");
   const GltfAnimation a = small_swim();
   write_gltf(dir.path / "fish.glb", a);
   const tinygltf::Model m = parse(dir.path / "fish.glb");
@@ -179,7 +176,7 @@ TEST(GltfWriter, MorphTargetsAndWeightsReproduceEveryKey) {
 }
 
 TEST(GltfWriter, EmbedsTexturesGltfCanHold) {
-  TempDir dir;
+  TempDir dir("gltf_writer");
   GltfAnimation a = small_swim();
   a.textures.resize(a.materials.size());
   a.textures[0].base_color = write_checker(dir.path);
@@ -198,7 +195,7 @@ TEST(GltfWriter, EmbedsTexturesGltfCanHold) {
 }
 
 TEST(GltfWriter, BadInputIsAnErrorAndWritesNothing) {
-  TempDir dir;
+  TempDir dir("gltf_writer");
   GltfAnimation a = small_swim();
   a.times[2] = a.times[1];
   EXPECT_THROW(write_gltf(dir.path / "a.glb", a), std::invalid_argument);
@@ -215,7 +212,7 @@ TEST(GltfWriter, BadInputIsAnErrorAndWritesNothing) {
 // A model whose textures are embedded (a .glb's buffer views, a .gltf's data
 // URIs) hands their bytes to the caller, and they decode to the image written.
 TEST(GltfWriter, EmbeddedTexturesLoadBackAndWriteAgain) {
-  TempDir dir;
+  TempDir dir("gltf_writer");
   GltfAnimation a = small_swim();
   a.textures.resize(a.materials.size());
   a.textures[0].base_color = write_checker(dir.path);
@@ -263,7 +260,7 @@ TEST(GltfWriter, KhronosValidatorFindsNoErrors) {
   const fs::path modules = source / "tools/node_modules";
   if (!fs::exists(modules / "gltf-validator/package.json") || std::system("node --version > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "node or tools/node_modules/gltf-validator is not here (scripts/install-deps fetches it)";
-  TempDir dir;
+  TempDir dir("gltf_writer");
   GltfAnimation a = small_swim();
   a.textures.resize(a.materials.size());
   a.textures[0].base_color = write_checker(dir.path);

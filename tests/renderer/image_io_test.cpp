@@ -1,4 +1,5 @@
 #include "renderer/image_io.h"
+#include "temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -13,15 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A folder of the test's own: ctest runs each test in its own process, side
-// by side, so the name holds the process id (gtest's random seed is the
-// same in every one).
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("finray_io_test_" + std::to_string(::getpid()) + "_" +
-                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-};
+using test_support::TempDir;
 
 Image gradient() {
   Image img = make_image(7, 5);
@@ -31,7 +24,7 @@ Image gradient() {
 }
 
 TEST(ImageIo, ExrRoundTripsLinearValuesAtHalfPrecision) {
-  TempDir dir;
+  TempDir dir("io");
   const Image img = gradient();
   write_exr(dir.path / "a.exr", img);
   const Image back = read_image(dir.path / "a.exr");
@@ -42,7 +35,7 @@ TEST(ImageIo, ExrRoundTripsLinearValuesAtHalfPrecision) {
 }
 
 TEST(ImageIo, PngIsTonemappedSrgb) {
-  TempDir dir;
+  TempDir dir("io");
   const Image img = gradient();
   write_png(dir.path / "a.png", img, 1.0f);
   const Image back = read_image(dir.path / "a.png");  // decoded back to linear
@@ -55,7 +48,7 @@ TEST(ImageIo, PngIsTonemappedSrgb) {
 }
 
 TEST(ImageIo, WritesLeaveNoTemporaryAndFailuresNameThePath) {
-  TempDir dir;
+  TempDir dir("io");
   write_png(dir.path / "frame.png", gradient());
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir.path)) {
@@ -73,7 +66,7 @@ TEST(ImageIo, WritesLeaveNoTemporaryAndFailuresNameThePath) {
 }
 
 TEST(ImageIo, SixteenBitPngKeepsFinerSteps) {
-  TempDir dir;
+  TempDir dir("io");
   Image img = make_image(256, 1);
   for (int x = 0; x < 256; ++x) img.at(x, 0) = Vec3f{1, 1, 1} * (0.05f + 0.0001f * float(x));
   write_png(dir.path / "a.png", img, 0, 16);
@@ -85,7 +78,7 @@ TEST(ImageIo, SixteenBitPngKeepsFinerSteps) {
 }
 
 TEST(ImageIo, LayeredExrHasEveryLayerNamedWithItsValuesAndHeader) {
-  TempDir dir;
+  TempDir dir("io");
   const Image beauty = gradient();
   const std::size_t n = beauty.pixels.size();
   Layers layers{std::vector<float>(n, 0.5f),

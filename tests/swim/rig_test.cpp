@@ -215,12 +215,6 @@ TEST(Rig, HeadingTurnsTheFish) {
   EXPECT_NEAR(rig.rest_axis.points.front().y, 2, 1e-6);
 }
 
-}  // namespace
-}  // namespace finray::swim
-
-namespace finray::swim {
-namespace {
-
 // Five control points cannot carry a wave of one body length (the spine
 // measures 1.86 L): the check says so and finds how many can; a rig that
 // carries its wave, and one whose tail alone beats, pass.

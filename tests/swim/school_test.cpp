@@ -195,12 +195,6 @@ TEST(School, BadSpecsAreRejected) {
   EXPECT_THROW(simulate_school(inside, 1), std::invalid_argument);
 }
 
-}  // namespace
-}  // namespace finray::swim
-
-namespace finray::swim {
-namespace {
-
 Rig school_tuna() {
   fish::FishModel model = fish::find_species("tuna")->make({1.0f, 48, 16});
   RigSpec spec;

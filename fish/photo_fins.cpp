@@ -1,0 +1,155 @@
+#include "fish/photo_fins.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
+
+namespace finray::fish {
+namespace {
+
+constexpr float kFinCell = 0.012f;   // a fin sheet's grid, in body lengths (it bends with its axis)
+constexpr float kRootDepth = 0.35f;  // a fin's sheet reaches this share of the half-depth into the body
+
+// A fin's sheet: a grid over its box, reaching into the body to its root,
+// in body-plan coordinates; only the cells its pixels (or the body's) touch.
+Mesh fin_sheet(const Silhouette& s, const SilhouetteFin& fin, std::uint32_t part, float px_per_length,
+               const std::function<Vec3f(float, float)>& to_plan) {
+  cv::Rect box = fin.box;
+  const int cols = std::max(1, box.width);
+  float reach_lo = float(box.y), reach_hi = float(box.y + box.height);
+  for (int x = box.x; x < box.x + cols; ++x) {
+    const float c = s.centre(float(x)), h = s.half_depth(float(x));
+    if (fin.kind == FinKind::dorsal) reach_hi = std::max(reach_hi, c - (1 - kRootDepth) * h);
+    if (fin.kind == FinKind::anal || fin.kind == FinKind::pelvic)
+      reach_lo = std::min(reach_lo, c + (1 - kRootDepth) * h);
+  }
+  float x_lo = float(box.x);
+  if (fin.kind == FinKind::caudal) x_lo = std::min(x_lo, float(s.peduncle) - 0.02f * px_per_length);
+  const float x_hi = float(box.x + box.width), w = x_hi - x_lo, hgt = reach_hi - reach_lo;
+  const float cell = std::max(2.0f, kFinCell * px_per_length);
+  const int na = std::max(2, int(std::ceil(w / cell))), nb = std::max(2, int(std::ceil(hgt / cell)));
+  cv::Mat1b touch;
+  cv::dilate(fin.mask | s.body, touch, cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5}));
+  cv::Mat1i sum;
+  cv::integral(touch, sum, CV_32S);
+  auto covered = [&](float ax, float ay, float bx, float by) {
+    const int x0 = std::clamp(int(std::floor(ax)), 0, touch.cols), x1 = std::clamp(int(std::ceil(bx)), 0, touch.cols);
+    const int y0 = std::clamp(int(std::floor(ay)), 0, touch.rows), y1 = std::clamp(int(std::ceil(by)), 0, touch.rows);
+    return x1 > x0 && y1 > y0 && sum(y1, x1) - sum(y0, x1) - sum(y1, x0) + sum(y0, x0) > 0;
+  };
+  Mesh m =
+      make_sheet(part, na, nb, [&](float a, float b) { return to_plan(x_lo + a * w, reach_lo + b * hgt); }, {1, 1, 1});
+  std::vector<bool> keep(triangle_count(m));
+  for (std::size_t t = 0; t < keep.size(); ++t) {
+    float ax = 1e30f, ay = 1e30f, bx = -1e30f, by = -1e30f;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t v = m.indices[3 * t + std::size_t(k)];
+      const int i = int(v) / (nb + 1), j = int(v) % (nb + 1);
+      const float px = x_lo + float(i) / float(na) * w, py = reach_lo + float(j) / float(nb) * hgt;
+      ax = std::min(ax, px), bx = std::max(bx, px), ay = std::min(ay, py), by = std::max(by, py);
+    }
+    keep[t] = covered(ax, ay, bx, by);
+  }
+  return keep_triangles(m, keep);
+}
+
+// A paired fin's sheet, made in the midplane, turned out to its side about
+// its root (its top, inside the belly) by `splay`, and moved off the midplane.
+void splay(Mesh& sheet, float side, const BodyPlan& plan, float splay_deg) {
+  float root = -1e30f;
+  for (const Vec3f& p : sheet.positions) root = std::max(root, p.y);
+  const float a = radians(splay_deg);
+  for (Vec3f& p : sheet.positions) {
+    const float d = root - p.y;
+    p = {p.x, root - d * std::cos(a), side * (0.5f * plan.half_width(p.x) + d * std::sin(a))};
+  }
+  sheet.normals = compute_normals(sheet.positions, sheet.indices);
+}
+
+}  // namespace
+
+void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& space, const BodyPlan& plan,
+                    std::vector<NamedFinPart>& fins, PhotoReport& report) {
+  Mesh& mesh = model.mesh;
+  int count[5] = {}, seen[5] = {};
+  for (const SilhouetteFin& f : s.fins) count[int(f.kind)] += f.moving;
+  auto to_plan = [&](float x, float y) { return space.to_plan(x, y); };
+  auto part = [&](const std::string& name) {
+    mesh.parts.push_back({name, kPhotoFin});
+    return std::uint32_t(mesh.parts.size() - 1);
+  };
+  std::optional<std::uint32_t> fringe;
+  const float m_per_px = 1.0f / space.length;  // body lengths, scaled to metres by the caller
+  for (const SilhouetteFin& f : s.fins) {
+    if (!f.moving) {
+      if (!fringe) fringe = part("fin_fringe");
+      append_geometry(mesh, fin_sheet(s, f, *fringe, space.length, to_plan));
+      continue;
+    }
+    std::string name = std::string(name_of(f.kind)) + "_fin";
+    if (count[int(f.kind)] > 1) name.append("_").append(std::to_string(++seen[int(f.kind)]));
+    report.fins.push_back({f.kind, name, float(f.area) * m_per_px * m_per_px, false});
+    if (f.kind != FinKind::pelvic) {
+      append_geometry(mesh, fin_sheet(s, f, part(name), space.length, to_plan));
+      fins.push_back({name, f.kind, 0});
+      continue;
+    }
+    for (float side : {1.0f, -1.0f}) {
+      const std::string paired = name + (side > 0 ? "_left" : "_right");
+      Mesh sheet = fin_sheet(s, f, part(paired), space.length, to_plan);
+      splay(sheet, side, plan, 20);
+      append_geometry(mesh, sheet);
+      fins.push_back({paired, f.kind, side});
+    }
+  }
+}
+
+void add_pectorals(FishModel& model, const BodyPlan& plan, Vec3f colour) {
+  const float xa = 0.27f * plan.peduncle, xb = xa + 0.025f * plan.peduncle;
+  const float h = plan.half_depth(xa), span = 1.0f * h;
+  const PairedFinShape shape{.xa = xa,
+                             .ya = plan.centre(xa) - 0.15f * h,
+                             .xb = xb,
+                             .yb = plan.centre(xb) - 0.45f * plan.half_depth(xb),
+                             .open_deg = 25,
+                             .lift = 0.05f,
+                             .outline =
+                                 [span](float chord) {
+                                   return std::vector<Vec2f>{{0, 0},
+                                                             {-0.1f * span, 0.35f * span},
+                                                             {0, 0.8f * span},
+                                                             {0.15f * span, span},
+                                                             {0.35f * span, 0.85f * span},
+                                                             {chord, 0.25f * span},
+                                                             {chord, 0}};
+                                 },
+                             .tip = 3};
+  for (float side : {1.0f, -1.0f}) {
+    FinAxis axis{.part = side > 0 ? "pectoral_fin_left" : "pectoral_fin_right", .kind = FinKind::pectoral};
+    const auto part = std::uint32_t(model.mesh.parts.size());
+    model.mesh.parts.push_back({axis.part, kPhotoAddedFin});
+    append_geometry(model.mesh, make_paired_fin(plan, part, side, shape, 12, 6, colour, axis));
+    model.fins.push_back(axis);
+  }
+}
+
+Vec3f fin_colour(const PhotoTexture& t, const Silhouette& s, float k) {
+  Vec3d sum;
+  double n = 0;
+  for (const SilhouetteFin& f : s.fins)
+    for (int y = f.box.y; y < f.box.y + f.box.height; ++y)
+      for (int x = f.box.x; x < f.box.x + f.box.width; ++x)
+        if (f.mask(y, x)) {
+          const int tx = std::min(t.width - 1, int(float(x) * k)), ty = std::min(t.height - 1, int(float(y) * k));
+          sum += to_double(t.rgb[std::size_t(ty) * std::size_t(t.width) + std::size_t(tx)]), n += 1;
+        }
+  if (n > 0) return to_float(sum / n);
+  Vec3d body;
+  for (const Vec3f& c : t.rgb) body += to_double(c);
+  return to_float(body / double(std::max<std::size_t>(t.rgb.size(), 1))) * 0.7f;
+}
+
+}  // namespace finray::fish

@@ -106,6 +106,7 @@ void accumulate(float* __restrict sr, float* __restrict sg, float* __restrict sb
   const float inv_rows = 1 / patch_rows;
   for (int x = x0; x < x1; ++x) {
     const float distance = patch[x] * inv_rows;
+    // The features' squared distance is in their sigmas: a Gaussian, exp(-d^2 / 2).
     const float weight = weight_of((distance > 0 ? distance : 0.0f) + 0.5f * features[x]);
     sr[x] += weight * r[x + shift], sg[x] += weight * g[x + shift], sb[x] += weight * b[x + shift];
     sw[x] += weight;

@@ -10,11 +10,24 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <iterator>
 #include <vector>
 
 #include "renderer/image.h"
 
 namespace finray::render::denoising {
+
+// Cephes' expf constants (Moshier's Cephes library, expf.c): the largest x
+// whose exp(-x) is a normal float, with a margin (87 < 88.72); log2(e); ln 2
+// in two parts, a high one whose product with any n here is exact and the
+// rest; the polynomial for (exp(r) - 1 - r) / r^2 on |r| <= ln 2 / 2, highest
+// power first; and a float's exponent bias and mantissa bits.
+inline constexpr float kExpLimit = 87.0f;
+inline constexpr float kLog2E = 1.44269504f;
+inline constexpr float kLn2High = 0.693359375f, kLn2Low = 2.12194440e-4f;
+inline constexpr float kExpPolynomial[] = {1.9875691500e-4f, 1.3981999507e-3f, 8.3334519073e-3f,
+                                           4.1665795894e-2f, 1.6666665459e-1f, 5.0000001201e-1f};
+inline constexpr int kFloatBias = 127, kMantissaBits = 23;
 
 // exp(-x), x >= 0, for a filter weight, 0 where it would underflow: Cephes'
 // expf (x = n ln 2 + r, |r| <= ln 2 / 2; exp(-r) by its polynomial, 2^-n
@@ -22,18 +35,17 @@ namespace finray::render::denoising {
 // that the filter's loops vectorise. (glibc's expf, called per weight, also
 // took a slow path for each weight that underflows.)
 inline float weight_of(float x) {
-  // x clamped to 87 as bits (a float's, x >= 0, order as integers): a
-  // float select here kept GCC from vectorising the loop.
-  const int bits = std::bit_cast<int>(x), most = std::bit_cast<int>(87.0f);
+  // x clamped to kExpLimit as bits (a float's, x >= 0, order as integers):
+  // a float select here kept GCC from vectorising the loop.
+  const int bits = std::bit_cast<int>(x), most = std::bit_cast<int>(kExpLimit);
   const float xc = std::bit_cast<float>(bits < most ? bits : most);
-  const float n = float(int(xc * 1.44269504f + 0.5f));         // x >= 0: truncation rounds
-  const float r = n * 0.693359375f - xc - n * 2.12194440e-4f;  // -(x - n ln 2), in two parts
-  float p = 1.9875691500e-4f;                                  // Horner
-  for (const float c : {1.3981999507e-3f, 8.3334519073e-3f, 4.1665795894e-2f, 1.6666665459e-1f, 5.0000001201e-1f})
-    p = p * r + c;
+  const float n = float(int(xc * kLog2E + 0.5f));   // x >= 0: truncation rounds
+  const float r = n * kLn2High - xc - n * kLn2Low;  // -(x - n ln 2), in two parts
+  float p = kExpPolynomial[0];                      // Horner
+  for (std::size_t k = 1; k < std::size(kExpPolynomial); ++k) p = p * r + kExpPolynomial[k];
   const float e = p * r * r + r + 1;
-  const float scale = std::bit_cast<float>((127 - int(n)) << 23);  // 2^-n
-  const int keep = -int(x < 87.0f);                                // all bits, or none
+  const float scale = std::bit_cast<float>((kFloatBias - int(n)) << kMantissaBits);  // 2^-n
+  const int keep = -int(x < kExpLimit);                                              // all bits, or none
   return std::bit_cast<float>(std::bit_cast<int>(e * scale) & keep);
 }
 

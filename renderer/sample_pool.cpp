@@ -82,7 +82,7 @@ bool same_surface(const PoolFrame& now, std::size_t i, float n_now, const PoolFr
   // Coverage is a share of few samples: it may differ by its noise too.
   const float coverage = (la.alpha[i] * n_now + lb.alpha[j] * n_then) / (n_now + n_then);
   const float noise = std::sqrt(coverage * (1 - coverage) * (1 / n_now + 1 / n_then));
-  if (!(std::abs(la.alpha[i] - lb.alpha[j]) <= s.coverage_tolerance + 3 * noise)) return false;
+  if (!(std::abs(la.alpha[i] - lb.alpha[j]) <= s.coverage_tolerance + s.coverage_sigmas * noise)) return false;
   if (la.alpha[i] > 0 && lb.alpha[j] > 0) {
     const Vec3f na = la.normal.pixels[i], nb = lb.normal.pixels[j];
     if (!(dot(na, nb) >= s.min_normal_cos * length(na) * length(nb))) return false;

@@ -42,7 +42,8 @@ struct NeighbourSamples {
 struct PoolSettings {
   float depth_tolerance = 0.03f;     // the distance then may differ by this share of it
   float min_normal_cos = 0.5f;       // the first surfaces' normals may differ by acos of this
-  float coverage_tolerance = 0.15f;  // the share of paths that met a surface may differ by this (and its noise)
+  float coverage_tolerance = 0.15f;  // the share of paths that met a surface may differ by this...
+  float coverage_sigmas = 3.0f;      // ... plus this many standard errors of that share
   float light_sigmas = 3.0f;         // a 3 x 3 mean may differ by this many standard errors...
   float light_share = 0.02f;         // ... plus this share of the brighter
 };

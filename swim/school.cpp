@@ -19,6 +19,8 @@ namespace {
 using namespace school_space;
 
 constexpr double kPiD = std::numbers::pi;
+constexpr double kParallel = 1e-9;  // unit vectors whose cross product is shorter are parallel
+constexpr double kNearlyUp = 0.9;   // a heading whose y is past this is too close to up to turn about it
 
 double deg(double d) { return d * kPiD / 180; }
 
@@ -52,7 +54,8 @@ Vec3d turn_toward(Vec3d heading, Vec3d desired, double max_angle, double max_pit
   if (angle > max_angle) {
     // Rotate in the plane of the two (any plane through the heading when they are opposite).
     Vec3d axis = cross(heading, desired);
-    if (length(axis) < 1e-9) axis = cross(heading, std::abs(heading.y) < 0.9 ? Vec3d{0, 1, 0} : Vec3d{1, 0, 0});
+    if (length(axis) < kParallel)  // about the world's up, or its x when the heading is near up
+      axis = cross(heading, std::abs(heading.y) < kNearlyUp ? Vec3d{0, 1, 0} : Vec3d{1, 0, 0});
     const Vec3d side = normalize(cross(normalize(axis), heading));
     out = heading * std::cos(max_angle) + side * std::sin(max_angle);
   }
@@ -569,7 +572,10 @@ SchoolStats school_stats(const SchoolSpec& spec, const SchoolTracks& tracks, std
 
   std::vector<Vec3d> x(n);
   for (std::size_t i = 0; i < n; ++i) x[i] = to_double(now[i].position);
-  const FishGrid grid(x, 1.5 * longest);
+  // Cells of 1.5 of the longest body: two capsules that touch lie in the
+  // same or neighbouring cells, and a fish's nearest neighbour usually too.
+  constexpr double kStatsCell = 1.5;
+  const FishGrid grid(x, kStatsCell * longest);
   s.nearest_min_bl = std::numeric_limits<double>::infinity();
   s.capsule_gap_min = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n && n > 1; ++i) {

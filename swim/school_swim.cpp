@@ -24,7 +24,11 @@ SwimState school_state(const Rig& rig, const SchoolTracks& tracks, const SchoolS
 
 void pose_school_fish(const Rig& rig, const SchoolTracks& tracks, const SchoolSwimmer& fish, double time,
                       FishPose& pose, bool on_track) {
-  const double length = rig.model.length * fish.scale, spacing = 0.08 * length, reach = 0.75 * length;
+  // The body is laid along its track's points out to 0.75 of its length
+  // each way from its middle (past its head and tail, which lie 0.5 away),
+  // 0.08 of a length apart (about 12 points under the body); our choice.
+  constexpr double kTrackSpacing = 0.08, kTrackReach = 0.75;
+  const double length = rig.model.length * fish.scale, spacing = kTrackSpacing * length, reach = kTrackReach * length;
   const SchoolFish now = tracks.at_time(fish.track, time);
   const Vec3d middle = to_double(now.position);
   // The track's points around the moment, about `spacing` apart, out to `reach` behind and ahead.

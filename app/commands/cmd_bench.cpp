@@ -154,33 +154,6 @@ TimedFrames time_frames(const Scene& scene, FrameRenderer& renderer, const std::
   return out;
 }
 
-// The last frame's pose in a fresh renderer: a full build instead of a refit,
-// and the same frame traced through it (a refitted BVH can trace slower).
-struct Rebuilt {
-  double build_ms = 0;
-  render::RenderStats stats;
-};
-Rebuilt rebuild_last(const Scene& scene, const swim::Rig& rig, const FrameRenderer& renderer, int frame,
-                     int threads) {
-  Mesh posed = rig.model.mesh;
-  posed.positions = renderer.pose().positions;
-  posed.normals = renderer.pose().normals;
-  render::Renderer fresh(threads);
-  fresh.set_materials(scene_materials(scene, rig));
-  fresh.set_medium(scene.water);
-  const auto t = std::chrono::steady_clock::now();
-  fresh.add_mesh(posed, true);
-  if (std::optional<Mesh> floor = scene_floor(scene, rig)) fresh.add_mesh(std::move(*floor), false);
-  fresh.commit();
-  Rebuilt out;
-  out.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-  const render::Camera camera = frame_camera(scene, rig, swim::state_at(rig, frame), nullptr);
-  render::Lights lights = scene.lights;
-  lights.time = float(frame / scene.frame_rate);
-  out.stats = fresh.render(camera, lights, scene.settings, std::uint32_t(frame)).stats;
-  return out;
-}
-
 // The shot as a peer renderer needs it: size, camera, the first sun, the sky
 // (and its mean radiance, for a peer without one), the water.
 nlohmann::json peer_description(const std::string& name, const Scene& scene) {
@@ -190,24 +163,22 @@ nlohmann::json peer_description(const std::string& name, const Scene& scene) {
   const render::Sky& k = scene.lights.sky;
   const Vec3f ambient = k.horizon + ((k.zenith + k.nadir) * 0.5f - k.horizon) / 3.0f;
   auto triple = [](Vec3f v) { return nlohmann::json{v.x, v.y, v.z}; };
-  nlohmann::json out = {{"scene", name},
-                        {"width", scene.settings.width},
-                        {"height", scene.settings.height},
-                        {"spp", scene.settings.spp},
-                        {"max_depth", scene.settings.max_depth},
-                        {"threads", threads},
-                        {"camera",
-                         {{"position", triple(c.position)},
-                          {"lookat", triple(c.look_at)},
-                          {"up", triple(c.up)},
-                          {"fov", c.fov_deg}}},
-                        // For a peer without a sky: the first sun, and the sky's mean radiance
-                        // over the sphere (its quadratic in y averages to horizon + (mid - horizon) / 3).
-                        {"sun",
-                         {{"direction", triple(sun.direction)},
-                          {"irradiance", triple(sun.irradiance)},
-                          {"angular_diameter", sun.angular_diameter_deg}}},
-                        {"ambient", triple(ambient)}};
+  nlohmann::json out = {
+      {"scene", name},
+      {"width", scene.settings.width},
+      {"height", scene.settings.height},
+      {"spp", scene.settings.spp},
+      {"max_depth", scene.settings.max_depth},
+      {"threads", threads},
+      {"camera",
+       {{"position", triple(c.position)}, {"lookat", triple(c.look_at)}, {"up", triple(c.up)}, {"fov", c.fov_deg}}},
+      // For a peer without a sky: the first sun, and the sky's mean radiance
+      // over the sphere (its quadratic in y averages to horizon + (mid - horizon) / 3).
+      {"sun",
+       {{"direction", triple(sun.direction)},
+        {"irradiance", triple(sun.irradiance)},
+        {"angular_diameter", sun.angular_diameter_deg}}},
+      {"ambient", triple(ambient)}};
   out["sky"] = {{"zenith", triple(k.zenith)}, {"horizon", triple(k.horizon)}, {"nadir", triple(k.nadir)}};
   if (scene.water) {  // for a peer rendering the same water: its coefficients, and its surface (null: none)
     const render::Medium& m = *scene.water;
@@ -230,16 +201,18 @@ int run_bench_render(const BenchRenderArgs& args) {
   const swim::Rig rig = make_scene_fish(scene.fish).rig;
   FrameRenderer renderer(scene, rig, args.threads);
   const TimedFrames timed = time_frames(scene, renderer, frames);
-  const Rebuilt rebuilt = rebuild_last(scene, rig, renderer, frames.back(), args.threads);
+  // The last frame again through BVHs built at it (a refitted BVH can trace slower).
+  FrameReport rebuilt;
+  renderer.render_rebuilt({.frame = frames.back(), .settings = scene.settings, .extras = {.layers = true}}, rebuilt);
 
   nlohmann::json out = peer_description(args.scene, scene);
   out["msamples_per_s"] = timed.paths / timed.render_s / 1e6;
   out["mrays_per_s"] = timed.rays / timed.render_s / 1e6;
   out["frames"] = timed.per_frame;
   out["bvh_refit_ms"] = median(timed.bvh_ms);
-  out["bvh_rebuild_ms"] = rebuilt.build_ms;
+  out["bvh_rebuild_ms"] = rebuilt.bvh_ms;
   out["msamples_per_s_refit"] = timed.per_frame.back()["msamples_per_s"].get<double>();
-  out["msamples_per_s_rebuilt"] = double(rebuilt.stats.camera_paths) / rebuilt.stats.seconds / 1e6;
+  out["msamples_per_s_rebuilt"] = double(rebuilt.stats.camera_paths) / rebuilt.render_ms / 1e3;
   if (args.json) std::cout << out.dump(2) << "\n";
   else print_bench_render(out);
   return 0;

@@ -192,6 +192,13 @@ render::RenderedFrame FrameRenderer::render(const FrameRequest& request, FrameRe
   return trace(request, state_, close_ ? &*close_ : nullptr, report);
 }
 
+render::RenderedFrame FrameRenderer::render_rebuilt(const FrameRequest& request, FrameReport& report) {
+  renderer_.rebuild_deformable();
+  built_at_ = -1;
+  pose_at(request.frame, report);
+  return trace(request, state_, close_ ? &*close_ : nullptr, report);
+}
+
 render::RenderedFrame FrameRenderer::render(const FrameRequest& request, const swim::SwimState& state,
                                             const swim::FishPose& pose, FrameReport& report) {
   pose_ = pose;

@@ -84,6 +84,11 @@ class FrameRenderer {
  public:
   FrameRenderer(const Scene& scene, const swim::Rig& rig, int threads);
   render::RenderedFrame render(const FrameRequest& request, FrameReport& report);
+  // The frame again through BVHs built afresh at it rather than refitted
+  // from its block's build: what `finray bench render` compares refitting
+  // with (report.bvh_ms is the build's). The next render() builds its
+  // block again.
+  render::RenderedFrame render_rebuilt(const FrameRequest& request, FrameReport& report);
   // A figure's panel: the fish in a pose the caller made (at rest, or a
   // hand-moved axis), the camera and lights of the frame at `state`, no
   // motion blur.

@@ -9,10 +9,10 @@ namespace {
 AxisMove read_move(JsonReader move, int n) {
   AxisMove m;
   if (!move.has("point") || !move.has("offset")) move.fail("", "a move needs a \"point\" and an \"offset\"");
-  m.point = move.integer("point", 0, 0, n - 1);
+  m.point = move.integer("point", m.point, 0, n - 1);
   m.offset = move.vec3("offset", {});
   m.preserve = move.boolean("preserve", m.preserve);
-  m.steps = move.integer("steps", -1, -1, n);
+  m.steps = move.integer("steps", m.steps, -1, n);
   if (move.has("steps") && !m.preserve)
     move.fail("steps", "\"steps\" are steps of distance preservation: give \"preserve\": true");
   move.finish();
@@ -32,16 +32,16 @@ HelperDesc read_helpers(JsonReader helpers) {
   h.fin_vertices = helpers.strings("fin_vertices");
   h.fin_outlines = helpers.strings("fin_outlines");
   h.fin_axes = helpers.strings("fin_axes");
-  h.fish_alpha = float(helpers.number("fish_alpha", 1, 0.02, 1));
-  h.scale = float(helpers.number("scale", 1, 0.01, 100));
+  h.fish_alpha = float(helpers.number("fish_alpha", h.fish_alpha, 0.02, 1));
+  h.scale = float(helpers.number("scale", h.scale, 0.01, 100));
   helpers.finish();
   return h;
 }
 
 Figure read_figure(JsonReader figure, const JsonDocument& doc, const Scene& scene) {
   Figure fig;
-  fig.caption = figure.string("caption", "");
-  fig.columns = figure.integer("columns", 0, 0, 64);
+  fig.caption = figure.string("caption", fig.caption);
+  fig.columns = figure.integer("columns", fig.columns, 0, 64);
   // Each panel's scene: this one, or with the panel's "scene" merged over it.
   const auto shared_base = std::make_shared<const Scene>(scene);
   std::vector<JsonReader> panels = figure.objects("panels");
@@ -55,7 +55,7 @@ Figure read_figure(JsonReader figure, const JsonDocument& doc, const Scene& scen
       p.scene = std::make_shared<const Scene>(
           read_scene(overlay(doc, "/figure/panels/" + std::to_string(k) + "/scene", "figure")));
     }
-    p.frame = panel.integer("frame", 0, 0, p.scene->frame_count - 1);
+    p.frame = panel.integer("frame", p.frame, 0, p.scene->frame_count - 1);
     p.rest = panel.boolean("rest", p.rest);
     if (panel.has("move")) p.move = read_move(panel.object("move"), p.scene->fish.rig.control_points);
     if (p.rest && p.move) panel.fail("move", "a panel is either at \"rest\" or has a \"move\", not both");

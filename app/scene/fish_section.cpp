@@ -79,7 +79,7 @@ void read_source(JsonReader& fish, FishDesc& f) {
     f.model = fish.path("model", "");
     if (!std::filesystem::is_regular_file(f.model))
       fish.fail("model", "model file " + f.model.string() + " does not exist");
-    f.mesh = fish.string("mesh", "");
+    f.mesh = fish.string("mesh", f.mesh);
     if (fish.has("head")) f.head = fish.vec3("head", {});
     if (fish.has("up")) f.up = fish.vec3("up", {});
     if ((f.head && length(*f.head) == 0) || (f.up && length(*f.up) == 0))
@@ -183,7 +183,7 @@ void read_changes(JsonReader& gait, swim::Swim& swim) {
   for (JsonReader change : gait.objects("changes")) {
     swim::GaitChange c;
     const swim::GaitPreset& before = swim.changes.empty() ? swim.gait : swim.changes.back().gait;
-    c.time = change.number("time", 0, 0, 1e6);
+    c.time = change.number("time", c.time, 0, 1e6);
     c.blend = change.number("blend", c.blend, 0, 1e3);
     if (!change.has("time")) change.fail("", "a gait change needs a \"time\" (seconds)");
     if (c.time < free_from)
@@ -229,11 +229,11 @@ void read_path(JsonReader& fish, swim::RigSpec& rig) {
 // One of fish.fins.regions.
 fish::FinRegion read_fin_region(JsonReader region) {
   fish::FinRegion r;
-  r.name = region.string("name", "");
+  r.name = region.string("name", r.name);
   if (r.name.empty()) region.fail("", "a fin region needs a \"name\"");
   r.kind = region.choice("kind", fish::FinKind::pectoral, kFinKinds);
   if (region.has("side")) r.side = region.choice("side", "left", {"left", "right"}) == "left" ? 1.0f : -1.0f;
-  r.part = region.string("part", "");
+  r.part = region.string("part", r.part);
   r.vertices = region.index_list("vertices");
   if (region.has("box")) {
     JsonReader box = region.object("box");

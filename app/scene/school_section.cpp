@@ -48,7 +48,7 @@ swim::SchoolObstacle read_obstacle(JsonReader o, std::optional<FishDesc>& fish, 
   for (Vec3f p : o.vec3_list("path")) ob.path.push_back(to_double(p));
   if (o.has("path") && ob.path.size() < 2) o.fail("path", "a path needs at least 2 points");
   ob.closed = o.boolean("closed", ob.closed);
-  ob.speed = o.number("speed", 0, 0, 1000);
+  ob.speed = o.number("speed", ob.speed, 0, 1000);
   if (o.has("path") && !(ob.speed > 0)) o.fail("speed", "an obstacle on a path needs a \"speed\" (metres per second)");
   ob.radius = o.number("radius", ob.radius, 1e-3, 1000);
   ob.predator = o.boolean("predator", ob.predator);
@@ -93,7 +93,7 @@ SchoolDesc read_school(JsonReader school, JsonReader fish, double frame_rate) {
   else s.count = school.integer("count", s.count, 1, 1000000);
   for (JsonReader kind : school.objects("kinds")) {
     SchoolKind k;
-    k.share = kind.number("share", 1, 0, 1e9);
+    k.share = kind.number("share", k.share, 0, 1e9);
     if (!kind.has("fish")) kind.fail("", "a school's kind needs a \"fish\" (a species or a model, as the scene's)");
     check_unplaced(kind.object("fish"));
     k.fish = read_fish(kind.object("fish"), frame_rate);

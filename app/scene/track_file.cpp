@@ -208,24 +208,24 @@ TrackDesc read_track_desc(JsonReader track) {
     if (columns.has(role)) d.columns[role] = columns.string(role, "");
   columns.finish();
   d.points = track.strings("points");
-  d.individual = track.string("individual", "");
+  d.individual = track.string("individual", d.individual);
   d.units = track.choice("units", "", {"", "m", "cm", "mm", "px"});
-  d.metres_per_pixel = track.number("metres_per_pixel", 0, 1e-9, 1e3);
+  d.metres_per_pixel = track.number("metres_per_pixel", d.metres_per_pixel, 1e-9, 1e3);
   if (d.units == "px" && !(d.metres_per_pixel > 0)) track.fail("units", "a track in pixels needs \"metres_per_pixel\"");
   if (d.metres_per_pixel > 0 && d.units.empty()) d.units = "px";
-  d.fps = track.number("fps", 0, 1e-3, 1e6);
+  d.fps = track.number("fps", d.fps, 1e-3, 1e6);
   if (track.has("plane")) d.plane = track.choice("plane", TrackPlane::top, kTrackPlanes);
   if (track.has("origin")) {
     const std::array<double, 3> o = track.array3("origin", {0, 0, 0});
     d.origin = Vec3d{o[0], o[1], o[2]};
   }
-  d.start = track.number("start", 0, -1e9, 1e9);
+  d.start = track.number("start", d.start, -1e9, 1e9);
   d.likelihood = track.number("likelihood", d.likelihood, 0, 1);
-  d.heading_degrees = track.boolean("heading_degrees", false);
+  d.heading_degrees = track.boolean("heading_degrees", d.heading_degrees);
   d.head = track.number("head", d.head, 0, 0.9);
   d.relative_angles = track.choice("angles", "cumulative", {"cumulative", "relative"}) == "relative";
-  d.angle_degrees = track.boolean("angle_degrees", false);
-  if (track.has("smooth")) d.options.smooth = track.number("smooth", 0, 0, 10);
+  d.angle_degrees = track.boolean("angle_degrees", d.angle_degrees);
+  if (track.has("smooth")) d.options.smooth = track.number("smooth", d.options.smooth, 0, 10);
   d.options.long_gap = track.number("long_gap", d.options.long_gap, 0, 1e9);
   track.finish();
   return d;

@@ -1,9 +1,15 @@
-# Sourced by the source-tree checks' tests (layers_test.sh, sizes_test.sh):
-# `breach CHECK FILE TEXT EXPECTED` copies the layers' folders to a fresh
-# tree, adds TEXT to FILE there, and fails unless CHECK refuses that tree
-# with a report matching EXPECTED. Needs $src (the source tree) and $tmp.
+# Sourced by the source-tree checks' tests (layers_test.sh, sizes_test.sh)
+# as `source check_breach.sh CHECK SOURCE_DIR`: runs tools/CHECK on the
+# source tree, then `breach FILE TEXT EXPECTED` copies the layers' folders to
+# a fresh tree, adds TEXT to FILE there, and fails unless CHECK refuses that
+# tree with a report matching EXPECTED.
+check=$1
+src=$2
+"$src/tools/$check" "$src"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
 breach() {
-  local check=$1 file=$2 text=$3 expected=$4 tree out
+  local file=$1 text=$2 expected=$3 tree out
   tree=$(mktemp -d -p "$tmp")
   for layer in core deform renderer fish swim app; do cp -r "$src/$layer" "$tree/"; done
   mkdir -p "$(dirname "$tree/$file")"

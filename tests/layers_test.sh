@@ -4,11 +4,7 @@
 # so must one whose app/scene/ room includes a header of the app/jobs/ room
 # or whose breach lies in a sub-folder of a layer.
 set -euo pipefail
-src=$1
-"$src/tools/check_layers" "$src"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-source "$(dirname "$0")/check_breach.sh"
-breach check_layers core/mesh.h '#include "renderer/ray_scene.h"' 'core/mesh.h:[0-9]*: core/ includes renderer/'
-breach check_layers app/scene/csv_table.h '#include "app/jobs/render_job.h"' 'app/scene/csv_table.h:[0-9]*: app/scene/ includes app/jobs/'
-breach check_layers fish/deeper/part.h '#include "swim/rig.h"' 'fish/deeper/part.h:1: fish/ includes swim/'
+source "$(dirname "$0")/check_breach.sh" check_layers "$1"
+breach core/mesh.h '#include "renderer/ray_scene.h"' 'core/mesh.h:[0-9]*: core/ includes renderer/'
+breach app/scene/csv_table.h '#include "app/jobs/render_job.h"' 'app/scene/csv_table.h:[0-9]*: app/scene/ includes app/jobs/'
+breach fish/deeper/part.h '#include "swim/rig.h"' 'fish/deeper/part.h:1: fish/ includes swim/'

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "app/scene_error.h"
 #include "app/shot/camera_path.h"
 #include "app/shot/scene_fish.h"
 #include "app/scene/json_reader.h"
@@ -20,15 +21,6 @@ using namespace swim;  // the rig and its measures
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string parse_error(const std::string& text) {
-  try {
-    parse_scene(text, "x/shot.json");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // A shipped scene (a path under scenes/) at a small size and sample count.
 Scene small_scene(const std::string& file, int width, int height, int spp) {
@@ -167,7 +159,7 @@ TEST(CameraKeys, TheCameraPassesThroughItsKeysSmoothly) {
               after = camera_at(s, 1 + h).position;
   EXPECT_LT(distance(before, at), 0.01f);
   EXPECT_LT(length((after - at) - (at - before)), 1e-4f);
-  EXPECT_NE(parse_error(R"({"camera": {"keys": [{"time": 1}, {"time": 0.5}]}})").find("increasing time"),
+  EXPECT_NE(error_of(R"({"camera": {"keys": [{"time": 1}, {"time": 0.5}]}})").find("increasing time"),
             std::string::npos);
 }
 
@@ -228,22 +220,22 @@ TEST(RenderSmoke, AnObstaclesFishIsDrawnAlongItsPath) {
   std::size_t changed = 0;
   for (std::size_t i = 0; i < with.pixels.size(); ++i) changed += distance(with.pixels[i], without.pixels[i]) > 0.05f;
   EXPECT_GT(changed, with.pixels.size() / 100) << "the predator is not in the frame";
-  EXPECT_NE(parse_error(R"({"school": {"obstacles": [{"position": [0, 0, 0], "fish": {"species": "tuna"}}]}})")
+  EXPECT_NE(error_of(R"({"school": {"obstacles": [{"position": [0, 0, 0], "fish": {"species": "tuna"}}]}})")
                 .find("needs the obstacle to have a \"path\""),
             std::string::npos);
 }
 
 TEST(RenderSmoke, ASchoolPlacesItsFishItself) {
   const std::string base = R"({"school": {"count": 3}, "fish": )";
-  EXPECT_NE(parse_error(base + R"({"position": [1, 0, 0]}})").find("the school places its fish"), std::string::npos);
-  EXPECT_NE(parse_error(base + R"({"gait": {"mode": "carangiform", "travel": true}}})").find("drop \"travel\""),
+  EXPECT_NE(error_of(base + R"({"position": [1, 0, 0]}})").find("the school places its fish"), std::string::npos);
+  EXPECT_NE(error_of(base + R"({"gait": {"mode": "carangiform", "travel": true}}})").find("drop \"travel\""),
             std::string::npos);
-  EXPECT_NE(parse_error(R"({"school": {"behaviour": {"repulsion": 2, "orientation": 1}}})").find("orientation zone"),
+  EXPECT_NE(error_of(R"({"school": {"behaviour": {"repulsion": 2, "orientation": 1}}})").find("orientation zone"),
             std::string::npos);
-  EXPECT_NE(parse_error(R"({"school": {"kinds": [{"share": 1}]}})").find("needs a \"fish\""), std::string::npos);
-  EXPECT_NE(parse_error(R"({"school": {"obstacles": [{"radius": 1}]}})").find("\"position\" or a \"path\""),
+  EXPECT_NE(error_of(R"({"school": {"kinds": [{"share": 1}]}})").find("needs a \"fish\""), std::string::npos);
+  EXPECT_NE(error_of(R"({"school": {"obstacles": [{"radius": 1}]}})").find("\"position\" or a \"path\""),
             std::string::npos);
-  EXPECT_NE(parse_error(R"({"school": {"start": {"shape": "rings"}}})").find("did you mean"), std::string::npos);
+  EXPECT_NE(error_of(R"({"school": {"start": {"shape": "rings"}}})").find("did you mean"), std::string::npos);
 }
 
 // What a look close-up's EXR shows of its parts: each part's mean luminance,

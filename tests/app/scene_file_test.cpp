@@ -1,3 +1,4 @@
+#include "app/scene_error.h"
 #include "app/scene/scene_file.h"
 
 #include <gtest/gtest.h>
@@ -10,15 +11,6 @@
 
 namespace finray::app {
 namespace {
-
-std::string error_of(const std::string& text) {
-  try {
-    parse_scene(text, "scenes/shot.json");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(SceneFile, DefaultSceneLoads) {
   const Scene s = load_scene(std::string(FINRAY_SOURCE_DIR) + "/scenes/tuna_swim.json");

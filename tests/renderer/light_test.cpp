@@ -1,5 +1,6 @@
-// The lights and the water, piece by piece: environment sampling, the phase
-// function, Fresnel and Snell's window, the caustic pattern.
+// The lights and the water, piece by piece: the suns' cones, the emissive
+// triangles' sampling, environment sampling, the phase function, Fresnel and
+// Snell's window, the caustic pattern.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,7 +9,9 @@
 
 #include "renderer/caustics.h"
 #include "renderer/environment.h"
+#include "renderer/lights.h"
 #include "renderer/medium.h"
+#include "renderer/world.h"
 
 namespace finray::render {
 namespace {
@@ -17,6 +20,91 @@ Vec3f uniform_sphere(std::mt19937& rng) {
   std::uniform_real_distribution<float> u(0, 1);
   const float z = 2 * u(rng) - 1, r = std::sqrt(std::max(0.0f, 1 - z * z)), phi = 2 * kPi * u(rng);
   return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+// A sun of 10 degrees: prepare_lights gives its cone (unit axis, basis,
+// solid angle 2 pi (1 - cos r)); sample_cone's directions lie in it, uniform
+// in solid angle (their mean cosine to the axis (1 + cos r) / 2, their mean
+// direction the axis); escaped_light finds the sun's radiance inside the
+// disc and nothing outside it.
+TEST(Lights, ASunsConeIsSampledUniformlyAndFoundByEscapingRays) {
+  Lights scene_lights;
+  scene_lights.suns.push_back({.direction = {1, 2, 2}, .irradiance = {3, 3, 3}, .angular_diameter_deg = 10});
+  const PreparedLights lights = prepare_lights(scene_lights, std::nullopt);
+  ASSERT_EQ(lights.suns.size(), 1u);
+  const SunCone& sun = lights.suns[0];
+  const float cos_r = std::cos(radians(5.0f));
+  EXPECT_NEAR(length(sun.axis), 1, 1e-6);
+  EXPECT_NEAR(dot(sun.axis, Vec3f{1, 2, 2} / 3.0f), 1, 1e-6);
+  EXPECT_NEAR(dot(sun.tangent, sun.axis), 0, 1e-6);
+  EXPECT_NEAR(dot(sun.bitangent, sun.axis), 0, 1e-6);
+  EXPECT_NEAR(sun.cos_max, cos_r, 1e-6);
+  EXPECT_NEAR(sun.solid_angle, 2 * kPi * (1 - cos_r), 1e-6);
+  const int n = 256;
+  double mean_cos = 0;
+  Vec3d mean_dir;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const Vec3f d = sample_cone(sun, {(float(i) + 0.5f) / n, (float(j) + 0.5f) / n});
+      ASSERT_NEAR(length(d), 1, 1e-5);
+      ASSERT_GE(dot(d, sun.axis), sun.cos_max - 1e-6f);
+      mean_cos += dot(d, sun.axis) / (n * n), mean_dir += to_double(d) / double(n * n);
+    }
+  EXPECT_NEAR(mean_cos, (1 + cos_r) / 2, 1e-6);
+  EXPECT_NEAR(length(normalize(mean_dir) - to_double(sun.axis)), 0, 1e-5);
+  const auto unweighted = [](auto) { return 1.0f; };
+  const Vec3f inside = sample_cone(sun, {0.9f, 0.3f}), outside = normalize(sun.axis + sun.tangent * 0.2f);
+  EXPECT_NEAR(escaped_light(lights, {}, inside, false, unweighted).lights.x, 3 / sun.solid_angle, 1e-3);
+  EXPECT_EQ(escaped_light(lights, {}, outside, false, unweighted).lights.x, 0);
+}
+
+// Two emissive triangles, the second of twice the area and three times the
+// radiance: sample_emitter picks each by its power (1 : 6), spreads its
+// points uniformly (their mean the centroid), on the triangle's plane;
+// emission_at is the material's; and emitter_pdf at a ray's hit is the
+// density by area turned into solid angle, d^2 / |cos|.
+TEST(Lights, EmissiveTrianglesAreSampledByPowerAndUniformlyOnEach) {
+  World world(1);
+  world.materials = {Material{.emission = {1, 1, 1}}, Material{.emission = {3, 3, 3}}};
+  Mesh mesh;
+  mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 1}, {4, 0, 1}, {2, 1, 1}};
+  mesh.indices = {0, 1, 2, 3, 4, 5};
+  mesh.triangle_part = {0, 1};
+  mesh.parts = {{"dim", 0}, {"bright", 1}};
+  world.rays.add_mesh(mesh.positions, mesh.indices, false, false);
+  world.meshes.push_back({.mesh = mesh});
+  world.rays.commit();
+  world.emitters = make_emitters(world);
+  ASSERT_EQ(world.emitters.triangles.size(), 2u);
+  EXPECT_NEAR(world.emitters.probability(0), 1.0 / 7, 1e-6);
+  EXPECT_NEAR(world.emitters.density(1), 6.0 / 7 / 1.0, 1e-6);  // the bright one's area is 1
+  const int n = 160000;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0, 1);
+  int on_bright = 0;
+  Vec3d centroid[2];
+  for (int i = 0; i < n; ++i) {
+    const float pick = u(rng);
+    const EmitterPoint p = sample_emitter(world, pick, {u(rng), u(rng)});
+    on_bright += p.triangle == 1;
+    centroid[p.triangle] += to_double(p.p);
+    ASSERT_NEAR(p.normal.z, 1, 1e-6) << "the winding's normal";
+    ASSERT_NEAR(p.p.z, p.triangle == 0 ? 0 : 1, 1e-6);
+    ASSERT_GE(std::min(p.barycentrics.x, p.barycentrics.y), 0);
+    ASSERT_LE(p.barycentrics.x + p.barycentrics.y, 1 + 1e-6f);
+    ASSERT_EQ(emission_at(world, p).x, p.triangle == 0 ? 1 : 3);
+  }
+  EXPECT_NEAR(double(on_bright) / n, 6.0 / 7, 3e-3);
+  const Vec3d mean_dim = centroid[0] / double(n - on_bright), mean_bright = centroid[1] / double(on_bright);
+  EXPECT_NEAR(length(mean_dim - Vec3d{1.0 / 3, 1.0 / 3, 0}), 0, 0.01);
+  EXPECT_NEAR(length(mean_bright - Vec3d{8.0 / 3, 1.0 / 3, 1}), 0, 0.01);
+  // A ray from below the bright triangle, slanted, meets it at distance d.
+  const Vec3f origin{2.5f, 0.25f, -1}, target{2.6f, 0.3f, 1}, dir = normalize(target - origin);
+  Hit hit;
+  ASSERT_TRUE(world.rays.intersect(origin, dir, 0, 10, 0, hit));
+  const float cos = std::abs(dir.z);
+  EXPECT_NEAR(emitter_pdf(world, hit, dir), world.emitters.density(1) * hit.t * hit.t / cos, 1e-5);
+  EXPECT_NEAR(hit.t, length(target - origin), 1e-5);
 }
 
 TEST(Environment, LatLongRoundTrips) {

@@ -1,4 +1,4 @@
-#include "fish/photo_fins.h"
+#include "fish/photo_parts.h"
 
 #include <opencv2/imgproc.hpp>
 

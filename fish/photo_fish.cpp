@@ -10,7 +10,7 @@
 
 #include "fish/fins.h"
 #include "fish/photo.h"
-#include "fish/photo_fins.h"
+#include "fish/photo_parts.h"
 #include "fish/photo_silhouette.h"
 #include "fish/procedural.h"
 #include "fish/skin.h"
@@ -247,102 +247,6 @@ PhotoTexture make_texture(const PhotoImage& side, double work_scale, const Frame
   return t;
 }
 
-// A table over the body's columns, read at body-plan x (linear between columns).
-std::function<float(float)> table(std::vector<float> values, float px_per_length) {
-  return [values = std::move(values), px_per_length](float x) {
-    const float f = std::clamp(x * px_per_length - 0.5f, 0.0f, float(values.size() - 1));
-    const auto i = std::size_t(f);
-    const std::size_t j = std::min(i + 1, values.size() - 1);
-    return lerp(values[i], values[j], f - float(i));
-  };
-}
-
-// How alike two silhouettes' profiles run from snout to tail: the
-// correlation of their half-depths at 64 stations.
-float profile_agreement(const Silhouette& a, const Silhouette& b) {
-  constexpr int n = 64;
-  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-  for (int k = 0; k < n; ++k) {
-    const float t = float(k) / float(n - 1);
-    const double p = a.half_depth(lerp(float(a.snout), float(a.tail), t)),
-                 q = b.half_depth(lerp(float(b.snout), float(b.tail), t));
-    sa += p, sb += q, saa += p * p, sbb += q * q, sab += p * q;
-  }
-  const double cov = sab - sa * sb / n, va = saa - sa * sa / n, vb = sbb - sb * sb / n;
-  return va > 0 && vb > 0 ? float(cov / std::sqrt(va * vb)) : 0.0f;
-}
-
-// The body's half-width along it, from a top-view photograph: the top
-// view's body half extent column by column, its snout to its peduncle laid
-// over the side view's (the top view has its own scale, and its caudal fin,
-// edge-on, shows as a line or not at all).
-std::function<float(float)> width_from_top(const Silhouette& top, const Silhouette& side, float side_length) {
-  const float top_body = float(std::max(1, top.peduncle - top.snout)),
-              side_body = float(std::max(1, side.peduncle - side.snout));
-  std::vector<float> half(top.top.size());
-  for (std::size_t i = 0; i < half.size(); ++i)
-    half[i] = 0.5f * (top.bottom[i] - top.top[i]) / top_body * side_body / side_length;
-  return table(std::move(half), side_length * top_body / side_body);
-}
-
-PlanSpace plan_space(const Silhouette& s) {
-  // The axis' row: the body's centre line, averaged over its depth.
-  double sum = 0, weight = 0;
-  for (std::size_t i = 0; i < s.top.size(); ++i) {
-    const double h = s.bottom[i] - s.top[i];
-    sum += h * 0.5 * (s.top[i] + s.bottom[i]), weight += h;
-  }
-  return {float(s.snout), float(sum / std::max(weight, 1e-9)), float(s.tail + 1 - s.snout)};
-}
-
-// How a body's width over its depth runs from the head to the peduncle, as
-// the ends' shares of the body's own: a compressed fish's tail is flatter
-// than its head (a squirrelfish's falls from 0.50 to 0.32), an eel's tail is
-// a blade (0.88 to 0.55), a globular fish's rounder throughout (a
-// porcupinefish's 0.95 to 0.82); a fusiform fish's holds (a tuna's keels
-// even widen its peduncle).
-struct WidthTaper {
-  float head, tail;
-};
-WidthTaper width_taper(BodyShape shape) {
-  switch (shape) {
-    case BodyShape::compressed:
-      return {1.25f, 0.8f};
-    case BodyShape::elongate:
-      return {1.0f, 0.62f};
-    case BodyShape::globular:
-      return {1.05f, 0.88f};
-    default:
-      return {1.0f, 1.0f};
-  }
-}
-
-BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, BodyShape shape, const Silhouette* top) {
-  std::vector<float> half, mid;
-  for (std::size_t i = 0; i < s.top.size(); ++i) {
-    half.push_back(0.5f * (s.bottom[i] - s.top[i]) / space.length);
-    mid.push_back((space.axis - 0.5f * (s.top[i] + s.bottom[i])) / space.length);
-  }
-  // The width's share of the depth tapered from head to tail, scaled so
-  // that the greatest width is `width` times the greatest depth.
-  const WidthTaper taper = width_taper(shape);
-  std::vector<float> wide = half;
-  for (std::size_t i = 0; i < wide.size(); ++i)
-    wide[i] *= lerp(taper.head, taper.tail, float(i) / float(std::max<std::size_t>(1, wide.size() - 1)));
-  const float scale = width * *std::max_element(half.begin(), half.end()) / *std::max_element(wide.begin(), wide.end());
-  for (float& w : wide) w *= scale;
-  BodyPlan plan{.peduncle = float(s.peduncle + 1 - s.snout) / space.length,
-                .section = 2.2f,
-                .half_depth = table(half, space.length),
-                .half_width = top ? width_from_top(*top, s, space.length) : table(wide, space.length),
-                .color =
-                    [](float, float) {
-                      return Vec3f{1, 1, 1};
-                    },
-                .mid = table(mid, space.length)};
-  return plan;
-}
-
 // The photograph's colours are the fish's own: the skin a wet satin under a
 // thin coat, the fins passing light in their own colour (`fins`, the mean
 // of the fins photographed: a dark fin stays dark against the light).
@@ -355,11 +259,6 @@ std::vector<Material> photo_materials(Vec3f fins) {
   added.name = "added_fin";
   added.alpha_mode = AlphaMode::opaque;
   return {m[kSkin], m[kFin], added, m[kCornea]};
-}
-
-BodyShape shape_of(const Silhouette& s) {
-  const float aspect = float(s.peduncle - s.snout) / std::max(s.greatest_depth(), 1.0f);
-  return aspect >= 7 ? BodyShape::elongate : aspect < 2.6f ? BodyShape::compressed : BodyShape::fusiform;
 }
 
 // The eye's centre (canonical pixels) and radius: given, found, or where a fish's usually is.
@@ -391,23 +290,6 @@ EyePlace place_eye(const Canonical& c, const std::optional<EyeFound>& found, con
   const float x = float(s.snout) + 0.25f * s.greatest_depth();
   return {{x, s.centre(x) - 0.3f * s.half_depth(x)}, placed_radius};
 }
-
-}  // namespace
-
-float default_width(BodyShape shape) {
-  switch (shape) {
-    case BodyShape::compressed:
-      return 0.45f;
-    case BodyShape::elongate:
-      return 0.9f;
-    case BodyShape::globular:
-      return 0.95f;
-    default:
-      return 0.65f;
-  }
-}
-
-namespace {
 
 // The photograph at the working resolution, and its fish's canonical silhouette.
 struct WorkSilhouette {

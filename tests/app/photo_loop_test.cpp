@@ -299,10 +299,10 @@ TEST_P(PhotoLoop, TheFishRebuiltFromItsSideViewMatchesIt) {
 
 INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
                          ::testing::Values(Expect{"tuna", 0.97f, 0.9f, 0.9f, {{"dorsal", 0.25f}, {"anal", 0.25f}}},
-                                           Expect{"squirrelfish", 0.97f, 0.9f, 0.8f, {{"dorsal", 0.25f}}},
+                                           Expect{"squirrelfish", 0.97f, 0.9f, 0.9f, {{"dorsal", 0.25f}}},
                                            Expect{"horse_mackerel", 0.97f, 0.9f, 0.9f, {}},
                                            Expect{"boxfish", 0.97f, 0.9f, 0.9f, {}},
-                                           Expect{"filefish", 0.97f, 0.9f, 0.7f, {}},
+                                           Expect{"filefish", 0.97f, 0.9f, 0.9f, {}},
                                            Expect{"porcupinefish", 0.97f, 0.9f, 0.9f, {{"dorsal", 0.25f}}}),
                          [](const auto& info) { return std::string(info.param.species); });
 

@@ -1,8 +1,11 @@
-// The photo fish's fins (photo_fish.cpp builds the rest): the fins the
-// silhouette shows, each a sheet in its plane cut by the photograph's alpha,
-// the pelvic fins a splayed pair, and the pectorals a side view rarely shows.
+// The photo fish's parts, which photo_fish.cpp assembles: its body plan
+// from the silhouette's profiles (photo_body.cpp), and its fins
+// (photo_fins.cpp): the fins the silhouette shows, each a sheet in its plane
+// cut by the photograph's alpha, the pelvic fins a splayed pair, and the
+// pectorals a side view rarely shows.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +30,24 @@ struct PlanSpace {
   Vec3f to_plan(float x, float y) const { return {(x - snout) / length, (axis - y) / length, 0}; }
   Vec2f to_canonical(Vec3f p) const { return {snout + p.x * length, axis - p.y * length}; }
 };
+
+// How alike two silhouettes' profiles run from snout to tail: the
+// correlation of their half-depths at 64 stations.
+float profile_agreement(const Silhouette& a, const Silhouette& b);
+// The body's half-width along it, from a top-view photograph: the top
+// view's body half extent column by column, its snout to its peduncle laid
+// over the side view's (the top view has its own scale, and its caudal fin,
+// edge-on, shows as a line or not at all).
+std::function<float(float)> width_from_top(const Silhouette& top, const Silhouette& side, float side_length);
+// The canonical frame's body-plan space for silhouette `s`: from its snout,
+// its length, about the body's centre line.
+PlanSpace plan_space(const Silhouette& s);
+// The body plan of silhouette `s`: its depth column by column, its width
+// `width` times its depth at the deepest (`shape` says how the width runs
+// along the body), or the top view's when there is one.
+BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, BodyShape shape, const Silhouette* top);
+// The body shape a silhouette's proportions say (for the defaults).
+BodyShape shape_of(const Silhouette& s);
 
 // The photograph's fins, each a sheet (pelvic fins a pair), and the fringes one part.
 void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& space, const BodyPlan& plan,

@@ -1,0 +1,145 @@
+#include "fish/photo_parts.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace finray::fish {
+namespace {
+
+// A table over the body's columns, read at body-plan x (linear between columns).
+std::function<float(float)> table(std::vector<float> values, float px_per_length) {
+  return [values = std::move(values), px_per_length](float x) {
+    const float f = std::clamp(x * px_per_length - 0.5f, 0.0f, float(values.size() - 1));
+    const auto i = std::size_t(f);
+    const std::size_t j = std::min(i + 1, values.size() - 1);
+    return lerp(values[i], values[j], f - float(i));
+  };
+}
+
+// How a body's width over its depth runs from the head to the peduncle, as
+// the ends' shares of the body's own: a compressed fish's tail is flatter
+// than its head (a squirrelfish's falls from 0.50 to 0.32), an eel's tail is
+// a blade (0.88 to 0.55), a globular fish's rounder throughout (a
+// porcupinefish's 0.95 to 0.82); a fusiform fish's holds (a tuna's keels
+// even widen its peduncle).
+//
+// A compressed fish seen from above is a spindle of its own, not its side's
+// diamond: a filefish's or a squirrelfish's deep body narrows to a blunt
+// head. Its width is an envelope widest about a third of the way back
+// (fish/procedural.h's profile(u, 0.45, 1.0), which peaks at u = 0.31),
+// that follows the depth only toward the peduncle (by u^6), where the body
+// is a thin keel either way. The envelope's three numbers were fitted on
+// the closed loop's two compressed species (docs/photo.md).
+struct WidthTaper {
+  float head, tail;
+  bool spindle = false;  // the compressed fish's envelope, not the depth, away from the tail
+};
+constexpr float kSpindleRise = 0.45f, kSpindleFall = 1.0f, kSpindleTail = 6.0f;
+WidthTaper width_taper(BodyShape shape) {
+  switch (shape) {
+    case BodyShape::compressed:
+      return {1.25f, 0.8f, true};
+    case BodyShape::elongate:
+      return {1.0f, 0.62f};
+    case BodyShape::globular:
+      return {1.05f, 0.88f};
+    default:
+      return {1.0f, 1.0f};
+  }
+}
+
+// The body's half-width column by column from its half-depth `half`, before
+// it is scaled to the width asked.
+std::vector<float> width_profile(const std::vector<float>& half, BodyShape shape) {
+  const WidthTaper taper = width_taper(shape);
+  const float deepest = *std::max_element(half.begin(), half.end());
+  std::vector<float> wide(half.size());
+  for (std::size_t i = 0; i < wide.size(); ++i) {
+    const float u = float(i) / float(std::max<std::size_t>(1, wide.size() - 1));
+    const float by_depth = half[i] * lerp(taper.head, taper.tail, u);
+    if (!taper.spindle) {
+      wide[i] = by_depth;
+      continue;
+    }
+    const float follows = std::pow(u, kSpindleTail);
+    wide[i] = follows * by_depth + (1 - follows) * deepest * profile(u, kSpindleRise, kSpindleFall);
+  }
+  return wide;
+}
+
+}  // namespace
+
+float profile_agreement(const Silhouette& a, const Silhouette& b) {
+  constexpr int n = 64;
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  for (int k = 0; k < n; ++k) {
+    const float t = float(k) / float(n - 1);
+    const double p = a.half_depth(lerp(float(a.snout), float(a.tail), t)),
+                 q = b.half_depth(lerp(float(b.snout), float(b.tail), t));
+    sa += p, sb += q, saa += p * p, sbb += q * q, sab += p * q;
+  }
+  const double cov = sab - sa * sb / n, va = saa - sa * sa / n, vb = sbb - sb * sb / n;
+  return va > 0 && vb > 0 ? float(cov / std::sqrt(va * vb)) : 0.0f;
+}
+
+std::function<float(float)> width_from_top(const Silhouette& top, const Silhouette& side, float side_length) {
+  const float top_body = float(std::max(1, top.peduncle - top.snout)),
+              side_body = float(std::max(1, side.peduncle - side.snout));
+  std::vector<float> half(top.top.size());
+  for (std::size_t i = 0; i < half.size(); ++i)
+    half[i] = 0.5f * (top.bottom[i] - top.top[i]) / top_body * side_body / side_length;
+  return table(std::move(half), side_length * top_body / side_body);
+}
+
+PlanSpace plan_space(const Silhouette& s) {
+  // The axis' row: the body's centre line, averaged over its depth.
+  double sum = 0, weight = 0;
+  for (std::size_t i = 0; i < s.top.size(); ++i) {
+    const double h = s.bottom[i] - s.top[i];
+    sum += h * 0.5 * (s.top[i] + s.bottom[i]), weight += h;
+  }
+  return {float(s.snout), float(sum / std::max(weight, 1e-9)), float(s.tail + 1 - s.snout)};
+}
+
+BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, BodyShape shape, const Silhouette* top) {
+  std::vector<float> half, mid;
+  for (std::size_t i = 0; i < s.top.size(); ++i) {
+    half.push_back(0.5f * (s.bottom[i] - s.top[i]) / space.length);
+    mid.push_back((space.axis - 0.5f * (s.top[i] + s.bottom[i])) / space.length);
+  }
+  // The width profile scaled so that the greatest width is `width` times the greatest depth.
+  std::vector<float> wide = width_profile(half, shape);
+  const float scale = width * *std::max_element(half.begin(), half.end()) / *std::max_element(wide.begin(), wide.end());
+  for (float& w : wide) w *= scale;
+  BodyPlan plan{.peduncle = float(s.peduncle + 1 - s.snout) / space.length,
+                .section = 2.2f,
+                .half_depth = table(half, space.length),
+                .half_width = top ? width_from_top(*top, s, space.length) : table(wide, space.length),
+                .color =
+                    [](float, float) {
+                      return Vec3f{1, 1, 1};
+                    },
+                .mid = table(mid, space.length)};
+  return plan;
+}
+
+BodyShape shape_of(const Silhouette& s) {
+  const float aspect = float(s.peduncle - s.snout) / std::max(s.greatest_depth(), 1.0f);
+  return aspect >= 7 ? BodyShape::elongate : aspect < 2.6f ? BodyShape::compressed : BodyShape::fusiform;
+}
+
+float default_width(BodyShape shape) {
+  switch (shape) {
+    case BodyShape::compressed:
+      return 0.45f;
+    case BodyShape::elongate:
+      return 0.9f;
+    case BodyShape::globular:
+      return 0.95f;
+    default:
+      return 0.65f;
+  }
+}
+
+}  // namespace finray::fish

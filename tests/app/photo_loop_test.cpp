@@ -98,8 +98,9 @@ float iou(const Shot& a, const Shot& b) {
   const Vec2f ca = centroid(a), cb = centroid(b);
   const int dx = int(std::lround(cb.x - ca.x)), dy = int(std::lround(cb.y - ca.y));
   auto at = [](const Shot& s, int x, int y) {
-    return x >= 0 && y >= 0 && x < s.width && y < s.height ? s.alpha[std::size_t(y) * std::size_t(s.width) + std::size_t(x)]
-                                                           : 0.0f;
+    return x >= 0 && y >= 0 && x < s.width && y < s.height
+               ? s.alpha[std::size_t(y) * std::size_t(s.width) + std::size_t(x)]
+               : 0.0f;
   };
   double inter = 0, uni = 0;
   for (int y = std::min(0, -dy); y < std::max(a.height, b.height - dy); ++y)
@@ -177,7 +178,8 @@ float fork_length(const Shot& s) {
 
 // CIE L*a*b* of a linear sRGB colour (D65).
 Vec3f lab(Vec3f rgb) {
-  const float X = 0.4124f * rgb.x + 0.3576f * rgb.y + 0.1805f * rgb.z, Y = 0.2126f * rgb.x + 0.7152f * rgb.y + 0.0722f * rgb.z,
+  const float X = 0.4124f * rgb.x + 0.3576f * rgb.y + 0.1805f * rgb.z,
+              Y = 0.2126f * rgb.x + 0.7152f * rgb.y + 0.0722f * rgb.z,
               Z = 0.0193f * rgb.x + 0.1192f * rgb.y + 0.9505f * rgb.z;
   auto f = [](float t) { return t > 0.008856f ? std::cbrt(t) : 7.787f * t + 16.0f / 116; };
   const float fx = f(X / 0.95047f), fy = f(Y), fz = f(Z / 1.08883f);
@@ -201,8 +203,8 @@ double delta_e_2000(Vec3f p, Vec3f q) {
   const double Lm = 0.5 * (L1 + L2), Cm = 0.5 * (C1p + C2p);
   double hm = h1p + h2p;
   if (C1p * C2p != 0) hm = std::abs(h1p - h2p) <= 180 ? 0.5 * hm : (hm < 360 ? 0.5 * (hm + 360) : 0.5 * (hm - 360));
-  const double T = 1 - 0.17 * std::cos((hm - 30) * deg) + 0.24 * std::cos(2 * hm * deg) + 0.32 * std::cos((3 * hm + 6) * deg) -
-                   0.20 * std::cos((4 * hm - 63) * deg);
+  const double T = 1 - 0.17 * std::cos((hm - 30) * deg) + 0.24 * std::cos(2 * hm * deg) +
+                   0.32 * std::cos((3 * hm + 6) * deg) - 0.20 * std::cos((4 * hm - 63) * deg);
   const double SL = 1 + 0.015 * (Lm - 50) * (Lm - 50) / std::sqrt(20 + (Lm - 50) * (Lm - 50)), SC = 1 + 0.045 * Cm,
                SH = 1 + 0.015 * Cm * T;
   const double Cm7 = std::pow(Cm, 7), RT = -2 * std::sqrt(Cm7 / (Cm7 + std::pow(25.0, 7))) *
@@ -256,7 +258,8 @@ TEST_P(PhotoLoop, TheFishRebuiltFromItsSideViewMatchesIt) {
   original.species = e.species;
   const float mpp = 1.0f / 1000;  // 1,000 pixels along a fish a metre long
   const Shot side = shoot(original, View::side, mpp), top = shoot(original, View::top, mpp);
-  const fs::path side_photo = dir / (std::string(e.species) + "_side.png"), top_photo = dir / (std::string(e.species) + "_top.png");
+  const fs::path side_photo = dir / (std::string(e.species) + "_side.png"),
+                 top_photo = dir / (std::string(e.species) + "_top.png");
   render::write_texture_png(side_photo, photograph(side));
   render::write_texture_png(top_photo, photograph(top));
 
@@ -305,6 +308,31 @@ INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
                                            Expect{"filefish", 0.97f, 0.9f, 0.9f, {}},
                                            Expect{"porcupinefish", 0.97f, 0.9f, 0.9f, {{"dorsal", 0.25f}}}),
                          [](const auto& info) { return std::string(info.param.species); });
+
+// An eel's median fins run its length into its tail, so its tail end is the
+// deeper and its outline would face it the wrong way. Its small eye, near
+// the outline of its slender head, tells the facing: rebuilt from its side
+// view, the eel matches it (the fins, which rise from its back without a
+// corner, stay in the body: docs/photo.md).
+TEST(PhotoLoop, AnEelFacesTheWayItsEyeSays) {
+  const fs::path dir = fs::temp_directory_path() / "finray_photo_loop";
+  fs::create_directories(dir);
+  FishDesc original;
+  original.species = "eel";
+  const float mpp = 1.0f / 1000;
+  const Shot side = shoot(original, View::side, mpp);
+  const fs::path photo = dir / "eel_side.png";
+  render::write_texture_png(photo, photograph(side));
+  FishDesc rebuilt;
+  rebuilt.photo = PhotoDesc{.image = photo};
+  rebuilt.photo->options.length = fork_length(side);
+  const Shot side2 = shoot(rebuilt, View::side, mpp);
+  const float side_iou = iou(side, side2);
+  const double colour = mean_body_delta_e(side, side2);
+  std::printf("eel side IoU %.3f, body colour dE2000 %.2f\n", side_iou, colour);
+  EXPECT_GE(side_iou, 0.97f);  // 0.78 facing the wrong way
+  EXPECT_LT(colour, 5);
+}
 
 // The barramundi's photograph (scenes/photo, the shared model's texture)
 // against the same photograph composited on a dark, noisy gradient, and

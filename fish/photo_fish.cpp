@@ -67,19 +67,61 @@ Frame make_frame(const cv::Mat1b& mask, float tilt_deg, bool flip) {
 }
 
 // The eye: the darkest disc against its surround, in the front third of the
-// body, on it; none where nothing is kEyeContrast darker. The surround is a
-// ring of twice the disc's radius, its mean taken over the body's pixels
-// alone, so that an eye near the outline of a slender head (an eel's) is
-// found as well as one mid-flank, and the background beyond the outline
-// never passes for a bright surround.
+// body; none where nothing is kEyeContrast darker. First on the flank: a
+// disc wholly on the body with its surround (a ring out to twice its
+// radius, 2.2 radii from the outline), over pupils from 0.5 % to 5 % of the
+// length. Where no clear eye is there (a score under kEyeClear), near the
+// outline too, as a slender head's small eye is (an eel's): pupils from
+// 0.25 %, 1.3 radii from the outline, the ring's mean over the body's pixels
+// alone (at least 60 % of it on the body), so that the background beyond
+// the outline never passes for a bright surround.
 struct EyeFound {
   cv::Point2f centre;
   float radius = 0;  // the pupil's
   float score = 0;   // how much darker than its ring, relatively
 };
-constexpr float kEyeMargin = 1.3f;   // the disc lies this many of its radii inside the outline
+constexpr float kEyeClear = 0.5f;    // a flank's eye this dark against its ring needs no search near the outline
+constexpr float kEyeMargin = 1.3f;   // near the outline: the disc lies this many of its radii inside it
 constexpr float kRingOnBody = 0.6f;  // and at least this share of its ring on the body
-std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s) {
+
+std::optional<EyeFound> eye_on_the_flank(const cv::Mat1f& lum, const Silhouette& s) {
+  const float length = float(s.tail - s.snout);
+  const int x1 = s.snout + int(0.3f * float(s.peduncle - s.snout));
+  const cv::Rect roi(s.snout, 0, std::max(1, x1 - s.snout), lum.rows);
+  cv::Mat1f inside;
+  cv::distanceTransform(s.body, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::optional<EyeFound> best;
+  float best_score = kEyeContrast;
+  for (float r = std::max(1.5f, 0.005f * length); r < 0.05f * length; r *= 1.25f) {
+    // Only the pixels with the whole surround on the body are candidates:
+    // the discs' means are taken over their box alone (filter2D reads the
+    // image around a sub-rectangle, so the means are those of the whole).
+    const cv::Rect candidates = cv::boundingRect(inside(roi) >= 2.2f * r) + cv::Point(roi.x, 0);
+    if (candidates.empty()) break;  // a larger disc fits nowhere either
+    auto disc_mean = [&](float radius) {
+      const int k = 2 * int(std::ceil(radius)) + 1;
+      cv::Mat1f kernel(k, k, 0.0f);
+      cv::circle(kernel, {k / 2, k / 2}, int(std::lround(radius)), 1.0f, cv::FILLED);
+      kernel /= cv::sum(kernel)[0];
+      cv::Mat1f out;
+      cv::filter2D(lum(candidates), out, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_REPLICATE);
+      return out;
+    };
+    const cv::Mat1f d = disc_mean(r), a = disc_mean(2 * r);
+    for (int y = 0; y < candidates.height; ++y)
+      for (int x = 0; x < candidates.width; ++x) {
+        const int px = x + candidates.x, py = y + candidates.y;
+        if (inside(py, px) < 2.2f * r) continue;
+        // The surround's mean from the two discs: (4 A - D) / 3.
+        const float ring = (4 * a(y, x) - d(y, x)) / 3;
+        const float score = (ring - d(y, x)) / (ring + 0.02f);
+        if (score > best_score) best_score = score, best = EyeFound{{float(px) + 0.5f, float(py) + 0.5f}, r, score};
+      }
+  }
+  return best;
+}
+
+std::optional<EyeFound> eye_near_the_outline(const cv::Mat1f& lum, const Silhouette& s) {
   const float length = float(s.tail - s.snout);
   const int x1 = s.snout + int(0.3f * float(s.peduncle - s.snout));
   const cv::Rect roi(s.snout, 0, std::max(1, x1 - s.snout), lum.rows);
@@ -87,39 +129,49 @@ std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s) {
   cv::distanceTransform(s.body, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   s.body.convertTo(on_body, CV_32F);
   on_body = cv::min(on_body, 1.0f);
-  const cv::Mat1f lum_on = lum.mul(on_body);
+  cv::Mat2f lum_and_body;
+  cv::merge(std::vector<cv::Mat>{lum.mul(on_body), on_body}, lum_and_body);
   std::optional<EyeFound> best;
   float best_score = kEyeContrast;
-  // Pupils from 0.25 % of the length (an eel's) to 5 % (a squirrelfish's).
   for (float r = std::max(1.5f, 0.0025f * length); r < 0.05f * length; r *= 1.25f) {
     const cv::Rect candidates = cv::boundingRect(inside(roi) >= kEyeMargin * r) + cv::Point(roi.x, 0);
     if (candidates.empty()) break;  // a larger disc fits nowhere either
     // Sums over discs about each candidate (filter2D reads the image around
-    // a sub-rectangle, so the sums are those of the whole).
-    auto disc_sum = [&](const cv::Mat1f& image, float radius, float& area) {
+    // a sub-rectangle, so the sums are those of the whole): the disc's
+    // lightness (wholly on the body), and the lightness on the body and the
+    // body's pixels over the disc of twice its radius, in one pass.
+    auto disc_sum = [&](const cv::Mat& image, float radius, float& area) {
       const int k = 2 * int(std::ceil(radius)) + 1;
       cv::Mat1f kernel(k, k, 0.0f);
       cv::circle(kernel, {k / 2, k / 2}, int(std::lround(radius)), 1.0f, cv::FILLED);
       area = float(cv::sum(kernel)[0]);
-      cv::Mat1f out;
+      cv::Mat out;
       cv::filter2D(image(candidates), out, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_CONSTANT);
       return out;
     };
     float disc_area = 0, wide_area = 0;
-    const cv::Mat1f d = disc_sum(lum_on, r, disc_area), a = disc_sum(lum_on, 2 * r, wide_area);
-    const cv::Mat1f dn = disc_sum(on_body, r, disc_area), an = disc_sum(on_body, 2 * r, wide_area);
+    const cv::Mat1f d = disc_sum(lum, r, disc_area);
+    const cv::Mat2f wide = disc_sum(lum_and_body, 2 * r, wide_area);
     for (int y = 0; y < candidates.height; ++y)
       for (int x = 0; x < candidates.width; ++x) {
         const int px = x + candidates.x, py = y + candidates.y;
         if (inside(py, px) < kEyeMargin * r) continue;
-        const float ring_n = an(y, x) - dn(y, x);
-        if (ring_n < kRingOnBody * (wide_area - disc_area) || !(dn(y, x) > 0)) continue;
-        const float disc = d(y, x) / dn(y, x), ring = (a(y, x) - d(y, x)) / ring_n;
+        const cv::Vec2f around = wide(y, x);
+        const float ring_n = around[1] - disc_area;
+        if (ring_n < kRingOnBody * (wide_area - disc_area)) continue;
+        const float disc = d(y, x) / disc_area, ring = (around[0] - d(y, x)) / ring_n;
         const float score = (ring - disc) / (ring + 0.02f);
         if (score > best_score) best_score = score, best = EyeFound{{float(px) + 0.5f, float(py) + 0.5f}, r, score};
       }
   }
   return best;
+}
+
+std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s) {
+  std::optional<EyeFound> eye = eye_on_the_flank(lum, s);
+  if (eye && eye->score >= kEyeClear) return eye;
+  std::optional<EyeFound> near = eye_near_the_outline(lum, s);
+  return near && (!eye || near->score > eye->score) ? near : eye;
 }
 
 // The angle (degrees, counter-clockwise as seen in the working image) of the
@@ -345,7 +397,10 @@ WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, 
   // facing wrong: an eye found at the other end, clearly darker, tells better.
   if (view == View::side && head == HeadSide::found) {
     Canonical other = facing_the_other_way(w, view, photo.name);
-    std::optional<EyeFound> there = find_eye(canonical_lightness(w.image, other.frame), other.s);
+    // Beside a clear eye here, only a clear one there could turn the fish.
+    const cv::Mat1f there_lum = canonical_lightness(w.image, other.frame);
+    std::optional<EyeFound> there =
+        w.eye && w.eye->score >= kEyeClear ? eye_on_the_flank(there_lum, other.s) : find_eye(there_lum, other.s);
     if (there && (!w.eye || there->score > kEyeFacingRatio * w.eye->score))
       w.canonical = std::move(other), w.eye = there;
   }

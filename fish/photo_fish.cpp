@@ -84,86 +84,106 @@ constexpr float kEyeClear = 0.5f;    // a flank's eye this dark against its ring
 constexpr float kEyeMargin = 1.3f;   // near the outline: the disc lies this many of its radii inside it
 constexpr float kRingOnBody = 0.6f;  // and at least this share of its ring on the body
 
-std::optional<EyeFound> eye_on_the_flank(const cv::Mat1f& lum, const Silhouette& s) {
-  const float length = float(s.tail - s.snout);
-  const int x1 = s.snout + int(0.3f * float(s.peduncle - s.snout));
-  const cv::Rect roi(s.snout, 0, std::max(1, x1 - s.snout), lum.rows);
+// Where an eye is looked for: the body's front third, each pixel's distance
+// inside the body, and the radii tried (from `smallest` of the length to 5 %).
+struct EyeArea {
+  float length;
+  cv::Rect roi;
   cv::Mat1f inside;
-  cv::distanceTransform(s.body, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  std::optional<EyeFound> best;
-  float best_score = kEyeContrast;
-  for (float r = std::max(1.5f, 0.005f * length); r < 0.05f * length; r *= 1.25f) {
-    // Only the pixels with the whole surround on the body are candidates:
-    // the discs' means are taken over their box alone (filter2D reads the
-    // image around a sub-rectangle, so the means are those of the whole).
-    const cv::Rect candidates = cv::boundingRect(inside(roi) >= 2.2f * r) + cv::Point(roi.x, 0);
-    if (candidates.empty()) break;  // a larger disc fits nowhere either
-    auto disc_mean = [&](float radius) {
-      const int k = 2 * int(std::ceil(radius)) + 1;
-      cv::Mat1f kernel(k, k, 0.0f);
-      cv::circle(kernel, {k / 2, k / 2}, int(std::lround(radius)), 1.0f, cv::FILLED);
-      kernel /= cv::sum(kernel)[0];
-      cv::Mat1f out;
-      cv::filter2D(lum(candidates), out, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_REPLICATE);
-      return out;
-    };
-    const cv::Mat1f d = disc_mean(r), a = disc_mean(2 * r);
+  EyeArea(const Silhouette& s) : length(float(s.tail - s.snout)) {
+    const int x1 = s.snout + int(0.3f * float(s.peduncle - s.snout));
+    roi = cv::Rect(s.snout, 0, std::max(1, x1 - s.snout), s.body.rows);
+    cv::distanceTransform(s.body, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  }
+  // Calls f(r, candidates) for each radius r, with the box of the pixels at
+  // least margin * r inside the body, until no disc fits.
+  template <class F>
+  void each_radius(float smallest, float margin, F&& f) const {
+    for (float r = std::max(1.5f, smallest * length); r < 0.05f * length; r *= 1.25f) {
+      const cv::Rect candidates = cv::boundingRect(inside(roi) >= margin * r) + cv::Point(roi.x, 0);
+      if (candidates.empty()) break;  // a larger disc fits nowhere either
+      f(r, candidates);
+    }
+  }
+  // The best of `score(x, y)` (candidates' coordinates) over the pixels at
+  // least margin * r inside the body, if better than `best`'s.
+  template <class Score>
+  void keep_best(const cv::Rect& candidates, float r, float margin, Score score, std::optional<EyeFound>& best) const {
+    float best_score = best ? best->score : kEyeContrast;
     for (int y = 0; y < candidates.height; ++y)
       for (int x = 0; x < candidates.width; ++x) {
         const int px = x + candidates.x, py = y + candidates.y;
-        if (inside(py, px) < 2.2f * r) continue;
-        // The surround's mean from the two discs: (4 A - D) / 3.
-        const float ring = (4 * a(y, x) - d(y, x)) / 3;
-        const float score = (ring - d(y, x)) / (ring + 0.02f);
-        if (score > best_score) best_score = score, best = EyeFound{{float(px) + 0.5f, float(py) + 0.5f}, r, score};
+        if (inside(py, px) < margin * r) continue;
+        const float v = score(x, y);
+        if (v > best_score) best_score = v, best = EyeFound{{float(px) + 0.5f, float(py) + 0.5f}, r, v};
       }
   }
+};
+
+// A disc of `radius` as a filter kernel of ones.
+cv::Mat1f disc_kernel(float radius) {
+  const int k = 2 * int(std::ceil(radius)) + 1;
+  cv::Mat1f kernel(k, k, 0.0f);
+  cv::circle(kernel, {k / 2, k / 2}, int(std::lround(radius)), 1.0f, cv::FILLED);
+  return kernel;
+}
+
+// The sums of `kernel` over `image` about each pixel of `box` (filter2D
+// reads the image around a sub-rectangle, so the sums are those of the whole).
+cv::Mat filtered(const cv::Mat& image, const cv::Rect& box, const cv::Mat1f& kernel, int border) {
+  cv::Mat out;
+  cv::filter2D(image(box), out, CV_32F, kernel, {-1, -1}, 0, border);
+  return out;
+}
+
+std::optional<EyeFound> eye_on_the_flank(const cv::Mat1f& lum, const Silhouette& s) {
+  const EyeArea area(s);
+  std::optional<EyeFound> best;
+  area.each_radius(0.005f, 2.2f, [&](float r, const cv::Rect& candidates) {
+    // The discs' means, over the body alone: the whole surround is on it.
+    auto disc_mean = [&](float radius) {
+      cv::Mat1f kernel = disc_kernel(radius);
+      kernel /= cv::sum(kernel)[0];
+      return cv::Mat1f(filtered(lum, candidates, kernel, cv::BORDER_REPLICATE));
+    };
+    const cv::Mat1f d = disc_mean(r), a = disc_mean(2 * r);
+    area.keep_best(
+        candidates, r, 2.2f,
+        [&](int x, int y) {
+          const float ring = (4 * a(y, x) - d(y, x)) / 3;  // the surround's mean from the two discs: (4 A - D) / 3
+          return (ring - d(y, x)) / (ring + 0.02f);
+        },
+        best);
+  });
   return best;
 }
 
 std::optional<EyeFound> eye_near_the_outline(const cv::Mat1f& lum, const Silhouette& s) {
-  const float length = float(s.tail - s.snout);
-  const int x1 = s.snout + int(0.3f * float(s.peduncle - s.snout));
-  const cv::Rect roi(s.snout, 0, std::max(1, x1 - s.snout), lum.rows);
-  cv::Mat1f inside, on_body;
-  cv::distanceTransform(s.body, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const EyeArea area(s);
+  cv::Mat1f on_body;
   s.body.convertTo(on_body, CV_32F);
   on_body = cv::min(on_body, 1.0f);
   cv::Mat2f lum_and_body;
   cv::merge(std::vector<cv::Mat>{lum.mul(on_body), on_body}, lum_and_body);
   std::optional<EyeFound> best;
-  float best_score = kEyeContrast;
-  for (float r = std::max(1.5f, 0.0025f * length); r < 0.05f * length; r *= 1.25f) {
-    const cv::Rect candidates = cv::boundingRect(inside(roi) >= kEyeMargin * r) + cv::Point(roi.x, 0);
-    if (candidates.empty()) break;  // a larger disc fits nowhere either
-    // Sums over discs about each candidate (filter2D reads the image around
-    // a sub-rectangle, so the sums are those of the whole): the disc's
-    // lightness (wholly on the body), and the lightness on the body and the
-    // body's pixels over the disc of twice its radius, in one pass.
-    auto disc_sum = [&](const cv::Mat& image, float radius, float& area) {
-      const int k = 2 * int(std::ceil(radius)) + 1;
-      cv::Mat1f kernel(k, k, 0.0f);
-      cv::circle(kernel, {k / 2, k / 2}, int(std::lround(radius)), 1.0f, cv::FILLED);
-      area = float(cv::sum(kernel)[0]);
-      cv::Mat out;
-      cv::filter2D(image(candidates), out, CV_32F, kernel, {-1, -1}, 0, cv::BORDER_CONSTANT);
-      return out;
-    };
-    float disc_area = 0, wide_area = 0;
-    const cv::Mat1f d = disc_sum(lum, r, disc_area);
-    const cv::Mat2f wide = disc_sum(lum_and_body, 2 * r, wide_area);
-    for (int y = 0; y < candidates.height; ++y)
-      for (int x = 0; x < candidates.width; ++x) {
-        const int px = x + candidates.x, py = y + candidates.y;
-        if (inside(py, px) < kEyeMargin * r) continue;
-        const cv::Vec2f around = wide(y, x);
-        const float ring_n = around[1] - disc_area;
-        if (ring_n < kRingOnBody * (wide_area - disc_area)) continue;
-        const float disc = d(y, x) / disc_area, ring = (around[0] - d(y, x)) / ring_n;
-        const float score = (ring - disc) / (ring + 0.02f);
-        if (score > best_score) best_score = score, best = EyeFound{{float(px) + 0.5f, float(py) + 0.5f}, r, score};
-      }
-  }
+  area.each_radius(0.0025f, kEyeMargin, [&](float r, const cv::Rect& candidates) {
+    // The disc's lightness (wholly on the body), and the lightness on the
+    // body and the body's pixels over the disc of twice its radius, in one pass.
+    const cv::Mat1f small = disc_kernel(r), large = disc_kernel(2 * r);
+    const float disc_area = float(cv::sum(small)[0]), wide_area = float(cv::sum(large)[0]);
+    const cv::Mat1f d = filtered(lum, candidates, small, cv::BORDER_CONSTANT);
+    const cv::Mat2f wide = filtered(lum_and_body, candidates, large, cv::BORDER_CONSTANT);
+    area.keep_best(
+        candidates, r, kEyeMargin,
+        [&](int x, int y) {
+          const cv::Vec2f around = wide(y, x);
+          const float ring_n = around[1] - disc_area;
+          if (ring_n < kRingOnBody * (wide_area - disc_area)) return -1.0f;
+          const float disc = d(y, x) / disc_area, ring = (around[0] - d(y, x)) / ring_n;
+          return (ring - disc) / (ring + 0.02f);
+        },
+        best);
+  });
   return best;
 }
 

@@ -90,7 +90,7 @@ struct EyeArea {
   float length;
   cv::Rect roi;
   cv::Mat1f inside;
-  EyeArea(const Silhouette& s) : length(float(s.tail - s.snout)) {
+  explicit EyeArea(const Silhouette& s) : length(float(s.tail - s.snout)) {
     const int x1 = s.snout + int(0.3f * float(s.peduncle - s.snout));
     roi = cv::Rect(s.snout, 0, std::max(1, x1 - s.snout), s.body.rows);
     cv::distanceTransform(s.body, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
@@ -136,8 +136,7 @@ cv::Mat filtered(const cv::Mat& image, const cv::Rect& box, const cv::Mat1f& ker
   return out;
 }
 
-std::optional<EyeFound> eye_on_the_flank(const cv::Mat1f& lum, const Silhouette& s) {
-  const EyeArea area(s);
+std::optional<EyeFound> eye_on_the_flank(const cv::Mat1f& lum, const EyeArea& area) {
   std::optional<EyeFound> best;
   area.each_radius(0.005f, 2.2f, [&](float r, const cv::Rect& candidates) {
     // The discs' means, over the body alone: the whole surround is on it.
@@ -158,8 +157,7 @@ std::optional<EyeFound> eye_on_the_flank(const cv::Mat1f& lum, const Silhouette&
   return best;
 }
 
-std::optional<EyeFound> eye_near_the_outline(const cv::Mat1f& lum, const Silhouette& s) {
-  const EyeArea area(s);
+std::optional<EyeFound> eye_near_the_outline(const cv::Mat1f& lum, const Silhouette& s, const EyeArea& area) {
   cv::Mat1f on_body;
   s.body.convertTo(on_body, CV_32F);
   on_body = cv::min(on_body, 1.0f);
@@ -188,9 +186,10 @@ std::optional<EyeFound> eye_near_the_outline(const cv::Mat1f& lum, const Silhoue
 }
 
 std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s) {
-  std::optional<EyeFound> eye = eye_on_the_flank(lum, s);
+  const EyeArea area(s);
+  std::optional<EyeFound> eye = eye_on_the_flank(lum, area);
   if (eye && eye->score >= kEyeClear) return eye;
-  std::optional<EyeFound> near = eye_near_the_outline(lum, s);
+  std::optional<EyeFound> near = eye_near_the_outline(lum, s, area);
   return near && (!eye || near->score > eye->score) ? near : eye;
 }
 
@@ -419,8 +418,8 @@ WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, 
     Canonical other = facing_the_other_way(w, view, photo.name);
     // Beside a clear eye here, only a clear one there could turn the fish.
     const cv::Mat1f there_lum = canonical_lightness(w.image, other.frame);
-    std::optional<EyeFound> there =
-        w.eye && w.eye->score >= kEyeClear ? eye_on_the_flank(there_lum, other.s) : find_eye(there_lum, other.s);
+    std::optional<EyeFound> there = w.eye && w.eye->score >= kEyeClear ? eye_on_the_flank(there_lum, EyeArea(other.s))
+                                                                       : find_eye(there_lum, other.s);
     if (there && (!w.eye || there->score > kEyeFacingRatio * w.eye->score))
       w.canonical = std::move(other), w.eye = there;
   }

@@ -116,10 +116,6 @@ void print_bench_render(const nlohmann::json& out) {
               out["msamples_per_s_refit"].get<double>(), out["msamples_per_s_rebuilt"].get<double>());
 }
 
-}  // namespace
-
-namespace {
-
 // The frames rendered and written as render would write them, each timed.
 struct TimedFrames {
   nlohmann::json per_frame = nlohmann::json::array();

@@ -237,10 +237,11 @@ Canonical canonical_silhouette(const cv::Mat1b& mask, View view, HeadSide head, 
   c.s = split_silhouette(level, view);
   // The body's principal axis is only near its axis (a humped back, a deep
   // head tilt it): the axis runs from the snout's tip to the peduncle's
-  // middle, as a standard length is measured. Level by that.
-  if (const float axis = axis_tilt_deg(c.s, c.frame);
-      std::abs(axis) <= kMaxTiltDeg && std::abs(axis - c.tilt) > kLevelDeg) {
-    c.tilt = std::abs(axis) < kLevelDeg ? 0 : axis;
+  // middle, as a standard length is measured. Level by that (split again
+  // where it turns the fish by more than a twentieth of a degree).
+  const float axis = axis_tilt_deg(c.s, c.frame), levelled = std::abs(axis) < kLevelDeg ? 0 : axis;
+  if (std::abs(axis) <= kMaxTiltDeg && std::abs(levelled - c.tilt) > 0.05f) {
+    c.tilt = levelled;
     c.frame = make_frame(mask, c.tilt, c.head_right);
     c.s = split_silhouette(warp_mask(mask, c.frame.to_canonical, c.frame.size) / 255, view);
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/smoothing.h"
+
 namespace finray::fish {
 namespace {
 
@@ -37,7 +39,8 @@ int add_stem(const cv::Mat1b& fish, cv::Mat1b& body, int end, int tail, float c,
   const int last = std::max(end + 1, tail - int(0.03f * length));
   std::vector<int> span(std::size_t(last + 1), 0);  // where the stem runs through the column
   for (int x = end + 1; x <= last; ++x)
-    if (const auto [a, b] = run_through(fish, x, c, h); b >= a) span[std::size_t(x)] = cv::boundingRect(fish.col(x)).height;
+    if (const auto [a, b] = run_through(fish, x, c, h); b >= a)
+      span[std::size_t(x)] = cv::boundingRect(fish.col(x)).height;
   int root = end, narrowest = fish.rows + 1;
   for (int x = end + 1; x <= last; ++x)
     if (span[std::size_t(x)] > 0) narrowest = std::min(narrowest, span[std::size_t(x)]);
@@ -80,55 +83,91 @@ Edge edge_of(const Silhouette& s, int outward, int k) {
   return e;
 }
 
-// The body's edge under a broad fin: a cubic from the back before its
-// leading corner (position and slope) to where the back shows again.
-struct FinBase {
-  int lead = 0, trail = 0;
-  float p0 = 0, m0 = 0, p1 = 0, m1 = 0;
+// The back before a fin's lead carried on: the quadratic fitted to the
+// body's edge over kBackFitShare of the length before it, no higher than the
+// level there, or its tangent where it rises.
+struct BackAhead {
+  double c0 = 0, c1 = 0, c2 = 0, level = 0, rise = 0;
+  int lead = 0;
   float at(int x) const {
-    const float span = float(trail - lead), t = float(x - lead) / span, t2 = t * t, t3 = t2 * t;
-    return (2 * t3 - 3 * t2 + 1) * p0 + (t3 - 2 * t2 + t) * span * m0 + (-2 * t3 + 3 * t2) * p1 + (t3 - t2) * span * m1;
+    const double t = x - lead;
+    return float(std::min(level + rise * t, c0 + (c1 + c2 * t) * t));
   }
 };
+
+BackAhead back_ahead(const Edge& e, int lead, float length) {
+  // The tangent the flatter of the edge's slopes at the corner and further
+  // forward: at the corner the opened body may round away.
+  const int k = e.k, from = std::max(0, lead - int(kBackFitShare * length)), to = lead - k / 2;
+  BackAhead b{.level = e.in[std::size_t(lead)],
+              .rise = std::max({0.0f, (e.in[std::size_t(lead)] - e.in[std::size_t(lead - k)]) / float(k),
+                                (e.in[std::size_t(lead - k)] - e.in[std::size_t(lead - 3 * k)]) / float(2 * k)}),
+              .lead = lead};
+  b.c0 = b.level, b.c1 = b.rise;
+  if (to - from < 3) return b;
+  cv::Mat1d A(to - from, 3), y(to - from, 1), c;
+  for (int x = from; x < to; ++x) {
+    const double t = x - lead;
+    A(x - from, 0) = 1, A(x - from, 1) = t, A(x - from, 2) = t * t, y(x - from) = e.in[std::size_t(x)];
+  }
+  cv::solve(A, y, c, cv::DECOMP_SVD);
+  b.c0 = c(0), b.c1 = c(1), b.c2 = c(2);
+  return b;
+}
 
 // The base of the fin whose leading corner is `lead` (its corner's columns
 // end at `from`). It ends where the back shows again: the first valley of
 // the outline behind it, or the first concave corner (its trailing edge
 // meeting the back), that is the body's: the opened body reaches it, and it
-// is not above the back at the lead carried on (a notch between a fin's
-// spines stands above it). Else the fin runs on into the peduncle.
-FinBase fin_base(const Edge& e, int lead, int from, int last, int peduncle, float tolerance) {
-  FinBase f{.lead = lead, .trail = peduncle};
-  // The back at the lead: the body's edge (a thin fin before the corner is
-  // not in it: its trailing edge is not the back's slope). The back behind
-  // is no higher than its tangent there, rising, or its level, falling (the
-  // tangent the flatter of its slopes at the corner and further forward:
-  // at the corner the opened body may round away).
-  const int k = e.k;
-  f.p0 = e.in[std::size_t(lead)], f.m0 = (e.in[std::size_t(lead)] - e.in[std::size_t(lead - k)]) / float(k);
-  const float tangent = std::max(f.m0, (e.in[std::size_t(lead - k)] - e.in[std::size_t(lead - 3 * k)]) / float(2 * k));
-  for (int y = from + e.k; y < last; ++y) {
+// is not above the back carried on (a notch between a fin's spines stands
+// above it). Else the fin runs on into the peduncle.
+int fin_trail(const Edge& e, int lead, int from, int last, int peduncle, float tolerance, float length) {
+  const BackAhead back = back_ahead(e, lead, length);
+  for (int x = from + e.k; x < last; ++x) {
     bool valley = true;
     for (int j = 1; j <= e.k / 2 && valley; ++j)
-      valley = e.out[std::size_t(y)] <= std::min(e.out[std::size_t(y - j)], e.out[std::size_t(y + j)]);
-    const bool corner = e.turn(y) >= kCornerDeg;
-    if ((valley || corner) && e.in[std::size_t(y)] >= e.out[std::size_t(y)] - tolerance &&
-        e.out[std::size_t(y)] <= f.p0 + std::max(tangent, 0.0f) * float(y - f.lead) + tolerance) {
-      f.trail = y, f.p1 = e.in[std::size_t(y)];
-      f.m1 = valley ? 0.0f : e.slope(y, y + e.k);  // a valley's floor is level; behind a corner, the back's slope
-      return f;
-    }
+      valley = e.out[std::size_t(x)] <= std::min(e.out[std::size_t(x - j)], e.out[std::size_t(x + j)]);
+    const bool corner = e.turn(x) >= kCornerDeg;
+    if ((valley || corner) && e.in[std::size_t(x)] >= e.out[std::size_t(x)] - tolerance &&
+        e.out[std::size_t(x)] <= back.at(x) + tolerance)
+      return x;
   }
-  f.p1 = e.in[std::size_t(peduncle)], f.m1 = (f.p1 - f.p0) / float(peduncle - f.lead);
-  return f;
+  return peduncle;
+}
+
+// The curve of the back under the fins' spans: the Whittaker smoother
+// through the outline where it is the body's (the opened body reaches it,
+// outside the spans; a column in a span once the curve passes over it, as
+// a notch between two fins), pinned to the stem's edge at the peduncle.
+std::vector<float> back_curve(const Edge& e, const std::vector<std::pair<int, int>>& spans, int snout, int peduncle,
+                              float tolerance, float length) {
+  auto body_reaches = [&](int x) { return e.in[std::size_t(x)] >= e.out[std::size_t(x)] - tolerance; };
+  std::vector<float> w(e.out.size(), 0), y = e.out;
+  for (int x = snout; x <= peduncle; ++x) w[std::size_t(x)] = body_reaches(x) ? 1.0f : 0.0f;
+  for (const auto& [lead, trail] : spans)
+    for (int x = lead - e.k / 2; x < trail; ++x) w[std::size_t(x)] = 0;
+  const double scale = kBackShare * length, lambda = scale * scale * scale * scale;
+  y[std::size_t(peduncle)] = e.in[std::size_t(peduncle)], w[std::size_t(peduncle)] = float(lambda);
+  std::vector<float> z = whittaker(y, w, lambda);
+  for (int pass = 0; pass < 4; ++pass) {
+    bool more = false;
+    for (const auto& [lead, trail] : spans)
+      for (int x = lead - e.k / 2; x < trail; ++x)
+        if (w[std::size_t(x)] == 0 && body_reaches(x) && e.out[std::size_t(x)] <= z[std::size_t(x)] + 0.5f)
+          w[std::size_t(x)] = 1, more = true;
+    if (!more) break;
+    z = whittaker(y, w, lambda);
+  }
+  return z;
 }
 
 // A fin broader than the opening's disc (a filefish's soft dorsal and
 // anal, a mackerel's second dorsal, a barramundi's soft fins) stays in the
 // opened body; but its leading edge meets the back (or the belly) at a
-// concave corner. From there to where the back shows again, the body's
-// edge is the back's own curve carried on (fin_base), and what stands
-// beyond it is fin.
+// concave corner. From there to where the back shows again (fin_trail),
+// the body's edge is the back's own curve carried on (back_curve), and
+// what stands beyond it is fin; where the opened body rounded away below
+// the curve, the body reaches it.
 void uncover_broad_fins(Silhouette& s, float length) {
   const int k = std::max(3, int(kCornerShare * length));
   const int first = std::max(s.snout + int(0.2f * length), s.snout + 3 * k), last = s.peduncle - k;
@@ -136,6 +175,7 @@ void uncover_broad_fins(Silhouette& s, float length) {
   const float tolerance = std::max(2.5f, kSliverShare * s.radius);
   for (int outward : {-1, 1}) {  // the back, the belly
     const Edge e = edge_of(s, outward, k);
+    std::vector<std::pair<int, int>> spans;  // each fin's lead and trail
     for (int x = first; x < last;) {
       if (e.turn(x) < kCornerDeg) {
         ++x;
@@ -144,19 +184,28 @@ void uncover_broad_fins(Silhouette& s, float length) {
       int lead = x;  // the sharpest of the corner's columns
       for (; x < last && e.turn(x) >= kCornerDeg; ++x)
         if (e.turn(x) > e.turn(lead)) lead = x;
-      const FinBase f = fin_base(e, lead, x, last, s.peduncle, tolerance);
-      // The body is cut outward of the curve (never beyond the outline), and
-      // of a ramp to it over the window before (where the opened body may
-      // hold the fin's thick root).
-      const int from = f.lead - k;
-      for (int c = from + 1; c < f.trail; ++c) {
-        const float ramp = lerp(e.in[std::size_t(from)], f.p0, float(c - from) / float(k));
-        const float edge = std::min(c < f.lead ? ramp : f.at(c), e.out[std::size_t(c)]) + 0.5f;
-        for (int y = 0; y < s.body.rows; ++y)
-          if ((outward < 0 ? -float(y) : float(y)) > edge) s.body(y, c) = 0;
-      }
-      x = std::max(x, f.trail);
+      spans.emplace_back(lead, fin_trail(e, lead, x, last, s.peduncle, tolerance, length));
+      // The trail's own corner (the fin's trailing edge meeting the back) is
+      // the next fin's lead only where the outline rises outward after it.
+      x = std::max(x, spans.back().second);
+      int end = x, sharpest = x;
+      for (; end < last && e.turn(end) >= kCornerDeg; ++end)
+        if (e.turn(end) > e.turn(sharpest)) sharpest = end;
+      if (end > x && (sharpest + k >= last || e.slope(sharpest, sharpest + k) <= 0)) x = end;
     }
+    if (spans.empty()) continue;
+    const std::vector<float> z = back_curve(e, spans, s.snout, s.peduncle, tolerance, length);
+    std::vector<bool>& curved = outward < 0 ? s.back_curved : s.belly_curved;
+    curved.assign(std::size_t(s.body.cols), false);
+    for (const auto& [lead, trail] : spans)
+      for (int c = lead - k / 2; c < trail; ++c) {
+        curved[std::size_t(c)] = true;
+        const float edge = std::min(z[std::size_t(c)], e.out[std::size_t(c)]) + 0.5f;  // never beyond the outline
+        for (int row = 0; row < s.body.rows; ++row) {
+          const float at = outward < 0 ? -float(row) : float(row);
+          if (at > edge || at > e.in[std::size_t(c)]) s.body(row, c) = at <= edge;
+        }
+      }
   }
 }
 
@@ -198,7 +247,10 @@ FinKind kind_at(const Silhouette& s, const cv::Mat1b& fin, const cv::Rect& box) 
 
 // No bump outward on the body's edge narrower than kBumpShare of the
 // length (a spiny fin's base, or finlets', the slivers gave back): the
-// edge's profile opened outward, what it takes away left to the fins.
+// edge's profile opened outward, what it takes away left to the fins. Not
+// where the edge is the back's curve under a fin: there a bump is the back
+// itself between two finlets or rays, which the slivers gave back above the
+// curve, and flattening it would join them.
 void flatten_bumps(Silhouette& s) {
   const int n = s.peduncle - s.snout + 1;
   cv::Mat1f top(1, n, -1.0f), bottom(1, n, -1.0f);
@@ -211,8 +263,10 @@ void flatten_bumps(Silhouette& s) {
   cv::morphologyEx(bottom, bottom_kept, cv::MORPH_OPEN, window);
   for (int x = s.snout; x <= s.peduncle; ++x) {
     if (top(x - s.snout) < 0) continue;
-    for (int y = int(top(x - s.snout)); y < int(top_kept(x - s.snout)); ++y) s.body(y, x) = 0;
-    for (int y = int(bottom_kept(x - s.snout)) + 1; y <= int(bottom(x - s.snout)); ++y) s.body(y, x) = 0;
+    const bool keep_back = x < int(s.back_curved.size()) && s.back_curved[std::size_t(x)];
+    const bool keep_belly = x < int(s.belly_curved.size()) && s.belly_curved[std::size_t(x)];
+    for (int y = int(top(x - s.snout)); !keep_back && y < int(top_kept(x - s.snout)); ++y) s.body(y, x) = 0;
+    for (int y = int(bottom_kept(x - s.snout)) + 1; !keep_belly && y <= int(bottom(x - s.snout)); ++y) s.body(y, x) = 0;
   }
 }
 
@@ -278,7 +332,6 @@ std::pair<int, int> run_through(const cv::Mat1b& mask, int x, float row, float c
   while (b < hi && mask(b + 1, x)) ++b;
   return {a, b};
 }
-
 
 namespace {
 

@@ -28,6 +28,12 @@ inline constexpr float kSliverShare = 0.1f;
 // the length either side.
 inline constexpr float kCornerShare = 0.02f;
 inline constexpr float kCornerDeg = 30;
+// Under a broad fin the back is the smoothest curve through the outline
+// around it (the Whittaker smoother's scale, lambda^(1/4), is this share of
+// the length); it ends where the outline comes back to the back carried on
+// from before the fin, the quadratic fitted over kBackFitShare of the length.
+inline constexpr float kBackShare = 0.01f;
+inline constexpr float kBackFitShare = 0.1f;
 // The body's profile has no bump outward narrower than this share of the length.
 inline constexpr float kBumpShare = 0.03f;
 // The body's profile is smoothed over this share of the length.
@@ -52,13 +58,14 @@ struct Silhouette {
   cv::Mat1b fish;  // the whole silhouette
   cv::Mat1b body;  // the body proper, snout to peduncle
   std::vector<SilhouetteFin> fins;
-  int snout = 0, peduncle = 0, tail = 0;  // columns: the first, the caudal fin's root, the last
-  float fork = 0;                         // the tail fork's column (fork_column in the .cpp)
-  float radius = 0;                       // the largest inscribed radius, pixels
-  std::vector<float> top, bottom;         // the body's extent in each column from snout to peduncle, rows
-  float centre(float x) const;            // (top + bottom) / 2 at column x, clamped to the body's columns
-  float half_depth(float x) const;        // (bottom - top) / 2 at column x; 0 beyond the body
-  float greatest_depth() const;           // the largest bottom - top, pixels
+  int snout = 0, peduncle = 0, tail = 0;        // columns: the first, the caudal fin's root, the last
+  std::vector<bool> back_curved, belly_curved;  // per column: the edge is the back's curve under a broad fin
+  float fork = 0;                               // the tail fork's column (fork_column in the .cpp)
+  float radius = 0;                             // the largest inscribed radius, pixels
+  std::vector<float> top, bottom;               // the body's extent in each column from snout to peduncle, rows
+  float centre(float x) const;                  // (top + bottom) / 2 at column x, clamped to the body's columns
+  float half_depth(float x) const;              // (bottom - top) / 2 at column x; 0 beyond the body
+  float greatest_depth() const;                 // the largest bottom - top, pixels
 };
 
 // Which photograph a silhouette is of: a top view's broad parts are the

@@ -95,7 +95,8 @@ TEST(Gait, FinRootsStayOnTheBodyInEveryMode) {
 // kept, its fin roots on the body and its fins moving.
 TEST(Gait, APhotoFishSwimsEveryModeAsItsPreset) {
   const std::filesystem::path glb = std::filesystem::temp_directory_path() / "finray_gait_barramundi.glb";
-  PhotoArgs args{.photo = {.image = std::string(FINRAY_SOURCE_DIR) + "/scenes/photo/barramundi_side.jpg"}, .out = glb.string()};
+  PhotoArgs args{.photo = {.image = std::string(FINRAY_SOURCE_DIR) + "/scenes/photo/barramundi_side.jpg"},
+                 .out = glb.string()};
   args.photo.options.length = 0.6f;
   ASSERT_EQ(run_fish_from_photo(args), 0);
   for (int m = 0; m < 8; ++m) {
@@ -116,9 +117,10 @@ TEST(Gait, APhotoFishSwimsEveryModeAsItsPreset) {
       EXPECT_LT(f.fin_root_max_displacement, 1e-6 * rig.model.length) << kModes[m] << " frame " << frame;
       moved = std::max(moved, f.fin_deformed_fraction);
     }
-    // The caudal, two dorsals, the anal, two pelvics and two pectorals, rigged
+    // The caudal, the dorsal (its spiny and soft parts one fin, as the
+    // photograph joins them), the anal, two pelvics and two pectorals, rigged
     // from the file's extras (those the mode moves are the rig's).
-    EXPECT_EQ(rig.model.fins.size(), 8u) << kModes[m];
+    EXPECT_EQ(rig.model.fins.size(), 7u) << kModes[m];
     if (m != int(swim::SwimMode::anguilliform) && m != int(swim::SwimMode::dorsoventral)) {
       EXPECT_GT(moved, 0.2) << kModes[m] << ": its fins should move";
     }
@@ -289,8 +291,10 @@ TEST(Gait, EveryShippedSceneSaysWhatItMeasures) {
     for (const auto& e : std::filesystem::directory_iterator(dir))
       if (e.path().extension() == ".json") files.push_back(e.path());
   ASSERT_GE(files.size(), 16u);
-  const std::regex wave(R"(// Measured by finray stats: wavelength ([0-9.]+) L \(the gait asks ([0-9.]+)\), tail amplitude ([0-9.]+) L, ([0-9.]+) beats)");
-  const std::regex none(R"(// Measured by finray stats: no body wave \([a-z ]+\), tail amplitude ([0-9.]+) L, ([0-9.]+) beats)");
+  const std::regex wave(
+      R"(// Measured by finray stats: wavelength ([0-9.]+) L \(the gait asks ([0-9.]+)\), tail amplitude ([0-9.]+) L, ([0-9.]+) beats)");
+  const std::regex none(
+      R"(// Measured by finray stats: no body wave \([a-z ]+\), tail amplitude ([0-9.]+) L, ([0-9.]+) beats)");
   for (const std::filesystem::path& file : files) {
     std::ifstream in(file);
     const std::string text((std::istreambuf_iterator<char>(in)), {});

@@ -119,6 +119,14 @@ Shot without_pectorals(Shot s) {
   return s;
 }
 
+// The shot's parts: the body grey, the other parts red, on white.
+render::Image parts_picture(const Shot& s) {
+  render::Image im = render::make_image(s.width, s.height);
+  for (std::size_t i = 0; i < im.pixels.size(); ++i)
+    im.pixels[i] = s.part[i] == "body" ? Vec3f{0.5f, 0.5f, 0.5f} : s.part[i].empty() ? Vec3f{1, 1, 1} : Vec3f{1, 0, 0};
+  return im;
+}
+
 // Per fin kind of the outline (the part name's first word): its visible
 // area (m²) and how many fins of it show.
 struct FinsSeen {
@@ -242,10 +250,6 @@ double mean_body_delta_e(const Shot& a, const Shot& b) {
 struct Expect {
   const char* species;
   float side_iou, top_iou, top_iou_width_only;
-  // Each fin kind's visible area is within 15 % of the original's, or within
-  // this share for the kinds named (docs/photo.md: where a silhouette cannot
-  // tell the back under a fin).
-  std::map<std::string, float> fin_area_leeway;
 };
 
 class PhotoLoop : public ::testing::TestWithParam<Expect> {};
@@ -275,6 +279,8 @@ TEST_P(PhotoLoop, TheFishRebuiltFromItsSideViewMatchesIt) {
     render::write_texture_png(dir / (std::string(e.species) + "_side_rebuilt.png"), photograph(side2));
     render::write_texture_png(dir / (std::string(e.species) + "_top_rebuilt.png"), photograph(top2));
     render::write_texture_png(dir / (std::string(e.species) + "_top_rebuilt_from_two.png"), photograph(top3));
+    render::write_texture_png(dir / (std::string(e.species) + "_parts.png"), parts_picture(side));
+    render::write_texture_png(dir / (std::string(e.species) + "_parts_rebuilt.png"), parts_picture(side2));
   }
 
   const float side_iou = iou(side, side2), top_iou = iou(without_pectorals(top), without_pectorals(top3)),
@@ -296,17 +302,15 @@ TEST_P(PhotoLoop, TheFishRebuiltFromItsSideViewMatchesIt) {
     std::printf("  %-7s %zu fin(s) %6.1f cm2 -> %zu fin(s) %6.1f cm2 (%+.0f %%)\n", kind.c_str(), fins.parts.size(),
                 1e4 * fins.area, got.parts.size(), 1e4 * got.area, 100 * (got.area / fins.area - 1));
     EXPECT_EQ(got.parts.size(), fins.parts.size());
-    EXPECT_NEAR(got.area, fins.area, (e.fin_area_leeway.count(kind) ? e.fin_area_leeway.at(kind) : 0.15f) * fins.area);
+    EXPECT_NEAR(got.area, fins.area, 0.15f * fins.area);
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
-                         ::testing::Values(Expect{"tuna", 0.97f, 0.9f, 0.9f, {{"dorsal", 0.25f}, {"anal", 0.25f}}},
-                                           Expect{"squirrelfish", 0.97f, 0.9f, 0.9f, {{"dorsal", 0.25f}}},
-                                           Expect{"horse_mackerel", 0.97f, 0.9f, 0.9f, {}},
-                                           Expect{"boxfish", 0.97f, 0.9f, 0.9f, {}},
-                                           Expect{"filefish", 0.97f, 0.9f, 0.9f, {}},
-                                           Expect{"porcupinefish", 0.97f, 0.9f, 0.9f, {{"dorsal", 0.25f}}}),
+                         ::testing::Values(Expect{"tuna", 0.97f, 0.9f, 0.9f}, Expect{"squirrelfish", 0.97f, 0.9f, 0.9f},
+                                           Expect{"horse_mackerel", 0.97f, 0.9f, 0.9f},
+                                           Expect{"boxfish", 0.97f, 0.9f, 0.9f}, Expect{"filefish", 0.97f, 0.9f, 0.9f},
+                                           Expect{"porcupinefish", 0.97f, 0.9f, 0.9f}),
                          [](const auto& info) { return std::string(info.param.species); });
 
 // An eel's median fins run its length into its tail, so its tail end is the
@@ -327,6 +331,7 @@ TEST(PhotoLoop, AnEelFacesTheWayItsEyeSays) {
   rebuilt.photo = PhotoDesc{.image = photo};
   rebuilt.photo->options.length = fork_length(side);
   const Shot side2 = shoot(rebuilt, View::side, mpp);
+  if (std::getenv("FINRAY_LOOP_KEEP")) render::write_texture_png(dir / "eel_side_rebuilt.png", photograph(side2));
   const float side_iou = iou(side, side2);
   const double colour = mean_body_delta_e(side, side2);
   std::printf("eel side IoU %.3f, body colour dE2000 %.2f\n", side_iou, colour);
@@ -370,6 +375,7 @@ TEST(PhotoBarramundi, MatchesTheModelItsPhotographCameFromAndItselfOnADarkBackgr
   if (std::getenv("FINRAY_LOOP_KEEP")) {
     render::write_texture_png(dir / "barramundi_side_rebuilt.png", photograph(side));
     render::write_texture_png(dir / "barramundi_side_model.png", photograph(model_side));
+    render::write_texture_png(dir / "barramundi_parts_rebuilt.png", parts_picture(side));
   }
   std::printf("barramundi from its photograph against the glTF model: side IoU %.3f\n", model_iou);
   // Not the 0.93 hoped for: the model's UVs lay this photograph over a body

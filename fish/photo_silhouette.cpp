@@ -65,20 +65,28 @@ int add_stem(const cv::Mat1b& fish, cv::Mat1b& body, int end, int tail, float c,
 // stand, in rows (up the image for the back, down for the belly).
 struct Edge {
   std::vector<float> out, in;
-  int k = 3;  // the window over which slopes and turns are taken, columns
+  std::vector<char> body;  // whether the column has any body (a slender head may have none, opened away)
+  int k = 3;               // the window over which slopes and turns are taken, columns
   float slope(int x0, int x1) const { return (out[std::size_t(x1)] - out[std::size_t(x0)]) / float(x1 - x0); }
   // The outline's turn outward at x, degrees: a concave corner where it is large.
   float turn(int x) const { return float((std::atan(slope(x, x + k)) - std::atan(slope(x - k, x))) * 180 / CV_PI); }
 };
 
+// Where a column has no opened body (a slender head, thinner than the
+// opening's disc), its outline is the body's own.
 Edge edge_of(const Silhouette& s, int outward, int k) {
-  Edge e{std::vector<float>(std::size_t(s.peduncle + 1), 0), std::vector<float>(std::size_t(s.peduncle + 1), 0), k};
+  const std::size_t n = std::size_t(s.peduncle + 1);
+  Edge e{std::vector<float>(n, 0), std::vector<float>(n, 0), std::vector<char>(n, 0), k};
   for (int x = s.snout; x <= s.peduncle; ++x) {
-    const cv::Rect r = cv::boundingRect(s.body.col(x));
-    if (r.height == 0) continue;
-    const auto [a, b] = run_through(s.fish, x, float(r.y) + 0.5f * float(r.height), float(s.fish.rows));
+    const cv::Rect r = cv::boundingRect(s.body.col(x)), whole = cv::boundingRect(s.fish.col(x));
+    const cv::Rect& through = r.height > 0 ? r : whole;
+    if (through.height == 0) continue;
+    const auto [a, b] = run_through(s.fish, x, float(through.y) + 0.5f * float(through.height), float(s.fish.rows));
     e.out[std::size_t(x)] = outward < 0 ? -float(a) : float(b);
-    e.in[std::size_t(x)] = outward < 0 ? -float(r.y) : float(r.y + r.height - 1);
+    e.in[std::size_t(x)] = r.height == 0 ? e.out[std::size_t(x)]
+                           : outward < 0 ? -float(r.y)
+                                         : float(r.y + r.height - 1);
+    e.body[std::size_t(x)] = 1;
   }
   return e;
 }
@@ -141,7 +149,9 @@ int fin_trail(const Edge& e, int lead, int from, int last, int peduncle, float t
 // a notch between two fins), pinned to the stem's edge at the peduncle.
 std::vector<float> back_curve(const Edge& e, const std::vector<std::pair<int, int>>& spans, int snout, int peduncle,
                               float tolerance, float length) {
-  auto body_reaches = [&](int x) { return e.in[std::size_t(x)] >= e.out[std::size_t(x)] - tolerance; };
+  auto body_reaches = [&](int x) {
+    return e.body[std::size_t(x)] && e.in[std::size_t(x)] >= e.out[std::size_t(x)] - tolerance;
+  };
   std::vector<float> w(e.out.size(), 0), y = e.out;
   for (int x = snout; x <= peduncle; ++x) w[std::size_t(x)] = body_reaches(x) ? 1.0f : 0.0f;
   for (const auto& [lead, trail] : spans)

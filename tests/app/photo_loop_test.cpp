@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "app/scene/photo_source.h"
 #include "app/jobs/render_job.h"
@@ -170,6 +171,8 @@ float fork_length(const Shot& s) {
       if (s.alpha[i] > 0.5f) first = std::min(first, x);
       if (s.alpha[i] > 0.5f && s.part[i] == "caudal_fin") edge[std::size_t(y)] = x;
     }
+  if (std::all_of(edge.begin(), edge.end(), [](int e) { return e < 0; }))
+    throw std::runtime_error("fork_length: no caudal fin in the picture");
   int top = 0, bottom = s.height - 1;
   while (edge[std::size_t(top)] < 0) ++top;
   while (edge[std::size_t(bottom)] < 0) --bottom;

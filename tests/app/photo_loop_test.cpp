@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "app/commands/commands.h"
 #include "app/scene/photo_source.h"
 #include "app/jobs/render_job.h"
 #include "app/shot/scene_fish.h"
@@ -232,7 +233,7 @@ TEST(PhotoLoop, Ciede2000MatchesSharmasTable) {
 
 // The body's mean colour difference over the pixels both fish cover with
 // their body wholly, the rebuilt fish moved onto the original by centroids.
-double mean_body_delta_e(const Shot& a, const Shot& b) {
+double mean_body_delta_e(const Shot& a, const Shot& b, const std::string& b_body = "body") {
   const Vec2f ca = centroid(a), cb = centroid(b);
   const int dx = int(std::lround(cb.x - ca.x)), dy = int(std::lround(cb.y - ca.y));
   double sum = 0;
@@ -243,7 +244,7 @@ double mean_body_delta_e(const Shot& a, const Shot& b) {
       if (bx < 0 || by < 0 || bx >= b.width || by >= b.height) continue;
       const std::size_t i = std::size_t(y) * std::size_t(a.width) + std::size_t(x),
                         j = std::size_t(by) * std::size_t(b.width) + std::size_t(bx);
-      if (a.alpha[i] < 1 || b.alpha[j] < 1 || a.part[i] != "body" || b.part[j] != "body") continue;
+      if (a.alpha[i] < 1 || b.alpha[j] < 1 || a.part[i] != "body" || b.part[j] != b_body) continue;
       sum += delta_e_2000(lab(a.albedo.pixels[i]), lab(b.albedo.pixels[j])), n += 1;
     }
   return n ? sum / n : 1e9;
@@ -339,6 +340,56 @@ TEST(PhotoLoop, AnEelFacesTheWayItsEyeSays) {
   const double colour = mean_body_delta_e(side, side2);
   std::printf("eel side IoU %.3f, body colour dE2000 %.2f\n", side_iou, colour);
   EXPECT_GE(side_iou, 0.97f);  // 0.78 facing the wrong way
+  EXPECT_LT(colour, 5);
+}
+
+// A flounder lies on its side: its photograph is its eyed side from above.
+// Built from it (no pectorals added) and named in fish.model with its flank
+// up, as docs/photo.md tells a user to, the rebuilt flounder matches it seen
+// from above; seen edge-on it matches where its edge, photographed from the
+// side, is given as the top view. Its fins are not checked: the back under
+// the dorsal fringe, which runs to the tail, is guessed too low
+// (docs/photo.md, "What it does not do yet").
+TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
+  const fs::path dir = fs::temp_directory_path() / "finray_photo_loop";
+  fs::create_directories(dir);
+  FishDesc original;
+  original.species = "flounder";
+  const float mpp = 1.0f / 1000;
+  const Shot top = shoot(original, View::top, mpp), side = shoot(original, View::side, mpp);
+  const fs::path photo = dir / "flounder_eyed_side.png", glb = dir / "flounder.glb";
+  render::write_texture_png(photo, photograph(top));
+  PhotoArgs args{.photo = {.image = photo}, .out = glb.string()};
+  args.photo.options.length = fork_length(top);
+  args.photo.options.width = body_extent(side) / body_extent(top);
+  args.photo.options.add_pectorals = false;  // a flatfish's lie flat against it
+  ASSERT_EQ(run_fish_from_photo(args), 0);
+  FishDesc rebuilt;
+  rebuilt.model = glb;
+  rebuilt.up = Vec3f{0, 0, 1};
+  const Shot top2 = shoot(rebuilt, View::top, mpp), side2 = shoot(rebuilt, View::side, mpp);
+  if (std::getenv("FINRAY_LOOP_KEEP")) {
+    render::write_texture_png(dir / "flounder_top_rebuilt.png", photograph(top2));
+    render::write_texture_png(dir / "flounder_side_rebuilt.png", photograph(side2));
+  }
+  const float top_iou = iou(top, top2), side_iou = iou(side, side2);
+  // Its edge seen from the side is its top view, as a flatfish lies.
+  const fs::path edge_photo = dir / "flounder_edge.png", glb2 = dir / "flounder_two.glb";
+  render::write_texture_png(edge_photo, photograph(side));
+  args.photo.top = edge_photo, args.out = glb2.string();
+  ASSERT_EQ(run_fish_from_photo(args), 0);
+  rebuilt.model = glb2;
+  const Shot side3 = shoot(rebuilt, View::side, mpp);
+  if (std::getenv("FINRAY_LOOP_KEEP"))
+    render::write_texture_png(dir / "flounder_side_rebuilt_from_two.png", photograph(side3));
+  const float edge_iou = iou(side, side3);
+  // A model file's parts are its primitives, the body the first.
+  const double colour = mean_body_delta_e(top, top2, "flounder_eyed_side/0");
+  std::printf(
+      "flounder from above IoU %.3f, edge-on IoU %.3f (%.3f with its edge as the top view), body colour dE2000 %.2f\n",
+      top_iou, side_iou, edge_iou, colour);
+  EXPECT_GE(top_iou, 0.97f);
+  EXPECT_GE(edge_iou, 0.9f);
   EXPECT_LT(colour, 5);
 }
 

@@ -1,5 +1,5 @@
 // The Whittaker smoother solves its normal equations exactly (against a
-// dense elimination), keeps what has no second difference, and fills a
+// dense elimination), keeps what has no difference of its order, and fills a
 // gap in a cubic with the cubic.
 #include "core/smoothing.h"
 
@@ -12,17 +12,17 @@
 namespace finray {
 namespace {
 
-// (W + lambda D^T D) z = W y, D the second differences, by Gaussian
-// elimination on the whole matrix.
-std::vector<double> dense_whittaker(const std::vector<float>& y, const std::vector<float>& w, double lambda) {
+// (W + lambda D^T D) z = W y, D the differences of `order` (2 or 3), by
+// Gaussian elimination on the whole matrix.
+std::vector<double> dense_whittaker(const std::vector<float>& y, const std::vector<float>& w, double lambda,
+                                    int order) {
   const std::size_t n = y.size();
+  const std::vector<double> d = order == 2 ? std::vector<double>{1, -2, 1} : std::vector<double>{-1, 3, -3, 1};
   std::vector<std::vector<double>> a(n, std::vector<double>(n + 1, 0));
   for (std::size_t i = 0; i < n; ++i) a[i][i] = w[i], a[i][n] = double(w[i]) * y[i];
-  for (std::size_t r = 0; r + 2 < n; ++r) {
-    const double d[3] = {1, -2, 1};
-    for (int p = 0; p < 3; ++p)
-      for (int q = 0; q < 3; ++q) a[r + std::size_t(p)][r + std::size_t(q)] += lambda * d[p] * d[q];
-  }
+  for (std::size_t r = 0; r + d.size() <= n; ++r)
+    for (std::size_t p = 0; p < d.size(); ++p)
+      for (std::size_t q = 0; q < d.size(); ++q) a[r + p][r + q] += lambda * d[p] * d[q];
   for (std::size_t c = 0; c < n; ++c) {
     std::size_t pivot = c;
     for (std::size_t r = c + 1; r < n; ++r)
@@ -42,15 +42,17 @@ std::vector<double> dense_whittaker(const std::vector<float>& y, const std::vect
 TEST(Whittaker, SolvesItsNormalEquations) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> value(-50, 50), chance(0, 1);
-  for (int trial = 0; trial < 20; ++trial) {
-    const std::size_t n = 4 + std::size_t(trial) * 7;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int order = 2 + trial % 2;
+    const std::size_t n = 6 + std::size_t(trial) * 4;
     std::vector<float> y(n), w(n);
     for (std::size_t i = 0; i < n; ++i) y[i] = value(rng), w[i] = chance(rng) < 0.3f ? 0.0f : chance(rng);
-    w[0] = w[n - 1] = 1;  // two weighted ends: the system is definite
+    w[0] = w[1] = w[n - 1] = 1;  // three weighted points: the system is definite
     const double lambda = std::pow(10.0, trial % 6 - 1);
-    const std::vector<float> z = whittaker(y, w, lambda);
-    const std::vector<double> want = dense_whittaker(y, w, lambda);
-    for (std::size_t i = 0; i < n; ++i) EXPECT_NEAR(z[i], want[i], 1e-3) << "n " << n << " at " << i;
+    const std::vector<float> z = whittaker(y, w, lambda, order);
+    const std::vector<double> want = dense_whittaker(y, w, lambda, order);
+    for (std::size_t i = 0; i < n; ++i)
+      EXPECT_NEAR(z[i], want[i], 1e-3) << "order " << order << ", n " << n << " at " << i;
   }
 }
 
@@ -61,6 +63,16 @@ TEST(Whittaker, KeepsAStraightLineWhateverTheWeightsAndLambda) {
   for (double lambda : {1e-3, 1.0, 1e4}) {
     const std::vector<float> z = whittaker(y, w, lambda);
     for (std::size_t i = 0; i < y.size(); ++i) EXPECT_NEAR(z[i], y[i], 1e-3) << lambda;
+  }
+}
+
+TEST(Whittaker, OfOrderThreeKeepsAParabola) {
+  std::vector<float> y(50), w(50, 0);
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = 0.02f * float(i * i) - float(i) + 4;
+  w[2] = 1, w[20] = 0.5f, w[45] = 2;  // three points fix a parabola
+  for (double lambda : {1e-2, 10.0, 1e4}) {
+    const std::vector<float> z = whittaker(y, w, lambda, 3);
+    for (std::size_t i = 0; i < y.size(); ++i) EXPECT_NEAR(z[i], y[i], 2e-3 * (1 + std::abs(y[i]))) << lambda;
   }
 }
 

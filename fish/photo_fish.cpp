@@ -20,6 +20,7 @@ namespace {
 
 constexpr int kWorkPixels = 1280;        // the silhouette is found at most this many pixels across
 constexpr float kLevelDeg = 0.3f;        // a tilt under this is left alone
+constexpr float kResplitDeg = 0.05f;     // the axis' level turning the fish by less is not split again
 constexpr float kEyeFacingRatio = 1.5f;  // an eye at the other end this much darker turns the fish
 constexpr float kMaxTiltDeg = 25;        // past this, the photograph is not a side view of a level fish
 constexpr float kAxisLead = 0.02f;       // the body axis starts this far in front of the snout, as the species'
@@ -237,10 +238,9 @@ Canonical canonical_silhouette(const cv::Mat1b& mask, View view, HeadSide head, 
   c.s = split_silhouette(level, view);
   // The body's principal axis is only near its axis (a humped back, a deep
   // head tilt it): the axis runs from the snout's tip to the peduncle's
-  // middle, as a standard length is measured. Level by that (split again
-  // where it turns the fish by more than a twentieth of a degree).
+  // middle, as a standard length is measured. Level by that.
   const float axis = axis_tilt_deg(c.s, c.frame), levelled = std::abs(axis) < kLevelDeg ? 0 : axis;
-  if (std::abs(axis) <= kMaxTiltDeg && std::abs(levelled - c.tilt) > 0.05f) {
+  if (std::abs(axis) <= kMaxTiltDeg && std::abs(levelled - c.tilt) > kResplitDeg) {
     c.tilt = levelled;
     c.frame = make_frame(mask, c.tilt, c.head_right);
     c.s = split_silhouette(warp_mask(mask, c.frame.to_canonical, c.frame.size) / 255, view);

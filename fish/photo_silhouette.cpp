@@ -92,8 +92,11 @@ Edge edge_of(const Silhouette& s, int outward, int k) {
 }
 
 // The back before a fin's lead carried on: the quadratic fitted to the
-// body's edge over kBackFitShare of the length before it, no higher than the
-// level there, or its tangent where it rises.
+// body's edge over kBackFitShare of the length before it (on the back, where
+// a spiny fin's notches are), no higher than the level there, or its tangent
+// where it rises. Not on the belly: behind a pelvic fin the quadratic of the
+// throat curls inward, where the belly goes on (the barramundi on a dark
+// background lost its pelvic fin to the anal so).
 struct BackAhead {
   double c0 = 0, c1 = 0, c2 = 0, level = 0, rise = 0;
   int lead = 0;
@@ -103,7 +106,7 @@ struct BackAhead {
   }
 };
 
-BackAhead back_ahead(const Edge& e, int lead, float length) {
+BackAhead back_ahead(const Edge& e, int lead, float length, bool on_back) {
   // The tangent the flatter of the edge's slopes at the corner and further
   // forward: at the corner the opened body may round away.
   const int k = e.k, from = std::max(0, lead - int(kBackFitShare * length)), to = lead - k / 2;
@@ -112,7 +115,7 @@ BackAhead back_ahead(const Edge& e, int lead, float length) {
                                 (e.in[std::size_t(lead - k)] - e.in[std::size_t(lead - 3 * k)]) / float(2 * k)}),
               .lead = lead};
   b.c0 = b.level, b.c1 = b.rise;
-  if (to - from < 3) return b;
+  if (!on_back || to - from < 3) return b;
   cv::Mat1d A(to - from, 3), y(to - from, 1), c;
   for (int x = from; x < to; ++x) {
     const double t = x - lead;
@@ -129,8 +132,8 @@ BackAhead back_ahead(const Edge& e, int lead, float length) {
 // meeting the back), that is the body's: the opened body reaches it, and it
 // is not above the back carried on (a notch between a fin's spines stands
 // above it). Else the fin runs on into the peduncle.
-int fin_trail(const Edge& e, int lead, int from, int last, int peduncle, float tolerance, float length) {
-  const BackAhead back = back_ahead(e, lead, length);
+int fin_trail(const Edge& e, int lead, int from, int last, int peduncle, float tolerance, float length, bool on_back) {
+  const BackAhead back = back_ahead(e, lead, length, on_back);
   for (int x = from + e.k; x < last; ++x) {
     bool valley = true;
     for (int j = 1; j <= e.k / 2 && valley; ++j)
@@ -194,7 +197,7 @@ void uncover_broad_fins(Silhouette& s, float length) {
       int lead = x;  // the sharpest of the corner's columns
       for (; x < last && e.turn(x) >= kCornerDeg; ++x)
         if (e.turn(x) > e.turn(lead)) lead = x;
-      spans.emplace_back(lead, fin_trail(e, lead, x, last, s.peduncle, tolerance, length));
+      spans.emplace_back(lead, fin_trail(e, lead, x, last, s.peduncle, tolerance, length, outward < 0));
       // The trail's own corner (the fin's trailing edge meeting the back) is
       // the next fin's lead only where the outline rises outward after it.
       x = std::max(x, spans.back().second);

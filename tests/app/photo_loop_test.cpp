@@ -37,6 +37,14 @@ struct Shot {
   float metres_per_pixel = 0;
 };
 
+// Where the loop writes its photographs (and, with FINRAY_LOOP_KEEP set, the
+// rebuilt fish's pictures beside them).
+fs::path loop_dir() {
+  const fs::path dir = fs::temp_directory_path() / "finray_photo_loop";
+  fs::create_directories(dir);
+  return dir;
+}
+
 // Seen at `metres_per_pixel`, its box and a margin of a tenth of its length about it.
 Shot shoot(const FishDesc& desc, View view, float metres_per_pixel) {
   const SceneFish fish = make_scene_fish(desc);
@@ -260,8 +268,7 @@ class PhotoLoop : public ::testing::TestWithParam<Expect> {};
 
 TEST_P(PhotoLoop, TheFishRebuiltFromItsSideViewMatchesIt) {
   const Expect& e = GetParam();
-  const fs::path dir = fs::temp_directory_path() / "finray_photo_loop";
-  fs::create_directories(dir);
+  const fs::path dir = loop_dir();
   FishDesc original;
   original.species = e.species;
   const float mpp = 1.0f / 1000;  // 1,000 pixels along a fish a metre long
@@ -323,8 +330,7 @@ INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
 // view, the eel matches it (the fins, which rise from its back without a
 // corner, stay in the body: docs/photo.md).
 TEST(PhotoLoop, AnEelFacesTheWayItsEyeSays) {
-  const fs::path dir = fs::temp_directory_path() / "finray_photo_loop";
-  fs::create_directories(dir);
+  const fs::path dir = loop_dir();
   FishDesc original;
   original.species = "eel";
   const float mpp = 1.0f / 1000;
@@ -351,8 +357,7 @@ TEST(PhotoLoop, AnEelFacesTheWayItsEyeSays) {
 // the dorsal fringe, which runs to the tail, is guessed too low
 // (docs/photo.md, "What it does not do yet").
 TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
-  const fs::path dir = fs::temp_directory_path() / "finray_photo_loop";
-  fs::create_directories(dir);
+  const fs::path dir = loop_dir();
   FishDesc original;
   original.species = "flounder";
   const float mpp = 1.0f / 1000;
@@ -362,7 +367,7 @@ TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
   PhotoArgs args{.photo = {.image = photo}, .out = glb.string()};
   args.photo.options.length = fork_length(top);
   args.photo.options.width = body_extent(side) / body_extent(top);
-  args.photo.options.add_pectorals = false;  // a flatfish's lie flat against it
+  args.photo.options.add_pectorals = false;  // a flatfish's pectorals lie flat against it
   ASSERT_EQ(run_fish_from_photo(args), 0);
   FishDesc rebuilt;
   rebuilt.model = glb;
@@ -400,8 +405,7 @@ TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
 TEST(PhotoBarramundi, MatchesTheModelItsPhotographCameFromAndItselfOnADarkBackground) {
   const fs::path photo = fs::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
   const fs::path model = fs::path(FINRAY_SOURCE_DIR) / "scenes/models/BarramundiFish/BarramundiFish.gltf";
-  const fs::path dir = fs::temp_directory_path() / "finray_photo_loop";
-  fs::create_directories(dir);
+  const fs::path dir = loop_dir();
   FishDesc white;
   white.photo = PhotoDesc{.image = photo};
   white.photo->options.length = 0.6f;

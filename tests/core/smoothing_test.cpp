@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -16,7 +17,7 @@ namespace {
 // Gaussian elimination on the whole matrix.
 std::vector<double> dense_whittaker(const std::vector<float>& y, const std::vector<float>& w, double lambda,
                                     int order) {
-  const std::size_t n = y.size();
+  const std::size_t n = std::min<std::size_t>(y.size(), 1024);  // the tests' sizes (and GCC's allocation bound)
   const std::vector<double> d = order == 2 ? std::vector<double>{1, -2, 1} : std::vector<double>{-1, 3, -3, 1};
   std::vector<std::vector<double>> a(n, std::vector<double>(n + 1, 0));
   for (std::size_t i = 0; i < n; ++i) a[i][i] = w[i], a[i][n] = double(w[i]) * y[i];

@@ -65,7 +65,7 @@ int add_stem(const cv::Mat1b& fish, cv::Mat1b& body, int end, int tail, float c,
 // stand, in rows (up the image for the back, down for the belly).
 struct Edge {
   std::vector<float> out, in;
-  std::vector<char> body;  // whether the column has any body (a slender head may have none, opened away)
+  std::vector<char> body;  // whether the column holds any of the fish (out and in 0 where not)
   int k = 3;               // the window over which slopes and turns are taken, columns
   float slope(int x0, int x1) const { return (out[std::size_t(x1)] - out[std::size_t(x0)]) / float(x1 - x0); }
   // The outline's turn outward at x, degrees: a concave corner where it is large.

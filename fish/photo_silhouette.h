@@ -31,7 +31,8 @@ inline constexpr float kCornerDeg = 30;
 // Under a broad fin the back is the smoothest curve through the outline
 // around it (the Whittaker smoother's scale, lambda^(1/4), is this share of
 // the length); it ends where the outline comes back to the back carried on
-// from before the fin, the quadratic fitted over kBackFitShare of the length.
+// from before the fin: on the back, the quadratic fitted over kBackFitShare
+// of the length before the fin or the level there; on the belly, the level.
 inline constexpr float kBackShare = 0.01f;
 inline constexpr float kBackFitShare = 0.1f;
 // The body's profile has no bump outward narrower than this share of the length.

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -285,6 +286,31 @@ struct ObstaclesNow {
   std::vector<Vec3d> at, way;
 };
 
+// The fish near a cell, gathered once for the neighbour loops of all the
+// cell's fish (FishGrid::for_each_cell): where they are, about the cell's
+// first fish, their headings and lengths, in whole lanes (the pads far away,
+// with no id).
+struct Neighbours {
+  static constexpr std::uint32_t kNone = ~0u;
+  std::vector<std::uint32_t> ids;
+  FloatPoints at;
+  std::vector<float> hx, hy, hz, length;
+  void gather(std::span<const std::uint32_t> near, const SchoolState& s, const SchoolSpec& spec) {
+    const std::size_t n = near.size(), padded = (n + lanes::kWidth - 1) / lanes::kWidth * lanes::kWidth;
+    at.reset(s.x[near.front()]);
+    for (auto* v : {&at.x, &at.y, &at.z}) v->assign(padded, FloatPoints::kFar);
+    for (auto* v : {&hx, &hy, &hz, &length}) v->assign(padded, 0.0f);
+    ids.assign(padded, kNone);
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::uint32_t j = near[c];
+      const Vec3f p = at.about(s.x[j]);
+      ids[c] = j, at.x[c] = p.x, at.y[c] = p.y, at.z[c] = p.z;
+      hx[c] = float(s.h[j].x), hy[c] = float(s.h[j].y), hz[c] = float(s.h[j].z);
+      length[c] = float(spec.bodies[j].length);
+    }
+  }
+};
+
 // One step of the school's behaviour, fish by fish.
 class SchoolStep {
  public:
@@ -294,44 +320,15 @@ class SchoolStep {
   // The zones of fish i from the fish around it (the fine grid's) and the
   // coarse cells beyond; the fish whose capsules may touch listed in `touch`
   // (their count returned in `touching`, which may pass kContacts).
-  Zones zones(std::size_t i, FishGrid::Near& around, const CellSums& gather, std::uint32_t* touch,
+  Zones zones(std::size_t i, Neighbours& around, const CellSums& gather, std::uint32_t* touch,
               std::uint32_t& touching) const {
-    const double L = spec_.bodies[i].length;
-    const double rr = k_.repulsion * L, ro = k_.orientation * L, ra = k_.attraction * L;
-    const Vec3d xi = s_.x[i], hi = s_.h[i];
-    Zones z{{}, hi, {}};
-    around.distances_from(xi);
+    Zones z{{}, s_.h[i], {}};
     touching = 0;
-    const double file_reach =
-        kFileReach * (L + l_.longest);  // the zone of repulsion's reach along the heading, at most
-    const double nearest_cut = std::max({ro * ro, l_.touch * l_.touch, file_reach * file_reach});
-    for (std::size_t c = 0; c < around.size(); ++c) {
-      const double d2 = around.d2[c];
-      if (d2 >= nearest_cut) continue;  // most of them: neither zone nor touch
-      const std::uint32_t j = around.ids[c];
-      if (j == i) continue;
-      if (d2 <= l_.touch * l_.touch) {
-        if (touching < kContacts) touch[touching] = j;
-        ++touching;
-      }
-      const Vec3d r = around.at(c) - xi;
-      const double d = std::sqrt(d2);
-      if (d < kCoincident) continue;
-      // The zone of repulsion is seen all round, and stretched along the heading.
-      const double along = dot(r, hi), file = std::max(rr, kFileReach * (L + spec_.bodies[j].length));
-      const double stretched2 = d2 - along * along + along * along * (rr * rr) / (file * file);
-      if (stretched2 < rr * rr) {
-        z.away -= r / d, z.crowded = true;
-      } else if (d2 < ro * ro && seen(i, r, d)) {
-        z.align += s_.h[j], z.aligned = true;
-      }
-    }
-    // Attraction: the seen part of the school beyond the orientation zone, per coarse cell.
-    for (const CellSums::Gathered& cell : gather.around(xi)) {
-      const Vec3d r = cell.centroid - xi;
-      const double d = length(r);
-      if (d >= ro && d < ra && seen(i, r, d)) z.toward += r * (cell.count / d), z.attracted = true;
-    }
+    neighbours_zones(i, around, z, [&](std::uint32_t j) {
+      if (touching < kContacts) touch[touching] = j;
+      ++touching;
+    });
+    attraction(i, gather.around(s_.x[i]), z);
     return z;
   }
 
@@ -415,8 +412,76 @@ class SchoolStep {
   }
 
  private:
-  // Whether fish i sees a fish at r (distance d): outside its blind cone behind.
-  bool seen(std::size_t i, Vec3d r, double d) const { return dot(r, s_.h[i]) >= l_.cos_blind * d; }
+  // Repulsion and orientation from the fish around i, in float lanes
+  // (branch-free: every pair is weighed, and masks pick what each adds).
+  // The zone of repulsion is seen all round, and stretched along the
+  // heading; the zone of orientation only outside the blind cone behind.
+  // Calls touched(j) for each fish j whose capsule may touch i's by the
+  // step's end, in the neighbours' order.
+  template <class F>
+  void neighbours_zones(std::size_t i, const Neighbours& around, Zones& z, F&& touched) const {
+    using namespace lanes;
+    const float L = float(spec_.bodies[i].length), rr = float(k_.repulsion) * L, ro = float(k_.orientation) * L;
+    const float file_share = float(kFileReach);
+    const float file_reach =
+        file_share * (L + float(l_.longest));  // the zone of repulsion's reach along the heading, at most
+    const float touch = float(l_.touch);
+    const Floats cut = splat(std::max({ro * ro, file_reach * file_reach, touch * touch}));
+    const Floats coincident = splat(float(kCoincident));
+    const Floats rr2 = splat(rr * rr), ro2 = splat(ro * ro), cos_blind = splat(float(l_.cos_blind));
+    const Vec3f p = around.at.about(s_.x[i]), h = to_float(s_.h[i]);
+    const Mask self = Mask{} + int(i);
+    const Floats touch2 = splat(touch * touch);
+    Floats ax{}, ay{}, az{}, gx{}, gy{}, gz{};
+    Mask crowded{}, aligned{};
+    for (std::size_t c = 0; c < around.ids.size(); c += kWidth) {
+      const Floats rx = load(&around.at.x[c]) - p.x, ry = load(&around.at.y[c]) - p.y, rz = load(&around.at.z[c]) - p.z;
+      const Floats d2 = rx * rx + ry * ry + rz * rz;
+      Mask id;
+      std::memcpy(&id, &around.ids[c], sizeof id);
+      const Mask other = id != self, near = (d2 < cut) & other;
+      if (!any(near)) continue;  // most lanes of most cells' fish: none reach a zone or touch
+      for_each_set((d2 <= touch2) & other, [&](std::size_t l) { touched(around.ids[c + l]); });
+      const Floats d = lanes::sqrt(d2), along = rx * h.x + ry * h.y + rz * h.z;
+      const Floats file = lanes::max(splat(rr), file_share * (L + load(&around.length[c])));
+      // Inside the zone of repulsion stretched along the heading to `file`:
+      // d2 - along² + along² rr² / file² < rr², by file² (no division).
+      const Floats file2 = file * file;
+      const Mask away = near & (d >= coincident) & ((d2 - along * along) * file2 + along * along * rr2 < rr2 * file2);
+      const Mask align = near & (d >= coincident) & ~away & (d2 < ro2) & (along >= cos_blind * d);
+      if (any(away)) {
+        const Floats inv = pick(away, 1.0f / lanes::max(d, coincident), Floats{});
+        ax -= rx * inv, ay -= ry * inv, az -= rz * inv;
+      }
+      gx += pick(align, load(&around.hx[c]), Floats{}), gy += pick(align, load(&around.hy[c]), Floats{});
+      gz += pick(align, load(&around.hz[c]), Floats{});
+      crowded |= away, aligned |= align;
+    }
+    z.away += Vec3d{sum(ax), sum(ay), sum(az)}, z.align += Vec3d{sum(gx), sum(gy), sum(gz)};
+    z.crowded = any(crowded), z.aligned = any(aligned);
+  }
+
+  // Attraction: the seen part of the school beyond the orientation zone, per
+  // coarse cell (each weighed by its count), in float lanes.
+  void attraction(std::size_t i, const CellSums::Gathered& cells, Zones& z) const {
+    using namespace lanes;
+    const float L = float(spec_.bodies[i].length);
+    const Floats ro = splat(float(k_.orientation) * L), ra = splat(float(k_.attraction) * L);
+    const Floats cos_blind = splat(float(l_.cos_blind));
+    const Vec3f p = cells.centroids.about(s_.x[i]), h = to_float(s_.h[i]);
+    Floats tx{}, ty{}, tz{};
+    Mask attracted{};
+    for (std::size_t c = 0; c < cells.centroids.size(); c += kWidth) {
+      const Floats rx = load(&cells.centroids.x[c]) - p.x, ry = load(&cells.centroids.y[c]) - p.y,
+                   rz = load(&cells.centroids.z[c]) - p.z;
+      const Floats d = lanes::sqrt(rx * rx + ry * ry + rz * rz), count = load(&cells.count[c]);
+      const Mask toward = (d >= ro) & (d < ra) & (rx * h.x + ry * h.y + rz * h.z >= cos_blind * d) & (count > 0.0f);
+      const Floats w = pick(toward, count / lanes::max(d, ro), Floats{});
+      tx += rx * w, ty += ry * w, tz += rz * w;
+      attracted |= toward;
+    }
+    z.toward += Vec3d{sum(tx), sum(ty), sum(tz)}, z.attracted = any(attracted);
+  }
 
   const SchoolSpec& spec_;
   const SchoolBehaviour& k_;
@@ -425,23 +490,70 @@ class SchoolStep {
   const ObstaclesNow& obstacles_;
 };
 
+// The push that moves the capsule of fish i out of fish j's: half the
+// overlap along the line of their axes' closest points (zero when they do
+// not touch, or their middles are further apart than half their lengths).
+Vec3d pair_push(const SchoolSpec& spec, const SchoolState& s, std::size_t i, std::uint32_t j) {
+  const double reach = 0.5 * (spec.bodies[i].length + spec.bodies[j].length);
+  if (j == i || dot(s.x[i] - s.x[j], s.x[i] - s.x[j]) > reach * reach) return {};
+  Vec3d a0, a1, b0, b1;
+  capsule_axis(s.x[i], s.h[i], spec.bodies[i], a0, a1);
+  capsule_axis(s.x[j], s.h[j], spec.bodies[j], b0, b1);
+  double u, t;
+  closest_parameters(a0, a1, b0, b1, u, t);
+  const Vec3d pa = lerp(a0, a1, u), pb = lerp(b0, b1, t);
+  const double d = distance(pa, pb), need = spec.bodies[i].radius + spec.bodies[j].radius;
+  if (d >= need) return {};
+  return unit_or(pa - pb, unit_or(s.x[i] - s.x[j], Vec3d{0, 1, 0})) * (0.5 * (need - d));
+}
+
+// The pushes of pair_push from the fish `near` (at most lanes::kWidth),
+// summed in float lanes about fish i's snout. A lane that is not the general
+// case (a neighbour whose axis is a point, or axes that meet) is pair_push's.
+Vec3d pair_pushes(const SchoolSpec& spec, const SchoolState& s, std::size_t i, Vec3d a0, Vec3d a1,
+                  std::span<const std::uint32_t> near) {
+  using namespace lanes;
+  float b[3][kWidth]{}, e[3][kWidth]{}, mid[3][kWidth]{}, radius[kWidth]{}, reach2[kWidth], point[kWidth]{};
+  for (std::size_t l = 0; l < kWidth; ++l) {
+    reach2[l] = -1;  // an empty lane reaches nothing
+    if (l >= near.size() || near[l] == i) continue;
+    const std::uint32_t j = near[l];
+    Vec3d b0, b1;
+    capsule_axis(s.x[j], s.h[j], spec.bodies[j], b0, b1);
+    const Vec3f from = to_float(b0 - a0), along = to_float(b1 - b0), m = to_float(s.x[j] - s.x[i]);
+    b[0][l] = from.x, b[1][l] = from.y, b[2][l] = from.z, e[0][l] = along.x, e[1][l] = along.y, e[2][l] = along.z;
+    mid[0][l] = m.x, mid[1][l] = m.y, mid[2][l] = m.z, radius[l] = float(spec.bodies[j].radius);
+    const double r = 0.5 * (spec.bodies[i].length + spec.bodies[j].length);
+    reach2[l] = float(r * r), point[l] = dot(b1 - b0, b1 - b0) <= 1e-18 ? 1.0f : 0.0f;
+  }
+  const Vec3f d1 = to_float(a1 - a0);
+  const Floats bx = load(b[0]), by = load(b[1]), bz = load(b[2]), ex = load(e[0]), ey = load(e[1]), ez = load(e[2]);
+  const Floats mx = load(mid[0]), my = load(mid[1]), mz = load(mid[2]);
+  const Mask reached = mx * mx + my * my + mz * mz <= load(reach2);
+  Floats u, t;
+  closest_parameters(d1, {bx, by, bz}, {ex, ey, ez}, u, t);
+  const Floats gx = d1.x * u - (bx + ex * t), gy = d1.y * u - (by + ey * t), gz = d1.z * u - (bz + ez * t);
+  const Floats d = lanes::sqrt(gx * gx + gy * gy + gz * gz), need = float(spec.bodies[i].radius) + load(radius);
+  const Mask hit = reached & (d < need);
+  const Mask odd = reached & ((load(point) > 0.0f) | (hit & (d <= 1e-6f * need)));
+  const Floats w = pick(hit & ~odd, 0.5f * (need - d) / lanes::max(d, splat(1e-30f)), Floats{});
+  Vec3d p{sum(gx * w), sum(gy * w), sum(gz * w)};
+  for_each_set(odd, [&](std::size_t l) { p += pair_push(spec, s, i, near[l]); });
+  return p;
+}
+
 // The push that moves fish i's capsule out of its neighbours' `near` (and
-// out of the obstacles): half the overlap along the line of the closest
-// points of each pair, all of an obstacle's.
+// out of the obstacles): pair_push's from each neighbour, all of an
+// obstacle's overlap from each obstacle.
 Vec3d push_apart(const SchoolSpec& spec, const SchoolState& s, const ObstaclesNow& obstacles, std::size_t i,
                  std::span<const std::uint32_t> near) {
   Vec3d a0, a1, p{};
   capsule_axis(s.x[i], s.h[i], spec.bodies[i], a0, a1);
-  for (const std::uint32_t j : near) {
-    const double reach = 0.5 * (spec.bodies[i].length + spec.bodies[j].length);
-    if (j == i || dot(s.x[i] - s.x[j], s.x[i] - s.x[j]) > reach * reach) continue;
-    Vec3d b0, b1;
-    capsule_axis(s.x[j], s.h[j], spec.bodies[j], b0, b1);
-    double u, t;
-    closest_parameters(a0, a1, b0, b1, u, t);
-    const Vec3d pa = lerp(a0, a1, u), pb = lerp(b0, b1, t);
-    const double d = distance(pa, pb), need = spec.bodies[i].radius + spec.bodies[j].radius;
-    if (d < need) p += unit_or(pa - pb, unit_or(s.x[i] - s.x[j], Vec3d{0, 1, 0})) * (0.5 * (need - d));
+  if (dot(a1 - a0, a1 - a0) <= 1e-18) {  // a point of a fish: the general case's lanes do not apply
+    for (const std::uint32_t j : near) p += pair_push(spec, s, i, j);
+  } else {
+    for (std::size_t c = 0; c < near.size(); c += lanes::kWidth)
+      p += pair_pushes(spec, s, i, a0, a1, near.subspan(c, std::min(lanes::kWidth, near.size() - c)));
   }
   for (std::size_t o = 0; o < spec.obstacles.size(); ++o) {
     const Vec3d c = obstacles.at[o];
@@ -529,11 +641,15 @@ SchoolTracks simulate_school(const SchoolSpec& spec, double end_time) {
     const CellSums gather(s.x, limits.coarse, attraction_cells);
     const ObstaclesNow obstacles = obstacles_at(spec, time);
     const SchoolStep behaviour(spec, limits, s, obstacles);
-    grid.for_each_with_neighbours([&](std::size_t i, FishGrid::Near& around) {
-      const Zones z = behaviour.zones(i, around, gather, &contacts[i * kContacts], contact_count[i]);
-      Vec3d desired = behaviour.desired_heading(i, z);
-      if (!spec.mill.empty() && !z.crowded) desired = behaviour.mill(i, desired);
-      behaviour.integrate(i, behaviour.avoid_obstacles(i, z, desired), step - first, next);
+    grid.for_each_cell([&](std::span<const std::uint32_t> cell, std::span<const std::uint32_t> near) {
+      thread_local Neighbours around;
+      around.gather(near, s, spec);
+      for (const std::uint32_t i : cell) {
+        const Zones z = behaviour.zones(i, around, gather, &contacts[i * kContacts], contact_count[i]);
+        Vec3d desired = behaviour.desired_heading(i, z);
+        if (!spec.mill.empty() && !z.crowded) desired = behaviour.mill(i, desired);
+        behaviour.integrate(i, behaviour.avoid_obstacles(i, z, desired), step - first, next);
+      }
     });
     std::swap(s.h, next.h), std::swap(s.v, next.v), std::swap(s.x, next.x);
     for (std::size_t i = 0; i < n; ++i) s.swum[i] += s.v[i] * dt;

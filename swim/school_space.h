@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/hash.h"
+#include "core/lanes.h"
 #include "core/vecmath.h"
 
 namespace finray::swim::school_space {
@@ -73,42 +74,21 @@ class FishGrid {
             if (keys_[order_[n]] == k) f(order_[n]);
         }
   }
-  // The fish near a cell, gathered for the neighbour loops: their ids, in
-  // near()'s order, and where they are, by coordinate (contiguous, so that
-  // the distances to all of them vectorise).
-  struct Near {
-    std::vector<std::uint32_t> ids;
-    std::vector<double> x, y, z;
-    std::vector<double> d2;  // squared distances from the fish looking (distances_from)
-    std::size_t size() const { return ids.size(); }
-    Vec3d at(std::size_t c) const { return {x[c], y[c], z[c]}; }
-    void distances_from(Vec3d p) {
-      d2.resize(ids.size());
-      const double *px = x.data(), *py = y.data(), *pz = z.data();
-      double* out = d2.data();
-      for (std::size_t c = 0; c < ids.size(); ++c) {
-        const double dx = px[c] - p.x, dy = py[c] - p.y, dz = pz[c] - p.z;
-        out[c] = dx * dx + dy * dy + dz * dz;
-      }
-    }
-  };
-  // Calls f(i, near) for every fish i, in parallel over the cells: `near`
-  // holds the fish of the cells next to i's and of its own (i among them),
-  // gathered once for all the fish of a cell.
+  // Calls f(fish, near) for every occupied cell, in parallel over the cells:
+  // `fish` the cell's own, `near` those of the cells next to it and of its
+  // own (the cell's among them), in near()'s order.
   template <class F>
-  void for_each_with_neighbours(F&& f) const {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, runs_.size() - 1, 8), [&](const tbb::blocked_range<std::size_t>& range) {
-          Near around;
-          for (std::size_t r = range.begin(); r != range.end(); ++r) {
-            around.ids.clear(), around.x.clear(), around.y.clear(), around.z.clear();
-            near(cell_of(positions_[order_[runs_[r]]]), 1, [&](std::uint32_t j) {
-              const Vec3d p = positions_[j];
-              around.ids.push_back(j), around.x.push_back(p.x), around.y.push_back(p.y), around.z.push_back(p.z);
-            });
-            for (std::uint32_t n = runs_[r]; n < runs_[r + 1]; ++n) f(std::size_t(order_[n]), around);
-          }
-        });
+  void for_each_cell(F&& f) const {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs_.size() - 1, 8),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        std::vector<std::uint32_t> around;
+                        for (std::size_t r = range.begin(); r != range.end(); ++r) {
+                          around.clear();
+                          near(cell_of(positions_[order_[runs_[r]]]), 1, [&](std::uint32_t j) { around.push_back(j); });
+                          f(std::span<const std::uint32_t>(&order_[runs_[r]], runs_[r + 1] - runs_[r]),
+                            std::span<const std::uint32_t>(around));
+                        }
+                      });
   }
 
  private:
@@ -121,14 +101,36 @@ class FishGrid {
   std::vector<std::uint32_t> start_, order_, runs_;  // runs_: where each cell's fish begin in order_, then the end
 };
 
+// Points as floats about an origin, for the neighbour loops, which run
+// branch-free over them lanes::kWidth at a time: each list is padded to
+// whole lanes with points so far away that no zone reaches them. About an
+// origin in the neighbourhood, floats keep a school's offsets to a millionth
+// of a body length however far from the world's origin it swims.
+struct FloatPoints {
+  static constexpr float kFar = 1e6f;  // metres from the origin: a pad
+  Vec3d origin;
+  std::vector<float> x, y, z;
+  std::size_t size() const { return x.size(); }
+  void reset(Vec3d o) { origin = o, x.clear(), y.clear(), z.clear(); }
+  Vec3f about(Vec3d p) const { return to_float(p - origin); }
+  void add(Vec3d p) {
+    const Vec3f r = about(p);
+    x.push_back(r.x), y.push_back(r.y), z.push_back(r.z);
+  }
+  void pad() {
+    while (x.size() % lanes::kWidth) x.push_back(kFar), y.push_back(kFar), z.push_back(kFar);
+  }
+};
+
 // The fish of each occupied cell of a grid, gathered: their centroid and
 // count (open addressing, linear probing); and for each occupied cell, the
-// occupied cells within `reach` cells of it, in a fixed order.
+// occupied cells within `reach` cells of it, in a fixed order, their
+// centroids about the cell's own (the pads' counts 0).
 class CellSums {
  public:
   struct Gathered {
-    Vec3d centroid;
-    double count = 0;
+    FloatPoints centroids;
+    std::vector<float> count;
   };
   CellSums(std::span<const Vec3d> positions, double cell, int reach) : cell_(cell) {
     std::size_t size = 16;
@@ -145,15 +147,19 @@ class CellSums {
     tbb::parallel_for(std::size_t(0), occupied.size(), [&](std::size_t o) {
       const Cell& home = table_[occupied[o]];
       const std::array<long, 3> c = home.coords;
+      Gathered& g = around_[o];
+      g.centroids.reset(home.sum / double(home.count));
       for (long dz = -reach; dz <= reach; ++dz)
         for (long dy = -reach; dy <= reach; ++dy)
           for (long dx = -reach; dx <= reach; ++dx)
             if (const Cell* n = find({c[0] + dx, c[1] + dy, c[2] + dz}))
-              around_[o].push_back({n->sum / double(n->count), double(n->count)});
+              g.centroids.add(n->sum / double(n->count)), g.count.push_back(float(n->count));
+      g.centroids.pad();
+      g.count.resize(g.centroids.size(), 0.0f);
     });
   }
   // The occupied cells around the one holding p (p must be one of the positions).
-  std::span<const Gathered> around(Vec3d p) const { return around_[std::size_t(find(GridKey::cell(p, cell_))->index)]; }
+  const Gathered& around(Vec3d p) const { return around_[std::size_t(find(GridKey::cell(p, cell_))->index)]; }
 
  private:
   struct Cell {
@@ -180,7 +186,7 @@ class CellSums {
   }
   double cell_;
   std::vector<Cell> table_;
-  std::vector<std::vector<Gathered>> around_;  // by occupied cell
+  std::vector<Gathered> around_;  // by occupied cell
 };
 
 // The closest points of segments [p0, p1] and [q0, q1] (Ericson,
@@ -206,6 +212,28 @@ inline void closest_parameters(Vec3d p0, Vec3d p1, Vec3d q0, Vec3d q1, double& s
   t = (b * s + f) / e;
   if (t < 0) t = 0, s = std::clamp(-c / a, 0.0, 1.0);
   else if (t > 1) t = 1, s = std::clamp((b - c) / a, 0.0, 1.0);
+}
+
+// The same in float lanes, branch-free, for segments [0, d1] and [b, b + e]
+// (each lane one segment b, e; d1 not a point): the parallel case by a
+// threshold relative to the segments' lengths. A lane whose e is a point
+// gives t = 0 and an s for it, as the scalar one does only up to rounding:
+// the caller takes such lanes the scalar way.
+struct FloatLanes3 {
+  lanes::Floats x, y, z;
+};
+inline void closest_parameters(Vec3f d1, FloatLanes3 b, FloatLanes3 e, lanes::Floats& s, lanes::Floats& t) {
+  using namespace lanes;
+  constexpr float kParallelShare = 1e-6f;  // of |d1|² |e|²: below it, the segments are parallel
+  const float a = dot(d1, d1);
+  // r = 0 - b; Ericson's e = |e|², f = e·r, c = d1·r, b = d1·e.
+  const Floats ee = e.x * e.x + e.y * e.y + e.z * e.z, f = -(e.x * b.x + e.y * b.y + e.z * b.z);
+  const Floats c = -(d1.x * b.x + d1.y * b.y + d1.z * b.z), bb = d1.x * e.x + d1.y * e.y + d1.z * e.z;
+  const Floats denom = a * ee - bb * bb;
+  s = pick(denom > kParallelShare * a * ee, clamp01((bb * f - c * ee) / denom), Floats{});
+  const Floats tt = pick(ee > 0.0f, (bb * s + f) / lanes::max(ee, splat(1e-30f)), Floats{});
+  s = pick(tt < 0.0f, clamp01(-c / a), pick(tt > 1.0f, clamp01((bb - c) / a), s));
+  t = clamp01(tt);
 }
 
 }  // namespace finray::swim::school_space

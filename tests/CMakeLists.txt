@@ -10,7 +10,7 @@ function(finray_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-finray_test(core_tests SOURCES core/mesh_test.cpp core/atomic_file_test.cpp core/texture_test.cpp core/shapes_test.cpp core/smoothing_test.cpp LIBS finray_core)
+finray_test(core_tests SOURCES core/mesh_test.cpp core/atomic_file_test.cpp core/texture_test.cpp core/shapes_test.cpp core/smoothing_test.cpp core/lanes_test.cpp LIBS finray_core)
 finray_test(deform_tests
   SOURCES deform/bspline_test.cpp deform/control_axis_test.cpp deform/bind_test.cpp deform/distance_test.cpp
           deform/body_wave_test.cpp deform/sampled_axis_test.cpp

@@ -1,6 +1,7 @@
 #include "swim/school.h"
 
 #include "fish/species.h"
+#include "swim/school_space.h"
 #include "swim/school_swim.h"
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 namespace finray::swim {
@@ -86,15 +88,23 @@ TEST(School, ANarrowOrientationZoneMakesASwarmNotASchool) {
   EXPECT_LT(school_stats(spec, tracks, tracks.steps() - 1).polarisation, 0.5);
 }
 
+// A mill's polarisation after 4 s varies from seed to seed (0.13 to 0.52
+// over ten seeds): the mean over four is asked for, not one seed's.
 TEST(School, AMillingSchoolCirclesItsCentre) {
   SchoolSpec spec = cruising_school(200);
   spec.start.shape = SchoolShape::ring;
   spec.start.size = {8, 1.5, 0};
   spec.mill.push_back({.centre = {0, 0, 0}, .radius = 4, .strength = 0.6});
-  const SchoolTracks tracks = simulate_school(spec, 4.0);
-  const SchoolStats end = school_stats(spec, tracks, tracks.steps() - 1);
-  EXPECT_GT(end.milling, 0.7);
-  EXPECT_LT(end.polarisation, 0.4);
+  double milling = 0, polarisation = 0;
+  for (const std::uint64_t seed : {1, 2, 3, 4}) {
+    spec.seed = seed;
+    const SchoolTracks tracks = simulate_school(spec, 4.0);
+    const SchoolStats end = school_stats(spec, tracks, tracks.steps() - 1);
+    EXPECT_GT(end.milling, 0.6) << "seed " << seed;
+    milling += end.milling / 4, polarisation += end.polarisation / 4;
+  }
+  EXPECT_GT(milling, 0.7);
+  EXPECT_LT(polarisation, 0.4);
 }
 
 TEST(School, FishFleeAPredatorAndRegroupAfterIt) {
@@ -185,6 +195,39 @@ TEST(School, SegmentDistanceMatchesKnownCases) {
   EXPECT_NEAR(segment_distance({0, 0, 0}, {1, 0, 0}, {0.5, 2, -1}, {0.5, 2, 1}), 2, 1e-12);  // crossed
   EXPECT_NEAR(segment_distance({0, 0, 0}, {1, 0, 0}, {3, 0, 0}, {4, 0, 0}), 2, 1e-12);       // in line
   EXPECT_NEAR(segment_distance({0, 0, 0}, {0, 0, 0}, {1, 1, 0}, {1, -1, 0}), 1, 1e-12);      // a point
+}
+
+// The float lanes' closest points (school_space.h, for the bodies' pushes)
+// give the scalar one's distance between two segments, over random pairs:
+// crossing, skew, and parallel or nearly so, as fish in a school are. Floats
+// cannot tell apart from parallel two segments less than about 3e-4 rad
+// apart, which the lanes then take as parallel: their distance may be off
+// by that angle times the length, 2e-4 m for these 0.76 m axes.
+TEST(School, LanesClosestPointsGiveTheScalarDistance) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Vec3d d1 = Vec3d{0.76, 0, 0} + Vec3d{u(rng), u(rng), u(rng)} * 0.2;
+    float bx[4], by[4], bz[4], ex[4], ey[4], ez[4];
+    Vec3d b0[4], b1[4];
+    for (int l = 0; l < 4; ++l) {
+      const double bend = trial % 3 == 0 ? 1e-4 : 0.5;  // a third of them (nearly) parallel
+      b0[l] = Vec3d{u(rng), u(rng), u(rng)} * 1.2;
+      b1[l] = b0[l] + (trial % 3 == 0 ? d1 : Vec3d{0.76, 0, 0}) + Vec3d{u(rng), u(rng), u(rng)} * bend;
+      bx[l] = float(b0[l].x), by[l] = float(b0[l].y), bz[l] = float(b0[l].z);
+      ex[l] = float(b1[l].x - b0[l].x), ey[l] = float(b1[l].y - b0[l].y), ez[l] = float(b1[l].z - b0[l].z);
+    }
+    using namespace lanes;
+    Floats s, t;
+    school_space::closest_parameters(to_float(d1), {load(bx), load(by), load(bz)}, {load(ex), load(ey), load(ez)}, s,
+                                     t);
+    for (int l = 0; l < 4; ++l) {
+      ASSERT_TRUE(s[l] >= 0 && s[l] <= 1 && t[l] >= 0 && t[l] <= 1) << s[l] << " " << t[l];
+      const double lanes_distance = distance(d1 * double(s[l]), lerp(b0[l], b1[l], double(t[l])));
+      ASSERT_NEAR(lanes_distance, segment_distance({}, d1, b0[l], b1[l]), trial % 3 == 0 ? 2e-4 : 1e-5)
+          << trial << " lane " << l;
+    }
+  }
 }
 
 TEST(School, BadSpecsAreRejected) {

@@ -107,13 +107,28 @@ void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& spac
   }
 }
 
+namespace {
+
+// Where the added pectorals' bases run (from xa to xb, plan units) and how far
+// they reach (the body's half-depth at xa): behind the gill cover, low on the
+// flank, as a fusiform fish's are.
+struct PectoralPlace {
+  float xa, xb, ya, yb, span;
+};
+PectoralPlace pectoral_place(const BodyPlan& plan) {
+  const float xa = 0.27f * plan.peduncle, xb = xa + 0.025f * plan.peduncle, h = plan.half_depth(xa);
+  return {xa, xb, plan.centre(xa) - 0.15f * h, plan.centre(xb) - 0.45f * plan.half_depth(xb), h};
+}
+
+}  // namespace
+
 void add_pectorals(FishModel& model, const BodyPlan& plan, Vec3f colour) {
-  const float xa = 0.27f * plan.peduncle, xb = xa + 0.025f * plan.peduncle;
-  const float h = plan.half_depth(xa), span = 1.0f * h;
-  const PairedFinShape shape{.xa = xa,
-                             .ya = plan.centre(xa) - 0.15f * h,
-                             .xb = xb,
-                             .yb = plan.centre(xb) - 0.45f * plan.half_depth(xb),
+  const PectoralPlace at = pectoral_place(plan);
+  const float span = at.span;
+  const PairedFinShape shape{.xa = at.xa,
+                             .ya = at.ya,
+                             .xb = at.xb,
+                             .yb = at.yb,
                              .open_deg = 25,
                              .lift = 0.05f,
                              .outline =
@@ -134,6 +149,23 @@ void add_pectorals(FishModel& model, const BodyPlan& plan, Vec3f colour) {
     append_geometry(model.mesh, make_paired_fin(plan, part, side, shape, 12, 6, colour, axis));
     model.fins.push_back(axis);
   }
+}
+
+Vec3f pectoral_colour(const PhotoTexture& t, const BodyPlan& plan, const PlanSpace& space, float k) {
+  // The fin laid back against the flank: from its base back by its span,
+  // between its base's ends.
+  const PectoralPlace at = pectoral_place(plan);
+  const Vec2f from = space.to_canonical({at.xa, std::max(at.ya, at.yb), 0}),
+              to = space.to_canonical({at.xa + at.span, std::min(at.ya, at.yb), 0});
+  Vec3d sum;
+  double n = 0;
+  for (int y = int(from.y * k); y <= int(to.y * k); ++y)
+    for (int x = int(from.x * k); x <= int(to.x * k); ++x) {
+      if (x < 0 || y < 0 || x >= t.width || y >= t.height) continue;
+      const std::size_t i = std::size_t(y) * std::size_t(t.width) + std::size_t(x);
+      if (t.alpha[i] > 0.5f) sum += to_double(t.rgb[i]), n += 1;
+    }
+  return n > 0 ? to_float(sum / n) : Vec3f{0.5f, 0.5f, 0.5f};
 }
 
 Vec3f fin_colour(const PhotoTexture& t, const Silhouette& s, float k) {

@@ -58,7 +58,12 @@ void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& spac
 // barramundi's place, 0.27 of the body), in the mean colour of the fins seen.
 void add_pectorals(FishModel& model, const BodyPlan& plan, Vec3f colour);
 
-// The mean colour of the photograph's fins (for the pectorals it adds), or of the body, darker.
+// The colour the photograph shows where the added pectorals lie against the
+// flank: the fin's own where the photograph shows it there (a side view
+// often does, on the flank behind the gill cover), else the flank's.
+Vec3f pectoral_colour(const PhotoTexture& t, const BodyPlan& plan, const PlanSpace& space, float k);
+
+// The mean colour of the photograph's fins (for the fins' transmission), or of the body, darker.
 Vec3f fin_colour(const PhotoTexture& t, const Silhouette& s, float k);
 
 }  // namespace finray::fish

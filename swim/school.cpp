@@ -293,7 +293,7 @@ class SchoolStep {
   // The zones of fish i from the fish around it (the fine grid's) and the
   // coarse cells beyond; the fish whose capsules may touch listed in `touch`
   // (their count returned in `touching`, which may pass kContacts).
-  Zones zones(std::size_t i, Neighbours& around, const CellSums& gather, std::uint32_t* touch,
+  Zones zones(std::size_t i, const Neighbours& around, const CellSums& gather, std::uint32_t* touch,
               std::uint32_t& touching) const {
     Zones z{{}, s_.h[i], {}};
     touching = 0;

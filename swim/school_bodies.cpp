@@ -40,10 +40,20 @@ Vec3d pair_push(const SchoolSpec& spec, const SchoolState& s, std::size_t i, std
 Vec3d pair_pushes(const SchoolSpec& spec, const SchoolState& s, std::size_t i, Vec3d a0, Vec3d a1,
                   std::span<const std::uint32_t> near) {
   using namespace lanes;
+  // A neighbour whose middle is further than half the two lengths (and a
+  // margin past the floats' rounding) cannot touch: its lane is left empty,
+  // and with no lane left the push is nothing (a crowded fish's list is the
+  // grid's, mostly out of reach).
+  bool within[kWidth]{};
+  for (std::size_t l = 0; l < near.size(); ++l) {
+    const double r = 0.5 * (spec.bodies[i].length + spec.bodies[near[l]].length);
+    within[l] = near[l] != i && dot(s.x[i] - s.x[near[l]], s.x[i] - s.x[near[l]]) <= 1.01 * r * r;
+  }
+  if (std::none_of(within, within + kWidth, [](bool w) { return w; })) return {};
   float b[3][kWidth]{}, e[3][kWidth]{}, mid[3][kWidth]{}, radius[kWidth]{}, reach2[kWidth], point[kWidth]{};
   for (std::size_t l = 0; l < kWidth; ++l) {
     reach2[l] = -1;  // an empty lane reaches nothing
-    if (l >= near.size() || near[l] == i) continue;
+    if (!within[l]) continue;
     const std::uint32_t j = near[l];
     Vec3d b0, b1;
     capsule_axis(s.x[j], s.h[j], spec.bodies[j], b0, b1);

@@ -3,6 +3,7 @@
 // passes that push capsules apart (school_bodies.cpp) both read.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct ObstaclesNow {
   std::vector<Vec3d> at, way;
 };
 
+// v along its own direction, or `fallback` where v is too short to have one.
 inline Vec3d unit_or(Vec3d v, Vec3d fallback) {
   const double l = length(v);
   return l > 1e-12 ? v / l : fallback;

@@ -1,6 +1,7 @@
 #include "fish/photo_parts.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <functional>
 
@@ -81,6 +82,20 @@ float profile_agreement(const Silhouette& a, const Silhouette& b) {
   }
   const double cov = sab - sa * sb / n, va = saa - sa * sa / n, vb = sbb - sb * sb / n;
   return va > 0 && vb > 0 ? float(cov / std::sqrt(va * vb)) : 0.0f;
+}
+
+float front_over_back(const Silhouette& s) {
+  constexpr int n = 16;  // stations a quarter
+  auto height = [&](float t) {
+    const int x = std::clamp(int(lerp(float(s.snout), float(s.tail), t)), 0, s.fish.cols - 1);
+    return double(cv::countNonZero(s.fish.col(x)));
+  };
+  double front = 0, back = 0;
+  for (int k = 0; k < n; ++k) {
+    const float t = 0.25f * (float(k) + 0.5f) / float(n);
+    front += height(t), back += height(1 - t);
+  }
+  return back > 0 ? float(front / back) : std::numeric_limits<float>::infinity();
 }
 
 std::function<float(float)> width_from_top(const Silhouette& top, const Silhouette& side, float side_length) {

@@ -496,6 +496,9 @@ void report_found(PhotoReport& rep, const WorkSilhouette& w, const PhotoOptions&
 
 }  // namespace
 
+// A top view's end this much broader than the other (front_over_back) is its head.
+constexpr float kBroaderFront = 1.3f;
+
 PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const PhotoImage* mask,
                           const PhotoImage* top) {
   if (!(o.length > 0) || !std::isfinite(o.length))
@@ -509,9 +512,17 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   if (top) {
     t = work_silhouette(*top, nullptr, View::top, HeadSide::found, out.warnings);
     // A top view's thin parts do not tell its tail (the pectorals stand out
-    // near the head): it faces the way its width runs as the side's depth does.
+    // near the head). Seen from above a fish is broader in its front quarter
+    // than in its back one, where it tapers to the peduncle: where one end is
+    // clearly the broader, it is the head. Else the top view faces the way its
+    // width runs as the side's depth does (an eel's depth, its median fins
+    // included, grows toward its tail, and faced its top view backward so).
     Canonical other = facing_the_other_way(*t, View::top, top->name);
-    if (profile_agreement(s, other.s) > profile_agreement(s, t->canonical.s)) t->canonical = std::move(other);
+    const float broader = front_over_back(t->canonical.s);
+    const bool turn = broader < 1 / kBroaderFront ? true
+                      : broader > kBroaderFront   ? false
+                                                : profile_agreement(s, other.s) > profile_agreement(s, t->canonical.s);
+    if (turn) t->canonical = std::move(other);
   }
   const PlanSpace space = plan_space(s);
   const BodyShape shape = o.shape == BodyShape::found ? shape_of(s) : o.shape;

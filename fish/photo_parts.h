@@ -34,6 +34,9 @@ struct PlanSpace {
 // How alike two silhouettes' profiles run from snout to tail: the
 // correlation of their half-depths at 64 stations.
 float profile_agreement(const Silhouette& a, const Silhouette& b);
+// How much deeper (or, from above, wider) the silhouette's front quarter is
+// than its back quarter, snout to tail, by their columns' mean extents.
+float front_over_back(const Silhouette& s);
 // The body's half-width along it, from a top-view photograph: the top
 // view's body half extent column by column, its snout to its peduncle laid
 // over the side view's (the top view has its own scale, and its caudal fin,

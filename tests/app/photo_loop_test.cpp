@@ -329,7 +329,7 @@ INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
 // the outline of its slender head, tells the facing: rebuilt from its side
 // view, the eel matches it (the fins, which rise from its back without a
 // corner, stay in the body: docs/photo.md).
-TEST(PhotoLoop, AnEelFacesTheWayItsEyeSays) {
+TEST(PhotoLoop, AnEelFacesTheWayItsEyeSaysAndItsTopViewTheWayItsBroaderEndSays) {
   const fs::path dir = loop_dir();
   FishDesc original;
   original.species = "eel";
@@ -344,8 +344,18 @@ TEST(PhotoLoop, AnEelFacesTheWayItsEyeSays) {
   if (std::getenv("FINRAY_LOOP_KEEP")) render::write_texture_png(dir / "eel_side_rebuilt.png", photograph(side2));
   const float side_iou = iou(side, side2);
   const double colour = mean_body_delta_e(side, side2);
-  std::printf("eel side IoU %.3f, body colour dE2000 %.2f\n", side_iou, colour);
+  // With its top photograph: the top view faces the way its broader end
+  // says (an eel's depth, its fins in it, grows toward the tail, and used to
+  // turn the top view backward: IoU 0.66).
+  const Shot top = shoot(original, View::top, mpp);
+  const fs::path top_photo = dir / "eel_top.png";
+  render::write_texture_png(top_photo, photograph(top));
+  rebuilt.photo->top = top_photo;
+  const float top_iou = iou(without_pectorals(top), without_pectorals(shoot(rebuilt, View::top, mpp)));
+  std::printf("eel side IoU %.3f, top IoU from both photographs %.3f, body colour dE2000 %.2f\n", side_iou, top_iou,
+              colour);
   EXPECT_GE(side_iou, 0.97f);  // 0.78 facing the wrong way
+  EXPECT_GE(top_iou, 0.9f);
   EXPECT_LT(colour, 5);
 }
 

@@ -1,9 +1,9 @@
 #include "fish/photo_parts.h"
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace finray::fish {
 namespace {

@@ -519,10 +519,9 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
     // included, grows toward its tail, and faced its top view backward so).
     Canonical other = facing_the_other_way(*t, View::top, top->name);
     const float broader = front_over_back(t->canonical.s);
-    const bool turn = broader < 1 / kBroaderFront ? true
-                      : broader > kBroaderFront   ? false
-                                                : profile_agreement(s, other.s) > profile_agreement(s, t->canonical.s);
-    if (turn) t->canonical = std::move(other);
+    const bool clear = broader < 1 / kBroaderFront || broader > kBroaderFront;
+    if (clear ? broader < 1 : profile_agreement(s, other.s) > profile_agreement(s, t->canonical.s))
+      t->canonical = std::move(other);
   }
   const PlanSpace space = plan_space(s);
   const BodyShape shape = o.shape == BodyShape::found ? shape_of(s) : o.shape;

@@ -58,7 +58,7 @@ void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& spac
 
 // The pectoral fins a side photograph rarely shows on its outline: a
 // rounded pair behind the gill cover, low on the flank (a tuna's and a
-// barramundi's place, 0.27 of the body), in the mean colour of the fins seen.
+// barramundi's place, 0.27 of the body), in `colour` (pectoral_colour's).
 void add_pectorals(FishModel& model, const BodyPlan& plan, Vec3f colour);
 
 // The colour the photograph shows where the added pectorals lie against the

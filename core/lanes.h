@@ -17,6 +17,8 @@
 namespace finray::lanes {
 
 constexpr std::size_t kWidth = 4;
+// n rounded up to whole lanes.
+constexpr std::size_t whole(std::size_t n) { return (n + kWidth - 1) / kWidth * kWidth; }
 using Floats = float __attribute__((vector_size(16)));
 using Mask = int __attribute__((vector_size(16)));
 

@@ -269,7 +269,7 @@ struct Neighbours {
   FloatPoints at;
   std::vector<float> hx, hy, hz, length;
   void gather(std::span<const std::uint32_t> near, const SchoolState& s, const SchoolSpec& spec) {
-    const std::size_t n = near.size(), padded = (n + lanes::kWidth - 1) / lanes::kWidth * lanes::kWidth;
+    const std::size_t n = near.size(), padded = lanes::whole(n);
     at.reset(s.x[near.front()]);
     for (auto* v : {&at.x, &at.y, &at.z}) v->assign(padded, FloatPoints::kFar);
     for (auto* v : {&hx, &hy, &hz, &length}) v->assign(padded, 0.0f);
@@ -420,8 +420,9 @@ class SchoolStep {
       // Inside the zone of repulsion stretched along the heading to `file`:
       // d2 - along² + along² rr² / file² < rr², by file² (no division).
       const Floats file2 = file * file;
-      const Mask away = near & (d >= coincident) & ((d2 - along * along) * file2 + along * along * rr2 < rr2 * file2);
-      const Mask align = near & (d >= coincident) & ~away & (d2 < ro2) & (along >= cos_blind * d);
+      const Mask apart = near & (d >= coincident);  // two fish in one place have no direction between them
+      const Mask away = apart & ((d2 - along * along) * file2 + along * along * rr2 < rr2 * file2);
+      const Mask align = apart & ~away & (d2 < ro2) & (along >= cos_blind * d);
       if (any(away)) {
         const Floats inv = pick(away, 1.0f / lanes::max(d, coincident), Floats{});
         ax -= rx * inv, ay -= ry * inv, az -= rz * inv;

@@ -45,9 +45,11 @@ Vec3d pair_pushes(const SchoolSpec& spec, const SchoolState& s, std::size_t i, V
   // and with no lane left the push is nothing (a crowded fish's list is the
   // grid's, mostly out of reach).
   bool within[kWidth]{};
+  double reach[kWidth]{};  // squared
   for (std::size_t l = 0; l < near.size(); ++l) {
     const double r = 0.5 * (spec.bodies[i].length + spec.bodies[near[l]].length);
-    within[l] = near[l] != i && dot(s.x[i] - s.x[near[l]], s.x[i] - s.x[near[l]]) <= 1.01 * r * r;
+    reach[l] = r * r;
+    within[l] = near[l] != i && dot(s.x[i] - s.x[near[l]], s.x[i] - s.x[near[l]]) <= 1.01 * reach[l];
   }
   if (std::none_of(within, within + kWidth, [](bool w) { return w; })) return {};
   float b[3][kWidth]{}, e[3][kWidth]{}, mid[3][kWidth]{}, radius[kWidth]{}, reach2[kWidth], point[kWidth]{};
@@ -60,8 +62,7 @@ Vec3d pair_pushes(const SchoolSpec& spec, const SchoolState& s, std::size_t i, V
     const Vec3f from = to_float(b0 - a0), along = to_float(b1 - b0), m = to_float(s.x[j] - s.x[i]);
     b[0][l] = from.x, b[1][l] = from.y, b[2][l] = from.z, e[0][l] = along.x, e[1][l] = along.y, e[2][l] = along.z;
     mid[0][l] = m.x, mid[1][l] = m.y, mid[2][l] = m.z, radius[l] = float(spec.bodies[j].radius);
-    const double r = 0.5 * (spec.bodies[i].length + spec.bodies[j].length);
-    reach2[l] = float(r * r), point[l] = dot(b1 - b0, b1 - b0) <= 1e-18 ? 1.0f : 0.0f;
+    reach2[l] = float(reach[l]), point[l] = dot(b1 - b0, b1 - b0) <= 1e-18 ? 1.0f : 0.0f;
   }
   const Vec3f d1 = to_float(a1 - a0);
   const Floats bx = load(b[0]), by = load(b[1]), bz = load(b[2]), ex = load(e[0]), ey = load(e[1]), ez = load(e[2]);

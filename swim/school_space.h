@@ -118,7 +118,7 @@ struct FloatPoints {
     x.push_back(r.x), y.push_back(r.y), z.push_back(r.z);
   }
   void pad() {
-    while (x.size() % lanes::kWidth) x.push_back(kFar), y.push_back(kFar), z.push_back(kFar);
+    for (auto* v : {&x, &y, &z}) v->resize(lanes::whole(v->size()), kFar);
   }
 };
 

@@ -56,6 +56,22 @@ void BM_Deform(benchmark::State& state) {
   state.counters["vertices"] = double(r.model.mesh.positions.size());
 }
 
+// The swimming axis' control points as a posed fish gets them (swim::axis_on_path):
+// the default rig's 5 points, the tail reaching its amplitude at the rest spine's length,
+// the rest axis measured once as a rig does.
+void BM_SwimAxis(benchmark::State& state) {
+  const Rig r = make_rig(40);
+  const deform::SwimRest rest = deform::measure_swim_rest(r.axis, deform::axis_length(r.axis));
+  const deform::BodyWave wave{.tail_amplitude = 0.15, .wavelength = 1.1};
+  double phase = 0;
+  for (auto _ : state) {
+    phase += 0.1;
+    benchmark::DoNotOptimize(
+        deform::swim_axis_points(r.axis, rest, wave, phase, 1.0, deform::AxisWalk::reach_tail).data());
+  }
+}
+
+BENCHMARK(BM_SwimAxis)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Bind)->Arg(40)->Arg(160)->Arg(640)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Deform)->Arg(40)->Arg(160)->Arg(640)->Unit(benchmark::kMillisecond);
 

@@ -29,15 +29,19 @@ double wave_offset(const WaveMix& m, double s, double phase) {
 
 std::vector<double> control_point_stations(const ControlAxis& axis) {
   const std::vector<double> g = greville_abscissae(axis.basis);
-  const double total = axis_length(axis);
+  const ArcLengthFromStart along(axis.basis, axis.points);
   std::vector<double> s(g.size());
-  for (std::size_t i = 0; i < g.size(); ++i) s[i] = axis_length(axis, 0, g[i]) / total;
+  for (std::size_t i = 0; i < g.size(); ++i) s[i] = along(g[i]) / along.total();
   return s;
 }
 
 std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const WaveMix& wave, double phase, double body_length,
                                      std::span<const double> recoil_mass) {
-  const std::vector<double> s = control_point_stations(rest);
+  return body_wave_targets(rest, control_point_stations(rest), wave, phase, body_length, recoil_mass);
+}
+
+std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, std::span<const double> s, const WaveMix& wave,
+                                     double phase, double body_length, std::span<const double> recoil_mass) {
   std::vector<double> h(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) h[i] = wave_offset(wave, s[i], phase);
   if (recoil_mass.size() == s.size()) {
@@ -62,9 +66,41 @@ std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const WaveMix& wav
   return targets;
 }
 
+namespace {
+
+// The point tail_arc_length along the curve of `points` (straight on past
+// its end), or its end where tail_arc_length is 0.
+Vec3d tail_point(const BSplineBasis& basis, const std::vector<Vec3d>& points, double tail_arc_length) {
+  if (tail_arc_length <= 0) return points.back();
+  const ArcLengthFromStart along(basis, points);
+  const double length = along.total();
+  if (tail_arc_length >= length) {
+    const CurvePoint end = eval_curve(basis, points, 1.0);
+    return end.position + normalize(end.d1) * (tail_arc_length - length);
+  }
+  double lo = 0, hi = 1;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (along(mid) < tail_arc_length ? lo : hi) = mid;
+  }
+  return eval_curve(basis, points, lo).position;
+}
+
+}  // namespace
+
+SwimRest measure_swim_rest(const ControlAxis& rest, double tail_arc_length) {
+  return {control_point_stations(rest), tail_arc_length, tail_point(rest.basis, rest.points, tail_arc_length)};
+}
+
 std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const WaveMix& wave, double phase, double body_length,
                                     AxisWalk mode, double tail_arc_length, std::span<const double> recoil_mass) {
-  const std::vector<Vec3d> targets = body_wave_targets(rest, wave, phase, body_length, recoil_mass);
+  return swim_axis_points(rest, measure_swim_rest(rest, tail_arc_length), wave, phase, body_length, mode, recoil_mass);
+}
+
+std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const SwimRest& measured, const WaveMix& wave,
+                                    double phase, double body_length, AxisWalk mode,
+                                    std::span<const double> recoil_mass) {
+  const std::vector<Vec3d> targets = body_wave_targets(rest, measured.stations, wave, phase, body_length, recoil_mass);
   if (mode == AxisWalk::none) return targets;
   if (mode == AxisWalk::thesis) return preserve_distances(rest.points, targets, 0);
   const std::size_t last = targets.size() - 1;
@@ -76,23 +112,9 @@ std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const WaveMix& wave
     for (std::size_t i = 0; i < scaled.size(); ++i) scaled[i] = rest.points[i] + (targets[i] - rest.points[i]) * c;
     return preserve_distances(rest.points, scaled, 0);
   };
-  // The tail: the curve's end, or the point tail_arc_length along it (straight on past its end).
-  auto tail = [&](const std::vector<Vec3d>& p) {
-    if (tail_arc_length <= 0) return p[last];
-    const double length = arc_length(rest.basis, p);
-    if (tail_arc_length >= length) {
-      const CurvePoint end = eval_curve(rest.basis, p, 1.0);
-      return end.position + normalize(end.d1) * (tail_arc_length - length);
-    }
-    double lo = 0, hi = 1;
-    for (int i = 0; i < 50; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (arc_length(rest.basis, p, 0, mid) < tail_arc_length ? lo : hi) = mid;
-    }
-    return eval_curve(rest.basis, p, lo).position;
+  auto miss = [&](const std::vector<Vec3d>& p) {
+    return dot(tail_point(rest.basis, p, measured.tail_arc_length) - measured.tail, across) - want;
   };
-  const Vec3d rest_tail = tail(rest.points);
-  auto miss = [&](const std::vector<Vec3d>& p) { return dot(tail(p) - rest_tail, across) - want; };
   std::vector<Vec3d> best = walk(1.0);
   if (std::abs(want) < 1e-12 * body_length) return best;
   // Secant on c: the tip's offset grows smoothly with c.

@@ -72,6 +72,9 @@ std::vector<double> control_point_stations(const ControlAxis& axis);
 // yaws against the tail. Measured envelopes (the presets') already include it.
 std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, const WaveMix& wave, double phase, double body_length,
                                      std::span<const double> recoil_mass = {});
+// The same with the rest axis' control_point_stations given.
+std::vector<Vec3d> body_wave_targets(const ControlAxis& rest, std::span<const double> stations, const WaveMix& wave,
+                                     double phase, double body_length, std::span<const double> recoil_mass = {});
 
 // How the swimming axis' control points follow the gait's targets.
 enum class AxisWalk {
@@ -92,6 +95,20 @@ enum class AxisWalk {
 // arc length (Stations::arc_length) is.
 std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const WaveMix& wave, double phase, double body_length,
                                     AxisWalk walk, double tail_arc_length = 0,
+                                    std::span<const double> recoil_mass = {});
+
+// What swim_axis_points needs of the rest axis for every pose, worked out
+// once (a rig keeps it): the control points' stations, and the tail's
+// rest position for `tail_arc_length`.
+struct SwimRest {
+  std::vector<double> stations;
+  double tail_arc_length = 0;
+  Vec3d tail;
+};
+SwimRest measure_swim_rest(const ControlAxis& rest, double tail_arc_length = 0);
+// swim_axis_points, bit for bit, with the rest axis' measures given.
+std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const SwimRest& measured, const WaveMix& wave,
+                                    double phase, double body_length, AxisWalk walk,
                                     std::span<const double> recoil_mass = {});
 
 }  // namespace finray::deform

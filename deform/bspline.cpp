@@ -54,6 +54,49 @@ int find_span(const BSplineBasis& b, double t) {
   return int(it - b.knots.begin()) - 1;
 }
 
+// A2.3's first half: ndu holds the basis functions of degree 0..p at t (upper
+// triangle, ndu[r][j] of degree j) and the knot differences (lower); returns
+// the knot span.
+int basis_triangle(const BSplineBasis& b, double t, double ndu[kMaxDegree + 1][kMaxDegree + 1]) {
+  const int p = b.degree;
+  const int s = find_span(b, t);
+  const auto& U = b.knots;
+  double left[kMaxDegree + 1], right[kMaxDegree + 1];
+  ndu[0][0] = 1.0;
+  for (int j = 1; j <= p; ++j) {
+    left[j] = t - U[std::size_t(s + 1 - j)];
+    right[j] = U[std::size_t(s + j)] - t;
+    double saved = 0.0;
+    for (int r = 0; r < j; ++r) {
+      ndu[j][r] = right[r + 1] + left[j - r];
+      const double temp = ndu[r][j - 1] / ndu[j][r];
+      ndu[r][j] = saved + right[r + 1] * temp;
+      saved = left[j - r] * temp;
+    }
+    ndu[j][j] = saved;
+  }
+  return s;
+}
+
+// |C'(t)|, eval_curve's d1 bit for bit (the same operations as eval_basis'
+// first derivatives, in the same order), without the position's and the
+// second derivative's work.
+double speed(const BSplineBasis& b, std::span<const Vec3d> points, double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  const int p = b.degree;
+  double ndu[kMaxDegree + 1][kMaxDegree + 1];
+  const int first = basis_triangle(b, t, ndu) - p;
+  Vec3d d1;
+  for (int r = 0; r <= p; ++r) {
+    double d = 0.0;
+    if (r >= 1) d = (1.0 / ndu[p][r - 1]) * ndu[r - 1][p - 1];
+    if (r <= p - 1) d += (-1.0 / ndu[p][r]) * ndu[r][p - 1];
+    d *= p;
+    d1 += points[std::size_t(first + r)] * d;
+  }
+  return length(d1);
+}
+
 }  // namespace
 
 BasisFunctions eval_basis_functions(const BSplineBasis& b, double t) {
@@ -82,24 +125,8 @@ BasisFunctions eval_basis_functions(const BSplineBasis& b, double t) {
 BasisValues eval_basis(const BSplineBasis& b, double t) {
   t = std::clamp(t, 0.0, 1.0);
   const int p = b.degree;
-  const int s = find_span(b, t);
-  const auto& U = b.knots;
-  // A2.3: ndu holds the basis functions (upper triangle) and knot differences (lower).
   double ndu[kMaxDegree + 1][kMaxDegree + 1];
-  double left[kMaxDegree + 1], right[kMaxDegree + 1];
-  ndu[0][0] = 1.0;
-  for (int j = 1; j <= p; ++j) {
-    left[j] = t - U[std::size_t(s + 1 - j)];
-    right[j] = U[std::size_t(s + j)] - t;
-    double saved = 0.0;
-    for (int r = 0; r < j; ++r) {
-      ndu[j][r] = right[r + 1] + left[j - r];
-      const double temp = ndu[r][j - 1] / ndu[j][r];
-      ndu[r][j] = saved + right[r + 1] * temp;
-      saved = left[j - r] * temp;
-    }
-    ndu[j][j] = saved;
-  }
+  const int s = basis_triangle(b, t, ndu);
   BasisValues out;
   out.first = s - p;
   for (int j = 0; j <= p; ++j) out.value[0][j] = ndu[j][p];
@@ -156,24 +183,53 @@ std::vector<double> greville_abscissae(const BSplineBasis& b) {
   return g;
 }
 
-double arc_length(const BSplineBasis& b, std::span<const Vec3d> points, double t0, double t1) {
-  // Five-point Gauss-Legendre on 16 pieces of every knot span. The nodes are
-  // interior, so a degree-1 curve's speed jump at a knot is never sampled.
+namespace {
+
+// The quadrature of |C'| over [a, c], added to `total` term by term:
+// five-point Gauss-Legendre on 16 pieces. The nodes are interior, so a
+// degree-1 curve's speed jump at a knot is never sampled.
+void add_arc_length(const BSplineBasis& b, std::span<const Vec3d> points, double a, double c, double& total) {
   static constexpr double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
                                   0.9061798459386640};
   static constexpr double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
                                   0.2369268850561891};
   constexpr int kPieces = 16;
+  const double h = (c - a) / kPieces;
+  for (int piece = 0; piece < kPieces; ++piece) {
+    const double mid = a + (piece + 0.5) * h;
+    for (int q = 0; q < 5; ++q) total += 0.5 * h * w[q] * speed(b, points, mid + 0.5 * h * x[q]);
+  }
+}
+
+}  // namespace
+
+double arc_length(const BSplineBasis& b, std::span<const Vec3d> points, double t0, double t1) {
   double total = 0;
   for (std::size_t k = 0; k + 1 < b.knots.size(); ++k) {
     const double a = std::max(t0, b.knots[k]), c = std::min(t1, b.knots[k + 1]);
-    if (!(c > a)) continue;
-    const double h = (c - a) / kPieces;
-    for (int piece = 0; piece < kPieces; ++piece) {
-      const double mid = a + (piece + 0.5) * h;
-      for (int q = 0; q < 5; ++q) total += 0.5 * h * w[q] * length(eval_curve(b, points, mid + 0.5 * h * x[q]).d1);
-    }
+    if (c > a) add_arc_length(b, points, a, c, total);
   }
+  return total;
+}
+
+ArcLengthFromStart::ArcLengthFromStart(const BSplineBasis& basis, std::span<const Vec3d> points)
+    : basis_(basis), points_(points), before_(basis.knots.size(), 0.0) {
+  double total = 0;
+  for (std::size_t k = 0; k + 1 < basis.knots.size(); ++k) {
+    const double a = std::max(0.0, basis.knots[k]), c = basis.knots[k + 1];
+    if (c > a) add_arc_length(basis, points, a, c, total);
+    before_[k + 1] = total;
+  }
+}
+
+double ArcLengthFromStart::operator()(double t) const {
+  // The first span that ends after t: those before it are whole, those after it empty.
+  const auto& U = basis_.knots;
+  const std::size_t k = std::size_t(std::upper_bound(U.begin() + 1, U.end(), t) - U.begin()) - 1;
+  if (k + 1 >= U.size()) return before_.back();
+  double total = before_[k];
+  const double a = std::max(0.0, U[k]), c = t;
+  if (c > a) add_arc_length(basis_, points_, a, c, total);
   return total;
 }
 

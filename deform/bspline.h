@@ -60,8 +60,23 @@ CurvePoint eval_curve(const BSplineBasis& basis, std::span<const Vec3d> points, 
 // Collinear control points at these parameters trace a line at constant speed.
 std::vector<double> greville_abscissae(const BSplineBasis& basis);
 
-// Arc length of the curve between parameters t0 and t1 (adaptive Simpson,
-// relative accuracy about 1e-9).
+// Arc length of the curve between parameters t0 and t1 (five-point
+// Gauss-Legendre on 16 pieces of every knot span).
 double arc_length(const BSplineBasis& basis, std::span<const Vec3d> points, double t0 = 0, double t1 = 1);
+
+// arc_length(basis, points, 0, t) at many t along one curve, bit for bit:
+// the knot spans wholly before t are summed once, at construction. Holds
+// references to the basis and the points, which must outlive it.
+class ArcLengthFromStart {
+ public:
+  ArcLengthFromStart(const BSplineBasis& basis, std::span<const Vec3d> points);
+  double operator()(double t) const;
+  double total() const { return before_.back(); }  // arc_length(basis, points)
+
+ private:
+  const BSplineBasis& basis_;
+  std::span<const Vec3d> points_;
+  std::vector<double> before_;  // before_[k]: the spans before knot k, whole (arc_length's running sum there)
+};
 
 }  // namespace finray::deform

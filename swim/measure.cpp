@@ -105,8 +105,8 @@ GaitStats measure_gait(const Rig& rig, const SwimState& state) {
     const double step = 2 * std::numbers::pi * k / kPhases;
     const deform::ControlAxis axis = deform::remake_control_axis(
         rig.rest_axis,
-        deform::swim_axis_points(rig.rest_axis, state.wave, state.phase + step, rig.model.length, rig.walk,
-                                 rig.tail_arc_length, rig.recoil_mass),
+        deform::swim_axis_points(rig.rest_axis, rig.swim_rest, state.wave, state.phase + step, rig.model.length,
+                                 rig.walk, rig.recoil_mass),
         rig.axis_options);
     const deform::SampledAxis samples = deform::sample_axis_like(rig.rest_samples, axis);
     for (int j = 0; j < kStations; ++j) {

@@ -47,7 +47,8 @@ std::vector<Vec3d> moved_axis_points(const Rig& rig, std::size_t point, Vec3d of
 
 Vec3d spine_at(const Rig& rig, const FishPose& pose, double station) {
   const bool by_arc = rig.rest_samples.stations == deform::Stations::arc_length;
-  return to_double(deform::eval_sampled(pose.samples, by_arc ? station : station / rig.rest_samples.last_station()).origin);
+  return to_double(
+      deform::eval_sampled(pose.samples, by_arc ? station : station / rig.rest_samples.last_station()).origin);
 }
 
 FishPose rest_pose(const Rig& rig) {
@@ -70,8 +71,8 @@ void pose_on_path(const Rig& rig, const SwimState& state, const SwimPath* path, 
 }
 
 std::vector<Vec3d> axis_on_path(const Rig& rig, const SwimState& state, const SwimPath* path, double front_distance) {
-  std::vector<Vec3d> points = deform::swim_axis_points(rig.rest_axis, state.wave, state.phase, rig.model.length,
-                                                       rig.walk, rig.tail_arc_length, rig.recoil_mass);
+  std::vector<Vec3d> points = deform::swim_axis_points(rig.rest_axis, rig.swim_rest, state.wave, state.phase,
+                                                       rig.model.length, rig.walk, rig.recoil_mass);
   if (path) {
     const Vec3d front = rig.rest_axis.points.front();
     points =

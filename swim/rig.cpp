@@ -24,7 +24,7 @@ std::vector<double> control_point_mass(const Rig& rig) {
     const int k = std::clamp(int(b.station / last * kSlices), 0, kSlices - 1);
     half_h[k] = std::max(half_h[k], double(std::abs(b.u))), half_w[k] = std::max(half_w[k], double(std::abs(b.v)));
   }
-  const std::vector<double> s = deform::control_point_stations(rig.rest_axis);
+  const std::vector<double>& s = rig.swim_rest.stations;
   std::vector<double> mass(s.size(), 0);
   for (int k = 0; k < kSlices; ++k) {
     const double x = (k + 0.5) / kSlices, area = half_h[k] * half_w[k];
@@ -84,7 +84,7 @@ Rig make_rig(fish::FishModel model, std::vector<fish::FinAxis> fin_axes, const R
              : spec.preserve_length == LengthPreservation::control_edges ? deform::AxisWalk::thesis
                                                                          : deform::AxisWalk::reach_tail;
   // A body bound by arc length has its tail where the rest spine ends, however the deformed curve's length varies.
-  rig.tail_arc_length = by_length ? rig.rest_samples.last_station() : 0.0;
+  rig.swim_rest = deform::measure_swim_rest(rig.rest_axis, by_length ? rig.rest_samples.last_station() : 0.0);
   if (spec.recoil) rig.recoil_mass = control_point_mass(rig);
   if (spec.swim.travel && !rig.path)  // straight ahead along the heading
     rig.path.emplace(std::vector<Vec3d>{rig.rest_axis.points.front(),

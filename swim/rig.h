@@ -49,8 +49,11 @@ struct Rig {
   deform::AxisOptions axis_options;  // degree and up direction of the body axis
   deform::AxisWalk walk =
       deform::AxisWalk::reach_tail;  // how the control points follow the gait (spec.preserve_length)
-  double tail_arc_length = 0;        // where the tail is along the spine for AxisWalk::reach_tail (0: the curve's end)
   deform::ControlAxis rest_axis;     // straight, from in front of the snout to the caudal tip
+  // What each pose needs of rest_axis (deform::swim_axis_points), once: its
+  // tail_arc_length is where the tail is along the spine for
+  // AxisWalk::reach_tail (0: the curve's end).
+  deform::SwimRest swim_rest;
   deform::SampledAxis rest_samples;  // rest_axis sampled for binding
   deform::Binding binding;
   std::vector<double> recoil_mass;      // per control point, with spec.recoil (else empty)

@@ -124,6 +124,40 @@ TEST(BSpline, ArcLengthOfQuadraticBezierMatchesClosedForm) {
   EXPECT_NEAR(arc_length(b, pts), std::sqrt(5.0) + std::asinh(2.0) / 2, 1e-9);
 }
 
+// The arc length from the start, its whole spans summed once, is arc_length
+// bit for bit (the swimming axis' tail search rests on it), at knots, inside
+// spans, at and past the ends; and arc_length's quadrature, on the speed
+// alone, is the same sum of eval_curve's first derivatives' lengths.
+TEST(BSpline, ArcLengthFromTheStartIsArcLengthBitForBit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (const Case& c : cases()) {
+    const auto pts = random_points(c.points, unsigned(c.degree * 100 + c.points));
+    const BSplineBasis b = make_bspline_basis(c.points, c.degree, c.spacing, pts);
+    const ArcLengthFromStart along(b, pts);
+    std::vector<double> ts = b.knots;
+    for (int k = 0; k < 40; ++k) ts.push_back(u(rng));
+    ts.insert(ts.end(), {-0.25, 0.0, 1.0, 1.5});
+    for (double t : ts) EXPECT_EQ(along(t), arc_length(b, pts, 0, t)) << "degree " << c.degree << ", t " << t;
+    EXPECT_EQ(along.total(), arc_length(b, pts));
+    // The reference: the same quadrature over eval_curve's d1.
+    static constexpr double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                                    0.9061798459386640};
+    static constexpr double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                    0.2369268850561891};
+    double total = 0;
+    for (std::size_t k = 0; k + 1 < b.knots.size(); ++k) {
+      const double a = b.knots[k], e = b.knots[k + 1];
+      if (!(e > a)) continue;
+      const double h = (e - a) / 16;
+      for (int piece = 0; piece < 16; ++piece)
+        for (int q = 0; q < 5; ++q)
+          total += 0.5 * h * w[q] * length(eval_curve(b, pts, a + (piece + 0.5) * h + 0.5 * h * x[q]).d1);
+    }
+    EXPECT_EQ(arc_length(b, pts), total) << "degree " << c.degree;
+  }
+}
+
 TEST(BSpline, RejectsBadInput) {
   EXPECT_THROW(make_bspline_basis(5, 0), std::invalid_argument);
   EXPECT_THROW(make_bspline_basis(5, 6), std::invalid_argument);

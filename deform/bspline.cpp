@@ -162,7 +162,10 @@ BasisValues eval_basis(const BSplineBasis& b, double t) {
 }
 
 CurvePoint eval_curve(const BSplineBasis& b, std::span<const Vec3d> points, double t) {
-  const BasisValues n = eval_basis(b, t);
+  return eval_curve(b, eval_basis(b, t), points);
+}
+
+CurvePoint eval_curve(const BSplineBasis& b, const BasisValues& n, std::span<const Vec3d> points) {
   CurvePoint c;
   for (int j = 0; j <= b.degree; ++j) {
     const Vec3d& P = points[std::size_t(n.first + j)];

@@ -55,6 +55,8 @@ struct CurvePoint {
   Vec3d d2;        // C''(t)
 };
 CurvePoint eval_curve(const BSplineBasis& basis, std::span<const Vec3d> points, double t);
+// The same from the basis at t (eval_basis), bit for bit.
+CurvePoint eval_curve(const BSplineBasis& basis, const BasisValues& at, std::span<const Vec3d> points);
 
 // The parameter "under" each control point, (t_{i+1} + ... + t_{i+p}) / p.
 // Collinear control points at these parameters trace a line at constant speed.

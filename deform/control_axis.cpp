@@ -58,9 +58,11 @@ ControlAxis build(BSplineBasis basis, std::vector<Vec3d> points, const AxisOptio
   for (const Vec3d& p : axis.points) extent = std::max(extent, distance(p, axis.points.front()));
   if (!(extent > 0)) throw std::invalid_argument("degenerate control axis: all control points coincide");
 
+  std::vector<BasisValues> n(ts.size());
   std::vector<CurvePoint> c(ts.size());
   for (std::size_t i = 0; i < ts.size(); ++i) {
-    c[i] = eval_curve(axis.basis, axis.points, ts[i]);
+    n[i] = eval_basis(axis.basis, ts[i]);
+    c[i] = eval_curve(axis.basis, n[i], axis.points);
     if (!(length(c[i].d1) > 1e-9 * extent))
       throw std::invalid_argument("degenerate control axis: the tangent vanishes at t = " + std::to_string(ts[i]) +
                                   " (coincident control points?)");
@@ -95,14 +97,13 @@ ControlAxis build(BSplineBasis basis, std::vector<Vec3d> points, const AxisOptio
         options.twist.empty() ? transported[std::size_t(at)] : roll(transported[std::size_t(at)], options.twist[i]);
   }
   // The blended e2 must stay away from the tangent everywhere for eval_frame to be defined.
-  for (double t : ts) {
-    const BasisValues n = eval_basis(axis.basis, t);
+  for (std::size_t i = 0; i < ts.size(); ++i) {
     Vec3d b;
-    for (int j = 0; j <= axis.basis.degree; ++j) b += axis.sub_axes[std::size_t(n.first + j)].e2 * n.value[0][j];
-    const Vec3d e1 = normalize(eval_curve(axis.basis, axis.points, t).d1);
+    for (int j = 0; j <= axis.basis.degree; ++j) b += axis.sub_axes[std::size_t(n[i].first + j)].e2 * n[i].value[0][j];
+    const Vec3d e1 = normalize(c[i].d1);
     if (!(length(b - e1 * dot(b, e1)) > 1e-6))
       throw std::invalid_argument("degenerate control axis: blended sub-axes are parallel to the curve at t = " +
-                                  std::to_string(t) + " (too much twist between neighbouring points?)");
+                                  std::to_string(ts[i]) + " (too much twist between neighbouring points?)");
   }
   return axis;
 }

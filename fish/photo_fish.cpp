@@ -121,11 +121,25 @@ struct EyeArea {
   }
 };
 
-// A disc of `radius` as a filter kernel of ones.
+// A disc of `radius` as a filter kernel: each pixel's share of it (4 x 4
+// samples a pixel), so that a disc's mean changes smoothly with its radius.
+// (Whole pixels in or out rounded a small radius to the next pixel: the
+// barramundi's pupil was found 0.63 times its size in the photograph with a
+// wider margin, where its pupil is 3.75 pixels in the working image.)
 cv::Mat1f disc_kernel(float radius) {
-  const int k = 2 * int(std::ceil(radius)) + 1;
+  const int half = int(std::ceil(radius)), k = 2 * half + 1;
   cv::Mat1f kernel(k, k, 0.0f);
-  cv::circle(kernel, {k / 2, k / 2}, int(std::lround(radius)), 1.0f, cv::FILLED);
+  for (int y = 0; y < k; ++y)
+    for (int x = 0; x < k; ++x) {
+      int in = 0;
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+          const float dx = float(x - half) + (float(i) + 0.5f) / 4 - 0.5f,
+                      dy = float(y - half) + (float(j) + 0.5f) / 4 - 0.5f;
+          in += dx * dx + dy * dy <= radius * radius;
+        }
+      kernel(y, x) = float(in) / 16;
+    }
   return kernel;
 }
 

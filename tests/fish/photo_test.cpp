@@ -45,16 +45,16 @@ Drawn draw_fish(int w, int h, Background bg, bool facing_right = false, float sc
       const bool peduncle = fx > cx + 0.8f * a && fx < cx + 1.12f * a && std::abs(fy - cy) < 0.22f * b;
       const bool dorsal = inside_triangle(fx, fy, {cx - 0.3f * a, cy - 0.9f * b}, {cx + 0.2f * a, cy - 0.8f * b},
                                           {cx + 0.1f * a, cy - 1.7f * b});
-      const bool caudal = inside_triangle(fx, fy, {cx + 1.05f * a, cy}, {cx + 1.35f * a, cy - 0.9f * b},
-                                          {cx + 1.25f * a, cy}) ||
-                          inside_triangle(fx, fy, {cx + 1.05f * a, cy}, {cx + 1.35f * a, cy + 0.9f * b},
-                                          {cx + 1.25f * a, cy});
+      const bool caudal =
+          inside_triangle(fx, fy, {cx + 1.05f * a, cy}, {cx + 1.35f * a, cy - 0.9f * b}, {cx + 1.25f * a, cy}) ||
+          inside_triangle(fx, fy, {cx + 1.05f * a, cy}, {cx + 1.35f * a, cy + 0.9f * b}, {cx + 1.25f * a, cy});
       const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
       d.truth[i] = body || peduncle || dorsal || caudal;
       const float u = float(x) / float(w), v = float(y) / float(h);
       Vec3f back;
       if (bg == Background::white) back = {1, 1, 1};
-      if (bg == Background::dark_noisy_gradient) back = Vec3f{0.02f, 0.03f, 0.05f} * (1 + 2 * u) + Vec3f{1, 1, 1} * noise(rng) * 0.2f;
+      if (bg == Background::dark_noisy_gradient)
+        back = Vec3f{0.02f, 0.03f, 0.05f} * (1 + 2 * u) + Vec3f{1, 1, 1} * noise(rng) * 0.2f;
       if (bg == Background::vignette) {
         const float r2 = (u - 0.5f) * (u - 0.5f) + (v - 0.5f) * (v - 0.5f);
         back = Vec3f{0.7f, 0.72f, 0.75f} * (1 - 1.2f * r2);
@@ -161,7 +161,8 @@ TEST(PhotoFish, BuildsARiggedFishOfTheGivenLengthFacingEitherWay) {
     EXPECT_GT(f.model.length, 0.5f);
     EXPECT_LT(f.model.length, 0.56f);
     bool caudal = false, dorsal = false;
-    for (const PhotoFin& fin : f.report.fins) caudal |= fin.kind == FinKind::caudal, dorsal |= fin.kind == FinKind::dorsal;
+    for (const PhotoFin& fin : f.report.fins)
+      caudal |= fin.kind == FinKind::caudal, dorsal |= fin.kind == FinKind::dorsal;
     EXPECT_TRUE(caudal && dorsal);
     // Every fin rigged: the caudal, the dorsal and the two added pectorals at
     // least (the belly's outline behind the shoulder may read as an anal
@@ -192,6 +193,30 @@ TEST(PhotoFish, AModelFileWrittenFromItRigsTheSameWhenReadBack) {
   }
   EXPECT_NEAR(back.model.length, f.model.length, 0.01f * f.model.length);
   std::filesystem::remove(file);
+}
+
+// The eye is found at its size whatever the margin about the fish: with
+// more white about it the photograph is scaled down further for the search,
+// and at 300 pixels more each side the pupil is 3.75 working pixels across,
+// where discs of whole pixels found 0.63 of it.
+TEST(PhotoFish, TheEyeIsFoundAtItsSizeWhateverTheMargin) {
+  const std::filesystem::path jpg = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
+  const PhotoImage photo = app::read_photo(jpg);
+  const PhotoReport alone = make_photo_fish(photo, {.length = 0.6f}).report;
+  ASSERT_TRUE(alone.eye_found);
+  for (int margin : {100, 200, 300, 450}) {
+    PhotoImage wide{photo.width + 2 * margin, photo.height + 800, {}, {}, "wide.jpg"};
+    wide.rgb.assign(std::size_t(wide.width) * std::size_t(wide.height), Vec3f{1, 1, 1});
+    for (int y = 0; y < photo.height; ++y)
+      for (int x = 0; x < photo.width; ++x)
+        wide.rgb[std::size_t(y + 400) * std::size_t(wide.width) + std::size_t(x + margin)] =
+            photo.rgb[std::size_t(y) * std::size_t(photo.width) + std::size_t(x)];
+    const PhotoReport r = make_photo_fish(wide, {.length = 0.6f}).report;
+    ASSERT_TRUE(r.eye_found) << "margin " << margin;
+    EXPECT_NEAR(r.eye_radius, alone.eye_radius, 0.1f * alone.eye_radius) << "margin " << margin;
+    EXPECT_NEAR(r.eye.x - float(margin), alone.eye.x, 0.25f * alone.eye_radius) << "margin " << margin;
+    EXPECT_NEAR(r.eye.y - 400, alone.eye.y, 0.25f * alone.eye_radius) << "margin " << margin;
+  }
 }
 
 TEST(PhotoFish, TheBarramundiPhotographAndTheSameOnADarkNoisyGradient) {

@@ -271,6 +271,8 @@ struct Neighbours {
   void gather(std::span<const std::uint32_t> near, const SchoolState& s, const SchoolSpec& spec) {
     const std::size_t n = near.size(), padded = lanes::whole(n);
     at.reset(s.x[near.front()]);
+    // Written in place rather than by FloatPoints::add and pad: the
+    // push_backs cost the 10,000-fish step 5-8 % (build/bench/school_bench).
     for (auto* v : {&at.x, &at.y, &at.z}) v->assign(padded, FloatPoints::kFar);
     for (auto* v : {&hx, &hy, &hz, &length}) v->assign(padded, 0.0f);
     ids.assign(padded, kNone);

@@ -111,19 +111,21 @@ namespace {
 
 // Where the added pectorals' bases run (from xa to xb, plan units) and how far
 // they reach (the body's half-depth at xa): behind the gill cover, low on the
-// flank, as a fusiform fish's are.
+// flank, as a fusiform fish's are, a quarter of the way back; an elongate
+// fish's head is shorter (an eel's is an eighth of its length).
 struct PectoralPlace {
   float xa, xb, ya, yb, span;
 };
-PectoralPlace pectoral_place(const BodyPlan& plan) {
-  const float xa = 0.27f * plan.peduncle, xb = xa + 0.025f * plan.peduncle, h = plan.half_depth(xa);
+PectoralPlace pectoral_place(const BodyPlan& plan, BodyShape shape) {
+  const float xa = (shape == BodyShape::elongate ? 0.12f : 0.27f) * plan.peduncle, xb = xa + 0.025f * plan.peduncle,
+              h = plan.half_depth(xa);
   return {xa, xb, plan.centre(xa) - 0.15f * h, plan.centre(xb) - 0.45f * plan.half_depth(xb), h};
 }
 
 }  // namespace
 
-void add_pectorals(FishModel& model, const BodyPlan& plan, Vec3f colour) {
-  const PectoralPlace at = pectoral_place(plan);
+void add_pectorals(FishModel& model, const BodyPlan& plan, BodyShape body_shape, Vec3f colour) {
+  const PectoralPlace at = pectoral_place(plan, body_shape);
   const float span = at.span;
   const PairedFinShape shape{.xa = at.xa,
                              .ya = at.ya,
@@ -151,10 +153,10 @@ void add_pectorals(FishModel& model, const BodyPlan& plan, Vec3f colour) {
   }
 }
 
-Vec3f pectoral_colour(const PhotoTexture& t, const BodyPlan& plan, const PlanSpace& space, float k) {
+Vec3f pectoral_colour(const PhotoTexture& t, const BodyPlan& plan, BodyShape shape, const PlanSpace& space, float k) {
   // The fin laid back against the flank: from its base back by its span,
   // between its base's ends.
-  const PectoralPlace at = pectoral_place(plan);
+  const PectoralPlace at = pectoral_place(plan, shape);
   const Vec2f from = space.to_canonical({at.xa, std::max(at.ya, at.yb), 0}),
               to = space.to_canonical({at.xa + at.span, std::min(at.ya, at.yb), 0});
   Vec3d sum;

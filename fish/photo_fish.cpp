@@ -556,7 +556,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   std::vector<NamedFinPart> fins;
   add_photo_fins(model, s, space, plan, fins, out.report);
   if (o.add_pectorals) {
-    add_pectorals(model, plan, pectoral_colour(out.texture, plan, space, float(k)));
+    add_pectorals(model, plan, shape, pectoral_colour(out.texture, plan, shape, space, float(k)));
     out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_left", 0, true});
     out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_right", 0, true});
   }

@@ -222,6 +222,45 @@ void uncover_broad_fins(Silhouette& s, float length) {
   }
 }
 
+// An elongate body (an eel's: kElongateAspect times as long as it is deep,
+// or more) is a tube that grows no deeper toward its tail, and its median
+// fins run along it as low fringes whose leading edges rise without a
+// corner. So behind the front kElongateFront of its length, the body
+// reaches no further than the back's highest point and the belly's lowest
+// ahead of there: what stands beyond is fin. Where that leaves a fringe on
+// an edge (kMinFinShare of the silhouette), the fringe hides where the body
+// tapers: it is taken as straight from the middle of the length to the
+// caudal fin's root, as an eel's tail is compressed under its fins.
+void trim_elongate_fringes(Silhouette& s, float length) {
+  int deepest = 0;
+  for (int x = s.snout; x <= s.peduncle; ++x) deepest = std::max(deepest, cv::countNonZero(s.body.col(x)));
+  const int front = s.snout + int(kElongateFront * length), middle = s.snout + int(kElongateTaper * length);
+  if (float(s.peduncle - s.snout) < kElongateAspect * float(std::max(deepest, 1)) || middle >= s.peduncle) return;
+  cv::Rect ahead;
+  for (int x = s.snout; x <= front; ++x) ahead |= cv::boundingRect(s.fish.col(x));
+  if (ahead.height == 0) return;
+  const cv::Rect root = cv::boundingRect(s.fish.col(s.peduncle));
+  const int min_fringe = int(kMinFinShare * float(cv::countNonZero(s.fish)));
+  for (int outward : {-1, 1}) {  // the back, the belly
+    // The body's edge at column x, in rows, as its level ahead or its taper.
+    const float level = outward < 0 ? float(ahead.y) : float(ahead.y + ahead.height - 1),
+                end = outward < 0 ? float(root.y) : float(root.y + root.height - 1);
+    auto trim = [&](bool taper) {
+      int cut = 0;
+      for (int x = front + 1; x <= s.peduncle; ++x) {
+        const float t = taper && x > middle ? float(x - middle) / float(s.peduncle - middle) : 0.0f;
+        const int edge = int(std::lround(lerp(level, end, t)));
+        cv::Mat1b outside = outward < 0 ? s.body.col(x).rowRange(0, std::clamp(edge, 0, s.body.rows))
+                                        : s.body.col(x).rowRange(std::clamp(edge + 1, 0, s.body.rows), s.body.rows);
+        cut += cv::countNonZero(outside);
+        outside.setTo(0);
+      }
+      return cut;
+    };
+    if (trim(false) >= min_fringe && root.height > 0) trim(true);
+  }
+}
+
 // The body's extent column by column, snout to root, lightly smoothed.
 void body_profile(Silhouette& s) {
   const int n = s.peduncle - s.snout + 1;
@@ -432,7 +471,7 @@ Silhouette split_silhouette(const cv::Mat1b& fish, View view) {
   s.peduncle = end < s.tail ? add_stem(fish, s.body, end, s.tail, c, h, length) : end;
   // The snout's tip, thinner than the disc, is body too.
   s.snout = std::min(s.snout, body.x);
-  if (view == View::side) uncover_broad_fins(s, length);
+  if (view == View::side) uncover_broad_fins(s, length), trim_elongate_fringes(s, length);
   body_profile(s);
   find_fins(s);
   body_profile(s);  // with the slivers given back

@@ -42,6 +42,12 @@ inline constexpr float kProfileShare = 0.006f;
 // A caudal fin is forked where both lobes reach this share of the length
 // behind the deepest point of its trailing edge (the fork).
 inline constexpr float kNotchShare = 0.03f;
+// An elongate body: at least this many times as long (snout to peduncle) as
+// it is deep; its front, ahead of its median fins' fringes (an eel's dorsal
+// rises at a third of its length).
+inline constexpr float kElongateAspect = 7;
+inline constexpr float kElongateFront = 0.3f;
+inline constexpr float kElongateTaper = 0.5f;
 // A thin part of less than this share of the silhouette is a fringe (a
 // tuna's finlets): a sheet that rides on the body, not a fin of its own.
 inline constexpr float kMinFinShare = 0.004f;

@@ -258,6 +258,23 @@ double mean_body_delta_e(const Shot& a, const Shot& b, const std::string& b_body
   return n ? sum / n : 1e9;
 }
 
+// The fins of the outline (a side view shows no pectoral's spread): each
+// kind of the original's (of `kinds`, where given) found as often in the
+// rebuilt fish, each kind's visible area within 15 %.
+void expect_fins_match(const Shot& original, const Shot& rebuilt, const std::set<std::string>& kinds = {}) {
+  const std::map<std::string, FinsSeen> a = fins_seen(original), b = fins_seen(rebuilt);
+  for (const auto& [kind, fins] : a) {
+    SCOPED_TRACE(kind);
+    ASSERT_TRUE(b.count(kind));
+    const FinsSeen& got = b.at(kind);
+    std::printf("  %-7s %zu fin(s) %6.1f cm2 -> %zu fin(s) %6.1f cm2 (%+.0f %%)\n", kind.c_str(), fins.parts.size(),
+                1e4 * fins.area, got.parts.size(), 1e4 * got.area, 100 * (got.area / fins.area - 1));
+    if (!kinds.empty() && !kinds.count(kind)) continue;
+    EXPECT_EQ(got.parts.size(), fins.parts.size());
+    EXPECT_NEAR(got.area, fins.area, 0.15f * fins.area);
+  }
+}
+
 // What each species' loop must reach (docs/photo.md, "the closed loop").
 struct Expect {
   const char* species;
@@ -303,18 +320,7 @@ TEST_P(PhotoLoop, TheFishRebuiltFromItsSideViewMatchesIt) {
   EXPECT_GE(top_iou, e.top_iou);
   EXPECT_GE(top_iou_width, e.top_iou_width_only);
   EXPECT_LT(colour, 5);
-  // The fins of the outline (a side view shows no pectoral's spread): each
-  // kind found as often, each kind's visible area within the share allowed.
-  const std::map<std::string, FinsSeen> a = fins_seen(side), b = fins_seen(side2);
-  for (const auto& [kind, fins] : a) {
-    SCOPED_TRACE(kind);
-    ASSERT_TRUE(b.count(kind));
-    const FinsSeen& got = b.at(kind);
-    std::printf("  %-7s %zu fin(s) %6.1f cm2 -> %zu fin(s) %6.1f cm2 (%+.0f %%)\n", kind.c_str(), fins.parts.size(),
-                1e4 * fins.area, got.parts.size(), 1e4 * got.area, 100 * (got.area / fins.area - 1));
-    EXPECT_EQ(got.parts.size(), fins.parts.size());
-    EXPECT_NEAR(got.area, fins.area, 0.15f * fins.area);
-  }
+  expect_fins_match(side, side2);
 }
 
 INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
@@ -327,19 +333,21 @@ INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
 // An eel's median fins run its length into its tail, so its tail end is the
 // deeper and its outline would face it the wrong way. Its small eye, near
 // the outline of its slender head, tells the facing: rebuilt from its side
-// view, the eel matches it (the fins, which rise from its back without a
-// corner, stay in the body: docs/photo.md).
-TEST(PhotoLoop, AnEelFacesTheWayItsEyeSaysAndItsTopViewTheWayItsBroaderEndSays) {
+// view, the eel matches it. Its dorsal and anal fringes, which rise from it
+// without a corner, are found as fins by its elongate body's taper; its
+// caudal fin, which they run into, is not yet (docs/photo.md).
+TEST(PhotoLoop, AnEelFacesTheWayItsEyeSaysItsFringesAreFinsAndItsTopViewFacesTheWayItsBroaderEndSays) {
   const fs::path dir = loop_dir();
   FishDesc original;
   original.species = "eel";
   const float mpp = 1.0f / 1000;
-  const Shot side = shoot(original, View::side, mpp);
+  const Shot side = shoot(original, View::side, mpp), top = shoot(original, View::top, mpp);
   const fs::path photo = dir / "eel_side.png";
   render::write_texture_png(photo, photograph(side));
   FishDesc rebuilt;
   rebuilt.photo = PhotoDesc{.image = photo};
   rebuilt.photo->options.length = fork_length(side);
+  rebuilt.photo->options.width = body_extent(top) / body_extent(side);
   const Shot side2 = shoot(rebuilt, View::side, mpp);
   if (std::getenv("FINRAY_LOOP_KEEP")) render::write_texture_png(dir / "eel_side_rebuilt.png", photograph(side2));
   const float side_iou = iou(side, side2);
@@ -347,16 +355,18 @@ TEST(PhotoLoop, AnEelFacesTheWayItsEyeSaysAndItsTopViewTheWayItsBroaderEndSays) 
   // With its top photograph: the top view faces the way its broader end
   // says (an eel's depth, its fins in it, grows toward the tail, and used to
   // turn the top view backward: IoU 0.66).
-  const Shot top = shoot(original, View::top, mpp);
   const fs::path top_photo = dir / "eel_top.png";
   render::write_texture_png(top_photo, photograph(top));
+  const float top_iou_width = iou(without_pectorals(top), without_pectorals(shoot(rebuilt, View::top, mpp)));
   rebuilt.photo->top = top_photo;
   const float top_iou = iou(without_pectorals(top), without_pectorals(shoot(rebuilt, View::top, mpp)));
-  std::printf("eel side IoU %.3f, top IoU from both photographs %.3f, body colour dE2000 %.2f\n", side_iou, top_iou,
-              colour);
+  std::printf("eel side IoU %.3f, top IoU from both photographs %.3f (width only %.3f), body colour dE2000 %.2f\n",
+              side_iou, top_iou, top_iou_width, colour);
   EXPECT_GE(side_iou, 0.97f);  // 0.78 facing the wrong way
   EXPECT_GE(top_iou, 0.9f);
+  EXPECT_GE(top_iou_width, 0.85f);  // 0.60 with the fringes in the body's depth
   EXPECT_LT(colour, 5);
+  expect_fins_match(side, side2, {"dorsal", "anal"});
 }
 
 // A flounder lies on its side: its photograph is its eyed side from above.

@@ -38,14 +38,15 @@ enum class BodyShape { found, compressed, fusiform, elongate, globular };
 float default_width(BodyShape shape);
 
 struct PhotoOptions {
-  float length = 0.3f;           // metres, snout to tail fork
+  float length = 0.3f;  // metres, snout to tail fork
   HeadSide head = HeadSide::found;
   BodyShape shape = BodyShape::found;
-  std::optional<float> width;    // greatest width over greatest depth; unset: the shape's default
-  std::optional<Vec2f> eye;      // the eye's centre in the side photograph, pixels; unset: found
+  std::optional<float> width;       // greatest width over greatest depth; unset: the shape's default
+  std::optional<Vec2f> eye;         // the eye's centre in the side photograph, pixels; unset: found
   std::optional<float> eye_radius;  // its radius, pixels; unset: found (or from the body's depth)
-  bool add_pectorals = true;     // a pair of pectoral fins where the photograph shows none on its outline
-  int max_texture = 2048;        // texels along the fish, at most
+  bool add_pectorals = true;        // a pair of pectoral fins where the photograph shows none on its outline
+  bool drop_shadow = false;         // the background has a soft shadow of the fish on it, to cut away (cut_out)
+  int max_texture = 2048;           // texels along the fish, at most
 };
 
 // Where the fish and the background are, pixel by pixel.
@@ -53,8 +54,8 @@ struct Cutout {
   int width = 0, height = 0;
   std::vector<std::uint8_t> mask;  // 1: the fish (largest component, holes filled)
   enum class Source { alpha, mask_image, background } source = Source::background;
-  Vec3f background;                // the background's mean colour (Source::background)
-  float noise = 0;                 // the background's noise, standard deviation of its luminance
+  Vec3f background;  // the background's mean colour (Source::background)
+  float noise = 0;   // the background's noise, standard deviation of its luminance
   std::vector<std::string> warnings;
 };
 
@@ -63,10 +64,12 @@ struct Cutout {
 // alpha where it has a transparent background, else against the background
 // estimated from the image's border (a smooth colour: plain, a gradient, a
 // vignette; its noise measured), and the largest component, holes filled.
+// `drop_shadow`: the background has a soft shadow of the fish on it (a
+// catalogue photograph's), cut away rather than cut out with the fish.
 // Throws std::runtime_error naming the file and saying what to do: no fish,
 // two fish, a fish cut by the border, a fish under 100 pixels long, a mask
 // that does not match.
-Cutout cut_out(const PhotoImage& photo, const PhotoImage* mask = nullptr);
+Cutout cut_out(const PhotoImage& photo, const PhotoImage* mask = nullptr, bool drop_shadow = false);
 
 // What the photograph gave, for `finray info` and the tests.
 struct PhotoFin {
@@ -76,16 +79,16 @@ struct PhotoFin {
   bool added = false;  // not in the photograph's outline: added (pectorals)
 };
 struct PhotoReport {
-  bool head_found = false;   // found rather than given
-  bool head_right = false;   // the head was on the right of the photograph
-  float tilt_deg = 0;        // the fish's axis turned level by this much
+  bool head_found = false;  // found rather than given
+  bool head_right = false;  // the head was on the right of the photograph
+  float tilt_deg = 0;       // the fish's axis turned level by this much
   float metres_per_pixel = 0;
-  float fork_fraction = 1;   // snout-to-fork length over snout-to-tail length
-  float width = 0;           // the body's width over its depth, as used
+  float fork_fraction = 1;  // snout-to-fork length over snout-to-tail length
+  float width = 0;          // the body's width over its depth, as used
   bool width_from_top = false;
   bool eye_found = false;
-  Vec2f eye;                 // in the photograph, pixels
-  float eye_radius = 0;      // pixels
+  Vec2f eye;             // in the photograph, pixels
+  float eye_radius = 0;  // pixels
   std::vector<PhotoFin> fins;
   Cutout::Source mask_source = Cutout::Source::background;
 };
@@ -100,7 +103,7 @@ struct PhotoTexture {
 };
 
 struct PhotoFish {
-  FishModel model;  // fish space: head toward -x, up +y, the length of options.length's fork
+  FishModel model;       // fish space: head toward -x, up +y, the length of options.length's fork
   PhotoTexture texture;  // every textured material's base colour (the fins' alpha too)
   PhotoReport report;
   std::vector<std::string> warnings;

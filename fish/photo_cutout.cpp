@@ -92,8 +92,121 @@ Background fit_background(const cv::Mat3f& img) {
   return bg;
 }
 
+// A soft shadow on the background (a catalogue photograph's drop shadow),
+// taken off the fish where the photograph is said to have one
+// (PhotoOptions::drop_shadow): the background darkened with its hue kept,
+// under an edge far softer than the fish's outline. It is reached from the
+// background by steps of less than the image's longer side over
+// kShadowSpread (at most kShadowStepMax) through pixels within kShadowHue (or
+// 4 times the noise) of the background's colour darkened, no darker than
+// kShadowDarkest of it, on a light background (kShadowOnLight: on a dark one
+// a shadow barely shows). A fish's outline is a step of its whole contrast
+// within two pixels, even a pale fin's (0.1 of white over 2.5 pixels); a
+// shadow blurred by 0.7 % of the image's side, darkening by half, steps by a
+// twentieth of that.
+constexpr float kShadowSpread = 40, kShadowStepMax = 0.02f, kShadowHue = 0.015f, kShadowDarkest = 0.35f,
+                kShadowOnLight = 0.6f;
+// A shadow lies along the fish's outline: it is entered from the background
+// along a front as long as its edge against the fish, within kShadowGate
+// times, and it is broad (kShadowThickness pixels across) and large
+// (kShadowShare of the fish).
+constexpr float kShadowGate = 3, kShadowThickness = 3, kShadowShare = 0.01f;
+
+Vec3f colour_at(const cv::Mat3f& img, int x, int y) {
+  const cv::Vec3f c = img(y, x);
+  return {c[0], c[1], c[2]};
+}
+
+// The pixels of `fish` reached from outside it through a soft shadow.
+cv::Mat1b reach_shadow(const cv::Mat3f& img, const cv::Mat3f& background, float noise, float step,
+                       const cv::Mat1b& fish) {
+  const int w = img.cols, h = img.rows;
+  const float hue = std::max(kShadowHue, 4 * noise);
+  auto shadow_like = [&](int x, int y) {
+    const Vec3f c = colour_at(img, x, y), b = colour_at(background, x, y);
+    const float s = dot(c, b) / std::max(dot(b, b), 1e-6f);  // the background times s
+    return luminance(b) >= kShadowOnLight && s >= kShadowDarkest && s < 1 && distance(c, b * s) <= hue;
+  };
+  cv::Mat1b shadow(h, w, std::uint8_t(0));
+  std::vector<cv::Point> queue;
+  auto around = [&](int x0, int y0) {  // the pixels reached from (x0, y0), off the fish or in its shadow
+    for (int y1 = std::max(0, y0 - 1); y1 <= std::min(h - 1, y0 + 1); ++y1)
+      for (int x1 = std::max(0, x0 - 1); x1 <= std::min(w - 1, x0 + 1); ++x1)
+        if (fish(y1, x1) && !shadow(y1, x1) && shadow_like(x1, y1) &&
+            distance(colour_at(img, x0, y0), colour_at(img, x1, y1)) <= step)
+          shadow(y1, x1) = 1, queue.push_back({x1, y1});
+  };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (!fish(y, x)) around(x, y);
+  for (std::size_t next = 0; next < queue.size(); ++next) around(queue[next].x, queue[next].y);
+  return shadow;
+}
+
+// The parts of what was reached that lie along the outline, broad and large
+// (kShadowGate, kShadowThickness, kShadowShare). A part entered by a narrow
+// gate is a pale fin of the background's grey and the belly beyond it,
+// entered by the fin's faint edge and ending raggedly inside the fish; a
+// sliver, a pale belly's blurred outline; a small part, a bite of the fish.
+void keep_shadows_along_the_outline(const cv::Mat1b& fish, cv::Mat1b& shadow) {
+  const int w = fish.cols, h = fish.rows, fish_area = cv::countNonZero(fish);
+  const Components parts = components(shadow);
+  std::vector<int> front(parts.area.size(), 0), edge(parts.area.size(), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!shadow(y, x)) continue;
+      bool off = false, on = false;  // next to the background, next to the fish
+      for (int v = std::max(0, y - 1); v <= std::min(h - 1, y + 1); ++v)
+        for (int u = std::max(0, x - 1); u <= std::min(w - 1, x + 1); ++u)
+          off = off || !fish(v, u), on = on || (fish(v, u) && !shadow(v, u));
+      const auto k = std::size_t(parts.labels(y, x));
+      front[k] += off, edge[k] += on;
+    }
+  cv::Mat1f inside;
+  cv::distanceTransform(shadow, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::vector<float> thickness(parts.area.size(), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float& t = thickness[std::size_t(parts.labels(y, x))];
+      t = std::max(t, inside(y, x));
+    }
+  for (std::size_t i = 1; i < parts.area.size(); ++i)
+    if (float(edge[i]) > kShadowGate * float(front[i]) || thickness[i] < kShadowThickness ||
+        float(parts.area[i]) < kShadowShare * float(fish_area))
+      shadow.setTo(0, parts.labels == int(i));
+}
+
+// The fish's outline against its shadow, as against the background: where
+// its difference from the shadow beside it is at least half the greatest
+// within 3 pixels (the middle of the edge's blur).
+void outline_against_shadow(const cv::Mat3f& img, const cv::Mat1b& shadow, cv::Mat1b& fish) {
+  const int w = img.cols, h = img.rows;
+  cv::Mat3f shade(h, w, cv::Vec3f(0, 0, 0)), shade_sum;
+  img.copyTo(shade, shadow);
+  cv::Mat1f weight, weight_sum, d(h, w, 0.0f), nearby;
+  shadow.convertTo(weight, CV_32F);
+  cv::boxFilter(shade, shade_sum, -1, {7, 7}, {-1, -1}, false);
+  cv::boxFilter(weight, weight_sum, -1, {7, 7}, {-1, -1}, false);
+  fish.setTo(0, shadow);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (fish(y, x) && weight_sum(y, x) > 0)
+        d(y, x) = distance(colour_at(img, x, y), colour_at(shade_sum, x, y) / weight_sum(y, x));
+  cv::dilate(d, nearby, cv::getStructuringElement(cv::MORPH_RECT, {7, 7}));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (fish(y, x) && weight_sum(y, x) > 0 && d(y, x) < 0.5f * nearby(y, x)) fish(y, x) = 0;
+}
+
+void drop_soft_shadow(const cv::Mat3f& img, const cv::Mat3f& background, float noise, cv::Mat1b& fish) {
+  const float step = std::min(kShadowStepMax, kShadowSpread / float(std::max(img.cols, img.rows)));
+  cv::Mat1b shadow = reach_shadow(img, background, noise, step, fish);
+  keep_shadows_along_the_outline(fish, shadow);
+  if (cv::countNonZero(shadow) > 0) outline_against_shadow(img, shadow, fish);
+}
+
 // The fish against a background estimated from the border.
-cv::Mat1b against_background(const cv::Mat3f& linear, Cutout& out) {
+cv::Mat1b against_background(const cv::Mat3f& linear, bool drop_shadow, Cutout& out) {
   cv::Mat3f img;  // in sRGB's encoding, where differences read as they look
   cv::pow(cv::max(linear, 0.0), 1 / 2.2, img);
   cv::GaussianBlur(img, img, cv::Size(0, 0), 1.0);  // sensor noise, JPEG's blocks
@@ -105,11 +218,14 @@ cv::Mat1b against_background(const cv::Mat3f& linear, Cutout& out) {
   const float grow = std::max(kGrowNoise * bg.noise, kGrowContrast);
   const int w = img.cols, h = img.rows;
   cv::Mat1f d(h, w);
+  cv::Mat3f background(h, w);
   for (int y = 0; y < h; ++y) {
     const float fy = h > 1 ? 2 * float(y) / float(h - 1) - 1 : 0.0f;
     for (int x = 0; x < w; ++x) {
       const cv::Vec3f c = img(y, x);
-      d(y, x) = distance(Vec3f{c[0], c[1], c[2]}, bg.at(w > 1 ? 2 * float(x) / float(w - 1) - 1 : 0.0f, fy));
+      const Vec3f b = bg.at(w > 1 ? 2 * float(x) / float(w - 1) - 1 : 0.0f, fy);
+      background(y, x) = {b.x, b.y, b.z};
+      d(y, x) = distance(Vec3f{c[0], c[1], c[2]}, b);
     }
   }
   // The outline where the difference is half its nearby greatest (the
@@ -126,6 +242,7 @@ cv::Mat1b against_background(const cv::Mat3f& linear, Cutout& out) {
   cv::Mat1b fish(h, w);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) fish(y, x) = seeded[std::size_t(c.labels(y, x))];
+  if (drop_shadow) drop_soft_shadow(img, background, bg.noise, fish);
   // Specks of noise off, and the outline's pixel-wide gaps closed.
   const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
   cv::morphologyEx(fish, fish, cv::MORPH_OPEN, disc);
@@ -174,7 +291,7 @@ cv::Mat1b largest_component(const cv::Mat1b& mask, int* second_area) {
   return out;
 }
 
-Cutout cut_out(const PhotoImage& photo, const PhotoImage* mask) {
+Cutout cut_out(const PhotoImage& photo, const PhotoImage* mask, bool drop_shadow) {
   Cutout out;
   out.width = photo.width, out.height = photo.height;
   const std::string& file = photo.name;
@@ -194,17 +311,18 @@ Cutout cut_out(const PhotoImage& photo, const PhotoImage* mask) {
     }
     fish = m;
     out.source = Cutout::Source::mask_image;
-  } else if (!photo.alpha.empty() &&
-             *std::min_element(photo.alpha.begin(), photo.alpha.end()) < 0.5f) {
+  } else if (!photo.alpha.empty() && *std::min_element(photo.alpha.begin(), photo.alpha.end()) < 0.5f) {
     fish = cv::Mat1b(photo.height, photo.width);
     for (int i = 0; i < fish.rows * fish.cols; ++i) fish(i) = photo.alpha[std::size_t(i)] > 0.5f;
     out.source = Cutout::Source::alpha;
   } else {
-    fish = against_background(to_mat(photo), out);
+    fish = against_background(to_mat(photo), drop_shadow, out);
   }
-  const char* advice = out.source == Cutout::Source::background
-                           ? "give the fish on a plain background, or a mask (fish.photo.mask: white where the fish is)"
-                           : "check the mask";
+  const char* advice =
+      out.source == Cutout::Source::background
+          ? "give the fish on a plain background (where a soft shadow of it lies there: "
+            "fish.photo.drop_shadow, --drop-shadow), or a mask (fish.photo.mask: white where the fish is)"
+          : "check the mask";
   int second = 0;
   fish = fill_holes(largest_component(fish, &second));
   const int area = cv::countNonZero(fish);
@@ -225,13 +343,17 @@ Cutout cut_out(const PhotoImage& photo, const PhotoImage* mask) {
     if (touching[e] <= 2) continue;
     const std::string what = file + ": the fish touches the image's " + edges[e] + " edge";
     if (out.source == Cutout::Source::background)
-      throw std::runtime_error(what + ", so it is cut off there (or the background is not plain): give a "
-                                      "photograph of the whole fish with a margin around it, or " + advice);
+      throw std::runtime_error(what +
+                               ", so it is cut off there (or the background is not plain): give a "
+                               "photograph of the whole fish with a margin around it, or " +
+                               advice);
     out.warnings.push_back(what + ": if it is cut off there, so is the fish finray builds");
   }
   if (second > 0)
-    out.warnings.push_back(file + ": smaller objects beside the fish (a label, a scale bar?) are ignored, the "
-                                  "largest of " + std::to_string(second) + " pixels");
+    out.warnings.push_back(file +
+                           ": smaller objects beside the fish (a label, a scale bar?) are ignored, the "
+                           "largest of " +
+                           std::to_string(second) + " pixels");
   out.mask.assign(fish.begin(), fish.end());
   return out;
 }

@@ -405,7 +405,7 @@ Canonical facing_the_other_way(const WorkSilhouette& w, View view, const std::st
 }
 
 WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, View view, HeadSide head,
-                               std::vector<std::string>& warnings) {
+                               bool drop_shadow, std::vector<std::string>& warnings) {
   WorkSilhouette w;
   w.scale = std::min(1.0, double(kWorkPixels) / double(std::max(photo.width, photo.height)));
   const cv::Size size(std::max(1, int(std::lround(photo.width * w.scale))),
@@ -423,7 +423,7 @@ WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, 
       warnings.push_back(mask->name + ": the mask is resized to the photograph's size");
     work_mask = scaled(*mask, size);
   }
-  w.cut = cut_out(w.image, work_mask ? &*work_mask : nullptr);
+  w.cut = cut_out(w.image, work_mask ? &*work_mask : nullptr, drop_shadow);
   warnings.insert(warnings.end(), w.cut.warnings.begin(), w.cut.warnings.end());
   w.canonical = canonical_silhouette(mask_of(w.cut), view, head, photo.name, warnings);
   if (view == View::side) w.eye = find_eye(canonical_lightness(w.image, w.canonical.frame), w.canonical.s);
@@ -520,11 +520,11 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   if (o.width && !(*o.width >= 0.05f && *o.width <= 3))
     throw std::runtime_error(side.name + ": the body's width must be 0.05 to 3 times its depth");
   PhotoFish out;
-  const WorkSilhouette w = work_silhouette(side, mask, View::side, o.head, out.warnings);
+  const WorkSilhouette w = work_silhouette(side, mask, View::side, o.head, o.drop_shadow, out.warnings);
   const Silhouette& s = w.canonical.s;
   std::optional<WorkSilhouette> t;
   if (top) {
-    t = work_silhouette(*top, nullptr, View::top, HeadSide::found, out.warnings);
+    t = work_silhouette(*top, nullptr, View::top, HeadSide::found, o.drop_shadow, out.warnings);
     // A top view's thin parts do not tell its tail (the pectorals stand out
     // near the head). Seen from above a fish is broader in its front quarter
     // than in its back one, where it tapers to the peduncle: where one end is

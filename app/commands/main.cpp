@@ -198,6 +198,8 @@ CLI::App* add_photo(CLI::App& cli, Args& a) {
       ->check(number_in(0.5, 1e5));
   cmd->add_flag("--no-pectorals", a.no_pectorals,
                 "Add no pectoral fins (by default a pair is added: a side view rarely shows them on its outline)");
+  cmd->add_flag("--drop-shadow", o.drop_shadow,
+                "The background has a soft shadow of the fish on it (a catalogue photograph's): cut it away");
   return cmd;
 }
 

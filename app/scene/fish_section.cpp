@@ -63,6 +63,7 @@ PhotoDesc read_photo_desc(JsonReader photo) {
     if (e[2] > 0) o.eye_radius = float(e[2]);
   }
   o.add_pectorals = photo.boolean("pectorals", o.add_pectorals);
+  o.drop_shadow = photo.boolean("drop_shadow", o.drop_shadow);
   o.max_texture = photo.integer("max_texture", o.max_texture, 64, 16384);
   photo.finish();
   return d;

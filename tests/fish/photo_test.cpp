@@ -219,6 +219,32 @@ TEST(PhotoFish, TheEyeIsFoundAtItsSizeWhateverTheMargin) {
   }
 }
 
+// A soft drop shadow, as catalogue photographs have, is the background
+// darkened. Said to be there (drop_shadow), it is not cut out with the fish
+// (it is by default: the silhouette swells into it). Neither is a pale fin
+// on a pale background, nearly its grey, taken for one.
+TEST(PhotoCutout, ASoftDropShadowSaidToBeThereIsNotTheFish) {
+  const std::filesystem::path jpg = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
+  const PhotoImage original = app::read_photo(jpg);
+  PhotoImage photo{original.width, original.height + 200, {}, {}, "shadowed.jpg"};  // room below for the shadow
+  photo.rgb.assign(std::size_t(photo.width) * std::size_t(photo.height), Vec3f{1, 1, 1});
+  std::copy(original.rgb.begin(), original.rgb.end(), photo.rgb.begin() + std::ptrdiff_t(100 * photo.width));
+  const Cutout white = cut_out(photo);
+  for (const float darkening : {0.45f, 0.6f}) {
+    PhotoImage shadowed = photo;
+    testing::put_drop_shadow(shadowed, white, 0, 30, 7, darkening);  // 30 px down, blurred by about 10 px
+    const float taken = iou(cut_out(shadowed, nullptr, true).mask, white.mask),
+                left = iou(cut_out(shadowed).mask, white.mask);
+    std::printf("darkening %.2f: IoU against the fish on white %.4f, %.4f with the shadow left in\n", darkening, taken,
+                left);
+    EXPECT_GT(taken, 0.99f) << "darkening " << darkening;
+    EXPECT_LT(left, 0.95f) << "darkening " << darkening;
+  }
+  PhotoImage grey = photo;
+  testing::put_on_light_gradient(grey, white);
+  EXPECT_GT(iou(cut_out(grey, nullptr, true).mask, white.mask), 0.99f);
+}
+
 TEST(PhotoFish, TheBarramundiPhotographAndTheSameOnADarkNoisyGradient) {
   const std::filesystem::path jpg = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
   PhotoImage photo = app::read_photo(jpg);

@@ -92,11 +92,6 @@ SwimRest measure_swim_rest(const ControlAxis& rest, double tail_arc_length) {
   return {control_point_stations(rest), tail_arc_length, tail_point(rest.basis, rest.points, tail_arc_length)};
 }
 
-std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const WaveMix& wave, double phase, double body_length,
-                                    AxisWalk mode, double tail_arc_length, std::span<const double> recoil_mass) {
-  return swim_axis_points(rest, measure_swim_rest(rest, tail_arc_length), wave, phase, body_length, mode, recoil_mass);
-}
-
 std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const SwimRest& measured, const WaveMix& wave,
                                     double phase, double body_length, AxisWalk mode,
                                     std::span<const double> recoil_mass) {

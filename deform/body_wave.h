@@ -83,20 +83,6 @@ enum class AxisWalk {
   reach_tail,  // the same, with the targets' offsets scaled so that the tail tip still reaches its offset
 };
 
-// The control points of the swimming axis. With reach_tail the scale c is
-// found by secant iteration (to 1e-7 of the body length) so that the tail's
-// offset is h(1, phase) (searched over c in [0.5, 2]; where no c reaches it,
-// as for a body of more than a wavelength on an axis of 11 or more points,
-// the nearest is kept): the thesis' walk alone pulls the tail in, by 6-12 %
-// of its amplitude for the presets, so this keeps the measured tail amplitude
-// the gait's while every control edge keeps its rest length. The tail is the
-// curve's end, or with `tail_arc_length` > 0 the point that far along the
-// curve (continued straight past its end): where the tail of a body bound by
-// arc length (Stations::arc_length) is.
-std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const WaveMix& wave, double phase, double body_length,
-                                    AxisWalk walk, double tail_arc_length = 0,
-                                    std::span<const double> recoil_mass = {});
-
 // What swim_axis_points needs of the rest axis for every pose, worked out
 // once (a rig keeps it): the control points' stations, and the tail's
 // rest position for `tail_arc_length`.
@@ -106,7 +92,18 @@ struct SwimRest {
   Vec3d tail;
 };
 SwimRest measure_swim_rest(const ControlAxis& rest, double tail_arc_length = 0);
-// swim_axis_points, bit for bit, with the rest axis' measures given.
+
+// The control points of the swimming axis, from the rest axis and its
+// measures. With reach_tail the scale c is
+// found by secant iteration (to 1e-7 of the body length) so that the tail's
+// offset is h(1, phase) (searched over c in [0.5, 2]; where no c reaches it,
+// as for a body of more than a wavelength on an axis of 11 or more points,
+// the nearest is kept): the thesis' walk alone pulls the tail in, by 6-12 %
+// of its amplitude for the presets, so this keeps the measured tail amplitude
+// the gait's while every control edge keeps its rest length. The tail is the
+// curve's end, or with the measures' `tail_arc_length` > 0 the point that far
+// along the curve (continued straight past its end): where the tail of a
+// body bound by arc length (Stations::arc_length) is.
 std::vector<Vec3d> swim_axis_points(const ControlAxis& rest, const SwimRest& measured, const WaveMix& wave,
                                     double phase, double body_length, AxisWalk walk,
                                     std::span<const double> recoil_mass = {});

@@ -26,6 +26,11 @@ constexpr float kGrowNoise = 4, kGrowContrast = 0.045f;
 constexpr float kSecondFish = 0.25f;
 constexpr int kMinFishPixels = 100;  // the fish's length, at least
 
+Vec3f colour_at(const cv::Mat3f& img, int x, int y) {
+  const cv::Vec3f c = img(y, x);
+  return {c[0], c[1], c[2]};
+}
+
 // The quadratic in the normalised pixel position (x, y in [-1, 1]) whose six
 // terms model a smooth background: a plain colour, a gradient, a vignette.
 void quadratic_terms(float x, float y, float* t) {
@@ -76,8 +81,7 @@ Background fit_background(const cv::Mat3f& img) {
     cv::solve(A, B, bg.coeffs, cv::DECOMP_SVD);
     std::vector<float> residual(samples.size());
     for (std::size_t i = 0; i < samples.size(); ++i) {
-      const cv::Vec3f c = img(samples[i]);
-      residual[i] = distance(Vec3f{c[0], c[1], c[2]}, bg.at(nx(samples[i].x), ny(samples[i].y)));
+      residual[i] = distance(colour_at(img, samples[i].x, samples[i].y), bg.at(nx(samples[i].x), ny(samples[i].y)));
     }
     std::vector<float> in;
     for (std::size_t i = 0; i < samples.size(); ++i)
@@ -111,11 +115,6 @@ constexpr float kShadowSpread = 40, kShadowStepMax = 0.02f, kShadowHue = 0.015f,
 // times, and it is broad (kShadowThickness pixels across) and large
 // (kShadowShare of the fish).
 constexpr float kShadowGate = 3, kShadowThickness = 3, kShadowShare = 0.01f;
-
-Vec3f colour_at(const cv::Mat3f& img, int x, int y) {
-  const cv::Vec3f c = img(y, x);
-  return {c[0], c[1], c[2]};
-}
 
 // The pixels of `fish` reached from outside it through a soft shadow.
 cv::Mat1b reach_shadow(const cv::Mat3f& img, const cv::Mat3f& background, float noise, float step,
@@ -170,10 +169,12 @@ void keep_shadows_along_the_outline(const cv::Mat1b& fish, cv::Mat1b& shadow) {
       float& t = thickness[std::size_t(parts.labels(y, x))];
       t = std::max(t, inside(y, x));
     }
+  std::vector<std::uint8_t> kept(parts.area.size(), 0);
   for (std::size_t i = 1; i < parts.area.size(); ++i)
-    if (float(edge[i]) > kShadowGate * float(front[i]) || thickness[i] < kShadowThickness ||
-        float(parts.area[i]) < kShadowShare * float(fish_area))
-      shadow.setTo(0, parts.labels == int(i));
+    kept[i] = float(edge[i]) <= kShadowGate * float(front[i]) && thickness[i] >= kShadowThickness &&
+              float(parts.area[i]) >= kShadowShare * float(fish_area);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) shadow(y, x) = kept[std::size_t(parts.labels(y, x))];
 }
 
 // The fish's outline against its shadow, as against the background: where
@@ -218,14 +219,14 @@ cv::Mat1b against_background(const cv::Mat3f& linear, bool drop_shadow, Cutout& 
   const float grow = std::max(kGrowNoise * bg.noise, kGrowContrast);
   const int w = img.cols, h = img.rows;
   cv::Mat1f d(h, w);
-  cv::Mat3f background(h, w);
+  cv::Mat3f background;  // the fit, pixel by pixel, where a shadow is looked for
+  if (drop_shadow) background.create(h, w);
   for (int y = 0; y < h; ++y) {
     const float fy = h > 1 ? 2 * float(y) / float(h - 1) - 1 : 0.0f;
     for (int x = 0; x < w; ++x) {
-      const cv::Vec3f c = img(y, x);
       const Vec3f b = bg.at(w > 1 ? 2 * float(x) / float(w - 1) - 1 : 0.0f, fy);
-      background(y, x) = {b.x, b.y, b.z};
-      d(y, x) = distance(Vec3f{c[0], c[1], c[2]}, b);
+      if (drop_shadow) background(y, x) = {b.x, b.y, b.z};
+      d(y, x) = distance(colour_at(img, x, y), b);
     }
   }
   // The outline where the difference is half its nearby greatest (the

@@ -81,7 +81,11 @@ void write_texture_png(const fs::path& path, const Image& image, const std::vect
     if (has_alpha) bytes[i * 4 + 3] = std::uint8_t(std::lround(255 * std::clamp(alpha[i], 0.0f, 1.0f)));
   }
   OIIO::ImageSpec spec(image.width, image.height, channels, OIIO::TypeDesc::UINT8);
-  if (has_alpha) spec.alpha_channel = 3;
+  if (has_alpha) {
+    spec.alpha_channel = 3;
+    // The colours are straight, as PNG stores them: not to be divided by the alpha.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+  }
   write_atomically(path, spec, "png", OIIO::TypeDesc::UINT8, bytes.data());
 }
 
@@ -205,6 +209,16 @@ std::vector<float> read_pixels(OIIO::ImageInput* in, const std::string& name, bo
   return out;
 }
 
+// An image opened for its colours as they are stored: a PNG's (and glTF's)
+// alpha is straight, so its colours are not multiplied by it on reading
+// (OpenImageIO's default), which would darken a texture wherever its alpha
+// falls (a cut-out's outline) though the material never blends by it.
+std::unique_ptr<OIIO::ImageInput> open_straight(const fs::path& path) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  return OIIO::ImageInput::open(path.string(), &config);
+}
+
 // An opened image as read_image returns it; `name` for messages.
 Image decode(OIIO::ImageInput* in, const std::string& name, bool as_data, std::optional<Image>* alpha,
              ImageNotes* notes, int max_side) {
@@ -242,7 +256,7 @@ Image decode(OIIO::ImageInput* in, const std::string& name, bool as_data, std::o
 }  // namespace
 
 Image read_image(const fs::path& path, bool as_data, std::optional<Image>* alpha, ImageNotes* notes, int max_side) {
-  return decode(OIIO::ImageInput::open(path.string()).get(), path.string(), as_data, alpha, notes, max_side);
+  return decode(open_straight(path).get(), path.string(), as_data, alpha, notes, max_side);
 }
 
 Image read_image(std::span<const unsigned char> bytes, const std::string& mime, const std::string& name, bool as_data,
@@ -270,7 +284,7 @@ Image read_image(std::span<const unsigned char> bytes, const std::string& mime, 
       throw std::runtime_error("cannot read " + name + ": cannot write a temporary file in " +
                                tmp.parent_path().string());
   }
-  return decode(OIIO::ImageInput::open(tmp.string()).get(), name, as_data, alpha, notes, max_side);
+  return decode(open_straight(tmp).get(), name, as_data, alpha, notes, max_side);
 }
 
 int ImageChannels::find(const std::string& name) const {

@@ -77,6 +77,26 @@ TEST(ImageIo, SixteenBitPngKeepsFinerSteps) {
   EXPECT_THROW(write_png(dir.path / "b.png", img, 0, 12), std::invalid_argument);
 }
 
+// A texture's alpha is straight (PNG, glTF): its colours read back as they
+// were written wherever the alpha falls, not darkened by it (a photo fish's
+// texture, whose alpha is its outline, streaked the back of the fish
+// loaded from its .glb where they were).
+TEST(ImageIo, ATexturesColoursReadBackUnderAnyAlpha) {
+  TempDir dir("io");
+  const Image img = gradient();
+  std::vector<float> alpha(img.pixels.size());
+  for (std::size_t i = 0; i < alpha.size(); ++i) alpha[i] = float(i % 5) / 4;  // 0, 1/4 .. 1
+  write_texture_png(dir.path / "a.png", img, alpha);
+  std::optional<Image> back_alpha;
+  const Image back = read_image(dir.path / "a.png", false, &back_alpha);
+  ASSERT_TRUE(back_alpha);
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) {
+    EXPECT_NEAR(back_alpha->pixels[i].x, alpha[i], 1.0f / 255);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(back.pixels[i][c], std::min(img.pixels[i][c], 1.0f), 0.01f * (0.1f + img.pixels[i][c])) << i;
+  }
+}
+
 TEST(ImageIo, LayeredExrHasEveryLayerNamedWithItsValuesAndHeader) {
   TempDir dir("io");
   const Image beauty = gradient();

@@ -10,7 +10,7 @@
 namespace finray::fish {
 namespace {
 
-constexpr float kPeduncle = 0.88f;
+constexpr float kPeduncle = kDolphinPeduncle;
 constexpr float kAxisLead = 0.01f;
 
 // The beak (to 0.06), the melon rising behind it, the body, the narrowing peduncle.
@@ -38,6 +38,18 @@ const BodyPlan& plan() {
 
 }  // namespace
 
+TailShape dolphin_flukes() {
+  return {.root = kPeduncle - 0.01f,
+          .span = 0.13f,
+          .reach = 1 - (kPeduncle - 0.01f),
+          .lead = 0.8f,
+          .lead_exp = 1.3f,
+          .middle = 0.035f,
+          .trail_exp = 0.8f,
+          .tip_span = 0.97f,
+          .horizontal = true};
+}
+
 FishModel make_dolphin(const SpeciesParams& params) {
   check(params, "dolphin");
   SpeciesBuilder b(plan(), params, fish_materials(0.3f, 0.5f, 0.0f));
@@ -53,17 +65,7 @@ FishModel make_dolphin(const SpeciesParams& params) {
   b.add(make_median_fin(plan(), dorsal, 1, 0.42f, 0.56f,
                         {{0.42f, 0}, {0.47f, 0.05f}, {0.53f, 0.1f}, {0.575f, 0.115f}, {0.55f, 0.06f}, {0.56f, 0}},
                         fin_res, fin_res / 2, fin_colour));
-  b.add(make_tail(b.part("flukes", kFin),
-                  {.root = kPeduncle - 0.01f,
-                   .span = 0.13f,
-                   .reach = 1 - (kPeduncle - 0.01f),
-                   .lead = 0.8f,
-                   .lead_exp = 1.3f,
-                   .middle = 0.035f,
-                   .trail_exp = 0.8f,
-                   .tip_span = 0.97f,
-                   .horizontal = true},
-                  2 * fin_res, fin_res / 2, fin_colour));
+  b.add(make_tail(b.part("flukes", kFin), dolphin_flukes(), 2 * fin_res, fin_res / 2, fin_colour));
   // Flippers: low on the flank, swept back and down.
   const PairedFinShape flipper{.xa = 0.2f,
                                .ya = -0.035f,

@@ -4,9 +4,9 @@
 // with the photograph projected onto both flanks, each fin a sheet in its
 // plane cut out by the photograph's alpha, the eye found (or given) under a
 // cornea. The image work is OpenCV's (imgproc: connected components, the
-// distance transform, morphology, warps), which only photo_cutout.cpp,
-// photo_silhouette.cpp and photo_fish.cpp include (through the private
-// photo_image.h); the image itself comes in decoded (fish/ reads no image files).
+// distance transform, morphology, warps), which only the photo fish's own
+// sources include (fish/photo_*.cpp, through the private photo_image.h);
+// the image itself comes in decoded (fish/ reads no image files).
 #pragma once
 
 #include <cstdint>
@@ -46,7 +46,8 @@ struct PhotoOptions {
   std::optional<float> eye_radius;  // its radius, pixels; unset: found (or from the body's depth)
   bool add_pectorals = true;        // a pair of pectoral fins where the photograph shows none on its outline
   bool drop_shadow = false;         // the background has a soft shadow of the fish on it, to cut away (cut_out)
-  int max_texture = 2048;           // texels along the fish, at most
+  bool flukes = false;     // the tail is a pair of horizontal flukes (a dolphin's, a whale's), not a caudal fin
+  int max_texture = 2048;  // texels along the fish, at most
 };
 
 // Where the fish and the background are, pixel by pixel.
@@ -75,7 +76,7 @@ Cutout cut_out(const PhotoImage& photo, const PhotoImage* mask = nullptr, bool d
 struct PhotoFin {
   FinKind kind = FinKind::dorsal;
   std::string part;    // the mesh part
-  float area = 0;      // in the side view, m² (the visible sheet beyond the body)
+  float area = 0;      // in the side view (flukes: from above), m² (the visible sheet beyond the body)
   bool added = false;  // not in the photograph's outline: added (pectorals)
 };
 struct PhotoReport {

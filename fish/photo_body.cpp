@@ -37,6 +37,11 @@ struct WidthTaper {
   bool spindle = false;  // the compressed fish's envelope, not the depth, away from the tail
 };
 constexpr float kSpindleRise = 0.45f, kSpindleFall = 1.0f, kSpindleTail = 6.0f;
+// A cetacean's tail stock is a keel, deep and narrow, above its flukes: its
+// width over depth falls to this share of the thorax's at the peduncle
+// (fitted on the procedural dolphin, whose falls to 0.47 of it by a curve,
+// docs/photo.md).
+constexpr float kTailStockShare = 0.7f;
 WidthTaper width_taper(BodyShape shape) {
   switch (shape) {
     case BodyShape::compressed:
@@ -52,8 +57,9 @@ WidthTaper width_taper(BodyShape shape) {
 
 // The body's half-width column by column from its half-depth `half`, before
 // it is scaled to the width asked.
-std::vector<float> width_profile(const std::vector<float>& half, BodyShape shape) {
-  const WidthTaper taper = width_taper(shape);
+std::vector<float> width_profile(const std::vector<float>& half, BodyShape shape, bool flukes) {
+  WidthTaper taper = width_taper(shape);
+  if (flukes) taper.tail = std::min(taper.tail, kTailStockShare);
   const float deepest = *std::max_element(half.begin(), half.end());
   std::vector<float> wide(half.size());
   for (std::size_t i = 0; i < wide.size(); ++i) {
@@ -98,13 +104,16 @@ float front_over_back(const Silhouette& s) {
   return back > 0 ? float(front / back) : std::numeric_limits<float>::infinity();
 }
 
-std::function<float(float)> width_from_top(const Silhouette& top, const Silhouette& side, float side_length) {
+TopSpace top_space(const Silhouette& top, const Silhouette& side, const PlanSpace& space) {
   const float top_body = float(std::max(1, top.peduncle - top.snout)),
               side_body = float(std::max(1, side.peduncle - side.snout));
+  return {float(top.snout), top.centre(float(top.peduncle)), side_body / top_body / space.length};
+}
+
+std::function<float(float)> width_from_top(const Silhouette& top, const TopSpace& ts) {
   std::vector<float> half(top.top.size());
-  for (std::size_t i = 0; i < half.size(); ++i)
-    half[i] = 0.5f * (top.bottom[i] - top.top[i]) / top_body * side_body / side_length;
-  return table(std::move(half), side_length * top_body / side_body);
+  for (std::size_t i = 0; i < half.size(); ++i) half[i] = 0.5f * (top.bottom[i] - top.top[i]) * ts.plan_per_px;
+  return table(std::move(half), 1 / ts.plan_per_px);
 }
 
 PlanSpace plan_space(const Silhouette& s) {
@@ -117,20 +126,21 @@ PlanSpace plan_space(const Silhouette& s) {
   return {float(s.snout), float(sum / std::max(weight, 1e-9)), float(s.tail + 1 - s.snout)};
 }
 
-BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, BodyShape shape, const Silhouette* top) {
+BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, BodyShape shape, bool flukes,
+                   const Silhouette* top) {
   std::vector<float> half, mid;
   for (std::size_t i = 0; i < s.top.size(); ++i) {
     half.push_back(0.5f * (s.bottom[i] - s.top[i]) / space.length);
     mid.push_back((space.axis - 0.5f * (s.top[i] + s.bottom[i])) / space.length);
   }
   // The width profile scaled so that the greatest width is `width` times the greatest depth.
-  std::vector<float> wide = width_profile(half, shape);
+  std::vector<float> wide = width_profile(half, shape, flukes);
   const float scale = width * *std::max_element(half.begin(), half.end()) / *std::max_element(wide.begin(), wide.end());
   for (float& w : wide) w *= scale;
   BodyPlan plan{.peduncle = float(s.peduncle + 1 - s.snout) / space.length,
                 .section = 2.2f,
                 .half_depth = table(half, space.length),
-                .half_width = top ? width_from_top(*top, s, space.length) : table(wide, space.length),
+                .half_width = top ? width_from_top(*top, top_space(*top, s, space)) : table(wide, space.length),
                 .color =
                     [](float, float) {
                       return Vec3f{1, 1, 1};

@@ -7,6 +7,8 @@
 #include <functional>
 #include <optional>
 
+#include "fish/species.h"
+
 namespace finray::fish {
 namespace {
 
@@ -71,11 +73,13 @@ void splay(Mesh& sheet, float side, const BodyPlan& plan, float splay_deg) {
 
 }  // namespace
 
-void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& space, const BodyPlan& plan,
+void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& space, const BodyPlan& plan, bool flukes,
                     std::vector<NamedFinPart>& fins, PhotoReport& report) {
   Mesh& mesh = model.mesh;
   int count[5] = {}, seen[5] = {};
   for (const SilhouetteFin& f : s.fins) count[int(f.kind)] += f.moving;
+  // Flukes seen from the side are edge-on: what stands behind the peduncle is no vertical fin.
+  if (flukes) count[int(FinKind::caudal)] = 0;
   auto to_plan = [&](float x, float y) { return space.to_plan(x, y); };
   auto part = [&](const std::string& name) {
     mesh.parts.push_back({name, kPhotoFin});
@@ -84,6 +88,7 @@ void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& spac
   std::optional<std::uint32_t> fringe;
   const float m_per_px = 1.0f / space.length;  // body lengths, scaled to metres by the caller
   for (const SilhouetteFin& f : s.fins) {
+    if (flukes && f.kind == FinKind::caudal) continue;
     if (!f.moving) {
       if (!fringe) fringe = part("fin_fringe");
       append_geometry(mesh, fin_sheet(s, f, *fringe, space.length, to_plan));
@@ -105,6 +110,53 @@ void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& spac
       fins.push_back({paired, f.kind, side});
     }
   }
+}
+
+Silhouette flukes_seen_edge_on(const Silhouette& side) {
+  Silhouette s = side;
+  const TailShape t = dolphin_flukes();
+  const float reach = (1 - t.root) / kDolphinPeduncle * float(s.peduncle - s.snout);
+  if (float(s.tail - s.peduncle) < 0.5f * reach) tail_into_body(s);
+  return s;
+}
+
+float add_flukes(FishModel& model, const BodyPlan& plan, const Silhouette* top, const TopSpace& ts, Vec3f colour,
+                 PhotoReport& report) {
+  Mesh& mesh = model.mesh;
+  const auto part = std::uint32_t(mesh.parts.size());
+  const SilhouetteFin* caudal = nullptr;
+  if (top)
+    for (const SilhouetteFin& f : top->fins)
+      if (!caudal && f.kind == FinKind::caudal) caudal = &f;
+  Mesh sheet;
+  float fork = 0, area = 0;
+  if (caudal) {
+    // Seen from above: the top view's own, on the body's centre line.
+    mesh.parts.push_back({"flukes", kPhotoFin});
+    sheet = fin_sheet(*top, *caudal, part, 1 / ts.plan_per_px, [&](float x, float y) {
+      const Vec2f p = ts.to_plan(x, y);
+      return Vec3f{p.x, plan.centre(std::min(p.x, plan.peduncle)), p.y};
+    });
+    fork = ts.to_plan(top->fork + 1, 0).x;
+    area = float(caudal->area) * ts.plan_per_px * ts.plan_per_px;
+  } else {
+    // The procedural dolphin's, its body's length made this one's.
+    TailShape t = dolphin_flukes();
+    const float k = plan.peduncle / kDolphinPeduncle;
+    t.root = plan.peduncle - (kDolphinPeduncle - t.root) * k;
+    t.span *= k, t.reach *= k, t.middle *= k;
+    mesh.parts.push_back({"flukes", kPhotoAddedFin});
+    sheet = make_tail(part, t, 24, 6, colour);
+    fork = t.root + t.middle;
+    for (std::size_t i = 0; i + 2 < sheet.indices.size(); i += 3) {
+      const Vec3f a = sheet.positions[sheet.indices[i]], b = sheet.positions[sheet.indices[i + 1]],
+                  c = sheet.positions[sheet.indices[i + 2]];
+      area += 0.5f * length(cross(b - a, c - a));
+    }
+  }
+  append_geometry(mesh, sheet);
+  report.fins.push_back({FinKind::caudal, "flukes", area, caudal == nullptr});
+  return fork;
 }
 
 namespace {

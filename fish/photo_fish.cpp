@@ -10,6 +10,7 @@
 
 #include "fish/fins.h"
 #include "fish/photo.h"
+#include "fish/photo_eye.h"
 #include "fish/photo_parts.h"
 #include "fish/photo_silhouette.h"
 #include "fish/procedural.h"
@@ -24,7 +25,6 @@ constexpr float kResplitDeg = 0.05f;     // the axis' level turning the fish by 
 constexpr float kEyeFacingRatio = 1.5f;  // an eye at the other end this much darker turns the fish
 constexpr float kMaxTiltDeg = 25;        // past this, the photograph is not a side view of a level fish
 constexpr float kAxisLead = 0.02f;       // the body axis starts this far in front of the snout, as the species'
-constexpr float kEyeContrast = 0.2f;     // a found pupil is this much darker than its surround
 
 // The photograph's pixels to the canonical frame's: turned level, the head
 // to the left, cropped to the fish with a margin.
@@ -65,147 +65,6 @@ Frame make_frame(const cv::Mat1b& mask, float tilt_deg, bool flip) {
   Frame f{compose(crop, turn), {box.width + 2 * margin, box.height + 2 * margin}};
   if (flip) f.to_canonical = compose(cv::Matx23d(-1, 0, double(f.size.width), 0, 1, 0), f.to_canonical);
   return f;
-}
-
-// The eye: the darkest disc against its surround, in the front third of the
-// body; none where nothing is kEyeContrast darker. First on the flank: a
-// disc wholly on the body with its surround (a ring out to twice its
-// radius, 2.2 radii from the outline), over pupils from 0.5 % to 5 % of the
-// length. Where no clear eye is there (a score under kEyeClear), near the
-// outline too, as a slender head's small eye is (an eel's): pupils from
-// 0.25 %, 1.3 radii from the outline, the ring's mean over the body's pixels
-// alone (at least 60 % of it on the body), so that the background beyond
-// the outline never passes for a bright surround.
-struct EyeFound {
-  cv::Point2f centre;
-  float radius = 0;  // the pupil's
-  float score = 0;   // how much darker than its ring, relatively
-};
-constexpr float kEyeClear = 0.5f;    // a flank's eye this dark against its ring needs no search near the outline
-constexpr float kEyeMargin = 1.3f;   // near the outline: the disc lies this many of its radii inside it
-constexpr float kRingOnBody = 0.6f;  // and at least this share of its ring on the body
-
-// Where an eye is looked for: the body's front third, each pixel's distance
-// inside the body, and the radii tried (from `smallest` of the length to 5 %).
-struct EyeArea {
-  float length;
-  cv::Rect roi;
-  cv::Mat1f inside;
-  explicit EyeArea(const Silhouette& s) : length(float(s.tail - s.snout)) {
-    const int x1 = s.snout + int(0.3f * float(s.peduncle - s.snout));
-    roi = cv::Rect(s.snout, 0, std::max(1, x1 - s.snout), s.body.rows);
-    cv::distanceTransform(s.body, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  }
-  // Calls f(r, candidates) for each radius r, with the box of the pixels at
-  // least margin * r inside the body, until no disc fits.
-  template <class F>
-  void each_radius(float smallest, float margin, F&& f) const {
-    for (float r = std::max(1.5f, smallest * length); r < 0.05f * length; r *= 1.25f) {
-      const cv::Rect candidates = cv::boundingRect(inside(roi) >= margin * r) + cv::Point(roi.x, 0);
-      if (candidates.empty()) break;  // a larger disc fits nowhere either
-      f(r, candidates);
-    }
-  }
-  // The best of `score(x, y)` (candidates' coordinates) over the pixels at
-  // least margin * r inside the body, if better than `best`'s.
-  template <class Score>
-  void keep_best(const cv::Rect& candidates, float r, float margin, Score score, std::optional<EyeFound>& best) const {
-    float best_score = best ? best->score : kEyeContrast;
-    for (int y = 0; y < candidates.height; ++y)
-      for (int x = 0; x < candidates.width; ++x) {
-        const int px = x + candidates.x, py = y + candidates.y;
-        if (inside(py, px) < margin * r) continue;
-        const float v = score(x, y);
-        if (v > best_score) best_score = v, best = EyeFound{{float(px) + 0.5f, float(py) + 0.5f}, r, v};
-      }
-  }
-};
-
-// A disc of `radius` as a filter kernel: each pixel's share of it (4 x 4
-// samples a pixel), so that a disc's mean changes smoothly with its radius.
-// (Whole pixels in or out rounded a small radius to the next pixel: the
-// barramundi's pupil was found 0.63 times its size in the photograph with a
-// wider margin, where its pupil is 3.75 pixels in the working image.)
-cv::Mat1f disc_kernel(float radius) {
-  const int half = int(std::ceil(radius)), k = 2 * half + 1;
-  cv::Mat1f kernel(k, k, 0.0f);
-  for (int y = 0; y < k; ++y)
-    for (int x = 0; x < k; ++x) {
-      int in = 0;
-      for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 4; ++i) {
-          const float dx = float(x - half) + (float(i) + 0.5f) / 4 - 0.5f,
-                      dy = float(y - half) + (float(j) + 0.5f) / 4 - 0.5f;
-          in += dx * dx + dy * dy <= radius * radius;
-        }
-      kernel(y, x) = float(in) / 16;
-    }
-  return kernel;
-}
-
-// The sums of `kernel` over `image` about each pixel of `box` (filter2D
-// reads the image around a sub-rectangle, so the sums are those of the whole).
-cv::Mat filtered(const cv::Mat& image, const cv::Rect& box, const cv::Mat1f& kernel, int border) {
-  cv::Mat out;
-  cv::filter2D(image(box), out, CV_32F, kernel, {-1, -1}, 0, border);
-  return out;
-}
-
-std::optional<EyeFound> eye_on_the_flank(const cv::Mat1f& lum, const EyeArea& area) {
-  std::optional<EyeFound> best;
-  area.each_radius(0.005f, 2.2f, [&](float r, const cv::Rect& candidates) {
-    // The discs' means, over the body alone: the whole surround is on it.
-    auto disc_mean = [&](float radius) {
-      cv::Mat1f kernel = disc_kernel(radius);
-      kernel /= cv::sum(kernel)[0];
-      return cv::Mat1f(filtered(lum, candidates, kernel, cv::BORDER_REPLICATE));
-    };
-    const cv::Mat1f d = disc_mean(r), a = disc_mean(2 * r);
-    area.keep_best(
-        candidates, r, 2.2f,
-        [&](int x, int y) {
-          const float ring = (4 * a(y, x) - d(y, x)) / 3;  // the surround's mean from the two discs: (4 A - D) / 3
-          return (ring - d(y, x)) / (ring + 0.02f);
-        },
-        best);
-  });
-  return best;
-}
-
-std::optional<EyeFound> eye_near_the_outline(const cv::Mat1f& lum, const Silhouette& s, const EyeArea& area) {
-  cv::Mat1f on_body;
-  s.body.convertTo(on_body, CV_32F);
-  on_body = cv::min(on_body, 1.0f);
-  cv::Mat2f lum_and_body;
-  cv::merge(std::vector<cv::Mat>{lum.mul(on_body), on_body}, lum_and_body);
-  std::optional<EyeFound> best;
-  area.each_radius(0.0025f, kEyeMargin, [&](float r, const cv::Rect& candidates) {
-    // The disc's lightness (wholly on the body), and the lightness on the
-    // body and the body's pixels over the disc of twice its radius, in one pass.
-    const cv::Mat1f small = disc_kernel(r), large = disc_kernel(2 * r);
-    const float disc_area = float(cv::sum(small)[0]), wide_area = float(cv::sum(large)[0]);
-    const cv::Mat1f d = filtered(lum, candidates, small, cv::BORDER_CONSTANT);
-    const cv::Mat2f wide = filtered(lum_and_body, candidates, large, cv::BORDER_CONSTANT);
-    area.keep_best(
-        candidates, r, kEyeMargin,
-        [&](int x, int y) {
-          const cv::Vec2f around = wide(y, x);
-          const float ring_n = around[1] - disc_area;
-          if (ring_n < kRingOnBody * (wide_area - disc_area)) return -1.0f;
-          const float disc = d(y, x) / disc_area, ring = (around[0] - d(y, x)) / ring_n;
-          return (ring - disc) / (ring + 0.02f);
-        },
-        best);
-  });
-  return best;
-}
-
-std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s) {
-  const EyeArea area(s);
-  std::optional<EyeFound> eye = eye_on_the_flank(lum, area);
-  if (eye && eye->score >= kEyeClear) return eye;
-  std::optional<EyeFound> near = eye_near_the_outline(lum, s, area);
-  return near && (!eye || near->score > eye->score) ? near : eye;
 }
 
 // The angle (degrees, counter-clockwise as seen in the working image) of the
@@ -433,8 +292,8 @@ WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, 
     Canonical other = facing_the_other_way(w, view, photo.name);
     // Beside a clear eye here, only a clear one there could turn the fish.
     const cv::Mat1f there_lum = canonical_lightness(w.image, other.frame);
-    std::optional<EyeFound> there = w.eye && w.eye->score >= kEyeClear ? eye_on_the_flank(there_lum, EyeArea(other.s))
-                                                                       : find_eye(there_lum, other.s);
+    std::optional<EyeFound> there =
+        w.eye && w.eye->score >= kEyeClear ? eye_on_the_flank(there_lum, other.s) : find_eye(there_lum, other.s);
     if (there && (!w.eye || there->score > kEyeFacingRatio * w.eye->score))
       w.canonical = std::move(other), w.eye = there;
   }
@@ -465,6 +324,52 @@ void place_photo_fish(FishModel& model, const PlanSpace& space, cv::Size size, f
     const Vec2f c = space.to_canonical({p.x / metres + 0.5f, p.y / metres, 0});
     mesh.uvs.push_back({c.x / float(size.width), c.y / float(size.height)});
   }
+}
+
+// The flukes painted with the top photograph: its texels about them, at the
+// side's density, put below the side's in one texture, and the flukes' uvs
+// there (the rest's rescaled to the side's part).
+void paint_flukes_from_top(PhotoFish& out, const PhotoImage& top, const WorkSilhouette& t, const TopSpace& ts,
+                           double texels_per_plan, float metres) {
+  const double k = std::min(1 / t.scale, texels_per_plan * ts.plan_per_px);
+  const PhotoTexture from_top = make_texture(top, t.scale, t.canonical.frame, t.canonical.s.fish, k);
+  Mesh& mesh = out.model.mesh;
+  const std::vector<std::uint32_t> flukes = part_vertices(mesh, "flukes");
+  auto texel = [&](std::uint32_t v) {
+    const Vec3f p = mesh.positions[v];
+    const Vec2f c = ts.to_top(p.x / metres + 0.5f, p.z / metres);
+    return Vec2f{float(c.x * k), float(c.y * k)};
+  };
+  float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+  for (std::uint32_t v : flukes) {
+    const Vec2f c = texel(v);
+    x0 = std::min(x0, c.x), y0 = std::min(y0, c.y), x1 = std::max(x1, c.x), y1 = std::max(y1, c.y);
+  }
+  const int cx = std::clamp(int(x0) - 2, 0, from_top.width - 1), cy = std::clamp(int(y0) - 2, 0, from_top.height - 1);
+  const int cw = std::clamp(int(x1) + 3, cx + 1, from_top.width) - cx,
+            ch = std::clamp(int(y1) + 3, cy + 1, from_top.height) - cy;
+  const PhotoTexture& side = out.texture;
+  PhotoTexture atlas{std::max(side.width, cw), side.height + ch, {}, {}};
+  atlas.rgb.resize(std::size_t(atlas.width) * std::size_t(atlas.height));
+  atlas.alpha.assign(atlas.rgb.size(), 0.0f);
+  auto put = [&](const PhotoTexture& from, int fx, int fy, int w, int h, int at) {
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < atlas.width; ++x) {  // past the part's width, its edge's colour
+        const std::size_t i = std::size_t(fy + y) * std::size_t(from.width) + std::size_t(fx + std::min(x, w - 1)),
+                          j = std::size_t(at + y) * std::size_t(atlas.width) + std::size_t(x);
+        atlas.rgb[j] = from.rgb[i], atlas.alpha[j] = x < w ? from.alpha[i] : 0;
+      }
+  };
+  put(side, 0, 0, side.width, side.height, 0);
+  put(from_top, cx, cy, cw, ch, side.height);
+  const float su = float(side.width) / float(atlas.width), sv = float(side.height) / float(atlas.height);
+  for (Vec2f& uv : mesh.uvs) uv = {uv.x * su, uv.y * sv};
+  for (std::uint32_t v : flukes) {
+    const Vec2f c = texel(v);
+    mesh.uvs[v] = {(c.x - float(cx)) / float(atlas.width),
+                   (c.y - float(cy) + float(side.height)) / float(atlas.height)};
+  }
+  out.texture = std::move(atlas);
 }
 
 // Every fin's axis, in fish space: the added ones' vertices, the
@@ -521,7 +426,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
     throw std::runtime_error(side.name + ": the body's width must be 0.05 to 3 times its depth");
   PhotoFish out;
   const WorkSilhouette w = work_silhouette(side, mask, View::side, o.head, o.drop_shadow, out.warnings);
-  const Silhouette& s = w.canonical.s;
+  const Silhouette s = o.flukes ? flukes_seen_edge_on(w.canonical.s) : w.canonical.s;
   std::optional<WorkSilhouette> t;
   if (top) {
     t = work_silhouette(*top, nullptr, View::top, HeadSide::found, o.drop_shadow, out.warnings);
@@ -540,7 +445,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   const PlanSpace space = plan_space(s);
   const BodyShape shape = o.shape == BodyShape::found ? shape_of(s) : o.shape;
   const float width = o.width ? *o.width : default_width(shape);
-  const BodyPlan plan = body_plan(s, space, width, shape, t ? &t->canonical.s : nullptr);
+  const BodyPlan plan = body_plan(s, space, width, shape, o.flukes, t ? &t->canonical.s : nullptr);
 
   // The texture, at most max_texture texels along the fish and no finer than the photograph.
   const double k = std::min(1 / w.scale, double(std::max(16, o.max_texture)) / double(space.length));
@@ -554,17 +459,22 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   const EyePlace eye = place_eye(w.canonical, w.eye, o, w.scale);
   add_eyes(model.mesh, plan, space, eye);
   std::vector<NamedFinPart> fins;
-  add_photo_fins(model, s, space, plan, fins, out.report);
+  add_photo_fins(model, s, space, plan, o.flukes, fins, out.report);
+  const TopSpace ts = t ? top_space(t->canonical.s, s, space) : TopSpace{};
+  const float flukes_fork =
+      o.flukes ? add_flukes(model, plan, t ? &t->canonical.s : nullptr, ts, fins_colour, out.report) : 0.0f;
+  const bool flukes_from_top = o.flukes && !out.report.fins.back().added;
   if (o.add_pectorals) {
     add_pectorals(model, plan, shape, pectoral_colour(out.texture, plan, shape, space, float(k)));
     out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_left", 0, true});
     out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_right", 0, true});
   }
 
-  // The length the photograph's fork gives.
-  const float fork = s.fork + 1 - float(s.snout);
+  // The length the photograph's fork gives (or the flukes' notch).
+  const float fork = o.flukes ? flukes_fork * space.length : s.fork + 1 - float(s.snout);
   const float metres = o.length * space.length / fork;
   place_photo_fish(model, space, w.canonical.frame.size, metres);
+  if (flukes_from_top) paint_flukes_from_top(out, *top, *t, ts, k * space.length, metres);
   rig_fins(model, fins, side.name, out.warnings);
   paint(model.materials, out.texture);
   validate_mesh(model.mesh);

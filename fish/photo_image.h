@@ -1,6 +1,6 @@
 // OpenCV's side of the photo fish (fish/photo.h): the conversions and the
-// mask operations that photo_cutout.cpp and photo_fish.cpp share. Private to
-// those two files: nothing else in finray includes OpenCV.
+// mask operations its sources share. Private to fish/photo_*.cpp: nothing
+// else in finray includes OpenCV.
 #pragma once
 
 #include <opencv2/imgproc.hpp>

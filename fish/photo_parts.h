@@ -31,30 +31,58 @@ struct PlanSpace {
   Vec2f to_canonical(Vec3f p) const { return {snout + p.x * length, axis - p.y * length}; }
 };
 
+// The top view laid over the side's body plan as width_from_top lays it:
+// its snout to its peduncle over the side's, about its centre line at the
+// peduncle; rows down the picture are the fish's left (+z), as a fish
+// facing left is seen from above.
+struct TopSpace {
+  float snout = 0, axis = 0, plan_per_px = 1;
+  Vec2f to_plan(float x, float y) const { return {(x - snout) * plan_per_px, (y - axis) * plan_per_px}; }  // x, z
+  Vec2f to_top(float x, float z) const { return {snout + x / plan_per_px, axis + z / plan_per_px}; }
+};
+TopSpace top_space(const Silhouette& top, const Silhouette& side, const PlanSpace& space);
+// The body's half-width along it, from a top-view photograph: the top
+// view's body half extent column by column, laid over the side's plan (the
+// top view has its own scale, and its caudal fin, edge-on, shows as a line
+// or not at all).
+std::function<float(float)> width_from_top(const Silhouette& top, const TopSpace& ts);
+
 // How alike two silhouettes' profiles run from snout to tail: the
 // correlation of their half-depths at 64 stations.
 float profile_agreement(const Silhouette& a, const Silhouette& b);
 // How much deeper (or, from above, wider) the silhouette's front quarter is
 // than its back quarter, snout to tail, by their columns' mean extents.
 float front_over_back(const Silhouette& s);
-// The body's half-width along it, from a top-view photograph: the top
-// view's body half extent column by column, its snout to its peduncle laid
-// over the side view's (the top view has its own scale, and its caudal fin,
-// edge-on, shows as a line or not at all).
-std::function<float(float)> width_from_top(const Silhouette& top, const Silhouette& side, float side_length);
 // The canonical frame's body-plan space for silhouette `s`: from its snout,
 // its length, about the body's centre line.
 PlanSpace plan_space(const Silhouette& s);
 // The body plan of silhouette `s`: its depth column by column, its width
 // `width` times its depth at the deepest (`shape` says how the width runs
-// along the body), or the top view's when there is one.
-BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, BodyShape shape, const Silhouette* top);
+// along the body, narrower to the tail stock above `flukes`), or the top
+// view's when there is one.
+BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, BodyShape shape, bool flukes,
+                   const Silhouette* top);
 // The body shape a silhouette's proportions say (for the defaults).
 BodyShape shape_of(const Silhouette& s);
 
-// The photograph's fins, each a sheet (pelvic fins a pair), and the fringes one part.
-void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& space, const BodyPlan& plan,
+// The photograph's fins, each a sheet (pelvic fins a pair), and the fringes
+// one part; the caudal fin left out where the tail is flukes (add_flukes).
+void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& space, const BodyPlan& plan, bool flukes,
                     std::vector<NamedFinPart>& fins, PhotoReport& report);
+
+// A side view of a fish with flukes, which show edge-on: a thin part
+// behind the narrowest column shorter than half the flukes' reach is the
+// tail stock's end (the procedural dolphin's keel), given back to the body;
+// a longer one is the flukes' edge, no fin (add_photo_fins leaves it out).
+Silhouette flukes_seen_edge_on(const Silhouette& side);
+
+// A cetacean's flukes, horizontal, rooted at the body's peduncle: the top
+// view's caudal fin (`top`, laid over the plan by `ts`; painted with the
+// top photograph), or where there is none the procedural dolphin's flukes
+// scaled to the body, in `colour`. Adds the part "flukes" and its report;
+// returns the fork's x in the plan (the notch between the flukes).
+float add_flukes(FishModel& model, const BodyPlan& plan, const Silhouette* top, const TopSpace& ts, Vec3f colour,
+                 PhotoReport& report);
 
 // The pectoral fins a side photograph rarely shows on its outline: a
 // rounded pair behind the gill cover, low on the flank (a tuna's and a

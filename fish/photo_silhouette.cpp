@@ -480,6 +480,16 @@ Silhouette split_silhouette(const cv::Mat1b& fish, View view) {
   return s;
 }
 
+void tail_into_body(Silhouette& s) {
+  s.body = s.body.clone();
+  for (auto f = s.fins.begin(); f != s.fins.end();)
+    if (f->kind == FinKind::caudal) s.body.setTo(1, f->mask), f = s.fins.erase(f);
+    else ++f;
+  s.peduncle = s.tail;
+  body_profile(s);
+  s.fork = float(s.tail);
+}
+
 bool head_on_right(const cv::Mat1b& fish) {
   const cv::Mat1b body = opened_body(fish);
   const cv::Mat1b thin = fish & ~body;

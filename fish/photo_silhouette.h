@@ -82,6 +82,10 @@ enum class View { side, top };
 // The silhouette of a fish facing left, split.
 Silhouette split_silhouette(const cv::Mat1b& fish, View view);
 
+// The caudal fin given back to the body, which then runs to the tail (a
+// cetacean's tail stock seen from the side, its flukes edge-on).
+void tail_into_body(Silhouette& s);
+
 // The run of `mask` in column x through row `row` (or the nearest set row
 // within `cap`), clipped to [row - cap, row + cap]; {0, -1} where there is none.
 std::pair<int, int> run_through(const cv::Mat1b& mask, int x, float row, float cap);

@@ -26,6 +26,11 @@ FishModel make_porcupinefish(const SpeciesParams& params = {});   // porcupinefi
 FishModel make_flounder(const SpeciesParams& params = {});        // olive flounder (hirame): dorsoventral, lying flat
 FishModel make_dolphin(const SpeciesParams& params = {});         // bottlenose dolphin: dorsoventral, flukes
 
+// The dolphin's flukes, in its body plan (its length 1, its body to
+// kDolphinPeduncle): what a photo fish with flukes and no top view gets.
+inline constexpr float kDolphinPeduncle = 0.88f;
+TailShape dolphin_flukes();
+
 struct Species {
   const SpeciesName& names;
   FishModel (*make)(const SpeciesParams&);

@@ -200,6 +200,8 @@ CLI::App* add_photo(CLI::App& cli, Args& a) {
                 "Add no pectoral fins (by default a pair is added: a side view rarely shows them on its outline)");
   cmd->add_flag("--drop-shadow", o.drop_shadow,
                 "The background has a soft shadow of the fish on it (a catalogue photograph's): cut it away");
+  cmd->add_flag("--flukes", o.flukes,
+                "The tail is a pair of horizontal flukes (a dolphin's, a whale's): from the top view where given");
   return cmd;
 }
 

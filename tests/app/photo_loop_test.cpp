@@ -121,11 +121,12 @@ float iou(const Shot& a, const Shot& b) {
   return float(inter / uni);
 }
 
-// The shot without the pectoral fins: a side view does not show how far
-// they spread, so the photo fish's are a guess (PhotoOptions::add_pectorals).
+// The shot without the pectoral fins (a dolphin's flippers): a side view
+// does not show how far they spread, so the photo fish's are a guess
+// (PhotoOptions::add_pectorals).
 Shot without_pectorals(Shot s) {
   for (std::size_t i = 0; i < s.part.size(); ++i)
-    if (s.part[i].rfind("pectoral", 0) == 0) s.alpha[i] = 0;
+    if (s.part[i].rfind("pectoral", 0) == 0 || s.part[i].rfind("flipper", 0) == 0) s.alpha[i] = 0;
   return s;
 }
 
@@ -169,19 +170,19 @@ float body_extent(const Shot& s) {
 }
 
 // Snout to fork, m, as a ruler on the picture reads it: to the most forward
-// point of the caudal fin's trailing edge between its lobes' tips, or to
-// the tip where the tail has no notch.
-float fork_length(const Shot& s) {
+// point of the caudal fin's (`tail`'s) trailing edge between its lobes'
+// tips, or to the tip where the tail has no notch.
+float fork_length(const Shot& s, const std::string& tail = "caudal_fin") {
   std::vector<int> edge(std::size_t(s.height), -1);  // per row, the caudal's last column
   int first = s.width;
   for (int y = 0; y < s.height; ++y)
     for (int x = 0; x < s.width; ++x) {
       const std::size_t i = std::size_t(y) * std::size_t(s.width) + std::size_t(x);
       if (s.alpha[i] > 0.5f) first = std::min(first, x);
-      if (s.alpha[i] > 0.5f && s.part[i] == "caudal_fin") edge[std::size_t(y)] = x;
+      if (s.alpha[i] > 0.5f && s.part[i] == tail) edge[std::size_t(y)] = x;
     }
   if (std::all_of(edge.begin(), edge.end(), [](int e) { return e < 0; }))
-    throw std::runtime_error("fork_length: no caudal fin in the picture");
+    throw std::runtime_error("fork_length: no " + tail + " in the picture");
   int top = 0, bottom = s.height - 1;
   while (edge[std::size_t(top)] < 0) ++top;
   while (edge[std::size_t(bottom)] < 0) --bottom;
@@ -416,6 +417,59 @@ TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
   EXPECT_GE(top_iou, 0.97f);
   EXPECT_GE(edge_iou, 0.9f);
   EXPECT_LT(colour, 5);
+}
+
+// The area of a part seen in the shot, m².
+float part_area(const Shot& s, const std::string& part) {
+  double a = 0;
+  for (std::size_t i = 0; i < s.part.size(); ++i)
+    if (s.part[i] == part) a += s.alpha[i];
+  return float(a) * s.metres_per_pixel * s.metres_per_pixel;
+}
+
+// A dolphin's flukes are horizontal: from the side they are edge-on, and
+// what its side view shows behind the narrowest column is its tail stock's
+// keel. Built with `flukes`, the rebuilt dolphin's flukes are its top
+// view's, or without one the procedural dolphin's shape (so their area
+// from above is checked with the top view only). Its length, snout to the
+// flukes' notch, is read off the top view as a ruler would.
+TEST(PhotoLoop, ADolphinsFlukesAreHorizontalAndItsTopViewsWhereGiven) {
+  const fs::path dir = loop_dir();
+  FishDesc original;
+  original.species = "dolphin";
+  const float mpp = 1.0f / 1000;
+  const Shot side = shoot(original, View::side, mpp), top = shoot(original, View::top, mpp);
+  const fs::path photo = dir / "dolphin_side.png", top_photo = dir / "dolphin_top.png";
+  render::write_texture_png(photo, photograph(side));
+  render::write_texture_png(top_photo, photograph(top));
+  FishDesc rebuilt;
+  rebuilt.photo = PhotoDesc{.image = photo};
+  rebuilt.photo->options.flukes = true;
+  rebuilt.photo->options.length = fork_length(top, "flukes");
+  rebuilt.photo->options.width = body_extent(top) / body_extent(side);
+  const Shot side2 = shoot(rebuilt, View::side, mpp), top2 = shoot(rebuilt, View::top, mpp);
+  FishDesc from_two = rebuilt;
+  from_two.photo->top = top_photo;
+  const Shot top3 = shoot(from_two, View::top, mpp);
+  if (std::getenv("FINRAY_LOOP_KEEP")) {
+    render::write_texture_png(dir / "dolphin_side_rebuilt.png", photograph(side2));
+    render::write_texture_png(dir / "dolphin_top_rebuilt.png", photograph(top2));
+    render::write_texture_png(dir / "dolphin_top_rebuilt_from_two.png", photograph(top3));
+  }
+  const float side_iou = iou(side, side2), top_iou = iou(without_pectorals(top), without_pectorals(top3)),
+              top_iou_width = iou(without_pectorals(top), without_pectorals(top2));
+  const double colour = mean_body_delta_e(side, side2);
+  const float flukes = part_area(top, "flukes"), flukes_from_top = part_area(top3, "flukes");
+  std::printf(
+      "dolphin side IoU %.3f  top IoU %.3f (width only %.3f)  body colour dE2000 %.2f  flukes %.1f -> %.1f cm2\n",
+      side_iou, top_iou, top_iou_width, colour, 1e4 * flukes, 1e4 * flukes_from_top);
+  EXPECT_GE(side_iou, 0.97f);  // 0.95 with the keel a caudal fin and the fork at the tail's end
+  EXPECT_GE(top_iou, 0.9f);    // 0.80 without flukes (width only, 0.79)
+  EXPECT_GE(top_iou_width, 0.9f);
+  EXPECT_LT(colour, 5);
+  EXPECT_NEAR(flukes_from_top, flukes, 0.15f * flukes);
+  expect_fins_match(side, side2);  // the dorsal fin (a side view shows no flukes nor flippers)
+  EXPECT_EQ(part_area(side2, "caudal_fin"), 0);
 }
 
 // The barramundi's photograph (scenes/photo, the shared model's texture)

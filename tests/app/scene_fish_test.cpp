@@ -206,17 +206,19 @@ TEST(SceneFish, ARigThatCannotBeMadeIsAnErrorAtItsSection) {
 // the pectorals left out; none said, the defaults.
 TEST(SceneFish, PhotoKeysReachTheOptions) {
   const std::string image = std::string(FINRAY_SOURCE_DIR) + "/scenes/photo/barramundi_side.jpg";
-  const Scene said = parse_scene(
-      R"({"fish": {"photo": {"image": ")" + image + R"(", "length": 0.4, "drop_shadow": true, "pectorals": false}}})",
-      "x/shot.json");
+  const Scene said = parse_scene(R"({"fish": {"photo": {"image": ")" + image +
+                                     R"(", "length": 0.4, "drop_shadow": true, "pectorals": false, "flukes": true}}})",
+                                 "x/shot.json");
   ASSERT_TRUE(said.fish.photo);
   EXPECT_TRUE(said.fish.photo->options.drop_shadow);
   EXPECT_FALSE(said.fish.photo->options.add_pectorals);
+  EXPECT_TRUE(said.fish.photo->options.flukes);
   const Scene plain =
       parse_scene(R"({"fish": {"photo": {"image": ")" + image + R"(", "length": 0.4}}})", "x/shot.json");
   ASSERT_TRUE(plain.fish.photo);
   EXPECT_FALSE(plain.fish.photo->options.drop_shadow);
   EXPECT_TRUE(plain.fish.photo->options.add_pectorals);
+  EXPECT_FALSE(plain.fish.photo->options.flukes);
 }
 
 }  // namespace

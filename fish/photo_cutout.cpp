@@ -22,6 +22,16 @@ constexpr int kBorderSamples = 20000;
 // (hysteresis, as Canny's edges: a pale belly on a white table stays whole).
 constexpr float kSeedNoise = 8, kSeedContrast = 0.10f;
 constexpr float kGrowNoise = 4, kGrowContrast = 0.045f;
+// The background's channels into the fish (close_channels): narrower than
+// a disc of this radius, reaching further than this from the background
+// it passes, pixels.
+constexpr int kChannelRadius = 2;
+constexpr float kChannelDepth = 6;
+// The outline's bites (fill_bites): bridged by a disc of this share of the
+// fish's length, the fish where it differs from the background by this many
+// times its noise (and this share of white) and is nearer the fish's colour,
+// in parts of this share of the fish's area at least.
+constexpr float kBiteReach = 0.01f, kBiteNoise = 3, kBiteContrast = 0.015f, kBiteArea = 0.0005f;
 // A second object this large against the largest is a second fish.
 constexpr float kSecondFish = 0.25f;
 constexpr int kMinFishPixels = 100;  // the fish's length, at least
@@ -207,6 +217,89 @@ void drop_soft_shadow(const cv::Mat3f& img, const cv::Mat3f& background, float n
 }
 
 // The fish against a background estimated from the border.
+// Where the fish's colours come within the thresholds of the background's
+// (a lilac throat and a bright gill line on a grey gradient), the
+// background reaches into it by channels a few pixels wide, and through
+// them cuts whole regions of the fish away. A channel is background that a
+// disc of kChannelRadius cannot pass. The background the disc passes from
+// the image's border is the background; what it passes only inside the
+// fish, and every channel that leads there or runs more than kChannelDepth
+// from the background, is the fish (a notch of the outline, between a
+// tuna's finlets, ends within that).
+void close_channels(cv::Mat1b& fish) {
+  const cv::Mat1b background = 1 - fish;
+  cv::Mat1b open;
+  cv::morphologyEx(background, open, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * kChannelRadius + 1, 2 * kChannelRadius + 1}));
+  const cv::Mat1b channels = background & (1 - open);
+  if (cv::countNonZero(channels) == 0) return;
+  // The open background's parts that reach the border, and those enclosed by the fish and its channels.
+  const Components parts = components(open);
+  std::vector<std::uint8_t> outer(parts.area.size(), 0);
+  for (int y = 0; y < fish.rows; ++y)
+    for (int x = 0; x < fish.cols; ++x)
+      if (y == 0 || x == 0 || y == fish.rows - 1 || x == fish.cols - 1) outer[std::size_t(parts.labels(y, x))] = 1;
+  cv::Mat1b outside(fish.size()), inside(fish.size());
+  for (int i = 0; i < int(fish.total()); ++i) {
+    const int k = parts.labels(i);
+    outside(i) = k > 0 && outer[std::size_t(k)], inside(i) = k > 0 && !outer[std::size_t(k)];
+  }
+  cv::Mat1f from_outside;
+  cv::distanceTransform(1 - outside, from_outside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  cv::dilate(inside, inside, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  const Components c = components(channels);
+  std::vector<std::uint8_t> in_fish(c.area.size(), 0);
+  for (int i = 0; i < int(fish.total()); ++i)
+    if (const int k = c.labels(i); k > 0 && (inside(i) || from_outside(i) > kChannelDepth)) in_fish[std::size_t(k)] = 1;
+  for (int i = 0; i < int(fish.total()); ++i)
+    if (in_fish[std::size_t(c.labels(i))] || (inside(i) && background(i) && !channels(i))) fish(i) = 1;
+}
+
+// Where the fish's edge comes within the thresholds of the background (the
+// lilac throat on a grey gradient), the outline's rule bites into it: the
+// closing of the fish by a disc of kBiteReach of its length bridges the
+// bite. A pixel there is the fish's colour where it differs from the
+// background by more than `noise` (and kBiteContrast) and is nearer the
+// fish's own colour about it (the fish's pixels' mean, weighed by a Gaussian
+// of the disc's radius) than the background's; a bridged part most of whose
+// pixels are is a bite, and they are the fish. A notch of the outline, or
+// the soft edge of a dark fin on white, is nearer the background; the soft
+// edge where a dark fin meets the body on a dark background is a part too
+// small (kBiteArea).
+void fill_bites(const cv::Mat3f& img, const cv::Mat1f& d, float noise, cv::Mat1b& fish) {
+  const cv::Mat1b whole = largest_component(fish);
+  const cv::Rect box = cv::boundingRect(whole);
+  const int r = std::max(1, int(kBiteReach * float(std::max(box.width, box.height))));
+  const float least_part = kBiteArea * float(cv::countNonZero(whole));
+  cv::Mat1b closed;
+  cv::morphologyEx(fish, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1}));
+  const cv::Mat1b gap = closed & (1 - fish);
+  if (cv::countNonZero(gap) == 0) return;
+  cv::Mat1f weight;
+  fish.convertTo(weight, CV_32F);
+  cv::Mat3f colour;
+  cv::merge(std::vector<cv::Mat>{weight, weight, weight}, colour);
+  colour = img.mul(colour);
+  const double sigma = std::max(2, r);
+  cv::GaussianBlur(colour, colour, cv::Size(0, 0), sigma);
+  cv::GaussianBlur(weight, weight, cv::Size(0, 0), sigma);
+  const float least = std::max(noise, kBiteContrast);
+  cv::Mat1b fishlike(fish.size(), 0);
+  for (int y = 0; y < fish.rows; ++y)
+    for (int x = 0; x < fish.cols; ++x)
+      fishlike(y, x) = gap(y, x) && d(y, x) > least && weight(y, x) > 0 &&
+                       distance(colour_at(img, x, y), colour_at(colour, x, y) / weight(y, x)) < d(y, x);
+  // A bridged part is a bite where most of it is the fish's, and it is no
+  // corner's soft edge (where a fin meets the body) but a part of some size.
+  const Components parts = components(gap);
+  std::vector<int> like(parts.area.size(), 0);
+  for (int i = 0; i < int(fish.total()); ++i) like[std::size_t(parts.labels(i))] += fishlike(i);
+  for (int i = 0; i < int(fish.total()); ++i) {
+    const auto k = std::size_t(parts.labels(i));
+    if (fishlike(i) && 2 * like[k] > parts.area[k] && float(parts.area[k]) >= least_part) fish(i) = 1;
+  }
+}
+
 cv::Mat1b against_background(const cv::Mat3f& linear, bool drop_shadow, Cutout& out) {
   cv::Mat3f img;  // in sRGB's encoding, where differences read as they look
   cv::pow(cv::max(linear, 0.0), 1 / 2.2, img);
@@ -248,6 +341,8 @@ cv::Mat1b against_background(const cv::Mat3f& linear, bool drop_shadow, Cutout& 
   const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
   cv::morphologyEx(fish, fish, cv::MORPH_OPEN, disc);
   cv::morphologyEx(fish, fish, cv::MORPH_CLOSE, disc);
+  close_channels(fish);
+  fill_bites(img, d, kBiteNoise * bg.noise, fish);
   return fish;
 }
 

@@ -26,6 +26,32 @@ inline void put_on_dark_gradient(fish::PhotoImage& photo, const fish::Cutout& cu
     }
 }
 
+// `photo` with `margin` pixels more of its background colour `fill` on each side.
+inline fish::PhotoImage with_margin(const fish::PhotoImage& photo, int margin, Vec3f fill = {1, 1, 1}) {
+  fish::PhotoImage out{photo.width + 2 * margin, photo.height + 2 * margin, {}, {}, photo.name};
+  out.rgb.assign(std::size_t(out.width) * std::size_t(out.height), fill);
+  for (int y = 0; y < photo.height; ++y)
+    for (int x = 0; x < photo.width; ++x)
+      out.rgb[std::size_t(y + margin) * std::size_t(out.width) + std::size_t(x + margin)] =
+          photo.rgb[std::size_t(y) * std::size_t(photo.width) + std::size_t(x)];
+  return out;
+}
+
+// `photo` with its background replaced by a mid-grey gradient, 90 to 200
+// of 255 in sRGB from left to right, with noise of 3 (seeded): the grey a
+// barramundi's lilac throat and bright gill line come near in places.
+inline void put_on_grey_gradient(fish::PhotoImage& photo, const fish::Cutout& cut) {
+  std::mt19937 rng(11);
+  std::normal_distribution<float> noise(0, 3.0f / 255);
+  for (int y = 0; y < photo.height; ++y)
+    for (int x = 0; x < photo.width; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(photo.width) + std::size_t(x);
+      if (cut.mask[i]) continue;
+      const float grey = (90 + 110 * float(x) / float(photo.width)) / 255;
+      for (int k = 0; k < 3; ++k) photo.rgb[i][k] = std::pow(std::clamp(grey + noise(rng), 0.0f, 1.0f), 2.2f);
+    }
+}
+
 // `photo` with a catalogue photograph's soft drop shadow on its background:
 // the fish's mask `cut` moved by (dx, dy) pixels, blurred (three box blurs of
 // radius `blur`, about a Gaussian of 1.4 blur), darkening the background by

@@ -261,5 +261,25 @@ TEST(PhotoFish, TheBarramundiPhotographAndTheSameOnADarkNoisyGradient) {
   EXPECT_EQ(on_dark.report.fins.size(), white.report.fins.size());
 }
 
+// On a grey gradient the barramundi's throat and gill line come within the
+// cut-out's thresholds of the grey in places: the background used to reach
+// into the fish by channels along them and bite the throat away, and the
+// fins came out wrong (a pelvic fin 8 times its size). The same fins as on
+// white, each within 15 %.
+TEST(PhotoFish, TheBarramundiOnAGreyGradientTheColoursOfItsThroatComeNearIsCutOutWhole) {
+  const std::filesystem::path jpg = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
+  PhotoImage photo = testing::with_margin(app::read_photo(jpg), 300);
+  const PhotoFish white = make_photo_fish(photo, {.length = 0.6f});
+  testing::put_on_grey_gradient(photo, cut_out(photo));
+  const PhotoFish on_grey = make_photo_fish(photo, {.length = 0.6f});
+  ASSERT_EQ(on_grey.report.fins.size(), white.report.fins.size());
+  for (std::size_t i = 0; i < white.report.fins.size(); ++i) {
+    const PhotoFin &a = white.report.fins[i], &b = on_grey.report.fins[i];
+    SCOPED_TRACE(a.part);
+    EXPECT_EQ(b.part, a.part);
+    EXPECT_NEAR(b.area, a.area, 0.15f * a.area);
+  }
+}
+
 }  // namespace
 }  // namespace finray::fish

@@ -50,6 +50,24 @@ TailShape dolphin_flukes() {
           .horizontal = true};
 }
 
+// Flippers: low on the flank, swept back and down.
+PairedFinShape dolphin_flippers() {
+  return {.xa = 0.2f,
+          .ya = -0.035f,
+          .xb = 0.235f,
+          .yb = -0.05f,
+          .open_deg = 35,
+          .lift = -0.35f,
+          .outline =
+              [](float chord) {
+                return std::vector<Vec2f>{{0, 0},          {0.0f, 0.05f},  {0.02f, 0.1f}, {0.04f, 0.125f},
+                                          {0.045f, 0.09f}, {chord, 0.03f}, {chord, 0}};
+              },
+          .tip = 3};
+}
+
+float dolphin_half_depth(float x) { return half_depth(x); }
+
 FishModel make_dolphin(const SpeciesParams& params) {
   check(params, "dolphin");
   SpeciesBuilder b(plan(), params, fish_materials(0.3f, 0.5f, 0.0f));
@@ -66,21 +84,7 @@ FishModel make_dolphin(const SpeciesParams& params) {
                         {{0.42f, 0}, {0.47f, 0.05f}, {0.53f, 0.1f}, {0.575f, 0.115f}, {0.55f, 0.06f}, {0.56f, 0}},
                         fin_res, fin_res / 2, fin_colour));
   b.add(make_tail(b.part("flukes", kFin), dolphin_flukes(), 2 * fin_res, fin_res / 2, fin_colour));
-  // Flippers: low on the flank, swept back and down.
-  const PairedFinShape flipper{.xa = 0.2f,
-                               .ya = -0.035f,
-                               .xb = 0.235f,
-                               .yb = -0.05f,
-                               .open_deg = 35,
-                               .lift = -0.35f,
-                               .outline =
-                                   [](float chord) {
-                                     return std::vector<Vec2f>{{0, 0},          {0.0f, 0.05f},   {0.02f, 0.1f},
-                                                               {0.04f, 0.125f}, {0.045f, 0.09f}, {chord, 0.03f},
-                                                               {chord, 0}};
-                                   },
-                               .tip = 3};
-  b.paired_fins("flipper", kFin, FinKind::pectoral, flipper, fin_res, fin_res / 2, fin_colour);
+  b.paired_fins("flipper", kFin, FinKind::pectoral, dolphin_flippers(), fin_res, fin_res / 2, fin_colour);
   return b.finish(kAxisLead);
 }
 

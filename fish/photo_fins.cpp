@@ -161,41 +161,51 @@ float add_flukes(FishModel& model, const BodyPlan& plan, const Silhouette* top, 
 
 namespace {
 
-// Where the added pectorals' bases run (from xa to xb, plan units) and how far
-// they reach (the body's half-depth at xa): behind the gill cover, low on the
-// flank, as a fusiform fish's are, a quarter of the way back; an elongate
-// fish's head is shorter (an eel's is an eighth of its length).
-struct PectoralPlace {
-  float xa, xb, ya, yb, span;
-};
-PectoralPlace pectoral_place(const BodyPlan& plan, BodyShape shape) {
+// A cetacean's flippers: the procedural dolphin's, its length and depth made this body's.
+PairedFinShape flippers(const BodyPlan& plan) {
+  PairedFinShape f = dolphin_flippers();
+  const float k = plan.peduncle / kDolphinPeduncle, q = plan.half_depth(f.xa * k) / dolphin_half_depth(f.xa);
+  f.xa *= k, f.xb *= k;
+  f.ya = plan.centre(f.xa) + f.ya * q, f.yb = plan.centre(f.xb) + f.yb * q;
+  f.outline = [base = f.outline, k, q](float chord) {
+    std::vector<Vec2f> points = base(chord / k);
+    for (Vec2f& p : points) p = {p.x * k, p.y * q};
+    return points;
+  };
+  return f;
+}
+
+// The added pectorals: behind the gill cover, low on the flank, as a
+// fusiform fish's are, a quarter of the way back, reaching the body's
+// half-depth there; an elongate fish's head is shorter (an eel's is an
+// eighth of its length); a cetacean's are its flippers.
+PairedFinShape pectorals(const BodyPlan& plan, BodyShape shape, bool flukes) {
+  if (flukes) return flippers(plan);
   const float xa = (shape == BodyShape::elongate ? 0.12f : 0.27f) * plan.peduncle, xb = xa + 0.025f * plan.peduncle,
-              h = plan.half_depth(xa);
-  return {xa, xb, plan.centre(xa) - 0.15f * h, plan.centre(xb) - 0.45f * plan.half_depth(xb), h};
+              span = plan.half_depth(xa);
+  return {.xa = xa,
+          .ya = plan.centre(xa) - 0.15f * span,
+          .xb = xb,
+          .yb = plan.centre(xb) - 0.45f * plan.half_depth(xb),
+          .open_deg = 25,
+          .lift = 0.05f,
+          .outline =
+              [span](float chord) {
+                return std::vector<Vec2f>{{0, 0},
+                                          {-0.1f * span, 0.35f * span},
+                                          {0, 0.8f * span},
+                                          {0.15f * span, span},
+                                          {0.35f * span, 0.85f * span},
+                                          {chord, 0.25f * span},
+                                          {chord, 0}};
+              },
+          .tip = 3};
 }
 
 }  // namespace
 
-void add_pectorals(FishModel& model, const BodyPlan& plan, BodyShape body_shape, Vec3f colour) {
-  const PectoralPlace at = pectoral_place(plan, body_shape);
-  const float span = at.span;
-  const PairedFinShape shape{.xa = at.xa,
-                             .ya = at.ya,
-                             .xb = at.xb,
-                             .yb = at.yb,
-                             .open_deg = 25,
-                             .lift = 0.05f,
-                             .outline =
-                                 [span](float chord) {
-                                   return std::vector<Vec2f>{{0, 0},
-                                                             {-0.1f * span, 0.35f * span},
-                                                             {0, 0.8f * span},
-                                                             {0.15f * span, span},
-                                                             {0.35f * span, 0.85f * span},
-                                                             {chord, 0.25f * span},
-                                                             {chord, 0}};
-                                 },
-                             .tip = 3};
+void add_pectorals(FishModel& model, const BodyPlan& plan, BodyShape body_shape, bool flukes, Vec3f colour) {
+  const PairedFinShape shape = pectorals(plan, body_shape, flukes);
   for (float side : {1.0f, -1.0f}) {
     FinAxis axis{.part = side > 0 ? "pectoral_fin_left" : "pectoral_fin_right", .kind = FinKind::pectoral};
     const auto part = std::uint32_t(model.mesh.parts.size());
@@ -205,12 +215,15 @@ void add_pectorals(FishModel& model, const BodyPlan& plan, BodyShape body_shape,
   }
 }
 
-Vec3f pectoral_colour(const PhotoTexture& t, const BodyPlan& plan, BodyShape shape, const PlanSpace& space, float k) {
+Vec3f pectoral_colour(const PhotoTexture& t, const BodyPlan& plan, BodyShape shape, bool flukes, const PlanSpace& space,
+                      float k) {
   // The fin laid back against the flank: from its base back by its span,
   // between its base's ends.
-  const PectoralPlace at = pectoral_place(plan, shape);
+  const PairedFinShape at = pectorals(plan, shape, flukes);
+  float span = 0;
+  for (const Vec2f& p : at.outline(at.xb - at.xa)) span = std::max(span, p.y);
   const Vec2f from = space.to_canonical({at.xa, std::max(at.ya, at.yb), 0}),
-              to = space.to_canonical({at.xa + at.span, std::min(at.ya, at.yb), 0});
+              to = space.to_canonical({at.xa + span, std::min(at.ya, at.yb), 0});
   Vec3d sum;
   double n = 0;
   for (int y = int(from.y * k); y <= int(to.y * k); ++y)

@@ -465,7 +465,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
       o.flukes ? add_flukes(model, plan, t ? &t->canonical.s : nullptr, ts, fins_colour, out.report) : 0.0f;
   const bool flukes_from_top = o.flukes && !out.report.fins.back().added;
   if (o.add_pectorals) {
-    add_pectorals(model, plan, shape, pectoral_colour(out.texture, plan, shape, space, float(k)));
+    add_pectorals(model, plan, shape, o.flukes, pectoral_colour(out.texture, plan, shape, o.flukes, space, float(k)));
     out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_left", 0, true});
     out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_right", 0, true});
   }

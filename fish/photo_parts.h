@@ -87,13 +87,15 @@ float add_flukes(FishModel& model, const BodyPlan& plan, const Silhouette* top, 
 // The pectoral fins a side photograph rarely shows on its outline: a
 // rounded pair behind the gill cover, low on the flank (a tuna's and a
 // barramundi's place, 0.27 of the body; an elongate body's, 0.12, an eel's),
-// in `colour` (pectoral_colour's).
-void add_pectorals(FishModel& model, const BodyPlan& plan, BodyShape shape, Vec3f colour);
+// or with `flukes` a cetacean's flippers (the procedural dolphin's, made to
+// the body's length and depth), in `colour` (pectoral_colour's).
+void add_pectorals(FishModel& model, const BodyPlan& plan, BodyShape shape, bool flukes, Vec3f colour);
 
 // The colour the photograph shows where the added pectorals lie against the
 // flank: the fin's own where the photograph shows it there (a side view
 // often does, on the flank behind the gill cover), else the flank's.
-Vec3f pectoral_colour(const PhotoTexture& t, const BodyPlan& plan, BodyShape shape, const PlanSpace& space, float k);
+Vec3f pectoral_colour(const PhotoTexture& t, const BodyPlan& plan, BodyShape shape, bool flukes, const PlanSpace& space,
+                      float k);
 
 // The mean colour of the photograph's fins (for the fins' transmission), or of the body, darker.
 Vec3f fin_colour(const PhotoTexture& t, const Silhouette& s, float k);

@@ -26,10 +26,13 @@ FishModel make_porcupinefish(const SpeciesParams& params = {});   // porcupinefi
 FishModel make_flounder(const SpeciesParams& params = {});        // olive flounder (hirame): dorsoventral, lying flat
 FishModel make_dolphin(const SpeciesParams& params = {});         // bottlenose dolphin: dorsoventral, flukes
 
-// The dolphin's flukes, in its body plan (its length 1, its body to
-// kDolphinPeduncle): what a photo fish with flukes and no top view gets.
+// The dolphin's flukes and flippers, in its body plan (its length 1, its
+// body to kDolphinPeduncle, its half-depth along it): what a photo fish with
+// flukes gets (its flukes where it has no top view).
 inline constexpr float kDolphinPeduncle = 0.88f;
 TailShape dolphin_flukes();
+PairedFinShape dolphin_flippers();
+float dolphin_half_depth(float x);
 
 struct Species {
   const SpeciesName& names;

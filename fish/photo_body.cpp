@@ -56,15 +56,20 @@ WidthTaper width_taper(BodyShape shape) {
 }
 
 // The body's half-width column by column from its half-depth `half`, before
-// it is scaled to the width asked.
-std::vector<float> width_profile(const std::vector<float>& half, BodyShape shape, bool flukes) {
+// it is scaled to the width asked. An elongate fish's tail is compressed
+// behind its vent: its width holds its share of the depth ahead of `vent`
+// (the share of the body's columns where its anal fin rises, an eel's vent
+// just ahead of it; none: the head) and narrows smoothly from there to the
+// tail's share.
+std::vector<float> width_profile(const std::vector<float>& half, BodyShape shape, bool flukes, float vent) {
   WidthTaper taper = width_taper(shape);
   if (flukes) taper.tail = std::min(taper.tail, kTailStockShare);
   const float deepest = *std::max_element(half.begin(), half.end());
   std::vector<float> wide(half.size());
   for (std::size_t i = 0; i < wide.size(); ++i) {
     const float u = float(i) / float(std::max<std::size_t>(1, wide.size() - 1));
-    const float by_depth = half[i] * lerp(taper.head, taper.tail, u);
+    const float along = shape == BodyShape::elongate ? smoothstep(vent, 1.0f, u) : u;
+    const float by_depth = half[i] * lerp(taper.head, taper.tail, along);
     if (!taper.spindle) {
       wide[i] = by_depth;
       continue;
@@ -134,7 +139,11 @@ BodyPlan body_plan(const Silhouette& s, const PlanSpace& space, float width, Bod
     mid.push_back((space.axis - 0.5f * (s.top[i] + s.bottom[i])) / space.length);
   }
   // The width profile scaled so that the greatest width is `width` times the greatest depth.
-  std::vector<float> wide = width_profile(half, shape, flukes);
+  float vent = 0;
+  for (const SilhouetteFin& f : s.fins)
+    if (f.kind == FinKind::anal && f.moving && vent == 0)
+      vent = std::clamp(float(f.box.x - s.snout) / float(std::max<std::size_t>(1, half.size() - 1)), 0.0f, 0.9f);
+  std::vector<float> wide = width_profile(half, shape, flukes, vent);
   const float scale = width * *std::max_element(half.begin(), half.end()) / *std::max_element(wide.begin(), wide.end());
   for (float& w : wide) w *= scale;
   BodyPlan plan{.peduncle = float(s.peduncle + 1 - s.snout) / space.length,

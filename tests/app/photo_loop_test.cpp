@@ -358,14 +358,18 @@ TEST(PhotoLoop, AnEelFacesTheWayItsEyeSaysItsFringesAreFinsAndItsTopViewFacesThe
   // turn the top view backward: IoU 0.66).
   const fs::path top_photo = dir / "eel_top.png";
   render::write_texture_png(top_photo, photograph(top));
-  const float top_iou_width = iou(without_pectorals(top), without_pectorals(shoot(rebuilt, View::top, mpp)));
+  const Shot top2 = shoot(rebuilt, View::top, mpp);
+  if (std::getenv("FINRAY_LOOP_KEEP")) render::write_texture_png(dir / "eel_top_rebuilt.png", photograph(top2));
+  const float top_iou_width = iou(without_pectorals(top), without_pectorals(top2));
   rebuilt.photo->top = top_photo;
   const float top_iou = iou(without_pectorals(top), without_pectorals(shoot(rebuilt, View::top, mpp)));
   std::printf("eel side IoU %.3f, top IoU from both photographs %.3f (width only %.3f), body colour dE2000 %.2f\n",
               side_iou, top_iou, top_iou_width, colour);
   EXPECT_GE(side_iou, 0.97f);  // 0.78 facing the wrong way
   EXPECT_GE(top_iou, 0.9f);
-  EXPECT_GE(top_iou_width, 0.85f);  // 0.60 with the fringes in the body's depth
+  // 0.60 with the fringes in the body's depth, 0.88 with the width narrowing
+  // from the head rather than from the vent.
+  EXPECT_GE(top_iou_width, 0.9f);
   EXPECT_LT(colour, 5);
   expect_fins_match(side, side2, {"dorsal", "anal"});
 }

@@ -67,16 +67,26 @@ struct Edge {
   std::vector<float> out, in;
   std::vector<char> body;  // whether the column holds any of the fish (out and in 0 where not)
   int k = 3;               // the window over which slopes and turns are taken, columns
+  int wide = 4;            // the wider window a fin's leading corner may turn over (kCornerWideShare)
   float slope(int x0, int x1) const { return (out[std::size_t(x1)] - out[std::size_t(x0)]) / float(x1 - x0); }
-  // The outline's turn outward at x, degrees: a concave corner where it is large.
-  float turn(int x) const { return float((std::atan(slope(x, x + k)) - std::atan(slope(x - k, x))) * 180 / CV_PI); }
+  // The outline's turn outward at x over `w` columns either side, degrees:
+  // a concave corner where it is large.
+  float turn(int x, int w) const {
+    w = std::min({w, x, int(out.size()) - 1 - x});
+    return w < 1 ? 0.0f : float((std::atan(slope(x, x + w)) - std::atan(slope(x - w, x))) * 180 / CV_PI);
+  }
+  float turn(int x) const { return turn(x, k); }
+  // A fin's leading corner: the outline turns by kCornerDeg over either
+  // window (a corner rounded over the narrow one's ends turns by it over the
+  // wide one; the barramundi's anal fin turns by 30.0 degrees over the narrow).
+  bool leading_corner(int x) const { return turn(x) >= kCornerDeg || turn(x, wide) >= kCornerDeg; }
 };
 
 // Where a column has no opened body (a slender head, thinner than the
 // opening's disc), its outline is the body's own.
-Edge edge_of(const Silhouette& s, int outward, int k) {
+Edge edge_of(const Silhouette& s, int outward, int k, int wide) {
   const std::size_t n = std::size_t(s.peduncle + 1);
-  Edge e{std::vector<float>(n, 0), std::vector<float>(n, 0), std::vector<char>(n, 0), k};
+  Edge e{std::vector<float>(n, 0), std::vector<float>(n, 0), std::vector<char>(n, 0), k, wide};
   for (int x = s.snout; x <= s.peduncle; ++x) {
     const cv::Rect r = cv::boundingRect(s.body.col(x)), whole = cv::boundingRect(s.fish.col(x));
     const cv::Rect& through = r.height > 0 ? r : whole;
@@ -182,20 +192,20 @@ std::vector<float> back_curve(const Edge& e, const std::vector<std::pair<int, in
 // what stands beyond it is fin; where the opened body rounded away below
 // the curve, the body reaches it.
 void uncover_broad_fins(Silhouette& s, float length) {
-  const int k = std::max(3, int(kCornerShare * length));
+  const int k = std::max(3, int(kCornerShare * length)), wide = std::max(4, int(kCornerWideShare * length));
   const int first = std::max(s.snout + int(0.2f * length), s.snout + 3 * k), last = s.peduncle - k;
   if (last - first < 4 * k) return;
   const float tolerance = std::max(2.5f, kSliverShare * s.radius);
   for (int outward : {-1, 1}) {  // the back, the belly
-    const Edge e = edge_of(s, outward, k);
+    const Edge e = edge_of(s, outward, k, wide);
     std::vector<std::pair<int, int>> spans;  // each fin's lead and trail
     for (int x = first; x < last;) {
-      if (e.turn(x) < kCornerDeg) {
+      if (!e.leading_corner(x)) {
         ++x;
         continue;
       }
       int lead = x;  // the sharpest of the corner's columns
-      for (; x < last && e.turn(x) >= kCornerDeg; ++x)
+      for (; x < last && e.leading_corner(x); ++x)
         if (e.turn(x) > e.turn(lead)) lead = x;
       spans.emplace_back(lead, fin_trail(e, lead, x, last, s.peduncle, tolerance, length, outward < 0));
       // The trail's own corner (the fin's trailing edge meeting the back) is

@@ -28,6 +28,10 @@ inline constexpr float kSliverShare = 0.1f;
 // the length either side.
 inline constexpr float kCornerShare = 0.02f;
 inline constexpr float kCornerDeg = 30;
+// Or by as much within this share: a leading corner rounded over the first's
+// window (the barramundi's anal fin turns by 30.0 degrees within 2 %, and
+// by a few pixels of outline more or less was found or lost).
+inline constexpr float kCornerWideShare = 0.03f;
 // Under a broad fin the back is the smoothest curve through the outline
 // around it (the Whittaker smoother's scale, lambda^(1/4), is this share of
 // the length); it ends where the outline comes back to the back carried on

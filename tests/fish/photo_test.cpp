@@ -261,6 +261,41 @@ TEST(PhotoFish, TheBarramundiPhotographAndTheSameOnADarkNoisyGradient) {
   EXPECT_EQ(on_dark.report.fins.size(), white.report.fins.size());
 }
 
+// The fins of two photographs of one fish, kind by kind, each within 15 %.
+void expect_same_fins(const PhotoFish& a, const PhotoFish& b) {
+  ASSERT_EQ(b.report.fins.size(), a.report.fins.size());
+  for (std::size_t i = 0; i < a.report.fins.size(); ++i) {
+    const PhotoFin &f = a.report.fins[i], &g = b.report.fins[i];
+    SCOPED_TRACE(f.part);
+    EXPECT_EQ(g.part, f.part);
+    EXPECT_NEAR(g.area, f.area, 0.15f * f.area);
+  }
+}
+
+// The barramundi's anal fin turns the belly's outline by 30.0 degrees over
+// the corner's window, its threshold: mirrored, or with 200 px more white
+// about it, its photograph gave an anal fin of 26 cm2 against 58, its broad
+// part left in the body. A corner rounded over that window turns by as much
+// over a wider one.
+TEST(PhotoFish, TheBarramundiMirroredOrWithAWiderMarginHasTheSameFins) {
+  const std::filesystem::path jpg = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
+  const PhotoImage as_shipped = app::read_photo(jpg);
+  const PhotoFish original = make_photo_fish(as_shipped, {.length = 0.6f});
+  for (int margin : {0, 200}) {
+    const PhotoImage photo = testing::with_margin(as_shipped, margin);
+    PhotoImage mirrored = photo;
+    for (int y = 0; y < photo.height; ++y)
+      for (int x = 0; x < photo.width; ++x)
+        mirrored.rgb[std::size_t(y) * std::size_t(photo.width) + std::size_t(x)] =
+            photo.rgb[std::size_t(y) * std::size_t(photo.width) + std::size_t(photo.width - 1 - x)];
+    SCOPED_TRACE("margin " + std::to_string(margin));
+    if (margin > 0) expect_same_fins(original, make_photo_fish(photo, {.length = 0.6f}));
+    const PhotoFish flipped = make_photo_fish(mirrored, {.length = 0.6f});
+    EXPECT_TRUE(flipped.report.head_right);
+    expect_same_fins(original, flipped);
+  }
+}
+
 // On a grey gradient the barramundi's throat and gill line come within the
 // cut-out's thresholds of the grey in places: the background used to reach
 // into the fish by channels along them and bite the throat away, and the
@@ -271,14 +306,7 @@ TEST(PhotoFish, TheBarramundiOnAGreyGradientTheColoursOfItsThroatComeNearIsCutOu
   PhotoImage photo = testing::with_margin(app::read_photo(jpg), 300);
   const PhotoFish white = make_photo_fish(photo, {.length = 0.6f});
   testing::put_on_grey_gradient(photo, cut_out(photo));
-  const PhotoFish on_grey = make_photo_fish(photo, {.length = 0.6f});
-  ASSERT_EQ(on_grey.report.fins.size(), white.report.fins.size());
-  for (std::size_t i = 0; i < white.report.fins.size(); ++i) {
-    const PhotoFin &a = white.report.fins[i], &b = on_grey.report.fins[i];
-    SCOPED_TRACE(a.part);
-    EXPECT_EQ(b.part, a.part);
-    EXPECT_NEAR(b.area, a.area, 0.15f * a.area);
-  }
+  expect_same_fins(white, make_photo_fish(photo, {.length = 0.6f}));
 }
 
 }  // namespace

@@ -276,10 +276,19 @@ void expect_fins_match(const Shot& original, const Shot& rebuilt, const std::set
   }
 }
 
+// The area of a part seen in the shot, m².
+float part_area(const Shot& s, const std::string& part) {
+  double a = 0;
+  for (std::size_t i = 0; i < s.part.size(); ++i)
+    if (s.part[i] == part) a += s.alpha[i];
+  return float(a) * s.metres_per_pixel * s.metres_per_pixel;
+}
+
 // What each species' loop must reach (docs/photo.md, "the closed loop").
 struct Expect {
   const char* species;
   float side_iou, top_iou, top_iou_width_only;
+  bool flukes = false;  // built with PhotoOptions::flukes (a dolphin's)
 };
 
 class PhotoLoop : public ::testing::TestWithParam<Expect> {};
@@ -298,8 +307,10 @@ TEST_P(PhotoLoop, TheFishRebuiltFromItsSideViewMatchesIt) {
 
   FishDesc rebuilt;
   rebuilt.photo = PhotoDesc{.image = side_photo};
-  rebuilt.photo->options.length = fork_length(side);
+  // A dolphin's length runs to its flukes' notch, which shows from above.
+  rebuilt.photo->options.length = e.flukes ? fork_length(top, "flukes") : fork_length(side);
   rebuilt.photo->options.width = body_extent(top) / body_extent(side);
+  rebuilt.photo->options.flukes = e.flukes;
   const Shot side2 = shoot(rebuilt, View::side, mpp), top2 = shoot(rebuilt, View::top, mpp);
   FishDesc from_two = rebuilt;
   from_two.photo->top = top_photo;
@@ -321,14 +332,25 @@ TEST_P(PhotoLoop, TheFishRebuiltFromItsSideViewMatchesIt) {
   EXPECT_GE(top_iou, e.top_iou);
   EXPECT_GE(top_iou_width, e.top_iou_width_only);
   EXPECT_LT(colour, 5);
-  expect_fins_match(side, side2);
+  expect_fins_match(side, side2);  // a dolphin's dorsal alone: a side view shows no flukes nor flippers
+  if (e.flukes) {
+    // Edge-on from the side, no caudal fin; from above, the top view's
+    // flukes (with the width alone they are the procedural dolphin's shape).
+    const float flukes = part_area(top, "flukes"), rebuilt_flukes = part_area(top3, "flukes");
+    std::printf("  flukes from above %.1f cm2 -> %.1f cm2\n", 1e4 * flukes, 1e4 * rebuilt_flukes);
+    EXPECT_NEAR(rebuilt_flukes, flukes, 0.15f * flukes);
+    EXPECT_EQ(part_area(side2, "caudal_fin"), 0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
                          ::testing::Values(Expect{"tuna", 0.97f, 0.9f, 0.9f}, Expect{"squirrelfish", 0.97f, 0.9f, 0.9f},
                                            Expect{"horse_mackerel", 0.97f, 0.9f, 0.9f},
                                            Expect{"boxfish", 0.97f, 0.9f, 0.9f}, Expect{"filefish", 0.97f, 0.9f, 0.9f},
-                                           Expect{"porcupinefish", 0.97f, 0.9f, 0.9f}),
+                                           Expect{"porcupinefish", 0.97f, 0.9f, 0.9f},
+                                           // Without flukes: side 0.955 (its keel a caudal fin, the fork at
+                                           // its end), top 0.800 (no flukes), 0.790 with the width alone.
+                                           Expect{"dolphin", 0.97f, 0.9f, 0.9f, true}),
                          [](const auto& info) { return std::string(info.param.species); });
 
 // An eel's median fins run its length into its tail, so its tail end is the
@@ -421,59 +443,6 @@ TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
   EXPECT_GE(top_iou, 0.97f);
   EXPECT_GE(edge_iou, 0.9f);
   EXPECT_LT(colour, 5);
-}
-
-// The area of a part seen in the shot, m².
-float part_area(const Shot& s, const std::string& part) {
-  double a = 0;
-  for (std::size_t i = 0; i < s.part.size(); ++i)
-    if (s.part[i] == part) a += s.alpha[i];
-  return float(a) * s.metres_per_pixel * s.metres_per_pixel;
-}
-
-// A dolphin's flukes are horizontal: from the side they are edge-on, and
-// what its side view shows behind the narrowest column is its tail stock's
-// keel. Built with `flukes`, the rebuilt dolphin's flukes are its top
-// view's, or without one the procedural dolphin's shape (so their area
-// from above is checked with the top view only). Its length, snout to the
-// flukes' notch, is read off the top view as a ruler would.
-TEST(PhotoLoop, ADolphinsFlukesAreHorizontalAndItsTopViewsWhereGiven) {
-  const fs::path dir = loop_dir();
-  FishDesc original;
-  original.species = "dolphin";
-  const float mpp = 1.0f / 1000;
-  const Shot side = shoot(original, View::side, mpp), top = shoot(original, View::top, mpp);
-  const fs::path photo = dir / "dolphin_side.png", top_photo = dir / "dolphin_top.png";
-  render::write_texture_png(photo, photograph(side));
-  render::write_texture_png(top_photo, photograph(top));
-  FishDesc rebuilt;
-  rebuilt.photo = PhotoDesc{.image = photo};
-  rebuilt.photo->options.flukes = true;
-  rebuilt.photo->options.length = fork_length(top, "flukes");
-  rebuilt.photo->options.width = body_extent(top) / body_extent(side);
-  const Shot side2 = shoot(rebuilt, View::side, mpp), top2 = shoot(rebuilt, View::top, mpp);
-  FishDesc from_two = rebuilt;
-  from_two.photo->top = top_photo;
-  const Shot top3 = shoot(from_two, View::top, mpp);
-  if (std::getenv("FINRAY_LOOP_KEEP")) {
-    render::write_texture_png(dir / "dolphin_side_rebuilt.png", photograph(side2));
-    render::write_texture_png(dir / "dolphin_top_rebuilt.png", photograph(top2));
-    render::write_texture_png(dir / "dolphin_top_rebuilt_from_two.png", photograph(top3));
-  }
-  const float side_iou = iou(side, side2), top_iou = iou(without_pectorals(top), without_pectorals(top3)),
-              top_iou_width = iou(without_pectorals(top), without_pectorals(top2));
-  const double colour = mean_body_delta_e(side, side2);
-  const float flukes = part_area(top, "flukes"), flukes_from_top = part_area(top3, "flukes");
-  std::printf(
-      "dolphin side IoU %.3f  top IoU %.3f (width only %.3f)  body colour dE2000 %.2f  flukes %.1f -> %.1f cm2\n",
-      side_iou, top_iou, top_iou_width, colour, 1e4 * flukes, 1e4 * flukes_from_top);
-  EXPECT_GE(side_iou, 0.97f);  // 0.95 with the keel a caudal fin and the fork at the tail's end
-  EXPECT_GE(top_iou, 0.9f);    // 0.80 without flukes (width only, 0.79)
-  EXPECT_GE(top_iou_width, 0.9f);
-  EXPECT_LT(colour, 5);
-  EXPECT_NEAR(flukes_from_top, flukes, 0.15f * flukes);
-  expect_fins_match(side, side2);  // the dorsal fin (a side view shows no flukes nor flippers)
-  EXPECT_EQ(part_area(side2, "caudal_fin"), 0);
 }
 
 // The barramundi's photograph (scenes/photo, the shared model's texture)

@@ -335,6 +335,7 @@ void paint_flukes_from_top(PhotoFish& out, const PhotoImage& top, const WorkSilh
   const PhotoTexture from_top = make_texture(top, t.scale, t.canonical.frame, t.canonical.s.fish, k);
   Mesh& mesh = out.model.mesh;
   const std::vector<std::uint32_t> flukes = part_vertices(mesh, "flukes");
+  if (flukes.empty()) return;  // a top view's caudal fin too small for a cell of the sheet
   auto texel = [&](std::uint32_t v) {
     const Vec3f p = mesh.positions[v];
     const Vec2f c = ts.to_top(p.x / metres + 0.5f, p.z / metres);

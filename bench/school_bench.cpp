@@ -13,10 +13,17 @@ namespace {
 
 using namespace finray;
 
-void BM_SchoolStep(benchmark::State& state) {
+// The fish of one length, or (`mixed`) of lengths from 0.8 to 1.2 m, as a
+// school's length_spread or its kinds make them, each as slender.
+void school_step(benchmark::State& state, bool mixed) {
   const auto n = std::size_t(state.range(0));
   swim::SchoolSpec spec;
   spec.bodies.assign(n, {1.0, 0.12});
+  if (mixed)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double scale = 0.8 + 0.4 * double(i % 7) / 6;
+      spec.bodies[i] = {scale, 0.12 * scale};
+    }
   const double side = std::cbrt(1.5 * double(n));
   spec.start.size = {side, 0.5 * side, side};
   const double end = 1.0;
@@ -28,7 +35,11 @@ void BM_SchoolStep(benchmark::State& state) {
       benchmark::Counter(steps, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+void BM_SchoolStep(benchmark::State& state) { school_step(state, false); }
+void BM_SchoolStepMixedLengths(benchmark::State& state) { school_step(state, true); }
+
 BENCHMARK(BM_SchoolStep)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SchoolStepMixedLengths)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

@@ -230,9 +230,9 @@ struct StepLimits {
   double cos_blind, max_turn, max_flee_turn, max_pitch, noise;
   // The fine grid reaches every fish within the orientation zone and every
   // one whose capsule may touch by the step's end (`touch`: the longest
-  // fish's length, what two fish swim in a step and a margin); the coarse
-  // one gathers the attraction zone.
-  double touch, fine, coarse;
+  // fish's length and `slack`, what two fish swim in a step and a margin);
+  // the coarse one gathers the attraction zone.
+  double slack, touch, fine, coarse;
 };
 
 StepLimits step_limits(const SchoolSpec& spec, const SchoolState& s, double longest, double mean_length) {
@@ -246,7 +246,8 @@ StepLimits step_limits(const SchoolSpec& spec, const SchoolState& s, double long
   double fastest = 0;
   for (std::size_t i = 0; i < spec.bodies.size(); ++i)
     fastest = std::max({fastest, kSpurt * s.cruise[i], k.flee_speed * spec.bodies[i].length});
-  l.touch = l.longest + 2 * fastest * dt + kTouchMargin * l.longest;
+  l.slack = 2 * fastest * dt + kTouchMargin * l.longest;
+  l.touch = l.longest + l.slack;
   l.fine = std::max(l.longest * k.orientation, l.touch);
   l.coarse = l.longest * k.attraction * kCoarseCell;
   return l;
@@ -392,7 +393,8 @@ class SchoolStep {
   // The zone of repulsion is seen all round, and stretched along the
   // heading; the zone of orientation only outside the blind cone behind.
   // Calls touched(j) for each fish j whose capsule may touch i's by the
-  // step's end, in the neighbours' order.
+  // step's end (their middles within half their two lengths and the step's
+  // slack: pair_push's reach), in the neighbours' order.
   template <class F>
   void neighbours_zones(std::size_t i, const Neighbours& around, Zones& z, F&& touched) const {
     using namespace lanes;
@@ -400,13 +402,12 @@ class SchoolStep {
     const float file_share = float(kFileReach);
     const float file_reach =
         file_share * (L + float(l_.longest));  // the zone of repulsion's reach along the heading, at most
-    const float touch = float(l_.touch);
+    const float slack = float(l_.slack), touch = 0.5f * (L + float(l_.longest)) + slack;
     const Floats cut = splat(std::max({ro * ro, file_reach * file_reach, touch * touch}));
     const Floats coincident = splat(float(kCoincident));
     const Floats rr2 = splat(rr * rr), ro2 = splat(ro * ro), cos_blind = splat(float(l_.cos_blind));
     const Vec3f p = around.at.about(s_.x[i]), h = to_float(s_.h[i]);
     const Mask self = Mask{} + int(i);
-    const Floats touch2 = splat(touch * touch);
     Floats ax{}, ay{}, az{}, gx{}, gy{}, gz{};
     Mask crowded{}, aligned{};
     for (std::size_t c = 0; c < around.ids.size(); c += kWidth) {
@@ -416,7 +417,8 @@ class SchoolStep {
       std::memcpy(&id, &around.ids[c], sizeof id);
       const Mask other = id != self, near = (d2 < cut) & other;
       if (!any(near)) continue;  // most lanes of most cells' fish: none reach a zone or touch
-      for_each_set((d2 <= touch2) & other, [&](std::size_t l) { touched(around.ids[c + l]); });
+      const Floats touch_reach = 0.5f * (L + load(&around.length[c])) + slack;
+      for_each_set((d2 <= touch_reach * touch_reach) & other, [&](std::size_t l) { touched(around.ids[c + l]); });
       const Floats d = lanes::sqrt(d2), along = rx * h.x + ry * h.y + rz * h.z;
       const Floats file = lanes::max(splat(rr), file_share * (L + load(&around.length[c])));
       // Inside the zone of repulsion stretched along the heading to `file`:

@@ -129,7 +129,8 @@ void separate_bodies(const SchoolSpec& spec, double mean_length, const Obstacles
       } else if (count[i] <= kContacts) {
         push[i] = push_apart(spec, s, obstacles, i, {mine, count[i]});
       } else {  // crowded past the list: the grid again (its cells are far wider than a step)
-        std::vector<std::uint32_t> around;
+        thread_local std::vector<std::uint32_t> around;
+        around.clear();
         grid.near(grid.cell_of(s.x[i]), 1, [&](std::uint32_t j) { around.push_back(j); });
         push[i] = push_apart(spec, s, obstacles, i, around);
       }

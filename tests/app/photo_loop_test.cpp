@@ -266,8 +266,7 @@ void expect_fins_match(const Shot& original, const Shot& rebuilt, const std::set
   const std::map<std::string, FinsSeen> a = fins_seen(original), b = fins_seen(rebuilt);
   for (const auto& [kind, fins] : a) {
     SCOPED_TRACE(kind);
-    ASSERT_TRUE(b.count(kind));
-    const FinsSeen& got = b.at(kind);
+    const FinsSeen got = b.count(kind) ? b.at(kind) : FinsSeen{};
     std::printf("  %-7s %zu fin(s) %6.1f cm2 -> %zu fin(s) %6.1f cm2 (%+.0f %%)\n", kind.c_str(), fins.parts.size(),
                 1e4 * fins.area, got.parts.size(), 1e4 * got.area, 100 * (got.area / fins.area - 1));
     if (!kinds.empty() && !kinds.count(kind)) continue;
@@ -400,9 +399,10 @@ TEST(PhotoLoop, AnEelFacesTheWayItsEyeSaysItsFringesAreFinsAndItsTopViewFacesThe
 // Built from it (no pectorals added) and named in fish.model with its flank
 // up, as docs/photo.md tells a user to, the rebuilt flounder matches it seen
 // from above; seen edge-on it matches where its edge, photographed from the
-// side, is given as the top view. Its fins are not checked: the back under
-// the dorsal fringe, which runs to the tail, is guessed too low
-// (docs/photo.md, "What it does not do yet").
+// side, is given as the top view. Of its fins only the caudal is checked:
+// the back under the dorsal fringe, which runs to the tail, is guessed too
+// low, and the anal fringe rises without a corner (docs/photo.md, "What it
+// does not do yet").
 TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
   const fs::path dir = loop_dir();
   FishDesc original;
@@ -443,6 +443,18 @@ TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
   EXPECT_GE(top_iou, 0.97f);
   EXPECT_GE(edge_iou, 0.9f);
   EXPECT_LT(colour, 5);
+  // Its fins, seen as photographed (the photo fish's own side is the
+  // flounder's eyed side): the caudal is found; the dorsal and anal fringes
+  // are printed, not checked (dorsal +68 %, no anal, 2026-12-25).
+  FishDesc flat;
+  flat.photo = args.photo;
+  flat.photo->top.clear();
+  const Shot eyed = shoot(flat, View::side, mpp);
+  if (std::getenv("FINRAY_LOOP_KEEP")) {
+    render::write_texture_png(dir / "flounder_top_parts.png", parts_picture(top));
+    render::write_texture_png(dir / "flounder_rebuilt_parts.png", parts_picture(eyed));
+  }
+  expect_fins_match(top, eyed, {"caudal"});
 }
 
 // The barramundi's photograph (scenes/photo, the shared model's texture)

@@ -46,7 +46,12 @@ struct PhotoOptions {
   std::optional<float> eye_radius;  // its radius, pixels; unset: found (or from the body's depth)
   bool add_pectorals = true;        // a pair of pectoral fins where the photograph shows none on its outline
   bool drop_shadow = false;         // the background has a soft shadow of the fish on it, to cut away (cut_out)
-  bool flukes = false;     // the tail is a pair of horizontal flukes (a dolphin's, a whale's), not a caudal fin
+  bool flukes = false;  // the tail is a pair of horizontal flukes (a dolphin's, a whale's), not a caudal fin
+  // A flatfish's eyed side photographed from above: its dorsal and anal
+  // fringes run the body's edges, their bases read from the photograph
+  // (fish/photo_fin_base.h), and no pectorals are added (a flatfish's lie
+  // flat against it).
+  bool flatfish = false;
   int max_texture = 2048;  // texels along the fish, at most
 };
 

@@ -11,6 +11,7 @@
 #include "fish/fins.h"
 #include "fish/photo.h"
 #include "fish/photo_eye.h"
+#include "fish/photo_fin_base.h"
 #include "fish/photo_parts.h"
 #include "fish/photo_silhouette.h"
 #include "fish/procedural.h"
@@ -87,9 +88,26 @@ struct Canonical {
   bool head_right = false;
   float tilt = 0;
 };
-Canonical canonical_silhouette(const cv::Mat1b& mask, View view, HeadSide head, const std::string& name,
-                               std::vector<std::string>& warnings) {
+// The photograph's lightness (sRGB-encoded luminance) in the canonical frame.
+cv::Mat1f canonical_lightness(const PhotoImage& work, const Frame& frame) {
+  cv::Mat3f rgb;
+  cv::warpAffine(to_mat(work), rgb, frame.to_canonical, frame.size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::Mat1f lum(rgb.size());
+  for (int i = 0; i < int(rgb.total()); ++i)
+    lum(i) = std::pow(std::max(luminance({rgb(i)[0], rgb(i)[1], rgb(i)[2]}), 0.0f), 1 / 2.2f);
+  return lum;
+}
+
+// The fish's silhouette in its canonical frame, split, with the photograph
+// (`photo`, the working image) where its outline cannot say (a flatfish's
+// fringes' bases, an eel's body's end).
+Canonical canonical_silhouette(const cv::Mat1b& mask, const PhotoImage& photo, bool flatfish, View view, HeadSide head,
+                               const std::string& name, std::vector<std::string>& warnings) {
   Canonical c;
+  auto split = [&](const cv::Mat1b& level) {
+    const PhotoGradients g([&] { return canonical_lightness(photo, c.frame); });
+    return split_silhouette(level, view, &g, flatfish);
+  };
   c.tilt = body_tilt_deg(mask);
   if (std::abs(c.tilt) > kMaxTiltDeg) {
     char m[200];
@@ -108,7 +126,7 @@ Canonical canonical_silhouette(const cv::Mat1b& mask, View view, HeadSide head, 
     c.frame = make_frame(mask, c.tilt, true);
     level = warp_mask(mask, c.frame.to_canonical, c.frame.size) / 255;
   }
-  c.s = split_silhouette(level, view);
+  c.s = split(level);
   // The body's principal axis is only near its axis (a humped back, a deep
   // head tilt it): the axis runs from the snout's tip to the peduncle's
   // middle, as a standard length is measured. Level by that.
@@ -116,7 +134,7 @@ Canonical canonical_silhouette(const cv::Mat1b& mask, View view, HeadSide head, 
   if (std::abs(axis) <= kMaxTiltDeg && std::abs(levelled - c.tilt) > kResplitDeg) {
     c.tilt = levelled;
     c.frame = make_frame(mask, c.tilt, c.head_right);
-    c.s = split_silhouette(warp_mask(mask, c.frame.to_canonical, c.frame.size) / 255, view);
+    c.s = split(warp_mask(mask, c.frame.to_canonical, c.frame.size) / 255);
   }
   return c;
 }
@@ -224,16 +242,6 @@ struct EyePlace {
   float radius = 0;
   bool found = false;
 };
-// The photograph's lightness (sRGB-encoded luminance) in the canonical frame.
-cv::Mat1f canonical_lightness(const PhotoImage& work, const Frame& frame) {
-  cv::Mat3f rgb;
-  cv::warpAffine(to_mat(work), rgb, frame.to_canonical, frame.size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  cv::Mat1f lum(rgb.size());
-  for (int i = 0; i < int(rgb.total()); ++i)
-    lum(i) = std::pow(std::max(luminance({rgb(i)[0], rgb(i)[1], rgb(i)[2]}), 0.0f), 1 / 2.2f);
-  return lum;
-}
-
 EyePlace place_eye(const Canonical& c, const std::optional<EyeFound>& found, const PhotoOptions& o, double ws) {
   const Silhouette& s = c.s;
   // Not given nor found: 0.07 of the body's depth (a tuna's eye, fish/tuna.cpp).
@@ -255,17 +263,19 @@ struct WorkSilhouette {
   Cutout cut;
   Canonical canonical;
   std::optional<EyeFound> eye;  // a side view's, in the canonical frame
+  bool flatfish = false;        // its fringes' bases read from the image (PhotoOptions::flatfish)
 };
 // The same cut-out's silhouette facing the other way (its warnings were said the first time).
 Canonical facing_the_other_way(const WorkSilhouette& w, View view, const std::string& name) {
   std::vector<std::string> again;
-  return canonical_silhouette(mask_of(w.cut), view, w.canonical.head_right ? HeadSide::left : HeadSide::right, name,
-                              again);
+  return canonical_silhouette(mask_of(w.cut), w.image, w.flatfish, view,
+                              w.canonical.head_right ? HeadSide::left : HeadSide::right, name, again);
 }
 
 WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, View view, HeadSide head,
-                               bool drop_shadow, std::vector<std::string>& warnings) {
+                               bool drop_shadow, bool flatfish, std::vector<std::string>& warnings) {
   WorkSilhouette w;
+  w.flatfish = flatfish;
   w.scale = std::min(1.0, double(kWorkPixels) / double(std::max(photo.width, photo.height)));
   const cv::Size size(std::max(1, int(std::lround(photo.width * w.scale))),
                       std::max(1, int(std::lround(photo.height * w.scale))));
@@ -284,7 +294,7 @@ WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, 
   }
   w.cut = cut_out(w.image, work_mask ? &*work_mask : nullptr, drop_shadow);
   warnings.insert(warnings.end(), w.cut.warnings.begin(), w.cut.warnings.end());
-  w.canonical = canonical_silhouette(mask_of(w.cut), view, head, photo.name, warnings);
+  w.canonical = canonical_silhouette(mask_of(w.cut), w.image, flatfish, view, head, photo.name, warnings);
   if (view == View::side) w.eye = find_eye(canonical_lightness(w.image, w.canonical.frame), w.canonical.s);
   // Where fins run the body's length (an eel's) the thin parts may tell the
   // facing wrong: an eye found at the other end, clearly darker, tells better.
@@ -313,6 +323,19 @@ void add_eyes(Mesh& mesh, const BodyPlan& plan, const PlanSpace& space, const Ey
     const Vec3f centre = {e.x, e.y, sd * (surface_z(plan, e.x, e.y) - 0.7f * r)};
     append_geometry(mesh, make_eye_at(part, centre, r, normalize(Vec3f{-0.15f, 0, sd}), 16, {1, 1, 1}));
   }
+}
+
+// A flatfish laid on its blind side: turned a quarter about its axis so that
+// the photographed flank (+z) faces up, its dorsal and anal fringes level.
+// Its up is then that flank, so a dorsoventral gait undulates it as a
+// flatfish swims.
+void lay_flat(FishModel& model) {
+  auto turn = [](Vec3f v) { return Vec3f{v.x, v.z, -v.y}; };
+  for (Vec3f& p : model.mesh.positions) p = turn(p);
+  for (Vec3f& n : model.mesh.normals) n = turn(n);
+  model.axis_start = turn(model.axis_start), model.axis_end = turn(model.axis_end);
+  for (FinAxis& f : model.fins)
+    f.root = turn(f.root), f.tip = turn(f.tip), f.reference = turn(f.reference), f.hinge = turn(f.hinge);
 }
 
 // Into fish space, `metres` long; the uvs the canonical frame's (`size`).
@@ -426,11 +449,11 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   if (o.width && !(*o.width >= 0.05f && *o.width <= 3))
     throw std::runtime_error(side.name + ": the body's width must be 0.05 to 3 times its depth");
   PhotoFish out;
-  const WorkSilhouette w = work_silhouette(side, mask, View::side, o.head, o.drop_shadow, out.warnings);
+  const WorkSilhouette w = work_silhouette(side, mask, View::side, o.head, o.drop_shadow, o.flatfish, out.warnings);
   const Silhouette s = o.flukes ? flukes_seen_edge_on(w.canonical.s) : w.canonical.s;
   std::optional<WorkSilhouette> t;
   if (top) {
-    t = work_silhouette(*top, nullptr, View::top, HeadSide::found, o.drop_shadow, out.warnings);
+    t = work_silhouette(*top, nullptr, View::top, HeadSide::found, o.drop_shadow, false, out.warnings);
     // A top view's thin parts do not tell its tail (the pectorals stand out
     // near the head). Seen from above a fish is broader in its front quarter
     // than in its back one, where it tapers to the peduncle: where one end is
@@ -465,7 +488,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   const float flukes_fork =
       o.flukes ? add_flukes(model, plan, t ? &t->canonical.s : nullptr, ts, fins_colour, out.report) : 0.0f;
   const bool flukes_from_top = o.flukes && !out.report.fins.back().added;
-  if (o.add_pectorals) {
+  if (o.add_pectorals && !o.flatfish) {
     add_pectorals(model, plan, shape, o.flukes, pectoral_colour(out.texture, plan, shape, o.flukes, space, float(k)));
     out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_left", 0, true});
     out.report.fins.push_back({FinKind::pectoral, "pectoral_fin_right", 0, true});
@@ -477,6 +500,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   place_photo_fish(model, space, w.canonical.frame.size, metres);
   if (flukes_from_top) paint_flukes_from_top(out, *top, *t, ts, k * space.length, metres);
   rig_fins(model, fins, side.name, out.warnings);
+  if (o.flatfish) lay_flat(model);
   paint(model.materials, out.texture);
   validate_mesh(model.mesh);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/smoothing.h"
+#include "fish/photo_fin_base.h"
 
 namespace finray::fish {
 namespace {
@@ -79,7 +80,8 @@ struct Edge {
   // A fin's leading corner: the outline turns by kCornerDeg over either
   // window (a corner rounded over the narrow one's ends turns by it over the
   // wide one; the barramundi's anal fin turns by 30.0 degrees over the narrow).
-  bool leading_corner(int x) const { return turn(x) >= kCornerDeg || turn(x, wide) >= kCornerDeg; }
+  float corner_deg = kCornerDeg;  // a leading corner's turn (kFringeCornerDeg on a flatfish)
+  bool leading_corner(int x) const { return turn(x) >= corner_deg || turn(x, wide) >= corner_deg; }
 };
 
 // Where a column has no opened body (a slender head, thinner than the
@@ -184,6 +186,24 @@ std::vector<float> back_curve(const Edge& e, const std::vector<std::pair<int, in
   return z;
 }
 
+// Where the photograph shows the base of the fin over columns [first,
+// last) (fin_base), the body's edge there is that base rather than the
+// curve carried on (`z`, outward, as back_curve gives it): sought no deeper
+// than the curve, and a sliver beyond.
+void base_from_photo(const Gradients& photo, const Edge& e, int outward, int first, int last, float sliver,
+                     std::vector<float>& z) {
+  OutlineRun run{.first = first, .last = last, .inward = -outward};
+  float deepest = 0;
+  for (int x = first; x < last; ++x) {
+    run.outline.push_back(float(outward) * e.out[std::size_t(x)]);
+    deepest = std::max(deepest, e.out[std::size_t(x)] - z[std::size_t(x)]);
+  }
+  const std::optional<std::vector<float>> base = fin_base(photo, run, int(std::ceil(deepest + sliver)), sliver);
+  if (!base) return;
+  for (int x = first; x < last; ++x)
+    z[std::size_t(x)] = std::max(z[std::size_t(x)], e.out[std::size_t(x)] - (*base)[std::size_t(x - first)]);
+}
+
 // A fin broader than the opening's disc (a filefish's soft dorsal and
 // anal, a mackerel's second dorsal, a barramundi's soft fins) stays in the
 // opened body; but its leading edge meets the back (or the belly) at a
@@ -191,13 +211,15 @@ std::vector<float> back_curve(const Edge& e, const std::vector<std::pair<int, in
 // the body's edge is the back's own curve carried on (back_curve), and
 // what stands beyond it is fin; where the opened body rounded away below
 // the curve, the body reaches it.
-void uncover_broad_fins(Silhouette& s, float length) {
+void uncover_broad_fins(Silhouette& s, float length, const Gradients* flatfish) {
   const int k = std::max(3, int(kCornerShare * length)), wide = std::max(4, int(kCornerWideShare * length));
-  const int first = std::max(s.snout + int(0.2f * length), s.snout + 3 * k), last = s.peduncle - k;
+  // A flatfish's dorsal fringe may begin over its eyes.
+  const int first = std::max(s.snout + int((flatfish ? 0.0f : 0.2f) * length), s.snout + 3 * k), last = s.peduncle - k;
   if (last - first < 4 * k) return;
   const float tolerance = std::max(2.5f, kSliverShare * s.radius);
   for (int outward : {-1, 1}) {  // the back, the belly
-    const Edge e = edge_of(s, outward, k, wide);
+    Edge e = edge_of(s, outward, k, wide);
+    if (flatfish) e.corner_deg = kFringeCornerDeg;
     std::vector<std::pair<int, int>> spans;  // each fin's lead and trail
     for (int x = first; x < last;) {
       if (!e.leading_corner(x)) {
@@ -207,7 +229,9 @@ void uncover_broad_fins(Silhouette& s, float length) {
       int lead = x;  // the sharpest of the corner's columns
       for (; x < last && e.leading_corner(x); ++x)
         if (e.turn(x) > e.turn(lead)) lead = x;
-      spans.emplace_back(lead, fin_trail(e, lead, x, last, s.peduncle, tolerance, length, outward < 0));
+      // A flatfish's fringes run on to its tail: their rays' ends notch the outline.
+      spans.emplace_back(
+          lead, flatfish ? s.peduncle : fin_trail(e, lead, x, last, s.peduncle, tolerance, length, outward < 0));
       // The trail's own corner (the fin's trailing edge meeting the back) is
       // the next fin's lead only where the outline rises outward after it.
       x = std::max(x, spans.back().second);
@@ -217,7 +241,9 @@ void uncover_broad_fins(Silhouette& s, float length) {
       if (end > x && (sharpest + k >= last || e.slope(sharpest, sharpest + k) <= 0)) x = end;
     }
     if (spans.empty()) continue;
-    const std::vector<float> z = back_curve(e, spans, s.snout, s.peduncle, tolerance, length);
+    std::vector<float> z = back_curve(e, spans, s.snout, s.peduncle, tolerance, length);
+    if (flatfish)
+      for (const auto& [lead, trail] : spans) base_from_photo(*flatfish, e, outward, lead - k / 2, trail, tolerance, z);
     std::vector<bool>& curved = outward < 0 ? s.back_curved : s.belly_curved;
     curved.assign(std::size_t(s.body.cols), false);
     for (const auto& [lead, trail] : spans)
@@ -232,6 +258,26 @@ void uncover_broad_fins(Silhouette& s, float length) {
   }
 }
 
+// The fringes of an elongate body run into its caudal fin, and the
+// silhouette cannot show where the body ends inside them: the photograph
+// can, as an edge across the body's rows (body_end) within kTailEndShare of
+// the length before the narrowest column. The body ends there, and the
+// caudal fin is what stands behind it between the rows of the body's end:
+// the fringes run on above and below it to their tips.
+void end_body_where_the_photograph_shows(const Gradients& photo, Silhouette& s, float length) {
+  const int first = std::max(s.snout, s.peduncle - int(kTailEndShare * length));
+  std::vector<int> top, bottom;
+  for (int x = first; x < s.peduncle; ++x) {
+    const cv::Rect r = cv::boundingRect(s.body.col(x));
+    top.push_back(r.y), bottom.push_back(r.y + r.height - 1);
+  }
+  const std::optional<int> end = body_end(photo, first, s.peduncle, top, bottom);
+  if (!end || *end <= first) return;
+  s.body.colRange(*end + 1, s.peduncle + 1).setTo(0);
+  s.peduncle = *end;
+  s.caudal_top = top[std::size_t(*end - first)], s.caudal_bottom = bottom[std::size_t(*end - first)];
+}
+
 // An elongate body (an eel's: kElongateAspect times as long as it is deep,
 // or more) is a tube that grows no deeper toward its tail, and its median
 // fins run along it as low fringes whose leading edges rise without a
@@ -241,7 +287,8 @@ void uncover_broad_fins(Silhouette& s, float length) {
 // an edge (kMinFinShare of the silhouette), the fringe hides where the body
 // tapers: it is taken as straight from the middle of the length to the
 // caudal fin's root, as an eel's tail is compressed under its fins.
-void trim_elongate_fringes(Silhouette& s, float length) {
+void trim_elongate_fringes(Silhouette& s, float length, const PhotoGradients* photo) {
+  bool trimmed = false;
   int deepest = 0;
   for (int x = s.snout; x <= s.peduncle; ++x) deepest = std::max(deepest, cv::countNonZero(s.body.col(x)));
   const int front = s.snout + int(kElongateFront * length), middle = s.snout + int(kElongateTaper * length);
@@ -267,8 +314,9 @@ void trim_elongate_fringes(Silhouette& s, float length) {
       }
       return cut;
     };
-    if (trim(false) >= min_fringe && root.height > 0) trim(true);
+    if (trim(false) >= min_fringe && root.height > 0) trimmed = true, trim(true);
   }
+  if (trimmed && photo) end_body_where_the_photograph_shows(photo->get(), s, length);
 }
 
 // The body's extent column by column, snout to root, lightly smoothed.
@@ -300,9 +348,10 @@ void body_profile(Silhouette& s) {
 
 // The kind of a fin by where it is on a fish facing left.
 FinKind kind_at(const Silhouette& s, const cv::Mat1b& fin, const cv::Rect& box) {
-  if (box.x + box.width - 1 > s.peduncle) return FinKind::caudal;
   const cv::Moments m = cv::moments(fin, true);
   const float cx = float(m.m10 / m.m00), cy = float(m.m01 / m.m00);
+  // Past the peduncle; a fringe run on past an eel's body's end is its own.
+  if (box.x + box.width - 1 > s.peduncle && (s.caudal_top < 0 || cx > float(s.peduncle))) return FinKind::caudal;
   if (cy < s.centre(cx)) return FinKind::dorsal;
   return cx < float(s.snout) + 0.45f * float(s.peduncle - s.snout) ? FinKind::pelvic : FinKind::anal;
 }
@@ -350,7 +399,13 @@ void find_fins(Silhouette& s) {
   }
   flatten_bumps(s);
   cv::Mat1b thin = s.fish & ~s.body;
-  thin.col(s.peduncle).setTo(0);  // the stem's fringes apart from the caudal fin
+  if (s.caudal_top < 0) {
+    thin.col(s.peduncle).setTo(0);  // the stem's fringes apart from the caudal fin
+  } else {                          // the fringes run on past the body's end, apart from the caudal fin between them
+    thin.col(s.peduncle).rowRange(s.caudal_top, s.caudal_bottom + 1).setTo(0);
+    for (const int row : {s.caudal_top - 1, s.caudal_bottom + 1})
+      if (row >= 0 && row < thin.rows) thin.row(row).colRange(s.peduncle, thin.cols).setTo(0);
+  }
   cv::Mat1f off_body;
   cv::distanceTransform(1 - s.body, off_body, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   const int fish_area = cv::countNonZero(s.fish);
@@ -459,7 +514,7 @@ cv::Mat1b open_mask(const cv::Mat1b& mask, float r) {
   return opened / 255;
 }
 
-Silhouette split_silhouette(const cv::Mat1b& fish, View view) {
+Silhouette split_silhouette(const cv::Mat1b& fish, View view, const PhotoGradients* photo, bool flatfish) {
   Silhouette s;
   s.fish = fish;
   s.body = opened_body(fish, &s.radius);
@@ -481,7 +536,8 @@ Silhouette split_silhouette(const cv::Mat1b& fish, View view) {
   s.peduncle = end < s.tail ? add_stem(fish, s.body, end, s.tail, c, h, length) : end;
   // The snout's tip, thinner than the disc, is body too.
   s.snout = std::min(s.snout, body.x);
-  if (view == View::side) uncover_broad_fins(s, length), trim_elongate_fringes(s, length);
+  if (view == View::side)
+    uncover_broad_fins(s, length, flatfish && photo ? &photo->get() : nullptr), trim_elongate_fringes(s, length, photo);
   body_profile(s);
   find_fins(s);
   body_profile(s);  // with the slivers given back

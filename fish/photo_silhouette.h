@@ -32,6 +32,9 @@ inline constexpr float kCornerDeg = 30;
 // window (the barramundi's anal fin turns by 30.0 degrees within 2 %, and
 // by a few pixels of outline more or less was found or lost).
 inline constexpr float kCornerWideShare = 0.03f;
+// A flatfish's fringe rises from its oval body gently (the procedural
+// flounder's dorsal fringe turns the outline by 21 degrees).
+inline constexpr float kFringeCornerDeg = 15;
 // Under a broad fin the back is the smoothest curve through the outline
 // around it (the Whittaker smoother's scale, lambda^(1/4), is this share of
 // the length); it ends where the outline comes back to the back carried on
@@ -52,6 +55,10 @@ inline constexpr float kNotchShare = 0.03f;
 inline constexpr float kElongateAspect = 7;
 inline constexpr float kElongateFront = 0.3f;
 inline constexpr float kElongateTaper = 0.5f;
+// Where an elongate body ends inside the fins that run into its tail is
+// sought this share of the length before the narrowest column (the
+// procedural eel's caudal fin begins 1 % of its length ahead of it).
+inline constexpr float kTailEndShare = 0.05f;
 // A thin part of less than this share of the silhouette is a fringe (a
 // tuna's finlets): a sheet that rides on the body, not a fin of its own.
 inline constexpr float kMinFinShare = 0.004f;
@@ -72,19 +79,32 @@ struct Silhouette {
   int snout = 0, peduncle = 0, tail = 0;        // columns: the first, the caudal fin's root, the last
   std::vector<bool> back_curved, belly_curved;  // per column: the edge is the back's curve under a broad fin
   float fork = 0;                               // the tail fork's column (fork_column in the .cpp)
-  float radius = 0;                             // the largest inscribed radius, pixels
-  std::vector<float> top, bottom;               // the body's extent in each column from snout to peduncle, rows
-  float centre(float x) const;                  // (top + bottom) / 2 at column x, clamped to the body's columns
-  float half_depth(float x) const;              // (bottom - top) / 2 at column x; 0 beyond the body
-  float greatest_depth() const;                 // the largest bottom - top, pixels
+  // Where a body ends inside the fins that run into its tail (an eel's): the
+  // rows of the caudal fin's root, behind which the caudal fin is what lies
+  // between them and the fringes' tips beyond; -1: the caudal fin is all
+  // that lies behind the peduncle.
+  int caudal_top = -1, caudal_bottom = -1;
+  float radius = 0;                 // the largest inscribed radius, pixels
+  std::vector<float> top, bottom;   // the body's extent in each column from snout to peduncle, rows
+  float centre(float x) const;      // (top + bottom) / 2 at column x, clamped to the body's columns
+  float half_depth(float x) const;  // (bottom - top) / 2 at column x; 0 beyond the body
+  float greatest_depth() const;     // the largest bottom - top, pixels
 };
 
 // Which photograph a silhouette is of: a top view's broad parts are the
 // body's (its fins stand out thin: the pectorals, the caudal edge-on).
 enum class View { side, top };
 
-// The silhouette of a fish facing left, split.
-Silhouette split_silhouette(const cv::Mat1b& fish, View view);
+class PhotoGradients;  // fish/photo_fin_base.h
+
+// The silhouette of a fish facing left, split; `photo` the photograph's
+// gradients in the same frame, where the outline cannot say (an eel's body's
+// end inside its fins). A flatfish's (its eyed side from above,
+// PhotoOptions::flatfish; `photo` required): its fringes' leading corners
+// may be soft (kFringeCornerDeg), and their bases are the photograph's where
+// it shows them.
+Silhouette split_silhouette(const cv::Mat1b& fish, View view, const PhotoGradients* photo = nullptr,
+                            bool flatfish = false);
 
 // The caudal fin given back to the body, which then runs to the tail (a
 // cetacean's tail stock seen from the side, its flukes edge-on).

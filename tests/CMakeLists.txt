@@ -21,7 +21,8 @@ finray_test(renderer_tests
   LIBS finray_render finray_fish TBB::tbb)
 # The fin search casts its rays through the application's Embree ray cast (app/shot/scene_fish.h).
 finray_test(fish_tests SOURCES fish/tuna_test.cpp fish/species_test.cpp fish/gltf_model_test.cpp fish/gltf_writer_test.cpp
-          fish/fins_test.cpp fish/levels_of_detail_test.cpp fish/skin_test.cpp fish/photo_test.cpp LIBS finray_fish finray_app TinyGLTF::TinyGLTF)
+          fish/fins_test.cpp fish/levels_of_detail_test.cpp fish/skin_test.cpp fish/photo_test.cpp fish/photo_fin_base_test.cpp LIBS finray_fish finray_app
+          TinyGLTF::TinyGLTF opencv_imgproc_only)
 finray_test(swim_tests SOURCES swim/gait_preset_test.cpp swim/rig_test.cpp swim/school_test.cpp LIBS finray_swim TBB::tbb)
 finray_test(app_tests
   SOURCES app/scene_file_test.cpp app/denoise_shot_test.cpp app/frame_list_test.cpp app/scene_fish_test.cpp app/render_smoke_test.cpp

@@ -202,6 +202,9 @@ CLI::App* add_photo(CLI::App& cli, Args& a) {
                 "The background has a soft shadow of the fish on it (a catalogue photograph's): cut it away");
   cmd->add_flag("--flukes", o.flukes,
                 "The tail is a pair of horizontal flukes (a dolphin's, a whale's): from the top view where given");
+  cmd->add_flag("--flatfish", o.flatfish,
+                "The photograph is a flatfish's eyed side from above: its fringes' bases are read from the "
+                "photograph, and no pectorals are added");
   return cmd;
 }
 

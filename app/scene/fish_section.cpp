@@ -65,6 +65,7 @@ PhotoDesc read_photo_desc(JsonReader photo) {
   o.add_pectorals = photo.boolean("pectorals", o.add_pectorals);
   o.drop_shadow = photo.boolean("drop_shadow", o.drop_shadow);
   o.flukes = photo.boolean("flukes", o.flukes);
+  o.flatfish = photo.boolean("flatfish", o.flatfish);
   o.max_texture = photo.integer("max_texture", o.max_texture, 64, 16384);
   photo.finish();
   return d;

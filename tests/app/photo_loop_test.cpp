@@ -357,7 +357,9 @@ INSTANTIATE_TEST_SUITE_P(Species, PhotoLoop,
 // the outline of its slender head, tells the facing: rebuilt from its side
 // view, the eel matches it. Its dorsal and anal fringes, which rise from it
 // without a corner, are found as fins by its elongate body's taper; its
-// caudal fin, which they run into, is not yet (docs/photo.md).
+// caudal fin, which they run into, begins where the photograph shows its
+// body to end (6.8 cm2 against 15.8 before, when the body ran to the tail's
+// narrowest column). Each fin within 15 % (docs/photo.md).
 TEST(PhotoLoop, AnEelFacesTheWayItsEyeSaysItsFringesAreFinsAndItsTopViewFacesTheWayItsBroaderEndSays) {
   const fs::path dir = loop_dir();
   FishDesc original;
@@ -371,7 +373,11 @@ TEST(PhotoLoop, AnEelFacesTheWayItsEyeSaysItsFringesAreFinsAndItsTopViewFacesThe
   rebuilt.photo->options.length = fork_length(side);
   rebuilt.photo->options.width = body_extent(top) / body_extent(side);
   const Shot side2 = shoot(rebuilt, View::side, mpp);
-  if (std::getenv("FINRAY_LOOP_KEEP")) render::write_texture_png(dir / "eel_side_rebuilt.png", photograph(side2));
+  if (std::getenv("FINRAY_LOOP_KEEP")) {
+    render::write_texture_png(dir / "eel_side_rebuilt.png", photograph(side2));
+    render::write_texture_png(dir / "eel_parts.png", parts_picture(side));
+    render::write_texture_png(dir / "eel_parts_rebuilt.png", parts_picture(side2));
+  }
   const float side_iou = iou(side, side2);
   const double colour = mean_body_delta_e(side, side2);
   // With its top photograph: the top view faces the way its broader end
@@ -392,17 +398,18 @@ TEST(PhotoLoop, AnEelFacesTheWayItsEyeSaysItsFringesAreFinsAndItsTopViewFacesThe
   // from the head rather than from the vent.
   EXPECT_GE(top_iou_width, 0.9f);
   EXPECT_LT(colour, 5);
-  expect_fins_match(side, side2, {"dorsal", "anal"});
+  expect_fins_match(side, side2);
 }
 
 // A flounder lies on its side: its photograph is its eyed side from above.
-// Built from it (no pectorals added) and named in fish.model with its flank
-// up, as docs/photo.md tells a user to, the rebuilt flounder matches it seen
-// from above; seen edge-on it matches where its edge, photographed from the
-// side, is given as the top view. Of its fins only the caudal is checked:
-// the back under the dorsal fringe, which runs to the tail, is guessed too
-// low, and the anal fringe rises without a corner (docs/photo.md, "What it
-// does not do yet").
+// Built from it as a flatfish (PhotoOptions::flatfish: no pectorals added,
+// laid flat, its photographed flank up) and named in fish.model, the rebuilt
+// flounder matches it seen from above; seen edge-on it matches where its
+// edge, photographed from the side, is given as the top view. Its fringes
+// are found, each within 15 % of the original's
+// area, their bases read from the photograph (without, the upper fringe's
+// base was guessed too low, 2.5 times its area, and the lower, which rises
+// without a corner, was left in the body).
 TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
   const fs::path dir = loop_dir();
   FishDesc original;
@@ -414,11 +421,10 @@ TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
   PhotoArgs args{.photo = {.image = photo}, .out = glb.string()};
   args.photo.options.length = fork_length(top);
   args.photo.options.width = body_extent(side) / body_extent(top);
-  args.photo.options.add_pectorals = false;  // a flatfish's pectorals lie flat against it
+  args.photo.options.flatfish = true;  // its fringes' bases from the photograph, no pectorals
   ASSERT_EQ(run_fish_from_photo(args), 0);
   FishDesc rebuilt;
-  rebuilt.model = glb;
-  rebuilt.up = Vec3f{0, 0, 1};
+  rebuilt.model = glb;  // lying flat, its photographed flank up (+y)
   const Shot top2 = shoot(rebuilt, View::top, mpp), side2 = shoot(rebuilt, View::side, mpp);
   if (std::getenv("FINRAY_LOOP_KEEP")) {
     render::write_texture_png(dir / "flounder_top_rebuilt.png", photograph(top2));
@@ -443,18 +449,23 @@ TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
   EXPECT_GE(top_iou, 0.97f);
   EXPECT_GE(edge_iou, 0.9f);
   EXPECT_LT(colour, 5);
-  // Its fins, seen as photographed (the photo fish's own side is the
-  // flounder's eyed side): the caudal is found; the dorsal and anal fringes
-  // are printed, not checked (dorsal +68 %, no anal, 2026-12-25).
+  // Its fins, seen from above as photographed. A flatfish's photograph does not say which edge
+  // is its dorsal: the photo fish names the upper fringe so, where the
+  // procedural flounder seen from above, head to the left, has its dorsal
+  // below. So the original's are compared edge by edge.
   FishDesc flat;
   flat.photo = args.photo;
   flat.photo->top.clear();
-  const Shot eyed = shoot(flat, View::side, mpp);
+  const Shot eyed = shoot(flat, View::top, mpp);
   if (std::getenv("FINRAY_LOOP_KEEP")) {
     render::write_texture_png(dir / "flounder_top_parts.png", parts_picture(top));
     render::write_texture_png(dir / "flounder_rebuilt_parts.png", parts_picture(eyed));
   }
-  expect_fins_match(top, eyed, {"caudal"});
+  Shot by_edge = top;
+  for (std::string& part : by_edge.part)
+    if (part == "dorsal_fin") part = "anal_fin";
+    else if (part == "anal_fin") part = "dorsal_fin";
+  expect_fins_match(by_edge, eyed);
 }
 
 // The barramundi's photograph (scenes/photo, the shared model's texture)

@@ -33,8 +33,10 @@ enum class HeadSide { found, left, right };
 // body), after the body forms of FishBase's glossary and the species'
 // FAO sheets: compressed (a squirrelfish, 0.45), fusiform (a tuna or a
 // mackerel, 0.65), elongate (an eel, 0.9), globular (a boxfish or a
-// porcupinefish, 0.95). `found` picks from the side view's aspect.
-enum class BodyShape { found, compressed, fusiform, elongate, globular };
+// porcupinefish, 0.95). `found` picks from the side view's aspect. `flat`
+// is a flatfish's from above (PhotoOptions::flatfish sets it; 0.17, the
+// procedural olive flounder's thickness over its breadth).
+enum class BodyShape { found, compressed, fusiform, elongate, globular, flat };
 float default_width(BodyShape shape);
 
 struct PhotoOptions {

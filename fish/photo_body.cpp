@@ -32,11 +32,16 @@ std::function<float(float)> table(std::vector<float> values, float px_per_length
 // that follows the depth only toward the peduncle (by u^6), where the body
 // is a thin keel either way. The envelope's three numbers were fitted on
 // the closed loop's two compressed species (docs/photo.md).
+//
+// A flatfish seen edge-on is a spindle too, thickest about its middle,
+// where its gut is (profile(u, 0.5, 0.8): the procedural flounder's own
+// thickness, the only flatfish the loop has, and so fitted on it).
 struct WidthTaper {
   float head, tail;
-  bool spindle = false;  // the compressed fish's envelope, not the depth, away from the tail
+  bool spindle = false;      // an envelope, not the depth, away from the tail
+  float rise = 0, fall = 0;  // the envelope's profile(u, rise, fall)
 };
-constexpr float kSpindleRise = 0.45f, kSpindleFall = 1.0f, kSpindleTail = 6.0f;
+constexpr float kSpindleTail = 6.0f;
 // A cetacean's tail stock is a keel, deep and narrow, above its flukes: its
 // width over depth falls to this share of the thorax's at the peduncle
 // (fitted on the procedural dolphin, whose falls to 0.47 of it by a curve,
@@ -45,7 +50,9 @@ constexpr float kTailStockShare = 0.7f;
 WidthTaper width_taper(BodyShape shape) {
   switch (shape) {
     case BodyShape::compressed:
-      return {1.25f, 0.8f, true};
+      return {1.25f, 0.8f, true, 0.45f, 1.0f};
+    case BodyShape::flat:
+      return {1.0f, 1.0f, true, 0.5f, 0.8f};
     case BodyShape::elongate:
       return {1.0f, 0.62f};
     case BodyShape::globular:
@@ -75,7 +82,7 @@ std::vector<float> width_profile(const std::vector<float>& half, BodyShape shape
       continue;
     }
     const float follows = std::pow(u, kSpindleTail);
-    wide[i] = follows * by_depth + (1 - follows) * deepest * profile(u, kSpindleRise, kSpindleFall);
+    wide[i] = follows * by_depth + (1 - follows) * deepest * profile(u, taper.rise, taper.fall);
   }
   return wide;
 }
@@ -171,6 +178,8 @@ float default_width(BodyShape shape) {
       return 0.9f;
     case BodyShape::globular:
       return 0.95f;
+    case BodyShape::flat:
+      return 0.17f;
     default:
       return 0.65f;
   }

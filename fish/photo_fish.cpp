@@ -467,7 +467,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
       t->canonical = std::move(other);
   }
   const PlanSpace space = plan_space(s);
-  const BodyShape shape = o.shape == BodyShape::found ? shape_of(s) : o.shape;
+  const BodyShape shape = o.flatfish ? BodyShape::flat : o.shape == BodyShape::found ? shape_of(s) : o.shape;
   const float width = o.width ? *o.width : default_width(shape);
   const BodyPlan plan = body_plan(s, space, width, shape, o.flukes, t ? &t->canonical.s : nullptr);
 

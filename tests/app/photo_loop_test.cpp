@@ -447,6 +447,7 @@ TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
       "flounder from above IoU %.3f, edge-on IoU %.3f (%.3f with its edge as the top view), body colour dE2000 %.2f\n",
       top_iou, side_iou, edge_iou, colour);
   EXPECT_GE(top_iou, 0.97f);
+  EXPECT_GE(side_iou, 0.9f);  // 0.886 with the compressed spindle's thickness, not a flatfish's
   EXPECT_GE(edge_iou, 0.9f);
   EXPECT_LT(colour, 5);
   // Its fins, seen from above as photographed. A flatfish's photograph does not say which edge

@@ -14,7 +14,7 @@ constexpr int kBaseStep = 2;         // rows the base may move a column: its slo
 constexpr float kBaseBend = 0.25f;
 // The base's mean edge against the band's median: a rim or a change of
 // colour stands out several times over a fin's rays or a body's scales
-// (the procedural flounder's: 6.7 times).
+// (under the procedural flounder's upper fringe: 21 and 22 times).
 constexpr float kBaseContrast = 3;
 
 // The run's outline slope at column index i (rows a column, over +-2 columns).

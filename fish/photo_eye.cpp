@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace finray::fish {
 namespace {
@@ -129,6 +130,30 @@ std::optional<EyeFound> eye_near_the_outline(const cv::Mat1f& lum, const Silhoue
 
 std::optional<EyeFound> eye_on_the_flank(const cv::Mat1f& lum, const Silhouette& s) {
   return flank_eye(lum, EyeArea(s));
+}
+
+std::optional<EyeFound> second_eye(const cv::Mat1f& lum, const Silhouette& s, const EyeFound& first) {
+  // The eye is 1 / 0.6 of its pupil (fish/skin.h's eye); painted over out to
+  // 1.3 of it with the median of the ring from 1.5 to 2.5 of it.
+  const float eye = first.radius / 0.6f;
+  std::vector<float> ring;
+  const cv::Rect near = cv::Rect(cv::Point(int(first.centre.x - 2.5f * eye), int(first.centre.y - 2.5f * eye)),
+                                 cv::Size(int(5 * eye) + 2, int(5 * eye) + 2)) &
+                        cv::Rect(0, 0, lum.cols, lum.rows);
+  for (int y = near.y; y < near.y + near.height; ++y)
+    for (int x = near.x; x < near.x + near.width; ++x)
+      if (const float d = float(cv::norm(cv::Point2f(float(x) + 0.5f, float(y) + 0.5f) - first.centre));
+          d >= 1.5f * eye && d <= 2.5f * eye && s.body(y, x))
+        ring.push_back(lum(y, x));
+  if (ring.empty()) return std::nullopt;
+  std::nth_element(ring.begin(), ring.begin() + std::ptrdiff_t(ring.size() / 2), ring.end());
+  cv::Mat1f painted = lum.clone();
+  cv::circle(painted, first.centre, int(std::ceil(1.3f * eye)), ring[ring.size() / 2], cv::FILLED);
+  const std::optional<EyeFound> other = eye_on_the_flank(painted, s);
+  if (!other || other->score < kEyeClear || other->radius < 0.6f * first.radius ||
+      other->radius > 1.6f * first.radius || cv::norm(other->centre - first.centre) > kSecondEyeReach * eye)
+    return std::nullopt;
+  return other;
 }
 
 std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s) {

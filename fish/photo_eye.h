@@ -30,5 +30,11 @@ inline constexpr float kEyeClear = 0.5f;
 std::optional<EyeFound> find_eye(const cv::Mat1f& lum, const Silhouette& s);
 // The eye on the flank alone.
 std::optional<EyeFound> eye_on_the_flank(const cv::Mat1f& lum, const Silhouette& s);
+// A flatfish's other eye, beside `first` on the same flank: the flank's eye
+// once the first is painted over with its surround, where it is as clear
+// as a flank's eye needs to be (kEyeClear), of 0.6 to 1.6 times the first's
+// size, within kSecondEyeReach of its eye's radii.
+inline constexpr float kSecondEyeReach = 8;
+std::optional<EyeFound> second_eye(const cv::Mat1f& lum, const Silhouette& s, const EyeFound& first);
 
 }  // namespace finray::fish

@@ -262,8 +262,9 @@ struct WorkSilhouette {
   PhotoImage image;
   Cutout cut;
   Canonical canonical;
-  std::optional<EyeFound> eye;  // a side view's, in the canonical frame
-  bool flatfish = false;        // its fringes' bases read from the image (PhotoOptions::flatfish)
+  std::optional<EyeFound> eye;         // a side view's, in the canonical frame
+  std::optional<EyeFound> second_eye;  // a flatfish's other eye, on the same flank
+  bool flatfish = false;               // its fringes' bases read from the image (PhotoOptions::flatfish)
 };
 // The same cut-out's silhouette facing the other way (its warnings were said the first time).
 Canonical facing_the_other_way(const WorkSilhouette& w, View view, const std::string& name) {
@@ -307,22 +308,28 @@ WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, 
     if (there && (!w.eye || there->score > kEyeFacingRatio * w.eye->score))
       w.canonical = std::move(other), w.eye = there;
   }
+  if (flatfish && w.eye)
+    w.second_eye = second_eye(canonical_lightness(w.image, w.canonical.frame), w.canonical.s, *w.eye);
   return w;
 }
 
 // The eyes, one each side: an eyeball painted with the photograph, just
-// proud of the flank, under a clear cornea.
-void add_eyes(Mesh& mesh, const BodyPlan& plan, const PlanSpace& space, const EyePlace& eye) {
-  const Vec3f e = space.to_plan(eye.centre.x, eye.centre.y);
-  const float r = eye.radius / space.length;
-  for (float sd : {1.0f, -1.0f}) {
+// proud of the flank, under a clear cornea. A flatfish's both on its eyed
+// (photographed, +z) flank: `eye` and, where found, `second`; none on its blind side.
+void add_eyes(Mesh& mesh, const BodyPlan& plan, const PlanSpace& space, const EyePlace& eye,
+              const std::optional<EyePlace>& second, bool flatfish) {
+  auto add = [&](const std::string& name, const EyePlace& at, float sd) {
+    const Vec3f e = space.to_plan(at.centre.x, at.centre.y);
+    const float r = at.radius / space.length;
     const auto part = std::uint32_t(mesh.parts.size());
-    const std::string name = sd > 0 ? "eye_left" : "eye_right";
     mesh.parts.push_back({name, kPhotoSkin});
     mesh.parts.push_back({name + "_cornea", kPhotoCornea});
     const Vec3f centre = {e.x, e.y, sd * (surface_z(plan, e.x, e.y) - 0.7f * r)};
     append_geometry(mesh, make_eye_at(part, centre, r, normalize(Vec3f{-0.15f, 0, sd}), 16, {1, 1, 1}));
-  }
+  };
+  add("eye_left", eye, 1);
+  if (!flatfish) add("eye_right", eye, -1);
+  else if (second) add("eye_right", *second, 1);
 }
 
 // A flatfish laid on its blind side: turned a quarter about its axis so that
@@ -481,7 +488,9 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   model.mesh.parts.push_back({"body", kPhotoSkin});
   append_geometry(model.mesh, make_body(plan, std::clamp((s.peduncle - s.snout) / 5, 48, 160), 64, 0));
   const EyePlace eye = place_eye(w.canonical, w.eye, o, w.scale);
-  add_eyes(model.mesh, plan, space, eye);
+  std::optional<EyePlace> second;
+  if (w.second_eye) second = EyePlace{w.second_eye->centre, w.second_eye->radius / 0.6f, true};
+  add_eyes(model.mesh, plan, space, eye, second, o.flatfish);
   std::vector<NamedFinPart> fins;
   add_photo_fins(model, s, space, plan, o.flukes, fins, out.report);
   const TopSpace ts = t ? top_space(t->canonical.s, s, space) : TopSpace{};

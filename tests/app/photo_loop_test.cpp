@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -283,6 +284,18 @@ float part_area(const Shot& s, const std::string& part) {
   return float(a) * s.metres_per_pixel * s.metres_per_pixel;
 }
 
+// Where the parts named `prefix`... are seen in the shot, pixels (their
+// alpha-weighted centroid; none if not seen): an eye and its cornea.
+std::optional<Vec2f> part_centroid(const Shot& s, const std::string& prefix) {
+  double x = 0, y = 0, a = 0;
+  for (std::size_t i = 0; i < s.part.size(); ++i)
+    if (s.part[i].rfind(prefix, 0) == 0)
+      x += s.alpha[i] * double(i % std::size_t(s.width)), y += s.alpha[i] * double(i / std::size_t(s.width)),
+          a += s.alpha[i];
+  if (a <= 0) return std::nullopt;
+  return Vec2f{float(x / a), float(y / a)};
+}
+
 // What each species' loop must reach (docs/photo.md, "the closed loop").
 struct Expect {
   const char* species;
@@ -467,6 +480,24 @@ TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
     if (part == "dorsal_fin") part = "anal_fin";
     else if (part == "anal_fin") part = "dorsal_fin";
   expect_fins_match(by_edge, eyed);
+  // Both its eyes on its eyed side, each within half an eye's radius (7 mm)
+  // of one of the original's (its pupil, which the photograph shows, looks a
+  // little forward of the eyeball's middle), and not the same eye twice.
+  for (const char* eye : {"eye_left", "eye_right"}) {
+    SCOPED_TRACE(eye);
+    const std::optional<Vec2f> got = part_centroid(eyed, eye);
+    ASSERT_TRUE(got);
+    float nearest = 1e9f;
+    for (const char* original_eye : {"eye_left", "eye_right"})
+      if (const std::optional<Vec2f> o = part_centroid(top, original_eye))
+        nearest = std::min(nearest, std::hypot(got->x - o->x, got->y - o->y));
+    std::printf("  %s %.1f px from the original's nearest\n", eye, nearest);
+    EXPECT_LT(nearest, 7.0f);
+  }
+  const std::optional<Vec2f> a = part_centroid(eyed, "eye_left"), b = part_centroid(eyed, "eye_right");
+  if (a && b) {
+    EXPECT_GT(std::hypot(a->x - b->x, a->y - b->y), 14.0f);
+  }
 }
 
 // The barramundi's photograph (scenes/photo, the shared model's texture)

@@ -95,8 +95,9 @@ struct PhotoReport {
   float width = 0;          // the body's width over its depth, as used
   bool width_from_top = false;
   bool eye_found = false;
-  Vec2f eye;             // in the photograph, pixels
-  float eye_radius = 0;  // pixels
+  Vec2f eye;                        // in the photograph, pixels
+  float eye_radius = 0;             // pixels
+  std::optional<Vec2f> second_eye;  // a flatfish's other eye (PhotoOptions::flatfish), found: in the photograph, pixels
   std::vector<PhotoFin> fins;
   Cutout::Source mask_source = Cutout::Source::background;
 };

@@ -438,8 +438,12 @@ void report_found(PhotoReport& rep, const WorkSilhouette& w, const PhotoOptions&
   rep.eye_found = eye.found;
   cv::Matx23d back;
   cv::invertAffineTransform(compose(w.canonical.frame.to_canonical, scaling(w.scale)), back);
-  const cv::Point2f e = apply(back, eye.centre.x - 0.5, eye.centre.y - 0.5);  // to pixel indices
-  rep.eye = {e.x, e.y};
+  auto in_photograph = [&](cv::Point2f c) {
+    const cv::Point2f p = apply(back, c.x - 0.5, c.y - 0.5);  // to pixel indices
+    return Vec2f{p.x, p.y};
+  };
+  rep.eye = in_photograph(eye.centre);
+  if (w.second_eye) rep.second_eye = in_photograph(w.second_eye->centre);
   rep.eye_radius = float(eye.radius / w.scale);
   rep.mask_source = w.cut.source;
 }

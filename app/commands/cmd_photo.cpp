@@ -19,6 +19,8 @@ void print_photo_report(const fish::PhotoReport& r, const fish::FishModel& model
               r.width_from_top ? " (from the top view)" : "");
   std::printf("  eye %s at (%.0f, %.0f), radius %.1f px\n", r.eye_found ? "found" : "placed", double(r.eye.x),
               double(r.eye.y), double(r.eye_radius));
+  if (r.second_eye)
+    std::printf("  second eye found at (%.0f, %.0f)\n", double(r.second_eye->x), double(r.second_eye->y));
   std::printf("  fins:");
   for (const fish::PhotoFin& f : r.fins)
     if (f.added) std::printf(" %s (added)", f.part.c_str());

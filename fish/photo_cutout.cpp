@@ -216,7 +216,6 @@ void drop_soft_shadow(const cv::Mat3f& img, const cv::Mat3f& background, float n
   if (cv::countNonZero(shadow) > 0) outline_against_shadow(img, shadow, fish);
 }
 
-// The fish against a background estimated from the border.
 // Where the fish's colours come within the thresholds of the background's
 // (a lilac throat and a bright gill line on a grey gradient), the
 // background reaches into it by channels a few pixels wide, and through
@@ -300,6 +299,7 @@ void fill_bites(const cv::Mat3f& img, const cv::Mat1f& d, float noise, cv::Mat1b
   }
 }
 
+// The fish against a background estimated from the border.
 cv::Mat1b against_background(const cv::Mat3f& linear, bool drop_shadow, Cutout& out) {
   cv::Mat3f img;  // in sRGB's encoding, where differences read as they look
   cv::pow(cv::max(linear, 0.0), 1 / 2.2, img);

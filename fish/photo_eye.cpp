@@ -133,9 +133,9 @@ std::optional<EyeFound> eye_on_the_flank(const cv::Mat1f& lum, const Silhouette&
 }
 
 std::optional<EyeFound> second_eye(const cv::Mat1f& lum, const Silhouette& s, const EyeFound& first) {
-  // The eye is 1 / 0.6 of its pupil (fish/skin.h's eye); painted over out to
-  // 1.3 of it with the median of the ring from 1.5 to 2.5 of it.
-  const float eye = first.radius / 0.6f;
+  // The eye painted over out to 1.3 of its radius with the median of the
+  // ring from 1.5 to 2.5 of it.
+  const float eye = first.radius / kPupilShare;
   std::vector<float> ring;
   const cv::Rect near = cv::Rect(cv::Point(int(first.centre.x - 2.5f * eye), int(first.centre.y - 2.5f * eye)),
                                  cv::Size(int(5 * eye) + 2, int(5 * eye) + 2)) &

@@ -19,9 +19,11 @@ namespace finray::fish {
 
 struct EyeFound {
   cv::Point2f centre;
-  float radius = 0;  // the pupil's
+  float radius = 0;  // the pupil's (kPupilShare of the eye's)
   float score = 0;   // how much darker than its ring, relatively
 };
+// A pupil's radius over its eye's (fish/skin.h's eye: its edge where the eye faces 0.8 away).
+inline constexpr float kPupilShare = 0.6f;
 // A flank's eye this dark against its ring needs no search near the outline.
 inline constexpr float kEyeClear = 0.5f;
 

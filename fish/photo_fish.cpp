@@ -250,8 +250,7 @@ EyePlace place_eye(const Canonical& c, const std::optional<EyeFound>& found, con
   if (o.eye)  // pixel indices to the canonical frame's continuous coordinates
     return {apply(compose(c.frame.to_canonical, scaling(ws)), o.eye->x, o.eye->y) + cv::Point2f(0.5f, 0.5f),
             placed_radius};
-  // The pupil is 0.6 of the eye's radius (fish/skin.h's eye: its edge where the eye faces 0.8 away).
-  if (found) return {found->centre, given_radius > 0 ? given_radius : found->radius / 0.6f, true};
+  if (found) return {found->centre, given_radius > 0 ? given_radius : found->radius / kPupilShare, true};
   const float x = float(s.snout) + 0.25f * s.greatest_depth();
   return {{x, s.centre(x) - 0.3f * s.half_depth(x)}, placed_radius};
 }
@@ -296,20 +295,20 @@ WorkSilhouette work_silhouette(const PhotoImage& photo, const PhotoImage* mask, 
   w.cut = cut_out(w.image, work_mask ? &*work_mask : nullptr, drop_shadow);
   warnings.insert(warnings.end(), w.cut.warnings.begin(), w.cut.warnings.end());
   w.canonical = canonical_silhouette(mask_of(w.cut), w.image, flatfish, view, head, photo.name, warnings);
-  if (view == View::side) w.eye = find_eye(canonical_lightness(w.image, w.canonical.frame), w.canonical.s);
+  cv::Mat1f lum;  // the canonical frame's lightness, for the eyes
+  if (view == View::side) lum = canonical_lightness(w.image, w.canonical.frame), w.eye = find_eye(lum, w.canonical.s);
   // Where fins run the body's length (an eel's) the thin parts may tell the
   // facing wrong: an eye found at the other end, clearly darker, tells better.
   if (view == View::side && head == HeadSide::found) {
     Canonical other = facing_the_other_way(w, view, photo.name);
     // Beside a clear eye here, only a clear one there could turn the fish.
-    const cv::Mat1f there_lum = canonical_lightness(w.image, other.frame);
+    cv::Mat1f there_lum = canonical_lightness(w.image, other.frame);
     std::optional<EyeFound> there =
         w.eye && w.eye->score >= kEyeClear ? eye_on_the_flank(there_lum, other.s) : find_eye(there_lum, other.s);
     if (there && (!w.eye || there->score > kEyeFacingRatio * w.eye->score))
-      w.canonical = std::move(other), w.eye = there;
+      w.canonical = std::move(other), w.eye = there, lum = std::move(there_lum);
   }
-  if (flatfish && w.eye)
-    w.second_eye = second_eye(canonical_lightness(w.image, w.canonical.frame), w.canonical.s, *w.eye);
+  if (flatfish && w.eye) w.second_eye = second_eye(lum, w.canonical.s, *w.eye);
   return w;
 }
 
@@ -493,7 +492,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   append_geometry(model.mesh, make_body(plan, std::clamp((s.peduncle - s.snout) / 5, 48, 160), 64, 0));
   const EyePlace eye = place_eye(w.canonical, w.eye, o, w.scale);
   std::optional<EyePlace> second;
-  if (w.second_eye) second = EyePlace{w.second_eye->centre, w.second_eye->radius / 0.6f, true};
+  if (w.second_eye) second = EyePlace{w.second_eye->centre, w.second_eye->radius / kPupilShare, true};
   add_eyes(model.mesh, plan, space, eye, second, o.flatfish);
   std::vector<NamedFinPart> fins;
   add_photo_fins(model, s, space, plan, o.flukes, fins, out.report);

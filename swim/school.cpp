@@ -416,11 +416,12 @@ class SchoolStep {
       Mask id;
       std::memcpy(&id, &around.ids[c], sizeof id);
       const Mask other = id != self, near = (d2 < cut) & other;
-      if (!any(near)) continue;  // most lanes of most cells' fish: none reach a zone or touch
-      const Floats touch_reach = 0.5f * (L + load(&around.length[c])) + slack;
+      if (!any(near)) continue;                            // most lanes of most cells' fish: none reach a zone or touch
+      const Floats lengths = L + load(&around.length[c]);  // the two fish's
+      const Floats touch_reach = 0.5f * lengths + slack;
       for_each_set((d2 <= touch_reach * touch_reach) & other, [&](std::size_t l) { touched(around.ids[c + l]); });
       const Floats d = lanes::sqrt(d2), along = rx * h.x + ry * h.y + rz * h.z;
-      const Floats file = lanes::max(splat(rr), file_share * (L + load(&around.length[c])));
+      const Floats file = lanes::max(splat(rr), file_share * lengths);
       // Inside the zone of repulsion stretched along the heading to `file`:
       // d2 - along² + along² rr² / file² < rr², by file² (no division).
       const Floats file2 = file * file;

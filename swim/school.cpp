@@ -408,33 +408,58 @@ class SchoolStep {
     const Floats rr2 = splat(rr * rr), ro2 = splat(ro * ro), cos_blind = splat(float(l_.cos_blind));
     const Vec3f p = around.at.about(s_.x[i]), h = to_float(s_.h[i]);
     const Mask self = Mask{} + int(i);
-    Floats ax{}, ay{}, az{}, gx{}, gy{}, gz{};
-    Mask crowded{}, aligned{};
-    for (std::size_t c = 0; c < around.ids.size(); c += kWidth) {
-      const Floats rx = load(&around.at.x[c]) - p.x, ry = load(&around.at.y[c]) - p.y, rz = load(&around.at.z[c]) - p.z;
-      const Floats d2 = rx * rx + ry * ry + rz * rz;
+    // The offsets to the fish of the lanes from c, and which of them are others.
+    auto offsets = [&](std::size_t c, Floats& rx, Floats& ry, Floats& rz, Mask& other) {
+      rx = load(&around.at.x[c]) - p.x, ry = load(&around.at.y[c]) - p.y, rz = load(&around.at.z[c]) - p.z;
       Mask id;
       std::memcpy(&id, &around.ids[c], sizeof id);
-      const Mask other = id != self, near = (d2 < cut) & other;
-      if (!any(near)) continue;                            // most lanes of most cells' fish: none reach a zone or touch
-      const Floats lengths = L + load(&around.length[c]);  // the two fish's
-      const Floats touch_reach = 0.5f * lengths + slack;
-      for_each_set((d2 <= touch_reach * touch_reach) & other, [&](std::size_t l) { touched(around.ids[c + l]); });
-      const Floats d = lanes::sqrt(d2), along = rx * h.x + ry * h.y + rz * h.z;
-      const Floats file = lanes::max(splat(rr), file_share * lengths);
-      // Inside the zone of repulsion stretched along the heading to `file`:
-      // d2 - along² + along² rr² / file² < rr², by file² (no division).
-      const Floats file2 = file * file;
-      const Mask apart = near & (d >= coincident);  // two fish in one place have no direction between them
-      const Mask away = apart & ((d2 - along * along) * file2 + along * along * rr2 < rr2 * file2);
-      const Mask align = apart & ~away & (d2 < ro2) & (along >= cos_blind * d);
-      if (any(away)) {
-        const Floats inv = pick(away, 1.0f / lanes::max(d, coincident), Floats{});
-        ax -= rx * inv, ay -= ry * inv, az -= rz * inv;
+      other = id != self;
+      return rx * rx + ry * ry + rz * rz;
+    };
+    Floats ax{}, ay{}, az{}, gx{}, gy{}, gz{};
+    Mask crowded{}, aligned{};
+    // A block of lanes at a time, first the runs of lanes with a fish that
+    // reaches a zone or may touch, listed without a branch (most runs of
+    // most cells' fish have none, and a branch on each mispredicted as
+    // often as not), then those runs alone, in order: the same sums as
+    // weighing every run, bit for bit.
+    constexpr std::size_t kBlock = 64 * kWidth;
+    std::uint32_t in_reach[kBlock / kWidth];
+    for (std::size_t block = 0; block < around.ids.size(); block += kBlock) {
+      const std::size_t end = std::min(around.ids.size(), block + kBlock);
+      std::size_t runs = 0;
+      for (std::size_t c = block; c < end; c += kWidth) {
+        Floats rx, ry, rz;
+        Mask other;
+        const Floats d2 = offsets(c, rx, ry, rz, other);
+        in_reach[runs] = std::uint32_t(c);
+        runs += any((d2 < cut) & other);
       }
-      gx += pick(align, load(&around.hx[c]), Floats{}), gy += pick(align, load(&around.hy[c]), Floats{});
-      gz += pick(align, load(&around.hz[c]), Floats{});
-      crowded |= away, aligned |= align;
+      for (std::size_t r = 0; r < runs; ++r) {
+        const std::size_t c = in_reach[r];
+        Floats rx, ry, rz;
+        Mask other;
+        const Floats d2 = offsets(c, rx, ry, rz, other);
+        const Mask near = (d2 < cut) & other;
+        const Floats lengths = L + load(&around.length[c]);  // the two fish's
+        const Floats touch_reach = 0.5f * lengths + slack;
+        for_each_set((d2 <= touch_reach * touch_reach) & other, [&](std::size_t l) { touched(around.ids[c + l]); });
+        const Floats d = lanes::sqrt(d2), along = rx * h.x + ry * h.y + rz * h.z;
+        const Floats file = lanes::max(splat(rr), file_share * lengths);
+        // Inside the zone of repulsion stretched along the heading to `file`:
+        // d2 - along² + along² rr² / file² < rr², by file² (no division).
+        const Floats file2 = file * file;
+        const Mask apart = near & (d >= coincident);  // two fish in one place have no direction between them
+        const Mask away = apart & ((d2 - along * along) * file2 + along * along * rr2 < rr2 * file2);
+        const Mask align = apart & ~away & (d2 < ro2) & (along >= cos_blind * d);
+        if (any(away)) {
+          const Floats inv = pick(away, 1.0f / lanes::max(d, coincident), Floats{});
+          ax -= rx * inv, ay -= ry * inv, az -= rz * inv;
+        }
+        gx += pick(align, load(&around.hx[c]), Floats{}), gy += pick(align, load(&around.hy[c]), Floats{});
+        gz += pick(align, load(&around.hz[c]), Floats{});
+        crowded |= away, aligned |= align;
+      }
     }
     z.away += Vec3d{sum(ax), sum(ay), sum(az)}, z.align += Vec3d{sum(gx), sum(gy), sum(gz)};
     z.crowded = any(crowded), z.aligned = any(aligned);

@@ -96,6 +96,17 @@ struct Silhouette {
 enum class View { side, top };
 
 class PhotoGradients;  // fish/photo_fin_base.h
+struct Gradients;
+
+// A fin broader than the opening's disc (a filefish's soft dorsal and
+// anal, a mackerel's second dorsal, a barramundi's soft fins) stays in the
+// opened body; but its leading edge meets the back (or the belly) at a
+// concave corner. From there to where the back shows again, the body's
+// edge is the back's own curve carried on, and what stands beyond it is
+// fin; where the opened body rounded away below the curve, the body
+// reaches it. `flatfish`: a flatfish's photograph's gradients, whose
+// fringes' bases it shows (fish/photo_broad_fins.cpp).
+void uncover_broad_fins(Silhouette& s, float length, const Gradients* flatfish);
 
 // The silhouette of a fish facing left, split; `photo` the photograph's
 // gradients in the same frame, where the outline cannot say (an eel's body's

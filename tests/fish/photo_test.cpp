@@ -309,5 +309,30 @@ TEST(PhotoFish, TheBarramundiOnAGreyGradientTheColoursOfItsThroatComeNearIsCutOu
   expect_same_fins(white, make_photo_fish(photo, {.length = 0.6f}));
 }
 
+// The barramundi's spiny dorsal runs into its soft one by a notch. With 75
+// or 100 px of white about it, or on the grey gradient as shipped, a notch
+// between its last spines passed for the back showing again: the spiny
+// dorsal ended there, the last spines stayed in the body as a hump on the
+// back, and the dorsal came out as 11 and 28 cm2 against 52. Their gap's
+// outline stands off the back's curve: the two are one fin (or, where the
+// notch before the soft dorsal reaches the back, two whose areas sum to it).
+TEST(PhotoFish, TheBarramundisSpinyDorsalKeepsItsLastSpinesWhateverTheMargin) {
+  const std::filesystem::path jpg = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
+  const PhotoImage shipped = app::read_photo(jpg);
+  auto dorsal_area = [](const PhotoImage& photo) {
+    float sum = 0;
+    for (const PhotoFin& fin : make_photo_fish(photo, {.length = 0.45f}).report.fins)
+      if (fin.part.starts_with("dorsal_fin")) sum += fin.area;
+    return sum;
+  };
+  const float as_shipped = dorsal_area(shipped);
+  for (int margin : {75, 100}) {
+    SCOPED_TRACE("margin " + std::to_string(margin));
+    EXPECT_NEAR(dorsal_area(testing::with_margin(shipped, margin)), as_shipped, 0.05f * as_shipped);
+  }
+  PhotoImage grey = shipped;
+  testing::put_on_grey_gradient(grey, cut_out(shipped));
+  EXPECT_NEAR(dorsal_area(grey), as_shipped, 0.05f * as_shipped);
+}
 }  // namespace
 }  // namespace finray::fish

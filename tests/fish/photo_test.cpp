@@ -334,5 +334,6 @@ TEST(PhotoFish, TheBarramundisSpinyDorsalKeepsItsLastSpinesWhateverTheMargin) {
   testing::put_on_grey_gradient(grey, cut_out(shipped));
   EXPECT_NEAR(dorsal_area(grey), as_shipped, 0.05f * as_shipped);
 }
+
 }  // namespace
 }  // namespace finray::fish

@@ -55,6 +55,9 @@ struct PhotoOptions {
   // flat against it).
   bool flatfish = false;
   int max_texture = 2048;  // texels along the fish, at most
+  // Draw what the photograph was split into (PhotoFish::parts), for a user
+  // to see which part of it became the body and which each fin.
+  bool parts_picture = false;
 };
 
 // Where the fish and the background are, pixel by pixel.
@@ -85,6 +88,10 @@ struct PhotoFin {
   std::string part;    // the mesh part
   float area = 0;      // in the side view (flukes: from above), m² (the visible sheet beyond the body)
   bool added = false;  // not in the photograph's outline: added (pectorals)
+  // Its colour in PhotoFish::parts (kPhotoPartColours[colour %
+  // kPhotoPartColourCount]); -1 where the side view's outline did not give
+  // it (added, or the flukes from the top view).
+  int colour = -1;
 };
 struct PhotoReport {
   bool head_found = false;  // found rather than given
@@ -116,7 +123,25 @@ struct PhotoFish {
   PhotoTexture texture;  // every textured material's base colour (the fins' alpha too)
   PhotoReport report;
   std::vector<std::string> warnings;
+  // With PhotoOptions::parts_picture, in the texture's frame (the
+  // photograph levelled, the fish facing left): the body as photographed,
+  // each fin of the outline filled with its colour (PhotoFin::colour), a
+  // fringe (a sheet riding on the body) with kPhotoFringeColour, the
+  // background light grey; its alpha 1. Empty otherwise.
+  PhotoTexture parts;
 };
+
+// The parts picture's colours (linear RGB), and their names for a legend.
+struct PhotoPartColour {
+  const char* name;
+  Vec3f rgb;
+};
+inline constexpr int kPhotoPartColourCount = 8;
+inline constexpr PhotoPartColour kPhotoPartColours[kPhotoPartColourCount] = {
+    {"red", {0.8f, 0.02f, 0.02f}},    {"green", {0.02f, 0.5f, 0.02f}}, {"blue", {0.02f, 0.08f, 0.8f}},
+    {"orange", {0.9f, 0.35f, 0.0f}},  {"magenta", {0.7f, 0.0f, 0.6f}}, {"cyan", {0.0f, 0.6f, 0.7f}},
+    {"yellow", {0.85f, 0.75f, 0.0f}}, {"purple", {0.3f, 0.05f, 0.5f}}};
+inline constexpr PhotoPartColour kPhotoFringeColour = {"grey", {0.2f, 0.2f, 0.2f}};
 
 // The materials of a photo fish, in this order (each textured one takes
 // PhotoFish::texture): the skin, the fins (cut out by the alpha), the added

@@ -77,9 +77,7 @@ void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& spac
                     std::vector<NamedFinPart>& fins, PhotoReport& report) {
   Mesh& mesh = model.mesh;
   int count[5] = {}, seen[5] = {};
-  for (const SilhouetteFin& f : s.fins) count[int(f.kind)] += f.moving;
-  // Flukes seen from the side are edge-on: what stands behind the peduncle is no vertical fin.
-  if (flukes) count[int(FinKind::caudal)] = 0;
+  for (const SilhouetteFin& f : s.fins) count[int(f.kind)] += reported_fin(f, flukes);
   auto to_plan = [&](float x, float y) { return space.to_plan(x, y); };
   auto part = [&](const std::string& name) {
     mesh.parts.push_back({name, kPhotoFin});
@@ -87,6 +85,7 @@ void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& spac
   };
   std::optional<std::uint32_t> fringe;
   const float m_per_px = 1.0f / space.length;  // body lengths, scaled to metres by the caller
+  int colour = 0;                              // in the parts picture, in the order parts_picture gives
   for (const SilhouetteFin& f : s.fins) {
     if (flukes && f.kind == FinKind::caudal) continue;
     if (!f.moving) {
@@ -96,7 +95,7 @@ void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& spac
     }
     std::string name = std::string(name_of(f.kind)) + "_fin";
     if (count[int(f.kind)] > 1) name.append("_").append(std::to_string(++seen[int(f.kind)]));
-    report.fins.push_back({f.kind, name, float(f.area) * m_per_px * m_per_px, false});
+    report.fins.push_back({f.kind, name, float(f.area) * m_per_px * m_per_px, false, colour++});
     if (f.kind != FinKind::pelvic) {
       append_geometry(mesh, fin_sheet(s, f, part(name), space.length, to_plan));
       fins.push_back({name, f.kind, 0});
@@ -110,6 +109,27 @@ void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& spac
       fins.push_back({paired, f.kind, side});
     }
   }
+}
+
+PhotoTexture parts_picture(const PhotoTexture& texture, const Silhouette& s, double k, bool flukes) {
+  // Each pixel of the silhouette's frame: 0 off the fish, 1 the body, 2 a
+  // fringe, 3 + n the n-th reported fin.
+  cv::Mat1i label(s.fish.size(), 0);
+  label.setTo(1, s.fish);
+  int n = 0;
+  for (const SilhouetteFin& f : s.fins) label.setTo(reported_fin(f, flukes) ? 3 + n++ : f.moving ? 1 : 2, f.mask);
+  PhotoTexture out{texture.width, texture.height, texture.rgb, std::vector<float>(texture.rgb.size(), 1.0f)};
+  for (int v = 0; v < out.height; ++v)
+    for (int u = 0; u < out.width; ++u) {
+      const int x = std::clamp(int((u + 0.5) / k), 0, label.cols - 1),
+                y = std::clamp(int((v + 0.5) / k), 0, label.rows - 1);
+      Vec3f& c = out.rgb[std::size_t(v) * std::size_t(out.width) + std::size_t(u)];
+      const int l = label(y, x);
+      if (l == 0) c = Vec3f{0.8f, 0.8f, 0.8f};
+      if (l == 2) c = kPhotoFringeColour.rgb;
+      if (l >= 3) c = kPhotoPartColours[(l - 3) % kPhotoPartColourCount].rgb;
+    }
+  return out;
 }
 
 Silhouette flukes_seen_edge_on(const Silhouette& side) {

@@ -484,6 +484,7 @@ PhotoFish make_photo_fish(const PhotoImage& side, const PhotoOptions& o, const P
   // The texture, at most max_texture texels along the fish and no finer than the photograph.
   const double k = std::min(1 / w.scale, double(std::max(16, o.max_texture)) / double(space.length));
   out.texture = make_texture(side, w.scale, w.canonical.frame, s.fish, k);
+  if (o.parts_picture) out.parts = parts_picture(out.texture, s, k, o.flukes);
 
   FishModel& model = out.model;
   const Vec3f fins_colour = fin_colour(out.texture, s, float(k));

@@ -70,6 +70,16 @@ BodyShape shape_of(const Silhouette& s);
 void add_photo_fins(FishModel& model, const Silhouette& s, const PlanSpace& space, const BodyPlan& plan, bool flukes,
                     std::vector<NamedFinPart>& fins, PhotoReport& report);
 
+// Whether add_photo_fins makes `f` a fin of its own, named in the report
+// (not a fringe, nor a caudal fin where the tail is flukes).
+inline bool reported_fin(const SilhouetteFin& f, bool flukes) {
+  return f.moving && !(flukes && f.kind == FinKind::caudal);
+}
+
+// PhotoFish::parts: over `texture` (k texels a pixel of the silhouette's
+// frame), the body, the fins and the fringes of `s` as PhotoFish says.
+PhotoTexture parts_picture(const PhotoTexture& texture, const Silhouette& s, double k, bool flukes);
+
 // A side view of a fish with flukes, which show edge-on: a thin part
 // behind the narrowest column shorter than half the flukes' reach is the
 // tail stock's end (the procedural dolphin's keel), given back to the body;

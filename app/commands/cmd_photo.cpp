@@ -6,12 +6,14 @@
 #include "core/atomic_file.h"
 #include "app/scene/photo_source.h"
 #include "fish/gltf_writer.h"
+#include "renderer/image_io.h"
 
 namespace finray::app {
 namespace {
 
-// What the photograph gave, in words.
-void print_photo_report(const fish::PhotoReport& r, const fish::FishModel& model) {
+// What the photograph gave, in words; `colours`: each fin found with its
+// colour in the parts picture.
+void print_photo_report(const fish::PhotoReport& r, const fish::FishModel& model, bool colours) {
   std::printf("  head %s (%s), level within %.1f degrees; %.3g mm a pixel; snout to fork %.0f %% of the length\n",
               r.head_right ? "right" : "left", r.head_found ? "found" : "given", double(std::abs(r.tilt_deg)),
               double(r.metres_per_pixel) * 1000, double(r.fork_fraction) * 100);
@@ -24,7 +26,10 @@ void print_photo_report(const fish::PhotoReport& r, const fish::FishModel& model
   std::printf("  fins:");
   for (const fish::PhotoFin& f : r.fins)
     if (f.added) std::printf(" %s (added)", f.part.c_str());
-    else std::printf(" %s (%.1f cm2)", f.part.c_str(), double(f.area) * 1e4);
+    else if (!colours || f.colour < 0) std::printf(" %s (%.1f cm2)", f.part.c_str(), double(f.area) * 1e4);
+    else
+      std::printf(" %s (%.1f cm2, %s)", f.part.c_str(), double(f.area) * 1e4,
+                  fish::kPhotoPartColours[f.colour % fish::kPhotoPartColourCount].name);
   std::printf("\n  mesh: %zu vertices, %zu triangles\n", model.mesh.positions.size(), triangle_count(model.mesh));
 }
 
@@ -46,7 +51,15 @@ int run_fish_from_photo(const PhotoArgs& args) {
   for (const std::string& w : fish::write_gltf(args.out, anim))
     std::fprintf(stderr, "finray: warning: %s\n", w.c_str());
   std::printf("finray: %s -> %s\n", args.photo.image.string().c_str(), args.out.c_str());
-  print_photo_report(built.report, model);
+  const bool parts = !args.parts.empty();
+  if (parts) {
+    create_parent_folder(args.parts);
+    const fish::PhotoTexture& p = built.parts;
+    render::write_texture_png(args.parts, render::Image{p.width, p.height, p.rgb});
+    std::printf("finray: the parts found -> %s (the fins' colours below; a fringe %s)\n", args.parts.c_str(),
+                fish::kPhotoFringeColour.name);
+  }
+  print_photo_report(built.report, model, parts);
   return 0;
 }
 

@@ -102,7 +102,8 @@ int run_export(const ExportArgs& args);
 
 struct PhotoArgs {
   PhotoDesc photo;
-  std::string out;  // FISH.glb or FISH.gltf
+  std::string out;    // FISH.glb or FISH.gltf
+  std::string parts;  // a PNG of the body and the fins found (fish::PhotoFish::parts), or ""
 };
 // finray fish-from-photo: the fish of a side photograph, rigged and
 // textured, written as glTF (its fins in the node's extras).

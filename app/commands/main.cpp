@@ -202,6 +202,9 @@ CLI::App* add_photo(CLI::App& cli, Args& a) {
                 "The background has a soft shadow of the fish on it (a catalogue photograph's): cut it away");
   cmd->add_flag("--flukes", o.flukes,
                 "The tail is a pair of horizontal flukes (a dolphin's, a whale's): from the top view where given");
+  cmd->add_option("--parts", a.photo.parts,
+                  "Also write PARTS.png: the photograph levelled, its background grey, each fin found in a colour "
+                  "(the colours are listed with the fins)");
   cmd->add_flag("--flatfish", o.flatfish,
                 "The photograph is a flatfish's eyed side from above: its fringes' bases are read from the "
                 "photograph, and no pectorals are added");
@@ -222,6 +225,7 @@ void finish_photo_args(Args& a) {
   if (a.eye.size() == 2) o.eye = Vec2f{a.eye[0], a.eye[1]};
   if (a.eye_radius > 0) o.eye_radius = a.eye_radius;
   o.add_pectorals = !a.no_pectorals;
+  o.parts_picture = !a.photo.parts.empty();
 }
 
 // render, and dataset (which takes render's options).

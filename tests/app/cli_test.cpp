@@ -337,6 +337,20 @@ TEST(Cli, EveryCommandPeopleAreShownRuns) {
     EXPECT_TRUE(verbs.count(verb)) << verb << " is not shown";
 }
 
+TEST(Cli, FishFromPhotoDrawsThePartsItFound) {
+  TempDir dir("photo_parts");
+  const fs::path parts = dir.path / "a folder" / "parts.png";
+  const Result r = run({"fish-from-photo", (fs::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg").string(),
+                        "--length", "0.45", "--out", (dir.path / "fish.glb").string(), "--parts", parts.string()},
+                       dir.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(parts));
+  EXPECT_GT(finray::render::read_image_size(parts).first, 0);
+  // Each fin found is listed with its colour in the picture.
+  for (const char* shown : {"caudal_fin (", "cm2, red)", "cm2, green)", "cm2, blue)", "cm2, orange)", "parts.png"})
+    EXPECT_NE(r.out.find(shown), std::string::npos) << shown << " is not in:\n" << r.out;
+}
+
 TEST(Cli, InfoAndValidate) {
   TempDir dir("info");
   const std::string scene = tiny_scene(dir.path).string();

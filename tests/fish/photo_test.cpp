@@ -335,5 +335,39 @@ TEST(PhotoFish, TheBarramundisSpinyDorsalKeepsItsLastSpinesWhateverTheMargin) {
   EXPECT_NEAR(dorsal_area(grey), as_shipped, 0.05f * as_shipped);
 }
 
+// The parts picture shows each fin found where it is, in its colour: each
+// colour's share of the picture's fin texels is its fin's share of the fins'
+// area, and the body, as photographed, is the rest of the fish.
+TEST(PhotoFish, ThePartsPictureShowsEachFinFoundInItsColour) {
+  const std::filesystem::path jpg = std::filesystem::path(FINRAY_SOURCE_DIR) / "scenes/photo/barramundi_side.jpg";
+  const PhotoImage shipped = app::read_photo(jpg);
+  EXPECT_TRUE(make_photo_fish(shipped, {.length = 0.45f}).parts.rgb.empty());
+  const PhotoFish f = make_photo_fish(shipped, {.length = 0.45f, .parts_picture = true});
+  ASSERT_EQ(f.parts.width, f.texture.width);
+  ASSERT_EQ(f.parts.height, f.texture.height);
+  std::vector<double> area;
+  for (const PhotoFin& fin : f.report.fins)
+    if (!fin.added) {
+      EXPECT_EQ(fin.colour, int(area.size())) << fin.part;
+      area.push_back(fin.area);
+    }
+  ASSERT_EQ(area.size(), 4u);  // caudal, dorsal, anal, pelvic
+  std::vector<double> texels(area.size(), 0);
+  std::size_t body = 0;
+  for (std::size_t i = 0; i < f.parts.rgb.size(); ++i) {
+    bool fin = false;
+    for (std::size_t n = 0; n < area.size(); ++n)
+      if (f.parts.rgb[i] == kPhotoPartColours[n].rgb) texels[n] += 1, fin = true;
+    body += !fin && f.texture.alpha[i] > 0.5f;
+  }
+  double all_area = 0, all_texels = 0;
+  for (std::size_t n = 0; n < area.size(); ++n) all_area += area[n], all_texels += texels[n];
+  for (std::size_t n = 0; n < area.size(); ++n) {
+    SCOPED_TRACE(f.report.fins[n].part);
+    EXPECT_NEAR(texels[n] / all_texels, area[n] / all_area, 0.01);
+  }
+  EXPECT_GT(double(body), 2 * all_texels);
+}
+
 }  // namespace
 }  // namespace finray::fish

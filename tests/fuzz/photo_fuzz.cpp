@@ -8,7 +8,8 @@
 // and the fuzzer's time is better spent on small images. Inputs of odd size
 // are built with a drop shadow said to be on the background; one in three
 // with flukes, one in four with the same image as its top view too, one in
-// five as a flatfish (its fringes' bases read from the image).
+// five as a flatfish (its fringes' bases read from the image), one in seven
+// with its parts picture drawn.
 // Built like model_fuzz.cpp (replay_main.cpp, or libFuzzer by run_libfuzzer's target "photo").
 #include <cstddef>
 #include <cstdint>
@@ -28,13 +29,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const auto [w, h] = finray::render::read_image_size(file);
     // With a drop shadow said to be there, or not, flukes, a top view, a
-    // flatfish (by the file's size: each is tried over a corpus).
+    // flatfish, the parts picture (by the file's size: each is tried over a corpus).
     if (double(w) * double(h) <= 4e6)
-      finray::app::build_photo_fish(
-          {.image = file,
-           .top = size % 4 == 0 ? file : std::filesystem::path{},
-           .options = {
-               .length = 0.3f, .drop_shadow = size % 2 == 1, .flukes = size % 3 == 0, .flatfish = size % 5 == 0}});
+      finray::app::build_photo_fish({.image = file,
+                                     .top = size % 4 == 0 ? file : std::filesystem::path{},
+                                     .options = {.length = 0.3f,
+                                                 .drop_shadow = size % 2 == 1,
+                                                 .flukes = size % 3 == 0,
+                                                 .flatfish = size % 5 == 0,
+                                                 .parts_picture = size % 7 == 0}});
   } catch (const std::runtime_error&) {
     // The expected outcome for most inputs: a message naming the file.
   } catch (const std::invalid_argument&) {

@@ -202,12 +202,15 @@ CLI::App* add_photo(CLI::App& cli, Args& a) {
                 "The background has a soft shadow of the fish on it (a catalogue photograph's): cut it away");
   cmd->add_flag("--flukes", o.flukes,
                 "The tail is a pair of horizontal flukes (a dolphin's, a whale's): from the top view where given");
-  cmd->add_option("--parts", a.photo.parts,
-                  "Also write PARTS.png: the photograph levelled, its background grey, each fin found in a colour "
-                  "(the colours are listed with the fins)");
   cmd->add_flag("--flatfish", o.flatfish,
                 "The photograph is a flatfish's eyed side from above: its fringes' bases are read from the "
                 "photograph, and no pectorals are added");
+  cmd->add_option("--parts", a.photo.parts,
+                  "Also write PARTS.png: the photograph levelled, its background grey, each fin found in a colour "
+                  "(the colours are listed with the fins)")
+      ->check(CLI::Validator(
+          [](std::string& s) { return s.ends_with(".png") ? std::string() : "must name a .png file, not " + s; },
+          "PARTS.png"));
   return cmd;
 }
 

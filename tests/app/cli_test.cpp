@@ -349,6 +349,11 @@ TEST(Cli, FishFromPhotoDrawsThePartsItFound) {
   // Each fin found is listed with its colour in the picture.
   for (const char* shown : {"caudal_fin (", "cm2, red)", "cm2, green)", "cm2, blue)", "cm2, orange)", "parts.png"})
     EXPECT_NE(r.out.find(shown), std::string::npos) << shown << " is not in:\n" << r.out;
+  // A picture to another format is refused before anything is built.
+  const Result jpg =
+      run({"fish-from-photo", "fish.jpg", "--length", "0.45", "--out", "fish.glb", "--parts", "parts.jpg"}, dir.path);
+  EXPECT_EQ(jpg.status, 2);
+  EXPECT_NE(jpg.err.find("--parts must name a .png file"), std::string::npos) << jpg.err;
 }
 
 TEST(Cli, InfoAndValidate) {

@@ -144,14 +144,18 @@ std::vector<float> back_curve(const Edge& e, const std::vector<std::pair<int, in
 void join_notched_spans(const Edge& e, std::vector<std::pair<int, int>>& spans, int snout, int peduncle,
                         float tolerance, float length) {
   for (std::size_t i = 0; i + 1 < spans.size();) {
+    const int from = spans[i].second, to = spans[i + 1].first - e.k / 2;  // the gap between them
+    if (to <= from) {  // none: the second fin rises where the first ends
+      ++i;
+      continue;
+    }
     std::vector<std::pair<int, int>> joined = spans;
     joined[i].second = joined[i + 1].second;
     joined.erase(joined.begin() + std::ptrdiff_t(i) + 1);
     const std::vector<float> z = back_curve(e, joined, snout, peduncle, tolerance, length);
-    const int from = spans[i].second, to = spans[i + 1].first - e.k / 2;
     int beyond = 0;
     for (int x = from; x < to; ++x) beyond += e.out[std::size_t(x)] > z[std::size_t(x)] + tolerance;
-    if (to > from && 2 * beyond > to - from) spans = std::move(joined);
+    if (2 * beyond > to - from) spans = std::move(joined);
     else ++i;
   }
 }

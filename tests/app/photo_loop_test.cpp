@@ -419,10 +419,10 @@ TEST(PhotoLoop, AnEelFacesTheWayItsEyeSaysItsFringesAreFinsAndItsTopViewFacesThe
 // laid flat, its photographed flank up) and named in fish.model, the rebuilt
 // flounder matches it seen from above; seen edge-on it matches where its
 // edge, photographed from the side, is given as the top view. Its fringes
-// are found, each within 15 % of the original's
-// area, their bases read from the photograph (without, the upper fringe's
-// base was guessed too low, 2.5 times its area, and the lower, which rises
-// without a corner, was left in the body).
+// are found, each within 15 % of the original's area, their bases read from
+// the photograph (without, the upper fringe's base was guessed too low, 2.5
+// times its area, and the lower, which rises without a corner, was left in
+// the body).
 TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
   const fs::path dir = loop_dir();
   FishDesc original;
@@ -463,10 +463,10 @@ TEST(PhotoLoop, AFlounderBuiltFromAboveLiesOnItsSide) {
   EXPECT_GE(side_iou, 0.9f);  // 0.886 with the compressed spindle's thickness, not a flatfish's
   EXPECT_GE(edge_iou, 0.9f);
   EXPECT_LT(colour, 5);
-  // Its fins, seen from above as photographed. A flatfish's photograph does not say which edge
-  // is its dorsal: the photo fish names the upper fringe so, where the
-  // procedural flounder seen from above, head to the left, has its dorsal
-  // below. So the original's are compared edge by edge.
+  // Its fins, seen from above as photographed. A flatfish's photograph does
+  // not say which edge is its dorsal: the photo fish names the upper fringe
+  // so, where the procedural flounder seen from above, head to the left, has
+  // its dorsal below. So the original's are compared edge by edge.
   FishDesc flat;
   flat.photo = args.photo;
   flat.photo->top.clear();
